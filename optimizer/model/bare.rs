@@ -1,0 +1,164 @@
+//! Roots of the bare cable (no device): S = j·Ω/π.
+//!
+//! Taut: Ω/π = n. Sagging: antisymmetric modes keep Ω/π = 2k; symmetric modes solve
+//! Irvine's equation tan(Ω/2) = Ω/2 − (4/λ²)(Ω/2)³ (MODEL.md §3).
+
+use super::characteristic::{CableModel, sag_weights};
+
+/// Symmetry of a bare-cable mode about mid-span.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Symmetry {
+    /// Odd mode number on the taut cable; Irvine's roots on the sagging one.
+    Symmetric,
+    /// Even mode number; unaffected by sag.
+    Antisymmetric,
+}
+
+/// One bare-cable mode: S = j·`freq`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BareMode {
+    /// Im S = Ω/π, the frequency over ω0.
+    pub freq: f64,
+    /// Its symmetry.
+    pub symmetry: Symmetry,
+}
+
+/// The k-th (k ≥ 1) symmetric root of Irvine's equation, as Ω/π.
+///
+/// With w = Ω/2 the equation is h(w) = c2·(w cos w − sin w) − c1·4w³ cos w = 0 (the
+/// λ²-weighted form that also covers λ² = ∞); its k-th root lies in [(k − ½)π, (k + ½)π).
+pub fn irvine_symmetric_root(lambda2: f64, k: usize) -> f64 {
+    use std::f64::consts::PI;
+    let (c1, c2) = sag_weights(lambda2);
+    if c2 == 0.0 {
+        return (2 * k - 1) as f64;
+    }
+    let h = |w: f64| c2 * (w * w.cos() - w.sin()) - c1 * 4.0 * w * w * w * w.cos();
+    let mut lo = (k as f64 - 0.5) * PI;
+    let mut hi = (k as f64 + 0.5) * PI;
+    let mut h_lo = h(lo);
+    if h_lo == 0.0 {
+        return 2.0 * lo / PI;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let h_mid = h(mid);
+        if (h_mid > 0.0) == (h_lo > 0.0) {
+            lo = mid;
+            h_lo = h_mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 4.0 * f64::EPSILON * hi {
+            break;
+        }
+    }
+    (lo + hi) / PI
+}
+
+/// The lowest `count` bare-cable modes of a model, by increasing frequency.
+pub fn bare_modes(model: &CableModel<f64>, count: usize) -> Vec<BareMode> {
+    let mut out = Vec::with_capacity(count + 2);
+    match *model {
+        CableModel::Taut => {
+            for n in 1..=count {
+                let symmetry = if n % 2 == 1 {
+                    Symmetry::Symmetric
+                } else {
+                    Symmetry::Antisymmetric
+                };
+                out.push(BareMode {
+                    freq: n as f64,
+                    symmetry,
+                });
+            }
+        }
+        CableModel::Sag { lambda2 } => {
+            // Both families up to `count` each, merged, then cut.
+            for k in 1..=count {
+                out.push(BareMode {
+                    freq: 2.0 * k as f64,
+                    symmetry: Symmetry::Antisymmetric,
+                });
+                out.push(BareMode {
+                    freq: irvine_symmetric_root(lambda2, k),
+                    symmetry: Symmetry::Symmetric,
+                });
+            }
+            out.sort_by(|a, b| a.freq.total_cmp(&b.freq));
+            out.truncate(count);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn irvine_roots_match_the_published_values() {
+        // MODEL.md §8.
+        let cases = [
+            (1.0, 1.040200),
+            (10.0, 1.345125),
+            (4.0 * std::f64::consts::PI.powi(2), 2.000000),
+            (0.012, 1.000493),
+        ];
+        for (lambda2, expected) in cases {
+            let got = irvine_symmetric_root(lambda2, 1);
+            assert!(
+                (got - expected).abs() < 5e-7,
+                "λ²={lambda2}: {got} vs {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn inextensible_limit_is_the_root_of_tan_w_equals_w() {
+        // λ² → ∞: tan(Ω/2) = Ω/2, first root Ω/2 = 4.493409457909064. MODEL.md §8 quotes
+        // 2.860582, 1.1e-5 below the exact 2.8605933 (a rounded or finite-λ² value).
+        let exact = 2.0 * 4.493409457909064 / std::f64::consts::PI;
+        let got = irvine_symmetric_root(f64::INFINITY, 1);
+        assert!((got - exact).abs() < 1e-12, "{got}");
+        assert!((got - 2.860582).abs() < 2e-5);
+        // Large finite λ² approaches it from below.
+        assert!(irvine_symmetric_root(1e6, 1) < got);
+        assert!((irvine_symmetric_root(1e6, 1) - got).abs() < 1e-4);
+    }
+
+    #[test]
+    fn irvine_roots_satisfy_the_tangent_form() {
+        for lambda2 in [0.3, 5.0, 100.0] {
+            for k in 1..=6 {
+                let omega = irvine_symmetric_root(lambda2, k) * std::f64::consts::PI;
+                let w = omega / 2.0;
+                let residual = w.tan() - (w - 4.0 / lambda2 * w.powi(3));
+                assert!(
+                    residual.abs() < 1e-7 * (1.0 + w.powi(3)),
+                    "λ²={lambda2}, k={k}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn first_crossover_is_at_four_pi_squared() {
+        let x = 4.0 * std::f64::consts::PI.powi(2);
+        assert!(irvine_symmetric_root(x * 0.99, 1) < 2.0);
+        assert!(irvine_symmetric_root(x * 1.01, 1) > 2.0);
+    }
+
+    #[test]
+    fn taut_and_sag_mode_lists_are_ordered() {
+        let taut = bare_modes(&CableModel::Taut, 5);
+        assert_eq!(
+            taut.iter().map(|m| m.freq).collect::<Vec<_>>(),
+            vec![1.0, 2.0, 3.0, 4.0, 5.0]
+        );
+        let sag = bare_modes(&CableModel::Sag { lambda2: 100.0 }, 4);
+        // Beyond the first crossover the antisymmetric mode 2j comes first.
+        assert_eq!(sag[0].symmetry, Symmetry::Antisymmetric);
+        assert!(sag.windows(2).all(|w| w[0].freq <= w[1].freq));
+    }
+}

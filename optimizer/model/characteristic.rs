@@ -1,0 +1,495 @@
+//! The characteristic functions (T) and (S) of MODEL.md §3 in their entire, pole-free forms:
+//! the one reference implementation of the physics.
+//!
+//! Both are written as F(S) = D(S)·t_D(S) + N(S)·t_N(S), where N/D is the device impedance
+//! ([`Device::impedance`]) and t_D, t_N are the cable "terms" below. The WGSL kernels mirror
+//! [`taut_terms`], [`sag_terms`] and [`System::characteristic`] function by function.
+//!
+//! All hyperbolics are scaled by a common positive factor (see [`scaled_sinh_cosh`]), so the
+//! returned F and dF/dS are the true ones times a real positive number that depends on S.
+//! Roots, Newton steps F/F', arguments of F, and ratios −(∂F/∂p)/(∂F/∂S) are unaffected.
+
+use super::complex::{Complex, scaled_sinh_cosh};
+use super::device::{Device, DeviceParam};
+use super::real::Real;
+
+/// The cable's in-plane model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CableModel<F> {
+    /// Taut string (λ² = 0), equation (T).
+    Taut,
+    /// Inclined sagging cable, equation (S), with Irvine's λ² in (0, ∞]; `inf` is the
+    /// inextensible cable.
+    Sag {
+        /// λ².
+        lambda2: F,
+    },
+}
+
+impl<F: Real> CableModel<F> {
+    /// The taut model for λ² = 0, the sagging one otherwise.
+    pub fn from_lambda2(lambda2: F) -> Self {
+        if lambda2 == F::ZERO {
+            CableModel::Taut
+        } else {
+            CableModel::Sag { lambda2 }
+        }
+    }
+    /// λ² (0 for the taut model).
+    pub fn lambda2(&self) -> F {
+        match *self {
+            CableModel::Taut => F::ZERO,
+            CableModel::Sag { lambda2 } => lambda2,
+        }
+    }
+    /// Converts between float types.
+    pub fn cast<G: Real>(&self) -> CableModel<G> {
+        match *self {
+            CableModel::Taut => CableModel::Taut,
+            CableModel::Sag { lambda2 } => CableModel::Sag {
+                lambda2: G::from_f64(lambda2.to_f64()),
+            },
+        }
+    }
+}
+
+/// The weights (c1, c2) = (1, λ²)/(1 + λ²) that multiply the B- and A-terms of (S), so that
+/// λ² = ∞ needs no special case: (S)·4b³/(1 + λ²).
+#[inline(always)]
+pub fn sag_weights<F: Real>(lambda2: F) -> (F, F) {
+    if lambda2.is_finite() {
+        let c1 = F::ONE / (F::ONE + lambda2);
+        (c1, lambda2 * c1)
+    } else {
+        (F::ZERO, F::ONE)
+    }
+}
+
+/// The cable terms of F = D·t_D + N·t_N at one S, with their S-derivatives.
+#[derive(Clone, Copy, Debug)]
+pub struct Terms<F> {
+    /// t_D.
+    pub td: Complex<F>,
+    /// t_N.
+    pub tn: Complex<F>,
+    /// dt_D/dS.
+    pub dtd: Complex<F>,
+    /// dt_N/dS.
+    pub dtn: Complex<F>,
+}
+
+/// Taut cable, (T): G = D·sinh(πS) + N·sinh(πS r1)·sinh(πS r2).
+#[inline(always)]
+pub fn taut_terms<F: Real>(s: Complex<F>, r1: F) -> Terms<F> {
+    let r2 = F::ONE - r1;
+    let z = s * F::PI;
+    let (sa, ca) = scaled_sinh_cosh(z * r1);
+    let (sb, cb) = scaled_sinh_cosh(z * r2);
+    let sh = sa * cb + ca * sb;
+    let ch = ca * cb + sa * sb;
+    Terms {
+        td: sh,
+        tn: sa * sb,
+        dtd: ch * F::PI,
+        dtn: (ca * sb * r1 + sa * cb * r2) * F::PI,
+    }
+}
+
+/// Sagging cable, (S) times 4b³/(1 + λ²), with b = πS/2:
+/// t_D = c1·4b³·B0 + c2·A0, t_N = c1·4b³·B1 + c2·A1.
+#[inline(always)]
+pub fn sag_terms<F: Real>(s: Complex<F>, r1: F, c1: F, c2: F) -> Terms<F> {
+    let r2 = F::ONE - r1;
+    let half_pi = F::PI * F::HALF;
+    let b = s * half_pi;
+    let (sa, ca) = scaled_sinh_cosh(b * r1);
+    let (sb, cb) = scaled_sinh_cosh(b * r2);
+    let sh = sa * cb + ca * sb;
+    let ch = ca * cb + sa * sb;
+    let p = sa * sb;
+    let cc = ca * cb;
+    let b2 = b * b;
+    let four_b3 = b2 * b * F::from_f64(4.0);
+    let twelve_b2 = b2 * F::from_f64(12.0);
+
+    let b0 = sh * ch;
+    let a0 = sh * (b * ch - sh);
+    let b1 = p * cc * F::TWO;
+    let q = b * cc - sh;
+    let a1 = p * q * F::TWO;
+
+    let sq = ch * ch + sh * sh;
+    let db0 = sq;
+    let da0 = b * sq - sh * ch;
+    let db1 = (sb * cb * (ca * ca + sa * sa) * r1 + sa * ca * (cb * cb + sb * sb) * r2) * F::TWO;
+    let dp = ca * sb * r1 + sa * cb * r2;
+    let dq = b * (sa * cb * r1 + ca * sb * r2) - p;
+    let da1 = (dp * q + p * dq) * F::TWO;
+
+    Terms {
+        td: four_b3 * b0 * c1 + a0 * c2,
+        tn: four_b3 * b1 * c1 + a1 * c2,
+        dtd: ((twelve_b2 * b0 + four_b3 * db0) * c1 + da0 * c2) * half_pi,
+        dtn: ((twelve_b2 * b1 + four_b3 * db1) * c1 + da1 * c2) * half_pi,
+    }
+}
+
+/// F and dF/dS at one S.
+#[derive(Clone, Copy, Debug)]
+pub struct CharValue<F> {
+    /// F(S) (scaled, see the module docs).
+    pub f: Complex<F>,
+    /// dF/dS (same scale).
+    pub df: Complex<F>,
+}
+
+impl<F: Real> CharValue<F> {
+    /// The Newton step −F/F'.
+    #[inline(always)]
+    pub fn newton_step(&self) -> Complex<F> {
+        -(self.f / self.df)
+    }
+}
+
+/// A parameter of a [`System`] with respect to which roots can be differentiated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Param {
+    /// r1 = x/L.
+    Position,
+    /// Irvine's λ².
+    Lambda2,
+    /// A device parameter.
+    Device(DeviceParam),
+}
+
+/// A cable with one point device: everything that fixes the characteristic function.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct System<F> {
+    /// Taut or sagging.
+    pub model: CableModel<F>,
+    /// The device.
+    pub device: Device<F>,
+    /// r1 = x/L of the device, in (0, 1).
+    pub position: F,
+}
+
+impl<F: Real> System<F> {
+    /// A system.
+    pub fn new(model: CableModel<F>, device: Device<F>, position: F) -> Self {
+        Self {
+            model,
+            device,
+            position,
+        }
+    }
+
+    /// The cable terms at `s`.
+    #[inline(always)]
+    pub fn terms(&self, s: Complex<F>) -> Terms<F> {
+        match self.model {
+            CableModel::Taut => taut_terms(s, self.position),
+            CableModel::Sag { lambda2 } => {
+                let (c1, c2) = sag_weights(lambda2);
+                sag_terms(s, self.position, c1, c2)
+            }
+        }
+    }
+
+    /// F(S) and dF/dS.
+    #[inline(always)]
+    pub fn characteristic(&self, s: Complex<F>) -> CharValue<F> {
+        let t = self.terms(s);
+        let z = self.device.impedance(s);
+        CharValue {
+            f: z.d * t.td + z.n * t.tn,
+            df: z.dd * t.td + z.d * t.dtd + z.dn * t.tn + z.n * t.dtn,
+        }
+    }
+
+    /// ∂F/∂p at fixed S, on the same scale as [`Self::characteristic`].
+    pub fn partial(&self, param: Param, s: Complex<F>) -> Complex<F> {
+        match param {
+            Param::Device(p) => {
+                let t = self.terms(s);
+                let (dn, dd) = self.device.impedance_partial(p, s);
+                dd * t.td + dn * t.tn
+            }
+            Param::Position => self.device.impedance(s).n * self.position_partial_tn(s),
+            Param::Lambda2 => self.lambda2_partial(s),
+        }
+    }
+
+    /// dS/dp = −(∂F/∂p)/(∂F/∂S) at a root `s` (implicit differentiation).
+    pub fn root_sensitivity(&self, param: Param, s: Complex<F>) -> Complex<F> {
+        -(self.partial(param, s) / self.characteristic(s).df)
+    }
+
+    /// ∂t_N/∂r1 (t_D does not depend on the position).
+    fn position_partial_tn(&self, s: Complex<F>) -> Complex<F> {
+        let r1 = self.position;
+        let r2 = F::ONE - r1;
+        match self.model {
+            CableModel::Taut => {
+                let z = s * F::PI;
+                let (sa, ca) = scaled_sinh_cosh(z * r1);
+                let (sb, cb) = scaled_sinh_cosh(z * r2);
+                z * (ca * sb - sa * cb)
+            }
+            CableModel::Sag { lambda2 } => {
+                let (c1, c2) = sag_weights(lambda2);
+                let b = s * (F::PI * F::HALF);
+                let (sa, ca) = scaled_sinh_cosh(b * r1);
+                let (sb, cb) = scaled_sinh_cosh(b * r2);
+                let sh = sa * cb + ca * sb;
+                let p = sa * sb;
+                let q = b * (ca * cb) - sh;
+                let cross = ca * sb - sa * cb;
+                let d_b1 =
+                    b * (sb * cb * (ca * ca + sa * sa) - sa * ca * (cb * cb + sb * sb)) * F::TWO;
+                let d_p = b * cross;
+                let d_q = -(b * b * cross);
+                let d_a1 = (d_p * q + p * d_q) * F::TWO;
+                let four_b3 = b * b * b * F::from_f64(4.0);
+                four_b3 * d_b1 * c1 + d_a1 * c2
+            }
+        }
+    }
+
+    /// ∂F/∂λ². For the taut model this is the λ² = 0 member of the sag family, normalised to
+    /// (T) at its roots: ((D·A0 + N·A1)/(2b³) − G).
+    fn lambda2_partial(&self, s: Complex<F>) -> Complex<F> {
+        let z = self.device.impedance(s);
+        let lambda2 = self.model.lambda2();
+        let inner = sag_terms(s, self.position, F::ONE, F::ZERO); // 4b³·B-terms
+        let outer = sag_terms(s, self.position, F::ZERO, F::ONE); // A-terms
+        let b_part = z.d * inner.td + z.n * inner.tn;
+        let a_part = z.d * outer.td + z.n * outer.tn;
+        match self.model {
+            CableModel::Taut => {
+                let b = s * (F::PI * F::HALF);
+                let two_b3 = b * b * b * F::TWO;
+                // At λ² = 0 the sag form is 4b³(D·B0 + N·B1) = 2b³·G (same scaling).
+                a_part / two_b3 - b_part / two_b3
+            }
+            CableModel::Sag { .. } => {
+                if !lambda2.is_finite() {
+                    return Complex::zero();
+                }
+                let c1 = F::ONE / (F::ONE + lambda2);
+                (a_part - b_part) * (c1 * c1)
+            }
+        }
+    }
+
+    /// The same system with one parameter replaced.
+    pub fn with_param(&self, param: Param, value: F) -> Option<Self> {
+        let mut out = *self;
+        match param {
+            Param::Position => out.position = value,
+            Param::Lambda2 => out.model = CableModel::from_lambda2(value),
+            Param::Device(p) => out.device = self.device.with_param(p, value)?,
+        }
+        Some(out)
+    }
+
+    /// The value of a parameter, if the system has it.
+    pub fn param(&self, param: Param) -> Option<F> {
+        match param {
+            Param::Position => Some(self.position),
+            Param::Lambda2 => Some(self.model.lambda2()),
+            Param::Device(p) => self.device.param(p),
+        }
+    }
+
+    /// Converts between float types.
+    pub fn cast<G: Real>(&self) -> System<G> {
+        System {
+            model: self.model.cast(),
+            device: self.device.cast(),
+            position: G::from_f64(self.position.to_f64()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type C = Complex<f64>;
+
+    fn systems() -> Vec<System<f64>> {
+        let tmd = Device::Tmd {
+            mass_ratio: 0.05,
+            freq_ratio: 1.05,
+            damping_ratio: 0.12,
+        };
+        let visc = Device::Viscous { coef: 0.4 };
+        let spring = Device::SpringDashpot {
+            stiffness: 3.0,
+            coef: 0.2,
+        };
+        let mut out = Vec::new();
+        for model in [
+            CableModel::Taut,
+            CableModel::Sag { lambda2: 0.7 },
+            CableModel::Sag { lambda2: 60.0 },
+            CableModel::Sag {
+                lambda2: f64::INFINITY,
+            },
+        ] {
+            for dev in [Device::None, tmd, visc, spring] {
+                out.push(System::new(model, dev, 0.27));
+            }
+        }
+        out
+    }
+
+    /// The unscaled characteristic function, straight from MODEL.md §3 with num-free
+    /// textbook hyperbolics, to check the scaled, factored implementation.
+    fn textbook(sys: &System<f64>, s: C) -> C {
+        let sinh = |z: C| (z.exp() - (-z).exp()).scale(0.5);
+        let cosh = |z: C| (z.exp() + (-z).exp()).scale(0.5);
+        let imp = sys.device.impedance(s);
+        let r1 = sys.position;
+        let r2 = 1.0 - r1;
+        match sys.model {
+            CableModel::Taut => {
+                let z = s.scale(std::f64::consts::PI);
+                imp.d * sinh(z) + imp.n * sinh(z.scale(r1)) * sinh(z.scale(r2))
+            }
+            CableModel::Sag { lambda2 } => {
+                let b = s.scale(std::f64::consts::FRAC_PI_2);
+                let (sa, ca, sb, cb) = (
+                    sinh(b.scale(r1)),
+                    cosh(b.scale(r1)),
+                    sinh(b.scale(r2)),
+                    cosh(b.scale(r2)),
+                );
+                let b0 = sinh(b) * cosh(b);
+                let b1 = (sa * sb * ca * cb).scale(2.0);
+                let a0 = sinh(b) * (b * cosh(b) - sinh(b));
+                let a1 = (sa * sb).scale(2.0) * (b * ca * cb - sinh(b));
+                let (c1, c2) = sag_weights(lambda2);
+                let four_b3 = (b * b * b).scale(4.0);
+                (imp.d * b0 + imp.n * b1) * four_b3.scale(c1) + (imp.d * a0 + imp.n * a1).scale(c2)
+            }
+        }
+    }
+
+    #[test]
+    fn scaled_form_is_a_positive_multiple_of_the_textbook_form() {
+        for sys in systems() {
+            for s in [
+                C::new(-0.07, 1.15),
+                C::new(-1.3, 0.4),
+                C::new(0.01, 3.7),
+                C::new(-3.0, 0.0),
+            ] {
+                let ours = sys.characteristic(s).f;
+                let reference = textbook(&sys, s);
+                let ratio = ours / reference;
+                assert!(ratio.re > 0.0, "{sys:?} at {s:?}");
+                assert!(
+                    ratio.im.abs() < 1e-12 * ratio.re,
+                    "{sys:?} at {s:?}: {ratio:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn derivative_matches_finite_differences() {
+        // The scale factor is constant along a vertical line (fixed Re S), so a difference in
+        // the imaginary direction checks dF/dS exactly: dF/dS = −j ∂F/∂(Im S).
+        let h = 1e-6;
+        for sys in systems() {
+            for s in [C::new(-0.07, 1.15), C::new(-0.4, 2.6), C::new(0.02, 0.3)] {
+                let up = sys.characteristic(s + C::new(0.0, h)).f;
+                let dn = sys.characteristic(s - C::new(0.0, h)).f;
+                let fd = (up - dn).scale(0.5 / h) * C::new(0.0, -1.0);
+                let an = sys.characteristic(s).df;
+                assert!(
+                    (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                    "{sys:?} at {s:?}: {fd:?} vs {an:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn parameter_partials_match_finite_differences() {
+        let h = 1e-6;
+        let params = [
+            Param::Position,
+            Param::Lambda2,
+            Param::Device(DeviceParam::MassRatio),
+            Param::Device(DeviceParam::FreqRatio),
+            Param::Device(DeviceParam::DampingRatio),
+            Param::Device(DeviceParam::ViscousCoef),
+            Param::Device(DeviceParam::Stiffness),
+        ];
+        let s = C::new(-0.05, 1.2);
+        for sys in systems() {
+            for p in params {
+                let Some(v) = sys.param(p) else { continue };
+                if p == Param::Lambda2 && (!v.is_finite() || v == 0.0) {
+                    continue; // checked below through the root sensitivity
+                }
+                let up = sys.with_param(p, v + h).unwrap().characteristic(s).f;
+                let dn = sys.with_param(p, v - h).unwrap().characteristic(s).f;
+                let fd = (up - dn).scale(0.5 / h);
+                let an = sys.partial(p, s);
+                assert!(
+                    (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                    "{sys:?} {p:?}: {fd:?} vs {an:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sag_form_at_small_lambda2_has_the_taut_roots() {
+        // Near a root of (T), the λ² → 0 sag function has a root within O(λ²).
+        let tmd = Device::Tmd {
+            mass_ratio: 0.05,
+            freq_ratio: 1.0,
+            damping_ratio: 0.1,
+        };
+        let taut = System::new(CableModel::Taut, tmd, 0.5);
+        let sag = System::new(CableModel::Sag { lambda2: 1e-9 }, tmd, 0.5);
+        let mut s = C::new(-0.07, 1.15);
+        for _ in 0..50 {
+            s += taut.characteristic(s).newton_step();
+        }
+        let mut t = s;
+        for _ in 0..50 {
+            t += sag.characteristic(t).newton_step();
+        }
+        assert!((s - t).abs() < 1e-8, "{s:?} vs {t:?}");
+    }
+
+    #[test]
+    fn f32_and_f64_agree_to_f32_precision() {
+        // Same (f32-representable) inputs; the error is measured against the size of the
+        // terms F is made of, in units of f32 epsilon times the phase πS carries (the f32
+        // rounding of the hyperbolic arguments alone costs eps·π|S|).
+        let mut worst = 0.0f64;
+        for sys in systems() {
+            let sys32 = sys.cast::<f32>();
+            let sys = sys32.cast::<f64>();
+            for k in 0..400 {
+                let s32 = Complex::<f32>::new(-0.5 + 0.0025 * k as f32, 0.2 + 0.04 * k as f32);
+                let s = s32.cast::<f64>();
+                let v64 = sys.characteristic(s);
+                let v32 = sys32.characteristic(s32);
+                let t = sys.terms(s);
+                let z = sys.device.impedance(s);
+                let size = (z.d * t.td).abs() + (z.n * t.tn).abs();
+                let err = (v32.f.cast::<f64>() - v64.f).abs() / size;
+                let budget = f32::EPSILON as f64 * (1.0 + std::f64::consts::PI * s.abs());
+                worst = worst.max(err / budget);
+            }
+        }
+        assert!(worst < 16.0, "worst error {worst} × eps32·(1 + π|S|)");
+    }
+}

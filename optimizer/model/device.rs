@@ -1,0 +1,343 @@
+//! Point devices on the cable, each as its nondimensional impedance X(S) = N(S)/D(S)
+//! (MODEL.md §2).
+
+use super::complex::Complex;
+use super::real::Real;
+
+/// A point device attached to the cable, in nondimensional parameters (MODEL.md §1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Device<F> {
+    /// The bare cable.
+    None,
+    /// A tuned mass damper: mass `M = μ·m·L` on a spring and a (MR) dashpot.
+    Tmd {
+        /// μ = M/(mL).
+        mass_ratio: F,
+        /// ν = ω_d/ω0, the TMD's natural frequency over the taut-cable fundamental.
+        freq_ratio: F,
+        /// η = C/(2Mω_d).
+        damping_ratio: F,
+    },
+    /// A dashpot to ground, ξ_v = C_v/(2mLω0).
+    Viscous {
+        /// ξ_v.
+        coef: F,
+    },
+    /// A grounded spring k̄ = k_g·L/T in parallel with a dashpot ξ_v.
+    SpringDashpot {
+        /// k̄ = k_g·L/T.
+        stiffness: F,
+        /// ξ_v = C_v/(2mLω0).
+        coef: F,
+    },
+}
+
+/// The impedance polynomials N(S), D(S) at one S, with their S-derivatives.
+#[derive(Clone, Copy, Debug)]
+pub struct Impedance<F> {
+    /// N(S).
+    pub n: Complex<F>,
+    /// D(S).
+    pub d: Complex<F>,
+    /// dN/dS.
+    pub dn: Complex<F>,
+    /// dD/dS.
+    pub dd: Complex<F>,
+}
+
+/// A device parameter with respect to which derivatives are taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DeviceParam {
+    /// μ.
+    MassRatio,
+    /// ν.
+    FreqRatio,
+    /// η.
+    DampingRatio,
+    /// ξ_v.
+    ViscousCoef,
+    /// k̄.
+    Stiffness,
+}
+
+impl<F: Real> Device<F> {
+    /// N, D and their S-derivatives at `s` (MODEL.md §2 table).
+    #[inline(always)]
+    pub fn impedance(&self, s: Complex<F>) -> Impedance<F> {
+        let pi = F::PI;
+        match *self {
+            Device::None => Impedance {
+                n: Complex::zero(),
+                d: Complex::one(),
+                dn: Complex::zero(),
+                dd: Complex::zero(),
+            },
+            Device::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => {
+                let nu2 = freq_ratio * freq_ratio;
+                let two_eta_nu = F::TWO * damping_ratio * freq_ratio;
+                let mu_pi = mass_ratio * pi;
+                // N = μπS(ν² + 2ηνS),  D = S² + 2ηνS + ν²
+                let inner = s * two_eta_nu + nu2;
+                Impedance {
+                    n: s * inner * mu_pi,
+                    d: s * s + s * two_eta_nu + nu2,
+                    dn: (s * (F::TWO * two_eta_nu) + nu2) * mu_pi,
+                    dd: s * F::TWO + two_eta_nu,
+                }
+            }
+            Device::Viscous { coef } => Impedance {
+                n: Complex::real(F::TWO * pi * coef),
+                d: Complex::one(),
+                dn: Complex::zero(),
+                dd: Complex::zero(),
+            },
+            Device::SpringDashpot { stiffness, coef } => {
+                let two_pi2_xi = F::TWO * pi * pi * coef;
+                Impedance {
+                    n: s * two_pi2_xi + stiffness,
+                    d: s * pi,
+                    dn: Complex::real(two_pi2_xi),
+                    dd: Complex::real(pi),
+                }
+            }
+        }
+    }
+
+    /// ∂N/∂p and ∂D/∂p at `s`; zero for parameters the device does not have.
+    pub fn impedance_partial(&self, param: DeviceParam, s: Complex<F>) -> (Complex<F>, Complex<F>) {
+        let pi = F::PI;
+        let zero = Complex::zero();
+        match (*self, param) {
+            (
+                Device::Tmd {
+                    mass_ratio,
+                    freq_ratio,
+                    damping_ratio,
+                },
+                p,
+            ) => {
+                let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
+                match p {
+                    // N = μπ(ν²S + 2ηνS²)
+                    DeviceParam::MassRatio => {
+                        ((s * (s * (F::TWO * eta * nu)) + s * (nu * nu)) * pi, zero)
+                    }
+                    DeviceParam::FreqRatio => (
+                        (s * (s * (F::TWO * eta)) + s * (F::TWO * nu)) * (mu * pi),
+                        s * (F::TWO * eta) + F::TWO * nu,
+                    ),
+                    DeviceParam::DampingRatio => {
+                        ((s * s) * (F::TWO * nu * mu * pi), s * (F::TWO * nu))
+                    }
+                    _ => (zero, zero),
+                }
+            }
+            (Device::Viscous { .. }, DeviceParam::ViscousCoef) => {
+                (Complex::real(F::TWO * pi), zero)
+            }
+            (Device::SpringDashpot { .. }, DeviceParam::ViscousCoef) => {
+                (s * (F::TWO * pi * pi), zero)
+            }
+            (Device::SpringDashpot { .. }, DeviceParam::Stiffness) => (Complex::one(), zero),
+            _ => (zero, zero),
+        }
+    }
+
+    /// The TMD amplitude ratio β(S) = v_d/v_c = (ν² + 2ηνS)/D(S); `None` for other devices.
+    #[inline(always)]
+    pub fn amplitude_ratio(&self, s: Complex<F>) -> Option<Complex<F>> {
+        match *self {
+            Device::Tmd {
+                freq_ratio,
+                damping_ratio,
+                ..
+            } => {
+                let nu2 = freq_ratio * freq_ratio;
+                let two_eta_nu = F::TWO * damping_ratio * freq_ratio;
+                let d = s * s + s * two_eta_nu + nu2;
+                Some((s * two_eta_nu + nu2) / d)
+            }
+            _ => None,
+        }
+    }
+
+    /// The device's own roots (the TMD on a fixed base): ν(−η ± √(η² − 1)), upper one first.
+    /// Empty for devices without a degree of freedom.
+    pub fn own_roots(&self) -> Vec<Complex<F>> {
+        match *self {
+            Device::Tmd {
+                freq_ratio,
+                damping_ratio,
+                ..
+            } => {
+                let (nu, eta) = (freq_ratio, damping_ratio);
+                if eta < F::ONE {
+                    vec![Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())]
+                } else {
+                    let root = (eta * eta - F::ONE).sqrt();
+                    vec![
+                        Complex::real(nu * (-eta + root)),
+                        Complex::real(nu * (-eta - root)),
+                    ]
+                }
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// Whether the device adds a degree of freedom (a damper mode).
+    pub fn has_damper_mode(&self) -> bool {
+        matches!(self, Device::Tmd { .. })
+    }
+
+    /// Converts between float types.
+    pub fn cast<G: Real>(&self) -> Device<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        match *self {
+            Device::None => Device::None,
+            Device::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => Device::Tmd {
+                mass_ratio: c(mass_ratio),
+                freq_ratio: c(freq_ratio),
+                damping_ratio: c(damping_ratio),
+            },
+            Device::Viscous { coef } => Device::Viscous { coef: c(coef) },
+            Device::SpringDashpot { stiffness, coef } => Device::SpringDashpot {
+                stiffness: c(stiffness),
+                coef: c(coef),
+            },
+        }
+    }
+
+    /// The value of a parameter, if the device has it.
+    pub fn param(&self, param: DeviceParam) -> Option<F> {
+        match (*self, param) {
+            (Device::Tmd { mass_ratio, .. }, DeviceParam::MassRatio) => Some(mass_ratio),
+            (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => Some(freq_ratio),
+            (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => Some(damping_ratio),
+            (Device::Viscous { coef }, DeviceParam::ViscousCoef)
+            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef) => Some(coef),
+            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness) => Some(stiffness),
+            _ => None,
+        }
+    }
+
+    /// A copy with one parameter replaced; `None` if the device has no such parameter.
+    pub fn with_param(&self, param: DeviceParam, value: F) -> Option<Self> {
+        let mut out = *self;
+        let slot = match (&mut out, param) {
+            (Device::Tmd { mass_ratio, .. }, DeviceParam::MassRatio) => mass_ratio,
+            (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => freq_ratio,
+            (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => damping_ratio,
+            (Device::Viscous { coef }, DeviceParam::ViscousCoef)
+            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef) => coef,
+            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness) => stiffness,
+            _ => return None,
+        };
+        *slot = value;
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type C = Complex<f64>;
+
+    fn tmd() -> Device<f64> {
+        Device::Tmd {
+            mass_ratio: 0.05,
+            freq_ratio: 1.1,
+            damping_ratio: 0.2,
+        }
+    }
+
+    fn devices() -> Vec<Device<f64>> {
+        vec![
+            tmd(),
+            Device::Viscous { coef: 0.3 },
+            Device::SpringDashpot {
+                stiffness: 2.0,
+                coef: 0.1,
+            },
+        ]
+    }
+
+    #[test]
+    fn s_derivatives_match_finite_differences() {
+        let s = C::new(-0.1, 1.3);
+        let h = 1e-6;
+        for dev in devices() {
+            let z = dev.impedance(s);
+            let zp = dev.impedance(s + C::new(h, 0.0));
+            let zm = dev.impedance(s - C::new(h, 0.0));
+            let dn = (zp.n - zm.n).scale(0.5 / h);
+            let dd = (zp.d - zm.d).scale(0.5 / h);
+            assert!((dn - z.dn).abs() < 1e-8, "{dev:?}");
+            assert!((dd - z.dd).abs() < 1e-8, "{dev:?}");
+        }
+    }
+
+    #[test]
+    fn parameter_partials_match_finite_differences() {
+        let s = C::new(-0.05, 0.9);
+        let h = 1e-6;
+        let params = [
+            DeviceParam::MassRatio,
+            DeviceParam::FreqRatio,
+            DeviceParam::DampingRatio,
+            DeviceParam::ViscousCoef,
+            DeviceParam::Stiffness,
+        ];
+        for dev in devices() {
+            for p in params {
+                let Some(v) = dev.param(p) else { continue };
+                let up = dev.with_param(p, v + h).unwrap().impedance(s);
+                let dn = dev.with_param(p, v - h).unwrap().impedance(s);
+                let (pn, pd) = dev.impedance_partial(p, s);
+                assert!(
+                    ((up.n - dn.n).scale(0.5 / h) - pn).abs() < 1e-8,
+                    "{dev:?} {p:?}"
+                );
+                assert!(
+                    ((up.d - dn.d).scale(0.5 / h) - pd).abs() < 1e-8,
+                    "{dev:?} {p:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tmd_impedance_is_the_physical_one() {
+        // X = Z/(s√(Tm)) with Z = M s² (K + C s)/(M s² + C s + K); in nondimensional form
+        // X = μπS·β(S) with β the amplitude ratio.
+        let dev = tmd();
+        let s = C::new(-0.2, 0.7);
+        let z = dev.impedance(s);
+        let beta = dev.amplitude_ratio(s).unwrap();
+        let x = z.n / z.d;
+        assert!((x - s * beta.scale(0.05 * std::f64::consts::PI)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn own_root_zeroes_the_tmd_denominator() {
+        for eta in [0.1, 0.9, 1.5] {
+            let dev = Device::Tmd {
+                mass_ratio: 0.02,
+                freq_ratio: 0.8,
+                damping_ratio: eta,
+            };
+            for r in dev.own_roots() {
+                assert!(dev.impedance(r).d.abs() < 1e-14);
+            }
+        }
+    }
+}

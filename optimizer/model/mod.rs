@@ -1,0 +1,18 @@
+//! Physics: devices as impedances, the characteristic functions, cable data.
+
+pub mod bare;
+pub mod characteristic;
+pub mod complex;
+pub mod device;
+pub mod galerkin;
+pub mod physical;
+pub mod real;
+
+pub use bare::{BareMode, Symmetry, bare_modes, irvine_symmetric_root};
+pub use characteristic::{
+    CableModel, CharValue, Param, System, Terms, sag_terms, sag_weights, taut_terms,
+};
+pub use complex::{Complex, scaled_sinh_cosh};
+pub use device::{Device, DeviceParam, Impedance};
+pub use physical::{CableProperties, GRAVITY_M_S2, PhysicalTmd};
+pub use real::Real;

@@ -1,0 +1,145 @@
+//! Newton's method on the characteristic function, deflated against known roots.
+
+use crate::model::{Complex, Real, System};
+
+/// Limits of one Newton solve.
+#[derive(Clone, Copy, Debug)]
+pub struct NewtonOptions<F> {
+    /// Iteration cap.
+    pub max_iter: u32,
+    /// Converged when |ΔS| ≤ tol·max(1, |S|).
+    pub tol: F,
+    /// Longest step allowed, so a poor seed walks rather than jumps across the spectrum.
+    pub max_step: F,
+}
+
+impl NewtonOptions<f64> {
+    /// Tight defaults for the f64 reference solver.
+    pub fn reference() -> Self {
+        Self {
+            max_iter: 60,
+            tol: 1e-13,
+            max_step: 0.5,
+        }
+    }
+}
+
+/// The result of one Newton solve.
+#[derive(Clone, Copy, Debug)]
+pub struct NewtonOutcome<F> {
+    /// The last iterate.
+    pub s: Complex<F>,
+    /// Whether the step criterion was met.
+    pub converged: bool,
+    /// Iterations used.
+    pub iterations: u32,
+}
+
+/// Roots to deflate against: F(S)/(S^m0 · Π(S − z_i)).
+#[derive(Clone, Copy, Debug)]
+pub struct Deflation<'a, F> {
+    /// Known roots z_i (each once; include conjugates explicitly when wanted).
+    pub roots: &'a [Complex<F>],
+    /// Multiplicity of the trivial root S = 0.
+    pub zero_multiplicity: u32,
+}
+
+impl<F: Real> Deflation<'_, F> {
+    /// Nothing deflated.
+    pub fn none() -> Self {
+        Deflation {
+            roots: &[],
+            zero_multiplicity: 0,
+        }
+    }
+
+    /// Σ m/(S − z) over the deflated roots: the logarithmic derivative of the deflator.
+    #[inline(always)]
+    fn log_derivative(&self, s: Complex<F>) -> Complex<F> {
+        let mut acc = Complex::zero();
+        for &z in self.roots {
+            acc += (s - z).recip();
+        }
+        if self.zero_multiplicity > 0 {
+            acc += s.recip().scale(F::from_f64(self.zero_multiplicity as f64));
+        }
+        acc
+    }
+}
+
+/// Newton on the deflated characteristic function from `seed`.
+///
+/// The step is −1/(F'/F − Σ 1/(S − z_i)), clipped to `max_step` in length.
+pub fn newton<F: Real>(
+    system: &System<F>,
+    seed: Complex<F>,
+    deflation: &Deflation<'_, F>,
+    options: &NewtonOptions<F>,
+) -> NewtonOutcome<F> {
+    let mut s = seed;
+    for iteration in 1..=options.max_iter {
+        let v = system.characteristic(s);
+        if v.f == Complex::zero() {
+            return NewtonOutcome {
+                s,
+                converged: true,
+                iterations: iteration,
+            };
+        }
+        let log_derivative = v.df / v.f - deflation.log_derivative(s);
+        let mut step = -log_derivative.recip();
+        if !step.is_finite() {
+            break;
+        }
+        let length = step.abs();
+        if length > options.max_step {
+            step = step.scale(options.max_step / length);
+        }
+        s += step;
+        let scale = s.abs().max(F::ONE);
+        if length <= options.tol * scale {
+            return NewtonOutcome {
+                s,
+                converged: true,
+                iterations: iteration,
+            };
+        }
+    }
+    NewtonOutcome {
+        s,
+        converged: false,
+        iterations: options.max_iter,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{CableModel, Device};
+
+    #[test]
+    fn deflation_finds_a_second_root_from_the_same_seed() {
+        let sys = System::new(
+            CableModel::Taut,
+            Device::Tmd {
+                mass_ratio: 0.05,
+                freq_ratio: 1.0,
+                damping_ratio: 0.1,
+            },
+            0.5,
+        );
+        let opts = NewtonOptions::reference();
+        let seed = Complex::new(0.0, 1.0);
+        let first = newton(&sys, seed, &Deflation::none(), &opts);
+        assert!(first.converged);
+        let known = [first.s, first.s.conj()];
+        let deflation = Deflation {
+            roots: &known,
+            zero_multiplicity: 1,
+        };
+        let second = newton(&sys, seed, &deflation, &opts);
+        assert!(second.converged);
+        assert!((second.s - first.s).abs() > 0.1);
+        assert!(sys.characteristic(second.s).f.abs() < 1e-10);
+    }
+}

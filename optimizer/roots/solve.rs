@@ -1,0 +1,539 @@
+//! The verified modal solver: every root in the bands the first N cable modes occupy, the
+//! damper root and any over-damped roots, labelled, with an argument-principle proof per band.
+//!
+//! Search region: Re S in [−X, +δ] (X from the device's far-field roots and every root found,
+//! δ = [`RIGHT_EDGE`]), Im S from 0 up to an edge placed in the gap above the N-th cable mode
+//! (and above the damper mode). The region is cut into bands between consecutive bare-cable
+//! roots; in each band the number of roots found must equal the winding number of F.
+
+use super::argument::{CountError, count_in_bands, count_in_circle};
+use super::label::{Label, damping_ratio, label_roots};
+use super::newton::{Deflation, NewtonOptions, newton};
+use crate::model::{Complex, Device, System, bare_modes};
+
+/// Right edge of the search rectangle, Re S. Passive systems have no roots with Re S > 0;
+/// the margin keeps undamped roots (Re S = 0) off the contour.
+pub const RIGHT_EDGE: f64 = 0.05;
+/// Two bare-cable roots closer than this share one band.
+const MIN_BAND_GAP: f64 = 0.3;
+/// Extra bands the solver may add when the damper or a cable mode sits higher than expected.
+const MAX_EXTRA_BANDS: usize = 12;
+
+/// Verification status of one mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeStatus {
+    /// Found, and its band's root count was proved by the argument principle.
+    Ok,
+    /// Found, but its band's count could not be made or did not match.
+    Unverified,
+    /// Not found: fewer roots were found than the mode numbering needs.
+    Missing,
+}
+
+/// One labelled mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mode {
+    /// Damper or cable.
+    pub label: Label,
+    /// 0 for the damper mode, n for cable mode n.
+    pub number: usize,
+    /// The root, if found.
+    pub s: Option<Complex<f64>>,
+    /// |β(S)| for a TMD.
+    pub amplitude_ratio: Option<f64>,
+    /// Verification status.
+    pub status: ModeStatus,
+}
+
+impl Mode {
+    /// ζ = −Re S/|S| (1 for over-damped roots).
+    pub fn zeta(&self) -> Option<f64> {
+        self.s.map(damping_ratio)
+    }
+    /// |S| = ω/ω0.
+    pub fn freq(&self) -> Option<f64> {
+        self.s.map(|s| s.abs())
+    }
+}
+
+/// The argument-principle check of one band.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BandCheck {
+    /// Lower edge, Im S (the lowest band is symmetric about the real axis).
+    pub im_lo: f64,
+    /// Upper edge, Im S.
+    pub im_hi: f64,
+    /// Zeros counted by the winding number, if the count succeeded.
+    pub counted: Result<u32, CountError>,
+    /// Zeros found (with S = 0's multiplicity, real roots, and both conjugates in the lowest
+    /// band).
+    pub found: u32,
+}
+
+impl BandCheck {
+    /// Whether the count succeeded and matched.
+    pub fn verified(&self) -> bool {
+        self.counted == Ok(self.found)
+    }
+}
+
+/// All modes of one system.
+#[derive(Clone, Debug)]
+pub struct Spectrum {
+    /// Damper modes first (the complex damper root, or the over-damped real roots), then
+    /// cable modes 1..N.
+    pub modes: Vec<Mode>,
+    /// Whether every band was verified and no mode is missing.
+    pub verified: bool,
+    /// The band checks, bottom to top.
+    pub bands: Vec<BandCheck>,
+    /// Left edge of the search region, Re S.
+    pub re_lo: f64,
+    /// Multiplicity of the trivial root S = 0.
+    pub zero_multiplicity: u32,
+}
+
+impl Spectrum {
+    /// The damper mode (the complex one, or the least-damped over-damped root).
+    pub fn damper(&self) -> Option<&Mode> {
+        self.modes.iter().find(|m| m.label == Label::Damper)
+    }
+    /// Cable mode n (1-based).
+    pub fn cable(&self, n: usize) -> Option<&Mode> {
+        self.modes
+            .iter()
+            .find(|m| m.label == Label::Cable && m.number == n)
+    }
+}
+
+/// Roots found so far: complex ones with Im S > 0 and negative real ones.
+#[derive(Default)]
+struct Found {
+    complex: Vec<Complex<f64>>,
+    real: Vec<f64>,
+}
+
+impl Found {
+    fn is_known(&self, s: Complex<f64>) -> bool {
+        let tol = 1e-8 * s.abs().max(1.0);
+        if s.im == 0.0 {
+            self.real.iter().any(|&r| (r - s.re).abs() <= tol)
+        } else {
+            self.complex.iter().any(|&z| (z - s).abs() <= tol)
+        }
+    }
+
+    /// Deflation list: every found root and its conjugate.
+    fn deflators(&self) -> Vec<Complex<f64>> {
+        let mut out: Vec<Complex<f64>> = self.real.iter().map(|&r| Complex::real(r)).collect();
+        for &z in &self.complex {
+            out.push(z);
+            out.push(z.conj());
+        }
+        out
+    }
+
+    /// Adds a converged Newton result, folded into the upper half plane. Returns whether it
+    /// was new. A root equal to a known one is kept only when `multiple` says the deflated
+    /// function vanished there, i.e. the root is multiple.
+    fn add(&mut self, s: Complex<f64>, multiple: bool) -> bool {
+        let mut s = if s.im < 0.0 { s.conj() } else { s };
+        if s.im <= 1e-9 * s.abs().max(1.0) {
+            s.im = 0.0;
+        }
+        if s.abs() < 1e-9 || (self.is_known(s) && !multiple) {
+            return false;
+        }
+        if s.im == 0.0 {
+            self.real.push(s.re);
+        } else {
+            self.complex.push(s);
+        }
+        true
+    }
+}
+
+struct Solver<'a> {
+    system: &'a System<f64>,
+    found: Found,
+    zero_multiplicity: u32,
+    zero_radius: f64,
+    re_lo: f64,
+    options: NewtonOptions<f64>,
+}
+
+impl<'a> Solver<'a> {
+    fn seed(&mut self, seed: Complex<f64>) {
+        // A seed on a known root would start on a pole of the deflated function.
+        let seed = if self.found.is_known(seed) {
+            seed + Complex::new(-1e-3, 1e-3)
+        } else {
+            seed
+        };
+        let deflators = self.found.deflators();
+        let deflation = Deflation {
+            roots: &deflators,
+            zero_multiplicity: self.zero_multiplicity,
+        };
+        let out = newton(self.system, seed, &deflation, &self.options);
+        if out.converged && out.s.re > self.re_lo && out.s.re < RIGHT_EDGE {
+            let multiple = self.found.is_known(out.s) && self.is_multiple_root(out.s);
+            self.found.add(out.s, multiple);
+        }
+    }
+
+    /// Whether dF/dS vanishes at the root `s`: |F'(s)| is negligible against |F'| a short
+    /// distance away (for a simple root the two are alike, for a multiple one F' ∝ distance).
+    fn is_multiple_root(&self, s: Complex<f64>) -> bool {
+        let delta = 1e-3 * s.abs().max(1.0);
+        let here = self.system.characteristic(s).df.abs();
+        let near = self
+            .system
+            .characteristic(s + Complex::new(-delta, delta))
+            .df
+            .abs();
+        here < 1e-6 * near
+    }
+
+    /// Sign changes of F along the negative real axis, bisected to full precision.
+    fn scan_real_axis(&mut self, extent: f64) {
+        let f = |x: f64| self.system.characteristic(Complex::real(-x)).f.re;
+        let lo = self.zero_radius.ln();
+        let hi = extent.ln();
+        let samples = 800;
+        let mut prev_x = lo.exp();
+        let mut prev_f = f(prev_x);
+        for k in 1..=samples {
+            let x = (lo + (hi - lo) * k as f64 / samples as f64).exp();
+            let fx = f(x);
+            if fx == 0.0 {
+                self.found.add(Complex::real(-x), false);
+            } else if (fx > 0.0) != (prev_f > 0.0) {
+                let (mut a, mut b, mut fa) = (prev_x, x, prev_f);
+                for _ in 0..200 {
+                    let m = 0.5 * (a + b);
+                    let fm = f(m);
+                    if (fm > 0.0) == (fa > 0.0) {
+                        a = m;
+                        fa = fm;
+                    } else {
+                        b = m;
+                    }
+                    if b - a <= 2.0 * f64::EPSILON * b {
+                        break;
+                    }
+                }
+                self.found.add(Complex::real(-0.5 * (a + b)), false);
+            }
+            prev_x = x;
+            prev_f = fx;
+        }
+    }
+
+    fn update_left_edge(&mut self) {
+        let deepest = self
+            .found
+            .real
+            .iter()
+            .map(|r| r.abs())
+            .chain(self.found.complex.iter().map(|z| z.re.abs()))
+            .fold(0.0, f64::max);
+        self.re_lo = self.re_lo.min(-(1.25 * deepest + 0.5));
+    }
+
+    /// Roots in a band, counted the way the winding number counts them.
+    fn found_in_band(&self, im_lo: f64, im_hi: f64, lowest: bool) -> u32 {
+        let upper = self
+            .found
+            .complex
+            .iter()
+            .filter(|z| z.im > im_lo.max(0.0) && z.im < im_hi && z.re > self.re_lo)
+            .count() as u32;
+        if lowest {
+            let real = self.found.real.iter().filter(|&&r| r > self.re_lo).count() as u32;
+            self.zero_multiplicity + real + 2 * upper
+        } else {
+            upper
+        }
+    }
+
+    /// Extra seeds over a grid in one band, for when the count says a root is missing.
+    fn search_band(&mut self, im_lo: f64, im_hi: f64, density: usize) {
+        let lo = im_lo.max(0.02);
+        for i in 0..density {
+            let y = lo + (im_hi - lo) * (i as f64 + 0.5) / density as f64;
+            for j in 0..density {
+                let t = (j as f64 + 0.5) / density as f64;
+                let x = self.re_lo * t * t; // denser near the imaginary axis
+                self.seed(Complex::new(x - 0.01, y));
+            }
+        }
+    }
+}
+
+/// Multiplicity of S = 0 and a radius around it with no other root.
+fn trivial_root(system: &System<f64>) -> (u32, f64) {
+    let nearest = system
+        .device
+        .own_roots()
+        .iter()
+        .map(|z| z.abs())
+        .fold(1.0, f64::min);
+    let radius = 0.2 * nearest.max(1e-6);
+    match count_in_circle(system, Complex::zero(), radius) {
+        Ok(m) => (m, radius),
+        // Fall back on the analytic order; verification will flag any inconsistency.
+        Err(_) => (1, radius),
+    }
+}
+
+/// Largest |S| of the device's own roots and of the far-field roots, where the cable
+/// hyperbolics have become exponentials and F ∝ N(S) − 2D(S).
+fn far_field_radius(device: &Device<f64>) -> f64 {
+    let own = device
+        .own_roots()
+        .iter()
+        .map(|z| z.abs())
+        .fold(0.0, f64::max);
+    let far = match *device {
+        Device::Tmd {
+            mass_ratio,
+            freq_ratio,
+            damping_ratio,
+        } => {
+            let pi = std::f64::consts::PI;
+            let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
+            // (2μπην − 2)S² + (μπν² − 4ην)S − 2ν² = 0
+            let a = 2.0 * mu * pi * eta * nu - 2.0;
+            let b = mu * pi * nu * nu - 4.0 * eta * nu;
+            let c = -2.0 * nu * nu;
+            if a.abs() < 1e-9 {
+                0.0
+            } else {
+                let disc = Complex::real(b * b - 4.0 * a * c).sqrt();
+                let r1 = (Complex::real(-b) + disc).scale(0.5 / a);
+                let r2 = (Complex::real(-b) - disc).scale(0.5 / a);
+                r1.abs().max(r2.abs()).min(1e3)
+            }
+        }
+        Device::SpringDashpot { stiffness, coef } => {
+            let pi = std::f64::consts::PI;
+            let den = 2.0 * pi * pi * coef - 2.0 * pi;
+            if den.abs() < 1e-9 {
+                0.0
+            } else {
+                (stiffness / den).abs().min(1e3)
+            }
+        }
+        Device::None | Device::Viscous { .. } => 0.0,
+    };
+    own.max(far)
+}
+
+/// Band edges between bare frequencies `lo` and `hi`, kept away from the found roots.
+fn choose_edge(lo: f64, hi: f64, found: &[Complex<f64>]) -> f64 {
+    let gap = hi - lo;
+    let clearance = |y: f64| {
+        found
+            .iter()
+            .map(|z| (z.im - y).abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut best = (lo + 0.5 * gap, -1.0);
+    for f in [0.5, 0.4, 0.6, 0.3, 0.7, 0.25, 0.75, 0.2, 0.8] {
+        let y = lo + f * gap;
+        let c = clearance(y);
+        if c >= 0.05 * gap.min(1.0) {
+            return y;
+        }
+        if c > best.1 {
+            best = (y, c);
+        }
+    }
+    best.0
+}
+
+/// Band edges for the bare frequencies `freqs` (increasing): the lowest band is symmetric
+/// about the real axis, the top edge lies in the gap above the last frequency.
+fn band_edges(freqs: &[f64], top: f64, found: &[Complex<f64>]) -> Vec<f64> {
+    let mut edges = Vec::new();
+    for w in freqs.windows(2) {
+        if w[1] - w[0] >= MIN_BAND_GAP {
+            edges.push(choose_edge(w[0], w[1], found));
+        }
+    }
+    let last = *freqs.last().expect("at least one bare mode");
+    if top - last >= MIN_BAND_GAP || edges.is_empty() {
+        edges.push(choose_edge(last, top, found));
+    }
+    let first = edges[0];
+    let mut out = vec![-first];
+    out.extend(edges);
+    out
+}
+
+/// All modes of `system` up to cable mode `modes`, labelled by the amplitude-ratio rule and
+/// verified band by band.
+pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
+    assert!(modes >= 1, "at least one cable mode");
+    let (zero_multiplicity, zero_radius) = trivial_root(system);
+    let far = far_field_radius(&system.device);
+    let mut solver = Solver {
+        system,
+        found: Found::default(),
+        zero_multiplicity,
+        zero_radius,
+        re_lo: -(4.0f64).max(1.25 * far + 1.0),
+        options: NewtonOptions::reference(),
+    };
+    solver.scan_real_axis(100.0 * far.max(1.0));
+    solver.update_left_edge();
+
+    let own_roots = system.device.own_roots();
+    for &r in own_roots.iter().filter(|z| z.im > 0.0) {
+        solver.seed(r);
+    }
+    let mut seeded = 0;
+    let mut bands_top = modes;
+    loop {
+        let bare = bare_modes(&system.model, bands_top + 1);
+        let freqs: Vec<f64> = bare.iter().map(|m| m.freq).collect();
+        for m in &bare[seeded.min(bare.len())..] {
+            solver.seed(Complex::imag(m.freq));
+        }
+        seeded = bare.len();
+        solver.update_left_edge();
+
+        let edges = band_edges(&freqs[..bands_top], freqs[bands_top], &solver.found.complex);
+        let bands = verify_bands(&mut solver, &edges);
+        let top = *edges.last().unwrap();
+
+        let inside: Vec<Complex<f64>> = solver
+            .found
+            .complex
+            .iter()
+            .copied()
+            .filter(|z| z.im < top && z.re > solver.re_lo)
+            .collect();
+        let overdamped = !solver.found.real.is_empty();
+        let all_labels = label_roots(&system.device, &solver.found.complex, overdamped);
+        let damper_above = all_labels
+            .damper
+            .is_some_and(|i| solver.found.complex[i].im >= top);
+        let cable_inside = inside.len() - usize::from(all_labels.damper.is_some() && !damper_above);
+        let enough = cable_inside >= modes && !damper_above;
+        if enough || bands_top >= modes + MAX_EXTRA_BANDS {
+            return assemble(system, &solver, &inside, overdamped, bands, modes);
+        }
+        bands_top += 1;
+    }
+}
+
+/// Counts every band and, where a band holds more roots than were found, searches it.
+fn verify_bands(solver: &mut Solver<'_>, edges: &[f64]) -> Vec<BandCheck> {
+    let mut counts = count_in_bands(solver.system, solver.re_lo, RIGHT_EDGE, edges);
+    let mut bands = Vec::with_capacity(counts.len());
+    for (k, w) in edges.windows(2).enumerate() {
+        let lowest = k == 0;
+        let counted = std::mem::replace(&mut counts[k], Ok(0));
+        let mut found = solver.found_in_band(w[0], w[1], lowest);
+        if let Ok(c) = counted {
+            for density in [4, 8, 14] {
+                if found >= c {
+                    break;
+                }
+                solver.search_band(w[0].max(0.0), w[1], density);
+                found = solver.found_in_band(w[0], w[1], lowest);
+            }
+        }
+        bands.push(BandCheck {
+            im_lo: w[0],
+            im_hi: w[1],
+            counted,
+            found,
+        });
+    }
+    bands
+}
+
+fn band_of(bands: &[BandCheck], s: Complex<f64>) -> Option<&BandCheck> {
+    bands.iter().find(|b| s.im >= b.im_lo && s.im < b.im_hi)
+}
+
+fn assemble(
+    system: &System<f64>,
+    solver: &Solver<'_>,
+    inside: &[Complex<f64>],
+    overdamped: bool,
+    bands: Vec<BandCheck>,
+    modes: usize,
+) -> Spectrum {
+    let device = &system.device;
+    let labels = label_roots(device, inside, overdamped);
+    let status_of = |s: Complex<f64>| match band_of(&bands, s) {
+        Some(b) if b.verified() => ModeStatus::Ok,
+        _ => ModeStatus::Unverified,
+    };
+    let beta = |s: Complex<f64>| device.amplitude_ratio(s).map(|b| b.abs());
+    let mut out = Vec::new();
+    if let Some(i) = labels.damper {
+        let s = inside[i];
+        out.push(Mode {
+            label: Label::Damper,
+            number: 0,
+            s: Some(s),
+            amplitude_ratio: beta(s),
+            status: status_of(s),
+        });
+    }
+    let mut real: Vec<f64> = solver
+        .found
+        .real
+        .iter()
+        .copied()
+        .filter(|&r| r > solver.re_lo)
+        .collect();
+    real.sort_by(|a, b| b.total_cmp(a)); // least damped (closest to 0) first
+    for r in real {
+        let s = Complex::real(r);
+        out.push(Mode {
+            label: Label::Damper,
+            number: 0,
+            s: Some(s),
+            amplitude_ratio: beta(s),
+            status: status_of(s),
+        });
+    }
+    for n in 1..=modes {
+        let mode = match labels.cable.get(n - 1) {
+            Some(&i) => {
+                let s = inside[i];
+                Mode {
+                    label: Label::Cable,
+                    number: n,
+                    s: Some(s),
+                    amplitude_ratio: beta(s),
+                    status: status_of(s),
+                }
+            }
+            None => Mode {
+                label: Label::Cable,
+                number: n,
+                s: None,
+                amplitude_ratio: None,
+                status: ModeStatus::Missing,
+            },
+        };
+        out.push(mode);
+    }
+    let verified =
+        bands.iter().all(BandCheck::verified) && out.iter().all(|m| m.status == ModeStatus::Ok);
+    Spectrum {
+        modes: out,
+        verified,
+        bands,
+        re_lo: solver.re_lo,
+        zero_multiplicity: solver.zero_multiplicity,
+    }
+}

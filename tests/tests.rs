@@ -1,0 +1,6 @@
+//! Integration tests, one binary: physics against the literature and against an independent
+//! discretisation, and the command line end to end.
+
+mod common;
+mod galerkin;
+mod literature;
