@@ -1,6 +1,41 @@
-//! Command-line front end.
+//! Command-line front end: argument definitions, output style, and one module per command.
 
-/// Entry point of the binary.
-pub fn main() -> std::process::ExitCode {
-    std::process::ExitCode::SUCCESS
+mod args;
+mod cable;
+mod error;
+mod modes;
+mod output;
+
+pub use args::{Cli, Command};
+pub use error::CliError;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+/// Entry point of the binary: parse, run, map errors to an exit code (0 success, 1 targets
+/// not met, 2 bad input or I/O).
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap exits 0 for --help/--version and 2 for usage errors.
+            e.exit();
+        }
+    };
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Runs one parsed command line.
+pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match cli.command {
+        Command::Modes(a) => modes::run(&a, &mut stdout),
+        Command::Cable(a) => cable::run(&a, &mut stdout),
+    }
 }

@@ -1,7 +1,9 @@
 //! An independent eigen-solver that never touches the transcendental equations: a Galerkin
 //! discretisation of the cable (MODEL.md §3 derives (T) and (S) from the same PDE)
 //!
-//!     π²·v_ττ − v_ξξ + λ²·∫₀¹ v dξ = (F·L/T)·δ(ξ − r1)
+//! ```text
+//! π²·v_ττ − v_ξξ + λ²·∫₀¹ v dξ = (F·L/T)·δ(ξ − r1)
+//! ```
 //!
 //! with the basis: sine modes sin(kπξ), k = 1..K, plus the static deflection shapes under a
 //! point load at r1 (the taut string's triangle t(ξ)) and under the sag term (the parabola

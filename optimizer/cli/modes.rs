@@ -1,0 +1,165 @@
+//! `cabledamp modes`: the labelled, verified complex modes of one configuration.
+
+use super::args::{DeviceKind, ModesArgs};
+use super::error::CliError;
+use super::output::{Table, clean, fixed, write_json};
+use crate::model::{CableModel, Device, System};
+use crate::roots::{Label, ModeStatus, Spectrum, solve_modes};
+use serde_json::json;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// The system the flags describe.
+pub fn system_from_args(a: &ModesArgs) -> Result<System<f64>, CliError> {
+    let device = match a.device {
+        DeviceKind::None => Device::None,
+        DeviceKind::Tmd => Device::Tmd {
+            mass_ratio: a.mass_ratio,
+            freq_ratio: a.freq_ratio,
+            damping_ratio: a.damping_ratio,
+        },
+        DeviceKind::Viscous => Device::Viscous {
+            coef: a.viscous_coef.ok_or_else(|| {
+                CliError::Input("--viscous-coef <XI> is required with --device viscous".into())
+            })?,
+        },
+        DeviceKind::Spring => Device::SpringDashpot {
+            stiffness: a.spring_stiffness,
+            coef: a.viscous_coef.unwrap_or(0.0),
+        },
+    };
+    Ok(System::new(
+        CableModel::from_lambda2(a.lambda2),
+        device,
+        a.position,
+    ))
+}
+
+fn status_name(status: ModeStatus) -> &'static str {
+    match status {
+        ModeStatus::Ok => "ok",
+        ModeStatus::Unverified => "unverified",
+        ModeStatus::Missing => "missing",
+    }
+}
+
+fn label_name(label: Label) -> &'static str {
+    match label {
+        Label::Damper => "damper",
+        Label::Cable => "cable",
+    }
+}
+
+/// One JSON document for a spectrum (the contract of `modes --json`).
+pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::Value {
+    let modes: Vec<serde_json::Value> = spectrum
+        .modes
+        .iter()
+        .map(|m| {
+            let scale = m.freq().unwrap_or(1.0);
+            json!({
+                "label": label_name(m.label),
+                "number": m.number,
+                "s_re": m.s.map(|s| clean(s.re, scale)),
+                "s_im": m.s.map(|s| s.im),
+                "zeta": m.zeta().map(|z| clean(z, 1.0)),
+                "freq": m.freq(),
+                "amplitude_ratio": m.amplitude_ratio,
+                "status": status_name(m.status),
+            })
+        })
+        .collect();
+    json!({
+        "modes": modes,
+        "verified": spectrum.verified,
+        "rule": "amplitude-ratio",
+        "lambda2": lambda2_json(system.model.lambda2()),
+        "position": system.position,
+        "search_re_min": spectrum.re_lo,
+    })
+}
+
+/// λ² as JSON: a number, or the string "inf".
+pub fn lambda2_json(lambda2: f64) -> serde_json::Value {
+    if lambda2.is_finite() {
+        json!(lambda2)
+    } else {
+        json!("inf")
+    }
+}
+
+fn describe(system: &System<f64>) -> String {
+    let cable = match system.model {
+        CableModel::Taut => "taut cable (λ² = 0)".to_string(),
+        CableModel::Sag { lambda2 } if lambda2.is_finite() => {
+            format!("sagging cable (λ² = {lambda2})")
+        }
+        CableModel::Sag { .. } => "inextensible sagging cable (λ² = ∞)".to_string(),
+    };
+    let device = match system.device {
+        Device::None => "no device".to_string(),
+        Device::Tmd {
+            mass_ratio,
+            freq_ratio,
+            damping_ratio,
+        } => format!(
+            "TMD at r1 = {} (μ = {mass_ratio}, ν = {freq_ratio}, η = {damping_ratio})",
+            system.position
+        ),
+        Device::Viscous { coef } => {
+            format!("viscous damper at r1 = {} (ξ_v = {coef})", system.position)
+        }
+        Device::SpringDashpot { stiffness, coef } => {
+            format!(
+                "spring + dashpot at r1 = {} (k̄ = {stiffness}, ξ_v = {coef})",
+                system.position
+            )
+        }
+    };
+    format!("{cable}, {device}")
+}
+
+fn write_table(
+    out: &mut dyn Write,
+    system: &System<f64>,
+    spectrum: &Spectrum,
+) -> std::io::Result<()> {
+    writeln!(out, "{}", describe(system))?;
+    let mut table = Table::new([
+        "mode", "label", "Re S", "Im S", "zeta %", "|S|", "|beta|", "status",
+    ])
+    .left_aligned(2);
+    for m in &spectrum.modes {
+        let scale = m.freq().unwrap_or(1.0);
+        table.push([
+            m.number.to_string(),
+            label_name(m.label).to_string(),
+            fixed(m.s.map(|s| clean(s.re, scale)), 6),
+            fixed(m.s.map(|s| s.im), 6),
+            fixed(m.zeta().map(|z| clean(z, 1.0) * 100.0), 4),
+            fixed(m.freq(), 6),
+            fixed(m.amplitude_ratio, 4),
+            status_name(m.status).to_string(),
+        ]);
+    }
+    table.write(out)?;
+    writeln!(
+        out,
+        "verified: {} (argument principle over {} bands, Re S > {:.2}); labels by the amplitude-ratio rule",
+        if spectrum.verified { "yes" } else { "NO" },
+        spectrum.bands.len(),
+        spectrum.re_lo
+    )
+}
+
+/// Runs `modes`.
+pub fn run(a: &ModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let system = system_from_args(a)?;
+    let spectrum = solve_modes(&system, a.modes);
+    if a.json {
+        write_json(out, &spectrum_json(&system, &spectrum))?;
+    } else {
+        write_table(out, &system, &spectrum)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
