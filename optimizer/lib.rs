@@ -13,3 +13,4 @@
 pub mod cli;
 pub mod model;
 pub mod roots;
+pub mod sweep;

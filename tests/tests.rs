@@ -5,3 +5,4 @@ mod cli;
 mod common;
 mod galerkin;
 mod literature;
+mod sweep;

@@ -49,10 +49,27 @@ impl<F: Real> Complex<F> {
     pub fn norm_sqr(self) -> F {
         self.re * self.re + self.im * self.im
     }
-    /// |z| without undue overflow.
+    /// |z| = √(re² + im²). (Plain square root, not hypot: every S, F and β the solvers meet
+    /// is far from the overflow range, and this is on the hot path.)
     #[inline(always)]
     pub fn abs(self) -> F {
-        self.re.hypot(self.im)
+        self.norm_sqr().sqrt()
+    }
+    /// self/o as self·ō/|o|²: one real division, no scaling (the Newton step is on the hot path;
+    /// |o|² stays far inside the float range for every F' the solvers meet).
+    #[inline(always)]
+    pub fn fast_div(self, o: Self) -> Self {
+        let inv = F::ONE / o.norm_sqr();
+        Self::new(
+            (self.re * o.re + self.im * o.im) * inv,
+            (self.im * o.re - self.re * o.im) * inv,
+        )
+    }
+    /// 1/z as z̄/|z|²: one division (the deflation sums are on the hot path).
+    #[inline(always)]
+    pub fn fast_recip(self) -> Self {
+        let inv = F::ONE / self.norm_sqr();
+        Self::new(self.re * inv, -self.im * inv)
     }
     /// The argument in (−π, π].
     #[inline(always)]
@@ -157,12 +174,12 @@ impl<F: Real> Div for Complex<F> {
     fn div(self, o: Self) -> Self {
         if o.re.abs() >= o.im.abs() {
             let r = o.im / o.re;
-            let d = o.re + o.im * r;
-            Self::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
+            let inv = F::ONE / (o.re + o.im * r);
+            Self::new((self.re + self.im * r) * inv, (self.im - self.re * r) * inv)
         } else {
             let r = o.re / o.im;
-            let d = o.re * r + o.im;
-            Self::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
+            let inv = F::ONE / (o.re * r + o.im);
+            Self::new((self.re * r + self.im) * inv, (self.im * r - self.re) * inv)
         }
     }
 }

@@ -58,10 +58,12 @@ impl<F: Real> Deflation<'_, F> {
     fn log_derivative(&self, s: Complex<F>) -> Complex<F> {
         let mut acc = Complex::zero();
         for &z in self.roots {
-            acc += (s - z).recip();
+            acc += (s - z).fast_recip();
         }
         if self.zero_multiplicity > 0 {
-            acc += s.recip().scale(F::from_f64(self.zero_multiplicity as f64));
+            acc += s
+                .fast_recip()
+                .scale(F::from_f64(self.zero_multiplicity as f64));
         }
         acc
     }
@@ -77,6 +79,8 @@ pub fn newton<F: Real>(
     options: &NewtonOptions<F>,
 ) -> NewtonOutcome<F> {
     let mut s = seed;
+    let max_step2 = options.max_step * options.max_step;
+    let tol2 = options.tol * options.tol;
     for iteration in 1..=options.max_iter {
         let v = system.characteristic(s);
         if v.f == Complex::zero() {
@@ -87,17 +91,16 @@ pub fn newton<F: Real>(
             };
         }
         let log_derivative = v.df / v.f - deflation.log_derivative(s);
-        let mut step = -log_derivative.recip();
+        let mut step = -log_derivative.fast_recip();
         if !step.is_finite() {
             break;
         }
-        let length = step.abs();
-        if length > options.max_step {
-            step = step.scale(options.max_step / length);
+        let length2 = step.norm_sqr();
+        if length2 > max_step2 {
+            step = clip_step(step, length2, options.max_step);
         }
         s += step;
-        let scale = s.abs().max(F::ONE);
-        if length <= options.tol * scale {
+        if length2 <= tol2 * s.norm_sqr().max(F::ONE) {
             return NewtonOutcome {
                 s,
                 converged: true,
@@ -110,6 +113,64 @@ pub fn newton<F: Real>(
         converged: false,
         iterations: options.max_iter,
     }
+}
+
+/// Shortens a step to `max_step` (rare; kept out of line so the hot loop never pays for the
+/// square root).
+#[cold]
+#[inline(never)]
+fn clip_step<F: Real>(step: Complex<F>, length2: F, max_step: F) -> Complex<F> {
+    step.scale(max_step / length2.sqrt())
+}
+
+/// Plain (undeflated) Newton on several seeds at once, iterated in lockstep so that the
+/// independent iterations overlap in the CPU's pipeline. `seeds[..count]` are replaced by the
+/// last iterates; returns a bit mask of the converged ones and the total iterations.
+#[allow(clippy::needless_range_loop)] // mirrors the WGSL kernel's slot loop
+pub fn newton_batch<F: Real, const M: usize>(
+    system: &System<F>,
+    seeds: &mut [Complex<F>; M],
+    count: usize,
+    options: &NewtonOptions<F>,
+) -> (u64, u32) {
+    let max_step2 = options.max_step * options.max_step;
+    let tol2 = options.tol * options.tol;
+    let mut active: u64 = if count >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << count) - 1
+    };
+    let mut converged: u64 = 0;
+    let mut iterations = 0;
+    for _ in 0..options.max_iter {
+        if active == 0 {
+            break;
+        }
+        for k in 0..count {
+            if active & (1 << k) == 0 {
+                continue;
+            }
+            iterations += 1;
+            let s = seeds[k];
+            let v = system.characteristic(s);
+            let mut step = -v.f.fast_div(v.df);
+            if !step.is_finite() {
+                active &= !(1 << k);
+                continue;
+            }
+            let length2 = step.norm_sqr();
+            if length2 > max_step2 {
+                step = clip_step(step, length2, options.max_step);
+            }
+            let next = s + step;
+            seeds[k] = next;
+            if length2 <= tol2 * next.norm_sqr().max(F::ONE) {
+                active &= !(1 << k);
+                converged |= 1 << k;
+            }
+        }
+    }
+    (converged, iterations)
 }
 
 #[cfg(test)]

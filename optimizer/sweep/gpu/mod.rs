@@ -1,0 +1,1 @@
+//! The GPU backend (wgpu, WGSL compute kernels under `shaders/`).

@@ -1,0 +1,294 @@
+//! The design-space grid: five axes, each a single value, a linear range or a log range, and
+//! the flat point index that both backends decode on their own (the points are never
+//! uploaded one by one).
+//!
+//! Axis slots, slowest-varying first: λ², position, then three device axes. A TMD uses them
+//! for (μ, ν, η); a viscous damper leaves the first two at one value and puts ξ_v last, so the
+//! fastest-varying axis always carries a device parameter (warm starts follow it).
+
+use std::fmt;
+
+/// How one axis is sampled.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AxisSpec {
+    /// One value.
+    Single(f64),
+    /// `a:b:n`, n ≥ 1 points from a to b inclusive.
+    Linear {
+        /// First value.
+        from: f64,
+        /// Last value.
+        to: f64,
+        /// Number of points.
+        count: usize,
+    },
+    /// `log:a:b:n`, n ≥ 1 points geometrically spaced from a to b (a, b > 0).
+    Log {
+        /// First value.
+        from: f64,
+        /// Last value.
+        to: f64,
+        /// Number of points.
+        count: usize,
+    },
+}
+
+/// Why an axis could not be parsed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct AxisError(pub String);
+
+impl AxisSpec {
+    /// Parses `v`, `a:b:n` or `log:a:b:n`.
+    pub fn parse(text: &str) -> Result<Self, AxisError> {
+        let err = |why: &str| AxisError(format!("`{text}`: {why}"));
+        let number = |s: &str| -> Result<f64, AxisError> {
+            let v: f64 = s
+                .trim()
+                .parse()
+                .map_err(|_| err(&format!("`{s}` is not a number")))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(&format!("{s} is not finite")))
+            }
+        };
+        let count = |s: &str| -> Result<usize, AxisError> {
+            let n: usize = s
+                .trim()
+                .parse()
+                .map_err(|_| err(&format!("`{s}` is not a point count")))?;
+            if n == 0 {
+                Err(err("the point count n must be at least 1"))
+            } else {
+                Ok(n)
+            }
+        };
+        let parts: Vec<&str> = text.split(':').collect();
+        match parts.as_slice() {
+            [v] => Ok(AxisSpec::Single(number(v)?)),
+            [a, b, n] => Ok(AxisSpec::Linear {
+                from: number(a)?,
+                to: number(b)?,
+                count: count(n)?,
+            }),
+            [tag, a, b, n] if tag.trim().eq_ignore_ascii_case("log") => {
+                let (from, to) = (number(a)?, number(b)?);
+                if from <= 0.0 || to <= 0.0 {
+                    return Err(err("a log range needs a > 0 and b > 0"));
+                }
+                Ok(AxisSpec::Log {
+                    from,
+                    to,
+                    count: count(n)?,
+                })
+            }
+            _ => Err(err("expected a value, `a:b:n` or `log:a:b:n`")),
+        }
+    }
+
+    /// Number of points.
+    pub fn count(&self) -> usize {
+        match *self {
+            AxisSpec::Single(_) => 1,
+            AxisSpec::Linear { count, .. } | AxisSpec::Log { count, .. } => count,
+        }
+    }
+
+    /// The values, in order.
+    pub fn values(&self) -> Vec<f64> {
+        match *self {
+            AxisSpec::Single(v) => vec![v],
+            AxisSpec::Linear { from, to, count } => (0..count)
+                .map(|i| {
+                    if count == 1 {
+                        from
+                    } else {
+                        from + (to - from) * i as f64 / (count - 1) as f64
+                    }
+                })
+                .collect(),
+            AxisSpec::Log { from, to, count } => (0..count)
+                .map(|i| {
+                    if count == 1 {
+                        from
+                    } else {
+                        from * (to / from).powf(i as f64 / (count - 1) as f64)
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// Smallest and largest value.
+    pub fn bounds(&self) -> (f64, f64) {
+        let v = self.values();
+        v.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            })
+    }
+}
+
+impl fmt::Display for AxisSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            AxisSpec::Single(v) => write!(f, "{v}"),
+            AxisSpec::Linear { from, to, count } => write!(f, "{from}:{to}:{count}"),
+            AxisSpec::Log { from, to, count } => write!(f, "log:{from}:{to}:{count}"),
+        }
+    }
+}
+
+/// The device a sweep designs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SweepDevice {
+    /// TMD: axes position, μ, ν, η, λ².
+    Tmd,
+    /// Viscous damper to ground: axes position, ξ_v, λ².
+    Viscous,
+}
+
+/// Number of axis slots.
+pub const AXES: usize = 5;
+/// Slot of λ² (slowest).
+pub const SLOT_LAMBDA2: usize = 0;
+/// Slot of the position.
+pub const SLOT_POSITION: usize = 1;
+
+/// The named design axis in each slot, for a device.
+pub fn axis_names(device: SweepDevice) -> [&'static str; AXES] {
+    match device {
+        SweepDevice::Tmd => [
+            "lambda2",
+            "position",
+            "mass_ratio",
+            "freq_ratio",
+            "damping_ratio",
+        ],
+        SweepDevice::Viscous => [
+            "lambda2",
+            "position",
+            "unused_a",
+            "unused_b",
+            "viscous_coef",
+        ],
+    }
+}
+
+/// Slots that carry a design axis for a device (a viscous damper leaves two unused).
+pub fn used_slots(device: SweepDevice) -> &'static [usize] {
+    match device {
+        SweepDevice::Tmd => &[0, 1, 2, 3, 4],
+        SweepDevice::Viscous => &[0, 1, 4],
+    }
+}
+
+/// A grid over the five slots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    /// The device.
+    pub device: SweepDevice,
+    /// The axis of each slot.
+    pub axes: [AxisSpec; AXES],
+    values: [Vec<f64>; AXES],
+}
+
+impl Grid {
+    /// A grid from per-slot axis specs.
+    pub fn new(device: SweepDevice, axes: [AxisSpec; AXES]) -> Self {
+        let values = axes.map(|a| a.values());
+        Self {
+            device,
+            axes,
+            values,
+        }
+    }
+
+    /// Total number of points.
+    pub fn points(&self) -> u64 {
+        self.values.iter().map(|v| v.len() as u64).product()
+    }
+
+    /// Values of one slot.
+    pub fn values(&self, slot: usize) -> &[f64] {
+        &self.values[slot]
+    }
+
+    /// Number of values of each slot.
+    pub fn counts(&self) -> [usize; AXES] {
+        std::array::from_fn(|k| self.values[k].len())
+    }
+
+    /// Per-slot indices of a flat point index (mixed radix, last slot fastest).
+    pub fn digits(&self, mut index: u64) -> [usize; AXES] {
+        let counts = self.counts();
+        let mut digits = [0; AXES];
+        for k in (0..AXES).rev() {
+            let n = counts[k] as u64;
+            digits[k] = (index % n) as usize;
+            index /= n;
+        }
+        digits
+    }
+
+    /// The flat index of per-slot indices.
+    pub fn index_of(&self, digits: &[usize; AXES]) -> u64 {
+        let counts = self.counts();
+        digits
+            .iter()
+            .zip(counts)
+            .fold(0u64, |acc, (&d, n)| acc * n as u64 + d as u64)
+    }
+
+    /// Slot values at a flat index.
+    pub fn point(&self, index: u64) -> [f64; AXES] {
+        let d = self.digits(index);
+        std::array::from_fn(|k| self.values[k][d[k]])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_three_forms() {
+        assert_eq!(AxisSpec::parse("0.5"), Ok(AxisSpec::Single(0.5)));
+        assert_eq!(AxisSpec::parse("0.8:1.2:41").unwrap().count(), 41);
+        let log = AxisSpec::parse("log:0.01:1:3").unwrap();
+        let v = log.values();
+        assert!((v[1] - 0.1).abs() < 1e-15 && (v[2] - 1.0).abs() < 1e-15);
+        assert!(
+            AxisSpec::parse("0:1:0")
+                .unwrap_err()
+                .0
+                .contains("at least 1")
+        );
+        assert!(AxisSpec::parse("log:0:1:5").is_err());
+        assert!(AxisSpec::parse("a:b").is_err());
+        assert!(AxisSpec::parse("nan").is_err());
+    }
+
+    #[test]
+    fn flat_index_round_trips() {
+        let g = Grid::new(
+            SweepDevice::Tmd,
+            [
+                AxisSpec::Single(0.0),
+                AxisSpec::parse("0.1:0.5:3").unwrap(),
+                AxisSpec::parse("0.01:0.05:5").unwrap(),
+                AxisSpec::parse("0.9:1.1:7").unwrap(),
+                AxisSpec::parse("log:0.01:1:11").unwrap(),
+            ],
+        );
+        assert_eq!(g.points(), 3 * 5 * 7 * 11);
+        for i in [0, 1, 10, 11, 384, g.points() - 1] {
+            assert_eq!(g.index_of(&g.digits(i)), i);
+        }
+        // The last slot varies fastest.
+        assert_eq!(g.digits(1), [0, 0, 0, 0, 1]);
+        assert_eq!(g.digits(11), [0, 0, 0, 1, 0]);
+    }
+}

@@ -1,0 +1,125 @@
+//! One sweep as both backends see it: the tables of slot values, how flat indices become
+//! points (a grid, or seeded random picks for benchmarks), the number of modes, the objective,
+//! and the bare-cable roots per λ² value (computed once on the host).
+
+use super::grid::{AXES, Grid, SLOT_LAMBDA2, SLOT_POSITION, SweepDevice};
+use super::point::{MAX_MODES, Objective};
+use crate::model::{CableModel, Device, Real, System, bare_modes};
+
+/// How a flat index becomes a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampling {
+    /// Mixed radix over the slot tables, last slot fastest.
+    Grid,
+    /// Each slot's table index drawn by a counter-based hash of (index, slot, seed): the same
+    /// points on every backend, bit for bit.
+    Random {
+        /// The seed.
+        seed: u32,
+    },
+}
+
+/// A 32-bit integer hash (PCG output permutation), mirrored in WGSL as `hash32`.
+#[inline(always)]
+pub fn hash32(x: u32) -> u32 {
+    let state = x.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
+}
+
+/// Everything that defines a sweep's points and what is computed at each.
+#[derive(Clone, Debug)]
+pub struct SweepJob {
+    /// Slot tables (the grid's axes, or fine tables to draw random points from).
+    pub grid: Grid,
+    /// Grid or random points.
+    pub sampling: Sampling,
+    /// Number of points.
+    pub points: u64,
+    /// Cable modes N per point.
+    pub modes: usize,
+    /// What is maximised.
+    pub objective: Objective,
+    /// How many best points to keep.
+    pub top_k: usize,
+    /// Bare-cable frequencies (N + 1 of them) for each λ² table value.
+    pub bare: Vec<Vec<f64>>,
+}
+
+impl SweepJob {
+    /// A job; computes the bare-cable roots for every λ² value.
+    pub fn new(
+        grid: Grid,
+        sampling: Sampling,
+        points: u64,
+        modes: usize,
+        objective: Objective,
+        top_k: usize,
+    ) -> Self {
+        assert!((1..=MAX_MODES).contains(&modes));
+        let bare = grid
+            .values(SLOT_LAMBDA2)
+            .iter()
+            .map(|&l| {
+                bare_modes(&CableModel::from_lambda2(l), modes + 1)
+                    .iter()
+                    .map(|m| m.freq)
+                    .collect()
+            })
+            .collect();
+        Self {
+            grid,
+            sampling,
+            points,
+            modes,
+            objective,
+            top_k,
+            bare,
+        }
+    }
+
+    /// The slot table indices of a flat point index.
+    #[inline]
+    pub fn digits(&self, index: u64) -> [usize; AXES] {
+        match self.sampling {
+            Sampling::Grid => self.grid.digits(index),
+            Sampling::Random { seed } => {
+                let counts = self.grid.counts();
+                std::array::from_fn(|slot| {
+                    let salt = hash32(seed.wrapping_add(slot as u32));
+                    (hash32(index as u32 ^ salt) % counts[slot] as u32) as usize
+                })
+            }
+        }
+    }
+
+    /// Whether point `index` follows its predecessor along the fastest slot (warm start).
+    #[inline]
+    pub fn follows_previous(&self, digits: &[usize; AXES]) -> bool {
+        self.sampling == Sampling::Grid && digits[AXES - 1] > 0
+    }
+
+    /// The slot values of a point.
+    pub fn values(&self, digits: &[usize; AXES]) -> [f64; AXES] {
+        std::array::from_fn(|s| self.grid.values(s)[digits[s]])
+    }
+
+    /// The system at a point, in float type `F`.
+    #[inline]
+    pub fn system<F: Real>(&self, digits: &[usize; AXES]) -> System<F> {
+        let v = |s: usize| F::from_f64(self.grid.values(s)[digits[s]]);
+        let device = match self.grid.device {
+            SweepDevice::Tmd => Device::Tmd {
+                mass_ratio: v(2),
+                freq_ratio: v(3),
+                damping_ratio: v(4),
+            },
+            SweepDevice::Viscous => Device::Viscous { coef: v(4) },
+        };
+        System::new(
+            CableModel::from_lambda2(v(SLOT_LAMBDA2)),
+            device,
+            v(SLOT_POSITION),
+        )
+    }
+}

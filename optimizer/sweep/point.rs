@@ -1,0 +1,800 @@
+//! The per-point solver of a sweep: the reference that `shaders/sweep.wgsl` mirrors function
+//! by function (`solve_point`, `label_point`, `objective_value`).
+//!
+//! Unlike [`crate::roots::solve_modes`] it does no argument-principle verification (too
+//! costly per point): it seeds Newton from the TMD root and the bare-cable roots 1..N+1 (or
+//! from the previous point's roots along the fastest axis), deflates, and labels by the
+//! amplitude-ratio rule. The sweep's best points are re-solved with the verified solver.
+
+// Index loops over fixed-size root arrays mirror the WGSL kernel line by line.
+#![allow(clippy::needless_range_loop)]
+
+use crate::model::{CableModel, Complex, Device, Real, System};
+use crate::roots::newton::{Deflation, NewtonOptions, newton, newton_batch};
+
+/// Most cable modes a sweep reports.
+pub const MAX_MODES: usize = 16;
+/// Most roots a point solve finds: the damper root, N + 1 cable roots, and up to
+/// [`MAX_EXTRA`] heavily damped roots a heavy TMD adds (see [`complete_heavy_tmd`]).
+pub const MAX_ROOTS: usize = MAX_MODES + 2 + MAX_EXTRA;
+/// Extra slots for heavily damped roots.
+pub const MAX_EXTRA: usize = 3;
+/// A TMD with η at least this is "heavy": its roots can leave the neighbourhood of their
+/// seeds, and over-damped real roots may exist.
+pub const HEAVY_DAMPING: f64 = 0.5;
+
+/// Status of a converged point.
+pub const STATUS_OK: u32 = 0;
+/// Status base: `STATUS_FAILED + k` means seed k failed (k = 0 the damper seed, k = n the
+/// seed of bare-cable mode n); `STATUS_FAILED + MAX_ROOTS` means too few cable roots.
+pub const STATUS_FAILED: u32 = 1;
+/// Status of a point with fewer distinct cable roots than requested modes.
+pub const STATUS_MISSING: u32 = STATUS_FAILED + MAX_ROOTS as u32;
+
+/// A root closer than this to the real axis (relative to |S|) is over-damped.
+pub const REAL_AXIS_TOL: f64 = 1e-5;
+
+/// Newton settings of the point solver for a float type.
+pub fn point_options<F: Real>() -> NewtonOptions<F> {
+    // Newton converges quadratically: stopping once a step is below 1e-7 (f64) leaves an
+    // error near 1e-14; in f32 the evaluation noise (~1e-6 relative) sets the floor.
+    let tol = if F::EPSILON.to_f64() < 1e-10 {
+        1e-6
+    } else {
+        4e-6
+    };
+    NewtonOptions {
+        max_iter: 40,
+        tol: F::from_f64(tol),
+        max_step: F::HALF,
+    }
+}
+
+/// Roots of one point, in seed order (index 0: the damper seed, n: bare mode n).
+#[derive(Clone, Copy, Debug)]
+pub struct PointRoots<F> {
+    /// The roots (folded to Im S ≥ 0); NaN where a seed failed.
+    pub roots: [Complex<F>; MAX_ROOTS],
+    /// Slots in use: N + 2 (slot 0 unused without a TMD), plus any extra heavily damped roots.
+    pub count: usize,
+    /// `STATUS_OK` or `STATUS_FAILED + k` for the first failed seed k.
+    pub status: u32,
+    /// Newton iterations spent.
+    pub iterations: u32,
+}
+
+/// Multiplicity of S = 0 as a root of (T) or of the scaled (S), for TMD and dashpot devices.
+pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
+    match system.model {
+        crate::model::CableModel::Taut => 1,
+        crate::model::CableModel::Sag { .. } => 4,
+    }
+}
+
+/// The TMD's own root as a seed: ν(−η + j√(1 − η²)), or the slower real root when η ≥ 1.
+pub fn damper_seed<F: Real>(device: &Device<F>) -> Complex<F> {
+    match *device {
+        Device::Tmd {
+            freq_ratio,
+            damping_ratio,
+            ..
+        } => {
+            let (nu, eta) = (freq_ratio, damping_ratio);
+            if eta < F::ONE {
+                Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())
+            } else {
+                Complex::real(nu * (-eta + (eta * eta - F::ONE).sqrt()))
+            }
+        }
+        _ => Complex::new(F::ZERO, F::ONE),
+    }
+}
+
+/// Cold seeds for the root pair a TMD forms with the bare-cable mode `n` nearest its tuning:
+/// near S = jω_n the cable terms are t_D ≈ t_D'(jω_n)(S − jω_n) and t_N ≈ t_N(jω_n), so
+/// F ≈ D(S)(S − jω_n) + κ·N(S) with κ = t_N/t_D', a cubic whose two upper roots are the pair.
+/// Returns the pair (lower Im first), or `None` when the local model degenerates.
+pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, Complex<F>)> {
+    let Device::Tmd {
+        mass_ratio,
+        freq_ratio,
+        damping_ratio,
+    } = system.device
+    else {
+        return None;
+    };
+    let jw = Complex::imag(omega);
+    let t = system.terms(jw);
+    let kappa = t.tn / t.dtd;
+    let a1 = F::TWO * damping_ratio * freq_ratio;
+    let a0 = freq_ratio * freq_ratio;
+    let mu_pi = mass_ratio * F::PI;
+    let k2 = kappa * (mu_pi * a1);
+    let k1 = kappa * (mu_pi * a0);
+    // Monic cubic S³ + c2 S² + c1 S + c0.
+    let c2 = k2 + a1 - jw;
+    let c1 = k1 + a0 - jw * a1;
+    let c0 = -(jw * a0);
+    // The cubic's third root sits near the TMD's lower-half-plane root, far from the pair:
+    // Newton converges there reliably, and dividing it out leaves the pair as a quadratic.
+    let (nu, eta) = (freq_ratio, damping_ratio);
+    let mut a = if eta < F::ONE {
+        Complex::new(-eta * nu, -nu * (F::ONE - eta * eta).sqrt())
+    } else {
+        Complex::real(-nu * (eta + (eta * eta - F::ONE).sqrt()))
+    };
+    for _ in 0..10 {
+        let p = ((a + c2) * a + c1) * a + c0;
+        let dp = (a * F::from_f64(3.0) + c2 * F::TWO) * a + c1;
+        a += -(p / dp);
+    }
+    let b1 = c2 + a;
+    let b0 = c1 + a * b1;
+    let root = (b1 * b1 - b0 * F::from_f64(4.0)).sqrt();
+    let x = (-b1 + root) * F::HALF;
+    let y = (-b1 - root) * F::HALF;
+    let (upper, lower) = if x.im >= y.im { (x, y) } else { (y, x) };
+    if !(upper.is_finite() && lower.is_finite()) {
+        return None;
+    }
+    Some((lower, upper))
+}
+
+/// The far-field estimate of a heavily damped TMD root. Deep in the left half plane the cable
+/// hyperbolics are exponentials and F ∝ N(S) − 2D(S), i.e.
+/// (2μπην − 2)S² + (μπν² − 4ην)S − 2ν² = 0. With a heavy TMD (large μ and η) the damper root
+/// moves there, away from the TMD's own root, and Newton from the own root slides to a cable
+/// root instead. Returns the upper root when it lies left of Re S = −0.2.
+pub fn far_field_seed<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
+    let Device::Tmd {
+        mass_ratio,
+        freq_ratio,
+        damping_ratio,
+    } = *device
+    else {
+        return None;
+    };
+    let (mu_pi, nu, eta) = (mass_ratio * F::PI, freq_ratio, damping_ratio);
+    let a = F::TWO * mu_pi * eta * nu - F::TWO;
+    let b = mu_pi * nu * nu - F::from_f64(4.0) * eta * nu;
+    let c = -(F::TWO * nu * nu);
+    let root = if a.abs() < F::from_f64(1e-6) {
+        Complex::real(-c / b)
+    } else {
+        let disc = Complex::real(b * b - F::from_f64(4.0) * a * c).sqrt();
+        let x = (Complex::real(-b) + disc) * (F::HALF / a);
+        let y = (Complex::real(-b) - disc) * (F::HALF / a);
+        if x.im >= y.im { x } else { y }
+    };
+    (root.is_finite() && root.re < F::from_f64(-0.2)).then_some(root)
+}
+
+/// Whether the TMD root lies close enough to the imaginary axis for the local pair model of
+/// [`pair_seeds`] (the cable terms linearised about jω_n) to hold: η ≤ 0.3.
+fn damper_is_light<F: Real>(device: &Device<F>) -> bool {
+    matches!(*device, Device::Tmd { damping_ratio, .. } if damping_ratio <= F::from_f64(0.3))
+}
+
+/// First-order cold seeds of the taut cable's modes 1..=seeds.len(): at S = jn the terms of
+/// (T) are t_D' = π(−1)ⁿ and t_N = (−1)ⁿ sin²(nπr1), so S_n ≈ jn − X(jn)·sin²(nπr1)/π. One
+/// sin/cos pair serves every n (Chebyshev recurrence for sin(nπr1)).
+pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<F>]) {
+    let (s1, c1) = (F::PI * system.position).sin_cos();
+    let (mut prev, mut cur) = (F::ZERO, s1);
+    for (i, seed) in seeds.iter_mut().enumerate() {
+        let jn = Complex::imag(F::from_usize(i + 1));
+        let z = system.device.impedance(jn);
+        let x = z.n.fast_div(z.d);
+        let correction = x * (cur * cur / F::PI);
+        if correction.is_finite() {
+            *seed = jn - correction;
+        }
+        let next = F::TWO * c1 * cur - prev;
+        prev = cur;
+        cur = next;
+    }
+}
+
+/// The previous points' roots along the fastest axis, in seed order.
+#[derive(Clone, Copy, Debug)]
+pub struct Warm<'a, F> {
+    /// The immediately preceding point.
+    pub prev: &'a [Complex<F>; MAX_ROOTS],
+    /// The one before it, for a linear predictor (`None` at the second point of a run).
+    pub prev2: Option<&'a [Complex<F>; MAX_ROOTS]>,
+}
+
+/// Finds the damper root and the lowest N + 1 cable roots of one point.
+///
+/// `bare` holds at least N + 1 bare-cable frequencies (Im S) for this λ²; `warm` the previous
+/// points' roots when the point follows its neighbours on the fastest axis. A warm solve that
+/// fails is repeated from the cold seeds.
+pub fn solve_point<F: Real>(
+    system: &System<F>,
+    bare: &[F],
+    modes: usize,
+    warm: Option<Warm<'_, F>>,
+    options: &NewtonOptions<F>,
+) -> PointRoots<F> {
+    let out = solve_point_from(system, bare, modes, warm, options);
+    if warm.is_some() && out.status != STATUS_OK {
+        // The neighbours' roots led astray (a root moved far in one step): start cold.
+        let mut cold = solve_point_from(system, bare, modes, None, options);
+        cold.iterations += out.iterations;
+        return cold;
+    }
+    out
+}
+
+/// The seed of slot k: the linear prediction from the two previous points, the previous root,
+/// or the cold seed (TMD root for k = 0, bare mode k otherwise).
+#[inline(always)]
+fn seed_of<F: Real>(
+    system: &System<F>,
+    bare: &[F],
+    k: usize,
+    warm: Option<Warm<'_, F>>,
+) -> Complex<F> {
+    let real_tol = F::from_f64(REAL_AXIS_TOL);
+    let off_axis = |p: Complex<F>| p.im.abs() > real_tol * p.abs();
+    match warm {
+        Some(w) if w.prev[k].is_finite() => {
+            let p = w.prev[k];
+            if !off_axis(p) {
+                // A real seed would keep Newton on the real axis; nudge it off.
+                return Complex::new(p.re, F::from_f64(0.05) * p.abs().max(F::from_f64(0.1)));
+            }
+            match w.prev2 {
+                Some(p2) if p2[k].is_finite() && off_axis(p2[k]) => p.scale(F::TWO) - p2[k],
+                _ => p,
+            }
+        }
+        _ if k == 0 => damper_seed(&system.device),
+        _ => Complex::imag(bare[k - 1]),
+    }
+}
+
+fn solve_point_from<F: Real>(
+    system: &System<F>,
+    bare: &[F],
+    modes: usize,
+    warm: Option<Warm<'_, F>>,
+    options: &NewtonOptions<F>,
+) -> PointRoots<F> {
+    let has_damper = system.device.has_damper_mode();
+    let count = modes + 2;
+    let nan = Complex::new(F::from_f64(f64::NAN), F::from_f64(f64::NAN));
+    let mut out = PointRoots {
+        roots: [nan; MAX_ROOTS],
+        count,
+        status: STATUS_OK,
+        iterations: 0,
+    };
+    let dup_tol2 = {
+        let t = options.tol * F::from_f64(100.0);
+        t * t
+    };
+    let zero = zero_multiplicity(system);
+    let first = if has_damper { 0 } else { 1 };
+
+    // Plain Newton from every seed at once: from good seeds each reaches its own root without
+    // paying for deflation. Only a duplicate, S = 0, or no convergence needs deflation.
+    let mut iterates = [Complex::<F>::zero(); MAX_ROOTS];
+    for (k, slot) in iterates.iter_mut().enumerate().take(count).skip(first) {
+        *slot = seed_of(system, bare, k, warm);
+    }
+    // Deflated retries start from these simple seeds (the previous roots, or the TMD root and
+    // the bare-cable roots), not from the pair model below.
+    let seeds = iterates;
+    if warm.is_none() && system.model == CableModel::Taut {
+        taut_first_order_seeds(system, &mut iterates[1..count]);
+    }
+    if warm.is_none() && has_damper && damper_is_light(&system.device) {
+        // The damper and the cable mode nearest its tuning form a pair: seed both from the
+        // local two-degree-of-freedom model.
+        let target = iterates[0].im;
+        let mut nearest = 1;
+        for k in 2..count {
+            if (bare[k - 1] - target).abs() < (bare[nearest - 1] - target).abs() {
+                nearest = k;
+            }
+        }
+        if let Some((damper, cable)) = pair_seeds(system, bare[nearest - 1]) {
+            iterates[0] = damper;
+            iterates[nearest] = cable;
+        }
+    }
+    if first == 1 {
+        iterates[0] = iterates[1]; // slot 0 unused: give the batch a harmless copy
+    }
+    let (converged, iterations) = newton_batch(system, &mut iterates, count, options);
+    out.iterations += iterations;
+
+    let accept = |s: Complex<F>, found: &[Complex<F>]| {
+        let scale2 = s.norm_sqr().max(F::ONE);
+        s.is_finite()
+            && s.norm_sqr() > F::from_f64(1e-6)
+            && !found
+                .iter()
+                .any(|&z| (z - s).norm_sqr() <= dup_tol2 * scale2)
+    };
+    let fold = |s: Complex<F>| if s.im < F::ZERO { s.conj() } else { s };
+    let mut found = [Complex::<F>::zero(); MAX_ROOTS];
+    let mut n_found = 0;
+    for k in first..count {
+        let mut s = fold(iterates[k]);
+        let mut ok = converged & (1 << k) != 0 && accept(s, &found[..n_found]);
+        if !ok {
+            let deflation = Deflation {
+                roots: &found[..n_found],
+                zero_multiplicity: zero,
+            };
+            let r = newton(system, seeds[k], &deflation, options);
+            out.iterations += r.iterations;
+            s = fold(r.s);
+            ok = r.converged && accept(s, &found[..n_found]);
+        }
+        if ok {
+            out.roots[k] = s;
+            found[n_found] = s;
+            n_found += 1;
+        } else if out.status == STATUS_OK {
+            out.status = STATUS_FAILED + k as u32;
+        }
+    }
+    if has_damper {
+        complete_heavy_tmd(system, &mut found, &mut n_found, &mut out, options, &accept);
+    }
+    out
+}
+
+/// Whether a converged iterate is a new, valid root given those already found.
+type AcceptRoot<'a, F> = dyn Fn(Complex<F>, &[Complex<F>]) -> bool + 'a;
+
+/// Looks for the heavily damped roots a heavy TMD (far-field estimate left of Re S = −0.2, or
+/// η ≥ [`HEAVY_DAMPING`]) can hide from the seeds: deflated Newton from the TMD's own root,
+/// the far-field estimate and their midpoint, and a scan of the negative real axis for the
+/// over-damped pair. A new root is kept in an extra slot when it lies inside the band the
+/// other roots span (it takes its place among the cable modes), is real (over-damped), or has
+/// the largest |β| of all (it is the damper mode the others lack).
+fn complete_heavy_tmd<F: Real>(
+    system: &System<F>,
+    found: &mut [Complex<F>; MAX_ROOTS],
+    n_found: &mut usize,
+    out: &mut PointRoots<F>,
+    options: &NewtonOptions<F>,
+    accept: &AcceptRoot<'_, F>,
+) {
+    let Device::Tmd {
+        freq_ratio,
+        damping_ratio,
+        ..
+    } = system.device
+    else {
+        return;
+    };
+    let far = far_field_seed(&system.device);
+    let heavy = damping_ratio >= F::from_f64(HEAVY_DAMPING);
+    if far.is_none() && !heavy {
+        return;
+    }
+    let beta = |z: Complex<F>| {
+        system
+            .device
+            .amplitude_ratio(z)
+            .map_or(F::ZERO, |b| b.abs())
+    };
+    let top = found[..*n_found].iter().map(|z| z.im).fold(F::ZERO, F::max);
+    let own = damper_seed(&system.device);
+    let mut candidates = [own, own, own];
+    let mut n_candidates = 1;
+    if let Some(f) = far {
+        candidates[1] = f;
+        candidates[2] = (f + own) * F::HALF;
+        n_candidates = 3;
+    }
+    let keep = |s: Complex<F>, found: &[Complex<F>]| {
+        let best = found.iter().map(|&z| beta(z)).fold(F::ZERO, F::max);
+        s.im < top || s.im == F::ZERO || beta(s) > best
+    };
+    for &seed in &candidates[..n_candidates] {
+        if out.count >= MAX_ROOTS
+            || found[..*n_found]
+                .iter()
+                .any(|&z| (z - seed).norm_sqr() < F::from_f64(0.01))
+        {
+            continue;
+        }
+        let deflation = Deflation {
+            roots: &found[..*n_found],
+            zero_multiplicity: zero_multiplicity(system),
+        };
+        let r = newton(system, seed, &deflation, options);
+        out.iterations += r.iterations;
+        let s = if r.s.im < F::ZERO { r.s.conj() } else { r.s };
+        let s = if s.im.abs() <= F::from_f64(REAL_AXIS_TOL) * s.abs() {
+            Complex::real(s.re)
+        } else {
+            s
+        };
+        if r.converged && accept(s, &found[..*n_found]) && keep(s, &found[..*n_found]) {
+            out.roots[out.count] = s;
+            out.count += 1;
+            found[*n_found] = s;
+            *n_found += 1;
+        }
+    }
+    if heavy {
+        scan_real_axis(
+            system,
+            freq_ratio,
+            damping_ratio,
+            found,
+            n_found,
+            out,
+            options,
+        );
+    }
+}
+
+/// Sign changes of F on the negative real axis around the TMD's real roots
+/// ν(η ± √(η² − 1)) (from 0.02ν to 4ν(1 + η)), each refined by bisection-safeguarded Newton,
+/// added as over-damped roots.
+fn scan_real_axis<F: Real>(
+    system: &System<F>,
+    nu: F,
+    eta: F,
+    found: &mut [Complex<F>; MAX_ROOTS],
+    n_found: &mut usize,
+    out: &mut PointRoots<F>,
+    options: &NewtonOptions<F>,
+) {
+    const SAMPLES: usize = 16;
+    let f = |x: F| system.characteristic(Complex::real(-x));
+    let lo = (nu * F::from_f64(0.02)).max(F::from_f64(1e-3));
+    let hi = nu * F::from_f64(4.0) * (F::ONE + eta);
+    let ratio = F::from_f64((hi / lo).to_f64().powf(1.0 / (SAMPLES - 1) as f64));
+    let mut x_prev = lo;
+    let mut f_prev = f(lo).f.re;
+    let mut x = lo;
+    for _ in 1..SAMPLES {
+        x *= ratio;
+        let fx = f(x).f.re;
+        if (fx > F::ZERO) != (f_prev > F::ZERO) && out.count < MAX_ROOTS {
+            // Safeguarded Newton in the bracket [x_prev, x] (F is real on the real axis).
+            let (mut a, mut b, mut fa) = (x_prev, x, f_prev);
+            let mut t = (a + b) * F::HALF;
+            for _ in 0..40 {
+                let v = f(t);
+                out.iterations += 1;
+                let ft = v.f.re;
+                if (ft > F::ZERO) == (fa > F::ZERO) {
+                    a = t;
+                    fa = ft;
+                } else {
+                    b = t;
+                }
+                // d/dx F(−x) = −F'(−x).
+                let newton = t + ft / v.df.re;
+                let next = if newton > a && newton < b {
+                    newton
+                } else {
+                    (a + b) * F::HALF
+                };
+                let done = (next - t).abs() <= options.tol * t.max(F::ONE);
+                t = next;
+                if done {
+                    break;
+                }
+            }
+            let s = Complex::real(-t);
+            let tol2 = options.tol * options.tol * F::from_f64(1e4);
+            if !found[..*n_found]
+                .iter()
+                .any(|&z| (z - s).norm_sqr() <= tol2 * s.norm_sqr().max(F::ONE))
+            {
+                out.roots[out.count] = s;
+                out.count += 1;
+                found[*n_found] = s;
+                *n_found += 1;
+            }
+        }
+        x_prev = x;
+        f_prev = fx;
+    }
+}
+
+/// ζ and |S| of the damper mode (index 0) and of cable modes 1..N, with a status.
+#[derive(Clone, Copy, Debug)]
+pub struct PointModes<F> {
+    /// ζ; index 0 the damper mode (NaN for a device without one), n cable mode n.
+    pub zeta: [F; MAX_MODES + 1],
+    /// |S| = ω/ω0, same indexing.
+    pub freq: [F; MAX_MODES + 1],
+    /// `STATUS_OK`, a failed seed, or `STATUS_MISSING`.
+    pub status: u32,
+}
+
+/// Labels the roots of one point by the amplitude-ratio rule (MODEL.md §5).
+pub fn label_point<F: Real>(
+    system: &System<F>,
+    roots: &PointRoots<F>,
+    modes: usize,
+) -> PointModes<F> {
+    let nan = F::from_f64(f64::NAN);
+    let mut out = PointModes {
+        zeta: [nan; MAX_MODES + 1],
+        freq: [nan; MAX_MODES + 1],
+        status: roots.status,
+    };
+    let real_tol = F::from_f64(REAL_AXIS_TOL);
+    let is_real = |s: Complex<F>| s.im.abs() <= real_tol * s.abs();
+    let valid = |s: Complex<F>| s.is_finite();
+    let has_damper = system.device.has_damper_mode();
+
+    // The damper mode: an over-damped (real) root if any, else the largest |β|.
+    let mut damper = usize::MAX;
+    if has_damper {
+        let mut best = -F::ONE;
+        for k in 0..roots.count {
+            let s = roots.roots[k];
+            if valid(s) && is_real(s) {
+                damper = k;
+                best = F::MAX;
+                break;
+            }
+        }
+        if best < F::ZERO {
+            for k in 0..roots.count {
+                let s = roots.roots[k];
+                if !valid(s) {
+                    continue;
+                }
+                if let Some(beta) = system.device.amplitude_ratio(s) {
+                    let b = beta.abs();
+                    if b > best {
+                        best = b;
+                        damper = k;
+                    }
+                }
+            }
+        }
+        if damper != usize::MAX {
+            let s = roots.roots[damper];
+            out.freq[0] = s.abs();
+            out.zeta[0] = if is_real(s) {
+                F::ONE
+            } else {
+                -s.re / out.freq[0]
+            };
+        }
+    }
+
+    // Cable modes: the remaining complex roots by increasing Im S.
+    let mut order = [0usize; MAX_ROOTS];
+    let mut n = 0;
+    for k in 0..roots.count {
+        let s = roots.roots[k];
+        if k == damper || !valid(s) || is_real(s) {
+            continue;
+        }
+        // Insertion by Im S.
+        let mut j = n;
+        while j > 0 && roots.roots[order[j - 1]].im > s.im {
+            order[j] = order[j - 1];
+            j -= 1;
+        }
+        order[j] = k;
+        n += 1;
+    }
+    if n < modes && out.status == STATUS_OK {
+        out.status = STATUS_MISSING;
+    }
+    for m in 0..modes.min(n) {
+        let s = roots.roots[order[m]];
+        out.freq[m + 1] = s.abs();
+        out.zeta[m + 1] = -s.re / out.freq[m + 1];
+    }
+    out
+}
+
+/// What a sweep maximises.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Objective {
+    /// The smallest ζ over the listed modes (0 = the damper mode).
+    MinDamping {
+        /// Mode numbers.
+        modes: Vec<usize>,
+    },
+    /// Σ w_k·ζ_k over the listed modes.
+    WeightedDamping {
+        /// (mode number, weight) pairs.
+        terms: Vec<(usize, f64)>,
+    },
+}
+
+impl Objective {
+    /// Weights per mode index 0..=MAX_MODES (for the GPU): for `MinDamping` a 1 marks a mode.
+    pub fn weights(&self) -> [f64; MAX_MODES + 1] {
+        let mut w = [0.0; MAX_MODES + 1];
+        match self {
+            Objective::MinDamping { modes } => modes.iter().for_each(|&m| w[m] = 1.0),
+            Objective::WeightedDamping { terms } => terms.iter().for_each(|&(m, x)| w[m] += x),
+        }
+        w
+    }
+    /// Whether the objective is a minimum over modes (else a weighted sum).
+    pub fn is_min(&self) -> bool {
+        matches!(self, Objective::MinDamping { .. })
+    }
+    /// The highest mode number it uses.
+    pub fn max_mode(&self) -> usize {
+        match self {
+            Objective::MinDamping { modes } => modes.iter().copied().max().unwrap_or(0),
+            Objective::WeightedDamping { terms } => terms.iter().map(|t| t.0).max().unwrap_or(0),
+        }
+    }
+}
+
+/// The objective of one point; −∞ when the point failed or a used mode is missing.
+pub fn objective_value<F: Real>(
+    modes: &PointModes<F>,
+    is_min: bool,
+    weights: &[F; MAX_MODES + 1],
+) -> F {
+    let neg_inf = F::from_f64(f64::NEG_INFINITY);
+    if modes.status != STATUS_OK {
+        return neg_inf;
+    }
+    let mut acc = if is_min { F::MAX } else { F::ZERO };
+    for k in 0..=MAX_MODES {
+        let w = weights[k];
+        if w == F::ZERO {
+            continue;
+        }
+        let z = modes.zeta[k];
+        if !z.is_finite() {
+            return neg_inf;
+        }
+        acc = if is_min { acc.min(z) } else { acc + w * z };
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{CableModel, bare_modes};
+    use crate::roots::{Label, solve_modes};
+
+    fn bare(model: &CableModel<f64>, modes: usize) -> Vec<f64> {
+        bare_modes(model, modes + 1)
+            .iter()
+            .map(|m| m.freq)
+            .collect()
+    }
+
+    /// The point solver against the verified solver on a spread of configurations.
+    #[test]
+    fn point_solver_agrees_with_the_verified_solver() {
+        let modes = 5;
+        let mut checked = 0;
+        for &lambda2 in &[0.0, 0.5, 3.0] {
+            let model = CableModel::from_lambda2(lambda2);
+            let b = bare(&model, modes);
+            for &r1 in &[0.03, 0.2, 0.5] {
+                for &nu in &[0.8, 1.0, 1.9] {
+                    for &eta in &[0.02, 0.15, 0.6, 0.99] {
+                        let dev = Device::Tmd {
+                            mass_ratio: 0.03,
+                            freq_ratio: nu,
+                            damping_ratio: eta,
+                        };
+                        let sys = System::new(model, dev, r1);
+                        let roots = solve_point(&sys, &b, modes, None, &point_options());
+                        let got = label_point(&sys, &roots, modes);
+                        let reference = solve_modes(&sys, modes);
+                        assert!(reference.verified);
+                        assert_eq!(got.status, STATUS_OK, "{sys:?}");
+                        for n in 1..=modes {
+                            let z = reference.cable(n).unwrap().zeta().unwrap();
+                            assert!(
+                                (got.zeta[n] - z).abs() < 1e-9,
+                                "{sys:?} mode {n}: {} vs {z}",
+                                got.zeta[n]
+                            );
+                        }
+                        let d = reference
+                            .modes
+                            .iter()
+                            .find(|m| m.label == Label::Damper)
+                            .unwrap();
+                        assert!(
+                            (got.zeta[0] - d.zeta().unwrap()).abs() < 1e-9,
+                            "{sys:?} damper"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 108);
+    }
+
+    #[test]
+    fn warm_start_gives_the_same_modes_in_fewer_iterations() {
+        // On a sagging cable (plain bare-root cold seeds) and on a taut one (first-order seeds).
+        for model in [CableModel::Sag { lambda2: 2.0 }, CableModel::Taut] {
+            let modes = 5;
+            let b = bare(&model, modes);
+            let opts = point_options();
+            let at = |eta: f64| {
+                System::new(
+                    model,
+                    Device::Tmd {
+                        mass_ratio: 0.02,
+                        freq_ratio: 1.0,
+                        damping_ratio: eta,
+                    },
+                    0.4,
+                )
+            };
+            let p2 = solve_point(&at(0.100), &b, modes, None, &opts);
+            let p1 = solve_point(&at(0.105), &b, modes, None, &opts);
+            let cold = solve_point(&at(0.11), &b, modes, None, &opts);
+            let warm = Warm {
+                prev: &p1.roots,
+                prev2: Some(&p2.roots),
+            };
+            let warm = solve_point(&at(0.11), &b, modes, Some(warm), &opts);
+            let (lc, lw) = (
+                label_point(&at(0.11), &cold, modes),
+                label_point(&at(0.11), &warm, modes),
+            );
+            for k in 0..=modes {
+                assert!((lc.zeta[k] - lw.zeta[k]).abs() < 1e-10);
+            }
+            assert!(
+                warm.iterations < cold.iterations,
+                "{model:?}: {} vs {}",
+                warm.iterations,
+                cold.iterations
+            );
+        }
+    }
+
+    #[test]
+    fn viscous_points_have_no_damper_mode() {
+        let modes = 3;
+        let b = bare(&CableModel::Taut, modes);
+        let sys = System::new(CableModel::Taut, Device::Viscous { coef: 2.5 }, 0.02);
+        let roots = solve_point(&sys, &b, modes, None, &point_options());
+        let got = label_point(&sys, &roots, modes);
+        assert_eq!(got.status, STATUS_OK);
+        assert!(got.zeta[0].is_nan());
+        assert!((got.zeta[1] - 0.0102105).abs() < 1e-6);
+    }
+
+    #[test]
+    fn objectives() {
+        let mut modes = PointModes::<f64> {
+            zeta: [f64::NAN; MAX_MODES + 1],
+            freq: [1.0; MAX_MODES + 1],
+            status: STATUS_OK,
+        };
+        modes.zeta[0] = 0.04;
+        modes.zeta[1] = 0.03;
+        modes.zeta[2] = 0.01;
+        let min = Objective::MinDamping { modes: vec![0, 1] };
+        assert_eq!(objective_value(&modes, true, &min.weights()), 0.03);
+        let weighted = Objective::WeightedDamping {
+            terms: vec![(1, 2.0), (2, 1.0)],
+        };
+        assert!((objective_value(&modes, false, &weighted.weights()) - 0.07).abs() < 1e-15);
+        let missing = Objective::MinDamping { modes: vec![3] };
+        assert_eq!(
+            objective_value(&modes, true, &missing.weights()),
+            f64::NEG_INFINITY
+        );
+    }
+}
