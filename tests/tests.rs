@@ -4,5 +4,6 @@
 mod cli;
 mod common;
 mod galerkin;
+mod gpu;
 mod literature;
 mod sweep;

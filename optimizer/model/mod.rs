@@ -5,6 +5,7 @@ pub mod characteristic;
 pub mod complex;
 pub mod device;
 pub mod galerkin;
+pub mod math;
 pub mod physical;
 pub mod real;
 

@@ -41,6 +41,8 @@ pub trait Real:
     const EPSILON: Self;
     /// Largest finite value.
     const MAX: Self;
+    /// Whether this is the 64-bit type (selects polynomial degrees in [`super::math`]).
+    const IS_F64: bool;
 
     /// Rounds an f64 to this type.
     fn from_f64(value: f64) -> Self;
@@ -82,6 +84,7 @@ macro_rules! impl_real {
             const PI: Self = std::$t::consts::PI;
             const EPSILON: Self = $t::EPSILON;
             const MAX: Self = $t::MAX;
+            const IS_F64: bool = std::mem::size_of::<$t>() == 8;
 
             #[inline(always)]
             fn from_f64(value: f64) -> Self {

@@ -124,29 +124,27 @@ fn clip_step<F: Real>(step: Complex<F>, length2: F, max_step: F) -> Complex<F> {
 }
 
 /// Plain (undeflated) Newton on several seeds at once, iterated in lockstep so that the
-/// independent iterations overlap in the CPU's pipeline. `seeds[..count]` are replaced by the
-/// last iterates; returns a bit mask of the converged ones and the total iterations.
+/// independent iterations overlap in the CPU's pipeline. `seeds[first..count]` are replaced by
+/// the last iterates; returns a bit mask of the converged ones and the total iterations.
 #[allow(clippy::needless_range_loop)] // mirrors the WGSL kernel's slot loop
 pub fn newton_batch<F: Real, const M: usize>(
     system: &System<F>,
     seeds: &mut [Complex<F>; M],
+    first: usize,
     count: usize,
     options: &NewtonOptions<F>,
 ) -> (u64, u32) {
     let max_step2 = options.max_step * options.max_step;
     let tol2 = options.tol * options.tol;
-    let mut active: u64 = if count >= 64 {
-        u64::MAX
-    } else {
-        (1u64 << count) - 1
-    };
+    assert!(count < 64);
+    let mut active: u64 = ((1u64 << count) - 1) & !((1u64 << first) - 1);
     let mut converged: u64 = 0;
     let mut iterations = 0;
     for _ in 0..options.max_iter {
         if active == 0 {
             break;
         }
-        for k in 0..count {
+        for k in first..count {
             if active & (1 << k) == 0 {
                 continue;
             }

@@ -5,7 +5,7 @@ use super::point::MAX_MODES;
 use super::reduce::Reduction;
 
 /// Float precision of a backend.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// 32-bit.

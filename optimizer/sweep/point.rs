@@ -304,10 +304,7 @@ fn solve_point_from<F: Real>(
             iterates[nearest] = cable;
         }
     }
-    if first == 1 {
-        iterates[0] = iterates[1]; // slot 0 unused: give the batch a harmless copy
-    }
-    let (converged, iterations) = newton_batch(system, &mut iterates, count, options);
+    let (converged, iterations) = newton_batch(system, &mut iterates, first, count, options);
     out.iterations += iterations;
 
     let accept = |s: Complex<F>, found: &[Complex<F>]| {
@@ -438,8 +435,9 @@ fn complete_heavy_tmd<F: Real>(
 }
 
 /// Sign changes of F on the negative real axis around the TMD's real roots
-/// ν(η ± √(η² − 1)) (from 0.02ν to 4ν(1 + η)), each refined by bisection-safeguarded Newton,
-/// added as over-damped roots.
+/// ν(η ± √(η² − 1)): 16 samples from x = 0.02ν to 4ν(1 + η), spaced quadratically (denser
+/// near the slow root), each sign change refined by bisection-safeguarded Newton and added as
+/// an over-damped root.
 fn scan_real_axis<F: Real>(
     system: &System<F>,
     nu: F,
@@ -453,12 +451,11 @@ fn scan_real_axis<F: Real>(
     let f = |x: F| system.characteristic(Complex::real(-x));
     let lo = (nu * F::from_f64(0.02)).max(F::from_f64(1e-3));
     let hi = nu * F::from_f64(4.0) * (F::ONE + eta);
-    let ratio = F::from_f64((hi / lo).to_f64().powf(1.0 / (SAMPLES - 1) as f64));
     let mut x_prev = lo;
     let mut f_prev = f(lo).f.re;
-    let mut x = lo;
-    for _ in 1..SAMPLES {
-        x *= ratio;
+    for i in 1..SAMPLES {
+        let u = F::from_usize(i) / F::from_usize(SAMPLES - 1);
+        let x = lo + (hi - lo) * u * u;
         let fx = f(x).f.re;
         if (fx > F::ZERO) != (f_prev > F::ZERO) && out.count < MAX_ROOTS {
             // Safeguarded Newton in the bracket [x_prev, x] (F is real on the real axis).

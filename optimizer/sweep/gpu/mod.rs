@@ -1,1 +1,8 @@
-//! The GPU backend (wgpu, WGSL compute kernels under `shaders/`).
+//! The GPU backend: the WGSL kernels under `shaders/` through wgpu. Every wgpu call lives in
+//! this module (its API moves between releases).
+
+mod backend;
+mod context;
+pub mod layout;
+
+pub use backend::{GpuBackend, POINTS_PER_THREAD};

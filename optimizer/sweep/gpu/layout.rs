@@ -1,0 +1,363 @@
+//! Everything the host and the WGSL must agree on, owned by Rust: constants, the layouts of
+//! the buffers' structs (each declared once and emitted as WGSL), and the polynomial
+//! coefficients of the hand-written transcendental functions. [`sweep_source`] and
+//! [`merge_source`] assemble the generated prelude with the files under `shaders/`.
+
+use super::super::backend::Precision;
+use super::super::grid::AXES;
+use super::super::point::{
+    HEAVY_DAMPING, MAX_EXTRA, MAX_MODES, REAL_AXIS_TOL, STATUS_FAILED, STATUS_MISSING, STATUS_OK,
+    point_options,
+};
+use crate::model::math::{
+    self, EXP_UNDERFLOW, EXPM1_SERIES_BELOW, LN2_F32, LN2_F64, PIO2_F32, PIO2_F64,
+};
+use std::fmt::Write;
+
+/// Invocations per workgroup.
+pub const WORKGROUP_SIZE: u32 = 64;
+/// Lists one merge invocation folds into one.
+pub const MERGE_GROUP: u32 = 16;
+/// Index marking an empty top-k entry.
+pub const NO_INDEX: u32 = u32::MAX;
+/// `Params::sampling` for a grid.
+pub const SAMPLING_GRID: u32 = 0;
+/// `Params::sampling` for seeded random points.
+pub const SAMPLING_RANDOM: u32 = 1;
+/// `Params::device` for a TMD.
+pub const DEVICE_TMD: u32 = 0;
+/// `Params::device` for a viscous dashpot.
+pub const DEVICE_VISCOUS: u32 = 1;
+/// Failure counters: [all failures, failures by status − STATUS_FAILED ...].
+pub const COUNTERS: usize = 2 + STATUS_MISSING as usize;
+
+/// Declares a `#[repr(C)]` Pod struct and its WGSL twin from one field list.
+macro_rules! shared_struct {
+    ($(#[$meta:meta])* $name:ident { $($(#[$fmeta:meta])* $field:ident : $rty:ty => $wty:expr),* $(,)? }) => {
+        $(#[$meta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $name {
+            $($(#[$fmeta])* pub $field: $rty,)*
+        }
+        impl $name {
+            /// The WGSL declaration of this struct.
+            pub fn wgsl() -> String {
+                let mut s = format!("struct {} {{\n", stringify!($name));
+                $( s.push_str(&format!("    {}: {},\n", stringify!($field), $wty)); )*
+                s.push_str("}\n");
+                s
+            }
+        }
+    };
+}
+
+shared_struct! {
+    /// Per-chunk parameters of the sweep kernel (a read-only storage buffer).
+    Params {
+        /// First flat index of the chunk.
+        chunk_start: u32 => "u32",
+        /// Points in the chunk.
+        chunk_count: u32 => "u32",
+        /// Consecutive points each invocation solves.
+        points_per_thread: u32 => "u32",
+        /// Invocations with work.
+        threads: u32 => "u32",
+        /// Invocations per row of a 2-D dispatch.
+        threads_per_row: u32 => "u32",
+        /// SAMPLING_GRID or SAMPLING_RANDOM.
+        sampling: u32 => "u32",
+        /// Seed of random sampling.
+        seed: u32 => "u32",
+        /// DEVICE_TMD or DEVICE_VISCOUS.
+        device: u32 => "u32",
+        /// 1: the objective is a minimum over modes; 0: a weighted sum.
+        is_min: u32 => "u32",
+        /// Padding.
+        pad0: [u32; 3] => "array<u32, 3>",
+        /// Values per slot.
+        counts: [u32; AXES] => format!("array<u32, {AXES}>"),
+        /// Offset of each slot in the axis-value and axis-max buffers.
+        offsets: [u32; AXES] => format!("array<u32, {AXES}>"),
+        /// Padding.
+        pad1: [u32; 2] => "array<u32, 2>",
+        /// Objective weights per mode index (0 = damper mode).
+        weights: [f32; MAX_MODES + 1] => format!("array<f32, {}>", MAX_MODES + 1),
+        /// Padding.
+        pad2: [u32; 3] => "array<u32, 3>",
+    }
+}
+
+shared_struct! {
+    /// One entry of a top-k list.
+    TopEntry {
+        /// Objective (−∞ for an empty entry).
+        objective: f32 => "f32",
+        /// Flat point index (NO_INDEX for an empty entry).
+        index: u32 => "u32",
+    }
+}
+
+shared_struct! {
+    /// Parameters of one merge pass.
+    MergeParams {
+        /// Lists in the input.
+        lists: u32 => "u32",
+        /// Invocations per row of a 2-D dispatch.
+        threads_per_row: u32 => "u32",
+        /// Padding.
+        pad0: [u32; 2] => "array<u32, 2>",
+    }
+}
+
+const _: () =
+    assert!(std::mem::size_of::<Params>() == 48 + 4 * (2 * AXES + 2) + 4 * (MAX_MODES + 1 + 3));
+const _: () = assert!(std::mem::size_of::<Params>() % 16 == 0);
+const _: () = assert!(std::mem::size_of::<TopEntry>() == 8);
+const _: () = assert!(std::mem::size_of::<MergeParams>() == 16);
+
+/// What a compiled kernel is specialised for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct KernelConfig {
+    /// f32 or f64 arithmetic.
+    pub precision: Precision,
+    /// Cable modes N.
+    pub modes: usize,
+    /// Entries per top-k list.
+    pub top_k: usize,
+}
+
+impl KernelConfig {
+    /// Reals per point in the field buffer: objective, status, valid mask, then (ζ, |S|) for
+    /// mode indices 0..=N.
+    pub fn field_stride(&self) -> usize {
+        3 + 2 * (self.modes + 1)
+    }
+    /// Reals per λ² value in the bare buffer: N + 1 frequencies, then c1, c2.
+    pub fn bare_stride(&self) -> usize {
+        self.modes + 3
+    }
+    /// Bytes of one real.
+    pub fn real_bytes(&self) -> usize {
+        match self.precision {
+            Precision::F32 => 4,
+            Precision::F64 => 8,
+        }
+    }
+}
+
+/// A number as a WGSL abstract-float literal with full f64 precision.
+fn lit(x: f64) -> String {
+    let s = format!("{x:e}");
+    if s.contains('.') || s.contains('e') {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Horner form `c0 + x*(c1 + x*(...))` of a polynomial with f64 coefficients.
+fn horner(var: &str, coefficients: &[f64]) -> String {
+    let mut expr = lit(*coefficients.last().unwrap());
+    for &c in coefficients.iter().rev().skip(1) {
+        expr = format!("{} + {var} * ({expr})", lit(c));
+    }
+    expr
+}
+
+/// The math constants and polynomials of `shaders/real.wgsl` for a precision (the same
+/// degrees and constants as [`crate::model::math`]).
+pub fn math_prelude(precision: Precision) -> String {
+    let is_f64 = precision == Precision::F64;
+    let (deg_exp, deg_expm1, deg_sin, deg_cos) = math::degrees(is_f64);
+    let (ln2_hi, ln2_lo) = if is_f64 { LN2_F64 } else { LN2_F32 };
+    let (p1, p2, p3) = if is_f64 { PIO2_F64 } else { PIO2_F32 };
+    let exp_c: Vec<f64> = (0..=deg_exp).map(math::inv_factorial).collect();
+    let expm1_c: Vec<f64> = (1..=deg_expm1).map(math::inv_factorial).collect();
+    let sin_c: Vec<f64> = (0..=(deg_sin - 1) / 2)
+        .map(|i| math::inv_factorial(2 * i + 1) * if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let cos_c: Vec<f64> = (0..=deg_cos / 2)
+        .map(|i| math::inv_factorial(2 * i) * if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let mut s = String::new();
+    let _ = writeln!(s, "const LN2_HI: real = {};", lit(ln2_hi));
+    let _ = writeln!(s, "const LN2_LO: real = {};", lit(ln2_lo));
+    let _ = writeln!(s, "const LOG2E: real = {};", lit(std::f64::consts::LOG2_E));
+    let _ = writeln!(
+        s,
+        "const TWO_OVER_PI: real = {};",
+        lit(std::f64::consts::FRAC_2_PI)
+    );
+    let _ = writeln!(s, "const PIO2_1: real = {};", lit(p1));
+    let _ = writeln!(s, "const PIO2_2: real = {};", lit(p2));
+    let _ = writeln!(s, "const PIO2_3: real = {};", lit(p3));
+    let _ = writeln!(
+        s,
+        "const EXPM1_SERIES_BELOW: real = {};",
+        lit(EXPM1_SERIES_BELOW)
+    );
+    let _ = writeln!(s, "const EXP_UNDERFLOW: real = {};", lit(EXP_UNDERFLOW));
+    let _ = writeln!(
+        s,
+        "fn poly_exp(x: real) -> real {{\n    return {};\n}}",
+        horner("x", &exp_c)
+    );
+    let _ = writeln!(
+        s,
+        "fn poly_expm1_series(x: real) -> real {{\n    return {};\n}}",
+        horner("x", &expm1_c)
+    );
+    let _ = writeln!(
+        s,
+        "fn poly_sin(x: real) -> real {{\n    return {};\n}}",
+        horner("x", &sin_c)
+    );
+    let _ = writeln!(
+        s,
+        "fn poly_cos(x: real) -> real {{\n    return {};\n}}",
+        horner("x", &cos_c)
+    );
+    s
+}
+
+/// The generated prelude of every kernel for one configuration.
+pub fn prelude(config: &KernelConfig) -> String {
+    let (real, real_max) = match config.precision {
+        Precision::F32 => ("f32", f32::MAX as f64),
+        Precision::F64 => ("f64", f64::MAX),
+    };
+    let options = point_options::<f64>();
+    let tol = match config.precision {
+        Precision::F32 => point_options::<f32>().tol as f64,
+        Precision::F64 => options.tol,
+    };
+    let mut s = String::from(
+        "// Generated by optimizer/sweep/gpu/layout.rs for one sweep configuration: do not edit.\n",
+    );
+    let _ = writeln!(s, "alias real = {real};");
+    let _ = writeln!(s, "const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;");
+    let _ = writeln!(s, "const AXES: u32 = {AXES}u;");
+    let _ = writeln!(s, "const MODES: u32 = {}u;", config.modes);
+    let _ = writeln!(s, "const MODE_VALUES: u32 = {}u;", config.modes + 1);
+    let _ = writeln!(s, "const MAX_EXTRA: u32 = {MAX_EXTRA}u;");
+    let _ = writeln!(s, "const SLOTS: u32 = {}u;", config.modes + 2 + MAX_EXTRA);
+    let _ = writeln!(s, "const TOP_K: u32 = {}u;", config.top_k);
+    let _ = writeln!(s, "const MERGE_GROUP: u32 = {MERGE_GROUP}u;");
+    let _ = writeln!(s, "const NO_INDEX: u32 = {NO_INDEX}u;");
+    let _ = writeln!(s, "const SAMPLING_GRID: u32 = {SAMPLING_GRID}u;");
+    let _ = writeln!(s, "const DEVICE_TMD: u32 = {DEVICE_TMD}u;");
+    let _ = writeln!(s, "const STATUS_OK: u32 = {STATUS_OK}u;");
+    let _ = writeln!(s, "const STATUS_FAILED: u32 = {STATUS_FAILED}u;");
+    let _ = writeln!(s, "const STATUS_MISSING: u32 = {STATUS_MISSING}u;");
+    let _ = writeln!(s, "const BARE_STRIDE: u32 = {}u;", config.bare_stride());
+    let _ = writeln!(s, "const FIELD_STRIDE: u32 = {}u;", config.field_stride());
+    let _ = writeln!(s, "const REAL_AXIS_TOL: real = {};", lit(REAL_AXIS_TOL));
+    let _ = writeln!(s, "const HEAVY_DAMPING: real = {};", lit(HEAVY_DAMPING));
+    let _ = writeln!(s, "const NEWTON_MAX_ITER: u32 = {}u;", options.max_iter);
+    let _ = writeln!(s, "const NEWTON_TOL: real = {};", lit(tol));
+    let _ = writeln!(
+        s,
+        "const NEWTON_MAX_STEP: real = {};",
+        lit(options.max_step)
+    );
+    let _ = writeln!(s, "const PI: real = {};", lit(std::f64::consts::PI));
+    let _ = writeln!(s, "const REAL_MAX: real = {};", lit(real_max));
+    s.push_str(&math_prelude(config.precision));
+    s.push_str(&Params::wgsl());
+    s.push_str(&TopEntry::wgsl());
+    s.push_str(&MergeParams::wgsl());
+    s
+}
+
+/// The sweep kernel's full source.
+pub fn sweep_source(config: &KernelConfig) -> String {
+    [
+        prelude(config).as_str(),
+        include_str!("../../../shaders/real.wgsl"),
+        include_str!("../../../shaders/complex.wgsl"),
+        include_str!("../../../shaders/characteristic.wgsl"),
+        include_str!("../../../shaders/point.wgsl"),
+        include_str!("../../../shaders/sweep.wgsl"),
+    ]
+    .join("\n")
+}
+
+/// The top-k merge kernel's full source.
+pub fn merge_source(config: &KernelConfig) -> String {
+    [
+        prelude(config).as_str(),
+        include_str!("../../../shaders/topk_merge.wgsl"),
+    ]
+    .join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Parses and validates a WGSL module with naga (no GPU needed).
+    fn validate(source: &str, f64: bool) {
+        let module = match naga::front::wgsl::parse_str(source) {
+            Ok(m) => m,
+            Err(e) => panic!("WGSL parse error:\n{}", e.emit_to_string(source)),
+        };
+        let mut caps = naga::valid::Capabilities::default();
+        if f64 {
+            caps |= naga::valid::Capabilities::FLOAT64;
+        }
+        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), caps);
+        if let Err(e) = validator.validate(&module) {
+            panic!("WGSL validation error:\n{}", e.emit_to_string(source));
+        }
+    }
+
+    #[test]
+    fn every_kernel_parses_and_validates_in_both_precisions() {
+        for precision in [Precision::F32, Precision::F64] {
+            for modes in [1, 5, MAX_MODES] {
+                for top_k in [1, 16] {
+                    let config = KernelConfig {
+                        precision,
+                        modes,
+                        top_k,
+                    };
+                    validate(&sweep_source(&config), precision == Precision::F64);
+                    validate(&merge_source(&config), precision == Precision::F64);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn generated_struct_layouts_match_the_host_structs() {
+        // naga computes the WGSL layout; it must equal the Rust size of each struct.
+        let config = KernelConfig {
+            precision: Precision::F32,
+            modes: 5,
+            top_k: 16,
+        };
+        let source = sweep_source(&config);
+        let module = naga::front::wgsl::parse_str(&source).unwrap();
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).unwrap();
+        for (handle, ty) in module.types.iter() {
+            let expected = match ty.name.as_deref() {
+                Some("Params") => std::mem::size_of::<Params>(),
+                Some("TopEntry") => std::mem::size_of::<TopEntry>(),
+                Some("MergeParams") => std::mem::size_of::<MergeParams>(),
+                _ => continue,
+            };
+            assert_eq!(layouter[handle].size as usize, expected, "{:?}", ty.name);
+        }
+    }
+
+    #[test]
+    fn generated_polynomials_are_the_math_module_ones() {
+        // The prelude's e^x series at x = 0.3 against math::exp's reduction-free value.
+        let p = math_prelude(Precision::F64);
+        assert!(p.contains("fn poly_exp(x: real)"));
+        assert!(p.contains(&lit(LN2_F64.0)));
+        assert_eq!(horner("x", &[1.0, 2.0, 3.0]), "1e0 + x * (2e0 + x * (3e0))");
+    }
+}

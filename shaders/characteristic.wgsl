@@ -1,0 +1,142 @@
+// The characteristic functions (T) and (S) and the device impedances.
+// Mirrors optimizer/model/characteristic.rs and optimizer/model/device.rs function by function.
+
+// One point's cable-device system (mirrors model::System for the sweep's devices).
+struct Sys {
+    sag: bool,       // (S) when true, (T) otherwise
+    c1: real,        // sag_weights(λ²)
+    c2: real,
+    tmd: bool,       // TMD when true, viscous dashpot otherwise
+    position: real,  // r1
+    mu: real,
+    nu: real,
+    eta: real,
+    xi: real,        // ξ_v
+}
+
+struct Terms {
+    td: cx,
+    tn: cx,
+    dtd: cx,
+    dtn: cx,
+}
+
+struct Impedance {
+    n: cx,
+    d: cx,
+    dn: cx,
+    dd: cx,
+}
+
+struct CharValue {
+    f: cx,
+    df: cx,
+}
+
+// Mirrors characteristic::taut_terms.
+fn taut_terms(s: cx, r1: real) -> Terms {
+    let r2 = 1.0 - r1;
+    let z = s * PI;
+    let a = scaled_sinh_cosh(z * r1);
+    let b = scaled_sinh_cosh(z * r2);
+    let sh = c_mul(a.sh, b.ch) + c_mul(a.ch, b.sh);
+    let ch = c_mul(a.ch, b.ch) + c_mul(a.sh, b.sh);
+    var t: Terms;
+    t.td = sh;
+    t.tn = c_mul(a.sh, b.sh);
+    t.dtd = ch * PI;
+    t.dtn = (c_mul(a.ch, b.sh) * r1 + c_mul(a.sh, b.ch) * r2) * PI;
+    return t;
+}
+
+// Mirrors characteristic::sag_terms.
+fn sag_terms(s: cx, r1: real, c1: real, c2: real) -> Terms {
+    let r2 = 1.0 - r1;
+    let half_pi = PI * 0.5;
+    let b = s * half_pi;
+    let ha = scaled_sinh_cosh(b * r1);
+    let hb = scaled_sinh_cosh(b * r2);
+    let sa = ha.sh;
+    let ca = ha.ch;
+    let sb = hb.sh;
+    let cb = hb.ch;
+    let sh = c_mul(sa, cb) + c_mul(ca, sb);
+    let ch = c_mul(ca, cb) + c_mul(sa, sb);
+    let p = c_mul(sa, sb);
+    let cc = c_mul(ca, cb);
+    let b2 = c_mul(b, b);
+    let four_b3 = c_mul(b2, b) * 4.0;
+    let twelve_b2 = b2 * 12.0;
+
+    let b0 = c_mul(sh, ch);
+    let a0 = c_mul(sh, c_mul(b, ch) - sh);
+    let b1 = c_mul(p, cc) * 2.0;
+    let q = c_mul(b, cc) - sh;
+    let a1 = c_mul(p, q) * 2.0;
+
+    let sq = c_mul(ch, ch) + c_mul(sh, sh);
+    let db0 = sq;
+    let da0 = c_mul(b, sq) - c_mul(sh, ch);
+    let db1 = (c_mul(c_mul(sb, cb), c_mul(ca, ca) + c_mul(sa, sa)) * r1
+        + c_mul(c_mul(sa, ca), c_mul(cb, cb) + c_mul(sb, sb)) * r2) * 2.0;
+    let dp = c_mul(ca, sb) * r1 + c_mul(sa, cb) * r2;
+    let dq = c_mul(b, c_mul(sa, cb) * r1 + c_mul(ca, sb) * r2) - p;
+    let da1 = (c_mul(dp, q) + c_mul(p, dq)) * 2.0;
+
+    var t: Terms;
+    t.td = c_mul(four_b3, b0) * c1 + a0 * c2;
+    t.tn = c_mul(four_b3, b1) * c1 + a1 * c2;
+    t.dtd = ((c_mul(twelve_b2, b0) + c_mul(four_b3, db0)) * c1 + da0 * c2) * half_pi;
+    t.dtn = ((c_mul(twelve_b2, b1) + c_mul(four_b3, db1)) * c1 + da1 * c2) * half_pi;
+    return t;
+}
+
+// Mirrors System::terms.
+fn system_terms(sys: Sys, s: cx) -> Terms {
+    if (sys.sag) {
+        return sag_terms(s, sys.position, sys.c1, sys.c2);
+    }
+    return taut_terms(s, sys.position);
+}
+
+// Mirrors Device::impedance (TMD and viscous dashpot).
+fn device_impedance(sys: Sys, s: cx) -> Impedance {
+    var z: Impedance;
+    if (sys.tmd) {
+        let nu2 = sys.nu * sys.nu;
+        let two_eta_nu = 2.0 * sys.eta * sys.nu;
+        let mu_pi = sys.mu * PI;
+        let inner = s * two_eta_nu + cx(nu2, 0.0);
+        z.n = c_mul(s, inner) * mu_pi;
+        z.d = c_mul(s, s) + s * two_eta_nu + cx(nu2, 0.0);
+        z.dn = (s * (2.0 * two_eta_nu) + cx(nu2, 0.0)) * mu_pi;
+        z.dd = s * 2.0 + cx(two_eta_nu, 0.0);
+    } else {
+        z.n = cx(2.0 * PI * sys.xi, 0.0);
+        z.d = cx(1.0, 0.0);
+        z.dn = cx(0.0, 0.0);
+        z.dd = cx(0.0, 0.0);
+    }
+    return z;
+}
+
+// Mirrors System::characteristic.
+fn characteristic(sys: Sys, s: cx) -> CharValue {
+    let t = system_terms(sys, s);
+    let z = device_impedance(sys, s);
+    var v: CharValue;
+    v.f = c_mul(z.d, t.td) + c_mul(z.n, t.tn);
+    v.df = c_mul(z.dd, t.td) + c_mul(z.d, t.dtd) + c_mul(z.dn, t.tn) + c_mul(z.n, t.dtn);
+    return v;
+}
+
+// |β(S)| of the TMD (mirrors Device::amplitude_ratio), 0 for the dashpot.
+fn amplitude_ratio_abs(sys: Sys, s: cx) -> real {
+    if (!sys.tmd) {
+        return 0.0;
+    }
+    let nu2 = sys.nu * sys.nu;
+    let two_eta_nu = 2.0 * sys.eta * sys.nu;
+    let d = c_mul(s, s) + s * two_eta_nu + cx(nu2, 0.0);
+    return c_abs(c_div(s * two_eta_nu + cx(nu2, 0.0), d));
+}
