@@ -1,17 +1,38 @@
 // The characteristic functions (T) and (S) and the device impedances.
 // Mirrors optimizer/model/characteristic.rs and optimizer/model/device.rs function by function.
 
+// Pipeline specialisation (set when the pipeline is created, so the driver's compiler drops
+// the branches not taken; lavapipe otherwise pays for both sides of a uniform branch).
+// MODEL: 0 every point taut (T), 1 every point sagging (S), 2 decided per point.
+override MODEL: u32 = 2u;
+// DEVICE_KIND: DEVICE_TMD or the viscous dashpot.
+override DEVICE_KIND: u32 = 0u;
+
 // One point's cable-device system (mirrors model::System for the sweep's devices).
 struct Sys {
-    sag: bool,       // (S) when true, (T) otherwise
+    sag: bool,       // (S) when true, (T) otherwise (read through is_sag)
     c1: real,        // sag_weights(λ²)
     c2: real,
-    tmd: bool,       // TMD when true, viscous dashpot otherwise
     position: real,  // r1
     mu: real,
     nu: real,
     eta: real,
     xi: real,        // ξ_v
+}
+
+fn is_sag(sys: Sys) -> bool {
+    if (MODEL == 0u) {
+        return false;
+    }
+    if (MODEL == 1u) {
+        return true;
+    }
+    return sys.sag;
+}
+
+// Mirrors Device::has_damper_mode.
+fn is_tmd() -> bool {
+    return DEVICE_KIND == DEVICE_TMD;
 }
 
 struct Terms {
@@ -93,7 +114,7 @@ fn sag_terms(s: cx, r1: real, c1: real, c2: real) -> Terms {
 
 // Mirrors System::terms.
 fn system_terms(sys: Sys, s: cx) -> Terms {
-    if (sys.sag) {
+    if (is_sag(sys)) {
         return sag_terms(s, sys.position, sys.c1, sys.c2);
     }
     return taut_terms(s, sys.position);
@@ -102,7 +123,7 @@ fn system_terms(sys: Sys, s: cx) -> Terms {
 // Mirrors Device::impedance (TMD and viscous dashpot).
 fn device_impedance(sys: Sys, s: cx) -> Impedance {
     var z: Impedance;
-    if (sys.tmd) {
+    if (is_tmd()) {
         let nu2 = sys.nu * sys.nu;
         let two_eta_nu = 2.0 * sys.eta * sys.nu;
         let mu_pi = sys.mu * PI;
@@ -130,13 +151,17 @@ fn characteristic(sys: Sys, s: cx) -> CharValue {
     return v;
 }
 
-// |β(S)| of the TMD (mirrors Device::amplitude_ratio), 0 for the dashpot.
-fn amplitude_ratio_abs(sys: Sys, s: cx) -> real {
-    if (!sys.tmd) {
+// |β(S)|² of the TMD (mirrors Device::amplitude_ratio), 0 for the dashpot.
+fn amplitude_ratio_norm_sqr(sys: Sys, s: cx) -> real {
+    if (!is_tmd()) {
         return 0.0;
     }
     let nu2 = sys.nu * sys.nu;
     let two_eta_nu = 2.0 * sys.eta * sys.nu;
     let d = c_mul(s, s) + s * two_eta_nu + cx(nu2, 0.0);
-    return c_abs(c_div(s * two_eta_nu + cx(nu2, 0.0), d));
+    return c_norm_sqr(c_fast_div(s * two_eta_nu + cx(nu2, 0.0), d));
+}
+
+fn amplitude_ratio_abs(sys: Sys, s: cx) -> real {
+    return sqrt(amplitude_ratio_norm_sqr(sys, s));
 }

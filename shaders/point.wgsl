@@ -17,14 +17,14 @@ fn clip_step(step: cx, length2: real) -> cx {
 }
 
 // Newton on F(S)/(S^zero_mult · Π(S − found_i)) (mirrors newton::newton with a Deflation).
-fn newton_deflated(sys: Sys, seed: cx, found: ptr<function, Slots>, n_found: u32, zero_mult: real) -> NewtonOutcome {
+fn newton_deflated(sys: Sys, seed: cx, found: ptr<function, Slots>, n_found: u32, zero_mult: real, max_iter: u32) -> NewtonOutcome {
     var s = seed;
     let max_step2 = NEWTON_MAX_STEP * NEWTON_MAX_STEP;
     let tol2 = NEWTON_TOL * NEWTON_TOL;
     var out: NewtonOutcome;
     out.converged = false;
-    out.iterations = NEWTON_MAX_ITER;
-    for (var iteration = 1u; iteration <= NEWTON_MAX_ITER; iteration++) {
+    out.iterations = max_iter;
+    for (var iteration = 1u; iteration <= max_iter; iteration++) {
         let v = characteristic(sys, s);
         if (v.f.x == 0.0 && v.f.y == 0.0) {
             out.converged = true;
@@ -57,53 +57,79 @@ fn newton_deflated(sys: Sys, seed: cx, found: ptr<function, Slots>, n_found: u32
     return out;
 }
 
-// Plain Newton on slots first..count in lockstep (mirrors newton::newton_batch).
-// Returns (converged mask, iterations).
-fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -> vec2<u32> {
+// One Newton chain walking a list of slots (first, first + 2, first + 4, …).
+struct Cursor {
+    k: u32,
+    it: u32,
+    s: cx,
+}
+
+// Advances a cursor by one plain Newton step with the evaluation `v` at its iterate; moves
+// it to its next slot once the slot converged, failed, or ran out of iterations.
+fn cursor_step(c: ptr<function, Cursor>, v: CharValue, seeds: ptr<function, Slots>, count: u32, converged: ptr<function, u32>, iterations: ptr<function, u32>) {
+    if ((*c).k >= count) {
+        return;
+    }
     let max_step2 = NEWTON_MAX_STEP * NEWTON_MAX_STEP;
     let tol2 = NEWTON_TOL * NEWTON_TOL;
-    var pending = ((1u << count) - 1u) & ~((1u << first) - 1u);
+    *iterations += 1u;
+    (*c).it += 1u;
+    var step = -c_fast_div(v.f, v.df);
+    let finite = c_is_finite(step);
+    let length2 = c_norm_sqr(step);
+    if (length2 > max_step2) {
+        step = clip_step(step, length2);
+    }
+    let next = (*c).s + step;
+    let done = finite && length2 <= tol2 * max(c_norm_sqr(next), 1.0);
+    if (finite) {
+        (*c).s = next;
+    }
+    if (done) {
+        *converged |= 1u << (*c).k;
+    }
+    if (done || !finite || (*c).it >= NEWTON_MAX_ITER) {
+        (*seeds)[(*c).k] = (*c).s;
+        (*c).k += 2u;
+        (*c).it = 0u;
+        if ((*c).k < count) {
+            (*c).s = (*seeds)[(*c).k];
+        }
+    }
+}
+
+// Plain Newton on slots first..count (mirrors newton::newton_batch). Returns (converged mask,
+// iterations). Each slot gets exactly the iterations the Rust gives it; only the schedule
+// differs. Rust steps all slots in lockstep (independent chains overlap in a CPU pipeline).
+// Here two cursors split the slots (even and odd offsets) and each step evaluates both in one
+// straight block, so the shader compiler interleaves two independent chains (a software
+// renderer runs each SIMD group's chain latency-bound otherwise), and a lane stays busy until
+// its longer half is done rather than waiting on the slowest slot at every step.
+fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -> vec2<u32> {
     var converged = 0u;
     var iterations = 0u;
-    for (var it = 0u; it < NEWTON_MAX_ITER; it++) {
-        if (pending == 0u) {
+    var a = Cursor(first, 0u, (*seeds)[first]);
+    var b = Cursor(first + 1u, 0u, (*seeds)[min(first + 1u, SLOTS - 1u)]);
+    loop {
+        if (a.k >= count && b.k >= count) {
             break;
         }
-        for (var k = first; k < count; k++) {
-            if ((pending & (1u << k)) == 0u) {
-                continue;
-            }
-            iterations += 1u;
-            let s = (*seeds)[k];
-            let v = characteristic(sys, s);
-            var step = -c_fast_div(v.f, v.df);
-            if (!c_is_finite(step)) {
-                pending &= ~(1u << k);
-                continue;
-            }
-            let length2 = c_norm_sqr(step);
-            if (length2 > max_step2) {
-                step = clip_step(step, length2);
-            }
-            let next = s + step;
-            (*seeds)[k] = next;
-            if (length2 <= tol2 * max(c_norm_sqr(next), 1.0)) {
-                pending &= ~(1u << k);
-                converged |= 1u << k;
-            }
-        }
+        let va = characteristic(sys, a.s);
+        let vb = characteristic(sys, b.s);
+        cursor_step(&a, va, seeds, count, &converged, &iterations);
+        cursor_step(&b, vb, seeds, count, &converged, &iterations);
     }
     return vec2<u32>(converged, iterations);
 }
 
 // Mirrors point::zero_multiplicity.
 fn zero_multiplicity(sys: Sys) -> real {
-    return select(real(1.0), real(4.0), sys.sag);
+    return select(real(1.0), real(4.0), is_sag(sys));
 }
 
 // Mirrors point::damper_seed.
 fn damper_seed(sys: Sys) -> cx {
-    if (!sys.tmd) {
+    if (!is_tmd()) {
         return cx(0.0, 1.0);
     }
     if (sys.eta < 1.0) {
@@ -169,30 +195,40 @@ struct MaybeCx {
 fn far_field_seed(sys: Sys) -> MaybeCx {
     var out: MaybeCx;
     out.ok = false;
-    if (!sys.tmd) {
+    out.s = cx(0.0, 0.0);
+    if (!is_tmd()) {
         return out;
     }
     let mu_pi = sys.mu * PI;
     let a = 2.0 * mu_pi * sys.eta * sys.nu - 2.0;
     let b = mu_pi * sys.nu * sys.nu - 4.0 * sys.eta * sys.nu;
     let c = -(2.0 * sys.nu * sys.nu);
-    var root: cx;
+    let limit = real(-0.2);
     if (abs(a) < 1e-6) {
-        root = cx(-c / b, 0.0);
-    } else {
-        let disc = c_sqrt(cx(b * b - 4.0 * a * c, 0.0));
-        let x = (cx(-b, 0.0) + disc) * (0.5 / a);
-        let y = (cx(-b, 0.0) - disc) * (0.5 / a);
-        root = select(y, x, x.y >= y.y);
+        let root = -c / b;
+        out.s = cx(root, 0.0);
+        out.ok = abs(root) <= REAL_MAX && root < limit;
+        return out;
     }
-    out.s = root;
-    out.ok = c_is_finite(root) && root.x < -0.2;
+    let disc = b * b - 4.0 * a * c;
+    let centre = -b / (2.0 * a);
+    if (disc < 0.0) {
+        if (!(centre < limit)) {
+            return out;
+        }
+        out.s = cx(centre, sqrt(-disc) / abs(2.0 * a));
+        out.ok = true;
+        return out;
+    }
+    let root = centre + sqrt(disc) / (2.0 * a);
+    out.s = cx(root, 0.0);
+    out.ok = abs(root) <= REAL_MAX && root < limit;
     return out;
 }
 
 // Mirrors point::damper_is_light.
 fn damper_is_light(sys: Sys) -> bool {
-    return sys.tmd && sys.eta <= 0.3;
+    return is_tmd() && sys.eta <= 0.3;
 }
 
 // Mirrors point::taut_first_order_seeds (slots 1..count).
@@ -282,25 +318,29 @@ fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32) -> bool {
 }
 
 // Mirrors point::solve_point_from.
-fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Slots>, prev2: ptr<function, Slots>) -> PointRoots {
+// `defer`: instead of the slow, divergent parts (a deflated retry, the heavy-TMD search),
+// return STATUS_DEFER; the deferred pass solves those points in full (the GPU's schedule;
+// the per-point mathematics is the Rust one).
+// Results go to `out` (not returned by value: the struct holds an array).
+fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Slots>, prev2: ptr<function, Slots>, defer: bool, out: ptr<function, PointRoots>) {
     let count = MODES + 2u;
-    var out: PointRoots;
-    for (var k = 0u; k < SLOTS; k++) {
-        out.roots[k] = cx(0.0, 0.0);
+    (*out).valid = 0u;
+    (*out).count = count;
+    (*out).status = STATUS_OK;
+    (*out).iterations = 0u;
+    if (defer && needs_heavy(sys)) {
+        (*out).status = STATUS_DEFER;
+        return;
     }
-    out.valid = 0u;
-    out.count = count;
-    out.status = STATUS_OK;
-    out.iterations = 0u;
     let zero = zero_multiplicity(sys);
-    let first = select(1u, 0u, sys.tmd);
+    let first = select(1u, 0u, is_tmd());
 
     var iterates: Slots;
     for (var k = first; k < count; k++) {
         iterates[k] = seed_of(sys, bare_base, k, warm, prev, prev2);
     }
     var seeds = iterates;
-    if (warm.history == 0u && !sys.sag) {
+    if (warm.history == 0u && !is_sag(sys)) {
         taut_first_order_seeds(sys, &iterates, count);
     }
     if (warm.history == 0u && damper_is_light(sys)) {
@@ -318,52 +358,71 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
         }
     }
     let batch = newton_batch(sys, &iterates, first, count);
-    out.iterations += batch.y;
+    (*out).iterations += batch.y;
 
     var found: Slots;
     var n_found = 0u;
     for (var k = first; k < count; k++) {
         var s = fold_upper(iterates[k]);
         var ok = (batch.x & (1u << k)) != 0u && accept_root(s, &found, n_found);
+        if (!ok && defer) {
+            (*out).status = STATUS_DEFER;
+            return;
+        }
         if (!ok) {
-            let r = newton_deflated(sys, seeds[k], &found, n_found, zero);
-            out.iterations += r.iterations;
+            let r = newton_deflated(sys, seeds[k], &found, n_found, zero, NEWTON_MAX_ITER);
+            (*out).iterations += r.iterations;
             s = fold_upper(r.s);
             ok = r.converged && accept_root(s, &found, n_found);
         }
         if (ok) {
-            out.roots[k] = s;
-            out.valid |= 1u << k;
+            (*out).roots[k] = s;
+            (*out).valid |= 1u << k;
             found[n_found] = s;
             n_found += 1u;
-        } else if (out.status == STATUS_OK) {
-            out.status = STATUS_FAILED + k;
+        } else if ((*out).status == STATUS_OK) {
+            (*out).status = STATUS_FAILED + k;
         }
     }
-    if (sys.tmd) {
-        complete_heavy_tmd(sys, &found, &n_found, &out);
+    if (is_tmd()) {
+        complete_heavy_tmd(sys, &found, &n_found, out);
     }
-    return out;
 }
 
-// Mirrors point::solve_point.
-fn solve_point(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Slots>, prev2: ptr<function, Slots>) -> PointRoots {
-    let out = solve_point_from(sys, bare_base, warm, prev, prev2);
-    if (warm.history > 0u && out.status != STATUS_OK) {
-        var cold = solve_point_from(sys, bare_base, Warm(0u, 0u, 0u), prev, prev2);
-        cold.iterations += out.iterations;
-        return cold;
+// Mirrors point::solve_point (with `defer` as in solve_point_from).
+fn solve_point(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Slots>, prev2: ptr<function, Slots>, defer: bool, out: ptr<function, PointRoots>) {
+    solve_point_from(sys, bare_base, warm, prev, prev2, defer, out);
+    if (warm.history > 0u && (*out).status != STATUS_OK) {
+        if (defer) {
+            (*out).status = STATUS_DEFER;
+            return;
+        }
+        let spent = (*out).iterations;
+        solve_point_from(sys, bare_base, Warm(0u, 0u, 0u), prev, prev2, false, out);
+        (*out).iterations += spent;
     }
-    return out;
 }
 
 fn beta_abs(sys: Sys, z: cx) -> real {
     return amplitude_ratio_abs(sys, z);
 }
 
+// Whether complete_heavy_tmd has work at this point (its entry condition).
+fn needs_heavy(sys: Sys) -> bool {
+    if (!is_tmd()) {
+        return false;
+    }
+    let own = damper_seed(sys);
+    let far = far_field_seed(sys);
+    let apart = far.ok && c_norm_sqr(far.s - own) > FAR_FIELD_APART * FAR_FIELD_APART;
+    return apart || sys.eta >= HEAVY_DAMPING;
+}
+
 // Mirrors point::complete_heavy_tmd.
 fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<function, u32>, out: ptr<function, PointRoots>) {
-    let far = far_field_seed(sys);
+    let own = damper_seed(sys);
+    var far = far_field_seed(sys);
+    far.ok = far.ok && c_norm_sqr(far.s - own) > FAR_FIELD_APART * FAR_FIELD_APART;
     let heavy = sys.eta >= HEAVY_DAMPING;
     if (!far.ok && !heavy) {
         return;
@@ -372,7 +431,6 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
     for (var i = 0u; i < *n_found; i++) {
         top = max(top, (*found)[i].y);
     }
-    let own = damper_seed(sys);
     var candidates = array<cx, 3>(own, own, own);
     var n_candidates = 1u;
     if (far.ok) {
@@ -391,7 +449,7 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
         if ((*out).count >= SLOTS || near) {
             continue;
         }
-        let r = newton_deflated(sys, seed, found, *n_found, zero_multiplicity(sys));
+        let r = newton_deflated(sys, seed, found, *n_found, zero_multiplicity(sys), CANDIDATE_MAX_ITER);
         (*out).iterations += r.iterations;
         var s = fold_upper(r.s);
         if (abs(s.y) <= REAL_AXIS_TOL * c_abs(s)) {
@@ -490,27 +548,30 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
     }
     out.valid = 0u;
     out.status = (*roots).status;
+    let count = (*roots).count;
+    let found = (*roots).valid;
+    let real_tol2 = REAL_AXIS_TOL * REAL_AXIS_TOL;
+    var reals = 0u;
+    for (var k = 0u; k < count; k++) {
+        let s = (*roots).roots[k];
+        if (has_bit(found, k) && s.y * s.y <= real_tol2 * c_norm_sqr(s)) {
+            reals |= 1u << k;
+        }
+    }
     let none = 0xffffffffu;
     var damper = none;
-    if (sys.tmd) {
-        var best = real(-1.0);
-        for (var k = 0u; k < (*roots).count; k++) {
-            let s = (*roots).roots[k];
-            if (has_bit((*roots).valid, k) && is_real_root(s)) {
-                damper = k;
-                best = REAL_MAX;
-                break;
-            }
-        }
-        if (best < 0.0) {
-            for (var k = 0u; k < (*roots).count; k++) {
-                let s = (*roots).roots[k];
-                if (!has_bit((*roots).valid, k)) {
+    if (is_tmd()) {
+        if ((found & reals) != 0u) {
+            damper = firstTrailingBit(found & reals);
+        } else {
+            var best = real(-1.0);
+            for (var k = 0u; k < count; k++) {
+                if (!has_bit(found, k)) {
                     continue;
                 }
-                let b = amplitude_ratio_abs(sys, s);
-                if (b > best) {
-                    best = b;
+                let b2 = amplitude_ratio_norm_sqr(sys, (*roots).roots[k]);
+                if (b2 > best) {
+                    best = b2;
                     damper = k;
                 }
             }
@@ -518,33 +579,33 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
         if (damper != none) {
             let s = (*roots).roots[damper];
             out.freq[0] = c_abs(s);
-            out.zeta[0] = select(-s.x / out.freq[0], real(1.0), is_real_root(s));
+            out.zeta[0] = select(-s.x / out.freq[0], real(1.0), has_bit(reals, damper));
             out.valid |= 1u;
         }
     }
-    var order: array<u32, SLOTS>;
-    var n = 0u;
-    for (var k = 0u; k < (*roots).count; k++) {
-        let s = (*roots).roots[k];
-        if (k == damper || !has_bit((*roots).valid, k) || is_real_root(s)) {
+    // Cable modes by rank in Im S (ties by slot): see the Rust for why not a sort.
+    let damper_bit = select(1u << damper, 0u, damper == none);
+    let eligible = found & ~reals & ~damper_bit;
+    for (var k = 0u; k < count; k++) {
+        if (!has_bit(eligible, k)) {
             continue;
         }
-        var j = n;
-        while (j > 0u && (*roots).roots[order[j - 1u]].y > s.y) {
-            order[j] = order[j - 1u];
-            j -= 1u;
+        let s = (*roots).roots[k];
+        var rank = 0u;
+        for (var j = 0u; j < count; j++) {
+            let t = (*roots).roots[j];
+            if (j != k && has_bit(eligible, j) && (t.y < s.y || (t.y == s.y && j < k))) {
+                rank += 1u;
+            }
         }
-        order[j] = k;
-        n += 1u;
+        if (rank < MODES) {
+            out.freq[rank + 1u] = c_abs(s);
+            out.zeta[rank + 1u] = -s.x / out.freq[rank + 1u];
+            out.valid |= 1u << (rank + 1u);
+        }
     }
-    if (n < MODES && out.status == STATUS_OK) {
+    if (countOneBits(eligible) < MODES && out.status == STATUS_OK) {
         out.status = STATUS_MISSING;
-    }
-    for (var m = 0u; m < min(MODES, n); m++) {
-        let s = (*roots).roots[order[m]];
-        out.freq[m + 1u] = c_abs(s);
-        out.zeta[m + 1u] = -s.x / out.freq[m + 1u];
-        out.valid |= 1u << (m + 1u);
     }
     return out;
 }
@@ -555,7 +616,7 @@ fn objective_value(modes: ptr<function, PointModes>) -> f32 {
     if ((*modes).status != STATUS_OK) {
         return neg_inf;
     }
-    var acc = select(real(0.0), REAL_MAX, params.is_min != 0u);
+    var acc = select(real(0.0), REAL_MAX, OBJECTIVE_MIN);
     for (var k = 0u; k < MODE_VALUES; k++) {
         let w = real(params.weights[k]);
         if (w == 0.0) {
@@ -565,7 +626,7 @@ fn objective_value(modes: ptr<function, PointModes>) -> f32 {
             return neg_inf;
         }
         let z = (*modes).zeta[k];
-        if (params.is_min != 0u) {
+        if (OBJECTIVE_MIN) {
             acc = min(acc, z);
         } else {
             acc += w * z;

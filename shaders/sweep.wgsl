@@ -10,9 +10,16 @@
 @group(0) @binding(4) var<storage, read_write> axis_max: array<atomic<u32>>;
 @group(0) @binding(5) var<storage, read_write> counters: array<atomic<u32>>;
 @group(0) @binding(6) var<storage, read_write> field: array<real>;
+// Points the first pass defers to the second, by index; region [field_base, +chunk_count),
+// their number in counters[DEFER_BASE + segment].
+@group(0) @binding(7) var<storage, read_write> deferred: array<u32>;
 
 // Set per pipeline: the field variant also writes every point's values.
 override WRITE_FIELD: bool = false;
+// SAMPLING_GRID or seeded random points.
+override SAMPLING: u32 = 0u;
+// The objective is a minimum over modes (else a weighted sum).
+override OBJECTIVE_MIN: bool = true;
 
 // Mirrors job::hash32.
 fn hash32(x: u32) -> u32 {
@@ -21,10 +28,15 @@ fn hash32(x: u32) -> u32 {
     return (word >> 22u) ^ word;
 }
 
+// Mirrors job::scale_to.
+fn scale_to(hash: u32, n: u32) -> u32 {
+    return ((hash >> 16u) * n) >> 16u;
+}
+
 // Mirrors SweepJob::digits: slot table indices of a flat point index.
 fn digits_of(index: u32) -> array<u32, AXES> {
     var d: array<u32, AXES>;
-    if (params.sampling == SAMPLING_GRID) {
+    if (SAMPLING == SAMPLING_GRID) {
         var rest = index;
         for (var k = i32(AXES) - 1; k >= 0; k--) {
             let n = params.counts[k];
@@ -34,10 +46,23 @@ fn digits_of(index: u32) -> array<u32, AXES> {
     } else {
         for (var k = 0u; k < AXES; k++) {
             let salt = hash32(params.seed + k);
-            d[k] = hash32(index ^ salt) % params.counts[k];
+            d[k] = scale_to(hash32(index ^ salt), params.counts[k]);
         }
     }
     return d;
+}
+
+// The digits of index + 1 given those of index (grid sampling; no integer division).
+fn next_digits(d: array<u32, AXES>) -> array<u32, AXES> {
+    var e = d;
+    for (var k = i32(AXES) - 1; k >= 0; k--) {
+        e[k] += 1u;
+        if (e[k] < params.counts[k]) {
+            break;
+        }
+        e[k] = 0u;
+    }
+    return e;
 }
 
 fn slot_value(slot: u32, d: u32) -> real {
@@ -53,7 +78,6 @@ fn system_at(d: array<u32, AXES>) -> Sys {
     sys.c1 = bare[base + MODES + 1u];
     sys.c2 = bare[base + MODES + 2u];
     sys.position = slot_value(1u, d[1]);
-    sys.tmd = params.device == DEVICE_TMD;
     sys.mu = slot_value(2u, d[2]);
     sys.nu = slot_value(3u, d[3]);
     sys.eta = slot_value(4u, d[4]);
@@ -76,7 +100,7 @@ fn better(o1: f32, i1: u32, o2: f32, i2: u32) -> bool {
 }
 
 fn write_field(local: u32, objective: f32, modes: ptr<function, PointModes>) {
-    let base = local * FIELD_STRIDE;
+    let base = (params.field_base + local) * FIELD_STRIDE;
     field[base] = real(objective);
     field[base + 1u] = real((*modes).status);
     field[base + 2u] = real((*modes).valid);
@@ -86,68 +110,124 @@ fn write_field(local: u32, objective: f32, modes: ptr<function, PointModes>) {
     }
 }
 
+// A thread's reductions: its top-k list and its cached per-slot maxima.
+struct Local {
+    top_obj: array<f32, TOP_K>,
+    top_idx: array<u32, TOP_K>,
+    n_top: u32,
+    cache_idx: array<u32, AXES>,
+    cache_bits: array<u32, AXES>,
+}
+
+fn local_new() -> Local {
+    var l: Local;
+    l.n_top = 0u;
+    for (var k = 0u; k < AXES; k++) {
+        l.cache_idx[k] = 0xffffffffu;
+        l.cache_bits[k] = 0u;
+    }
+    return l;
+}
+
+// Mirrors Reduction::record.
+fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f32, status: u32) {
+    if (status != STATUS_OK) {
+        atomicAdd(&counters[0], 1u);
+        atomicAdd(&counters[1u + status - STATUS_FAILED], 1u);
+        return;
+    }
+    if ((*l).n_top < TOP_K || better(objective, index, (*l).top_obj[TOP_K - 1u], (*l).top_idx[TOP_K - 1u])) {
+        var j = min((*l).n_top, TOP_K - 1u);
+        while (j > 0u && better(objective, index, (*l).top_obj[j - 1u], (*l).top_idx[j - 1u])) {
+            (*l).top_obj[j] = (*l).top_obj[j - 1u];
+            (*l).top_idx[j] = (*l).top_idx[j - 1u];
+            j -= 1u;
+        }
+        (*l).top_obj[j] = objective;
+        (*l).top_idx[j] = index;
+        (*l).n_top = min((*l).n_top + 1u, TOP_K);
+    }
+    let bits = ordered_bits(objective);
+    for (var k = 0u; k < AXES; k++) {
+        if (d[k] != (*l).cache_idx[k]) {
+            if ((*l).cache_idx[k] != 0xffffffffu) {
+                atomicMax(&axis_max[params.offsets[k] + (*l).cache_idx[k]], (*l).cache_bits[k]);
+            }
+            (*l).cache_idx[k] = d[k];
+            (*l).cache_bits[k] = bits;
+        } else {
+            (*l).cache_bits[k] = max((*l).cache_bits[k], bits);
+        }
+    }
+}
+
+// Flushes the cached maxima and writes the top-k list of list number `list`.
+fn finish(l: ptr<function, Local>, list: u32) {
+    for (var k = 0u; k < AXES; k++) {
+        if ((*l).cache_idx[k] != 0xffffffffu) {
+            atomicMax(&axis_max[params.offsets[k] + (*l).cache_idx[k]], (*l).cache_bits[k]);
+        }
+    }
+    let neg_inf = bitcast<f32>(0xff800000u);
+    for (var k = 0u; k < TOP_K; k++) {
+        var e: TopEntry;
+        e.objective = select(neg_inf, (*l).top_obj[k], k < (*l).n_top);
+        e.index = select(NO_INDEX, (*l).top_idx[k], k < (*l).n_top);
+        top[list * TOP_K + k] = e;
+    }
+}
+
+// Which run of points invocation `thread` takes: consecutive invocations are spread over the
+// whole range, so that a driver that hands each worker a contiguous block of workgroups still
+// gets a mix of cheap and costly points. The invocations fill a table of SPREAD columns row
+// by row; runs are numbered column by column (a bijection on 0..threads, ragged last row).
+fn run_of(thread: u32, threads: u32) -> u32 {
+    let full_rows = threads / SPREAD;
+    let extra = threads - full_rows * SPREAD; // columns with one more row
+    let column = thread % SPREAD;
+    let row = thread / SPREAD;
+    return column * full_rows + min(column, extra) + row;
+}
+
+// First pass: consecutive points with warm starts; the slow cases are deferred.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn sweep_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let thread = gid.x + gid.y * params.threads_per_row;
     if (thread >= params.threads) {
         return;
     }
-    let first = thread * params.points_per_thread;
+    let first = run_of(thread, params.threads) * params.points_per_thread;
     let last = min(first + params.points_per_thread, params.chunk_count);
-
-    var top_obj: array<f32, TOP_K>;
-    var top_idx: array<u32, TOP_K>;
-    var n_top = 0u;
-    // Per-slot running maxima of the slowly varying slots, flushed when their index changes.
-    var cache_idx: array<u32, AXES>;
-    var cache_bits: array<u32, AXES>;
-    for (var k = 0u; k < AXES; k++) {
-        cache_idx[k] = 0xffffffffu;
-        cache_bits[k] = 0u;
-    }
-
+    var l = local_new();
     var prev: Slots;
     var prev2: Slots;
     var warm = Warm(0u, 0u, 0u);
+    var d = digits_of(params.chunk_start + first);
     for (var local = first; local < last; local++) {
         let index = params.chunk_start + local;
-        let d = digits_of(index);
+        if (local > first) {
+            if (SAMPLING == SAMPLING_GRID) {
+                d = next_digits(d);
+            } else {
+                d = digits_of(index);
+            }
+        }
         let sys = system_at(d);
-        let follows = params.sampling == SAMPLING_GRID && d[AXES - 1u] > 0u && local > first;
+        let follows = SAMPLING == SAMPLING_GRID && d[AXES - 1u] > 0u && local > first;
         if (!follows) {
             warm.history = 0u;
         }
-        var roots = solve_point(sys, d[0] * BARE_STRIDE, warm, &prev, &prev2);
+        var roots: PointRoots;
+        solve_point(sys, d[0] * BARE_STRIDE, warm, &prev, &prev2, true, &roots);
+        if (roots.status == STATUS_DEFER) {
+            let slot = atomicAdd(&counters[DEFER_BASE + params.segment], 1u);
+            deferred[params.field_base + slot] = index;
+            warm.history = 0u;
+            continue;
+        }
         var modes = label_point(sys, &roots);
         let objective = objective_value(&modes);
-        if (modes.status != STATUS_OK) {
-            atomicAdd(&counters[0], 1u);
-            atomicAdd(&counters[1u + modes.status - STATUS_FAILED], 1u);
-        } else {
-            if (n_top < TOP_K || better(objective, index, top_obj[TOP_K - 1u], top_idx[TOP_K - 1u])) {
-                var j = min(n_top, TOP_K - 1u);
-                while (j > 0u && better(objective, index, top_obj[j - 1u], top_idx[j - 1u])) {
-                    top_obj[j] = top_obj[j - 1u];
-                    top_idx[j] = top_idx[j - 1u];
-                    j -= 1u;
-                }
-                top_obj[j] = objective;
-                top_idx[j] = index;
-                n_top = min(n_top + 1u, TOP_K);
-            }
-            let bits = ordered_bits(objective);
-            for (var k = 0u; k < AXES; k++) {
-                if (d[k] != cache_idx[k]) {
-                    if (cache_idx[k] != 0xffffffffu) {
-                        atomicMax(&axis_max[params.offsets[k] + cache_idx[k]], cache_bits[k]);
-                    }
-                    cache_idx[k] = d[k];
-                    cache_bits[k] = bits;
-                } else {
-                    cache_bits[k] = max(cache_bits[k], bits);
-                }
-            }
-        }
+        record(&l, index, d, objective, modes.status);
         if (WRITE_FIELD) {
             write_field(local, objective, &modes);
         }
@@ -157,16 +237,35 @@ fn sweep_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         warm.prev_valid = roots.valid;
         warm.history = select(0u, warm.history + 1u, roots.status == STATUS_OK);
     }
-    for (var k = 0u; k < AXES; k++) {
-        if (cache_idx[k] != 0xffffffffu) {
-            atomicMax(&axis_max[params.offsets[k] + cache_idx[k]], cache_bits[k]);
+    finish(&l, params.top_base + thread);
+}
+
+// Second pass: the deferred points, solved in full from cold seeds. Its lists follow the
+// first pass's (top_base + threads + thread).
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn sweep_deferred(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let thread = gid.x + gid.y * params.threads_per_row;
+    if (thread >= params.threads) {
+        return;
+    }
+    let n = atomicLoad(&counters[DEFER_BASE + params.segment]);
+    let first = run_of(thread, params.threads) * params.points_per_thread;
+    let last = min(first + params.points_per_thread, n);
+    var l = local_new();
+    var prev: Slots;
+    var prev2: Slots;
+    for (var q = first; q < last; q++) {
+        let index = deferred[params.field_base + q];
+        let d = digits_of(index);
+        let sys = system_at(d);
+        var roots: PointRoots;
+        solve_point(sys, d[0] * BARE_STRIDE, Warm(0u, 0u, 0u), &prev, &prev2, false, &roots);
+        var modes = label_point(sys, &roots);
+        let objective = objective_value(&modes);
+        record(&l, index, d, objective, modes.status);
+        if (WRITE_FIELD) {
+            write_field(index - params.chunk_start, objective, &modes);
         }
     }
-    let neg_inf = bitcast<f32>(0xff800000u);
-    for (var k = 0u; k < TOP_K; k++) {
-        var e: TopEntry;
-        e.objective = select(neg_inf, top_obj[k], k < n_top);
-        e.index = select(NO_INDEX, top_idx[k], k < n_top);
-        top[thread * TOP_K + k] = e;
-    }
+    finish(&l, params.top_base + params.threads + thread);
 }

@@ -1,32 +1,30 @@
-//! The GPU backend against the CPU reference (runs on lavapipe in CI).
+//! The GPU backend against the CPU reference. Runs on lavapipe in CI, where a missing adapter
+//! is a failure (`CI` or `CABLEDAMP_REQUIRE_GPU` set); elsewhere such tests say SKIPPED.
 
 use cabledamp::sweep::gpu::GpuBackend;
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, FieldPoint, Grid, Objective, Precision, Sampling, Silent, SweepDevice,
-    SweepJob, run_sweep,
+    AxisSpec, CpuBackend, FieldPoint, Grid, Objective, Precision, Sampling, Silent, SweepBackend,
+    SweepDevice, SweepJob, SweepReport, run_sweep,
 };
 
 /// A GPU backend, or `None` (with a note) where no adapter exists and a GPU is not required.
-/// With `CI` or `CABLEDAMP_REQUIRE_GPU` set, a missing adapter fails the test.
 pub fn gpu(precision: Precision) -> Option<GpuBackend> {
     match GpuBackend::new(precision) {
         Ok(b) => Some(b),
         Err(e) => {
             let required = std::env::var_os("CI").is_some()
                 || std::env::var_os("CABLEDAMP_REQUIRE_GPU").is_some();
-            if required {
-                panic!("a GPU adapter is required (CI is set) but none is usable: {e}");
-            }
+            assert!(
+                !required,
+                "a GPU adapter is required (CI is set) but none is usable: {e}"
+            );
             eprintln!("SKIPPED: no usable GPU adapter ({e})");
             None
         }
     }
 }
 
-fn field_of(
-    job: &SweepJob,
-    backend: &mut dyn cabledamp::sweep::SweepBackend,
-) -> (Vec<FieldPoint>, cabledamp::sweep::SweepReport) {
+fn field_of(job: &SweepJob, backend: &mut dyn SweepBackend) -> (Vec<FieldPoint>, SweepReport) {
     let mut rows = Vec::new();
     let mut sink = |_: u64, part: &[FieldPoint]| {
         rows.extend_from_slice(part);
@@ -36,19 +34,200 @@ fn field_of(
     (rows, report)
 }
 
+/// Per-point agreement of two fields on every mode both report.
+struct Agreement {
+    /// Share of points whose ζ agree within 2e-5 on every mode.
+    zeta: f64,
+    /// Share of points whose modes are the same roots (|S| within 1e-3 relative) and status.
+    labels: f64,
+    /// 99.9th percentile of the worst per-point |Δζ|.
+    p999: f64,
+}
+
+fn agreement(a: &[FieldPoint], b: &[FieldPoint], modes: usize) -> Agreement {
+    assert_eq!(a.len(), b.len());
+    let (mut zeta_ok, mut label_ok) = (0usize, 0usize);
+    let mut worst: Vec<f64> = Vec::with_capacity(a.len());
+    for (x, y) in a.iter().zip(b) {
+        let mut dz: f64 = 0.0;
+        let mut same = x.status == y.status;
+        for k in 0..=modes {
+            let (zx, zy) = (x.zeta[k], y.zeta[k]);
+            if zx.is_nan() != zy.is_nan() {
+                same = false;
+                dz = f64::INFINITY;
+                continue;
+            }
+            if zx.is_nan() {
+                continue;
+            }
+            dz = dz.max((zx - zy).abs());
+            if (x.freq[k] - y.freq[k]).abs() > 1e-3 * y.freq[k].abs().max(1.0) {
+                same = false;
+            }
+        }
+        zeta_ok += usize::from(dz <= 2e-5);
+        label_ok += usize::from(same);
+        worst.push(dz);
+    }
+    worst.sort_by(f64::total_cmp);
+    let n = a.len() as f64;
+    Agreement {
+        zeta: zeta_ok as f64 / n,
+        labels: label_ok as f64 / n,
+        p999: worst[((a.len() as f64 * 0.999) as usize).min(a.len() - 1)],
+    }
+}
+
+/// The top-k of two reports agree up to ties: an index only one of them keeps must have an
+/// objective within `tol` of the k-th best.
+fn assert_same_top(a: &SweepReport, b: &SweepReport, tol: f64) {
+    let kth = b.top.last().map_or(f64::NEG_INFINITY, |t| t.objective);
+    for t in &a.top {
+        if !b.top.iter().any(|u| u.index == t.index) {
+            assert!(
+                (t.objective - kth).abs() <= tol,
+                "top point {} ({}) missing from the reference",
+                t.index,
+                t.objective
+            );
+        }
+    }
+    assert_eq!(a.top.len(), b.top.len());
+}
+
+fn assert_same_axis_max(a: &SweepReport, b: &SweepReport, tol: f64) {
+    for slot in 0..a.axis_max.len() {
+        for (x, y) in a.axis_max[slot].iter().zip(&b.axis_max[slot]) {
+            assert_eq!(x.0, y.0);
+            assert!(
+                (x.1 - y.1).abs() <= tol || (x.1.is_infinite() && y.1.is_infinite()),
+                "slot {slot}: {x:?} vs {y:?}"
+            );
+        }
+    }
+}
+
+/// ≥ 10⁵ points over taut and sagging cables.
+fn parity_grid() -> Grid {
+    Grid::new(
+        SweepDevice::Tmd,
+        [
+            AxisSpec::parse("0:5:4").unwrap(),
+            AxisSpec::parse("0.02:0.5:15").unwrap(),
+            AxisSpec::parse("0.01:0.1:8").unwrap(),
+            AxisSpec::parse("0.85:1.15:15").unwrap(),
+            AxisSpec::parse("log:0.02:0.8:14").unwrap(),
+        ],
+    )
+}
+
 #[test]
-fn scratch_gpu_small() {
-    let Some(mut g) = gpu(Precision::F32) else {
+fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    let grid = parity_grid();
+    let modes = 5;
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        modes,
+        Objective::MinDamping { modes: vec![0, 1] },
+        16,
+    );
+    assert!(job.points >= 100_000);
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (cpu32, _) = field_of(&job, &mut CpuBackend::new(Precision::F32));
+    let (got, report) = field_of(&job, &mut gpu32);
+    let calibration = agreement(&cpu32, &reference, modes);
+    let parity = agreement(&got, &reference, modes);
+    eprintln!(
+        "CPU f32 vs f64: ζ {:.5} labels {:.5} p99.9 {:.2e}; GPU f32 vs CPU f64: ζ {:.5} labels {:.5} p99.9 {:.2e}",
+        calibration.zeta,
+        calibration.labels,
+        calibration.p999,
+        parity.zeta,
+        parity.labels,
+        parity.p999
+    );
+    assert!(
+        parity.zeta >= 0.999,
+        "ζ within 2e-5 on {:.4} of points",
+        parity.zeta
+    );
+    assert!(
+        parity.labels >= 0.999,
+        "labels agree on {:.4} of points",
+        parity.labels
+    );
+    // The GPU's f32 error is f32's error: no worse than the CPU's own f32 path, within 4×.
+    assert!(
+        parity.p999 <= 4.0 * calibration.p999 + 1e-6,
+        "{} vs {}",
+        parity.p999,
+        calibration.p999
+    );
+    assert_same_top(&report, &ref_report, 2e-5);
+    assert_same_axis_max(&report, &ref_report, 2e-5);
+    assert_eq!(report.failed, ref_report.failed);
+    assert_eq!(report.info.backend, "gpu");
+}
+
+#[test]
+fn gpu_random_points_across_chunks_match_the_cpu() {
+    // More points than one GPU chunk on a software adapter (2^20): the chunked reductions.
+    let Some(mut gpu32) = gpu(Precision::F32) else {
         return;
     };
     let grid = Grid::new(
         SweepDevice::Tmd,
         [
-            AxisSpec::parse("0").unwrap(),
-            AxisSpec::parse("0.1:0.5:5").unwrap(),
-            AxisSpec::parse("0.02").unwrap(),
-            AxisSpec::parse("0.9:1.1:9").unwrap(),
-            AxisSpec::parse("log:0.02:0.5:12").unwrap(),
+            AxisSpec::parse("log:0.01:20:16").unwrap(),
+            AxisSpec::parse("0.02:0.5:256").unwrap(),
+            AxisSpec::parse("0.005:0.1:256").unwrap(),
+            AxisSpec::parse("0.8:1.2:256").unwrap(),
+            AxisSpec::parse("log:0.01:1:256").unwrap(),
+        ],
+    );
+    let objective = Objective::WeightedDamping {
+        terms: vec![(0, 0.5), (1, 1.0), (2, 0.25)],
+    };
+    let job = SweepJob::new(
+        grid,
+        Sampling::Random { seed: 11 },
+        1_300_000,
+        5,
+        objective,
+        8,
+    );
+    let cpu = run_sweep(&job, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
+    let gpu = run_sweep(&job, &mut gpu32, None, &Silent).unwrap();
+    assert_same_top(&gpu, &cpu, 2e-5);
+    assert_same_axis_max(&gpu, &cpu, 2e-5);
+    assert!(
+        gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
+        "{} vs {}",
+        gpu.failed,
+        cpu.failed
+    );
+    assert_eq!(gpu.points, 1_300_000);
+}
+
+#[test]
+fn gpu_viscous_sweep_matches_the_cpu() {
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    let grid = Grid::new(
+        SweepDevice::Viscous,
+        [
+            AxisSpec::parse("0:2:3").unwrap(),
+            AxisSpec::parse("0.005:0.05:40").unwrap(),
+            AxisSpec::Single(0.0),
+            AxisSpec::Single(0.0),
+            AxisSpec::parse("log:0.1:30:200").unwrap(),
         ],
     );
     let job = SweepJob::new(
@@ -56,86 +235,61 @@ fn scratch_gpu_small() {
         Sampling::Grid,
         grid.points(),
         3,
-        Objective::MinDamping { modes: vec![0, 1] },
-        5,
+        Objective::MinDamping { modes: vec![1, 2] },
+        10,
     );
-    let (gf, gr) = field_of(&job, &mut g);
-    let (cf, cr) = field_of(&job, &mut CpuBackend::new(Precision::F64));
-    eprintln!(
-        "gpu {:?} failed {} top {:?}",
-        gr.info,
-        gr.failed,
-        gr.top
-            .iter()
-            .map(|t| (t.index, t.backend_objective))
-            .collect::<Vec<_>>()
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (got, report) = field_of(&job, &mut gpu32);
+    let parity = agreement(&got, &reference, 3);
+    assert!(
+        parity.zeta >= 0.999 && parity.labels >= 0.999,
+        "ζ {} labels {}",
+        parity.zeta,
+        parity.labels
     );
-    eprintln!(
-        "cpu failed {} top {:?}",
-        cr.failed,
-        cr.top
-            .iter()
-            .map(|t| (t.index, t.backend_objective))
-            .collect::<Vec<_>>()
+    assert!(
+        got.iter().all(|p| p.zeta[0].is_nan()),
+        "a viscous damper has no damper mode"
     );
-    for i in [0usize, 1, 50, 100, 539] {
-        eprintln!(
-            "{i}: gpu {:?} {} {:?}\n     cpu {:?} {} {:?}",
-            gf[i].objective,
-            gf[i].status,
-            &gf[i].zeta[..4],
-            cf[i].objective,
-            cf[i].status,
-            &cf[i].zeta[..4]
-        );
-    }
+    assert_same_top(&report, &ref_report, 2e-5);
 }
 
 #[test]
-fn scratch_gpu_speed() {
-    let Some(mut g) = gpu(Precision::F32) else {
+fn gpu_f64_matches_cpu_f64_to_f64_precision() {
+    let Some(mut gpu64) = gpu(Precision::F64) else {
         return;
     };
-    for (l, sampling) in [
-        ("0", Sampling::Grid),
-        ("0", Sampling::Random { seed: 1 }),
-        ("1.0", Sampling::Grid),
-        ("1.0", Sampling::Random { seed: 1 }),
-    ] {
-        let grid = Grid::new(
-            SweepDevice::Tmd,
-            [
-                AxisSpec::parse(l).unwrap(),
-                AxisSpec::parse("0.02:0.5:49").unwrap(),
-                AxisSpec::parse("0.005:0.1:20").unwrap(),
-                AxisSpec::parse("0.8:1.2:41").unwrap(),
-                AxisSpec::parse("log:0.01:1:30").unwrap(),
-            ],
-        );
-        let job = SweepJob::new(
-            grid.clone(),
-            sampling,
-            1_205_400,
-            5,
-            Objective::MinDamping { modes: vec![0, 1] },
-            16,
-        );
-        let _ = run_sweep(&job, &mut g, None, &Silent).unwrap();
-        let gr = run_sweep(&job, &mut g, None, &Silent).unwrap();
-        let cr = if std::env::var_os("NOCPU").is_some() {
-            gr.clone()
-        } else {
-            run_sweep(&job, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap()
-        };
-        eprintln!(
-            "{l} {sampling:?}: gpu {:.3e}/s cpu {:.3e}/s ratio {:.2} failed {} {}; top same {}",
-            gr.points as f64 / gr.seconds,
-            cr.points as f64 / cr.seconds,
-            cr.seconds / gr.seconds,
-            gr.failed,
-            cr.failed,
-            gr.top.iter().map(|t| t.index).collect::<Vec<_>>()
-                == cr.top.iter().map(|t| t.index).collect::<Vec<_>>()
-        );
+    let grid = Grid::new(
+        SweepDevice::Tmd,
+        [
+            AxisSpec::parse("0:3:3").unwrap(),
+            AxisSpec::parse("0.05:0.5:8").unwrap(),
+            AxisSpec::parse("0.02:0.08:4").unwrap(),
+            AxisSpec::parse("0.9:1.1:9").unwrap(),
+            AxisSpec::parse("log:0.02:0.9:16").unwrap(),
+        ],
+    );
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        4,
+        Objective::MinDamping { modes: vec![0, 1] },
+        5,
+    );
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (got, report) = field_of(&job, &mut gpu64);
+    let mut worst: f64 = 0.0;
+    for (x, y) in got.iter().zip(&reference) {
+        assert_eq!(x.status, y.status);
+        for k in 0..=4 {
+            worst = worst.max((x.zeta[k] - y.zeta[k]).abs());
+        }
     }
+    assert!(worst < 1e-9, "worst |Δζ| {worst:e}");
+    assert_eq!(report.info.precision, Precision::F64);
+    assert_eq!(
+        report.top.iter().map(|t| t.index).collect::<Vec<_>>(),
+        ref_report.top.iter().map(|t| t.index).collect::<Vec<_>>()
+    );
 }

@@ -90,6 +90,7 @@ fn point_solver_on_heavy_tmds_flags_or_only_misses_strongly_damped_roots() {
     // never silently mislabel a lightly damped spectrum, and such points stay rare.
     for lambda2 in ["0", "log:0.01:30:32"] {
         let bad = disagreements(design_space(lambda2), 6000);
+        eprintln!("heavy λ² {lambda2}: {} of 6000 disagree", bad.len());
         assert!(
             bad.len() <= 30,
             "λ² {lambda2}: {} of 6000 disagree",

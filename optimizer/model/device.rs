@@ -159,7 +159,7 @@ impl<F: Real> Device<F> {
                 let nu2 = freq_ratio * freq_ratio;
                 let two_eta_nu = F::TWO * damping_ratio * freq_ratio;
                 let d = s * s + s * two_eta_nu + nu2;
-                Some((s * two_eta_nu + nu2) / d)
+                Some((s * two_eta_nu + nu2).fast_div(d))
             }
             _ => None,
         }

@@ -27,6 +27,13 @@ pub fn hash32(x: u32) -> u32 {
     (word >> 22) ^ word
 }
 
+/// Maps a 32-bit hash to 0..n by its top 16 bits (a multiply and a shift: no integer
+/// division, which SIMD hardware lacks). Tables up to 65 536 values.
+#[inline(always)]
+pub fn scale_to(hash: u32, n: u32) -> u32 {
+    ((hash >> 16) * n) >> 16
+}
+
 /// Everything that defines a sweep's points and what is computed at each.
 #[derive(Clone, Debug)]
 pub struct SweepJob {
@@ -87,7 +94,7 @@ impl SweepJob {
                 let counts = self.grid.counts();
                 std::array::from_fn(|slot| {
                     let salt = hash32(seed.wrapping_add(slot as u32));
-                    (hash32(index as u32 ^ salt) % counts[slot] as u32) as usize
+                    scale_to(hash32(index as u32 ^ salt), counts[slot] as u32) as usize
                 })
             }
         }

@@ -19,9 +19,15 @@ pub const MAX_MODES: usize = 16;
 pub const MAX_ROOTS: usize = MAX_MODES + 2 + MAX_EXTRA;
 /// Extra slots for heavily damped roots.
 pub const MAX_EXTRA: usize = 3;
-/// A TMD with η at least this is "heavy": its roots can leave the neighbourhood of their
-/// seeds, and over-damped real roots may exist.
-pub const HEAVY_DAMPING: f64 = 0.5;
+/// A TMD with η at least this may have over-damped real roots: the negative real axis is
+/// scanned for them.
+pub const HEAVY_DAMPING: f64 = 0.7;
+/// The far-field estimate counts as a separate candidate only this far from the TMD's own
+/// root: nearer, the seeds find the damper root anyway. (Measured on 6000 random heavy-TMD
+/// points of a sagging cable: 0.15 keeps the same 21 misses as no filter; 0.25 gives 34.)
+pub const FAR_FIELD_APART: f64 = 0.15;
+/// Newton iterations for each heavy-TMD candidate (a search, not a polish).
+pub const CANDIDATE_MAX_ITER: u32 = 10;
 
 /// Status of a converged point.
 pub const STATUS_OK: u32 = 0;
@@ -36,12 +42,13 @@ pub const REAL_AXIS_TOL: f64 = 1e-5;
 
 /// Newton settings of the point solver for a float type.
 pub fn point_options<F: Real>() -> NewtonOptions<F> {
-    // Newton converges quadratically: stopping once a step is below 1e-7 (f64) leaves an
-    // error near 1e-14; in f32 the evaluation noise (~1e-6 relative) sets the floor.
+    // Newton converges quadratically: stopping once a step is below 1e-6 leaves an error
+    // near 1e-12 (f64); in f32 the evaluation noise (~1e-6 relative) sets the floor, and a
+    // last step below 2e-5 already leaves less than that.
     let tol = if F::EPSILON.to_f64() < 1e-10 {
         1e-6
     } else {
-        4e-6
+        2e-5
     };
     NewtonOptions {
         max_iter: 40,
@@ -158,15 +165,24 @@ pub fn far_field_seed<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
     let a = F::TWO * mu_pi * eta * nu - F::TWO;
     let b = mu_pi * nu * nu - F::from_f64(4.0) * eta * nu;
     let c = -(F::TWO * nu * nu);
-    let root = if a.abs() < F::from_f64(1e-6) {
-        Complex::real(-c / b)
-    } else {
-        let disc = Complex::real(b * b - F::from_f64(4.0) * a * c).sqrt();
-        let x = (Complex::real(-b) + disc) * (F::HALF / a);
-        let y = (Complex::real(-b) - disc) * (F::HALF / a);
-        if x.im >= y.im { x } else { y }
-    };
-    (root.is_finite() && root.re < F::from_f64(-0.2)).then_some(root)
+    let limit = F::from_f64(-0.2);
+    if a.abs() < F::from_f64(1e-6) {
+        let root = -c / b;
+        return (root.is_finite() && root < limit).then_some(Complex::real(root));
+    }
+    let disc = b * b - F::from_f64(4.0) * a * c;
+    let centre = -b / (F::TWO * a);
+    if disc < F::ZERO {
+        // A conjugate pair: its real part decides without a square root.
+        if !(centre < limit) {
+            return None;
+        }
+        let half_width = (-disc).sqrt() / (F::TWO * a).abs();
+        return Some(Complex::new(centre, half_width));
+    }
+    // Two real roots: (−b + √disc)/(2a).
+    let root = centre + disc.sqrt() / (F::TWO * a);
+    (root.is_finite() && root < limit).then_some(Complex::real(root))
 }
 
 /// Whether the TMD root lies close enough to the imaginary axis for the local pair model of
@@ -348,8 +364,8 @@ fn solve_point_from<F: Real>(
 /// Whether a converged iterate is a new, valid root given those already found.
 type AcceptRoot<'a, F> = dyn Fn(Complex<F>, &[Complex<F>]) -> bool + 'a;
 
-/// Looks for the heavily damped roots a heavy TMD (far-field estimate left of Re S = −0.2, or
-/// η ≥ [`HEAVY_DAMPING`]) can hide from the seeds: deflated Newton from the TMD's own root,
+/// Looks for the heavily damped roots a heavy TMD (far-field estimate left of Re S = −0.2 and
+/// [`FAR_FIELD_APART`] from the own root, or η ≥ [`HEAVY_DAMPING`]) can hide from the seeds: deflated Newton from the TMD's own root,
 /// the far-field estimate and their midpoint, and a scan of the negative real axis for the
 /// over-damped pair. A new root is kept in an extra slot when it lies inside the band the
 /// other roots span (it takes its place among the cable modes), is real (over-damped), or has
@@ -370,7 +386,9 @@ fn complete_heavy_tmd<F: Real>(
     else {
         return;
     };
-    let far = far_field_seed(&system.device);
+    let own = damper_seed(&system.device);
+    let apart = F::from_f64(FAR_FIELD_APART * FAR_FIELD_APART);
+    let far = far_field_seed(&system.device).filter(|&f| (f - own).norm_sqr() > apart);
     let heavy = damping_ratio >= F::from_f64(HEAVY_DAMPING);
     if far.is_none() && !heavy {
         return;
@@ -382,7 +400,6 @@ fn complete_heavy_tmd<F: Real>(
             .map_or(F::ZERO, |b| b.abs())
     };
     let top = found[..*n_found].iter().map(|z| z.im).fold(F::ZERO, F::max);
-    let own = damper_seed(&system.device);
     let mut candidates = [own, own, own];
     let mut n_candidates = 1;
     if let Some(f) = far {
@@ -406,7 +423,11 @@ fn complete_heavy_tmd<F: Real>(
             roots: &found[..*n_found],
             zero_multiplicity: zero_multiplicity(system),
         };
-        let r = newton(system, seed, &deflation, options);
+        let search = NewtonOptions {
+            max_iter: CANDIDATE_MAX_ITER,
+            ..*options
+        };
+        let r = newton(system, seed, &deflation, &search);
         out.iterations += r.iterations;
         let s = if r.s.im < F::ZERO { r.s.conj() } else { r.s };
         let s = if s.im.abs() <= F::from_f64(REAL_AXIS_TOL) * s.abs() {
@@ -524,33 +545,36 @@ pub fn label_point<F: Real>(
         freq: [nan; MAX_MODES + 1],
         status: roots.status,
     };
-    let real_tol = F::from_f64(REAL_AXIS_TOL);
-    let is_real = |s: Complex<F>| s.im.abs() <= real_tol * s.abs();
-    let valid = |s: Complex<F>| s.is_finite();
+    let real_tol2 = F::from_f64(REAL_AXIS_TOL * REAL_AXIS_TOL);
+    // Per slot, once: found, and real (over-damped)? Compared squared: no square roots.
+    let mut found = 0u32;
+    let mut real = 0u32;
+    for k in 0..roots.count {
+        let s = roots.roots[k];
+        if s.is_finite() {
+            found |= 1 << k;
+            if s.im * s.im <= real_tol2 * s.norm_sqr() {
+                real |= 1 << k;
+            }
+        }
+    }
     let has_damper = system.device.has_damper_mode();
 
     // The damper mode: an over-damped (real) root if any, else the largest |β|.
     let mut damper = usize::MAX;
     if has_damper {
-        let mut best = -F::ONE;
-        for k in 0..roots.count {
-            let s = roots.roots[k];
-            if valid(s) && is_real(s) {
-                damper = k;
-                best = F::MAX;
-                break;
-            }
-        }
-        if best < F::ZERO {
+        if found & real != 0 {
+            damper = (found & real).trailing_zeros() as usize;
+        } else {
+            let mut best = -F::ONE;
             for k in 0..roots.count {
-                let s = roots.roots[k];
-                if !valid(s) {
+                if found & (1 << k) == 0 {
                     continue;
                 }
-                if let Some(beta) = system.device.amplitude_ratio(s) {
-                    let b = beta.abs();
-                    if b > best {
-                        best = b;
+                if let Some(beta) = system.device.amplitude_ratio(roots.roots[k]) {
+                    let b2 = beta.norm_sqr();
+                    if b2 > best {
+                        best = b2;
                         damper = k;
                     }
                 }
@@ -559,7 +583,7 @@ pub fn label_point<F: Real>(
         if damper != usize::MAX {
             let s = roots.roots[damper];
             out.freq[0] = s.abs();
-            out.zeta[0] = if is_real(s) {
+            out.zeta[0] = if real & (1 << damper) != 0 {
                 F::ONE
             } else {
                 -s.re / out.freq[0]
@@ -567,30 +591,34 @@ pub fn label_point<F: Real>(
         }
     }
 
-    // Cable modes: the remaining complex roots by increasing Im S.
-    let mut order = [0usize; MAX_ROOTS];
-    let mut n = 0;
+    // Cable modes: the remaining complex roots by increasing Im S (ties by slot). Each root's
+    // rank among them says which mode it is: no data-dependent indexing, which SIMD lanes
+    // (the WGSL twin) pay dearly for.
+    let damper_bit = if damper == usize::MAX {
+        0
+    } else {
+        1u32 << damper
+    };
+    let eligible = found & !real & !damper_bit;
     for k in 0..roots.count {
-        let s = roots.roots[k];
-        if k == damper || !valid(s) || is_real(s) {
+        if eligible & (1 << k) == 0 {
             continue;
         }
-        // Insertion by Im S.
-        let mut j = n;
-        while j > 0 && roots.roots[order[j - 1]].im > s.im {
-            order[j] = order[j - 1];
-            j -= 1;
+        let s = roots.roots[k];
+        let mut rank = 0;
+        for j in 0..roots.count {
+            let t = roots.roots[j];
+            if j != k && eligible & (1 << j) != 0 && (t.im < s.im || (t.im == s.im && j < k)) {
+                rank += 1;
+            }
         }
-        order[j] = k;
-        n += 1;
+        if rank < modes {
+            out.freq[rank + 1] = s.abs();
+            out.zeta[rank + 1] = -s.re / out.freq[rank + 1];
+        }
     }
-    if n < modes && out.status == STATUS_OK {
+    if (eligible.count_ones() as usize) < modes && out.status == STATUS_OK {
         out.status = STATUS_MISSING;
-    }
-    for m in 0..modes.min(n) {
-        let s = roots.roots[order[m]];
-        out.freq[m + 1] = s.abs();
-        out.zeta[m + 1] = -s.re / out.freq[m + 1];
     }
     out
 }

@@ -4,12 +4,12 @@
 use super::super::backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepError};
 use super::super::grid::{AXES, SweepDevice};
 use super::super::job::{Sampling, SweepJob};
-use super::super::point::{MAX_MODES, STATUS_FAILED};
+use super::super::point::MAX_MODES;
 use super::super::reduce::Reduction;
 use super::context::GpuContext;
 use super::layout::{
-    COUNTERS, DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, MERGE_GROUP, MergeParams, NO_INDEX, Params,
-    SAMPLING_GRID, SAMPLING_RANDOM, TopEntry, WORKGROUP_SIZE, merge_source, sweep_source,
+    DEFER_BASE, DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, MERGE_GROUP, MergeParams, NO_INDEX,
+    Params, SAMPLING_GRID, SAMPLING_RANDOM, TopEntry, WORKGROUP_SIZE, merge_source, sweep_source,
 };
 use crate::model::characteristic::sag_weights;
 use wgpu::util::DeviceExt;
@@ -19,10 +19,25 @@ pub const POINTS_PER_THREAD: u32 = 32;
 /// Most merge passes (16⁸ lists is beyond any chunk).
 const MAX_MERGE_PASSES: usize = 8;
 
+/// What the sweep pipelines are specialised for beyond the source: override constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Specialisation {
+    device: u32,
+    sampling: u32,
+    objective_min: bool,
+}
+
+/// `MODEL` override: every point taut, every point sagging, or per point.
+const MODEL_TAUT: u32 = 0;
+const MODEL_SAG: u32 = 1;
+const MODEL_MIXED: u32 = 2;
+
 struct Kernels {
     config: KernelConfig,
-    sweep: wgpu::ComputePipeline,
-    sweep_field: wgpu::ComputePipeline,
+    special: Specialisation,
+    module: wgpu::ShaderModule,
+    /// Sweep pipelines by (MODEL, WRITE_FIELD): (first pass, deferred pass), built on first use.
+    sweep: std::collections::HashMap<(u32, bool), (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
     merge: wgpu::ComputePipeline,
 }
 
@@ -32,13 +47,16 @@ struct Buffers {
     tables: (Vec<f64>, Vec<f64>),
     max_threads: u64,
     max_field_points: u64,
-    params: wgpu::Buffer,
+    params: Vec<wgpu::Buffer>,
     axis_values: wgpu::Buffer,
     bare: wgpu::Buffer,
     top: [wgpu::Buffer; 2],
     axis_max: wgpu::Buffer,
     counters: wgpu::Buffer,
+    counters_len: usize,
     field: wgpu::Buffer,
+    deferred: wgpu::Buffer,
+    max_points: u64,
     merge_params: Vec<wgpu::Buffer>,
     staging_top: wgpu::Buffer,
     staging_axis: wgpu::Buffer,
@@ -106,13 +124,21 @@ impl GpuBackend {
         }
     }
 
-    fn ensure_kernels(&mut self, config: KernelConfig) -> Result<(), SweepError> {
-        if self.kernels.as_ref().is_some_and(|k| k.config == config) {
+    fn ensure_kernels(
+        &mut self,
+        config: KernelConfig,
+        special: Specialisation,
+    ) -> Result<(), SweepError> {
+        if self
+            .kernels
+            .as_ref()
+            .is_some_and(|k| k.config == config && k.special == special)
+        {
             return Ok(());
         }
         let device = &self.ctx.device;
         let kernels = self.ctx.checked("compiling the sweep kernels", || {
-            let sweep_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("sweep"),
                 source: wgpu::ShaderSource::Wgsl(sweep_source(&config).into()),
             });
@@ -120,28 +146,60 @@ impl GpuBackend {
                 label: Some("topk_merge"),
                 source: wgpu::ShaderSource::Wgsl(merge_source(&config).into()),
             });
-            let pipeline = |module: &wgpu::ShaderModule, entry: &str, constants: &[(&str, f64)]| {
+            let merge = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("topk_merge"),
+                layout: None,
+                module: &merge_module,
+                entry_point: Some("topk_merge"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            Kernels {
+                config,
+                special,
+                module,
+                sweep: Default::default(),
+                merge,
+            }
+        })?;
+        self.kernels = Some(kernels);
+        self.buffers = None;
+        Ok(())
+    }
+
+    /// The sweep pipeline for a cable model variant, compiled on first use.
+    fn ensure_pipeline(&mut self, model: u32, field: bool) -> Result<(), SweepError> {
+        let kernels = self.kernels.as_mut().expect("kernels built");
+        if kernels.sweep.contains_key(&(model, field)) {
+            return Ok(());
+        }
+        let sp = kernels.special;
+        let constants = [
+            ("MODEL", model as f64),
+            ("DEVICE_KIND", sp.device as f64),
+            ("SAMPLING", sp.sampling as f64),
+            ("OBJECTIVE_MIN", if sp.objective_min { 1.0 } else { 0.0 }),
+            ("WRITE_FIELD", if field { 1.0 } else { 0.0 }),
+        ];
+        let device = &self.ctx.device;
+        let module = &kernels.module;
+        let pipeline = self.ctx.checked("compiling the sweep pipeline", || {
+            let make = |entry: &str| {
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(entry),
                     layout: None,
                     module,
                     entry_point: Some(entry),
                     compilation_options: wgpu::PipelineCompilationOptions {
-                        constants,
+                        constants: &constants,
                         zero_initialize_workgroup_memory: false,
                     },
                     cache: None,
                 })
             };
-            Kernels {
-                config,
-                sweep: pipeline(&sweep_module, "sweep_main", &[("WRITE_FIELD", 0.0)]),
-                sweep_field: pipeline(&sweep_module, "sweep_main", &[("WRITE_FIELD", 1.0)]),
-                merge: pipeline(&merge_module, "topk_merge", &[]),
-            }
+            (make("sweep_main"), make("sweep_deferred"))
         })?;
-        self.kernels = Some(kernels);
-        self.buffers = None;
+        kernels.sweep.insert((model, field), pipeline);
         Ok(())
     }
 
@@ -150,21 +208,27 @@ impl GpuBackend {
         job: &SweepJob,
         config: KernelConfig,
         threads: u64,
+        points: u64,
         field_points: u64,
+        segments: usize,
     ) -> Result<(), SweepError> {
         let t = tables(job);
         if let Some(b) = &self.buffers {
             if b.config == config
                 && b.tables == t
                 && b.max_threads >= threads
+                && b.max_points >= points
                 && b.max_field_points >= field_points
+                && b.params.len() >= segments
             {
                 return Ok(());
             }
         }
+        let max_points = points.max(self.buffers.as_ref().map_or(0, |b| b.max_points));
         let max_threads = threads.max(self.buffers.as_ref().map_or(0, |b| b.max_threads));
         let max_field_points =
             field_points.max(self.buffers.as_ref().map_or(0, |b| b.max_field_points));
+        let max_segments = segments.max(self.buffers.as_ref().map_or(0, |b| b.params.len()));
         let device = &self.ctx.device;
         let top_bytes = max_threads * config.top_k as u64 * 8;
         let field_bytes =
@@ -201,7 +265,9 @@ impl GpuBackend {
                 config,
                 max_threads,
                 max_field_points,
-                params: make("params", std::mem::size_of::<Params>() as u64, storage),
+                params: (0..max_segments)
+                    .map(|_| make("params", std::mem::size_of::<Params>() as u64, storage))
+                    .collect(),
                 axis_values: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("axis_values"),
                     contents: &self.real_bytes(&t.0),
@@ -217,7 +283,10 @@ impl GpuBackend {
                     make("top_b", top_bytes, storage),
                 ],
                 axis_max: make("axis_max", axis_len as u64 * 4, storage),
-                counters: make("counters", COUNTERS as u64 * 4, storage),
+                counters: make("counters", (DEFER_BASE + max_segments) as u64 * 4, storage),
+                counters_len: DEFER_BASE + max_segments,
+                deferred: make("deferred", max_points * 4, storage),
+                max_points,
                 field: make("field", field_bytes, storage),
                 merge_params: (0..MAX_MERGE_PASSES)
                     .map(|_| {
@@ -234,7 +303,11 @@ impl GpuBackend {
                     staging,
                 ),
                 staging_axis: make("staging_axis", axis_len as u64 * 4, staging),
-                staging_counters: make("staging_counters", COUNTERS as u64 * 4, staging),
+                staging_counters: make(
+                    "staging_counters",
+                    (DEFER_BASE + max_segments) as u64 * 4,
+                    staging,
+                ),
                 staging_field: make("staging_field", field_bytes, staging),
                 axis_len,
                 offsets,
@@ -326,56 +399,81 @@ impl SweepBackend for GpuBackend {
             modes: job.modes,
             top_k: job.top_k.max(1),
         };
-        let threads = count.div_ceil(POINTS_PER_THREAD as u64);
-        self.ensure_kernels(config)?;
+        let special = Specialisation {
+            device: match job.grid.device {
+                SweepDevice::Tmd => DEVICE_TMD,
+                SweepDevice::Viscous => DEVICE_VISCOUS,
+            },
+            sampling: match job.sampling {
+                Sampling::Grid => SAMPLING_GRID,
+                Sampling::Random { .. } => SAMPLING_RANDOM,
+            },
+            objective_min: job.objective.is_min(),
+        };
+        let want_field = field.is_some();
+        let segments = segments(job, start, count);
+        self.ensure_kernels(config, special)?;
+        for seg in &segments {
+            self.ensure_pipeline(seg.model, want_field)?;
+        }
+        // Two lists per invocation slot: the first pass's and the deferred pass's.
+        let threads_total: u64 = 2 * segments
+            .iter()
+            .map(|g| g.count.div_ceil(POINTS_PER_THREAD as u64))
+            .sum::<u64>();
         self.ensure_buffers(
             job,
             config,
-            threads,
-            if field.is_some() { count } else { 0 },
+            threads_total,
+            count,
+            if want_field { count } else { 0 },
+            segments.len(),
         )?;
         let kernels = self.kernels.as_ref().expect("kernels built");
         let b = self.buffers.as_ref().expect("buffers built");
         let device = &self.ctx.device;
         let max_dim = self.ctx.limits.max_compute_workgroups_per_dimension;
-
-        let (wx, wy, per_row) = dispatch_shape(threads, max_dim);
-        let weights = job.objective.weights();
-        let mut params = Params {
-            chunk_start: start as u32,
-            chunk_count: count as u32,
-            points_per_thread: POINTS_PER_THREAD,
-            threads: threads as u32,
-            threads_per_row: per_row,
-            device: match job.grid.device {
-                SweepDevice::Tmd => DEVICE_TMD,
-                SweepDevice::Viscous => DEVICE_VISCOUS,
-            },
-            is_min: job.objective.is_min() as u32,
-            offsets: b.offsets,
-            ..Default::default()
-        };
         let counts = job.grid.counts();
-        for s in 0..AXES {
-            params.counts[s] = counts[s] as u32;
-        }
-        for k in 0..=MAX_MODES {
-            params.weights[k] = weights[k] as f32;
-        }
-        match job.sampling {
-            Sampling::Grid => params.sampling = SAMPLING_GRID,
-            Sampling::Random { seed } => {
-                params.sampling = SAMPLING_RANDOM;
-                params.seed = seed;
+
+        // One parameter block per segment.
+        let weights = job.objective.weights();
+        let mut top_base = 0u64;
+        let mut dispatches = Vec::with_capacity(segments.len());
+        for (i, seg) in segments.iter().enumerate() {
+            let threads = seg.count.div_ceil(POINTS_PER_THREAD as u64);
+            let (wx, wy, per_row) = dispatch_shape(threads, max_dim);
+            let mut params = Params {
+                chunk_start: seg.start as u32,
+                chunk_count: seg.count as u32,
+                points_per_thread: POINTS_PER_THREAD,
+                threads: threads as u32,
+                threads_per_row: per_row,
+                seed: match job.sampling {
+                    Sampling::Random { seed } => seed,
+                    Sampling::Grid => 0,
+                },
+                top_base: top_base as u32,
+                field_base: (seg.start - start) as u32,
+                segment: i as u32,
+                offsets: b.offsets,
+                ..Default::default()
+            };
+            for s in 0..AXES {
+                params.counts[s] = counts[s] as u32;
             }
+            for k in 0..=MAX_MODES {
+                params.weights[k] = weights[k] as f32;
+            }
+            self.ctx
+                .queue
+                .write_buffer(&b.params[i], 0, bytemuck::bytes_of(&params));
+            dispatches.push((seg.model, wx, wy));
+            top_base += 2 * threads;
         }
-        self.ctx
-            .queue
-            .write_buffer(&b.params, 0, bytemuck::bytes_of(&params));
 
         // Merge passes: lists → ⌈lists/16⌉ → … until at most MERGE_GROUP lists remain.
         let mut passes = Vec::new();
-        let mut lists = threads;
+        let mut lists = threads_total;
         while lists > MERGE_GROUP as u64 && passes.len() < MAX_MERGE_PASSES {
             let out = lists.div_ceil(MERGE_GROUP as u64);
             passes.push((lists, out));
@@ -393,54 +491,55 @@ impl SweepBackend for GpuBackend {
                 .write_buffer(&b.merge_params[i], 0, bytemuck::bytes_of(&mp));
         }
 
-        let pipeline = if field.is_some() {
-            &kernels.sweep_field
-        } else {
-            &kernels.sweep
-        };
-        fn entries(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+        fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
             wgpu::BindGroupEntry {
                 binding,
                 resource: buffer.as_entire_binding(),
             }
         }
-        let top_bytes = threads * config.top_k as u64 * 8;
+        let top_bytes = threads_total * config.top_k as u64 * 8;
         let field_bytes = count * (config.field_stride() * config.real_bytes()) as u64;
         let final_top = passes.len() % 2;
-        let final_lists = lists;
-        let submitted = self.ctx.checked("running the sweep kernel", || {
-            let sweep_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("sweep"),
-                layout: &pipeline.get_bind_group_layout(0),
-                entries: &[
-                    entries(0, &b.params),
-                    entries(1, &b.axis_values),
-                    entries(2, &b.bare),
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                            buffer: &b.top[0],
-                            offset: 0,
-                            size: wgpu::BufferSize::new(top_bytes),
-                        }),
-                    },
-                    entries(4, &b.axis_max),
-                    entries(5, &b.counters),
-                    entries(6, &b.field),
-                ],
-            });
+        let top_read = lists * config.top_k as u64 * 8;
+        self.ctx.checked("running the sweep kernel", || {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("sweep"),
             });
             encoder.clear_buffer(&b.axis_max, 0, None);
             encoder.clear_buffer(&b.counters, 0, None);
+            // The first pass over every segment, then the deferred pass over every segment.
+            for (pass_number, i, &(model, wx, wy)) in
+                (0..2).flat_map(|p| dispatches.iter().enumerate().map(move |(i, d)| (p, i, d)))
             {
+                let pair = &kernels.sweep[&(model, want_field)];
+                let pipeline = if pass_number == 0 { &pair.0 } else { &pair.1 };
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("sweep"),
+                    layout: &pipeline.get_bind_group_layout(0),
+                    entries: &[
+                        entry(0, &b.params[i]),
+                        entry(1, &b.axis_values),
+                        entry(2, &b.bare),
+                        wgpu::BindGroupEntry {
+                            binding: 3,
+                            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                                buffer: &b.top[0],
+                                offset: 0,
+                                size: wgpu::BufferSize::new(top_bytes),
+                            }),
+                        },
+                        entry(4, &b.axis_max),
+                        entry(5, &b.counters),
+                        entry(6, &b.field),
+                        entry(7, &b.deferred),
+                    ],
+                });
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("sweep"),
                     timestamp_writes: None,
                 });
                 pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &sweep_group, &[]);
+                pass.set_bind_group(0, &group, &[]);
                 pass.dispatch_workgroups(wx, wy, 1);
             }
             for (i, &(_, lists_out)) in passes.iter().enumerate() {
@@ -448,11 +547,7 @@ impl SweepBackend for GpuBackend {
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("merge"),
                     layout: &kernels.merge.get_bind_group_layout(0),
-                    entries: &[
-                        entries(0, src),
-                        entries(1, dst),
-                        entries(2, &b.merge_params[i]),
-                    ],
+                    entries: &[entry(0, src), entry(1, dst), entry(2, &b.merge_params[i])],
                 });
                 let (mx, my, _) = dispatch_shape(lists_out, max_dim);
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -463,7 +558,6 @@ impl SweepBackend for GpuBackend {
                 pass.set_bind_group(0, &group, &[]);
                 pass.dispatch_workgroups(mx, my, 1);
             }
-            let top_read = final_lists * config.top_k as u64 * 8;
             encoder.copy_buffer_to_buffer(&b.top[final_top], 0, &b.staging_top, 0, top_read);
             encoder.copy_buffer_to_buffer(
                 &b.axis_max,
@@ -477,18 +571,22 @@ impl SweepBackend for GpuBackend {
                 0,
                 &b.staging_counters,
                 0,
-                COUNTERS as u64 * 4,
+                b.counters_len as u64 * 4,
             );
-            if field.is_some() {
+            if want_field {
                 encoder.copy_buffer_to_buffer(&b.field, 0, &b.staging_field, 0, field_bytes);
             }
             self.ctx.queue.submit([encoder.finish()]);
-            top_read
         })?;
 
-        let top_raw = self.read(&b.staging_top, submitted)?;
-        let axis_raw = self.read(&b.staging_axis, (b.axis_len as u64 * 4).max(4))?;
-        let counters_raw = self.read(&b.staging_counters, COUNTERS as u64 * 4)?;
+        let top_raw = self.read(&b.staging_top, top_read)?;
+        let axis_raw = self.read(&b.staging_axis, b.axis_len as u64 * 4)?;
+        let counters_raw = self.read(&b.staging_counters, b.counters_len as u64 * 4)?;
+        let field_raw = if want_field {
+            Some(self.read(&b.staging_field, field_bytes)?)
+        } else {
+            None
+        };
         self.ctx.take_errors("running the sweep kernel")?;
 
         let mut out = Reduction::new(job.top_k, &counts);
@@ -508,37 +606,90 @@ impl SweepBackend for GpuBackend {
         let c: &[u32] = bytemuck::cast_slice(&counters_raw);
         out.failed = c[0] as u64;
         for (slot, v) in out.failed_by_status.iter_mut().enumerate() {
-            *v = c.get(1 + slot).copied().unwrap_or(0) as u64;
+            *v = c[1 + slot] as u64;
         }
-        debug_assert_eq!(STATUS_FAILED, 1);
-
-        if let Some(rows) = field {
-            let raw = self.read(&b.staging_field, field_bytes)?;
-            let values: Vec<f64> = match self.precision {
-                Precision::F32 => bytemuck::cast_slice::<u8, f32>(&raw)
-                    .iter()
-                    .map(|&x| x as f64)
-                    .collect(),
-                Precision::F64 => bytemuck::cast_slice::<u8, f64>(&raw).to_vec(),
-            };
-            let stride = config.field_stride();
-            for p in values.chunks_exact(stride) {
-                let valid = p[2] as u32;
-                let mut point = FieldPoint {
-                    objective: p[0],
-                    status: p[1] as u32,
-                    zeta: [f64::NAN; MAX_MODES + 1],
-                    freq: [f64::NAN; MAX_MODES + 1],
-                };
-                for k in 0..=job.modes {
-                    if valid >> k & 1 == 1 {
-                        point.zeta[k] = p[3 + 2 * k];
-                        point.freq[k] = p[4 + 2 * k];
-                    }
-                }
-                rows.push(point);
-            }
+        if let (Some(rows), Some(raw)) = (field, field_raw) {
+            decode_field(&raw, config, job.modes, rows);
         }
         Ok(out)
+    }
+}
+
+/// A contiguous run of points sharing one cable model (the sweep pipeline's `MODEL`).
+struct Segment {
+    start: u64,
+    count: u64,
+    model: u32,
+}
+
+/// Splits a chunk where the cable model changes between taut (λ² = 0) and sagging, so each
+/// dispatch runs a pipeline specialised to one of them. Random sampling draws λ² per point:
+/// one segment, per-point model unless the λ² table is uniform.
+fn segments(job: &SweepJob, start: u64, count: u64) -> Vec<Segment> {
+    let lambda2 = job.grid.values(0);
+    let model_of = |l: f64| if l == 0.0 { MODEL_TAUT } else { MODEL_SAG };
+    match job.sampling {
+        Sampling::Random { .. } => {
+            let taut = lambda2.iter().all(|&l| l == 0.0);
+            let sag = lambda2.iter().all(|&l| l != 0.0);
+            let model = if taut {
+                MODEL_TAUT
+            } else if sag {
+                MODEL_SAG
+            } else {
+                MODEL_MIXED
+            };
+            vec![Segment {
+                start,
+                count,
+                model,
+            }]
+        }
+        Sampling::Grid => {
+            // λ² is the slowest slot: it is constant over blocks of `block` points.
+            let block = job.grid.points() / lambda2.len() as u64;
+            let mut out: Vec<Segment> = Vec::new();
+            let mut a = start;
+            while a < start + count {
+                let b = ((a / block + 1) * block).min(start + count);
+                let model = model_of(lambda2[(a / block) as usize]);
+                match out.last_mut() {
+                    Some(last) if last.model == model => last.count += b - a,
+                    _ => out.push(Segment {
+                        start: a,
+                        count: b - a,
+                        model,
+                    }),
+                }
+                a = b;
+            }
+            out
+        }
+    }
+}
+
+fn decode_field(raw: &[u8], config: KernelConfig, modes: usize, rows: &mut Vec<FieldPoint>) {
+    let values: Vec<f64> = match config.precision {
+        Precision::F32 => bytemuck::cast_slice::<u8, f32>(raw)
+            .iter()
+            .map(|&x| x as f64)
+            .collect(),
+        Precision::F64 => bytemuck::cast_slice::<u8, f64>(raw).to_vec(),
+    };
+    for p in values.chunks_exact(config.field_stride()) {
+        let valid = p[2] as u32;
+        let mut point = FieldPoint {
+            objective: p[0],
+            status: p[1] as u32,
+            zeta: [f64::NAN; MAX_MODES + 1],
+            freq: [f64::NAN; MAX_MODES + 1],
+        };
+        for k in 0..=modes {
+            if valid >> k & 1 == 1 {
+                point.zeta[k] = p[3 + 2 * k];
+                point.freq[k] = p[4 + 2 * k];
+            }
+        }
+        rows.push(point);
     }
 }

@@ -6,8 +6,8 @@
 use super::super::backend::Precision;
 use super::super::grid::AXES;
 use super::super::point::{
-    HEAVY_DAMPING, MAX_EXTRA, MAX_MODES, REAL_AXIS_TOL, STATUS_FAILED, STATUS_MISSING, STATUS_OK,
-    point_options,
+    CANDIDATE_MAX_ITER, FAR_FIELD_APART, HEAVY_DAMPING, MAX_EXTRA, MAX_MODES, REAL_AXIS_TOL,
+    STATUS_FAILED, STATUS_MISSING, STATUS_OK, point_options,
 };
 use crate::model::math::{
     self, EXP_UNDERFLOW, EXPM1_SERIES_BELOW, LN2_F32, LN2_F64, PIO2_F32, PIO2_F64,
@@ -16,6 +16,8 @@ use std::fmt::Write;
 
 /// Invocations per workgroup.
 pub const WORKGROUP_SIZE: u32 = 64;
+/// Consecutive invocations take runs this far apart (load balance; see `run_of`).
+pub const SPREAD: u32 = 64;
 /// Lists one merge invocation folds into one.
 pub const MERGE_GROUP: u32 = 16;
 /// Index marking an empty top-k entry.
@@ -28,8 +30,11 @@ pub const SAMPLING_RANDOM: u32 = 1;
 pub const DEVICE_TMD: u32 = 0;
 /// `Params::device` for a viscous dashpot.
 pub const DEVICE_VISCOUS: u32 = 1;
-/// Failure counters: [all failures, failures by status − STATUS_FAILED ...].
-pub const COUNTERS: usize = 2 + STATUS_MISSING as usize;
+/// Counters: [all failures, failures by status − STATUS_FAILED …], then one deferred-point
+/// count per segment from DEFER_BASE on.
+pub const DEFER_BASE: usize = 2 + STATUS_MISSING as usize;
+/// Status of a point the first GPU pass leaves to the second (never leaves the device).
+pub const STATUS_DEFER: u32 = 0xdefe;
 
 /// Declares a `#[repr(C)]` Pod struct and its WGSL twin from one field list.
 macro_rules! shared_struct {
@@ -65,14 +70,14 @@ shared_struct! {
         threads: u32 => "u32",
         /// Invocations per row of a 2-D dispatch.
         threads_per_row: u32 => "u32",
-        /// SAMPLING_GRID or SAMPLING_RANDOM.
-        sampling: u32 => "u32",
         /// Seed of random sampling.
         seed: u32 => "u32",
-        /// DEVICE_TMD or DEVICE_VISCOUS.
-        device: u32 => "u32",
-        /// 1: the objective is a minimum over modes; 0: a weighted sum.
-        is_min: u32 => "u32",
+        /// First top-k list this dispatch writes (dispatches of one chunk share the buffer).
+        top_base: u32 => "u32",
+        /// First field row this dispatch writes (and start of its deferred-point queue).
+        field_base: u32 => "u32",
+        /// Segment number (its deferred count is counters[DEFER_BASE + segment]).
+        segment: u32 => "u32",
         /// Padding.
         pad0: [u32; 3] => "array<u32, 3>",
         /// Values per slot.
@@ -244,16 +249,21 @@ pub fn prelude(config: &KernelConfig) -> String {
     let _ = writeln!(s, "const SLOTS: u32 = {}u;", config.modes + 2 + MAX_EXTRA);
     let _ = writeln!(s, "const TOP_K: u32 = {}u;", config.top_k);
     let _ = writeln!(s, "const MERGE_GROUP: u32 = {MERGE_GROUP}u;");
+    let _ = writeln!(s, "const SPREAD: u32 = {SPREAD}u;");
     let _ = writeln!(s, "const NO_INDEX: u32 = {NO_INDEX}u;");
     let _ = writeln!(s, "const SAMPLING_GRID: u32 = {SAMPLING_GRID}u;");
     let _ = writeln!(s, "const DEVICE_TMD: u32 = {DEVICE_TMD}u;");
     let _ = writeln!(s, "const STATUS_OK: u32 = {STATUS_OK}u;");
     let _ = writeln!(s, "const STATUS_FAILED: u32 = {STATUS_FAILED}u;");
     let _ = writeln!(s, "const STATUS_MISSING: u32 = {STATUS_MISSING}u;");
+    let _ = writeln!(s, "const DEFER_BASE: u32 = {DEFER_BASE}u;");
+    let _ = writeln!(s, "const STATUS_DEFER: u32 = {STATUS_DEFER}u;");
     let _ = writeln!(s, "const BARE_STRIDE: u32 = {}u;", config.bare_stride());
     let _ = writeln!(s, "const FIELD_STRIDE: u32 = {}u;", config.field_stride());
     let _ = writeln!(s, "const REAL_AXIS_TOL: real = {};", lit(REAL_AXIS_TOL));
     let _ = writeln!(s, "const HEAVY_DAMPING: real = {};", lit(HEAVY_DAMPING));
+    let _ = writeln!(s, "const FAR_FIELD_APART: real = {};", lit(FAR_FIELD_APART));
+    let _ = writeln!(s, "const CANDIDATE_MAX_ITER: u32 = {CANDIDATE_MAX_ITER}u;");
     let _ = writeln!(s, "const NEWTON_MAX_ITER: u32 = {}u;", options.max_iter);
     let _ = writeln!(s, "const NEWTON_TOL: real = {};", lit(tol));
     let _ = writeln!(
@@ -359,5 +369,31 @@ mod tests {
         assert!(p.contains("fn poly_exp(x: real)"));
         assert!(p.contains(&lit(LN2_F64.0)));
         assert_eq!(horner("x", &[1.0, 2.0, 3.0]), "1e0 + x * (2e0 + x * (3e0))");
+    }
+}
+
+#[cfg(test)]
+mod spread_tests {
+    use super::SPREAD;
+
+    /// The WGSL `run_of`, transcribed, must be a permutation of 0..threads.
+    fn run_of(thread: u32, threads: u32) -> u32 {
+        let full_rows = threads / SPREAD;
+        let extra = threads - full_rows * SPREAD;
+        let column = thread % SPREAD;
+        let row = thread / SPREAD;
+        column * full_rows + column.min(extra) + row
+    }
+
+    #[test]
+    fn run_of_is_a_permutation() {
+        for threads in [1, 5, 63, 64, 65, 1000, 4096, 10_001] {
+            let mut seen = vec![false; threads as usize];
+            for t in 0..threads {
+                let r = run_of(t, threads) as usize;
+                assert!(r < threads as usize && !seen[r], "threads={threads} t={t}");
+                seen[r] = true;
+            }
+        }
     }
 }
