@@ -213,7 +213,7 @@ fn far_field_seed(sys: Sys) -> MaybeCx {
     let disc = b * b - 4.0 * a * c;
     let centre = -b / (2.0 * a);
     if (disc < 0.0) {
-        if (!(centre < limit)) {
+        if (centre >= limit || !(abs(centre) <= REAL_MAX)) {
             return out;
         }
         out.s = cx(centre, sqrt(-disc) / abs(2.0 * a));

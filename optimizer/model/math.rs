@@ -8,6 +8,9 @@
 //! - e^x − 1: Taylor series for |x| < [`EXPM1_SERIES_BELOW`], e^x − 1 beyond.
 //! - sin, cos: three-part Cody–Waite reduction by π/2 to |r| ≤ π/4, Taylor series, quadrant.
 
+// The split constants are the published (fdlibm, Cephes) digits, kept as printed.
+#![allow(clippy::excessive_precision)]
+
 use super::real::Real;
 
 /// ln 2 split into a short high part (k·LN2_HI exact) and the rest: f32.

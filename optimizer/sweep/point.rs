@@ -173,8 +173,8 @@ pub fn far_field_seed<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
     let disc = b * b - F::from_f64(4.0) * a * c;
     let centre = -b / (F::TWO * a);
     if disc < F::ZERO {
-        // A conjugate pair: its real part decides without a square root.
-        if !(centre < limit) {
+        // A conjugate pair: its real part decides without a square root (NaN: no seed).
+        if centre >= limit || !centre.is_finite() {
             return None;
         }
         let half_width = (-disc).sqrt() / (F::TWO * a).abs();

@@ -213,16 +213,15 @@ impl GpuBackend {
         segments: usize,
     ) -> Result<(), SweepError> {
         let t = tables(job);
-        if let Some(b) = &self.buffers {
-            if b.config == config
-                && b.tables == t
-                && b.max_threads >= threads
-                && b.max_points >= points
-                && b.max_field_points >= field_points
-                && b.params.len() >= segments
-            {
-                return Ok(());
-            }
+        if let Some(b) = &self.buffers
+            && b.config == config
+            && b.tables == t
+            && b.max_threads >= threads
+            && b.max_points >= points
+            && b.max_field_points >= field_points
+            && b.params.len() >= segments
+        {
+            return Ok(());
         }
         let max_points = points.max(self.buffers.as_ref().map_or(0, |b| b.max_points));
         let max_threads = threads.max(self.buffers.as_ref().map_or(0, |b| b.max_threads));
@@ -458,12 +457,8 @@ impl SweepBackend for GpuBackend {
                 offsets: b.offsets,
                 ..Default::default()
             };
-            for s in 0..AXES {
-                params.counts[s] = counts[s] as u32;
-            }
-            for k in 0..=MAX_MODES {
-                params.weights[k] = weights[k] as f32;
-            }
+            params.counts = counts.map(|c| c as u32);
+            params.weights = weights.map(|w| w as f32);
             self.ctx
                 .queue
                 .write_buffer(&b.params[i], 0, bytemuck::bytes_of(&params));

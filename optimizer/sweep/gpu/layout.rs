@@ -117,7 +117,7 @@ shared_struct! {
 
 const _: () =
     assert!(std::mem::size_of::<Params>() == 48 + 4 * (2 * AXES + 2) + 4 * (MAX_MODES + 1 + 3));
-const _: () = assert!(std::mem::size_of::<Params>() % 16 == 0);
+const _: () = assert!(std::mem::size_of::<Params>().is_multiple_of(16));
 const _: () = assert!(std::mem::size_of::<TopEntry>() == 8);
 const _: () = assert!(std::mem::size_of::<MergeParams>() == 16);
 
