@@ -1,5 +1,6 @@
 //! Argument definitions. Names are a contract other tools rely on; keep them exactly.
 
+use crate::sweep::{AxisSpec, MAX_MODES as MAX_SWEEP_MODES, Precision};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Design of tuned-mass (TMD-MR) and viscous dampers for bridge stay cables.
@@ -18,6 +19,143 @@ pub enum Command {
     Modes(ModesArgs),
     /// Nondimensional parameters of a physical cable: ω0, λ², sag, frequencies, required ζ.
     Cable(CableArgs),
+    /// Sweep a damper design space (GPU or CPU): best designs, design curves, optional field.
+    Sweep(SweepArgs),
+    /// Throughput of the sweep backends on the same seeded random designs.
+    Bench(BenchArgs),
+}
+
+/// Sweep device kinds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SweepDeviceKind {
+    /// Tuned mass damper: axes position, μ, ν, η, λ².
+    Tmd,
+    /// Viscous damper to ground: axes position, ξ_v, λ².
+    Viscous,
+}
+
+/// Which backend runs a sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BackendChoice {
+    /// A GPU adapter when one is usable, otherwise the CPU (saying why on stderr).
+    Auto,
+    /// The GPU; fails when no adapter is usable.
+    Gpu,
+    /// The CPU (rayon).
+    Cpu,
+}
+
+/// The sweep objective.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveKind {
+    /// Maximise the smallest ζ over the target modes.
+    Min,
+    /// Maximise Σ w_k ζ_k over the target modes (--weights).
+    Weighted,
+}
+
+/// `cabledamp sweep`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// Device kind.
+    #[arg(long, value_enum, default_value_t = SweepDeviceKind::Tmd)]
+    pub device: SweepDeviceKind,
+    /// Positions r1 = x/L: a value, a:b:n or log:a:b:n, inside (0, 1).
+    #[arg(long, default_value = "0.02:0.5:49", value_parser = parse_position_axis, value_name = "AXIS")]
+    pub position: AxisSpec,
+    /// TMD mass ratios μ (> 0).
+    #[arg(long, default_value = "0.005:0.1:20", value_parser = parse_positive_axis, value_name = "AXIS")]
+    pub mass_ratio: AxisSpec,
+    /// TMD frequency ratios ν (> 0).
+    #[arg(long, default_value = "0.8:1.2:41", value_parser = parse_positive_axis, value_name = "AXIS")]
+    pub freq_ratio: AxisSpec,
+    /// TMD damping ratios η (≥ 0).
+    #[arg(long, default_value = "log:0.01:1:30", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    pub damping_ratio: AxisSpec,
+    /// Viscous coefficients ξ_v (≥ 0), with --device viscous.
+    #[arg(long, default_value = "log:0.1:30:60", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    pub viscous_coef: AxisSpec,
+    /// Irvine's λ² values (≥ 0, finite).
+    #[arg(long, default_value = "0", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    pub lambda2: AxisSpec,
+    /// Cable modes N per point (at most 16).
+    #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]
+    pub modes: usize,
+    /// Modes the objective uses, comma-separated (0 = the damper mode).
+    #[arg(long, default_value = "1", value_delimiter = ',', value_name = "LIST")]
+    pub target_modes: Vec<usize>,
+    /// Objective.
+    #[arg(long, value_enum, default_value_t = ObjectiveKind::Min)]
+    pub objective: ObjectiveKind,
+    /// Weights of the target modes for --objective weighted, comma-separated.
+    #[arg(long, value_delimiter = ',', value_parser = parse_non_negative, value_name = "LIST")]
+    pub weights: Vec<f64>,
+    /// Backend.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Arithmetic precision (default: f32 on the GPU, f64 on the CPU).
+    #[arg(long, value_enum)]
+    pub precision: Option<Precision>,
+    /// How many best points to report.
+    #[arg(long, default_value_t = 16, value_parser = parse_top, value_name = "K")]
+    pub top: usize,
+    /// Write every point's values to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub field: Option<std::path::PathBuf>,
+    /// Refuse --field above this many points.
+    #[arg(long, default_value_t = 1_000_000, value_name = "N")]
+    pub field_max_points: u64,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Cable models for `bench`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BenchModel {
+    /// Taut cable (λ² = 0).
+    Taut,
+    /// Sagging cable (λ² drawn from 0.1..10).
+    Sag,
+}
+
+/// Benchmarked backends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BenchBackend {
+    /// rayon, f64.
+    Cpu,
+    /// wgpu, f32 (or --precision).
+    Gpu,
+}
+
+/// `cabledamp bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Points per backend.
+    #[arg(long, default_value_t = 1_000_000, value_parser = parse_bench_points, value_name = "N")]
+    pub points: u64,
+    /// Cable modes per point.
+    #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]
+    pub modes: usize,
+    /// Cable model.
+    #[arg(long, value_enum, default_value_t = BenchModel::Taut)]
+    pub model: BenchModel,
+    /// Backends, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "cpu,gpu")]
+    pub backend: Vec<BenchBackend>,
+    /// GPU precision.
+    #[arg(long, value_enum, default_value_t = Precision::F32)]
+    pub precision: Precision,
+    /// Seed of the random designs.
+    #[arg(long, default_value_t = 2026)]
+    pub seed: u32,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Device kinds on the command line.
@@ -184,4 +322,86 @@ pub fn parse_mode_count(text: &str) -> Result<usize, String> {
         return Err(format!("{value} is outside 1..={MAX_MODES}"));
     }
     Ok(value)
+}
+
+fn parse_axis_with(
+    text: &str,
+    check: impl Fn(f64) -> Result<(), String>,
+) -> Result<AxisSpec, String> {
+    let axis = AxisSpec::parse(text).map_err(|e| e.0)?;
+    for v in axis.values() {
+        check(v)?;
+    }
+    Ok(axis)
+}
+
+/// An axis of positions inside (0, 1).
+pub fn parse_position_axis(text: &str) -> Result<AxisSpec, String> {
+    parse_axis_with(text, |v| {
+        if v > 0.0 && v < 1.0 {
+            Ok(())
+        } else {
+            Err(format!("{v} is outside (0, 1)"))
+        }
+    })
+}
+
+/// An axis of values > 0.
+pub fn parse_positive_axis(text: &str) -> Result<AxisSpec, String> {
+    parse_axis_with(text, |v| {
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(format!("{v} must be > 0"))
+        }
+    })
+}
+
+/// An axis of values ≥ 0.
+pub fn parse_non_negative_axis(text: &str) -> Result<AxisSpec, String> {
+    parse_axis_with(text, |v| {
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(format!("{v} is negative"))
+        }
+    })
+}
+
+/// Sweep mode count 1..=MAX_MODES.
+pub fn parse_sweep_modes(text: &str) -> Result<usize, String> {
+    let value: usize = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if value == 0 || value > MAX_SWEEP_MODES {
+        return Err(format!(
+            "{value} is outside 1..={MAX_SWEEP_MODES} (the sweep kernels hold at most {MAX_SWEEP_MODES} modes)"
+        ));
+    }
+    Ok(value)
+}
+
+/// Top-k size 1..=1024.
+pub fn parse_top(text: &str) -> Result<usize, String> {
+    let value: usize = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if value == 0 || value > 1024 {
+        return Err(format!("{value} is outside 1..=1024"));
+    }
+    Ok(value)
+}
+
+/// Benchmark size 1..=u32::MAX.
+pub fn parse_bench_points(text: &str) -> Result<u64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if !(value >= 1.0 && value <= u32::MAX as f64) || value.fract() != 0.0 {
+        return Err(format!("{value} is not a whole number in 1..={}", u32::MAX));
+    }
+    Ok(value as u64)
 }

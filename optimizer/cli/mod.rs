@@ -1,10 +1,14 @@
 //! Command-line front end: argument definitions, output style, and one module per command.
 
 mod args;
+mod backend;
+mod bench;
 mod cable;
 mod error;
 mod modes;
 mod output;
+mod progress;
+mod sweep;
 
 pub use args::{Cli, Command};
 pub use error::CliError;
@@ -37,5 +41,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Modes(a) => modes::run(&a, &mut stdout),
         Command::Cable(a) => cable::run(&a, &mut stdout),
+        Command::Sweep(a) => sweep::run(&a, &mut stdout),
+        Command::Bench(a) => bench::run(&a, &mut stdout),
     }
 }

@@ -76,6 +76,10 @@ pub trait SweepBackend {
     fn info(&self) -> BackendInfo;
     /// How many points it prefers per chunk (with or without per-point output).
     fn chunk_points(&self, job: &SweepJob, field: bool) -> u64;
+    /// One-time setup for a job (kernel compilation, buffers), kept out of the timed part.
+    fn prepare(&mut self, _job: &SweepJob, _field: bool) -> Result<(), SweepError> {
+        Ok(())
+    }
     /// Evaluates points `start .. start + count`; appends per-point values to `field` in index
     /// order when given.
     fn run_chunk(

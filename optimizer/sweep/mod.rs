@@ -58,7 +58,7 @@ pub struct SweepReport {
     pub info: BackendInfo,
     /// Points evaluated.
     pub points: u64,
-    /// Wall time of the evaluation (all chunks), s.
+    /// Wall time of the evaluation (all chunks, transfers included; compilation excluded), s.
     pub seconds: f64,
     /// Points whose solve failed.
     pub failed: u64,
@@ -140,6 +140,7 @@ pub fn run_sweep(
     observer: &dyn SweepObserver,
 ) -> Result<SweepReport, SweepRunError> {
     let chunk = backend.chunk_points(job, field.is_some()).max(1);
+    backend.prepare(job, field.is_some())?;
     let mut total = Reduction::new(job.top_k, &job.grid.counts());
     let mut rows = Vec::new();
     let started = Instant::now();

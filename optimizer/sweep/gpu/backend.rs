@@ -109,6 +109,27 @@ impl GpuBackend {
         })
     }
 
+    /// The kernel configuration and pipeline specialisation a job needs.
+    fn specialisation(&self, job: &SweepJob) -> (KernelConfig, Specialisation) {
+        let config = KernelConfig {
+            precision: self.precision,
+            modes: job.modes,
+            top_k: job.top_k.max(1),
+        };
+        let special = Specialisation {
+            device: match job.grid.device {
+                SweepDevice::Tmd => DEVICE_TMD,
+                SweepDevice::Viscous => DEVICE_VISCOUS,
+            },
+            sampling: match job.sampling {
+                Sampling::Grid => SAMPLING_GRID,
+                Sampling::Random { .. } => SAMPLING_RANDOM,
+            },
+            objective_min: job.objective.is_min(),
+        };
+        (config, special)
+    }
+
     /// Whether the adapter is a software rasteriser.
     pub fn is_software(&self) -> bool {
         self.ctx.software
@@ -379,6 +400,20 @@ impl SweepBackend for GpuBackend {
         chunk.min(u32::MAX as u64)
     }
 
+    fn prepare(&mut self, job: &SweepJob, field: bool) -> Result<(), SweepError> {
+        let (config, special) = self.specialisation(job);
+        self.ensure_kernels(config, special)?;
+        let mut models: Vec<u32> = segments(job, 0, job.points)
+            .iter()
+            .map(|s| s.model)
+            .collect();
+        models.dedup();
+        for model in models {
+            self.ensure_pipeline(model, field)?;
+        }
+        Ok(())
+    }
+
     fn run_chunk(
         &mut self,
         job: &SweepJob,
@@ -393,22 +428,7 @@ impl SweepBackend for GpuBackend {
                 u32::MAX
             )));
         }
-        let config = KernelConfig {
-            precision: self.precision,
-            modes: job.modes,
-            top_k: job.top_k.max(1),
-        };
-        let special = Specialisation {
-            device: match job.grid.device {
-                SweepDevice::Tmd => DEVICE_TMD,
-                SweepDevice::Viscous => DEVICE_VISCOUS,
-            },
-            sampling: match job.sampling {
-                Sampling::Grid => SAMPLING_GRID,
-                Sampling::Random { .. } => SAMPLING_RANDOM,
-            },
-            objective_min: job.objective.is_min(),
-        };
+        let (config, special) = self.specialisation(job);
         let want_field = field.is_some();
         let segments = segments(job, start, count);
         self.ensure_kernels(config, special)?;

@@ -1,0 +1,55 @@
+//! Progress bars on stderr: shown only once a run has taken a second, only on a terminal, and
+//! never with --quiet.
+
+use crate::sweep::SweepObserver;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::cell::Cell;
+use std::time::{Duration, Instant};
+
+/// A progress bar that appears after one second.
+pub struct Progress {
+    bar: ProgressBar,
+    started: Instant,
+    shown: Cell<bool>,
+    quiet: bool,
+}
+
+impl Progress {
+    /// A hidden bar for `total` units of `what`.
+    pub fn new(total: u64, what: &str, quiet: bool) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "{{spinner}} {what} [{{bar:40}}] {{pos}}/{{len}} ({{per_sec}}, {{eta}} left)"
+            ))
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        Self {
+            bar,
+            started: Instant::now(),
+            shown: Cell::new(false),
+            quiet,
+        }
+    }
+
+    /// Moves the bar to `done`.
+    pub fn set(&self, done: u64) {
+        if !self.quiet && !self.shown.get() && self.started.elapsed() > Duration::from_secs(1) {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+            self.shown.set(true);
+        }
+        self.bar.set_position(done);
+    }
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl SweepObserver for Progress {
+    fn progress(&self, done: u64, _total: u64) {
+        self.set(done);
+    }
+}

@@ -1,0 +1,318 @@
+//! `cabledamp sweep`: a damper design space on the GPU or the CPU.
+
+use super::args::{ObjectiveKind, SweepArgs, SweepDeviceKind};
+use super::backend::select;
+use super::error::CliError;
+use super::output::{Table, clean, fixed, write_json};
+use super::progress::Progress;
+use crate::sweep::field::{header, write_rows};
+use crate::sweep::{
+    AxisSpec, FieldPoint, Grid, Objective, Sampling, SweepDevice, SweepJob, SweepReport,
+    axis_names, run_sweep, used_slots,
+};
+use serde_json::{Value, json};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The objective the flags describe, checked against the device and N.
+pub fn objective_from(
+    kind: ObjectiveKind,
+    targets: &[usize],
+    weights: &[f64],
+    modes: usize,
+    has_damper: bool,
+) -> Result<Objective, CliError> {
+    if targets.is_empty() {
+        return Err(CliError::Input(
+            "--target-modes: at least one mode is needed".into(),
+        ));
+    }
+    for &m in targets {
+        if m > modes {
+            return Err(CliError::Input(format!(
+                "--target-modes: mode {m} is above --modes {modes}"
+            )));
+        }
+        if m == 0 && !has_damper {
+            return Err(CliError::Input(
+                "--target-modes: mode 0 (the damper mode) does not exist for a viscous damper"
+                    .into(),
+            ));
+        }
+    }
+    match kind {
+        ObjectiveKind::Min => {
+            if !weights.is_empty() {
+                return Err(CliError::Input(
+                    "--weights: only with --objective weighted".into(),
+                ));
+            }
+            Ok(Objective::MinDamping {
+                modes: targets.to_vec(),
+            })
+        }
+        ObjectiveKind::Weighted => {
+            if weights.len() != targets.len() {
+                return Err(CliError::Input(format!(
+                    "--weights: {} weights for {} target modes",
+                    weights.len(),
+                    targets.len()
+                )));
+            }
+            Ok(Objective::WeightedDamping {
+                terms: targets
+                    .iter()
+                    .copied()
+                    .zip(weights.iter().copied())
+                    .collect(),
+            })
+        }
+    }
+}
+
+fn grid_from(a: &SweepArgs) -> Grid {
+    match a.device {
+        SweepDeviceKind::Tmd => Grid::new(
+            SweepDevice::Tmd,
+            [
+                a.lambda2,
+                a.position,
+                a.mass_ratio,
+                a.freq_ratio,
+                a.damping_ratio,
+            ],
+        ),
+        SweepDeviceKind::Viscous => Grid::new(
+            SweepDevice::Viscous,
+            [
+                a.lambda2,
+                a.position,
+                AxisSpec::Single(0.0),
+                AxisSpec::Single(0.0),
+                a.viscous_coef,
+            ],
+        ),
+    }
+}
+
+/// A temporary sibling of `path`, renamed over it on success.
+struct AtomicFile {
+    temp: PathBuf,
+    target: PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    fn create(target: &Path) -> Result<Self, CliError> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let temp = target.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let file = std::fs::File::create(&temp)
+            .map_err(|e| CliError::io(format!("--field {}", target.display()), e))?;
+        Ok(Self {
+            temp,
+            target: target.to_path_buf(),
+            file: Some(std::io::BufWriter::new(file)),
+        })
+    }
+
+    fn writer(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
+        self.file.as_mut().expect("open until committed")
+    }
+
+    fn commit(mut self) -> Result<(), CliError> {
+        let file = self.file.take().expect("open until committed");
+        let context = format!("--field {}", self.target.display());
+        file.into_inner()
+            .map_err(|e| CliError::io(&context, e.into_error()))?
+            .sync_all()
+            .map_err(|e| CliError::io(&context, e))?;
+        std::fs::rename(&self.temp, &self.target).map_err(|e| CliError::io(&context, e))
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.file.is_some() {
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
+}
+
+fn number_or_null(x: Option<f64>) -> Value {
+    match x {
+        Some(v) if v.is_finite() => json!(v),
+        _ => Value::Null,
+    }
+}
+
+/// The JSON document of `sweep --json`.
+pub fn report_json(job: &SweepJob, report: &SweepReport) -> Value {
+    let names = axis_names(job.grid.device);
+    let slots = used_slots(job.grid.device);
+    let top: Vec<Value> = report
+        .top
+        .iter()
+        .map(|t| {
+            let mut entry = serde_json::Map::new();
+            for &s in [1, 2, 3, 4, 0].iter().filter(|s| slots.contains(s)) {
+                entry.insert(names[s].into(), json!(t.values[s]));
+            }
+            entry.insert("objective".into(), json!(t.objective));
+            entry.insert(
+                "zeta".into(),
+                Value::Array(t.zeta.iter().map(|&z| number_or_null(z)).collect()),
+            );
+            entry.insert(
+                "freq".into(),
+                Value::Array(t.freq.iter().map(|&f| number_or_null(f)).collect()),
+            );
+            entry.insert("verified".into(), json!(t.verified));
+            entry.insert("index".into(), json!(t.index));
+            Value::Object(entry)
+        })
+        .collect();
+    let mut axis_max = serde_json::Map::new();
+    for &s in slots {
+        let pairs: Vec<Value> = report.axis_max[s]
+            .iter()
+            .map(|&(v, m)| json!([v, number_or_null(Some(m))]))
+            .collect();
+        axis_max.insert(names[s].into(), Value::Array(pairs));
+    }
+    json!({
+        "backend": report.info.backend,
+        "adapter": report.info.adapter,
+        "precision": report.info.precision.name(),
+        "device": job.grid.device,
+        "modes": job.modes,
+        "points": report.points,
+        "seconds": report.seconds,
+        "points_per_s": report.points as f64 / report.seconds.max(1e-12),
+        "failed_points": report.failed,
+        "top": top,
+        "axis_max": Value::Object(axis_max),
+    })
+}
+
+fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "sweep: {} points, {} cable modes, on {} ({}{}): {:.3} s, {:.3e} points/s, {} failed",
+        report.points,
+        job.modes,
+        report.info.backend,
+        report.info.precision.name(),
+        report
+            .info
+            .adapter
+            .as_ref()
+            .map(|a| format!(", {a}"))
+            .unwrap_or_default(),
+        report.seconds,
+        report.points as f64 / report.seconds.max(1e-12),
+        report.failed
+    )?;
+    writeln!(
+        out,
+        "best designs (re-solved and verified with the f64 root finder):"
+    )?;
+    let names = axis_names(job.grid.device);
+    let slots: Vec<usize> = [1, 2, 3, 4, 0]
+        .into_iter()
+        .filter(|s| used_slots(job.grid.device).contains(s))
+        .collect();
+    let mut headers: Vec<String> = vec!["rank".into()];
+    headers.extend(slots.iter().map(|&s| names[s].to_string()));
+    headers.push("objective".into());
+    headers.extend((0..=job.modes).map(|k| format!("zeta_{k} %")));
+    headers.push("verified".into());
+    let mut table = Table::new(headers);
+    for (rank, t) in report.top.iter().enumerate() {
+        let mut row = vec![(rank + 1).to_string()];
+        row.extend(slots.iter().map(|&s| format!("{:.5}", t.values[s])));
+        row.push(format!("{:.6}", t.objective));
+        row.extend(
+            t.zeta
+                .iter()
+                .map(|z| fixed(z.map(|v| clean(v, 1.0) * 100.0), 3)),
+        );
+        row.push(if t.verified { "yes" } else { "NO" }.into());
+        table.push(row);
+    }
+    table.write(out)?;
+    writeln!(
+        out,
+        "best objective along each axis (the design curves; all values with --json):"
+    )?;
+    for &s in &slots {
+        if job.grid.values(s).len() < 2 {
+            continue;
+        }
+        let (v, m) =
+            report.axis_max[s]
+                .iter()
+                .copied()
+                .fold(
+                    (f64::NAN, f64::NEG_INFINITY),
+                    |a, b| if b.1 > a.1 { b } else { a },
+                );
+        writeln!(out, "  {:<14} best {:.6} at {}", names[s], m, v)?;
+    }
+    Ok(())
+}
+
+/// Runs `sweep`.
+pub fn run(a: &SweepArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let grid = grid_from(a);
+    let has_damper = a.device == SweepDeviceKind::Tmd;
+    let objective = objective_from(
+        a.objective,
+        &a.target_modes,
+        &a.weights,
+        a.modes,
+        has_damper,
+    )?;
+    let points = grid.points();
+    if let Some(path) = &a.field
+        && points > a.field_max_points
+    {
+        return Err(CliError::Input(format!(
+            "--field {}: the grid has {points} points, more than --field-max-points {}",
+            path.display(),
+            a.field_max_points
+        )));
+    }
+    let job = SweepJob::new(grid, Sampling::Grid, points, a.modes, objective, a.top);
+    let mut backend = select(a.backend, a.precision)?;
+    let progress = Progress::new(points, "sweep", a.quiet);
+    let report = match &a.field {
+        None => run_sweep(&job, backend.as_mut(), None, &progress),
+        Some(path) => {
+            let mut file = AtomicFile::create(path)?;
+            writeln!(file.writer(), "{}", header(job.grid.device, job.modes))
+                .map_err(|e| CliError::io(format!("--field {}", path.display()), e))?;
+            let report = {
+                let writer = file.writer();
+                let mut sink =
+                    |start: u64, rows: &[FieldPoint]| write_rows(writer, &job, start, rows);
+                run_sweep(&job, backend.as_mut(), Some(&mut sink), &progress)
+            };
+            if report.is_ok() {
+                file.commit()?;
+            }
+            report
+        }
+    }
+    .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
+    progress.finish();
+    if a.json {
+        write_json(out, &report_json(&job, &report))?;
+    } else {
+        write_table(out, &job, &report)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
