@@ -2,6 +2,7 @@
 //! discretisation, and the command line end to end.
 
 mod cli;
+mod cli_sweep;
 mod common;
 mod galerkin;
 mod gpu;

@@ -62,22 +62,22 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = SweepDeviceKind::Tmd)]
     pub device: SweepDeviceKind,
     /// Positions r1 = x/L: a value, a:b:n or log:a:b:n, inside (0, 1).
-    #[arg(long, default_value = "0.02:0.5:49", value_parser = parse_position_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "0.02:0.5:49", value_parser = parse_position_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub position: AxisSpec,
     /// TMD mass ratios μ (> 0).
-    #[arg(long, default_value = "0.005:0.1:20", value_parser = parse_positive_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "0.005:0.1:20", value_parser = parse_positive_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub mass_ratio: AxisSpec,
     /// TMD frequency ratios ν (> 0).
-    #[arg(long, default_value = "0.8:1.2:41", value_parser = parse_positive_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "0.8:1.2:41", value_parser = parse_positive_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub freq_ratio: AxisSpec,
     /// TMD damping ratios η (≥ 0).
-    #[arg(long, default_value = "log:0.01:1:30", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "log:0.01:1:30", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub damping_ratio: AxisSpec,
     /// Viscous coefficients ξ_v (≥ 0), with --device viscous.
-    #[arg(long, default_value = "log:0.1:30:60", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "log:0.1:30:60", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub viscous_coef: AxisSpec,
     /// Irvine's λ² values (≥ 0, finite).
-    #[arg(long, default_value = "0", value_parser = parse_non_negative_axis, value_name = "AXIS")]
+    #[arg(long, default_value = "0", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub lambda2: AxisSpec,
     /// Cable modes N per point (at most 16).
     #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]

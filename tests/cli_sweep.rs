@@ -1,0 +1,288 @@
+//! `sweep` and `bench` end to end.
+
+use crate::cli::{cabledamp, json_of, rejects};
+use std::process::Command;
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+#[test]
+fn sweep_json_follows_the_contract() {
+    let doc = json_of(&[
+        "sweep",
+        "--position",
+        "0.1:0.5:5",
+        "--mass-ratio",
+        "0.02",
+        "--freq-ratio",
+        "0.9:1.1:5",
+        "--damping-ratio",
+        "log:0.05:0.5:6",
+        "--lambda2",
+        "0",
+        "--modes",
+        "3",
+        "--target-modes",
+        "0,1",
+        "--backend",
+        "cpu",
+        "--top",
+        "4",
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(doc["backend"], "cpu");
+    assert_eq!(doc["adapter"], serde_json::Value::Null);
+    assert_eq!(doc["precision"], "f64");
+    assert_eq!(doc["points"], 150);
+    assert_eq!(doc["failed_points"], 0);
+    assert!(f(&doc["points_per_s"]) > 0.0 && f(&doc["seconds"]) > 0.0);
+    let top = doc["top"].as_array().unwrap();
+    assert_eq!(top.len(), 4);
+    for key in [
+        "position",
+        "mass_ratio",
+        "freq_ratio",
+        "damping_ratio",
+        "lambda2",
+        "objective",
+    ] {
+        assert!(top[0][key].is_number(), "{key}");
+    }
+    assert_eq!(top[0]["zeta"].as_array().unwrap().len(), 4);
+    assert_eq!(top[0]["freq"].as_array().unwrap().len(), 4);
+    // Best first, and the objective is min(ζ0, ζ1).
+    assert!(f(&top[0]["objective"]) >= f(&top[3]["objective"]));
+    let z = &top[0]["zeta"];
+    assert!((f(&top[0]["objective"]) - f(&z[0]).min(f(&z[1]))).abs() < 1e-12);
+    let axis = &doc["axis_max"];
+    assert_eq!(axis["position"].as_array().unwrap().len(), 5);
+    assert_eq!(axis["damping_ratio"].as_array().unwrap().len(), 6);
+    // The best design's objective is the maximum along every axis.
+    let best = f(&top[0]["objective"]);
+    for name in ["position", "freq_ratio", "damping_ratio"] {
+        let m = axis[name]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| f(&p[1]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!((m - best).abs() < 1e-9, "{name}: {m} vs {best}");
+    }
+}
+
+#[test]
+fn sweep_writes_the_field_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("field.csv");
+    let out = cabledamp(&[
+        "sweep",
+        "--position",
+        "0.2:0.5:3",
+        "--mass-ratio",
+        "0.02",
+        "--freq-ratio",
+        "1",
+        "--damping-ratio",
+        "0.1:0.2:2",
+        "--lambda2",
+        "0:1:2",
+        "--modes",
+        "2",
+        "--backend",
+        "cpu",
+        "--field",
+        path.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "position,mass_ratio,freq_ratio,damping_ratio,lambda2,objective,status,zeta_0,freq_0,zeta_1,freq_1,zeta_2,freq_2"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 12);
+    assert!(
+        rows.iter()
+            .all(|r| r.split(',').count() == 13 && r.contains(",ok,"))
+    );
+    // No temporary file is left behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn viscous_sweep_leaves_the_damper_columns_empty() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("v.csv");
+    let out = cabledamp(&[
+        "sweep",
+        "--device",
+        "viscous",
+        "--position",
+        "0.02",
+        "--viscous-coef",
+        "1:3:3",
+        "--modes",
+        "1",
+        "--backend",
+        "cpu",
+        "--field",
+        path.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with(
+        "position,viscous_coef,lambda2,objective,status,zeta_0,freq_0,zeta_1,freq_1\n"
+    ));
+    assert!(text.lines().skip(1).all(|l| l.contains(",ok,,,")), "{text}");
+}
+
+#[test]
+fn sweep_rejects_bad_input_naming_the_flag() {
+    rejects(&["sweep", "--position", "0:1:0"], "--position", "0:1:0");
+    rejects(&["sweep", "--position", "0.5:1.5:3"], "--position", "1.5");
+    rejects(
+        &["sweep", "--mass-ratio", "-0.01:0.1:3"],
+        "--mass-ratio",
+        "-0.01",
+    );
+    rejects(&["sweep", "--modes", "17"], "--modes", "17");
+    rejects(&["sweep", "--objective", "best"], "--objective", "best");
+    rejects(
+        &["sweep", "--target-modes", "6", "--backend", "cpu"],
+        "--target-modes",
+        "6",
+    );
+    rejects(
+        &[
+            "sweep",
+            "--device",
+            "viscous",
+            "--target-modes",
+            "0",
+            "--backend",
+            "cpu",
+        ],
+        "--target-modes",
+        "0",
+    );
+    rejects(
+        &[
+            "sweep",
+            "--objective",
+            "weighted",
+            "--target-modes",
+            "0,1",
+            "--weights",
+            "1",
+            "--backend",
+            "cpu",
+        ],
+        "--weights",
+        "1",
+    );
+    rejects(&["sweep", "--lambda2", "nan"], "--lambda2", "nan");
+}
+
+#[test]
+fn sweep_refuses_a_field_above_the_limit_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.csv");
+    let p = path.to_str().unwrap().to_string();
+    rejects(
+        &[
+            "sweep",
+            "--backend",
+            "cpu",
+            "--field",
+            &p,
+            "--field-max-points",
+            "100",
+        ],
+        "--field",
+        "100",
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// A GPU is made unusable by pointing the Vulkan loader at nothing and excluding GL.
+fn without_gpu(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args(args)
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn explicit_gpu_fails_with_a_reason_and_auto_falls_back_saying_why() {
+    let args = [
+        "sweep",
+        "--position",
+        "0.3",
+        "--mass-ratio",
+        "0.02",
+        "--freq-ratio",
+        "1",
+        "--damping-ratio",
+        "0.1",
+        "--quiet",
+    ];
+    let mut gpu = args.to_vec();
+    gpu.extend(["--backend", "gpu"]);
+    let out = without_gpu(&gpu);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--backend gpu") && stderr.contains("no GPU adapter"),
+        "{stderr}"
+    );
+    let mut auto = args.to_vec();
+    auto.extend(["--backend", "auto", "--json"]);
+    let out = without_gpu(&auto);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("using the CPU backend"), "{stderr}");
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["backend"], "cpu");
+}
+
+#[test]
+fn bench_reports_each_backend() {
+    let doc = json_of(&[
+        "bench",
+        "--points",
+        "20000",
+        "--modes",
+        "3",
+        "--model",
+        "sag",
+        "--backend",
+        "cpu",
+        "--json",
+    ]);
+    assert_eq!(doc["points"], 20000);
+    assert_eq!(doc["modes"], 3);
+    assert_eq!(doc["model"], "sag");
+    let results = doc["results"].as_array().unwrap();
+    assert_eq!(results.len(), 1);
+    assert_eq!(results[0]["backend"], "cpu");
+    assert!(f(&results[0]["points_per_s"]) > 0.0);
+    assert_eq!(doc["gpu_over_cpu"], serde_json::Value::Null);
+    rejects(&["bench", "--points", "0"], "--points", "0");
+    rejects(&["bench", "--backend", "tpu"], "--backend", "tpu");
+}
