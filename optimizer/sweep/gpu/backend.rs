@@ -15,7 +15,7 @@ use crate::model::characteristic::sag_weights;
 use wgpu::util::DeviceExt;
 
 /// Consecutive points each invocation solves (warm starts run along them).
-pub const POINTS_PER_THREAD: u32 = 32;
+pub const POINTS_PER_THREAD: u32 = 64;
 /// Most merge passes (16⁸ lists is beyond any chunk).
 const MAX_MERGE_PASSES: usize = 8;
 
