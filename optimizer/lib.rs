@@ -10,7 +10,10 @@
 //! The equations and conventions are those of `MODEL.md` (Wu 2006, with the classic
 //! literature).
 
+pub mod case;
 pub mod cli;
+pub mod export;
 pub mod model;
+pub mod refine;
 pub mod roots;
 pub mod sweep;

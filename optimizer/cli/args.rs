@@ -15,6 +15,8 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Optimise a damper for a case file (default: the built-in example) and report it.
+    Run(RunArgs),
     /// Complex modes (frequency, damping, label) of one cable-device configuration.
     Modes(ModesArgs),
     /// Nondimensional parameters of a physical cable: ω0, λ², sag, frequencies, required ζ.
@@ -169,6 +171,25 @@ pub enum DeviceKind {
     Viscous,
     /// Grounded spring in parallel with a dashpot.
     Spring,
+}
+
+/// `cabledamp run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The case file (TOML); without one, the built-in example-mid-span case.
+    pub case: Option<std::path::PathBuf>,
+    /// Sweep backend (overrides the case's sweep.backend).
+    #[arg(long, value_enum)]
+    pub backend: Option<BackendChoice>,
+    /// Write result.json (and the specification) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON document instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `cabledamp modes`.

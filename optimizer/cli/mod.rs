@@ -8,6 +8,7 @@ mod error;
 mod modes;
 mod output;
 mod progress;
+mod run;
 mod sweep;
 
 pub use args::{Cli, Command};
@@ -39,6 +40,7 @@ pub fn main() -> ExitCode {
 pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let mut stdout = std::io::stdout().lock();
     match cli.command {
+        Command::Run(a) => run::run(&a, &mut stdout),
         Command::Modes(a) => modes::run(&a, &mut stdout),
         Command::Cable(a) => cable::run(&a, &mut stdout),
         Command::Sweep(a) => sweep::run(&a, &mut stdout),

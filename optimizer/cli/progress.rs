@@ -3,14 +3,14 @@
 
 use crate::sweep::SweepObserver;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::cell::Cell;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// A progress bar that appears after one second.
 pub struct Progress {
     bar: ProgressBar,
     started: Instant,
-    shown: Cell<bool>,
+    shown: AtomicBool,
     quiet: bool,
 }
 
@@ -28,18 +28,38 @@ impl Progress {
         Self {
             bar,
             started: Instant::now(),
-            shown: Cell::new(false),
+            shown: AtomicBool::new(false),
             quiet,
         }
     }
 
     /// Moves the bar to `done`.
     pub fn set(&self, done: u64) {
-        if !self.quiet && !self.shown.get() && self.started.elapsed() > Duration::from_secs(1) {
-            self.bar.set_draw_target(ProgressDrawTarget::stderr());
-            self.shown.set(true);
-        }
+        self.reveal();
         self.bar.set_position(done);
+    }
+
+    /// Advances the bar by one.
+    pub fn tick(&self) {
+        self.reveal();
+        self.bar.inc(1);
+    }
+
+    fn reveal(&self) {
+        if !self.quiet
+            && !self.shown.load(Ordering::Relaxed)
+            && self.started.elapsed() > Duration::from_secs(1)
+        {
+            self.shown.store(true, Ordering::Relaxed);
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+
+    /// Resets the bar for a new stage.
+    pub fn restart(&self, total: u64, what: &str) {
+        self.bar.set_length(total);
+        self.bar.set_position(0);
+        self.bar.set_message(what.to_string());
     }
 
     /// Removes the bar.

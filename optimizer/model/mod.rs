@@ -15,5 +15,8 @@ pub use characteristic::{
 };
 pub use complex::{Complex, scaled_sinh_cosh};
 pub use device::{Device, DeviceParam, Impedance};
-pub use physical::{CableProperties, GRAVITY_M_S2, PhysicalTmd};
+pub use physical::{
+    CableProperties, GRAVITY_M_S2, PhysicalTmd, viscous_coef_from_physical,
+    viscous_coefficient_n_s_per_m,
+};
 pub use real::Real;

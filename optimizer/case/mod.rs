@@ -1,0 +1,439 @@
+//! Case files: the TOML format ([`schema`]), and its checking into a typed [`Case`]
+//! ([`validate`]). [`parse`] reports every problem of a file at once (unknown fields, wrong
+//! types, values out of range, unit mix-ups), each with its dotted path.
+
+pub mod schema;
+pub mod validate;
+
+pub use validate::{
+    BackendPreference, Case, CaseCable, CaseError, CaseObjective, DesignVar, ObjectiveKind,
+    Problem, Requirement, SolverSettings, SpecSettings, VarName, VarSpec,
+};
+
+use schema::CaseFile;
+use serde::Deserialize;
+
+/// The type a field must have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Number,
+    Integer,
+    Text,
+    Bool,
+    /// A number or [lo, hi].
+    Var,
+    IntList,
+    NumberList,
+    /// A list of numbers, or { from, to, count }.
+    Factors,
+}
+
+/// Every section and field a case file may have (mirrors [`schema`]; a test keeps them in
+/// step).
+const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
+    (
+        "cable",
+        &[
+            ("length_m", Kind::Number),
+            ("mass_per_m", Kind::Number),
+            ("tension_n", Kind::Number),
+            ("horizontal_tension_n", Kind::Number),
+            ("axial_stiffness_n", Kind::Number),
+            ("youngs_modulus_pa", Kind::Number),
+            ("area_m2", Kind::Number),
+            ("inclination_deg", Kind::Number),
+            ("diameter_m", Kind::Number),
+            ("lambda2", Kind::Number),
+            ("omega0_rad_s", Kind::Number),
+        ],
+    ),
+    ("environment", &[("air_density", Kind::Number)]),
+    ("device", &[("kind", Kind::Text)]),
+    (
+        "design",
+        &[
+            ("position", Kind::Var),
+            ("position_m", Kind::Var),
+            ("mass_ratio", Kind::Var),
+            ("mass_kg", Kind::Var),
+            ("freq_ratio", Kind::Var),
+            ("stiffness_n_per_m", Kind::Var),
+            ("damping_ratio", Kind::Var),
+            ("viscous_coef", Kind::Var),
+            ("damping_n_s_per_m", Kind::Var),
+        ],
+    ),
+    (
+        "objective",
+        &[
+            ("kind", Kind::Text),
+            ("modes", Kind::IntList),
+            ("weights", Kind::NumberList),
+        ],
+    ),
+    (
+        "robust",
+        &[
+            ("tension_factors", Kind::Factors),
+            ("adaptive_damping", Kind::Bool),
+        ],
+    ),
+    (
+        "requirement",
+        &[("scruton", Kind::Number), ("damping_ratio", Kind::Number)],
+    ),
+    (
+        "sweep",
+        &[
+            ("modes", Kind::Integer),
+            ("resolution", Kind::Integer),
+            ("candidates", Kind::Integer),
+            ("backend", Kind::Text),
+        ],
+    ),
+    (
+        "solver",
+        &[
+            ("max_iterations", Kind::Integer),
+            ("tolerance", Kind::Number),
+            ("trust_radius", Kind::Number),
+        ],
+    ),
+    (
+        "spec",
+        &[
+            ("design_amplitude_m", Kind::Number),
+            ("mr_passive_n_s_per_m", Kind::Number),
+        ],
+    ),
+];
+
+/// Top-level scalar fields.
+const TOP: &[(&str, Kind)] = &[("name", Kind::Text), ("description", Kind::Text)];
+
+fn is_number(v: &toml::Value) -> bool {
+    matches!(v, toml::Value::Float(_) | toml::Value::Integer(_))
+}
+
+fn type_ok(kind: Kind, v: &toml::Value) -> bool {
+    use toml::Value as V;
+    match kind {
+        Kind::Number => is_number(v),
+        Kind::Integer => matches!(v, V::Integer(_)),
+        Kind::Text => matches!(v, V::String(_)),
+        Kind::Bool => matches!(v, V::Boolean(_)),
+        Kind::Var => is_number(v) || matches!(v, V::Array(a) if a.iter().all(is_number)),
+        Kind::IntList => matches!(v, V::Array(a) if a.iter().all(|x| matches!(x, V::Integer(_)))),
+        Kind::NumberList => matches!(v, V::Array(a) if a.iter().all(is_number)),
+        Kind::Factors => {
+            matches!(v, V::Array(a) if a.iter().all(is_number))
+                || matches!(v, V::Table(t) if t.len() == 3
+                    && t.get("from").is_some_and(is_number)
+                    && t.get("to").is_some_and(is_number)
+                    && matches!(t.get("count"), Some(V::Integer(_))))
+        }
+    }
+}
+
+fn expected(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Number => "a number",
+        Kind::Integer => "a whole number",
+        Kind::Text => "a string",
+        Kind::Bool => "true or false",
+        Kind::Var => "a number or [lo, hi]",
+        Kind::IntList => "a list of whole numbers",
+        Kind::NumberList => "a list of numbers",
+        Kind::Factors => "a list of numbers or { from = .., to = .., count = .. }",
+    }
+}
+
+/// Checks keys and types against [`SCHEMA`], removing what is wrong so that the rest can
+/// still be deserialised and validated.
+fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) {
+    let mut bad_top = Vec::new();
+    for (key, value) in table.iter_mut() {
+        if let Some((_, kind)) = TOP.iter().find(|(k, _)| k == key) {
+            if !type_ok(*kind, value) {
+                problems.push(Problem {
+                    path: key.clone(),
+                    message: format!("{value} is not {}", expected(*kind)),
+                });
+                bad_top.push(key.clone());
+            }
+            continue;
+        }
+        let Some((_, fields)) = SCHEMA.iter().find(|(s, _)| s == key) else {
+            problems.push(Problem {
+                path: key.clone(),
+                message: format!("unknown section or field (known: {})", known_top()),
+            });
+            bad_top.push(key.clone());
+            continue;
+        };
+        let Some(section) = value.as_table_mut() else {
+            problems.push(Problem {
+                path: key.clone(),
+                message: format!("[{key}] must be a table"),
+            });
+            bad_top.push(key.clone());
+            continue;
+        };
+        let mut bad = Vec::new();
+        for (field, v) in section.iter() {
+            let path = format!("{key}.{field}");
+            match fields.iter().find(|(f, _)| f == field) {
+                None => {
+                    let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
+                    problems.push(Problem {
+                        path,
+                        message: format!("unknown field (known: {})", names.join(", ")),
+                    });
+                    bad.push(field.clone());
+                }
+                Some((_, kind)) if !type_ok(*kind, v) => {
+                    problems.push(Problem {
+                        path,
+                        message: format!("{v} is not {}", expected(*kind)),
+                    });
+                    bad.push(field.clone());
+                }
+                Some(_) => {}
+            }
+        }
+        for f in bad {
+            section.remove(&f);
+        }
+    }
+    for k in bad_top {
+        table.remove(&k);
+    }
+}
+
+fn known_top() -> String {
+    let mut names: Vec<&str> = TOP.iter().map(|(k, _)| *k).collect();
+    names.extend(SCHEMA.iter().map(|(s, _)| *s));
+    names.join(", ")
+}
+
+/// Parses and validates a case file's text. `source` names it in messages.
+pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError {
+        file: source.into(),
+        problems: vec![Problem {
+            path: "file".into(),
+            message: format!("not valid TOML: {}", e.message().trim()),
+        }],
+    })?;
+    let mut problems = Vec::new();
+    check_shape(&mut table, &mut problems);
+    let file = CaseFile::deserialize(toml::Value::Table(table)).map_err(|e| CaseError {
+        file: source.into(),
+        problems: vec![Problem {
+            path: "file".into(),
+            message: e.to_string(),
+        }],
+    })?;
+    match validate::validate(&file, source) {
+        Ok(case) if problems.is_empty() => Ok(case),
+        Ok(_) => Err(CaseError {
+            file: source.into(),
+            problems,
+        }),
+        Err(mut e) => {
+            problems.append(&mut e.problems);
+            Err(CaseError {
+                file: source.into(),
+                problems,
+            })
+        }
+    }
+}
+
+/// Reads and parses a case file.
+pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
+    let source = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        file: source.clone(),
+        problems: vec![Problem {
+            path: "file".into(),
+            message: format!("cannot be read: {e}"),
+        }],
+    })?;
+    parse(&text, &source)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+        [cable]
+        length_m = 93.0
+        mass_per_m = 114.09
+        tension_n = 5.017e6
+        axial_stiffness_n = 3.2e9
+        inclination_deg = 0.0
+        diameter_m = 0.225
+        [environment]
+        air_density = 1.29
+        [device]
+        kind = "tmd"
+        [design]
+        position = 0.5
+        mass_ratio = 0.02
+        freq_ratio = [0.8, 1.2]
+        damping_ratio = [0.01, 0.5]
+        [objective]
+        kind = "max-min-damping"
+        modes = [0, 1]
+    "#;
+
+    #[test]
+    fn the_issues_minimal_case_parses() {
+        let case = parse(MINIMAL, "minimal.toml").unwrap();
+        assert_eq!(case.name, "minimal");
+        assert_eq!(case.vars.len(), 4);
+        assert_eq!(case.free().count(), 2);
+        assert_eq!(case.objective.modes, vec![0, 1]);
+        assert_eq!(case.tension_factors, vec![1.0]);
+        assert!(case.requirement.is_none());
+        assert_eq!(case.modes, 5);
+    }
+
+    #[test]
+    fn every_schema_field_deserialises() {
+        // Keeps SCHEMA and the serde structs in step: a table with every field, each given a
+        // value of its kind, must deserialise.
+        let mut doc = toml::Table::new();
+        doc.insert("name".into(), toml::Value::String("n".into()));
+        doc.insert("description".into(), toml::Value::String("d".into()));
+        for (section, fields) in SCHEMA {
+            let mut t = toml::Table::new();
+            for (field, kind) in *fields {
+                let v = match kind {
+                    Kind::Number | Kind::Var => toml::Value::Float(1.0),
+                    Kind::Integer => toml::Value::Integer(1),
+                    Kind::Text => toml::Value::String("x".into()),
+                    Kind::Bool => toml::Value::Boolean(true),
+                    Kind::IntList => toml::Value::Array(vec![toml::Value::Integer(1)]),
+                    Kind::NumberList | Kind::Factors => {
+                        toml::Value::Array(vec![toml::Value::Float(1.0)])
+                    }
+                };
+                t.insert((*field).into(), v);
+            }
+            doc.insert((*section).into(), toml::Value::Table(t));
+        }
+        CaseFile::deserialize(toml::Value::Table(doc))
+            .expect("every SCHEMA field exists in the structs");
+    }
+
+    #[test]
+    fn all_problems_are_reported_at_once_with_their_paths() {
+        let bad = r#"
+            [cable]
+            length_m = 93.0
+            mass_per_m = 114.09
+            tension_n = -5.0
+            axial_stiffness_n = 3.2e9
+            diameter_m = 0.225
+            colour = "red"
+            [device]
+            kind = "tmd"
+            [design]
+            position = 1.5
+            mass_ratio = 0.02
+            mass_kg = 200
+            freq_ratio = [1.2, 0.8]
+            damping_ratio = "high"
+            [objective]
+            kind = "max-min-damping"
+            modes = [0, 1]
+            [extras]
+            x = 1
+        "#;
+        let e = parse(bad, "bad.toml").unwrap_err();
+        let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+        for expected in [
+            "cable.colour",
+            "design.damping_ratio",
+            "extras",
+            "cable.tension_n",
+            "design.position",
+            "design.mass_kg",
+            "design.freq_ratio",
+        ] {
+            assert!(
+                paths.contains(&expected),
+                "{expected} missing from {paths:?}\n{e}"
+            );
+        }
+        let text = e.to_string();
+        assert!(
+            text.contains("1.5") && text.contains("-5") && text.contains("[1.2, 0.8]"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn physical_design_variables_convert() {
+        let text = MINIMAL
+            .replace("position = 0.5", "position_m = 46.5")
+            .replace("mass_ratio = 0.02", "mass_kg = 212.2074")
+            .replace(
+                "freq_ratio = [0.8, 1.2]",
+                "stiffness_n_per_m = [6000.0, 15000.0]",
+            );
+        let case = parse(&text, "p.toml").unwrap();
+        assert!((case.var(VarName::Position).unwrap().spec.nominal() - 0.5).abs() < 1e-12);
+        assert!((case.var(VarName::MassRatio).unwrap().spec.nominal() - 0.02).abs() < 1e-9);
+        // K = 10 648.4 N/m is ν = 1 for this cable (MODEL.md §8).
+        let VarSpec::Free { lo, hi } = case.var(VarName::FreqRatio).unwrap().spec else {
+            panic!()
+        };
+        assert!(lo < 1.0 && hi > 1.0 && (lo - (6000.0f64 / 10648.4).sqrt()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn a_spring_rate_range_with_a_free_mass_is_refused() {
+        let text = MINIMAL
+            .replace("mass_ratio = 0.02", "mass_ratio = [0.01, 0.05]")
+            .replace(
+                "freq_ratio = [0.8, 1.2]",
+                "stiffness_n_per_m = [6000.0, 15000.0]",
+            );
+        let e = parse(&text, "k.toml").unwrap_err();
+        assert!(
+            e.problems
+                .iter()
+                .any(|p| p.path == "design.stiffness_n_per_m" && p.message.contains("fixed mass"))
+        );
+    }
+
+    #[test]
+    fn syntax_errors_and_missing_sections() {
+        assert_eq!(
+            parse("[cable", "s.toml").unwrap_err().problems[0].path,
+            "file"
+        );
+        let e = parse("name = \"x\"", "empty.toml").unwrap_err();
+        let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+        assert!(
+            paths.contains(&"cable") && paths.contains(&"design") && paths.contains(&"device.kind")
+        );
+    }
+
+    #[test]
+    fn robust_and_requirement_sections() {
+        let text = format!(
+            "{MINIMAL}\n[robust]\ntension_factors = {{ from = 0.95, to = 1.05, count = 3 }}\nadaptive_damping = true\n[requirement]\nscruton = 10\n"
+        );
+        let case = parse(&text, "r.toml").unwrap();
+        assert_eq!(case.tension_factors.len(), 3);
+        assert!((case.tension_factors[2] - 1.05).abs() < 1e-12);
+        assert!(case.adaptive_damping);
+        let req = case.requirement.unwrap();
+        assert!((req.zeta * 100.0 - 0.572).abs() < 0.001);
+    }
+}

@@ -1,0 +1,239 @@
+//! `cabledamp run`: optimise a damper for a case file and report it.
+
+use super::args::{BackendChoice, RunArgs};
+use super::backend::select;
+use super::error::CliError;
+use super::output::{Table, clean, fixed, write_json};
+use super::progress::Progress;
+use crate::case::{BackendPreference, Case, ObjectiveKind, parse};
+use crate::export::{physical, result_json, write_atomic};
+use crate::refine::{CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case};
+use crate::sweep::SweepObserver;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// The built-in default case (the dissertation's example cable, first-mode TMD at mid-span).
+pub const DEFAULT_CASE: &str = include_str!("../../cases/example-mid-span.toml");
+
+/// Progress of both stages on one bar.
+struct Bars {
+    bar: Progress,
+}
+
+impl SweepObserver for Bars {
+    fn progress(&self, done: u64, _total: u64) {
+        self.bar.set(done);
+    }
+}
+impl RefineObserver for Bars {
+    fn iteration(&self, _candidate: usize, _iteration: usize) {
+        self.bar.tick();
+    }
+}
+impl RunObserver for Bars {
+    fn stage(&self, name: &str, total: u64) {
+        self.bar.restart(total, name);
+    }
+}
+
+/// The case a `run` command line names (or the built-in default), with its text.
+pub fn load_case(path: Option<&std::path::Path>) -> Result<(Case, String, String), CliError> {
+    let (text, source) = match path {
+        Some(p) => (
+            std::fs::read_to_string(p)
+                .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?,
+            p.display().to_string(),
+        ),
+        None => (
+            DEFAULT_CASE.to_string(),
+            "<built-in example-mid-span>".to_string(),
+        ),
+    };
+    let case = parse(&text, &source).map_err(|e| CliError::Input(e.to_string()))?;
+    Ok((case, text, source))
+}
+
+fn backend_choice(arg: Option<BackendChoice>, case: &Case) -> BackendChoice {
+    arg.unwrap_or(match case.backend {
+        BackendPreference::Auto => BackendChoice::Auto,
+        BackendPreference::Gpu => BackendChoice::Gpu,
+        BackendPreference::Cpu => BackendChoice::Cpu,
+    })
+}
+
+fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
+    let nominal = nominal_scenario(&r.scenarios);
+    let d = &r.evaluation.design;
+    writeln!(
+        out,
+        "case {}{}",
+        case.name,
+        case.description
+            .as_ref()
+            .map(|t| format!(": {t}"))
+            .unwrap_or_default()
+    )?;
+    let modes: Vec<String> = case.objective.modes.iter().map(|m| m.to_string()).collect();
+    match case.objective.kind {
+        ObjectiveKind::MinMass => writeln!(
+            out,
+            "objective: min-mass, every one of modes {} at the requirement: mass ratio {:.5}",
+            modes.join(", "),
+            r.objective
+        )?,
+        k => writeln!(
+            out,
+            "objective: {} over modes {}: {:.4} %",
+            k.key(),
+            modes.join(", "),
+            r.objective * 100.0
+        )?,
+    }
+    let p = physical(case, d, nominal);
+    let m = |v: Option<f64>, unit: &str| v.map(|x| format!(" ({x:.4} {unit})")).unwrap_or_default();
+    writeln!(out, "design:")?;
+    writeln!(
+        out,
+        "  position        {:.5}{}",
+        d.position,
+        m(p.map(|p| p.position_m), "m from the anchorage")
+    )?;
+    match case.device {
+        crate::sweep::SweepDevice::Tmd => {
+            writeln!(
+                out,
+                "  mass ratio      {:.5}{}",
+                d.mass_ratio,
+                m(p.and_then(|p| p.mass_kg), "kg")
+            )?;
+            writeln!(
+                out,
+                "  freq ratio      {:.5}{}",
+                d.freq_ratio,
+                m(p.and_then(|p| p.stiffness_n_per_m), "N/m spring")
+            )?;
+            for (i, sc) in r.scenarios.iter().enumerate() {
+                if i == 0 || case.adaptive_damping {
+                    let label = if case.adaptive_damping {
+                        format!(" at T×{:.3}", sc.factor)
+                    } else {
+                        String::new()
+                    };
+                    let c = physical(case, d, i).map(|p| p.damping_n_s_per_m);
+                    writeln!(
+                        out,
+                        "  damping ratio   {:.5}{}{label}",
+                        d.eta(i),
+                        m(c, "N·s/m")
+                    )?;
+                }
+            }
+        }
+        crate::sweep::SweepDevice::Viscous => {
+            writeln!(
+                out,
+                "  viscous coef    {:.5}{}",
+                d.viscous_coef,
+                m(p.map(|p| p.damping_n_s_per_m), "N·s/m")
+            )?;
+        }
+    }
+    let req = case.requirement.map(|r| r.zeta);
+    for (i, sc) in r.scenarios.iter().enumerate() {
+        writeln!(
+            out,
+            "scenario: tension × {:.3} (λ² = {:.4}){}",
+            sc.factor,
+            sc.lambda2,
+            if i == nominal { ", nominal" } else { "" }
+        )?;
+        let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);
+        for (k, &mode) in case.objective.modes.iter().enumerate() {
+            let z = r.evaluation.scenarios[i].zeta[k];
+            let s = r.evaluation.scenarios[i].roots[k];
+            table.push([
+                mode.to_string(),
+                fixed(crate::export::result::hz(sc, s.abs()), 4),
+                format!("{:.5}", s.abs()),
+                format!("{:.4}", clean(z, 1.0) * 100.0),
+                fixed(req.map(|q| q * 100.0), 4),
+                fixed(req.map(|q| (z - q) * 100.0), 4),
+            ]);
+        }
+        table.write(out)?;
+    }
+    match case.requirement {
+        Some(q) => writeln!(
+            out,
+            "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
+            q.scruton.map(|s| format!("Sc ≥ {s}, ")).unwrap_or_default(),
+            q.zeta * 100.0,
+            if r.requirement_met { "met" } else { "NOT met" },
+            r.margin.unwrap_or(0.0) * 100.0
+        )?,
+        None => writeln!(out, "requirement: none given")?,
+    }
+    writeln!(
+        out,
+        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s; best grid point {}",
+        r.sweep.points,
+        r.scenarios.len(),
+        r.sweep.info.backend,
+        r.sweep
+            .info
+            .adapter
+            .as_deref()
+            .unwrap_or(r.sweep.info.precision.name()),
+        r.sweep.seconds,
+        fixed(r.sweep.best_objective, 6)
+    )?;
+    let chosen = r.refine.chosen.map(|i| &r.refine.candidates[i]);
+    writeln!(
+        out,
+        "refine: {} candidates in {:.2} s; {}",
+        r.refine.candidates.len(),
+        r.refine.seconds,
+        match chosen {
+            Some(c) => format!(
+                "best after {} iterations ({:?}): {:.6}",
+                c.iterations, c.outcome, r.objective
+            ),
+            None => "no candidate improved on the grid point".into(),
+        }
+    )?;
+    Ok(())
+}
+
+/// Runs `run`.
+pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let (case, text, _source) = load_case(a.case.as_deref())?;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::io(format!("--out {}", dir.display()), e))?;
+    }
+    let mut backend = select(backend_choice(a.backend, &case), None)?;
+    let bars = Bars {
+        bar: Progress::new(1, "run", a.quiet),
+    };
+    let result = run_case(&case, backend.as_mut(), &bars)
+        .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
+    bars.bar.finish();
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let doc = result_json(&case, &text, &result, &command);
+    if let Some(dir) = &a.out {
+        let path = dir.join("result.json");
+        let bytes = serde_json::to_vec_pretty(&doc).expect("JSON serialises");
+        write_atomic(&path, &bytes)
+            .map_err(|e| CliError::io(format!("writing {}", path.display()), e))?;
+    }
+    if a.json {
+        write_json(out, &doc)?;
+    } else {
+        write_summary(out, &case, &result)?;
+    }
+    Ok(if result.requirement_met {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

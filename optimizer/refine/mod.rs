@@ -1,0 +1,20 @@
+//! The refinement stage: a case as an optimisation problem ([`problem`]), ζ and its analytic
+//! gradients ([`evaluate`]), the objective ([`objective`]), the clarabel-based trust-region
+//! method ([`sqp`]), and the whole `run` pipeline from the sweep to the verified optimum
+//! ([`pipeline`]).
+
+pub mod evaluate;
+pub mod objective;
+pub mod pipeline;
+pub mod problem;
+pub mod sqp;
+pub mod verify;
+
+pub use evaluate::{EvalError, Evaluation, evaluate_followed, evaluate_labelled, zeta_change};
+pub use pipeline::{
+    CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
+    run_case,
+};
+pub use problem::{Coord, Coordinates, Design, Scenario, nominal_scenario, scenarios, system};
+pub use sqp::{Outcome, Quiet, RefineObserver, Refined, refine};
+pub use verify::{LocalCheck, local_check};

@@ -1,0 +1,501 @@
+//! `run`: sweep the case's design space in every tension scenario, pick diverse candidates,
+//! refine each with the trust-region method, and verify the best with the root finder.
+
+use super::evaluate::{Evaluation, evaluate_labelled};
+use super::objective::{requirement_met, terms, value, worst};
+use super::problem::{Coordinates, Design, Scenario, scenarios, system};
+use super::sqp::{Outcome, RefineObserver, refine};
+use crate::case::{Case, ObjectiveKind, VarName, VarSpec};
+use crate::roots::{Spectrum, solve_modes};
+use crate::sweep::{
+    AxisSpec, BackendInfo, FieldPoint, Grid, Objective, Sampling, SweepBackend, SweepError,
+    SweepJob, SweepObserver, SweepRunError, run_sweep,
+};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Observes a whole run.
+pub trait RunObserver: SweepObserver + RefineObserver {
+    /// A stage starts: "sweep" (units: points × scenarios) or "refine" (units: iterations).
+    fn stage(&self, _name: &str, _total: u64) {}
+}
+
+/// Largest design grid (points × scenarios) the sweep stage evaluates.
+pub const MAX_SWEEP_EVALUATIONS: u64 = 20_000_000;
+/// Grid size the automatic resolution aims at (points × scenarios).
+const TARGET_EVALUATIONS: f64 = 250_000.0;
+
+/// Why a run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The sweep backend failed.
+    #[error("sweep: {0}")]
+    Sweep(#[from] SweepError),
+    /// The design grid is too large.
+    #[error("sweep.resolution: the grid has {0} evaluations, more than {MAX_SWEEP_EVALUATIONS}")]
+    GridTooLarge(u64),
+    /// No candidate could be evaluated.
+    #[error("no design could be evaluated: {0}")]
+    NoDesign(String),
+}
+
+/// A design of the sweep grid with its robust objective.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridPoint {
+    /// The design.
+    pub design: Design,
+    /// The robust objective on the grid (backend precision): the worst term, or for min-mass
+    /// the worst margin ζ − ζ_req.
+    pub score: f64,
+}
+
+/// What the sweep stage did.
+#[derive(Clone, Debug)]
+pub struct SweepStage {
+    /// Backend.
+    pub info: BackendInfo,
+    /// Design points of the grid.
+    pub points: u64,
+    /// Points × scenarios evaluated.
+    pub evaluations: u64,
+    /// Failed evaluations.
+    pub failed: u64,
+    /// Values per free variable.
+    pub resolution: usize,
+    /// Wall time of the stage, s.
+    pub seconds: f64,
+    /// The best grid point, re-evaluated with the verified solver.
+    pub best: Option<Evaluation>,
+    /// Its objective value (as reported).
+    pub best_objective: Option<f64>,
+}
+
+/// One refined candidate.
+#[derive(Clone, Debug)]
+pub struct CandidateResult {
+    /// The grid point it started from.
+    pub start: GridPoint,
+    /// The final design, if evaluated.
+    pub evaluation: Option<Evaluation>,
+    /// Its objective value.
+    pub objective: Option<f64>,
+    /// Trust-region iterations.
+    pub iterations: usize,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+/// What the refinement stage did.
+#[derive(Clone, Debug)]
+pub struct RefineStage {
+    /// Wall time, s.
+    pub seconds: f64,
+    /// Every candidate, in sweep rank order.
+    pub candidates: Vec<CandidateResult>,
+    /// Index of the chosen candidate (None: the sweep's best point was kept).
+    pub chosen: Option<usize>,
+}
+
+/// The outcome of `run`.
+#[derive(Clone, Debug)]
+pub struct CaseResult {
+    /// The scenarios.
+    pub scenarios: Vec<Scenario>,
+    /// The final design, verified in every scenario (listed modes).
+    pub evaluation: Evaluation,
+    /// The objective value (max-min, weighted: worst term; min-mass: μ).
+    pub objective: f64,
+    /// All modes of the final design in every scenario.
+    pub spectra: Vec<Spectrum>,
+    /// Whether every listed mode meets the requirement in every scenario.
+    pub requirement_met: bool,
+    /// Smallest ζ − ζ_req over listed modes and scenarios, with a requirement.
+    pub margin: Option<f64>,
+    /// The sweep stage.
+    pub sweep: SweepStage,
+    /// The refinement stage.
+    pub refine: RefineStage,
+}
+
+fn axis_of(spec: VarSpec, resolution: usize, log: bool) -> AxisSpec {
+    match spec {
+        VarSpec::Fixed(v) => AxisSpec::Single(v),
+        VarSpec::Free { lo, hi } if log => AxisSpec::Log {
+            from: lo,
+            to: hi,
+            count: resolution,
+        },
+        VarSpec::Free { lo, hi } => AxisSpec::Linear {
+            from: lo,
+            to: hi,
+            count: resolution,
+        },
+    }
+}
+
+fn scaled(axis: AxisSpec, k: f64) -> AxisSpec {
+    match axis {
+        AxisSpec::Single(v) => AxisSpec::Single(v * k),
+        AxisSpec::Linear { from, to, count } => AxisSpec::Linear {
+            from: from * k,
+            to: to * k,
+            count,
+        },
+        AxisSpec::Log { from, to, count } => AxisSpec::Log {
+            from: from * k,
+            to: to * k,
+            count,
+        },
+    }
+}
+
+/// Grid values per free variable.
+fn resolution(case: &Case, scenarios: usize) -> usize {
+    let free = case.free().count().max(1);
+    case.resolution.unwrap_or_else(|| {
+        let r = (TARGET_EVALUATIONS / scenarios as f64)
+            .powf(1.0 / free as f64)
+            .floor() as usize;
+        r.clamp(8, 101)
+    })
+}
+
+/// The sweep grid of one scenario (slot order λ², r1, μ, ν, η or λ², r1, –, –, ξ_v).
+fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Grid {
+    let log_of = |name: VarName| coords.coords.iter().any(|c| c.var == name && c.log);
+    let axis = |name: VarName| {
+        case.var(name).map_or(AxisSpec::Single(0.0), |v| {
+            axis_of(v.spec, res, log_of(name))
+        })
+    };
+    let axes = match case.device {
+        crate::sweep::SweepDevice::Tmd => [
+            AxisSpec::Single(sc.lambda2),
+            axis(VarName::Position),
+            axis(VarName::MassRatio),
+            scaled(axis(VarName::FreqRatio), sc.nu_scale),
+            axis(VarName::DampingRatio),
+        ],
+        crate::sweep::SweepDevice::Viscous => [
+            AxisSpec::Single(sc.lambda2),
+            axis(VarName::Position),
+            AxisSpec::Single(0.0),
+            AxisSpec::Single(0.0),
+            axis(VarName::ViscousCoef),
+        ],
+    };
+    Grid::new(case.device, axes)
+}
+
+/// A scenario's term at a point from its listed modes' ζ: max-min min_k w_k ζ_k, weighted
+/// Σ w_k ζ_k, min-mass min_k (ζ_k − ζ_req); NaN where a mode is missing.
+fn scenario_term(case: &Case, zeta: &[f32]) -> f64 {
+    let w = &case.objective.weights;
+    let req = case.requirement.map_or(0.0, |r| r.zeta);
+    let z = |k: usize| zeta[k] as f64;
+    match case.objective.kind {
+        ObjectiveKind::MaxMinDamping => (0..zeta.len())
+            .map(|k| w[k] * z(k))
+            .fold(f64::INFINITY, f64::min),
+        ObjectiveKind::WeightedDamping => (0..zeta.len()).map(|k| w[k] * z(k)).sum(),
+        ObjectiveKind::MinMass => (0..zeta.len())
+            .map(|k| z(k) - req)
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+struct GridValues {
+    /// Per scenario, per point: the scenario term (NaN: failed).
+    terms: Vec<Vec<f64>>,
+    grid: Grid,
+    failed: u64,
+    info: BackendInfo,
+}
+
+fn sweep_all(
+    case: &Case,
+    sc: &[Scenario],
+    coords: &Coordinates,
+    res: usize,
+    backend: &mut dyn SweepBackend,
+    observer: &dyn RunObserver,
+) -> Result<GridValues, RunError> {
+    let grids: Vec<Grid> = sc.iter().map(|s| grid_for(case, coords, s, res)).collect();
+    let points = grids[0].points();
+    let evaluations = points * sc.len() as u64;
+    if evaluations > MAX_SWEEP_EVALUATIONS {
+        return Err(RunError::GridTooLarge(evaluations));
+    }
+    observer.stage("sweep", evaluations);
+    let listed = case.objective.modes.clone();
+    let mut terms = Vec::with_capacity(sc.len());
+    let mut failed = 0;
+    let mut info = None;
+    struct Offset<'a> {
+        base: u64,
+        inner: &'a dyn RunObserver,
+    }
+    impl SweepObserver for Offset<'_> {
+        fn progress(&self, done: u64, _total: u64) {
+            self.inner.progress(self.base + done, 0);
+        }
+    }
+    for (s, grid) in grids.iter().enumerate() {
+        let job = SweepJob::new(
+            grid.clone(),
+            Sampling::Grid,
+            points,
+            case.modes,
+            Objective::MinDamping {
+                modes: listed.clone(),
+            },
+            1,
+        );
+        let mut values = vec![f64::NAN; points as usize];
+        let mut sink = |start: u64, rows: &[FieldPoint]| {
+            let mut z = vec![0f32; listed.len()];
+            for (i, row) in rows.iter().enumerate() {
+                if row.status != 0 {
+                    continue;
+                }
+                for (k, &m) in listed.iter().enumerate() {
+                    z[k] = row.zeta[m] as f32;
+                }
+                values[start as usize + i] = scenario_term(case, &z);
+            }
+            Ok(())
+        };
+        let progress = Offset {
+            base: s as u64 * points,
+            inner: observer,
+        };
+        let report = run_sweep(&job, backend, Some(&mut sink), &progress).map_err(|e| match e {
+            SweepRunError::Backend(b) => RunError::Sweep(b),
+            SweepRunError::Field(io) => RunError::NoDesign(io.to_string()),
+        })?;
+        failed += report.failed;
+        info = Some(report.info);
+        terms.push(values);
+    }
+    Ok(GridValues {
+        terms,
+        grid: grids[0].clone(),
+        failed,
+        info: info.expect("at least one scenario"),
+    })
+}
+
+/// Ranks grid points by the robust objective; returns (point index, score, per-scenario
+/// η index for adaptive damping), best first.
+fn rank(case: &Case, values: &GridValues) -> Vec<(u64, f64, Vec<usize>)> {
+    let grid = &values.grid;
+    let counts = grid.counts();
+    let adaptive = case.adaptive_damping;
+    let eta_count = if adaptive { counts[4] } else { 1 };
+    let n = grid.points() / eta_count as u64;
+    let mut ranked: Vec<(u64, f64, Vec<usize>)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let base = i * eta_count as u64;
+            let mut worst = f64::INFINITY;
+            let mut best_eta = Vec::with_capacity(values.terms.len());
+            for t in &values.terms {
+                let (arg, best) = (0..eta_count)
+                    .map(|e| (e, t[(base + e as u64) as usize]))
+                    .filter(|(_, v)| !v.is_nan())
+                    .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+                worst = worst.min(best);
+                best_eta.push(arg);
+            }
+            (base, worst, best_eta)
+        })
+        .collect();
+    let mass = |i: u64| grid.point(i)[2];
+    match case.objective.kind {
+        ObjectiveKind::MinMass => ranked.sort_by(|a, b| {
+            let (fa, fb) = (a.1 >= 0.0, b.1 >= 0.0);
+            fb.cmp(&fa)
+                .then_with(|| {
+                    if fa {
+                        mass(a.0).total_cmp(&mass(b.0))
+                    } else {
+                        std::cmp::Ordering::Equal
+                    }
+                })
+                .then(b.1.total_cmp(&a.1))
+                .then(a.0.cmp(&b.0))
+        }),
+        _ => ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0))),
+    }
+    ranked
+}
+
+/// The design at a grid point (with the chosen η per scenario when adaptive).
+fn design_at(
+    case: &Case,
+    values: &GridValues,
+    index: u64,
+    etas: &[usize],
+    nominal_nu_scale: f64,
+) -> Design {
+    let v = values.grid.point(index);
+    let eta_values = values.grid.values(4);
+    Design {
+        position: v[1],
+        mass_ratio: v[2],
+        // The grid holds ν of its scenario; the design carries the nominal one.
+        freq_ratio: v[3] / nominal_nu_scale,
+        damping_ratio: if case.adaptive_damping {
+            etas.iter().map(|&e| eta_values[e]).collect()
+        } else {
+            vec![v[4]]
+        },
+        viscous_coef: v[4],
+    }
+}
+
+/// Picks up to `count` candidates, skipping points next to a better one on the grid.
+fn diverse(values: &GridValues, ranked: &[(u64, f64, Vec<usize>)], count: usize) -> Vec<usize> {
+    let grid = &values.grid;
+    let mut chosen: Vec<usize> = Vec::new();
+    for (r, entry) in ranked.iter().enumerate() {
+        if chosen.len() >= count || !entry.1.is_finite() {
+            break;
+        }
+        let d = grid.digits(entry.0);
+        let near = chosen.iter().any(|&c| {
+            let e = grid.digits(ranked[c].0);
+            d.iter().zip(&e).all(|(a, b)| a.abs_diff(*b) <= 1)
+        });
+        if !near {
+            chosen.push(r);
+        }
+    }
+    chosen
+}
+
+/// Whether `a` is a better final design than `b`.
+fn better(case: &Case, a: &Evaluation, b: &Evaluation) -> bool {
+    match case.objective.kind {
+        ObjectiveKind::MinMass => {
+            let (ma, mb) = (worst(&terms(case, a)), worst(&terms(case, b)));
+            let (fa, fb) = (ma >= -1e-12, mb >= -1e-12);
+            match (fa, fb) {
+                (true, false) => true,
+                (false, true) => false,
+                (true, true) => a.design.mass_ratio < b.design.mass_ratio,
+                (false, false) => ma > mb,
+            }
+        }
+        _ => value(case, a) > value(case, b),
+    }
+}
+
+/// Runs a case: sweep, refine, verify.
+pub fn run_case(
+    case: &Case,
+    backend: &mut dyn SweepBackend,
+    observer: &dyn RunObserver,
+) -> Result<CaseResult, RunError> {
+    let sc = scenarios(case);
+    let coords = Coordinates::new(case, sc.len());
+    let res = resolution(case, sc.len());
+    let started = Instant::now();
+    let values = sweep_all(case, &sc, &coords, res, backend, observer)?;
+    let ranked = rank(case, &values);
+    // The sweep grids hold each scenario's ν; recover the nominal ν from scenario 0's.
+    let nu_scale0 = sc[0].nu_scale;
+    let picks = diverse(&values, &ranked, case.candidates);
+    let starts: Vec<GridPoint> = picks
+        .iter()
+        .map(|&r| GridPoint {
+            design: design_at(case, &values, ranked[r].0, &ranked[r].2, nu_scale0),
+            score: ranked[r].1,
+        })
+        .collect();
+    let best_sweep = starts
+        .first()
+        .and_then(|p| evaluate_labelled(case, &sc, &coords, &coords.unit(&p.design)).ok());
+    let sweep = SweepStage {
+        info: values.info.clone(),
+        points: values.grid.points(),
+        evaluations: values.grid.points() * sc.len() as u64,
+        failed: values.failed,
+        resolution: res,
+        seconds: started.elapsed().as_secs_f64(),
+        best_objective: best_sweep.as_ref().map(|e| value(case, e)),
+        best: best_sweep,
+    };
+
+    let refine_started = Instant::now();
+    observer.stage("refine", (starts.len() * case.solver.max_iterations) as u64);
+    let candidates: Vec<CandidateResult> = starts
+        .par_iter()
+        .enumerate()
+        .map(|(i, start)| {
+            let refined = refine(case, &sc, &coords, &coords.unit(&start.design), i, observer);
+            CandidateResult {
+                start: start.clone(),
+                objective: refined.evaluation.as_ref().map(|e| value(case, e)),
+                evaluation: refined.evaluation,
+                iterations: refined.iterations,
+                outcome: refined.outcome,
+            }
+        })
+        .collect();
+    let mut chosen: Option<usize> = None;
+    for (i, c) in candidates.iter().enumerate() {
+        let Some(e) = &c.evaluation else { continue };
+        if chosen.is_none_or(|j| {
+            better(
+                case,
+                e,
+                candidates[j].evaluation.as_ref().expect("chosen has one"),
+            )
+        }) {
+            chosen = Some(i);
+        }
+    }
+    // Never report worse than the sweep's best point.
+    let evaluation = match (chosen, &sweep.best) {
+        (Some(i), Some(b)) if better(case, b, candidates[i].evaluation.as_ref().unwrap()) => {
+            chosen = None;
+            b.clone()
+        }
+        (Some(i), _) => candidates[i].evaluation.clone().unwrap(),
+        (None, Some(b)) => b.clone(),
+        (None, None) => {
+            let why = candidates
+                .first()
+                .map_or("no candidate".to_string(), |c| format!("{:?}", c.outcome));
+            return Err(RunError::NoDesign(why));
+        }
+    };
+    let refine_stage = RefineStage {
+        seconds: refine_started.elapsed().as_secs_f64(),
+        candidates,
+        chosen,
+    };
+    let spectra: Vec<Spectrum> = sc
+        .iter()
+        .enumerate()
+        .map(|(i, s)| solve_modes(&system(case, s, &evaluation.design, i), case.modes))
+        .collect();
+    let margin = case.requirement.map(|r| {
+        evaluation
+            .scenarios
+            .iter()
+            .flat_map(|s| s.zeta.iter().map(move |z| z - r.zeta))
+            .fold(f64::INFINITY, f64::min)
+    });
+    Ok(CaseResult {
+        objective: value(case, &evaluation),
+        requirement_met: requirement_met(case, &evaluation),
+        scenarios: sc,
+        evaluation,
+        spectra,
+        margin,
+        sweep,
+        refine: refine_stage,
+    })
+}

@@ -1,0 +1,342 @@
+//! The trust-region sequential linear programming method, one candidate at a time: at the
+//! current design every objective term is linearised; clarabel solves the subproblem
+//! (epigraph form for max-min, ℓ1-penalised linearised constraints for min-mass, variable
+//! bounds, box trust region); the step is accepted or the region shrunk by the ratio of
+//! actual to predicted improvement.
+
+use super::evaluate::{Evaluation, evaluate_followed, evaluate_labelled};
+use super::objective::{Terms, terms, worst};
+use super::problem::{Coordinates, Scenario};
+use crate::case::{Case, ObjectiveKind, VarName};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+
+/// How a candidate's refinement ended.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "kebab-case", tag = "status", content = "detail")]
+pub enum Outcome {
+    /// The predicted improvement fell below the tolerance.
+    Converged,
+    /// The trust region shrank below its minimum: no improving step at that resolution.
+    TrustRegionCollapsed,
+    /// The iteration cap was reached.
+    MaxIterations,
+    /// Clarabel reported a status other than solved (the candidate keeps its best design).
+    SubproblemFailed(String),
+    /// The start design could not be evaluated.
+    EvaluationFailed(String),
+}
+
+/// Observes the refinement.
+pub trait RefineObserver: Sync {
+    /// One trust-region iteration of candidate `candidate` finished.
+    fn iteration(&self, _candidate: usize, _iteration: usize) {}
+}
+
+/// Ignores the refinement.
+pub struct Quiet;
+impl RefineObserver for Quiet {}
+
+/// The result of refining one candidate.
+#[derive(Clone, Debug)]
+pub struct Refined {
+    /// The final design, evaluated with the verified solver (labelled modes).
+    pub evaluation: Option<Evaluation>,
+    /// Trust-region iterations.
+    pub iterations: usize,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+/// A dense matrix (rows) in clarabel's compressed-column form.
+fn csc(rows: &[Vec<f64>], n: usize) -> CscMatrix<f64> {
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for j in 0..n {
+        for (i, r) in rows.iter().enumerate() {
+            if r[j] != 0.0 {
+                rowval.push(i);
+                nzval.push(r[j]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(rows.len(), n, colptr, rowval, nzval)
+}
+
+/// Solves min ½ε‖δ‖² + qᵀz subject to rows·z ≤ b (z = (δ, extra variables)).
+fn solve_lp(
+    n_delta: usize,
+    n: usize,
+    q: &[f64],
+    rows: &[Vec<f64>],
+    b: &[f64],
+) -> Result<Vec<f64>, String> {
+    // A small quadratic term on δ makes the subproblem strictly convex in the step.
+    let eps = 1e-8;
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for j in 0..n {
+        if j < n_delta {
+            rowval.push(j);
+            nzval.push(eps);
+        }
+        colptr.push(rowval.len());
+    }
+    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+    let a = csc(rows, n);
+    let cones = [NonnegativeConeT(rows.len())];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .build()
+        .map_err(|e| format!("{e:?}"))?;
+    let mut solver =
+        DefaultSolver::new(&p, q, &a, b, &cones, settings).map_err(|e| format!("{e:?}"))?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(solver.solution.x.clone()),
+        other => Err(format!("{other:?}")),
+    }
+}
+
+/// The step subproblem and its predicted merit improvement.
+struct Step {
+    delta: Vec<f64>,
+    predicted: f64,
+}
+
+/// Max-min (and weighted, whose terms are per scenario): maximise t ≤ g_i + ∇g_i·δ.
+fn max_min_step(t: &Terms, lb: &[f64], ub: &[f64]) -> Result<Step, String> {
+    let d = lb.len();
+    let n = d + 1;
+    let mut rows = Vec::new();
+    let mut b = Vec::new();
+    for (g, grad) in t.values.iter().zip(&t.grads) {
+        let mut r: Vec<f64> = grad.iter().map(|x| -x).collect();
+        r.push(1.0);
+        rows.push(r);
+        b.push(*g);
+    }
+    box_rows(&mut rows, &mut b, lb, ub, n);
+    let mut q = vec![0.0; n];
+    q[d] = -1.0;
+    let z = solve_lp(d, n, &q, &rows, &b)?;
+    Ok(Step {
+        predicted: z[d] - worst(t),
+        delta: z[..d].to_vec(),
+    })
+}
+
+/// The trust region and the unit cube as rows δ_j ≤ ub_j, −δ_j ≤ −lb_j.
+fn box_rows(rows: &mut Vec<Vec<f64>>, b: &mut Vec<f64>, lb: &[f64], ub: &[f64], n: usize) {
+    for j in 0..lb.len() {
+        let mut r = vec![0.0; n];
+        r[j] = 1.0;
+        rows.push(r.clone());
+        b.push(ub[j]);
+        r[j] = -1.0;
+        rows.push(r);
+        b.push(-lb[j]);
+    }
+}
+
+/// The ℓ1 merit of min-mass: μ + ρ Σ max(0, −g_i).
+fn mass_merit(mu: f64, t: &Terms, rho: f64) -> f64 {
+    mu + rho * t.values.iter().map(|g| (-g).max(0.0)).sum::<f64>()
+}
+
+/// Min-mass: minimise μ + ρ Σ v_i with g_i + ∇g_i·δ + v_i ≥ 0, v ≥ 0.
+fn min_mass_step(
+    t: &Terms,
+    mu_slope: &[f64],
+    mu: f64,
+    rho: f64,
+    lb: &[f64],
+    ub: &[f64],
+) -> Result<Step, String> {
+    let d = lb.len();
+    let m = t.values.len();
+    let n = d + m;
+    let mut rows = Vec::new();
+    let mut b = Vec::new();
+    for (i, (g, grad)) in t.values.iter().zip(&t.grads).enumerate() {
+        let mut r: Vec<f64> = grad.iter().map(|x| -x).collect();
+        r.extend((0..m).map(|k| if k == i { -1.0 } else { 0.0 }));
+        rows.push(r);
+        b.push(*g);
+        let mut nonneg = vec![0.0; n];
+        nonneg[d + i] = -1.0;
+        rows.push(nonneg);
+        b.push(0.0);
+    }
+    box_rows(&mut rows, &mut b, lb, ub, n);
+    let mut q = mu_slope.to_vec();
+    q.extend(std::iter::repeat_n(rho, m));
+    let z = solve_lp(d, n, &q, &rows, &b)?;
+    let model =
+        mu + (0..d).map(|j| mu_slope[j] * z[j]).sum::<f64>() + rho * z[d..].iter().sum::<f64>();
+    Ok(Step {
+        predicted: mass_merit(mu, t, rho) - model,
+        delta: z[..d].to_vec(),
+    })
+}
+
+/// The merit to maximise (max-min, weighted) or minimise (min-mass), as "higher is better".
+fn merit(case: &Case, eval: &Evaluation, rho: f64) -> f64 {
+    let t = terms(case, eval);
+    match case.objective.kind {
+        ObjectiveKind::MinMass => -mass_merit(eval.design.mass_ratio, &t, rho),
+        _ => worst(&t),
+    }
+}
+
+/// Refines one candidate from unit-cube coordinates `u0`.
+pub fn refine(
+    case: &Case,
+    scenarios: &[Scenario],
+    coords: &Coordinates,
+    u0: &[f64],
+    candidate: usize,
+    observer: &dyn RefineObserver,
+) -> Refined {
+    let start = match evaluate_labelled(case, scenarios, coords, u0) {
+        Ok(e) => e,
+        Err(e) => {
+            return Refined {
+                evaluation: None,
+                iterations: 0,
+                outcome: Outcome::EvaluationFailed(e.to_string()),
+            };
+        }
+    };
+
+    let mu_slope: Vec<f64> = coords
+        .coords
+        .iter()
+        .zip(u0)
+        .map(|(c, &x)| {
+            if c.var == VarName::MassRatio {
+                c.slope(x)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mu_range = coords
+        .coords
+        .iter()
+        .find(|c| c.var == VarName::MassRatio)
+        .map_or(1.0, |c| c.hi - c.lo);
+    let rho = 10.0 * mu_range / case.requirement.map_or(1.0, |r| r.zeta);
+    let settings = case.solver;
+    let (min_radius, max_radius) = (1e-6, 0.5);
+    let mut radius = settings.trust_radius;
+    let mut eval = start;
+    let mut outcome = Outcome::MaxIterations;
+    let mut iterations = 0;
+    for it in 0..settings.max_iterations {
+        iterations = it + 1;
+        observer.iteration(candidate, iterations);
+        let t = terms(case, &eval);
+        let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
+        let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
+        let step = match case.objective.kind {
+            ObjectiveKind::MinMass => {
+                min_mass_step(&t, &mu_slope, eval.design.mass_ratio, rho, &lb, &ub)
+            }
+            _ => max_min_step(&t, &lb, &ub),
+        };
+        let step = match step {
+            Ok(s) => s,
+            Err(status) => {
+                outcome = Outcome::SubproblemFailed(status);
+                break;
+            }
+        };
+        if step.predicted <= settings.tolerance {
+            outcome = Outcome::Converged;
+            break;
+        }
+        let u_new: Vec<f64> = eval
+            .u
+            .iter()
+            .zip(&step.delta)
+            .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
+            .collect();
+        let ratio = match evaluate_followed(case, scenarios, coords, &eval, &u_new) {
+            Ok(next) => {
+                let actual = merit(case, &next, rho) - merit(case, &eval, rho);
+                let ratio = actual / step.predicted;
+                if ratio >= 0.1 {
+                    eval = next;
+                }
+                ratio
+            }
+            Err(_) => -1.0,
+        };
+        let step_len = step.delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if ratio > 0.75 && step_len >= 0.9 * radius {
+            radius = (2.0 * radius).min(max_radius);
+        } else if ratio < 0.25 {
+            radius *= 0.25;
+        }
+        if radius < min_radius {
+            outcome = Outcome::TrustRegionCollapsed;
+            break;
+        }
+    }
+    // The final design with the verified solver and the amplitude-ratio labels.
+    let evaluation = evaluate_labelled(case, scenarios, coords, &eval.u)
+        .ok()
+        .or(Some(eval));
+    Refined {
+        evaluation,
+        iterations,
+        outcome,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clarabel_statuses_become_errors_not_panics() {
+        // δ ≤ −1 and −δ ≤ −1 (δ ≥ 1): infeasible.
+        let rows = vec![vec![1.0], vec![-1.0]];
+        let err = solve_lp(1, 1, &[1.0], &rows, &[-1.0, -1.0]).unwrap_err();
+        assert!(err.contains("Infeasible"), "{err}");
+        // NaN data is refused (construction or solve), again as an error.
+        assert!(solve_lp(1, 1, &[f64::NAN], &[vec![1.0]], &[1.0]).is_err());
+    }
+
+    #[test]
+    fn the_max_min_subproblem_maximises_the_worst_linear_term() {
+        // g1 = 0.1 + δ, g2 = 0.3 − δ, |δ| ≤ 0.5: the best worst term is 0.2 at δ = 0.1.
+        let t = Terms {
+            values: vec![0.1, 0.3],
+            grads: vec![vec![1.0], vec![-1.0]],
+        };
+        let step = max_min_step(&t, &[-0.5], &[0.5]).unwrap();
+        assert!((step.delta[0] - 0.1).abs() < 1e-6, "{:?}", step.delta);
+        assert!((step.predicted - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_min_mass_subproblem_is_always_feasible() {
+        // One constraint g = −0.5 + δ ≥ 0 that the trust region (|δ| ≤ 0.1) cannot satisfy:
+        // the ℓ1 slack absorbs the rest and the step goes as far as it can.
+        let t = Terms {
+            values: vec![-0.5],
+            grads: vec![vec![1.0]],
+        };
+        let step = min_mass_step(&t, &[0.0], 0.02, 10.0, &[-0.1], &[0.1]).unwrap();
+        assert!((step.delta[0] - 0.1).abs() < 1e-6, "{:?}", step.delta);
+        assert!(step.predicted > 0.0);
+    }
+}
