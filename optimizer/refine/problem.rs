@@ -181,16 +181,14 @@ impl Coordinates {
         if adaptive
             && let Some(VarSpec::Free { lo, hi }) = case.var(VarName::DampingRatio).map(|v| v.spec)
         {
-            {
-                for s in 0..scenarios {
-                    coords.push(Coord {
-                        var: VarName::DampingRatio,
-                        scenario: Some(s),
-                        lo,
-                        hi,
-                        log: is_log(VarName::DampingRatio, lo, hi),
-                    });
-                }
+            for s in 0..scenarios {
+                coords.push(Coord {
+                    var: VarName::DampingRatio,
+                    scenario: Some(s),
+                    lo,
+                    hi,
+                    log: is_log(VarName::DampingRatio, lo, hi),
+                });
             }
         }
         Self {
