@@ -83,9 +83,15 @@ fn static_shapes(r1: f64, sines: usize) -> StaticShapes {
     }
 }
 
-/// The roots S of a cable-device system from a Galerkin model with `sines` sine modes,
-/// with Im S ≥ 0 (conjugates dropped), sorted by Im S.
-pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
+/// The second-order Galerkin model M·q̈ + C·q̇ + K·q = 0 (τ-derivatives), cable coordinates
+/// first (sines, then t̃, p̃), the TMD's coordinate last.
+struct Assembled {
+    mass: DMatrix<f64>,
+    damp: DMatrix<f64>,
+    stiff: DMatrix<f64>,
+}
+
+fn assemble(system: &System<f64>, sines: usize) -> Assembled {
     let r1 = system.position;
     let lambda2 = match system.model {
         CableModel::Taut => 0.0,
@@ -164,6 +170,14 @@ pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
         }
     }
 
+    Assembled { mass, damp, stiff }
+}
+
+/// The roots S of a cable-device system from a Galerkin model with `sines` sine modes,
+/// with Im S ≥ 0 (conjugates dropped), sorted by Im S.
+pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
+    let Assembled { mass, damp, stiff } = assemble(system, sines);
+    let dofs = mass.nrows();
     let mass_inv = mass
         .clone()
         .try_inverse()
@@ -186,6 +200,78 @@ pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
         .collect();
     roots.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
     roots
+}
+
+/// v(ξ) = Σ q_k sin(kπξ) + q_t·t̃(ξ) + q_p·p̃(ξ) for Galerkin coordinates q (cable part).
+fn expand(q: &nalgebra::DVector<nalgebra::Complex<f64>>, r1: f64, sines: usize, x: f64) -> nalgebra::Complex<f64> {
+    let triangle = if x < r1 { x * (1.0 - r1) } else { r1 * (1.0 - x) };
+    let parabola = x * (1.0 - x) / 2.0;
+    let mut v = nalgebra::Complex::new(0.0, 0.0);
+    let (mut t_tilde, mut p_tilde) = (triangle, parabola);
+    for k in 1..=sines {
+        let kp = k as f64 * PI;
+        let sine = (kp * x).sin();
+        v += q[k - 1] * sine;
+        t_tilde -= 2.0 * (kp * r1).sin() / (kp * kp) * sine;
+        p_tilde -= 2.0 * (1.0 - (-1f64).powi(k as i32)) / kp.powi(3) * sine;
+    }
+    v + q[sines] * t_tilde + q[sines + 1] * p_tilde
+}
+
+/// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq` from the
+/// Galerkin model, with cable damping c̄ acting on the cable's mass: the independent check of
+/// the closed-form response in `forced`.
+pub fn galerkin_midspan_response(system: &System<f64>, freq: f64, cable_damping: f64, sines: usize) -> Complex<f64> {
+    type Z = nalgebra::Complex<f64>;
+    let Assembled { mass, damp, stiff } = assemble(system, sines);
+    let dofs = mass.nrows();
+    let cable_dofs = sines + 2;
+    let s = Z::new(0.0, freq);
+    let dynamic = DMatrix::<Z>::from_fn(dofs, dofs, |i, j| {
+        let cable = if i < cable_dofs && j < cable_dofs { cable_damping * mass[(i, j)] } else { 0.0 };
+        s * s * mass[(i, j)] + s * (damp[(i, j)] + cable) + Z::from(stiff[(i, j)])
+    });
+    let shapes = static_shapes(system.position, sines);
+    let load = nalgebra::DVector::<Z>::from_fn(dofs, |i, _| {
+        Z::from(match i {
+            i if i < sines => sine_integral(i + 1),
+            i if i == sines => shapes.integral[0],
+            i if i == sines + 1 => shapes.integral[1],
+            _ => 0.0,
+        })
+    });
+    let q = dynamic.lu().solve(&load).expect("the dynamic stiffness is invertible off resonance");
+    let v = expand(&q, system.position, sines, 0.5);
+    Complex::new(v.re, v.im)
+}
+
+/// |v(ξ)| / max|v| of the Galerkin mode nearest the root `s` (`sines` sine modes), for
+/// cross-checking mode shapes: the eigenvector of (S²M + S·C + K)·q = 0 by inverse iteration,
+/// expanded back into v(ξ) = Σ q_k sin(kπξ) + q_t·t̃(ξ) + q_p·p̃(ξ) and sampled on 1000 steps.
+pub fn galerkin_mode_ratio(system: &System<f64>, s: Complex<f64>, sines: usize, xi: f64) -> f64 {
+    type Z = nalgebra::Complex<f64>;
+    let root = galerkin_roots(system, sines)
+        .into_iter()
+        .min_by(|a, b| (*a - s).abs().total_cmp(&(*b - s).abs()))
+        .expect("the Galerkin model has roots");
+    let Assembled { mass, damp, stiff } = assemble(system, sines);
+    let dofs = mass.nrows();
+    // Shift just off the root so the pencil is invertible but nearly singular.
+    let shift = Z::new(root.re, root.im) * Z::new(1.0 + 1e-10, 1e-10);
+    let pencil = DMatrix::<Z>::from_fn(dofs, dofs, |i, j| {
+        shift * shift * mass[(i, j)] + shift * damp[(i, j)] + Z::from(stiff[(i, j)])
+    });
+    let lu = pencil.lu();
+    let mut q = nalgebra::DVector::<Z>::from_element(dofs, Z::new(1.0, 0.0));
+    for _ in 0..4 {
+        q = lu.solve(&q).expect("shifted pencil is invertible");
+        let norm = q.norm();
+        q /= Z::from(norm);
+    }
+
+    let shape = |x: f64| expand(&q, system.position, sines, x);
+    let peak = (0..=1000).map(|i| shape(i as f64 / 1000.0).norm()).fold(0.0, f64::max);
+    shape(xi).norm() / peak
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ pub mod bare;
 pub mod characteristic;
 pub mod complex;
 pub mod device;
+pub mod forced;
 pub mod galerkin;
 pub mod math;
 pub mod physical;

@@ -1,0 +1,306 @@
+//! Forced response to a uniform harmonic load f·e^{jωt} (MODEL.md §6), and the mode shapes
+//! of free vibration, from the same Green's-function formulation.
+//!
+//! In units of fL²/T, with κ = βL, κ² = π²(S² + c̄S), S = jω/ω0, the cable displacement obeys
+//! −v'' + κ²v = q − Z·v_c·δ(ξ − r1), q = 1 − λ²∫v (the sag term acts as a uniform load),
+//! Z = ZL/T the device (μπ²S²β(S) for a TMD, 2π²ξ_v·S for a dashpot). So
+//! v = (q/κ²)·U(ξ) − Z·v_c·G(ξ, r1), with U = 1 − cosh(κ(ξ − ½))/cosh(κ/2) and G the Green's
+//! function sinh(κξ<)·sinh(κ(1 − ξ>))/(κ sinh κ); v_c and q solve two linear equations.
+//! Dividing the first by G(r1, r1) gives the first equation of MODEL.md §6.
+
+use super::characteristic::{CableModel, System};
+use super::complex::Complex;
+use super::device::Device;
+
+type C = Complex<f64>;
+
+fn sinh(z: C) -> C {
+    (z.exp() - (-z).exp()).scale(0.5)
+}
+fn cosh(z: C) -> C {
+    (z.exp() + (-z).exp()).scale(0.5)
+}
+
+/// The device term Z = Z·L/T at S (0 without a device).
+pub fn device_term(device: &Device<f64>, s: C) -> C {
+    let pi2 = std::f64::consts::PI.powi(2);
+    match *device {
+        Device::None => C::zero(),
+        Device::Tmd { mass_ratio, .. } => s * s * device.amplitude_ratio(s).unwrap() * (mass_ratio * pi2),
+        Device::Viscous { coef } => s * (2.0 * pi2 * coef),
+        Device::SpringDashpot { stiffness, coef } => s * (2.0 * pi2 * coef) + stiffness,
+    }
+}
+
+/// The uniform-load shape U(ξ) = 1 − cosh(κ(ξ − ½))/cosh(κ/2) (κ²v = U solves −v'' + κ²v = 1).
+fn shape_u(kappa: C, xi: f64) -> C {
+    C::one() - cosh(kappa * (xi - 0.5)) / cosh(kappa * 0.5)
+}
+
+/// G(ξ, r): −G'' + κ²G = δ(ξ − r), G(0) = G(1) = 0.
+fn green(kappa: C, xi: f64, r: f64) -> C {
+    let (lo, hi) = if xi < r { (xi, r) } else { (r, xi) };
+    sinh(kappa * lo) * sinh(kappa * (1.0 - hi)) / (kappa * sinh(kappa))
+}
+
+/// κ² = π²(S² + c̄S), with the square root of positive real part.
+fn kappa(s: C, cable_damping: f64) -> C {
+    let pi2 = std::f64::consts::PI.powi(2);
+    (s * s + s * cable_damping).scale(pi2).sqrt()
+}
+
+/// The 2×2 system in (v_c, q) at S: rows [[1 + Z G11, −U(r1)/κ²], [−λ² Z U(r1)/κ², 1 + λ² I_U/κ²]],
+/// right-hand side (0, `load`).
+fn system_matrix(system: &System<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2], C, C) {
+    let k = kappa(s, cable_damping);
+    let k2 = k * k;
+    let r1 = system.position;
+    let lambda2 = match system.model {
+        CableModel::Taut => 0.0,
+        CableModel::Sag { lambda2 } => lambda2,
+    };
+    let z = device_term(&system.device, s);
+    let u1 = shape_u(k, r1);
+    let g11 = green(k, r1, r1);
+    let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
+    let m = [
+        [C::one() + z * g11, -(u1 / k2)],
+        [-(z * u1 / k2).scale(lambda2), C::one() + (int_u / k2).scale(lambda2)],
+    ];
+    (m, k, z)
+}
+
+/// The displacement field at S for a unit uniform load: (v_c, q, κ, Z).
+fn solve(system: &System<f64>, s: C, cable_damping: f64) -> (C, C, C, C) {
+    let (m, k, z) = system_matrix(system, s, cable_damping);
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    // Right-hand side (0, 1).
+    let vc = -(m[0][1]) / det;
+    let q = m[0][0] / det;
+    (vc, q, k, z)
+}
+
+fn field(system: &System<f64>, vc: C, q: C, k: C, z: C, xi: f64) -> C {
+    q * shape_u(k, xi) / (k * k) - z * vc * green(k, xi, system.position)
+}
+
+/// Mid-span displacement per unit uniform load, in units of fL²/T, at ω/ω0 = `freq`
+/// (cable damping c̄ = c/(mω0)).
+pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> C {
+    // Avoid the removable singularity at S = 0 (the static limit is approached, not hit).
+    let s = C::new(0.0, freq.max(1e-9));
+    let (vc, q, k, z) = solve(system, s, cable_damping);
+    field(system, vc, q, k, z, 0.5)
+}
+
+/// The displacement field of free vibration at a root S (the shape of that mode), sampled at
+/// `points` + 1 stations ξ = i/points, rotated and scaled so that the antinode is 1.
+///
+/// Piecewise v = A·sinh(κξ) + P(ξ) on [0, r1], v = B·sinh(κ(1 − ξ)) + P(ξ) on [r1, 1], with
+/// the sag's uniform-load part P = p·(cosh(κ/2) − cosh(κ(ξ − ½))) (entire in κ). Continuity
+/// at r1, the slope jump Z·v_c there, and p's own equation q = −λ²∫v make a singular 3×3
+/// system at a root; (A, B, p) is its null vector.
+pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
+    let k = kappa(s, 0.0);
+    let r1 = system.position;
+    let r2 = 1.0 - r1;
+    let lambda2 = match system.model {
+        CableModel::Taut => 0.0,
+        CableModel::Sag { lambda2 } => lambda2,
+    };
+    let z = device_term(&system.device, s);
+    let (sa, ca, sb, cb) = (sinh(k * r1), cosh(k * r1), sinh(k * r2), cosh(k * r2));
+    let ch = cosh(k * 0.5);
+    let pu = |xi: f64| ch - cosh(k * (xi - 0.5));
+    let p1 = pu(r1);
+    let int_p = ch - (sinh(k * 0.5) / k).scale(2.0);
+    // Rows: continuity; slope jump v'(r1+) − v'(r1−) = Z·v_c (P is smooth, its slope cancels);
+    // q + λ²∫v = 0 with q = κ² cosh(κ/2)·p.
+    let rows = [
+        [sa, -sb, C::zero()],
+        [-(k * ca) - z * sa, -(k * cb), -(z * p1)],
+        [
+            (ca - C::one()) / k * lambda2,
+            (cb - C::one()) / k * lambda2,
+            k * k * ch + int_p * lambda2,
+        ],
+    ];
+    let cross = |a: &[C; 3], b: &[C; 3]| {
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    };
+    let norm = |v: &[C; 3]| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
+    let candidates = [cross(&rows[0], &rows[1]), cross(&rows[0], &rows[2]), cross(&rows[1], &rows[2])];
+    let [a, b, p] = candidates.into_iter().max_by(|x, y| norm(x).total_cmp(&norm(y))).unwrap();
+    let v = |xi: f64| {
+        let part = p * pu(xi);
+        if xi <= r1 { a * sinh(k * xi) + part } else { b * sinh(k * (1.0 - xi)) + part }
+    };
+    let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
+    let anchor = raw.iter().copied().max_by(|x, y| x.abs().total_cmp(&y.abs())).unwrap_or(C::one());
+    let peak = anchor.abs().max(1e-300);
+    let phase = anchor.conj().scale(1.0 / peak);
+    raw.iter().map(|x| (*x * phase).scale(1.0 / peak)).collect()
+}
+
+/// A peak of |v(L/2)| in a frequency band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peak {
+    /// ω/ω0.
+    pub freq: f64,
+    /// |v(L/2)| in units of fL²/T.
+    pub amplitude: f64,
+}
+
+/// Local maxima of |v(L/2)| over ω/ω0 in [lo, hi]: a dense scan refined by golden sections.
+pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {
+    let n = 4000;
+    let f = |w: f64| midspan_response(system, w, cable_damping).abs();
+    let xs: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
+    let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+    let mut out = Vec::new();
+    for i in 1..n {
+        if ys[i] > ys[i - 1] && ys[i] >= ys[i + 1] {
+            let (mut a, mut b) = (xs[i - 1], xs[i + 1]);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..60 {
+                let c = b - g * (b - a);
+                let d = a + g * (b - a);
+                if f(c) > f(d) { b = d } else { a = c }
+            }
+            let w = 0.5 * (a + b);
+            out.push(Peak { freq: w, amplitude: f(w) });
+        }
+    }
+    out
+}
+
+/// The forced-response summary of the first-mode band: peaks with and without the device.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FirstModeResponse {
+    /// Peaks with the device, by frequency.
+    pub peaks: Vec<Peak>,
+    /// The bare cable's peak.
+    pub bare: Peak,
+    /// Largest peak with the device over the bare peak.
+    pub peak_ratio: f64,
+    /// The band searched, ω/ω0.
+    pub band: (f64, f64),
+}
+
+/// Peaks of the first symmetric mode's band (half to one and a half times its frequency).
+pub fn first_mode_response(system: &System<f64>, cable_damping: f64) -> FirstModeResponse {
+    let first = super::bare::bare_modes(&system.model, 4)
+        .into_iter()
+        .find(|m| m.symmetry == super::bare::Symmetry::Symmetric)
+        .map_or(1.0, |m| m.freq);
+    let band = (0.5 * first, 1.5 * first);
+    let bare_system = System::new(system.model, Device::None, system.position);
+    let bare = peaks(&bare_system, cable_damping, band.0, band.1)
+        .into_iter()
+        .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+        .expect("the bare cable resonates in its own band");
+    let with = peaks(system, cable_damping, band.0, band.1);
+    let top = with.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+    FirstModeResponse {
+        peak_ratio: top / bare.amplitude,
+        peaks: with,
+        bare,
+        band,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmd(position: f64) -> System<f64> {
+        System::new(
+            CableModel::Taut,
+            Device::Tmd {
+                mass_ratio: 0.02,
+                freq_ratio: 1.0,
+                damping_ratio: 0.1,
+            },
+            position,
+        )
+    }
+
+    #[test]
+    fn static_limit_is_f_l2_over_8t() {
+        // At ω/ω0 = 1e-3 the dynamic correction is of order 1e-6 relative.
+        for model in [CableModel::Taut, CableModel::Sag { lambda2: 1e-9 }] {
+            let sys = System::new(model, Device::None, 0.3);
+            let v = midspan_response(&sys, 1e-3, 0.0);
+            assert!((v.re - 0.125).abs() < 1e-6 && v.im.abs() < 1e-9, "{v:?}");
+        }
+        // Sag stiffens the cable against a uniform load: λ² → ∞ leaves almost nothing.
+        let stiff = System::new(CableModel::Sag { lambda2: 1e6 }, Device::None, 0.3);
+        assert!(midspan_response(&stiff, 1e-3, 0.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn section_6_5_peaks_of_the_mid_span_tmd() {
+        // Dissertation §6.5: μ = 0.02, η = 0.1, ν = 1, c̄ = 0.01 at mid-span: the device cuts
+        // the peak to 9.12 % and splits it at 58.38 and 69.30 rad/s of ω1 = 64.01 rad/s.
+        let r = first_mode_response(&tmd(0.5), 0.01);
+        assert!((r.peak_ratio - 0.0912).abs() < 0.003, "peak ratio {}", r.peak_ratio);
+        let freqs: Vec<f64> = r.peaks.iter().map(|p| p.freq).collect();
+        assert_eq!(freqs.len(), 2, "{freqs:?}");
+        assert!((freqs[0] - 58.38 / 64.01).abs() < 0.005 && (freqs[1] - 69.30 / 64.01).abs() < 0.005, "{freqs:?}");
+        assert!((r.bare.freq - 1.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn mode_shapes_agree_with_the_galerkin_eigenvectors_at_the_device() {
+        // v(r1)/max|v| of a sagging cable's first mode with a TMD, against the Galerkin model's
+        // eigenvector (independent discretisation).
+        use crate::roots::solve_modes;
+        let sys = System::new(
+            CableModel::Sag { lambda2: 5.0 },
+            Device::Tmd {
+                mass_ratio: 0.02,
+                freq_ratio: 1.2,
+                damping_ratio: 0.15,
+            },
+            0.3,
+        );
+        let s = solve_modes(&sys, 3).cable(1).unwrap().s.unwrap();
+        let shape = mode_shape(&sys, s, 1000);
+        let at_device = shape[300].abs();
+        let reference = crate::model::galerkin::galerkin_mode_ratio(&sys, s, 160, 0.3);
+        assert!((at_device - reference).abs() < 1e-4, "{at_device} vs {reference}");
+    }
+
+    #[test]
+    fn response_agrees_with_the_galerkin_model() {
+        // Complex mid-span response across the first two modes' band, TMD on a sagging cable
+        // and dashpot on a taut one, against the independent Galerkin discretisation.
+        let systems = [
+            System::new(
+                CableModel::Sag { lambda2: 3.0 },
+                Device::Tmd { mass_ratio: 0.03, freq_ratio: 1.1, damping_ratio: 0.12 },
+                0.35,
+            ),
+            System::new(CableModel::Taut, Device::Viscous { coef: 0.8 }, 0.05),
+        ];
+        for sys in &systems {
+            for i in 1..=60 {
+                let w = 0.05 * i as f64;
+                let closed = midspan_response(sys, w, 0.01);
+                let galerkin = crate::model::galerkin::galerkin_midspan_response(sys, w, 0.01, 200);
+                let err = (closed - galerkin).abs() / closed.abs().max(1e-3);
+                assert!(err < 1e-5, "ω/ω0 = {w}: {closed:?} vs {galerkin:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn mode_shape_of_a_bare_mode_is_a_sine() {
+        let sys = System::new(CableModel::Taut, Device::None, 0.3);
+        let shape = mode_shape(&sys, C::new(0.0, 2.0), 100);
+        for (i, v) in shape.iter().enumerate() {
+            let expect = (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin().abs();
+            assert!((v.abs() - expect).abs() < 1e-6, "ξ = {}: {} vs {expect}", i as f64 / 100.0, v.abs());
+        }
+    }
+}
