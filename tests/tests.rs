@@ -2,9 +2,11 @@
 //! discretisation, and the command line end to end.
 
 mod cli;
+mod cli_frf;
 mod cli_run;
 mod cli_sweep;
 mod common;
+mod forced;
 mod galerkin;
 mod gpu;
 mod literature;

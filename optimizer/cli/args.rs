@@ -19,6 +19,8 @@ pub enum Command {
     Run(RunArgs),
     /// Complex modes (frequency, damping, label) of one cable-device configuration.
     Modes(ModesArgs),
+    /// Mid-span response to a uniform harmonic load, with and without the device.
+    Frf(FrfArgs),
     /// Nondimensional parameters of a physical cable: ω0, λ², sag, frequencies, required ζ.
     Cable(CableArgs),
     /// Sweep a damper design space (GPU or CPU): best designs, design curves, optional field.
@@ -192,10 +194,9 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
-/// `cabledamp modes`.
+/// One cable-device configuration, shared by `modes` and `frf`.
 #[derive(Debug, Args)]
-#[command(allow_negative_numbers = true)]
-pub struct ModesArgs {
+pub struct ConfigArgs {
     /// Irvine's λ² (0 = taut cable, `inf` = inextensible).
     #[arg(long, default_value = "0", value_parser = parse_lambda2, value_name = "X|inf")]
     pub lambda2: f64,
@@ -220,9 +221,39 @@ pub struct ModesArgs {
     /// Grounded spring k̄ = k_g·L/T (with --device spring).
     #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative, value_name = "K")]
     pub spring_stiffness: f64,
+}
+
+/// `cabledamp modes`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ModesArgs {
+    /// The configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
     /// Number of cable modes.
     #[arg(long, default_value_t = 5, value_parser = parse_mode_count, value_name = "N")]
     pub modes: usize,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `cabledamp frf`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct FrfArgs {
+    /// The configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Cable damping c̄ = c/(m·ω0) (the cable's own viscous damping; ζ of mode n is c̄/(2n)).
+    #[arg(long, default_value_t = 0.01, value_parser = parse_positive, value_name = "C")]
+    pub cable_damping: f64,
+    /// Write the response curve (ω/ω0, |v(L/2)| with and without the device) to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub curve: Option<std::path::PathBuf>,
+    /// Write the forced-response plot to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<std::path::PathBuf>,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -5,6 +5,7 @@ mod backend;
 mod bench;
 mod cable;
 mod error;
+mod frf;
 mod modes;
 mod output;
 mod progress;
@@ -42,6 +43,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Run(a) => run::run(&a, &mut stdout),
         Command::Modes(a) => modes::run(&a, &mut stdout),
+        Command::Frf(a) => frf::run(&a, &mut stdout),
         Command::Cable(a) => cable::run(&a, &mut stdout),
         Command::Sweep(a) => sweep::run(&a, &mut stdout),
         Command::Bench(a) => bench::run(&a, &mut stdout),

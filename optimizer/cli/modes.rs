@@ -1,6 +1,6 @@
 //! `cabledamp modes`: the labelled, verified complex modes of one configuration.
 
-use super::args::{DeviceKind, ModesArgs};
+use super::args::{ConfigArgs, DeviceKind, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::model::{CableModel, Device, System};
@@ -10,7 +10,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// The system the flags describe.
-pub fn system_from_args(a: &ModesArgs) -> Result<System<f64>, CliError> {
+pub fn system_from_args(a: &ConfigArgs) -> Result<System<f64>, CliError> {
     let device = match a.device {
         DeviceKind::None => Device::None,
         DeviceKind::Tmd => Device::Tmd {
@@ -88,7 +88,7 @@ pub fn lambda2_json(lambda2: f64) -> serde_json::Value {
     }
 }
 
-fn describe(system: &System<f64>) -> String {
+pub fn describe(system: &System<f64>) -> String {
     let cable = match system.model {
         CableModel::Taut => "taut cable (λ² = 0)".to_string(),
         CableModel::Sag { lambda2 } if lambda2.is_finite() => {
@@ -154,7 +154,7 @@ fn write_table(
 
 /// Runs `modes`.
 pub fn run(a: &ModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let system = system_from_args(a)?;
+    let system = system_from_args(&a.config)?;
     let spectrum = solve_modes(&system, a.modes);
     if a.json {
         write_json(out, &spectrum_json(&system, &spectrum))?;

@@ -1,5 +1,7 @@
 //! Output documents: the result of `run` and the fabrication specification.
 
+pub mod figures;
+pub mod plots;
 pub mod result;
 
 pub use result::{PhysicalDesign, physical, result_json};

@@ -26,7 +26,9 @@ pub fn device_term(device: &Device<f64>, s: C) -> C {
     let pi2 = std::f64::consts::PI.powi(2);
     match *device {
         Device::None => C::zero(),
-        Device::Tmd { mass_ratio, .. } => s * s * device.amplitude_ratio(s).unwrap() * (mass_ratio * pi2),
+        Device::Tmd { mass_ratio, .. } => {
+            s * s * device.amplitude_ratio(s).unwrap() * (mass_ratio * pi2)
+        }
         Device::Viscous { coef } => s * (2.0 * pi2 * coef),
         Device::SpringDashpot { stiffness, coef } => s * (2.0 * pi2 * coef) + stiffness,
     }
@@ -65,7 +67,10 @@ fn system_matrix(system: &System<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2]
     let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
     let m = [
         [C::one() + z * g11, -(u1 / k2)],
-        [-(z * u1 / k2).scale(lambda2), C::one() + (int_u / k2).scale(lambda2)],
+        [
+            -(z * u1 / k2).scale(lambda2),
+            C::one() + (int_u / k2).scale(lambda2),
+        ],
     ];
     (m, k, z)
 }
@@ -126,17 +131,36 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
         ],
     ];
     let cross = |a: &[C; 3], b: &[C; 3]| {
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
     };
     let norm = |v: &[C; 3]| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
-    let candidates = [cross(&rows[0], &rows[1]), cross(&rows[0], &rows[2]), cross(&rows[1], &rows[2])];
-    let [a, b, p] = candidates.into_iter().max_by(|x, y| norm(x).total_cmp(&norm(y))).unwrap();
+    let candidates = [
+        cross(&rows[0], &rows[1]),
+        cross(&rows[0], &rows[2]),
+        cross(&rows[1], &rows[2]),
+    ];
+    let [a, b, p] = candidates
+        .into_iter()
+        .max_by(|x, y| norm(x).total_cmp(&norm(y)))
+        .unwrap();
     let v = |xi: f64| {
         let part = p * pu(xi);
-        if xi <= r1 { a * sinh(k * xi) + part } else { b * sinh(k * (1.0 - xi)) + part }
+        if xi <= r1 {
+            a * sinh(k * xi) + part
+        } else {
+            b * sinh(k * (1.0 - xi)) + part
+        }
     };
     let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
-    let anchor = raw.iter().copied().max_by(|x, y| x.abs().total_cmp(&y.abs())).unwrap_or(C::one());
+    let anchor = raw
+        .iter()
+        .copied()
+        .max_by(|x, y| x.abs().total_cmp(&y.abs()))
+        .unwrap_or(C::one());
     let peak = anchor.abs().max(1e-300);
     let phase = anchor.conj().scale(1.0 / peak);
     raw.iter().map(|x| (*x * phase).scale(1.0 / peak)).collect()
@@ -155,7 +179,9 @@ pub struct Peak {
 pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {
     let n = 4000;
     let f = |w: f64| midspan_response(system, w, cable_damping).abs();
-    let xs: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
+    let xs: Vec<f64> = (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect();
     let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
     let mut out = Vec::new();
     for i in 1..n {
@@ -168,7 +194,10 @@ pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<
                 if f(c) > f(d) { b = d } else { a = c }
             }
             let w = 0.5 * (a + b);
-            out.push(Peak { freq: w, amplitude: f(w) });
+            out.push(Peak {
+                freq: w,
+                amplitude: f(w),
+            });
         }
     }
     out
@@ -243,10 +272,17 @@ mod tests {
         // Dissertation §6.5: μ = 0.02, η = 0.1, ν = 1, c̄ = 0.01 at mid-span: the device cuts
         // the peak to 9.12 % and splits it at 58.38 and 69.30 rad/s of ω1 = 64.01 rad/s.
         let r = first_mode_response(&tmd(0.5), 0.01);
-        assert!((r.peak_ratio - 0.0912).abs() < 0.003, "peak ratio {}", r.peak_ratio);
+        assert!(
+            (r.peak_ratio - 0.0912).abs() < 0.003,
+            "peak ratio {}",
+            r.peak_ratio
+        );
         let freqs: Vec<f64> = r.peaks.iter().map(|p| p.freq).collect();
         assert_eq!(freqs.len(), 2, "{freqs:?}");
-        assert!((freqs[0] - 58.38 / 64.01).abs() < 0.005 && (freqs[1] - 69.30 / 64.01).abs() < 0.005, "{freqs:?}");
+        assert!(
+            (freqs[0] - 58.38 / 64.01).abs() < 0.005 && (freqs[1] - 69.30 / 64.01).abs() < 0.005,
+            "{freqs:?}"
+        );
         assert!((r.bare.freq - 1.0).abs() < 1e-3);
     }
 
@@ -268,7 +304,10 @@ mod tests {
         let shape = mode_shape(&sys, s, 1000);
         let at_device = shape[300].abs();
         let reference = crate::model::galerkin::galerkin_mode_ratio(&sys, s, 160, 0.3);
-        assert!((at_device - reference).abs() < 1e-4, "{at_device} vs {reference}");
+        assert!(
+            (at_device - reference).abs() < 1e-4,
+            "{at_device} vs {reference}"
+        );
     }
 
     #[test]
@@ -278,7 +317,11 @@ mod tests {
         let systems = [
             System::new(
                 CableModel::Sag { lambda2: 3.0 },
-                Device::Tmd { mass_ratio: 0.03, freq_ratio: 1.1, damping_ratio: 0.12 },
+                Device::Tmd {
+                    mass_ratio: 0.03,
+                    freq_ratio: 1.1,
+                    damping_ratio: 0.12,
+                },
                 0.35,
             ),
             System::new(CableModel::Taut, Device::Viscous { coef: 0.8 }, 0.05),
@@ -300,7 +343,12 @@ mod tests {
         let shape = mode_shape(&sys, C::new(0.0, 2.0), 100);
         for (i, v) in shape.iter().enumerate() {
             let expect = (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin().abs();
-            assert!((v.abs() - expect).abs() < 1e-6, "ξ = {}: {} vs {expect}", i as f64 / 100.0, v.abs());
+            assert!(
+                (v.abs() - expect).abs() < 1e-6,
+                "ξ = {}: {} vs {expect}",
+                i as f64 / 100.0,
+                v.abs()
+            );
         }
     }
 }

@@ -203,8 +203,17 @@ pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
 }
 
 /// v(ξ) = Σ q_k sin(kπξ) + q_t·t̃(ξ) + q_p·p̃(ξ) for Galerkin coordinates q (cable part).
-fn expand(q: &nalgebra::DVector<nalgebra::Complex<f64>>, r1: f64, sines: usize, x: f64) -> nalgebra::Complex<f64> {
-    let triangle = if x < r1 { x * (1.0 - r1) } else { r1 * (1.0 - x) };
+fn expand(
+    q: &nalgebra::DVector<nalgebra::Complex<f64>>,
+    r1: f64,
+    sines: usize,
+    x: f64,
+) -> nalgebra::Complex<f64> {
+    let triangle = if x < r1 {
+        x * (1.0 - r1)
+    } else {
+        r1 * (1.0 - x)
+    };
     let parabola = x * (1.0 - x) / 2.0;
     let mut v = nalgebra::Complex::new(0.0, 0.0);
     let (mut t_tilde, mut p_tilde) = (triangle, parabola);
@@ -221,14 +230,23 @@ fn expand(q: &nalgebra::DVector<nalgebra::Complex<f64>>, r1: f64, sines: usize, 
 /// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq` from the
 /// Galerkin model, with cable damping c̄ acting on the cable's mass: the independent check of
 /// the closed-form response in `forced`.
-pub fn galerkin_midspan_response(system: &System<f64>, freq: f64, cable_damping: f64, sines: usize) -> Complex<f64> {
+pub fn galerkin_midspan_response(
+    system: &System<f64>,
+    freq: f64,
+    cable_damping: f64,
+    sines: usize,
+) -> Complex<f64> {
     type Z = nalgebra::Complex<f64>;
     let Assembled { mass, damp, stiff } = assemble(system, sines);
     let dofs = mass.nrows();
     let cable_dofs = sines + 2;
     let s = Z::new(0.0, freq);
     let dynamic = DMatrix::<Z>::from_fn(dofs, dofs, |i, j| {
-        let cable = if i < cable_dofs && j < cable_dofs { cable_damping * mass[(i, j)] } else { 0.0 };
+        let cable = if i < cable_dofs && j < cable_dofs {
+            cable_damping * mass[(i, j)]
+        } else {
+            0.0
+        };
         s * s * mass[(i, j)] + s * (damp[(i, j)] + cable) + Z::from(stiff[(i, j)])
     });
     let shapes = static_shapes(system.position, sines);
@@ -240,7 +258,10 @@ pub fn galerkin_midspan_response(system: &System<f64>, freq: f64, cable_damping:
             _ => 0.0,
         })
     });
-    let q = dynamic.lu().solve(&load).expect("the dynamic stiffness is invertible off resonance");
+    let q = dynamic
+        .lu()
+        .solve(&load)
+        .expect("the dynamic stiffness is invertible off resonance");
     let v = expand(&q, system.position, sines, 0.5);
     Complex::new(v.re, v.im)
 }
@@ -270,7 +291,9 @@ pub fn galerkin_mode_ratio(system: &System<f64>, s: Complex<f64>, sines: usize, 
     }
 
     let shape = |x: f64| expand(&q, system.position, sines, x);
-    let peak = (0..=1000).map(|i| shape(i as f64 / 1000.0).norm()).fold(0.0, f64::max);
+    let peak = (0..=1000)
+        .map(|i| shape(i as f64 / 1000.0).norm())
+        .fold(0.0, f64::max);
     shape(xi).norm() / peak
 }
 

@@ -1,0 +1,93 @@
+//! `cabledamp frf`: the mid-span response to a uniform harmonic load (MODEL.md §6), with and
+//! without the device, and the peak response ratio in the first-mode band.
+
+use super::args::FrfArgs;
+use super::error::CliError;
+use super::modes::{describe, system_from_args};
+use super::output::{Table, write_json};
+use crate::export::figures::forced_response;
+use crate::export::plots::render_svg;
+use crate::export::write_atomic;
+use serde_json::json;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Runs `frf`.
+pub fn run(a: &FrfArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    if a.config.lambda2.is_infinite() {
+        return Err(CliError::Input(
+            "--lambda2: inf: an inextensible cable does not deflect under a uniform load to first order; give a finite λ²".into(),
+        ));
+    }
+    let system = system_from_args(&a.config)?;
+    let (figure, summary, curve) = forced_response(&system, a.cable_damping);
+    // Render and format everything before writing anything.
+    let svg = match &a.svg {
+        Some(_) => Some(
+            render_svg(&figure)
+                .map_err(|e| CliError::Other(anyhow::anyhow!("plotting the response: {e}")))?,
+        ),
+        None => None,
+    };
+    let csv = a.curve.as_ref().map(|_| {
+        let mut text = String::from("freq_ratio,response_with_device,response_bare\n");
+        for (w, with, bare) in &curve {
+            text.push_str(&format!("{w},{with},{bare}\n"));
+        }
+        text
+    });
+    if let (Some(path), Some(text)) = (&a.curve, &csv) {
+        write_atomic(path, text.as_bytes())
+            .map_err(|e| CliError::io(format!("--curve: writing {}", path.display()), e))?;
+    }
+    if let (Some(path), Some(text)) = (&a.svg, &svg) {
+        write_atomic(path, text.as_bytes())
+            .map_err(|e| CliError::io(format!("--svg: writing {}", path.display()), e))?;
+    }
+
+    if a.json {
+        let doc = json!({
+            "peak_ratio": summary.peak_ratio,
+            "peaks": summary.peaks.iter().map(|p| p.freq).collect::<Vec<_>>(),
+            "bare_peak": summary.bare.freq,
+            "peak_amplitudes": summary.peaks.iter().map(|p| p.amplitude).collect::<Vec<_>>(),
+            "bare_amplitude": summary.bare.amplitude,
+            "band": [summary.band.0, summary.band.1],
+            "cable_damping": a.cable_damping,
+            "units": "frequencies ω/ω0; amplitudes |v(L/2)| in fL²/T",
+        });
+        write_json(out, &doc)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    writeln!(
+        out,
+        "{}; cable damping c̄ = {}",
+        describe(&system),
+        a.cable_damping
+    )?;
+    writeln!(
+        out,
+        "first-mode band ω/ω0 {:.4} .. {:.4}; amplitudes |v(L/2)| in units of fL²/T",
+        summary.band.0, summary.band.1
+    )?;
+    let mut table = Table::new(["", "omega/omega0", "|v(L/2)|"]).left_aligned(1);
+    table.push([
+        "bare cable".to_string(),
+        format!("{:.4}", summary.bare.freq),
+        format!("{:.4}", summary.bare.amplitude),
+    ]);
+    for p in &summary.peaks {
+        table.push([
+            "with device".to_string(),
+            format!("{:.4}", p.freq),
+            format!("{:.4}", p.amplitude),
+        ]);
+    }
+    table.write(out)?;
+    writeln!(
+        out,
+        "peak response ratio: {:.2} %",
+        100.0 * summary.peak_ratio
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
