@@ -4,6 +4,7 @@
 mod cli;
 mod cli_frf;
 mod cli_run;
+mod cli_spec;
 mod cli_sweep;
 mod common;
 mod forced;
@@ -11,4 +12,5 @@ mod galerkin;
 mod gpu;
 mod literature;
 mod optimize;
+mod spec;
 mod sweep;

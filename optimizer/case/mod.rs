@@ -104,6 +104,7 @@ const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
         &[
             ("design_amplitude_m", Kind::Number),
             ("mr_passive_n_s_per_m", Kind::Number),
+            ("cable_damping", Kind::Number),
         ],
     ),
 ];

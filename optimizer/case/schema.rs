@@ -195,4 +195,6 @@ pub struct SpecSection {
     pub design_amplitude_m: Option<f64>,
     /// Passive viscous part C0 of the MR element, N·s/m (default 100).
     pub mr_passive_n_s_per_m: Option<f64>,
+    /// The cable's own damping c̄ = c/(mω0) for the forced-response plot (default 0.01).
+    pub cable_damping: Option<f64>,
 }

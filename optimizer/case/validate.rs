@@ -217,6 +217,8 @@ pub struct SpecSettings {
     pub design_amplitude_m: Option<f64>,
     /// Passive part C0 of the MR element, N·s/m.
     pub mr_passive_n_s_per_m: f64,
+    /// The cable's own damping c̄ = c/(mω0) in the forced response.
+    pub cable_damping: f64,
 }
 
 /// A checked case.
@@ -928,6 +930,10 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
         );
     }
 
+    let cable_damping = c
+        .positive("spec.cable_damping", spec_raw.cable_damping)
+        .unwrap_or(0.01);
+
     if !c.problems.is_empty() {
         return Err(CaseError {
             file: source.into(),
@@ -966,6 +972,7 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
         spec: SpecSettings {
             design_amplitude_m,
             mr_passive_n_s_per_m: mr_passive,
+            cable_damping,
         },
     })
 }

@@ -23,6 +23,8 @@ pub enum Command {
     Frf(FrfArgs),
     /// Nondimensional parameters of a physical cable: ω0, λ², sag, frequencies, required ζ.
     Cable(CableArgs),
+    /// Rebuild the fabrication specification (spec.json, spec.csv, spec.md, plots) of a result.
+    Spec(SpecArgs),
     /// Sweep a damper design space (GPU or CPU): best designs, design curves, optional field.
     Sweep(SweepArgs),
     /// Throughput of the sweep backends on the same seeded random designs.
@@ -221,6 +223,16 @@ pub struct ConfigArgs {
     /// Grounded spring k̄ = k_g·L/T (with --device spring).
     #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative, value_name = "K")]
     pub spring_stiffness: f64,
+}
+
+/// `cabledamp spec`.
+#[derive(Debug, Args)]
+pub struct SpecArgs {
+    /// A result.json written by `run --out` (or `run --json`).
+    pub result: std::path::PathBuf,
+    /// Directory to write the specification into.
+    #[arg(long, value_name = "DIR")]
+    pub out: std::path::PathBuf,
 }
 
 /// `cabledamp modes`.

@@ -10,6 +10,7 @@ mod modes;
 mod output;
 mod progress;
 mod run;
+mod spec;
 mod sweep;
 
 pub use args::{Cli, Command};
@@ -45,6 +46,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Modes(a) => modes::run(&a, &mut stdout),
         Command::Frf(a) => frf::run(&a, &mut stdout),
         Command::Cable(a) => cable::run(&a, &mut stdout),
+        Command::Spec(a) => spec::run(&a, &mut stdout),
         Command::Sweep(a) => sweep::run(&a, &mut stdout),
         Command::Bench(a) => bench::run(&a, &mut stdout),
     }

@@ -88,3 +88,12 @@ pub fn fixed(value: Option<f64>, decimals: usize) -> String {
         None => "—".to_string(),
     }
 }
+
+/// The command line as the user would type it (`cabledamp` and the arguments), for reports.
+pub fn command_line() -> String {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect();
+    format!("cabledamp {}", args.join(" "))
+}

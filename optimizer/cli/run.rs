@@ -3,10 +3,10 @@
 use super::args::{BackendChoice, RunArgs};
 use super::backend::select;
 use super::error::CliError;
-use super::output::{Table, clean, fixed, write_json};
+use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, Case, ObjectiveKind, parse};
-use crate::export::{physical, result_json, write_atomic};
+use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
 use crate::refine::{CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case};
 use crate::sweep::SweepObserver;
 use std::io::Write;
@@ -218,13 +218,25 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let result = run_case(&case, backend.as_mut(), &bars)
         .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
     bars.bar.finish();
-    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let command = command_line();
     let doc = result_json(&case, &text, &result, &command);
     if let Some(dir) = &a.out {
-        let path = dir.join("result.json");
-        let bytes = serde_json::to_vec_pretty(&doc).expect("JSON serialises");
-        write_atomic(&path, &bytes)
-            .map_err(|e| CliError::io(format!("writing {}", path.display()), e))?;
+        let mut files = vec![(
+            "result.json".to_string(),
+            serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
+        )];
+        let device = Device {
+            id: None,
+            case: &case,
+            design: &result.evaluation.design,
+        };
+        match specification(&[device], &command) {
+            Ok(spec) => files.extend(spec.files),
+            Err(e @ SpecError::NotPhysical(_)) => eprintln!("note: no specification written: {e}"),
+            Err(e) => return Err(CliError::Other(anyhow::anyhow!("{e}"))),
+        }
+        write_all_atomic(dir, &files)
+            .map_err(|e| CliError::io(format!("writing into {}", dir.display()), e))?;
     }
     if a.json {
         write_json(out, &doc)?;

@@ -1,10 +1,17 @@
 //! The figures of a design, as data for `plots`: the forced response (Fig. 6-3 style), the root
 //! locus (Fig. 6-2 style) and the design curves (Fig. 5-13 style).
 
-use super::plots::{Figure, Series, Style};
-use crate::model::Device;
-use crate::model::System;
+use super::plots::{Figure, Legend, Series, Style};
+use super::spec::{damping_scaled, detuned};
+use crate::case::Case;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
+use crate::model::{
+    CableModel, CableProperties, Device, PhysicalTmd, System, viscous_coefficient_n_s_per_m,
+};
+use crate::refine::{Design, listed_root, nominal_scenario, scenarios, system};
+use crate::roots::{Spectrum, solve_modes};
+use crate::sweep::SweepDevice;
+use rayon::prelude::*;
 
 /// Stations of a response curve over the first-mode band.
 const CURVE_POINTS: usize = 600;
@@ -70,4 +77,222 @@ pub fn forced_response(
         Style::Line,
     ));
     (figure, summary, curve)
+}
+
+/// ζ of each target mode in the nominal scenario for a family of designs: one series per mode.
+fn zeta_series(
+    case: &Case,
+    design_at: impl Fn(f64) -> Design + Sync,
+    xs: &[f64],
+    x_of: impl Fn(f64) -> f64,
+) -> Vec<Series> {
+    let scens = scenarios(case);
+    let nominal = nominal_scenario(&scens);
+    let sc = scens[nominal];
+    let zetas: Vec<Vec<Option<f64>>> = xs
+        .par_iter()
+        .map(|&x| {
+            let design = design_at(x);
+            let spectrum = solve_modes(&system(case, &sc, &design, nominal), case.modes);
+            case.objective
+                .modes
+                .iter()
+                .map(|&m| listed_root(&spectrum, m).map(|s| -s.re / s.abs()))
+                .collect()
+        })
+        .collect();
+    case.objective
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(k, &m)| {
+            let points = xs
+                .iter()
+                .zip(&zetas)
+                .filter_map(|(&x, z)| z[k].map(|z| (x_of(x), 100.0 * z)))
+                .collect();
+            let name = if m == 0 {
+                "damper mode".to_string()
+            } else {
+                format!("mode {m}")
+            };
+            Series::new(name, points, Style::Line)
+        })
+        .collect()
+}
+
+/// The requirement line and the design marker of a design-curve figure.
+fn marks(figure: &mut Figure, case: &Case, x_design: f64, x_range: (f64, f64)) {
+    // The damper mode of a TMD runs to over-damping: keep the cable modes readable.
+    let cable_top = figure
+        .series
+        .iter()
+        .filter(|s| s.name != "damper mode")
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
+    let req = case.requirement.map_or(0.0, |r| 100.0 * r.zeta);
+    let top = 2.0 * cable_top.max(req);
+    if figure
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .any(|p| p.1 > top)
+    {
+        figure.y_max = Some(top);
+    }
+    if let Some(r) = case.requirement {
+        figure.series.push(Series::new(
+            format!("requirement ζ = {:.2} %", 100.0 * r.zeta),
+            vec![(x_range.0, 100.0 * r.zeta), (x_range.1, 100.0 * r.zeta)],
+            Style::Dashed,
+        ));
+    }
+    figure.series.push(Series::new(
+        "design",
+        vec![(x_design, 0.0), (x_design, top)],
+        Style::Dashed,
+    ));
+}
+
+fn log_space(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+fn lin_space(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The design curves (Fig. 5-13 style): ζ of the target modes against the damping
+/// coefficient, the frequency ratio (TMD: spring rate, M and C fixed) and the position, each
+/// with the others at the design. `(file stem, figure)` pairs.
+pub fn design_curves(
+    case: &Case,
+    design: &Design,
+    cable: &CableProperties,
+) -> Vec<(&'static str, Figure)> {
+    let mut out = Vec::new();
+    let c_design = match case.device {
+        SweepDevice::Tmd => {
+            PhysicalTmd::from_ratios(cable, design.mass_ratio, design.freq_ratio, design.eta(0))
+                .damping_n_s_per_m
+        }
+        SweepDevice::Viscous => viscous_coefficient_n_s_per_m(cable, design.viscous_coef),
+    };
+    let ks = log_space(0.05, 20.0, 61);
+    let mut fig = Figure::new(
+        "Modal damping against the damping coefficient",
+        "C (N·s/m)",
+        "ζ (%)",
+    );
+    fig.log_x = true;
+    fig.series = zeta_series(case, |k| damping_scaled(design, k), &ks, |k| k * c_design);
+    marks(&mut fig, case, c_design, (0.05 * c_design, 20.0 * c_design));
+    out.push(("design-damping", fig));
+
+    if case.device == SweepDevice::Tmd {
+        let ks = lin_space(0.75, 1.25, 61);
+        let mut fig = Figure::new(
+            "Modal damping against the tuning (spring rate varied, M and C fixed)",
+            "ν = ω_d/ω0",
+            "ζ (%)",
+        );
+        fig.series = zeta_series(case, |k| detuned(design, k), &ks, |k| k * design.freq_ratio);
+        marks(
+            &mut fig,
+            case,
+            design.freq_ratio,
+            (0.75 * design.freq_ratio, 1.25 * design.freq_ratio),
+        );
+        out.push(("design-frequency", fig));
+    }
+
+    let (lo, hi) = match case.device {
+        SweepDevice::Tmd => (0.02, 0.98),
+        SweepDevice::Viscous => (0.002, 0.2),
+    };
+    let rs = lin_space(lo, hi, 73);
+    let mut fig = Figure::new("Modal damping against the device position", "x/L", "ζ (%)");
+    fig.series = zeta_series(
+        case,
+        |r| Design {
+            position: r,
+            ..design.clone()
+        },
+        &rs,
+        |r| r,
+    );
+    marks(&mut fig, case, design.position, (lo, hi));
+    out.push(("design-position", fig));
+    out
+}
+
+/// The root locus (Fig. 6-2 style): every mode's root as the damping coefficient runs from a
+/// hundredth to a hundred times the design's, with the bare cable's and the design's roots.
+pub fn root_locus(case: &Case, design: &Design) -> Figure {
+    let scens = scenarios(case);
+    let nominal = nominal_scenario(&scens);
+    let sc = scens[nominal];
+    let ks = log_space(0.01, 100.0, 61);
+    let spectra: Vec<Spectrum> = ks
+        .par_iter()
+        .map(|&k| {
+            solve_modes(
+                &system(case, &sc, &damping_scaled(design, k), nominal),
+                case.modes,
+            )
+        })
+        .collect();
+    let mut fig = Figure::new(
+        "Root locus as the damping coefficient varies (×0.01 .. ×100)",
+        "Re S",
+        "Im S = ω/ω0",
+    );
+    fig.legend = Legend::UpperLeft;
+    let has_damper = case.device == SweepDevice::Tmd;
+    for number in (if has_damper { 0 } else { 1 })..=case.modes {
+        let points = spectra
+            .iter()
+            .filter_map(|sp| {
+                if number == 0 {
+                    sp.damper()
+                } else {
+                    sp.cable(number)
+                }
+            })
+            .filter_map(|m| m.s)
+            .filter(|s| s.im > 1e-9)
+            .map(|s| (s.re, s.im))
+            .collect::<Vec<_>>();
+        if points.len() > 1 {
+            let name = if number == 0 {
+                "damper mode".to_string()
+            } else {
+                format!("mode {number}")
+            };
+            fig.series.push(Series::new(name, points, Style::Line));
+        }
+    }
+    let bare = crate::model::bare_modes(&CableModel::from_lambda2(sc.lambda2), case.modes);
+    fig.series.push(Series::new(
+        "bare cable",
+        bare.iter().map(|m| (0.0, m.freq)).collect(),
+        Style::Circles,
+    ));
+    let design_roots = solve_modes(&system(case, &sc, design, nominal), case.modes);
+    fig.series.push(Series::new(
+        "design",
+        design_roots
+            .modes
+            .iter()
+            .filter_map(|m| m.s)
+            .filter(|s| s.im > 1e-9)
+            .map(|s| (s.re, s.im))
+            .collect(),
+        Style::Crosses,
+    ));
+    fig
 }

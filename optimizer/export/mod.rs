@@ -3,8 +3,117 @@
 pub mod figures;
 pub mod plots;
 pub mod result;
+pub mod sheet;
+pub mod spec;
 
 pub use result::{PhysicalDesign, physical, result_json};
+pub use spec::{Spec, SpecError, build_spec};
+
+use crate::case::Case;
+use crate::refine::{Design, nominal_scenario, scenarios, system};
+
+/// One device to specify: its cable's id in a schedule (None for a single cable), its case
+/// (one cable) and its design.
+pub struct Device<'a> {
+    /// Cable id.
+    pub id: Option<String>,
+    /// The case of this cable.
+    pub case: &'a Case,
+    /// The design.
+    pub design: &'a Design,
+}
+
+/// The specification files of one or more devices, ready to write.
+pub struct Specification {
+    /// One per device.
+    pub specs: Vec<Spec>,
+    /// (file name, contents), spec.json, spec.csv, spec.md first, then the plots.
+    pub files: Vec<(String, Vec<u8>)>,
+}
+
+fn plot_files(device: &Device, prefix: &str) -> Result<Vec<(String, Vec<u8>)>, SpecError> {
+    let case = device.case;
+    let cable = case
+        .cable
+        .physical()
+        .ok_or_else(|| SpecError::NotPhysical(case.name.clone()))?;
+    let mut figures = figures::design_curves(case, device.design, cable);
+    figures.push(("root-locus", figures::root_locus(case, device.design)));
+    let scens = scenarios(case);
+    let nominal = nominal_scenario(&scens);
+    let sys = system(case, &scens[nominal], device.design, nominal);
+    figures.push((
+        "forced-response",
+        figures::forced_response(&sys, case.spec.cable_damping).0,
+    ));
+    figures
+        .into_iter()
+        .map(|(stem, fig)| {
+            let name = format!("{prefix}{stem}.svg");
+            plots::render_svg(&fig)
+                .map(|svg| (name.clone(), svg.into_bytes()))
+                .map_err(|e| SpecError::Plot(name, e))
+        })
+        .collect()
+}
+
+/// Builds every file of the specification of `devices` (plots included) in memory.
+pub fn specification(devices: &[Device], command: &str) -> Result<Specification, SpecError> {
+    let batch = devices.len() > 1;
+    let mut specs = Vec::with_capacity(devices.len());
+    let mut plots = Vec::new();
+    for d in devices {
+        specs.push(build_spec(d.case, d.design, command, d.id.clone())?);
+        let prefix = match (&d.id, batch) {
+            (Some(id), true) => format!("{id}-"),
+            _ => String::new(),
+        };
+        plots.extend(plot_files(d, &prefix)?);
+    }
+    let md = if batch {
+        sheet::schedule_sheet(&specs)
+    } else {
+        let names: Vec<String> = plots.iter().map(|p| p.0.clone()).collect();
+        sheet::data_sheet(&specs[0], &names)
+    };
+    let mut files = vec![
+        (
+            "spec.json".to_string(),
+            serde_json::to_vec_pretty(&sheet::spec_json(&specs)).expect("JSON serialises"),
+        ),
+        ("spec.csv".to_string(), sheet::spec_csv(&specs).into_bytes()),
+        ("spec.md".to_string(), md.into_bytes()),
+    ];
+    files.extend(plots);
+    Ok(Specification { specs, files })
+}
+
+/// Writes several files into `dir` as one step: every file to a temporary sibling first,
+/// then all renamed; on any failure the temporaries are removed and nothing is renamed.
+pub fn write_all_atomic(dir: &std::path::Path, files: &[(String, Vec<u8>)]) -> std::io::Result<()> {
+    use std::io::Write;
+    let temp = |name: &str| dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let staged = (|| {
+        for (name, bytes) in files {
+            let mut f = std::fs::File::create(temp(name))?;
+            f.write_all(bytes)?;
+            f.sync_all()?;
+        }
+        Ok(())
+    })();
+    let result = staged.and_then(|()| {
+        for (name, _) in files {
+            std::fs::rename(temp(name), dir.join(name))?;
+        }
+        Ok(())
+    });
+    if result.is_err() {
+        for (name, _) in files {
+            let _ = std::fs::remove_file(temp(name));
+        }
+    }
+    result
+}
 
 /// Writes `bytes` to `path` atomically: a temporary sibling, flushed, then renamed.
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {

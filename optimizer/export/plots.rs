@@ -55,6 +55,19 @@ pub struct Figure {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// Upper limit of the y axis (points above are left out), instead of the data's maximum.
+    pub y_max: Option<f64>,
+    /// Where the legend goes.
+    pub legend: Legend,
+}
+
+/// Legend corner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Legend {
+    /// Upper right (the default; the y range leaves room for it).
+    UpperRight,
+    /// Upper left.
+    UpperLeft,
 }
 
 impl Figure {
@@ -71,6 +84,8 @@ impl Figure {
             series: Vec::new(),
             log_x: false,
             log_y: false,
+            y_max: None,
+            legend: Legend::UpperRight,
         }
     }
 }
@@ -99,10 +114,10 @@ fn extent(values: impl Iterator<Item = f64>, log: bool) -> Result<(f64, f64), St
     }
     if log {
         let pad = (hi / lo).powf(0.04).max(1.05);
-        Ok((lo / pad, hi * pad))
+        Ok((lo / pad, hi * pad * pad))
     } else {
         let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
-        Ok((lo - 0.04 * span, hi + 0.04 * span))
+        Ok((lo - 0.04 * span, hi + 0.12 * span))
     }
 }
 
@@ -115,11 +130,13 @@ pub fn render_svg(figure: &Figure) -> Result<String, String> {
             .flat_map(|s| s.points.iter().map(|p| p.0)),
         figure.log_x,
     )?;
+    let cap = figure.y_max.unwrap_or(f64::INFINITY);
     let (y0, y1) = extent(
         figure
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1)),
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(|y| *y <= cap),
         figure.log_y,
     )?;
     let mut svg = String::new();
@@ -165,6 +182,7 @@ where
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| err(&e))?;
+    let cap = figure.y_max.unwrap_or(f64::INFINITY);
     for (i, series) in figure.series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let stroke = colour.stroke_width(2);
@@ -172,7 +190,7 @@ where
             .points
             .iter()
             .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite());
+            .filter(|p| p.0.is_finite() && p.1.is_finite() && p.1 <= cap);
         let legend = match series.style {
             Style::Line => chart.draw_series(LineSeries::new(points, stroke)),
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 6, stroke)),
@@ -195,7 +213,10 @@ where
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
+        .position(match figure.legend {
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+        })
         .label_font(("sans-serif", 14))
         .draw()
         .map_err(|e| err(&e))?;

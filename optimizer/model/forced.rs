@@ -98,14 +98,13 @@ pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> 
     field(system, vc, q, k, z, 0.5)
 }
 
-/// The displacement field of free vibration at a root S (the shape of that mode), sampled at
-/// `points` + 1 stations ξ = i/points, rotated and scaled so that the antinode is 1.
+/// The displacement field of free vibration at a root S, unnormalised.
 ///
 /// Piecewise v = A·sinh(κξ) + P(ξ) on [0, r1], v = B·sinh(κ(1 − ξ)) + P(ξ) on [r1, 1], with
 /// the sag's uniform-load part P = p·(cosh(κ/2) − cosh(κ(ξ − ½))) (entire in κ). Continuity
 /// at r1, the slope jump Z·v_c there, and p's own equation q = −λ²∫v make a singular 3×3
 /// system at a root; (A, B, p) is its null vector.
-pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
+fn free_field(system: &System<f64>, s: C) -> impl Fn(f64) -> C {
     let k = kappa(s, 0.0);
     let r1 = system.position;
     let r2 = 1.0 - r1;
@@ -116,7 +115,7 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
     let z = device_term(&system.device, s);
     let (sa, ca, sb, cb) = (sinh(k * r1), cosh(k * r1), sinh(k * r2), cosh(k * r2));
     let ch = cosh(k * 0.5);
-    let pu = |xi: f64| ch - cosh(k * (xi - 0.5));
+    let pu = move |xi: f64| ch - cosh(k * (xi - 0.5));
     let p1 = pu(r1);
     let int_p = ch - (sinh(k * 0.5) / k).scale(2.0);
     // Rows: continuity; slope jump v'(r1+) − v'(r1−) = Z·v_c (P is smooth, its slope cancels);
@@ -147,23 +146,42 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
         .into_iter()
         .max_by(|x, y| norm(x).total_cmp(&norm(y)))
         .unwrap();
-    let v = |xi: f64| {
+    move |xi: f64| {
         let part = p * pu(xi);
         if xi <= r1 {
             a * sinh(k * xi) + part
         } else {
             b * sinh(k * (1.0 - xi)) + part
         }
-    };
-    let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
-    let anchor = raw
-        .iter()
-        .copied()
+    }
+}
+
+/// Stations of the antinode search.
+const SHAPE_STATIONS: usize = 2000;
+
+/// The mode shape at a root S sampled at `points` + 1 stations ξ = i/points, rotated and
+/// scaled so that the antinode (largest |v| over a fine grid) is 1.
+pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
+    let v = free_field(system, s);
+    let fine = (0..=SHAPE_STATIONS).map(|i| v(i as f64 / SHAPE_STATIONS as f64));
+    let anchor = fine
         .max_by(|x, y| x.abs().total_cmp(&y.abs()))
         .unwrap_or(C::one());
+    let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
     let peak = anchor.abs().max(1e-300);
     let phase = anchor.conj().scale(1.0 / peak);
     raw.iter().map(|x| (*x * phase).scale(1.0 / peak)).collect()
+}
+
+/// |v(r1)| over the antinode amplitude of the mode at root S: how much of the cable's motion
+/// the device sees.
+pub fn device_participation(system: &System<f64>, s: C) -> f64 {
+    let v = free_field(system, s);
+    let peak = (0..=SHAPE_STATIONS)
+        .map(|i| v(i as f64 / SHAPE_STATIONS as f64).abs())
+        .fold(0.0, f64::max);
+    let at = v(system.position).abs();
+    at / peak.max(at).max(1e-300)
 }
 
 /// A peak of |v(L/2)| in a frequency band.
@@ -303,6 +321,7 @@ mod tests {
         let s = solve_modes(&sys, 3).cable(1).unwrap().s.unwrap();
         let shape = mode_shape(&sys, s, 1000);
         let at_device = shape[300].abs();
+        assert!((device_participation(&sys, s) - at_device).abs() < 1e-12);
         let reference = crate::model::galerkin::galerkin_mode_ratio(&sys, s, 160, 0.3);
         assert!(
             (at_device - reference).abs() < 1e-4,

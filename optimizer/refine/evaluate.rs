@@ -88,7 +88,7 @@ fn gradient(
                 return 0.0;
             }
             let ds = sys.root_sensitivity(param_of(c.var), s);
-            let chain = if c.var == VarName::FreqRatio {
+            let chain = if matches!(c.var, VarName::FreqRatio | VarName::ViscousCoef) {
                 scenario.nu_scale
             } else {
                 1.0
@@ -98,7 +98,8 @@ fn gradient(
         .collect()
 }
 
-fn listed_root(spectrum: &Spectrum, mode: usize) -> Option<Complex<f64>> {
+/// The root of listed mode `mode` (0 = the damper mode) in a spectrum.
+pub fn listed_root(spectrum: &Spectrum, mode: usize) -> Option<Complex<f64>> {
     if mode == 0 {
         spectrum.damper()?.s
     } else {

@@ -10,7 +10,9 @@ pub mod problem;
 pub mod sqp;
 pub mod verify;
 
-pub use evaluate::{EvalError, Evaluation, evaluate_followed, evaluate_labelled, zeta_change};
+pub use evaluate::{
+    EvalError, Evaluation, evaluate_followed, evaluate_labelled, listed_root, zeta_change,
+};
 pub use pipeline::{
     CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
     run_case,

@@ -181,7 +181,7 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
             axis(VarName::Position),
             AxisSpec::Single(0.0),
             AxisSpec::Single(0.0),
-            axis(VarName::ViscousCoef),
+            scaled(axis(VarName::ViscousCoef), sc.nu_scale),
         ],
     };
     Grid::new(case.device, axes)
@@ -350,7 +350,8 @@ fn design_at(
         } else {
             vec![v[4]]
         },
-        viscous_coef: v[4],
+        // ξ_v = C/(2mLω0) moves with ω0 like ν does.
+        viscous_coef: v[4] / nominal_nu_scale,
     }
 }
 

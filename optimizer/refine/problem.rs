@@ -2,7 +2,8 @@
 //! parameters, and the free coordinates scaled to the unit cube.
 //!
 //! Under a tension factor f the physical damper (M, K, C, position) stays fixed while the
-//! cable changes: ω0 ∝ √f, so ν becomes ν/√f; μ and η (= C/(2Mω_d), ω_d fixed) do not move;
+//! cable changes: ω0 ∝ √f, so ν becomes ν/√f and a dashpot's ξ_v = C/(2mLω0) becomes ξ_v/√f;
+//! μ and η (= C/(2Mω_d), ω_d fixed) do not move;
 //! λ² follows the cable (MODEL.md §4). With `adaptive_damping` each scenario has its own η.
 
 use crate::case::{Case, VarName, VarSpec};
@@ -83,7 +84,7 @@ pub fn system(case: &Case, scenario: &Scenario, design: &Design, s: usize) -> Sy
             damping_ratio: design.eta(s),
         },
         SweepDevice::Viscous => Device::Viscous {
-            coef: design.viscous_coef,
+            coef: design.viscous_coef * scenario.nu_scale,
         },
     };
     System::new(
