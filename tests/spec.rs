@@ -74,7 +74,13 @@ fn the_example_tmd_in_physical_units() {
     // Mode 2 has a node at mid-span: reported with ζ = 0 and flagged.
     let mode2 = spec.modes.iter().find(|m| m.number == 2).unwrap();
     assert_eq!(mode2.zeta, Some(0.0));
-    assert!(spec.warnings.iter().any(|w| w.starts_with("mode 2 ")));
+    assert!(
+        spec.warnings
+            .iter()
+            .any(|w| w.starts_with("modes 2 (0.000 %, Sc 0.0), ")),
+        "{:?}",
+        spec.warnings
+    );
 }
 
 /// ζ of mode n of the example cable with a TMD given in physical units, by the root finder.

@@ -2,8 +2,11 @@
 //! ([`validate`]). [`parse`] reports every problem of a file at once (unknown fields, wrong
 //! types, values out of range, unit mix-ups), each with its dotted path.
 
+pub mod bridge;
 pub mod schema;
 pub mod validate;
+
+pub use bridge::{CableCase, parse_cables};
 
 pub use validate::{
     BackendPreference, Case, CaseCable, CaseError, CaseObjective, DesignVar, ObjectiveKind,

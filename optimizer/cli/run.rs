@@ -5,9 +5,11 @@ use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
-use crate::case::{BackendPreference, Case, ObjectiveKind, parse};
+use crate::case::{BackendPreference, CableCase, Case, ObjectiveKind, parse, parse_cables};
 use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
-use crate::refine::{CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case};
+use crate::refine::{
+    CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
+};
 use crate::sweep::SweepObserver;
 use std::io::Write;
 use std::process::ExitCode;
@@ -204,46 +206,189 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
     Ok(())
 }
 
+/// The cables a `run` command line names: one for a single-cable case (or the built-in
+/// default), many for a whole-bridge case.
+pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliError> {
+    let Some(p) = path else {
+        let (case, text, _) = load_case(None)?;
+        return Ok(vec![CableCase {
+            id: None,
+            case,
+            text,
+        }]);
+    };
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?;
+    let dir = p.parent().unwrap_or(std::path::Path::new("."));
+    parse_cables(&text, &p.display().to_string(), dir).map_err(|e| CliError::Input(e.to_string()))
+}
+
+fn write_bridge_summary(
+    out: &mut dyn Write,
+    cables: &[CableCase],
+    results: &[CaseResult],
+    shared: bool,
+) -> std::io::Result<()> {
+    let case = &cables[0].case;
+    writeln!(
+        out,
+        "case {}{}: {} cables",
+        case.name,
+        case.description
+            .as_ref()
+            .map(|t| format!(": {t}"))
+            .unwrap_or_default(),
+        cables.len()
+    )?;
+    let mut table = Table::new([
+        "cable",
+        "L (m)",
+        "lambda2",
+        "x/L",
+        "x (m)",
+        "mu",
+        "C (N·s/m)",
+        "objective",
+        "margin %",
+        "met",
+    ]);
+    for (c, r) in cables.iter().zip(results) {
+        let nominal = nominal_scenario(&r.scenarios);
+        let d = &r.evaluation.design;
+        let p = physical(&c.case, d, nominal);
+        let objective = match c.case.objective.kind {
+            ObjectiveKind::MinMass => format!("mu {:.5}", r.objective),
+            _ => format!("{:.4} %", 100.0 * r.objective),
+        };
+        table.push([
+            c.id.clone().unwrap_or_default(),
+            fixed(c.case.cable.physical().map(|p| p.length_m), 1),
+            format!("{:.4}", r.scenarios[nominal].lambda2),
+            format!("{:.4}", d.position),
+            fixed(p.map(|p| p.position_m), 2),
+            if c.case.device == crate::sweep::SweepDevice::Tmd {
+                format!("{:.4}", d.mass_ratio)
+            } else {
+                "—".into()
+            },
+            fixed(p.map(|p| p.damping_n_s_per_m), 1),
+            objective,
+            fixed(r.margin.map(|m| 100.0 * m), 4),
+            if r.requirement_met { "yes" } else { "NO" }.to_string(),
+        ]);
+    }
+    table.write(out)?;
+    let first = &results[0];
+    writeln!(
+        out,
+        "sweep: {} points per cable × {} scenario(s) on {}, {} in {:.2} s",
+        first.sweep.points,
+        first.scenarios.len(),
+        first.sweep.info.backend,
+        if shared {
+            format!("all {} cables in one sweep", cables.len())
+        } else {
+            "one sweep per cable (their design grids differ)".into()
+        },
+        if shared {
+            first.sweep.seconds
+        } else {
+            results.iter().map(|r| r.sweep.seconds).sum()
+        }
+    )?;
+    let refine: f64 = results.iter().map(|r| r.refine.seconds).sum();
+    let met = results.iter().filter(|r| r.requirement_met).count();
+    writeln!(
+        out,
+        "refine: {:.2} s in all; {met} of {} cables meet the requirement",
+        refine,
+        results.len()
+    )
+}
+
 /// Runs `run`.
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let (case, text, _source) = load_case(a.case.as_deref())?;
-    if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::io(format!("--out {}", dir.display()), e))?;
+    let cables = load_cases(a.case.as_deref())?;
+    if let Some(dir) = &a.out
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        return Err(CliError::Input(format!(
+            "--out {}: exists and is not a directory",
+            dir.display()
+        )));
     }
-    let mut backend = select(backend_choice(a.backend, &case), None)?;
+    let mut backend = select(backend_choice(a.backend, &cables[0].case), None)?;
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),
     };
-    let result = run_case(&case, backend.as_mut(), &bars)
-        .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
-    bars.bar.finish();
     let command = command_line();
-    let doc = result_json(&case, &text, &result, &command);
+    let bridge = cables.len() > 1 || cables[0].id.is_some();
+    let (results, shared) = if bridge {
+        let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
+        run_cases(&cases, backend.as_mut(), &bars)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?
+    } else {
+        let result = run_case(&cables[0].case, backend.as_mut(), &bars)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
+        (vec![result], false)
+    };
+    bars.bar.finish();
+    let docs: Vec<serde_json::Value> = cables
+        .iter()
+        .zip(&results)
+        .map(|(c, r)| {
+            let mut doc = result_json(&c.case, &c.text, r, &command);
+            if let Some(id) = &c.id {
+                doc["cable_id"] = serde_json::json!(id);
+            }
+            doc
+        })
+        .collect();
+    let doc = if bridge {
+        serde_json::json!({
+            "case": cables[0].case.name,
+            "description": cables[0].case.description,
+            "command": command,
+            "shared_sweep": shared,
+            "requirement_met": results.iter().all(|r| r.requirement_met),
+            "cables": docs,
+        })
+    } else {
+        docs.into_iter().next().expect("one cable")
+    };
     if let Some(dir) = &a.out {
         let mut files = vec![(
             "result.json".to_string(),
             serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
         )];
-        let device = Device {
-            id: None,
-            case: &case,
-            design: &result.evaluation.design,
-        };
-        match specification(&[device], &command) {
+        let devices: Vec<Device> = cables
+            .iter()
+            .zip(&results)
+            .map(|(c, r)| Device {
+                id: c.id.clone(),
+                case: &c.case,
+                design: &r.evaluation.design,
+            })
+            .collect();
+        match specification(&devices, &command) {
             Ok(spec) => files.extend(spec.files),
             Err(e @ SpecError::NotPhysical(_)) => eprintln!("note: no specification written: {e}"),
             Err(e) => return Err(CliError::Other(anyhow::anyhow!("{e}"))),
         }
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::io(format!("--out {}", dir.display()), e))?;
         write_all_atomic(dir, &files)
             .map_err(|e| CliError::io(format!("writing into {}", dir.display()), e))?;
     }
     if a.json {
         write_json(out, &doc)?;
+    } else if bridge {
+        write_bridge_summary(out, &cables, &results, shared)?;
     } else {
-        write_summary(out, &case, &result)?;
+        write_summary(out, &cables[0].case, &results[0])?;
     }
-    Ok(if result.requirement_met {
+    Ok(if results.iter().all(|r| r.requirement_met) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

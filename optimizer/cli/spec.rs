@@ -73,6 +73,25 @@ pub fn design_from_result(doc: &Value, case: &Case, file: &str) -> Result<Design
     })
 }
 
+/// One cable's entry of a result: its case (from the embedded case file) and design.
+fn entry(doc: &Value, file: &str, what: &str) -> Result<(Option<String>, Case), CliError> {
+    let case_text = doc
+        .get("case_file")
+        .and_then(Value::as_str)
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: {what}case_file is missing: is this a result.json of `cabledamp run`?"
+            ))
+        })?;
+    let case = parse(case_text, &format!("{file} ({what}case_file)"))
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let id = doc
+        .get("cable_id")
+        .and_then(Value::as_str)
+        .map(String::from);
+    Ok((id, case))
+}
+
 /// Runs `spec`.
 pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
@@ -80,24 +99,36 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .map_err(|e| CliError::io(format!("reading {file}"), e))?;
     let doc: Value = serde_json::from_str(&text)
         .map_err(|e| CliError::Input(format!("{file}: not a JSON document: {e}")))?;
-    let case_text = doc
-        .get("case_file")
-        .and_then(Value::as_str)
-        .ok_or_else(|| {
-            CliError::Input(format!(
-                "{file}: case_file is missing: is this a result.json of `cabledamp run`?"
-            ))
-        })?;
-    let case = parse(case_text, &format!("{file} (case_file)"))
-        .map_err(|e| CliError::Input(e.to_string()))?;
-    let design = design_from_result(&doc, &case, &file)?;
-    let device = Device {
-        id: None,
-        case: &case,
-        design: &design,
+    // A whole-bridge result lists its cables; a single result is its own entry.
+    let entries: Vec<(&Value, String)> = match doc.get("cables").and_then(Value::as_array) {
+        Some(list) => list
+            .iter()
+            .enumerate()
+            .map(|(i, e)| (e, format!("cables[{i}].")))
+            .collect(),
+        None => vec![(&doc, String::new())],
     };
+    let mut parsed = Vec::with_capacity(entries.len());
+    for (e, what) in &entries {
+        let (id, case) = entry(e, &file, what)?;
+        let label = if what.is_empty() {
+            file.clone()
+        } else {
+            format!("{file}: {}", what.trim_end_matches('.'))
+        };
+        let design = design_from_result(e, &case, &label)?;
+        parsed.push((id, case, design));
+    }
+    let devices: Vec<Device> = parsed
+        .iter()
+        .map(|(id, case, design)| Device {
+            id: id.clone(),
+            case,
+            design,
+        })
+        .collect();
     let spec =
-        specification(&[device], &command_line()).map_err(|e| CliError::Input(e.to_string()))?;
+        specification(&devices, &command_line()).map_err(|e| CliError::Input(e.to_string()))?;
     std::fs::create_dir_all(&a.out)
         .map_err(|e| CliError::io(format!("--out {}", a.out.display()), e))?;
     write_all_atomic(&a.out, &spec.files)

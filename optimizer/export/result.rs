@@ -187,6 +187,7 @@ pub fn result_json(case: &Case, case_text: &str, result: &CaseResult, command: &
             "resolution": result.sweep.resolution,
             "failed": result.sweep.failed,
             "seconds": result.sweep.seconds,
+            "shared_by": result.sweep.shared_by,
             "best": result.sweep.best.as_ref().map(|b| json!({
                 "objective": result.sweep.best_objective,
                 "design": design_json(case, &b.design, nominal),

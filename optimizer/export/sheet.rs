@@ -496,7 +496,7 @@ pub fn schedule_sheet(specs: &[Spec]) -> String {
     if tmd {
         let _ = writeln!(
             w,
-            "| Cable | L (m) | m (kg/m) | T (kN) | λ² | x (m) | M (kg) | K (N/m) | C (N·s/m) | f_d (Hz) | weakest ζ (%) | ζ_req (%) | margin (pp) | stroke (m) | F_damper (N) | F_y (N) | K tol. (%) |"
+            "| Cable | L (m) | m (kg/m) | T (kN) | λ² | x (m) | M (kg) | K (N/m) | C (N·s/m) | f_TMD (Hz) | weakest ζ (%) | ζ_req (%) | margin (pp) | stroke (m) | F_damper (N) | F_y (N) | K tol. (%) |"
         );
         let _ = writeln!(
             w,

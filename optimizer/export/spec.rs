@@ -568,6 +568,7 @@ pub fn build_spec(
 
     // Modes 0..N in every scenario.
     let mut modes = Vec::new();
+    let mut weak_untargeted = Vec::new();
     for (i, spectrum) in spectra.iter().enumerate() {
         if !spectrum.verified {
             warnings.push(format!(
@@ -594,10 +595,9 @@ pub fn build_spec(
                 && z < r.zeta
                 && i == nominal
             {
-                warnings.push(format!(
-                    "mode {number} is not a target and has ζ = {:.3} % < ζ_req = {:.3} % (Sc {:.1}): check that it is not prone to rain-wind vibration",
+                weak_untargeted.push(format!(
+                    "{number} ({:.3} %, Sc {:.1})",
                     100.0 * z,
-                    100.0 * r.zeta,
                     cable.scruton(z, case.air_density)
                 ));
             }
@@ -615,6 +615,24 @@ pub fn build_spec(
                 status: m.map_or("missing", |m| status_name(m.status)),
             });
         }
+    }
+    if let (false, Some(r)) = (weak_untargeted.is_empty(), req) {
+        warnings.push(format!(
+            "mode{} {} below ζ_req = {:.3} %: check that {} not prone to rain-wind vibration",
+            if weak_untargeted.len() > 1 { "s" } else { "" },
+            weak_untargeted.join(", ")
+                + if weak_untargeted.len() > 1 {
+                    " are not targets and"
+                } else {
+                    " is not a target and"
+                },
+            100.0 * r.zeta,
+            if weak_untargeted.len() > 1 {
+                "they are"
+            } else {
+                "it is"
+            },
+        ));
     }
     let targeted: Vec<&ModeSpec> = modes.iter().filter(|m| m.targeted).collect();
     let margin = req.map(|_| {

@@ -15,7 +15,7 @@ pub use evaluate::{
 };
 pub use pipeline::{
     CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
-    run_case,
+    run_case, run_cases,
 };
 pub use problem::{Coord, Coordinates, Design, Scenario, nominal_scenario, scenarios, system};
 pub use sqp::{Outcome, Quiet, RefineObserver, Refined, refine};

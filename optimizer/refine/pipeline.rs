@@ -62,8 +62,10 @@ pub struct SweepStage {
     pub failed: u64,
     /// Values per free variable.
     pub resolution: usize,
-    /// Wall time of the stage, s.
+    /// Wall time of the stage, s (of the whole shared sweep for a bridge).
     pub seconds: f64,
+    /// Cables evaluated in the same sweep (1 for a single cable).
+    pub shared_by: usize,
     /// The best grid point, re-evaluated with the verified solver.
     pub best: Option<Evaluation>,
     /// Its objective value (as reported).
@@ -285,6 +287,137 @@ fn sweep_all(
     })
 }
 
+/// What a case needs before its sweep.
+struct Prepared<'a> {
+    case: &'a Case,
+    sc: Vec<Scenario>,
+    coords: Coordinates,
+    res: usize,
+}
+
+impl<'a> Prepared<'a> {
+    fn new(case: &'a Case) -> Self {
+        let sc = scenarios(case);
+        let coords = Coordinates::new(case, sc.len());
+        let res = resolution(case, sc.len());
+        Self {
+            case,
+            sc,
+            coords,
+            res,
+        }
+    }
+
+    fn grid(&self, s: usize) -> Grid {
+        grid_for(self.case, &self.coords, &self.sc[s], self.res)
+    }
+}
+
+/// Whether the cases can share one sweep per scenario: the same grids apart from λ², the same
+/// modes, objective modes and tension scenarios.
+fn shareable(prepared: &[Prepared]) -> bool {
+    let first = &prepared[0];
+    prepared.iter().all(|p| {
+        p.case.device == first.case.device
+            && p.case.modes == first.case.modes
+            && p.case.objective.modes == first.case.objective.modes
+            && p.sc.len() == first.sc.len()
+            && (0..p.sc.len()).all(|s| {
+                let (a, b) = (p.grid(s), first.grid(s));
+                (1..crate::sweep::AXES).all(|k| a.values(k) == b.values(k))
+            })
+    })
+}
+
+/// One sweep per scenario over every case at once, the cases' λ² on the slowest axis (one
+/// dispatch sequence on the GPU for a whole bridge); split back into each case's values.
+fn sweep_shared(
+    prepared: &[Prepared],
+    backend: &mut dyn SweepBackend,
+    observer: &dyn RunObserver,
+) -> Result<Vec<GridValues>, RunError> {
+    let cases = prepared.len() as u64;
+    let points = prepared[0].grid(0).points();
+    for p in prepared {
+        let evaluations = points * p.sc.len() as u64;
+        if evaluations > MAX_SWEEP_EVALUATIONS {
+            return Err(RunError::GridTooLarge(evaluations));
+        }
+    }
+    let scenarios = prepared[0].sc.len();
+    observer.stage("sweep", cases * points * scenarios as u64);
+    let listed = prepared[0].case.objective.modes.clone();
+    let mut terms: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
+    let mut failed = vec![0u64; prepared.len()];
+    let mut info = None;
+    struct Offset<'a> {
+        base: u64,
+        inner: &'a dyn RunObserver,
+    }
+    impl SweepObserver for Offset<'_> {
+        fn progress(&self, done: u64, _total: u64) {
+            self.inner.progress(self.base + done, 0);
+        }
+    }
+    for s in 0..scenarios {
+        let lambda2: Vec<f64> = prepared.iter().map(|p| p.sc[s].lambda2).collect();
+        let grid = prepared[0]
+            .grid(s)
+            .with_slot_values(crate::sweep::grid::SLOT_LAMBDA2, lambda2);
+        let job = SweepJob::new(
+            grid,
+            Sampling::Grid,
+            cases * points,
+            prepared[0].case.modes,
+            Objective::MinDamping {
+                modes: listed.clone(),
+            },
+            1,
+        );
+        let mut values = vec![vec![f64::NAN; points as usize]; prepared.len()];
+        let mut sink = |start: u64, rows: &[FieldPoint]| {
+            let mut z = vec![0f32; listed.len()];
+            for (i, row) in rows.iter().enumerate() {
+                let global = start + i as u64;
+                let (c, local) = ((global / points) as usize, (global % points) as usize);
+                if row.status != 0 {
+                    failed[c] += 1;
+                    continue;
+                }
+                for (k, &m) in listed.iter().enumerate() {
+                    z[k] = row.zeta[m] as f32;
+                }
+                values[c][local] = scenario_term(prepared[c].case, &z);
+            }
+            Ok(())
+        };
+        let progress = Offset {
+            base: s as u64 * cases * points,
+            inner: observer,
+        };
+        let report = run_sweep(&job, backend, Some(&mut sink), &progress).map_err(|e| match e {
+            SweepRunError::Backend(b) => RunError::Sweep(b),
+            SweepRunError::Field(io) => RunError::NoDesign(io.to_string()),
+        })?;
+        info = Some(report.info);
+        for (t, v) in terms.iter_mut().zip(values) {
+            t.push(v);
+        }
+    }
+    let info = info.expect("at least one scenario");
+    Ok(prepared
+        .iter()
+        .zip(terms)
+        .zip(failed)
+        .map(|((p, terms), failed)| GridValues {
+            terms,
+            grid: p.grid(0),
+            failed,
+            info: info.clone(),
+        })
+        .collect())
+}
+
 /// Ranks grid points by the robust objective; returns (point index, score, per-scenario
 /// η index for adaptive damping), best first.
 fn rank(case: &Case, values: &GridValues) -> Vec<(u64, f64, Vec<usize>)> {
@@ -398,11 +531,52 @@ pub fn run_case(
     backend: &mut dyn SweepBackend,
     observer: &dyn RunObserver,
 ) -> Result<CaseResult, RunError> {
-    let sc = scenarios(case);
-    let coords = Coordinates::new(case, sc.len());
-    let res = resolution(case, sc.len());
+    let p = Prepared::new(case);
     let started = Instant::now();
-    let values = sweep_all(case, &sc, &coords, res, backend, observer)?;
+    let values = sweep_all(case, &p.sc, &p.coords, p.res, backend, observer)?;
+    let seconds = started.elapsed().as_secs_f64();
+    finish(&p, values, seconds, 1, observer)
+}
+
+/// Runs several cases (the cables of a bridge) with one sweep per tension scenario for all
+/// of them when their grids agree apart from λ² (otherwise one sweep per case), then refines
+/// each. Results in input order; the bool says whether the sweep was shared.
+pub fn run_cases(
+    cases: &[&Case],
+    backend: &mut dyn SweepBackend,
+    observer: &dyn RunObserver,
+) -> Result<(Vec<CaseResult>, bool), RunError> {
+    let prepared: Vec<Prepared> = cases.iter().map(|c| Prepared::new(c)).collect();
+    if prepared.is_empty() {
+        return Ok((Vec::new(), false));
+    }
+    if shareable(&prepared) {
+        let started = Instant::now();
+        let values = sweep_shared(&prepared, backend, observer)?;
+        let seconds = started.elapsed().as_secs_f64();
+        let results = prepared
+            .iter()
+            .zip(values)
+            .map(|(p, v)| finish(p, v, seconds, prepared.len(), observer))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok((results, true));
+    }
+    let results = cases
+        .iter()
+        .map(|c| run_case(c, backend, observer))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((results, false))
+}
+
+/// Everything after the sweep: rank, pick candidates, refine, verify.
+fn finish(
+    p: &Prepared,
+    values: GridValues,
+    sweep_seconds: f64,
+    shared_by: usize,
+    observer: &dyn RunObserver,
+) -> Result<CaseResult, RunError> {
+    let (case, sc, coords, res) = (p.case, &p.sc, &p.coords, p.res);
     let ranked = rank(case, &values);
     // The sweep grids hold each scenario's ν; recover the nominal ν from scenario 0's.
     let nu_scale0 = sc[0].nu_scale;
@@ -416,14 +590,15 @@ pub fn run_case(
         .collect();
     let best_sweep = starts
         .first()
-        .and_then(|p| evaluate_labelled(case, &sc, &coords, &coords.unit(&p.design)).ok());
+        .and_then(|p| evaluate_labelled(case, sc, coords, &coords.unit(&p.design)).ok());
     let sweep = SweepStage {
         info: values.info.clone(),
         points: values.grid.points(),
         evaluations: values.grid.points() * sc.len() as u64,
         failed: values.failed,
         resolution: res,
-        seconds: started.elapsed().as_secs_f64(),
+        seconds: sweep_seconds,
+        shared_by,
         best_objective: best_sweep.as_ref().map(|e| value(case, e)),
         best: best_sweep,
     };
@@ -434,7 +609,7 @@ pub fn run_case(
         .par_iter()
         .enumerate()
         .map(|(i, start)| {
-            let refined = refine(case, &sc, &coords, &coords.unit(&start.design), i, observer);
+            let refined = refine(case, sc, coords, &coords.unit(&start.design), i, observer);
             CandidateResult {
                 start: start.clone(),
                 objective: refined.evaluation.as_ref().map(|e| value(case, e)),
@@ -492,7 +667,7 @@ pub fn run_case(
     Ok(CaseResult {
         objective: value(case, &evaluation),
         requirement_met: requirement_met(case, &evaluation),
-        scenarios: sc,
+        scenarios: sc.clone(),
         evaluation,
         spectra,
         margin,

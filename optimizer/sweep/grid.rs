@@ -190,20 +190,23 @@ pub fn used_slots(device: SweepDevice) -> &'static [usize] {
 pub struct Grid {
     /// The device.
     pub device: SweepDevice,
-    /// The axis of each slot.
-    pub axes: [AxisSpec; AXES],
     values: [Vec<f64>; AXES],
 }
 
 impl Grid {
     /// A grid from per-slot axis specs.
     pub fn new(device: SweepDevice, axes: [AxisSpec; AXES]) -> Self {
-        let values = axes.map(|a| a.values());
         Self {
             device,
-            axes,
-            values,
+            values: axes.map(|a| a.values()),
         }
+    }
+
+    /// The same grid with explicit values in one slot (the λ² of every cable of a bridge).
+    pub fn with_slot_values(mut self, slot: usize, values: Vec<f64>) -> Self {
+        assert!(!values.is_empty(), "a slot needs at least one value");
+        self.values[slot] = values;
+        self
     }
 
     /// Total number of points.
