@@ -214,79 +214,6 @@ struct GridValues {
     info: BackendInfo,
 }
 
-fn sweep_all(
-    case: &Case,
-    sc: &[Scenario],
-    coords: &Coordinates,
-    res: usize,
-    backend: &mut dyn SweepBackend,
-    observer: &dyn RunObserver,
-) -> Result<GridValues, RunError> {
-    let grids: Vec<Grid> = sc.iter().map(|s| grid_for(case, coords, s, res)).collect();
-    let points = grids[0].points();
-    let evaluations = points * sc.len() as u64;
-    if evaluations > MAX_SWEEP_EVALUATIONS {
-        return Err(RunError::GridTooLarge(evaluations));
-    }
-    observer.stage("sweep", evaluations);
-    let listed = case.objective.modes.clone();
-    let mut terms = Vec::with_capacity(sc.len());
-    let mut failed = 0;
-    let mut info = None;
-    struct Offset<'a> {
-        base: u64,
-        inner: &'a dyn RunObserver,
-    }
-    impl SweepObserver for Offset<'_> {
-        fn progress(&self, done: u64, _total: u64) {
-            self.inner.progress(self.base + done, 0);
-        }
-    }
-    for (s, grid) in grids.iter().enumerate() {
-        let job = SweepJob::new(
-            grid.clone(),
-            Sampling::Grid,
-            points,
-            case.modes,
-            Objective::MinDamping {
-                modes: listed.clone(),
-            },
-            1,
-        );
-        let mut values = vec![f64::NAN; points as usize];
-        let mut sink = |start: u64, rows: &[FieldPoint]| {
-            let mut z = vec![0f32; listed.len()];
-            for (i, row) in rows.iter().enumerate() {
-                if row.status != 0 {
-                    continue;
-                }
-                for (k, &m) in listed.iter().enumerate() {
-                    z[k] = row.zeta[m] as f32;
-                }
-                values[start as usize + i] = scenario_term(case, &z);
-            }
-            Ok(())
-        };
-        let progress = Offset {
-            base: s as u64 * points,
-            inner: observer,
-        };
-        let report = run_sweep(&job, backend, Some(&mut sink), &progress).map_err(|e| match e {
-            SweepRunError::Backend(b) => RunError::Sweep(b),
-            SweepRunError::Field(io) => RunError::NoDesign(io.to_string()),
-        })?;
-        failed += report.failed;
-        info = Some(report.info);
-        terms.push(values);
-    }
-    Ok(GridValues {
-        terms,
-        grid: grids[0].clone(),
-        failed,
-        info: info.expect("at least one scenario"),
-    })
-}
-
 /// What a case needs before its sweep.
 struct Prepared<'a> {
     case: &'a Case,
@@ -329,8 +256,9 @@ fn shareable(prepared: &[Prepared]) -> bool {
     })
 }
 
-/// One sweep per scenario over every case at once, the cases' λ² on the slowest axis (one
-/// dispatch sequence on the GPU for a whole bridge); split back into each case's values.
+/// One sweep per scenario over every case at once (a single case is the simplest use), the
+/// cases' λ² on the slowest axis (one dispatch sequence on the GPU for a whole bridge); split
+/// back into each case's values.
 fn sweep_shared(
     prepared: &[Prepared],
     backend: &mut dyn SweepBackend,
@@ -531,11 +459,12 @@ pub fn run_case(
     backend: &mut dyn SweepBackend,
     observer: &dyn RunObserver,
 ) -> Result<CaseResult, RunError> {
-    let p = Prepared::new(case);
+    let p = [Prepared::new(case)];
     let started = Instant::now();
-    let values = sweep_all(case, &p.sc, &p.coords, p.res, backend, observer)?;
+    let values = sweep_shared(&p, backend, observer)?;
     let seconds = started.elapsed().as_secs_f64();
-    finish(&p, values, seconds, 1, observer)
+    let values = values.into_iter().next().expect("one case, one set of values");
+    finish(&p[0], values, seconds, 1, observer)
 }
 
 /// Runs several cases (the cables of a bridge) with one sweep per tension scenario for all
