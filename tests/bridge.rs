@@ -1,7 +1,7 @@
 //! Whole-bridge cases: the shipped fan, one shared sweep split back per cable (checked against
 //! each cable run on its own), the schedule files, the GPU doing the shared sweep, bad CSVs.
 
-use crate::cli::cabledamp;
+use crate::cli::{cabledamp, json_of, read_json, succeeds};
 use cabledamp::case::parse_cables;
 use cabledamp::model::GRAVITY_M_S2;
 use serde_json::Value;
@@ -58,23 +58,12 @@ fn small_bridge(dir: &Path, count: usize) -> PathBuf {
     path
 }
 
-fn run_json(args: &[&str]) -> Value {
-    let r = cabledamp(args);
-    assert_eq!(
-        r.status.code(),
-        Some(0),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&r.stderr)
-    );
-    serde_json::from_slice(&r.stdout).unwrap()
-}
-
 #[test]
 fn one_shared_sweep_gives_each_cable_what_its_own_run_gives() {
     let dir = tempfile::tempdir().unwrap();
     let case = small_bridge(dir.path(), 4);
     let out = dir.path().join("out");
-    let doc = run_json(&[
+    let doc = json_of(&[
         "run",
         case.to_str().unwrap(),
         "--backend",
@@ -93,7 +82,7 @@ fn one_shared_sweep_gives_each_cable_what_its_own_run_gives() {
         // The same cable alone, from the standalone case the result carries.
         let single = dir.path().join(format!("single-{i}.toml"));
         std::fs::write(&single, c["case_file"].as_str().unwrap()).unwrap();
-        let alone = run_json(&[
+        let alone = json_of(&[
             "run",
             single.to_str().unwrap(),
             "--backend",
@@ -129,28 +118,20 @@ fn one_shared_sweep_gives_each_cable_what_its_own_run_gives() {
         assert!(md.contains(&format!("| C{i:02} |")), "table row of C{i:02}");
         assert!(out.join(format!("C{i:02}-forced-response.svg")).exists());
     }
-    let spec: Value =
-        serde_json::from_slice(&std::fs::read(out.join("spec.json")).unwrap()).unwrap();
+    let spec: Value = read_json(&out.join("spec.json"));
     assert_eq!(spec["schedule"].as_array().unwrap().len(), 4);
     assert_eq!(spec["schedule"][2]["cable"]["id"], "C03");
 
     // `spec` rebuilds the schedule from the result alone (the CSV is not needed).
     std::fs::remove_file(dir.path().join("cables.csv")).unwrap();
     let again = dir.path().join("again");
-    let r = cabledamp(&[
+    succeeds(&[
         "spec",
         out.join("result.json").to_str().unwrap(),
         "--out",
         again.to_str().unwrap(),
     ]);
-    assert_eq!(
-        r.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&r.stderr)
-    );
-    let mut b: Value =
-        serde_json::from_slice(&std::fs::read(again.join("spec.json")).unwrap()).unwrap();
+    let mut b: Value = read_json(&again.join("spec.json"));
     let mut a = spec;
     a["command"] = Value::Null;
     b["command"] = Value::Null;
@@ -172,7 +153,7 @@ fn the_gpu_does_the_shared_sweep_like_the_cpu() {
     }
     let dir = tempfile::tempdir().unwrap();
     let case = small_bridge(dir.path(), 3);
-    let cpu = run_json(&[
+    let cpu = json_of(&[
         "run",
         case.to_str().unwrap(),
         "--backend",
@@ -180,7 +161,7 @@ fn the_gpu_does_the_shared_sweep_like_the_cpu() {
         "--quiet",
         "--json",
     ]);
-    let gpu = run_json(&[
+    let gpu = json_of(&[
         "run",
         case.to_str().unwrap(),
         "--backend",

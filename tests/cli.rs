@@ -20,6 +20,28 @@ pub fn json_of(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
 }
 
+/// Runs cabledamp and insists on exit code 0.
+pub fn succeeds(args: &[&str]) -> Output {
+    let out = cabledamp(args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// A shipped case file.
+pub fn case_path(name: &str) -> String {
+    format!("{}/cases/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A JSON file.
+pub fn read_json(path: &std::path::Path) -> Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
 /// Asserts exit code 2 and a message naming the flag and the value.
 pub fn rejects(args: &[&str], flag: &str, value: &str) {
     let out = cabledamp(args);

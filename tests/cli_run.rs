@@ -1,10 +1,6 @@
 //! `run` end to end: the contract of its JSON, exit codes, --out, and case-file errors.
 
-use crate::cli::{cabledamp, json_of};
-
-fn case_path(name: &str) -> String {
-    format!("{}/cases/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+use crate::cli::{cabledamp, case_path, json_of};
 
 #[test]
 fn run_without_a_case_runs_the_built_in_default() {

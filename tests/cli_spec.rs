@@ -1,13 +1,9 @@
 //! `run --out` and `spec` end to end: the specification files, their keys, the plots, and
 //! bad input.
 
-use crate::cli::cabledamp;
+use crate::cli::{cabledamp, case_path, read_json, succeeds};
 use serde_json::Value;
 use std::path::Path;
-
-fn case_path(name: &str) -> String {
-    format!("{}/cases/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
 
 fn run_out(case: Option<&str>, out: &Path) {
     let mut args = vec!["run".to_string()];
@@ -15,17 +11,7 @@ fn run_out(case: Option<&str>, out: &Path) {
     args.extend(["--backend", "cpu", "--quiet", "--out"].map(String::from));
     args.push(out.to_str().unwrap().to_string());
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-    let r = cabledamp(&refs);
-    assert_eq!(
-        r.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&r.stderr)
-    );
-}
-
-fn read_json(path: &Path) -> Value {
-    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+    succeeds(&refs);
 }
 
 /// Legend texts and the number of drawn polylines/circles of an SVG.
@@ -171,18 +157,12 @@ fn spec_rebuilds_the_same_specification_from_a_result() {
     let first = dir.path().join("first");
     run_out(Some("min-mass-robust"), &first);
     let again = dir.path().join("again");
-    let r = cabledamp(&[
+    succeeds(&[
         "spec",
         first.join("result.json").to_str().unwrap(),
         "--out",
         again.to_str().unwrap(),
     ]);
-    assert_eq!(
-        r.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&r.stderr)
-    );
     let mut a = read_json(&first.join("spec.json"));
     let mut b = read_json(&again.join("spec.json"));
     a["command"] = Value::Null;

@@ -463,7 +463,10 @@ pub fn run_case(
     let started = Instant::now();
     let values = sweep_shared(&p, backend, observer)?;
     let seconds = started.elapsed().as_secs_f64();
-    let values = values.into_iter().next().expect("one case, one set of values");
+    let values = values
+        .into_iter()
+        .next()
+        .expect("one case, one set of values");
     finish(&p[0], values, seconds, 1, observer)
 }
 
