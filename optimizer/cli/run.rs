@@ -357,6 +357,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     } else {
         docs.into_iter().next().expect("one cable")
     };
+    let mut written = 0;
     if let Some(dir) = &a.out {
         let mut files = vec![(
             "result.json".to_string(),
@@ -380,13 +381,23 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             .map_err(|e| CliError::io(format!("--out {}", dir.display()), e))?;
         write_all_atomic(dir, &files)
             .map_err(|e| CliError::io(format!("writing into {}", dir.display()), e))?;
+        written = files.len();
     }
     if a.json {
         write_json(out, &doc)?;
-    } else if bridge {
-        write_bridge_summary(out, &cables, &results, shared)?;
     } else {
-        write_summary(out, &cables[0].case, &results[0])?;
+        if bridge {
+            write_bridge_summary(out, &cables, &results, shared)?;
+        } else {
+            write_summary(out, &cables[0].case, &results[0])?;
+        }
+        match &a.out {
+            Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
+            None => writeln!(
+                out,
+                "(--out DIR writes result.json and the fabrication specification)"
+            )?,
+        }
     }
     Ok(if results.iter().all(|r| r.requirement_met) {
         ExitCode::SUCCESS
