@@ -166,31 +166,44 @@ fn lin_space(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The design curves (Fig. 5-13 style): ζ of the target modes against the damping
-/// coefficient, the frequency ratio (TMD: spring rate, M and C fixed) and the position, each
-/// with the others at the design. `(file stem, figure)` pairs.
+/// The design curves (Fig. 5-13 style): ζ of the target modes against the damping ratio
+/// (η of a TMD, ξ_v of a dashpot; the coefficient C scales with it), the frequency ratio
+/// (TMD: spring rate, M and C fixed) and the position, each with the others at the design.
+/// `(file stem, figure)` pairs.
 pub fn design_curves(
     case: &Case,
     design: &Design,
     cable: &CableProperties,
 ) -> Vec<(&'static str, Figure)> {
     let mut out = Vec::new();
-    let c_design = match case.device {
-        SweepDevice::Tmd => {
-            PhysicalTmd::from_ratios(cable, design.mass_ratio, design.freq_ratio, design.eta(0))
-                .damping_n_s_per_m
-        }
-        SweepDevice::Viscous => viscous_coefficient_n_s_per_m(cable, design.viscous_coef),
+    let nominal = nominal_scenario(&scenarios(case));
+    let (ratio, axis, c_design) = match case.device {
+        SweepDevice::Tmd => (
+            design.eta(nominal),
+            "η = C/(2M·ω_d)",
+            PhysicalTmd::from_ratios(
+                cable,
+                design.mass_ratio,
+                design.freq_ratio,
+                design.eta(nominal),
+            )
+            .damping_n_s_per_m,
+        ),
+        SweepDevice::Viscous => (
+            design.viscous_coef,
+            "ξ_v = C/(2mL·ω0)",
+            viscous_coefficient_n_s_per_m(cable, design.viscous_coef),
+        ),
     };
     let ks = log_space(0.05, 20.0, 61);
     let mut fig = Figure::new(
-        "Modal damping against the damping coefficient",
-        "C (N·s/m)",
+        format!("Modal damping against the damping ratio (design: C = {c_design:.0} N·s/m)"),
+        axis,
         "ζ (%)",
     );
     fig.log_x = true;
-    fig.series = zeta_series(case, |k| damping_scaled(design, k), &ks, |k| k * c_design);
-    marks(&mut fig, case, c_design, (0.05 * c_design, 20.0 * c_design));
+    fig.series = zeta_series(case, |k| damping_scaled(design, k), &ks, |k| k * ratio);
+    marks(&mut fig, case, ratio, (0.05 * ratio, 20.0 * ratio));
     out.push(("design-damping", fig));
 
     if case.device == SweepDevice::Tmd {
