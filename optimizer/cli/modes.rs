@@ -4,7 +4,7 @@ use super::args::{ConfigArgs, DeviceKind, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::model::{CableModel, Device, System};
-use crate::roots::{Label, ModeStatus, Spectrum, solve_modes};
+use crate::roots::{Label, Spectrum, solve_modes};
 use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
@@ -35,14 +35,6 @@ pub fn system_from_args(a: &ConfigArgs) -> Result<System<f64>, CliError> {
     ))
 }
 
-fn status_name(status: ModeStatus) -> &'static str {
-    match status {
-        ModeStatus::Ok => "ok",
-        ModeStatus::Unverified => "unverified",
-        ModeStatus::Missing => "missing",
-    }
-}
-
 fn label_name(label: Label) -> &'static str {
     match label {
         Label::Damper => "damper",
@@ -65,7 +57,7 @@ pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::V
                 "zeta": m.zeta().map(|z| clean(z, 1.0)),
                 "freq": m.freq(),
                 "amplitude_ratio": m.amplitude_ratio,
-                "status": status_name(m.status),
+                "status": m.status.name(),
             })
         })
         .collect();
@@ -139,7 +131,7 @@ fn write_table(
             fixed(m.zeta().map(|z| clean(z, 1.0) * 100.0), 4),
             fixed(m.freq(), 6),
             fixed(m.amplitude_ratio, 4),
-            status_name(m.status).to_string(),
+            m.status.name().to_string(),
         ]);
     }
     table.write(out)?;

@@ -76,7 +76,7 @@ pub fn modes_json(spectrum: &Spectrum, scenario: &Scenario) -> Vec<Value> {
             "zeta": m.zeta(),
             "freq": m.freq(),
             "freq_hz": m.freq().and_then(|f| hz(scenario, f)),
-            "status": format!("{:?}", m.status).to_lowercase(),
+            "status": m.status.name(),
         }));
     }
     out

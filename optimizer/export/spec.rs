@@ -7,7 +7,7 @@ use crate::case::Case;
 use crate::model::forced::{device_participation, first_mode_response};
 use crate::model::{CableProperties, Complex, PhysicalTmd, System};
 use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system};
-use crate::roots::{ModeStatus, Spectrum, solve_modes};
+use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::SweepDevice;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -526,14 +526,6 @@ fn mode_load(
     })
 }
 
-fn status_name(status: ModeStatus) -> &'static str {
-    match status {
-        ModeStatus::Ok => "ok",
-        ModeStatus::Unverified => "unverified",
-        ModeStatus::Missing => "missing",
-    }
-}
-
 /// The specification of `design` for `case` (a cable id for whole-bridge schedules).
 pub fn build_spec(
     case: &Case,
@@ -612,7 +604,7 @@ pub fn build_spec(
                 required_zeta: required,
                 margin,
                 pass: margin.map(|m| m >= 0.0).or(required.map(|_| false)),
-                status: m.map_or("missing", |m| status_name(m.status)),
+                status: m.map_or("missing", |m| m.status.name()),
             });
         }
     }

@@ -31,6 +31,17 @@ pub enum ModeStatus {
     Missing,
 }
 
+impl ModeStatus {
+    /// The name reports use: "ok", "unverified" or "missing".
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeStatus::Ok => "ok",
+            ModeStatus::Unverified => "unverified",
+            ModeStatus::Missing => "missing",
+        }
+    }
+}
+
 /// One labelled mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mode {
