@@ -2,12 +2,11 @@
 //! locus (Fig. 6-2 style) and the design curves (Fig. 5-13 style).
 
 use super::plots::{Figure, Legend, Series, Style};
+use super::result::physical;
 use super::spec::{damping_scaled, detuned};
 use crate::case::Case;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
-use crate::model::{
-    CableModel, CableProperties, Device, PhysicalTmd, System, viscous_coefficient_n_s_per_m,
-};
+use crate::model::{CableModel, Device, System};
 use crate::refine::{Design, listed_root, nominal_scenario, scenarios, system};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::SweepDevice;
@@ -170,37 +169,22 @@ fn lin_space(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// (η of a TMD, ξ_v of a dashpot; the coefficient C scales with it), the frequency ratio
 /// (TMD: spring rate, M and C fixed) and the position, each with the others at the design.
 /// `(file stem, figure)` pairs.
-pub fn design_curves(
-    case: &Case,
-    design: &Design,
-    cable: &CableProperties,
-) -> Vec<(&'static str, Figure)> {
+pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)> {
     let mut out = Vec::new();
     let nominal = nominal_scenario(&scenarios(case));
-    let (ratio, axis, c_design) = match case.device {
-        SweepDevice::Tmd => (
-            design.eta(nominal),
-            "η = C/(2M·ω_d)",
-            PhysicalTmd::from_ratios(
-                cable,
-                design.mass_ratio,
-                design.freq_ratio,
-                design.eta(nominal),
-            )
-            .damping_n_s_per_m,
+    let (ratio, axis) = match case.device {
+        SweepDevice::Tmd => (design.eta(nominal), "η = C/(2M·ω_d)"),
+        SweepDevice::Viscous => (design.viscous_coef, "ξ_v = C/(2mL·ω0)"),
+    };
+    let title = match physical(case, design, nominal) {
+        Some(p) => format!(
+            "Modal damping against the damping ratio (design: C = {:.0} N·s/m)",
+            p.damping_n_s_per_m
         ),
-        SweepDevice::Viscous => (
-            design.viscous_coef,
-            "ξ_v = C/(2mL·ω0)",
-            viscous_coefficient_n_s_per_m(cable, design.viscous_coef),
-        ),
+        None => "Modal damping against the damping ratio".to_string(),
     };
     let ks = log_space(0.05, 20.0, 61);
-    let mut fig = Figure::new(
-        format!("Modal damping against the damping ratio (design: C = {c_design:.0} N·s/m)"),
-        axis,
-        "ζ (%)",
-    );
+    let mut fig = Figure::new(title, axis, "ζ (%)");
     fig.log_x = true;
     fig.series = zeta_series(case, |k| damping_scaled(design, k), &ks, |k| k * ratio);
     marks(&mut fig, case, ratio, (0.05 * ratio, 20.0 * ratio));

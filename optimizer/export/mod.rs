@@ -33,11 +33,7 @@ pub struct Specification {
 
 fn plot_files(device: &Device, prefix: &str) -> Result<Vec<(String, Vec<u8>)>, SpecError> {
     let case = device.case;
-    let cable = case
-        .cable
-        .physical()
-        .ok_or_else(|| SpecError::NotPhysical(case.name.clone()))?;
-    let mut figures = figures::design_curves(case, device.design, cable);
+    let mut figures = figures::design_curves(case, device.design);
     figures.push(("root-locus", figures::root_locus(case, device.design)));
     let scens = scenarios(case);
     let nominal = nominal_scenario(&scens);

@@ -3,9 +3,10 @@
 //! sizing the hardware and the MR element (MODEL.md §6–7). Built from the case and the design
 //! alone, so `run --out` and `spec RESULT.json` give the same document.
 
+use super::result::physical;
 use crate::case::Case;
 use crate::model::forced::{device_participation, first_mode_response};
-use crate::model::{CableProperties, Complex, PhysicalTmd, System};
+use crate::model::{Complex, System};
 use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::SweepDevice;
@@ -483,19 +484,6 @@ fn half_value_bandwidth(
     })
 }
 
-/// The physical damping coefficient of a design in scenario `s`, N·s/m.
-fn damping_n_s_per_m(case: &Case, cable: &CableProperties, design: &Design, s: usize) -> f64 {
-    match case.device {
-        SweepDevice::Tmd => {
-            PhysicalTmd::from_ratios(cable, design.mass_ratio, design.freq_ratio, design.eta(s))
-                .damping_n_s_per_m
-        }
-        SweepDevice::Viscous => {
-            crate::model::viscous_coefficient_n_s_per_m(cable, design.viscous_coef)
-        }
-    }
-}
-
 /// Loads of cable mode `mode` of `sys` at antinode amplitude `amplitude`.
 #[allow(clippy::too_many_arguments)]
 fn mode_load(
@@ -644,18 +632,13 @@ pub fn build_spec(
         Some(r) => ("requirement", r.zeta),
         None => ("90% of design", 0.9 * weakest),
     };
-    let c_nominal = damping_n_s_per_m(case, &cable, design, nominal);
-    let tmd = match case.device {
-        SweepDevice::Tmd => Some(PhysicalTmd::from_ratios(
-            &cable,
-            design.mass_ratio,
-            design.freq_ratio,
-            design.eta(nominal),
-        )),
-        SweepDevice::Viscous => None,
-    };
-    let (detuning_k, detuning_nu) = match tmd {
-        Some(t) => {
+    let at = |s: usize| physical(case, design, s).expect("a physical cable has physical values");
+    let built = at(nominal);
+    let c_nominal = built.damping_n_s_per_m;
+    let stiffness = built.stiffness_n_per_m;
+    let is_tmd = case.device == SweepDevice::Tmd;
+    let (detuning_k, detuning_nu) = match stiffness {
+        Some(k) => {
             let interval = factor_interval(
                 |k| worst_margin(case, &scens, &detuned(design, k), criterion_zeta),
                 0.5,
@@ -667,7 +650,7 @@ pub fn build_spec(
                 );
             }
             (
-                interval.map(|iv| tolerance(t.stiffness_n_per_m, iv, 2)),
+                interval.map(|iv| tolerance(k, iv, 2)),
                 interval.map(|iv| tolerance(design.freq_ratio, iv, 1)),
             )
         }
@@ -719,7 +702,6 @@ pub fn build_spec(
     if load_modes.is_empty() {
         load_modes.push(reference_mode);
     }
-    let stiffness = tmd.map(|t| t.stiffness_n_per_m);
     let per_mode: Vec<ModeLoad> = load_modes
         .iter()
         .filter_map(|&m| {
@@ -749,7 +731,7 @@ pub fn build_spec(
     let c0 = case.spec.mr_passive_n_s_per_m;
     let mut per_scenario = Vec::new();
     for (i, (sys, spectrum)) in systems.iter().zip(&spectra).enumerate() {
-        let c_eq = damping_n_s_per_m(case, &cable, design, i);
+        let c_eq = at(i).damping_n_s_per_m;
         let Some(load) = mode_load(
             sys,
             spectrum,
@@ -794,13 +776,13 @@ pub fn build_spec(
         },
         position_m: design.position * cable.length_m,
         position: design.position,
-        mass_kg: tmd.map(|t| t.mass_kg),
+        mass_kg: built.mass_kg,
         stiffness_n_per_m: stiffness,
         damping_n_s_per_m: c_nominal,
-        frequency_hz: tmd.map(|t| t.natural_frequency_rad_s() / (2.0 * PI)),
-        damping_ratio: tmd.map(|_| design.eta(nominal)),
-        mass_ratio: tmd.map(|_| design.mass_ratio),
-        freq_ratio: tmd.map(|_| design.freq_ratio),
+        frequency_hz: built.frequency_hz,
+        damping_ratio: is_tmd.then(|| design.eta(nominal)),
+        mass_ratio: is_tmd.then_some(design.mass_ratio),
+        freq_ratio: is_tmd.then_some(design.freq_ratio),
         viscous_coef: (case.device == SweepDevice::Viscous).then_some(design.viscous_coef),
     };
     let scenario_specs = scens
@@ -812,7 +794,7 @@ pub fn build_spec(
             tension_n: cable.tension_n * sc.factor,
             lambda2: sc.lambda2,
             omega0_rad_s: omega0(i),
-            damping_n_s_per_m: damping_n_s_per_m(case, &cable, design, i),
+            damping_n_s_per_m: at(i).damping_n_s_per_m,
             verified: spectra[i].verified,
         })
         .collect();
