@@ -3,11 +3,11 @@
 
 use super::plots::{Figure, Legend, Series, Style};
 use super::result::physical;
-use super::spec::{damping_scaled, detuned};
+use super::spec::{damping_scaled, detuned, listed_zetas};
 use crate::case::Case;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
 use crate::model::{CableModel, Device, System};
-use crate::refine::{Design, listed_root, nominal_scenario, scenarios, system};
+use crate::refine::{Design, nominal_scenario, scenarios, system};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::SweepDevice;
 use rayon::prelude::*;
@@ -90,15 +90,7 @@ fn zeta_series(
     let sc = scens[nominal];
     let zetas: Vec<Vec<Option<f64>>> = xs
         .par_iter()
-        .map(|&x| {
-            let design = design_at(x);
-            let spectrum = solve_modes(&system(case, &sc, &design, nominal), case.modes);
-            case.objective
-                .modes
-                .iter()
-                .map(|&m| listed_root(&spectrum, m).map(|s| -s.re / s.abs()))
-                .collect()
-        })
+        .map(|&x| listed_zetas(case, &sc, &design_at(x), nominal))
         .collect();
     case.objective
         .modes

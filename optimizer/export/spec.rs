@@ -7,7 +7,7 @@ use super::result::physical;
 use crate::case::Case;
 use crate::model::forced::{device_participation, first_mode_response};
 use crate::model::{Complex, System};
-use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system};
+use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system, zeta_of};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::SweepDevice;
 use serde::Serialize;
@@ -325,19 +325,18 @@ pub fn target_zetas(case: &Case, scens: &[Scenario], design: &Design) -> Vec<Vec
     scens
         .iter()
         .enumerate()
-        .map(|(i, sc)| {
-            let spectrum = solve_modes(&system(case, sc, design, i), case.modes);
-            case.objective
-                .modes
-                .iter()
-                .map(|&m| listed_root(&spectrum, m).map(zeta_of))
-                .collect()
-        })
+        .map(|(i, sc)| listed_zetas(case, sc, design, i))
         .collect()
 }
 
-fn zeta_of(s: Complex<f64>) -> f64 {
-    -s.re / s.abs()
+/// The target modes' ζ (objective order) in scenario `s`, None where a mode is missing.
+pub fn listed_zetas(case: &Case, sc: &Scenario, design: &Design, s: usize) -> Vec<Option<f64>> {
+    let spectrum = solve_modes(&system(case, sc, design, s), case.modes);
+    case.objective
+        .modes
+        .iter()
+        .map(|&m| listed_root(&spectrum, m).map(zeta_of))
+        .collect()
 }
 
 /// The design with a spring k² times stiffer (ν·k) and M, C unchanged (η/k).

@@ -107,7 +107,8 @@ pub fn listed_root(spectrum: &Spectrum, mode: usize) -> Option<Complex<f64>> {
     }
 }
 
-fn zeta_of(s: Complex<f64>) -> f64 {
+/// ζ = −Re S/|S| of a root.
+pub fn zeta_of(s: Complex<f64>) -> f64 {
     -s.re / s.abs()
 }
 

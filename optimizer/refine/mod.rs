@@ -11,7 +11,7 @@ pub mod sqp;
 pub mod verify;
 
 pub use evaluate::{
-    EvalError, Evaluation, evaluate_followed, evaluate_labelled, listed_root, zeta_change,
+    EvalError, Evaluation, evaluate_followed, evaluate_labelled, listed_root, zeta_change, zeta_of,
 };
 pub use pipeline::{
     CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
