@@ -5,7 +5,7 @@
 
 use super::result::physical;
 use crate::case::Case;
-use crate::model::forced::{device_participation, first_mode_response};
+use crate::model::forced::{device_participation, first_mode_response, golden_section_max};
 use crate::model::{Complex, System};
 use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system, zeta_of};
 use crate::roots::{Spectrum, solve_modes};
@@ -437,21 +437,13 @@ fn half_value_bandwidth(
         .filter(|(_, z)| z.is_finite())
         .max_by(|a, b| a.1.total_cmp(b.1))?;
     // Golden section on log k around the best sample.
-    let (mut a, mut b) = (
+    let k_peak = golden_section_max(
+        |x| zeta(x.exp()),
         ks[peak_i.saturating_sub(1)].ln(),
         ks[(peak_i + 1).min(80)].ln(),
-    );
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..40 {
-        let c = b - g * (b - a);
-        let d = a + g * (b - a);
-        if zeta(c.exp()) > zeta(d.exp()) {
-            b = d
-        } else {
-            a = c
-        }
-    }
-    let k_peak = (0.5 * (a + b)).exp();
+        40,
+    )
+    .exp();
     let peak = zeta(k_peak);
     let half = 0.5 * peak;
     let crossing = |inside: f64, outside: f64| {

@@ -193,6 +193,22 @@ pub struct Peak {
     pub amplitude: f64,
 }
 
+/// The maximiser of a unimodal `f` on [a, b] after `iterations` golden-section steps.
+pub fn golden_section_max(
+    f: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    iterations: usize,
+) -> f64 {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..iterations {
+        let c = b - g * (b - a);
+        let d = a + g * (b - a);
+        if f(c) > f(d) { b = d } else { a = c }
+    }
+    0.5 * (a + b)
+}
+
 /// Local maxima of |v(L/2)| over ω/ω0 in [lo, hi]: a dense scan refined by golden sections.
 pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {
     let n = 4000;
@@ -204,14 +220,7 @@ pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<
     let mut out = Vec::new();
     for i in 1..n {
         if ys[i] > ys[i - 1] && ys[i] >= ys[i + 1] {
-            let (mut a, mut b) = (xs[i - 1], xs[i + 1]);
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..60 {
-                let c = b - g * (b - a);
-                let d = a + g * (b - a);
-                if f(c) > f(d) { b = d } else { a = c }
-            }
-            let w = 0.5 * (a + b);
+            let w = golden_section_max(f, xs[i - 1], xs[i + 1], 60);
             out.push(Peak {
                 freq: w,
                 amplitude: f(w),
