@@ -5,7 +5,7 @@ use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
-use crate::case::{BackendPreference, CableCase, Case, ObjectiveKind, parse, parse_cables};
+use crate::case::{BackendPreference, CableCase, Case, ObjectiveKind, parse_cables};
 use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
 use crate::refine::{
     CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
@@ -36,23 +36,6 @@ impl RunObserver for Bars {
     fn stage(&self, name: &str, total: u64) {
         self.bar.restart(total, name);
     }
-}
-
-/// The case a `run` command line names (or the built-in default), with its text.
-pub fn load_case(path: Option<&std::path::Path>) -> Result<(Case, String, String), CliError> {
-    let (text, source) = match path {
-        Some(p) => (
-            std::fs::read_to_string(p)
-                .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?,
-            p.display().to_string(),
-        ),
-        None => (
-            DEFAULT_CASE.to_string(),
-            "<built-in example-mid-span>".to_string(),
-        ),
-    };
-    let case = parse(&text, &source).map_err(|e| CliError::Input(e.to_string()))?;
-    Ok((case, text, source))
 }
 
 fn backend_choice(arg: Option<BackendChoice>, case: &Case) -> BackendChoice {
@@ -209,18 +192,20 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
 /// The cables a `run` command line names: one for a single-cable case (or the built-in
 /// default), many for a whole-bridge case.
 pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliError> {
-    let Some(p) = path else {
-        let (case, text, _) = load_case(None)?;
-        return Ok(vec![CableCase {
-            id: None,
-            case,
-            text,
-        }]);
+    let (text, source, dir) = match path {
+        Some(p) => (
+            std::fs::read_to_string(p)
+                .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?,
+            p.display().to_string(),
+            p.parent().unwrap_or(std::path::Path::new(".")),
+        ),
+        None => (
+            DEFAULT_CASE.to_string(),
+            "<built-in example-mid-span>".to_string(),
+            std::path::Path::new("."),
+        ),
     };
-    let text = std::fs::read_to_string(p)
-        .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?;
-    let dir = p.parent().unwrap_or(std::path::Path::new("."));
-    parse_cables(&text, &p.display().to_string(), dir).map_err(|e| CliError::Input(e.to_string()))
+    parse_cables(&text, &source, dir).map_err(|e| CliError::Input(e.to_string()))
 }
 
 fn write_bridge_summary(
