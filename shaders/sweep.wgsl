@@ -177,6 +177,34 @@ fn finish(l: ptr<function, Local>, list: u32) {
     }
 }
 
+// Whether the driver has cut this invocation's loops short. llvmpipe (lavapipe) ends every
+// loop of an invocation after its first pass once the invocation has run 65 535 loop
+// iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop), silently; the limit
+// never resets, so a loop of params.probe (= 2) iterations run at the end stops short exactly
+// when something before it may have been cut. The host then reruns the chunk with fewer
+// points per invocation (optimizer/sweep/gpu/backend.rs, Schedule).
+fn loops_cut_short() -> bool {
+    var n = 0u;
+    for (var i = 0u; i < params.probe; i++) {
+        n += 1u;
+    }
+    return n < params.probe;
+}
+
+// Reads back top-k list number `list` (a later deferred window adds to an earlier one's).
+fn local_load(list: u32) -> Local {
+    var l = local_new();
+    for (var k = 0u; k < TOP_K; k++) {
+        let e = top[list * TOP_K + k];
+        if (e.index != NO_INDEX) {
+            l.top_obj[l.n_top] = e.objective;
+            l.top_idx[l.n_top] = e.index;
+            l.n_top += 1u;
+        }
+    }
+    return l;
+}
+
 // Which run of points invocation `thread` takes: consecutive invocations are spread over the
 // whole range, so that a driver that hands each worker a contiguous block of workgroups still
 // gets a mix of cheap and costly points. The invocations fill a table of SPREAD columns row
@@ -238,10 +266,15 @@ fn sweep_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         warm.history = select(0u, warm.history + 1u, roots.status == STATUS_OK);
     }
     finish(&l, params.top_base + thread);
+    if (loops_cut_short()) {
+        atomicAdd(&counters[CUT_BASE], 1u);
+    }
 }
 
-// Second pass: the deferred points, solved in full from cold seeds. Its lists follow the
-// first pass's (top_base + threads + thread).
+// Second pass: the deferred points, solved in full from cold seeds, in windows of
+// threads × deferred_per_thread queue entries, one dispatch per window (so that each
+// invocation's work stays bounded however many points were deferred). Its lists follow the
+// first pass's (top_base + threads + thread); windows after the first add to them.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn sweep_deferred(@builtin(global_invocation_id) gid: vec3<u32>) {
     let thread = gid.x + gid.y * params.threads_per_row;
@@ -249,9 +282,19 @@ fn sweep_deferred(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let n = atomicLoad(&counters[DEFER_BASE + params.segment]);
-    let first = run_of(thread, params.threads) * params.points_per_thread;
-    let last = min(first + params.points_per_thread, n);
+    let per = params.deferred_per_thread;
+    let window_end = min(n, params.deferred_start + params.threads * per);
+    let first = params.deferred_start + run_of(thread, params.threads) * per;
+    let last = min(first + per, window_end);
+    let list = params.top_base + params.threads + thread;
+    let later = params.deferred_start > 0u;
+    if (later && first >= last) {
+        return;
+    }
     var l = local_new();
+    if (later) {
+        l = local_load(list);
+    }
     var prev: Slots;
     var prev2: Slots;
     for (var q = first; q < last; q++) {
@@ -267,5 +310,8 @@ fn sweep_deferred(@builtin(global_invocation_id) gid: vec3<u32>) {
             write_field(index - params.chunk_start, objective, &modes);
         }
     }
-    finish(&l, params.top_base + params.threads + thread);
+    finish(&l, list);
+    if (loops_cut_short()) {
+        atomicAdd(&counters[CUT_BASE + 1u], 1u);
+    }
 }

@@ -1,7 +1,7 @@
 //! The GPU backend against the CPU reference. Runs on lavapipe in CI, where a missing adapter
 //! is a failure (`CI` or `CABLEDAMP_REQUIRE_GPU` set); elsewhere such tests say SKIPPED.
 
-use cabledamp::sweep::gpu::GpuBackend;
+use cabledamp::sweep::gpu::{GpuBackend, Schedule};
 use cabledamp::sweep::{
     AxisSpec, CpuBackend, FieldPoint, Grid, Objective, Precision, Sampling, Silent, SweepBackend,
     SweepDevice, SweepJob, SweepReport, run_sweep,
@@ -292,4 +292,91 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
         report.top.iter().map(|t| t.index).collect::<Vec<_>>(),
         ref_report.top.iter().map(|t| t.index).collect::<Vec<_>>()
     );
+}
+
+/// TMD designs up to heavy damping (η = 1), where many points go to the deferred pass.
+fn heavy_grid() -> Grid {
+    Grid::new(
+        SweepDevice::Tmd,
+        [
+            AxisSpec::Single(0.0),
+            AxisSpec::parse("0.02:0.5:20").unwrap(),
+            AxisSpec::parse("0.005:0.1:10").unwrap(),
+            AxisSpec::parse("0.8:1.2:10").unwrap(),
+            AxisSpec::parse("log:0.01:1:20").unwrap(),
+        ],
+    )
+}
+
+fn assert_parity(got: &[FieldPoint], reference: &[FieldPoint], modes: usize) {
+    let parity = agreement(got, reference, modes);
+    assert!(
+        parity.zeta >= 0.999 && parity.labels >= 0.999,
+        "ζ within 2e-5 on {:.5}, labels on {:.5} of points",
+        parity.zeta,
+        parity.labels
+    );
+}
+
+#[test]
+fn gpu_sixteen_modes_with_heavy_damping_match_the_cpu() {
+    // 16 modes make every point run many loops: llvmpipe's cap on an invocation's loop
+    // iterations cut the deferred pass short here (2 % of points wrong) before the schedule
+    // bounded each invocation's work.
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    let grid = heavy_grid();
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        16,
+        Objective::MinDamping {
+            modes: vec![1, 2, 3],
+        },
+        16,
+    );
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (got, report) = field_of(&job, &mut gpu32);
+    assert_parity(&got, &reference, 16);
+    assert_same_top(&report, &ref_report, 2e-5);
+    // Not the axis maxima: r1 = 0.27263 lies 1e-4 from mode 11's node (3/11), where f32 cannot
+    // separate the node's undamped root, and that point is its position's best.
+}
+
+#[test]
+fn gpu_reruns_chunks_whose_loops_the_driver_cut_short() {
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    // Thousands of points per invocation: far past llvmpipe's 65 535 loop iterations.
+    gpu32.set_schedule(Schedule {
+        first: 4096,
+        deferred: 4096,
+    });
+    let grid = heavy_grid();
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        5,
+        Objective::MinDamping { modes: vec![0, 1] },
+        16,
+    );
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (got, report) = field_of(&job, &mut gpu32);
+    if gpu32.is_software() {
+        let s = gpu32.schedule();
+        eprintln!("{} reruns; schedule now {s:?}", gpu32.reruns());
+        assert!(
+            gpu32.reruns() > 0,
+            "llvmpipe must have cut a 4096-point invocation"
+        );
+        assert!(s.first < 4096 && s.deferred < 4096, "{s:?}");
+    }
+    assert_parity(&got, &reference, 5);
+    assert_same_top(&report, &ref_report, 2e-5);
+    assert_same_axis_max(&report, &ref_report, 2e-5);
+    assert_eq!(report.failed, ref_report.failed);
 }

@@ -8,14 +8,38 @@ use super::super::point::MAX_MODES;
 use super::super::reduce::Reduction;
 use super::context::GpuContext;
 use super::layout::{
-    DEFER_BASE, DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, MERGE_GROUP, MergeParams, NO_INDEX,
-    Params, SAMPLING_GRID, SAMPLING_RANDOM, TopEntry, WORKGROUP_SIZE, merge_source, sweep_source,
+    CUT_BASE, DEFER_BASE, DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, MERGE_GROUP, MergeParams,
+    NO_INDEX, Params, SAMPLING_GRID, SAMPLING_RANDOM, TopEntry, WORKGROUP_SIZE, merge_source,
+    sweep_source,
 };
 use crate::model::characteristic::sag_weights;
 use wgpu::util::DeviceExt;
 
-/// Consecutive points each invocation solves (warm starts run along them).
-pub const POINTS_PER_THREAD: u32 = 64;
+/// Points per invocation of the two passes: consecutive points of the first pass (warm
+/// starts run along them) and deferred points of the second.
+///
+/// A driver may cap the loop iterations of one invocation: llvmpipe (lavapipe) stops every loop
+/// of an invocation after 65 535 iterations in all, silently. The kernels detect a cut (a probe
+/// loop at the end of each invocation) and the chunk is rerun with half as many points per
+/// invocation in the pass that was cut, down to one; what was learnt holds for later chunks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Schedule {
+    /// Consecutive points per invocation of the first pass.
+    pub first: u32,
+    /// Deferred points per invocation of the deferred pass.
+    pub deferred: u32,
+}
+
+impl Schedule {
+    /// Where a run starts. A deferred point (heavy damping, a retry) runs ~10× the loops of
+    /// a first-pass point, hence fewer of them per invocation on a capped driver.
+    pub fn initial(software: bool) -> Self {
+        Schedule {
+            first: 64,
+            deferred: if software { 8 } else { 64 },
+        }
+    }
+}
 /// Most merge passes (16⁸ lists is beyond any chunk).
 const MAX_MERGE_PASSES: usize = 8;
 
@@ -72,6 +96,18 @@ pub struct GpuBackend {
     precision: Precision,
     kernels: Option<Kernels>,
     buffers: Option<Buffers>,
+    /// The schedule new kernels start from, and the one in use.
+    initial: Schedule,
+    schedule: Schedule,
+    /// Chunks rerun because the driver cut an invocation's loops short.
+    reruns: u64,
+}
+
+/// Which pass of a chunk had an invocation's loops cut short by the driver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Cut {
+    first: bool,
+    deferred: bool,
 }
 
 /// Flattened slot tables and per-λ² bare roots with sag weights, in f64.
@@ -101,12 +137,38 @@ fn dispatch_shape(threads: u64, max_per_dim: u32) -> (u32, u32, u32) {
 impl GpuBackend {
     /// Opens a device; fails with a typed reason (no adapter, no SHADER_F64).
     pub fn new(precision: Precision) -> Result<Self, SweepError> {
+        let ctx = GpuContext::new(precision)?;
+        let initial = Schedule::initial(ctx.software);
         Ok(Self {
-            ctx: GpuContext::new(precision)?,
+            ctx,
             precision,
             kernels: None,
             buffers: None,
+            initial,
+            schedule: initial,
+            reruns: 0,
         })
+    }
+
+    /// Sets the schedule kernels start from (and the current one): a tuning knob, and how
+    /// tests drive the rerun path.
+    pub fn set_schedule(&mut self, schedule: Schedule) {
+        let clamp = |n: u32| n.max(1);
+        self.initial = Schedule {
+            first: clamp(schedule.first),
+            deferred: clamp(schedule.deferred),
+        };
+        self.schedule = self.initial;
+    }
+
+    /// The schedule in use (after what the driver's limits taught it).
+    pub fn schedule(&self) -> Schedule {
+        self.schedule
+    }
+
+    /// Chunks rerun so far because the driver cut an invocation's loops short.
+    pub fn reruns(&self) -> u64 {
+        self.reruns
     }
 
     /// The kernel configuration and pipeline specialisation a job needs.
@@ -185,6 +247,7 @@ impl GpuBackend {
         })?;
         self.kernels = Some(kernels);
         self.buffers = None;
+        self.schedule = self.initial;
         Ok(())
     }
 
@@ -231,7 +294,7 @@ impl GpuBackend {
         threads: u64,
         points: u64,
         field_points: u64,
-        segments: usize,
+        blocks: usize,
     ) -> Result<(), SweepError> {
         let t = tables(job);
         if let Some(b) = &self.buffers
@@ -240,7 +303,7 @@ impl GpuBackend {
             && b.max_threads >= threads
             && b.max_points >= points
             && b.max_field_points >= field_points
-            && b.params.len() >= segments
+            && b.params.len() >= blocks
         {
             return Ok(());
         }
@@ -248,7 +311,7 @@ impl GpuBackend {
         let max_threads = threads.max(self.buffers.as_ref().map_or(0, |b| b.max_threads));
         let max_field_points =
             field_points.max(self.buffers.as_ref().map_or(0, |b| b.max_field_points));
-        let max_segments = segments.max(self.buffers.as_ref().map_or(0, |b| b.params.len()));
+        let max_blocks = blocks.max(self.buffers.as_ref().map_or(0, |b| b.params.len()));
         let device = &self.ctx.device;
         let top_bytes = max_threads * config.top_k as u64 * 8;
         let field_bytes =
@@ -285,7 +348,7 @@ impl GpuBackend {
                 config,
                 max_threads,
                 max_field_points,
-                params: (0..max_segments)
+                params: (0..max_blocks)
                     .map(|_| make("params", std::mem::size_of::<Params>() as u64, storage))
                     .collect(),
                 axis_values: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -303,8 +366,8 @@ impl GpuBackend {
                     make("top_b", top_bytes, storage),
                 ],
                 axis_max: make("axis_max", axis_len as u64 * 4, storage),
-                counters: make("counters", (DEFER_BASE + max_segments) as u64 * 4, storage),
-                counters_len: DEFER_BASE + max_segments,
+                counters: make("counters", (DEFER_BASE + max_blocks) as u64 * 4, storage),
+                counters_len: DEFER_BASE + max_blocks,
                 deferred: make("deferred", max_points * 4, storage),
                 max_points,
                 field: make("field", field_bytes, storage),
@@ -325,7 +388,7 @@ impl GpuBackend {
                 staging_axis: make("staging_axis", axis_len as u64 * 4, staging),
                 staging_counters: make(
                     "staging_counters",
-                    (DEFER_BASE + max_segments) as u64 * 4,
+                    (DEFER_BASE + max_blocks) as u64 * 4,
                     staging,
                 ),
                 staging_field: make("staging_field", field_bytes, staging),
@@ -337,97 +400,16 @@ impl GpuBackend {
         Ok(())
     }
 
-    fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
-        let slice = buffer.slice(..bytes);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.ctx
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| SweepError::Device(format!("waiting for the GPU: {e}")))?;
-        rx.recv()
-            .map_err(|e| SweepError::Device(e.to_string()))?
-            .map_err(|e| SweepError::Device(format!("mapping a readback buffer: {e}")))?;
-        let data = {
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| SweepError::Device(format!("reading a readback buffer: {e}")))?;
-            view.to_vec()
-        };
-        buffer.unmap();
-        Ok(data)
-    }
-}
-
-fn decode_ordered(bits: u32) -> f64 {
-    if bits == 0 {
-        return f64::NEG_INFINITY;
-    }
-    let raw = if bits & 0x8000_0000 != 0 {
-        bits & 0x7fff_ffff
-    } else {
-        !bits
-    };
-    f32::from_bits(raw) as f64
-}
-
-impl SweepBackend for GpuBackend {
-    fn info(&self) -> BackendInfo {
-        BackendInfo {
-            backend: "gpu",
-            adapter: Some(self.ctx.adapter.clone()),
-            precision: self.precision,
-        }
-    }
-
-    fn chunk_points(&self, job: &SweepJob, field: bool) -> u64 {
-        let config = KernelConfig {
-            precision: self.precision,
-            modes: job.modes,
-            top_k: job.top_k.max(1),
-        };
-        let binding = self.ctx.max_binding();
-        let by_top = binding / (config.top_k as u64 * 8) * POINTS_PER_THREAD as u64;
-        let preferred: u64 = if self.ctx.software { 1 << 20 } else { 1 << 24 };
-        let mut chunk = preferred.min(by_top);
-        if field {
-            let by_field = binding / (config.field_stride() * config.real_bytes()) as u64;
-            chunk = chunk.min(by_field).min(1 << 18);
-        }
-        // Indices are u32 on the device.
-        chunk.min(u32::MAX as u64)
-    }
-
-    fn prepare(&mut self, job: &SweepJob, field: bool) -> Result<(), SweepError> {
-        let (config, special) = self.specialisation(job);
-        self.ensure_kernels(config, special)?;
-        let mut models: Vec<u32> = segments(job, 0, job.points)
-            .iter()
-            .map(|s| s.model)
-            .collect();
-        models.dedup();
-        for model in models {
-            self.ensure_pipeline(model, field)?;
-        }
-        Ok(())
-    }
-
-    fn run_chunk(
+    /// One try at a chunk with a given schedule: its reduction, and which passes the driver
+    /// cut short (the reduction is then not to be used).
+    fn run_once(
         &mut self,
         job: &SweepJob,
         start: u64,
         count: u64,
+        schedule: Schedule,
         field: Option<&mut Vec<FieldPoint>>,
-    ) -> Result<Reduction, SweepError> {
-        if start + count > u32::MAX as u64 {
-            return Err(SweepError::Limit(format!(
-                "the GPU indexes points with 32 bits; point {} is beyond {}",
-                start + count - 1,
-                u32::MAX
-            )));
-        }
+    ) -> Result<(Reduction, Cut), SweepError> {
         let (config, special) = self.specialisation(job);
         let want_field = field.is_some();
         let segments = segments(job, start, count);
@@ -436,17 +418,20 @@ impl SweepBackend for GpuBackend {
             self.ensure_pipeline(seg.model, want_field)?;
         }
         // Two lists per invocation slot: the first pass's and the deferred pass's.
-        let threads_total: u64 = 2 * segments
+        let threads_total = lists_needed(&segments, schedule);
+        // Deferred windows per segment; one parameter block per (segment, window).
+        let windows: Vec<u64> = segments
             .iter()
-            .map(|g| g.count.div_ceil(POINTS_PER_THREAD as u64))
-            .sum::<u64>();
+            .map(|g| deferred_windows(g.count, schedule))
+            .collect();
+        let blocks = windows.iter().sum::<u64>() as usize;
         self.ensure_buffers(
             job,
             config,
             threads_total,
             count,
             if want_field { count } else { 0 },
-            segments.len(),
+            blocks,
         )?;
         let kernels = self.kernels.as_ref().expect("kernels built");
         let b = self.buffers.as_ref().expect("buffers built");
@@ -454,17 +439,21 @@ impl SweepBackend for GpuBackend {
         let max_dim = self.ctx.limits.max_compute_workgroups_per_dimension;
         let counts = job.grid.counts();
 
-        // One parameter block per segment.
+        // The first pass of segment i uses its first block; its deferred windows one each.
         let weights = job.objective.weights();
         let mut top_base = 0u64;
-        let mut dispatches = Vec::with_capacity(segments.len());
+        let mut first_pass = Vec::with_capacity(segments.len());
+        let mut deferred_pass = Vec::with_capacity(blocks);
+        let mut block = 0usize;
         for (i, seg) in segments.iter().enumerate() {
-            let threads = seg.count.div_ceil(POINTS_PER_THREAD as u64);
+            let threads = seg.count.div_ceil(schedule.first as u64);
             let (wx, wy, per_row) = dispatch_shape(threads, max_dim);
             let mut params = Params {
                 chunk_start: seg.start as u32,
                 chunk_count: seg.count as u32,
-                points_per_thread: POINTS_PER_THREAD,
+                points_per_thread: schedule.first,
+                deferred_per_thread: schedule.deferred,
+                probe: 2,
                 threads: threads as u32,
                 threads_per_row: per_row,
                 seed: match job.sampling {
@@ -479,10 +468,15 @@ impl SweepBackend for GpuBackend {
             };
             params.counts = counts.map(|c| c as u32);
             params.weights = weights.map(|w| w as f32);
-            self.ctx
-                .queue
-                .write_buffer(&b.params[i], 0, bytemuck::bytes_of(&params));
-            dispatches.push((seg.model, wx, wy));
+            first_pass.push((seg.model, block, wx, wy));
+            for w in 0..windows[i] {
+                params.deferred_start = (w * threads * schedule.deferred as u64) as u32;
+                self.ctx
+                    .queue
+                    .write_buffer(&b.params[block], 0, bytemuck::bytes_of(&params));
+                deferred_pass.push((seg.model, block, wx, wy));
+                block += 1;
+            }
             top_base += 2 * threads;
         }
 
@@ -522,9 +516,10 @@ impl SweepBackend for GpuBackend {
             });
             encoder.clear_buffer(&b.axis_max, 0, None);
             encoder.clear_buffer(&b.counters, 0, None);
-            // The first pass over every segment, then the deferred pass over every segment.
-            for (pass_number, i, &(model, wx, wy)) in
-                (0..2).flat_map(|p| dispatches.iter().enumerate().map(move |(i, d)| (p, i, d)))
+            // The first pass over every segment, then the deferred windows of every segment.
+            let all = first_pass.iter().map(|d| (0, d));
+            for (pass_number, &(model, i, wx, wy)) in
+                all.chain(deferred_pass.iter().map(|d| (1, d)))
             {
                 let pair = &kernels.sweep[&(model, want_field)];
                 let pipeline = if pass_number == 0 { &pair.0 } else { &pair.1 };
@@ -619,6 +614,13 @@ impl SweepBackend for GpuBackend {
             }
         }
         let c: &[u32] = bytemuck::cast_slice(&counters_raw);
+        let cut = Cut {
+            first: c[CUT_BASE] > 0,
+            deferred: c[CUT_BASE + 1] > 0,
+        };
+        if cut.first || cut.deferred {
+            return Ok((out, cut));
+        }
         out.failed = c[0] as u64;
         for (slot, v) in out.failed_by_status.iter_mut().enumerate() {
             *v = c[1 + slot] as u64;
@@ -626,8 +628,163 @@ impl SweepBackend for GpuBackend {
         if let (Some(rows), Some(raw)) = (field, field_raw) {
             decode_field(&raw, config, job.modes, rows);
         }
-        Ok(out)
+        let whole = Cut {
+            first: false,
+            deferred: false,
+        };
+        Ok((out, whole))
     }
+
+    fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
+        let slice = buffer.slice(..bytes);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.ctx
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| SweepError::Device(format!("waiting for the GPU: {e}")))?;
+        rx.recv()
+            .map_err(|e| SweepError::Device(e.to_string()))?
+            .map_err(|e| SweepError::Device(format!("mapping a readback buffer: {e}")))?;
+        let data = {
+            let view = slice
+                .get_mapped_range()
+                .map_err(|e| SweepError::Device(format!("reading a readback buffer: {e}")))?;
+            view.to_vec()
+        };
+        buffer.unmap();
+        Ok(data)
+    }
+}
+
+fn decode_ordered(bits: u32) -> f64 {
+    if bits == 0 {
+        return f64::NEG_INFINITY;
+    }
+    let raw = if bits & 0x8000_0000 != 0 {
+        bits & 0x7fff_ffff
+    } else {
+        !bits
+    };
+    f32::from_bits(raw) as f64
+}
+
+impl SweepBackend for GpuBackend {
+    fn info(&self) -> BackendInfo {
+        BackendInfo {
+            backend: "gpu",
+            adapter: Some(self.ctx.adapter.clone()),
+            precision: self.precision,
+        }
+    }
+
+    fn chunk_points(&self, job: &SweepJob, field: bool) -> u64 {
+        let config = KernelConfig {
+            precision: self.precision,
+            modes: job.modes,
+            top_k: job.top_k.max(1),
+        };
+        let binding = self.ctx.max_binding();
+        // Two lists per first-pass invocation.
+        let by_top = binding / (config.top_k as u64 * 8 * 2) * self.schedule.first as u64;
+        let preferred: u64 = if self.ctx.software { 1 << 20 } else { 1 << 24 };
+        let mut chunk = preferred.min(by_top);
+        if field {
+            let by_field = binding / (config.field_stride() * config.real_bytes()) as u64;
+            chunk = chunk.min(by_field).min(1 << 18);
+        }
+        // Indices are u32 on the device.
+        chunk.min(u32::MAX as u64)
+    }
+
+    fn prepare(&mut self, job: &SweepJob, field: bool) -> Result<(), SweepError> {
+        let (config, special) = self.specialisation(job);
+        self.ensure_kernels(config, special)?;
+        let mut models: Vec<u32> = segments(job, 0, job.points)
+            .iter()
+            .map(|s| s.model)
+            .collect();
+        models.dedup();
+        for model in models {
+            self.ensure_pipeline(model, field)?;
+        }
+        Ok(())
+    }
+
+    fn run_chunk(
+        &mut self,
+        job: &SweepJob,
+        start: u64,
+        count: u64,
+        field: Option<&mut Vec<FieldPoint>>,
+    ) -> Result<Reduction, SweepError> {
+        if start + count > u32::MAX as u64 {
+            return Err(SweepError::Limit(format!(
+                "the GPU indexes points with 32 bits; point {} is beyond {}",
+                start + count - 1,
+                u32::MAX
+            )));
+        }
+        // Rows go to `field` only once a try has succeeded.
+        let want = field.is_some();
+        let mut rows = Vec::new();
+        loop {
+            let schedule = self.schedule;
+            let (config, _) = self.specialisation(job);
+            let lists = lists_needed(&segments(job, start, count), schedule);
+            if lists * config.top_k as u64 * 8 > self.ctx.max_binding() && count > 1 {
+                // Fewer points per invocation need more lists than one binding holds.
+                let half = count / 2;
+                let mut out = self.run_chunk(job, start, half, want.then_some(&mut rows))?;
+                let rest =
+                    self.run_chunk(job, start + half, count - half, want.then_some(&mut rows))?;
+                out.merge(&rest);
+                out.points = count;
+                if let Some(f) = field {
+                    f.append(&mut rows);
+                }
+                return Ok(out);
+            }
+            rows.clear();
+            let (out, cut) =
+                self.run_once(job, start, count, schedule, want.then_some(&mut rows))?;
+            if !cut.first && !cut.deferred {
+                if let Some(f) = field {
+                    f.append(&mut rows);
+                }
+                return Ok(out);
+            }
+            if (cut.first && schedule.first == 1) || (cut.deferred && schedule.deferred == 1) {
+                return Err(SweepError::Limit(format!(
+                    "the driver of `{}` stops a shader's loops short even at one point per \
+                     invocation ({} modes); use fewer modes or the CPU backend",
+                    self.ctx.adapter, job.modes
+                )));
+            }
+            let halve = |n: u32, cut: bool| if cut { n / 2 } else { n };
+            self.schedule = Schedule {
+                first: halve(schedule.first, cut.first),
+                deferred: halve(schedule.deferred, cut.deferred),
+            };
+            self.reruns += 1;
+        }
+    }
+}
+
+/// Top-k lists a chunk needs: two per first-pass invocation (its own and the deferred pass's).
+fn lists_needed(segments: &[Segment], schedule: Schedule) -> u64 {
+    2 * segments
+        .iter()
+        .map(|g| g.count.div_ceil(schedule.first as u64))
+        .sum::<u64>()
+}
+
+/// Deferred-pass windows a segment needs to reach every point it may defer (all of them).
+fn deferred_windows(points: u64, schedule: Schedule) -> u64 {
+    let threads = points.div_ceil(schedule.first as u64).max(1);
+    points.div_ceil(threads * schedule.deferred as u64).max(1)
 }
 
 /// A contiguous run of points sharing one cable model (the sweep pipeline's `MODEL`).

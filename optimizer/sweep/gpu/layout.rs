@@ -30,9 +30,12 @@ pub const SAMPLING_RANDOM: u32 = 1;
 pub const DEVICE_TMD: u32 = 0;
 /// `Params::device` for a viscous dashpot.
 pub const DEVICE_VISCOUS: u32 = 1;
-/// Counters: [all failures, failures by status − STATUS_FAILED …], then one deferred-point
-/// count per segment from DEFER_BASE on.
-pub const DEFER_BASE: usize = 2 + STATUS_MISSING as usize;
+/// Counters: [all failures, failures by status − STATUS_FAILED …], at CUT_BASE the
+/// invocations of the first and of the deferred pass whose loops the driver cut short, then
+/// one deferred-point count per segment from DEFER_BASE on.
+pub const CUT_BASE: usize = 2 + STATUS_MISSING as usize;
+/// See [`CUT_BASE`].
+pub const DEFER_BASE: usize = CUT_BASE + 2;
 /// Status of a point the first GPU pass leaves to the second (never leaves the device).
 pub const STATUS_DEFER: u32 = 0xdefe;
 
@@ -78,8 +81,12 @@ shared_struct! {
         field_base: u32 => "u32",
         /// Segment number (its deferred count is counters[DEFER_BASE + segment]).
         segment: u32 => "u32",
-        /// Padding.
-        pad0: [u32; 3] => "array<u32, 3>",
+        /// First entry of the deferred-point queue this deferred-pass dispatch takes.
+        deferred_start: u32 => "u32",
+        /// Deferred points each invocation of the deferred pass solves.
+        deferred_per_thread: u32 => "u32",
+        /// Iterations of the loop-limit probe (2; a runtime value so no compiler unrolls it).
+        probe: u32 => "u32",
         /// Values per slot.
         counts: [u32; AXES] => format!("array<u32, {AXES}>"),
         /// Offset of each slot in the axis-value and axis-max buffers.
@@ -256,6 +263,7 @@ pub fn prelude(config: &KernelConfig) -> String {
     let _ = writeln!(s, "const STATUS_OK: u32 = {STATUS_OK}u;");
     let _ = writeln!(s, "const STATUS_FAILED: u32 = {STATUS_FAILED}u;");
     let _ = writeln!(s, "const STATUS_MISSING: u32 = {STATUS_MISSING}u;");
+    let _ = writeln!(s, "const CUT_BASE: u32 = {CUT_BASE}u;");
     let _ = writeln!(s, "const DEFER_BASE: u32 = {DEFER_BASE}u;");
     let _ = writeln!(s, "const STATUS_DEFER: u32 = {STATUS_DEFER}u;");
     let _ = writeln!(s, "const BARE_STRIDE: u32 = {}u;", config.bare_stride());

@@ -5,4 +5,4 @@ mod backend;
 mod context;
 pub mod layout;
 
-pub use backend::{GpuBackend, POINTS_PER_THREAD};
+pub use backend::{GpuBackend, Schedule};
