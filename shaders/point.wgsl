@@ -384,7 +384,9 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
             (*out).status = STATUS_FAILED + k;
         }
     }
-    if (is_tmd()) {
+    // With `defer`, points that need it were deferred at the top: skipping the call keeps
+    // its code (run masked on every point by a software renderer) out of the first pass.
+    if (is_tmd() && !defer) {
         complete_heavy_tmd(sys, &found, &n_found, out);
     }
 }
@@ -473,59 +475,71 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
     }
 }
 
-// Mirrors point::scan_real_axis.
+// Mirrors point::scan_real_axis: the signs first, then the brackets where the sign changes,
+// in order (a software renderer runs a loop's body at least once even where no lane needs
+// it: bracketing inside the sampling loop cost a wasted search per sample).
 fn scan_real_axis(sys: Sys, found: ptr<function, Slots>, n_found: ptr<function, u32>, out: ptr<function, PointRoots>) {
     let samples = 16u;
     let lo = max(sys.nu * 0.02, 1e-3);
     let hi = sys.nu * 4.0 * (1.0 + sys.eta);
-    var x_prev = lo;
-    var f_prev = characteristic(sys, cx(-lo, 0.0)).f.x;
-    for (var i = 1u; i < samples; i++) {
-        let u = real(i) / real(samples - 1u);
-        let x = lo + (hi - lo) * u * u;
-        let fx = characteristic(sys, cx(-x, 0.0)).f.x;
-        if ((fx > 0.0) != (f_prev > 0.0) && (*out).count < SLOTS) {
-            var a = x_prev;
-            var b = x;
-            var fa = f_prev;
-            var t = (a + b) * 0.5;
-            for (var it = 0u; it < 40u; it++) {
-                let v = characteristic(sys, cx(-t, 0.0));
-                (*out).iterations += 1u;
-                let ft = v.f.x;
-                if ((ft > 0.0) == (fa > 0.0)) {
-                    a = t;
-                    fa = ft;
-                } else {
-                    b = t;
-                }
-                let newton = t + ft / v.df.x;
-                let next = select((a + b) * 0.5, newton, newton > a && newton < b);
-                let done = abs(next - t) <= NEWTON_TOL * max(t, 1.0);
-                t = next;
-                if (done) {
-                    break;
-                }
+    var positive = 0u;
+    for (var i = 0u; i < samples; i++) {
+        if (characteristic(sys, cx(-scan_abscissa(lo, hi, i, samples), 0.0)).f.x > 0.0) {
+            positive |= 1u << i;
+        }
+    }
+    // Bit i − 1: the sign changes between samples i − 1 and i.
+    var changes = (positive ^ (positive >> 1u)) & ((1u << (samples - 1u)) - 1u);
+    while (changes != 0u) {
+        let i = firstTrailingBit(changes) + 1u;
+        changes &= changes - 1u;
+        if ((*out).count >= SLOTS) {
+            continue;
+        }
+        var a = scan_abscissa(lo, hi, i - 1u, samples);
+        var b = scan_abscissa(lo, hi, i, samples);
+        var a_positive = has_bit(positive, i - 1u);
+        var t = (a + b) * 0.5;
+        for (var it = 0u; it < 40u; it++) {
+            let v = characteristic(sys, cx(-t, 0.0));
+            (*out).iterations += 1u;
+            let ft = v.f.x;
+            if ((ft > 0.0) == a_positive) {
+                a = t;
+                a_positive = ft > 0.0;
+            } else {
+                b = t;
             }
-            let s = cx(-t, 0.0);
-            let tol2 = NEWTON_TOL * NEWTON_TOL * 1e4;
-            var known = false;
-            for (var j = 0u; j < *n_found; j++) {
-                if (c_norm_sqr((*found)[j] - s) <= tol2 * max(c_norm_sqr(s), 1.0)) {
-                    known = true;
-                }
-            }
-            if (!known) {
-                (*out).roots[(*out).count] = s;
-                (*out).valid |= 1u << (*out).count;
-                (*out).count += 1u;
-                (*found)[*n_found] = s;
-                *n_found += 1u;
+            let newton = t + ft / v.df.x;
+            let next = select((a + b) * 0.5, newton, newton > a && newton < b);
+            let done = abs(next - t) <= NEWTON_TOL * max(t, 1.0);
+            t = next;
+            if (done) {
+                break;
             }
         }
-        x_prev = x;
-        f_prev = fx;
+        let s = cx(-t, 0.0);
+        let tol2 = NEWTON_TOL * NEWTON_TOL * 1e4;
+        var known = false;
+        for (var j = 0u; j < *n_found; j++) {
+            if (c_norm_sqr((*found)[j] - s) <= tol2 * max(c_norm_sqr(s), 1.0)) {
+                known = true;
+            }
+        }
+        if (!known) {
+            (*out).roots[(*out).count] = s;
+            (*out).valid |= 1u << (*out).count;
+            (*out).count += 1u;
+            (*found)[*n_found] = s;
+            *n_found += 1u;
+        }
     }
+}
+
+// Sample i of the real-axis scan (the `abscissa` closure of point::scan_real_axis).
+fn scan_abscissa(lo: real, hi: real, i: u32, samples: u32) -> real {
+    let u = real(i) / real(samples - 1u);
+    return lo + (hi - lo) * u * u;
 }
 
 struct PointModes {

@@ -472,23 +472,35 @@ fn scan_real_axis<F: Real>(
     let f = |x: F| system.characteristic(Complex::real(-x));
     let lo = (nu * F::from_f64(0.02)).max(F::from_f64(1e-3));
     let hi = nu * F::from_f64(4.0) * (F::ONE + eta);
-    let mut x_prev = lo;
-    let mut f_prev = f(lo).f.re;
-    for i in 1..SAMPLES {
+    let abscissa = |i: usize| {
         let u = F::from_usize(i) / F::from_usize(SAMPLES - 1);
-        let x = lo + (hi - lo) * u * u;
-        let fx = f(x).f.re;
-        if (fx > F::ZERO) != (f_prev > F::ZERO) && out.count < MAX_ROOTS {
-            // Safeguarded Newton in the bracket [x_prev, x] (F is real on the real axis).
-            let (mut a, mut b, mut fa) = (x_prev, x, f_prev);
+        lo + (hi - lo) * u * u
+    };
+    // The signs first, then the brackets where the sign changes, in order (the GPU kernel's
+    // shape: there a loop body runs at least once even where no lane needs it).
+    let mut positive = 0u32;
+    for i in 0..SAMPLES {
+        if f(abscissa(i)).f.re > F::ZERO {
+            positive |= 1 << i;
+        }
+    }
+    // Bit i − 1: the sign changes between samples i − 1 and i.
+    let mut changes = (positive ^ (positive >> 1)) & ((1 << (SAMPLES - 1)) - 1);
+    while changes != 0 {
+        let i = changes.trailing_zeros() as usize + 1;
+        changes &= changes - 1;
+        if out.count < MAX_ROOTS {
+            // Safeguarded Newton in the bracket [x(i − 1), x(i)] (F is real on the real axis).
+            let (mut a, mut b) = (abscissa(i - 1), abscissa(i));
+            let mut a_positive = positive >> (i - 1) & 1 == 1;
             let mut t = (a + b) * F::HALF;
             for _ in 0..40 {
                 let v = f(t);
                 out.iterations += 1;
                 let ft = v.f.re;
-                if (ft > F::ZERO) == (fa > F::ZERO) {
+                if (ft > F::ZERO) == a_positive {
                     a = t;
-                    fa = ft;
+                    a_positive = ft > F::ZERO;
                 } else {
                     b = t;
                 }
@@ -517,8 +529,6 @@ fn scan_real_axis<F: Real>(
                 *n_found += 1;
             }
         }
-        x_prev = x;
-        f_prev = fx;
     }
 }
 
