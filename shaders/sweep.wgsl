@@ -110,18 +110,22 @@ fn write_field(local: u32, objective: f32, modes: ptr<function, PointModes>) {
     }
 }
 
-// A thread's reductions: its top-k list and its cached per-slot maxima.
+// A thread's reductions: its top-k list, best first, padded with empty entries (−∞,
+// NO_INDEX), and its cached per-slot maxima.
 struct Local {
     top_obj: array<f32, TOP_K>,
     top_idx: array<u32, TOP_K>,
-    n_top: u32,
     cache_idx: array<u32, AXES>,
     cache_bits: array<u32, AXES>,
 }
 
 fn local_new() -> Local {
     var l: Local;
-    l.n_top = 0u;
+    let neg_inf = bitcast<f32>(0xff800000u);
+    for (var k = 0u; k < TOP_K; k++) {
+        l.top_obj[k] = neg_inf;
+        l.top_idx[k] = NO_INDEX;
+    }
     for (var k = 0u; k < AXES; k++) {
         l.cache_idx[k] = 0xffffffffu;
         l.cache_bits[k] = 0u;
@@ -136,16 +140,22 @@ fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f
         atomicAdd(&counters[1u + status - STATUS_FAILED], 1u);
         return;
     }
-    if ((*l).n_top < TOP_K || better(objective, index, (*l).top_obj[TOP_K - 1u], (*l).top_idx[TOP_K - 1u])) {
-        var j = min((*l).n_top, TOP_K - 1u);
-        while (j > 0u && better(objective, index, (*l).top_obj[j - 1u], (*l).top_idx[j - 1u])) {
-            (*l).top_obj[j] = (*l).top_obj[j - 1u];
-            (*l).top_idx[j] = (*l).top_idx[j - 1u];
-            j -= 1u;
+    // Any point beats an empty entry (its index is below NO_INDEX), so this is "the list is
+    // not full, or the point beats its last entry". The point then bubbles down the list:
+    // every lane touches the same entry at each step (a shift to a per-lane position would
+    // be a gather and a scatter per step on a software renderer).
+    if (better(objective, index, (*l).top_obj[TOP_K - 1u], (*l).top_idx[TOP_K - 1u])) {
+        var o = objective;
+        var i = index;
+        for (var k = 0u; k < TOP_K; k++) {
+            let ko = (*l).top_obj[k];
+            let ki = (*l).top_idx[k];
+            let wins = better(o, i, ko, ki);
+            (*l).top_obj[k] = select(ko, o, wins);
+            (*l).top_idx[k] = select(ki, i, wins);
+            o = select(o, ko, wins);
+            i = select(i, ki, wins);
         }
-        (*l).top_obj[j] = objective;
-        (*l).top_idx[j] = index;
-        (*l).n_top = min((*l).n_top + 1u, TOP_K);
     }
     let bits = ordered_bits(objective);
     for (var k = 0u; k < AXES; k++) {
@@ -168,12 +178,8 @@ fn finish(l: ptr<function, Local>, list: u32) {
             atomicMax(&axis_max[params.offsets[k] + (*l).cache_idx[k]], (*l).cache_bits[k]);
         }
     }
-    let neg_inf = bitcast<f32>(0xff800000u);
     for (var k = 0u; k < TOP_K; k++) {
-        var e: TopEntry;
-        e.objective = select(neg_inf, (*l).top_obj[k], k < (*l).n_top);
-        e.index = select(NO_INDEX, (*l).top_idx[k], k < (*l).n_top);
-        top[list * TOP_K + k] = e;
+        top[list * TOP_K + k] = TopEntry((*l).top_obj[k], (*l).top_idx[k]);
     }
 }
 
@@ -196,11 +202,8 @@ fn local_load(list: u32) -> Local {
     var l = local_new();
     for (var k = 0u; k < TOP_K; k++) {
         let e = top[list * TOP_K + k];
-        if (e.index != NO_INDEX) {
-            l.top_obj[l.n_top] = e.objective;
-            l.top_idx[l.n_top] = e.index;
-            l.n_top += 1u;
-        }
+        l.top_obj[k] = e.objective;
+        l.top_idx[k] = e.index;
     }
     return l;
 }
