@@ -613,15 +613,8 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
             }
         }
         if (rank < MODES) {
-            // Written at a uniform index (a per-lane one is a scatter on a software renderer).
-            let f = c_abs(s);
-            let z = -s.x / f;
-            for (var r = 0u; r < MODES; r++) {
-                if (r == rank) {
-                    out.freq[r + 1u] = f;
-                    out.zeta[r + 1u] = z;
-                }
-            }
+            out.freq[rank + 1u] = c_abs(s);
+            out.zeta[rank + 1u] = -s.x / out.freq[rank + 1u];
             out.valid |= 1u << (rank + 1u);
         }
     }
