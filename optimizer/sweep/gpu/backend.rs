@@ -31,11 +31,13 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// Where a run starts. A deferred point (heavy damping, a retry) runs ~10× the loops of
-    /// a first-pass point, hence fewer of them per invocation on a capped driver.
+    /// Where a run starts. On a software adapter (lavapipe) longer first-pass runs measured
+    /// ~9 % faster (128 vs 64 points); a deferred point (heavy damping, a retry) runs many
+    /// times the loops of a first-pass point, hence few of them per invocation there. Sixteen
+    /// modes take one rerun at 256 points, none at 128.
     pub fn initial(software: bool) -> Self {
         Schedule {
-            first: 64,
+            first: if software { 128 } else { 64 },
             deferred: if software { 8 } else { 64 },
         }
     }
