@@ -262,11 +262,14 @@ fn sweep_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (WRITE_FIELD) {
             write_field(local, objective, &modes);
         }
-        prev2 = prev;
-        prev = roots.roots;
-        warm.prev2_valid = warm.prev_valid;
-        warm.prev_valid = roots.valid;
-        warm.history = select(0u, warm.history + 1u, roots.status == STATUS_OK);
+        if (SAMPLING == SAMPLING_GRID) {
+            // Random points never warm-start: no copies of the roots for them.
+            prev2 = prev;
+            prev = roots.roots;
+            warm.prev2_valid = warm.prev_valid;
+            warm.prev_valid = roots.valid;
+            warm.history = select(0u, warm.history + 1u, roots.status == STATUS_OK);
+        }
     }
     finish(&l, params.top_base + thread);
     if (loops_cut_short()) {

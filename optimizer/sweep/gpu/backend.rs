@@ -223,10 +223,23 @@ impl GpuBackend {
         }
         let device = &self.ctx.device;
         let kernels = self.ctx.checked("compiling the sweep kernels", || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            let desc = wgpu::ShaderModuleDescriptor {
                 label: Some("sweep"),
                 source: wgpu::ShaderSource::Wgsl(sweep_source(&config).into()),
-            });
+            };
+            // Bounds checks stay; naga's loop bounding (a counter added to every loop against
+            // infinite loops in untrusted shaders) goes: every loop in these kernels ends by
+            // construction (a fixed count, a cursor that advances at least every
+            // NEWTON_MAX_ITER steps, a bit mask cleared bit by bit), and on a software
+            // renderer the counter costs in every masked iteration (bench: up to ~10 %).
+            let checks = wgpu::ShaderRuntimeChecks {
+                bounds_checks: true,
+                force_loop_bounding: false,
+                ..wgpu::ShaderRuntimeChecks::checked()
+            };
+            // SAFETY: the source is ours and validated by naga; the only check given up is the
+            // loop bound, and no loop of the sweep kernels can run forever (see above).
+            let module = unsafe { device.create_shader_module_trusted(desc, checks) };
             let merge_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("topk_merge"),
                 source: wgpu::ShaderSource::Wgsl(merge_source(&config).into()),
