@@ -273,16 +273,31 @@ fn bench_reports_each_backend() {
         "sag",
         "--backend",
         "cpu",
+        "--rounds",
+        "4",
         "--json",
     ]);
     assert_eq!(doc["points"], 20000);
     assert_eq!(doc["modes"], 3);
     assert_eq!(doc["model"], "sag");
+    assert_eq!(doc["rounds"], 4);
     let results = doc["results"].as_array().unwrap();
     assert_eq!(results.len(), 1);
     assert_eq!(results[0]["backend"], "cpu");
     assert!(f(&results[0]["points_per_s"]) > 0.0);
+    // The reported time is the median of the rounds (4: the mean of the middle two).
+    let mut each: Vec<f64> = results[0]["seconds_by_round"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    assert_eq!(each.len(), 4);
+    each.sort_by(f64::total_cmp);
+    let median = 0.5 * (each[1] + each[2]);
+    assert!((f(&results[0]["seconds"]) - median).abs() <= 1e-12 * median);
     assert_eq!(doc["gpu_over_cpu"], serde_json::Value::Null);
     rejects(&["bench", "--points", "0"], "--points", "0");
     rejects(&["bench", "--backend", "tpu"], "--backend", "tpu");
+    rejects(&["bench", "--rounds", "0"], "--rounds", "0");
 }

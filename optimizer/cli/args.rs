@@ -159,6 +159,9 @@ pub struct BenchArgs {
     /// Seed of the random designs.
     #[arg(long, default_value_t = 2026)]
     pub seed: u32,
+    /// Timed rounds (each runs every backend once, alternating); figures are the medians.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100), value_name = "N")]
+    pub rounds: u32,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,

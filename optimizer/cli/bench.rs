@@ -62,21 +62,34 @@ pub fn bench_job(model: BenchModel, points: u64, modes: usize, seed: u32) -> Swe
     )
 }
 
-/// Runs the job once small (warm-up: compilation, lazy driver work) and once timed.
-fn timed(job: &SweepJob, backend: &mut dyn SweepBackend) -> Result<SweepReport, CliError> {
+/// The warm-up: the job once small (compilation, lazy driver work).
+fn warm_up(job: &SweepJob, backend: &mut dyn SweepBackend) -> Result<(), CliError> {
     let warm = SweepJob {
         points: job.points.min(1 << 16),
         ..job.clone()
     };
-    let fail = |e: crate::sweep::SweepRunError| CliError::Other(anyhow::anyhow!("{e}"));
     run_sweep(&warm, backend, None, &Silent).map_err(fail)?;
-    run_sweep(job, backend, None, &Silent).map_err(fail)
+    Ok(())
+}
+
+fn fail(e: crate::sweep::SweepRunError) -> CliError {
+    CliError::Other(anyhow::anyhow!("{e}"))
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
 }
 
 /// Runs `bench`.
 pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let job = bench_job(a.model, a.points, a.modes, a.seed);
-    let mut reports: Vec<SweepReport> = Vec::new();
+    let mut backends: Vec<Box<dyn SweepBackend>> = Vec::new();
     for &choice in &a.backend {
         let mut backend: Box<dyn SweepBackend> = match choice {
             BenchBackend::Cpu => Box::new(CpuBackend::new(Precision::F64)),
@@ -85,17 +98,34 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                     .map_err(|e| CliError::Input(format!("--backend gpu: {e}")))?,
             ),
         };
-        reports.push(timed(&job, backend.as_mut())?);
+        warm_up(&job, backend.as_mut())?;
+        backends.push(backend);
+    }
+    // Rounds alternate the backends, so that a machine whose speed drifts (a shared host)
+    // slows both alike; each backend's figure is its median round.
+    let mut rounds: Vec<Vec<SweepReport>> = Vec::new();
+    for _ in 0..a.rounds {
+        let mut round = Vec::new();
+        for backend in backends.iter_mut() {
+            round.push(run_sweep(&job, backend.as_mut(), None, &Silent).map_err(fail)?);
+        }
+        rounds.push(round);
     }
     let pps = |r: &SweepReport| r.points as f64 / r.seconds.max(1e-12);
-    let find = |name: &str| reports.iter().find(|r| r.info.backend == name);
-    let ratio = match (find("gpu"), find("cpu")) {
-        (Some(g), Some(c)) => Some(pps(g) / pps(c)),
+    let seconds_of = |b: usize| -> Vec<f64> { rounds.iter().map(|r| r[b].seconds).collect() };
+    let reports = rounds.last().expect("at least one round");
+    let slot = |name: &str| reports.iter().position(|r| r.info.backend == name);
+    // The ratio of each round, then their median: a drift between rounds cancels.
+    let ratio = match (slot("gpu"), slot("cpu")) {
+        (Some(g), Some(c)) => Some(median(
+            rounds.iter().map(|r| pps(&r[g]) / pps(&r[c])).collect(),
+        )),
         _ => None,
     };
     // The backends must have found the same best designs (up to f32 ties).
-    let agree = match (find("gpu"), find("cpu")) {
+    let agree = match (slot("gpu"), slot("cpu")) {
         (Some(g), Some(c)) => {
+            let (g, c) = (&reports[g], &reports[c]);
             let kth = c.top.last().map_or(f64::NEG_INFINITY, |t| t.objective);
             Some(g.top.iter().all(|t| {
                 c.top.iter().any(|u| u.index == t.index) || (t.objective - kth).abs() < 2e-5
@@ -110,13 +140,16 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     if a.json {
         let results: Vec<_> = reports
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(b, r)| {
+                let seconds = median(seconds_of(b));
                 json!({
                     "backend": r.info.backend,
                     "adapter": r.info.adapter,
                     "precision": r.info.precision.name(),
-                    "seconds": r.seconds,
-                    "points_per_s": pps(r),
+                    "seconds": seconds,
+                    "points_per_s": r.points as f64 / seconds.max(1e-12),
+                    "seconds_by_round": seconds_of(b),
                     "failed_points": r.failed,
                 })
             })
@@ -127,6 +160,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 "points": a.points,
                 "modes": a.modes,
                 "model": model,
+                "rounds": a.rounds,
                 "results": results,
                 "gpu_over_cpu": ratio,
                 "top_agree": agree,
@@ -136,8 +170,9 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     writeln!(
         out,
-        "bench: {} random designs ({model} cable, {} modes + damper mode, seed {}), after a warm-up",
-        a.points, a.modes, a.seed
+        "bench: {} random designs ({model} cable, {} modes + damper mode, seed {}), after a \
+         warm-up; median of {} alternating rounds",
+        a.points, a.modes, a.seed, a.rounds
     )?;
     let mut table = Table::new([
         "backend",
@@ -148,7 +183,8 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         "failed",
     ])
     .left_aligned(3);
-    for r in &reports {
+    for (b, r) in reports.iter().enumerate() {
+        let seconds = median(seconds_of(b));
         table.push([
             r.info.backend.to_string(),
             r.info
@@ -156,14 +192,14 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 .clone()
                 .unwrap_or_else(|| format!("{} threads", rayon::current_num_threads())),
             r.info.precision.name().to_string(),
-            format!("{:.3}", r.seconds),
-            format!("{:.3e}", pps(r)),
+            format!("{seconds:.3}"),
+            format!("{:.3e}", r.points as f64 / seconds.max(1e-12)),
             r.failed.to_string(),
         ]);
     }
     table.write(out)?;
     if let Some(x) = ratio {
-        writeln!(out, "gpu/cpu: {x:.2}")?;
+        writeln!(out, "gpu/cpu: {x:.2} (median of the rounds' ratios)")?;
     }
     if let Some(same) = agree {
         writeln!(
