@@ -359,16 +359,16 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
     }
     let batch = newton_batch(sys, &iterates, first, count);
     (*out).iterations += batch.y;
+    if (defer) {
+        accept_all_or_defer(&iterates, first, count, batch.x, out);
+        return;
+    }
 
     var found: Slots;
     var n_found = 0u;
     for (var k = first; k < count; k++) {
         var s = fold_upper(iterates[k]);
         var ok = (batch.x & (1u << k)) != 0u && accept_root(s, &found, n_found);
-        if (!ok && defer) {
-            (*out).status = STATUS_DEFER;
-            return;
-        }
         if (!ok) {
             let r = newton_deflated(sys, seeds[k], &found, n_found, zero, NEWTON_MAX_ITER);
             (*out).iterations += r.iterations;
@@ -384,10 +384,35 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
             (*out).status = STATUS_FAILED + k;
         }
     }
-    // With `defer`, points that need it were deferred at the top: skipping the call keeps
-    // its code (run masked on every point by a software renderer) out of the first pass.
-    if (is_tmd() && !defer) {
+    if (is_tmd()) {
         complete_heavy_tmd(sys, &found, &n_found, out);
+    }
+}
+
+// The acceptance loop of solve_point_from where any rejection defers the point (the first
+// pass): slot k is accepted when it converged, is finite and not tiny, and is no duplicate
+// of an accepted root; with every earlier slot accepted (else the point was deferred), those
+// are all slots j < k. So: every pair checked at the loops' indices (fixed counts, which a
+// software renderer reads without gathers), no list of found roots. Nothing is left for
+// complete_heavy_tmd: points it has work for were deferred before the Newton batch.
+fn accept_all_or_defer(iterates: ptr<function, Slots>, first: u32, count: u32, converged: u32, out: ptr<function, PointRoots>) {
+    let t = NEWTON_TOL * 100.0;
+    let dup_tol2 = t * t;
+    for (var k = first; k < count; k++) {
+        let s = fold_upper((*iterates)[k]);
+        var ok = has_bit(converged, k) && c_is_finite(s) && c_norm_sqr(s) > 1e-6;
+        let scale2 = max(c_norm_sqr(s), 1.0);
+        for (var j = 0u; j < SLOTS; j++) {
+            if (j >= first && j < k && c_norm_sqr(fold_upper((*iterates)[j]) - s) <= dup_tol2 * scale2) {
+                ok = false;
+            }
+        }
+        if (!ok) {
+            (*out).status = STATUS_DEFER;
+            return;
+        }
+        (*out).roots[k] = s;
+        (*out).valid |= 1u << k;
     }
 }
 
