@@ -133,6 +133,15 @@ fn local_new() -> Local {
     return l;
 }
 
+// Raises one axis maximum to `bits`. The atomicMax only where the value goes up (most points
+// do not raise it): on a CPU it is a locked compare-exchange loop per lane, the load a move.
+// The value only grows, so a stale load can only cause a needless atomicMax.
+fn raise_axis_max(i: u32, bits: u32) {
+    if (atomicLoad(&axis_max[i]) < bits) {
+        atomicMax(&axis_max[i], bits);
+    }
+}
+
 // Mirrors Reduction::record.
 fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f32, status: u32) {
     if (status != STATUS_OK) {
@@ -161,7 +170,7 @@ fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f
     for (var k = 0u; k < AXES; k++) {
         if (d[k] != (*l).cache_idx[k]) {
             if ((*l).cache_idx[k] != 0xffffffffu) {
-                atomicMax(&axis_max[params.offsets[k] + (*l).cache_idx[k]], (*l).cache_bits[k]);
+                raise_axis_max(params.offsets[k] + (*l).cache_idx[k], (*l).cache_bits[k]);
             }
             (*l).cache_idx[k] = d[k];
             (*l).cache_bits[k] = bits;
@@ -175,7 +184,7 @@ fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f
 fn finish(l: ptr<function, Local>, list: u32) {
     for (var k = 0u; k < AXES; k++) {
         if ((*l).cache_idx[k] != 0xffffffffu) {
-            atomicMax(&axis_max[params.offsets[k] + (*l).cache_idx[k]], (*l).cache_bits[k]);
+            raise_axis_max(params.offsets[k] + (*l).cache_idx[k], (*l).cache_bits[k]);
         }
     }
     for (var k = 0u; k < TOP_K; k++) {
