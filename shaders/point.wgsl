@@ -57,23 +57,18 @@ fn newton_deflated(sys: Sys, seed: cx, found: ptr<function, Slots>, n_found: u32
     return out;
 }
 
-// One Newton chain walking a list of slots (first, first + 2, first + 4, …).
-struct Cursor {
-    k: u32,
-    it: u32,
+// One slot's plain Newton chain in newton_batch.
+struct Chain {
     s: cx,
+    running: bool,
 }
 
-// Advances a cursor by one plain Newton step with the evaluation `v` at its iterate; moves
-// it to its next slot once the slot converged, failed, or ran out of iterations.
-fn cursor_step(c: ptr<function, Cursor>, v: CharValue, seeds: ptr<function, Slots>, count: u32, converged: ptr<function, u32>, iterations: ptr<function, u32>) {
-    if ((*c).k >= count) {
-        return;
-    }
+// One plain Newton step of a running chain with the evaluation `v` at its iterate (the step
+// of newton::newton_batch); the chain stops once it converged or the step is not finite.
+// Returns whether it converged.
+fn chain_step(c: ptr<function, Chain>, v: CharValue) -> bool {
     let max_step2 = NEWTON_MAX_STEP * NEWTON_MAX_STEP;
     let tol2 = NEWTON_TOL * NEWTON_TOL;
-    *iterations += 1u;
-    (*c).it += 1u;
     var step = -c_fast_div(v.f, v.df);
     let finite = c_is_finite(step);
     let length2 = c_norm_sqr(step);
@@ -85,39 +80,45 @@ fn cursor_step(c: ptr<function, Cursor>, v: CharValue, seeds: ptr<function, Slot
     if (finite) {
         (*c).s = next;
     }
-    if (done) {
-        *converged |= 1u << (*c).k;
-    }
-    if (done || !finite || (*c).it >= NEWTON_MAX_ITER) {
-        (*seeds)[(*c).k] = (*c).s;
-        (*c).k += 2u;
-        (*c).it = 0u;
-        if ((*c).k < count) {
-            (*c).s = (*seeds)[(*c).k];
-        }
-    }
+    (*c).running = !done && finite;
+    return done;
 }
 
 // Plain Newton on slots first..count (mirrors newton::newton_batch). Returns (converged mask,
-// iterations). Each slot gets exactly the iterations the Rust gives it; only the schedule
-// differs. Rust steps all slots in lockstep (independent chains overlap in a CPU pipeline).
-// Here two cursors split the slots (even and odd offsets) and each step evaluates both in one
-// straight block, so the shader compiler interleaves two independent chains (a software
-// renderer runs each SIMD group's chain latency-bound otherwise), and a lane stays busy until
-// its longer half is done rather than waiting on the slowest slot at every step.
+// iterations). Each slot gets exactly the iterations the Rust gives it (at most
+// NEWTON_MAX_ITER); only the schedule differs. The Rust steps all slots in lockstep. Here
+// the slots go in pairs, both chains of a pair evaluated in one straight block (a software
+// renderer runs one chain latency-bound otherwise), a lane idling once its pair is done. The
+// pair is read from the slot array once and written back once: an iterate kept at a per-lane
+// slot index (a chain moving on to its next slot by itself) is a gather and a scatter at
+// every step on a software renderer, which measured slower than the idling.
 fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -> vec2<u32> {
     var converged = 0u;
     var iterations = 0u;
-    var a = Cursor(first, 0u, (*seeds)[first]);
-    var b = Cursor(first + 1u, 0u, (*seeds)[min(first + 1u, SLOTS - 1u)]);
-    loop {
-        if (a.k >= count && b.k >= count) {
-            break;
+    for (var k = first; k < count; k += 2u) {
+        let has_b = k + 1u < count;
+        var a = Chain((*seeds)[k], true);
+        var b = Chain((*seeds)[min(k + 1u, SLOTS - 1u)], has_b);
+        for (var it = 0u; it < NEWTON_MAX_ITER && (a.running || b.running); it++) {
+            let va = characteristic(sys, a.s);
+            let vb = characteristic(sys, b.s);
+            if (a.running) {
+                iterations += 1u;
+                if (chain_step(&a, va)) {
+                    converged |= 1u << k;
+                }
+            }
+            if (b.running) {
+                iterations += 1u;
+                if (chain_step(&b, vb)) {
+                    converged |= 1u << (k + 1u);
+                }
+            }
         }
-        let va = characteristic(sys, a.s);
-        let vb = characteristic(sys, b.s);
-        cursor_step(&a, va, seeds, count, &converged, &iterations);
-        cursor_step(&b, vb, seeds, count, &converged, &iterations);
+        (*seeds)[k] = a.s;
+        if (has_b) {
+            (*seeds)[k + 1u] = b.s;
+        }
     }
     return vec2<u32>(converged, iterations);
 }

@@ -229,8 +229,8 @@ impl GpuBackend {
             };
             // Bounds checks stay; naga's loop bounding (a counter added to every loop against
             // infinite loops in untrusted shaders) goes: every loop in these kernels ends by
-            // construction (a fixed count, a cursor that advances at least every
-            // NEWTON_MAX_ITER steps, a bit mask cleared bit by bit), and on a software
+            // construction (a fixed or bounded count, at most NEWTON_MAX_ITER Newton steps,
+            // a bit mask cleared bit by bit), and on a software
             // renderer the counter costs in every masked iteration (bench: up to ~10 %).
             let checks = wgpu::ShaderRuntimeChecks {
                 bounds_checks: true,
