@@ -366,7 +366,11 @@ fn gpu_reruns_chunks_whose_loops_the_driver_cut_short() {
     );
     let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
     let (got, report) = field_of(&job, &mut gpu32);
-    if gpu32.is_software() {
+    let llvmpipe = gpu32
+        .info()
+        .adapter
+        .is_some_and(|name| name.contains("llvmpipe"));
+    if llvmpipe {
         let s = gpu32.schedule();
         eprintln!("{} reruns; schedule now {s:?}", gpu32.reruns());
         assert!(
