@@ -304,18 +304,27 @@ fn fold_upper(s: cx) -> cx {
 
 // Mirrors the `accept` closure of point::solve_point_from.
 fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32) -> bool {
-    if (!c_is_finite(s) || c_norm_sqr(s) <= 1e-6) {
+    if (!plausible_root(s)) {
         return false;
     }
-    let t = NEWTON_TOL * 100.0;
-    let dup_tol2 = t * t;
-    let scale2 = max(c_norm_sqr(s), 1.0);
     for (var i = 0u; i < n_found; i++) {
-        if (c_norm_sqr((*found)[i] - s) <= dup_tol2 * scale2) {
+        if (same_root((*found)[i], s)) {
             return false;
         }
     }
     return true;
+}
+
+// The accept closure's first test: a finite root away from S = 0.
+fn plausible_root(s: cx) -> bool {
+    return c_is_finite(s) && c_norm_sqr(s) > 1e-6;
+}
+
+// The accept closure's duplicate test: `known` lies within 100 Newton tolerances of `s`
+// (relative to |s| where |s| > 1).
+fn same_root(known: cx, s: cx) -> bool {
+    let t = NEWTON_TOL * 100.0;
+    return c_norm_sqr(known - s) <= t * t * max(c_norm_sqr(s), 1.0);
 }
 
 // Mirrors point::solve_point_from.
@@ -397,14 +406,11 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
 // software renderer reads without gathers), no list of found roots. Nothing is left for
 // complete_heavy_tmd: points it has work for were deferred before the Newton batch.
 fn accept_all_or_defer(iterates: ptr<function, Slots>, first: u32, count: u32, converged: u32, out: ptr<function, PointRoots>) {
-    let t = NEWTON_TOL * 100.0;
-    let dup_tol2 = t * t;
     for (var k = first; k < count; k++) {
         let s = fold_upper((*iterates)[k]);
-        var ok = has_bit(converged, k) && c_is_finite(s) && c_norm_sqr(s) > 1e-6;
-        let scale2 = max(c_norm_sqr(s), 1.0);
+        var ok = has_bit(converged, k) && plausible_root(s);
         for (var j = 0u; j < SLOTS; j++) {
-            if (j >= first && j < k && c_norm_sqr(fold_upper((*iterates)[j]) - s) <= dup_tol2 * scale2) {
+            if (j >= first && j < k && same_root(fold_upper((*iterates)[j]), s)) {
                 ok = false;
             }
         }
