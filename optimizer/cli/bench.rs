@@ -111,9 +111,12 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         }
         rounds.push(round);
     }
-    let pps = |r: &SweepReport| r.points as f64 / r.seconds.max(1e-12);
+    let per_s = |points: u64, seconds: f64| points as f64 / seconds.max(1e-12);
+    let pps = |r: &SweepReport| per_s(r.points, r.seconds);
     let seconds_of = |b: usize| -> Vec<f64> { rounds.iter().map(|r| r[b].seconds).collect() };
     let reports = rounds.last().expect("at least one round");
+    // Each backend's figure: its median round.
+    let seconds: Vec<f64> = (0..reports.len()).map(|b| median(seconds_of(b))).collect();
     let slot = |name: &str| reports.iter().position(|r| r.info.backend == name);
     // The ratio of each round, then their median: a drift between rounds cancels.
     let ratio = match (slot("gpu"), slot("cpu")) {
@@ -142,13 +145,12 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             .iter()
             .enumerate()
             .map(|(b, r)| {
-                let seconds = median(seconds_of(b));
                 json!({
                     "backend": r.info.backend,
                     "adapter": r.info.adapter,
                     "precision": r.info.precision.name(),
-                    "seconds": seconds,
-                    "points_per_s": r.points as f64 / seconds.max(1e-12),
+                    "seconds": seconds[b],
+                    "points_per_s": per_s(r.points, seconds[b]),
                     "seconds_by_round": seconds_of(b),
                     "failed_points": r.failed,
                 })
@@ -184,7 +186,6 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     ])
     .left_aligned(3);
     for (b, r) in reports.iter().enumerate() {
-        let seconds = median(seconds_of(b));
         table.push([
             r.info.backend.to_string(),
             r.info
@@ -192,8 +193,8 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 .clone()
                 .unwrap_or_else(|| format!("{} threads", rayon::current_num_threads())),
             r.info.precision.name().to_string(),
-            format!("{seconds:.3}"),
-            format!("{:.3e}", r.points as f64 / seconds.max(1e-12)),
+            format!("{:.3}", seconds[b]),
+            format!("{:.3e}", per_s(r.points, seconds[b])),
             r.failed.to_string(),
         ]);
     }

@@ -112,6 +112,12 @@ struct Cut {
     deferred: bool,
 }
 
+impl Cut {
+    fn any(self) -> bool {
+        self.first || self.deferred
+    }
+}
+
 /// Flattened slot tables and per-λ² bare roots with sag weights, in f64.
 fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
     let mut axis = Vec::new();
@@ -633,7 +639,7 @@ impl GpuBackend {
             first: c[CUT_BASE] > 0,
             deferred: c[CUT_BASE + 1] > 0,
         };
-        if cut.first || cut.deferred {
+        if cut.any() {
             return Ok((out, cut));
         }
         out.failed = c[0] as u64;
@@ -643,11 +649,7 @@ impl GpuBackend {
         if let (Some(rows), Some(raw)) = (field, field_raw) {
             decode_field(&raw, config, job.modes, rows);
         }
-        let whole = Cut {
-            first: false,
-            deferred: false,
-        };
-        Ok((out, whole))
+        Ok((out, cut))
     }
 
     fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
@@ -765,7 +767,7 @@ impl SweepBackend for GpuBackend {
             rows.clear();
             let (out, cut) =
                 self.run_once(job, start, count, schedule, want.then_some(&mut rows))?;
-            if !cut.first && !cut.deferred {
+            if !cut.any() {
                 if let Some(f) = field {
                     f.append(&mut rows);
                 }
