@@ -43,6 +43,32 @@ pub struct ScenarioValues {
     pub grad: Vec<Vec<f64>>,
 }
 
+impl ScenarioValues {
+    fn new(system: System<f64>) -> Self {
+        ScenarioValues {
+            system,
+            roots: Vec::new(),
+            zeta: Vec::new(),
+            grad: Vec::new(),
+        }
+    }
+
+    /// Adds the root `s` of the next listed mode with its ζ and ∂ζ/∂u (scenario `index`).
+    fn push(
+        &mut self,
+        coords: &Coordinates,
+        u: &[f64],
+        scenario: &Scenario,
+        index: usize,
+        s: Complex<f64>,
+    ) {
+        self.roots.push(s);
+        self.zeta.push(zeta_of(s));
+        self.grad
+            .push(gradient(coords, u, &self.system, scenario, index, s));
+    }
+}
+
 /// A design evaluated in every scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation {
@@ -124,18 +150,11 @@ pub fn evaluate_labelled(
     for (i, sc) in scenarios.iter().enumerate() {
         let sys = system(case, sc, &design, i);
         let spectrum = solve_modes(&sys, case.modes);
-        let mut values = ScenarioValues {
-            system: sys,
-            roots: Vec::new(),
-            zeta: Vec::new(),
-            grad: Vec::new(),
-        };
+        let mut values = ScenarioValues::new(sys);
         for &mode in &case.objective.modes {
             let s =
                 listed_root(&spectrum, mode).ok_or(EvalError::MissingMode { scenario: i, mode })?;
-            values.roots.push(s);
-            values.zeta.push(zeta_of(s));
-            values.grad.push(gradient(coords, u, &sys, sc, i, s));
+            values.push(coords, u, sc, i, s);
         }
         out.push(values);
     }
@@ -160,12 +179,7 @@ pub fn evaluate_followed(
     let mut out = Vec::with_capacity(scenarios.len());
     for (i, (sc, old)) in scenarios.iter().zip(&from.scenarios).enumerate() {
         let sys = system(case, sc, &design, i);
-        let mut values = ScenarioValues {
-            system: sys,
-            roots: Vec::new(),
-            zeta: Vec::new(),
-            grad: Vec::new(),
-        };
+        let mut values = ScenarioValues::new(sys);
         for (k, &root) in old.roots.iter().enumerate() {
             let mode = case.objective.modes[k];
             let branch = follow_path(&old.system, &sys, root, &options).map_err(|e| {
@@ -177,9 +191,7 @@ pub fn evaluate_followed(
             })?;
             let s = branch.end();
             let s = if s.im < 0.0 { s.conj() } else { s };
-            values.roots.push(s);
-            values.zeta.push(zeta_of(s));
-            values.grad.push(gradient(coords, u, &sys, sc, i, s));
+            values.push(coords, u, sc, i, s);
         }
         out.push(values);
     }
