@@ -58,7 +58,8 @@ pub fn rejects(args: &[&str], flag: &str, value: &str) {
     assert!(out.stdout.is_empty(), "{args:?}: partial output on stdout");
 }
 
-fn f(v: &Value) -> f64 {
+/// A JSON number.
+pub fn f(v: &Value) -> f64 {
     v.as_f64().expect("a number")
 }
 

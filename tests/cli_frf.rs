@@ -1,6 +1,6 @@
 //! `cabledamp frf` end to end.
 
-use crate::cli::{cabledamp, json_of, rejects};
+use crate::cli::{json_of, rejects, succeeds};
 
 #[test]
 fn frf_reproduces_section_6_5() {
@@ -73,7 +73,7 @@ fn frf_writes_the_curve_and_the_plot() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("curve.csv");
     let svg = dir.path().join("frf.svg");
-    let out = cabledamp(&[
+    let out = succeeds(&[
         "frf",
         "--mass-ratio",
         "0.02",
@@ -82,11 +82,6 @@ fn frf_writes_the_curve_and_the_plot() {
         "--svg",
         svg.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(table.contains("peak response ratio: 9.1"), "{table}");
     let text = std::fs::read_to_string(&csv).unwrap();

@@ -1,11 +1,7 @@
 //! `sweep` and `bench` end to end.
 
-use crate::cli::{cabledamp, json_of, rejects};
+use crate::cli::{f, json_of, rejects, succeeds};
 use std::process::Command;
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().expect("a number")
-}
 
 #[test]
 fn sweep_json_follows_the_contract() {
@@ -76,7 +72,7 @@ fn sweep_json_follows_the_contract() {
 fn sweep_writes_the_field_csv() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("field.csv");
-    let out = cabledamp(&[
+    succeeds(&[
         "sweep",
         "--position",
         "0.2:0.5:3",
@@ -96,11 +92,6 @@ fn sweep_writes_the_field_csv() {
         path.to_str().unwrap(),
         "--quiet",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = std::fs::read_to_string(&path).unwrap();
     let mut lines = text.lines();
     assert_eq!(
@@ -121,7 +112,7 @@ fn sweep_writes_the_field_csv() {
 fn viscous_sweep_leaves_the_damper_columns_empty() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("v.csv");
-    let out = cabledamp(&[
+    succeeds(&[
         "sweep",
         "--device",
         "viscous",
@@ -137,11 +128,6 @@ fn viscous_sweep_leaves_the_damper_columns_empty() {
         path.to_str().unwrap(),
         "--quiet",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with(
         "position,viscous_coef,lambda2,objective,status,zeta_0,freq_0,zeta_1,freq_1\n"
