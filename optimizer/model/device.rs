@@ -168,6 +168,30 @@ impl<F: Real> Device<F> {
     /// The device's own roots (the TMD on a fixed base): ν(−η ± √(η² − 1)), upper one first.
     /// Empty for devices without a degree of freedom.
     pub fn own_roots(&self) -> Vec<Complex<F>> {
+        let (
+            Device::Tmd {
+                freq_ratio: nu,
+                damping_ratio: eta,
+                ..
+            },
+            Some(upper),
+        ) = (*self, self.upper_own_root())
+        else {
+            return Vec::new();
+        };
+        if eta < F::ONE {
+            vec![upper]
+        } else {
+            vec![
+                upper,
+                Complex::real(nu * (-eta - (eta * eta - F::ONE).sqrt())),
+            ]
+        }
+    }
+
+    /// The upper own root: ν(−η + j√(1 − η²)), or the slower real root ν(−η + √(η² − 1))
+    /// when η ≥ 1; `None` for devices without a degree of freedom.
+    pub fn upper_own_root(&self) -> Option<Complex<F>> {
         match *self {
             Device::Tmd {
                 freq_ratio,
@@ -175,17 +199,13 @@ impl<F: Real> Device<F> {
                 ..
             } => {
                 let (nu, eta) = (freq_ratio, damping_ratio);
-                if eta < F::ONE {
-                    vec![Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())]
+                Some(if eta < F::ONE {
+                    Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())
                 } else {
-                    let root = (eta * eta - F::ONE).sqrt();
-                    vec![
-                        Complex::real(nu * (-eta + root)),
-                        Complex::real(nu * (-eta - root)),
-                    ]
-                }
+                    Complex::real(nu * (-eta + (eta * eta - F::ONE).sqrt()))
+                })
             }
-            _ => Vec::new(),
+            _ => None,
         }
     }
 

@@ -78,23 +78,12 @@ pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
     }
 }
 
-/// The TMD's own root as a seed: ν(−η + j√(1 − η²)), or the slower real root when η ≥ 1.
+/// The TMD's own root as a seed: ν(−η + j√(1 − η²)), or the slower real root when η ≥ 1
+/// (`Device::upper_own_root`); j for a device without a degree of freedom.
 pub fn damper_seed<F: Real>(device: &Device<F>) -> Complex<F> {
-    match *device {
-        Device::Tmd {
-            freq_ratio,
-            damping_ratio,
-            ..
-        } => {
-            let (nu, eta) = (freq_ratio, damping_ratio);
-            if eta < F::ONE {
-                Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())
-            } else {
-                Complex::real(nu * (-eta + (eta * eta - F::ONE).sqrt()))
-            }
-        }
-        _ => Complex::new(F::ZERO, F::ONE),
-    }
+    device
+        .upper_own_root()
+        .unwrap_or(Complex::new(F::ZERO, F::ONE))
 }
 
 /// Cold seeds for the root pair a TMD forms with the bare-cable mode `n` nearest its tuning:
