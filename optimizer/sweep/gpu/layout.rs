@@ -210,26 +210,18 @@ pub fn math_prelude(precision: Precision) -> String {
         lit(EXPM1_SERIES_BELOW)
     );
     let _ = writeln!(s, "const EXP_UNDERFLOW: real = {};", lit(EXP_UNDERFLOW));
-    let _ = writeln!(
-        s,
-        "fn poly_exp(x: real) -> real {{\n    return {};\n}}",
-        horner("x", &exp_c)
-    );
-    let _ = writeln!(
-        s,
-        "fn poly_expm1_series(x: real) -> real {{\n    return {};\n}}",
-        horner("x", &expm1_c)
-    );
-    let _ = writeln!(
-        s,
-        "fn poly_sin(x: real) -> real {{\n    return {};\n}}",
-        horner("x", &sin_c)
-    );
-    let _ = writeln!(
-        s,
-        "fn poly_cos(x: real) -> real {{\n    return {};\n}}",
-        horner("x", &cos_c)
-    );
+    for (name, coefficients) in [
+        ("poly_exp", &exp_c),
+        ("poly_expm1_series", &expm1_c),
+        ("poly_sin", &sin_c),
+        ("poly_cos", &cos_c),
+    ] {
+        let _ = writeln!(
+            s,
+            "fn {name}(x: real) -> real {{\n    return {};\n}}",
+            horner("x", coefficients)
+        );
+    }
     s
 }
 
