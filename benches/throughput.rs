@@ -3,15 +3,16 @@
 //! command's seeded random designs. Device setup and kernel compilation stay outside the
 //! timed part (a warm-up run precedes each measurement). Run with `cargo bench`.
 
+use cabledamp::model::DeviceKind;
 use cabledamp::sweep::gpu::GpuBackend;
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepDevice,
-    SweepJob, run_sweep,
+    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepJob,
+    run_sweep,
 };
 
 fn example_grid(lambda2: f64) -> SweepJob {
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::Single(lambda2),
             AxisSpec::parse("0.02:0.5:49").unwrap(),
@@ -38,7 +39,7 @@ fn random_designs(lambda2: Option<f64>) -> SweepJob {
         count: 1024,
     };
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             match lambda2 {
                 None => AxisSpec::Single(0.0),

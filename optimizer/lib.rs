@@ -1,10 +1,18 @@
 //! cabledamp: design of tuned-mass (TMD-MR) and viscous dampers for the stay cables of
 //! cable-stayed bridges.
 //!
-//! The data flow, one module each:
-//! - [`model`]: the physics (devices as impedances, the characteristic functions (T) and (S),
-//!   bare-cable roots, physical cable data, and an independent Galerkin model);
-//! - [`roots`]: the verified complex root finder, labelling and continuation;
+//! The modules, in the order data flows through `run`:
+//! - [`model`]: the physics, the one reference implementation every backend mirrors: devices
+//!   as impedances, the characteristic functions (T) and (S) (`model/characteristic.rs`),
+//!   bare-cable roots, physical cable data, the objective a design is scored by, the forced
+//!   response and mode shapes, and an independent Galerkin model for cross-checks;
+//! - [`roots`]: the verified complex root finder, labelling and continuation (CPU, f64);
+//! - [`case`]: case files (TOML) checked into a typed case, whole bridges, and the input
+//!   rules flags and case files share;
+//! - [`sweep`]: design grids evaluated point by point on the CPU (rayon) or the GPU (wgpu,
+//!   `shaders/`; the grid is decoded on the device from point indices, `sweep/job.rs`);
+//! - [`refine`]: the clarabel-based trust-region refinement and the `run` pipeline;
+//! - [`export`]: the result document, the fabrication specification and its plots;
 //! - [`cli`]: the command-line front end.
 //!
 //! The equations and conventions are those of `MODEL.md` (Wu 2006, with the classic

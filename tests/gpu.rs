@@ -1,10 +1,11 @@
 //! The GPU backend against the CPU reference. Runs on lavapipe in CI, where a missing adapter
 //! is a failure (`CI` or `CABLEDAMP_REQUIRE_GPU` set); elsewhere such tests say SKIPPED.
 
+use cabledamp::model::DeviceKind;
 use cabledamp::sweep::gpu::{GpuBackend, Schedule};
 use cabledamp::sweep::{
     AxisSpec, CpuBackend, FieldPoint, Grid, Objective, Precision, Sampling, Silent, SweepBackend,
-    SweepDevice, SweepJob, SweepReport, run_sweep,
+    SweepJob, SweepReport, run_sweep,
 };
 
 /// A GPU backend, or `None` (with a note) where no adapter exists and a GPU is not required.
@@ -111,7 +112,7 @@ fn assert_same_axis_max(a: &SweepReport, b: &SweepReport, tol: f64) {
 /// ≥ 10⁵ points over taut and sagging cables.
 fn parity_grid() -> Grid {
     Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse("0:5:4").unwrap(),
             AxisSpec::parse("0.02:0.5:15").unwrap(),
@@ -182,7 +183,7 @@ fn gpu_random_points_across_chunks_match_the_cpu() {
         return;
     };
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse("log:0.01:20:16").unwrap(),
             AxisSpec::parse("0.02:0.5:256").unwrap(),
@@ -221,7 +222,7 @@ fn gpu_viscous_sweep_matches_the_cpu() {
         return;
     };
     let grid = Grid::new(
-        SweepDevice::Viscous,
+        DeviceKind::Viscous,
         [
             AxisSpec::parse("0:2:3").unwrap(),
             AxisSpec::parse("0.005:0.05:40").unwrap(),
@@ -260,7 +261,7 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
         return;
     };
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse("0:3:3").unwrap(),
             AxisSpec::parse("0.05:0.5:8").unwrap(),
@@ -297,7 +298,7 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
 /// TMD designs up to heavy damping (η = 1), where many points go to the deferred pass.
 fn heavy_grid() -> Grid {
     Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::Single(0.0),
             AxisSpec::parse("0.02:0.5:20").unwrap(),

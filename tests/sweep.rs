@@ -1,17 +1,18 @@
 //! Sweeps: the fast per-point solver against the verified solver, and the CPU backend's
 //! reductions against a direct evaluation.
 
+use cabledamp::model::DeviceKind;
 use cabledamp::model::System;
 use cabledamp::roots::solve_modes;
 use cabledamp::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepDevice, SweepJob,
-    modal_values, run_sweep,
+    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepJob, modal_values,
+    run_sweep,
 };
 
 pub fn design_space(lambda2: &str) -> Grid {
     Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse(lambda2).unwrap(),
             AxisSpec::parse("0.02:0.5:97").unwrap(),
@@ -25,7 +26,7 @@ pub fn design_space(lambda2: &str) -> Grid {
 /// The design range engineers use (the example sweep).
 pub fn practical_space(lambda2: &str) -> Grid {
     Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse(lambda2).unwrap(),
             AxisSpec::parse("0.02:0.5:49").unwrap(),
@@ -108,7 +109,7 @@ fn point_solver_on_heavy_tmds_flags_or_only_misses_strongly_damped_roots() {
 #[test]
 fn cpu_sweep_reductions_match_a_direct_evaluation() {
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             AxisSpec::parse("0").unwrap(),
             AxisSpec::parse("0.1:0.5:5").unwrap(),

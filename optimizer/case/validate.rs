@@ -2,8 +2,9 @@
 //! reported at once, each with the path of the field and the offending value.
 
 use super::schema::{CableSection, CaseFile, DesignSection, Factors, VarValue};
+use crate::model::DeviceKind;
 use crate::model::{CableProperties, viscous_coef_from_physical};
-use crate::sweep::{MAX_MODES, SweepDevice};
+use crate::sweep::MAX_MODES;
 use std::fmt;
 
 /// One problem in a case file.
@@ -233,7 +234,7 @@ pub struct Case {
     /// Air density, kg/m³.
     pub air_density: f64,
     /// The device.
-    pub device: SweepDevice,
+    pub device: DeviceKind,
     /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
     pub vars: Vec<DesignVar>,
     /// The objective.
@@ -508,7 +509,7 @@ fn check_range(
 fn design(
     c: &mut Checker,
     s: Option<&DesignSection>,
-    device: SweepDevice,
+    device: DeviceKind,
     cable: Option<&CaseCable>,
 ) -> Vec<DesignVar> {
     let empty = DesignSection::default();
@@ -546,7 +547,7 @@ fn design(
         });
     }
     match device {
-        SweepDevice::Tmd => {
+        DeviceKind::Tmd => {
             if s.viscous_coef.is_some() {
                 c.fail(
                     "design.viscous_coef",
@@ -615,7 +616,7 @@ fn design(
                 }
             }
         }
-        SweepDevice::Viscous => {
+        DeviceKind::Viscous => {
             for (key, present) in [
                 ("mass_ratio", s.mass_ratio.is_some()),
                 ("mass_kg", s.mass_kg.is_some()),
@@ -668,18 +669,18 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
         );
     }
     let device = match file.device.as_ref().and_then(|d| d.kind.as_deref()) {
-        Some("tmd") => SweepDevice::Tmd,
-        Some("viscous") => SweepDevice::Viscous,
+        Some("tmd") => DeviceKind::Tmd,
+        Some("viscous") => DeviceKind::Viscous,
         Some(other) => {
             c.fail(
                 "device.kind",
                 format!("`{other}` is not a device; use \"tmd\" or \"viscous\""),
             );
-            SweepDevice::Tmd
+            DeviceKind::Tmd
         }
         None => {
             c.fail("device.kind", "is missing (\"tmd\" or \"viscous\")");
-            SweepDevice::Tmd
+            DeviceKind::Tmd
         }
     };
     let vars = design(&mut c, file.design.as_ref(), device, cable.as_ref());
@@ -715,7 +716,7 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
                 "objective.modes",
                 format!("{m} is not a mode number in 0..={MAX_MODES}"),
             );
-        } else if m == 0 && device == SweepDevice::Viscous {
+        } else if m == 0 && device == DeviceKind::Viscous {
             c.fail(
                 "objective.modes",
                 "0 (the damper mode) does not exist for a viscous damper",
@@ -751,7 +752,7 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
                 "design.mass_ratio",
                 "min-mass needs the mass free: give [lo, hi]",
             ),
-            None if device == SweepDevice::Viscous => {
+            None if device == DeviceKind::Viscous => {
                 c.fail("objective.kind", "min-mass needs a TMD")
             }
             None => {}
@@ -788,7 +789,7 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
         }
     }
     let adaptive_damping = robust.adaptive_damping.unwrap_or(false);
-    if adaptive_damping && device == SweepDevice::Viscous {
+    if adaptive_damping && device == DeviceKind::Viscous {
         c.fail(
             "robust.adaptive_damping",
             "an MR element's damping can be re-chosen only on a TMD",

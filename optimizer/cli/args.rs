@@ -1,6 +1,8 @@
 //! Argument definitions. Names are a contract other tools rely on; keep them exactly.
 
+use crate::model::DeviceKind;
 use crate::sweep::{AxisSpec, MAX_MODES as MAX_SWEEP_MODES, Precision};
+use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Design of tuned-mass (TMD-MR) and viscous dampers for bridge stay cables.
@@ -31,15 +33,6 @@ pub enum Command {
     Bench(BenchArgs),
 }
 
-/// Sweep device kinds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SweepDeviceKind {
-    /// Tuned mass damper: axes position, μ, ν, η, λ².
-    Tmd,
-    /// Viscous damper to ground: axes position, ξ_v, λ².
-    Viscous,
-}
-
 /// Which backend runs a sweep.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BackendChoice {
@@ -64,9 +57,9 @@ pub enum ObjectiveKind {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
-    /// Device kind.
-    #[arg(long, value_enum, default_value_t = SweepDeviceKind::Tmd)]
-    pub device: SweepDeviceKind,
+    /// Device kind: tmd (axes position, μ, ν, η, λ²) or viscous (position, ξ_v, λ²).
+    #[arg(long, default_value = "tmd", value_parser = device_kind_parser(), value_name = "KIND")]
+    pub device: DeviceKind,
     /// Positions r1 = x/L: a value, a:b:n or log:a:b:n, inside (0, 1).
     #[arg(long, default_value = "0.02:0.5:49", value_parser = parse_position_axis, value_name = "AXIS", allow_hyphen_values = true)]
     pub position: AxisSpec,
@@ -100,8 +93,8 @@ pub struct SweepArgs {
     /// Backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
-    /// Arithmetic precision (default: f32 on the GPU, f64 on the CPU).
-    #[arg(long, value_enum)]
+    /// Arithmetic precision, f32 or f64 (default: f32 on the GPU, f64 on the CPU).
+    #[arg(long, value_parser = precision_parser(), value_name = "P")]
     pub precision: Option<Precision>,
     /// How many best points to report.
     #[arg(long, default_value_t = 16, value_parser = parse_top, value_name = "K")]
@@ -153,8 +146,8 @@ pub struct BenchArgs {
     /// Backends, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "cpu,gpu")]
     pub backend: Vec<BenchBackend>,
-    /// GPU precision.
-    #[arg(long, value_enum, default_value_t = Precision::F32)]
+    /// GPU precision, f32 or f64.
+    #[arg(long, default_value = "f32", value_parser = precision_parser(), value_name = "P")]
     pub precision: Precision,
     /// Seed of the random designs.
     #[arg(long, default_value_t = 2026)]
@@ -167,9 +160,10 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
-/// Device kinds on the command line.
+/// The devices `modes` and `frf` configure (a bare cable and a spring-dashpot besides the
+/// designed kinds).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum DeviceKind {
+pub enum ConfigDevice {
     /// No device (bare cable).
     None,
     /// Tuned mass damper with an MR (viscous) element.
@@ -209,8 +203,8 @@ pub struct ConfigArgs {
     #[arg(long, default_value_t = 0.5, value_parser = parse_position, value_name = "R1")]
     pub position: f64,
     /// Device kind.
-    #[arg(long, value_enum, default_value_t = DeviceKind::Tmd)]
-    pub device: DeviceKind,
+    #[arg(long, value_enum, default_value_t = ConfigDevice::Tmd)]
+    pub device: ConfigDevice,
     /// TMD mass ratio μ = M/(mL).
     #[arg(long, default_value_t = 0.05, value_parser = parse_non_negative, value_name = "MU")]
     pub mass_ratio: f64,
@@ -317,6 +311,18 @@ pub struct CableArgs {
     /// Print one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--device` of the designed kinds, by their names.
+fn device_kind_parser() -> impl clap::builder::TypedValueParser<Value = DeviceKind> {
+    clap::builder::PossibleValuesParser::new(DeviceKind::ALL.map(DeviceKind::key))
+        .map(|name| DeviceKind::from_key(&name).expect("a possible value"))
+}
+
+/// `--precision` by name.
+fn precision_parser() -> impl clap::builder::TypedValueParser<Value = Precision> {
+    clap::builder::PossibleValuesParser::new(Precision::ALL.map(Precision::name))
+        .map(|name| Precision::from_name(&name).expect("a possible value"))
 }
 
 /// The largest number of cable modes any command accepts.

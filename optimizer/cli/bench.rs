@@ -3,10 +3,11 @@
 use super::args::{BenchArgs, BenchBackend, BenchModel};
 use super::error::CliError;
 use super::output::{Table, write_json};
+use crate::model::DeviceKind;
 use crate::sweep::gpu::GpuBackend;
 use crate::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepDevice,
-    SweepJob, SweepReport, run_sweep,
+    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepJob,
+    SweepReport, run_sweep,
 };
 use serde_json::json;
 use std::io::Write;
@@ -27,7 +28,7 @@ pub fn bench_job(model: BenchModel, points: u64, modes: usize, seed: u32) -> Swe
         },
     };
     let grid = Grid::new(
-        SweepDevice::Tmd,
+        DeviceKind::Tmd,
         [
             lambda2,
             AxisSpec::Linear {

@@ -1,6 +1,6 @@
 //! `cabledamp modes`: the labelled, verified complex modes of one configuration.
 
-use super::args::{ConfigArgs, DeviceKind, ModesArgs};
+use super::args::{ConfigArgs, ConfigDevice, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::model::{CableModel, Device, System};
@@ -12,18 +12,18 @@ use std::process::ExitCode;
 /// The system the flags describe.
 pub fn system_from_args(a: &ConfigArgs) -> Result<System<f64>, CliError> {
     let device = match a.device {
-        DeviceKind::None => Device::None,
-        DeviceKind::Tmd => Device::Tmd {
+        ConfigDevice::None => Device::None,
+        ConfigDevice::Tmd => Device::Tmd {
             mass_ratio: a.mass_ratio,
             freq_ratio: a.freq_ratio,
             damping_ratio: a.damping_ratio,
         },
-        DeviceKind::Viscous => Device::Viscous {
+        ConfigDevice::Viscous => Device::Viscous {
             coef: a.viscous_coef.ok_or_else(|| {
                 CliError::Input("--viscous-coef <XI> is required with --device viscous".into())
             })?,
         },
-        DeviceKind::Spring => Device::SpringDashpot {
+        ConfigDevice::Spring => Device::SpringDashpot {
             stiffness: a.spring_stiffness,
             coef: a.viscous_coef.unwrap_or(0.0),
         },

@@ -7,6 +7,7 @@ use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, ObjectiveKind, parse_cables};
 use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
+use crate::model::DeviceKind;
 use crate::refine::{
     CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
 };
@@ -84,7 +85,7 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
         m(p.map(|p| p.position_m), "m from the anchorage")
     )?;
     match case.device {
-        crate::sweep::SweepDevice::Tmd => {
+        DeviceKind::Tmd => {
             writeln!(
                 out,
                 "  mass ratio      {:.5}{}",
@@ -114,7 +115,7 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
                 }
             }
         }
-        crate::sweep::SweepDevice::Viscous => {
+        DeviceKind::Viscous => {
             writeln!(
                 out,
                 "  viscous coef    {:.5}{}",
@@ -251,7 +252,7 @@ fn write_bridge_summary(
             format!("{:.4}", r.scenarios[nominal].lambda2),
             format!("{:.4}", d.position),
             fixed(p.map(|p| p.position_m), 2),
-            if c.case.device == crate::sweep::SweepDevice::Tmd {
+            if c.case.device == DeviceKind::Tmd {
                 format!("{:.4}", d.mass_ratio)
             } else {
                 "—".into()

@@ -6,8 +6,8 @@ use super::error::CliError;
 use super::output::command_line;
 use crate::case::{Case, parse};
 use crate::export::{Device, specification, write_all_atomic};
+use crate::model::DeviceKind;
 use crate::refine::Design;
-use crate::sweep::SweepDevice;
 use serde_json::Value;
 use std::io::Write;
 use std::process::ExitCode;
@@ -34,7 +34,7 @@ pub fn design_from_result(doc: &Value, case: &Case, file: &str) -> Result<Design
         )));
     }
     Ok(match case.device {
-        SweepDevice::Tmd => {
+        DeviceKind::Tmd => {
             let damping_ratio = if case.adaptive_damping {
                 let scenarios = doc.get("scenarios").and_then(Value::as_array).ok_or_else(|| {
                     CliError::Input(format!("{file}: scenarios is missing (an adaptive-damping result lists η per scenario)"))
@@ -63,7 +63,7 @@ pub fn design_from_result(doc: &Value, case: &Case, file: &str) -> Result<Design
                 viscous_coef: 0.0,
             }
         }
-        SweepDevice::Viscous => Design {
+        DeviceKind::Viscous => Design {
             position,
             mass_ratio: 0.0,
             freq_ratio: 0.0,

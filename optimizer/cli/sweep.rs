@@ -1,14 +1,15 @@
 //! `cabledamp sweep`: a damper design space on the GPU or the CPU.
 
-use super::args::{ObjectiveKind, SweepArgs, SweepDeviceKind};
+use super::args::{ObjectiveKind, SweepArgs};
 use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use super::progress::Progress;
+use crate::model::DeviceKind;
 use crate::sweep::field::{header, write_rows};
 use crate::sweep::{
-    AxisSpec, FieldPoint, Grid, Objective, Sampling, SweepDevice, SweepJob, SweepReport,
-    axis_names, run_sweep, used_slots,
+    AxisSpec, FieldPoint, Grid, Objective, Sampling, SweepJob, SweepReport, axis_names, run_sweep,
+    used_slots,
 };
 use serde_json::{Value, json};
 use std::io::Write;
@@ -73,8 +74,8 @@ pub fn objective_from(
 
 fn grid_from(a: &SweepArgs) -> Grid {
     match a.device {
-        SweepDeviceKind::Tmd => Grid::new(
-            SweepDevice::Tmd,
+        DeviceKind::Tmd => Grid::new(
+            DeviceKind::Tmd,
             [
                 a.lambda2,
                 a.position,
@@ -83,8 +84,8 @@ fn grid_from(a: &SweepArgs) -> Grid {
                 a.damping_ratio,
             ],
         ),
-        SweepDeviceKind::Viscous => Grid::new(
-            SweepDevice::Viscous,
+        DeviceKind::Viscous => Grid::new(
+            DeviceKind::Viscous,
             [
                 a.lambda2,
                 a.position,
@@ -268,7 +269,7 @@ fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std
 /// Runs `sweep`.
 pub fn run(a: &SweepArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let grid = grid_from(a);
-    let has_damper = a.device == SweepDeviceKind::Tmd;
+    let has_damper = a.device == DeviceKind::Tmd;
     let objective = objective_from(
         a.objective,
         &a.target_modes,

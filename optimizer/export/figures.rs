@@ -5,11 +5,11 @@ use super::plots::{Figure, Legend, Series, Style};
 use super::result::physical;
 use super::spec::{damping_scaled, detuned, listed_zetas};
 use crate::case::Case;
+use crate::model::DeviceKind;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
 use crate::model::{CableModel, Device, System};
 use crate::refine::{Design, nominal_scenario, scenarios, system};
 use crate::roots::{Spectrum, solve_modes};
-use crate::sweep::SweepDevice;
 use rayon::prelude::*;
 
 /// Stations of a response curve over the first-mode band.
@@ -165,8 +165,8 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     let mut out = Vec::new();
     let nominal = nominal_scenario(&scenarios(case));
     let (ratio, axis) = match case.device {
-        SweepDevice::Tmd => (design.eta(nominal), "η = C/(2M·ω_d)"),
-        SweepDevice::Viscous => (design.viscous_coef, "ξ_v = C/(2mL·ω0)"),
+        DeviceKind::Tmd => (design.eta(nominal), "η = C/(2M·ω_d)"),
+        DeviceKind::Viscous => (design.viscous_coef, "ξ_v = C/(2mL·ω0)"),
     };
     let title = match physical(case, design, nominal) {
         Some(p) => format!(
@@ -182,7 +182,7 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     marks(&mut fig, case, ratio, (0.05 * ratio, 20.0 * ratio));
     out.push(("design-damping", fig));
 
-    if case.device == SweepDevice::Tmd {
+    if case.device == DeviceKind::Tmd {
         let ks = lin_space(0.75, 1.25, 61);
         let mut fig = Figure::new(
             "Modal damping against the tuning (spring rate varied, M and C fixed)",
@@ -200,8 +200,8 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     }
 
     let (lo, hi) = match case.device {
-        SweepDevice::Tmd => (0.02, 0.98),
-        SweepDevice::Viscous => (0.002, 0.2),
+        DeviceKind::Tmd => (0.02, 0.98),
+        DeviceKind::Viscous => (0.002, 0.2),
     };
     let rs = lin_space(lo, hi, 73);
     let mut fig = Figure::new("Modal damping against the device position", "x/L", "ζ (%)");
@@ -241,7 +241,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
         "Im S = ω/ω0",
     );
     fig.legend = Legend::UpperLeft;
-    let has_damper = case.device == SweepDevice::Tmd;
+    let has_damper = case.device == DeviceKind::Tmd;
     for number in (if has_damper { 0 } else { 1 })..=case.modes {
         let points = spectra
             .iter()

@@ -3,17 +3,17 @@
 //! refinement stages did. It also carries the case file, so `spec` can rebuild everything.
 
 use crate::case::{Case, ObjectiveKind};
+use crate::model::DeviceKind;
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::refine::{CaseResult, Design, Scenario};
 use crate::roots::{Label, Spectrum};
-use crate::sweep::SweepDevice;
 use serde_json::{Value, json};
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
     let cable = case.cable.physical()?;
     Some(match case.device {
-        SweepDevice::Tmd => {
+        DeviceKind::Tmd => {
             let tmd = PhysicalTmd::from_ratios(
                 cable,
                 design.mass_ratio,
@@ -28,7 +28,7 @@ pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign
                 frequency_hz: Some(tmd.natural_frequency_rad_s() / (2.0 * std::f64::consts::PI)),
             }
         }
-        SweepDevice::Viscous => PhysicalDesign {
+        DeviceKind::Viscous => PhysicalDesign {
             position_m: design.position * cable.length_m,
             mass_kg: None,
             stiffness_n_per_m: None,
@@ -87,12 +87,12 @@ fn design_json(case: &Case, design: &Design, nominal: usize) -> Value {
     let mut d = serde_json::Map::new();
     d.insert("position".into(), json!(design.position));
     match case.device {
-        SweepDevice::Tmd => {
+        DeviceKind::Tmd => {
             d.insert("mass_ratio".into(), json!(design.mass_ratio));
             d.insert("freq_ratio".into(), json!(design.freq_ratio));
             d.insert("damping_ratio".into(), json!(design.eta(nominal)));
         }
-        SweepDevice::Viscous => {
+        DeviceKind::Viscous => {
             d.insert("viscous_coef".into(), json!(design.viscous_coef));
         }
     }

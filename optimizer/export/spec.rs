@@ -5,11 +5,11 @@
 
 use super::result::physical;
 use crate::case::Case;
+use crate::model::DeviceKind;
 use crate::model::forced::{device_participation, first_mode_response, golden_section_max};
 use crate::model::{Complex, System};
 use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system, zeta_of};
 use crate::roots::{Spectrum, solve_modes};
-use crate::sweep::SweepDevice;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -547,7 +547,7 @@ pub fn build_spec(
                 scens[i].factor
             ));
         }
-        let has_damper = case.device == SweepDevice::Tmd;
+        let has_damper = case.device == DeviceKind::Tmd;
         for number in (if has_damper { 0 } else { 1 })..=case.modes {
             let m = if number == 0 {
                 spectrum.damper()
@@ -627,7 +627,7 @@ pub fn build_spec(
     let built = at(nominal);
     let c_nominal = built.damping_n_s_per_m;
     let stiffness = built.stiffness_n_per_m;
-    let is_tmd = case.device == SweepDevice::Tmd;
+    let is_tmd = case.device == DeviceKind::Tmd;
     let (detuning_k, detuning_nu) = match stiffness {
         Some(k) => {
             let interval = factor_interval(
@@ -762,8 +762,8 @@ pub fn build_spec(
 
     let device = DeviceSpec {
         kind: match case.device {
-            SweepDevice::Tmd => "tmd",
-            SweepDevice::Viscous => "viscous",
+            DeviceKind::Tmd => "tmd",
+            DeviceKind::Viscous => "viscous",
         },
         position_m: design.position * cable.length_m,
         position: design.position,
@@ -774,7 +774,7 @@ pub fn build_spec(
         damping_ratio: is_tmd.then(|| design.eta(nominal)),
         mass_ratio: is_tmd.then_some(design.mass_ratio),
         freq_ratio: is_tmd.then_some(design.freq_ratio),
-        viscous_coef: (case.device == SweepDevice::Viscous).then_some(design.viscous_coef),
+        viscous_coef: (case.device == DeviceKind::Viscous).then_some(design.viscous_coef),
     };
     let scenario_specs = scens
         .iter()

@@ -4,6 +4,40 @@
 use super::complex::Complex;
 use super::real::Real;
 
+/// The kinds of device a design names (a case file's `device.kind`, a sweep's `--device`, a
+/// result's `device`): the device's parameters are a [`Device`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DeviceKind {
+    /// A tuned mass damper (TMD-MR): parameters μ, ν, η.
+    Tmd,
+    /// A viscous dashpot to ground: parameter ξ_v.
+    Viscous,
+}
+
+impl DeviceKind {
+    /// Every kind, in the order messages list them.
+    pub const ALL: [DeviceKind; 2] = [DeviceKind::Tmd, DeviceKind::Viscous];
+
+    /// The name case files, flags and documents use.
+    pub fn key(self) -> &'static str {
+        match self {
+            DeviceKind::Tmd => "tmd",
+            DeviceKind::Viscous => "viscous",
+        }
+    }
+
+    /// The kind a name stands for.
+    pub fn from_key(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.key() == key)
+    }
+
+    /// Whether the device adds a degree of freedom (a damper mode, mode 0).
+    pub fn has_damper_mode(self) -> bool {
+        self == DeviceKind::Tmd
+    }
+}
+
 /// A point device attached to the cable, in nondimensional parameters (MODEL.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Device<F> {

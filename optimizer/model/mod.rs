@@ -15,7 +15,7 @@ pub use characteristic::{
     CableModel, CharValue, Param, System, Terms, sag_terms, sag_weights, taut_terms,
 };
 pub use complex::{Complex, scaled_sinh_cosh};
-pub use device::{Device, DeviceParam, Impedance};
+pub use device::{Device, DeviceKind, DeviceParam, Impedance};
 pub use physical::{
     CableProperties, GRAVITY_M_S2, PhysicalTmd, viscous_coef_from_physical,
     viscous_coefficient_n_s_per_m,

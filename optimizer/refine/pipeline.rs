@@ -6,6 +6,7 @@ use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, Scenario, scenarios, system};
 use super::sqp::{Outcome, RefineObserver, refine};
 use crate::case::{Case, ObjectiveKind, VarName, VarSpec};
+use crate::model::DeviceKind;
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::{
     AxisSpec, BackendInfo, FieldPoint, Grid, Objective, Sampling, SweepBackend, SweepError,
@@ -171,14 +172,14 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
         })
     };
     let axes = match case.device {
-        crate::sweep::SweepDevice::Tmd => [
+        DeviceKind::Tmd => [
             AxisSpec::Single(sc.lambda2),
             axis(VarName::Position),
             axis(VarName::MassRatio),
             scaled(axis(VarName::FreqRatio), sc.nu_scale),
             axis(VarName::DampingRatio),
         ],
-        crate::sweep::SweepDevice::Viscous => [
+        DeviceKind::Viscous => [
             AxisSpec::Single(sc.lambda2),
             axis(VarName::Position),
             AxisSpec::Single(0.0),

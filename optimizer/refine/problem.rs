@@ -7,8 +7,8 @@
 //! λ² follows the cable (MODEL.md §4). With `adaptive_damping` each scenario has its own η.
 
 use crate::case::{Case, VarName, VarSpec};
+use crate::model::DeviceKind;
 use crate::model::{CableModel, Device, System};
-use crate::sweep::SweepDevice;
 
 /// One tension scenario.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,12 +78,12 @@ impl Design {
 /// The system of a design in one scenario.
 pub fn system(case: &Case, scenario: &Scenario, design: &Design, s: usize) -> System<f64> {
     let device = match case.device {
-        SweepDevice::Tmd => Device::Tmd {
+        DeviceKind::Tmd => Device::Tmd {
             mass_ratio: design.mass_ratio,
             freq_ratio: design.freq_ratio * scenario.nu_scale,
             damping_ratio: design.eta(s),
         },
-        SweepDevice::Viscous => Device::Viscous {
+        DeviceKind::Viscous => Device::Viscous {
             coef: design.viscous_coef * scenario.nu_scale,
         },
     };

@@ -5,7 +5,7 @@ use super::point::MAX_MODES;
 use super::reduce::Reduction;
 
 /// Float precision of a backend.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// 32-bit.
@@ -15,6 +15,14 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// Both precisions.
+    pub const ALL: [Precision; 2] = [Precision::F32, Precision::F64];
+
+    /// The precision a name ("f32", "f64") stands for.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
     /// "f32" or "f64".
     pub fn name(self) -> &'static str {
         match self {

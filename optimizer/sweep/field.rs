@@ -4,16 +4,16 @@
 //! index 0 the damper mode, empty where the device has none.
 
 use super::backend::FieldPoint;
-use super::grid::SweepDevice;
 use super::job::SweepJob;
 use super::point::{STATUS_FAILED, STATUS_MISSING, STATUS_OK};
+use crate::model::DeviceKind;
 use std::io::Write;
 
 /// The CSV header line (without newline).
-pub fn header(device: SweepDevice, modes: usize) -> String {
+pub fn header(device: DeviceKind, modes: usize) -> String {
     let mut h = String::from(match device {
-        SweepDevice::Tmd => "position,mass_ratio,freq_ratio,damping_ratio,lambda2,objective,status",
-        SweepDevice::Viscous => "position,viscous_coef,lambda2,objective,status",
+        DeviceKind::Tmd => "position,mass_ratio,freq_ratio,damping_ratio,lambda2,objective,status",
+        DeviceKind::Viscous => "position,viscous_coef,lambda2,objective,status",
     });
     for k in 0..=modes {
         h.push_str(&format!(",zeta_{k},freq_{k}"));
@@ -48,8 +48,8 @@ pub fn write_rows(
         line.clear();
         let v = job.values(&job.digits(start + offset as u64));
         let columns: &[usize] = match job.grid.device {
-            SweepDevice::Tmd => &[1, 2, 3, 4, 0],
-            SweepDevice::Viscous => &[1, 4, 0],
+            DeviceKind::Tmd => &[1, 2, 3, 4, 0],
+            DeviceKind::Viscous => &[1, 4, 0],
         };
         for &slot in columns {
             line.push_str(&format!("{},", v[slot]));

@@ -6,6 +6,7 @@
 //! for (μ, ν, η); a viscous damper leaves the first two at one value and puts ξ_v last, so the
 //! fastest-varying axis always carries a device parameter (warm starts follow it).
 
+use crate::model::DeviceKind;
 use std::fmt;
 
 /// How one axis is sampled.
@@ -140,16 +141,6 @@ impl fmt::Display for AxisSpec {
     }
 }
 
-/// The device a sweep designs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SweepDevice {
-    /// TMD: axes position, μ, ν, η, λ².
-    Tmd,
-    /// Viscous damper to ground: axes position, ξ_v, λ².
-    Viscous,
-}
-
 /// Number of axis slots.
 pub const AXES: usize = 5;
 /// Slot of λ² (slowest).
@@ -158,16 +149,16 @@ pub const SLOT_LAMBDA2: usize = 0;
 pub const SLOT_POSITION: usize = 1;
 
 /// The named design axis in each slot, for a device.
-pub fn axis_names(device: SweepDevice) -> [&'static str; AXES] {
+pub fn axis_names(device: DeviceKind) -> [&'static str; AXES] {
     match device {
-        SweepDevice::Tmd => [
+        DeviceKind::Tmd => [
             "lambda2",
             "position",
             "mass_ratio",
             "freq_ratio",
             "damping_ratio",
         ],
-        SweepDevice::Viscous => [
+        DeviceKind::Viscous => [
             "lambda2",
             "position",
             "unused_a",
@@ -178,10 +169,10 @@ pub fn axis_names(device: SweepDevice) -> [&'static str; AXES] {
 }
 
 /// Slots that carry a design axis for a device (a viscous damper leaves two unused).
-pub fn used_slots(device: SweepDevice) -> &'static [usize] {
+pub fn used_slots(device: DeviceKind) -> &'static [usize] {
     match device {
-        SweepDevice::Tmd => &[0, 1, 2, 3, 4],
-        SweepDevice::Viscous => &[0, 1, 4],
+        DeviceKind::Tmd => &[0, 1, 2, 3, 4],
+        DeviceKind::Viscous => &[0, 1, 4],
     }
 }
 
@@ -189,13 +180,13 @@ pub fn used_slots(device: SweepDevice) -> &'static [usize] {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
     /// The device.
-    pub device: SweepDevice,
+    pub device: DeviceKind,
     values: [Vec<f64>; AXES],
 }
 
 impl Grid {
     /// A grid from per-slot axis specs.
-    pub fn new(device: SweepDevice, axes: [AxisSpec; AXES]) -> Self {
+    pub fn new(device: DeviceKind, axes: [AxisSpec; AXES]) -> Self {
         Self {
             device,
             values: axes.map(|a| a.values()),
@@ -277,7 +268,7 @@ mod tests {
     #[test]
     fn flat_index_round_trips() {
         let g = Grid::new(
-            SweepDevice::Tmd,
+            DeviceKind::Tmd,
             [
                 AxisSpec::Single(0.0),
                 AxisSpec::parse("0.1:0.5:3").unwrap(),

@@ -2,9 +2,9 @@
 //! points (a grid, or seeded random picks for benchmarks), the number of modes, the objective,
 //! and the bare-cable roots per λ² value (computed once on the host).
 
-use super::grid::{AXES, Grid, SLOT_LAMBDA2, SLOT_POSITION, SweepDevice};
+use super::grid::{AXES, Grid, SLOT_LAMBDA2, SLOT_POSITION};
 use super::point::{MAX_MODES, Objective};
-use crate::model::{CableModel, Device, Real, System, bare_modes};
+use crate::model::{CableModel, Device, DeviceKind, Real, System, bare_modes};
 
 /// How a flat index becomes a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,12 +116,12 @@ impl SweepJob {
     pub fn system<F: Real>(&self, digits: &[usize; AXES]) -> System<F> {
         let v = |s: usize| F::from_f64(self.grid.values(s)[digits[s]]);
         let device = match self.grid.device {
-            SweepDevice::Tmd => Device::Tmd {
+            DeviceKind::Tmd => Device::Tmd {
                 mass_ratio: v(2),
                 freq_ratio: v(3),
                 damping_ratio: v(4),
             },
-            SweepDevice::Viscous => Device::Viscous { coef: v(4) },
+            DeviceKind::Viscous => Device::Viscous { coef: v(4) },
         };
         System::new(
             CableModel::from_lambda2(v(SLOT_LAMBDA2)),

@@ -12,7 +12,7 @@ pub mod reduce;
 
 pub use backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepError};
 pub use cpu::CpuBackend;
-pub use grid::{AXES, AxisSpec, Grid, SweepDevice, axis_names, used_slots};
+pub use grid::{AXES, AxisSpec, Grid, axis_names, used_slots};
 pub use job::{Sampling, SweepJob};
 pub use point::{MAX_MODES, Objective};
 pub use reduce::Reduction;

@@ -2,16 +2,17 @@
 //! the sweep kernel per chunk, top-k merge passes on the device, a small readback.
 
 use super::super::backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepError};
-use super::super::grid::{AXES, SweepDevice};
+use super::super::grid::AXES;
 use super::super::job::{Sampling, SweepJob};
 use super::super::point::MAX_MODES;
 use super::super::reduce::Reduction;
 use super::context::GpuContext;
-use super::layout::{
+use super::prelude::{
     CUT_BASE, DEFER_BASE, DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, MERGE_GROUP, MergeParams,
     NO_INDEX, Params, SAMPLING_GRID, SAMPLING_RANDOM, TopEntry, WORKGROUP_SIZE, merge_source,
     sweep_source,
 };
+use crate::model::DeviceKind;
 use crate::model::characteristic::sag_weights;
 use wgpu::util::DeviceExt;
 
@@ -188,8 +189,8 @@ impl GpuBackend {
         };
         let special = Specialisation {
             device: match job.grid.device {
-                SweepDevice::Tmd => DEVICE_TMD,
-                SweepDevice::Viscous => DEVICE_VISCOUS,
+                DeviceKind::Tmd => DEVICE_TMD,
+                DeviceKind::Viscous => DEVICE_VISCOUS,
             },
             sampling: match job.sampling {
                 Sampling::Grid => SAMPLING_GRID,

@@ -3,6 +3,6 @@
 
 mod backend;
 mod context;
-pub mod layout;
+pub mod prelude;
 
 pub use backend::{GpuBackend, Schedule};
