@@ -3,11 +3,10 @@
 //! command's seeded random designs. Device setup and kernel compilation stay outside the
 //! timed part (a warm-up run precedes each measurement). Run with `cargo bench`.
 
-use cabledamp::model::DeviceKind;
+use cabledamp::model::{DeviceKind, Objective};
 use cabledamp::sweep::gpu::GpuBackend;
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepJob,
-    run_sweep,
+    AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, run_sweep,
 };
 
 fn example_grid(lambda2: f64) -> SweepJob {
@@ -27,7 +26,7 @@ fn example_grid(lambda2: f64) -> SweepJob {
         Sampling::Grid,
         points,
         5,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         16,
     )
 }
@@ -64,7 +63,7 @@ fn random_designs(lambda2: Option<f64>) -> SweepJob {
         Sampling::Random { seed: 2026 },
         1 << 20,
         5,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         16,
     )
 }

@@ -673,7 +673,7 @@ fn objective_value(modes: ptr<function, PointModes>) -> f32 {
         }
         let z = (*modes).zeta[k];
         if (OBJECTIVE_MIN) {
-            acc = min(acc, z);
+            acc = min(acc, w * z);
         } else {
             acc += w * z;
         }

@@ -1,11 +1,11 @@
 //! The GPU backend against the CPU reference. Runs on lavapipe in CI, where a missing adapter
 //! is a failure (`CI` or `CABLEDAMP_REQUIRE_GPU` set); elsewhere such tests say SKIPPED.
 
-use cabledamp::model::DeviceKind;
+use cabledamp::model::{DeviceKind, Objective};
 use cabledamp::sweep::gpu::{GpuBackend, Schedule};
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, FieldPoint, Grid, Objective, Precision, Sampling, Silent, SweepBackend,
-    SweepJob, SweepReport, run_sweep,
+    AxisSpec, CpuBackend, FieldPoint, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob,
+    SweepReport, run_sweep,
 };
 
 /// A GPU backend, or `None` (with a note) where no adapter exists and a GPU is not required.
@@ -135,7 +135,7 @@ fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
         Sampling::Grid,
         grid.points(),
         modes,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         16,
     );
     assert!(job.points >= 100_000);
@@ -192,9 +192,7 @@ fn gpu_random_points_across_chunks_match_the_cpu() {
             AxisSpec::parse("log:0.01:1:256").unwrap(),
         ],
     );
-    let objective = Objective::WeightedDamping {
-        terms: vec![(0, 0.5), (1, 1.0), (2, 0.25)],
-    };
+    let objective = Objective::weighted(&[(0, 0.5), (1, 1.0), (2, 0.25)]);
     let job = SweepJob::new(
         grid,
         Sampling::Random { seed: 11 },
@@ -236,7 +234,7 @@ fn gpu_viscous_sweep_matches_the_cpu() {
         Sampling::Grid,
         grid.points(),
         3,
-        Objective::MinDamping { modes: vec![1, 2] },
+        Objective::max_min(vec![1, 2]),
         10,
     );
     let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
@@ -275,7 +273,7 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
         Sampling::Grid,
         grid.points(),
         4,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         5,
     );
     let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
@@ -333,9 +331,7 @@ fn gpu_sixteen_modes_with_heavy_damping_match_the_cpu() {
         Sampling::Grid,
         grid.points(),
         16,
-        Objective::MinDamping {
-            modes: vec![1, 2, 3],
-        },
+        Objective::max_min(vec![1, 2, 3]),
         16,
     );
     let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
@@ -362,7 +358,7 @@ fn gpu_reruns_chunks_whose_loops_the_driver_cut_short() {
         Sampling::Grid,
         grid.points(),
         5,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         16,
     );
     let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));

@@ -1,7 +1,8 @@
 //! The optimiser on the shipped cases: the refined optimum is verified, at least as good as
 //! the best sweep point, and no design of a 10× finer local grid beats it by more than 1e-4.
 
-use cabledamp::case::{Case, ObjectiveKind, load};
+use cabledamp::case::{Case, load};
+use cabledamp::model::ObjectiveKind;
 use cabledamp::refine::{CaseResult, RunObserver, local_check, run_case};
 use cabledamp::sweep::{CpuBackend, Precision, SweepObserver};
 

@@ -1,13 +1,12 @@
 //! Sweeps: the fast per-point solver against the verified solver, and the CPU backend's
 //! reductions against a direct evaluation.
 
-use cabledamp::model::DeviceKind;
 use cabledamp::model::System;
+use cabledamp::model::{DeviceKind, Objective};
 use cabledamp::roots::solve_modes;
 use cabledamp::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
 use cabledamp::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepJob, modal_values,
-    run_sweep,
+    AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepJob, modal_values, run_sweep,
 };
 
 pub fn design_space(lambda2: &str) -> Grid {
@@ -47,7 +46,7 @@ fn disagreements(grid: Grid, points: u64) -> Vec<(System<f64>, u32, f64)> {
         Sampling::Random { seed: 7 },
         points,
         modes,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         1,
     );
     let options = point_options::<f64>();
@@ -118,7 +117,7 @@ fn cpu_sweep_reductions_match_a_direct_evaluation() {
             AxisSpec::parse("log:0.02:0.5:12").unwrap(),
         ],
     );
-    let objective = Objective::MinDamping { modes: vec![0, 1] };
+    let objective = Objective::max_min(vec![0, 1]);
     let job = SweepJob::new(
         grid.clone(),
         Sampling::Grid,
@@ -135,7 +134,7 @@ fn cpu_sweep_reductions_match_a_direct_evaluation() {
         .map(|i| {
             let sys: System<f64> = job.system(&job.digits(i));
             let (zeta, _) = modal_values(&solve_modes(&sys, 3), 3);
-            (cabledamp::sweep::objective_of(&objective, &zeta), i)
+            (objective.term_by_mode(|m| zeta[m]), i)
         })
         .collect();
     all.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));

@@ -9,8 +9,8 @@ pub mod validate;
 pub use bridge::{CableCase, parse_cables};
 
 pub use validate::{
-    BackendPreference, Case, CaseCable, CaseError, CaseObjective, DesignVar, ObjectiveKind,
-    Problem, Requirement, SolverSettings, SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseCable, CaseError, DesignVar, Problem, Requirement, SolverSettings,
+    SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;

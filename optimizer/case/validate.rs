@@ -2,8 +2,8 @@
 //! reported at once, each with the path of the field and the offending value.
 
 use super::schema::{CableSection, CaseFile, DesignSection, Factors, VarValue};
-use crate::model::DeviceKind;
 use crate::model::{CableProperties, viscous_coef_from_physical};
+use crate::model::{DeviceKind, Objective, ObjectiveKind};
 use crate::sweep::MAX_MODES;
 use std::fmt;
 
@@ -147,39 +147,6 @@ pub struct DesignVar {
     pub spec: VarSpec,
 }
 
-/// What a case optimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ObjectiveKind {
-    /// Maximise the smallest weighted ζ over the listed modes and scenarios.
-    MaxMinDamping,
-    /// Maximise the worst scenario's Σ w_k ζ_k.
-    WeightedDamping,
-    /// Minimise μ with every listed mode at the required ζ in every scenario.
-    MinMass,
-}
-
-impl ObjectiveKind {
-    /// The case-file name.
-    pub fn key(self) -> &'static str {
-        match self {
-            ObjectiveKind::MaxMinDamping => "max-min-damping",
-            ObjectiveKind::WeightedDamping => "weighted-damping",
-            ObjectiveKind::MinMass => "min-mass",
-        }
-    }
-}
-
-/// The objective of a case.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CaseObjective {
-    /// Which.
-    pub kind: ObjectiveKind,
-    /// Listed modes (0 = the damper mode).
-    pub modes: Vec<usize>,
-    /// One weight per listed mode.
-    pub weights: Vec<f64>,
-}
-
 /// The damping criterion.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Requirement {
@@ -238,7 +205,7 @@ pub struct Case {
     /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
     pub vars: Vec<DesignVar>,
     /// The objective.
-    pub objective: CaseObjective,
+    pub objective: Objective,
     /// Tension factors of the scenarios (1.0 alone without `[robust]`).
     pub tension_factors: Vec<f64>,
     /// Re-choose η per scenario.
@@ -696,11 +663,10 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
     if file.objective.is_none() {
         c.fail("objective", "the [objective] section is missing");
     }
-    let kind = match obj.kind.as_deref() {
-        Some("max-min-damping") | None => ObjectiveKind::MaxMinDamping,
-        Some("weighted-damping") => ObjectiveKind::WeightedDamping,
-        Some("min-mass") => ObjectiveKind::MinMass,
-        Some(other) => {
+    let kind = match obj.kind.as_deref().map(|k| (k, ObjectiveKind::from_key(k))) {
+        None => ObjectiveKind::MaxMinDamping,
+        Some((_, Some(kind))) => kind,
+        Some((other, None)) => {
             c.fail(
                 "objective.kind",
                 format!("`{other}` is not an objective; use \"max-min-damping\", \"weighted-damping\" or \"min-mass\""),
@@ -716,6 +682,8 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
                 "objective.modes",
                 format!("{m} is not a mode number in 0..={MAX_MODES}"),
             );
+        } else if modes.contains(&(m as usize)) {
+            c.fail("objective.modes", format!("{m} is listed twice"));
         } else if m == 0 && device == DeviceKind::Viscous {
             c.fail(
                 "objective.modes",
@@ -730,6 +698,13 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
     }
     let weights = match &obj.weights {
         None => vec![1.0; modes.len()],
+        Some(_) if kind == ObjectiveKind::MinMass => {
+            c.fail(
+                "objective.weights",
+                "min-mass takes no weights: every listed mode must reach the requirement",
+            );
+            vec![1.0; modes.len()]
+        }
         Some(w) => {
             if w.len() != modes_raw.len() {
                 c.fail(
@@ -953,10 +928,14 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
         air_density,
         device,
         vars,
-        objective: CaseObjective {
+        objective: Objective {
             kind,
             modes,
             weights,
+            required_zeta: match kind {
+                ObjectiveKind::MinMass => requirement.map_or(0.0, |r| r.zeta),
+                _ => 0.0,
+            },
         },
         tension_factors,
         adaptive_damping,

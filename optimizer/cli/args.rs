@@ -1,6 +1,6 @@
 //! Argument definitions. Names are a contract other tools rely on; keep them exactly.
 
-use crate::model::DeviceKind;
+use crate::model::{DeviceKind, ObjectiveKind};
 use crate::sweep::{AxisSpec, MAX_MODES as MAX_SWEEP_MODES, Precision};
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -44,15 +44,6 @@ pub enum BackendChoice {
     Cpu,
 }
 
-/// The sweep objective.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ObjectiveKind {
-    /// Maximise the smallest ζ over the target modes.
-    Min,
-    /// Maximise Σ w_k ζ_k over the target modes (--weights).
-    Weighted,
-}
-
 /// `cabledamp sweep`.
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
@@ -84,8 +75,9 @@ pub struct SweepArgs {
     /// Modes the objective uses, comma-separated (0 = the damper mode).
     #[arg(long, default_value = "1", value_delimiter = ',', value_name = "LIST")]
     pub target_modes: Vec<usize>,
-    /// Objective.
-    #[arg(long, value_enum, default_value_t = ObjectiveKind::Min)]
+    /// Objective: min (the smallest ζ over the target modes) or weighted (Σ w_k ζ_k, with
+    /// --weights).
+    #[arg(long, default_value = "min", value_parser = sweep_objective_parser(), value_name = "KIND")]
     pub objective: ObjectiveKind,
     /// Weights of the target modes for --objective weighted, comma-separated.
     #[arg(long, value_delimiter = ',', value_parser = parse_non_negative, value_name = "LIST")]
@@ -317,6 +309,14 @@ pub struct CableArgs {
 fn device_kind_parser() -> impl clap::builder::TypedValueParser<Value = DeviceKind> {
     clap::builder::PossibleValuesParser::new(DeviceKind::ALL.map(DeviceKind::key))
         .map(|name| DeviceKind::from_key(&name).expect("a possible value"))
+}
+
+/// `--objective` of a sweep: `min` is max-min damping, `weighted` weighted damping.
+fn sweep_objective_parser() -> impl clap::builder::TypedValueParser<Value = ObjectiveKind> {
+    clap::builder::PossibleValuesParser::new(["min", "weighted"]).map(|name| match name.as_str() {
+        "min" => ObjectiveKind::MaxMinDamping,
+        _ => ObjectiveKind::WeightedDamping,
+    })
 }
 
 /// `--precision` by name.

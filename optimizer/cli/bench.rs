@@ -3,11 +3,11 @@
 use super::args::{BenchArgs, BenchBackend, BenchModel};
 use super::error::CliError;
 use super::output::{Table, write_json};
-use crate::model::DeviceKind;
+use crate::model::{DeviceKind, Objective};
 use crate::sweep::gpu::GpuBackend;
 use crate::sweep::{
-    AxisSpec, CpuBackend, Grid, Objective, Precision, Sampling, Silent, SweepBackend, SweepJob,
-    SweepReport, run_sweep,
+    AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, SweepReport,
+    run_sweep,
 };
 use serde_json::json;
 use std::io::Write;
@@ -58,7 +58,7 @@ pub fn bench_job(model: BenchModel, points: u64, modes: usize, seed: u32) -> Swe
         Sampling::Random { seed },
         points,
         modes,
-        Objective::MinDamping { modes: vec![0, 1] },
+        Objective::max_min(vec![0, 1]),
         16,
     )
 }

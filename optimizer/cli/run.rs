@@ -5,9 +5,10 @@ use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
-use crate::case::{BackendPreference, CableCase, Case, ObjectiveKind, parse_cables};
+use crate::case::{BackendPreference, CableCase, Case, parse_cables};
 use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
 use crate::model::DeviceKind;
+use crate::model::ObjectiveKind;
 use crate::refine::{
     CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
 };

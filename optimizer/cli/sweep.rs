@@ -1,15 +1,14 @@
 //! `cabledamp sweep`: a damper design space on the GPU or the CPU.
 
-use super::args::{ObjectiveKind, SweepArgs};
+use super::args::SweepArgs;
 use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use super::progress::Progress;
-use crate::model::DeviceKind;
+use crate::model::{DeviceKind, Objective, ObjectiveKind};
 use crate::sweep::field::{header, write_rows};
 use crate::sweep::{
-    AxisSpec, FieldPoint, Grid, Objective, Sampling, SweepJob, SweepReport, axis_names, run_sweep,
-    used_slots,
+    AxisSpec, FieldPoint, Grid, Sampling, SweepJob, SweepReport, axis_names, run_sweep, used_slots,
 };
 use serde_json::{Value, json};
 use std::io::Write;
@@ -43,17 +42,15 @@ pub fn objective_from(
         }
     }
     match kind {
-        ObjectiveKind::Min => {
+        ObjectiveKind::MaxMinDamping | ObjectiveKind::MinMass => {
             if !weights.is_empty() {
                 return Err(CliError::Input(
                     "--weights: only with --objective weighted".into(),
                 ));
             }
-            Ok(Objective::MinDamping {
-                modes: targets.to_vec(),
-            })
+            Ok(Objective::max_min(targets.to_vec()))
         }
-        ObjectiveKind::Weighted => {
+        ObjectiveKind::WeightedDamping => {
             if weights.len() != targets.len() {
                 return Err(CliError::Input(format!(
                     "--weights: {} weights for {} target modes",
@@ -61,13 +58,12 @@ pub fn objective_from(
                     targets.len()
                 )));
             }
-            Ok(Objective::WeightedDamping {
-                terms: targets
-                    .iter()
-                    .copied()
-                    .zip(weights.iter().copied())
-                    .collect(),
-            })
+            let terms: Vec<(usize, f64)> = targets
+                .iter()
+                .copied()
+                .zip(weights.iter().copied())
+                .collect();
+            Ok(Objective::weighted(&terms))
         }
     }
 }

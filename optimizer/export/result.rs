@@ -2,8 +2,9 @@
 //! and physical units, the modes in every scenario, the requirement, and what the sweep and
 //! refinement stages did. It also carries the case file, so `spec` can rebuild everything.
 
-use crate::case::{Case, ObjectiveKind};
+use crate::case::Case;
 use crate::model::DeviceKind;
+use crate::model::ObjectiveKind;
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::refine::{CaseResult, Design, Scenario};
 use crate::roots::{Label, Spectrum};

@@ -7,6 +7,7 @@ pub mod device;
 pub mod forced;
 pub mod galerkin;
 pub mod math;
+pub mod objective;
 pub mod physical;
 pub mod real;
 
@@ -16,6 +17,7 @@ pub use characteristic::{
 };
 pub use complex::{Complex, scaled_sinh_cosh};
 pub use device::{Device, DeviceKind, DeviceParam, Impedance};
+pub use objective::{Objective, ObjectiveKind, Piece};
 pub use physical::{
     CableProperties, GRAVITY_M_S2, PhysicalTmd, viscous_coef_from_physical,
     viscous_coefficient_n_s_per_m,

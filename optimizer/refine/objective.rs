@@ -2,13 +2,14 @@
 //! trust-region subproblem linearises, and the value reported.
 
 use super::evaluate::Evaluation;
-use crate::case::{Case, ObjectiveKind};
+use crate::case::Case;
+use crate::model::ObjectiveKind;
 
 /// Linearisable pieces of the objective at one design.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Terms {
-    /// Max-min: each w_k·ζ_{s,k}; weighted: each scenario's Σ w_k ζ_{s,k}; min-mass: each
-    /// ζ_{s,k} − ζ_req (constraints ≥ 0).
+    /// Each scenario's pieces ([`crate::model::Objective::pieces`]), scenario by scenario:
+    /// max-min w_k·ζ_{s,k}, weighted Σ_k w_k ζ_{s,k}, min-mass ζ_{s,k} − ζ_req (≥ 0 to hold).
     pub values: Vec<f64>,
     /// ∂/∂u of each term.
     pub grads: Vec<Vec<f64>>,
@@ -16,41 +17,20 @@ pub struct Terms {
 
 /// The terms of an evaluation.
 pub fn terms(case: &Case, eval: &Evaluation) -> Terms {
-    let w = &case.objective.weights;
     let n = eval.u.len();
+    let pieces = case.objective.pieces();
     let mut values = Vec::new();
     let mut grads = Vec::new();
-    match case.objective.kind {
-        ObjectiveKind::MaxMinDamping => {
-            for sc in &eval.scenarios {
-                for (k, (&z, g)) in sc.zeta.iter().zip(&sc.grad).enumerate() {
-                    values.push(w[k] * z);
-                    grads.push(g.iter().map(|x| w[k] * x).collect());
+    for sc in &eval.scenarios {
+        for piece in &pieces {
+            values.push(piece.value(&sc.zeta));
+            let mut g = vec![0.0; n];
+            for &(k, c) in &piece.coefs {
+                for (a, b) in g.iter_mut().zip(&sc.grad[k]) {
+                    *a += c * b;
                 }
             }
-        }
-        ObjectiveKind::WeightedDamping => {
-            for sc in &eval.scenarios {
-                let mut v = 0.0;
-                let mut g = vec![0.0; n];
-                for (k, (&z, gk)) in sc.zeta.iter().zip(&sc.grad).enumerate() {
-                    v += w[k] * z;
-                    for (a, b) in g.iter_mut().zip(gk) {
-                        *a += w[k] * b;
-                    }
-                }
-                values.push(v);
-                grads.push(g);
-            }
-        }
-        ObjectiveKind::MinMass => {
-            let req = case.requirement.map_or(0.0, |r| r.zeta);
-            for sc in &eval.scenarios {
-                for (&z, g) in sc.zeta.iter().zip(&sc.grad) {
-                    values.push(z - req);
-                    grads.push(g.clone());
-                }
-            }
+            grads.push(g);
         }
     }
     Terms { values, grads }

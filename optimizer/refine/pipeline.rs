@@ -5,12 +5,13 @@ use super::evaluate::{Evaluation, evaluate_labelled};
 use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, Scenario, scenarios, system};
 use super::sqp::{Outcome, RefineObserver, refine};
-use crate::case::{Case, ObjectiveKind, VarName, VarSpec};
+use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
+use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::{
-    AxisSpec, BackendInfo, FieldPoint, Grid, Objective, Sampling, SweepBackend, SweepError,
-    SweepJob, SweepObserver, SweepRunError, run_sweep,
+    AxisSpec, BackendInfo, FieldPoint, Grid, Sampling, SweepBackend, SweepError, SweepJob,
+    SweepObserver, SweepRunError, run_sweep,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -190,23 +191,6 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
     Grid::new(case.device, axes)
 }
 
-/// A scenario's term at a point from its listed modes' ζ: max-min min_k w_k ζ_k, weighted
-/// Σ w_k ζ_k, min-mass min_k (ζ_k − ζ_req); NaN where a mode is missing.
-fn scenario_term(case: &Case, zeta: &[f32]) -> f64 {
-    let w = &case.objective.weights;
-    let req = case.requirement.map_or(0.0, |r| r.zeta);
-    let z = |k: usize| zeta[k] as f64;
-    match case.objective.kind {
-        ObjectiveKind::MaxMinDamping => (0..zeta.len())
-            .map(|k| w[k] * z(k))
-            .fold(f64::INFINITY, f64::min),
-        ObjectiveKind::WeightedDamping => (0..zeta.len()).map(|k| w[k] * z(k)).sum(),
-        ObjectiveKind::MinMass => (0..zeta.len())
-            .map(|k| z(k) - req)
-            .fold(f64::INFINITY, f64::min),
-    }
-}
-
 struct GridValues {
     /// Per scenario, per point: the scenario term (NaN: failed).
     terms: Vec<Vec<f64>>,
@@ -298,14 +282,12 @@ fn sweep_shared(
             Sampling::Grid,
             cases * points,
             prepared[0].case.modes,
-            Objective::MinDamping {
-                modes: listed.clone(),
-            },
+            Objective::max_min(listed.clone()),
             1,
         );
         let mut values = vec![vec![f64::NAN; points as usize]; prepared.len()];
         let mut sink = |start: u64, rows: &[FieldPoint]| {
-            let mut z = vec![0f32; listed.len()];
+            let mut z = vec![None; listed.len()];
             for (i, row) in rows.iter().enumerate() {
                 let global = start + i as u64;
                 let (c, local) = ((global / points) as usize, (global % points) as usize);
@@ -313,10 +295,11 @@ fn sweep_shared(
                     failed[c] += 1;
                     continue;
                 }
+                // Ranked in f32 whatever the backend, so that both rank alike.
                 for (k, &m) in listed.iter().enumerate() {
-                    z[k] = row.zeta[m] as f32;
+                    z[k] = Some(row.zeta[m] as f32 as f64);
                 }
-                values[c][local] = scenario_term(prepared[c].case, &z);
+                values[c][local] = prepared[c].case.objective.term(&z);
             }
             Ok(())
         };

@@ -7,7 +7,8 @@
 use super::evaluate::{Evaluation, evaluate_followed, evaluate_labelled};
 use super::objective::{Terms, terms, worst};
 use super::problem::{Coordinates, Scenario};
-use crate::case::{Case, ObjectiveKind, VarName};
+use crate::case::{Case, VarName};
+use crate::model::ObjectiveKind;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,

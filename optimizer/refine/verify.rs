@@ -4,7 +4,8 @@
 
 use super::pipeline::CaseResult;
 use super::problem::{Coordinates, Design, system};
-use crate::case::{Case, ObjectiveKind};
+use crate::case::Case;
+use crate::model::ObjectiveKind;
 use crate::model::{CableModel, bare_modes};
 use crate::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
 use rayon::prelude::*;
@@ -27,15 +28,7 @@ fn scenario_term(case: &Case, result: &CaseResult, design: &Design, s: usize, ba
     if modes.status != STATUS_OK {
         return f64::NAN;
     }
-    let w = &case.objective.weights;
-    let req = case.requirement.map_or(0.0, |r| r.zeta);
-    let z = |k: usize| modes.zeta[case.objective.modes[k]];
-    let n = case.objective.modes.len();
-    match case.objective.kind {
-        ObjectiveKind::MaxMinDamping => (0..n).map(|k| w[k] * z(k)).fold(f64::INFINITY, f64::min),
-        ObjectiveKind::WeightedDamping => (0..n).map(|k| w[k] * z(k)).sum(),
-        ObjectiveKind::MinMass => (0..n).map(|k| z(k) - req).fold(f64::INFINITY, f64::min),
-    }
+    case.objective.term_by_mode(|m| Some(modes.zeta[m]))
 }
 
 /// Evaluates the local grid around `result`'s design, `refinement` times finer than the sweep

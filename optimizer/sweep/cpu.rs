@@ -5,7 +5,8 @@ use super::backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepErro
 use super::grid::AXES;
 use super::job::SweepJob;
 use super::point::{
-    MAX_MODES, MAX_ROOTS, STATUS_OK, Warm, label_point, objective_value, point_options, solve_point,
+    MAX_MODES, MAX_ROOTS, STATUS_OK, Warm, kernel_weights, label_point, objective_value,
+    point_options, solve_point,
 };
 use super::reduce::Reduction;
 use crate::model::{Complex, Real};
@@ -42,7 +43,7 @@ impl<F: Real> Typed<F> {
                 .iter()
                 .map(|b| b.iter().map(|&x| F::from_f64(x)).collect())
                 .collect(),
-            weights: job.objective.weights().map(F::from_f64),
+            weights: kernel_weights(&job.objective).map(F::from_f64),
             is_min: job.objective.is_min(),
         }
     }

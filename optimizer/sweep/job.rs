@@ -3,8 +3,10 @@
 //! and the bare-cable roots per λ² value (computed once on the host).
 
 use super::grid::{AXES, Grid, SLOT_LAMBDA2, SLOT_POSITION};
-use super::point::{MAX_MODES, Objective};
-use crate::model::{CableModel, Device, DeviceKind, Real, System, bare_modes};
+use super::point::MAX_MODES;
+use crate::model::{
+    CableModel, Device, DeviceKind, Objective, ObjectiveKind, Real, System, bare_modes,
+};
 
 /// How a flat index becomes a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,6 +66,10 @@ impl SweepJob {
         top_k: usize,
     ) -> Self {
         assert!((1..=MAX_MODES).contains(&modes));
+        assert!(
+            objective.kind != ObjectiveKind::MinMass,
+            "a sweep ranks by max-min or weighted damping"
+        );
         let bare = grid
             .values(SLOT_LAMBDA2)
             .iter()

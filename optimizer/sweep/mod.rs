@@ -14,7 +14,7 @@ pub use backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepError};
 pub use cpu::CpuBackend;
 pub use grid::{AXES, AxisSpec, Grid, axis_names, used_slots};
 pub use job::{Sampling, SweepJob};
-pub use point::{MAX_MODES, Objective};
+pub use point::MAX_MODES;
 pub use reduce::Reduction;
 
 use crate::model::System;
@@ -85,21 +85,6 @@ pub fn modal_values(spectrum: &Spectrum, modes: usize) -> (Vec<Option<f64>>, Vec
     (zeta, freq)
 }
 
-/// The objective of per-mode ζ values (−∞ when a used mode is absent).
-pub fn objective_of(objective: &Objective, zeta: &[Option<f64>]) -> f64 {
-    let get = |k: usize| zeta.get(k).copied().flatten();
-    match objective {
-        Objective::MinDamping { modes } => modes
-            .iter()
-            .map(|&k| get(k).unwrap_or(f64::NEG_INFINITY))
-            .fold(f64::INFINITY, f64::min),
-        Objective::WeightedDamping { terms } => terms
-            .iter()
-            .map(|&(k, w)| get(k).map_or(f64::NEG_INFINITY, |z| w * z))
-            .sum(),
-    }
-}
-
 /// Re-solves the best points with the verified solver, best first by the verified objective.
 fn verify_top(job: &SweepJob, entries: &[(f64, u64)]) -> Vec<TopPoint> {
     let mut top: Vec<TopPoint> = entries
@@ -112,7 +97,9 @@ fn verify_top(job: &SweepJob, entries: &[(f64, u64)]) -> Vec<TopPoint> {
             TopPoint {
                 index,
                 values: job.values(&digits),
-                objective: objective_of(&job.objective, &zeta),
+                objective: job
+                    .objective
+                    .term_by_mode(|m| zeta.get(m).copied().flatten()),
                 backend_objective,
                 zeta,
                 freq,

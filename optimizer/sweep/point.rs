@@ -9,7 +9,7 @@
 // Index loops over fixed-size root arrays mirror the WGSL kernel line by line.
 #![allow(clippy::needless_range_loop)]
 
-use crate::model::{CableModel, Complex, Device, Real, System};
+use crate::model::{CableModel, Complex, Device, Objective, ObjectiveKind, Real, System};
 use crate::roots::newton::{Deflation, NewtonOptions, newton, newton_batch};
 
 /// Most cable modes a sweep reports.
@@ -622,45 +622,24 @@ pub fn label_point<F: Real>(
     out
 }
 
-/// What a sweep maximises.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Objective {
-    /// The smallest ζ over the listed modes (0 = the damper mode).
-    MinDamping {
-        /// Mode numbers.
-        modes: Vec<usize>,
-    },
-    /// Σ w_k·ζ_k over the listed modes.
-    WeightedDamping {
-        /// (mode number, weight) pairs.
-        terms: Vec<(usize, f64)>,
-    },
+/// The per-mode weights the kernels combine (index = mode number, 0 the damper mode; 0 marks
+/// an unlisted mode): w_m for max-min and weighted objectives. With
+/// [`Objective::is_min`] they give [`objective_value`], the kernels' form of
+/// [`Objective::term`].
+pub fn kernel_weights(objective: &Objective) -> [f64; MAX_MODES + 1] {
+    assert!(
+        objective.kind != ObjectiveKind::MinMass,
+        "sweep kernels rank by damping; the run pipeline ranks min-mass margins itself"
+    );
+    let mut w = [0.0; MAX_MODES + 1];
+    for (&m, &x) in objective.modes.iter().zip(&objective.weights) {
+        w[m] += x;
+    }
+    w
 }
 
-impl Objective {
-    /// Weights per mode index 0..=MAX_MODES (for the GPU): for `MinDamping` a 1 marks a mode.
-    pub fn weights(&self) -> [f64; MAX_MODES + 1] {
-        let mut w = [0.0; MAX_MODES + 1];
-        match self {
-            Objective::MinDamping { modes } => modes.iter().for_each(|&m| w[m] = 1.0),
-            Objective::WeightedDamping { terms } => terms.iter().for_each(|&(m, x)| w[m] += x),
-        }
-        w
-    }
-    /// Whether the objective is a minimum over modes (else a weighted sum).
-    pub fn is_min(&self) -> bool {
-        matches!(self, Objective::MinDamping { .. })
-    }
-    /// The highest mode number it uses.
-    pub fn max_mode(&self) -> usize {
-        match self {
-            Objective::MinDamping { modes } => modes.iter().copied().max().unwrap_or(0),
-            Objective::WeightedDamping { terms } => terms.iter().map(|t| t.0).max().unwrap_or(0),
-        }
-    }
-}
-
-/// The objective of one point; −∞ when the point failed or a used mode is missing.
+/// The objective of one point from [`kernel_weights`]: min_m w_m·ζ_m (`is_min`) or Σ w_m·ζ_m
+/// over the weighted modes; −∞ when the point failed or a used mode is missing.
 pub fn objective_value<F: Real>(
     modes: &PointModes<F>,
     is_min: bool,
@@ -680,7 +659,7 @@ pub fn objective_value<F: Real>(
         if !z.is_finite() {
             return neg_inf;
         }
-        acc = if is_min { acc.min(z) } else { acc + w * z };
+        acc = if is_min { acc.min(w * z) } else { acc + w * z };
     }
     acc
 }
@@ -809,16 +788,23 @@ mod tests {
         modes.zeta[0] = 0.04;
         modes.zeta[1] = 0.03;
         modes.zeta[2] = 0.01;
-        let min = Objective::MinDamping { modes: vec![0, 1] };
-        assert_eq!(objective_value(&modes, true, &min.weights()), 0.03);
-        let weighted = Objective::WeightedDamping {
-            terms: vec![(1, 2.0), (2, 1.0)],
-        };
-        assert!((objective_value(&modes, false, &weighted.weights()) - 0.07).abs() < 1e-15);
-        let missing = Objective::MinDamping { modes: vec![3] };
+        // The kernels' form agrees with the one definition, Objective::term.
+        let by_mode = |m: usize| Some(modes.zeta[m]).filter(|z| z.is_finite());
+        let mut min = Objective::max_min(vec![0, 1]);
+        for weights in [vec![1.0, 1.0], vec![0.5, 2.0], vec![2.0, 0.25]] {
+            min.weights = weights;
+            let kernel = objective_value(&modes, true, &kernel_weights(&min));
+            assert_eq!(kernel, min.term_by_mode(by_mode), "{min:?}");
+        }
+        let weighted = Objective::weighted(&[(1, 2.0), (2, 1.0)]);
+        let kernel = objective_value(&modes, false, &kernel_weights(&weighted));
+        assert!((kernel - 0.07).abs() < 1e-15);
+        assert_eq!(kernel, weighted.term_by_mode(by_mode));
+        let missing = Objective::max_min(vec![3]);
         assert_eq!(
-            objective_value(&modes, true, &missing.weights()),
+            objective_value(&modes, true, &kernel_weights(&missing)),
             f64::NEG_INFINITY
         );
+        assert_eq!(missing.term_by_mode(by_mode), f64::NEG_INFINITY);
     }
 }

@@ -4,7 +4,7 @@
 use super::super::backend::{BackendInfo, FieldPoint, Precision, SweepBackend, SweepError};
 use super::super::grid::AXES;
 use super::super::job::{Sampling, SweepJob};
-use super::super::point::MAX_MODES;
+use super::super::point::{MAX_MODES, kernel_weights};
 use super::super::reduce::Reduction;
 use super::context::GpuContext;
 use super::prelude::{
@@ -462,7 +462,7 @@ impl GpuBackend {
         let counts = job.grid.counts();
 
         // The first pass of segment i uses its first block; its deferred windows one each.
-        let weights = job.objective.weights();
+        let weights = kernel_weights(&job.objective);
         let mut top_base = 0u64;
         let mut first_pass = Vec::with_capacity(segments.len());
         let mut deferred_pass = Vec::with_capacity(blocks);
