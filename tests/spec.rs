@@ -5,7 +5,7 @@
 use cabledamp::case::{Case, parse};
 use cabledamp::export::build_spec;
 use cabledamp::model::{CableModel, Complex, Device, System};
-use cabledamp::refine::Design;
+use cabledamp::refine::{Design, DeviceDesign};
 use cabledamp::roots::solve_modes;
 use std::f64::consts::PI;
 
@@ -24,10 +24,11 @@ fn tmd_case(position: &str) -> Case {
 fn design(position: f64, mu: f64, nu: f64, eta: f64) -> Design {
     Design {
         position,
-        mass_ratio: mu,
-        freq_ratio: nu,
-        damping_ratio: vec![eta],
-        viscous_coef: 0.0,
+        device: DeviceDesign::Tmd {
+            mass_ratio: mu,
+            freq_ratio: nu,
+            damping_ratio: vec![eta],
+        },
     }
 }
 
@@ -223,10 +224,11 @@ fn the_mr_yield_force_dissipates_what_the_equivalent_dashpot_does() {
          [objective]\nkind = \"max-min-damping\"\nmodes = [1]\n[robust]\ntension_factors = [0.9, 1.0, 1.1]\nadaptive_damping = true\n\
          [requirement]\nscruton = 10\n[spec]\ndesign_amplitude_m = 0.3\nmr_passive_n_s_per_m = 150\n",
     );
-    let d = Design {
-        damping_ratio: vec![0.18, 0.2, 0.23],
-        ..design(0.4, 0.02, 1.0, 0.2)
+    let mut d = design(0.4, 0.02, 1.0, 0.2);
+    let DeviceDesign::Tmd { damping_ratio, .. } = &mut d.device else {
+        unreachable!()
     };
+    *damping_ratio = vec![0.18, 0.2, 0.23];
     let spec = build_spec(&case, &d, "test", None).unwrap();
     assert_eq!(spec.mr.per_scenario.len(), 3);
     let mut forces = Vec::new();

@@ -7,10 +7,9 @@ use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
 use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
-use crate::model::DeviceKind;
 use crate::model::ObjectiveKind;
 use crate::refine::{
-    CaseResult, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
+    CaseResult, DeviceDesign, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
 };
 use crate::sweep::SweepObserver;
 use std::io::Write;
@@ -85,18 +84,22 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
         d.position,
         m(p.map(|p| p.position_m), "m from the anchorage")
     )?;
-    match case.device {
-        DeviceKind::Tmd => {
+    match &d.device {
+        DeviceDesign::Tmd {
+            mass_ratio,
+            freq_ratio,
+            ..
+        } => {
             writeln!(
                 out,
                 "  mass ratio      {:.5}{}",
-                d.mass_ratio,
+                mass_ratio,
                 m(p.and_then(|p| p.mass_kg), "kg")
             )?;
             writeln!(
                 out,
                 "  freq ratio      {:.5}{}",
-                d.freq_ratio,
+                freq_ratio,
                 m(p.and_then(|p| p.stiffness_n_per_m), "N/m spring")
             )?;
             for (i, sc) in r.scenarios.iter().enumerate() {
@@ -110,17 +113,17 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
                     writeln!(
                         out,
                         "  damping ratio   {:.5}{}{label}",
-                        d.eta(i),
+                        d.damping_ratio(i),
                         m(c, "N·s/m")
                     )?;
                 }
             }
         }
-        DeviceKind::Viscous => {
+        DeviceDesign::Viscous { viscous_coef } => {
             writeln!(
                 out,
                 "  viscous coef    {:.5}{}",
-                d.viscous_coef,
+                viscous_coef,
                 m(p.map(|p| p.damping_n_s_per_m), "N·s/m")
             )?;
         }
@@ -253,11 +256,7 @@ fn write_bridge_summary(
             format!("{:.4}", r.scenarios[nominal].lambda2),
             format!("{:.4}", d.position),
             fixed(p.map(|p| p.position_m), 2),
-            if c.case.device == DeviceKind::Tmd {
-                format!("{:.4}", d.mass_ratio)
-            } else {
-                "—".into()
-            },
+            fixed(d.mass_ratio(), 4),
             fixed(p.map(|p| p.damping_n_s_per_m), 1),
             objective,
             fixed(r.margin.map(|m| 100.0 * m), 4),

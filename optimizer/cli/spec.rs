@@ -7,7 +7,7 @@ use super::output::command_line;
 use crate::case::{Case, parse};
 use crate::export::{Device, specification, write_all_atomic};
 use crate::model::DeviceKind;
-use crate::refine::Design;
+use crate::refine::{Design, DeviceDesign};
 use serde_json::Value;
 use std::io::Write;
 use std::process::ExitCode;
@@ -57,18 +57,18 @@ pub fn design_from_result(doc: &Value, case: &Case, file: &str) -> Result<Design
             };
             Design {
                 position,
-                mass_ratio: number(doc, &["design", "mass_ratio"], file)?,
-                freq_ratio: number(doc, &["design", "freq_ratio"], file)?,
-                damping_ratio,
-                viscous_coef: 0.0,
+                device: DeviceDesign::Tmd {
+                    mass_ratio: number(doc, &["design", "mass_ratio"], file)?,
+                    freq_ratio: number(doc, &["design", "freq_ratio"], file)?,
+                    damping_ratio,
+                },
             }
         }
         DeviceKind::Viscous => Design {
             position,
-            mass_ratio: 0.0,
-            freq_ratio: 0.0,
-            damping_ratio: vec![0.0],
-            viscous_coef: number(doc, &["design", "viscous_coef"], file)?,
+            device: DeviceDesign::Viscous {
+                viscous_coef: number(doc, &["design", "viscous_coef"], file)?,
+            },
         },
     })
 }

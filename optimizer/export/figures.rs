@@ -3,12 +3,12 @@
 
 use super::plots::{Figure, Legend, Series, Style};
 use super::result::physical;
-use super::spec::{damping_scaled, detuned, listed_zetas};
+use super::spec::listed_zetas;
 use crate::case::Case;
 use crate::model::DeviceKind;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
 use crate::model::{CableModel, Device, System};
-use crate::refine::{Design, nominal_scenario, scenarios, system};
+use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use rayon::prelude::*;
 
@@ -164,9 +164,10 @@ fn lin_space(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)> {
     let mut out = Vec::new();
     let nominal = nominal_scenario(&scenarios(case));
-    let (ratio, axis) = match case.device {
-        DeviceKind::Tmd => (design.eta(nominal), "η = C/(2M·ω_d)"),
-        DeviceKind::Viscous => (design.viscous_coef, "ξ_v = C/(2mL·ω0)"),
+    let ratio = design.damping_ratio(nominal);
+    let axis = match design.kind() {
+        DeviceKind::Tmd => "η = C/(2M·ω_d)",
+        DeviceKind::Viscous => "ξ_v = C/(2mL·ω0)",
     };
     let title = match physical(case, design, nominal) {
         Some(p) => format!(
@@ -178,24 +179,19 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     let ks = log_space(0.05, 20.0, 61);
     let mut fig = Figure::new(title, axis, "ζ (%)");
     fig.log_x = true;
-    fig.series = zeta_series(case, |k| damping_scaled(design, k), &ks, |k| k * ratio);
+    fig.series = zeta_series(case, |k| design.damping_scaled(k), &ks, |k| k * ratio);
     marks(&mut fig, case, ratio, (0.05 * ratio, 20.0 * ratio));
     out.push(("design-damping", fig));
 
-    if case.device == DeviceKind::Tmd {
+    if let Some(nu) = design.freq_ratio() {
         let ks = lin_space(0.75, 1.25, 61);
         let mut fig = Figure::new(
             "Modal damping against the tuning (spring rate varied, M and C fixed)",
             "ν = ω_d/ω0",
             "ζ (%)",
         );
-        fig.series = zeta_series(case, |k| detuned(design, k), &ks, |k| k * design.freq_ratio);
-        marks(
-            &mut fig,
-            case,
-            design.freq_ratio,
-            (0.75 * design.freq_ratio, 1.25 * design.freq_ratio),
-        );
+        fig.series = zeta_series(case, |k| design.detuned(k), &ks, |k| k * nu);
+        marks(&mut fig, case, nu, (0.75 * nu, 1.25 * nu));
         out.push(("design-frequency", fig));
     }
 
@@ -205,15 +201,7 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     };
     let rs = lin_space(lo, hi, 73);
     let mut fig = Figure::new("Modal damping against the device position", "x/L", "ζ (%)");
-    fig.series = zeta_series(
-        case,
-        |r| Design {
-            position: r,
-            ..design.clone()
-        },
-        &rs,
-        |r| r,
-    );
+    fig.series = zeta_series(case, |r| design.at_position(r), &rs, |r| r);
     marks(&mut fig, case, design.position, (lo, hi));
     out.push(("design-position", fig));
     out
@@ -228,12 +216,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
     let ks = log_space(0.01, 100.0, 61);
     let spectra: Vec<Spectrum> = ks
         .par_iter()
-        .map(|&k| {
-            solve_modes(
-                &system(case, &sc, &damping_scaled(design, k), nominal),
-                case.modes,
-            )
-        })
+        .map(|&k| solve_modes(&design.damping_scaled(k).system(&sc, nominal), case.modes))
         .collect();
     let mut fig = Figure::new(
         "Root locus as the damping coefficient varies (×0.01 .. ×100)",
@@ -271,7 +254,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
         bare.iter().map(|m| (0.0, m.freq)).collect(),
         Style::Circles,
     ));
-    let design_roots = solve_modes(&system(case, &sc, design, nominal), case.modes);
+    let design_roots = solve_modes(&design.system(&sc, nominal), case.modes);
     fig.series.push(Series::new(
         "design",
         design_roots

@@ -10,7 +10,7 @@ pub use result::{PhysicalDesign, physical, result_json};
 pub use spec::{Spec, SpecError, build_spec};
 
 use crate::case::Case;
-use crate::refine::{Design, nominal_scenario, scenarios, system};
+use crate::refine::{Design, nominal_scenario, scenarios};
 
 /// One device to specify: its cable's id in a schedule (None for a single cable), its case
 /// (one cable) and its design.
@@ -37,7 +37,7 @@ fn plot_files(device: &Device, prefix: &str) -> Result<Vec<(String, Vec<u8>)>, S
     figures.push(("root-locus", figures::root_locus(case, device.design)));
     let scens = scenarios(case);
     let nominal = nominal_scenario(&scens);
-    let sys = system(case, &scens[nominal], device.design, nominal);
+    let sys = device.design.system(&scens[nominal], nominal);
     figures.push((
         "forced-response",
         figures::forced_response(&sys, case.spec.cable_damping).0,

@@ -3,24 +3,23 @@
 //! refinement stages did. It also carries the case file, so `spec` can rebuild everything.
 
 use crate::case::Case;
-use crate::model::DeviceKind;
 use crate::model::ObjectiveKind;
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
-use crate::refine::{CaseResult, Design, Scenario};
+use crate::refine::{CaseResult, Design, DeviceDesign, Scenario};
 use crate::roots::{Label, Spectrum};
 use serde_json::{Value, json};
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
     let cable = case.cable.physical()?;
-    Some(match case.device {
-        DeviceKind::Tmd => {
-            let tmd = PhysicalTmd::from_ratios(
-                cable,
-                design.mass_ratio,
-                design.freq_ratio,
-                design.eta(s),
-            );
+    Some(match &design.device {
+        DeviceDesign::Tmd {
+            mass_ratio,
+            freq_ratio,
+            ..
+        } => {
+            let tmd =
+                PhysicalTmd::from_ratios(cable, *mass_ratio, *freq_ratio, design.damping_ratio(s));
             PhysicalDesign {
                 position_m: design.position * cable.length_m,
                 mass_kg: Some(tmd.mass_kg),
@@ -29,11 +28,11 @@ pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign
                 frequency_hz: Some(tmd.natural_frequency_rad_s() / (2.0 * std::f64::consts::PI)),
             }
         }
-        DeviceKind::Viscous => PhysicalDesign {
+        DeviceDesign::Viscous { viscous_coef } => PhysicalDesign {
             position_m: design.position * cable.length_m,
             mass_kg: None,
             stiffness_n_per_m: None,
-            damping_n_s_per_m: viscous_coefficient_n_s_per_m(cable, design.viscous_coef),
+            damping_n_s_per_m: viscous_coefficient_n_s_per_m(cable, *viscous_coef),
             frequency_hz: None,
         },
     })
@@ -87,14 +86,18 @@ fn design_json(case: &Case, design: &Design, nominal: usize) -> Value {
     let p = physical(case, design, nominal);
     let mut d = serde_json::Map::new();
     d.insert("position".into(), json!(design.position));
-    match case.device {
-        DeviceKind::Tmd => {
-            d.insert("mass_ratio".into(), json!(design.mass_ratio));
-            d.insert("freq_ratio".into(), json!(design.freq_ratio));
-            d.insert("damping_ratio".into(), json!(design.eta(nominal)));
+    match &design.device {
+        DeviceDesign::Tmd {
+            mass_ratio,
+            freq_ratio,
+            ..
+        } => {
+            d.insert("mass_ratio".into(), json!(mass_ratio));
+            d.insert("freq_ratio".into(), json!(freq_ratio));
+            d.insert("damping_ratio".into(), json!(design.damping_ratio(nominal)));
         }
-        DeviceKind::Viscous => {
-            d.insert("viscous_coef".into(), json!(design.viscous_coef));
+        DeviceDesign::Viscous { viscous_coef } => {
+            d.insert("viscous_coef".into(), json!(viscous_coef));
         }
     }
     d.insert("position_m".into(), json!(p.map(|p| p.position_m)));
@@ -130,8 +133,8 @@ pub fn result_json(case: &Case, case_text: &str, result: &CaseResult, command: &
                 "tension_factor": sc.factor,
                 "tension_n": case.cable.physical().map(|c| c.tension_n * sc.factor),
                 "lambda2": sc.lambda2,
-                "freq_ratio": design.freq_ratio * sc.nu_scale,
-                "damping_ratio": design.eta(i),
+                "freq_ratio": design.freq_ratio().unwrap_or(0.0) * sc.nu_scale,
+                "damping_ratio": design.eta(i).unwrap_or(0.0),
                 "damping_n_s_per_m": physical(case, design, i).map(|p| p.damping_n_s_per_m),
                 "target_modes": listed,
                 "modes": modes_json(&result.spectra[i], sc),

@@ -4,11 +4,11 @@
 //! alone, so `run --out` and `spec RESULT.json` give the same document.
 
 use super::result::physical;
-use crate::case::Case;
+use crate::case::{Case, VarName};
 use crate::model::DeviceKind;
 use crate::model::forced::{device_participation, first_mode_response, golden_section_max};
 use crate::model::{Complex, System};
-use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, system, zeta_of};
+use crate::refine::{Design, Scenario, listed_root, nominal_scenario, scenarios, zeta_of};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -331,30 +331,12 @@ pub fn target_zetas(case: &Case, scens: &[Scenario], design: &Design) -> Vec<Vec
 
 /// The target modes' ζ (objective order) in scenario `s`, None where a mode is missing.
 pub fn listed_zetas(case: &Case, sc: &Scenario, design: &Design, s: usize) -> Vec<Option<f64>> {
-    let spectrum = solve_modes(&system(case, sc, design, s), case.modes);
+    let spectrum = solve_modes(&design.system(sc, s), case.modes);
     case.objective
         .modes
         .iter()
         .map(|&m| listed_root(&spectrum, m).map(zeta_of))
         .collect()
-}
-
-/// The design with a spring k² times stiffer (ν·k) and M, C unchanged (η/k).
-pub fn detuned(design: &Design, k: f64) -> Design {
-    Design {
-        freq_ratio: design.freq_ratio * k,
-        damping_ratio: design.damping_ratio.iter().map(|e| e / k).collect(),
-        ..design.clone()
-    }
-}
-
-/// The design with every scenario's damping coefficient times k.
-pub fn damping_scaled(design: &Design, k: f64) -> Design {
-    Design {
-        damping_ratio: design.damping_ratio.iter().map(|e| e * k).collect(),
-        viscous_coef: design.viscous_coef * k,
-        ..design.clone()
-    }
 }
 
 /// The smallest margin ζ − `zeta` over target modes and scenarios (−∞ where one is missing).
@@ -414,7 +396,7 @@ fn tolerance(design: f64, interval: (f64, bool, f64, bool), power: i32) -> Toler
 
 /// ζ of cable mode `mode` in scenario `s` as the damping coefficient scales by k.
 fn mode_zeta(case: &Case, sc: &Scenario, design: &Design, s: usize, mode: usize, k: f64) -> f64 {
-    let spectrum = solve_modes(&system(case, sc, &damping_scaled(design, k), s), case.modes);
+    let spectrum = solve_modes(&design.damping_scaled(k).system(sc, s), case.modes);
     listed_root(&spectrum, mode).map_or(f64::NAN, zeta_of)
 }
 
@@ -530,7 +512,7 @@ pub fn build_spec(
     let systems: Vec<System<f64>> = scens
         .iter()
         .enumerate()
-        .map(|(i, sc)| system(case, sc, design, i))
+        .map(|(i, sc)| design.system(sc, i))
         .collect();
     let spectra: Vec<Spectrum> = systems
         .iter()
@@ -627,11 +609,10 @@ pub fn build_spec(
     let built = at(nominal);
     let c_nominal = built.damping_n_s_per_m;
     let stiffness = built.stiffness_n_per_m;
-    let is_tmd = case.device == DeviceKind::Tmd;
     let (detuning_k, detuning_nu) = match stiffness {
         Some(k) => {
             let interval = factor_interval(
-                |k| worst_margin(case, &scens, &detuned(design, k), criterion_zeta),
+                |k| worst_margin(case, &scens, &design.detuned(k), criterion_zeta),
                 0.5,
                 2.0,
             );
@@ -642,13 +623,13 @@ pub fn build_spec(
             }
             (
                 interval.map(|iv| tolerance(k, iv, 2)),
-                interval.map(|iv| tolerance(design.freq_ratio, iv, 1)),
+                interval.map(|iv| tolerance(design.freq_ratio().expect("a TMD has ν"), iv, 1)),
             )
         }
         None => (None, None),
     };
     let damping_tol = factor_interval(
-        |k| worst_margin(case, &scens, &damping_scaled(design, k), criterion_zeta),
+        |k| worst_margin(case, &scens, &design.damping_scaled(k), criterion_zeta),
         0.02,
         50.0,
     )
@@ -771,10 +752,10 @@ pub fn build_spec(
         stiffness_n_per_m: stiffness,
         damping_n_s_per_m: c_nominal,
         frequency_hz: built.frequency_hz,
-        damping_ratio: is_tmd.then(|| design.eta(nominal)),
-        mass_ratio: is_tmd.then_some(design.mass_ratio),
-        freq_ratio: is_tmd.then_some(design.freq_ratio),
-        viscous_coef: (case.device == DeviceKind::Viscous).then_some(design.viscous_coef),
+        damping_ratio: design.eta(nominal),
+        mass_ratio: design.mass_ratio(),
+        freq_ratio: design.freq_ratio(),
+        viscous_coef: design.var(VarName::ViscousCoef, None),
     };
     let scenario_specs = scens
         .iter()

@@ -2,7 +2,7 @@
 //! (dS/dp = −(∂F/∂p)/(∂F/∂S), MODEL.md §3), either from a verified, labelled solve or by
 //! following each root from a previous evaluation (continuation keeps mode identity).
 
-use super::problem::{Coordinates, Design, Scenario, system};
+use super::problem::{Coordinates, Design, Scenario};
 use crate::case::{Case, VarName};
 use crate::model::{Complex, DeviceParam, Param, System};
 use crate::roots::{ContinuationOptions, Spectrum, follow_path, solve_modes};
@@ -148,7 +148,7 @@ pub fn evaluate_labelled(
     let design = coords.design(u);
     let mut out = Vec::with_capacity(scenarios.len());
     for (i, sc) in scenarios.iter().enumerate() {
-        let sys = system(case, sc, &design, i);
+        let sys = design.system(sc, i);
         let spectrum = solve_modes(&sys, case.modes);
         let mut values = ScenarioValues::new(sys);
         for &mode in &case.objective.modes {
@@ -178,7 +178,7 @@ pub fn evaluate_followed(
     let options = ContinuationOptions::default();
     let mut out = Vec::with_capacity(scenarios.len());
     for (i, (sc, old)) in scenarios.iter().zip(&from.scenarios).enumerate() {
-        let sys = system(case, sc, &design, i);
+        let sys = design.system(sc, i);
         let mut values = ScenarioValues::new(sys);
         for (k, &root) in old.roots.iter().enumerate() {
             let mode = case.objective.modes[k];

@@ -17,6 +17,8 @@ pub use pipeline::{
     CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
     run_case, run_cases,
 };
-pub use problem::{Coord, Coordinates, Design, Scenario, nominal_scenario, scenarios, system};
+pub use problem::{
+    Coord, Coordinates, Design, DeviceDesign, Scenario, nominal_scenario, scenarios,
+};
 pub use sqp::{Outcome, Quiet, RefineObserver, Refined, refine};
 pub use verify::{LocalCheck, local_check};

@@ -44,7 +44,7 @@ pub fn worst(terms: &Terms) -> f64 {
 /// The reported objective value: the worst term (max-min, weighted), or μ (min-mass).
 pub fn value(case: &Case, eval: &Evaluation) -> f64 {
     match case.objective.kind {
-        ObjectiveKind::MinMass => eval.design.mass_ratio,
+        ObjectiveKind::MinMass => eval.design.mass_ratio().expect("min-mass designs a TMD"),
         _ => worst(&terms(case, eval)),
     }
 }

@@ -3,7 +3,7 @@
 
 use super::evaluate::{Evaluation, evaluate_labelled};
 use super::objective::{requirement_met, terms, value, worst};
-use super::problem::{Coordinates, Design, Scenario, scenarios, system};
+use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::sqp::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
@@ -385,18 +385,25 @@ fn design_at(
 ) -> Design {
     let v = values.grid.point(index);
     let eta_values = values.grid.values(4);
+    let device = match case.device {
+        DeviceKind::Tmd => DeviceDesign::Tmd {
+            mass_ratio: v[2],
+            // The grid holds ν of its scenario; the design carries the nominal one.
+            freq_ratio: v[3] / nominal_nu_scale,
+            damping_ratio: if case.adaptive_damping {
+                etas.iter().map(|&e| eta_values[e]).collect()
+            } else {
+                vec![v[4]]
+            },
+        },
+        DeviceKind::Viscous => DeviceDesign::Viscous {
+            // ξ_v = C/(2mLω0) moves with ω0 like ν does.
+            viscous_coef: v[4] / nominal_nu_scale,
+        },
+    };
     Design {
         position: v[1],
-        mass_ratio: v[2],
-        // The grid holds ν of its scenario; the design carries the nominal one.
-        freq_ratio: v[3] / nominal_nu_scale,
-        damping_ratio: if case.adaptive_damping {
-            etas.iter().map(|&e| eta_values[e]).collect()
-        } else {
-            vec![v[4]]
-        },
-        // ξ_v = C/(2mLω0) moves with ω0 like ν does.
-        viscous_coef: v[4] / nominal_nu_scale,
+        device,
     }
 }
 
@@ -429,7 +436,10 @@ fn better(case: &Case, a: &Evaluation, b: &Evaluation) -> bool {
             match (fa, fb) {
                 (true, false) => true,
                 (false, true) => false,
-                (true, true) => a.design.mass_ratio < b.design.mass_ratio,
+                (true, true) => {
+                    a.design.mass_ratio().expect("min-mass designs a TMD")
+                        < b.design.mass_ratio().expect("min-mass designs a TMD")
+                }
                 (false, false) => ma > mb,
             }
         }
@@ -571,7 +581,7 @@ fn finish(
     let spectra: Vec<Spectrum> = sc
         .iter()
         .enumerate()
-        .map(|(i, s)| solve_modes(&system(case, s, &evaluation.design, i), case.modes))
+        .map(|(i, s)| solve_modes(&evaluation.design.system(s, i), case.modes))
         .collect();
     let margin = case.requirement.map(|r| {
         evaluation

@@ -8,6 +8,7 @@
 
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
+
 use crate::model::{CableModel, Device, System};
 
 /// One tension scenario.
@@ -49,49 +50,188 @@ pub fn nominal_scenario(scenarios: &[Scenario]) -> usize {
         .map_or(0, |(i, _)| i)
 }
 
-/// A concrete design, nondimensional at the nominal tension.
+/// A concrete design, nondimensional at the nominal tension: the position and the device's
+/// own parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Design {
-    /// r1.
+    /// r1 = x/L.
     pub position: f64,
-    /// μ (TMD).
-    pub mass_ratio: f64,
-    /// ν at the nominal tension (TMD).
-    pub freq_ratio: f64,
-    /// η: one value, or one per scenario with adaptive damping (TMD).
-    pub damping_ratio: Vec<f64>,
-    /// ξ_v (viscous).
-    pub viscous_coef: f64,
+    /// The device.
+    pub device: DeviceDesign,
+}
+
+/// The parameters of a designed device, one variant per kind.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DeviceDesign {
+    /// A TMD-MR.
+    Tmd {
+        /// μ = M/(mL).
+        mass_ratio: f64,
+        /// ν at the nominal tension.
+        freq_ratio: f64,
+        /// η: one value, or one per scenario with adaptive damping.
+        damping_ratio: Vec<f64>,
+    },
+    /// A viscous dashpot to ground.
+    Viscous {
+        /// ξ_v at the nominal tension.
+        viscous_coef: f64,
+    },
 }
 
 impl Design {
-    /// η in scenario `s`.
-    pub fn eta(&self, s: usize) -> f64 {
-        if self.damping_ratio.len() == 1 {
-            self.damping_ratio[0]
-        } else {
-            self.damping_ratio[s]
+    /// The device kind.
+    pub fn kind(&self) -> DeviceKind {
+        match self.device {
+            DeviceDesign::Tmd { .. } => DeviceKind::Tmd,
+            DeviceDesign::Viscous { .. } => DeviceKind::Viscous,
+        }
+    }
+
+    /// μ of a TMD.
+    pub fn mass_ratio(&self) -> Option<f64> {
+        match self.device {
+            DeviceDesign::Tmd { mass_ratio, .. } => Some(mass_ratio),
+            DeviceDesign::Viscous { .. } => None,
+        }
+    }
+
+    /// ν of a TMD at the nominal tension.
+    pub fn freq_ratio(&self) -> Option<f64> {
+        match self.device {
+            DeviceDesign::Tmd { freq_ratio, .. } => Some(freq_ratio),
+            DeviceDesign::Viscous { .. } => None,
+        }
+    }
+
+    /// η of a TMD in scenario `s`.
+    pub fn eta(&self, s: usize) -> Option<f64> {
+        match &self.device {
+            DeviceDesign::Tmd { damping_ratio, .. } => Some(if damping_ratio.len() == 1 {
+                damping_ratio[0]
+            } else {
+                damping_ratio[s]
+            }),
+            DeviceDesign::Viscous { .. } => None,
+        }
+    }
+
+    /// The damping ratio of scenario `s` whatever the kind: η of a TMD, ξ_v of a dashpot (the
+    /// ratio the damping coefficient C is proportional to).
+    pub fn damping_ratio(&self, s: usize) -> f64 {
+        match self.device {
+            DeviceDesign::Tmd { .. } => self.eta(s).expect("a TMD has η"),
+            DeviceDesign::Viscous { viscous_coef } => viscous_coef,
+        }
+    }
+
+    /// The value of a design variable (`scenario`: the one of an adaptive η), if the device
+    /// has it.
+    pub fn var(&self, var: VarName, scenario: Option<usize>) -> Option<f64> {
+        match (var, &self.device) {
+            (VarName::Position, _) => Some(self.position),
+            (VarName::MassRatio, DeviceDesign::Tmd { mass_ratio, .. }) => Some(*mass_ratio),
+            (VarName::FreqRatio, DeviceDesign::Tmd { freq_ratio, .. }) => Some(*freq_ratio),
+            (VarName::DampingRatio, DeviceDesign::Tmd { damping_ratio, .. }) => {
+                Some(damping_ratio[scenario.unwrap_or(0)])
+            }
+            (VarName::ViscousCoef, DeviceDesign::Viscous { viscous_coef }) => Some(*viscous_coef),
+            _ => None,
+        }
+    }
+
+    /// Sets a design variable (every scenario's η when `scenario` is `None`); variables the
+    /// device does not have are ignored.
+    pub fn set_var(&mut self, var: VarName, scenario: Option<usize>, value: f64) {
+        match (var, &mut self.device) {
+            (VarName::Position, _) => self.position = value,
+            (VarName::MassRatio, DeviceDesign::Tmd { mass_ratio, .. }) => *mass_ratio = value,
+            (VarName::FreqRatio, DeviceDesign::Tmd { freq_ratio, .. }) => *freq_ratio = value,
+            (VarName::DampingRatio, DeviceDesign::Tmd { damping_ratio, .. }) => match scenario {
+                None => damping_ratio.iter_mut().for_each(|e| *e = value),
+                Some(s) => damping_ratio[s] = value,
+            },
+            (VarName::ViscousCoef, DeviceDesign::Viscous { viscous_coef }) => *viscous_coef = value,
+            _ => {}
+        }
+    }
+
+    /// The same design with every scenario's damping coefficient times `k` (η or ξ_v × k).
+    pub fn damping_scaled(&self, k: f64) -> Design {
+        let device = match &self.device {
+            DeviceDesign::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => DeviceDesign::Tmd {
+                mass_ratio: *mass_ratio,
+                freq_ratio: *freq_ratio,
+                damping_ratio: damping_ratio.iter().map(|e| e * k).collect(),
+            },
+            DeviceDesign::Viscous { viscous_coef } => DeviceDesign::Viscous {
+                viscous_coef: viscous_coef * k,
+            },
+        };
+        Design {
+            position: self.position,
+            device,
+        }
+    }
+
+    /// A TMD with a spring k² times stiffer (ν·k) and M, C unchanged (η/k); a dashpot as is.
+    pub fn detuned(&self, k: f64) -> Design {
+        let device = match &self.device {
+            DeviceDesign::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => DeviceDesign::Tmd {
+                mass_ratio: *mass_ratio,
+                freq_ratio: freq_ratio * k,
+                damping_ratio: damping_ratio.iter().map(|e| e / k).collect(),
+            },
+            viscous => viscous.clone(),
+        };
+        Design {
+            position: self.position,
+            device,
+        }
+    }
+
+    /// The same design at another position.
+    pub fn at_position(&self, position: f64) -> Design {
+        Design {
+            position,
+            device: self.device.clone(),
         }
     }
 }
 
-/// The system of a design in one scenario.
-pub fn system(case: &Case, scenario: &Scenario, design: &Design, s: usize) -> System<f64> {
-    let device = match case.device {
-        DeviceKind::Tmd => Device::Tmd {
-            mass_ratio: design.mass_ratio,
-            freq_ratio: design.freq_ratio * scenario.nu_scale,
-            damping_ratio: design.eta(s),
-        },
-        DeviceKind::Viscous => Device::Viscous {
-            coef: design.viscous_coef * scenario.nu_scale,
-        },
-    };
-    System::new(
-        CableModel::from_lambda2(scenario.lambda2),
-        device,
-        design.position,
-    )
+impl Design {
+    /// The system of the design in scenario `s`: the physical damper as built, on the cable
+    /// at that tension (ν and ξ_v follow ω0).
+    pub fn system(&self, scenario: &Scenario, s: usize) -> System<f64> {
+        let design = self;
+        let device = match &design.device {
+            DeviceDesign::Tmd {
+                mass_ratio,
+                freq_ratio,
+                ..
+            } => Device::Tmd {
+                mass_ratio: *mass_ratio,
+                freq_ratio: freq_ratio * scenario.nu_scale,
+                damping_ratio: design.eta(s).expect("a TMD has η"),
+            },
+            DeviceDesign::Viscous { viscous_coef } => Device::Viscous {
+                coef: viscous_coef * scenario.nu_scale,
+            },
+        };
+        System::new(
+            CableModel::from_lambda2(scenario.lambda2),
+            device,
+            design.position,
+        )
+    }
 }
 
 /// One free coordinate u ∈ [0, 1].
@@ -158,10 +298,16 @@ impl Coordinates {
         let etas = if adaptive { scenarios } else { 1 };
         let fixed = Design {
             position: nominal(VarName::Position),
-            mass_ratio: nominal(VarName::MassRatio),
-            freq_ratio: nominal(VarName::FreqRatio),
-            damping_ratio: vec![nominal(VarName::DampingRatio); etas],
-            viscous_coef: nominal(VarName::ViscousCoef),
+            device: match case.device {
+                DeviceKind::Tmd => DeviceDesign::Tmd {
+                    mass_ratio: nominal(VarName::MassRatio),
+                    freq_ratio: nominal(VarName::FreqRatio),
+                    damping_ratio: vec![nominal(VarName::DampingRatio); etas],
+                },
+                DeviceKind::Viscous => DeviceDesign::Viscous {
+                    viscous_coef: nominal(VarName::ViscousCoef),
+                },
+            },
         };
         let mut coords = Vec::new();
         for v in &case.vars {
@@ -213,15 +359,7 @@ impl Coordinates {
     pub fn design(&self, u: &[f64]) -> Design {
         let mut d = self.fixed.clone();
         for (c, &x) in self.coords.iter().zip(u) {
-            let v = c.value(x.clamp(0.0, 1.0));
-            match (c.var, c.scenario) {
-                (VarName::Position, _) => d.position = v,
-                (VarName::MassRatio, _) => d.mass_ratio = v,
-                (VarName::FreqRatio, _) => d.freq_ratio = v,
-                (VarName::DampingRatio, None) => d.damping_ratio = vec![v; d.damping_ratio.len()],
-                (VarName::DampingRatio, Some(s)) => d.damping_ratio[s] = v,
-                (VarName::ViscousCoef, _) => d.viscous_coef = v,
-            }
+            d.set_var(c.var, c.scenario, c.value(x.clamp(0.0, 1.0)));
         }
         d
     }
@@ -231,14 +369,9 @@ impl Coordinates {
         self.coords
             .iter()
             .map(|c| {
-                let v = match (c.var, c.scenario) {
-                    (VarName::Position, _) => design.position,
-                    (VarName::MassRatio, _) => design.mass_ratio,
-                    (VarName::FreqRatio, _) => design.freq_ratio,
-                    (VarName::DampingRatio, None) => design.damping_ratio[0],
-                    (VarName::DampingRatio, Some(s)) => design.damping_ratio[s],
-                    (VarName::ViscousCoef, _) => design.viscous_coef,
-                };
+                let v = design
+                    .var(c.var, c.scenario)
+                    .expect("coordinates are variables of the case's device");
                 c.unit(v)
             })
             .collect()

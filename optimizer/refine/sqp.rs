@@ -191,7 +191,11 @@ fn min_mass_step(
 fn merit(case: &Case, eval: &Evaluation, rho: f64) -> f64 {
     let t = terms(case, eval);
     match case.objective.kind {
-        ObjectiveKind::MinMass => -mass_merit(eval.design.mass_ratio, &t, rho),
+        ObjectiveKind::MinMass => -mass_merit(
+            eval.design.mass_ratio().expect("min-mass designs a TMD"),
+            &t,
+            rho,
+        ),
         _ => worst(&t),
     }
 }
@@ -247,9 +251,14 @@ pub fn refine(
         let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
         let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
         let step = match case.objective.kind {
-            ObjectiveKind::MinMass => {
-                min_mass_step(&t, &mu_slope, eval.design.mass_ratio, rho, &lb, &ub)
-            }
+            ObjectiveKind::MinMass => min_mass_step(
+                &t,
+                &mu_slope,
+                eval.design.mass_ratio().expect("min-mass designs a TMD"),
+                rho,
+                &lb,
+                &ub,
+            ),
             _ => max_min_step(&t, &lb, &ub),
         };
         let step = match step {

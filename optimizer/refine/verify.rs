@@ -3,7 +3,7 @@
 //! damping, each scenario's η is searched on its own, as it is chosen per scenario).
 
 use super::pipeline::CaseResult;
-use super::problem::{Coordinates, Design, system};
+use super::problem::{Coordinates, Design};
 use crate::case::Case;
 use crate::model::ObjectiveKind;
 use crate::model::{CableModel, bare_modes};
@@ -22,7 +22,7 @@ pub struct LocalCheck {
 
 /// One scenario's term of a design by the fast point solver (NaN where it fails).
 fn scenario_term(case: &Case, result: &CaseResult, design: &Design, s: usize, bare: &[f64]) -> f64 {
-    let sys = system(case, &result.scenarios[s], design, s);
+    let sys = design.system(&result.scenarios[s], s);
     let roots = solve_point(&sys, bare, case.modes, None, &point_options());
     let modes = label_point(&sys, &roots, case.modes);
     if modes.status != STATUS_OK {
@@ -94,7 +94,10 @@ pub fn local_check(case: &Case, result: &CaseResult, refinement: usize) -> Local
             let objective = match case.objective.kind {
                 ObjectiveKind::MinMass => {
                     if worst >= 0.0 {
-                        coords.design(&u).mass_ratio
+                        coords
+                            .design(&u)
+                            .mass_ratio()
+                            .expect("min-mass designs a TMD")
                     } else {
                         f64::INFINITY
                     }
