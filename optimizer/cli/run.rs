@@ -6,7 +6,10 @@ use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
-use crate::export::{Device, SpecError, physical, result_json, specification, write_all_atomic};
+use crate::export::{
+    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, physical, result_doc,
+    specification, write_all_atomic,
+};
 use crate::model::ObjectiveKind;
 use crate::refine::{
     CaseResult, DeviceDesign, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
@@ -320,29 +323,28 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         (vec![result], false)
     };
     bars.bar.finish();
-    let docs: Vec<serde_json::Value> = cables
+    let mut docs: Vec<ResultDoc> = cables
         .iter()
         .zip(&results)
-        .map(|(c, r)| {
-            let mut doc = result_json(&c.case, &c.text, r, &command);
-            if let Some(id) = &c.id {
-                doc["cable_id"] = serde_json::json!(id);
-            }
-            doc
+        .map(|(c, r)| ResultDoc {
+            cable_id: c.id.clone(),
+            ..result_doc(&c.case, &c.text, r, &command)
         })
         .collect();
     let doc = if bridge {
-        serde_json::json!({
-            "case": cables[0].case.name,
-            "description": cables[0].case.description,
-            "command": command,
-            "shared_sweep": shared,
-            "requirement_met": results.iter().all(|r| r.requirement_met),
-            "cables": docs,
+        serde_json::to_value(BridgeResultDoc {
+            format: RESULT_FORMAT,
+            case: cables[0].case.name.clone(),
+            description: cables[0].case.description.clone(),
+            command: command.clone(),
+            shared_sweep: shared,
+            requirement_met: results.iter().all(|r| r.requirement_met),
+            cables: docs,
         })
     } else {
-        docs.into_iter().next().expect("one cable")
-    };
+        serde_json::to_value(docs.remove(0))
+    }
+    .expect("a result document serialises");
     let mut written = 0;
     if let Some(dir) = &a.out {
         let mut files = vec![(

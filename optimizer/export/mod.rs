@@ -6,7 +6,7 @@ pub mod result;
 pub mod sheet;
 pub mod spec;
 
-pub use result::{PhysicalDesign, physical, result_json};
+pub use result::{BridgeResultDoc, PhysicalDesign, RESULT_FORMAT, ResultDoc, physical, result_doc};
 pub use spec::{Spec, SpecError, build_spec};
 
 use crate::case::Case;

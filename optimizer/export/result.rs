@@ -1,13 +1,18 @@
 //! The result document of `run` (`--json`, `DIR/result.json`): the design in nondimensional
 //! and physical units, the modes in every scenario, the requirement, and what the sweep and
 //! refinement stages did. It also carries the case file, so `spec` can rebuild everything.
+//!
+//! One serde type, [`ResultDoc`] (a whole bridge: [`BridgeResultDoc`]), is written by `run`
+//! and read back by `spec`. Its `format` number says which version of the document it is;
+//! a later version that changes a field's meaning raises it.
 
 use crate::case::Case;
-use crate::model::ObjectiveKind;
+use crate::model::{DeviceKind, ObjectiveKind};
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
+use crate::refine::Outcome;
 use crate::refine::{CaseResult, Design, DeviceDesign, Scenario};
-use crate::roots::{Label, Spectrum};
-use serde_json::{Value, json};
+use crate::roots::{Label, ModeStatus, Spectrum};
+use serde::{Deserialize, Serialize};
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
@@ -53,6 +58,232 @@ pub struct PhysicalDesign {
     pub frequency_hz: Option<f64>,
 }
 
+/// The version of the result document this build writes and reads.
+pub const RESULT_FORMAT: u32 = 1;
+
+/// The result of one cable's `run`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResultDoc {
+    /// [`RESULT_FORMAT`] of the writer.
+    #[serde(default = "format_one")]
+    pub format: u32,
+    /// Case name.
+    pub case: String,
+    /// Case description.
+    pub description: Option<String>,
+    /// The command line that produced it.
+    pub command: String,
+    /// The objective and its value.
+    pub objective: ObjectiveDoc,
+    /// The device kind.
+    pub device: DeviceKind,
+    /// The design at the nominal tension.
+    pub design: DesignDoc,
+    /// The modes at the nominal tension (damper mode first).
+    pub modes: Vec<ModeDoc>,
+    /// Every tension scenario.
+    pub scenarios: Vec<ScenarioDoc>,
+    /// Whether the MR damping was re-chosen per scenario.
+    pub adaptive_damping: bool,
+    /// Whether every listed mode meets the requirement in every scenario.
+    pub requirement_met: bool,
+    /// The requirement, if the case has one.
+    pub requirement: Option<RequirementDoc>,
+    /// What the sweep stage did.
+    pub sweep: SweepDoc,
+    /// What the refinement stage did.
+    pub refine: RefineDoc,
+    /// The case file (for a bridge: this cable's standalone case).
+    pub case_file: String,
+    /// The cable's id in a whole-bridge schedule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cable_id: Option<String>,
+}
+
+fn format_one() -> u32 {
+    1
+}
+
+/// The result of a whole-bridge `run`: one [`ResultDoc`] per cable.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BridgeResultDoc {
+    /// [`RESULT_FORMAT`] of the writer.
+    #[serde(default = "format_one")]
+    pub format: u32,
+    /// Case name.
+    pub case: String,
+    /// Case description.
+    pub description: Option<String>,
+    /// The command line.
+    pub command: String,
+    /// Whether all cables were evaluated in one sweep per scenario.
+    pub shared_sweep: bool,
+    /// Whether every cable meets its requirement.
+    pub requirement_met: bool,
+    /// The cables.
+    pub cables: Vec<ResultDoc>,
+}
+
+/// The objective of a result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectiveDoc {
+    /// The case-file name of the kind.
+    pub kind: String,
+    /// The objective value (ζ, or μ for min-mass).
+    pub value: f64,
+    /// What `value` is: "zeta" or "mass_ratio".
+    pub value_is: String,
+    /// Listed modes.
+    pub modes: Vec<usize>,
+    /// Their weights.
+    pub weights: Vec<f64>,
+}
+
+/// A design, nondimensional and (for a physical cable) in physical units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignDoc {
+    /// r1 = x/L.
+    pub position: f64,
+    /// μ (TMD).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_ratio: Option<f64>,
+    /// ν at the nominal tension (TMD).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub freq_ratio: Option<f64>,
+    /// η at the nominal tension (TMD).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// ξ_v at the nominal tension (viscous).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscous_coef: Option<f64>,
+    /// Distance from the lower anchorage, m.
+    pub position_m: Option<f64>,
+    /// TMD mass, kg.
+    pub mass_kg: Option<f64>,
+    /// TMD spring rate, N/m.
+    pub stiffness_n_per_m: Option<f64>,
+    /// Damping coefficient, N·s/m.
+    pub damping_n_s_per_m: Option<f64>,
+}
+
+/// One mode of a spectrum.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModeDoc {
+    /// 0 for the damper mode, n for cable mode n.
+    pub number: usize,
+    /// ζ.
+    pub zeta: Option<f64>,
+    /// |S| = ω/ω0.
+    pub freq: Option<f64>,
+    /// Frequency, Hz.
+    pub freq_hz: Option<f64>,
+    /// Root-finder status.
+    pub status: ModeStatus,
+}
+
+/// One listed mode's ζ in a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TargetModeDoc {
+    /// Mode number.
+    pub number: usize,
+    /// ζ.
+    pub zeta: f64,
+}
+
+/// One tension scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioDoc {
+    /// Tension over the nominal.
+    pub tension_factor: f64,
+    /// Tension, N (physical cable).
+    pub tension_n: Option<f64>,
+    /// λ².
+    pub lambda2: f64,
+    /// ν in this scenario (0 for a viscous damper).
+    pub freq_ratio: f64,
+    /// η in this scenario (0 for a viscous damper).
+    pub damping_ratio: f64,
+    /// Damping coefficient, N·s/m (physical cable).
+    pub damping_n_s_per_m: Option<f64>,
+    /// The listed modes' ζ.
+    pub target_modes: Vec<TargetModeDoc>,
+    /// Every mode.
+    pub modes: Vec<ModeDoc>,
+    /// Whether the root finder verified every mode.
+    pub verified: bool,
+}
+
+/// The requirement and the margin against it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RequirementDoc {
+    /// The Scruton number it came from.
+    pub scruton: Option<f64>,
+    /// Required ζ.
+    pub zeta: f64,
+    /// Smallest ζ − ζ_req.
+    pub margin: Option<f64>,
+}
+
+/// What the sweep stage did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepDoc {
+    /// "cpu" or "gpu".
+    pub backend: String,
+    /// GPU adapter.
+    pub adapter: Option<String>,
+    /// "f32" or "f64".
+    pub precision: String,
+    /// Design points.
+    pub points: u64,
+    /// Points × scenarios.
+    pub evaluations: u64,
+    /// Values per free variable.
+    pub resolution: usize,
+    /// Failed evaluations.
+    pub failed: u64,
+    /// Wall time, s.
+    pub seconds: f64,
+    /// Cables sharing the sweep.
+    pub shared_by: usize,
+    /// The best grid point, verified.
+    pub best: Option<SweepBestDoc>,
+}
+
+/// The sweep's best grid point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepBestDoc {
+    /// Its objective value.
+    pub objective: Option<f64>,
+    /// Its design.
+    pub design: DesignDoc,
+}
+
+/// What the refinement stage did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RefineDoc {
+    /// Iterations of the chosen candidate.
+    pub iterations: usize,
+    /// How the chosen candidate ended (or that the sweep point was kept).
+    pub status: Outcome,
+    /// Wall time, s.
+    pub seconds: f64,
+    /// Every candidate.
+    pub candidates: Vec<CandidateDoc>,
+}
+
+/// One refined candidate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CandidateDoc {
+    /// Its grid score.
+    pub start_score: f64,
+    /// Its final objective.
+    pub objective: Option<f64>,
+    /// Iterations.
+    pub iterations: usize,
+    /// How it ended.
+    pub status: Outcome,
+}
+
 /// Hz of a nondimensional frequency in a scenario.
 pub fn hz(scenario: &Scenario, freq: f64) -> Option<f64> {
     scenario
@@ -60,8 +291,8 @@ pub fn hz(scenario: &Scenario, freq: f64) -> Option<f64> {
         .map(|w| freq * w / (2.0 * std::f64::consts::PI))
 }
 
-/// The modes of a spectrum as JSON: damper mode (0) first, then cable modes.
-pub fn modes_json(spectrum: &Spectrum, scenario: &Scenario) -> Vec<Value> {
+/// The modes of a spectrum: damper mode (0) first, then cable modes.
+pub fn modes_doc(spectrum: &Spectrum, scenario: &Scenario) -> Vec<ModeDoc> {
     let mut out = Vec::new();
     let mut damper_done = false;
     for m in &spectrum.modes {
@@ -71,138 +302,167 @@ pub fn modes_json(spectrum: &Spectrum, scenario: &Scenario) -> Vec<Value> {
             }
             damper_done = true;
         }
-        out.push(json!({
-            "number": m.number,
-            "zeta": m.zeta(),
-            "freq": m.freq(),
-            "freq_hz": m.freq().and_then(|f| hz(scenario, f)),
-            "status": m.status.name(),
-        }));
+        out.push(ModeDoc {
+            number: m.number,
+            zeta: m.zeta(),
+            freq: m.freq(),
+            freq_hz: m.freq().and_then(|f| hz(scenario, f)),
+            status: m.status,
+        });
     }
     out
 }
 
-fn design_json(case: &Case, design: &Design, nominal: usize) -> Value {
+fn design_doc(case: &Case, design: &Design, nominal: usize) -> DesignDoc {
     let p = physical(case, design, nominal);
-    let mut d = serde_json::Map::new();
-    d.insert("position".into(), json!(design.position));
-    match &design.device {
+    let (tmd, viscous) = match &design.device {
         DeviceDesign::Tmd {
             mass_ratio,
             freq_ratio,
             ..
-        } => {
-            d.insert("mass_ratio".into(), json!(mass_ratio));
-            d.insert("freq_ratio".into(), json!(freq_ratio));
-            d.insert("damping_ratio".into(), json!(design.damping_ratio(nominal)));
-        }
-        DeviceDesign::Viscous { viscous_coef } => {
-            d.insert("viscous_coef".into(), json!(viscous_coef));
-        }
+        } => (
+            Some((*mass_ratio, *freq_ratio, design.damping_ratio(nominal))),
+            None,
+        ),
+        DeviceDesign::Viscous { viscous_coef } => (None, Some(*viscous_coef)),
+    };
+    DesignDoc {
+        position: design.position,
+        mass_ratio: tmd.map(|t| t.0),
+        freq_ratio: tmd.map(|t| t.1),
+        damping_ratio: tmd.map(|t| t.2),
+        viscous_coef: viscous,
+        position_m: p.map(|p| p.position_m),
+        mass_kg: p.and_then(|p| p.mass_kg),
+        stiffness_n_per_m: p.and_then(|p| p.stiffness_n_per_m),
+        damping_n_s_per_m: p.map(|p| p.damping_n_s_per_m),
     }
-    d.insert("position_m".into(), json!(p.map(|p| p.position_m)));
-    d.insert("mass_kg".into(), json!(p.and_then(|p| p.mass_kg)));
-    d.insert(
-        "stiffness_n_per_m".into(),
-        json!(p.and_then(|p| p.stiffness_n_per_m)),
-    );
-    d.insert(
-        "damping_n_s_per_m".into(),
-        json!(p.map(|p| p.damping_n_s_per_m)),
-    );
-    Value::Object(d)
 }
 
-/// The result document.
-pub fn result_json(case: &Case, case_text: &str, result: &CaseResult, command: &str) -> Value {
+/// The result document of one case.
+pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &str) -> ResultDoc {
     let nominal = crate::refine::nominal_scenario(&result.scenarios);
     let design = &result.evaluation.design;
-    let scenarios: Vec<Value> = result
+    let scenarios = result
         .scenarios
         .iter()
         .enumerate()
-        .map(|(i, sc)| {
-            let listed: Vec<Value> = case
+        .map(|(i, sc)| ScenarioDoc {
+            tension_factor: sc.factor,
+            tension_n: case.cable.physical().map(|c| c.tension_n * sc.factor),
+            lambda2: sc.lambda2,
+            freq_ratio: design.freq_ratio().unwrap_or(0.0) * sc.nu_scale,
+            damping_ratio: design.eta(i).unwrap_or(0.0),
+            damping_n_s_per_m: physical(case, design, i).map(|p| p.damping_n_s_per_m),
+            target_modes: case
                 .objective
                 .modes
                 .iter()
                 .zip(&result.evaluation.scenarios[i].zeta)
-                .map(|(&m, &z)| json!({"number": m, "zeta": z}))
-                .collect();
-            json!({
-                "tension_factor": sc.factor,
-                "tension_n": case.cable.physical().map(|c| c.tension_n * sc.factor),
-                "lambda2": sc.lambda2,
-                "freq_ratio": design.freq_ratio().unwrap_or(0.0) * sc.nu_scale,
-                "damping_ratio": design.eta(i).unwrap_or(0.0),
-                "damping_n_s_per_m": physical(case, design, i).map(|p| p.damping_n_s_per_m),
-                "target_modes": listed,
-                "modes": modes_json(&result.spectra[i], sc),
-                "verified": result.spectra[i].verified,
-            })
+                .map(|(&number, &zeta)| TargetModeDoc { number, zeta })
+                .collect(),
+            modes: modes_doc(&result.spectra[i], sc),
+            verified: result.spectra[i].verified,
         })
         .collect();
-    let candidates: Vec<Value> = result
+    let candidates = result
         .refine
         .candidates
         .iter()
-        .map(|c| {
-            json!({
-                "start_score": c.start.score,
-                "objective": c.objective,
-                "iterations": c.iterations,
-                "status": c.outcome,
-            })
+        .map(|c| CandidateDoc {
+            start_score: c.start.score,
+            objective: c.objective,
+            iterations: c.iterations,
+            status: c.outcome.clone(),
         })
         .collect();
     let chosen = result.refine.chosen.map(|i| &result.refine.candidates[i]);
-    let value_name = match case.objective.kind {
+    let value_is = match case.objective.kind {
         ObjectiveKind::MinMass => "mass_ratio",
         _ => "zeta",
     };
-    json!({
-        "case": case.name,
-        "description": case.description,
-        "command": command,
-        "objective": {
-            "kind": case.objective.kind.key(),
-            "value": result.objective,
-            "value_is": value_name,
-            "modes": case.objective.modes,
-            "weights": case.objective.weights,
+    ResultDoc {
+        format: RESULT_FORMAT,
+        case: case.name.clone(),
+        description: case.description.clone(),
+        command: command.to_string(),
+        objective: ObjectiveDoc {
+            kind: case.objective.kind.key().to_string(),
+            value: result.objective,
+            value_is: value_is.to_string(),
+            modes: case.objective.modes.clone(),
+            weights: case.objective.weights.clone(),
         },
-        "device": case.device,
-        "design": design_json(case, design, nominal),
-        "modes": modes_json(&result.spectra[nominal], &result.scenarios[nominal]),
-        "scenarios": scenarios,
-        "adaptive_damping": case.adaptive_damping,
-        "requirement_met": result.requirement_met,
-        "requirement": case.requirement.map(|r| json!({
-            "scruton": r.scruton,
-            "zeta": r.zeta,
-            "margin": result.margin,
-        })),
-        "sweep": {
-            "backend": result.sweep.info.backend,
-            "adapter": result.sweep.info.adapter,
-            "precision": result.sweep.info.precision.name(),
-            "points": result.sweep.points,
-            "evaluations": result.sweep.evaluations,
-            "resolution": result.sweep.resolution,
-            "failed": result.sweep.failed,
-            "seconds": result.sweep.seconds,
-            "shared_by": result.sweep.shared_by,
-            "best": result.sweep.best.as_ref().map(|b| json!({
-                "objective": result.sweep.best_objective,
-                "design": design_json(case, &b.design, nominal),
-            })),
+        device: case.device,
+        design: design_doc(case, design, nominal),
+        modes: modes_doc(&result.spectra[nominal], &result.scenarios[nominal]),
+        scenarios,
+        adaptive_damping: case.adaptive_damping,
+        requirement_met: result.requirement_met,
+        requirement: case.requirement.map(|r| RequirementDoc {
+            scruton: r.scruton,
+            zeta: r.zeta,
+            margin: result.margin,
+        }),
+        sweep: SweepDoc {
+            backend: result.sweep.info.backend.to_string(),
+            adapter: result.sweep.info.adapter.clone(),
+            precision: result.sweep.info.precision.name().to_string(),
+            points: result.sweep.points,
+            evaluations: result.sweep.evaluations,
+            resolution: result.sweep.resolution,
+            failed: result.sweep.failed,
+            seconds: result.sweep.seconds,
+            shared_by: result.sweep.shared_by,
+            best: result.sweep.best.as_ref().map(|b| SweepBestDoc {
+                objective: result.sweep.best_objective,
+                design: design_doc(case, &b.design, nominal),
+            }),
         },
-        "refine": {
-            "iterations": chosen.map_or(0, |c| c.iterations),
-            "status": chosen.map_or(json!({"status": "kept-sweep-point"}), |c| json!(c.outcome)),
-            "seconds": result.refine.seconds,
-            "candidates": candidates,
+        refine: RefineDoc {
+            iterations: chosen.map_or(0, |c| c.iterations),
+            status: chosen.map_or(Outcome::KeptSweepPoint, |c| c.outcome.clone()),
+            seconds: result.refine.seconds,
+            candidates,
         },
-        "case_file": case_text,
-    })
+        case_file: case_text.to_string(),
+        cable_id: None,
+    }
+}
+
+impl ResultDoc {
+    /// The design the document records, for `case` (the case it carries, parsed).
+    pub fn design(&self, case: &Case) -> Result<Design, String> {
+        let d = &self.design;
+        let need = |v: Option<f64>, name: &str| {
+            v.filter(|x| x.is_finite())
+                .ok_or_else(|| format!("design.{name} is missing or not a finite number"))
+        };
+        if case.device != self.device {
+            return Err(format!(
+                "device is `{}` but the case file's device.kind is `{}`",
+                self.device.key(),
+                case.device.key()
+            ));
+        }
+        let position = need(Some(d.position), "position")?;
+        let device = match case.device {
+            DeviceKind::Tmd => {
+                let damping_ratio = if case.adaptive_damping {
+                    self.scenarios.iter().map(|sc| sc.damping_ratio).collect()
+                } else {
+                    vec![need(d.damping_ratio, "damping_ratio")?]
+                };
+                DeviceDesign::Tmd {
+                    mass_ratio: need(d.mass_ratio, "mass_ratio")?,
+                    freq_ratio: need(d.freq_ratio, "freq_ratio")?,
+                    damping_ratio,
+                }
+            }
+            DeviceKind::Viscous => DeviceDesign::Viscous {
+                viscous_coef: need(d.viscous_coef, "viscous_coef")?,
+            },
+        };
+        Ok(Design { position, device })
+    }
 }

@@ -15,7 +15,7 @@ use clarabel::solver::{
 };
 
 /// How a candidate's refinement ended.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case", tag = "status", content = "detail")]
 pub enum Outcome {
     /// The predicted improvement fell below the tolerance.
@@ -28,6 +28,9 @@ pub enum Outcome {
     SubproblemFailed(String),
     /// The start design could not be evaluated.
     EvaluationFailed(String),
+    /// (The refinement stage as a whole.) No candidate improved on the sweep's best grid
+    /// point, which is kept as the design.
+    KeptSweepPoint,
 }
 
 /// Observes the refinement.

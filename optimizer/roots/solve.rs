@@ -20,7 +20,7 @@ const MIN_BAND_GAP: f64 = 0.3;
 const MAX_EXTRA_BANDS: usize = 12;
 
 /// Verification status of one mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeStatus {
     /// Found, and its band's root count was proved by the argument principle.
