@@ -128,6 +128,14 @@ fn zero_multiplicity(sys: Sys) -> real {
     return select(real(1.0), real(4.0), is_sag(sys));
 }
 
+// Mirrors Device::lower_own_root (TMD).
+fn lower_own_root(sys: Sys) -> cx {
+    if (sys.eta < 1.0) {
+        return cx(-sys.eta * sys.nu, -sys.nu * sqrt(1.0 - sys.eta * sys.eta));
+    }
+    return cx(-sys.nu * (sys.eta + sqrt(sys.eta * sys.eta - 1.0)), 0.0);
+}
+
 // Mirrors point::damper_seed.
 fn damper_seed(sys: Sys) -> cx {
     if (!is_tmd()) {
@@ -160,12 +168,7 @@ fn pair_seeds(sys: Sys, omega: real) -> Pair {
     let c2 = k2 + cx(a1, 0.0) - jw;
     let c1 = k1 + cx(a0, 0.0) - jw * a1;
     let c0 = -(jw * a0);
-    var a: cx;
-    if (sys.eta < 1.0) {
-        a = cx(-sys.eta * sys.nu, -sys.nu * sqrt(1.0 - sys.eta * sys.eta));
-    } else {
-        a = cx(-sys.nu * (sys.eta + sqrt(sys.eta * sys.eta - 1.0)), 0.0);
-    }
+    var a = lower_own_root(sys);
     for (var i = 0u; i < 10u; i++) {
         let p = c_mul(c_mul(a + c2, a) + c1, a) + c0;
         let dp = c_mul(a * 3.0 + c2 * 2.0, a) + c1;
@@ -192,6 +195,33 @@ struct MaybeCx {
     s: cx,
 }
 
+// Mirrors Device::far_field_polynomial (TMD): (a, b, c) of N − 2D = aS² + bS + c.
+fn far_field_polynomial(sys: Sys) -> vec3<real> {
+    let mu_pi = sys.mu * PI;
+    return vec3<real>(
+        2.0 * mu_pi * sys.eta * sys.nu - 2.0,
+        mu_pi * sys.nu * sys.nu - 4.0 * sys.eta * sys.nu,
+        -(2.0 * sys.nu * sys.nu),
+    );
+}
+
+// Mirrors Device::far_field_roots (TMD; the upper root only).
+fn far_field_upper_root(sys: Sys) -> cx {
+    let p = far_field_polynomial(sys);
+    let a = p.x;
+    let b = p.y;
+    let c = p.z;
+    if (abs(a) < FAR_FIELD_LINEAR_BELOW) {
+        return cx(-c / b, 0.0);
+    }
+    let disc = b * b - 4.0 * a * c;
+    let centre = -b / (2.0 * a);
+    if (disc < 0.0) {
+        return cx(centre, sqrt(-disc) / abs(2.0 * a));
+    }
+    return cx(centre + sqrt(disc) / (2.0 * a), 0.0);
+}
+
 // Mirrors point::far_field_seed.
 fn far_field_seed(sys: Sys) -> MaybeCx {
     var out: MaybeCx;
@@ -200,30 +230,9 @@ fn far_field_seed(sys: Sys) -> MaybeCx {
     if (!is_tmd()) {
         return out;
     }
-    let mu_pi = sys.mu * PI;
-    let a = 2.0 * mu_pi * sys.eta * sys.nu - 2.0;
-    let b = mu_pi * sys.nu * sys.nu - 4.0 * sys.eta * sys.nu;
-    let c = -(2.0 * sys.nu * sys.nu);
-    let limit = real(-0.2);
-    if (abs(a) < 1e-6) {
-        let root = -c / b;
-        out.s = cx(root, 0.0);
-        out.ok = abs(root) <= REAL_MAX && root < limit;
-        return out;
-    }
-    let disc = b * b - 4.0 * a * c;
-    let centre = -b / (2.0 * a);
-    if (disc < 0.0) {
-        if (centre >= limit || !(abs(centre) <= REAL_MAX)) {
-            return out;
-        }
-        out.s = cx(centre, sqrt(-disc) / abs(2.0 * a));
-        out.ok = true;
-        return out;
-    }
-    let root = centre + sqrt(disc) / (2.0 * a);
-    out.s = cx(root, 0.0);
-    out.ok = abs(root) <= REAL_MAX && root < limit;
+    let upper = far_field_upper_root(sys);
+    out.s = upper;
+    out.ok = c_is_finite(upper) && upper.x < FAR_FIELD_LEFT_OF;
     return out;
 }
 

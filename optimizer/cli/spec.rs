@@ -26,11 +26,8 @@ fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliEr
             "{file}: result format {format} was written by a newer cabledamp (this one reads format {RESULT_FORMAT})"
         )));
     }
-    let not_result = |e: serde_json::Error| {
-        CliError::Input(format!("{file}: not a result.json of `cabledamp run`: {e}"))
-    };
     if doc.get("cables").is_some() {
-        let bridge: BridgeResultDoc = serde_json::from_str(text).map_err(not_result)?;
+        let bridge: BridgeResultDoc = typed(text, file)?;
         Ok(bridge
             .cables
             .into_iter()
@@ -38,9 +35,21 @@ fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliEr
             .map(|(i, c)| (c, format!("{file}: cables[{i}]")))
             .collect())
     } else {
-        let single: ResultDoc = serde_json::from_str(text).map_err(not_result)?;
+        let single: ResultDoc = typed(text, file)?;
         Ok(vec![(single, file.to_string())])
     }
+}
+
+/// A result document as its serde type; a field that does not fit is named by its path.
+fn typed<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, CliError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        CliError::Input(format!(
+            "{file}: not a result.json of `cabledamp run`: {}: {}",
+            e.path(),
+            e.inner()
+        ))
+    })
 }
 
 /// One cable's entry of a result: its case (from the embedded case file) and design.

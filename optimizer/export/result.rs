@@ -446,6 +446,9 @@ impl ResultDoc {
             ));
         }
         let position = need(Some(d.position), "position")?;
+        if !(position > 0.0 && position < 1.0) {
+            return Err(format!("design.position {position} is outside (0, 1)"));
+        }
         let device = match case.device {
             DeviceKind::Tmd => {
                 let damping_ratio = if case.adaptive_damping {

@@ -66,6 +66,10 @@ pub enum Device<F> {
     },
 }
 
+/// The far-field polynomial of [`Device::far_field_roots`] counts as linear when its leading
+/// coefficient is smaller than this.
+pub const FAR_FIELD_LINEAR_BELOW: f64 = 1e-6;
+
 /// The impedance polynomials N(S), D(S) at one S, with their S-derivatives.
 #[derive(Clone, Copy, Debug)]
 pub struct Impedance<F> {
@@ -199,28 +203,85 @@ impl<F: Real> Device<F> {
         }
     }
 
-    /// The device's own roots (the TMD on a fixed base): ν(−η ± √(η² − 1)), upper one first.
-    /// Empty for devices without a degree of freedom.
+    /// The device's own roots (the TMD on a fixed base) in the closed upper half plane:
+    /// ν(−η + j√(1 − η²)), or both real roots ν(−η ± √(η² − 1)) when η ≥ 1, upper (slower)
+    /// one first. Empty for devices without a degree of freedom.
     pub fn own_roots(&self) -> Vec<Complex<F>> {
-        let (
+        match (self.upper_own_root(), self.lower_own_root()) {
+            (Some(upper), Some(lower)) if lower.im == F::ZERO => vec![upper, lower],
+            (Some(upper), _) => vec![upper],
+            _ => Vec::new(),
+        }
+    }
+
+    /// The other own root: the conjugate ν(−η − j√(1 − η²)) of the upper one, or the faster
+    /// real root ν(−η − √(η² − 1)) when η ≥ 1; `None` for devices without a degree of freedom.
+    pub fn lower_own_root(&self) -> Option<Complex<F>> {
+        match *self {
             Device::Tmd {
                 freq_ratio: nu,
                 damping_ratio: eta,
                 ..
-            },
-            Some(upper),
-        ) = (*self, self.upper_own_root())
-        else {
-            return Vec::new();
-        };
-        if eta < F::ONE {
-            vec![upper]
-        } else {
-            vec![
-                upper,
-                Complex::real(nu * (-eta - (eta * eta - F::ONE).sqrt())),
-            ]
+            } => Some(if eta < F::ONE {
+                Complex::new(-eta * nu, -nu * (F::ONE - eta * eta).sqrt())
+            } else {
+                Complex::real(-nu * (eta + (eta * eta - F::ONE).sqrt()))
+            }),
+            _ => None,
         }
+    }
+
+    /// The far-field polynomial (a, b, c) of a·S² + b·S + c = N(S) − 2D(S): deep in the left
+    /// half plane the cable hyperbolics are exponentials and F ∝ N − 2D, so its roots are
+    /// where heavily damped roots of the system lie. `None` where N − 2D is a constant
+    /// (no device, a plain dashpot).
+    pub fn far_field_polynomial(&self) -> Option<(F, F, F)> {
+        let pi = F::PI;
+        match *self {
+            Device::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => {
+                let (mu_pi, nu, eta) = (mass_ratio * pi, freq_ratio, damping_ratio);
+                // (2μπην − 2)S² + (μπν² − 4ην)S − 2ν²
+                Some((
+                    F::TWO * mu_pi * eta * nu - F::TWO,
+                    mu_pi * nu * nu - F::from_f64(4.0) * eta * nu,
+                    -(F::TWO * nu * nu),
+                ))
+            }
+            // (2π²ξ − 2π)S + k̄
+            Device::SpringDashpot { stiffness, coef } => {
+                Some((F::ZERO, F::TWO * pi * pi * coef - F::TWO * pi, stiffness))
+            }
+            Device::None | Device::Viscous { .. } => None,
+        }
+    }
+
+    /// The far-field roots: the upper (or, for real roots, the right) one first and the
+    /// other if there is one; non-finite where the polynomial degenerates. A leading
+    /// coefficient below [`FAR_FIELD_LINEAR_BELOW`] in size makes it linear.
+    pub fn far_field_roots(&self) -> Option<(Complex<F>, Option<Complex<F>>)> {
+        let (a, b, c) = self.far_field_polynomial()?;
+        if a.abs() < F::from_f64(FAR_FIELD_LINEAR_BELOW) {
+            return Some((Complex::real(-c / b), None));
+        }
+        let disc = b * b - F::from_f64(4.0) * a * c;
+        let centre = -b / (F::TWO * a);
+        Some(if disc < F::ZERO {
+            let half_width = (-disc).sqrt() / (F::TWO * a).abs();
+            (
+                Complex::new(centre, half_width),
+                Some(Complex::new(centre, -half_width)),
+            )
+        } else {
+            let half = disc.sqrt() / (F::TWO * a);
+            (
+                Complex::real(centre + half),
+                Some(Complex::real(centre - half)),
+            )
+        })
     }
 
     /// The upper own root: ν(−η + j√(1 − η²)), or the slower real root ν(−η + √(η² − 1))
@@ -382,6 +443,36 @@ mod tests {
     }
 
     #[test]
+    fn far_field_roots_zero_n_minus_2d() {
+        let devices = [
+            tmd(),
+            Device::Tmd {
+                mass_ratio: 2.0,
+                freq_ratio: 0.9,
+                damping_ratio: 1.4,
+            },
+            Device::SpringDashpot {
+                stiffness: 2.0,
+                coef: 0.1,
+            },
+        ];
+        for dev in devices {
+            let (upper, other) = dev.far_field_roots().unwrap();
+            for r in std::iter::once(upper).chain(other) {
+                let z = dev.impedance(r);
+                let f = z.n - z.d.scale(2.0);
+                assert!(f.abs() < 1e-12 * (1.0 + z.n.abs()), "{dev:?} at {r:?}");
+            }
+            assert!(upper.im >= 0.0);
+        }
+        assert!(
+            Device::<f64>::Viscous { coef: 1.0 }
+                .far_field_roots()
+                .is_none()
+        );
+    }
+
+    #[test]
     fn own_root_zeroes_the_tmd_denominator() {
         for eta in [0.1, 0.9, 1.5] {
             let dev = Device::Tmd {
@@ -392,6 +483,8 @@ mod tests {
             for r in dev.own_roots() {
                 assert!(dev.impedance(r).d.abs() < 1e-14);
             }
+            let lower = dev.lower_own_root().unwrap();
+            assert!(dev.impedance(lower).d.abs() < 1e-14 && lower.im <= 0.0);
         }
     }
 }

@@ -16,6 +16,8 @@ use crate::model::{Complex, Device, System, bare_modes};
 pub const RIGHT_EDGE: f64 = 0.05;
 /// Two bare-cable roots closer than this share one band.
 const MIN_BAND_GAP: f64 = 0.3;
+/// The search region reaches no further left than this for a far-field root.
+const MAX_FAR_FIELD: f64 = 1e3;
 /// Extra bands the solver may add when the damper or a cable mode sits higher than expected.
 const MAX_EXTRA_BANDS: usize = 12;
 
@@ -299,46 +301,22 @@ fn trivial_root(system: &System<f64>) -> (u32, f64) {
     }
 }
 
-/// Largest |S| of the device's own roots and of the far-field roots, where the cable
-/// hyperbolics have become exponentials and F ∝ N(S) − 2D(S).
+/// Largest |S| of the device's own roots and of its far-field roots
+/// ([`Device::far_field_roots`]), at most [`MAX_FAR_FIELD`].
 fn far_field_radius(device: &Device<f64>) -> f64 {
     let own = device
         .own_roots()
         .iter()
         .map(|z| z.abs())
         .fold(0.0, f64::max);
-    let far = match *device {
-        Device::Tmd {
-            mass_ratio,
-            freq_ratio,
-            damping_ratio,
-        } => {
-            let pi = std::f64::consts::PI;
-            let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
-            // (2μπην − 2)S² + (μπν² − 4ην)S − 2ν² = 0
-            let a = 2.0 * mu * pi * eta * nu - 2.0;
-            let b = mu * pi * nu * nu - 4.0 * eta * nu;
-            let c = -2.0 * nu * nu;
-            if a.abs() < 1e-9 {
-                0.0
-            } else {
-                let disc = Complex::real(b * b - 4.0 * a * c).sqrt();
-                let r1 = (Complex::real(-b) + disc).scale(0.5 / a);
-                let r2 = (Complex::real(-b) - disc).scale(0.5 / a);
-                r1.abs().max(r2.abs()).min(1e3)
-            }
-        }
-        Device::SpringDashpot { stiffness, coef } => {
-            let pi = std::f64::consts::PI;
-            let den = 2.0 * pi * pi * coef - 2.0 * pi;
-            if den.abs() < 1e-9 {
-                0.0
-            } else {
-                (stiffness / den).abs().min(1e3)
-            }
-        }
-        Device::None | Device::Viscous { .. } => 0.0,
-    };
+    let far = device.far_field_roots().map_or(0.0, |(upper, other)| {
+        std::iter::once(upper)
+            .chain(other)
+            .map(|z| z.abs())
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max)
+            .min(MAX_FAR_FIELD)
+    });
     own.max(far)
 }
 

@@ -26,6 +26,9 @@ pub const HEAVY_DAMPING: f64 = 0.7;
 /// root: nearer, the seeds find the damper root anyway. (Measured on 6000 random heavy-TMD
 /// points of a sagging cable: 0.15 keeps the same 21 misses as no filter; 0.25 gives 34.)
 pub const FAR_FIELD_APART: f64 = 0.15;
+/// A far-field root right of this (Re S) is no separate heavy-TMD seed: the damper seed
+/// finds it.
+pub const FAR_FIELD_LEFT_OF: f64 = -0.2;
 /// Newton iterations for each heavy-TMD candidate (a search, not a polish).
 pub const CANDIDATE_MAX_ITER: u32 = 10;
 
@@ -113,12 +116,7 @@ pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, 
     let c0 = -(jw * a0);
     // The cubic's third root sits near the TMD's lower-half-plane root, far from the pair:
     // Newton converges there reliably, and dividing it out leaves the pair as a quadratic.
-    let (nu, eta) = (freq_ratio, damping_ratio);
-    let mut a = if eta < F::ONE {
-        Complex::new(-eta * nu, -nu * (F::ONE - eta * eta).sqrt())
-    } else {
-        Complex::real(-nu * (eta + (eta * eta - F::ONE).sqrt()))
-    };
+    let mut a = system.device.lower_own_root()?;
     for _ in 0..10 {
         let p = ((a + c2) * a + c1) * a + c0;
         let dp = (a * F::from_f64(3.0) + c2 * F::TWO) * a + c1;
@@ -136,42 +134,16 @@ pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, 
     Some((lower, upper))
 }
 
-/// The far-field estimate of a heavily damped TMD root. Deep in the left half plane the cable
-/// hyperbolics are exponentials and F ∝ N(S) − 2D(S), i.e.
-/// (2μπην − 2)S² + (μπν² − 4ην)S − 2ν² = 0. With a heavy TMD (large μ and η) the damper root
-/// moves there, away from the TMD's own root, and Newton from the own root slides to a cable
-/// root instead. Returns the upper root when it lies left of Re S = −0.2.
+/// The far-field estimate of a heavily damped TMD root: the upper root of N − 2D
+/// ([`Device::far_field_roots`]) when it lies left of Re S = [`FAR_FIELD_LEFT_OF`]. With a
+/// heavy TMD (large μ and η) the damper root moves there, away from the TMD's own root, and
+/// Newton from the own root slides to a cable root instead.
 pub fn far_field_seed<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
-    let Device::Tmd {
-        mass_ratio,
-        freq_ratio,
-        damping_ratio,
-    } = *device
-    else {
+    if !device.has_damper_mode() {
         return None;
-    };
-    let (mu_pi, nu, eta) = (mass_ratio * F::PI, freq_ratio, damping_ratio);
-    let a = F::TWO * mu_pi * eta * nu - F::TWO;
-    let b = mu_pi * nu * nu - F::from_f64(4.0) * eta * nu;
-    let c = -(F::TWO * nu * nu);
-    let limit = F::from_f64(-0.2);
-    if a.abs() < F::from_f64(1e-6) {
-        let root = -c / b;
-        return (root.is_finite() && root < limit).then_some(Complex::real(root));
     }
-    let disc = b * b - F::from_f64(4.0) * a * c;
-    let centre = -b / (F::TWO * a);
-    if disc < F::ZERO {
-        // A conjugate pair: its real part decides without a square root (NaN: no seed).
-        if centre >= limit || !centre.is_finite() {
-            return None;
-        }
-        let half_width = (-disc).sqrt() / (F::TWO * a).abs();
-        return Some(Complex::new(centre, half_width));
-    }
-    // Two real roots: (−b + √disc)/(2a).
-    let root = centre + disc.sqrt() / (F::TWO * a);
-    (root.is_finite() && root < limit).then_some(Complex::real(root))
+    let (upper, _) = device.far_field_roots()?;
+    (upper.is_finite() && upper.re < F::from_f64(FAR_FIELD_LEFT_OF)).then_some(upper)
 }
 
 /// Whether the TMD root lies close enough to the imaginary axis for the local pair model of

@@ -6,9 +6,10 @@
 use super::super::backend::Precision;
 use super::super::grid::AXES;
 use super::super::point::{
-    CANDIDATE_MAX_ITER, FAR_FIELD_APART, HEAVY_DAMPING, MAX_EXTRA, MAX_MODES, REAL_AXIS_TOL,
-    STATUS_FAILED, STATUS_MISSING, STATUS_OK, point_options,
+    CANDIDATE_MAX_ITER, FAR_FIELD_APART, FAR_FIELD_LEFT_OF, HEAVY_DAMPING, MAX_EXTRA, MAX_MODES,
+    REAL_AXIS_TOL, STATUS_FAILED, STATUS_MISSING, STATUS_OK, point_options,
 };
+use crate::model::device::FAR_FIELD_LINEAR_BELOW;
 use crate::model::math::{
     self, EXP_UNDERFLOW, EXPM1_SERIES_BELOW, LN2_F32, LN2_F64, PIO2_F32, PIO2_F64,
 };
@@ -263,6 +264,16 @@ pub fn prelude(config: &KernelConfig) -> String {
     let _ = writeln!(s, "const REAL_AXIS_TOL: real = {};", lit(REAL_AXIS_TOL));
     let _ = writeln!(s, "const HEAVY_DAMPING: real = {};", lit(HEAVY_DAMPING));
     let _ = writeln!(s, "const FAR_FIELD_APART: real = {};", lit(FAR_FIELD_APART));
+    let _ = writeln!(
+        s,
+        "const FAR_FIELD_LEFT_OF: real = {};",
+        lit(FAR_FIELD_LEFT_OF)
+    );
+    let _ = writeln!(
+        s,
+        "const FAR_FIELD_LINEAR_BELOW: real = {};",
+        lit(FAR_FIELD_LINEAR_BELOW)
+    );
     let _ = writeln!(s, "const CANDIDATE_MAX_ITER: u32 = {CANDIDATE_MAX_ITER}u;");
     let _ = writeln!(s, "const NEWTON_MAX_ITER: u32 = {}u;", options.max_iter);
     let _ = writeln!(s, "const NEWTON_TOL: real = {};", lit(tol));
