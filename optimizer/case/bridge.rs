@@ -4,7 +4,7 @@
 //! an ordinary single-cable case, checked by the same code, and carries its own standalone
 //! case text so that a result can be re-specified without the CSV file.
 
-use super::validate::{CaseError, Problem};
+use super::types::{CaseError, Problem};
 use super::{Case, parse};
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -20,19 +20,12 @@ pub struct CableCase {
     pub text: String,
 }
 
-/// Fields a cable row may have (the `[cable]` fields, physical only, and `id`).
-const CABLE_FIELDS: [&str; 10] = [
-    "id",
-    "length_m",
-    "mass_per_m",
-    "tension_n",
-    "horizontal_tension_n",
-    "axial_stiffness_n",
-    "youngs_modulus_pa",
-    "area_m2",
-    "inclination_deg",
-    "diameter_m",
-];
+/// Fields a cable row may have: `id` and the physical `[cable]` fields of the case schema.
+fn cable_fields() -> Vec<&'static str> {
+    let mut fields = vec!["id"];
+    fields.extend(super::physical_cable_fields());
+    fields
+}
 
 fn problem(path: impl Into<String>, message: impl Into<String>) -> Problem {
     Problem {
@@ -43,6 +36,8 @@ fn problem(path: impl Into<String>, message: impl Into<String>) -> Problem {
 
 /// Cable rows of a CSV file: (path prefix for messages, row as a TOML table).
 fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String, toml::Table)> {
+    let known = cable_fields();
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -57,10 +52,10 @@ fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String,
     };
     let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
     for c in &columns {
-        if !CABLE_FIELDS.contains(&c.as_str()) {
+        if !known.contains(&c.as_str()) {
             problems.push(problem(
                 format!("cables_csv ({file}) header"),
-                format!("unknown column `{c}` (known: {})", CABLE_FIELDS.join(", ")),
+                format!("unknown column `{c}` (known: {})", known.join(", ")),
             ));
         }
     }
@@ -86,7 +81,7 @@ fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String,
         for (column, cell) in columns.iter().zip(&cells) {
             if column == "id" {
                 row.insert("id".into(), toml::Value::String(cell.to_string()));
-            } else if CABLE_FIELDS.contains(&column.as_str()) {
+            } else if known.contains(&column.as_str()) {
                 match cell.parse::<f64>() {
                     Ok(v) => {
                         row.insert(column.clone(), toml::Value::Float(v));
@@ -106,6 +101,51 @@ fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String,
         }
     }
     rows
+}
+
+/// The id of a cable row, and whether it is usable (present, file-name safe, unique); the
+/// problems are pushed.
+fn row_id(
+    value: Option<toml::Value>,
+    prefix: &str,
+    ids: &mut BTreeSet<String>,
+    problems: &mut Vec<Problem>,
+) -> (String, bool) {
+    let id = match value {
+        Some(toml::Value::String(id)) if !id.trim().is_empty() => id.trim().to_string(),
+        Some(toml::Value::String(_)) | None => {
+            problems.push(problem(
+                format!("{prefix}.id"),
+                "is missing (every cable needs an id)",
+            ));
+            return (String::new(), false);
+        }
+        Some(other) => {
+            problems.push(problem(
+                format!("{prefix}.id"),
+                format!("{other} is not a string"),
+            ));
+            return (String::new(), false);
+        }
+    };
+    if !id
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+    {
+        problems.push(problem(
+            format!("{prefix}.id"),
+            format!("`{id}` may only hold letters, digits, '-', '_' and '.' (it names files)"),
+        ));
+        return (id, false);
+    }
+    if !ids.insert(id.clone()) {
+        problems.push(problem(
+            format!("{prefix}.id"),
+            format!("`{id}` is used twice"),
+        ));
+        return (id, false);
+    }
+    (id, true)
 }
 
 /// Parses a case file that may list many cables. `dir` resolves `cables_csv`.
@@ -179,44 +219,23 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
         problems.push(problem("cables", "lists no cable"));
     }
 
+    if rows.len() > crate::model::limits::MAX_CABLES {
+        problems.push(problem(
+            "cables",
+            format!(
+                "{} cables: at most {} per case (split the bridge into several cases)",
+                rows.len(),
+                crate::model::limits::MAX_CABLES
+            ),
+        ));
+        return Err(fail(problems));
+    }
     let mut ids = BTreeSet::new();
     let mut out = Vec::new();
     let mut seen = BTreeSet::new();
     for (prefix, mut row) in rows {
-        let id = match row.remove("id") {
-            Some(toml::Value::String(id)) if !id.trim().is_empty() => id.trim().to_string(),
-            Some(toml::Value::String(_)) | None => {
-                problems.push(problem(
-                    format!("{prefix}.id"),
-                    "is missing (every cable needs an id)",
-                ));
-                continue;
-            }
-            Some(other) => {
-                problems.push(problem(
-                    format!("{prefix}.id"),
-                    format!("{other} is not a string"),
-                ));
-                continue;
-            }
-        };
-        if !id
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        {
-            problems.push(problem(
-                format!("{prefix}.id"),
-                format!("`{id}` may only hold letters, digits, '-', '_' and '.' (it names files)"),
-            ));
-            continue;
-        }
-        if !ids.insert(id.clone()) {
-            problems.push(problem(
-                format!("{prefix}.id"),
-                format!("`{id}` is used twice"),
-            ));
-            continue;
-        }
+        // A bad id is reported, and the row's other fields are still checked.
+        let (id, id_ok) = row_id(row.remove("id"), &prefix, &mut ids, &mut problems);
         let mut single = table.clone();
         single.remove("cables");
         single.remove("cables_csv");
@@ -227,15 +246,17 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
             toml::to_string(&single).expect("a TOML table serialises")
         );
         match parse(&standalone, source) {
-            Ok(case) => out.push(CableCase {
+            Ok(case) if id_ok => out.push(CableCase {
                 id: Some(id),
                 case,
                 text: standalone,
             }),
+            Ok(_) => {}
             Err(e) => {
                 for p in e.problems {
                     // Cable fields are this row's; shared fields are reported once.
                     let path = match p.path.strip_prefix("cable") {
+                        Some(rest) if id.is_empty() => format!("{prefix}{rest}"),
                         Some(rest) => format!("{prefix} ({id}){rest}"),
                         None => p.path.clone(),
                     };

@@ -1,20 +1,24 @@
-//! Case files: the TOML format ([`schema`]), and its checking into a typed [`Case`]
-//! ([`validate`]). [`parse`] reports every problem of a file at once (unknown fields, wrong
+//! Case files: the TOML format ([`schema`]), its checking ([`validate`], by the input rules
+//! flags share, [`rules`]) into a typed [`Case`] ([`types`]), and whole-bridge cases
+//! ([`bridge`]). [`parse`] reports every problem of a file at once (unknown fields, wrong
 //! types, values out of range, unit mix-ups), each with its dotted path.
 
 pub mod bridge;
+pub mod rules;
 pub mod schema;
+pub mod types;
 pub mod validate;
 
 pub use bridge::{CableCase, parse_cables};
 
-pub use validate::{
+pub use types::{
     BackendPreference, Case, CaseCable, CaseError, DesignVar, Problem, Requirement, SolverSettings,
     SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;
 use serde::Deserialize;
+use std::collections::BTreeSet;
 
 /// The type a field must have.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -154,7 +158,7 @@ fn expected(kind: Kind) -> &'static str {
 
 /// Checks keys and types against [`SCHEMA`], removing what is wrong so that the rest can
 /// still be deserialised and validated.
-fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) {
+fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet<String> {
     let mut bad_top = Vec::new();
     for (key, value) in table.iter_mut() {
         if let Some((_, kind)) = TOP.iter().find(|(k, _)| k == key) {
@@ -212,6 +216,37 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) {
     for k in bad_top {
         table.remove(&k);
     }
+    problems.iter().map(|p| p.path.clone()).collect()
+}
+
+/// The fields of `[cable]` a whole-bridge cable row may give: the physical ones (a
+/// nondimensional λ² or ω0 is per case, not per cable).
+pub fn physical_cable_fields() -> Vec<&'static str> {
+    SCHEMA
+        .iter()
+        .find(|(section, _)| *section == "cable")
+        .map(|(_, fields)| {
+            fields
+                .iter()
+                .map(|(f, _)| *f)
+                .filter(|f| !matches!(*f, "lambda2" | "omega0_rad_s"))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A TOML syntax error with its line, column and the offending line.
+fn syntax_error(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim();
+    let Some(span) = e.span() else {
+        return format!("not valid TOML: {message}");
+    };
+    let start = span.start.min(text.len());
+    let line = text[..start].matches('\n').count() + 1;
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() + 1;
+    let line_text = text[line_start..].lines().next().unwrap_or("");
+    format!("not valid TOML at line {line}, column {column}: {message}\n    {line_text}")
 }
 
 fn known_top() -> String {
@@ -222,15 +257,16 @@ fn known_top() -> String {
 
 /// Parses and validates a case file's text. `source` names it in messages.
 pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError {
         file: source.into(),
         problems: vec![Problem {
             path: "file".into(),
-            message: format!("not valid TOML: {}", e.message().trim()),
+            message: syntax_error(text, &e),
         }],
     })?;
     let mut problems = Vec::new();
-    check_shape(&mut table, &mut problems);
+    let reported = check_shape(&mut table, &mut problems);
     let file = CaseFile::deserialize(toml::Value::Table(table)).map_err(|e| CaseError {
         file: source.into(),
         problems: vec![Problem {
@@ -238,7 +274,7 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
             message: e.to_string(),
         }],
     })?;
-    match validate::validate(&file, source) {
+    match validate::validate(&file, source, &reported) {
         Ok(case) if problems.is_empty() => Ok(case),
         Ok(_) => Err(CaseError {
             file: source.into(),

@@ -1,247 +1,31 @@
 //! A case file checked and turned into a typed [`Case`]: every problem is collected and
-//! reported at once, each with the path of the field and the offending value.
+//! reported at once, each with the path of the field the user wrote and the offending value
+//! in its units. The ranges and defaults are those of [`super::rules`], which the command-line
+//! flags use too. One function per section: cable, design, objective, robust scenarios,
+//! requirement, settings.
 
-use super::schema::{CableSection, CaseFile, DesignSection, Factors, VarValue};
-use crate::model::{CableProperties, viscous_coef_from_physical};
-use crate::model::{DeviceKind, Objective, ObjectiveKind};
-use crate::sweep::MAX_MODES;
-use std::fmt;
+use super::rules::{self, show};
+use super::schema::{
+    CableSection, CaseFile, DesignSection, Factors, ObjectiveSection, RequirementSection,
+    RobustSection, SolverSection, SpecSection, SweepSection, VarValue,
+};
+use super::types::{
+    BackendPreference, Case, CaseCable, CaseError, DesignVar, Problem, Requirement, SolverSettings,
+    SpecSettings, VarName, VarSpec,
+};
+use crate::model::limits::{self, Range};
+use crate::model::{
+    CableProperties, DeviceKind, Objective, ObjectiveKind, viscous_coef_from_physical,
+};
+use std::collections::BTreeSet;
 
-/// One problem in a case file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Problem {
-    /// Dotted path of the field (`design.position`), or `file` for the whole file.
-    pub path: String,
-    /// What is wrong, with the value.
-    pub message: String,
-}
-
-/// Everything wrong with a case file.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub struct CaseError {
-    /// The file (or "<built-in>").
-    pub file: String,
-    /// The problems, in file order.
-    pub problems: Vec<Problem>,
-}
-
-impl fmt::Display for CaseError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = self.problems.len();
-        write!(
-            f,
-            "{}: {} problem{}",
-            self.file,
-            n,
-            if n == 1 { "" } else { "s" }
-        )?;
-        for p in &self.problems {
-            write!(f, "\n  {}: {}", p.path, p.message)?;
-        }
-        Ok(())
-    }
-}
-
-/// The cable of a case.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum CaseCable {
-    /// Physical data.
-    Physical(CableProperties),
-    /// λ² (and ω0 for Hz) only.
-    Nondimensional {
-        /// Irvine's λ².
-        lambda2: f64,
-        /// ω0, rad/s.
-        omega0_rad_s: Option<f64>,
-    },
-}
-
-impl CaseCable {
-    /// λ² at a tension factor (the nondimensional cable scales as λ² ∝ T⁻³).
-    pub fn lambda2_at(&self, factor: f64) -> f64 {
-        match self {
-            CaseCable::Physical(c) => c.with_tension(c.tension_n * factor).lambda2(),
-            CaseCable::Nondimensional { lambda2, .. } => lambda2 / factor.powi(3),
-        }
-    }
-    /// ω0 at a tension factor (ω0 ∝ √T).
-    pub fn omega0_at(&self, factor: f64) -> Option<f64> {
-        match self {
-            CaseCable::Physical(c) => Some(c.omega0_rad_s() * factor.sqrt()),
-            CaseCable::Nondimensional { omega0_rad_s, .. } => {
-                omega0_rad_s.map(|w| w * factor.sqrt())
-            }
-        }
-    }
-    /// The physical data, if given.
-    pub fn physical(&self) -> Option<&CableProperties> {
-        match self {
-            CaseCable::Physical(c) => Some(c),
-            CaseCable::Nondimensional { .. } => None,
-        }
-    }
-}
-
-/// A nondimensional design variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum VarName {
-    /// r1.
-    Position,
-    /// μ.
-    MassRatio,
-    /// ν.
-    FreqRatio,
-    /// η.
-    DampingRatio,
-    /// ξ_v.
-    ViscousCoef,
-}
-
-impl VarName {
-    /// The case-file (and JSON) name.
-    pub fn key(self) -> &'static str {
-        match self {
-            VarName::Position => "position",
-            VarName::MassRatio => "mass_ratio",
-            VarName::FreqRatio => "freq_ratio",
-            VarName::DampingRatio => "damping_ratio",
-            VarName::ViscousCoef => "viscous_coef",
-        }
-    }
-}
-
-/// Fixed or free between bounds (nondimensional).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum VarSpec {
-    /// Fixed.
-    Fixed(f64),
-    /// Free in [lo, hi].
-    Free {
-        /// Lower bound.
-        lo: f64,
-        /// Upper bound.
-        hi: f64,
-    },
-}
-
-impl VarSpec {
-    /// Whether the optimiser moves it.
-    pub fn is_free(&self) -> bool {
-        matches!(self, VarSpec::Free { .. })
-    }
-    /// The value (fixed) or the middle of the range.
-    pub fn nominal(&self) -> f64 {
-        match *self {
-            VarSpec::Fixed(v) => v,
-            VarSpec::Free { lo, hi } => 0.5 * (lo + hi),
-        }
-    }
-}
-
-/// One design variable.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DesignVar {
-    /// Which.
-    pub name: VarName,
-    /// Fixed or free.
-    pub spec: VarSpec,
-}
-
-/// The damping criterion.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Requirement {
-    /// The Scruton number it came from, if any.
-    pub scruton: Option<f64>,
-    /// ζ every listed mode must reach.
-    pub zeta: f64,
-}
-
-/// Which backend the sweep stage uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BackendPreference {
-    /// A GPU if usable.
-    Auto,
-    /// The GPU.
-    Gpu,
-    /// The CPU.
-    Cpu,
-}
-
-/// Refinement settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SolverSettings {
-    /// Iterations per candidate.
-    pub max_iterations: usize,
-    /// Predicted-improvement tolerance.
-    pub tolerance: f64,
-    /// Initial trust radius (fraction of each range).
-    pub trust_radius: f64,
-}
-
-/// Inputs of the specification.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpecSettings {
-    /// Design cable amplitude at the antinode of the first target mode, m.
-    pub design_amplitude_m: Option<f64>,
-    /// Passive part C0 of the MR element, N·s/m.
-    pub mr_passive_n_s_per_m: f64,
-    /// The cable's own damping c̄ = c/(mω0) in the forced response.
-    pub cable_damping: f64,
-}
-
-/// A checked case.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Case {
-    /// Name for reports.
-    pub name: String,
-    /// Free text.
-    pub description: Option<String>,
-    /// The cable.
-    pub cable: CaseCable,
-    /// Air density, kg/m³.
-    pub air_density: f64,
-    /// The device.
-    pub device: DeviceKind,
-    /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
-    pub vars: Vec<DesignVar>,
-    /// The objective.
-    pub objective: Objective,
-    /// Tension factors of the scenarios (1.0 alone without `[robust]`).
-    pub tension_factors: Vec<f64>,
-    /// Re-choose η per scenario.
-    pub adaptive_damping: bool,
-    /// The damping criterion, if any.
-    pub requirement: Option<Requirement>,
-    /// Cable modes computed per design.
-    pub modes: usize,
-    /// Grid values per free variable (None: automatic).
-    pub resolution: Option<usize>,
-    /// Candidates refined.
-    pub candidates: usize,
-    /// Sweep backend preference.
-    pub backend: BackendPreference,
-    /// Refinement settings.
-    pub solver: SolverSettings,
-    /// Specification inputs.
-    pub spec: SpecSettings,
-}
-
-impl Case {
-    /// A variable by name.
-    pub fn var(&self, name: VarName) -> Option<&DesignVar> {
-        self.vars.iter().find(|v| v.name == name)
-    }
-    /// The free variables, in order.
-    pub fn free(&self) -> impl Iterator<Item = &DesignVar> {
-        self.vars.iter().filter(|v| v.spec.is_free())
-    }
-}
-
-struct Checker {
+/// Collects problems; paths already reported by the shape check are not reported again.
+struct Checker<'a> {
     problems: Vec<Problem>,
+    reported: &'a BTreeSet<String>,
 }
 
-impl Checker {
+impl Checker<'_> {
     fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.problems.push(Problem {
             path: path.into(),
@@ -249,48 +33,134 @@ impl Checker {
         });
     }
 
-    fn positive(&mut self, path: &str, value: Option<f64>) -> Option<f64> {
-        let v = value?;
-        if !v.is_finite() || v <= 0.0 {
-            self.fail(path, format!("{v} must be a finite number > 0"));
-            return None;
+    /// "is missing", unless the field was there with a wrong type (already reported).
+    fn missing(&mut self, path: &str, message: impl Into<String>) {
+        if !self.reported.contains(path) {
+            self.fail(path, message);
         }
-        Some(v)
     }
 
-    fn required(&mut self, path: &str, value: Option<f64>) -> Option<f64> {
-        if value.is_none() {
-            self.fail(path, "is missing");
+    /// An optional number, checked against `range`.
+    fn number(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
+        let v = value?;
+        match rules::in_range(v, range) {
+            Ok(v) => Some(v),
+            Err(e) => {
+                self.fail(path, e);
+                None
+            }
         }
-        self.positive(path, value)
     }
+
+    /// A required number, checked against `range`.
+    fn required(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
+        if value.is_none() {
+            self.missing(path, "is missing");
+        }
+        self.number(path, value, range)
+    }
+
+    /// A whole number in `min..=max`, or `default` when absent.
+    fn count(
+        &mut self,
+        path: &str,
+        value: Option<i64>,
+        (min, max): (usize, usize),
+        default: usize,
+    ) -> usize {
+        match value {
+            None => default,
+            Some(n) if n >= min as i64 && n <= max as i64 => n as usize,
+            Some(n) => {
+                self.fail(path, format!("{n} is outside {min}..={max}"));
+                default
+            }
+        }
+    }
+}
+
+/// Validates a parsed case file. `reported` holds the paths the shape check already found
+/// wrong (of a wrong type), so that they are not reported missing as well.
+pub fn validate(
+    file: &CaseFile,
+    source: &str,
+    reported: &BTreeSet<String>,
+) -> Result<Case, CaseError> {
+    let mut c = Checker {
+        problems: Vec::new(),
+        reported,
+    };
+    let cable = cable(&mut c, file.cable.as_ref());
+    let air_density = c
+        .number(
+            "environment.air_density",
+            file.environment.as_ref().and_then(|e| e.air_density),
+            &limits::AIR_DENSITY,
+        )
+        .unwrap_or(rules::DEFAULT_AIR_DENSITY);
+    let device = device_kind(&mut c, file.device.as_ref().and_then(|d| d.kind.as_deref()));
+    let vars = design(&mut c, file.design.as_ref(), device, cable.as_ref());
+    let default_objective = ObjectiveSection::default();
+    if file.objective.is_none() {
+        c.missing("objective", "the [objective] section is missing");
+    }
+    let objective_file = file.objective.as_ref().unwrap_or(&default_objective);
+    let kind = objective_kind(&mut c, objective_file.kind.as_deref());
+    let requirement = requirement(
+        &mut c,
+        file.requirement.as_ref(),
+        kind,
+        cable.as_ref(),
+        air_density,
+    );
+    let objective = objective(&mut c, objective_file, kind, device, &vars, requirement);
+    let default_robust = RobustSection::default();
+    let robust = file.robust.as_ref().unwrap_or(&default_robust);
+    let tension_factors = tension_factors(&mut c, robust.tension_factors.as_ref());
+    let adaptive_damping = adaptive_damping(&mut c, robust, device, &vars);
+    let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
+    let solver = solver_settings(&mut c, file.solver.as_ref());
+    let spec = spec_settings(&mut c, file.spec.as_ref());
+    if !c.problems.is_empty() {
+        return Err(CaseError {
+            file: source.into(),
+            problems: c.problems,
+        });
+    }
+    let (modes, resolution, candidates, backend) = sweep;
+    Ok(Case {
+        name: file.name.clone().unwrap_or_else(|| {
+            std::path::Path::new(source)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| source.into())
+        }),
+        description: file.description.clone(),
+        cable: cable.expect("no problems means a cable"),
+        air_density,
+        device,
+        vars,
+        objective,
+        tension_factors,
+        adaptive_damping,
+        requirement,
+        modes,
+        resolution,
+        candidates,
+        backend,
+        solver,
+        spec,
+    })
 }
 
 fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
     let Some(s) = s else {
-        c.fail("cable", "the [cable] section is missing");
+        c.missing("cable", "the [cable] section is missing");
         return None;
     };
     let physical = s.length_m.is_some() || s.mass_per_m.is_some() || s.tension_n.is_some();
     if !physical {
-        let Some(lambda2) = s.lambda2 else {
-            c.fail(
-                "cable",
-                "give the physical data (length_m, mass_per_m, tension_n, …) or lambda2",
-            );
-            return None;
-        };
-        if !lambda2.is_finite() || lambda2 < 0.0 {
-            c.fail(
-                "cable.lambda2",
-                format!("{lambda2} must be a finite number ≥ 0"),
-            );
-        }
-        c.positive("cable.omega0_rad_s", s.omega0_rad_s);
-        return Some(CaseCable::Nondimensional {
-            lambda2,
-            omega0_rad_s: s.omega0_rad_s,
-        });
+        return nondimensional_cable(c, s);
     }
     if s.lambda2.is_some() {
         c.fail(
@@ -298,17 +168,82 @@ fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
             "give λ² or the physical data, not both (λ² follows from the data)",
         );
     }
-    let inclination = s.inclination_deg.unwrap_or(0.0);
-    if !(0.0..90.0).contains(&inclination) {
+    if s.omega0_rad_s.is_some() {
         c.fail(
-            "cable.inclination_deg",
-            format!("{inclination} is outside [0, 90)"),
+            "cable.omega0_rad_s",
+            "give ω0 only for a nondimensional cable (it follows from the data)",
         );
     }
-    let length = c.required("cable.length_m", s.length_m);
-    let mass = c.required("cable.mass_per_m", s.mass_per_m);
-    let diameter = c.required("cable.diameter_m", s.diameter_m);
-    let tension = match (s.tension_n, s.horizontal_tension_n) {
+    let inclination = c
+        .number(
+            "cable.inclination_deg",
+            s.inclination_deg,
+            &limits::INCLINATION_DEG,
+        )
+        .unwrap_or(0.0);
+    let length = c.required("cable.length_m", s.length_m, &limits::LENGTH_M);
+    let mass = c.required("cable.mass_per_m", s.mass_per_m, &limits::MASS_PER_M);
+    let diameter = c.required("cable.diameter_m", s.diameter_m, &limits::DIAMETER_M);
+    let tension = tension(c, s, inclination);
+    let ea = axial_stiffness(c, s);
+    let cable = CableProperties {
+        length_m: length?,
+        mass_per_m: mass?,
+        tension_n: tension?,
+        axial_stiffness_n: ea?,
+        inclination_deg: inclination,
+        diameter_m: diameter?,
+    };
+    if let Err(e) = rules::sag_ratio(cable.sag_m(), cable.length_m) {
+        c.fail("cable.tension_n", e);
+        return None;
+    }
+    if let Err(e) = rules::lambda2(cable.lambda2(), false) {
+        c.fail(
+            "cable.axial_stiffness_n",
+            format!("the data give λ² = {e}; check EA and the tension"),
+        );
+        return None;
+    }
+    Some(CaseCable::Physical(cable))
+}
+
+fn nondimensional_cable(c: &mut Checker, s: &CableSection) -> Option<CaseCable> {
+    let Some(lambda2) = s.lambda2 else {
+        c.missing(
+            "cable",
+            "give the physical data (length_m, mass_per_m, tension_n, …) or lambda2",
+        );
+        return None;
+    };
+    for (key, present) in [
+        ("horizontal_tension_n", s.horizontal_tension_n.is_some()),
+        ("axial_stiffness_n", s.axial_stiffness_n.is_some()),
+        ("youngs_modulus_pa", s.youngs_modulus_pa.is_some()),
+        ("area_m2", s.area_m2.is_some()),
+        ("inclination_deg", s.inclination_deg.is_some()),
+        ("diameter_m", s.diameter_m.is_some()),
+    ] {
+        if present {
+            c.fail(
+                &format!("cable.{key}"),
+                "belongs to a physical cable: give length_m, mass_per_m and tension_n too, or leave it out",
+            );
+        }
+    }
+    let lambda2 = c.number("cable.lambda2", Some(lambda2), &limits::LAMBDA2)?;
+    let omega0 = c.number("cable.omega0_rad_s", s.omega0_rad_s, &limits::OMEGA0_RAD_S);
+    if s.omega0_rad_s.is_some() && omega0.is_none() {
+        return None;
+    }
+    Some(CaseCable::Nondimensional {
+        lambda2,
+        omega0_rad_s: omega0,
+    })
+}
+
+fn tension(c: &mut Checker, s: &CableSection, inclination: f64) -> Option<f64> {
+    match (s.tension_n, s.horizontal_tension_n) {
         (Some(_), Some(_)) => {
             c.fail(
                 "cable.horizontal_tension_n",
@@ -316,16 +251,19 @@ fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
             );
             None
         }
-        (Some(t), None) => c.positive("cable.tension_n", Some(t)),
+        (Some(t), None) => c.number("cable.tension_n", Some(t), &limits::TENSION_N),
         (None, Some(h)) => c
-            .positive("cable.horizontal_tension_n", Some(h))
+            .number("cable.horizontal_tension_n", Some(h), &limits::TENSION_N)
             .map(|h| h / inclination.to_radians().cos()),
         (None, None) => {
-            c.fail("cable.tension_n", "is missing");
+            c.missing("cable.tension_n", "is missing");
             None
         }
-    };
-    let ea = match (s.axial_stiffness_n, s.youngs_modulus_pa, s.area_m2) {
+    }
+}
+
+fn axial_stiffness(c: &mut Checker, s: &CableSection) -> Option<f64> {
+    match (s.axial_stiffness_n, s.youngs_modulus_pa, s.area_m2) {
         (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
             c.fail(
                 "cable.axial_stiffness_n",
@@ -333,57 +271,81 @@ fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
             );
             None
         }
-        (Some(ea), None, None) => c.positive("cable.axial_stiffness_n", Some(ea)),
+        (Some(ea), None, None) => c.number(
+            "cable.axial_stiffness_n",
+            Some(ea),
+            &limits::AXIAL_STIFFNESS_N,
+        ),
         (None, Some(e), Some(a)) => {
-            let e = c.positive("cable.youngs_modulus_pa", Some(e));
-            let a = c.positive("cable.area_m2", Some(a));
+            let e = c.number(
+                "cable.youngs_modulus_pa",
+                Some(e),
+                &limits::YOUNGS_MODULUS_PA,
+            );
+            let a = c.number("cable.area_m2", Some(a), &limits::AREA_M2);
             e.zip(a).map(|(e, a)| e * a)
         }
         (None, Some(_), None) => {
-            c.fail(
+            c.missing(
                 "cable.area_m2",
                 "is missing (youngs_modulus_pa needs area_m2)",
             );
             None
         }
         (None, None, Some(_)) => {
-            c.fail(
+            c.missing(
                 "cable.youngs_modulus_pa",
                 "is missing (area_m2 needs youngs_modulus_pa)",
             );
             None
         }
         (None, None, None) => {
-            c.fail(
+            c.missing(
                 "cable.axial_stiffness_n",
                 "is missing (or give youngs_modulus_pa and area_m2)",
             );
             None
         }
-    };
-    Some(CaseCable::Physical(CableProperties {
-        length_m: length?,
-        mass_per_m: mass?,
-        tension_n: tension?,
-        axial_stiffness_n: ea?,
-        inclination_deg: inclination,
-        diameter_m: diameter?,
-    }))
+    }
 }
 
-/// A raw variable value, checked for shape (number or [lo, hi] with lo ≤ hi, finite).
+fn device_kind(c: &mut Checker, kind: Option<&str>) -> DeviceKind {
+    let names = DeviceKind::ALL
+        .map(|k| format!("\"{}\"", k.key()))
+        .join(" or ");
+    match kind.map(|k| (k, DeviceKind::from_key(k))) {
+        Some((_, Some(kind))) => kind,
+        Some((other, None)) => {
+            c.fail(
+                "device.kind",
+                format!("`{other}` is not a device; use {names}"),
+            );
+            DeviceKind::Tmd
+        }
+        None => {
+            c.missing("device.kind", format!("is missing ({names})"));
+            DeviceKind::Tmd
+        }
+    }
+}
+
+/// A raw variable value: a finite number, or [lo, hi] with lo ≤ hi (equal bounds fix it).
 fn raw_var(c: &mut Checker, path: &str, v: &VarValue) -> Option<VarSpec> {
     match v {
         VarValue::Fixed(x) if x.is_finite() => Some(VarSpec::Fixed(*x)),
         VarValue::Fixed(x) => {
-            c.fail(path, format!("{x} is not finite"));
+            c.fail(path, format!("{} is not a finite number", show(*x)));
             None
         }
         VarValue::Range(r) if r.len() == 2 && r.iter().all(|x| x.is_finite()) => {
             if r[0] > r[1] {
                 c.fail(
                     path,
-                    format!("[{}, {}]: the lower bound exceeds the upper", r[0], r[1]),
+                    format!(
+                        "[{}, {}]: the lower bound exceeds the upper",
+                        show(r[0]),
+                        show(r[1])
+                    ),
                 );
                 return None;
             }
@@ -393,10 +355,100 @@ fn raw_var(c: &mut Checker, path: &str, v: &VarValue) -> Option<VarSpec> {
             Some(VarSpec::Free { lo: r[0], hi: r[1] })
         }
         VarValue::Range(r) => {
+            let shown: Vec<String> = r.iter().map(|&x| show(x)).collect();
             c.fail(
                 path,
-                format!("{r:?}: expected a number or [lo, hi] of finite numbers"),
+                format!(
+                    "[{}]: expected a number or [lo, hi] of finite numbers",
+                    shown.join(", ")
+                ),
             );
+            None
+        }
+    }
+}
+
+/// How a physical design field becomes its nondimensional variable.
+struct Physical<'a> {
+    /// The field name (`position_m`).
+    key: &'a str,
+    /// Its unit.
+    unit: &'a str,
+    /// Its own range.
+    range: Range,
+    /// The conversion, or why there is none.
+    convert: Result<&'a dyn Fn(f64) -> f64, &'a str>,
+}
+
+/// One design variable from its nondimensional field `nd_key` or its physical form, checked
+/// against `range` (in nondimensional terms) with messages about the field the user wrote.
+fn design_var(
+    c: &mut Checker,
+    (nd_key, nd): (&str, Option<&VarValue>),
+    range: &Range,
+    (physical, ph): (Physical, Option<&VarValue>),
+) -> Option<VarSpec> {
+    let bounds = |spec: VarSpec| match spec {
+        VarSpec::Fixed(v) => vec![v],
+        VarSpec::Free { lo, hi } => vec![lo, hi],
+    };
+    match (nd, ph) {
+        (Some(_), Some(_)) => {
+            c.fail(
+                &format!("design.{}", physical.key),
+                format!("give {nd_key} or {}, not both", physical.key),
+            );
+            None
+        }
+        (Some(v), None) => {
+            let path = format!("design.{nd_key}");
+            let spec = raw_var(c, &path, v)?;
+            let mut ok = true;
+            for x in bounds(spec) {
+                if let Err(e) = rules::in_range(x, range) {
+                    c.fail(&path, e);
+                    ok = false;
+                }
+            }
+            ok.then_some(spec)
+        }
+        (None, Some(v)) => {
+            let path = format!("design.{}", physical.key);
+            let spec = raw_var(c, &path, v)?;
+            let convert = match physical.convert {
+                Ok(f) => f,
+                Err(why) => {
+                    c.fail(&path, why.to_string());
+                    return None;
+                }
+            };
+            let mut ok = true;
+            for x in bounds(spec) {
+                if let Err(e) = rules::in_range(x, &physical.range) {
+                    c.fail(&path, e);
+                    ok = false;
+                    continue;
+                }
+                let nd_value = convert(x);
+                if rules::in_range(nd_value, range).is_err() {
+                    c.fail(
+                        &path,
+                        format!(
+                            "{} {} gives {nd_key} = {}, outside {}",
+                            show(x),
+                            physical.unit,
+                            rules::approx(nd_value),
+                            rules::describe(range)
+                        ),
+                    );
+                    ok = false;
+                }
+            }
+            ok.then(|| map_spec(spec, convert))
+        }
+        (None, None) => {
+            let path = format!("design.{nd_key}");
+            c.missing(&path, format!("is missing (or give {})", physical.key));
             None
         }
     }
@@ -415,63 +467,7 @@ fn map_spec(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
     }
 }
 
-/// Picks the nondimensional or physical form of one variable, converting the physical one.
-fn either(
-    c: &mut Checker,
-    (nd_key, nd): (&str, Option<&VarValue>),
-    (ph_key, ph): (&str, Option<&VarValue>),
-    convert: Option<&dyn Fn(f64) -> f64>,
-    why_not: &str,
-) -> Option<VarSpec> {
-    match (nd, ph) {
-        (Some(_), Some(_)) => {
-            c.fail(
-                &format!("design.{ph_key}"),
-                format!("give {nd_key} or {ph_key}, not both"),
-            );
-            None
-        }
-        (Some(v), None) => raw_var(c, &format!("design.{nd_key}"), v),
-        (None, Some(v)) => {
-            let spec = raw_var(c, &format!("design.{ph_key}"), v)?;
-            match convert {
-                Some(f) => Some(map_spec(spec, f)),
-                None => {
-                    c.fail(&format!("design.{ph_key}"), why_not.to_string());
-                    None
-                }
-            }
-        }
-        (None, None) => {
-            c.fail(
-                &format!("design.{nd_key}"),
-                format!("is missing (or give {ph_key})"),
-            );
-            None
-        }
-    }
-}
-
-fn check_range(
-    c: &mut Checker,
-    path: &str,
-    spec: Option<VarSpec>,
-    ok: impl Fn(f64) -> bool,
-    what: &str,
-) -> Option<VarSpec> {
-    let spec = spec?;
-    let values = match spec {
-        VarSpec::Fixed(v) => vec![v],
-        VarSpec::Free { lo, hi } => vec![lo, hi],
-    };
-    for v in values {
-        if !ok(v) {
-            c.fail(path, format!("{v} {what}"));
-            return None;
-        }
-    }
-    Some(spec)
-}
+const NO_PHYSICAL: &str = "needs a physical [cable] (length_m, mass_per_m, tension_n)";
 
 fn design(
     c: &mut Checker,
@@ -481,210 +477,230 @@ fn design(
 ) -> Vec<DesignVar> {
     let empty = DesignSection::default();
     let s = s.unwrap_or_else(|| {
-        c.fail("design", "the [design] section is missing");
+        c.missing("design", "the [design] section is missing");
         &empty
     });
     let physical = cable.and_then(|c| c.physical()).copied();
-    let no_physical = "needs a physical [cable] (length_m, mass_per_m, tension_n)";
-    let length = physical.map(|p| p.length_m);
-    let to_position = length.map(|l| move |x: f64| x / l);
-    let position = either(
+    let to_position = physical.map(|p| move |x: f64| x / p.length_m);
+    let position = design_var(
         c,
         ("position", s.position.as_ref()),
-        ("position_m", s.position_m.as_ref()),
-        to_position.as_ref().map(|f| f as &dyn Fn(f64) -> f64),
-        no_physical,
-    );
-    let position = check_range(
-        c,
-        if s.position.is_some() {
-            "design.position"
-        } else {
-            "design.position_m"
-        },
-        position,
-        |r| r > 0.0 && r < 1.0,
-        "is outside (0, 1) of the chord (0 < x/L < 1)",
+        &limits::POSITION,
+        (
+            Physical {
+                key: "position_m",
+                unit: "m",
+                range: limits::POSITION_M,
+                convert: to_position
+                    .as_ref()
+                    .map(|f| f as &dyn Fn(f64) -> f64)
+                    .ok_or(NO_PHYSICAL),
+            },
+            s.position_m.as_ref(),
+        ),
     );
     let mut vars = Vec::new();
-    if let Some(p) = position {
+    if let Some(spec) = position {
         vars.push(DesignVar {
             name: VarName::Position,
-            spec: p,
+            spec,
         });
     }
     match device {
-        DeviceKind::Tmd => {
-            if s.viscous_coef.is_some() {
-                c.fail(
-                    "design.viscous_coef",
-                    "belongs to a viscous damper, not a TMD",
-                );
-            }
-            let cable_mass = physical.map(|p| p.cable_mass_kg());
-            let to_mu = cable_mass.map(|m| move |x: f64| x / m);
-            let mu = either(
-                c,
-                ("mass_ratio", s.mass_ratio.as_ref()),
-                ("mass_kg", s.mass_kg.as_ref()),
-                to_mu.as_ref().map(|f| f as &dyn Fn(f64) -> f64),
-                no_physical,
-            );
-            let mu = check_range(c, "design.mass_ratio", mu, |v| v > 0.0, "must be > 0");
-            // K → ν needs the mass fixed; C → η needs mass and frequency fixed.
-            let fixed_mass = match (mu, physical) {
-                (Some(VarSpec::Fixed(m)), Some(p)) => Some(m * p.cable_mass_kg()),
-                _ => None,
-            };
-            let omega0 = physical.map(|p| p.omega0_rad_s());
-            let to_nu = fixed_mass
-                .zip(omega0)
-                .map(|(m, w0)| move |k: f64| (k / m).sqrt() / w0);
-            let why_k = if physical.is_none() {
-                no_physical
-            } else {
-                "needs a fixed mass (mass_ratio or mass_kg) to give ν"
-            };
-            let nu = either(
-                c,
-                ("freq_ratio", s.freq_ratio.as_ref()),
-                ("stiffness_n_per_m", s.stiffness_n_per_m.as_ref()),
-                to_nu.as_ref().map(|f| f as &dyn Fn(f64) -> f64),
-                why_k,
-            );
-            let nu = check_range(c, "design.freq_ratio", nu, |v| v > 0.0, "must be > 0");
-            let fixed_omega_d = match (nu, omega0) {
-                (Some(VarSpec::Fixed(n)), Some(w0)) => Some(n * w0),
-                _ => None,
-            };
-            let to_eta = fixed_mass
-                .zip(fixed_omega_d)
-                .map(|(m, wd)| move |cd: f64| cd / (2.0 * m * wd));
-            let why_c = if physical.is_none() {
-                no_physical
-            } else {
-                "needs a fixed mass and a fixed frequency (or spring rate) to give η"
-            };
-            let eta = either(
-                c,
-                ("damping_ratio", s.damping_ratio.as_ref()),
-                ("damping_n_s_per_m", s.damping_n_s_per_m.as_ref()),
-                to_eta.as_ref().map(|f| f as &dyn Fn(f64) -> f64),
-                why_c,
-            );
-            let eta = check_range(c, "design.damping_ratio", eta, |v| v >= 0.0, "must be ≥ 0");
-            for (name, spec) in [
-                (VarName::MassRatio, mu),
-                (VarName::FreqRatio, nu),
-                (VarName::DampingRatio, eta),
-            ] {
-                if let Some(spec) = spec {
-                    vars.push(DesignVar { name, spec });
-                }
-            }
-        }
-        DeviceKind::Viscous => {
-            for (key, present) in [
-                ("mass_ratio", s.mass_ratio.is_some()),
-                ("mass_kg", s.mass_kg.is_some()),
-                ("freq_ratio", s.freq_ratio.is_some()),
-                ("stiffness_n_per_m", s.stiffness_n_per_m.is_some()),
-                ("damping_ratio", s.damping_ratio.is_some()),
-            ] {
-                if present {
-                    c.fail(
-                        &format!("design.{key}"),
-                        "belongs to a TMD, not a viscous damper",
-                    );
-                }
-            }
-            let to_xi = physical.map(|p| move |cv: f64| viscous_coef_from_physical(&p, cv));
-            let xi = either(
-                c,
-                ("viscous_coef", s.viscous_coef.as_ref()),
-                ("damping_n_s_per_m", s.damping_n_s_per_m.as_ref()),
-                to_xi.as_ref().map(|f| f as &dyn Fn(f64) -> f64),
-                no_physical,
-            );
-            let xi = check_range(c, "design.viscous_coef", xi, |v| v >= 0.0, "must be ≥ 0");
-            if let Some(spec) = xi {
-                vars.push(DesignVar {
-                    name: VarName::ViscousCoef,
-                    spec,
-                });
-            }
-        }
+        DeviceKind::Tmd => tmd_design(c, s, physical, &mut vars),
+        DeviceKind::Viscous => viscous_design(c, s, physical, &mut vars),
     }
-    vars
-}
-
-/// Validates a parsed case file.
-pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
-    let mut c = Checker {
-        problems: Vec::new(),
-    };
-    let cable = cable(&mut c, file.cable.as_ref());
-    let air_density = file
-        .environment
-        .as_ref()
-        .and_then(|e| e.air_density)
-        .unwrap_or(1.225);
-    if !air_density.is_finite() || air_density <= 0.0 {
-        c.fail(
-            "environment.air_density",
-            format!("{air_density} must be > 0"),
-        );
-    }
-    let device = match file.device.as_ref().and_then(|d| d.kind.as_deref()) {
-        Some("tmd") => DeviceKind::Tmd,
-        Some("viscous") => DeviceKind::Viscous,
-        Some(other) => {
-            c.fail(
-                "device.kind",
-                format!("`{other}` is not a device; use \"tmd\" or \"viscous\""),
-            );
-            DeviceKind::Tmd
-        }
-        None => {
-            c.fail("device.kind", "is missing (\"tmd\" or \"viscous\")");
-            DeviceKind::Tmd
-        }
-    };
-    let vars = design(&mut c, file.design.as_ref(), device, cable.as_ref());
     if vars.iter().all(|v| !v.spec.is_free()) && !vars.is_empty() {
         c.fail(
             "design",
             "every variable is fixed: give at least one [lo, hi] range to optimise",
         );
     }
+    vars
+}
 
-    // Objective.
-    let obj = file.objective.clone().unwrap_or_default();
-    if file.objective.is_none() {
-        c.fail("objective", "the [objective] section is missing");
+fn tmd_design(
+    c: &mut Checker,
+    s: &DesignSection,
+    physical: Option<CableProperties>,
+    vars: &mut Vec<DesignVar>,
+) {
+    if s.viscous_coef.is_some() {
+        c.fail(
+            "design.viscous_coef",
+            "belongs to a viscous damper, not a TMD",
+        );
     }
-    let kind = match obj.kind.as_deref().map(|k| (k, ObjectiveKind::from_key(k))) {
+    let to_mu = physical.map(|p| move |m: f64| m / p.cable_mass_kg());
+    let mu = design_var(
+        c,
+        ("mass_ratio", s.mass_ratio.as_ref()),
+        &limits::MASS_RATIO,
+        (
+            Physical {
+                key: "mass_kg",
+                unit: "kg",
+                range: limits::MASS_KG,
+                convert: to_mu
+                    .as_ref()
+                    .map(|f| f as &dyn Fn(f64) -> f64)
+                    .ok_or(NO_PHYSICAL),
+            },
+            s.mass_kg.as_ref(),
+        ),
+    );
+    // K → ν needs the mass fixed; C → η needs mass and frequency fixed.
+    let fixed_mass = match (mu, physical) {
+        (Some(VarSpec::Fixed(m)), Some(p)) => Some(m * p.cable_mass_kg()),
+        _ => None,
+    };
+    let omega0 = physical.map(|p| p.omega0_rad_s());
+    let to_nu = fixed_mass
+        .zip(omega0)
+        .map(|(m, w0)| move |k: f64| (k / m).sqrt() / w0);
+    let nu = design_var(
+        c,
+        ("freq_ratio", s.freq_ratio.as_ref()),
+        &limits::FREQ_RATIO,
+        (
+            Physical {
+                key: "stiffness_n_per_m",
+                unit: "N/m",
+                range: limits::STIFFNESS_N_PER_M,
+                convert: to_nu.as_ref().map(|f| f as &dyn Fn(f64) -> f64).ok_or(
+                    if physical.is_none() {
+                        NO_PHYSICAL
+                    } else {
+                        "needs a fixed mass (mass_ratio or mass_kg) to give ν"
+                    },
+                ),
+            },
+            s.stiffness_n_per_m.as_ref(),
+        ),
+    );
+    let fixed_omega_d = match (nu, omega0) {
+        (Some(VarSpec::Fixed(n)), Some(w0)) => Some(n * w0),
+        _ => None,
+    };
+    let to_eta = fixed_mass
+        .zip(fixed_omega_d)
+        .map(|(m, wd)| move |cd: f64| cd / (2.0 * m * wd));
+    let eta = design_var(
+        c,
+        ("damping_ratio", s.damping_ratio.as_ref()),
+        &limits::DAMPING_RATIO,
+        (
+            Physical {
+                key: "damping_n_s_per_m",
+                unit: "N·s/m",
+                range: limits::DAMPING_N_S_PER_M,
+                convert: to_eta.as_ref().map(|f| f as &dyn Fn(f64) -> f64).ok_or(
+                    if physical.is_none() {
+                        NO_PHYSICAL
+                    } else {
+                        "needs a fixed mass and a fixed frequency (or spring rate) to give η"
+                    },
+                ),
+            },
+            s.damping_n_s_per_m.as_ref(),
+        ),
+    );
+    for (name, spec) in [
+        (VarName::MassRatio, mu),
+        (VarName::FreqRatio, nu),
+        (VarName::DampingRatio, eta),
+    ] {
+        if let Some(spec) = spec {
+            vars.push(DesignVar { name, spec });
+        }
+    }
+}
+
+fn viscous_design(
+    c: &mut Checker,
+    s: &DesignSection,
+    physical: Option<CableProperties>,
+    vars: &mut Vec<DesignVar>,
+) {
+    for (key, present) in [
+        ("mass_ratio", s.mass_ratio.is_some()),
+        ("mass_kg", s.mass_kg.is_some()),
+        ("freq_ratio", s.freq_ratio.is_some()),
+        ("stiffness_n_per_m", s.stiffness_n_per_m.is_some()),
+        ("damping_ratio", s.damping_ratio.is_some()),
+    ] {
+        if present {
+            c.fail(
+                &format!("design.{key}"),
+                "belongs to a TMD, not a viscous damper",
+            );
+        }
+    }
+    let to_xi = physical.map(|p| move |cv: f64| viscous_coef_from_physical(&p, cv));
+    let xi = design_var(
+        c,
+        ("viscous_coef", s.viscous_coef.as_ref()),
+        &limits::VISCOUS_COEF,
+        (
+            Physical {
+                key: "damping_n_s_per_m",
+                unit: "N·s/m",
+                range: limits::DAMPING_N_S_PER_M,
+                convert: to_xi
+                    .as_ref()
+                    .map(|f| f as &dyn Fn(f64) -> f64)
+                    .ok_or(NO_PHYSICAL),
+            },
+            s.damping_n_s_per_m.as_ref(),
+        ),
+    );
+    if let Some(spec) = xi {
+        vars.push(DesignVar {
+            name: VarName::ViscousCoef,
+            spec,
+        });
+    }
+}
+
+fn objective_kind(c: &mut Checker, kind: Option<&str>) -> ObjectiveKind {
+    match kind.map(|k| (k, ObjectiveKind::from_key(k))) {
         None => ObjectiveKind::MaxMinDamping,
         Some((_, Some(kind))) => kind,
         Some((other, None)) => {
+            let names = ObjectiveKind::ALL
+                .map(|k| format!("\"{}\"", k.key()))
+                .join(", ");
             c.fail(
                 "objective.kind",
-                format!("`{other}` is not an objective; use \"max-min-damping\", \"weighted-damping\" or \"min-mass\""),
+                format!("`{other}` is not an objective; use one of {names}"),
             );
             ObjectiveKind::MaxMinDamping
         }
-    };
+    }
+}
+
+fn objective(
+    c: &mut Checker,
+    obj: &ObjectiveSection,
+    kind: ObjectiveKind,
+    device: DeviceKind,
+    vars: &[DesignVar],
+    requirement: Option<Requirement>,
+) -> Objective {
     let modes_raw = obj.modes.clone().unwrap_or_else(|| vec![1]);
     let mut modes = Vec::new();
     for &m in &modes_raw {
-        if m < 0 || m as usize > MAX_MODES {
+        if m < 0 || m as usize > limits::MAX_SWEEP_MODES {
             c.fail(
                 "objective.modes",
-                format!("{m} is not a mode number in 0..={MAX_MODES}"),
+                format!(
+                    "{m} is not a mode number in 0..={}",
+                    limits::MAX_SWEEP_MODES
+                ),
             );
         } else if modes.contains(&(m as usize)) {
             c.fail("objective.modes", format!("{m} is listed twice"));
-        } else if m == 0 && device == DeviceKind::Viscous {
+        } else if m == 0 && !device.has_damper_mode() {
             c.fail(
                 "objective.modes",
                 "0 (the damper mode) does not exist for a viscous damper",
@@ -713,8 +729,8 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
                 );
             }
             for &x in w {
-                if !x.is_finite() || x <= 0.0 {
-                    c.fail("objective.weights", format!("{x} must be > 0"));
+                if let Err(e) = rules::in_range(x, &limits::WEIGHT) {
+                    c.fail("objective.weights", e);
                 }
             }
             w.clone()
@@ -727,26 +743,50 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
                 "design.mass_ratio",
                 "min-mass needs the mass free: give [lo, hi]",
             ),
-            None if device == DeviceKind::Viscous => {
-                c.fail("objective.kind", "min-mass needs a TMD")
-            }
+            None if !device.has_damper_mode() => c.fail("objective.kind", "min-mass needs a TMD"),
             None => {}
         }
     }
+    Objective {
+        kind,
+        modes,
+        weights,
+        required_zeta: match kind {
+            ObjectiveKind::MinMass => requirement.map_or(0.0, |r| r.zeta),
+            _ => 0.0,
+        },
+    }
+}
 
-    // Robustness.
-    let robust = file.robust.clone().unwrap_or_default();
-    let tension_factors = match &robust.tension_factors {
+fn tension_factors(c: &mut Checker, factors: Option<&Factors>) -> Vec<f64> {
+    let path = "robust.tension_factors";
+    let factors = match factors {
         None => vec![1.0],
-        Some(Factors::List(v)) => v.clone(),
+        Some(Factors::List(v)) => {
+            if v.len() > limits::MAX_SCENARIOS {
+                c.fail(
+                    path,
+                    format!(
+                        "{} scenarios: at most {} (list fewer tension factors)",
+                        v.len(),
+                        limits::MAX_SCENARIOS
+                    ),
+                );
+                return vec![1.0];
+            }
+            v.clone()
+        }
         Some(Factors::Range { from, to, count }) => {
-            if *count < 1 {
+            // The count is checked before anything is allocated for it.
+            let max = limits::MAX_SCENARIOS as i64;
+            if !(1..=max).contains(count) {
                 c.fail(
                     "robust.tension_factors.count",
-                    format!("{count} must be at least 1"),
+                    format!("{count} is outside 1..={max} (the number of tension scenarios)"),
                 );
-                vec![1.0]
-            } else if *count == 1 {
+                return vec![1.0];
+            }
+            if *count == 1 {
                 vec![*from]
             } else {
                 (0..*count)
@@ -755,22 +795,30 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
             }
         }
     };
-    if tension_factors.is_empty() {
-        c.fail("robust.tension_factors", "is empty");
+    if factors.is_empty() {
+        c.fail(path, "is empty");
     }
-    for &f in &tension_factors {
-        if !f.is_finite() || f <= 0.0 {
-            c.fail("robust.tension_factors", format!("{f} must be > 0"));
+    for &f in &factors {
+        if let Err(e) = rules::in_range(f, &limits::TENSION_FACTOR) {
+            c.fail(path, e);
         }
     }
-    let adaptive_damping = robust.adaptive_damping.unwrap_or(false);
-    if adaptive_damping && device == DeviceKind::Viscous {
+    factors
+}
+
+fn adaptive_damping(
+    c: &mut Checker,
+    robust: &RobustSection,
+    device: DeviceKind,
+    vars: &[DesignVar],
+) -> bool {
+    let adaptive = robust.adaptive_damping.unwrap_or(false);
+    if adaptive && !device.has_damper_mode() {
         c.fail(
             "robust.adaptive_damping",
             "an MR element's damping can be re-chosen only on a TMD",
         );
-    }
-    if adaptive_damping
+    } else if adaptive
         && !vars
             .iter()
             .any(|v| v.name == VarName::DampingRatio && v.spec.is_free())
@@ -780,69 +828,95 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
             "needs design.damping_ratio free ([lo, hi]) to re-choose it",
         );
     }
+    adaptive
+}
 
-    // Requirement.
-    let requirement = match (&file.requirement, kind) {
-        (None, ObjectiveKind::MinMass) | (Some(_), _) => {
-            let r = file.requirement.clone().unwrap_or_default();
-            match (r.scruton, r.damping_ratio) {
-                (Some(_), Some(_)) => {
-                    c.fail(
-                        "requirement.damping_ratio",
-                        "give scruton or damping_ratio, not both",
-                    );
-                    None
-                }
-                (_, Some(z)) => {
-                    if !z.is_finite() || z <= 0.0 || z >= 1.0 {
-                        c.fail(
-                            "requirement.damping_ratio",
-                            format!("{z} is outside (0, 1)"),
-                        );
-                    }
-                    Some(Requirement {
-                        scruton: None,
-                        zeta: z,
-                    })
-                }
-                (sc, None) => {
-                    let sc = sc.unwrap_or(10.0);
-                    if !sc.is_finite() || sc <= 0.0 {
-                        c.fail("requirement.scruton", format!("{sc} must be > 0"));
-                        None
-                    } else {
-                        match cable.as_ref().and_then(|c| c.physical()) {
-                            Some(p) => Some(Requirement {
-                                scruton: Some(sc),
-                                zeta: p.required_damping_ratio(sc, air_density),
-                            }),
-                            None if cable.is_some() => {
-                                c.fail(
-                                    "requirement.scruton",
-                                    "a Scruton number needs the cable's mass and diameter; for a nondimensional cable give requirement.damping_ratio",
-                                );
-                                None
-                            }
-                            None => None,
-                        }
-                    }
-                }
-            }
+fn requirement(
+    c: &mut Checker,
+    section: Option<&RequirementSection>,
+    kind: ObjectiveKind,
+    cable: Option<&CaseCable>,
+    air_density: f64,
+) -> Option<Requirement> {
+    if section.is_none() && kind != ObjectiveKind::MinMass {
+        return None;
+    }
+    let default = RequirementSection::default();
+    let r = section.unwrap_or(&default);
+    match (r.scruton, r.damping_ratio) {
+        (Some(_), Some(_)) => {
+            c.fail(
+                "requirement.damping_ratio",
+                "give scruton or damping_ratio, not both",
+            );
+            None
         }
-        (None, _) => None,
-    };
+        (_, Some(z)) => {
+            if !(z.is_finite() && z > 0.0 && z < 1.0) {
+                c.fail(
+                    "requirement.damping_ratio",
+                    format!("{} is outside (0, 1)", show(z)),
+                );
+                return None;
+            }
+            Some(Requirement {
+                scruton: None,
+                zeta: z,
+            })
+        }
+        (sc, None) => {
+            let sc = c.number(
+                "requirement.scruton",
+                Some(sc.unwrap_or(rules::DEFAULT_SCRUTON)),
+                &limits::SCRUTON,
+            )?;
+            let Some(p) = cable.and_then(|c| c.physical()) else {
+                if cable.is_some() {
+                    c.fail(
+                        "requirement.scruton",
+                        "a Scruton number needs the cable's mass and diameter; for a nondimensional cable give requirement.damping_ratio",
+                    );
+                }
+                return None;
+            };
+            let zeta = p.required_damping_ratio(sc, air_density);
+            if zeta >= 1.0 {
+                c.fail(
+                    "requirement.scruton",
+                    format!(
+                        "Sc = {} needs ζ = {} on this cable: no damper gives a damping ratio of 1 or more",
+                        show(sc),
+                        show(zeta)
+                    ),
+                );
+                return None;
+            }
+            Some(Requirement {
+                scruton: Some(sc),
+                zeta,
+            })
+        }
+    }
+}
 
-    // Settings.
-    let sweep = file.sweep.clone().unwrap_or_default();
-    let max_listed = modes.iter().copied().max().unwrap_or(1).max(1);
-    let n_modes = match sweep.modes {
-        None => max_listed.clamp(5, MAX_MODES),
-        Some(n) if n >= 1 && n as usize <= MAX_MODES && n as usize >= max_listed => n as usize,
+/// `[sweep]`: (modes, resolution, candidates, backend).
+fn sweep_settings(
+    c: &mut Checker,
+    section: Option<&SweepSection>,
+    objective: &Objective,
+) -> (usize, Option<usize>, usize, BackendPreference) {
+    let default = SweepSection::default();
+    let sweep = section.unwrap_or(&default);
+    let max_listed = objective.max_mode().max(1);
+    let modes = match sweep.modes {
+        None => max_listed.clamp(rules::DEFAULT_MODES, limits::MAX_SWEEP_MODES),
+        Some(n) if n >= max_listed as i64 && n <= limits::MAX_SWEEP_MODES as i64 => n as usize,
         Some(n) => {
             c.fail(
                 "sweep.modes",
                 format!(
-                    "{n} must be in {max_listed}..={MAX_MODES} (at least the highest listed mode)"
+                    "{n} must be in {max_listed}..={} (at least the highest listed mode)",
+                    limits::MAX_SWEEP_MODES
                 ),
             );
             max_listed
@@ -850,20 +924,16 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
     };
     let resolution = match sweep.resolution {
         None => None,
-        Some(r) if (2..=1001).contains(&r) => Some(r as usize),
         Some(r) => {
-            c.fail("sweep.resolution", format!("{r} is outside 2..=1001"));
-            None
+            Some(c.count("sweep.resolution", Some(r), rules::RESOLUTION, 0)).filter(|&r| r > 0)
         }
     };
-    let candidates = match sweep.candidates {
-        None => 6,
-        Some(k) if (1..=64).contains(&k) => k as usize,
-        Some(k) => {
-            c.fail("sweep.candidates", format!("{k} is outside 1..=64"));
-            6
-        }
-    };
+    let candidates = c.count(
+        "sweep.candidates",
+        sweep.candidates,
+        (1, rules::MAX_CANDIDATES),
+        rules::DEFAULT_CANDIDATES,
+    );
     let backend = match sweep.backend.as_deref() {
         None | Some("auto") => BackendPreference::Auto,
         Some("gpu") => BackendPreference::Gpu,
@@ -876,83 +946,61 @@ pub fn validate(file: &CaseFile, source: &str) -> Result<Case, CaseError> {
             BackendPreference::Auto
         }
     };
-    let solver_raw = file.solver.clone().unwrap_or_default();
-    let max_iterations = match solver_raw.max_iterations {
-        None => 60,
-        Some(n) if (1..=10_000).contains(&n) => n as usize,
-        Some(n) => {
-            c.fail("solver.max_iterations", format!("{n} is outside 1..=10000"));
-            60
-        }
-    };
-    let tolerance = solver_raw.tolerance.unwrap_or(1e-8);
-    if !tolerance.is_finite() || tolerance <= 0.0 {
-        c.fail("solver.tolerance", format!("{tolerance} must be > 0"));
+    (modes, resolution, candidates, backend)
+}
+
+fn solver_settings(c: &mut Checker, section: Option<&SolverSection>) -> SolverSettings {
+    let default = SolverSection::default();
+    let s = section.unwrap_or(&default);
+    let max_iterations = c.count(
+        "solver.max_iterations",
+        s.max_iterations,
+        (1, rules::MAX_ITERATIONS),
+        rules::DEFAULT_MAX_ITERATIONS,
+    );
+    let tolerance = s.tolerance.unwrap_or(rules::DEFAULT_TOLERANCE);
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+        c.fail(
+            "solver.tolerance",
+            format!("{} is outside (0, 1)", show(tolerance)),
+        );
     }
-    let trust_radius = solver_raw.trust_radius.unwrap_or(0.1);
-    if !trust_radius.is_finite() || trust_radius <= 0.0 || trust_radius > 1.0 {
+    let trust_radius = s.trust_radius.unwrap_or(rules::DEFAULT_TRUST_RADIUS);
+    if !(trust_radius.is_finite() && trust_radius > 0.0 && trust_radius <= 1.0) {
         c.fail(
             "solver.trust_radius",
-            format!("{trust_radius} is outside (0, 1]"),
+            format!("{} is outside (0, 1]", show(trust_radius)),
         );
     }
-    let spec_raw = file.spec.clone().unwrap_or_default();
-    let design_amplitude_m = c.positive("spec.design_amplitude_m", spec_raw.design_amplitude_m);
-    let mr_passive = spec_raw.mr_passive_n_s_per_m.unwrap_or(100.0);
-    if !mr_passive.is_finite() || mr_passive < 0.0 {
-        c.fail(
-            "spec.mr_passive_n_s_per_m",
-            format!("{mr_passive} must be ≥ 0"),
-        );
+    SolverSettings {
+        max_iterations,
+        tolerance,
+        trust_radius,
     }
+}
 
-    let cable_damping = c
-        .positive("spec.cable_damping", spec_raw.cable_damping)
-        .unwrap_or(0.01);
-
-    if !c.problems.is_empty() {
-        return Err(CaseError {
-            file: source.into(),
-            problems: c.problems,
-        });
+fn spec_settings(c: &mut Checker, section: Option<&SpecSection>) -> SpecSettings {
+    let default = SpecSection::default();
+    let s = section.unwrap_or(&default);
+    SpecSettings {
+        design_amplitude_m: c.number(
+            "spec.design_amplitude_m",
+            s.design_amplitude_m,
+            &limits::DESIGN_AMPLITUDE_M,
+        ),
+        mr_passive_n_s_per_m: c
+            .number(
+                "spec.mr_passive_n_s_per_m",
+                s.mr_passive_n_s_per_m,
+                &limits::MR_PASSIVE_N_S_PER_M,
+            )
+            .unwrap_or(rules::DEFAULT_MR_PASSIVE_N_S_PER_M),
+        cable_damping: c
+            .number(
+                "spec.cable_damping",
+                s.cable_damping,
+                &limits::CABLE_DAMPING,
+            )
+            .unwrap_or(rules::DEFAULT_CABLE_DAMPING),
     }
-    Ok(Case {
-        name: file.name.clone().unwrap_or_else(|| {
-            std::path::Path::new(source)
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| source.into())
-        }),
-        description: file.description.clone(),
-        cable: cable.expect("no problems means a cable"),
-        air_density,
-        device,
-        vars,
-        objective: Objective {
-            kind,
-            modes,
-            weights,
-            required_zeta: match kind {
-                ObjectiveKind::MinMass => requirement.map_or(0.0, |r| r.zeta),
-                _ => 0.0,
-            },
-        },
-        tension_factors,
-        adaptive_damping,
-        requirement,
-        modes: n_modes,
-        resolution,
-        candidates,
-        backend,
-        solver: SolverSettings {
-            max_iterations,
-            tolerance,
-            trust_radius,
-        },
-        spec: SpecSettings {
-            design_amplitude_m,
-            mr_passive_n_s_per_m: mr_passive,
-            cable_damping,
-        },
-    })
 }

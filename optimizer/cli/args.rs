@@ -1,7 +1,9 @@
 //! Argument definitions. Names are a contract other tools rely on; keep them exactly.
 
+use crate::case::rules::{self, DEFAULT_AIR_DENSITY, DEFAULT_CABLE_DAMPING, DEFAULT_SCRUTON};
+use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
-use crate::sweep::{AxisSpec, MAX_MODES as MAX_SWEEP_MODES, Precision};
+use crate::sweep::{AxisSpec, Precision};
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
@@ -52,22 +54,22 @@ pub struct SweepArgs {
     #[arg(long, default_value = "tmd", value_parser = device_kind_parser(), value_name = "KIND")]
     pub device: DeviceKind,
     /// Positions r1 = x/L: a value, a:b:n or log:a:b:n, inside (0, 1).
-    #[arg(long, default_value = "0.02:0.5:49", value_parser = parse_position_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "0.02:0.5:49", value_parser = axis_in(&limits::POSITION, position_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub position: AxisSpec,
     /// TMD mass ratios μ (> 0).
-    #[arg(long, default_value = "0.005:0.1:20", value_parser = parse_positive_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "0.005:0.1:20", value_parser = axis_in(&limits::MASS_RATIO, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub mass_ratio: AxisSpec,
     /// TMD frequency ratios ν (> 0).
-    #[arg(long, default_value = "0.8:1.2:41", value_parser = parse_positive_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "0.8:1.2:41", value_parser = axis_in(&limits::FREQ_RATIO, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub freq_ratio: AxisSpec,
     /// TMD damping ratios η (≥ 0).
-    #[arg(long, default_value = "log:0.01:1:30", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "log:0.01:1:30", value_parser = axis_in(&limits::DAMPING_RATIO, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub damping_ratio: AxisSpec,
     /// Viscous coefficients ξ_v (≥ 0), with --device viscous.
-    #[arg(long, default_value = "log:0.1:30:60", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "log:0.1:30:60", value_parser = axis_in(&limits::VISCOUS_COEF, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub viscous_coef: AxisSpec,
     /// Irvine's λ² values (≥ 0, finite).
-    #[arg(long, default_value = "0", value_parser = parse_non_negative_axis, value_name = "AXIS", allow_hyphen_values = true)]
+    #[arg(long, default_value = "0", value_parser = axis_in(&limits::LAMBDA2, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub lambda2: AxisSpec,
     /// Cable modes N per point (at most 16).
     #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]
@@ -80,7 +82,7 @@ pub struct SweepArgs {
     #[arg(long, default_value = "min", value_parser = sweep_objective_parser(), value_name = "KIND")]
     pub objective: ObjectiveKind,
     /// Weights of the target modes for --objective weighted, comma-separated.
-    #[arg(long, value_delimiter = ',', value_parser = parse_non_negative, value_name = "LIST")]
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::WEIGHT), value_name = "LIST", allow_hyphen_values = true)]
     pub weights: Vec<f64>,
     /// Backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
@@ -189,28 +191,28 @@ pub struct RunArgs {
 #[derive(Debug, Args)]
 pub struct ConfigArgs {
     /// Irvine's λ² (0 = taut cable, `inf` = inextensible).
-    #[arg(long, default_value = "0", value_parser = parse_lambda2, value_name = "X|inf")]
+    #[arg(long, default_value = "0", value_parser = parse_lambda2, value_name = "X|inf", allow_hyphen_values = true)]
     pub lambda2: f64,
     /// Device position r1 = x/L, strictly between 0 and 1.
-    #[arg(long, default_value_t = 0.5, value_parser = parse_position, value_name = "R1")]
+    #[arg(long, default_value_t = 0.5, value_parser = parse_position, value_name = "R1", allow_hyphen_values = true)]
     pub position: f64,
     /// Device kind.
     #[arg(long, value_enum, default_value_t = ConfigDevice::Tmd)]
     pub device: ConfigDevice,
     /// TMD mass ratio μ = M/(mL).
-    #[arg(long, default_value_t = 0.05, value_parser = parse_non_negative, value_name = "MU")]
+    #[arg(long, default_value_t = 0.05, value_parser = number_in(&limits::MASS_RATIO), value_name = "MU", allow_hyphen_values = true)]
     pub mass_ratio: f64,
     /// TMD frequency ratio ν = ω_d/ω0.
-    #[arg(long, default_value_t = 1.0, value_parser = parse_positive, value_name = "NU")]
+    #[arg(long, default_value_t = 1.0, value_parser = number_in(&limits::FREQ_RATIO), value_name = "NU", allow_hyphen_values = true)]
     pub freq_ratio: f64,
     /// TMD damping ratio η = C/(2Mω_d).
-    #[arg(long, default_value_t = 0.1, value_parser = parse_non_negative, value_name = "ETA")]
+    #[arg(long, default_value_t = 0.1, value_parser = number_in(&limits::DAMPING_RATIO), value_name = "ETA", allow_hyphen_values = true)]
     pub damping_ratio: f64,
     /// Viscous coefficient ξ_v = C_v/(2mLω0) (required with --device viscous or spring).
-    #[arg(long, value_parser = parse_non_negative, value_name = "XI")]
+    #[arg(long, value_parser = number_in(&limits::VISCOUS_COEF), value_name = "XI", allow_hyphen_values = true)]
     pub viscous_coef: Option<f64>,
     /// Grounded spring k̄ = k_g·L/T (with --device spring).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative, value_name = "K")]
+    #[arg(long, default_value_t = 0.0, value_parser = number_in(&limits::SPRING_STIFFNESS), value_name = "K", allow_hyphen_values = true)]
     pub spring_stiffness: f64,
 }
 
@@ -247,7 +249,7 @@ pub struct FrfArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
     /// Cable damping c̄ = c/(m·ω0) (the cable's own viscous damping; ζ of mode n is c̄/(2n)).
-    #[arg(long, default_value_t = 0.01, value_parser = parse_positive, value_name = "C")]
+    #[arg(long, default_value_t = DEFAULT_CABLE_DAMPING, value_parser = number_in(&limits::CABLE_DAMPING), value_name = "C", allow_hyphen_values = true)]
     pub cable_damping: f64,
     /// Write the response curve (ω/ω0, |v(L/2)| with and without the device) to this CSV file.
     #[arg(long, value_name = "FILE")]
@@ -265,37 +267,37 @@ pub struct FrfArgs {
 #[command(allow_negative_numbers = true)]
 pub struct CableArgs {
     /// Chord length L, m.
-    #[arg(long, value_parser = parse_positive, value_name = "M")]
+    #[arg(long, value_parser = number_in(&limits::LENGTH_M), value_name = "M", allow_hyphen_values = true)]
     pub length_m: f64,
     /// Mass per unit length m, kg/m.
-    #[arg(long, value_parser = parse_positive, value_name = "KG_PER_M")]
+    #[arg(long, value_parser = number_in(&limits::MASS_PER_M), value_name = "KG_PER_M", allow_hyphen_values = true)]
     pub mass_per_m: f64,
     /// Chord tension T, N.
-    #[arg(long, value_parser = parse_positive, value_name = "N", required_unless_present = "horizontal_tension_n", conflicts_with = "horizontal_tension_n")]
+    #[arg(long, value_parser = number_in(&limits::TENSION_N), value_name = "N", allow_hyphen_values = true, required_unless_present = "horizontal_tension_n", conflicts_with = "horizontal_tension_n")]
     pub tension_n: Option<f64>,
     /// Horizontal tension component H, N (T = H/cos θ), instead of --tension-n.
-    #[arg(long, value_parser = parse_positive, value_name = "N")]
+    #[arg(long, value_parser = number_in(&limits::TENSION_N), value_name = "N", allow_hyphen_values = true)]
     pub horizontal_tension_n: Option<f64>,
     /// Axial stiffness EA, N.
-    #[arg(long, value_parser = parse_positive, value_name = "N", required_unless_present = "youngs_modulus_pa", conflicts_with_all = ["youngs_modulus_pa", "area_m2"])]
+    #[arg(long, value_parser = number_in(&limits::AXIAL_STIFFNESS_N), value_name = "N", allow_hyphen_values = true, required_unless_present = "youngs_modulus_pa", conflicts_with_all = ["youngs_modulus_pa", "area_m2"])]
     pub axial_stiffness_n: Option<f64>,
     /// Young's modulus E, Pa (with --area-m2, instead of --axial-stiffness-n).
-    #[arg(long, value_parser = parse_positive, value_name = "PA", requires = "area_m2")]
+    #[arg(long, value_parser = number_in(&limits::YOUNGS_MODULUS_PA), value_name = "PA", allow_hyphen_values = true, requires = "area_m2")]
     pub youngs_modulus_pa: Option<f64>,
     /// Steel cross-section A, m² (with --youngs-modulus-pa).
-    #[arg(long, value_parser = parse_positive, value_name = "M2", requires = "youngs_modulus_pa")]
+    #[arg(long, value_parser = number_in(&limits::AREA_M2), value_name = "M2", allow_hyphen_values = true, requires = "youngs_modulus_pa")]
     pub area_m2: Option<f64>,
     /// Chord inclination θ to the horizontal, degrees.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_inclination, value_name = "DEG")]
+    #[arg(long, default_value_t = 0.0, value_parser = number_in(&limits::INCLINATION_DEG), value_name = "DEG", allow_hyphen_values = true)]
     pub inclination_deg: f64,
     /// Outer diameter D, m.
-    #[arg(long, value_parser = parse_positive, value_name = "M")]
+    #[arg(long, value_parser = number_in(&limits::DIAMETER_M), value_name = "M", allow_hyphen_values = true)]
     pub diameter_m: f64,
     /// Air density ρ_air, kg/m³.
-    #[arg(long, default_value_t = 1.225, value_parser = parse_positive, value_name = "KG_PER_M3")]
+    #[arg(long, default_value_t = DEFAULT_AIR_DENSITY, value_parser = number_in(&limits::AIR_DENSITY), value_name = "KG_PER_M3", allow_hyphen_values = true)]
     pub air_density: f64,
     /// Required Scruton number Sc = mζ/(ρ_air D²).
-    #[arg(long, default_value_t = 10.0, value_parser = parse_positive, value_name = "SC")]
+    #[arg(long, default_value_t = DEFAULT_SCRUTON, value_parser = number_in(&limits::SCRUTON), value_name = "SC", allow_hyphen_values = true)]
     pub scruton: f64,
     /// Number of bare-cable modes to list.
     #[arg(long, default_value_t = 5, value_parser = parse_mode_count, value_name = "N")]
@@ -325,156 +327,107 @@ fn precision_parser() -> impl clap::builder::TypedValueParser<Value = Precision>
         .map(|name| Precision::from_name(&name).expect("a possible value"))
 }
 
-/// The largest number of cable modes any command accepts.
-pub const MAX_MODES: usize = 64;
+/// The largest number of best points a sweep reports.
+pub const MAX_TOP: usize = 1024;
 
 fn parse_finite(text: &str) -> Result<f64, String> {
     let value: f64 = text
         .trim()
         .parse()
         .map_err(|_| format!("`{text}` is not a number"))?;
-    if !value.is_finite() {
-        return Err(format!("{text} is not a finite number"));
-    }
-    Ok(value)
+    rules::in_range(
+        value,
+        &Range {
+            min: f64::MIN,
+            max: f64::MAX,
+            min_excluded: false,
+            unit: "",
+        },
+    )
 }
 
-/// A finite number ≥ 0.
-pub fn parse_non_negative(text: &str) -> Result<f64, String> {
-    let value = parse_finite(text)?;
-    if value < 0.0 {
-        return Err(format!("{value} is negative; it must be ≥ 0"));
-    }
-    Ok(value)
+/// A number in one of the documented ranges ([`limits`]), by the shared rule.
+fn number_in(range: &'static Range) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
+    move |text| rules::in_range(parse_finite(text)?, range)
 }
 
-/// A finite number > 0.
-pub fn parse_positive(text: &str) -> Result<f64, String> {
-    let value = parse_finite(text)?;
-    if value <= 0.0 {
-        return Err(format!("{value} must be > 0"));
-    }
-    Ok(value)
-}
-
-/// A position strictly inside (0, 1).
-pub fn parse_position(text: &str) -> Result<f64, String> {
-    let value = parse_finite(text)?;
-    if value <= 0.0 || value >= 1.0 {
-        return Err(format!(
-            "{value} is outside (0, 1); the position is x/L strictly between the anchorages"
-        ));
-    }
-    Ok(value)
+/// A position strictly inside (0, 1), at least 10⁻⁴ from either end.
+fn parse_position(text: &str) -> Result<f64, String> {
+    rules::position(parse_finite(text)?)
 }
 
 /// λ² ≥ 0 or `inf`.
-pub fn parse_lambda2(text: &str) -> Result<f64, String> {
+fn parse_lambda2(text: &str) -> Result<f64, String> {
     match text.trim().to_ascii_lowercase().as_str() {
         "inf" | "infinity" => Ok(f64::INFINITY),
-        _ => parse_non_negative(text),
+        _ => rules::lambda2(parse_finite(text)?, true),
     }
 }
 
-/// An inclination in [0, 90) degrees.
-pub fn parse_inclination(text: &str) -> Result<f64, String> {
-    let value = parse_finite(text)?;
-    if !(0.0..90.0).contains(&value) {
-        return Err(format!("{value} is outside [0, 90) degrees"));
-    }
-    Ok(value)
-}
-
-/// A mode count in 1..=MAX_MODES.
-pub fn parse_mode_count(text: &str) -> Result<usize, String> {
-    let value: usize = text
+fn parse_count(text: &str, min: u64, max: u64, what: &str) -> Result<u64, String> {
+    let value: u64 = text
         .trim()
         .parse()
-        .map_err(|_| format!("`{text}` is not a whole number"))?;
-    if value == 0 || value > MAX_MODES {
-        return Err(format!("{value} is outside 1..={MAX_MODES}"));
-    }
-    Ok(value)
+        .map_err(|_| format!("`{text}` is not a whole number in {min}..={max}"))?;
+    rules::count(value, min, max, what)
 }
 
-fn parse_axis_with(
-    text: &str,
-    check: impl Fn(f64) -> Result<(), String>,
-) -> Result<AxisSpec, String> {
-    let axis = AxisSpec::parse(text).map_err(|e| e.0)?;
-    for v in axis.values() {
-        check(v)?;
-    }
-    Ok(axis)
+/// A mode count of the verified solver.
+fn parse_mode_count(text: &str) -> Result<usize, String> {
+    parse_count(text, 1, MAX_MODES as u64, "cable modes").map(|n| n as usize)
 }
 
-/// An axis of positions inside (0, 1).
-pub fn parse_position_axis(text: &str) -> Result<AxisSpec, String> {
-    parse_axis_with(text, |v| {
-        if v > 0.0 && v < 1.0 {
-            Ok(())
-        } else {
-            Err(format!("{v} is outside (0, 1)"))
-        }
-    })
+/// A sweep's mode count.
+fn parse_sweep_modes(text: &str) -> Result<usize, String> {
+    parse_count(
+        text,
+        1,
+        MAX_SWEEP_MODES as u64,
+        "the sweep kernels hold at most this many modes",
+    )
+    .map(|n| n as usize)
 }
 
-/// An axis of values > 0.
-pub fn parse_positive_axis(text: &str) -> Result<AxisSpec, String> {
-    parse_axis_with(text, |v| {
-        if v > 0.0 {
-            Ok(())
-        } else {
-            Err(format!("{v} must be > 0"))
-        }
-    })
+/// Top-k size.
+fn parse_top(text: &str) -> Result<usize, String> {
+    parse_count(text, 1, MAX_TOP as u64, "best points reported").map(|n| n as usize)
 }
 
-/// An axis of values ≥ 0.
-pub fn parse_non_negative_axis(text: &str) -> Result<AxisSpec, String> {
-    parse_axis_with(text, |v| {
-        if v >= 0.0 {
-            Ok(())
-        } else {
-            Err(format!("{v} is negative"))
-        }
-    })
-}
-
-/// Sweep mode count 1..=MAX_MODES.
-pub fn parse_sweep_modes(text: &str) -> Result<usize, String> {
-    let value: usize = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a whole number"))?;
-    if value == 0 || value > MAX_SWEEP_MODES {
-        return Err(format!(
-            "{value} is outside 1..={MAX_SWEEP_MODES} (the sweep kernels hold at most {MAX_SWEEP_MODES} modes)"
-        ));
-    }
-    Ok(value)
-}
-
-/// Top-k size 1..=1024.
-pub fn parse_top(text: &str) -> Result<usize, String> {
-    let value: usize = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a whole number"))?;
-    if value == 0 || value > 1024 {
-        return Err(format!("{value} is outside 1..=1024"));
-    }
-    Ok(value)
-}
-
-/// Benchmark size 1..=u32::MAX.
-pub fn parse_bench_points(text: &str) -> Result<u64, String> {
+/// Benchmark size (written as a whole number or like 1e8).
+fn parse_bench_points(text: &str) -> Result<u64, String> {
     let value: f64 = text
         .trim()
         .parse()
         .map_err(|_| format!("`{text}` is not a number"))?;
-    if !(value >= 1.0 && value <= u32::MAX as f64) || value.fract() != 0.0 {
-        return Err(format!("{value} is not a whole number in 1..={}", u32::MAX));
+    if !(value >= 1.0 && value <= MAX_SWEEP_POINTS as f64) || value.fract() != 0.0 {
+        return Err(format!(
+            "{} is not a whole number in 1..={MAX_SWEEP_POINTS} (points per sweep)",
+            rules::show(value)
+        ));
     }
     Ok(value as u64)
+}
+
+/// An axis whose values lie in `range` (the bounds of a range axis are checked; its values
+/// lie between them). Its count is checked by [`AxisSpec::parse`] before any is made.
+fn axis_in(
+    range: &'static Range,
+    rule: fn(f64) -> Result<f64, String>,
+) -> impl Fn(&str) -> Result<AxisSpec, String> + Clone + Send + Sync {
+    move |text| {
+        let axis = AxisSpec::parse(text).map_err(|e| e.0)?;
+        let (lo, hi) = axis.ends();
+        for v in [lo, hi] {
+            rule(v).and_then(|v| rules::in_range(v, range))?;
+        }
+        Ok(axis)
+    }
+}
+
+fn any_value(v: f64) -> Result<f64, String> {
+    Ok(v)
+}
+
+fn position_value(v: f64) -> Result<f64, String> {
+    rules::position(v)
 }

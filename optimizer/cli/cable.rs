@@ -3,6 +3,7 @@
 use super::args::CableArgs;
 use super::error::CliError;
 use super::output::{Table, write_json};
+use crate::case::rules;
 use crate::model::{CableProperties, Symmetry, bare_modes};
 use serde_json::json;
 use std::io::Write;
@@ -34,11 +35,22 @@ pub fn cable_from_args(a: &CableArgs) -> CableProperties {
 /// Runs `cable`.
 pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cable = cable_from_args(a);
+    rules::sag_ratio(cable.sag_m(), cable.length_m).map_err(CliError::Input)?;
+    rules::lambda2(cable.lambda2(), false).map_err(|e| {
+        CliError::Input(format!("the data give λ² = {e}; check EA and the tension"))
+    })?;
+    let required = cable.required_damping_ratio(a.scruton, a.air_density);
+    if required >= 1.0 {
+        return Err(CliError::Input(format!(
+            "--scruton {}: needs ζ = {} on this cable, and no damper gives 1 or more",
+            rules::show(a.scruton),
+            rules::show(required)
+        )));
+    }
     let omega0 = cable.omega0_rad_s();
     let lambda2 = cable.lambda2();
     let modes = bare_modes(&cable.model(), a.modes);
     let freq_hz = cable.bare_frequencies_hz(a.modes);
-    let required = cable.required_damping_ratio(a.scruton, a.air_density);
     if a.json {
         let detail: Vec<_> = modes
             .iter()

@@ -1,6 +1,7 @@
 //! `cabledamp frf`: the mid-span response to a uniform harmonic load (MODEL.md §6), with and
 //! without the device, and the peak response ratio in the first-mode band.
 
+use super::Given;
 use super::args::FrfArgs;
 use super::error::CliError;
 use super::modes::{describe, system_from_args};
@@ -13,13 +14,13 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// Runs `frf`.
-pub fn run(a: &FrfArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     if a.config.lambda2.is_infinite() {
         return Err(CliError::Input(
             "--lambda2: inf: an inextensible cable does not deflect under a uniform load to first order; give a finite λ²".into(),
         ));
     }
-    let system = system_from_args(&a.config)?;
+    let system = system_from_args(&a.config, given)?;
     let (figure, summary, curve) = forced_response(&system, a.cable_damping);
     // Render and format everything before writing anything.
     let svg = match &a.svg {

@@ -1,5 +1,6 @@
 //! `cabledamp modes`: the labelled, verified complex modes of one configuration.
 
+use super::Given;
 use super::args::{ConfigArgs, ConfigDevice, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
@@ -9,8 +10,30 @@ use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 
-/// The system the flags describe.
-pub fn system_from_args(a: &ConfigArgs) -> Result<System<f64>, CliError> {
+/// The system the flags describe; flags the device does not have are refused.
+pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<System<f64>, CliError> {
+    let tmd_flags = ["mass_ratio", "freq_ratio", "damping_ratio"];
+    match a.device {
+        ConfigDevice::None => {
+            given.refuse(&tmd_flags, "a bare cable (--device none) has no TMD")?;
+            given.refuse(
+                &["viscous_coef", "spring_stiffness"],
+                "a bare cable (--device none) has no dashpot or spring",
+            )?;
+        }
+        ConfigDevice::Tmd => given.refuse(
+            &["viscous_coef", "spring_stiffness"],
+            "a TMD has no grounded dashpot or spring (its damping is --damping-ratio)",
+        )?,
+        ConfigDevice::Viscous => {
+            given.refuse(&tmd_flags, "a viscous damper is not a TMD")?;
+            given.refuse(
+                &["spring_stiffness"],
+                "a viscous damper has no spring (use --device spring)",
+            )?;
+        }
+        ConfigDevice::Spring => given.refuse(&tmd_flags, "a spring-dashpot is not a TMD")?,
+    }
     let device = match a.device {
         ConfigDevice::None => Device::None,
         ConfigDevice::Tmd => Device::Tmd {
@@ -145,8 +168,8 @@ fn write_table(
 }
 
 /// Runs `modes`.
-pub fn run(a: &ModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let system = system_from_args(&a.config)?;
+pub fn run(a: &ModesArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let system = system_from_args(&a.config, given)?;
     let spectrum = solve_modes(&system, a.modes);
     if a.json {
         write_json(out, &spectrum_json(&system, &spectrum))?;

@@ -1,10 +1,12 @@
 //! `cabledamp sweep`: a damper design space on the GPU or the CPU.
 
+use super::Given;
 use super::args::SweepArgs;
 use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use super::progress::Progress;
+use crate::model::limits::MAX_SWEEP_POINTS;
 use crate::model::{DeviceKind, Objective, ObjectiveKind};
 use crate::sweep::field::{header, write_rows};
 use crate::sweep::{
@@ -28,7 +30,12 @@ pub fn objective_from(
             "--target-modes: at least one mode is needed".into(),
         ));
     }
-    for &m in targets {
+    for (i, &m) in targets.iter().enumerate() {
+        if targets[..i].contains(&m) {
+            return Err(CliError::Input(format!(
+                "--target-modes: mode {m} is listed twice"
+            )));
+        }
         if m > modes {
             return Err(CliError::Input(format!(
                 "--target-modes: mode {m} is above --modes {modes}"
@@ -263,8 +270,26 @@ fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std
 }
 
 /// Runs `sweep`.
-pub fn run(a: &SweepArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    match a.device {
+        DeviceKind::Tmd => given.refuse(
+            &["viscous_coef"],
+            "a TMD sweep has no ξ_v axis (it belongs to --device viscous)",
+        )?,
+        DeviceKind::Viscous => given.refuse(
+            &["mass_ratio", "freq_ratio", "damping_ratio"],
+            "a viscous sweep has no TMD axes (its axis is --viscous-coef)",
+        )?,
+    }
     let grid = grid_from(a);
+    let cells: u128 = (0..crate::sweep::AXES)
+        .map(|s| grid.values(s).len() as u128)
+        .product();
+    if cells > MAX_SWEEP_POINTS as u128 {
+        return Err(CliError::Input(format!(
+            "the grid has {cells} points, more than the {MAX_SWEEP_POINTS} one sweep may have; use fewer values per axis, or sweep the design space in parts"
+        )));
+    }
     let has_damper = a.device == DeviceKind::Tmd;
     let objective = objective_from(
         a.objective,

@@ -6,6 +6,7 @@ pub mod complex;
 pub mod device;
 pub mod forced;
 pub mod galerkin;
+pub mod limits;
 pub mod math;
 pub mod objective;
 pub mod physical;

@@ -7,6 +7,7 @@
 //! fastest-varying axis always carries a device parameter (warm starts follow it).
 
 use crate::model::DeviceKind;
+use crate::model::limits::MAX_AXIS_VALUES;
 use std::fmt;
 
 /// How one axis is sampled.
@@ -61,6 +62,10 @@ impl AxisSpec {
                 .map_err(|_| err(&format!("`{s}` is not a point count")))?;
             if n == 0 {
                 Err(err("the point count n must be at least 1"))
+            } else if n > MAX_AXIS_VALUES {
+                Err(err(&format!(
+                    "{n} values on one axis: at most {MAX_AXIS_VALUES} (spread the points over more axes, or sweep in parts)"
+                )))
             } else {
                 Ok(n)
             }
@@ -121,13 +126,14 @@ impl AxisSpec {
         }
     }
 
-    /// Smallest and largest value.
-    pub fn bounds(&self) -> (f64, f64) {
-        let v = self.values();
-        v.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-                (lo.min(x), hi.max(x))
-            })
+    /// The first and the last value (every value lies between them), without making them.
+    pub fn ends(&self) -> (f64, f64) {
+        match *self {
+            AxisSpec::Single(v) => (v, v),
+            AxisSpec::Linear { from, to, count } | AxisSpec::Log { from, to, count } => {
+                (from, if count == 1 { from } else { to })
+            }
+        }
     }
 }
 
@@ -200,9 +206,16 @@ impl Grid {
         self
     }
 
-    /// Total number of points.
+    /// Total number of points (saturating at `u64::MAX`; see [`Grid::checked_points`]).
     pub fn points(&self) -> u64 {
-        self.values.iter().map(|v| v.len() as u64).product()
+        self.checked_points().unwrap_or(u64::MAX)
+    }
+
+    /// Total number of points, `None` if it overflows 64 bits.
+    pub fn checked_points(&self) -> Option<u64> {
+        self.values
+            .iter()
+            .try_fold(1u64, |acc, v| acc.checked_mul(v.len() as u64))
     }
 
     /// Values of one slot.

@@ -12,8 +12,8 @@
 use crate::model::{CableModel, Complex, Device, Objective, ObjectiveKind, Real, System};
 use crate::roots::newton::{Deflation, NewtonOptions, newton, newton_batch};
 
-/// Most cable modes a sweep reports.
-pub const MAX_MODES: usize = 16;
+/// Most cable modes a sweep reports ([`crate::model::limits::MAX_SWEEP_MODES`]).
+pub const MAX_MODES: usize = crate::model::limits::MAX_SWEEP_MODES;
 /// Most roots a point solve finds: the damper root, N + 1 cable roots, and up to
 /// [`MAX_EXTRA`] heavily damped roots a heavy TMD adds (see [`complete_heavy_tmd`]).
 pub const MAX_ROOTS: usize = MAX_MODES + 2 + MAX_EXTRA;

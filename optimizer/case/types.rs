@@ -1,0 +1,235 @@
+//! The typed, checked case: what [`super::validate`] turns a case file into, and what the
+//! rest of the program reads (nothing downstream sees the raw TOML).
+
+use crate::model::{CableProperties, DeviceKind, Objective};
+use std::fmt;
+
+/// One problem in a case file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// Dotted path of the field (`design.position`), or `file` for the whole file.
+    pub path: String,
+    /// What is wrong, with the value.
+    pub message: String,
+}
+
+/// Everything wrong with a case file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct CaseError {
+    /// The file (or "<built-in>").
+    pub file: String,
+    /// The problems, in file order.
+    pub problems: Vec<Problem>,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.problems.len();
+        write!(
+            f,
+            "{}: {} problem{}",
+            self.file,
+            n,
+            if n == 1 { "" } else { "s" }
+        )?;
+        for p in &self.problems {
+            write!(f, "\n  {}: {}", p.path, p.message)?;
+        }
+        Ok(())
+    }
+}
+
+/// The cable of a case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CaseCable {
+    /// Physical data.
+    Physical(CableProperties),
+    /// λ² (and ω0 for Hz) only.
+    Nondimensional {
+        /// Irvine's λ².
+        lambda2: f64,
+        /// ω0, rad/s.
+        omega0_rad_s: Option<f64>,
+    },
+}
+
+impl CaseCable {
+    /// λ² at a tension factor (the nondimensional cable scales as λ² ∝ T⁻³).
+    pub fn lambda2_at(&self, factor: f64) -> f64 {
+        match self {
+            CaseCable::Physical(c) => c.with_tension(c.tension_n * factor).lambda2(),
+            CaseCable::Nondimensional { lambda2, .. } => lambda2 / factor.powi(3),
+        }
+    }
+    /// ω0 at a tension factor (ω0 ∝ √T).
+    pub fn omega0_at(&self, factor: f64) -> Option<f64> {
+        match self {
+            CaseCable::Physical(c) => Some(c.omega0_rad_s() * factor.sqrt()),
+            CaseCable::Nondimensional { omega0_rad_s, .. } => {
+                omega0_rad_s.map(|w| w * factor.sqrt())
+            }
+        }
+    }
+    /// The physical data, if given.
+    pub fn physical(&self) -> Option<&CableProperties> {
+        match self {
+            CaseCable::Physical(c) => Some(c),
+            CaseCable::Nondimensional { .. } => None,
+        }
+    }
+}
+
+/// A nondimensional design variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarName {
+    /// r1.
+    Position,
+    /// μ.
+    MassRatio,
+    /// ν.
+    FreqRatio,
+    /// η.
+    DampingRatio,
+    /// ξ_v.
+    ViscousCoef,
+}
+
+impl VarName {
+    /// The case-file (and JSON) name.
+    pub fn key(self) -> &'static str {
+        match self {
+            VarName::Position => "position",
+            VarName::MassRatio => "mass_ratio",
+            VarName::FreqRatio => "freq_ratio",
+            VarName::DampingRatio => "damping_ratio",
+            VarName::ViscousCoef => "viscous_coef",
+        }
+    }
+}
+
+/// Fixed or free between bounds (nondimensional).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VarSpec {
+    /// Fixed.
+    Fixed(f64),
+    /// Free in [lo, hi].
+    Free {
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+}
+
+impl VarSpec {
+    /// Whether the optimiser moves it.
+    pub fn is_free(&self) -> bool {
+        matches!(self, VarSpec::Free { .. })
+    }
+    /// The value (fixed) or the middle of the range.
+    pub fn nominal(&self) -> f64 {
+        match *self {
+            VarSpec::Fixed(v) => v,
+            VarSpec::Free { lo, hi } => 0.5 * (lo + hi),
+        }
+    }
+}
+
+/// One design variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DesignVar {
+    /// Which.
+    pub name: VarName,
+    /// Fixed or free.
+    pub spec: VarSpec,
+}
+
+/// The damping criterion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Requirement {
+    /// The Scruton number it came from, if any.
+    pub scruton: Option<f64>,
+    /// ζ every listed mode must reach.
+    pub zeta: f64,
+}
+
+/// Which backend the sweep stage uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BackendPreference {
+    /// A GPU if usable.
+    Auto,
+    /// The GPU.
+    Gpu,
+    /// The CPU.
+    Cpu,
+}
+
+/// Refinement settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Iterations per candidate.
+    pub max_iterations: usize,
+    /// Predicted-improvement tolerance.
+    pub tolerance: f64,
+    /// Initial trust radius (fraction of each range).
+    pub trust_radius: f64,
+}
+
+/// Inputs of the specification.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpecSettings {
+    /// Design cable amplitude at the antinode of the first target mode, m.
+    pub design_amplitude_m: Option<f64>,
+    /// Passive part C0 of the MR element, N·s/m.
+    pub mr_passive_n_s_per_m: f64,
+    /// The cable's own damping c̄ = c/(mω0) in the forced response.
+    pub cable_damping: f64,
+}
+
+/// A checked case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// Name for reports.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// The cable.
+    pub cable: CaseCable,
+    /// Air density, kg/m³.
+    pub air_density: f64,
+    /// The device.
+    pub device: DeviceKind,
+    /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
+    pub vars: Vec<DesignVar>,
+    /// The objective.
+    pub objective: Objective,
+    /// Tension factors of the scenarios (1.0 alone without `[robust]`).
+    pub tension_factors: Vec<f64>,
+    /// Re-choose η per scenario.
+    pub adaptive_damping: bool,
+    /// The damping criterion, if any.
+    pub requirement: Option<Requirement>,
+    /// Cable modes computed per design.
+    pub modes: usize,
+    /// Grid values per free variable (None: automatic).
+    pub resolution: Option<usize>,
+    /// Candidates refined.
+    pub candidates: usize,
+    /// Sweep backend preference.
+    pub backend: BackendPreference,
+    /// Refinement settings.
+    pub solver: SolverSettings,
+    /// Specification inputs.
+    pub spec: SpecSettings,
+}
+
+impl Case {
+    /// A variable by name.
+    pub fn var(&self, name: VarName) -> Option<&DesignVar> {
+        self.vars.iter().find(|v| v.name == name)
+    }
+    /// The free variables, in order.
+    pub fn free(&self) -> impl Iterator<Item = &DesignVar> {
+        self.vars.iter().filter(|v| v.spec.is_free())
+    }
+}

@@ -1,0 +1,118 @@
+//! The documented limits of the computation: how many modes the solvers hold, how large a
+//! sweep or a set of scenarios may be, and the range of every physical and nondimensional
+//! input. `case::rules` checks flags and case files against them before anything is
+//! computed or allocated; the README's "Limits" table lists them.
+
+/// Most cable modes the verified solver is asked for (`modes`, `cable`, `frf`).
+pub const MAX_MODES: usize = 64;
+/// Most cable modes a sweep evaluates per point (the sweep kernels' arrays hold this many).
+pub const MAX_SWEEP_MODES: usize = 16;
+/// Most values of one sweep axis.
+pub const MAX_AXIS_VALUES: usize = 100_000;
+/// Most points of one sweep: the GPU numbers points with 32 bits, and at the CPU's ~10⁶
+/// points/s this is about an hour and a quarter.
+pub const MAX_SWEEP_POINTS: u64 = u32::MAX as u64;
+/// Most tension scenarios of a case.
+pub const MAX_SCENARIOS: usize = 101;
+/// Most cables of a whole-bridge case.
+pub const MAX_CABLES: usize = 1000;
+
+/// An inclusive range of accepted values, with the unit messages print.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Smallest value accepted.
+    pub min: f64,
+    /// Largest value accepted.
+    pub max: f64,
+    /// Whether `min` itself is excluded (a strict lower bound).
+    pub min_excluded: bool,
+    /// The unit ("" for nondimensional).
+    pub unit: &'static str,
+}
+
+const fn closed(min: f64, max: f64, unit: &'static str) -> Range {
+    Range {
+        min,
+        max,
+        min_excluded: false,
+        unit,
+    }
+}
+
+const fn above(min: f64, max: f64, unit: &'static str) -> Range {
+    Range {
+        min,
+        max,
+        min_excluded: true,
+        unit,
+    }
+}
+
+/// Device position r1 = x/L: at least 10⁻⁴ from either anchorage.
+pub const POSITION: Range = closed(1e-4, 1.0 - 1e-4, "");
+/// Device position along the chord from the lower anchorage, m (then checked as r1 = x/L).
+pub const POSITION_M: Range = above(0.0, 1e4, "m");
+/// TMD mass ratio μ = M/(mL). A massless TMD is no device: give none.
+pub const MASS_RATIO: Range = closed(1e-6, 100.0, "");
+/// TMD frequency ratio ν = ω_d/ω0.
+pub const FREQ_RATIO: Range = closed(1e-3, 100.0, "");
+/// TMD damping ratio η = C/(2Mω_d) (0: an undamped TMD; 10⁴: the mass practically rigid).
+pub const DAMPING_RATIO: Range = closed(0.0, 1e4, "");
+/// Grounded dashpot coefficient ξ_v = C/(2mLω0).
+pub const VISCOUS_COEF: Range = closed(0.0, 1e4, "");
+/// Grounded spring k̄ = kL/T (10⁶ pins the cable at the device).
+pub const SPRING_STIFFNESS: Range = closed(0.0, 1e6, "");
+/// Irvine's λ² of a finite cable (`inf`, the inextensible cable, is accepted where said).
+pub const LAMBDA2: Range = closed(0.0, 1e6, "");
+/// Objective weights.
+pub const WEIGHT: Range = above(0.0, 1e6, "");
+/// Cable chord length, m.
+pub const LENGTH_M: Range = closed(0.1, 1e4, "m");
+/// Cable mass per length, kg/m.
+pub const MASS_PER_M: Range = closed(1e-3, 1e5, "kg/m");
+/// Chord (or horizontal) tension, N.
+pub const TENSION_N: Range = closed(1.0, 1e10, "N");
+/// Axial stiffness EA, N.
+pub const AXIAL_STIFFNESS_N: Range = closed(1.0, 1e13, "N");
+/// Young's modulus, Pa.
+pub const YOUNGS_MODULUS_PA: Range = closed(1e6, 1e13, "Pa");
+/// Steel area, m².
+pub const AREA_M2: Range = closed(1e-8, 10.0, "m²");
+/// Outer diameter, m.
+pub const DIAMETER_M: Range = closed(1e-3, 10.0, "m");
+/// Chord inclination to the horizontal, degrees (below 90).
+pub const INCLINATION_DEG: Range = closed(0.0, 89.9, "°");
+/// Air density, kg/m³.
+pub const AIR_DENSITY: Range = closed(0.01, 100.0, "kg/m³");
+/// Required Scruton number.
+pub const SCRUTON: Range = above(0.0, 1e4, "");
+/// Irvine's theory (a flat, parabolic profile) holds up to this sag-to-length ratio d/L.
+pub const MAX_SAG_RATIO: f64 = 0.125;
+/// A nondimensional cable's ω0, rad/s.
+pub const OMEGA0_RAD_S: Range = above(0.0, 1e6, "rad/s");
+/// Tension factor of a scenario.
+pub const TENSION_FACTOR: Range = closed(0.1, 10.0, "");
+/// Design amplitude of the specification's loads, m.
+pub const DESIGN_AMPLITUDE_M: Range = above(0.0, 100.0, "m");
+/// Passive part C0 of the MR element, N·s/m.
+pub const MR_PASSIVE_N_S_PER_M: Range = closed(0.0, 1e9, "N·s/m");
+/// Cable damping c̄ = c/(mω0) of the forced response.
+pub const CABLE_DAMPING: Range = above(0.0, 10.0, "");
+/// Physical damping coefficient of a design, N·s/m.
+pub const DAMPING_N_S_PER_M: Range = closed(0.0, 1e12, "N·s/m");
+/// Physical TMD mass, kg.
+pub const MASS_KG: Range = above(0.0, 1e9, "kg");
+/// Physical TMD spring rate, N/m.
+pub const STIFFNESS_N_PER_M: Range = above(0.0, 1e15, "N/m");
+
+impl Range {
+    /// Whether `value` lies in the range (NaN never does).
+    pub fn contains(&self, value: f64) -> bool {
+        let above_min = if self.min_excluded {
+            value > self.min
+        } else {
+            value >= self.min
+        };
+        above_min && value <= self.max
+    }
+}
