@@ -369,6 +369,77 @@ mod tests {
             .expect("every SCHEMA field exists in the structs");
     }
 
+    /// A deserializer that only records the field names a serde struct asks for.
+    struct FieldNames(std::cell::RefCell<Vec<&'static str>>);
+
+    impl<'de> serde::Deserializer<'de> for &FieldNames {
+        type Error = serde::de::value::Error;
+        fn deserialize_any<V: serde::de::Visitor<'de>>(
+            self,
+            _: V,
+        ) -> Result<V::Value, Self::Error> {
+            Err(serde::de::Error::custom("not a struct"))
+        }
+        fn deserialize_struct<V: serde::de::Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _visitor: V,
+        ) -> Result<V::Value, Self::Error> {
+            self.0.borrow_mut().extend_from_slice(fields);
+            Err(serde::de::Error::custom("recorded"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+
+    fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<&'static str> {
+        let recorder = FieldNames(Default::default());
+        let _ = T::deserialize(&recorder);
+        recorder.0.into_inner()
+    }
+
+    #[test]
+    fn the_schema_table_and_the_serde_structs_list_the_same_fields() {
+        // The other direction of `every_schema_field_deserialises`: every struct field is in
+        // SCHEMA (so the shape check knows its type), section by section.
+        use schema::*;
+        let sections: Vec<(&str, Vec<&str>)> = vec![
+            ("cable", field_names::<CableSection>()),
+            ("environment", field_names::<EnvironmentSection>()),
+            ("device", field_names::<DeviceSection>()),
+            ("design", field_names::<DesignSection>()),
+            ("objective", field_names::<ObjectiveSection>()),
+            ("robust", field_names::<RobustSection>()),
+            ("requirement", field_names::<RequirementSection>()),
+            ("sweep", field_names::<SweepSection>()),
+            ("solver", field_names::<SolverSection>()),
+            ("spec", field_names::<SpecSection>()),
+        ];
+        let mut top = field_names::<CaseFile>();
+        top.sort();
+        let mut known: Vec<&str> = TOP.iter().map(|(k, _)| *k).collect();
+        known.extend(SCHEMA.iter().map(|(s, _)| *s));
+        known.sort();
+        assert_eq!(top, known, "top-level sections and fields");
+        for (section, mut fields) in sections {
+            let mut table: Vec<&str> = SCHEMA
+                .iter()
+                .find(|(s, _)| *s == section)
+                .unwrap_or_else(|| panic!("[{section}] missing from SCHEMA"))
+                .1
+                .iter()
+                .map(|(f, _)| *f)
+                .collect();
+            fields.sort();
+            table.sort();
+            assert_eq!(fields, table, "[{section}]");
+        }
+    }
+
     #[test]
     fn all_problems_are_reported_at_once_with_their_paths() {
         let bad = r#"

@@ -66,7 +66,7 @@ pub struct CableSection {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSection {
-    /// Air density, kg/m³ (default 1.225).
+    /// Air density, kg/m³ (default [`DEFAULT_AIR_DENSITY`](super::rules::DEFAULT_AIR_DENSITY)).
     pub air_density: Option<f64>,
 }
 
@@ -155,7 +155,7 @@ pub struct RobustSection {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RequirementSection {
-    /// Scruton number Sc = mζ/(ρ_air D²) every listed mode must reach (default 10).
+    /// Scruton number Sc = mζ/(ρ_air D²) every listed mode must reach (default [`DEFAULT_SCRUTON`](super::rules::DEFAULT_SCRUTON)).
     pub scruton: Option<f64>,
     /// Or the damping ratio directly (nondimensional cables).
     pub damping_ratio: Option<f64>,
@@ -165,11 +165,12 @@ pub struct RequirementSection {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSection {
-    /// Cable modes computed per design (default 5, at least the highest listed).
+    /// Cable modes computed per design (default [`DEFAULT_MODES`](super::rules::DEFAULT_MODES), at least the highest listed).
     pub modes: Option<i64>,
-    /// Grid values per free variable (default: about 2·10⁵ points in all).
+    /// Grid values per free variable (default: about [`TARGET_EVALUATIONS`](crate::refine::pipeline::TARGET_EVALUATIONS)
+    /// evaluations in all).
     pub resolution: Option<i64>,
-    /// Candidates handed to the refinement (default 6).
+    /// Candidates handed to the refinement (default [`DEFAULT_CANDIDATES`](super::rules::DEFAULT_CANDIDATES)).
     pub candidates: Option<i64>,
     /// `"auto"`, `"gpu"` or `"cpu"` (the command line overrides).
     pub backend: Option<String>,
@@ -179,11 +180,11 @@ pub struct SweepSection {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSection {
-    /// Trust-region iterations per candidate (default 60).
+    /// Trust-region iterations per candidate (default [`DEFAULT_MAX_ITERATIONS`](super::rules::DEFAULT_MAX_ITERATIONS)).
     pub max_iterations: Option<i64>,
-    /// Stop when the predicted improvement falls below this (default 1e-8).
+    /// Stop when the predicted improvement falls below this (default [`DEFAULT_TOLERANCE`](super::rules::DEFAULT_TOLERANCE)).
     pub tolerance: Option<f64>,
-    /// Initial trust radius, as a fraction of each variable's range (default 0.1).
+    /// Initial trust radius, as a fraction of each variable's range (default [`DEFAULT_TRUST_RADIUS`](super::rules::DEFAULT_TRUST_RADIUS)).
     pub trust_radius: Option<f64>,
 }
 
@@ -193,8 +194,8 @@ pub struct SolverSection {
 pub struct SpecSection {
     /// Design cable amplitude at the antinode of the first target mode, m (default: D).
     pub design_amplitude_m: Option<f64>,
-    /// Passive viscous part C0 of the MR element, N·s/m (default 100).
+    /// Passive viscous part C0 of the MR element, N·s/m (default [`DEFAULT_MR_PASSIVE_N_S_PER_M`](super::rules::DEFAULT_MR_PASSIVE_N_S_PER_M)).
     pub mr_passive_n_s_per_m: Option<f64>,
-    /// The cable's own damping c̄ = c/(mω0) for the forced-response plot (default 0.01).
+    /// The cable's own damping c̄ = c/(mω0) for the forced-response plot (default [`DEFAULT_CABLE_DAMPING`](super::rules::DEFAULT_CABLE_DAMPING)).
     pub cable_damping: Option<f64>,
 }

@@ -25,7 +25,7 @@ pub trait RunObserver: SweepObserver + RefineObserver {
 /// Largest design grid (points × scenarios) the sweep stage evaluates.
 pub const MAX_SWEEP_EVALUATIONS: u64 = 20_000_000;
 /// Grid size the automatic resolution aims at (points × scenarios).
-const TARGET_EVALUATIONS: f64 = 250_000.0;
+pub const TARGET_EVALUATIONS: f64 = 250_000.0;
 
 /// Why a run stopped.
 #[derive(Debug, thiserror::Error)]
