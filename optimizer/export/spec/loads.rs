@@ -1,0 +1,153 @@
+//! The loads part of a specification: stroke, mass amplitude and forces at the design
+//! amplitude from the mode shapes, the MR element sized on the first target mode (Bingham,
+//! MODEL.md §7), and the forced response (MODEL.md §6).
+
+use super::{Context, ForcedSpec, Loads, ModeLoad, MrScenario, MrSpec};
+use crate::model::forced::{device_participation, first_mode_response};
+use crate::model::{Complex, System};
+use crate::roots::Spectrum;
+use std::f64::consts::PI;
+
+/// The first target cable mode (the MR element is sized on it), and every target cable mode
+/// (at least that one).
+fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
+    let cable_modes = || ctx.case.objective.modes.iter().copied().filter(|&m| m > 0);
+    let reference = cable_modes().min().unwrap_or(1);
+    let mut modes: Vec<usize> = cable_modes().collect();
+    if modes.is_empty() {
+        modes.push(reference);
+    }
+    (reference, modes)
+}
+
+/// The design amplitude at the antinode: the case's, or one cable diameter.
+fn design_amplitude(ctx: &Context) -> f64 {
+    ctx.case
+        .spec
+        .design_amplitude_m
+        .unwrap_or(ctx.cable.diameter_m)
+}
+
+/// Loads of every target cable mode at the design amplitude, nominal tension.
+pub(super) fn loads(ctx: &Context) -> Loads {
+    let nominal = ctx.nominal;
+    let built = ctx.built(nominal);
+    let stiffness = built.stiffness_n_per_m;
+    let amplitude = design_amplitude(ctx);
+    let (reference_mode, modes) = load_modes(ctx);
+    let per_mode: Vec<ModeLoad> = modes
+        .iter()
+        .filter_map(|&m| {
+            mode_load(
+                &ctx.systems[nominal],
+                &ctx.spectra[nominal],
+                m,
+                amplitude,
+                ctx.omega0(nominal),
+                built.damping_n_s_per_m,
+                stiffness,
+            )
+        })
+        .collect();
+    let max_of = |f: &dyn Fn(&ModeLoad) -> f64| per_mode.iter().map(f).fold(0.0, f64::max);
+    Loads {
+        design_amplitude_m: amplitude,
+        reference_mode,
+        stroke_m: max_of(&|l| l.stroke_m),
+        damper_force_n: max_of(&|l| l.damper_force_n),
+        spring_force_n: stiffness.map(|_| max_of(&|l| l.spring_force_n.unwrap_or(0.0))),
+        mass_amplitude_m: stiffness.map(|_| max_of(&|l| l.mass_amplitude_m.unwrap_or(0.0))),
+        per_mode,
+    }
+}
+
+/// The MR element per scenario, sized on the reference mode: the yield force that gives
+/// the equivalent coefficient at the design stroke.
+pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
+    let c0 = ctx.case.spec.mr_passive_n_s_per_m;
+    let amplitude = design_amplitude(ctx);
+    let (reference_mode, _) = load_modes(ctx);
+    let stiffness = ctx.built(ctx.nominal).stiffness_n_per_m;
+    let mut per_scenario = Vec::new();
+    for (i, (sys, spectrum)) in ctx.systems.iter().zip(&ctx.spectra).enumerate() {
+        let c_eq = ctx.built(i).damping_n_s_per_m;
+        let Some(load) = mode_load(
+            sys,
+            spectrum,
+            reference_mode,
+            amplitude,
+            ctx.omega0(i),
+            c_eq,
+            stiffness,
+        ) else {
+            continue;
+        };
+        let omega = 2.0 * PI * load.freq_hz;
+        let yield_force = (c_eq >= c0).then(|| (c_eq - c0) * PI * omega * load.stroke_m / 4.0);
+        if yield_force.is_none() {
+            warnings.push(format!(
+                "scenario {i}: the MR element's passive part C0 = {c0} N·s/m exceeds the required {c_eq:.1} N·s/m; choose a smaller element"
+            ));
+        }
+        per_scenario.push(MrScenario {
+            scenario: i,
+            tension_factor: ctx.scens[i].factor,
+            equivalent_n_s_per_m: c_eq,
+            freq_hz: load.freq_hz,
+            stroke_m: load.stroke_m,
+            yield_force_n: yield_force,
+            peak_force_n: yield_force.map(|f| c0 * omega * load.stroke_m + f),
+        });
+    }
+    MrSpec {
+        passive_n_s_per_m: c0,
+        reference_mode,
+        per_scenario,
+    }
+}
+
+/// The forced response at the nominal tension.
+pub(super) fn forced_response(ctx: &Context) -> ForcedSpec {
+    let nominal = ctx.nominal;
+    let forced = first_mode_response(&ctx.systems[nominal], ctx.case.spec.cable_damping);
+    ForcedSpec {
+        cable_damping: ctx.case.spec.cable_damping,
+        peak_ratio: forced.peak_ratio,
+        peaks_hz: forced
+            .peaks
+            .iter()
+            .map(|p| ctx.hz(nominal, p.freq))
+            .collect(),
+        bare_peak_hz: ctx.hz(nominal, forced.bare.freq),
+    }
+}
+
+/// Loads of cable mode `mode` of `sys` at antinode amplitude `amplitude`.
+#[allow(clippy::too_many_arguments)]
+fn mode_load(
+    sys: &System<f64>,
+    spectrum: &Spectrum,
+    mode: usize,
+    amplitude: f64,
+    omega0: f64,
+    damping: f64,
+    stiffness: Option<f64>,
+) -> Option<ModeLoad> {
+    let s = spectrum.cable(mode)?.s?;
+    let participation = device_participation(sys, s);
+    let at_device = amplitude * participation;
+    let beta = sys.device.amplitude_ratio(s);
+    let stroke = beta.map_or(at_device, |b| (Complex::one() - b).abs() * at_device);
+    let omega = s.im * omega0;
+    Some(ModeLoad {
+        number: mode,
+        freq_hz: omega / (2.0 * PI),
+        participation,
+        amplitude_at_device_m: at_device,
+        stroke_m: stroke,
+        mass_amplitude_m: beta.map(|b| b.abs() * at_device),
+        stroke_velocity_m_s: omega * stroke,
+        damper_force_n: damping * omega * stroke,
+        spring_force_n: stiffness.map(|k| k * stroke),
+    })
+}

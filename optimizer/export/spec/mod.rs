@@ -1,0 +1,483 @@
+//! The fabrication specification of a design: the device in physical units, what it does for
+//! every mode in every tension scenario ([`modes`]), the sensitivity a reviewer asks for
+//! ([`sensitivity`]), the loads for sizing the hardware and the MR element ([`loads`];
+//! MODEL.md §6–7). Built from the case and the design alone, so `run --out` and
+//! `spec RESULT.json` give the same document.
+
+mod loads;
+mod modes;
+mod sensitivity;
+
+pub use modes::{listed_zetas, target_zetas};
+
+use super::result::physical;
+use crate::case::{Case, VarName};
+use crate::model::{CableProperties, System};
+use crate::refine::{Design, Scenario, nominal_scenario, scenarios};
+use crate::roots::{Spectrum, solve_modes};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Why no specification can be written.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SpecError {
+    /// The case describes its cable by λ² only.
+    #[error(
+        "case `{0}` gives no physical cable (length_m, mass_per_m, tension_n, diameter_m in [cable]): a fabrication specification needs physical units"
+    )]
+    NotPhysical(String),
+    /// A plot could not be drawn.
+    #[error("plotting {0}: {1}")]
+    Plot(String, String),
+}
+
+/// The cable.
+#[derive(Clone, Debug, Serialize)]
+pub struct CableSpec {
+    /// Identifier in a whole-bridge schedule.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// Chord length, m.
+    pub length_m: f64,
+    /// Mass per length, kg/m.
+    pub mass_per_m: f64,
+    /// Chord tension, N.
+    pub tension_n: f64,
+    /// Outer diameter, m.
+    pub diameter_m: f64,
+    /// Irvine's λ².
+    pub lambda2: f64,
+    /// ω0 = (π/L)√(T/m), rad/s.
+    pub omega0_rad_s: f64,
+    /// Axial stiffness EA, N.
+    pub axial_stiffness_n: f64,
+    /// Inclination, degrees.
+    pub inclination_deg: f64,
+    /// Mid-span sag, m.
+    pub sag_m: f64,
+    /// Bare-cable frequencies of modes 1..N, Hz.
+    pub bare_freq_hz: Vec<f64>,
+    /// m/(ρ_air·D²).
+    pub mass_parameter: f64,
+}
+
+/// The damping criterion.
+#[derive(Clone, Debug, Serialize)]
+pub struct RequirementSpec {
+    /// Scruton number it came from.
+    pub scruton: Option<f64>,
+    /// Required ζ of every target mode.
+    pub zeta: f64,
+    /// Air density, kg/m³.
+    pub air_density: f64,
+}
+
+/// The device in physical units (nominal tension).
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceSpec {
+    /// "tmd" or "viscous".
+    pub kind: &'static str,
+    /// Distance from the lower anchorage along the chord, m.
+    pub position_m: f64,
+    /// x/L.
+    pub position: f64,
+    /// TMD mass, kg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// TMD spring rate, N/m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stiffness_n_per_m: Option<f64>,
+    /// Damping coefficient at the nominal tension, N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// TMD natural frequency √(K/M)/2π, Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_hz: Option<f64>,
+    /// TMD damping ratio η = C/(2M·ω_d) at the nominal tension.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// μ = M/(mL).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_ratio: Option<f64>,
+    /// ν = ω_d/ω0 at the nominal tension.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub freq_ratio: Option<f64>,
+    /// ξ_v = C/(2mLω0) at the nominal tension.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viscous_coef: Option<f64>,
+}
+
+/// One tension scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScenarioSpec {
+    /// Index (the `scenario` of the modes).
+    pub index: usize,
+    /// Tension over the nominal.
+    pub tension_factor: f64,
+    /// Tension, N.
+    pub tension_n: f64,
+    /// λ².
+    pub lambda2: f64,
+    /// ω0, rad/s.
+    pub omega0_rad_s: f64,
+    /// The damping coefficient in this scenario (differs with adaptive damping), N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// Whether the root finder verified every mode.
+    pub verified: bool,
+}
+
+/// One mode in one scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeSpec {
+    /// 0 for the damper mode, n for cable mode n.
+    pub number: usize,
+    /// Scenario index.
+    pub scenario: usize,
+    /// The scenario's tension factor.
+    pub tension_factor: f64,
+    /// Whether the case's objective lists this mode.
+    pub targeted: bool,
+    /// |S|·ω0/2π, Hz.
+    pub freq_hz: Option<f64>,
+    /// Damping ratio.
+    pub zeta: Option<f64>,
+    /// m·ζ/(ρ_air·D²).
+    pub scruton: Option<f64>,
+    /// Required ζ (target modes with a requirement).
+    pub required_zeta: Option<f64>,
+    /// ζ − ζ_req.
+    pub margin: Option<f64>,
+    /// ζ ≥ ζ_req.
+    pub pass: Option<bool>,
+    /// Root-finder status.
+    pub status: &'static str,
+}
+
+/// An interval of one device property over which the criterion holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Tolerance {
+    /// The design value (physical unit of the property).
+    pub design: f64,
+    /// Lowest value meeting the criterion.
+    pub lo: f64,
+    /// Highest value meeting the criterion.
+    pub hi: f64,
+    /// (lo/design − 1) in %.
+    pub lo_pct: f64,
+    /// (hi/design − 1) in %.
+    pub hi_pct: f64,
+    /// The search stopped at its bound, not at a failure: the range is wider.
+    pub lo_at_search_bound: bool,
+    /// As `lo_at_search_bound`, upwards.
+    pub hi_at_search_bound: bool,
+}
+
+/// The half-value bandwidth of the damping coefficient for one mode (dissertation §8).
+#[derive(Clone, Debug, Serialize)]
+pub struct HalfValueBandwidth {
+    /// Mode.
+    pub mode: usize,
+    /// The peak ζ over the damping coefficient, other parameters fixed.
+    pub peak_zeta: f64,
+    /// The coefficient at the peak, N·s/m.
+    pub peak_damping_n_s_per_m: f64,
+    /// The coefficient below the peak where ζ is half the peak, N·s/m.
+    pub lo_n_s_per_m: Option<f64>,
+    /// The coefficient above the peak where ζ is half the peak, N·s/m.
+    pub hi_n_s_per_m: Option<f64>,
+    /// hi − lo, N·s/m.
+    pub bandwidth_n_s_per_m: Option<f64>,
+}
+
+/// The sensitivity of the design.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sensitivity {
+    /// What "still works" means: "requirement" (ζ_req) or "90% of design" (no requirement).
+    pub criterion: &'static str,
+    /// The ζ every target mode must keep in every scenario.
+    pub criterion_zeta: f64,
+    /// Spring rate range (N/m) with M and C fixed (TMD).
+    pub detuning_stiffness_n_per_m: Option<Tolerance>,
+    /// The same range as ν at nominal tension (TMD).
+    pub detuning_freq_ratio: Option<Tolerance>,
+    /// Damping coefficient range (N·s/m), every scenario's coefficient scaled together.
+    pub damping_n_s_per_m: Option<Tolerance>,
+    /// Half-value bandwidths of the damping coefficient, nominal tension, target cable modes.
+    pub half_value_bandwidth: Vec<HalfValueBandwidth>,
+}
+
+/// Loads of one mode at the design amplitude.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeLoad {
+    /// Mode.
+    pub number: usize,
+    /// Frequency, Hz (Im S·ω0/2π).
+    pub freq_hz: f64,
+    /// |v(x_d)| over the antinode amplitude.
+    pub participation: f64,
+    /// Cable amplitude at the device, m.
+    pub amplitude_at_device_m: f64,
+    /// Damper stroke amplitude |1 − β|·amplitude (TMD) or the amplitude (viscous), m.
+    pub stroke_m: f64,
+    /// TMD mass amplitude |β|·amplitude, m.
+    pub mass_amplitude_m: Option<f64>,
+    /// Peak stroke velocity, m/s.
+    pub stroke_velocity_m_s: f64,
+    /// Peak damper force C·ω·stroke, N.
+    pub damper_force_n: f64,
+    /// Peak spring force K·stroke, N (TMD).
+    pub spring_force_n: Option<f64>,
+}
+
+/// Loads for sizing the hardware (nominal tension).
+#[derive(Clone, Debug, Serialize)]
+pub struct Loads {
+    /// Cable amplitude at the antinode, m (each mode taken alone).
+    pub design_amplitude_m: f64,
+    /// The mode the MR element is sized on (the first target cable mode).
+    pub reference_mode: usize,
+    /// Per target cable mode.
+    pub per_mode: Vec<ModeLoad>,
+    /// Largest stroke, m.
+    pub stroke_m: f64,
+    /// Largest damper force, N.
+    pub damper_force_n: f64,
+    /// Largest spring force, N (TMD).
+    pub spring_force_n: Option<f64>,
+    /// Largest TMD mass amplitude, m (clearance).
+    pub mass_amplitude_m: Option<f64>,
+}
+
+/// The MR element in one scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct MrScenario {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Tension factor.
+    pub tension_factor: f64,
+    /// The equivalent viscous coefficient the element must provide, N·s/m.
+    pub equivalent_n_s_per_m: f64,
+    /// Frequency of the reference mode, Hz.
+    pub freq_hz: f64,
+    /// Stroke amplitude X, m.
+    pub stroke_m: f64,
+    /// Yield force F_y = (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
+    pub yield_force_n: Option<f64>,
+    /// Peak force C0·ω·X + F_y, N.
+    pub peak_force_n: Option<f64>,
+}
+
+/// The MR element (Bingham model, MODEL.md §7).
+#[derive(Clone, Debug, Serialize)]
+pub struct MrSpec {
+    /// Passive viscous part C0, N·s/m.
+    pub passive_n_s_per_m: f64,
+    /// The mode it is sized on.
+    pub reference_mode: usize,
+    /// Per scenario: the current schedule in terms of force.
+    pub per_scenario: Vec<MrScenario>,
+}
+
+/// The forced response at nominal tension (MODEL.md §6).
+#[derive(Clone, Debug, Serialize)]
+pub struct ForcedSpec {
+    /// c̄ = c/(mω0) used.
+    pub cable_damping: f64,
+    /// Peak |v(L/2)| with the device over the bare peak, first-mode band.
+    pub peak_ratio: f64,
+    /// Peak frequencies with the device, Hz.
+    pub peaks_hz: Vec<f64>,
+    /// The bare cable's peak, Hz.
+    pub bare_peak_hz: f64,
+}
+
+/// The specification of one device.
+#[derive(Clone, Debug, Serialize)]
+pub struct Spec {
+    /// Case name.
+    pub case: String,
+    /// Case description.
+    pub description: Option<String>,
+    /// The command that produced it.
+    pub command: String,
+    /// The cable.
+    pub cable: CableSpec,
+    /// The criterion, if the case has one.
+    pub requirement: Option<RequirementSpec>,
+    /// The device.
+    pub device: DeviceSpec,
+    /// The tension scenarios.
+    pub scenarios: Vec<ScenarioSpec>,
+    /// Every mode 0..N in every scenario.
+    pub modes: Vec<ModeSpec>,
+    /// Every target mode meets the requirement in every scenario.
+    pub requirement_met: bool,
+    /// Smallest ζ − ζ_req over target modes and scenarios.
+    pub margin: Option<f64>,
+    /// Sensitivity.
+    pub sensitivity: Sensitivity,
+    /// Loads.
+    pub loads: Loads,
+    /// The MR element.
+    pub mr: MrSpec,
+    /// The forced response.
+    pub forced_response: ForcedSpec,
+    /// What a reviewer should look at.
+    pub warnings: Vec<String>,
+}
+
+/// What every part of a specification reads: the case, the design, and the design solved in
+/// every scenario.
+struct Context<'a> {
+    case: &'a Case,
+    design: &'a Design,
+    cable: CableProperties,
+    scens: Vec<Scenario>,
+    nominal: usize,
+    systems: Vec<System<f64>>,
+    spectra: Vec<Spectrum>,
+}
+
+impl<'a> Context<'a> {
+    fn new(case: &'a Case, design: &'a Design) -> Result<Self, SpecError> {
+        let cable = *case
+            .cable
+            .physical()
+            .ok_or_else(|| SpecError::NotPhysical(case.name.clone()))?;
+        let scens = scenarios(case);
+        let nominal = nominal_scenario(&scens);
+        let systems: Vec<System<f64>> = scens
+            .iter()
+            .enumerate()
+            .map(|(i, sc)| design.system(sc, i))
+            .collect();
+        let spectra = systems
+            .iter()
+            .map(|sys| solve_modes(sys, case.modes))
+            .collect();
+        Ok(Self {
+            case,
+            design,
+            cable,
+            scens,
+            nominal,
+            systems,
+            spectra,
+        })
+    }
+
+    /// ω0 in scenario `s`, rad/s.
+    fn omega0(&self, s: usize) -> f64 {
+        self.scens[s]
+            .omega0_rad_s
+            .unwrap_or_else(|| self.cable.omega0_rad_s())
+    }
+
+    /// Hz of a nondimensional frequency in scenario `s`.
+    fn hz(&self, s: usize, freq: f64) -> f64 {
+        freq * self.omega0(s) / (2.0 * PI)
+    }
+
+    /// The physical values of the design in scenario `s`.
+    fn built(&self, s: usize) -> super::PhysicalDesign {
+        physical(self.case, self.design, s).expect("a physical cable has physical values")
+    }
+}
+
+/// The specification of `design` for `case` (a cable id for whole-bridge schedules).
+pub fn build_spec(
+    case: &Case,
+    design: &Design,
+    command: &str,
+    id: Option<String>,
+) -> Result<Spec, SpecError> {
+    let ctx = Context::new(case, design)?;
+    let mut warnings = Vec::new();
+    let modes = modes::mode_specs(&ctx, &mut warnings);
+    let targeted: Vec<&ModeSpec> = modes.iter().filter(|m| m.targeted).collect();
+    let margin = case.requirement.map(|_| {
+        targeted
+            .iter()
+            .map(|m| m.margin.unwrap_or(f64::NEG_INFINITY))
+            .fold(f64::INFINITY, f64::min)
+    });
+    let weakest = targeted
+        .iter()
+        .map(|m| m.zeta.unwrap_or(0.0))
+        .fold(f64::INFINITY, f64::min);
+    let sensitivity = sensitivity::sensitivity(&ctx, weakest, margin, &mut warnings);
+    let loads = loads::loads(&ctx);
+    let mr = loads::mr_element(&ctx, &mut warnings);
+    Ok(Spec {
+        case: case.name.clone(),
+        description: case.description.clone(),
+        command: command.to_string(),
+        cable: cable_spec(&ctx, id),
+        requirement: case.requirement.map(|r| RequirementSpec {
+            scruton: r.scruton,
+            zeta: r.zeta,
+            air_density: case.air_density,
+        }),
+        device: device_spec(&ctx),
+        scenarios: scenario_specs(&ctx),
+        requirement_met: margin.is_none_or(|m| m >= 0.0),
+        modes,
+        margin,
+        sensitivity,
+        loads,
+        mr,
+        forced_response: loads::forced_response(&ctx),
+        warnings,
+    })
+}
+
+fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
+    let cable = &ctx.cable;
+    CableSpec {
+        id,
+        length_m: cable.length_m,
+        mass_per_m: cable.mass_per_m,
+        tension_n: cable.tension_n,
+        diameter_m: cable.diameter_m,
+        lambda2: cable.lambda2(),
+        omega0_rad_s: cable.omega0_rad_s(),
+        axial_stiffness_n: cable.axial_stiffness_n,
+        inclination_deg: cable.inclination_deg,
+        sag_m: cable.sag_m(),
+        bare_freq_hz: cable.bare_frequencies_hz(ctx.case.modes),
+        mass_parameter: cable.mass_parameter(ctx.case.air_density),
+    }
+}
+
+fn device_spec(ctx: &Context) -> DeviceSpec {
+    let (design, nominal) = (ctx.design, ctx.nominal);
+    let built = ctx.built(nominal);
+    DeviceSpec {
+        kind: design.kind().key(),
+        position_m: design.position * ctx.cable.length_m,
+        position: design.position,
+        mass_kg: built.mass_kg,
+        stiffness_n_per_m: built.stiffness_n_per_m,
+        damping_n_s_per_m: built.damping_n_s_per_m,
+        frequency_hz: built.frequency_hz,
+        damping_ratio: design.eta(nominal),
+        mass_ratio: design.mass_ratio(),
+        freq_ratio: design.freq_ratio(),
+        viscous_coef: design.var(VarName::ViscousCoef, None),
+    }
+}
+
+fn scenario_specs(ctx: &Context) -> Vec<ScenarioSpec> {
+    ctx.scens
+        .iter()
+        .enumerate()
+        .map(|(i, sc)| ScenarioSpec {
+            index: i,
+            tension_factor: sc.factor,
+            tension_n: ctx.cable.tension_n * sc.factor,
+            lambda2: sc.lambda2,
+            omega0_rad_s: ctx.omega0(i),
+            damping_n_s_per_m: ctx.built(i).damping_n_s_per_m,
+            verified: ctx.spectra[i].verified,
+        })
+        .collect()
+}
