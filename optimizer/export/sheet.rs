@@ -169,7 +169,7 @@ fn range_line(name: &str, unit: &str, t: &Tolerance) -> String {
     )
 }
 
-/// `spec.md` of one device: a one-page data sheet.
+/// `spec.md` of one device: a one-page data sheet, one section after the other.
 pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
     let mut md = String::new();
     let w = &mut md;
@@ -178,7 +178,21 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
         let _ = writeln!(w, "\n{d}");
     }
     let _ = writeln!(w, "\nProduced by `{}`.", s.command);
+    cable_section(w, s);
+    requirement_section(w, s);
+    device_section(w, s);
+    performance_section(w, s);
+    sensitivity_section(w, s);
+    loads_section(w, s);
+    mr_element_section(w, s);
+    forced_response_section(w, s);
+    plots_section(w, plots);
+    warnings_section(w, s);
+    md
+}
 
+/// The cable table and the bare-cable frequencies.
+fn cable_section(w: &mut String, s: &Spec) {
     let c = &s.cable;
     let _ = writeln!(
         w,
@@ -205,7 +219,11 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
     );
     let freqs: Vec<String> = c.bare_freq_hz.iter().map(|f| sig(*f, 4)).collect();
     let _ = writeln!(w, "\nBare-cable frequencies: {} Hz.", freqs.join(", "));
+}
 
+/// The damping criterion.
+fn requirement_section(w: &mut String, s: &Spec) {
+    let c = &s.cable;
     let _ = writeln!(w, "\n## Requirement\n");
     match &s.requirement {
         Some(r) => {
@@ -227,7 +245,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             );
         }
     }
+}
 
+/// The device in physical units.
+fn device_section(w: &mut String, s: &Spec) {
     let d = &s.device;
     let _ = writeln!(
         w,
@@ -292,7 +313,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             .collect();
         let _ = writeln!(w, "| C per tension scenario | {} |", list.join("; "));
     }
+}
 
+/// Every mode in every scenario against the requirement.
+fn performance_section(w: &mut String, s: &Spec) {
     let _ = writeln!(w, "\n## Performance\n");
     let _ = writeln!(
         w,
@@ -343,7 +367,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             _ => "No requirement to check.".to_string(),
         }
     );
+}
 
+/// The tolerance ranges and half-value bandwidths.
+fn sensitivity_section(w: &mut String, s: &Spec) {
     let t = &s.sensitivity;
     let _ = writeln!(
         w,
@@ -381,7 +408,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             opt(h.bandwidth_n_s_per_m, 4)
         );
     }
+}
 
+/// The loads at the design amplitude.
+fn loads_section(w: &mut String, s: &Spec) {
     let l = &s.loads;
     let _ = writeln!(
         w,
@@ -410,7 +440,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             opt(m.spring_force_n, 4)
         );
     }
+}
 
+/// The MR element per scenario.
+fn mr_element_section(w: &mut String, s: &Spec) {
     let mr = &s.mr;
     let _ = writeln!(
         w,
@@ -435,7 +468,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
             opt(m.peak_force_n, 4)
         );
     }
+}
 
+/// The forced response.
+fn forced_response_section(w: &mut String, s: &Spec) {
     let f = &s.forced_response;
     let peaks: Vec<String> = f.peaks_hz.iter().map(|p| sig(*p, 4)).collect();
     let _ = writeln!(
@@ -446,6 +482,10 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
         sig(f.bare_peak_hz, 4),
         peaks.join(" and ")
     );
+}
+
+/// Links to the plots.
+fn plots_section(w: &mut String, plots: &[String]) {
     if !plots.is_empty() {
         let _ = writeln!(
             w,
@@ -457,13 +497,16 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
                 .join(", ")
         );
     }
+}
+
+/// What a reviewer should look at.
+fn warnings_section(w: &mut String, s: &Spec) {
     if !s.warnings.is_empty() {
         let _ = writeln!(w, "\n## Warnings\n");
         for warning in &s.warnings {
             let _ = writeln!(w, "- {warning}");
         }
     }
-    md
 }
 
 /// `spec.md` of a whole bridge: the schedule table and each cable's warnings.
