@@ -125,7 +125,7 @@ fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -
 
 // Mirrors point::zero_multiplicity.
 fn zero_multiplicity(sys: Sys) -> real {
-    return select(real(1.0), real(4.0), is_sag(sys));
+    return select(ZERO_MULT_TAUT, ZERO_MULT_SAG, is_sag(sys));
 }
 
 // Mirrors Device::lower_own_root (TMD).
@@ -169,7 +169,7 @@ fn pair_seeds(sys: Sys, omega: real) -> Pair {
     let c1 = k1 + cx(a0, 0.0) - jw * a1;
     let c0 = -(jw * a0);
     var a = lower_own_root(sys);
-    for (var i = 0u; i < 10u; i++) {
+    for (var i = 0u; i < PAIR_NEWTON_ITER; i++) {
         let p = c_mul(c_mul(a + c2, a) + c1, a) + c0;
         let dp = c_mul(a * 3.0 + c2 * 2.0, a) + c1;
         a += -c_div(p, dp);
@@ -238,7 +238,7 @@ fn far_field_seed(sys: Sys) -> MaybeCx {
 
 // Mirrors point::damper_is_light.
 fn damper_is_light(sys: Sys) -> bool {
-    return is_tmd() && sys.eta <= 0.3;
+    return is_tmd() && sys.eta <= LIGHT_DAMPING;
 }
 
 // Mirrors point::taut_first_order_seeds (slots 1..count).
@@ -294,7 +294,7 @@ fn seed_of(sys: Sys, bare_base: u32, k: u32, warm: Warm, prev: ptr<function, Slo
     if (warm.history > 0u && has_bit(warm.prev_valid, k)) {
         let p = (*prev)[k];
         if (!off_axis(p)) {
-            return cx(p.x, 0.05 * max(c_abs(p), 0.1));
+            return cx(p.x, REAL_SEED_NUDGE * max(c_abs(p), REAL_SEED_MIN_MODULUS));
         }
         if (warm.history > 1u && has_bit(warm.prev2_valid, k) && off_axis((*prev2)[k])) {
             return p * 2.0 - (*prev2)[k];
@@ -324,15 +324,14 @@ fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32) -> bool {
     return true;
 }
 
-// The accept closure's first test: a finite root away from S = 0.
+// Mirrors point::plausible_root.
 fn plausible_root(s: cx) -> bool {
-    return c_is_finite(s) && c_norm_sqr(s) > 1e-6;
+    return c_is_finite(s) && c_norm_sqr(s) > MIN_ROOT_NORM2;
 }
 
-// The accept closure's duplicate test: `known` lies within 100 Newton tolerances of `s`
-// (relative to |s| where |s| > 1).
+// Mirrors point::same_root (with the point solver's tolerance).
 fn same_root(known: cx, s: cx) -> bool {
-    let t = NEWTON_TOL * 100.0;
+    let t = NEWTON_TOL * DUPLICATE_TOLS;
     return c_norm_sqr(known - s) <= t * t * max(c_norm_sqr(s), 1.0);
 }
 
@@ -450,7 +449,7 @@ fn beta_abs(sys: Sys, z: cx) -> real {
     return amplitude_ratio_abs(sys, z);
 }
 
-// Whether complete_heavy_tmd has work at this point (its entry condition).
+// Mirrors point::needs_heavy.
 fn needs_heavy(sys: Sys) -> bool {
     if (!is_tmd()) {
         return false;
@@ -485,7 +484,7 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
         let seed = candidates[c];
         var near = false;
         for (var i = 0u; i < *n_found; i++) {
-            if (c_norm_sqr((*found)[i] - seed) < 0.01) {
+            if (c_norm_sqr((*found)[i] - seed) < CANDIDATE_KNOWN_DIST2) {
                 near = true;
             }
         }
@@ -520,9 +519,9 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
 // in order (a software renderer runs a loop's body at least once even where no lane needs
 // it: bracketing inside the sampling loop cost a wasted search per sample).
 fn scan_real_axis(sys: Sys, found: ptr<function, Slots>, n_found: ptr<function, u32>, out: ptr<function, PointRoots>) {
-    let samples = 16u;
-    let lo = max(sys.nu * 0.02, 1e-3);
-    let hi = sys.nu * 4.0 * (1.0 + sys.eta);
+    let samples = SCAN_SAMPLES;
+    let lo = max(sys.nu * SCAN_LO, SCAN_LO_MIN);
+    let hi = sys.nu * SCAN_HI * (1.0 + sys.eta);
     var positive = 0u;
     for (var i = 0u; i < samples; i++) {
         if (characteristic(sys, cx(-scan_abscissa(lo, hi, i, samples), 0.0)).f.x > 0.0) {
@@ -541,7 +540,7 @@ fn scan_real_axis(sys: Sys, found: ptr<function, Slots>, n_found: ptr<function, 
         var b = scan_abscissa(lo, hi, i, samples);
         var a_positive = has_bit(positive, i - 1u);
         var t = (a + b) * 0.5;
-        for (var it = 0u; it < 40u; it++) {
+        for (var it = 0u; it < SCAN_MAX_ITER; it++) {
             let v = characteristic(sys, cx(-t, 0.0));
             (*out).iterations += 1u;
             let ft = v.f.x;
@@ -560,7 +559,7 @@ fn scan_real_axis(sys: Sys, found: ptr<function, Slots>, n_found: ptr<function, 
             }
         }
         let s = cx(-t, 0.0);
-        let tol2 = NEWTON_TOL * NEWTON_TOL * 1e4;
+        let tol2 = NEWTON_TOL * NEWTON_TOL * SCAN_DUPLICATE_TOLS2;
         var known = false;
         for (var j = 0u; j < *n_found; j++) {
             if (c_norm_sqr((*found)[j] - s) <= tol2 * max(c_norm_sqr(s), 1.0)) {
@@ -613,7 +612,7 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
             reals |= 1u << k;
         }
     }
-    let none = 0xffffffffu;
+    let none = NO_SLOT;
     var damper = none;
     if (is_tmd()) {
         if ((found & reals) != 0u) {
@@ -667,7 +666,7 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
 
 // Mirrors point::objective_value; −∞ for a failed point.
 fn objective_value(modes: ptr<function, PointModes>) -> f32 {
-    let neg_inf = bitcast<f32>(0xff800000u);
+    let neg_inf = bitcast<f32>(F32_NEG_INF_BITS);
     if ((*modes).status != STATUS_OK) {
         return neg_inf;
     }

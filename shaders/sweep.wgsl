@@ -3,16 +3,16 @@
 // failure counts into atomics. Mirrors optimizer/sweep/cpu.rs (run_points) and
 // optimizer/sweep/job.rs (hash32, digits, system).
 
-@group(0) @binding(0) var<storage, read> params: Params;
-@group(0) @binding(1) var<storage, read> axis_values: array<real>;
-@group(0) @binding(2) var<storage, read> bare: array<real>;
-@group(0) @binding(3) var<storage, read_write> top: array<TopEntry>;
-@group(0) @binding(4) var<storage, read_write> axis_max: array<atomic<u32>>;
-@group(0) @binding(5) var<storage, read_write> counters: array<atomic<u32>>;
-@group(0) @binding(6) var<storage, read_write> field: array<real>;
+@group(0) @binding(BINDING_PARAMS) var<storage, read> params: Params;
+@group(0) @binding(BINDING_AXIS_VALUES) var<storage, read> axis_values: array<real>;
+@group(0) @binding(BINDING_BARE) var<storage, read> bare: array<real>;
+@group(0) @binding(BINDING_TOP) var<storage, read_write> top: array<TopEntry>;
+@group(0) @binding(BINDING_AXIS_MAX) var<storage, read_write> axis_max: array<atomic<u32>>;
+@group(0) @binding(BINDING_COUNTERS) var<storage, read_write> counters: array<atomic<u32>>;
+@group(0) @binding(BINDING_FIELD) var<storage, read_write> field: array<real>;
 // Points the first pass defers to the second, by index; region [field_base, +chunk_count),
 // their number in counters[DEFER_BASE + segment].
-@group(0) @binding(7) var<storage, read_write> deferred: array<u32>;
+@group(0) @binding(BINDING_DEFERRED) var<storage, read_write> deferred: array<u32>;
 
 // Set per pipeline: the field variant also writes every point's values.
 override WRITE_FIELD: bool = false;
@@ -23,14 +23,14 @@ override OBJECTIVE_MIN: bool = true;
 
 // Mirrors job::hash32.
 fn hash32(x: u32) -> u32 {
-    let state = x * 747796405u + 2891336453u;
-    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
+    let state = x * PCG_MULTIPLIER + PCG_INCREMENT;
+    let word = ((state >> ((state >> PCG_SELECT_SHIFT) + PCG_BASE_SHIFT)) ^ state) * PCG_OUTPUT_MULTIPLIER;
+    return (word >> PCG_OUTPUT_SHIFT) ^ word;
 }
 
 // Mirrors job::scale_to.
 fn scale_to(hash: u32, n: u32) -> u32 {
-    return ((hash >> 16u) * n) >> 16u;
+    return ((hash >> SCALE_BITS) * n) >> SCALE_BITS;
 }
 
 // Mirrors SweepJob::digits: slot table indices of a flat point index.
@@ -72,26 +72,26 @@ fn slot_value(slot: u32, d: u32) -> real {
 // Mirrors SweepJob::system.
 fn system_at(d: array<u32, AXES>) -> Sys {
     var sys: Sys;
-    let lambda2 = slot_value(0u, d[0]);
-    let base = d[0] * BARE_STRIDE;
+    let lambda2 = slot_value(SLOT_LAMBDA2, d[SLOT_LAMBDA2]);
+    let base = d[SLOT_LAMBDA2] * BARE_STRIDE;
     sys.sag = lambda2 != 0.0;
-    sys.c1 = bare[base + MODES + 1u];
-    sys.c2 = bare[base + MODES + 2u];
-    sys.position = slot_value(1u, d[1]);
-    sys.mu = slot_value(2u, d[2]);
-    sys.nu = slot_value(3u, d[3]);
-    sys.eta = slot_value(4u, d[4]);
-    sys.xi = slot_value(4u, d[4]);
+    sys.c1 = bare[base + BARE_C1];
+    sys.c2 = bare[base + BARE_C2];
+    sys.position = slot_value(SLOT_POSITION, d[SLOT_POSITION]);
+    sys.mu = slot_value(SLOT_MASS_RATIO, d[SLOT_MASS_RATIO]);
+    sys.nu = slot_value(SLOT_FREQ_RATIO, d[SLOT_FREQ_RATIO]);
+    sys.eta = slot_value(SLOT_DAMPING, d[SLOT_DAMPING]);
+    sys.xi = slot_value(SLOT_DAMPING, d[SLOT_DAMPING]);
     return sys;
 }
 
 // An f32 as a u32 that orders like the float (for atomicMax); 0 means "no value".
 fn ordered_bits(x: f32) -> u32 {
     let b = bitcast<u32>(x);
-    if ((b & 0x80000000u) != 0u) {
+    if ((b & F32_SIGN_BIT) != 0u) {
         return ~b;
     }
-    return b | 0x80000000u;
+    return b | F32_SIGN_BIT;
 }
 
 // Mirrors reduce::better: higher objective first, lower index on ties.
@@ -101,12 +101,12 @@ fn better(o1: f32, i1: u32, o2: f32, i2: u32) -> bool {
 
 fn write_field(local: u32, objective: f32, modes: ptr<function, PointModes>) {
     let base = (params.field_base + local) * FIELD_STRIDE;
-    field[base] = real(objective);
-    field[base + 1u] = real((*modes).status);
-    field[base + 2u] = real((*modes).valid);
+    field[base + FIELD_OBJECTIVE] = real(objective);
+    field[base + FIELD_STATUS] = real((*modes).status);
+    field[base + FIELD_VALID] = real((*modes).valid);
     for (var k = 0u; k < MODE_VALUES; k++) {
-        field[base + 3u + 2u * k] = (*modes).zeta[k];
-        field[base + 4u + 2u * k] = (*modes).freq[k];
+        field[base + FIELD_MODES + 2u * k] = (*modes).zeta[k];
+        field[base + FIELD_MODES + 2u * k + 1u] = (*modes).freq[k];
     }
 }
 
@@ -121,13 +121,13 @@ struct Local {
 
 fn local_new() -> Local {
     var l: Local;
-    let neg_inf = bitcast<f32>(0xff800000u);
+    let neg_inf = bitcast<f32>(F32_NEG_INF_BITS);
     for (var k = 0u; k < TOP_K; k++) {
         l.top_obj[k] = neg_inf;
         l.top_idx[k] = NO_INDEX;
     }
     for (var k = 0u; k < AXES; k++) {
-        l.cache_idx[k] = 0xffffffffu;
+        l.cache_idx[k] = NO_INDEX;
         l.cache_bits[k] = 0u;
     }
     return l;
@@ -145,8 +145,8 @@ fn raise_axis_max(i: u32, bits: u32) {
 // Mirrors Reduction::record.
 fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f32, status: u32) {
     if (status != STATUS_OK) {
-        atomicAdd(&counters[0], 1u);
-        atomicAdd(&counters[1u + status - STATUS_FAILED], 1u);
+        atomicAdd(&counters[COUNTER_FAILED], 1u);
+        atomicAdd(&counters[COUNTER_BY_STATUS + status - STATUS_FAILED], 1u);
         return;
     }
     // Any point beats an empty entry (its index is below NO_INDEX), so this is "the list is
@@ -169,7 +169,7 @@ fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f
     let bits = ordered_bits(objective);
     for (var k = 0u; k < AXES; k++) {
         if (d[k] != (*l).cache_idx[k]) {
-            if ((*l).cache_idx[k] != 0xffffffffu) {
+            if ((*l).cache_idx[k] != NO_INDEX) {
                 raise_axis_max(params.offsets[k] + (*l).cache_idx[k], (*l).cache_bits[k]);
             }
             (*l).cache_idx[k] = d[k];
@@ -183,7 +183,7 @@ fn record(l: ptr<function, Local>, index: u32, d: array<u32, AXES>, objective: f
 // Flushes the cached maxima and writes the top-k list of list number `list`.
 fn finish(l: ptr<function, Local>, list: u32) {
     for (var k = 0u; k < AXES; k++) {
-        if ((*l).cache_idx[k] != 0xffffffffu) {
+        if ((*l).cache_idx[k] != NO_INDEX) {
             raise_axis_max(params.offsets[k] + (*l).cache_idx[k], (*l).cache_bits[k]);
         }
     }

@@ -1,9 +1,9 @@
 // Merges groups of MERGE_GROUP top-k lists into one, repeatedly, so that only a handful of
 // lists is read back. Mirrors reduce::TopK::merge.
 
-@group(0) @binding(0) var<storage, read> merge_in: array<TopEntry>;
-@group(0) @binding(1) var<storage, read_write> merge_out: array<TopEntry>;
-@group(0) @binding(2) var<storage, read> merge: MergeParams;
+@group(0) @binding(BINDING_MERGE_IN) var<storage, read> merge_in: array<TopEntry>;
+@group(0) @binding(BINDING_MERGE_OUT) var<storage, read_write> merge_out: array<TopEntry>;
+@group(0) @binding(BINDING_MERGE_PARAMS) var<storage, read> merge: MergeParams;
 
 fn merge_better(o1: f32, i1: u32, o2: f32, i2: u32) -> bool {
     return o1 > o2 || (o1 == o2 && i1 < i2);
@@ -41,7 +41,7 @@ fn topk_merge(@builtin(global_invocation_id) gid: vec3<u32>) {
             n = min(n + 1u, TOP_K);
         }
     }
-    let neg_inf = bitcast<f32>(0xff800000u);
+    let neg_inf = bitcast<f32>(F32_NEG_INF_BITS);
     for (var k = 0u; k < TOP_K; k++) {
         var e: TopEntry;
         e.objective = select(neg_inf, obj[k], k < n);

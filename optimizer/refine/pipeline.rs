@@ -9,6 +9,7 @@ use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
 use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
+use crate::sweep::grid::{SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_MASS_RATIO, SLOT_POSITION};
 use crate::sweep::{
     AxisSpec, BackendInfo, FieldPoint, Grid, Sampling, SweepBackend, SweepError, SweepJob,
     SweepObserver, SweepRunError, run_sweep,
@@ -336,7 +337,7 @@ fn rank(case: &Case, values: &GridValues) -> Vec<(u64, f64, Vec<usize>)> {
     let grid = &values.grid;
     let counts = grid.counts();
     let adaptive = case.adaptive_damping;
-    let eta_count = if adaptive { counts[4] } else { 1 };
+    let eta_count = if adaptive { counts[SLOT_DAMPING] } else { 1 };
     let n = grid.points() / eta_count as u64;
     let mut ranked: Vec<(u64, f64, Vec<usize>)> = (0..n)
         .into_par_iter()
@@ -355,7 +356,7 @@ fn rank(case: &Case, values: &GridValues) -> Vec<(u64, f64, Vec<usize>)> {
             (base, worst, best_eta)
         })
         .collect();
-    let mass = |i: u64| grid.point(i)[2];
+    let mass = |i: u64| grid.point(i)[SLOT_MASS_RATIO];
     match case.objective.kind {
         ObjectiveKind::MinMass => ranked.sort_by(|a, b| {
             let (fa, fb) = (a.1 >= 0.0, b.1 >= 0.0);
@@ -384,25 +385,25 @@ fn design_at(
     nominal_nu_scale: f64,
 ) -> Design {
     let v = values.grid.point(index);
-    let eta_values = values.grid.values(4);
+    let eta_values = values.grid.values(SLOT_DAMPING);
     let device = match case.device {
         DeviceKind::Tmd => DeviceDesign::Tmd {
-            mass_ratio: v[2],
+            mass_ratio: v[SLOT_MASS_RATIO],
             // The grid holds ν of its scenario; the design carries the nominal one.
-            freq_ratio: v[3] / nominal_nu_scale,
+            freq_ratio: v[SLOT_FREQ_RATIO] / nominal_nu_scale,
             damping_ratio: if case.adaptive_damping {
                 etas.iter().map(|&e| eta_values[e]).collect()
             } else {
-                vec![v[4]]
+                vec![v[SLOT_DAMPING]]
             },
         },
         DeviceKind::Viscous => DeviceDesign::Viscous {
             // ξ_v = C/(2mLω0) moves with ω0 like ν does.
-            viscous_coef: v[4] / nominal_nu_scale,
+            viscous_coef: v[SLOT_DAMPING] / nominal_nu_scale,
         },
     };
     Design {
-        position: v[1],
+        position: v[SLOT_POSITION],
         device,
     }
 }

@@ -153,6 +153,12 @@ pub const AXES: usize = 5;
 pub const SLOT_LAMBDA2: usize = 0;
 /// Slot of the position.
 pub const SLOT_POSITION: usize = 1;
+/// Slot of a TMD's μ.
+pub const SLOT_MASS_RATIO: usize = 2;
+/// Slot of a TMD's ν.
+pub const SLOT_FREQ_RATIO: usize = 3;
+/// Slot of the damping ratio: a TMD's η or a dashpot's ξ_v (the fastest axis).
+pub const SLOT_DAMPING: usize = 4;
 
 /// The named design axis in each slot, for a device.
 pub fn axis_names(device: DeviceKind) -> [&'static str; AXES] {
@@ -177,8 +183,14 @@ pub fn axis_names(device: DeviceKind) -> [&'static str; AXES] {
 /// Slots that carry a design axis for a device (a viscous damper leaves two unused).
 pub fn used_slots(device: DeviceKind) -> &'static [usize] {
     match device {
-        DeviceKind::Tmd => &[0, 1, 2, 3, 4],
-        DeviceKind::Viscous => &[0, 1, 4],
+        DeviceKind::Tmd => &[
+            SLOT_LAMBDA2,
+            SLOT_POSITION,
+            SLOT_MASS_RATIO,
+            SLOT_FREQ_RATIO,
+            SLOT_DAMPING,
+        ],
+        DeviceKind::Viscous => &[SLOT_LAMBDA2, SLOT_POSITION, SLOT_DAMPING],
     }
 }
 

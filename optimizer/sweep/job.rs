@@ -2,7 +2,9 @@
 //! points (a grid, or seeded random picks for benchmarks), the number of modes, the objective,
 //! and the bare-cable roots per λ² value (computed once on the host).
 
-use super::grid::{AXES, Grid, SLOT_LAMBDA2, SLOT_POSITION};
+use super::grid::{
+    AXES, Grid, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
+};
 use super::point::MAX_MODES;
 use crate::model::{
     CableModel, Device, DeviceKind, Objective, ObjectiveKind, Real, System, bare_modes,
@@ -21,19 +23,35 @@ pub enum Sampling {
     },
 }
 
+/// The PCG generator's multiplier (O'Neill 2014, 32-bit LCG).
+pub const PCG_MULTIPLIER: u32 = 747_796_405;
+/// The PCG generator's increment.
+pub const PCG_INCREMENT: u32 = 2_891_336_453;
+/// The RXS-M-XS output permutation: state bits that select the shift …
+pub const PCG_SELECT_SHIFT: u32 = 28;
+/// … added to this base shift …
+pub const PCG_BASE_SHIFT: u32 = 4;
+/// … its multiplier …
+pub const PCG_OUTPUT_MULTIPLIER: u32 = 277_803_737;
+/// … and its final shift.
+pub const PCG_OUTPUT_SHIFT: u32 = 22;
+/// Bits of a hash [`scale_to`] keeps (tables of up to 2^16 values).
+pub const SCALE_BITS: u32 = 16;
+
 /// A 32-bit integer hash (PCG output permutation), mirrored in WGSL as `hash32`.
 #[inline(always)]
 pub fn hash32(x: u32) -> u32 {
-    let state = x.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
-    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
-    (word >> 22) ^ word
+    let state = x.wrapping_mul(PCG_MULTIPLIER).wrapping_add(PCG_INCREMENT);
+    let word = ((state >> ((state >> PCG_SELECT_SHIFT) + PCG_BASE_SHIFT)) ^ state)
+        .wrapping_mul(PCG_OUTPUT_MULTIPLIER);
+    (word >> PCG_OUTPUT_SHIFT) ^ word
 }
 
-/// Maps a 32-bit hash to 0..n by its top 16 bits (a multiply and a shift: no integer
-/// division, which SIMD hardware lacks). Tables up to 65 536 values.
+/// Maps a 32-bit hash to 0..n by its top [`SCALE_BITS`] bits (a multiply and a shift: no
+/// integer division, which SIMD hardware lacks). Tables up to 65 536 values.
 #[inline(always)]
 pub fn scale_to(hash: u32, n: u32) -> u32 {
-    ((hash >> 16) * n) >> 16
+    ((hash >> SCALE_BITS) * n) >> SCALE_BITS
 }
 
 /// Everything that defines a sweep's points and what is computed at each.
@@ -123,11 +141,13 @@ impl SweepJob {
         let v = |s: usize| F::from_f64(self.grid.values(s)[digits[s]]);
         let device = match self.grid.device {
             DeviceKind::Tmd => Device::Tmd {
-                mass_ratio: v(2),
-                freq_ratio: v(3),
-                damping_ratio: v(4),
+                mass_ratio: v(SLOT_MASS_RATIO),
+                freq_ratio: v(SLOT_FREQ_RATIO),
+                damping_ratio: v(SLOT_DAMPING),
             },
-            DeviceKind::Viscous => Device::Viscous { coef: v(4) },
+            DeviceKind::Viscous => Device::Viscous {
+                coef: v(SLOT_DAMPING),
+            },
         };
         System::new(
             CableModel::from_lambda2(v(SLOT_LAMBDA2)),

@@ -42,6 +42,40 @@ pub const STATUS_MISSING: u32 = STATUS_FAILED + MAX_ROOTS as u32;
 
 /// A root closer than this to the real axis (relative to |S|) is over-damped.
 pub const REAL_AXIS_TOL: f64 = 1e-5;
+/// A TMD with η at most this forms a lightly damped pair with the cable mode nearest its
+/// tuning, which [`pair_seeds`] seeds from the local two-degree-of-freedom model.
+pub const LIGHT_DAMPING: f64 = 0.3;
+/// A converged iterate with |S|² at most this is the trivial root S = 0, not a mode.
+pub const MIN_ROOT_NORM2: f64 = 1e-6;
+/// Two roots within this many Newton tolerances (relative to |S| above 1) are one.
+pub const DUPLICATE_TOLS: f64 = 100.0;
+/// A real warm-start seed is moved off the axis by this fraction of max(|S|,
+/// [`REAL_SEED_MIN_MODULUS`]) (Newton from a real seed stays real).
+pub const REAL_SEED_NUDGE: f64 = 0.05;
+/// See [`REAL_SEED_NUDGE`].
+pub const REAL_SEED_MIN_MODULUS: f64 = 0.1;
+/// Newton steps on the cubic of [`pair_seeds`] to its third root.
+pub const PAIR_NEWTON_ITER: u32 = 10;
+/// A heavy-TMD candidate seed this close (|ΔS|²) to a known root is skipped.
+pub const CANDIDATE_KNOWN_DIST2: f64 = 0.01;
+/// Samples of the real-axis scan for over-damped roots ([`scan_real_axis`]).
+pub const SCAN_SAMPLES: u32 = 16;
+/// The scan runs from x = max(SCAN_LO·ν, SCAN_LO_MIN) …
+pub const SCAN_LO: f64 = 0.02;
+/// See [`SCAN_LO`].
+pub const SCAN_LO_MIN: f64 = 1e-3;
+/// … to x = SCAN_HI·ν(1 + η) on the negative real axis.
+pub const SCAN_HI: f64 = 4.0;
+/// Safeguarded Newton steps per bracket of the scan.
+pub const SCAN_MAX_ITER: u32 = 40;
+/// A scanned root within √this Newton tolerances of a known one is that one.
+pub const SCAN_DUPLICATE_TOLS2: f64 = 1e4;
+/// "No slot" (no damper mode labelled).
+pub const NO_SLOT: u32 = u32::MAX;
+/// Multiplicity of S = 0 as a root of (T).
+pub const ZERO_MULT_TAUT: u32 = 1;
+/// Multiplicity of S = 0 as a root of the scaled (S).
+pub const ZERO_MULT_SAG: u32 = 4;
 
 /// Newton settings of the point solver for a float type.
 pub fn point_options<F: Real>() -> NewtonOptions<F> {
@@ -76,8 +110,8 @@ pub struct PointRoots<F> {
 /// Multiplicity of S = 0 as a root of (T) or of the scaled (S), for TMD and dashpot devices.
 pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
     match system.model {
-        crate::model::CableModel::Taut => 1,
-        crate::model::CableModel::Sag { .. } => 4,
+        crate::model::CableModel::Taut => ZERO_MULT_TAUT,
+        crate::model::CableModel::Sag { .. } => ZERO_MULT_SAG,
     }
 }
 
@@ -117,7 +151,7 @@ pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, 
     // The cubic's third root sits near the TMD's lower-half-plane root, far from the pair:
     // Newton converges there reliably, and dividing it out leaves the pair as a quadratic.
     let mut a = system.device.lower_own_root()?;
-    for _ in 0..10 {
+    for _ in 0..PAIR_NEWTON_ITER {
         let p = ((a + c2) * a + c1) * a + c0;
         let dp = (a * F::from_f64(3.0) + c2 * F::TWO) * a + c1;
         a += -(p / dp);
@@ -147,9 +181,37 @@ pub fn far_field_seed<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
 }
 
 /// Whether the TMD root lies close enough to the imaginary axis for the local pair model of
-/// [`pair_seeds`] (the cable terms linearised about jω_n) to hold: η ≤ 0.3.
-fn damper_is_light<F: Real>(device: &Device<F>) -> bool {
-    matches!(*device, Device::Tmd { damping_ratio, .. } if damping_ratio <= F::from_f64(0.3))
+/// [`pair_seeds`] (the cable terms linearised about jω_n) to hold: η ≤ [`LIGHT_DAMPING`].
+pub fn damper_is_light<F: Real>(device: &Device<F>) -> bool {
+    matches!(*device, Device::Tmd { damping_ratio, .. } if damping_ratio <= F::from_f64(LIGHT_DAMPING))
+}
+
+/// A converged iterate that can be a mode: finite and away from the trivial root S = 0.
+pub fn plausible_root<F: Real>(s: Complex<F>) -> bool {
+    s.is_finite() && s.norm_sqr() > F::from_f64(MIN_ROOT_NORM2)
+}
+
+/// Whether `known` and `s` are one root: within [`DUPLICATE_TOLS`] Newton tolerances `tol`
+/// of each other (relative to |s| where |s| > 1).
+pub fn same_root<F: Real>(known: Complex<F>, s: Complex<F>, tol: F) -> bool {
+    let t = tol * F::from_f64(DUPLICATE_TOLS);
+    (known - s).norm_sqr() <= t * t * s.norm_sqr().max(F::ONE)
+}
+
+/// Whether [`complete_heavy_tmd`] has work at a point: a far-field seed apart from the own
+/// root ([`FAR_FIELD_APART`]), or η ≥ [`HEAVY_DAMPING`].
+pub fn needs_heavy<F: Real>(device: &Device<F>) -> bool {
+    let Device::Tmd { damping_ratio, .. } = *device else {
+        return false;
+    };
+    far_field_candidate(device).is_some() || damping_ratio >= F::from_f64(HEAVY_DAMPING)
+}
+
+/// The far-field seed when it lies apart from the own root (a separate candidate).
+fn far_field_candidate<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
+    let own = damper_seed(device);
+    let apart = F::from_f64(FAR_FIELD_APART * FAR_FIELD_APART);
+    far_field_seed(device).filter(|&f| (f - own).norm_sqr() > apart)
 }
 
 /// First-order cold seeds of the taut cable's modes 1..=seeds.len(): at S = jn the terms of
@@ -219,7 +281,11 @@ fn seed_of<F: Real>(
             let p = w.prev[k];
             if !off_axis(p) {
                 // A real seed would keep Newton on the real axis; nudge it off.
-                return Complex::new(p.re, F::from_f64(0.05) * p.abs().max(F::from_f64(0.1)));
+                let nudge = F::from_f64(REAL_SEED_NUDGE);
+                return Complex::new(
+                    p.re,
+                    nudge * p.abs().max(F::from_f64(REAL_SEED_MIN_MODULUS)),
+                );
             }
             match w.prev2 {
                 Some(p2) if p2[k].is_finite() && off_axis(p2[k]) => p.scale(F::TWO) - p2[k],
@@ -246,10 +312,6 @@ fn solve_point_from<F: Real>(
         count,
         status: STATUS_OK,
         iterations: 0,
-    };
-    let dup_tol2 = {
-        let t = options.tol * F::from_f64(100.0);
-        t * t
     };
     let zero = zero_multiplicity(system);
     let first = if has_damper { 0 } else { 1 };
@@ -285,12 +347,7 @@ fn solve_point_from<F: Real>(
     out.iterations += iterations;
 
     let accept = |s: Complex<F>, found: &[Complex<F>]| {
-        let scale2 = s.norm_sqr().max(F::ONE);
-        s.is_finite()
-            && s.norm_sqr() > F::from_f64(1e-6)
-            && !found
-                .iter()
-                .any(|&z| (z - s).norm_sqr() <= dup_tol2 * scale2)
+        plausible_root(s) && !found.iter().any(|&z| same_root(z, s, options.tol))
     };
     let fold = |s: Complex<F>| if s.im < F::ZERO { s.conj() } else { s };
     let mut found = [Complex::<F>::zero(); MAX_ROOTS];
@@ -347,13 +404,12 @@ fn complete_heavy_tmd<F: Real>(
     else {
         return;
     };
-    let own = damper_seed(&system.device);
-    let apart = F::from_f64(FAR_FIELD_APART * FAR_FIELD_APART);
-    let far = far_field_seed(&system.device).filter(|&f| (f - own).norm_sqr() > apart);
-    let heavy = damping_ratio >= F::from_f64(HEAVY_DAMPING);
-    if far.is_none() && !heavy {
+    if !needs_heavy(&system.device) {
         return;
     }
+    let own = damper_seed(&system.device);
+    let far = far_field_candidate(&system.device);
+    let heavy = damping_ratio >= F::from_f64(HEAVY_DAMPING);
     let beta = |z: Complex<F>| {
         system
             .device
@@ -376,7 +432,7 @@ fn complete_heavy_tmd<F: Real>(
         if out.count >= MAX_ROOTS
             || found[..*n_found]
                 .iter()
-                .any(|&z| (z - seed).norm_sqr() < F::from_f64(0.01))
+                .any(|&z| (z - seed).norm_sqr() < F::from_f64(CANDIDATE_KNOWN_DIST2))
         {
             continue;
         }
@@ -429,10 +485,10 @@ fn scan_real_axis<F: Real>(
     out: &mut PointRoots<F>,
     options: &NewtonOptions<F>,
 ) {
-    const SAMPLES: usize = 16;
+    const SAMPLES: usize = SCAN_SAMPLES as usize;
     let f = |x: F| system.characteristic(Complex::real(-x));
-    let lo = (nu * F::from_f64(0.02)).max(F::from_f64(1e-3));
-    let hi = nu * F::from_f64(4.0) * (F::ONE + eta);
+    let lo = (nu * F::from_f64(SCAN_LO)).max(F::from_f64(SCAN_LO_MIN));
+    let hi = nu * F::from_f64(SCAN_HI) * (F::ONE + eta);
     let abscissa = |i: usize| {
         let u = F::from_usize(i) / F::from_usize(SAMPLES - 1);
         lo + (hi - lo) * u * u
@@ -455,7 +511,7 @@ fn scan_real_axis<F: Real>(
             let (mut a, mut b) = (abscissa(i - 1), abscissa(i));
             let mut a_positive = positive >> (i - 1) & 1 == 1;
             let mut t = (a + b) * F::HALF;
-            for _ in 0..40 {
+            for _ in 0..SCAN_MAX_ITER {
                 let v = f(t);
                 out.iterations += 1;
                 let ft = v.f.re;
@@ -479,7 +535,7 @@ fn scan_real_axis<F: Real>(
                 }
             }
             let s = Complex::real(-t);
-            let tol2 = options.tol * options.tol * F::from_f64(1e4);
+            let tol2 = options.tol * options.tol * F::from_f64(SCAN_DUPLICATE_TOLS2);
             if !found[..*n_found]
                 .iter()
                 .any(|&z| (z - s).norm_sqr() <= tol2 * s.norm_sqr().max(F::ONE))
@@ -532,7 +588,7 @@ pub fn label_point<F: Real>(
     let has_damper = system.device.has_damper_mode();
 
     // The damper mode: an over-damped (real) root if any, else the largest |β|.
-    let mut damper = usize::MAX;
+    let mut damper = NO_SLOT as usize;
     if has_damper {
         if found & real != 0 {
             damper = (found & real).trailing_zeros() as usize;
@@ -551,7 +607,7 @@ pub fn label_point<F: Real>(
                 }
             }
         }
-        if damper != usize::MAX {
+        if damper != NO_SLOT as usize {
             let s = roots.roots[damper];
             out.freq[0] = s.abs();
             out.zeta[0] = if real & (1 << damper) != 0 {
@@ -565,7 +621,7 @@ pub fn label_point<F: Real>(
     // Cable modes: the remaining complex roots by increasing Im S (ties by slot). Each root's
     // rank among them says which mode it is: no data-dependent indexing, which SIMD lanes
     // (the WGSL twin) pay dearly for.
-    let damper_bit = if damper == usize::MAX {
+    let damper_bit = if damper == NO_SLOT as usize {
         0
     } else {
         1u32 << damper

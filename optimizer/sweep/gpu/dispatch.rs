@@ -10,7 +10,12 @@ use super::super::reduce::Reduction;
 use super::GpuBackend;
 use super::buffers::Buffers;
 use super::pipelines::Kernels;
-use super::prelude::{CUT_BASE, KernelConfig, MergeParams, NO_INDEX, Params, TopEntry};
+use super::prelude::{
+    BINDING_AXIS_MAX, BINDING_AXIS_VALUES, BINDING_BARE, BINDING_COUNTERS, BINDING_DEFERRED,
+    BINDING_FIELD, BINDING_MERGE_IN, BINDING_MERGE_OUT, BINDING_MERGE_PARAMS, BINDING_PARAMS,
+    BINDING_TOP, COUNTER_BY_STATUS, COUNTER_FAILED, CUT_BASE, KernelConfig, MergeParams, NO_INDEX,
+    Params, TopEntry,
+};
 use super::readback::{decode_field, decode_ordered};
 use super::schedule::{ChunkPlan, Cut, PROBE_ITERATIONS, Schedule, dispatch_shape, merge_passes};
 
@@ -177,7 +182,11 @@ impl GpuBackend {
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("merge"),
                     layout: &kernels.merge.get_bind_group_layout(0),
-                    entries: &[entry(0, src), entry(1, dst), entry(2, &b.merge_params[i])],
+                    entries: &[
+                        entry(BINDING_MERGE_IN, src),
+                        entry(BINDING_MERGE_OUT, dst),
+                        entry(BINDING_MERGE_PARAMS, &b.merge_params[i]),
+                    ],
                 });
                 let (mx, my, _) = dispatch_shape(lists_out, max_dim);
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -253,9 +262,9 @@ impl GpuBackend {
         if cut.any() {
             return Ok((out, cut));
         }
-        out.failed = c[0] as u64;
+        out.failed = c[COUNTER_FAILED] as u64;
         for (slot, v) in out.failed_by_status.iter_mut().enumerate() {
-            *v = c[1 + slot] as u64;
+            *v = c[COUNTER_BY_STATUS + slot] as u64;
         }
         if let (Some(rows), Some(raw)) = (field, field_raw) {
             decode_field(&raw, config, job.modes, rows);
@@ -282,21 +291,21 @@ fn sweep_pass(
         label: Some("sweep"),
         layout: &pipeline.get_bind_group_layout(0),
         entries: &[
-            entry(0, &b.params[block]),
-            entry(1, &b.axis_values),
-            entry(2, &b.bare),
+            entry(BINDING_PARAMS, &b.params[block]),
+            entry(BINDING_AXIS_VALUES, &b.axis_values),
+            entry(BINDING_BARE, &b.bare),
             wgpu::BindGroupEntry {
-                binding: 3,
+                binding: BINDING_TOP,
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &b.top[0],
                     offset: 0,
                     size: wgpu::BufferSize::new(sizes.top_bytes),
                 }),
             },
-            entry(4, &b.axis_max),
-            entry(5, &b.counters),
-            entry(6, &b.field),
-            entry(7, &b.deferred),
+            entry(BINDING_AXIS_MAX, &b.axis_max),
+            entry(BINDING_COUNTERS, &b.counters),
+            entry(BINDING_FIELD, &b.field),
+            entry(BINDING_DEFERRED, &b.deferred),
         ],
     });
     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {

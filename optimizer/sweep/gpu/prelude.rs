@@ -4,10 +4,19 @@
 //! [`merge_source`] assemble the generated prelude with the files under `shaders/`.
 
 use super::super::backend::Precision;
-use super::super::grid::AXES;
+use super::super::grid::{
+    AXES, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
+};
+use super::super::job::{
+    PCG_BASE_SHIFT, PCG_INCREMENT, PCG_MULTIPLIER, PCG_OUTPUT_MULTIPLIER, PCG_OUTPUT_SHIFT,
+    PCG_SELECT_SHIFT, SCALE_BITS,
+};
 use super::super::point::{
-    CANDIDATE_MAX_ITER, FAR_FIELD_APART, FAR_FIELD_LEFT_OF, HEAVY_DAMPING, MAX_EXTRA, MAX_MODES,
-    REAL_AXIS_TOL, STATUS_FAILED, STATUS_MISSING, STATUS_OK, point_options,
+    CANDIDATE_KNOWN_DIST2, CANDIDATE_MAX_ITER, DUPLICATE_TOLS, FAR_FIELD_APART, FAR_FIELD_LEFT_OF,
+    HEAVY_DAMPING, LIGHT_DAMPING, MAX_EXTRA, MAX_MODES, MIN_ROOT_NORM2, NO_SLOT, PAIR_NEWTON_ITER,
+    REAL_AXIS_TOL, REAL_SEED_MIN_MODULUS, REAL_SEED_NUDGE, SCAN_DUPLICATE_TOLS2, SCAN_HI, SCAN_LO,
+    SCAN_LO_MIN, SCAN_MAX_ITER, SCAN_SAMPLES, STATUS_FAILED, STATUS_MISSING, STATUS_OK,
+    ZERO_MULT_SAG, ZERO_MULT_TAUT, point_options,
 };
 use crate::model::device::FAR_FIELD_LINEAR_BELOW;
 use crate::model::math::{
@@ -31,10 +40,47 @@ pub const SAMPLING_RANDOM: u32 = 1;
 pub const DEVICE_TMD: u32 = 0;
 /// `Params::device` for a viscous dashpot.
 pub const DEVICE_VISCOUS: u32 = 1;
+/// Bindings of the sweep kernel (group 0).
+pub const BINDING_PARAMS: u32 = 0;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_AXIS_VALUES: u32 = 1;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_BARE: u32 = 2;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_TOP: u32 = 3;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_AXIS_MAX: u32 = 4;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_COUNTERS: u32 = 5;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_FIELD: u32 = 6;
+/// See [`BINDING_PARAMS`].
+pub const BINDING_DEFERRED: u32 = 7;
+/// Bindings of the merge kernel (group 0).
+pub const BINDING_MERGE_IN: u32 = 0;
+/// See [`BINDING_MERGE_IN`].
+pub const BINDING_MERGE_OUT: u32 = 1;
+/// See [`BINDING_MERGE_IN`].
+pub const BINDING_MERGE_PARAMS: u32 = 2;
+/// Counter of all failed points.
+pub const COUNTER_FAILED: usize = 0;
+/// Counters of failed points by status, from here: `COUNTER_BY_STATUS + status −
+/// STATUS_FAILED`.
+pub const COUNTER_BY_STATUS: usize = 1;
 /// Counters: [all failures, failures by status − STATUS_FAILED …], at CUT_BASE the
 /// invocations of the first and of the deferred pass whose loops the driver cut short, then
 /// one deferred-point count per segment from DEFER_BASE on.
 pub const CUT_BASE: usize = 2 + STATUS_MISSING as usize;
+/// A field row: the objective, …
+pub const FIELD_OBJECTIVE: usize = 0;
+/// … the status, …
+pub const FIELD_STATUS: usize = 1;
+/// … the mask of modes with values, …
+pub const FIELD_VALID: usize = 2;
+/// … then (ζ, |S|) for mode indices 0..=N from here.
+pub const FIELD_MODES: usize = 3;
+/// The sign bit of an f32 (the ordered-integer encoding of the axis maxima).
+pub const F32_SIGN_BIT: u32 = 0x8000_0000;
 /// See [`CUT_BASE`].
 pub const DEFER_BASE: usize = CUT_BASE + 2;
 /// Status of a point the first GPU pass leaves to the second (never leaves the device).
@@ -142,13 +188,17 @@ pub struct KernelConfig {
 
 impl KernelConfig {
     /// Reals per point in the field buffer: objective, status, valid mask, then (ζ, |S|) for
-    /// mode indices 0..=N.
+    /// mode indices 0..=N (from [`FIELD_MODES`]).
     pub fn field_stride(&self) -> usize {
-        3 + 2 * (self.modes + 1)
+        FIELD_MODES + 2 * (self.modes + 1)
     }
     /// Reals per λ² value in the bare buffer: N + 1 frequencies, then c1, c2.
     pub fn bare_stride(&self) -> usize {
-        self.modes + 3
+        self.bare_c1() + 2
+    }
+    /// Where a λ² value's sag weight c1 sits in its bare-buffer entry (c2 follows).
+    pub fn bare_c1(&self) -> usize {
+        self.modes + 1
     }
     /// Bytes of one real.
     pub fn real_bytes(&self) -> usize {
@@ -226,64 +276,130 @@ pub fn math_prelude(precision: Precision) -> String {
     s
 }
 
-/// The generated prelude of every kernel for one configuration.
-pub fn prelude(config: &KernelConfig) -> String {
-    let (real, real_max) = match config.precision {
-        Precision::F32 => ("f32", f32::MAX as f64),
-        Precision::F64 => ("f64", f64::MAX),
+/// A constant of the generated prelude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Constant {
+    /// A `u32`.
+    U32(u32),
+    /// A `real` (f32 or f64, the kernel's precision).
+    Real(f64),
+}
+
+/// Every constant the kernels share with the host, by name: counts, codes, sentinels,
+/// offsets, and the point solver's tolerances and thresholds. The WGSL under `shaders/`
+/// writes no number of its own beyond the formulas' coefficients (a test checks).
+pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> {
+    use Constant::{Real, U32};
+    let real_max = match config.precision {
+        Precision::F32 => f32::MAX as f64,
+        Precision::F64 => f64::MAX,
     };
     let options = point_options::<f64>();
     let tol = match config.precision {
         Precision::F32 => point_options::<f32>().tol as f64,
         Precision::F64 => options.tol,
     };
+    let u = |x: usize| U32(x as u32);
+    vec![
+        ("WORKGROUP_SIZE", U32(WORKGROUP_SIZE)),
+        ("BINDING_PARAMS", U32(BINDING_PARAMS)),
+        ("BINDING_AXIS_VALUES", U32(BINDING_AXIS_VALUES)),
+        ("BINDING_BARE", U32(BINDING_BARE)),
+        ("BINDING_TOP", U32(BINDING_TOP)),
+        ("BINDING_AXIS_MAX", U32(BINDING_AXIS_MAX)),
+        ("BINDING_COUNTERS", U32(BINDING_COUNTERS)),
+        ("BINDING_FIELD", U32(BINDING_FIELD)),
+        ("BINDING_DEFERRED", U32(BINDING_DEFERRED)),
+        ("BINDING_MERGE_IN", U32(BINDING_MERGE_IN)),
+        ("BINDING_MERGE_OUT", U32(BINDING_MERGE_OUT)),
+        ("BINDING_MERGE_PARAMS", U32(BINDING_MERGE_PARAMS)),
+        ("AXES", u(AXES)),
+        ("MODES", u(config.modes)),
+        ("MODE_VALUES", u(config.modes + 1)),
+        ("MAX_EXTRA", u(MAX_EXTRA)),
+        ("SLOTS", u(config.modes + 2 + MAX_EXTRA)),
+        ("TOP_K", u(config.top_k)),
+        ("MERGE_GROUP", U32(MERGE_GROUP)),
+        ("SPREAD", U32(SPREAD)),
+        ("NO_INDEX", U32(NO_INDEX)),
+        ("NO_SLOT", U32(NO_SLOT)),
+        ("SAMPLING_GRID", U32(SAMPLING_GRID)),
+        ("DEVICE_TMD", U32(DEVICE_TMD)),
+        ("SLOT_LAMBDA2", u(SLOT_LAMBDA2)),
+        ("SLOT_POSITION", u(SLOT_POSITION)),
+        ("SLOT_MASS_RATIO", u(SLOT_MASS_RATIO)),
+        ("SLOT_FREQ_RATIO", u(SLOT_FREQ_RATIO)),
+        ("SLOT_DAMPING", u(SLOT_DAMPING)),
+        ("PCG_MULTIPLIER", U32(PCG_MULTIPLIER)),
+        ("PCG_INCREMENT", U32(PCG_INCREMENT)),
+        ("PCG_SELECT_SHIFT", U32(PCG_SELECT_SHIFT)),
+        ("PCG_BASE_SHIFT", U32(PCG_BASE_SHIFT)),
+        ("PCG_OUTPUT_MULTIPLIER", U32(PCG_OUTPUT_MULTIPLIER)),
+        ("PCG_OUTPUT_SHIFT", U32(PCG_OUTPUT_SHIFT)),
+        ("SCALE_BITS", U32(SCALE_BITS)),
+        ("STATUS_OK", U32(STATUS_OK)),
+        ("STATUS_FAILED", U32(STATUS_FAILED)),
+        ("STATUS_MISSING", U32(STATUS_MISSING)),
+        ("STATUS_DEFER", U32(STATUS_DEFER)),
+        ("COUNTER_FAILED", u(COUNTER_FAILED)),
+        ("COUNTER_BY_STATUS", u(COUNTER_BY_STATUS)),
+        ("CUT_BASE", u(CUT_BASE)),
+        ("DEFER_BASE", u(DEFER_BASE)),
+        ("BARE_STRIDE", u(config.bare_stride())),
+        ("BARE_C1", u(config.bare_c1())),
+        ("BARE_C2", u(config.bare_c1() + 1)),
+        ("FIELD_STRIDE", u(config.field_stride())),
+        ("FIELD_OBJECTIVE", u(FIELD_OBJECTIVE)),
+        ("FIELD_STATUS", u(FIELD_STATUS)),
+        ("FIELD_VALID", u(FIELD_VALID)),
+        ("FIELD_MODES", u(FIELD_MODES)),
+        ("F32_SIGN_BIT", U32(F32_SIGN_BIT)),
+        ("F32_NEG_INF_BITS", U32(f32::NEG_INFINITY.to_bits())),
+        ("REAL_AXIS_TOL", Real(REAL_AXIS_TOL)),
+        ("HEAVY_DAMPING", Real(HEAVY_DAMPING)),
+        ("LIGHT_DAMPING", Real(LIGHT_DAMPING)),
+        ("FAR_FIELD_APART", Real(FAR_FIELD_APART)),
+        ("FAR_FIELD_LEFT_OF", Real(FAR_FIELD_LEFT_OF)),
+        ("FAR_FIELD_LINEAR_BELOW", Real(FAR_FIELD_LINEAR_BELOW)),
+        ("MIN_ROOT_NORM2", Real(MIN_ROOT_NORM2)),
+        ("DUPLICATE_TOLS", Real(DUPLICATE_TOLS)),
+        ("REAL_SEED_NUDGE", Real(REAL_SEED_NUDGE)),
+        ("REAL_SEED_MIN_MODULUS", Real(REAL_SEED_MIN_MODULUS)),
+        ("PAIR_NEWTON_ITER", U32(PAIR_NEWTON_ITER)),
+        ("CANDIDATE_KNOWN_DIST2", Real(CANDIDATE_KNOWN_DIST2)),
+        ("CANDIDATE_MAX_ITER", U32(CANDIDATE_MAX_ITER)),
+        ("SCAN_SAMPLES", U32(SCAN_SAMPLES)),
+        ("SCAN_LO", Real(SCAN_LO)),
+        ("SCAN_LO_MIN", Real(SCAN_LO_MIN)),
+        ("SCAN_HI", Real(SCAN_HI)),
+        ("SCAN_MAX_ITER", U32(SCAN_MAX_ITER)),
+        ("SCAN_DUPLICATE_TOLS2", Real(SCAN_DUPLICATE_TOLS2)),
+        ("ZERO_MULT_TAUT", Real(ZERO_MULT_TAUT as f64)),
+        ("ZERO_MULT_SAG", Real(ZERO_MULT_SAG as f64)),
+        ("NEWTON_MAX_ITER", U32(options.max_iter)),
+        ("NEWTON_TOL", Real(tol)),
+        ("NEWTON_MAX_STEP", Real(options.max_step)),
+        ("PI", Real(std::f64::consts::PI)),
+        ("REAL_MAX", Real(real_max)),
+    ]
+}
+
+/// The generated prelude of every kernel for one configuration.
+pub fn prelude(config: &KernelConfig) -> String {
+    let real = match config.precision {
+        Precision::F32 => "f32",
+        Precision::F64 => "f64",
+    };
     let mut s = String::from(
         "// Generated by optimizer/sweep/gpu/prelude.rs for one sweep configuration: do not edit.\n",
     );
     let _ = writeln!(s, "alias real = {real};");
-    let _ = writeln!(s, "const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;");
-    let _ = writeln!(s, "const AXES: u32 = {AXES}u;");
-    let _ = writeln!(s, "const MODES: u32 = {}u;", config.modes);
-    let _ = writeln!(s, "const MODE_VALUES: u32 = {}u;", config.modes + 1);
-    let _ = writeln!(s, "const MAX_EXTRA: u32 = {MAX_EXTRA}u;");
-    let _ = writeln!(s, "const SLOTS: u32 = {}u;", config.modes + 2 + MAX_EXTRA);
-    let _ = writeln!(s, "const TOP_K: u32 = {}u;", config.top_k);
-    let _ = writeln!(s, "const MERGE_GROUP: u32 = {MERGE_GROUP}u;");
-    let _ = writeln!(s, "const SPREAD: u32 = {SPREAD}u;");
-    let _ = writeln!(s, "const NO_INDEX: u32 = {NO_INDEX}u;");
-    let _ = writeln!(s, "const SAMPLING_GRID: u32 = {SAMPLING_GRID}u;");
-    let _ = writeln!(s, "const DEVICE_TMD: u32 = {DEVICE_TMD}u;");
-    let _ = writeln!(s, "const STATUS_OK: u32 = {STATUS_OK}u;");
-    let _ = writeln!(s, "const STATUS_FAILED: u32 = {STATUS_FAILED}u;");
-    let _ = writeln!(s, "const STATUS_MISSING: u32 = {STATUS_MISSING}u;");
-    let _ = writeln!(s, "const CUT_BASE: u32 = {CUT_BASE}u;");
-    let _ = writeln!(s, "const DEFER_BASE: u32 = {DEFER_BASE}u;");
-    let _ = writeln!(s, "const STATUS_DEFER: u32 = {STATUS_DEFER}u;");
-    let _ = writeln!(s, "const BARE_STRIDE: u32 = {}u;", config.bare_stride());
-    let _ = writeln!(s, "const FIELD_STRIDE: u32 = {}u;", config.field_stride());
-    let _ = writeln!(s, "const REAL_AXIS_TOL: real = {};", lit(REAL_AXIS_TOL));
-    let _ = writeln!(s, "const HEAVY_DAMPING: real = {};", lit(HEAVY_DAMPING));
-    let _ = writeln!(s, "const FAR_FIELD_APART: real = {};", lit(FAR_FIELD_APART));
-    let _ = writeln!(
-        s,
-        "const FAR_FIELD_LEFT_OF: real = {};",
-        lit(FAR_FIELD_LEFT_OF)
-    );
-    let _ = writeln!(
-        s,
-        "const FAR_FIELD_LINEAR_BELOW: real = {};",
-        lit(FAR_FIELD_LINEAR_BELOW)
-    );
-    let _ = writeln!(s, "const CANDIDATE_MAX_ITER: u32 = {CANDIDATE_MAX_ITER}u;");
-    let _ = writeln!(s, "const NEWTON_MAX_ITER: u32 = {}u;", options.max_iter);
-    let _ = writeln!(s, "const NEWTON_TOL: real = {};", lit(tol));
-    let _ = writeln!(
-        s,
-        "const NEWTON_MAX_STEP: real = {};",
-        lit(options.max_step)
-    );
-    let _ = writeln!(s, "const PI: real = {};", lit(std::f64::consts::PI));
-    let _ = writeln!(s, "const REAL_MAX: real = {};", lit(real_max));
+    for (name, value) in shared_constants(config) {
+        let _ = match value {
+            Constant::U32(v) => writeln!(s, "const {name}: u32 = {v}u;"),
+            Constant::Real(v) => writeln!(s, "const {name}: real = {};", lit(v)),
+        };
+    }
     s.push_str(&math_prelude(config.precision));
     s.push_str(&Params::wgsl());
     s.push_str(&TopEntry::wgsl());
@@ -291,26 +407,35 @@ pub fn prelude(config: &KernelConfig) -> String {
     s
 }
 
+/// The kernel sources under `shaders/`, by file name, in the order they are joined.
+pub const SHADERS: [(&str, &str); 6] = [
+    ("real.wgsl", include_str!("../../../shaders/real.wgsl")),
+    (
+        "complex.wgsl",
+        include_str!("../../../shaders/complex.wgsl"),
+    ),
+    (
+        "characteristic.wgsl",
+        include_str!("../../../shaders/characteristic.wgsl"),
+    ),
+    ("point.wgsl", include_str!("../../../shaders/point.wgsl")),
+    ("sweep.wgsl", include_str!("../../../shaders/sweep.wgsl")),
+    (
+        "topk_merge.wgsl",
+        include_str!("../../../shaders/topk_merge.wgsl"),
+    ),
+];
+
 /// The sweep kernel's full source.
 pub fn sweep_source(config: &KernelConfig) -> String {
-    [
-        prelude(config).as_str(),
-        include_str!("../../../shaders/real.wgsl"),
-        include_str!("../../../shaders/complex.wgsl"),
-        include_str!("../../../shaders/characteristic.wgsl"),
-        include_str!("../../../shaders/point.wgsl"),
-        include_str!("../../../shaders/sweep.wgsl"),
-    ]
-    .join("\n")
+    let mut parts = vec![prelude(config)];
+    parts.extend(SHADERS[..5].iter().map(|(_, source)| source.to_string()));
+    parts.join("\n")
 }
 
 /// The top-k merge kernel's full source.
 pub fn merge_source(config: &KernelConfig) -> String {
-    [
-        prelude(config).as_str(),
-        include_str!("../../../shaders/topk_merge.wgsl"),
-    ]
-    .join("\n")
+    [prelude(config).as_str(), SHADERS[5].1].join("\n")
 }
 
 #[cfg(test)]
@@ -371,6 +496,55 @@ mod tests {
             };
             assert_eq!(layouter[handle].size as usize, expected, "{:?}", ty.name);
         }
+    }
+
+    #[test]
+    fn the_shaders_write_no_number_of_their_own() {
+        // Every count, code, offset, tolerance and threshold comes from the prelude; what is
+        // left are the coefficients of the formulas (½, 2, 3, 4 and 12 of (S)'s derivative)
+        // and small structural indices (a 3-candidate array, quadrant bits).
+        let allowed = [
+            "0", "0u", "0.0", "1", "1u", "1.0", "2", "2u", "2.0", "3", "3u", "3.0", "4.0", "0.5",
+            "12.0",
+        ];
+        let number = regex_lite_numbers;
+        for (name, source) in SHADERS {
+            for (line_no, line) in source.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                for n in number(code) {
+                    assert!(
+                        allowed.contains(&n.as_str()),
+                        "shaders/{name}:{}: `{n}` is not from the prelude: {line}",
+                        line_no + 1
+                    );
+                }
+            }
+        }
+    }
+
+    /// The numeric literals of a line of WGSL (not parts of identifiers).
+    fn regex_lite_numbers(code: &str) -> Vec<String> {
+        let bytes = code.as_bytes();
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < bytes.len() {
+            let c = bytes[i] as char;
+            let prev = if i > 0 { bytes[i - 1] as char } else { ' ' };
+            if c.is_ascii_digit() && !(prev.is_ascii_alphanumeric() || prev == '_' || prev == '.') {
+                let start = i;
+                while i < bytes.len()
+                    && ((bytes[i] as char).is_ascii_alphanumeric()
+                        || bytes[i] == b'.'
+                        || (bytes[i] == b'-' && bytes[i - 1] == b'e'))
+                {
+                    i += 1;
+                }
+                out.push(code[start..i].to_string());
+            } else {
+                i += 1;
+            }
+        }
+        out
     }
 
     #[test]

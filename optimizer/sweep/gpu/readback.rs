@@ -4,7 +4,9 @@
 use super::super::backend::{FieldPoint, Precision, SweepError};
 use super::super::point::MAX_MODES;
 use super::GpuBackend;
-use super::prelude::KernelConfig;
+use super::prelude::{
+    F32_SIGN_BIT, FIELD_MODES, FIELD_OBJECTIVE, FIELD_STATUS, FIELD_VALID, KernelConfig,
+};
 
 impl GpuBackend {
     pub(super) fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
@@ -38,8 +40,8 @@ pub(super) fn decode_ordered(bits: u32) -> f64 {
     if bits == 0 {
         return f64::NEG_INFINITY;
     }
-    let raw = if bits & 0x8000_0000 != 0 {
-        bits & 0x7fff_ffff
+    let raw = if bits & F32_SIGN_BIT != 0 {
+        bits & !F32_SIGN_BIT
     } else {
         !bits
     };
@@ -62,17 +64,17 @@ pub(super) fn decode_field(
         Precision::F64 => bytemuck::cast_slice::<u8, f64>(raw).to_vec(),
     };
     for p in values.chunks_exact(config.field_stride()) {
-        let valid = p[2] as u32;
+        let valid = p[FIELD_VALID] as u32;
         let mut point = FieldPoint {
-            objective: p[0],
-            status: p[1] as u32,
+            objective: p[FIELD_OBJECTIVE],
+            status: p[FIELD_STATUS] as u32,
             zeta: [f64::NAN; MAX_MODES + 1],
             freq: [f64::NAN; MAX_MODES + 1],
         };
         for k in 0..=modes {
             if valid >> k & 1 == 1 {
-                point.zeta[k] = p[3 + 2 * k];
-                point.freq[k] = p[4 + 2 * k];
+                point.zeta[k] = p[FIELD_MODES + 2 * k];
+                point.freq[k] = p[FIELD_MODES + 2 * k + 1];
             }
         }
         rows.push(point);
