@@ -11,6 +11,7 @@ mod common;
 mod forced;
 mod galerkin;
 mod gpu;
+mod gpu_functions;
 mod literature;
 mod optimize;
 mod spec;

@@ -2,7 +2,8 @@
 //!
 //! Every characteristic function in [`crate::model`] is generic over [`Real`], so one
 //! implementation serves the f64 reference solver, the f32 calibration runs that set the GPU
-//! parity tolerances, and (by hand-mirroring) the WGSL kernels.
+//! parity tolerances (with the GPU's own polynomial transcendentals), and (by hand-mirroring)
+//! the WGSL kernels.
 
 use std::fmt::{Debug, Display};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -75,7 +76,7 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ident) => {
+    ($t:ident, $exp:path, $exp_m1:path, $sin_cos:path) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -96,15 +97,15 @@ macro_rules! impl_real {
             }
             #[inline(always)]
             fn exp(self) -> Self {
-                $t::exp(self)
+                $exp(self)
             }
             #[inline(always)]
             fn exp_m1(self) -> Self {
-                $t::exp_m1(self)
+                $exp_m1(self)
             }
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
-                $t::sin_cos(self)
+                $sin_cos(self)
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
@@ -138,5 +139,13 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32);
-impl_real!(f64);
+// f32 is the GPU's precision: its e^x, e^x − 1, sin and cos are the kernels' polynomials
+// ([`super::math`]), so that the CPU f32 path runs the GPU's algorithm exactly. f64, the
+// reference, uses the standard library's.
+impl_real!(
+    f32,
+    super::math::exp,
+    super::math::exp_m1,
+    super::math::sin_cos
+);
+impl_real!(f64, f64::exp, f64::exp_m1, f64::sin_cos);

@@ -90,6 +90,29 @@ impl GpuContext {
         }
     }
 
+    /// The first `bytes` of a mappable staging buffer, once the queued work is done.
+    pub fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
+        let slice = buffer.slice(..bytes);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| SweepError::Device(format!("waiting for the GPU: {e}")))?;
+        rx.recv()
+            .map_err(|e| SweepError::Device(e.to_string()))?
+            .map_err(|e| SweepError::Device(format!("mapping a readback buffer: {e}")))?;
+        let data = {
+            let view = slice
+                .get_mapped_range()
+                .map_err(|e| SweepError::Device(format!("reading a readback buffer: {e}")))?;
+            view.to_vec()
+        };
+        buffer.unmap();
+        Ok(data)
+    }
+
     /// Largest byte size one storage binding may have.
     pub fn max_binding(&self) -> u64 {
         self.limits

@@ -230,11 +230,13 @@ impl GpuBackend {
         field: Option<&mut Vec<FieldPoint>>,
     ) -> Result<(Reduction, Cut), SweepError> {
         let b = self.buffers.as_ref().expect("buffers built");
-        let top_raw = self.read(&b.staging_top, sizes.top_read)?;
-        let axis_raw = self.read(&b.staging_axis, b.axis_len as u64 * 4)?;
-        let counters_raw = self.read(&b.staging_counters, b.counters_len as u64 * 4)?;
+        let top_raw = self.ctx.read(&b.staging_top, sizes.top_read)?;
+        let axis_raw = self.ctx.read(&b.staging_axis, b.axis_len as u64 * 4)?;
+        let counters_raw = self
+            .ctx
+            .read(&b.staging_counters, b.counters_len as u64 * 4)?;
         let field_raw = match field {
-            Some(_) => Some(self.read(&b.staging_field, sizes.field_bytes)?),
+            Some(_) => Some(self.ctx.read(&b.staging_field, sizes.field_bytes)?),
             None => None,
         };
         self.ctx.take_errors("running the sweep kernel")?;

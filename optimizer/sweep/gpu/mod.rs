@@ -9,6 +9,7 @@ mod backend;
 mod buffers;
 mod context;
 mod dispatch;
+pub mod parity;
 mod pipelines;
 pub mod prelude;
 mod readback;

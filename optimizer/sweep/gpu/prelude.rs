@@ -200,6 +200,11 @@ impl KernelConfig {
     pub fn bare_c1(&self) -> usize {
         self.modes + 1
     }
+    /// Root slots of a point solve with `modes` cable modes: the damper root, N + 1 cable
+    /// roots and the extra heavily damped ones.
+    pub fn slots_for(modes: usize) -> usize {
+        modes + 2 + MAX_EXTRA
+    }
     /// Bytes of one real.
     pub fn real_bytes(&self) -> usize {
         match self.precision {
@@ -317,7 +322,7 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         ("MODES", u(config.modes)),
         ("MODE_VALUES", u(config.modes + 1)),
         ("MAX_EXTRA", u(MAX_EXTRA)),
-        ("SLOTS", u(config.modes + 2 + MAX_EXTRA)),
+        ("SLOTS", u(KernelConfig::slots_for(config.modes))),
         ("TOP_K", u(config.top_k)),
         ("MERGE_GROUP", U32(MERGE_GROUP)),
         ("SPREAD", U32(SPREAD)),
@@ -554,31 +559,5 @@ mod tests {
         assert!(p.contains("fn poly_exp(x: real)"));
         assert!(p.contains(&lit(LN2_F64.0)));
         assert_eq!(horner("x", &[1.0, 2.0, 3.0]), "1e0 + x * (2e0 + x * (3e0))");
-    }
-}
-
-#[cfg(test)]
-mod spread_tests {
-    use super::SPREAD;
-
-    /// The WGSL `run_of`, transcribed, must be a permutation of 0..threads.
-    fn run_of(thread: u32, threads: u32) -> u32 {
-        let full_rows = threads / SPREAD;
-        let extra = threads - full_rows * SPREAD;
-        let column = thread % SPREAD;
-        let row = thread / SPREAD;
-        column * full_rows + column.min(extra) + row
-    }
-
-    #[test]
-    fn run_of_is_a_permutation() {
-        for threads in [1, 5, 63, 64, 65, 1000, 4096, 10_001] {
-            let mut seen = vec![false; threads as usize];
-            for t in 0..threads {
-                let r = run_of(t, threads) as usize;
-                assert!(r < threads as usize && !seen[r], "threads={threads} t={t}");
-                seen[r] = true;
-            }
-        }
     }
 }

@@ -1,37 +1,11 @@
-//! Reading results back from the device: mapping the staging buffers, and decoding the
-//! top-k entries, the ordered-integer axis maxima, the counters and the field rows.
+//! Decoding what a chunk reads back: the ordered-integer axis maxima and the field rows
+//! (the staging buffers are mapped by `GpuContext::read`).
 
-use super::super::backend::{FieldPoint, Precision, SweepError};
+use super::super::backend::{FieldPoint, Precision};
 use super::super::point::MAX_MODES;
-use super::GpuBackend;
 use super::prelude::{
     F32_SIGN_BIT, FIELD_MODES, FIELD_OBJECTIVE, FIELD_STATUS, FIELD_VALID, KernelConfig,
 };
-
-impl GpuBackend {
-    pub(super) fn read(&self, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>, SweepError> {
-        let slice = buffer.slice(..bytes);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.ctx
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| SweepError::Device(format!("waiting for the GPU: {e}")))?;
-        rx.recv()
-            .map_err(|e| SweepError::Device(e.to_string()))?
-            .map_err(|e| SweepError::Device(format!("mapping a readback buffer: {e}")))?;
-        let data = {
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| SweepError::Device(format!("reading a readback buffer: {e}")))?;
-            view.to_vec()
-        };
-        buffer.unmap();
-        Ok(data)
-    }
-}
 
 /// The f32 an axis-maximum atomic holds: `ordered_bits` (sweep.wgsl) maps f32 to u32 so that
 /// unsigned order is float order (a positive float gets its sign bit set, a negative one all
