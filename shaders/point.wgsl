@@ -91,7 +91,7 @@ fn chain_step(c: ptr<function, Chain>, v: CharValue) -> bool {
 // renderer runs one chain latency-bound otherwise), a lane idling once its pair is done. The
 // pair is read from the slot array once and written back once: an iterate kept at a per-lane
 // slot index (a chain moving on to its next slot by itself) is a gather and a scatter at
-// every step on a software renderer, which measured slower than the idling.
+// every step on a software renderer, dearer than the idling (README, "Tuning notes").
 fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -> vec2<u32> {
     var converged = 0u;
     var iterations = 0u;

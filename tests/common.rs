@@ -30,6 +30,47 @@ pub fn verified(system: &System<f64>, modes: usize) -> Spectrum {
     spectrum
 }
 
+/// Whether a spectrum agrees with the independent Galerkin model: every mode has a Galerkin
+/// twin within `tol`, and no Galerkin root in the region the spectrum covers is missing.
+pub fn galerkin_agrees(system: &System<f64>, spectrum: &Spectrum, tol: f64) -> Result<(), String> {
+    let galerkin = cabledamp::model::galerkin::galerkin_roots(system, 160);
+    for mode in &spectrum.modes {
+        let Some(s) = mode.s else {
+            return Err(format!("{mode:?} was not found"));
+        };
+        let nearest = galerkin
+            .iter()
+            .map(|z| (*z - s).abs())
+            .fold(f64::INFINITY, f64::min);
+        if nearest >= tol {
+            return Err(format!(
+                "{mode:?} has no Galerkin twin (nearest {nearest:e})"
+            ));
+        }
+    }
+    let highest = spectrum
+        .modes
+        .iter()
+        .filter_map(|m| m.s)
+        .map(|s| s.im)
+        .fold(0.0, f64::max);
+    for z in galerkin
+        .iter()
+        .filter(|z| z.im <= highest + 1e-9 && z.re > spectrum.re_lo && z.abs() > 1e-6)
+    {
+        let nearest = spectrum
+            .modes
+            .iter()
+            .filter_map(|m| m.s)
+            .map(|s| (s - *z).abs())
+            .fold(f64::INFINITY, f64::min);
+        if nearest >= tol {
+            return Err(format!("Galerkin root {z:?} is missing from the spectrum"));
+        }
+    }
+    Ok(())
+}
+
 /// ζ of cable mode n.
 pub fn zeta(spectrum: &Spectrum, n: usize) -> f64 {
     spectrum

@@ -1,42 +1,13 @@
 //! The root finder against an independent Galerkin state-space model (no transcendental
 //! equation involved).
 
-use crate::common::{sag, taut, tmd, verified};
-use cabledamp::model::{Device, System, galerkin::galerkin_roots};
+use crate::common::{galerkin_agrees, sag, taut, tmd, verified};
+use cabledamp::model::{Device, System};
 
 fn check(system: &System<f64>) {
     let spectrum = verified(system, 5);
-    let galerkin = galerkin_roots(system, 160);
-    for mode in &spectrum.modes {
-        let s = mode.s.unwrap();
-        let nearest = galerkin
-            .iter()
-            .map(|z| (*z - s).abs())
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            nearest < 1e-6,
-            "{system:?}: {mode:?} has no Galerkin twin (nearest {nearest:e})"
-        );
-    }
-    // And no Galerkin root below the highest reported mode is missing from the spectrum.
-    let highest = spectrum
-        .modes
-        .iter()
-        .map(|m| m.s.unwrap().im)
-        .fold(0.0, f64::max);
-    for z in galerkin
-        .iter()
-        .filter(|z| z.im <= highest + 1e-9 && z.re > spectrum.re_lo && z.abs() > 1e-6)
-    {
-        let nearest = spectrum
-            .modes
-            .iter()
-            .map(|m| (m.s.unwrap() - *z).abs())
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            nearest < 1e-6,
-            "{system:?}: Galerkin root {z:?} missing from the spectrum"
-        );
+    if let Err(e) = galerkin_agrees(system, &spectrum, 1e-6) {
+        panic!("{system:?}: {e}");
     }
 }
 

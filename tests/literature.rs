@@ -246,8 +246,20 @@ fn unverifiable_configurations_are_reported_not_hidden() {
     // A band edge cannot be placed inside a root: with ν = 1.5 exactly between modes 1 and 2
     // and no damping, the damper root sits near the edge; the solver must still either verify
     // or say it could not.
-    let sp = solve_modes(&taut(tmd(0.3, 1.5, 0.0), 0.5), 3);
-    if !sp.verified {
+    // "Verified" is checked against the independent Galerkin model: every root found has a
+    // twin and none in the region is missing. "Not verified" must show on a mode.
+    let system = taut(tmd(0.3, 1.5, 0.0), 0.5);
+    let sp = solve_modes(&system, 3);
+    if sp.verified {
+        assert!(
+            sp.modes
+                .iter()
+                .all(|m| m.status == cabledamp::roots::ModeStatus::Ok)
+        );
+        if let Err(e) = crate::common::galerkin_agrees(&system, &sp, 1e-6) {
+            panic!("called verified, but {e}");
+        }
+    } else {
         assert!(
             sp.modes
                 .iter()

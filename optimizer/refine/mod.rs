@@ -1,13 +1,13 @@
 //! The refinement stage: a case as an optimisation problem ([`problem`]), ζ and its analytic
 //! gradients ([`evaluate`]), the objective ([`objective`]), the clarabel-based trust-region
-//! method ([`sqp`]), and the whole `run` pipeline from the sweep to the verified optimum
-//! ([`pipeline`]).
+//! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
+//! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
 
 pub mod evaluate;
 pub mod objective;
 pub mod pipeline;
 pub mod problem;
-pub mod sqp;
+pub mod trust_region;
 pub mod verify;
 
 pub use evaluate::{
@@ -20,5 +20,5 @@ pub use pipeline::{
 pub use problem::{
     Coord, Coordinates, Design, DeviceDesign, Scenario, nominal_scenario, scenarios,
 };
-pub use sqp::{Outcome, Quiet, RefineObserver, Refined, refine};
+pub use trust_region::{Outcome, Quiet, RefineObserver, Refined, TrustRegionSettings, refine};
 pub use verify::{LocalCheck, local_check};

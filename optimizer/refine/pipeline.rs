@@ -4,7 +4,7 @@
 use super::evaluate::{Evaluation, evaluate_labelled};
 use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
-use super::sqp::{Outcome, RefineObserver, refine};
+use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
 use crate::model::{Objective, ObjectiveKind};

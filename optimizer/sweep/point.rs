@@ -1,5 +1,7 @@
-//! The per-point solver of a sweep: the reference that `shaders/sweep.wgsl` mirrors function
-//! by function (`solve_point`, `label_point`, `objective_value`).
+//! The per-point solver of a sweep: the reference that `shaders/point.wgsl` mirrors function
+//! by function (`solve_point`, `label_point`, `objective_value` and their helpers; the WGSL
+//! says which Rust function each of its functions mirrors). Every threshold and count they
+//! share is a constant here, emitted into the kernels' prelude.
 //!
 //! Unlike [`crate::roots::solve_modes`] it does no argument-principle verification (too
 //! costly per point): it seeds Newton from the TMD root and the bare-cable roots 1..N+1 (or
@@ -23,8 +25,7 @@ pub const MAX_EXTRA: usize = 3;
 /// scanned for them.
 pub const HEAVY_DAMPING: f64 = 0.7;
 /// The far-field estimate counts as a separate candidate only this far from the TMD's own
-/// root: nearer, the seeds find the damper root anyway. (Measured on 6000 random heavy-TMD
-/// points of a sagging cable: 0.15 keeps the same 21 misses as no filter; 0.25 gives 34.)
+/// root: nearer, the seeds find the damper root anyway (README, "Tuning notes").
 pub const FAR_FIELD_APART: f64 = 0.15;
 /// A far-field root right of this (Re S) is no separate heavy-TMD seed: the damper seed
 /// finds it.
@@ -803,7 +804,30 @@ mod tests {
         let got = label_point(&sys, &roots, modes);
         assert_eq!(got.status, STATUS_OK);
         assert!(got.zeta[0].is_nan());
-        assert!((got.zeta[1] - 0.0102105).abs() < 1e-6);
+        // Mode 1 against the independent Galerkin model's root near j, and the Krenk
+        // asymptote ζ ≈ r1·κ/(1 + κ²), κ = 2π²·r1·ξ_v (MODEL.md §8), within its O(r1) error.
+        let galerkin = crate::model::galerkin::galerkin_roots(&sys, 160);
+        let root = galerkin
+            .iter()
+            .min_by(|a, b| {
+                (**a - Complex::imag(1.0))
+                    .abs()
+                    .total_cmp(&(**b - Complex::imag(1.0)).abs())
+            })
+            .unwrap();
+        let zeta = -root.re / root.abs();
+        assert!(
+            (got.zeta[1] - zeta).abs() < 1e-7,
+            "{} vs {zeta}",
+            got.zeta[1]
+        );
+        let kappa = 2.0 * std::f64::consts::PI.powi(2) * 0.02 * 2.5;
+        let krenk = 0.02 * kappa / (1.0 + kappa * kappa);
+        assert!(
+            (got.zeta[1] - krenk).abs() < 0.03 * krenk,
+            "{} vs {krenk}",
+            got.zeta[1]
+        );
     }
 
     #[test]

@@ -72,8 +72,8 @@ impl GpuBackend {
             // Bounds checks stay; naga's loop bounding (a counter added to every loop against
             // infinite loops in untrusted shaders) goes: every loop in these kernels ends by
             // construction (a fixed or bounded count, at most NEWTON_MAX_ITER Newton steps,
-            // a bit mask cleared bit by bit), and on a software
-            // renderer the counter costs in every masked iteration (bench: up to ~10 %).
+            // a bit mask cleared bit by bit), and on a software renderer the counter costs in
+            // every masked iteration (README, "Tuning notes").
             let checks = wgpu::ShaderRuntimeChecks {
                 bounds_checks: true,
                 force_loop_bounding: false,

@@ -554,10 +554,68 @@ mod tests {
 
     #[test]
     fn generated_polynomials_are_the_math_module_ones() {
-        // The prelude's e^x series at x = 0.3 against math::exp's reduction-free value.
-        let p = math_prelude(Precision::F64);
-        assert!(p.contains("fn poly_exp(x: real)"));
-        assert!(p.contains(&lit(LN2_F64.0)));
-        assert_eq!(horner("x", &[1.0, 2.0, 3.0]), "1e0 + x * (2e0 + x * (3e0))");
+        // Each generated polynomial's coefficients, read back from the WGSL text, are the
+        // Taylor coefficients model::math evaluates (1/k!, alternating for sin and cos), to
+        // the last bit, in both precisions; and so are the reduction constants.
+        for precision in [Precision::F32, Precision::F64] {
+            let is_f64 = precision == Precision::F64;
+            let text = math_prelude(precision);
+            let coefficients = |name: &str| -> Vec<f64> {
+                let start = text.find(&format!("fn {name}(")).expect("generated");
+                let body = &text[start..];
+                let body = &body[body.find("return").unwrap()..body.find(';').unwrap()];
+                body.split([' ', '(', ')', '*', '+'])
+                    .filter_map(|t| t.parse::<f64>().ok())
+                    .collect()
+            };
+            let (exp, expm1, sin, cos) = math::degrees(is_f64);
+            let taylor = |ks: &mut dyn Iterator<Item = usize>, alternate: bool| -> Vec<f64> {
+                ks.enumerate()
+                    .map(|(i, k)| {
+                        let sign = if alternate && i % 2 == 1 { -1.0 } else { 1.0 };
+                        sign * math::inv_factorial(k)
+                    })
+                    .collect()
+            };
+            assert_eq!(coefficients("poly_exp"), taylor(&mut (0..=exp), false));
+            assert_eq!(
+                coefficients("poly_expm1_series"),
+                taylor(&mut (1..=expm1), false)
+            );
+            assert_eq!(
+                coefficients("poly_sin"),
+                taylor(
+                    &mut (0..=sin)
+                        .step_by(2)
+                        .map(|k| k + 1)
+                        .take_while(|&k| k <= sin),
+                    true
+                )
+            );
+            assert_eq!(
+                coefficients("poly_cos"),
+                taylor(&mut (0..=cos).step_by(2), true)
+            );
+            let constant = |name: &str| -> f64 {
+                let line = text
+                    .lines()
+                    .find(|l| l.starts_with(&format!("const {name}:")))
+                    .expect("generated");
+                line.rsplit('=')
+                    .next()
+                    .unwrap()
+                    .trim()
+                    .trim_end_matches(';')
+                    .parse()
+                    .unwrap()
+            };
+            let ln2 = if is_f64 { LN2_F64 } else { LN2_F32 };
+            assert_eq!((constant("LN2_HI"), constant("LN2_LO")), ln2);
+            let pio2 = if is_f64 { PIO2_F64 } else { PIO2_F32 };
+            assert_eq!(
+                (constant("PIO2_1"), constant("PIO2_2"), constant("PIO2_3")),
+                pio2
+            );
+        }
     }
 }

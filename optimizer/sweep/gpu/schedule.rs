@@ -21,10 +21,9 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// Where a run starts. On a software adapter (lavapipe) longer first-pass runs measured
-    /// ~9 % faster (128 vs 64 points); a deferred point (heavy damping, a retry) runs many
-    /// times the loops of a first-pass point, hence few of them per invocation there. Sixteen
-    /// modes take one rerun at 256 points, none at 128.
+    /// Where a run starts. A software adapter (lavapipe) runs longer first-pass runs faster;
+    /// a deferred point (heavy damping, a retry) runs many times the loops of a first-pass
+    /// point, hence few of them per invocation there (README, "Tuning notes").
     pub fn initial(software: bool) -> Self {
         Schedule {
             first: if software { 128 } else { 64 },

@@ -1,8 +1,10 @@
-//! The trust-region sequential linear programming method, one candidate at a time: at the
-//! current design every objective term is linearised; clarabel solves the subproblem
-//! (epigraph form for max-min, ℓ1-penalised linearised constraints for min-mass, variable
-//! bounds, box trust region); the step is accepted or the region shrunk by the ratio of
-//! actual to predicted improvement.
+//! The trust-region method of the refinement, one candidate at a time: a sequential linear
+//! programming (SLP) scheme whose subproblems clarabel solves as small QPs. At the current
+//! design every objective piece is linearised; the subproblem is the epigraph form for
+//! max-min and weighted objectives, or the ℓ1-penalised linearised constraints for min-mass,
+//! within the variable bounds and a box trust region, plus a tiny quadratic term on the step
+//! that makes it strictly convex. The step is accepted, and the region grown or shrunk, by the
+//! ratio of actual to predicted improvement ([`TrustRegionSettings`]).
 
 use super::evaluate::{Evaluation, evaluate_followed, evaluate_labelled};
 use super::objective::{Terms, terms, worst};
@@ -13,6 +15,51 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
+
+/// The constants of the trust-region iteration (the case file sets the iteration cap, the
+/// tolerance and the initial radius: [`crate::case::SolverSettings`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrustRegionSettings {
+    /// A step is accepted when the actual improvement is at least this share of the
+    /// predicted one.
+    pub accept_ratio: f64,
+    /// Below this ratio the region shrinks …
+    pub shrink_below: f64,
+    /// … by this factor.
+    pub shrink_factor: f64,
+    /// Above this ratio, with the step at least [`Self::full_step`] of the radius, the region
+    /// grows …
+    pub grow_above: f64,
+    /// … by this factor …
+    pub grow_factor: f64,
+    /// (see [`Self::grow_above`]).
+    pub full_step: f64,
+    /// Below this radius (in unit-cube coordinates) the region has collapsed.
+    pub min_radius: f64,
+    /// The radius grows no further than this.
+    pub max_radius: f64,
+    /// Min-mass penalty ρ = this × (μ range) / ζ_req: a unit violation of ζ costs more than
+    /// the whole mass range.
+    pub penalty_scale: f64,
+    /// The quadratic term ½ε‖δ‖² that makes each subproblem strictly convex in the step.
+    pub step_regularisation: f64,
+}
+
+impl TrustRegionSettings {
+    /// The settings `run` uses.
+    pub const DEFAULT: TrustRegionSettings = TrustRegionSettings {
+        accept_ratio: 0.1,
+        shrink_below: 0.25,
+        shrink_factor: 0.25,
+        grow_above: 0.75,
+        grow_factor: 2.0,
+        full_step: 0.9,
+        min_radius: 1e-6,
+        max_radius: 0.5,
+        penalty_scale: 10.0,
+        step_regularisation: 1e-8,
+    };
+}
 
 /// How a candidate's refinement ended.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -80,7 +127,7 @@ fn solve_lp(
     b: &[f64],
 ) -> Result<Vec<f64>, String> {
     // A small quadratic term on δ makes the subproblem strictly convex in the step.
-    let eps = 1e-8;
+    let eps = TrustRegionSettings::DEFAULT.step_regularisation;
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
@@ -240,9 +287,9 @@ pub fn refine(
         .iter()
         .find(|c| c.var == VarName::MassRatio)
         .map_or(1.0, |c| c.hi - c.lo);
-    let rho = 10.0 * mu_range / case.requirement.map_or(1.0, |r| r.zeta);
+    let tr = TrustRegionSettings::DEFAULT;
+    let rho = tr.penalty_scale * mu_range / case.requirement.map_or(1.0, |r| r.zeta);
     let settings = case.solver;
-    let (min_radius, max_radius) = (1e-6, 0.5);
     let mut radius = settings.trust_radius;
     let mut eval = start;
     let mut outcome = Outcome::MaxIterations;
@@ -285,7 +332,7 @@ pub fn refine(
             Ok(next) => {
                 let actual = merit(case, &next, rho) - merit(case, &eval, rho);
                 let ratio = actual / step.predicted;
-                if ratio >= 0.1 {
+                if ratio >= tr.accept_ratio {
                     eval = next;
                 }
                 ratio
@@ -293,12 +340,12 @@ pub fn refine(
             Err(_) => -1.0,
         };
         let step_len = step.delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if ratio > 0.75 && step_len >= 0.9 * radius {
-            radius = (2.0 * radius).min(max_radius);
-        } else if ratio < 0.25 {
-            radius *= 0.25;
+        if ratio > tr.grow_above && step_len >= tr.full_step * radius {
+            radius = (tr.grow_factor * radius).min(tr.max_radius);
+        } else if ratio < tr.shrink_below {
+            radius *= tr.shrink_factor;
         }
-        if radius < min_radius {
+        if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;
             break;
         }
