@@ -1,6 +1,8 @@
 //! Argument definitions. Names are a contract other tools rely on; keep them exactly.
 
-use crate::case::rules::{self, DEFAULT_AIR_DENSITY, DEFAULT_CABLE_DAMPING, DEFAULT_SCRUTON};
+use crate::case::rules::{
+    self, DEFAULT_AIR_DENSITY, DEFAULT_CABLE_DAMPING, DEFAULT_MODES, DEFAULT_SCRUTON,
+};
 use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
 use crate::sweep::{AxisSpec, Precision};
@@ -72,7 +74,7 @@ pub struct SweepArgs {
     #[arg(long, default_value = "0", value_parser = axis_in(&limits::LAMBDA2, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub lambda2: AxisSpec,
     /// Cable modes N per point (at most 16).
-    #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]
+    #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_sweep_modes, value_name = "N")]
     pub modes: usize,
     /// Modes the objective uses, comma-separated (0 = the damper mode).
     #[arg(long, default_value = "1", value_delimiter = ',', value_name = "LIST")]
@@ -132,7 +134,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1_000_000, value_parser = parse_bench_points, value_name = "N")]
     pub points: u64,
     /// Cable modes per point.
-    #[arg(long, default_value_t = 5, value_parser = parse_sweep_modes, value_name = "N")]
+    #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_sweep_modes, value_name = "N")]
     pub modes: usize,
     /// Cable model.
     #[arg(long, value_enum, default_value_t = BenchModel::Taut)]
@@ -234,7 +236,7 @@ pub struct ModesArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
     /// Number of cable modes.
-    #[arg(long, default_value_t = 5, value_parser = parse_mode_count, value_name = "N")]
+    #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_mode_count, value_name = "N")]
     pub modes: usize,
     /// Print one JSON document instead of a table.
     #[arg(long)]
@@ -300,7 +302,7 @@ pub struct CableArgs {
     #[arg(long, default_value_t = DEFAULT_SCRUTON, value_parser = number_in(&limits::SCRUTON), value_name = "SC", allow_hyphen_values = true)]
     pub scruton: f64,
     /// Number of bare-cable modes to list.
-    #[arg(long, default_value_t = 5, value_parser = parse_mode_count, value_name = "N")]
+    #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_mode_count, value_name = "N")]
     pub modes: usize,
     /// Print one JSON document instead of a table.
     #[arg(long)]
