@@ -30,19 +30,41 @@ pub fn verified(system: &System<f64>, modes: usize) -> Spectrum {
     spectrum
 }
 
-/// Whether a spectrum agrees with the independent Galerkin model: every mode has a Galerkin
-/// twin within `tol`, and no Galerkin root in the region the spectrum covers is missing.
+/// Sine modes of the Galerkin model of the cross-checks.
+pub const GALERKIN_SINES: usize = 160;
+/// The Galerkin model resolves roots with |S| up to about this (an eighth of its highest sine
+/// mode); the far-field roots of a heavy TMD lie beyond it.
+pub const GALERKIN_RESOLVED: f64 = GALERKIN_SINES as f64 / 8.0;
+
+/// Whether a spectrum agrees with the independent Galerkin model: every mode the model
+/// resolves has a Galerkin twin within `tol`·max(1, |S|), and no Galerkin root in the region
+/// the spectrum covers is missing.
 pub fn galerkin_agrees(system: &System<f64>, spectrum: &Spectrum, tol: f64) -> Result<(), String> {
-    let galerkin = cabledamp::model::galerkin::galerkin_roots(system, 160);
+    galerkin_agrees_within(system, spectrum, |s| tol * s.max(1.0))
+}
+
+/// As [`galerkin_agrees`], with the tolerance a function of |S|.
+pub fn galerkin_agrees_within(
+    system: &System<f64>,
+    spectrum: &Spectrum,
+    tol: impl Fn(f64) -> f64,
+) -> Result<(), String> {
+    let galerkin: Vec<_> = cabledamp::model::galerkin::galerkin_roots(system, GALERKIN_SINES)
+        .into_iter()
+        .filter(|z| z.abs() < GALERKIN_RESOLVED)
+        .collect();
     for mode in &spectrum.modes {
         let Some(s) = mode.s else {
             return Err(format!("{mode:?} was not found"));
         };
+        if s.abs() >= GALERKIN_RESOLVED {
+            continue;
+        }
         let nearest = galerkin
             .iter()
             .map(|z| (*z - s).abs())
             .fold(f64::INFINITY, f64::min);
-        if nearest >= tol {
+        if nearest >= tol(s.abs()) {
             return Err(format!(
                 "{mode:?} has no Galerkin twin (nearest {nearest:e})"
             ));
@@ -64,7 +86,7 @@ pub fn galerkin_agrees(system: &System<f64>, spectrum: &Spectrum, tol: f64) -> R
             .filter_map(|m| m.s)
             .map(|s| (s - *z).abs())
             .fold(f64::INFINITY, f64::min);
-        if nearest >= tol {
+        if nearest >= tol(z.abs()) {
             return Err(format!("Galerkin root {z:?} is missing from the spectrum"));
         }
     }

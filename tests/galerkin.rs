@@ -39,3 +39,104 @@ fn sagging_cable_with_each_device() {
         0.3,
     ));
 }
+
+#[test]
+fn a_heavy_tmd_keeps_its_lowest_mode() {
+    // μ = 10 and 100 at mid-span: the lowest root lies far below the TMD's own root and the
+    // first cable band (0.1944j and 0.0634j); the circle that counts S = 0 must not swallow it.
+    for (mu, lowest) in [(10.0, 0.1944), (100.0, 0.0634)] {
+        let system = taut(tmd(mu, 1.0, 0.1), 0.5);
+        let spectrum = verified(&system, 3);
+        assert!(
+            spectrum
+                .modes
+                .iter()
+                .any(|m| m.s.is_some_and(|s| (s.im - lowest).abs() < 1e-3)),
+            "μ = {mu}: no root near {lowest}j in {:?}",
+            spectrum.modes
+        );
+        if let Err(e) = galerkin_agrees(&system, &spectrum, 1e-6) {
+            panic!("μ = {mu}: {e}");
+        }
+    }
+}
+
+#[test]
+fn a_stiff_dashpot_keeps_its_slow_relaxation_root() {
+    // ξ_v = 275 at mid-span nearly pins the cable: an over-damped root at S ≈ −7.4e-4, inside
+    // any circle of the trivial root's first size.
+    let system = taut(Device::Viscous { coef: 275.0 }, 0.5);
+    let spectrum = verified(&system, 3);
+    assert!(
+        spectrum.modes.iter().any(|m| m
+            .s
+            .is_some_and(|s| s.im == 0.0 && (s.re + 7.4e-4).abs() < 1e-5)),
+        "{:?}",
+        spectrum.modes
+    );
+    if let Err(e) = galerkin_agrees(&system, &spectrum, 1e-6) {
+        panic!("{e}");
+    }
+}
+
+mod property {
+    //! The root finder on random configurations across the documented ranges (μ up to 1,
+    //! η up to 10, λ² up to 1000, positions down to 10⁻³): what it calls verified agrees with
+    //! the independent Galerkin model root for root, and what it cannot prove it says.
+
+    use crate::common::{galerkin_agrees_within, sag, taut, tmd};
+    use cabledamp::model::{Device, System};
+    use cabledamp::roots::{ModeStatus, solve_modes};
+    use proptest::prelude::*;
+
+    fn device() -> impl Strategy<Value = Device<f64>> {
+        prop_oneof![
+            3 => (-3.0f64..0.0, 0.3f64..3.0, -3.0f64..1.0)
+                .prop_map(|(mu, nu, eta)| tmd(10f64.powf(mu), nu, 10f64.powf(eta))),
+            1 => (-2.0f64..3.0).prop_map(|xi| Device::Viscous { coef: 10f64.powf(xi) }),
+        ]
+    }
+
+    fn system() -> impl Strategy<Value = System<f64>> {
+        (
+            device(),
+            -3.0f64..-0.301,
+            prop_oneof![Just(None), (-2.0f64..3.0).prop_map(Some)],
+        )
+            .prop_map(|(device, position, lambda2)| {
+                let r1 = 10f64.powf(position);
+                match lambda2 {
+                    None => taut(device, r1),
+                    Some(l) => sag(10f64.powf(l), device, r1),
+                }
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 96,
+            // The same cases in every run (CI must not depend on luck), and no files written.
+            rng_seed: proptest::test_runner::RngSeed::Fixed(2026),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+        #[test]
+        fn verified_spectra_agree_with_galerkin_and_the_rest_say_so(system in system()) {
+            let spectrum = solve_modes(&system, 3);
+            if spectrum.verified {
+                prop_assert!(spectrum.modes.iter().all(|m| m.status == ModeStatus::Ok));
+                // 1e-5·|S|²: the Galerkin model's own truncation error grows for the deep,
+                // localised roots of a damper within 10⁻³ of an anchorage (measured: 1.7e-4
+                // at S = −17, r1 = 0.002); a missed or doubled root is off by O(1).
+                let agreement =
+                    galerkin_agrees_within(&system, &spectrum, |s| 1e-5 * s.max(1.0).powi(2));
+                prop_assert!(agreement.is_ok(), "{system:?}: called verified, but {}", agreement.unwrap_err());
+            } else {
+                prop_assert!(
+                    spectrum.modes.iter().any(|m| m.status != ModeStatus::Ok),
+                    "{system:?}: unverified, yet every mode says ok"
+                );
+            }
+        }
+    }
+}

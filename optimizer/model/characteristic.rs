@@ -206,6 +206,19 @@ impl<F: Real> System<F> {
         }
     }
 
+    /// The order of the trivial root S = 0 of F: sinh(πS) ~ πS makes (T) vanish to first
+    /// order where D(0) ≠ 0, and the scaled (S) to fourth (B0 ~ b, A0 ~ b⁴/3, 4b³·B0 ~ 4b⁴);
+    /// a device whose D vanishes at 0 (a grounded spring, D = πS) adds one. (A spring that
+    /// exactly cancels the cable's static stiffness, statically unstable, would add more.)
+    pub fn zero_multiplicity(&self) -> u32 {
+        let base = match self.model {
+            CableModel::Taut => 1,
+            CableModel::Sag { .. } => 4,
+        };
+        let d0 = self.device.impedance(Complex::zero()).d;
+        base + u32::from(d0 == Complex::zero())
+    }
+
     /// ∂F/∂p at fixed S, on the same scale as [`Self::characteristic`].
     pub fn partial(&self, param: Param, s: Complex<F>) -> Complex<F> {
         match param {
@@ -444,6 +457,24 @@ mod tests {
                     "{sys:?} {p:?}: {fd:?} vs {an:?}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_trivial_root_has_the_order_zero_multiplicity_says() {
+        // F(S)/S^m tends to a finite non-zero limit at S = 0 exactly when m is the order.
+        for sys in systems() {
+            let m = sys.zero_multiplicity() as i32;
+            let at = |r: f64| {
+                let s = C::new(r, 0.5 * r);
+                let power = (0..m).fold(C::one(), |p, _| p * s);
+                (sys.characteristic(s).f / power).abs()
+            };
+            let (a, b) = (at(1e-3), at(1e-4));
+            assert!(
+                a.is_finite() && a > 0.0 && (a / b - 1.0).abs() < 1e-2,
+                "{sys:?}: m = {m}, |F/S^m| {a:e} then {b:e}"
+            );
         }
     }
 

@@ -16,6 +16,8 @@ use crate::model::{Complex, Device, System, bare_modes};
 pub const RIGHT_EDGE: f64 = 0.05;
 /// Two bare-cable roots closer than this share one band.
 const MIN_BAND_GAP: f64 = 0.3;
+/// The circle around S = 0 that counts the trivial root shrinks no further than this.
+const MIN_ZERO_RADIUS: f64 = 1e-6;
 /// The search region reaches no further left than this for a far-field root.
 const MAX_FAR_FIELD: f64 = 1e3;
 /// Extra bands the solver may add when the damper or a cable mode sits higher than expected.
@@ -285,20 +287,43 @@ impl<'a> Solver<'a> {
     }
 }
 
-/// Multiplicity of S = 0 and a radius around it with no other root.
+/// The TMD's frequency on the cable's static stiffness at the device, T/(L·r1·r2) (a taut
+/// cable): ν/√(1 + μπ²ν²·r1·r2). A heavy TMD's lowest root sits near it, far below its own
+/// root and the first cable mode (μ = 10 at mid-span: 0.197 against the exact 0.1945).
+fn static_coupled_frequency(system: &System<f64>) -> Option<f64> {
+    let Device::Tmd {
+        mass_ratio,
+        freq_ratio,
+        ..
+    } = system.device
+    else {
+        return None;
+    };
+    let (r1, pi) = (system.position, std::f64::consts::PI);
+    let stiffness_ratio = mass_ratio * pi * pi * freq_ratio * freq_ratio * r1 * (1.0 - r1);
+    Some(freq_ratio / (1.0 + stiffness_ratio).sqrt())
+}
+
+/// Multiplicity of S = 0 ([`System::zero_multiplicity`]) and a radius around it with no other
+/// root: the radius starts at a fifth of the nearest of the device's own roots, its static
+/// coupled frequency and 1, and shrinks until the circle counts exactly the trivial root (a
+/// root close to S = 0, the slow relaxation of a stiff dashpot or a heavy TMD's lowest mode,
+/// is never taken for part of it).
 fn trivial_root(system: &System<f64>) -> (u32, f64) {
+    let order = system.zero_multiplicity();
     let nearest = system
         .device
         .own_roots()
         .iter()
         .map(|z| z.abs())
+        .chain(static_coupled_frequency(system))
         .fold(1.0, f64::min);
-    let radius = 0.2 * nearest.max(1e-6);
-    match count_in_circle(system, Complex::zero(), radius) {
-        Ok(m) => (m, radius),
-        // Fall back on the analytic order; verification will flag any inconsistency.
-        Err(_) => (1, radius),
+    let mut radius = 0.2 * nearest.max(1e-6);
+    while radius > MIN_ZERO_RADIUS && count_in_circle(system, Complex::zero(), radius) != Ok(order)
+    {
+        radius /= 4.0;
     }
+    (order, radius)
 }
 
 /// Largest |S| of the device's own roots and of its far-field roots
@@ -382,6 +407,13 @@ pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
     let own_roots = system.device.own_roots();
     for &r in own_roots.iter().filter(|z| z.im > 0.0) {
         solver.seed(r);
+    }
+    // A heavy TMD's lowest root, far below its own root (a light TMD's is found from the own
+    // root and the bare-cable seeds).
+    if let Some(w) = static_coupled_frequency(system)
+        && own_roots.iter().all(|z| w < 0.5 * z.abs())
+    {
+        solver.seed(Complex::new(-0.01 * w, w));
     }
     let mut seeded = 0;
     let mut bands_top = modes;
