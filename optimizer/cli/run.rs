@@ -7,7 +7,7 @@ use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
 use crate::export::{
-    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, physical, result_doc,
+    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical, result_doc,
     specification, write_all_atomic,
 };
 use crate::model::ObjectiveKind;
@@ -168,7 +168,7 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
     }
     writeln!(
         out,
-        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s; best grid point {}",
+        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s, {} failed; best grid point {}",
         r.sweep.points,
         r.scenarios.len(),
         r.sweep.info.backend,
@@ -178,8 +178,17 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
             .as_deref()
             .unwrap_or(r.sweep.info.precision.name()),
         r.sweep.seconds,
+        r.sweep.failed,
         fixed(r.sweep.best_objective, 6)
     )?;
+    let summary = SweepSummary {
+        points: r.sweep.points,
+        evaluations: r.sweep.evaluations,
+        failed: r.sweep.failed,
+    };
+    if let Some(w) = summary.warning() {
+        writeln!(out, "warning: {w}")?;
+    }
     let chosen = r.refine.chosen.map(|i| &r.refine.candidates[i]);
     writeln!(
         out,
@@ -358,6 +367,12 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 id: c.id.clone(),
                 case: &c.case,
                 design: &r.evaluation.design,
+                sweep: Some(SweepSummary {
+                    points: r.sweep.points,
+                    evaluations: r.sweep.evaluations,
+                    failed: r.sweep.failed,
+                }),
+                warnings: Vec::new(),
             })
             .collect();
         match specification(&devices, &command) {

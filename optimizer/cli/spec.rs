@@ -6,7 +6,8 @@ use super::error::CliError;
 use super::output::command_line;
 use crate::case::{Case, parse};
 use crate::export::{
-    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, specification, write_all_atomic,
+    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SweepSummary, specification,
+    write_all_atomic,
 };
 use crate::refine::Design;
 use std::io::Write;
@@ -52,14 +53,33 @@ fn typed<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, Cl
     })
 }
 
-/// One cable's entry of a result: its case (from the embedded case file) and design.
-fn entry(doc: &ResultDoc, label: &str) -> Result<(Option<String>, Case, Design), CliError> {
+/// One cable's entry of a result: its case (from the embedded case file), its design
+/// (checked), what the sweep evaluated, and the warnings about it.
+struct Entry {
+    id: Option<String>,
+    case: Case,
+    design: Design,
+    sweep: SweepSummary,
+    warnings: Vec<String>,
+}
+
+fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
     let case = parse(&doc.case_file, &format!("{label} (case_file)"))
         .map_err(|e| CliError::Input(e.to_string()))?;
-    let design = doc
+    let (design, warnings) = doc
         .design(&case)
         .map_err(|e| CliError::Input(format!("{label}: {e}")))?;
-    Ok((doc.cable_id.clone(), case, design))
+    Ok(Entry {
+        id: doc.cable_id.clone(),
+        case,
+        design,
+        sweep: SweepSummary {
+            points: doc.sweep.points,
+            evaluations: doc.sweep.evaluations,
+            failed: doc.sweep.failed,
+        },
+        warnings,
+    })
 }
 
 /// Runs `spec`.
@@ -71,12 +91,20 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .iter()
         .map(|(doc, label)| entry(doc, label))
         .collect::<Result<Vec<_>, _>>()?;
+    for e in &parsed {
+        for w in &e.warnings {
+            let cable = e.id.as_ref().map_or(String::new(), |id| format!("cable {id}: "));
+            eprintln!("cabledamp: warning: {cable}{w}");
+        }
+    }
     let devices: Vec<Device> = parsed
         .iter()
-        .map(|(id, case, design)| Device {
-            id: id.clone(),
-            case,
-            design,
+        .map(|e| Device {
+            id: e.id.clone(),
+            case: &e.case,
+            design: &e.design,
+            sweep: Some(e.sweep),
+            warnings: e.warnings.clone(),
         })
         .collect();
     let spec =
@@ -88,5 +116,10 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     for (name, _) in &spec.files {
         writeln!(out, "{}", a.out.join(name).display())?;
     }
-    Ok(ExitCode::SUCCESS)
+    // As `run`: exit 1 when the design misses its requirement.
+    Ok(if spec.specs.iter().all(|s| s.requirement_met) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

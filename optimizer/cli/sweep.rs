@@ -331,6 +331,12 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
     }
     .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
     progress.finish();
+    if report.points > 0 && report.failed >= report.points {
+        return Err(CliError::Input(format!(
+            "every one of the {} points failed: the point solver found no mode of any design on this grid (narrow the axes, or try fewer --modes)",
+            report.points
+        )));
+    }
     if a.json {
         write_json(out, &report_json(&job, &report))?;
     } else {

@@ -7,7 +7,7 @@ pub mod sheet;
 pub mod spec;
 
 pub use result::{BridgeResultDoc, PhysicalDesign, RESULT_FORMAT, ResultDoc, physical, result_doc};
-pub use spec::{Spec, SpecError, build_spec};
+pub use spec::{Spec, SpecError, SweepSummary, build_spec};
 
 use crate::case::Case;
 use crate::refine::{Design, nominal_scenario, scenarios};
@@ -21,6 +21,10 @@ pub struct Device<'a> {
     pub case: &'a Case,
     /// The design.
     pub design: &'a Design,
+    /// What the design search evaluated, if known.
+    pub sweep: Option<SweepSummary>,
+    /// Warnings about the design itself to carry into its specification.
+    pub warnings: Vec<String>,
 }
 
 /// The specification files of one or more devices, ready to write.
@@ -31,7 +35,8 @@ pub struct Specification {
     pub files: Vec<(String, Vec<u8>)>,
 }
 
-fn plot_files(device: &Device, prefix: &str) -> Result<Vec<(String, Vec<u8>)>, SpecError> {
+/// The plots of a device, and a warning for each that could not be drawn.
+fn plot_files(device: &Device, prefix: &str) -> (Vec<(String, Vec<u8>)>, Vec<String>) {
     let case = device.case;
     let mut figures = figures::design_curves(case, device.design);
     figures.push(("root-locus", figures::root_locus(case, device.design)));
@@ -42,15 +47,16 @@ fn plot_files(device: &Device, prefix: &str) -> Result<Vec<(String, Vec<u8>)>, S
         "forced-response",
         figures::forced_response(&sys, case.spec.cable_damping).0,
     ));
-    figures
-        .into_iter()
-        .map(|(stem, fig)| {
-            let name = format!("{prefix}{stem}.svg");
-            plots::render_svg(&fig)
-                .map(|svg| (name.clone(), svg.into_bytes()))
-                .map_err(|e| SpecError::Plot(name, e))
-        })
-        .collect()
+    let mut drawn = Vec::new();
+    let mut failures = Vec::new();
+    for (stem, fig) in figures {
+        let name = format!("{prefix}{stem}.svg");
+        match plots::render_svg(&fig) {
+            Ok(svg) => drawn.push((name, svg.into_bytes())),
+            Err(e) => failures.push(format!("{name} was not drawn: {e}")),
+        }
+    }
+    (drawn, failures)
 }
 
 /// Builds every file of the specification of `devices` (plots included) in memory.
@@ -59,12 +65,19 @@ pub fn specification(devices: &[Device], command: &str) -> Result<Specification,
     let mut specs = Vec::with_capacity(devices.len());
     let mut plots = Vec::new();
     for d in devices {
-        specs.push(build_spec(d.case, d.design, command, d.id.clone())?);
+        let mut spec = build_spec(d.case, d.design, command, d.id.clone())?;
+        spec.sweep = d.sweep;
+        spec.warnings.extend(d.warnings.iter().cloned());
+        spec.warnings.extend(d.sweep.and_then(|s| s.warning()));
         let prefix = match (&d.id, batch) {
             (Some(id), true) => format!("{id}-"),
             _ => String::new(),
         };
-        plots.extend(plot_files(d, &prefix)?);
+        // A plot that cannot be drawn is left out, and the specification says why.
+        let (drawn, failures) = plot_files(d, &prefix);
+        plots.extend(drawn);
+        spec.warnings.extend(failures);
+        specs.push(spec);
     }
     let md = if batch {
         sheet::schedule_sheet(&specs)

@@ -183,14 +183,30 @@ where
         .draw()
         .map_err(|e| err(&e))?;
     let cap = figure.y_max.unwrap_or(f64::INFINITY);
+    let visible = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && p.1 <= cap;
+    // A series wholly above the capped axis would sit in the legend without a line: it is
+    // left out of the legend, and a note under the chart says where it lies.
+    let mut notes = Vec::new();
     for (i, series) in figure.series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let stroke = colour.stroke_width(2);
-        let points = series
-            .points
-            .iter()
-            .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite() && p.1 <= cap);
+        if !series.points.is_empty() && !series.points.iter().any(visible) {
+            let (lo, hi) = series
+                .points
+                .iter()
+                .map(|p| p.1)
+                .filter(|y| y.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+            notes.push(format!(
+                "{} not shown: off the scale ({} from {} to {})",
+                series.name,
+                figure.y_label,
+                super::sheet::sig(lo, 3),
+                super::sheet::sig(hi, 3)
+            ));
+            continue;
+        }
+        let points = series.points.iter().copied().filter(visible);
         let legend = match series.style {
             Style::Line => chart.draw_series(LineSeries::new(points, stroke)),
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 6, stroke)),
@@ -220,6 +236,14 @@ where
         .label_font(("sans-serif", 14))
         .draw()
         .map_err(|e| err(&e))?;
+    for (k, note) in notes.iter().enumerate() {
+        root.draw_text(
+            note,
+            &("sans-serif", 13).into_text_style(root),
+            (16, SIZE.1 as i32 - 18 - 16 * k as i32),
+        )
+        .map_err(|e| err(&e))?;
+    }
     Ok(())
 }
 
@@ -260,6 +284,33 @@ mod tests {
                 .filter(|n| n.has_tag_name("circle"))
                 .count(),
             3
+        );
+    }
+
+    #[test]
+    fn a_series_off_the_capped_scale_leaves_the_legend_with_a_note() {
+        let mut fig = Figure::new("t", "x", "y");
+        fig.series.push(Series::new(
+            "mode 1",
+            vec![(0.0, 0.5), (1.0, 1.2)],
+            Style::Line,
+        ));
+        fig.series.push(Series::new(
+            "damper mode",
+            vec![(0.0, 38.0), (1.0, 42.0)],
+            Style::Line,
+        ));
+        fig.y_max = Some(2.4);
+        let svg = render_svg(&fig).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
+        assert!(texts.iter().any(|t| t.trim() == "mode 1"));
+        assert!(!texts.iter().any(|t| t.trim() == "damper mode"), "{texts:?}");
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.contains("damper mode not shown") && t.contains("38")),
+            "{texts:?}"
         );
     }
 

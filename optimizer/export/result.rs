@@ -6,7 +6,8 @@
 //! and read back by `spec`. Its `format` number says which version of the document it is;
 //! a later version that changes a field's meaning raises it.
 
-use crate::case::Case;
+use crate::case::{Case, VarName, VarSpec, rules};
+use crate::model::limits::{self, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::refine::Outcome;
@@ -274,8 +275,8 @@ pub struct RefineDoc {
 /// One refined candidate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CandidateDoc {
-    /// Its grid score.
-    pub start_score: f64,
+    /// Its grid score (none when it started off the grid).
+    pub start_score: Option<f64>,
     /// Its final objective.
     pub objective: Option<f64>,
     /// Iterations.
@@ -370,7 +371,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         .candidates
         .iter()
         .map(|c| CandidateDoc {
-            start_score: c.start.score,
+            start_score: Some(c.start.score).filter(|s| s.is_finite()),
             objective: c.objective,
             iterations: c.iterations,
             status: c.outcome.clone(),
@@ -431,13 +432,12 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
 }
 
 impl ResultDoc {
-    /// The design the document records, for `case` (the case it carries, parsed).
-    pub fn design(&self, case: &Case) -> Result<Design, String> {
+    /// The design the document records, for `case` (the case it carries, parsed), checked by
+    /// the input rules a case's design obeys (as a hand-edited file may not): an error names
+    /// the field and the value. The second part lists the variables outside the case's own
+    /// bounds (a warning: the design is valid, but not one `run` could have chosen).
+    pub fn design(&self, case: &Case) -> Result<(Design, Vec<String>), String> {
         let d = &self.design;
-        let need = |v: Option<f64>, name: &str| {
-            v.filter(|x| x.is_finite())
-                .ok_or_else(|| format!("design.{name} is missing or not a finite number"))
-        };
         if case.device != self.device {
             return Err(format!(
                 "device is `{}` but the case file's device.kind is `{}`",
@@ -445,27 +445,82 @@ impl ResultDoc {
                 case.device.key()
             ));
         }
-        let position = need(Some(d.position), "position")?;
-        if !(position > 0.0 && position < 1.0) {
-            return Err(format!("design.position {position} is outside (0, 1)"));
-        }
+        let checked = |v: Option<f64>, name: &str, range: &Range| -> Result<f64, String> {
+            let v = v.ok_or_else(|| format!("design.{name} is missing"))?;
+            rules::in_range(v, range).map_err(|e| format!("design.{name}: {e}"))
+        };
+        let position = rules::position(d.position).map_err(|e| format!("design.position: {e}"))?;
         let device = match case.device {
             DeviceKind::Tmd => {
                 let damping_ratio = if case.adaptive_damping {
-                    self.scenarios.iter().map(|sc| sc.damping_ratio).collect()
+                    self.scenarios
+                        .iter()
+                        .enumerate()
+                        .map(|(i, sc)| {
+                            rules::in_range(sc.damping_ratio, &limits::DAMPING_RATIO)
+                                .map_err(|e| format!("scenarios[{i}].damping_ratio: {e}"))
+                        })
+                        .collect::<Result<Vec<f64>, String>>()?
                 } else {
-                    vec![need(d.damping_ratio, "damping_ratio")?]
+                    vec![checked(d.damping_ratio, "damping_ratio", &limits::DAMPING_RATIO)?]
                 };
+                if damping_ratio.len() != case.tension_factors.len() && case.adaptive_damping {
+                    return Err(format!(
+                        "scenarios: {} for the case's {} tension factors",
+                        damping_ratio.len(),
+                        case.tension_factors.len()
+                    ));
+                }
                 DeviceDesign::Tmd {
-                    mass_ratio: need(d.mass_ratio, "mass_ratio")?,
-                    freq_ratio: need(d.freq_ratio, "freq_ratio")?,
+                    mass_ratio: checked(d.mass_ratio, "mass_ratio", &limits::MASS_RATIO)?,
+                    freq_ratio: checked(d.freq_ratio, "freq_ratio", &limits::FREQ_RATIO)?,
                     damping_ratio,
                 }
             }
             DeviceKind::Viscous => DeviceDesign::Viscous {
-                viscous_coef: need(d.viscous_coef, "viscous_coef")?,
+                viscous_coef: checked(d.viscous_coef, "viscous_coef", &limits::VISCOUS_COEF)?,
             },
         };
-        Ok(Design { position, device })
+        let design = Design { position, device };
+        Ok((design.clone(), outside_case_bounds(case, &design)))
     }
+}
+
+/// The design variables that lie outside the case's bounds (or differ from its fixed values),
+/// beyond rounding.
+pub fn outside_case_bounds(case: &Case, design: &Design) -> Vec<String> {
+    let mut out = Vec::new();
+    for var in &case.vars {
+        let scenarios: Vec<Option<usize>> = match (var.name, &design.device) {
+            (VarName::DampingRatio, DeviceDesign::Tmd { damping_ratio, .. })
+                if damping_ratio.len() > 1 =>
+            {
+                (0..damping_ratio.len()).map(Some).collect()
+            }
+            _ => vec![None],
+        };
+        for sc in scenarios {
+            let Some(v) = design.var(var.name, sc) else {
+                continue;
+            };
+            let (lo, hi) = match var.spec {
+                VarSpec::Fixed(x) => (x, x),
+                VarSpec::Free { lo, hi } => (lo, hi),
+            };
+            let slack = 1e-9 * hi.abs().max(lo.abs()).max(1e-12);
+            if v < lo - slack || v > hi + slack {
+                out.push(format!(
+                    "design.{} = {} lies outside the case's {}",
+                    var.name.key(),
+                    rules::show(v),
+                    if lo == hi {
+                        format!("fixed value {}", rules::show(lo))
+                    } else {
+                        format!("range [{}, {}]", rules::show(lo), rules::show(hi))
+                    }
+                ));
+            }
+        }
+    }
+    out
 }

@@ -361,8 +361,11 @@ fn performance_section(w: &mut String, s: &Spec) {
                 100.0 * s.margin.unwrap_or(0.0)
             ),
             (true, false) => format!(
-                "**The requirement is not met** (smallest margin {:+.3} pp).",
-                100.0 * s.margin.unwrap_or(0.0)
+                "**The requirement is not met** ({}).",
+                s.margin.map_or("a target mode was not found".into(), |m| format!(
+                    "smallest margin {:+.3} pp",
+                    100.0 * m
+                ))
             ),
             _ => "No requirement to check.".to_string(),
         }

@@ -508,7 +508,7 @@ fn finish(
     // The sweep grids hold each scenario's ν; recover the nominal ν from scenario 0's.
     let nu_scale0 = sc[0].nu_scale;
     let picks = diverse(&values, &ranked, case.candidates);
-    let starts: Vec<GridPoint> = picks
+    let mut starts: Vec<GridPoint> = picks
         .iter()
         .map(|&r| GridPoint {
             design: design_at(case, &values, ranked[r].0, &ranked[r].2, nu_scale0),
@@ -518,6 +518,15 @@ fn finish(
     let best_sweep = starts
         .first()
         .and_then(|p| evaluate_labelled(case, sc, coords, &coords.unit(&p.design)).ok());
+    if starts.is_empty() {
+        // No grid point gave a score: the fast point solver failed everywhere (an over-damped
+        // root too close to S = 0 for it, say, as with η = 1000). The verified solver may
+        // still solve the design: the refinement starts from the centre of the design box.
+        starts.push(GridPoint {
+            design: coords.design(&vec![0.5; coords.len()]),
+            score: f64::NAN,
+        });
+    }
     let sweep = SweepStage {
         info: values.info.clone(),
         points: values.grid.points(),

@@ -34,6 +34,9 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
             .iter()
             .enumerate()
             .filter_map(|(i, &s)| device.amplitude_ratio(s).map(|b| (i, b.abs())))
+            // A root on the device's own root (a massless TMD) has no finite |β|: never
+            // label by NaN or ∞.
+            .filter(|(_, b)| b.is_finite())
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
     };
@@ -45,4 +48,24 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// ζ = −Re S/|S|.
 pub fn damping_ratio(s: Complex<f64>) -> f64 {
     -s.re / s.abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_root_without_a_finite_amplitude_ratio_is_not_the_damper_mode() {
+        // A massless TMD's root sits on its own root, where β = (ν² + 2ηνS)/D is 0/0.
+        let device = Device::<f64>::Tmd {
+            mass_ratio: 0.0,
+            freq_ratio: 1.0,
+            damping_ratio: 0.1,
+        };
+        let own = device.upper_own_root().unwrap();
+        let roots = [Complex::new(-0.01, 1.0), own, Complex::new(-0.01, 2.0)];
+        assert!(!device.amplitude_ratio(own).unwrap().abs().is_finite());
+        let labels = label_roots(&device, &roots, false);
+        assert_ne!(labels.damper, Some(1));
+    }
 }

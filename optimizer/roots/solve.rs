@@ -496,7 +496,14 @@ fn assemble(
         Some(b) if b.verified() => ModeStatus::Ok,
         _ => ModeStatus::Unverified,
     };
-    let beta = |s: Complex<f64>| device.amplitude_ratio(s).map(|b| b.abs());
+    // |β| is reported where it is finite (at an over-damped root next to the TMD's own real
+    // root it is 0/0).
+    let beta = |s: Complex<f64>| {
+        device
+            .amplitude_ratio(s)
+            .map(|b| b.abs())
+            .filter(|b| b.is_finite())
+    };
     let mut out = Vec::new();
     if let Some(i) = labels.damper {
         let s = inside[i];

@@ -321,8 +321,40 @@ pub struct Spec {
     pub mr: MrSpec,
     /// The forced response.
     pub forced_response: ForcedSpec,
+    /// What the design search evaluated (with `run`, or from a result's record).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSummary>,
     /// What a reviewer should look at.
     pub warnings: Vec<String>,
+}
+
+/// What the design search behind a specification evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SweepSummary {
+    /// Design points of the grid.
+    pub points: u64,
+    /// Points × tension scenarios evaluated.
+    pub evaluations: u64,
+    /// Evaluations the point solver could not complete.
+    pub failed: u64,
+}
+
+impl SweepSummary {
+    /// Failures above this share of the evaluations are worth a warning.
+    pub const WARN_SHARE: f64 = 0.01;
+
+    /// The warning for many failed evaluations, if they are many.
+    pub fn warning(&self) -> Option<String> {
+        let share = self.failed as f64 / self.evaluations.max(1) as f64;
+        (share > Self::WARN_SHARE).then(|| {
+            format!(
+                "{} of {} sweep evaluations ({:.1} %) failed: the design space has regions the point solver could not solve, and the optimum could lie there; narrow the design ranges",
+                self.failed,
+                self.evaluations,
+                100.0 * share
+            )
+        })
+    }
 }
 
 /// What every part of a specification reads: the case, the design, and the design solved in
@@ -394,11 +426,24 @@ pub fn build_spec(
     let mut warnings = Vec::new();
     let modes = modes::mode_specs(&ctx, &mut warnings);
     let targeted: Vec<&ModeSpec> = modes.iter().filter(|m| m.targeted).collect();
-    let margin = case.requirement.map(|_| {
+    // A target mode the root finder did not find has no margin: the requirement is not met,
+    // and the margin is that of the modes found (never −∞).
+    let missing: Vec<String> = targeted
+        .iter()
+        .filter(|m| m.zeta.is_none())
+        .map(|m| format!("mode {} (tension × {})", m.number, m.tension_factor))
+        .collect();
+    if !missing.is_empty() {
+        warnings.push(format!(
+            "target {} not found by the root finder: the requirement cannot be shown to hold",
+            missing.join(", ")
+        ));
+    }
+    let margin = case.requirement.and_then(|_| {
         targeted
             .iter()
-            .map(|m| m.margin.unwrap_or(f64::NEG_INFINITY))
-            .fold(f64::INFINITY, f64::min)
+            .filter_map(|m| m.margin)
+            .reduce(f64::min)
     });
     let weakest = targeted
         .iter()
@@ -419,13 +464,14 @@ pub fn build_spec(
         }),
         device: device_spec(&ctx),
         scenarios: scenario_specs(&ctx),
-        requirement_met: margin.is_none_or(|m| m >= 0.0),
+        requirement_met: margin.is_none_or(|m| m >= 0.0) && missing.is_empty(),
         modes,
         margin,
         sensitivity,
         loads,
         mr,
         forced_response: loads::forced_response(&ctx),
+        sweep: None,
         warnings,
     })
 }
