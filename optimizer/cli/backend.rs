@@ -1,19 +1,34 @@
-//! Choosing the sweep backend: `auto` says on stderr what it picked and why.
+//! Choosing the sweep backend. `auto` picks by the adapter and the work, and says on stderr
+//! what it picked and why:
+//! - a hardware GPU for sweeps of at least [`AUTO_GPU_MIN_POINTS`] points (below that the CPU
+//!   is done before a pipeline is compiled);
+//! - a software renderer (lavapipe, llvmpipe: the CPU itself, about twice the CPU backend's
+//!   speed at best, after seconds of shader compilation) only for sweeps of at least
+//!   [`AUTO_SOFTWARE_MIN_POINTS`] points;
+//! - the CPU otherwise, and whenever no GPU is usable.
 
 use super::args::BackendChoice;
 use super::error::CliError;
 use crate::sweep::gpu::GpuBackend;
 use crate::sweep::{CpuBackend, Precision, SweepBackend};
 
-/// The backend a `--backend` choice gives.
+/// The smallest sweep `auto` gives a hardware GPU.
+pub const AUTO_GPU_MIN_POINTS: u64 = 1 << 16;
+/// The smallest sweep `auto` gives a software renderer.
+pub const AUTO_SOFTWARE_MIN_POINTS: u64 = 1 << 25;
+
+/// The backend a `--backend` choice gives for a sweep of `points` evaluations (unknown:
+/// `auto` takes any usable GPU).
 pub fn select(
     choice: BackendChoice,
     precision: Option<Precision>,
+    points: Option<u64>,
 ) -> Result<Box<dyn SweepBackend>, CliError> {
+    let cpu = || -> Box<dyn SweepBackend> {
+        Box::new(CpuBackend::new(precision.unwrap_or(Precision::F64)))
+    };
     match choice {
-        BackendChoice::Cpu => Ok(Box::new(CpuBackend::new(
-            precision.unwrap_or(Precision::F64),
-        ))),
+        BackendChoice::Cpu => Ok(cpu()),
         BackendChoice::Gpu => {
             let gpu = GpuBackend::new(precision.unwrap_or(Precision::F32))
                 .map_err(|e| CliError::Input(format!("--backend gpu: {e}")))?;
@@ -21,23 +36,28 @@ pub fn select(
         }
         BackendChoice::Auto => match GpuBackend::new(precision.unwrap_or(Precision::F32)) {
             Ok(gpu) => {
-                let info = gpu.info();
-                eprintln!(
-                    "cabledamp: --backend auto: GPU adapter {}{}",
-                    info.adapter.as_deref().unwrap_or("?"),
-                    if gpu.is_software() {
-                        " (a software renderer)"
-                    } else {
-                        ""
+                let adapter = gpu.info().adapter.unwrap_or_default();
+                let (kind, min) = if gpu.is_software() {
+                    ("a software renderer", AUTO_SOFTWARE_MIN_POINTS)
+                } else {
+                    ("a GPU", AUTO_GPU_MIN_POINTS)
+                };
+                match points {
+                    Some(n) if n < min => {
+                        eprintln!(
+                            "cabledamp: --backend auto: the CPU backend ({n} points; {adapter} is {kind}, worth its shader compilation from {min} points)"
+                        );
+                        Ok(cpu())
                     }
-                );
-                Ok(Box::new(gpu))
+                    _ => {
+                        eprintln!("cabledamp: --backend auto: GPU adapter {adapter} ({kind})");
+                        Ok(Box::new(gpu))
+                    }
+                }
             }
             Err(e) => {
                 eprintln!("cabledamp: --backend auto: no usable GPU ({e}); using the CPU backend");
-                Ok(Box::new(CpuBackend::new(
-                    precision.unwrap_or(Precision::F64),
-                )))
+                Ok(cpu())
             }
         },
     }

@@ -16,6 +16,14 @@ pub enum CliError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// An output file or directory could not be written (exit code 2).
+    #[error("{flag} {source}")]
+    Output {
+        /// The flag that named it.
+        flag: &'static str,
+        /// What went wrong, with the path.
+        source: crate::export::write::OutputError,
+    },
     /// A computation could not be carried out (exit code 2).
     #[error(transparent)]
     Other(#[from] anyhow::Error),
@@ -25,6 +33,11 @@ impl CliError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> ExitCode {
         ExitCode::from(2)
+    }
+
+    /// An output error of the file `flag` named.
+    pub fn output(flag: &'static str) -> impl FnOnce(crate::export::write::OutputError) -> Self {
+        move |source| CliError::Output { flag, source }
     }
 
     /// An I/O error with context.

@@ -8,7 +8,7 @@ use super::modes::{describe, system_from_args};
 use super::output::{Table, write_json};
 use crate::export::figures::forced_response;
 use crate::export::plots::render_svg;
-use crate::export::write_atomic;
+use crate::export::write::Staged;
 use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
@@ -21,6 +21,19 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
         ));
     }
     let system = system_from_args(&a.config, given)?;
+    // Both output paths are checked (and staged) before anything is computed or written.
+    let mut curve_file = a
+        .curve
+        .as_deref()
+        .map(Staged::create)
+        .transpose()
+        .map_err(CliError::output("--curve"))?;
+    let mut svg_file = a
+        .svg
+        .as_deref()
+        .map(Staged::create)
+        .transpose()
+        .map_err(CliError::output("--svg"))?;
     let (figure, summary, curve) = forced_response(&system, a.cable_damping);
     // Render and format everything before writing anything.
     let svg = match &a.svg {
@@ -37,13 +50,19 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
         }
         text
     });
-    if let (Some(path), Some(text)) = (&a.curve, &csv) {
-        write_atomic(path, text.as_bytes())
-            .map_err(|e| CliError::io(format!("--curve: writing {}", path.display()), e))?;
+    if let (Some(file), Some(text)) = (curve_file.as_mut(), &csv) {
+        file.write_all(text.as_bytes())
+            .map_err(CliError::output("--curve"))?;
     }
-    if let (Some(path), Some(text)) = (&a.svg, &svg) {
-        write_atomic(path, text.as_bytes())
-            .map_err(|e| CliError::io(format!("--svg: writing {}", path.display()), e))?;
+    if let (Some(file), Some(text)) = (svg_file.as_mut(), &svg) {
+        file.write_all(text.as_bytes())
+            .map_err(CliError::output("--svg"))?;
+    }
+    if let Some(file) = curve_file {
+        file.commit().map_err(CliError::output("--curve"))?;
+    }
+    if let Some(file) = svg_file {
+        file.commit().map_err(CliError::output("--svg"))?;
     }
 
     if a.json {

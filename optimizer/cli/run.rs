@@ -6,13 +6,15 @@ use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
+use crate::export::write::OutputDir;
 use crate::export::{
-    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical, result_doc,
-    specification, write_all_atomic,
+    BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical,
+    result_doc, specification,
 };
 use crate::model::ObjectiveKind;
 use crate::refine::{
     CaseResult, DeviceDesign, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
+    sweep_evaluations,
 };
 use crate::sweep::SweepObserver;
 use std::io::Write;
@@ -307,23 +309,26 @@ fn write_bridge_summary(
 /// Runs `run`.
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cables = load_cases(a.case.as_deref())?;
-    if let Some(dir) = &a.out
-        && dir.exists()
-        && !dir.is_dir()
-    {
-        return Err(CliError::Input(format!(
-            "--out {}: exists and is not a directory",
-            dir.display()
-        )));
-    }
-    let mut backend = select(backend_choice(a.backend, &cables[0].case), None)?;
+    // The output directory is checked (and its replacement staged) before the optimisation.
+    let staged = a
+        .out
+        .as_deref()
+        .map(OutputDir::prepare)
+        .transpose()
+        .map_err(CliError::output("--out"))?;
+    let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
+    let evaluations = sweep_evaluations(&cases);
+    let mut backend = select(
+        backend_choice(a.backend, &cables[0].case),
+        None,
+        Some(evaluations),
+    )?;
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),
     };
     let command = command_line();
     let bridge = cables.len() > 1 || cables[0].id.is_some();
     let (results, shared) = if bridge {
-        let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
         run_cases(&cases, backend.as_mut(), &bars)
             .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?
     } else {
@@ -355,7 +360,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     .expect("a result document serialises");
     let mut written = 0;
-    if let Some(dir) = &a.out {
+    if let Some(staged) = staged {
         let mut files = vec![(
             "result.json".to_string(),
             serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
@@ -380,10 +385,9 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             Err(e @ SpecError::NotPhysical(_)) => eprintln!("note: no specification written: {e}"),
             Err(e) => return Err(CliError::Other(anyhow::anyhow!("{e}"))),
         }
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::io(format!("--out {}", dir.display()), e))?;
-        write_all_atomic(dir, &files)
-            .map_err(|e| CliError::io(format!("writing into {}", dir.display()), e))?;
+        staged
+            .write(&files, &command)
+            .map_err(CliError::output("--out"))?;
         written = files.len();
     }
     if a.json {

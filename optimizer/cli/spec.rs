@@ -5,9 +5,9 @@ use super::args::SpecArgs;
 use super::error::CliError;
 use super::output::command_line;
 use crate::case::{Case, parse};
+use crate::export::write::OutputDir;
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SweepSummary, specification,
-    write_all_atomic,
 };
 use crate::refine::Design;
 use std::io::Write;
@@ -84,6 +84,7 @@ fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
 
 /// Runs `spec`.
 pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let staged = OutputDir::prepare(&a.out).map_err(CliError::output("--out"))?;
     let file = a.result.display().to_string();
     let text = std::fs::read_to_string(&a.result)
         .map_err(|e| CliError::io(format!("reading {file}"), e))?;
@@ -93,7 +94,9 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     for e in &parsed {
         for w in &e.warnings {
-            let cable = e.id.as_ref().map_or(String::new(), |id| format!("cable {id}: "));
+            let cable =
+                e.id.as_ref()
+                    .map_or(String::new(), |id| format!("cable {id}: "));
             eprintln!("cabledamp: warning: {cable}{w}");
         }
     }
@@ -109,10 +112,9 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .collect();
     let spec =
         specification(&devices, &command_line()).map_err(|e| CliError::Input(e.to_string()))?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| CliError::io(format!("--out {}", a.out.display()), e))?;
-    write_all_atomic(&a.out, &spec.files)
-        .map_err(|e| CliError::io(format!("writing into {}", a.out.display()), e))?;
+    staged
+        .write(&spec.files, &command_line())
+        .map_err(CliError::output("--out"))?;
     for (name, _) in &spec.files {
         writeln!(out, "{}", a.out.join(name).display())?;
     }

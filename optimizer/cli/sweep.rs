@@ -6,6 +6,7 @@ use super::backend::select;
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use super::progress::Progress;
+use crate::export::write::Staged;
 use crate::model::limits::MAX_SWEEP_POINTS;
 use crate::model::{DeviceKind, Objective, ObjectiveKind};
 use crate::sweep::field::{header, write_rows};
@@ -14,7 +15,6 @@ use crate::sweep::{
 };
 use serde_json::{Value, json};
 use std::io::Write;
-use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The objective the flags describe, checked against the device and N.
@@ -97,52 +97,6 @@ fn grid_from(a: &SweepArgs) -> Grid {
                 a.viscous_coef,
             ],
         ),
-    }
-}
-
-/// A temporary sibling of `path`, renamed over it on success.
-struct AtomicFile {
-    temp: PathBuf,
-    target: PathBuf,
-    file: Option<std::io::BufWriter<std::fs::File>>,
-}
-
-impl AtomicFile {
-    fn create(target: &Path) -> Result<Self, CliError> {
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temp = target.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-        let file = std::fs::File::create(&temp)
-            .map_err(|e| CliError::io(format!("--field {}", target.display()), e))?;
-        Ok(Self {
-            temp,
-            target: target.to_path_buf(),
-            file: Some(std::io::BufWriter::new(file)),
-        })
-    }
-
-    fn writer(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
-        self.file.as_mut().expect("open until committed")
-    }
-
-    fn commit(mut self) -> Result<(), CliError> {
-        let file = self.file.take().expect("open until committed");
-        let context = format!("--field {}", self.target.display());
-        file.into_inner()
-            .map_err(|e| CliError::io(&context, e.into_error()))?
-            .sync_all()
-            .map_err(|e| CliError::io(&context, e))?;
-        std::fs::rename(&self.temp, &self.target).map_err(|e| CliError::io(&context, e))
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.file.is_some() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
     }
 }
 
@@ -308,25 +262,25 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
             a.field_max_points
         )));
     }
+    // The field file is checked and staged before the sweep; it is made final only when the
+    // sweep succeeded.
+    let mut field = a
+        .field
+        .as_deref()
+        .map(Staged::create)
+        .transpose()
+        .map_err(CliError::output("--field"))?;
     let job = SweepJob::new(grid, Sampling::Grid, points, a.modes, objective, a.top);
-    let mut backend = select(a.backend, a.precision)?;
+    let mut backend = select(a.backend, a.precision, Some(points))?;
     let progress = Progress::new(points, "sweep", a.quiet);
-    let report = match &a.field {
+    let report = match field.as_mut() {
         None => run_sweep(&job, backend.as_mut(), None, &progress),
-        Some(path) => {
-            let mut file = AtomicFile::create(path)?;
-            writeln!(file.writer(), "{}", header(job.grid.device, job.modes))
-                .map_err(|e| CliError::io(format!("--field {}", path.display()), e))?;
-            let report = {
-                let writer = file.writer();
-                let mut sink =
-                    |start: u64, rows: &[FieldPoint]| write_rows(writer, &job, start, rows);
-                run_sweep(&job, backend.as_mut(), Some(&mut sink), &progress)
-            };
-            if report.is_ok() {
-                file.commit()?;
-            }
-            report
+        Some(file) => {
+            let writer = file.writer();
+            writeln!(writer, "{}", header(job.grid.device, job.modes))
+                .map_err(|e| CliError::io("--field: writing", e))?;
+            let mut sink = |start: u64, rows: &[FieldPoint]| write_rows(writer, &job, start, rows);
+            run_sweep(&job, backend.as_mut(), Some(&mut sink), &progress)
         }
     }
     .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
@@ -337,6 +291,13 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
             report.points
         )));
     }
+    // With the field on standard output, the report goes to standard error.
+    let field_on_stdout = field.as_ref().is_some_and(Staged::is_stdout);
+    if let Some(file) = field {
+        file.commit().map_err(CliError::output("--field"))?;
+    }
+    let mut stderr = std::io::stderr();
+    let out: &mut dyn Write = if field_on_stdout { &mut stderr } else { out };
     if a.json {
         write_json(out, &report_json(&job, &report))?;
     } else {

@@ -1,10 +1,12 @@
-//! Output documents: the result of `run` and the fabrication specification.
+//! Output documents: the result of `run` and the fabrication specification, and the one
+//! writer of every output file and directory ([`write`]).
 
 pub mod figures;
 pub mod plots;
 pub mod result;
 pub mod sheet;
 pub mod spec;
+pub mod write;
 
 pub use result::{BridgeResultDoc, PhysicalDesign, RESULT_FORMAT, ResultDoc, physical, result_doc};
 pub use spec::{Spec, SpecError, SweepSummary, build_spec};
@@ -95,51 +97,4 @@ pub fn specification(devices: &[Device], command: &str) -> Result<Specification,
     ];
     files.extend(plots);
     Ok(Specification { specs, files })
-}
-
-/// Writes several files into `dir` as one step: every file to a temporary sibling first,
-/// then all renamed; on any failure the temporaries are removed and nothing is renamed.
-pub fn write_all_atomic(dir: &std::path::Path, files: &[(String, Vec<u8>)]) -> std::io::Result<()> {
-    use std::io::Write;
-    let temp = |name: &str| dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let staged = (|| {
-        for (name, bytes) in files {
-            let mut f = std::fs::File::create(temp(name))?;
-            f.write_all(bytes)?;
-            f.sync_all()?;
-        }
-        Ok(())
-    })();
-    let result = staged.and_then(|()| {
-        for (name, _) in files {
-            std::fs::rename(temp(name), dir.join(name))?;
-        }
-        Ok(())
-    });
-    if result.is_err() {
-        for (name, _) in files {
-            let _ = std::fs::remove_file(temp(name));
-        }
-    }
-    result
-}
-
-/// Writes `bytes` to `path` atomically: a temporary sibling, flushed, then renamed.
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&temp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
 }

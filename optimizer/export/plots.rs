@@ -196,7 +196,9 @@ where
                 .iter()
                 .map(|p| p.1)
                 .filter(|y| y.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                    (a.min(y), b.max(y))
+                });
             notes.push(format!(
                 "{} not shown: off the scale ({} from {} to {})",
                 series.name,
@@ -305,7 +307,10 @@ mod tests {
         let doc = roxmltree::Document::parse(&svg).unwrap();
         let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
         assert!(texts.iter().any(|t| t.trim() == "mode 1"));
-        assert!(!texts.iter().any(|t| t.trim() == "damper mode"), "{texts:?}");
+        assert!(
+            !texts.iter().any(|t| t.trim() == "damper mode"),
+            "{texts:?}"
+        );
         assert!(
             texts
                 .iter()

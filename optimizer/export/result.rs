@@ -462,7 +462,11 @@ impl ResultDoc {
                         })
                         .collect::<Result<Vec<f64>, String>>()?
                 } else {
-                    vec![checked(d.damping_ratio, "damping_ratio", &limits::DAMPING_RATIO)?]
+                    vec![checked(
+                        d.damping_ratio,
+                        "damping_ratio",
+                        &limits::DAMPING_RATIO,
+                    )?]
                 };
                 if damping_ratio.len() != case.tension_factors.len() && case.adaptive_damping {
                     return Err(format!(

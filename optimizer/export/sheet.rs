@@ -362,10 +362,11 @@ fn performance_section(w: &mut String, s: &Spec) {
             ),
             (true, false) => format!(
                 "**The requirement is not met** ({}).",
-                s.margin.map_or("a target mode was not found".into(), |m| format!(
-                    "smallest margin {:+.3} pp",
-                    100.0 * m
-                ))
+                s.margin
+                    .map_or("a target mode was not found".into(), |m| format!(
+                        "smallest margin {:+.3} pp",
+                        100.0 * m
+                    ))
             ),
             _ => "No requirement to check.".to_string(),
         }

@@ -15,7 +15,7 @@ pub use evaluate::{
 };
 pub use pipeline::{
     CandidateResult, CaseResult, GridPoint, RefineStage, RunError, RunObserver, SweepStage,
-    run_case, run_cases,
+    run_case, run_cases, sweep_evaluations,
 };
 pub use problem::{
     Coord, Coordinates, Design, DeviceDesign, Scenario, nominal_scenario, scenarios,

@@ -448,6 +448,17 @@ fn better(case: &Case, a: &Evaluation, b: &Evaluation) -> bool {
     }
 }
 
+/// The evaluations (grid points × scenarios) the sweep stage of these cases will run.
+pub fn sweep_evaluations(cases: &[&Case]) -> u64 {
+    cases
+        .iter()
+        .map(|c| {
+            let p = Prepared::new(c);
+            p.grid(0).points().saturating_mul(p.sc.len() as u64)
+        })
+        .fold(0u64, u64::saturating_add)
+}
+
 /// Runs a case: sweep, refine, verify.
 pub fn run_case(
     case: &Case,

@@ -439,12 +439,9 @@ pub fn build_spec(
             missing.join(", ")
         ));
     }
-    let margin = case.requirement.and_then(|_| {
-        targeted
-            .iter()
-            .filter_map(|m| m.margin)
-            .reduce(f64::min)
-    });
+    let margin = case
+        .requirement
+        .and_then(|_| targeted.iter().filter_map(|m| m.margin).reduce(f64::min));
     let weakest = targeted
         .iter()
         .map(|m| m.zeta.unwrap_or(0.0))
