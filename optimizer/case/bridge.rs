@@ -123,7 +123,7 @@ fn row_id(
         Some(other) => {
             problems.push(problem(
                 format!("{prefix}.id"),
-                format!("{other} is not a string"),
+                format!("{} is not a string", super::shown(&other)),
             ));
             return (String::new(), false);
         }
@@ -191,14 +191,17 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
                     toml::Value::Table(t) => rows.push((format!("cables[{i}]"), t.clone())),
                     other => problems.push(problem(
                         format!("cables[{i}]"),
-                        format!("{other} is not a table"),
+                        format!("{} is not a table", super::shown(other)),
                     )),
                 }
             }
         }
         Some(other) => problems.push(problem(
             "cables",
-            format!("{other} is not a list of tables ([[cables]])"),
+            format!(
+                "{} is not a list of tables ([[cables]])",
+                super::shown(other)
+            ),
         )),
     }
     match table.get("cables_csv") {
@@ -213,7 +216,10 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
                 )),
             }
         }
-        Some(other) => problems.push(problem("cables_csv", format!("{other} is not a file name"))),
+        Some(other) => problems.push(problem(
+            "cables_csv",
+            format!("{} is not a file name", super::shown(other)),
+        )),
     }
     if rows.is_empty() && problems.is_empty() {
         problems.push(problem("cables", "lists no cable"));

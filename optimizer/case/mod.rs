@@ -165,7 +165,7 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
             if !type_ok(*kind, value) {
                 problems.push(Problem {
                     path: key.clone(),
-                    message: format!("{value} is not {}", expected(*kind)),
+                    message: format!("{} is not {}", shown(value), expected(*kind)),
                 });
                 bad_top.push(key.clone());
             }
@@ -202,7 +202,7 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
                 Some((_, kind)) if !type_ok(*kind, v) => {
                     problems.push(Problem {
                         path,
-                        message: format!("{v} is not {}", expected(*kind)),
+                        message: format!("{} is not {}", shown(v), expected(*kind)),
                     });
                     bad.push(field.clone());
                 }
@@ -247,6 +247,23 @@ fn syntax_error(text: &str, e: &toml::de::Error) -> String {
     let column = text[line_start..start].chars().count() + 1;
     let line_text = text[line_start..].lines().next().unwrap_or("");
     format!("not valid TOML at line {line}, column {column}: {message}\n    {line_text}")
+}
+
+/// A TOML value as messages print it (numbers as [`rules::show`] does, long text cut).
+pub fn shown(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => rules::show(*x),
+        toml::Value::Array(items) => {
+            let parts: Vec<String> = items.iter().take(8).map(shown).collect();
+            let more = if items.len() > 8 { ", …" } else { "" };
+            format!("[{}{more}]", parts.join(", "))
+        }
+        toml::Value::String(s) if s.chars().count() > 40 => {
+            format!("\"{}…\"", s.chars().take(40).collect::<String>())
+        }
+        toml::Value::Table(_) => "a table".to_string(),
+        other => other.to_string(),
+    }
 }
 
 fn known_top() -> String {
@@ -520,6 +537,15 @@ mod tests {
                 .iter()
                 .any(|p| p.path == "design.stiffness_n_per_m" && p.message.contains("fixed mass"))
         );
+    }
+
+    #[test]
+    fn a_cable_field_of_the_wrong_type_is_one_problem_not_a_panic() {
+        // Found by the fuzzer (tests/fuzz.rs): `length_m = []`.
+        let text = MINIMAL.replace("length_m = 93.0", "length_m = []");
+        let e = parse(&text, "f.toml").unwrap_err();
+        let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+        assert_eq!(paths, vec!["cable.length_m"], "{e}");
     }
 
     #[test]

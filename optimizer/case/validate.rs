@@ -121,12 +121,13 @@ pub fn validate(
     let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
     let solver = solver_settings(&mut c, file.solver.as_ref());
     let spec = spec_settings(&mut c, file.spec.as_ref());
-    if !c.problems.is_empty() {
+    // No cable and no problem here: the shape check reported why (a field of a wrong type).
+    let (true, Some(cable)) = (c.problems.is_empty(), cable) else {
         return Err(CaseError {
             file: source.into(),
             problems: c.problems,
         });
-    }
+    };
     let (modes, resolution, candidates, backend) = sweep;
     Ok(Case {
         name: file.name.clone().unwrap_or_else(|| {
@@ -136,7 +137,7 @@ pub fn validate(
                 .unwrap_or_else(|| source.into())
         }),
         description: file.description.clone(),
-        cable: cable.expect("no problems means a cable"),
+        cable,
         air_density,
         device,
         vars,

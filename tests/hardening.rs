@@ -1,0 +1,635 @@
+//! Regression tests of the hostile-input campaign (issue 9), one or more per defect, through
+//! the command line: sizes beyond the documented limits, degenerate and extreme physics,
+//! hand-edited results, output paths of every kind, messages, and the backend choice.
+
+use crate::cli::{cabledamp, case_path, read_json, rejects, succeeds};
+use std::fs;
+use std::path::Path;
+
+const SMALL_SWEEP: [&str; 12] = [
+    "sweep",
+    "--backend",
+    "cpu",
+    "--quiet",
+    "--position",
+    "0.1:0.5:3",
+    "--mass-ratio",
+    "0.02",
+    "--freq-ratio",
+    "0.9:1.1:3",
+    "--damping-ratio",
+    "0.1",
+];
+
+fn stderr_of(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn with(base: &[&str], extra: &[&str]) -> Vec<String> {
+    base.iter().chain(extra).map(|s| s.to_string()).collect()
+}
+
+fn run_args(args: &[String]) -> std::process::Output {
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    cabledamp(&refs)
+}
+
+/// The example case with its `[design]` lines replaced.
+fn case_with(dir: &Path, name: &str, replace: &[(&str, &str)]) -> String {
+    let mut text = fs::read_to_string(case_path("example-mid-span")).unwrap();
+    for (a, b) in replace {
+        assert!(text.contains(a), "{a}");
+        text = text.replace(a, b);
+    }
+    let path = dir.join(name);
+    fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn sizes_beyond_the_limits_exit_2_before_any_allocation() {
+    // 1: a huge axis count.
+    for n in ["18446744073709551615", "4294967296", "100001"] {
+        rejects(
+            &[
+                "sweep",
+                "--backend",
+                "cpu",
+                "--quiet",
+                "--damping-ratio",
+                &format!("0.1:0.2:{n}"),
+            ],
+            "--damping-ratio",
+            n,
+        );
+    }
+    // 3: the grid's point count overflows 64 bits.
+    let out = cabledamp(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--position",
+        "0.02:0.5:65536",
+        "--mass-ratio",
+        "0.005:0.1:65536",
+        "--freq-ratio",
+        "0.8:1.2:65536",
+        "--damping-ratio",
+        "log:0.01:1:65536",
+        "--lambda2",
+        "0:1:65536",
+        "--modes",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr_of(&out).contains("more than the 4294967295"),
+        "{}",
+        stderr_of(&out)
+    );
+    // 2: a huge scenario count in a case file.
+    let dir = tempfile::tempdir().unwrap();
+    for count in ["9223372036854775807", "1000000000000", "100000000"] {
+        let text = fs::read_to_string(case_path("min-mass-robust")).unwrap();
+        let text = text.replace(
+            "tension_factors = [0.95, 1.0, 1.05]",
+            &format!("tension_factors = {{ from = 0.95, to = 1.05, count = {count} }}"),
+        );
+        assert!(text.contains(count));
+        let path = dir.path().join("robust.toml");
+        fs::write(&path, text).unwrap();
+        rejects(
+            &["run", path.to_str().unwrap(), "--backend", "cpu", "--quiet"],
+            "robust.tension_factors.count",
+            count,
+        );
+    }
+}
+
+#[test]
+fn absurd_physics_is_refused_with_the_range() {
+    // 5, 7: massless and extreme devices, absurd cables.
+    for (args, flag, value) in [
+        (
+            vec!["modes", "--mass-ratio", "0"],
+            "--mass-ratio",
+            "[1e-6, 100]",
+        ),
+        (
+            vec!["modes", "--mass-ratio", "1e-19"],
+            "--mass-ratio",
+            "1e-19",
+        ),
+        (
+            vec!["modes", "--mass-ratio", "1e308"],
+            "--mass-ratio",
+            "1e308",
+        ),
+        (
+            vec!["modes", "--damping-ratio", "1e308"],
+            "--damping-ratio",
+            "1e308",
+        ),
+        (
+            vec!["modes", "--mass-ratio", "-inf"],
+            "--mass-ratio",
+            "-inf",
+        ),
+        (
+            vec!["frf", "--device", "spring", "--spring-stiffness", "1e12"],
+            "--spring-stiffness",
+            "1e12",
+        ),
+        (
+            vec![
+                "cable",
+                "--length-m",
+                "1e308",
+                "--mass-per-m",
+                "100",
+                "--tension-n",
+                "5e6",
+                "--axial-stiffness-n",
+                "3e9",
+                "--diameter-m",
+                "0.2",
+            ],
+            "--length-m",
+            "1e308",
+        ),
+        (
+            vec![
+                "cable",
+                "--length-m",
+                "93",
+                "--mass-per-m",
+                "100",
+                "--tension-n",
+                "1e-300",
+                "--axial-stiffness-n",
+                "3e9",
+                "--diameter-m",
+                "0.2",
+            ],
+            "--tension-n",
+            "1e-300",
+        ),
+    ] {
+        rejects(&args, flag, value);
+    }
+    // A tension within its range but far too low for the theory: the sag is named.
+    let out = cabledamp(&[
+        "cable",
+        "--length-m",
+        "93",
+        "--mass-per-m",
+        "100",
+        "--tension-n",
+        "10",
+        "--axial-stiffness-n",
+        "3e9",
+        "--diameter-m",
+        "0.2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_of(&out).contains("d/L"), "{}", stderr_of(&out));
+    // A case with a massless TMD is refused, not certified.
+    let dir = tempfile::tempdir().unwrap();
+    let path = case_with(
+        dir.path(),
+        "m.toml",
+        &[("mass_ratio = 0.02", "mass_ratio = 1.0e-300")],
+    );
+    rejects(
+        &["run", &path, "--backend", "cpu", "--quiet"],
+        "design.mass_ratio",
+        "1e-300",
+    );
+}
+
+#[test]
+fn every_result_printed_is_finite() {
+    // 7: the extreme ends of every range compute to finite numbers or are absent ("—").
+    for args in [
+        vec!["modes", "--damping-ratio", "10000", "--json"],
+        vec![
+            "modes",
+            "--mass-ratio",
+            "100",
+            "--freq-ratio",
+            "100",
+            "--json",
+        ],
+        vec![
+            "modes",
+            "--device",
+            "viscous",
+            "--viscous-coef",
+            "10000",
+            "--position",
+            "0.0001",
+            "--json",
+        ],
+        vec!["modes", "--lambda2", "1000000", "--json"],
+        vec![
+            "frf",
+            "--device",
+            "spring",
+            "--spring-stiffness",
+            "1000000",
+            "--json",
+        ],
+    ] {
+        let out = succeeds(&args);
+        let text = String::from_utf8_lossy(&out.stdout);
+        for bad in ["NaN", "inf", "Infinity"] {
+            assert!(!text.contains(bad), "{args:?} printed {bad}: {text}");
+        }
+    }
+}
+
+#[test]
+fn a_heavy_tmd_is_verified_only_with_its_lowest_mode() {
+    // 6: μ = 10 at mid-span has a root near 0.1944j (Galerkin: tests/galerkin.rs).
+    let doc = crate::cli::json_of(&["modes", "--mass-ratio", "10", "--modes", "3", "--json"]);
+    assert_eq!(doc["verified"], true);
+    let lowest = doc["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m["s_im"].as_f64())
+        .filter(|&im| im > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    assert!((lowest - 0.1944).abs() < 1e-3, "{lowest}");
+}
+
+#[test]
+fn spec_checks_a_hand_edited_design_and_exits_1_when_it_fails() {
+    // 8.
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("first");
+    succeeds(&[
+        "run",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    let mut doc = read_json(&first.join("result.json"));
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    doc["design"]["mass_ratio"] = serde_json::json!(-0.02);
+    let bad = dir.path().join("bad.json");
+    fs::write(&bad, serde_json::to_vec(&doc).unwrap()).unwrap();
+    rejects(
+        &["spec", bad.to_str().unwrap(), "--out", o],
+        "design.mass_ratio",
+        "-0.02",
+    );
+    assert!(!out.exists());
+    // Valid, outside the case's bounds, and too weak: a warning and exit 1.
+    doc["design"]["mass_ratio"] = serde_json::json!(0.02);
+    doc["design"]["damping_ratio"] = serde_json::json!(5.0);
+    fs::write(&bad, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let r = cabledamp(&["spec", bad.to_str().unwrap(), "--out", o]);
+    assert_eq!(r.status.code(), Some(1), "{}", stderr_of(&r));
+    assert!(
+        stderr_of(&r).contains("outside the case's range"),
+        "{}",
+        stderr_of(&r)
+    );
+    let spec = read_json(&out.join("spec.json"));
+    let warnings = spec["warnings"].to_string();
+    assert!(warnings.contains("design.damping_ratio"), "{warnings}");
+}
+
+#[test]
+fn valid_designs_get_their_result_whatever_the_sweep_did() {
+    // 9: a rigid TMD (η = 1000) defeats the fast point solver everywhere; the verified solver
+    // still designs it. η = 0 cannot be plotted on a log damping axis: the plot is left out
+    // and the spec says why. 10: the failed evaluations are counted.
+    let dir = tempfile::tempdir().unwrap();
+    let rigid = case_with(
+        dir.path(),
+        "rigid.toml",
+        &[("damping_ratio = [0.01, 0.5]", "damping_ratio = 1.0e3")],
+    );
+    let out = dir.path().join("rigid-out");
+    let r = cabledamp(&[
+        "run",
+        &rigid,
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(matches!(r.status.code(), Some(0 | 1)), "{}", stderr_of(&r));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    let result = read_json(&out.join("result.json"));
+    let (failed, evaluations) = (&result["sweep"]["failed"], &result["sweep"]["evaluations"]);
+    assert_eq!(
+        failed, evaluations,
+        "every grid point fails in the point solver"
+    );
+    assert!(
+        stdout.contains(&format!("{failed} failed")) && stdout.contains("warning:"),
+        "{stdout}"
+    );
+    assert_eq!(
+        &read_json(&out.join("spec.json"))["sweep"]["failed"],
+        failed
+    );
+
+    let undamped = case_with(
+        dir.path(),
+        "zero.toml",
+        &[("damping_ratio = [0.01, 0.5]", "damping_ratio = 0.0")],
+    );
+    let out = dir.path().join("zero-out");
+    let r = cabledamp(&[
+        "run",
+        &undamped,
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(matches!(r.status.code(), Some(0 | 1)), "{}", stderr_of(&r));
+    assert!(out.join("spec.json").exists() && !out.join("design-damping.svg").exists());
+    let warnings = read_json(&out.join("spec.json"))["warnings"].to_string();
+    assert!(
+        warnings.contains("design-damping.svg was not drawn"),
+        "{warnings}"
+    );
+}
+
+#[test]
+fn field_outputs_follow_links_and_never_replace_devices() {
+    // 11, 13.
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real.csv");
+    fs::write(&real, "old").unwrap();
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink("real.csv", &link).unwrap();
+    run_args(&with(&SMALL_SWEEP, &["--field", link.to_str().unwrap()]));
+    assert!(
+        fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(fs::read_to_string(&real).unwrap().starts_with("position,"));
+
+    let r = run_args(&with(&SMALL_SWEEP, &["--field", "/dev/null"]));
+    assert_eq!(r.status.code(), Some(0), "{}", stderr_of(&r));
+    assert!(!fs::metadata("/dev/null").unwrap().is_file());
+    if Path::new("/dev/full").exists() {
+        let r = run_args(&with(&SMALL_SWEEP, &["--field", "/dev/full"]));
+        assert_eq!(r.status.code(), Some(2));
+        assert!(!fs::metadata("/dev/full").unwrap().is_file());
+    }
+
+    let d = dir.path().join("d");
+    fs::create_dir(&d).unwrap();
+    let r = run_args(&with(&SMALL_SWEEP, &["--field", d.to_str().unwrap()]));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr_of(&r).contains("is a directory"));
+    assert_eq!(fs::read_dir(&d).unwrap().count(), 0);
+
+    // `-`: the field on stdout, the report on stderr.
+    let r = run_args(&with(&SMALL_SWEEP, &["--field", "-"]));
+    assert!(String::from_utf8_lossy(&r.stdout).starts_with("position,"));
+    assert!(stderr_of(&r).contains("best designs"));
+
+    // frf: a bad second path leaves no first file.
+    let c = dir.path().join("c.csv");
+    let s = dir.path().join("nodir/s.svg");
+    let r = cabledamp(&[
+        "frf",
+        "--curve",
+        c.to_str().unwrap(),
+        "--svg",
+        s.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr_of(&r).contains("--svg"));
+    assert!(!c.exists());
+}
+
+#[test]
+fn output_directories_are_swapped_in_whole() {
+    // 12, 13.
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o");
+    fs::create_dir_all(o.join("spec.md")).unwrap();
+    let r = cabledamp(&[
+        "run",
+        "--quiet",
+        "--backend",
+        "cpu",
+        "--out",
+        o.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr_of(&r).contains("did not write"), "{}", stderr_of(&r));
+    assert!(o.join("spec.md").is_dir());
+    assert_eq!(fs::read_dir(&o).unwrap().count(), 1);
+
+    // A bridge output replaced by a single-cable one keeps none of the bridge's plots.
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    succeeds(&[
+        "run",
+        &case_path("fan-bridge"),
+        "--quiet",
+        "--backend",
+        "cpu",
+        "--out",
+        o,
+    ]);
+    assert!(fs::read_dir(&out).unwrap().count() > 100);
+    succeeds(&["run", "--quiet", "--backend", "cpu", "--out", o]);
+    let names: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.starts_with('S')), "{names:?}");
+    assert_eq!(names.len(), 10, "{names:?}");
+
+    // Two runs at once into one directory: one run's output, whole.
+    let both = dir.path().join("both");
+    let b = both.to_str().unwrap().to_string();
+    let cases = [case_path("example-mid-span"), case_path("viscous-2pct")];
+    let handles: Vec<_> = cases
+        .iter()
+        .map(|c| {
+            let (c, b) = (c.clone(), b.clone());
+            std::thread::spawn(move || {
+                cabledamp(&["run", &c, "--quiet", "--backend", "cpu", "--out", &b])
+            })
+        })
+        .collect();
+    for h in handles {
+        let _ = h.join();
+    }
+    let marker = fs::read_to_string(both.join(".cabledamp-output")).unwrap();
+    let spec = read_json(&both.join("spec.json"));
+    let kind = spec["devices"][0]["device"]["kind"]
+        .as_str()
+        .or_else(|| spec["device"]["kind"].as_str())
+        .unwrap()
+        .to_string();
+    let tmd_run = marker.contains("example-mid-span");
+    assert_eq!(kind == "tmd", tmd_run, "marker {marker} vs spec {kind}");
+    assert_eq!(both.join("design-frequency.svg").exists(), tmd_run);
+    // Nothing left beside it.
+    let leftovers: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains("cabledamp-tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+
+    // An unwritable place is found before the optimisation.
+    let r = cabledamp(&[
+        "run",
+        "--quiet",
+        "--backend",
+        "cpu",
+        "--out",
+        "/proc/nope/o",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(r.stdout.is_empty());
+}
+
+#[test]
+fn every_problem_of_a_file_is_reported_once_with_its_location() {
+    // 14, 15, 16.
+    let dir = tempfile::tempdir().unwrap();
+    let both_ends = case_with(
+        dir.path(),
+        "p.toml",
+        &[("position = 0.5", "position = [0.0, 1.5]")],
+    );
+    let r = cabledamp(&["run", &both_ends, "--quiet"]);
+    let e = stderr_of(&r);
+    assert!(
+        e.contains("design.position: 0 is outside")
+            && e.contains("design.position: 1.5 is outside"),
+        "{e}"
+    );
+
+    let syntax = dir.path().join("s.toml");
+    fs::write(&syntax, "[cable]\nlength_m = 93.0\nlength_m = 94.0\n").unwrap();
+    let e = stderr_of(&cabledamp(&["run", syntax.to_str().unwrap()]));
+    assert!(e.contains("line 3") && e.contains("length_m = 94.0"), "{e}");
+
+    let metres = case_with(
+        dir.path(),
+        "m.toml",
+        &[("position = 0.5", "position_m = 100")],
+    );
+    let e = stderr_of(&cabledamp(&["run", &metres, "--quiet"]));
+    assert!(
+        e.contains("design.position_m: 100 m gives position = 1.075"),
+        "{e}"
+    );
+
+    let typed = case_with(
+        dir.path(),
+        "t.toml",
+        &[("mass_ratio = 0.02", "mass_ratio = \"heavy\"")],
+    );
+    let e = stderr_of(&cabledamp(&["run", &typed, "--quiet"]));
+    assert_eq!(e.matches("design.mass_ratio").count(), 1, "{e}");
+    assert!(!e.contains("is missing"), "{e}");
+
+    let huge = case_with(
+        dir.path(),
+        "h.toml",
+        &[("mass_ratio = 0.02", "mass_ratio = 1e308")],
+    );
+    let e = stderr_of(&cabledamp(&["run", &huge, "--quiet"]));
+    assert!(e.contains("1e308") && !e.contains("00000000000"), "{e}");
+
+    // A duplicate id hides none of its row's other problems.
+    let csv_dir = tempfile::tempdir().unwrap();
+    fs::write(
+        csv_dir.path().join("c.csv"),
+        "\u{feff}id,length_m,mass_per_m,tension_n,axial_stiffness_n,inclination_deg,diameter_m\nS1,50,40,2e6,1e9,60,0.14\nS1,-60,40,2e6,1e9,55,0.14\n",
+    )
+    .unwrap();
+    let shared = fs::read_to_string(case_path("fan-bridge")).unwrap();
+    let case = csv_dir.path().join("b.toml");
+    let shared = shared.replace("fan-bridge-cables.csv", "c.csv");
+    fs::write(&case, shared).unwrap();
+    let e = stderr_of(&cabledamp(&["run", case.to_str().unwrap(), "--quiet"]));
+    assert!(
+        e.contains("`S1` is used twice") && e.contains("line 3 (S1).length_m: -60"),
+        "{e}"
+    );
+    assert!(
+        !e.contains("unknown column"),
+        "a BOM is not part of the first column: {e}"
+    );
+}
+
+#[test]
+fn flags_that_do_not_apply_are_refused() {
+    // 18.
+    for (args, flag) in [
+        (
+            vec![
+                "modes",
+                "--device",
+                "viscous",
+                "--viscous-coef",
+                "1",
+                "--mass-ratio",
+                "0.05",
+            ],
+            "--mass-ratio",
+        ),
+        (
+            vec!["modes", "--device", "tmd", "--viscous-coef", "1"],
+            "--viscous-coef",
+        ),
+        (
+            vec!["sweep", "--device", "viscous", "--mass-ratio", "0.01:0.1:3"],
+            "--mass-ratio",
+        ),
+        (vec!["sweep", "--viscous-coef", "1"], "--viscous-coef"),
+    ] {
+        rejects(&args, flag, "leave it out");
+    }
+    rejects(
+        &[
+            "sweep",
+            "--objective",
+            "weighted",
+            "--target-modes",
+            "0,1",
+            "--weights",
+            "-1,-1",
+        ],
+        "--weights",
+        "-1",
+    );
+}
+
+#[test]
+fn auto_runs_small_sweeps_on_the_cpu() {
+    // 20: the default case's 10 201 points never wait for a shader compiler.
+    let r = succeeds(&["run", "--quiet"]);
+    let e = stderr_of(&r);
+    assert!(
+        e.contains("--backend auto: the CPU backend") || e.contains("no usable GPU"),
+        "{e}"
+    );
+}
