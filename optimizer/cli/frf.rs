@@ -104,6 +104,12 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
         ]);
     }
     table.write(out)?;
+    if summary.peaks.is_empty() {
+        writeln!(
+            out,
+            "with the device no resonance is left in the band (its largest response is at a band edge)"
+        )?;
+    }
     writeln!(
         out,
         "peak response ratio: {:.2} %",

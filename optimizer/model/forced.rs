@@ -237,7 +237,8 @@ pub struct FirstModeResponse {
     pub peaks: Vec<Peak>,
     /// The bare cable's peak.
     pub bare: Peak,
-    /// Largest peak with the device over the bare peak.
+    /// The largest response with the device in the band (a peak's, or a band edge's when no
+    /// resonance is left in the band) over the bare peak.
     pub peak_ratio: f64,
     /// The band searched, ω/ω0.
     pub band: (f64, f64),
@@ -256,7 +257,14 @@ pub fn first_mode_response(system: &System<f64>, cable_damping: f64) -> FirstMod
         .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
         .expect("the bare cable resonates in its own band");
     let with = peaks(system, cable_damping, band.0, band.1);
-    let top = with.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+    // The largest response in the band: a peak's, or where the device has moved the
+    // resonance out of the band (a stiff spring, a dashpot that pins), the band edges'.
+    let edges = [band.0, band.1].map(|w| midspan_response(system, w, cable_damping).abs());
+    let top = with
+        .iter()
+        .map(|p| p.amplitude)
+        .chain(edges)
+        .fold(0.0, f64::max);
     FirstModeResponse {
         peak_ratio: top / bare.amplitude,
         peaks: with,

@@ -7,6 +7,7 @@ use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::DeviceKind;
+use crate::model::limits::MAX_SWEEP_POINTS;
 use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::grid::{SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_MASS_RATIO, SLOT_POSITION};
@@ -35,8 +36,20 @@ pub enum RunError {
     #[error("sweep: {0}")]
     Sweep(#[from] SweepError),
     /// The design grid is too large.
-    #[error("sweep.resolution: the grid has {0} evaluations, more than {MAX_SWEEP_EVALUATIONS}")]
+    #[error(
+        "sweep.resolution: the grid has {0} evaluations (points × tension scenarios), more than {MAX_SWEEP_EVALUATIONS}; lower sweep.resolution, or list fewer tension factors"
+    )]
     GridTooLarge(u64),
+    /// The cables of a bridge together make a sweep larger than one sweep may be.
+    #[error(
+        "the {cables} cables share one sweep of {points} points per scenario, more than {MAX_SWEEP_POINTS}; split the bridge into several cases or lower sweep.resolution"
+    )]
+    SharedSweepTooLarge {
+        /// Cables.
+        cables: usize,
+        /// Points per scenario.
+        points: u64,
+    },
     /// No candidate could be evaluated.
     #[error("no design could be evaluated: {0}")]
     NoDesign(String),
@@ -253,10 +266,17 @@ fn sweep_shared(
     let cases = prepared.len() as u64;
     let points = prepared[0].grid(0).points();
     for p in prepared {
-        let evaluations = points * p.sc.len() as u64;
+        let evaluations = points.saturating_mul(p.sc.len() as u64);
         if evaluations > MAX_SWEEP_EVALUATIONS {
             return Err(RunError::GridTooLarge(evaluations));
         }
+    }
+    let shared_points = cases.saturating_mul(points);
+    if shared_points > MAX_SWEEP_POINTS {
+        return Err(RunError::SharedSweepTooLarge {
+            cables: prepared.len(),
+            points: shared_points,
+        });
     }
     let scenarios = prepared[0].sc.len();
     observer.stage("sweep", cases * points * scenarios as u64);
