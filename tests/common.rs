@@ -100,3 +100,24 @@ pub fn zeta(spectrum: &Spectrum, n: usize) -> f64 {
         .and_then(|m| m.zeta())
         .expect("mode present")
 }
+
+/// Whether the GPU tests must find an adapter (`CI` or `CABLEDAMP_REQUIRE_GPU` set).
+pub fn gpu_required() -> bool {
+    std::env::var_os("CI").is_some() || std::env::var_os("CABLEDAMP_REQUIRE_GPU").is_some()
+}
+
+/// A GPU resource, or `None` with a SKIPPED note where none is usable and none is required;
+/// with a GPU required, a missing one fails the test.
+pub fn gpu_or_skip<T, E: std::fmt::Display>(made: Result<T, E>) -> Option<T> {
+    match made {
+        Ok(t) => Some(t),
+        Err(e) => {
+            assert!(
+                !gpu_required(),
+                "a GPU adapter is required (CI is set) but none is usable: {e}"
+            );
+            eprintln!("SKIPPED: no usable GPU adapter ({e})");
+            None
+        }
+    }
+}

@@ -10,19 +10,7 @@ use cabledamp::sweep::{
 
 /// A GPU backend, or `None` (with a note) where no adapter exists and a GPU is not required.
 pub fn gpu(precision: Precision) -> Option<GpuBackend> {
-    match GpuBackend::new(precision) {
-        Ok(b) => Some(b),
-        Err(e) => {
-            let required = std::env::var_os("CI").is_some()
-                || std::env::var_os("CABLEDAMP_REQUIRE_GPU").is_some();
-            assert!(
-                !required,
-                "a GPU adapter is required (CI is set) but none is usable: {e}"
-            );
-            eprintln!("SKIPPED: no usable GPU adapter ({e})");
-            None
-        }
-    }
+    crate::common::gpu_or_skip(GpuBackend::new(precision))
 }
 
 fn field_of(job: &SweepJob, backend: &mut dyn SweepBackend) -> (Vec<FieldPoint>, SweepReport) {

@@ -16,19 +16,7 @@ use cabledamp::sweep::point::{MAX_ROOTS, PointRoots, label_point, point_options}
 const MODES: usize = 5;
 
 fn kernels(precision: Precision) -> Option<ParityKernels> {
-    match ParityKernels::new(precision, MODES) {
-        Ok(k) => Some(k),
-        Err(e) => {
-            let required = std::env::var_os("CI").is_some()
-                || std::env::var_os("CABLEDAMP_REQUIRE_GPU").is_some();
-            assert!(
-                !required,
-                "a GPU adapter is required (CI is set) but none is usable: {e}"
-            );
-            eprintln!("SKIPPED: no usable GPU adapter ({e})");
-            None
-        }
-    }
+    crate::common::gpu_or_skip(ParityKernels::new(precision, MODES))
 }
 
 /// A deterministic stream of uniform numbers in [0, 1).

@@ -34,6 +34,19 @@ fn run_args(args: &[String]) -> std::process::Output {
     cabledamp(&refs)
 }
 
+/// `run CASE --backend cpu --quiet --out OUT`.
+fn run_into(case: &str, out: &Path) -> std::process::Output {
+    cabledamp(&[
+        "run",
+        case,
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 /// The example case with its `[design]` lines replaced.
 fn case_with(dir: &Path, name: &str, replace: &[(&str, &str)]) -> String {
     let mut text = fs::read_to_string(case_path("example-mid-span")).unwrap();
@@ -317,15 +330,7 @@ fn valid_designs_get_their_result_whatever_the_sweep_did() {
         &[("damping_ratio = [0.01, 0.5]", "damping_ratio = 1.0e3")],
     );
     let out = dir.path().join("rigid-out");
-    let r = cabledamp(&[
-        "run",
-        &rigid,
-        "--backend",
-        "cpu",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let r = run_into(&rigid, &out);
     assert!(matches!(r.status.code(), Some(0 | 1)), "{}", stderr_of(&r));
     let stdout = String::from_utf8_lossy(&r.stdout);
     let result = read_json(&out.join("result.json"));
@@ -349,15 +354,7 @@ fn valid_designs_get_their_result_whatever_the_sweep_did() {
         &[("damping_ratio = [0.01, 0.5]", "damping_ratio = 0.0")],
     );
     let out = dir.path().join("zero-out");
-    let r = cabledamp(&[
-        "run",
-        &undamped,
-        "--backend",
-        "cpu",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let r = run_into(&undamped, &out);
     assert!(matches!(r.status.code(), Some(0 | 1)), "{}", stderr_of(&r));
     assert!(out.join("spec.json").exists() && !out.join("design-damping.svg").exists());
     let warnings = read_json(&out.join("spec.json"))["warnings"].to_string();

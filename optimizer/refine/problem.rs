@@ -158,44 +158,29 @@ impl Design {
 
     /// The same design with every scenario's damping coefficient times `k` (η or ξ_v × k).
     pub fn damping_scaled(&self, k: f64) -> Design {
-        let device = match &self.device {
-            DeviceDesign::Tmd {
-                mass_ratio,
-                freq_ratio,
-                damping_ratio,
-            } => DeviceDesign::Tmd {
-                mass_ratio: *mass_ratio,
-                freq_ratio: *freq_ratio,
-                damping_ratio: damping_ratio.iter().map(|e| e * k).collect(),
-            },
-            DeviceDesign::Viscous { viscous_coef } => DeviceDesign::Viscous {
-                viscous_coef: viscous_coef * k,
-            },
-        };
-        Design {
-            position: self.position,
-            device,
+        let mut out = self.clone();
+        match &mut out.device {
+            DeviceDesign::Tmd { damping_ratio, .. } => {
+                damping_ratio.iter_mut().for_each(|e| *e *= k)
+            }
+            DeviceDesign::Viscous { viscous_coef } => *viscous_coef *= k,
         }
+        out
     }
 
     /// A TMD with a spring k² times stiffer (ν·k) and M, C unchanged (η/k); a dashpot as is.
     pub fn detuned(&self, k: f64) -> Design {
-        let device = match &self.device {
-            DeviceDesign::Tmd {
-                mass_ratio,
-                freq_ratio,
-                damping_ratio,
-            } => DeviceDesign::Tmd {
-                mass_ratio: *mass_ratio,
-                freq_ratio: freq_ratio * k,
-                damping_ratio: damping_ratio.iter().map(|e| e / k).collect(),
-            },
-            viscous => viscous.clone(),
-        };
-        Design {
-            position: self.position,
-            device,
+        let mut out = self.clone();
+        if let DeviceDesign::Tmd {
+            freq_ratio,
+            damping_ratio,
+            ..
+        } = &mut out.device
+        {
+            *freq_ratio *= k;
+            damping_ratio.iter_mut().for_each(|e| *e /= k);
         }
+        out
     }
 
     /// The same design at another position.
