@@ -1,6 +1,7 @@
 //! Integration tests, one binary: physics against the literature and against an independent
 //! discretisation, and the command line end to end.
 
+mod bending;
 mod bridge;
 mod cli;
 mod cli_frf;

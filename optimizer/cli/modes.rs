@@ -110,6 +110,12 @@ pub fn describe(system: &System<f64>) -> String {
             format!("sagging cable (λ² = {lambda2})")
         }
         CableModel::Sag { .. } => "inextensible sagging cable (λ² = ∞)".to_string(),
+        CableModel::Beam { xi, ends } => {
+            format!(
+                "taut cable with bending stiffness (ξ = {xi}, {} ends)",
+                ends.name()
+            )
+        }
     };
     let device = match system.device {
         Device::None => "no device".to_string(),

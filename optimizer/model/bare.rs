@@ -1,9 +1,13 @@
 //! Roots of the bare cable (no device): S = j·Ω/π.
 //!
 //! Taut: Ω/π = n. Sagging: antisymmetric modes keep Ω/π = 2k; symmetric modes solve
-//! Irvine's equation tan(Ω/2) = Ω/2 − (4/λ²)(Ω/2)³ (MODEL.md §3).
+//! Irvine's equation tan(Ω/2) = Ω/2 − (4/λ²)(Ω/2)³ (MODEL.md §3). Tensioned beam (MODEL.md
+//! §10): hinged, Ω/π = n·√(1 + (nπ/ξ)²); clamped, the n-th root of the beam's t_D on the
+//! imaginary axis, which lies between the n-th and (n+1)-th hinged ones.
 
+use super::beam::{Ends, beam_terms};
 use super::characteristic::{CableModel, sag_weights};
+use super::complex::Complex;
 
 /// Symmetry of a bare-cable mode about mid-span.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,6 +60,63 @@ pub fn irvine_symmetric_root(lambda2: f64, k: usize) -> f64 {
     (lo + hi) / PI
 }
 
+/// Bare mode n (≥ 1) of the tensioned beam with ξ = `xi`, as Ω/π.
+pub fn beam_frequency(xi: f64, ends: Ends, n: usize) -> f64 {
+    let hinged = |n: usize| {
+        let k = n as f64 * std::f64::consts::PI / xi;
+        n as f64 * (1.0 + k * k).sqrt()
+    };
+    match ends {
+        Ends::Hinged => hinged(n),
+        Ends::Clamped => {
+            // t_D is real on the imaginary axis (up to rounding); its n-th sign change lies in
+            // (hinged n, hinged n + 1): clamping stiffens every mode, by less than a mode.
+            let td = |y: f64| beam_terms(Complex::imag(y), 0.5, xi, ends).td.re;
+            let (lo, hi) = (hinged(n), hinged(n + 1));
+            let samples = 64;
+            let mut a = lo;
+            let mut fa = td(a);
+            for k in 1..=samples {
+                let b = lo + (hi - lo) * k as f64 / samples as f64;
+                let fb = td(b);
+                if fa == 0.0 {
+                    return a;
+                }
+                if (fa > 0.0) != (fb > 0.0) {
+                    return bisect(td, a, b, fa);
+                }
+                a = b;
+                fa = fb;
+            }
+            unreachable!(
+                "the clamped beam's mode {n} lies between the hinged modes {n} and {}",
+                n + 1
+            )
+        }
+    }
+}
+
+/// A sign change of `f` in [a, b] (f(a) = `fa`), to full precision.
+fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        let fm = f(m);
+        if fm == 0.0 {
+            return m;
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            a = m;
+            fa = fm;
+        } else {
+            b = m;
+        }
+        if b - a <= 2.0 * f64::EPSILON * b {
+            break;
+        }
+    }
+    0.5 * (a + b)
+}
+
 /// The lowest `count` bare-cable modes of a model, by increasing frequency.
 pub fn bare_modes(model: &CableModel<f64>, count: usize) -> Vec<BareMode> {
     let mut out = Vec::with_capacity(count + 2);
@@ -69,6 +130,19 @@ pub fn bare_modes(model: &CableModel<f64>, count: usize) -> Vec<BareMode> {
                 };
                 out.push(BareMode {
                     freq: n as f64,
+                    symmetry,
+                });
+            }
+        }
+        CableModel::Beam { xi, ends } => {
+            for n in 1..=count {
+                let symmetry = if n % 2 == 1 {
+                    Symmetry::Symmetric
+                } else {
+                    Symmetry::Antisymmetric
+                };
+                out.push(BareMode {
+                    freq: beam_frequency(xi, ends, n),
                     symmetry,
                 });
             }
@@ -160,5 +234,58 @@ mod tests {
         // Beyond the first crossover the antisymmetric mode 2j comes first.
         assert_eq!(sag[0].symmetry, Symmetry::Antisymmetric);
         assert!(sag.windows(2).all(|w| w[0].freq <= w[1].freq));
+    }
+}
+
+#[cfg(test)]
+mod beam_tests {
+    use super::*;
+    use crate::model::beam_field::determinant;
+
+    #[test]
+    fn the_clamped_beam_s_first_mode_follows_its_expansion() {
+        // ω₁/ω₀ = 1 + 2/ξ + (4 + π²/2)/ξ² + O(ξ⁻³): the remainder times ξ³ stays bounded.
+        let pi2 = std::f64::consts::PI.powi(2);
+        let mut scaled = Vec::new();
+        for xi in [100.0, 300.0, 1000.0, 3000.0] {
+            let f = beam_frequency(xi, Ends::Clamped, 1);
+            let expansion = 1.0 + 2.0 / xi + (4.0 + pi2 / 2.0) / (xi * xi);
+            scaled.push((f - expansion) * xi.powi(3));
+        }
+        for w in scaled.windows(2) {
+            assert!(
+                w[0].abs() < 60.0 && (w[1] - w[0]).abs() < 0.1 * w[0].abs(),
+                "{scaled:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn bare_beam_modes_are_roots_of_the_boundary_value_problem() {
+        // The determinant of the 8×8 problem (an independent formulation) changes sign across
+        // each bare frequency on the imaginary axis, and the hinged ones are n√(1 + (nπ/ξ)²).
+        for ends in Ends::ALL {
+            for xi in [5.0, 30.0, 400.0] {
+                let modes = bare_modes(&CableModel::Beam { xi, ends }, 6);
+                for (n, m) in modes.iter().enumerate() {
+                    if ends == Ends::Hinged {
+                        let k = (n + 1) as f64 * std::f64::consts::PI / xi;
+                        assert!((m.freq - (n + 1) as f64 * (1.0 + k * k).sqrt()).abs() < 1e-12);
+                    }
+                    let det =
+                        |y: f64| determinant(Complex::imag(y), Complex::zero(), 0.37, xi, ends);
+                    let h = 1e-7 * m.freq;
+                    let (lo, hi) = (det(m.freq - h), det(m.freq + h));
+                    // The determinant's phase is constant along the axis; compare along it.
+                    let along = lo.conj().scale(1.0 / lo.abs());
+                    assert!(
+                        (lo * along).re * (hi * along).re < 0.0,
+                        "{ends:?} ξ {xi} mode {}: {lo:?} {hi:?}",
+                        n + 1
+                    );
+                }
+                assert!(modes.windows(2).all(|w| w[0].freq < w[1].freq));
+            }
+        }
     }
 }

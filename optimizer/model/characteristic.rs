@@ -1,5 +1,6 @@
-//! The characteristic functions (T) and (S) of MODEL.md §3 in their entire, pole-free forms:
-//! the one reference implementation of the physics.
+//! The characteristic functions (T) and (S) of MODEL.md §3, and the tensioned beam's of §10
+//! ([`super::beam`]), in their entire, pole-free forms: the one reference implementation of
+//! the physics.
 //!
 //! Both are written as F(S) = D(S)·t_D(S) + N(S)·t_N(S), where N/D is the device impedance
 //! ([`Device::impedance`]) and t_D, t_N are the cable "terms" below. The WGSL kernels mirror
@@ -9,6 +10,7 @@
 //! returned F and dF/dS are the true ones times a real positive number that depends on S.
 //! Roots, Newton steps F/F', arguments of F, and ratios −(∂F/∂p)/(∂F/∂S) are unaffected.
 
+use super::beam::{Ends, beam_position_partial_tn, beam_terms};
 use super::complex::{Complex, scaled_sinh_cosh};
 use super::device::{Device, DeviceParam};
 use super::real::Real;
@@ -24,6 +26,13 @@ pub enum CableModel<F> {
         /// λ².
         lambda2: F,
     },
+    /// Taut cable with bending stiffness, a tensioned beam ([`super::beam`]).
+    Beam {
+        /// ξ = L√(T/EI).
+        xi: F,
+        /// How the ends are held.
+        ends: Ends,
+    },
 }
 
 impl<F: Real> CableModel<F> {
@@ -35,11 +44,27 @@ impl<F: Real> CableModel<F> {
             CableModel::Sag { lambda2 }
         }
     }
-    /// λ² (0 for the taut model).
+    /// The model of a cable with Irvine's λ² and, if given, bending stiffness ξ with its end
+    /// conditions. Bending is modelled on the taut cable only: `None` for λ² > 0 with bending.
+    pub fn with_bending(lambda2: F, bending: Option<(F, Ends)>) -> Option<Self> {
+        match bending {
+            None => Some(Self::from_lambda2(lambda2)),
+            Some((xi, ends)) if lambda2 == F::ZERO => Some(CableModel::Beam { xi, ends }),
+            Some(_) => None,
+        }
+    }
+    /// λ² (0 for the taut models).
     pub fn lambda2(&self) -> F {
         match *self {
-            CableModel::Taut => F::ZERO,
+            CableModel::Taut | CableModel::Beam { .. } => F::ZERO,
             CableModel::Sag { lambda2 } => lambda2,
+        }
+    }
+    /// ξ and the end conditions of a beam.
+    pub fn bending(&self) -> Option<(F, Ends)> {
+        match *self {
+            CableModel::Beam { xi, ends } => Some((xi, ends)),
+            _ => None,
         }
     }
     /// Converts between float types.
@@ -48,6 +73,10 @@ impl<F: Real> CableModel<F> {
             CableModel::Taut => CableModel::Taut,
             CableModel::Sag { lambda2 } => CableModel::Sag {
                 lambda2: G::from_f64(lambda2.to_f64()),
+            },
+            CableModel::Beam { xi, ends } => CableModel::Beam {
+                xi: G::from_f64(xi.to_f64()),
+                ends,
             },
         }
     }
@@ -192,6 +221,7 @@ impl<F: Real> System<F> {
                 let (c1, c2) = sag_weights(lambda2);
                 sag_terms(s, self.position, c1, c2)
             }
+            CableModel::Beam { xi, ends } => beam_terms(s, self.position, xi, ends),
         }
     }
 
@@ -208,12 +238,14 @@ impl<F: Real> System<F> {
 
     /// The order of the trivial root S = 0 of F: sinh(πS) ~ πS makes (T) vanish to first
     /// order where D(0) ≠ 0, and the scaled (S) to fourth (B0 ~ b, A0 ~ b⁴/3, 4b³·B0 ~ 4b⁴);
-    /// a device whose D vanishes at 0 (a grounded spring, D = πS) adds one. (A spring that
-    /// exactly cancels the cable's static stiffness, statically unstable, would add more.)
+    /// the beam's F (written with sinh(p)/p) does not vanish there. A device whose D vanishes
+    /// at 0 (a grounded spring, D = πS) adds one. (A spring that exactly cancels the cable's
+    /// static stiffness, statically unstable, would add more.)
     pub fn zero_multiplicity(&self) -> u32 {
         let base = match self.model {
             CableModel::Taut => 1,
             CableModel::Sag { .. } => 4,
+            CableModel::Beam { .. } => 0,
         };
         let d0 = self.device.impedance(Complex::zero()).d;
         base + u32::from(d0 == Complex::zero())
@@ -265,6 +297,7 @@ impl<F: Real> System<F> {
                 let four_b3 = b * b * b * F::from_f64(4.0);
                 four_b3 * d_b1 * c1 + d_a1 * c2
             }
+            CableModel::Beam { xi, ends } => beam_position_partial_tn(s, r1, xi, ends),
         }
     }
 
@@ -291,6 +324,8 @@ impl<F: Real> System<F> {
                 let c1 = F::ONE / (F::ONE + lambda2);
                 (a_part - b_part) * (c1 * c1)
             }
+            // Sag is not modelled with bending ([`Self::param`] has no λ² for a beam).
+            CableModel::Beam { .. } => Complex::zero(),
         }
     }
 
@@ -299,7 +334,9 @@ impl<F: Real> System<F> {
         let mut out = *self;
         match param {
             Param::Position => out.position = value,
-            Param::Lambda2 => out.model = CableModel::from_lambda2(value),
+            Param::Lambda2 => {
+                out.model = CableModel::with_bending(value, self.model.bending())?;
+            }
             Param::Device(p) => out.device = self.device.with_param(p, value)?,
         }
         Some(out)
@@ -309,7 +346,10 @@ impl<F: Real> System<F> {
     pub fn param(&self, param: Param) -> Option<F> {
         match param {
             Param::Position => Some(self.position),
-            Param::Lambda2 => Some(self.model.lambda2()),
+            Param::Lambda2 => match self.model {
+                CableModel::Beam { .. } => None,
+                _ => Some(self.model.lambda2()),
+            },
             Param::Device(p) => self.device.param(p),
         }
     }
@@ -386,6 +426,7 @@ mod tests {
                 let four_b3 = (b * b * b).scale(4.0);
                 (imp.d * b0 + imp.n * b1) * four_b3.scale(c1) + (imp.d * a0 + imp.n * a1).scale(c2)
             }
+            CableModel::Beam { .. } => unreachable!("checked in beam.rs"),
         }
     }
 

@@ -6,8 +6,10 @@
 //! Z = ZL/T the device (μπ²S²β(S) for a TMD, 2π²ξ_v·S for a dashpot). So
 //! v = (q/κ²)·U(ξ) − Z·v_c·G(ξ, r1), with U = 1 − cosh(κ(ξ − ½))/cosh(κ/2) and G the Green's
 //! function sinh(κξ<)·sinh(κ(1 − ξ>))/(κ sinh κ); v_c and q solve two linear equations.
-//! Dividing the first by G(r1, r1) gives the first equation of MODEL.md §6.
+//! Dividing the first by G(r1, r1) gives the first equation of MODEL.md §6. The tensioned beam's
+//! fields come from its boundary-value problem ([`super::beam_field`]).
 
+use super::beam_field::BeamField;
 use super::characteristic::{CableModel, System};
 use super::complex::Complex;
 use super::device::Device;
@@ -57,10 +59,7 @@ fn system_matrix(system: &System<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2]
     let k = kappa(s, cable_damping);
     let k2 = k * k;
     let r1 = system.position;
-    let lambda2 = match system.model {
-        CableModel::Taut => 0.0,
-        CableModel::Sag { lambda2 } => lambda2,
-    };
+    let lambda2 = system.model.lambda2();
     let z = device_term(&system.device, s);
     let u1 = shape_u(k, r1);
     let g11 = green(k, r1, r1);
@@ -94,6 +93,13 @@ fn field(system: &System<f64>, vc: C, q: C, k: C, z: C, xi: f64) -> C {
 pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> C {
     // Avoid the removable singularity at S = 0 (the static limit is approached, not hit).
     let s = C::new(0.0, freq.max(1e-9));
+    if let CableModel::Beam { xi, ends } = system.model {
+        let kappa2 = (s * s + s * cable_damping).scale(std::f64::consts::PI.powi(2));
+        let z = device_term(&system.device, s);
+        // Singular only at an undamped resonance, where the response is unbounded.
+        return BeamField::forced(kappa2, z, system.position, xi, ends)
+            .map_or(C::new(f64::INFINITY, 0.0), |f| f.at(0.5));
+    }
     let (vc, q, k, z) = solve(system, s, cable_damping);
     field(system, vc, q, k, z, 0.5)
 }
@@ -104,14 +110,15 @@ pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> 
 /// the sag's uniform-load part P = p·(cosh(κ/2) − cosh(κ(ξ − ½))) (entire in κ). Continuity
 /// at r1, the slope jump Z·v_c there, and p's own equation q = −λ²∫v make a singular 3×3
 /// system at a root; (A, B, p) is its null vector.
-fn free_field(system: &System<f64>, s: C) -> impl Fn(f64) -> C {
+fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
+    if let CableModel::Beam { xi, ends } = system.model {
+        let field = BeamField::free(s, device_term(&system.device, s), system.position, xi, ends);
+        return Box::new(move |x| field.at(x));
+    }
     let k = kappa(s, 0.0);
     let r1 = system.position;
     let r2 = 1.0 - r1;
-    let lambda2 = match system.model {
-        CableModel::Taut => 0.0,
-        CableModel::Sag { lambda2 } => lambda2,
-    };
+    let lambda2 = system.model.lambda2();
     let z = device_term(&system.device, s);
     let (sa, ca, sb, cb) = (sinh(k * r1), cosh(k * r1), sinh(k * r2), cosh(k * r2));
     let ch = cosh(k * 0.5);
@@ -146,14 +153,14 @@ fn free_field(system: &System<f64>, s: C) -> impl Fn(f64) -> C {
         .into_iter()
         .max_by(|x, y| norm(x).total_cmp(&norm(y)))
         .unwrap();
-    move |xi: f64| {
+    Box::new(move |xi: f64| {
         let part = p * pu(xi);
         if xi <= r1 {
             a * sinh(k * xi) + part
         } else {
             b * sinh(k * (1.0 - xi)) + part
         }
-    }
+    })
 }
 
 /// Stations of the antinode search.

@@ -15,6 +15,7 @@
 //!
 //! Used to cross-check the root finder; too slow for sweeps.
 
+use super::beam::Ends;
 use super::characteristic::{CableModel, System};
 use super::complex::Complex;
 use super::device::Device;
@@ -91,24 +92,31 @@ struct Assembled {
     stiff: DMatrix<f64>,
 }
 
-fn assemble(system: &System<f64>, sines: usize) -> Assembled {
-    let r1 = system.position;
-    let lambda2 = match system.model {
-        CableModel::Taut => 0.0,
-        CableModel::Sag { lambda2 } => {
-            assert!(lambda2.is_finite(), "the Galerkin model needs a finite λ²");
-            lambda2
-        }
-    };
+/// The cable block of a Galerkin model: mass and stiffness over the cable coordinates, each
+/// coordinate's value at the device and its integral (the work of a uniform load).
+struct CableBlock {
+    mass: DMatrix<f64>,
+    stiff: DMatrix<f64>,
+    at_device: Vec<f64>,
+    integral: Vec<f64>,
+    /// Each coordinate's shape at x.
+    shape: Box<dyn Fn(f64) -> Vec<f64>>,
+}
+
+impl CableBlock {
+    /// v(x) for cable coordinates `q`.
+    fn expand(&self, q: &[nalgebra::Complex<f64>], x: f64) -> nalgebra::Complex<f64> {
+        q.iter().zip((self.shape)(x)).map(|(q, f)| q * f).sum()
+    }
+}
+
+/// The string's (taut or sagging) cable block: sines, then t̃, p̃.
+fn string_block(r1: f64, lambda2: f64, sines: usize) -> CableBlock {
     let shapes = static_shapes(r1, sines);
     let cable_dofs = sines + 2;
-    let has_mass = matches!(system.device, Device::Tmd { .. });
-    let dofs = cable_dofs + usize::from(has_mass);
     let pi2 = PI * PI;
-
-    let mut mass = DMatrix::<f64>::zeros(dofs, dofs);
-    let mut stiff = DMatrix::<f64>::zeros(dofs, dofs);
-    let mut damp = DMatrix::<f64>::zeros(dofs, dofs);
+    let mut mass = DMatrix::<f64>::zeros(cable_dofs, cable_dofs);
+    let mut stiff = DMatrix::<f64>::zeros(cable_dofs, cable_dofs);
     let mut integral = vec![0.0; cable_dofs];
     let mut at_device = vec![0.0; cable_dofs];
     for k in 1..=sines {
@@ -136,6 +144,255 @@ fn assemble(system: &System<f64>, sines: usize) -> Assembled {
             stiff[(i, j)] += lambda2 * integral[i] * integral[j];
         }
     }
+    CableBlock {
+        mass,
+        stiff,
+        at_device,
+        integral,
+        shape: Box::new(move |x| string_shapes(r1, sines, x)),
+    }
+}
+
+/// sinh(ξx)/sinh(ξ) for x in [0, 1], without overflow.
+fn sinh_ratio(xi: f64, x: f64) -> f64 {
+    (-xi * (1.0 - x)).exp() * -(-2.0 * xi * x).exp_m1() / -(-2.0 * xi).exp_m1()
+}
+
+/// The closed forms of the beam's static shapes as full sine series (MODEL.md §10 with
+/// 1/λ_k = 1/(kπ)² − 1/((kπ)² + ξ²), λ_k = (kπ)² + (kπ)⁴/ξ² the hinged beam's stiffness):
+/// the Green's function G(x, a) = Σ 2 sin(kπa) sin(kπx)/λ_k of a point load at a, and the
+/// responses M₀(x) = Σ 2kπ sin(kπx)/λ_k, M₁(x) = Σ 2kπ(−1)^k sin(kπx)/λ_k to unit end
+/// moments. The Galerkin model uses their tails beyond the sines it keeps.
+#[derive(Clone, Copy)]
+struct BeamShapes {
+    xi: f64,
+    a: f64,
+}
+
+impl BeamShapes {
+    fn lambda(&self, k: usize) -> f64 {
+        let kp = k as f64 * PI;
+        kp * kp * (1.0 + kp * kp / (self.xi * self.xi))
+    }
+    /// Generalized force of each shape's load on sin(kπx): point load, moment at 0, at 1.
+    fn force(&self, k: usize) -> [f64; 3] {
+        let kp = k as f64 * PI;
+        let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+        [(kp * self.a).sin(), kp, kp * sign]
+    }
+    /// G(x, a), M₀(x), M₁(x).
+    fn full_at(&self, x: f64) -> [f64; 3] {
+        let (xi, a) = (self.xi, self.a);
+        let (lo, hi) = if x < a { (x, a) } else { (a, x) };
+        let gb = (-xi * (hi - lo)).exp()
+            * -(-2.0 * xi * lo).exp_m1()
+            * -(-2.0 * xi * (1.0 - hi)).exp_m1()
+            / (2.0 * xi * -(-2.0 * xi).exp_m1());
+        [
+            lo * (1.0 - hi) - gb,
+            (1.0 - x) - sinh_ratio(xi, 1.0 - x),
+            -x + sinh_ratio(xi, x),
+        ]
+    }
+    /// d/dx of G(·, a), M₀, M₁ at x = 0 and at x = 1: [[at 0; 3], [at 1; 3]].
+    fn full_slopes(&self) -> [[f64; 3]; 2] {
+        let xi = self.xi;
+        let coth = 1.0 / (-2.0 * xi).exp_m1() * -(1.0 + (-2.0 * xi).exp());
+        let csch = 2.0 * (-xi).exp() / -(-2.0 * xi).exp_m1();
+        let at = self.full_at(self.a);
+        let (end_near, end_far) = (xi * coth - 1.0, xi * csch - 1.0);
+        // G′(0; a) = M₀(a) and G′(1; a) = M₁(a) (Σ 2kπ·sin(kπa)/λ_k and with (−1)^k).
+        [[at[1], end_near, end_far], [at[2], end_far, end_near]]
+    }
+    /// Energy products a(T_i, T_j) = Σ 2 f_i f_j/λ_k of the full shapes.
+    fn full_energy(&self) -> [[f64; 3]; 3] {
+        let at = self.full_at(self.a);
+        let slopes = self.full_slopes();
+        [
+            [at[0], at[1], at[2]],
+            [at[1], slopes[0][1], slopes[1][1]],
+            [at[2], slopes[0][2], slopes[1][2]],
+        ]
+    }
+    /// ∫₀¹ of G(·, a), M₀, M₁.
+    fn full_integral(&self) -> [f64; 3] {
+        let (xi, a) = (self.xi, self.a);
+        let gb = (1.0 - sinh_ratio(xi, a) - sinh_ratio(xi, 1.0 - a)) / (xi * xi);
+        let m = 0.5 - (0.5 * xi).tanh() / xi;
+        [0.5 * a * (1.0 - a) - gb, m, -m]
+    }
+}
+
+/// Sine terms summed directly for the fast-converging mass products (beyond k ≈ ξ/π they fall
+/// like k⁻⁶).
+const DIRECT_TERMS: usize = 200_000;
+
+/// The tensioned beam's cable block: sines 1..K (the hinged beam's own modes), then the tail
+/// of the point-load shape and, for clamped ends, the tails of the two end-moment shapes, with
+/// the slopes at both ends constrained to zero (the constraints eliminate the moment shapes'
+/// coordinates). The tails make the sines' truncation error that of a static correction, as
+/// t̃ does for the string.
+fn beam_block(a: f64, xi: f64, ends: Ends, sines: usize) -> CableBlock {
+    let shapes = BeamShapes { xi, a };
+    let n_shapes = match ends {
+        Ends::Hinged => 1,
+        Ends::Clamped => 3,
+    };
+    let full = sines + n_shapes;
+    let pi2 = PI * PI;
+    // Tails: full closed forms minus the first K terms of their series.
+    let mut energy = shapes.full_energy();
+    let mut slopes = shapes.full_slopes();
+    let mut at_device = shapes.full_at(a);
+    let mut integral = shapes.full_integral();
+    let mut mass = [[0.0; 3]; 3];
+    let mut m = DMatrix::<f64>::zeros(full, full);
+    let mut k_mat = DMatrix::<f64>::zeros(full, full);
+    let mut dev = vec![0.0; full];
+    let mut int = vec![0.0; full];
+    let mut constraint = DMatrix::<f64>::zeros(2, full);
+    for k in 1..=sines {
+        let (lam, f) = (shapes.lambda(k), shapes.force(k));
+        let kp = k as f64 * PI;
+        let sine_at = (kp * a).sin();
+        m[(k - 1, k - 1)] = pi2 * 0.5;
+        k_mat[(k - 1, k - 1)] = 0.5 * lam;
+        dev[k - 1] = sine_at;
+        int[k - 1] = sine_integral(k);
+        constraint[(0, k - 1)] = kp;
+        constraint[(1, k - 1)] = kp * if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+        for i in 0..3 {
+            let b = 2.0 * f[i] / lam;
+            at_device[i] -= b * sine_at;
+            integral[i] -= b * sine_integral(k);
+            slopes[0][i] -= b * kp;
+            slopes[1][i] -= b * constraint[(1, k - 1)];
+            for j in 0..3 {
+                energy[i][j] -= 2.0 * f[i] * f[j] / lam;
+            }
+        }
+    }
+    for k in (sines + 1..sines + DIRECT_TERMS).rev() {
+        let (lam, f) = (shapes.lambda(k), shapes.force(k));
+        for i in 0..3 {
+            for j in 0..3 {
+                mass[i][j] += 2.0 * f[i] * f[j] / (lam * lam);
+            }
+        }
+    }
+    for i in 0..n_shapes {
+        let r = sines + i;
+        dev[r] = at_device[i];
+        int[r] = integral[i];
+        constraint[(0, r)] = slopes[0][i];
+        constraint[(1, r)] = slopes[1][i];
+        for j in 0..n_shapes {
+            m[(r, sines + j)] = pi2 * mass[i][j];
+            k_mat[(r, sines + j)] = energy[i][j];
+        }
+    }
+    // Shapes at x: the sines, then the shapes' tails.
+    let shape_full = move |x: f64| {
+        let mut out = Vec::with_capacity(sines + n_shapes);
+        let mut tails = shapes.full_at(x);
+        for k in 1..=sines {
+            let (lam, f) = (shapes.lambda(k), shapes.force(k));
+            let sine = (k as f64 * PI * x).sin();
+            out.push(sine);
+            for i in 0..3 {
+                tails[i] -= 2.0 * f[i] / lam * sine;
+            }
+        }
+        out.extend_from_slice(&tails[..n_shapes]);
+        out
+    };
+    if ends == Ends::Hinged {
+        return CableBlock {
+            mass: m,
+            stiff: k_mat,
+            at_device: dev,
+            integral: int,
+            shape: Box::new(shape_full),
+        };
+    }
+    // Clamped: u = Z·w with w the sines and the load shape, the moment shapes' coordinates
+    // solved from v′(0) = v′(1) = 0.
+    let kept = sines + 1;
+    let moments = constraint.columns(kept, 2).into_owned();
+    let rest = constraint.columns(0, kept).into_owned();
+    let solve = moments
+        .try_inverse()
+        .expect("the end-moment tails constrain both end slopes");
+    let mut z = DMatrix::<f64>::zeros(full, kept);
+    z.view_mut((0, 0), (kept, kept)).fill_with_identity();
+    z.view_mut((kept, 0), (2, kept))
+        .copy_from(&(-(solve * rest)));
+    let zt = z.transpose();
+    let reduce = move |v: Vec<f64>| -> Vec<f64> {
+        (&zt * nalgebra::DVector::from_vec(v))
+            .iter()
+            .copied()
+            .collect()
+    };
+    CableBlock {
+        mass: z.transpose() * &m * &z,
+        stiff: z.transpose() * &k_mat * &z,
+        at_device: reduce(dev),
+        integral: reduce(int),
+        shape: Box::new(move |x| reduce(shape_full(x))),
+    }
+}
+
+fn cable_block(system: &System<f64>, sines: usize) -> CableBlock {
+    let r1 = system.position;
+    match system.model {
+        CableModel::Taut => string_block(r1, 0.0, sines),
+        CableModel::Sag { lambda2 } => {
+            assert!(lambda2.is_finite(), "the Galerkin model needs a finite λ²");
+            string_block(r1, lambda2, sines)
+        }
+        CableModel::Beam { xi, ends } => beam_block(r1, xi, ends, beam_sines(xi, sines)),
+    }
+}
+
+/// The stiffest sine of a beam model vibrates at most this fast (ω/ω0).
+const BEAM_MAX_FREQUENCY: f64 = 2000.0;
+
+/// Sines a beam model keeps: at most `sines`, and none stiffer than [`BEAM_MAX_FREQUENCY`].
+/// The bending stiffness makes the static tails converge fast (the model agrees to 1e-12 at
+/// 40 sines for ξ = 5), while the eigen-solver's error, and for clamped ends the conditioning
+/// of the reduced matrices, grow with the stiffest sine's k⁴/ξ².
+fn beam_sines(xi: f64, sines: usize) -> usize {
+    let freq = |k: usize| {
+        let kp = k as f64 * PI / xi;
+        k as f64 * (1.0 + kp * kp).sqrt()
+    };
+    (1..=sines)
+        .take_while(|&k| freq(k) <= BEAM_MAX_FREQUENCY)
+        .last()
+        .unwrap_or(1)
+        .max(20.min(sines))
+}
+
+fn assemble(system: &System<f64>, sines: usize) -> Assembled {
+    let CableBlock {
+        mass: cable_mass,
+        stiff: cable_stiff,
+        at_device,
+        ..
+    } = cable_block(system, sines);
+    let cable_dofs = cable_mass.nrows();
+    let has_mass = matches!(system.device, Device::Tmd { .. });
+    let dofs = cable_dofs + usize::from(has_mass);
+    let pi2 = PI * PI;
+    let mut mass = DMatrix::<f64>::zeros(dofs, dofs);
+    let mut stiff = DMatrix::<f64>::zeros(dofs, dofs);
+    let mut damp = DMatrix::<f64>::zeros(dofs, dofs);
+    mass.view_mut((0, 0), (cable_dofs, cable_dofs))
+        .copy_from(&cable_mass);
+    stiff
+        .view_mut((0, 0), (cable_dofs, cable_dofs))
+        .copy_from(&cable_stiff);
 
     // Device: a coupling k·(φφᵀ) on the cable block, and for the TMD its own row/column.
     let (spring, dashpot) = match system.device {
@@ -192,39 +449,105 @@ pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
             state[(dofs + i, dofs + j)] = mc[(i, j)];
         }
     }
-    let mut roots: Vec<Complex<f64>> = state
-        .complex_eigenvalues()
+    let eigen = state.complex_eigenvalues();
+    let largest = eigen.iter().map(|z| z.im.abs()).fold(0.0, f64::max);
+    let mut roots: Vec<Complex<f64>> = eigen
         .iter()
         .filter(|z| z.im >= -1e-12)
         .map(|z| Complex::new(z.re, z.im.max(0.0)))
         .collect();
+    // The eigen-solver's absolute error grows like ε·ω_max², ω_max the stiffest coordinate's
+    // frequency: polish when that is not negligible (the beam's k⁴ stiffness), keeping a
+    // polished root only where it stays distinct from the others.
+    if f64::EPSILON * largest * largest > POLISH_ABOVE {
+        let assembled = Assembled { mass, damp, stiff };
+        let polished: Vec<Complex<f64>> = roots
+            .iter()
+            .map(|&z| {
+                if z.abs() < POLISH_BELOW {
+                    polish(&assembled, z)
+                } else {
+                    z
+                }
+            })
+            .collect();
+        for i in 0..roots.len() {
+            let clash = (0..roots.len()).any(|j| {
+                j != i && (polished[j] - polished[i]).abs() < 1e-9 * polished[i].abs().max(1.0)
+            });
+            if !clash {
+                roots[i] = polished[i];
+            }
+        }
+    }
     roots.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
     roots
 }
 
-/// v(ξ) = Σ q_k sin(kπξ) + q_t·t̃(ξ) + q_p·p̃(ξ) for Galerkin coordinates q (cable part).
-fn expand(
-    q: &nalgebra::DVector<nalgebra::Complex<f64>>,
-    r1: f64,
-    sines: usize,
-    x: f64,
-) -> nalgebra::Complex<f64> {
+/// Roots below this |S| are polished by [`polish`]...
+const POLISH_BELOW: f64 = 40.0;
+/// ... where the eigen-solver's expected error ε·ω_max² exceeds this.
+const POLISH_ABOVE: f64 = 1e-11;
+
+/// Newton steps on det(S²M + S·C + K) = 0 from a state-space eigenvalue: the eigen-solver's
+/// error grows with the largest eigenvalue (for the beam, with the k⁴ of its stiffest sine),
+/// the pencil's does not. The step is −1/tr(P⁻¹P′); a Newton run that does not converge
+/// close by (within 1 % of |S|) is refused, keeping the eigenvalue.
+fn polish(model: &Assembled, s: Complex<f64>) -> Complex<f64> {
+    type Z = nalgebra::Complex<f64>;
+    let n = model.mass.nrows();
+    let start = Z::new(s.re, s.im);
+    let mut z = start;
+    let mut converged = false;
+    for _ in 0..8 {
+        let pencil = DMatrix::<Z>::from_fn(n, n, |i, j| {
+            z * z * model.mass[(i, j)] + z * model.damp[(i, j)] + Z::from(model.stiff[(i, j)])
+        });
+        let slope = DMatrix::<Z>::from_fn(n, n, |i, j| {
+            z * (2.0 * model.mass[(i, j)]) + Z::from(model.damp[(i, j)])
+        });
+        let Some(x) = pencil.lu().solve(&slope) else {
+            converged = true; // exactly singular: z is the root
+            break;
+        };
+        let trace = x.trace();
+        if trace.norm() == 0.0 || !trace.is_finite() {
+            break;
+        }
+        let step = -Z::new(1.0, 0.0) / trace;
+        z += step;
+        if step.norm() < 1e-13 * z.norm().max(1.0) {
+            converged = true;
+            break;
+        }
+    }
+    if converged && (z - start).norm() < 1e-2 * start.norm().max(1.0) && z.is_finite() {
+        Complex::new(z.re, z.im.max(0.0))
+    } else {
+        s
+    }
+}
+
+/// The string's coordinate shapes at x: sin(kπx), then t̃(x), p̃(x).
+fn string_shapes(r1: f64, sines: usize, x: f64) -> Vec<f64> {
     let triangle = if x < r1 {
         x * (1.0 - r1)
     } else {
         r1 * (1.0 - x)
     };
     let parabola = x * (1.0 - x) / 2.0;
-    let mut v = nalgebra::Complex::new(0.0, 0.0);
+    let mut out = Vec::with_capacity(sines + 2);
     let (mut t_tilde, mut p_tilde) = (triangle, parabola);
     for k in 1..=sines {
         let kp = k as f64 * PI;
         let sine = (kp * x).sin();
-        v += q[k - 1] * sine;
+        out.push(sine);
         t_tilde -= 2.0 * (kp * r1).sin() / (kp * kp) * sine;
         p_tilde -= 2.0 * (1.0 - (-1f64).powi(k as i32)) / kp.powi(3) * sine;
     }
-    v + q[sines] * t_tilde + q[sines + 1] * p_tilde
+    out.push(t_tilde);
+    out.push(p_tilde);
+    out
 }
 
 /// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq` from the
@@ -238,8 +561,9 @@ pub fn galerkin_midspan_response(
 ) -> Complex<f64> {
     type Z = nalgebra::Complex<f64>;
     let Assembled { mass, damp, stiff } = assemble(system, sines);
+    let block = cable_block(system, sines);
     let dofs = mass.nrows();
-    let cable_dofs = sines + 2;
+    let cable_dofs = block.integral.len();
     let s = Z::new(0.0, freq);
     let dynamic = DMatrix::<Z>::from_fn(dofs, dofs, |i, j| {
         let cable = if i < cable_dofs && j < cable_dofs {
@@ -249,26 +573,20 @@ pub fn galerkin_midspan_response(
         };
         s * s * mass[(i, j)] + s * (damp[(i, j)] + cable) + Z::from(stiff[(i, j)])
     });
-    let shapes = static_shapes(system.position, sines);
     let load = nalgebra::DVector::<Z>::from_fn(dofs, |i, _| {
-        Z::from(match i {
-            i if i < sines => sine_integral(i + 1),
-            i if i == sines => shapes.integral[0],
-            i if i == sines + 1 => shapes.integral[1],
-            _ => 0.0,
-        })
+        Z::from(block.integral.get(i).copied().unwrap_or(0.0))
     });
     let q = dynamic
         .lu()
         .solve(&load)
         .expect("the dynamic stiffness is invertible off resonance");
-    let v = expand(&q, system.position, sines, 0.5);
+    let v = block.expand(&q.as_slice()[..cable_dofs], 0.5);
     Complex::new(v.re, v.im)
 }
 
 /// |v(ξ)| / max|v| of the Galerkin mode nearest the root `s` (`sines` sine modes), for
 /// cross-checking mode shapes: the eigenvector of (S²M + S·C + K)·q = 0 by inverse iteration,
-/// expanded back into v(ξ) = Σ q_k sin(kπξ) + q_t·t̃(ξ) + q_p·p̃(ξ) and sampled on 1000 steps.
+/// expanded back into v(ξ) (Σ q_k sin(kπξ) plus the static shapes) and sampled on 1000 steps.
 pub fn galerkin_mode_ratio(system: &System<f64>, s: Complex<f64>, sines: usize, xi: f64) -> f64 {
     type Z = nalgebra::Complex<f64>;
     let root = galerkin_roots(system, sines)
@@ -290,7 +608,9 @@ pub fn galerkin_mode_ratio(system: &System<f64>, s: Complex<f64>, sines: usize, 
         q /= Z::from(norm);
     }
 
-    let shape = |x: f64| expand(&q, system.position, sines, x);
+    let block = cable_block(system, sines);
+    let cable = &q.as_slice()[..block.integral.len()];
+    let shape = |x: f64| block.expand(cable, x);
     let peak = (0..=1000)
         .map(|i| shape(i as f64 / 1000.0).norm())
         .fold(0.0, f64::max);

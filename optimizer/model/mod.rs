@@ -1,6 +1,8 @@
 //! Physics: devices as impedances, the characteristic functions, cable data.
 
 pub mod bare;
+pub mod beam;
+pub mod beam_field;
 pub mod characteristic;
 pub mod complex;
 pub mod device;
@@ -13,6 +15,7 @@ pub mod physical;
 pub mod real;
 
 pub use bare::{BareMode, Symmetry, bare_modes, irvine_symmetric_root};
+pub use beam::Ends;
 pub use characteristic::{
     CableModel, CharValue, Param, System, Terms, sag_terms, sag_weights, taut_terms,
 };

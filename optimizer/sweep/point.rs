@@ -77,6 +77,8 @@ pub const NO_SLOT: u32 = u32::MAX;
 pub const ZERO_MULT_TAUT: u32 = 1;
 /// Multiplicity of S = 0 as a root of the scaled (S).
 pub const ZERO_MULT_SAG: u32 = 4;
+/// Multiplicity of S = 0 as a root of the beam's F (none: it is written with sinh(p)/p).
+pub const ZERO_MULT_BEAM: u32 = 0;
 
 /// Newton settings of the point solver for a float type.
 pub fn point_options<F: Real>() -> NewtonOptions<F> {
@@ -108,11 +110,13 @@ pub struct PointRoots<F> {
     pub iterations: u32,
 }
 
-/// Multiplicity of S = 0 as a root of (T) or of the scaled (S), for TMD and dashpot devices.
+/// Multiplicity of S = 0 as a root of (T), the scaled (S) or the beam's F, for TMD and dashpot
+/// devices.
 pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
     match system.model {
         crate::model::CableModel::Taut => ZERO_MULT_TAUT,
         crate::model::CableModel::Sag { .. } => ZERO_MULT_SAG,
+        crate::model::CableModel::Beam { .. } => ZERO_MULT_BEAM,
     }
 }
 

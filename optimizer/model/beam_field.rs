@@ -1,0 +1,232 @@
+//! Displacement fields of the tensioned beam with a point device (MODEL.md §10): the forced
+//! response to a uniform harmonic load and the mode shapes, by linear algebra on the
+//! boundary-value problem rather than through the characteristic function.
+//!
+//! In units of fL²/T: v''''/ξ² − v'' + κ²v = 1 − Z·v(a)·δ(x − a), κ² = π²(S² + c̄S), with
+//! clamped or hinged ends. On each side of the device v = v_p + Σ c_k φ_k with the particular
+//! solution v_p = 1/κ² and four free solutions that stay bounded on their piece: cosh(p₁t) and
+//! sinh(p₁t)/p₁ of the string-like family, e^{−p₂t} and e^{−p₂(ℓ−t)} of the boundary-layer one
+//! (t measured from the piece's own end, ℓ its length). Eight conditions fix the eight
+//! coefficients: two at each end, continuity of v, v′, v″ and the shear jump
+//! [v′ − v‴/ξ²] = Z·v(a) at the device. Without the load the 8×8 matrix is singular exactly at
+//! the roots of the characteristic function, which its tests use as an independent check.
+
+use super::beam::{Ends, even_hyp};
+use super::complex::Complex;
+use nalgebra::{Complex as Z, SMatrix, SVector};
+
+type C = Complex<f64>;
+type M8 = SMatrix<Z<f64>, 8, 8>;
+type V8 = SVector<Z<f64>, 8>;
+
+fn z(c: C) -> Z<f64> {
+    Z::new(c.re, c.im)
+}
+
+fn c(z: Z<f64>) -> C {
+    C::new(z.re, z.im)
+}
+
+/// The two families' P = p² for κ²: P₁ = 2κ²/(1 + w), P₂ = ξ²(1 + w)/2, w = √(1 − 4κ²/ξ²).
+fn families(kappa2: C, xi: f64) -> [C; 2] {
+    let w = (C::one() - kappa2.scale(4.0 / (xi * xi))).sqrt();
+    let one_w = w + 1.0;
+    [(kappa2 / one_w).scale(2.0), one_w.scale(xi * xi * 0.5)]
+}
+
+/// The beam's field: coefficients of the four free solutions on each piece.
+#[derive(Clone, Debug)]
+pub struct BeamField {
+    big_p: [C; 2],
+    a: f64,
+    /// Left piece (t = x), then right piece (t = 1 − x).
+    coef: [[C; 4]; 2],
+    particular: C,
+}
+
+/// The four free solutions on a piece of length `len` and their first three derivatives in t,
+/// at t: `[solution][derivative]`.
+fn basis(big_p: [C; 2], len: f64, t: f64) -> [[C; 4]; 4] {
+    let (p1, p2) = (big_p[0].sqrt(), big_p[1].sqrt());
+    let (pp1, pp2) = (big_p[0], big_p[1]);
+    // even_hyp is scaled by e^{−t·Re p₁}; undo it (the string-like family stays moderate).
+    let h = even_hyp(p1, pp1, t);
+    let unscale = (t * p1.re).exp();
+    let (ch, sh) = (h.c.scale(unscale), h.s.scale(unscale));
+    let e0 = (-(p2 * t)).exp();
+    let e1 = (-(p2 * (len - t))).exp();
+    [
+        [ch, pp1 * sh, pp1 * ch, pp1 * pp1 * sh],
+        [sh, ch, pp1 * sh, pp1 * ch],
+        [e0, -(p2 * e0), pp2 * e0, -(p2 * pp2 * e0)],
+        [e1, p2 * e1, pp2 * e1, p2 * pp2 * e1],
+    ]
+}
+
+/// The 8×8 matrix and the right-hand side per unit load, for device term `zd` = Z·L/T at the
+/// device position `a`. Unknowns: left coefficients, then right ones.
+fn system(kappa2: C, zd: C, a: f64, xi: f64, ends: Ends) -> (M8, V8) {
+    let big_p = families(kappa2, xi);
+    let b = 1.0 - a;
+    let end_derivative = match ends {
+        Ends::Clamped => 1,
+        Ends::Hinged => 2,
+    };
+    let left0 = basis(big_p, a, 0.0);
+    let right0 = basis(big_p, b, 0.0);
+    let left_a = basis(big_p, a, a);
+    let right_a = basis(big_p, b, b);
+    let vp = C::one() / kappa2;
+    let xi2 = xi * xi;
+    let mut m = M8::zeros();
+    let mut rhs = V8::zeros();
+    for k in 0..4 {
+        let (l, r) = (k, 4 + k);
+        m[(0, l)] = z(left0[k][0]);
+        m[(1, l)] = z(left0[k][end_derivative]);
+        m[(2, r)] = z(right0[k][0]);
+        m[(3, r)] = z(right0[k][end_derivative]);
+        // x-derivatives of the right piece: (−1)^order times its t-derivatives.
+        m[(4, l)] = z(left_a[k][0]);
+        m[(4, r)] = -z(right_a[k][0]);
+        m[(5, l)] = z(left_a[k][1]);
+        m[(5, r)] = z(right_a[k][1]);
+        m[(6, l)] = z(left_a[k][2]);
+        m[(6, r)] = -z(right_a[k][2]);
+        // [v′ − v‴/ξ²] − Z·v(a) = Z·v_p.
+        let shear = |d: &[C; 4]| d[1] - d[3].scale(1.0 / xi2);
+        m[(7, l)] = z(-shear(&left_a[k]) - zd * left_a[k][0]);
+        m[(7, r)] = z(-shear(&right_a[k]));
+    }
+    rhs[0] = z(-vp);
+    rhs[2] = z(-vp);
+    rhs[7] = z(zd * vp);
+    (m, rhs)
+}
+
+impl BeamField {
+    /// v at x ∈ [0, 1].
+    pub fn at(&self, x: f64) -> C {
+        let (piece, t, len) = if x <= self.a {
+            (0, x, self.a)
+        } else {
+            (1, 1.0 - x, 1.0 - self.a)
+        };
+        let f = basis(self.big_p, len, t);
+        (0..4).fold(self.particular, |acc, k| {
+            acc + self.coef[piece][k] * f[k][0]
+        })
+    }
+
+    fn from_solution(big_p: [C; 2], a: f64, x: &V8, particular: C) -> Self {
+        let mut coef = [[C::zero(); 4]; 2];
+        for k in 0..4 {
+            coef[0][k] = c(x[k]);
+            coef[1][k] = c(x[4 + k]);
+        }
+        Self {
+            big_p,
+            a,
+            coef,
+            particular,
+        }
+    }
+
+    /// The response to a unit uniform load at κ² with device term `zd` at `a`; `None` where
+    /// the problem is singular (at a root).
+    pub fn forced(kappa2: C, zd: C, a: f64, xi: f64, ends: Ends) -> Option<Self> {
+        let (m, rhs) = system(kappa2, zd, a, xi, ends);
+        let x = m.lu().solve(&rhs)?;
+        Some(Self::from_solution(
+            families(kappa2, xi),
+            a,
+            &x,
+            C::one() / kappa2,
+        ))
+    }
+
+    /// The free vibration at a root S (κ² = π²S²) with device term `zd`: the null vector of
+    /// the unloaded problem (its smallest singular vector), unnormalised.
+    pub fn free(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
+        let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
+        let (m, _) = system(kappa2, zd, a, xi, ends);
+        let svd = m.svd(false, true);
+        let v_t = svd.v_t.expect("requested");
+        let k = (0..8)
+            .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
+            .unwrap();
+        let x: V8 = v_t.row(k).adjoint();
+        Self::from_solution(families(kappa2, xi), a, &x, C::zero())
+    }
+}
+
+/// The determinant of the unloaded problem at S with device term `zd`: zero exactly at the
+/// roots (a normalisation that depends on S, unlike the characteristic function's).
+pub fn determinant(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> C {
+    let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
+    c(system(kappa2, zd, a, xi, ends).0.determinant())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::beam::{Along, beam_pieces};
+
+    #[test]
+    fn the_characteristic_terms_have_the_boundary_value_problem_s_roots() {
+        // det M(Z) is affine in Z = q·X, as F = D·(t_D + X·t_N) is in X: the two agree up to
+        // a factor that depends on S only, for every device.
+        let pi = std::f64::consts::PI;
+        for ends in Ends::ALL {
+            for (s, a, xi) in [
+                (C::new(-0.1, 1.3), 0.3, 7.0),
+                (C::new(-0.02, 2.7), 0.05, 50.0),
+                (C::new(-0.5, 0.2), 0.5, 5.0),
+                (C::new(-0.01, 5.2), 0.02, 150.0),
+                (C::new(-0.003, 3.1), 0.01, 2000.0),
+                (C::new(-2.0, 0.0), 0.2, 20.0),
+                (C::new(0.01, 12.0), 0.7, 30.0),
+                (C::new(-3.0, 40.0), 0.1, 8.0),
+            ] {
+                let t = beam_pieces(s, a, xi, ends, Along::S);
+                let q = s.scale(pi);
+                let ratio = |x: C| determinant(s, q * x, a, xi, ends) / (t.td.v + x * t.tn.v);
+                let (r0, r1, r2) = (
+                    ratio(C::zero()),
+                    ratio(C::new(0.7, -0.4)),
+                    ratio(C::new(-3.0, 25.0)),
+                );
+                for r in [r1, r2] {
+                    assert!(
+                        (r / r0 - C::one()).abs() < 1e-8,
+                        "{ends:?} ξ {xi} a {a} S {s:?}: {r0:?} vs {r:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_static_response_of_the_hinged_beam_is_its_sine_series() {
+        // Uniform load on the bare hinged beam, κ → 0 limit taken at small κ²: v = Σ over odd n
+        // of 4/(nπ)³ /(1 + (nπ/ξ)²)/(nπ)²·… compared through the series of the load.
+        let xi = 6.0;
+        let kappa2 = C::real(1e-3);
+        let field = BeamField::forced(kappa2, C::zero(), 0.3, xi, Ends::Hinged).unwrap();
+        let pi = std::f64::consts::PI;
+        for x in [0.1, 0.3, 0.5, 0.8] {
+            let series: f64 = (1..20000)
+                .step_by(2)
+                .map(|n| {
+                    let k = n as f64 * pi;
+                    4.0 / k * (k * x).sin() / (k * k * k * k / (xi * xi) + k * k + kappa2.re)
+                })
+                .sum();
+            let v = field.at(x);
+            assert!(
+                (v.re - series).abs() < 1e-9 && v.im.abs() < 1e-12,
+                "x {x}: {v:?} vs {series}"
+            );
+        }
+    }
+}
