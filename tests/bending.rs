@@ -229,3 +229,90 @@ fn no_root_where_the_two_families_meet() {
         }
     }
 }
+
+/// The best damping of mode 1 a grounded dashpot at `position` gives, over its coefficient,
+/// and that coefficient: golden sections on log ξ_v of the verified solver's ζ₁.
+fn optimum(model: CableModel<f64>, position: f64) -> (f64, f64) {
+    use cabledamp::model::forced::golden_section_max;
+    let zeta = |log_c: f64| {
+        let system = System::new(
+            model,
+            Device::Viscous {
+                coef: 10f64.powf(log_c),
+            },
+            position,
+        );
+        cabledamp::roots::solve_modes(&system, 1)
+            .cable(1)
+            .and_then(|m| m.zeta())
+            .unwrap_or(0.0)
+    };
+    let best = golden_section_max(zeta, -2.0, 4.0, 60);
+    (zeta(best), 10f64.powf(best))
+}
+
+#[test]
+fn a_near_end_dashpot_on_a_bending_cable_behaves_as_published() {
+    // MODEL.md §10, a/L = 0.02, mode 1. The string: ζ_max = 0.5106·a/L. Clamped ends lower
+    // the best damping, governed by ξa/L: ≈ ζ_string·(1 − 1/(2ξa/L)) for ξa/L ≳ 10, bottoming
+    // out near 0.84 of it at ξa/L ≈ 1, and raise the optimal coefficient; hinged ends raise
+    // the damping. The Main–Krenk estimate (ω∞ − ω0)/(2ω0) holds within 1 %.
+    use cabledamp::model::main_krenk_zeta;
+    let a = 0.02;
+    let (string, c_string) = optimum(CableModel::Taut, a);
+    assert!(
+        (string / a - 0.5106).abs() < 5e-4,
+        "string ζ_max/a = {}",
+        string / a
+    );
+    assert!((main_krenk_zeta(&CableModel::Taut, a, 1) / string - 1.0).abs() < 0.01);
+    let steps = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 200.0, 2000.0];
+    for ends in Ends::ALL {
+        let mut previous: Option<(f64, f64)> = None;
+        for xia in steps {
+            let model = CableModel::Beam { xi: xia / a, ends };
+            let (zeta, coef) = optimum(model, a);
+            let (ratio, coef_ratio) = (zeta / string, coef / c_string);
+            let estimate = main_krenk_zeta(&model, a, 1);
+            assert!(
+                (estimate / zeta - 1.0).abs() < 0.01,
+                "{ends:?} ξa {xia}: Main–Krenk {estimate} vs {zeta}"
+            );
+            match ends {
+                Ends::Clamped => {
+                    assert!(
+                        ratio < 1.0 && coef_ratio > 1.0,
+                        "ξa {xia}: {ratio}, {coef_ratio}"
+                    );
+                    if xia >= 10.0 {
+                        let formula = 1.0 - 1.0 / (2.0 * xia);
+                        assert!(
+                            (ratio - formula).abs() < 0.01,
+                            "ξa {xia}: {ratio} vs {formula}"
+                        );
+                    }
+                    if xia == 1.0 {
+                        assert!((ratio - 0.84).abs() < 0.01, "ξa 1: {ratio}");
+                    }
+                    // More bending (smaller ξa), less damping and a stiffer optimum.
+                    if let Some((r, c)) = previous {
+                        assert!(ratio > r && coef_ratio < c, "ξa {xia}: {ratio} after {r}");
+                    }
+                }
+                Ends::Hinged => {
+                    assert!(ratio > 1.0, "ξa {xia}: {ratio}");
+                    if let Some((r, _)) = previous {
+                        assert!(ratio < r, "ξa {xia}: {ratio} after {r}");
+                    }
+                }
+            }
+            if xia == 2000.0 {
+                assert!(
+                    (ratio - 1.0).abs() < 1e-3,
+                    "{ends:?}: ξ → ∞ gives {ratio} of the string"
+                );
+            }
+            previous = Some((ratio, coef_ratio));
+        }
+    }
+}

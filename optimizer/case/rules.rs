@@ -92,6 +92,43 @@ pub fn lambda2(value: f64, infinite_allowed: bool) -> Result<f64, String> {
     in_range(value, &limits::LAMBDA2)
 }
 
+/// The bending parameter ξ = L√(T/EI).
+pub fn bending_xi(value: f64) -> Result<f64, String> {
+    in_range(value, &limits::BENDING_XI).map_err(|e| {
+        format!("{e}: ξ = L√(T/EI) (below 5 the stay is a beam, above 10⁵ bending is negligible: leave it out)")
+    })
+}
+
+/// ξ of a cable of length `length_m` and tension `tension_n` with flexural rigidity `ei`.
+pub fn xi_from_rigidity(length_m: f64, tension_n: f64, ei: f64) -> Result<f64, String> {
+    let ei = in_range(ei, &limits::FLEXURAL_RIGIDITY_N_M2)?;
+    let xi = length_m * (tension_n / ei).sqrt();
+    bending_xi(xi).map_err(|e| format!("EI = {} N·m² gives {e}", show(ei)))
+}
+
+/// Whether a cable with Irvine's λ² may be given bending: the beam is modelled taut, so a
+/// nondimensional cable needs λ² = 0, and a physical one (whose λ² follows from its data) at
+/// most [`limits::MAX_LAMBDA2_WITH_BENDING`], which is then neglected.
+pub fn lambda2_with_bending(lambda2: f64, physical: bool) -> Result<(), String> {
+    if lambda2 == 0.0 {
+        return Ok(());
+    }
+    if !physical {
+        return Err(format!(
+            "bending is modelled on the taut cable: λ² must be 0 with it, not {} (sag and bending together are not modelled)",
+            show(lambda2)
+        ));
+    }
+    if lambda2 > limits::MAX_LAMBDA2_WITH_BENDING {
+        return Err(format!(
+            "bending is modelled on the taut cable, and this cable's λ² = {} is too large to neglect (above {}): leave the bending out, or model the sag without it",
+            show(lambda2),
+            show(limits::MAX_LAMBDA2_WITH_BENDING)
+        ));
+    }
+    Ok(())
+}
+
 /// A count in `min..=max`.
 pub fn count(value: u64, min: u64, max: u64, what: &str) -> Result<u64, String> {
     if (min..=max).contains(&value) {

@@ -4,7 +4,7 @@ use crate::case::rules::{
     self, DEFAULT_AIR_DENSITY, DEFAULT_CABLE_DAMPING, DEFAULT_MODES, DEFAULT_SCRUTON,
 };
 use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
-use crate::model::{DeviceKind, ObjectiveKind};
+use crate::model::{DeviceKind, Ends, ObjectiveKind};
 use crate::sweep::{AxisSpec, Precision};
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -189,12 +189,34 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// Bending stiffness of the cable, shared by `modes`, `frf`, `sweep` and `bench`.
+#[derive(Debug, Args)]
+pub struct BendingArgs {
+    /// Bending parameter ξ = L√(T/EI): the cable is a tensioned beam (5 to 1e5; with --ends,
+    /// on the taut cable). Without it, a string.
+    #[arg(long, value_parser = parse_bending_xi, value_name = "XI", requires = "ends", allow_hyphen_values = true)]
+    pub bending_xi: Option<f64>,
+    /// The beam's ends: clamped (v = v′ = 0) or hinged (v = v″ = 0), with --bending-xi.
+    #[arg(long, value_parser = ends_parser(), value_name = "ENDS", requires = "bending_xi")]
+    pub ends: Option<Ends>,
+}
+
+impl BendingArgs {
+    /// ξ and the ends, if given.
+    pub fn bending(&self) -> Option<(f64, Ends)> {
+        self.bending_xi.zip(self.ends)
+    }
+}
+
 /// One cable-device configuration, shared by `modes` and `frf`.
 #[derive(Debug, Args)]
 pub struct ConfigArgs {
     /// Irvine's λ² (0 = taut cable, `inf` = inextensible).
     #[arg(long, default_value = "0", value_parser = parse_lambda2, value_name = "X|inf", allow_hyphen_values = true)]
     pub lambda2: f64,
+    /// Bending stiffness.
+    #[command(flatten)]
+    pub bending: BendingArgs,
     /// Device position r1 = x/L, strictly between 0 and 1.
     #[arg(long, default_value_t = 0.5, value_parser = parse_position, value_name = "R1", allow_hyphen_values = true)]
     pub position: f64,
@@ -304,6 +326,22 @@ pub struct CableArgs {
     /// Number of bare-cable modes to list.
     #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_mode_count, value_name = "N")]
     pub modes: usize,
+    /// Flexural rigidity EI, N·m²: the cable is a tensioned beam (with --ends).
+    #[arg(long, value_parser = number_in(&limits::FLEXURAL_RIGIDITY_N_M2), value_name = "N_M2", allow_hyphen_values = true, requires = "ends", conflicts_with = "bending_xi")]
+    pub flexural_rigidity_n_m2: Option<f64>,
+    /// Bending parameter ξ = L√(T/EI) instead of --flexural-rigidity-n-m2 (with --ends).
+    #[arg(long, value_parser = parse_bending_xi, value_name = "XI", allow_hyphen_values = true, requires = "ends")]
+    pub bending_xi: Option<f64>,
+    /// The beam's ends: clamped or hinged (with --flexural-rigidity-n-m2 or --bending-xi).
+    #[arg(long, value_parser = ends_parser(), value_name = "ENDS")]
+    pub ends: Option<Ends>,
+    /// A damper position r1 = x/L: adds ξ·a/L and the Main–Krenk estimate of the best damping
+    /// a dashpot there gives each mode.
+    #[arg(long, value_parser = parse_position, value_name = "R1", allow_hyphen_values = true, conflicts_with = "position_m")]
+    pub position: Option<f64>,
+    /// The damper position as x in m from the lower anchorage, instead of --position.
+    #[arg(long, value_parser = number_in(&limits::POSITION_M), value_name = "M", allow_hyphen_values = true)]
+    pub position_m: Option<f64>,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -321,6 +359,17 @@ fn sweep_objective_parser() -> impl clap::builder::TypedValueParser<Value = Obje
         "min" => ObjectiveKind::MaxMinDamping,
         _ => ObjectiveKind::WeightedDamping,
     })
+}
+
+/// `--ends` by name.
+fn ends_parser() -> impl clap::builder::TypedValueParser<Value = Ends> {
+    clap::builder::PossibleValuesParser::new(Ends::ALL.map(Ends::name))
+        .map(|name| Ends::from_name(&name).expect("a possible value"))
+}
+
+/// ξ in its range.
+fn parse_bending_xi(text: &str) -> Result<f64, String> {
+    rules::bending_xi(parse_finite(text)?)
 }
 
 /// `--precision` by name.

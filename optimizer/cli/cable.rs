@@ -4,7 +4,8 @@ use super::args::CableArgs;
 use super::error::CliError;
 use super::output::{Table, write_json};
 use crate::case::rules;
-use crate::model::{CableProperties, Symmetry, bare_modes};
+use crate::model::limits;
+use crate::model::{CableModel, CableProperties, Ends, Symmetry, bare_modes, main_krenk_zeta};
 use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
@@ -32,6 +33,24 @@ pub fn cable_from_args(a: &CableArgs) -> CableProperties {
     }
 }
 
+/// ξ and the ends the flags give, checked.
+fn bending_of(a: &CableArgs, cable: &CableProperties) -> Result<Option<(f64, Ends)>, CliError> {
+    let xi = match (a.flexural_rigidity_n_m2, a.bending_xi) {
+        (Some(ei), _) => Some(
+            rules::xi_from_rigidity(cable.length_m, cable.tension_n, ei)
+                .map_err(|e| CliError::Input(format!("--flexural-rigidity-n-m2: {e}")))?,
+        ),
+        (None, xi) => xi,
+    };
+    match (xi, a.ends) {
+        (Some(xi), Some(ends)) => Ok(Some((xi, ends))),
+        (None, Some(_)) => Err(CliError::Input(
+            "--ends needs --flexural-rigidity-n-m2 or --bending-xi".into(),
+        )),
+        _ => Ok(None),
+    }
+}
+
 /// Runs `cable`.
 pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cable = cable_from_args(a);
@@ -49,8 +68,44 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     let omega0 = cable.omega0_rad_s();
     let lambda2 = cable.lambda2();
-    let modes = bare_modes(&cable.model(), a.modes);
-    let freq_hz = cable.bare_frequencies_hz(a.modes);
+    let bending = bending_of(a, &cable)?;
+    let position =
+        match (a.position, a.position_m) {
+            (Some(r1), _) => Some(r1),
+            (None, Some(x)) => Some(rules::position(x / cable.length_m).map_err(|e| {
+                CliError::Input(format!("--position-m {}: x/L = {e}", rules::show(x)))
+            })?),
+            (None, None) => None,
+        };
+    // Bending is modelled on the taut cable: with it, a small λ² is neglected (and said so),
+    // a large one keeps the sagging string's frequencies (and says so).
+    let beam = bending.filter(|_| rules::lambda2_with_bending(lambda2, true).is_ok());
+    let model = match beam {
+        Some(b) => CableModel::Beam { xi: b.0, ends: b.1 },
+        None => cable.model(),
+    };
+    let modes = bare_modes(&model, a.modes);
+    let freq_hz: Vec<f64> = modes
+        .iter()
+        .map(|m| m.freq * omega0 / (2.0 * std::f64::consts::PI))
+        .collect();
+    let estimates: Option<Vec<f64>> = position.map(|r1| {
+        (1..=a.modes)
+            .map(|n| main_krenk_zeta(&model, r1, n))
+            .collect()
+    });
+    let model_note = match (bending, beam) {
+        (None, _) => None,
+        (Some(_), Some(_)) if lambda2 > 0.0 => Some(format!(
+            "taut beam: λ² = {lambda2:.4} neglected (bending is modelled without sag, up to λ² = {})",
+            rules::show(limits::MAX_LAMBDA2_WITH_BENDING)
+        )),
+        (Some(_), Some(_)) => Some("taut beam".to_string()),
+        (Some(_), None) => Some(format!(
+            "sagging string: bending is not modelled with λ² = {lambda2:.4} (above {}); the frequencies leave it out",
+            rules::show(limits::MAX_LAMBDA2_WITH_BENDING)
+        )),
+    };
     if a.json {
         let detail: Vec<_> = modes
             .iter()
@@ -62,6 +117,7 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                     "freq_hz": f,
                     "freq_ratio": m.freq,
                     "symmetric": m.symmetry == Symmetry::Symmetric,
+                    "main_krenk_zeta": estimates.as_ref().map(|e| e[i]),
                 })
             })
             .collect();
@@ -78,6 +134,14 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 "mass_parameter": cable.mass_parameter(a.air_density),
                 "tension_n": cable.tension_n,
                 "effective_length_m": cable.effective_length_m(),
+                "bending": bending.map(|(xi, ends)| json!({
+                    "xi": xi,
+                    "ends": ends.name(),
+                    "flexural_rigidity_n_m2": cable.length_m.powi(2) * cable.tension_n / (xi * xi),
+                    "xi_a": position.map(|r1| xi * r1.min(1.0 - r1)),
+                    "model": model_note,
+                })),
+                "position": position,
                 "modes": detail,
             }),
         )?;
@@ -116,18 +180,49 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         a.scruton,
         a.air_density
     )?;
-    let mut table = Table::new(["mode", "f (Hz)", "f/f0", "shape"]);
+    if let Some((xi, ends)) = bending {
+        let ei = cable.length_m.powi(2) * cable.tension_n / (xi * xi);
+        writeln!(
+            out,
+            "bending xi      {xi:.2} (EI = {ei:.4e} N·m², {} ends)",
+            ends.name()
+        )?;
+        if let Some(r1) = position {
+            let near = r1.min(1.0 - r1);
+            writeln!(
+                out,
+                "xi a/L          {:.3} (a/L = {near} from the nearer anchorage; bending matters below ~10)",
+                xi * near
+            )?;
+        }
+        if let Some(note) = &model_note {
+            writeln!(out, "model           {note}")?;
+        }
+    }
+    let mut header = vec!["mode", "f (Hz)", "f/f0", "shape"];
+    if let Some(r1) = position {
+        writeln!(
+            out,
+            "zeta_max est.   Main–Krenk (ω∞ − ω0)/(2ω0) of a dashpot at r1 = {r1} (ω∞: that point pinned)"
+        )?;
+        header.push("zeta_max est. %");
+    }
+    let mut table = Table::new(header);
     for (i, (m, f)) in modes.iter().zip(&freq_hz).enumerate() {
         let shape = match m.symmetry {
             Symmetry::Symmetric => "symmetric",
             Symmetry::Antisymmetric => "antisymmetric",
         };
-        table.push([
+        let mut row = vec![
             (i + 1).to_string(),
             format!("{f:.4}"),
             format!("{:.6}", m.freq),
             shape.to_string(),
-        ]);
+        ];
+        if let Some(e) = &estimates {
+            row.push(format!("{:.4}", 100.0 * e[i]));
+        }
+        table.push(row);
     }
     table.write(out)?;
     Ok(ExitCode::SUCCESS)

@@ -1,9 +1,10 @@
 //! `cabledamp modes`: the labelled, verified complex modes of one configuration.
 
 use super::Given;
-use super::args::{ConfigArgs, ConfigDevice, ModesArgs};
+use super::args::{BendingArgs, ConfigArgs, ConfigDevice, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
+use crate::case::rules;
 use crate::model::{CableModel, Device, System};
 use crate::roots::{Label, Spectrum, solve_modes};
 use serde_json::json;
@@ -52,10 +53,28 @@ pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<System<f64>, Cl
         },
     };
     Ok(System::new(
-        CableModel::from_lambda2(a.lambda2),
+        cable_model(a.lambda2, &a.bending)?,
         device,
         a.position,
     ))
+}
+
+/// The cable model of --lambda2 and the bending flags (bending on the taut cable only).
+pub fn cable_model(lambda2: f64, bending: &BendingArgs) -> Result<CableModel<f64>, CliError> {
+    CableModel::with_bending(lambda2, bending.bending()).ok_or_else(|| {
+        CliError::Input(format!(
+            "--bending-xi: {}",
+            rules::lambda2_with_bending(lambda2, false).unwrap_err()
+        ))
+    })
+}
+
+/// The bending of a model as JSON (null for a string).
+pub fn bending_json(model: &CableModel<f64>) -> serde_json::Value {
+    model.bending().map_or(
+        serde_json::Value::Null,
+        |(xi, ends)| json!({ "xi": xi, "ends": ends.name() }),
+    )
 }
 
 fn label_name(label: Label) -> &'static str {
@@ -89,6 +108,7 @@ pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::V
         "verified": spectrum.verified,
         "rule": "amplitude-ratio",
         "lambda2": lambda2_json(system.model.lambda2()),
+        "bending": bending_json(&system.model),
         "position": system.position,
         "search_re_min": spectrum.re_lo,
     })

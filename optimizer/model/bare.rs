@@ -96,6 +96,50 @@ pub fn beam_frequency(xi: f64, ends: Ends, n: usize) -> f64 {
     }
 }
 
+/// Frequency (Ω/π) of mode n (≥ 1) of the cable pinned at r1 = `position`: the n-th root of
+/// t_N on the imaginary axis (an infinitely stiff device makes F = D·t_D + N·t_N vanish with
+/// t_N). Pinning one point raises each frequency by at most one mode (Rayleigh), so the root
+/// lies in [ω₀,n, ω₀,n+1]; it is ω₀,n itself when the point is a node of mode n.
+pub fn pinned_frequency(model: &CableModel<f64>, position: f64, n: usize) -> f64 {
+    let bare = bare_modes(model, n + 1);
+    let (lo, hi) = (bare[n - 1].freq, bare[n].freq);
+    let system = super::characteristic::System::new(*model, super::device::Device::None, position);
+    // t_N is real (taut) or imaginary (sag, beam) on the axis: the sum of its parts changes
+    // sign where it does.
+    let tn = |y: f64| {
+        let t = system.terms(Complex::imag(y)).tn;
+        t.re + t.im
+    };
+    let samples = 256;
+    let first = tn(lo);
+    let scale = (0..=samples)
+        .map(|k| tn(lo + (hi - lo) * k as f64 / samples as f64).abs())
+        .fold(0.0, f64::max);
+    if first.abs() <= 1e-9 * scale {
+        return lo;
+    }
+    let mut a = lo;
+    let mut fa = first;
+    for k in 1..=samples {
+        let b = lo + (hi - lo) * k as f64 / samples as f64;
+        let fb = tn(b);
+        if (fa > 0.0) != (fb > 0.0) {
+            return bisect(tn, a, b, fa);
+        }
+        a = b;
+        fa = fb;
+    }
+    hi
+}
+
+/// The Main–Krenk estimate of the best damping a grounded dashpot at `position` can give mode
+/// n: ζ_max ≈ (ω∞ − ω₀)/(2ω₀), ω∞ the frequency with the damper point pinned (Main & Krenk
+/// 2005; MODEL.md §10 for the beam).
+pub fn main_krenk_zeta(model: &CableModel<f64>, position: f64, n: usize) -> f64 {
+    let bare = bare_modes(model, n)[n - 1].freq;
+    (pinned_frequency(model, position, n) - bare) / (2.0 * bare)
+}
+
 /// A sign change of `f` in [a, b] (f(a) = `fa`), to full precision.
 fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
     for _ in 0..200 {

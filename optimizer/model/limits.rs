@@ -64,6 +64,14 @@ pub const VISCOUS_COEF: Range = closed(0.0, 1e4, "");
 pub const SPRING_STIFFNESS: Range = closed(0.0, 1e6, "");
 /// Irvine's λ² of a finite cable (`inf`, the inextensible cable, is accepted where said).
 pub const LAMBDA2: Range = closed(0.0, 1e6, "");
+/// Bending parameter ξ = L√(T/EI) of a tensioned beam: below 5 the stay is a beam more than a
+/// cable; the formulas are tested up to 10⁵ (above 5000 bending moves frequencies by < 0.1 %).
+pub const BENDING_XI: Range = closed(5.0, 1e5, "");
+/// Flexural rigidity EI of a cable, N·m² (then checked as ξ).
+pub const FLEXURAL_RIGIDITY_N_M2: Range = above(0.0, 1e12, "N·m²");
+/// Bending is modelled on the taut cable: a physical cable's λ² (which follows from its data)
+/// is neglected up to this, and refused above it.
+pub const MAX_LAMBDA2_WITH_BENDING: f64 = 0.1;
 /// Objective weights.
 pub const WEIGHT: Range = above(0.0, 1e6, "");
 /// Cable chord length, m.

@@ -14,7 +14,10 @@ pub mod objective;
 pub mod physical;
 pub mod real;
 
-pub use bare::{BareMode, Symmetry, bare_modes, irvine_symmetric_root};
+pub use bare::{
+    BareMode, Symmetry, bare_modes, beam_frequency, irvine_symmetric_root, main_krenk_zeta,
+    pinned_frequency,
+};
 pub use beam::Ends;
 pub use characteristic::{
     CableModel, CharValue, Param, System, Terms, sag_terms, sag_weights, taut_terms,

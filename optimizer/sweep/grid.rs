@@ -4,10 +4,12 @@
 //!
 //! Axis slots, slowest-varying first: λ², position, then three device axes. A TMD uses them
 //! for (μ, ν, η); a viscous damper leaves the first two at one value and puts ξ_v last, so the
-//! fastest-varying axis always carries a device parameter (warm starts follow it).
+//! fastest-varying axis always carries a device parameter (warm starts follow it). Each value
+//! of the first slot is one cable: its λ² and, for a tensioned beam, its bending (ξ and the
+//! end conditions; λ² is then 0).
 
-use crate::model::DeviceKind;
 use crate::model::limits::MAX_AXIS_VALUES;
+use crate::model::{CableModel, DeviceKind, Ends};
 use std::fmt;
 
 /// How one axis is sampled.
@@ -200,6 +202,8 @@ pub struct Grid {
     /// The device.
     pub device: DeviceKind,
     values: [Vec<f64>; AXES],
+    /// Bending (ξ, ends) of each first-slot cable; empty: no cable bends.
+    bending: Vec<Option<(f64, Ends)>>,
 }
 
 impl Grid {
@@ -208,14 +212,54 @@ impl Grid {
         Self {
             device,
             values: axes.map(|a| a.values()),
+            bending: Vec::new(),
         }
     }
 
     /// The same grid with explicit values in one slot (the λ² of every cable of a bridge).
+    /// New λ² values drop any bending set before.
     pub fn with_slot_values(mut self, slot: usize, values: Vec<f64>) -> Self {
         assert!(!values.is_empty(), "a slot needs at least one value");
         self.values[slot] = values;
+        if slot == SLOT_LAMBDA2 {
+            self.bending.clear();
+        }
         self
+    }
+
+    /// The same grid with bending for each first-slot cable (whose λ² must be 0: the beam is
+    /// modelled taut).
+    pub fn with_bending(mut self, bending: Vec<Option<(f64, Ends)>>) -> Self {
+        assert_eq!(
+            bending.len(),
+            self.values[SLOT_LAMBDA2].len(),
+            "one entry per cable"
+        );
+        for (b, &l) in bending.iter().zip(&self.values[SLOT_LAMBDA2]) {
+            assert!(b.is_none() || l == 0.0, "a bending cable is taut (λ² = 0)");
+        }
+        self.bending = if bending.iter().any(Option::is_some) {
+            bending
+        } else {
+            Vec::new()
+        };
+        self
+    }
+
+    /// Bending of first-slot cable `i`.
+    pub fn bending(&self, i: usize) -> Option<(f64, Ends)> {
+        self.bending.get(i).copied().flatten()
+    }
+
+    /// Whether any cable bends.
+    pub fn has_bending(&self) -> bool {
+        !self.bending.is_empty()
+    }
+
+    /// The model of first-slot cable `i`.
+    pub fn cable_model(&self, i: usize) -> CableModel<f64> {
+        let lambda2 = self.values[SLOT_LAMBDA2][i];
+        CableModel::with_bending(lambda2, self.bending(i)).expect("checked by with_bending")
     }
 
     /// Total number of points (saturating at `u64::MAX`; see [`Grid::checked_points`]).

@@ -1,14 +1,12 @@
 //! One sweep as both backends see it: the tables of slot values, how flat indices become
 //! points (a grid, or seeded random picks for benchmarks), the number of modes, the objective,
-//! and the bare-cable roots per λ² value (computed once on the host).
+//! and the bare-cable roots per cable of the first slot (computed once on the host).
 
 use super::grid::{
     AXES, Grid, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
 };
 use super::point::MAX_MODES;
-use crate::model::{
-    CableModel, Device, DeviceKind, Objective, ObjectiveKind, Real, System, bare_modes,
-};
+use crate::model::{Device, DeviceKind, Objective, ObjectiveKind, Real, System, bare_modes};
 
 /// How a flat index becomes a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,12 +67,12 @@ pub struct SweepJob {
     pub objective: Objective,
     /// How many best points to keep.
     pub top_k: usize,
-    /// Bare-cable frequencies (N + 1 of them) for each λ² table value.
+    /// Bare-cable frequencies (N + 1 of them) for each cable of the first slot.
     pub bare: Vec<Vec<f64>>,
 }
 
 impl SweepJob {
-    /// A job; computes the bare-cable roots for every λ² value.
+    /// A job; computes the bare-cable roots for every cable.
     pub fn new(
         grid: Grid,
         sampling: Sampling,
@@ -88,11 +86,9 @@ impl SweepJob {
             objective.kind != ObjectiveKind::MinMass,
             "a sweep ranks by max-min or weighted damping"
         );
-        let bare = grid
-            .values(SLOT_LAMBDA2)
-            .iter()
-            .map(|&l| {
-                bare_modes(&CableModel::from_lambda2(l), modes + 1)
+        let bare = (0..grid.values(SLOT_LAMBDA2).len())
+            .map(|i| {
+                bare_modes(&grid.cable_model(i), modes + 1)
                     .iter()
                     .map(|m| m.freq)
                     .collect()
@@ -150,7 +146,7 @@ impl SweepJob {
             },
         };
         System::new(
-            CableModel::from_lambda2(v(SLOT_LAMBDA2)),
+            self.grid.cable_model(digits[SLOT_LAMBDA2]).cast(),
             device,
             v(SLOT_POSITION),
         )
