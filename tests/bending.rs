@@ -316,3 +316,90 @@ fn a_near_end_dashpot_on_a_bending_cable_behaves_as_published() {
         }
     }
 }
+
+struct Silent;
+impl cabledamp::sweep::SweepObserver for Silent {}
+impl cabledamp::refine::RefineObserver for Silent {}
+impl cabledamp::refine::RunObserver for Silent {}
+
+fn run_text(text: &str) -> (cabledamp::case::Case, cabledamp::refine::CaseResult) {
+    use cabledamp::sweep::{CpuBackend, Precision};
+    let case = cabledamp::case::parse(text, "bending-case.toml").unwrap();
+    let result =
+        cabledamp::refine::run_case(&case, &mut CpuBackend::new(Precision::F64), &Silent).unwrap();
+    (case, result)
+}
+
+/// ζ of mode `n` of a design's system rebuilt here on `model` (not through the scenario).
+fn zeta_on(
+    model: CableModel<f64>,
+    result: &cabledamp::refine::CaseResult,
+    s: usize,
+    n: usize,
+) -> f64 {
+    let mut system = result.evaluation.scenarios[s].system;
+    system.model = model;
+    cabledamp::roots::solve_modes(&system, n)
+        .cable(n)
+        .and_then(|m| m.zeta())
+        .unwrap()
+}
+
+#[test]
+fn run_designs_on_the_beam_in_every_objective() {
+    // A dashpot at a/L = 0.03 on a clamped beam, ξ = 40 (ξa/L = 1.2): the best damping is
+    // the one golden sections on the coefficient find, well below the string's.
+    let a = 0.03;
+    let dashpot = |objective: &str| {
+        format!(
+            "[cable]\nlambda2 = 0\nbending_xi = 40\nends = \"clamped\"\n[device]\nkind = \"viscous\"\n\
+             [design]\nposition = {a}\nviscous_coef = [0.1, 50]\n[objective]\n{objective}\n"
+        )
+    };
+    let (best, _) = optimum(
+        CableModel::Beam {
+            xi: 40.0,
+            ends: Ends::Clamped,
+        },
+        a,
+    );
+    let (string, _) = optimum(CableModel::Taut, a);
+    assert!(best < 0.9 * string, "{best} vs the string's {string}");
+    for objective in [
+        "kind = \"max-min-damping\"\nmodes = [1]",
+        "kind = \"weighted-damping\"\nmodes = [1]\nweights = [1]",
+    ] {
+        let (_, result) = run_text(&dashpot(objective));
+        assert!(result.spectra.iter().all(|s| s.verified));
+        assert!(
+            (result.objective / best - 1.0).abs() < 1e-4,
+            "{objective}: {} vs {best}",
+            result.objective
+        );
+    }
+    // The lightest TMD giving 1 % to modes 1 and 2 on a hinged beam: the requirement holds on
+    // the beam (solved afresh here), and the same design on the string gives other damping.
+    let text = "[cable]\nlambda2 = 0\nbending_xi = 30\nends = \"hinged\"\n[device]\nkind = \"tmd\"\n\
+                [design]\nposition = 0.1\nmass_ratio = [0.002, 0.1]\nfreq_ratio = [0.5, 2.5]\n\
+                damping_ratio = [0.01, 0.6]\n[objective]\nkind = \"min-mass\"\nmodes = [0, 1, 2]\n\
+                [requirement]\ndamping_ratio = 0.01\n[robust]\ntension_factors = [0.9, 1.1]\n";
+    let (case, result) = run_text(text);
+    assert!(result.requirement_met);
+    for (s, sc) in result.scenarios.iter().enumerate() {
+        let xi = 30.0 * case.tension_factors[s].sqrt();
+        assert_eq!(sc.bending, Some((xi, Ends::Hinged)));
+        let beam = CableModel::Beam {
+            xi,
+            ends: Ends::Hinged,
+        };
+        for n in [1, 2] {
+            let on_beam = zeta_on(beam, &result, s, n);
+            assert!(on_beam >= 0.01 - 1e-6, "scenario {s} mode {n}: ζ {on_beam}");
+            let on_string = zeta_on(CableModel::Taut, &result, s, n);
+            assert!(
+                (on_string - on_beam).abs() > 1e-4,
+                "scenario {s} mode {n}: the beam changed nothing ({on_beam} vs {on_string})"
+            );
+        }
+    }
+}

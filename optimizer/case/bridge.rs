@@ -79,8 +79,8 @@ fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String,
         let mut row = toml::Table::new();
         let mut bad = false;
         for (column, cell) in columns.iter().zip(&cells) {
-            if column == "id" {
-                row.insert("id".into(), toml::Value::String(cell.to_string()));
+            if column == "id" || super::is_text_cable_field(column) {
+                row.insert(column.clone(), toml::Value::String(cell.to_string()));
             } else if known.contains(&column.as_str()) {
                 match cell.parse::<f64>() {
                     Ok(v) => {

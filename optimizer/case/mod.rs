@@ -12,8 +12,8 @@ pub mod validate;
 pub use bridge::{CableCase, parse_cables};
 
 pub use types::{
-    BackendPreference, Case, CaseCable, CaseError, DesignVar, Problem, Requirement, SolverSettings,
-    SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, Problem, Requirement,
+    Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;
@@ -52,6 +52,9 @@ const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
             ("diameter_m", Kind::Number),
             ("lambda2", Kind::Number),
             ("omega0_rad_s", Kind::Number),
+            ("flexural_rigidity_n_m2", Kind::Number),
+            ("bending_xi", Kind::Number),
+            ("ends", Kind::Text),
         ],
     ),
     ("environment", &[("air_density", Kind::Number)]),
@@ -219,6 +222,14 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
     problems.iter().map(|p| p.path.clone()).collect()
 }
 
+/// Whether a `[cable]` field is text (a cables CSV keeps such cells as they are).
+pub fn is_text_cable_field(name: &str) -> bool {
+    SCHEMA
+        .iter()
+        .find(|(section, _)| *section == "cable")
+        .is_some_and(|(_, fields)| fields.iter().any(|&(f, k)| f == name && k == Kind::Text))
+}
+
 /// The fields of `[cable]` a whole-bridge cable row may give: the physical ones (a
 /// nondimensional λ² or ω0 is per case, not per cable).
 pub fn physical_cable_fields() -> Vec<&'static str> {
@@ -356,6 +367,89 @@ mod tests {
         assert_eq!(case.tension_factors, vec![1.0]);
         assert!(case.requirement.is_none());
         assert_eq!(case.modes, 5);
+    }
+
+    #[test]
+    fn bending_is_read_and_checked() {
+        // The example cable's λ² = 0.27 is too large to neglect: a short stay instead.
+        let short = MINIMAL
+            .replace("93.0", "50.0")
+            .replace("114.09", "50.0")
+            .replace("5.017e6", "3.0e6")
+            .replace("3.2e9", "1.2e9");
+        let with = |extra: &str| {
+            short.replace(
+                "diameter_m = 0.225",
+                &format!("diameter_m = 0.225\n{extra}"),
+            )
+        };
+        let case = parse(
+            &with("flexural_rigidity_n_m2 = 9e5\nends = \"clamped\""),
+            "s.toml",
+        )
+        .unwrap();
+        let (xi, ends) = case.bending_at(1.0).unwrap();
+        assert!((xi - 50.0 * (3.0e6f64 / 9e5).sqrt()).abs() < 1e-12);
+        assert_eq!(ends, crate::model::Ends::Clamped);
+        assert!((case.bending_at(1.21).unwrap().0 / xi - 1.1).abs() < 1e-12);
+        let refused = |extra: &str, path: &str, says: &str| {
+            let e = parse(&with(extra), "s.toml").unwrap_err();
+            assert!(
+                e.problems
+                    .iter()
+                    .any(|p| p.path == path && p.message.contains(says)),
+                "{extra}: {e}"
+            );
+        };
+        refused("bending_xi = 40", "cable.ends", "is missing");
+        refused("ends = \"hinged\"", "cable.ends", "without");
+        refused(
+            "bending_xi = 40\nends = \"pinned\"",
+            "cable.ends",
+            "not an end condition",
+        );
+        refused(
+            "bending_xi = 40\nflexural_rigidity_n_m2 = 9e5\nends = \"hinged\"",
+            "cable.bending_xi",
+            "not both",
+        );
+        refused(
+            "bending_xi = 4\nends = \"hinged\"",
+            "cable.bending_xi",
+            "= 4 is outside",
+        );
+        refused(
+            "flexural_rigidity_n_m2 = -1\nends = \"hinged\"",
+            "cable.flexural_rigidity_n_m2",
+            "-1",
+        );
+        refused(
+            "flexural_rigidity_n_m2 = 1e-3\nends = \"hinged\"",
+            "cable.flexural_rigidity_n_m2",
+            "EI = 0.001 N·m² gives ξ",
+        );
+        let sagging = MINIMAL.replace(
+            "diameter_m = 0.225",
+            "diameter_m = 0.225\nbending_xi = 40\nends = \"clamped\"",
+        );
+        let e = parse(&sagging, "s.toml").unwrap_err();
+        assert!(e.to_string().contains("too large to neglect"), "{e}");
+        let nondim = "[cable]\nlambda2 = 0.5\nbending_xi = 40\nends = \"clamped\"\n[device]\nkind = \"viscous\"\n\
+                      [design]\nposition = 0.03\nviscous_coef = [0.1, 20]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
+        let e = parse(nondim, "n.toml").unwrap_err();
+        assert_eq!(e.problems[0].path, "cable.lambda2", "{e}");
+        let e = parse(
+            &nondim
+                .replace("lambda2 = 0.5", "lambda2 = 0")
+                .replace("bending_xi = 40", "bending_xi = 5.2")
+                .replace(
+                    "[objective]",
+                    "[robust]\ntension_factors = [0.8, 1.0]\n[objective]",
+                ),
+            "n.toml",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("at tension factor 0.8"), "{e}");
     }
 
     #[test]

@@ -95,7 +95,7 @@ pub fn lambda2(value: f64, infinite_allowed: bool) -> Result<f64, String> {
 /// The bending parameter ξ = L√(T/EI).
 pub fn bending_xi(value: f64) -> Result<f64, String> {
     in_range(value, &limits::BENDING_XI).map_err(|e| {
-        format!("{e}: ξ = L√(T/EI) (below 5 the stay is a beam, above 10⁵ bending is negligible: leave it out)")
+        format!("ξ = L√(T/EI) = {e} (below 5 the stay is a beam, above 10⁵ bending is negligible: leave it out)")
     })
 }
 

@@ -60,6 +60,12 @@ pub struct CableSection {
     pub lambda2: Option<f64>,
     /// ω0 of a nondimensional cable, rad/s (for frequencies in Hz).
     pub omega0_rad_s: Option<f64>,
+    /// Flexural rigidity EI, N·m²: the cable is a tensioned beam (physical cables; with `ends`).
+    pub flexural_rigidity_n_m2: Option<f64>,
+    /// The bending parameter ξ = L√(T/EI) instead of `flexural_rigidity_n_m2` (with `ends`).
+    pub bending_xi: Option<f64>,
+    /// The beam's ends, "clamped" or "hinged" (required with bending).
+    pub ends: Option<String>,
 }
 
 /// `[environment]`.

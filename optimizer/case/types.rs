@@ -1,7 +1,7 @@
 //! The typed, checked case: what [`super::validate`] turns a case file into, and what the
 //! rest of the program reads (nothing downstream sees the raw TOML).
 
-use crate::model::{CableProperties, DeviceKind, Objective};
+use crate::model::{CableProperties, DeviceKind, Ends, Objective};
 use std::fmt;
 
 /// One problem in a case file.
@@ -75,6 +75,49 @@ impl CaseCable {
         match self {
             CaseCable::Physical(c) => Some(c),
             CaseCable::Nondimensional { .. } => None,
+        }
+    }
+}
+
+/// How a case gives the cable's bending stiffness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rigidity {
+    /// EI, N·m² (a physical cable).
+    Flexural(f64),
+    /// ξ = L√(T/EI) at the nominal tension.
+    Xi(f64),
+}
+
+/// The cable's bending stiffness: a tensioned beam (MODEL.md §10), modelled taut.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaseBending {
+    /// EI or ξ.
+    pub rigidity: Rigidity,
+    /// The end conditions.
+    pub ends: Ends,
+}
+
+impl CaseBending {
+    /// ξ at a tension factor: L√(f·T/EI), or the given ξ times √f.
+    pub fn xi_at(&self, cable: &CaseCable, factor: f64) -> f64 {
+        match (self.rigidity, cable) {
+            (Rigidity::Flexural(ei), CaseCable::Physical(c)) => {
+                c.length_m * (c.tension_n * factor / ei).sqrt()
+            }
+            (Rigidity::Xi(xi), _) => xi * factor.sqrt(),
+            (Rigidity::Flexural(_), CaseCable::Nondimensional { .. }) => {
+                unreachable!("validation gives EI only with physical data")
+            }
+        }
+    }
+    /// EI, N·m², of a physical cable.
+    pub fn flexural_rigidity_n_m2(&self, cable: &CaseCable) -> Option<f64> {
+        match (self.rigidity, cable) {
+            (Rigidity::Flexural(ei), _) => Some(ei),
+            (Rigidity::Xi(xi), CaseCable::Physical(c)) => {
+                Some(c.length_m.powi(2) * c.tension_n / (xi * xi))
+            }
+            (Rigidity::Xi(_), CaseCable::Nondimensional { .. }) => None,
         }
     }
 }
@@ -195,6 +238,8 @@ pub struct Case {
     pub description: Option<String>,
     /// The cable.
     pub cable: CaseCable,
+    /// Its bending stiffness, if modelled.
+    pub bending: Option<CaseBending>,
     /// Air density, kg/m³.
     pub air_density: f64,
     /// The device.
@@ -224,6 +269,10 @@ pub struct Case {
 }
 
 impl Case {
+    /// ξ and the ends at a tension factor, if the cable bends.
+    pub fn bending_at(&self, factor: f64) -> Option<(f64, Ends)> {
+        self.bending.map(|b| (b.xi_at(&self.cable, factor), b.ends))
+    }
     /// A variable by name.
     pub fn var(&self, name: VarName) -> Option<&DesignVar> {
         self.vars.iter().find(|v| v.name == name)

@@ -10,12 +10,12 @@ use super::schema::{
     RobustSection, SolverSection, SpecSection, SweepSection, VarValue,
 };
 use super::types::{
-    BackendPreference, Case, CaseCable, CaseError, DesignVar, Problem, Requirement, SolverSettings,
-    SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, Problem, Requirement,
+    Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 use crate::model::limits::{self, Range};
 use crate::model::{
-    CableProperties, DeviceKind, Objective, ObjectiveKind, viscous_coef_from_physical,
+    CableProperties, DeviceKind, Ends, Objective, ObjectiveKind, viscous_coef_from_physical,
 };
 use std::collections::BTreeSet;
 
@@ -117,6 +117,12 @@ pub fn validate(
     let default_robust = RobustSection::default();
     let robust = file.robust.as_ref().unwrap_or(&default_robust);
     let tension_factors = tension_factors(&mut c, robust.tension_factors.as_ref());
+    let bending = bending(
+        &mut c,
+        file.cable.as_ref(),
+        cable.as_ref(),
+        &tension_factors,
+    );
     let adaptive_damping = adaptive_damping(&mut c, robust, device, &vars);
     let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
     let solver = solver_settings(&mut c, file.solver.as_ref());
@@ -138,6 +144,7 @@ pub fn validate(
         }),
         description: file.description.clone(),
         cable,
+        bending,
         air_density,
         device,
         vars,
@@ -207,6 +214,105 @@ fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
         return None;
     }
     Some(CaseCable::Physical(cable))
+}
+
+/// The cable's bending stiffness: EI (physical cables) or ξ, with the ends. The beam is
+/// modelled taut, so λ² must be 0 (nondimensional) or small enough to neglect (physical) at
+/// every tension factor, and ξ must stay in range at every factor (ξ ∝ √T).
+fn bending(
+    c: &mut Checker,
+    s: Option<&CableSection>,
+    cable: Option<&CaseCable>,
+    factors: &[f64],
+) -> Option<CaseBending> {
+    let s = s?;
+    let ends = s.ends.as_deref();
+    let rigidity = match (s.flexural_rigidity_n_m2, s.bending_xi) {
+        (None, None) => {
+            if let Some(e) = ends {
+                c.fail(
+                    "cable.ends",
+                    format!("\"{e}\" is given without flexural_rigidity_n_m2 or bending_xi"),
+                );
+            }
+            return None;
+        }
+        (Some(_), Some(_)) => {
+            c.fail(
+                "cable.bending_xi",
+                "give flexural_rigidity_n_m2 or bending_xi, not both (ξ = L√(T/EI))",
+            );
+            return None;
+        }
+        (Some(ei), None) => {
+            let ei = c.number(
+                "cable.flexural_rigidity_n_m2",
+                Some(ei),
+                &limits::FLEXURAL_RIGIDITY_N_M2,
+            )?;
+            if matches!(cable, Some(CaseCable::Nondimensional { .. })) {
+                c.fail(
+                    "cable.flexural_rigidity_n_m2",
+                    "needs a physical cable (length_m, mass_per_m, tension_n); a nondimensional one takes bending_xi",
+                );
+                return None;
+            }
+            Rigidity::Flexural(ei)
+        }
+        (None, Some(xi)) => match rules::bending_xi(xi) {
+            Ok(xi) => Rigidity::Xi(xi),
+            Err(e) => {
+                c.fail("cable.bending_xi", e);
+                return None;
+            }
+        },
+    };
+    let path = match rigidity {
+        Rigidity::Flexural(_) => "cable.flexural_rigidity_n_m2",
+        Rigidity::Xi(_) => "cable.bending_xi",
+    };
+    let names = Ends::ALL.map(|e| format!("\"{}\"", e.name())).join(" or ");
+    let ends = match ends.map(|e| (e, Ends::from_name(e))) {
+        Some((_, Some(ends))) => ends,
+        Some((other, None)) => {
+            c.fail(
+                "cable.ends",
+                format!("`{other}` is not an end condition; use {names}"),
+            );
+            return None;
+        }
+        None => {
+            c.missing(
+                "cable.ends",
+                format!("is missing: bending needs the end conditions ({names})"),
+            );
+            return None;
+        }
+    };
+    let bending = CaseBending { rigidity, ends };
+    let cable = cable?;
+    for &f in factors.iter().filter(|f| f.is_finite() && **f > 0.0) {
+        let at = if factors.len() > 1 {
+            format!(" at tension factor {}", show(f))
+        } else {
+            String::new()
+        };
+        if let Err(e) = rules::bending_xi(bending.xi_at(cable, f)) {
+            let given = match rigidity {
+                Rigidity::Flexural(ei) => format!("EI = {} N·m² gives ", show(ei)),
+                Rigidity::Xi(_) => String::new(),
+            };
+            c.fail(path, format!("{given}{e}{at}"));
+            return None;
+        }
+        let physical = matches!(cable, CaseCable::Physical(_));
+        if let Err(e) = rules::lambda2_with_bending(cable.lambda2_at(f), physical) {
+            let path = if physical { path } else { "cable.lambda2" };
+            c.fail(path, format!("{e}{at}"));
+            return None;
+        }
+    }
+    Some(bending)
 }
 
 fn nondimensional_cable(c: &mut Checker, s: &CableSection) -> Option<CaseCable> {

@@ -135,11 +135,14 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
     }
     let req = case.requirement.map(|r| r.zeta);
     for (i, sc) in r.scenarios.iter().enumerate() {
+        let model = match crate::export::result::BendingDoc::new(case, sc.factor, d.position) {
+            Some(b) => b.describe(),
+            None => format!("λ² = {:.4}", sc.lambda2),
+        };
         writeln!(
             out,
-            "scenario: tension × {:.3} (λ² = {:.4}){}",
+            "scenario: tension × {:.3} ({model}){}",
             sc.factor,
-            sc.lambda2,
             if i == nominal { ", nominal" } else { "" }
         )?;
         let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);

@@ -7,7 +7,7 @@ use super::spec::listed_zetas;
 use crate::case::Case;
 use crate::model::DeviceKind;
 use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
-use crate::model::{CableModel, Device, System};
+use crate::model::{Device, System};
 use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use rayon::prelude::*;
@@ -248,7 +248,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
             fig.series.push(Series::new(name, points, Style::Line));
         }
     }
-    let bare = crate::model::bare_modes(&CableModel::from_lambda2(sc.lambda2), case.modes);
+    let bare = crate::model::bare_modes(&sc.model(), case.modes);
     fig.series.push(Series::new(
         "bare cable",
         bare.iter().map(|m| (0.0, m.freq)).collect(),

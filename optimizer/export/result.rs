@@ -212,6 +212,53 @@ pub struct ScenarioDoc {
     pub modes: Vec<ModeDoc>,
     /// Whether the root finder verified every mode.
     pub verified: bool,
+    /// The bending stiffness, if the cable was modelled as a tensioned beam.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bending: Option<BendingDoc>,
+}
+
+/// The cable's bending stiffness in a scenario: the tensioned beam the design was made on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BendingDoc {
+    /// "clamped" or "hinged".
+    pub ends: String,
+    /// ξ = L√(T/EI) at this tension.
+    pub xi: f64,
+    /// ξ·a/L at the device (a its distance from the nearer end): below about 10 bending
+    /// changes a near-end damper's damping by more than 5 %.
+    pub xi_at_device: f64,
+    /// EI, N·m² (a physical cable).
+    pub flexural_rigidity_n_m2: Option<f64>,
+    /// The cable's own λ², neglected: the beam is modelled taut.
+    pub neglected_lambda2: f64,
+}
+
+impl BendingDoc {
+    /// The bending of `case` at tension factor `factor` with a device at `position`, if any.
+    pub fn new(case: &Case, factor: f64, position: f64) -> Option<Self> {
+        let (xi, ends) = case.bending_at(factor)?;
+        Some(Self {
+            ends: ends.name().into(),
+            xi,
+            xi_at_device: xi * position.min(1.0 - position),
+            flexural_rigidity_n_m2: case
+                .bending
+                .and_then(|b| b.flexural_rigidity_n_m2(&case.cable)),
+            neglected_lambda2: case.cable.lambda2_at(factor),
+        })
+    }
+    /// One line for a report: "tensioned beam ξ = …, clamped ends, ξ·a/L = … (λ² = … neglected)".
+    pub fn describe(&self) -> String {
+        let neglected = if self.neglected_lambda2 > 0.0 {
+            format!(", λ² = {:.4} neglected", self.neglected_lambda2)
+        } else {
+            String::new()
+        };
+        format!(
+            "tensioned beam ξ = {:.2}, {} ends, ξ·a/L = {:.3} at the device{neglected}",
+            self.xi, self.ends, self.xi_at_device
+        )
+    }
 }
 
 /// The requirement and the margin against it.
@@ -364,6 +411,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
                 .collect(),
             modes: modes_doc(&result.spectra[i], sc),
             verified: result.spectra[i].verified,
+            bending: BendingDoc::new(case, sc.factor, design.position),
         })
         .collect();
     let candidates = result

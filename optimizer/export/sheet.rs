@@ -20,7 +20,7 @@ pub fn spec_json(specs: &[Spec]) -> Value {
 }
 
 /// Columns of `spec.csv`.
-pub const CSV_COLUMNS: [&str; 27] = [
+pub const CSV_COLUMNS: [&str; 30] = [
     "case",
     "cable",
     "length_m",
@@ -48,6 +48,9 @@ pub const CSV_COLUMNS: [&str; 27] = [
     "stiffness_tol_lo_pct",
     "stiffness_tol_hi_pct",
     "forced_peak_ratio",
+    "ends",
+    "bending_xi",
+    "flexural_rigidity_n_m2",
 ];
 
 fn cell(x: Option<f64>) -> String {
@@ -82,6 +85,7 @@ pub fn spec_csv(specs: &[Spec]) -> String {
                 .abs()
                 .total_cmp(&(b.tension_factor - 1.0).abs())
         });
+        let bending = s.cable.bending.as_ref();
         let row = [
             csv_text(&s.case),
             csv_text(s.cable.id.as_deref().unwrap_or("")),
@@ -122,6 +126,9 @@ pub fn spec_csv(specs: &[Spec]) -> String {
                     .map(|t| t.hi_pct),
             ),
             cell(Some(s.forced_response.peak_ratio)),
+            bending.map_or(String::new(), |b| b.ends.clone()),
+            cell(bending.map(|b| b.xi)),
+            cell(bending.and_then(|b| b.flexural_rigidity_n_m2)),
         ];
         out.push_str(&row.join(","));
         out.push('\n');
@@ -217,6 +224,17 @@ fn cable_section(w: &mut String, s: &Spec) {
         sig(c.lambda2, 3),
         sig(c.omega0_rad_s, 4)
     );
+    if let Some(b) = &c.bending {
+        let _ = writeln!(
+            w,
+            "\nBending: {}{} (MODEL.md §10).",
+            b.describe(),
+            b.flexural_rigidity_n_m2.map_or(String::new(), |ei| format!(
+                ", EI = {} kN·m²",
+                sig(ei / 1e3, 4)
+            ))
+        );
+    }
     let freqs: Vec<String> = c.bare_freq_hz.iter().map(|f| sig(*f, 4)).collect();
     let _ = writeln!(w, "\nBare-cable frequencies: {} Hz.", freqs.join(", "));
 }

@@ -202,7 +202,7 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
             scaled(axis(VarName::ViscousCoef), sc.nu_scale),
         ],
     };
-    Grid::new(case.device, axes)
+    Grid::new(case.device, axes).with_bending(vec![sc.bending])
 }
 
 struct GridValues {
@@ -295,9 +295,11 @@ fn sweep_shared(
     }
     for s in 0..scenarios {
         let lambda2: Vec<f64> = prepared.iter().map(|p| p.sc[s].lambda2).collect();
+        let bending = prepared.iter().map(|p| p.sc[s].bending).collect();
         let grid = prepared[0]
             .grid(s)
-            .with_slot_values(crate::sweep::grid::SLOT_LAMBDA2, lambda2);
+            .with_slot_values(crate::sweep::grid::SLOT_LAMBDA2, lambda2)
+            .with_bending(bending);
         let job = SweepJob::new(
             grid,
             Sampling::Grid,

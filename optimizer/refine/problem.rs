@@ -7,7 +7,7 @@
 //! λ² follows the cable (MODEL.md §4). With `adaptive_damping` each scenario has its own η.
 
 use crate::case::{Case, VarName, VarSpec};
-use crate::model::DeviceKind;
+use crate::model::{DeviceKind, Ends};
 
 use crate::model::{CableModel, Device, System};
 
@@ -16,8 +16,11 @@ use crate::model::{CableModel, Device, System};
 pub struct Scenario {
     /// Tension over the nominal tension.
     pub factor: f64,
-    /// λ² at this tension.
+    /// λ² of the model at this tension: 0 for a bending cable, modelled taut (its own λ²,
+    /// at most [`crate::model::limits::MAX_LAMBDA2_WITH_BENDING`], is neglected).
     pub lambda2: f64,
+    /// ξ = L√(T/EI) at this tension and the ends, if the cable bends.
+    pub bending: Option<(f64, Ends)>,
     /// ν multiplier 1/√f.
     pub nu_scale: f64,
     /// ω0 at this tension, rad/s (if the cable is physical or ω0 was given).
@@ -30,11 +33,23 @@ pub fn scenarios(case: &Case) -> Vec<Scenario> {
         .iter()
         .map(|&f| Scenario {
             factor: f,
-            lambda2: case.cable.lambda2_at(f),
+            lambda2: match case.bending {
+                Some(_) => 0.0,
+                None => case.cable.lambda2_at(f),
+            },
+            bending: case.bending_at(f),
             nu_scale: 1.0 / f.sqrt(),
             omega0_rad_s: case.cable.omega0_at(f),
         })
         .collect()
+}
+
+impl Scenario {
+    /// The cable model at this tension.
+    pub fn model(&self) -> CableModel<f64> {
+        CableModel::with_bending(self.lambda2, self.bending)
+            .expect("a bending scenario is taut (λ² = 0)")
+    }
 }
 
 /// Index of the scenario nearest the nominal tension.
@@ -211,11 +226,7 @@ impl Design {
                 coef: viscous_coef * scenario.nu_scale,
             },
         };
-        System::new(
-            CableModel::from_lambda2(scenario.lambda2),
-            device,
-            design.position,
-        )
+        System::new(scenario.model(), device, design.position)
     }
 }
 

@@ -6,7 +6,7 @@ use super::pipeline::CaseResult;
 use super::problem::{Coordinates, Design};
 use crate::case::Case;
 use crate::model::ObjectiveKind;
-use crate::model::{CableModel, bare_modes};
+use crate::model::bare_modes;
 use crate::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
 use rayon::prelude::*;
 
@@ -44,7 +44,7 @@ pub fn local_check(case: &Case, result: &CaseResult, refinement: usize) -> Local
     let bare: Vec<Vec<f64>> = scenarios
         .iter()
         .map(|s| {
-            bare_modes(&CableModel::from_lambda2(s.lambda2), case.modes + 1)
+            bare_modes(&s.model(), case.modes + 1)
                 .iter()
                 .map(|m| m.freq)
                 .collect()

@@ -82,6 +82,8 @@ fn same_kind(a: &System<f64>, b: &System<f64>) -> bool {
     std::mem::discriminant(&a.device) == std::mem::discriminant(&b.device)
         && a.model.lambda2().is_finite() == b.model.lambda2().is_finite()
         && (a.model.lambda2().is_finite() || a.model == b.model)
+        // ξ is not a continuation parameter: a beam follows only along the design.
+        && a.model.bending() == b.model.bending()
 }
 
 /// Follows `root` of `start` along the straight parameter path to `end`.

@@ -10,9 +10,9 @@ mod sensitivity;
 
 pub use modes::{listed_zetas, target_zetas};
 
-use super::result::physical;
+use super::result::{BendingDoc, physical};
 use crate::case::{Case, VarName};
-use crate::model::{CableProperties, System};
+use crate::model::{CableModel, CableProperties, System, bare_modes};
 use crate::refine::{Design, Scenario, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
@@ -59,6 +59,10 @@ pub struct CableSpec {
     pub bare_freq_hz: Vec<f64>,
     /// m/(ρ_air·D²).
     pub mass_parameter: f64,
+    /// The bending stiffness at the nominal tension, if the cable is a tensioned beam (the
+    /// bare frequencies are then the beam's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bending: Option<BendingDoc>,
 }
 
 /// The damping criterion.
@@ -475,6 +479,10 @@ pub fn build_spec(
 
 fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
     let cable = &ctx.cable;
+    let model = match ctx.case.bending_at(1.0) {
+        Some((xi, ends)) => CableModel::Beam { xi, ends },
+        None => cable.model(),
+    };
     CableSpec {
         id,
         length_m: cable.length_m,
@@ -486,8 +494,12 @@ fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
         axial_stiffness_n: cable.axial_stiffness_n,
         inclination_deg: cable.inclination_deg,
         sag_m: cable.sag_m(),
-        bare_freq_hz: cable.bare_frequencies_hz(ctx.case.modes),
+        bare_freq_hz: bare_modes(&model, ctx.case.modes)
+            .into_iter()
+            .map(|m| m.freq * cable.omega0_rad_s() / std::f64::consts::TAU)
+            .collect(),
         mass_parameter: cable.mass_parameter(ctx.case.air_density),
+        bending: BendingDoc::new(ctx.case, 1.0, ctx.design.position),
     }
 }
 
