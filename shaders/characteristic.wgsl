@@ -3,16 +3,20 @@
 
 // Pipeline specialisation (set when the pipeline is created, so the driver's compiler drops
 // the branches not taken; lavapipe otherwise pays for both sides of a uniform branch).
-// MODEL: 0 every point taut (T), 1 every point sagging (S), 2 decided per point.
-override MODEL: u32 = 2u;
+// MODEL: MODEL_TAUT every point taut (T), MODEL_SAG every point sagging (S), MODEL_BEAM
+// every point a tensioned beam, MODEL_MIXED decided per point.
+override MODEL: u32 = MODEL_MIXED;
 // DEVICE_KIND: DEVICE_TMD or the viscous dashpot.
 override DEVICE_KIND: u32 = 0u;
 
 // One point's cable-device system (mirrors model::System for the sweep's devices).
 struct Sys {
-    sag: bool,       // (S) when true, (T) otherwise (read through is_sag)
+    sag: bool,       // (S) when true (read through is_sag)
     c1: real,        // sag_weights(λ²)
     c2: real,
+    beam: bool,      // a tensioned beam when true (read through is_beam); (T) if neither
+    bending: real,   // its ξ = L√(T/EI)
+    clamped: bool,   // its ends: clamped, or hinged
     position: real,  // r1
     mu: real,
     nu: real,
@@ -21,13 +25,26 @@ struct Sys {
 }
 
 fn is_sag(sys: Sys) -> bool {
-    if (MODEL == 0u) {
+    if (MODEL == MODEL_TAUT || MODEL == MODEL_BEAM) {
         return false;
     }
-    if (MODEL == 1u) {
+    if (MODEL == MODEL_SAG) {
         return true;
     }
     return sys.sag;
+}
+
+fn is_beam(sys: Sys) -> bool {
+    if (!BEAMS) {
+        return false;
+    }
+    if (MODEL == MODEL_BEAM) {
+        return true;
+    }
+    if (MODEL != MODEL_MIXED) {
+        return false;
+    }
+    return sys.beam;
 }
 
 // Mirrors Device::has_damper_mode.
@@ -116,6 +133,9 @@ fn sag_terms(s: cx, r1: real, c1: real, c2: real) -> Terms {
 fn system_terms(sys: Sys, s: cx) -> Terms {
     if (is_sag(sys)) {
         return sag_terms(s, sys.position, sys.c1, sys.c2);
+    }
+    if (is_beam(sys)) {
+        return beam_terms(s, sys.position, sys.bending, sys.clamped);
     }
     return taut_terms(s, sys.position);
 }

@@ -11,7 +11,8 @@ fn parity_cases(stride: u32) -> u32 {
     return arrayLength(&parity_in) / stride;
 }
 
-// A system from PARITY_SYS values: sag flag, c1, c2, r1, μ, ν, η, ξ_v.
+// A system from PARITY_SYS values: sag flag, c1, c2, r1, μ, ν, η, ξ_v, then the beam's ξ
+// (0: no beam) and its clamped flag.
 fn parity_sys(base: u32) -> Sys {
     var sys: Sys;
     sys.sag = parity_in[base] != 0.0;
@@ -22,6 +23,9 @@ fn parity_sys(base: u32) -> Sys {
     sys.nu = parity_in[base + 5u];
     sys.eta = parity_in[base + 6u];
     sys.xi = parity_in[base + 7u];
+    sys.bending = parity_in[base + 8u];
+    sys.beam = sys.bending != 0.0;
+    sys.clamped = parity_in[base + 9u] != 0.0;
     return sys;
 }
 

@@ -125,6 +125,9 @@ fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -
 
 // Mirrors point::zero_multiplicity.
 fn zero_multiplicity(sys: Sys) -> real {
+    if (is_beam(sys)) {
+        return ZERO_MULT_BEAM;
+    }
     return select(ZERO_MULT_TAUT, ZERO_MULT_SAG, is_sag(sys));
 }
 
@@ -358,7 +361,7 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
         iterates[k] = seed_of(sys, bare_base, k, warm, prev, prev2);
     }
     var seeds = iterates;
-    if (warm.history == 0u && !is_sag(sys)) {
+    if (warm.history == 0u && !is_sag(sys) && !is_beam(sys)) {
         taut_first_order_seeds(sys, &iterates, count);
     }
     if (warm.history == 0u && damper_is_light(sys)) {

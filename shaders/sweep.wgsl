@@ -77,6 +77,9 @@ fn system_at(d: array<u32, AXES>) -> Sys {
     sys.sag = lambda2 != 0.0;
     sys.c1 = bare[base + BARE_C1];
     sys.c2 = bare[base + BARE_C2];
+    sys.bending = bare[base + BARE_BENDING];
+    sys.beam = sys.bending != 0.0;
+    sys.clamped = bare[base + BARE_CLAMPED] != 0.0;
     sys.position = slot_value(SLOT_POSITION, d[SLOT_POSITION]);
     sys.mu = slot_value(SLOT_MASS_RATIO, d[SLOT_MASS_RATIO]);
     sys.nu = slot_value(SLOT_FREQ_RATIO, d[SLOT_FREQ_RATIO]);

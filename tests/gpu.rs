@@ -241,6 +241,130 @@ fn gpu_viscous_sweep_matches_the_cpu() {
     assert_same_top(&report, &ref_report, 2e-5);
 }
 
+/// Cables on the first slot: a clamped beam (ξ = 20) and a hinged one (ξ = 300), and with
+/// `others` a taut string and a sagging cable besides.
+fn beam_grid(device: DeviceKind, others: bool) -> Grid {
+    use cabledamp::model::Ends;
+    let axes = match device {
+        DeviceKind::Tmd => [
+            AxisSpec::parse("0.02:0.3:12").unwrap(),
+            AxisSpec::parse("0.01:0.1:5").unwrap(),
+            AxisSpec::parse("0.85:1.15:10").unwrap(),
+            AxisSpec::parse("log:0.02:0.8:8").unwrap(),
+        ],
+        DeviceKind::Viscous => [
+            AxisSpec::parse("0.005:0.1:30").unwrap(),
+            AxisSpec::Single(0.0),
+            AxisSpec::Single(0.0),
+            AxisSpec::parse("log:0.1:30:60").unwrap(),
+        ],
+    };
+    let mut cables = vec![
+        (0.0, Some((20.0, Ends::Clamped))),
+        (0.0, Some((300.0, Ends::Hinged))),
+    ];
+    if others {
+        cables.extend([(0.0, None), (1.0, None)]);
+    }
+    let (lambda2, bending) = cables.into_iter().unzip();
+    Grid::new(
+        device,
+        [AxisSpec::Single(0.0), axes[0], axes[1], axes[2], axes[3]],
+    )
+    .with_slot_values(0, lambda2)
+    .with_bending(bending)
+}
+
+#[test]
+fn gpu_f32_matches_cpu_f64_on_bending_cables() {
+    // MODEL.md §10's tensioned beam on the GPU (f32) against the CPU (f64): a TMD grid over
+    // clamped and hinged beams (the beam kernel), and viscous dampers at random points over
+    // beams, a string and a sagging cable (the per-point kernel). Few kernels: on lavapipe
+    // each takes about 20 s to compile.
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    let modes = 4;
+    let grid = beam_grid(DeviceKind::Tmd, false);
+    let objective = Objective::max_min(vec![0, 1]);
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        modes,
+        objective,
+        10,
+    );
+    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
+    let (cpu32, _) = field_of(&job, &mut CpuBackend::new(Precision::F32));
+    let (got, report) = field_of(&job, &mut gpu32);
+    let calibration = agreement(&cpu32, &reference, modes);
+    let parity = agreement(&got, &reference, modes);
+    eprintln!(
+        "beams: CPU f32 vs f64 ζ {:.5} labels {:.5} p99.9 {:.2e}; GPU f32 vs CPU f64 ζ {:.5} labels {:.5} p99.9 {:.2e}",
+        calibration.zeta,
+        calibration.labels,
+        calibration.p999,
+        parity.zeta,
+        parity.labels,
+        parity.p999
+    );
+    assert!(
+        parity.zeta >= 0.999 && parity.labels >= 0.999,
+        "ζ {} labels {}",
+        parity.zeta,
+        parity.labels
+    );
+    assert!(
+        parity.p999 <= 4.0 * calibration.p999 + 1e-6,
+        "{} vs {}",
+        parity.p999,
+        calibration.p999
+    );
+    assert_same_top(&report, &ref_report, 2e-5);
+    assert_same_axis_max(&report, &ref_report, 2e-5);
+    assert_eq!(report.failed, ref_report.failed);
+    // The reference is not the string's: agreeing with it, the GPU saw the bending.
+    let string = SweepJob::new(
+        grid.with_slot_values(0, vec![0.0, 0.0]),
+        Sampling::Grid,
+        job.points,
+        modes,
+        Objective::max_min(vec![0, 1]),
+        10,
+    );
+    let (taut, _) = field_of(&string, &mut CpuBackend::new(Precision::F64));
+    let differs = (0..got.len())
+        .filter(|&i| (got[i].zeta[1] - taut[i].zeta[1]).abs() > 1e-4)
+        .count();
+    assert!(
+        differs > got.len() / 2,
+        "{differs} of {} points differ from the string",
+        got.len()
+    );
+
+    let grid = beam_grid(DeviceKind::Viscous, true);
+    let objective = Objective::max_min(vec![1, 2]);
+    let random = SweepJob::new(
+        grid,
+        Sampling::Random { seed: 5 },
+        20_000,
+        modes,
+        objective,
+        8,
+    );
+    let cpu = run_sweep(&random, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
+    let gpu = run_sweep(&random, &mut gpu32, None, &Silent).unwrap();
+    assert_same_top(&gpu, &cpu, 2e-5);
+    assert_same_axis_max(&gpu, &cpu, 2e-5);
+    assert!(
+        gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
+        "{} vs {}",
+        gpu.failed,
+        cpu.failed
+    );
+}
+
 #[test]
 fn gpu_f64_matches_cpu_f64_to_f64_precision() {
     let Some(mut gpu64) = gpu(Precision::F64) else {

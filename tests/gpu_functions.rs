@@ -6,7 +6,7 @@
 //! tests, they run on lavapipe in CI and fail there without an adapter.
 
 use cabledamp::model::characteristic::sag_weights;
-use cabledamp::model::{CableModel, Complex, Device, DeviceKind, System, math};
+use cabledamp::model::{CableModel, Complex, Device, DeviceKind, Ends, System, math};
 use cabledamp::roots::newton::{Deflation, NewtonOptions, newton};
 use cabledamp::sweep::Precision;
 use cabledamp::sweep::gpu::parity::{PARITY_SYS, ParityKernel, ParityKernels};
@@ -38,6 +38,8 @@ impl Lcg {
 #[derive(Clone, Copy, Debug)]
 struct Case {
     kind: DeviceKind,
+    /// ξ and the ends of a tensioned beam (λ² is then 0).
+    beam: Option<(f32, Ends)>,
     lambda2: f32,
     position: f32,
     mu: f32,
@@ -56,6 +58,7 @@ impl Case {
         };
         Case {
             kind,
+            beam: None,
             lambda2: lambda2 as f32,
             position: rng.range(0.005, 0.5) as f32,
             mu: rng.range(0.002, 0.5) as f32,
@@ -75,14 +78,30 @@ impl Case {
             },
             DeviceKind::Viscous => Device::Viscous { coef: self.xi },
         };
-        System::new(
-            CableModel::from_lambda2(self.lambda2),
-            device,
-            self.position,
-        )
+        let model = match self.beam {
+            Some((xi, ends)) => CableModel::Beam { xi, ends },
+            None => CableModel::from_lambda2(self.lambda2),
+        };
+        System::new(model, device, self.position)
     }
 
-    /// The PARITY_SYS values: sag flag, c1, c2 (as the f32 Rust computes them), r1, μ, ν, η, ξ.
+    /// A tensioned beam, ξ log-uniform over 5..5000, either ends.
+    fn random_beam(rng: &mut Lcg, kind: DeviceKind) -> Self {
+        let xi = 5.0 * 1000f64.powf(rng.next());
+        let ends = if rng.next() < 0.5 {
+            Ends::Clamped
+        } else {
+            Ends::Hinged
+        };
+        Case {
+            beam: Some((xi as f32, ends)),
+            lambda2: 0.0,
+            ..Case::random(rng, kind)
+        }
+    }
+
+    /// The PARITY_SYS values: sag flag, c1, c2 (as the f32 Rust computes them), r1, μ, ν, η, ξ_v,
+    /// the beam's ξ (0: none) and its clamped flag.
     fn values(&self) -> [f64; PARITY_SYS] {
         let (c1, c2) = sag_weights(self.lambda2);
         [
@@ -94,6 +113,8 @@ impl Case {
             self.nu as f64,
             self.eta as f64,
             self.xi as f64,
+            self.beam.map_or(0.0, |(xi, _)| xi as f64),
+            f64::from(self.beam.is_some_and(|(_, e)| e == Ends::Clamped)),
         ]
     }
 }
@@ -229,6 +250,123 @@ fn the_characteristic_function_matches_the_rust_one() {
             worst / eps
         );
     }
+}
+
+#[test]
+fn the_beam_s_characteristic_function_matches_the_rust_one() {
+    // The tensioned beam (shaders/beam.wgsl), ξ from 5 to 5000, clamped and hinged, relative
+    // to the size of the terms F is made of and in units of the rounding the arguments πS·r
+    // carry: against the same f32 Rust within a few roundings where the forms are well
+    // conditioned, and against f64 as accurate as that f32 Rust everywhere (the clamped forms
+    // cancel where the device sits deep in the boundary layer, ξa/L < 1, and near the
+    // contour, |w| < 1: both sides lose alike there, but round differently). A third of the points lie within
+    // the contour integral's reach of S_b = −ξ/(2π), where the two families meet.
+    let Some(k) = kernels(Precision::F32) else {
+        return;
+    };
+    let mut rng = Lcg(13);
+    for kind in DeviceKind::ALL {
+        let mut cases = Vec::new();
+        let mut inputs = Vec::new();
+        for i in 0..3000 {
+            let case = Case::random_beam(&mut rng, kind);
+            let xi = case.beam.unwrap().0 as f64;
+            let s = if i % 3 == 0 {
+                // |w| < cauchy_below (0.2 in f32) ⇔ |S − S_b| ≲ ξ·0.04/(4π).
+                let r = rng.range(0.0, 0.03) * xi / (4.0 * std::f64::consts::PI);
+                let angle = rng.range(0.0, std::f64::consts::PI);
+                Complex::new(
+                    (-xi / std::f64::consts::TAU + r * angle.cos()) as f32,
+                    (r * angle.sin()) as f32,
+                )
+            } else {
+                Complex::new(rng.range(-3.0, 0.1) as f32, rng.range(0.0, 8.0) as f32)
+            };
+            inputs.extend_from_slice(&case.values());
+            inputs.extend_from_slice(&[s.re as f64, s.im as f64]);
+            cases.push((case, s));
+        }
+        let out = k.run(ParityKernel::Characteristic, kind, &inputs).unwrap();
+        let eps = f32::EPSILON as f64;
+        let (mut worst, mut worst64, mut rust_worst64, mut contour64) = (0f64, 0f64, 0f64, 0f64);
+        for (i, (case, s)) in cases.iter().enumerate() {
+            let o = &out[4 * i..4 * i + 4];
+            assert!(o.iter().all(|x| x.is_finite()), "{case:?} at {s:?}: {o:?}");
+            let gpu = (Complex::new(o[0], o[1]), Complex::new(o[2], o[3]));
+            let sys = case.system();
+            let v = sys.characteristic(*s);
+            let (size, dsize) = sizes(&sys, *s);
+            let phase = 1.0 + std::f64::consts::PI * s.abs() as f64;
+            // The same system in f64, its F and F' rescaled by the ratio of the two scale
+            // factors (e^{−Re σ} differs by the f32 rounding of σ).
+            let sys64 = sys.cast::<f64>();
+            let s64 = Complex::new(s.re as f64, s.im as f64);
+            let v64 = sys64.characteristic(s64);
+            let (size64, dsize64) = sizes(&sys64, s64);
+            let (k0, k1) = (size / size64, dsize / dsize64);
+            let apart = |a: Complex<f64>, b: Complex<f64>, size: f64| {
+                (a.re - b.re).hypot(a.im - b.im) / size / phase
+            };
+            let wide = |z: Complex<f32>| Complex::new(z.re as f64, z.im as f64);
+            let on64 =
+                apart(gpu.0, v64.f.scale(k0), size).max(apart(gpu.1, v64.df.scale(k1), dsize));
+            let rust_on64 = apart(wide(v.f), v64.f.scale(k0), size).max(apart(
+                wide(v.df),
+                v64.df.scale(k1),
+                dsize,
+            ));
+            let on32 = apart(gpu.0, wide(v.f), size).max(apart(gpu.1, wide(v.df), dsize));
+            let (xi, ends) = case.beam.unwrap();
+            let q = s64.scale(std::f64::consts::PI);
+            let w = (Complex::new(1.0, 0.0) - (q * q).scale(4.0 / (xi as f64).powi(2)))
+                .abs()
+                .sqrt();
+            let layer = xi as f64 * (case.position as f64).min(1.0 - case.position as f64);
+            if ends == Ends::Hinged || (layer >= 1.0 && w >= 1.0) {
+                assert!(
+                    on32 <= 8.0 * eps,
+                    "{case:?} at {s:?}: {:.2} eps from the f32 Rust",
+                    on32 / eps
+                );
+                worst = worst.max(on32);
+            }
+            // Where the modes are, away from S_b (|w| ≥ 0.4, the contour's edge in f32).
+            if w >= 0.4 {
+                worst64 = worst64.max(on64);
+            }
+            contour64 = contour64.max(on64);
+            rust_worst64 = rust_worst64.max(rust_on64);
+        }
+        eprintln!(
+            "{kind:?} beam: worst {:.2} eps from the f32 Rust where well conditioned; against f64 {worst64:.2e} away from S_b, {contour64:.2e} near it (the f32 Rust {rust_worst64:.2e})",
+            worst / eps
+        );
+        // As accurate as the f32 Rust it mirrors (both round at random: a factor 3), and within
+        // f32's accuracy where the modes are; near S_b, on the overdamped real axis, the
+        // contour's edge (ε/|w|⁴ at |w| ≈ 0.4) and the boundary layer's cancellation combine.
+        assert!(
+            contour64 <= 3.0 * rust_worst64 + 8.0 * eps,
+            "{kind:?}: {contour64:.2e} against f64, the f32 Rust {rust_worst64:.2e}"
+        );
+        assert!(
+            worst64 <= 5e-5,
+            "{kind:?}: {worst64:.2e} against f64 away from S_b"
+        );
+        assert!(
+            contour64 <= 5e-4,
+            "{kind:?}: {contour64:.2e} against f64 near S_b"
+        );
+    }
+}
+
+/// The sizes of the terms F and F' are made of.
+fn sizes<F: cabledamp::model::Real>(sys: &System<F>, s: Complex<F>) -> (f64, f64) {
+    let t = sys.terms(s);
+    let z = sys.device.impedance(s);
+    let size = (z.d * t.td).abs() + (z.n * t.tn).abs();
+    let dsize =
+        (z.dd * t.td).abs() + (z.d * t.dtd).abs() + (z.dn * t.tn).abs() + (z.n * t.dtn).abs();
+    (size.to_f64(), dsize.to_f64())
 }
 
 #[test]

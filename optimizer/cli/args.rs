@@ -73,6 +73,9 @@ pub struct SweepArgs {
     /// Irvine's λ² values (≥ 0, finite).
     #[arg(long, default_value = "0", value_parser = axis_in(&limits::LAMBDA2, any_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub lambda2: AxisSpec,
+    /// Bending stiffness: the cable a tensioned beam (λ² must then be 0).
+    #[command(flatten)]
+    pub bending: BendingArgs,
     /// Cable modes N per point (at most 16).
     #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_sweep_modes, value_name = "N")]
     pub modes: usize,
@@ -116,6 +119,20 @@ pub enum BenchModel {
     Taut,
     /// Sagging cable (λ² drawn from 0.1..10).
     Sag,
+    /// Tensioned beam, taut (--bending-xi and --ends; by default ξ = 100, clamped), timed
+    /// beside the taut string.
+    Beam,
+}
+
+impl BenchModel {
+    /// The name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            BenchModel::Taut => "taut",
+            BenchModel::Sag => "sag",
+            BenchModel::Beam => "beam",
+        }
+    }
 }
 
 /// Benchmarked backends.
@@ -139,6 +156,9 @@ pub struct BenchArgs {
     /// Cable model.
     #[arg(long, value_enum, default_value_t = BenchModel::Taut)]
     pub model: BenchModel,
+    /// The beam of --model beam.
+    #[command(flatten)]
+    pub bending: BendingArgs,
     /// Backends, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "cpu,gpu")]
     pub backend: Vec<BenchBackend>,

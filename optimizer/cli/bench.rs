@@ -3,7 +3,7 @@
 use super::args::{BenchArgs, BenchBackend, BenchModel};
 use super::error::CliError;
 use super::output::{Table, write_json};
-use crate::model::{DeviceKind, Objective};
+use crate::model::{DeviceKind, Ends, Objective};
 use crate::sweep::gpu::GpuBackend;
 use crate::sweep::{
     AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, SweepReport,
@@ -16,11 +16,20 @@ use std::process::ExitCode;
 /// Values per slot of the tables random designs are drawn from.
 const TABLE: usize = 1024;
 
+/// The beam of `--model beam` without --bending-xi: a short stay's ξ, clamped.
+pub const DEFAULT_BEAM: (f64, Ends) = (100.0, Ends::Clamped);
+
 /// The benchmark's design space: the practical TMD range (position 0.02–0.5, μ 0.005–0.1,
 /// ν 0.8–1.2, η 0.01–1 logarithmic), taut or with λ² drawn from 0.1–10.
-pub fn bench_job(model: BenchModel, points: u64, modes: usize, seed: u32) -> SweepJob {
+pub fn bench_job(
+    model: BenchModel,
+    bending: Option<(f64, Ends)>,
+    points: u64,
+    modes: usize,
+    seed: u32,
+) -> SweepJob {
     let lambda2 = match model {
-        BenchModel::Taut => AxisSpec::Single(0.0),
+        BenchModel::Taut | BenchModel::Beam => AxisSpec::Single(0.0),
         BenchModel::Sag => AxisSpec::Log {
             from: 0.1,
             to: 10.0,
@@ -53,6 +62,10 @@ pub fn bench_job(model: BenchModel, points: u64, modes: usize, seed: u32) -> Swe
             },
         ],
     );
+    let grid = match model {
+        BenchModel::Beam => grid.with_bending(vec![Some(bending.unwrap_or(DEFAULT_BEAM))]),
+        _ => grid,
+    };
     SweepJob::new(
         grid,
         Sampling::Random { seed },
@@ -89,7 +102,16 @@ fn median(mut values: Vec<f64>) -> f64 {
 
 /// Runs `bench`.
 pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let job = bench_job(a.model, a.points, a.modes, a.seed);
+    if a.bending.bending().is_some() && a.model != BenchModel::Beam {
+        return Err(CliError::Input(format!(
+            "--bending-xi: only with --model beam (not {})",
+            a.model.name()
+        )));
+    }
+    let job = bench_job(a.model, a.bending.bending(), a.points, a.modes, a.seed);
+    // A beam is timed beside the taut string, on the same designs.
+    let taut = (a.model == BenchModel::Beam)
+        .then(|| bench_job(BenchModel::Taut, None, a.points, a.modes, a.seed));
     let mut backends: Vec<Box<dyn SweepBackend>> = Vec::new();
     for &choice in &a.backend {
         let mut backend: Box<dyn SweepBackend> = match choice {
@@ -100,17 +122,26 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             ),
         };
         warm_up(&job, backend.as_mut())?;
+        if let Some(taut) = &taut {
+            warm_up(taut, backend.as_mut())?;
+        }
         backends.push(backend);
     }
     // Rounds alternate the backends, so that a machine whose speed drifts (a shared host)
     // slows both alike; each backend's figure is its median round.
     let mut rounds: Vec<Vec<SweepReport>> = Vec::new();
+    let mut taut_rounds: Vec<Vec<SweepReport>> = Vec::new();
     for _ in 0..a.rounds {
         let mut round = Vec::new();
+        let mut taut_round = Vec::new();
         for backend in backends.iter_mut() {
             round.push(run_sweep(&job, backend.as_mut(), None, &Silent).map_err(fail)?);
+            if let Some(taut) = &taut {
+                taut_round.push(run_sweep(taut, backend.as_mut(), None, &Silent).map_err(fail)?);
+            }
         }
         rounds.push(round);
+        taut_rounds.push(taut_round);
     }
     let per_s = |points: u64, seconds: f64| points as f64 / seconds.max(1e-12);
     let pps = |r: &SweepReport| per_s(r.points, r.seconds);
@@ -137,10 +168,22 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         }
         _ => None,
     };
-    let model = match a.model {
-        BenchModel::Taut => "taut",
-        BenchModel::Sag => "sag",
-    };
+    let model = a.model.name();
+    // Per backend, the beam's points/s over the taut string's: the median of the rounds'.
+    let over_taut: Vec<Option<f64>> = (0..reports.len())
+        .map(|b| {
+            taut.as_ref().map(|_| {
+                median(
+                    rounds
+                        .iter()
+                        .zip(&taut_rounds)
+                        .map(|(r, t)| pps(&r[b]) / pps(&t[b]))
+                        .collect(),
+                )
+            })
+        })
+        .collect();
+    let bending = job.grid.bending(0);
     if a.json {
         let results: Vec<_> = reports
             .iter()
@@ -154,6 +197,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                     "points_per_s": per_s(r.points, seconds[b]),
                     "seconds_by_round": seconds_of(b),
                     "failed_points": r.failed,
+                    "over_taut": over_taut[b],
                 })
             })
             .collect();
@@ -163,6 +207,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 "points": a.points,
                 "modes": a.modes,
                 "model": model,
+                "bending": bending.map(|(xi, ends)| json!({ "xi": xi, "ends": ends.name() })),
                 "rounds": a.rounds,
                 "results": results,
                 "gpu_over_cpu": ratio,
@@ -171,9 +216,15 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         )?;
         return Ok(ExitCode::SUCCESS);
     }
+    let beam = bending.map_or(String::new(), |(xi, ends)| {
+        format!(
+            " ξ = {xi}, {} ends, timed beside the taut string",
+            ends.name()
+        )
+    });
     writeln!(
         out,
-        "bench: {} random designs ({model} cable, {} modes + damper mode, seed {}), after a \
+        "bench: {} random designs ({model} cable{beam}, {} modes + damper mode, seed {}), after a \
          warm-up; median of {} alternating rounds",
         a.points, a.modes, a.seed, a.rounds
     )?;
@@ -184,6 +235,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         "seconds",
         "points/s",
         "failed",
+        "over taut",
     ])
     .left_aligned(3);
     for (b, r) in reports.iter().enumerate() {
@@ -197,6 +249,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             format!("{:.3}", seconds[b]),
             format!("{:.3e}", per_s(r.points, seconds[b])),
             r.failed.to_string(),
+            over_taut[b].map_or("—".into(), |x| format!("{:.0} %", 100.0 * x)),
         ]);
     }
     table.write(out)?;

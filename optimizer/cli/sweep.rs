@@ -235,7 +235,15 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
             "a viscous sweep has no TMD axes (its axis is --viscous-coef)",
         )?,
     }
-    let grid = grid_from(a);
+    let mut grid = grid_from(a);
+    if let Some(bending) = a.bending.bending() {
+        if a.lambda2 != AxisSpec::Single(0.0) {
+            return Err(CliError::Input(
+                "--bending-xi: the beam is modelled on the taut cable: give --lambda2 0 (the default) with it".into(),
+            ));
+        }
+        grid = grid.with_bending(vec![Some(bending)]);
+    }
     let cells: u128 = (0..crate::sweep::AXES)
         .map(|s| grid.values(s).len() as u128)
         .product();

@@ -75,6 +75,24 @@ impl Ends {
 /// Terms of the power series of sinh(z)/z and of (cosh z − sinh(z)/z)/(2z²) used for |z| <
 /// [`SERIES_BELOW`].
 pub const SERIES_TERMS: u32 = 10;
+/// The nested series' ratios for k = 1..=[`SERIES_TERMS`]: term k over term k − 1 of
+/// shc(z) = Σ w^k/(2k+1)!, 1/((2k)(2k + 1)), and term k + 1 over term k of
+/// g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)!, (k + 1)/(k(2k + 2)(2k + 3)) (a table: the divisions cost
+/// more than the rest of the series).
+const SERIES: [(f64, f64); SERIES_TERMS as usize] = {
+    let mut t = [(0.0, 0.0); SERIES_TERMS as usize];
+    let mut k = 1;
+    while k <= SERIES_TERMS as usize {
+        let (kf, k2) = (k as f64, 2.0 * k as f64);
+        t[k - 1] = (
+            1.0 / (k2 * (k2 + 1.0)),
+            (kf + 1.0) / (kf * (k2 + 2.0) * (k2 + 3.0)),
+        );
+        k += 1;
+    }
+    t
+};
+
 /// Below this |z| the even functions come from their series (above it, from sinh and cosh;
 /// the cancellation in cosh z − sinh(z)/z then costs at most a factor 4).
 pub const SERIES_BELOW: f64 = 1.0;
@@ -178,14 +196,10 @@ pub fn even_hyp<F: Real>(p: Complex<F>, big_p: Complex<F>, x: F) -> EvenHyp<F> {
             // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form (w = z²).
             let mut shc = Complex::one();
             let mut g = Complex::one();
-            for k in (1..=SERIES_TERMS).rev() {
-                let k2 = F::from_usize(2 * k as usize);
-                shc = Complex::one() + shc * w.scale(F::ONE / (k2 * (k2 + F::ONE)));
-                if k < SERIES_TERMS {
-                    // Term k+1 over term k of g: (k + 1)/k · w/((2k + 2)(2k + 3)).
-                    let k = F::from_usize(k as usize);
-                    let ratio = (k + F::ONE) / (k * (k2 + F::TWO) * (k2 + F::from_usize(3)));
-                    g = Complex::one() + g * w.scale(ratio);
+            for k in (1..=SERIES_TERMS as usize).rev() {
+                shc = Complex::one() + shc * w.scale(F::from_f64(SERIES[k - 1].0));
+                if k < SERIES_TERMS as usize {
+                    g = Complex::one() + g * w.scale(F::from_f64(SERIES[k - 1].1));
                 }
             }
             let scale = (-z.re.abs()).exp();

@@ -66,6 +66,7 @@ impl SweepBackend for GpuBackend {
             precision: self.precision,
             modes: job.modes,
             top_k: job.top_k.max(1),
+            beams: job.grid.has_bending(),
         };
         let binding = self.ctx.max_binding();
         // Two lists per first-pass invocation.

@@ -6,6 +6,7 @@ use super::super::job::SweepJob;
 use super::GpuBackend;
 use super::prelude::{DEFER_BASE, KernelConfig, MERGE_GROUP, MergeParams, Params};
 use super::schedule::MAX_MERGE_PASSES;
+use crate::model::Ends;
 use crate::model::characteristic::sag_weights;
 use wgpu::util::DeviceExt;
 
@@ -34,7 +35,7 @@ pub(super) struct Buffers {
     pub(super) offsets: [u32; AXES],
 }
 
-/// Flattened slot tables and per-λ² bare roots with sag weights, in f64.
+/// Flattened slot tables and per-cable bare roots with sag weights and bending, in f64.
 fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
     let mut axis = Vec::new();
     for slot in 0..AXES {
@@ -46,6 +47,11 @@ fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
         let (c1, c2) = sag_weights(lambda2);
         bare.push(c1);
         bare.push(c2);
+        let bending = job.grid.bending(i);
+        bare.push(bending.map_or(0.0, |(xi, _)| xi));
+        bare.push(f64::from(
+            bending.is_some_and(|(_, ends)| ends == Ends::Clamped),
+        ));
     }
     (axis, bare)
 }

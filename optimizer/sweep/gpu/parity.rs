@@ -12,8 +12,9 @@ use crate::model::DeviceKind;
 use std::fmt::Write;
 use wgpu::util::DeviceExt;
 
-/// Values describing a system in a parity input: sag flag, c1, c2, r1, μ, ν, η, ξ_v.
-pub const PARITY_SYS: usize = 8;
+/// Values describing a system in a parity input: sag flag, c1, c2, r1, μ, ν, η, ξ_v, the
+/// beam's ξ (0: no beam) and its clamped flag.
+pub const PARITY_SYS: usize = 10;
 /// Bits of each half of a u32 passed as two reals.
 pub const PARITY_HALF_BITS: u32 = 16;
 /// Binding of the parity inputs.
@@ -131,6 +132,7 @@ impl ParityKernels {
             precision,
             modes,
             top_k: 1,
+            beams: true,
         };
         let module = ctx.checked("compiling the parity kernels", || {
             ctx.device
@@ -274,6 +276,7 @@ mod tests {
                 precision,
                 modes: 5,
                 top_k: 1,
+                beams: true,
             };
             let source = parity_source(&config);
             let module = naga::front::wgsl::parse_str(&source)

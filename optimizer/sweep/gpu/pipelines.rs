@@ -36,6 +36,7 @@ impl GpuBackend {
             precision: self.precision,
             modes: job.modes,
             top_k: job.top_k.max(1),
+            beams: job.grid.has_bending(),
         };
         let special = Specialisation {
             device: match job.grid.device {

@@ -99,6 +99,7 @@ mod tests {
             precision: Precision::F32,
             modes: 2,
             top_k: 1,
+            beams: false,
         };
         // objective, status, valid = 0b101 (modes 0 and 2), then (ζ, |S|) for modes 0, 1, 2.
         let row: [f32; 9] = [0.25, 0.0, 5.0, 0.04, 0.9, 9.0, 9.0, 0.02, 2.0];

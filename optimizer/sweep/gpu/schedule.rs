@@ -39,10 +39,12 @@ pub(super) const MAX_MERGE_PASSES: usize = 8;
 /// compiler unrolls the loop; see `Schedule`).
 pub(super) const PROBE_ITERATIONS: u32 = 2;
 
-/// `MODEL` override: every point taut, every point sagging, or per point.
+/// `MODEL` override: every point taut, every point sagging, per point, or every point a
+/// tensioned beam.
 pub(super) const MODEL_TAUT: u32 = 0;
 pub(super) const MODEL_SAG: u32 = 1;
 pub(super) const MODEL_MIXED: u32 = 2;
+pub(super) const MODEL_BEAM: u32 = 3;
 
 /// Which pass of a chunk had an invocation's loops cut short by the driver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,15 +112,16 @@ pub(super) struct Segment {
 /// one segment, per-point model unless the λ² table is uniform.
 pub(super) fn segments(job: &SweepJob, start: u64, count: u64) -> Vec<Segment> {
     let lambda2 = job.grid.values(0);
-    let model_of = |l: f64| if l == 0.0 { MODEL_TAUT } else { MODEL_SAG };
+    let model_of = |i: usize| match (job.grid.bending(i), lambda2[i]) {
+        (Some(_), _) => MODEL_BEAM,
+        (None, 0.0) => MODEL_TAUT,
+        (None, _) => MODEL_SAG,
+    };
     match job.sampling {
         Sampling::Random { .. } => {
-            let taut = lambda2.iter().all(|&l| l == 0.0);
-            let sag = lambda2.iter().all(|&l| l != 0.0);
-            let model = if taut {
-                MODEL_TAUT
-            } else if sag {
-                MODEL_SAG
+            let first = model_of(0);
+            let model = if (0..lambda2.len()).all(|i| model_of(i) == first) {
+                first
             } else {
                 MODEL_MIXED
             };
@@ -135,7 +138,7 @@ pub(super) fn segments(job: &SweepJob, start: u64, count: u64) -> Vec<Segment> {
             let mut a = start;
             while a < start + count {
                 let b = ((a / block + 1) * block).min(start + count);
-                let model = model_of(lambda2[(a / block) as usize]);
+                let model = model_of((a / block) as usize);
                 match out.last_mut() {
                     Some(last) if last.model == model => last.count += b - a,
                     _ => out.push(Segment {

@@ -1,0 +1,235 @@
+// The tensioned beam's cable terms (MODEL.md §10). Mirrors optimizer/model/beam.rs function by
+// function, along S only (the sweep needs no position derivative): jets, the even hyperbolic
+// functions of each family, the clamped and hinged forms, and the contour integral that
+// replaces them where the two families meet (S near ±ξ/(2π)).
+
+// A complex value with its derivative along S (mirrors beam::Jet).
+struct Jet {
+    v: cx,
+    d: cx,
+}
+
+fn j_new(v: cx, d: cx) -> Jet {
+    var j: Jet;
+    j.v = v;
+    j.d = d;
+    return j;
+}
+
+fn j_const(v: cx) -> Jet {
+    return j_new(v, cx(0.0, 0.0));
+}
+
+fn j_add(a: Jet, b: Jet) -> Jet {
+    return j_new(a.v + b.v, a.d + b.d);
+}
+
+fn j_sub(a: Jet, b: Jet) -> Jet {
+    return j_new(a.v - b.v, a.d - b.d);
+}
+
+fn j_mul(a: Jet, b: Jet) -> Jet {
+    return j_new(c_mul(a.v, b.v), c_mul(a.d, b.v) + c_mul(a.v, b.d));
+}
+
+fn j_div(a: Jet, b: Jet) -> Jet {
+    let v = c_div(a.v, b.v);
+    return j_new(v, c_div(a.d - c_mul(v, b.d), b.v));
+}
+
+fn j_scale(a: Jet, k: real) -> Jet {
+    return j_new(a.v * k, a.d * k);
+}
+
+fn j_sqrt(a: Jet) -> Jet {
+    let r = c_sqrt(a.v);
+    return j_new(r, c_div(a.d, r * 2.0));
+}
+
+// cosh(px), sinh(px)/p and their P-derivatives, times e^{−x·Re p} (mirrors beam::EvenHyp).
+struct EvenHyp {
+    c: cx,
+    s: cx,
+    dc: cx,
+    ds: cx,
+}
+
+// Mirrors beam::even_hyp.
+fn even_hyp(p: cx, big_p: cx, x: real) -> EvenHyp {
+    let z = p * x;
+    let h = scaled_sinh_cosh(z);
+    let w = c_mul(z, z);
+    let below2 = BEAM_SERIES_BELOW * BEAM_SERIES_BELOW;
+    var s: cx;
+    var ds: cx;
+    if (c_norm_sqr(w) < below2 * below2) {
+        // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form.
+        var shc = cx(1.0, 0.0);
+        var g = cx(1.0, 0.0);
+        for (var k = BEAM_SERIES_TERMS; k >= 1u; k--) {
+            let k2 = real(2u * k);
+            shc = cx(1.0, 0.0) + c_mul(shc, w * (1.0 / (k2 * (k2 + 1.0))));
+            if (k < BEAM_SERIES_TERMS) {
+                let kr = real(k);
+                let ratio = (kr + 1.0) / (kr * (k2 + 2.0) * (k2 + 3.0));
+                g = cx(1.0, 0.0) + c_mul(g, w * ratio);
+            }
+        }
+        let scale = r_exp(-abs(z.x));
+        s = shc * (scale * x);
+        ds = (g * (scale / 6.0)) * (x * x * x);
+    } else {
+        s = c_div(h.sh, p);
+        ds = c_div(h.ch * x - s, big_p * 2.0);
+    }
+    var e: EvenHyp;
+    e.c = h.ch;
+    e.s = s;
+    e.dc = s * (x * 0.5);
+    e.ds = ds;
+    return e;
+}
+
+// One family's functions at the device and at the far side, as jets along S.
+struct Family {
+    big_p: Jet,
+    c_a: Jet,
+    s_a: Jet,
+    c_b: Jet,
+    s_b: Jet,
+    p: cx,
+}
+
+// Mirrors beam::family along S.
+fn beam_family(big_p: Jet, a: real) -> Family {
+    let p = c_sqrt(big_p.v);
+    let at_a = even_hyp(p, big_p.v, a);
+    let at_b = even_hyp(p, big_p.v, 1.0 - a);
+    var f: Family;
+    f.big_p = big_p;
+    f.c_a = j_new(at_a.c, c_mul(at_a.dc, big_p.d));
+    f.s_a = j_new(at_a.s, c_mul(at_a.ds, big_p.d));
+    f.c_b = j_new(at_b.c, c_mul(at_b.dc, big_p.d));
+    f.s_b = j_new(at_b.s, c_mul(at_b.ds, big_p.d));
+    f.p = p;
+    return f;
+}
+
+struct BeamPieces {
+    td: Jet,
+    tn: Jet,
+    sigma: cx,
+}
+
+fn big_sigma(f: Family) -> Jet {
+    return j_add(j_mul(f.s_a, f.c_b), j_mul(f.c_a, f.s_b));
+}
+
+// Mirrors beam::beam_pieces along S.
+fn beam_pieces(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
+    let xi2 = xi * xi;
+    let one = j_const(cx(1.0, 0.0));
+    let q = j_new(s * PI, cx(1.0, 0.0));
+    let q2 = j_mul(q, q);
+    let w2 = j_sub(one, j_scale(q2, 4.0 / xi2));
+    let w = j_sqrt(w2);
+    let one_w = j_add(w, one);
+    let f1 = beam_family(j_scale(j_div(q2, one_w), 2.0), r1);
+    let f2 = beam_family(j_scale(one_w, xi2 * 0.5), r1);
+    let delta = j_scale(w, xi2);
+    var out: BeamPieces;
+    out.sigma = f1.p + f2.p;
+    let log_scale = -out.sigma.x;
+    let sig1 = big_sigma(f1);
+    let sig2 = big_sigma(f2);
+    let h1 = j_mul(f1.s_a, f1.s_b);
+    let h2 = j_mul(f2.s_a, f2.s_b);
+    let xi2_q = j_scale(q, xi2);
+    if (!clamped) {
+        out.td = j_mul(sig1, sig2);
+        out.tn = j_mul(xi2_q, j_div(j_sub(j_mul(h1, sig2), j_mul(h2, sig1)), delta));
+        return out;
+    }
+    let k1 = j_add(j_mul(f1.c_a, f1.c_b), j_mul(f1.big_p, h1));
+    let k2 = j_add(j_mul(f2.c_a, f2.c_b), j_mul(f2.big_p, h2));
+    let e1 = j_const(cx(r_exp(log_scale), 0.0));
+    let ea = j_const(cx(r_exp(log_scale * r1), 0.0));
+    let eb = j_const(cx(r_exp(log_scale * (1.0 - r1)), 0.0));
+    let td = j_sub(j_scale(j_mul(sig1, sig2), xi2), j_scale(j_sub(j_mul(k1, k2), e1), 2.0));
+    let bracket = j_add(
+        j_add(
+            j_sub(j_mul(k1, sig2), j_mul(k2, sig1)),
+            j_mul(j_sub(j_mul(f1.s_b, f2.c_b), j_mul(f1.c_b, f2.s_b)), ea),
+        ),
+        j_mul(j_sub(j_mul(f2.c_a, f1.s_a), j_mul(f1.c_a, f2.s_a)), eb),
+    );
+    let b = j_add(j_add(j_mul(sig2, h1), j_mul(sig1, h2)), j_scale(j_div(bracket, delta), 2.0));
+    out.td = j_div(td, w2);
+    out.tn = j_div(j_mul(xi2_q, b), w2);
+    return out;
+}
+
+fn unit(angle: real) -> cx {
+    let sc = r_sincos(angle);
+    return cx(sc.y, sc.x);
+}
+
+// Mirrors beam::beam_pieces_guarded along S: Cauchy's integral formula on a circle around
+// S_b = ±ξ/(2π) when S lies within a quarter of its radius. One call site of beam_pieces
+// (the first pass of the loop returns it unless guarded): the driver inlines it once.
+fn beam_pieces_guarded(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
+    let q = s * PI;
+    let w2 = cx(1.0, 0.0) - c_mul(q, q) * (4.0 / (xi * xi));
+    let wn = BEAM_CAUCHY_BELOW;
+    let guarded = c_norm_sqr(w2) < wn * wn * wn * wn;
+    let sign = select(real(-1.0), real(1.0), s.x >= 0.0);
+    let branch = cx(sign * xi / (2.0 * PI), 0.0);
+    let radius = xi * wn * wn / PI;
+    var gd = cx(0.0, 0.0);
+    var gn = cx(0.0, 0.0);
+    var dd = cx(0.0, 0.0);
+    var dn = cx(0.0, 0.0);
+    for (var k = 0u; k < BEAM_CAUCHY_NODES; k++) {
+        let u = unit(2.0 * PI * real(k) / real(BEAM_CAUCHY_NODES));
+        let z = select(s, branch + u * radius, guarded);
+        let p = beam_pieces(z, r1, xi, clamped);
+        if (!guarded) {
+            return p;
+        }
+        let phase = unit(-p.sigma.y);
+        let kernel = c_div(u * radius, z - s);
+        let pd = c_mul(p.td.v, phase);
+        let pn = c_mul(p.tn.v, phase);
+        gd += c_mul(pd, kernel);
+        gn += c_mul(pn, kernel);
+        dd += c_div(c_mul(pd, kernel), z - s);
+        dn += c_div(c_mul(pn, kernel), z - s);
+    }
+    let inv = 1.0 / real(BEAM_CAUCHY_NODES);
+    gd = gd * inv;
+    gn = gn * inv;
+    dd = dd * inv;
+    dn = dn * inv;
+    // Back to the scaled terms at S, and d/dq of t = (g' + g·σ')e^σ.
+    let sigma = c_sqrt(q * (2.0 * sign * xi) + cx(xi * xi, 0.0));
+    let back = unit(sigma.y);
+    let slope = c_div(cx(sign * xi, 0.0), sigma);
+    dd = dd * (1.0 / PI) + c_mul(gd, slope);
+    dn = dn * (1.0 / PI) + c_mul(gn, slope);
+    var out: BeamPieces;
+    out.td = j_new(c_mul(gd, back), c_mul(dd, back));
+    out.tn = j_new(c_mul(gn, back), c_mul(dn, back));
+    out.sigma = sigma;
+    return out;
+}
+
+// Mirrors beam::beam_terms.
+fn beam_terms(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
+    let p = beam_pieces_guarded(s, r1, xi, clamped);
+    var t: Terms;
+    t.td = p.td.v;
+    t.tn = p.tn.v;
+    t.dtd = p.td.d * PI;
+    t.dtn = p.tn.d * PI;
+    return t;
+}
