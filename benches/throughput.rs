@@ -1,9 +1,10 @@
 //! Throughput of the sweep backends (points/s) on identical workloads: the example
 //! grid (1.2 M points: position × μ × ν × η) on a taut and a sagging cable, and the `bench`
-//! command's seeded random designs. Device setup and kernel compilation stay outside the
-//! timed part (a warm-up run precedes each measurement). Run with `cargo bench`.
+//! command's seeded random designs on a string, a sagging cable and tensioned beams. Device
+//! setup and kernel compilation stay outside the timed part (a warm-up run precedes each
+//! measurement). Run with `cargo bench`.
 
-use cabledamp::model::{DeviceKind, Objective};
+use cabledamp::model::{DeviceKind, Ends, Objective};
 use cabledamp::sweep::gpu::GpuBackend;
 use cabledamp::sweep::{
     AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, run_sweep,
@@ -32,6 +33,15 @@ fn example_grid(lambda2: f64) -> SweepJob {
 }
 
 fn random_designs(lambda2: Option<f64>) -> SweepJob {
+    random_designs_on(lambda2, None)
+}
+
+/// The random designs on a tensioned beam (MODEL.md §10), taut.
+fn random_beam_designs(xi: f64, ends: Ends) -> SweepJob {
+    random_designs_on(None, Some((xi, ends)))
+}
+
+fn random_designs_on(lambda2: Option<f64>, bending: Option<(f64, Ends)>) -> SweepJob {
     let table = |from: f64, to: f64| AxisSpec::Linear {
         from,
         to,
@@ -58,6 +68,10 @@ fn random_designs(lambda2: Option<f64>) -> SweepJob {
             },
         ],
     );
+    let grid = match bending {
+        Some(b) => grid.with_bending(vec![Some(b)]),
+        None => grid,
+    };
     SweepJob::new(
         grid,
         Sampling::Random { seed: 2026 },
@@ -99,6 +113,18 @@ fn main() {
         ("example grid, λ²=1", example_grid(1.0)),
         ("random designs, taut", random_designs(None)),
         ("random designs, sagging", random_designs(Some(1.0))),
+        (
+            "random, beam ξ=100 clamped",
+            random_beam_designs(100.0, Ends::Clamped),
+        ),
+        (
+            "random, beam ξ=100 hinged",
+            random_beam_designs(100.0, Ends::Hinged),
+        ),
+        (
+            "random, beam ξ=10 clamped",
+            random_beam_designs(10.0, Ends::Clamped),
+        ),
     ];
     for (name, job) in &workloads {
         let cpu = measure(job, &mut CpuBackend::new(Precision::F64));

@@ -33,8 +33,9 @@ fn j_mul(a: Jet, b: Jet) -> Jet {
 }
 
 fn j_div(a: Jet, b: Jet) -> Jet {
-    let v = c_div(a.v, b.v);
-    return j_new(v, c_div(a.d - c_mul(v, b.d), b.v));
+    let inv = c_fast_recip(b.v);
+    let v = c_mul(a.v, inv);
+    return j_new(v, c_mul(a.d - c_mul(v, b.d), inv));
 }
 
 fn j_scale(a: Jet, k: real) -> Jet {
@@ -43,7 +44,7 @@ fn j_scale(a: Jet, k: real) -> Jet {
 
 fn j_sqrt(a: Jet) -> Jet {
     let r = c_sqrt(a.v);
-    return j_new(r, c_div(a.d, r * 2.0));
+    return j_new(r, c_mul(a.d, c_fast_recip(r) * 0.5));
 }
 
 // cosh(px), sinh(px)/p and their P-derivatives, times e^{−x·Re p} (mirrors beam::EvenHyp).
@@ -54,8 +55,8 @@ struct EvenHyp {
     ds: cx,
 }
 
-// Mirrors beam::even_hyp.
-fn even_hyp(p: cx, big_p: cx, x: real) -> EvenHyp {
+// Mirrors beam::even_hyp (inv_p = 1/p, inv_2p2 = 1/(2p²)).
+fn even_hyp(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
     let z = p * x;
     let h = scaled_sinh_cosh(z);
     let w = c_mul(z, z);
@@ -79,8 +80,8 @@ fn even_hyp(p: cx, big_p: cx, x: real) -> EvenHyp {
         s = shc * (scale * x);
         ds = (g * (scale / 6.0)) * (x * x * x);
     } else {
-        s = c_div(h.sh, p);
-        ds = c_div(h.ch * x - s, big_p * 2.0);
+        s = c_mul(h.sh, inv_p);
+        ds = c_mul(h.ch * x - s, inv_2p2);
     }
     var e: EvenHyp;
     e.c = h.ch;
@@ -103,8 +104,11 @@ struct Family {
 // Mirrors beam::family along S.
 fn beam_family(big_p: Jet, a: real) -> Family {
     let p = c_sqrt(big_p.v);
-    let at_a = even_hyp(p, big_p.v, a);
-    let at_b = even_hyp(p, big_p.v, 1.0 - a);
+    // Mirrors beam::inverses.
+    let inv_p = c_fast_recip(p);
+    let inv_2p2 = c_mul(inv_p, inv_p) * 0.5;
+    let at_a = even_hyp(p, inv_p, inv_2p2, a);
+    let at_b = even_hyp(p, inv_p, inv_2p2, 1.0 - a);
     var f: Family;
     f.big_p = big_p;
     f.c_a = j_new(at_a.c, c_mul(at_a.dc, big_p.d));
@@ -152,20 +156,21 @@ fn beam_pieces(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
     }
     let k1 = j_add(j_mul(f1.c_a, f1.c_b), j_mul(f1.big_p, h1));
     let k2 = j_add(j_mul(f2.c_a, f2.c_b), j_mul(f2.big_p, h2));
-    let e1 = j_const(cx(r_exp(log_scale), 0.0));
-    let ea = j_const(cx(r_exp(log_scale * r1), 0.0));
-    let eb = j_const(cx(r_exp(log_scale * (1.0 - r1)), 0.0));
-    let td = j_sub(j_scale(j_mul(sig1, sig2), xi2), j_scale(j_sub(j_mul(k1, k2), e1), 2.0));
+    let ea = r_exp(log_scale * r1);
+    let eb = r_exp(log_scale * (1.0 - r1));
+    let one_scaled = j_const(cx(ea * eb, 0.0));
+    let td = j_sub(j_scale(j_mul(sig1, sig2), xi2), j_scale(j_sub(j_mul(k1, k2), one_scaled), 2.0));
     let bracket = j_add(
         j_add(
             j_sub(j_mul(k1, sig2), j_mul(k2, sig1)),
-            j_mul(j_sub(j_mul(f1.s_b, f2.c_b), j_mul(f1.c_b, f2.s_b)), ea),
+            j_scale(j_sub(j_mul(f1.s_b, f2.c_b), j_mul(f1.c_b, f2.s_b)), ea),
         ),
-        j_mul(j_sub(j_mul(f2.c_a, f1.s_a), j_mul(f1.c_a, f2.s_a)), eb),
+        j_scale(j_sub(j_mul(f2.c_a, f1.s_a), j_mul(f1.c_a, f2.s_a)), eb),
     );
     let b = j_add(j_add(j_mul(sig2, h1), j_mul(sig1, h2)), j_scale(j_div(bracket, delta), 2.0));
-    out.td = j_div(td, w2);
-    out.tn = j_div(j_mul(xi2_q, b), w2);
+    let inv_w2 = j_div(one, w2);
+    out.td = j_mul(td, inv_w2);
+    out.tn = j_mul(j_mul(xi2_q, b), inv_w2);
     return out;
 }
 

@@ -263,6 +263,37 @@ fn taut_first_order_seeds(sys: Sys, seeds: ptr<function, Slots>, count: u32) {
     }
 }
 
+// Mirrors point::beam_first_order_seeds (slots 1..count).
+fn beam_first_order_seeds(sys: Sys, bare_base: u32, seeds: ptr<function, Slots>, count: u32) {
+    let a = min(sys.position, 1.0 - sys.position);
+    var theta = PI * a;
+    var layer = real(0.0);
+    var two_m = real(1.0);
+    if (sys.clamped) {
+        let delta = 1.0 / sys.bending;
+        let span = 1.0 - 2.0 * delta;
+        theta = PI * (a - delta) / span;
+        layer = r_exp(-(sys.bending * a)) * PI / (sys.bending * span);
+        two_m = span;
+    }
+    let sc = r_sincos(theta);
+    var prev = real(0.0);
+    var cur = sc.x;
+    for (var k = 1u; k < count; k++) {
+        let jw = cx(0.0, bare_freq(bare_base, k - 1u));
+        let z = device_impedance(sys, jw);
+        let x = c_fast_div(z.n, z.d);
+        let phi = cur + layer * real(k);
+        let correction = x * (phi * phi / (PI * two_m));
+        if (c_is_finite(correction)) {
+            (*seeds)[k] = jw - correction;
+        }
+        let next = 2.0 * sc.y * cur - prev;
+        prev = cur;
+        cur = next;
+    }
+}
+
 struct PointRoots {
     roots: Slots,
     valid: u32,      // bit k set when roots[k] holds a root (Rust: not NaN)
@@ -363,6 +394,9 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
     var seeds = iterates;
     if (warm.history == 0u && !is_sag(sys) && !is_beam(sys)) {
         taut_first_order_seeds(sys, &iterates, count);
+    }
+    if (warm.history == 0u && is_beam(sys)) {
+        beam_first_order_seeds(sys, bare_base, &iterates, count);
     }
     if (warm.history == 0u && damper_is_light(sys)) {
         let aim = iterates[0].y;

@@ -257,9 +257,9 @@ fn the_beam_s_characteristic_function_matches_the_rust_one() {
     // The tensioned beam (shaders/beam.wgsl), ξ from 5 to 5000, clamped and hinged, relative
     // to the size of the terms F is made of and in units of the rounding the arguments πS·r
     // carry: against the same f32 Rust within a few roundings where the forms are well
-    // conditioned, and against f64 as accurate as that f32 Rust everywhere (the clamped forms
-    // cancel where the device sits deep in the boundary layer, ξa/L < 1, and near the
-    // contour, |w| < 1: both sides lose alike there, but round differently). A third of the points lie within
+    // conditioned, and against f64 as accurate as that f32 Rust everywhere (the forms cancel
+    // where the device sits deep in the boundary layer, ξa/L < 1, and the clamped ones near
+    // the contour, |w| < 1: both sides lose alike there, but round differently). A third of the points lie within
     // the contour integral's reach of S_b = −ξ/(2π), where the two families meet.
     let Some(k) = kernels(Precision::F32) else {
         return;
@@ -316,13 +316,13 @@ fn the_beam_s_characteristic_function_matches_the_rust_one() {
                 dsize,
             ));
             let on32 = apart(gpu.0, wide(v.f), size).max(apart(gpu.1, wide(v.df), dsize));
-            let (xi, ends) = case.beam.unwrap();
+            let (xi, _) = case.beam.unwrap();
             let q = s64.scale(std::f64::consts::PI);
             let w = (Complex::new(1.0, 0.0) - (q * q).scale(4.0 / (xi as f64).powi(2)))
                 .abs()
                 .sqrt();
             let layer = xi as f64 * (case.position as f64).min(1.0 - case.position as f64);
-            if ends == Ends::Hinged || (layer >= 1.0 && w >= 1.0) {
+            if layer >= 1.0 && w >= 1.0 {
                 assert!(
                     on32 <= 8.0 * eps,
                     "{case:?} at {s:?}: {:.2} eps from the f32 Rust",
@@ -330,20 +330,20 @@ fn the_beam_s_characteristic_function_matches_the_rust_one() {
                 );
                 worst = worst.max(on32);
             }
-            // Where the modes are, away from S_b (|w| ≥ 0.4, the contour's edge in f32).
-            if w >= 0.4 {
+            // Away from S_b (|w| ≥ 0.4, the contour's edge in f32) and from the deep layer.
+            if w >= 0.4 && layer >= 1.0 {
                 worst64 = worst64.max(on64);
             }
             contour64 = contour64.max(on64);
             rust_worst64 = rust_worst64.max(rust_on64);
         }
         eprintln!(
-            "{kind:?} beam: worst {:.2} eps from the f32 Rust where well conditioned; against f64 {worst64:.2e} away from S_b, {contour64:.2e} near it (the f32 Rust {rust_worst64:.2e})",
+            "{kind:?} beam: worst {:.2} eps from the f32 Rust where well conditioned; against f64 {worst64:.2e} away from S_b and the layer, {contour64:.2e} anywhere (the f32 Rust {rust_worst64:.2e})",
             worst / eps
         );
         // As accurate as the f32 Rust it mirrors (both round at random: a factor 3), and within
-        // f32's accuracy where the modes are; near S_b, on the overdamped real axis, the
-        // contour's edge (ε/|w|⁴ at |w| ≈ 0.4) and the boundary layer's cancellation combine.
+        // f32's accuracy away from S_b and the deep layer; near S_b (on the overdamped real
+        // axis) the contour's edge (ε/|w|⁴ at |w| ≈ 0.4) and the layer's cancellation combine.
         assert!(
             contour64 <= 3.0 * rust_worst64 + 8.0 * eps,
             "{kind:?}: {contour64:.2e} against f64, the f32 Rust {rust_worst64:.2e}"

@@ -40,7 +40,7 @@
 //! formula on a circle around S_b where they are accurate ([`beam_pieces_guarded`]).
 
 use super::characteristic::Terms;
-use super::complex::{Complex, scaled_sinh_cosh};
+use super::complex::{Complex, scaled_sinh_cosh_with};
 use super::real::Real;
 use std::ops::{Add, Div, Mul, Sub};
 
@@ -138,7 +138,7 @@ impl<F: Real> Jet<F> {
     #[inline(always)]
     pub fn sqrt(self) -> Self {
         let r = self.v.sqrt();
-        Self::new(r, self.d / r.scale(F::TWO))
+        Self::new(r, self.d * r.fast_recip().scale(F::HALF))
     }
 }
 
@@ -167,8 +167,10 @@ impl<F: Real> Div for Jet<F> {
     type Output = Self;
     #[inline(always)]
     fn div(self, o: Self) -> Self {
-        let v = self.v / o.v;
-        Self::new(v, (self.d - v * o.d) / o.v)
+        // One real division (z̄/|z|²): the beam's values stay far inside the float range.
+        let inv = o.v.fast_recip();
+        let v = self.v * inv;
+        Self::new(v, (self.d - v * o.d) * inv)
     }
 }
 
@@ -185,11 +187,46 @@ pub struct EvenHyp<F> {
     pub ds: Complex<F>,
 }
 
-/// [`EvenHyp`] of `p` (Re p ≥ 0) at `x` > 0; `big_p` = p².
+/// (sin y, cos y); in f64 for |y| < [`SMALL_ANGLE`] from their Taylor polynomials (within
+/// 3e-18 of y and 2e-21: the boundary-layer family's angles are that small, and the library
+/// call costs as much as the rest of a family). f32 keeps [`Real::sin_cos`], as the kernels do.
 #[inline(always)]
-pub fn even_hyp<F: Real>(p: Complex<F>, big_p: Complex<F>, x: F) -> EvenHyp<F> {
+fn sin_cos<F: Real>(y: F) -> (F, F) {
+    if !F::IS_F64 || y.abs() >= F::from_f64(SMALL_ANGLE) {
+        return y.sin_cos();
+    }
+    let y2 = y * y;
+    let c = |k: f64| F::from_f64(k);
+    let sin = y
+        * (F::ONE
+            - y2 * c(1.0 / 6.0)
+                * (F::ONE
+                    - y2 * c(1.0 / 20.0)
+                        * (F::ONE - y2 * c(1.0 / 42.0) * (F::ONE - y2 * c(1.0 / 72.0)))));
+    let cos = F::ONE
+        - y2 * F::HALF
+            * (F::ONE
+                - y2 * c(1.0 / 12.0)
+                    * (F::ONE
+                        - y2 * c(1.0 / 30.0)
+                            * (F::ONE - y2 * c(1.0 / 56.0) * (F::ONE - y2 * c(1.0 / 90.0)))));
+    (sin, cos)
+}
+
+/// Below this |y| [`sin_cos`] takes its Taylor polynomials (f64).
+const SMALL_ANGLE: f64 = 0.1;
+
+/// [`EvenHyp`] of `p` (Re p ≥ 0) at `x` > 0; `inv_p` = 1/p and `inv_2p2` = 1/(2p²) (each
+/// family evaluates at two points: one division serves both).
+#[inline(always)]
+pub fn even_hyp<F: Real>(
+    p: Complex<F>,
+    inv_p: Complex<F>,
+    inv_2p2: Complex<F>,
+    x: F,
+) -> EvenHyp<F> {
     let z = p * x;
-    let (sh, ch) = scaled_sinh_cosh(z);
+    let (sh, ch) = scaled_sinh_cosh_with(z, sin_cos(z.im));
     let w = z * z;
     let (s, ds) =
         if w.norm_sqr() < F::from_f64(SERIES_BELOW * SERIES_BELOW * SERIES_BELOW * SERIES_BELOW) {
@@ -206,8 +243,8 @@ pub fn even_hyp<F: Real>(p: Complex<F>, big_p: Complex<F>, x: F) -> EvenHyp<F> {
             let g = g.scale(scale / F::from_usize(6));
             (shc.scale(scale * x), g.scale(x * x * x))
         } else {
-            let s = sh / p;
-            (s, (ch.scale(x) - s) / big_p.scale(F::TWO))
+            let s = sh * inv_p;
+            (s, (ch.scale(x) - s) * inv_2p2)
         };
     EvenHyp {
         c: ch,
@@ -241,11 +278,19 @@ struct Family<F> {
     p: Complex<F>,
 }
 
+/// 1/p and 1/(2p²) (not used where p is small: there the even functions take the series).
+#[inline(always)]
+pub fn inverses<F: Real>(p: Complex<F>) -> (Complex<F>, Complex<F>) {
+    let inv_p = p.fast_recip();
+    (inv_p, (inv_p * inv_p).scale(F::HALF))
+}
+
 fn family<F: Real>(big_p: Jet<F>, a: F, along: Along) -> Family<F> {
     let p = big_p.v.sqrt();
     let b = F::ONE - a;
-    let at_a = even_hyp(p, big_p.v, a);
-    let at_b = even_hyp(p, big_p.v, b);
+    let (inv_p, inv_2p2) = inverses(p);
+    let at_a = even_hyp(p, inv_p, inv_2p2, a);
+    let at_b = even_hyp(p, inv_p, inv_2p2, b);
     let (c_a, s_a, c_b, s_b) = match along {
         Along::S => (
             Jet::new(at_a.c, at_a.dc * big_p.d),
@@ -324,13 +369,17 @@ pub fn beam_pieces<F: Real>(
         Ends::Clamped => {
             let k = |f: &Family<F>, h: Jet<F>| f.c_a * f.c_b + f.big_p * h;
             let (k1, k2) = (k(&f1, h1), k(&f2, h2));
-            let e = |x: F| Jet::constant(Complex::real((log_scale * x).exp()));
-            let td = (sig1 * sig2).scale(xi2) - (k1 * k2 - e(F::ONE)).scale(F::TWO);
+            // The scale factors the terms at one end lack (e^{−a·Re σ}, e^{−b·Re σ}, and
+            // their product for the 1 of K₁K₂ − 1).
+            let (ea, eb) = ((log_scale * r1).exp(), (log_scale * (F::ONE - r1)).exp());
+            let one = Jet::constant(Complex::real(ea * eb));
+            let td = (sig1 * sig2).scale(xi2) - (k1 * k2 - one).scale(F::TWO);
             let bracket = (k1 * sig2 - k2 * sig1)
-                + (f1.s_b * f2.c_b - f1.c_b * f2.s_b) * e(r1)
-                + (f2.c_a * f1.s_a - f1.c_a * f2.s_a) * e(F::ONE - r1);
+                + (f1.s_b * f2.c_b - f1.c_b * f2.s_b).scale(ea)
+                + (f2.c_a * f1.s_a - f1.c_a * f2.s_a).scale(eb);
             let b = sig2 * h1 + sig1 * h2 + (bracket / delta).scale(F::TWO);
-            (td / w2, xi2_q * b / w2)
+            let inv_w2 = Jet::constant(Complex::one()) / w2;
+            (td * inv_w2, xi2_q * b * inv_w2)
         }
     };
     BeamPieces { td, tn, sigma }
@@ -605,8 +654,8 @@ mod tests {
             (C::new(2.0, -1.0), 0.4),
             (C::new(1e-8, 0.0), 1.0),
         ] {
-            let pp = p * p;
-            let e = even_hyp(p, pp, x);
+            let (inv_p, inv_2p2) = inverses(p);
+            let e = even_hyp(p, inv_p, inv_2p2, x);
             let scale = (-(p.re * x)).exp();
             let zx = p.scale(x);
             let cosh = (zx.exp() + (-zx).exp()).scale(0.5 * scale);
@@ -615,7 +664,7 @@ mod tests {
             } else {
                 C::real(x * scale) * (C::one() + (zx * zx).scale(1.0 / 6.0))
             };
-            let ds = (cosh.scale(x) - sinh_p) / pp.scale(2.0);
+            let ds = (cosh.scale(x) - sinh_p) / (p * p).scale(2.0);
             assert!((e.c - cosh).abs() < 1e-14, "{p:?}: {:?} vs {cosh:?}", e.c);
             assert!(
                 (e.s - sinh_p).abs() < 1e-14 * sinh_p.abs(),

@@ -11,7 +11,7 @@
 //! [v′ − v‴/ξ²] = Z·v(a) at the device. Without the load the 8×8 matrix is singular exactly at
 //! the roots of the characteristic function, which its tests use as an independent check.
 
-use super::beam::{Ends, even_hyp};
+use super::beam::{Ends, even_hyp, inverses};
 use super::complex::Complex;
 use nalgebra::{Complex as Z, SMatrix, SVector};
 
@@ -50,7 +50,8 @@ fn basis(big_p: [C; 2], len: f64, t: f64) -> [[C; 4]; 4] {
     let (p1, p2) = (big_p[0].sqrt(), big_p[1].sqrt());
     let (pp1, pp2) = (big_p[0], big_p[1]);
     // even_hyp is scaled by e^{−t·Re p₁}; undo it (the string-like family stays moderate).
-    let h = even_hyp(p1, pp1, t);
+    let (inv_p, inv_2p2) = inverses(p1);
+    let h = even_hyp(p1, inv_p, inv_2p2, t);
     let unscale = (t * p1.re).exp();
     let (ch, sh) = (h.c.scale(unscale), h.s.scale(unscale));
     let e0 = (-(p2 * t)).exp();

@@ -131,12 +131,24 @@ impl<F: Real> Complex<F> {
 /// (Newton steps F/F', arguments of F, and ratios of partial derivatives).
 #[inline(always)]
 pub fn scaled_sinh_cosh<F: Real>(z: Complex<F>) -> (Complex<F>, Complex<F>) {
+    scaled_sinh_cosh_with(z, z.im.sin_cos())
+}
+
+/// [`scaled_sinh_cosh`] given (sin, cos) of Im z.
+#[inline(always)]
+pub fn scaled_sinh_cosh_with<F: Real>(z: Complex<F>, (s, c): (F, F)) -> (Complex<F>, Complex<F>) {
     let x = z.re.abs();
-    // u = e^{-2|x|}; 1 − u computed from expm1 so that tiny |x| keeps its digits.
-    let one_minus_u = -(-(F::TWO * x)).exp_m1();
+    // u = e^{-2|x|}; 1 − u computed from expm1 so that tiny |x| keeps its digits. Beyond
+    // 2|x| = 40, u is below half an ulp of 1 in f64 (and f32): 1 − u rounds to 1 exactly, and
+    // the call is skipped (a beam's boundary-layer family lives there).
+    let two_x = F::TWO * x;
+    let one_minus_u = if two_x > F::from_f64(40.0) {
+        F::ONE
+    } else {
+        -(-two_x).exp_m1()
+    };
     let one_plus_u = F::TWO - one_minus_u;
     let sign = if z.re >= F::ZERO { F::ONE } else { -F::ONE };
-    let (s, c) = z.im.sin_cos();
     let half = F::HALF;
     let sinh = Complex::new(sign * one_minus_u * c * half, one_plus_u * s * half);
     let cosh = Complex::new(one_plus_u * c * half, sign * one_minus_u * s * half);

@@ -11,7 +11,7 @@
 // Index loops over fixed-size root arrays mirror the WGSL kernel line by line.
 #![allow(clippy::needless_range_loop)]
 
-use crate::model::{CableModel, Complex, Device, Objective, ObjectiveKind, Real, System};
+use crate::model::{CableModel, Complex, Device, Ends, Objective, ObjectiveKind, Real, System};
 use crate::roots::newton::{Deflation, NewtonOptions, newton, newton_batch};
 
 /// Most cable modes a sweep reports ([`crate::model::limits::MAX_SWEEP_MODES`]).
@@ -239,6 +239,48 @@ pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<
     }
 }
 
+/// First-order cold seeds of a tensioned beam's modes 1..=seeds.len() from its bare
+/// frequencies ω_n (`bare`): S_n ≈ jω_n − X(jω_n)·φ_n(r1)²/(2πM_n), the string's formula with
+/// the beam's mode shape φ_n and modal mass M_n = ∫φ_n². Hinged ends keep the string's shapes,
+/// sin(nπx) (M = ½: exact to first order). Clamped ends, to first order in 1/ξ, shift the
+/// string inward by δ = 1/ξ at each end and add the boundary layer:
+/// φ_n ≈ sin(k(x − δ)) + kδ·e^{−ξx} near x = 0 (k = nπ/(1 − 2δ), M ≈ (1 − 2δ)/2), and its
+/// mirror image near x = 1. Seeds only: a poor one costs iterations, not accuracy.
+pub fn beam_first_order_seeds<F: Real>(system: &System<F>, bare: &[F], seeds: &mut [Complex<F>]) {
+    let Some((xi, ends)) = system.model.bending() else {
+        return;
+    };
+    // The nearer end: the shapes are symmetric or antisymmetric, and only φ² enters.
+    let a = system.position.min(F::ONE - system.position);
+    let (theta, layer, two_m) = match ends {
+        Ends::Hinged => (F::PI * a, F::ZERO, F::ONE),
+        Ends::Clamped => {
+            let delta = F::ONE / xi;
+            let span = F::ONE - F::TWO * delta;
+            (
+                F::PI * (a - delta) / span,
+                (-(xi * a)).exp() * F::PI / (xi * span),
+                span,
+            )
+        }
+    };
+    let (s1, c1) = theta.sin_cos();
+    let (mut prev, mut cur) = (F::ZERO, s1);
+    for (i, seed) in seeds.iter_mut().enumerate() {
+        let jw = Complex::imag(bare[i]);
+        let z = system.device.impedance(jw);
+        let x = z.n.fast_div(z.d);
+        let phi = cur + layer * F::from_usize(i + 1);
+        let correction = x * (phi * phi / (F::PI * two_m));
+        if correction.is_finite() {
+            *seed = jw - correction;
+        }
+        let next = F::TWO * c1 * cur - prev;
+        prev = cur;
+        cur = next;
+    }
+}
+
 /// The previous points' roots along the fastest axis, in seed order.
 #[derive(Clone, Copy, Debug)]
 pub struct Warm<'a, F> {
@@ -332,6 +374,9 @@ fn solve_point_from<F: Real>(
     let seeds = iterates;
     if warm.is_none() && system.model == CableModel::Taut {
         taut_first_order_seeds(system, &mut iterates[1..count]);
+    }
+    if warm.is_none() && system.model.bending().is_some() {
+        beam_first_order_seeds(system, bare, &mut iterates[1..count]);
     }
     if warm.is_none() && has_damper && damper_is_light(&system.device) {
         // The damper and the cable mode nearest its tuning form a pair: seed both from the
