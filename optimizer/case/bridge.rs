@@ -79,6 +79,10 @@ fn csv_rows(text: &str, file: &str, problems: &mut Vec<Problem>) -> Vec<(String,
         let mut row = toml::Table::new();
         let mut bad = false;
         for (column, cell) in columns.iter().zip(&cells) {
+            // An empty cell leaves an optional field out (a stay without bending data).
+            if cell.is_empty() && column != "id" {
+                continue;
+            }
             if column == "id" || super::is_text_cable_field(column) {
                 row.insert(column.clone(), toml::Value::String(cell.to_string()));
             } else if known.contains(&column.as_str()) {

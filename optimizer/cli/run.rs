@@ -251,6 +251,7 @@ fn write_bridge_summary(
         "cable",
         "L (m)",
         "lambda2",
+        "xi",
         "x/L",
         "x (m)",
         "mu",
@@ -270,7 +271,16 @@ fn write_bridge_summary(
         table.push([
             c.id.clone().unwrap_or_default(),
             fixed(c.case.cable.physical().map(|p| p.length_m), 1),
-            format!("{:.4}", r.scenarios[nominal].lambda2),
+            // The cable's own λ² (neglected where it bends: the beam is modelled taut).
+            format!(
+                "{:.4}",
+                c.case.cable.lambda2_at(r.scenarios[nominal].factor)
+            ),
+            r.scenarios[nominal]
+                .bending
+                .map_or("—".into(), |(xi, ends)| {
+                    format!("{xi:.0} {}", &ends.name()[..1])
+                }),
             format!("{:.4}", d.position),
             fixed(p.map(|p| p.position_m), 2),
             fixed(d.mass_ratio(), 4),
