@@ -141,7 +141,7 @@ pub fn main_krenk_zeta(model: &CableModel<f64>, position: f64, n: usize) -> f64 
 }
 
 /// A sign change of `f` in [a, b] (f(a) = `fa`), to full precision.
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
+pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
     for _ in 0..200 {
         let m = 0.5 * (a + b);
         let fm = f(m);

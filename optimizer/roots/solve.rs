@@ -225,21 +225,8 @@ impl<'a> Solver<'a> {
             if fx == 0.0 {
                 self.found.add(Complex::real(-x), false);
             } else if (fx > 0.0) != (prev_f > 0.0) {
-                let (mut a, mut b, mut fa) = (prev_x, x, prev_f);
-                for _ in 0..200 {
-                    let m = 0.5 * (a + b);
-                    let fm = f(m);
-                    if (fm > 0.0) == (fa > 0.0) {
-                        a = m;
-                        fa = fm;
-                    } else {
-                        b = m;
-                    }
-                    if b - a <= 2.0 * f64::EPSILON * b {
-                        break;
-                    }
-                }
-                self.found.add(Complex::real(-0.5 * (a + b)), false);
+                let root = crate::model::bare::bisect(f, prev_x, x, prev_f);
+                self.found.add(Complex::real(-root), false);
             }
             prev_x = x;
             prev_f = fx;
