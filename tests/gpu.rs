@@ -111,6 +111,53 @@ fn parity_grid() -> Grid {
     )
 }
 
+/// Runs `job` on the CPU in f64 (the reference) and f32 (the calibration) and on `gpu`, and
+/// asserts the GPU's f32 field agrees with the reference as closely as f32 allows: ζ within
+/// 2e-5 and the same labels on 99.9 % of points, a p99.9 error within 4× the CPU's own f32
+/// path, the same top list, design curves and failures. Returns the GPU's field and report.
+fn assert_f32_parity(
+    name: &str,
+    job: &SweepJob,
+    gpu: &mut GpuBackend,
+) -> (Vec<FieldPoint>, SweepReport) {
+    let modes = job.modes;
+    let (reference, ref_report) = field_of(job, &mut CpuBackend::new(Precision::F64));
+    let (cpu32, _) = field_of(job, &mut CpuBackend::new(Precision::F32));
+    let (got, report) = field_of(job, gpu);
+    let calibration = agreement(&cpu32, &reference, modes);
+    let parity = agreement(&got, &reference, modes);
+    eprintln!(
+        "{name}: CPU f32 vs f64: ζ {:.5} labels {:.5} p99.9 {:.2e}; GPU f32 vs CPU f64: ζ {:.5} labels {:.5} p99.9 {:.2e}",
+        calibration.zeta,
+        calibration.labels,
+        calibration.p999,
+        parity.zeta,
+        parity.labels,
+        parity.p999
+    );
+    assert!(
+        parity.zeta >= 0.999,
+        "{name}: ζ within 2e-5 on {:.4} of points",
+        parity.zeta
+    );
+    assert!(
+        parity.labels >= 0.999,
+        "{name}: labels agree on {:.4} of points",
+        parity.labels
+    );
+    // The GPU's f32 error is f32's error: no worse than the CPU's own f32 path, within 4×.
+    assert!(
+        parity.p999 <= 4.0 * calibration.p999 + 1e-6,
+        "{name}: {} vs {}",
+        parity.p999,
+        calibration.p999
+    );
+    assert_same_top(&report, &ref_report, 2e-5);
+    assert_same_axis_max(&report, &ref_report, 2e-5);
+    assert_eq!(report.failed, ref_report.failed);
+    (got, report)
+}
+
 #[test]
 fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
     let Some(mut gpu32) = gpu(Precision::F32) else {
@@ -127,40 +174,7 @@ fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
         16,
     );
     assert!(job.points >= 100_000);
-    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
-    let (cpu32, _) = field_of(&job, &mut CpuBackend::new(Precision::F32));
-    let (got, report) = field_of(&job, &mut gpu32);
-    let calibration = agreement(&cpu32, &reference, modes);
-    let parity = agreement(&got, &reference, modes);
-    eprintln!(
-        "CPU f32 vs f64: ζ {:.5} labels {:.5} p99.9 {:.2e}; GPU f32 vs CPU f64: ζ {:.5} labels {:.5} p99.9 {:.2e}",
-        calibration.zeta,
-        calibration.labels,
-        calibration.p999,
-        parity.zeta,
-        parity.labels,
-        parity.p999
-    );
-    assert!(
-        parity.zeta >= 0.999,
-        "ζ within 2e-5 on {:.4} of points",
-        parity.zeta
-    );
-    assert!(
-        parity.labels >= 0.999,
-        "labels agree on {:.4} of points",
-        parity.labels
-    );
-    // The GPU's f32 error is f32's error: no worse than the CPU's own f32 path, within 4×.
-    assert!(
-        parity.p999 <= 4.0 * calibration.p999 + 1e-6,
-        "{} vs {}",
-        parity.p999,
-        calibration.p999
-    );
-    assert_same_top(&report, &ref_report, 2e-5);
-    assert_same_axis_max(&report, &ref_report, 2e-5);
-    assert_eq!(report.failed, ref_report.failed);
+    let (_, report) = assert_f32_parity("taut and sagging", &job, &mut gpu32);
     assert_eq!(report.info.backend, "gpu");
 }
 
@@ -280,7 +294,7 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
     // MODEL.md §10's tensioned beam on the GPU (f32) against the CPU (f64): a TMD grid over
     // clamped and hinged beams (the beam kernel), and viscous dampers at random points over
     // beams, a string and a sagging cable (the per-point kernel). Few kernels: on lavapipe
-    // each takes about 20 s to compile.
+    // each takes about 12 s to compile.
     let Some(mut gpu32) = gpu(Precision::F32) else {
         return;
     };
@@ -295,35 +309,7 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
         objective,
         10,
     );
-    let (reference, ref_report) = field_of(&job, &mut CpuBackend::new(Precision::F64));
-    let (cpu32, _) = field_of(&job, &mut CpuBackend::new(Precision::F32));
-    let (got, report) = field_of(&job, &mut gpu32);
-    let calibration = agreement(&cpu32, &reference, modes);
-    let parity = agreement(&got, &reference, modes);
-    eprintln!(
-        "beams: CPU f32 vs f64 ζ {:.5} labels {:.5} p99.9 {:.2e}; GPU f32 vs CPU f64 ζ {:.5} labels {:.5} p99.9 {:.2e}",
-        calibration.zeta,
-        calibration.labels,
-        calibration.p999,
-        parity.zeta,
-        parity.labels,
-        parity.p999
-    );
-    assert!(
-        parity.zeta >= 0.999 && parity.labels >= 0.999,
-        "ζ {} labels {}",
-        parity.zeta,
-        parity.labels
-    );
-    assert!(
-        parity.p999 <= 4.0 * calibration.p999 + 1e-6,
-        "{} vs {}",
-        parity.p999,
-        calibration.p999
-    );
-    assert_same_top(&report, &ref_report, 2e-5);
-    assert_same_axis_max(&report, &ref_report, 2e-5);
-    assert_eq!(report.failed, ref_report.failed);
+    let (got, _) = assert_f32_parity("beams", &job, &mut gpu32);
     // The reference is not the string's: agreeing with it, the GPU saw the bending.
     let string = SweepJob::new(
         grid.with_slot_values(0, vec![0.0, 0.0]),
