@@ -4,6 +4,7 @@
 //! types, values out of range, unit mix-ups), each with its dotted path.
 
 pub mod bridge;
+mod mr;
 pub mod rules;
 pub mod schema;
 pub mod types;
@@ -13,7 +14,7 @@ pub use bridge::{CableCase, parse_cables};
 
 pub use types::{
     BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, Problem, Requirement,
-    Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    MrSettings, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;
@@ -115,6 +116,24 @@ const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
             ("design_amplitude_m", Kind::Number),
             ("mr_passive_n_s_per_m", Kind::Number),
             ("cable_damping", Kind::Number),
+        ],
+    ),
+    (
+        "mr",
+        &[
+            ("model", Kind::Text),
+            ("coef_n_s_per_m", Kind::Number),
+            ("c0_n_s_per_m", Kind::Number),
+            ("c0_n_s_per_m_per_a", Kind::Number),
+            ("yield_force_n", Kind::Number),
+            ("yield_force_n_per_a", Kind::Number),
+            ("table_current_a", Kind::NumberList),
+            ("table_c0_n_s_per_m", Kind::NumberList),
+            ("table_yield_force_n", Kind::NumberList),
+            ("parameters", Kind::Text),
+            ("force_scale", Kind::Number),
+            ("volts_per_a", Kind::Number),
+            ("current_a", Kind::Var),
         ],
     ),
 ];
@@ -529,6 +548,7 @@ mod tests {
             ("sweep", field_names::<SweepSection>()),
             ("solver", field_names::<SolverSection>()),
             ("spec", field_names::<SpecSection>()),
+            ("mr", field_names::<MrSection>()),
         ];
         let mut top = field_names::<CaseFile>();
         top.sort();

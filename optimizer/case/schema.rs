@@ -32,6 +32,8 @@ pub struct CaseFile {
     pub solver: Option<SolverSection>,
     /// Hardware sizing inputs for the specification.
     pub spec: Option<SpecSection>,
+    /// The MR element's force law (amplitude-dependent damping, `simulate`).
+    pub mr: Option<MrSection>,
 }
 
 /// `[cable]`: physical data, or `lambda2` (and optionally `omega0_rad_s`) alone.
@@ -204,4 +206,37 @@ pub struct SpecSection {
     pub mr_passive_n_s_per_m: Option<f64>,
     /// The cable's own damping c̄ = c/(mω0) for the forced-response plot (default [`DEFAULT_CABLE_DAMPING`](super::rules::DEFAULT_CABLE_DAMPING)).
     pub cable_damping: Option<f64>,
+}
+
+/// `[mr]`: the MR element that takes the place of the design's dashpot (MODEL.md §11).
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MrSection {
+    /// `"viscous"`, `"bingham"` or `"bouc-wen"`.
+    pub model: Option<String>,
+    /// Viscous: C, N·s/m (default: the design's coefficient).
+    pub coef_n_s_per_m: Option<f64>,
+    /// Bingham: C0 at 0 A (or at every current), N·s/m.
+    pub c0_n_s_per_m: Option<f64>,
+    /// Bingham: C0's rise per ampere, N·s/(m·A).
+    pub c0_n_s_per_m_per_a: Option<f64>,
+    /// Bingham: F_y at 0 A (or at every current), N.
+    pub yield_force_n: Option<f64>,
+    /// Bingham: F_y's rise per ampere, N/A.
+    pub yield_force_n_per_a: Option<f64>,
+    /// Bingham: a table's currents, A, increasing (with `table_yield_force_n` and
+    /// `table_c0_n_s_per_m` of the same length).
+    pub table_current_a: Option<Vec<f64>>,
+    /// Bingham: C0 per table current, N·s/m.
+    pub table_c0_n_s_per_m: Option<Vec<f64>>,
+    /// Bingham: F_y per table current, N.
+    pub table_yield_force_n: Option<Vec<f64>>,
+    /// Bouc–Wen: the parameter set (`"spencer-1997"`, the default).
+    pub parameters: Option<String>,
+    /// Bouc–Wen: forces and coefficients scaled by this (default 1).
+    pub force_scale: Option<f64>,
+    /// Bouc–Wen: command volts per ampere (default 1).
+    pub volts_per_a: Option<f64>,
+    /// The coil current, A, or a list of current levels.
+    pub current_a: Option<VarValue>,
 }

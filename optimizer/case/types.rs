@@ -1,6 +1,7 @@
 //! The typed, checked case: what [`super::validate`] turns a case file into, and what the
 //! rest of the program reads (nothing downstream sees the raw TOML).
 
+use crate::model::mr::MrModel;
 use crate::model::{CableProperties, DeviceKind, Ends, Objective};
 use std::fmt;
 
@@ -229,6 +230,15 @@ pub struct SpecSettings {
     pub cable_damping: f64,
 }
 
+/// The MR element of a case (`[mr]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MrSettings {
+    /// The force law; None: a viscous element with the design's coefficient.
+    pub model: Option<MrModel>,
+    /// The current levels the amplitude study and `simulate` use, A (at least one).
+    pub currents_a: Vec<f64>,
+}
+
 /// A checked case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
@@ -266,6 +276,8 @@ pub struct Case {
     pub solver: SolverSettings,
     /// Specification inputs.
     pub spec: SpecSettings,
+    /// The MR element, if the case gives one (else the specification's sized Bingham element).
+    pub mr: Option<MrSettings>,
 }
 
 impl Case {

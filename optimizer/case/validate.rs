@@ -20,13 +20,13 @@ use crate::model::{
 use std::collections::BTreeSet;
 
 /// Collects problems; paths already reported by the shape check are not reported again.
-struct Checker<'a> {
+pub(super) struct Checker<'a> {
     problems: Vec<Problem>,
     reported: &'a BTreeSet<String>,
 }
 
 impl Checker<'_> {
-    fn fail(&mut self, path: &str, message: impl Into<String>) {
+    pub(super) fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.problems.push(Problem {
             path: path.into(),
             message: message.into(),
@@ -34,14 +34,14 @@ impl Checker<'_> {
     }
 
     /// "is missing", unless the field was there with a wrong type (already reported).
-    fn missing(&mut self, path: &str, message: impl Into<String>) {
+    pub(super) fn missing(&mut self, path: &str, message: impl Into<String>) {
         if !self.reported.contains(path) {
             self.fail(path, message);
         }
     }
 
     /// An optional number, checked against `range`.
-    fn number(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
+    pub(super) fn number(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
         let v = value?;
         match rules::in_range(v, range) {
             Ok(v) => Some(v),
@@ -53,7 +53,7 @@ impl Checker<'_> {
     }
 
     /// A required number, checked against `range`.
-    fn required(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
+    pub(super) fn required(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
         if value.is_none() {
             self.missing(path, "is missing");
         }
@@ -61,7 +61,7 @@ impl Checker<'_> {
     }
 
     /// A whole number in `min..=max`, or `default` when absent.
-    fn count(
+    pub(super) fn count(
         &mut self,
         path: &str,
         value: Option<i64>,
@@ -127,6 +127,7 @@ pub fn validate(
     let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
     let solver = solver_settings(&mut c, file.solver.as_ref());
     let spec = spec_settings(&mut c, file.spec.as_ref());
+    let mr = super::mr::mr_settings(&mut c, file.mr.as_ref());
     // No cable and no problem here: the shape check reported why (a field of a wrong type).
     let (true, Some(cable)) = (c.problems.is_empty(), cable) else {
         return Err(CaseError {
@@ -158,6 +159,7 @@ pub fn validate(
         backend,
         solver,
         spec,
+        mr,
     })
 }
 

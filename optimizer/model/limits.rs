@@ -104,6 +104,24 @@ pub const TENSION_FACTOR: Range = closed(0.1, 10.0, "");
 pub const DESIGN_AMPLITUDE_M: Range = above(0.0, 100.0, "m");
 /// Passive part C0 of the MR element, N·s/m.
 pub const MR_PASSIVE_N_S_PER_M: Range = closed(0.0, 1e9, "N·s/m");
+/// An MR element's viscous coefficient (C, C0), N·s/m.
+pub const MR_COEF_N_S_PER_M: Range = closed(0.0, 1e9, "N·s/m");
+/// An MR element's coefficient's rise per ampere, N·s/(m·A).
+pub const MR_COEF_PER_A: Range = closed(0.0, 1e9, "N·s/(m·A)");
+/// An MR element's yield force, N.
+pub const MR_YIELD_FORCE_N: Range = closed(0.0, 1e8, "N");
+/// An MR element's yield force's rise per ampere, N/A.
+pub const MR_YIELD_FORCE_PER_A: Range = closed(0.0, 1e8, "N/A");
+/// A coil current, A.
+pub const COIL_CURRENT_A: Range = closed(0.0, 100.0, "A");
+/// Most current levels of an MR element (the amplitude study's curves).
+pub const MAX_CURRENT_LEVELS: usize = 16;
+/// Most rows of an MR element's current table.
+pub const MAX_MR_TABLE_ROWS: usize = 1000;
+/// The Bouc–Wen element's force scale.
+pub const MR_FORCE_SCALE: Range = above(0.0, 1e6, "");
+/// The Bouc–Wen element's command volts per ampere.
+pub const VOLTS_PER_A: Range = above(0.0, 1e3, "V/A");
 /// Cable damping c̄ = c/(mω0) of the forced response.
 pub const CABLE_DAMPING: Range = above(0.0, 10.0, "");
 /// Physical damping coefficient of a design, N·s/m.

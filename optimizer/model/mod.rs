@@ -10,6 +10,8 @@ pub mod forced;
 pub mod galerkin;
 pub mod limits;
 pub mod math;
+pub mod mr;
+pub mod amplitude;
 pub mod objective;
 pub mod physical;
 pub mod real;

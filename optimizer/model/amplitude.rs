@@ -1,0 +1,429 @@
+//! Damping against cable amplitude by equivalent linearisation (MODEL.md §11).
+//!
+//! A nonlinear MR element is replaced, mode by mode, by the viscous coefficient C_eq(X, ω)
+//! (and stiffness K_eq) its first harmonic gives at the stroke amplitude X and frequency ω
+//! of that mode. X itself follows from the mode the linear system with C_eq has: at antinode
+//! amplitude A, X = A·|v(x_d)|/|v|_max·|1 − β(S)| (a TMD) or A·|v(x_d)|/|v|_max (an element
+//! to ground). The modal damping at A is the fixed point C = C_eq(X(C), ω(C)).
+//!
+//! The linear part does not depend on A or on the element: [`linear_curve`] solves mode n
+//! with the verified root finder once per coefficient on a log grid, and every amplitude and
+//! current then only evaluates C_eq along the curve ([`fixed_point`]). The crossing is polished
+//! by regula falsi in ln C with Newton on the characteristic function from the bracketing
+//! roots, the element's stiffness K_eq iterated in an outer loop, and the answer checked
+//! against the verified root finder's mode n.
+
+use super::characteristic::System;
+use super::complex::Complex;
+use super::forced::device_participation;
+use super::mr::MrElement;
+use crate::roots::{Deflation, NewtonOptions, newton, solve_modes};
+use rayon::prelude::*;
+
+/// The linear system of the design with the element replaced by a dashpot C (N·s/m) and a
+/// spring K (N/m) in parallel with it.
+pub trait LinearFamily: Sync {
+    /// The system at (C, K).
+    fn system(&self, coef_n_s_per_m: f64, stiffness_n_per_m: f64) -> System<f64>;
+    /// Whether the element drives a TMD's mass (the stroke is the relative motion).
+    fn relative(&self) -> bool;
+    /// ω0 of the scenario, rad/s.
+    fn omega0(&self) -> f64;
+    /// Cable modes the root finder solves (at least the mode studied).
+    fn modes(&self) -> usize;
+}
+
+/// Mode n of the linear system at one coefficient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// C, N·s/m.
+    pub coef: f64,
+    /// The root S.
+    pub s: Complex<f64>,
+    /// Stroke amplitude per unit antinode amplitude.
+    pub stroke_per_m: f64,
+}
+
+/// Mode n of the linear system along a log grid of C.
+#[derive(Clone, Debug)]
+pub struct LinearCurve {
+    /// The cable mode.
+    pub mode: usize,
+    /// Grid points where the verified solver found the mode, C increasing.
+    pub points: Vec<CurvePoint>,
+}
+
+/// Grid points per decade of C.
+pub const CURVE_PER_DECADE: usize = 10;
+
+/// The curve of cable mode `mode` for C from `lo` to `hi` (N·s/m, log grid).
+pub fn linear_curve(family: &dyn LinearFamily, mode: usize, lo: f64, hi: f64) -> LinearCurve {
+    let decades = (hi / lo).log10();
+    let n = (decades * CURVE_PER_DECADE as f64).ceil().max(2.0) as usize;
+    let coefs: Vec<f64> = (0..=n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / n as f64))
+        .collect();
+    let points = coefs
+        .par_iter()
+        .filter_map(|&coef| {
+            let sys = family.system(coef, 0.0);
+            let spectrum = solve_modes(&sys, family.modes().max(mode));
+            let s = spectrum.cable(mode)?.s?;
+            Some(CurvePoint {
+                coef,
+                s,
+                stroke_per_m: stroke_per_m(family, &sys, s),
+            })
+        })
+        .collect();
+    LinearCurve { mode, points }
+}
+
+fn stroke_per_m(family: &dyn LinearFamily, sys: &System<f64>, s: Complex<f64>) -> f64 {
+    let at_device = device_participation(sys, s);
+    match sys.device.amplitude_ratio(s) {
+        Some(beta) if family.relative() => (Complex::one() - beta).abs() * at_device,
+        _ => at_device,
+    }
+}
+
+/// How a fixed point ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FixedPointStatus {
+    /// Converged, and the root is the verified solver's mode n.
+    Converged,
+    /// The element's coefficient exceeds every coefficient of the curve: it does not slide,
+    /// and the mode has the damping of the locked device (the curve's last point).
+    Locked,
+    /// The iteration did not converge (the value is the last iterate, not a result).
+    NotConverged,
+    /// Converged to a root the verified solver does not call mode n.
+    NotVerified,
+}
+
+/// Mode n at one cable amplitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AmplitudePoint {
+    /// Antinode amplitude A, m.
+    pub amplitude_m: f64,
+    /// The status.
+    pub status: FixedPointStatus,
+    /// ζ of the mode (None when not converged).
+    pub zeta: Option<f64>,
+    /// The equivalent coefficient C_eq, N·s/m.
+    pub coef_n_s_per_m: f64,
+    /// The equivalent stiffness K_eq, N/m.
+    pub stiffness_n_per_m: f64,
+    /// The stroke amplitude X, m.
+    pub stroke_m: f64,
+    /// The mode's frequency Im S·ω0, rad/s.
+    pub omega_rad_s: f64,
+    /// Fixed points on the curve (more than one: the lowest C is taken).
+    pub crossings: usize,
+}
+
+/// The exact evaluation of the fixed-point residual at (ln C, K).
+struct Probe<'a> {
+    family: &'a dyn LinearFamily,
+    element: &'a MrElement,
+    amplitude: f64,
+    mode: usize,
+}
+
+struct Eval {
+    s: Complex<f64>,
+    stroke: f64,
+    omega: f64,
+    residual: f64,
+    stiffness: f64,
+}
+
+impl Probe<'_> {
+    fn eval(&self, ln_c: f64, k: f64, seed: Complex<f64>) -> Option<Eval> {
+        let sys = self.family.system(ln_c.exp(), k);
+        let out = newton(&sys, seed, &Deflation::none(), &NewtonOptions::reference());
+        if !out.converged || (out.s - seed).abs() > 0.2 * seed.abs().max(1.0) {
+            return None;
+        }
+        let stroke = self.amplitude * stroke_per_m(self.family, &sys, out.s);
+        let omega = out.s.im * self.family.omega0();
+        let eq = self.element.equivalent(stroke, omega);
+        Some(Eval {
+            s: out.s,
+            stroke,
+            omega,
+            residual: eq.coef_n_s_per_m.max(1e-300).ln() - ln_c,
+            stiffness: eq.stiffness_n_per_m,
+        })
+    }
+}
+
+/// Outer iterations on the element's stiffness.
+const STIFFNESS_ITERATIONS: usize = 30;
+/// Regula-falsi iterations per crossing.
+const FALSI_ITERATIONS: usize = 60;
+
+/// The fixed point of mode `curve.mode` at antinode amplitude `amplitude_m` with `element`.
+pub fn fixed_point(
+    family: &dyn LinearFamily,
+    curve: &LinearCurve,
+    element: &MrElement,
+    amplitude_m: f64,
+) -> AmplitudePoint {
+    let pts = &curve.points;
+    let omega0 = family.omega0();
+    let residual = |p: &CurvePoint| {
+        let eq = element.equivalent(amplitude_m * p.stroke_per_m, p.s.im * omega0);
+        eq.coef_n_s_per_m.max(1e-300).ln() - p.coef.ln()
+    };
+    let g: Vec<f64> = pts.iter().map(residual).collect();
+    let crossings: Vec<usize> = (0..g.len().saturating_sub(1))
+        .filter(|&i| g[i] > 0.0 && g[i + 1] <= 0.0)
+        .collect();
+    let at = |p: &CurvePoint, status| AmplitudePoint {
+        amplitude_m,
+        status,
+        zeta: Some(-p.s.re / p.s.abs()),
+        coef_n_s_per_m: p.coef,
+        stiffness_n_per_m: 0.0,
+        stroke_m: amplitude_m * p.stroke_per_m,
+        omega_rad_s: p.s.im * omega0,
+        crossings: 0,
+    };
+    let Some(&i) = crossings.first() else {
+        // No crossing: above the curve everywhere (locked), or below it (the element gives
+        // less than the smallest coefficient: the mode is as good as undamped by it).
+        return match (g.first(), g.last()) {
+            (Some(_), Some(&last)) if last > 0.0 => at(&pts[pts.len() - 1], FixedPointStatus::Locked),
+            (Some(_), Some(_)) => at(&pts[0], FixedPointStatus::Converged),
+            _ => AmplitudePoint {
+                amplitude_m,
+                status: FixedPointStatus::NotConverged,
+                zeta: None,
+                coef_n_s_per_m: f64::NAN,
+                stiffness_n_per_m: 0.0,
+                stroke_m: f64::NAN,
+                omega_rad_s: f64::NAN,
+                crossings: 0,
+            },
+        };
+    };
+    let probe = Probe {
+        family,
+        element,
+        amplitude: amplitude_m,
+        mode: curve.mode,
+    };
+    let mut point = polish(&probe, &pts[i], &pts[i + 1], g[i], g[i + 1]);
+    point.crossings = crossings.len();
+    point
+}
+
+/// Regula falsi (Illinois) between two curve points, the stiffness iterated outside.
+fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> AmplitudePoint {
+    let failed = AmplitudePoint {
+        amplitude_m: probe.amplitude,
+        status: FixedPointStatus::NotConverged,
+        zeta: None,
+        coef_n_s_per_m: a.coef,
+        stiffness_n_per_m: 0.0,
+        stroke_m: probe.amplitude * a.stroke_per_m,
+        omega_rad_s: a.s.im * probe.family.omega0(),
+        crossings: 1,
+    };
+    let mut k = 0.0;
+    let mut last: Option<(f64, Eval)> = None;
+    for _ in 0..STIFFNESS_ITERATIONS {
+        let Some((ln_c, e)) = falsi(probe, a, b, ga, gb, k) else {
+            return failed;
+        };
+        let k_new = e.stiffness;
+        let settled = (k_new - k).abs() <= 1e-9 * (k_new.abs() + ln_c.exp() * e.omega);
+        k = k_new;
+        last = Some((ln_c, e));
+        if settled {
+            break;
+        }
+    }
+    let Some((ln_c, e)) = last else {
+        return failed;
+    };
+    let sys = probe.family.system(ln_c.exp(), k);
+    let verified = solve_modes(&sys, probe.family.modes())
+        .cable(probe.mode)
+        .and_then(|m| m.s)
+        .is_some_and(|s| (s - e.s).abs() <= 1e-7 * e.s.abs().max(1.0));
+    AmplitudePoint {
+        amplitude_m: probe.amplitude,
+        status: if verified {
+            FixedPointStatus::Converged
+        } else {
+            FixedPointStatus::NotVerified
+        },
+        zeta: Some(-e.s.re / e.s.abs()),
+        coef_n_s_per_m: ln_c.exp(),
+        stiffness_n_per_m: k,
+        stroke_m: e.stroke,
+        omega_rad_s: e.omega,
+        crossings: 1,
+    }
+}
+
+fn falsi(
+    probe: &Probe,
+    a: &CurvePoint,
+    b: &CurvePoint,
+    ga0: f64,
+    gb0: f64,
+    k: f64,
+) -> Option<(f64, Eval)> {
+    let (mut xa, mut xb) = (a.coef.ln(), b.coef.ln());
+    let (mut sa, mut sb) = (a.s, b.s);
+    let (mut ga, mut gb) = if k == 0.0 {
+        (ga0, gb0)
+    } else {
+        (probe.eval(xa, k, sa)?.residual, probe.eval(xb, k, sb)?.residual)
+    };
+    if !(ga > 0.0 && gb <= 0.0) {
+        return None;
+    }
+    let mut side = 0i8;
+    for _ in 0..FALSI_ITERATIONS {
+        let x = (xa * gb - xb * ga) / (gb - ga);
+        let t = (x - xa) / (xb - xa);
+        let seed = sa + (sb - sa).scale(t);
+        let e = probe.eval(x, k, seed)?;
+        let done = e.residual.abs() < 1e-11 || (xb - xa).abs() < 1e-12;
+        if done {
+            return Some((x, e));
+        }
+        if e.residual > 0.0 {
+            (xa, ga, sa) = (x, e.residual, e.s);
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        } else {
+            (xb, gb, sb) = (x, e.residual, e.s);
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{CableModel, Device};
+    use std::f64::consts::PI;
+
+    /// A dashpot (and spring) to ground on a taut string with T = L = m = 1 (ω0 = π):
+    /// ξ_v = C/(2π), k̄ = K.
+    struct Grounded {
+        r: f64,
+    }
+
+    impl LinearFamily for Grounded {
+        fn system(&self, c: f64, k: f64) -> System<f64> {
+            let coef = c / (2.0 * PI);
+            let device = if k == 0.0 {
+                Device::Viscous { coef }
+            } else {
+                Device::SpringDashpot { stiffness: k, coef }
+            };
+            System::new(CableModel::Taut, device, self.r)
+        }
+        fn relative(&self) -> bool {
+            false
+        }
+        fn omega0(&self) -> f64 {
+            PI
+        }
+        fn modes(&self) -> usize {
+            2
+        }
+    }
+
+    /// Friction alone near the end of a taut string (MODEL.md §11). With κ = πnrC/√(Tm),
+    /// X = A·nπr/√(1 + κ²) and ω = nω0, C_eq = 4F/(πωX) gives κ = c·√(1 + κ²) with
+    /// c = 4φ/(nπ²), φ = F·L/(T·A): κ = c/√(1 − c²), and Krenk's ζ/r = κ/(1 + κ²) becomes
+    /// ζ/r = c·√(1 − c²) for c < 1, peaking at c = 1/√2 (φ = nπ²/(4√2), ζ = r/2) and
+    /// locking at c = 1 (φ = nπ²/4).
+    fn asymptote(phi: f64) -> f64 {
+        let c = 4.0 * phi / (PI * PI);
+        if c >= 1.0 { 0.0 } else { c * (1.0 - c * c).sqrt() }
+    }
+
+    #[test]
+    fn friction_on_a_near_end_damper_follows_the_small_r_asymptote() {
+        let r = 0.02;
+        let family = Grounded { r };
+        let curve = linear_curve(&family, 1, 1e-3, 1e6);
+        assert!(curve.points.len() > 80, "the verified solver found mode 1 on the grid");
+        let zeta_at = |phi: f64| {
+            let e = MrElement::Bingham {
+                c0: 0.0,
+                yield_force: phi,
+            };
+            fixed_point(&family, &curve, &e, 1.0)
+        };
+        let peak_phi = PI * PI / (4.0 * 2f64.sqrt());
+        let mut best = (0.0, 0.0);
+        for k in 1..=60 {
+            let phi = 2.6 * k as f64 / 60.0;
+            let p = zeta_at(phi);
+            let zeta = p.zeta.unwrap();
+            if phi <= 2.0 {
+                // The finite-r correction is O(r) and grows towards the lock-up, where the
+                // asymptote is steep: 0.1 % at φ = 0.5, 2 % at the peak, 4 % at φ = 2.
+                assert_eq!(p.status, FixedPointStatus::Converged, "φ = {phi}");
+                let want = asymptote(phi) * r;
+                let tol = if phi <= 0.5 { 3e-3 } else { 0.05 };
+                assert!(
+                    (zeta / want - 1.0).abs() < tol,
+                    "φ = {phi}: ζ = {zeta}, asymptote {want}"
+                );
+            }
+            if zeta > best.1 {
+                best = (phi, zeta);
+            }
+        }
+        assert!((best.0 - peak_phi).abs() < 0.1, "peak at φ = {}", best.0);
+        // The friction element's best equals the best viscous damper there: Krenk's exact
+        // optimum ζ/r = 0.5106 at r = 0.02 (MODEL.md §8).
+        assert!((best.1 / r - 0.5106).abs() < 1e-3, "peak ζ/r = {}", best.1 / r);
+        // Lock-up: find the smallest φ where the element no longer slides.
+        let (mut lo, mut hi) = (2.0, 3.0);
+        assert_ne!(zeta_at(lo).status, FixedPointStatus::Locked);
+        assert_eq!(zeta_at(hi).status, FixedPointStatus::Locked);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if zeta_at(mid).status == FixedPointStatus::Locked {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let lock = PI * PI / 4.0;
+        eprintln!("friction at r = {r}: peak ζ/r {:.4} at φ = {:.3}, locks at φ = {hi:.4}", best.1 / r, best.0);
+        assert!((hi / lock - 1.0).abs() < 0.03, "locks at φ = {hi}, not {lock}");
+    }
+
+    #[test]
+    fn a_viscous_element_gives_the_linear_damping_at_every_amplitude() {
+        let family = Grounded { r: 0.05 };
+        let curve = linear_curve(&family, 1, 1e-2, 1e4);
+        let c = 7.0;
+        let linear = solve_modes(&family.system(c, 0.0), 2).cable(1).unwrap().zeta().unwrap();
+        for a in [1e-3, 0.1, 10.0] {
+            let p = fixed_point(&family, &curve, &MrElement::Viscous { coef: c }, a);
+            assert_eq!(p.status, FixedPointStatus::Converged);
+            assert!((p.zeta.unwrap() - linear).abs() < 1e-9, "{p:?} vs {linear}");
+            assert!((p.coef_n_s_per_m - c).abs() < 1e-8 * c);
+        }
+    }
+}
