@@ -12,6 +12,8 @@
 //! - [`sweep`]: design grids evaluated point by point on the CPU (rayon) or the GPU (wgpu,
 //!   `shaders/`; the grid is decoded on the device from point indices, `sweep/job.rs`);
 //! - [`refine`]: the clarabel-based trust-region refinement and the `run` pipeline;
+//! - [`simulate`]: the time-domain model of a cable with its damper and MR element, and the
+//!   semi-active control laws;
 //! - [`export`]: the result document, the fabrication specification and its plots;
 //! - [`cli`]: the command-line front end.
 //!
@@ -24,4 +26,5 @@ pub mod export;
 pub mod model;
 pub mod refine;
 pub mod roots;
+pub mod simulate;
 pub mod sweep;

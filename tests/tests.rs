@@ -16,6 +16,8 @@ mod gpu;
 mod gpu_functions;
 mod hardening;
 mod literature;
+mod mr;
 mod optimize;
+mod simulate;
 mod spec;
 mod sweep;

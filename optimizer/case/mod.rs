@@ -13,8 +13,8 @@ pub mod validate;
 pub use bridge::{CableCase, parse_cables};
 
 pub use types::{
-    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, Problem, Requirement,
-    MrSettings, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MrSettings, Problem,
+    Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;

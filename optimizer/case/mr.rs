@@ -35,14 +35,20 @@ fn given(s: &MrSection) -> Vec<&'static str> {
         ("force_scale", s.force_scale.is_some()),
         ("volts_per_a", s.volts_per_a.is_some()),
     ];
-    set.into_iter().filter(|(_, on)| *on).map(|(k, _)| k).collect()
+    set.into_iter()
+        .filter(|(_, on)| *on)
+        .map(|(k, _)| k)
+        .collect()
 }
 
 /// The MR element, or None without an `[mr]` section.
 pub(super) fn mr_settings(c: &mut Checker, section: Option<&MrSection>) -> Option<MrSettings> {
     let s = section?;
     let Some(model_key) = s.model.as_deref() else {
-        c.missing("mr.model", "is missing (\"viscous\", \"bingham\" or \"bouc-wen\")");
+        c.missing(
+            "mr.model",
+            "is missing (\"viscous\", \"bingham\" or \"bouc-wen\")",
+        );
         return None;
     };
     let own: &[&str] = match model_key {
@@ -61,7 +67,10 @@ pub(super) fn mr_settings(c: &mut Checker, section: Option<&MrSection>) -> Optio
         if !own.contains(&field) {
             c.fail(
                 &format!("mr.{field}"),
-                format!("is not a parameter of the {model_key} model (it reads {})", own.join(", ")),
+                format!(
+                    "is not a parameter of the {model_key} model (it reads {})",
+                    own.join(", ")
+                ),
             );
         }
     }
@@ -83,13 +92,33 @@ pub(super) fn mr_settings(c: &mut Checker, section: Option<&MrSection>) -> Optio
 
 fn bingham(c: &mut Checker, s: &MrSection) -> Option<MrModel> {
     if let Some(currents) = &s.table_current_a {
-        for field in ["c0_n_s_per_m", "c0_n_s_per_m_per_a", "yield_force_n", "yield_force_n_per_a"] {
+        for field in [
+            "c0_n_s_per_m",
+            "c0_n_s_per_m_per_a",
+            "yield_force_n",
+            "yield_force_n_per_a",
+        ] {
             if given(s).contains(&field) {
-                c.fail(&format!("mr.{field}"), "give the table or the affine law, not both");
+                c.fail(
+                    &format!("mr.{field}"),
+                    "give the table or the affine law, not both",
+                );
             }
         }
-        let c0 = table(c, "c0_n_s_per_m", currents, s.table_c0_n_s_per_m.as_deref(), &limits::MR_COEF_N_S_PER_M);
-        let fy = table(c, "yield_force_n", currents, s.table_yield_force_n.as_deref(), &limits::MR_YIELD_FORCE_N);
+        let c0 = table(
+            c,
+            "c0_n_s_per_m",
+            currents,
+            s.table_c0_n_s_per_m.as_deref(),
+            &limits::MR_COEF_N_S_PER_M,
+        );
+        let fy = table(
+            c,
+            "yield_force_n",
+            currents,
+            s.table_yield_force_n.as_deref(),
+            &limits::MR_YIELD_FORCE_N,
+        );
         return Some(MrModel::Bingham {
             c0: c0?,
             yield_force: fy?,
@@ -100,10 +129,27 @@ fn bingham(c: &mut Checker, s: &MrSection) -> Option<MrModel> {
             c.fail(&format!("mr.{field}"), "a table needs mr.table_current_a");
         }
     }
-    let c0 = affine(c, "c0_n_s_per_m", s.c0_n_s_per_m, s.c0_n_s_per_m_per_a, &limits::MR_COEF_N_S_PER_M, &limits::MR_COEF_PER_A);
-    let fy = affine(c, "yield_force_n", s.yield_force_n, s.yield_force_n_per_a, &limits::MR_YIELD_FORCE_N, &limits::MR_YIELD_FORCE_PER_A);
+    let c0 = affine(
+        c,
+        "c0_n_s_per_m",
+        s.c0_n_s_per_m,
+        s.c0_n_s_per_m_per_a,
+        &limits::MR_COEF_N_S_PER_M,
+        &limits::MR_COEF_PER_A,
+    );
+    let fy = affine(
+        c,
+        "yield_force_n",
+        s.yield_force_n,
+        s.yield_force_n_per_a,
+        &limits::MR_YIELD_FORCE_N,
+        &limits::MR_YIELD_FORCE_PER_A,
+    );
     if s.yield_force_n.is_none() && s.yield_force_n_per_a.is_none() {
-        c.missing("mr.yield_force_n", "is missing (a Bingham element needs its yield force, or yield_force_n_per_a)");
+        c.missing(
+            "mr.yield_force_n",
+            "is missing (a Bingham element needs its yield force, or yield_force_n_per_a)",
+        );
     }
     Some(MrModel::Bingham {
         c0: c0?,
@@ -121,7 +167,11 @@ fn affine(
     slope_range: &Range,
 ) -> Option<CurrentLaw> {
     let zero = c.number(&format!("mr.{name}"), Some(at_zero.unwrap_or(0.0)), range);
-    let slope = c.number(&format!("mr.{name}_per_a"), Some(per_a.unwrap_or(0.0)), slope_range);
+    let slope = c.number(
+        &format!("mr.{name}_per_a"),
+        Some(per_a.unwrap_or(0.0)),
+        slope_range,
+    );
     let (zero, slope) = (zero?, slope?);
     Some(if slope == 0.0 {
         CurrentLaw::Fixed(zero)
@@ -148,18 +198,33 @@ fn table(
     if currents.len() < 2 || currents.len() > limits::MAX_MR_TABLE_ROWS {
         c.fail(
             "mr.table_current_a",
-            format!("has {} rows: a table needs 2..={}", currents.len(), limits::MAX_MR_TABLE_ROWS),
+            format!(
+                "has {} rows: a table needs 2..={}",
+                currents.len(),
+                limits::MAX_MR_TABLE_ROWS
+            ),
         );
         return None;
     }
     if values.len() != currents.len() {
-        c.fail(&path, format!("has {} values for {} currents", values.len(), currents.len()));
+        c.fail(
+            &path,
+            format!(
+                "has {} values for {} currents",
+                values.len(),
+                currents.len()
+            ),
+        );
         return None;
     }
     let mut rows = Vec::with_capacity(values.len());
     let mut ok = true;
     for (k, (&i, &v)) in currents.iter().zip(values).enumerate() {
-        let i = c.number(&format!("mr.table_current_a[{k}]"), Some(i), &limits::COIL_CURRENT_A);
+        let i = c.number(
+            &format!("mr.table_current_a[{k}]"),
+            Some(i),
+            &limits::COIL_CURRENT_A,
+        );
         let v = c.number(&format!("{path}[{k}]"), Some(v), range);
         match (i, v) {
             (Some(i), Some(v)) => rows.push((i, v)),
@@ -167,7 +232,10 @@ fn table(
         }
     }
     if ok && rows.windows(2).any(|w| w[1].0 <= w[0].0) {
-        c.fail("mr.table_current_a", format!("{currents:?} must increase strictly"));
+        c.fail(
+            "mr.table_current_a",
+            format!("{currents:?} must increase strictly"),
+        );
         return None;
     }
     ok.then_some(CurrentLaw::Table(rows))
@@ -184,8 +252,16 @@ fn bouc_wen(c: &mut Checker, s: &MrSection) -> Option<MrModel> {
             None
         }
     };
-    let force_scale = c.number("mr.force_scale", Some(s.force_scale.unwrap_or(1.0)), &limits::MR_FORCE_SCALE);
-    let volts_per_a = c.number("mr.volts_per_a", Some(s.volts_per_a.unwrap_or(1.0)), &limits::VOLTS_PER_A);
+    let force_scale = c.number(
+        "mr.force_scale",
+        Some(s.force_scale.unwrap_or(1.0)),
+        &limits::MR_FORCE_SCALE,
+    );
+    let volts_per_a = c.number(
+        "mr.volts_per_a",
+        Some(s.volts_per_a.unwrap_or(1.0)),
+        &limits::VOLTS_PER_A,
+    );
     Some(MrModel::BoucWen {
         params: params?,
         force_scale: force_scale?,
@@ -203,7 +279,11 @@ fn currents(c: &mut Checker, value: Option<&VarValue>) -> Vec<f64> {
     if list.is_empty() || list.len() > limits::MAX_CURRENT_LEVELS {
         c.fail(
             "mr.current_a",
-            format!("has {} levels: give 1..={}", list.len(), limits::MAX_CURRENT_LEVELS),
+            format!(
+                "has {} levels: give 1..={}",
+                list.len(),
+                limits::MAX_CURRENT_LEVELS
+            ),
         );
         return Vec::new();
     }
@@ -219,5 +299,8 @@ fn currents(c: &mut Checker, value: Option<&VarValue>) -> Vec<f64> {
             c.number(&path, Some(i), &limits::COIL_CURRENT_A)
         })
         .collect();
-    checked.into_iter().collect::<Option<Vec<f64>>>().unwrap_or_default()
+    checked
+        .into_iter()
+        .collect::<Option<Vec<f64>>>()
+        .unwrap_or_default()
 }

@@ -53,7 +53,12 @@ impl Checker<'_> {
     }
 
     /// A required number, checked against `range`.
-    pub(super) fn required(&mut self, path: &str, value: Option<f64>, range: &Range) -> Option<f64> {
+    pub(super) fn required(
+        &mut self,
+        path: &str,
+        value: Option<f64>,
+        range: &Range,
+    ) -> Option<f64> {
         if value.is_none() {
             self.missing(path, "is missing");
         }

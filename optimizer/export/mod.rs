@@ -38,7 +38,11 @@ pub struct Specification {
 }
 
 /// The plots of a device, and a warning for each that could not be drawn.
-fn plot_files(device: &Device, prefix: &str) -> (Vec<(String, Vec<u8>)>, Vec<String>) {
+fn plot_files(
+    device: &Device,
+    prefix: &str,
+    amplitude: &spec::amplitude::AmplitudeSpec,
+) -> (Vec<(String, Vec<u8>)>, Vec<String>) {
     let case = device.case;
     let mut figures = figures::design_curves(case, device.design);
     figures.push(("root-locus", figures::root_locus(case, device.design)));
@@ -49,6 +53,7 @@ fn plot_files(device: &Device, prefix: &str) -> (Vec<(String, Vec<u8>)>, Vec<Str
         "forced-response",
         figures::forced_response(&sys, case.spec.cable_damping).0,
     ));
+    figures.push(("amplitude-damping", spec::amplitude::figure(amplitude)));
     let mut drawn = Vec::new();
     let mut failures = Vec::new();
     for (stem, fig) in figures {
@@ -76,7 +81,7 @@ pub fn specification(devices: &[Device], command: &str) -> Result<Specification,
             _ => String::new(),
         };
         // A plot that cannot be drawn is left out, and the specification says why.
-        let (drawn, failures) = plot_files(d, &prefix);
+        let (drawn, failures) = plot_files(d, &prefix, &spec.amplitude);
         plots.extend(drawn);
         spec.warnings.extend(failures);
         specs.push(spec);

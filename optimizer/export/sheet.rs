@@ -192,6 +192,7 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
     sensitivity_section(w, s);
     loads_section(w, s);
     mr_element_section(w, s);
+    amplitude_section(w, s);
     forced_response_section(w, s);
     plots_section(w, plots);
     warnings_section(w, s);
@@ -488,6 +489,80 @@ fn mr_element_section(w: &mut String, s: &Spec) {
             sig(m.stroke_m, 3),
             m.yield_force_n.map_or("C0 too large".into(), |f| sig(f, 4)),
             opt(m.peak_force_n, 4)
+        );
+    }
+}
+
+/// Damping against amplitude (MODEL.md §11).
+fn amplitude_section(w: &mut String, s: &Spec) {
+    let a = &s.amplitude;
+    let _ = writeln!(
+        w,
+        "\n## Damping against cable amplitude ({} element)\n\nElement: {}. Method: {}. Design amplitude {} m at the antinode.\n",
+        a.model,
+        a.source,
+        a.method,
+        sig(a.design_amplitude_m, 3)
+    );
+    let range = |r: &[[f64; 2]]| {
+        if r.is_empty() {
+            "nowhere on the grid".to_string()
+        } else {
+            r.iter()
+                .map(|[lo, hi]| format!("{}–{} m", sig(*lo, 3), sig(*hi, 3)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    };
+    let _ = writeln!(
+        w,
+        "| Current (A) | Element | Weakest ζ at the design amplitude | Meets the requirement | Locks below | May lock below |"
+    );
+    let _ = writeln!(w, "|---|---|---|---|---|---|");
+    for c in &a.per_current {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} |",
+            c.current_a,
+            c.element,
+            pct(c.weakest_zeta_at_design),
+            if a.required_zeta.is_some() {
+                range(&c.meets_requirement_m)
+            } else {
+                "no requirement".into()
+            },
+            c.lock_up_m
+                .map_or("slides everywhere".into(), |l| format!("{} m", sig(l, 3))),
+            c.may_lock_below_m
+                .map_or("–".into(), |l| format!("{} m", sig(l, 3)))
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nBelow \"locks\" the element sticks and adds no damping (a TMD becomes added mass). Between \"locks\" and \"may lock\" a stuck state is also a solution: a vibration decaying from above keeps sliding, one growing from rest may stay stuck."
+    );
+    let _ = writeln!(
+        w,
+        "\nAmplitude-adaptive schedule (the current with the best weakest ζ per band):\n"
+    );
+    let _ = writeln!(w, "| Amplitude (m) | Current (A) | Weakest ζ |");
+    let _ = writeln!(w, "|---|---|---|");
+    for b in &a.schedule {
+        let _ = writeln!(
+            w,
+            "| {}–{} | {} | {}–{} |",
+            sig(b.from_m, 3),
+            sig(b.to_m, 3),
+            b.current_a,
+            pct(Some(b.weakest_zeta[0])),
+            pct(Some(b.weakest_zeta[1]))
+        );
+    }
+    if a.required_zeta.is_some() {
+        let _ = writeln!(
+            w,
+            "\nWith the schedule the requirement holds over {}.",
+            range(&a.schedule_meets_requirement_m)
         );
     }
 }

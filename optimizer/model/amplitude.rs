@@ -13,8 +13,9 @@
 //! roots, the element's stiffness K_eq iterated in an outer loop, and the answer checked
 //! against the verified root finder's mode n.
 
-use super::characteristic::System;
+use super::characteristic::{CableModel, System};
 use super::complex::Complex;
+use super::device::Device;
 use super::forced::device_participation;
 use super::mr::MrElement;
 use crate::roots::{Deflation, NewtonOptions, newton, solve_modes};
@@ -31,6 +32,63 @@ pub trait LinearFamily: Sync {
     fn omega0(&self) -> f64;
     /// Cable modes the root finder solves (at least the mode studied).
     fn modes(&self) -> usize;
+}
+
+/// A physical design's linear device in one scenario, the element a dashpot C and a spring
+/// K: a TMD's mass and spring (`tmd`), or an element to ground.
+pub struct PhysicalFamily {
+    /// The cable model.
+    pub model: CableModel<f64>,
+    /// ξ of the device.
+    pub position: f64,
+    /// kg/m.
+    pub mass_per_m: f64,
+    /// m.
+    pub length_m: f64,
+    /// N.
+    pub tension_n: f64,
+    /// rad/s.
+    pub omega0: f64,
+    /// (M kg, K N/m) of a TMD.
+    pub tmd: Option<(f64, f64)>,
+    /// Cable modes solved.
+    pub modes: usize,
+}
+
+impl LinearFamily for PhysicalFamily {
+    fn system(&self, c: f64, k: f64) -> System<f64> {
+        let device = match self.tmd {
+            Some((mass, spring)) => {
+                let wd = ((spring + k).max(1e-12 * spring) / mass).sqrt();
+                Device::Tmd {
+                    mass_ratio: mass / (self.mass_per_m * self.length_m),
+                    freq_ratio: wd / self.omega0,
+                    damping_ratio: c / (2.0 * mass * wd),
+                }
+            }
+            None => {
+                let coef = c / (2.0 * self.mass_per_m * self.length_m * self.omega0);
+                if k == 0.0 {
+                    Device::Viscous { coef }
+                } else {
+                    Device::SpringDashpot {
+                        stiffness: k * self.length_m / self.tension_n,
+                        coef,
+                    }
+                }
+            }
+        };
+        System::new(self.model, device, self.position)
+    }
+    fn relative(&self) -> bool {
+        self.tmd.is_some()
+    }
+    fn omega0(&self) -> f64 {
+        self.omega0
+    }
+    fn modes(&self) -> usize {
+        self.modes
+    }
 }
 
 /// Mode n of the linear system at one coefficient.
@@ -54,7 +112,7 @@ pub struct LinearCurve {
 }
 
 /// Grid points per decade of C.
-pub const CURVE_PER_DECADE: usize = 10;
+pub const CURVE_PER_DECADE: usize = 8;
 
 /// The curve of cable mode `mode` for C from `lo` to `hi` (N·s/m, log grid).
 pub fn linear_curve(family: &dyn LinearFamily, mode: usize, lo: f64, hi: f64) -> LinearCurve {
@@ -67,7 +125,7 @@ pub fn linear_curve(family: &dyn LinearFamily, mode: usize, lo: f64, hi: f64) ->
         .par_iter()
         .filter_map(|&coef| {
             let sys = family.system(coef, 0.0);
-            let spectrum = solve_modes(&sys, family.modes().max(mode));
+            let spectrum = solve_modes(&sys, mode);
             let s = spectrum.cable(mode)?.s?;
             Some(CurvePoint {
                 coef,
@@ -164,6 +222,56 @@ const STIFFNESS_ITERATIONS: usize = 30;
 /// Regula-falsi iterations per crossing.
 const FALSI_ITERATIONS: usize = 60;
 
+/// ln C_eq − ln C along the curve at antinode amplitude `amplitude_m`, and the indices i where
+/// it falls through zero between points i and i + 1 (the element's coefficient drops below
+/// the linear one: a fixed point the iteration C ← C_eq is attracted to).
+fn residuals(
+    family: &dyn LinearFamily,
+    curve: &LinearCurve,
+    element: &MrElement,
+    amplitude_m: f64,
+) -> (Vec<f64>, Vec<usize>) {
+    let omega0 = family.omega0();
+    let g: Vec<f64> = curve
+        .points
+        .iter()
+        .map(|p| {
+            let eq = element.equivalent(amplitude_m * p.stroke_per_m, p.s.im * omega0);
+            eq.coef_n_s_per_m.max(1e-300).ln() - p.coef.ln()
+        })
+        .collect();
+    let crossings = (0..g.len().saturating_sub(1))
+        .filter(|&i| g[i] > 0.0 && g[i + 1] <= 0.0)
+        .collect();
+    (g, crossings)
+}
+
+/// Whether a locked solution exists at antinode amplitude `amplitude_m`: at the top of the
+/// curve, where the coefficient has saturated the mode, the element's coefficient still
+/// exceeds it. (The mode may also have a sliding fixed point there: C·X need not rise
+/// monotonically with C, as the mode's frequency and shape change.)
+pub fn may_lock(
+    family: &dyn LinearFamily,
+    curve: &LinearCurve,
+    element: &MrElement,
+    amplitude_m: f64,
+) -> bool {
+    let (g, _) = residuals(family, curve, element, amplitude_m);
+    g.last().is_some_and(|&last| last > 0.0)
+}
+
+/// Whether the element locks at antinode amplitude `amplitude_m`: its coefficient exceeds
+/// the linear one along the whole curve (no fixed point: it does not slide).
+pub fn locks(
+    family: &dyn LinearFamily,
+    curve: &LinearCurve,
+    element: &MrElement,
+    amplitude_m: f64,
+) -> bool {
+    let (g, crossings) = residuals(family, curve, element, amplitude_m);
+    crossings.is_empty() && g.last().is_some_and(|&last| last > 0.0)
+}
+
 /// The fixed point of mode `curve.mode` at antinode amplitude `amplitude_m` with `element`.
 pub fn fixed_point(
     family: &dyn LinearFamily,
@@ -173,14 +281,7 @@ pub fn fixed_point(
 ) -> AmplitudePoint {
     let pts = &curve.points;
     let omega0 = family.omega0();
-    let residual = |p: &CurvePoint| {
-        let eq = element.equivalent(amplitude_m * p.stroke_per_m, p.s.im * omega0);
-        eq.coef_n_s_per_m.max(1e-300).ln() - p.coef.ln()
-    };
-    let g: Vec<f64> = pts.iter().map(residual).collect();
-    let crossings: Vec<usize> = (0..g.len().saturating_sub(1))
-        .filter(|&i| g[i] > 0.0 && g[i + 1] <= 0.0)
-        .collect();
+    let (g, crossings) = residuals(family, curve, element, amplitude_m);
     let at = |p: &CurvePoint, status| AmplitudePoint {
         amplitude_m,
         status,
@@ -195,7 +296,9 @@ pub fn fixed_point(
         // No crossing: above the curve everywhere (locked), or below it (the element gives
         // less than the smallest coefficient: the mode is as good as undamped by it).
         return match (g.first(), g.last()) {
-            (Some(_), Some(&last)) if last > 0.0 => at(&pts[pts.len() - 1], FixedPointStatus::Locked),
+            (Some(_), Some(&last)) if last > 0.0 => {
+                at(&pts[pts.len() - 1], FixedPointStatus::Locked)
+            }
             (Some(_), Some(_)) => at(&pts[0], FixedPointStatus::Converged),
             _ => AmplitudePoint {
                 amplitude_m,
@@ -249,11 +352,13 @@ fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> Am
     let Some((ln_c, e)) = last else {
         return failed;
     };
-    let sys = probe.family.system(ln_c.exp(), k);
-    let verified = solve_modes(&sys, probe.family.modes())
-        .cable(probe.mode)
-        .and_then(|m| m.s)
-        .is_some_and(|s| (s - e.s).abs() <= 1e-7 * e.s.abs().max(1.0));
+    let verified = continues(a, b, e.s, k) || {
+        let sys = probe.family.system(ln_c.exp(), k);
+        solve_modes(&sys, probe.mode)
+            .cable(probe.mode)
+            .and_then(|m| m.s)
+            .is_some_and(|s| (s - e.s).abs() <= 1e-7 * e.s.abs().max(1.0))
+    };
     AmplitudePoint {
         amplitude_m: probe.amplitude,
         status: if verified {
@@ -270,6 +375,24 @@ fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> Am
     }
 }
 
+/// Whether a root found between two verified curve points continues their branch without
+/// a second look: no element stiffness (the curve's family itself), a calm segment (the
+/// root moves by under [`CALM_SEGMENT`] of |S| from one point to the next, far from the
+/// coalescence of a TMD's two modes), and the root within half the segment's length of it.
+/// Elsewhere the verified root finder is asked again.
+fn continues(a: &CurvePoint, b: &CurvePoint, s: Complex<f64>, k: f64) -> bool {
+    let step = (b.s - a.s).abs();
+    if k != 0.0 || step > CALM_SEGMENT * a.s.abs() {
+        return false;
+    }
+    let d = b.s - a.s;
+    let t = (((s - a.s) * d.conj()).re / d.norm_sqr().max(1e-300)).clamp(0.0, 1.0);
+    (s - (a.s + d.scale(t))).abs() <= 0.5 * step + 1e-12 * s.abs()
+}
+
+/// See [`continues`].
+const CALM_SEGMENT: f64 = 0.05;
+
 fn falsi(
     probe: &Probe,
     a: &CurvePoint,
@@ -283,7 +406,10 @@ fn falsi(
     let (mut ga, mut gb) = if k == 0.0 {
         (ga0, gb0)
     } else {
-        (probe.eval(xa, k, sa)?.residual, probe.eval(xb, k, sb)?.residual)
+        (
+            probe.eval(xa, k, sa)?.residual,
+            probe.eval(xb, k, sb)?.residual,
+        )
     };
     if !(ga > 0.0 && gb <= 0.0) {
         return None;
@@ -355,7 +481,11 @@ mod tests {
     /// locking at c = 1 (φ = nπ²/4).
     fn asymptote(phi: f64) -> f64 {
         let c = 4.0 * phi / (PI * PI);
-        if c >= 1.0 { 0.0 } else { c * (1.0 - c * c).sqrt() }
+        if c >= 1.0 {
+            0.0
+        } else {
+            c * (1.0 - c * c).sqrt()
+        }
     }
 
     #[test]
@@ -363,7 +493,10 @@ mod tests {
         let r = 0.02;
         let family = Grounded { r };
         let curve = linear_curve(&family, 1, 1e-3, 1e6);
-        assert!(curve.points.len() > 80, "the verified solver found mode 1 on the grid");
+        assert!(
+            curve.points.len() > 9 * CURVE_PER_DECADE,
+            "the verified solver found mode 1 on the grid"
+        );
         let zeta_at = |phi: f64| {
             let e = MrElement::Bingham {
                 c0: 0.0,
@@ -395,7 +528,11 @@ mod tests {
         assert!((best.0 - peak_phi).abs() < 0.1, "peak at φ = {}", best.0);
         // The friction element's best equals the best viscous damper there: Krenk's exact
         // optimum ζ/r = 0.5106 at r = 0.02 (MODEL.md §8).
-        assert!((best.1 / r - 0.5106).abs() < 1e-3, "peak ζ/r = {}", best.1 / r);
+        assert!(
+            (best.1 / r - 0.5106).abs() < 1e-3,
+            "peak ζ/r = {}",
+            best.1 / r
+        );
         // Lock-up: find the smallest φ where the element no longer slides.
         let (mut lo, mut hi) = (2.0, 3.0);
         assert_ne!(zeta_at(lo).status, FixedPointStatus::Locked);
@@ -409,8 +546,15 @@ mod tests {
             }
         }
         let lock = PI * PI / 4.0;
-        eprintln!("friction at r = {r}: peak ζ/r {:.4} at φ = {:.3}, locks at φ = {hi:.4}", best.1 / r, best.0);
-        assert!((hi / lock - 1.0).abs() < 0.03, "locks at φ = {hi}, not {lock}");
+        eprintln!(
+            "friction at r = {r}: peak ζ/r {:.4} at φ = {:.3}, locks at φ = {hi:.4}",
+            best.1 / r,
+            best.0
+        );
+        assert!(
+            (hi / lock - 1.0).abs() < 0.03,
+            "locks at φ = {hi}, not {lock}"
+        );
     }
 
     #[test]
@@ -418,7 +562,11 @@ mod tests {
         let family = Grounded { r: 0.05 };
         let curve = linear_curve(&family, 1, 1e-2, 1e4);
         let c = 7.0;
-        let linear = solve_modes(&family.system(c, 0.0), 2).cable(1).unwrap().zeta().unwrap();
+        let linear = solve_modes(&family.system(c, 0.0), 2)
+            .cable(1)
+            .unwrap()
+            .zeta()
+            .unwrap();
         for a in [1e-3, 0.1, 10.0] {
             let p = fixed_point(&family, &curve, &MrElement::Viscous { coef: c }, a);
             assert_eq!(p.status, FixedPointStatus::Converged);

@@ -163,17 +163,43 @@ fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
     })
 }
 
-/// Stations of the antinode search.
-const SHAPE_STATIONS: usize = 2000;
+/// The antinode search scans this many stations per unit of |S| (about 16 per half-wave)...
+const STATIONS_PER_FREQ: f64 = 32.0;
+/// ... and refines the largest local maxima of the scan by golden sections.
+const ANTINODES_REFINED: usize = 3;
+
+/// The largest |v(ξ)| over the cable, and where it is: a scan at a density that follows the
+/// mode's wavelength, the largest local maxima refined to 10⁻⁹ of the length.
+fn antinode(v: &dyn Fn(f64) -> C, s: C) -> (f64, C) {
+    let n = ((STATIONS_PER_FREQ * (s.abs() + 2.0)).ceil() as usize).clamp(64, 4000);
+    let scan: Vec<f64> = (0..=n).map(|i| v(i as f64 / n as f64).abs()).collect();
+    let mut maxima: Vec<usize> = (0..=n)
+        .filter(|&i| (i == 0 || scan[i] >= scan[i - 1]) && (i == n || scan[i] >= scan[i + 1]))
+        .collect();
+    maxima.sort_by(|&a, &b| scan[b].total_cmp(&scan[a]));
+    maxima.truncate(ANTINODES_REFINED);
+    let h = 1.0 / n as f64;
+    maxima
+        .into_iter()
+        .map(|i| {
+            let (a, b) = ((i as f64 - 1.0) * h, (i as f64 + 1.0) * h);
+            let x = golden_section_max(|x| v(x.clamp(0.0, 1.0)).abs(), a.max(0.0), b.min(1.0), 45);
+            let (x, val) = if v(x).abs() >= scan[i] {
+                (x, v(x))
+            } else {
+                (i as f64 * h, v(i as f64 * h))
+            };
+            (x, val)
+        })
+        .max_by(|p, q| p.1.abs().total_cmp(&q.1.abs()))
+        .unwrap_or((0.5, C::one()))
+}
 
 /// The mode shape at a root S sampled at `points` + 1 stations ξ = i/points, rotated and
-/// scaled so that the antinode (largest |v| over a fine grid) is 1.
+/// scaled so that the antinode (the largest |v| over the cable) is 1.
 pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
     let v = free_field(system, s);
-    let fine = (0..=SHAPE_STATIONS).map(|i| v(i as f64 / SHAPE_STATIONS as f64));
-    let anchor = fine
-        .max_by(|x, y| x.abs().total_cmp(&y.abs()))
-        .unwrap_or(C::one());
+    let (_, anchor) = antinode(&*v, s);
     let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
     let peak = anchor.abs().max(1e-300);
     let phase = anchor.conj().scale(1.0 / peak);
@@ -184,11 +210,9 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
 /// the device sees.
 pub fn device_participation(system: &System<f64>, s: C) -> f64 {
     let v = free_field(system, s);
-    let peak = (0..=SHAPE_STATIONS)
-        .map(|i| v(i as f64 / SHAPE_STATIONS as f64).abs())
-        .fold(0.0, f64::max);
+    let (_, anchor) = antinode(&*v, s);
     let at = v(system.position).abs();
-    at / peak.max(at).max(1e-300)
+    at / anchor.abs().max(at).max(1e-300)
 }
 
 /// A peak of |v(L/2)| in a frequency band.

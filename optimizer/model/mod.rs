@@ -1,5 +1,6 @@
 //! Physics: devices as impedances, the characteristic functions, cable data.
 
+pub mod amplitude;
 pub mod bare;
 pub mod beam;
 pub mod beam_field;
@@ -11,7 +12,6 @@ pub mod galerkin;
 pub mod limits;
 pub mod math;
 pub mod mr;
-pub mod amplitude;
 pub mod objective;
 pub mod physical;
 pub mod real;

@@ -352,7 +352,10 @@ impl MrElement {
                 stiffness_n_per_m: sin_sum * scale / x,
             };
             if let Some(p) = previous {
-                let tol = 1e-6 * eq.coef_n_s_per_m.abs().max(eq.stiffness_n_per_m.abs() / omega);
+                let tol = 1e-6
+                    * eq.coef_n_s_per_m
+                        .abs()
+                        .max(eq.stiffness_n_per_m.abs() / omega);
                 if (eq.coef_n_s_per_m - p.coef_n_s_per_m).abs() <= tol
                     && ((eq.stiffness_n_per_m - p.stiffness_n_per_m) / omega).abs() <= tol
                 {

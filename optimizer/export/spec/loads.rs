@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 /// The first target cable mode (the MR element is sized on it), and every target cable mode
 /// (at least that one).
-fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
+pub(super) fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
     let cable_modes = || ctx.case.objective.modes.iter().copied().filter(|&m| m > 0);
     let reference = cable_modes().min().unwrap_or(1);
     let mut modes: Vec<usize> = cable_modes().collect();
@@ -21,7 +21,7 @@ fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
 }
 
 /// The design amplitude at the antinode: the case's, or one cable diameter.
-fn design_amplitude(ctx: &Context) -> f64 {
+pub(super) fn design_amplitude(ctx: &Context) -> f64 {
     ctx.case
         .spec
         .design_amplitude_m

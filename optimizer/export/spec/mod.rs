@@ -4,6 +4,7 @@
 //! MODEL.md §6–7). Built from the case and the design alone, so `run --out` and
 //! `spec RESULT.json` give the same document.
 
+pub mod amplitude;
 mod loads;
 mod modes;
 mod sensitivity;
@@ -325,6 +326,8 @@ pub struct Spec {
     pub mr: MrSpec,
     /// The forced response.
     pub forced_response: ForcedSpec,
+    /// Damping against cable amplitude with the MR element as it behaves.
+    pub amplitude: amplitude::AmplitudeSpec,
     /// What the design search evaluated (with `run`, or from a result's record).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSummary>,
@@ -453,6 +456,24 @@ pub fn build_spec(
     let sensitivity = sensitivity::sensitivity(&ctx, weakest, margin, &mut warnings);
     let loads = loads::loads(&ctx);
     let mr = loads::mr_element(&ctx, &mut warnings);
+    let sized_yield = mr
+        .per_scenario
+        .iter()
+        .find(|m| m.scenario == ctx.nominal)
+        .and_then(|m| m.yield_force_n);
+    let (_, target_modes) = loads::load_modes(&ctx);
+    let amplitude = amplitude::amplitude(
+        &ctx,
+        loads::design_amplitude(&ctx),
+        &target_modes,
+        sized_yield,
+    );
+    if amplitude.failures > 0 {
+        warnings.push(format!(
+            "the amplitude study's fixed point failed at {} points (status not-converged or not-verified in spec.json): those amplitudes have no damping figure",
+            amplitude.failures
+        ));
+    }
     Ok(Spec {
         case: case.name.clone(),
         description: case.description.clone(),
@@ -472,6 +493,7 @@ pub fn build_spec(
         loads,
         mr,
         forced_response: loads::forced_response(&ctx),
+        amplitude,
         sweep: None,
         warnings,
     })

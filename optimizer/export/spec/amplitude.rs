@@ -1,0 +1,449 @@
+//! The amplitude part of a specification: the damping each target mode gets against the
+//! cable amplitude with the MR element as it behaves (MODEL.md §11, [`crate::model::amplitude`]),
+//! at every current level and in every tension scenario; where the criterion holds, the
+//! lock-up amplitude, and the current that is best in each amplitude band.
+
+use super::Context;
+use crate::case::MrSettings;
+use crate::export::plots::{Figure, Series, Style};
+use crate::model::amplitude::{
+    AmplitudePoint, FixedPointStatus, LinearCurve, PhysicalFamily, fixed_point, linear_curve,
+    locks, may_lock,
+};
+use crate::model::mr::{CurrentLaw, MrElement, MrModel};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Amplitudes of the study (a log grid, and the design amplitude).
+pub const AMPLITUDES: usize = 40;
+/// The study's largest amplitude, in cable diameters.
+pub const TOP_DIAMETERS: f64 = 5.0;
+/// The linear curve spans the design's coefficient from 10^−DOWN to 10^UP times (a friction
+/// element locks where the coefficient has saturated the mode, well inside the top).
+const CURVE_DECADES_DOWN: f64 = 3.0;
+const CURVE_DECADES_UP: f64 = 4.0;
+/// The default element's current levels, A (its yield force is proportional to the current,
+/// the sized yield force at 1 A).
+const DEFAULT_CURRENTS_A: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// One point of a curve.
+#[derive(Clone, Debug, Serialize)]
+pub struct AmplitudeDoc {
+    /// Antinode amplitude, m.
+    pub amplitude_m: f64,
+    /// ζ (None: the fixed point failed).
+    pub zeta: Option<f64>,
+    /// "converged", "locked", "not-converged" or "not-verified".
+    pub status: FixedPointStatus,
+    /// C_eq, N·s/m (None where the element locks).
+    pub equivalent_n_s_per_m: Option<f64>,
+    /// K_eq, N/m.
+    pub equivalent_stiffness_n_per_m: f64,
+    /// Stroke amplitude, m.
+    pub stroke_m: f64,
+}
+
+/// ζ against amplitude for one mode, scenario and current.
+#[derive(Clone, Debug, Serialize)]
+pub struct AmplitudeCurve {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Its tension factor.
+    pub tension_factor: f64,
+    /// Cable mode.
+    pub mode: usize,
+    /// Coil current, A.
+    pub current_a: f64,
+    /// The points, amplitude increasing.
+    pub points: Vec<AmplitudeDoc>,
+}
+
+/// What one current level does.
+#[derive(Clone, Debug, Serialize)]
+pub struct CurrentSummary {
+    /// Coil current, A.
+    pub current_a: f64,
+    /// The element at this current: Bingham's C0 and F_y, or the viscous coefficient.
+    pub element: String,
+    /// The amplitude ranges [from, to] (m, on the grid) where every target mode meets the
+    /// requirement in every scenario.
+    pub meets_requirement_m: Vec<[f64; 2]>,
+    /// Below this amplitude (m) the element locks in some target mode and scenario: it adds
+    /// nothing there (None: it slides over the whole grid).
+    pub lock_up_m: Option<f64>,
+    /// Below this amplitude (m) a locked state is also a solution in some target mode and
+    /// scenario: between `lock_up_m` and this the element slides or sticks depending on the
+    /// history (a vibration decaying from above slides, one growing from rest may stick).
+    pub may_lock_below_m: Option<f64>,
+    /// The weakest ζ over target modes and scenarios at the design amplitude.
+    pub weakest_zeta_at_design: Option<f64>,
+}
+
+/// One band of the amplitude-adaptive schedule.
+#[derive(Clone, Debug, Serialize)]
+pub struct Band {
+    /// From, m (grid amplitude).
+    pub from_m: f64,
+    /// To, m.
+    pub to_m: f64,
+    /// The current that gives the best weakest ζ here, A.
+    pub current_a: f64,
+    /// That weakest ζ at the band's ends.
+    pub weakest_zeta: [f64; 2],
+}
+
+/// The amplitude study.
+#[derive(Clone, Debug, Serialize)]
+pub struct AmplitudeSpec {
+    /// "viscous", "bingham" or "bouc-wen".
+    pub model: &'static str,
+    /// Where the element comes from.
+    pub source: String,
+    /// The method, in a sentence.
+    pub method: &'static str,
+    /// The design amplitude, m.
+    pub design_amplitude_m: f64,
+    /// The required ζ, if any.
+    pub required_zeta: Option<f64>,
+    /// Per current level.
+    pub per_current: Vec<CurrentSummary>,
+    /// The amplitude-adaptive schedule: the best current per band.
+    pub schedule: Vec<Band>,
+    /// The amplitude ranges where the schedule meets the requirement.
+    pub schedule_meets_requirement_m: Vec<[f64; 2]>,
+    /// Points whose fixed point failed (not converged or not verified).
+    pub failures: usize,
+    /// Every curve.
+    pub curves: Vec<AmplitudeCurve>,
+}
+
+/// The element of the study: the case's `[mr]`, else the sized Bingham element.
+fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
+    let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m;
+    match &ctx.case.mr {
+        Some(MrSettings { model: None, currents_a }) => (
+            MrSettings {
+                model: Some(MrModel::Viscous {
+                    coef_n_s_per_m: design_coef,
+                }),
+                currents_a: currents_a.clone(),
+            },
+            "case [mr]: viscous, the design's coefficient".into(),
+        ),
+        Some(s) => (s.clone(), "case [mr]".into()),
+        None => (
+            MrSettings {
+                model: Some(MrModel::Bingham {
+                    c0: CurrentLaw::Fixed(ctx.case.spec.mr_passive_n_s_per_m),
+                    yield_force: CurrentLaw::Affine {
+                        at_zero: 0.0,
+                        per_a: sized_yield_n.unwrap_or(0.0),
+                    },
+                }),
+                currents_a: DEFAULT_CURRENTS_A.to_vec(),
+            },
+            "the sized Bingham element below (no [mr] section): C0 as given, F_y proportional to the current, the sized F_y at 1 A".into(),
+        ),
+    }
+}
+
+fn describe(e: &MrElement) -> String {
+    match e {
+        MrElement::Viscous { coef } => format!("C = {coef:.4} N·s/m"),
+        MrElement::Bingham { c0, yield_force } => {
+            format!("C0 = {c0:.4} N·s/m, F_y = {yield_force:.4} N")
+        }
+        MrElement::BoucWen { command_v, .. } => format!("Bouc–Wen, command {command_v:.3} V"),
+    }
+}
+
+fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+/// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y).
+pub(super) fn amplitude(
+    ctx: &Context,
+    design_amplitude: f64,
+    target_modes: &[usize],
+    sized_yield_n: Option<f64>,
+) -> AmplitudeSpec {
+    let (settings, source) = element(ctx, sized_yield_n);
+    let model = settings.model.expect("the study's element is set");
+    let diameter = ctx.cable.diameter_m;
+    let lo = 1e-3f64.min(design_amplitude / 10.0);
+    let hi = (TOP_DIAMETERS * diameter).max(2.0 * design_amplitude);
+    let mut amplitudes = log_grid(lo, hi, AMPLITUDES);
+    if !amplitudes.contains(&design_amplitude) {
+        amplitudes.push(design_amplitude);
+        amplitudes.sort_by(f64::total_cmp);
+    }
+    let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m.max(1e-6);
+    let families: Vec<PhysicalFamily> = (0..ctx.scens.len()).map(|s| family(ctx, s)).collect();
+    let jobs: Vec<(usize, usize)> = (0..families.len())
+        .flat_map(|s| target_modes.iter().map(move |&m| (s, m)))
+        .collect();
+    let curves: Vec<LinearCurve> = jobs
+        .par_iter()
+        .map(|&(s, m)| {
+            linear_curve(
+                &families[s],
+                m,
+                design_coef * 10f64.powf(-CURVE_DECADES_DOWN),
+                design_coef * 10f64.powf(CURVE_DECADES_UP),
+            )
+        })
+        .collect();
+    let elements: Vec<MrElement> = settings.currents_a.iter().map(|&i| model.at(i)).collect();
+    let mut out_curves = Vec::new();
+    for (c, &current) in settings.currents_a.iter().enumerate() {
+        for (j, &(s, m)) in jobs.iter().enumerate() {
+            let points: Vec<AmplitudePoint> = amplitudes
+                .par_iter()
+                .map(|&a| fixed_point(&families[s], &curves[j], &elements[c], a))
+                .collect();
+            out_curves.push(AmplitudeCurve {
+                scenario: s,
+                tension_factor: ctx.scens[s].factor,
+                mode: m,
+                current_a: current,
+                points: points.iter().map(doc).collect(),
+            });
+        }
+    }
+    let required = ctx.case.requirement.map(|r| r.zeta);
+    let weakest = |c: usize| -> Vec<Option<f64>> {
+        (0..amplitudes.len())
+            .map(|i| {
+                out_curves
+                    .iter()
+                    .filter(|k| k.current_a == settings.currents_a[c])
+                    .map(|k| k.points[i].zeta.filter(|_| ok(k.points[i].status)))
+                    .try_fold(f64::INFINITY, |acc, z| z.map(|z| acc.min(z)))
+            })
+            .collect()
+    };
+    let per_level: Vec<Vec<Option<f64>>> = (0..settings.currents_a.len()).map(weakest).collect();
+    let design_index = amplitudes
+        .iter()
+        .position(|&a| a == design_amplitude)
+        .expect("the grid holds the design amplitude");
+    let per_current = settings
+        .currents_a
+        .iter()
+        .enumerate()
+        .map(|(c, &current)| {
+            let locked_at = (0..amplitudes.len()).rev().find(|&i| {
+                out_curves
+                    .iter()
+                    .filter(|k| k.current_a == current)
+                    .any(|k| k.points[i].status == FixedPointStatus::Locked)
+            });
+            let edge = |test: &dyn Fn(f64) -> bool| {
+                let below = (0..amplitudes.len()).rev().find(|&i| test(amplitudes[i]))?;
+                Some(bisect_edge(
+                    test,
+                    amplitudes[below],
+                    amplitudes.get(below + 1).copied(),
+                ))
+            };
+            let may_lock_below_m = edge(&|a: f64| {
+                jobs.iter()
+                    .enumerate()
+                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], &elements[c], a))
+            });
+            CurrentSummary {
+                current_a: current,
+                element: describe(&elements[c]),
+                meets_requirement_m: ranges(&amplitudes, &per_level[c], required),
+                lock_up_m: locked_at.map(|i| {
+                    let any_locked = |a: f64| {
+                        jobs.iter()
+                            .enumerate()
+                            .any(|(j, &(s, _))| locks(&families[s], &curves[j], &elements[c], a))
+                    };
+                    bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
+                }),
+                may_lock_below_m,
+                weakest_zeta_at_design: per_level[c][design_index],
+            }
+        })
+        .collect();
+    let (schedule, best) = schedule(&amplitudes, &settings.currents_a, &per_level);
+    let failures = out_curves
+        .iter()
+        .flat_map(|k| &k.points)
+        .filter(|p| !ok(p.status))
+        .count();
+    AmplitudeSpec {
+        model: model.key(),
+        source,
+        method: "equivalent linearisation (MODEL.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton",
+        design_amplitude_m: design_amplitude,
+        required_zeta: required,
+        per_current,
+        schedule_meets_requirement_m: ranges(&amplitudes, &best, required),
+        schedule,
+        failures,
+        curves: out_curves,
+    }
+}
+
+fn ok(s: FixedPointStatus) -> bool {
+    matches!(s, FixedPointStatus::Converged | FixedPointStatus::Locked)
+}
+
+fn doc(p: &AmplitudePoint) -> AmplitudeDoc {
+    AmplitudeDoc {
+        amplitude_m: p.amplitude_m,
+        zeta: p.zeta,
+        status: p.status,
+        equivalent_n_s_per_m: (p.status != FixedPointStatus::Locked).then_some(p.coef_n_s_per_m),
+        equivalent_stiffness_n_per_m: p.stiffness_n_per_m,
+        stroke_m: p.stroke_m,
+    }
+}
+
+fn family(ctx: &Context, s: usize) -> PhysicalFamily {
+    let built = ctx.built(s);
+    let sc = &ctx.scens[s];
+    PhysicalFamily {
+        model: sc.model(),
+        position: ctx.design.position,
+        mass_per_m: ctx.cable.mass_per_m,
+        length_m: ctx.cable.length_m,
+        tension_n: ctx.cable.tension_n * sc.factor,
+        omega0: ctx.omega0(s),
+        tmd: built.mass_kg.zip(built.stiffness_n_per_m),
+        modes: ctx.case.modes,
+    }
+}
+
+/// The contiguous grid ranges where the weakest ζ meets `required`.
+fn ranges(amplitudes: &[f64], weakest: &[Option<f64>], required: Option<f64>) -> Vec<[f64; 2]> {
+    let Some(req) = required else {
+        return Vec::new();
+    };
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    let mut open: Option<f64> = None;
+    for (i, &a) in amplitudes.iter().enumerate() {
+        let meets = weakest[i].is_some_and(|z| z >= req);
+        match (meets, open) {
+            (true, None) => open = Some(a),
+            (false, Some(from)) => {
+                out.push([from, amplitudes[i - 1]]);
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(from) = open {
+        out.push([from, amplitudes[amplitudes.len() - 1]]);
+    }
+    out
+}
+
+/// The amplitude between `inside` (where `test` holds) and `outside` (where it does not),
+/// by bisection in ln A.
+fn bisect_edge(test: &dyn Fn(f64) -> bool, inside: f64, outside: Option<f64>) -> f64 {
+    let Some(outside) = outside else {
+        return inside;
+    };
+    let (mut lo, mut hi) = (inside.ln(), outside.ln());
+    for _ in 0..20 {
+        let mid = 0.5 * (lo + hi);
+        if test(mid.exp()) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi.exp()
+}
+
+/// The best current per amplitude, grouped into bands, and the weakest ζ it gives.
+fn schedule(
+    amplitudes: &[f64],
+    currents: &[f64],
+    per_level: &[Vec<Option<f64>>],
+) -> (Vec<Band>, Vec<Option<f64>>) {
+    let mut bands: Vec<Band> = Vec::new();
+    let mut best_zeta = Vec::with_capacity(amplitudes.len());
+    for (i, &a) in amplitudes.iter().enumerate() {
+        let best = (0..currents.len())
+            .filter_map(|c| per_level[c][i].map(|z| (c, z)))
+            .max_by(|x, y| x.1.total_cmp(&y.1));
+        best_zeta.push(best.map(|b| b.1));
+        let Some((c, z)) = best else {
+            continue;
+        };
+        match bands.last_mut() {
+            Some(b) if b.current_a == currents[c] && i > 0 && b.to_m == amplitudes[i - 1] => {
+                b.to_m = a;
+                b.weakest_zeta[1] = z;
+            }
+            _ => bands.push(Band {
+                from_m: a,
+                to_m: a,
+                current_a: currents[c],
+                weakest_zeta: [z, z],
+            }),
+        }
+    }
+    (bands, best_zeta)
+}
+
+/// ζ against amplitude: the weakest target mode over the scenarios, one curve per current,
+/// with the requirement and the design amplitude.
+pub fn figure(a: &AmplitudeSpec) -> Figure {
+    let mut fig = Figure::new(
+        format!("Damping against cable amplitude ({} element)", a.model),
+        "antinode amplitude (m)",
+        "weakest target-mode ζ (%)",
+    );
+    fig.log_x = true;
+    let mut currents: Vec<f64> = a.curves.iter().map(|c| c.current_a).collect();
+    currents.dedup();
+    let mut top: f64 = 0.0;
+    for &current in &currents {
+        let mine: Vec<&AmplitudeCurve> =
+            a.curves.iter().filter(|c| c.current_a == current).collect();
+        let Some(first) = mine.first() else { continue };
+        let points: Vec<(f64, f64)> = (0..first.points.len())
+            .filter_map(|i| {
+                let z = mine
+                    .iter()
+                    .map(|c| c.points[i].zeta.filter(|_| ok(c.points[i].status)))
+                    .try_fold(f64::INFINITY, |acc, z| z.map(|z| acc.min(z)))?;
+                Some((first.points[i].amplitude_m, 100.0 * z))
+            })
+            .collect();
+        top = points.iter().map(|p| p.1).fold(top, f64::max);
+        fig.series
+            .push(Series::new(format!("{current} A"), points, Style::Line));
+    }
+    let xs: Vec<f64> = a
+        .curves
+        .first()
+        .map(|c| c.points.iter().map(|p| p.amplitude_m).collect())
+        .unwrap_or_default();
+    if let (Some(req), Some(&x0), Some(&x1)) = (a.required_zeta, xs.first(), xs.last()) {
+        fig.series.push(Series::new(
+            "requirement",
+            vec![(x0, 100.0 * req), (x1, 100.0 * req)],
+            Style::Dashed,
+        ));
+        top = top.max(100.0 * req);
+    }
+    fig.series.push(Series::new(
+        "design amplitude",
+        vec![
+            (a.design_amplitude_m, 0.0),
+            (a.design_amplitude_m, top * 1.05),
+        ],
+        Style::Dashed,
+    ));
+    fig
+}

@@ -1,0 +1,441 @@
+//! Time-domain simulation of a cable with its damper (MODEL.md §12): the Galerkin model
+//! ([`model`]), the device and the MR element as force laws ([`system`]), an adaptive
+//! Dormand–Prince integrator ([`integrate`]), and the control laws that set the coil current
+//! ([`control`], with the LQG design of [`lqg`]). [`run`] simulates one law on one excitation;
+//! a comparison runs several laws on the same excitation and seed.
+
+pub mod control;
+pub mod integrate;
+pub mod lqg;
+pub mod metrics;
+pub mod model;
+pub mod system;
+
+pub use control::{Control, Law};
+pub use metrics::{DecayPoint, Run};
+
+use crate::case::Case;
+use crate::export::physical;
+use crate::model::mr::MrModel;
+use crate::refine::{Design, nominal_scenario, scenarios};
+use crate::roots::solve_modes;
+use integrate::{Tolerance, integrate};
+use model::CableTd;
+use nalgebra::{Complex, DMatrix, DVector};
+use system::{Element, Layout, Load, Mount, Plant, Signal};
+
+/// Why a simulation cannot run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The case has no physical cable.
+    #[error("simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)")]
+    NotPhysical,
+    /// Bending is not modelled in the time domain.
+    #[error(
+        "simulate models the cable without bending stiffness: remove flexural_rigidity_n_m2/bending_xi from [cable]"
+    )]
+    Bending,
+    /// A mode the excitation names does not exist in the linear design.
+    #[error("mode {0} of the design was not found by the root finder")]
+    NoMode(usize),
+    /// The integrator failed.
+    #[error("{0}")]
+    Integrate(#[from] integrate::IntegrateError),
+    /// The LQG design failed.
+    #[error("{0}")]
+    Riccati(#[from] lqg::RiccatiError),
+}
+
+/// How the cable is excited.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Excitation {
+    /// Released from mode `mode` of the linear design at antinode amplitude `amplitude_m`.
+    FreeDecay {
+        /// Cable mode.
+        mode: usize,
+        /// Antinode amplitude, m.
+        amplitude_m: f64,
+    },
+    /// F·sin(2πf·t) at a point (ξ), or spread uniformly (None).
+    Harmonic {
+        /// F, N.
+        force_n: f64,
+        /// f, Hz.
+        freq_hz: f64,
+        /// ξ of the point force.
+        at: Option<f64>,
+    },
+    /// Seeded Gaussian white noise of RMS `force_n`, band-limited to `band_hz` (samples at
+    /// 2·band, linearly interpolated), at ξ.
+    WhiteNoise {
+        /// RMS force, N.
+        force_n: f64,
+        /// Bandwidth, Hz.
+        band_hz: f64,
+        /// ξ.
+        at: f64,
+        /// The seed.
+        seed: u64,
+    },
+}
+
+impl Excitation {
+    /// "free-decay", "harmonic" or "white-noise".
+    pub fn key(&self) -> &'static str {
+        match self {
+            Excitation::FreeDecay { .. } => "free-decay",
+            Excitation::Harmonic { .. } => "harmonic",
+            Excitation::WhiteNoise { .. } => "white-noise",
+        }
+    }
+}
+
+/// What a simulation needs beyond the design.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup {
+    /// Sines of the Galerkin model.
+    pub sines: usize,
+    /// ζ of the bare cable's first mode (mass-proportional damping).
+    pub cable_damping_ratio: f64,
+    /// The MR element (None: a dashpot with the design's coefficient).
+    pub element: Option<MrModel>,
+    /// Bingham's pre-yield displacement, m.
+    pub pre_yield_m: f64,
+    /// The excitation.
+    pub excitation: Excitation,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Output samples per second.
+    pub sample_hz: f64,
+    /// The accelerometers of the LQG filter (ξ).
+    pub sensors: Vec<f64>,
+    /// The LQR force weight R, m/N (the cost ∫ E_cable + R·f²).
+    pub lqr_weight: f64,
+    /// Keep the time histories.
+    pub histories: bool,
+}
+
+/// The plant of a design, ready to integrate.
+pub struct Prepared {
+    /// The plant.
+    pub plant: Plant,
+    /// ω0 of the cable, rad/s.
+    pub omega0: f64,
+    /// The design's dashpot coefficient, N·s/m.
+    pub design_coef: f64,
+    /// The initial state of the cable and the mass (free decay), else zeros.
+    pub initial: Vec<f64>,
+    /// Where the decay is read (ξ of the mode's antinode).
+    pub antinode: f64,
+}
+
+/// Builds the plant of `design` on `case` at the nominal tension.
+pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, SimError> {
+    let cable = *case.cable.physical().ok_or(SimError::NotPhysical)?;
+    if case.bending.is_some() {
+        return Err(SimError::Bending);
+    }
+    let scens = scenarios(case);
+    let nominal = nominal_scenario(&scens);
+    let built = physical(case, design, nominal).ok_or(SimError::NotPhysical)?;
+    let position = design.position;
+    let load_at = match setup.excitation {
+        Excitation::Harmonic { at: Some(x), .. } | Excitation::WhiteNoise { at: x, .. } => Some(x),
+        _ => None,
+    };
+    let mut points = vec![position];
+    points.extend(load_at);
+    let lambda2 = scens[nominal].lambda2;
+    let td = CableTd::new(
+        cable.length_m,
+        cable.mass_per_m,
+        cable.tension_n * scens[nominal].factor,
+        lambda2,
+        setup.sines,
+        &points,
+    );
+    let damping_rate = 2.0 * setup.cable_damping_ratio * td.omega[0];
+    let psi_device = td.at(position);
+    let (load, psi_load) = match &setup.excitation {
+        Excitation::FreeDecay { .. } => (Load::None, vec![0.0; td.len()]),
+        Excitation::Harmonic {
+            force_n,
+            freq_hz,
+            at,
+        } => {
+            let force = Signal::Harmonic {
+                amplitude_n: *force_n,
+                omega: std::f64::consts::TAU * freq_hz,
+            };
+            match at {
+                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
+                None => (Load::Uniform { force }, td.uniform.clone()),
+            }
+        }
+        Excitation::WhiteNoise {
+            force_n,
+            band_hz,
+            at,
+            seed,
+        } => {
+            let dt = 0.5 / band_hz;
+            let count = (setup.duration_s / dt).ceil() as usize + 2;
+            let values = gaussian(*seed, count)
+                .into_iter()
+                .map(|g| g * force_n)
+                .collect();
+            (
+                Load::Point {
+                    at: *at,
+                    force: Signal::Samples { dt, values },
+                },
+                td.at(*at),
+            )
+        }
+    };
+    let mount = match (built.mass_kg, built.stiffness_n_per_m) {
+        (Some(mass_kg), Some(stiffness_n_per_m)) => Mount::Tmd {
+            mass_kg,
+            stiffness_n_per_m,
+        },
+        _ => Mount::Grounded,
+    };
+    let element = Element {
+        model: setup.element.clone().unwrap_or(MrModel::Viscous {
+            coef_n_s_per_m: built.damping_n_s_per_m,
+        }),
+        pre_yield_m: setup.pre_yield_m,
+    };
+    let omega0 = scens[nominal]
+        .omega0_rad_s
+        .unwrap_or_else(|| cable.omega0_rad_s());
+    let sensors_psi = setup.sensors.iter().map(|&x| td.at(x)).collect();
+    let plant = Plant {
+        sensors_psi,
+        cable: td,
+        damping_rate,
+        position,
+        psi_device,
+        mount,
+        element,
+        load,
+        psi_load,
+    };
+    let (initial, antinode) = match setup.excitation {
+        Excitation::FreeDecay { mode, amplitude_m } => {
+            let sys = design.system(&scens[nominal], nominal);
+            let s = solve_modes(&sys, case.modes.max(mode))
+                .cable(mode)
+                .and_then(|m| m.s)
+                .ok_or(SimError::NoMode(mode))?;
+            mode_state(&plant, built.damping_n_s_per_m, s * omega0, amplitude_m)
+        }
+        _ => {
+            let n = plant.cable.len();
+            let dim = 2 * n
+                + if matches!(plant.mount, Mount::Tmd { .. }) {
+                    2
+                } else {
+                    0
+                };
+            (vec![0.0; dim], 0.5)
+        }
+    };
+    Ok(Prepared {
+        plant,
+        omega0,
+        design_coef: built.damping_n_s_per_m,
+        initial,
+        antinode,
+    })
+}
+
+/// The linear design's mode at eigenvalue ≈ `s` (rad/s) as a real initial state whose cable
+/// antinode amplitude is `amplitude`, by inverse iteration on the state matrix; and the
+/// antinode's ξ.
+fn mode_state(
+    plant: &Plant,
+    coef: f64,
+    s: crate::model::Complex<f64>,
+    amplitude: f64,
+) -> (Vec<f64>, f64) {
+    let (a, _) = plant.linear(coef, 0.0);
+    let dim = a.nrows();
+    let sigma = Complex::new(s.re, s.im);
+    let shifted = DMatrix::<Complex<f64>>::from_fn(dim, dim, |i, j| {
+        Complex::new(a[(i, j)], 0.0)
+            - if i == j {
+                sigma
+            } else {
+                Complex::new(0.0, 0.0)
+            }
+    });
+    let lu = shifted.lu();
+    let mut x = DVector::<Complex<f64>>::from_element(dim, Complex::new(1.0, 0.0));
+    for _ in 0..6 {
+        if let Some(next) = lu.solve(&x) {
+            let norm = next.norm();
+            x = next / Complex::new(norm, 0.0);
+        }
+    }
+    let n = plant.cable.len();
+    let stations = 400;
+    let (mut best_xi, mut best) = (0.5, Complex::new(0.0, 0.0));
+    for i in 1..stations {
+        let xi = i as f64 / stations as f64;
+        let psi = plant.cable.at(xi);
+        let v: Complex<f64> = (0..n).map(|j| x[j] * psi[j]).sum();
+        if v.norm() > best.norm() {
+            (best_xi, best) = (xi, v);
+        }
+    }
+    let rotate = best.conj() / Complex::new(best.norm() * best.norm(), 0.0) * amplitude;
+    ((0..dim).map(|i| (x[i] * rotate).re).collect(), best_xi)
+}
+
+/// `count` standard normal samples from `seed` (SplitMix64 and Box–Muller).
+fn gaussian(seed: u64, count: usize) -> Vec<f64> {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    (0..count)
+        .map(|_| {
+            let (u1, u2) = (next(), next());
+            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        })
+        .collect()
+}
+
+/// Simulates `law` on the prepared plant.
+pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
+    let plant = &prep.plant;
+    let layout: Layout = plant.layout(law.states());
+    let mut y0 = vec![0.0; layout.len()];
+    y0[..prep.initial.len()].copy_from_slice(&prep.initial);
+    let rest = plant.element.rest(law.initial_current());
+    y0[layout.element..layout.element + layout.element_len].copy_from_slice(&rest);
+    let samples: Vec<f64> = {
+        let dt = 1.0 / setup.sample_hz;
+        let count = (setup.duration_s * setup.sample_hz).round().max(1.0) as usize;
+        (1..=count).map(|i| i as f64 * dt).collect()
+    };
+    let mut rec = metrics::Recorder::new(plant, &layout, prep.antinode, setup.histories);
+    rec.record(plant, &layout, law, 0.0, &y0);
+    let e0 = plant.energy(&layout, &y0);
+    let tol = Tolerance {
+        rtol: 1e-7,
+        atol: 1e-10,
+        max_steps: 20_000_000,
+    };
+    let h0 = 0.01 / plant.cable.omega.last().copied().unwrap_or(1.0);
+    let mut rates = |t: f64, y: &[f64], d: &mut [f64]| {
+        let k = plant.kinematics(&layout, y);
+        let (force, current) = law.force_and_current(plant, &layout, y, &k);
+        plant.rates(&layout, t, y, &k, force, current, d);
+        law.rates(plant, &layout, y, &k, force, d);
+    };
+    let stats = integrate(&mut rates, 0.0, &y0, &samples, h0, tol, |t, y| {
+        rec.record(plant, &layout, law, t, y)
+    })?;
+    Ok(rec.finish(plant, &layout, law, e0, stats))
+}
+
+/// The LQG controller of the prepared plant: the LQR on the cable's energy with force
+/// weight R = `setup.lqr_weight`, the Kalman filter on the accelerometers with process noise
+/// entering where the load does (at mid-span for a free decay) and sensor noise of 1 % of the
+/// acceleration a unit load there gives.
+pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
+    let p = &prep.plant;
+    let (a, b) = p.linear(0.0, 0.0);
+    let dim = a.nrows();
+    let n = p.cable.len();
+    let mut q = DMatrix::zeros(dim, dim);
+    for j in 0..n {
+        q[(j, j)] = p.cable.omega[j] * p.cable.omega[j];
+        q[(n + j, n + j)] = 1.0;
+    }
+    let b = DVector::from_vec(b);
+    let sensors = p.sensors_psi.len();
+    let c = DMatrix::from_fn(sensors, dim, |s, j| {
+        (0..n)
+            .map(|i| p.sensors_psi[s][i] * a[(n + i, j)])
+            .sum::<f64>()
+    });
+    let d = DVector::from_fn(sensors, |s, _| {
+        (0..n).map(|i| p.sensors_psi[s][i] * b[n + i]).sum::<f64>()
+    });
+    let entry = if p.psi_load.iter().any(|v| *v != 0.0) {
+        p.psi_load.clone()
+    } else {
+        p.cable.at(0.5)
+    };
+    let mut g = DVector::zeros(dim);
+    for j in 0..n {
+        g[n + j] = entry[j];
+    }
+    let unit = (0..sensors)
+        .map(|s| {
+            (0..n)
+                .map(|i| p.sensors_psi[s][i] * entry[i])
+                .sum::<f64>()
+                .powi(2)
+        })
+        .sum::<f64>()
+        .max(1e-300);
+    let v = 1e-4 * unit / sensors.max(1) as f64;
+    Ok(lqg::design(a, b, &q, setup.lqr_weight, c, d, &g, 1.0, v)?)
+}
+
+/// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of
+/// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
+/// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
+/// failed; ζ = the cable's own where the element locks.
+pub fn predicted(
+    case: &Case,
+    design: &Design,
+    prep: &Prepared,
+    element: &MrModel,
+    current_a: f64,
+    mode: usize,
+    amplitudes: &[f64],
+) -> Vec<Option<f64>> {
+    use crate::model::amplitude::{FixedPointStatus, PhysicalFamily, fixed_point, linear_curve};
+    let Some(cable) = case.cable.physical() else {
+        return vec![None; amplitudes.len()];
+    };
+    let scens = scenarios(case);
+    let nominal = nominal_scenario(&scens);
+    let Some(built) = physical(case, design, nominal) else {
+        return vec![None; amplitudes.len()];
+    };
+    let family = PhysicalFamily {
+        model: scens[nominal].model(),
+        position: design.position,
+        mass_per_m: cable.mass_per_m,
+        length_m: cable.length_m,
+        tension_n: cable.tension_n * scens[nominal].factor,
+        omega0: prep.omega0,
+        tmd: built.mass_kg.zip(built.stiffness_n_per_m),
+        modes: case.modes.max(mode),
+    };
+    let c = prep.design_coef.max(1e-6);
+    let curve = linear_curve(&family, mode, c * 1e-3, c * 1e4);
+    let e = element.at(current_a);
+    amplitudes
+        .iter()
+        .map(|&a| {
+            let p = fixed_point(&family, &curve, &e, a);
+            let own = prep.plant.damping_rate / (2.0 * p.omega_rad_s);
+            match p.status {
+                FixedPointStatus::Converged | FixedPointStatus::Locked => p.zeta.map(|z| z + own),
+                _ => None,
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,361 @@
+//! The cable with its device in the time domain: the modal cable of [`super::model`], a TMD
+//! mass on its spring or an element to ground, the MR element as a force law
+//! ([`crate::model::mr`]) and the excitation, as one first-order system with the work
+//! integrals that make the energy balance checkable.
+//!
+//! State: η, η̇ (cable), then y, ẏ (a TMD's mass), the element's internal states, the
+//! controller's states, and the work done by the load, on the element and by the cable's own
+//! damping.
+
+use super::model::CableTd;
+use crate::model::mr::{MrElement, MrModel};
+use nalgebra::DMatrix;
+
+/// The device's linear part.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mount {
+    /// A mass on a spring to the cable, the element in parallel with the spring.
+    Tmd {
+        /// M, kg.
+        mass_kg: f64,
+        /// K, N/m.
+        stiffness_n_per_m: f64,
+    },
+    /// The element between the cable and ground.
+    Grounded,
+}
+
+/// The element as integrated: Bingham's sgn(u̇) becomes an elasto-plastic friction state z
+/// (F = C0·u̇ + F_y·z, ż = (u̇/δ)·(1 − z²) while loading, u̇/δ while unloading: the
+/// Bouc–Wen form with n = 2 and a pre-yield displacement δ), which is Bingham's force once the
+/// stroke exceeds δ and which an explicit integrator can step through.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Element {
+    /// The force law over the current.
+    pub model: MrModel,
+    /// Bingham's pre-yield displacement δ, m.
+    pub pre_yield_m: f64,
+}
+
+impl Element {
+    /// Internal states.
+    pub fn states(&self) -> usize {
+        match self.model {
+            MrModel::Viscous { .. } => 0,
+            MrModel::Bingham { .. } => 1,
+            MrModel::BoucWen { .. } => crate::model::mr::BOUC_WEN_STATES,
+        }
+    }
+
+    /// Internal states at rest with the coil at `current_a`.
+    pub fn rest(&self, current_a: f64) -> Vec<f64> {
+        match self.model {
+            MrModel::Bingham { .. } => vec![0.0],
+            _ => self.model.at(current_a).rest_state(),
+        }
+    }
+
+    /// The force at stroke u, velocity du, states `z`, current `current_a`.
+    pub fn force(&self, u: f64, du: f64, z: &[f64], current_a: f64) -> f64 {
+        match self.model.at(current_a) {
+            MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * z[0],
+            e => e.force(u, du, z, 0.0),
+        }
+    }
+
+    /// The states' rates.
+    pub fn rates(&self, u: f64, du: f64, z: &[f64], current_a: f64, out: &mut [f64]) {
+        match self.model.at(current_a) {
+            MrElement::Bingham { .. } => {
+                let loading = du * z[0] > 0.0;
+                out[0] = du / self.pre_yield_m * if loading { 1.0 - z[0] * z[0] } else { 1.0 };
+            }
+            e => {
+                let command = e.command_v();
+                e.rates(u, du, z, command, out)
+            }
+        }
+    }
+}
+
+/// What drives the cable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Load {
+    /// Nothing (free decay).
+    None,
+    /// A point force F(t) at ξ.
+    Point {
+        /// ξ = x/L.
+        at: f64,
+        /// F(t), N.
+        force: Signal,
+    },
+    /// A uniform load of total force F(t) (F/L per metre).
+    Uniform {
+        /// F(t), N.
+        force: Signal,
+    },
+}
+
+/// A force history.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Signal {
+    /// F·sin(ωt).
+    Harmonic {
+        /// F, N.
+        amplitude_n: f64,
+        /// ω, rad/s.
+        omega: f64,
+    },
+    /// Samples every `dt` seconds, linearly interpolated.
+    Samples {
+        /// Interval, s.
+        dt: f64,
+        /// Values, N.
+        values: Vec<f64>,
+    },
+}
+
+impl Signal {
+    /// The value at t.
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            Signal::Harmonic { amplitude_n, omega } => amplitude_n * (omega * t).sin(),
+            Signal::Samples { dt, values } => {
+                let x = t / dt;
+                let i = x.floor().max(0.0) as usize;
+                if i + 1 >= values.len() {
+                    return *values.last().unwrap_or(&0.0);
+                }
+                let f = x - i as f64;
+                values[i] * (1.0 - f) + values[i + 1] * f
+            }
+        }
+    }
+}
+
+/// The whole model.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    /// The cable.
+    pub cable: CableTd,
+    /// Mass-proportional damping rate a = 2ζ_jω_j, 1/s.
+    pub damping_rate: f64,
+    /// Device position ξ.
+    pub position: f64,
+    /// ψ at the device.
+    pub psi_device: Vec<f64>,
+    /// The device's linear part.
+    pub mount: Mount,
+    /// The element.
+    pub element: Element,
+    /// The load.
+    pub load: Load,
+    /// ψ at the load point (point loads) or the uniform shape.
+    pub psi_load: Vec<f64>,
+    /// ψ at each accelerometer of the LQG filter.
+    pub sensors_psi: Vec<Vec<f64>>,
+}
+
+/// Indices into the state.
+#[derive(Clone, Copy, Debug)]
+pub struct Layout {
+    /// Modal coordinates.
+    pub n: usize,
+    /// First index of the TMD's y, ẏ (if any).
+    pub mass: Option<usize>,
+    /// First element state.
+    pub element: usize,
+    /// Element states.
+    pub element_len: usize,
+    /// First controller state.
+    pub control: usize,
+    /// Controller states.
+    pub control_len: usize,
+    /// The work integrals: load, element, cable damping.
+    pub work: usize,
+}
+
+impl Layout {
+    /// The state's length.
+    pub fn len(&self) -> usize {
+        self.work + 3
+    }
+    /// Never empty.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// The device's motion at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Kinematics {
+    /// Cable displacement at the device, m.
+    pub v_c: f64,
+    /// Its velocity, m/s.
+    pub dv_c: f64,
+    /// Stroke u, m.
+    pub u: f64,
+    /// Stroke velocity, m/s.
+    pub du: f64,
+}
+
+impl Plant {
+    /// The state layout with `control_len` controller states.
+    pub fn layout(&self, control_len: usize) -> Layout {
+        let n = self.cable.len();
+        let mass = matches!(self.mount, Mount::Tmd { .. }).then_some(2 * n);
+        let element = 2 * n + if mass.is_some() { 2 } else { 0 };
+        let element_len = self.element.states();
+        Layout {
+            n,
+            mass,
+            element,
+            element_len,
+            control: element + element_len,
+            control_len,
+            work: element + element_len + control_len,
+        }
+    }
+
+    /// The device's motion.
+    pub fn kinematics(&self, l: &Layout, y: &[f64]) -> Kinematics {
+        let n = l.n;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let v_c = dot(&self.psi_device, &y[..n]);
+        let dv_c = dot(&self.psi_device, &y[n..2 * n]);
+        let (u, du) = match l.mass {
+            Some(m) => (v_c - y[m], dv_c - y[m + 1]),
+            None => (v_c, dv_c),
+        };
+        Kinematics { v_c, dv_c, u, du }
+    }
+
+    /// The load at t, N.
+    pub fn load_at(&self, t: f64) -> f64 {
+        match &self.load {
+            Load::None => 0.0,
+            Load::Point { force, .. } | Load::Uniform { force } => force.at(t),
+        }
+    }
+
+    /// The rates of everything but the controller's states, with the element force
+    /// `element_force` (N, the element's own or an actuator's) and the coil at `current_a`.
+    pub fn rates(
+        &self,
+        l: &Layout,
+        t: f64,
+        y: &[f64],
+        k: &Kinematics,
+        element_force: f64,
+        current_a: f64,
+        d: &mut [f64],
+    ) {
+        let n = l.n;
+        let device_force = match (self.mount, l.mass) {
+            (
+                Mount::Tmd {
+                    mass_kg,
+                    stiffness_n_per_m,
+                },
+                Some(m),
+            ) => {
+                let f = stiffness_n_per_m * k.u + element_force;
+                d[m] = y[m + 1];
+                d[m + 1] = f / mass_kg;
+                f
+            }
+            _ => element_force,
+        };
+        let p = self.load_at(t);
+        let a = self.damping_rate;
+        let mut cable_loss = 0.0;
+        let mut load_power = 0.0;
+        for j in 0..n {
+            let w = self.cable.omega[j];
+            let (q, dq) = (y[j], y[n + j]);
+            d[j] = dq;
+            d[n + j] =
+                -a * dq - w * w * q - self.psi_device[j] * device_force + self.psi_load[j] * p;
+            cable_loss += a * dq * dq;
+            load_power += self.psi_load[j] * dq;
+        }
+        let e = l.element;
+        if l.element_len > 0 {
+            let (z, out) = (&y[e..e + l.element_len], &mut d[e..e + l.element_len]);
+            self.element.rates(k.u, k.du, z, current_a, out);
+        }
+        d[l.work] = p * load_power;
+        d[l.work + 1] = element_force * k.du;
+        d[l.work + 2] = cable_loss;
+    }
+
+    /// The mechanical energy: the cable's kinetic and strain energy, the mass's kinetic
+    /// energy and the spring's, J.
+    pub fn energy(&self, l: &Layout, y: &[f64]) -> f64 {
+        let n = l.n;
+        let mut e = 0.0;
+        for j in 0..n {
+            let w = self.cable.omega[j];
+            e += 0.5 * (y[n + j] * y[n + j] + w * w * y[j] * y[j]);
+        }
+        if let (
+            Mount::Tmd {
+                mass_kg,
+                stiffness_n_per_m,
+            },
+            Some(m),
+        ) = (self.mount, l.mass)
+        {
+            let k = self.kinematics(l, y);
+            e += 0.5 * mass_kg * y[m + 1] * y[m + 1] + 0.5 * stiffness_n_per_m * k.u * k.u;
+        }
+        e
+    }
+
+    /// The linear state matrix with the element a dashpot C (N·s/m) and a spring K_e in
+    /// parallel (over η, η̇, then y, ẏ for a TMD), and the input column of an element force.
+    pub fn linear(&self, coef: f64, spring: f64) -> (DMatrix<f64>, Vec<f64>) {
+        let n = self.cable.len();
+        let tmd = matches!(self.mount, Mount::Tmd { .. });
+        let dim = 2 * n + if tmd { 2 } else { 0 };
+        let mut a = DMatrix::zeros(dim, dim);
+        let mut b = vec![0.0; dim];
+        let psi = &self.psi_device;
+        for j in 0..n {
+            let w = self.cable.omega[j];
+            a[(j, n + j)] = 1.0;
+            a[(n + j, j)] = -w * w;
+            a[(n + j, n + j)] = -self.damping_rate;
+        }
+        let (k_total, m) = match self.mount {
+            Mount::Tmd {
+                mass_kg,
+                stiffness_n_per_m,
+            } => (stiffness_n_per_m + spring, mass_kg),
+            Mount::Grounded => (spring, f64::INFINITY),
+        };
+        // Device force F = k_total·u + C·u̇ (+ the input f), u = ψᵀη − y.
+        for i in 0..n {
+            for j in 0..n {
+                a[(n + i, j)] -= psi[i] * k_total * psi[j];
+                a[(n + i, n + j)] -= psi[i] * coef * psi[j];
+            }
+            b[n + i] = -psi[i];
+        }
+        if tmd {
+            let (y, dy) = (2 * n, 2 * n + 1);
+            a[(y, dy)] = 1.0;
+            for j in 0..n {
+                a[(n + j, y)] += psi[j] * k_total;
+                a[(n + j, dy)] += psi[j] * coef;
+                a[(dy, j)] = k_total * psi[j] / m;
+                a[(dy, n + j)] = coef * psi[j] / m;
+            }
+            a[(dy, y)] = -k_total / m;
+            a[(dy, dy)] = -coef / m;
+            b[dy] = 1.0 / m;
+        }
+        (a, b)
+    }
+}

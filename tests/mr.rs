@@ -1,0 +1,187 @@
+//! The MR element beyond one amplitude (MODEL.md §11): the `[mr]` section, the amplitude
+//! study of a specification against the linear design it was sized on, and against a friction
+//! TMD's lock-up limit derived by hand.
+
+use crate::cli::{cabledamp, case_path};
+use cabledamp::case::parse;
+use cabledamp::export::build_spec;
+use cabledamp::model::amplitude::FixedPointStatus;
+use cabledamp::refine::{Design, DeviceDesign};
+use std::f64::consts::PI;
+
+const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[environment]\nair_density = 1.29\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n[requirement]\nscruton = 10\n";
+
+fn design() -> Design {
+    Design {
+        position: 0.3,
+        device: DeviceDesign::Tmd {
+            mass_ratio: 0.02,
+            freq_ratio: 0.95,
+            damping_ratio: vec![0.08],
+        },
+    }
+}
+
+#[test]
+fn the_sized_element_gives_the_linear_design_at_its_sizing_point() {
+    // The default element is the Bingham element the specification sizes on mode 1 at the
+    // design amplitude: there, at 1 A, the fixed point must be the linear design itself.
+    let case = parse(CABLE, "<test>").unwrap();
+    let spec = build_spec(&case, &design(), "test", None).unwrap();
+    let a = &spec.amplitude;
+    let linear = spec
+        .modes
+        .iter()
+        .find(|m| m.number == 1 && m.scenario == 0)
+        .and_then(|m| m.zeta)
+        .unwrap();
+    let curve = a
+        .curves
+        .iter()
+        .find(|c| c.mode == 1 && c.current_a == 1.0)
+        .unwrap();
+    let at = curve
+        .points
+        .iter()
+        .find(|p| p.amplitude_m == a.design_amplitude_m)
+        .unwrap();
+    assert_eq!(at.status, FixedPointStatus::Converged);
+    assert!(
+        (at.zeta.unwrap() - linear).abs() < 1e-9,
+        "{at:?} vs {linear}"
+    );
+    assert!(
+        (at.equivalent_n_s_per_m.unwrap() - spec.device.damping_n_s_per_m).abs()
+            < 1e-6 * spec.device.damping_n_s_per_m
+    );
+    assert!((at.stroke_m - spec.mr.per_scenario[0].stroke_m).abs() < 1e-9);
+    assert_eq!(a.failures, 0);
+}
+
+#[test]
+fn a_friction_tmd_locks_where_the_spring_force_balance_says() {
+    // Pure friction on a TMD: the mass equation gives |u| = Mω²|v_c|/|K − Mω² + jωC|, so as
+    // C → ∞ (the mass locked to the cable) C·|u| → Mω|v_c|, and the locked state is the
+    // fixed point C = 4F_y/(πω|u|) at infinity while F_y > (π/4)·M·ω²·|v_c|, |v_c| = A·(the
+    // locked mode's participation), ω its frequency. Below that amplitude a locked state
+    // exists; a sliding one may coexist (C·|u| is not monotonic in C as the mode changes),
+    // so the element surely locks only lower down.
+    let fy = 800.0;
+    let case = parse(
+        &format!("{CABLE}[mr]\nmodel = \"bingham\"\nyield_force_n = {fy}\n"),
+        "<test>",
+    )
+    .unwrap();
+    let spec = build_spec(&case, &design(), "test", None).unwrap();
+    let summary = &spec.amplitude.per_current[0];
+    let lock = summary.may_lock_below_m.expect("a locked state exists");
+    assert!(summary.lock_up_m.expect("it locks") <= lock);
+    // The locked system: the mass rigidly on the cable (η → ∞), its mode 1.
+    let locked = Design {
+        position: 0.3,
+        device: DeviceDesign::Tmd {
+            mass_ratio: 0.02,
+            freq_ratio: 0.95,
+            damping_ratio: vec![1e4],
+        },
+    };
+    let scen = cabledamp::refine::scenarios(&case);
+    let sys = locked.system(&scen[0], 0);
+    let s = cabledamp::roots::solve_modes(&sys, 2)
+        .cable(1)
+        .unwrap()
+        .s
+        .unwrap();
+    let participation = cabledamp::model::forced::device_participation(&sys, s);
+    let cable = case.cable.physical().unwrap();
+    let omega = s.im * cable.omega0_rad_s();
+    let mass = 0.02 * cable.mass_per_m * cable.length_m;
+    let want = fy / (PI / 4.0 * mass * omega * omega * participation);
+    assert!(
+        (lock / want - 1.0).abs() < 0.01,
+        "locks below {lock} m, the force balance says {want} m"
+    );
+}
+
+#[test]
+fn mr_sections_are_checked_field_by_field() {
+    let bad = [
+        ("model = \"magic\"", "mr.model"),
+        (
+            "model = \"bingham\"\nyield_force_n = -5",
+            "mr.yield_force_n",
+        ),
+        (
+            "model = \"bingham\"\nyield_force_n = nan",
+            "mr.yield_force_n",
+        ),
+        (
+            "model = \"bingham\"\nyield_force_n = 10\nforce_scale = 2",
+            "mr.force_scale",
+        ),
+        ("model = \"bingham\"", "mr.yield_force_n"),
+        (
+            "model = \"bingham\"\ntable_current_a = [0, 1]\ntable_yield_force_n = [1]\ntable_c0_n_s_per_m = [1, 2]",
+            "mr.table_yield_force_n",
+        ),
+        (
+            "model = \"bingham\"\ntable_current_a = [1, 0]\ntable_yield_force_n = [1, 2]\ntable_c0_n_s_per_m = [1, 2]",
+            "mr.table_current_a",
+        ),
+        ("model = \"bouc-wen\"\nforce_scale = 0", "mr.force_scale"),
+        ("model = \"bouc-wen\"\nparameters = \"x\"", "mr.parameters"),
+        (
+            "model = \"viscous\"\ncurrent_a = [1, 200]",
+            "mr.current_a[1]",
+        ),
+        (
+            "model = \"viscous\"\ncoef_n_s_per_m = 1e30",
+            "mr.coef_n_s_per_m",
+        ),
+        ("model = \"viscous\"\nwhatever = 1", "mr.whatever"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (section, field) in bad {
+        let path = dir.path().join("c.toml");
+        std::fs::write(&path, format!("{CABLE}[mr]\n{section}\n")).unwrap();
+        let out_dir = dir.path().join("out");
+        let out = cabledamp(&[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{section}: {err}");
+        assert!(err.contains(field), "{section}: {err}");
+        assert!(!out_dir.exists(), "{section}: no partial output");
+    }
+}
+
+#[test]
+fn run_writes_the_amplitude_section_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o = cabledamp(&[
+        "run",
+        &case_path("example-mid-span"),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let svg = std::fs::read_to_string(out.join("amplitude-damping.svg")).unwrap();
+    roxmltree::Document::parse(&svg).expect("the plot is SVG");
+    let md = std::fs::read_to_string(out.join("spec.md")).unwrap();
+    assert!(md.contains("## Damping against cable amplitude"), "{md}");
+    let spec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("spec.json")).unwrap()).unwrap();
+    let a = &spec["amplitude"];
+    assert_eq!(a["per_current"].as_array().unwrap().len(), 3);
+    assert!(a["curves"][0]["points"].as_array().unwrap().len() > 40);
+}
