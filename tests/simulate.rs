@@ -178,3 +178,148 @@ fn bingham_free_decay_against_equivalent_linearisation() {
     assert!(decay.last().unwrap().zeta < 0.003 && decay.last().unwrap().amplitude_m > 0.5 * lock);
     assert!(r.energy_balance.abs() < 0.01, "{}", r.energy_balance);
 }
+
+mod cli {
+    use crate::cli::{cabledamp, case_path};
+
+    fn lab_result(dir: &std::path::Path) -> String {
+        let out = dir.join("lab");
+        let o = cabledamp(&[
+            "run",
+            &case_path("lab-semiactive"),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--backend",
+            "cpu",
+        ]);
+        assert!(
+            o.status.code().is_some_and(|c| c <= 1),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        out.join("result.json").display().to_string()
+    }
+
+    #[test]
+    fn a_comparison_of_laws_on_white_noise_balances_its_energy() {
+        let dir = tempfile::tempdir().unwrap();
+        let result = lab_result(dir.path());
+        let out = dir.path().join("sim");
+        let o = cabledamp(&[
+            "simulate",
+            &result,
+            "--excitation",
+            "white-noise",
+            "--load-position-m",
+            "0.79",
+            "--force-n",
+            "10",
+            "--duration-s",
+            "4",
+            "--control",
+            "passive-off,passive-on,clipped-lqg,lyapunov",
+            "--json",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let runs = doc["runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 4);
+        for r in runs {
+            for key in [
+                "sigma_disp_m",
+                "peak_disp_m",
+                "rms_force_n",
+                "peak_force_n",
+                "max_stroke_m",
+                "energy_dissipated_j",
+            ] {
+                assert!(r[key].as_f64().unwrap().is_finite(), "{key}: {r}");
+            }
+            assert!(r["energy_balance"].as_f64().unwrap().abs() < 0.01, "{r}");
+            // The element only dissipates, and the clipped law never asks it for a force
+            // that is not dissipative.
+            assert!(r["energy_dissipated_j"].as_f64().unwrap() > 0.0);
+            assert_eq!(r["non_dissipative_commands"], 0, "{r}");
+        }
+        // The same excitation: the off and on coils differ, and more friction moves less.
+        assert!(runs[1]["max_stroke_m"].as_f64() < runs[0]["max_stroke_m"].as_f64());
+        for f in ["simulate.json", "history-1.csv", "time-history.svg"] {
+            assert!(out.join(f).exists(), "{f}");
+        }
+    }
+
+    #[test]
+    fn free_decay_reports_decay_and_prediction() {
+        let dir = tempfile::tempdir().unwrap();
+        let result = lab_result(dir.path());
+        let doc = crate::cli::json_of(&[
+            "simulate",
+            &result,
+            "--mr-model",
+            "bingham",
+            "--yield-force-n",
+            "20",
+            "--amplitude-m",
+            "0.02",
+            "--duration-s",
+            "3",
+            "--json",
+            "--quiet",
+        ]);
+        let run = &doc["runs"][0];
+        assert!(run["decay"].as_array().unwrap().len() > 5);
+        assert!(!run["predicted"].as_array().unwrap().is_empty());
+        assert!(run["decay"][0]["zeta"].as_f64().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn bad_simulate_input_exits_2_naming_the_flag() {
+        let dir = tempfile::tempdir().unwrap();
+        let result = lab_result(dir.path());
+        let out = dir.path().join("never");
+        for (args, flag) in [
+            (vec!["--control", "magic"], "--control"),
+            (vec!["--control", "active"], "active"),
+            (vec!["--duration-s", "nan"], "--duration-s"),
+            (vec!["--duration-s", "-1"], "--duration-s"),
+            (
+                vec!["--load-position-m", "7.16", "--excitation", "harmonic"],
+                "--load-position-m",
+            ),
+            (vec!["--force-n", "5"], "--force-n"),
+            (
+                vec!["--mr-model", "viscous", "--yield-force-n", "3"],
+                "--yield-force-n",
+            ),
+            (vec!["--shapes", "100000"], "--shapes"),
+            (vec!["--duration-s", "3000"], "--duration-s"),
+        ] {
+            let mut all = vec![
+                "simulate",
+                result.as_str(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ];
+            all.extend(args.iter().copied());
+            let o = cabledamp(&all);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+            assert!(err.contains(flag), "{args:?}: {err}");
+            assert!(!out.exists(), "{args:?}: no partial output");
+        }
+        // A case with a free design is refused.
+        let o = cabledamp(&["simulate", &case_path("example-mid-span"), "--quiet"]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("free"));
+    }
+}

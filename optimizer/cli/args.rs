@@ -33,6 +33,9 @@ pub enum Command {
     Spec(SpecArgs),
     /// Sweep a damper design space (GPU or CPU): best designs, design curves, optional field.
     Sweep(SweepArgs),
+    /// Time-domain simulation of a design with its MR element: free decay, harmonic or white
+    /// noise, passive and semi-active control laws compared on the same excitation.
+    Simulate(SimulateArgs),
     /// Throughput of the sweep backends on the same seeded random designs.
     Bench(BenchArgs),
 }
@@ -501,4 +504,101 @@ fn any_value(v: f64) -> Result<f64, String> {
 
 fn position_value(v: f64) -> Result<f64, String> {
     rules::position(v)
+}
+
+/// The MR element's model on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MrModelChoice {
+    /// A linear dashpot (the design's coefficient unless --mr-c0-n-s-per-m).
+    Viscous,
+    /// Bingham: C0·u̇ + F_y·sgn(u̇).
+    Bingham,
+    /// Spencer et al.'s 1997 Bouc–Wen model.
+    BoucWen,
+}
+
+/// The excitation on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExcitationChoice {
+    /// Released from a mode of the linear design.
+    FreeDecay,
+    /// A harmonic point force (--load-position-m) or uniform load.
+    Harmonic,
+    /// Seeded band-limited white noise at a point.
+    WhiteNoise,
+}
+
+/// `cabledamp simulate`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SimulateArgs {
+    /// A case file with a fixed design, or a result.json of `run`.
+    pub input: std::path::PathBuf,
+    /// The MR element's model (default: the case's [mr], else the design's dashpot).
+    #[arg(long, value_enum)]
+    pub mr_model: Option<MrModelChoice>,
+    /// Bingham yield force F_y at --current-a (1 A without it), N; F_y is proportional to the
+    /// current.
+    #[arg(long, value_parser = number_in(&limits::MR_YIELD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
+    pub yield_force_n: Option<f64>,
+    /// Bingham C0 (or the viscous element's C), N·s/m.
+    #[arg(long, value_parser = number_in(&limits::MR_COEF_N_S_PER_M), value_name = "C", allow_hyphen_values = true)]
+    pub mr_c0_n_s_per_m: Option<f64>,
+    /// Coil current of the passive law, A (default: the case's first current level, else 0).
+    #[arg(long, value_parser = number_in(&limits::COIL_CURRENT_A), value_name = "A", allow_hyphen_values = true)]
+    pub current_a: Option<f64>,
+    /// Control laws, a comma list of passive, passive-off, passive-on, adaptive, clipped-lqg,
+    /// lyapunov (several: a comparison on the same excitation and seed; `active`, the ideal
+    /// actuator, is refused for now).
+    #[arg(long, default_value = "passive", value_name = "LAWS")]
+    pub control: String,
+    /// The excitation.
+    #[arg(long, value_enum, default_value_t = ExcitationChoice::FreeDecay)]
+    pub excitation: ExcitationChoice,
+    /// Free decay: the cable mode released (default: the lowest target mode).
+    #[arg(long, value_parser = parse_mode_count, value_name = "N")]
+    pub mode: Option<usize>,
+    /// Free decay: the antinode amplitude, m (default: the design amplitude).
+    #[arg(long, value_parser = number_in(&limits::DESIGN_AMPLITUDE_M), value_name = "M", allow_hyphen_values = true)]
+    pub amplitude_m: Option<f64>,
+    /// Harmonic: the force amplitude; white noise: its RMS, N.
+    #[arg(long, default_value_t = 100.0, value_parser = number_in(&limits::LOAD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
+    pub force_n: f64,
+    /// Harmonic: the frequency, Hz (default: the mode's); white noise: the band, Hz
+    /// (default: 4× the highest target mode's frequency).
+    #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
+    pub frequency_hz: Option<f64>,
+    /// Where a point load acts, m from the lower anchorage (harmonic: without it, a uniform
+    /// load; white noise: default 0.3·L).
+    #[arg(long, value_parser = number_in(&limits::POSITION_M), value_name = "M", allow_hyphen_values = true)]
+    pub load_position_m: Option<f64>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 20.0, value_parser = number_in(&limits::DURATION_S), value_name = "S", allow_hyphen_values = true)]
+    pub duration_s: f64,
+    /// Sines of the Galerkin model (with the static shapes of the point forces).
+    #[arg(long, default_value_t = 20, value_parser = parse_shapes, value_name = "N")]
+    pub shapes: usize,
+    /// ζ of the bare cable's first mode (mass-proportional damping).
+    #[arg(long, default_value_t = 0.001, value_parser = number_in(&limits::CABLE_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
+    pub cable_damping_ratio: f64,
+    /// The LQR's force weight R, m/N (cost ∫ cable energy + R·f²; default 10·L/T).
+    #[arg(long, value_parser = number_in(&limits::LQR_WEIGHT), value_name = "R", allow_hyphen_values = true)]
+    pub lqr_weight: Option<f64>,
+    /// White noise seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write simulate.json, time histories (CSV) and plots into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON document instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress messages.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The Galerkin model's sine count.
+fn parse_shapes(text: &str) -> Result<usize, String> {
+    parse_count(text, 2, limits::MAX_SIM_SHAPES as u64, "Galerkin sines").map(|n| n as usize)
 }

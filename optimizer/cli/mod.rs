@@ -10,6 +10,7 @@ mod modes;
 mod output;
 mod progress;
 mod run;
+mod simulate;
 mod spec;
 mod sweep;
 
@@ -82,6 +83,7 @@ pub fn run(cli: Cli, given: &Given) -> Result<ExitCode, CliError> {
         Command::Cable(a) => cable::run(&a, &mut stdout),
         Command::Spec(a) => spec::run(&a, &mut stdout),
         Command::Sweep(a) => sweep::run(&a, given, &mut stdout),
+        Command::Simulate(a) => simulate::run(&a, given, &mut stdout),
         Command::Bench(a) => bench::run(&a, &mut stdout),
     }
 }

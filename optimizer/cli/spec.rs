@@ -14,7 +14,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// The cables of a result document (one for a single cable), each with a label for messages.
-fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
+pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
     let not_json =
         |e: serde_json::Error| CliError::Input(format!("{file}: not a JSON document: {e}"));
     let doc: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
@@ -55,15 +55,15 @@ fn typed<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, Cl
 
 /// One cable's entry of a result: its case (from the embedded case file), its design
 /// (checked), what the sweep evaluated, and the warnings about it.
-struct Entry {
+pub(super) struct Entry {
     id: Option<String>,
-    case: Case,
-    design: Design,
+    pub(super) case: Case,
+    pub(super) design: Design,
     sweep: SweepSummary,
     warnings: Vec<String>,
 }
 
-fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
+pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
     let case = parse(&doc.case_file, &format!("{label} (case_file)"))
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (design, warnings) = doc

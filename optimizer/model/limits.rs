@@ -122,6 +122,20 @@ pub const MAX_MR_TABLE_ROWS: usize = 1000;
 pub const MR_FORCE_SCALE: Range = above(0.0, 1e6, "");
 /// The Bouc–Wen element's command volts per ampere.
 pub const VOLTS_PER_A: Range = above(0.0, 1e3, "V/A");
+/// A simulation's load amplitude (RMS for white noise), N.
+pub const LOAD_FORCE_N: Range = closed(0.0, 1e8, "N");
+/// A frequency, Hz.
+pub const FREQUENCY_HZ: Range = above(0.0, 1e4, "Hz");
+/// A simulation's duration, s.
+pub const DURATION_S: Range = above(0.0, 3600.0, "s");
+/// Most sines of the time-domain Galerkin model.
+pub const MAX_SIM_SHAPES: usize = 200;
+/// The bare cable's own ζ in a simulation.
+pub const CABLE_DAMPING_RATIO: Range = closed(0.0, 0.5, "");
+/// The LQR's force weight, m/N.
+pub const LQR_WEIGHT: Range = above(0.0, 1e6, "m/N");
+/// Most output samples of one simulation.
+pub const MAX_SIM_SAMPLES: f64 = 1e6;
 /// Cable damping c̄ = c/(mω0) of the forced response.
 pub const CABLE_DAMPING: Range = above(0.0, 10.0, "");
 /// Physical damping coefficient of a design, N·s/m.

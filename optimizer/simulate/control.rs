@@ -1,6 +1,12 @@
 //! Control laws: what sets the coil current (or, for the ideal actuator, the force) at each
 //! instant.
 //!
+//! Every law is a digital controller: it decides the current at each output sample and holds
+//! it until the next (the ideal actuator's force and the observer run continuously).
+//!
+//! Every law is a digital controller: it decides the current at each output sample and holds
+//! it until the next (the ideal actuator's force and the observer run continuously).
+//!
 //! - `passive`: a fixed current.
 //! - `adaptive`: the amplitude-adaptive schedule of the specification's amplitude study, driven
 //!   by a running amplitude estimate (the cable's energy read as the target mode's antinode
@@ -78,6 +84,24 @@ impl Law {
         -lqg.gain.iter().zip(x).map(|(k, x)| k * x).sum::<f64>()
     }
 
+    /// The coil current the law decides at state `y`: a digital controller, sampled at the
+    /// output rate and held in between (so that a switching law does not chatter within an
+    /// integrator step).
+    pub fn decide(&self, p: &Plant, l: &Layout, y: &[f64]) -> f64 {
+        let k = p.kinematics(l, y);
+        self.force_and_current(p, l, y, &k).1
+    }
+
+    /// The element (or actuator) force with the coil held at `held` A (the last decision).
+    pub fn held_force(&self, p: &Plant, l: &Layout, y: &[f64], k: &Kinematics, held: f64) -> f64 {
+        match &self.control {
+            Control::Active => self.desired(l, y),
+            _ => p
+                .element
+                .force(k.u, k.du, &y[l.element..l.element + l.element_len], held),
+        }
+    }
+
     /// The element (or actuator) force and the coil current at state `y`.
     pub fn force_and_current(
         &self,
@@ -146,8 +170,8 @@ impl Law {
         }
         for i in 0..m {
             let mut r = lqg.b[i] * force;
-            for j in 0..m {
-                r += lqg.a[(i, j)] * x[j];
+            for (j, xj) in x.iter().enumerate() {
+                r += lqg.a[(i, j)] * xj;
             }
             for (s, inn) in innovation.iter().enumerate() {
                 r += lqg.filter[(i, s)] * inn;

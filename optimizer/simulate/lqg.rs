@@ -20,7 +20,7 @@ pub enum RiccatiError {
 }
 
 /// The stabilising P ≥ 0 of AᵀP + PA − P·S·P + Q = 0 (S = B R⁻¹ Bᵀ), with its relative
-/// residual ‖AᵀP + PA − PSP + Q‖/‖Q‖.
+/// residual ‖AᵀP + PA − PSP + Q‖/(2‖AᵀP‖ + ‖PSP‖ + ‖Q‖).
 pub fn care(
     a: &DMatrix<f64>,
     s: &DMatrix<f64>,
@@ -67,15 +67,18 @@ pub fn care(
     let mut rhs = DMatrix::zeros(2 * n, n);
     rhs.view_mut((0, 0), (n, n)).copy_from(&(-(w11 + &id)));
     rhs.view_mut((n, 0), (n, n)).copy_from(&(-w21));
-    let mtm = m.transpose() * &m;
-    let p = mtm
-        .lu()
-        .solve(&(m.transpose() * rhs))
-        .ok_or(RiccatiError::NoConvergence(what))?;
+    let p = m
+        .svd(true, true)
+        .solve(&rhs, 1e-14)
+        .map_err(|_| RiccatiError::NoConvergence(what))?;
     let p = (&p + p.transpose()) * 0.5;
-    let res = a.transpose() * &p + &p * a - &p * s * &p + q;
-    let rel = res.norm() / q.norm().max(1e-300);
-    if rel > 1e-6 || !rel.is_finite() {
+    let (ap, psp) = (a.transpose() * &p, &p * s * &p);
+    let res = &ap + ap.transpose() - &psp + q;
+    // Relative to the equation's terms (a backward-error measure: the stiff Galerkin
+    // coordinates make ‖AᵀP‖ many orders larger than ‖Q‖).
+    let scale = 2.0 * ap.norm() + psp.norm() + q.norm();
+    let rel = res.norm() / scale.max(1e-300);
+    if rel > 1e-9 || !rel.is_finite() {
         return Err(RiccatiError::Residual(what, rel));
     }
     Ok((p, rel))
@@ -98,6 +101,8 @@ pub struct Lqg {
     pub d: DVector<f64>,
     /// The two Riccati equations' relative residuals.
     pub residuals: [f64; 2],
+    /// The plant's state indices the model's states stand for (its reduced coordinates).
+    pub coordinates: Vec<usize>,
 }
 
 /// The LQG design of plant (A, b) with cost ∫xᵀQx + R·f² and sensors y = C·x + D·f, process
@@ -117,6 +122,7 @@ pub fn design(
     let s = &b * b.transpose() / r;
     let (p, res_p) = care(&a, &s, q, "LQR")?;
     let gain = (b.transpose() * &p).transpose() / r;
+    let coordinates = (0..b.len()).collect();
     let sensors = c.nrows();
     let v_inv = DMatrix::<f64>::identity(sensors, sensors) / v;
     let s_f = c.transpose() * &v_inv * &c;
@@ -131,6 +137,7 @@ pub fn design(
         c,
         d,
         residuals: [res_p, res_f],
+        coordinates,
     })
 }
 

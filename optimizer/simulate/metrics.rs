@@ -63,7 +63,7 @@ pub struct Run {
     pub energy_input_j: f64,
     /// (input − final − dissipated by the element and the cable) / input.
     pub energy_balance: f64,
-    /// Samples where the clipped law was on with a desired force that is not dissipative.
+    /// Samples where the clipped law switched on with a desired force that is not dissipative.
     pub non_dissipative_commands: usize,
     /// Integrator steps accepted, rejected.
     pub steps: [usize; 2],
@@ -124,14 +124,15 @@ impl Recorder {
     }
 
     /// Records the state at t.
-    pub fn record(&mut self, p: &Plant, l: &Layout, law: &Law, t: f64, y: &[f64]) {
+    pub fn record(&mut self, p: &Plant, l: &Layout, law: &Law, t: f64, y: &[f64], current: f64) {
         let n = l.n;
         let dot = |a: &[f64]| a.iter().zip(&y[..n]).map(|(x, y)| x * y).sum::<f64>();
         let (v_load, v_mid) = (dot(&self.psi_load), dot(&self.psi_mid));
         let k = p.kinematics(l, y);
-        let (force, current) = law.force_and_current(p, l, y, &k);
+        let force = law.held_force(p, l, y, &k, current);
+        // The decision this sample makes (held until the next).
         if matches!(law.control, super::Control::ClippedLqg { .. })
-            && current > 0.0
+            && law.decide(p, l, y) > 0.0
             && law.desired(l, y) * k.du < 0.0
         {
             self.bad_commands += 1;

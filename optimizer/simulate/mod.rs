@@ -326,7 +326,14 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         (1..=count).map(|i| i as f64 * dt).collect()
     };
     let mut rec = metrics::Recorder::new(plant, &layout, prep.antinode, setup.histories);
-    rec.record(plant, &layout, law, 0.0, &y0);
+    rec.record(
+        plant,
+        &layout,
+        law,
+        0.0,
+        &y0,
+        law.decide(plant, &layout, &y0),
+    );
     let e0 = plant.energy(&layout, &y0);
     let tol = Tolerance {
         rtol: 1e-7,
@@ -334,62 +341,82 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         max_steps: 20_000_000,
     };
     let h0 = 0.01 / plant.cable.omega.last().copied().unwrap_or(1.0);
+    let held = std::cell::Cell::new(law.decide(plant, &layout, &y0));
     let mut rates = |t: f64, y: &[f64], d: &mut [f64]| {
         let k = plant.kinematics(&layout, y);
-        let (force, current) = law.force_and_current(plant, &layout, y, &k);
+        let current = held.get();
+        let force = law.held_force(plant, &layout, y, &k, current);
         plant.rates(&layout, t, y, &k, force, current, d);
         law.rates(plant, &layout, y, &k, force, d);
     };
     let stats = integrate(&mut rates, 0.0, &y0, &samples, h0, tol, |t, y| {
-        rec.record(plant, &layout, law, t, y)
+        rec.record(plant, &layout, law, t, y, held.get());
+        held.set(law.decide(plant, &layout, y));
     })?;
     Ok(rec.finish(plant, &layout, law, e0, stats))
 }
 
-/// The LQG controller of the prepared plant: the LQR on the cable's energy with force
-/// weight R = `setup.lqr_weight`, the Kalman filter on the accelerometers with process noise
-/// entering where the load does (at mid-span for a free decay) and sensor noise of 1 % of the
-/// acceleration a unit load there gives.
+/// Cable coordinates the LQG controller models (the lowest; the stiff static-shape
+/// remainders and the higher sines are left to the plant, as in a reduced-order controller).
+pub const CONTROL_COORDINATES: usize = 6;
+
+/// The LQG controller of the prepared plant, on the reduced model of the lowest
+/// [`CONTROL_COORDINATES`] cable coordinates (and a TMD's mass): the LQR on their energy with
+/// force weight R = `setup.lqr_weight`, the Kalman filter on the accelerometers with process
+/// noise entering where the load does (at mid-span for a free decay) and sensor noise of 10 %
+/// of the acceleration a unit load there gives.
 pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
     let p = &prep.plant;
-    let (a, b) = p.linear(0.0, 0.0);
-    let dim = a.nrows();
+    let (full_a, full_b) = p.linear(0.0, 0.0);
     let n = p.cable.len();
-    let mut q = DMatrix::zeros(dim, dim);
-    for j in 0..n {
-        q[(j, j)] = p.cable.omega[j] * p.cable.omega[j];
-        q[(n + j, n + j)] = 1.0;
+    let k = CONTROL_COORDINATES.min(n);
+    let mut idx: Vec<usize> = (0..k).chain(n..n + k).collect();
+    if full_a.nrows() > 2 * n {
+        idx.extend([2 * n, 2 * n + 1]);
     }
-    let b = DVector::from_vec(b);
+    let dim = idx.len();
+    let a = DMatrix::from_fn(dim, dim, |i, j| full_a[(idx[i], idx[j])]);
+    let b = DVector::from_fn(dim, |i, _| full_b[idx[i]]);
+    let mut q = DMatrix::zeros(dim, dim);
+    for j in 0..k {
+        q[(j, j)] = p.cable.omega[j] * p.cable.omega[j];
+        q[(k + j, k + j)] = 1.0;
+    }
     let sensors = p.sensors_psi.len();
+    // Accelerations ψ_s·η̈ of the modelled coordinates (rows k..2k of A and b).
     let c = DMatrix::from_fn(sensors, dim, |s, j| {
-        (0..n)
-            .map(|i| p.sensors_psi[s][i] * a[(n + i, j)])
+        (0..k)
+            .map(|i| p.sensors_psi[s][i] * a[(k + i, j)])
             .sum::<f64>()
     });
     let d = DVector::from_fn(sensors, |s, _| {
-        (0..n).map(|i| p.sensors_psi[s][i] * b[n + i]).sum::<f64>()
+        (0..k).map(|i| p.sensors_psi[s][i] * b[k + i]).sum::<f64>()
     });
     let entry = if p.psi_load.iter().any(|v| *v != 0.0) {
         p.psi_load.clone()
     } else {
         p.cable.at(0.5)
     };
-    let mut g = DVector::zeros(dim);
-    for j in 0..n {
-        g[n + j] = entry[j];
-    }
+    let g = DVector::from_fn(dim, |i, _| {
+        if (k..2 * k).contains(&i) {
+            entry[i - k]
+        } else {
+            0.0
+        }
+    });
     let unit = (0..sensors)
         .map(|s| {
-            (0..n)
+            (0..k)
                 .map(|i| p.sensors_psi[s][i] * entry[i])
                 .sum::<f64>()
                 .powi(2)
         })
         .sum::<f64>()
         .max(1e-300);
-    let v = 1e-4 * unit / sensors.max(1) as f64;
-    Ok(lqg::design(a, b, &q, setup.lqr_weight, c, d, &g, 1.0, v)?)
+    let v = 1e-2 * unit / sensors.max(1) as f64;
+    let mut lqg = lqg::design(a, b, &q, setup.lqr_weight, c, d, &g, 1.0, v)?;
+    lqg.coordinates = idx;
+    Ok(lqg)
 }
 
 /// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of

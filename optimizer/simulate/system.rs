@@ -241,6 +241,7 @@ impl Plant {
 
     /// The rates of everything but the controller's states, with the element force
     /// `element_force` (N, the element's own or an actuator's) and the coil at `current_a`.
+    #[allow(clippy::too_many_arguments)] // the right-hand side's inputs, each used once
     pub fn rates(
         &self,
         l: &Layout,

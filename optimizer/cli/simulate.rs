@@ -1,0 +1,554 @@
+//! `cabledamp simulate`: a design in the time domain with its MR element (MODEL.md §12),
+//! one or several control laws on the same excitation, in the layout of the dissertation's
+//! Table 3-1.
+
+use super::Given;
+use super::args::{ExcitationChoice, MrModelChoice, SimulateArgs};
+use super::error::CliError;
+use super::output::{Table, write_json};
+use crate::case::{Case, parse};
+use crate::export::plots::{Figure, Series, Style, render_svg};
+use crate::export::write::OutputDir;
+use crate::model::limits;
+use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
+use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
+use crate::simulate::{
+    Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, lqg_for, predicted, prepare,
+    run as simulate_run,
+};
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// The case and the design of the input file.
+fn load(a: &SimulateArgs) -> Result<(Case, Design), CliError> {
+    let file = a.input.display().to_string();
+    let text = std::fs::read_to_string(&a.input)
+        .map_err(|e| CliError::io(format!("reading {file}"), e))?;
+    if a.input.extension().is_some_and(|e| e == "json") {
+        let entries = super::spec::read_result(&text, &file)?;
+        if entries.len() != 1 {
+            return Err(CliError::Input(format!(
+                "{file}: a whole-bridge result of {} cables: simulate takes one cable's result",
+                entries.len()
+            )));
+        }
+        let e = super::spec::entry(&entries[0].0, &entries[0].1)?;
+        return Ok((e.case, e.design));
+    }
+    let case = parse(&text, &file).map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(v) = case.free().next() {
+        return Err(CliError::Input(format!(
+            "{file}: design.{} is free: simulate needs a fixed design (give a value, or run the case and simulate its result.json)",
+            v.name.key()
+        )));
+    }
+    let coords = Coordinates::new(&case, scenarios(&case).len());
+    let design = coords.design(&[]);
+    Ok((case, design))
+}
+
+/// The element and its current levels from the flags and the case.
+fn element(a: &SimulateArgs, case: &Case) -> Result<(Option<MrModel>, Vec<f64>), CliError> {
+    let levels = case
+        .mr
+        .as_ref()
+        .map(|m| m.currents_a.clone())
+        .unwrap_or_else(|| vec![0.0]);
+    let from_case = case.mr.as_ref().and_then(|m| m.model.clone());
+    let model = match a.mr_model {
+        None => {
+            if a.yield_force_n.is_some() || a.mr_c0_n_s_per_m.is_some() {
+                return Err(CliError::Input(
+                    "--yield-force-n/--mr-c0-n-s-per-m: say which model they belong to with --mr-model".into(),
+                ));
+            }
+            from_case
+        }
+        Some(MrModelChoice::Viscous) => {
+            if a.yield_force_n.is_some() {
+                return Err(CliError::Input(
+                    "--yield-force-n: a viscous element has no yield force; leave it out".into(),
+                ));
+            }
+            a.mr_c0_n_s_per_m
+                .map(|c| MrModel::Viscous { coef_n_s_per_m: c })
+        }
+        Some(MrModelChoice::Bingham) => {
+            // --yield-force-n is F_y at --current-a (1 A without it), proportional to the
+            // current, so that a law switching the coil switches the yield force.
+            let per_a = |f: f64| CurrentLaw::Affine {
+                at_zero: 0.0,
+                per_a: f / a.current_a.filter(|i| *i > 0.0).unwrap_or(1.0),
+            };
+            let (c0, fy) = match &from_case {
+                Some(MrModel::Bingham { c0, yield_force }) => (c0.clone(), yield_force.clone()),
+                _ => (
+                    CurrentLaw::Fixed(case.spec.mr_passive_n_s_per_m),
+                    per_a(a.yield_force_n.ok_or_else(|| {
+                        CliError::Input("--yield-force-n: a Bingham element needs its yield force (or a bingham [mr] section)".into())
+                    })?),
+                ),
+            };
+            Some(MrModel::Bingham {
+                c0: a.mr_c0_n_s_per_m.map_or(c0, CurrentLaw::Fixed),
+                yield_force: a.yield_force_n.map_or(fy, per_a),
+            })
+        }
+        Some(MrModelChoice::BoucWen) => {
+            if a.yield_force_n.is_some() || a.mr_c0_n_s_per_m.is_some() {
+                return Err(CliError::Input(
+                    "--yield-force-n/--mr-c0-n-s-per-m: the Bouc–Wen element takes its parameters from the case's [mr] (force_scale); leave them out".into(),
+                ));
+            }
+            Some(match from_case {
+                Some(m @ MrModel::BoucWen { .. }) => m,
+                _ => MrModel::BoucWen {
+                    params: SPENCER_1997,
+                    force_scale: 1.0,
+                    volts_per_a: 1.0,
+                },
+            })
+        }
+    };
+    Ok((model, levels))
+}
+
+/// The laws of `--control`.
+fn laws(text: &str, passive_current: f64, max_current: f64) -> Result<Vec<Control>, CliError> {
+    text.split(',')
+        .map(|name| {
+            Ok(match name.trim() {
+                "passive" => Control::Passive { current_a: passive_current },
+                "passive-off" => Control::Passive { current_a: 0.0 },
+                "passive-on" => Control::Passive { current_a: max_current },
+                "adaptive" => Control::Adaptive { bands: Vec::new(), omega: 0.0 },
+                "clipped-lqg" => Control::ClippedLqg { max_current_a: max_current },
+                "lyapunov" => Control::Lyapunov { max_current_a: max_current },
+                "active" => {
+                    return Err(CliError::Input(
+                        "--control: `active` is not available yet: the ideal actuator driven by the reduced-order LQG excites the model's stiff unmodelled coordinates (the integrator's step collapses); compare clipped-lqg, lyapunov and the passive laws".into(),
+                    ));
+                }
+                other => {
+                    return Err(CliError::Input(format!(
+                        "--control: `{other}` is not a law (passive, passive-off, passive-on, adaptive, clipped-lqg, lyapunov)"
+                    )));
+                }
+            })
+        })
+        .collect()
+}
+
+fn law_name(c: &Control) -> String {
+    match c {
+        Control::Passive { current_a } => format!("passive {current_a} A"),
+        Control::Adaptive { .. } => "adaptive".into(),
+        Control::ClippedLqg { max_current_a } => format!("clipped-lqg (0/{max_current_a} A)"),
+        Control::Lyapunov { max_current_a } => format!("lyapunov (0/{max_current_a} A)"),
+        Control::Active => "active (ideal actuator)".into(),
+    }
+}
+
+/// Runs `simulate`.
+pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let staged = a
+        .out
+        .as_deref()
+        .map(OutputDir::prepare)
+        .transpose()
+        .map_err(CliError::output("--out"))?;
+    let (case, design) = load(a)?;
+    let cable = *case.cable.physical().ok_or_else(|| {
+        CliError::Input(
+            "simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)".into(),
+        )
+    })?;
+    let (model, levels) = element(a, &case)?;
+    // --yield-force-n is the yield force at --current-a, or at 1 A.
+    let passive_current = a.current_a.unwrap_or(if a.yield_force_n.is_some() {
+        1.0
+    } else {
+        levels[0]
+    });
+    let max_current = levels.iter().copied().fold(passive_current, f64::max);
+    let controls = laws(&a.control, passive_current, max_current)?;
+    let target: Vec<usize> = case
+        .objective
+        .modes
+        .iter()
+        .copied()
+        .filter(|&m| m > 0)
+        .collect();
+    let mode = a
+        .mode
+        .unwrap_or_else(|| target.iter().copied().min().unwrap_or(1));
+    let scens = scenarios(&case);
+    let nominal = nominal_scenario(&scens);
+    let spectrum = crate::roots::solve_modes(
+        &design.system(&scens[nominal], nominal),
+        case.modes.max(mode),
+    );
+    let omega0 = scens[nominal]
+        .omega0_rad_s
+        .unwrap_or_else(|| cable.omega0_rad_s());
+    let mode_hz = spectrum
+        .cable(mode)
+        .and_then(|m| m.s)
+        .map(|s| s.im * omega0 / std::f64::consts::TAU)
+        .ok_or_else(|| {
+            CliError::Input(format!("--mode: mode {mode} of the design was not found"))
+        })?;
+    let top_hz = target
+        .iter()
+        .filter_map(|&m| spectrum.cable(m).and_then(|x| x.s))
+        .map(|s| s.im * omega0 / std::f64::consts::TAU)
+        .fold(mode_hz, f64::max);
+    let xi = |m: f64| -> Result<f64, CliError> {
+        crate::case::rules::position(m / cable.length_m)
+            .map_err(|e| CliError::Input(format!("--load-position-m: {m} m: {e}")))
+    };
+    let excitation = match a.excitation {
+        ExcitationChoice::FreeDecay => {
+            given.refuse(
+                &["force_n", "frequency_hz", "load_position_m"],
+                "a free decay has no load",
+            )?;
+            Excitation::FreeDecay {
+                mode,
+                amplitude_m: a
+                    .amplitude_m
+                    .unwrap_or(case.spec.design_amplitude_m.unwrap_or(cable.diameter_m)),
+            }
+        }
+        ExcitationChoice::Harmonic => {
+            given.refuse(
+                &["amplitude_m", "mode"],
+                "a harmonic load sets its own amplitude",
+            )?;
+            Excitation::Harmonic {
+                force_n: a.force_n,
+                freq_hz: a.frequency_hz.unwrap_or(mode_hz),
+                at: a.load_position_m.map(xi).transpose()?,
+            }
+        }
+        ExcitationChoice::WhiteNoise => {
+            given.refuse(
+                &["amplitude_m", "mode"],
+                "white noise sets its own amplitude",
+            )?;
+            Excitation::WhiteNoise {
+                force_n: a.force_n,
+                band_hz: a.frequency_hz.unwrap_or(4.0 * top_hz),
+                at: a.load_position_m.map(xi).transpose()?.unwrap_or(0.3),
+                seed: a.seed,
+            }
+        }
+    };
+    let sample_hz = (40.0 * top_hz).max(100.0);
+    if a.duration_s * sample_hz > limits::MAX_SIM_SAMPLES {
+        return Err(CliError::Input(format!(
+            "--duration-s: {} s at {sample_hz:.0} samples/s is more than {} samples",
+            a.duration_s,
+            limits::MAX_SIM_SAMPLES
+        )));
+    }
+    let setup = Setup {
+        sines: a.shapes,
+        cable_damping_ratio: a.cable_damping_ratio,
+        element: model.clone(),
+        pre_yield_m: 1e-3 * cable.diameter_m,
+        excitation,
+        duration_s: a.duration_s,
+        sample_hz,
+        sensors: vec![design.position, 0.5],
+        lqr_weight: a
+            .lqr_weight
+            .unwrap_or(10.0 * cable.length_m / cable.tension_n),
+        histories: staged.is_some(),
+    };
+    let prep = prepare(&case, &design, &setup).map_err(|e| CliError::Input(e.to_string()))?;
+    let needs_lqg = controls
+        .iter()
+        .any(|c| matches!(c, Control::ClippedLqg { .. } | Control::Active));
+    let lqg = needs_lqg
+        .then(|| lqg_for(&prep, &setup))
+        .transpose()
+        .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
+    let controls = with_schedule(controls, &case, &design, mode, omega0, &spectrum)?;
+    if !a.quiet {
+        eprintln!(
+            "simulate: {} law(s), {} s each, {} Galerkin coordinates",
+            controls.len(),
+            a.duration_s,
+            prep.plant.cable.len()
+        );
+    }
+    let mut runs: Vec<Run> = controls
+        .par_iter()
+        .map(|c| {
+            let law = Law {
+                name: law_name(c),
+                control: c.clone(),
+                lqg: matches!(c, Control::ClippedLqg { .. } | Control::Active)
+                    .then(|| lqg.clone())
+                    .flatten(),
+            };
+            simulate_run(&prep, &setup, &law).map(|mut r| {
+                r.excitation = setup.excitation.key().to_string();
+                r
+            })
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
+    if let Excitation::FreeDecay { mode, .. } = setup.excitation {
+        let element = model.clone().unwrap_or(MrModel::Viscous {
+            coef_n_s_per_m: prep.design_coef,
+        });
+        for (r, c) in runs.iter_mut().zip(&controls) {
+            let Control::Passive { current_a } = c else {
+                continue;
+            };
+            let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
+            let want = predicted(&case, &design, &prep, &element, *current_a, mode, &amps);
+            r.predicted = Some(
+                amps.iter()
+                    .zip(want)
+                    .filter_map(|(&a, z)| {
+                        z.map(|zeta| DecayPoint {
+                            amplitude_m: a,
+                            zeta,
+                        })
+                    })
+                    .collect(),
+            );
+        }
+    }
+    let doc = document(&case, &design, &prep, &setup, &runs);
+    if let Some(staged) = staged {
+        let files = files(&doc, &runs, &setup)?;
+        staged
+            .write(&files, &super::output::command_line())
+            .map_err(CliError::output("--out"))?;
+    }
+    if a.json {
+        write_json(out, &doc)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    table(out, &case, &setup, &runs)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The adaptive law's schedule from the specification's amplitude study.
+fn with_schedule(
+    controls: Vec<Control>,
+    case: &Case,
+    design: &Design,
+    mode: usize,
+    omega0: f64,
+    spectrum: &crate::roots::Spectrum,
+) -> Result<Vec<Control>, CliError> {
+    if !controls
+        .iter()
+        .any(|c| matches!(c, Control::Adaptive { .. }))
+    {
+        return Ok(controls);
+    }
+    let spec = crate::export::build_spec(case, design, "simulate", None)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let bands: Vec<(f64, f64)> = spec
+        .amplitude
+        .schedule
+        .iter()
+        .map(|b| (b.to_m, b.current_a))
+        .collect();
+    if bands.is_empty() {
+        return Err(CliError::Input(
+            "--control adaptive: the amplitude study found no current that slides at any amplitude"
+                .into(),
+        ));
+    }
+    let omega = spectrum
+        .cable(mode)
+        .and_then(|m| m.s)
+        .map_or(omega0, |s| s.im * omega0);
+    Ok(controls
+        .into_iter()
+        .map(|c| match c {
+            Control::Adaptive { .. } => Control::Adaptive {
+                bands: bands.clone(),
+                omega,
+            },
+            c => c,
+        })
+        .collect())
+}
+
+fn document(
+    case: &Case,
+    design: &Design,
+    prep: &Prepared,
+    setup: &Setup,
+    runs: &[Run],
+) -> serde_json::Value {
+    let cable = case.cable.physical();
+    json!({
+        "cable": {
+            "length_m": cable.map(|c| c.length_m),
+            "mass_per_m": cable.map(|c| c.mass_per_m),
+            "tension_n": cable.map(|c| c.tension_n),
+            "lambda2": prep.plant.cable.lambda2,
+            "omega0_rad_s": prep.omega0,
+            "galerkin_coordinates": prep.plant.cable.len(),
+            "sines": setup.sines,
+            "cable_damping_ratio": setup.cable_damping_ratio,
+        },
+        "device": {
+            "kind": design.kind().key(),
+            "position": design.position,
+            "mount": match prep.plant.mount {
+                crate::simulate::system::Mount::Tmd { mass_kg, stiffness_n_per_m } => json!({"mass_kg": mass_kg, "stiffness_n_per_m": stiffness_n_per_m}),
+                crate::simulate::system::Mount::Grounded => json!("grounded"),
+            },
+            "element": prep.plant.element.model.key(),
+            "design_damping_n_s_per_m": prep.design_coef,
+        },
+        "runs": runs,
+    })
+}
+
+fn csv(r: &Run) -> String {
+    let mut s = String::from("time_s,load_point_m,midspan_m,stroke_m,force_n,current_a\n");
+    if let Some(h) = &r.histories {
+        for i in 0..h.time_s.len() {
+            s.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                h.time_s[i],
+                h.load_point_m[i],
+                h.midspan_m[i],
+                h.stroke_m[i],
+                h.force_n[i],
+                h.current_a[i]
+            ));
+        }
+    }
+    s
+}
+
+fn files(
+    doc: &serde_json::Value,
+    runs: &[Run],
+    setup: &Setup,
+) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+    let mut files = vec![(
+        "simulate.json".to_string(),
+        serde_json::to_vec_pretty(doc).expect("JSON serialises"),
+    )];
+    let mut history = Figure::new(
+        "Displacement at the load point (free decay: the antinode)",
+        "t (s)",
+        "v (m)",
+    );
+    for (i, r) in runs.iter().enumerate() {
+        files.push((format!("history-{}.csv", i + 1), csv(r).into_bytes()));
+        if let Some(h) = &r.histories {
+            let step = (h.time_s.len() / 4000).max(1);
+            history.series.push(Series::new(
+                r.control.clone(),
+                h.time_s
+                    .iter()
+                    .zip(&h.load_point_m)
+                    .step_by(step)
+                    .map(|(t, v)| (*t, *v))
+                    .collect(),
+                Style::Line,
+            ));
+        }
+    }
+    let mut figures = vec![("time-history.svg", history)];
+    if matches!(setup.excitation, Excitation::FreeDecay { .. }) {
+        let mut zeta = Figure::new(
+            "Damping against amplitude: free decay and prediction",
+            "antinode amplitude (m)",
+            "ζ (%)",
+        );
+        zeta.log_x = true;
+        for r in runs {
+            if let Some(d) = &r.decay {
+                zeta.series.push(Series::new(
+                    format!("{} (decay)", r.control),
+                    d.iter().map(|p| (p.amplitude_m, 100.0 * p.zeta)).collect(),
+                    Style::Circles,
+                ));
+            }
+            if let Some(p) = &r.predicted {
+                zeta.series.push(Series::new(
+                    format!("{} (equivalent linearisation)", r.control),
+                    p.iter().map(|p| (p.amplitude_m, 100.0 * p.zeta)).collect(),
+                    Style::Line,
+                ));
+            }
+        }
+        figures.push(("zeta-amplitude.svg", zeta));
+    }
+    for (name, fig) in figures {
+        let svg = render_svg(&fig)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("plotting {name}: {e}")))?;
+        files.push((name.to_string(), svg.into_bytes()));
+    }
+    Ok(files)
+}
+
+fn table(out: &mut dyn Write, case: &Case, setup: &Setup, runs: &[Run]) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "case {}: {} for {} s (Table 3-1 layout)",
+        case.name,
+        setup.excitation.key(),
+        setup.duration_s
+    )?;
+    let mut t = Table::new([
+        "control",
+        "sigma_disp (mm)",
+        "peak disp (mm)",
+        "F_rms (N)",
+        "F_max (N)",
+        "stroke (mm)",
+        "energy (J)",
+        "balance",
+    ])
+    .left_aligned(1);
+    for r in runs {
+        t.push([
+            r.control.clone(),
+            format!("{:.4}", 1e3 * r.sigma_disp_m),
+            format!("{:.3}", 1e3 * r.peak_disp_m),
+            format!("{:.2}", r.rms_force_n),
+            format!("{:.2}", r.peak_force_n),
+            format!("{:.2}", 1e3 * r.max_stroke_m),
+            format!("{:.4e}", r.energy_dissipated_j),
+            format!("{:.1e}", r.energy_balance),
+        ]);
+    }
+    t.write(out)?;
+    for r in runs {
+        if let (Some(d), Some(p)) = (&r.decay, &r.predicted) {
+            let show = |v: &[DecayPoint]| {
+                v.iter()
+                    .step_by((v.len() / 6).max(1))
+                    .map(|p| format!("{:.3} m {:.3} %", p.amplitude_m, 100.0 * p.zeta))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            writeln!(
+                out,
+                "{}: decay {}\n  predicted {}",
+                r.control,
+                show(d),
+                show(p)
+            )?;
+        }
+    }
+    Ok(())
+}
