@@ -456,7 +456,7 @@ fn output_directories_are_swapped_in_whole() {
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
     assert!(names.iter().all(|n| !n.starts_with('S')), "{names:?}");
-    assert_eq!(names.len(), 10, "{names:?}");
+    assert_eq!(names.len(), 11, "{names:?}");
 
     // Two runs at once into one directory: one run's output, whole.
     let both = dir.path().join("both");
