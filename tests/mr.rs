@@ -185,3 +185,16 @@ fn run_writes_the_amplitude_section_and_plot() {
     assert_eq!(a["per_current"].as_array().unwrap().len(), 3);
     assert!(a["curves"][0]["points"].as_array().unwrap().len() > 40);
 }
+
+#[test]
+fn a_bouc_wen_element_says_its_amplitude_study_is_not_computed() {
+    let case = parse(
+        &format!("{CABLE}[mr]\nmodel = \"bouc-wen\"\nforce_scale = 20\ncurrent_a = [0, 1]\n"),
+        "<test>",
+    )
+    .unwrap();
+    let spec = build_spec(&case, &design(), "test", None).unwrap();
+    assert_eq!(spec.amplitude.model, "bouc-wen");
+    assert!(spec.amplitude.source.contains("not computed"));
+    assert!(spec.amplitude.curves.is_empty());
+}

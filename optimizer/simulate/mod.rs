@@ -422,7 +422,8 @@ pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
 /// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of
 /// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
 /// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
-/// failed; ζ = the cable's own where the element locks.
+/// failed, and for a Bouc–Wen element (each C_eq a stiff cycle integration: not computed
+/// yet); ζ = the cable's own where the element locks.
 pub fn predicted(
     case: &Case,
     design: &Design,
@@ -436,6 +437,10 @@ pub fn predicted(
     let Some(cable) = case.cable.physical() else {
         return vec![None; amplitudes.len()];
     };
+    if matches!(element, MrModel::BoucWen { .. }) {
+        // As the specification's amplitude study: not computed for Bouc–Wen yet.
+        return vec![None; amplitudes.len()];
+    }
     let scens = scenarios(case);
     let nominal = nominal_scenario(&scens);
     let Some(built) = physical(case, design, nominal) else {

@@ -117,6 +117,9 @@ pub struct AmplitudeSpec {
     pub curves: Vec<AmplitudeCurve>,
 }
 
+/// The method, as the report states it.
+const METHOD: &str = "equivalent linearisation (MODEL.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton";
+
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
     let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m;
@@ -172,6 +175,24 @@ pub(super) fn amplitude(
 ) -> AmplitudeSpec {
     let (settings, source) = element(ctx, sized_yield_n);
     let model = settings.model.expect("the study's element is set");
+    if matches!(model, MrModel::BoucWen { .. }) {
+        // Each C_eq of a Bouc–Wen element integrates cycles at the z-equation's stiff step;
+        // the study evaluates thousands of them. Not computed until C_eq is tabulated.
+        return AmplitudeSpec {
+            model: model.key(),
+            source: format!(
+                "{source}: not computed for a Bouc–Wen element yet (its equivalent coefficient costs a cycle integration at the z-equation's stiff step per evaluation); use simulate"
+            ),
+            method: METHOD,
+            design_amplitude_m: design_amplitude,
+            required_zeta: ctx.case.requirement.map(|r| r.zeta),
+            per_current: Vec::new(),
+            schedule: Vec::new(),
+            schedule_meets_requirement_m: Vec::new(),
+            failures: 0,
+            curves: Vec::new(),
+        };
+    }
     let diameter = ctx.cable.diameter_m;
     let lo = 1e-3f64.min(design_amplitude / 10.0);
     let hi = (TOP_DIAMETERS * diameter).max(2.0 * design_amplitude);
@@ -280,7 +301,7 @@ pub(super) fn amplitude(
     AmplitudeSpec {
         model: model.key(),
         source,
-        method: "equivalent linearisation (MODEL.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton",
+        method: METHOD,
         design_amplitude_m: design_amplitude,
         required_zeta: required,
         per_current,
