@@ -225,13 +225,12 @@ impl MrElement {
         }
     }
 
-    /// The force at stroke `u`, stroke velocity `du` and internal state `state`.
-    /// `sign_width` (m/s) rounds Bingham's sgn(u̇) to tanh(u̇/width) for an integrator (0:
-    /// the exact sign).
-    pub fn force(&self, u: f64, du: f64, state: &[f64], sign_width: f64) -> f64 {
+    /// The force at stroke `u`, stroke velocity `du` and internal state `state` (Bingham's
+    /// sign exact; the time-domain model integrates its own friction state instead).
+    pub fn force(&self, u: f64, du: f64, state: &[f64]) -> f64 {
         match *self {
             MrElement::Viscous { coef } => coef * du,
-            MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * sign(du, sign_width),
+            MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * sign(du),
             MrElement::BoucWen { params: p, .. } => {
                 let (y, z, cmd) = (state[0], state[1], state[2]);
                 let c1 = p.c1.0 + p.c1.1 * cmd;
@@ -286,7 +285,7 @@ impl MrElement {
             } else {
                 du_prev
             };
-            out.push(self.force(u[i], du, &state, 0.0));
+            out.push(self.force(u[i], du, &state));
             if i + 1 < u.len() && !state.is_empty() {
                 let dt = times[i + 1] - times[i];
                 let sub = (dt * self.stiffness_rate(du)).ceil().max(1.0) as usize;
@@ -340,7 +339,7 @@ impl MrElement {
                 let t = (cycle * steps + k) as f64 * h;
                 let theta = omega * t;
                 let (u, du) = (x * theta.sin(), x * omega * theta.cos());
-                let f = self.force(u, du, &state, 0.0);
+                let f = self.force(u, du, &state);
                 sin_sum += f * theta.sin();
                 cos_sum += f * theta.cos();
                 rk4_harmonic(self, &mut state, x, omega, t, command, h);
@@ -371,10 +370,8 @@ impl MrElement {
 /// Most cycles [`MrElement::equivalent`] integrates towards the steady state.
 const MAX_CYCLES: usize = 40;
 
-fn sign(v: f64, width: f64) -> f64 {
-    if width > 0.0 {
-        (v / width).tanh()
-    } else if v > 0.0 {
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
         1.0
     } else if v < 0.0 {
         -1.0

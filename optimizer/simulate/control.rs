@@ -145,15 +145,7 @@ impl Law {
     }
 
     /// The observer's rates (after the plant's, which hold the true accelerations).
-    pub fn rates(
-        &self,
-        p: &Plant,
-        l: &Layout,
-        y: &[f64],
-        _k: &Kinematics,
-        force: f64,
-        d: &mut [f64],
-    ) {
+    pub fn rates(&self, p: &Plant, l: &Layout, y: &[f64], force: f64, d: &mut [f64]) {
         let Some(lqg) = &self.lqg else { return };
         let n = l.n;
         let m = lqg.a.nrows();

@@ -99,7 +99,7 @@ pub struct Recorder {
 
 impl Recorder {
     /// A recorder reading the load point (or `antinode` for a free decay).
-    pub fn new(p: &Plant, _l: &Layout, antinode: f64, keep: bool) -> Self {
+    pub fn new(p: &Plant, antinode: f64, keep: bool) -> Self {
         let psi_load = match &p.load {
             super::system::Load::Point { at, .. } => p.cable.at(*at),
             _ => p.cable.at(antinode),
@@ -165,8 +165,8 @@ impl Recorder {
         let (w_load, w_elem, w_cable) = (y[l.work], y[l.work + 1], y[l.work + 2]);
         let input = e0 + w_load;
         let balance = (input - p.energy(l, y) - w_elem - w_cable) / input.abs().max(1e-300);
-        let decay = matches!(p.load, super::system::Load::None)
-            .then(|| decay_peaks(&self.h.time_s, &self.h.load_point_m));
+        let decay =
+            matches!(p.load, super::system::Load::None).then(|| decay_peaks(&self.h.load_point_m));
         Run {
             control: law.name.clone(),
             excitation: String::new(),
@@ -193,7 +193,7 @@ impl Recorder {
 /// ζ from successive positive peaks p_k, p_{k+1} of a decaying signal: δ = ln(p_k/p_{k+1}),
 /// ζ = δ/√(4π² + δ²), at the amplitude √(p_k·p_{k+1}). Peaks are located by a parabola
 /// through the three samples around each local maximum.
-pub fn decay_peaks(t: &[f64], v: &[f64]) -> Vec<DecayPoint> {
+pub fn decay_peaks(v: &[f64]) -> Vec<DecayPoint> {
     let mut peaks = Vec::new();
     for i in 1..v.len().saturating_sub(1) {
         if v[i] > 0.0 && v[i] >= v[i - 1] && v[i] > v[i + 1] {
@@ -204,7 +204,6 @@ pub fn decay_peaks(t: &[f64], v: &[f64]) -> Vec<DecayPoint> {
             } else {
                 b
             };
-            let _ = t;
             peaks.push(peak);
         }
     }

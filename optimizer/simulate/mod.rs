@@ -325,7 +325,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         let count = (setup.duration_s * setup.sample_hz).round().max(1.0) as usize;
         (1..=count).map(|i| i as f64 * dt).collect()
     };
-    let mut rec = metrics::Recorder::new(plant, &layout, prep.antinode, setup.histories);
+    let mut rec = metrics::Recorder::new(plant, prep.antinode, setup.histories);
     rec.record(
         plant,
         &layout,
@@ -347,7 +347,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         let current = held.get();
         let force = law.held_force(plant, &layout, y, &k, current);
         plant.rates(&layout, t, y, &k, force, current, d);
-        law.rates(plant, &layout, y, &k, force, d);
+        law.rates(plant, &layout, y, force, d);
     };
     let stats = integrate(&mut rates, 0.0, &y0, &samples, h0, tol, |t, y| {
         rec.record(plant, &layout, law, t, y, held.get());

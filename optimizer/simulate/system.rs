@@ -59,7 +59,7 @@ impl Element {
     pub fn force(&self, u: f64, du: f64, z: &[f64], current_a: f64) -> f64 {
         match self.model.at(current_a) {
             MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * z[0],
-            e => e.force(u, du, z, 0.0),
+            e => e.force(u, du, z),
         }
     }
 
