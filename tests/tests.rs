@@ -15,6 +15,7 @@ mod galerkin;
 mod gpu;
 mod gpu_functions;
 mod hardening;
+mod limits;
 mod literature;
 mod mr;
 mod optimize;

@@ -13,8 +13,8 @@ pub mod validate;
 pub use bridge::{CableCase, parse_cables};
 
 pub use types::{
-    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MrSettings, Problem,
-    Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MotionLimits,
+    MrSettings, Problem, Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 
 use schema::CaseFile;
@@ -91,7 +91,12 @@ const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
     ),
     (
         "requirement",
-        &[("scruton", Kind::Number), ("damping_ratio", Kind::Number)],
+        &[
+            ("scruton", Kind::Number),
+            ("damping_ratio", Kind::Number),
+            ("max_stroke_m", Kind::Number),
+            ("max_force_n", Kind::Number),
+        ],
     ),
     (
         "sweep",

@@ -167,6 +167,10 @@ pub struct RequirementSection {
     pub scruton: Option<f64>,
     /// Or the damping ratio directly (nondimensional cables).
     pub damping_ratio: Option<f64>,
+    /// Largest damper stroke amplitude at the design amplitude, m.
+    pub max_stroke_m: Option<f64>,
+    /// Largest damper (MR element) force amplitude at the design amplitude, N.
+    pub max_force_n: Option<f64>,
 }
 
 /// `[sweep]`.

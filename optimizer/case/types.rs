@@ -197,6 +197,21 @@ pub struct Requirement {
     pub zeta: f64,
 }
 
+/// Limits on the device's motion at the design amplitude (`[requirement] max_stroke_m`,
+/// `max_force_n`): constraints of the sweep ranking and of the refinement, taken in every
+/// target cable mode (the objective's) and every tension scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionLimits {
+    /// The cable's amplitude at each mode's antinode the limits hold at, m
+    /// (`spec.design_amplitude_m`, else the cable's diameter).
+    pub amplitude_m: f64,
+    /// Largest stroke amplitude of the damper (the TMD mass against the cable, or the
+    /// dashpot's), m.
+    pub max_stroke_m: Option<f64>,
+    /// Largest force amplitude of the dashpot (the MR element), C·ω·stroke, N.
+    pub max_force_n: Option<f64>,
+}
+
 /// Which backend the sweep stage uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BackendPreference {
@@ -264,6 +279,8 @@ pub struct Case {
     pub adaptive_damping: bool,
     /// The damping criterion, if any.
     pub requirement: Option<Requirement>,
+    /// Stroke and force limits, if any.
+    pub limits: Option<MotionLimits>,
     /// Cable modes computed per design.
     pub modes: usize,
     /// Grid values per free variable (None: automatic).

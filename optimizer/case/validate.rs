@@ -10,7 +10,8 @@ use super::schema::{
     RobustSection, SolverSection, SpecSection, SweepSection, VarValue,
 };
 use super::types::{
-    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, Problem, Requirement,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MotionLimits, Problem,
+    Requirement,
     Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 use crate::model::limits::{self, Range};
@@ -133,6 +134,13 @@ pub fn validate(
     let solver = solver_settings(&mut c, file.solver.as_ref());
     let spec = spec_settings(&mut c, file.spec.as_ref());
     let mr = super::mr::mr_settings(&mut c, file.mr.as_ref());
+    let limits = motion_limits(
+        &mut c,
+        file.requirement.as_ref(),
+        &objective,
+        cable.as_ref(),
+        &spec,
+    );
     // No cable and no problem here: the shape check reported why (a field of a wrong type).
     let (true, Some(cable)) = (c.problems.is_empty(), cable) else {
         return Err(CaseError {
@@ -158,6 +166,7 @@ pub fn validate(
         tension_factors,
         adaptive_damping,
         requirement,
+        limits,
         modes,
         resolution,
         candidates,
@@ -1011,6 +1020,64 @@ fn requirement(
             })
         }
     }
+}
+
+/// `[requirement] max_stroke_m`, `max_force_n`.
+fn motion_limits(
+    c: &mut Checker,
+    section: Option<&RequirementSection>,
+    objective: &Objective,
+    cable: Option<&CaseCable>,
+    spec: &SpecSettings,
+) -> Option<MotionLimits> {
+    let r = section?;
+    let max_stroke_m = c.number(
+        "requirement.max_stroke_m",
+        r.max_stroke_m,
+        &limits::MAX_STROKE_M,
+    );
+    let max_force_n = c.number(
+        "requirement.max_force_n",
+        r.max_force_n,
+        &limits::MAX_FORCE_N,
+    );
+    let field = match (r.max_stroke_m, r.max_force_n) {
+        (None, None) => return None,
+        (Some(_), _) => "requirement.max_stroke_m",
+        (None, Some(_)) => "requirement.max_force_n",
+    };
+    let physical = cable.and_then(|c| c.physical());
+    if r.max_force_n.is_some() && physical.is_none() && cable.is_some() {
+        c.fail(
+            "requirement.max_force_n",
+            "a force needs the cable's length, mass per metre and tension: give them in [cable]",
+        );
+    }
+    if !objective.modes.iter().any(|&m| m > 0) {
+        c.fail(
+            field,
+            "the limits hold in the objective's cable modes, and objective.modes lists only the damper mode 0",
+        );
+    }
+    let amplitude_m = spec
+        .design_amplitude_m
+        .or(physical.map(|p| p.diameter_m));
+    if amplitude_m.is_none() && cable.is_some() {
+        c.fail(
+            field,
+            "the limits hold at the design amplitude: give spec.design_amplitude_m (a nondimensional cable has no diameter to default to)",
+        );
+    }
+    if (r.max_stroke_m.is_some() && max_stroke_m.is_none())
+        || (r.max_force_n.is_some() && max_force_n.is_none())
+    {
+        return None;
+    }
+    Some(MotionLimits {
+        amplitude_m: amplitude_m?,
+        max_stroke_m,
+        max_force_n,
+    })
 }
 
 /// `[sweep]`: (modes, resolution, candidates, backend).

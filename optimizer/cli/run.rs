@@ -171,6 +171,9 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
         )?,
         None => writeln!(out, "requirement: none given")?,
     }
+    if let Some(doc) = crate::export::result::limits_doc(case, r) {
+        write_limits(out, &doc)?;
+    }
     writeln!(
         out,
         "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s, {} failed; best grid point {}",
@@ -209,6 +212,47 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
         }
     )?;
     Ok(())
+}
+
+/// The stroke and force limits against the design: the largest value of each, and the
+/// limit nearest to binding.
+fn write_limits(out: &mut dyn Write, doc: &crate::export::result::LimitsDoc) -> std::io::Result<()> {
+    let largest = |f: &dyn Fn(&crate::export::result::MotionDoc) -> Option<f64>| {
+        doc.motion.iter().filter_map(f).fold(0.0, f64::max)
+    };
+    let mut parts = Vec::new();
+    if let Some(max) = doc.max_stroke_m {
+        parts.push(format!(
+            "stroke {:.4} m ≤ {max} m",
+            largest(&|m| Some(m.stroke_m))
+        ));
+    }
+    if let Some(max) = doc.max_force_n {
+        parts.push(format!("force {:.1} N ≤ {max} N", largest(&|m| m.force_n)));
+    }
+    let binding = doc.binding.as_ref().map_or(String::new(), |b| {
+        let state = if b.margin < -crate::refine::motion::ACTIVE_TOL {
+            "exceeded"
+        } else if b.active {
+            "active"
+        } else {
+            "nearest"
+        };
+        format!(
+            "; {state}: {} in mode {} of scenario {} (margin {:+.2} %)",
+            b.quantity.name(),
+            b.mode,
+            b.scenario,
+            b.margin * 100.0
+        )
+    });
+    writeln!(
+        out,
+        "limits at {} m antinode amplitude: {}: {}{binding}",
+        doc.amplitude_m,
+        parts.join(", "),
+        if doc.met { "met" } else { "NOT met" }
+    )
 }
 
 /// The cables a `run` command line names: one for a single-cable case (or the built-in

@@ -8,7 +8,8 @@ pub mod sheet;
 pub mod spec;
 pub mod write;
 
-pub use result::{BridgeResultDoc, PhysicalDesign, RESULT_FORMAT, ResultDoc, physical, result_doc};
+pub use crate::refine::PhysicalDesign;
+pub use result::{BridgeResultDoc, RESULT_FORMAT, ResultDoc, physical, result_doc};
 pub use spec::{Spec, SpecError, SweepSummary, build_spec};
 
 use crate::case::Case;

@@ -9,54 +9,15 @@
 use crate::case::{Case, VarName, VarSpec, rules};
 use crate::model::limits::{self, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
-use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::refine::Outcome;
-use crate::refine::{CaseResult, Design, DeviceDesign, Scenario};
+use crate::refine::motion::{ACTIVE_TOL, Motion, Quantity};
+use crate::refine::{CaseResult, Design, DeviceDesign, PhysicalDesign, Scenario};
 use crate::roots::{Label, ModeStatus, Spectrum};
 use serde::{Deserialize, Serialize};
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
-    let cable = case.cable.physical()?;
-    Some(match &design.device {
-        DeviceDesign::Tmd {
-            mass_ratio,
-            freq_ratio,
-            ..
-        } => {
-            let tmd =
-                PhysicalTmd::from_ratios(cable, *mass_ratio, *freq_ratio, design.damping_ratio(s));
-            PhysicalDesign {
-                position_m: design.position * cable.length_m,
-                mass_kg: Some(tmd.mass_kg),
-                stiffness_n_per_m: Some(tmd.stiffness_n_per_m),
-                damping_n_s_per_m: tmd.damping_n_s_per_m,
-                frequency_hz: Some(tmd.natural_frequency_rad_s() / (2.0 * std::f64::consts::PI)),
-            }
-        }
-        DeviceDesign::Viscous { viscous_coef } => PhysicalDesign {
-            position_m: design.position * cable.length_m,
-            mass_kg: None,
-            stiffness_n_per_m: None,
-            damping_n_s_per_m: viscous_coefficient_n_s_per_m(cable, *viscous_coef),
-            frequency_hz: None,
-        },
-    })
-}
-
-/// A design in physical units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PhysicalDesign {
-    /// Distance from the lower anchorage, m.
-    pub position_m: f64,
-    /// TMD mass, kg.
-    pub mass_kg: Option<f64>,
-    /// TMD spring rate, N/m.
-    pub stiffness_n_per_m: Option<f64>,
-    /// Dashpot coefficient (TMD or viscous), N·s/m.
-    pub damping_n_s_per_m: f64,
-    /// TMD natural frequency, Hz.
-    pub frequency_hz: Option<f64>,
+    case.cable.physical().map(|cable| design.physical(cable, s))
 }
 
 /// The version of the result document this build writes and reads.
@@ -90,6 +51,9 @@ pub struct ResultDoc {
     pub requirement_met: bool,
     /// The requirement, if the case has one.
     pub requirement: Option<RequirementDoc>,
+    /// The stroke and force limits, if the case has them, and the design against them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsDoc>,
     /// What the sweep stage did.
     pub sweep: SweepDoc,
     /// What the refinement stage did.
@@ -270,6 +234,98 @@ pub struct RequirementDoc {
     pub zeta: f64,
     /// Smallest ζ − ζ_req.
     pub margin: Option<f64>,
+}
+
+/// The stroke and force limits at the design amplitude and the design against them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LimitsDoc {
+    /// The cable's antinode amplitude the limits hold at, m.
+    pub amplitude_m: f64,
+    /// Largest stroke amplitude, m.
+    pub max_stroke_m: Option<f64>,
+    /// Largest dashpot (MR element) force amplitude, N.
+    pub max_force_n: Option<f64>,
+    /// Whether every limit holds in every limited mode and scenario (to a relative
+    /// [`crate::refine::motion::ACTIVE_TOL`]).
+    pub met: bool,
+    /// The limit nearest to binding: the smallest 1 − value/limit.
+    pub binding: Option<BindingDoc>,
+    /// Stroke and force per scenario and limited mode.
+    pub motion: Vec<MotionDoc>,
+}
+
+/// The limit nearest to binding.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BindingDoc {
+    /// "stroke" or "force".
+    pub quantity: Quantity,
+    /// Scenario index.
+    pub scenario: usize,
+    /// Cable mode.
+    pub mode: usize,
+    /// 1 − value/limit (≥ 0 within the limit).
+    pub margin: f64,
+    /// Whether the limit is active (the design sits on it) or exceeded.
+    pub active: bool,
+}
+
+/// The damper's motion in one mode of one scenario at the design amplitude.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionDoc {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Its tension factor.
+    pub tension_factor: f64,
+    /// Cable mode.
+    pub mode: usize,
+    /// Stroke amplitude, m.
+    pub stroke_m: f64,
+    /// Dashpot force amplitude, N (physical cable).
+    pub force_n: Option<f64>,
+}
+
+/// The limits part of a result document.
+pub fn limits_doc(case: &Case, result: &CaseResult) -> Option<LimitsDoc> {
+    let factors: Vec<f64> = result.scenarios.iter().map(|s| s.factor).collect();
+    limits_of(case, &result.motion, &factors)
+}
+
+/// The limits of `case` against the motions of a design (scenarios with tension factors
+/// `factors`).
+pub fn limits_of(case: &Case, motion: &[Motion], factors: &[f64]) -> Option<LimitsDoc> {
+    let limits = case.limits?;
+    let binding = motion
+        .iter()
+        .flat_map(|m| {
+            m.constraints(&limits)
+                .into_iter()
+                .map(move |(quantity, g)| (quantity, m.scenario, m.mode, g))
+        })
+        .min_by(|a, b| a.3.total_cmp(&b.3))
+        .map(|(quantity, scenario, mode, margin)| BindingDoc {
+            quantity,
+            scenario,
+            mode,
+            margin,
+            active: margin <= ACTIVE_TOL,
+        });
+    Some(LimitsDoc {
+        amplitude_m: limits.amplitude_m,
+        max_stroke_m: limits.max_stroke_m,
+        max_force_n: limits.max_force_n,
+        met: binding.as_ref().is_none_or(|b| b.margin >= -ACTIVE_TOL),
+        binding,
+        motion: motion
+            .iter()
+            .map(|m| MotionDoc {
+                scenario: m.scenario,
+                tension_factor: factors[m.scenario],
+                mode: m.mode,
+                stroke_m: m.stroke_m,
+                force_n: m.force_n,
+            })
+            .collect(),
+    })
 }
 
 /// What the sweep stage did.
@@ -453,6 +509,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
             zeta: r.zeta,
             margin: result.margin,
         }),
+        limits: limits_doc(case, result),
         sweep: SweepDoc {
             backend: result.sweep.info.backend.to_string(),
             adapter: result.sweep.info.adapter.clone(),

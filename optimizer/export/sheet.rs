@@ -463,6 +463,52 @@ fn loads_section(w: &mut String, s: &Spec) {
             opt(m.spring_force_n, 4)
         );
     }
+    if let Some(limits) = &s.limits {
+        limits_lines(w, limits);
+    }
+}
+
+/// The stroke and force limits against every scenario and target mode.
+fn limits_lines(w: &mut String, l: &crate::export::result::LimitsDoc) {
+    let given: Vec<String> = [
+        l.max_stroke_m.map(|x| format!("stroke ≤ {} m", sig(x, 4))),
+        l.max_force_n.map(|x| format!("damper force ≤ {} N", sig(x, 4))),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let _ = writeln!(
+        w,
+        "\nLimits at the design amplitude ({}): **{}**.",
+        given.join(", "),
+        if l.met { "met" } else { "NOT met" }
+    );
+    if let Some(b) = &l.binding {
+        let _ = writeln!(
+            w,
+            "The {} limit in mode {} at tension × {} is the {} one (margin {} %).",
+            b.quantity.name(),
+            b.mode,
+            l.motion
+                .iter()
+                .find(|m| m.scenario == b.scenario)
+                .map_or(1.0, |m| m.tension_factor),
+            if b.active { "active" } else { "nearest" },
+            sig(b.margin * 100.0, 3)
+        );
+    }
+    let _ = writeln!(w, "\n| Tension × | Mode | Stroke (m) | Damper force (N) |");
+    let _ = writeln!(w, "|---|---|---|---|");
+    for m in &l.motion {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} |",
+            m.tension_factor,
+            m.mode,
+            sig(m.stroke_m, 4),
+            opt(m.force_n, 4)
+        );
+    }
 }
 
 /// The MR element per scenario.

@@ -163,27 +163,64 @@ fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
     })
 }
 
-/// The antinode search scans this many stations per unit of |S| (about 16 per half-wave)...
-const STATIONS_PER_FREQ: f64 = 32.0;
-/// ... and refines the largest local maxima of the scan by golden sections.
-const ANTINODES_REFINED: usize = 3;
+/// How finely the antinode is searched: a scan of `stations_per_freq` stations per unit of
+/// |S| (at least `min_stations`), whose `refined` largest local maxima are refined by
+/// `golden_steps` golden sections.
+#[derive(Clone, Copy, Debug)]
+struct AntinodeSearch {
+    stations_per_freq: f64,
+    min_stations: usize,
+    refined: usize,
+    golden_steps: usize,
+}
+
+/// The mode shapes' search: about 16 stations per half-wave, the three largest maxima
+/// refined to 10⁻⁹ of the length.
+const EXACT: AntinodeSearch = AntinodeSearch {
+    stations_per_freq: 32.0,
+    min_stations: 64,
+    refined: 3,
+    golden_steps: 45,
+};
+
+/// The grid screen of stroke limits (every point of a sweep): about 6 stations per
+/// half-wave and the four largest maxima refined to 10⁻⁵ of the length. A sine sampled that
+/// coarsely has its peak bracketed by the neighbouring stations, so the refined maximum is
+/// the exact one unless a fifth antinode is within the sampling error (~3 %) of the four,
+/// when it is that close to the maximum.
+const SCREEN: AntinodeSearch = AntinodeSearch {
+    stations_per_freq: 12.0,
+    min_stations: 16,
+    refined: 4,
+    golden_steps: 20,
+};
 
 /// The largest |v(ξ)| over the cable, and where it is: a scan at a density that follows the
-/// mode's wavelength, the largest local maxima refined to 10⁻⁹ of the length.
+/// mode's wavelength, the largest local maxima refined by golden sections.
 fn antinode(v: &dyn Fn(f64) -> C, s: C) -> (f64, C) {
-    let n = ((STATIONS_PER_FREQ * (s.abs() + 2.0)).ceil() as usize).clamp(64, 4000);
+    antinode_by(v, s, EXACT)
+}
+
+fn antinode_by(v: &dyn Fn(f64) -> C, s: C, search: AntinodeSearch) -> (f64, C) {
+    let n = ((search.stations_per_freq * (s.abs() + 2.0)).ceil() as usize)
+        .clamp(search.min_stations, 4000);
     let scan: Vec<f64> = (0..=n).map(|i| v(i as f64 / n as f64).abs()).collect();
     let mut maxima: Vec<usize> = (0..=n)
         .filter(|&i| (i == 0 || scan[i] >= scan[i - 1]) && (i == n || scan[i] >= scan[i + 1]))
         .collect();
     maxima.sort_by(|&a, &b| scan[b].total_cmp(&scan[a]));
-    maxima.truncate(ANTINODES_REFINED);
+    maxima.truncate(search.refined);
     let h = 1.0 / n as f64;
     maxima
         .into_iter()
         .map(|i| {
             let (a, b) = ((i as f64 - 1.0) * h, (i as f64 + 1.0) * h);
-            let x = golden_section_max(|x| v(x.clamp(0.0, 1.0)).abs(), a.max(0.0), b.min(1.0), 45);
+            let x = golden_section_max(
+                |x| v(x.clamp(0.0, 1.0)).abs(),
+                a.max(0.0),
+                b.min(1.0),
+                search.golden_steps,
+            );
             let (x, val) = if v(x).abs() >= scan[i] {
                 (x, v(x))
             } else {
@@ -209,10 +246,39 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
 /// |v(r1)| over the antinode amplitude of the mode at root S: how much of the cable's motion
 /// the device sees.
 pub fn device_participation(system: &System<f64>, s: C) -> f64 {
+    participation_by(system, s, EXACT)
+}
+
+fn participation_by(system: &System<f64>, s: C, search: AntinodeSearch) -> f64 {
     let v = free_field(system, s);
-    let (_, anchor) = antinode(&*v, s);
+    let (_, anchor) = antinode_by(&*v, s, search);
     let at = v(system.position).abs();
     at / anchor.abs().max(at).max(1e-300)
+}
+
+/// The device's stroke per unit antinode amplitude in the mode at root S: the relative
+/// motion |1 − β|·|v(r1)| of a TMD's mass and the cable (MODEL.md §1), or |v(r1)| for a
+/// device to ground, over the largest |v|.
+pub fn device_stroke(system: &System<f64>, s: C) -> f64 {
+    stroke_by(system, s, EXACT)
+}
+
+/// [`device_stroke`] with the coarser antinode search a sweep can afford at every point
+/// (within 3·10⁻⁴ of it; a test checks).
+pub fn device_stroke_screen(system: &System<f64>, s: C) -> f64 {
+    stroke_by(system, s, SCREEN)
+}
+
+fn stroke_by(system: &System<f64>, s: C, search: AntinodeSearch) -> f64 {
+    relative_motion(&system.device, s, participation_by(system, s, search))
+}
+
+/// The stroke of `device` in the mode at root S when the cable moves `at_device` where it
+/// hangs: |1 − β|·at_device for a TMD, at_device for a device to ground.
+pub fn relative_motion(device: &Device<f64>, s: C, at_device: f64) -> f64 {
+    device
+        .amplitude_ratio(s)
+        .map_or(at_device, |b| (C::one() - b).abs() * at_device)
 }
 
 /// A peak of |v(L/2)| in a frequency band.

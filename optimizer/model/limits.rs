@@ -94,6 +94,10 @@ pub const INCLINATION_DEG: Range = closed(0.0, 89.9, "°");
 pub const AIR_DENSITY: Range = closed(0.01, 100.0, "kg/m³");
 /// Required Scruton number.
 pub const SCRUTON: Range = above(0.0, 1e4, "");
+/// A stroke limit, m.
+pub const MAX_STROKE_M: Range = above(0.0, 100.0, "m");
+/// A damper force limit, N.
+pub const MAX_FORCE_N: Range = above(0.0, 1e9, "N");
 /// Irvine's theory (a flat, parabolic profile) holds up to this sag-to-length ratio d/L.
 pub const MAX_SAG_RATIO: f64 = 0.125;
 /// A nondimensional cable's ω0, rad/s.

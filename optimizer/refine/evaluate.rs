@@ -41,6 +41,8 @@ pub struct ScenarioValues {
     pub zeta: Vec<f64>,
     /// ∂ζ/∂u of each listed mode, per coordinate.
     pub grad: Vec<Vec<f64>>,
+    /// ∂S/∂u of each listed mode's root, per coordinate.
+    pub root_grad: Vec<Vec<Complex<f64>>>,
 }
 
 impl ScenarioValues {
@@ -50,6 +52,7 @@ impl ScenarioValues {
             roots: Vec::new(),
             zeta: Vec::new(),
             grad: Vec::new(),
+            root_grad: Vec::new(),
         }
     }
 
@@ -62,10 +65,11 @@ impl ScenarioValues {
         index: usize,
         s: Complex<f64>,
     ) {
+        let ds = root_gradient(coords, u, &self.system, scenario, index, s);
         self.roots.push(s);
         self.zeta.push(zeta_of(s));
-        self.grad
-            .push(gradient(coords, u, &self.system, scenario, index, s));
+        self.grad.push(ds.iter().map(|&d| zeta_change(s, d)).collect());
+        self.root_grad.push(ds);
     }
 }
 
@@ -96,22 +100,22 @@ fn param_of(var: VarName) -> Param {
     }
 }
 
-/// ∂ζ/∂u_j of the root `s` of `sys` in scenario `index`.
-fn gradient(
+/// ∂S/∂u_j of the root `s` of `sys` in scenario `index`.
+fn root_gradient(
     coords: &Coordinates,
     u: &[f64],
     sys: &System<f64>,
     scenario: &Scenario,
     index: usize,
     s: Complex<f64>,
-) -> Vec<f64> {
+) -> Vec<Complex<f64>> {
     coords
         .coords
         .iter()
         .zip(u)
         .map(|(c, &x)| {
             if c.scenario.is_some_and(|own| own != index) {
-                return 0.0;
+                return Complex::zero();
             }
             let ds = sys.root_sensitivity(param_of(c.var), s);
             let chain = if matches!(c.var, VarName::FreqRatio | VarName::ViscousCoef) {
@@ -119,7 +123,7 @@ fn gradient(
             } else {
                 1.0
             };
-            zeta_change(s, ds) * c.slope(x) * chain
+            ds.scale(c.slope(x) * chain)
         })
         .collect()
 }

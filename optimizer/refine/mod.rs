@@ -1,9 +1,11 @@
 //! The refinement stage: a case as an optimisation problem ([`problem`]), ζ and its analytic
-//! gradients ([`evaluate`]), the objective ([`objective`]), the clarabel-based trust-region
+//! gradients ([`evaluate`]), the objective ([`objective`]), stroke and force limits
+//! ([`motion`]), the clarabel-based trust-region
 //! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
 //! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
 
 pub mod evaluate;
+pub mod motion;
 pub mod objective;
 pub mod pipeline;
 pub mod problem;
@@ -18,7 +20,8 @@ pub use pipeline::{
     run_case, run_cases, sweep_evaluations,
 };
 pub use problem::{
-    Coord, Coordinates, Design, DeviceDesign, Scenario, nominal_scenario, scenarios,
+    Coord, Coordinates, Design, DeviceDesign, PhysicalDesign, Scenario, nominal_scenario,
+    scenarios,
 };
 pub use trust_region::{Outcome, Quiet, RefineObserver, Refined, TrustRegionSettings, refine};
 pub use verify::{LocalCheck, local_check};

@@ -6,7 +6,8 @@ use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
-use crate::model::DeviceKind;
+use super::motion;
+use crate::model::{Complex, DeviceKind};
 use crate::model::limits::MAX_SWEEP_POINTS;
 use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
@@ -129,6 +130,9 @@ pub struct CaseResult {
     pub requirement_met: bool,
     /// Smallest ζ − ζ_req over listed modes and scenarios, with a requirement.
     pub margin: Option<f64>,
+    /// The damper's stroke and force in every scenario and limited mode at the design
+    /// amplitude (empty without `max_stroke_m` or `max_force_n`).
+    pub motion: Vec<motion::Motion>,
     /// The sweep stage.
     pub sweep: SweepStage,
     /// The refinement stage.
@@ -208,6 +212,9 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
 struct GridValues {
     /// Per scenario, per point: the scenario term (NaN: failed).
     terms: Vec<Vec<f64>>,
+    /// Per scenario, per point: how far the worst stroke or force limit is exceeded,
+    /// relative (≤ 0: met; NaN: failed); empty without limits.
+    excess: Vec<Vec<f32>>,
     grid: Grid,
     failed: u64,
     info: BackendInfo,
@@ -282,6 +289,7 @@ fn sweep_shared(
     observer.stage("sweep", cases * points * scenarios as u64);
     let listed = prepared[0].case.objective.modes.clone();
     let mut terms: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
+    let mut excess: Vec<Vec<Vec<f32>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
     let mut failed = vec![0u64; prepared.len()];
     let mut info = None;
     struct Offset<'a> {
@@ -309,7 +317,32 @@ fn sweep_shared(
             1,
         );
         let mut values = vec![vec![f64::NAN; points as usize]; prepared.len()];
+        let mut over: Vec<Vec<f32>> = prepared
+            .iter()
+            .map(|p| {
+                if p.case.limits.is_some() {
+                    vec![f32::NAN; points as usize]
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
         let mut sink = |start: u64, rows: &[FieldPoint]| {
+            let limited: Vec<(usize, f32)> = rows
+                .par_iter()
+                .enumerate()
+                .filter_map(|(i, row)| {
+                    let global = start + i as u64;
+                    let (c, local) = ((global / points) as usize, global % points);
+                    let p = &prepared[c];
+                    (row.status == 0 && p.case.limits.is_some())
+                        .then(|| (i, grid_excess(p, s, local, row) as f32))
+                })
+                .collect();
+            for (i, e) in limited {
+                let global = start + i as u64;
+                over[(global / points) as usize][(global % points) as usize] = e;
+            }
             let mut z = vec![None; listed.len()];
             for (i, row) in rows.iter().enumerate() {
                 let global = start + i as u64;
@@ -338,14 +371,19 @@ fn sweep_shared(
         for (t, v) in terms.iter_mut().zip(values) {
             t.push(v);
         }
+        for (e, v) in excess.iter_mut().zip(over) {
+            e.push(v);
+        }
     }
     let info = info.expect("at least one scenario");
     Ok(prepared
         .iter()
         .zip(terms)
+        .zip(excess)
         .zip(failed)
-        .map(|((p, terms), failed)| GridValues {
+        .map(|(((p, terms), excess), failed)| GridValues {
             terms,
+            excess,
             grid: p.grid(0),
             failed,
             info: info.clone(),
@@ -353,49 +391,114 @@ fn sweep_shared(
         .collect())
 }
 
-/// Ranks grid points by the robust objective; returns (point index, score, per-scenario
-/// η index for adaptive damping), best first.
-fn rank(case: &Case, values: &GridValues) -> Vec<(u64, f64, Vec<usize>)> {
+/// A grid point's rank entry.
+struct Ranked {
+    /// Index of the point (the first η of its run with adaptive damping).
+    index: u64,
+    /// The robust score: the worst scenario's term.
+    score: f64,
+    /// Per scenario, the η index chosen (adaptive damping), else zeros.
+    etas: Vec<usize>,
+    /// How far the worst stroke or force limit is exceeded, relative (≤ 0 or −∞: met).
+    excess: f64,
+}
+
+/// Ranks grid points by the robust objective, best first: designs within the stroke and
+/// force limits first (those beyond them by how far), then by the objective. With adaptive
+/// damping each scenario takes its best η among those within the limits (the least
+/// exceeding one if none is).
+fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
     let grid = &values.grid;
     let counts = grid.counts();
     let adaptive = case.adaptive_damping;
     let eta_count = if adaptive { counts[SLOT_DAMPING] } else { 1 };
     let n = grid.points() / eta_count as u64;
-    let mut ranked: Vec<(u64, f64, Vec<usize>)> = (0..n)
+    let over = |s: usize, p: u64| {
+        values.excess.get(s).map_or(f64::NEG_INFINITY, |e| {
+            e.get(p as usize).map_or(f64::NEG_INFINITY, |&x| x as f64)
+        })
+    };
+    // (within the limits, −excess, term): the larger the better.
+    let key = |term: f64, excess: f64| (excess <= 0.0, -excess.max(0.0), term);
+    let mut ranked: Vec<Ranked> = (0..n)
         .into_par_iter()
         .map(|i| {
             let base = i * eta_count as u64;
             let mut worst = f64::INFINITY;
-            let mut best_eta = Vec::with_capacity(values.terms.len());
-            for t in &values.terms {
-                let (arg, best) = (0..eta_count)
-                    .map(|e| (e, t[(base + e as u64) as usize]))
-                    .filter(|(_, v)| !v.is_nan())
-                    .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-                worst = worst.min(best);
-                best_eta.push(arg);
+            let mut most = f64::NEG_INFINITY;
+            let mut etas = Vec::with_capacity(values.terms.len());
+            for (s, t) in values.terms.iter().enumerate() {
+                let best = (0..eta_count)
+                    .map(|e| (e, t[(base + e as u64) as usize], over(s, base + e as u64)))
+                    .filter(|(_, v, x)| !v.is_nan() && !x.is_nan())
+                    .max_by(|a, b| {
+                        key(a.1, a.2)
+                            .partial_cmp(&key(b.1, b.2))
+                            .expect("no NaN left")
+                            .then(b.0.cmp(&a.0))
+                    });
+                let (e, term, x) = best.unwrap_or((0, f64::NEG_INFINITY, f64::NEG_INFINITY));
+                worst = worst.min(term);
+                most = most.max(x);
+                etas.push(e);
             }
-            (base, worst, best_eta)
+            Ranked {
+                index: base,
+                score: worst,
+                etas,
+                excess: most,
+            }
         })
         .collect();
     let mass = |i: u64| grid.point(i)[SLOT_MASS_RATIO];
+    let within = |r: &Ranked| r.excess <= 0.0;
+    let limits_first = |a: &Ranked, b: &Ranked| {
+        within(b)
+            .cmp(&within(a))
+            .then_with(|| a.excess.max(0.0).total_cmp(&b.excess.max(0.0)))
+    };
     match case.objective.kind {
         ObjectiveKind::MinMass => ranked.sort_by(|a, b| {
-            let (fa, fb) = (a.1 >= 0.0, b.1 >= 0.0);
-            fb.cmp(&fa)
+            let (fa, fb) = (a.score >= 0.0, b.score >= 0.0);
+            limits_first(a, b)
+                .then(fb.cmp(&fa))
                 .then_with(|| {
                     if fa {
-                        mass(a.0).total_cmp(&mass(b.0))
+                        mass(a.index).total_cmp(&mass(b.index))
                     } else {
                         std::cmp::Ordering::Equal
                     }
                 })
-                .then(b.1.total_cmp(&a.1))
-                .then(a.0.cmp(&b.0))
+                .then(b.score.total_cmp(&a.score))
+                .then(a.index.cmp(&b.index))
         }),
-        _ => ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0))),
+        _ => ranked.sort_by(|a, b| {
+            limits_first(a, b)
+                .then(b.score.total_cmp(&a.score))
+                .then(a.index.cmp(&b.index))
+        }),
     }
     ranked
+}
+
+/// How far the design at grid point `local` of case `p`'s sweep in scenario `s` exceeds
+/// its worst stroke or force limit, from the point's roots (the screen's antinode search).
+fn grid_excess(p: &Prepared, s: usize, local: u64, row: &FieldPoint) -> f64 {
+    let case = p.case;
+    let limits = case.limits.as_ref().expect("only limited cases are screened");
+    let grid = p.grid(s);
+    let v = grid.point(local);
+    let sc = &p.sc[s];
+    let design = design_of(case, &v, vec![v[SLOT_DAMPING]], sc.nu_scale);
+    let sys = design.system(sc, s);
+    motion::limited_modes(case)
+        .iter()
+        .map(|&(_, mode)| {
+            let (zeta, freq) = (row.zeta[mode], row.freq[mode]);
+            let root = Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).max(0.0).sqrt());
+            motion::motion(case, limits, &design, sc, s, &sys, mode, root, true).excess(limits)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The design at a grid point (with the chosen η per scenario when adaptive).
@@ -408,20 +511,27 @@ fn design_at(
 ) -> Design {
     let v = values.grid.point(index);
     let eta_values = values.grid.values(SLOT_DAMPING);
+    let damping = if case.adaptive_damping {
+        etas.iter().map(|&e| eta_values[e]).collect()
+    } else {
+        vec![v[SLOT_DAMPING]]
+    };
+    design_of(case, &v, damping, nominal_nu_scale)
+}
+
+/// The design of grid values `v` (η per scenario, or one) on a grid whose ν axis is scaled
+/// by `nu_scale`.
+fn design_of(case: &Case, v: &[f64; crate::sweep::AXES], damping: Vec<f64>, nu_scale: f64) -> Design {
     let device = match case.device {
         DeviceKind::Tmd => DeviceDesign::Tmd {
             mass_ratio: v[SLOT_MASS_RATIO],
             // The grid holds ν of its scenario; the design carries the nominal one.
-            freq_ratio: v[SLOT_FREQ_RATIO] / nominal_nu_scale,
-            damping_ratio: if case.adaptive_damping {
-                etas.iter().map(|&e| eta_values[e]).collect()
-            } else {
-                vec![v[SLOT_DAMPING]]
-            },
+            freq_ratio: v[SLOT_FREQ_RATIO] / nu_scale,
+            damping_ratio: damping,
         },
         DeviceKind::Viscous => DeviceDesign::Viscous {
             // ξ_v = C/(2mLω0) moves with ω0 like ν does.
-            viscous_coef: v[SLOT_DAMPING] / nominal_nu_scale,
+            viscous_coef: v[SLOT_DAMPING] / nu_scale,
         },
     };
     Design {
@@ -431,16 +541,16 @@ fn design_at(
 }
 
 /// Picks up to `count` candidates, skipping points next to a better one on the grid.
-fn diverse(values: &GridValues, ranked: &[(u64, f64, Vec<usize>)], count: usize) -> Vec<usize> {
+fn diverse(values: &GridValues, ranked: &[Ranked], count: usize) -> Vec<usize> {
     let grid = &values.grid;
     let mut chosen: Vec<usize> = Vec::new();
     for (r, entry) in ranked.iter().enumerate() {
-        if chosen.len() >= count || !entry.1.is_finite() {
+        if chosen.len() >= count || !entry.score.is_finite() {
             break;
         }
-        let d = grid.digits(entry.0);
+        let d = grid.digits(entry.index);
         let near = chosen.iter().any(|&c| {
-            let e = grid.digits(ranked[c].0);
+            let e = grid.digits(ranked[c].index);
             d.iter().zip(&e).all(|(a, b)| a.abs_diff(*b) <= 1)
         });
         if !near {
@@ -450,8 +560,19 @@ fn diverse(values: &GridValues, ranked: &[(u64, f64, Vec<usize>)], count: usize)
     chosen
 }
 
-/// Whether `a` is a better final design than `b`.
-fn better(case: &Case, a: &Evaluation, b: &Evaluation) -> bool {
+/// Whether `a` is a better final design than `b`: within the stroke and force limits
+/// before beyond them (the less beyond, the better), then by the objective.
+fn better(case: &Case, sc: &[Scenario], a: &Evaluation, b: &Evaluation) -> bool {
+    if case.limits.is_some() {
+        let (ea, eb) = (motion::excess(case, sc, a), motion::excess(case, sc, b));
+        let (fa, fb) = (ea <= motion::ACTIVE_TOL, eb <= motion::ACTIVE_TOL);
+        if fa != fb {
+            return fa;
+        }
+        if !fa {
+            return ea < eb;
+        }
+    }
     match case.objective.kind {
         ObjectiveKind::MinMass => {
             let (ma, mb) = (worst(&terms(case, a)), worst(&terms(case, b)));
@@ -544,8 +665,8 @@ fn finish(
     let mut starts: Vec<GridPoint> = picks
         .iter()
         .map(|&r| GridPoint {
-            design: design_at(case, &values, ranked[r].0, &ranked[r].2, nu_scale0),
-            score: ranked[r].1,
+            design: design_at(case, &values, ranked[r].index, &ranked[r].etas, nu_scale0),
+            score: ranked[r].score,
         })
         .collect();
     let best_sweep = starts
@@ -594,6 +715,7 @@ fn finish(
         if chosen.is_none_or(|j| {
             better(
                 case,
+                sc,
                 e,
                 candidates[j].evaluation.as_ref().expect("chosen has one"),
             )
@@ -603,7 +725,7 @@ fn finish(
     }
     // Never report worse than the sweep's best point.
     let evaluation = match (chosen, &sweep.best) {
-        (Some(i), Some(b)) if better(case, b, candidates[i].evaluation.as_ref().unwrap()) => {
+        (Some(i), Some(b)) if better(case, sc, b, candidates[i].evaluation.as_ref().unwrap()) => {
             chosen = None;
             b.clone()
         }
@@ -634,6 +756,7 @@ fn finish(
             .fold(f64::INFINITY, f64::min)
     });
     Ok(CaseResult {
+        motion: motion::motions(case, sc, &evaluation),
         objective: value(case, &evaluation),
         requirement_met: requirement_met(case, &evaluation),
         scenarios: sc.clone(),

@@ -9,7 +9,8 @@
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::{DeviceKind, Ends};
 
-use crate::model::{CableModel, Device, System};
+use crate::model::{CableModel, CableProperties, Device, System};
+use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 
 /// One tension scenario.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -207,7 +208,58 @@ impl Design {
     }
 }
 
+/// A design in physical units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhysicalDesign {
+    /// Distance from the lower anchorage, m.
+    pub position_m: f64,
+    /// TMD mass, kg.
+    pub mass_kg: Option<f64>,
+    /// TMD spring rate, N/m.
+    pub stiffness_n_per_m: Option<f64>,
+    /// Dashpot coefficient (TMD or viscous), N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// TMD natural frequency, Hz.
+    pub frequency_hz: Option<f64>,
+}
+
 impl Design {
+    /// The physical values of the design in scenario `s` on `cable` (its nominal tension:
+    /// the damper as built).
+    pub fn physical(&self, cable: &CableProperties, s: usize) -> PhysicalDesign {
+        let position_m = self.position * cable.length_m;
+        match &self.device {
+            DeviceDesign::Tmd {
+                mass_ratio,
+                freq_ratio,
+                ..
+            } => {
+                let tmd = PhysicalTmd::from_ratios(
+                    cable,
+                    *mass_ratio,
+                    *freq_ratio,
+                    self.damping_ratio(s),
+                );
+                PhysicalDesign {
+                    position_m,
+                    mass_kg: Some(tmd.mass_kg),
+                    stiffness_n_per_m: Some(tmd.stiffness_n_per_m),
+                    damping_n_s_per_m: tmd.damping_n_s_per_m,
+                    frequency_hz: Some(
+                        tmd.natural_frequency_rad_s() / (2.0 * std::f64::consts::PI),
+                    ),
+                }
+            }
+            DeviceDesign::Viscous { viscous_coef } => PhysicalDesign {
+                position_m,
+                mass_kg: None,
+                stiffness_n_per_m: None,
+                damping_n_s_per_m: viscous_coefficient_n_s_per_m(cable, *viscous_coef),
+                frequency_hz: None,
+            },
+        }
+    }
+
     /// The system of the design in scenario `s`: the physical damper as built, on the cable
     /// at that tension (ν and ξ_v follow ω0).
     pub fn system(&self, scenario: &Scenario, s: usize) -> System<f64> {

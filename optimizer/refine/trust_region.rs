@@ -7,6 +7,7 @@
 //! ratio of actual to predicted improvement ([`TrustRegionSettings`]).
 
 use super::evaluate::{Evaluation, evaluate_followed, evaluate_labelled};
+use super::motion::{self, Constraints};
 use super::objective::{Terms, terms, worst};
 use super::problem::{Coordinates, Scenario};
 use crate::case::{Case, VarName};
@@ -161,26 +162,61 @@ struct Step {
     predicted: f64,
 }
 
-/// Max-min (and weighted, whose terms are per scenario): maximise t ≤ g_i + ∇g_i·δ.
-fn max_min_step(t: &Terms, lb: &[f64], ub: &[f64]) -> Result<Step, String> {
+/// Max-min (and weighted, whose terms are per scenario): maximise t − ρ_c Σ v_c with
+/// t ≤ g_i + ∇g_i·δ and the stroke and force limits ℓ1-penalised, h_c + ∇h_c·δ + v_c ≥ 0,
+/// v ≥ 0 (always feasible, even from a start that exceeds a limit).
+fn max_min_step(
+    t: &Terms,
+    limits: &Constraints,
+    rho_c: f64,
+    lb: &[f64],
+    ub: &[f64],
+) -> Result<Step, String> {
     let d = lb.len();
-    let n = d + 1;
+    let m = limits.values.len();
+    let n = d + 1 + m;
     let mut rows = Vec::new();
     let mut b = Vec::new();
     for (g, grad) in t.values.iter().zip(&t.grads) {
         let mut r: Vec<f64> = grad.iter().map(|x| -x).collect();
         r.push(1.0);
+        r.resize(n, 0.0);
         rows.push(r);
         b.push(*g);
     }
+    penalised_rows(&mut rows, &mut b, limits, d + 1, n);
     box_rows(&mut rows, &mut b, lb, ub, n);
     let mut q = vec![0.0; n];
     q[d] = -1.0;
+    q[d + 1..].fill(rho_c);
     let z = solve_lp(d, n, &q, &rows, &b)?;
+    let model = z[d] - rho_c * z[d + 1..].iter().sum::<f64>();
     Ok(Step {
-        predicted: z[d] - worst(t),
+        predicted: model - (worst(t) - rho_c * limits.violation()),
         delta: z[..d].to_vec(),
     })
+}
+
+/// Rows h_c + ∇h_c·δ + v_c ≥ 0 and v_c ≥ 0 for each constraint c, its slack v_c the
+/// variable `first + c`.
+fn penalised_rows(
+    rows: &mut Vec<Vec<f64>>,
+    b: &mut Vec<f64>,
+    limits: &Constraints,
+    first: usize,
+    n: usize,
+) {
+    for (c, (h, grad)) in limits.values.iter().zip(&limits.grads).enumerate() {
+        let mut r: Vec<f64> = grad.iter().map(|x| -x).collect();
+        r.resize(n, 0.0);
+        r[first + c] = -1.0;
+        rows.push(r);
+        b.push(*h);
+        let mut nonneg = vec![0.0; n];
+        nonneg[first + c] = -1.0;
+        rows.push(nonneg);
+        b.push(0.0);
+    }
 }
 
 /// The trust region and the unit cube as rows δ_j ≤ ub_j, −δ_j ≤ −lb_j.
@@ -201,52 +237,60 @@ fn mass_merit(mu: f64, t: &Terms, rho: f64) -> f64 {
     mu + rho * t.values.iter().map(|g| (-g).max(0.0)).sum::<f64>()
 }
 
-/// Min-mass: minimise μ + ρ Σ v_i with g_i + ∇g_i·δ + v_i ≥ 0, v ≥ 0.
+/// Min-mass: minimise μ + ρ Σ v_i + ρ_c Σ v_c with g_i + ∇g_i·δ + v_i ≥ 0 (the margins) and
+/// h_c + ∇h_c·δ + v_c ≥ 0 (the stroke and force limits), v ≥ 0.
+#[allow(clippy::too_many_arguments)]
 fn min_mass_step(
     t: &Terms,
+    limits: &Constraints,
     mu_slope: &[f64],
     mu: f64,
     rho: f64,
+    rho_c: f64,
     lb: &[f64],
     ub: &[f64],
 ) -> Result<Step, String> {
     let d = lb.len();
     let m = t.values.len();
-    let n = d + m;
+    let mc = limits.values.len();
+    let n = d + m + mc;
     let mut rows = Vec::new();
     let mut b = Vec::new();
-    for (i, (g, grad)) in t.values.iter().zip(&t.grads).enumerate() {
-        let mut r: Vec<f64> = grad.iter().map(|x| -x).collect();
-        r.extend((0..m).map(|k| if k == i { -1.0 } else { 0.0 }));
-        rows.push(r);
-        b.push(*g);
-        let mut nonneg = vec![0.0; n];
-        nonneg[d + i] = -1.0;
-        rows.push(nonneg);
-        b.push(0.0);
-    }
+    let margins = Constraints {
+        values: t.values.clone(),
+        grads: t.grads.clone(),
+    };
+    penalised_rows(&mut rows, &mut b, &margins, d, n);
+    penalised_rows(&mut rows, &mut b, limits, d + m, n);
     box_rows(&mut rows, &mut b, lb, ub, n);
     let mut q = mu_slope.to_vec();
     q.extend(std::iter::repeat_n(rho, m));
+    q.extend(std::iter::repeat_n(rho_c, mc));
     let z = solve_lp(d, n, &q, &rows, &b)?;
-    let model =
-        mu + (0..d).map(|j| mu_slope[j] * z[j]).sum::<f64>() + rho * z[d..].iter().sum::<f64>();
+    let model = mu
+        + (0..d).map(|j| mu_slope[j] * z[j]).sum::<f64>()
+        + rho * z[d..d + m].iter().sum::<f64>()
+        + rho_c * z[d + m..].iter().sum::<f64>();
     Ok(Step {
-        predicted: mass_merit(mu, t, rho) - model,
+        predicted: mass_merit(mu, t, rho) + rho_c * limits.violation() - model,
         delta: z[..d].to_vec(),
     })
 }
 
-/// The merit to maximise (max-min, weighted) or minimise (min-mass), as "higher is better".
-fn merit(case: &Case, eval: &Evaluation, rho: f64) -> f64 {
+/// The merit to maximise (max-min, weighted) or minimise (min-mass), as "higher is better",
+/// the stroke and force limits' ℓ1 violation weighted by ρ_c.
+fn merit(case: &Case, scenarios: &[Scenario], eval: &Evaluation, rho: f64, rho_c: f64) -> f64 {
     let t = terms(case, eval);
+    let over = rho_c * motion::violation(case, scenarios, eval);
     match case.objective.kind {
-        ObjectiveKind::MinMass => -mass_merit(
-            eval.design.mass_ratio().expect("min-mass designs a TMD"),
-            &t,
-            rho,
-        ),
-        _ => worst(&t),
+        ObjectiveKind::MinMass => {
+            -mass_merit(
+                eval.design.mass_ratio().expect("min-mass designs a TMD"),
+                &t,
+                rho,
+            ) - over
+        }
+        _ => worst(&t) - over,
     }
 }
 
@@ -289,6 +333,13 @@ pub fn refine(
         .map_or(1.0, |c| c.hi - c.lo);
     let tr = TrustRegionSettings::DEFAULT;
     let rho = tr.penalty_scale * mu_range / case.requirement.map_or(1.0, |r| r.zeta);
+    // A limit exceeded by its own size costs ten times the objective's scale: the start's
+    // worst term (at least 0.01 in ζ) for max-min and weighted, the mass range for min-mass.
+    let rho_c = tr.penalty_scale
+        * match case.objective.kind {
+            ObjectiveKind::MinMass => mu_range,
+            _ => worst(&terms(case, &start)).max(0.01),
+        };
     let settings = case.solver;
     let mut radius = settings.trust_radius;
     let mut eval = start;
@@ -298,18 +349,21 @@ pub fn refine(
         iterations = it + 1;
         observer.iteration(candidate, iterations);
         let t = terms(case, &eval);
+        let limits = motion::constraints(case, scenarios, coords, &eval);
         let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
         let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
         let step = match case.objective.kind {
             ObjectiveKind::MinMass => min_mass_step(
                 &t,
+                &limits,
                 &mu_slope,
                 eval.design.mass_ratio().expect("min-mass designs a TMD"),
                 rho,
+                rho_c,
                 &lb,
                 &ub,
             ),
-            _ => max_min_step(&t, &lb, &ub),
+            _ => max_min_step(&t, &limits, rho_c, &lb, &ub),
         };
         let step = match step {
             Ok(s) => s,
@@ -330,7 +384,8 @@ pub fn refine(
             .collect();
         let ratio = match evaluate_followed(case, scenarios, coords, &eval, &u_new) {
             Ok(next) => {
-                let actual = merit(case, &next, rho) - merit(case, &eval, rho);
+                let actual = merit(case, scenarios, &next, rho, rho_c)
+                    - merit(case, scenarios, &eval, rho, rho_c);
                 let ratio = actual / step.predicted;
                 if ratio >= tr.accept_ratio {
                     eval = next;
@@ -382,7 +437,7 @@ mod tests {
             values: vec![0.1, 0.3],
             grads: vec![vec![1.0], vec![-1.0]],
         };
-        let step = max_min_step(&t, &[-0.5], &[0.5]).unwrap();
+        let step = max_min_step(&t, &Constraints::default(), 1.0, &[-0.5], &[0.5]).unwrap();
         assert!((step.delta[0] - 0.1).abs() < 1e-6, "{:?}", step.delta);
         assert!((step.predicted - 0.1).abs() < 1e-6);
     }
@@ -395,8 +450,35 @@ mod tests {
             values: vec![-0.5],
             grads: vec![vec![1.0]],
         };
-        let step = min_mass_step(&t, &[0.0], 0.02, 10.0, &[-0.1], &[0.1]).unwrap();
+        let none = Constraints::default();
+        let step = min_mass_step(&t, &none, &[0.0], 0.02, 10.0, 1.0, &[-0.1], &[0.1]).unwrap();
         assert!((step.delta[0] - 0.1).abs() < 1e-6, "{:?}", step.delta);
         assert!(step.predicted > 0.0);
+    }
+
+    #[test]
+    fn a_penalised_limit_holds_the_max_min_step_back() {
+        // g = 0.1 + δ wants δ = 0.5; the limit h = 0.2 − δ ≥ 0 stops it at 0.2 when a unit of
+        // violation costs more than a unit of g (ρ_c = 2), and not when it costs less.
+        let t = Terms {
+            values: vec![0.1],
+            grads: vec![vec![1.0]],
+        };
+        let limit = Constraints {
+            values: vec![0.2],
+            grads: vec![vec![-1.0]],
+        };
+        let held = max_min_step(&t, &limit, 2.0, &[-0.5], &[0.5]).unwrap();
+        assert!((held.delta[0] - 0.2).abs() < 1e-6, "{:?}", held.delta);
+        assert!((held.predicted - 0.2).abs() < 1e-6);
+        let cheap = max_min_step(&t, &limit, 0.5, &[-0.5], &[0.5]).unwrap();
+        assert!((cheap.delta[0] - 0.5).abs() < 1e-6, "{:?}", cheap.delta);
+        // From a start beyond the limit (h = −0.3) the step goes back inside it.
+        let beyond = Constraints {
+            values: vec![-0.3],
+            grads: vec![vec![-1.0]],
+        };
+        let back = max_min_step(&t, &beyond, 2.0, &[-0.5], &[0.5]).unwrap();
+        assert!((back.delta[0] + 0.3).abs() < 1e-6, "{:?}", back.delta);
     }
 }

@@ -3,8 +3,8 @@
 //! MODEL.md §7), and the forced response (MODEL.md §6).
 
 use super::{Context, ForcedSpec, Loads, ModeLoad, MrScenario, MrSpec};
-use crate::model::forced::{device_participation, first_mode_response};
-use crate::model::{Complex, System};
+use crate::model::System;
+use crate::model::forced::{device_participation, first_mode_response, relative_motion};
 use crate::roots::Spectrum;
 use std::f64::consts::PI;
 
@@ -137,7 +137,7 @@ fn mode_load(
     let participation = device_participation(sys, s);
     let at_device = amplitude * participation;
     let beta = sys.device.amplitude_ratio(s);
-    let stroke = beta.map_or(at_device, |b| (Complex::one() - b).abs() * at_device);
+    let stroke = relative_motion(&sys.device, s, at_device);
     let omega = s.im * omega0;
     Some(ModeLoad {
         number: mode,

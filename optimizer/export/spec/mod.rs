@@ -14,7 +14,7 @@ pub use modes::{listed_zetas, target_zetas};
 use super::result::{BendingDoc, physical};
 use crate::case::{Case, VarName};
 use crate::model::{CableModel, CableProperties, System, bare_modes};
-use crate::refine::{Design, Scenario, nominal_scenario, scenarios};
+use crate::refine::{Design, Scenario, motion, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -328,6 +328,10 @@ pub struct Spec {
     pub forced_response: ForcedSpec,
     /// Damping against cable amplitude with the MR element as it behaves.
     pub amplitude: amplitude::AmplitudeSpec,
+    /// The stroke and force limits (`[requirement] max_stroke_m`, `max_force_n`) against the
+    /// design, every scenario and target cable mode.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<crate::export::result::LimitsDoc>,
     /// What the design search evaluated (with `run`, or from a result's record).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSummary>,
@@ -474,7 +478,9 @@ pub fn build_spec(
             amplitude.failures
         ));
     }
+    let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
+        limits,
         case: case.name.clone(),
         description: case.description.clone(),
         command: command.to_string(),
@@ -497,6 +503,41 @@ pub fn build_spec(
         sweep: None,
         warnings,
     })
+}
+
+/// The limits against the design's motion in every scenario and limited mode.
+fn limits_spec(ctx: &Context, warnings: &mut Vec<String>) -> Option<crate::export::result::LimitsDoc> {
+    let limits = ctx.case.limits.as_ref()?;
+    let mut motions = Vec::new();
+    for (i, (sys, spectrum)) in ctx.systems.iter().zip(&ctx.spectra).enumerate() {
+        for (_, mode) in motion::limited_modes(ctx.case) {
+            match spectrum.cable(mode).and_then(|m| m.s) {
+                Some(s) => motions.push(motion::motion(
+                    ctx.case,
+                    limits,
+                    ctx.design,
+                    &ctx.scens[i],
+                    i,
+                    sys,
+                    mode,
+                    s,
+                    false,
+                )),
+                None => warnings.push(format!(
+                    "mode {mode} (scenario {i}) was not found: its stroke and force cannot be checked against the limits"
+                )),
+            }
+        }
+    }
+    let factors: Vec<f64> = ctx.scens.iter().map(|s| s.factor).collect();
+    let mut doc = crate::export::result::limits_of(ctx.case, &motions, &factors)?;
+    if motions.len() < ctx.systems.len() * motion::limited_modes(ctx.case).len() {
+        doc.met = false;
+    }
+    if !doc.met {
+        warnings.push("the design exceeds its stroke or force limit (see limits)".to_string());
+    }
+    Some(doc)
 }
 
 fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
