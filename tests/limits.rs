@@ -3,9 +3,9 @@
 //! strokes, the sweep's screen against the exact antinode search, and bad limits refused.
 
 use cabledamp::case::{Case, parse};
-use cabledamp::model::forced::{device_stroke, device_stroke_screen};
+use cabledamp::model::forced::{Antinode, device_stroke, device_stroke_by};
 use cabledamp::model::{CableModel, Device, System};
-use cabledamp::refine::motion::{ACTIVE_TOL, excess, motions};
+use cabledamp::refine::motion::{ACTIVE_TOL, SCAN_DECIDES_ABOVE, excess, motions};
 use cabledamp::refine::{CaseResult, RunObserver, run_case};
 use cabledamp::roots::solve_modes;
 use cabledamp::sweep::{CpuBackend, Precision, SweepObserver};
@@ -79,11 +79,18 @@ fn a_stroke_limit_gives_the_best_design_within_it() {
         result.objective
     );
     // The grid's spacing bounds how much better the continuous optimum can be.
-    assert!(result.objective <= best_within + 2e-3, "{}", result.objective);
+    assert!(
+        result.objective <= best_within + 2e-3,
+        "{}",
+        result.objective
+    );
     // The limit costs damping: the unlimited optimum is far better, and the limited one
     // sits on the limit.
     assert!(best_any > 2.0 * result.objective);
-    assert!((stroke - 0.3).abs() < 1e-4, "the limit is not active: {stroke}");
+    assert!(
+        (stroke - 0.3).abs() < 1e-4,
+        "the limit is not active: {stroke}"
+    );
 }
 
 #[test]
@@ -141,6 +148,7 @@ fn the_screen_finds_the_exact_stroke() {
         (x >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut worst: f64 = 0.0;
+    let mut worst_scan: f64 = 0.0;
     for k in 0..200 {
         let model = if k % 2 == 0 {
             CableModel::Taut
@@ -166,13 +174,22 @@ fn the_screen_finds_the_exact_stroke() {
             let Some(s) = spectrum.cable(mode).and_then(|m| m.s) else {
                 continue;
             };
-            let (exact, screen) = (device_stroke(&sys, s), device_stroke_screen(&sys, s));
-            // Both search the same field, the screen more coarsely.
+            let exact = device_stroke(&sys, s);
+            let screen = device_stroke_by(&sys, s, Antinode::Screen);
+            let scan = device_stroke_by(&sys, s, Antinode::Scan);
+            // All three search the same field, the screen more coarsely; the scan's stations
+            // never reach above the antinode, so its stroke is an upper bound, and within
+            // the margin the sweep lets it decide by.
             worst = worst.max((screen - exact).abs() / exact.max(1e-12));
+            assert!(scan >= exact * (1.0 - 1e-12), "{scan} < {exact}");
+            worst_scan = worst_scan.max(scan / exact - 1.0);
         }
     }
-    eprintln!("screen stroke: worst relative difference {worst:.2e}");
+    eprintln!(
+        "screen stroke: worst relative difference {worst:.2e}; scan: worst excess {worst_scan:.2e}"
+    );
     assert!(worst < 3e-4, "{worst}");
+    assert!(worst_scan < 0.5 * SCAN_DECIDES_ABOVE, "{worst_scan}");
 }
 
 #[test]

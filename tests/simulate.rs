@@ -202,6 +202,103 @@ mod cli {
     }
 
     #[test]
+    fn a_batch_runs_every_combination_and_matches_single_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let result = lab_result(dir.path());
+        let out = dir.path().join("batch");
+        let common = [
+            "simulate",
+            &result,
+            "--mr-model",
+            "bingham",
+            "--yield-force-n",
+            "60",
+            "--duration-s",
+            "2",
+            "--json",
+            "--quiet",
+        ];
+        let batch = [
+            "--batch",
+            "--amplitudes-m",
+            "0.005,0.02",
+            "--currents-a",
+            "0,1",
+            "--control",
+            "passive,passive-off",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let o = cabledamp(&[&common[..], &batch[..]].concat());
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let runs = doc["runs"].as_array().unwrap();
+        // 2 amplitudes × (passive at 0 and 1 A, passive-off once: it takes no current).
+        assert_eq!(runs.len(), 6, "{doc}");
+        let csv = std::fs::read_to_string(out.join("batch.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 7, "{csv}");
+        assert!(!out.join("history-1.csv").exists());
+        // Each run is the run a single command gives with the same values.
+        let r = runs
+            .iter()
+            .find(|r| r["batch"]["amplitude_m"] == 0.02 && r["batch"]["current_a"] == 1.0)
+            .unwrap();
+        assert_eq!(r["control"], "passive 1 A");
+        let one = cabledamp(
+            &[
+                &common[..],
+                &[
+                    "--amplitude-m",
+                    "0.02",
+                    "--current-a",
+                    "1",
+                    "--control",
+                    "passive",
+                ][..],
+            ]
+            .concat(),
+        );
+        assert_eq!(
+            one.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&one.stderr)
+        );
+        let single: serde_json::Value = serde_json::from_slice(&one.stdout).unwrap();
+        let s = &single["runs"][0];
+        assert!(s.get("batch").is_none());
+        for key in [
+            "sigma_disp_m",
+            "peak_force_n",
+            "max_stroke_m",
+            "energy_dissipated_j",
+        ] {
+            assert_eq!(r[key], s[key], "{key}");
+        }
+        // Lists need --batch, and each list its excitation.
+        for bad in [
+            &["--amplitudes-m", "0.01,0.02"][..],
+            &["--batch", "--seeds", "1,2"][..],
+            &["--batch", "--forces-n", "1,2"][..],
+            &["--batch", "--amplitudes-m", "0.01,-1"][..],
+            &["--batch", "--amplitudes-m", "0.01,nan"][..],
+        ] {
+            let o = cabledamp(&[&common[..], bad].concat());
+            assert_eq!(
+                o.status.code(),
+                Some(2),
+                "{bad:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+    }
+
+    #[test]
     fn a_comparison_of_laws_on_white_noise_balances_its_energy() {
         let dir = tempfile::tempdir().unwrap();
         let result = lab_result(dir.path());

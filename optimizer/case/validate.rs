@@ -11,8 +11,7 @@ use super::schema::{
 };
 use super::types::{
     BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MotionLimits, Problem,
-    Requirement,
-    Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 use crate::model::limits::{self, Range};
 use crate::model::{
@@ -1059,9 +1058,7 @@ fn motion_limits(
             "the limits hold in the objective's cable modes, and objective.modes lists only the damper mode 0",
         );
     }
-    let amplitude_m = spec
-        .design_amplitude_m
-        .or(physical.map(|p| p.diameter_m));
+    let amplitude_m = spec.design_amplitude_m.or(physical.map(|p| p.diameter_m));
     if amplitude_m.is_none() && cable.is_some() {
         c.fail(
             field,

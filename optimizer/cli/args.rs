@@ -587,6 +587,23 @@ pub struct SimulateArgs {
     /// White noise seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Run a batch: every combination of --amplitudes-m (free decay), --forces-n (harmonic,
+    /// white noise), --currents-a and --seeds (white noise) with each law, on all cores.
+    #[arg(long)]
+    pub batch: bool,
+    /// Batch: free-decay antinode amplitudes, m (a comma list; default --amplitude-m).
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::DESIGN_AMPLITUDE_M), value_name = "M,..", allow_hyphen_values = true)]
+    pub amplitudes_m: Vec<f64>,
+    /// Batch: load amplitudes (harmonic) or RMS forces (white noise), N (default --force-n).
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::LOAD_FORCE_N), value_name = "N,..", allow_hyphen_values = true)]
+    pub forces_n: Vec<f64>,
+    /// Batch: coil currents, A: the passive law's current and the semi-active laws' on-current
+    /// (default --current-a).
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::COIL_CURRENT_A), value_name = "A,..", allow_hyphen_values = true)]
+    pub currents_a: Vec<f64>,
+    /// Batch: white-noise seeds (default --seed).
+    #[arg(long, value_delimiter = ',', value_name = "S,..")]
+    pub seeds: Vec<u64>,
     /// Write simulate.json, time histories (CSV) and plots into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,

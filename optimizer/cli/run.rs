@@ -216,7 +216,10 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
 
 /// The stroke and force limits against the design: the largest value of each, and the
 /// limit nearest to binding.
-fn write_limits(out: &mut dyn Write, doc: &crate::export::result::LimitsDoc) -> std::io::Result<()> {
+fn write_limits(
+    out: &mut dyn Write,
+    doc: &crate::export::result::LimitsDoc,
+) -> std::io::Result<()> {
     let largest = |f: &dyn Fn(&crate::export::result::MotionDoc) -> Option<f64>| {
         doc.motion.iter().filter_map(f).fold(0.0, f64::max)
     };
@@ -238,12 +241,16 @@ fn write_limits(out: &mut dyn Write, doc: &crate::export::result::LimitsDoc) -> 
         } else {
             "nearest"
         };
+        let how = if b.margin < -1.0 {
+            format!("{:.4} times the limit", 1.0 - b.margin)
+        } else {
+            format!("margin {:+.2} %", b.margin * 100.0)
+        };
         format!(
-            "; {state}: {} in mode {} of scenario {} (margin {:+.2} %)",
+            "; {state}: {} in mode {} of scenario {} ({how})",
             b.quantity.name(),
             b.mode,
-            b.scenario,
-            b.margin * 100.0
+            b.scenario
         )
     });
     writeln!(
@@ -463,9 +470,11 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             )?,
         }
     }
-    Ok(if results.iter().all(|r| r.requirement_met) {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(
+        if results.iter().all(|r| r.requirement_met && r.limits_met) {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
 }

@@ -6,6 +6,7 @@ use super::Given;
 use super::args::{ExcitationChoice, MrModelChoice, SimulateArgs};
 use super::error::CliError;
 use super::output::{Table, write_json};
+use super::progress::Progress;
 use crate::case::{Case, parse};
 use crate::export::plots::{Figure, Series, Style, render_svg};
 use crate::export::write::OutputDir;
@@ -13,8 +14,8 @@ use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
 use crate::simulate::{
-    Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, lqg_for, predicted, prepare,
-    run as simulate_run,
+    BatchPoint, Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, lqg_for, predicted,
+    prepare, run as simulate_run,
 };
 use rayon::prelude::*;
 use serde_json::json;
@@ -151,6 +152,102 @@ fn law_name(c: &Control) -> String {
     }
 }
 
+/// The combinations a command line asks for: one without `--batch`, else every combination
+/// of the lists (each defaulting to its single-value flag).
+fn batch_points(
+    a: &SimulateArgs,
+    given: &Given,
+    passive_current: f64,
+) -> Result<Vec<BatchPoint>, CliError> {
+    let lists = ["amplitudes_m", "forces_n", "currents_a", "seeds"];
+    if !a.batch {
+        if let Some(id) = lists.iter().find(|id| given.has(id)) {
+            return Err(CliError::Input(format!(
+                "--{}: a list runs a batch; add --batch",
+                id.replace('_', "-")
+            )));
+        }
+        return Ok(vec![BatchPoint {
+            current_a: passive_current,
+            ..BatchPoint::default()
+        }]);
+    }
+    let free_decay = matches!(a.excitation, ExcitationChoice::FreeDecay);
+    let noise = matches!(a.excitation, ExcitationChoice::WhiteNoise);
+    if free_decay {
+        given.refuse(&["forces_n", "seeds"], "a free decay has no load")?;
+    } else {
+        given.refuse(&["amplitudes_m"], "a load sets its own amplitude")?;
+    }
+    if !noise {
+        given.refuse(&["seeds"], "only white noise is seeded")?;
+    }
+    let or = |list: &Vec<f64>, one: Option<f64>| -> Vec<Option<f64>> {
+        if list.is_empty() {
+            vec![one]
+        } else {
+            list.iter().map(|&x| Some(x)).collect()
+        }
+    };
+    let amplitudes = if free_decay {
+        or(&a.amplitudes_m, a.amplitude_m)
+    } else {
+        vec![None]
+    };
+    let forces = if free_decay {
+        vec![None]
+    } else {
+        or(&a.forces_n, Some(a.force_n))
+    };
+    let currents = if a.currents_a.is_empty() {
+        vec![passive_current]
+    } else {
+        a.currents_a.clone()
+    };
+    let seeds: Vec<Option<u64>> = match (noise, a.seeds.is_empty()) {
+        (false, _) => vec![None],
+        (true, true) => vec![Some(a.seed)],
+        (true, false) => a.seeds.iter().map(|&s| Some(s)).collect(),
+    };
+    let count = amplitudes.len() * forces.len() * currents.len() * seeds.len();
+    if count > limits::MAX_SIM_BATCH_RUNS {
+        return Err(CliError::Input(format!(
+            "--batch: {count} combinations, more than {}",
+            limits::MAX_SIM_BATCH_RUNS
+        )));
+    }
+    let mut out = Vec::with_capacity(count);
+    for &amplitude_m in &amplitudes {
+        for &force_n in &forces {
+            for &current_a in &currents {
+                for &seed in &seeds {
+                    out.push(BatchPoint {
+                        amplitude_m,
+                        force_n,
+                        current_a,
+                        seed,
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Whether a law's run depends on the batch's current (the others run once per excitation).
+fn takes_current(name: &str) -> bool {
+    matches!(name.trim(), "passive" | "clipped-lqg" | "lyapunov")
+}
+
+/// One excitation of a batch, prepared: its setup, model, LQG and laws.
+struct Prepared1 {
+    point: BatchPoint,
+    setup: Setup,
+    prep: Prepared,
+    lqg: Option<crate::simulate::Lqg>,
+    controls: Vec<Control>,
+}
+
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let staged = a
@@ -173,7 +270,9 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         levels[0]
     });
     let max_current = levels.iter().copied().fold(passive_current, f64::max);
-    let controls = laws(&a.control, passive_current, max_current)?;
+    // The law names are checked before anything runs.
+    laws(&a.control, passive_current, max_current)?;
+    let points = batch_points(a, given, passive_current)?;
     let target: Vec<usize> = case
         .objective
         .modes
@@ -209,42 +308,38 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         crate::case::rules::position(m / cable.length_m)
             .map_err(|e| CliError::Input(format!("--load-position-m: {m} m: {e}")))
     };
-    let excitation = match a.excitation {
-        ExcitationChoice::FreeDecay => {
-            given.refuse(
-                &["force_n", "frequency_hz", "load_position_m"],
-                "a free decay has no load",
-            )?;
-            Excitation::FreeDecay {
-                mode,
-                amplitude_m: a
-                    .amplitude_m
-                    .unwrap_or(case.spec.design_amplitude_m.unwrap_or(cable.diameter_m)),
-            }
-        }
-        ExcitationChoice::Harmonic => {
-            given.refuse(
-                &["amplitude_m", "mode"],
-                "a harmonic load sets its own amplitude",
-            )?;
-            Excitation::Harmonic {
-                force_n: a.force_n,
-                freq_hz: a.frequency_hz.unwrap_or(mode_hz),
-                at: a.load_position_m.map(xi).transpose()?,
-            }
-        }
-        ExcitationChoice::WhiteNoise => {
-            given.refuse(
-                &["amplitude_m", "mode"],
-                "white noise sets its own amplitude",
-            )?;
-            Excitation::WhiteNoise {
-                force_n: a.force_n,
-                band_hz: a.frequency_hz.unwrap_or(4.0 * top_hz),
-                at: a.load_position_m.map(xi).transpose()?.unwrap_or(0.3),
-                seed: a.seed,
-            }
-        }
+    let load_at = a.load_position_m.map(xi).transpose()?;
+    match a.excitation {
+        ExcitationChoice::FreeDecay => given.refuse(
+            &["force_n", "frequency_hz", "load_position_m"],
+            "a free decay has no load",
+        )?,
+        ExcitationChoice::Harmonic => given.refuse(
+            &["amplitude_m", "mode"],
+            "a harmonic load sets its own amplitude",
+        )?,
+        ExcitationChoice::WhiteNoise => given.refuse(
+            &["amplitude_m", "mode"],
+            "white noise sets its own amplitude",
+        )?,
+    }
+    let design_amplitude = case.spec.design_amplitude_m.unwrap_or(cable.diameter_m);
+    let excitation_of = |p: &BatchPoint| match a.excitation {
+        ExcitationChoice::FreeDecay => Excitation::FreeDecay {
+            mode,
+            amplitude_m: p.amplitude_m.or(a.amplitude_m).unwrap_or(design_amplitude),
+        },
+        ExcitationChoice::Harmonic => Excitation::Harmonic {
+            force_n: p.force_n.unwrap_or(a.force_n),
+            freq_hz: a.frequency_hz.unwrap_or(mode_hz),
+            at: load_at,
+        },
+        ExcitationChoice::WhiteNoise => Excitation::WhiteNoise {
+            force_n: p.force_n.unwrap_or(a.force_n),
+            band_hz: a.frequency_hz.unwrap_or(4.0 * top_hz),
+            at: load_at.unwrap_or(0.3),
+            seed: p.seed.unwrap_or(a.seed),
+        },
     };
     let sample_hz = (40.0 * top_hz).max(100.0);
     if a.duration_s * sample_hz > limits::MAX_SIM_SAMPLES {
@@ -254,80 +349,137 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             limits::MAX_SIM_SAMPLES
         )));
     }
-    let setup = Setup {
+    // A batch keeps no histories (one per run would not fit); it writes a table instead.
+    let histories = staged.is_some() && !a.batch;
+    let setup_of = |p: &BatchPoint| Setup {
         sines: a.shapes,
         cable_damping_ratio: a.cable_damping_ratio,
         element: model.clone(),
         pre_yield_m: 1e-3 * cable.diameter_m,
-        excitation,
+        excitation: excitation_of(p),
         duration_s: a.duration_s,
         sample_hz,
         sensors: vec![design.position, 0.5],
         lqr_weight: a
             .lqr_weight
             .unwrap_or(10.0 * cable.length_m / cable.tension_n),
-        histories: staged.is_some(),
+        histories,
     };
-    let prep = prepare(&case, &design, &setup).map_err(|e| CliError::Input(e.to_string()))?;
-    let needs_lqg = controls
-        .iter()
-        .any(|c| matches!(c, Control::ClippedLqg { .. } | Control::Active));
+    let needs_lqg = a
+        .control
+        .split(',')
+        .any(|n| matches!(n.trim(), "clipped-lqg" | "active"));
+    let needs_schedule = a.control.split(',').any(|n| n.trim() == "adaptive");
+    let schedule = needs_schedule
+        .then(|| schedule(&case, &design, mode, omega0, &spectrum))
+        .transpose()?;
+    // The LQG is the same for every excitation of a batch (the load point is fixed): built
+    // once on the first combination's model.
+    let base = setup_of(&points[0]);
+    let prep0 = prepare(&case, &design, &base).map_err(|e| CliError::Input(e.to_string()))?;
     let lqg = needs_lqg
-        .then(|| lqg_for(&prep, &setup))
+        .then(|| lqg_for(&prep0, &base))
         .transpose()
         .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
-    let controls = with_schedule(controls, &case, &design, mode, omega0, &spectrum)?;
+    let mut batch = Vec::with_capacity(points.len());
+    for p in &points {
+        let setup = setup_of(p);
+        let prep = prepare(&case, &design, &setup).map_err(|e| CliError::Input(e.to_string()))?;
+        let first_current = a.currents_a.first().is_none_or(|&c| c == p.current_a);
+        let names: Vec<&str> = a
+            .control
+            .split(',')
+            .filter(|n| first_current || takes_current(n))
+            .collect();
+        let on = if a.currents_a.is_empty() {
+            max_current
+        } else {
+            p.current_a
+        };
+        let controls = laws(&names.join(","), p.current_a, on)?
+            .into_iter()
+            .map(|c| match (c, &schedule) {
+                (Control::Adaptive { .. }, Some(s)) => s.clone(),
+                (c, _) => c,
+            })
+            .collect();
+        batch.push(Prepared1 {
+            point: *p,
+            setup,
+            prep,
+            lqg: lqg.clone(),
+            controls,
+        });
+    }
+    let jobs: Vec<(usize, usize)> = batch
+        .iter()
+        .enumerate()
+        .flat_map(|(i, b)| (0..b.controls.len()).map(move |k| (i, k)))
+        .collect();
+    if jobs.len() > limits::MAX_SIM_BATCH_RUNS {
+        return Err(CliError::Input(format!(
+            "--batch: {} runs (combinations × laws), more than {}",
+            jobs.len(),
+            limits::MAX_SIM_BATCH_RUNS
+        )));
+    }
     if !a.quiet {
         eprintln!(
-            "simulate: {} law(s), {} s each, {} Galerkin coordinates",
-            controls.len(),
+            "simulate: {} run(s) of {} s, {} Galerkin coordinates",
+            jobs.len(),
             a.duration_s,
-            prep.plant.cable.len()
+            prep0.plant.cable.len()
         );
     }
-    let mut runs: Vec<Run> = controls
+    let progress = Progress::new(jobs.len() as u64, "simulate", a.quiet);
+    let element = model.clone().unwrap_or(MrModel::Viscous {
+        coef_n_s_per_m: prep0.design_coef,
+    });
+    let runs: Vec<Run> = jobs
         .par_iter()
-        .map(|c| {
+        .map(|&(i, k)| {
+            let b = &batch[i];
+            let c = &b.controls[k];
             let law = Law {
                 name: law_name(c),
                 control: c.clone(),
                 lqg: matches!(c, Control::ClippedLqg { .. } | Control::Active)
-                    .then(|| lqg.clone())
+                    .then(|| b.lqg.clone())
                     .flatten(),
             };
-            simulate_run(&prep, &setup, &law).map(|mut r| {
-                r.excitation = setup.excitation.key().to_string();
-                r
-            })
-        })
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
-    if let Excitation::FreeDecay { mode, .. } = setup.excitation {
-        let element = model.clone().unwrap_or(MrModel::Viscous {
-            coef_n_s_per_m: prep.design_coef,
-        });
-        for (r, c) in runs.iter_mut().zip(&controls) {
-            let Control::Passive { current_a } = c else {
-                continue;
-            };
-            let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
-            let want = predicted(&case, &design, &prep, &element, *current_a, mode, &amps);
-            r.predicted = Some(
-                amps.iter()
-                    .zip(want)
-                    .filter_map(|(&a, z)| {
-                        z.map(|zeta| DecayPoint {
-                            amplitude_m: a,
-                            zeta,
+            let mut r = simulate_run(&b.prep, &b.setup, &law)?;
+            r.excitation = b.setup.excitation.key().to_string();
+            r.batch = a.batch.then_some(b.point);
+            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }) =
+                (&b.setup.excitation, c)
+            {
+                let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
+                let want = predicted(&case, &design, &b.prep, &element, *current_a, *mode, &amps);
+                r.predicted = Some(
+                    amps.iter()
+                        .zip(want)
+                        .filter_map(|(&a, z)| {
+                            z.map(|zeta| DecayPoint {
+                                amplitude_m: a,
+                                zeta,
+                            })
                         })
-                    })
-                    .collect(),
-            );
-        }
-    }
-    let doc = document(&case, &design, &prep, &setup, &runs);
+                        .collect(),
+                );
+            }
+            progress.tick();
+            Ok(r)
+        })
+        .collect::<Result<_, crate::simulate::SimError>>()
+        .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
+    progress.finish();
+    let setup = &batch[0].setup;
+    let doc = document(&case, &design, &prep0, setup, &runs);
     if let Some(staged) = staged {
-        let files = files(&doc, &runs, &setup)?;
+        let mut files = files(&doc, &runs, setup, a.batch)?;
+        if a.batch {
+            files.push(("batch.csv".to_string(), batch_csv(&runs).into_bytes()));
+        }
         staged
             .write(&files, &super::output::command_line())
             .map_err(CliError::output("--out"))?;
@@ -336,25 +488,126 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);
     }
-    table(out, &case, &setup, &runs)?;
+    if a.batch {
+        batch_table(out, &case, setup, &runs)?;
+    } else {
+        table(out, &case, setup, &runs)?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
-/// The adaptive law's schedule from the specification's amplitude study.
-fn with_schedule(
-    controls: Vec<Control>,
+/// A batch's runs, one row each.
+fn batch_rows(runs: &[Run]) -> Vec<[String; 11]> {
+    let opt = |x: Option<f64>, scale: f64| x.map_or(String::new(), |v| format!("{}", v * scale));
+    runs.iter()
+        .map(|r| {
+            let p = r.batch.unwrap_or_default();
+            let first = r.decay.as_ref().and_then(|d| d.first()).map(|d| d.zeta);
+            [
+                r.control.clone(),
+                opt(p.amplitude_m, 1.0),
+                opt(p.force_n, 1.0),
+                format!("{}", p.current_a),
+                p.seed.map_or(String::new(), |s| s.to_string()),
+                format!("{:.6e}", r.sigma_disp_m),
+                format!("{:.6e}", r.midspan_peak_m),
+                format!("{:.6e}", r.rms_force_n),
+                format!("{:.6e}", r.peak_force_n),
+                format!("{:.6e}", r.max_stroke_m),
+                first.map_or(String::new(), |z| format!("{z:.6e}")),
+            ]
+        })
+        .collect()
+}
+
+const BATCH_COLUMNS: [&str; 11] = [
+    "control",
+    "amplitude_m",
+    "force_n",
+    "current_a",
+    "seed",
+    "sigma_disp_m",
+    "midspan_peak_m",
+    "rms_force_n",
+    "peak_force_n",
+    "max_stroke_m",
+    "first_decay_zeta",
+];
+
+fn batch_csv(runs: &[Run]) -> String {
+    let mut s = BATCH_COLUMNS.join(",");
+    s.push('\n');
+    for row in batch_rows(runs) {
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+fn batch_table(
+    out: &mut dyn Write,
+    case: &Case,
+    setup: &Setup,
+    runs: &[Run],
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "case {}: a batch of {} {} runs of {} s",
+        case.name,
+        runs.len(),
+        setup.excitation.key(),
+        setup.duration_s
+    )?;
+    let load = if matches!(setup.excitation, Excitation::FreeDecay { .. }) {
+        "amplitude (mm)"
+    } else {
+        "force (N)"
+    };
+    let mut t = Table::new([
+        "control",
+        load,
+        "current (A)",
+        "seed",
+        "sigma_disp (mm)",
+        "mid-span peak (mm)",
+        "F_rms (N)",
+        "F_max (N)",
+        "stroke (mm)",
+        "first decay zeta (%)",
+    ])
+    .left_aligned(1);
+    for r in runs {
+        let p = r.batch.unwrap_or_default();
+        t.push([
+            r.control.clone(),
+            p.amplitude_m
+                .map(|x| format!("{:.2}", 1e3 * x))
+                .or(p.force_n.map(|f| format!("{f}")))
+                .unwrap_or_default(),
+            format!("{}", p.current_a),
+            p.seed.map_or(String::new(), |s| s.to_string()),
+            format!("{:.4}", 1e3 * r.sigma_disp_m),
+            format!("{:.3}", 1e3 * r.midspan_peak_m),
+            format!("{:.2}", r.rms_force_n),
+            format!("{:.2}", r.peak_force_n),
+            format!("{:.2}", 1e3 * r.max_stroke_m),
+            r.decay
+                .as_ref()
+                .and_then(|d| d.first())
+                .map_or(String::new(), |d| format!("{:.3}", 100.0 * d.zeta)),
+        ]);
+    }
+    t.write(out)
+}
+
+/// The adaptive law with the specification's amplitude-study schedule.
+fn schedule(
     case: &Case,
     design: &Design,
     mode: usize,
     omega0: f64,
     spectrum: &crate::roots::Spectrum,
-) -> Result<Vec<Control>, CliError> {
-    if !controls
-        .iter()
-        .any(|c| matches!(c, Control::Adaptive { .. }))
-    {
-        return Ok(controls);
-    }
+) -> Result<Control, CliError> {
     let spec = crate::export::build_spec(case, design, "simulate", None)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let bands: Vec<(f64, f64)> = spec
@@ -373,16 +626,7 @@ fn with_schedule(
         .cable(mode)
         .and_then(|m| m.s)
         .map_or(omega0, |s| s.im * omega0);
-    Ok(controls
-        .into_iter()
-        .map(|c| match c {
-            Control::Adaptive { .. } => Control::Adaptive {
-                bands: bands.clone(),
-                omega,
-            },
-            c => c,
-        })
-        .collect())
+    Ok(Control::Adaptive { bands, omega })
 }
 
 fn document(
@@ -440,6 +684,7 @@ fn files(
     doc: &serde_json::Value,
     runs: &[Run],
     setup: &Setup,
+    batch: bool,
 ) -> Result<Vec<(String, Vec<u8>)>, CliError> {
     let mut files = vec![(
         "simulate.json".to_string(),
@@ -450,7 +695,7 @@ fn files(
         "t (s)",
         "v (m)",
     );
-    for (i, r) in runs.iter().enumerate() {
+    for (i, r) in runs.iter().enumerate().filter(|_| !batch) {
         files.push((format!("history-{}.csv", i + 1), csv(r).into_bytes()));
         if let Some(h) = &r.histories {
             let step = (h.time_s.len() / 4000).max(1);
@@ -466,7 +711,10 @@ fn files(
             ));
         }
     }
-    let mut figures = vec![("time-history.svg", history)];
+    let mut figures = Vec::new();
+    if !batch {
+        figures.push(("time-history.svg", history));
+    }
     if matches!(setup.excitation, Excitation::FreeDecay { .. }) {
         let mut zeta = Figure::new(
             "Damping against amplitude: free decay and prediction",

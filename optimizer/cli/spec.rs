@@ -119,9 +119,15 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         writeln!(out, "{}", a.out.join(name).display())?;
     }
     // As `run`: exit 1 when the design misses its requirement.
-    Ok(if spec.specs.iter().all(|s| s.requirement_met) {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(
+        if spec
+            .specs
+            .iter()
+            .all(|s| s.requirement_met && s.limits.as_ref().is_none_or(|l| l.met))
+        {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
 }

@@ -472,7 +472,8 @@ fn loads_section(w: &mut String, s: &Spec) {
 fn limits_lines(w: &mut String, l: &crate::export::result::LimitsDoc) {
     let given: Vec<String> = [
         l.max_stroke_m.map(|x| format!("stroke ≤ {} m", sig(x, 4))),
-        l.max_force_n.map(|x| format!("damper force ≤ {} N", sig(x, 4))),
+        l.max_force_n
+            .map(|x| format!("damper force ≤ {} N", sig(x, 4))),
     ]
     .into_iter()
     .flatten()
@@ -486,14 +487,20 @@ fn limits_lines(w: &mut String, l: &crate::export::result::LimitsDoc) {
     if let Some(b) = &l.binding {
         let _ = writeln!(
             w,
-            "The {} limit in mode {} at tension × {} is the {} one (margin {} %).",
+            "The {} limit in mode {} at tension × {} is {} (margin {} %).",
             b.quantity.name(),
             b.mode,
             l.motion
                 .iter()
                 .find(|m| m.scenario == b.scenario)
                 .map_or(1.0, |m| m.tension_factor),
-            if b.active { "active" } else { "nearest" },
+            if b.margin < -crate::refine::motion::ACTIVE_TOL {
+                "exceeded"
+            } else if b.active {
+                "the active one"
+            } else {
+                "the nearest"
+            },
             sig(b.margin * 100.0, 3)
         );
     }

@@ -110,11 +110,81 @@ pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> 
 /// the sag's uniform-load part P = p·(cosh(κ/2) − cosh(κ(ξ − ½))) (entire in κ). Continuity
 /// at r1, the slope jump Z·v_c there, and p's own equation q = −λ²∫v make a singular 3×3
 /// system at a root; (A, B, p) is its null vector.
-fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
-    if let CableModel::Beam { xi, ends } = system.model {
-        let field = BeamField::free(s, device_term(&system.device, s), system.position, xi, ends);
-        return Box::new(move |x| field.at(x));
+fn free_field(system: &System<f64>, s: C) -> FreeField {
+    match system.model {
+        CableModel::Beam { xi, ends } => FreeField::Beam(BeamField::free(
+            s,
+            device_term(&system.device, s),
+            system.position,
+            xi,
+            ends,
+        )),
+        _ => FreeField::String(string_field(system, s), system.position),
     }
+}
+
+/// A free-vibration field: a string's closed form, or a tensioned beam's.
+enum FreeField {
+    String(StringField, f64),
+    Beam(BeamField),
+}
+
+impl FreeField {
+    /// v(ξ).
+    fn at(&self, xi: f64) -> C {
+        match self {
+            FreeField::Beam(field) => field.at(xi),
+            FreeField::String(StringField { k, a, b, p }, r1) => {
+                let part = *p * (cosh(*k * 0.5) - cosh(*k * (xi - 0.5)));
+                if xi <= *r1 {
+                    *a * sinh(*k * xi) + part
+                } else {
+                    *b * sinh(*k * (1.0 - xi)) + part
+                }
+            }
+        }
+    }
+
+    /// v at the stations ξ = i/n, i = 0..=n. A string's exponentials e^{±κξ} follow by one
+    /// complex multiplication per station (rounding grows like n·ε, far below any use
+    /// here); a beam's field is evaluated station by station.
+    fn stations(&self, n: usize) -> Vec<C> {
+        let FreeField::String(StringField { k, a, b, p }, r1) = self else {
+            return (0..=n).map(|i| self.at(i as f64 / n as f64)).collect();
+        };
+        let (k, a, b, p, r1) = (*k, *a, *b, *p, *r1);
+        let h = 1.0 / n as f64;
+        let (up, down) = ((k * h).exp(), (-(k * h)).exp());
+        let (e1, e_1) = (k.exp(), (-k).exp());
+        let (half, half_inv) = ((k * 0.5).exp(), (-(k * 0.5)).exp());
+        let ch = (half + half_inv).scale(0.5);
+        let (mut e, mut f) = (C::one(), C::one());
+        let mut out = Vec::with_capacity(n + 1);
+        for i in 0..=n {
+            let xi = i as f64 * h;
+            let part = p * (ch - (e * half_inv + f * half).scale(0.5));
+            let v = if xi <= r1 {
+                a * (e - f).scale(0.5)
+            } else {
+                b * (e1 * f - e_1 * e).scale(0.5)
+            };
+            out.push(v + part);
+            e *= up;
+            f *= down;
+        }
+        out
+    }
+}
+
+/// The free field of a taut or sagging string: κ and the null vector (A, B, p).
+struct StringField {
+    k: C,
+    a: C,
+    b: C,
+    p: C,
+}
+
+fn string_field(system: &System<f64>, s: C) -> StringField {
     let k = kappa(s, 0.0);
     let r1 = system.position;
     let r2 = 1.0 - r1;
@@ -122,8 +192,7 @@ fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
     let z = device_term(&system.device, s);
     let (sa, ca, sb, cb) = (sinh(k * r1), cosh(k * r1), sinh(k * r2), cosh(k * r2));
     let ch = cosh(k * 0.5);
-    let pu = move |xi: f64| ch - cosh(k * (xi - 0.5));
-    let p1 = pu(r1);
+    let p1 = ch - cosh(k * (r1 - 0.5));
     let int_p = ch - (sinh(k * 0.5) / k).scale(2.0);
     // Rows: continuity; slope jump v'(r1+) − v'(r1−) = Z·v_c (P is smooth, its slope cancels);
     // q + λ²∫v = 0 with q = κ² cosh(κ/2)·p.
@@ -153,91 +222,83 @@ fn free_field(system: &System<f64>, s: C) -> Box<dyn Fn(f64) -> C> {
         .into_iter()
         .max_by(|x, y| norm(x).total_cmp(&norm(y)))
         .unwrap();
-    Box::new(move |xi: f64| {
-        let part = p * pu(xi);
-        if xi <= r1 {
-            a * sinh(k * xi) + part
-        } else {
-            b * sinh(k * (1.0 - xi)) + part
+    StringField { k, a, b, p }
+}
+
+/// How finely the antinode (the largest |v| over the cable) is searched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Antinode {
+    /// The mode shapes' search: about 16 stations per half-wave, the three largest maxima
+    /// refined by golden sections to 10⁻⁹ of the length.
+    Exact,
+    /// A sweep's screen: about 6 stations per half-wave and the four largest maxima
+    /// refined to 10⁻⁵ of the length. A sine sampled that coarsely has its peak bracketed by
+    /// the neighbouring stations, so the refined maximum is the exact one unless a fifth
+    /// antinode is within the sampling error (~3 %) of the four, when it is that close to
+    /// the maximum (within 3·10⁻⁴ of [`Antinode::Exact`]; a test checks).
+    Screen,
+    /// The screen's stations alone: never above the true antinode, and for a field that
+    /// varies like a sine of the mode's wavelength within 1 − cos(π/12) ≈ 3.5 % of it. The
+    /// stroke it gives is an upper bound.
+    Scan,
+}
+
+impl Antinode {
+    /// (stations per unit of |S|, least stations, maxima refined, golden-section steps).
+    fn search(self) -> (f64, usize, usize, usize) {
+        match self {
+            Antinode::Exact => (32.0, 64, 3, 45),
+            Antinode::Screen => (12.0, 16, 4, 20),
+            Antinode::Scan => (12.0, 16, 0, 0),
         }
-    })
+    }
 }
-
-/// How finely the antinode is searched: a scan of `stations_per_freq` stations per unit of
-/// |S| (at least `min_stations`), whose `refined` largest local maxima are refined by
-/// `golden_steps` golden sections.
-#[derive(Clone, Copy, Debug)]
-struct AntinodeSearch {
-    stations_per_freq: f64,
-    min_stations: usize,
-    refined: usize,
-    golden_steps: usize,
-}
-
-/// The mode shapes' search: about 16 stations per half-wave, the three largest maxima
-/// refined to 10⁻⁹ of the length.
-const EXACT: AntinodeSearch = AntinodeSearch {
-    stations_per_freq: 32.0,
-    min_stations: 64,
-    refined: 3,
-    golden_steps: 45,
-};
-
-/// The grid screen of stroke limits (every point of a sweep): about 6 stations per
-/// half-wave and the four largest maxima refined to 10⁻⁵ of the length. A sine sampled that
-/// coarsely has its peak bracketed by the neighbouring stations, so the refined maximum is
-/// the exact one unless a fifth antinode is within the sampling error (~3 %) of the four,
-/// when it is that close to the maximum.
-const SCREEN: AntinodeSearch = AntinodeSearch {
-    stations_per_freq: 12.0,
-    min_stations: 16,
-    refined: 4,
-    golden_steps: 20,
-};
 
 /// The largest |v(ξ)| over the cable, and where it is: a scan at a density that follows the
 /// mode's wavelength, the largest local maxima refined by golden sections.
-fn antinode(v: &dyn Fn(f64) -> C, s: C) -> (f64, C) {
-    antinode_by(v, s, EXACT)
-}
-
-fn antinode_by(v: &dyn Fn(f64) -> C, s: C, search: AntinodeSearch) -> (f64, C) {
-    let n = ((search.stations_per_freq * (s.abs() + 2.0)).ceil() as usize)
-        .clamp(search.min_stations, 4000);
-    let scan: Vec<f64> = (0..=n).map(|i| v(i as f64 / n as f64).abs()).collect();
+fn antinode(v: &FreeField, s: C, search: Antinode) -> (f64, C) {
+    let (per_freq, least, refined, steps) = search.search();
+    let n = ((per_freq * (s.abs() + 2.0)).ceil() as usize).clamp(least, 4000);
+    let h = 1.0 / n as f64;
+    let field = v.stations(n);
+    let scan: Vec<f64> = field.iter().map(|x| x.abs()).collect();
     let mut maxima: Vec<usize> = (0..=n)
         .filter(|&i| (i == 0 || scan[i] >= scan[i - 1]) && (i == n || scan[i] >= scan[i + 1]))
         .collect();
     maxima.sort_by(|&a, &b| scan[b].total_cmp(&scan[a]));
-    maxima.truncate(search.refined);
-    let h = 1.0 / n as f64;
+    let top = maxima.first().copied().unwrap_or(0);
+    let best_station = (top as f64 * h, field[top]);
+    maxima.truncate(refined);
     maxima
         .into_iter()
         .map(|i| {
             let (a, b) = ((i as f64 - 1.0) * h, (i as f64 + 1.0) * h);
             let x = golden_section_max(
-                |x| v(x.clamp(0.0, 1.0)).abs(),
+                |x| v.at(x.clamp(0.0, 1.0)).abs(),
                 a.max(0.0),
                 b.min(1.0),
-                search.golden_steps,
+                steps,
             );
-            let (x, val) = if v(x).abs() >= scan[i] {
-                (x, v(x))
+            let at = v.at(x);
+            if at.abs() >= scan[i] {
+                (x, at)
             } else {
-                (i as f64 * h, v(i as f64 * h))
-            };
-            (x, val)
+                (i as f64 * h, field[i])
+            }
         })
+        .chain(std::iter::once(best_station))
         .max_by(|p, q| p.1.abs().total_cmp(&q.1.abs()))
-        .unwrap_or((0.5, C::one()))
+        .expect("at least the best station")
 }
 
 /// The mode shape at a root S sampled at `points` + 1 stations ξ = i/points, rotated and
 /// scaled so that the antinode (the largest |v| over the cable) is 1.
 pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
     let v = free_field(system, s);
-    let (_, anchor) = antinode(&*v, s);
-    let raw: Vec<C> = (0..=points).map(|i| v(i as f64 / points as f64)).collect();
+    let (_, anchor) = antinode(&v, s, Antinode::Exact);
+    let raw: Vec<C> = (0..=points)
+        .map(|i| v.at(i as f64 / points as f64))
+        .collect();
     let peak = anchor.abs().max(1e-300);
     let phase = anchor.conj().scale(1.0 / peak);
     raw.iter().map(|x| (*x * phase).scale(1.0 / peak)).collect()
@@ -246,13 +307,13 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
 /// |v(r1)| over the antinode amplitude of the mode at root S: how much of the cable's motion
 /// the device sees.
 pub fn device_participation(system: &System<f64>, s: C) -> f64 {
-    participation_by(system, s, EXACT)
+    participation(system, s, Antinode::Exact)
 }
 
-fn participation_by(system: &System<f64>, s: C, search: AntinodeSearch) -> f64 {
+fn participation(system: &System<f64>, s: C, search: Antinode) -> f64 {
     let v = free_field(system, s);
-    let (_, anchor) = antinode_by(&*v, s, search);
-    let at = v(system.position).abs();
+    let (_, anchor) = antinode(&v, s, search);
+    let at = v.at(system.position).abs();
     at / anchor.abs().max(at).max(1e-300)
 }
 
@@ -260,17 +321,12 @@ fn participation_by(system: &System<f64>, s: C, search: AntinodeSearch) -> f64 {
 /// motion |1 − β|·|v(r1)| of a TMD's mass and the cable (MODEL.md §1), or |v(r1)| for a
 /// device to ground, over the largest |v|.
 pub fn device_stroke(system: &System<f64>, s: C) -> f64 {
-    stroke_by(system, s, EXACT)
+    device_stroke_by(system, s, Antinode::Exact)
 }
 
-/// [`device_stroke`] with the coarser antinode search a sweep can afford at every point
-/// (within 3·10⁻⁴ of it; a test checks).
-pub fn device_stroke_screen(system: &System<f64>, s: C) -> f64 {
-    stroke_by(system, s, SCREEN)
-}
-
-fn stroke_by(system: &System<f64>, s: C, search: AntinodeSearch) -> f64 {
-    relative_motion(&system.device, s, participation_by(system, s, search))
+/// [`device_stroke`] with the antinode searched as `search` says.
+pub fn device_stroke_by(system: &System<f64>, s: C, search: Antinode) -> f64 {
+    relative_motion(&system.device, s, participation(system, s, search))
 }
 
 /// The stroke of `device` in the mode at root S when the cable moves `at_device` where it
@@ -290,7 +346,8 @@ pub struct Peak {
     pub amplitude: f64,
 }
 
-/// The maximiser of a unimodal `f` on [a, b] after `iterations` golden-section steps.
+/// The maximiser of a unimodal `f` on [a, b] after `iterations` golden-section steps (one
+/// evaluation each: the interior point kept is reused).
 pub fn golden_section_max(
     f: impl Fn(f64) -> f64,
     mut a: f64,
@@ -298,10 +355,21 @@ pub fn golden_section_max(
     iterations: usize,
 ) -> f64 {
     let g = 0.5 * (5f64.sqrt() - 1.0);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
     for _ in 0..iterations {
-        let c = b - g * (b - a);
-        let d = a + g * (b - a);
-        if f(c) > f(d) { b = d } else { a = c }
+        if fc > fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
     }
     0.5 * (a + b)
 }

@@ -140,6 +140,8 @@ pub const CABLE_DAMPING_RATIO: Range = closed(0.0, 0.5, "");
 pub const LQR_WEIGHT: Range = above(0.0, 1e6, "m/N");
 /// Most output samples of one simulation.
 pub const MAX_SIM_SAMPLES: f64 = 1e6;
+/// Most runs (combinations × laws) one `simulate --batch` makes.
+pub const MAX_SIM_BATCH_RUNS: usize = 10_000;
 /// Cable damping c̄ = c/(mω0) of the forced response.
 pub const CABLE_DAMPING: Range = above(0.0, 10.0, "");
 /// Physical damping coefficient of a design, N·s/m.

@@ -68,7 +68,8 @@ impl ScenarioValues {
         let ds = root_gradient(coords, u, &self.system, scenario, index, s);
         self.roots.push(s);
         self.zeta.push(zeta_of(s));
-        self.grad.push(ds.iter().map(|&d| zeta_change(s, d)).collect());
+        self.grad
+            .push(ds.iter().map(|&d| zeta_change(s, d)).collect());
         self.root_grad.push(ds);
     }
 }

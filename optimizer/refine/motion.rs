@@ -7,7 +7,7 @@
 use super::evaluate::Evaluation;
 use super::problem::{Coordinates, Design, Scenario};
 use crate::case::{Case, MotionLimits};
-use crate::model::forced::{device_stroke, device_stroke_screen};
+use crate::model::forced::{Antinode, device_stroke_by};
 use crate::model::{Complex, System};
 
 /// A constraint value g = 1 − value/limit within this of 0 is active (and one above −this
@@ -82,8 +82,7 @@ pub fn limited_modes(case: &Case) -> Vec<(usize, usize)> {
 }
 
 /// The motion of `design`'s damper (system `sys` in scenario `index`) in the mode of root
-/// `s` at the case's design amplitude; `screen` takes the coarser antinode search of a
-/// sweep ([`device_stroke_screen`]).
+/// `s` at the case's design amplitude, the antinode searched as `search` says.
 #[allow(clippy::too_many_arguments)]
 pub fn motion(
     case: &Case,
@@ -94,16 +93,14 @@ pub fn motion(
     sys: &System<f64>,
     mode: usize,
     s: Complex<f64>,
-    screen: bool,
+    search: Antinode,
 ) -> Motion {
-    let per_m = if screen {
-        device_stroke_screen(sys, s)
-    } else {
-        device_stroke(sys, s)
-    };
-    let stroke_m = limits.amplitude_m * per_m;
+    let stroke_m = limits.amplitude_m * device_stroke_by(sys, s, search);
     let force_n = case.cable.physical().map(|cable| {
-        let omega = s.im * scenario.omega0_rad_s.unwrap_or_else(|| cable.omega0_rad_s());
+        let omega = s.im
+            * scenario
+                .omega0_rad_s
+                .unwrap_or_else(|| cable.omega0_rad_s());
         design.physical(cable, index).damping_n_s_per_m * omega * stroke_m
     });
     Motion {
@@ -132,7 +129,7 @@ pub fn motions(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> Vec<Mo
                 &values.system,
                 mode,
                 values.roots[k],
-                false,
+                Antinode::Exact,
             ));
         }
     }
@@ -148,6 +145,34 @@ pub fn excess(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> f64 {
         .iter()
         .map(|m| m.excess(limits))
         .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// A grid point whose scanned excess is at least this is beyond its limits whatever the
+/// refined antinode: the scan's antinode is within 3.5 % of the true one for a field that
+/// varies like a sine of the mode's wavelength, and this leaves room for more.
+pub const SCAN_DECIDES_ABOVE: f64 = 0.1;
+
+/// How far the worst limit of one mode is exceeded at a grid point: from the antinode scan
+/// alone when that decides (its stroke is an upper bound, so a scanned excess ≤ 0 is met;
+/// one of at least [`SCAN_DECIDES_ABOVE`] is not), else with the refined screen.
+#[allow(clippy::too_many_arguments)]
+pub fn screened_excess(
+    case: &Case,
+    limits: &MotionLimits,
+    design: &Design,
+    scenario: &Scenario,
+    index: usize,
+    sys: &System<f64>,
+    mode: usize,
+    s: Complex<f64>,
+) -> f64 {
+    let at = |search| motion(case, limits, design, scenario, index, sys, mode, s, search);
+    let scanned = at(Antinode::Scan).excess(limits);
+    if scanned <= 0.0 || scanned >= SCAN_DECIDES_ABOVE {
+        scanned
+    } else {
+        at(Antinode::Screen).excess(limits)
+    }
 }
 
 /// Σ max(0, −g) over every limit, mode and scenario of an evaluation: the ℓ1 violation the
@@ -208,7 +233,7 @@ pub fn constraints(
                 &values.system,
                 mode,
                 s,
-                false,
+                Antinode::Exact,
             )
             .constraints(limits);
             let mut grads = vec![vec![0.0; eval.u.len()]; at.len()];
@@ -223,8 +248,18 @@ pub fn constraints(
                 let design = coords.design(&u);
                 let sys = design.system(sc, i);
                 let moved = s + values.root_grad[k][j].scale(h);
-                let next = motion(case, limits, &design, sc, i, &sys, mode, moved, false)
-                    .constraints(limits);
+                let next = motion(
+                    case,
+                    limits,
+                    &design,
+                    sc,
+                    i,
+                    &sys,
+                    mode,
+                    moved,
+                    Antinode::Exact,
+                )
+                .constraints(limits);
                 for (g, (a, b)) in grads.iter_mut().zip(at.iter().zip(&next)) {
                     g[j] = (b.1 - a.1) / h;
                 }
@@ -302,23 +337,30 @@ mod tests {
     }
 
     #[test]
-    fn the_motion_is_the_spec_loads_stroke_and_force() {
-        // The stroke of a TMD at mid-span in mode 1 from the two-degree-of-freedom picture:
-        // the mass moves |β| times the cable, the stroke |1 − β| times; the force C·ω·stroke
-        // with C = 2ηMω_d. Checked here against those formulas with the participation of a
-        // mid-span device in the symmetric mode (1: it sits at the antinode).
+    fn the_motion_is_the_mode_shapes_stroke_and_the_dashpot_force() {
+        // The stroke of a TMD at mid-span in mode 1: the mass moves β times the cable at
+        // the device, the stroke is |1 − β| times it, over the antinode amplitude, here read
+        // off a finely sampled mode shape; the force C·ω·stroke with C = 2ηMω_d.
         let case = case("");
         let sc = scenarios(&case);
         let coords = Coordinates::new(&case, sc.len());
         let at = evaluate_labelled(&case, &sc, &coords, &[1.0, 0.5, 0.5, 0.5]).unwrap();
         let m = motions(&case, &sc, &at);
         let s = at.scenarios[0].roots[1];
-        let beta = at.scenarios[0].system.device.amplitude_ratio(s).unwrap();
-        let stroke = 0.225 * (Complex::one() - beta).abs();
-        assert!((m[0].stroke_m - stroke).abs() < 1e-9 * stroke, "{m:?}");
+        let sys = &at.scenarios[0].system;
+        let shape = crate::model::forced::mode_shape(sys, s, 4000);
+        let peak = shape.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let beta = sys.device.amplitude_ratio(s).unwrap();
+        let stroke = 0.225 * shape[2000].abs() / peak * (Complex::one() - beta).abs();
+        assert!(
+            (m[0].stroke_m - stroke).abs() < 1e-6 * stroke,
+            "{m:?} vs {stroke}"
+        );
         let cable = case.cable.physical().unwrap();
         let c = at.design.physical(cable, 0).damping_n_s_per_m;
-        let force = c * s.im * cable.omega0_rad_s() * stroke;
+        let force = c * s.im * cable.omega0_rad_s() * m[0].stroke_m;
         assert!((m[0].force_n.unwrap() - force).abs() < 1e-9 * force);
+        // Mode 2 has its node at the device: no stroke.
+        assert!(m[1].stroke_m < 1e-9, "{m:?}");
     }
 }

@@ -2,13 +2,13 @@
 //! refine each with the trust-region method, and verify the best with the root finder.
 
 use super::evaluate::{Evaluation, evaluate_labelled};
+use super::motion;
 use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
-use super::motion;
-use crate::model::{Complex, DeviceKind};
 use crate::model::limits::MAX_SWEEP_POINTS;
+use crate::model::{Complex, DeviceKind};
 use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::grid::{SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_MASS_RATIO, SLOT_POSITION};
@@ -133,6 +133,8 @@ pub struct CaseResult {
     /// The damper's stroke and force in every scenario and limited mode at the design
     /// amplitude (empty without `max_stroke_m` or `max_force_n`).
     pub motion: Vec<motion::Motion>,
+    /// Whether the design keeps within its stroke and force limits (true without any).
+    pub limits_met: bool,
     /// The sweep stage.
     pub sweep: SweepStage,
     /// The refinement stage.
@@ -327,6 +329,7 @@ fn sweep_shared(
                 }
             })
             .collect();
+        let grids: Vec<Grid> = prepared.iter().map(|p| p.grid(s)).collect();
         let mut sink = |start: u64, rows: &[FieldPoint]| {
             let limited: Vec<(usize, f32)> = rows
                 .par_iter()
@@ -336,7 +339,7 @@ fn sweep_shared(
                     let (c, local) = ((global / points) as usize, global % points);
                     let p = &prepared[c];
                     (row.status == 0 && p.case.limits.is_some())
-                        .then(|| (i, grid_excess(p, s, local, row) as f32))
+                        .then(|| (i, grid_excess(p, &grids[c], s, local, row) as f32))
                 })
                 .collect();
             for (i, e) in limited {
@@ -481,12 +484,14 @@ fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
     ranked
 }
 
-/// How far the design at grid point `local` of case `p`'s sweep in scenario `s` exceeds
+/// How far the design at grid point `local` of case `p`'s sweep (`grid`) in scenario `s` exceeds
 /// its worst stroke or force limit, from the point's roots (the screen's antinode search).
-fn grid_excess(p: &Prepared, s: usize, local: u64, row: &FieldPoint) -> f64 {
+fn grid_excess(p: &Prepared, grid: &Grid, s: usize, local: u64, row: &FieldPoint) -> f64 {
     let case = p.case;
-    let limits = case.limits.as_ref().expect("only limited cases are screened");
-    let grid = p.grid(s);
+    let limits = case
+        .limits
+        .as_ref()
+        .expect("only limited cases are screened");
     let v = grid.point(local);
     let sc = &p.sc[s];
     let design = design_of(case, &v, vec![v[SLOT_DAMPING]], sc.nu_scale);
@@ -496,7 +501,7 @@ fn grid_excess(p: &Prepared, s: usize, local: u64, row: &FieldPoint) -> f64 {
         .map(|&(_, mode)| {
             let (zeta, freq) = (row.zeta[mode], row.freq[mode]);
             let root = Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).max(0.0).sqrt());
-            motion::motion(case, limits, &design, sc, s, &sys, mode, root, true).excess(limits)
+            motion::screened_excess(case, limits, &design, sc, s, &sys, mode, root)
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }
@@ -521,7 +526,12 @@ fn design_at(
 
 /// The design of grid values `v` (η per scenario, or one) on a grid whose ν axis is scaled
 /// by `nu_scale`.
-fn design_of(case: &Case, v: &[f64; crate::sweep::AXES], damping: Vec<f64>, nu_scale: f64) -> Design {
+fn design_of(
+    case: &Case,
+    v: &[f64; crate::sweep::AXES],
+    damping: Vec<f64>,
+    nu_scale: f64,
+) -> Design {
     let device = match case.device {
         DeviceKind::Tmd => DeviceDesign::Tmd {
             mass_ratio: v[SLOT_MASS_RATIO],
@@ -756,6 +766,7 @@ fn finish(
             .fold(f64::INFINITY, f64::min)
     });
     Ok(CaseResult {
+        limits_met: motion::excess(case, sc, &evaluation) <= motion::ACTIVE_TOL,
         motion: motion::motions(case, sc, &evaluation),
         objective: value(case, &evaluation),
         requirement_met: requirement_met(case, &evaluation),

@@ -73,9 +73,28 @@ pub struct Run {
     /// Free decay: the equivalent-linearisation prediction at the same amplitudes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub predicted: Option<Vec<DecayPoint>>,
+    /// What this run of a batch was given (absent outside a batch).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub batch: Option<BatchPoint>,
     /// The histories, on request.
     #[serde(skip)]
     pub histories: Option<Histories>,
+}
+
+/// The values one run of `simulate --batch` was given.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct BatchPoint {
+    /// Free decay: the antinode amplitude, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude_m: Option<f64>,
+    /// Harmonic: the load amplitude; white noise: its RMS, N.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_n: Option<f64>,
+    /// The coil current of the passive law, or the semi-active laws' on-current, A.
+    pub current_a: f64,
+    /// White noise: the seed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 /// Collects samples.
@@ -185,6 +204,7 @@ impl Recorder {
             steps: [stats.accepted, stats.rejected],
             decay,
             predicted: None,
+            batch: None,
             histories: self.keep.then_some(self.h),
         }
     }

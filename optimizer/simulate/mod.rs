@@ -12,7 +12,8 @@ pub mod model;
 pub mod system;
 
 pub use control::{Control, Law};
-pub use metrics::{DecayPoint, Run};
+pub use lqg::Lqg;
+pub use metrics::{BatchPoint, DecayPoint, Run};
 
 use crate::case::Case;
 use crate::export::physical;

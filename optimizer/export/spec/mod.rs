@@ -506,7 +506,10 @@ pub fn build_spec(
 }
 
 /// The limits against the design's motion in every scenario and limited mode.
-fn limits_spec(ctx: &Context, warnings: &mut Vec<String>) -> Option<crate::export::result::LimitsDoc> {
+fn limits_spec(
+    ctx: &Context,
+    warnings: &mut Vec<String>,
+) -> Option<crate::export::result::LimitsDoc> {
     let limits = ctx.case.limits.as_ref()?;
     let mut motions = Vec::new();
     for (i, (sys, spectrum)) in ctx.systems.iter().zip(&ctx.spectra).enumerate() {
@@ -521,7 +524,7 @@ fn limits_spec(ctx: &Context, warnings: &mut Vec<String>) -> Option<crate::expor
                     sys,
                     mode,
                     s,
-                    false,
+                    crate::model::forced::Antinode::Exact,
                 )),
                 None => warnings.push(format!(
                     "mode {mode} (scenario {i}) was not found: its stroke and force cannot be checked against the limits"
