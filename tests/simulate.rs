@@ -420,3 +420,60 @@ mod cli {
         assert!(String::from_utf8_lossy(&o.stderr).contains("free"));
     }
 }
+
+#[test]
+fn a_stepped_sine_gives_the_frequency_domain_response() {
+    // The linear design under a uniform load stepped through the first mode's band: the steady
+    // amplitude of each step at mid-span against the exact forced response of MODEL.md §6
+    // (Green's functions of the continuous cable, no Galerkin model) at the same frequency.
+    let case = case();
+    let design = Design {
+        position: 0.3,
+        device: DeviceDesign::Tmd {
+            mass_ratio: 0.02,
+            freq_ratio: 0.95,
+            damping_ratio: vec![0.2],
+        },
+    };
+    let scens = scenarios(&case);
+    let nominal = nominal_scenario(&scens);
+    let sys = design.system(&scens[nominal], nominal);
+    let f1 = solve_modes(&sys, 2).cable(1).unwrap().s.unwrap().im;
+    let cable = *case.cable.physical().unwrap();
+    let omega0 = cable.omega0_rad_s();
+    let hz = |nd: f64| nd * omega0 / std::f64::consts::TAU;
+    let force_n = 1000.0;
+    let steps = 5;
+    let mut s = setup(
+        Excitation::SteppedSine {
+            force_n,
+            from_hz: hz(0.9 * f1),
+            to_hz: hz(1.1 * f1),
+            steps,
+            at: None,
+        },
+        None,
+        steps as f64 * 60.0,
+    );
+    s.sensors = vec![0.3, 0.5];
+    let prep = prepare(&case, &design, &s).unwrap();
+    let r = run(&prep, &s, &passive(0.0)).unwrap();
+    let points = r.stepped.unwrap();
+    assert_eq!(points.len(), steps);
+    let mut worst: f64 = 0.0;
+    for p in &points {
+        let nd = p.freq_hz * std::f64::consts::TAU / omega0;
+        // v(L/2) per unit uniform load f in units of f·L²/T; f = F/L.
+        let exact = cabledamp::model::forced::midspan_response(&sys, nd, 0.0).abs()
+            * force_n
+            * cable.length_m
+            / cable.tension_n;
+        let err = (p.midspan_m - exact).abs() / exact;
+        eprintln!(
+            "stepped sine {:.4} Hz: simulated {:.6e} m, frequency domain {exact:.6e} m ({err:.2e})",
+            p.freq_hz, p.midspan_m
+        );
+        worst = worst.max(err);
+    }
+    assert!(worst < 0.005, "{worst}");
+}

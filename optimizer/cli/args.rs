@@ -526,6 +526,9 @@ pub enum ExcitationChoice {
     Harmonic,
     /// Seeded band-limited white noise at a point.
     WhiteNoise,
+    /// A harmonic point force or uniform load stepped through frequencies (--from-hz,
+    /// --to-hz, --steps), each held for an equal share of --duration-s.
+    SteppedSine,
 }
 
 /// `cabledamp simulate`.
@@ -572,6 +575,15 @@ pub struct SimulateArgs {
     /// load; white noise: default 0.3·L).
     #[arg(long, value_parser = number_in(&limits::POSITION_M), value_name = "M", allow_hyphen_values = true)]
     pub load_position_m: Option<f64>,
+    /// Stepped sine: the first frequency, Hz (default 0.8× the mode's).
+    #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
+    pub from_hz: Option<f64>,
+    /// Stepped sine: the last frequency, Hz (default 1.2× the mode's).
+    #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
+    pub to_hz: Option<f64>,
+    /// Stepped sine: the number of frequencies.
+    #[arg(long, default_value_t = 21, value_parser = parse_steps, value_name = "N")]
+    pub steps: usize,
     /// Simulated time, s.
     #[arg(long, default_value_t = 20.0, value_parser = number_in(&limits::DURATION_S), value_name = "S", allow_hyphen_values = true)]
     pub duration_s: f64,
@@ -613,6 +625,11 @@ pub struct SimulateArgs {
     /// No progress messages.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// A stepped sine's frequency count.
+fn parse_steps(text: &str) -> Result<usize, String> {
+    parse_count(text, 2, 1000, "frequencies").map(|n| n as usize)
 }
 
 /// The Galerkin model's sine count.

@@ -322,6 +322,28 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             &["amplitude_m", "mode"],
             "white noise sets its own amplitude",
         )?,
+        ExcitationChoice::SteppedSine => {
+            given.refuse(
+                &["amplitude_m", "mode"],
+                "a stepped sine sets its own amplitude",
+            )?;
+            given.refuse(
+                &["frequency_hz"],
+                "a stepped sine runs from --from-hz to --to-hz",
+            )?;
+        }
+    }
+    if !matches!(a.excitation, ExcitationChoice::SteppedSine) {
+        given.refuse(&["from_hz", "to_hz", "steps"], "only a stepped sine steps")?;
+    }
+    let (from_hz, to_hz) = (
+        a.from_hz.unwrap_or(0.8 * mode_hz),
+        a.to_hz.unwrap_or(1.2 * mode_hz),
+    );
+    if matches!(a.excitation, ExcitationChoice::SteppedSine) && from_hz >= to_hz {
+        return Err(CliError::Input(format!(
+            "--from-hz {from_hz} must be below --to-hz {to_hz}"
+        )));
     }
     let design_amplitude = case.spec.design_amplitude_m.unwrap_or(cable.diameter_m);
     let excitation_of = |p: &BatchPoint| match a.excitation {
@@ -334,6 +356,13 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             freq_hz: a.frequency_hz.unwrap_or(mode_hz),
             at: load_at,
         },
+        ExcitationChoice::SteppedSine => Excitation::SteppedSine {
+            force_n: p.force_n.unwrap_or(a.force_n),
+            from_hz,
+            to_hz,
+            steps: a.steps,
+            at: load_at,
+        },
         ExcitationChoice::WhiteNoise => Excitation::WhiteNoise {
             force_n: p.force_n.unwrap_or(a.force_n),
             band_hz: a.frequency_hz.unwrap_or(4.0 * top_hz),
@@ -341,7 +370,21 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             seed: p.seed.unwrap_or(a.seed),
         },
     };
-    let sample_hz = (40.0 * top_hz).max(100.0);
+    if let (ExcitationChoice::SteppedSine, false) = (a.excitation, a.quiet) {
+        // The steady amplitude is read over each step's second half: the start of a step's
+        // transient must have decayed by then (e⁻⁴ after four time constants 1/(ζω)).
+        if let Some(s) = spectrum.cable(mode).and_then(|m| m.s) {
+            let tau = 1.0 / (-s.re * omega0).max(1e-12);
+            let half = 0.5 * a.duration_s / a.steps as f64;
+            if half < 4.0 * tau {
+                eprintln!(
+                    "simulate: each step's second half lasts {half:.3} s, under four time constants of mode {mode} ({:.3} s): the step amplitudes still carry the transient; lengthen --duration-s",
+                    4.0 * tau
+                );
+            }
+        }
+    }
+    let sample_hz = (40.0 * top_hz.max(to_hz)).max(100.0);
     if a.duration_s * sample_hz > limits::MAX_SIM_SAMPLES {
         return Err(CliError::Input(format!(
             "--duration-s: {} s at {sample_hz:.0} samples/s is more than {} samples",
@@ -715,6 +758,26 @@ fn files(
     if !batch {
         figures.push(("time-history.svg", history));
     }
+    if matches!(setup.excitation, Excitation::SteppedSine { .. }) {
+        let mut frf = Figure::new(
+            "Stepped sine: steady amplitude at the load point",
+            "f (Hz)",
+            "v (mm)",
+        );
+        for r in runs {
+            if let Some(steps) = &r.stepped {
+                frf.series.push(Series::new(
+                    r.control.clone(),
+                    steps
+                        .iter()
+                        .map(|s| (s.freq_hz, 1e3 * s.load_point_m))
+                        .collect(),
+                    Style::Line,
+                ));
+            }
+        }
+        figures.push(("stepped-sine.svg", frf));
+    }
     if matches!(setup.excitation, Excitation::FreeDecay { .. }) {
         let mut zeta = Figure::new(
             "Damping against amplitude: free decay and prediction",
@@ -780,6 +843,20 @@ fn table(out: &mut dyn Write, case: &Case, setup: &Setup, runs: &[Run]) -> std::
         ]);
     }
     t.write(out)?;
+    for r in runs {
+        if let Some(steps) = &r.stepped {
+            let line: Vec<String> = steps
+                .iter()
+                .map(|s| format!("{:.3} Hz {:.3} mm", s.freq_hz, 1e3 * s.load_point_m))
+                .collect();
+            writeln!(
+                out,
+                "{}: steady amplitude at the load point per step: {}",
+                r.control,
+                line.join(", ")
+            )?;
+        }
+    }
     for r in runs {
         if let (Some(d), Some(p)) = (&r.decay, &r.predicted) {
             let show = |v: &[DecayPoint]| {

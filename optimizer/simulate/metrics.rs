@@ -73,12 +73,28 @@ pub struct Run {
     /// Free decay: the equivalent-linearisation prediction at the same amplitudes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub predicted: Option<Vec<DecayPoint>>,
+    /// Stepped sine: the steady amplitude of each step (its second half's peaks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stepped: Option<Vec<StepPoint>>,
     /// What this run of a batch was given (absent outside a batch).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub batch: Option<BatchPoint>,
     /// The histories, on request.
     #[serde(skip)]
     pub histories: Option<Histories>,
+}
+
+/// One frequency of a stepped sine.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct StepPoint {
+    /// The frequency, Hz.
+    pub freq_hz: f64,
+    /// Peak |v| at the load point over the step's second half, m.
+    pub load_point_m: f64,
+    /// Peak |v(L/2)| over the same, m.
+    pub midspan_m: f64,
+    /// Peak |element force| over the same, N.
+    pub force_n: f64,
 }
 
 /// The values one run of `simulate --batch` was given.
@@ -95,6 +111,21 @@ pub struct BatchPoint {
     /// White noise: the seed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+}
+
+/// A stepped sine's step duration and frequencies (Hz), if the load is one.
+fn stepped(load: &super::system::Load) -> Option<(f64, Vec<f64>)> {
+    let force = match load {
+        super::system::Load::Point { force, .. } | super::system::Load::Uniform { force } => force,
+        super::system::Load::None => return None,
+    };
+    match force {
+        super::system::Signal::Stepped { omegas, step_s, .. } => Some((
+            *step_s,
+            omegas.iter().map(|w| w / std::f64::consts::TAU).collect(),
+        )),
+        _ => None,
+    }
 }
 
 /// Collects samples.
@@ -114,6 +145,9 @@ pub struct Recorder {
     count: usize,
     bad_commands: usize,
     last_y: Vec<f64>,
+    /// A stepped sine's (step duration, frequencies in Hz) and each step's peaks.
+    steps: Option<(f64, Vec<f64>)>,
+    step_peaks: Vec<StepPoint>,
 }
 
 impl Recorder {
@@ -139,6 +173,8 @@ impl Recorder {
             count: 0,
             bad_commands: 0,
             last_y: Vec::new(),
+            steps: stepped(&p.load),
+            step_peaks: Vec::new(),
         }
     }
 
@@ -165,6 +201,29 @@ impl Recorder {
         self.peak_mid = self.peak_mid.max(v_mid.abs());
         self.peak_force = self.peak_force.max(force.abs());
         self.max_stroke = self.max_stroke.max(k.u.abs());
+        if let Some((step_s, freqs)) = &self.steps {
+            let k = ((t / step_s).floor().max(0.0) as usize).min(freqs.len() - 1);
+            // The step's second half: the start-up transient of the step has decayed
+            // by then when a step lasts several of the cable's time constants.
+            if t - k as f64 * step_s >= 0.5 * step_s {
+                if self.step_peaks.len() <= k {
+                    self.step_peaks.resize(
+                        k + 1,
+                        StepPoint {
+                            freq_hz: f64::NAN,
+                            load_point_m: 0.0,
+                            midspan_m: 0.0,
+                            force_n: 0.0,
+                        },
+                    );
+                }
+                let s = &mut self.step_peaks[k];
+                s.freq_hz = freqs[k];
+                s.load_point_m = s.load_point_m.max(v_load.abs());
+                s.midspan_m = s.midspan_m.max(v_mid.abs());
+                s.force_n = s.force_n.max(force.abs());
+            }
+        }
         self.count += 1;
         self.h.time_s.push(t);
         self.h.load_point_m.push(v_load);
@@ -204,6 +263,13 @@ impl Recorder {
             steps: [stats.accepted, stats.rejected],
             decay,
             predicted: None,
+            stepped: self.steps.is_some().then(|| {
+                self.step_peaks
+                    .iter()
+                    .copied()
+                    .filter(|s| s.freq_hz.is_finite())
+                    .collect()
+            }),
             batch: None,
             histories: self.keep.then_some(self.h),
         }

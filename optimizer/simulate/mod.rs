@@ -66,6 +66,20 @@ pub enum Excitation {
         /// ξ of the point force.
         at: Option<f64>,
     },
+    /// A stepped sine: F·sin at `steps` frequencies from `from_hz` to `to_hz` (evenly
+    /// spaced), each held for an equal share of the duration, at ξ or uniform (None).
+    SteppedSine {
+        /// F, N.
+        force_n: f64,
+        /// First frequency, Hz.
+        from_hz: f64,
+        /// Last frequency, Hz.
+        to_hz: f64,
+        /// Frequencies (at least 2).
+        steps: usize,
+        /// ξ of the point force.
+        at: Option<f64>,
+    },
     /// Seeded Gaussian white noise of RMS `force_n`, band-limited to `band_hz` (samples at
     /// 2·band, linearly interpolated), at ξ.
     WhiteNoise {
@@ -86,6 +100,7 @@ impl Excitation {
         match self {
             Excitation::FreeDecay { .. } => "free-decay",
             Excitation::Harmonic { .. } => "harmonic",
+            Excitation::SteppedSine { .. } => "stepped-sine",
             Excitation::WhiteNoise { .. } => "white-noise",
         }
     }
@@ -141,7 +156,9 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
     let built = physical(case, design, nominal).ok_or(SimError::NotPhysical)?;
     let position = design.position;
     let load_at = match setup.excitation {
-        Excitation::Harmonic { at: Some(x), .. } | Excitation::WhiteNoise { at: x, .. } => Some(x),
+        Excitation::Harmonic { at: Some(x), .. }
+        | Excitation::SteppedSine { at: Some(x), .. }
+        | Excitation::WhiteNoise { at: x, .. } => Some(x),
         _ => None,
     };
     let mut points = vec![position];
@@ -167,6 +184,28 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
             let force = Signal::Harmonic {
                 amplitude_n: *force_n,
                 omega: std::f64::consts::TAU * freq_hz,
+            };
+            match at {
+                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
+                None => (Load::Uniform { force }, td.uniform.clone()),
+            }
+        }
+        Excitation::SteppedSine {
+            force_n,
+            from_hz,
+            to_hz,
+            steps,
+            at,
+        } => {
+            let force = Signal::Stepped {
+                amplitude_n: *force_n,
+                omegas: (0..*steps)
+                    .map(|k| {
+                        let f = from_hz + (to_hz - from_hz) * k as f64 / (*steps - 1) as f64;
+                        std::f64::consts::TAU * f
+                    })
+                    .collect(),
+                step_s: setup.duration_s / *steps as f64,
             };
             match at {
                 Some(x) => (Load::Point { at: *x, force }, td.at(*x)),

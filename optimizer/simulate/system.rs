@@ -107,6 +107,16 @@ pub enum Signal {
         /// ω, rad/s.
         omega: f64,
     },
+    /// F·sin at ω_k for `step_s` seconds each, k = 0, 1, …, the phase continuous across the
+    /// steps (a stepped sine).
+    Stepped {
+        /// F, N.
+        amplitude_n: f64,
+        /// ω_k, rad/s.
+        omegas: Vec<f64>,
+        /// Each step's duration, s.
+        step_s: f64,
+    },
     /// Samples every `dt` seconds, linearly interpolated.
     Samples {
         /// Interval, s.
@@ -121,6 +131,16 @@ impl Signal {
     pub fn at(&self, t: f64) -> f64 {
         match self {
             Signal::Harmonic { amplitude_n, omega } => amplitude_n * (omega * t).sin(),
+            Signal::Stepped {
+                amplitude_n,
+                omegas,
+                step_s,
+            } => {
+                let k = ((t / step_s).floor().max(0.0) as usize).min(omegas.len() - 1);
+                // The phase at the start of step k: Σ_{j<k} ω_j·step (continuous force).
+                let start: f64 = omegas[..k].iter().map(|w| w * step_s).sum();
+                amplitude_n * (start + omegas[k] * (t - k as f64 * step_s)).sin()
+            }
             Signal::Samples { dt, values } => {
                 let x = t / dt;
                 let i = x.floor().max(0.0) as usize;
