@@ -202,6 +202,65 @@ mod cli {
     }
 
     #[test]
+    fn on_the_lab_cable_active_beats_semi_active_beats_passive() {
+        // The dissertation's Table 3-1 comparison on the same 10 s of white noise at the
+        // shaker: the ideal actuator below both semi-active laws, which are below the MR
+        // damper at 0 A and the optimal viscous damper, the semi-active forces the larger.
+        let dir = tempfile::tempdir().unwrap();
+        let result = lab_result(dir.path());
+        let sim = |extra: &[&str]| -> serde_json::Value {
+            let base = [
+                "simulate",
+                &result,
+                "--excitation",
+                "white-noise",
+                "--load-position-m",
+                "0.79",
+                "--force-n",
+                "10",
+                "--duration-s",
+                "10",
+                "--json",
+                "--quiet",
+            ];
+            let o = cabledamp(&[&base[..], extra].concat());
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            serde_json::from_slice(&o.stdout).unwrap()
+        };
+        let doc = sim(&["--control", "passive-off,clipped-lqg,lyapunov,active"]);
+        let viscous = sim(&["--mr-model", "viscous"]);
+        let sigma =
+            |d: &serde_json::Value, i: usize| d["runs"][i]["sigma_disp_m"].as_f64().unwrap();
+        let force = |i: usize| doc["runs"][i]["rms_force_n"].as_f64().unwrap();
+        let (mr0, clipped, lyapunov, active) = (
+            sigma(&doc, 0),
+            sigma(&doc, 1),
+            sigma(&doc, 2),
+            sigma(&doc, 3),
+        );
+        let optimal_viscous = sigma(&viscous, 0);
+        eprintln!(
+            "lab sigma_disp (mm): active {:.4}, clipped {:.4}, lyapunov {:.4}, viscous {:.4}, MR 0 A {:.4}",
+            1e3 * active,
+            1e3 * clipped,
+            1e3 * lyapunov,
+            1e3 * optimal_viscous,
+            1e3 * mr0
+        );
+        assert!(active < clipped.min(lyapunov));
+        assert!(clipped.max(lyapunov) < optimal_viscous.min(mr0));
+        assert!(force(1).min(force(2)) > force(3));
+        for r in doc["runs"].as_array().unwrap() {
+            assert!(r["energy_balance"].as_f64().unwrap().abs() < 0.01, "{r}");
+        }
+    }
+
+    #[test]
     fn a_batch_runs_every_combination_and_matches_single_runs() {
         let dir = tempfile::tempdir().unwrap();
         let result = lab_result(dir.path());
@@ -385,7 +444,22 @@ mod cli {
         let out = dir.path().join("never");
         for (args, flag) in [
             (vec!["--control", "magic"], "--control"),
-            (vec!["--control", "active"], "active"),
+            (
+                vec![
+                    "--excitation",
+                    "stepped-sine",
+                    "--from-hz",
+                    "12",
+                    "--to-hz",
+                    "8",
+                ],
+                "--from-hz",
+            ),
+            (
+                vec!["--excitation", "stepped-sine", "--steps", "1"],
+                "--steps",
+            ),
+            (vec!["--steps", "5"], "--steps"),
             (vec!["--duration-s", "nan"], "--duration-s"),
             (vec!["--duration-s", "-1"], "--duration-s"),
             (
@@ -476,4 +550,55 @@ fn a_stepped_sine_gives_the_frequency_domain_response() {
         worst = worst.max(err);
     }
     assert!(worst < 0.005, "{worst}");
+}
+
+#[test]
+fn the_ideal_actuator_stabilises_the_whole_model_and_balances_its_energy() {
+    // The active law's full-state LQR on every Galerkin coordinate and the TMD mass: its
+    // Riccati residual, the closed loop's eigenvalues (all decaying, the lightest faster than
+    // the open loop's), and a white-noise run's energy balance with the actuator's work.
+    let (case, design) = (case(), design());
+    let mut s = setup(
+        Excitation::WhiteNoise {
+            force_n: 200.0,
+            band_hz: 5.0,
+            at: 0.2,
+            seed: 3,
+        },
+        None,
+        10.0,
+    );
+    let cable = *case.cable.physical().unwrap();
+    s.lqr_weight = 1e-3 * cable.length_m / cable.tension_n;
+    // Modes with a node at the device are beyond any actuator there: they need damping of
+    // their own for the LQR to have a stabilising solution.
+    s.cable_damping_ratio = 0.001;
+    let prep = prepare(&case, &design, &s).unwrap();
+    let gain = cabledamp::simulate::active_gain(&prep, &s).unwrap();
+    assert!(gain.residuals[0] < 1e-8, "{:?}", gain.residuals);
+    let (a, b) = prep.plant.linear(0.0, 0.0);
+    let b = nalgebra::DVector::from_vec(b);
+    let closed = &a - &b * gain.gain.transpose();
+    let slowest = |m: &nalgebra::DMatrix<f64>| {
+        m.complex_eigenvalues()
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (open, shut) = (slowest(&a), slowest(&closed));
+    eprintln!("active LQR: slowest decay rate open {open:.3e} 1/s, closed {shut:.3e} 1/s");
+    assert!(shut < 0.0 && shut < open, "{open} {shut}");
+    let law = Law {
+        name: "active".into(),
+        control: Control::Active,
+        lqg: Some(gain),
+    };
+    let r = run(&prep, &s, &law).unwrap();
+    let passive = run(&prep, &s, &passive(0.0)).unwrap();
+    eprintln!(
+        "active: sigma {:.4e} m, F_rms {:.1} N, balance {:.1e}; design's dashpot: sigma {:.4e} m",
+        r.sigma_disp_m, r.rms_force_n, r.energy_balance, passive.sigma_disp_m
+    );
+    assert!(r.energy_balance.abs() < 0.01, "{}", r.energy_balance);
+    assert!(r.sigma_disp_m.is_finite() && r.rms_force_n > 0.0);
 }

@@ -14,8 +14,8 @@ use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
 use crate::simulate::{
-    BatchPoint, Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, lqg_for, predicted,
-    prepare, run as simulate_run,
+    BatchPoint, Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, active_gain, lqg_for,
+    predicted, prepare, run as simulate_run,
 };
 use rayon::prelude::*;
 use serde_json::json;
@@ -127,11 +127,7 @@ fn laws(text: &str, passive_current: f64, max_current: f64) -> Result<Vec<Contro
                 "adaptive" => Control::Adaptive { bands: Vec::new(), omega: 0.0 },
                 "clipped-lqg" => Control::ClippedLqg { max_current_a: max_current },
                 "lyapunov" => Control::Lyapunov { max_current_a: max_current },
-                "active" => {
-                    return Err(CliError::Input(
-                        "--control: `active` is not available yet: the ideal actuator driven by the reduced-order LQG excites the model's stiff unmodelled coordinates (the integrator's step collapses); compare clipped-lqg, lyapunov and the passive laws".into(),
-                    ));
-                }
+                "active" => Control::Active,
                 other => {
                     return Err(CliError::Input(format!(
                         "--control: `{other}` is not a law (passive, passive-off, passive-on, adaptive, clipped-lqg, lyapunov)"
@@ -245,6 +241,7 @@ struct Prepared1 {
     setup: Setup,
     prep: Prepared,
     lqg: Option<crate::simulate::Lqg>,
+    active: Option<crate::simulate::Lqg>,
     controls: Vec<Control>,
 }
 
@@ -384,7 +381,11 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             }
         }
     }
-    let sample_hz = (40.0 * top_hz.max(to_hz)).max(100.0);
+    let fastest = match a.excitation {
+        ExcitationChoice::SteppedSine => top_hz.max(to_hz),
+        _ => top_hz,
+    };
+    let sample_hz = (40.0 * fastest).max(100.0);
     if a.duration_s * sample_hz > limits::MAX_SIM_SAMPLES {
         return Err(CliError::Input(format!(
             "--duration-s: {} s at {sample_hz:.0} samples/s is more than {} samples",
@@ -405,13 +406,11 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         sensors: vec![design.position, 0.5],
         lqr_weight: a
             .lqr_weight
-            .unwrap_or(10.0 * cable.length_m / cable.tension_n),
+            .unwrap_or(0.1 * cable.length_m / cable.tension_n),
         histories,
     };
-    let needs_lqg = a
-        .control
-        .split(',')
-        .any(|n| matches!(n.trim(), "clipped-lqg" | "active"));
+    let needs_lqg = a.control.split(',').any(|n| n.trim() == "clipped-lqg");
+    let needs_active = a.control.split(',').any(|n| n.trim() == "active");
     let needs_schedule = a.control.split(',').any(|n| n.trim() == "adaptive");
     let schedule = needs_schedule
         .then(|| schedule(&case, &design, mode, omega0, &spectrum))
@@ -422,6 +421,10 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     let prep0 = prepare(&case, &design, &base).map_err(|e| CliError::Input(e.to_string()))?;
     let lqg = needs_lqg
         .then(|| lqg_for(&prep0, &base))
+        .transpose()
+        .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
+    let active = needs_active
+        .then(|| active_gain(&prep0, &base))
         .transpose()
         .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
     let mut batch = Vec::with_capacity(points.len());
@@ -451,6 +454,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             setup,
             prep,
             lqg: lqg.clone(),
+            active: active.clone(),
             controls,
         });
     }
@@ -486,9 +490,11 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             let law = Law {
                 name: law_name(c),
                 control: c.clone(),
-                lqg: matches!(c, Control::ClippedLqg { .. } | Control::Active)
-                    .then(|| b.lqg.clone())
-                    .flatten(),
+                lqg: match c {
+                    Control::ClippedLqg { .. } => b.lqg.clone(),
+                    Control::Active => b.active.clone(),
+                    _ => None,
+                },
             };
             let mut r = simulate_run(&b.prep, &b.setup, &law)?;
             r.excitation = b.setup.excitation.key().to_string();

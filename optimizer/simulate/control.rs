@@ -4,9 +4,6 @@
 //! Every law is a digital controller: it decides the current at each output sample and holds
 //! it until the next (the ideal actuator's force and the observer run continuously).
 //!
-//! Every law is a digital controller: it decides the current at each output sample and holds
-//! it until the next (the ideal actuator's force and the observer run continuously).
-//!
 //! - `passive`: a fixed current.
 //! - `adaptive`: the amplitude-adaptive schedule of the specification's amplitude study, driven
 //!   by a running amplitude estimate (the cable's energy read as the target mode's antinode
@@ -17,7 +14,8 @@
 //!   element gives: the law never commands a force it cannot give.
 //! - `lyapunov`: on when the element's force takes energy out of the cable, F·v̇_c > 0
 //!   (maximum energy dissipation from the cable; an element to ground always does).
-//! - `active`: an ideal actuator exerting f_c = −K·x̂, the bound.
+//! - `active`: an ideal actuator exerting f = −K·x, the bound: K the full-state LQR of the
+//!   whole model on its true state ([`super::active_gain`]).
 
 use super::lqg::Lqg;
 use super::system::{Kinematics, Layout, Plant};
@@ -80,6 +78,14 @@ impl Law {
     /// The LQG force −K·x̂ at state `y`.
     pub fn desired(&self, l: &Layout, y: &[f64]) -> f64 {
         let Some(lqg) = &self.lqg else { return 0.0 };
+        if lqg.state_feedback {
+            return -lqg
+                .gain
+                .iter()
+                .zip(&lqg.coordinates)
+                .map(|(k, &i)| k * y[i])
+                .sum::<f64>();
+        }
         let x = &y[l.control..l.control + l.control_len];
         -lqg.gain.iter().zip(x).map(|(k, x)| k * x).sum::<f64>()
     }

@@ -71,17 +71,68 @@ pub fn care(
         .svd(true, true)
         .solve(&rhs, 1e-14)
         .map_err(|_| RiccatiError::NoConvergence(what))?;
-    let p = (&p + p.transpose()) * 0.5;
-    let (ap, psp) = (a.transpose() * &p, &p * s * &p);
-    let res = &ap + ap.transpose() - &psp + q;
-    // Relative to the equation's terms (a backward-error measure: the stiff Galerkin
-    // coordinates make ‖AᵀP‖ many orders larger than ‖Q‖).
-    let scale = 2.0 * ap.norm() + psp.norm() + q.norm();
-    let rel = res.norm() / scale.max(1e-300);
+    let mut p = (&p + p.transpose()) * 0.5;
+    let mut rel = residual(a, s, q, &p);
+    // Newton (Kleinman) steps polish what the sign function left: P' solves the Lyapunov
+    // equation (A − SP)ᵀP' + P'(A − SP) + Q + PSP = 0; kept while the residual falls.
+    for _ in 0..NEWTON_STEPS {
+        if rel <= 1e-13 {
+            break;
+        }
+        let closed = a - s * &p;
+        let w = q + &p * s * &p;
+        let Some(next) = lyapunov(&closed, &w) else {
+            break;
+        };
+        let next = (&next + next.transpose()) * 0.5;
+        let r = residual(a, s, q, &next);
+        if !(r < rel) {
+            break;
+        }
+        (p, rel) = (next, r);
+    }
     if rel > 1e-9 || !rel.is_finite() {
         return Err(RiccatiError::Residual(what, rel));
     }
     Ok((p, rel))
+}
+
+/// Newton steps after the sign function.
+const NEWTON_STEPS: usize = 4;
+
+/// ‖AᵀP + PA − PSP + Q‖ relative to the equation's terms (a backward-error measure: the
+/// stiff Galerkin coordinates make ‖AᵀP‖ many orders larger than ‖Q‖).
+fn residual(a: &DMatrix<f64>, s: &DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
+    let (ap, psp) = (a.transpose() * p, p * s * p);
+    let res = &ap + ap.transpose() - &psp + q;
+    let scale = 2.0 * ap.norm() + psp.norm() + q.norm();
+    res.norm() / scale.max(1e-300)
+}
+
+/// X of AᵀX + XA + W = 0 for a stable A, by Roberts' sign-function iteration
+/// (A_{k+1} = (c·A_k + (c·A_k)⁻¹)/2, W_{k+1} = (c·W_k + A_k⁻ᵀW_kA_k⁻¹/c)/2 → X = W_∞/2,
+/// c the determinant scaling); None if it does not converge.
+pub fn lyapunov(a: &DMatrix<f64>, w: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let (mut ak, mut wk) = (a.transpose(), w.clone());
+    for _ in 0..100 {
+        let lu = ak.clone().lu();
+        let det = lu.determinant();
+        let inv = lu.try_inverse()?;
+        let c = if det.is_finite() && det != 0.0 {
+            det.abs().powf(-1.0 / n as f64)
+        } else {
+            1.0
+        };
+        let next_a = (&ak * c + &inv / c) * 0.5;
+        wk = (&wk * c + &inv * &wk * inv.transpose() / c) * 0.5;
+        let change = (&next_a - &ak).norm() / next_a.norm();
+        ak = next_a;
+        if change < 1e-13 {
+            return Some(wk * 0.5);
+        }
+    }
+    None
 }
 
 /// The LQG controller: the gain, the filter and their residuals.
@@ -103,6 +154,9 @@ pub struct Lqg {
     pub residuals: [f64; 2],
     /// The plant's state indices the model's states stand for (its reduced coordinates).
     pub coordinates: Vec<usize>,
+    /// Whether the gain acts on the plant's true state at `coordinates` (the ideal
+    /// actuator's full-state LQR; no estimator), not on the filter's estimate.
+    pub state_feedback: bool,
 }
 
 /// The LQG design of plant (A, b) with cost ∫xᵀQx + R·f² and sensors y = C·x + D·f, process
@@ -138,12 +192,53 @@ pub fn design(
         d,
         residuals: [res_p, res_f],
         coordinates,
+        state_feedback: false,
+    })
+}
+
+/// The full-state LQR of plant (A, b) with cost ∫xᵀQx + R·f²: a gain on the true state, no
+/// estimator (the filter and the sensor matrices are empty; the residual of the Kalman
+/// equation is 0).
+pub fn state_feedback(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    q: &DMatrix<f64>,
+    r: f64,
+) -> Result<Lqg, RiccatiError> {
+    let s = b * b.transpose() / r;
+    let (p, res_p) = care(a, &s, q, "LQR")?;
+    let gain = (b.transpose() * &p).transpose() / r;
+    Ok(Lqg {
+        gain,
+        filter: DMatrix::zeros(0, 0),
+        a: DMatrix::zeros(0, 0),
+        b: DVector::zeros(0),
+        c: DMatrix::zeros(0, 0),
+        d: DVector::zeros(0),
+        residuals: [res_p, 0.0],
+        coordinates: (0..b.len()).collect(),
+        state_feedback: true,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lyapunov_equations_of_stable_matrices() {
+        let a = DMatrix::from_row_slice(3, 3, &[-1.0, 2.0, 0.0, -3.0, -0.5, 1.0, 0.0, 0.3, -2.0]);
+        let w = DMatrix::from_row_slice(3, 3, &[2.0, 0.1, 0.0, 0.1, 1.0, 0.2, 0.0, 0.2, 3.0]);
+        let x = lyapunov(&a, &w).unwrap();
+        let res = a.transpose() * &x + &x * &a + &w;
+        assert!(res.norm() < 1e-12 * w.norm(), "{res}");
+        // Scalar: 2aX + w = 0.
+        let x = lyapunov(
+            &DMatrix::from_element(1, 1, -0.25),
+            &DMatrix::from_element(1, 1, 3.0),
+        );
+        assert!((x.unwrap()[(0, 0)] - 6.0).abs() < 1e-12);
+    }
 
     #[test]
     fn the_scalar_riccati_equation() {

@@ -459,6 +459,34 @@ pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
     Ok(lqg)
 }
 
+/// The ideal actuator's gain: the full-state LQR of the whole model (every Galerkin
+/// coordinate and the TMD mass) on the cable energy Σ ω_j²η_j² + η̇_j² with force weight R,
+/// acting on the true state (the bound semi-active control is measured against; a
+/// reduced-order gain on an estimate would excite the unmodelled coordinates).
+pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
+    let p = &prep.plant;
+    let (a, b) = p.linear(0.0, 0.0);
+    let n = p.cable.len();
+    let dim = a.nrows();
+    // In the energy coordinates x' = (ω_j·η_j, η̇_j, y, ẏ) the weight is the identity and the
+    // Hamiltonian far better conditioned (the static shapes' ω are 10³ times mode 1's);
+    // the gain on x is K'·T.
+    let scale: Vec<f64> = (0..dim)
+        .map(|i| if i < n { p.cable.omega[i] } else { 1.0 })
+        .collect();
+    let a_s = DMatrix::from_fn(dim, dim, |i, j| scale[i] * a[(i, j)] / scale[j]);
+    let b_s = DVector::from_fn(dim, |i, _| scale[i] * b[i]);
+    let mut q = DMatrix::zeros(dim, dim);
+    for j in 0..2 * n {
+        q[(j, j)] = 1.0;
+    }
+    let mut gain = lqg::state_feedback(&a_s, &b_s, &q, setup.lqr_weight)?;
+    for (k, t) in gain.gain.iter_mut().zip(&scale) {
+        *k *= t;
+    }
+    Ok(gain)
+}
+
 /// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of
 /// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
 /// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
