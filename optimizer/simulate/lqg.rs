@@ -86,7 +86,7 @@ pub fn care(
         };
         let next = (&next + next.transpose()) * 0.5;
         let r = residual(a, s, q, &next);
-        if !(r < rel) {
+        if r.is_nan() || r >= rel {
             break;
         }
         (p, rel) = (next, r);
