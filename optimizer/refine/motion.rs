@@ -81,31 +81,38 @@ pub fn limited_modes(case: &Case) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// The motion of `design`'s damper (system `sys` in scenario `index`) in the mode of root
-/// `s` at the case's design amplitude, the antinode searched as `search` says.
-#[allow(clippy::too_many_arguments)]
-pub fn motion(
-    case: &Case,
-    limits: &MotionLimits,
-    design: &Design,
-    scenario: &Scenario,
-    index: usize,
-    sys: &System<f64>,
-    mode: usize,
-    s: Complex<f64>,
-    search: Antinode,
-) -> Motion {
-    let stroke_m = limits.amplitude_m * device_stroke_by(sys, s, search);
+/// One mode of a design in one tension scenario: what its motion is computed from.
+#[derive(Clone, Copy, Debug)]
+pub struct ModeAt<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// Its index.
+    pub index: usize,
+    /// The design's system in it.
+    pub system: &'a System<f64>,
+    /// The cable mode.
+    pub mode: usize,
+    /// Its root S.
+    pub root: Complex<f64>,
+}
+
+/// The motion of the damper in mode `at` at the case's design amplitude, the antinode
+/// searched as `search` says.
+pub fn motion(case: &Case, limits: &MotionLimits, at: &ModeAt, search: Antinode) -> Motion {
+    let s = at.root;
+    let stroke_m = limits.amplitude_m * device_stroke_by(at.system, s, search);
     let force_n = case.cable.physical().map(|cable| {
         let omega = s.im
-            * scenario
+            * at.scenario
                 .omega0_rad_s
                 .unwrap_or_else(|| cable.omega0_rad_s());
-        design.physical(cable, index).damping_n_s_per_m * omega * stroke_m
+        at.design.physical(cable, at.index).damping_n_s_per_m * omega * stroke_m
     });
     Motion {
-        scenario: index,
-        mode,
+        scenario: at.index,
+        mode: at.mode,
         stroke_m,
         force_n,
     }
@@ -120,17 +127,15 @@ pub fn motions(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> Vec<Mo
     let mut out = Vec::new();
     for (i, (sc, values)) in scenarios.iter().zip(&eval.scenarios).enumerate() {
         for &(k, mode) in &modes {
-            out.push(motion(
-                case,
-                limits,
-                &eval.design,
-                sc,
-                i,
-                &values.system,
+            let at = ModeAt {
+                design: &eval.design,
+                scenario: sc,
+                index: i,
+                system: &values.system,
                 mode,
-                values.roots[k],
-                Antinode::Exact,
-            ));
+                root: values.roots[k],
+            };
+            out.push(motion(case, limits, &at, Antinode::Exact));
         }
     }
     out
@@ -155,23 +160,12 @@ pub const SCAN_DECIDES_ABOVE: f64 = 0.1;
 /// How far the worst limit of one mode is exceeded at a grid point: from the antinode scan
 /// alone when that decides (its stroke is an upper bound, so a scanned excess ≤ 0 is met;
 /// one of at least [`SCAN_DECIDES_ABOVE`] is not), else with the refined screen.
-#[allow(clippy::too_many_arguments)]
-pub fn screened_excess(
-    case: &Case,
-    limits: &MotionLimits,
-    design: &Design,
-    scenario: &Scenario,
-    index: usize,
-    sys: &System<f64>,
-    mode: usize,
-    s: Complex<f64>,
-) -> f64 {
-    let at = |search| motion(case, limits, design, scenario, index, sys, mode, s, search);
-    let scanned = at(Antinode::Scan).excess(limits);
+pub fn screened_excess(case: &Case, limits: &MotionLimits, at: &ModeAt) -> f64 {
+    let scanned = motion(case, limits, at, Antinode::Scan).excess(limits);
     if scanned <= 0.0 || scanned >= SCAN_DECIDES_ABOVE {
         scanned
     } else {
-        at(Antinode::Screen).excess(limits)
+        motion(case, limits, at, Antinode::Screen).excess(limits)
     }
 }
 
@@ -224,18 +218,15 @@ pub fn constraints(
     for (i, (sc, values)) in scenarios.iter().zip(&eval.scenarios).enumerate() {
         for &(k, mode) in &modes {
             let s = values.roots[k];
-            let at = motion(
-                case,
-                limits,
-                &eval.design,
-                sc,
-                i,
-                &values.system,
+            let here = ModeAt {
+                design: &eval.design,
+                scenario: sc,
+                index: i,
+                system: &values.system,
                 mode,
-                s,
-                Antinode::Exact,
-            )
-            .constraints(limits);
+                root: s,
+            };
+            let at = motion(case, limits, &here, Antinode::Exact).constraints(limits);
             let mut grads = vec![vec![0.0; eval.u.len()]; at.len()];
             for j in 0..eval.u.len() {
                 let h = if eval.u[j] < 0.5 {
@@ -247,19 +238,13 @@ pub fn constraints(
                 u[j] += h;
                 let design = coords.design(&u);
                 let sys = design.system(sc, i);
-                let moved = s + values.root_grad[k][j].scale(h);
-                let next = motion(
-                    case,
-                    limits,
-                    &design,
-                    sc,
-                    i,
-                    &sys,
-                    mode,
-                    moved,
-                    Antinode::Exact,
-                )
-                .constraints(limits);
+                let moved = ModeAt {
+                    design: &design,
+                    system: &sys,
+                    root: s + values.root_grad[k][j].scale(h),
+                    ..here
+                };
+                let next = motion(case, limits, &moved, Antinode::Exact).constraints(limits);
                 for (g, (a, b)) in grads.iter_mut().zip(at.iter().zip(&next)) {
                     g[j] = (b.1 - a.1) / h;
                 }

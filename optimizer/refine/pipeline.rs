@@ -501,7 +501,15 @@ fn grid_excess(p: &Prepared, grid: &Grid, s: usize, local: u64, row: &FieldPoint
         .map(|&(_, mode)| {
             let (zeta, freq) = (row.zeta[mode], row.freq[mode]);
             let root = Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).max(0.0).sqrt());
-            motion::screened_excess(case, limits, &design, sc, s, &sys, mode, root)
+            let at = motion::ModeAt {
+                design: &design,
+                scenario: sc,
+                index: s,
+                system: &sys,
+                mode,
+                root,
+            };
+            motion::screened_excess(case, limits, &at)
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }

@@ -518,12 +518,14 @@ fn limits_spec(
                 Some(s) => motions.push(motion::motion(
                     ctx.case,
                     limits,
-                    ctx.design,
-                    &ctx.scens[i],
-                    i,
-                    sys,
-                    mode,
-                    s,
+                    &motion::ModeAt {
+                        design: ctx.design,
+                        scenario: &ctx.scens[i],
+                        index: i,
+                        system: sys,
+                        mode,
+                        root: s,
+                    },
                     crate::model::forced::Antinode::Exact,
                 )),
                 None => warnings.push(format!(
