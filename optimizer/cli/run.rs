@@ -234,13 +234,7 @@ fn write_limits(
         parts.push(format!("force {:.1} N ≤ {max} N", largest(&|m| m.force_n)));
     }
     let binding = doc.binding.as_ref().map_or(String::new(), |b| {
-        let state = if b.margin < -crate::refine::motion::ACTIVE_TOL {
-            "exceeded"
-        } else if b.active {
-            "active"
-        } else {
-            "nearest"
-        };
+        let state = b.state();
         let how = if b.margin < -1.0 {
             format!("{:.4} times the limit", 1.0 - b.margin)
         } else {

@@ -269,6 +269,19 @@ pub struct BindingDoc {
     pub active: bool,
 }
 
+impl BindingDoc {
+    /// "exceeded" (beyond the limit), "active" (on it) or "nearest" (within it).
+    pub fn state(&self) -> &'static str {
+        if self.margin < -ACTIVE_TOL {
+            "exceeded"
+        } else if self.active {
+            "active"
+        } else {
+            "nearest"
+        }
+    }
+}
+
 /// The damper's motion in one mode of one scenario at the design amplitude.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MotionDoc {

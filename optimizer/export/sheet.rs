@@ -494,12 +494,10 @@ fn limits_lines(w: &mut String, l: &crate::export::result::LimitsDoc) {
                 .iter()
                 .find(|m| m.scenario == b.scenario)
                 .map_or(1.0, |m| m.tension_factor),
-            if b.margin < -crate::refine::motion::ACTIVE_TOL {
-                "exceeded"
-            } else if b.active {
-                "the active one"
-            } else {
-                "the nearest"
+            match b.state() {
+                "exceeded" => "exceeded",
+                "active" => "the active one",
+                _ => "the nearest",
             },
             sig(b.margin * 100.0, 3)
         );
