@@ -406,7 +406,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         sensors: vec![design.position, 0.5],
         lqr_weight: a
             .lqr_weight
-            .unwrap_or(0.1 * cable.length_m / cable.tension_n),
+            .unwrap_or(0.03 * cable.length_m / cable.tension_n),
         histories,
     };
     let needs_lqg = a.control.split(',').any(|n| n.trim() == "clipped-lqg");
