@@ -187,14 +187,39 @@ fn run_writes_the_amplitude_section_and_plot() {
 }
 
 #[test]
-fn a_bouc_wen_element_says_its_amplitude_study_is_not_computed() {
+fn a_bouc_wen_element_gets_its_amplitude_study() {
+    // Spencer's damper at force scale 1 on the 93 m cable's TMD: the study is computed on the
+    // tabulated first harmonic with no failure, and the element's nonlinearity shows: ζ
+    // rises with amplitude as it slides, and a higher command keeps it stuck to larger
+    // amplitudes (MODEL.md §11).
     let case = parse(
-        &format!("{CABLE}[mr]\nmodel = \"bouc-wen\"\nforce_scale = 20\ncurrent_a = [0, 1]\n"),
+        &format!("{CABLE}[mr]\nmodel = \"bouc-wen\"\nforce_scale = 1\ncurrent_a = [0, 1]\n"),
         "<test>",
     )
     .unwrap();
+    let t0 = std::time::Instant::now();
     let spec = build_spec(&case, &design(), "test", None).unwrap();
-    assert_eq!(spec.amplitude.model, "bouc-wen");
-    assert!(spec.amplitude.source.contains("not computed"));
-    assert!(spec.amplitude.curves.is_empty());
+    eprintln!("Bouc–Wen spec in {:.2} s", t0.elapsed().as_secs_f64());
+    let a = &spec.amplitude;
+    assert_eq!(a.model, "bouc-wen");
+    assert_eq!(a.failures, 0);
+    let zeta = |current: f64, amplitude: f64| {
+        let c = a.curves.iter().find(|c| c.current_a == current).unwrap();
+        let p = c
+            .points
+            .iter()
+            .min_by(|x, y| {
+                (x.amplitude_m / amplitude)
+                    .ln()
+                    .abs()
+                    .total_cmp(&(y.amplitude_m / amplitude).ln().abs())
+            })
+            .unwrap();
+        p.zeta.unwrap()
+    };
+    assert!(zeta(0.0, 0.3) > 3.0 * zeta(0.0, 0.003), "slides at 0 V");
+    assert!(
+        zeta(1.0, 0.05) < 0.5 * zeta(0.0, 0.05),
+        "sticks longer at 1 V"
+    );
 }

@@ -125,6 +125,47 @@ fn a_free_decay_of_the_linear_design_decays_at_its_damping() {
 const VISCOUS: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[device]\nkind = \"viscous\"\n[design]\nposition = 0.03\nviscous_coef = [0.1, 30]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
 
 #[test]
+fn bouc_wen_free_decay_against_equivalent_linearisation() {
+    // Spencer's damper (force scale 1, 0 V) as the TMD's element, released from mode 1 at
+    // 0.5 m: the simulated decay (the Bouc–Wen equations integrated with the cable) against
+    // the fixed point on the tabulated first harmonic of its steady cycles, where the element
+    // slides (predicted ζ at least half its largest), after the release's first three peaks.
+    let case = case();
+    let element = MrModel::BoucWen {
+        params: cabledamp::model::mr::SPENCER_1997,
+        force_scale: 1.0,
+        volts_per_a: 1.0,
+    };
+    let s = setup(
+        Excitation::FreeDecay {
+            mode: 1,
+            amplitude_m: 0.5,
+        },
+        Some(element.clone()),
+        60.0,
+    );
+    let prep = prepare(&case, &design(), &s).unwrap();
+    let r = run(&prep, &s, &passive(0.0)).unwrap();
+    let decay = r.decay.unwrap();
+    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
+    let want = cabledamp::simulate::predicted(&case, &design(), &prep, &element, 0.0, 1, &amps);
+    let top = want.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
+    let mut compared = 0;
+    let mut worst: f64 = 0.0;
+    for (p, w) in decay.iter().zip(&want).skip(3) {
+        let w = w.expect("the fixed point converged");
+        if w >= 0.5 * top {
+            compared += 1;
+            worst = worst.max((p.zeta / w - 1.0).abs());
+        }
+    }
+    eprintln!("Bouc–Wen decay: {compared} peaks compared, worst {worst:.3}, top ζ {top:.5}");
+    assert!(compared > 10, "{compared}");
+    assert!(worst < 0.10, "{worst}");
+    assert!(r.energy_balance.abs() < 0.01, "{}", r.energy_balance);
+}
+
+#[test]
 fn bingham_free_decay_against_equivalent_linearisation() {
     // A friction damper near the anchorage (one mode, no damper mode to beat with).
     let case = parse(VISCOUS, "<test>").unwrap();

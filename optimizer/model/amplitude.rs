@@ -17,7 +17,7 @@ use super::characteristic::{CableModel, System};
 use super::complex::Complex;
 use super::device::Device;
 use super::forced::device_participation;
-use super::mr::MrElement;
+use super::mr::{FirstHarmonic, MrElement, Tabulated};
 use crate::roots::{Deflation, NewtonOptions, newton, solve_modes};
 use rayon::prelude::*;
 
@@ -184,7 +184,7 @@ pub struct AmplitudePoint {
 /// The exact evaluation of the fixed-point residual at (ln C, K).
 struct Probe<'a> {
     family: &'a dyn LinearFamily,
-    element: &'a MrElement,
+    element: &'a dyn FirstHarmonic,
     amplitude: f64,
     mode: usize,
 }
@@ -217,6 +217,41 @@ impl Probe<'_> {
     }
 }
 
+/// The element's first harmonic as the fixed points at `amplitudes` (m) on `curves`
+/// evaluate it: for a Bouc–Wen element, whose every direct evaluation is a cycle
+/// integration, a table over the strokes and frequencies the curves visit ([`Tabulated`];
+/// the element itself outside it); the element itself for the closed forms.
+pub fn harmonic_law(
+    element: &MrElement,
+    curves: &[(&dyn LinearFamily, &LinearCurve)],
+    amplitudes: &[f64],
+) -> Box<dyn FirstHarmonic> {
+    if !matches!(element, MrElement::BoucWen { .. }) {
+        return Box::new(*element);
+    }
+    let mut x = (f64::INFINITY, 0.0f64);
+    let mut w = (f64::INFINITY, 0.0f64);
+    for (family, curve) in curves {
+        for p in &curve.points {
+            let omega = p.s.im * family.omega0();
+            if p.stroke_per_m > 0.0 && omega > 0.0 {
+                x = (x.0.min(p.stroke_per_m), x.1.max(p.stroke_per_m));
+                w = (w.0.min(omega), w.1.max(omega));
+            }
+        }
+    }
+    let a = amplitudes
+        .iter()
+        .filter(|a| **a > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |acc, &a| {
+            (acc.0.min(a), acc.1.max(a))
+        });
+    if !(x.0 <= x.1 && w.0 <= w.1 && a.0 <= a.1) {
+        return Box::new(*element);
+    }
+    Box::new(Tabulated::new(*element, (a.0 * x.0, a.1 * x.1), w))
+}
+
 /// Outer iterations on the element's stiffness.
 const STIFFNESS_ITERATIONS: usize = 30;
 /// Regula-falsi iterations per crossing.
@@ -228,7 +263,7 @@ const FALSI_ITERATIONS: usize = 60;
 fn residuals(
     family: &dyn LinearFamily,
     curve: &LinearCurve,
-    element: &MrElement,
+    element: &dyn FirstHarmonic,
     amplitude_m: f64,
 ) -> (Vec<f64>, Vec<usize>) {
     let omega0 = family.omega0();
@@ -253,7 +288,7 @@ fn residuals(
 pub fn may_lock(
     family: &dyn LinearFamily,
     curve: &LinearCurve,
-    element: &MrElement,
+    element: &dyn FirstHarmonic,
     amplitude_m: f64,
 ) -> bool {
     let (g, _) = residuals(family, curve, element, amplitude_m);
@@ -265,7 +300,7 @@ pub fn may_lock(
 pub fn locks(
     family: &dyn LinearFamily,
     curve: &LinearCurve,
-    element: &MrElement,
+    element: &dyn FirstHarmonic,
     amplitude_m: f64,
 ) -> bool {
     let (g, crossings) = residuals(family, curve, element, amplitude_m);
@@ -276,7 +311,7 @@ pub fn locks(
 pub fn fixed_point(
     family: &dyn LinearFamily,
     curve: &LinearCurve,
-    element: &MrElement,
+    element: &dyn FirstHarmonic,
     amplitude_m: f64,
 ) -> AmplitudePoint {
     let pts = &curve.points;
@@ -318,13 +353,31 @@ pub fn fixed_point(
         amplitude: amplitude_m,
         mode: curve.mode,
     };
-    let mut point = polish(&probe, &pts[i], &pts[i + 1], g[i], g[i + 1]);
+    let mut point = polish(&probe, pts, i, g[i], g[i + 1]);
     point.crossings = crossings.len();
     point
 }
 
-/// Regula falsi (Illinois) between two curve points, the stiffness iterated outside.
-fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> AmplitudePoint {
+/// Curve points each side of a crossing that [`polish`] re-examines when the element's
+/// stiffness moves the crossing.
+const WINDOW: usize = 3;
+/// Halvings of a stiffness update whose crossing left the window.
+const STIFFNESS_HALVINGS: usize = 4;
+
+/// One end of a bracket: ln C, the root there, the residual.
+#[derive(Clone, Copy)]
+struct End {
+    ln_c: f64,
+    s: Complex<f64>,
+    g: f64,
+}
+
+/// The crossing of segment (i, i + 1) polished by regula falsi (Illinois), the element's
+/// stiffness K iterated outside it. A stiffness moves the crossing (it retunes a TMD): at
+/// each new K the residual is evaluated again over the curve points within [`WINDOW`] of the
+/// crossing and the nearest sign change taken; where there is none, the K step is halved.
+fn polish(probe: &Probe, pts: &[CurvePoint], i: usize, ga: f64, gb: f64) -> AmplitudePoint {
+    let (a, b) = (&pts[i], &pts[i + 1]);
     let failed = AmplitudePoint {
         amplitude_m: probe.amplitude,
         status: FixedPointStatus::NotConverged,
@@ -335,19 +388,53 @@ fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> Am
         omega_rad_s: a.s.im * probe.family.omega0(),
         crossings: 1,
     };
+    let (lo, hi) = (
+        i.saturating_sub(WINDOW),
+        (i + 1 + WINDOW).min(pts.len() - 1),
+    );
+    let mut seeds: Vec<Complex<f64>> = pts[lo..=hi].iter().map(|p| p.s).collect();
+    let end = |p: &CurvePoint, g: f64| End {
+        ln_c: p.coef.ln(),
+        s: p.s,
+        g,
+    };
+    let mut bracket = (end(a, ga), end(b, gb));
     let mut k = 0.0;
     let mut last: Option<(f64, Eval)> = None;
+    // The previous (k, K_eq(k) − k), for secant steps on the stiffness.
+    let mut previous: Option<(f64, f64)> = None;
     for _ in 0..STIFFNESS_ITERATIONS {
-        let Some((ln_c, e)) = falsi(probe, a, b, ga, gb, k) else {
+        let Some((ln_c, e)) = falsi(probe, bracket.0, bracket.1, k) else {
             return failed;
         };
-        let k_new = e.stiffness;
-        let settled = (k_new - k).abs() <= 1e-9 * (k_new.abs() + ln_c.exp() * e.omega);
-        k = k_new;
+        let gap = e.stiffness - k;
+        let settled = gap.abs() <= 1e-9 * (e.stiffness.abs() + ln_c.exp() * e.omega);
+        let centre = ln_c;
         last = Some((ln_c, e));
         if settled {
             break;
         }
+        // The fixed point K = K_eq(K): the plain update K ← K_eq, then secant steps on the
+        // gap K_eq − K (it converges linearly where the secant converges superlinearly).
+        let k_new = match previous {
+            Some((kp, gp)) if gp != gap => k - gap * (k - kp) / (gap - gp),
+            _ => k + gap,
+        };
+        previous = Some((k, gap));
+        let mut step = 1.0;
+        let mut moved = None;
+        for _ in 0..=STIFFNESS_HALVINGS {
+            let kt = k + step * (k_new - k);
+            if let Some(br) = rebracket(probe, &pts[lo..=hi], &mut seeds, kt, centre) {
+                moved = Some((kt, br));
+                break;
+            }
+            step *= 0.5;
+        }
+        let Some((kt, br)) = moved else {
+            return failed;
+        };
+        (k, bracket) = (kt, br);
     }
     let Some((ln_c, e)) = last else {
         return failed;
@@ -375,6 +462,40 @@ fn polish(probe: &Probe, a: &CurvePoint, b: &CurvePoint, ga: f64, gb: f64) -> Am
     }
 }
 
+/// The residuals at stiffness `k` over the window `pts` (its roots continued from `seeds`,
+/// which are updated), and the sign change (+ to −) nearest ln C = `centre`.
+fn rebracket(
+    probe: &Probe,
+    pts: &[CurvePoint],
+    seeds: &mut [Complex<f64>],
+    k: f64,
+    centre: f64,
+) -> Option<(End, End)> {
+    let ends: Vec<Option<End>> = pts
+        .iter()
+        .zip(seeds.iter_mut())
+        .map(|(p, seed)| {
+            let ln_c = p.coef.ln();
+            let e = probe.eval(ln_c, k, *seed)?;
+            *seed = e.s;
+            Some(End {
+                ln_c,
+                s: e.s,
+                g: e.residual,
+            })
+        })
+        .collect();
+    ends.windows(2)
+        .filter_map(|w| match (w[0], w[1]) {
+            (Some(a), Some(b)) if a.g > 0.0 && b.g <= 0.0 => Some((a, b)),
+            _ => None,
+        })
+        .min_by(|x, y| {
+            let d = |b: &(End, End)| (0.5 * (b.0.ln_c + b.1.ln_c) - centre).abs();
+            d(x).total_cmp(&d(y))
+        })
+}
+
 /// Whether a root found between two verified curve points continues their branch without
 /// a second look: no element stiffness (the curve's family itself), a calm segment (the
 /// root moves by under [`CALM_SEGMENT`] of |S| from one point to the next, far from the
@@ -393,24 +514,10 @@ fn continues(a: &CurvePoint, b: &CurvePoint, s: Complex<f64>, k: f64) -> bool {
 /// See [`continues`].
 const CALM_SEGMENT: f64 = 0.05;
 
-fn falsi(
-    probe: &Probe,
-    a: &CurvePoint,
-    b: &CurvePoint,
-    ga0: f64,
-    gb0: f64,
-    k: f64,
-) -> Option<(f64, Eval)> {
-    let (mut xa, mut xb) = (a.coef.ln(), b.coef.ln());
+fn falsi(probe: &Probe, a: End, b: End, k: f64) -> Option<(f64, Eval)> {
+    let (mut xa, mut xb) = (a.ln_c, b.ln_c);
     let (mut sa, mut sb) = (a.s, b.s);
-    let (mut ga, mut gb) = if k == 0.0 {
-        (ga0, gb0)
-    } else {
-        (
-            probe.eval(xa, k, sa)?.residual,
-            probe.eval(xb, k, sb)?.residual,
-        )
-    };
+    let (mut ga, mut gb) = (a.g, b.g);
     if !(ga > 0.0 && gb <= 0.0) {
         return None;
     }
@@ -555,6 +662,42 @@ mod tests {
             (hi / lock - 1.0).abs() < 0.03,
             "locks at φ = {hi}, not {lock}"
         );
+    }
+
+    #[test]
+    fn a_tabulated_bouc_wen_element_gives_the_direct_fixed_points() {
+        // Spencer's damper scaled to the unit string (yield-like force α·z_max ≈ 0.09 for
+        // T = L = 1), near the end: the fixed points on its table against those on direct
+        // cycle integrations, over amplitudes from pre-yield to sliding.
+        let family = Grounded { r: 0.03 };
+        let curve = linear_curve(&family, 1, 1e-3, 1e5);
+        let e = crate::model::mr::MrModel::BoucWen {
+            params: crate::model::mr::SPENCER_1997,
+            force_scale: 1e-3,
+            volts_per_a: 1.0,
+        }
+        .at(1.0);
+        let amplitudes: Vec<f64> = (0..10).map(|i| 1e-3 * 10f64.powf(i as f64 / 3.0)).collect();
+        let law = harmonic_law(&e, &[(&family, &curve)], &amplitudes);
+        let mut zetas = Vec::new();
+        for &a in &amplitudes {
+            let (t, d) = (
+                fixed_point(&family, &curve, law.as_ref(), a),
+                fixed_point(&family, &curve, &e, a),
+            );
+            assert_eq!(t.status, d.status, "A = {a}");
+            let (zt, zd) = (t.zeta.unwrap(), d.zeta.unwrap());
+            assert!((zt / zd - 1.0).abs() < 1e-3, "A = {a}: {zt} vs {zd}");
+            zetas.push(zd);
+        }
+        eprintln!(
+            "Bouc–Wen on the unit string, ζ/r: {:?}",
+            zetas.iter().map(|z| z / 0.03).collect::<Vec<_>>()
+        );
+        // The range spans the element's nonlinearity: ζ rises from its pre-yield
+        // (viscoelastic) value to a peak where it slides, and falls as it slides freely.
+        let peak = zetas.iter().cloned().fold(0.0f64, f64::max);
+        assert!(peak > 1.2 * zetas[0] && peak > 1.2 * zetas[9], "{zetas:?}");
     }
 
     #[test]

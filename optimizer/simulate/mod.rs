@@ -490,8 +490,8 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
 /// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of
 /// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
 /// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
-/// failed, and for a Bouc–Wen element (each C_eq a stiff cycle integration: not computed
-/// yet); ζ = the cable's own where the element locks.
+/// failed; ζ = the cable's own where the element locks. A Bouc–Wen element's first harmonic
+/// is tabulated over the strokes and frequencies the fixed points visit.
 pub fn predicted(
     case: &Case,
     design: &Design,
@@ -501,14 +501,12 @@ pub fn predicted(
     mode: usize,
     amplitudes: &[f64],
 ) -> Vec<Option<f64>> {
-    use crate::model::amplitude::{FixedPointStatus, PhysicalFamily, fixed_point, linear_curve};
+    use crate::model::amplitude::{
+        FixedPointStatus, PhysicalFamily, fixed_point, harmonic_law, linear_curve,
+    };
     let Some(cable) = case.cable.physical() else {
         return vec![None; amplitudes.len()];
     };
-    if matches!(element, MrModel::BoucWen { .. }) {
-        // As the specification's amplitude study: not computed for Bouc–Wen yet.
-        return vec![None; amplitudes.len()];
-    }
     let scens = scenarios(case);
     let nominal = nominal_scenario(&scens);
     let Some(built) = physical(case, design, nominal) else {
@@ -527,10 +525,11 @@ pub fn predicted(
     let c = prep.design_coef.max(1e-6);
     let curve = linear_curve(&family, mode, c * 1e-3, c * 1e4);
     let e = element.at(current_a);
+    let law = harmonic_law(&e, &[(&family, &curve)], amplitudes);
     amplitudes
         .iter()
         .map(|&a| {
-            let p = fixed_point(&family, &curve, &e, a);
+            let p = fixed_point(&family, &curve, law.as_ref(), a);
             let own = prep.plant.damping_rate / (2.0 * p.omega_rad_s);
             match p.status {
                 FixedPointStatus::Converged | FixedPointStatus::Locked => p.zeta.map(|z| z + own),

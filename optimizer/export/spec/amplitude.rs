@@ -7,10 +7,10 @@ use super::Context;
 use crate::case::MrSettings;
 use crate::export::plots::{Figure, Series, Style};
 use crate::model::amplitude::{
-    AmplitudePoint, FixedPointStatus, LinearCurve, PhysicalFamily, fixed_point, linear_curve,
-    locks, may_lock,
+    AmplitudePoint, FixedPointStatus, LinearCurve, LinearFamily, PhysicalFamily, fixed_point,
+    harmonic_law, linear_curve, locks, may_lock,
 };
-use crate::model::mr::{CurrentLaw, MrElement, MrModel};
+use crate::model::mr::{CurrentLaw, FirstHarmonic, MrElement, MrModel};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -175,24 +175,6 @@ pub(super) fn amplitude(
 ) -> AmplitudeSpec {
     let (settings, source) = element(ctx, sized_yield_n);
     let model = settings.model.expect("the study's element is set");
-    if matches!(model, MrModel::BoucWen { .. }) {
-        // Each C_eq of a Bouc–Wen element integrates cycles at the z-equation's stiff step;
-        // the study evaluates thousands of them. Not computed until C_eq is tabulated.
-        return AmplitudeSpec {
-            model: model.key(),
-            source: format!(
-                "{source}: not computed for a Bouc–Wen element yet (its equivalent coefficient costs a cycle integration at the z-equation's stiff step per evaluation); use simulate"
-            ),
-            method: METHOD,
-            design_amplitude_m: design_amplitude,
-            required_zeta: ctx.case.requirement.map(|r| r.zeta),
-            per_current: Vec::new(),
-            schedule: Vec::new(),
-            schedule_meets_requirement_m: Vec::new(),
-            failures: 0,
-            curves: Vec::new(),
-        };
-    }
     let diameter = ctx.cable.diameter_m;
     let lo = 1e-3f64.min(design_amplitude / 10.0);
     let hi = (TOP_DIAMETERS * diameter).max(2.0 * design_amplitude);
@@ -218,12 +200,22 @@ pub(super) fn amplitude(
         })
         .collect();
     let elements: Vec<MrElement> = settings.currents_a.iter().map(|&i| model.at(i)).collect();
+    let visited: Vec<(&dyn LinearFamily, &LinearCurve)> = jobs
+        .iter()
+        .zip(&curves)
+        .map(|(&(s, _), c)| (&families[s] as &dyn LinearFamily, c))
+        .collect();
+    // A Bouc–Wen element's first harmonic tabulated once per current (closed forms as they are).
+    let laws: Vec<Box<dyn FirstHarmonic>> = elements
+        .iter()
+        .map(|e| harmonic_law(e, &visited, &amplitudes))
+        .collect();
     let mut out_curves = Vec::new();
     for (c, &current) in settings.currents_a.iter().enumerate() {
         for (j, &(s, m)) in jobs.iter().enumerate() {
             let points: Vec<AmplitudePoint> = amplitudes
                 .par_iter()
-                .map(|&a| fixed_point(&families[s], &curves[j], &elements[c], a))
+                .map(|&a| fixed_point(&families[s], &curves[j], laws[c].as_ref(), a))
                 .collect();
             out_curves.push(AmplitudeCurve {
                 scenario: s,
@@ -273,7 +265,7 @@ pub(super) fn amplitude(
             let may_lock_below_m = edge(&|a: f64| {
                 jobs.iter()
                     .enumerate()
-                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], &elements[c], a))
+                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], laws[c].as_ref(), a))
             });
             CurrentSummary {
                 current_a: current,
@@ -281,9 +273,9 @@ pub(super) fn amplitude(
                 meets_requirement_m: ranges(&amplitudes, &per_level[c], required),
                 lock_up_m: locked_at.map(|i| {
                     let any_locked = |a: f64| {
-                        jobs.iter()
-                            .enumerate()
-                            .any(|(j, &(s, _))| locks(&families[s], &curves[j], &elements[c], a))
+                        jobs.iter().enumerate().any(|(j, &(s, _))| {
+                            locks(&families[s], &curves[j], laws[c].as_ref(), a)
+                        })
                     };
                     bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
                 }),

@@ -7,10 +7,16 @@
 //!   [`MrElement::rates`] / [`MrElement::force`] the time-domain model integrates);
 //! - its energy-equivalent viscous coefficient and first-harmonic stiffness for harmonic
 //!   motion u = X·sin ωt ([`MrElement::equivalent`]): Bingham in closed form
-//!   C_eq = C0 + 4F_y/(πωX), Bouc–Wen by integrating cycles until they repeat.
+//!   C_eq = C0 + 4F_y/(πωX), Bouc–Wen by integrating its steady cycle ([`cycle`]: an
+//!   L-stable Rosenbrock step and Newton shooting for the antisymmetric orbit).
 //!
 //! Forces act on the element's two ends along u: the element resists u̇ with F (F·u̇ ≥ 0 is
 //! dissipated for the viscous and Bingham forms).
+
+mod cycle;
+mod table;
+
+pub use table::Tabulated;
 
 use std::f64::consts::PI;
 
@@ -205,6 +211,19 @@ pub struct Equivalent {
     pub stiffness_n_per_m: f64,
 }
 
+/// An element's first harmonic for harmonic stroke u = X·sin ωt: the element itself, or a
+/// table of it ([`Tabulated`]).
+pub trait FirstHarmonic: Sync {
+    /// C_eq and K_eq at stroke amplitude X (m) and frequency ω (rad/s), both positive.
+    fn equivalent(&self, amplitude_m: f64, omega: f64) -> Equivalent;
+}
+
+impl FirstHarmonic for MrElement {
+    fn equivalent(&self, amplitude_m: f64, omega: f64) -> Equivalent {
+        MrElement::equivalent(self, amplitude_m, omega)
+    }
+}
+
 /// Internal states of a Bouc–Wen element: y (m), z (m), the filtered command u (V).
 pub const BOUC_WEN_STATES: usize = 3;
 
@@ -319,12 +338,21 @@ impl MrElement {
                 coef_n_s_per_m: c0 + 4.0 * yield_force / (PI * omega * amplitude_m),
                 stiffness_n_per_m: 0.0,
             },
-            MrElement::BoucWen { .. } => self.steady_cycle(amplitude_m, omega),
+            MrElement::BoucWen { params, command_v } => {
+                let cmd = command_v.clamp(0.0, params.max_command_v);
+                let (c, k) = cycle::first_harmonic(&params, cmd, amplitude_m, omega);
+                Equivalent {
+                    coef_n_s_per_m: c,
+                    stiffness_n_per_m: k,
+                }
+            }
         }
     }
 
-    /// Integrates cycles of u = X·sin ωt (RK4 on a step the z-equation's stiffness allows)
-    /// until two successive cycles' first harmonics agree to 10⁻⁶, and returns the last.
+    /// The reference [`Self::equivalent`] is tested against: cycles of u = X·sin ωt from rest
+    /// (explicit RK4 on a step the z-equation's stiffness allows) until two successive
+    /// cycles' first harmonics agree to 10⁻⁶; returns the last.
+    #[cfg(test)]
     fn steady_cycle(&self, x: f64, omega: f64) -> Equivalent {
         let rate = self.stiffness_rate(omega * x);
         let period = 2.0 * PI / omega;
@@ -367,7 +395,8 @@ impl MrElement {
     }
 }
 
-/// Most cycles [`MrElement::equivalent`] integrates towards the steady state.
+/// Most cycles [`MrElement::steady_cycle`] integrates towards the steady state.
+#[cfg(test)]
 const MAX_CYCLES: usize = 40;
 
 fn sign(v: f64) -> f64 {
@@ -400,6 +429,7 @@ fn rk4_states(e: &MrElement, s: &mut [f64], u: f64, du: f64, cmd: f64, h: f64) {
 }
 
 /// One RK4 step of the internal states under u = X·sin ωt from time `t`.
+#[cfg(test)]
 fn rk4_harmonic(e: &MrElement, s: &mut [f64], x: f64, omega: f64, t: f64, cmd: f64, h: f64) {
     rk4(s, h, |tau, st, out| {
         let th = omega * (t + tau);
@@ -486,6 +516,45 @@ mod tests {
                 "I = {cmd_a}: ∮F du = {energy} J, π·C_eq·ω·X² = {said} J"
             );
         }
+    }
+
+    #[test]
+    fn the_implicit_steady_cycle_matches_explicit_cycles_from_rest() {
+        // The Rosenbrock-shooting cycle against RK4 from rest at the stiff step, over
+        // currents, strokes from the pre-yield range to metres, and cable-damper scales.
+        let mut worst: f64 = 0.0;
+        for (force_scale, cmd_a, x, omega) in [
+            (1.0, 0.0, 1e-4, 2.0 * PI),
+            (1.0, 0.0, 0.01, 2.0 * PI),
+            (1.0, 1.0, 0.005, 10.0),
+            (1.0, 2.0, 0.02, 3.0),
+            (1.0, 2.25, 0.3, 1.0),
+            (20.0, 0.5, 0.05, 7.0),
+            (20.0, 2.0, 1.0, 7.0),
+            (5.0, 1.5, 2e-3, 25.0),
+            (20.0, 2.0, 1.5, 12.6),
+        ] {
+            let e = MrModel::BoucWen {
+                params: SPENCER_1997,
+                force_scale,
+                volts_per_a: 1.0,
+            }
+            .at(cmd_a);
+            let fast = e.equivalent(x, omega);
+            let slow = e.steady_cycle(x, omega);
+            let rel_c = fast.coef_n_s_per_m / slow.coef_n_s_per_m - 1.0;
+            let rel_k =
+                (fast.stiffness_n_per_m - slow.stiffness_n_per_m) / (omega * slow.coef_n_s_per_m);
+            eprintln!(
+                "scale {force_scale}, {cmd_a} V, X {x} m, ω {omega}: C {:.6e} vs {:.6e} ({rel_c:.1e}), K {:.4e} vs {:.4e}",
+                fast.coef_n_s_per_m,
+                slow.coef_n_s_per_m,
+                fast.stiffness_n_per_m,
+                slow.stiffness_n_per_m
+            );
+            worst = worst.max(rel_c.abs()).max(rel_k.abs());
+        }
+        assert!(worst < 2e-3, "worst {worst}");
     }
 
     #[test]
