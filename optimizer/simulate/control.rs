@@ -134,7 +134,10 @@ impl Law {
             Control::ClippedLqg { max_current_a } => {
                 let fc = self.desired(l, y);
                 let off = at(0.0);
-                let on = (fc - off) * off > 0.0;
+                // Dyke's rule, (F_c − F)·F > 0 with F the coil-off force, and the desired force
+                // dissipative: a coil-off force that is not (a friction state springing back
+                // before it slips) would otherwise let a non-dissipative F_c switch it on.
+                let on = (fc - off) * off > 0.0 && fc * k.du > 0.0;
                 let current = if on { *max_current_a } else { 0.0 };
                 (at(current), current)
             }
