@@ -119,6 +119,52 @@ impl BeamField {
         })
     }
 
+    /// v at the stations x = i/n, i = 0..=n (as [`Self::at`] gives them), by recurrences on
+    /// each piece: e^{±p₁t} and e^{−p₂t} forward, e^{−p₂(ℓ−t)} backward, one complex
+    /// multiplication each per station (rounding grows like n·ε). Where p₁ is small
+    /// (sinh(p₁t)/p₁ by a difference would cancel) station by station.
+    pub fn stations(&self, n: usize) -> Vec<C> {
+        let (p1, p2) = (self.big_p[0].sqrt(), self.big_p[1].sqrt());
+        if n == 0 || p1.abs() < 1e-2 {
+            return (0..=n)
+                .map(|i| self.at(i as f64 / n.max(1) as f64))
+                .collect();
+        }
+        let h = 1.0 / n as f64;
+        // Stations of the left piece: x_i ≤ a, the same test as `at`.
+        let left = (0..=n)
+            .take_while(|&i| i as f64 / n as f64 <= self.a)
+            .count();
+        let mut out = vec![C::zero(); n + 1];
+        let lens = [self.a, 1.0 - self.a];
+        for (piece, count) in [(0, left), (1, n + 1 - left)] {
+            if count == 0 {
+                continue;
+            }
+            let len = lens[piece];
+            let (up, down, decay) = ((p1 * h).exp(), (-(p1 * h)).exp(), (-(p2 * h)).exp());
+            // e^{−p₂(ℓ − t_j)} from the piece's last station back.
+            let mut far = vec![C::zero(); count];
+            far[count - 1] = (-(p2 * (len - (count - 1) as f64 * h))).exp();
+            for j in (0..count - 1).rev() {
+                far[j] = far[j + 1] * decay;
+            }
+            let [c0, c1, c2, c3] = self.coef[piece];
+            let half_inv_p = p1.recip().scale(0.5);
+            let (mut plus, mut minus, mut near) = (C::one(), C::one(), C::one());
+            for (j, &e1) in far.iter().enumerate() {
+                let ch = (plus + minus).scale(0.5);
+                let sh = (plus - minus) * half_inv_p;
+                let i = if piece == 0 { j } else { n - j };
+                out[i] = self.particular + c0 * ch + c1 * sh + c2 * near + c3 * e1;
+                plus *= up;
+                minus *= down;
+                near *= decay;
+            }
+        }
+        out
+    }
+
     fn from_solution(big_p: [C; 2], a: f64, x: &V8, particular: C) -> Self {
         let mut coef = [[C::zero(); 4]; 2];
         for k in 0..4 {
@@ -147,8 +193,29 @@ impl BeamField {
     }
 
     /// The free vibration at a root S (κ² = π²S²) with device term `zd`: the null vector of
-    /// the unloaded problem (its smallest singular vector), unnormalised.
+    /// the unloaded problem, unnormalised. LU with full pivoting, P·M·Q = L·U: at a root the
+    /// last pivot is the one that vanishes, so U·y = 0 with y₈ = 1 solved upwards and x = Q·y
+    /// (checked against the smallest singular vector, [`Self::free_by_svd`], in a test).
     pub fn free(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
+        let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
+        let (m, _) = system(kappa2, zd, a, xi, ends);
+        let lu = m.full_piv_lu();
+        let u = lu.u();
+        let mut y = V8::zeros();
+        y[7] = Z::new(1.0, 0.0);
+        for i in (0..7).rev() {
+            let sum = ((i + 1)..8).fold(Z::new(0.0, 0.0), |acc, j| acc + u[(i, j)] * y[j]);
+            y[i] = -sum / u[(i, i)];
+        }
+        if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
+            return Self::free_by_svd(s, zd, a, xi, ends);
+        }
+        lu.q().inv_permute_rows(&mut y);
+        Self::from_solution(families(kappa2, xi), a, &y, C::zero())
+    }
+
+    /// [`Self::free`] by the smallest singular vector of the unloaded problem.
+    pub fn free_by_svd(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
         let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
         let (m, _) = system(kappa2, zd, a, xi, ends);
         let svd = m.svd(false, true);
@@ -201,6 +268,53 @@ mod tests {
                     assert!(
                         (r / r0 - C::one()).abs() < 1e-8,
                         "{ends:?} ξ {xi} a {a} S {s:?}: {r0:?} vs {r:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stations_by_recurrence_are_the_field_at_each_station() {
+        for (xi, ends, a, kappa2, zd) in [
+            (
+                8.0,
+                Ends::Clamped,
+                0.3,
+                C::new(-20.0, 3.0),
+                C::new(4.0, 1.0),
+            ),
+            (
+                60.0,
+                Ends::Hinged,
+                0.05,
+                C::new(-90.0, 9.0),
+                C::new(1.0, 8.0),
+            ),
+            (
+                500.0,
+                Ends::Clamped,
+                0.5,
+                C::new(-400.0, 10.0),
+                C::new(0.5, 2.0),
+            ),
+            (
+                200.0,
+                Ends::Clamped,
+                0.02,
+                C::new(-10.0, 1.0),
+                C::new(30.0, 5.0),
+            ),
+        ] {
+            let field = BeamField::forced(kappa2, zd, a, xi, ends).unwrap();
+            for n in [1, 7, 48, 200] {
+                let fast = field.stations(n);
+                let size = fast.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                for (i, v) in fast.iter().enumerate() {
+                    let want = field.at(i as f64 / n as f64);
+                    assert!(
+                        (*v - want).abs() <= 1e-11 * size,
+                        "ξ = {xi}, n = {n}, i = {i}: {v:?} vs {want:?}"
                     );
                 }
             }

@@ -147,10 +147,11 @@ impl FreeField {
 
     /// v at the stations ξ = i/n, i = 0..=n. A string's exponentials e^{±κξ} follow by one
     /// complex multiplication per station (rounding grows like n·ε, far below any use
-    /// here); a beam's field is evaluated station by station.
+    /// here); a beam's by its own recurrences ([`BeamField::stations`]).
     fn stations(&self, n: usize) -> Vec<C> {
-        let FreeField::String(StringField { k, a, b, p }, r1) = self else {
-            return (0..=n).map(|i| self.at(i as f64 / n as f64)).collect();
+        let (k, a, b, p, r1) = match self {
+            FreeField::Beam(field) => return field.stations(n),
+            FreeField::String(StringField { k, a, b, p }, r1) => (k, a, b, p, r1),
         };
         let (k, a, b, p, r1) = (*k, *a, *b, *p, *r1);
         let h = 1.0 / n as f64;
@@ -452,6 +453,53 @@ mod tests {
             },
             position,
         )
+    }
+
+    #[test]
+    fn the_beam_s_free_field_by_lu_is_its_smallest_singular_vector() {
+        use crate::model::beam::Ends;
+        use crate::roots::solve_modes;
+        let mut compared = 0;
+        for (xi, ends, position) in [
+            (10.0, Ends::Clamped, 0.3),
+            (80.0, Ends::Hinged, 0.05),
+            (400.0, Ends::Clamped, 0.5),
+        ] {
+            let sys = System::new(
+                CableModel::Beam { xi, ends },
+                Device::Tmd {
+                    mass_ratio: 0.02,
+                    freq_ratio: 1.0,
+                    damping_ratio: 0.1,
+                },
+                position,
+            );
+            for m in solve_modes(&sys, 4).modes.iter() {
+                let Some(s) = m.s else { continue };
+                let zd = device_term(&sys.device, s);
+                let (lu, svd) = (
+                    BeamField::free(s, zd, position, xi, ends),
+                    BeamField::free_by_svd(s, zd, position, xi, ends),
+                );
+                // Same shape up to a complex factor: compare at 41 stations after fixing the
+                // factor at the largest station.
+                let (a, b) = (lu.stations(40), svd.stations(40));
+                let k = (0..=40)
+                    .max_by(|&i, &j| b[i].abs().total_cmp(&b[j].abs()))
+                    .unwrap();
+                let f = b[k] / a[k];
+                for i in 0..=40 {
+                    assert!(
+                        (a[i] * f - b[i]).abs() <= 1e-7 * b[k].abs(),
+                        "ξ = {xi}, S = {s:?}, station {i}: {:?} vs {:?}",
+                        a[i] * f,
+                        b[i]
+                    );
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared >= 12, "{compared}");
     }
 
     #[test]
