@@ -421,13 +421,17 @@ fn polish(probe: &Probe, pts: &[CurvePoint], i: usize, ga: f64, gb: f64) -> Ampl
             _ => k + gap,
         };
         previous = Some((k, gap));
+        // At the new K the crossing usually stays in its segment: its two ends first, then
+        // the window, then halved steps.
+        let mut moved = still_brackets(probe, bracket, k_new).map(|br| (k_new, br));
         let mut step = 1.0;
-        let mut moved = None;
         for _ in 0..=STIFFNESS_HALVINGS {
+            if moved.is_some() {
+                break;
+            }
             let kt = k + step * (k_new - k);
             if let Some(br) = rebracket(probe, &pts[lo..=hi], &mut seeds, kt, centre) {
                 moved = Some((kt, br));
-                break;
             }
             step *= 0.5;
         }
@@ -460,6 +464,20 @@ fn polish(probe: &Probe, pts: &[CurvePoint], i: usize, ga: f64, gb: f64) -> Ampl
         omega_rad_s: e.omega,
         crossings: 1,
     }
+}
+
+/// The bracket's two ends evaluated again at stiffness `k`, if they still bracket a crossing.
+fn still_brackets(probe: &Probe, (a, b): (End, End), k: f64) -> Option<(End, End)> {
+    let end = |e: End| {
+        let v = probe.eval(e.ln_c, k, e.s)?;
+        Some(End {
+            ln_c: e.ln_c,
+            s: v.s,
+            g: v.residual,
+        })
+    };
+    let (a, b) = (end(a)?, end(b)?);
+    (a.g > 0.0 && b.g <= 0.0).then_some((a, b))
 }
 
 /// The residuals at stiffness `k` over the window `pts` (its roots continued from `seeds`,

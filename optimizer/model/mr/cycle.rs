@@ -29,7 +29,9 @@ use std::f64::consts::PI;
 /// ROS2's γ.
 const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
 /// Rosenbrock steps per half cycle.
-const STEPS_PER_HALF: usize = 400;
+const STEPS_PER_HALF: usize = 300;
+/// The phases of the steps, shared by every cycle.
+static TRIG: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
 /// Most Newton iterations of the shooting.
 const MAX_NEWTON: usize = 12;
 
@@ -124,8 +126,10 @@ struct Law {
     omega: f64,
     /// z's bound (A/(γ+β))^{1/n}.
     zmax: f64,
+    /// 1/(c0 + c1).
+    inv_d: f64,
     /// (sin θ_k, cos θ_k) at the steps' ends θ_k = kπ/N, k = 0..=N.
-    trig: Vec<(f64, f64)>,
+    trig: &'static [(f64, f64)],
 }
 
 impl Law {
@@ -143,9 +147,12 @@ impl Law {
             x,
             omega,
             zmax: super::bouc_wen_zmax(p),
-            trig: (0..=STEPS_PER_HALF)
-                .map(|k| (PI * k as f64 / STEPS_PER_HALF as f64).sin_cos())
-                .collect(),
+            inv_d: 1.0 / (p.c0.0 + p.c0.1 * cmd + p.c1.0 + p.c1.1 * cmd),
+            trig: TRIG.get_or_init(|| {
+                (0..=STEPS_PER_HALF)
+                    .map(|k| (PI * k as f64 / STEPS_PER_HALF as f64).sin_cos())
+                    .collect()
+            }),
         }
     }
 
@@ -161,15 +168,14 @@ impl Law {
     /// ẏ at phase θ (its sine and cosine).
     fn dy(&self, (sin, cos): (f64, f64), y: f64, z: f64) -> f64 {
         let (u, du) = (self.x * sin, self.x * self.omega * cos);
-        (self.alpha * z + self.c0 * du + self.k0 * (u - y)) / (self.c0 + self.c1)
+        (self.alpha * z + self.c0 * du + self.k0 * (u - y)) * self.inv_d
     }
 
-    /// (ẏ, ż) and the Jacobian of (ẏ, ż) in (y, z, θ), at phase θ (its sine and cosine).
-    fn rates(&self, (sin, cos): (f64, f64), y: f64, z: f64) -> ([f64; 2], [[f64; 3]; 2]) {
-        let (u, du) = (self.x * sin, self.x * self.omega * cos);
-        let d = self.c0 + self.c1;
-        let dy = (self.alpha * z + self.c0 * du + self.k0 * (u - y)) / d;
-        let rel = du - dy;
+    /// (ẏ, ż, the relative velocity, G) at phase θ (its sine and cosine): ż = rel·G with
+    /// G = A − γ·sgn(rel)·z|z|^{n−1} − β|z|^n.
+    fn rates(&self, trig: (f64, f64), y: f64, z: f64) -> ([f64; 2], f64, f64) {
+        let dy = self.dy(trig, y, z);
+        let rel = self.x * self.omega * trig.1 - dy;
         let zn1 = self.zn1(z);
         let s = if rel > 0.0 {
             1.0
@@ -178,26 +184,35 @@ impl Law {
         } else {
             0.0
         };
-        // ż = rel·G, G = A − γ·sgn(rel)·z|z|^{n−1} − β|z|^n.
-        let g = self.a - self.gamma * s * z * zn1 - self.beta * z.abs() * zn1;
-        let dz = rel * g;
-        let dg_dz = -self.n * zn1 * (self.gamma * s + self.beta * z.signum());
-        let dy_dth = (-self.c0 * self.x * self.omega * sin + self.k0 * self.x * cos) / d;
+        let g = self.a - (self.gamma * s * z + self.beta * z.abs()) * zn1;
+        ([dy, rel * g], rel, g)
+    }
+
+    /// [`Self::rates`] and the Jacobian of (ẏ, ż) in (y, z, θ).
+    fn rates_and_jacobian(&self, trig: (f64, f64), y: f64, z: f64) -> ([f64; 2], [[f64; 3]; 2]) {
+        let (f, rel, g) = self.rates(trig, y, z);
+        let (sin, cos) = trig;
+        let s = if rel > 0.0 {
+            1.0
+        } else if rel < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let dg_dz = -self.n * self.zn1(z) * (self.gamma * s + self.beta * z.signum());
+        let dy_dth = (-self.c0 * self.x * self.omega * sin + self.k0 * self.x * cos) * self.inv_d;
         let drel_dth = -self.x * self.omega * sin - dy_dth;
+        let (k0d, ad) = (self.k0 * self.inv_d, self.alpha * self.inv_d);
         let jac = [
-            [-self.k0 / d, self.alpha / d, dy_dth],
-            [
-                (self.k0 / d) * g,
-                -(self.alpha / d) * g + rel * dg_dz,
-                drel_dth * g,
-            ],
+            [-k0d, ad, dy_dth],
+            [k0d * g, -ad * g + rel * dg_dz, drel_dth * g],
         ];
-        ([dy, dz], jac)
+        (f, jac)
     }
 
     /// One ROS2 step of (y, z) over time h from the k-th phase of the grid to the next.
     fn step(&self, k: usize, s: [f64; 2], h: f64) -> [f64; 2] {
-        let (f1, j) = self.rates(self.trig[k], s[0], s[1]);
+        let (f1, j) = self.rates_and_jacobian(self.trig[k], s[0], s[1]);
         // W = I − γhJ on the (y, z) block; θ's own rate is ω, so θ's column enters the
         // right-hand sides as γh·J_θ·k_θ with k_θ = ω (stage 1) and −ω (stage 2).
         let gh = GAMMA * h;
@@ -217,7 +232,7 @@ impl Law {
         // |z| ≤ z_max holds for the exact flow; a large step's stage may overshoot it where
         // the saturation is stiffest, so both the stage and the result are held to it.
         let z1 = (s[1] + h * k1[1]).clamp(-self.zmax, self.zmax);
-        let (f2, _) = self.rates(self.trig[k + 1], s[0] + h * k1[0], z1);
+        let (f2, _, _) = self.rates(self.trig[k + 1], s[0] + h * k1[0], z1);
         let k2 = solve([
             f2[0] - 2.0 * k1[0] - gh * j[0][2] * om,
             f2[1] - 2.0 * k1[1] - gh * j[1][2] * om,

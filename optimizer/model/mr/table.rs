@@ -1,6 +1,6 @@
 //! An element's first harmonic tabulated over stroke amplitude and frequency, for studies
 //! that evaluate it thousands of times (the amplitude study's fixed points): a Bouc–Wen
-//! C_eq is a cycle integration ([`super::cycle`], ~0.3 ms), the study needs ~10⁵ of them.
+//! C_eq is a cycle integration ([`super::cycle`], ~0.15 ms), the study needs ~10⁵ of them.
 //!
 //! Nodes are uniform in ln X (`PER_DECADE` a decade) and ln ω (`OMEGA_STEP`); between them
 //! ln C_eq and K_eq are interpolated by tensor-product cubic Lagrange polynomials on the 4 × 4
