@@ -200,32 +200,57 @@ pub(super) fn amplitude(
         })
         .collect();
     let elements: Vec<MrElement> = settings.currents_a.iter().map(|&i| model.at(i)).collect();
-    let visited: Vec<(&dyn LinearFamily, &LinearCurve)> = jobs
+    // A Bouc–Wen element's first harmonic tabulated once per current and mode, over the
+    // strokes and frequencies that mode's curves visit in every scenario (closed forms as
+    // they are); law[c][j] serves job j.
+    let tabulate = |e: &MrElement, mode: usize| {
+        let visited: Vec<(&dyn LinearFamily, &LinearCurve)> = jobs
+            .iter()
+            .zip(&curves)
+            .filter(|((_, m), _)| *m == mode)
+            .map(|(&(s, _), c)| (&families[s] as &dyn LinearFamily, c))
+            .collect();
+        harmonic_law(e, &visited, &amplitudes)
+    };
+    let laws: Vec<Vec<std::sync::Arc<dyn FirstHarmonic>>> = elements
         .iter()
-        .zip(&curves)
-        .map(|(&(s, _), c)| (&families[s] as &dyn LinearFamily, c))
+        .map(|e| {
+            let per_mode: Vec<(usize, std::sync::Arc<dyn FirstHarmonic>)> = target_modes
+                .iter()
+                .map(|&m| (m, std::sync::Arc::from(tabulate(e, m))))
+                .collect();
+            jobs.iter()
+                .map(|&(_, m)| {
+                    per_mode
+                        .iter()
+                        .find(|(pm, _)| *pm == m)
+                        .map(|(_, law)| law.clone())
+                        .expect("every job's mode is a target mode")
+                })
+                .collect()
+        })
         .collect();
-    // A Bouc–Wen element's first harmonic tabulated once per current (closed forms as they are).
-    let laws: Vec<Box<dyn FirstHarmonic>> = elements
-        .iter()
-        .map(|e| harmonic_law(e, &visited, &amplitudes))
+    // Every (current, job, amplitude) fixed point in one parallel pass, in order.
+    let tasks: Vec<(usize, usize)> = (0..settings.currents_a.len())
+        .flat_map(|c| (0..jobs.len()).map(move |j| (c, j)))
         .collect();
-    let mut out_curves = Vec::new();
-    for (c, &current) in settings.currents_a.iter().enumerate() {
-        for (j, &(s, m)) in jobs.iter().enumerate() {
+    let out_curves: Vec<AmplitudeCurve> = tasks
+        .par_iter()
+        .map(|&(c, j)| {
+            let (s, m) = jobs[j];
             let points: Vec<AmplitudePoint> = amplitudes
                 .par_iter()
-                .map(|&a| fixed_point(&families[s], &curves[j], laws[c].as_ref(), a))
+                .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            out_curves.push(AmplitudeCurve {
+            AmplitudeCurve {
                 scenario: s,
                 tension_factor: ctx.scens[s].factor,
                 mode: m,
-                current_a: current,
+                current_a: settings.currents_a[c],
                 points: points.iter().map(doc).collect(),
-            });
-        }
-    }
+            }
+        })
+        .collect();
     let required = ctx.case.requirement.map(|r| r.zeta);
     let weakest = |c: usize| -> Vec<Option<f64>> {
         (0..amplitudes.len())
@@ -265,7 +290,7 @@ pub(super) fn amplitude(
             let may_lock_below_m = edge(&|a: f64| {
                 jobs.iter()
                     .enumerate()
-                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], laws[c].as_ref(), a))
+                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], laws[c][j].as_ref(), a))
             });
             CurrentSummary {
                 current_a: current,
@@ -274,7 +299,7 @@ pub(super) fn amplitude(
                 lock_up_m: locked_at.map(|i| {
                     let any_locked = |a: f64| {
                         jobs.iter().enumerate().any(|(j, &(s, _))| {
-                            locks(&families[s], &curves[j], laws[c].as_ref(), a)
+                            locks(&families[s], &curves[j], laws[c][j].as_ref(), a)
                         })
                     };
                     bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())

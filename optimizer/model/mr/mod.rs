@@ -213,7 +213,7 @@ pub struct Equivalent {
 
 /// An element's first harmonic for harmonic stroke u = X·sin ωt: the element itself, or a
 /// table of it ([`Tabulated`]).
-pub trait FirstHarmonic: Sync {
+pub trait FirstHarmonic: Send + Sync {
     /// C_eq and K_eq at stroke amplitude X (m) and frequency ω (rad/s), both positive.
     fn equivalent(&self, amplitude_m: f64, omega: f64) -> Equivalent;
 }
