@@ -177,13 +177,7 @@ impl Law {
         let dy = self.dy(trig, y, z);
         let rel = self.x * self.omega * trig.1 - dy;
         let zn1 = self.zn1(z);
-        let s = if rel > 0.0 {
-            1.0
-        } else if rel < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
+        let s = super::sign(rel);
         let g = self.a - (self.gamma * s * z + self.beta * z.abs()) * zn1;
         ([dy, rel * g], rel, g)
     }
@@ -192,13 +186,7 @@ impl Law {
     fn rates_and_jacobian(&self, trig: (f64, f64), y: f64, z: f64) -> ([f64; 2], [[f64; 3]; 2]) {
         let (f, rel, g) = self.rates(trig, y, z);
         let (sin, cos) = trig;
-        let s = if rel > 0.0 {
-            1.0
-        } else if rel < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
+        let s = super::sign(rel);
         let dg_dz = -self.n * self.zn1(z) * (self.gamma * s + self.beta * z.signum());
         let dy_dth = (-self.c0 * self.x * self.omega * sin + self.k0 * self.x * cos) * self.inv_d;
         let drel_dth = -self.x * self.omega * sin - dy_dth;
