@@ -223,6 +223,22 @@ fn bingham_free_decay_against_equivalent_linearisation() {
 mod cli {
     use crate::cli::{cabledamp, case_path};
 
+    /// `simulate RESULT` under 10 N RMS of white noise at the lab's shaker for `seconds`.
+    fn lab_white_noise<'a>(result: &'a str, seconds: &'a str) -> Vec<&'a str> {
+        vec![
+            "simulate",
+            result,
+            "--excitation",
+            "white-noise",
+            "--load-position-m",
+            "0.79",
+            "--force-n",
+            "10",
+            "--duration-s",
+            seconds,
+        ]
+    }
+
     fn lab_result(dir: &std::path::Path) -> String {
         let out = dir.join("lab");
         let o = cabledamp(&[
@@ -252,22 +268,10 @@ mod cli {
         let result = lab_result(dir.path());
         let sim = |extra: &[&str]| -> serde_json::Value {
             let base = [
-                "simulate",
-                &result,
-                "--excitation",
-                "white-noise",
-                "--load-position-m",
-                "0.79",
-                "--force-n",
-                "10",
-                "--duration-s",
-                "10",
-                "--batch",
-                "--seeds",
-                "1,2,3,4",
-                "--json",
-                "--quiet",
-            ];
+                &lab_white_noise(&result, "10")[..],
+                &["--batch", "--seeds", "1,2,3,4", "--json", "--quiet"][..],
+            ]
+            .concat();
             let o = cabledamp(&[&base[..], extra].concat());
             assert_eq!(
                 o.status.code(),
@@ -424,24 +428,21 @@ mod cli {
         let dir = tempfile::tempdir().unwrap();
         let result = lab_result(dir.path());
         let out = dir.path().join("sim");
-        let o = cabledamp(&[
-            "simulate",
-            &result,
-            "--excitation",
-            "white-noise",
-            "--load-position-m",
-            "0.79",
-            "--force-n",
-            "10",
-            "--duration-s",
-            "4",
-            "--control",
-            "passive-off,passive-on,clipped-lqg,lyapunov",
-            "--json",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let noise = lab_white_noise(&result, "4");
+        let o = cabledamp(
+            &[
+                &noise[..],
+                &[
+                    "--control",
+                    "passive-off,passive-on,clipped-lqg,lyapunov",
+                    "--json",
+                    "--quiet",
+                    "--out",
+                    out.to_str().unwrap(),
+                ][..],
+            ]
+            .concat(),
+        );
         assert_eq!(
             o.status.code(),
             Some(0),
