@@ -55,39 +55,61 @@ struct EvenHyp {
     ds: cx,
 }
 
-// Mirrors beam::even_hyp (inv_p = 1/p, inv_2p2 = 1/(2p²)).
-fn even_hyp(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
+// The series of sinh(z)/z·e^{−|Re z|}·x and of its P-derivative, for |z| < BEAM_SERIES_BELOW
+// (the series branch of beam::even_hyp).
+struct EvenSeries {
+    s: cx,
+    ds: cx,
+}
+
+fn even_series(z: cx, x: real) -> EvenSeries {
+    let w = c_mul(z, z);
+    // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form.
+    var shc = cx(1.0, 0.0);
+    var g = cx(1.0, 0.0);
+    for (var k = BEAM_SERIES_TERMS; k >= 1u; k--) {
+        let k2 = real(2u * k);
+        shc = cx(1.0, 0.0) + c_mul(shc, w * (1.0 / (k2 * (k2 + 1.0))));
+        if (k < BEAM_SERIES_TERMS) {
+            let kr = real(k);
+            let ratio = (kr + 1.0) / (kr * (k2 + 2.0) * (k2 + 3.0));
+            g = cx(1.0, 0.0) + c_mul(g, w * ratio);
+        }
+    }
+    let scale = r_exp(-abs(z.x));
+    var out: EvenSeries;
+    out.s = shc * (scale * x);
+    out.ds = (g * (scale / 6.0)) * (x * x * x);
+    return out;
+}
+
+fn series_applies(p: cx, x: real) -> bool {
     let z = p * x;
-    let h = scaled_sinh_cosh(z);
     let w = c_mul(z, z);
     let below2 = BEAM_SERIES_BELOW * BEAM_SERIES_BELOW;
-    var s: cx;
-    var ds: cx;
-    if (c_norm_sqr(w) < below2 * below2) {
-        // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form.
-        var shc = cx(1.0, 0.0);
-        var g = cx(1.0, 0.0);
-        for (var k = BEAM_SERIES_TERMS; k >= 1u; k--) {
-            let k2 = real(2u * k);
-            shc = cx(1.0, 0.0) + c_mul(shc, w * (1.0 / (k2 * (k2 + 1.0))));
-            if (k < BEAM_SERIES_TERMS) {
-                let kr = real(k);
-                let ratio = (kr + 1.0) / (kr * (k2 + 2.0) * (k2 + 3.0));
-                g = cx(1.0, 0.0) + c_mul(g, w * ratio);
-            }
-        }
-        let scale = r_exp(-abs(z.x));
-        s = shc * (scale * x);
-        ds = (g * (scale / 6.0)) * (x * x * x);
-    } else {
-        s = c_mul(h.sh, inv_p);
-        ds = c_mul(h.ch * x - s, inv_2p2);
-    }
+    return c_norm_sqr(w) < below2 * below2;
+}
+
+// Mirrors beam::even_hyp with `series` false (inv_p = 1/p, inv_2p2 = 1/(2p²)).
+fn even_closed(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
+    let h = scaled_sinh_cosh(p * x);
     var e: EvenHyp;
     e.c = h.ch;
-    e.s = s;
-    e.dc = s * (x * 0.5);
-    e.ds = ds;
+    e.s = c_mul(h.sh, inv_p);
+    e.ds = c_mul(h.ch * x - e.s, inv_2p2);
+    e.dc = e.s * (x * 0.5);
+    return e;
+}
+
+// Mirrors beam::even_hyp with `series` true.
+fn even_hyp(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
+    var e = even_closed(p, inv_p, inv_2p2, x);
+    if (series_applies(p, x)) {
+        let t = even_series(p * x, x);
+        e.s = t.s;
+        e.ds = t.ds;
+        e.dc = e.s * (x * 0.5);
+    }
     return e;
 }
 
@@ -101,14 +123,38 @@ struct Family {
     p: cx,
 }
 
-// Mirrors beam::family along S.
-fn beam_family(big_p: Jet, a: real) -> Family {
+// Mirrors beam::family along S; `layer` for the boundary-layer family, whose series serves
+// only the nearer point (one series code path instead of two: lavapipe runs both sides of
+// every branch).
+fn beam_family(big_p: Jet, a: real, layer: bool) -> Family {
     let p = c_sqrt(big_p.v);
     // Mirrors beam::inverses.
     let inv_p = c_fast_recip(p);
     let inv_2p2 = c_mul(inv_p, inv_p) * 0.5;
-    let at_a = even_hyp(p, inv_p, inv_2p2, a);
-    let at_b = even_hyp(p, inv_p, inv_2p2, 1.0 - a);
+    let b = 1.0 - a;
+    var at_a: EvenHyp;
+    var at_b: EvenHyp;
+    if (layer) {
+        at_a = even_closed(p, inv_p, inv_2p2, a);
+        at_b = even_closed(p, inv_p, inv_2p2, b);
+        let near_a = a <= b;
+        let x = select(b, a, near_a);
+        if (series_applies(p, x)) {
+            let t = even_series(p * x, x);
+            if (near_a) {
+                at_a.s = t.s;
+                at_a.ds = t.ds;
+                at_a.dc = t.s * (x * 0.5);
+            } else {
+                at_b.s = t.s;
+                at_b.ds = t.ds;
+                at_b.dc = t.s * (x * 0.5);
+            }
+        }
+    } else {
+        at_a = even_hyp(p, inv_p, inv_2p2, a);
+        at_b = even_hyp(p, inv_p, inv_2p2, b);
+    }
     var f: Family;
     f.big_p = big_p;
     f.c_a = j_new(at_a.c, c_mul(at_a.dc, big_p.d));
@@ -138,8 +184,8 @@ fn beam_pieces(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
     let w2 = j_sub(one, j_scale(q2, 4.0 / xi2));
     let w = j_sqrt(w2);
     let one_w = j_add(w, one);
-    let f1 = beam_family(j_scale(j_div(q2, one_w), 2.0), r1);
-    let f2 = beam_family(j_scale(one_w, xi2 * 0.5), r1);
+    let f1 = beam_family(j_scale(j_div(q2, one_w), 2.0), r1, false);
+    let f2 = beam_family(j_scale(one_w, xi2 * 0.5), r1, true);
     let delta = j_scale(w, xi2);
     var out: BeamPieces;
     out.sigma = f1.p + f2.p;
@@ -184,9 +230,8 @@ fn unit(angle: real) -> cx {
 // (the first pass of the loop returns it unless guarded): the driver inlines it once.
 fn beam_pieces_guarded(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
     let q = s * PI;
-    let w2 = cx(1.0, 0.0) - c_mul(q, q) * (4.0 / (xi * xi));
     let wn = BEAM_CAUCHY_BELOW;
-    let guarded = c_norm_sqr(w2) < wn * wn * wn * wn;
+    let guarded = beam_degenerate(s, xi);
     let sign = select(real(-1.0), real(1.0), s.x >= 0.0);
     let branch = cx(sign * xi / (2.0 * PI), 0.0);
     let radius = xi * wn * wn / PI;
@@ -195,20 +240,25 @@ fn beam_pieces_guarded(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
     var dd = cx(0.0, 0.0);
     var dn = cx(0.0, 0.0);
     for (var k = 0u; k < BEAM_CAUCHY_NODES; k++) {
-        let u = unit(2.0 * PI * real(k) / real(BEAM_CAUCHY_NODES));
+        var u = cx(1.0, 0.0);
+        if (k > 0u) {
+            u = unit(2.0 * PI * real(k) / real(BEAM_CAUCHY_NODES));
+        }
         let z = select(s, branch + u * radius, guarded);
         let p = beam_pieces(z, r1, xi, clamped);
         if (!guarded) {
             return p;
         }
         let phase = unit(-p.sigma.y);
-        let kernel = c_div(u * radius, z - s);
+        // |z − S| ≥ 3R/4: one real division serves the kernel and the derivative's.
+        let inv_gap = c_fast_recip(z - s);
+        let kernel = c_mul(u * radius, inv_gap);
         let pd = c_mul(p.td.v, phase);
         let pn = c_mul(p.tn.v, phase);
         gd += c_mul(pd, kernel);
         gn += c_mul(pn, kernel);
-        dd += c_div(c_mul(pd, kernel), z - s);
-        dn += c_div(c_mul(pn, kernel), z - s);
+        dd += c_mul(c_mul(pd, kernel), inv_gap);
+        dn += c_mul(c_mul(pn, kernel), inv_gap);
     }
     let inv = 1.0 / real(BEAM_CAUCHY_NODES);
     gd = gd * inv;
@@ -231,6 +281,25 @@ fn beam_pieces_guarded(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
 // Mirrors beam::beam_terms.
 fn beam_terms(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
     let p = beam_pieces_guarded(s, r1, xi, clamped);
+    var t: Terms;
+    t.td = p.td.v;
+    t.tn = p.tn.v;
+    t.dtd = p.td.d * PI;
+    t.dtn = p.tn.d * PI;
+    return t;
+}
+
+// Mirrors beam::degenerate_point's test: S within the guard's circle (|w| < BEAM_CAUCHY_BELOW).
+fn beam_degenerate(s: cx, xi: real) -> bool {
+    let q = s * PI;
+    let w2 = cx(1.0, 0.0) - c_mul(q, q) * (4.0 / (xi * xi));
+    let wn = BEAM_CAUCHY_BELOW;
+    return c_norm_sqr(w2) < wn * wn * wn * wn;
+}
+
+// Mirrors beam::beam_terms_unguarded (the caller tests beam_degenerate).
+fn beam_terms_unguarded(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
+    let p = beam_pieces(s, r1, xi, clamped);
     var t: Terms;
     t.td = p.td.v;
     t.tn = p.tn.v;

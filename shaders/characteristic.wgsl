@@ -8,6 +8,9 @@
 override MODEL: u32 = MODEL_MIXED;
 // DEVICE_KIND: DEVICE_TMD or the viscous dashpot.
 override DEVICE_KIND: u32 = 0u;
+// ENDS: ENDS_CLAMPED or ENDS_HINGED where every bending cable's ends are alike, ENDS_MIXED
+// read per point.
+override ENDS: u32 = ENDS_MIXED;
 
 // One point's cable-device system (mirrors model::System for the sweep's devices).
 struct Sys {
@@ -16,7 +19,7 @@ struct Sys {
     c2: real,
     beam: bool,      // a tensioned beam when true (read through is_beam); (T) if neither
     bending: real,   // its ξ = L√(T/EI)
-    clamped: bool,   // its ends: clamped, or hinged
+    clamped: bool,   // its ends: clamped, or hinged (read through is_clamped)
     position: real,  // r1
     mu: real,
     nu: real,
@@ -48,6 +51,17 @@ fn is_beam(sys: Sys) -> bool {
 }
 
 // Mirrors Device::has_damper_mode.
+// A bending point's ends: clamped when true.
+fn is_clamped(sys: Sys) -> bool {
+    if (ENDS == ENDS_CLAMPED) {
+        return true;
+    }
+    if (ENDS == ENDS_HINGED) {
+        return false;
+    }
+    return sys.clamped;
+}
+
 fn is_tmd() -> bool {
     return DEVICE_KIND == DEVICE_TMD;
 }
@@ -135,7 +149,7 @@ fn system_terms(sys: Sys, s: cx) -> Terms {
         return sag_terms(s, sys.position, sys.c1, sys.c2);
     }
     if (is_beam(sys)) {
-        return beam_terms(s, sys.position, sys.bending, sys.clamped);
+        return beam_terms(s, sys.position, sys.bending, is_clamped(sys));
     }
     return taut_terms(s, sys.position);
 }
@@ -163,7 +177,30 @@ fn device_impedance(sys: Sys, s: cx) -> Impedance {
 
 // Mirrors System::characteristic.
 fn characteristic(sys: Sys, s: cx) -> CharValue {
-    let t = system_terms(sys, s);
+    return combine(sys, s, system_terms(sys, s));
+}
+
+// Whether a beam's closed forms degenerate at s (System::characteristic_unguarded is None).
+fn degenerate(sys: Sys, s: cx) -> bool {
+    return is_beam(sys) && beam_degenerate(s, sys.bending);
+}
+
+// Mirrors System::characteristic_unguarded where `degenerate` is false (the plain Newton
+// chains: the guard's contour work runs under a mask at every evaluation otherwise).
+fn characteristic_unguarded(sys: Sys, s: cx) -> CharValue {
+    var t: Terms;
+    if (is_sag(sys)) {
+        t = sag_terms(s, sys.position, sys.c1, sys.c2);
+    } else if (is_beam(sys)) {
+        t = beam_terms_unguarded(s, sys.position, sys.bending, is_clamped(sys));
+    } else {
+        t = taut_terms(s, sys.position);
+    }
+    return combine(sys, s, t);
+}
+
+// Mirrors System::combine.
+fn combine(sys: Sys, s: cx, t: Terms) -> CharValue {
     let z = device_impedance(sys, s);
     var v: CharValue;
     v.f = c_mul(z.d, t.td) + c_mul(z.n, t.tn);

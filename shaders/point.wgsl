@@ -64,13 +64,14 @@ struct Chain {
 }
 
 // One plain Newton step of a running chain with the evaluation `v` at its iterate (the step
-// of newton::newton_batch); the chain stops once it converged or the step is not finite.
+// of newton::newton_batch); the chain stops once it converged, or unconverged where the step
+// is not finite or `degenerate` (a beam's degenerate point: v is not accurate there).
 // Returns whether it converged.
-fn chain_step(c: ptr<function, Chain>, v: CharValue) -> bool {
+fn chain_step(c: ptr<function, Chain>, v: CharValue, degenerate: bool) -> bool {
     let max_step2 = NEWTON_MAX_STEP * NEWTON_MAX_STEP;
     let tol2 = NEWTON_TOL * NEWTON_TOL;
     var step = -c_fast_div(v.f, v.df);
-    let finite = c_is_finite(step);
+    let finite = c_is_finite(step) && !degenerate;
     let length2 = c_norm_sqr(step);
     if (length2 > max_step2) {
         step = clip_step(step, length2);
@@ -100,17 +101,17 @@ fn newton_batch(sys: Sys, seeds: ptr<function, Slots>, first: u32, count: u32) -
         var a = Chain((*seeds)[k], true);
         var b = Chain((*seeds)[min(k + 1u, SLOTS - 1u)], has_b);
         for (var it = 0u; it < NEWTON_MAX_ITER && (a.running || b.running); it++) {
-            let va = characteristic(sys, a.s);
-            let vb = characteristic(sys, b.s);
+            let va = characteristic_unguarded(sys, a.s);
+            let vb = characteristic_unguarded(sys, b.s);
             if (a.running) {
                 iterations += 1u;
-                if (chain_step(&a, va)) {
+                if (chain_step(&a, va, degenerate(sys, a.s))) {
                     converged |= 1u << k;
                 }
             }
             if (b.running) {
                 iterations += 1u;
-                if (chain_step(&b, vb)) {
+                if (chain_step(&b, vb, degenerate(sys, b.s))) {
                     converged |= 1u << (k + 1u);
                 }
             }
@@ -269,7 +270,7 @@ fn beam_first_order_seeds(sys: Sys, bare_base: u32, seeds: ptr<function, Slots>,
     var theta = PI * a;
     var layer = real(0.0);
     var two_m = real(1.0);
-    if (sys.clamped) {
+    if (is_clamped(sys)) {
         let delta = 1.0 / sys.bending;
         let span = 1.0 - 2.0 * delta;
         theta = PI * (a - delta) / span;

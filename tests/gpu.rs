@@ -255,9 +255,20 @@ fn gpu_viscous_sweep_matches_the_cpu() {
     assert_same_top(&report, &ref_report, 2e-5);
 }
 
-/// Cables on the first slot: a clamped beam (ξ = 20) and a hinged one (ξ = 300), and with
-/// `others` a taut string and a sagging cable besides.
-fn beam_grid(device: DeviceKind, others: bool) -> Grid {
+/// Which beams [`beam_grid`] puts on the first slot.
+#[derive(Clone, Copy)]
+enum Beams {
+    /// Two clamped beams (ξ = 20, 60): the kernel specialised for clamped ends.
+    Clamped,
+    /// One hinged beam (ξ = 300): specialised for hinged ends.
+    Hinged,
+    /// A clamped beam (ξ = 20), a hinged one (ξ = 300), a taut string and a sagging cable:
+    /// the ends and the model read per point.
+    Mixed,
+}
+
+/// Cables on the first slot (see [`Beams`]) over a TMD or viscous design grid.
+fn beam_grid(device: DeviceKind, beams: Beams) -> Grid {
     use cabledamp::model::Ends;
     let axes = match device {
         DeviceKind::Tmd => [
@@ -273,13 +284,19 @@ fn beam_grid(device: DeviceKind, others: bool) -> Grid {
             AxisSpec::parse("log:0.1:30:60").unwrap(),
         ],
     };
-    let mut cables = vec![
-        (0.0, Some((20.0, Ends::Clamped))),
-        (0.0, Some((300.0, Ends::Hinged))),
-    ];
-    if others {
-        cables.extend([(0.0, None), (1.0, None)]);
-    }
+    let cables = match beams {
+        Beams::Clamped => vec![
+            (0.0, Some((20.0, Ends::Clamped))),
+            (0.0, Some((60.0, Ends::Clamped))),
+        ],
+        Beams::Hinged => vec![(0.0, Some((300.0, Ends::Hinged)))],
+        Beams::Mixed => vec![
+            (0.0, Some((20.0, Ends::Clamped))),
+            (0.0, Some((300.0, Ends::Hinged))),
+            (0.0, None),
+            (1.0, None),
+        ],
+    };
     let (lambda2, bending) = cables.into_iter().unzip();
     Grid::new(
         device,
@@ -292,14 +309,15 @@ fn beam_grid(device: DeviceKind, others: bool) -> Grid {
 #[test]
 fn gpu_f32_matches_cpu_f64_on_bending_cables() {
     // MODEL.md §10's tensioned beam on the GPU (f32) against the CPU (f64): a TMD grid over
-    // clamped and hinged beams (the beam kernel), and viscous dampers at random points over
-    // beams, a string and a sagging cable (the per-point kernel). Few kernels: on lavapipe
+    // clamped beams (the beam kernel specialised for clamped ends), viscous dampers at random
+    // points over beams, a string and a sagging cable (the per-point kernel, ends read per
+    // point), and over a hinged beam (specialised for hinged ends). Few kernels: on lavapipe
     // each takes about 12 s to compile.
     let Some(mut gpu32) = gpu(Precision::F32) else {
         return;
     };
     let modes = 4;
-    let grid = beam_grid(DeviceKind::Tmd, false);
+    let grid = beam_grid(DeviceKind::Tmd, Beams::Clamped);
     let objective = Objective::max_min(vec![0, 1]);
     let job = SweepJob::new(
         grid.clone(),
@@ -329,26 +347,28 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
         got.len()
     );
 
-    let grid = beam_grid(DeviceKind::Viscous, true);
-    let objective = Objective::max_min(vec![1, 2]);
-    let random = SweepJob::new(
-        grid,
-        Sampling::Random { seed: 5 },
-        20_000,
-        modes,
-        objective,
-        8,
-    );
-    let cpu = run_sweep(&random, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
-    let gpu = run_sweep(&random, &mut gpu32, None, &Silent).unwrap();
-    assert_same_top(&gpu, &cpu, 2e-5);
-    assert_same_axis_max(&gpu, &cpu, 2e-5);
-    assert!(
-        gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
-        "{} vs {}",
-        gpu.failed,
-        cpu.failed
-    );
+    for (beams, points) in [(Beams::Mixed, 20_000), (Beams::Hinged, 4_000)] {
+        let grid = beam_grid(DeviceKind::Viscous, beams);
+        let objective = Objective::max_min(vec![1, 2]);
+        let random = SweepJob::new(
+            grid,
+            Sampling::Random { seed: 5 },
+            points,
+            modes,
+            objective,
+            8,
+        );
+        let cpu = run_sweep(&random, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
+        let gpu = run_sweep(&random, &mut gpu32, None, &Silent).unwrap();
+        assert_same_top(&gpu, &cpu, 2e-5);
+        assert_same_axis_max(&gpu, &cpu, 2e-5);
+        assert!(
+            gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
+            "{} vs {}",
+            gpu.failed,
+            cpu.failed
+        );
+    }
 }
 
 #[test]

@@ -73,8 +73,14 @@ impl Ends {
 }
 
 /// Terms of the power series of sinh(z)/z and of (cosh z − sinh(z)/z)/(2z²) used for |z| <
-/// [`SERIES_BELOW`].
+/// [`SERIES_BELOW`] in f64 (the last, |z|^20/21!, is below 2e-20).
 pub const SERIES_TERMS: u32 = 10;
+
+/// The series' terms in a precision: [`SERIES_TERMS`] in f64, 6 in f32 (|z|^12/13! < 2e-10,
+/// and the derivative series' last term 6·|z|^10/13! is 4e-8 of its first).
+pub fn series_terms<F: Real>() -> u32 {
+    if F::IS_F64 { SERIES_TERMS } else { 6 }
+}
 /// The nested series' ratios for k = 1..=[`SERIES_TERMS`]: term k over term k − 1 of
 /// shc(z) = Σ w^k/(2k+1)!, 1/((2k)(2k + 1)), and term k + 1 over term k of
 /// g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)!, (k + 1)/(k(2k + 2)(2k + 3)) (a table: the divisions cost
@@ -217,35 +223,42 @@ fn sin_cos<F: Real>(y: F) -> (F, F) {
 const SMALL_ANGLE: f64 = 0.1;
 
 /// [`EvenHyp`] of `p` (Re p ≥ 0) at `x` > 0; `inv_p` = 1/p and `inv_2p2` = 1/(2p²) (each
-/// family evaluates at two points: one division serves both).
+/// family evaluates at two points: one division serves both). The series serves |px| <
+/// [`SERIES_BELOW`] where `series` allows it: the boundary-layer family allows it only at the
+/// nearer end's point, as its far point (x ≥ 1/2, |p₂| ≥ ξ/√2) has |px| > 1.7 for ξ ≥ 5 (the
+/// kernels then run one series instead of two: a software renderer pays for both sides of
+/// every branch).
 #[inline(always)]
 pub fn even_hyp<F: Real>(
     p: Complex<F>,
     inv_p: Complex<F>,
     inv_2p2: Complex<F>,
     x: F,
+    series: bool,
 ) -> EvenHyp<F> {
     let z = p * x;
     let (sh, ch) = scaled_sinh_cosh_with(z, sin_cos(z.im));
     let w = z * z;
-    let (s, ds) =
-        if w.norm_sqr() < F::from_f64(SERIES_BELOW * SERIES_BELOW * SERIES_BELOW * SERIES_BELOW) {
-            // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form (w = z²).
-            let mut shc = Complex::one();
-            let mut g = Complex::one();
-            for k in (1..=SERIES_TERMS as usize).rev() {
-                shc = Complex::one() + shc * w.scale(F::from_f64(SERIES[k - 1].0));
-                if k < SERIES_TERMS as usize {
-                    g = Complex::one() + g * w.scale(F::from_f64(SERIES[k - 1].1));
-                }
+    let terms = series_terms::<F>() as usize;
+    let (s, ds) = if series
+        && w.norm_sqr() < F::from_f64(SERIES_BELOW * SERIES_BELOW * SERIES_BELOW * SERIES_BELOW)
+    {
+        // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form (w = z²).
+        let mut shc = Complex::one();
+        let mut g = Complex::one();
+        for k in (1..=terms).rev() {
+            shc = Complex::one() + shc * w.scale(F::from_f64(SERIES[k - 1].0));
+            if k < terms {
+                g = Complex::one() + g * w.scale(F::from_f64(SERIES[k - 1].1));
             }
-            let scale = (-z.re.abs()).exp();
-            let g = g.scale(scale / F::from_usize(6));
-            (shc.scale(scale * x), g.scale(x * x * x))
-        } else {
-            let s = sh * inv_p;
-            (s, (ch.scale(x) - s) * inv_2p2)
-        };
+        }
+        let scale = (-z.re.abs()).exp();
+        let g = g.scale(scale / F::from_usize(6));
+        (shc.scale(scale * x), g.scale(x * x * x))
+    } else {
+        let s = sh * inv_p;
+        (s, (ch.scale(x) - s) * inv_2p2)
+    };
     EvenHyp {
         c: ch,
         s,
@@ -285,12 +298,14 @@ pub fn inverses<F: Real>(p: Complex<F>) -> (Complex<F>, Complex<F>) {
     (inv_p, (inv_p * inv_p).scale(F::HALF))
 }
 
-fn family<F: Real>(big_p: Jet<F>, a: F, along: Along) -> Family<F> {
+/// One family's functions at a and b = 1 − a; `layer` for the boundary-layer family, whose
+/// series serves only the nearer point (see [`even_hyp`]).
+fn family<F: Real>(big_p: Jet<F>, a: F, layer: bool, along: Along) -> Family<F> {
     let p = big_p.v.sqrt();
     let b = F::ONE - a;
     let (inv_p, inv_2p2) = inverses(p);
-    let at_a = even_hyp(p, inv_p, inv_2p2, a);
-    let at_b = even_hyp(p, inv_p, inv_2p2, b);
+    let at_a = even_hyp(p, inv_p, inv_2p2, a, !layer || a <= b);
+    let at_b = even_hyp(p, inv_p, inv_2p2, b, !layer || b < a);
     let (c_a, s_a, c_b, s_b) = match along {
         Along::S => (
             Jet::new(at_a.c, at_a.dc * big_p.d),
@@ -354,8 +369,8 @@ pub fn beam_pieces<F: Real>(
     let w2 = Jet::constant(Complex::one()) - q2.scale(F::from_usize(4) / xi2);
     let w = w2.sqrt();
     let one_w = w + Jet::constant(Complex::one());
-    let f1 = family((q2 / one_w).scale(F::TWO), r1, along);
-    let f2 = family(one_w.scale(xi2 * F::HALF), r1, along);
+    let f1 = family((q2 / one_w).scale(F::TWO), r1, false, along);
+    let f2 = family(one_w.scale(xi2 * F::HALF), r1, true, along);
     let delta = w.scale(xi2);
     let sigma = f1.p + f2.p;
     let log_scale = -sigma.re;
@@ -428,10 +443,12 @@ pub fn beam_pieces_guarded<F: Real>(
         let z = branch + u.scale(radius);
         let p = beam_pieces(z, r1, xi, ends, along);
         let phase = unit(-p.sigma.im);
-        let kernel = u.scale(radius) / (z - s);
+        // |z − S| ≥ 3R/4: one real division serves the kernel and the derivative's.
+        let inv_gap = (z - s).fast_recip();
+        let kernel = u.scale(radius) * inv_gap;
         let (gd, gn) = (p.td.v * phase, p.tn.v * phase);
         let (dd, dn) = match along {
-            Along::S => (gd * kernel / (z - s), gn * kernel / (z - s)),
+            Along::S => (gd * kernel * inv_gap, gn * kernel * inv_gap),
             Along::Position => (p.td.d * phase * kernel, p.tn.d * phase * kernel),
         };
         for (acc, v) in sum.iter_mut().zip([gd * kernel, gn * kernel, dd, dn]) {
@@ -477,6 +494,25 @@ pub fn beam_terms<F: Real>(s: Complex<F>, r1: F, xi: F, ends: Ends) -> Terms<F> 
         dtd: p.td.d.scale(F::PI),
         dtn: p.tn.d.scale(F::PI),
     }
+}
+
+/// [`beam_terms`] without the degeneracy guard: `None` where `s` lies within the guard's
+/// circle (|w| < [`cauchy_below`]), where the closed forms lose their accuracy. For the
+/// sweep's plain Newton chains, which stop there and leave the slot to the guarded, deflated
+/// fallback (the guard's contour work, run under a mask on every evaluation, costs a software
+/// renderer's kernels more than the rare guarded step).
+#[inline(always)]
+pub fn beam_terms_unguarded<F: Real>(s: Complex<F>, r1: F, xi: F, ends: Ends) -> Option<Terms<F>> {
+    if degenerate_point(s, xi).is_some() {
+        return None;
+    }
+    let p = beam_pieces(s, r1, xi, ends, Along::S);
+    Some(Terms {
+        td: p.td.v,
+        tn: p.tn.v,
+        dtd: p.td.d.scale(F::PI),
+        dtn: p.tn.d.scale(F::PI),
+    })
 }
 
 /// ∂t_N/∂r1 of the beam at `s` (t_D does not depend on the position).
@@ -655,7 +691,7 @@ mod tests {
             (C::new(1e-8, 0.0), 1.0),
         ] {
             let (inv_p, inv_2p2) = inverses(p);
-            let e = even_hyp(p, inv_p, inv_2p2, x);
+            let e = even_hyp(p, inv_p, inv_2p2, x, true);
             let scale = (-(p.re * x)).exp();
             let zx = p.scale(x);
             let cosh = (zx.exp() + (-zx).exp()).scale(0.5 * scale);

@@ -51,7 +51,7 @@ fn basis(big_p: [C; 2], len: f64, t: f64) -> [[C; 4]; 4] {
     let (pp1, pp2) = (big_p[0], big_p[1]);
     // even_hyp is scaled by e^{−t·Re p₁}; undo it (the string-like family stays moderate).
     let (inv_p, inv_2p2) = inverses(p1);
-    let h = even_hyp(p1, inv_p, inv_2p2, t);
+    let h = even_hyp(p1, inv_p, inv_2p2, t, true);
     let unscale = (t * p1.re).exp();
     let (ch, sh) = (h.c.scale(unscale), h.s.scale(unscale));
     let e0 = (-(p2 * t)).exp();

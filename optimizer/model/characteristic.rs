@@ -10,7 +10,7 @@
 //! returned F and dF/dS are the true ones times a real positive number that depends on S.
 //! Roots, Newton steps F/F', arguments of F, and ratios −(∂F/∂p)/(∂F/∂S) are unaffected.
 
-use super::beam::{Ends, beam_position_partial_tn, beam_terms};
+use super::beam::{Ends, beam_position_partial_tn, beam_terms, beam_terms_unguarded};
 use super::complex::{Complex, scaled_sinh_cosh};
 use super::device::{Device, DeviceParam};
 use super::real::Real;
@@ -228,7 +228,24 @@ impl<F: Real> System<F> {
     /// F(S) and dF/dS.
     #[inline(always)]
     pub fn characteristic(&self, s: Complex<F>) -> CharValue<F> {
-        let t = self.terms(s);
+        self.combine(s, self.terms(s))
+    }
+
+    /// [`Self::characteristic`] for the sweep's plain Newton chains: `None` where a beam's
+    /// closed forms degenerate (see [`super::beam::beam_terms_unguarded`]); the string's
+    /// and the sagging cable's never do.
+    #[inline(always)]
+    pub fn characteristic_unguarded(&self, s: Complex<F>) -> Option<CharValue<F>> {
+        let t = match self.model {
+            CableModel::Beam { xi, ends } => beam_terms_unguarded(s, self.position, xi, ends)?,
+            _ => self.terms(s),
+        };
+        Some(self.combine(s, t))
+    }
+
+    /// F = D·t_D + N·t_N and its derivative from the cable terms at `s`.
+    #[inline(always)]
+    fn combine(&self, s: Complex<F>, t: Terms<F>) -> CharValue<F> {
         let z = self.device.impedance(s);
         CharValue {
             f: z.d * t.td + z.n * t.tn,

@@ -125,7 +125,8 @@ fn clip_step<F: Real>(step: Complex<F>, length2: F, max_step: F) -> Complex<F> {
 
 /// Plain (undeflated) Newton on several seeds at once, iterated in lockstep so that the
 /// independent iterations overlap in the CPU's pipeline. `seeds[first..count]` are replaced by
-/// the last iterates; returns a bit mask of the converged ones and the total iterations.
+/// the last iterates; returns a bit mask of the converged ones and the total iterations. A
+/// chain stops unconverged where [`System::characteristic_unguarded`] gives no value.
 #[allow(clippy::needless_range_loop)] // mirrors the WGSL kernel's slot loop
 pub fn newton_batch<F: Real, const M: usize>(
     system: &System<F>,
@@ -150,7 +151,12 @@ pub fn newton_batch<F: Real, const M: usize>(
             }
             iterations += 1;
             let s = seeds[k];
-            let v = system.characteristic(s);
+            // A chain that reaches a beam's degenerate point stops unconverged: the guarded,
+            // deflated fallback takes the slot.
+            let Some(v) = system.characteristic_unguarded(s) else {
+                active &= !(1 << k);
+                continue;
+            };
             let mut step = -v.f.fast_div(v.df);
             if !step.is_finite() {
                 active &= !(1 << k);
@@ -200,5 +206,39 @@ mod tests {
         assert!(second.converged);
         assert!((second.s - first.s).abs() > 0.1);
         assert!(sys.characteristic(second.s).f.abs() < 1e-10);
+    }
+
+    #[test]
+    fn a_plain_chain_stops_unconverged_at_a_beams_degenerate_point() {
+        use crate::model::Ends;
+        // ξ = 5: S_b = −ξ/(2π) ≈ −0.80, where a heavily damped TMD's real root can lie.
+        let xi = 5.0;
+        let sys = System::new(
+            CableModel::Beam {
+                xi,
+                ends: Ends::Clamped,
+            },
+            Device::Tmd {
+                mass_ratio: 0.05,
+                freq_ratio: 1.0,
+                damping_ratio: 0.1,
+            },
+            0.3,
+        );
+        let branch = Complex::real(-xi / (2.0 * std::f64::consts::PI));
+        let near = branch + Complex::new(1e-4, 1e-4);
+        assert!(sys.characteristic_unguarded(near).is_none());
+        assert!(sys.characteristic(near).f.is_finite());
+        let away = Complex::new(-0.05, 1.1);
+        assert!(sys.characteristic_unguarded(away).is_some());
+        let opts = NewtonOptions::reference();
+        let mut seeds = [near, away];
+        let (converged, iterations) = newton_batch(&sys, &mut seeds, 0, 2, &opts);
+        // The chain at the degenerate point stops at once, where it was; the other converges.
+        assert_eq!(converged, 0b10);
+        assert_eq!(seeds[0], near);
+        assert!(iterations > 1);
+        let root = sys.characteristic(seeds[1]);
+        assert!(root.f.abs() < 1e-9 * root.df.abs(), "{:?}", seeds[1]);
     }
 }

@@ -5,15 +5,18 @@ use super::super::backend::SweepError;
 use super::super::job::{Sampling, SweepJob};
 use super::GpuBackend;
 use super::prelude::{
-    DEVICE_TMD, DEVICE_VISCOUS, KernelConfig, SAMPLING_GRID, SAMPLING_RANDOM, merge_source,
-    sweep_source,
+    DEVICE_TMD, DEVICE_VISCOUS, ENDS_CLAMPED, ENDS_HINGED, ENDS_MIXED, KernelConfig, SAMPLING_GRID,
+    SAMPLING_RANDOM, merge_source, sweep_source,
 };
 use crate::model::DeviceKind;
+use crate::model::Ends;
 
 /// What the sweep pipelines are specialised for beyond the source: override constants.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(super) struct Specialisation {
     device: u32,
+    /// The bending cables' ends, where all are alike (lavapipe runs both forms otherwise).
+    ends: u32,
     sampling: u32,
     objective_min: bool,
 }
@@ -42,6 +45,19 @@ impl GpuBackend {
             device: match job.grid.device {
                 DeviceKind::Tmd => DEVICE_TMD,
                 DeviceKind::Viscous => DEVICE_VISCOUS,
+            },
+            ends: {
+                let cables = job.grid.values(crate::sweep::grid::SLOT_LAMBDA2).len();
+                let ends: Vec<Ends> = (0..cables)
+                    .filter_map(|i| job.grid.bending(i).map(|(_, e)| e))
+                    .collect();
+                match ends.first() {
+                    Some(&first) if ends.iter().all(|&e| e == first) => match first {
+                        Ends::Clamped => ENDS_CLAMPED,
+                        Ends::Hinged => ENDS_HINGED,
+                    },
+                    _ => ENDS_MIXED,
+                }
             },
             sampling: match job.sampling {
                 Sampling::Grid => SAMPLING_GRID,
@@ -119,6 +135,7 @@ impl GpuBackend {
         let constants = [
             ("MODEL", model as f64),
             ("DEVICE_KIND", sp.device as f64),
+            ("ENDS", sp.ends as f64),
             ("SAMPLING", sp.sampling as f64),
             ("OBJECTIVE_MIN", if sp.objective_min { 1.0 } else { 0.0 }),
             ("WRITE_FIELD", if field { 1.0 } else { 0.0 }),

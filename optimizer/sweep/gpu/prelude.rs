@@ -42,6 +42,12 @@ pub const SAMPLING_RANDOM: u32 = 1;
 pub const DEVICE_TMD: u32 = 0;
 /// `Params::device` for a viscous dashpot.
 pub const DEVICE_VISCOUS: u32 = 1;
+/// The `ENDS` override where every bending cable of a job is clamped.
+pub const ENDS_CLAMPED: u32 = 0;
+/// … every one hinged.
+pub const ENDS_HINGED: u32 = 1;
+/// … both kinds, or no bending cable: read per point.
+pub const ENDS_MIXED: u32 = 2;
 /// Bindings of the sweep kernel (group 0).
 pub const BINDING_PARAMS: u32 = 0;
 /// See [`BINDING_PARAMS`].
@@ -310,12 +316,17 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         Precision::F32 => point_options::<f32>().tol as f64,
         Precision::F64 => options.tol,
     };
-    let (cauchy_below, cauchy_nodes) = match config.precision {
+    let (cauchy_below, cauchy_nodes, series_terms) = match config.precision {
         Precision::F32 => (
             beam::cauchy_below::<f32>() as f64,
             beam::cauchy_nodes::<f32>(),
+            beam::series_terms::<f32>(),
         ),
-        Precision::F64 => (beam::cauchy_below::<f64>(), beam::cauchy_nodes::<f64>()),
+        Precision::F64 => (
+            beam::cauchy_below::<f64>(),
+            beam::cauchy_nodes::<f64>(),
+            beam::series_terms::<f64>(),
+        ),
     };
     let u = |x: usize| U32(x as u32);
     vec![
@@ -343,6 +354,9 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         ("NO_SLOT", U32(NO_SLOT)),
         ("SAMPLING_GRID", U32(SAMPLING_GRID)),
         ("DEVICE_TMD", U32(DEVICE_TMD)),
+        ("ENDS_CLAMPED", U32(ENDS_CLAMPED)),
+        ("ENDS_HINGED", U32(ENDS_HINGED)),
+        ("ENDS_MIXED", U32(ENDS_MIXED)),
         ("SLOT_LAMBDA2", u(SLOT_LAMBDA2)),
         ("SLOT_POSITION", u(SLOT_POSITION)),
         ("SLOT_MASS_RATIO", u(SLOT_MASS_RATIO)),
@@ -372,7 +386,7 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         ("MODEL_SAG", U32(MODEL_SAG)),
         ("MODEL_MIXED", U32(MODEL_MIXED)),
         ("MODEL_BEAM", U32(MODEL_BEAM)),
-        ("BEAM_SERIES_TERMS", U32(beam::SERIES_TERMS)),
+        ("BEAM_SERIES_TERMS", U32(series_terms)),
         ("BEAM_SERIES_BELOW", Real(beam::SERIES_BELOW)),
         ("BEAM_CAUCHY_BELOW", Real(cauchy_below)),
         ("BEAM_CAUCHY_NODES", U32(cauchy_nodes)),
@@ -462,6 +476,12 @@ pub const SHADERS: [(&str, &str); 7] = [
 const NO_BEAM_TERMS: &str = "// No cable of this kernel bends (BEAMS is false): never called.
 fn beam_terms(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
     return taut_terms(s, r1);
+}
+fn beam_terms_unguarded(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
+    return taut_terms(s, r1);
+}
+fn beam_degenerate(s: cx, xi: real) -> bool {
+    return false;
 }
 ";
 
