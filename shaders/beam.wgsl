@@ -278,15 +278,19 @@ fn beam_pieces_guarded(s: cx, r1: real, xi: real, clamped: bool) -> BeamPieces {
     return out;
 }
 
-// Mirrors beam::beam_terms.
-fn beam_terms(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
-    let p = beam_pieces_guarded(s, r1, xi, clamped);
+// The terms and their S-derivatives from the pieces' jets along q = πS.
+fn terms_of(p: BeamPieces) -> Terms {
     var t: Terms;
     t.td = p.td.v;
     t.tn = p.tn.v;
     t.dtd = p.td.d * PI;
     t.dtn = p.tn.d * PI;
     return t;
+}
+
+// Mirrors beam::beam_terms.
+fn beam_terms(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
+    return terms_of(beam_pieces_guarded(s, r1, xi, clamped));
 }
 
 // Mirrors beam::degenerate_point's test: S within the guard's circle (|w| < BEAM_CAUCHY_BELOW).
@@ -299,11 +303,5 @@ fn beam_degenerate(s: cx, xi: real) -> bool {
 
 // Mirrors beam::beam_terms_unguarded (the caller tests beam_degenerate).
 fn beam_terms_unguarded(s: cx, r1: real, xi: real, clamped: bool) -> Terms {
-    let p = beam_pieces(s, r1, xi, clamped);
-    var t: Terms;
-    t.td = p.td.v;
-    t.tn = p.tn.v;
-    t.dtd = p.td.d * PI;
-    t.dtn = p.tn.d * PI;
-    return t;
+    return terms_of(beam_pieces(s, r1, xi, clamped));
 }

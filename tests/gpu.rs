@@ -203,16 +203,7 @@ fn gpu_random_points_across_chunks_match_the_cpu() {
         objective,
         8,
     );
-    let cpu = run_sweep(&job, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
-    let gpu = run_sweep(&job, &mut gpu32, None, &Silent).unwrap();
-    assert_same_top(&gpu, &cpu, 2e-5);
-    assert_same_axis_max(&gpu, &cpu, 2e-5);
-    assert!(
-        gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
-        "{} vs {}",
-        gpu.failed,
-        cpu.failed
-    );
+    let gpu = assert_random_parity(&job, &mut gpu32);
     assert_eq!(gpu.points, 1_300_000);
 }
 
@@ -253,6 +244,22 @@ fn gpu_viscous_sweep_matches_the_cpu() {
         "a viscous damper has no damper mode"
     );
     assert_same_top(&report, &ref_report, 2e-5);
+}
+
+/// A random-points job on the GPU (f32) against the CPU (f64): the same best points and
+/// axis maxima within 2e-5, and failed points within 1 + 1 %. Returns the GPU's report.
+fn assert_random_parity(job: &SweepJob, gpu32: &mut GpuBackend) -> SweepReport {
+    let cpu = run_sweep(job, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
+    let gpu = run_sweep(job, gpu32, None, &Silent).unwrap();
+    assert_same_top(&gpu, &cpu, 2e-5);
+    assert_same_axis_max(&gpu, &cpu, 2e-5);
+    assert!(
+        gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
+        "{} vs {}",
+        gpu.failed,
+        cpu.failed
+    );
+    gpu
 }
 
 /// Which beams [`beam_grid`] puts on the first slot.
@@ -358,16 +365,7 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
             objective,
             8,
         );
-        let cpu = run_sweep(&random, &mut CpuBackend::new(Precision::F64), None, &Silent).unwrap();
-        let gpu = run_sweep(&random, &mut gpu32, None, &Silent).unwrap();
-        assert_same_top(&gpu, &cpu, 2e-5);
-        assert_same_axis_max(&gpu, &cpu, 2e-5);
-        assert!(
-            gpu.failed.abs_diff(cpu.failed) <= 1 + cpu.failed / 100,
-            "{} vs {}",
-            gpu.failed,
-            cpu.failed
-        );
+        assert_random_parity(&random, &mut gpu32);
     }
 }
 
