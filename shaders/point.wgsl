@@ -442,6 +442,10 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
     }
     if (is_tmd()) {
         complete_heavy_tmd(sys, &found, &n_found, out);
+        // Mirrors solve_point_from: a failed seed made good by the heavy completion.
+        if ((*out).status != STATUS_OK && n_found >= count - first) {
+            (*out).status = STATUS_OK;
+        }
     }
 }
 

@@ -425,6 +425,13 @@ fn solve_point_from<F: Real>(
     }
     if has_damper {
         complete_heavy_tmd(system, &mut found, &mut n_found, &mut out, options, &accept);
+        // A failed seed is made good where the heavy completion found a root in its place
+        // (as many roots as seeds: a heavy TMD's damper seed can fail where deflated Newton
+        // from the far-field estimate finds its root); the labelling then decides, and flags
+        // STATUS_MISSING where a mode still lacks.
+        if out.status != STATUS_OK && n_found >= count - first {
+            out.status = STATUS_OK;
+        }
     }
     out
 }
@@ -800,6 +807,66 @@ mod tests {
             }
         }
         assert_eq!(checked, 108);
+    }
+
+    #[test]
+    fn a_heavy_tmd_whose_damper_seed_fails_is_completed_not_failed() {
+        // Three of the beam bench's 200 000 designs (ξ = 100 clamped): μ ≈ 0.1, ν ≈ 1.13–1.19,
+        // η ≈ 0.88–0.90. The damper seed's Newton fails; the heavy completion finds the damper
+        // root (ζ ≈ 0.95). The point is complete and agrees with the verified solver.
+        let model = CableModel::Beam {
+            xi: 100.0,
+            ends: Ends::Clamped,
+        };
+        let modes = 5;
+        let b = bare(&model, modes);
+        for (r1, mu, nu, eta) in [
+            (
+                0.4887390029325513,
+                0.09507820136852396,
+                1.185923753665689,
+                0.8855520163326847,
+            ),
+            (
+                0.28087976539589443,
+                0.09860703812316716,
+                1.1253176930596285,
+                0.8975924251538929,
+            ),
+            (
+                0.45824046920821115,
+                0.09934995112414467,
+                1.161290322580645,
+                0.8815745457481851,
+            ),
+        ] {
+            let dev = Device::Tmd {
+                mass_ratio: mu,
+                freq_ratio: nu,
+                damping_ratio: eta,
+            };
+            let sys = System::new(model, dev, r1);
+            let roots = solve_point(&sys, &b, modes, None, &point_options());
+            let got = label_point(&sys, &roots, modes);
+            assert_eq!(got.status, STATUS_OK, "{sys:?}");
+            let reference = solve_modes(&sys, modes);
+            assert!(reference.verified);
+            let damper = reference.modes.iter().find(|m| m.label == Label::Damper);
+            let z = damper.unwrap().zeta().unwrap();
+            assert!(
+                z > 0.9 && (got.zeta[0] - z).abs() < 1e-9,
+                "{} vs {z}",
+                got.zeta[0]
+            );
+            for n in 1..=modes {
+                let z = reference.cable(n).unwrap().zeta().unwrap();
+                assert!(
+                    (got.zeta[n] - z).abs() < 1e-9,
+                    "mode {n}: {} vs {z}",
+                    got.zeta[n]
+                );
+            }
+        }
     }
 
     #[test]
