@@ -72,14 +72,25 @@ impl Ends {
     }
 }
 
-/// Terms of the power series of sinh(z)/z and of (cosh z − sinh(z)/z)/(2z²) used for |z| <
-/// [`SERIES_BELOW`] in f64 (the last, |z|^20/21!, is below 2e-20).
+/// Most terms of the power series of sinh(z)/z and of (cosh z − sinh(z)/z)/(2z²) any
+/// precision takes (the size of their table).
 pub const SERIES_TERMS: u32 = 10;
 
-/// The series' terms in a precision: [`SERIES_TERMS`] in f64, 6 in f32 (|z|^12/13! < 2e-10,
-/// and the derivative series' last term 6·|z|^10/13! is 4e-8 of its first).
+/// Below this |z| (`series_below`) the even functions come from their series; above it from
+/// sinh and cosh, where the derivative's cancellation in cosh z − sinh(z)/z costs a factor
+/// 3/|z|² (only the P-derivative: the values stay exact): 300ε in f64 at 0.1, 48ε in f32 at
+/// 0.25 (ε = 2.2e-16 and 1.2e-7). Small radii keep the series rare and short: a software
+/// renderer runs it at every evaluation (both sides of a branch), the CPU wherever a device
+/// sits near an end.
+pub fn series_below<F: Real>() -> F {
+    F::from_f64(if F::IS_F64 { 0.1 } else { 0.25 })
+}
+
+/// The series' terms in a precision, for |w| = |z|² below `series_below`²: in f64 5 (|w| <
+/// 0.01: the first term left out, 6·6·w⁵/13!, is 6e-19 of the derivative series' first; shc's,
+/// w⁶/13!, 2e-22), in f32 3 (|w| < 0.0625: 6·4·w³/9!, 1.6e-8; w⁴/9!, 4e-11).
 pub fn series_terms<F: Real>() -> u32 {
-    if F::IS_F64 { SERIES_TERMS } else { 6 }
+    if F::IS_F64 { 5 } else { 3 }
 }
 /// The nested series' ratios for k = 1..=[`SERIES_TERMS`]: term k over term k − 1 of
 /// shc(z) = Σ w^k/(2k+1)!, 1/((2k)(2k + 1)), and term k + 1 over term k of
@@ -98,10 +109,6 @@ const SERIES: [(f64, f64); SERIES_TERMS as usize] = {
     }
     t
 };
-
-/// Below this |z| the even functions come from their series (above it, from sinh and cosh;
-/// the cancellation in cosh z − sinh(z)/z then costs at most a factor 4).
-pub const SERIES_BELOW: f64 = 1.0;
 
 /// Below this |w| the terms come from a contour integral (see the module docs): on its circle
 /// |w| is about twice this, where the clamped terms' cancellation (relative error growing like
@@ -224,7 +231,7 @@ const SMALL_ANGLE: f64 = 0.1;
 
 /// [`EvenHyp`] of `p` (Re p ≥ 0) at `x` > 0; `inv_p` = 1/p and `inv_2p2` = 1/(2p²) (each
 /// family evaluates at two points: one division serves both). The series serves |px| <
-/// [`SERIES_BELOW`] where `series` allows it: the boundary-layer family allows it only at the
+/// [`series_below`] where `series` allows it: the boundary-layer family allows it only at the
 /// nearer end's point, as its far point (x ≥ 1/2, |p₂| ≥ ξ/√2) has |px| > 1.7 for ξ ≥ 5 (the
 /// kernels then run one series instead of two: a software renderer pays for both sides of
 /// every branch).
@@ -240,9 +247,8 @@ pub fn even_hyp<F: Real>(
     let (sh, ch) = scaled_sinh_cosh_with(z, sin_cos(z.im));
     let w = z * z;
     let terms = series_terms::<F>() as usize;
-    let (s, ds) = if series
-        && w.norm_sqr() < F::from_f64(SERIES_BELOW * SERIES_BELOW * SERIES_BELOW * SERIES_BELOW)
-    {
+    let below = series_below::<F>();
+    let (s, ds) = if series && w.norm_sqr() < below * below * below * below {
         // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form (w = z²).
         let mut shc = Complex::one();
         let mut g = Complex::one();
@@ -684,10 +690,13 @@ mod tests {
 
     #[test]
     fn even_functions_match_their_definitions_on_both_sides_of_the_series_switch() {
+        // |px| = 0.085 and 0.089 (series), 0.103 and 0.85 (sinh and cosh), 1e-8.
+        assert_eq!(series_below::<f64>(), 0.1);
         for (p, x) in [
+            (C::new(0.03, 0.08), 1.0),
+            (C::new(0.09, 0.05), 1.0),
+            (C::new(2.0, -1.0), 0.04),
             (C::new(0.3, 0.8), 1.0),
-            (C::new(0.9, 0.5), 1.0),
-            (C::new(2.0, -1.0), 0.4),
             (C::new(1e-8, 0.0), 1.0),
         ] {
             let (inv_p, inv_2p2) = inverses(p);

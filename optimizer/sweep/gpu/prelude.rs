@@ -316,15 +316,17 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         Precision::F32 => point_options::<f32>().tol as f64,
         Precision::F64 => options.tol,
     };
-    let (cauchy_below, cauchy_nodes, series_terms) = match config.precision {
+    let (cauchy_below, cauchy_nodes, series_below, series_terms) = match config.precision {
         Precision::F32 => (
             beam::cauchy_below::<f32>() as f64,
             beam::cauchy_nodes::<f32>(),
+            beam::series_below::<f32>() as f64,
             beam::series_terms::<f32>(),
         ),
         Precision::F64 => (
             beam::cauchy_below::<f64>(),
             beam::cauchy_nodes::<f64>(),
+            beam::series_below::<f64>(),
             beam::series_terms::<f64>(),
         ),
     };
@@ -387,7 +389,7 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         ("MODEL_MIXED", U32(MODEL_MIXED)),
         ("MODEL_BEAM", U32(MODEL_BEAM)),
         ("BEAM_SERIES_TERMS", U32(series_terms)),
-        ("BEAM_SERIES_BELOW", Real(beam::SERIES_BELOW)),
+        ("BEAM_SERIES_BELOW", Real(series_below)),
         ("BEAM_CAUCHY_BELOW", Real(cauchy_below)),
         ("BEAM_CAUCHY_NODES", U32(cauchy_nodes)),
         ("FIELD_STRIDE", u(config.field_stride())),
