@@ -870,6 +870,55 @@ mod tests {
     }
 
     #[test]
+    fn beam_points_agree_with_the_verified_solver_down_to_xi_5() {
+        // Small ξ puts the degenerate point S_b = −ξ/(2π) (−0.80 at ξ = 5) among the heavily
+        // damped TMD roots, where the plain chains stop and the guarded fallback takes over.
+        // Every point is complete and agrees with the verified solver, the damper mode too.
+        let modes = 4;
+        let (mut checked, mut flagged) = (0, 0);
+        for ends in Ends::ALL {
+            for xi in [5.0, 12.0, 100.0] {
+                let model = CableModel::Beam { xi, ends };
+                let b = bare(&model, modes);
+                for &r1 in &[0.05, 0.2, 0.5] {
+                    for &nu in &[0.9, 1.3] {
+                        for &eta in &[0.05, 0.5, 1.5] {
+                            let dev = Device::Tmd {
+                                mass_ratio: 0.05,
+                                freq_ratio: nu,
+                                damping_ratio: eta,
+                            };
+                            let sys = System::new(model, dev, r1);
+                            let roots = solve_point(&sys, &b, modes, None, &point_options());
+                            let got = label_point(&sys, &roots, modes);
+                            checked += 1;
+                            if got.status != STATUS_OK {
+                                flagged += 1;
+                                continue;
+                            }
+                            let reference = solve_modes(&sys, modes);
+                            assert!(reference.verified, "{sys:?}");
+                            for n in 1..=modes {
+                                let z = reference.cable(n).unwrap().zeta().unwrap();
+                                assert!(
+                                    (got.zeta[n] - z).abs() < 1e-8,
+                                    "{sys:?} mode {n}: {} vs {z}",
+                                    got.zeta[n]
+                                );
+                            }
+                            let damper = reference.modes.iter().find(|m| m.label == Label::Damper);
+                            let z = damper.unwrap().zeta().unwrap();
+                            assert!((got.zeta[0] - z).abs() < 1e-8, "{sys:?} damper");
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 108);
+        assert_eq!(flagged, 0, "{flagged} of {checked} flagged");
+    }
+
+    #[test]
     fn warm_start_gives_the_same_modes_in_fewer_iterations() {
         // On a sagging cable (plain bare-root cold seeds) and on a taut one (first-order seeds).
         for model in [CableModel::Sag { lambda2: 2.0 }, CableModel::Taut] {
