@@ -55,39 +55,49 @@ struct EvenHyp {
     ds: cx,
 }
 
-// The series of sinh(z)/z·e^{−|Re z|}·x and of its P-derivative, for |z| < BEAM_SERIES_BELOW
-// (the series branch of beam::even_hyp).
+// The series of sinh(z)/z·e^{−|Re z|}·x and of its P-derivative at z = px, and whether it
+// serves there (|z| < BEAM_SERIES_BELOW: the series branch of beam::even_hyp).
 struct EvenSeries {
+    applies: bool,
     s: cx,
     ds: cx,
 }
 
-fn even_series(z: cx, x: real) -> EvenSeries {
-    let w = c_mul(z, z);
-    // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form.
-    var shc = cx(1.0, 0.0);
-    var g = cx(1.0, 0.0);
-    for (var k = BEAM_SERIES_TERMS; k >= 1u; k--) {
-        let k2 = real(2u * k);
-        shc = cx(1.0, 0.0) + c_mul(shc, w * (1.0 / (k2 * (k2 + 1.0))));
-        if (k < BEAM_SERIES_TERMS) {
-            let kr = real(k);
-            let ratio = (kr + 1.0) / (kr * (k2 + 2.0) * (k2 + 3.0));
-            g = cx(1.0, 0.0) + c_mul(g, w * ratio);
-        }
-    }
-    let scale = r_exp(-abs(z.x));
-    var out: EvenSeries;
-    out.s = shc * (scale * x);
-    out.ds = (g * (scale / 6.0)) * (x * x * x);
-    return out;
-}
-
-fn series_applies(p: cx, x: real) -> bool {
+fn even_series(p: cx, x: real) -> EvenSeries {
     let z = p * x;
     let w = c_mul(z, z);
     let below2 = BEAM_SERIES_BELOW * BEAM_SERIES_BELOW;
-    return c_norm_sqr(w) < below2 * below2;
+    var out: EvenSeries;
+    out.applies = c_norm_sqr(w) < below2 * below2;
+    if (out.applies) {
+        // shc(z) = Σ w^k/(2k+1)!, g(z) = Σ_{k≥1} k·w^{k−1}/(2k+1)! in nested form.
+        var shc = cx(1.0, 0.0);
+        var g = cx(1.0, 0.0);
+        for (var k = BEAM_SERIES_TERMS; k >= 1u; k--) {
+            let k2 = real(2u * k);
+            shc = cx(1.0, 0.0) + c_mul(shc, w * (1.0 / (k2 * (k2 + 1.0))));
+            if (k < BEAM_SERIES_TERMS) {
+                let kr = real(k);
+                let ratio = (kr + 1.0) / (kr * (k2 + 2.0) * (k2 + 3.0));
+                g = cx(1.0, 0.0) + c_mul(g, w * ratio);
+            }
+        }
+        let scale = r_exp(-abs(z.x));
+        out.s = shc * (scale * x);
+        out.ds = (g * (scale / 6.0)) * (x * x * x);
+    }
+    return out;
+}
+
+// `e` at x with the series' values where it serves.
+fn take_series(e: EvenHyp, t: EvenSeries, x: real) -> EvenHyp {
+    var out = e;
+    if (t.applies) {
+        out.s = t.s;
+        out.ds = t.ds;
+        out.dc = t.s * (x * 0.5);
+    }
+    return out;
 }
 
 // Mirrors beam::even_hyp with `series` false (inv_p = 1/p, inv_2p2 = 1/(2p²)).
@@ -103,14 +113,7 @@ fn even_closed(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
 
 // Mirrors beam::even_hyp with `series` true.
 fn even_hyp(p: cx, inv_p: cx, inv_2p2: cx, x: real) -> EvenHyp {
-    var e = even_closed(p, inv_p, inv_2p2, x);
-    if (series_applies(p, x)) {
-        let t = even_series(p * x, x);
-        e.s = t.s;
-        e.ds = t.ds;
-        e.dc = e.s * (x * 0.5);
-    }
-    return e;
+    return take_series(even_closed(p, inv_p, inv_2p2, x), even_series(p, x), x);
 }
 
 // One family's functions at the device and at the far side, as jets along S.
@@ -138,18 +141,11 @@ fn beam_family(big_p: Jet, a: real, layer: bool) -> Family {
         at_a = even_closed(p, inv_p, inv_2p2, a);
         at_b = even_closed(p, inv_p, inv_2p2, b);
         let near_a = a <= b;
-        let x = select(b, a, near_a);
-        if (series_applies(p, x)) {
-            let t = even_series(p * x, x);
-            if (near_a) {
-                at_a.s = t.s;
-                at_a.ds = t.ds;
-                at_a.dc = t.s * (x * 0.5);
-            } else {
-                at_b.s = t.s;
-                at_b.ds = t.ds;
-                at_b.dc = t.s * (x * 0.5);
-            }
+        let t = even_series(p, select(b, a, near_a));
+        if (near_a) {
+            at_a = take_series(at_a, t, a);
+        } else {
+            at_b = take_series(at_b, t, b);
         }
     } else {
         at_a = even_hyp(p, inv_p, inv_2p2, a);

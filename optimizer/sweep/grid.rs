@@ -251,6 +251,13 @@ impl Grid {
         self.bending.get(i).copied().flatten()
     }
 
+    /// The ends every bending cable shares, if any cable bends and all have the same.
+    pub fn common_ends(&self) -> Option<Ends> {
+        let mut ends = self.bending.iter().flatten().map(|&(_, e)| e);
+        let first = ends.next()?;
+        ends.all(|e| e == first).then_some(first)
+    }
+
     /// Whether any cable bends.
     pub fn has_bending(&self) -> bool {
         !self.bending.is_empty()
@@ -315,6 +322,21 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn common_ends_are_those_every_bending_cable_shares() {
+        let grid = |bending: Vec<Option<(f64, Ends)>>| {
+            let axes = [0.0, 0.3, 0.02, 1.0, 0.1].map(AxisSpec::Single);
+            Grid::new(DeviceKind::Tmd, axes)
+                .with_slot_values(SLOT_LAMBDA2, vec![0.0; bending.len()])
+                .with_bending(bending)
+        };
+        let (c, h) = (Some((20.0, Ends::Clamped)), Some((300.0, Ends::Hinged)));
+        assert_eq!(grid(vec![c, None, c]).common_ends(), Some(Ends::Clamped));
+        assert_eq!(grid(vec![None, h]).common_ends(), Some(Ends::Hinged));
+        assert_eq!(grid(vec![c, h]).common_ends(), None);
+        assert_eq!(grid(vec![None, None]).common_ends(), None);
+    }
 
     #[test]
     fn parses_the_three_forms() {

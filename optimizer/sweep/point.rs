@@ -762,6 +762,33 @@ mod tests {
             .collect()
     }
 
+    /// Asserts that the point solver's modes of `sys` are complete and agree with the
+    /// verified solver's, cable modes and the damper mode, within `tol`. Returns the damper
+    /// mode's ζ.
+    fn assert_agrees_with_verified(sys: &System<f64>, bare: &[f64], modes: usize, tol: f64) -> f64 {
+        let roots = solve_point(sys, bare, modes, None, &point_options());
+        let got = label_point(sys, &roots, modes);
+        let reference = solve_modes(sys, modes);
+        assert!(reference.verified, "{sys:?}");
+        assert_eq!(got.status, STATUS_OK, "{sys:?}");
+        for n in 1..=modes {
+            let z = reference.cable(n).unwrap().zeta().unwrap();
+            assert!(
+                (got.zeta[n] - z).abs() < tol,
+                "{sys:?} mode {n}: {} vs {z}",
+                got.zeta[n]
+            );
+        }
+        let damper = reference.modes.iter().find(|m| m.label == Label::Damper);
+        let z = damper.unwrap().zeta().unwrap();
+        assert!(
+            (got.zeta[0] - z).abs() < tol,
+            "{sys:?} damper: {} vs {z}",
+            got.zeta[0]
+        );
+        z
+    }
+
     /// The point solver against the verified solver on a spread of configurations.
     #[test]
     fn point_solver_agrees_with_the_verified_solver() {
@@ -779,28 +806,7 @@ mod tests {
                             damping_ratio: eta,
                         };
                         let sys = System::new(model, dev, r1);
-                        let roots = solve_point(&sys, &b, modes, None, &point_options());
-                        let got = label_point(&sys, &roots, modes);
-                        let reference = solve_modes(&sys, modes);
-                        assert!(reference.verified);
-                        assert_eq!(got.status, STATUS_OK, "{sys:?}");
-                        for n in 1..=modes {
-                            let z = reference.cable(n).unwrap().zeta().unwrap();
-                            assert!(
-                                (got.zeta[n] - z).abs() < 1e-9,
-                                "{sys:?} mode {n}: {} vs {z}",
-                                got.zeta[n]
-                            );
-                        }
-                        let d = reference
-                            .modes
-                            .iter()
-                            .find(|m| m.label == Label::Damper)
-                            .unwrap();
-                        assert!(
-                            (got.zeta[0] - d.zeta().unwrap()).abs() < 1e-9,
-                            "{sys:?} damper"
-                        );
+                        assert_agrees_with_verified(&sys, &b, modes, 1e-9);
                         checked += 1;
                     }
                 }
@@ -846,26 +852,8 @@ mod tests {
                 damping_ratio: eta,
             };
             let sys = System::new(model, dev, r1);
-            let roots = solve_point(&sys, &b, modes, None, &point_options());
-            let got = label_point(&sys, &roots, modes);
-            assert_eq!(got.status, STATUS_OK, "{sys:?}");
-            let reference = solve_modes(&sys, modes);
-            assert!(reference.verified);
-            let damper = reference.modes.iter().find(|m| m.label == Label::Damper);
-            let z = damper.unwrap().zeta().unwrap();
-            assert!(
-                z > 0.9 && (got.zeta[0] - z).abs() < 1e-9,
-                "{} vs {z}",
-                got.zeta[0]
-            );
-            for n in 1..=modes {
-                let z = reference.cable(n).unwrap().zeta().unwrap();
-                assert!(
-                    (got.zeta[n] - z).abs() < 1e-9,
-                    "mode {n}: {} vs {z}",
-                    got.zeta[n]
-                );
-            }
+            let damper_zeta = assert_agrees_with_verified(&sys, &b, modes, 1e-9);
+            assert!(damper_zeta > 0.9, "{damper_zeta}");
         }
     }
 
@@ -875,7 +863,7 @@ mod tests {
         // damped TMD roots, where the plain chains stop and the guarded fallback takes over.
         // Every point is complete and agrees with the verified solver, the damper mode too.
         let modes = 4;
-        let (mut checked, mut flagged) = (0, 0);
+        let mut checked = 0;
         for ends in Ends::ALL {
             for xi in [5.0, 12.0, 100.0] {
                 let model = CableModel::Beam { xi, ends };
@@ -889,33 +877,14 @@ mod tests {
                                 damping_ratio: eta,
                             };
                             let sys = System::new(model, dev, r1);
-                            let roots = solve_point(&sys, &b, modes, None, &point_options());
-                            let got = label_point(&sys, &roots, modes);
+                            assert_agrees_with_verified(&sys, &b, modes, 1e-8);
                             checked += 1;
-                            if got.status != STATUS_OK {
-                                flagged += 1;
-                                continue;
-                            }
-                            let reference = solve_modes(&sys, modes);
-                            assert!(reference.verified, "{sys:?}");
-                            for n in 1..=modes {
-                                let z = reference.cable(n).unwrap().zeta().unwrap();
-                                assert!(
-                                    (got.zeta[n] - z).abs() < 1e-8,
-                                    "{sys:?} mode {n}: {} vs {z}",
-                                    got.zeta[n]
-                                );
-                            }
-                            let damper = reference.modes.iter().find(|m| m.label == Label::Damper);
-                            let z = damper.unwrap().zeta().unwrap();
-                            assert!((got.zeta[0] - z).abs() < 1e-8, "{sys:?} damper");
                         }
                     }
                 }
             }
         }
         assert_eq!(checked, 108);
-        assert_eq!(flagged, 0, "{flagged} of {checked} flagged");
     }
 
     #[test]

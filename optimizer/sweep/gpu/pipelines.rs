@@ -46,18 +46,10 @@ impl GpuBackend {
                 DeviceKind::Tmd => DEVICE_TMD,
                 DeviceKind::Viscous => DEVICE_VISCOUS,
             },
-            ends: {
-                let cables = job.grid.values(crate::sweep::grid::SLOT_LAMBDA2).len();
-                let ends: Vec<Ends> = (0..cables)
-                    .filter_map(|i| job.grid.bending(i).map(|(_, e)| e))
-                    .collect();
-                match ends.first() {
-                    Some(&first) if ends.iter().all(|&e| e == first) => match first {
-                        Ends::Clamped => ENDS_CLAMPED,
-                        Ends::Hinged => ENDS_HINGED,
-                    },
-                    _ => ENDS_MIXED,
-                }
+            ends: match job.grid.common_ends() {
+                Some(Ends::Clamped) => ENDS_CLAMPED,
+                Some(Ends::Hinged) => ENDS_HINGED,
+                None => ENDS_MIXED,
             },
             sampling: match job.sampling {
                 Sampling::Grid => SAMPLING_GRID,
