@@ -1,0 +1,694 @@
+//! Several linear devices on one cable, and intrinsic cable damping: the transfer-matrix
+//! characteristic function of MODEL.md §9, for the taut and the sagging cable.
+//!
+//! Nondimensional, x = X/L in [0, 1]; the in-plane deflection v obeys
+//! v'' − q²·v = h, q² = π²(S² + c̄S) (c̄ = c/(mω0), the mass-proportional cable damping),
+//! with h the sag's additional-tension term: h = λ²∫v dx (Irvine's compatibility; 0 for the
+//! taut cable). At a device the slope jumps by πS·X·v, X = N/D its impedance
+//! ([`super::network`]).
+//!
+//! Two solutions are carried from x = 0 with v = 0: one with v′ = 1, h = 0, one with
+//! v′ = 0, h = 1, each as the state (v, v′, I = ∫v, h). The characteristic function is the
+//! determinant of the two end conditions v(1) = 0 and h − λ²I = 0, a 2×2 minor of the pair;
+//! the six minors are propagated directly (the pair's exterior product), so that every
+//! device's map, multiplied by its D, stays polynomial (a device's own map is the identity
+//! plus a rank-one term, whose exterior square is linear in X). So F is entire:
+//!
+//!   F = c1·m_vh − c2·m_vI,  (c1, c2) = (1, λ²)/(1 + λ²),
+//!
+//! and with one device q·F is (T) exactly, 4b⁴·F (b = πS/2) the scaled (S) of
+//! [`super::characteristic`]. The bare cable's F does not vanish at S = 0 (no trivial root):
+//! the string's is sinh(q)/q.
+//!
+//! Hyperbolics are scaled by e^{−|Re q|·l} per segment, so F and dF/dS are the true ones
+//! times a positive factor (as in [`super::characteristic`]).
+
+use super::characteristic::{CableModel, CharValue, sag_weights};
+use super::complex::{Complex, scaled_sinh_cosh};
+use super::network::{Network, NetworkError, Ratio};
+use std::f64::consts::PI;
+
+type C = Complex<f64>;
+
+/// Devices closer than this (in units of L) to each other or to an end are refused.
+pub const MIN_SPACING: f64 = 1e-6;
+/// At most this many devices on one cable.
+pub const MAX_DEVICES: usize = 4;
+
+/// One device on the cable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attached {
+    /// r = x/L, in (0, 1).
+    pub position: f64,
+    /// The network.
+    pub network: Network,
+    /// Its reduced N/D.
+    pub ratio: Ratio,
+}
+
+/// A cable with its devices: everything that fixes the characteristic function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Irvine's λ² (0: taut; `inf`: inextensible).
+    pub lambda2: f64,
+    /// c̄ = c/(mω0), mass-proportional cable damping (the bare taut cable's mode n gets
+    /// ζ = c̄/(2n)).
+    pub intrinsic: f64,
+    /// The devices, by increasing position.
+    pub devices: Vec<Attached>,
+}
+
+/// Why a layout cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LayoutError {
+    /// A device's network is no device.
+    #[error("device {index}: {source}")]
+    Network {
+        /// Index of the device (as given).
+        index: usize,
+        /// What is wrong.
+        source: NetworkError,
+    },
+    /// A position outside (0, 1) or not a number.
+    #[error("device {index}: position {position} is not inside (0, 1)")]
+    Position {
+        /// Index of the device.
+        index: usize,
+        /// The position.
+        position: f64,
+    },
+    /// Two devices at the same point.
+    #[error(
+        "devices {first} and {second} are both at r = {position} (devices need distinct positions)"
+    )]
+    Overlap {
+        /// Index of one.
+        first: usize,
+        /// Index of the other.
+        second: usize,
+        /// The position.
+        position: f64,
+    },
+    /// More devices than supported.
+    #[error("{0} devices: at most {MAX_DEVICES} per cable")]
+    TooMany(usize),
+    /// λ² negative or NaN, or c̄ negative or not finite.
+    #[error("{field} = {value} is out of range")]
+    Cable {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A real root with S > 0: the cable buckles on its devices (negative stiffness beyond
+    /// the cable's).
+    #[error(
+        "statically unstable: the characteristic function has a real root S = {root:.4} > 0 (a negative stiffness beyond what the cable can hold)"
+    )]
+    Unstable {
+        /// The root.
+        root: f64,
+    },
+}
+
+impl Layout {
+    /// A layout from (position, network) pairs, in any order, checked. The static stability
+    /// check is [`Layout::check_stable`] (it costs a scan of the real axis).
+    pub fn new(
+        lambda2: f64,
+        intrinsic: f64,
+        devices: Vec<(f64, Network)>,
+    ) -> Result<Layout, LayoutError> {
+        if lambda2.is_nan() || lambda2 < 0.0 {
+            return Err(LayoutError::Cable {
+                field: "lambda2",
+                value: lambda2,
+            });
+        }
+        if !intrinsic.is_finite() || intrinsic < 0.0 {
+            return Err(LayoutError::Cable {
+                field: "intrinsic damping",
+                value: intrinsic,
+            });
+        }
+        if devices.len() > MAX_DEVICES {
+            return Err(LayoutError::TooMany(devices.len()));
+        }
+        let mut out = Vec::with_capacity(devices.len());
+        for (index, (position, network)) in devices.into_iter().enumerate() {
+            if !(position > MIN_SPACING && position < 1.0 - MIN_SPACING) {
+                return Err(LayoutError::Position { index, position });
+            }
+            let ratio = network
+                .ratio()
+                .map_err(|source| LayoutError::Network { index, source })?;
+            out.push((
+                index,
+                Attached {
+                    position,
+                    network,
+                    ratio,
+                },
+            ));
+        }
+        out.sort_by(|a, b| a.1.position.total_cmp(&b.1.position));
+        for w in out.windows(2) {
+            if w[1].1.position - w[0].1.position < MIN_SPACING {
+                return Err(LayoutError::Overlap {
+                    first: w[0].0.min(w[1].0),
+                    second: w[0].0.max(w[1].0),
+                    position: w[0].1.position,
+                });
+            }
+        }
+        Ok(Layout {
+            lambda2,
+            intrinsic,
+            devices: out.into_iter().map(|(_, a)| a).collect(),
+        })
+    }
+
+    /// The cable model of the bare cable (for its modes as seeds and band edges).
+    pub fn model(&self) -> CableModel<f64> {
+        CableModel::from_lambda2(self.lambda2)
+    }
+
+    /// F(S) and dF/dS (module docs).
+    pub fn characteristic(&self, s: C) -> CharValue<f64> {
+        let ps = Jet {
+            v: s.scale(PI),
+            d: C::real(PI),
+        };
+        // w = q² = π²(S² + c̄S)
+        let w = Jet {
+            v: (s * s + s.scale(self.intrinsic)).scale(PI * PI),
+            d: (s.scale(2.0) + C::real(self.intrinsic)).scale(PI * PI),
+        };
+        let mut m = [Jet::zero(); 6];
+        m[V1_H] = Jet::one();
+        let mut at = 0.0;
+        for dev in &self.devices {
+            m = segment(&m, w, dev.position - at);
+            let z = dev.ratio.eval(s);
+            let d = Jet { v: z.d, d: z.dd };
+            let g = ps * Jet { v: z.n, d: z.dn };
+            m = device(&m, d, g);
+            at = dev.position;
+        }
+        m = segment(&m, w, 1.0 - at);
+        let (c1, c2) = sag_weights(self.lambda2);
+        let f = m[V_H].scale(c1) - m[V_I].scale(c2);
+        CharValue { f: f.v, df: f.d }
+    }
+
+    /// The order of the zero of F at S = 0: each device contributes min(ord N + 1, ord D)
+    /// (the terms of F's expansion over subsets of devices all have positive leading
+    /// coefficients for positive elements; a negative spring that cancels one is statically
+    /// unstable and refused). A spring to ground (D = πS, N = k̄) adds none: its term N·πS
+    /// carries the order-1 factor the D term has.
+    pub fn zero_multiplicity(&self) -> u32 {
+        self.devices
+            .iter()
+            .map(|d| (d.ratio.n.order_at_zero() + 1).min(d.ratio.d.order_at_zero()) as u32)
+            .sum()
+    }
+
+    /// The devices' own roots (the zeros of their D) with Im S ≥ 0.
+    pub fn own_roots(&self) -> Vec<C> {
+        self.devices
+            .iter()
+            .flat_map(|d| d.ratio.d.roots())
+            .filter(|z| z.im >= 0.0 && z.abs() > 0.0)
+            .collect()
+    }
+
+    /// The largest |S| of the devices' own roots and of their far-field roots, the zeros of
+    /// N − 2D (where F's exponentially large part vanishes, Re S → −∞; see
+    /// [`super::device::Device::far_field_polynomial`]).
+    pub fn far_field_radius(&self) -> f64 {
+        self.devices
+            .iter()
+            .flat_map(|d| {
+                let far = d.ratio.n.add(&d.ratio.d.scale(-2.0));
+                far.roots().into_iter().chain(d.ratio.d.roots())
+            })
+            .map(|z| z.abs())
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max)
+    }
+
+    /// Indices of the devices that add a mode of their own (a TMD, a tuned inerter).
+    pub fn mass_devices(&self) -> Vec<usize> {
+        (0..self.devices.len())
+            .filter(|&i| self.devices[i].network.carries_mass())
+            .collect()
+    }
+
+    /// |β| of device `i` at `s` (its internal node over the cable point), if it has one.
+    pub fn amplitude_ratio(&self, i: usize, s: C) -> Option<f64> {
+        self.devices[i]
+            .network
+            .amplitude_ratio(s)
+            .map(|b| b.abs())
+            .filter(|b| b.is_finite())
+    }
+
+    /// Refuses a statically unstable layout: F changes sign along the positive real axis.
+    /// (F is real there; a stable passive system has no root with Re S > 0.)
+    pub fn check_stable(&self) -> Result<(), LayoutError> {
+        let f = |x: f64| self.characteristic(C::real(x)).f.re;
+        let hi = (100.0 * self.far_field_radius().max(1.0)).ln();
+        let lo = (1e-6f64).ln();
+        let samples = 600;
+        let mut prev = (lo.exp(), f(lo.exp()));
+        for k in 1..=samples {
+            let x = (lo + (hi - lo) * k as f64 / samples as f64).exp();
+            let fx = f(x);
+            if fx == 0.0 || (fx > 0.0) != (prev.1 > 0.0) {
+                let root = super::bare::bisect(f, prev.0, x, prev.1);
+                return Err(LayoutError::Unstable { root });
+            }
+            prev = (x, fx);
+        }
+        Ok(())
+    }
+}
+
+// Indices of the minors m_ab of the state (v, v′, I, h), in the order
+// (v v′), (v I), (v h), (v′ I), (v′ h), (I h).
+const V_I: usize = 1;
+const V_H: usize = 2;
+const V1_I: usize = 3;
+const V1_H: usize = 4;
+
+/// The segment's transfer matrix acting on the minors, m′ = K·m, K_(ab),(cd) =
+/// Φ_ac·Φ_bd − Φ_ad·Φ_bc for the state's Φ = [[e0, e1, 0, e2], [w·e1, e0, 0, e1],
+/// [e1, e2, 1, e3], [0, 0, 0, 1]], written out with cosh² − sinh² = 1 so that no entry is a
+/// difference of growing exponentials (Φ's eigenvalues are e^{±ql}, 1, 1: K's grow no faster
+/// than e^{|Re q|·l}, and every entry below is a single even function of that size).
+fn segment(m: &[Jet; 6], w: Jet, l: f64) -> [Jet; 6] {
+    let e = even_functions(w, l);
+    let one = Jet::constant(e.sigma);
+    let we1 = w * e.e1;
+    let [vv1, vi, vh, v1i, v1h, ih] = *m;
+    let mut out = [Jet::zero(); 6];
+    out[0] = one * vv1 + e.e1 * vh + e.e2 * v1h;
+    out[V_I] = e.e0 * vi + e.e4 * vh + e.e1 * v1i + e.e5 * v1h - e.e2 * (vv1 + ih);
+    out[V_H] = e.e0 * vh + e.e1 * v1h;
+    out[V1_I] = we1 * vi + e.e0 * v1i + e.e4 * v1h - e.e1 * (vv1 + ih + vh.scale(l));
+    out[V1_H] = we1 * vh + e.e0 * v1h;
+    out[5] = e.e1 * vh + e.e2 * v1h + one * ih;
+    out
+}
+
+/// A device's map on the minors, times its D: v′ gains g·v (g = πS·N), every state D.
+fn device(m: &[Jet; 6], d: Jet, g: Jet) -> [Jet; 6] {
+    let mut out = [Jet::zero(); 6];
+    for k in 0..6 {
+        out[k] = d * m[k];
+    }
+    out[V1_I] = out[V1_I] + g * m[V_I];
+    out[V1_H] = out[V1_H] + g * m[V_H];
+    out
+}
+
+/// Entire even functions of q (so functions of w = q²) for a segment of length l, each times
+/// σ = e^{−|Re q|·l}, with their S-derivatives:
+/// e0 = cosh(ql), e1 = sinh(ql)/q, e2 = (cosh(ql) − 1)/q², e3 = (sinh(ql)/q − l)/q²,
+/// e4 = (sinh(ql)/q − l·cosh(ql))/q² = e3 − l·e2, e5 = (2·e2 − l·e1)/q².
+struct Even {
+    e0: Jet,
+    e1: Jet,
+    e2: Jet,
+    e3: Jet,
+    e4: Jet,
+    e5: Jet,
+    sigma: f64,
+}
+
+/// |w|·l² below which the power series are used (the closed forms divide differences by w).
+const SERIES_BELOW: f64 = 4.0;
+/// Terms of the series: the last, 4^k/(2k)!, is below 1e-30 at k = 24.
+const SERIES_TERMS: usize = 24;
+
+/// Σ_k a_k·x^k and its x-derivative.
+fn power_series(x: C, a: impl Fn(usize) -> f64) -> (C, C) {
+    let mut sum = C::zero();
+    let mut dsum = C::zero();
+    let mut power = C::one(); // x^k
+    let mut power_prev = C::zero(); // x^{k−1}
+    for k in 0..SERIES_TERMS {
+        let ak = a(k);
+        sum += power.scale(ak);
+        dsum += power_prev.scale(k as f64 * ak);
+        power_prev = power;
+        power = power * x;
+    }
+    (sum, dsum)
+}
+
+fn even_functions(w: Jet, l: f64) -> Even {
+    let q = w.v.sqrt();
+    let z = q.scale(l);
+    let sigma = (-z.re.abs()).exp();
+    let x = w.v.scale(l * l);
+    // Values, and derivatives with respect to w.
+    let (vals, dw) = if x.abs() < SERIES_BELOW {
+        // e_j = l^j·Σ x^k/(2k + j)!  (j = 0..3),  e5 = −l⁴·Σ 2(k + 1)·x^k/(2k + 4)!;
+        // d/dw = l²·d/dx.
+        let mut vals = [C::zero(); 6];
+        let mut dw = [C::zero(); 6];
+        for j in 0..4 {
+            let (v, d) = power_series(x, |k| 1.0 / factorial(2 * k + j));
+            let lj = l.powi(j as i32) * sigma;
+            vals[j] = v.scale(lj);
+            dw[j] = d.scale(lj * l * l);
+        }
+        let (v, d) = power_series(x, |k| -2.0 * (k + 1) as f64 / factorial(2 * k + 4));
+        let l4 = l.powi(4) * sigma;
+        vals[5] = v.scale(l4);
+        dw[5] = d.scale(l4 * l * l);
+        (vals, dw)
+    } else {
+        let (sh, ch) = scaled_sinh_cosh(z);
+        let e0 = ch;
+        let e1 = sh / q;
+        let e2 = (ch - C::real(sigma)) / w.v;
+        let e3 = (e1 - C::real(l * sigma)) / w.v;
+        let e5 = (e2.scale(2.0) - e1.scale(l)) / w.v;
+        let d0 = e1.scale(0.5 * l);
+        let d1 = (e2.scale(l) - e3).scale(0.5);
+        let d2 = (e1.scale(0.5 * l) - e2) / w.v;
+        let d3 = (e2.scale(l) - e3.scale(3.0)) / w.v.scale(2.0);
+        let d5 = (d2.scale(2.0) - d1.scale(l) - e5) / w.v;
+        (
+            [e0, e1, e2, e3, C::zero(), e5],
+            [d0, d1, d2, d3, C::zero(), d5],
+        )
+    };
+    let jet = |j: usize| Jet {
+        v: vals[j],
+        d: dw[j] * w.d,
+    };
+    let (e2, e3) = (jet(2), jet(3));
+    Even {
+        e0: jet(0),
+        e1: jet(1),
+        e2,
+        e3,
+        e4: e3 - e2.scale(l),
+        e5: jet(5),
+        sigma,
+    }
+}
+
+fn factorial(n: usize) -> f64 {
+    (1..=n).map(|k| k as f64).product()
+}
+
+/// A value with its S-derivative (forward-mode differentiation of the transfer matrices).
+#[derive(Clone, Copy, Debug)]
+struct Jet {
+    v: C,
+    d: C,
+}
+
+impl Jet {
+    fn zero() -> Self {
+        Jet {
+            v: C::zero(),
+            d: C::zero(),
+        }
+    }
+    fn one() -> Self {
+        Jet::constant(1.0)
+    }
+    fn constant(c: f64) -> Self {
+        Jet {
+            v: C::real(c),
+            d: C::zero(),
+        }
+    }
+    fn scale(self, k: f64) -> Self {
+        Jet {
+            v: self.v.scale(k),
+            d: self.d.scale(k),
+        }
+    }
+}
+
+impl std::ops::Add for Jet {
+    type Output = Jet;
+    fn add(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v + o.v,
+            d: self.d + o.d,
+        }
+    }
+}
+
+impl std::ops::Sub for Jet {
+    type Output = Jet;
+    fn sub(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v - o.v,
+            d: self.d - o.d,
+        }
+    }
+}
+
+impl std::ops::Mul for Jet {
+    type Output = Jet;
+    fn mul(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Device, System};
+
+    fn points() -> Vec<C> {
+        vec![
+            C::new(-0.07, 1.15),
+            C::new(-1.3, 0.4),
+            C::new(0.01, 3.7),
+            C::new(-3.0, 0.0),
+            C::new(-0.02, 0.05),
+            C::new(-40.0, 7.0),
+        ]
+    }
+
+    fn single(device: Device<f64>) -> Network {
+        match device {
+            Device::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => Network::tmd(mass_ratio, freq_ratio, damping_ratio),
+            Device::Viscous { coef } => Network::viscous(coef, None, None),
+            Device::SpringDashpot { stiffness, coef } => {
+                Network::viscous(coef, Some(stiffness), None)
+            }
+            Device::None => unreachable!(),
+        }
+    }
+
+    fn devices() -> Vec<Device<f64>> {
+        vec![
+            Device::Tmd {
+                mass_ratio: 0.05,
+                freq_ratio: 1.05,
+                damping_ratio: 0.12,
+            },
+            Device::Viscous { coef: 0.4 },
+            Device::SpringDashpot {
+                stiffness: 3.0,
+                coef: 0.2,
+            },
+        ]
+    }
+
+    /// The ratio of two values that should be positive multiples of each other, checked.
+    fn assert_positive_multiple(ours: C, theirs: C, what: &str) {
+        let ratio = ours / theirs;
+        assert!(
+            ratio.re > 0.0 && ratio.im.abs() < 1e-9 * ratio.re,
+            "{what}: ratio {ratio:?} ({ours:?} vs {theirs:?})"
+        );
+    }
+
+    #[test]
+    fn one_device_on_the_string_is_t() {
+        // q·F is (T), to a positive constant (the network's D is monic, the spring-dashpot's
+        // in MODEL.md §2 is πS); with it F' too: (T)' = k·(F + q·F').
+        for dev in devices() {
+            for r1 in [0.02, 0.27, 0.5] {
+                let layout = Layout::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();
+                let system = System::new(CableModel::Taut, dev, r1);
+                let first = |s: C| s.scale(PI) * layout.characteristic(s).f;
+                let k = (system.characteristic(C::new(-0.1, 0.7)).f / first(C::new(-0.1, 0.7))).re;
+                assert!(k > 0.0);
+                for s in points() {
+                    let ours = layout.characteristic(s);
+                    let theirs = system.characteristic(s);
+                    let q = s.scale(PI);
+                    let f = (q * ours.f).scale(k);
+                    let df = (ours.f.scale(PI) + q * ours.df).scale(k);
+                    let tol = 1e-10 * (theirs.f.abs() + theirs.df.abs());
+                    assert!(
+                        (f - theirs.f).abs() < tol,
+                        "{dev:?} {r1} {s:?}: {f:?} vs {:?}",
+                        theirs.f
+                    );
+                    assert!((df - theirs.df).abs() < tol, "{dev:?} {r1} {s:?} df");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_device_on_the_sagging_cable_is_s() {
+        for lambda2 in [0.7, 60.0, f64::INFINITY] {
+            for dev in devices() {
+                let layout = Layout::new(lambda2, 0.0, vec![(0.27, single(dev))]).unwrap();
+                let system = System::new(CableModel::Sag { lambda2 }, dev, 0.27);
+                for s in points() {
+                    let b = s.scale(PI / 2.0);
+                    let ours = layout.characteristic(s).f * (b * b * b * b).scale(4.0);
+                    assert_positive_multiple(ours, system.characteristic(s).f, "(S)");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn derivative_matches_finite_differences() {
+        let two = Layout::new(
+            2.0,
+            0.03,
+            vec![
+                (0.6, Network::tmd(0.02, 0.9, 0.1)),
+                (0.03, Network::viscous(0.5, Some(-2.0), Some(40.0))),
+            ],
+        )
+        .unwrap();
+        // The returned F is the true one times e^{−|Re q|}, q = π√(S² + c̄S) (one factor per
+        // unit length): unscale, then difference.
+        let unscaled = |s: C| {
+            let q = (s * s + s.scale(0.03)).sqrt().scale(PI);
+            q.re.abs().exp()
+        };
+        let h = 1e-6;
+        for s in [C::new(-0.07, 1.15), C::new(-0.4, 2.6), C::new(-0.01, 0.1)] {
+            let f = |z: C| two.characteristic(z).f.scale(unscaled(z));
+            let fd = (f(s + C::new(h, 0.0)) - f(s - C::new(h, 0.0))).scale(0.5 / h);
+            let an = two.characteristic(s).df.scale(unscaled(s));
+            assert!(
+                (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                "{s:?}: {fd:?} vs {an:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn series_and_closed_forms_agree_at_the_switch() {
+        for w in [C::new(3.99, 0.01), C::new(-2.0, 3.46), C::new(0.0, -3.999)] {
+            for l in [1.0, 0.3] {
+                let w = w.scale(1.0 / (l * l));
+                let a = even_functions(Jet { v: w, d: C::one() }, l);
+                let wb = w.scale(1.0 + 2e-3);
+                let b = even_functions(Jet { v: wb, d: C::one() }, l);
+                // Both sides of |w|l² = 4 (a just inside, b just outside when |w|l² ≈ 4):
+                // values and derivatives agree to the step's first order.
+                for (x, y) in [
+                    (a.e0, b.e0),
+                    (a.e1, b.e1),
+                    (a.e2, b.e2),
+                    (a.e3, b.e3),
+                    (a.e5, b.e5),
+                ] {
+                    let predicted = (x.v + x.d * (wb - w)).scale(1.0 / a.sigma);
+                    let got = y.v.scale(1.0 / b.sigma);
+                    assert!(
+                        (predicted - got).abs() < 1e-5 * got.abs(),
+                        "w = {w:?}, l = {l}: {predicted:?} vs {got:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn intrinsic_damping_gives_the_bare_string_c_over_2n() {
+        // q² = π²(S² + c̄S): the bare string's roots are S² + c̄S + n² = 0, ζ = c̄/(2n).
+        let c = 0.04;
+        let bare = Layout::new(0.0, c, vec![]).unwrap();
+        for n in 1..=3 {
+            let n = n as f64;
+            let s = C::new(-c / 2.0, (n * n - c * c / 4.0).sqrt());
+            let v = bare.characteristic(s);
+            assert!(v.f.abs() < 1e-12 * v.df.abs(), "mode {n}: {v:?}");
+        }
+    }
+
+    #[test]
+    fn bad_layouts_are_refused() {
+        let v = || Network::viscous(0.1, None, None);
+        assert!(matches!(
+            Layout::new(0.0, 0.0, vec![(1.0, v())]),
+            Err(LayoutError::Position { index: 0, .. })
+        ));
+        assert!(matches!(
+            Layout::new(0.0, 0.0, vec![(0.3, v()), (f64::NAN, v())]),
+            Err(LayoutError::Position { index: 1, .. })
+        ));
+        assert!(matches!(
+            Layout::new(0.0, 0.0, vec![(0.3, v()), (0.1, v()), (0.3, v())]),
+            Err(LayoutError::Overlap {
+                first: 0,
+                second: 2,
+                ..
+            })
+        ));
+        assert!(matches!(
+            Layout::new(0.0, 0.0, vec![(0.3, v()); 5]),
+            Err(LayoutError::TooMany(5))
+        ));
+        assert!(matches!(
+            Layout::new(-1.0, 0.0, vec![(0.3, v())]),
+            Err(LayoutError::Cable { .. })
+        ));
+        assert!(matches!(
+            Layout::new(0.0, 0.0, vec![(0.3, Network::tmd(-0.01, 1.0, 0.1))]),
+            Err(LayoutError::Network { index: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn negative_stiffness_beyond_the_cables_is_unstable() {
+        // A spring k̄ at r1 against the string's static stiffness 1/(r1·r2): unstable below
+        // k̄ = −1/(r1·r2).
+        let r1: f64 = 0.1;
+        let limit = -1.0 / (r1 * (1.0 - r1));
+        let at = |k: f64| {
+            Layout::new(0.0, 0.0, vec![(r1, Network::viscous(0.05, Some(k), None))])
+                .unwrap()
+                .check_stable()
+        };
+        assert_eq!(at(0.9 * limit), Ok(()));
+        assert!(matches!(at(1.1 * limit), Err(LayoutError::Unstable { .. })));
+        // The sagging cable is stiffer: the same spring that buckles the string is held.
+        let sag = Layout::new(
+            50.0,
+            0.0,
+            vec![(r1, Network::viscous(0.05, Some(1.1 * limit), None))],
+        )
+        .unwrap();
+        assert_eq!(sag.check_stable(), Ok(()));
+    }
+}

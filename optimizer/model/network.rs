@@ -1,0 +1,615 @@
+//! Linear devices as networks of ideal elements between the cable point and ground
+//! (MODEL.md §9): springs, dashpots and inerters (a mass hung on the cable is a grounded
+//! inerter), combined in series and in parallel, each network reduced to its nondimensional
+//! impedance X(S) = N(S)/D(S) as two real polynomials.
+//!
+//! Elements, nondimensional (T the tension, m the mass per length, L the length, ω0 the
+//! taut fundamental): spring k̄ = kL/T → X = k̄/(πS); dashpot ξ = c/(2mLω0) → X = 2πξ;
+//! inerter b̄ = b/(mL) → X = b̄πS. Parallel elements add X; series elements add 1/X.
+
+use super::complex::Complex;
+use std::f64::consts::PI;
+
+/// A real polynomial in S, coefficients from the constant term up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Poly(pub Vec<f64>);
+
+impl Poly {
+    /// The constant c.
+    pub fn constant(c: f64) -> Self {
+        Poly(vec![c])
+    }
+
+    /// c·S.
+    pub fn linear(c: f64) -> Self {
+        Poly(vec![0.0, c])
+    }
+
+    fn trimmed(mut self) -> Self {
+        while self.0.len() > 1 && self.0.last() == Some(&0.0) {
+            self.0.pop();
+        }
+        if self.0.is_empty() {
+            self.0.push(0.0);
+        }
+        self
+    }
+
+    /// Whether every coefficient is zero.
+    pub fn is_zero(&self) -> bool {
+        self.0.iter().all(|&c| c == 0.0)
+    }
+
+    /// The degree (0 for a constant, also for the zero polynomial).
+    pub fn degree(&self) -> usize {
+        self.0.iter().rposition(|&c| c != 0.0).unwrap_or(0)
+    }
+
+    /// The order of the zero at S = 0 (the index of the first non-zero coefficient).
+    pub fn order_at_zero(&self) -> usize {
+        self.0.iter().position(|&c| c != 0.0).unwrap_or(0)
+    }
+
+    /// The sum.
+    pub fn add(&self, o: &Poly) -> Poly {
+        let n = self.0.len().max(o.0.len());
+        let at = |p: &Poly, i: usize| p.0.get(i).copied().unwrap_or(0.0);
+        Poly((0..n).map(|i| at(self, i) + at(o, i)).collect()).trimmed()
+    }
+
+    /// The product.
+    pub fn mul(&self, o: &Poly) -> Poly {
+        let mut out = vec![0.0; self.0.len() + o.0.len() - 1];
+        for (i, a) in self.0.iter().enumerate() {
+            for (j, b) in o.0.iter().enumerate() {
+                out[i + j] += a * b;
+            }
+        }
+        Poly(out).trimmed()
+    }
+
+    /// c·p.
+    pub fn scale(&self, c: f64) -> Poly {
+        Poly(self.0.iter().map(|a| a * c).collect()).trimmed()
+    }
+
+    /// p(S) and p'(S) (Horner).
+    #[inline]
+    pub fn eval(&self, s: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
+        let mut v = Complex::zero();
+        let mut d = Complex::zero();
+        for &c in self.0.iter().rev() {
+            d = d * s + v;
+            v = v * s + Complex::real(c);
+        }
+        (v, d)
+    }
+
+    /// The roots (eigenvalues of the companion matrix); none for a constant.
+    pub fn roots(&self) -> Vec<Complex<f64>> {
+        let n = self.degree();
+        if n == 0 {
+            return Vec::new();
+        }
+        let lead = self.0[n];
+        let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for i in 1..n {
+            m[(i, i - 1)] = 1.0;
+        }
+        for i in 0..n {
+            m[(i, n - 1)] = -self.0[i] / lead;
+        }
+        m.complex_eigenvalues()
+            .iter()
+            .map(|z| Complex::new(z.re, z.im))
+            .collect()
+    }
+
+    /// The monic-free product lead·Π(S − z) of roots coming in conjugate pairs (real
+    /// coefficients; the imaginary parts left by rounding are dropped).
+    fn from_roots(lead: f64, roots: &[Complex<f64>]) -> Poly {
+        let mut coefs = vec![Complex::real(lead)];
+        for &z in roots {
+            let mut next = vec![Complex::zero(); coefs.len() + 1];
+            for (i, &c) in coefs.iter().enumerate() {
+                next[i + 1] += c;
+                next[i] += -(c * z);
+            }
+            coefs = next;
+        }
+        Poly(coefs.into_iter().map(|c| c.re).collect()).trimmed()
+    }
+}
+
+/// N(S)/D(S) of one network, reduced (no common factor) and with D monic.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ratio {
+    /// N.
+    pub n: Poly,
+    /// D.
+    pub d: Poly,
+}
+
+impl Ratio {
+    fn parallel(a: &Ratio, b: &Ratio) -> Ratio {
+        Ratio {
+            n: a.n.mul(&b.d).add(&b.n.mul(&a.d)),
+            d: a.d.mul(&b.d),
+        }
+    }
+
+    fn series(a: &Ratio, b: &Ratio) -> Ratio {
+        Ratio {
+            n: a.n.mul(&b.n),
+            d: a.n.mul(&b.d).add(&b.n.mul(&a.d)),
+        }
+    }
+
+    /// The ratio with the factors N and D share removed: powers of S exactly, other common
+    /// roots where they agree to 1e-9 (series of two identical branches make them).
+    fn reduced(self) -> Ratio {
+        let k = self.n.order_at_zero().min(self.d.order_at_zero());
+        let strip = |p: &Poly| Poly(p.0[k.min(p.0.len() - 1)..].to_vec()).trimmed();
+        let (n, d) = (strip(&self.n), strip(&self.d));
+        let (rn, rd) = (n.roots(), d.roots());
+        let mut keep_d = rd.clone();
+        let mut keep_n = Vec::new();
+        for z in rn.iter().copied() {
+            let tol = 1e-9 * z.abs().max(1.0);
+            match keep_d.iter().position(|&w| (w - z).abs() <= tol) {
+                Some(i) => {
+                    keep_d.remove(i);
+                }
+                None => keep_n.push(z),
+            }
+        }
+        let lead = d.0[d.degree()];
+        if keep_n.len() == rn.len() {
+            return Ratio {
+                n: n.scale(1.0 / lead),
+                d: d.scale(1.0 / lead),
+            };
+        }
+        Ratio {
+            n: Poly::from_roots(n.0[n.degree()] / lead, &keep_n),
+            d: Poly::from_roots(1.0, &keep_d),
+        }
+    }
+
+    /// N, D and their S-derivatives at `s`.
+    #[inline]
+    pub fn eval(&self, s: Complex<f64>) -> super::device::Impedance<f64> {
+        let (n, dn) = self.n.eval(s);
+        let (d, dd) = self.d.eval(s);
+        super::device::Impedance { n, d, dn, dd }
+    }
+
+    /// X(S) = N/D.
+    pub fn x(&self, s: Complex<f64>) -> Complex<f64> {
+        self.n.eval(s).0 / self.d.eval(s).0
+    }
+}
+
+/// A network of ideal elements, nondimensional (module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Network {
+    /// A spring, k̄ = kL/T (may be negative: a negative-stiffness element).
+    Spring(f64),
+    /// A dashpot, ξ = c/(2mLω0).
+    Dashpot(f64),
+    /// An inerter (or a mass on the cable side of a grounded branch), b̄ = b/(mL).
+    Inerter(f64),
+    /// Elements in series, from the cable to ground.
+    Series(Vec<Network>),
+    /// Elements in parallel.
+    Parallel(Vec<Network>),
+}
+
+/// Why a network cannot be a device.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NetworkError {
+    /// An element value is NaN or infinite.
+    #[error("{element} = {value} is not a finite number")]
+    NotFinite {
+        /// The element.
+        element: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A dashpot or inerter with a negative value (a negative mass).
+    #[error("{element} = {value} is negative (only springs may be)")]
+    Negative {
+        /// The element.
+        element: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A series or parallel group with no elements.
+    #[error("an empty {0} group")]
+    Empty(&'static str),
+    /// The network transmits no force: an open circuit (a zero element in series).
+    #[error("the network has no path to ground (it transmits no force)")]
+    NoPath,
+    /// The network has infinite impedance at every frequency: a rigid support.
+    #[error("the network is rigid (infinite impedance): the point would be a support")]
+    Rigid,
+}
+
+impl Network {
+    /// A TMD (mass M = μmL on a spring and a dashpot): series(parallel(k̄, ξ), b̄) with
+    /// k̄ = μπ²ν², ξ = μην, b̄ = μ. Its X is MODEL.md §2's μπS(2ηνS + ν²)/(S² + 2ηνS + ν²).
+    pub fn tmd(mass_ratio: f64, freq_ratio: f64, damping_ratio: f64) -> Network {
+        let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
+        Network::Series(vec![
+            Network::Parallel(vec![
+                Network::Spring(mu * PI * PI * nu * nu),
+                Network::Dashpot(mu * eta * nu),
+            ]),
+            Network::Inerter(mu),
+        ])
+    }
+
+    /// A viscous damper ξ, with a spring k̄_p in parallel (negative: a negative-stiffness
+    /// damper) and the pair on a support of stiffness k̄_s in series: series(parallel(ξ,
+    /// k̄_p), k̄_s). `None` leaves a spring out.
+    pub fn viscous(coef: f64, parallel: Option<f64>, support: Option<f64>) -> Network {
+        let mut core = Network::Dashpot(coef);
+        if let Some(k) = parallel {
+            core = Network::Parallel(vec![core, Network::Spring(k)]);
+        }
+        match support {
+            Some(k) => Network::Series(vec![core, Network::Spring(k)]),
+            None => core,
+        }
+    }
+
+    /// A tuned inerter damper, grounded: series(parallel(k, c), inerter b), with b̄ = b/(mL),
+    /// ν = √(k/b)/ω0 and η = c/(2bω_d) (the TMD's algebra with the mass replaced by the
+    /// inertance).
+    pub fn inerter(inertance_ratio: f64, freq_ratio: f64, damping_ratio: f64) -> Network {
+        Network::tmd(inertance_ratio, freq_ratio, damping_ratio)
+    }
+
+    /// Checks the element values.
+    pub fn check(&self) -> Result<(), NetworkError> {
+        let value = |element: &'static str, v: f64, signed: bool| {
+            if !v.is_finite() {
+                Err(NetworkError::NotFinite { element, value: v })
+            } else if v < 0.0 && !signed {
+                Err(NetworkError::Negative { element, value: v })
+            } else {
+                Ok(())
+            }
+        };
+        match self {
+            Network::Spring(k) => value("spring", *k, true),
+            Network::Dashpot(c) => value("dashpot", *c, false),
+            Network::Inerter(b) => value("inerter", *b, false),
+            Network::Series(v) if v.is_empty() => Err(NetworkError::Empty("series")),
+            Network::Parallel(v) if v.is_empty() => Err(NetworkError::Empty("parallel")),
+            Network::Series(v) | Network::Parallel(v) => v.iter().try_for_each(Network::check),
+        }
+    }
+
+    fn raw_ratio(&self) -> Ratio {
+        match self {
+            Network::Spring(k) => Ratio {
+                n: Poly::constant(*k),
+                d: Poly::linear(PI),
+            },
+            Network::Dashpot(c) => Ratio {
+                n: Poly::constant(2.0 * PI * c),
+                d: Poly::constant(1.0),
+            },
+            Network::Inerter(b) => Ratio {
+                n: Poly::linear(PI * b),
+                d: Poly::constant(1.0),
+            },
+            Network::Series(v) => fold(v, Ratio::series),
+            Network::Parallel(v) => fold(v, Ratio::parallel),
+        }
+    }
+
+    /// N/D, reduced; an error for a network that is no device.
+    pub fn ratio(&self) -> Result<Ratio, NetworkError> {
+        self.check()?;
+        let r = self.raw_ratio();
+        if r.n.is_zero() {
+            return Err(NetworkError::NoPath);
+        }
+        if r.d.is_zero() {
+            return Err(NetworkError::Rigid);
+        }
+        Ok(r.reduced())
+    }
+
+    /// Whether the network carries mass on an internal node (an inerter in a series chain),
+    /// so that it adds a mode of its own (a damper mode).
+    pub fn carries_mass(&self) -> bool {
+        match self {
+            Network::Series(v) => v.len() > 1 && v.iter().any(Network::has_inerter),
+            Network::Parallel(v) => v.iter().any(Network::carries_mass),
+            _ => false,
+        }
+    }
+
+    fn has_inerter(&self) -> bool {
+        match self {
+            Network::Inerter(b) => *b > 0.0,
+            Network::Series(v) | Network::Parallel(v) => v.iter().any(Network::has_inerter),
+            _ => false,
+        }
+    }
+
+    /// β = u/v, the displacement of the node after the first element of a top-level series
+    /// over the cable point's: 1 − X/X_first (for a TMD, the mass over the cable). `None`
+    /// for a network without such a node.
+    pub fn amplitude_ratio(&self, s: Complex<f64>) -> Option<Complex<f64>> {
+        let Network::Series(v) = self else {
+            return None;
+        };
+        if !self.carries_mass() {
+            return None;
+        }
+        let whole = self.raw_ratio().x(s);
+        let first = v[0].raw_ratio().x(s);
+        Some(Complex::one() - whole / first)
+    }
+
+    /// A readable form, for messages and reports.
+    pub fn describe(&self) -> String {
+        match self {
+            Network::Spring(k) => format!("spring({k})"),
+            Network::Dashpot(c) => format!("dashpot({c})"),
+            Network::Inerter(b) => format!("inerter({b})"),
+            Network::Series(v) => format!("series({})", join(v)),
+            Network::Parallel(v) => format!("parallel({})", join(v)),
+        }
+    }
+
+    /// Parses the free form: `spring(K)`, `dashpot(XI)`, `inerter(B)` (nondimensional, as in
+    /// the module docs), `series(A, B, …)`, `parallel(A, B, …)`.
+    pub fn parse(text: &str) -> Result<Network, String> {
+        let mut p = Parser {
+            text: text.as_bytes(),
+            at: 0,
+        };
+        let net = p.network()?;
+        p.space();
+        if p.at != p.text.len() {
+            return Err(format!("unexpected text at character {}", p.at + 1));
+        }
+        Ok(net)
+    }
+}
+
+fn join(v: &[Network]) -> String {
+    v.iter()
+        .map(Network::describe)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn fold(v: &[Network], op: fn(&Ratio, &Ratio) -> Ratio) -> Ratio {
+    let mut it = v.iter().map(Network::raw_ratio);
+    let first = it.next().expect("checked non-empty");
+    it.fold(first, |acc, r| op(&acc, &r))
+}
+
+struct Parser<'a> {
+    text: &'a [u8],
+    at: usize,
+}
+
+impl Parser<'_> {
+    fn space(&mut self) {
+        while self.at < self.text.len() && self.text[self.at].is_ascii_whitespace() {
+            self.at += 1;
+        }
+    }
+
+    fn expect(&mut self, c: u8) -> Result<(), String> {
+        self.space();
+        if self.text.get(self.at) == Some(&c) {
+            self.at += 1;
+            Ok(())
+        } else {
+            Err(format!(
+                "expected '{}' at character {}",
+                c as char,
+                self.at + 1
+            ))
+        }
+    }
+
+    fn word(&mut self) -> String {
+        self.space();
+        let start = self.at;
+        while self.at < self.text.len()
+            && (self.text[self.at].is_ascii_alphanumeric() || self.text[self.at] == b'_')
+        {
+            self.at += 1;
+        }
+        String::from_utf8_lossy(&self.text[start..self.at]).into_owned()
+    }
+
+    fn number(&mut self) -> Result<f64, String> {
+        self.space();
+        let start = self.at;
+        while self.at < self.text.len()
+            && (self.text[self.at].is_ascii_alphanumeric() || b"+-.".contains(&self.text[self.at]))
+        {
+            self.at += 1;
+        }
+        let s = String::from_utf8_lossy(&self.text[start..self.at]);
+        s.parse::<f64>()
+            .map_err(|_| format!("'{s}' at character {} is not a number", start + 1))
+    }
+
+    fn network(&mut self) -> Result<Network, String> {
+        let at = self.at;
+        let name = self.word();
+        self.expect(b'(')?;
+        let out = match name.as_str() {
+            "spring" => Network::Spring(self.number()?),
+            "dashpot" => Network::Dashpot(self.number()?),
+            "inerter" => Network::Inerter(self.number()?),
+            "series" | "parallel" => {
+                let mut v = vec![self.network()?];
+                loop {
+                    self.space();
+                    if self.text.get(self.at) == Some(&b',') {
+                        self.at += 1;
+                        v.push(self.network()?);
+                    } else {
+                        break;
+                    }
+                }
+                if name == "series" {
+                    Network::Series(v)
+                } else {
+                    Network::Parallel(v)
+                }
+            }
+            other => {
+                return Err(format!(
+                    "unknown element '{other}' at character {} (spring, dashpot, inerter, series, parallel)",
+                    at + 1
+                ));
+            }
+        };
+        self.expect(b')')?;
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Device;
+
+    type C = Complex<f64>;
+
+    fn points() -> [C; 4] {
+        [
+            C::new(-0.1, 1.3),
+            C::new(-0.02, 0.4),
+            C::new(-1.5, 2.2),
+            C::new(0.3, 0.0),
+        ]
+    }
+
+    fn close(a: C, b: C) -> bool {
+        (a - b).abs() <= 1e-12 * (1.0 + b.abs())
+    }
+
+    #[test]
+    fn the_tmd_network_is_the_tmd_impedance() {
+        let (mu, nu, eta) = (0.03, 0.97, 0.12);
+        let r = Network::tmd(mu, nu, eta).ratio().unwrap();
+        let d = Device::Tmd {
+            mass_ratio: mu,
+            freq_ratio: nu,
+            damping_ratio: eta,
+        };
+        for s in points() {
+            let z = d.impedance(s);
+            assert!(close(r.x(s), z.n / z.d), "{s:?}");
+            // β of the network's internal node is the TMD's amplitude ratio.
+            let beta = Network::tmd(mu, nu, eta).amplitude_ratio(s).unwrap();
+            assert!(close(beta, d.amplitude_ratio(s).unwrap()), "{s:?}");
+        }
+        assert_eq!(r.d.degree(), 2);
+        assert_eq!(r.n.degree(), 2);
+    }
+
+    #[test]
+    fn named_kinds_have_their_closed_form_impedances() {
+        let (xi, ks, kp) = (0.3, 4.0, -0.6);
+        for s in points() {
+            let ps = C::real(PI) * s;
+            // A dashpot: 2πξ.
+            let x = Network::viscous(xi, None, None).ratio().unwrap().x(s);
+            assert!(close(x, C::real(2.0 * PI * xi)));
+            // On a support (MODEL.md §9): N = 2πξ·k̄_s, D = k̄_s + 2π²ξS.
+            let x = Network::viscous(xi, None, Some(ks)).ratio().unwrap().x(s);
+            let want = C::real(2.0 * PI * xi * ks) / (C::real(ks) + s.scale(2.0 * PI * PI * xi));
+            assert!(close(x, want), "{s:?}");
+            // A negative-stiffness damper: 2πξ + k̄_p/(πS).
+            let x = Network::viscous(xi, Some(kp), None).ratio().unwrap().x(s);
+            assert!(close(x, C::real(2.0 * PI * xi) + C::real(kp) / ps), "{s:?}");
+            // Both: 1/X = 1/(2πξ + k̄_p/(πS)) + πS/k̄_s.
+            let x = Network::viscous(xi, Some(kp), Some(ks))
+                .ratio()
+                .unwrap()
+                .x(s);
+            let want = (C::real(2.0 * PI * xi) + C::real(kp) / ps).recip() + ps / C::real(ks);
+            assert!(close(x, want.recip()), "{s:?}");
+            // A spring: k̄/(πS).
+            let x = Network::Spring(ks).ratio().unwrap().x(s);
+            assert!(close(x, C::real(ks) / ps));
+            // A tuned inerter damper: 1/X = 1/(k̄/(πS) + 2πξ) + 1/(b̄πS).
+            let (b, nu, eta) = (0.5, 0.8, 0.3);
+            let x = Network::inerter(b, nu, eta).ratio().unwrap().x(s);
+            let k = C::real(b * PI * PI * nu * nu) / ps + C::real(2.0 * PI * b * eta * nu);
+            let want = (k.recip() + (ps.scale(b)).recip()).recip();
+            assert!(close(x, want), "{s:?}");
+        }
+    }
+
+    #[test]
+    fn common_factors_cancel() {
+        // Two identical spring-dashpot branches in series: N = (k + cπS)², D = 2πS(k + cπS)
+        // before reduction; X = (k + cπS)/(2πS).
+        let branch = Network::Parallel(vec![Network::Spring(2.0), Network::Dashpot(0.1)]);
+        let net = Network::Series(vec![branch.clone(), branch]);
+        let r = net.ratio().unwrap();
+        assert_eq!(r.d.degree(), 1, "{r:?}");
+        for s in points() {
+            let want = (C::real(2.0) + s.scale(2.0 * PI * PI * 0.1)) / s.scale(2.0 * PI);
+            assert!(close(r.x(s), want), "{s:?}");
+        }
+        // Two springs in parallel: (k1 + k2)/(πS), the S shared by N and D gone.
+        let r = Network::Parallel(vec![Network::Spring(1.0), Network::Spring(2.0)])
+            .ratio()
+            .unwrap();
+        assert_eq!((r.n.degree(), r.d.degree()), (0, 1));
+    }
+
+    #[test]
+    fn bad_networks_are_refused() {
+        assert_eq!(
+            Network::Series(vec![Network::Dashpot(0.0), Network::Spring(1.0)]).ratio(),
+            Err(NetworkError::NoPath)
+        );
+        assert!(matches!(
+            Network::Inerter(-1.0).ratio(),
+            Err(NetworkError::Negative { .. })
+        ));
+        assert!(matches!(
+            Network::Dashpot(f64::NAN).ratio(),
+            Err(NetworkError::NotFinite { .. })
+        ));
+        assert_eq!(
+            Network::Parallel(vec![]).ratio(),
+            Err(NetworkError::Empty("parallel"))
+        );
+    }
+
+    #[test]
+    fn the_free_form_parses_and_prints() {
+        let text = "series(parallel(spring(3.5), dashpot(0.02)), inerter(0.01))";
+        let net = Network::parse(text).unwrap();
+        let want = Network::Series(vec![
+            Network::Parallel(vec![Network::Spring(3.5), Network::Dashpot(0.02)]),
+            Network::Inerter(0.01),
+        ]);
+        assert_eq!(net, want);
+        assert_eq!(net.describe(), text);
+        assert!(net.carries_mass());
+        assert!(Network::parse("series(spring(1), foo(2))").is_err());
+        assert!(Network::parse("dashpot(1) x").is_err());
+        assert!(Network::parse("dashpot(abc)").is_err());
+        assert!(!Network::viscous(0.1, Some(1.0), Some(2.0)).carries_mass());
+    }
+}
