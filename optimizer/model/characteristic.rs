@@ -180,6 +180,26 @@ impl<F: Real> CharValue<F> {
     }
 }
 
+/// Anything with a characteristic function: a [`System`] (one device) or a
+/// [`super::layout::Layout`] (several). Newton and the argument-principle counts take it.
+pub trait Characteristic<F> {
+    /// F(S) and dF/dS (scaled by a positive factor, see the module docs).
+    fn characteristic(&self, s: Complex<F>) -> CharValue<F>;
+}
+
+impl<F: Real> Characteristic<F> for System<F> {
+    #[inline(always)]
+    fn characteristic(&self, s: Complex<F>) -> CharValue<F> {
+        System::characteristic(self, s)
+    }
+}
+
+impl Characteristic<f64> for super::layout::Layout {
+    fn characteristic(&self, s: Complex<f64>) -> CharValue<f64> {
+        super::layout::Layout::characteristic(self, s)
+    }
+}
+
 /// A parameter of a [`System`] with respect to which roots can be differentiated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Param {

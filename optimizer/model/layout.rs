@@ -38,6 +38,8 @@ pub const MAX_DEVICES: usize = 4;
 /// One device on the cable.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attached {
+    /// Its index in the list the layout was built from (reports name devices by it).
+    pub index: usize,
     /// r = x/L, in (0, 1).
     pub position: f64,
     /// The network.
@@ -145,6 +147,7 @@ impl Layout {
             out.push((
                 index,
                 Attached {
+                    index,
                     position,
                     network,
                     ratio,
@@ -237,16 +240,27 @@ impl Layout {
             .fold(0.0, f64::max)
     }
 
-    /// Indices of the devices that add a mode of their own (a TMD, a tuned inerter).
-    pub fn mass_devices(&self) -> Vec<usize> {
-        (0..self.devices.len())
-            .filter(|&i| self.devices[i].network.carries_mass())
-            .collect()
+    /// The devices that add a mode of their own (a TMD, a tuned inerter), in the order they
+    /// were given.
+    pub fn mass_devices(&self) -> Vec<&Attached> {
+        let mut out: Vec<&Attached> = self
+            .devices
+            .iter()
+            .filter(|d| d.network.carries_mass())
+            .collect();
+        out.sort_by_key(|d| d.index);
+        out
     }
 
-    /// |β| of device `i` at `s` (its internal node over the cable point), if it has one.
-    pub fn amplitude_ratio(&self, i: usize, s: C) -> Option<f64> {
-        self.devices[i]
+    /// The device given as `index`.
+    pub fn device(&self, index: usize) -> Option<&Attached> {
+        self.devices.iter().find(|d| d.index == index)
+    }
+
+    /// |β| of the device given as `index` at `s` (its internal node over the cable point),
+    /// if it has one.
+    pub fn amplitude_ratio(&self, index: usize, s: C) -> Option<f64> {
+        self.device(index)?
             .network
             .amplitude_ratio(s)
             .map(|b| b.abs())
@@ -320,6 +334,7 @@ struct Even {
     e0: Jet,
     e1: Jet,
     e2: Jet,
+    #[cfg_attr(not(test), allow(dead_code))]
     e3: Jet,
     e4: Jet,
     e5: Jet,
@@ -342,7 +357,7 @@ fn power_series(x: C, a: impl Fn(usize) -> f64) -> (C, C) {
         sum += power.scale(ak);
         dsum += power_prev.scale(k as f64 * ak);
         power_prev = power;
-        power = power * x;
+        power *= x;
     }
     (sum, dsum)
 }

@@ -1,7 +1,7 @@
 //! Counting zeros with the argument principle: the winding number of F along a closed
 //! contour, sampled adaptively so that no phase jump of more than π/4 goes unresolved.
 
-use crate::model::{Complex, System};
+use crate::model::{Characteristic, Complex};
 use std::f64::consts::PI;
 
 /// Why a count could not be made.
@@ -35,7 +35,7 @@ const MAX_PHASE_STEP: f64 = PI / 4.0;
 /// Deepest bisection of one initial segment.
 const MAX_DEPTH: u32 = 30;
 
-fn value(system: &System<f64>, s: Complex<f64>) -> Result<Complex<f64>, CountError> {
+fn value(system: &impl Characteristic<f64>, s: Complex<f64>) -> Result<Complex<f64>, CountError> {
     let f = system.characteristic(s).f;
     if !f.is_finite() || f == Complex::zero() {
         return Err(CountError::OnContour { re: s.re, im: s.im });
@@ -44,7 +44,7 @@ fn value(system: &System<f64>, s: Complex<f64>) -> Result<Complex<f64>, CountErr
 }
 
 fn refine(
-    system: &System<f64>,
+    system: &impl Characteristic<f64>,
     (za, fa): (Complex<f64>, Complex<f64>),
     (zb, fb): (Complex<f64>, Complex<f64>),
     depth: u32,
@@ -107,7 +107,7 @@ fn sample_fractions(a: Complex<f64>, b: Complex<f64>) -> Vec<f64> {
 
 /// The total change of arg F along the straight segment from `a` to `b`.
 pub fn phase_change(
-    system: &System<f64>,
+    system: &impl Characteristic<f64>,
     a: Complex<f64>,
     b: Complex<f64>,
 ) -> Result<f64, CountError> {
@@ -135,7 +135,7 @@ pub fn winding_count(total_phase: f64) -> Result<u32, CountError> {
 
 /// Number of zeros (with multiplicity) inside the circle |S − center| = radius.
 pub fn count_in_circle(
-    system: &System<f64>,
+    system: &impl Characteristic<f64>,
     center: Complex<f64>,
     radius: f64,
 ) -> Result<u32, CountError> {
@@ -180,7 +180,7 @@ impl Rect {
 /// `edges` are the band boundaries in Im S, increasing; band k spans edges[k]..edges[k+1].
 /// Each horizontal line is integrated once and shared by the two bands it separates.
 pub fn count_in_bands(
-    system: &System<f64>,
+    system: &impl Characteristic<f64>,
     re_lo: f64,
     re_hi: f64,
     edges: &[f64],
@@ -203,7 +203,7 @@ pub fn count_in_bands(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{CableModel, Device};
+    use crate::model::{CableModel, Device, System};
 
     #[test]
     fn bare_taut_cable_has_one_root_per_unit_band() {

@@ -1,5 +1,6 @@
 //! Which root is "mode n": the amplitude-ratio rule of MODEL.md §5.
 
+use crate::model::layout::Layout;
 use crate::model::{Complex, Device};
 
 /// What a root is called.
@@ -16,8 +17,9 @@ pub enum Label {
 /// Roots of one system, labelled.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Labelled {
-    /// Index (into the input slice) of the damper mode, if one is labelled.
-    pub damper: Option<usize>,
+    /// The damper modes: (index into the input slice, the device it belongs to), one per
+    /// mass-carrying device at most.
+    pub dampers: Vec<(usize, usize)>,
     /// Indices of the cable modes, by increasing Im S (mode 1 first).
     pub cable: Vec<usize>,
 }
@@ -42,7 +44,38 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
     };
     let mut cable: Vec<usize> = (0..roots.len()).filter(|&i| Some(i) != damper).collect();
     cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
-    Labelled { damper, cable }
+    Labelled {
+        dampers: damper.map(|i| (i, 0)).into_iter().collect(),
+        cable,
+    }
+}
+
+/// The rule of MODEL.md §9 for several devices: each mass-carrying device, in the order
+/// given, owns the remaining root where its |β| is largest (its damper mode); every other
+/// root is a cable mode, by increasing Im S. A device whose own roots are all real
+/// (over-damped) owns no complex root; with a single mass device, real roots anywhere make
+/// every complex root a cable mode, as [`label_roots`] does.
+pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
+    let mass = layout.mass_devices();
+    let mut taken = vec![false; roots.len()];
+    let mut dampers = Vec::new();
+    for dev in &mass {
+        let own_real = dev.ratio.d.roots().iter().all(|z| z.im == 0.0);
+        if own_real || (overdamped && mass.len() == 1) {
+            continue;
+        }
+        let best = (0..roots.len())
+            .filter(|&k| !taken[k])
+            .filter_map(|k| layout.amplitude_ratio(dev.index, roots[k]).map(|b| (k, b)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((k, _)) = best {
+            taken[k] = true;
+            dampers.push((k, dev.index));
+        }
+    }
+    let mut cable: Vec<usize> = (0..roots.len()).filter(|&k| !taken[k]).collect();
+    cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
+    Labelled { dampers, cable }
 }
 
 /// ζ = −Re S/|S|.
@@ -66,6 +99,6 @@ mod tests {
         let roots = [Complex::new(-0.01, 1.0), own, Complex::new(-0.01, 2.0)];
         assert!(!device.amplitude_ratio(own).unwrap().abs().is_finite());
         let labels = label_roots(&device, &roots, false);
-        assert_ne!(labels.damper, Some(1));
+        assert!(labels.dampers.iter().all(|&(k, _)| k != 1));
     }
 }

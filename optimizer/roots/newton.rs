@@ -1,6 +1,6 @@
 //! Newton's method on the characteristic function, deflated against known roots.
 
-use crate::model::{Complex, Real, System};
+use crate::model::{Characteristic, Complex, Real, System};
 
 /// Limits of one Newton solve.
 #[derive(Clone, Copy, Debug)]
@@ -73,7 +73,7 @@ impl<F: Real> Deflation<'_, F> {
 ///
 /// The step is −1/(F'/F − Σ 1/(S − z_i)), clipped to `max_step` in length.
 pub fn newton<F: Real>(
-    system: &System<F>,
+    system: &impl Characteristic<F>,
     seed: Complex<F>,
     deflation: &Deflation<'_, F>,
     options: &NewtonOptions<F>,

@@ -7,9 +7,10 @@
 //! roots; in each band the number of roots found must equal the winding number of F.
 
 use super::argument::{CountError, count_in_bands, count_in_circle};
-use super::label::{Label, damping_ratio, label_roots};
+use super::label::{Label, Labelled, damping_ratio, label_layout, label_roots};
 use super::newton::{Deflation, NewtonOptions, newton};
-use crate::model::{Complex, Device, System, bare_modes};
+use crate::model::layout::Layout;
+use crate::model::{CableModel, Characteristic, Complex, Device, System, bare_modes};
 
 /// Right edge of the search rectangle, Re S. Passive systems have no roots with Re S > 0;
 /// the margin keeps undamped roots (Re S = 0) off the contour.
@@ -55,10 +56,13 @@ pub struct Mode {
     pub number: usize,
     /// The root, if found.
     pub s: Option<Complex<f64>>,
-    /// |β(S)| for a TMD.
+    /// |β(S)| for a TMD (with several devices: the damper mode's own device's, the largest
+    /// of the mass-carrying devices' for a cable mode).
     pub amplitude_ratio: Option<f64>,
     /// Verification status.
     pub status: ModeStatus,
+    /// The device a damper mode belongs to (its index as given; 0 for the one device).
+    pub device: Option<usize>,
 }
 
 impl Mode {
@@ -122,6 +126,85 @@ impl Spectrum {
     }
 }
 
+/// What the verified solver needs of a cable with its devices: one device ([`System`]) or
+/// several ([`Layout`]).
+pub trait Modal: Characteristic<f64> {
+    /// The order of the trivial root S = 0 of the characteristic function.
+    fn zero_multiplicity(&self) -> u32;
+    /// The devices' own roots (zeros of their D) with Im S ≥ 0, S ≠ 0.
+    fn own_roots(&self) -> Vec<Complex<f64>>;
+    /// The largest |S| of the own and far-field roots (how far left to search).
+    fn far_field_radius(&self) -> f64;
+    /// Frequencies of heavy mass devices on the cable's static stiffness (extra seeds).
+    fn static_coupled_frequency(&self) -> Option<f64>;
+    /// The bare cable (its modes seed the search and place the bands).
+    fn cable_model(&self) -> CableModel<f64>;
+    /// The labelling rule.
+    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled;
+    /// |β| reported for a root: of `device` for a damper mode, the largest for a cable mode.
+    fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64>;
+}
+
+impl Modal for System<f64> {
+    fn zero_multiplicity(&self) -> u32 {
+        System::zero_multiplicity(self)
+    }
+    fn own_roots(&self) -> Vec<Complex<f64>> {
+        self.device.own_roots()
+    }
+    fn far_field_radius(&self) -> f64 {
+        far_field_radius(&self.device)
+    }
+    fn static_coupled_frequency(&self) -> Option<f64> {
+        static_coupled_frequency(self)
+    }
+    fn cable_model(&self) -> CableModel<f64> {
+        self.model
+    }
+    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
+        label_roots(&self.device, roots, overdamped)
+    }
+    fn amplitude_ratio(&self, s: Complex<f64>, _: Option<usize>) -> Option<f64> {
+        // At an over-damped root next to the TMD's own real root β is 0/0: reported only
+        // where finite.
+        self.device
+            .amplitude_ratio(s)
+            .map(|b| b.abs())
+            .filter(|b| b.is_finite())
+    }
+}
+
+impl Modal for Layout {
+    fn zero_multiplicity(&self) -> u32 {
+        Layout::zero_multiplicity(self)
+    }
+    fn own_roots(&self) -> Vec<Complex<f64>> {
+        Layout::own_roots(self)
+    }
+    fn far_field_radius(&self) -> f64 {
+        Layout::far_field_radius(self).min(MAX_FAR_FIELD)
+    }
+    fn static_coupled_frequency(&self) -> Option<f64> {
+        None
+    }
+    fn cable_model(&self) -> CableModel<f64> {
+        self.model()
+    }
+    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
+        label_layout(self, roots, overdamped)
+    }
+    fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
+        match device {
+            Some(i) => Layout::amplitude_ratio(self, i, s),
+            None => self
+                .mass_devices()
+                .iter()
+                .filter_map(|d| Layout::amplitude_ratio(self, d.index, s))
+                .reduce(f64::max),
+        }
+    }
+}
+
 /// Roots found so far: complex ones with Im S > 0 and negative real ones.
 #[derive(Default)]
 struct Found {
@@ -169,8 +252,8 @@ impl Found {
     }
 }
 
-struct Solver<'a> {
-    system: &'a System<f64>,
+struct Solver<'a, M: Modal> {
+    system: &'a M,
     found: Found,
     zero_multiplicity: u32,
     zero_radius: f64,
@@ -178,7 +261,7 @@ struct Solver<'a> {
     options: NewtonOptions<f64>,
 }
 
-impl<'a> Solver<'a> {
+impl<M: Modal> Solver<'_, M> {
     fn seed(&mut self, seed: Complex<f64>) {
         // A seed on a known root would start on a pole of the deflated function.
         let seed = if self.found.is_known(seed) {
@@ -296,14 +379,13 @@ fn static_coupled_frequency(system: &System<f64>) -> Option<f64> {
 /// coupled frequency and 1, and shrinks until the circle counts exactly the trivial root (a
 /// root close to S = 0, the slow relaxation of a stiff dashpot or a heavy TMD's lowest mode,
 /// is never taken for part of it).
-fn trivial_root(system: &System<f64>) -> (u32, f64) {
+fn trivial_root(system: &impl Modal) -> (u32, f64) {
     let order = system.zero_multiplicity();
     let nearest = system
-        .device
         .own_roots()
         .iter()
         .map(|z| z.abs())
-        .chain(static_coupled_frequency(system))
+        .chain(system.static_coupled_frequency())
         .fold(1.0, f64::min);
     let mut radius = 0.2 * nearest.max(1e-6);
     while radius > MIN_ZERO_RADIUS && count_in_circle(system, Complex::zero(), radius) != Ok(order)
@@ -376,10 +458,10 @@ fn band_edges(freqs: &[f64], top: f64, found: &[Complex<f64>]) -> Vec<f64> {
 
 /// All modes of `system` up to cable mode `modes`, labelled by the amplitude-ratio rule and
 /// verified band by band.
-pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
+pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
     assert!(modes >= 1, "at least one cable mode");
     let (zero_multiplicity, zero_radius) = trivial_root(system);
-    let far = far_field_radius(&system.device);
+    let far = system.far_field_radius();
     let mut solver = Solver {
         system,
         found: Found::default(),
@@ -391,13 +473,13 @@ pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
     solver.scan_real_axis(100.0 * far.max(1.0));
     solver.update_left_edge();
 
-    let own_roots = system.device.own_roots();
+    let own_roots = system.own_roots();
     for &r in own_roots.iter().filter(|z| z.im > 0.0) {
         solver.seed(r);
     }
     // A heavy TMD's lowest root, far below its own root (a light TMD's is found from the own
     // root and the bare-cable seeds).
-    if let Some(w) = static_coupled_frequency(system)
+    if let Some(w) = system.static_coupled_frequency()
         && own_roots.iter().all(|z| w < 0.5 * z.abs())
     {
         solver.seed(Complex::new(-0.01 * w, w));
@@ -405,7 +487,7 @@ pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
     let mut seeded = 0;
     let mut bands_top = modes;
     loop {
-        let bare = bare_modes(&system.model, bands_top + 1);
+        let bare = bare_modes(&system.cable_model(), bands_top + 1);
         let freqs: Vec<f64> = bare.iter().map(|m| m.freq).collect();
         for m in &bare[seeded.min(bare.len())..] {
             solver.seed(Complex::imag(m.freq));
@@ -425,11 +507,17 @@ pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
             .filter(|z| z.im < top && z.re > solver.re_lo)
             .collect();
         let overdamped = !solver.found.real.is_empty();
-        let all_labels = label_roots(&system.device, &solver.found.complex, overdamped);
+        let all_labels = system.label(&solver.found.complex, overdamped);
         let damper_above = all_labels
-            .damper
-            .is_some_and(|i| solver.found.complex[i].im >= top);
-        let cable_inside = inside.len() - usize::from(all_labels.damper.is_some() && !damper_above);
+            .dampers
+            .iter()
+            .any(|&(i, _)| solver.found.complex[i].im >= top);
+        let dampers_inside = all_labels
+            .dampers
+            .iter()
+            .filter(|&&(i, _)| solver.found.complex[i].im < top)
+            .count();
+        let cable_inside = inside.len().saturating_sub(dampers_inside);
         let enough = cable_inside >= modes && !damper_above;
         if enough || bands_top >= modes + MAX_EXTRA_BANDS {
             return assemble(system, &solver, &inside, overdamped, bands, modes);
@@ -439,7 +527,7 @@ pub fn solve_modes(system: &System<f64>, modes: usize) -> Spectrum {
 }
 
 /// Counts every band and, where a band holds more roots than were found, searches it.
-fn verify_bands(solver: &mut Solver<'_>, edges: &[f64]) -> Vec<BandCheck> {
+fn verify_bands(solver: &mut Solver<'_, impl Modal>, edges: &[f64]) -> Vec<BandCheck> {
     let mut counts = count_in_bands(solver.system, solver.re_lo, RIGHT_EDGE, edges);
     let mut bands = Vec::with_capacity(counts.len());
     for (k, w) in edges.windows(2).enumerate() {
@@ -469,37 +557,30 @@ fn band_of(bands: &[BandCheck], s: Complex<f64>) -> Option<&BandCheck> {
     bands.iter().find(|b| s.im >= b.im_lo && s.im < b.im_hi)
 }
 
-fn assemble(
-    system: &System<f64>,
-    solver: &Solver<'_>,
+fn assemble<M: Modal>(
+    system: &M,
+    solver: &Solver<'_, M>,
     inside: &[Complex<f64>],
     overdamped: bool,
     bands: Vec<BandCheck>,
     modes: usize,
 ) -> Spectrum {
-    let device = &system.device;
-    let labels = label_roots(device, inside, overdamped);
+    let labels = system.label(inside, overdamped);
     let status_of = |s: Complex<f64>| match band_of(&bands, s) {
         Some(b) if b.verified() => ModeStatus::Ok,
         _ => ModeStatus::Unverified,
     };
-    // |β| is reported where it is finite (at an over-damped root next to the TMD's own real
-    // root it is 0/0).
-    let beta = |s: Complex<f64>| {
-        device
-            .amplitude_ratio(s)
-            .map(|b| b.abs())
-            .filter(|b| b.is_finite())
-    };
+    let beta = |s: Complex<f64>, device: Option<usize>| system.amplitude_ratio(s, device);
     let mut out = Vec::new();
-    if let Some(i) = labels.damper {
+    for &(i, device) in &labels.dampers {
         let s = inside[i];
         out.push(Mode {
             label: Label::Damper,
             number: 0,
             s: Some(s),
-            amplitude_ratio: beta(s),
+            amplitude_ratio: beta(s, Some(device)),
             status: status_of(s),
+            device: Some(device),
         });
     }
     let mut real: Vec<f64> = solver
@@ -516,8 +597,9 @@ fn assemble(
             label: Label::Damper,
             number: 0,
             s: Some(s),
-            amplitude_ratio: beta(s),
+            amplitude_ratio: beta(s, None),
             status: status_of(s),
+            device: None,
         });
     }
     for n in 1..=modes {
@@ -528,8 +610,9 @@ fn assemble(
                     label: Label::Cable,
                     number: n,
                     s: Some(s),
-                    amplitude_ratio: beta(s),
+                    amplitude_ratio: beta(s, None),
                     status: status_of(s),
+                    device: None,
                 }
             }
             None => Mode {
@@ -538,6 +621,7 @@ fn assemble(
                 s: None,
                 amplitude_ratio: None,
                 status: ModeStatus::Missing,
+                device: None,
             },
         };
         out.push(mode);
