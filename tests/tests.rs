@@ -9,6 +9,7 @@ mod cli_run;
 mod cli_spec;
 mod cli_sweep;
 mod common;
+mod devices;
 mod forced;
 mod fuzz;
 mod galerkin;

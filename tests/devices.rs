@@ -1,0 +1,467 @@
+//! Several devices on one cable (MODEL.md §9): the transfer-matrix characteristic function
+//! through the verified solver, against one device's (T)/(S) solver, an independent Galerkin
+//! discretisation, and the literature's reference behaviour.
+
+use cabledamp::model::layout::Layout;
+use cabledamp::model::network::Network;
+use cabledamp::model::{CableModel, Complex, Device, System};
+use cabledamp::roots::{Label, ModeStatus, Spectrum, solve_modes};
+use nalgebra::DMatrix;
+use std::f64::consts::PI;
+
+fn zeta1(layout: &Layout) -> f64 {
+    let sp = solve_modes(layout, 1);
+    assert!(sp.verified, "{layout:?}");
+    sp.cable(1).unwrap().zeta().unwrap()
+}
+
+/// Golden-section maximum of a unimodal f over [lo, hi] in log space.
+fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (lo.ln(), hi.ln());
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c.exp()), f(d.exp()));
+    for _ in 0..40 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c.exp());
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d.exp());
+        }
+    }
+    let x = (0.5 * (a + b)).exp();
+    (x, f(x))
+}
+
+fn dashpots(lambda2: f64, at: &[(f64, f64)]) -> Layout {
+    Layout::new(
+        lambda2,
+        0.0,
+        at.iter()
+            .map(|&(r, xi)| (r, Network::viscous(xi, None, None)))
+            .collect(),
+    )
+    .unwrap()
+}
+
+fn assert_same_spectrum(a: &Spectrum, b: &Spectrum, what: &str) {
+    assert!(a.verified && b.verified, "{what}");
+    assert_eq!(a.modes.len(), b.modes.len(), "{what}");
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert_eq!((x.label, x.number), (y.label, y.number), "{what}");
+        let (sx, sy) = (x.s.unwrap(), y.s.unwrap());
+        assert!(
+            (sx - sy).abs() < 1e-9 * sy.abs(),
+            "{what}: {sx:?} vs {sy:?}"
+        );
+    }
+}
+
+#[test]
+fn one_device_layouts_have_the_one_device_spectrum() {
+    let cases = [
+        (
+            Device::Tmd {
+                mass_ratio: 0.02,
+                freq_ratio: 0.98,
+                damping_ratio: 0.08,
+            },
+            Network::tmd(0.02, 0.98, 0.08),
+            0.5,
+        ),
+        (
+            Device::Viscous { coef: 0.8 },
+            Network::viscous(0.8, None, None),
+            0.03,
+        ),
+        (
+            Device::SpringDashpot {
+                stiffness: 5.0,
+                coef: 0.3,
+            },
+            Network::viscous(0.3, Some(5.0), None),
+            0.2,
+        ),
+    ];
+    for lambda2 in [0.0, 1.5, 40.0] {
+        for (device, network, r1) in &cases {
+            let system = System::new(CableModel::from_lambda2(lambda2), *device, *r1);
+            let layout = Layout::new(lambda2, 0.0, vec![(*r1, network.clone())]).unwrap();
+            let (a, b) = (solve_modes(&layout, 4), solve_modes(&system, 4));
+            assert_same_spectrum(&a, &b, &format!("{device:?} at {r1}, λ² = {lambda2}"));
+            // The complex damper mode belongs to the device (an over-damped real root to
+            // none).
+            for m in a.modes.iter().filter(|m| m.label == Label::Damper) {
+                let complex = m.s.unwrap().im != 0.0;
+                assert_eq!(m.device.is_some(), complex, "{m:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn dashpots_at_opposite_ends_give_slightly_more_than_the_sum() {
+    // One dashpot at r1 = 0.02 at its optimum: ζ1 = 0.5106·r1 (MODEL.md §9).
+    let r = 0.02;
+    let (xi, one) = maximise(|xi| zeta1(&dashpots(0.0, &[(r, xi)])), 1.0, 100.0);
+    assert!((one / r - 0.5106).abs() < 5e-4, "ζ/r1 = {}", one / r);
+    let both = zeta1(&dashpots(0.0, &[(r, xi), (1.0 - r, xi)]));
+    assert!(both > 2.0 * one, "{both} vs 2 × {one}");
+    assert!(both < 2.1 * one, "{both} vs 2 × {one}: slightly more");
+}
+
+#[test]
+fn dashpots_at_the_same_end_interact() {
+    // Each at its own optimum, the inner one added to the outer lowers the total below
+    // the outer's alone (it pins the cable the outer one works against).
+    let (inner, outer) = (0.02, 0.04);
+    let (xi_in, z_in) = maximise(|xi| zeta1(&dashpots(0.0, &[(inner, xi)])), 1.0, 100.0);
+    let (xi_out, z_out) = maximise(|xi| zeta1(&dashpots(0.0, &[(outer, xi)])), 0.5, 50.0);
+    let both = zeta1(&dashpots(0.0, &[(inner, xi_in), (outer, xi_out)]));
+    assert!(both < z_in + z_out, "{both} vs {z_in} + {z_out}");
+    assert!(both < z_out, "{both} vs the outer alone {z_out}");
+}
+
+#[test]
+fn stiffness_laws_against_the_exact_optimum() {
+    // Krenk's small-a/L asymptotes (MODEL.md §9), α = k·a/T = k̄·r1, κ = 2π²·ξ·r1:
+    // parallel ζ_max ≈ r1/(2(1 + α)) at κ ≈ 1 + α; series ζ_max ≈ r1·α/(2(1 + α)) at
+    // κ ≈ α/(1 + α). The exact optimum lies about 2 % above at r1 = 0.02.
+    let r1 = 0.02;
+    let kappa = |xi: f64| 2.0 * PI * PI * xi * r1;
+    for alpha in [-0.5, 0.0, 1.0, 3.0] {
+        let layout = |xi: f64| {
+            Layout::new(
+                0.0,
+                0.0,
+                vec![(r1, Network::viscous(xi, Some(alpha / r1), None))],
+            )
+            .unwrap()
+        };
+        let (xi, z) = maximise(|xi| zeta1(&layout(xi)), 0.5, 200.0);
+        let law = r1 / (2.0 * (1.0 + alpha));
+        assert!(
+            z / law > 1.0 && z / law < 1.05,
+            "parallel α = {alpha}: {z} vs {law}"
+        );
+        let k = kappa(xi) / (1.0 + alpha);
+        assert!(
+            (k - 1.0).abs() < 0.1,
+            "parallel α = {alpha}: κ/(1 + α) = {k}"
+        );
+    }
+    for alpha in [1.0, 4.0, 20.0] {
+        let layout = |xi: f64| {
+            Layout::new(
+                0.0,
+                0.0,
+                vec![(r1, Network::viscous(xi, None, Some(alpha / r1)))],
+            )
+            .unwrap()
+        };
+        let (xi, z) = maximise(|xi| zeta1(&layout(xi)), 0.1, 200.0);
+        let law = r1 * alpha / (2.0 * (1.0 + alpha));
+        assert!(
+            z / law > 1.0 && z / law < 1.05,
+            "series α = {alpha}: {z} vs {law}"
+        );
+        let k = kappa(xi) * (1.0 + alpha) / alpha;
+        assert!(
+            (k - 1.0).abs() < 0.1,
+            "series α = {alpha}: κ(1 + α)/α = {k}"
+        );
+    }
+}
+
+#[test]
+fn intrinsic_damping_adds_to_every_mode() {
+    // Bare taut cable: ζ_n = c̄/(2n) exactly, mode 1's ζ the given intrinsic ratio.
+    let c = 0.01;
+    let sp = solve_modes(&Layout::new(0.0, c, vec![]).unwrap(), 3);
+    assert!(sp.verified);
+    for n in 1..=3 {
+        let z = sp.cable(n).unwrap().zeta().unwrap();
+        assert!((z - c / (2.0 * n as f64)).abs() < 1e-12, "mode {n}: {z}");
+    }
+    // With a device, the intrinsic part adds nearly linearly (small damping).
+    let layout = |c| Layout::new(0.0, c, vec![(0.03, Network::viscous(1.0, None, None))]).unwrap();
+    let (with, without) = (zeta1(&layout(c)), zeta1(&layout(0.0)));
+    assert!(
+        ((with - without) - c / 2.0).abs() < 0.1 * c / 2.0,
+        "{with} − {without}"
+    );
+}
+
+#[test]
+fn two_tmds_label_their_own_damper_modes() {
+    // TMDs tuned to modes 1 and 2, at mid-span and at the quarter point.
+    let layout = Layout::new(
+        0.0,
+        0.0,
+        vec![
+            (0.5, Network::tmd(0.02, 0.98, 0.08)),
+            (0.25, Network::tmd(0.01, 1.96, 0.06)),
+        ],
+    )
+    .unwrap();
+    let sp = solve_modes(&layout, 3);
+    assert!(sp.verified);
+    let dampers: Vec<_> = sp
+        .modes
+        .iter()
+        .filter(|m| m.label == Label::Damper)
+        .collect();
+    assert_eq!(dampers.len(), 2);
+    assert_eq!(dampers[0].device, Some(0));
+    assert_eq!(dampers[1].device, Some(1));
+    // Each damper mode sits near its TMD's tuning.
+    assert!((dampers[0].freq().unwrap() - 1.0).abs() < 0.15);
+    assert!((dampers[1].freq().unwrap() - 2.0).abs() < 0.25);
+    assert!(sp.modes.iter().all(|m| m.status == ModeStatus::Ok));
+}
+
+/// Elements of the independent discretisation.
+enum Element {
+    Dashpot { at: f64, xi: f64 },
+    Spring { at: f64, k: f64 },
+    Tmd { at: f64, mu: f64, nu: f64, eta: f64 },
+}
+
+impl Element {
+    fn at(&self) -> f64 {
+        match *self {
+            Element::Dashpot { at, .. } | Element::Spring { at, .. } | Element::Tmd { at, .. } => {
+                at
+            }
+        }
+    }
+}
+
+/// Roots S of the cable π²v_ττ + π²c̄v_τ − v_ξξ + λ²∫v = Σ forces, in a basis of `sines`
+/// sine modes plus each device point's static triangle (so the slope kinks are exact),
+/// with every device as the ODE of its elements: the quadratic eigenproblem
+/// (π²S²M + S·C + K)x = 0, linearised and solved by nalgebra. Nothing of (T), (S), the
+/// networks or the transfer matrices is used.
+fn galerkin(lambda2: f64, intrinsic: f64, devices: &[Element], sines: usize) -> Vec<Complex<f64>> {
+    let points: Vec<f64> = devices.iter().map(Element::at).collect();
+    let tmds = devices
+        .iter()
+        .filter(|d| matches!(d, Element::Tmd { .. }))
+        .count();
+    let nc = sines + points.len();
+    let n = nc + tmds;
+    let tri = |r: f64, x: f64| if x < r { x * (1.0 - r) } else { r * (1.0 - x) };
+    // Basis values at a point, and integrals.
+    let value = |i: usize, x: f64| {
+        if i < sines {
+            ((i + 1) as f64 * PI * x).sin()
+        } else {
+            tri(points[i - sines], x)
+        }
+    };
+    let integral = |i: usize| {
+        if i < sines {
+            let k = (i + 1) as f64;
+            if (i + 1) % 2 == 1 {
+                2.0 / (k * PI)
+            } else {
+                0.0
+            }
+        } else {
+            let r = points[i - sines];
+            r * (1.0 - r) / 2.0
+        }
+    };
+    let mut breaks = vec![0.0, 1.0];
+    breaks.extend(&points);
+    breaks.sort_by(f64::total_cmp);
+    let (gx, gw) = gauss(4);
+    let mut mass = DMatrix::<f64>::zeros(n, n);
+    let mut stiff = DMatrix::<f64>::zeros(n, n);
+    let mut damp = DMatrix::<f64>::zeros(n, n);
+    for i in 0..nc {
+        for j in 0..nc {
+            // ∫φ_iφ_j: sines δ/2, sine–triangle sin(kπr)/(kπ)², triangle–triangle by
+            // Gauss–Legendre on the pieces between device points (exact: cubic pieces).
+            let kp = |i: usize| (i + 1) as f64 * PI;
+            let m = match (i < sines, j < sines) {
+                (true, true) if i == j => 0.5,
+                (true, true) => 0.0,
+                (true, false) => value(i, points[j - sines]) / kp(i).powi(2),
+                (false, true) => value(j, points[i - sines]) / kp(j).powi(2),
+                (false, false) => {
+                    let mut m = 0.0;
+                    for w in breaks.windows(2) {
+                        let (a, b) = (w[0], w[1]);
+                        for (x, wt) in gx.iter().zip(&gw) {
+                            let t = a + (b - a) * (x + 1.0) / 2.0;
+                            m += wt * (b - a) / 2.0 * value(i, t) * value(j, t);
+                        }
+                    }
+                    m
+                }
+            };
+            mass[(i, j)] = PI * PI * m;
+            // ∫φ_i′φ_j′: sines (kπ)²/2 δ, sine–triangle sin(kπr), triangle–triangle t_j(r_i).
+            stiff[(i, j)] = match (i < sines, j < sines) {
+                (true, true) if i == j => ((i + 1) as f64 * PI).powi(2) / 2.0,
+                (true, true) => 0.0,
+                (true, false) => value(i, points[j - sines]),
+                (false, true) => value(j, points[i - sines]),
+                (false, false) => tri(points[j - sines], points[i - sines]),
+            } + lambda2 * integral(i) * integral(j);
+            damp[(i, j)] = intrinsic * mass[(i, j)];
+        }
+    }
+    let mut extra = nc;
+    for d in devices {
+        let phi: Vec<f64> = (0..nc).map(|i| value(i, d.at())).collect();
+        match *d {
+            Element::Dashpot { xi, .. } => {
+                for i in 0..nc {
+                    for j in 0..nc {
+                        damp[(i, j)] += 2.0 * PI * PI * xi * phi[i] * phi[j];
+                    }
+                }
+            }
+            Element::Spring { k, .. } => {
+                for i in 0..nc {
+                    for j in 0..nc {
+                        stiff[(i, j)] += k * phi[i] * phi[j];
+                    }
+                }
+            }
+            Element::Tmd { mu, nu, eta, .. } => {
+                // Mass π²μ, spring μπ²ν², dashpot 2π²μην between the mass and the cable point.
+                let (k, c) = (mu * PI * PI * nu * nu, 2.0 * PI * PI * mu * eta * nu);
+                let u = extra;
+                extra += 1;
+                mass[(u, u)] = PI * PI * mu;
+                let mut coupling = phi.clone();
+                coupling.push(0.0);
+                let mut rel = vec![0.0; n];
+                for i in 0..nc {
+                    rel[i] = -coupling[i];
+                }
+                rel[u] = 1.0; // u − v(r)
+                for i in 0..n {
+                    for j in 0..n {
+                        stiff[(i, j)] += k * rel[i] * rel[j];
+                        damp[(i, j)] += c * rel[i] * rel[j];
+                    }
+                }
+            }
+        }
+    }
+    let minv = mass.clone().try_inverse().expect("mass matrix invertible");
+    let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    a.view_mut((0, n), (n, n)).fill_with_identity();
+    a.view_mut((n, 0), (n, n)).copy_from(&(-(&minv * &stiff)));
+    a.view_mut((n, n), (n, n)).copy_from(&(-(&minv * &damp)));
+    a.complex_eigenvalues()
+        .iter()
+        .map(|z| Complex::new(z.re, z.im))
+        .collect()
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on the Legendre recurrence).
+fn gauss(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let legendre = |z: f64| {
+        let (mut p0, mut p1) = (1.0, z);
+        for k in 2..=n {
+            let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+            p0 = p1;
+            p1 = p2;
+        }
+        (p1, n as f64 * (z * p1 - p0) / (z * z - 1.0))
+    };
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n {
+        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        for _ in 0..50 {
+            let (p, dp) = legendre(z);
+            z -= p / dp;
+        }
+        let (_, dp) = legendre(z);
+        x[i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+    assert!((w.iter().sum::<f64>() - 2.0).abs() < 1e-12, "Gauss weights");
+    (x, w)
+}
+
+#[test]
+fn two_devices_agree_with_an_independent_galerkin_discretisation() {
+    let cases: Vec<(f64, f64, Vec<Element>, Vec<(f64, Network)>)> = vec![
+        // A TMD at 0.4 and a dashpot at the anchorage, taut.
+        (
+            0.0,
+            0.0,
+            vec![
+                Element::Tmd {
+                    at: 0.4,
+                    mu: 0.02,
+                    nu: 0.97,
+                    eta: 0.1,
+                },
+                Element::Dashpot { at: 0.03, xi: 1.2 },
+            ],
+            vec![
+                (0.4, Network::tmd(0.02, 0.97, 0.1)),
+                (0.03, Network::viscous(1.2, None, None)),
+            ],
+        ),
+        // Dashpots at both ends of a sagging cable with intrinsic damping, and a spring.
+        (
+            2.0,
+            0.01,
+            vec![
+                Element::Dashpot { at: 0.02, xi: 1.5 },
+                Element::Dashpot { at: 0.97, xi: 1.0 },
+                Element::Spring { at: 0.6, k: 3.0 },
+            ],
+            vec![
+                (0.02, Network::viscous(1.5, None, None)),
+                (0.97, Network::viscous(1.0, None, None)),
+                (0.6, Network::Spring(3.0)),
+            ],
+        ),
+    ];
+    for (lambda2, c, elements, networks) in cases {
+        let layout = Layout::new(lambda2, c, networks).unwrap();
+        let sp = solve_modes(&layout, 3);
+        assert!(sp.verified, "λ² = {lambda2}");
+        let reference = galerkin(lambda2, c, &elements, 60);
+        // The complex modes (an over-damped real root lives on the short segment between the
+        // anchorage and a dashpot, which 120 sines do not resolve).
+        for m in sp.modes.iter().filter(|m| m.s.unwrap().im != 0.0) {
+            let s = m.s.unwrap();
+            let nearest = reference
+                .iter()
+                .map(|z| (*z - s).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest < 1e-7 * s.abs(),
+                "λ² = {lambda2}: {:?} {} at {s:?}: Galerkin's nearest is {nearest:e} away",
+                m.label,
+                m.number
+            );
+            let zeta = m.zeta().unwrap();
+            let gz = reference
+                .iter()
+                .min_by(|a, b| (**a - s).abs().total_cmp(&(**b - s).abs()))
+                .map(|z| -z.re / z.abs())
+                .unwrap();
+            assert!((zeta - gz).abs() < 1e-6 * zeta, "ζ {zeta} vs {gz}");
+        }
+    }
+}
