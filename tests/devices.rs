@@ -250,7 +250,56 @@ impl Element {
 /// with every device as the ODE of its elements: the quadratic eigenproblem
 /// (π²S²M + S·C + K)x = 0, linearised and solved by nalgebra. Nothing of (T), (S), the
 /// networks or the transfer matrices is used.
+struct Discrete {
+    mass: DMatrix<f64>,
+    damp: DMatrix<f64>,
+    stiff: DMatrix<f64>,
+    /// ∫φ_i (the uniform load), 0 on the TMD coordinates.
+    load: Vec<f64>,
+    /// φ_i(½).
+    at_half: Vec<f64>,
+}
+
+impl Discrete {
+    fn roots(&self) -> Vec<Complex<f64>> {
+        let n = self.mass.nrows();
+        let minv = self
+            .mass
+            .clone()
+            .try_inverse()
+            .expect("mass matrix invertible");
+        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n))
+            .copy_from(&(-(&minv * &self.stiff)));
+        a.view_mut((n, n), (n, n))
+            .copy_from(&(-(&minv * &self.damp)));
+        a.complex_eigenvalues()
+            .iter()
+            .map(|z| Complex::new(z.re, z.im))
+            .collect()
+    }
+
+    /// v(½) for the unit uniform load at S = jω: (π²S²M + S·C + K)x = ∫φ.
+    fn midspan(&self, freq: f64) -> Complex<f64> {
+        type Z = nalgebra::Complex<f64>;
+        let n = self.mass.nrows();
+        let s = Z::new(0.0, freq);
+        let pencil = DMatrix::<Z>::from_fn(n, n, |i, j| {
+            s * s * self.mass[(i, j)] + s * self.damp[(i, j)] + Z::from(self.stiff[(i, j)])
+        });
+        let b = nalgebra::DVector::<Z>::from_fn(n, |i, _| Z::from(self.load[i]));
+        let x = pencil.lu().solve(&b).expect("not at a resonance");
+        let v: Z = (0..n).map(|i| x[i] * self.at_half[i]).sum();
+        Complex::new(v.re, v.im)
+    }
+}
+
 fn galerkin(lambda2: f64, intrinsic: f64, devices: &[Element], sines: usize) -> Vec<Complex<f64>> {
+    discretise(lambda2, intrinsic, devices, sines).roots()
+}
+
+fn discretise(lambda2: f64, intrinsic: f64, devices: &[Element], sines: usize) -> Discrete {
     let points: Vec<f64> = devices.iter().map(Element::at).collect();
     let tmds = devices
         .iter()
@@ -361,15 +410,19 @@ fn galerkin(lambda2: f64, intrinsic: f64, devices: &[Element], sines: usize) -> 
             }
         }
     }
-    let minv = mass.clone().try_inverse().expect("mass matrix invertible");
-    let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
-    a.view_mut((0, n), (n, n)).fill_with_identity();
-    a.view_mut((n, 0), (n, n)).copy_from(&(-(&minv * &stiff)));
-    a.view_mut((n, n), (n, n)).copy_from(&(-(&minv * &damp)));
-    a.complex_eigenvalues()
-        .iter()
-        .map(|z| Complex::new(z.re, z.im))
-        .collect()
+    let mut load = vec![0.0; n];
+    let mut at_half = vec![0.0; n];
+    for i in 0..nc {
+        load[i] = integral(i);
+        at_half[i] = value(i, 0.5);
+    }
+    Discrete {
+        mass,
+        damp,
+        stiff,
+        load,
+        at_half,
+    }
 }
 
 /// Gauss–Legendre nodes and weights on [−1, 1] (Newton on the Legendre recurrence).
@@ -463,5 +516,56 @@ fn two_devices_agree_with_an_independent_galerkin_discretisation() {
                 .unwrap();
             assert!((zeta - gz).abs() < 1e-6 * zeta, "ζ {zeta} vs {gz}");
         }
+    }
+}
+
+#[test]
+fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
+    use cabledamp::model::forced::Response;
+    // A TMD at 0.45 and a dashpot at the anchorage on a sagging cable, c̄ = 0.01.
+    let (lambda2, c) = (1.5, 0.01);
+    let layout = Layout::new(
+        lambda2,
+        c,
+        vec![
+            (0.45, Network::tmd(0.02, 0.95, 0.1)),
+            (0.03, Network::viscous(1.0, None, None)),
+        ],
+    )
+    .unwrap();
+    let elements = [
+        Element::Tmd {
+            at: 0.45,
+            mu: 0.02,
+            nu: 0.95,
+            eta: 0.1,
+        },
+        Element::Dashpot { at: 0.03, xi: 1.0 },
+    ];
+    // The uniform load's static part is no basis shape: its sine tail falls as K⁻³, 240 sines
+    // for 1e-6.
+    let reference = discretise(lambda2, c, &elements, 240);
+    for w in [0.3, 0.8, 0.95, 1.0, 1.1, 1.7, 2.4] {
+        let ours = layout.midspan(w, c);
+        let theirs = reference.midspan(w);
+        assert!(
+            (ours - theirs).abs() < 1e-6 * theirs.abs(),
+            "ω = {w}: {ours:?} vs {theirs:?}"
+        );
+    }
+    // One device: the layout's response is the one-device System's.
+    let one = Layout::new(0.0, 0.0, vec![(0.5, Network::tmd(0.02, 1.0, 0.1))]).unwrap();
+    let system = System::new(
+        CableModel::Taut,
+        Device::Tmd {
+            mass_ratio: 0.02,
+            freq_ratio: 1.0,
+            damping_ratio: 0.1,
+        },
+        0.5,
+    );
+    for w in [0.5, 0.9, 1.05, 1.3] {
+        let (a, b) = (one.midspan(w, 0.01), system.midspan(w, 0.01));
+        assert!((a - b).abs() < 1e-12 * b.abs(), "ω = {w}");
     }
 }

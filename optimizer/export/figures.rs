@@ -6,7 +6,7 @@ use super::result::physical;
 use super::spec::listed_zetas;
 use crate::case::Case;
 use crate::model::DeviceKind;
-use crate::model::forced::{FirstModeResponse, first_mode_response, midspan_response};
+use crate::model::forced::{FirstModeResponse, Response, first_mode_response, midspan_response};
 use crate::model::{Device, System};
 use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
@@ -17,17 +17,17 @@ const CURVE_POINTS: usize = 600;
 
 /// The sampled response curve: (ω/ω0, |v(L/2)| with the device, |v(L/2)| of the bare cable).
 pub fn response_curve(
-    system: &System<f64>,
+    system: &impl Response,
     cable_damping: f64,
     band: (f64, f64),
 ) -> Vec<(f64, f64, f64)> {
-    let bare = System::new(system.model, Device::None, system.position);
+    let bare = System::new(system.cable_model(), Device::None, 0.5);
     (0..=CURVE_POINTS)
         .map(|i| {
             let w = band.0 + (band.1 - band.0) * i as f64 / CURVE_POINTS as f64;
             (
                 w,
-                midspan_response(system, w, cable_damping).abs(),
+                system.midspan(w, cable_damping).abs(),
                 midspan_response(&bare, w, cable_damping).abs(),
             )
         })
@@ -36,13 +36,13 @@ pub fn response_curve(
 
 /// The forced-response figure and its summary.
 pub fn forced_response(
-    system: &System<f64>,
+    system: &impl Response,
     cable_damping: f64,
 ) -> (Figure, FirstModeResponse, Vec<(f64, f64, f64)>) {
     let summary = first_mode_response(system, cable_damping);
     let mut curve = response_curve(system, cable_damping, summary.band);
     // Put the exact peaks on the curve so the plot shows their true height.
-    let bare_system = System::new(system.model, Device::None, system.position);
+    let bare_system = System::new(system.cable_model(), Device::None, 0.5);
     for p in &summary.peaks {
         curve.push((
             p.freq,
@@ -52,7 +52,7 @@ pub fn forced_response(
     }
     curve.push((
         summary.bare.freq,
-        midspan_response(system, summary.bare.freq, cable_damping).abs(),
+        system.midspan(summary.bare.freq, cable_damping).abs(),
         summary.bare.amplitude,
     ));
     curve.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -13,6 +13,7 @@ use super::beam_field::BeamField;
 use super::characteristic::{CableModel, System};
 use super::complex::Complex;
 use super::device::Device;
+use super::layout::Layout;
 
 type C = Complex<f64>;
 
@@ -338,6 +339,99 @@ pub fn relative_motion(device: &Device<f64>, s: C, at_device: f64) -> f64 {
         .map_or(at_device, |b| (C::one() - b).abs() * at_device)
 }
 
+/// A cable with its devices under the uniform harmonic load: one device ([`System`]) or
+/// several ([`Layout`]).
+pub trait Response {
+    /// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq`, with
+    /// cable damping c̄ = c/(mω0).
+    fn midspan(&self, freq: f64, cable_damping: f64) -> C;
+    /// The bare cable.
+    fn cable_model(&self) -> CableModel<f64>;
+}
+
+impl Response for System<f64> {
+    fn midspan(&self, freq: f64, cable_damping: f64) -> C {
+        midspan_response(self, freq, cable_damping)
+    }
+    fn cable_model(&self) -> CableModel<f64> {
+        self.model
+    }
+}
+
+impl Response for Layout {
+    /// The Green's-function form of [`midspan_response`] with p devices: unknowns the
+    /// displacements v_j at the devices and the sag's load q,
+    /// v(ξ) = (q/κ²)·U(ξ) − Σ_j Z_j·v_j·G(ξ, r_j), q = 1 − λ²∫v (∫G(ξ, r)dξ = U(r)/κ²),
+    /// Z_j = πS·N_j/D_j; a (p + 1)×(p + 1) complex system. `cable_damping` is the c̄ used
+    /// (the layout's own intrinsic damping is what a caller passes by default).
+    fn midspan(&self, freq: f64, cable_damping: f64) -> C {
+        let s = C::new(0.0, freq.max(1e-9));
+        let k = kappa(s, cable_damping);
+        let k2 = k * k;
+        let lambda2 = self.lambda2;
+        let p = self.devices.len();
+        let z: Vec<C> = self
+            .devices
+            .iter()
+            .map(|d| s.scale(std::f64::consts::PI) * d.ratio.x(s))
+            .collect();
+        let r: Vec<f64> = self.devices.iter().map(|d| d.position).collect();
+        let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
+        let n = p + 1;
+        let mut a = vec![vec![C::zero(); n + 1]; n];
+        for i in 0..p {
+            for j in 0..p {
+                a[i][j] = z[j] * green(k, r[i], r[j]);
+            }
+            a[i][i] += C::one();
+            a[i][p] = -(shape_u(k, r[i]) / k2);
+            a[p][i] = -(z[i] * shape_u(k, r[i]) / k2).scale(lambda2);
+        }
+        a[p][p] = C::one() + (int_u / k2).scale(lambda2);
+        a[p][n] = C::one();
+        let Some(x) = gauss_solve(a) else {
+            return C::new(f64::INFINITY, 0.0); // an undamped resonance
+        };
+        let mut v = x[p] * shape_u(k, 0.5) / k2;
+        for j in 0..p {
+            v -= z[j] * x[j] * green(k, 0.5, r[j]);
+        }
+        v
+    }
+    fn cable_model(&self) -> CableModel<f64> {
+        self.model()
+    }
+}
+
+/// Solves the augmented system `a` (n rows of n + 1) by elimination with partial pivoting;
+/// `None` when it is singular.
+fn gauss_solve(mut a: Vec<Vec<C>>) -> Option<Vec<C>> {
+    let n = a.len();
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if a[pivot][col].abs() == 0.0 || !a[pivot][col].is_finite() {
+            return None;
+        }
+        a.swap(col, pivot);
+        for row in col + 1..n {
+            let f = a[row][col] / a[col][col];
+            for k in col..=n {
+                let t = a[col][k];
+                a[row][k] -= f * t;
+            }
+        }
+    }
+    let mut x = vec![C::zero(); n];
+    for row in (0..n).rev() {
+        let mut acc = a[row][n];
+        for k in row + 1..n {
+            acc -= a[row][k] * x[k];
+        }
+        x[row] = acc / a[row][row];
+    }
+    Some(x)
+}
+
 /// A peak of |v(L/2)| in a frequency band.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Peak {
@@ -376,9 +470,9 @@ pub fn golden_section_max(
 }
 
 /// Local maxima of |v(L/2)| over ω/ω0 in [lo, hi]: a dense scan refined by golden sections.
-pub fn peaks(system: &System<f64>, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {
+pub fn peaks(system: &impl Response, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {
     let n = 4000;
-    let f = |w: f64| midspan_response(system, w, cable_damping).abs();
+    let f = |w: f64| system.midspan(w, cable_damping).abs();
     let xs: Vec<f64> = (0..=n)
         .map(|i| lo + (hi - lo) * i as f64 / n as f64)
         .collect();
@@ -411,13 +505,14 @@ pub struct FirstModeResponse {
 }
 
 /// Peaks of the first symmetric mode's band (half to one and a half times its frequency).
-pub fn first_mode_response(system: &System<f64>, cable_damping: f64) -> FirstModeResponse {
-    let first = super::bare::bare_modes(&system.model, 4)
+pub fn first_mode_response(system: &impl Response, cable_damping: f64) -> FirstModeResponse {
+    let model = system.cable_model();
+    let first = super::bare::bare_modes(&model, 4)
         .into_iter()
         .find(|m| m.symmetry == super::bare::Symmetry::Symmetric)
         .map_or(1.0, |m| m.freq);
     let band = (0.5 * first, 1.5 * first);
-    let bare_system = System::new(system.model, Device::None, system.position);
+    let bare_system = System::new(model, Device::None, 0.5);
     let bare = peaks(&bare_system, cable_damping, band.0, band.1)
         .into_iter()
         .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
@@ -425,7 +520,7 @@ pub fn first_mode_response(system: &System<f64>, cable_damping: f64) -> FirstMod
     let with = peaks(system, cable_damping, band.0, band.1);
     // The largest response in the band: a peak's, or where the device has moved the
     // resonance out of the band (a stiff spring, a dashpot that pins), the band edges'.
-    let edges = [band.0, band.1].map(|w| midspan_response(system, w, cable_damping).abs());
+    let edges = [band.0, band.1].map(|w| system.midspan(w, cable_damping).abs());
     let top = with
         .iter()
         .map(|p| p.amplitude)
