@@ -454,7 +454,8 @@ fn gauss(n: usize) -> (Vec<f64>, Vec<f64>) {
 
 #[test]
 fn two_devices_agree_with_an_independent_galerkin_discretisation() {
-    let cases: Vec<(f64, f64, Vec<Element>, Vec<(f64, Network)>)> = vec![
+    type Case = (f64, f64, Vec<Element>, Vec<(f64, Network)>);
+    let cases: Vec<Case> = vec![
         // A TMD at 0.4 and a dashpot at the anchorage, taut.
         (
             0.0,
