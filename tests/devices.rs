@@ -570,3 +570,116 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
         assert!((a - b).abs() < 1e-12 * b.abs(), "ω = {w}");
     }
 }
+
+fn system_case(name: &str) -> String {
+    format!("{}/cases/systems/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn modes_and_frf_take_a_device_list() {
+    use crate::cli::{f, json_of};
+    let path = system_case("tmd-plus-anchorage-viscous");
+    let doc = json_of(&["modes", "--system", &path, "--modes", "3", "--json"]);
+    assert_eq!(doc["verified"], true);
+    assert_eq!(doc["devices"].as_array().unwrap().len(), 2);
+    let modes = doc["modes"].as_array().unwrap();
+    // The TMD (device 0) owns a damper mode; the cable modes 1..3 follow; the intrinsic
+    // ζ1 = 0.1 % is part of every mode's damping.
+    let damper: Vec<_> = modes.iter().filter(|m| m["device"] == 0).collect();
+    assert_eq!(damper.len(), 1, "{modes:?}");
+    assert_eq!(damper[0]["label"], "damper");
+    let cable: Vec<_> = modes.iter().filter(|m| m["label"] == "cable").collect();
+    assert_eq!(cable.len(), 3);
+    assert!(cable.iter().all(|m| f(&m["zeta"]) > 0.001));
+    // The same configuration in the library, built by hand, gives the same mode 1.
+    let sys = cabledamp::case::system::load_system(std::path::Path::new(&path)).unwrap();
+    let s = solve_modes(&sys.layout, 3).cable(1).unwrap().s.unwrap();
+    assert!((f(&cable[0]["s_im"]) - s.im).abs() < 1e-12);
+    // frf: the two devices cut the first-mode peak.
+    let frf = json_of(&["frf", "--system", &path, "--json"]);
+    assert!(f(&frf["peak_ratio"]) < 0.05, "{frf}");
+    assert!((f(&frf["cable_damping"]) - sys.layout.intrinsic).abs() < 1e-15);
+}
+
+#[test]
+fn system_files_with_bad_devices_exit_2_naming_the_field() {
+    use crate::cli::cabledamp;
+    let dir = tempfile::tempdir().unwrap();
+    let cable = "[cable]\nlambda2 = 0.5\n";
+    let cases = [
+        (
+            "[[devices]]\nkind = \"viscous\"\nposition = 1.5\nviscous_coef = 1",
+            "devices[0].position",
+        ),
+        (
+            "[[devices]]\nkind = \"tmd\"\nposition = 0.5\nmass_ratio = -1\nfreq_ratio = 1\ndamping_ratio = 0.1",
+            "devices[0].mass_ratio",
+        ),
+        (
+            "[[devices]]\nkind = \"viscous\"\nposition = 0.3\nviscous_coef = 1\n[[devices]]\nkind = \"viscous\"\nposition = 0.3\nviscous_coef = 2",
+            "devices[1].position",
+        ),
+        (
+            "[[devices]]\nkind = \"spring\"\nposition = 0.5\nstiffness = -10",
+            "statically unstable",
+        ),
+        (
+            "[[devices]]\nkind = \"viscous\"\nposition_m = 3\nviscous_coef = 1",
+            "devices[0].position_m",
+        ),
+    ];
+    for (i, (devices, expect)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("{i}.toml"));
+        std::fs::write(&path, format!("{cable}{devices}")).unwrap();
+        for cmd in ["modes", "frf"] {
+            let out = cabledamp(&[cmd, "--system", path.to_str().unwrap()]);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{devices}: {stderr}");
+            assert!(stderr.contains(expect), "{devices}: {stderr}");
+            assert!(out.stdout.is_empty());
+        }
+    }
+    // The configuration flags are refused beside --system; a missing file is named.
+    let ok = dir.path().join("0.toml");
+    let out = cabledamp(&[
+        "modes",
+        "--system",
+        ok.to_str().unwrap(),
+        "--mass-ratio",
+        "0.1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--mass-ratio"));
+    let out = cabledamp(&["modes", "--system", "/nonexistent/x.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+    // `run` says where device lists go.
+    let run_case = dir.path().join("run.toml");
+    std::fs::write(
+        &run_case,
+        std::fs::read_to_string(system_case("two-end-viscous")).unwrap(),
+    )
+    .unwrap();
+    let out = cabledamp(&["run", run_case.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("modes --system"));
+}
+
+#[test]
+fn the_shipped_configurations_are_verified() {
+    for name in [
+        "tmd-plus-anchorage-viscous",
+        "two-end-viscous",
+        "inerter-anchorage",
+        "viscous-anchorage",
+    ] {
+        let sys =
+            cabledamp::case::system::load_system(std::path::Path::new(&system_case(name))).unwrap();
+        let sp = solve_modes(&sys.layout, 3);
+        assert!(sp.verified, "{name}");
+        assert!(
+            sp.modes.iter().all(|m| m.status == ModeStatus::Ok),
+            "{name}"
+        );
+    }
+}

@@ -7,6 +7,7 @@ pub mod bridge;
 mod mr;
 pub mod rules;
 pub mod schema;
+pub mod system;
 pub mod types;
 pub mod validate;
 
@@ -199,9 +200,14 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
             continue;
         }
         let Some((_, fields)) = SCHEMA.iter().find(|(s, _)| s == key) else {
+            let message = if key == "devices" {
+                "several devices ([[devices]]) are read by `modes --system` and `frf --system`; `run` optimises one [device] so far".to_string()
+            } else {
+                format!("unknown section or field (known: {})", known_top())
+            };
             problems.push(Problem {
                 path: key.clone(),
-                message: format!("unknown section or field (known: {})", known_top()),
+                message,
             });
             bad_top.push(key.clone());
             continue;
@@ -217,6 +223,20 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
         let mut bad = Vec::new();
         for (field, v) in section.iter() {
             let path = format!("{key}.{field}");
+            if key == "cable" && field == "intrinsic_damping_ratio" {
+                // The default, 0, changes nothing; anything else is not modelled by `run`.
+                if !matches!(v, toml::Value::Integer(0)) && v.as_float() != Some(0.0) {
+                    problems.push(Problem {
+                        path,
+                        message: format!(
+                            "{}: intrinsic cable damping is used by `modes --system` and `frf --system`; `run` does not model it yet (leave it out or 0)",
+                            shown(v)
+                        ),
+                    });
+                }
+                bad.push(field.clone());
+                continue;
+            }
             match fields.iter().find(|(f, _)| f == field) {
                 None => {
                     let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();

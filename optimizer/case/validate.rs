@@ -17,6 +17,7 @@ use crate::model::limits::{self, Range};
 use crate::model::{
     CableProperties, DeviceKind, Ends, Objective, ObjectiveKind, viscous_coef_from_physical,
 };
+use serde::Deserialize;
 use std::collections::BTreeSet;
 
 /// Collects problems; paths already reported by the shape check are not reported again.
@@ -25,7 +26,20 @@ pub(super) struct Checker<'a> {
     reported: &'a BTreeSet<String>,
 }
 
-impl Checker<'_> {
+impl<'a> Checker<'a> {
+    /// A checker; `reported` holds paths already found wrong.
+    pub(super) fn new(reported: &'a BTreeSet<String>) -> Self {
+        Checker {
+            problems: Vec::new(),
+            reported,
+        }
+    }
+
+    /// The problems collected.
+    pub(super) fn into_problems(self) -> Vec<Problem> {
+        self.problems
+    }
+
     pub(super) fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.problems.push(Problem {
             path: path.into(),
@@ -174,6 +188,25 @@ pub fn validate(
         spec,
         mr,
     })
+}
+
+/// A `[cable]` table (already free of fields the caller handles) read and checked: its shape,
+/// then [`cable`].
+pub(super) fn cable_section(c: &mut Checker, table: &toml::Table) -> Option<CaseCable> {
+    let mut whole = toml::Table::new();
+    whole.insert("cable".into(), toml::Value::Table(table.clone()));
+    let mut problems = Vec::new();
+    super::check_shape(&mut whole, &mut problems);
+    let bad = !problems.is_empty();
+    for p in problems {
+        c.fail(&p.path, p.message);
+    }
+    let section = whole
+        .remove("cable")
+        .and_then(|v| CableSection::deserialize(v).ok())
+        .unwrap_or_default();
+    let out = cable(c, Some(&section));
+    if bad { None } else { out }
 }
 
 fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {

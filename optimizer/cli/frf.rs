@@ -4,23 +4,55 @@
 use super::Given;
 use super::args::FrfArgs;
 use super::error::CliError;
-use super::modes::{describe, system_from_args};
+use super::modes::{describe, describe_layout, load_system, system_from_args};
 use super::output::{Table, write_json};
 use crate::export::figures::forced_response;
 use crate::export::plots::render_svg;
 use crate::export::write::Staged;
+use crate::model::forced::Response;
 use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 
 /// Runs `frf`.
 pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    if let Some(path) = &a.system {
+        let sys = load_system(path, given)?;
+        if sys.layout.lambda2.is_infinite() {
+            return Err(CliError::Input(format!(
+                "{}: λ² = inf: an inextensible cable does not deflect under a uniform load to first order",
+                path.display()
+            )));
+        }
+        let cable_damping = if sys.intrinsic_damping_ratio > 0.0 {
+            given.refuse(
+                &["cable_damping"],
+                "the file's intrinsic_damping_ratio sets the cable damping",
+            )?;
+            sys.layout.intrinsic
+        } else {
+            a.cable_damping
+        };
+        let description = describe_layout(&sys);
+        return respond(a, &sys.layout, cable_damping, &description, out);
+    }
     if a.config.lambda2.is_infinite() {
         return Err(CliError::Input(
             "--lambda2: inf: an inextensible cable does not deflect under a uniform load to first order; give a finite λ²".into(),
         ));
     }
     let system = system_from_args(&a.config, given)?;
+    respond(a, &system, a.cable_damping, &describe(&system), out)
+}
+
+/// The response of `system` with cable damping c̄, written as the flags ask.
+fn respond(
+    a: &FrfArgs,
+    system: &impl Response,
+    cable_damping: f64,
+    description: &str,
+    out: &mut dyn Write,
+) -> Result<ExitCode, CliError> {
     // Both output paths are checked (and staged) before anything is computed or written.
     let mut curve_file = a
         .curve
@@ -34,7 +66,7 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
         .map(Staged::create)
         .transpose()
         .map_err(CliError::output("--svg"))?;
-    let (figure, summary, curve) = forced_response(&system, a.cable_damping);
+    let (figure, summary, curve) = forced_response(system, cable_damping);
     // Render and format everything before writing anything.
     let svg = match &a.svg {
         Some(_) => Some(
@@ -73,18 +105,13 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
             "peak_amplitudes": summary.peaks.iter().map(|p| p.amplitude).collect::<Vec<_>>(),
             "bare_amplitude": summary.bare.amplitude,
             "band": [summary.band.0, summary.band.1],
-            "cable_damping": a.cable_damping,
+            "cable_damping": cable_damping,
             "units": "frequencies ω/ω0; amplitudes |v(L/2)| in fL²/T",
         });
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);
     }
-    writeln!(
-        out,
-        "{}; cable damping c̄ = {}",
-        describe(&system),
-        a.cable_damping
-    )?;
+    writeln!(out, "{description}; cable damping c̄ = {cable_damping}")?;
     writeln!(
         out,
         "first-mode band ω/ω0 {:.4} .. {:.4}; amplitudes |v(L/2)| in units of fL²/T",

@@ -5,6 +5,7 @@ use super::args::{BendingArgs, ConfigArgs, ConfigDevice, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::case::rules;
+use crate::case::system::{SystemCase, load_system as load_system_file};
 use crate::model::{CableModel, Device, System};
 use crate::roots::{Label, Spectrum, solve_modes};
 use serde_json::json;
@@ -86,23 +87,7 @@ fn label_name(label: Label) -> &'static str {
 
 /// One JSON document for a spectrum (the contract of `modes --json`).
 pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::Value {
-    let modes: Vec<serde_json::Value> = spectrum
-        .modes
-        .iter()
-        .map(|m| {
-            let scale = m.freq().unwrap_or(1.0);
-            json!({
-                "label": label_name(m.label),
-                "number": m.number,
-                "s_re": m.s.map(|s| clean(s.re, scale)),
-                "s_im": m.s.map(|s| s.im),
-                "zeta": m.zeta().map(|z| clean(z, 1.0)),
-                "freq": m.freq(),
-                "amplitude_ratio": m.amplitude_ratio,
-                "status": m.status.name(),
-            })
-        })
-        .collect();
+    let modes = modes_json(spectrum);
     json!({
         "modes": modes,
         "verified": spectrum.verified,
@@ -166,15 +151,28 @@ fn write_table(
     spectrum: &Spectrum,
 ) -> std::io::Result<()> {
     writeln!(out, "{}", describe(system))?;
+    write_modes_table(out, spectrum, false)
+}
+
+/// The modes as a table; `devices` names the device of each damper mode.
+fn write_modes_table(
+    out: &mut dyn Write,
+    spectrum: &Spectrum,
+    devices: bool,
+) -> std::io::Result<()> {
     let mut table = Table::new([
         "mode", "label", "Re S", "Im S", "zeta %", "|S|", "|beta|", "status",
     ])
     .left_aligned(2);
     for m in &spectrum.modes {
         let scale = m.freq().unwrap_or(1.0);
+        let label = match (m.label, m.device) {
+            (Label::Damper, Some(d)) if devices => format!("damper (device {d})"),
+            (l, _) => label_name(l).to_string(),
+        };
         table.push([
             m.number.to_string(),
-            label_name(m.label).to_string(),
+            label,
             fixed(m.s.map(|s| clean(s.re, scale)), 6),
             fixed(m.s.map(|s| s.im), 6),
             fixed(m.zeta().map(|z| clean(z, 1.0) * 100.0), 4),
@@ -193,8 +191,128 @@ fn write_table(
     )
 }
 
+/// The configuration flags `--system` replaces.
+pub const CONFIG_FLAGS: [&str; 10] = [
+    "lambda2",
+    "position",
+    "device",
+    "mass_ratio",
+    "freq_ratio",
+    "damping_ratio",
+    "viscous_coef",
+    "spring_stiffness",
+    "bending_xi",
+    "ends",
+];
+
+/// The configuration of `--system FILE`, the configuration flags refused beside it.
+pub fn load_system(path: &std::path::Path, given: &Given) -> Result<SystemCase, CliError> {
+    given.refuse(
+        &CONFIG_FLAGS,
+        "--system gives the configuration (its [cable] and [[devices]])",
+    )?;
+    load_system_file(path).map_err(|e| CliError::Input(e.to_string()))
+}
+
+/// The cable and devices of a configuration, in words.
+pub fn describe_layout(sys: &SystemCase) -> String {
+    let l = &sys.layout;
+    let cable = if l.lambda2 == 0.0 {
+        "taut cable (λ² = 0)".to_string()
+    } else if l.lambda2.is_finite() {
+        format!("sagging cable (λ² = {:.4})", l.lambda2)
+    } else {
+        "inextensible sagging cable (λ² = ∞)".to_string()
+    };
+    let intrinsic = if sys.intrinsic_damping_ratio > 0.0 {
+        format!(
+            ", intrinsic damping ζ1 = {} (c̄ = {:.5})",
+            sys.intrinsic_damping_ratio, l.intrinsic
+        )
+    } else {
+        String::new()
+    };
+    let mut out = format!("{}: {cable}{intrinsic}", sys.name);
+    for (i, d) in sys.devices.iter().enumerate() {
+        out.push_str(&format!(
+            "\n  device {i}: {} at r = {} = {}",
+            d.kind,
+            d.position,
+            d.network.describe()
+        ));
+    }
+    out
+}
+
+fn layout_json(sys: &SystemCase) -> serde_json::Value {
+    json!(
+        sys.devices
+            .iter()
+            .enumerate()
+            .map(|(i, d)| json!({
+                "index": i,
+                "kind": d.kind,
+                "position": d.position,
+                "network": d.network.describe(),
+                "mass_carrying": d.network.carries_mass(),
+            }))
+            .collect::<Vec<_>>()
+    )
+}
+
+fn modes_json(spectrum: &Spectrum) -> Vec<serde_json::Value> {
+    spectrum
+        .modes
+        .iter()
+        .map(|m| {
+            let scale = m.freq().unwrap_or(1.0);
+            json!({
+                "label": label_name(m.label),
+                "number": m.number,
+                "device": m.device,
+                "s_re": m.s.map(|s| clean(s.re, scale)),
+                "s_im": m.s.map(|s| s.im),
+                "zeta": m.zeta().map(|z| clean(z, 1.0)),
+                "freq": m.freq(),
+                "amplitude_ratio": m.amplitude_ratio,
+                "status": m.status.name(),
+            })
+        })
+        .collect()
+}
+
+fn run_system(
+    a: &ModesArgs,
+    path: &std::path::Path,
+    given: &Given,
+    out: &mut dyn Write,
+) -> Result<ExitCode, CliError> {
+    let sys = load_system(path, given)?;
+    let spectrum = solve_modes(&sys.layout, a.modes);
+    if a.json {
+        let doc = json!({
+            "modes": modes_json(&spectrum),
+            "verified": spectrum.verified,
+            "rule": "amplitude-ratio",
+            "lambda2": lambda2_json(sys.layout.lambda2),
+            "bending": serde_json::Value::Null,
+            "intrinsic_damping_ratio": sys.intrinsic_damping_ratio,
+            "devices": layout_json(&sys),
+            "search_re_min": spectrum.re_lo,
+        });
+        write_json(out, &doc)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    writeln!(out, "{}", describe_layout(&sys))?;
+    write_modes_table(out, &spectrum, true)?;
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Runs `modes`.
 pub fn run(a: &ModesArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    if let Some(path) = &a.system {
+        return run_system(a, path, given, out);
+    }
     let system = system_from_args(&a.config, given)?;
     let spectrum = solve_modes(&system, a.modes);
     if a.json {

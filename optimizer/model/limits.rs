@@ -30,7 +30,8 @@ pub struct Range {
     pub unit: &'static str,
 }
 
-const fn closed(min: f64, max: f64, unit: &'static str) -> Range {
+/// [min, max].
+pub const fn closed(min: f64, max: f64, unit: &'static str) -> Range {
     Range {
         min,
         max,
@@ -39,7 +40,8 @@ const fn closed(min: f64, max: f64, unit: &'static str) -> Range {
     }
 }
 
-const fn above(min: f64, max: f64, unit: &'static str) -> Range {
+/// (min, max].
+pub const fn above(min: f64, max: f64, unit: &'static str) -> Range {
     Range {
         min,
         max,

@@ -20,6 +20,9 @@ pub struct Labelled {
     /// The damper modes: (index into the input slice, the device it belongs to), one per
     /// mass-carrying device at most.
     pub dampers: Vec<(usize, usize)>,
+    /// The device owning each over-damped (real) root, in the order given (`None`: no
+    /// device's; the one-device rule never assigns them).
+    pub real_owners: Vec<Option<usize>>,
     /// Indices of the cable modes, by increasing Im S (mode 1 first).
     pub cable: Vec<usize>,
 }
@@ -46,36 +49,46 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
     cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
     Labelled {
         dampers: damper.map(|i| (i, 0)).into_iter().collect(),
+        real_owners: Vec::new(),
         cable,
     }
 }
 
 /// The rule of MODEL.md §9 for several devices: each mass-carrying device, in the order
-/// given, owns the remaining root where its |β| is largest (its damper mode); every other
-/// root is a cable mode, by increasing Im S. A device whose own roots are all real
-/// (over-damped) owns no complex root; with a single mass device, real roots anywhere make
-/// every complex root a cable mode, as [`label_roots`] does.
-pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
-    let mass = layout.mass_devices();
+/// given, owns the remaining root where its |β| is largest, complex or over-damped (real):
+/// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
+/// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).
+pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
     let mut taken = vec![false; roots.len()];
+    let mut real_owners = vec![None; real.len()];
     let mut dampers = Vec::new();
-    for dev in &mass {
-        let own_real = dev.ratio.d.roots().iter().all(|z| z.im == 0.0);
-        if own_real || (overdamped && mass.len() == 1) {
-            continue;
-        }
-        let best = (0..roots.len())
+    for dev in layout.mass_devices() {
+        let beta = |s: Complex<f64>| layout.amplitude_ratio(dev.index, s);
+        let complex = (0..roots.len())
             .filter(|&k| !taken[k])
-            .filter_map(|k| layout.amplitude_ratio(dev.index, roots[k]).map(|b| (k, b)))
+            .filter_map(|k| beta(roots[k]).map(|b| (k, b)))
             .max_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((k, _)) = best {
-            taken[k] = true;
-            dampers.push((k, dev.index));
+        let over = (0..real.len())
+            .filter(|&k| real_owners[k].is_none())
+            .filter_map(|k| beta(Complex::real(real[k])).map(|b| (k, b)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        match (complex, over) {
+            (Some((_, bc)), Some((k, br))) if br > bc => real_owners[k] = Some(dev.index),
+            (Some((k, _)), _) => {
+                taken[k] = true;
+                dampers.push((k, dev.index));
+            }
+            (None, Some((k, _))) => real_owners[k] = Some(dev.index),
+            (None, None) => {}
         }
     }
     let mut cable: Vec<usize> = (0..roots.len()).filter(|&k| !taken[k]).collect();
     cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
-    Labelled { dampers, cable }
+    Labelled {
+        dampers,
+        real_owners,
+        cable,
+    }
 }
 
 /// ζ = −Re S/|S|.

@@ -139,8 +139,8 @@ pub trait Modal: Characteristic<f64> {
     fn static_coupled_frequency(&self) -> Option<f64>;
     /// The bare cable (its modes seed the search and place the bands).
     fn cable_model(&self) -> CableModel<f64>;
-    /// The labelling rule.
-    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled;
+    /// The labelling rule, over the complex roots (Im S > 0) and the real ones.
+    fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled;
     /// |β| reported for a root: of `device` for a damper mode, the largest for a cable mode.
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64>;
 }
@@ -161,8 +161,8 @@ impl Modal for System<f64> {
     fn cable_model(&self) -> CableModel<f64> {
         self.model
     }
-    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
-        label_roots(&self.device, roots, overdamped)
+    fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+        label_roots(&self.device, roots, !real.is_empty())
     }
     fn amplitude_ratio(&self, s: Complex<f64>, _: Option<usize>) -> Option<f64> {
         // At an over-damped root next to the TMD's own real root β is 0/0: reported only
@@ -190,8 +190,8 @@ impl Modal for Layout {
     fn cable_model(&self) -> CableModel<f64> {
         self.model()
     }
-    fn label(&self, roots: &[Complex<f64>], overdamped: bool) -> Labelled {
-        label_layout(self, roots, overdamped)
+    fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+        label_layout(self, roots, real)
     }
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
         match device {
@@ -506,8 +506,7 @@ pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
             .copied()
             .filter(|z| z.im < top && z.re > solver.re_lo)
             .collect();
-        let overdamped = !solver.found.real.is_empty();
-        let all_labels = system.label(&solver.found.complex, overdamped);
+        let all_labels = system.label(&solver.found.complex, &solver.found.real);
         let damper_above = all_labels
             .dampers
             .iter()
@@ -520,7 +519,7 @@ pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
         let cable_inside = inside.len().saturating_sub(dampers_inside);
         let enough = cable_inside >= modes && !damper_above;
         if enough || bands_top >= modes + MAX_EXTRA_BANDS {
-            return assemble(system, &solver, &inside, overdamped, bands, modes);
+            return assemble(system, &solver, &inside, bands, modes);
         }
         bands_top += 1;
     }
@@ -561,11 +560,18 @@ fn assemble<M: Modal>(
     system: &M,
     solver: &Solver<'_, M>,
     inside: &[Complex<f64>],
-    overdamped: bool,
     bands: Vec<BandCheck>,
     modes: usize,
 ) -> Spectrum {
-    let labels = system.label(inside, overdamped);
+    let mut real: Vec<f64> = solver
+        .found
+        .real
+        .iter()
+        .copied()
+        .filter(|&r| r > solver.re_lo)
+        .collect();
+    real.sort_by(|a, b| b.total_cmp(a)); // least damped (closest to 0) first
+    let labels = system.label(inside, &real);
     let status_of = |s: Complex<f64>| match band_of(&bands, s) {
         Some(b) if b.verified() => ModeStatus::Ok,
         _ => ModeStatus::Unverified,
@@ -583,23 +589,16 @@ fn assemble<M: Modal>(
             device: Some(device),
         });
     }
-    let mut real: Vec<f64> = solver
-        .found
-        .real
-        .iter()
-        .copied()
-        .filter(|&r| r > solver.re_lo)
-        .collect();
-    real.sort_by(|a, b| b.total_cmp(a)); // least damped (closest to 0) first
-    for r in real {
+    for (k, &r) in real.iter().enumerate() {
         let s = Complex::real(r);
+        let device = labels.real_owners.get(k).copied().flatten();
         out.push(Mode {
             label: Label::Damper,
             number: 0,
             s: Some(s),
-            amplitude_ratio: beta(s, None),
+            amplitude_ratio: beta(s, device),
             status: status_of(s),
-            device: None,
+            device,
         });
     }
     for n in 1..=modes {

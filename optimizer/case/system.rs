@@ -1,0 +1,782 @@
+//! A fixed configuration of several devices on one cable, for `modes --system` and
+//! `frf --system`: the case file's `[cable]` and its `[[devices]]` tables (or a one-device
+//! case's `[device]` and `[design]` with fixed values), checked into a [`Layout`].
+//!
+//! ```toml
+//! [cable]                         # as in a case file; intrinsic_damping_ratio optional
+//! length_m = 93.0
+//! ...
+//! intrinsic_damping_ratio = 0.001 # the bare cable's mode-1 ζ (mass-proportional)
+//!
+//! [[devices]]
+//! kind = "tmd"                    # tmd | viscous | inerter | spring | network
+//! position = 0.45                 # or position_m
+//! mass_ratio = 0.01               # or mass_kg
+//! freq_ratio = 0.98               # or stiffness_n_per_m
+//! damping_ratio = 0.08            # or damping_n_s_per_m
+//!
+//! [[devices]]
+//! kind = "viscous"
+//! position_m = 1.86
+//! damping_n_s_per_m = 2.0e5       # or viscous_coef
+//! support_stiffness_n_per_m = 5e7 # optional, or support_stiffness = k·L/T
+//! parallel_stiffness = -0.5       # optional (negative: a negative-stiffness damper)
+//! ```
+//!
+//! `inerter` (a tuned inerter damper, grounded) takes `inertance_ratio` = b/(mL) or
+//! `inertance_kg`, with `freq_ratio`/`stiffness_n_per_m` (ω = √(k/b)) and
+//! `damping_ratio`/`damping_n_s_per_m` (η = c/(2bω)); `spring` takes `stiffness` = k·L/T or
+//! `stiffness_n_per_m`; `network` takes `network = "series(parallel(spring(K), dashpot(XI)),
+//! inerter(B))"` in the nondimensional elements of [`crate::model::network`]. A case file's
+//! optimisation sections (`[objective]`, `[robust]`, …) are allowed and not used.
+
+use super::types::{CaseCable, CaseError, Problem};
+use super::validate::{Checker, cable_section};
+use crate::model::bare_modes;
+use crate::model::layout::{Layout, LayoutError, MAX_DEVICES};
+use crate::model::limits::{self, Range};
+use crate::model::network::Network;
+use std::collections::BTreeSet;
+
+/// The bare cable's mode-1 ζ from intrinsic damping is at most this.
+pub const MAX_INTRINSIC_DAMPING_RATIO: f64 = 0.2;
+
+/// One device as the file gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeviceEntry {
+    /// The kind's name (`tmd`, `viscous`, …).
+    pub kind: &'static str,
+    /// r = x/L.
+    pub position: f64,
+    /// The device's network, nondimensional.
+    pub network: Network,
+}
+
+/// A checked configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SystemCase {
+    /// A short name for reports.
+    pub name: String,
+    /// The cable.
+    pub cable: CaseCable,
+    /// The bare cable's mode-1 ζ from intrinsic (mass-proportional) damping.
+    pub intrinsic_damping_ratio: f64,
+    /// The devices, in file order.
+    pub devices: Vec<DeviceEntry>,
+    /// The characteristic function's layout (c̄ from the intrinsic ratio).
+    pub layout: Layout,
+}
+
+/// Sections of a case file that do not affect a fixed configuration.
+const IGNORED: &[&str] = &[
+    "objective",
+    "robust",
+    "requirement",
+    "sweep",
+    "solver",
+    "spec",
+    "mr",
+    "environment",
+];
+
+/// The kinds and their fields (beyond `kind` and the position).
+const KINDS: &[(&str, &[&str])] = &[
+    (
+        "tmd",
+        &[
+            "mass_ratio",
+            "mass_kg",
+            "freq_ratio",
+            "stiffness_n_per_m",
+            "damping_ratio",
+            "damping_n_s_per_m",
+        ],
+    ),
+    (
+        "inerter",
+        &[
+            "inertance_ratio",
+            "inertance_kg",
+            "freq_ratio",
+            "stiffness_n_per_m",
+            "damping_ratio",
+            "damping_n_s_per_m",
+        ],
+    ),
+    (
+        "viscous",
+        &[
+            "viscous_coef",
+            "damping_n_s_per_m",
+            "support_stiffness",
+            "support_stiffness_n_per_m",
+            "parallel_stiffness",
+            "parallel_stiffness_n_per_m",
+        ],
+    ),
+    ("spring", &["stiffness", "stiffness_n_per_m"]),
+    ("network", &["network"]),
+];
+
+const INERTANCE_RATIO: Range = limits::closed(1e-6, 1e4, "");
+const POSITIVE_N_PER_M: Range = limits::above(0.0, 1e12, "N/m");
+const SIGNED_N_PER_M: Range = limits::closed(-1e12, 1e12, "N/m");
+const SIGNED_STIFFNESS: Range = limits::closed(-1e9, 1e9, "");
+const POSITIVE_STIFFNESS: Range = limits::above(0.0, 1e9, "");
+const MASS_KG: Range = limits::above(0.0, 1e7, "kg");
+const DAMPING_N_S_PER_M: Range = limits::closed(0.0, 1e10, "N·s/m");
+const INTRINSIC: Range = limits::closed(0.0, MAX_INTRINSIC_DAMPING_RATIO, "");
+
+/// Parses and checks a configuration's text. `source` names it in messages.
+pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
+    let fail = |problems: Vec<Problem>| CaseError {
+        file: source.into(),
+        problems,
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        fail(vec![Problem {
+            path: "file".into(),
+            message: super::syntax_error(text, &e),
+        }])
+    })?;
+    let reported = BTreeSet::new();
+    let mut c = Checker::new(&reported);
+    for key in table.keys() {
+        let known = matches!(
+            key.as_str(),
+            "name" | "description" | "cable" | "devices" | "device" | "design"
+        ) || IGNORED.contains(&key.as_str());
+        if !known {
+            c.fail(
+                key,
+                "unknown section or field (known: name, description, cable, devices, device, design, and a case's optimisation sections, which are not used here)",
+            );
+        }
+    }
+    let name = match table.get("name") {
+        Some(toml::Value::String(s)) => s.clone(),
+        Some(v) => {
+            c.fail("name", format!("{} is not a string", super::shown(v)));
+            String::new()
+        }
+        None => std::path::Path::new(source)
+            .file_stem()
+            .map_or("system".into(), |s| s.to_string_lossy().into_owned()),
+    };
+    let (cable, intrinsic) = cable_and_intrinsic(&mut c, table.get("cable"));
+    let entries = device_tables(&mut c, &table);
+    let mut devices = Vec::new();
+    for (path, t) in &entries {
+        if let Some(d) = device(&mut c, path, t, cable.as_ref()) {
+            devices.push(d);
+        }
+    }
+    let problems = c.into_problems();
+    if !problems.is_empty() {
+        return Err(fail(problems));
+    }
+    let cable = cable.expect("no problems: the cable was read");
+    let lambda2 = cable.lambda2_at(1.0);
+    let model = crate::model::CableModel::from_lambda2(lambda2);
+    // ζ of the bare root S² + c̄S + ω1² = 0 is c̄/(2ω1).
+    let omega1 = bare_modes(&model, 1)[0].freq;
+    let c_bar = 2.0 * intrinsic * omega1;
+    let path_of = |index: usize| entries[index].0.clone();
+    let layout = Layout::new(
+        lambda2,
+        c_bar,
+        devices
+            .iter()
+            .map(|d| (d.position, d.network.clone()))
+            .collect(),
+    )
+    .and_then(|l| l.check_stable().map(|()| l))
+    .map_err(|e| {
+        let (path, message) = match &e {
+            LayoutError::Network { index, source } => (path_of(*index), source.to_string()),
+            LayoutError::Position { index, .. } => {
+                (format!("{}.position", path_of(*index)), e.to_string())
+            }
+            LayoutError::Overlap { second, .. } => {
+                (format!("{}.position", path_of(*second)), e.to_string())
+            }
+            LayoutError::TooMany(_) => ("devices".into(), e.to_string()),
+            LayoutError::Cable { .. } => ("cable".into(), e.to_string()),
+            LayoutError::Unstable { .. } => ("devices".into(), e.to_string()),
+        };
+        fail(vec![Problem { path, message }])
+    })?;
+    Ok(SystemCase {
+        name,
+        cable,
+        intrinsic_damping_ratio: intrinsic,
+        devices,
+        layout,
+    })
+}
+
+/// Reads and checks a configuration file.
+pub fn load_system(path: &std::path::Path) -> Result<SystemCase, CaseError> {
+    let source = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        file: source.clone(),
+        problems: vec![Problem {
+            path: "file".into(),
+            message: format!("cannot be read: {e}"),
+        }],
+    })?;
+    parse_system(&text, &source)
+}
+
+fn cable_and_intrinsic(c: &mut Checker, v: Option<&toml::Value>) -> (Option<CaseCable>, f64) {
+    let Some(v) = v else {
+        c.fail("cable", "the [cable] section is missing");
+        return (None, 0.0);
+    };
+    let Some(t) = v.as_table() else {
+        c.fail("cable", "[cable] must be a table");
+        return (None, 0.0);
+    };
+    let mut t = t.clone();
+    let intrinsic = match t.remove("intrinsic_damping_ratio") {
+        None => 0.0,
+        Some(v) => match number(&v) {
+            Some(x) => c
+                .number("cable.intrinsic_damping_ratio", Some(x), &INTRINSIC)
+                .unwrap_or(0.0),
+            None => {
+                c.fail(
+                    "cable.intrinsic_damping_ratio",
+                    format!("{} is not a number", super::shown(&v)),
+                );
+                0.0
+            }
+        },
+    };
+    for key in ["flexural_rigidity_n_m2", "bending_xi", "ends"] {
+        if t.contains_key(key) {
+            c.fail(
+                &format!("cable.{key}"),
+                "bending stiffness is modelled with one device (`modes --bending-xi`), not yet with a device list",
+            );
+            t.remove(key);
+        }
+    }
+    (cable_section(c, &t), intrinsic)
+}
+
+/// The device tables with their paths: `[[devices]]`, or `[device]` + `[design]`.
+fn device_tables(c: &mut Checker, table: &toml::Table) -> Vec<(String, toml::Table)> {
+    let single = table.contains_key("device") || table.contains_key("design");
+    match table.get("devices") {
+        Some(_) if single => {
+            c.fail(
+                "devices",
+                "give [[devices]] or the one-device [device] and [design], not both",
+            );
+            Vec::new()
+        }
+        Some(toml::Value::Array(items)) => {
+            if items.is_empty() {
+                c.fail("devices", "the list is empty");
+            }
+            if items.len() > MAX_DEVICES {
+                c.fail(
+                    "devices",
+                    format!("{} devices: at most {MAX_DEVICES} per cable", items.len()),
+                );
+                return Vec::new();
+            }
+            let mut out = Vec::new();
+            for (i, item) in items.iter().enumerate() {
+                let path = format!("devices[{i}]");
+                match item.as_table() {
+                    Some(t) => out.push((path, t.clone())),
+                    None => c.fail(&path, "each [[devices]] entry must be a table"),
+                }
+            }
+            out
+        }
+        Some(_) => {
+            c.fail("devices", "write each device as a [[devices]] table");
+            Vec::new()
+        }
+        None if single => {
+            let mut t = table
+                .get("design")
+                .and_then(|v| v.as_table())
+                .cloned()
+                .unwrap_or_default();
+            let kind = table
+                .get("device")
+                .and_then(|v| v.as_table())
+                .and_then(|d| d.get("kind"))
+                .cloned()
+                .unwrap_or_else(|| toml::Value::String("tmd".into()));
+            t.insert("kind".into(), kind);
+            vec![("design".into(), t)]
+        }
+        None => {
+            c.fail("devices", "no devices: add [[devices]] tables");
+            Vec::new()
+        }
+    }
+}
+
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(x) => Some(*x),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+/// The fields of one device table, each read once.
+struct Fields<'a> {
+    path: &'a str,
+    table: &'a toml::Table,
+}
+
+impl Fields<'_> {
+    fn path(&self, key: &str) -> String {
+        format!("{}.{key}", self.path)
+    }
+
+    /// A fixed number in range, if given.
+    fn number(&self, c: &mut Checker, key: &str, range: &Range) -> Option<f64> {
+        let v = self.table.get(key)?;
+        match v {
+            toml::Value::Array(_) => {
+                c.fail(
+                    &self.path(key),
+                    "a range [lo, hi] is for optimising; a fixed configuration needs a value",
+                );
+                None
+            }
+            _ => match number(v) {
+                Some(x) => c.number(&self.path(key), Some(x), range),
+                None => {
+                    c.fail(
+                        &self.path(key),
+                        format!("{} is not a number", super::shown(v)),
+                    );
+                    None
+                }
+            },
+        }
+    }
+
+    /// One of a nondimensional field and its physical twin: (value, given physically).
+    fn either(
+        &self,
+        c: &mut Checker,
+        (nd, nd_range): (&str, &Range),
+        (phys, phys_range): (&str, &Range),
+        required: bool,
+    ) -> Option<(f64, bool)> {
+        let a = self.number(c, nd, nd_range);
+        let b = self.number(c, phys, phys_range);
+        match (self.table.contains_key(nd), self.table.contains_key(phys)) {
+            (true, true) => {
+                c.fail(&self.path(phys), format!("give {nd} or {phys}, not both"));
+                None
+            }
+            (true, false) => a.map(|x| (x, false)),
+            (false, true) => b.map(|x| (x, true)),
+            (false, false) => {
+                if required {
+                    c.fail(&self.path(nd), format!("is missing (or give {phys})"));
+                }
+                None
+            }
+        }
+    }
+}
+
+/// Physical data for converting physical fields, or the reason there is none.
+fn physical<'a>(
+    c: &mut Checker,
+    path: &str,
+    cable: Option<&'a CaseCable>,
+) -> Option<&'a crate::model::CableProperties> {
+    match cable {
+        Some(CaseCable::Physical(p)) => Some(p),
+        Some(CaseCable::Nondimensional { .. }) => {
+            c.fail(
+                path,
+                "a physical value needs a physical [cable] (length_m, mass_per_m, tension_n, …)",
+            );
+            None
+        }
+        None => None, // the cable's own problem is reported
+    }
+}
+
+fn device(
+    c: &mut Checker,
+    path: &str,
+    t: &toml::Table,
+    cable: Option<&CaseCable>,
+) -> Option<DeviceEntry> {
+    let kind = match t.get("kind") {
+        Some(toml::Value::String(s)) => s.as_str(),
+        Some(v) => {
+            c.fail(
+                &format!("{path}.kind"),
+                format!("{} is not a string", super::shown(v)),
+            );
+            return None;
+        }
+        None => {
+            c.fail(
+                &format!("{path}.kind"),
+                "is missing (tmd, viscous, inerter, spring, network)",
+            );
+            return None;
+        }
+    };
+    let Some(&(kind, fields)) = KINDS.iter().find(|(k, _)| *k == kind) else {
+        c.fail(
+            &format!("{path}.kind"),
+            format!("\"{kind}\" is not a device kind (tmd, viscous, inerter, spring, network)"),
+        );
+        return None;
+    };
+    for key in t.keys() {
+        let ok = key == "kind"
+            || key == "position"
+            || key == "position_m"
+            || fields.contains(&key.as_str());
+        if !ok {
+            c.fail(
+                &format!("{path}.{key}"),
+                format!(
+                    "unknown field for a {kind} (known: position or position_m, {})",
+                    fields.join(", ")
+                ),
+            );
+        }
+    }
+    let f = Fields { path, table: t };
+    let position = match f.either(
+        c,
+        ("position", &limits::POSITION),
+        ("position_m", &limits::POSITION_M),
+        true,
+    ) {
+        Some((r, false)) => Some(r),
+        Some((x, true)) => physical(c, &f.path("position_m"), cable).and_then(|p| {
+            let r = x / p.length_m;
+            match crate::case::rules::position(r) {
+                Ok(r) => Some(r),
+                Err(e) => {
+                    c.fail(&f.path("position_m"), format!("{x} m is x/L = {e}"));
+                    None
+                }
+            }
+        }),
+        None => None,
+    };
+    let network = match kind {
+        "tmd" | "inerter" => tuned(c, &f, kind, cable),
+        "viscous" => viscous(c, &f, cable),
+        "spring" => f
+            .either(
+                c,
+                ("stiffness", &SIGNED_STIFFNESS),
+                ("stiffness_n_per_m", &SIGNED_N_PER_M),
+                true,
+            )
+            .and_then(|(k, phys)| stiffness(c, &f.path("stiffness_n_per_m"), k, phys, cable))
+            .map(Network::Spring),
+        _ => match t.get("network") {
+            Some(toml::Value::String(s)) => match Network::parse(s) {
+                Ok(n) => Some(n),
+                Err(e) => {
+                    c.fail(&f.path("network"), e);
+                    None
+                }
+            },
+            Some(v) => {
+                c.fail(
+                    &f.path("network"),
+                    format!("{} is not a string", super::shown(v)),
+                );
+                None
+            }
+            None => {
+                c.fail(
+                    &f.path("network"),
+                    "is missing, e.g. \"series(dashpot(0.5), spring(40))\"",
+                );
+                None
+            }
+        },
+    };
+    Some(DeviceEntry {
+        kind,
+        position: position?,
+        network: network?,
+    })
+}
+
+/// k̄ = kL/T of a stiffness given either way.
+fn stiffness(
+    c: &mut Checker,
+    path: &str,
+    k: f64,
+    phys: bool,
+    cable: Option<&CaseCable>,
+) -> Option<f64> {
+    if !phys {
+        return Some(k);
+    }
+    physical(c, path, cable).map(|p| k * p.length_m / p.tension_n)
+}
+
+/// A TMD or a tuned inerter damper: series(parallel(k, c), mass or inertance).
+fn tuned(c: &mut Checker, f: &Fields, kind: &str, cable: Option<&CaseCable>) -> Option<Network> {
+    let (ratio, ratio_phys) = if kind == "tmd" {
+        (("mass_ratio", &limits::MASS_RATIO), ("mass_kg", &MASS_KG))
+    } else {
+        (
+            ("inertance_ratio", &INERTANCE_RATIO),
+            ("inertance_kg", &MASS_KG),
+        )
+    };
+    let mu = f.either(c, ratio, ratio_phys, true);
+    let nu = f.either(
+        c,
+        ("freq_ratio", &limits::FREQ_RATIO),
+        ("stiffness_n_per_m", &POSITIVE_N_PER_M),
+        true,
+    );
+    let eta = f.either(
+        c,
+        ("damping_ratio", &limits::DAMPING_RATIO),
+        ("damping_n_s_per_m", &DAMPING_N_S_PER_M),
+        true,
+    );
+    let needs_physical = [mu, nu, eta].iter().flatten().any(|&(_, p)| p);
+    let p = if needs_physical {
+        physical(c, f.path, cable)
+    } else {
+        None
+    };
+    let (mu, nu, eta) = (mu?, nu?, eta?);
+    let mass_kg = |p: &crate::model::CableProperties| {
+        if mu.1 {
+            mu.0
+        } else {
+            mu.0 * p.mass_per_m * p.length_m
+        }
+    };
+    let mu_value = match (mu.1, p) {
+        (false, _) => mu.0,
+        (true, Some(p)) => mu.0 / (p.mass_per_m * p.length_m),
+        (true, None) => return None,
+    };
+    let nu_value = match (nu.1, p) {
+        (false, _) => nu.0,
+        (true, Some(p)) => (nu.0 / mass_kg(p)).sqrt() / p.omega0_rad_s(),
+        (true, None) => return None,
+    };
+    let eta_value = match (eta.1, p) {
+        (false, _) => eta.0,
+        (true, Some(p)) => eta.0 / (2.0 * mass_kg(p) * nu_value * p.omega0_rad_s()),
+        (true, None) => return None,
+    };
+    Some(if kind == "tmd" {
+        Network::tmd(mu_value, nu_value, eta_value)
+    } else {
+        Network::inerter(mu_value, nu_value, eta_value)
+    })
+}
+
+fn viscous(c: &mut Checker, f: &Fields, cable: Option<&CaseCable>) -> Option<Network> {
+    let xi = f.either(
+        c,
+        ("viscous_coef", &limits::VISCOUS_COEF),
+        ("damping_n_s_per_m", &DAMPING_N_S_PER_M),
+        true,
+    );
+    let support = f.either(
+        c,
+        ("support_stiffness", &POSITIVE_STIFFNESS),
+        ("support_stiffness_n_per_m", &POSITIVE_N_PER_M),
+        false,
+    );
+    let parallel = f.either(
+        c,
+        ("parallel_stiffness", &SIGNED_STIFFNESS),
+        ("parallel_stiffness_n_per_m", &SIGNED_N_PER_M),
+        false,
+    );
+    let xi = match xi? {
+        (x, false) => x,
+        (cv, true) => {
+            let p = physical(c, &f.path("damping_n_s_per_m"), cable)?;
+            crate::model::viscous_coef_from_physical(p, cv)
+        }
+    };
+    let support = match support {
+        Some((k, phys)) => Some(stiffness(
+            c,
+            &f.path("support_stiffness_n_per_m"),
+            k,
+            phys,
+            cable,
+        )?),
+        None => None,
+    };
+    let parallel = match parallel {
+        Some((k, phys)) => Some(stiffness(
+            c,
+            &f.path("parallel_stiffness_n_per_m"),
+            k,
+            phys,
+            cable,
+        )?),
+        None => None,
+    };
+    Some(Network::viscous(xi, parallel, support))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CABLE: &str = r#"
+        [cable]
+        length_m = 93.0
+        mass_per_m = 114.09
+        tension_n = 5.017e6
+        axial_stiffness_n = 3.2e9
+        diameter_m = 0.225
+    "#;
+
+    fn parse(devices: &str) -> Result<SystemCase, CaseError> {
+        parse_system(&format!("{CABLE}\n{devices}"), "test.toml")
+    }
+
+    fn paths(e: CaseError) -> Vec<String> {
+        e.problems.into_iter().map(|p| p.path).collect()
+    }
+
+    #[test]
+    fn physical_and_nondimensional_fields_give_the_same_layout() {
+        let p = crate::model::CableProperties {
+            length_m: 93.0,
+            mass_per_m: 114.09,
+            tension_n: 5.017e6,
+            axial_stiffness_n: 3.2e9,
+            inclination_deg: 0.0,
+            diameter_m: 0.225,
+        };
+        let (m, l, t, w0) = (p.mass_per_m, p.length_m, p.tension_n, p.omega0_rad_s());
+        let (mu, nu, eta) = (0.01, 0.98, 0.08);
+        let mass = mu * m * l;
+        let k = mass * (nu * w0).powi(2);
+        let cd = 2.0 * mass * eta * nu * w0;
+        let xi = 0.9;
+        let cv = xi * 2.0 * m * l * w0;
+        let nd = parse(&format!(
+            "[[devices]]\nkind = \"tmd\"\nposition = 0.45\nmass_ratio = {mu}\nfreq_ratio = {nu}\ndamping_ratio = {eta}\n\
+             [[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = {xi}\nsupport_stiffness = 50.0"
+        ))
+        .unwrap();
+        let phys = parse(&format!(
+            "[[devices]]\nkind = \"tmd\"\nposition_m = {}\nmass_kg = {mass}\nstiffness_n_per_m = {k}\ndamping_n_s_per_m = {cd}\n\
+             [[devices]]\nkind = \"viscous\"\nposition_m = {}\ndamping_n_s_per_m = {cv}\nsupport_stiffness_n_per_m = {}",
+            0.45 * l,
+            0.02 * l,
+            50.0 * t / l
+        ))
+        .unwrap();
+        let s = crate::model::Complex::new(-0.05, 1.1);
+        let (a, b) = (
+            nd.layout.characteristic(s).f,
+            phys.layout.characteristic(s).f,
+        );
+        assert!((a - b).abs() < 1e-9 * a.abs(), "{a:?} vs {b:?}");
+        assert_eq!(nd.devices[0].kind, "tmd");
+    }
+
+    #[test]
+    fn bad_device_lists_name_the_field() {
+        let one = "[[devices]]\nkind = \"viscous\"\nviscous_coef = 1.0\n";
+        // Out of range, overlapping, negative mass, unknown kind or field, a range, no path.
+        let cases = [
+            (format!("{one}position = 1.2"), "devices[0].position"),
+            (
+                format!("{one}position = 0.3\n[[devices]]\nkind = \"spring\"\nstiffness = 1.0\nposition = 0.3"),
+                "devices[1].position",
+            ),
+            (
+                "[[devices]]\nkind = \"tmd\"\nposition = 0.5\nmass_ratio = -0.01\nfreq_ratio = 1.0\ndamping_ratio = 0.1".to_string(),
+                "devices[0].mass_ratio",
+            ),
+            ("[[devices]]\nkind = \"magic\"\nposition = 0.5".to_string(), "devices[0].kind"),
+            (format!("{one}position = 0.3\ncolour = 1"), "devices[0].colour"),
+            (
+                "[[devices]]\nkind = \"viscous\"\nposition = 0.3\nviscous_coef = [0.1, 2.0]".to_string(),
+                "devices[0].viscous_coef",
+            ),
+            (
+                "[[devices]]\nkind = \"network\"\nposition = 0.3\nnetwork = \"series(dashpot(0), spring(2))\"".to_string(),
+                "devices[0]",
+            ),
+            (
+                "[[devices]]\nkind = \"network\"\nposition = 0.3\nnetwork = \"series(dashpot(1)\"".to_string(),
+                "devices[0].network",
+            ),
+            ("".to_string(), "devices"),
+            (
+                "[[devices]]\nkind = \"spring\"\nposition = 0.1\nstiffness = -20.0".to_string(),
+                "devices",
+            ),
+            (
+                format!("{one}position = 0.3\n[device]\nkind = \"tmd\""),
+                "devices",
+            ),
+        ];
+        for (text, path) in cases {
+            let e = parse(&text).expect_err(&text);
+            assert!(paths(e.clone()).contains(&path.to_string()), "{text}: {e}");
+        }
+        // Statically unstable: the reason is given.
+        let e =
+            parse("[[devices]]\nkind = \"spring\"\nposition = 0.1\nstiffness = -20.0").unwrap_err();
+        assert!(e.to_string().contains("statically unstable"), "{e}");
+    }
+
+    #[test]
+    fn a_one_device_case_with_fixed_values_is_a_configuration() {
+        let text = format!(
+            "{CABLE}\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.5\nmass_ratio = 0.02\nfreq_ratio = 1.0\ndamping_ratio = 0.1\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]"
+        );
+        let sys = parse_system(&text, "one.toml").unwrap();
+        assert_eq!(sys.devices.len(), 1);
+        assert_eq!(sys.devices[0].network, Network::tmd(0.02, 1.0, 0.1));
+    }
+
+    #[test]
+    fn intrinsic_damping_is_the_bare_mode_1_ratio() {
+        let text = CABLE.replace(
+            "diameter_m = 0.225",
+            "diameter_m = 0.225\nintrinsic_damping_ratio = 0.002",
+        );
+        let sys = parse_system(
+            &format!(
+                "{text}\n[[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 0.5"
+            ),
+            "i.toml",
+        )
+        .unwrap();
+        let bare = Layout::new(sys.layout.lambda2, sys.layout.intrinsic, vec![]).unwrap();
+        let sp = crate::roots::solve_modes(&bare, 1);
+        let z = sp.cable(1).unwrap().zeta().unwrap();
+        assert!((z - 0.002).abs() < 1e-9, "{z}");
+    }
+}
