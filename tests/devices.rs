@@ -653,6 +653,19 @@ fn system_files_with_bad_devices_exit_2_naming_the_field() {
     let out = cabledamp(&["modes", "--system", "/nonexistent/x.toml"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+    // A device file is not read forever, for --system or a case (a bounded read).
+    for args in [
+        &["modes", "--system", "/dev/zero"][..],
+        &["run", "/dev/zero"][..],
+        &["simulate", "/dev/zero"][..],
+    ] {
+        let out = cabledamp(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("larger than"),
+            "{args:?}"
+        );
+    }
     // `run` says where device lists go.
     let run_case = dir.path().join("run.toml");
     std::fs::write(

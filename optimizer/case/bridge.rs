@@ -212,7 +212,7 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
         None => {}
         Some(toml::Value::String(name)) => {
             let path = dir.join(name);
-            match std::fs::read_to_string(&path) {
+            match super::read_input(&path) {
                 Ok(csv) => rows.extend(csv_rows(&csv, name, &mut problems)),
                 Err(e) => problems.push(problem(
                     "cables_csv",

@@ -362,10 +362,35 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     }
 }
 
+/// Input files (case files, cable lists, results) larger than this are refused: nothing the
+/// program reads is near it, and a device file (/dev/zero) would otherwise be read forever.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// Reads a text input file, at most [`MAX_INPUT_BYTES`]; the error is a message without the
+/// path (callers name it).
+pub fn read_input(path: &std::path::Path) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err("is a directory".into());
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(format!(
+            "is larger than {} MiB: not an input file",
+            MAX_INPUT_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|_| "is not UTF-8 text".into())
+}
+
 /// Reads and parses a case file.
 pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
     let source = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+    let text = read_input(path).map_err(|e| CaseError {
         file: source.clone(),
         problems: vec![Problem {
             path: "file".into(),

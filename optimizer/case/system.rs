@@ -219,7 +219,7 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
 /// Reads and checks a configuration file.
 pub fn load_system(path: &std::path::Path) -> Result<SystemCase, CaseError> {
     let source = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+    let text = super::read_input(path).map_err(|e| CaseError {
         file: source.clone(),
         problems: vec![Problem {
             path: "file".into(),

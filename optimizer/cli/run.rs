@@ -261,8 +261,8 @@ fn write_limits(
 pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliError> {
     let (text, source, dir) = match path {
         Some(p) => (
-            std::fs::read_to_string(p)
-                .map_err(|e| CliError::io(format!("reading {}", p.display()), e))?,
+            crate::case::read_input(p)
+                .map_err(|e| CliError::Input(format!("{}: cannot be read: {e}", p.display())))?,
             p.display().to_string(),
             p.parent().unwrap_or(std::path::Path::new(".")),
         ),

@@ -25,8 +25,8 @@ use std::process::ExitCode;
 /// The case and the design of the input file.
 fn load(a: &SimulateArgs) -> Result<(Case, Design), CliError> {
     let file = a.input.display().to_string();
-    let text = std::fs::read_to_string(&a.input)
-        .map_err(|e| CliError::io(format!("reading {file}"), e))?;
+    let text = crate::case::read_input(&a.input)
+        .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
     if a.input.extension().is_some_and(|e| e == "json") {
         let entries = super::spec::read_result(&text, &file)?;
         if entries.len() != 1 {

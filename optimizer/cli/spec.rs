@@ -86,8 +86,8 @@ pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
 pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let staged = OutputDir::prepare(&a.out).map_err(CliError::output("--out"))?;
     let file = a.result.display().to_string();
-    let text = std::fs::read_to_string(&a.result)
-        .map_err(|e| CliError::io(format!("reading {file}"), e))?;
+    let text = crate::case::read_input(&a.result)
+        .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
     let parsed = read_result(&text, &file)?
         .iter()
         .map(|(doc, label)| entry(doc, label))
