@@ -696,3 +696,70 @@ fn the_shipped_configurations_are_verified() {
         );
     }
 }
+
+#[test]
+fn run_counts_intrinsic_cable_damping_in_the_total() {
+    use cabledamp::case::parse;
+    use cabledamp::refine::run_case;
+    use cabledamp::sweep::{CpuBackend, Precision};
+    struct Silent;
+    impl cabledamp::sweep::SweepObserver for Silent {}
+    impl cabledamp::refine::RefineObserver for Silent {}
+    impl cabledamp::refine::RunObserver for Silent {}
+    let text = include_str!("../cases/example-mid-span.toml");
+    let damped_text = text.replace(
+        "diameter_m = 0.225",
+        "diameter_m = 0.225\nintrinsic_damping_ratio = 0.002",
+    );
+    assert_ne!(text, damped_text);
+    let bare = parse(text, "bare.toml").unwrap();
+    let damped = parse(&damped_text, "damped.toml").unwrap();
+    assert_eq!(damped.intrinsic_damping_ratio, 0.002);
+    let cpu = || CpuBackend::new(Precision::F64);
+    let a = run_case(&bare, &mut cpu(), &Silent).unwrap();
+    let b = run_case(&damped, &mut cpu(), &Silent).unwrap();
+    assert!(b.spectra.iter().all(|s| s.verified));
+    // Mode 1's bare ζ is 0.2 %; the max-min optimum of a 2 % TMD gains about that (the
+    // intrinsic part of the damper mode, which is mostly the TMD's, is smaller).
+    let gain = b.objective - a.objective;
+    assert!(
+        gain > 0.001 && gain < 0.0025,
+        "{} → {}",
+        a.objective,
+        b.objective
+    );
+    // The damped cable's mode 2 (a node at the TMD) keeps exactly its intrinsic ζ = c̄/(2ω2).
+    let sp = &b.spectra[0];
+    let z2 = sp.cable(2).unwrap().zeta().unwrap();
+    let c_bar = cabledamp::refine::intrinsic_at_nominal(&damped);
+    let omega2 =
+        cabledamp::model::bare_modes(&CableModel::from_lambda2(damped.cable.lambda2_at(1.0)), 2)[1]
+            .freq;
+    assert!((z2 - c_bar / (2.0 * omega2)).abs() < 1e-6, "{z2}");
+}
+
+#[test]
+fn the_gpu_refuses_intrinsic_damping_with_the_reason() {
+    use crate::cli::cabledamp;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("damped.toml");
+    std::fs::write(
+        &path,
+        include_str!("../cases/example-mid-span.toml").replace(
+            "diameter_m = 0.225",
+            "diameter_m = 0.225\nintrinsic_damping_ratio = 0.002",
+        ),
+    )
+    .unwrap();
+    let out = cabledamp(&["run", path.to_str().unwrap(), "--backend", "gpu"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("intrinsic cable damping"), "{stderr}");
+    let out = cabledamp(&["run", path.to_str().unwrap(), "--backend", "auto", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("the CPU backend") && stderr.contains("intrinsic"),
+        "{stderr}"
+    );
+}

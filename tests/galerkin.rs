@@ -41,6 +41,35 @@ fn sagging_cable_with_each_device() {
 }
 
 #[test]
+fn intrinsic_cable_damping_with_each_device() {
+    // c̄ = 0.02 (ζ1 = 1 % of the bare string): the one-device solver's transfer-matrix terms
+    // against the Galerkin model with the damping matrix c̄·M on the cable.
+    for system in [
+        taut(tmd(0.02, 1.0, 0.1), 0.5),
+        taut(Device::Viscous { coef: 2.5 }, 0.02),
+        sag(1.0, tmd(0.02, 1.0, 0.1), 0.25),
+        sag(
+            5.0,
+            Device::SpringDashpot {
+                stiffness: 5.0,
+                coef: 0.3,
+            },
+            0.3,
+        ),
+    ] {
+        check(&system.with_intrinsic(0.02));
+    }
+    // The bare string: ζ_n = c̄/(2n) exactly, the trivial root gone.
+    let bare = taut(Device::None, 0.5).with_intrinsic(0.02);
+    let sp = verified(&bare, 3);
+    assert_eq!(sp.zero_multiplicity, 0);
+    for n in 1..=3 {
+        let z = sp.cable(n).unwrap().zeta().unwrap();
+        assert!((z - 0.01 / n as f64).abs() < 1e-12, "mode {n}: {z}");
+    }
+}
+
+#[test]
 fn a_heavy_tmd_keeps_its_lowest_mode() {
     // μ = 10 and 100 at mid-span: the lowest root lies far below the TMD's own root and the
     // first cable band (0.1944j and 0.0634j); the circle that counts S = 0 must not swallow it.

@@ -57,6 +57,7 @@ const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
             ("flexural_rigidity_n_m2", Kind::Number),
             ("bending_xi", Kind::Number),
             ("ends", Kind::Text),
+            ("intrinsic_damping_ratio", Kind::Number),
         ],
     ),
     ("environment", &[("air_density", Kind::Number)]),
@@ -223,20 +224,6 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
         let mut bad = Vec::new();
         for (field, v) in section.iter() {
             let path = format!("{key}.{field}");
-            if key == "cable" && field == "intrinsic_damping_ratio" {
-                // The default, 0, changes nothing; anything else is not modelled by `run`.
-                if !matches!(v, toml::Value::Integer(0)) && v.as_float() != Some(0.0) {
-                    problems.push(Problem {
-                        path,
-                        message: format!(
-                            "{}: intrinsic cable damping is used by `modes --system` and `frf --system`; `run` does not model it yet (leave it out or 0)",
-                            shown(v)
-                        ),
-                    });
-                }
-                bad.push(field.clone());
-                continue;
-            }
             match fields.iter().find(|(f, _)| f == field) {
                 None => {
                     let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();

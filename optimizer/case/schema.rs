@@ -68,6 +68,9 @@ pub struct CableSection {
     pub bending_xi: Option<f64>,
     /// The beam's ends, "clamped" or "hinged" (required with bending).
     pub ends: Option<String>,
+    /// Intrinsic (mass-proportional) cable damping, as the bare cable's mode-1 ζ at the
+    /// nominal tension (default 0).
+    pub intrinsic_damping_ratio: Option<f64>,
 }
 
 /// `[environment]`.

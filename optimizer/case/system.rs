@@ -38,9 +38,6 @@ use crate::model::limits::{self, Range};
 use crate::model::network::Network;
 use std::collections::BTreeSet;
 
-/// The bare cable's mode-1 ζ from intrinsic damping is at most this.
-pub const MAX_INTRINSIC_DAMPING_RATIO: f64 = 0.2;
-
 /// One device as the file gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeviceEntry {
@@ -125,7 +122,6 @@ const SIGNED_STIFFNESS: Range = limits::closed(-1e9, 1e9, "");
 const POSITIVE_STIFFNESS: Range = limits::above(0.0, 1e9, "");
 const MASS_KG: Range = limits::above(0.0, 1e7, "kg");
 const DAMPING_N_S_PER_M: Range = limits::closed(0.0, 1e10, "N·s/m");
-const INTRINSIC: Range = limits::closed(0.0, MAX_INTRINSIC_DAMPING_RATIO, "");
 
 /// Parses and checks a configuration's text. `source` names it in messages.
 pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
@@ -243,7 +239,11 @@ fn cable_and_intrinsic(c: &mut Checker, v: Option<&toml::Value>) -> (Option<Case
         None => 0.0,
         Some(v) => match number(&v) {
             Some(x) => c
-                .number("cable.intrinsic_damping_ratio", Some(x), &INTRINSIC)
+                .number(
+                    "cable.intrinsic_damping_ratio",
+                    Some(x),
+                    &limits::INTRINSIC_DAMPING_RATIO,
+                )
                 .unwrap_or(0.0),
             None => {
                 c.fail(

@@ -265,6 +265,9 @@ pub struct Case {
     pub cable: CaseCable,
     /// Its bending stiffness, if modelled.
     pub bending: Option<CaseBending>,
+    /// Intrinsic (mass-proportional) cable damping: the bare cable's mode-1 ζ at the nominal
+    /// tension (0: none).
+    pub intrinsic_damping_ratio: f64,
     /// Air density, kg/m³.
     pub air_density: f64,
     /// The device.

@@ -24,9 +24,30 @@ pub fn select(
     precision: Option<Precision>,
     points: Option<u64>,
 ) -> Result<Box<dyn SweepBackend>, CliError> {
+    select_for(choice, precision, points, None)
+}
+
+/// [`select`] for work the GPU kernels may not run: `unsupported` says why not (`auto` then
+/// takes the CPU and says so; `gpu` fails with the reason).
+pub fn select_for(
+    choice: BackendChoice,
+    precision: Option<Precision>,
+    points: Option<u64>,
+    unsupported: Option<&str>,
+) -> Result<Box<dyn SweepBackend>, CliError> {
     let cpu = || -> Box<dyn SweepBackend> {
         Box::new(CpuBackend::new(precision.unwrap_or(Precision::F64)))
     };
+    if let Some(why) = unsupported {
+        return match choice {
+            BackendChoice::Gpu => Err(CliError::Input(format!("--backend gpu: {why}"))),
+            BackendChoice::Auto => {
+                eprintln!("cabledamp: --backend auto: the CPU backend ({why})");
+                Ok(cpu())
+            }
+            BackendChoice::Cpu => Ok(cpu()),
+        };
+    }
     match choice {
         BackendChoice::Cpu => Ok(cpu()),
         BackendChoice::Gpu => {

@@ -1,7 +1,7 @@
 //! `cabledamp run`: optimise a damper for a case file and report it.
 
 use super::args::{BackendChoice, RunArgs};
-use super::backend::select;
+use super::backend::select_for;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
@@ -376,10 +376,15 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .map_err(CliError::output("--out"))?;
     let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
     let evaluations = sweep_evaluations(&cases);
-    let mut backend = select(
+    let unsupported = cases
+        .iter()
+        .any(|c| c.intrinsic_damping_ratio > 0.0)
+        .then_some("the GPU kernels do not model intrinsic cable damping (the CPU backend does)");
+    let mut backend = select_for(
         backend_choice(a.backend, &cables[0].case),
         None,
         Some(evaluations),
+        unsupported,
     )?;
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),

@@ -260,6 +260,17 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         )
     })?;
     let (model, levels) = element(a, &case)?;
+    // The cable's own damping: the case's intrinsic ratio when it gives one (the same
+    // mass-proportional damping the modal analysis uses), else the flag.
+    let cable_damping_ratio = if case.intrinsic_damping_ratio > 0.0 {
+        given.refuse(
+            &["cable_damping_ratio"],
+            "the case's cable.intrinsic_damping_ratio sets the cable damping",
+        )?;
+        case.intrinsic_damping_ratio
+    } else {
+        a.cable_damping_ratio
+    };
     // --yield-force-n is the yield force at --current-a, or at 1 A.
     let passive_current = a.current_a.unwrap_or(if a.yield_force_n.is_some() {
         1.0
@@ -397,7 +408,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     let histories = staged.is_some() && !a.batch;
     let setup_of = |p: &BatchPoint| Setup {
         sines: a.shapes,
-        cable_damping_ratio: a.cable_damping_ratio,
+        cable_damping_ratio,
         element: model.clone(),
         pre_yield_m: 1e-3 * cable.diameter_m,
         excitation: excitation_of(p),

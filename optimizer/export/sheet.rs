@@ -341,11 +341,24 @@ fn performance_section(w: &mut String, s: &Spec) {
         w,
         "f = |S|·ω0/2π, the undamped-equivalent frequency of each complex mode.\n"
     );
-    let _ = writeln!(
-        w,
-        "| Tension | Mode | f (Hz) | ζ (%) | Sc | ζ_req (%) | Margin (pp) | Result |"
-    );
-    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");
+    let intrinsic = s.modes.iter().any(|m| m.intrinsic_zeta.is_some());
+    if intrinsic {
+        let _ = writeln!(
+            w,
+            "ζ is the total damping, the cable's own (intrinsic, mass-proportional: c̄/(2ω_n) of the bare mode) and the device's; the requirement is checked on the total.\n"
+        );
+        let _ = writeln!(
+            w,
+            "| Tension | Mode | f (Hz) | ζ (%) | intrinsic (%) | device (%) | Sc | ζ_req (%) | Margin (pp) | Result |"
+        );
+        let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|---|");
+    } else {
+        let _ = writeln!(
+            w,
+            "| Tension | Mode | f (Hz) | ζ (%) | Sc | ζ_req (%) | Margin (pp) | Result |"
+        );
+        let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");
+    }
     for m in &s.modes {
         let result = match m.pass {
             Some(true) => "pass",
@@ -353,9 +366,14 @@ fn performance_section(w: &mut String, s: &Spec) {
             None if m.targeted => "target",
             None => "",
         };
+        let split = if intrinsic {
+            format!(" {} | {} |", pct(m.intrinsic_zeta), pct(m.device_zeta))
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             w,
-            "| × {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| × {} | {} | {} | {} |{split} {} | {} | {} | {} |",
             m.tension_factor,
             if m.number == 0 {
                 "damper".to_string()

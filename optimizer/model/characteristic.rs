@@ -220,6 +220,10 @@ pub struct System<F> {
     pub device: Device<F>,
     /// r1 = x/L of the device, in (0, 1).
     pub position: F,
+    /// c̄ = c/(mω0), intrinsic (mass-proportional) cable damping; 0 for none. With c̄ > 0 the
+    /// terms come from the transfer-matrix form ([`super::layout::one_device_terms`]), which
+    /// has no trivial root (string and sagging cable only).
+    pub intrinsic: F,
 }
 
 impl<F: Real> System<F> {
@@ -229,12 +233,42 @@ impl<F: Real> System<F> {
             model,
             device,
             position,
+            intrinsic: F::ZERO,
+        }
+    }
+
+    /// The same system with intrinsic cable damping c̄ (string or sagging cable).
+    pub fn with_intrinsic(mut self, intrinsic: F) -> Self {
+        assert!(
+            intrinsic == F::ZERO || self.model.bending().is_none(),
+            "intrinsic damping is modelled on the string and the sagging cable"
+        );
+        self.intrinsic = intrinsic;
+        self
+    }
+
+    /// The terms of the damped cable (f64, cast), see [`Self::intrinsic`].
+    fn intrinsic_terms(&self, s: Complex<F>) -> Terms<F> {
+        let (d, n) = super::layout::one_device_terms(
+            self.model.lambda2().to_f64(),
+            self.intrinsic.to_f64(),
+            self.position.to_f64(),
+            s.cast(),
+        );
+        Terms {
+            td: d.f.cast(),
+            tn: n.f.cast(),
+            dtd: d.df.cast(),
+            dtn: n.df.cast(),
         }
     }
 
     /// The cable terms at `s`.
     #[inline(always)]
     pub fn terms(&self, s: Complex<F>) -> Terms<F> {
+        if self.intrinsic != F::ZERO {
+            return self.intrinsic_terms(s);
+        }
         match self.model {
             CableModel::Taut => taut_terms(s, self.position),
             CableModel::Sag { lambda2 } => {
@@ -257,7 +291,9 @@ impl<F: Real> System<F> {
     #[inline(always)]
     pub fn characteristic_unguarded(&self, s: Complex<F>) -> Option<CharValue<F>> {
         let t = match self.model {
-            CableModel::Beam { xi, ends } => beam_terms_unguarded(s, self.position, xi, ends)?,
+            CableModel::Beam { xi, ends } if self.intrinsic == F::ZERO => {
+                beam_terms_unguarded(s, self.position, xi, ends)?
+            }
             _ => self.terms(s),
         };
         Some(self.combine(s, t))
@@ -279,6 +315,20 @@ impl<F: Real> System<F> {
     /// at 0 (a grounded spring, D = πS) adds one. (A spring that exactly cancels the cable's
     /// static stiffness, statically unstable, would add more.)
     pub fn zero_multiplicity(&self) -> u32 {
+        if self.intrinsic != F::ZERO {
+            // The transfer-matrix form does not vanish at 0 for the bare cable; a device adds
+            // min(ord N + 1, ord D) ([`super::layout::Layout::zero_multiplicity`]).
+            let z = self.device.impedance(Complex::zero());
+            let order_d = u32::from(z.d == Complex::zero());
+            let order_n = if z.n != Complex::zero() {
+                0
+            } else if z.dn != Complex::zero() {
+                1
+            } else {
+                2
+            };
+            return (order_n + 1).min(order_d);
+        }
         let base = match self.model {
             CableModel::Taut => 1,
             CableModel::Sag { .. } => 4,
@@ -290,6 +340,23 @@ impl<F: Real> System<F> {
 
     /// ∂F/∂p at fixed S, on the same scale as [`Self::characteristic`].
     pub fn partial(&self, param: Param, s: Complex<F>) -> Complex<F> {
+        if self.intrinsic != F::ZERO && matches!(param, Param::Position | Param::Lambda2) {
+            // With intrinsic damping, position and λ² by a central difference of F at fixed S
+            // (the scale factor does not depend on them); the device's partials below hold as
+            // they are (F stays D·t_D + N·t_N).
+            let v = self.param(param).expect("the system has the parameter");
+            if !v.is_finite() {
+                return Complex::zero();
+            }
+            let h = F::from_f64(1e-6) * (F::ONE + v.abs());
+            let f = |x: F| {
+                self.with_param(param, x)
+                    .expect("the parameter can be set")
+                    .characteristic(s)
+                    .f
+            };
+            return (f(v + h) - f(v - h)) * (F::HALF / h);
+        }
         match param {
             Param::Device(p) => {
                 let t = self.terms(s);
@@ -397,6 +464,7 @@ impl<F: Real> System<F> {
             model: self.model.cast(),
             device: self.device.cast(),
             position: G::from_f64(self.position.to_f64()),
+            intrinsic: G::from_f64(self.intrinsic.to_f64()),
         }
     }
 }
@@ -539,16 +607,70 @@ mod tests {
     }
 
     #[test]
+    fn partials_with_intrinsic_damping_match_finite_differences() {
+        let h = 1e-6;
+        let params = [
+            Param::Position,
+            Param::Lambda2,
+            Param::Device(DeviceParam::MassRatio),
+            Param::Device(DeviceParam::FreqRatio),
+            Param::Device(DeviceParam::DampingRatio),
+            Param::Device(DeviceParam::ViscousCoef),
+        ];
+        let s = C::new(-0.05, 1.2);
+        for sys in systems()
+            .into_iter()
+            .filter(|s| s.model.lambda2().is_finite())
+        {
+            let sys = sys.with_intrinsic(0.03);
+            for p in params {
+                let Some(v) = sys.param(p) else { continue };
+                let up = sys.with_param(p, v + h).unwrap().characteristic(s).f;
+                let dn = sys.with_param(p, v - h).unwrap().characteristic(s).f;
+                let fd = (up - dn).scale(0.5 / h);
+                let an = sys.partial(p, s);
+                assert!(
+                    (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                    "{sys:?} {p:?}: {fd:?} vs {an:?}"
+                );
+            }
+            // And dF/dS (the scale e^{−|Re q|} varies with S: compare the logarithmic
+            // derivative's imaginary-direction difference of F/scale).
+            let unscaled = |z: C| {
+                let q = (z * z + z.scale(0.03)).sqrt().scale(std::f64::consts::PI);
+                sys.characteristic(z).f.scale(q.re.abs().exp())
+            };
+            let fd = (unscaled(s + C::new(h, 0.0)) - unscaled(s - C::new(h, 0.0))).scale(0.5 / h);
+            let q = (s * s + s.scale(0.03)).sqrt().scale(std::f64::consts::PI);
+            let an = sys.characteristic(s).df.scale(q.re.abs().exp());
+            assert!(
+                (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                "{sys:?}: {fd:?} vs {an:?}"
+            );
+        }
+    }
+
+    #[test]
     fn the_trivial_root_has_the_order_zero_multiplicity_says() {
         // F(S)/S^m tends to a finite non-zero limit at S = 0 exactly when m is the order.
-        for sys in systems() {
+        let damped = systems()
+            .into_iter()
+            .filter(|s| s.model.lambda2().is_finite())
+            .map(|s| s.with_intrinsic(0.05));
+        for sys in systems().into_iter().chain(damped) {
             let m = sys.zero_multiplicity() as i32;
             let at = |r: f64| {
                 let s = C::new(r, 0.5 * r);
                 let power = (0..m).fold(C::one(), |p, _| p * s);
                 (sys.characteristic(s).f / power).abs()
             };
-            let (a, b) = (at(1e-3), at(1e-4));
+            // (With intrinsic damping the scale e^{−|Re q|}, q ~ π√(c̄S), varies like √S:
+            // smaller radii.)
+            let (a, b) = if sys.intrinsic == 0.0 {
+                (at(1e-3), at(1e-4))
+            } else {
+                (at(1e-7), at(1e-8))
+            };
             assert!(
                 a.is_finite() && a > 0.0 && (a / b - 1.0).abs() < 1e-2,
                 "{sys:?}: m = {m}, |F/S^m| {a:e} then {b:e}"

@@ -393,6 +393,10 @@ fn assemble(system: &System<f64>, sines: usize) -> Assembled {
     stiff
         .view_mut((0, 0), (cable_dofs, cable_dofs))
         .copy_from(&cable_stiff);
+    // Intrinsic cable damping acts on the cable's mass: π²c̄·v_τ, the matrix c̄·M (the
+    // device's mass is not the cable's).
+    damp.view_mut((0, 0), (cable_dofs, cable_dofs))
+        .copy_from(&(&cable_mass * system.intrinsic));
 
     // Device: a coupling k·(φφᵀ) on the cable block, and for the TMD its own row/column.
     let (spring, dashpot) = match system.device {

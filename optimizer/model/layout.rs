@@ -288,6 +288,36 @@ impl Layout {
     }
 }
 
+/// The one-device function split as F = D·t_D + N·t_N (it is linear in the device's N and
+/// D), for a [`super::characteristic::System`] with intrinsic damping: (t_D, dt_D/dS) and
+/// (t_N, dt_N/dS) at `s`, on the same scale (module docs).
+pub fn one_device_terms(
+    lambda2: f64,
+    intrinsic: f64,
+    position: f64,
+    s: C,
+) -> (CharValue<f64>, CharValue<f64>) {
+    let ps = Jet {
+        v: s.scale(PI),
+        d: C::real(PI),
+    };
+    let w = Jet {
+        v: (s * s + s.scale(intrinsic)).scale(PI * PI),
+        d: (s.scale(2.0) + C::real(intrinsic)).scale(PI * PI),
+    };
+    let (c1, c2) = sag_weights(lambda2);
+    let with = |d: Jet, g: Jet| {
+        let mut m = [Jet::zero(); 6];
+        m[V1_H] = Jet::one();
+        m = segment(&m, w, position);
+        m = device(&m, d, g);
+        m = segment(&m, w, 1.0 - position);
+        let f = m[V_H].scale(c1) - m[V_I].scale(c2);
+        CharValue { f: f.v, df: f.d }
+    };
+    (with(Jet::one(), Jet::zero()), with(Jet::zero(), ps))
+}
+
 // Indices of the minors m_ab of the state (v, v′, I, h), in the order
 // (v v′), (v I), (v h), (v′ I), (v′ h), (I h).
 const V_I: usize = 1;

@@ -65,6 +65,9 @@ pub const VISCOUS_COEF: Range = closed(0.0, 1e4, "");
 /// Grounded spring k̄ = kL/T (10⁶ pins the cable at the device).
 pub const SPRING_STIFFNESS: Range = closed(0.0, 1e6, "");
 /// Irvine's λ² of a finite cable (`inf`, the inextensible cable, is accepted where said).
+/// The bare cable's mode-1 ζ from intrinsic (mass-proportional) damping.
+pub const INTRINSIC_DAMPING_RATIO: Range = closed(0.0, 0.2, "");
+/// Irvine's λ².
 pub const LAMBDA2: Range = closed(0.0, 1e6, "");
 /// Bending parameter ξ = L√(T/EI) of a tensioned beam: below 5 the stay is a beam more than a
 /// cable; the formulas are tested up to 10⁵ (above 5000 bending moves frequencies by < 0.1 %).

@@ -20,7 +20,8 @@ pub use pipeline::{
     run_case, run_cases, sweep_evaluations,
 };
 pub use problem::{
-    Coord, Coordinates, Design, DeviceDesign, PhysicalDesign, Scenario, nominal_scenario, scenarios,
+    Coord, Coordinates, Design, DeviceDesign, PhysicalDesign, Scenario, intrinsic_at_nominal,
+    nominal_scenario, scenarios,
 };
 pub use trust_region::{Outcome, Quiet, RefineObserver, Refined, TrustRegionSettings, refine};
 pub use verify::{LocalCheck, local_check};

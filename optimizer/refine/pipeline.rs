@@ -208,7 +208,9 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
             scaled(axis(VarName::ViscousCoef), sc.nu_scale),
         ],
     };
-    Grid::new(case.device, axes).with_bending(vec![sc.bending])
+    Grid::new(case.device, axes)
+        .with_bending(vec![sc.bending])
+        .with_intrinsic(vec![sc.intrinsic])
 }
 
 struct GridValues {
@@ -306,10 +308,12 @@ fn sweep_shared(
     for s in 0..scenarios {
         let lambda2: Vec<f64> = prepared.iter().map(|p| p.sc[s].lambda2).collect();
         let bending = prepared.iter().map(|p| p.sc[s].bending).collect();
+        let intrinsic = prepared.iter().map(|p| p.sc[s].intrinsic).collect();
         let grid = prepared[0]
             .grid(s)
             .with_slot_values(crate::sweep::grid::SLOT_LAMBDA2, lambda2)
-            .with_bending(bending);
+            .with_bending(bending)
+            .with_intrinsic(intrinsic);
         let job = SweepJob::new(
             grid,
             Sampling::Grid,

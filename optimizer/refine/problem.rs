@@ -26,10 +26,13 @@ pub struct Scenario {
     pub nu_scale: f64,
     /// ω0 at this tension, rad/s (if the cable is physical or ω0 was given).
     pub omega0_rad_s: Option<f64>,
+    /// Intrinsic cable damping c̄ = c/(mω0) at this tension (c fixed, so c̄ ∝ 1/√f).
+    pub intrinsic: f64,
 }
 
 /// The scenarios of a case.
 pub fn scenarios(case: &Case) -> Vec<Scenario> {
+    let intrinsic = intrinsic_at_nominal(case);
     case.tension_factors
         .iter()
         .map(|&f| Scenario {
@@ -41,8 +44,19 @@ pub fn scenarios(case: &Case) -> Vec<Scenario> {
             bending: case.bending_at(f),
             nu_scale: 1.0 / f.sqrt(),
             omega0_rad_s: case.cable.omega0_at(f),
+            intrinsic: intrinsic / f.sqrt(),
         })
         .collect()
+}
+
+/// c̄ at the nominal tension from the case's bare mode-1 ζ: the bare root S² + c̄S + ω1² = 0
+/// has ζ = c̄/(2ω1).
+pub fn intrinsic_at_nominal(case: &Case) -> f64 {
+    if case.intrinsic_damping_ratio == 0.0 {
+        return 0.0;
+    }
+    let model = CableModel::from_lambda2(case.cable.lambda2_at(1.0));
+    2.0 * case.intrinsic_damping_ratio * crate::model::bare_modes(&model, 1)[0].freq
 }
 
 impl Scenario {
@@ -278,7 +292,7 @@ impl Design {
                 coef: viscous_coef * scenario.nu_scale,
             },
         };
-        System::new(scenario.model(), device, design.position)
+        System::new(scenario.model(), device, design.position).with_intrinsic(scenario.intrinsic)
     }
 }
 

@@ -204,6 +204,8 @@ pub struct Grid {
     values: [Vec<f64>; AXES],
     /// Bending (ξ, ends) of each first-slot cable; empty: no cable bends.
     bending: Vec<Option<(f64, Ends)>>,
+    /// Intrinsic damping c̄ of each first-slot cable; empty: none has any.
+    intrinsic: Vec<f64>,
 }
 
 impl Grid {
@@ -213,6 +215,7 @@ impl Grid {
             device,
             values: axes.map(|a| a.values()),
             bending: Vec::new(),
+            intrinsic: Vec::new(),
         }
     }
 
@@ -223,8 +226,35 @@ impl Grid {
         self.values[slot] = values;
         if slot == SLOT_LAMBDA2 {
             self.bending.clear();
+            self.intrinsic.clear();
         }
         self
+    }
+
+    /// The same grid with intrinsic cable damping c̄ for each first-slot cable (string or
+    /// sagging cable; the GPU kernels do not model it, [`Grid::has_intrinsic`]).
+    pub fn with_intrinsic(mut self, intrinsic: Vec<f64>) -> Self {
+        assert_eq!(
+            intrinsic.len(),
+            self.values[SLOT_LAMBDA2].len(),
+            "one entry per cable"
+        );
+        self.intrinsic = if intrinsic.iter().any(|&c| c != 0.0) {
+            intrinsic
+        } else {
+            Vec::new()
+        };
+        self
+    }
+
+    /// Intrinsic damping c̄ of first-slot cable `i`.
+    pub fn intrinsic(&self, i: usize) -> f64 {
+        self.intrinsic.get(i).copied().unwrap_or(0.0)
+    }
+
+    /// Whether any cable has intrinsic damping.
+    pub fn has_intrinsic(&self) -> bool {
+        !self.intrinsic.is_empty()
     }
 
     /// The same grid with bending for each first-slot cable (whose λ² must be 0: the beam is

@@ -145,10 +145,12 @@ impl SweepJob {
                 coef: v(SLOT_DAMPING),
             },
         };
+        let cable = digits[SLOT_LAMBDA2];
         System::new(
-            self.grid.cable_model(digits[SLOT_LAMBDA2]).cast(),
+            self.grid.cable_model(cable).cast(),
             device,
             v(SLOT_POSITION),
         )
+        .with_intrinsic(F::from_f64(self.grid.intrinsic(cable)))
     }
 }

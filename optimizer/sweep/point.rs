@@ -113,6 +113,9 @@ pub struct PointRoots<F> {
 /// Multiplicity of S = 0 as a root of (T), the scaled (S) or the beam's F, for TMD and dashpot
 /// devices.
 pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
+    if system.intrinsic != F::ZERO {
+        return system.zero_multiplicity();
+    }
     match system.model {
         crate::model::CableModel::Taut => ZERO_MULT_TAUT,
         crate::model::CableModel::Sag { .. } => ZERO_MULT_SAG,

@@ -143,8 +143,15 @@ pub struct ModeSpec {
     pub targeted: bool,
     /// |S|·ω0/2π, Hz.
     pub freq_hz: Option<f64>,
-    /// Damping ratio.
+    /// Damping ratio (the total: the device's and the cable's own).
     pub zeta: Option<f64>,
+    /// The cable's intrinsic part, c̄/(2ω_n) of its bare mode n (cases with intrinsic
+    /// damping; cable modes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub intrinsic_zeta: Option<f64>,
+    /// ζ less the intrinsic part: what the device adds (cases with intrinsic damping).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub device_zeta: Option<f64>,
     /// m·ζ/(ρ_air·D²).
     pub scruton: Option<f64>,
     /// Required ζ (target modes with a requirement).

@@ -32,6 +32,13 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
     let mut modes = Vec::new();
     let mut weak_untargeted = Vec::new();
     for (i, spectrum) in ctx.spectra.iter().enumerate() {
+        // The intrinsic part of cable mode n: ζ = c̄/(2ω_n) of the bare cable.
+        let c_bar = ctx.scens[i].intrinsic;
+        let bare = if c_bar > 0.0 {
+            crate::model::bare_modes(&ctx.scens[i].model(), case.modes)
+        } else {
+            Vec::new()
+        };
         if !spectrum.verified {
             warnings.push(format!(
                 "scenario {i} (tension × {}): the root finder could not verify every mode",
@@ -53,6 +60,9 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
             let zeta = m
                 .and_then(|m| m.zeta())
                 .map(|z| if z.abs() < 1e-12 { 0.0 } else { z });
+            let intrinsic = (number > 0 && c_bar > 0.0)
+                .then(|| bare.get(number - 1).map(|b| c_bar / (2.0 * b.freq)))
+                .flatten();
             let targeted = case.objective.modes.contains(&number);
             let required = req.filter(|_| targeted).map(|r| r.zeta);
             let margin = required.zip(zeta).map(|(r, z)| z - r);
@@ -74,6 +84,8 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
                 targeted,
                 freq_hz: m.and_then(|m| m.freq()).map(|f| ctx.hz(i, f)),
                 zeta,
+                intrinsic_zeta: intrinsic,
+                device_zeta: intrinsic.zip(zeta).map(|(c, z)| z - c),
                 scruton: zeta.map(|z| cable.scruton(z, case.air_density)),
                 required_zeta: required,
                 margin,

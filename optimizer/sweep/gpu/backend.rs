@@ -52,6 +52,14 @@ impl GpuBackend {
     }
 }
 
+/// Why the kernels cannot run a job, if they cannot: they model the string, the sagging cable
+/// and the tensioned beam without intrinsic damping.
+pub fn gpu_unsupported(job: &SweepJob) -> Option<&'static str> {
+    job.grid
+        .has_intrinsic()
+        .then_some("the GPU kernels do not model intrinsic cable damping (the CPU backend does)")
+}
+
 impl SweepBackend for GpuBackend {
     fn info(&self) -> BackendInfo {
         BackendInfo {
@@ -82,6 +90,9 @@ impl SweepBackend for GpuBackend {
     }
 
     fn prepare(&mut self, job: &SweepJob, field: bool) -> Result<(), SweepError> {
+        if let Some(why) = gpu_unsupported(job) {
+            return Err(SweepError::Limit(why.into()));
+        }
         let (config, special) = self.specialisation(job);
         self.ensure_kernels(config, special)?;
         let mut models: Vec<u32> = segments(job, 0, job.points)
