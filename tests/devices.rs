@@ -2,6 +2,7 @@
 //! through the verified solver, against one device's (T)/(S) solver, an independent Galerkin
 //! discretisation, and the literature's reference behaviour.
 
+use cabledamp::model::forced::golden_section_max;
 use cabledamp::model::layout::Layout;
 use cabledamp::model::network::Network;
 use cabledamp::model::{CableModel, Complex, Device, System};
@@ -15,29 +16,9 @@ fn zeta1(layout: &Layout) -> f64 {
     sp.cable(1).unwrap().zeta().unwrap()
 }
 
-/// Golden-section maximum of a unimodal f over [lo, hi] in log space.
+/// The maximum of a unimodal f over [lo, hi], searched in log space.
 fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (lo.ln(), hi.ln());
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c.exp()), f(d.exp()));
-    for _ in 0..40 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c.exp());
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d.exp());
-        }
-    }
-    let x = (0.5 * (a + b)).exp();
+    let x = golden_section_max(|t| f(t.exp()), lo.ln(), hi.ln(), 40).exp();
     (x, f(x))
 }
 

@@ -374,16 +374,24 @@ pub fn read_input(path: &std::path::Path) -> Result<String, String> {
     String::from_utf8(bytes).map_err(|_| "is not UTF-8 text".into())
 }
 
+/// A case file's text and its name for messages.
+fn read_case_file(path: &std::path::Path) -> Result<(String, String), CaseError> {
+    let source = path.display().to_string();
+    match read_input(path) {
+        Ok(text) => Ok((text, source)),
+        Err(e) => Err(CaseError {
+            file: source,
+            problems: vec![Problem {
+                path: "file".into(),
+                message: format!("cannot be read: {e}"),
+            }],
+        }),
+    }
+}
+
 /// Reads and parses a case file.
 pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
-    let source = path.display().to_string();
-    let text = read_input(path).map_err(|e| CaseError {
-        file: source.clone(),
-        problems: vec![Problem {
-            path: "file".into(),
-            message: format!("cannot be read: {e}"),
-        }],
-    })?;
+    let (text, source) = read_case_file(path)?;
     parse(&text, &source)
 }
 

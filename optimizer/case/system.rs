@@ -214,14 +214,7 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
 
 /// Reads and checks a configuration file.
 pub fn load_system(path: &std::path::Path) -> Result<SystemCase, CaseError> {
-    let source = path.display().to_string();
-    let text = super::read_input(path).map_err(|e| CaseError {
-        file: source.clone(),
-        problems: vec![Problem {
-            path: "file".into(),
-            message: format!("cannot be read: {e}"),
-        }],
-    })?;
+    let (text, source) = super::read_case_file(path)?;
     parse_system(&text, &source)
 }
 

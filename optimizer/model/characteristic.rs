@@ -588,10 +588,16 @@ mod tests {
             Param::Device(DeviceParam::Stiffness),
         ];
         let s = C::new(-0.05, 1.2);
-        for sys in systems() {
+        // With intrinsic damping too (position and λ² by differences there, the device's
+        // partials analytic).
+        let damped = systems()
+            .into_iter()
+            .filter(|s| s.model.lambda2().is_finite())
+            .map(|s| s.with_intrinsic(0.03));
+        for sys in systems().into_iter().chain(damped) {
             for p in params {
                 let Some(v) = sys.param(p) else { continue };
-                if p == Param::Lambda2 && (!v.is_finite() || v == 0.0) {
+                if p == Param::Lambda2 && (!v.is_finite() || (v == 0.0 && sys.intrinsic == 0.0)) {
                     continue; // checked below through the root sensitivity
                 }
                 let up = sys.with_param(p, v + h).unwrap().characteristic(s).f;
@@ -607,33 +613,14 @@ mod tests {
     }
 
     #[test]
-    fn partials_with_intrinsic_damping_match_finite_differences() {
+    fn derivative_with_intrinsic_damping_matches_finite_differences() {
         let h = 1e-6;
-        let params = [
-            Param::Position,
-            Param::Lambda2,
-            Param::Device(DeviceParam::MassRatio),
-            Param::Device(DeviceParam::FreqRatio),
-            Param::Device(DeviceParam::DampingRatio),
-            Param::Device(DeviceParam::ViscousCoef),
-        ];
         let s = C::new(-0.05, 1.2);
         for sys in systems()
             .into_iter()
             .filter(|s| s.model.lambda2().is_finite())
         {
             let sys = sys.with_intrinsic(0.03);
-            for p in params {
-                let Some(v) = sys.param(p) else { continue };
-                let up = sys.with_param(p, v + h).unwrap().characteristic(s).f;
-                let dn = sys.with_param(p, v - h).unwrap().characteristic(s).f;
-                let fd = (up - dn).scale(0.5 / h);
-                let an = sys.partial(p, s);
-                assert!(
-                    (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
-                    "{sys:?} {p:?}: {fd:?} vs {an:?}"
-                );
-            }
             // And dF/dS (the scale e^{−|Re q|} varies with S: compare the logarithmic
             // derivative's imaginary-direction difference of F/scale).
             let unscaled = |z: C| {
