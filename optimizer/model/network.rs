@@ -85,41 +85,107 @@ impl Poly {
         (v, d)
     }
 
-    /// The roots (eigenvalues of the companion matrix); none for a constant.
+    /// The roots, by the Aberth–Ehrlich iteration (all at once; a bounded number of sweeps,
+    /// so that multiple roots, which converge only linearly, cannot stall it: they come out
+    /// to about ε^(1/m)); none for a constant.
     pub fn roots(&self) -> Vec<Complex<f64>> {
         let n = self.degree();
         if n == 0 {
             return Vec::new();
         }
-        let lead = self.0[n];
-        let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for i in 1..n {
-            m[(i, i - 1)] = 1.0;
+        let c = &self.0[..=n];
+        // Start on a circle of the roots' geometric-mean radius, off any symmetry axis.
+        let lowest = c.iter().find(|x| **x != 0.0).map_or(1.0, |x| x.abs());
+        let radius = (lowest / c[n].abs()).powf(1.0 / n as f64).clamp(1e-3, 1e6);
+        let mut z: Vec<Complex<f64>> = (0..n)
+            .map(|k| {
+                let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.25) / n as f64 + 0.4;
+                Complex::new(t.cos(), t.sin()).scale(radius)
+            })
+            .collect();
+        for _ in 0..ROOT_SWEEPS {
+            let mut largest = 0.0f64;
+            for i in 0..n {
+                let (v, d) = self.eval(z[i]);
+                if v == Complex::zero() {
+                    continue;
+                }
+                let ratio = v / d;
+                let mut sum = Complex::zero();
+                for (j, &w) in z.iter().enumerate() {
+                    if j != i {
+                        sum += (z[i] - w).recip();
+                    }
+                }
+                let step = ratio / (Complex::one() - ratio * sum);
+                if step.is_finite() {
+                    z[i] -= step;
+                    largest = largest.max(step.abs() / z[i].abs().max(1e-300));
+                }
+            }
+            if largest < 1e-15 {
+                break;
+            }
         }
-        for i in 0..n {
-            m[(i, n - 1)] = -self.0[i] / lead;
-        }
-        m.complex_eigenvalues()
-            .iter()
-            .map(|z| Complex::new(z.re, z.im))
-            .collect()
+        z
     }
 
-    /// The monic-free product lead·Π(S − z) of roots coming in conjugate pairs (real
-    /// coefficients; the imaginary parts left by rounding are dropped).
-    fn from_roots(lead: f64, roots: &[Complex<f64>]) -> Poly {
-        let mut coefs = vec![Complex::real(lead)];
-        for &z in roots {
-            let mut next = vec![Complex::zero(); coefs.len() + 1];
-            for (i, &c) in coefs.iter().enumerate() {
-                next[i + 1] += c;
-                next[i] += -(c * z);
-            }
-            coefs = next;
+    /// The largest |coefficient|.
+    fn norm(&self) -> f64 {
+        self.0.iter().fold(0.0, |m, c| m.max(c.abs()))
+    }
+
+    /// Quotient and remainder of p by d (d not zero).
+    fn div_rem(&self, d: &Poly) -> (Poly, Poly) {
+        let (n, m) = (self.degree(), d.degree());
+        if n < m {
+            return (Poly::constant(0.0), self.clone());
         }
-        Poly(coefs.into_iter().map(|c| c.re).collect()).trimmed()
+        let mut rem = self.0[..=n].to_vec();
+        let mut quotient = vec![0.0; n - m + 1];
+        for k in (0..=n - m).rev() {
+            let q = rem[k + m] / d.0[m];
+            quotient[k] = q;
+            for (j, dj) in d.0[..=m].iter().enumerate() {
+                rem[k + j] -= q * dj;
+            }
+        }
+        rem.truncate(m.max(1));
+        (Poly(quotient).trimmed(), Poly(rem).trimmed())
+    }
+
+    /// The greatest common divisor of two polynomials by Euclid's algorithm, a remainder
+    /// below [`GCD_TOLERANCE`] of its dividend counting as zero (exact repeated factors, as
+    /// series of identical branches make, leave only rounding there).
+    fn gcd(&self, other: &Poly) -> Poly {
+        let (mut a, mut b) = (self.clone(), other.clone());
+        if a.degree() < b.degree() {
+            std::mem::swap(&mut a, &mut b);
+        }
+        while !b.is_zero() && b.degree() > 0 {
+            let (_, r) = a.div_rem(&b);
+            if r.norm() <= GCD_TOLERANCE * a.norm().max(b.norm()) {
+                return b;
+            }
+            a = b;
+            b = r;
+        }
+        Poly::constant(1.0)
     }
 }
+
+/// Sweeps of the root iteration at most (quadratic convergence needs a few dozen; a multiple
+/// root converges linearly and stops here).
+const ROOT_SWEEPS: usize = 400;
+/// A remainder of Euclid's algorithm this small against its dividend counts as zero.
+const GCD_TOLERANCE: f64 = 1e-10;
+
+/// At most this many elements in one network (a real device has a handful).
+pub const MAX_ELEMENTS: usize = 16;
+/// Groups nest at most this deep.
+pub const MAX_DEPTH: usize = 8;
+/// N and D have at most this degree (each inerter or spring adds one).
+pub const MAX_DEGREE: usize = 8;
 
 /// N(S)/D(S) of one network, reduced (no common factor) and with D monic.
 #[derive(Clone, Debug, PartialEq)]
@@ -145,34 +211,21 @@ impl Ratio {
         }
     }
 
-    /// The ratio with the factors N and D share removed: powers of S exactly, other common
-    /// roots where they agree to 1e-9 (series of two identical branches make them).
+    /// The ratio with the factors N and D share removed (powers of S exactly, the rest by
+    /// their greatest common divisor), and D monic.
     fn reduced(self) -> Ratio {
         let k = self.n.order_at_zero().min(self.d.order_at_zero());
         let strip = |p: &Poly| Poly(p.0[k.min(p.0.len() - 1)..].to_vec()).trimmed();
-        let (n, d) = (strip(&self.n), strip(&self.d));
-        let (rn, rd) = (n.roots(), d.roots());
-        let mut keep_d = rd.clone();
-        let mut keep_n = Vec::new();
-        for z in rn.iter().copied() {
-            let tol = 1e-9 * z.abs().max(1.0);
-            match keep_d.iter().position(|&w| (w - z).abs() <= tol) {
-                Some(i) => {
-                    keep_d.remove(i);
-                }
-                None => keep_n.push(z),
-            }
+        let (mut n, mut d) = (strip(&self.n), strip(&self.d));
+        let g = n.gcd(&d);
+        if g.degree() > 0 {
+            n = n.div_rem(&g).0;
+            d = d.div_rem(&g).0;
         }
         let lead = d.0[d.degree()];
-        if keep_n.len() == rn.len() {
-            return Ratio {
-                n: n.scale(1.0 / lead),
-                d: d.scale(1.0 / lead),
-            };
-        }
         Ratio {
-            n: Poly::from_roots(n.0[n.degree()] / lead, &keep_n),
-            d: Poly::from_roots(1.0, &keep_d),
+            n: n.scale(1.0 / lead),
+            d: d.scale(1.0 / lead),
         }
     }
 
@@ -233,6 +286,9 @@ pub enum NetworkError {
     /// The network has infinite impedance at every frequency: a rigid support.
     #[error("the network is rigid (infinite impedance): the point would be a support")]
     Rigid,
+    /// Too many elements, too deep, or of too high a degree.
+    #[error("{0}")]
+    TooLarge(String),
 }
 
 impl Network {
@@ -270,8 +326,42 @@ impl Network {
         Network::tmd(inertance_ratio, freq_ratio, damping_ratio)
     }
 
-    /// Checks the element values.
+    /// The number of elements.
+    pub fn elements(&self) -> usize {
+        match self {
+            Network::Series(v) | Network::Parallel(v) => v.iter().map(Network::elements).sum(),
+            _ => 1,
+        }
+    }
+
+    /// How deep groups nest (0 for one element).
+    pub fn depth(&self) -> usize {
+        match self {
+            Network::Series(v) | Network::Parallel(v) => {
+                1 + v.iter().map(Network::depth).max().unwrap_or(0)
+            }
+            _ => 0,
+        }
+    }
+
+    /// Checks the size and the element values.
     pub fn check(&self) -> Result<(), NetworkError> {
+        if self.elements() > MAX_ELEMENTS {
+            return Err(NetworkError::TooLarge(format!(
+                "{} elements: at most {MAX_ELEMENTS} in one device",
+                self.elements()
+            )));
+        }
+        if self.depth() > MAX_DEPTH {
+            return Err(NetworkError::TooLarge(format!(
+                "groups nested {} deep: at most {MAX_DEPTH}",
+                self.depth()
+            )));
+        }
+        self.check_values()
+    }
+
+    fn check_values(&self) -> Result<(), NetworkError> {
         let value = |element: &'static str, v: f64, signed: bool| {
             if !v.is_finite() {
                 Err(NetworkError::NotFinite { element, value: v })
@@ -287,7 +377,9 @@ impl Network {
             Network::Inerter(b) => value("inerter", *b, false),
             Network::Series(v) if v.is_empty() => Err(NetworkError::Empty("series")),
             Network::Parallel(v) if v.is_empty() => Err(NetworkError::Empty("parallel")),
-            Network::Series(v) | Network::Parallel(v) => v.iter().try_for_each(Network::check),
+            Network::Series(v) | Network::Parallel(v) => {
+                v.iter().try_for_each(Network::check_values)
+            }
         }
     }
 
@@ -320,7 +412,20 @@ impl Network {
         if r.d.is_zero() {
             return Err(NetworkError::Rigid);
         }
-        Ok(r.reduced())
+        if r.n.degree().max(r.d.degree()) > 2 * MAX_DEGREE {
+            return Err(NetworkError::TooLarge(format!(
+                "its impedance has degree {}: at most {MAX_DEGREE}",
+                r.n.degree().max(r.d.degree())
+            )));
+        }
+        let r = r.reduced();
+        let degree = r.n.degree().max(r.d.degree());
+        if degree > MAX_DEGREE {
+            return Err(NetworkError::TooLarge(format!(
+                "its impedance has degree {degree}: at most {MAX_DEGREE}"
+            )));
+        }
+        Ok(r)
     }
 
     /// Whether the network carries mass on an internal node (an inerter in a series chain),
@@ -373,6 +478,7 @@ impl Network {
         let mut p = Parser {
             text: text.as_bytes(),
             at: 0,
+            depth: 0,
         };
         let net = p.network()?;
         p.space();
@@ -399,6 +505,7 @@ fn fold(v: &[Network], op: fn(&Ratio, &Ratio) -> Ratio) -> Ratio {
 struct Parser<'a> {
     text: &'a [u8],
     at: usize,
+    depth: usize,
 }
 
 impl Parser<'_> {
@@ -448,6 +555,11 @@ impl Parser<'_> {
 
     fn network(&mut self) -> Result<Network, String> {
         let at = self.at;
+        // Refused while parsing, before the recursion can exhaust the stack.
+        self.depth += 1;
+        if self.depth > MAX_DEPTH + 1 {
+            return Err(format!("groups nested deeper than {MAX_DEPTH}"));
+        }
         let name = self.word();
         self.expect(b'(')?;
         let out = match name.as_str() {
@@ -479,6 +591,7 @@ impl Parser<'_> {
             }
         };
         self.expect(b')')?;
+        self.depth -= 1;
         Ok(out)
     }
 }
@@ -594,6 +707,33 @@ mod tests {
             Network::Parallel(vec![]).ratio(),
             Err(NetworkError::Empty("parallel"))
         );
+        // Size: too many elements, too deep (refused while parsing, whatever the nesting),
+        // too high a degree.
+        let many = Network::Parallel(vec![Network::Spring(1.0); MAX_ELEMENTS + 1]);
+        assert!(matches!(many.ratio(), Err(NetworkError::TooLarge(_))));
+        let deep = format!(
+            "{}dashpot(1){}",
+            "series(".repeat(100_000),
+            ")".repeat(100_000)
+        );
+        assert!(Network::parse(&deep).unwrap_err().contains("deeper"));
+        let branch = |k: f64| Network::Parallel(vec![Network::Spring(k), Network::Inerter(0.01)]);
+        let chain = Network::Series((1..=5).map(|k| branch(k as f64)).collect());
+        assert!(
+            matches!(chain.ratio(), Err(NetworkError::TooLarge(_))),
+            "{:?}",
+            chain.ratio()
+        );
+        // Five identical branches in series are one branch of a fifth of the stiffness and
+        // inertance: degree 2 after the common factor (k + bπ²S²)⁴ is divided out.
+        let same = Network::Series(vec![branch(1.0); 5]).ratio().unwrap();
+        assert_eq!((same.n.degree(), same.d.degree()), (2, 1), "{same:?}");
+        let one = Network::Parallel(vec![Network::Spring(0.2), Network::Inerter(0.002)])
+            .ratio()
+            .unwrap();
+        for s in points() {
+            assert!(close(same.x(s), one.x(s)), "{s:?}");
+        }
     }
 
     #[test]
