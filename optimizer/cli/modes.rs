@@ -108,8 +108,9 @@ pub fn lambda2_json(lambda2: f64) -> serde_json::Value {
     }
 }
 
-pub fn describe(system: &System<f64>) -> String {
-    let cable = match system.model {
+/// The cable of a model, in words.
+fn describe_cable(model: &CableModel<f64>) -> String {
+    match *model {
         CableModel::Taut => "taut cable (λ² = 0)".to_string(),
         CableModel::Sag { lambda2 } if lambda2.is_finite() => {
             format!("sagging cable (λ² = {lambda2})")
@@ -121,7 +122,11 @@ pub fn describe(system: &System<f64>) -> String {
                 ends.name()
             )
         }
-    };
+    }
+}
+
+pub fn describe(system: &System<f64>) -> String {
+    let cable = describe_cable(&system.model);
     let device = match system.device {
         Device::None => "no device".to_string(),
         Device::Tmd {
@@ -217,13 +222,7 @@ pub fn load_system(path: &std::path::Path, given: &Given) -> Result<SystemCase, 
 /// The cable and devices of a configuration, in words.
 pub fn describe_layout(sys: &SystemCase) -> String {
     let l = &sys.layout;
-    let cable = if l.lambda2 == 0.0 {
-        "taut cable (λ² = 0)".to_string()
-    } else if l.lambda2.is_finite() {
-        format!("sagging cable (λ² = {:.4})", l.lambda2)
-    } else {
-        "inextensible sagging cable (λ² = ∞)".to_string()
-    };
+    let cable = describe_cable(&l.model());
     let intrinsic = if sys.intrinsic_damping_ratio > 0.0 {
         format!(
             ", intrinsic damping ζ1 = {} (c̄ = {:.5})",

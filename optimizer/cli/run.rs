@@ -379,7 +379,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let unsupported = cases
         .iter()
         .any(|c| c.intrinsic_damping_ratio > 0.0)
-        .then_some("the GPU kernels do not model intrinsic cable damping (the CPU backend does)");
+        .then_some(crate::sweep::gpu::NO_INTRINSIC);
     let mut backend = select_for(
         backend_choice(a.backend, &cables[0].case),
         None,

@@ -377,21 +377,26 @@ impl Response for Layout {
             .collect();
         let r: Vec<f64> = self.devices.iter().map(|d| d.position).collect();
         let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
+        type Z = nalgebra::Complex<f64>;
+        let z_of = |c: C| Z::new(c.re, c.im);
         let n = p + 1;
-        let mut a = vec![vec![C::zero(); n + 1]; n];
+        let mut a = nalgebra::DMatrix::<Z>::zeros(n, n);
         for i in 0..p {
             for j in 0..p {
-                a[i][j] = z[j] * green(k, r[i], r[j]);
+                a[(i, j)] = z_of(z[j] * green(k, r[i], r[j]));
             }
-            a[i][i] += C::one();
-            a[i][p] = -(shape_u(k, r[i]) / k2);
-            a[p][i] = -(z[i] * shape_u(k, r[i]) / k2).scale(lambda2);
+            a[(i, i)] += Z::new(1.0, 0.0);
+            a[(i, p)] = z_of(-(shape_u(k, r[i]) / k2));
+            a[(p, i)] = z_of(-(z[i] * shape_u(k, r[i]) / k2).scale(lambda2));
         }
-        a[p][p] = C::one() + (int_u / k2).scale(lambda2);
-        a[p][n] = C::one();
-        let Some(x) = gauss_solve(a) else {
-            return C::new(f64::INFINITY, 0.0); // an undamped resonance
+        a[(p, p)] = z_of(C::one() + (int_u / k2).scale(lambda2));
+        let mut rhs = nalgebra::DVector::<Z>::zeros(n);
+        rhs[p] = Z::new(1.0, 0.0);
+        // Singular only at an undamped resonance, where the response is unbounded.
+        let Some(x) = a.lu().solve(&rhs) else {
+            return C::new(f64::INFINITY, 0.0);
         };
+        let x: Vec<C> = x.iter().map(|v| C::new(v.re, v.im)).collect();
         let mut v = x[p] * shape_u(k, 0.5) / k2;
         for j in 0..p {
             v -= z[j] * x[j] * green(k, 0.5, r[j]);
@@ -401,36 +406,6 @@ impl Response for Layout {
     fn cable_model(&self) -> CableModel<f64> {
         self.model()
     }
-}
-
-/// Solves the augmented system `a` (n rows of n + 1) by elimination with partial pivoting;
-/// `None` when it is singular.
-fn gauss_solve(mut a: Vec<Vec<C>>) -> Option<Vec<C>> {
-    let n = a.len();
-    for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[pivot][col].abs() == 0.0 || !a[pivot][col].is_finite() {
-            return None;
-        }
-        a.swap(col, pivot);
-        let (top, rest) = a.split_at_mut(col + 1);
-        let pivot_row = &top[col];
-        for row in rest.iter_mut() {
-            let f = row[col] / pivot_row[col];
-            for (x, &p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut x = vec![C::zero(); n];
-    for row in (0..n).rev() {
-        let mut acc = a[row][n];
-        for k in row + 1..n {
-            acc -= a[row][k] * x[k];
-        }
-        x[row] = acc / a[row][row];
-    }
-    Some(x)
 }
 
 /// A peak of |v(L/2)| in a frequency band.

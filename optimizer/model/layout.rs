@@ -178,30 +178,19 @@ impl Layout {
 
     /// F(S) and dF/dS (module docs).
     pub fn characteristic(&self, s: C) -> CharValue<f64> {
-        let ps = Jet {
-            v: s.scale(PI),
-            d: C::real(PI),
-        };
-        // w = q² = π²(S² + c̄S)
-        let w = Jet {
-            v: (s * s + s.scale(self.intrinsic)).scale(PI * PI),
-            d: (s.scale(2.0) + C::real(self.intrinsic)).scale(PI * PI),
-        };
-        let mut m = [Jet::zero(); 6];
-        m[V1_H] = Jet::one();
+        let (ps, w) = jets(s, self.intrinsic);
+        let mut m = START;
         let mut at = 0.0;
         for dev in &self.devices {
-            m = segment(&m, w, dev.position - at);
+            m = segment(&m, w, &even_functions(w, dev.position - at));
             let z = dev.ratio.eval(s);
             let d = Jet { v: z.d, d: z.dd };
             let g = ps * Jet { v: z.n, d: z.dn };
             m = device(&m, d, g);
             at = dev.position;
         }
-        m = segment(&m, w, 1.0 - at);
-        let (c1, c2) = sag_weights(self.lambda2);
-        let f = m[V_H].scale(c1) - m[V_I].scale(c2);
-        CharValue { f: f.v, df: f.d }
+        m = segment(&m, w, &even_functions(w, 1.0 - at));
+        end_value(&m, self.lambda2)
     }
 
     /// The order of the zero of F at S = 0: each device contributes min(ord N + 1, ord D)
@@ -297,6 +286,19 @@ pub fn one_device_terms(
     position: f64,
     s: C,
 ) -> (CharValue<f64>, CharValue<f64>) {
+    let (ps, w) = jets(s, intrinsic);
+    // The part before the device is common to both terms, and so are the far segment's
+    // functions: each is computed once.
+    let near = segment(&START, w, &even_functions(w, position));
+    let far = even_functions(w, 1.0 - position);
+    // t_D: the device map with D = 1, N = 0 is the identity; t_N: D = 0, πS·N = πS.
+    let td = segment(&near, w, &far);
+    let tn = segment(&device(&near, Jet::zero(), ps), w, &far);
+    (end_value(&td, lambda2), end_value(&tn, lambda2))
+}
+
+/// πS and w = q² = π²(S² + c̄S) at `s`, with their S-derivatives.
+fn jets(s: C, intrinsic: f64) -> (Jet, Jet) {
     let ps = Jet {
         v: s.scale(PI),
         d: C::real(PI),
@@ -305,17 +307,21 @@ pub fn one_device_terms(
         v: (s * s + s.scale(intrinsic)).scale(PI * PI),
         d: (s.scale(2.0) + C::real(intrinsic)).scale(PI * PI),
     };
+    (ps, w)
+}
+
+/// The minors at x = 0: the first solution (v′ = 1) against the second (h = 1).
+const START: [Jet; 6] = {
+    let mut m = [Jet::ZERO; 6];
+    m[V1_H] = Jet::ONE;
+    m
+};
+
+/// F = c1·m_vh − c2·m_vI from the minors at x = 1.
+fn end_value(m: &[Jet; 6], lambda2: f64) -> CharValue<f64> {
     let (c1, c2) = sag_weights(lambda2);
-    let with = |d: Jet, g: Jet| {
-        let mut m = [Jet::zero(); 6];
-        m[V1_H] = Jet::one();
-        m = segment(&m, w, position);
-        m = device(&m, d, g);
-        m = segment(&m, w, 1.0 - position);
-        let f = m[V_H].scale(c1) - m[V_I].scale(c2);
-        CharValue { f: f.v, df: f.d }
-    };
-    (with(Jet::one(), Jet::zero()), with(Jet::zero(), ps))
+    let f = m[V_H].scale(c1) - m[V_I].scale(c2);
+    CharValue { f: f.v, df: f.d }
 }
 
 // Indices of the minors m_ab of the state (v, v′, I, h), in the order
@@ -330,8 +336,8 @@ const V1_H: usize = 4;
 /// [e1, e2, 1, e3], [0, 0, 0, 1]], written out with cosh² − sinh² = 1 so that no entry is a
 /// difference of growing exponentials (Φ's eigenvalues are e^{±ql}, 1, 1: K's grow no faster
 /// than e^{|Re q|·l}, and every entry below is a single even function of that size).
-fn segment(m: &[Jet; 6], w: Jet, l: f64) -> [Jet; 6] {
-    let e = even_functions(w, l);
+fn segment(m: &[Jet; 6], w: Jet, e: &Even) -> [Jet; 6] {
+    let l = e.length;
     let one = Jet::constant(e.sigma);
     let we1 = w * e.e1;
     let [vv1, vi, vh, v1i, v1h, ih] = *m;
@@ -369,6 +375,8 @@ struct Even {
     e4: Jet,
     e5: Jet,
     sigma: f64,
+    /// l.
+    length: f64,
 }
 
 /// |w|·l² below which the power series are used (the closed forms divide differences by w).
@@ -444,6 +452,7 @@ fn even_functions(w: Jet, l: f64) -> Even {
         e4: e3 - e2.scale(l),
         e5: jet(5),
         sigma,
+        length: l,
     }
 }
 
@@ -459,14 +468,16 @@ struct Jet {
 }
 
 impl Jet {
+    const ZERO: Jet = Jet {
+        v: C::new(0.0, 0.0),
+        d: C::new(0.0, 0.0),
+    };
+    const ONE: Jet = Jet {
+        v: C::new(1.0, 0.0),
+        d: C::new(0.0, 0.0),
+    };
     fn zero() -> Self {
-        Jet {
-            v: C::zero(),
-            d: C::zero(),
-        }
-    }
-    fn one() -> Self {
-        Jet::constant(1.0)
+        Jet::ZERO
     }
     fn constant(c: f64) -> Self {
         Jet {

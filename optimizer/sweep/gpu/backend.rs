@@ -52,12 +52,14 @@ impl GpuBackend {
     }
 }
 
-/// Why the kernels cannot run a job, if they cannot: they model the string, the sagging cable
-/// and the tensioned beam without intrinsic damping.
+/// Why the kernels cannot run work with intrinsic cable damping (they model the string, the
+/// sagging cable and the tensioned beam without it).
+pub const NO_INTRINSIC: &str =
+    "the GPU kernels do not model intrinsic cable damping (the CPU backend does)";
+
+/// Why the kernels cannot run a job, if they cannot.
 pub fn gpu_unsupported(job: &SweepJob) -> Option<&'static str> {
-    job.grid
-        .has_intrinsic()
-        .then_some("the GPU kernels do not model intrinsic cable damping (the CPU backend does)")
+    job.grid.has_intrinsic().then_some(NO_INTRINSIC)
 }
 
 impl SweepBackend for GpuBackend {

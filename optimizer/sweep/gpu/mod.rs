@@ -15,6 +15,7 @@ pub mod prelude;
 mod readback;
 mod schedule;
 
+pub use backend::NO_INTRINSIC;
 pub use schedule::Schedule;
 
 use super::backend::Precision;
