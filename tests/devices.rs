@@ -210,7 +210,7 @@ fn two_tmds_label_their_own_damper_modes() {
 }
 
 /// Elements of the independent discretisation.
-enum Element {
+pub(crate) enum Element {
     Dashpot { at: f64, xi: f64 },
     Spring { at: f64, k: f64 },
     Tmd { at: f64, mu: f64, nu: f64, eta: f64 },
@@ -276,7 +276,12 @@ impl Discrete {
     }
 }
 
-fn galerkin(lambda2: f64, intrinsic: f64, devices: &[Element], sines: usize) -> Vec<Complex<f64>> {
+pub(crate) fn galerkin(
+    lambda2: f64,
+    intrinsic: f64,
+    devices: &[Element],
+    sines: usize,
+) -> Vec<Complex<f64>> {
     discretise(lambda2, intrinsic, devices, sines).roots()
 }
 

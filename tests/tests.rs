@@ -16,6 +16,7 @@ mod galerkin;
 mod gpu;
 mod gpu_functions;
 mod hardening;
+mod layout_run;
 mod limits;
 mod literature;
 mod mr;

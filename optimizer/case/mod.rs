@@ -4,6 +4,7 @@
 //! types, values out of range, unit mix-ups), each with its dotted path.
 
 pub mod bridge;
+pub mod devices;
 mod mr;
 pub mod rules;
 pub mod schema;
@@ -202,7 +203,7 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
         }
         let Some((_, fields)) = SCHEMA.iter().find(|(s, _)| s == key) else {
             let message = if key == "devices" {
-                "several devices ([[devices]]) are read by `modes --system` and `frf --system`; `run` optimises one [device] so far".to_string()
+                "several devices ([[devices]]) are read by `run` and by `modes --system` / `frf --system`; this command takes a one-device case".to_string()
             } else {
                 format!("unknown section or field (known: {})", known_top())
             };

@@ -30,7 +30,7 @@
 //! inerter(B))"` in the nondimensional elements of [`crate::model::network`]. A case file's
 //! optimisation sections (`[objective]`, `[robust]`, …) are allowed and not used.
 
-use super::types::{CaseCable, CaseError, Problem};
+use super::types::{CaseCable, CaseError, Problem, VarSpec};
 use super::validate::{Checker, cable_section};
 use crate::model::bare_modes;
 use crate::model::layout::{Layout, LayoutError, MAX_DEVICES};
@@ -47,6 +47,122 @@ pub struct DeviceEntry {
     pub position: f64,
     /// The device's network, nondimensional.
     pub network: Network,
+}
+
+/// One device as the file gives it, before its free parameters are chosen: the kind, its
+/// nondimensional parameters at the nominal tension (fixed, or free between bounds) and, for
+/// the free form, the network.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeviceTemplate {
+    /// The kind's name.
+    pub kind: &'static str,
+    /// Its path in the file (`devices[1]`), for messages.
+    pub path: String,
+    /// (name, value), `position` first, then the kind's parameters in the order of
+    /// [`PARAMETERS`].
+    pub params: Vec<(&'static str, VarSpec)>,
+    /// The free form's network (kind `network`).
+    pub free_form: Option<Network>,
+}
+
+/// Each kind's nondimensional parameters (after the position) and how each moves with the
+/// tension T·f when the physical device stays fixed: the exponent p in value·f^p
+/// (ν = ω_d/ω0 and ξ = c/(2mLω0) go as f^−½, k̄ = kL/T as 1/f; μ, b̄, η do not move).
+pub const PARAMETERS: &[(&str, &[(&str, f64)])] = &[
+    (
+        "tmd",
+        &[
+            ("mass_ratio", 0.0),
+            ("freq_ratio", -0.5),
+            ("damping_ratio", 0.0),
+        ],
+    ),
+    (
+        "inerter",
+        &[
+            ("inertance_ratio", 0.0),
+            ("freq_ratio", -0.5),
+            ("damping_ratio", 0.0),
+        ],
+    ),
+    (
+        "viscous",
+        &[
+            ("viscous_coef", -0.5),
+            ("support_stiffness", -1.0),
+            ("parallel_stiffness", -1.0),
+        ],
+    ),
+    ("spring", &[("stiffness", -1.0)]),
+    ("network", &[]),
+];
+
+impl DeviceTemplate {
+    /// The value of parameter `name` in `values` (aligned with [`Self::params`]).
+    fn get(&self, values: &[f64], name: &str) -> Option<f64> {
+        self.params
+            .iter()
+            .position(|(n, _)| *n == name)
+            .map(|i| values[i])
+    }
+
+    /// The position and network for parameter values aligned with [`Self::params`], at
+    /// tension factor `f` (1: nominal).
+    pub fn build(&self, values: &[f64], f: f64) -> (f64, Network) {
+        let exponent = |name: &str| {
+            PARAMETERS
+                .iter()
+                .find(|(k, _)| *k == self.kind)
+                .and_then(|(_, ps)| ps.iter().find(|(n, _)| *n == name))
+                .map_or(0.0, |(_, e)| *e)
+        };
+        let at = |name: &str| self.get(values, name).map(|v| v * f.powf(exponent(name)));
+        let need = |name: &str| at(name).expect("the kind's required parameter");
+        let network = match self.kind {
+            "tmd" => Network::tmd(
+                need("mass_ratio"),
+                need("freq_ratio"),
+                need("damping_ratio"),
+            ),
+            "inerter" => Network::inerter(
+                need("inertance_ratio"),
+                need("freq_ratio"),
+                need("damping_ratio"),
+            ),
+            "viscous" => Network::viscous(
+                need("viscous_coef"),
+                at("parallel_stiffness"),
+                at("support_stiffness"),
+            ),
+            "spring" => Network::Spring(need("stiffness")),
+            _ => self
+                .free_form
+                .clone()
+                .expect("a network device has its network")
+                .at_tension(f),
+        };
+        (need("position"), network)
+    }
+
+    /// The parameters' nominal values (fixed values, or the middle of a range).
+    pub fn nominal(&self) -> Vec<f64> {
+        self.params.iter().map(|(_, v)| v.nominal()).collect()
+    }
+
+    /// Whether any parameter is free.
+    pub fn has_free(&self) -> bool {
+        self.params.iter().any(|(_, v)| v.is_free())
+    }
+
+    /// Whether the device can carry a negative stiffness (and so make the layout unstable).
+    pub fn may_be_negative(&self) -> bool {
+        let negative = |(_, v): &(&str, VarSpec)| match *v {
+            VarSpec::Fixed(x) => x < 0.0,
+            VarSpec::Free { lo, .. } => lo < 0.0,
+        };
+        self.params.iter().any(negative)
+            || self.free_form.as_ref().is_some_and(Network::has_negative)
+    }
 }
 
 /// A checked configuration.
@@ -123,8 +239,28 @@ const POSITIVE_STIFFNESS: Range = limits::above(0.0, 1e9, "");
 const MASS_KG: Range = limits::above(0.0, 1e7, "kg");
 const DAMPING_N_S_PER_M: Range = limits::closed(0.0, 1e10, "N·s/m");
 
-/// Parses and checks a configuration's text. `source` names it in messages.
-pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
+/// What every reader of `[[devices]]` takes from a file: its table, name, cable, intrinsic
+/// damping and device templates.
+pub(super) struct DeviceFile {
+    /// The whole file.
+    pub table: toml::Table,
+    /// The name (the file's stem without `name`).
+    pub name: String,
+    /// The cable.
+    pub cable: CaseCable,
+    /// The bare cable's mode-1 ζ.
+    pub intrinsic: f64,
+    /// The devices, in file order.
+    pub templates: Vec<DeviceTemplate>,
+}
+
+/// Reads the cable and the devices. With `ranges`, a parameter may be free (`[lo, hi]`);
+/// without, every value must be fixed.
+pub(super) fn read_devices(
+    text: &str,
+    source: &str,
+    ranges: bool,
+) -> Result<DeviceFile, CaseError> {
     let fail = |problems: Vec<Problem>| CaseError {
         file: source.into(),
         problems,
@@ -143,10 +279,15 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
             key.as_str(),
             "name" | "description" | "cable" | "devices" | "device" | "design"
         ) || IGNORED.contains(&key.as_str());
-        if !known {
+        if matches!(key.as_str(), "cables" | "cables_csv") {
             c.fail(
                 key,
-                "unknown section or field (known: name, description, cable, devices, device, design, and a case's optimisation sections, which are not used here)",
+                "a whole-bridge batch takes one-device cases so far: give each cable with several devices its own case file",
+            );
+        } else if !known {
+            c.fail(
+                key,
+                "unknown section or field (known: name, description, cable, devices, device, design, and a case's optimisation sections)",
             );
         }
     }
@@ -162,32 +303,59 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
     };
     let (cable, intrinsic) = cable_and_intrinsic(&mut c, table.get("cable"));
     let entries = device_tables(&mut c, &table);
-    let mut devices = Vec::new();
+    let mut templates = Vec::new();
     for (path, t) in &entries {
-        if let Some(d) = device(&mut c, path, t, cable.as_ref()) {
-            devices.push(d);
+        if let Some(d) = device(&mut c, path, t, cable.as_ref(), ranges) {
+            templates.push(d);
         }
     }
     let problems = c.into_problems();
     if !problems.is_empty() {
         return Err(fail(problems));
     }
-    let cable = cable.expect("no problems: the cable was read");
-    let lambda2 = cable.lambda2_at(1.0);
+    Ok(DeviceFile {
+        table,
+        name,
+        cable: cable.expect("no problems: the cable was read"),
+        intrinsic,
+        templates,
+    })
+}
+
+/// c̄ = 2ζ1ω1 of the bare cable with mode-1 ratio `intrinsic` (the root S² + c̄S + ω1² = 0 has
+/// ζ = c̄/(2ω1)).
+pub fn intrinsic_coefficient(lambda2: f64, intrinsic: f64) -> f64 {
+    if intrinsic == 0.0 {
+        return 0.0;
+    }
     let model = crate::model::CableModel::from_lambda2(lambda2);
-    // ζ of the bare root S² + c̄S + ω1² = 0 is c̄/(2ω1).
-    let omega1 = bare_modes(&model, 1)[0].freq;
-    let c_bar = 2.0 * intrinsic * omega1;
-    let path_of = |index: usize| entries[index].0.clone();
-    let layout = Layout::new(
+    2.0 * intrinsic * bare_modes(&model, 1)[0].freq
+}
+
+/// The layout of `templates` with parameter values `values` (one list per device) at tension
+/// factor `f`, on a cable of `lambda2` with c̄ = `c_bar`; a problem names the field at fault.
+pub fn layout_of(
+    templates: &[DeviceTemplate],
+    values: &[Vec<f64>],
+    (lambda2, c_bar, f): (f64, f64, f64),
+    check_stable: bool,
+) -> Result<Layout, Problem> {
+    let path_of = |index: usize| templates[index].path.clone();
+    Layout::new(
         lambda2,
         c_bar,
-        devices
+        templates
             .iter()
-            .map(|d| (d.position, d.network.clone()))
+            .zip(values)
+            .map(|(t, v)| t.build(v, f))
             .collect(),
     )
-    .and_then(|l| l.check_stable().map(|()| l))
+    .and_then(|l| {
+        if check_stable {
+            l.check_stable()?;
+        }
+        Ok(l)
+    })
     .map_err(|e| {
         let (path, message) = match &e {
             LayoutError::Network { index, source } => (path_of(*index), source.to_string()),
@@ -201,12 +369,39 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
             LayoutError::Cable { .. } => ("cable".into(), e.to_string()),
             LayoutError::Unstable { .. } => ("devices".into(), e.to_string()),
         };
-        fail(vec![Problem { path, message }])
+        Problem { path, message }
+    })
+}
+
+/// Parses and checks a configuration's text. `source` names it in messages.
+pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
+    let file = read_devices(text, source, false)?;
+    let lambda2 = file.cable.lambda2_at(1.0);
+    let c_bar = intrinsic_coefficient(lambda2, file.intrinsic);
+    let values: Vec<Vec<f64>> = file.templates.iter().map(DeviceTemplate::nominal).collect();
+    let layout = layout_of(&file.templates, &values, (lambda2, c_bar, 1.0), true).map_err(|p| {
+        CaseError {
+            file: source.into(),
+            problems: vec![p],
+        }
     })?;
+    let devices = file
+        .templates
+        .iter()
+        .zip(&values)
+        .map(|(t, v)| {
+            let (position, network) = t.build(v, 1.0);
+            DeviceEntry {
+                kind: t.kind,
+                position,
+                network,
+            }
+        })
+        .collect();
     Ok(SystemCase {
-        name,
-        cable,
-        intrinsic_damping_ratio: intrinsic,
+        name: file.name,
+        cable: file.cable,
+        intrinsic_damping_ratio: file.intrinsic,
         devices,
         layout,
     })
@@ -329,31 +524,57 @@ fn number(v: &toml::Value) -> Option<f64> {
 struct Fields<'a> {
     path: &'a str,
     table: &'a toml::Table,
+    /// Whether `[lo, hi]` ranges (free parameters) are allowed.
+    ranges: bool,
 }
+
+/// A value read from a field: fixed or free, and whether it was the physical twin.
+type Read = Option<(VarSpec, bool)>;
 
 impl Fields<'_> {
     fn path(&self, key: &str) -> String {
         format!("{}.{key}", self.path)
     }
 
-    /// A fixed number in range, if given.
-    fn number(&self, c: &mut Checker, key: &str, range: &Range) -> Option<f64> {
+    /// A number, or `[lo, hi]` where ranges are allowed, each value in range, if given.
+    fn spec(&self, c: &mut Checker, key: &str, range: &Range) -> Option<VarSpec> {
         let v = self.table.get(key)?;
+        let path = self.path(key);
         match v {
-            toml::Value::Array(_) => {
+            toml::Value::Array(_) if !self.ranges => {
                 c.fail(
-                    &self.path(key),
-                    "a range [lo, hi] is for optimising; a fixed configuration needs a value",
+                    &path,
+                    "a range [lo, hi] is for optimising (`run`); a fixed configuration needs a value",
                 );
                 None
             }
+            toml::Value::Array(items) => {
+                let bounds: Option<Vec<f64>> = items.iter().map(number).collect();
+                match bounds.as_deref() {
+                    Some(&[lo, hi]) if lo < hi => {
+                        let lo = c.number(&path, Some(lo), range);
+                        let hi = c.number(&path, Some(hi), range);
+                        Some(VarSpec::Free { lo: lo?, hi: hi? })
+                    }
+                    Some(&[lo, hi]) if lo == hi => {
+                        c.number(&path, Some(lo), range).map(VarSpec::Fixed)
+                    }
+                    _ => {
+                        c.fail(
+                            &path,
+                            format!(
+                                "{}: expected a number or [lo, hi] with lo < hi",
+                                super::shown(v)
+                            ),
+                        );
+                        None
+                    }
+                }
+            }
             _ => match number(v) {
-                Some(x) => c.number(&self.path(key), Some(x), range),
+                Some(x) => c.number(&path, Some(x), range).map(VarSpec::Fixed),
                 None => {
-                    c.fail(
-                        &self.path(key),
-                        format!("{} is not a number", super::shown(v)),
-                    );
+                    c.fail(&path, format!("{} is not a number", super::shown(v)));
                     None
                 }
             },
@@ -367,9 +588,9 @@ impl Fields<'_> {
         (nd, nd_range): (&str, &Range),
         (phys, phys_range): (&str, &Range),
         required: bool,
-    ) -> Option<(f64, bool)> {
-        let a = self.number(c, nd, nd_range);
-        let b = self.number(c, phys, phys_range);
+    ) -> Read {
+        let a = self.spec(c, nd, nd_range);
+        let b = self.spec(c, phys, phys_range);
         match (self.table.contains_key(nd), self.table.contains_key(phys)) {
             (true, true) => {
                 c.fail(&self.path(phys), format!("give {nd} or {phys}, not both"));
@@ -384,6 +605,28 @@ impl Fields<'_> {
                 None
             }
         }
+    }
+}
+
+/// `spec` through a monotonic conversion.
+fn mapped(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
+    match spec {
+        VarSpec::Fixed(v) => VarSpec::Fixed(f(v)),
+        VarSpec::Free { lo, hi } => {
+            let (a, b) = (f(lo), f(hi));
+            VarSpec::Free {
+                lo: a.min(b),
+                hi: a.max(b),
+            }
+        }
+    }
+}
+
+/// The fixed value of a spec, if it is fixed.
+fn fixed(spec: VarSpec) -> Option<f64> {
+    match spec {
+        VarSpec::Fixed(v) => Some(v),
+        VarSpec::Free { .. } => None,
     }
 }
 
@@ -411,7 +654,8 @@ fn device(
     path: &str,
     t: &toml::Table,
     cable: Option<&CaseCable>,
-) -> Option<DeviceEntry> {
+    ranges: bool,
+) -> Option<DeviceTemplate> {
     let kind = match t.get("kind") {
         Some(toml::Value::String(s)) => s.as_str(),
         Some(v) => {
@@ -451,7 +695,11 @@ fn device(
             );
         }
     }
-    let f = Fields { path, table: t };
+    let f = Fields {
+        path,
+        table: t,
+        ranges,
+    };
     let position = match f.either(
         c,
         ("position", &limits::POSITION),
@@ -460,18 +708,27 @@ fn device(
     ) {
         Some((r, false)) => Some(r),
         Some((x, true)) => physical(c, &f.path("position_m"), cable).and_then(|p| {
-            let r = x / p.length_m;
-            match crate::case::rules::position(r) {
-                Ok(r) => Some(r),
-                Err(e) => {
-                    c.fail(&f.path("position_m"), format!("{x} m is x/L = {e}"));
-                    None
+            let r = mapped(x, |x| x / p.length_m);
+            let ends = match r {
+                VarSpec::Fixed(v) => vec![v],
+                VarSpec::Free { lo, hi } => vec![lo, hi],
+            };
+            let mut ok = true;
+            for v in ends {
+                if let Err(e) = crate::case::rules::position(v) {
+                    c.fail(
+                        &f.path("position_m"),
+                        format!("{} m is x/L = {e}", v * p.length_m),
+                    );
+                    ok = false;
                 }
             }
+            ok.then_some(r)
         }),
         None => None,
     };
-    let network = match kind {
+    let mut free_form = None;
+    let params: Option<Vec<(&'static str, VarSpec)>> = match kind {
         "tmd" | "inerter" => tuned(c, &f, kind, cable),
         "viscous" => viscous(c, &f, cable),
         "spring" => f
@@ -482,10 +739,13 @@ fn device(
                 true,
             )
             .and_then(|(k, phys)| stiffness(c, &f.path("stiffness_n_per_m"), k, phys, cable))
-            .map(Network::Spring),
+            .map(|k| vec![("stiffness", k)]),
         _ => match t.get("network") {
             Some(toml::Value::String(s)) => match Network::parse(s) {
-                Ok(n) => Some(n),
+                Ok(n) => {
+                    free_form = Some(n);
+                    Some(Vec::new())
+                }
                 Err(e) => {
                     c.fail(&f.path("network"), e);
                     None
@@ -507,29 +767,48 @@ fn device(
             }
         },
     };
-    Some(DeviceEntry {
+    let mut all = vec![("position", position?)];
+    all.extend(params?);
+    let template = DeviceTemplate {
         kind,
-        position: position?,
-        network: network?,
-    })
+        path: path.to_string(),
+        params: all,
+        free_form,
+    };
+    // A fixed network is checked now, so that its problem names this device.
+    if !template.has_free() {
+        let (_, network) = template.build(&template.nominal(), 1.0);
+        if let Err(e) = network.check().and_then(|()| network.ratio().map(|_| ())) {
+            c.fail(path, e.to_string());
+            return None;
+        }
+    }
+    Some(template)
 }
 
 /// k̄ = kL/T of a stiffness given either way.
 fn stiffness(
     c: &mut Checker,
     path: &str,
-    k: f64,
+    k: VarSpec,
     phys: bool,
     cable: Option<&CaseCable>,
-) -> Option<f64> {
+) -> Option<VarSpec> {
     if !phys {
         return Some(k);
     }
-    physical(c, path, cable).map(|p| k * p.length_m / p.tension_n)
+    physical(c, path, cable).map(|p| mapped(k, |k| k * p.length_m / p.tension_n))
 }
 
-/// A TMD or a tuned inerter damper: series(parallel(k, c), mass or inertance).
-fn tuned(c: &mut Checker, f: &Fields, kind: &str, cable: Option<&CaseCable>) -> Option<Network> {
+/// A TMD or a tuned inerter damper: series(parallel(k, c), mass or inertance). A physical
+/// stiffness or damping converts through the mass (and the stiffness): as a range only when
+/// those are fixed.
+fn tuned(
+    c: &mut Checker,
+    f: &Fields,
+    kind: &'static str,
+    cable: Option<&CaseCable>,
+) -> Option<Vec<(&'static str, VarSpec)>> {
     let (ratio, ratio_phys) = if kind == "tmd" {
         (("mass_ratio", &limits::MASS_RATIO), ("mass_kg", &MASS_KG))
     } else {
@@ -558,36 +837,54 @@ fn tuned(c: &mut Checker, f: &Fields, kind: &str, cable: Option<&CaseCable>) -> 
         None
     };
     let (mu, nu, eta) = (mu?, nu?, eta?);
-    let mass_kg = |p: &crate::model::CableProperties| {
-        if mu.1 {
-            mu.0
-        } else {
-            mu.0 * p.mass_per_m * p.length_m
-        }
-    };
     let mu_value = match (mu.1, p) {
         (false, _) => mu.0,
-        (true, Some(p)) => mu.0 / (p.mass_per_m * p.length_m),
+        (true, Some(p)) => mapped(mu.0, |m| m / (p.mass_per_m * p.length_m)),
         (true, None) => return None,
+    };
+    // The physical mass M (a fixed one, where a conversion needs it).
+    let mass_kg =
+        |p: &crate::model::CableProperties| fixed(mu_value).map(|m| m * p.mass_per_m * p.length_m);
+    let coupled = |c: &mut Checker, key: &str, needs: &str| {
+        c.fail(
+            &f.path(key),
+            format!("converts through {needs}, which must then be fixed; give the nondimensional field as a range instead"),
+        );
     };
     let nu_value = match (nu.1, p) {
         (false, _) => nu.0,
-        (true, Some(p)) => (nu.0 / mass_kg(p)).sqrt() / p.omega0_rad_s(),
+        (true, Some(p)) => match mass_kg(p) {
+            Some(m) => mapped(nu.0, |k| (k / m).sqrt() / p.omega0_rad_s()),
+            None => {
+                coupled(c, "stiffness_n_per_m", "the mass");
+                return None;
+            }
+        },
         (true, None) => return None,
     };
     let eta_value = match (eta.1, p) {
         (false, _) => eta.0,
-        (true, Some(p)) => eta.0 / (2.0 * mass_kg(p) * nu_value * p.omega0_rad_s()),
+        (true, Some(p)) => match (mass_kg(p), fixed(nu_value)) {
+            (Some(m), Some(nu)) => mapped(eta.0, |cd| cd / (2.0 * m * nu * p.omega0_rad_s())),
+            _ => {
+                coupled(c, "damping_n_s_per_m", "the mass and the stiffness");
+                return None;
+            }
+        },
         (true, None) => return None,
     };
-    Some(if kind == "tmd" {
-        Network::tmd(mu_value, nu_value, eta_value)
-    } else {
-        Network::inerter(mu_value, nu_value, eta_value)
-    })
+    Some(vec![
+        (ratio.0, mu_value),
+        ("freq_ratio", nu_value),
+        ("damping_ratio", eta_value),
+    ])
 }
 
-fn viscous(c: &mut Checker, f: &Fields, cable: Option<&CaseCable>) -> Option<Network> {
+fn viscous(
+    c: &mut Checker,
+    f: &Fields,
+    cable: Option<&CaseCable>,
+) -> Option<Vec<(&'static str, VarSpec)>> {
     let xi = f.either(
         c,
         ("viscous_coef", &limits::VISCOUS_COEF),
@@ -610,30 +907,19 @@ fn viscous(c: &mut Checker, f: &Fields, cable: Option<&CaseCable>) -> Option<Net
         (x, false) => x,
         (cv, true) => {
             let p = physical(c, &f.path("damping_n_s_per_m"), cable)?;
-            crate::model::viscous_coef_from_physical(p, cv)
+            mapped(cv, |cv| crate::model::viscous_coef_from_physical(p, cv))
         }
     };
-    let support = match support {
-        Some((k, phys)) => Some(stiffness(
-            c,
-            &f.path("support_stiffness_n_per_m"),
-            k,
-            phys,
-            cable,
-        )?),
-        None => None,
-    };
-    let parallel = match parallel {
-        Some((k, phys)) => Some(stiffness(
-            c,
-            &f.path("parallel_stiffness_n_per_m"),
-            k,
-            phys,
-            cable,
-        )?),
-        None => None,
-    };
-    Some(Network::viscous(xi, parallel, support))
+    let mut params = vec![("viscous_coef", xi)];
+    if let Some((k, phys)) = support {
+        let k = stiffness(c, &f.path("support_stiffness_n_per_m"), k, phys, cable)?;
+        params.push(("support_stiffness", k));
+    }
+    if let Some((k, phys)) = parallel {
+        let k = stiffness(c, &f.path("parallel_stiffness_n_per_m"), k, phys, cable)?;
+        params.push(("parallel_stiffness", k));
+    }
+    Some(params)
 }
 
 #[cfg(test)]

@@ -364,8 +364,204 @@ fn write_bridge_summary(
     )
 }
 
+/// Why the GPU kernels do not run a several-device sweep.
+pub const NO_GPU_LAYOUT: &str =
+    "a case with a device list is swept on the CPU (the GPU kernels evaluate one device)";
+
+/// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
+fn run_layout(
+    a: &RunArgs,
+    text: &str,
+    source: &str,
+    out: &mut dyn Write,
+) -> Result<ExitCode, CliError> {
+    use crate::export::layout::{layout_doc, layout_spec_md};
+    let case = crate::case::devices::parse_layout_case(text, source)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let choice = a.backend.unwrap_or(match case.backend {
+        BackendPreference::Auto => BackendChoice::Auto,
+        BackendPreference::Gpu => BackendChoice::Gpu,
+        BackendPreference::Cpu => BackendChoice::Cpu,
+    });
+    match choice {
+        BackendChoice::Gpu => {
+            return Err(CliError::Input(format!("--backend gpu: {NO_GPU_LAYOUT}")));
+        }
+        BackendChoice::Auto => {
+            eprintln!("cabledamp: --backend auto: the CPU backend ({NO_GPU_LAYOUT})")
+        }
+        BackendChoice::Cpu => {}
+    }
+    let staged = a
+        .out
+        .as_deref()
+        .map(OutputDir::prepare)
+        .transpose()
+        .map_err(CliError::output("--out"))?;
+    let bars = Bars {
+        bar: Progress::new(1, "run", a.quiet),
+    };
+    let result = crate::refine::layout::run_layout(&case, &bars)
+        .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
+    bars.bar.finish();
+    let command = command_line();
+    let doc = layout_doc(&case, &result, &command);
+    let mut written = 0;
+    if let Some(staged) = staged {
+        let mut case_doc = serde_json::to_value(&doc).expect("a result document serialises");
+        case_doc["case_file"] = serde_json::Value::String(text.to_string());
+        let files = vec![
+            (
+                "result.json".to_string(),
+                serde_json::to_vec_pretty(&case_doc).expect("JSON serialises"),
+            ),
+            ("spec.md".to_string(), layout_spec_md(&doc).into_bytes()),
+        ];
+        staged
+            .write(&files, &command)
+            .map_err(CliError::output("--out"))?;
+        written = files.len();
+    }
+    if a.json {
+        write_json(
+            out,
+            &serde_json::to_value(&doc).expect("a result document serialises"),
+        )?;
+    } else {
+        write_layout_summary(out, &doc)?;
+        match &a.out {
+            Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
+            None => writeln!(out, "(--out DIR writes result.json and spec.md)")?,
+        }
+    }
+    Ok(if result.requirement_met && result.verified {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn write_layout_summary(
+    out: &mut dyn Write,
+    doc: &crate::export::layout::LayoutResultDoc,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "case {}{}",
+        doc.case,
+        doc.description
+            .as_ref()
+            .map(|t| format!(": {t}"))
+            .unwrap_or_default()
+    )?;
+    let modes: Vec<String> = doc.objective.modes.iter().map(|m| m.to_string()).collect();
+    if doc.objective.kind == "min-mass" {
+        writeln!(
+            out,
+            "objective: min-mass, every one of modes {} at the requirement: total TMD mass ratio {:.5}",
+            modes.join(", "),
+            doc.objective.value
+        )?;
+    } else {
+        writeln!(
+            out,
+            "objective: {} over modes {}: {:.4} %",
+            doc.objective.kind,
+            modes.join(", "),
+            doc.objective.value * 100.0
+        )?;
+    }
+    writeln!(out, "devices:")?;
+    for d in &doc.devices {
+        let params: Vec<String> = d
+            .parameters
+            .iter()
+            .map(|(k, v)| format!("{k} {v:.5}{}", if d.free.contains(k) { "*" } else { "" }))
+            .collect();
+        writeln!(out, "  {} {}: {}", d.index, d.kind, params.join(", "))?;
+        if let Some(p) = &d.physical {
+            let phys: Vec<String> = p.iter().map(|(k, v)| format!("{k} {v:.4e}")).collect();
+            writeln!(out, "      {}", phys.join(", "))?;
+        }
+    }
+    writeln!(out, "  (* chosen by the optimiser)")?;
+    for (i, sc) in doc.scenarios.iter().enumerate() {
+        writeln!(
+            out,
+            "scenario {i}: tension × {:.3} (λ² = {:.4}){}",
+            sc.tension_factor,
+            sc.lambda2,
+            if sc.verified { "" } else { ", NOT verified" }
+        )?;
+        let mut table = Table::new(["mode", "f (Hz)", "zeta %", "required %", "margin %"]);
+        for m in &sc.modes {
+            table.push([
+                m.mode.to_string(),
+                fixed(m.freq_hz, 4),
+                format!("{:.4}", m.zeta * 100.0),
+                fixed(doc.required_zeta.map(|q| q * 100.0), 4),
+                fixed(doc.required_zeta.map(|q| (m.zeta - q) * 100.0), 4),
+            ]);
+        }
+        for m in &sc.damper_modes {
+            table.push([
+                format!("damper (device {})", m.device.unwrap_or(0)),
+                fixed(m.freq_hz, 4),
+                format!("{:.4}", m.zeta * 100.0),
+                "—".into(),
+                "—".into(),
+            ]);
+        }
+        table.write(out)?;
+    }
+    writeln!(
+        out,
+        "verified: {}",
+        if doc.verified {
+            "yes (argument principle in every scenario)"
+        } else {
+            "NO: a band's root count did not match"
+        }
+    )?;
+    match (doc.required_zeta, doc.margin) {
+        (Some(q), Some(m)) => writeln!(
+            out,
+            "requirement: ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
+            q * 100.0,
+            if doc.requirement_met {
+                "met"
+            } else {
+                "NOT met"
+            },
+            m * 100.0
+        )?,
+        _ => writeln!(out, "requirement: none given")?,
+    }
+    writeln!(
+        out,
+        "sweep: {} points ({} per axis over {} free parameters) on the CPU in {:.2} s, {} failed",
+        doc.sweep.points,
+        doc.sweep.resolution,
+        doc.sweep.axes.len(),
+        doc.sweep.seconds,
+        doc.sweep.failed
+    )?;
+    writeln!(
+        out,
+        "refine: {} candidates in {:.2} s",
+        doc.refine.candidates, doc.refine.seconds
+    )
+}
+
 /// Runs `run`.
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    if let Some(path) = a.case.as_deref() {
+        let text = crate::case::read_input(path)
+            .map_err(|e| CliError::Input(format!("{}: cannot be read: {e}", path.display())))?;
+        if crate::case::devices::lists_devices(&text) {
+            return run_layout(a, &text, &path.display().to_string(), out);
+        }
+    }
     let cables = load_cases(a.case.as_deref())?;
     // The output directory is checked (and its replacement staged) before the optimisation.
     let staged = a

@@ -27,6 +27,13 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
             "{file}: result format {format} was written by a newer cabledamp (this one reads format {RESULT_FORMAT})"
         )));
     }
+    if doc.get("kind").and_then(serde_json::Value::as_str)
+        == Some(crate::export::layout::LAYOUT_RESULT_KIND)
+    {
+        return Err(CliError::Input(format!(
+            "{file}: a several-device result: `run --out` wrote its spec.md; this command reads one-device results so far"
+        )));
+    }
     if doc.get("cables").is_some() {
         let bridge: BridgeResultDoc = typed(text, file)?;
         Ok(bridge

@@ -2,6 +2,7 @@
 //! writer of every output file and directory ([`write`]).
 
 pub mod figures;
+pub mod layout;
 pub mod plots;
 pub mod result;
 pub mod sheet;

@@ -124,10 +124,141 @@ fn free_field(system: &System<f64>, s: C) -> FreeField {
     }
 }
 
-/// A free-vibration field: a string's closed form, or a tensioned beam's.
+/// A free-vibration field: a string's closed form, a tensioned beam's, or a cable's with
+/// several devices.
 enum FreeField {
     String(StringField, f64),
     Beam(BeamField),
+    Layout(LayoutField),
+}
+
+/// The free field of a cable with p devices at a root S, in the Green's-function form of
+/// [`Response for Layout`](Response): v(ξ) = (q/κ²)·U(ξ) − Σ_j Z_j·v_j·G(ξ, r_j) with
+/// (v_1 … v_p, q) the null vector of the forced system's matrix (no load).
+struct LayoutField {
+    k: C,
+    q: C,
+    /// Z_j·v_j, by device in layout order.
+    zv: Vec<C>,
+    /// v_j.
+    v: Vec<C>,
+    r: Vec<f64>,
+}
+
+impl LayoutField {
+    fn at(&self, xi: f64) -> C {
+        let mut out = self.q * shape_u(self.k, xi) / (self.k * self.k);
+        for (zv, &r) in self.zv.iter().zip(&self.r) {
+            out -= *zv * green(self.k, xi, r);
+        }
+        out
+    }
+}
+
+/// The (p + 1)×(p + 1) matrix of the layout's Green's-function system at S with cable
+/// damping c̄ = `cable_damping`, with κ and the device terms Z_j.
+fn layout_matrix(
+    layout: &Layout,
+    s: C,
+    cable_damping: f64,
+) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
+    let k = kappa(s, cable_damping);
+    let k2 = k * k;
+    let lambda2 = layout.lambda2;
+    let p = layout.devices.len();
+    let z: Vec<C> = layout
+        .devices
+        .iter()
+        .map(|d| s.scale(std::f64::consts::PI) * d.ratio.x(s))
+        .collect();
+    let r: Vec<f64> = layout.devices.iter().map(|d| d.position).collect();
+    let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
+    type Z = nalgebra::Complex<f64>;
+    let z_of = |c: C| Z::new(c.re, c.im);
+    let n = p + 1;
+    let mut a = nalgebra::DMatrix::<Z>::zeros(n, n);
+    for i in 0..p {
+        for j in 0..p {
+            a[(i, j)] = z_of(z[j] * green(k, r[i], r[j]));
+        }
+        a[(i, i)] += Z::new(1.0, 0.0);
+        a[(i, p)] = z_of(-(shape_u(k, r[i]) / k2));
+        a[(p, i)] = z_of(-(z[i] * shape_u(k, r[i]) / k2).scale(lambda2));
+    }
+    a[(p, p)] = z_of(C::one() + (int_u / k2).scale(lambda2));
+    (a, k, z)
+}
+
+fn layout_field(layout: &Layout, s: C) -> LayoutField {
+    let (a, k, z) = layout_matrix(layout, s, layout.intrinsic);
+    let p = layout.devices.len();
+    // The right singular vector of the smallest singular value (A is singular at a root).
+    let svd = a.svd(false, true);
+    let v_t = svd.v_t.expect("asked for V^H");
+    let i = (0..=p)
+        .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
+        .expect("at least q");
+    let null: Vec<C> = (0..=p)
+        .map(|j| {
+            let x = v_t[(i, j)].conj();
+            C::new(x.re, x.im)
+        })
+        .collect();
+    LayoutField {
+        k,
+        q: null[p],
+        zv: (0..p).map(|j| z[j] * null[j]).collect(),
+        v: null[..p].to_vec(),
+        r: layout.devices.iter().map(|d| d.position).collect(),
+    }
+}
+
+/// One device's motion in a mode of a cable with several devices, per unit antinode
+/// amplitude of the cable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeviceMotion {
+    /// The device's index as given.
+    pub index: usize,
+    /// |v(r_j)| over the antinode amplitude.
+    pub participation: f64,
+    /// The stroke: |1 − β|·|v(r_j)| for a device with a mass (its mass against the cable),
+    /// |v(r_j)| for one to ground.
+    pub stroke: f64,
+    /// |Z_j·v(r_j)|: the force on the cable, in units of T/L times the antinode amplitude.
+    pub force: f64,
+    /// Where the antinode is, ξ.
+    pub antinode: f64,
+}
+
+/// Each device's motion in the mode at root S of `layout`, by index as given.
+pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
+    let free = FreeField::Layout(layout_field(layout, s));
+    let (antinode, anchor) = antinode(&free, s, Antinode::Exact);
+    let FreeField::Layout(field) = &free else {
+        unreachable!("built as a layout field")
+    };
+    let amp = anchor.abs().max(1e-300);
+    let mut out: Vec<DeviceMotion> = layout
+        .devices
+        .iter()
+        .enumerate()
+        .map(|(j, d)| {
+            let at = field.v[j].abs() / amp;
+            let stroke = d
+                .network
+                .amplitude_ratio(s)
+                .map_or(at, |b| (C::one() - b).abs() * at);
+            DeviceMotion {
+                index: d.index,
+                participation: at,
+                stroke,
+                force: field.zv[j].abs() / amp,
+                antinode,
+            }
+        })
+        .collect();
+    out.sort_by_key(|m| m.index);
+    out
 }
 
 impl FreeField {
@@ -135,6 +266,7 @@ impl FreeField {
     fn at(&self, xi: f64) -> C {
         match self {
             FreeField::Beam(field) => field.at(xi),
+            FreeField::Layout(field) => field.at(xi),
             FreeField::String(StringField { k, a, b, p }, r1) => {
                 let part = *p * (cosh(*k * 0.5) - cosh(*k * (xi - 0.5)));
                 if xi <= *r1 {
@@ -152,6 +284,9 @@ impl FreeField {
     fn stations(&self, n: usize) -> Vec<C> {
         let (k, a, b, p, r1) = match self {
             FreeField::Beam(field) => return field.stations(n),
+            FreeField::Layout(field) => {
+                return (0..=n).map(|i| field.at(i as f64 / n as f64)).collect();
+            }
             FreeField::String(StringField { k, a, b, p }, r1) => (k, a, b, p, r1),
         };
         let (k, a, b, p, r1) = (*k, *a, *b, *p, *r1);
@@ -366,30 +501,12 @@ impl Response for Layout {
     /// (the layout's own intrinsic damping is what a caller passes by default).
     fn midspan(&self, freq: f64, cable_damping: f64) -> C {
         let s = C::new(0.0, freq.max(1e-9));
-        let k = kappa(s, cable_damping);
+        let (a, k, z) = layout_matrix(self, s, cable_damping);
         let k2 = k * k;
-        let lambda2 = self.lambda2;
         let p = self.devices.len();
-        let z: Vec<C> = self
-            .devices
-            .iter()
-            .map(|d| s.scale(std::f64::consts::PI) * d.ratio.x(s))
-            .collect();
         let r: Vec<f64> = self.devices.iter().map(|d| d.position).collect();
-        let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
         type Z = nalgebra::Complex<f64>;
-        let z_of = |c: C| Z::new(c.re, c.im);
         let n = p + 1;
-        let mut a = nalgebra::DMatrix::<Z>::zeros(n, n);
-        for i in 0..p {
-            for j in 0..p {
-                a[(i, j)] = z_of(z[j] * green(k, r[i], r[j]));
-            }
-            a[(i, i)] += Z::new(1.0, 0.0);
-            a[(i, p)] = z_of(-(shape_u(k, r[i]) / k2));
-            a[(p, i)] = z_of(-(z[i] * shape_u(k, r[i]) / k2).scale(lambda2));
-        }
-        a[(p, p)] = z_of(C::one() + (int_u / k2).scale(lambda2));
         let mut rhs = nalgebra::DVector::<Z>::zeros(n);
         rhs[p] = Z::new(1.0, 0.0);
         // Singular only at an undamped resonance, where the response is unbounded.
@@ -513,6 +630,44 @@ pub fn first_mode_response(system: &impl Response, cable_damping: f64) -> FirstM
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_device_layout_motions_are_the_one_device_mode_shapes() {
+        use crate::model::network::Network;
+        let tmd = Device::Tmd {
+            mass_ratio: 0.02,
+            freq_ratio: 0.97,
+            damping_ratio: 0.08,
+        };
+        let cases = [
+            (0.0, tmd, Network::tmd(0.02, 0.97, 0.08), 0.3),
+            (1.5, tmd, Network::tmd(0.02, 0.97, 0.08), 0.45),
+            (
+                0.7,
+                Device::Viscous { coef: 0.8 },
+                Network::Dashpot(0.8),
+                0.04,
+            ),
+        ];
+        for (lambda2, device, network, position) in cases {
+            let model = CableModel::from_lambda2(lambda2);
+            let sys = System::new(model, device, position);
+            let layout = Layout::new(lambda2, 0.0, vec![(position, network)]).unwrap();
+            let spectrum = crate::roots::solve_modes(&sys, 3);
+            for n in 1..=3 {
+                let s = spectrum.cable(n).unwrap().s.unwrap();
+                let m = layout_motions(&layout, s)[0];
+                let (part, stroke) = (device_participation(&sys, s), device_stroke(&sys, s));
+                assert!(
+                    (m.participation - part).abs() < 1e-7,
+                    "{n}: {m:?} vs {part}"
+                );
+                assert!((m.stroke - stroke).abs() < 1e-7, "{n}: {m:?} vs {stroke}");
+                let z = device_term(&device, s).abs();
+                assert!((m.force - z * part).abs() < 1e-7 * (1.0 + z), "{n}: {m:?}");
+            }
+        }
+    }
 
     fn tmd(position: f64) -> System<f64> {
         System::new(

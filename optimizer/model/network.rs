@@ -428,6 +428,27 @@ impl Network {
         Ok(r)
     }
 
+    /// The same physical network under tension T·f: k̄ = kL/T becomes k̄/f, ξ = c/(2mLω0)
+    /// becomes ξ/√f (ω0 ∝ √T), b̄ = b/(mL) stays.
+    pub fn at_tension(&self, f: f64) -> Network {
+        match self {
+            Network::Spring(k) => Network::Spring(k / f),
+            Network::Dashpot(xi) => Network::Dashpot(xi / f.sqrt()),
+            Network::Inerter(b) => Network::Inerter(*b),
+            Network::Series(v) => Network::Series(v.iter().map(|n| n.at_tension(f)).collect()),
+            Network::Parallel(v) => Network::Parallel(v.iter().map(|n| n.at_tension(f)).collect()),
+        }
+    }
+
+    /// Whether any spring is negative (the network may make the cable statically unstable).
+    pub fn has_negative(&self) -> bool {
+        match self {
+            Network::Spring(k) => *k < 0.0,
+            Network::Series(v) | Network::Parallel(v) => v.iter().any(Network::has_negative),
+            _ => false,
+        }
+    }
+
     /// Whether the network carries mass on an internal node (an inerter in a series chain),
     /// so that it adds a mode of its own (a damper mode).
     pub fn carries_mass(&self) -> bool {

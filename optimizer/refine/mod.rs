@@ -5,6 +5,7 @@
 //! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
 
 pub mod evaluate;
+pub mod layout;
 pub mod motion;
 pub mod objective;
 pub mod pipeline;

@@ -312,6 +312,40 @@ pub struct Coord {
 }
 
 impl Coord {
+    /// Its map from the unit interval.
+    pub fn scale(&self) -> Scale {
+        Scale {
+            lo: self.lo,
+            hi: self.hi,
+            log: self.log,
+        }
+    }
+    /// The parameter at u.
+    pub fn value(&self, u: f64) -> f64 {
+        self.scale().value(u)
+    }
+    /// u of a parameter value.
+    pub fn unit(&self, value: f64) -> f64 {
+        self.scale().unit(value)
+    }
+    /// dp/du at u.
+    pub fn slope(&self, u: f64) -> f64 {
+        self.scale().slope(u)
+    }
+}
+
+/// A free parameter's map from u ∈ [0, 1] to [lo, hi], linear or logarithmic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scale {
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// Logarithmic (a wide positive range).
+    pub log: bool,
+}
+
+impl Scale {
     /// The parameter at u.
     pub fn value(&self, u: f64) -> f64 {
         if self.log {

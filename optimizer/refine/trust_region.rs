@@ -157,15 +157,17 @@ fn solve_lp(
 }
 
 /// The step subproblem and its predicted merit improvement.
-struct Step {
-    delta: Vec<f64>,
-    predicted: f64,
+pub(super) struct Step {
+    /// The step in unit coordinates.
+    pub delta: Vec<f64>,
+    /// The merit improvement the linear model predicts.
+    pub predicted: f64,
 }
 
 /// Max-min (and weighted, whose terms are per scenario): maximise t − ρ_c Σ v_c with
 /// t ≤ g_i + ∇g_i·δ and the stroke and force limits ℓ1-penalised, h_c + ∇h_c·δ + v_c ≥ 0,
 /// v ≥ 0 (always feasible, even from a start that exceeds a limit).
-fn max_min_step(
+pub(super) fn max_min_step(
     t: &Terms,
     limits: &Constraints,
     rho_c: f64,
@@ -240,7 +242,7 @@ fn mass_merit(mu: f64, t: &Terms, rho: f64) -> f64 {
 /// Min-mass: minimise μ + ρ Σ v_i + ρ_c Σ v_c with g_i + ∇g_i·δ + v_i ≥ 0 (the margins) and
 /// h_c + ∇h_c·δ + v_c ≥ 0 (the stroke and force limits), v ≥ 0.
 #[allow(clippy::too_many_arguments)]
-fn min_mass_step(
+pub(super) fn min_mass_step(
     t: &Terms,
     limits: &Constraints,
     mu_slope: &[f64],

@@ -296,10 +296,13 @@ impl<M: Modal> Solver<'_, M> {
 
     /// Sign changes of F along the negative real axis, bisected to full precision.
     fn scan_real_axis(&mut self, extent: f64) {
+        self.scan_real_axis_with(extent, 800);
+    }
+
+    fn scan_real_axis_with(&mut self, extent: f64, samples: usize) {
         let f = |x: f64| self.system.characteristic(Complex::real(-x)).f.re;
         let lo = self.zero_radius.ln();
         let hi = extent.ln();
-        let samples = 800;
         let mut prev_x = lo.exp();
         let mut prev_f = f(prev_x);
         for k in 1..=samples {
@@ -523,6 +526,51 @@ pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
         }
         bands_top += 1;
     }
+}
+
+/// Real-axis samples of the screen ([`screen_modes`]); the verified solver takes 800.
+const SCREEN_REAL_SAMPLES: usize = 120;
+
+/// A sweep's screen of the modes of `system` up to cable mode `modes`: the verified solver's
+/// seeds, deflated Newton and labels, without the argument-principle counts (and with a
+/// coarser scan of the real axis). Every mode is [`ModeStatus::Unverified`]; a design chosen
+/// on it is re-solved with [`solve_modes`].
+pub fn screen_modes(system: &impl Modal, modes: usize) -> Spectrum {
+    assert!(modes >= 1, "at least one cable mode");
+    let nearest = system
+        .own_roots()
+        .iter()
+        .map(|z| z.abs())
+        .chain(system.static_coupled_frequency())
+        .fold(1.0, f64::min);
+    let far = system.far_field_radius();
+    let mut solver = Solver {
+        system,
+        found: Found::default(),
+        zero_multiplicity: system.zero_multiplicity(),
+        zero_radius: 0.05 * nearest.max(1e-6),
+        re_lo: -(4.0f64).max(1.25 * far + 1.0),
+        options: NewtonOptions::reference(),
+    };
+    solver.scan_real_axis_with(100.0 * far.max(1.0), SCREEN_REAL_SAMPLES);
+    solver.update_left_edge();
+    for &r in system.own_roots().iter().filter(|z| z.im > 0.0) {
+        solver.seed(r);
+    }
+    let bare = bare_modes(&system.cable_model(), modes + 2);
+    for m in &bare {
+        solver.seed(Complex::imag(m.freq));
+    }
+    solver.update_left_edge();
+    let top = 0.5 * (bare[modes].freq + bare[modes + 1].freq);
+    let inside: Vec<Complex<f64>> = solver
+        .found
+        .complex
+        .iter()
+        .copied()
+        .filter(|z| z.im < top && z.re > solver.re_lo)
+        .collect();
+    assemble(system, &solver, &inside, Vec::new(), modes)
 }
 
 /// Counts every band and, where a band holds more roots than were found, searches it.

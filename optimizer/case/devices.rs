@@ -1,0 +1,151 @@
+//! A case that optimises several devices on one cable: `[cable]`, up to four `[[devices]]`
+//! whose parameters may be ranges (`position = [0.05, 0.5]`: free) and a case's optimisation
+//! sections (`[objective]`, `[requirement]`, `[robust]`, `[sweep]`, `[solver]`, `[spec]`).
+//!
+//! The devices are read by [`super::system`] (the same fields as `modes --system`, ranges
+//! allowed); the optimisation sections by the one-device validator, so that every objective,
+//! requirement and setting means what it means for one device.
+
+use super::system::{DeviceTemplate, read_devices};
+use super::types::{
+    BackendPreference, CaseCable, CaseError, Problem, Requirement, SolverSettings, SpecSettings,
+};
+use crate::model::{Objective, ObjectiveKind};
+
+/// A checked several-device case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutCase {
+    /// Name for reports.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// The cable.
+    pub cable: CaseCable,
+    /// The bare cable's mode-1 ζ of intrinsic damping (0: none).
+    pub intrinsic_damping_ratio: f64,
+    /// The devices, in file order, with their fixed and free parameters.
+    pub devices: Vec<DeviceTemplate>,
+    /// The objective (cable modes only).
+    pub objective: Objective,
+    /// The damping criterion, if any.
+    pub requirement: Option<Requirement>,
+    /// Tension factors of the scenarios.
+    pub tension_factors: Vec<f64>,
+    /// Cable modes computed per design.
+    pub modes: usize,
+    /// Grid values per free parameter (None: automatic).
+    pub resolution: Option<usize>,
+    /// Candidates refined.
+    pub candidates: usize,
+    /// Sweep backend preference.
+    pub backend: BackendPreference,
+    /// Refinement settings.
+    pub solver: SolverSettings,
+    /// Specification inputs.
+    pub spec: SpecSettings,
+}
+
+/// Whether a case file's text lists `[[devices]]` (and so is a several-device case).
+pub fn lists_devices(text: &str) -> bool {
+    text.strip_prefix('\u{feff}')
+        .unwrap_or(text)
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("devices"))
+}
+
+/// Parses and checks a several-device case. `source` names it in messages.
+pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
+    let file = read_devices(text, source, true)?;
+    let mut table = file.table.clone();
+    table.remove("devices");
+    // A stand-in one-device design lets the one-device validator read the optimisation
+    // sections (a TMD with a free mass allows every objective kind); nothing of it is kept.
+    let mut device = toml::Table::new();
+    device.insert("kind".into(), toml::Value::String("tmd".into()));
+    table.insert("device".into(), toml::Value::Table(device));
+    let mut design = toml::Table::new();
+    design.insert("position".into(), toml::Value::Float(0.5));
+    design.insert(
+        "mass_ratio".into(),
+        toml::Value::Array(vec![toml::Value::Float(0.01), toml::Value::Float(0.02)]),
+    );
+    design.insert("freq_ratio".into(), toml::Value::Float(1.0));
+    design.insert("damping_ratio".into(), toml::Value::Float(0.1));
+    table.insert("design".into(), toml::Value::Table(design));
+    let text = toml::to_string(&table).expect("a TOML table serialises");
+    let base = super::parse(&text, source)?;
+    let mut problems = Vec::new();
+    let mut fail = |path: &str, message: String| {
+        problems.push(Problem {
+            path: path.into(),
+            message,
+        })
+    };
+    if base.objective.modes.contains(&0) {
+        fail(
+            "objective.modes",
+            "mode 0 (one TMD's damper mode) has no meaning with a device list: list cable modes 1, 2, …".into(),
+        );
+    }
+    if base.adaptive_damping {
+        fail(
+            "robust.adaptive_damping",
+            "re-choosing η per tension is for one TMD; with a device list the devices stay as built".into(),
+        );
+    }
+    if base
+        .limits
+        .is_some_and(|l| l.max_stroke_m.is_some() || l.max_force_n.is_some())
+    {
+        fail(
+            "requirement",
+            "stroke and force limits are constraints for one device so far; with a device list the specification reports each device's stroke and force".into(),
+        );
+    }
+    if !file.templates.iter().any(DeviceTemplate::has_free) {
+        fail(
+            "devices",
+            "every parameter is fixed: give at least one [lo, hi] range to optimise (a fixed configuration is for `modes --system`)".into(),
+        );
+    }
+    let free_mass = file.templates.iter().any(|t| {
+        t.kind == "tmd"
+            && t.params
+                .iter()
+                .any(|(n, v)| *n == "mass_ratio" && v.is_free())
+    });
+    if base.objective.kind == ObjectiveKind::MinMass && !free_mass {
+        fail(
+            "objective.kind",
+            "min-mass minimises the TMDs' total mass: give a TMD's mass_ratio as a range".into(),
+        );
+    }
+    if !problems.is_empty() {
+        return Err(CaseError {
+            file: source.into(),
+            problems,
+        });
+    }
+    Ok(LayoutCase {
+        name: file.name,
+        description: base.description,
+        cable: file.cable,
+        intrinsic_damping_ratio: file.intrinsic,
+        devices: file.templates,
+        objective: base.objective,
+        requirement: base.requirement,
+        tension_factors: base.tension_factors,
+        modes: base.modes,
+        resolution: base.resolution,
+        candidates: base.candidates,
+        backend: base.backend,
+        solver: base.solver,
+        spec: base.spec,
+    })
+}
+
+/// Reads and checks a several-device case file.
+pub fn load_layout_case(path: &std::path::Path) -> Result<LayoutCase, CaseError> {
+    let (text, source) = super::read_case_file(path)?;
+    parse_layout_case(&text, &source)
+}

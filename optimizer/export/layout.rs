@@ -1,0 +1,584 @@
+//! The documents of a several-device run: `result.json` ([`LayoutResultDoc`]) and the
+//! fabrication specification `spec.md`, each device with its physical values, its loads in
+//! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
+//! MODEL.md §7) sized on the first listed mode.
+
+use crate::case::devices::LayoutCase;
+use crate::case::system::DeviceTemplate;
+use crate::model::CableProperties;
+use crate::model::forced::layout_motions;
+use crate::model::network::Network;
+use crate::refine::layout::{LayoutProblem, LayoutResult};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// The format tag of a several-device result (readers of one-device results refuse it).
+pub const LAYOUT_RESULT_KIND: &str = "several-devices";
+
+/// A several-device `result.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutResultDoc {
+    /// [`LAYOUT_RESULT_KIND`].
+    pub kind: &'static str,
+    /// The case's name.
+    pub case: String,
+    /// Its description.
+    pub description: Option<String>,
+    /// The command line.
+    pub command: String,
+    /// The objective.
+    pub objective: LayoutObjectiveDoc,
+    /// The devices, in file order.
+    pub devices: Vec<LayoutDeviceDoc>,
+    /// Per tension scenario.
+    pub scenarios: Vec<LayoutScenarioDoc>,
+    /// ζ every listed mode must reach, if a requirement is given.
+    pub required_zeta: Option<f64>,
+    /// Smallest ζ − ζ_req.
+    pub margin: Option<f64>,
+    /// Whether the requirement holds.
+    pub requirement_met: bool,
+    /// Whether every scenario's modes were verified by the argument principle.
+    pub verified: bool,
+    /// The sweep.
+    pub sweep: LayoutSweepDoc,
+    /// The refinement.
+    pub refine: LayoutRefineDoc,
+}
+
+/// The objective of a several-device result.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutObjectiveDoc {
+    /// `max-min-damping`, `weighted-damping` or `min-mass`.
+    pub kind: &'static str,
+    /// Listed cable modes.
+    pub modes: Vec<usize>,
+    /// Its value: the worst scenario's ζ term, or the TMDs' total mass ratio.
+    pub value: f64,
+}
+
+/// One device of the design.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutDeviceDoc {
+    /// Index in file order.
+    pub index: usize,
+    /// `tmd`, `viscous`, `inerter`, `spring`, `network`.
+    pub kind: &'static str,
+    /// Nondimensional parameters at the nominal tension (position = x/L first).
+    pub parameters: BTreeMap<&'static str, f64>,
+    /// The parameters the optimisation chose.
+    pub free: Vec<&'static str>,
+    /// The network as built.
+    pub network: String,
+    /// Physical values, where the cable is physical.
+    pub physical: Option<BTreeMap<&'static str, f64>>,
+    /// Loads per scenario and listed mode at the design amplitude.
+    pub loads: Vec<LoadDoc>,
+    /// The MR element, for a device with a dashpot, where the cable is physical.
+    pub mr: Option<MrElementDoc>,
+}
+
+/// One device's motion in one mode.
+#[derive(Clone, Debug, Serialize)]
+pub struct LoadDoc {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Cable mode.
+    pub mode: usize,
+    /// |v(x_j)| over the antinode amplitude.
+    pub participation: f64,
+    /// The stroke over the antinode amplitude (a TMD's mass against the cable; the whole
+    /// device for one to ground).
+    pub stroke_ratio: f64,
+    /// Stroke amplitude at the design amplitude, m (physical cable).
+    pub stroke_m: Option<f64>,
+    /// Force amplitude on the cable at the design amplitude, N (physical cable).
+    pub force_n: Option<f64>,
+}
+
+/// A Bingham MR element sized on the first listed mode at the nominal tension.
+#[derive(Clone, Debug, Serialize)]
+pub struct MrElementDoc {
+    /// The equivalent viscous coefficient the element provides, N·s/m.
+    pub equivalent_n_s_per_m: f64,
+    /// Passive part C0, N·s/m.
+    pub passive_n_s_per_m: f64,
+    /// The reference mode.
+    pub reference_mode: usize,
+    /// Its frequency, Hz.
+    pub freq_hz: f64,
+    /// Stroke amplitude, m.
+    pub stroke_m: f64,
+    /// Yield force (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
+    pub yield_force_n: Option<f64>,
+    /// Peak force C0·ω·X + F_y, N.
+    pub peak_force_n: Option<f64>,
+}
+
+/// One scenario of a several-device result.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutScenarioDoc {
+    /// Tension factor.
+    pub tension_factor: f64,
+    /// λ².
+    pub lambda2: f64,
+    /// c̄ of intrinsic damping.
+    pub intrinsic: f64,
+    /// The listed cable modes.
+    pub modes: Vec<LayoutModeDoc>,
+    /// The damper modes, one per device with a mass.
+    pub damper_modes: Vec<LayoutModeDoc>,
+    /// Verified by the argument principle.
+    pub verified: bool,
+}
+
+/// A mode of a several-device result.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutModeDoc {
+    /// Cable mode number (0 for a damper mode).
+    pub mode: usize,
+    /// The device that owns a damper mode.
+    pub device: Option<usize>,
+    /// Re S.
+    pub re: f64,
+    /// Im S.
+    pub im: f64,
+    /// ζ.
+    pub zeta: f64,
+    /// Frequency, Hz (ω0 known).
+    pub freq_hz: Option<f64>,
+}
+
+/// The sweep of a several-device run.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutSweepDoc {
+    /// Backend (always the CPU).
+    pub backend: &'static str,
+    /// The free parameters, each with its bounds.
+    pub axes: Vec<AxisDoc>,
+    /// Values per axis.
+    pub resolution: usize,
+    /// Grid points.
+    pub points: u64,
+    /// Points that could not be evaluated.
+    pub failed: u64,
+    /// Seconds.
+    pub seconds: f64,
+    /// The best grid point's ranking value.
+    pub best: f64,
+}
+
+/// One free parameter.
+#[derive(Clone, Debug, Serialize)]
+pub struct AxisDoc {
+    /// `devices[0].position`.
+    pub name: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// Logarithmic grid.
+    pub log: bool,
+}
+
+/// The refinement of a several-device run.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutRefineDoc {
+    /// Candidates refined.
+    pub candidates: usize,
+    /// Seconds.
+    pub seconds: f64,
+    /// Each candidate's iterations and outcome.
+    pub outcomes: Vec<(usize, crate::refine::Outcome)>,
+}
+
+/// The design amplitude at the antinode, m: the case's, else the cable's diameter.
+fn amplitude(case: &LayoutCase, p: &CableProperties) -> f64 {
+    case.spec.design_amplitude_m.unwrap_or(p.diameter_m)
+}
+
+/// Physical values of a device: positions in m, masses and inertances in kg, stiffnesses
+/// in N/m, dashpots in N·s/m.
+fn physical_values(
+    t: &DeviceTemplate,
+    values: &[f64],
+    p: &CableProperties,
+) -> BTreeMap<&'static str, f64> {
+    let get = |name: &str| {
+        t.params
+            .iter()
+            .position(|(n, _)| *n == name)
+            .map(|i| values[i])
+    };
+    let (ml, w0, t_over_l) = (
+        p.mass_per_m * p.length_m,
+        p.omega0_rad_s(),
+        p.tension_n / p.length_m,
+    );
+    let mut out = BTreeMap::new();
+    out.insert("position_m", get("position").unwrap_or(0.0) * p.length_m);
+    let ratio = get("mass_ratio").or(get("inertance_ratio"));
+    if let (Some(r), Some(nu), Some(eta)) = (ratio, get("freq_ratio"), get("damping_ratio")) {
+        let m = r * ml;
+        out.insert(
+            if t.kind == "tmd" {
+                "mass_kg"
+            } else {
+                "inertance_kg"
+            },
+            m,
+        );
+        out.insert("stiffness_n_per_m", m * (nu * w0).powi(2));
+        out.insert("damping_n_s_per_m", 2.0 * m * eta * nu * w0);
+    }
+    if let Some(xi) = get("viscous_coef") {
+        out.insert(
+            "damping_n_s_per_m",
+            crate::model::viscous_coefficient_n_s_per_m(p, xi),
+        );
+    }
+    for (nd, phys) in [
+        ("support_stiffness", "support_stiffness_n_per_m"),
+        ("parallel_stiffness", "parallel_stiffness_n_per_m"),
+        ("stiffness", "stiffness_n_per_m"),
+    ] {
+        if let Some(k) = get(nd) {
+            out.insert(phys, k * t_over_l);
+        }
+    }
+    out
+}
+
+/// The dashpot coefficient of a network in N·s/m (one dashpot), for the MR element.
+fn dashpot_n_s_per_m(network: &Network, p: &CableProperties) -> Option<f64> {
+    fn find(n: &Network) -> Option<f64> {
+        match n {
+            Network::Dashpot(xi) => Some(*xi),
+            Network::Series(v) | Network::Parallel(v) => v.iter().find_map(find),
+            _ => None,
+        }
+    }
+    // A dashpot ξ = c/(2mLω0) in the network's own terms (the TMD's μην included).
+    find(network).map(|xi| crate::model::viscous_coefficient_n_s_per_m(p, xi))
+}
+
+/// The result document of a several-device run.
+pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutResultDoc {
+    let problem = LayoutProblem::new(case);
+    let e = &r.evaluation;
+    let physical = case.cable.physical().copied();
+    let modes = &case.objective.modes;
+    let hz = |s: usize, im: f64| {
+        problem.scenarios[s]
+            .omega0_rad_s
+            .map(|w| im * w / (2.0 * std::f64::consts::PI))
+    };
+    let mode_doc = |s: usize, m: &crate::roots::Mode, mode: usize| {
+        let root = m.s.unwrap_or_default();
+        LayoutModeDoc {
+            mode,
+            device: m.device,
+            re: root.re,
+            im: root.im,
+            zeta: m.zeta().unwrap_or(f64::NAN),
+            freq_hz: hz(s, root.im),
+        }
+    };
+    let scenarios: Vec<LayoutScenarioDoc> = e
+        .scenarios
+        .iter()
+        .enumerate()
+        .map(|(s, sc)| LayoutScenarioDoc {
+            tension_factor: problem.scenarios[s].factor,
+            lambda2: problem.scenarios[s].lambda2,
+            intrinsic: problem.scenarios[s].intrinsic,
+            modes: modes
+                .iter()
+                .filter_map(|&n| sc.spectrum.cable(n).map(|m| mode_doc(s, m, n)))
+                .collect(),
+            damper_modes: sc
+                .spectrum
+                .modes
+                .iter()
+                .filter(|m| m.device.is_some())
+                .map(|m| mode_doc(s, m, 0))
+                .collect(),
+            verified: sc.spectrum.verified,
+        })
+        .collect();
+    // Each device's motion in every listed mode and scenario.
+    let mut loads: Vec<Vec<LoadDoc>> = vec![Vec::new(); case.devices.len()];
+    for (s, sc) in e.scenarios.iter().enumerate() {
+        for &n in modes {
+            let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
+                continue;
+            };
+            for m in layout_motions(&sc.layout, root) {
+                let scale = physical.map(|p| {
+                    let a = amplitude(case, &p);
+                    let t_over_l = p.tension_n * problem.scenarios[s].factor / p.length_m;
+                    (a, a * t_over_l)
+                });
+                loads[m.index].push(LoadDoc {
+                    scenario: s,
+                    mode: n,
+                    participation: m.participation,
+                    stroke_ratio: m.stroke,
+                    stroke_m: scale.map(|(a, _)| m.stroke * a),
+                    force_n: scale.map(|(_, f)| m.force * f),
+                });
+            }
+        }
+    }
+    let nominal = problem
+        .scenarios
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1.factor - 1.0)
+                .abs()
+                .total_cmp(&(b.1.factor - 1.0).abs())
+        })
+        .map_or(0, |(i, _)| i);
+    let devices = case
+        .devices
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let values = &e.values[i];
+            let (_, network) = t.build(values, 1.0);
+            let mr = physical.and_then(|p| {
+                let c_eq = dashpot_n_s_per_m(&network, &p)?;
+                let reference = modes.first().copied()?;
+                let load = loads[i]
+                    .iter()
+                    .find(|l| l.scenario == nominal && l.mode == reference)?;
+                let im = e.scenarios[nominal].spectrum.cable(reference)?.s?.im;
+                let omega = im * problem.scenarios[nominal].omega0_rad_s?;
+                let x = load.stroke_m?;
+                let c0 = case.spec.mr_passive_n_s_per_m;
+                let yield_force =
+                    (c_eq > c0).then(|| (c_eq - c0) * std::f64::consts::PI * omega * x / 4.0);
+                Some(MrElementDoc {
+                    equivalent_n_s_per_m: c_eq,
+                    passive_n_s_per_m: c0,
+                    reference_mode: reference,
+                    freq_hz: omega / (2.0 * std::f64::consts::PI),
+                    stroke_m: x,
+                    yield_force_n: yield_force,
+                    peak_force_n: yield_force.map(|f| c0 * omega * x + f),
+                })
+            });
+            LayoutDeviceDoc {
+                index: i,
+                kind: t.kind,
+                parameters: t
+                    .params
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .zip(values.iter().copied())
+                    .collect(),
+                free: t
+                    .params
+                    .iter()
+                    .filter(|(_, v)| v.is_free())
+                    .map(|(n, _)| *n)
+                    .collect(),
+                network: network.describe(),
+                physical: physical.map(|p| physical_values(t, values, &p)),
+                loads: std::mem::take(&mut loads[i]),
+                mr,
+            }
+        })
+        .collect();
+    LayoutResultDoc {
+        kind: LAYOUT_RESULT_KIND,
+        case: case.name.clone(),
+        description: case.description.clone(),
+        command: command.to_string(),
+        objective: LayoutObjectiveDoc {
+            kind: case.objective.kind.key(),
+            modes: modes.clone(),
+            value: r.objective,
+        },
+        devices,
+        scenarios,
+        required_zeta: case.requirement.map(|q| q.zeta),
+        margin: r.margin,
+        requirement_met: r.requirement_met,
+        verified: r.verified,
+        sweep: LayoutSweepDoc {
+            backend: "cpu",
+            axes: problem
+                .axes
+                .iter()
+                .map(|a| AxisDoc {
+                    name: a.name.clone(),
+                    lo: a.scale.lo,
+                    hi: a.scale.hi,
+                    log: a.scale.log,
+                })
+                .collect(),
+            resolution: problem.resolution(),
+            points: r.sweep.points,
+            failed: r.sweep.failed,
+            seconds: r.sweep.seconds,
+            best: r.sweep.best.first().map_or(f64::NAN, |b| b.1),
+        },
+        refine: LayoutRefineDoc {
+            candidates: r.candidates.len(),
+            seconds: r.refine_seconds,
+            outcomes: r
+                .candidates
+                .iter()
+                .map(|c| (c.iterations, c.outcome.clone()))
+                .collect(),
+        },
+    }
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+/// The fabrication specification of a several-device design, as Markdown.
+pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Damper specification: {} ({} devices)\n",
+        doc.case,
+        doc.devices.len()
+    );
+    if let Some(d) = &doc.description {
+        let _ = writeln!(s, "{d}\n");
+    }
+    let value = if doc.objective.kind == "min-mass" {
+        format!("total TMD mass ratio {:.5}", doc.objective.value)
+    } else {
+        format!("{:.4} %", doc.objective.value * 100.0)
+    };
+    let _ = writeln!(
+        s,
+        "Objective: {} over cable modes {:?}: {value}. Modes verified by the argument principle: {}. Requirement: {}.\n",
+        doc.objective.kind,
+        doc.objective.modes,
+        if doc.verified { "yes" } else { "NO" },
+        match (doc.required_zeta, doc.margin) {
+            (Some(q), Some(m)) => format!(
+                "ζ ≥ {:.4} % in every listed mode and scenario, {} (margin {:+.4} %)",
+                q * 100.0,
+                if doc.requirement_met {
+                    "met"
+                } else {
+                    "NOT met"
+                },
+                m * 100.0
+            ),
+            _ => "none given".into(),
+        }
+    );
+    for d in &doc.devices {
+        let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
+        let _ = writeln!(s, "Network: `{}`\n", d.network);
+        let _ = writeln!(
+            s,
+            "| quantity | value | chosen by the optimiser |\n|---|---|---|"
+        );
+        for (k, v) in &d.parameters {
+            let _ = writeln!(
+                s,
+                "| {k} | {v:.6} | {} |",
+                if d.free.contains(k) { "yes" } else { "fixed" }
+            );
+        }
+        if let Some(p) = &d.physical {
+            for (k, v) in p {
+                let _ = writeln!(s, "| {k} | {v:.6e} | |");
+            }
+        }
+        let _ = writeln!(
+            s,
+            "\n| scenario | mode | cable at device / antinode | stroke / antinode | stroke (m) | force (N) |\n|---|---|---|---|---|---|"
+        );
+        for l in &d.loads {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.5} | {:.5} | {} | {} |",
+                l.scenario,
+                l.mode,
+                l.participation,
+                l.stroke_ratio,
+                opt(l.stroke_m, 5),
+                opt(l.force_n, 1)
+            );
+        }
+        if let Some(mr) = &d.mr {
+            let _ = writeln!(
+                s,
+                "\nMR element (Bingham, sized on mode {} at {:.4} Hz, nominal tension): C_eq = {:.4e} N·s/m, C0 = {:.4e} N·s/m, stroke {:.5} m, yield force {} N, peak force {} N.",
+                mr.reference_mode,
+                mr.freq_hz,
+                mr.equivalent_n_s_per_m,
+                mr.passive_n_s_per_m,
+                mr.stroke_m,
+                opt(mr.yield_force_n, 1),
+                opt(mr.peak_force_n, 1)
+            );
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "## Modes\n");
+    for (i, sc) in doc.scenarios.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "Scenario {i}: tension × {:.3}, λ² = {:.4}, c̄ = {:.3e}{}\n",
+            sc.tension_factor,
+            sc.lambda2,
+            sc.intrinsic,
+            if sc.verified { "" } else { " (NOT verified)" }
+        );
+        let _ = writeln!(
+            s,
+            "| mode | device | f (Hz) | ζ (%) | required (%) | margin (%) |\n|---|---|---|---|---|---|"
+        );
+        for m in sc.modes.iter().chain(&sc.damper_modes) {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} | {} | {} |",
+                if m.device.is_some() {
+                    "damper".to_string()
+                } else {
+                    m.mode.to_string()
+                },
+                m.device.map_or("—".into(), |d| d.to_string()),
+                opt(m.freq_hz, 4),
+                m.zeta * 100.0,
+                if m.device.is_some() {
+                    "—".into()
+                } else {
+                    opt(doc.required_zeta.map(|q| q * 100.0), 4)
+                },
+                if m.device.is_some() {
+                    "—".into()
+                } else {
+                    opt(doc.required_zeta.map(|q| (m.zeta - q) * 100.0), 4)
+                },
+            );
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(
+        s,
+        "Loads are amplitudes at the design amplitude of the cable's antinode in each mode; the stroke of a device to ground is its whole displacement (its dashpot's, with a support spring in series, is smaller).\n\nSweep: {} points over {} free parameters on the CPU in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.\n\nCommand: `{}`",
+        doc.sweep.points,
+        doc.sweep.axes.len(),
+        doc.sweep.seconds,
+        doc.sweep.failed,
+        doc.refine.candidates,
+        doc.refine.seconds,
+        doc.command
+    );
+    s
+}

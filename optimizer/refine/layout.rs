@@ -1,0 +1,647 @@
+//! Several devices on one cable optimised together (MODEL.md §9): the free parameters of
+//! every device are the coordinates of one design space, swept on a grid on the CPU, the best
+//! grid points refined by the trust-region subproblems of the one-device stage (the same
+//! max-min, weighted and min-mass forms, gradients by finite differences), and the chosen
+//! design evaluated with the verified solver in every tension scenario.
+//!
+//! The sweep and the refinement score designs on [`screen_modes`] (the verified solver's
+//! seeds, Newton iterations and labels of MODEL.md §9, without its argument-principle counts);
+//! the chosen design is re-solved with [`solve_modes`] and scanned for static instability in
+//! every scenario, and that evaluation is what is reported.
+
+use super::objective::Terms;
+use super::problem::Scale;
+use super::trust_region::{
+    Outcome, RefineObserver, TrustRegionSettings, max_min_step, min_mass_step,
+};
+use crate::case::devices::LayoutCase;
+use crate::case::system::{DeviceTemplate, intrinsic_coefficient, layout_of};
+use crate::case::types::VarSpec;
+use crate::model::ObjectiveKind;
+use crate::model::layout::Layout;
+use crate::roots::{Spectrum, screen_modes, solve_modes};
+use crate::sweep::SweepObserver;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// Grid points the automatic resolution aims at (each costs a verified solve per scenario).
+pub const TARGET_POINTS: f64 = 3000.0;
+/// Largest grid (points × scenarios) a several-device sweep evaluates.
+pub const MAX_EVALUATIONS: u64 = 2_000_000;
+/// Finite-difference step of the refinement's gradients, in unit coordinates.
+const FD_STEP: f64 = 1e-6;
+
+/// One free parameter of one device: a coordinate of the design space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// The device (index in file order).
+    pub device: usize,
+    /// The parameter's index in the device's [`DeviceTemplate::params`].
+    pub param: usize,
+    /// `devices[1].viscous_coef`.
+    pub name: String,
+    /// Its map from u.
+    pub scale: Scale,
+}
+
+/// One tension scenario of a several-device case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LayoutScenario {
+    /// Tension over the nominal tension.
+    pub factor: f64,
+    /// λ² at this tension.
+    pub lambda2: f64,
+    /// c̄ at this tension (c fixed: c̄ ∝ 1/√f).
+    pub intrinsic: f64,
+    /// ω0 at this tension, rad/s, if known.
+    pub omega0_rad_s: Option<f64>,
+}
+
+/// A several-device case as an optimisation problem.
+#[derive(Clone, Debug)]
+pub struct LayoutProblem<'a> {
+    /// The case.
+    pub case: &'a LayoutCase,
+    /// The coordinates.
+    pub axes: Vec<Axis>,
+    /// The scenarios.
+    pub scenarios: Vec<LayoutScenario>,
+    /// Whether a design must be scanned for static instability (a negative stiffness).
+    check_stable: bool,
+}
+
+/// One scenario of an evaluated design.
+#[derive(Clone, Debug)]
+pub struct ScenarioModes {
+    /// The layout at this tension.
+    pub layout: Layout,
+    /// Its verified spectrum.
+    pub spectrum: Spectrum,
+    /// ζ of the listed modes (None: not found).
+    pub zeta: Vec<Option<f64>>,
+}
+
+/// A design evaluated in every scenario.
+#[derive(Clone, Debug)]
+pub struct LayoutEvaluation {
+    /// Unit coordinates.
+    pub u: Vec<f64>,
+    /// Parameter values per device, nominal tension.
+    pub values: Vec<Vec<f64>>,
+    /// Per scenario.
+    pub scenarios: Vec<ScenarioModes>,
+    /// Every scenario's objective pieces, scenario by scenario.
+    pub pieces: Vec<f64>,
+    /// Σ μ of the TMDs.
+    pub mass: f64,
+}
+
+impl LayoutEvaluation {
+    /// The objective as reported: the worst scenario's term (max-min, weighted) or the
+    /// TMDs' total mass ratio (min-mass).
+    pub fn objective(&self, kind: ObjectiveKind) -> f64 {
+        match kind {
+            ObjectiveKind::MinMass => self.mass,
+            _ => self.worst(),
+        }
+    }
+    /// The smallest piece (for min-mass: the smallest margin).
+    pub fn worst(&self) -> f64 {
+        self.pieces.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+    /// Whether every scenario's spectrum is verified.
+    pub fn verified(&self) -> bool {
+        self.scenarios.iter().all(|s| s.spectrum.verified)
+    }
+}
+
+fn is_log(name: &str, lo: f64, hi: f64) -> bool {
+    name != "position" && lo > 0.0 && hi / lo >= 10.0
+}
+
+impl<'a> LayoutProblem<'a> {
+    /// The problem of a case.
+    pub fn new(case: &'a LayoutCase) -> Self {
+        let mut axes = Vec::new();
+        for (d, t) in case.devices.iter().enumerate() {
+            for (p, (name, spec)) in t.params.iter().enumerate() {
+                if let VarSpec::Free { lo, hi } = *spec {
+                    axes.push(Axis {
+                        device: d,
+                        param: p,
+                        name: format!("{}.{name}", t.path),
+                        scale: Scale {
+                            lo,
+                            hi,
+                            log: is_log(name, lo, hi),
+                        },
+                    });
+                }
+            }
+        }
+        let lambda2 = case.cable.lambda2_at(1.0);
+        let c_bar = intrinsic_coefficient(lambda2, case.intrinsic_damping_ratio);
+        let scenarios = case
+            .tension_factors
+            .iter()
+            .map(|&f| LayoutScenario {
+                factor: f,
+                lambda2: case.cable.lambda2_at(f),
+                intrinsic: c_bar / f.sqrt(),
+                omega0_rad_s: case.cable.omega0_at(f),
+            })
+            .collect();
+        Self {
+            case,
+            axes,
+            scenarios,
+            check_stable: case.devices.iter().any(DeviceTemplate::may_be_negative),
+        }
+    }
+
+    /// The parameter values at u, per device.
+    pub fn values(&self, u: &[f64]) -> Vec<Vec<f64>> {
+        let mut v: Vec<Vec<f64>> = self.case.devices.iter().map(|t| t.nominal()).collect();
+        for (a, &x) in self.axes.iter().zip(u) {
+            v[a.device][a.param] = a.scale.value(x.clamp(0.0, 1.0));
+        }
+        v
+    }
+
+    /// u of parameter values.
+    pub fn unit(&self, values: &[Vec<f64>]) -> Vec<f64> {
+        self.axes
+            .iter()
+            .map(|a| a.scale.unit(values[a.device][a.param]))
+            .collect()
+    }
+
+    /// Σ μ of the TMDs at `values`, and its slope along each axis at u.
+    fn mass(&self, values: &[Vec<f64>], u: &[f64]) -> (f64, Vec<f64>) {
+        let mut total = 0.0;
+        for (t, v) in self.case.devices.iter().zip(values) {
+            if t.kind == "tmd" {
+                total += t
+                    .params
+                    .iter()
+                    .zip(v)
+                    .find(|((n, _), _)| *n == "mass_ratio")
+                    .map_or(0.0, |(_, x)| *x);
+            }
+        }
+        let slope = self
+            .axes
+            .iter()
+            .zip(u)
+            .map(|(a, &x)| {
+                let t = &self.case.devices[a.device];
+                if t.kind == "tmd" && t.params[a.param].0 == "mass_ratio" {
+                    a.scale.slope(x)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        (total, slope)
+    }
+
+    /// The layout of `values` in scenario `s`, checked (a problem names the device field).
+    pub fn layout(
+        &self,
+        values: &[Vec<f64>],
+        s: usize,
+        check_stable: bool,
+    ) -> Result<Layout, String> {
+        let sc = &self.scenarios[s];
+        layout_of(
+            &self.case.devices,
+            values,
+            (sc.lambda2, sc.intrinsic, sc.factor),
+            check_stable,
+        )
+        .map_err(|p| format!("{}: {}", p.path, p.message))
+    }
+
+    /// The design at u in every scenario. With `verify`, the modes come from the verified
+    /// solver and every layout is scanned for static instability; without, from the sweep's
+    /// screen ([`screen_modes`]), scanned only where a stiffness may be negative.
+    pub fn evaluate(&self, u: &[f64], verify: bool) -> Result<LayoutEvaluation, String> {
+        let values = self.values(u);
+        let objective = &self.case.objective;
+        let count = self.case.modes.max(objective.max_mode());
+        let pieces_of = objective.pieces();
+        let mut scenarios = Vec::with_capacity(self.scenarios.len());
+        let mut pieces = Vec::new();
+        for s in 0..self.scenarios.len() {
+            let layout = self.layout(&values, s, verify || self.check_stable)?;
+            let spectrum = if verify {
+                solve_modes(&layout, count)
+            } else {
+                screen_modes(&layout, count)
+            };
+            let zeta: Vec<Option<f64>> = objective
+                .modes
+                .iter()
+                .map(|&n| spectrum.cable(n).and_then(|m| m.zeta()))
+                .collect();
+            let Some(z) = zeta.iter().copied().collect::<Option<Vec<f64>>>() else {
+                return Err(format!(
+                    "scenario {s}: a listed cable mode was not found by the solver"
+                ));
+            };
+            pieces.extend(pieces_of.iter().map(|p| p.value(&z)));
+            scenarios.push(ScenarioModes {
+                layout,
+                spectrum,
+                zeta,
+            });
+        }
+        let mass = self.mass(&values, u).0;
+        Ok(LayoutEvaluation {
+            u: u.to_vec(),
+            values,
+            scenarios,
+            pieces,
+            mass,
+        })
+    }
+
+    /// The sweep's ranking key, higher is better: the worst term (max-min, weighted), or for
+    /// min-mass feasible designs by least mass before infeasible ones by least violation.
+    pub fn rank(&self, e: &LayoutEvaluation) -> f64 {
+        match self.case.objective.kind {
+            ObjectiveKind::MinMass => {
+                let violation: f64 = e.pieces.iter().map(|p| (-p).max(0.0)).sum();
+                if violation == 0.0 {
+                    -e.mass
+                } else {
+                    -1e6 - violation
+                }
+            }
+            _ => e.worst(),
+        }
+    }
+
+    /// The grid values per axis: the case's resolution, or about [`TARGET_POINTS`] in all.
+    pub fn resolution(&self) -> usize {
+        let d = self.axes.len().max(1) as f64;
+        self.case
+            .resolution
+            .unwrap_or_else(|| (TARGET_POINTS.powf(1.0 / d).floor() as usize).clamp(3, 41))
+    }
+}
+
+/// The sweep stage of a several-device run.
+#[derive(Clone, Debug)]
+pub struct LayoutSweep {
+    /// Grid points.
+    pub points: u64,
+    /// Points that could not be evaluated (overlapping devices, instability, a mode not
+    /// found).
+    pub failed: u64,
+    /// The best points' unit coordinates, best first, and their ranking keys.
+    pub best: Vec<(Vec<f64>, f64)>,
+    /// Seconds.
+    pub seconds: f64,
+}
+
+/// One refined candidate.
+#[derive(Clone, Debug)]
+pub struct LayoutCandidate {
+    /// Where it started (unit coordinates).
+    pub start: Vec<f64>,
+    /// The final design.
+    pub evaluation: Option<LayoutEvaluation>,
+    /// Trust-region iterations.
+    pub iterations: usize,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+/// The result of a several-device run.
+#[derive(Clone, Debug)]
+pub struct LayoutResult {
+    /// The sweep.
+    pub sweep: LayoutSweep,
+    /// The refined candidates.
+    pub candidates: Vec<LayoutCandidate>,
+    /// Seconds of the refinement.
+    pub refine_seconds: f64,
+    /// The design, evaluated with the verified solver and the stability scan.
+    pub evaluation: LayoutEvaluation,
+    /// The objective (see [`LayoutEvaluation::objective`]).
+    pub objective: f64,
+    /// Whether every scenario's spectrum is verified.
+    pub verified: bool,
+    /// Smallest ζ − ζ_req over the listed modes and scenarios, if a requirement is given.
+    pub margin: Option<f64>,
+    /// Whether the requirement holds (true without one).
+    pub requirement_met: bool,
+}
+
+/// Why a several-device run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum LayoutRunError {
+    /// The grid is too large.
+    #[error(
+        "{points} grid points × {scenarios} scenario(s) exceed {MAX_EVALUATIONS} mode solves: lower sweep.resolution"
+    )]
+    TooLarge {
+        /// Points.
+        points: u64,
+        /// Scenarios.
+        scenarios: usize,
+    },
+    /// No grid point could be evaluated.
+    #[error("no design in the ranges could be evaluated (first problem: {0})")]
+    NothingEvaluated(String),
+}
+
+/// Sweeps the grid of the free parameters.
+pub fn sweep(
+    problem: &LayoutProblem,
+    observer: &(dyn SweepObserver + Sync),
+) -> Result<LayoutSweep, LayoutRunError> {
+    let start = Instant::now();
+    let d = problem.axes.len();
+    let r = problem.resolution();
+    let points = (r as u64).saturating_pow(d as u32);
+    let scenarios = problem.scenarios.len();
+    if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
+        return Err(LayoutRunError::TooLarge { points, scenarios });
+    }
+    let done = AtomicU64::new(0);
+    let unit = |i: usize| {
+        if r == 1 {
+            0.5
+        } else {
+            i as f64 / (r - 1) as f64
+        }
+    };
+    let results: Vec<Result<(Vec<f64>, f64), String>> = (0..points)
+        .into_par_iter()
+        .map(|flat| {
+            let mut rest = flat as usize;
+            let u: Vec<f64> = (0..d)
+                .map(|_| {
+                    let i = rest % r;
+                    rest /= r;
+                    unit(i)
+                })
+                .collect();
+            let out = problem.evaluate(&u, false).map(|e| (u, problem.rank(&e)));
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if n.is_multiple_of(64) || n == points {
+                observer.progress(n, points);
+            }
+            out
+        })
+        .collect();
+    let mut first_error = None;
+    let mut failed = 0;
+    let mut ok = Vec::new();
+    for r in results {
+        match r {
+            Ok(p) if p.1.is_finite() => ok.push(p),
+            Ok(_) => failed += 1,
+            Err(e) => {
+                failed += 1;
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    if ok.is_empty() {
+        return Err(LayoutRunError::NothingEvaluated(
+            first_error.unwrap_or_else(|| "every objective was infinite".into()),
+        ));
+    }
+    ok.sort_by(|a, b| b.1.total_cmp(&a.1));
+    ok.truncate(problem.case.candidates.max(1));
+    Ok(LayoutSweep {
+        points,
+        failed,
+        best: ok,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The objective's pieces at u and their gradients by one-sided differences (backward where
+/// the forward point leaves the cube or cannot be evaluated).
+fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> Terms {
+    let n = e.u.len();
+    let m = e.pieces.len();
+    let mut grads = vec![vec![0.0; n]; m];
+    for j in 0..n {
+        let shifted = |h: f64| {
+            let mut u = e.u.clone();
+            u[j] += h;
+            ((0.0..=1.0).contains(&u[j]))
+                .then(|| problem.evaluate(&u, false).ok())
+                .flatten()
+        };
+        let (h, other) = match shifted(FD_STEP) {
+            Some(o) => (FD_STEP, Some(o)),
+            None => (-FD_STEP, shifted(-FD_STEP)),
+        };
+        if let Some(o) = other {
+            for (k, g) in grads.iter_mut().enumerate() {
+                g[j] = (o.pieces[k] - e.pieces[k]) / h;
+            }
+        }
+    }
+    Terms {
+        values: e.pieces.clone(),
+        grads,
+    }
+}
+
+/// The refinement's merit, higher is better: the worst piece, or for min-mass −(Σμ + ρ·the
+/// margins' ℓ1 violation).
+fn merit(kind: ObjectiveKind, e: &LayoutEvaluation, rho: f64) -> f64 {
+    match kind {
+        ObjectiveKind::MinMass => {
+            -(e.mass + rho * e.pieces.iter().map(|p| (-p).max(0.0)).sum::<f64>())
+        }
+        _ => e.worst(),
+    }
+}
+
+/// Refines one candidate from `u0` with the one-device stage's trust-region subproblems.
+pub fn refine_one(
+    problem: &LayoutProblem,
+    u0: &[f64],
+    candidate: usize,
+    observer: &dyn RefineObserver,
+) -> LayoutCandidate {
+    let fail = |e: String| LayoutCandidate {
+        start: u0.to_vec(),
+        evaluation: None,
+        iterations: 0,
+        outcome: Outcome::EvaluationFailed(e),
+    };
+    let mut eval = match problem.evaluate(u0, false) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    let case = problem.case;
+    let kind = case.objective.kind;
+    let tr = TrustRegionSettings::DEFAULT;
+    let mass_range: f64 = problem
+        .axes
+        .iter()
+        .filter(|a| {
+            let t = &case.devices[a.device];
+            t.kind == "tmd" && t.params[a.param].0 == "mass_ratio"
+        })
+        .map(|a| a.scale.hi - a.scale.lo)
+        .sum::<f64>()
+        .max(1e-6);
+    let rho = tr.penalty_scale * mass_range / case.requirement.map_or(1.0, |r| r.zeta);
+    let none = super::motion::Constraints::default();
+    let mut radius = case.solver.trust_radius;
+    let mut outcome = Outcome::MaxIterations;
+    let mut iterations = 0;
+    for it in 0..case.solver.max_iterations {
+        iterations = it + 1;
+        observer.iteration(candidate, iterations);
+        let t = terms(problem, &eval);
+        let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
+        let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
+        let step = match kind {
+            ObjectiveKind::MinMass => {
+                let (mass, slope) = problem.mass(&eval.values, &eval.u);
+                min_mass_step(&t, &none, &slope, mass, rho, 0.0, &lb, &ub)
+            }
+            _ => max_min_step(&t, &none, 0.0, &lb, &ub),
+        };
+        let step = match step {
+            Ok(s) => s,
+            Err(status) => {
+                outcome = Outcome::SubproblemFailed(status);
+                break;
+            }
+        };
+        if step.predicted <= case.solver.tolerance {
+            outcome = Outcome::Converged;
+            break;
+        }
+        let u_new: Vec<f64> = eval
+            .u
+            .iter()
+            .zip(&step.delta)
+            .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
+            .collect();
+        let ratio = match problem.evaluate(&u_new, false) {
+            Ok(next) => {
+                let ratio = (merit(kind, &next, rho) - merit(kind, &eval, rho)) / step.predicted;
+                if ratio >= tr.accept_ratio {
+                    eval = next;
+                }
+                ratio
+            }
+            Err(_) => -1.0,
+        };
+        let step_len = step.delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if ratio > tr.grow_above && step_len >= tr.full_step * radius {
+            radius = (tr.grow_factor * radius).min(tr.max_radius);
+        } else if ratio < tr.shrink_below {
+            radius *= tr.shrink_factor;
+        }
+        if radius < tr.min_radius {
+            outcome = Outcome::TrustRegionCollapsed;
+            break;
+        }
+    }
+    LayoutCandidate {
+        start: u0.to_vec(),
+        evaluation: Some(eval),
+        iterations,
+        outcome,
+    }
+}
+
+/// Runs a several-device case: sweep, refine the best points, verify the best design.
+pub fn run_layout(
+    case: &LayoutCase,
+    observer: &dyn super::RunObserver,
+) -> Result<LayoutResult, LayoutRunError> {
+    let problem = LayoutProblem::new(case);
+    let r = problem.resolution();
+    let points = (r as u64).saturating_pow(problem.axes.len() as u32);
+    observer.stage("sweep", points);
+    struct Forward<'a>(&'a dyn super::RunObserver);
+    impl SweepObserver for Forward<'_> {
+        fn progress(&self, done: u64, total: u64) {
+            self.0.progress(done, total);
+        }
+    }
+    // The observer is Sync (RefineObserver: Sync), so it may be called from the workers.
+    let sweep_result = sweep(&problem, &Forward(observer))?;
+    let started = Instant::now();
+    observer.stage(
+        "refine",
+        (sweep_result.best.len() * case.solver.max_iterations) as u64,
+    );
+    let candidates: Vec<LayoutCandidate> = sweep_result
+        .best
+        .par_iter()
+        .enumerate()
+        .map(|(i, (u, _))| refine_one(&problem, u, i, observer))
+        .collect();
+    let refine_seconds = started.elapsed().as_secs_f64();
+    // The best candidate by the sweep's ranking, re-evaluated with the stability scan; a
+    // candidate that fails it gives way to the next.
+    let mut ranked: Vec<&LayoutCandidate> = candidates
+        .iter()
+        .filter(|c| c.evaluation.is_some())
+        .collect();
+    ranked.sort_by(|a, b| {
+        let key = |c: &LayoutCandidate| problem.rank(c.evaluation.as_ref().expect("filtered"));
+        key(b).total_cmp(&key(a))
+    });
+    let mut first_error = None;
+    let mut chosen = None;
+    for c in ranked {
+        match problem.evaluate(&c.evaluation.as_ref().expect("filtered").u, true) {
+            Ok(e) => {
+                chosen = Some(e);
+                break;
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    let evaluation = match chosen {
+        Some(e) => e,
+        None => {
+            // No refined candidate survives: the best grid point, if it does.
+            problem
+                .evaluate(&sweep_result.best[0].0, true)
+                .map_err(|e| LayoutRunError::NothingEvaluated(first_error.unwrap_or(e)))?
+        }
+    };
+    let margin = case.requirement.map(|q| {
+        evaluation
+            .scenarios
+            .iter()
+            .flat_map(|s| {
+                s.zeta
+                    .iter()
+                    .map(|z| z.unwrap_or(f64::NEG_INFINITY) - q.zeta)
+            })
+            .fold(f64::INFINITY, f64::min)
+    });
+    let verified = evaluation.verified();
+    Ok(LayoutResult {
+        objective: evaluation.objective(case.objective.kind),
+        requirement_met: margin.is_none_or(|m| m >= 0.0),
+        margin,
+        verified,
+        evaluation,
+        sweep: sweep_result,
+        candidates,
+        refine_seconds,
+    })
+}

@@ -1,0 +1,291 @@
+//! `run` with a device list: several devices optimised together, checked against the
+//! one-device pipeline (independent code: the (T)/(S) sweep and analytic gradients), an
+//! independent Galerkin discretisation, and the local optimum it claims.
+
+use crate::cli::{cabledamp, f, json_of};
+use crate::devices::{Element, galerkin};
+use cabledamp::case::devices::parse_layout_case;
+use cabledamp::refine::layout::LayoutProblem;
+
+const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n";
+
+fn case_path(name: &str) -> String {
+    format!("{}/cases/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn a_one_device_list_finds_the_one_device_optimum() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = "position = [0.05, 0.5]\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.3]\ndamping_ratio = [0.01, 0.5]\n";
+    let objective = "[objective]\nkind = \"max-min-damping\"\nmodes = [1, 2, 3]\n";
+    let one = write(
+        &dir,
+        "one.toml",
+        &format!("{CABLE}[device]\nkind = \"tmd\"\n[design]\n{design}{objective}"),
+    );
+    let list = write(
+        &dir,
+        "list.toml",
+        &format!("{CABLE}[[devices]]\nkind = \"tmd\"\n{design}{objective}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    // The same max-min optimum by two pipelines (0.7006 % here).
+    assert!((za - zb).abs() < 2e-3 * za, "{za} vs {zb}");
+    assert_eq!(b["verified"], true);
+    let position = f(&b["devices"][0]["parameters"]["position"]);
+    assert!((position - f(&a["design"]["position"])).abs() < 0.01, "{b}");
+    // Tension scenarios: the physical device stays as built (ν, ξ ∝ 1/√f) in both pipelines.
+    let robust = "[robust]\ntension_factors = [0.85, 1.0, 1.15]\n";
+    let design = "position = 0.45\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.3]\ndamping_ratio = [0.01, 0.5]\n";
+    let viscous = "[[devices]]\nkind = \"viscous\"\nposition = 0.03\nviscous_coef = [0.2, 10.0]\n";
+    let one = write(
+        &dir,
+        "one-robust.toml",
+        &format!(
+            "{CABLE}[device]\nkind = \"viscous\"\n[design]\nposition = 0.03\nviscous_coef = [0.2, 10.0]\n{objective}{robust}"
+        ),
+    );
+    let list = write(
+        &dir,
+        "list-robust.toml",
+        &format!("{CABLE}{viscous}{objective}{robust}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za - zb).abs() < 2e-3 * za, "viscous, robust: {za} vs {zb}");
+    let one = write(
+        &dir,
+        "one-robust-tmd.toml",
+        &format!("{CABLE}[device]\nkind = \"tmd\"\n[design]\n{design}{objective}{robust}"),
+    );
+    let list = write(
+        &dir,
+        "list-robust-tmd.toml",
+        &format!("{CABLE}[[devices]]\nkind = \"tmd\"\n{design}{objective}{robust}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za - zb).abs() < 2e-3 * za, "TMD, robust: {za} vs {zb}");
+    assert_eq!(b["scenarios"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn the_tmd_plus_anchorage_viscous_case_is_verified_and_locally_optimal() {
+    let path = case_path("tmd-plus-anchorage-viscous");
+    let doc = json_of(&["run", &path, "--json", "--quiet"]);
+    assert_eq!(doc["verified"], true);
+    assert_eq!(doc["requirement_met"], true);
+    let objective = f(&doc["objective"]["value"]);
+    // The weakest of modes 1-3 is the objective.
+    let zetas: Vec<f64> = doc["scenarios"][0]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| f(&m["zeta"]))
+        .collect();
+    assert_eq!(zetas.len(), 3);
+    assert!((zetas.iter().copied().fold(1.0, f64::min) - objective).abs() < 1e-12);
+    // Both devices are reported with physical values, loads and an MR element.
+    for d in doc["devices"].as_array().unwrap() {
+        assert!(d["physical"]["position_m"].is_number(), "{d}");
+        assert_eq!(d["loads"].as_array().unwrap().len(), 3, "{d}");
+        assert!(f(&d["mr"]["peak_force_n"]) > 0.0, "{d}");
+    }
+    // The design against the independent Galerkin discretisation: modes 1-3.
+    let p = |d: usize, k: &str| f(&doc["devices"][d]["parameters"][k]);
+    let lambda2 = f(&doc["scenarios"][0]["lambda2"]);
+    let elements = [
+        Element::Tmd {
+            at: p(0, "position"),
+            mu: p(0, "mass_ratio"),
+            nu: p(0, "freq_ratio"),
+            eta: p(0, "damping_ratio"),
+        },
+        Element::Dashpot {
+            at: p(1, "position"),
+            xi: p(1, "viscous_coef"),
+        },
+    ];
+    let roots = galerkin(lambda2, 0.0, &elements, 160);
+    for m in doc["scenarios"][0]["modes"].as_array().unwrap() {
+        let s = cabledamp::model::Complex::new(f(&m["re"]), f(&m["im"]));
+        let near = roots
+            .iter()
+            .min_by(|a, b| (**a - s).abs().total_cmp(&(**b - s).abs()))
+            .unwrap();
+        assert!((*near - s).abs() < 1e-6 * s.abs(), "{s:?} vs {near:?}");
+    }
+    // No small move of any free parameter does better (the refinement converged): each
+    // coordinate ±0.01 of its range, with the verified solver.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let case = parse_layout_case(&text, &path).unwrap();
+    let problem = LayoutProblem::new(&case);
+    let values: Vec<Vec<f64>> = doc["devices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(&case.devices)
+        .map(|(d, t)| {
+            t.params
+                .iter()
+                .map(|(n, _)| f(&d["parameters"][*n]))
+                .collect()
+        })
+        .collect();
+    let u = problem.unit(&values);
+    let here = problem.evaluate(&u, true).unwrap().worst();
+    assert!((here - objective).abs() < 1e-9, "{here} vs {objective}");
+    for j in 0..u.len() {
+        for h in [-0.01, 0.01] {
+            let mut v = u.clone();
+            v[j] = (v[j] + h).clamp(0.0, 1.0);
+            let there = problem.evaluate(&v, true).unwrap().worst();
+            assert!(there <= here + 1e-5, "axis {j} {h}: {there} > {here}");
+        }
+    }
+}
+
+#[test]
+fn the_shipped_device_list_cases_run_and_meet_their_requirement() {
+    for name in ["two-end-viscous", "inerter-anchorage"] {
+        let doc = json_of(&["run", &case_path(name), "--json", "--quiet"]);
+        assert_eq!(doc["verified"], true, "{name}");
+        assert_eq!(doc["requirement_met"], true, "{name}");
+    }
+    // Symmetric dampers at both ends come out alike.
+    let doc = json_of(&["run", &case_path("two-end-viscous"), "--json", "--quiet"]);
+    let xi = |d: usize| f(&doc["devices"][d]["parameters"]["viscous_coef"]);
+    assert!(
+        (xi(0) - xi(1)).abs() < 0.02 * xi(0),
+        "{} vs {}",
+        xi(0),
+        xi(1)
+    );
+    // The tuned inerter beats the plain viscous damper at the same place on mode 1.
+    let tid = json_of(&["run", &case_path("inerter-anchorage"), "--json", "--quiet"]);
+    let viscous = json_of(&["run", &case_path("viscous-2pct"), "--json", "--quiet"]);
+    assert!(
+        f(&tid["objective"]["value"]) > 2.0 * f(&viscous["objective"]["value"]),
+        "{} vs {}",
+        tid["objective"]["value"],
+        viscous["objective"]["value"]
+    );
+}
+
+#[test]
+fn min_mass_and_robust_scenarios_with_a_device_list() {
+    let dir = tempfile::tempdir().unwrap();
+    let devices = "[[devices]]\nkind = \"tmd\"\nposition = 0.45\nmass_ratio = [0.001, 0.05]\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.02, 0.4]\n\
+                   [[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 2.5\n";
+    let min_mass = write(
+        &dir,
+        "mm.toml",
+        &format!(
+            "{CABLE}{devices}[objective]\nkind = \"min-mass\"\nmodes = [1]\n[requirement]\ndamping_ratio = 0.04\n"
+        ),
+    );
+    let doc = json_of(&["run", &min_mass, "--json", "--quiet", "--backend", "cpu"]);
+    assert_eq!(doc["requirement_met"], true, "{doc}");
+    // The least mass meets the requirement with (almost) nothing to spare.
+    assert!(f(&doc["margin"]) < 2e-4, "{doc}");
+    let mass = f(&doc["objective"]["value"]);
+    assert!(mass > 0.001 && mass < 0.05, "{mass}");
+    // Tension ±10 %: the physical devices stay; each scenario is reported and verified.
+    let robust = write(
+        &dir,
+        "robust.toml",
+        &format!(
+            "{CABLE}{}[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n[robust]\ntension_factors = [0.9, 1.0, 1.1]\n",
+            devices.replace("[0.001, 0.05]", "0.01")
+        ),
+    );
+    let doc = json_of(&["run", &robust, "--json", "--quiet", "--backend", "cpu"]);
+    let scenarios = doc["scenarios"].as_array().unwrap();
+    assert_eq!(scenarios.len(), 3);
+    let worst = scenarios
+        .iter()
+        .map(|s| f(&s["modes"][0]["zeta"]))
+        .fold(1.0, f64::min);
+    assert!((worst - f(&doc["objective"]["value"])).abs() < 1e-12);
+    assert!(scenarios.iter().all(|s| s["verified"] == true));
+}
+
+#[test]
+fn bad_device_list_cases_exit_2_naming_the_field_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let tmd = "[[devices]]\nkind = \"tmd\"\nposition = [0.1, 0.5]\nmass_ratio = 0.01\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.02, 0.4]\n";
+    let objective = "[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
+    let cases = [
+        (
+            format!(
+                "{CABLE}{}{objective}",
+                tmd.replace("[0.1, 0.5]", "[0.5, 0.1]")
+            ),
+            "devices[0].position",
+        ),
+        (
+            format!(
+                "{CABLE}{}{objective}",
+                tmd.replace("[0.1, 0.5]", "[0.1, 1.5]")
+            ),
+            "devices[0].position",
+        ),
+        (
+            format!(
+                "{CABLE}{}{objective}",
+                tmd.replace("mass_ratio = 0.01", "mass_ratio = [-0.01, 0.02]")
+            ),
+            "devices[0].mass_ratio",
+        ),
+        (
+            format!(
+                "{CABLE}{}{objective}",
+                tmd.replace("mass_ratio = 0.01", "mass_kg = [50.0, 200.0]")
+                    .replace("freq_ratio = [0.8, 1.2]", "stiffness_n_per_m = 5000.0")
+            ),
+            "devices[0].stiffness_n_per_m",
+        ),
+        (
+            format!("{CABLE}{tmd}[objective]\nkind = \"max-min-damping\"\nmodes = [0, 1]\n"),
+            "objective.modes",
+        ),
+        (
+            format!(
+                "{CABLE}[[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 1.0\n{objective}"
+            ),
+            "devices",
+        ),
+        (
+            format!(
+                "{CABLE}{}{objective}",
+                tmd.replace("kind = \"tmd\"", "kind = \"magic\"")
+            ),
+            "devices[0].kind",
+        ),
+        (format!("{CABLE}{tmd}"), "objective"),
+    ];
+    for (text, field) in cases {
+        let path = write(&dir, "bad.toml", &text);
+        let out_dir = dir.path().join("out");
+        let out = cabledamp(&["run", &path, "--out", out_dir.to_str().unwrap(), "--quiet"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text}\n{stderr}");
+        assert!(stderr.contains(field), "{field}: {stderr}");
+        assert!(!out_dir.exists(), "{field}: partial output");
+    }
+    // The GPU does not run device lists: exit 2 with the reason.
+    let path = write(&dir, "ok.toml", &format!("{CABLE}{tmd}{objective}"));
+    let out = cabledamp(&["run", &path, "--backend", "gpu", "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("device list"));
+}
