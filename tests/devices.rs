@@ -652,7 +652,7 @@ fn system_files_with_bad_devices_exit_2_naming_the_field() {
             "{args:?}"
         );
     }
-    // `run` says where device lists go.
+    // `run` says where fixed device lists go.
     let run_case = dir.path().join("run.toml");
     std::fs::write(
         &run_case,

@@ -162,6 +162,37 @@ fn the_shipped_device_list_cases_run_and_meet_their_requirement() {
         assert_eq!(doc["verified"], true, "{name}");
         assert_eq!(doc["requirement_met"], true, "{name}");
     }
+    // --out: the documents and one design curve per free parameter, nothing else.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tid");
+    let run = cabledamp(&[
+        "run",
+        &case_path("inerter-anchorage"),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(run.status.code(), Some(0));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "device-0-damping_ratio.svg",
+            "device-0-freq_ratio.svg",
+            "result.json",
+            "spec.md"
+        ]
+    );
+    let spec = std::fs::read_to_string(out.join("spec.md")).unwrap();
+    assert!(
+        spec.contains("## Device 0: inerter") && spec.contains("MR element"),
+        "{spec}"
+    );
     // Symmetric dampers at both ends come out alike.
     let doc = json_of(&["run", &case_path("two-end-viscous"), "--json", "--quiet"]);
     let xi = |d: usize| f(&doc["devices"][d]["parameters"]["viscous_coef"]);

@@ -56,6 +56,15 @@ pub fn lists_devices(text: &str) -> bool {
 /// Parses and checks a several-device case. `source` names it in messages.
 pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
     let file = read_devices(text, source, true)?;
+    if !file.templates.iter().any(DeviceTemplate::has_free) {
+        return Err(CaseError {
+            file: source.into(),
+            problems: vec![Problem {
+                path: "devices".into(),
+                message: "every parameter is fixed: give at least one [lo, hi] range to optimise (a fixed configuration is for `modes --system` and `frf --system`)".into(),
+            }],
+        });
+    }
     let mut table = file.table.clone();
     table.remove("devices");
     // A stand-in one-device design lets the one-device validator read the optimisation
@@ -100,12 +109,6 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
         fail(
             "requirement",
             "stroke and force limits are constraints for one device so far; with a device list the specification reports each device's stroke and force".into(),
-        );
-    }
-    if !file.templates.iter().any(DeviceTemplate::has_free) {
-        fail(
-            "devices",
-            "every parameter is fixed: give at least one [lo, hi] range to optimise (a fixed configuration is for `modes --system`)".into(),
         );
     }
     let free_mass = file.templates.iter().any(|t| {

@@ -410,13 +410,18 @@ fn run_layout(
     if let Some(staged) = staged {
         let mut case_doc = serde_json::to_value(&doc).expect("a result document serialises");
         case_doc["case_file"] = serde_json::Value::String(text.to_string());
-        let files = vec![
+        let mut files = vec![
             (
                 "result.json".to_string(),
                 serde_json::to_vec_pretty(&case_doc).expect("JSON serialises"),
             ),
             ("spec.md".to_string(), layout_spec_md(&doc).into_bytes()),
         ];
+        for (name, figure) in crate::export::layout::layout_design_curves(&case, &result) {
+            let svg = crate::export::plots::render_svg(&figure)
+                .map_err(|e| CliError::Other(anyhow::anyhow!("{name}: {e}")))?;
+            files.push((name, svg.into_bytes()));
+        }
         staged
             .write(&files, &command)
             .map_err(CliError::output("--out"))?;
@@ -431,7 +436,10 @@ fn run_layout(
         write_layout_summary(out, &doc)?;
         match &a.out {
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
-            None => writeln!(out, "(--out DIR writes result.json and spec.md)")?,
+            None => writeln!(
+                out,
+                "(--out DIR writes result.json, spec.md and each free parameter's design curve)"
+            )?,
         }
     }
     Ok(if result.requirement_met && result.verified {

@@ -5,6 +5,7 @@
 
 use crate::case::devices::LayoutCase;
 use crate::case::system::DeviceTemplate;
+use crate::export::plots::{Figure, Series, Style};
 use crate::model::CableProperties;
 use crate::model::forced::layout_motions;
 use crate::model::network::Network;
@@ -581,4 +582,81 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
         doc.command
     );
     s
+}
+
+/// Points per design curve.
+const CURVE_POINTS: usize = 41;
+
+/// The design curves of a several-device design: for each free parameter of each device, ζ
+/// of the listed modes (nominal tension) as that parameter runs over its range with every
+/// other at the design, from the sweep's screened solver, the design value and the
+/// requirement dashed. `(file name, figure)` pairs, `device-I-PARAM.svg`.
+pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String, Figure)> {
+    let problem = LayoutProblem::new(case);
+    let nominal = problem
+        .scenarios
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1.factor - 1.0)
+                .abs()
+                .total_cmp(&(b.1.factor - 1.0).abs())
+        })
+        .map_or(0, |(i, _)| i);
+    let modes = &case.objective.modes;
+    let u0 = &r.evaluation.u;
+    let mut out = Vec::new();
+    for (j, axis) in problem.axes.iter().enumerate() {
+        let xs: Vec<f64> = (0..CURVE_POINTS)
+            .map(|i| axis.scale.value(i as f64 / (CURVE_POINTS - 1) as f64))
+            .collect();
+        let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::new(); modes.len()];
+        for &x in &xs {
+            let mut u = u0.clone();
+            u[j] = axis.scale.unit(x);
+            let Ok(e) = problem.evaluate(&u, false) else {
+                continue;
+            };
+            for (k, z) in e.scenarios[nominal].zeta.iter().enumerate() {
+                if let Some(z) = z {
+                    curves[k].push((x, 100.0 * z));
+                }
+            }
+        }
+        let (name, param) = (&axis.name, case.devices[axis.device].params[axis.param].0);
+        let mut fig = Figure::new(
+            format!("Modal damping against {name} (every other parameter at the design)"),
+            name.clone(),
+            "ζ (%)",
+        );
+        fig.log_x = axis.scale.log;
+        fig.series = curves
+            .into_iter()
+            .zip(modes)
+            .map(|(pts, n)| Series::new(format!("mode {n}"), pts, Style::Line))
+            .collect();
+        let top = fig
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .fold(0.0, f64::max);
+        if let Some(q) = case.requirement {
+            fig.series.push(Series::new(
+                format!("requirement ζ = {:.2} %", 100.0 * q.zeta),
+                vec![
+                    (axis.scale.lo, 100.0 * q.zeta),
+                    (axis.scale.hi, 100.0 * q.zeta),
+                ],
+                Style::Dashed,
+            ));
+        }
+        let design = r.evaluation.values[axis.device][axis.param];
+        fig.series.push(Series::new(
+            format!("design {design:.4}"),
+            vec![(design, 0.0), (design, top.max(1e-3))],
+            Style::Dashed,
+        ));
+        out.push((format!("device-{}-{param}.svg", axis.device), fig));
+    }
+    out
 }
