@@ -31,7 +31,7 @@
 //! optimisation sections (`[objective]`, `[robust]`, …) are allowed and not used.
 
 use super::types::{CaseCable, CaseError, Problem, VarSpec};
-use super::validate::{Checker, cable_section};
+use super::validate::{Checker, cable_section, map_spec};
 use crate::model::bare_modes;
 use crate::model::layout::{Layout, LayoutError, MAX_DEVICES};
 use crate::model::limits::{self, Range};
@@ -608,20 +608,6 @@ impl Fields<'_> {
     }
 }
 
-/// `spec` through a monotonic conversion.
-fn mapped(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
-    match spec {
-        VarSpec::Fixed(v) => VarSpec::Fixed(f(v)),
-        VarSpec::Free { lo, hi } => {
-            let (a, b) = (f(lo), f(hi));
-            VarSpec::Free {
-                lo: a.min(b),
-                hi: a.max(b),
-            }
-        }
-    }
-}
-
 /// The fixed value of a spec, if it is fixed.
 fn fixed(spec: VarSpec) -> Option<f64> {
     match spec {
@@ -708,7 +694,7 @@ fn device(
     ) {
         Some((r, false)) => Some(r),
         Some((x, true)) => physical(c, &f.path("position_m"), cable).and_then(|p| {
-            let r = mapped(x, |x| x / p.length_m);
+            let r = map_spec(x, |x| x / p.length_m);
             let ends = match r {
                 VarSpec::Fixed(v) => vec![v],
                 VarSpec::Free { lo, hi } => vec![lo, hi],
@@ -797,7 +783,7 @@ fn stiffness(
     if !phys {
         return Some(k);
     }
-    physical(c, path, cable).map(|p| mapped(k, |k| k * p.length_m / p.tension_n))
+    physical(c, path, cable).map(|p| map_spec(k, |k| k * p.length_m / p.tension_n))
 }
 
 /// A TMD or a tuned inerter damper: series(parallel(k, c), mass or inertance). A physical
@@ -839,7 +825,7 @@ fn tuned(
     let (mu, nu, eta) = (mu?, nu?, eta?);
     let mu_value = match (mu.1, p) {
         (false, _) => mu.0,
-        (true, Some(p)) => mapped(mu.0, |m| m / (p.mass_per_m * p.length_m)),
+        (true, Some(p)) => map_spec(mu.0, |m| m / (p.mass_per_m * p.length_m)),
         (true, None) => return None,
     };
     // The physical mass M (a fixed one, where a conversion needs it).
@@ -854,7 +840,7 @@ fn tuned(
     let nu_value = match (nu.1, p) {
         (false, _) => nu.0,
         (true, Some(p)) => match mass_kg(p) {
-            Some(m) => mapped(nu.0, |k| (k / m).sqrt() / p.omega0_rad_s()),
+            Some(m) => map_spec(nu.0, |k| (k / m).sqrt() / p.omega0_rad_s()),
             None => {
                 coupled(c, "stiffness_n_per_m", "the mass");
                 return None;
@@ -865,7 +851,7 @@ fn tuned(
     let eta_value = match (eta.1, p) {
         (false, _) => eta.0,
         (true, Some(p)) => match (mass_kg(p), fixed(nu_value)) {
-            (Some(m), Some(nu)) => mapped(eta.0, |cd| cd / (2.0 * m * nu * p.omega0_rad_s())),
+            (Some(m), Some(nu)) => map_spec(eta.0, |cd| cd / (2.0 * m * nu * p.omega0_rad_s())),
             _ => {
                 coupled(c, "damping_n_s_per_m", "the mass and the stiffness");
                 return None;
@@ -907,7 +893,7 @@ fn viscous(
         (x, false) => x,
         (cv, true) => {
             let p = physical(c, &f.path("damping_n_s_per_m"), cable)?;
-            mapped(cv, |cv| crate::model::viscous_coef_from_physical(p, cv))
+            map_spec(cv, |cv| crate::model::viscous_coef_from_physical(p, cv))
         }
     };
     let mut params = vec![("viscous_coef", xi)];

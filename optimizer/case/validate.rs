@@ -631,7 +631,8 @@ fn design_var(
     }
 }
 
-fn map_spec(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
+/// `spec` through a monotonic conversion (bounds reordered if it decreases).
+pub(super) fn map_spec(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
     match spec {
         VarSpec::Fixed(v) => VarSpec::Fixed(f(v)),
         VarSpec::Free { lo, hi } => {

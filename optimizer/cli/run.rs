@@ -45,7 +45,12 @@ impl RunObserver for Bars {
 }
 
 fn backend_choice(arg: Option<BackendChoice>, case: &Case) -> BackendChoice {
-    arg.unwrap_or(match case.backend {
+    choice_for(arg, case.backend)
+}
+
+/// The flag's backend, else the case file's preference.
+fn choice_for(arg: Option<BackendChoice>, preference: BackendPreference) -> BackendChoice {
+    arg.unwrap_or(match preference {
         BackendPreference::Auto => BackendChoice::Auto,
         BackendPreference::Gpu => BackendChoice::Gpu,
         BackendPreference::Cpu => BackendChoice::Cpu,
@@ -378,11 +383,7 @@ fn run_layout(
     use crate::export::layout::{layout_doc, layout_spec_md};
     let case = crate::case::devices::parse_layout_case(text, source)
         .map_err(|e| CliError::Input(e.to_string()))?;
-    let choice = a.backend.unwrap_or(match case.backend {
-        BackendPreference::Auto => BackendChoice::Auto,
-        BackendPreference::Gpu => BackendChoice::Gpu,
-        BackendPreference::Cpu => BackendChoice::Cpu,
-    });
+    let choice = choice_for(a.backend, case.backend);
     match choice {
         BackendChoice::Gpu => {
             return Err(CliError::Input(format!("--backend gpu: {NO_GPU_LAYOUT}")));

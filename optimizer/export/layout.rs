@@ -332,16 +332,8 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             }
         }
     }
-    let nominal = problem
-        .scenarios
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1.factor - 1.0)
-                .abs()
-                .total_cmp(&(b.1.factor - 1.0).abs())
-        })
-        .map_or(0, |(i, _)| i);
+    let nominal =
+        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.factor));
     let devices = case
         .devices
         .iter()
@@ -593,16 +585,8 @@ const CURVE_POINTS: usize = 41;
 /// requirement dashed. `(file name, figure)` pairs, `device-I-PARAM.svg`.
 pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String, Figure)> {
     let problem = LayoutProblem::new(case);
-    let nominal = problem
-        .scenarios
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1.factor - 1.0)
-                .abs()
-                .total_cmp(&(b.1.factor - 1.0).abs())
-        })
-        .map_or(0, |(i, _)| i);
+    let nominal =
+        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.factor));
     let modes = &case.objective.modes;
     let u0 = &r.evaluation.u;
     let mut out = Vec::new();

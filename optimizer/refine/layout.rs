@@ -542,12 +542,7 @@ pub fn refine_one(
             }
             Err(_) => -1.0,
         };
-        let step_len = step.delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if ratio > tr.grow_above && step_len >= tr.full_step * radius {
-            radius = (tr.grow_factor * radius).min(tr.max_radius);
-        } else if ratio < tr.shrink_below {
-            radius *= tr.shrink_factor;
-        }
+        radius = tr.next_radius(radius, ratio, &step.delta);
         if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;
             break;

@@ -69,14 +69,14 @@ impl Scenario {
 
 /// Index of the scenario nearest the nominal tension.
 pub fn nominal_scenario(scenarios: &[Scenario]) -> usize {
-    scenarios
-        .iter()
+    nearest_nominal(scenarios.iter().map(|s| s.factor))
+}
+
+/// Index of the tension factor nearest 1.
+pub fn nearest_nominal(factors: impl Iterator<Item = f64>) -> usize {
+    factors
         .enumerate()
-        .min_by(|a, b| {
-            (a.1.factor - 1.0)
-                .abs()
-                .total_cmp(&(b.1.factor - 1.0).abs())
-        })
+        .min_by(|a, b| (a.1 - 1.0).abs().total_cmp(&(b.1 - 1.0).abs()))
         .map_or(0, |(i, _)| i)
 }
 

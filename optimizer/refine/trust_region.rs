@@ -47,6 +47,19 @@ pub struct TrustRegionSettings {
 }
 
 impl TrustRegionSettings {
+    /// The radius after a step `delta` whose actual-to-predicted ratio was `ratio`: grown
+    /// after a good full step, shrunk after a poor one.
+    pub fn next_radius(&self, radius: f64, ratio: f64, delta: &[f64]) -> f64 {
+        let step_len = delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if ratio > self.grow_above && step_len >= self.full_step * radius {
+            (self.grow_factor * radius).min(self.max_radius)
+        } else if ratio < self.shrink_below {
+            radius * self.shrink_factor
+        } else {
+            radius
+        }
+    }
+
     /// The settings `run` uses.
     pub const DEFAULT: TrustRegionSettings = TrustRegionSettings {
         accept_ratio: 0.1,
@@ -396,12 +409,7 @@ pub fn refine(
             }
             Err(_) => -1.0,
         };
-        let step_len = step.delta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if ratio > tr.grow_above && step_len >= tr.full_step * radius {
-            radius = (tr.grow_factor * radius).min(tr.max_radius);
-        } else if ratio < tr.shrink_below {
-            radius *= tr.shrink_factor;
-        }
+        radius = tr.next_radius(radius, ratio, &step.delta);
         if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;
             break;

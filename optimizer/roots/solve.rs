@@ -319,6 +319,16 @@ impl<M: Modal> Solver<'_, M> {
         }
     }
 
+    /// The complex roots found below Im S = `top`, inside the search region.
+    fn found_below(&self, top: f64) -> Vec<Complex<f64>> {
+        self.found
+            .complex
+            .iter()
+            .copied()
+            .filter(|z| z.im < top && z.re > self.re_lo)
+            .collect()
+    }
+
     fn update_left_edge(&mut self) {
         let deepest = self
             .found
@@ -502,13 +512,7 @@ pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
         let bands = verify_bands(&mut solver, &edges);
         let top = *edges.last().unwrap();
 
-        let inside: Vec<Complex<f64>> = solver
-            .found
-            .complex
-            .iter()
-            .copied()
-            .filter(|z| z.im < top && z.re > solver.re_lo)
-            .collect();
+        let inside = solver.found_below(top);
         let all_labels = system.label(&solver.found.complex, &solver.found.real);
         let damper_above = all_labels
             .dampers
@@ -563,13 +567,7 @@ pub fn screen_modes(system: &impl Modal, modes: usize) -> Spectrum {
     }
     solver.update_left_edge();
     let top = 0.5 * (bare[modes].freq + bare[modes + 1].freq);
-    let inside: Vec<Complex<f64>> = solver
-        .found
-        .complex
-        .iter()
-        .copied()
-        .filter(|z| z.im < top && z.re > solver.re_lo)
-        .collect();
+    let inside = solver.found_below(top);
     assemble(system, &solver, &inside, Vec::new(), modes)
 }
 
