@@ -286,4 +286,43 @@ fn bench_reports_each_backend() {
     rejects(&["bench", "--points", "0"], "--points", "0");
     rejects(&["bench", "--backend", "tpu"], "--backend", "tpu");
     rejects(&["bench", "--rounds", "0"], "--rounds", "0");
+    rejects(&["bench", "--devices", "3"], "--devices", "3");
+}
+
+#[test]
+fn bench_times_two_devices_beside_one() {
+    let doc = json_of(&[
+        "bench",
+        "--devices",
+        "2",
+        "--points",
+        "3000",
+        "--modes",
+        "3",
+        "--backend",
+        "cpu",
+        "--rounds",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(doc["devices"], 2);
+    // Every random pair has its three cable modes; the figures are the same run's.
+    assert_eq!(doc["two_devices"]["failed_points"], 0);
+    assert_eq!(doc["two_devices"]["points"], 2000);
+    let ratio = f(&doc["two_over_one"]);
+    let (one, two) = (
+        f(&doc["one_device"]["points_per_s"]),
+        f(&doc["two_devices"]["points_per_s"]),
+    );
+    assert!((ratio - two / one).abs() <= 1e-9 * ratio, "{doc}");
+    let out = crate::cli::cabledamp(&[
+        "bench",
+        "--devices",
+        "2",
+        "--model",
+        "sag",
+        "--points",
+        "100",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
 }

@@ -174,6 +174,10 @@ pub struct BenchArgs {
     /// Timed rounds (each runs every backend once, alternating); figures are the medians.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100), value_name = "N")]
     pub rounds: u32,
+    /// Devices per cable: 1, or 2 (a TMD anywhere and a dashpot near the anchorage, timed
+    /// beside one device on the CPU).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=2), value_name = "N")]
+    pub devices: u32,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,
