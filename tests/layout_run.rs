@@ -320,3 +320,68 @@ fn bad_device_list_cases_exit_2_naming_the_field_and_write_nothing() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("device list"));
 }
+
+#[test]
+fn a_bridge_takes_a_device_list_per_cable() {
+    let dir = tempfile::tempdir().unwrap();
+    let cables = "[[cables]]\nid = \"A1\"\nlength_m = 80.0\nmass_per_m = 60.0\ntension_n = 3e6\naxial_stiffness_n = 1.5e9\ndiameter_m = 0.16\n\
+                  [[cables]]\nid = \"A2\"\nlength_m = 120.0\nmass_per_m = 80.0\ntension_n = 4e6\naxial_stiffness_n = 2e9\ninclination_deg = 30.0\ndiameter_m = 0.18\n";
+    let devices = "[[devices]]\nkind = \"tmd\"\nposition = 0.4\nmass_ratio = 0.01\nfreq_ratio = [0.8, 1.3]\ndamping_ratio = [0.02, 0.5]\n\
+                   [[devices]]\nkind = \"viscous\"\nposition_m = 1.6\nviscous_coef = [0.1, 20.0]\n\
+                   [objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n";
+    let path = write(
+        &dir,
+        "bridge.toml",
+        &format!("name = \"b\"\n{cables}{devices}"),
+    );
+    let out_dir = dir.path().join("out");
+    let doc = json_of(&["run", &path, "--json", "--quiet", "--backend", "cpu"]);
+    let docs = doc["cables"].as_array().unwrap();
+    assert_eq!(docs.len(), 2);
+    assert_eq!(docs[0]["cable_id"], "A1");
+    assert_eq!(docs[1]["cable_id"], "A2");
+    // The dashpot is 1.6 m from each cable's anchorage: 2 % of 80 m, 1.33 % of 120 m.
+    for (d, l) in docs.iter().zip([80.0, 120.0]) {
+        assert_eq!(d["verified"], true);
+        let r = f(&d["devices"][1]["parameters"]["position"]);
+        assert!((r - 1.6 / l).abs() < 1e-12, "{r}");
+    }
+    let run = cabledamp(&[
+        "run",
+        &path,
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(out_dir.join("A2-device-1-viscous_coef.svg").is_file());
+    let spec = std::fs::read_to_string(out_dir.join("spec.md")).unwrap();
+    assert!(
+        spec.contains("cable A1") && spec.contains("cable A2"),
+        "{spec}"
+    );
+    // A device position beyond one cable's length names that cable.
+    let bad = write(
+        &dir,
+        "bad.toml",
+        &format!(
+            "name = \"b\"\n{cables}{}",
+            devices.replace("position_m = 1.6", "position_m = 100.0")
+        ),
+    );
+    let out = cabledamp(&["run", &bad, "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("cables[0] (A1): devices[1].position_m"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("A2"), "{stderr}");
+}

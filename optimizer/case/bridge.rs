@@ -11,11 +11,11 @@ use std::path::Path;
 
 /// One cable of a case file, as a checked single-cable case.
 #[derive(Clone, Debug, PartialEq)]
-pub struct CableCase {
+pub struct CableCase<C = Case> {
     /// The cable's id in the schedule (None for a single-cable file).
     pub id: Option<String>,
-    /// The case of this cable.
-    pub case: Case,
+    /// The case of this cable (a one-device [`Case`], or a device list's case).
+    pub case: C,
     /// A standalone case file for this cable (the file itself for a single cable).
     pub text: String,
 }
@@ -154,6 +154,17 @@ fn row_id(
 
 /// Parses a case file that may list many cables. `dir` resolves `cables_csv`.
 pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCase>, CaseError> {
+    parse_cables_with(text, source, dir, parse)
+}
+
+/// [`parse_cables`] with the parser of one cable's standalone case: [`parse`], or the device
+/// lists' [`super::devices::parse_layout_case`].
+pub fn parse_cables_with<C>(
+    text: &str,
+    source: &str,
+    dir: &Path,
+    parse: impl Fn(&str, &str) -> Result<C, CaseError>,
+) -> Result<Vec<CableCase<C>>, CaseError> {
     let fail = |problems: Vec<Problem>| CaseError {
         file: source.into(),
         problems,
@@ -268,6 +279,10 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
                     let path = match p.path.strip_prefix("cable") {
                         Some(rest) if id.is_empty() => format!("{prefix}{rest}"),
                         Some(rest) => format!("{prefix} ({id}){rest}"),
+                        // A device's physical field converts through this cable's data.
+                        None if p.path.starts_with("devices") => {
+                            format!("{prefix} ({id}): {}", p.path)
+                        }
                         None => p.path.clone(),
                     };
                     if seen.insert((path.clone(), p.message.clone())) {

@@ -282,7 +282,7 @@ pub(super) fn read_devices(
         if matches!(key.as_str(), "cables" | "cables_csv") {
             c.fail(
                 key,
-                "a whole-bridge batch takes one-device cases so far: give each cable with several devices its own case file",
+                "a whole-bridge batch is for `run`; a fixed configuration (`modes --system`, `frf --system`) is one cable",
             );
         } else if !known {
             c.fail(

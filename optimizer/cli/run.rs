@@ -376,14 +376,11 @@ pub const NO_GPU_LAYOUT: &str =
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
 fn run_layout(
     a: &RunArgs,
-    text: &str,
-    source: &str,
+    cables: Vec<CableCase<crate::case::devices::LayoutCase>>,
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
-    use crate::export::layout::{layout_doc, layout_spec_md};
-    let case = crate::case::devices::parse_layout_case(text, source)
-        .map_err(|e| CliError::Input(e.to_string()))?;
-    let choice = choice_for(a.backend, case.backend);
+    use crate::export::layout::{layout_design_curves, layout_doc, layout_spec_md};
+    let choice = choice_for(a.backend, cables[0].case.backend);
     match choice {
         BackendChoice::Gpu => {
             return Err(CliError::Input(format!("--backend gpu: {NO_GPU_LAYOUT}")));
@@ -402,26 +399,75 @@ fn run_layout(
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),
     };
-    let result = crate::refine::layout::run_layout(&case, &bars)
-        .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
-    bars.bar.finish();
     let command = command_line();
-    let doc = layout_doc(&case, &result, &command);
+    let mut results = Vec::new();
+    let mut docs = Vec::new();
+    for c in &cables {
+        let result = crate::refine::layout::run_layout(&c.case, &bars).map_err(|e| {
+            let which =
+                c.id.as_ref()
+                    .map_or(String::new(), |id| format!("cable {id}: "));
+            CliError::Other(anyhow::anyhow!("{which}{e}"))
+        })?;
+        let mut doc = layout_doc(&c.case, &result, &command);
+        doc.cable_id = c.id.clone();
+        docs.push(doc);
+        results.push(result);
+    }
+    bars.bar.finish();
+    let bridge = cables.len() > 1 || cables[0].id.is_some();
+    let with_case = |doc: &crate::export::layout::LayoutResultDoc, text: &str| {
+        let mut v = serde_json::to_value(doc).expect("a result document serialises");
+        v["case_file"] = serde_json::Value::String(text.to_string());
+        v
+    };
+    let met = results.iter().all(|r| r.requirement_met && r.verified);
+    let bridge_doc = |embed: bool| {
+        serde_json::json!({
+            "kind": crate::export::layout::LAYOUT_RESULT_KIND,
+            "case": cables[0].case.name,
+            "description": cables[0].case.description,
+            "command": command,
+            "requirement_met": met,
+            "cables": docs
+                .iter()
+                .zip(&cables)
+                .map(|(d, c)| if embed { with_case(d, &c.text) } else { serde_json::to_value(d).expect("serialises") })
+                .collect::<Vec<_>>(),
+        })
+    };
     let mut written = 0;
     if let Some(staged) = staged {
-        let mut case_doc = serde_json::to_value(&doc).expect("a result document serialises");
-        case_doc["case_file"] = serde_json::Value::String(text.to_string());
+        let result_json = if bridge {
+            bridge_doc(true)
+        } else {
+            with_case(&docs[0], &cables[0].text)
+        };
+        let mut spec = String::new();
+        if bridge {
+            spec.push_str(&layout_schedule_md(&docs));
+        }
+        for d in &docs {
+            spec.push_str(&layout_spec_md(d));
+            spec.push('\n');
+        }
         let mut files = vec![
             (
                 "result.json".to_string(),
-                serde_json::to_vec_pretty(&case_doc).expect("JSON serialises"),
+                serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
             ),
-            ("spec.md".to_string(), layout_spec_md(&doc).into_bytes()),
+            ("spec.md".to_string(), spec.into_bytes()),
         ];
-        for (name, figure) in crate::export::layout::layout_design_curves(&case, &result) {
-            let svg = crate::export::plots::render_svg(&figure)
-                .map_err(|e| CliError::Other(anyhow::anyhow!("{name}: {e}")))?;
-            files.push((name, svg.into_bytes()));
+        for (c, r) in cables.iter().zip(&results) {
+            for (name, figure) in layout_design_curves(&c.case, r) {
+                let name = match &c.id {
+                    Some(id) => format!("{id}-{name}"),
+                    None => name,
+                };
+                let svg = crate::export::plots::render_svg(&figure)
+                    .map_err(|e| CliError::Other(anyhow::anyhow!("{name}: {e}")))?;
+                files.push((name, svg.into_bytes()));
+            }
         }
         staged
             .write(&files, &command)
@@ -429,12 +475,18 @@ fn run_layout(
         written = files.len();
     }
     if a.json {
-        write_json(
-            out,
-            &serde_json::to_value(&doc).expect("a result document serialises"),
-        )?;
+        let doc = if bridge {
+            bridge_doc(false)
+        } else {
+            serde_json::to_value(&docs[0]).expect("a result document serialises")
+        };
+        write_json(out, &doc)?;
     } else {
-        write_layout_summary(out, &doc)?;
+        if bridge {
+            write!(out, "{}", layout_schedule_md(&docs))?;
+        } else {
+            write_layout_summary(out, &docs[0])?;
+        }
         match &a.out {
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
             None => writeln!(
@@ -443,11 +495,68 @@ fn run_layout(
             )?,
         }
     }
-    Ok(if result.requirement_met && result.verified {
+    Ok(if met {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The schedule of a bridge with device lists: one row per cable, its objective, margin and
+/// each device's position and main physical value.
+fn layout_schedule_md(docs: &[crate::export::layout::LayoutResultDoc]) -> String {
+    let mut table = Table::new([
+        "cable",
+        "objective",
+        "margin %",
+        "met",
+        "verified",
+        "devices",
+    ]);
+    for d in docs {
+        let devices: Vec<String> = d
+            .devices
+            .iter()
+            .map(|dev| {
+                let p = dev.physical.as_ref();
+                let get = |k: &str| p.and_then(|p| p.get(k)).copied();
+                let main = get("mass_kg")
+                    .map(|m| format!("{m:.0} kg"))
+                    .or(get("inertance_kg").map(|b| format!("b {b:.0} kg")))
+                    .or(get("damping_n_s_per_m").map(|c| format!("{c:.3e} N·s/m")))
+                    .or(get("stiffness_n_per_m").map(|k| format!("{k:.3e} N/m")))
+                    .unwrap_or_default();
+                format!(
+                    "{} at {} {main}",
+                    dev.kind,
+                    get("position_m").map_or_else(
+                        || format!("{:.4} L", dev.parameters["position"]),
+                        |x| format!("{x:.2} m")
+                    )
+                )
+            })
+            .collect();
+        let objective = if d.objective.kind == "min-mass" {
+            format!("mu {:.5}", d.objective.value)
+        } else {
+            format!("{:.4} %", 100.0 * d.objective.value)
+        };
+        table.push([
+            d.cable_id.clone().unwrap_or_default(),
+            objective,
+            fixed(d.margin.map(|m| 100.0 * m), 4),
+            if d.requirement_met { "yes" } else { "NO" }.to_string(),
+            if d.verified { "yes" } else { "NO" }.to_string(),
+            devices.join("; "),
+        ]);
+    }
+    let mut buf = Vec::new();
+    table.write(&mut buf).expect("writes to memory");
+    format!(
+        "{} cables, each with its own device list optimised\n{}\n",
+        docs.len(),
+        String::from_utf8(buf).expect("UTF-8")
+    )
 }
 
 fn write_layout_summary(
@@ -568,7 +677,14 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         let text = crate::case::read_input(path)
             .map_err(|e| CliError::Input(format!("{}: cannot be read: {e}", path.display())))?;
         if crate::case::devices::lists_devices(&text) {
-            return run_layout(a, &text, &path.display().to_string(), out);
+            let cables = crate::case::bridge::parse_cables_with(
+                &text,
+                &path.display().to_string(),
+                path.parent().unwrap_or(std::path::Path::new(".")),
+                crate::case::devices::parse_layout_case,
+            )
+            .map_err(|e| CliError::Input(e.to_string()))?;
+            return run_layout(a, cables, out);
         }
     }
     let cables = load_cases(a.case.as_deref())?;

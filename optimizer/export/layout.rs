@@ -22,6 +22,9 @@ pub const LAYOUT_RESULT_KIND: &str = "several-devices";
 pub struct LayoutResultDoc {
     /// [`LAYOUT_RESULT_KIND`].
     pub kind: &'static str,
+    /// The cable's id in a whole-bridge case.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cable_id: Option<String>,
     /// The case's name.
     pub case: String,
     /// Its description.
@@ -387,6 +390,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         .collect();
     LayoutResultDoc {
         kind: LAYOUT_RESULT_KIND,
+        cable_id: None,
         case: case.name.clone(),
         description: case.description.clone(),
         command: command.to_string(),
@@ -440,8 +444,11 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# Damper specification: {} ({} devices)\n",
+        "# Damper specification: {}{} ({} devices)\n",
         doc.case,
+        doc.cable_id
+            .as_ref()
+            .map_or(String::new(), |id| format!(", cable {id}")),
         doc.devices.len()
     );
     if let Some(d) = &doc.description {
