@@ -576,6 +576,15 @@ fn modes_and_frf_take_a_device_list() {
     assert_eq!(damper[0]["label"], "damper");
     let cable: Vec<_> = modes.iter().filter(|m| m["label"] == "cable").collect();
     assert_eq!(cable.len(), 3);
+    // Each cable mode lists both devices' motion: the dashpot (to ground) strokes what the
+    // cable does at it, a small part of the antinode amplitude at 2 % of L.
+    for m in &cable {
+        let motion = m["device_motion"].as_array().unwrap();
+        assert_eq!(motion.len(), 2, "{m}");
+        let dashpot = &motion[1];
+        assert_eq!(f(&dashpot["stroke"]), f(&dashpot["participation"]));
+        assert!(f(&dashpot["participation"]) < 0.1, "{m}");
+    }
     assert!(cable.iter().all(|m| f(&m["zeta"]) > 0.001));
     // The same configuration in the library, built by hand, gives the same mode 1.
     let sys = cabledamp::case::system::load_system(std::path::Path::new(&path)).unwrap();

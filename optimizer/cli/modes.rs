@@ -288,9 +288,41 @@ fn run_system(
 ) -> Result<ExitCode, CliError> {
     let sys = load_system(path, given)?;
     let spectrum = solve_modes(&sys.layout, a.modes);
+    // Each device's motion in each cable mode, per unit antinode amplitude.
+    let motions: Vec<(usize, Vec<crate::model::forced::DeviceMotion>)> = spectrum
+        .modes
+        .iter()
+        .filter(|m| m.label == Label::Cable)
+        .filter_map(|m| {
+            m.s.map(|s| {
+                (
+                    m.number,
+                    crate::model::forced::layout_motions(&sys.layout, s),
+                )
+            })
+        })
+        .collect();
     if a.json {
+        let mut modes = modes_json(&spectrum);
+        for (doc, m) in modes.iter_mut().zip(&spectrum.modes) {
+            if let Some((_, ms)) = motions
+                .iter()
+                .find(|(n, _)| m.label == Label::Cable && *n == m.number)
+            {
+                doc["device_motion"] = json!(
+                    ms.iter()
+                        .map(|d| json!({
+                            "device": d.index,
+                            "participation": d.participation,
+                            "stroke": d.stroke,
+                            "force": d.force,
+                        }))
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
         let doc = json!({
-            "modes": modes_json(&spectrum),
+            "modes": modes,
             "verified": spectrum.verified,
             "rule": "amplitude-ratio",
             "lambda2": lambda2_json(sys.layout.lambda2),
@@ -304,6 +336,23 @@ fn run_system(
     }
     writeln!(out, "{}", describe_layout(&sys))?;
     write_modes_table(out, &spectrum, true)?;
+    writeln!(
+        out,
+        "device motion per unit antinode amplitude (|v| at the device, stroke, force in T/L):"
+    )?;
+    let mut table = Table::new(["mode", "device", "|v|", "stroke", "force"]);
+    for (n, ms) in &motions {
+        for d in ms {
+            table.push([
+                n.to_string(),
+                d.index.to_string(),
+                format!("{:.5}", d.participation),
+                format!("{:.5}", d.stroke),
+                format!("{:.5}", d.force),
+            ]);
+        }
+    }
+    table.write(out)?;
     Ok(ExitCode::SUCCESS)
 }
 
