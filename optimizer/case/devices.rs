@@ -111,12 +111,10 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
             "stroke and force limits are constraints for one device so far; with a device list the specification reports each device's stroke and force".into(),
         );
     }
-    let free_mass = file.templates.iter().any(|t| {
-        t.kind == "tmd"
-            && t.params
-                .iter()
-                .any(|(n, v)| *n == "mass_ratio" && v.is_free())
-    });
+    let free_mass = file
+        .templates
+        .iter()
+        .any(|t| (0..t.params.len()).any(|p| t.is_tmd_mass(p) && t.params[p].1.is_free()));
     if base.objective.kind == ObjectiveKind::MinMass && !free_mass {
         fail(
             "objective.kind",

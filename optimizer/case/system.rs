@@ -58,65 +58,33 @@ pub struct DeviceTemplate {
     pub kind: &'static str,
     /// Its path in the file (`devices[1]`), for messages.
     pub path: String,
-    /// (name, value), `position` first, then the kind's parameters in the order of
-    /// [`PARAMETERS`].
+    /// (name, value), `position` first, then the kind's parameters in the order the
+    /// reader gives them.
     pub params: Vec<(&'static str, VarSpec)>,
     /// The free form's network (kind `network`).
     pub free_form: Option<Network>,
 }
 
-/// Each kind's nondimensional parameters (after the position) and how each moves with the
-/// tension T·f when the physical device stays fixed: the exponent p in value·f^p
-/// (ν = ω_d/ω0 and ξ = c/(2mLω0) go as f^−½, k̄ = kL/T as 1/f; μ, b̄, η do not move).
-pub const PARAMETERS: &[(&str, &[(&str, f64)])] = &[
-    (
-        "tmd",
-        &[
-            ("mass_ratio", 0.0),
-            ("freq_ratio", -0.5),
-            ("damping_ratio", 0.0),
-        ],
-    ),
-    (
-        "inerter",
-        &[
-            ("inertance_ratio", 0.0),
-            ("freq_ratio", -0.5),
-            ("damping_ratio", 0.0),
-        ],
-    ),
-    (
-        "viscous",
-        &[
-            ("viscous_coef", -0.5),
-            ("support_stiffness", -1.0),
-            ("parallel_stiffness", -1.0),
-        ],
-    ),
-    ("spring", &[("stiffness", -1.0)]),
-    ("network", &[]),
-];
-
 impl DeviceTemplate {
-    /// The value of parameter `name` in `values` (aligned with [`Self::params`]).
-    fn get(&self, values: &[f64], name: &str) -> Option<f64> {
+    /// The value of parameter `name` in `values` (aligned with [`Self::params`]), if the
+    /// device has it.
+    pub fn value(&self, values: &[f64], name: &str) -> Option<f64> {
         self.params
             .iter()
             .position(|(n, _)| *n == name)
             .map(|i| values[i])
     }
 
-    /// The position and network for parameter values aligned with [`Self::params`], at
-    /// tension factor `f` (1: nominal).
+    /// Whether parameter `param` is a TMD's mass ratio (what min-mass minimises).
+    pub fn is_tmd_mass(&self, param: usize) -> bool {
+        self.kind == "tmd" && self.params[param].0 == "mass_ratio"
+    }
+
+    /// The position and network for parameter values aligned with [`Self::params`] (at the
+    /// nominal tension), under tension factor `f`: the same physical device
+    /// ([`Network::at_tension`]).
     pub fn build(&self, values: &[f64], f: f64) -> (f64, Network) {
-        let exponent = |name: &str| {
-            PARAMETERS
-                .iter()
-                .find(|(k, _)| *k == self.kind)
-                .and_then(|(_, ps)| ps.iter().find(|(n, _)| *n == name))
-                .map_or(0.0, |(_, e)| *e)
-        };
-        let at = |name: &str| self.get(values, name).map(|v| v * f.powf(exponent(name)));
+        let at = |name: &str| self.value(values, name);
         let need = |name: &str| at(name).expect("the kind's required parameter");
         let network = match self.kind {
             "tmd" => Network::tmd(
@@ -138,10 +106,9 @@ impl DeviceTemplate {
             _ => self
                 .free_form
                 .clone()
-                .expect("a network device has its network")
-                .at_tension(f),
+                .expect("a network device has its network"),
         };
-        (need("position"), network)
+        (need("position"), network.at_tension(f))
     }
 
     /// The parameters' nominal values (fixed values, or the middle of a range).

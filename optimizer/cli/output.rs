@@ -97,3 +97,13 @@ pub fn command_line() -> String {
         .collect();
     format!("cabledamp {}", args.join(" "))
 }
+
+/// The `--out DIR` of a command, checked and staged before the computation that fills it
+/// (None without the flag).
+pub fn staged_out(
+    dir: Option<&std::path::Path>,
+) -> Result<Option<crate::export::write::OutputDir>, super::error::CliError> {
+    dir.map(crate::export::write::OutputDir::prepare)
+        .transpose()
+        .map_err(super::error::CliError::output("--out"))
+}

@@ -6,7 +6,6 @@ use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
-use crate::export::write::OutputDir;
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical,
     result_doc, specification,
@@ -390,12 +389,7 @@ fn run_layout(
         }
         BackendChoice::Cpu => {}
     }
-    let staged = a
-        .out
-        .as_deref()
-        .map(OutputDir::prepare)
-        .transpose()
-        .map_err(CliError::output("--out"))?;
+    let staged = super::output::staged_out(a.out.as_deref())?;
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),
     };
@@ -641,20 +635,7 @@ fn write_layout_summary(
             "NO: a band's root count did not match"
         }
     )?;
-    match (doc.required_zeta, doc.margin) {
-        (Some(q), Some(m)) => writeln!(
-            out,
-            "requirement: ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
-            q * 100.0,
-            if doc.requirement_met {
-                "met"
-            } else {
-                "NOT met"
-            },
-            m * 100.0
-        )?,
-        _ => writeln!(out, "requirement: none given")?,
-    }
+    writeln!(out, "requirement: {}", doc.requirement_text())?;
     writeln!(
         out,
         "sweep: {} points ({} per axis over {} free parameters) on the CPU in {:.2} s, {} failed",
@@ -689,12 +670,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     let cables = load_cases(a.case.as_deref())?;
     // The output directory is checked (and its replacement staged) before the optimisation.
-    let staged = a
-        .out
-        .as_deref()
-        .map(OutputDir::prepare)
-        .transpose()
-        .map_err(CliError::output("--out"))?;
+    let staged = super::output::staged_out(a.out.as_deref())?;
     let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
     let evaluations = sweep_evaluations(&cases);
     let unsupported = cases

@@ -9,7 +9,6 @@ use super::output::{Table, write_json};
 use super::progress::Progress;
 use crate::case::{Case, parse};
 use crate::export::plots::{Figure, Series, Style, render_svg};
-use crate::export::write::OutputDir;
 use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
@@ -247,12 +246,7 @@ struct Prepared1 {
 
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let staged = a
-        .out
-        .as_deref()
-        .map(OutputDir::prepare)
-        .transpose()
-        .map_err(CliError::output("--out"))?;
+    let staged = super::output::staged_out(a.out.as_deref())?;
     let (case, design) = load(a)?;
     let cable = *case.cable.physical().ok_or_else(|| {
         CliError::Input(

@@ -6,9 +6,9 @@
 use crate::case::devices::LayoutCase;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
-use crate::model::CableProperties;
 use crate::model::forced::layout_motions;
 use crate::model::network::Network;
+use crate::model::{CableProperties, PhysicalTmd};
 use crate::refine::layout::{LayoutProblem, LayoutResult};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -49,6 +49,26 @@ pub struct LayoutResultDoc {
     pub sweep: LayoutSweepDoc,
     /// The refinement.
     pub refine: LayoutRefineDoc,
+}
+
+impl LayoutResultDoc {
+    /// The requirement against the design: "ζ ≥ … % in every listed mode and scenario: met
+    /// (margin …)", or "none given".
+    pub fn requirement_text(&self) -> String {
+        match (self.required_zeta, self.margin) {
+            (Some(q), Some(m)) => format!(
+                "ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
+                q * 100.0,
+                if self.requirement_met {
+                    "met"
+                } else {
+                    "NOT met"
+                },
+                m * 100.0
+            ),
+            _ => "none given".into(),
+        }
+    }
 }
 
 /// The objective of a several-device result.
@@ -209,32 +229,22 @@ fn physical_values(
     values: &[f64],
     p: &CableProperties,
 ) -> BTreeMap<&'static str, f64> {
-    let get = |name: &str| {
-        t.params
-            .iter()
-            .position(|(n, _)| *n == name)
-            .map(|i| values[i])
-    };
-    let (ml, w0, t_over_l) = (
-        p.mass_per_m * p.length_m,
-        p.omega0_rad_s(),
-        p.tension_n / p.length_m,
-    );
+    let get = |name: &str| t.value(values, name);
+    let t_over_l = p.tension_n / p.length_m;
     let mut out = BTreeMap::new();
     out.insert("position_m", get("position").unwrap_or(0.0) * p.length_m);
     let ratio = get("mass_ratio").or(get("inertance_ratio"));
     if let (Some(r), Some(nu), Some(eta)) = (ratio, get("freq_ratio"), get("damping_ratio")) {
-        let m = r * ml;
-        out.insert(
-            if t.kind == "tmd" {
-                "mass_kg"
-            } else {
-                "inertance_kg"
-            },
-            m,
-        );
-        out.insert("stiffness_n_per_m", m * (nu * w0).powi(2));
-        out.insert("damping_n_s_per_m", 2.0 * m * eta * nu * w0);
+        // A tuned inerter's inertance takes the TMD mass's place in the same algebra.
+        let tuned = PhysicalTmd::from_ratios(p, r, nu, eta);
+        let mass = if t.kind == "tmd" {
+            "mass_kg"
+        } else {
+            "inertance_kg"
+        };
+        out.insert(mass, tuned.mass_kg);
+        out.insert("stiffness_n_per_m", tuned.stiffness_n_per_m);
+        out.insert("damping_n_s_per_m", tuned.damping_n_s_per_m);
     }
     if let Some(xi) = get("viscous_coef") {
         out.insert(
@@ -354,16 +364,15 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
                 let omega = im * problem.scenarios[nominal].omega0_rad_s?;
                 let x = load.stroke_m?;
                 let c0 = case.spec.mr_passive_n_s_per_m;
-                let yield_force =
-                    (c_eq > c0).then(|| (c_eq - c0) * std::f64::consts::PI * omega * x / 4.0);
+                let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
                 Some(MrElementDoc {
                     equivalent_n_s_per_m: c_eq,
                     passive_n_s_per_m: c0,
                     reference_mode: reference,
                     freq_hz: omega / (2.0 * std::f64::consts::PI),
                     stroke_m: x,
-                    yield_force_n: yield_force,
-                    peak_force_n: yield_force.map(|f| c0 * omega * x + f),
+                    yield_force_n: sized.map(|(f, _)| f),
+                    peak_force_n: sized.map(|(_, peak)| peak),
                 })
             });
             LayoutDeviceDoc {
@@ -465,19 +474,7 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
         doc.objective.kind,
         doc.objective.modes,
         if doc.verified { "yes" } else { "NO" },
-        match (doc.required_zeta, doc.margin) {
-            (Some(q), Some(m)) => format!(
-                "ζ ≥ {:.4} % in every listed mode and scenario, {} (margin {:+.4} %)",
-                q * 100.0,
-                if doc.requirement_met {
-                    "met"
-                } else {
-                    "NOT met"
-                },
-                m * 100.0
-            ),
-            _ => "none given".into(),
-        }
+        doc.requirement_text()
     );
     for d in &doc.devices {
         let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);

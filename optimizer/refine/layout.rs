@@ -110,6 +110,10 @@ impl LayoutEvaluation {
     pub fn worst(&self) -> f64 {
         self.pieces.iter().copied().fold(f64::INFINITY, f64::min)
     }
+    /// Σ max(0, −piece): how far the pieces fall short of 0 (min-mass: of the requirement).
+    pub fn violation(&self) -> f64 {
+        self.pieces.iter().map(|p| (-p).max(0.0)).sum()
+    }
     /// Whether every scenario's spectrum is verified.
     pub fn verified(&self) -> bool {
         self.scenarios.iter().all(|s| s.spectrum.verified)
@@ -179,24 +183,20 @@ impl<'a> LayoutProblem<'a> {
 
     /// Σ μ of the TMDs at `values`, and its slope along each axis at u.
     fn mass(&self, values: &[Vec<f64>], u: &[f64]) -> (f64, Vec<f64>) {
-        let mut total = 0.0;
-        for (t, v) in self.case.devices.iter().zip(values) {
-            if t.kind == "tmd" {
-                total += t
-                    .params
-                    .iter()
-                    .zip(v)
-                    .find(|((n, _), _)| *n == "mass_ratio")
-                    .map_or(0.0, |(_, x)| *x);
-            }
-        }
+        let total = self
+            .case
+            .devices
+            .iter()
+            .zip(values)
+            .filter(|(t, _)| t.kind == "tmd")
+            .filter_map(|(t, v)| t.value(v, "mass_ratio"))
+            .sum();
         let slope = self
             .axes
             .iter()
             .zip(u)
             .map(|(a, &x)| {
-                let t = &self.case.devices[a.device];
-                if t.kind == "tmd" && t.params[a.param].0 == "mass_ratio" {
+                if self.is_mass(a) {
                     a.scale.slope(x)
                 } else {
                     0.0
@@ -204,6 +204,16 @@ impl<'a> LayoutProblem<'a> {
             })
             .collect();
         (total, slope)
+    }
+
+    /// Whether an axis is a TMD's mass ratio.
+    fn is_mass(&self, a: &Axis) -> bool {
+        self.case.devices[a.device].is_tmd_mass(a.param)
+    }
+
+    /// Grid points of the sweep.
+    pub fn points(&self) -> u64 {
+        (self.resolution() as u64).saturating_pow(self.axes.len() as u32)
     }
 
     /// The layout of `values` in scenario `s`, checked (a problem names the device field).
@@ -272,7 +282,7 @@ impl<'a> LayoutProblem<'a> {
     pub fn rank(&self, e: &LayoutEvaluation) -> f64 {
         match self.case.objective.kind {
             ObjectiveKind::MinMass => {
-                let violation: f64 = e.pieces.iter().map(|p| (-p).max(0.0)).sum();
+                let violation = e.violation();
                 if violation == 0.0 {
                     -e.mass
                 } else {
@@ -366,7 +376,7 @@ pub fn sweep(
     let start = Instant::now();
     let d = problem.axes.len();
     let r = problem.resolution();
-    let points = (r as u64).saturating_pow(d as u32);
+    let points = problem.points();
     let scenarios = problem.scenarios.len();
     if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
         return Err(LayoutRunError::TooLarge { points, scenarios });
@@ -460,9 +470,7 @@ fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> Terms {
 /// margins' ℓ1 violation).
 fn merit(kind: ObjectiveKind, e: &LayoutEvaluation, rho: f64) -> f64 {
     match kind {
-        ObjectiveKind::MinMass => {
-            -(e.mass + rho * e.pieces.iter().map(|p| (-p).max(0.0)).sum::<f64>())
-        }
+        ObjectiveKind::MinMass => -(e.mass + rho * e.violation()),
         _ => e.worst(),
     }
 }
@@ -490,10 +498,7 @@ pub fn refine_one(
     let mass_range: f64 = problem
         .axes
         .iter()
-        .filter(|a| {
-            let t = &case.devices[a.device];
-            t.kind == "tmd" && t.params[a.param].0 == "mass_ratio"
-        })
+        .filter(|a| problem.is_mass(a))
         .map(|a| a.scale.hi - a.scale.lo)
         .sum::<f64>()
         .max(1e-6);
@@ -532,16 +537,8 @@ pub fn refine_one(
             .zip(&step.delta)
             .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
             .collect();
-        let ratio = match problem.evaluate(&u_new, false) {
-            Ok(next) => {
-                let ratio = (merit(kind, &next, rho) - merit(kind, &eval, rho)) / step.predicted;
-                if ratio >= tr.accept_ratio {
-                    eval = next;
-                }
-                ratio
-            }
-            Err(_) => -1.0,
-        };
+        let next = problem.evaluate(&u_new, false);
+        let ratio = tr.judge(&mut eval, next, |e| merit(kind, e, rho), step.predicted);
         radius = tr.next_radius(radius, ratio, &step.delta);
         if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;
@@ -562,9 +559,7 @@ pub fn run_layout(
     observer: &dyn super::RunObserver,
 ) -> Result<LayoutResult, LayoutRunError> {
     let problem = LayoutProblem::new(case);
-    let r = problem.resolution();
-    let points = (r as u64).saturating_pow(problem.axes.len() as u32);
-    observer.stage("sweep", points);
+    observer.stage("sweep", problem.points());
     struct Forward<'a>(&'a dyn super::RunObserver);
     impl SweepObserver for Forward<'_> {
         fn progress(&self, done: u64, total: u64) {

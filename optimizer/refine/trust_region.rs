@@ -60,6 +60,27 @@ impl TrustRegionSettings {
         }
     }
 
+    /// Judges a step: `next`, the design after it (an error where it could not be
+    /// evaluated), replaces `current` when its merit gain is at least
+    /// [`Self::accept_ratio`] of the `predicted` one. The gain's ratio to the prediction
+    /// (−1 for a failed evaluation).
+    pub fn judge<E, X>(
+        &self,
+        current: &mut E,
+        next: Result<E, X>,
+        merit: impl Fn(&E) -> f64,
+        predicted: f64,
+    ) -> f64 {
+        let Ok(next) = next else {
+            return -1.0;
+        };
+        let ratio = (merit(&next) - merit(current)) / predicted;
+        if ratio >= self.accept_ratio {
+            *current = next;
+        }
+        ratio
+    }
+
     /// The settings `run` uses.
     pub const DEFAULT: TrustRegionSettings = TrustRegionSettings {
         accept_ratio: 0.1,
@@ -397,18 +418,13 @@ pub fn refine(
             .zip(&step.delta)
             .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
             .collect();
-        let ratio = match evaluate_followed(case, scenarios, coords, &eval, &u_new) {
-            Ok(next) => {
-                let actual = merit(case, scenarios, &next, rho, rho_c)
-                    - merit(case, scenarios, &eval, rho, rho_c);
-                let ratio = actual / step.predicted;
-                if ratio >= tr.accept_ratio {
-                    eval = next;
-                }
-                ratio
-            }
-            Err(_) => -1.0,
-        };
+        let next = evaluate_followed(case, scenarios, coords, &eval, &u_new);
+        let ratio = tr.judge(
+            &mut eval,
+            next,
+            |e| merit(case, scenarios, e, rho, rho_c),
+            step.predicted,
+        );
         radius = tr.next_radius(radius, ratio, &step.delta);
         if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;

@@ -261,7 +261,35 @@ struct Solver<'a, M: Modal> {
     options: NewtonOptions<f64>,
 }
 
-impl<M: Modal> Solver<'_, M> {
+impl<'a, M: Modal> Solver<'a, M> {
+    /// A search over `system` with the trivial root's (multiplicity, radius) `zero`: the
+    /// negative real axis scanned in `samples` steps out to 100 times the far-field radius,
+    /// then the devices' own roots seeded (and a heavy TMD's lowest root, far below its own
+    /// root; a light TMD's is found from the own root and the bare-cable seeds).
+    fn start(system: &'a M, (zero_multiplicity, zero_radius): (u32, f64), samples: usize) -> Self {
+        let far = system.far_field_radius();
+        let mut solver = Solver {
+            system,
+            found: Found::default(),
+            zero_multiplicity,
+            zero_radius,
+            re_lo: -(4.0f64).max(1.25 * far + 1.0),
+            options: NewtonOptions::reference(),
+        };
+        solver.scan_real_axis(100.0 * far.max(1.0), samples);
+        solver.update_left_edge();
+        let own_roots = system.own_roots();
+        for &r in own_roots.iter().filter(|z| z.im > 0.0) {
+            solver.seed(r);
+        }
+        if let Some(w) = system.static_coupled_frequency()
+            && own_roots.iter().all(|z| w < 0.5 * z.abs())
+        {
+            solver.seed(Complex::new(-0.01 * w, w));
+        }
+        solver
+    }
+
     fn seed(&mut self, seed: Complex<f64>) {
         // A seed on a known root would start on a pole of the deflated function.
         let seed = if self.found.is_known(seed) {
@@ -295,11 +323,7 @@ impl<M: Modal> Solver<'_, M> {
     }
 
     /// Sign changes of F along the negative real axis, bisected to full precision.
-    fn scan_real_axis(&mut self, extent: f64) {
-        self.scan_real_axis_with(extent, 800);
-    }
-
-    fn scan_real_axis_with(&mut self, extent: f64, samples: usize) {
+    fn scan_real_axis(&mut self, extent: f64, samples: usize) {
         let f = |x: f64| self.system.characteristic(Complex::real(-x)).f.re;
         let lo = self.zero_radius.ln();
         let hi = extent.ln();
@@ -387,6 +411,17 @@ fn static_coupled_frequency(system: &System<f64>) -> Option<f64> {
     Some(freq_ratio / (1.0 + stiffness_ratio).sqrt())
 }
 
+/// The nearest of the device's own roots, its static coupled frequency and 1: the scale of
+/// the neighbourhood of S = 0 that holds no other root.
+fn nearest_own_scale(system: &impl Modal) -> f64 {
+    system
+        .own_roots()
+        .iter()
+        .map(|z| z.abs())
+        .chain(system.static_coupled_frequency())
+        .fold(1.0, f64::min)
+}
+
 /// Multiplicity of S = 0 ([`System::zero_multiplicity`]) and a radius around it with no other
 /// root: the radius starts at a fifth of the nearest of the device's own roots, its static
 /// coupled frequency and 1, and shrinks until the circle counts exactly the trivial root (a
@@ -394,13 +429,7 @@ fn static_coupled_frequency(system: &System<f64>) -> Option<f64> {
 /// is never taken for part of it).
 fn trivial_root(system: &impl Modal) -> (u32, f64) {
     let order = system.zero_multiplicity();
-    let nearest = system
-        .own_roots()
-        .iter()
-        .map(|z| z.abs())
-        .chain(system.static_coupled_frequency())
-        .fold(1.0, f64::min);
-    let mut radius = 0.2 * nearest.max(1e-6);
+    let mut radius = 0.2 * nearest_own_scale(system).max(1e-6);
     while radius > MIN_ZERO_RADIUS && count_in_circle(system, Complex::zero(), radius) != Ok(order)
     {
         radius /= 4.0;
@@ -473,30 +502,7 @@ fn band_edges(freqs: &[f64], top: f64, found: &[Complex<f64>]) -> Vec<f64> {
 /// verified band by band.
 pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
     assert!(modes >= 1, "at least one cable mode");
-    let (zero_multiplicity, zero_radius) = trivial_root(system);
-    let far = system.far_field_radius();
-    let mut solver = Solver {
-        system,
-        found: Found::default(),
-        zero_multiplicity,
-        zero_radius,
-        re_lo: -(4.0f64).max(1.25 * far + 1.0),
-        options: NewtonOptions::reference(),
-    };
-    solver.scan_real_axis(100.0 * far.max(1.0));
-    solver.update_left_edge();
-
-    let own_roots = system.own_roots();
-    for &r in own_roots.iter().filter(|z| z.im > 0.0) {
-        solver.seed(r);
-    }
-    // A heavy TMD's lowest root, far below its own root (a light TMD's is found from the own
-    // root and the bare-cable seeds).
-    if let Some(w) = system.static_coupled_frequency()
-        && own_roots.iter().all(|z| w < 0.5 * z.abs())
-    {
-        solver.seed(Complex::new(-0.01 * w, w));
-    }
+    let mut solver = Solver::start(system, trivial_root(system), REAL_AXIS_SAMPLES);
     let mut seeded = 0;
     let mut bands_top = modes;
     loop {
@@ -532,7 +538,9 @@ pub fn solve_modes(system: &impl Modal, modes: usize) -> Spectrum {
     }
 }
 
-/// Real-axis samples of the screen ([`screen_modes`]); the verified solver takes 800.
+/// Real-axis samples of the verified solver.
+const REAL_AXIS_SAMPLES: usize = 800;
+/// Real-axis samples of the screen ([`screen_modes`]).
 const SCREEN_REAL_SAMPLES: usize = 120;
 
 /// A sweep's screen of the modes of `system` up to cable mode `modes`: the verified solver's
@@ -541,26 +549,11 @@ const SCREEN_REAL_SAMPLES: usize = 120;
 /// on it is re-solved with [`solve_modes`].
 pub fn screen_modes(system: &impl Modal, modes: usize) -> Spectrum {
     assert!(modes >= 1, "at least one cable mode");
-    let nearest = system
-        .own_roots()
-        .iter()
-        .map(|z| z.abs())
-        .chain(system.static_coupled_frequency())
-        .fold(1.0, f64::min);
-    let far = system.far_field_radius();
-    let mut solver = Solver {
-        system,
-        found: Found::default(),
-        zero_multiplicity: system.zero_multiplicity(),
-        zero_radius: 0.05 * nearest.max(1e-6),
-        re_lo: -(4.0f64).max(1.25 * far + 1.0),
-        options: NewtonOptions::reference(),
-    };
-    solver.scan_real_axis_with(100.0 * far.max(1.0), SCREEN_REAL_SAMPLES);
-    solver.update_left_edge();
-    for &r in system.own_roots().iter().filter(|z| z.im > 0.0) {
-        solver.seed(r);
-    }
+    let zero = (
+        system.zero_multiplicity(),
+        0.05 * nearest_own_scale(system).max(1e-6),
+    );
+    let mut solver = Solver::start(system, zero, SCREEN_REAL_SAMPLES);
     let bare = bare_modes(&system.cable_model(), modes + 2);
     for m in &bare {
         solver.seed(Complex::imag(m.freq));

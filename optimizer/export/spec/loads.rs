@@ -83,8 +83,8 @@ pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
             continue;
         };
         let omega = 2.0 * PI * load.freq_hz;
-        let yield_force = (c_eq >= c0).then(|| (c_eq - c0) * PI * omega * load.stroke_m / 4.0);
-        if yield_force.is_none() {
+        let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, load.stroke_m);
+        if sized.is_none() {
             warnings.push(format!(
                 "scenario {i}: the MR element's passive part C0 = {c0} N·s/m exceeds the required {c_eq:.1} N·s/m; choose a smaller element"
             ));
@@ -95,8 +95,8 @@ pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
             equivalent_n_s_per_m: c_eq,
             freq_hz: load.freq_hz,
             stroke_m: load.stroke_m,
-            yield_force_n: yield_force,
-            peak_force_n: yield_force.map(|f| c0 * omega * load.stroke_m + f),
+            yield_force_n: sized.map(|(f, _)| f),
+            peak_force_n: sized.map(|(_, peak)| peak),
         });
     }
     MrSpec {

@@ -459,6 +459,17 @@ fn rk4(s: &mut [f64], h: f64, f: impl Fn(f64, &[f64], &mut [f64])) {
     }
 }
 
+/// The Bingham element with passive part `c0` (N·s/m) whose first harmonic at stroke
+/// amplitude X (m) and ω (rad/s) is the viscous `c_eq` (the inverse of
+/// [`MrElement::equivalent`]): (yield force (C_eq − C0)·π·ω·X/4, peak force C0·ω·X + F_y), N;
+/// None where C0 alone exceeds C_eq.
+pub fn bingham_sizing(c_eq: f64, c0: f64, omega: f64, stroke_m: f64) -> Option<(f64, f64)> {
+    (c_eq >= c0).then(|| {
+        let yield_force = (c_eq - c0) * PI * omega * stroke_m / 4.0;
+        (yield_force, c0 * omega * stroke_m + yield_force)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
