@@ -308,7 +308,7 @@ fn bench_times_two_devices_beside_one() {
     assert_eq!(doc["devices"], 2);
     // Every random pair has its three cable modes; the figures are the same run's.
     assert_eq!(doc["two_devices"]["failed_points"], 0);
-    assert_eq!(doc["two_devices"]["points"], 2000);
+    assert_eq!(doc["two_devices"]["points"], 3000);
     let ratio = f(&doc["two_over_one"]);
     let (one, two) = (
         f(&doc["one_device"]["points_per_s"]),

@@ -77,7 +77,7 @@ pub fn bench_job(
 }
 
 /// Points of `--devices 2` (each a screened solve of the layout's characteristic function).
-pub const TWO_DEVICE_POINTS: u64 = 2000;
+pub const TWO_DEVICE_POINTS: u64 = 20_000;
 
 /// A seeded uniform draw in [0, 1) for point `i`, coordinate `k` (splitmix64).
 fn draw(seed: u32, i: u64, k: u64) -> f64 {

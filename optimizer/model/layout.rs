@@ -25,7 +25,7 @@
 
 use super::characteristic::{CableModel, CharValue, sag_weights};
 use super::complex::{Complex, scaled_sinh_cosh};
-use super::network::{Network, NetworkError, Ratio};
+use super::network::{Network, NetworkError, Ratio, amplitude_ratio_of};
 use std::f64::consts::PI;
 
 type C = Complex<f64>;
@@ -46,6 +46,12 @@ pub struct Attached {
     pub network: Network,
     /// Its reduced N/D.
     pub ratio: Ratio,
+    /// Its own roots (the zeros of D) with Im S ≥ 0, S ≠ 0.
+    pub own_roots: Vec<C>,
+    /// The largest |S| of its own and its far-field roots (those of N − 2D).
+    pub far_field_radius: f64,
+    /// What its amplitude ratio β is made of, for a device with a mode of its own.
+    pub amplitude: Option<(Ratio, Ratio)>,
 }
 
 /// A cable with its devices: everything that fixes the characteristic function.
@@ -144,6 +150,19 @@ impl Layout {
             let ratio = network
                 .ratio()
                 .map_err(|source| LayoutError::Network { index, source })?;
+            let roots = ratio.d.roots();
+            let far = ratio.n.add(&ratio.d.scale(-2.0)).roots();
+            let far_field_radius = far
+                .iter()
+                .chain(&roots)
+                .map(|z| z.abs())
+                .filter(|r| r.is_finite())
+                .fold(0.0, f64::max);
+            let own_roots = roots
+                .into_iter()
+                .filter(|z| z.im >= 0.0 && z.abs() > 0.0)
+                .collect();
+            let amplitude = network.amplitude_parts();
             out.push((
                 index,
                 Attached {
@@ -151,6 +170,9 @@ impl Layout {
                     position,
                     network,
                     ratio,
+                    own_roots,
+                    far_field_radius,
+                    amplitude,
                 },
             ));
         }
@@ -178,19 +200,40 @@ impl Layout {
 
     /// F(S) and dF/dS (module docs).
     pub fn characteristic(&self, s: C) -> CharValue<f64> {
-        let (ps, w) = jets(s, self.intrinsic);
+        let (ps, w, q) = jets(s, self.intrinsic);
+        if self.lambda2 == 0.0 {
+            return self.taut_characteristic(s, ps, w, q);
+        }
         let mut m = START;
         let mut at = 0.0;
         for dev in &self.devices {
-            m = segment(&m, w, &even_functions(w, dev.position - at));
+            m = segment(&m, w, &even_functions(w, q, dev.position - at, true));
             let z = dev.ratio.eval(s);
             let d = Jet { v: z.d, d: z.dd };
             let g = ps * Jet { v: z.n, d: z.dn };
             m = device(&m, d, g);
             at = dev.position;
         }
-        m = segment(&m, w, &even_functions(w, 1.0 - at));
+        m = segment(&m, w, &even_functions(w, q, 1.0 - at, true));
         end_value(&m, self.lambda2)
+    }
+
+    /// The taut cable's F = m_vh: the minors m_vh and m_v′h alone propagate among
+    /// themselves (they are the plain string's (v, v′) from v = 0, v′ = 1), and need only
+    /// cosh(ql) and sinh(ql)/q.
+    fn taut_characteristic(&self, s: C, ps: Jet, w: Jet, q: C) -> CharValue<f64> {
+        let (mut vh, mut v1h) = (Jet::zero(), Jet::ONE);
+        let mut at = 0.0;
+        for dev in &self.devices {
+            (vh, v1h) = taut_segment(vh, v1h, w, taut_even(w, q, dev.position - at));
+            let z = dev.ratio.eval(s);
+            let d = Jet { v: z.d, d: z.dd };
+            let g = ps * Jet { v: z.n, d: z.dn };
+            (vh, v1h) = (d * vh, d * v1h + g * vh);
+            at = dev.position;
+        }
+        let (vh, _) = taut_segment(vh, v1h, w, taut_even(w, q, 1.0 - at));
+        CharValue { f: vh.v, df: vh.d }
     }
 
     /// The order of the zero of F at S = 0: each device contributes min(ord N + 1, ord D)
@@ -209,8 +252,7 @@ impl Layout {
     pub fn own_roots(&self) -> Vec<C> {
         self.devices
             .iter()
-            .flat_map(|d| d.ratio.d.roots())
-            .filter(|z| z.im >= 0.0 && z.abs() > 0.0)
+            .flat_map(|d| d.own_roots.iter().copied())
             .collect()
     }
 
@@ -220,12 +262,7 @@ impl Layout {
     pub fn far_field_radius(&self) -> f64 {
         self.devices
             .iter()
-            .flat_map(|d| {
-                let far = d.ratio.n.add(&d.ratio.d.scale(-2.0));
-                far.roots().into_iter().chain(d.ratio.d.roots())
-            })
-            .map(|z| z.abs())
-            .filter(|r| r.is_finite())
+            .map(|d| d.far_field_radius)
             .fold(0.0, f64::max)
     }
 
@@ -250,9 +287,9 @@ impl Layout {
     /// if it has one.
     pub fn amplitude_ratio(&self, index: usize, s: C) -> Option<f64> {
         self.device(index)?
-            .network
-            .amplitude_ratio(s)
-            .map(|b| b.abs())
+            .amplitude
+            .as_ref()
+            .map(|parts| amplitude_ratio_of(parts, s).abs())
             .filter(|b| b.is_finite())
     }
 
@@ -286,19 +323,20 @@ pub fn one_device_terms(
     position: f64,
     s: C,
 ) -> (CharValue<f64>, CharValue<f64>) {
-    let (ps, w) = jets(s, intrinsic);
+    let (ps, w, q) = jets(s, intrinsic);
     // The part before the device is common to both terms, and so are the far segment's
     // functions: each is computed once.
-    let near = segment(&START, w, &even_functions(w, position));
-    let far = even_functions(w, 1.0 - position);
+    let all = lambda2 != 0.0;
+    let near = segment(&START, w, &even_functions(w, q, position, all));
+    let far = even_functions(w, q, 1.0 - position, all);
     // t_D: the device map with D = 1, N = 0 is the identity; t_N: D = 0, πS·N = πS.
     let td = segment(&near, w, &far);
     let tn = segment(&device(&near, Jet::zero(), ps), w, &far);
     (end_value(&td, lambda2), end_value(&tn, lambda2))
 }
 
-/// πS and w = q² = π²(S² + c̄S) at `s`, with their S-derivatives.
-fn jets(s: C, intrinsic: f64) -> (Jet, Jet) {
+/// πS and w = q² = π²(S² + c̄S) at `s`, with their S-derivatives, and q = √w.
+fn jets(s: C, intrinsic: f64) -> (Jet, Jet, C) {
     let ps = Jet {
         v: s.scale(PI),
         d: C::real(PI),
@@ -307,7 +345,7 @@ fn jets(s: C, intrinsic: f64) -> (Jet, Jet) {
         v: (s * s + s.scale(intrinsic)).scale(PI * PI),
         d: (s.scale(2.0) + C::real(intrinsic)).scale(PI * PI),
     };
-    (ps, w)
+    (ps, w, w.v.sqrt())
 }
 
 /// The minors at x = 0: the first solution (v′ = 1) against the second (h = 1).
@@ -351,6 +389,57 @@ fn segment(m: &[Jet; 6], w: Jet, e: &Even) -> [Jet; 6] {
     out
 }
 
+/// [`segment`] on the taut cable's two minors (m_vh, m_v′h), given (e0, e1).
+#[inline(always)]
+fn taut_segment(vh: Jet, v1h: Jet, w: Jet, (e0, e1): (Jet, Jet)) -> (Jet, Jet) {
+    (e0 * vh + e1 * v1h, w * e1 * vh + e0 * v1h)
+}
+
+/// e0 and e1 of [`even_functions`] alone (the taut cable's), on the same scale σ.
+#[inline(always)]
+fn taut_even(w: Jet, q: C, l: f64) -> (Jet, Jet) {
+    let z = q.scale(l);
+    let x = w.v.scale(l * l);
+    let size2 = x.norm_sqr();
+    let (e0, e1, d0, d1) = if size2 < SERIES_BELOW * SERIES_BELOW {
+        let sigma = (-z.re.abs()).exp();
+        let size = size2.sqrt();
+        let (mut s0, mut s1, mut t0, mut t1) = (C::zero(), C::zero(), C::zero(), C::zero());
+        let (mut power, mut power_prev, mut size_k) = (C::one(), C::zero(), 1.0);
+        for k in 0..SERIES_TERMS {
+            let (a0, a1) = (INV_FACTORIAL[2 * k], INV_FACTORIAL[2 * k + 1]);
+            if size_k * a0 < SERIES_CUTOFF {
+                break;
+            }
+            let kf = k as f64;
+            s0 += power.scale(a0);
+            s1 += power.scale(a1);
+            t0 += power_prev.scale(kf * a0);
+            t1 += power_prev.scale(kf * a1);
+            power_prev = power;
+            power *= x;
+            size_k *= size;
+        }
+        let l2 = l * l;
+        (
+            s0.scale(sigma),
+            s1.scale(l * sigma),
+            t0.scale(sigma * l2),
+            t1.scale(l * sigma * l2),
+        )
+    } else {
+        let (sh, ch) = scaled_sinh_cosh(z);
+        let e1 = sh / q;
+        (
+            ch,
+            e1,
+            e1.scale(0.5 * l),
+            (ch.scale(l) - e1).scale(0.5) / w.v,
+        )
+    };
+    (Jet { v: e0, d: d0 * w.d }, Jet { v: e1, d: d1 * w.d })
+}
+
 /// A device's map on the minors, times its D: v′ gains g·v (g = πS·N), every state D.
 fn device(m: &[Jet; 6], d: Jet, g: Jet) -> [Jet; 6] {
     let mut out = [Jet::zero(); 6];
@@ -381,64 +470,93 @@ struct Even {
 
 /// |w|·l² below which the power series are used (the closed forms divide differences by w).
 const SERIES_BELOW: f64 = 4.0;
-/// Terms of the series: the last, 4^k/(2k)!, is below 1e-30 at k = 24.
-const SERIES_TERMS: usize = 24;
-
-/// Σ_k a_k·x^k and its x-derivative.
-fn power_series(x: C, a: impl Fn(usize) -> f64) -> (C, C) {
-    let mut sum = C::zero();
-    let mut dsum = C::zero();
-    let mut power = C::one(); // x^k
-    let mut power_prev = C::zero(); // x^{k−1}
-    for k in 0..SERIES_TERMS {
-        let ak = a(k);
-        sum += power.scale(ak);
-        dsum += power_prev.scale(k as f64 * ak);
-        power_prev = power;
-        power *= x;
+/// Terms of the series: for |x| < 4 the last, 4^15/30!, is below 1e-23.
+const SERIES_TERMS: usize = 16;
+/// A series term |x|^k/(2k)! below this ends the sum (its sum is 1 + O(|x|)).
+const SERIES_CUTOFF: f64 = 1e-18;
+/// 1/n!, n = 0 .. 2·SERIES_TERMS + 4.
+const INV_FACTORIAL: [f64; 2 * SERIES_TERMS + 4] = {
+    let mut t = [1.0; 2 * SERIES_TERMS + 4];
+    let mut n = 1;
+    while n < t.len() {
+        t[n] = t[n - 1] / n as f64;
+        n += 1;
     }
-    (sum, dsum)
-}
+    t
+};
 
-fn even_functions(w: Jet, l: f64) -> Even {
-    let q = w.v.sqrt();
+/// The even functions of a segment of length `l`, q = √w given; `all`: e2 … e5 as well
+/// (the sagging cable's minors need them, the taut cable's only e0 and e1).
+fn even_functions(w: Jet, q: C, l: f64, all: bool) -> Even {
     let z = q.scale(l);
     let sigma = (-z.re.abs()).exp();
     let x = w.v.scale(l * l);
     // Values, and derivatives with respect to w.
-    let (vals, dw) = if x.abs() < SERIES_BELOW {
+    let mut vals = [C::zero(); 6];
+    let mut dw = [C::zero(); 6];
+    if x.abs() < SERIES_BELOW {
         // e_j = l^j·Σ x^k/(2k + j)!  (j = 0..3),  e5 = −l⁴·Σ 2(k + 1)·x^k/(2k + 4)!;
-        // d/dw = l²·d/dx.
-        let mut vals = [C::zero(); 6];
-        let mut dw = [C::zero(); 6];
-        for j in 0..4 {
-            let (v, d) = power_series(x, |k| 1.0 / factorial(2 * k + j));
-            let lj = l.powi(j as i32) * sigma;
-            vals[j] = v.scale(lj);
-            dw[j] = d.scale(lj * l * l);
+        // d/dw = l²·d/dx. One pass over the powers of x for all of them.
+        let top = if all { 4 } else { 2 };
+        let mut sums = [C::zero(); 5];
+        let mut dsums = [C::zero(); 5];
+        let mut power = C::one(); // x^k
+        let mut power_prev = C::zero(); // x^{k−1}
+        let (size, mut size_k) = (x.abs(), 1.0); // |x|, |x|^k
+        for k in 0..SERIES_TERMS {
+            // The remaining terms fall faster than geometrically: stop once they are below
+            // the last digit (short segments need a few).
+            if size_k * INV_FACTORIAL[2 * k] < SERIES_CUTOFF {
+                break;
+            }
+            for j in 0..top {
+                let a = INV_FACTORIAL[2 * k + j];
+                sums[j] += power.scale(a);
+                dsums[j] += power_prev.scale(k as f64 * a);
+            }
+            if all {
+                let a = -2.0 * (k + 1) as f64 * INV_FACTORIAL[2 * k + 4];
+                sums[4] += power.scale(a);
+                dsums[4] += power_prev.scale(k as f64 * a);
+            }
+            power_prev = power;
+            power *= x;
+            size_k *= size;
         }
-        let (v, d) = power_series(x, |k| -2.0 * (k + 1) as f64 / factorial(2 * k + 4));
-        let l4 = l.powi(4) * sigma;
-        vals[5] = v.scale(l4);
-        dw[5] = d.scale(l4 * l * l);
-        (vals, dw)
+        let mut lj = sigma;
+        for j in 0..top {
+            vals[j] = sums[j].scale(lj);
+            dw[j] = dsums[j].scale(lj * l * l);
+            lj *= l;
+        }
+        if all {
+            let l4 = l.powi(4) * sigma;
+            vals[5] = sums[4].scale(l4);
+            dw[5] = dsums[4].scale(l4 * l * l);
+        }
     } else {
         let (sh, ch) = scaled_sinh_cosh(z);
-        let e0 = ch;
         let e1 = sh / q;
-        let e2 = (ch - C::real(sigma)) / w.v;
-        let e3 = (e1 - C::real(l * sigma)) / w.v;
-        let e5 = (e2.scale(2.0) - e1.scale(l)) / w.v;
-        let d0 = e1.scale(0.5 * l);
-        let d1 = (e2.scale(l) - e3).scale(0.5);
-        let d2 = (e1.scale(0.5 * l) - e2) / w.v;
-        let d3 = (e2.scale(l) - e3.scale(3.0)) / w.v.scale(2.0);
-        let d5 = (d2.scale(2.0) - d1.scale(l) - e5) / w.v;
-        (
-            [e0, e1, e2, e3, C::zero(), e5],
-            [d0, d1, d2, d3, C::zero(), d5],
-        )
-    };
+        vals[0] = ch;
+        vals[1] = e1;
+        dw[0] = e1.scale(0.5 * l);
+        // d(sinh(ql)/q)/dw = (l·cosh(ql) − sinh(ql)/q)/(2w)
+        dw[1] = (ch.scale(l) - e1).scale(0.5) / w.v;
+        if all {
+            let e2 = (ch - C::real(sigma)) / w.v;
+            let e3 = (e1 - C::real(l * sigma)) / w.v;
+            let e5 = (e2.scale(2.0) - e1.scale(l)) / w.v;
+            let d2 = (e1.scale(0.5 * l) - e2) / w.v;
+            let d3 = (e2.scale(l) - e3.scale(3.0)) / w.v.scale(2.0);
+            let d5 = (d2.scale(2.0) - dw[1].scale(l) - e5) / w.v;
+            vals[2] = e2;
+            vals[3] = e3;
+            vals[5] = e5;
+            dw[2] = d2;
+            dw[3] = d3;
+            dw[5] = d5;
+        }
+    }
     let jet = |j: usize| Jet {
         v: vals[j],
         d: dw[j] * w.d,
@@ -454,10 +572,6 @@ fn even_functions(w: Jet, l: f64) -> Even {
         sigma,
         length: l,
     }
-}
-
-fn factorial(n: usize) -> f64 {
-    (1..=n).map(|k| k as f64).product()
 }
 
 /// A value with its S-derivative (forward-mode differentiation of the transfer matrices).
@@ -656,9 +770,9 @@ mod tests {
         for w in [C::new(3.99, 0.01), C::new(-2.0, 3.46), C::new(0.0, -3.999)] {
             for l in [1.0, 0.3] {
                 let w = w.scale(1.0 / (l * l));
-                let a = even_functions(Jet { v: w, d: C::one() }, l);
+                let a = even_functions(Jet { v: w, d: C::one() }, w.sqrt(), l, true);
                 let wb = w.scale(1.0 + 2e-3);
-                let b = even_functions(Jet { v: wb, d: C::one() }, l);
+                let b = even_functions(Jet { v: wb, d: C::one() }, wb.sqrt(), l, true);
                 // Both sides of |w|l² = 4 (a just inside, b just outside when |w|l² ≈ 4):
                 // values and derivatives agree to the step's first order.
                 for (x, y) in [

@@ -471,15 +471,20 @@ impl Network {
     /// over the cable point's: 1 − X/X_first (for a TMD, the mass over the cable). `None`
     /// for a network without such a node.
     pub fn amplitude_ratio(&self, s: Complex<f64>) -> Option<Complex<f64>> {
+        self.amplitude_parts()
+            .map(|parts| amplitude_ratio_of(&parts, s))
+    }
+
+    /// The whole network's N/D and its first element's, of which β is made
+    /// ([`amplitude_ratio_of`]); `None` where [`Network::amplitude_ratio`] is.
+    pub fn amplitude_parts(&self) -> Option<(Ratio, Ratio)> {
         let Network::Series(v) = self else {
             return None;
         };
         if !self.carries_mass() {
             return None;
         }
-        let whole = self.raw_ratio().x(s);
-        let first = v[0].raw_ratio().x(s);
-        Some(Complex::one() - whole / first)
+        Some((self.raw_ratio(), v[0].raw_ratio()))
     }
 
     /// A readable form, for messages and reports.
@@ -521,6 +526,11 @@ fn fold(v: &[Network], op: fn(&Ratio, &Ratio) -> Ratio) -> Ratio {
     let mut it = v.iter().map(Network::raw_ratio);
     let first = it.next().expect("checked non-empty");
     it.fold(first, |acc, r| op(&acc, &r))
+}
+
+/// β = 1 − X/X_first from [`Network::amplitude_parts`].
+pub fn amplitude_ratio_of((whole, first): &(Ratio, Ratio), s: Complex<f64>) -> Complex<f64> {
+    Complex::one() - whole.x(s) / first.x(s)
 }
 
 struct Parser<'a> {

@@ -324,6 +324,9 @@ impl<'a, M: Modal> Solver<'a, M> {
 
     /// Sign changes of F along the negative real axis, bisected to full precision.
     fn scan_real_axis(&mut self, extent: f64, samples: usize) {
+        if samples == 0 {
+            return;
+        }
         let f = |x: f64| self.system.characteristic(Complex::real(-x)).f.re;
         let lo = self.zero_radius.ln();
         let hi = extent.ln();
@@ -543,17 +546,29 @@ const REAL_AXIS_SAMPLES: usize = 800;
 /// Real-axis samples of the screen ([`screen_modes`]).
 const SCREEN_REAL_SAMPLES: usize = 120;
 
+/// An own root with ζ at least this (or a real one) makes the screen scan the real axis: a
+/// heavily damped device may have over-damped roots that own its damper mode. Below it the
+/// device's mode is complex, and the over-damped roots the scan would find (a stiff
+/// dashpot's short-segment relaxation) label no device (MODEL.md §9).
+pub const SCREEN_HEAVY_OWN_ZETA: f64 = 0.7;
+
 /// A sweep's screen of the modes of `system` up to cable mode `modes`: the verified solver's
-/// seeds, deflated Newton and labels, without the argument-principle counts (and with a
-/// coarser scan of the real axis). Every mode is [`ModeStatus::Unverified`]; a design chosen
+/// seeds, deflated Newton and labels, without the argument-principle counts, and with a
+/// coarser scan of the real axis only where a device is heavily damped
+/// ([`SCREEN_HEAVY_OWN_ZETA`]). Every mode is [`ModeStatus::Unverified`]; a design chosen
 /// on it is re-solved with [`solve_modes`].
 pub fn screen_modes(system: &impl Modal, modes: usize) -> Spectrum {
     assert!(modes >= 1, "at least one cable mode");
+    let own = system.own_roots();
     let zero = (
         system.zero_multiplicity(),
         0.05 * nearest_own_scale(system).max(1e-6),
     );
-    let mut solver = Solver::start(system, zero, SCREEN_REAL_SAMPLES);
+    let heavy = own
+        .iter()
+        .any(|z| z.im == 0.0 || -z.re >= SCREEN_HEAVY_OWN_ZETA * z.abs());
+    let samples = if heavy { SCREEN_REAL_SAMPLES } else { 0 };
+    let mut solver = Solver::start(system, zero, samples);
     let bare = bare_modes(&system.cable_model(), modes + 2);
     for m in &bare {
         solver.seed(Complex::imag(m.freq));
