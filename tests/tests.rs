@@ -3,6 +3,7 @@
 
 mod bending;
 mod bridge;
+mod charts;
 mod cli;
 mod cli_frf;
 mod cli_run;

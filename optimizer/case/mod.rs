@@ -315,6 +315,10 @@ fn known_top() -> String {
     names.join(", ")
 }
 
+/// The built-in example case: the dissertation's 93 m cable with a mid-span TMD-MR (the
+/// default of `run`, and the charts' worked example).
+pub const EXAMPLE_CASE: &str = include_str!("../../cases/example-mid-span.toml");
+
 /// Parses and validates a case file's text. `source` names it in messages.
 pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);

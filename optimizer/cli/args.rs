@@ -38,6 +38,67 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Throughput of the sweep backends on the same seeded random designs.
     Bench(BenchArgs),
+    /// Universal design charts: the best damping a TMD-MR gives a mode over mass ratio ×
+    /// position for each λ², and the viscous damper's universal curve (CSV, SVG, charts.md).
+    Charts(ChartsArgs),
+}
+
+/// Which charts `charts` draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ChartKind {
+    /// The TMD-MR charts.
+    Tmd,
+    /// The viscous universal curves.
+    Viscous,
+}
+
+/// `cabledamp charts`.
+#[derive(Debug, Args)]
+pub struct ChartsArgs {
+    /// Which charts: tmd, viscous, or both (comma-separated; default both).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "tmd,viscous")]
+    pub device: Vec<ChartKind>,
+    /// Target cable modes, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1,2,3",
+        value_name = "LIST"
+    )]
+    pub modes: Vec<usize>,
+    /// λ² values, comma-separated (0 to 1000).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0,0.5,1,2,5,10",
+        value_name = "LIST",
+        allow_hyphen_values = true
+    )]
+    pub lambda2: Vec<f64>,
+    /// Grid density: every chart axis scaled by R (1: μ 10 × r1 13 values, (ν, η) 18 × 18
+    /// per cell, κ 49 values), 0.25 to 4.
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "R",
+        allow_hyphen_values = true
+    )]
+    pub resolution: f64,
+    /// Bending stiffness: every chart is the tensioned beam's (λ² 0 only).
+    #[command(flatten)]
+    pub bending: BendingArgs,
+    /// Sweep backend.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Write the charts here (a new or empty directory, or an earlier output of cabledamp).
+    #[arg(long, value_name = "DIR")]
+    pub out: std::path::PathBuf,
+    /// Print one JSON document instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Which backend runs a sweep.

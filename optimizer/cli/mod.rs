@@ -4,6 +4,7 @@ mod args;
 mod backend;
 mod bench;
 mod cable;
+mod charts;
 mod error;
 mod frf;
 mod modes;
@@ -85,5 +86,6 @@ pub fn run(cli: Cli, given: &Given) -> Result<ExitCode, CliError> {
         Command::Sweep(a) => sweep::run(&a, given, &mut stdout),
         Command::Simulate(a) => simulate::run(&a, given, &mut stdout),
         Command::Bench(a) => bench::run(&a, &mut stdout),
+        Command::Charts(a) => charts::run(&a, given, &mut stdout),
     }
 }

@@ -41,8 +41,13 @@ impl Progress {
 
     /// Advances the bar by one.
     pub fn tick(&self) {
+        self.advance(1);
+    }
+
+    /// Advances the bar by `n`.
+    pub fn advance(&self, n: u64) {
         self.reveal();
-        self.bar.inc(1);
+        self.bar.inc(n);
     }
 
     fn reveal(&self) {

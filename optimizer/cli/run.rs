@@ -20,7 +20,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// The built-in default case (the dissertation's example cable, first-mode TMD at mid-span).
-pub const DEFAULT_CASE: &str = include_str!("../../cases/example-mid-span.toml");
+pub const DEFAULT_CASE: &str = crate::case::EXAMPLE_CASE;
 
 /// Progress of both stages on one bar.
 struct Bars {

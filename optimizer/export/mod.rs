@@ -1,6 +1,7 @@
 //! Output documents: the result of `run` and the fabrication specification, and the one
 //! writer of every output file and directory ([`write`]).
 
+pub mod charts;
 pub mod figures;
 pub mod layout;
 pub mod plots;

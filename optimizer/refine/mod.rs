@@ -4,6 +4,7 @@
 //! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
 //! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
 
+pub mod chart;
 pub mod evaluate;
 pub mod layout;
 pub mod motion;
