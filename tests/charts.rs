@@ -215,6 +215,9 @@ fn bad_chart_input_exits_2_naming_the_flag_and_writes_nothing() {
         (vec!["--lambda2", "NaN"], "--lambda2"),
         (vec!["--resolution", "0"], "--resolution"),
         (vec!["--resolution", "inf"], "--resolution"),
+        // 3 modes × 6 λ² at resolution 4: 37 440 cells, beyond what one run refines.
+        (vec!["--resolution", "4"], "--resolution"),
+        (vec!["--device", "beam"], "--device"),
     ] {
         let mut all = vec!["charts", "--out", o];
         all.extend(args.iter());

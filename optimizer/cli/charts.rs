@@ -19,6 +19,10 @@ use std::time::Instant;
 pub const MAX_CHART_LAMBDA2: usize = 12;
 /// Largest λ² charted.
 pub const MAX_CHART_LAMBDA2_VALUE: f64 = 1000.0;
+/// Most TMD cells one run refines (each is a trust-region refinement and verified solves).
+pub const MAX_CHART_CELLS: u64 = 20_000;
+/// Most sweep points of one run's TMD charts.
+pub const MAX_CHART_POINTS: u64 = 20_000_000;
 /// The range of `--resolution`.
 pub const RESOLUTION_RANGE: (f64, f64) = (0.25, 4.0);
 
@@ -108,6 +112,16 @@ pub fn run(
             ChartKind::Viscous => ChartDevice::Viscous,
         })
         .collect();
+    if devices.contains(&ChartDevice::Tmd)
+        && (settings.tmd_cells() > MAX_CHART_CELLS || settings.tmd_points() > MAX_CHART_POINTS)
+    {
+        return Err(CliError::Input(format!(
+            "--resolution: {} makes {} TMD cells and {} sweep points, more than one run charts ({MAX_CHART_CELLS} cells, {MAX_CHART_POINTS} points); lower --resolution or chart fewer modes or λ²",
+            a.resolution,
+            settings.tmd_cells(),
+            settings.tmd_points()
+        )));
+    }
     let staged = super::output::staged_out(Some(&a.out))?.expect("--out is required");
     let mut backend = select(a.backend, None, Some(settings.tmd_points()))?;
     let info = backend.info();
