@@ -375,6 +375,33 @@ fn refine_cell(
     cell
 }
 
+/// The sweep job of one chart grid (every cable of its λ² slot the beam of the settings, if
+/// any), ranking by the max-min over `targets`.
+fn chart_job(
+    grid: Grid,
+    settings: &ChartSettings,
+    modes: usize,
+    targets: Vec<usize>,
+) -> (Grid, SweepJob) {
+    let grid = match settings.bending {
+        Some(b) => {
+            let cables = grid.values(SLOT_LAMBDA2).len();
+            grid.with_bending(vec![Some(b); cables])
+        }
+        None => grid,
+    };
+    let points = grid.points();
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        points,
+        modes,
+        Objective::max_min(targets),
+        1,
+    );
+    (grid, job)
+}
+
 /// A cell and its grid optimum (ζ, ν, η).
 struct CellStart {
     mode: usize,
@@ -415,19 +442,8 @@ fn tmd_charts(
             .with_slot_values(SLOT_POSITION, settings.positions.clone())
             .with_slot_values(SLOT_MASS_RATIO, settings.mass_ratios.clone())
             .with_slot_values(SLOT_FREQ_RATIO, tuning.clone());
-            let grid = match settings.bending {
-                Some(b) => grid.with_bending(vec![Some(b)]),
-                None => grid,
-            };
-            let points = grid.points();
-            let job = SweepJob::new(
-                grid.clone(),
-                Sampling::Grid,
-                points,
-                job_modes,
-                Objective::max_min(vec![0, mode]),
-                1,
-            );
+            let (grid, job) = chart_job(grid, settings, job_modes, vec![0, mode]);
+            let points = job.points;
             let cells = (points / per_cell) as usize;
             let mut best = vec![(f64::NEG_INFINITY, 0u64); cells];
             let mut sink = |start: u64, rows: &[FieldPoint]| -> std::io::Result<()> {
@@ -571,19 +587,8 @@ fn viscous_charts(
             )
             .with_slot_values(SLOT_LAMBDA2, settings.lambda2.clone())
             .with_slot_values(SLOT_DAMPING, coefs);
-            let grid = match settings.bending {
-                Some(b) => grid.with_bending(vec![Some(b); settings.lambda2.len()]),
-                None => grid,
-            };
-            let points = grid.points();
-            let job = SweepJob::new(
-                grid.clone(),
-                Sampling::Grid,
-                points,
-                job_modes,
-                Objective::max_min(vec![mode]),
-                1,
-            );
+            let (grid, job) = chart_job(grid, settings, job_modes, vec![mode]);
+            let points = job.points;
             let mut rows_all: Vec<ViscousPoint> = Vec::with_capacity(points as usize);
             let mut sink = |start: u64, rows: &[FieldPoint]| -> std::io::Result<()> {
                 for (k, row) in rows.iter().enumerate() {
