@@ -69,6 +69,9 @@ pub const DEFAULT_LAMBDA2: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0];
 pub const VISCOUS_POSITIONS: [f64; 4] = [0.01, 0.02, 0.05, 0.1];
 /// κ range of the viscous curves (log).
 pub const KAPPA_RANGE: (f64, f64) = (0.01, 100.0);
+/// A cell with |sin(nπr1)| below this is near a node of mode n: its refinement also starts
+/// from each quadrant's best grid point.
+pub const NEAR_NODE: f64 = 0.5;
 /// Golden-section steps of a viscous optimum (the bracket shrinks by 0.618 each).
 pub const GOLDEN_STEPS: usize = 40;
 
@@ -312,6 +315,7 @@ fn refine_cell(
     mass_ratio: f64,
     position: f64,
     grid: (f64, f64, f64),
+    quadrants: &[(f64, f64)],
 ) -> TmdCell {
     let (grid_zeta, nu0, eta0) = grid;
     let model = model_of(lambda2, bending);
@@ -340,16 +344,21 @@ fn refine_cell(
         TUNING_RANGE.0 * bare_frequency(&model, mode),
         TUNING_RANGE.1 * bare_frequency(&model, mode),
     );
-    // Two starts: the grid's best point, and the two-mode estimate (the cell's (ν, η) grid
-    // is too coarse for the narrow optimum of a TMD with a tiny modal mass ratio).
+    // Starts: the grid's best point, and the two-mode estimate (the cell's (ν, η) grid is too
+    // coarse for the narrow optimum of a TMD with a tiny modal mass ratio); near a node of
+    // the mode, where the max-min has several basins, also each quadrant's best grid point.
     let (nu_est, eta_est) = two_mode_estimate(&model, mode, mass_ratio, position);
-    for (nu, eta) in [
+    let mut starts = vec![
         (nu0, eta0),
         (
             nu_est.clamp(lo, hi),
             eta_est.clamp(DAMPING_RANGE.0, DAMPING_RANGE.1),
         ),
-    ] {
+    ];
+    if (mode as f64 * PI * position).sin().abs() < NEAR_NODE {
+        starts.extend_from_slice(quadrants);
+    }
+    for (nu, eta) in starts {
         let mut start = coords.design(&vec![0.5; coords.len()]);
         start.set_var(VarName::FreqRatio, None, nu);
         start.set_var(VarName::DampingRatio, None, eta);
@@ -409,6 +418,8 @@ struct CellStart {
     mass_ratio: f64,
     position: f64,
     grid: (f64, f64, f64),
+    /// The best (ν, η) of each quadrant of the cell's grid (other than the best point).
+    quadrants: Vec<(f64, f64)>,
 }
 
 /// The TMD charts: one sweep per (mode, λ²), then every cell refined.
@@ -445,13 +456,20 @@ fn tmd_charts(
             let (grid, job) = chart_job(grid, settings, job_modes, vec![0, mode]);
             let points = job.points;
             let cells = (points / per_cell) as usize;
-            let mut best = vec![(f64::NEG_INFINITY, 0u64); cells];
+            // Per cell: the best point, and the best of each quadrant of its (ν, η) grid.
+            let mut best = vec![[(f64::NEG_INFINITY, 0u64); 5]; cells];
             let mut sink = |start: u64, rows: &[FieldPoint]| -> std::io::Result<()> {
                 for (k, row) in rows.iter().enumerate() {
                     let index = start + k as u64;
                     let cell = (index / per_cell) as usize;
-                    if row.objective > best[cell].0 {
-                        best[cell] = (row.objective, index);
+                    let local = (index % per_cell) as usize;
+                    let high_nu = local / eta_count >= nu_count / 2;
+                    let high_eta = local % eta_count >= eta_count / 2;
+                    let q = 1 + 2 * usize::from(high_nu) + usize::from(high_eta);
+                    for slot in [0, q] {
+                        if row.objective > best[cell][slot].0 {
+                            best[cell][slot] = (row.objective, index);
+                        }
                     }
                 }
                 observer.advance(rows.len() as u64);
@@ -460,14 +478,24 @@ fn tmd_charts(
             let report =
                 run_sweep(&job, backend, Some(&mut sink), &Silent).map_err(|e| e.to_string())?;
             totals.0 += report.points;
-            for &(objective, index) in &best {
+            for b in &best {
+                let (objective, index) = b[0];
                 let p = grid.point(index);
+                let quadrants = b[1..]
+                    .iter()
+                    .filter(|(o, i)| o.is_finite() && *i != index)
+                    .map(|&(_, i)| {
+                        let q = grid.point(i);
+                        (q[SLOT_FREQ_RATIO], q[SLOT_DAMPING])
+                    })
+                    .collect();
                 grid_best.push(CellStart {
                     mode,
                     lambda2,
                     mass_ratio: p[SLOT_MASS_RATIO],
                     position: p[SLOT_POSITION],
                     grid: (objective.max(0.0), p[SLOT_FREQ_RATIO], p[SLOT_DAMPING]),
+                    quadrants,
                 });
             }
         }
@@ -485,6 +513,7 @@ fn tmd_charts(
                 c.mass_ratio,
                 c.position,
                 c.grid,
+                &c.quadrants,
             );
             observer.advance(1);
             c
@@ -777,9 +806,13 @@ pub const EXAMPLE_POSITION: f64 = 0.04;
 /// The worked example asks the chart for this factor over ζ_req.
 pub const EXAMPLE_MARGIN: f64 = 1.2;
 
-/// The example case with its TMD fixed at r1 and μ (ν and η free, as `run` designs them).
+/// The example case's cable with a TMD fixed at r1 and μ (ν and η free, as `run` designs
+/// them) and the example's objective and requirement.
 pub fn example_case_text(position: f64, mass_ratio: f64) -> String {
     let base = crate::case::EXAMPLE_CASE;
+    let cable = base
+        .find("[cable]")
+        .expect("the example case has a cable section");
     let design = base
         .find("[design]")
         .expect("the example case has a design section");
@@ -788,8 +821,13 @@ pub fn example_case_text(position: f64, mass_ratio: f64) -> String {
         .or_else(|| base.find("[objective]"))
         .expect("the example case has an objective");
     format!(
-        "{}[design]\nposition = {position}\nmass_ratio = {mass_ratio}\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n\n{}",
-        &base[..design],
+        "# The charts' worked example: the 93 m example cable (Wu 2006, Table 5-6) with the TMD-MR\n\
+         # the mode-1 chart gives for Sc >= 10 at r1 = {position}: mu read off the chart, the\n\
+         # tuning and the MR element's damping free.\n\
+         name = \"charts-worked-example\"\n\
+         description = \"93 m example cable, TMD-MR at r1 = {position}, mu = {mass_ratio} from the design charts\"\n\n\
+         {}[design]\nposition = {position}\nmass_ratio = {mass_ratio}\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n\n{}",
+        &base[cable..design],
         &base[objective..]
     )
 }
