@@ -20,7 +20,10 @@ use crate::roots::solve_modes;
 use crate::sweep::grid::{
     SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
 };
-use crate::sweep::{AxisSpec, FieldPoint, Grid, Sampling, SweepBackend, SweepJob, run_sweep};
+use crate::sweep::point::STATUS_OK;
+use crate::sweep::{
+    AxisSpec, FieldPoint, Grid, Sampling, Silent, SweepBackend, SweepJob, run_sweep,
+};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -63,8 +66,6 @@ pub const POSITION_RANGE: (f64, f64) = (0.02, 0.5);
 pub const TUNING_RANGE: (f64, f64) = (0.55, 1.15);
 /// η of a cell (log).
 pub const DAMPING_RANGE: (f64, f64) = (5e-4, 0.8);
-/// The default λ² list.
-pub const DEFAULT_LAMBDA2: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0];
 /// Positions of the viscous curves.
 pub const VISCOUS_POSITIONS: [f64; 4] = [0.01, 0.02, 0.05, 0.1];
 /// κ range of the viscous curves (log).
@@ -340,20 +341,23 @@ fn refine_cell(
     };
     let sc = scenarios(&case);
     let coords = Coordinates::new(&case, sc.len());
-    let (lo, hi) = (
-        TUNING_RANGE.0 * bare_frequency(&model, mode),
-        TUNING_RANGE.1 * bare_frequency(&model, mode),
-    );
+    let range = |var| {
+        coords
+            .coords
+            .iter()
+            .find(|c| c.var == var)
+            .map(|c| (c.lo, c.hi))
+            .expect("ν and η are free in a cell's case")
+    };
+    let ((nu_lo, nu_hi), (eta_lo, eta_hi)) =
+        (range(VarName::FreqRatio), range(VarName::DampingRatio));
     // Starts: the grid's best point, and the two-mode estimate (the cell's (ν, η) grid is too
     // coarse for the narrow optimum of a TMD with a tiny modal mass ratio); near a node of
     // the mode, where the max-min has several basins, also each quadrant's best grid point.
     let (nu_est, eta_est) = two_mode_estimate(&model, mode, mass_ratio, position);
     let mut starts = vec![
         (nu0, eta0),
-        (
-            nu_est.clamp(lo, hi),
-            eta_est.clamp(DAMPING_RANGE.0, DAMPING_RANGE.1),
-        ),
+        (nu_est.clamp(nu_lo, nu_hi), eta_est.clamp(eta_lo, eta_hi)),
     ];
     if (mode as f64 * PI * position).sin().abs() < NEAR_NODE {
         starts.extend_from_slice(quadrants);
@@ -457,7 +461,11 @@ fn tmd_charts(
             let points = job.points;
             let cells = (points / per_cell) as usize;
             // Per cell: the best point, and the best of each quadrant of its (ν, η) grid.
-            let mut best = vec![[(f64::NEG_INFINITY, 0u64); 5]; cells];
+            // (A cell whose every point failed keeps its first point, so that its μ and r1
+            // are its own.)
+            let mut best: Vec<[(f64, u64); 5]> = (0..cells as u64)
+                .map(|c| [(f64::NEG_INFINITY, c * per_cell); 5])
+                .collect();
             let mut sink = |start: u64, rows: &[FieldPoint]| -> std::io::Result<()> {
                 for (k, row) in rows.iter().enumerate() {
                     let index = start + k as u64;
@@ -523,9 +531,6 @@ fn tmd_charts(
     totals.3 += started.elapsed().as_secs_f64();
     Ok(cells)
 }
-
-struct Silent;
-impl crate::sweep::SweepObserver for Silent {}
 
 /// ζ_n of a dashpot ξ_v at r1 (verified solver), with the verdict.
 fn viscous_zeta(model: CableModel<f64>, position: f64, coef: f64, mode: usize) -> (f64, bool) {
@@ -620,7 +625,12 @@ fn viscous_charts(
             let points = job.points;
             let mut rows_all: Vec<ViscousPoint> = Vec::with_capacity(points as usize);
             let mut sink = |start: u64, rows: &[FieldPoint]| -> std::io::Result<()> {
-                for (k, row) in rows.iter().enumerate() {
+                // A point the backend failed to solve leaves a gap, not a NaN.
+                for (k, row) in rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| r.status == STATUS_OK)
+                {
                     let index = start + k as u64;
                     let p = grid.point(index);
                     let i = (index % kappa.len() as u64) as usize;
@@ -870,7 +880,7 @@ pub fn worked_example(
     let mu = (mu * scale).ceil() / scale;
     let case_text = example_case_text(r1, mu);
     let case = crate::case::parse(&case_text, "the worked example").map_err(|e| e.to_string())?;
-    let result = super::pipeline::run_case(&case, backend, &QuietRun).map_err(|e| e.to_string())?;
+    let result = super::pipeline::run_case(&case, backend, &Quiet).map_err(|e| e.to_string())?;
     let d = &result.evaluation.design;
     Ok(Some(WorkedExample {
         lambda2,
@@ -886,11 +896,6 @@ pub fn worked_example(
         case_text,
     }))
 }
-
-struct QuietRun;
-impl crate::sweep::SweepObserver for QuietRun {}
-impl super::trust_region::RefineObserver for QuietRun {}
-impl super::pipeline::RunObserver for QuietRun {}
 
 #[cfg(test)]
 mod tests {

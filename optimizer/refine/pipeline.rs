@@ -25,6 +25,9 @@ pub trait RunObserver: SweepObserver + RefineObserver {
     fn stage(&self, _name: &str, _total: u64) {}
 }
 
+impl SweepObserver for super::trust_region::Quiet {}
+impl RunObserver for super::trust_region::Quiet {}
+
 /// Largest design grid (points × scenarios) the sweep stage evaluates.
 pub const MAX_SWEEP_EVALUATIONS: u64 = 20_000_000;
 /// Grid size the automatic resolution aims at (points × scenarios).
