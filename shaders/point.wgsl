@@ -400,11 +400,16 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
         beam_first_order_seeds(sys, bare_base, &iterates, count);
     }
     if (warm.history == 0u && damper_is_light(sys)) {
+        // Mirrors solve_point_from: on a taut cable, not a mode with a node at the device.
         let aim = iterates[0].y;
+        let taut = !is_sag(sys) && !is_beam(sys);
         var nearest = 1u;
+        var nearest_moves = !taut || abs(r_sincos(PI * sys.position).x) >= PAIR_NODE;
         for (var k = 2u; k < count; k++) {
-            if (abs(bare_freq(bare_base, k - 1u) - aim) < abs(bare_freq(bare_base, nearest - 1u) - aim)) {
+            let moves = !taut || abs(r_sincos(PI * real(k) * sys.position).x) >= PAIR_NODE;
+            if (moves && (!nearest_moves || abs(bare_freq(bare_base, k - 1u) - aim) < abs(bare_freq(bare_base, nearest - 1u) - aim))) {
                 nearest = k;
+                nearest_moves = true;
             }
         }
         let pair = pair_seeds(sys, bare_freq(bare_base, nearest - 1u));
@@ -430,6 +435,17 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
             (*out).iterations += r.iterations;
             s = fold_upper(r.s);
             ok = r.converged && accept_root(s, &found, n_found);
+            // Mirrors solve_point_from: retries either side of a seed another slot's root took.
+            if (!ok && k >= 1u) {
+                let spacing = RETRY_OFFSET * seeds[k].y / real(k);
+                for (var side = 0u; side < 2u && !ok; side++) {
+                    let offset = select(spacing, -spacing, side == 0u);
+                    let retry = newton_deflated(sys, cx(seeds[k].x, seeds[k].y + offset), &found, n_found, zero, NEWTON_MAX_ITER);
+                    (*out).iterations += retry.iterations;
+                    s = fold_upper(retry.s);
+                    ok = retry.converged && accept_root(s, &found, n_found);
+                }
+            }
         }
         if (ok) {
             (*out).roots[k] = s;

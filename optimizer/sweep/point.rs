@@ -55,6 +55,13 @@ pub const DUPLICATE_TOLS: f64 = 100.0;
 pub const REAL_SEED_NUDGE: f64 = 0.05;
 /// See [`REAL_SEED_NUDGE`].
 pub const REAL_SEED_MIN_MODULUS: f64 = 0.1;
+/// A cable slot whose seed and deflated retry both fail (its seed sits on a root another
+/// slot took: a mid-span TMD tuned next to an even mode) retries, deflated, from this
+/// fraction of the mean mode spacing Im S/k below its seed, then above.
+pub const RETRY_OFFSET: f64 = 0.5;
+/// A taut-cable mode with |sin(kπr1)| below this has a node at the device: a light TMD is
+/// not seeded as a pair with it.
+pub const PAIR_NODE: f64 = 0.1;
 /// Newton steps on the cubic of [`pair_seeds`] to its third root.
 pub const PAIR_NEWTON_ITER: u32 = 10;
 /// A heavy-TMD candidate seed this close (|ΔS|²) to a known root is skipped.
@@ -384,10 +391,24 @@ fn solve_point_from<F: Real>(
     if warm.is_none() && has_damper && damper_is_light(&system.device) {
         // The damper and the cable mode nearest its tuning form a pair: seed both from the
         // local two-degree-of-freedom model.
+        // On a taut cable, not a mode with a node at the device: it does not move, and its
+        // slot keeps its own seed.
         let target = iterates[0].im;
+        let taut = system.model == CableModel::Taut;
+        let moves = |k: usize| {
+            !taut
+                || (F::from_f64(k as f64 * std::f64::consts::PI) * system.position)
+                    .sin_cos()
+                    .0
+                    .abs()
+                    >= F::from_f64(PAIR_NODE)
+        };
         let mut nearest = 1;
         for k in 2..count {
-            if (bare[k - 1] - target).abs() < (bare[nearest - 1] - target).abs() {
+            if moves(k)
+                && (!moves(nearest)
+                    || (bare[k - 1] - target).abs() < (bare[nearest - 1] - target).abs())
+            {
                 nearest = k;
             }
         }
@@ -417,6 +438,19 @@ fn solve_point_from<F: Real>(
             out.iterations += r.iterations;
             s = fold(r.s);
             ok = r.converged && accept(s, &found[..n_found]);
+            if !ok && k >= 1 {
+                let spacing = F::from_f64(RETRY_OFFSET) * seeds[k].im / F::from_f64(k as f64);
+                for offset in [-spacing, spacing] {
+                    let seed = Complex::new(seeds[k].re, seeds[k].im + offset);
+                    let r = newton(system, seed, &deflation, options);
+                    out.iterations += r.iterations;
+                    s = fold(r.s);
+                    ok = r.converged && accept(s, &found[..n_found]);
+                    if ok {
+                        break;
+                    }
+                }
+            }
         }
         if ok {
             out.roots[k] = s;
@@ -790,6 +824,36 @@ mod tests {
             got.zeta[0]
         );
         z
+    }
+
+    /// A mid-span TMD tuned high, between even modes: its damper seed lands on an even mode
+    /// (exact, untouched by the device) and the odd mode it pushed down has no seed of its
+    /// own; the retry either side of the seed finds it (Fig. 5-5's stiff end, modes 1–7).
+    #[test]
+    fn a_tmd_tuned_beside_an_even_mode_leaves_no_mode_missing() {
+        let bare = bare(&CableModel::Taut, 7);
+        // Without PAIR_NODE, 17 of 61 tunings from 3 to 9 lost mode 7 here. Known still: above
+        // ν ≈ 8 the damper root lies beyond the slots and the exact mode 8 takes its label,
+        // and at r1 = 0.25 tunings 5.3–6.1 lose a mode (the sweep's best points are
+        // re-verified in any case).
+        for nu in [5.6, 6.0, 6.95, 7.5, 7.9, 8.4, 8.9] {
+            let sys = System::new(
+                CableModel::Taut,
+                Device::Tmd {
+                    mass_ratio: 0.05,
+                    freq_ratio: nu,
+                    damping_ratio: 0.1 / nu.sqrt(),
+                },
+                0.5,
+            );
+            let got = label_point(&sys, &solve_point(&sys, &bare, 7, None, &point_options()), 7);
+            let reference = solve_modes(&sys, 7);
+            assert_eq!(got.status, STATUS_OK, "ν = {nu}");
+            for n in 1..=7 {
+                let z = reference.cable(n).unwrap().zeta().unwrap();
+                assert!((got.zeta[n] - z).abs() < 1e-9, "ν = {nu}, mode {n}: {} vs {z}", got.zeta[n]);
+            }
+        }
     }
 
     /// The point solver against the verified solver on a spread of configurations.
