@@ -22,6 +22,7 @@ mod limits;
 mod literature;
 mod mr;
 mod optimize;
+mod reproduce;
 mod simulate;
 mod spec;
 mod sweep;

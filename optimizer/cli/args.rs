@@ -41,6 +41,28 @@ pub enum Command {
     /// Universal design charts: the best damping a TMD-MR gives a mode over mass ratio ×
     /// position for each λ², and the viscous damper's universal curve (CSV, SVG, charts.md).
     Charts(ChartsArgs),
+    /// Regenerate the dissertation's parametric study (chapters 5, 6.5, 7, 8): every figure as
+    /// SVG and CSV, every printed number against the computed one in report.md.
+    Reproduce(ReproduceArgs),
+}
+
+/// `cabledamp reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Write the figures, CSVs and report.md here (a new or empty directory, or an earlier
+    /// output of cabledamp).
+    #[arg(long, value_name = "DIR", default_value = "reproduce")]
+    pub out: std::path::PathBuf,
+    /// Sweep backend for the curves (the compared numbers always come from the verified f64
+    /// solver).
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Print one JSON document instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Which charts `charts` draws.

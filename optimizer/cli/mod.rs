@@ -10,6 +10,7 @@ mod frf;
 mod modes;
 mod output;
 mod progress;
+mod reproduce;
 mod run;
 mod simulate;
 mod spec;
@@ -87,5 +88,6 @@ pub fn run(cli: Cli, given: &Given) -> Result<ExitCode, CliError> {
         Command::Simulate(a) => simulate::run(&a, given, &mut stdout),
         Command::Bench(a) => bench::run(&a, &mut stdout),
         Command::Charts(a) => charts::run(&a, given, &mut stdout),
+        Command::Reproduce(a) => reproduce::run(&a, &mut stdout),
     }
 }

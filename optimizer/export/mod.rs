@@ -5,6 +5,7 @@ pub mod charts;
 pub mod figures;
 pub mod layout;
 pub mod plots;
+pub mod reproduce;
 pub mod result;
 pub mod sheet;
 pub mod spec;

@@ -537,7 +537,7 @@ pub struct Peak {
 /// The maximiser of a unimodal `f` on [a, b] after `iterations` golden-section steps (one
 /// evaluation each: the interior point kept is reused).
 pub fn golden_section_max(
-    f: impl Fn(f64) -> f64,
+    mut f: impl FnMut(f64) -> f64,
     mut a: f64,
     mut b: f64,
     iterations: usize,

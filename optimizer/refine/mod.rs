@@ -11,6 +11,7 @@ pub mod motion;
 pub mod objective;
 pub mod pipeline;
 pub mod problem;
+pub mod reproduce;
 pub mod trust_region;
 pub mod verify;
 

@@ -846,12 +846,20 @@ mod tests {
                 },
                 0.5,
             );
-            let got = label_point(&sys, &solve_point(&sys, &bare, 7, None, &point_options()), 7);
+            let got = label_point(
+                &sys,
+                &solve_point(&sys, &bare, 7, None, &point_options()),
+                7,
+            );
             let reference = solve_modes(&sys, 7);
             assert_eq!(got.status, STATUS_OK, "ν = {nu}");
             for n in 1..=7 {
                 let z = reference.cable(n).unwrap().zeta().unwrap();
-                assert!((got.zeta[n] - z).abs() < 1e-9, "ν = {nu}, mode {n}: {} vs {z}", got.zeta[n]);
+                assert!(
+                    (got.zeta[n] - z).abs() < 1e-9,
+                    "ν = {nu}, mode {n}: {} vs {z}",
+                    got.zeta[n]
+                );
             }
         }
     }

@@ -1,0 +1,685 @@
+//! Chapter 5: a taut cable with a TMD (Table 5-1's basic set: r1 = 0.5, μ = 0.05, ν = 1,
+//! η = 0.1), Figs. 5-4 to 5-14 and Tables 5-1 to 5-6.
+//!
+//! Chapter 5's ρ is 1/ν and its ξ is η; its stiffness K/K0 is ν² (K0 = Mω0²).
+
+use super::{CURVE_POINTS, CurveValues, Plot, Point, Study, mode_series, spaced, tmd_point};
+use crate::model::DeviceKind;
+use crate::model::physical::{CableProperties, PhysicalTmd};
+use crate::roots::solve_modes;
+
+const TMD: DeviceKind = DeviceKind::Tmd;
+/// Table 5-1's basic set.
+const MU: f64 = 0.05;
+const ETA: f64 = 0.1;
+
+/// A plot of ζ of `modes` (0 the damper mode) against the curve parameter.
+#[allow(clippy::too_many_arguments)]
+fn zeta_plot(
+    file: &str,
+    figure: &str,
+    caption: &str,
+    x_label: &str,
+    log_x: bool,
+    x: &[f64],
+    values: &CurveValues,
+    modes: &[usize],
+) -> Plot {
+    Plot {
+        file: file.into(),
+        figure: figure.into(),
+        caption: caption.into(),
+        x_label: x_label.into(),
+        y_label: "ζ".into(),
+        log_x,
+        log_y: false,
+        y_max: None,
+        x: x.to_vec(),
+        series: mode_series(values, modes, "Mode 1,2 (damper)", false),
+    }
+}
+
+/// One curve: sweep it, plot it, and return its values.
+#[allow(clippy::too_many_arguments)]
+fn curve(
+    study: &mut Study,
+    file: &str,
+    figure: &str,
+    caption: &str,
+    x_label: &str,
+    x: &[f64],
+    log_x: bool,
+    point: &dyn Fn(f64) -> Point,
+    modes: &[usize],
+) -> Result<CurveValues, String> {
+    let points: Vec<Point> = x.iter().map(|&t| point(t)).collect();
+    let top = modes.iter().copied().max().unwrap_or(1).max(1);
+    let values = study.sweep(TMD, &points, top)?;
+    study.plot(zeta_plot(
+        file, figure, caption, x_label, log_x, x, &values, modes,
+    ));
+    Ok(values)
+}
+
+/// Adds to the last plot each cable mode of `modes` followed by continuation from the
+/// basic set at `base` (dashed), where it differs from the amplitude-ratio label.
+fn add_followed(
+    study: &mut Study,
+    point: &dyn Fn(f64) -> Point,
+    base: f64,
+    modes: &[usize],
+    log: bool,
+) {
+    let x = study.plots.last().expect("a plot").x.clone();
+    for &k in modes.iter().filter(|&&k| k > 0) {
+        let z = study.followed(TMD, point, base, k, &x, log);
+        let plot = study.plots.last_mut().expect("a plot");
+        let labelled = &plot
+            .series
+            .iter()
+            .find(|(n, _)| *n == format!("Mode {k}"))
+            .expect("plotted")
+            .1;
+        let differs = z
+            .iter()
+            .zip(labelled)
+            .any(|(a, b)| a.is_finite() && b.is_finite() && (a - b).abs() > 1e-6);
+        if differs {
+            plot.series
+                .push((format!("Mode {k} followed from the basic set"), z));
+        }
+    }
+}
+
+/// How an optimum of a published table is read.
+#[derive(Clone, Copy)]
+enum Reading {
+    /// The branch of mode n followed from the basic set at this parameter (MODEL.md §5: the
+    /// dissertation's stiffness and mass sweeps reproduce that way only).
+    Followed(f64),
+    /// The amplitude-ratio label at each point.
+    Labelled,
+}
+
+/// A published optimum of mode `n` along a curve: ζ at the published parameter, the true
+/// maximum and where it is, in the table's reading (and ζ by the amplitude-ratio label
+/// where the reading is a followed branch).
+#[allow(clippy::too_many_arguments)]
+fn optimum(
+    study: &mut Study,
+    id: &str,
+    source: &str,
+    values: &CurveValues,
+    x: &[f64],
+    log: bool,
+    point: &dyn Fn(f64) -> Point,
+    n: usize,
+    reading: Reading,
+    (zeta_printed, param_name, param_printed): (&str, &str, &str),
+) {
+    let at: f64 = param_printed.parse().expect("a printed number");
+    let labelled = 100.0 * study.verified(TMD, &point(at), n);
+    let (z_at, (t, z), how) = match reading {
+        Reading::Followed(base) => {
+            let z_at = 100.0 * study.followed(TMD, point, base, n, &[at], log)[0];
+            let max = study.followed_max(TMD, point, base, n, x, log, at);
+            (
+                z_at,
+                max,
+                format!("mode {n} followed by continuation from {param_name} = {base}"),
+            )
+        }
+        Reading::Labelled => (
+            labelled,
+            study.curve_max(TMD, values, x, point, n, log),
+            "amplitude-ratio label, verified solver".to_string(),
+        ),
+    };
+    let where_max = match reading {
+        Reading::Followed(_) => "the local maximum nearest the printed optimum",
+        Reading::Labelled => "the maximum over the figure's range",
+    };
+    study.item(
+        id,
+        format!("ζ{n} at the printed optimum {param_name} = {param_printed} (%)"),
+        source,
+        zeta_printed,
+        z_at,
+        how.clone(),
+    );
+    if matches!(reading, Reading::Followed(_)) && (labelled - z_at).abs() > 1e-6 {
+        study.item(
+            id,
+            format!("ζ{n} at {param_name} = {param_printed}, amplitude-ratio label (%)"),
+            source,
+            zeta_printed,
+            labelled,
+            "the other reading: past the tuning the followed root is the one the amplitude ratio calls the damper mode",
+        );
+    }
+    study.item(
+        id,
+        format!("maximum ζ{n} (%)"),
+        source,
+        zeta_printed,
+        100.0 * z,
+        if t.is_finite() {
+            format!("{how}; {where_max}, at {param_name} = {t:.4} (golden section)")
+        } else {
+            format!("{how}: the branch has no interior maximum on the figure's range (it runs monotonically to an end, towards the TMD's own root)")
+        },
+    );
+    study.item(
+        id,
+        format!("{param_name} of the maximum ζ{n}"),
+        source,
+        param_printed,
+        t,
+        "the printed optimum is the best of a few computed cases (Table 5-2's footnote): a coarse-grid optimum",
+    );
+}
+
+/// The η (on [lo, hi]) where ζ of mode index `k` first reaches `target`, by bisection on
+/// the verified solver.
+fn eta_for(study: &mut Study, base: &dyn Fn(f64) -> Point, k: usize, target: f64) -> f64 {
+    let (mut lo, mut hi) = (1e-6, 0.3);
+    if study.verified(TMD, &base(hi), k) < target {
+        return f64::NAN;
+    }
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if study.verified(TMD, &base(mid), k) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Figs. 5-4 to 5-14, Tables 5-1 to 5-6.
+pub fn run(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    // Fig. 5-4: position.
+    let r1s = spaced(0.02, 0.5, n, false);
+    let at_r1 = |r1: f64| tmd_point(0.0, r1, MU, 1.0, ETA);
+    let v = curve(
+        study,
+        "fig-5-04",
+        "Fig. 5-4",
+        "Effect of the TMD-MR position (μ = 0.05, ν = 1, η = 0.1, taut)",
+        "l1/L",
+        &r1s,
+        false,
+        &at_r1,
+        &[0, 1, 2, 3, 4],
+    )?;
+    let z = 100.0 * study.verified(TMD, &at_r1(0.5), 1);
+    study.item(
+        "Fig. 5-4",
+        "ζ1 at mid-span (%)",
+        "§5.5.1, p. 77",
+        "6.27",
+        z,
+        "the text's 6.27 % contradicts Table 5-4's 6.39 % for the same case (μ = 0.05, ν = 1, η = 0.1, r1 = 0.5); this value reproduces the table",
+    );
+    let (t, z2) = study.curve_max(TMD, &v, &r1s, at_r1, 2, false);
+    study.item(
+        "Fig. 5-4",
+        "maximum ζ2 over the position (%)",
+        "§5.5.1, p. 77",
+        "0.84",
+        100.0 * z2,
+        format!("at r1 = {t:.4} (the text: \"near the 1/4th point\")"),
+    );
+
+    // Figs. 5-5 and 5-6: stiffness K/K0 = ν²; strategy one keeps C (η = 0.1/ν), two keeps η.
+    let ks = spaced(0.01, 100.0, n, true);
+    let one = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA / k.sqrt());
+    let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
+    let odd = [1, 3, 5, 7];
+    let v1 = curve(
+        study,
+        "fig-5-05",
+        "Fig. 5-5",
+        "Stiffness, strategy one: K varies, M and C fixed (η = 0.1/√(K/K0)), r1 = 0.5",
+        "K/K0",
+        &ks,
+        true,
+        &one,
+        &odd,
+    )?;
+    add_followed(study, &one, 1.0, &odd, true);
+    let v2 = curve(
+        study,
+        "fig-5-06",
+        "Fig. 5-6",
+        "Stiffness, strategy two: K and C vary, η = 0.1 fixed, r1 = 0.5",
+        "K/K0",
+        &ks,
+        true,
+        &two,
+        &odd,
+    )?;
+    add_followed(study, &two, 1.0, &odd, true);
+    let table_5_2 = [
+        (1, ("6.94", "1.23"), ("8.88", "2.04")),
+        (3, ("1.35", "6.25"), ("5.84", "11.1")),
+        (5, ("0.47", "11.1"), ("3.82", "25")),
+        (7, ("0.22", "11.1"), ("2.56", "50")),
+    ];
+    for (mode, s1, s2) in table_5_2 {
+        optimum(
+            study,
+            &format!("Table 5-2 strategy one, mode {mode}"),
+            "Table 5-2, p. 80",
+            &v1,
+            &ks,
+            true,
+            &one,
+            mode,
+            Reading::Followed(1.0),
+            (s1.0, "K/K0", s1.1),
+        );
+        optimum(
+            study,
+            &format!("Table 5-2 strategy two, mode {mode}"),
+            "Table 5-2, p. 80",
+            &v2,
+            &ks,
+            true,
+            &two,
+            mode,
+            Reading::Followed(1.0),
+            (s2.0, "K/K0", s2.1),
+        );
+    }
+    let z = 100.0 * study.followed(TMD, &one, 1.0, 1, &[1.23], true)[0];
+    study.item(
+        "Fig. 5-5",
+        "ζ1 at K/K0 = 1.23 (ρ = 0.9, ξ = 0.09), followed from K/K0 = 1 (%)",
+        "§5.5.2, p. 78",
+        "6.95",
+        z,
+        "the text's 6.95 % against Table 5-2's 6.94 % for the same point",
+    );
+
+    // Figs. 5-7 and 5-8: mass; strategy one keeps C (η = 0.1·0.05/μ), two keeps η.
+    let mus = spaced(0.005, 0.25, n, false);
+    let m_one = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA * MU / mu);
+    let m_two = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA);
+    let w1 = curve(
+        study,
+        "fig-5-07",
+        "Fig. 5-7",
+        "Mass, strategy one: C fixed (η = 0.005/μ), ν = 1, r1 = 0.5",
+        "M/(L·m)",
+        &mus,
+        false,
+        &m_one,
+        &odd,
+    )?;
+    curve(
+        study,
+        "fig-5-08",
+        "Fig. 5-8",
+        "Mass, strategy two: η = 0.1 fixed, ν = 1, r1 = 0.5",
+        "M/(L·m)",
+        &mus,
+        false,
+        &m_two,
+        &odd,
+    )?;
+    let (t, z) = study.curve_max(TMD, &w1, &mus, m_one, 1, false);
+    const FIG_5_7: &str = "the figure keeps C fixed without saying at which value; read here as the basic set's (η = 0.1 at μ = 0.05), through which no curve peaking at 5.93 % can pass (Table 5-4: 6.39 % at μ = 0.05)";
+    study.item(
+        "Fig. 5-7",
+        "maximum ζ1, mass strategy one (%)",
+        "§5.5.3, p. 80",
+        "5.93",
+        100.0 * z,
+        format!("at μ = {t:.4}, just below the two roots' coalescence; {FIG_5_7}"),
+    );
+    let z3 = 100.0 * study.verified(TMD, &m_one(0.03), 1);
+    study.item(
+        "Fig. 5-7",
+        "ζ1 at μ = 3 %, mass strategy one (%)",
+        "§5.5.3, p. 80",
+        "5.93",
+        z3,
+        FIG_5_7,
+    );
+    let z = 100.0 * study.verified(TMD, &m_two(0.2), 1);
+    study.item(
+        "Fig. 5-8",
+        "ζ1 at μ = 0.20, mass strategy two (%)",
+        "§5.5.3, p. 81",
+        "7.25",
+        z,
+        "the text's 7.25 % against Table 5-4's 7.23 % for the same case",
+    );
+
+    // Fig. 5-9: damping ratio (Table 5-5, first mode tuning).
+    let etas = spaced(0.01, 2.5, n, true);
+    let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
+    let u = curve(
+        study,
+        "fig-5-09",
+        "Fig. 5-9",
+        "Damping ratio ξ (= η), r1 = 0.5, μ = 0.05, ν = 1",
+        "ξ",
+        &etas,
+        true,
+        &by_eta,
+        &odd,
+    )?;
+    for (mode, z, at) in [(1, "7.58", "0.3"), (3, "2.75", "1")] {
+        optimum(
+            study,
+            &format!("Table 5-5 first mode tuning, mode {mode}"),
+            "Table 5-5, p. 86",
+            &u,
+            &etas,
+            true,
+            &by_eta,
+            mode,
+            Reading::Labelled,
+            (z, "ξ", at),
+        );
+    }
+    let (_, z3) = study.curve_max(TMD, &u, &etas, by_eta, 3, true);
+    study.item_within(
+        "Fig. 5-9",
+        "maximum ζ3 (%), \"about 2 %\"",
+        "§5.5.4, p. 82",
+        "2",
+        100.0 * z3,
+        0.5,
+        "the text's \"about 2 %\" against Table 5-5's 2.75 % for the same curve",
+    );
+
+    // Figs. 5-10 to 5-12: second mode tuning at r1 = 0.25.
+    let q_two = |k: f64| tmd_point(0.0, 0.25, MU, k.sqrt(), ETA);
+    let second = [1, 2, 3, 5];
+    let q = curve(
+        study,
+        "fig-5-10",
+        "Fig. 5-10",
+        "Stiffness, second mode tuning: r1 = 0.25, η = 0.1, μ = 0.05",
+        "K/K0",
+        &ks,
+        true,
+        &q_two,
+        &second,
+    )?;
+    add_followed(study, &q_two, 1.0, &second, true);
+    for (mode, z, at) in [(1, "8.95", "0.44"), (2, "5.52", "4"), (3, "6.56", "11.1")] {
+        optimum(
+            study,
+            &format!("Table 5-3 second mode tuning, mode {mode}"),
+            "Table 5-3, p. 83",
+            &q,
+            &ks,
+            true,
+            &q_two,
+            mode,
+            Reading::Followed(1.0),
+            (z, "K/K0", at),
+        );
+    }
+    for (mode, z, at) in [(1, "8.88", "2.04"), (3, "5.84", "11.1")] {
+        optimum(
+            study,
+            &format!("Table 5-3 first mode tuning, mode {mode}"),
+            "Table 5-3, p. 83",
+            &v2,
+            &ks,
+            true,
+            &two,
+            mode,
+            Reading::Followed(1.0),
+            (z, "K/K0", at),
+        );
+    }
+    let z = 100.0 * study.verified(TMD, &two(1.0), 2);
+    study.item(
+        "Table 5-3 first mode tuning, mode 2",
+        "ζ2 (%)",
+        "Table 5-3, p. 83",
+        "0",
+        z,
+        "mid-span is a node of mode 2",
+    );
+    let q_mass = |mu: f64| tmd_point(0.0, 0.25, mu, 2.0, ETA);
+    curve(
+        study,
+        "fig-5-11",
+        "Fig. 5-11",
+        "Mass, second mode tuning: r1 = 0.25, ν = 2 (ρ = 1/2), η = 0.1",
+        "M/(L·m)",
+        &mus,
+        false,
+        &q_mass,
+        &second,
+    )?;
+    // Table 5-4: (position, ν, μ) → ζ1, ζ2, ζ3 (%).
+    let rows = [
+        ("first", 0.5, 1.0, 0.05, ["6.39", "0", "0.40"]),
+        ("first", 0.5, 1.0, 0.20, ["7.23", "0", "1.58"]),
+        ("second", 0.25, 2.0, 0.05, ["0.08", "5.50", "1.05"]),
+        ("second", 0.25, 2.0, 0.20, ["0.26", "3.56", "3.53"]),
+    ];
+    for (tuning, r1, nu, mu, zs) in rows {
+        for (i, z) in zs.iter().enumerate() {
+            let k = i + 1;
+            let c = 100.0 * study.verified(TMD, &tmd_point(0.0, r1, mu, nu, ETA), k);
+            study.item(
+                format!(
+                    "Table 5-4 mode {k}, μ = {:.0} %, {tuning} mode tuning",
+                    100.0 * mu
+                ),
+                format!("ζ{k} (%)"),
+                "Table 5-4, p. 84",
+                z,
+                c,
+                "amplitude-ratio rule (MODEL.md §5)",
+            );
+        }
+    }
+    let q_eta = |eta: f64| tmd_point(0.0, 0.25, MU, 2.0, eta);
+    let qe = curve(
+        study,
+        "fig-5-12",
+        "Fig. 5-12",
+        "Damping ratio, second mode tuning: r1 = 0.25, ν = 2, μ = 0.05",
+        "ξ",
+        &etas,
+        true,
+        &q_eta,
+        &second,
+    )?;
+    for (mode, z, at) in [(1, "0.45", "0.7"), (2, "6.86", "0.3"), (3, "2.32", "0.3")] {
+        optimum(
+            study,
+            &format!("Table 5-5 second mode tuning, mode {mode}"),
+            "Table 5-5, p. 86",
+            &qe,
+            &etas,
+            true,
+            &q_eta,
+            mode,
+            Reading::Labelled,
+            (z, "ξ", at),
+        );
+    }
+
+    // §5.3: the over-damping threshold of the basic set.
+    let overdamped = |study: &mut Study, eta: f64| {
+        study.solves += 1;
+        solve_modes(&super::system_of(TMD, &by_eta(eta)), 2)
+            .modes
+            .iter()
+            .any(|m| m.s.is_some_and(|s| s.im == 0.0))
+    };
+    let (mut lo, mut hi) = (0.5, 1.5);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if overdamped(study, mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    study.item(
+        "§5.3",
+        "η above which the roots are over-damped (real)",
+        "§5.3, p. 73",
+        "0.963",
+        0.5 * (lo + hi),
+        "bisection on the verified solver: the first η with a negative real root",
+    );
+
+    // §5.6: the example cable (Table 5-6) and its 2 % TMD, Figs. 5-13 and 5-14.
+    design_example(study)
+}
+
+/// §5.6 and Table 5-6: the 93 m example cable and its 2 % TMD-MR.
+fn design_example(study: &mut Study) -> Result<(), String> {
+    let cable = CableProperties {
+        length_m: 93.0,
+        mass_per_m: 114.09,
+        tension_n: 5.017e6,
+        axial_stiffness_n: f64::INFINITY,
+        inclination_deg: 0.0,
+        diameter_m: 0.225,
+    };
+    let air = 1.29;
+    study.item(
+        "Table 5-6",
+        "ω0 = (π/L)√(T/m) (rad/s)",
+        "Table 5-6, p. 86",
+        "7.08",
+        cable.omega0_rad_s(),
+        "",
+    );
+    study.item(
+        "§5.6 (5-30)",
+        "mass parameter m/(ρD²)",
+        "Eq. (5-30), p. 86",
+        "1747",
+        cable.mass_parameter(air),
+        "",
+    );
+    study.item(
+        "§5.6 (5-30)",
+        "required ζ for Sc = 10 (%)",
+        "Eq. (5-30), p. 86",
+        "0.57",
+        100.0 * cable.required_damping_ratio(10.0, air),
+        "",
+    );
+    let tmd = PhysicalTmd::from_ratios(&cable, 0.02, 1.0, 0.026);
+    study.item(
+        "§5.6 (5-31)",
+        "TMD mass M = 0.02·mL (kg)",
+        "Eq. (5-31), p. 86",
+        "212.2",
+        tmd.mass_kg,
+        "",
+    );
+    study.item(
+        "§5.6 (5-32)",
+        "stiffness K = M(π/L)²T/m at ν = 1, T = 5.017e6 N (N/m)",
+        "Eq. (5-32), p. 87",
+        "6403.3",
+        tmd.stiffness_n_per_m,
+        "(5-32) substitutes T = 3.017e6 N, a typo for Table 5-6's 5.017e6 N (MODEL.md §8); Eq. (8-16) prints 10 648.2 for the same TMD",
+    );
+    let typo = printed_arithmetic(3.017e6);
+    study.item(
+        "§5.6 (5-32)",
+        "stiffness as printed: M = 212.2 kg, π = 3.14159, T = 3.017e6 N (N/m)",
+        "Eq. (5-32), p. 87",
+        "6403.3",
+        typo,
+        "the typo's reading, with the equation's own rounded M and π: the printed arithmetic reproduces",
+    );
+    study.item(
+        "§5.6 (5-33)",
+        "stiffness 4M(π/L)²T/m at ν = 2, T = 5.017e6 N (N/m)",
+        "Eq. (5-33), p. 88",
+        "25613.2",
+        4.0 * tmd.stiffness_n_per_m,
+        "the same typo (T = 3.017e6 N)",
+    );
+    study.item(
+        "§5.6 (5-33)",
+        "stiffness at ν = 2 as printed: M = 212.2 kg, π = 3.14159, T = 3.017e6 N (N/m)",
+        "Eq. (5-33), p. 88",
+        "25613.2",
+        4.0 * typo,
+        "the typo's reading; the printed 25 613.2 is 4 × the rounded 6 403.3",
+    );
+    let n = CURVE_POINTS;
+    let etas = spaced(0.0, 0.3, n, false);
+    let first = |eta: f64| tmd_point(0.0, 0.5, 0.02, 1.0, eta);
+    let second = |eta: f64| tmd_point(0.0, 0.25, 0.02, 2.0, eta);
+    curve(
+        study,
+        "fig-5-13",
+        "Fig. 5-13",
+        "Design curve, μ = 0.02, first mode tuning (r1 = 0.5, ν = 1)",
+        "ξ",
+        &etas,
+        false,
+        &first,
+        &[1, 2, 3, 5],
+    )?;
+    curve(
+        study,
+        "fig-5-14",
+        "Fig. 5-14",
+        "Design curve, μ = 0.02, second mode tuning (r1 = 0.25, ν = 2)",
+        "ξ",
+        &etas,
+        false,
+        &second,
+        &[1, 2, 3, 5, 7],
+    )?;
+    let e1 = eta_for(study, &first, 1, 0.01);
+    study.item(
+        "Fig. 5-13",
+        "ξ giving ζ1 = 1 % (%)",
+        "§5.6, p. 87",
+        "2.6",
+        100.0 * e1,
+        "bisection on the verified solver, on the rising branch",
+    );
+    let e2 = eta_for(study, &second, 2, 0.01);
+    study.item(
+        "Fig. 5-14",
+        "ξ giving ζ2 = 1 % (the tuned mode) (%)",
+        "§5.6, p. 88",
+        "2.54",
+        100.0 * e2,
+        "the text asks for \"ζ1 = 1 %\" but tunes to mode 2, and the figure's legend lists modes 1, 3, 5, 7: read as the tuned mode 2 here, and as mode 1 in the next item",
+    );
+    let e1q = eta_for(study, &second, 1, 0.01);
+    study.item(
+        "Fig. 5-14",
+        "ξ giving ζ1 = 1 % (the text's words) (%)",
+        "§5.6, p. 88",
+        "2.54",
+        100.0 * e1q,
+        "the literal reading: ζ1 with the second mode tuning (NaN-free only if ζ1 reaches 1 % below ξ = 0.3)",
+    );
+    Ok(())
+}
+
+/// K = M(π/L)²T/m of the 93 m cable's 2 % TMD as the dissertation computes it: its rounded
+/// M = 212.2 kg and π = 3.14159, with the tension `t` it substitutes.
+pub fn printed_arithmetic(t: f64) -> f64 {
+    // The dissertation's five-digit π, not the constant.
+    let pi_printed: f64 = "3.14159".parse().expect("a number");
+    212.2 * (pi_printed / 93.0).powi(2) * t / 114.09
+}
