@@ -129,6 +129,21 @@ const REPRODUCED: &[(&str, &str, f64)] = &[
     ),
 ];
 
+/// Numbers the text gives as "about", "close to" or "almost", with the tolerance the item
+/// states, and one printed optimum whose single printed digit makes half a unit 0.5.
+const ROUGH: &[(&str, &str)] = &[
+    (
+        "Fig. 7-4(a)",
+        "damper-mode ζ0 near the end (r1 = 0.02), \"close to the damper damping ratio 0.1\"",
+    ),
+    (
+        "Fig. 8-5(a)",
+        "peak ζ1 of the TMD over the viscous damper's peak, \"almost 5 times\"",
+    ),
+    ("§8.5.2", "TMD damping coefficient at η = 0.14 (N·s/m)"),
+    ("Table 5-5 first mode tuning, mode 3", "ξ of the maximum ζ3"),
+];
+
 /// Known errors of the dissertation (MODEL.md §8): reported, and not called agreement.
 const REPORTED_WRONG: &[(&str, &str)] = &[
     ("Fig. 5-4", "ζ1 at mid-span (%)"),
@@ -206,6 +221,19 @@ fn every_reproduced_number_agrees_within_the_printed_precision() {
         );
         assert_eq!(item["agrees"], true, "{item}");
     }
+    for &(id, quantity) in ROUGH {
+        let item = find(items, id, quantity);
+        let (c, p, t) = (
+            item["computed"].as_f64().unwrap(),
+            item["published"].as_f64().unwrap(),
+            item["tolerance"].as_f64().unwrap(),
+        );
+        assert!((c - p).abs() <= t && item["agrees"] == true, "{item}");
+    }
+    // Nothing else agrees: a new agreement is added to the lists above, a lost one fails.
+    let listed = REPRODUCED.len() + ROUGH.len();
+    let agreeing = items.iter().filter(|i| i["agrees"] == true).count();
+    assert_eq!(agreeing, listed);
     for &(id, quantity) in REPORTED_WRONG {
         let item = find(items, id, quantity);
         assert_eq!(item["agrees"], false, "{item}");

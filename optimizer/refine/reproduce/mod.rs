@@ -222,11 +222,13 @@ impl<'a> Study<'a> {
             grid = grid.with_slot_values(s, curve.iter().map(|p| p[s]).collect());
         }
         let points = grid.points();
+        // One mode count for every curve: a GPU backend then compiles one kernel per device
+        // kind, not one per count (lavapipe takes seconds for each).
         let job = SweepJob::new(
             grid.clone(),
             Sampling::Grid,
             points,
-            modes,
+            SWEEP_MODES.max(modes),
             Objective::max_min(vec![1]),
             1,
         );
@@ -507,6 +509,9 @@ fn follow_curve(
 
 /// Golden-section steps of an item's optimum (the bracket shrinks by 0.618 each).
 pub const GOLDEN_STEPS: usize = 40;
+
+/// Cable modes every curve's sweep solves (the most any figure draws).
+pub const SWEEP_MODES: usize = 7;
 
 /// Figure panels a study draws (the progress bar's length).
 pub const PLOTS: usize = 43;
