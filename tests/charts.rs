@@ -334,3 +334,90 @@ fn charts_on_the_gpu_agree_with_the_cpu() {
         assert!((za - zb).abs() <= 1e-4 * za.max(1e-3), "{a} vs {b}");
     }
 }
+
+#[test]
+fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
+    // MODEL.md §9: a dashpot on a support k in series, α = k·a/T: ζ_max ≈ (a/L)·α/(2(1 + α))
+    // at κ ≈ α/(1 + α); the exact optimum lies about a/L above. k·L/T = 50 gives α = 0.5
+    // at r1 = 0.01 and α = 1 at r1 = 0.02.
+    let dir = tempfile::tempdir().unwrap();
+    let run = |support: &str, name: &str| {
+        json_of(&[
+            "charts",
+            "--device",
+            "viscous",
+            "--modes",
+            "1",
+            "--lambda2",
+            "0",
+            "--support-stiffness",
+            support,
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--json",
+            "--out",
+            dir.path().join(name).to_str().unwrap(),
+        ])
+    };
+    let optimum = |doc: &Value, r1: f64| -> (f64, f64) {
+        let o = doc["viscous_optima"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|o| o["lambda2"] == 0.0 && f(&o["position"]) == r1)
+            .unwrap();
+        assert_eq!(o["verified"], true, "{o}");
+        (f(&o["kappa"]), f(&o["zeta"]) / r1)
+    };
+    let soft = run("50", "soft");
+    for r1 in [0.01, 0.02] {
+        let alpha = 50.0 * r1;
+        let (kappa, peak) = optimum(&soft, r1);
+        let law = alpha / (2.0 * (1.0 + alpha));
+        assert!(
+            peak > law && peak < law * (1.0 + 2.0 * r1),
+            "r1 = {r1}: {peak} vs {law}"
+        );
+        let at = alpha / (1.0 + alpha);
+        assert!(
+            (kappa / at - 1.0).abs() < 0.03,
+            "r1 = {r1}: κ {kappa} vs {at}"
+        );
+    }
+    // A stiff support is the rigid one: MODEL.md §8's 0.5051 and 0.5106.
+    let stiff = run("1e9", "stiff");
+    assert!((optimum(&stiff, 0.01).1 - 0.5051).abs() < 1e-4);
+    assert!((optimum(&stiff, 0.02).1 - 0.5106).abs() < 1e-4);
+}
+
+#[test]
+fn a_support_stiffness_the_charts_cannot_use_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("charts");
+    let o = out.to_str().unwrap();
+    for args in [
+        vec!["--support-stiffness", "0"],
+        vec!["--support-stiffness", "-5"],
+        vec!["--support-stiffness", "NaN"],
+        vec!["--support-stiffness", "inf"],
+        vec!["--support-stiffness", "50", "--device", "tmd"],
+        vec!["--support-stiffness", "50", "--backend", "gpu"],
+        vec![
+            "--support-stiffness",
+            "50",
+            "--bending-xi",
+            "100",
+            "--ends",
+            "clamped",
+        ],
+    ] {
+        let mut all = vec!["charts", "--out", o, "--modes", "1", "--lambda2", "0"];
+        all.extend(args.iter());
+        let r = cabledamp(&all);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--support-stiffness"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} left {o}");
+    }
+}

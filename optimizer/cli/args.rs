@@ -109,6 +109,10 @@ pub struct ChartsArgs {
     /// Bending stiffness: every chart is the tensioned beam's (λ² 0 only).
     #[command(flatten)]
     pub bending: BendingArgs,
+    /// The viscous damper's support stiffness k̄_s = k·L/T, in series with it (default: a
+    /// rigid support). Its curves are solved on the CPU.
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub support_stiffness: Option<f64>,
     /// Sweep backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,

@@ -1,6 +1,6 @@
 //! `cabledamp charts`: universal design charts on the sweep → refine pipeline.
 
-use super::args::{ChartKind, ChartsArgs};
+use super::args::{BackendChoice, ChartKind, ChartsArgs};
 use super::backend::select;
 use super::error::CliError;
 use super::output::{command_line, write_json};
@@ -73,6 +73,30 @@ fn check(a: &ChartsArgs, lambda2: &[f64]) -> Result<(), CliError> {
             "--lambda2: a tensioned beam (--bending-xi) is charted at λ² = 0 only (not {lambda2:?})"
         ));
     }
+    if let Some(k) = a.support_stiffness {
+        if !(k.is_finite() && k > 0.0) {
+            return bad(format!(
+                "--support-stiffness: {k} is not a stiffness k·L/T above 0"
+            ));
+        }
+        if !a.device.contains(&ChartKind::Viscous) {
+            return bad(
+                "--support-stiffness: it applies to the viscous curves; chart them (--device viscous)"
+                    .into(),
+            );
+        }
+        if a.bending.bending().is_some() {
+            return bad(
+                "--support-stiffness: a damper on a flexible support is charted on a string, not with --bending-xi"
+                    .into(),
+            );
+        }
+        if a.backend == BackendChoice::Gpu {
+            return bad(format!(
+                "--support-stiffness: the GPU kernels model a viscous damper on a rigid support only; use --backend cpu or auto (k̄_s = {k})"
+            ));
+        }
+    }
     let (lo, hi) = RESOLUTION_RANGE;
     if !(lo..=hi).contains(&a.resolution) {
         return bad(format!(
@@ -123,8 +147,14 @@ pub fn run(
         )));
     }
     let staged = super::output::staged_out(Some(&a.out))?.expect("--out is required");
+    settings.support = a.support_stiffness;
     let mut backend = select(a.backend, None, Some(settings.tmd_points()))?;
     let info = backend.info();
+    if settings.support.is_some() && info.backend != "cpu" && !a.quiet {
+        eprintln!(
+            "charts: the viscous curves with --support-stiffness are solved on the CPU (the GPU kernels model a rigid support only)"
+        );
+    }
     let started = Instant::now();
     let bar = Bar(Progress::new(1, "charts", a.quiet));
     let charts = compute_charts(&settings, &devices, backend.as_mut(), &bar)

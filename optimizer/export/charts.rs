@@ -37,7 +37,7 @@ pub fn tmd_csv(cells: &[TmdCell]) -> String {
 }
 
 /// The CSV of the viscous curves, with Krenk's asymptote beside each point.
-pub fn viscous_csv(points: &[ViscousPoint]) -> String {
+pub fn viscous_csv(points: &[ViscousPoint], support: Option<f64>) -> String {
     let mut out = String::from("mode,lambda2,position,kappa,zeta,zeta_over_position,krenk\n");
     for p in points {
         let _ = writeln!(
@@ -49,7 +49,7 @@ pub fn viscous_csv(points: &[ViscousPoint]) -> String {
             p.kappa,
             p.zeta,
             p.zeta / p.position,
-            krenk(p.kappa)
+            krenk_supported(p.kappa, support.map(|k| k * p.position))
         );
     }
     out
@@ -77,6 +77,19 @@ pub fn optima_csv(optima: &[ViscousOptimum]) -> String {
 /// Krenk's small-r1 asymptote of ζ_n/r1 for a dashpot on a taut cable: κ/(1 + κ²).
 pub fn krenk(kappa: f64) -> f64 {
     kappa / (1.0 + kappa * kappa)
+}
+
+/// Krenk's asymptote Im Y/|1 + Y|² (MODEL.md §9) for a dashpot on a support of stiffness
+/// α = k·a/T in series: Y = jκα/(α + jκ); `None` is the rigid support, [`krenk`].
+pub fn krenk_supported(kappa: f64, alpha: Option<f64>) -> f64 {
+    match alpha {
+        None => krenk(kappa),
+        Some(a) => {
+            let d = a * a + kappa * kappa;
+            let (re, im) = (kappa * kappa * a / d, kappa * a * a / d);
+            im / ((1.0 + re) * (1.0 + re) + im * im)
+        }
+    }
 }
 
 fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
@@ -182,11 +195,24 @@ pub fn figures(charts: &Charts, settings: &ChartSettings) -> Vec<(String, Figure
                 continue;
             }
             let ks: Vec<f64> = sorted_unique(charts.viscous.iter().map(|p| p.kappa).collect());
-            f.series.push(Series::new(
-                "Krenk: κ/(1 + κ²)",
-                ks.iter().map(|&k| (k, krenk(k))).collect(),
-                Style::Dashed,
-            ));
+            match settings.support {
+                None => f.series.push(Series::new(
+                    "Krenk: κ/(1 + κ²)",
+                    ks.iter().map(|&k| (k, krenk(k))).collect(),
+                    Style::Dashed,
+                )),
+                Some(support) => {
+                    f.title = format!("{}, support k·L/T = {support}", f.title);
+                    for &r in &positions {
+                        let alpha = Some(support * r);
+                        f.series.push(Series::new(
+                            format!("Krenk, r1 = {r}: α = k·a/T = {}", support * r),
+                            ks.iter().map(|&k| (k, krenk_supported(k, alpha))).collect(),
+                            Style::Dashed,
+                        ));
+                    }
+                }
+            }
             out.push((
                 format!("viscous-universal-mode{mode}-lambda2-{}.svg", l2_name(l2)),
                 f,
@@ -370,6 +396,16 @@ pub fn charts_md(
              ξ_v is refined by a golden-section search on the verified solver (`viscous-optimum.csv`); \
              the last chart of each mode draws it against λ². `viscous.csv` holds the curves.\n"
         );
+        if let Some(k) = settings.support {
+            let _ = writeln!(
+                md,
+                "Here the damper sits on a support of stiffness k·L/T = {k} in series \
+                 (α = k·a/T = {k}·r1): the dashed asymptotes are Im Y/|1 + Y|² with \
+                 Y = jκα/(α + jκ), whose maximum α/(2(1 + α)) at κ = α/(1 + α) (MODEL.md §9) \
+                 the exact curves lie about r1 above. These curves are solved point by point \
+                 on the CPU.\n"
+            );
+        }
         let _ = writeln!(
             md,
             "| mode | r1 | λ² | κ_opt | max ζ_n/r1 | verified |\n|---|---|---|---|---|---|"
@@ -413,7 +449,7 @@ pub fn chart_files(
     if !charts.viscous.is_empty() {
         files.push((
             "viscous.csv".to_string(),
-            viscous_csv(&charts.viscous).into_bytes(),
+            viscous_csv(&charts.viscous, settings.support).into_bytes(),
         ));
         files.push((
             "viscous-optimum.csv".to_string(),

@@ -15,6 +15,9 @@
 use super::problem::{Coordinates, scenarios};
 use super::trust_region::{Quiet, refine};
 use crate::case::VarName;
+use crate::model::forced::golden_section_max;
+use crate::model::layout::Layout;
+use crate::model::network::Network;
 use crate::model::{CableModel, Device, Ends, Objective, System, bare_modes};
 use crate::roots::solve_modes;
 use crate::sweep::grid::{
@@ -50,6 +53,9 @@ pub struct ChartSettings {
     pub optimum_lambda2: Vec<f64>,
     /// Bending stiffness (ξ, ends): every chart is then a tensioned beam's (λ² = 0 only).
     pub bending: Option<(f64, Ends)>,
+    /// The viscous damper's support stiffness k̄_s = k·L/T in series (none: rigid). The
+    /// sweep kernels do not model it: its curves are solved point by point on the CPU.
+    pub support: Option<f64>,
 }
 
 /// Grid values per TMD axis at resolution 1 ([`ChartSettings::new`] scales them).
@@ -117,6 +123,7 @@ impl ChartSettings {
             },
             optimum_lambda2,
             bending: None,
+            support: None,
         }
     }
 
@@ -533,9 +540,28 @@ fn tmd_charts(
 }
 
 /// ζ_n of a dashpot ξ_v at r1 (verified solver), with the verdict.
-fn viscous_zeta(model: CableModel<f64>, position: f64, coef: f64, mode: usize) -> (f64, bool) {
-    let system = System::new(model, Device::Viscous { coef }, position);
-    let spectrum = solve_modes(&system, mode);
+/// ζ of cable mode `mode` with a dashpot ξ_v at r1, on a support of stiffness k̄_s in series
+/// when `support` is given (a layout of one network device), and whether it is verified.
+fn viscous_zeta(
+    model: CableModel<f64>,
+    position: f64,
+    coef: f64,
+    mode: usize,
+    support: Option<f64>,
+) -> (f64, bool) {
+    let spectrum = match support {
+        None => solve_modes(
+            &System::new(model, Device::Viscous { coef }, position),
+            mode,
+        ),
+        Some(k) => {
+            let network = Network::viscous(coef, None, Some(k));
+            match Layout::new(model.lambda2(), 0.0, vec![(position, network)]) {
+                Ok(layout) => solve_modes(&layout, mode),
+                Err(_) => return (f64::NAN, false),
+            }
+        }
+    };
     let z = spectrum.cable(mode).and_then(|m| m.zeta()).unwrap_or(0.0);
     (z, spectrum.verified)
 }
@@ -548,43 +574,20 @@ pub fn viscous_coef(kappa: f64, position: f64, mode: usize) -> f64 {
 /// The optimum of ζ_n over log κ by golden section inside [k_lo, k_hi].
 fn viscous_optimum(
     lambda2: f64,
-    bending: Option<(f64, Ends)>,
+    settings: &ChartSettings,
     position: f64,
     mode: usize,
     (k_lo, k_hi): (f64, f64),
 ) -> ViscousOptimum {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let model = model_of(lambda2, bending);
-    let f = |lk: f64| {
-        viscous_zeta(
-            model,
-            position,
-            viscous_coef(lk.exp(), position, mode),
-            mode,
-        )
-        .0
+    let model = model_of(lambda2, settings.bending);
+    let zeta_at = |kappa: f64| {
+        let coef = viscous_coef(kappa, position, mode);
+        viscous_zeta(model, position, coef, mode, settings.support)
     };
-    let (mut a, mut b) = (k_lo.ln(), k_hi.ln());
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..GOLDEN_STEPS {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    let kappa = (0.5 * (a + b)).exp();
-    let (zeta, verified) = viscous_zeta(model, position, viscous_coef(kappa, position, mode), mode);
+    let log_kappa =
+        golden_section_max(|lk| zeta_at(lk.exp()).0, k_lo.ln(), k_hi.ln(), GOLDEN_STEPS);
+    let kappa = log_kappa.exp();
+    let (zeta, verified) = zeta_at(kappa);
     ViscousOptimum {
         mode,
         lambda2,
@@ -593,6 +596,37 @@ fn viscous_optimum(
         zeta,
         verified,
     }
+}
+
+/// The viscous curves of a damper on a flexible support: every point a verified solve on
+/// the CPU (the sweep kernels model a rigid support only).
+fn supported_viscous_curves(settings: &ChartSettings, support: f64) -> Vec<ViscousPoint> {
+    let kappa = settings.kappa.values();
+    let mut wanted = Vec::new();
+    for &mode in &settings.modes {
+        for &position in &settings.viscous_positions {
+            for &lambda2 in &settings.lambda2 {
+                for &k in &kappa {
+                    wanted.push((mode, position, lambda2, k));
+                }
+            }
+        }
+    }
+    wanted
+        .par_iter()
+        .filter_map(|&(mode, position, lambda2, kappa)| {
+            let model = model_of(lambda2, settings.bending);
+            let coef = viscous_coef(kappa, position, mode);
+            let (zeta, _) = viscous_zeta(model, position, coef, mode, Some(support));
+            zeta.is_finite().then_some(ViscousPoint {
+                mode,
+                lambda2,
+                position,
+                kappa,
+                zeta,
+            })
+        })
+        .collect()
 }
 
 /// The viscous curves (one sweep per (mode, r1)) and their optima.
@@ -606,7 +640,11 @@ fn viscous_charts(
     let job_modes = settings.modes.iter().copied().max().unwrap_or(1);
     let started = std::time::Instant::now();
     let mut curves = Vec::new();
-    for &mode in &settings.modes {
+    if let Some(k) = settings.support {
+        curves = supported_viscous_curves(settings, k);
+        totals.0 += curves.len() as u64;
+    }
+    for &mode in settings.modes.iter().filter(|_| settings.support.is_none()) {
         for &r1 in &settings.viscous_positions {
             let coefs: Vec<f64> = kappa.iter().map(|&k| viscous_coef(k, r1, mode)).collect();
             let grid = Grid::new(
@@ -671,7 +709,7 @@ fn viscous_charts(
     let optima: Vec<ViscousOptimum> = wanted
         .par_iter()
         .map(|&(mode, r1, l2)| {
-            let o = viscous_optimum(l2, settings.bending, r1, mode, range);
+            let o = viscous_optimum(l2, settings, r1, mode, range);
             observer.advance(1);
             o
         })
