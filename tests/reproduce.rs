@@ -267,7 +267,20 @@ fn every_reproduced_number_agrees_within_the_printed_precision() {
         assert!(out.join(format!("{file}.csv")).is_file(), "{file}");
         assert!(report.contains(&format!("({file}.svg)")), "{file}");
     }
-    assert_eq!(report.matches("\n| ").count(), items.len() + 1);
+    let table = report
+        .split("## Compared numbers")
+        .nth(1)
+        .and_then(|t| t.split("## Figures").next())
+        .unwrap();
+    assert_eq!(table.matches("\n| ").count(), items.len() + 1);
+    // The index lists every panel, with its numbers or why it has none.
+    let index = report.split("## Index of figures").nth(1).unwrap();
+    let index = index.split("\n## ").next().unwrap();
+    assert_eq!(
+        index.matches("\n| Fig. ").count(),
+        cabledamp::refine::reproduce::PLOTS
+    );
+    assert!(index.contains("| Fig. 5-5 |") && index.contains("qualitatively"));
     assert!(doc["seconds"].as_f64().unwrap() > 0.0);
 }
 

@@ -148,6 +148,35 @@ with the damper tuned to mode 2 and a legend without mode 2: both readings are i
 inclination is applied as λ² ∝ cos²θ at fixed chord tension, from the λ² of chapter 8's \
 T = 1 075 N cable (39.88) at the basic 11.27°.";
 
+/// The tables and passages whose numbers a figure's curves carry, beyond the items named
+/// after the figure itself.
+fn related(figure: &str) -> &'static [&'static str] {
+    match figure {
+        "Fig. 5-5" | "Fig. 5-6" => &["Table 5-2"],
+        "Fig. 5-9" => &["Table 5-5 first"],
+        "Fig. 5-10" => &["Table 5-3"],
+        "Fig. 5-11" => &["Table 5-4"],
+        "Fig. 5-12" => &["Table 5-5 second"],
+        "Fig. 5-13" | "Fig. 5-14" => &["§5.6", "Table 5-6"],
+        "Fig. 6-3" => &["§6.5"],
+        "Fig. 8-2(a)" => &["§8.5.1"],
+        "Fig. 8-5(a)" => &["§8.5.2"],
+        "Fig. 8-6(a)" | "Fig. 8-6(b)" => &["Table 8-1"],
+        _ => &[],
+    }
+}
+
+/// How many items a figure panel's numbers have, and how many agree.
+fn compared(figure: &str, items: &[Item]) -> (usize, usize) {
+    let mine = |i: &&Item| {
+        i.id == figure
+            || i.id.starts_with(&format!("{figure} "))
+            || related(figure).iter().any(|r| i.id.starts_with(r))
+    };
+    let all: Vec<&Item> = items.iter().filter(mine).collect();
+    (all.len(), all.iter().filter(|i| i.agrees).count())
+}
+
 /// `report.md`.
 pub fn report_md(r: &Reproduction, facts: &ReportFacts) -> String {
     let mut out = String::new();
@@ -172,6 +201,27 @@ pub fn report_md(r: &Reproduction, facts: &ReportFacts) -> String {
         out,
         "## Where the dissertation is wrong or ambiguous\n\n{PROBLEMS}\n"
     );
+    let _ = writeln!(out, "## Index of figures\n");
+    let _ = writeln!(
+        out,
+        "| figure | what it shows | files | printed numbers compared (agree) |\n|---|---|---|---|"
+    );
+    for p in &r.plots {
+        let (n, agree) = compared(&p.figure, &r.items);
+        let numbers = if n == 0 {
+            "none: the text describes it qualitatively".to_string()
+        } else {
+            format!("{n} ({agree})")
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | [svg]({f}.svg), [csv]({f}.csv) | {numbers} |",
+            p.figure,
+            p.caption.replace('|', "\\|"),
+            f = p.file
+        );
+    }
+    let _ = writeln!(out);
     let _ = writeln!(out, "## Parameter sets\n");
     let _ = writeln!(
         out,

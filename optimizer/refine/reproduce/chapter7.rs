@@ -311,6 +311,8 @@ pub fn run(study: &mut Study) -> Result<(), String> {
                 );
             }
         }
+    }
+    for (sub, l2) in [("a", LAMBDA2), ("b", 6.19)] {
         let at2 = move |eta: f64| base(l2, R1, MU, 2.0, eta);
         let v2 = curve(
             study,
