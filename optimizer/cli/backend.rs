@@ -10,7 +10,7 @@
 use super::args::BackendChoice;
 use super::error::CliError;
 use crate::sweep::gpu::GpuBackend;
-use crate::sweep::{CpuBackend, Precision, SweepBackend};
+use crate::sweep::{BackendInfo, CpuBackend, Precision, SweepBackend};
 
 /// The smallest sweep `auto` gives a hardware GPU.
 pub const AUTO_GPU_MIN_POINTS: u64 = 1 << 16;
@@ -82,4 +82,17 @@ pub fn select_for(
             }
         },
     }
+}
+
+/// A backend in words for a summary or a report: `cpu (f64)`, `gpu (f32, ADAPTER)`.
+pub fn describe(info: &BackendInfo) -> String {
+    format!(
+        "{} ({}{})",
+        info.backend,
+        info.precision.name(),
+        info.adapter
+            .as_ref()
+            .map(|a| format!(", {a}"))
+            .unwrap_or_default()
+    )
 }

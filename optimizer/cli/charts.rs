@@ -169,12 +169,7 @@ pub fn run(
     bar.0.finish();
     let seconds = started.elapsed().as_secs_f64();
     let facts = RunFacts {
-        backend: format!(
-            "{} ({}{})",
-            info.backend,
-            info.precision.name(),
-            info.adapter.map(|a| format!(", {a}")).unwrap_or_default()
-        ),
+        backend: super::backend::describe(&info),
         seconds,
     };
     let files = chart_files(&charts, &settings, example.as_ref(), &facts)

@@ -35,12 +35,7 @@ pub fn run(a: &ReproduceArgs, out: &mut dyn Write) -> Result<ExitCode, CliError>
     bar.0.finish();
     let seconds = started.elapsed().as_secs_f64();
     let facts = ReportFacts {
-        backend: format!(
-            "{} ({}{})",
-            info.backend,
-            info.precision.name(),
-            info.adapter.map(|a| format!(", {a}")).unwrap_or_default()
-        ),
+        backend: super::backend::describe(&info),
         seconds,
     };
     let files = reproduce_files(&r, &facts)

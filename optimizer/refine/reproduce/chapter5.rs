@@ -3,63 +3,15 @@
 //!
 //! Chapter 5's ρ is 1/ν and its ξ is η; its stiffness K/K0 is ν² (K0 = Mω0²).
 
-use super::{CURVE_POINTS, CurveValues, Plot, Point, Study, mode_series, spaced, tmd_point};
+use super::{CURVE_POINTS, CurveValues, Point, Study, spaced, tmd_point};
 use crate::model::DeviceKind;
-use crate::model::physical::{CableProperties, PhysicalTmd};
+use crate::model::physical::PhysicalTmd;
 use crate::roots::solve_modes;
 
 const TMD: DeviceKind = DeviceKind::Tmd;
 /// Table 5-1's basic set.
 const MU: f64 = 0.05;
 const ETA: f64 = 0.1;
-
-/// A plot of ζ of `modes` (0 the damper mode) against the curve parameter.
-#[allow(clippy::too_many_arguments)]
-fn zeta_plot(
-    file: &str,
-    figure: &str,
-    caption: &str,
-    x_label: &str,
-    log_x: bool,
-    x: &[f64],
-    values: &CurveValues,
-    modes: &[usize],
-) -> Plot {
-    Plot {
-        file: file.into(),
-        figure: figure.into(),
-        caption: caption.into(),
-        x_label: x_label.into(),
-        y_label: "ζ".into(),
-        log_x,
-        log_y: false,
-        y_max: None,
-        x: x.to_vec(),
-        series: mode_series(values, modes, "Mode 1,2 (damper)", false),
-    }
-}
-
-/// One curve: sweep it, plot it, and return its values.
-#[allow(clippy::too_many_arguments)]
-fn curve(
-    study: &mut Study,
-    file: &str,
-    figure: &str,
-    caption: &str,
-    x_label: &str,
-    x: &[f64],
-    log_x: bool,
-    point: &dyn Fn(f64) -> Point,
-    modes: &[usize],
-) -> Result<CurveValues, String> {
-    let points: Vec<Point> = x.iter().map(|&t| point(t)).collect();
-    let top = modes.iter().copied().max().unwrap_or(1).max(1);
-    let values = study.sweep(TMD, &points, top)?;
-    study.plot(zeta_plot(
-        file, figure, caption, x_label, log_x, x, &values, modes,
-    ));
-    Ok(values)
-}
 
 /// Adds to the last plot each cable mode of `modes` followed by continuation from the
 /// basic set at `base` (dashed), where it differs from the amplitude-ratio label.
@@ -199,12 +151,12 @@ fn eta_for(study: &mut Study, base: &dyn Fn(f64) -> Point, k: usize, target: f64
 
 /// Figs. 5-4 to 5-14, Tables 5-1 to 5-6.
 pub fn run(study: &mut Study) -> Result<(), String> {
+    study.damper_name = "Mode 1,2 (damper)";
     let n = CURVE_POINTS;
     // Fig. 5-4: position.
     let r1s = spaced(0.02, 0.5, n, false);
     let at_r1 = |r1: f64| tmd_point(0.0, r1, MU, 1.0, ETA);
-    let v = curve(
-        study,
+    let v = study.curve(
         "fig-5-04",
         "Fig. 5-4",
         "Effect of the TMD-MR position (μ = 0.05, ν = 1, η = 0.1, taut)",
@@ -238,8 +190,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let one = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA / k.sqrt());
     let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
     let odd = [1, 3, 5, 7];
-    let v1 = curve(
-        study,
+    let v1 = study.curve(
         "fig-5-05",
         "Fig. 5-5",
         "Stiffness, strategy one: K varies, M and C fixed (η = 0.1/√(K/K0)), r1 = 0.5",
@@ -250,8 +201,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         &odd,
     )?;
     add_followed(study, &one, 1.0, &odd, true);
-    let v2 = curve(
-        study,
+    let v2 = study.curve(
         "fig-5-06",
         "Fig. 5-6",
         "Stiffness, strategy two: K and C vary, η = 0.1 fixed, r1 = 0.5",
@@ -308,8 +258,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let mus = spaced(0.005, 0.25, n, false);
     let m_one = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA * MU / mu);
     let m_two = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA);
-    let w1 = curve(
-        study,
+    let w1 = study.curve(
         "fig-5-07",
         "Fig. 5-7",
         "Mass, strategy one: C fixed (η = 0.005/μ), ν = 1, r1 = 0.5",
@@ -319,8 +268,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         &m_one,
         &odd,
     )?;
-    curve(
-        study,
+    study.curve(
         "fig-5-08",
         "Fig. 5-8",
         "Mass, strategy two: η = 0.1 fixed, ν = 1, r1 = 0.5",
@@ -362,8 +310,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     // Fig. 5-9: damping ratio (Table 5-5, first mode tuning).
     let etas = spaced(0.01, 2.5, n, true);
     let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
-    let u = curve(
-        study,
+    let u = study.curve(
         "fig-5-09",
         "Fig. 5-9",
         "Damping ratio ξ (= η), r1 = 0.5, μ = 0.05, ν = 1",
@@ -401,8 +348,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     // Figs. 5-10 to 5-12: second mode tuning at r1 = 0.25.
     let q_two = |k: f64| tmd_point(0.0, 0.25, MU, k.sqrt(), ETA);
     let second = [1, 2, 3, 5];
-    let q = curve(
-        study,
+    let q = study.curve(
         "fig-5-10",
         "Fig. 5-10",
         "Stiffness, second mode tuning: r1 = 0.25, η = 0.1, μ = 0.05",
@@ -451,8 +397,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "mid-span is a node of mode 2",
     );
     let q_mass = |mu: f64| tmd_point(0.0, 0.25, mu, 2.0, ETA);
-    curve(
-        study,
+    study.curve(
         "fig-5-11",
         "Fig. 5-11",
         "Mass, second mode tuning: r1 = 0.25, ν = 2 (ρ = 1/2), η = 0.1",
@@ -487,8 +432,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         }
     }
     let q_eta = |eta: f64| tmd_point(0.0, 0.25, MU, 2.0, eta);
-    let qe = curve(
-        study,
+    let qe = study.curve(
         "fig-5-12",
         "Fig. 5-12",
         "Damping ratio, second mode tuning: r1 = 0.25, ν = 2, μ = 0.05",
@@ -545,14 +489,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
 
 /// §5.6 and Table 5-6: the 93 m example cable and its 2 % TMD-MR.
 fn design_example(study: &mut Study) -> Result<(), String> {
-    let cable = CableProperties {
-        length_m: 93.0,
-        mass_per_m: 114.09,
-        tension_n: 5.017e6,
-        axial_stiffness_n: f64::INFINITY,
-        inclination_deg: 0.0,
-        diameter_m: 0.225,
-    };
+    let cable = super::example_cable();
     let air = 1.29;
     study.item(
         "Table 5-6",
@@ -624,8 +561,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
     let etas = spaced(0.0, 0.3, n, false);
     let first = |eta: f64| tmd_point(0.0, 0.5, 0.02, 1.0, eta);
     let second = |eta: f64| tmd_point(0.0, 0.25, 0.02, 2.0, eta);
-    curve(
-        study,
+    study.curve(
         "fig-5-13",
         "Fig. 5-13",
         "Design curve, μ = 0.02, first mode tuning (r1 = 0.5, ν = 1)",
@@ -635,8 +571,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
         &first,
         &[1, 2, 3, 5],
     )?;
-    curve(
-        study,
+    study.curve(
         "fig-5-14",
         "Fig. 5-14",
         "Design curve, μ = 0.02, second mode tuning (r1 = 0.25, ν = 2)",

@@ -8,10 +8,7 @@
 //! λ² = 39.88 cable at the basic inclination; its tension sets λ² ∝ T⁻³ from the basic set
 //! (0.012·(16 057/1 075)³ = 39.99), which chapter 8 prints as 39.88.
 
-use super::{
-    CURVE_POINTS, CurveValues, Plot, Point, Study, fundamental, mode_series, spaced, system_of,
-    tmd_point,
-};
+use super::{CURVE_POINTS, Panel, Plot, Point, Study, fundamental, spaced, system_of, tmd_point};
 use crate::model::forced::{Response, first_mode_response, peaks};
 use crate::model::{CableModel, Device, DeviceKind, System, bare_modes};
 
@@ -30,54 +27,6 @@ fn base(lambda2: f64, r1: f64, mu: f64, nu: f64, eta: f64) -> Point {
     tmd_point(lambda2, r1, mu, nu, eta)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn plot(
-    file: &str,
-    figure: &str,
-    caption: &str,
-    x_label: &str,
-    log_x: bool,
-    x: &[f64],
-    values: &CurveValues,
-    modes: &[usize],
-    freq: bool,
-) -> Plot {
-    Plot {
-        file: file.into(),
-        figure: figure.into(),
-        caption: caption.into(),
-        x_label: x_label.into(),
-        y_label: if freq { "ω/ω0" } else { "ζ" }.into(),
-        log_x,
-        log_y: false,
-        y_max: None,
-        x: x.to_vec(),
-        series: mode_series(values, modes, "Mode 0 (damper)", freq),
-    }
-}
-
-/// Sweeps a curve and plots ζ of `modes`.
-#[allow(clippy::too_many_arguments)]
-fn curve(
-    study: &mut Study,
-    file: &str,
-    figure: &str,
-    caption: &str,
-    x_label: &str,
-    x: &[f64],
-    log_x: bool,
-    point: &dyn Fn(f64) -> Point,
-    modes: &[usize],
-) -> Result<CurveValues, String> {
-    let points: Vec<Point> = x.iter().map(|&t| point(t)).collect();
-    let top = modes.iter().copied().max().unwrap_or(1).max(1);
-    let values = study.sweep(TMD, &points, top)?;
-    study.plot(plot(
-        file, figure, caption, x_label, log_x, x, &values, modes, false,
-    ));
-    Ok(values)
-}
-
 /// Local maxima of a sampled curve (interior points above both neighbours).
 pub fn local_maxima(y: &[f64]) -> usize {
     (1..y.len().saturating_sub(1))
@@ -87,6 +36,7 @@ pub fn local_maxima(y: &[f64]) -> usize {
 
 /// §6.5 and chapter 7.
 pub fn run(study: &mut Study) -> Result<(), String> {
+    study.damper_name = "Mode 0 (damper)";
     section_6_5(study);
     let n = CURVE_POINTS;
     let all = [0, 1, 2, 3, 4, 5];
@@ -97,8 +47,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         ("fig-7-02", "Fig. 7-2", 0.5, "mid-span"),
     ] {
         let at = |l2: f64| base(l2, r1, MU, 1.0, ETA);
-        let v = curve(
-            study,
+        let v = study.curve(
             &format!("{file}a"),
             &format!("{figure}(a)"),
             &format!("λ² on the modal damping, TMD at {place} (μ = 0.02, ν = 1, η = 0.1)"),
@@ -108,17 +57,14 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             &at,
             &all,
         )?;
-        let mut p = plot(
-            &format!("{file}b"),
-            &format!("{figure}(b)"),
-            &format!("λ² on the modal frequency, TMD at {place}; dashed: the pure cable"),
-            "λ²",
-            true,
-            &l2s,
-            &v,
-            &[0, 1, 2, 3],
-            true,
-        );
+        let mut p = Panel {
+            file: &format!("{file}b"),
+            figure: &format!("{figure}(b)"),
+            caption: &format!("λ² on the modal frequency, TMD at {place}; dashed: the pure cable"),
+            x_label: "λ²",
+            log_x: true,
+        }
+        .plot(&l2s, &v, &[0, 1, 2, 3], study.damper_name, true);
         for k in 0..2 {
             p.series.push((
                 format!("pure cable mode {}", k + 1),
@@ -143,8 +89,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let cos2 = |t: f64| (t.to_radians().cos() / THETA.to_radians().cos()).powi(2);
     for (sub, l2, tension) in [("a", LAMBDA2, "16 057"), ("b", 39.88, "1 075")] {
         let at = move |t: f64| base(l2 * cos2(t), R1, MU, 1.0, ETA);
-        curve(
-            study,
+        study.curve(
             &format!("fig-7-03{sub}"),
             &format!("Fig. 7-3({sub})"),
             &format!("Inclination at T = {tension} N (λ² = {l2} at 11.27°, ∝ cos²θ), r1 = 0.25"),
@@ -158,8 +103,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     // Fig. 7-4: position.
     let r1s = spaced(0.01, 0.5, n, false);
     let at = |r1: f64| base(LAMBDA2, r1, MU, 1.0, ETA);
-    let v = curve(
-        study,
+    let v = study.curve(
         "fig-7-04a",
         "Fig. 7-4(a)",
         "Damper position, all modes (λ² = 0.012, μ = 0.02, ν = 1, η = 0.1)",
@@ -169,17 +113,16 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         &at,
         &all,
     )?;
-    study.plot(plot(
-        "fig-7-04b",
-        "Fig. 7-4(b)",
-        "Damper position, the higher modes only",
-        "r1",
-        false,
-        &r1s,
-        &v,
-        &[2, 3, 4, 5],
-        false,
-    ));
+    study.plot(
+        Panel {
+            file: "fig-7-04b",
+            figure: "Fig. 7-4(b)",
+            caption: "Damper position, the higher modes only",
+            x_label: "r1",
+            log_x: false,
+        }
+        .plot(&r1s, &v, &[2, 3, 4, 5], study.damper_name, false),
+    );
     let z0 = study.verified(TMD, &at(0.02), 0);
     study.item_within(
         "Fig. 7-4(a)",
@@ -193,8 +136,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     // Fig. 7-5: mass ratio.
     let mus = spaced(0.008, 0.2, n, false);
     let at = |mu: f64| base(LAMBDA2, R1, mu, 1.0, ETA);
-    let v = curve(
-        study,
+    let v = study.curve(
         "fig-7-05a",
         "Fig. 7-5(a)",
         "Mass ratio on the modal damping (λ² = 0.012, r1 = 0.25, ν = 1, η = 0.1)",
@@ -204,17 +146,16 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         &at,
         &all,
     )?;
-    study.plot(plot(
-        "fig-7-05b",
-        "Fig. 7-5(b)",
-        "Mass ratio on the damped frequency",
-        "r_m",
-        false,
-        &mus,
-        &v,
-        &[0, 1, 2, 3],
-        true,
-    ));
+    study.plot(
+        Panel {
+            file: "fig-7-05b",
+            figure: "Fig. 7-5(b)",
+            caption: "Mass ratio on the damped frequency",
+            x_label: "r_m",
+            log_x: false,
+        }
+        .plot(&mus, &v, &[0, 1, 2, 3], study.damper_name, true),
+    );
     let z = study.verified(TMD, &at(0.008), 1);
     study.item(
         "Fig. 7-5(a)",
@@ -254,8 +195,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let rhos = spaced(0.1, 5.0, n, false);
     for (sub, l2) in [("a", LAMBDA2), ("b", 39.88)] {
         let at = move |rho: f64| base(l2, R1, MU, rho, ETA);
-        curve(
-            study,
+        study.curve(
             &format!("fig-7-06{sub}"),
             &format!("Fig. 7-6({sub})"),
             &format!("Frequency ratio ρ (λ² = {l2}, r1 = 0.25, μ = 0.02, η = 0.1)"),
@@ -279,8 +219,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let cables = [1, 2, 3, 4, 5];
     for (sub, l2) in [("a", LAMBDA2), ("b", 6.19)] {
         let at = move |eta: f64| base(l2, R1, MU, 1.0, eta);
-        let v = curve(
-            study,
+        let v = study.curve(
             &format!("fig-7-07{sub}"),
             &format!("Fig. 7-7({sub})"),
             &format!("Damper damping ratio, first mode tuning (λ² = {l2}, r1 = 0.25, ν = 1)"),
@@ -314,8 +253,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     }
     for (sub, l2) in [("a", LAMBDA2), ("b", 6.19)] {
         let at2 = move |eta: f64| base(l2, R1, MU, 2.0, eta);
-        let v2 = curve(
-            study,
+        let v2 = study.curve(
             &format!("fig-7-08{sub}"),
             &format!("Fig. 7-8({sub})"),
             &format!("Damper damping ratio, second mode tuning (λ² = {l2}, r1 = 0.25, ν = 2)"),

@@ -8,12 +8,12 @@
 
 use super::chapter7::CABLE_DAMPING;
 use super::{
-    CURVE_POINTS, CurveValues, Plot, Point, Study, fundamental, mode_series, spaced, system_of,
+    CURVE_POINTS, CurveValues, Panel, Plot, Point, Study, fundamental, spaced, system_of,
     tmd_point, viscous_point,
 };
 use crate::model::DeviceKind;
 use crate::model::forced::{Response, first_mode_response};
-use crate::model::physical::{CableProperties, PhysicalTmd, viscous_coefficient_n_s_per_m};
+use crate::model::physical::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::model::{CableModel, Device, System};
 use rayon::prelude::*;
 
@@ -35,18 +35,14 @@ fn modes_plot(
     x: &[f64],
     values: &CurveValues,
 ) -> Plot {
-    Plot {
-        file,
-        figure,
-        caption,
-        x_label: x_label.into(),
-        y_label: "ζ".into(),
+    let panel = Panel {
+        file: &file,
+        figure: &figure,
+        caption: &caption,
+        x_label,
         log_x: true,
-        log_y: false,
-        y_max: None,
-        x: x.to_vec(),
-        series: mode_series(values, &[1, 2, 3, 4, 5], "damper", false),
-    }
+    };
+    panel.plot(x, values, &[1, 2, 3, 4, 5], "damper", false)
 }
 
 /// The η where ζ1 of the design `at` crosses `target` between `lo` and `hi` (ζ1(lo) and
@@ -183,14 +179,7 @@ fn design(
     z_opt: f64,
     r1xi_opt: f64,
 ) -> Result<(), String> {
-    let cable = CableProperties {
-        length_m: 93.0,
-        mass_per_m: 114.09,
-        tension_n: 5.017e6,
-        axial_stiffness_n: f64::INFINITY,
-        inclination_deg: 0.0,
-        diameter_m: 0.225,
-    };
+    let cable = super::example_cable();
     let required = cable.required_damping_ratio(10.0, 1.29);
     study.item(
         "Table 8-2",

@@ -171,6 +171,8 @@ impl StudyObserver for NoProgress {}
 pub struct Study<'a> {
     backend: &'a mut dyn SweepBackend,
     observer: &'a dyn StudyObserver,
+    /// What the chapter being drawn calls the damper mode (ch. 5 "mode 1,2", ch. 7 "mode 0").
+    pub damper_name: &'static str,
     /// The plots so far.
     pub plots: Vec<Plot>,
     /// The items so far.
@@ -191,6 +193,7 @@ impl<'a> Study<'a> {
         Self {
             backend,
             observer,
+            damper_name: "damper",
             plots: Vec::new(),
             items: Vec::new(),
             points: 0,
@@ -413,6 +416,35 @@ impl<'a> Study<'a> {
         (t, f(u))
     }
 
+    /// Sweeps a TMD curve (`point` at each of `x`), plots ζ of `modes` (0 the damper mode)
+    /// against it, and returns its values.
+    #[allow(clippy::too_many_arguments)]
+    pub fn curve(
+        &mut self,
+        file: &str,
+        figure: &str,
+        caption: &str,
+        x_label: &str,
+        x: &[f64],
+        log_x: bool,
+        point: &dyn Fn(f64) -> Point,
+        modes: &[usize],
+    ) -> Result<CurveValues, String> {
+        let points: Vec<Point> = x.iter().map(|&t| point(t)).collect();
+        let top = modes.iter().copied().max().unwrap_or(1).max(1);
+        let values = self.sweep(DeviceKind::Tmd, &points, top)?;
+        let panel = Panel {
+            file,
+            figure,
+            caption,
+            x_label,
+            log_x,
+        };
+        let plot = panel.plot(x, &values, modes, self.damper_name, false);
+        self.plot(plot);
+        Ok(values)
+    }
+
     /// Adds a plot.
     pub fn plot(&mut self, plot: Plot) {
         self.observer.advance(1);
@@ -556,6 +588,45 @@ pub fn reproduce(
     })
 }
 
+/// A figure panel's names and abscissa.
+pub struct Panel<'a> {
+    /// File stem.
+    pub file: &'a str,
+    /// The dissertation's figure.
+    pub figure: &'a str,
+    /// What it shows.
+    pub caption: &'a str,
+    /// x-axis label.
+    pub x_label: &'a str,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+}
+
+impl Panel<'_> {
+    /// The plot of ζ (or |S| when `freq`) of mode indices `modes` along a curve.
+    pub fn plot(
+        &self,
+        x: &[f64],
+        values: &CurveValues,
+        modes: &[usize],
+        damper_name: &str,
+        freq: bool,
+    ) -> Plot {
+        Plot {
+            file: self.file.into(),
+            figure: self.figure.into(),
+            caption: self.caption.into(),
+            x_label: self.x_label.into(),
+            y_label: if freq { "ω/ω0" } else { "ζ" }.into(),
+            log_x: self.log_x,
+            log_y: false,
+            y_max: None,
+            x: x.to_vec(),
+            series: mode_series(values, modes, damper_name, freq),
+        }
+    }
+}
+
 /// The series of mode indices `modes` (0: the damper mode, named `damper_name`) from a
 /// curve's ζ (or |S| when `freq`).
 pub fn mode_series(
@@ -580,6 +651,18 @@ pub fn mode_series(
             (name, v)
         })
         .collect()
+}
+
+/// The 93 m example cable of Tables 5-6 and 8-2 (taut: no axial stiffness is printed).
+pub fn example_cable() -> crate::model::physical::CableProperties {
+    crate::model::physical::CableProperties {
+        length_m: 93.0,
+        mass_per_m: 114.09,
+        tension_n: 5.017e6,
+        axial_stiffness_n: f64::INFINITY,
+        inclination_deg: 0.0,
+        diameter_m: 0.225,
+    }
 }
 
 /// The lowest bare-cable frequency |S| (the cable's fundamental ω_c1/ω0).
