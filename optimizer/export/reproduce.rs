@@ -133,17 +133,26 @@ const PROBLEMS: &str = "\
 η = 0.1) is quoted twice; the computed 6.394 % reproduces the table, not the text.
 - **The T typo** (Eqs. 5-32, 5-33): the stiffness substitutes T = 3.017e6 N for Table 5-6's \
 5.017e6 N. Both readings are items; Eq. (8-16) prints the correct 10 648.2 N/m.
-- **Chapter 8's factor 2**: ξ is printed as C_v/(2mLω0), but §8.5.1's design range and \
-optimum behave as C_v/(mLω0). Both readings are items. The figures plot the printed \
-definition.
+- **Chapter 8's factor 2**: ξ is printed as C_v/(2mLω0), but §8.5.1's design range \
+(r1·ξ = 0.032–0.32) reproduces only as ξ = C_v/(mLω0); its optimum, read off the figure, \
+lies 18 % above that reading's exact optimum. Both readings are items. The figures plot the \
+printed definition.
 - **Table 8-1**: the reduction ratios come out lower than printed with the forced-response \
 model that reproduces §6.5 (MODEL.md §8).
 - **Coarse-grid optima**: Tables 5-2, 5-3 and 5-5 print the best of a few computed cases \
 (Table 5-2's footnote says so). Each such entry has three items: ζ at the printed optimum, \
 the true maximum, and where the true maximum lies.
-- **Mode labelling**: near a tuned mode the two roots share the damping; the report labels \
-them by the amplitude ratio, as chapters 7–8 define. Fig. 5-14's text asks for ζ1 = 1 % \
-with the damper tuned to mode 2 and a legend without mode 2: both readings are items.
+- **Mode labelling**: near a tuned mode the two roots share the damping. Chapters 7–8 \
+define the damper mode by the amplitude ratio, and so does this report, except where a \
+table follows a branch: Tables 5-2 and 5-3 reproduce only as the root that was mode n at \
+the basic set (K/K0 = 1) followed by continuation (6.94 % at K/K0 = 1.23; the \
+amplitude-ratio label gives 1.98 % there, because past the tuning that root is the one with \
+the larger amplitude ratio). Both readings are items, and Figs. 5-5, 5-6 and 5-10 draw the \
+followed branches dashed. Fig. 5-14's text asks for ζ1 = 1 % with the damper tuned to \
+mode 2 and a legend without mode 2: both readings are items.
+- **Fig. 5-7's fixed C**: the figure keeps the damping coefficient fixed without saying at \
+which value; read as the basic set's, its curve passes through Table 5-4's 6.39 % at \
+μ = 0.05, which no curve peaking at the printed 5.93 % can.
 - **Fig. 7-3(b)'s cable**: the dissertation does not print the cable's properties; the \
 inclination is applied as λ² ∝ cos²θ at fixed chord tension, from the λ² of chapter 8's \
 T = 1 075 N cable (39.88) at the basic 11.27°.";
