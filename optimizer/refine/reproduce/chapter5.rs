@@ -12,6 +12,8 @@ const TMD: DeviceKind = DeviceKind::Tmd;
 /// Table 5-1's basic set.
 const MU: f64 = 0.05;
 const ETA: f64 = 0.1;
+/// The ξ range of the design curves, Figs. 5-13 and 5-14 (from just above 0).
+const DESIGN_ETA: (f64, f64) = (1e-6, 0.3);
 
 /// Adds to the last plot each cable mode of `modes` followed by continuation from the
 /// basic set at `base` (dashed), where it differs from the amplitude-ratio label.
@@ -22,10 +24,10 @@ fn add_followed(
     modes: &[usize],
     log: bool,
 ) {
-    let x = study.plots.last().expect("a plot").x.clone();
+    let x = study.out.plots.last().expect("a plot").x.clone();
     for &k in modes.iter().filter(|&&k| k > 0) {
         let z = study.followed(TMD, point, base, k, &x, log);
-        let plot = study.plots.last_mut().expect("a plot");
+        let plot = study.out.plots.last_mut().expect("a plot");
         let labelled = &plot
             .series
             .iter()
@@ -129,24 +131,6 @@ fn optimum(
         t,
         "the printed optimum is the best of a few computed cases (Table 5-2's footnote): a coarse-grid optimum",
     );
-}
-
-/// The η (on [lo, hi]) where ζ of mode index `k` first reaches `target`, by bisection on
-/// the verified solver.
-fn eta_for(study: &mut Study, base: &dyn Fn(f64) -> Point, k: usize, target: f64) -> f64 {
-    let (mut lo, mut hi) = (1e-6, 0.3);
-    if study.verified(TMD, &base(hi), k) < target {
-        return f64::NAN;
-    }
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        if study.verified(TMD, &base(mid), k) < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 /// Figs. 5-4 to 5-14, Tables 5-1 to 5-6.
@@ -459,7 +443,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
 
     // §5.3: the over-damping threshold of the basic set.
     let overdamped = |study: &mut Study, eta: f64| {
-        study.solves += 1;
+        study.out.solves += 1;
         solve_modes(&super::system_of(TMD, &by_eta(eta)), 2)
             .modes
             .iter()
@@ -581,7 +565,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
         &second,
         &[1, 2, 3, 5, 7],
     )?;
-    let e1 = eta_for(study, &first, 1, 0.01);
+    let e1 = study.crossing(TMD, &first, 1, 0.01, DESIGN_ETA, false);
     study.item(
         "Fig. 5-13",
         "ξ giving ζ1 = 1 % (%)",
@@ -590,7 +574,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
         100.0 * e1,
         "bisection on the verified solver, on the rising branch",
     );
-    let e2 = eta_for(study, &second, 2, 0.01);
+    let e2 = study.crossing(TMD, &second, 2, 0.01, DESIGN_ETA, false);
     study.item(
         "Fig. 5-14",
         "ξ giving ζ2 = 1 % (the tuned mode) (%)",
@@ -599,7 +583,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
         100.0 * e2,
         "the text asks for \"ζ1 = 1 %\" but tunes to mode 2, and the figure's legend lists modes 1, 3, 5, 7: read as the tuned mode 2 here, and as mode 1 in the next item",
     );
-    let e1q = eta_for(study, &second, 1, 0.01);
+    let e1q = study.crossing(TMD, &second, 1, 0.01, DESIGN_ETA, false);
     study.item(
         "Fig. 5-14",
         "ξ giving ζ1 = 1 % (the text's words) (%)",

@@ -8,7 +8,10 @@
 //! λ² = 39.88 cable at the basic inclination; its tension sets λ² ∝ T⁻³ from the basic set
 //! (0.012·(16 057/1 075)³ = 39.99), which chapter 8 prints as 39.88.
 
-use super::{CURVE_POINTS, Panel, Plot, Point, Study, fundamental, spaced, system_of, tmd_point};
+use super::{
+    CURVE_POINTS, Panel, Plot, Point, Study, fundamental, local_maxima, spaced, system_of,
+    tmd_point,
+};
 use crate::model::forced::{Response, first_mode_response, peaks};
 use crate::model::{CableModel, Device, DeviceKind, System, bare_modes};
 
@@ -25,13 +28,6 @@ const OMEGA_C1: f64 = 64.01;
 
 fn base(lambda2: f64, r1: f64, mu: f64, nu: f64, eta: f64) -> Point {
     tmd_point(lambda2, r1, mu, nu, eta)
-}
-
-/// Local maxima of a sampled curve (interior points above both neighbours).
-pub fn local_maxima(y: &[f64]) -> usize {
-    (1..y.len().saturating_sub(1))
-        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
-        .count()
 }
 
 /// §6.5 and chapter 7.
@@ -268,7 +264,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             "peaks of the ζ2 curve",
             "§7.3, p. 122",
             "2",
-            local_maxima(&v2.zeta_of(2)) as f64,
+            local_maxima(&v2.zeta_of(2)).len() as f64,
             "local maxima of the swept curve: the damping passes between mode 0 and mode 2 at η ≈ 0.1",
         );
     }
@@ -311,7 +307,7 @@ fn section_6_5(study: &mut Study) {
         ],
     });
     let r = first_mode_response(&with, CABLE_DAMPING);
-    study.solves += 2;
+    study.out.solves += 2;
     study.item(
         "§6.5 (Fig. 6-3)",
         "peak |v| with the TMD over the bare peak (%)",
@@ -342,7 +338,7 @@ fn section_6_5(study: &mut Study) {
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .expect("a range");
-    study.solves += 31;
+    study.out.solves += 31;
     study.item(
         "§6.5",
         "lowest peak ratio over the tuning (%)",
@@ -373,5 +369,5 @@ fn section_6_5(study: &mut Study) {
         100.0 * third(&with) / third(&bare),
         "peaks in 2.5–3.5 ω_c1",
     );
-    study.solve_seconds += started.elapsed().as_secs_f64();
+    study.out.solve_seconds += started.elapsed().as_secs_f64();
 }

@@ -45,26 +45,6 @@ fn modes_plot(
     panel.plot(x, values, &[1, 2, 3, 4, 5], "damper", false)
 }
 
-/// The η where ζ1 of the design `at` crosses `target` between `lo` and `hi` (ζ1(lo) and
-/// ζ1(hi) on opposite sides), by bisection in log η on the verified solver.
-fn crossing(
-    study: &mut Study,
-    at: &dyn Fn(f64) -> Point,
-    target: f64,
-    (mut lo, mut hi): (f64, f64),
-) -> f64 {
-    let below = study.verified(DeviceKind::Tmd, &at(lo), 1) < target;
-    for _ in 0..50 {
-        let mid = (lo * hi).sqrt();
-        if (study.verified(DeviceKind::Tmd, &at(mid), 1) < target) == below {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    (lo * hi).sqrt()
-}
-
 /// Figs. 8-2 to 8-6, Tables 8-1 and 8-2.
 pub fn run(study: &mut Study) -> Result<(), String> {
     let n = CURVE_POINTS;
@@ -199,21 +179,9 @@ fn design(
     );
     // §8.5.1: the viscous damper at r1 = 0.02 (Fig. 8-2(a)), its feasible r1·ξ range.
     let visc = |x: f64| viscous_point(0.012, 0.02, x / 0.02);
-    let z_of = |study: &mut Study, x: f64| study.verified(DeviceKind::Viscous, &visc(x), 1);
-    let bisect = |study: &mut Study, mut lo: f64, mut hi: f64| {
-        let below = z_of(study, lo) < required;
-        for _ in 0..50 {
-            let mid = (lo * hi).sqrt();
-            if (z_of(study, mid) < required) == below {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        (lo * hi).sqrt()
-    };
-    let low = bisect(study, 1e-4, r1xi_opt);
-    let high = bisect(study, r1xi_opt, 10.0);
+    let (viscous, tmd) = (DeviceKind::Viscous, DeviceKind::Tmd);
+    let low = study.crossing(viscous, &visc, 1, required, (1e-4, r1xi_opt), true);
+    let high = study.crossing(viscous, &visc, 1, required, (r1xi_opt, 10.0), true);
     for (which, printed, x) in [("lower", "0.032", low), ("upper", "0.32", high)] {
         study.item(
             "§8.5.1 (Fig. 8-2(a))",
@@ -254,8 +222,8 @@ fn design(
         "the factor-2 reading",
     );
     // §8.5.2: the TMD at r1 = 0.25 (Fig. 8-5(a)).
-    let low = crossing(study, tmd_at, required, (1e-3, eta_opt));
-    let high = crossing(study, tmd_at, required, (eta_opt, 5.0));
+    let low = study.crossing(tmd, tmd_at, 1, required, (1e-3, eta_opt), true);
+    let high = study.crossing(tmd, tmd_at, 1, required, (eta_opt, 5.0), true);
     study.item(
         "§8.5.2 (Fig. 8-5(a))",
         "lower end of the η range giving ζ1 ≥ 0.57 %",
@@ -364,7 +332,7 @@ fn table_8_1(study: &mut Study) {
             .map(|&(ee, tt)| (reduction(&tmd(l2, r1, tt, ee)), ee, tt))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .expect("a grid");
-        study.solves += 31 * 21;
+        study.out.solves += 31 * 21;
         study.item(
             &id,
             "optimal reduction ratio (η and ω_d/ω_c1 in steps of 0.01)",
@@ -401,7 +369,7 @@ fn table_8_1(study: &mut Study) {
             })
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .expect("a range");
-        study.solves += 302;
+        study.out.solves += 302;
         study.item(
             &id,
             "optimal reduction ratio (ξ in steps of 0.01)",
@@ -444,5 +412,5 @@ fn table_8_1(study: &mut Study) {
             ],
         });
     }
-    study.solve_seconds += started.elapsed().as_secs_f64();
+    study.out.solve_seconds += started.elapsed().as_secs_f64();
 }

@@ -19,7 +19,7 @@ pub mod chapter7;
 pub mod chapter8;
 
 use crate::model::forced::golden_section_max;
-use crate::model::{CableModel, Device, DeviceKind, Objective, System};
+use crate::model::{CableModel, Complex, Device, DeviceKind, Objective, System};
 use crate::roots::solve_modes;
 use crate::sweep::grid::{AXES, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO};
 use crate::sweep::point::STATUS_OK;
@@ -173,18 +173,8 @@ pub struct Study<'a> {
     observer: &'a dyn StudyObserver,
     /// What the chapter being drawn calls the damper mode (ch. 5 "mode 1,2", ch. 7 "mode 0").
     pub damper_name: &'static str,
-    /// The plots so far.
-    pub plots: Vec<Plot>,
-    /// The items so far.
-    pub items: Vec<Item>,
-    /// Points swept on the backend.
-    pub points: u64,
-    /// Seconds of sweeping.
-    pub sweep_seconds: f64,
-    /// Verified solves (and forced-response evaluations) for the items.
-    pub solves: u64,
-    /// Seconds of those.
-    pub solve_seconds: f64,
+    /// What it has computed so far.
+    pub out: Reproduction,
 }
 
 impl<'a> Study<'a> {
@@ -194,12 +184,7 @@ impl<'a> Study<'a> {
             backend,
             observer,
             damper_name: "damper",
-            plots: Vec::new(),
-            items: Vec::new(),
-            points: 0,
-            sweep_seconds: 0.0,
-            solves: 0,
-            solve_seconds: 0.0,
+            out: Reproduction::default(),
         }
     }
 
@@ -266,8 +251,8 @@ impl<'a> Study<'a> {
         let started = Instant::now();
         let report =
             run_sweep(&job, self.backend, Some(&mut sink), &Silent).map_err(|e| e.to_string())?;
-        self.points += report.points;
-        self.sweep_seconds += started.elapsed().as_secs_f64();
+        self.out.points += report.points;
+        self.out.sweep_seconds += started.elapsed().as_secs_f64();
         if varying.is_empty() {
             let (z, f) = (values.zeta[0].clone(), values.freq[0].clone());
             values.zeta.fill(z);
@@ -281,8 +266,8 @@ impl<'a> Study<'a> {
     pub fn verified(&mut self, device: DeviceKind, p: &Point, k: usize) -> f64 {
         let started = Instant::now();
         let spectrum = solve_modes(&system_of(device, p), k.max(1));
-        self.solves += 1;
-        self.solve_seconds += started.elapsed().as_secs_f64();
+        self.out.solves += 1;
+        self.out.solve_seconds += started.elapsed().as_secs_f64();
         modal_values(&spectrum, k.max(1)).0[k].unwrap_or(f64::NAN)
     }
 
@@ -328,6 +313,34 @@ impl<'a> Study<'a> {
         self.maximise(device, point, k, (lo.min(hi), lo.max(hi)), log)
     }
 
+    /// Where ζ of mode index `k` crosses `target` on t ∈ [lo, hi]: bisection on the
+    /// verified solver (at the midpoint in log t when `log`), NaN when ζ(lo) and ζ(hi) lie
+    /// on the same side.
+    pub fn crossing(
+        &mut self,
+        device: DeviceKind,
+        point: &dyn Fn(f64) -> Point,
+        k: usize,
+        target: f64,
+        (mut lo, mut hi): (f64, f64),
+        log: bool,
+    ) -> f64 {
+        let mid = |a: f64, b: f64| if log { (a * b).sqrt() } else { 0.5 * (a + b) };
+        let below = self.verified(device, &point(lo), k) < target;
+        if (self.verified(device, &point(hi), k) < target) == below {
+            return f64::NAN;
+        }
+        for _ in 0..BISECTIONS {
+            let m = mid(lo, hi);
+            if (self.verified(device, &point(m), k) < target) == below {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        mid(lo, hi)
+    }
+
     /// The root of mode index `k` at the curve's parameter `base`, followed by continuation
     /// along the curve to each of `ts` (the dissertation's stiffness and mass sweeps follow
     /// a branch from the basic set, MODEL.md §5): ζ at each t, NaN past a stall.
@@ -340,16 +353,33 @@ impl<'a> Study<'a> {
         ts: &[f64],
         log: bool,
     ) -> Vec<f64> {
+        let roots = self.branch(device, point, base, k, ts, log);
+        roots
+            .iter()
+            .map(|s| s.map_or(f64::NAN, crate::roots::damping_ratio))
+            .collect()
+    }
+
+    /// The roots behind [`Study::followed`] (None past a stall).
+    fn branch(
+        &mut self,
+        device: DeviceKind,
+        point: &dyn Fn(f64) -> Point,
+        base: f64,
+        k: usize,
+        ts: &[f64],
+        log: bool,
+    ) -> Vec<Option<Complex<f64>>> {
         let started = Instant::now();
         let start_system = system_of(device, &point(base));
         let spectrum = solve_modes(&start_system, k.max(1));
-        self.solves += 1;
+        self.out.solves += 1;
         let root = if k == 0 {
             spectrum.damper().and_then(|m| m.s)
         } else {
             spectrum.cable(k).and_then(|m| m.s)
         };
-        let mut out = vec![f64::NAN; ts.len()];
+        let mut out = vec![None; ts.len()];
         let Some(root) = root else {
             return out;
         };
@@ -364,20 +394,20 @@ impl<'a> Study<'a> {
                     Some(next) => {
                         t = ts[i];
                         s = next;
-                        out[i] = crate::roots::damping_ratio(s);
+                        out[i] = Some(s);
                     }
                     None => break,
                 }
-                self.solves += 1;
+                self.out.solves += 1;
             }
         }
-        self.solve_seconds += started.elapsed().as_secs_f64();
+        self.out.solve_seconds += started.elapsed().as_secs_f64();
         out
     }
 
     /// The local maximum of ζ along the branch of mode index `k` followed from `base` that
     /// lies nearest `near`: the best sample of `ts` there, refined by golden section between
-    /// its neighbours (each evaluation a short continuation from that sample). (t*, ζ*), NaN
+    /// its neighbours (each evaluation a continuation from that sample's root). (t*, ζ*), NaN
     /// when the branch has no interior maximum (it runs monotonically to an end of `ts`).
     #[allow(clippy::too_many_arguments)]
     pub fn followed_max(
@@ -390,7 +420,11 @@ impl<'a> Study<'a> {
         log: bool,
         near: f64,
     ) -> (f64, f64) {
-        let z = self.followed(device, point, base, k, ts, log);
+        let roots = self.branch(device, point, base, k, ts, log);
+        let z: Vec<f64> = roots
+            .iter()
+            .map(|s| s.map_or(f64::NAN, crate::roots::damping_ratio))
+            .collect();
         let distance = |t: f64| {
             if log {
                 (t / near).ln().abs()
@@ -398,18 +432,21 @@ impl<'a> Study<'a> {
                 (t - near).abs()
             }
         };
-        let Some(i) = (1..ts.len().saturating_sub(1))
-            .filter(|&i| z[i].is_finite() && z[i] > z[i - 1] && z[i] >= z[i + 1])
+        let Some(i) = local_maxima(&z)
+            .into_iter()
             .min_by(|&a, &b| distance(ts[a]).total_cmp(&distance(ts[b])))
         else {
             return (f64::NAN, f64::NAN);
         };
-        let (lo, hi) = (ts[i.saturating_sub(1)], ts[(i + 1).min(ts.len() - 1)]);
+        let (lo, hi) = (ts[i - 1], ts[i + 1]);
         let (map, unmap) = scale(log);
-        let from = ts[i];
+        let from = (ts[i], roots[i].expect("a finite sample has its root"));
         let mut f = |u: f64| {
-            let z = self.followed(device, point, base, k, &[from, unmap(u)], log)[1];
-            if z.is_finite() { z } else { f64::NEG_INFINITY }
+            let started = Instant::now();
+            let s = follow_curve(device, point, from, unmap(u), log);
+            self.out.solves += 1;
+            self.out.solve_seconds += started.elapsed().as_secs_f64();
+            s.map_or(f64::NEG_INFINITY, crate::roots::damping_ratio)
         };
         let u = golden_section_max(&mut f, map(lo.min(hi)), map(lo.max(hi)), GOLDEN_STEPS);
         let t = unmap(u);
@@ -448,7 +485,7 @@ impl<'a> Study<'a> {
     /// Adds a plot.
     pub fn plot(&mut self, plot: Plot) {
         self.observer.advance(1);
-        self.plots.push(plot);
+        self.out.plots.push(plot);
     }
 
     /// Adds an item: `printed` is the number as the dissertation prints it, in the unit of
@@ -479,7 +516,7 @@ impl<'a> Study<'a> {
         note: impl Into<String>,
     ) {
         let published: f64 = printed.parse().expect("a printed number");
-        self.items.push(Item {
+        self.out.items.push(Item {
             id: id.into(),
             quantity: quantity.into(),
             source: source.into(),
@@ -504,6 +541,17 @@ fn scale(log: bool) -> Scale {
     }
 }
 
+/// Indices of the interior local maxima of a sampled curve (above the left neighbour, not
+/// below the right; a NaN sample is none).
+pub fn local_maxima(y: &[f64]) -> Vec<usize> {
+    (1..y.len().saturating_sub(1))
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
+        .collect()
+}
+
+/// Halvings of a crossing's bracket.
+const BISECTIONS: usize = 50;
+
 /// Hops of a continuation between two curve parameters.
 const HOPS: usize = 8;
 
@@ -512,10 +560,10 @@ const HOPS: usize = 8;
 fn follow_curve(
     device: DeviceKind,
     point: &dyn Fn(f64) -> Point,
-    (t, s): (f64, crate::model::Complex<f64>),
+    (t, s): (f64, Complex<f64>),
     to: f64,
     log: bool,
-) -> Option<crate::model::Complex<f64>> {
+) -> Option<Complex<f64>> {
     let options = crate::roots::ContinuationOptions::default();
     let at = |u: f64| {
         if log {
@@ -552,7 +600,7 @@ pub const PLOTS: usize = 43;
 pub const CURVE_POINTS: usize = 121;
 
 /// Everything `reproduce` computed.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Default, Serialize)]
 pub struct Reproduction {
     /// The plots.
     pub plots: Vec<Plot>,
@@ -578,14 +626,7 @@ pub fn reproduce(
     chapter5::run(&mut study)?;
     chapter7::run(&mut study)?;
     chapter8::run(&mut study)?;
-    Ok(Reproduction {
-        plots: study.plots,
-        items: study.items,
-        points: study.points,
-        sweep_seconds: study.sweep_seconds,
-        solves: study.solves,
-        solve_seconds: study.solve_seconds,
-    })
+    Ok(study.out)
 }
 
 /// A figure panel's names and abscissa.
