@@ -45,26 +45,10 @@ pub fn run(a: &ReproduceArgs, out: &mut dyn Write) -> Result<ExitCode, CliError>
         .map_err(CliError::output("--out"))?;
     let agree = r.items.iter().filter(|i| i.agrees).count();
     if a.json {
-        let items: Vec<_> = r
-            .items
-            .iter()
-            .map(|i| {
-                json!({
-                    "id": i.id,
-                    "quantity": i.quantity,
-                    "source": i.source,
-                    "published": i.published,
-                    "computed": i.computed,
-                    "tolerance": i.tolerance,
-                    "agrees": i.agrees,
-                    "note": i.note,
-                })
-            })
-            .collect();
         write_json(
             out,
             &json!({
-                "items": items,
+                "items": r.items,
                 "seconds": seconds,
                 "points": r.points,
                 "sweep_seconds": r.sweep_seconds,

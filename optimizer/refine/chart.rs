@@ -599,8 +599,12 @@ fn viscous_optimum(
 }
 
 /// The viscous curves of a damper on a flexible support: every point a verified solve on
-/// the CPU (the sweep kernels model a rigid support only).
-fn supported_viscous_curves(settings: &ChartSettings, support: f64) -> Vec<ViscousPoint> {
+/// the CPU (the sweep kernels model a rigid support only), counted in `solved`.
+fn supported_viscous_curves(
+    settings: &ChartSettings,
+    support: f64,
+    solved: &mut u64,
+) -> Vec<ViscousPoint> {
     let kappa = settings.kappa.values();
     let mut wanted = Vec::new();
     for &mode in &settings.modes {
@@ -612,6 +616,7 @@ fn supported_viscous_curves(settings: &ChartSettings, support: f64) -> Vec<Visco
             }
         }
     }
+    *solved += wanted.len() as u64;
     wanted
         .par_iter()
         .filter_map(|&(mode, position, lambda2, kappa)| {
@@ -629,22 +634,17 @@ fn supported_viscous_curves(settings: &ChartSettings, support: f64) -> Vec<Visco
         .collect()
 }
 
-/// The viscous curves (one sweep per (mode, r1)) and their optima.
-fn viscous_charts(
+/// The viscous curves on a rigid support: one sweep per (mode, r1) on the backend, the
+/// points it swept added to `swept`.
+fn swept_viscous_curves(
     settings: &ChartSettings,
     backend: &mut dyn SweepBackend,
-    observer: &dyn ChartObserver,
-    totals: &mut (u64, u64, f64, f64),
-) -> Result<(Vec<ViscousPoint>, Vec<ViscousOptimum>), String> {
+    swept: &mut u64,
+) -> Result<Vec<ViscousPoint>, String> {
     let kappa = settings.kappa.values();
     let job_modes = settings.modes.iter().copied().max().unwrap_or(1);
-    let started = std::time::Instant::now();
     let mut curves = Vec::new();
-    if let Some(k) = settings.support {
-        curves = supported_viscous_curves(settings, k);
-        totals.0 += curves.len() as u64;
-    }
-    for &mode in settings.modes.iter().filter(|_| settings.support.is_none()) {
+    for &mode in &settings.modes {
         for &r1 in &settings.viscous_positions {
             let coefs: Vec<f64> = kappa.iter().map(|&k| viscous_coef(k, r1, mode)).collect();
             let grid = Grid::new(
@@ -684,10 +684,25 @@ fn viscous_charts(
             };
             let report =
                 run_sweep(&job, backend, Some(&mut sink), &Silent).map_err(|e| e.to_string())?;
-            totals.0 += report.points;
+            *swept += report.points;
             curves.extend(rows_all);
         }
     }
+    Ok(curves)
+}
+
+/// The viscous curves and their optima.
+fn viscous_charts(
+    settings: &ChartSettings,
+    backend: &mut dyn SweepBackend,
+    observer: &dyn ChartObserver,
+    totals: &mut (u64, u64, f64, f64),
+) -> Result<(Vec<ViscousPoint>, Vec<ViscousOptimum>), String> {
+    let started = std::time::Instant::now();
+    let curves = match settings.support {
+        Some(k) => supported_viscous_curves(settings, k, &mut totals.0),
+        None => swept_viscous_curves(settings, backend, &mut totals.0)?,
+    };
     totals.2 += started.elapsed().as_secs_f64();
     // The optima: each curve's (charted λ²) and the finer λ² list.
     let mut wanted: Vec<(usize, f64, f64)> = Vec::new();
