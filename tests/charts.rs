@@ -401,6 +401,7 @@ fn a_support_stiffness_the_charts_cannot_use_exits_2() {
         vec!["--support-stiffness", "-5"],
         vec!["--support-stiffness", "NaN"],
         vec!["--support-stiffness", "inf"],
+        vec!["--support-stiffness", "1e308"],
         vec!["--support-stiffness", "50", "--device", "tmd"],
         vec!["--support-stiffness", "50", "--backend", "gpu"],
         vec![

@@ -23,6 +23,10 @@ pub const MAX_CHART_LAMBDA2_VALUE: f64 = 1000.0;
 pub const MAX_CHART_CELLS: u64 = 20_000;
 /// Most sweep points of one run's TMD charts.
 pub const MAX_CHART_POINTS: u64 = 20_000_000;
+/// The stiffest `--support-stiffness` (k·L/T): the curves are the rigid support's there
+/// (1e9 already gives MODEL.md §8's 0.5051), and far above it the impedance's k̄ + 2π²ξS
+/// loses ξ to rounding (1e308 left every optimum unverified and the asymptote NaN).
+pub const MAX_SUPPORT_STIFFNESS: f64 = 1e12;
 /// The range of `--resolution`.
 pub const RESOLUTION_RANGE: (f64, f64) = (0.25, 4.0);
 
@@ -77,6 +81,11 @@ fn check(a: &ChartsArgs, lambda2: &[f64]) -> Result<(), CliError> {
         if !(k.is_finite() && k > 0.0) {
             return bad(format!(
                 "--support-stiffness: {k} is not a stiffness k·L/T above 0"
+            ));
+        }
+        if k > MAX_SUPPORT_STIFFNESS {
+            return bad(format!(
+                "--support-stiffness: {k:e} is above {MAX_SUPPORT_STIFFNESS:e}, a rigid support to the charts' precision (leave the flag out)"
             ));
         }
         if !a.device.contains(&ChartKind::Viscous) {
