@@ -163,6 +163,128 @@ pub fn sag_terms<F: Real>(s: Complex<F>, r1: F, c1: F, c2: F) -> Terms<F> {
     }
 }
 
+/// A grounded dashpot at a second point of the cable, beside a system's device: the pair
+/// "TMD anywhere + viscous near the anchorage" (or two dashpots) of MODEL.md §9 in closed form.
+///
+/// For devices at r_a < r_b, the several-device function of MODEL.md §9 with p = 2 is, in the
+/// normalisation of (T) and the scaled (S),
+///
+///   F₂ = D₁D₂·t_D + N₁D₂·t_N(r₁) + D₁N₂·t_N(r₂) + N₁N₂·t_P(r_a, r_b),
+///
+/// the expansion of t_D·det(I + diag(X)·K) with K the cable's Green's function at the device
+/// points (K_ii = t_N(r_i)/t_D); t_P = t_D·(K₁₁K₂₂ − K₁₂²) is the cable held at both points
+/// ([`taut_pinned_terms`], [`sag_pinned_terms`]). A dashpot has N₂ = 2πξ, D₂ = 1, so the pair
+/// keeps the one-device form F = D₁·t_D + N₁·t_N with
+///
+///   t_D ← t_D + 2πξ·t_N(r_v),   t_N ← t_N(r₁) + 2πξ·t_P.
+///
+/// Every term carries the same scale factor as (T) and (S) (its segments add up to one span).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dashpot<F> {
+    /// r_v = x/L of the dashpot, in (0, 1), apart from the device.
+    pub position: F,
+    /// ξ_v = C_v/(2mLω0).
+    pub coef: F,
+}
+
+impl<F: Real> Dashpot<F> {
+    /// The cable terms `t` of a device at `r1` with this dashpot added (string or sagging
+    /// cable; a beam is not modelled with it, see [`System::with_dashpot`]).
+    #[inline(always)]
+    pub fn add_to(&self, t: Terms<F>, s: Complex<F>, model: CableModel<F>, r1: F) -> Terms<F> {
+        let (lo, hi) = if r1 < self.position {
+            (r1, self.position)
+        } else {
+            (self.position, r1)
+        };
+        let (own, pinned) = match model {
+            CableModel::Taut => (taut_terms(s, self.position), taut_pinned_terms(s, lo, hi)),
+            CableModel::Sag { lambda2 } => {
+                let (c1, c2) = sag_weights(lambda2);
+                (
+                    sag_terms(s, self.position, c1, c2),
+                    sag_pinned_terms(s, lo, hi, c1, c2),
+                )
+            }
+            CableModel::Beam { .. } => return t,
+        };
+        let k = self.coef * (F::TWO * F::PI);
+        Terms {
+            td: t.td + own.tn * k,
+            tn: t.tn + pinned.0 * k,
+            dtd: t.dtd + own.dtn * k,
+            dtn: t.dtn + pinned.1 * k,
+        }
+    }
+
+    /// Converts between float types.
+    pub fn cast<G: Real>(&self) -> Dashpot<G> {
+        Dashpot {
+            position: G::from_f64(self.position.to_f64()),
+            coef: G::from_f64(self.coef.to_f64()),
+        }
+    }
+}
+
+/// The taut string held at r_a < r_b, with its S-derivative: t_P = Π_k sinh(πS·l_k) over the
+/// segments l₁ = r_a, l₂ = r_b − r_a, l₃ = 1 − r_b (for p = 1, sinh(πS r₁)·sinh(πS r₂) is
+/// (T)'s t_N, the same product over two segments).
+#[inline(always)]
+pub fn taut_pinned_terms<F: Real>(s: Complex<F>, ra: F, rb: F) -> (Complex<F>, Complex<F>) {
+    let (l1, l2, l3) = (ra, rb - ra, F::ONE - rb);
+    let z = s * F::PI;
+    let (s1, c1) = scaled_sinh_cosh(z * l1);
+    let (s2, c2) = scaled_sinh_cosh(z * l2);
+    let (s3, c3) = scaled_sinh_cosh(z * l3);
+    let value = s1 * s2 * s3;
+    let derivative = (c1 * s2 * s3 * l1 + s1 * c2 * s3 * l2 + s1 * s2 * c3 * l3) * F::PI;
+    (value, derivative)
+}
+
+/// The sagging cable held at r_a < r_b, scaled as [`sag_terms`], with its S-derivative. With
+/// b = πS/2, s_k = sinh(b·l_k), c_k = cosh(b·l_k) over the three segments and (w₁, w₂) the
+/// [`sag_weights`]:
+///
+///   t_P = 4·s₁s₂s₃·[c₁c₂c₃·(4b³w₁ + b·w₂) − w₂·(s₁c₂c₃ + c₁s₂c₃ + c₁c₂s₃)].
+///
+/// Derivation: in each segment between held points v = A_k·sinh(2b(x − x_k)) + (λ²I/q²)·
+/// (cosh(2b(x − m_k))/c_k − 1) (m_k its middle, I = ∫v), and v = 0 at every held point gives
+/// A_k·sinh(2b·l_k) = 0 and Irvine's compatibility 1 = (λ²/q²)·Σ_k (tanh(b l_k)/b − l_k).
+/// Multiplied by Π sinh(2b l_k) that is entire; over one segment it is (S)'s D-term B₀ +
+/// λ²A₀/(4b³), over two 2·(B₁ + λ²A₁/(4b³)) halved, i.e. (S)'s N-term, and the three-segment
+/// member, normalised the same way (a factor 2 per added segment), is t_P.
+#[inline(always)]
+pub fn sag_pinned_terms<F: Real>(
+    s: Complex<F>,
+    ra: F,
+    rb: F,
+    w1: F,
+    w2: F,
+) -> (Complex<F>, Complex<F>) {
+    let (l1, l2, l3) = (ra, rb - ra, F::ONE - rb);
+    let half_pi = F::PI * F::HALF;
+    let b = s * half_pi;
+    let (s1, c1) = scaled_sinh_cosh(b * l1);
+    let (s2, c2) = scaled_sinh_cosh(b * l2);
+    let (s3, c3) = scaled_sinh_cosh(b * l3);
+    let four = F::from_f64(4.0);
+    let b2 = b * b;
+    let a = s1 * s2 * s3;
+    let c = c1 * c2 * c3;
+    let (s12c3, s1c2s3, c1s23) = (s1 * s2 * c3, s1 * c2 * s3, c1 * s2 * s3);
+    let sum = s1 * c2 * c3 + c1 * s2 * c3 + c1 * c2 * s3;
+    let g = b2 * b * (four * w1) + b * w2;
+    let inner = c * g - sum * w2;
+    let value = a * inner * four;
+    let da = c1s23 * l1 + s1c2s3 * l2 + s12c3 * l3;
+    let dc = s1 * c2 * c3 * l1 + c1 * s2 * c3 * l2 + c1 * c2 * s3 * l3;
+    let dsum = c + s12c3 * (l1 + l2) + s1c2s3 * (l1 + l3) + c1s23 * (l2 + l3);
+    let dg = b2 * (F::from_f64(12.0) * w1) + Complex::real(w2);
+    let dinner = dc * g + c * dg - dsum * w2;
+    let derivative = (da * inner + a * dinner) * (four * half_pi);
+    (value, derivative)
+}
+
 /// F and dF/dS at one S.
 #[derive(Clone, Copy, Debug)]
 pub struct CharValue<F> {
@@ -224,6 +346,8 @@ pub struct System<F> {
     /// terms come from the transfer-matrix form ([`super::layout::one_device_terms`]), which
     /// has no trivial root (string and sagging cable only).
     pub intrinsic: F,
+    /// A grounded dashpot at a second point ([`Dashpot`]); `None` for the one device.
+    pub dashpot: Option<Dashpot<F>>,
 }
 
 impl<F: Real> System<F> {
@@ -234,14 +358,30 @@ impl<F: Real> System<F> {
             device,
             position,
             intrinsic: F::ZERO,
+            dashpot: None,
         }
+    }
+
+    /// The same system with a grounded dashpot at a second point, or `None` where the closed
+    /// form does not apply: a beam, intrinsic damping, or the dashpot outside (0, 1) or
+    /// within [`super::layout::MIN_SPACING`] of the device.
+    pub fn with_dashpot(mut self, dashpot: Dashpot<F>) -> Option<Self> {
+        let gap = F::from_f64(super::layout::MIN_SPACING);
+        let r = dashpot.position;
+        let apart = (r - self.position).abs() >= gap && r >= gap && r <= F::ONE - gap;
+        let supported = self.intrinsic == F::ZERO && self.model.bending().is_none();
+        if !(apart && supported && dashpot.coef.is_finite() && dashpot.coef >= F::ZERO) {
+            return None;
+        }
+        self.dashpot = Some(dashpot);
+        Some(self)
     }
 
     /// The same system with intrinsic cable damping c̄ (string or sagging cable).
     pub fn with_intrinsic(mut self, intrinsic: F) -> Self {
         assert!(
-            intrinsic == F::ZERO || self.model.bending().is_none(),
-            "intrinsic damping is modelled on the string and the sagging cable"
+            intrinsic == F::ZERO || (self.model.bending().is_none() && self.dashpot.is_none()),
+            "intrinsic damping is modelled on the string and the sagging cable with one device"
         );
         self.intrinsic = intrinsic;
         self
@@ -269,13 +409,17 @@ impl<F: Real> System<F> {
         if self.intrinsic != F::ZERO {
             return self.intrinsic_terms(s);
         }
-        match self.model {
+        let t = match self.model {
             CableModel::Taut => taut_terms(s, self.position),
             CableModel::Sag { lambda2 } => {
                 let (c1, c2) = sag_weights(lambda2);
                 sag_terms(s, self.position, c1, c2)
             }
             CableModel::Beam { xi, ends } => beam_terms(s, self.position, xi, ends),
+        };
+        match self.dashpot {
+            Some(d) => d.add_to(t, s, self.model, self.position),
+            None => t,
         }
     }
 
@@ -340,10 +484,11 @@ impl<F: Real> System<F> {
 
     /// ∂F/∂p at fixed S, on the same scale as [`Self::characteristic`].
     pub fn partial(&self, param: Param, s: Complex<F>) -> Complex<F> {
-        if self.intrinsic != F::ZERO && matches!(param, Param::Position | Param::Lambda2) {
-            // With intrinsic damping, position and λ² by a central difference of F at fixed S
-            // (the scale factor does not depend on them); the device's partials below hold as
-            // they are (F stays D·t_D + N·t_N).
+        let numeric = self.intrinsic != F::ZERO || self.dashpot.is_some();
+        if numeric && matches!(param, Param::Position | Param::Lambda2) {
+            // With intrinsic damping or a second dashpot, position and λ² by a central
+            // difference of F at fixed S (the scale factor does not depend on them); the
+            // device's partials below hold as they are (F stays D·t_D + N·t_N).
             let v = self.param(param).expect("the system has the parameter");
             if !v.is_finite() {
                 return Complex::zero();
@@ -465,6 +610,7 @@ impl<F: Real> System<F> {
             device: self.device.cast(),
             position: G::from_f64(self.position.to_f64()),
             intrinsic: G::from_f64(self.intrinsic.to_f64()),
+            dashpot: self.dashpot.map(|d| d.cast()),
         }
     }
 }

@@ -766,6 +766,91 @@ mod tests {
     }
 
     #[test]
+    fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
+        // The pair's closed form (characteristic.rs, Dashpot) against this module's
+        // transfer-matrix F of the same two devices: q·F (string) or 4b⁴·F (sagging cable) is
+        // a positive multiple of it at every S, the device on either side of the dashpot; and
+        // its F' matches a central difference of the unscaled F (scale e^{−|Re πS|}).
+        let cases = [(0.4, 0.03, 0.8), (0.03, 0.6, 2.0), (0.5, 0.97, 0.3)];
+        for lambda2 in [0.0, 0.7, 60.0, f64::INFINITY] {
+            for &(r1, rv, xi) in &cases {
+                for dev in devices() {
+                    let layout = Layout::new(
+                        lambda2,
+                        0.0,
+                        vec![(r1, single(dev)), (rv, Network::Dashpot(xi))],
+                    )
+                    .unwrap();
+                    let pair = System::new(CableModel::from_lambda2(lambda2), dev, r1)
+                        .with_dashpot(crate::model::Dashpot {
+                            position: rv,
+                            coef: xi,
+                        })
+                        .unwrap();
+                    for s in points() {
+                        let b = s.scale(PI / 2.0);
+                        let factor = if lambda2 == 0.0 {
+                            s.scale(PI)
+                        } else {
+                            (b * b * b * b).scale(4.0)
+                        };
+                        let what = format!("λ² {lambda2} {dev:?} r1 {r1} rv {rv} at {s:?}");
+                        assert_positive_multiple(
+                            layout.characteristic(s).f * factor,
+                            pair.characteristic(s).f,
+                            &what,
+                        );
+                        let unscaled =
+                            |z: C| pair.characteristic(z).f.scale((PI * z.re).abs().exp());
+                        let h = 1e-6 * (1.0 + s.abs());
+                        let fd = (unscaled(s + C::new(h, 0.0)) - unscaled(s - C::new(h, 0.0)))
+                            .scale(0.5 / h);
+                        let an = pair.characteristic(s).df.scale((PI * s.re).abs().exp());
+                        assert!(
+                            (fd - an).abs() <= 1e-5 * an.abs().max(unscaled(s).abs()),
+                            "{what}: F' {an:?} vs {fd:?}"
+                        );
+                    }
+                }
+            }
+        }
+        // The verified solver on both forms finds the same spectrum.
+        for lambda2 in [0.0, 1.5] {
+            let tmd = devices()[0];
+            let layout = Layout::new(
+                lambda2,
+                0.0,
+                vec![(0.3, single(tmd)), (0.02, Network::Dashpot(1.2))],
+            )
+            .unwrap();
+            let pair = System::new(CableModel::from_lambda2(lambda2), tmd, 0.3)
+                .with_dashpot(crate::model::Dashpot {
+                    position: 0.02,
+                    coef: 1.2,
+                })
+                .unwrap();
+            let a = crate::roots::solve_modes(&layout, 5);
+            let b = crate::roots::solve_modes(&pair, 5);
+            assert!(a.verified && b.verified, "λ² {lambda2}");
+            for n in 1..=5 {
+                let (x, y) = (
+                    a.cable(n).unwrap().s.unwrap(),
+                    b.cable(n).unwrap().s.unwrap(),
+                );
+                assert!(
+                    (x - y).abs() < 1e-9 * x.abs(),
+                    "λ² {lambda2} mode {n}: {x:?} vs {y:?}"
+                );
+            }
+            let (x, y) = (
+                a.damper().unwrap().s.unwrap(),
+                b.damper().unwrap().s.unwrap(),
+            );
+            assert!((x - y).abs() < 1e-9 * x.abs(), "λ² {lambda2} damper");
+        }
+    }
+
+    #[test]
     fn series_and_closed_forms_agree_at_the_switch() {
         for w in [C::new(3.99, 0.01), C::new(-2.0, 3.46), C::new(0.0, -3.999)] {
             for l in [1.0, 0.3] {

@@ -24,7 +24,8 @@ pub use bare::{
 };
 pub use beam::Ends;
 pub use characteristic::{
-    CableModel, CharValue, Characteristic, Param, System, Terms, sag_terms, sag_weights, taut_terms,
+    CableModel, CharValue, Characteristic, Dashpot, Param, System, Terms, sag_terms, sag_weights,
+    taut_terms,
 };
 pub use complex::{Complex, scaled_sinh_cosh};
 pub use device::{Device, DeviceKind, DeviceParam, Impedance};

@@ -59,35 +59,87 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
 /// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).
 pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
-    let mut taken = vec![false; roots.len()];
-    let mut real_owners = vec![None; real.len()];
-    let mut dampers = Vec::new();
+    let mut claims = Claims::new(roots.len(), real.len());
     for dev in layout.mass_devices() {
-        let beta = |s: Complex<f64>| layout.amplitude_ratio(dev.index, s);
+        claims.claim(dev.index, roots, real, |s| {
+            layout.amplitude_ratio(dev.index, s)
+        });
+    }
+    claims.finish(roots)
+}
+
+/// §9's rule for one device beside a second dashpot ([`crate::model::Dashpot`]): a real
+/// root may be the dashpot's, so the device owns the root of largest |β|, complex or real,
+/// as in [`label_layout`].
+pub fn label_beside_dashpot(
+    device: &Device<f64>,
+    roots: &[Complex<f64>],
+    real: &[f64],
+) -> Labelled {
+    let mut claims = Claims::new(roots.len(), real.len());
+    if device.has_damper_mode() {
+        claims.claim(0, roots, real, |s| {
+            device
+                .amplitude_ratio(s)
+                .map(|b| b.abs())
+                .filter(|b| b.is_finite())
+        });
+    }
+    claims.finish(roots)
+}
+
+/// The roots the mass-carrying devices have claimed so far.
+struct Claims {
+    taken: Vec<bool>,
+    real_owners: Vec<Option<usize>>,
+    dampers: Vec<(usize, usize)>,
+}
+
+impl Claims {
+    fn new(complex: usize, real: usize) -> Self {
+        Self {
+            taken: vec![false; complex],
+            real_owners: vec![None; real],
+            dampers: Vec::new(),
+        }
+    }
+
+    /// Device `index` (amplitude ratio |β| = `beta`) takes the unclaimed root of largest |β|.
+    fn claim(
+        &mut self,
+        index: usize,
+        roots: &[Complex<f64>],
+        real: &[f64],
+        beta: impl Fn(Complex<f64>) -> Option<f64>,
+    ) {
         let complex = (0..roots.len())
-            .filter(|&k| !taken[k])
+            .filter(|&k| !self.taken[k])
             .filter_map(|k| beta(roots[k]).map(|b| (k, b)))
             .max_by(|a, b| a.1.total_cmp(&b.1));
         let over = (0..real.len())
-            .filter(|&k| real_owners[k].is_none())
+            .filter(|&k| self.real_owners[k].is_none())
             .filter_map(|k| beta(Complex::real(real[k])).map(|b| (k, b)))
             .max_by(|a, b| a.1.total_cmp(&b.1));
         match (complex, over) {
-            (Some((_, bc)), Some((k, br))) if br > bc => real_owners[k] = Some(dev.index),
+            (Some((_, bc)), Some((k, br))) if br > bc => self.real_owners[k] = Some(index),
             (Some((k, _)), _) => {
-                taken[k] = true;
-                dampers.push((k, dev.index));
+                self.taken[k] = true;
+                self.dampers.push((k, index));
             }
-            (None, Some((k, _))) => real_owners[k] = Some(dev.index),
+            (None, Some((k, _))) => self.real_owners[k] = Some(index),
             (None, None) => {}
         }
     }
-    let mut cable: Vec<usize> = (0..roots.len()).filter(|&k| !taken[k]).collect();
-    cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
-    Labelled {
-        dampers,
-        real_owners,
-        cable,
+
+    /// Every unclaimed complex root is a cable mode, by increasing Im S.
+    fn finish(self, roots: &[Complex<f64>]) -> Labelled {
+        let mut cable: Vec<usize> = (0..roots.len()).filter(|&k| !self.taken[k]).collect();
+        cable.sort_by(|&a, &b| roots[a].im.total_cmp(&roots[b].im));
+        Labelled {
+            dampers: self.dampers,
+            real_owners: self.real_owners,
+            cable,
+        }
     }
 }
 

@@ -7,7 +7,9 @@
 //! roots; in each band the number of roots found must equal the winding number of F.
 
 use super::argument::{CountError, count_in_bands, count_in_circle};
-use super::label::{Label, Labelled, damping_ratio, label_layout, label_roots};
+use super::label::{
+    Label, Labelled, damping_ratio, label_beside_dashpot, label_layout, label_roots,
+};
 use super::newton::{Deflation, NewtonOptions, newton};
 use crate::model::layout::Layout;
 use crate::model::{CableModel, Characteristic, Complex, Device, System, bare_modes};
@@ -162,6 +164,9 @@ impl Modal for System<f64> {
         self.model
     }
     fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+        if self.dashpot.is_some() {
+            return label_beside_dashpot(&self.device, roots, real);
+        }
         label_roots(&self.device, roots, !real.is_empty())
     }
     fn amplitude_ratio(&self, s: Complex<f64>, _: Option<usize>) -> Option<f64> {
