@@ -25,6 +25,9 @@ struct Sys {
     nu: real,
     eta: real,
     xi: real,        // ξ_v
+    dashpot: bool,   // a grounded dashpot beside the device (mirrors System::dashpot)
+    dash_position: real,
+    dash_coef: real,
 }
 
 fn is_sag(sys: Sys) -> bool {
@@ -89,8 +92,11 @@ struct CharValue {
 fn taut_terms(s: cx, r1: real) -> Terms {
     let r2 = 1.0 - r1;
     let z = s * PI;
-    let a = scaled_sinh_cosh(z * r1);
-    let b = scaled_sinh_cosh(z * r2);
+    return taut_terms_from(scaled_sinh_cosh(z * r1), scaled_sinh_cosh(z * r2), r1, r2);
+}
+
+// Mirrors characteristic::taut_terms_from.
+fn taut_terms_from(a: SinhCosh, b: SinhCosh, r1: real, r2: real) -> Terms {
     let sh = c_mul(a.sh, b.ch) + c_mul(a.ch, b.sh);
     let ch = c_mul(a.ch, b.ch) + c_mul(a.sh, b.sh);
     var t: Terms;
@@ -104,10 +110,13 @@ fn taut_terms(s: cx, r1: real) -> Terms {
 // Mirrors characteristic::sag_terms.
 fn sag_terms(s: cx, r1: real, c1: real, c2: real) -> Terms {
     let r2 = 1.0 - r1;
+    let b = s * (PI * 0.5);
+    return sag_terms_from(b, scaled_sinh_cosh(b * r1), scaled_sinh_cosh(b * r2), r1, r2, c1, c2);
+}
+
+// Mirrors characteristic::sag_terms_from.
+fn sag_terms_from(b: cx, ha: SinhCosh, hb: SinhCosh, r1: real, r2: real, c1: real, c2: real) -> Terms {
     let half_pi = PI * 0.5;
-    let b = s * half_pi;
-    let ha = scaled_sinh_cosh(b * r1);
-    let hb = scaled_sinh_cosh(b * r2);
     let sa = ha.sh;
     let ca = ha.ch;
     let sb = hb.sh;
@@ -143,8 +152,103 @@ fn sag_terms(s: cx, r1: real, c1: real, c2: real) -> Terms {
     return t;
 }
 
+fn sinh_cosh_add(a: SinhCosh, b: SinhCosh) -> SinhCosh {
+    var h: SinhCosh;
+    h.sh = c_mul(a.sh, b.ch) + c_mul(a.ch, b.sh);
+    h.ch = c_mul(a.ch, b.ch) + c_mul(a.sh, b.sh);
+    return h;
+}
+
+// Mirrors characteristic::taut_pinned_from: (t_P, dt_P/dS) as the two columns.
+fn taut_pinned_from(h1: SinhCosh, h2: SinhCosh, h3: SinhCosh, l1: real, l2: real, l3: real) -> array<cx, 2> {
+    let value = c_mul(c_mul(h1.sh, h2.sh), h3.sh);
+    let derivative = (c_mul(c_mul(h1.ch, h2.sh), h3.sh) * l1 + c_mul(c_mul(h1.sh, h2.ch), h3.sh) * l2
+        + c_mul(c_mul(h1.sh, h2.sh), h3.ch) * l3) * PI;
+    return array<cx, 2>(value, derivative);
+}
+
+// Mirrors characteristic::sag_pinned_from.
+fn sag_pinned_from(b: cx, h1: SinhCosh, h2: SinhCosh, h3: SinhCosh, l1: real, l2: real, l3: real, w1: real, w2: real) -> array<cx, 2> {
+    let s1 = h1.sh;
+    let c1 = h1.ch;
+    let s2 = h2.sh;
+    let c2 = h2.ch;
+    let s3 = h3.sh;
+    let c3 = h3.ch;
+    let half_pi = PI * 0.5;
+    let b2 = c_mul(b, b);
+    let a = c_mul(c_mul(s1, s2), s3);
+    let c = c_mul(c_mul(c1, c2), c3);
+    let s12c3 = c_mul(c_mul(s1, s2), c3);
+    let s1c2s3 = c_mul(c_mul(s1, c2), s3);
+    let c1s23 = c_mul(c_mul(c1, s2), s3);
+    let sum = c_mul(c_mul(s1, c2), c3) + c_mul(c_mul(c1, s2), c3) + c_mul(c_mul(c1, c2), s3);
+    let g = c_mul(b2, b) * (4.0 * w1) + b * w2;
+    let inner = c_mul(c, g) - sum * w2;
+    let value = c_mul(a, inner) * 4.0;
+    let da = c1s23 * l1 + s1c2s3 * l2 + s12c3 * l3;
+    let dc = c_mul(c_mul(s1, c2), c3) * l1 + c_mul(c_mul(c1, s2), c3) * l2 + c_mul(c_mul(c1, c2), s3) * l3;
+    let dsum = c + s12c3 * (l1 + l2) + s1c2s3 * (l1 + l3) + c1s23 * (l2 + l3);
+    let dg = b2 * (12.0 * w1) + cx(w2, 0.0);
+    let dinner = c_mul(dc, g) + c_mul(c, dg) - dsum * w2;
+    let derivative = (c_mul(da, inner) + c_mul(a, dinner)) * (4.0 * half_pi);
+    return array<cx, 2>(value, derivative);
+}
+
+// Mirrors Dashpot::terms.
+fn dashpot_terms(sys: Sys, s: cx) -> Terms {
+    let r1 = sys.position;
+    let rv = sys.dash_position;
+    let lo = min(r1, rv);
+    let hi = max(r1, rv);
+    let l1 = lo;
+    let l2 = hi - lo;
+    let l3 = 1.0 - hi;
+    var x = s * PI;
+    if (is_sag(sys)) {
+        x = s * (PI * 0.5);
+    }
+    let h1 = scaled_sinh_cosh(x * l1);
+    let h2 = scaled_sinh_cosh(x * l2);
+    let h3 = scaled_sinh_cosh(x * l3);
+    let lo_rest = sinh_cosh_add(h2, h3);
+    let hi_first = sinh_cosh_add(h1, h2);
+    var own_a = hi_first;
+    var own_b = h3;
+    var other_a = h1;
+    var other_b = lo_rest;
+    if (r1 < rv) {
+        own_a = h1;
+        own_b = lo_rest;
+        other_a = hi_first;
+        other_b = h3;
+    }
+    var t: Terms;
+    var v: Terms;
+    var pinned: array<cx, 2>;
+    if (is_sag(sys)) {
+        t = sag_terms_from(x, own_a, own_b, r1, 1.0 - r1, sys.c1, sys.c2);
+        v = sag_terms_from(x, other_a, other_b, rv, 1.0 - rv, sys.c1, sys.c2);
+        pinned = sag_pinned_from(x, h1, h2, h3, l1, l2, l3, sys.c1, sys.c2);
+    } else {
+        t = taut_terms_from(own_a, own_b, r1, 1.0 - r1);
+        v = taut_terms_from(other_a, other_b, rv, 1.0 - rv);
+        pinned = taut_pinned_from(h1, h2, h3, l1, l2, l3);
+    }
+    let k = sys.dash_coef * (2.0 * PI);
+    var out: Terms;
+    out.td = t.td + v.tn * k;
+    out.tn = t.tn + pinned[0] * k;
+    out.dtd = t.dtd + v.dtn * k;
+    out.dtn = t.dtn + pinned[1] * k;
+    return out;
+}
+
 // Mirrors System::terms.
 fn system_terms(sys: Sys, s: cx) -> Terms {
+    if (sys.dashpot) {
+        return dashpot_terms(sys, s);
+    }
     if (is_sag(sys)) {
         return sag_terms(s, sys.position, sys.c1, sys.c2);
     }
@@ -189,7 +293,9 @@ fn degenerate(sys: Sys, s: cx) -> bool {
 // chains: the guard's contour work runs under a mask at every evaluation otherwise).
 fn characteristic_unguarded(sys: Sys, s: cx) -> CharValue {
     var t: Terms;
-    if (is_sag(sys)) {
+    if (sys.dashpot) {
+        t = dashpot_terms(sys, s);
+    } else if (is_sag(sys)) {
         t = sag_terms(s, sys.position, sys.c1, sys.c2);
     } else if (is_beam(sys)) {
         t = beam_terms_unguarded(s, sys.position, sys.bending, is_clamped(sys));

@@ -161,9 +161,12 @@ struct Pair {
 fn pair_seeds(sys: Sys, omega: real) -> Pair {
     var out: Pair;
     out.ok = false;
-    let jw = cx(0.0, omega);
+    var jw = cx(0.0, omega);
     let t = system_terms(sys, jw);
     let kappa = c_div(t.tn, t.dtd);
+    if (sys.dashpot) {
+        jw = jw - c_div(t.td, t.dtd);
+    }
     let a1 = 2.0 * sys.eta * sys.nu;
     let a0 = sys.nu * sys.nu;
     let mu_pi = sys.mu * PI;
@@ -250,11 +253,22 @@ fn taut_first_order_seeds(sys: Sys, seeds: ptr<function, Slots>, count: u32) {
     let sc = r_sincos(PI * sys.position);
     var prev = real(0.0);
     var cur = sc.x;
+    var coef = real(0.0);
+    var near = real(0.0);
+    if (sys.dashpot) {
+        coef = sys.dash_coef;
+        near = min(sys.dash_position, 1.0 - sys.dash_position);
+    }
     for (var k = 1u; k < count; k++) {
-        let jn = cx(0.0, real(k));
+        let n = real(k);
+        let jn = cx(0.0, n);
         let z = device_impedance(sys, jn);
         let x = c_fast_div(z.n, z.d);
-        let correction = x * (cur * cur / PI);
+        var correction = x * (cur * cur / PI);
+        if (sys.dashpot) {
+            let kappa = 2.0 * PI * PI * n * near * coef;
+            correction -= c_fast_div(cx(0.0, n * near * kappa), cx(kappa, -1.0));
+        }
         if (c_is_finite(correction)) {
             (*seeds)[k] = jn - correction;
         }
@@ -673,7 +687,7 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
     let none = NO_SLOT;
     var damper = none;
     if (is_tmd()) {
-        if ((found & reals) != 0u) {
+        if ((found & reals) != 0u && !sys.dashpot) {
             damper = firstTrailingBit(found & reals);
         } else {
             var best = real(-1.0);

@@ -85,6 +85,9 @@ fn system_at(d: array<u32, AXES>) -> Sys {
     sys.nu = slot_value(SLOT_FREQ_RATIO, d[SLOT_FREQ_RATIO]);
     sys.eta = slot_value(SLOT_DAMPING, d[SLOT_DAMPING]);
     sys.xi = slot_value(SLOT_DAMPING, d[SLOT_DAMPING]);
+    sys.dashpot = bare[base + BARE_DASHPOT] != 0.0;
+    sys.dash_position = bare[base + BARE_DASHPOT + 1u];
+    sys.dash_coef = bare[base + BARE_DASHPOT + 2u];
     return sys;
 }
 

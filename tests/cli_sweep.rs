@@ -291,38 +291,43 @@ fn bench_reports_each_backend() {
 
 #[test]
 fn bench_times_two_devices_beside_one() {
-    let doc = json_of(&[
-        "bench",
-        "--devices",
-        "2",
-        "--points",
-        "3000",
-        "--modes",
-        "3",
-        "--backend",
-        "cpu",
-        "--rounds",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(doc["devices"], 2);
-    // Every random pair has its three cable modes; the figures are the same run's.
-    assert_eq!(doc["two_devices"]["failed_points"], 0);
-    assert_eq!(doc["two_devices"]["points"], 3000);
-    let ratio = f(&doc["two_over_one"]);
-    let (one, two) = (
-        f(&doc["one_device"]["points_per_s"]),
-        f(&doc["two_devices"]["points_per_s"]),
-    );
-    assert!((ratio - two / one).abs() <= 1e-9 * ratio, "{doc}");
+    // The same random TMDs alone and beside a dashpot near the anchorage, on the string and
+    // on the sagging cable; the ratio is per backend, the median of the rounds' (one round:
+    // that round's).
+    for model in ["taut", "sag"] {
+        let doc = json_of(&[
+            "bench",
+            "--devices",
+            "2",
+            "--model",
+            model,
+            "--points",
+            "3000",
+            "--modes",
+            "3",
+            "--backend",
+            "cpu",
+            "--rounds",
+            "1",
+            "--json",
+        ]);
+        assert_eq!(doc["devices"], 2);
+        let r = &doc["results"][0];
+        assert_eq!(r["backend"], "cpu");
+        assert_eq!(r["failed_points"], 0, "{model}: {doc}");
+        let ratio = f(&r["over_one_device"]);
+        assert!(ratio.is_finite() && ratio > 0.0, "{model}: {doc}");
+        assert!(r.get("over_taut").is_none());
+    }
     let out = crate::cli::cabledamp(&[
         "bench",
         "--devices",
         "2",
         "--model",
-        "sag",
+        "beam",
         "--points",
         "100",
     ]);
     assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--devices 2"));
 }

@@ -179,6 +179,73 @@ fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
 }
 
 #[test]
+fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
+    // MODEL.md §9's pair "TMD anywhere + viscous near the anchorage" (and dashpots at both
+    // ends): each cable of the first slot carries its own dashpot, taut and sagging; the last
+    // none (the one-device kernel in the same job).
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    use cabledamp::model::Dashpot;
+    let dashpots = vec![
+        Some(Dashpot {
+            position: 0.02,
+            coef: 1.0,
+        }),
+        Some(Dashpot {
+            position: 0.03,
+            coef: 0.4,
+        }),
+        Some(Dashpot {
+            position: 0.05,
+            coef: 2.5,
+        }),
+        None,
+    ];
+    let grid = Grid::new(
+        DeviceKind::Tmd,
+        [
+            AxisSpec::parse("0:5:4").unwrap(),
+            AxisSpec::parse("0.05:0.5:12").unwrap(),
+            AxisSpec::parse("0.01:0.1:6").unwrap(),
+            AxisSpec::parse("0.85:1.15:12").unwrap(),
+            AxisSpec::parse("log:0.02:0.8:10").unwrap(),
+        ],
+    )
+    .with_dashpots(dashpots.clone());
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        5,
+        Objective::max_min(vec![0, 1, 2, 3]),
+        16,
+    );
+    let (_, report) = assert_f32_parity("TMD + dashpot", &job, &mut gpu32);
+    assert_eq!(report.failed, 0);
+    let viscous = Grid::new(
+        DeviceKind::Viscous,
+        [
+            AxisSpec::parse("0:5:4").unwrap(),
+            AxisSpec::parse("0.9:0.99:40").unwrap(),
+            AxisSpec::Single(0.0),
+            AxisSpec::Single(0.0),
+            AxisSpec::parse("log:0.05:5:60").unwrap(),
+        ],
+    )
+    .with_dashpots(dashpots);
+    let job = SweepJob::new(
+        viscous.clone(),
+        Sampling::Grid,
+        viscous.points(),
+        4,
+        Objective::max_min(vec![1, 2, 3, 4]),
+        16,
+    );
+    assert_f32_parity("two dashpots", &job, &mut gpu32);
+}
+
+#[test]
 fn gpu_random_points_across_chunks_match_the_cpu() {
     // More points than one GPU chunk on a software adapter (2^20): the chunked reductions.
     let Some(mut gpu32) = gpu(Precision::F32) else {

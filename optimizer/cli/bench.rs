@@ -3,8 +3,9 @@
 use super::args::{BenchArgs, BenchBackend, BenchModel};
 use super::error::CliError;
 use super::output::{Table, write_json};
-use crate::model::{DeviceKind, Ends, Objective};
+use crate::model::{Dashpot, DeviceKind, Ends, Objective};
 use crate::sweep::gpu::GpuBackend;
+use crate::sweep::grid::SLOT_LAMBDA2;
 use crate::sweep::{
     AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, SweepReport,
     run_sweep,
@@ -19,14 +20,21 @@ const TABLE: usize = 1024;
 /// The beam of `--model beam` without --bending-xi: a short stay's ξ, clamped.
 pub const DEFAULT_BEAM: (f64, Ends) = (100.0, Ends::Clamped);
 
+/// Cables of the first slot that carry the dashpots of `--devices 2` (each its own).
+pub const DASHPOT_CABLES: usize = 64;
+
 /// The benchmark's design space: the practical TMD range (position 0.02–0.5, μ 0.005–0.1,
-/// ν 0.8–1.2, η 0.01–1 logarithmic), taut or with λ² drawn from 0.1–10.
+/// ν 0.8–1.2, η 0.01–1 logarithmic), taut or with λ² drawn from 0.1–10. With `dashpots`
+/// (`--devices 2`), a dashpot near the anchorage beside the TMD: each of
+/// [`DASHPOT_CABLES`] cables of the first slot has its own (0.01–0.04 L, ξ 0.1–10
+/// logarithmic, drawn from the seed), and the TMDs are the same draws as without.
 pub fn bench_job(
     model: BenchModel,
     bending: Option<(f64, Ends)>,
     points: u64,
     modes: usize,
     seed: u32,
+    dashpots: bool,
 ) -> SweepJob {
     let lambda2 = match model {
         BenchModel::Taut | BenchModel::Beam => AxisSpec::Single(0.0),
@@ -66,6 +74,25 @@ pub fn bench_job(
         BenchModel::Beam => grid.with_bending(vec![Some(bending.unwrap_or(DEFAULT_BEAM))]),
         _ => grid,
     };
+    let grid = if dashpots {
+        let cables = match model {
+            BenchModel::Sag => grid.values(SLOT_LAMBDA2).to_vec(),
+            _ => vec![0.0; DASHPOT_CABLES],
+        };
+        let log = |u: f64, lo: f64, hi: f64| lo * (hi / lo).powf(u);
+        let dashpots = (0..cables.len() as u64)
+            .map(|i| {
+                Some(Dashpot {
+                    position: 0.01 + 0.03 * draw(seed, i, 0),
+                    coef: log(draw(seed, i, 1), 0.1, 10.0),
+                })
+            })
+            .collect();
+        grid.with_slot_values(SLOT_LAMBDA2, cables)
+            .with_dashpots(dashpots)
+    } else {
+        grid
+    };
     SweepJob::new(
         grid,
         Sampling::Random { seed },
@@ -76,9 +103,6 @@ pub fn bench_job(
     )
 }
 
-/// Points of `--devices 2` (each a screened solve of the layout's characteristic function).
-pub const TWO_DEVICE_POINTS: u64 = 20_000;
-
 /// A seeded uniform draw in [0, 1) for point `i`, coordinate `k` (splitmix64).
 fn draw(seed: u32, i: u64, k: u64) -> f64 {
     let mut z = (u64::from(seed) << 32 ^ i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ k)
@@ -86,35 +110,6 @@ fn draw(seed: u32, i: u64, k: u64) -> f64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-}
-
-/// `--devices 2`: seeded random pairs — a TMD at 0.05–0.5 (μ 0.005–0.1, ν 0.8–1.2, η 0.01–1
-/// logarithmic) and a dashpot at 0.01–0.04 (ξ 0.1–10 logarithmic) on the taut cable — each
-/// solved by the several-device sweep's screen on the CPU. (seconds, failed points).
-fn two_devices(points: u64, modes: usize, seed: u32) -> (f64, u64) {
-    use crate::model::layout::Layout;
-    use crate::model::network::Network;
-    use rayon::prelude::*;
-    let log = |u: f64, lo: f64, hi: f64| lo * (hi / lo).powf(u);
-    let start = std::time::Instant::now();
-    let failed = (0..points)
-        .into_par_iter()
-        .filter(|&i| {
-            let d = |k| draw(seed, i, k);
-            let tmd = Network::tmd(0.005 + 0.095 * d(1), 0.8 + 0.4 * d(2), log(d(3), 0.01, 1.0));
-            let dashpot = Network::Dashpot(log(d(5), 0.1, 10.0));
-            let layout = Layout::new(
-                0.0,
-                0.0,
-                vec![(0.05 + 0.45 * d(0), tmd), (0.01 + 0.03 * d(4), dashpot)],
-            );
-            layout.map_or(true, |l| {
-                let spectrum = crate::roots::screen_modes(&l, modes);
-                (1..=modes).any(|n| spectrum.cable(n).and_then(|m| m.s).is_none())
-            })
-        })
-        .count() as u64;
-    (start.elapsed().as_secs_f64(), failed)
 }
 
 /// The warm-up: the job once small (compilation, lazy driver work).
@@ -149,13 +144,25 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             a.model.name()
         )));
     }
-    if a.devices == 2 {
-        return run_two_devices(a, out);
+    let two = a.devices == 2;
+    if two && a.model == BenchModel::Beam {
+        return Err(CliError::Input(
+            "--devices 2: the string or the sagging cable (not --model beam: the pair's closed form has no bending)".into(),
+        ));
     }
-    let job = bench_job(a.model, a.bending.bending(), a.points, a.modes, a.seed);
-    // A beam is timed beside the taut string, on the same designs.
-    let taut = (a.model == BenchModel::Beam)
-        .then(|| bench_job(BenchModel::Taut, None, a.points, a.modes, a.seed));
+    let job = bench_job(a.model, a.bending.bending(), a.points, a.modes, a.seed, two);
+    // A beam is timed beside the taut string, two devices beside one, on the same designs.
+    let taut = if two {
+        Some(bench_job(a.model, None, a.points, a.modes, a.seed, false))
+    } else {
+        (a.model == BenchModel::Beam)
+            .then(|| bench_job(BenchModel::Taut, None, a.points, a.modes, a.seed, false))
+    };
+    let (over_key, over_column) = if two {
+        ("over_one_device", "over one device")
+    } else {
+        ("over_taut", "over taut")
+    };
     let mut backends: Vec<Box<dyn SweepBackend>> = Vec::new();
     for &choice in &a.backend {
         let mut backend: Box<dyn SweepBackend> = match choice {
@@ -233,7 +240,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             .iter()
             .enumerate()
             .map(|(b, r)| {
-                json!({
+                let mut doc = json!({
                     "backend": r.info.backend,
                     "adapter": r.info.adapter,
                     "precision": r.info.precision.name(),
@@ -241,8 +248,9 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                     "points_per_s": per_s(r.points, seconds[b]),
                     "seconds_by_round": seconds_of(b),
                     "failed_points": r.failed,
-                    "over_taut": over_taut[b],
-                })
+                });
+                doc[over_key] = json!(over_taut[b]);
+                doc
             })
             .collect();
         write_json(
@@ -251,6 +259,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 "points": a.points,
                 "modes": a.modes,
                 "model": model,
+                "devices": a.devices,
                 "bending": bending.map(|(xi, ends)| json!({ "xi": xi, "ends": ends.name() })),
                 "rounds": a.rounds,
                 "results": results,
@@ -266,10 +275,17 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             ends.name()
         )
     });
+    let pair = if two {
+        format!(
+            ", a TMD beside a dashpot near the anchorage ({DASHPOT_CABLES} dashpots at 0.01–0.04 L, ξ 0.1–10), timed beside the TMD alone"
+        )
+    } else {
+        String::new()
+    };
     writeln!(
         out,
-        "bench: {} random designs ({model} cable{beam}, {} modes + damper mode, seed {}), after a \
-         warm-up; median of {} alternating rounds",
+        "bench: {} random designs ({model} cable{beam}{pair}, {} modes + damper mode, seed {}), \
+         after a warm-up; median of {} alternating rounds",
         a.points, a.modes, a.seed, a.rounds
     )?;
     let mut table = Table::new([
@@ -279,7 +295,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         "seconds",
         "points/s",
         "failed",
-        "over taut",
+        over_column,
     ])
     .left_aligned(3);
     for (b, r) in reports.iter().enumerate() {
@@ -307,83 +323,5 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             if same { "yes" } else { "NO" }
         )?;
     }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// `bench --devices 2`: the two-device screen against the one-device CPU sweep, alternating
-/// rounds, medians (the GPU kernels evaluate one device).
-fn run_two_devices(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    if a.model != BenchModel::Taut {
-        return Err(CliError::Input(format!(
-            "--devices 2: the taut cable only (not --model {})",
-            a.model.name()
-        )));
-    }
-    if a.backend.contains(&BenchBackend::Gpu) {
-        eprintln!(
-            "cabledamp: bench --devices 2: the CPU only ({})",
-            super::run::NO_GPU_LAYOUT
-        );
-    }
-    let job = bench_job(BenchModel::Taut, None, a.points, a.modes, a.seed);
-    let mut cpu = CpuBackend::new(Precision::F64);
-    warm_up(&job, &mut cpu)?;
-    let pairs = a.points.min(TWO_DEVICE_POINTS);
-    two_devices(pairs.min(64), a.modes, a.seed);
-    let (mut one, mut two, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-    let mut failed = 0;
-    for _ in 0..a.rounds {
-        let r = run_sweep(&job, &mut cpu, None, &Silent).map_err(fail)?;
-        let one_rate = r.points as f64 / r.seconds.max(1e-12);
-        let (seconds, f) = two_devices(pairs, a.modes, a.seed);
-        let two_rate = pairs as f64 / seconds.max(1e-12);
-        failed = f;
-        one.push(one_rate);
-        two.push(two_rate);
-        ratios.push(two_rate / one_rate);
-    }
-    let (one, two, ratio) = (median(one), median(two), median(ratios));
-    if a.json {
-        write_json(
-            out,
-            &json!({
-                "devices": 2,
-                "modes": a.modes,
-                "rounds": a.rounds,
-                "one_device": { "backend": "cpu", "points": a.points, "points_per_s": one },
-                "two_devices": { "backend": "cpu", "points": pairs, "points_per_s": two, "failed_points": failed },
-                "two_over_one": ratio,
-            }),
-        )?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    writeln!(
-        out,
-        "bench --devices 2: {} random one-device designs (the sweep kernel) against {pairs} random TMD + anchorage-dashpot pairs (the several-device screen), taut, {} modes, seed {}; median of {} alternating rounds, CPU ({} threads)",
-        a.points,
-        a.modes,
-        a.seed,
-        a.rounds,
-        rayon::current_num_threads()
-    )?;
-    let mut table = Table::new(["devices", "points", "points/s", "failed"]);
-    table.push([
-        "1".into(),
-        a.points.to_string(),
-        format!("{one:.3e}"),
-        "—".into(),
-    ]);
-    table.push([
-        "2".into(),
-        pairs.to_string(),
-        format!("{two:.3e}"),
-        failed.to_string(),
-    ]);
-    table.write(out)?;
-    writeln!(
-        out,
-        "two devices / one device: {:.3} % (median of the rounds' ratios)",
-        100.0 * ratio
-    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -114,6 +114,17 @@ pub fn taut_terms<F: Real>(s: Complex<F>, r1: F) -> Terms<F> {
     let z = s * F::PI;
     let (sa, ca) = scaled_sinh_cosh(z * r1);
     let (sb, cb) = scaled_sinh_cosh(z * r2);
+    taut_terms_from((sa, ca), (sb, cb), r1, r2)
+}
+
+/// [`taut_terms`] from the scaled (sinh, cosh) of πS·r1 and πS·r2.
+#[inline(always)]
+fn taut_terms_from<F: Real>(
+    (sa, ca): (Complex<F>, Complex<F>),
+    (sb, cb): (Complex<F>, Complex<F>),
+    r1: F,
+    r2: F,
+) -> Terms<F> {
     let sh = sa * cb + ca * sb;
     let ch = ca * cb + sa * sb;
     Terms {
@@ -129,10 +140,22 @@ pub fn taut_terms<F: Real>(s: Complex<F>, r1: F) -> Terms<F> {
 #[inline(always)]
 pub fn sag_terms<F: Real>(s: Complex<F>, r1: F, c1: F, c2: F) -> Terms<F> {
     let r2 = F::ONE - r1;
-    let half_pi = F::PI * F::HALF;
-    let b = s * half_pi;
+    let b = s * (F::PI * F::HALF);
     let (sa, ca) = scaled_sinh_cosh(b * r1);
     let (sb, cb) = scaled_sinh_cosh(b * r2);
+    sag_terms_from(b, (sa, ca), (sb, cb), (r1, r2), (c1, c2))
+}
+
+/// [`sag_terms`] from b = πS/2 and the scaled (sinh, cosh) of b·r1 and b·r2.
+#[inline(always)]
+fn sag_terms_from<F: Real>(
+    b: Complex<F>,
+    (sa, ca): (Complex<F>, Complex<F>),
+    (sb, cb): (Complex<F>, Complex<F>),
+    (r1, r2): (F, F),
+    (c1, c2): (F, F),
+) -> Terms<F> {
+    let half_pi = F::PI * F::HALF;
     let sh = sa * cb + ca * sb;
     let ch = ca * cb + sa * sb;
     let p = sa * sb;
@@ -173,7 +196,7 @@ pub fn sag_terms<F: Real>(s: Complex<F>, r1: F, c1: F, c2: F) -> Terms<F> {
 ///
 /// the expansion of t_D·det(I + diag(X)·K) with K the cable's Green's function at the device
 /// points (K_ii = t_N(r_i)/t_D); t_P = t_D·(K₁₁K₂₂ − K₁₂²) is the cable held at both points
-/// ([`taut_pinned_terms`], [`sag_pinned_terms`]). A dashpot has N₂ = 2πξ, D₂ = 1, so the pair
+/// ([`taut_pinned_from`], [`sag_pinned_from`]). A dashpot has N₂ = 2πξ, D₂ = 1, so the pair
 /// keeps the one-device form F = D₁·t_D + N₁·t_N with
 ///
 ///   t_D ← t_D + 2πξ·t_N(r_v),   t_N ← t_N(r₁) + 2πξ·t_P.
@@ -188,31 +211,61 @@ pub struct Dashpot<F> {
 }
 
 impl<F: Real> Dashpot<F> {
-    /// The cable terms `t` of a device at `r1` with this dashpot added (string or sagging
-    /// cable; a beam is not modelled with it, see [`System::with_dashpot`]).
+    /// Whether it is one: inside (0, 1) by [`super::layout::MIN_SPACING`], ξ ≥ 0 and finite.
+    pub fn is_valid(&self) -> bool {
+        let gap = F::from_f64(super::layout::MIN_SPACING);
+        let r = self.position;
+        r >= gap && r <= F::ONE - gap && self.coef.is_finite() && self.coef >= F::ZERO
+    }
+
+    /// The cable terms of a device at `r1` with this dashpot beside it (string or sagging
+    /// cable; a beam is not modelled with it, see [`System::with_dashpot`]). Three scaled
+    /// (sinh, cosh) pairs, of the segments l₁ = r_a, l₂ = r_b − r_a, l₃ = 1 − r_b, give every
+    /// other by the addition theorems: the device's and the dashpot's one-device terms and the
+    /// held cable's [`taut_pinned_from`] / [`sag_pinned_from`].
     #[inline(always)]
-    pub fn add_to(&self, t: Terms<F>, s: Complex<F>, model: CableModel<F>, r1: F) -> Terms<F> {
-        let (lo, hi) = if r1 < self.position {
-            (r1, self.position)
-        } else {
-            (self.position, r1)
+    pub fn terms(&self, s: Complex<F>, model: CableModel<F>, r1: F) -> Terms<F> {
+        let rv = self.position;
+        let (lo, hi) = if r1 < rv { (r1, rv) } else { (rv, r1) };
+        let l = (lo, hi - lo, F::ONE - hi);
+        let x = match model {
+            CableModel::Sag { .. } => s * (F::PI * F::HALF),
+            _ => s * F::PI,
         };
-        let (own, pinned) = match model {
-            CableModel::Taut => (taut_terms(s, self.position), taut_pinned_terms(s, lo, hi)),
+        let h1 = scaled_sinh_cosh(x * l.0);
+        let h2 = scaled_sinh_cosh(x * l.1);
+        let h3 = scaled_sinh_cosh(x * l.2);
+        let add = |(sa, ca): (Complex<F>, Complex<F>), (sb, cb): (Complex<F>, Complex<F>)| {
+            (sa * cb + ca * sb, ca * cb + sa * sb)
+        };
+        // (sinh, cosh) at x·r and x·(1 − r), for r = r_a and r = r_b.
+        let at_lo = (h1, add(h2, h3));
+        let at_hi = (add(h1, h2), h3);
+        let (own, other) = if r1 < rv {
+            (at_lo, at_hi)
+        } else {
+            (at_hi, at_lo)
+        };
+        let (t, v, pinned) = match model {
             CableModel::Sag { lambda2 } => {
-                let (c1, c2) = sag_weights(lambda2);
+                let w = sag_weights(lambda2);
                 (
-                    sag_terms(s, self.position, c1, c2),
-                    sag_pinned_terms(s, lo, hi, c1, c2),
+                    sag_terms_from(x, own.0, own.1, (r1, F::ONE - r1), w),
+                    sag_terms_from(x, other.0, other.1, (rv, F::ONE - rv), w),
+                    sag_pinned_from(x, [h1, h2, h3], l, w),
                 )
             }
-            CableModel::Beam { .. } => return t,
+            _ => (
+                taut_terms_from(own.0, own.1, r1, F::ONE - r1),
+                taut_terms_from(other.0, other.1, rv, F::ONE - rv),
+                taut_pinned_from([h1, h2, h3], l),
+            ),
         };
         let k = self.coef * (F::TWO * F::PI);
         Terms {
-            td: t.td + own.tn * k,
+            td: t.td + v.tn * k,
             tn: t.tn + pinned.0 * k,
-            dtd: t.dtd + own.dtn * k,
+            dtd: t.dtd + v.dtn * k,
             dtn: t.dtn + pinned.1 * k,
         }
     }
@@ -226,23 +279,22 @@ impl<F: Real> Dashpot<F> {
     }
 }
 
+/// Scaled (sinh, cosh) of the three segments between held points.
+type Segments<F> = [(Complex<F>, Complex<F>); 3];
+
 /// The taut string held at r_a < r_b, with its S-derivative: t_P = Π_k sinh(πS·l_k) over the
-/// segments l₁ = r_a, l₂ = r_b − r_a, l₃ = 1 − r_b (for p = 1, sinh(πS r₁)·sinh(πS r₂) is
-/// (T)'s t_N, the same product over two segments).
+/// segments l = (r_a, r_b − r_a, 1 − r_b), from their scaled (sinh, cosh) (for p = 1,
+/// sinh(πS r₁)·sinh(πS r₂) is (T)'s t_N, the same product over two segments).
 #[inline(always)]
-pub fn taut_pinned_terms<F: Real>(s: Complex<F>, ra: F, rb: F) -> (Complex<F>, Complex<F>) {
-    let (l1, l2, l3) = (ra, rb - ra, F::ONE - rb);
-    let z = s * F::PI;
-    let (s1, c1) = scaled_sinh_cosh(z * l1);
-    let (s2, c2) = scaled_sinh_cosh(z * l2);
-    let (s3, c3) = scaled_sinh_cosh(z * l3);
+fn taut_pinned_from<F: Real>(h: Segments<F>, (l1, l2, l3): (F, F, F)) -> (Complex<F>, Complex<F>) {
+    let [(s1, c1), (s2, c2), (s3, c3)] = h;
     let value = s1 * s2 * s3;
     let derivative = (c1 * s2 * s3 * l1 + s1 * c2 * s3 * l2 + s1 * s2 * c3 * l3) * F::PI;
     (value, derivative)
 }
 
-/// The sagging cable held at r_a < r_b, scaled as [`sag_terms`], with its S-derivative. With
-/// b = πS/2, s_k = sinh(b·l_k), c_k = cosh(b·l_k) over the three segments and (w₁, w₂) the
+/// The sagging cable held at r_a < r_b, scaled as [`sag_terms`], with its S-derivative, from
+/// b = πS/2 and the segments' scaled s_k = sinh(b·l_k), c_k = cosh(b·l_k); (w₁, w₂) are the
 /// [`sag_weights`]:
 ///
 ///   t_P = 4·s₁s₂s₃·[c₁c₂c₃·(4b³w₁ + b·w₂) − w₂·(s₁c₂c₃ + c₁s₂c₃ + c₁c₂s₃)].
@@ -254,19 +306,14 @@ pub fn taut_pinned_terms<F: Real>(s: Complex<F>, ra: F, rb: F) -> (Complex<F>, C
 /// λ²A₀/(4b³), over two 2·(B₁ + λ²A₁/(4b³)) halved, i.e. (S)'s N-term, and the three-segment
 /// member, normalised the same way (a factor 2 per added segment), is t_P.
 #[inline(always)]
-pub fn sag_pinned_terms<F: Real>(
-    s: Complex<F>,
-    ra: F,
-    rb: F,
-    w1: F,
-    w2: F,
+fn sag_pinned_from<F: Real>(
+    b: Complex<F>,
+    h: Segments<F>,
+    (l1, l2, l3): (F, F, F),
+    (w1, w2): (F, F),
 ) -> (Complex<F>, Complex<F>) {
-    let (l1, l2, l3) = (ra, rb - ra, F::ONE - rb);
+    let [(s1, c1), (s2, c2), (s3, c3)] = h;
     let half_pi = F::PI * F::HALF;
-    let b = s * half_pi;
-    let (s1, c1) = scaled_sinh_cosh(b * l1);
-    let (s2, c2) = scaled_sinh_cosh(b * l2);
-    let (s3, c3) = scaled_sinh_cosh(b * l3);
     let four = F::from_f64(4.0);
     let b2 = b * b;
     let a = s1 * s2 * s3;
@@ -363,14 +410,12 @@ impl<F: Real> System<F> {
     }
 
     /// The same system with a grounded dashpot at a second point, or `None` where the closed
-    /// form does not apply: a beam, intrinsic damping, or the dashpot outside (0, 1) or
-    /// within [`super::layout::MIN_SPACING`] of the device.
+    /// form does not apply: a beam, intrinsic damping, the dashpot outside (0, 1) or its ξ
+    /// negative or not finite. (At the device's own point the closed form is the two in
+    /// parallel, X + 2πξ: the held segment between them has length 0 and t_P vanishes.)
     pub fn with_dashpot(mut self, dashpot: Dashpot<F>) -> Option<Self> {
-        let gap = F::from_f64(super::layout::MIN_SPACING);
-        let r = dashpot.position;
-        let apart = (r - self.position).abs() >= gap && r >= gap && r <= F::ONE - gap;
         let supported = self.intrinsic == F::ZERO && self.model.bending().is_none();
-        if !(apart && supported && dashpot.coef.is_finite() && dashpot.coef >= F::ZERO) {
+        if !(supported && dashpot.is_valid()) {
             return None;
         }
         self.dashpot = Some(dashpot);
@@ -409,17 +454,16 @@ impl<F: Real> System<F> {
         if self.intrinsic != F::ZERO {
             return self.intrinsic_terms(s);
         }
-        let t = match self.model {
+        if let Some(d) = self.dashpot {
+            return d.terms(s, self.model, self.position);
+        }
+        match self.model {
             CableModel::Taut => taut_terms(s, self.position),
             CableModel::Sag { lambda2 } => {
                 let (c1, c2) = sag_weights(lambda2);
                 sag_terms(s, self.position, c1, c2)
             }
             CableModel::Beam { xi, ends } => beam_terms(s, self.position, xi, ends),
-        };
-        match self.dashpot {
-            Some(d) => d.add_to(t, s, self.model, self.position),
-            None => t,
         }
     }
 

@@ -23,8 +23,9 @@
 //! Hyperbolics are scaled by e^{−|Re q|·l} per segment, so F and dF/dS are the true ones
 //! times a positive factor (as in [`super::characteristic`]).
 
-use super::characteristic::{CableModel, CharValue, sag_weights};
+use super::characteristic::{CableModel, CharValue, Dashpot, System, sag_weights};
 use super::complex::{Complex, scaled_sinh_cosh};
+use super::device::Device;
 use super::network::{Network, NetworkError, Ratio, amplitude_ratio_of};
 use std::f64::consts::PI;
 
@@ -234,6 +235,55 @@ impl Layout {
         }
         let (vh, _) = taut_segment(vh, v1h, w, taut_even(w, q, 1.0 - at));
         CharValue { f: vh.v, df: vh.d }
+    }
+
+    /// The layout as one device beside a grounded dashpot ([`super::characteristic::Dashpot`]),
+    /// where it is one: two devices, one a plain dashpot and the other a TMD (or tuned inerter,
+    /// the same network) or a dashpot, on a cable without intrinsic damping. Returns the
+    /// system and the index (as given) of its device. The closed form is the same function as
+    /// [`Self::characteristic`] up to a factor that does not vanish (tested below).
+    pub fn as_pair(&self) -> Option<(System<f64>, usize)> {
+        let [a, b] = self.devices.as_slice() else {
+            return None;
+        };
+        if self.intrinsic != 0.0 {
+            return None;
+        }
+        // The device is the one that is not a plain dashpot (of two dashpots, the one given
+        // first).
+        let plain = |x: &Attached| matches!(x.network, Network::Dashpot(_));
+        let (dev, other) = if plain(b) && (!plain(a) || a.index < b.index) {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let Network::Dashpot(c) = other.network else {
+            return None;
+        };
+        let dashpot = (other.position, c);
+        let device = match &dev.network {
+            Network::Dashpot(coef) => Device::Viscous { coef: *coef },
+            Network::Series(parts) => match parts.as_slice() {
+                [Network::Parallel(inner), Network::Inerter(mu)] => match inner.as_slice() {
+                    [Network::Spring(k), Network::Dashpot(c)] if *mu > 0.0 && *k > 0.0 => {
+                        let nu = (k / (mu * PI * PI)).sqrt();
+                        Device::Tmd {
+                            mass_ratio: *mu,
+                            freq_ratio: nu,
+                            damping_ratio: c / (mu * nu),
+                        }
+                    }
+                    _ => return None,
+                },
+                _ => return None,
+            },
+            _ => return None,
+        };
+        let system = System::new(self.model(), device, dev.position).with_dashpot(Dashpot {
+            position: dashpot.0,
+            coef: dashpot.1,
+        })?;
+        Some((system, dev.index))
     }
 
     /// The order of the zero of F at S = 0: each device contributes min(ord N + 1, ord D)
@@ -787,6 +837,28 @@ mod tests {
                             coef: xi,
                         })
                         .unwrap();
+                    match dev {
+                        Device::SpringDashpot { .. } => assert!(layout.as_pair().is_none()),
+                        _ => {
+                            let (found, index) = layout.as_pair().unwrap();
+                            assert_eq!(index, 0);
+                            for (x, y) in [
+                                (found.position, r1),
+                                (found.dashpot.unwrap().position, rv),
+                                (found.dashpot.unwrap().coef, xi),
+                            ] {
+                                assert!((x - y).abs() < 1e-12);
+                            }
+                            use crate::model::DeviceParam as P;
+                            for p in [P::MassRatio, P::FreqRatio, P::DampingRatio, P::ViscousCoef] {
+                                let (x, y) = (found.device.param(p), dev.param(p));
+                                assert_eq!(x.is_some(), y.is_some(), "{p:?}");
+                                if let (Some(x), Some(y)) = (x, y) {
+                                    assert!((x - y).abs() < 1e-12, "{p:?}");
+                                }
+                            }
+                        }
+                    }
                     for s in points() {
                         let b = s.scale(PI / 2.0);
                         let factor = if lambda2 == 0.0 {

@@ -19,8 +19,10 @@ use crate::case::system::{DeviceTemplate, intrinsic_coefficient, layout_of};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
 use crate::model::layout::Layout;
-use crate::roots::{Spectrum, screen_modes, solve_modes};
+use crate::model::{CableModel, Complex, System, bare_modes};
+use crate::roots::{Label, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
+use crate::sweep::point::{MAX_MODES, STATUS_OK, label_point, point_options, solve_point};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -69,6 +71,9 @@ pub struct LayoutProblem<'a> {
     pub scenarios: Vec<LayoutScenario>,
     /// Whether a design must be scanned for static instability (a negative stiffness).
     check_stable: bool,
+    /// Per scenario, the bare cable's frequencies (Im S) of modes 1..=N + 1, the point
+    /// solver's seeds for a pair ([`screen`]).
+    bare: Vec<Vec<f64>>,
 }
 
 /// One scenario of an evaluated design.
@@ -146,7 +151,7 @@ impl<'a> LayoutProblem<'a> {
         }
         let lambda2 = case.cable.lambda2_at(1.0);
         let c_bar = intrinsic_coefficient(lambda2, case.intrinsic_damping_ratio);
-        let scenarios = case
+        let scenarios: Vec<LayoutScenario> = case
             .tension_factors
             .iter()
             .map(|&f| LayoutScenario {
@@ -156,11 +161,22 @@ impl<'a> LayoutProblem<'a> {
                 omega0_rad_s: case.cable.omega0_at(f),
             })
             .collect();
+        let count = case.modes.max(case.objective.max_mode());
+        let bare = scenarios
+            .iter()
+            .map(|sc| {
+                bare_modes(&CableModel::from_lambda2(sc.lambda2), count + 1)
+                    .iter()
+                    .map(|m| m.freq)
+                    .collect()
+            })
+            .collect();
         Self {
             case,
             axes,
             scenarios,
             check_stable: case.devices.iter().any(DeviceTemplate::may_be_negative),
+            bare,
         }
     }
 
@@ -248,7 +264,7 @@ impl<'a> LayoutProblem<'a> {
             let spectrum = if verify {
                 solve_modes(&layout, count)
             } else {
-                screen_modes(&layout, count)
+                screen(&layout, &self.bare[s], count)
             };
             let zeta: Vec<Option<f64>> = objective
                 .modes
@@ -300,6 +316,74 @@ impl<'a> LayoutProblem<'a> {
             .resolution
             .unwrap_or_else(|| (TARGET_POINTS.powf(1.0 / d).floor() as usize).clamp(3, 41))
     }
+}
+
+/// The sweep's screen of a layout's modes up to cable mode `modes` (every mode unverified):
+/// a device beside a dashpot ([`Layout::as_pair`]) by the one-device sweep's point solver on
+/// the pair's closed form, seeded from `bare` (the bare cable's modes 1..=N + 1, Im S);
+/// anything else, or a pair point the point solver cannot complete, by [`screen_modes`].
+pub fn screen(layout: &Layout, bare: &[f64], modes: usize) -> Spectrum {
+    layout
+        .as_pair()
+        .filter(|_| modes <= MAX_MODES && bare.len() > modes)
+        .and_then(|(system, device)| point_spectrum(&system, device, bare, modes))
+        .unwrap_or_else(|| screen_modes(layout, modes))
+}
+
+/// The point solver's modes of a pair as an unverified spectrum, `None` where it failed.
+fn point_spectrum(
+    system: &System<f64>,
+    device: usize,
+    bare: &[f64],
+    modes: usize,
+) -> Option<Spectrum> {
+    let roots = solve_point(system, bare, modes, None, &point_options());
+    let point = label_point(system, &roots, modes);
+    if point.status != STATUS_OK {
+        return None;
+    }
+    // A root from its ζ and |S| (ζ = 1: over-damped, real).
+    let root = |k: usize| {
+        let (zeta, freq) = (point.zeta[k], point.freq[k]);
+        Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).max(0.0).sqrt())
+    };
+    let beta = |s: Complex<f64>| {
+        system
+            .device
+            .amplitude_ratio(s)
+            .map(|b| b.abs())
+            .filter(|b| b.is_finite())
+    };
+    let mode = |label, number, s: Complex<f64>, device| Mode {
+        label,
+        number,
+        s: Some(s),
+        amplitude_ratio: beta(s),
+        status: ModeStatus::Unverified,
+        device,
+    };
+    let mut out = Vec::with_capacity(modes + 1);
+    if point.freq[0].is_finite() {
+        out.push(mode(Label::Damper, 0, root(0), Some(device)));
+    }
+    for n in 1..=modes {
+        out.push(mode(Label::Cable, n, root(n), None));
+    }
+    if out.iter().any(|m| !m.s.is_some_and(|s| s.is_finite())) {
+        return None;
+    }
+    let re_lo = out
+        .iter()
+        .filter_map(|m| m.s)
+        .map(|s| s.re)
+        .fold(0.0, f64::min);
+    Some(Spectrum {
+        modes: out,
+        verified: false,
+        bands: Vec::new(),
+        re_lo,
+        zero_multiplicity: system.zero_multiplicity(),
+    })
 }
 
 /// The sweep stage of a several-device run.

@@ -9,7 +9,7 @@
 //! end conditions; λ² is then 0).
 
 use crate::model::limits::MAX_AXIS_VALUES;
-use crate::model::{CableModel, DeviceKind, Ends};
+use crate::model::{CableModel, Dashpot, DeviceKind, Ends};
 use std::fmt;
 
 /// How one axis is sampled.
@@ -206,6 +206,9 @@ pub struct Grid {
     bending: Vec<Option<(f64, Ends)>>,
     /// Intrinsic damping c̄ of each first-slot cable; empty: none has any.
     intrinsic: Vec<f64>,
+    /// A second device on each first-slot cable, a grounded dashpot (MODEL.md §9's pair
+    /// "TMD anywhere + viscous near the anchorage"); empty: none has one.
+    dashpots: Vec<Option<Dashpot<f64>>>,
 }
 
 impl Grid {
@@ -216,6 +219,7 @@ impl Grid {
             values: axes.map(|a| a.values()),
             bending: Vec::new(),
             intrinsic: Vec::new(),
+            dashpots: Vec::new(),
         }
     }
 
@@ -227,6 +231,7 @@ impl Grid {
         if slot == SLOT_LAMBDA2 {
             self.bending.clear();
             self.intrinsic.clear();
+            self.dashpots.clear();
         }
         self
     }
@@ -255,6 +260,42 @@ impl Grid {
     /// Whether any cable has intrinsic damping.
     pub fn has_intrinsic(&self) -> bool {
         !self.intrinsic.is_empty()
+    }
+
+    /// The same grid with a grounded dashpot beside the device on each first-slot cable
+    /// (`None`: none on that cable). String and sagging cable without intrinsic damping, each
+    /// dashpot [`Dashpot::is_valid`] ([`crate::model::System::with_dashpot`]).
+    pub fn with_dashpots(mut self, dashpots: Vec<Option<Dashpot<f64>>>) -> Self {
+        assert_eq!(
+            dashpots.len(),
+            self.values[SLOT_LAMBDA2].len(),
+            "one entry per cable"
+        );
+        for (i, d) in dashpots.iter().enumerate() {
+            if let Some(d) = d {
+                assert!(
+                    self.bending(i).is_none() && self.intrinsic(i) == 0.0,
+                    "a dashpot pair is modelled on the string and the sagging cable"
+                );
+                assert!(d.is_valid(), "dashpot {d:?} out of range");
+            }
+        }
+        self.dashpots = if dashpots.iter().any(Option::is_some) {
+            dashpots
+        } else {
+            Vec::new()
+        };
+        self
+    }
+
+    /// The dashpot beside the device on first-slot cable `i`, if any.
+    pub fn dashpot(&self, i: usize) -> Option<Dashpot<f64>> {
+        self.dashpots.get(i).copied().flatten()
+    }
+
+    /// Whether any cable has a second dashpot.
+    pub fn has_dashpots(&self) -> bool {
+        !self.dashpots.is_empty()
     }
 
     /// The same grid with bending for each first-slot cable (whose λ² must be 0: the beam is

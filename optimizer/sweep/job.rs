@@ -146,11 +146,17 @@ impl SweepJob {
             },
         };
         let cable = digits[SLOT_LAMBDA2];
-        System::new(
+        let system = System::new(
             self.grid.cable_model(cable).cast(),
             device,
             v(SLOT_POSITION),
         )
-        .with_intrinsic(F::from_f64(self.grid.intrinsic(cable)))
+        .with_intrinsic(F::from_f64(self.grid.intrinsic(cable)));
+        match self.grid.dashpot(cable) {
+            Some(d) => system
+                .with_dashpot(d.cast())
+                .expect("Grid::with_dashpots checked the dashpot"),
+            None => system,
+        }
     }
 }

@@ -151,9 +151,14 @@ pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, 
     else {
         return None;
     };
-    let jw = Complex::imag(omega);
+    let mut jw = Complex::imag(omega);
     let t = system.terms(jw);
     let kappa = t.tn / t.dtd;
+    if system.dashpot.is_some() {
+        // The dashpot has moved the cable's root off jω_n: linearise about where it went,
+        // t_D ≈ t_D(jω_n) + t_D'·(S − jω_n), i.e. centre the local model on jω_n − t_D/t_D'.
+        jw -= t.td / t.dtd;
+    }
     let a1 = F::TWO * damping_ratio * freq_ratio;
     let a0 = freq_ratio * freq_ratio;
     let mu_pi = mass_ratio * F::PI;
@@ -231,15 +236,28 @@ fn far_field_candidate<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
 
 /// First-order cold seeds of the taut cable's modes 1..=seeds.len(): at S = jn the terms of
 /// (T) are t_D' = π(−1)ⁿ and t_N = (−1)ⁿ sin²(nπr1), so S_n ≈ jn − X(jn)·sin²(nπr1)/π. One
-/// sin/cos pair serves every n (Chebyshev recurrence for sin(nπr1)).
+/// sin/cos pair serves every n (Chebyshev recurrence for sin(nπr1)). A second dashpot ξ at
+/// a = min(r_v, 1 − r_v) moves mode n by Krenk's small-a asymptote, j·n·a·κ/(κ − j) with
+/// κ = 2π²·n·a·ξ (ζ/a = κ/(1 + κ²), MODEL.md §8): first order in ξ it is the same −n·a·κ as
+/// the device's formula, and for a stiff dashpot it goes to the pinned span's jn(1 + a),
+/// where first order would run off.
 pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<F>]) {
     let (s1, c1) = (F::PI * system.position).sin_cos();
     let (mut prev, mut cur) = (F::ZERO, s1);
+    let (coef, near) = system.dashpot.map_or((F::ZERO, F::ZERO), |d| {
+        (d.coef, d.position.min(F::ONE - d.position))
+    });
     for (i, seed) in seeds.iter_mut().enumerate() {
-        let jn = Complex::imag(F::from_usize(i + 1));
+        let n = F::from_usize(i + 1);
+        let jn = Complex::imag(n);
         let z = system.device.impedance(jn);
         let x = z.n.fast_div(z.d);
-        let correction = x * (cur * cur / F::PI);
+        let mut correction = x * (cur * cur / F::PI);
+        if system.dashpot.is_some() {
+            let kappa = F::TWO * F::PI * F::PI * n * near * coef;
+            let shift = Complex::imag(n * near * kappa).fast_div(Complex::new(kappa, -F::ONE));
+            correction -= shift;
+        }
         if correction.is_finite() {
             *seed = jn - correction;
         }
@@ -681,10 +699,12 @@ pub fn label_point<F: Real>(
     }
     let has_damper = system.device.has_damper_mode();
 
-    // The damper mode: an over-damped (real) root if any, else the largest |β|.
+    // The damper mode: an over-damped (real) root if any, else the largest |β|. Beside a
+    // second dashpot a real root may be the dashpot's: the largest |β| of all roots, real ones
+    // included (MODEL.md §9's rule, as `roots::label_beside_dashpot`).
     let mut damper = NO_SLOT as usize;
     if has_damper {
-        if found & real != 0 {
+        if found & real != 0 && system.dashpot.is_none() {
             damper = (found & real).trailing_zeros() as usize;
         } else {
             let mut best = -F::ONE;
@@ -888,6 +908,105 @@ mod tests {
             }
         }
         assert_eq!(checked, 108);
+    }
+
+    /// A TMD beside an anchorage dashpot (and a dashpot at the far end beside one at the
+    /// anchorage): the point solver on the pair's closed form against the verified solver on
+    /// the several-device transfer-matrix function of the same layout (model::layout), an
+    /// independent form of F, with its own labels.
+    #[test]
+    fn pair_points_agree_with_the_verified_layout_solver() {
+        use crate::model::Dashpot;
+        use crate::model::layout::Layout;
+        use crate::model::network::Network;
+        let modes = 5;
+        let mut checked = 0;
+        for &lambda2 in &[0.0, 0.8, 4.0] {
+            let model = CableModel::from_lambda2(lambda2);
+            let b = bare(&model, modes);
+            for &(rv, xi) in &[(0.02, 0.3), (0.02, 1.5), (0.04, 8.0), (0.97, 1.0)] {
+                for &r1 in &[0.1, 0.3, 0.5] {
+                    for &(nu, eta) in &[(0.95, 0.05), (1.0, 0.2), (1.9, 0.4), (1.05, 0.9)] {
+                        let (mu, dashpot) = (
+                            0.02,
+                            Dashpot {
+                                position: rv,
+                                coef: xi,
+                            },
+                        );
+                        let dev = Device::Tmd {
+                            mass_ratio: mu,
+                            freq_ratio: nu,
+                            damping_ratio: eta,
+                        };
+                        let sys = System::new(model, dev, r1).with_dashpot(dashpot).unwrap();
+                        let layout = Layout::new(
+                            lambda2,
+                            0.0,
+                            vec![(r1, Network::tmd(mu, nu, eta)), (rv, Network::Dashpot(xi))],
+                        )
+                        .unwrap();
+                        let reference = solve_modes(&layout, modes);
+                        assert!(reference.verified, "{sys:?}");
+                        let got = label_point(
+                            &sys,
+                            &solve_point(&sys, &b, modes, None, &point_options()),
+                            modes,
+                        );
+                        assert_eq!(got.status, STATUS_OK, "{sys:?}");
+                        for n in 1..=modes {
+                            let z = reference.cable(n).unwrap().zeta().unwrap();
+                            assert!(
+                                (got.zeta[n] - z).abs() < 1e-9,
+                                "{sys:?} mode {n}: {} vs {z}",
+                                got.zeta[n]
+                            );
+                        }
+                        let damper = reference.damper().and_then(|m| m.zeta()).unwrap();
+                        assert!(
+                            (got.zeta[0] - damper).abs() < 1e-9,
+                            "{sys:?} damper: {} vs {damper}",
+                            got.zeta[0]
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+            // Dashpots at both ends of the cable (no damper mode).
+            for &(r1, xi1, xi2) in &[(0.98, 1.0, 1.0), (0.95, 0.3, 3.0), (0.5, 0.05, 1.0)] {
+                let dashpot = Dashpot {
+                    position: 0.02,
+                    coef: xi2,
+                };
+                let sys = System::new(model, Device::Viscous { coef: xi1 }, r1)
+                    .with_dashpot(dashpot)
+                    .unwrap();
+                let layout = Layout::new(
+                    lambda2,
+                    0.0,
+                    vec![(r1, Network::Dashpot(xi1)), (0.02, Network::Dashpot(xi2))],
+                )
+                .unwrap();
+                let reference = solve_modes(&layout, modes);
+                assert!(reference.verified);
+                let got = label_point(
+                    &sys,
+                    &solve_point(&sys, &b, modes, None, &point_options()),
+                    modes,
+                );
+                assert_eq!(got.status, STATUS_OK, "{sys:?}");
+                for n in 1..=modes {
+                    let z = reference.cable(n).unwrap().zeta().unwrap();
+                    assert!(
+                        (got.zeta[n] - z).abs() < 1e-9,
+                        "{sys:?} mode {n}: {} vs {z}",
+                        got.zeta[n]
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 3 * (4 * 3 * 4 + 3));
     }
 
     #[test]

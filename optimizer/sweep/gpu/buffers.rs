@@ -35,7 +35,8 @@ pub(super) struct Buffers {
     pub(super) offsets: [u32; AXES],
 }
 
-/// Flattened slot tables and per-cable bare roots with sag weights and bending, in f64.
+/// Flattened slot tables and per-cable bare roots with sag weights, bending and the dashpot
+/// beside the device (present flag, position, ξ), in f64.
 fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
     let mut axis = Vec::new();
     for slot in 0..AXES {
@@ -52,6 +53,10 @@ fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
         bare.push(f64::from(
             bending.is_some_and(|(_, ends)| ends == Ends::Clamped),
         ));
+        let dashpot = job.grid.dashpot(i);
+        bare.push(f64::from(dashpot.is_some()));
+        bare.push(dashpot.map_or(0.5, |d| d.position));
+        bare.push(dashpot.map_or(0.0, |d| d.coef));
     }
     (axis, bare)
 }
