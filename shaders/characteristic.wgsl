@@ -28,6 +28,7 @@ struct Sys {
     dashpot: bool,   // a grounded dashpot beside the device (mirrors System::dashpot)
     dash_position: real,
     dash_coef: real,
+    support: real,   // the viscous damper's support stiffness k̄_s in series; 0: rigid
 }
 
 fn is_sag(sys: Sys) -> bool {
@@ -258,7 +259,7 @@ fn system_terms(sys: Sys, s: cx) -> Terms {
     return taut_terms(s, sys.position);
 }
 
-// Mirrors Device::impedance (TMD and viscous dashpot).
+// Mirrors Device::impedance (TMD, viscous dashpot, the dashpot on a series support).
 fn device_impedance(sys: Sys, s: cx) -> Impedance {
     var z: Impedance;
     if (is_tmd()) {
@@ -270,6 +271,12 @@ fn device_impedance(sys: Sys, s: cx) -> Impedance {
         z.d = c_mul(s, s) + s * two_eta_nu + cx(nu2, 0.0);
         z.dn = (s * (2.0 * two_eta_nu) + cx(nu2, 0.0)) * mu_pi;
         z.dd = s * 2.0 + cx(two_eta_nu, 0.0);
+    } else if (sys.support > 0.0) {
+        let two_pi2_xi = 2.0 * PI * PI * sys.xi;
+        z.n = cx(2.0 * PI * sys.xi * sys.support, 0.0);
+        z.d = s * two_pi2_xi + cx(sys.support, 0.0);
+        z.dn = cx(0.0, 0.0);
+        z.dd = cx(two_pi2_xi, 0.0);
     } else {
         z.n = cx(2.0 * PI * sys.xi, 0.0);
         z.d = cx(1.0, 0.0);

@@ -88,6 +88,7 @@ fn system_at(d: array<u32, AXES>) -> Sys {
     sys.dashpot = bare[base + BARE_DASHPOT] != 0.0;
     sys.dash_position = bare[base + BARE_DASHPOT + 1u];
     sys.dash_coef = bare[base + BARE_DASHPOT + 2u];
+    sys.support = bare[base + BARE_SUPPORT];
     return sys;
 }
 

@@ -341,7 +341,7 @@ fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
     // at κ ≈ α/(1 + α); the exact optimum lies about a/L above. k·L/T = 50 gives α = 0.5
     // at r1 = 0.01 and α = 1 at r1 = 0.02.
     let dir = tempfile::tempdir().unwrap();
-    let run = |support: &str, name: &str| {
+    let run_on = |support: &str, name: &str, backend: &str| {
         json_of(&[
             "charts",
             "--device",
@@ -353,13 +353,14 @@ fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
             "--support-stiffness",
             support,
             "--backend",
-            "cpu",
+            backend,
             "--quiet",
             "--json",
             "--out",
             dir.path().join(name).to_str().unwrap(),
         ])
     };
+    let run = |support: &str, name: &str| run_on(support, name, "cpu");
     let optimum = |doc: &Value, r1: f64| -> (f64, f64) {
         let o = doc["viscous_optima"]
             .as_array()
@@ -385,6 +386,30 @@ fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
             "r1 = {r1}: κ {kappa} vs {at}"
         );
     }
+    // The GPU kernels model the support too (f32): the same curves within 1e-4 of ζ, the
+    // same optima (refined on the verified f64 solver).
+    let gpu = run_on("50", "soft-gpu", "gpu");
+    assert!(
+        gpu["backend"].as_str().unwrap().starts_with("gpu"),
+        "{}",
+        gpu["backend"]
+    );
+    let (c, g) = (
+        soft["viscous"].as_array().unwrap(),
+        gpu["viscous"].as_array().unwrap(),
+    );
+    assert_eq!(c.len(), g.len());
+    for (a, b) in c.iter().zip(g) {
+        let (za, zb) = (f(&a["zeta"]), f(&b["zeta"]));
+        assert!((za - zb).abs() <= 1e-4 * za.max(1e-3), "{a} vs {b}");
+    }
+    for r1 in [0.01, 0.02] {
+        let (x, y) = (optimum(&soft, r1), optimum(&gpu, r1));
+        assert!(
+            (x.1 - y.1).abs() < 1e-6 && (x.0 / y.0 - 1.0).abs() < 1e-3,
+            "{x:?} vs {y:?}"
+        );
+    }
     // A stiff support is the rigid one: MODEL.md §8's 0.5051 and 0.5106.
     let stiff = run("1e9", "stiff");
     assert!((optimum(&stiff, 0.01).1 - 0.5051).abs() < 1e-4);
@@ -403,7 +428,6 @@ fn a_support_stiffness_the_charts_cannot_use_exits_2() {
         vec!["--support-stiffness", "inf"],
         vec!["--support-stiffness", "1e308"],
         vec!["--support-stiffness", "50", "--device", "tmd"],
-        vec!["--support-stiffness", "50", "--backend", "gpu"],
         vec![
             "--support-stiffness",
             "50",

@@ -26,7 +26,7 @@ fn modal_midspan(system: &System<f64>, w: f64, cable_damping: f64, terms: usize)
             damping_ratio,
         } => tmd_impedance(mass_ratio, freq_ratio, damping_ratio, s),
         Device::Viscous { coef } => s * (2.0 * PI * PI * coef),
-        Device::SpringDashpot { .. } => unimplemented!(),
+        Device::SpringDashpot { .. } | Device::SupportedViscous { .. } => unimplemented!(),
     };
     let r1 = system.position;
     // Modal equations ½[π²(S² + c̄S) + (nπ)²]·q_n = f_n − Z·v_c·sin(nπr1), f_n = ∫sin(nπξ).

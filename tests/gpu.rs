@@ -246,6 +246,36 @@ fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
 }
 
 #[test]
+fn gpu_viscous_damper_on_a_flexible_support_matches_the_cpu() {
+    // MODEL.md §9's series(c, k_s), each cable of the first slot on its own support (the last
+    // rigid), taut and sagging, near the anchorage.
+    let Some(mut gpu32) = gpu(Precision::F32) else {
+        return;
+    };
+    let grid = Grid::new(
+        DeviceKind::Viscous,
+        [
+            AxisSpec::parse("0:5:4").unwrap(),
+            AxisSpec::parse("0.005:0.1:40").unwrap(),
+            AxisSpec::Single(0.0),
+            AxisSpec::Single(0.0),
+            AxisSpec::parse("log:0.05:20:80").unwrap(),
+        ],
+    )
+    .with_supports(vec![Some(5.0), Some(50.0), Some(1e4), None]);
+    let job = SweepJob::new(
+        grid.clone(),
+        Sampling::Grid,
+        grid.points(),
+        5,
+        Objective::max_min(vec![1, 2, 3]),
+        16,
+    );
+    let (_, report) = assert_f32_parity("supported viscous", &job, &mut gpu32);
+    assert_eq!(report.failed, 0);
+}
+
+#[test]
 fn gpu_random_points_across_chunks_match_the_cpu() {
     // More points than one GPU chunk on a software adapter (2^20): the chunked reductions.
     let Some(mut gpu32) = gpu(Precision::F32) else {

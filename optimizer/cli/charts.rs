@@ -1,6 +1,6 @@
 //! `cabledamp charts`: universal design charts on the sweep → refine pipeline.
 
-use super::args::{BackendChoice, ChartKind, ChartsArgs};
+use super::args::{ChartKind, ChartsArgs};
 use super::backend::select;
 use super::error::CliError;
 use super::output::{command_line, write_json};
@@ -100,11 +100,6 @@ fn check(a: &ChartsArgs, lambda2: &[f64]) -> Result<(), CliError> {
                     .into(),
             );
         }
-        if a.backend == BackendChoice::Gpu {
-            return bad(format!(
-                "--support-stiffness: the GPU kernels model a viscous damper on a rigid support only; use --backend cpu or auto (k̄_s = {k})"
-            ));
-        }
     }
     let (lo, hi) = RESOLUTION_RANGE;
     if !(lo..=hi).contains(&a.resolution) {
@@ -159,11 +154,6 @@ pub fn run(
     settings.support = a.support_stiffness;
     let mut backend = select(a.backend, None, Some(settings.tmd_points()))?;
     let info = backend.info();
-    if settings.support.is_some() && info.backend != "cpu" && !a.quiet {
-        eprintln!(
-            "charts: the viscous curves with --support-stiffness are solved on the CPU (the GPU kernels model a rigid support only)"
-        );
-    }
     let started = Instant::now();
     let bar = Bar(Progress::new(1, "charts", a.quiet));
     let charts = compute_charts(&settings, &devices, backend.as_mut(), &bar)

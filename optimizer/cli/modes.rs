@@ -146,6 +146,12 @@ pub fn describe(system: &System<f64>) -> String {
                 system.position
             )
         }
+        Device::SupportedViscous { coef, support } => {
+            format!(
+                "viscous damper on a support at r1 = {} (ξ_v = {coef}, k̄_s = {support})",
+                system.position
+            )
+        }
     };
     format!("{cable}, {device}")
 }

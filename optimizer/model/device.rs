@@ -64,6 +64,14 @@ pub enum Device<F> {
         /// ξ_v = C_v/(2mLω0).
         coef: F,
     },
+    /// A dashpot ξ_v on a support of stiffness k̄_s = k_s·L/T in series (MODEL.md §9's
+    /// series(c, k_s)): N = 2πξ·k̄_s, D = k̄_s + 2π²ξS; k̄_s → ∞ gives the dashpot.
+    SupportedViscous {
+        /// ξ_v = C_v/(2mLω0).
+        coef: F,
+        /// k̄_s = k_s·L/T.
+        support: F,
+    },
 }
 
 /// The far-field polynomial of [`Device::far_field_roots`] counts as linear when its leading
@@ -142,6 +150,15 @@ impl<F: Real> Device<F> {
                     dd: Complex::real(pi),
                 }
             }
+            Device::SupportedViscous { coef, support } => {
+                let two_pi2_xi = F::TWO * pi * pi * coef;
+                Impedance {
+                    n: Complex::real(F::TWO * pi * coef * support),
+                    d: s * two_pi2_xi + support,
+                    dn: Complex::zero(),
+                    dd: Complex::real(two_pi2_xi),
+                }
+            }
         }
     }
 
@@ -181,6 +198,12 @@ impl<F: Real> Device<F> {
                 (s * (F::TWO * pi * pi), zero)
             }
             (Device::SpringDashpot { .. }, DeviceParam::Stiffness) => (Complex::one(), zero),
+            (Device::SupportedViscous { support, .. }, DeviceParam::ViscousCoef) => {
+                (Complex::real(F::TWO * pi * support), s * (F::TWO * pi * pi))
+            }
+            (Device::SupportedViscous { coef, .. }, DeviceParam::Stiffness) => {
+                (Complex::real(F::TWO * pi * coef), Complex::one())
+            }
             _ => (zero, zero),
         }
     }
@@ -207,6 +230,14 @@ impl<F: Real> Device<F> {
     /// ν(−η + j√(1 − η²)), or both real roots ν(−η ± √(η² − 1)) when η ≥ 1, upper (slower)
     /// one first. Empty for devices without a degree of freedom.
     pub fn own_roots(&self) -> Vec<Complex<F>> {
+        if let Device::SupportedViscous { coef, support } = *self {
+            // D = k̄_s + 2π²ξS: the support's relaxation, S = −k̄_s/(2π²ξ).
+            return if coef > F::ZERO {
+                vec![Complex::real(-support / (F::TWO * F::PI * F::PI * coef))]
+            } else {
+                Vec::new()
+            };
+        }
         match (self.upper_own_root(), self.lower_own_root()) {
             (Some(upper), Some(lower)) if lower.im == F::ZERO => vec![upper, lower],
             (Some(upper), _) => vec![upper],
@@ -255,6 +286,12 @@ impl<F: Real> Device<F> {
             Device::SpringDashpot { stiffness, coef } => {
                 Some((F::ZERO, F::TWO * pi * pi * coef - F::TWO * pi, stiffness))
             }
+            // −4π²ξS + 2k̄_s(πξ − 1)
+            Device::SupportedViscous { coef, support } => Some((
+                F::ZERO,
+                -(F::from_f64(4.0) * pi * pi * coef),
+                F::TWO * support * (pi * coef - F::ONE),
+            )),
             Device::None | Device::Viscous { .. } => None,
         }
     }
@@ -328,6 +365,10 @@ impl<F: Real> Device<F> {
                 stiffness: c(stiffness),
                 coef: c(coef),
             },
+            Device::SupportedViscous { coef, support } => Device::SupportedViscous {
+                coef: c(coef),
+                support: c(support),
+            },
         }
     }
 
@@ -338,8 +379,15 @@ impl<F: Real> Device<F> {
             (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => Some(freq_ratio),
             (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => Some(damping_ratio),
             (Device::Viscous { coef }, DeviceParam::ViscousCoef)
-            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef) => Some(coef),
-            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness) => Some(stiffness),
+            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef)
+            | (Device::SupportedViscous { coef, .. }, DeviceParam::ViscousCoef) => Some(coef),
+            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness)
+            | (
+                Device::SupportedViscous {
+                    support: stiffness, ..
+                },
+                DeviceParam::Stiffness,
+            ) => Some(stiffness),
             _ => None,
         }
     }
@@ -352,8 +400,15 @@ impl<F: Real> Device<F> {
             (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => freq_ratio,
             (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => damping_ratio,
             (Device::Viscous { coef }, DeviceParam::ViscousCoef)
-            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef) => coef,
-            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness) => stiffness,
+            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef)
+            | (Device::SupportedViscous { coef, .. }, DeviceParam::ViscousCoef) => coef,
+            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness)
+            | (
+                Device::SupportedViscous {
+                    support: stiffness, ..
+                },
+                DeviceParam::Stiffness,
+            ) => stiffness,
             _ => return None,
         };
         *slot = value;
@@ -383,7 +438,29 @@ mod tests {
                 stiffness: 2.0,
                 coef: 0.1,
             },
+            Device::SupportedViscous {
+                coef: 0.4,
+                support: 30.0,
+            },
         ]
+    }
+
+    #[test]
+    fn a_supported_dashpot_is_the_network_series_of_dashpot_and_spring() {
+        // Against the network algebra (MODEL.md §9's series(c, k_s)): X = N/D the same.
+        let net = super::super::network::Network::viscous(0.4, None, Some(30.0));
+        let dev = Device::SupportedViscous {
+            coef: 0.4,
+            support: 30.0,
+        };
+        for s in [C::new(-0.1, 1.3), C::new(-3.0, 0.2), C::new(0.4, 7.0)] {
+            let z = dev.impedance(s);
+            let x = net.ratio().unwrap().x(s);
+            assert!((z.n / z.d - x).abs() < 1e-12 * x.abs(), "{s:?}");
+        }
+        let own = dev.own_roots();
+        assert_eq!(own.len(), 1);
+        assert!(dev.impedance(own[0]).d.abs() < 1e-12);
     }
 
     #[test]

@@ -34,6 +34,11 @@ pub fn device_term(device: &Device<f64>, s: C) -> C {
         }
         Device::Viscous { coef } => s * (2.0 * pi2 * coef),
         Device::SpringDashpot { stiffness, coef } => s * (2.0 * pi2 * coef) + stiffness,
+        // πS·N/D with N = 2πξk̄_s, D = k̄_s + 2π²ξS.
+        Device::SupportedViscous { coef, support } => {
+            let c = s * (2.0 * pi2 * coef);
+            c * support / (c + support)
+        }
     }
 }
 

@@ -714,6 +714,9 @@ mod tests {
             Device::SpringDashpot { stiffness, coef } => {
                 Network::viscous(coef, Some(stiffness), None)
             }
+            Device::SupportedViscous { coef, support } => {
+                Network::viscous(coef, None, Some(support))
+            }
             Device::None => unreachable!(),
         }
     }
@@ -729,6 +732,10 @@ mod tests {
             Device::SpringDashpot {
                 stiffness: 3.0,
                 coef: 0.2,
+            },
+            Device::SupportedViscous {
+                coef: 0.9,
+                support: 12.0,
             },
         ]
     }
@@ -838,7 +845,9 @@ mod tests {
                         })
                         .unwrap();
                     match dev {
-                        Device::SpringDashpot { .. } => assert!(layout.as_pair().is_none()),
+                        Device::SpringDashpot { .. } | Device::SupportedViscous { .. } => {
+                            assert!(layout.as_pair().is_none())
+                        }
                         _ => {
                             let (found, index) = layout.as_pair().unwrap();
                             assert_eq!(index, 0);

@@ -598,44 +598,9 @@ fn viscous_optimum(
     }
 }
 
-/// The viscous curves of a damper on a flexible support: every point a verified solve on
-/// the CPU (the sweep kernels model a rigid support only), counted in `solved`.
-fn supported_viscous_curves(
-    settings: &ChartSettings,
-    support: f64,
-    solved: &mut u64,
-) -> Vec<ViscousPoint> {
-    let kappa = settings.kappa.values();
-    let mut wanted = Vec::new();
-    for &mode in &settings.modes {
-        for &position in &settings.viscous_positions {
-            for &lambda2 in &settings.lambda2 {
-                for &k in &kappa {
-                    wanted.push((mode, position, lambda2, k));
-                }
-            }
-        }
-    }
-    *solved += wanted.len() as u64;
-    wanted
-        .par_iter()
-        .filter_map(|&(mode, position, lambda2, kappa)| {
-            let model = model_of(lambda2, settings.bending);
-            let coef = viscous_coef(kappa, position, mode);
-            let (zeta, _) = viscous_zeta(model, position, coef, mode, Some(support));
-            zeta.is_finite().then_some(ViscousPoint {
-                mode,
-                lambda2,
-                position,
-                kappa,
-                zeta,
-            })
-        })
-        .collect()
-}
-
-/// The viscous curves on a rigid support: one sweep per (mode, r1) on the backend, the
-/// points it swept added to `swept`.
+/// The viscous curves: one sweep per (mode, r1) on the backend, on a rigid support or on
+/// `settings.support` in series (every cable of the sweep on it), the points it swept added
+/// to `swept`.
 fn swept_viscous_curves(
     settings: &ChartSettings,
     backend: &mut dyn SweepBackend,
@@ -658,7 +623,8 @@ fn swept_viscous_curves(
                 ],
             )
             .with_slot_values(SLOT_LAMBDA2, settings.lambda2.clone())
-            .with_slot_values(SLOT_DAMPING, coefs);
+            .with_slot_values(SLOT_DAMPING, coefs)
+            .with_supports(vec![settings.support; settings.lambda2.len()]);
             let (grid, job) = chart_job(grid, settings, job_modes, vec![mode]);
             let points = job.points;
             let mut rows_all: Vec<ViscousPoint> = Vec::with_capacity(points as usize);
@@ -699,10 +665,7 @@ fn viscous_charts(
     totals: &mut (u64, u64, f64, f64),
 ) -> Result<(Vec<ViscousPoint>, Vec<ViscousOptimum>), String> {
     let started = std::time::Instant::now();
-    let curves = match settings.support {
-        Some(k) => supported_viscous_curves(settings, k, &mut totals.0),
-        None => swept_viscous_curves(settings, backend, &mut totals.0)?,
-    };
+    let curves = swept_viscous_curves(settings, backend, &mut totals.0)?;
     totals.2 += started.elapsed().as_secs_f64();
     // The optima: each curve's (charted λ²) and the finer λ² list.
     let mut wanted: Vec<(usize, f64, f64)> = Vec::new();

@@ -209,6 +209,9 @@ pub struct Grid {
     /// A second device on each first-slot cable, a grounded dashpot (MODEL.md §9's pair
     /// "TMD anywhere + viscous near the anchorage"); empty: none has one.
     dashpots: Vec<Option<Dashpot<f64>>>,
+    /// A viscous damper's support stiffness k̄_s = k·L/T in series on each first-slot cable
+    /// (`Device::SupportedViscous`); empty: every support is rigid.
+    supports: Vec<Option<f64>>,
 }
 
 impl Grid {
@@ -220,6 +223,7 @@ impl Grid {
             bending: Vec::new(),
             intrinsic: Vec::new(),
             dashpots: Vec::new(),
+            supports: Vec::new(),
         }
     }
 
@@ -232,6 +236,7 @@ impl Grid {
             self.bending.clear();
             self.intrinsic.clear();
             self.dashpots.clear();
+            self.supports.clear();
         }
         self
     }
@@ -296,6 +301,36 @@ impl Grid {
     /// Whether any cable has a second dashpot.
     pub fn has_dashpots(&self) -> bool {
         !self.dashpots.is_empty()
+    }
+
+    /// The same viscous grid with the damper on a support of stiffness k̄_s > 0 (finite) in
+    /// series on each first-slot cable (`None`: a rigid support).
+    pub fn with_supports(mut self, supports: Vec<Option<f64>>) -> Self {
+        assert_eq!(
+            self.device,
+            DeviceKind::Viscous,
+            "a support carries a viscous damper"
+        );
+        assert_eq!(
+            supports.len(),
+            self.values[SLOT_LAMBDA2].len(),
+            "one entry per cable"
+        );
+        assert!(
+            supports.iter().flatten().all(|&k| k > 0.0 && k.is_finite()),
+            "support stiffnesses positive and finite: {supports:?}"
+        );
+        self.supports = if supports.iter().any(Option::is_some) {
+            supports
+        } else {
+            Vec::new()
+        };
+        self
+    }
+
+    /// The viscous damper's support stiffness on first-slot cable `i` (`None`: rigid).
+    pub fn support(&self, i: usize) -> Option<f64> {
+        self.supports.get(i).copied().flatten()
     }
 
     /// The same grid with bending for each first-slot cable (whose λ² must be 0: the beam is

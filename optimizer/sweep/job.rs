@@ -141,8 +141,14 @@ impl SweepJob {
                 freq_ratio: v(SLOT_FREQ_RATIO),
                 damping_ratio: v(SLOT_DAMPING),
             },
-            DeviceKind::Viscous => Device::Viscous {
-                coef: v(SLOT_DAMPING),
+            DeviceKind::Viscous => match self.grid.support(digits[SLOT_LAMBDA2]) {
+                None => Device::Viscous {
+                    coef: v(SLOT_DAMPING),
+                },
+                Some(k) => Device::SupportedViscous {
+                    coef: v(SLOT_DAMPING),
+                    support: F::from_f64(k),
+                },
             },
         };
         let cable = digits[SLOT_LAMBDA2];

@@ -1009,6 +1009,67 @@ mod tests {
         assert_eq!(checked, 3 * (4 * 3 * 4 + 3));
     }
 
+    /// A dashpot on a flexible support (series(c, k_s)): the point solver on the one-device
+    /// (T)/(S) with the series N/D against the verified solver on the layout's
+    /// transfer-matrix function of the network, both ends, soft and stiff supports.
+    #[test]
+    fn supported_viscous_points_agree_with_the_verified_layout_solver() {
+        use crate::model::layout::Layout;
+        use crate::model::network::Network;
+        let modes = 5;
+        for &lambda2 in &[0.0, 1.5] {
+            let model = CableModel::from_lambda2(lambda2);
+            let b = bare(&model, modes);
+            for &(r1, xi, k) in &[
+                (0.02, 1.0, 50.0),
+                (0.02, 3.0, 5.0),
+                (0.05, 0.4, 1e4),
+                (0.97, 2.0, 20.0),
+            ] {
+                let sys = System::new(
+                    model,
+                    Device::SupportedViscous {
+                        coef: xi,
+                        support: k,
+                    },
+                    r1,
+                );
+                let layout = Layout::new(
+                    lambda2,
+                    0.0,
+                    vec![(r1, Network::viscous(xi, None, Some(k)))],
+                )
+                .unwrap();
+                let reference = solve_modes(&layout, modes);
+                assert!(reference.verified, "{sys:?}");
+                let got = label_point(
+                    &sys,
+                    &solve_point(&sys, &b, modes, None, &point_options()),
+                    modes,
+                );
+                assert_eq!(got.status, STATUS_OK, "{sys:?}");
+                for n in 1..=modes {
+                    let z = reference.cable(n).unwrap().zeta().unwrap();
+                    assert!(
+                        (got.zeta[n] - z).abs() < 1e-9,
+                        "{sys:?} mode {n}: {} vs {z}",
+                        got.zeta[n]
+                    );
+                }
+                // The verified solver on the one-device form proves the same spectrum.
+                let own = solve_modes(&sys, modes);
+                assert!(own.verified, "{sys:?}");
+                for n in 1..=modes {
+                    let (x, y) = (
+                        own.cable(n).unwrap().s.unwrap(),
+                        reference.cable(n).unwrap().s.unwrap(),
+                    );
+                    assert!((x - y).abs() < 1e-9 * y.abs(), "{sys:?} mode {n}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_heavy_tmd_whose_damper_seed_fails_is_completed_not_failed() {
         // Three of the beam bench's 200 000 designs (ξ = 100 clamped): μ ≈ 0.1, ν ≈ 1.13–1.19,

@@ -36,7 +36,8 @@ pub(super) struct Buffers {
 }
 
 /// Flattened slot tables and per-cable bare roots with sag weights, bending and the dashpot
-/// beside the device (present flag, position, ξ), in f64.
+/// beside the device (present flag, position, ξ) and the viscous damper's support stiffness
+/// (0: rigid), in f64.
 fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
     let mut axis = Vec::new();
     for slot in 0..AXES {
@@ -57,6 +58,7 @@ fn tables(job: &SweepJob) -> (Vec<f64>, Vec<f64>) {
         bare.push(f64::from(dashpot.is_some()));
         bare.push(dashpot.map_or(0.5, |d| d.position));
         bare.push(dashpot.map_or(0.0, |d| d.coef));
+        bare.push(job.grid.support(i).unwrap_or(0.0));
     }
     (axis, bare)
 }

@@ -205,10 +205,11 @@ impl KernelConfig {
         FIELD_MODES + 2 * (self.modes + 1)
     }
     /// Reals per first-slot cable in the bare buffer: N + 1 frequencies, then c1, c2, the
-    /// beam's ξ (0: not a beam), its clamped flag, and the dashpot beside the device (a
-    /// present flag, its position and ξ).
+    /// beam's ξ (0: not a beam), its clamped flag, the dashpot beside the device (a
+    /// present flag, its position and ξ), and the viscous damper's support stiffness k̄_s
+    /// (0: rigid).
     pub fn bare_stride(&self) -> usize {
-        self.bare_c1() + 7
+        self.bare_c1() + 8
     }
     /// Where a λ² value's sag weight c1 sits in its bare-buffer entry (c2 follows).
     pub fn bare_c1(&self) -> usize {
@@ -387,6 +388,7 @@ pub fn shared_constants(config: &KernelConfig) -> Vec<(&'static str, Constant)> 
         ("BARE_BENDING", u(config.bare_c1() + 2)),
         ("BARE_CLAMPED", u(config.bare_c1() + 3)),
         ("BARE_DASHPOT", u(config.bare_c1() + 4)),
+        ("BARE_SUPPORT", u(config.bare_c1() + 7)),
         ("MODEL_TAUT", U32(MODEL_TAUT)),
         ("MODEL_SAG", U32(MODEL_SAG)),
         ("MODEL_MIXED", U32(MODEL_MIXED)),
