@@ -11,6 +11,10 @@ override DEVICE_KIND: u32 = 0u;
 // ENDS: ENDS_CLAMPED or ENDS_HINGED where every bending cable's ends are alike, ENDS_MIXED
 // read per point.
 override ENDS: u32 = ENDS_MIXED;
+// DASHPOTS: whether any cable carries a dashpot beside the device; SUPPORTS: whether any
+// viscous damper sits on a flexible support (their code is dropped where not).
+override DASHPOTS: bool = false;
+override SUPPORTS: bool = false;
 
 // One point's cable-device system (mirrors model::System for the sweep's devices).
 struct Sys {
@@ -153,6 +157,11 @@ fn sag_terms_from(b: cx, ha: SinhCosh, hb: SinhCosh, r1: real, r2: real, c1: rea
     return t;
 }
 
+// Whether a dashpot sits beside the device (System::dashpot is Some).
+fn has_dashpot(sys: Sys) -> bool {
+    return DASHPOTS && sys.dashpot;
+}
+
 fn sinh_cosh_add(a: SinhCosh, b: SinhCosh) -> SinhCosh {
     var h: SinhCosh;
     h.sh = c_mul(a.sh, b.ch) + c_mul(a.ch, b.sh);
@@ -247,7 +256,7 @@ fn dashpot_terms(sys: Sys, s: cx) -> Terms {
 
 // Mirrors System::terms.
 fn system_terms(sys: Sys, s: cx) -> Terms {
-    if (sys.dashpot) {
+    if (has_dashpot(sys)) {
         return dashpot_terms(sys, s);
     }
     if (is_sag(sys)) {
@@ -271,7 +280,7 @@ fn device_impedance(sys: Sys, s: cx) -> Impedance {
         z.d = c_mul(s, s) + s * two_eta_nu + cx(nu2, 0.0);
         z.dn = (s * (2.0 * two_eta_nu) + cx(nu2, 0.0)) * mu_pi;
         z.dd = s * 2.0 + cx(two_eta_nu, 0.0);
-    } else if (sys.support > 0.0) {
+    } else if (SUPPORTS && sys.support > 0.0) {
         let two_pi2_xi = 2.0 * PI * PI * sys.xi;
         z.n = cx(2.0 * PI * sys.xi * sys.support, 0.0);
         z.d = s * two_pi2_xi + cx(sys.support, 0.0);
@@ -300,7 +309,7 @@ fn degenerate(sys: Sys, s: cx) -> bool {
 // chains: the guard's contour work runs under a mask at every evaluation otherwise).
 fn characteristic_unguarded(sys: Sys, s: cx) -> CharValue {
     var t: Terms;
-    if (sys.dashpot) {
+    if (has_dashpot(sys)) {
         t = dashpot_terms(sys, s);
     } else if (is_sag(sys)) {
         t = sag_terms(s, sys.position, sys.c1, sys.c2);

@@ -164,7 +164,7 @@ fn pair_seeds(sys: Sys, omega: real) -> Pair {
     var jw = cx(0.0, omega);
     let t = system_terms(sys, jw);
     let kappa = c_div(t.tn, t.dtd);
-    if (sys.dashpot) {
+    if (has_dashpot(sys)) {
         jw = jw - c_div(t.td, t.dtd);
     }
     let a1 = 2.0 * sys.eta * sys.nu;
@@ -255,7 +255,7 @@ fn taut_first_order_seeds(sys: Sys, seeds: ptr<function, Slots>, count: u32) {
     var cur = sc.x;
     var coef = real(0.0);
     var near = real(0.0);
-    if (sys.dashpot) {
+    if (has_dashpot(sys)) {
         coef = sys.dash_coef;
         near = min(sys.dash_position, 1.0 - sys.dash_position);
     }
@@ -265,7 +265,7 @@ fn taut_first_order_seeds(sys: Sys, seeds: ptr<function, Slots>, count: u32) {
         let z = device_impedance(sys, jn);
         let x = c_fast_div(z.n, z.d);
         var correction = x * (cur * cur / PI);
-        if (sys.dashpot) {
+        if (has_dashpot(sys)) {
             let kappa = 2.0 * PI * PI * n * near * coef;
             correction -= c_fast_div(cx(0.0, n * near * kappa), cx(kappa, -1.0));
         }
@@ -687,7 +687,7 @@ fn label_point(sys: Sys, roots: ptr<function, PointRoots>) -> PointModes {
     let none = NO_SLOT;
     var damper = none;
     if (is_tmd()) {
-        if ((found & reals) != 0u && !sys.dashpot) {
+        if ((found & reals) != 0u && !has_dashpot(sys)) {
             damper = firstTrailingBit(found & reals);
         } else {
             var best = real(-1.0);

@@ -328,6 +328,11 @@ impl Grid {
         self
     }
 
+    /// Whether any cable's viscous damper sits on a flexible support.
+    pub fn has_supports(&self) -> bool {
+        !self.supports.is_empty()
+    }
+
     /// The viscous damper's support stiffness on first-slot cable `i` (`None`: rigid).
     pub fn support(&self, i: usize) -> Option<f64> {
         self.supports.get(i).copied().flatten()

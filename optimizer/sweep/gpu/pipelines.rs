@@ -19,6 +19,11 @@ pub(super) struct Specialisation {
     ends: u32,
     sampling: u32,
     objective_min: bool,
+    /// Whether any cable carries a dashpot beside the device (its code is compiled out
+    /// otherwise: lavapipe runs both sides of a uniform branch).
+    dashpot: bool,
+    /// Whether any viscous damper sits on a flexible support (likewise).
+    support: bool,
 }
 
 /// The compiled kernels of one configuration.
@@ -56,6 +61,8 @@ impl GpuBackend {
                 Sampling::Random { .. } => SAMPLING_RANDOM,
             },
             objective_min: job.objective.is_min(),
+            dashpot: job.grid.has_dashpots(),
+            support: job.grid.has_supports(),
         };
         (config, special)
     }
@@ -131,6 +138,8 @@ impl GpuBackend {
             ("SAMPLING", sp.sampling as f64),
             ("OBJECTIVE_MIN", if sp.objective_min { 1.0 } else { 0.0 }),
             ("WRITE_FIELD", if field { 1.0 } else { 0.0 }),
+            ("DASHPOTS", if sp.dashpot { 1.0 } else { 0.0 }),
+            ("SUPPORTS", if sp.support { 1.0 } else { 0.0 }),
         ];
         let device = &self.ctx.device;
         let module = &kernels.module;
