@@ -331,3 +331,95 @@ fn bench_times_two_devices_beside_one() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--devices 2"));
 }
+
+#[test]
+fn sweep_beside_a_dashpot_and_on_a_support_runs_on_both_backends() {
+    // MODEL.md §9's pair: a TMD swept beside an anchorage dashpot, taut and sagging.
+    let pair = |backend: &str| {
+        json_of(&[
+            "sweep",
+            "--dashpot",
+            "0.02,1.0",
+            "--lambda2",
+            "0:2:2",
+            "--position",
+            "0.1:0.5:9",
+            "--mass-ratio",
+            "0.02",
+            "--freq-ratio",
+            "0.9:1.1:11",
+            "--damping-ratio",
+            "log:0.02:0.5:10",
+            "--target-modes",
+            "1,2",
+            "--backend",
+            backend,
+            "--json",
+            "--quiet",
+        ])
+    };
+    let (cpu, gpu) = (pair("cpu"), pair("gpu"));
+    assert_eq!(gpu["backend"], "gpu");
+    for doc in [&cpu, &gpu] {
+        assert_eq!(f(&doc["dashpot"]["position"]), 0.02);
+        assert_eq!(f(&doc["dashpot"]["viscous_coef"]), 1.0);
+        assert_eq!(doc["failed_points"], 0);
+        assert_eq!(doc["top"][0]["verified"], true);
+    }
+    assert_eq!(cpu["top"][0]["index"], gpu["top"][0]["index"]);
+    let (a, b) = (
+        f(&cpu["top"][0]["objective"]),
+        f(&gpu["top"][0]["objective"]),
+    );
+    assert!((a - b).abs() < 2e-5, "{a} vs {b}");
+    // A dashpot on a support k·L/T = 50 at r1 = 0.02 (α = 1): the series law's optimum
+    // ζ/r1 = α/(2(1 + α)) = 0.25, the exact one about r1 above it.
+    for backend in ["cpu", "gpu"] {
+        let doc = json_of(&[
+            "sweep",
+            "--device",
+            "viscous",
+            "--support-stiffness",
+            "50",
+            "--position",
+            "0.02",
+            "--viscous-coef",
+            "log:0.2:5:81",
+            "--target-modes",
+            "1",
+            "--backend",
+            backend,
+            "--json",
+            "--quiet",
+        ]);
+        assert_eq!(f(&doc["support_stiffness"]), 50.0);
+        let peak = f(&doc["top"][0]["objective"]) / 0.02;
+        assert!(peak > 0.25 && peak < 0.25 * 1.04, "{backend}: {peak}");
+    }
+    rejects(&["sweep", "--dashpot", "0.02"], "--dashpot", "0.02");
+    rejects(&["sweep", "--dashpot", "1.5,1"], "--dashpot", "1.5");
+    rejects(&["sweep", "--dashpot", "0.02,nan"], "--dashpot", "nan");
+    rejects(
+        &["sweep", "--support-stiffness", "5"],
+        "--support-stiffness",
+        "5",
+    );
+    rejects(
+        &["sweep", "--device", "viscous", "--support-stiffness", "0"],
+        "--support-stiffness",
+        "0",
+    );
+    rejects(
+        &[
+            "sweep",
+            "--dashpot",
+            "0.02,1",
+            "--bending-xi",
+            "100",
+            "--ends",
+            "clamped",
+        ],
+        "--dashpot",
+        "--bending-xi",
+    );
+}

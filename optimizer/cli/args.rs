@@ -166,6 +166,15 @@ pub struct SweepArgs {
     /// Bending stiffness: the cable a tensioned beam (λ² must then be 0).
     #[command(flatten)]
     pub bending: BendingArgs,
+    /// A viscous damper beside the swept device on every cable, `R,XI`: its position r_v
+    /// and ξ_v (MODEL.md §9's pair "TMD anywhere + viscous near the anchorage"; string or
+    /// sagging cable, both backends).
+    #[arg(long, value_parser = parse_dashpot, value_name = "R,XI")]
+    pub dashpot: Option<crate::model::Dashpot<f64>>,
+    /// The swept viscous damper's support stiffness k̄_s = k·L/T in series (--device
+    /// viscous; 0 < k̄_s ≤ 1e12; without it the support is rigid).
+    #[arg(long, value_parser = parse_support_stiffness, value_name = "K")]
+    pub support_stiffness: Option<f64>,
     /// Cable modes N per point (at most 16).
     #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_sweep_modes, value_name = "N")]
     pub modes: usize,
@@ -523,6 +532,32 @@ fn parse_finite(text: &str) -> Result<f64, String> {
 /// A number in one of the documented ranges ([`limits`]), by the shared rule.
 fn number_in(range: &'static Range) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
     move |text| rules::in_range(parse_finite(text)?, range)
+}
+
+/// `R,XI`: a dashpot's position inside (0, 1) (10⁻⁴ from either end) and its ξ_v.
+fn parse_dashpot(text: &str) -> Result<crate::model::Dashpot<f64>, String> {
+    let Some((r, xi)) = text.split_once(',') else {
+        return Err(format!(
+            "`{text}`: expected R,XI (position and ξ_v), e.g. 0.02,1.0"
+        ));
+    };
+    let position = parse_position(r).map_err(|e| format!("position {e}"))?;
+    let coef = rules::in_range(parse_finite(xi)?, &limits::VISCOUS_COEF)
+        .map_err(|e| format!("ξ_v {e}"))?;
+    Ok(crate::model::Dashpot { position, coef })
+}
+
+/// A support stiffness k̄_s = k·L/T in (0, 1e12].
+fn parse_support_stiffness(text: &str) -> Result<f64, String> {
+    let k = parse_finite(text)?;
+    if k > 0.0 && k <= super::charts::MAX_SUPPORT_STIFFNESS {
+        Ok(k)
+    } else {
+        Err(format!(
+            "{k} is not a support stiffness k·L/T in (0, {:e}]",
+            super::charts::MAX_SUPPORT_STIFFNESS
+        ))
+    }
 }
 
 /// A position strictly inside (0, 1), at least 10⁻⁴ from either end.

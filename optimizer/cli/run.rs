@@ -369,8 +369,7 @@ fn write_bridge_summary(
 }
 
 /// Why the GPU kernels do not run a several-device sweep.
-pub const NO_GPU_LAYOUT: &str =
-    "a case with a device list is swept on the CPU (the GPU kernels evaluate one device)";
+pub const NO_GPU_LAYOUT: &str = "a case with a device list is swept on the CPU: the several-device pipeline's sweep has no GPU form (the kernels sweep one device, or one beside a dashpot with `sweep --dashpot`)";
 
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
 fn run_layout(

@@ -146,6 +146,8 @@ pub fn report_json(job: &SweepJob, report: &SweepReport) -> Value {
         "adapter": report.info.adapter,
         "precision": report.info.precision.name(),
         "device": job.grid.device,
+        "dashpot": job.grid.dashpot(0).map(|d| json!({ "position": d.position, "viscous_coef": d.coef })),
+        "support_stiffness": job.grid.support(0),
         "modes": job.modes,
         "points": report.points,
         "seconds": report.seconds,
@@ -174,6 +176,16 @@ fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std
         report.points as f64 / report.seconds.max(1e-12),
         report.failed
     )?;
+    if let Some(d) = job.grid.dashpot(0) {
+        writeln!(
+            out,
+            "beside a viscous damper at r = {} (ξ_v = {}) on every cable",
+            d.position, d.coef
+        )?;
+    }
+    if let Some(k) = job.grid.support(0) {
+        writeln!(out, "the damper on a support k̄_s = k·L/T = {k} in series")?;
+    }
     writeln!(
         out,
         "best designs (re-solved and verified with the f64 root finder):"
@@ -243,6 +255,28 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
             ));
         }
         grid = grid.with_bending(vec![Some(bending)]);
+    }
+    let cables = grid.values(crate::sweep::grid::SLOT_LAMBDA2).len();
+    if let Some(d) = a.dashpot {
+        if a.bending.bending().is_some() {
+            return Err(CliError::Input(
+                "--dashpot: a damper beside the device is modelled on the string and the sagging cable, not with --bending-xi".into(),
+            ));
+        }
+        grid = grid.with_dashpots(vec![Some(d); cables]);
+    }
+    if let Some(k) = a.support_stiffness {
+        if a.device != DeviceKind::Viscous {
+            return Err(CliError::Input(format!(
+                "--support-stiffness {k}: a support carries the viscous damper (--device viscous)"
+            )));
+        }
+        if a.bending.bending().is_some() {
+            return Err(CliError::Input(
+                "--support-stiffness: a damper on a flexible support is swept on the string and the sagging cable, not with --bending-xi".into(),
+            ));
+        }
+        grid = grid.with_supports(vec![Some(k); cables]);
     }
     let cells: u128 = (0..crate::sweep::AXES)
         .map(|s| grid.values(s).len() as u128)
