@@ -385,3 +385,92 @@ fn a_bridge_takes_a_device_list_per_cable() {
     );
     assert!(!stderr.contains("A2"), "{stderr}");
 }
+
+#[test]
+fn stroke_and_force_limits_hold_for_every_device_of_a_list() {
+    let dir = tempfile::tempdir().unwrap();
+    // One TMD as a one-entry list against the one-device pipeline (its closed-form mode
+    // shapes and analytic gradients) under the same stroke limit: the same constrained
+    // optimum, on the limit.
+    let design =
+        "position = 0.5\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n";
+    let rest = "[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n[requirement]\nscruton = 10\nmax_stroke_m = 0.3\n";
+    let one = write(
+        &dir,
+        "one.toml",
+        &format!("{CABLE}[device]\nkind = \"tmd\"\n[design]\n{design}{rest}"),
+    );
+    let list = write(
+        &dir,
+        "list.toml",
+        &format!("{CABLE}[[devices]]\nkind = \"tmd\"\n{design}{rest}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za - zb).abs() < 2e-3 * za, "{za} vs {zb}");
+    assert_eq!(b["limits"]["met"], true, "{}", b["limits"]);
+    let stroke = f(&b["limits"]["stroke_m"]);
+    assert!(
+        (stroke - 0.3).abs() < 1e-3 * 0.3,
+        "stroke {stroke}: the limit binds"
+    );
+    // The shipped TMD + anchorage dashpot: unconstrained, the TMD strokes 0.270 m and the
+    // dashpot pushes 91 kN in mode 3; a 0.25 m stroke limit binds, and a 50 kN force limit
+    // holds for the dashpot force C·ω·stroke recomputed here from the reported physical
+    // values, modes and strokes.
+    let text = std::fs::read_to_string(case_path("tmd-plus-anchorage-viscous")).unwrap();
+    let free = json_of(&[
+        "run",
+        &case_path("tmd-plus-anchorage-viscous"),
+        "--json",
+        "--quiet",
+    ]);
+    let unconstrained = f(&free["objective"]["value"]);
+    let limited = |name: &str, line: &str| {
+        let path = write(
+            &dir,
+            name,
+            &text.replace("scruton = 10", &format!("scruton = 10\n{line}")),
+        );
+        json_of(&["run", &path, "--json", "--quiet"])
+    };
+    let stroke_limited = limited("stroke.toml", "max_stroke_m = 0.25");
+    assert_eq!(stroke_limited["limits"]["met"], true);
+    assert!((f(&stroke_limited["limits"]["stroke_m"]) - 0.25).abs() < 1e-3 * 0.25);
+    let z = f(&stroke_limited["objective"]["value"]);
+    assert!(
+        z < unconstrained && z > 0.95 * unconstrained,
+        "{z} vs {unconstrained}"
+    );
+    let force_limited = limited("force.toml", "max_force_n = 50000");
+    assert_eq!(force_limited["limits"]["met"], true);
+    let omega0 = std::f64::consts::PI / 93.0 * (5.017e6f64 / 114.09).sqrt();
+    let mut largest: f64 = 0.0;
+    for d in force_limited["devices"].as_array().unwrap() {
+        let c = f(&d["physical"]["damping_n_s_per_m"]);
+        for l in d["loads"].as_array().unwrap() {
+            let m = force_limited["scenarios"][0]["modes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["mode"] == l["mode"])
+                .unwrap();
+            let omega = f(&m["re"]).hypot(f(&m["im"])) * omega0;
+            largest = largest.max(c * omega * f(&l["stroke_m"]));
+        }
+    }
+    assert!(
+        largest <= 50000.0 * (1.0 + 1e-5) && largest > 0.99 * 50000.0,
+        "largest dashpot force {largest} N"
+    );
+    // A limit no design meets is reported, exit 1.
+    let path = write(
+        &dir,
+        "tight.toml",
+        &text.replace("scruton = 10", "scruton = 10\nmax_stroke_m = 0.02"),
+    );
+    let out = cabledamp(&["run", &path, "--quiet"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("NOT met"));
+}

@@ -8,7 +8,8 @@
 
 use super::system::{DeviceTemplate, read_devices};
 use super::types::{
-    BackendPreference, CaseCable, CaseError, Problem, Requirement, SolverSettings, SpecSettings,
+    BackendPreference, CaseCable, CaseError, MotionLimits, Problem, Requirement, SolverSettings,
+    SpecSettings,
 };
 use crate::model::{Objective, ObjectiveKind};
 
@@ -43,6 +44,9 @@ pub struct LayoutCase {
     pub solver: SolverSettings,
     /// Specification inputs.
     pub spec: SpecSettings,
+    /// Stroke and force limits every device keeps in the objective's cable modes, in every
+    /// scenario, at the design amplitude (`[requirement] max_stroke_m`, `max_force_n`).
+    pub limits: Option<MotionLimits>,
 }
 
 /// Whether a case file's text lists `[[devices]]` (and so is a several-device case).
@@ -102,15 +106,6 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
             "re-choosing η per tension is for one TMD; with a device list the devices stay as built".into(),
         );
     }
-    if base
-        .limits
-        .is_some_and(|l| l.max_stroke_m.is_some() || l.max_force_n.is_some())
-    {
-        fail(
-            "requirement",
-            "stroke and force limits are constraints for one device so far; with a device list the specification reports each device's stroke and force".into(),
-        );
-    }
     let free_mass = file
         .templates
         .iter()
@@ -142,6 +137,7 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
         backend: base.backend,
         solver: base.solver,
         spec: base.spec,
+        limits: base.limits,
     })
 }
 

@@ -414,7 +414,9 @@ fn run_layout(
         v["case_file"] = serde_json::Value::String(text.to_string());
         v
     };
-    let met = results.iter().all(|r| r.requirement_met && r.verified);
+    let met = results
+        .iter()
+        .all(|r| r.requirement_met && r.limits_met && r.verified);
     let bridge_doc = |embed: bool| {
         serde_json::json!({
             "kind": crate::export::layout::LAYOUT_RESULT_KIND,
@@ -635,6 +637,9 @@ fn write_layout_summary(
         }
     )?;
     writeln!(out, "requirement: {}", doc.requirement_text())?;
+    if let Some(l) = &doc.limits {
+        writeln!(out, "limits: {}", l.text())?;
+    }
     writeln!(
         out,
         "sweep: {} points ({} per axis over {} free parameters) on the CPU in {:.2} s, {} failed",

@@ -43,12 +43,57 @@ pub struct LayoutResultDoc {
     pub margin: Option<f64>,
     /// Whether the requirement holds.
     pub requirement_met: bool,
+    /// The stroke and force limits every device keeps, if any are given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LayoutLimitsDoc>,
     /// Whether every scenario's modes were verified by the argument principle.
     pub verified: bool,
     /// The sweep.
     pub sweep: LayoutSweepDoc,
     /// The refinement.
     pub refine: LayoutRefineDoc,
+}
+
+/// The stroke and force limits of a several-device result against the design.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutLimitsDoc {
+    /// The cable's antinode amplitude they hold at, m.
+    pub amplitude_m: f64,
+    /// Largest stroke amplitude of any device, m.
+    pub max_stroke_m: Option<f64>,
+    /// Largest dashpot force amplitude of any device, N.
+    pub max_force_n: Option<f64>,
+    /// The largest stroke of the design over the devices, listed modes and scenarios, m.
+    pub stroke_m: f64,
+    /// The largest dashpot force, N (physical cable).
+    pub force_n: Option<f64>,
+    /// Whether every device keeps within them (to [`crate::refine::layout::LIMIT_TOL`]).
+    pub met: bool,
+}
+
+impl LayoutLimitsDoc {
+    /// "stroke ≤ … m (design … m), force ≤ … N (design … N): met".
+    pub fn text(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(max) = self.max_stroke_m {
+            parts.push(format!(
+                "stroke ≤ {max:.4} m (largest {:.4} m)",
+                self.stroke_m
+            ));
+        }
+        if let Some(max) = self.max_force_n {
+            parts.push(format!(
+                "force ≤ {max:.1} N (largest {})",
+                self.force_n.map_or("—".into(), |f| format!("{f:.1} N"))
+            ));
+        }
+        format!(
+            "{} for every device in every listed mode and scenario at {:.4} m: {}",
+            parts.join(", "),
+            self.amplitude_m,
+            if self.met { "met" } else { "NOT met" }
+        )
+    }
 }
 
 impl LayoutResultDoc {
@@ -413,6 +458,19 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         required_zeta: case.requirement.map(|q| q.zeta),
         margin: r.margin,
         requirement_met: r.requirement_met,
+        limits: case.limits.map(|l| {
+            let motions = problem
+                .motions(&r.evaluation, l.amplitude_m)
+                .unwrap_or_default();
+            LayoutLimitsDoc {
+                amplitude_m: l.amplitude_m,
+                max_stroke_m: l.max_stroke_m,
+                max_force_n: l.max_force_n,
+                stroke_m: motions.iter().map(|m| m.stroke_m).fold(0.0, f64::max),
+                force_n: motions.iter().filter_map(|m| m.force_n).reduce(f64::max),
+                met: r.limits_met,
+            }
+        }),
         verified: r.verified,
         sweep: LayoutSweepDoc {
             backend: "cpu",
@@ -476,6 +534,13 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
         if doc.verified { "yes" } else { "NO" },
         doc.requirement_text()
     );
+    if let Some(l) = &doc.limits {
+        let _ = writeln!(
+            s,
+            "Limits: {} (a device's stroke: a TMD's mass against the cable, a grounded device's whole displacement; its force: the dashpot's C·ω·stroke, the force on the cable for other networks).\n",
+            l.text()
+        );
+    }
     for d in &doc.devices {
         let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
         let _ = writeln!(s, "Network: `{}`\n", d.network);

@@ -4,11 +4,14 @@
 //! max-min, weighted and min-mass forms, gradients by finite differences), and the chosen
 //! design evaluated with the verified solver in every tension scenario.
 //!
-//! The sweep and the refinement score designs on [`screen_modes`] (the verified solver's
-//! seeds, Newton iterations and labels of MODEL.md §9, without its argument-principle counts);
+//! The sweep and the refinement score designs on [`screen`]: a device beside a plain dashpot
+//! by the one-device sweep's point solver on the pair's closed form, anything else by
+//! [`screen_modes`] (the verified solver's seeds, Newton iterations and labels of MODEL.md §9,
+//! without its argument-principle counts);
 //! the chosen design is re-solved with [`solve_modes`] and scanned for static instability in
 //! every scenario, and that evaluation is what is reported.
 
+use super::motion::Constraints;
 use super::objective::Terms;
 use super::problem::Scale;
 use super::trust_region::{
@@ -18,12 +21,15 @@ use crate::case::devices::LayoutCase;
 use crate::case::system::{DeviceTemplate, intrinsic_coefficient, layout_of};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
+use crate::model::forced::layout_motions;
 use crate::model::layout::Layout;
+use crate::model::network::Network;
 use crate::model::{CableModel, Complex, System, bare_modes};
 use crate::roots::{Label, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::point::{MAX_MODES, STATUS_OK, label_point, point_options, solve_point};
 use rayon::prelude::*;
+use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -33,6 +39,9 @@ pub const TARGET_POINTS: f64 = 3000.0;
 pub const MAX_EVALUATIONS: u64 = 2_000_000;
 /// Finite-difference step of the refinement's gradients, in unit coordinates.
 const FD_STEP: f64 = 1e-6;
+/// A limit counts as kept within this relative excess (the refinement lands on an active
+/// limit to its tolerance).
+pub const LIMIT_TOL: f64 = 1e-6;
 
 /// One free parameter of one device: a coordinate of the design space.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,6 +109,9 @@ pub struct LayoutEvaluation {
     pub pieces: Vec<f64>,
     /// Σ μ of the TMDs.
     pub mass: f64,
+    /// The stroke and force limits as g = 1 − value/limit ≥ 0, per scenario, limited mode,
+    /// device and limit ([`LayoutProblem::motions`]); empty without limits.
+    pub limits: Vec<f64>,
 }
 
 impl LayoutEvaluation {
@@ -122,6 +134,44 @@ impl LayoutEvaluation {
     /// Whether every scenario's spectrum is verified.
     pub fn verified(&self) -> bool {
         self.scenarios.iter().all(|s| s.spectrum.verified)
+    }
+    /// Σ max(0, −g) over the stroke and force limits: how far they are exceeded.
+    pub fn limit_violation(&self) -> f64 {
+        self.limits.iter().map(|g| (-g).max(0.0)).sum()
+    }
+}
+
+/// One device's motion in one listed cable mode of one scenario, at the design amplitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LayoutMotion {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Cable mode number.
+    pub mode: usize,
+    /// The device (index as given).
+    pub device: usize,
+    /// Stroke amplitude, m: a mass-carrying device's mass against the cable, a grounded
+    /// device's whole displacement.
+    pub stroke_m: f64,
+    /// The dashpot's force amplitude C·ω·stroke, N, for a TMD (tuned inerter) or a plain
+    /// dashpot; for other networks the force on the cable |Z·v|. `None` on a
+    /// nondimensional cable.
+    pub force_n: Option<f64>,
+}
+
+/// ξ of the dashpot whose force the limit holds for, and whether it moves with the
+/// device's stroke: a TMD (tuned inerter) network's dashpot, or a plain dashpot.
+fn dashpot_of(network: &Network) -> Option<f64> {
+    match network {
+        Network::Dashpot(xi) => Some(*xi),
+        Network::Series(parts) => match parts.as_slice() {
+            [Network::Parallel(inner), Network::Inerter(_)] => match inner.as_slice() {
+                [Network::Spring(_), Network::Dashpot(xi)] => Some(*xi),
+                _ => None,
+            },
+            _ => None,
+        },
+        _ => None,
     }
 }
 
@@ -284,27 +334,86 @@ impl<'a> LayoutProblem<'a> {
             });
         }
         let mass = self.mass(&values, u).0;
-        Ok(LayoutEvaluation {
+        let mut e = LayoutEvaluation {
             u: u.to_vec(),
             values,
             scenarios,
             pieces,
             mass,
-        })
+            limits: Vec::new(),
+        };
+        if let Some(l) = &self.case.limits {
+            let motions = self.motions(&e, l.amplitude_m)?;
+            e.limits = motions
+                .iter()
+                .flat_map(|m| {
+                    let stroke = l.max_stroke_m.map(|max| 1.0 - m.stroke_m / max);
+                    let force = l.max_force_n.zip(m.force_n).map(|(max, f)| 1.0 - f / max);
+                    stroke.into_iter().chain(force)
+                })
+                .collect();
+        }
+        Ok(e)
+    }
+
+    /// Every device's motion in the objective's cable modes in every scenario of `e`, with
+    /// the cable's antinode at `amplitude_m` (the design amplitude), from the mode shapes of
+    /// [`layout_motions`]. The dashpot force of a TMD is C·ω·(its stroke), in nondimensional
+    /// form |πS|·2πξ_c·stroke·T/L (ξ_c the network's dashpot; C·ω0² = 2π²ξ_c·T/L).
+    pub fn motions(
+        &self,
+        e: &LayoutEvaluation,
+        amplitude_m: f64,
+    ) -> Result<Vec<LayoutMotion>, String> {
+        let physical = self.case.cable.physical();
+        let mut out = Vec::new();
+        for (s, sc) in e.scenarios.iter().enumerate() {
+            let t_over_l = physical.map(|p| p.tension_n * self.scenarios[s].factor / p.length_m);
+            for &n in self.case.objective.modes.iter().filter(|&&n| n > 0) {
+                let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
+                    return Err(format!(
+                        "scenario {s}: cable mode {n} was not found by the solver"
+                    ));
+                };
+                for m in layout_motions(&sc.layout, root) {
+                    let network = &sc
+                        .layout
+                        .device(m.index)
+                        .expect("a motion names a device of the layout")
+                        .network;
+                    let ratio = match dashpot_of(network) {
+                        Some(xi) => root.abs() * PI * 2.0 * PI * xi * m.stroke,
+                        None => m.force,
+                    };
+                    out.push(LayoutMotion {
+                        scenario: s,
+                        mode: n,
+                        device: m.index,
+                        stroke_m: m.stroke * amplitude_m,
+                        force_n: t_over_l.map(|t| ratio * amplitude_m * t),
+                    });
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// The sweep's ranking key, higher is better: the worst term (max-min, weighted), or for
     /// min-mass feasible designs by least mass before infeasible ones by least violation.
     pub fn rank(&self, e: &LayoutEvaluation) -> f64 {
+        let over = e.limit_violation();
         match self.case.objective.kind {
             ObjectiveKind::MinMass => {
-                let violation = e.violation();
+                let violation = e.violation() + over;
                 if violation == 0.0 {
                     -e.mass
                 } else {
                     -1e6 - violation
                 }
             }
+            // Within the stroke and force limits first, then by the worst term; beyond
+            // them, by how far.
+            _ if over > 0.0 => -1e6 - over,
             _ => e.worst(),
         }
     }
@@ -432,6 +541,8 @@ pub struct LayoutResult {
     pub margin: Option<f64>,
     /// Whether the requirement holds (true without one).
     pub requirement_met: bool,
+    /// Whether every device keeps within the stroke and force limits (true without any).
+    pub limits_met: bool,
 }
 
 /// Why a several-device run stopped.
@@ -520,12 +631,13 @@ pub fn sweep(
     })
 }
 
-/// The objective's pieces at u and their gradients by one-sided differences (backward where
-/// the forward point leaves the cube or cannot be evaluated).
-fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> Terms {
+/// The objective's pieces and the stroke and force limits at u with their gradients by
+/// one-sided differences (backward where the forward point leaves the cube or cannot be
+/// evaluated).
+fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> (Terms, Constraints) {
     let n = e.u.len();
-    let m = e.pieces.len();
-    let mut grads = vec![vec![0.0; n]; m];
+    let mut grads = vec![vec![0.0; n]; e.pieces.len()];
+    let mut limit_grads = vec![vec![0.0; n]; e.limits.len()];
     for j in 0..n {
         let shifted = |h: f64| {
             let mut u = e.u.clone();
@@ -542,20 +654,32 @@ fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> Terms {
             for (k, g) in grads.iter_mut().enumerate() {
                 g[j] = (o.pieces[k] - e.pieces[k]) / h;
             }
+            if o.limits.len() == e.limits.len() {
+                for (k, g) in limit_grads.iter_mut().enumerate() {
+                    g[j] = (o.limits[k] - e.limits[k]) / h;
+                }
+            }
         }
     }
-    Terms {
-        values: e.pieces.clone(),
-        grads,
-    }
+    (
+        Terms {
+            values: e.pieces.clone(),
+            grads,
+        },
+        Constraints {
+            values: e.limits.clone(),
+            grads: limit_grads,
+        },
+    )
 }
 
 /// The refinement's merit, higher is better: the worst piece, or for min-mass −(Σμ + ρ·the
-/// margins' ℓ1 violation).
-fn merit(kind: ObjectiveKind, e: &LayoutEvaluation, rho: f64) -> f64 {
+/// margins' ℓ1 violation), less ρ_c times the stroke and force limits' ℓ1 violation.
+fn merit(kind: ObjectiveKind, e: &LayoutEvaluation, rho: f64, rho_c: f64) -> f64 {
+    let over = rho_c * e.limit_violation();
     match kind {
-        ObjectiveKind::MinMass => -(e.mass + rho * e.violation()),
-        _ => e.worst(),
+        ObjectiveKind::MinMass => -(e.mass + rho * e.violation()) - over,
+        _ => e.worst() - over,
     }
 }
 
@@ -587,22 +711,28 @@ pub fn refine_one(
         .sum::<f64>()
         .max(1e-6);
     let rho = tr.penalty_scale * mass_range / case.requirement.map_or(1.0, |r| r.zeta);
-    let none = super::motion::Constraints::default();
+    // A limit exceeded by its own size costs ten times the objective's scale (as for one
+    // device): the start's worst term (at least 0.01 in ζ), or the mass range for min-mass.
+    let rho_c = tr.penalty_scale
+        * match kind {
+            ObjectiveKind::MinMass => mass_range,
+            _ => eval.worst().max(0.01),
+        };
     let mut radius = case.solver.trust_radius;
     let mut outcome = Outcome::MaxIterations;
     let mut iterations = 0;
     for it in 0..case.solver.max_iterations {
         iterations = it + 1;
         observer.iteration(candidate, iterations);
-        let t = terms(problem, &eval);
+        let (t, limits) = terms(problem, &eval);
         let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
         let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
         let step = match kind {
             ObjectiveKind::MinMass => {
                 let (mass, slope) = problem.mass(&eval.values, &eval.u);
-                min_mass_step(&t, &none, &slope, mass, rho, 0.0, &lb, &ub)
+                min_mass_step(&t, &limits, &slope, mass, rho, rho_c, &lb, &ub)
             }
-            _ => max_min_step(&t, &none, 0.0, &lb, &ub),
+            _ => max_min_step(&t, &limits, rho_c, &lb, &ub),
         };
         let step = match step {
             Ok(s) => s,
@@ -622,7 +752,12 @@ pub fn refine_one(
             .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
             .collect();
         let next = problem.evaluate(&u_new, false);
-        let ratio = tr.judge(&mut eval, next, |e| merit(kind, e, rho), step.predicted);
+        let ratio = tr.judge(
+            &mut eval,
+            next,
+            |e| merit(kind, e, rho, rho_c),
+            step.predicted,
+        );
         radius = tr.next_radius(radius, ratio, &step.delta);
         if radius < tr.min_radius {
             outcome = Outcome::TrustRegionCollapsed;
@@ -711,6 +846,7 @@ pub fn run_layout(
     Ok(LayoutResult {
         objective: evaluation.objective(case.objective.kind),
         requirement_met: margin.is_none_or(|m| m >= 0.0),
+        limits_met: evaluation.limits.iter().all(|&g| g >= -LIMIT_TOL),
         margin,
         verified,
         evaluation,
