@@ -474,3 +474,50 @@ fn stroke_and_force_limits_hold_for_every_device_of_a_list() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("NOT met"));
 }
+
+#[test]
+fn a_tmd_beside_a_dashpot_is_swept_on_the_gpu_to_the_cpus_optimum() {
+    if crate::gpu::gpu(cabledamp::sweep::Precision::F32).is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case_path("tmd-plus-anchorage-viscous")).unwrap();
+    // Three tension scenarios: each its own job, ν and ξ of the devices as built.
+    let robust = write(
+        &dir,
+        "robust.toml",
+        &format!("{text}\n[robust]\ntension_factors = [0.9, 1.0, 1.1]\n"),
+    );
+    for path in [
+        case_path("tmd-plus-anchorage-viscous"),
+        case_path("two-end-viscous"),
+        robust,
+    ] {
+        let run =
+            |backend: &str| json_of(&["run", &path, "--json", "--quiet", "--backend", backend]);
+        let (cpu, gpu) = (run("cpu"), run("gpu"));
+        assert_eq!(cpu["sweep"]["backend"], "cpu");
+        assert_eq!(gpu["sweep"]["backend"], "gpu", "{path}");
+        assert_eq!(gpu["verified"], true);
+        let (a, b) = (f(&cpu["objective"]["value"]), f(&gpu["objective"]["value"]));
+        assert!((a - b).abs() < 1e-4 * a, "{path}: {a} vs {b}");
+    }
+    // What the kernels cannot do is refused with the reason.
+    let limited = write(
+        &dir,
+        "limited.toml",
+        &text.replace("scruton = 10", "scruton = 10\nmax_stroke_m = 0.25"),
+    );
+    let out = cabledamp(&["run", &limited, "--backend", "gpu", "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("limits"));
+    let out = cabledamp(&[
+        "run",
+        &case_path("inerter-anchorage"),
+        "--backend",
+        "gpu",
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("plain dashpot"));
+}

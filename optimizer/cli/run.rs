@@ -369,7 +369,7 @@ fn write_bridge_summary(
 }
 
 /// Why the GPU kernels do not run a several-device sweep.
-pub const NO_GPU_LAYOUT: &str = "a case with a device list is swept on the CPU: the several-device pipeline's sweep has no GPU form (the kernels sweep one device, or one beside a dashpot with `sweep --dashpot`)";
+pub const NO_GPU_LAYOUT: &str = "the GPU cannot sweep this device list";
 
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
 fn run_layout(
@@ -378,15 +378,42 @@ fn run_layout(
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
     use crate::export::layout::{layout_design_curves, layout_doc, layout_spec_md};
+    use crate::refine::layout::{LayoutProblem, pair_jobs};
     let choice = choice_for(a.backend, cables[0].case.backend);
-    match choice {
-        BackendChoice::Gpu => {
-            return Err(CliError::Input(format!("--backend gpu: {NO_GPU_LAYOUT}")));
-        }
-        BackendChoice::Auto => {
-            eprintln!("cabledamp: --backend auto: the CPU backend ({NO_GPU_LAYOUT})")
-        }
-        BackendChoice::Cpu => {}
+    // The GPU sweeps a device beside a dashpot (pair_jobs); every other list, and every list
+    // under `auto` below the work the adapter pays off at, on the CPU.
+    let mut gpu: Option<Box<dyn crate::sweep::SweepBackend>> = None;
+    let mut on_gpu = Vec::with_capacity(cables.len());
+    for c in &cables {
+        let problem = LayoutProblem::new(&c.case);
+        let which =
+            c.id.as_ref()
+                .map_or(String::new(), |id| format!("cable {id}: "));
+        let use_gpu = match (choice, pair_jobs(&problem)) {
+            (BackendChoice::Cpu, _) => false,
+            (BackendChoice::Gpu, Err(why)) => {
+                return Err(CliError::Input(format!(
+                    "--backend gpu: {which}{NO_GPU_LAYOUT}: {why}"
+                )));
+            }
+            (BackendChoice::Auto, Err(why)) => {
+                eprintln!(
+                    "cabledamp: --backend auto: {which}the CPU backend ({NO_GPU_LAYOUT}: {why})"
+                );
+                false
+            }
+            (_, Ok(_)) => {
+                if gpu.is_none() {
+                    let points = problem.points() * problem.scenarios.len() as u64;
+                    let backend = super::backend::select(choice, None, Some(points))?;
+                    if backend.info().backend == "gpu" {
+                        gpu = Some(backend);
+                    }
+                }
+                gpu.is_some()
+            }
+        };
+        on_gpu.push(use_gpu);
     }
     let staged = super::output::staged_out(a.out.as_deref())?;
     let bars = Bars {
@@ -395,8 +422,12 @@ fn run_layout(
     let command = command_line();
     let mut results = Vec::new();
     let mut docs = Vec::new();
-    for c in &cables {
-        let result = crate::refine::layout::run_layout(&c.case, &bars).map_err(|e| {
+    for (c, &use_gpu) in cables.iter().zip(&on_gpu) {
+        let backend = match gpu.as_mut() {
+            Some(b) if use_gpu => Some(b.as_mut() as &mut dyn crate::sweep::SweepBackend),
+            _ => None,
+        };
+        let result = crate::refine::layout::run_layout(&c.case, backend, &bars).map_err(|e| {
             let which =
                 c.id.as_ref()
                     .map_or(String::new(), |id| format!("cable {id}: "));
@@ -642,10 +673,11 @@ fn write_layout_summary(
     }
     writeln!(
         out,
-        "sweep: {} points ({} per axis over {} free parameters) on the CPU in {:.2} s, {} failed",
+        "sweep: {} points ({} per axis over {} free parameters) on the {} in {:.2} s, {} failed",
         doc.sweep.points,
         doc.sweep.resolution,
         doc.sweep.axes.len(),
+        doc.sweep.backend.to_uppercase(),
         doc.sweep.seconds,
         doc.sweep.failed
     )?;

@@ -473,7 +473,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         }),
         verified: r.verified,
         sweep: LayoutSweepDoc {
-            backend: "cpu",
+            backend: r.sweep.backend,
             axes: problem
                 .axes
                 .iter()
@@ -633,9 +633,10 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
     }
     let _ = writeln!(
         s,
-        "Loads are amplitudes at the design amplitude of the cable's antinode in each mode; the stroke of a device to ground is its whole displacement (its dashpot's, with a support spring in series, is smaller).\n\nSweep: {} points over {} free parameters on the CPU in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.\n\nCommand: `{}`",
+        "Loads are amplitudes at the design amplitude of the cable's antinode in each mode; the stroke of a device to ground is its whole displacement (its dashpot's, with a support spring in series, is smaller).\n\nSweep: {} points over {} free parameters on the {} in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.\n\nCommand: `{}`",
         doc.sweep.points,
         doc.sweep.axes.len(),
+        doc.sweep.backend.to_uppercase(),
         doc.sweep.seconds,
         doc.sweep.failed,
         doc.refine.candidates,
