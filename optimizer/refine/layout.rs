@@ -629,15 +629,7 @@ pub fn sweep(
             first_error.unwrap_or_else(|| "every objective was infinite".into()),
         ));
     }
-    ok.sort_by(|a, b| b.1.total_cmp(&a.1));
-    ok.truncate(problem.case.candidates.max(1));
-    Ok(LayoutSweep {
-        backend: "cpu",
-        points,
-        failed,
-        best: ok,
-        seconds: start.elapsed().as_secs_f64(),
-    })
+    Ok(best_of(problem, ok, "cpu", points, failed, start))
 }
 
 /// The pair's parameters a sweep slot or a cable carries: the device's position, μ, ν, η
@@ -931,7 +923,7 @@ pub fn sweep_pairs(
             i as f64 / (r - 1) as f64
         }
     };
-    let mut ok: Vec<(Vec<f64>, f64)> = rank
+    let ok: Vec<(Vec<f64>, f64)> = rank
         .iter()
         .enumerate()
         .filter(|(_, v)| v.is_finite())
@@ -947,15 +939,28 @@ pub fn sweep_pairs(
             "the point solver found the listed modes of no grid point".into(),
         ));
     }
+    Ok(best_of(problem, ok, "gpu", points, failed, start))
+}
+
+/// A sweep's outcome from its evaluated points (unit coordinates, rank): the case's number of
+/// candidates, best first.
+fn best_of(
+    problem: &LayoutProblem,
+    mut ok: Vec<(Vec<f64>, f64)>,
+    backend: &'static str,
+    points: u64,
+    failed: u64,
+    start: Instant,
+) -> LayoutSweep {
     ok.sort_by(|a, b| b.1.total_cmp(&a.1));
     ok.truncate(problem.case.candidates.max(1));
-    Ok(LayoutSweep {
-        backend: "gpu",
+    LayoutSweep {
+        backend,
         points,
         failed,
         best: ok,
         seconds: start.elapsed().as_secs_f64(),
-    })
+    }
 }
 
 /// The objective's pieces and the stroke and force limits at u with their gradients by

@@ -819,6 +819,34 @@ mod tests {
             .collect()
     }
 
+    /// Asserts that the point solver's cable modes of `sys` agree to 1e-9 with the verified
+    /// solver's on `layout`, the same devices in the transfer-matrix form; returns the
+    /// point's modes and that spectrum.
+    fn assert_point_matches_layout(
+        sys: &System<f64>,
+        layout: &crate::model::layout::Layout,
+        bare: &[f64],
+        modes: usize,
+    ) -> (PointModes<f64>, crate::roots::Spectrum) {
+        let reference = solve_modes(layout, modes);
+        assert!(reference.verified, "{sys:?}");
+        let got = label_point(
+            sys,
+            &solve_point(sys, bare, modes, None, &point_options()),
+            modes,
+        );
+        assert_eq!(got.status, STATUS_OK, "{sys:?}");
+        for n in 1..=modes {
+            let z = reference.cable(n).unwrap().zeta().unwrap();
+            assert!(
+                (got.zeta[n] - z).abs() < 1e-9,
+                "{sys:?} mode {n}: {} vs {z}",
+                got.zeta[n]
+            );
+        }
+        (got, reference)
+    }
+
     /// Asserts that the point solver's modes of `sys` are complete and agree with the
     /// verified solver's, cable modes and the damper mode, within `tol`. Returns the damper
     /// mode's ζ.
@@ -946,22 +974,8 @@ mod tests {
                             vec![(r1, Network::tmd(mu, nu, eta)), (rv, Network::Dashpot(xi))],
                         )
                         .unwrap();
-                        let reference = solve_modes(&layout, modes);
-                        assert!(reference.verified, "{sys:?}");
-                        let got = label_point(
-                            &sys,
-                            &solve_point(&sys, &b, modes, None, &point_options()),
-                            modes,
-                        );
-                        assert_eq!(got.status, STATUS_OK, "{sys:?}");
-                        for n in 1..=modes {
-                            let z = reference.cable(n).unwrap().zeta().unwrap();
-                            assert!(
-                                (got.zeta[n] - z).abs() < 1e-9,
-                                "{sys:?} mode {n}: {} vs {z}",
-                                got.zeta[n]
-                            );
-                        }
+                        let (got, reference) =
+                            assert_point_matches_layout(&sys, &layout, &b, modes);
                         let damper = reference.damper().and_then(|m| m.zeta()).unwrap();
                         assert!(
                             (got.zeta[0] - damper).abs() < 1e-9,
@@ -987,22 +1001,7 @@ mod tests {
                     vec![(r1, Network::Dashpot(xi1)), (0.02, Network::Dashpot(xi2))],
                 )
                 .unwrap();
-                let reference = solve_modes(&layout, modes);
-                assert!(reference.verified);
-                let got = label_point(
-                    &sys,
-                    &solve_point(&sys, &b, modes, None, &point_options()),
-                    modes,
-                );
-                assert_eq!(got.status, STATUS_OK, "{sys:?}");
-                for n in 1..=modes {
-                    let z = reference.cable(n).unwrap().zeta().unwrap();
-                    assert!(
-                        (got.zeta[n] - z).abs() < 1e-9,
-                        "{sys:?} mode {n}: {} vs {z}",
-                        got.zeta[n]
-                    );
-                }
+                assert_point_matches_layout(&sys, &layout, &b, modes);
                 checked += 1;
             }
         }
@@ -1040,22 +1039,7 @@ mod tests {
                     vec![(r1, Network::viscous(xi, None, Some(k)))],
                 )
                 .unwrap();
-                let reference = solve_modes(&layout, modes);
-                assert!(reference.verified, "{sys:?}");
-                let got = label_point(
-                    &sys,
-                    &solve_point(&sys, &b, modes, None, &point_options()),
-                    modes,
-                );
-                assert_eq!(got.status, STATUS_OK, "{sys:?}");
-                for n in 1..=modes {
-                    let z = reference.cable(n).unwrap().zeta().unwrap();
-                    assert!(
-                        (got.zeta[n] - z).abs() < 1e-9,
-                        "{sys:?} mode {n}: {} vs {z}",
-                        got.zeta[n]
-                    );
-                }
+                let (_, reference) = assert_point_matches_layout(&sys, &layout, &b, modes);
                 // The verified solver on the one-device form proves the same spectrum.
                 let own = solve_modes(&sys, modes);
                 assert!(own.verified, "{sys:?}");
