@@ -12,7 +12,8 @@ fn parity_cases(stride: u32) -> u32 {
 }
 
 // A system from PARITY_SYS values: sag flag, c1, c2, r1, μ, ν, η, ξ_v, then the beam's ξ
-// (0: no beam) and its clamped flag.
+// (0: no beam), its clamped flag, the dashpot beside the device (present flag, position, ξ)
+// and the viscous damper's support stiffness (0: rigid).
 fn parity_sys(base: u32) -> Sys {
     var sys: Sys;
     sys.sag = parity_in[base] != 0.0;
@@ -26,6 +27,10 @@ fn parity_sys(base: u32) -> Sys {
     sys.bending = parity_in[base + 8u];
     sys.beam = sys.bending != 0.0;
     sys.clamped = parity_in[base + 9u] != 0.0;
+    sys.dashpot = parity_in[base + 10u] != 0.0;
+    sys.dash_position = parity_in[base + 11u];
+    sys.dash_coef = parity_in[base + 12u];
+    sys.support = parity_in[base + 13u];
     return sys;
 }
 

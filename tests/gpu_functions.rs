@@ -6,7 +6,7 @@
 //! tests, they run on lavapipe in CI and fail there without an adapter.
 
 use cabledamp::model::characteristic::sag_weights;
-use cabledamp::model::{CableModel, Complex, Device, DeviceKind, Ends, System, math};
+use cabledamp::model::{CableModel, Complex, Dashpot, Device, DeviceKind, Ends, System, math};
 use cabledamp::roots::newton::{Deflation, NewtonOptions, newton};
 use cabledamp::sweep::Precision;
 use cabledamp::sweep::gpu::parity::{PARITY_SYS, ParityKernel, ParityKernels};
@@ -46,6 +46,10 @@ struct Case {
     nu: f32,
     eta: f32,
     xi: f32,
+    /// A dashpot beside the device: (position, ξ).
+    dashpot: Option<(f32, f32)>,
+    /// The viscous damper's support stiffness k̄_s in series.
+    support: Option<f32>,
 }
 
 impl Case {
@@ -66,6 +70,26 @@ impl Case {
             // η across light, heavy and over-damped TMDs.
             eta: (10f64.powf(rng.range(-2.5, 0.7))) as f32,
             xi: (10f64.powf(rng.range(-1.0, 1.5))) as f32,
+            dashpot: None,
+            support: None,
+        }
+    }
+
+    /// [`Case::random`] beside a dashpot (0.005–0.995 L, ξ 0.05–20) on the string or the
+    /// sagging cable, or for a viscous device on a support (k̄_s 1–1e4) instead in half of
+    /// the viscous cases.
+    fn random_pair(rng: &mut Lcg, kind: DeviceKind) -> Self {
+        let base = Case::random(rng, kind);
+        let dashpot = Some((
+            rng.range(0.005, 0.995) as f32,
+            (0.05 * 400f64.powf(rng.next())) as f32,
+        ));
+        match kind {
+            DeviceKind::Viscous if rng.next() < 0.5 => Case {
+                support: Some((10f64.powf(rng.range(0.0, 4.0))) as f32),
+                ..base
+            },
+            _ => Case { dashpot, ..base },
         }
     }
 
@@ -76,13 +100,25 @@ impl Case {
                 freq_ratio: self.nu,
                 damping_ratio: self.eta,
             },
-            DeviceKind::Viscous => Device::Viscous { coef: self.xi },
+            DeviceKind::Viscous => match self.support {
+                None => Device::Viscous { coef: self.xi },
+                Some(support) => Device::SupportedViscous {
+                    coef: self.xi,
+                    support,
+                },
+            },
         };
         let model = match self.beam {
             Some((xi, ends)) => CableModel::Beam { xi, ends },
             None => CableModel::from_lambda2(self.lambda2),
         };
-        System::new(model, device, self.position)
+        let system = System::new(model, device, self.position);
+        match self.dashpot {
+            Some((position, coef)) => system
+                .with_dashpot(Dashpot { position, coef })
+                .expect("a dashpot inside the span"),
+            None => system,
+        }
     }
 
     /// A tensioned beam, ξ log-uniform over 5..5000, either ends.
@@ -115,6 +151,10 @@ impl Case {
             self.xi as f64,
             self.beam.map_or(0.0, |(xi, _)| xi as f64),
             f64::from(self.beam.is_some_and(|(_, e)| e == Ends::Clamped)),
+            f64::from(self.dashpot.is_some()),
+            self.dashpot.map_or(0.5, |(r, _)| r as f64),
+            self.dashpot.map_or(0.0, |(_, c)| c as f64),
+            self.support.map_or(0.0, f64::from),
         ]
     }
 }
@@ -208,14 +248,20 @@ fn the_characteristic_function_matches_the_rust_one() {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for _ in 0..4000 {
-            let case = Case::random(&mut rng, kind);
+            // Half of them beside a dashpot or (viscous) on a support.
+            let case = if cases.len() % 2 == 0 {
+                Case::random(&mut rng, kind)
+            } else {
+                Case::random_pair(&mut rng, kind)
+            };
             let s = Complex::new(rng.range(-3.0, 0.1) as f32, rng.range(0.0, 8.0) as f32);
             inputs.extend_from_slice(&case.values());
             inputs.extend_from_slice(&[s.re as f64, s.im as f64]);
             cases.push((case, s));
         }
         let out = k.run(ParityKernel::Characteristic, kind, &inputs).unwrap();
-        let mut worst = 0f64;
+        // (one device, a pair or a supported damper)
+        let (mut worst, mut worst_pair) = (0f64, 0f64);
         for (i, (case, s)) in cases.iter().enumerate() {
             let sys = case.system();
             let v = sys.characteristic(*s);
@@ -241,13 +287,29 @@ fn the_characteristic_function_matches_the_rust_one() {
             let phase = (1.0 + std::f64::consts::PI * s.abs() as f64) * cancellation;
             let df = ((o[0] - v.f.re as f64).hypot(o[1] - v.f.im as f64)) / size / phase;
             let ddf = ((o[2] - v.df.re as f64).hypot(o[3] - v.df.im as f64)) / dsize / phase;
-            worst = worst.max(df).max(ddf);
+            if case.dashpot.is_some() || case.support.is_some() {
+                worst_pair = worst_pair.max(df).max(ddf);
+            } else {
+                worst = worst.max(df).max(ddf);
+            }
         }
         let eps = f32::EPSILON as f64;
         assert!(
             worst <= 4.0 * eps,
             "{kind:?}: worst {:.2} eps (of the terms, the phase and the cancellation)",
             worst / eps
+        );
+        // Beside a dashpot the terms are sums of three-segment products (and t_D, t_N each a
+        // sum of two of the measured size's parts): a few roundings more.
+        assert!(
+            worst_pair <= 8.0 * eps,
+            "{kind:?} beside a dashpot or on a support: worst {:.2} eps",
+            worst_pair / eps
+        );
+        eprintln!(
+            "{kind:?}: one device {:.2} eps, pairs and supports {:.2} eps",
+            worst / eps,
+            worst_pair / eps
         );
     }
 }
@@ -463,7 +525,12 @@ fn labelling_matches_the_rust_one() {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for c in 0..3000 {
-            let case = Case::random(&mut rng, kind);
+            // Every other case beside a dashpot (a real root need not be the damper's).
+            let case = if c % 2 == 0 {
+                Case::random(&mut rng, kind)
+            } else {
+                Case::random_pair(&mut rng, kind)
+            };
             let count = MODES + 2 + (c % 4);
             let mut roots = PointRoots::<f32> {
                 roots: [Complex::new(f32::NAN, f32::NAN); MAX_ROOTS],

@@ -13,8 +13,9 @@ use std::fmt::Write;
 use wgpu::util::DeviceExt;
 
 /// Values describing a system in a parity input: sag flag, c1, c2, r1, μ, ν, η, ξ_v, the
-/// beam's ξ (0: no beam) and its clamped flag.
-pub const PARITY_SYS: usize = 10;
+/// beam's ξ (0: no beam), its clamped flag, the dashpot beside the device (present flag,
+/// position, ξ) and the viscous damper's support stiffness (0: rigid).
+pub const PARITY_SYS: usize = 14;
 /// Bits of each half of a u32 passed as two reals.
 pub const PARITY_HALF_BITS: u32 = 16;
 /// Binding of the parity inputs.
@@ -184,6 +185,8 @@ impl ParityKernels {
             let constants = [
                 ("MODEL", MODEL_MIXED as f64),
                 ("DEVICE_KIND", device_kind as f64),
+                ("DASHPOTS", 1.0),
+                ("SUPPORTS", 1.0),
             ];
             let pipeline = ctx
                 .device
