@@ -903,7 +903,8 @@ pub fn sweep_pairs(
                     .iter()
                     .map(|&n| Some(row.zeta[n]).filter(|z| z.is_finite()))
                     .collect();
-                rank[i] = match (row.status == STATUS_OK, z) {
+                // A point failed in any scenario stays failed (f64::min would drop the NaN).
+                rank[i] = match (row.status == STATUS_OK && !rank[i].is_nan(), z) {
                     (true, Some(z)) => pieces_of
                         .iter()
                         .map(|p| p.value(&z))
