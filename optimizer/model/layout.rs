@@ -261,22 +261,16 @@ impl Layout {
             return None;
         };
         let dashpot = (other.position, c);
-        let device = match &dev.network {
-            Network::Dashpot(coef) => Device::Viscous { coef: *coef },
-            Network::Series(parts) => match parts.as_slice() {
-                [Network::Parallel(inner), Network::Inerter(mu)] => match inner.as_slice() {
-                    [Network::Spring(k), Network::Dashpot(c)] if *mu > 0.0 && *k > 0.0 => {
-                        let nu = (k / (mu * PI * PI)).sqrt();
-                        Device::Tmd {
-                            mass_ratio: *mu,
-                            freq_ratio: nu,
-                            damping_ratio: c / (mu * nu),
-                        }
-                    }
-                    _ => return None,
-                },
-                _ => return None,
-            },
+        let device = match (&dev.network, dev.network.tmd_elements()) {
+            (Network::Dashpot(coef), _) => Device::Viscous { coef: *coef },
+            (_, Some((k, c, mu))) if mu > 0.0 && k > 0.0 => {
+                let nu = (k / (mu * PI * PI)).sqrt();
+                Device::Tmd {
+                    mass_ratio: mu,
+                    freq_ratio: nu,
+                    damping_ratio: c / (mu * nu),
+                }
+            }
             _ => return None,
         };
         let system = System::new(self.model(), device, dev.position).with_dashpot(Dashpot {

@@ -305,6 +305,22 @@ impl Network {
         ])
     }
 
+    /// The elements (k̄, ξ, b̄) of a network of [`Network::tmd`]'s shape (a TMD, or a tuned
+    /// inerter, [`Network::inerter`]): series(parallel(spring, dashpot), inerter). `None` for
+    /// any other shape.
+    pub fn tmd_elements(&self) -> Option<(f64, f64, f64)> {
+        let Network::Series(parts) = self else {
+            return None;
+        };
+        let [Network::Parallel(inner), Network::Inerter(b)] = parts.as_slice() else {
+            return None;
+        };
+        let [Network::Spring(k), Network::Dashpot(c)] = inner.as_slice() else {
+            return None;
+        };
+        Some((*k, *c, *b))
+    }
+
     /// A viscous damper ξ, with a spring k̄_p in parallel (negative: a negative-stiffness
     /// damper) and the pair on a support of stiffness k̄_s in series: series(parallel(ξ,
     /// k̄_p), k̄_s). `None` leaves a spring out.

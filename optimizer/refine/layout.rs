@@ -25,7 +25,7 @@ use crate::model::forced::layout_motions;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
 use crate::model::{CableModel, Complex, Dashpot, Device, DeviceKind, System, bare_modes};
-use crate::roots::{Label, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
+use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::grid::{
     AXES, AxisSpec, Grid, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO,
@@ -164,20 +164,18 @@ pub struct LayoutMotion {
     pub force_n: Option<f64>,
 }
 
-/// ξ of the dashpot whose force the limit holds for, and whether it moves with the
-/// device's stroke: a TMD (tuned inerter) network's dashpot, or a plain dashpot.
+/// ξ of the dashpot whose force the limit holds for, which moves with the device's stroke:
+/// a plain dashpot, or a TMD (tuned inerter) network's.
 fn dashpot_of(network: &Network) -> Option<f64> {
     match network {
         Network::Dashpot(xi) => Some(*xi),
-        Network::Series(parts) => match parts.as_slice() {
-            [Network::Parallel(inner), Network::Inerter(_)] => match inner.as_slice() {
-                [Network::Spring(_), Network::Dashpot(xi)] => Some(*xi),
-                _ => None,
-            },
-            _ => None,
-        },
-        _ => None,
+        _ => network.tmd_elements().map(|(_, xi, _)| xi),
     }
+}
+
+/// Cable modes every evaluation solves: the case's, and at least the objective's highest.
+fn solved_modes(case: &LayoutCase) -> usize {
+    case.modes.max(case.objective.max_mode())
 }
 
 fn is_log(name: &str, lo: f64, hi: f64) -> bool {
@@ -216,7 +214,7 @@ impl<'a> LayoutProblem<'a> {
                 omega0_rad_s: case.cable.omega0_at(f),
             })
             .collect();
-        let count = case.modes.max(case.objective.max_mode());
+        let count = solved_modes(case);
         let bare = scenarios
             .iter()
             .map(|sc| {
@@ -310,7 +308,7 @@ impl<'a> LayoutProblem<'a> {
     pub fn evaluate(&self, u: &[f64], verify: bool) -> Result<LayoutEvaluation, String> {
         let values = self.values(u);
         let objective = &self.case.objective;
-        let count = self.case.modes.max(objective.max_mode());
+        let count = solved_modes(self.case);
         let pieces_of = objective.pieces();
         let mut scenarios = Vec::with_capacity(self.scenarios.len());
         let mut pieces = Vec::new();
@@ -430,6 +428,25 @@ impl<'a> LayoutProblem<'a> {
             .resolution
             .unwrap_or_else(|| (TARGET_POINTS.powf(1.0 / d).floor() as usize).clamp(3, 41))
     }
+
+    /// The unit coordinate of grid index `i` along an axis ([`Self::resolution`] values).
+    pub fn grid_unit(&self, i: usize) -> f64 {
+        let r = self.resolution();
+        if r == 1 {
+            0.5
+        } else {
+            i as f64 / (r - 1) as f64
+        }
+    }
+
+    /// Refuses a grid whose points × scenarios exceed [`MAX_EVALUATIONS`].
+    fn check_size(&self) -> Result<(), LayoutRunError> {
+        let (points, scenarios) = (self.points(), self.scenarios.len());
+        if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
+            return Err(LayoutRunError::TooLarge { points, scenarios });
+        }
+        Ok(())
+    }
 }
 
 /// The sweep's screen of a layout's modes up to cable mode `modes` (every mode unverified):
@@ -461,18 +478,11 @@ fn point_spectrum(
         let (zeta, freq) = (point.zeta[k], point.freq[k]);
         Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).max(0.0).sqrt())
     };
-    let beta = |s: Complex<f64>| {
-        system
-            .device
-            .amplitude_ratio(s)
-            .map(|b| b.abs())
-            .filter(|b| b.is_finite())
-    };
     let mode = |label, number, s: Complex<f64>, device| Mode {
         label,
         number,
         s: Some(s),
-        amplitude_ratio: beta(s),
+        amplitude_ratio: Modal::amplitude_ratio(system, s, None),
         status: ModeStatus::Unverified,
         device,
     };
@@ -580,18 +590,8 @@ pub fn sweep(
     let d = problem.axes.len();
     let r = problem.resolution();
     let points = problem.points();
-    let scenarios = problem.scenarios.len();
-    if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
-        return Err(LayoutRunError::TooLarge { points, scenarios });
-    }
+    problem.check_size()?;
     let done = AtomicU64::new(0);
-    let unit = |i: usize| {
-        if r == 1 {
-            0.5
-        } else {
-            i as f64 / (r - 1) as f64
-        }
-    };
     let results: Vec<Result<(Vec<f64>, f64), String>> = (0..points)
         .into_par_iter()
         .map(|flat| {
@@ -600,7 +600,7 @@ pub fn sweep(
                 .map(|_| {
                     let i = rest % r;
                     rest /= r;
-                    unit(i)
+                    problem.grid_unit(i)
                 })
                 .collect();
             let out = problem.evaluate(&u, false).map(|e| (u, problem.rank(&e)));
@@ -684,7 +684,7 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
             "stroke and force limits need mode shapes, which the kernels do not compute".into(),
         );
     }
-    let count = case.modes.max(case.objective.max_mode());
+    let count = solved_modes(case);
     if count > MAX_MODES {
         return Err(format!(
             "{count} modes: the kernels sweep at most {MAX_MODES}"
@@ -693,13 +693,6 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     let not_pair =
         "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither";
     let r = problem.resolution();
-    let unit = |i: usize| {
-        if r == 1 {
-            0.5
-        } else {
-            i as f64 / (r - 1) as f64
-        }
-    };
     let d = problem.axes.len();
     let params_at = |u: &[f64], s: usize| -> Result<([f64; PAIR_PARAMS], DeviceKind), String> {
         let layout = problem.layout(&problem.values(u), s, false)?;
@@ -759,7 +752,7 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
         let value = |k: usize, axis: Option<usize>, i: usize| -> Result<f64, String> {
             let mut u = middle.clone();
             if let Some(a) = axis {
-                u[a] = unit(i);
+                u[a] = problem.grid_unit(i);
             }
             Ok(params_at(&u, s)?.0[k])
         };
@@ -781,10 +774,10 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
             for j in 0..dash_n[1] {
                 let mut u = middle.clone();
                 if let Some(a) = dashpot_axes[0] {
-                    u[a] = unit(i);
+                    u[a] = problem.grid_unit(i);
                 }
                 if let Some(a) = dashpot_axes[1] {
-                    u[a] = unit(j);
+                    u[a] = problem.grid_unit(j);
                 }
                 let p = params_at(&u, s)?.0;
                 dashpots.push(Some(Dashpot {
@@ -833,7 +826,7 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
         );
     }
     for idx in &probes {
-        let u: Vec<f64> = idx.iter().map(|&i| unit(i)).collect();
+        let u: Vec<f64> = idx.iter().map(|&i| problem.grid_unit(i)).collect();
         for s in 0..problem.scenarios.len() {
             let want = params_at(&u, s)?.0;
             let got = pair_params(&out.jobs[s].system::<f64>(&out.digits(idx)));
@@ -887,7 +880,6 @@ pub fn sweep_pairs(
     backend: &mut dyn crate::sweep::SweepBackend,
 ) -> Result<LayoutSweep, LayoutRunError> {
     let start = Instant::now();
-    let r = problem.resolution();
     let d = problem.axes.len();
     let points = jobs.jobs[0].points;
     let pieces_of = problem.case.objective.pieces();
@@ -917,20 +909,17 @@ pub fn sweep_pairs(
         run_sweep(job, backend, Some(&mut sink), &crate::sweep::Silent)
             .map_err(|e| LayoutRunError::NothingEvaluated(format!("the GPU sweep: {e}")))?;
     }
-    let unit = |i: usize| {
-        if r == 1 {
-            0.5
-        } else {
-            i as f64 / (r - 1) as f64
-        }
-    };
     let ok: Vec<(Vec<f64>, f64)> = rank
         .iter()
         .enumerate()
         .filter(|(_, v)| v.is_finite())
         .map(|(i, &v)| {
             let digits = jobs.jobs[0].digits(i as u64);
-            let u = jobs.indices(&digits, d).into_iter().map(unit).collect();
+            let u = jobs
+                .indices(&digits, d)
+                .into_iter()
+                .map(|i| problem.grid_unit(i))
+                .collect();
             (u, v)
         })
         .collect();
@@ -1122,10 +1111,7 @@ pub fn run_layout(
     // The observer is Sync (RefineObserver: Sync), so it may be called from the workers.
     let sweep_result = match gpu {
         Some(backend) => {
-            let (points, scenarios) = (problem.points(), problem.scenarios.len());
-            if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
-                return Err(LayoutRunError::TooLarge { points, scenarios });
-            }
+            problem.check_size()?;
             let jobs = pair_jobs(&problem).map_err(LayoutRunError::NothingEvaluated)?;
             sweep_pairs(&problem, &jobs, backend)?
         }

@@ -244,17 +244,23 @@ impl Grid {
     /// The same grid with intrinsic cable damping c̄ for each first-slot cable (string or
     /// sagging cable; the GPU kernels do not model it, [`Grid::has_intrinsic`]).
     pub fn with_intrinsic(mut self, intrinsic: Vec<f64>) -> Self {
+        self.intrinsic = self.per_cable(intrinsic, |&c| c != 0.0);
+        self
+    }
+
+    /// One entry per first-slot cable, kept only where some cable has one (`set`); empty
+    /// otherwise, so that the kernels and the reports see no such cable at all.
+    fn per_cable<T>(&self, entries: Vec<T>, set: impl Fn(&T) -> bool) -> Vec<T> {
         assert_eq!(
-            intrinsic.len(),
+            entries.len(),
             self.values[SLOT_LAMBDA2].len(),
             "one entry per cable"
         );
-        self.intrinsic = if intrinsic.iter().any(|&c| c != 0.0) {
-            intrinsic
+        if entries.iter().any(set) {
+            entries
         } else {
             Vec::new()
-        };
-        self
+        }
     }
 
     /// Intrinsic damping c̄ of first-slot cable `i`.
@@ -271,11 +277,7 @@ impl Grid {
     /// (`None`: none on that cable). String and sagging cable without intrinsic damping, each
     /// dashpot [`Dashpot::is_valid`] ([`crate::model::System::with_dashpot`]).
     pub fn with_dashpots(mut self, dashpots: Vec<Option<Dashpot<f64>>>) -> Self {
-        assert_eq!(
-            dashpots.len(),
-            self.values[SLOT_LAMBDA2].len(),
-            "one entry per cable"
-        );
+        let dashpots = self.per_cable(dashpots, Option::is_some);
         for (i, d) in dashpots.iter().enumerate() {
             if let Some(d) = d {
                 assert!(
@@ -285,11 +287,7 @@ impl Grid {
                 assert!(d.is_valid(), "dashpot {d:?} out of range");
             }
         }
-        self.dashpots = if dashpots.iter().any(Option::is_some) {
-            dashpots
-        } else {
-            Vec::new()
-        };
+        self.dashpots = dashpots;
         self
     }
 
@@ -311,20 +309,11 @@ impl Grid {
             DeviceKind::Viscous,
             "a support carries a viscous damper"
         );
-        assert_eq!(
-            supports.len(),
-            self.values[SLOT_LAMBDA2].len(),
-            "one entry per cable"
-        );
         assert!(
             supports.iter().flatten().all(|&k| k > 0.0 && k.is_finite()),
             "support stiffnesses positive and finite: {supports:?}"
         );
-        self.supports = if supports.iter().any(Option::is_some) {
-            supports
-        } else {
-            Vec::new()
-        };
+        self.supports = self.per_cable(supports, Option::is_some);
         self
     }
 
@@ -341,19 +330,11 @@ impl Grid {
     /// The same grid with bending for each first-slot cable (whose λ² must be 0: the beam is
     /// modelled taut).
     pub fn with_bending(mut self, bending: Vec<Option<(f64, Ends)>>) -> Self {
-        assert_eq!(
-            bending.len(),
-            self.values[SLOT_LAMBDA2].len(),
-            "one entry per cable"
-        );
+        let bending = self.per_cable(bending, Option::is_some);
         for (b, &l) in bending.iter().zip(&self.values[SLOT_LAMBDA2]) {
             assert!(b.is_none() || l == 0.0, "a bending cable is taut (λ² = 0)");
         }
-        self.bending = if bending.iter().any(Option::is_some) {
-            bending
-        } else {
-            Vec::new()
-        };
+        self.bending = bending;
         self
     }
 
