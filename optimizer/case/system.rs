@@ -334,6 +334,7 @@ pub fn layout_of(
             }
             LayoutError::TooMany(_) => ("devices".into(), e.to_string()),
             LayoutError::Cable { .. } => ("cable".into(), e.to_string()),
+            LayoutError::Bending { .. } => ("cable".into(), e.to_string()),
             LayoutError::Unstable { .. } => ("devices".into(), e.to_string()),
         };
         Problem { path, message }

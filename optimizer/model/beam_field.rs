@@ -13,11 +13,9 @@
 
 use super::beam::{Ends, even_hyp, inverses};
 use super::complex::Complex;
-use nalgebra::{Complex as Z, SMatrix, SVector};
+use nalgebra::{Complex as Z, DMatrix, DVector};
 
 type C = Complex<f64>;
-type M8 = SMatrix<Z<f64>, 8, 8>;
-type V8 = SVector<Z<f64>, 8>;
 
 fn z(c: C) -> Z<f64> {
     Z::new(c.re, c.im)
@@ -34,13 +32,15 @@ fn families(kappa2: C, xi: f64) -> [C; 2] {
     [(kappa2 / one_w).scale(2.0), one_w.scale(xi * xi * 0.5)]
 }
 
-/// The beam's field: coefficients of the four free solutions on each piece.
+/// The beam's field: coefficients of the four free solutions on each piece between the ends
+/// and the devices.
 #[derive(Clone, Debug)]
 pub struct BeamField {
     big_p: [C; 2],
-    a: f64,
-    /// Left piece (t = x), then right piece (t = 1 − x).
-    coef: [[C; 4]; 2],
+    /// The pieces' ends: 0, the device positions (increasing), 1.
+    cuts: Vec<f64>,
+    /// Each piece's coefficients, its solutions measured from its left end (t = x − x₀).
+    coef: Vec<[C; 4]>,
     particular: C,
 }
 
@@ -64,55 +64,84 @@ fn basis(big_p: [C; 2], len: f64, t: f64) -> [[C; 4]; 4] {
     ]
 }
 
-/// The 8×8 matrix and the right-hand side per unit load, for device term `zd` = Z·L/T at the
-/// device position `a`. Unknowns: left coefficients, then right ones.
-fn system(kappa2: C, zd: C, a: f64, xi: f64, ends: Ends) -> (M8, V8) {
+/// The pieces' ends for devices at `devices` (position, Z·L/T), by increasing position.
+fn cuts(devices: &[(f64, C)]) -> Vec<f64> {
+    let mut cuts = vec![0.0];
+    cuts.extend(devices.iter().map(|d| d.0));
+    cuts.push(1.0);
+    cuts
+}
+
+/// The 4(p + 1)-square matrix and the right-hand side per unit load, for devices (position,
+/// term Z·L/T) by increasing position. Unknowns: each piece's four coefficients in turn. Rows:
+/// the two conditions at x = 0, the two at x = 1, then per device continuity of v, v′, v″ and
+/// the shear jump [v′ − v‴/ξ²] − Z·v = Z·v_p.
+fn system(
+    kappa2: C,
+    devices: &[(f64, C)],
+    xi: f64,
+    ends: Ends,
+) -> (DMatrix<Z<f64>>, DVector<Z<f64>>) {
     let big_p = families(kappa2, xi);
-    let b = 1.0 - a;
+    let cuts = cuts(devices);
+    let pieces = cuts.len() - 1;
+    let n = 4 * pieces;
     let end_derivative = match ends {
         Ends::Clamped => 1,
         Ends::Hinged => 2,
     };
-    let left0 = basis(big_p, a, 0.0);
-    let right0 = basis(big_p, b, 0.0);
-    let left_a = basis(big_p, a, a);
-    let right_a = basis(big_p, b, b);
+    let len = |k: usize| cuts[k + 1] - cuts[k];
     let vp = C::one() / kappa2;
-    let xi2 = xi * xi;
-    let mut m = M8::zeros();
-    let mut rhs = V8::zeros();
+    let inv_xi2 = 1.0 / (xi * xi);
+    let shear = |d: &[C; 4]| d[1] - d[3].scale(inv_xi2);
+    let mut m = DMatrix::<Z<f64>>::zeros(n, n);
+    let mut rhs = DVector::<Z<f64>>::zeros(n);
+    let first = basis(big_p, len(0), 0.0);
+    let last = basis(big_p, len(pieces - 1), len(pieces - 1));
+    let right = 4 * (pieces - 1);
     for k in 0..4 {
-        let (l, r) = (k, 4 + k);
-        m[(0, l)] = z(left0[k][0]);
-        m[(1, l)] = z(left0[k][end_derivative]);
-        m[(2, r)] = z(right0[k][0]);
-        m[(3, r)] = z(right0[k][end_derivative]);
-        // x-derivatives of the right piece: (−1)^order times its t-derivatives.
-        m[(4, l)] = z(left_a[k][0]);
-        m[(4, r)] = -z(right_a[k][0]);
-        m[(5, l)] = z(left_a[k][1]);
-        m[(5, r)] = z(right_a[k][1]);
-        m[(6, l)] = z(left_a[k][2]);
-        m[(6, r)] = -z(right_a[k][2]);
-        // [v′ − v‴/ξ²] − Z·v(a) = Z·v_p.
-        let shear = |d: &[C; 4]| d[1] - d[3].scale(1.0 / xi2);
-        m[(7, l)] = z(-shear(&left_a[k]) - zd * left_a[k][0]);
-        m[(7, r)] = z(-shear(&right_a[k]));
+        m[(0, k)] = z(first[k][0]);
+        m[(1, k)] = z(first[k][end_derivative]);
+        m[(2, right + k)] = z(last[k][0]);
+        m[(3, right + k)] = z(last[k][end_derivative]);
     }
     rhs[0] = z(-vp);
     rhs[2] = z(-vp);
-    rhs[7] = z(zd * vp);
+    for (j, &(_, zd)) in devices.iter().enumerate() {
+        let (l, r, row) = (4 * j, 4 * (j + 1), 4 + 4 * j);
+        let before = basis(big_p, len(j), len(j));
+        let after = basis(big_p, len(j + 1), 0.0);
+        for k in 0..4 {
+            for d in 0..3 {
+                m[(row + d, l + k)] = z(before[k][d]);
+                m[(row + d, r + k)] = -z(after[k][d]);
+            }
+            m[(row + 3, l + k)] = z(-shear(&before[k]) - zd * before[k][0]);
+            m[(row + 3, r + k)] = z(shear(&after[k]));
+        }
+        rhs[row + 3] = z(zd * vp);
+    }
     (m, rhs)
 }
 
+/// κ² = π²S² at a root S.
+fn kappa2_at(s: C) -> C {
+    (s * s).scale(std::f64::consts::PI.powi(2))
+}
+
 impl BeamField {
+    /// The piece holding x (a device's point belongs to the piece before it), its t and length.
+    fn piece(&self, x: f64) -> (usize, f64, f64) {
+        let k = self.cuts[1..self.cuts.len() - 1]
+            .iter()
+            .take_while(|&&cut| x > cut)
+            .count();
+        (k, x - self.cuts[k], self.cuts[k + 1] - self.cuts[k])
+    }
+
     /// v at x ∈ [0, 1].
     pub fn at(&self, x: f64) -> C {
-        let (piece, t, len) = if x <= self.a {
-            (0, x, self.a)
-        } else {
-            (1, 1.0 - x, 1.0 - self.a)
-        };
+        let (piece, t, len) = self.piece(x);
         let f = basis(self.big_p, len, t);
         (0..4).fold(self.particular, |acc, k| {
             acc + self.coef[piece][k] * f[k][0]
@@ -131,49 +160,45 @@ impl BeamField {
                 .collect();
         }
         let h = 1.0 / n as f64;
-        // Stations of the left piece: x_i ≤ a, the same test as `at`.
-        let left = (0..=n)
-            .take_while(|&i| i as f64 / n as f64 <= self.a)
-            .count();
         let mut out = vec![C::zero(); n + 1];
-        let lens = [self.a, 1.0 - self.a];
-        for (piece, count) in [(0, left), (1, n + 1 - left)] {
-            if count == 0 {
-                continue;
-            }
-            let len = lens[piece];
+        let mut i0 = 0;
+        while i0 <= n {
+            let (piece, t0, len) = self.piece(i0 as f64 / n as f64);
+            // The stations of this piece: those `piece` assigns to it.
+            let count = (i0..=n)
+                .take_while(|&i| self.piece(i as f64 / n as f64).0 == piece)
+                .count();
             let (up, down, decay) = ((p1 * h).exp(), (-(p1 * h)).exp(), (-(p2 * h)).exp());
             // e^{−p₂(ℓ − t_j)} from the piece's last station back.
             let mut far = vec![C::zero(); count];
-            far[count - 1] = (-(p2 * (len - (count - 1) as f64 * h))).exp();
+            far[count - 1] = (-(p2 * (len - t0 - (count - 1) as f64 * h))).exp();
             for j in (0..count - 1).rev() {
                 far[j] = far[j + 1] * decay;
             }
             let [c0, c1, c2, c3] = self.coef[piece];
             let half_inv_p = p1.recip().scale(0.5);
-            let (mut plus, mut minus, mut near) = (C::one(), C::one(), C::one());
+            let (mut plus, mut minus, mut near) =
+                ((p1 * t0).exp(), (-(p1 * t0)).exp(), (-(p2 * t0)).exp());
             for (j, &e1) in far.iter().enumerate() {
                 let ch = (plus + minus).scale(0.5);
                 let sh = (plus - minus) * half_inv_p;
-                let i = if piece == 0 { j } else { n - j };
-                out[i] = self.particular + c0 * ch + c1 * sh + c2 * near + c3 * e1;
+                out[i0 + j] = self.particular + c0 * ch + c1 * sh + c2 * near + c3 * e1;
                 plus *= up;
                 minus *= down;
                 near *= decay;
             }
+            i0 += count;
         }
         out
     }
 
-    fn from_solution(big_p: [C; 2], a: f64, x: &V8, particular: C) -> Self {
-        let mut coef = [[C::zero(); 4]; 2];
-        for k in 0..4 {
-            coef[0][k] = c(x[k]);
-            coef[1][k] = c(x[4 + k]);
-        }
+    fn from_solution(big_p: [C; 2], cuts: Vec<f64>, x: &DVector<Z<f64>>, particular: C) -> Self {
+        let coef = (0..cuts.len() - 1)
+            .map(|p| std::array::from_fn(|k| c(x[4 * p + k])))
+            .collect();
         Self {
             big_p,
-            a,
+            cuts,
             coef,
             particular,
         }
@@ -182,57 +207,77 @@ impl BeamField {
     /// The response to a unit uniform load at κ² with device term `zd` at `a`; `None` where
     /// the problem is singular (at a root).
     pub fn forced(kappa2: C, zd: C, a: f64, xi: f64, ends: Ends) -> Option<Self> {
-        let (m, rhs) = system(kappa2, zd, a, xi, ends);
+        Self::forced_with(kappa2, &[(a, zd)], xi, ends)
+    }
+
+    /// [`Self::forced`] with several devices, (position, Z·L/T) by increasing position.
+    pub fn forced_with(kappa2: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> Option<Self> {
+        let (m, rhs) = system(kappa2, devices, xi, ends);
         let x = m.lu().solve(&rhs)?;
         Some(Self::from_solution(
             families(kappa2, xi),
-            a,
+            cuts(devices),
             &x,
             C::one() / kappa2,
         ))
     }
 
     /// The free vibration at a root S (κ² = π²S²) with device term `zd`: the null vector of
-    /// the unloaded problem, unnormalised. LU with full pivoting, P·M·Q = L·U: at a root the
-    /// last pivot is the one that vanishes, so U·y = 0 with y₈ = 1 solved upwards and x = Q·y
-    /// (checked against the smallest singular vector, [`Self::free_by_svd`], in a test).
+    /// the unloaded problem, unnormalised.
     pub fn free(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
-        let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
-        let (m, _) = system(kappa2, zd, a, xi, ends);
+        Self::free_with(s, &[(a, zd)], xi, ends)
+    }
+
+    /// [`Self::free`] with several devices. LU with full pivoting, P·M·Q = L·U: at a root the
+    /// last pivot is the one that vanishes, so U·y = 0 with y_n = 1 solved upwards and x = Q·y
+    /// (checked against the smallest singular vector, [`Self::free_by_svd`], in a test).
+    pub fn free_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
+        let kappa2 = kappa2_at(s);
+        let (m, _) = system(kappa2, devices, xi, ends);
+        let n = m.nrows();
         let lu = m.full_piv_lu();
         let u = lu.u();
-        let mut y = V8::zeros();
-        y[7] = Z::new(1.0, 0.0);
-        for i in (0..7).rev() {
-            let sum = ((i + 1)..8).fold(Z::new(0.0, 0.0), |acc, j| acc + u[(i, j)] * y[j]);
+        let mut y = DVector::<Z<f64>>::zeros(n);
+        y[n - 1] = Z::new(1.0, 0.0);
+        for i in (0..n - 1).rev() {
+            let sum = ((i + 1)..n).fold(Z::new(0.0, 0.0), |acc, j| acc + u[(i, j)] * y[j]);
             y[i] = -sum / u[(i, i)];
         }
         if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-            return Self::free_by_svd(s, zd, a, xi, ends);
+            return Self::free_by_svd_with(s, devices, xi, ends);
         }
         lu.q().inv_permute_rows(&mut y);
-        Self::from_solution(families(kappa2, xi), a, &y, C::zero())
+        Self::from_solution(families(kappa2, xi), cuts(devices), &y, C::zero())
     }
 
     /// [`Self::free`] by the smallest singular vector of the unloaded problem.
     pub fn free_by_svd(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
-        let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
-        let (m, _) = system(kappa2, zd, a, xi, ends);
+        Self::free_by_svd_with(s, &[(a, zd)], xi, ends)
+    }
+
+    fn free_by_svd_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
+        let kappa2 = kappa2_at(s);
+        let (m, _) = system(kappa2, devices, xi, ends);
+        let n = m.nrows();
         let svd = m.svd(false, true);
         let v_t = svd.v_t.expect("requested");
-        let k = (0..8)
+        let k = (0..n)
             .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
-            .unwrap();
-        let x: V8 = v_t.row(k).adjoint();
-        Self::from_solution(families(kappa2, xi), a, &x, C::zero())
+            .expect("a square matrix");
+        let x: DVector<Z<f64>> = v_t.row(k).adjoint();
+        Self::from_solution(families(kappa2, xi), cuts(devices), &x, C::zero())
     }
 }
 
 /// The determinant of the unloaded problem at S with device term `zd`: zero exactly at the
 /// roots (a normalisation that depends on S, unlike the characteristic function's).
 pub fn determinant(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> C {
-    let kappa2 = (s * s).scale(std::f64::consts::PI.powi(2));
-    c(system(kappa2, zd, a, xi, ends).0.determinant())
+    determinant_with(s, &[(a, zd)], xi, ends)
+}
+
+/// [`determinant`] with several devices, (position, Z·L/T) by increasing position.
+pub fn determinant_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> C {
+    c(system(kappa2_at(s), devices, xi, ends).0.determinant())
 }
 
 #[cfg(test)]
@@ -307,9 +352,12 @@ mod tests {
             ),
         ] {
             let field = BeamField::forced(kappa2, zd, a, xi, ends).unwrap();
+            // Against the field's own size (with n = 1 both stations are ends, where v = 0).
+            let size = (0..=400)
+                .map(|i| field.at(i as f64 / 400.0).abs())
+                .fold(0.0, f64::max);
             for n in [1, 7, 48, 200] {
                 let fast = field.stations(n);
-                let size = fast.iter().map(|v| v.abs()).fold(0.0, f64::max);
                 for (i, v) in fast.iter().enumerate() {
                     let want = field.at(i as f64 / n as f64);
                     assert!(

@@ -23,6 +23,9 @@
 //! Hyperbolics are scaled by e^{−|Re q|·l} per segment, so F and dF/dS are the true ones
 //! times a positive factor (as in [`super::characteristic`]).
 
+mod beam;
+
+use super::beam::Ends;
 use super::characteristic::{CableModel, CharValue, Dashpot, System, sag_weights};
 use super::complex::{Complex, scaled_sinh_cosh};
 use super::device::Device;
@@ -65,6 +68,9 @@ pub struct Layout {
     pub intrinsic: f64,
     /// The devices, by increasing position.
     pub devices: Vec<Attached>,
+    /// Bending stiffness: ξ = L√(T/EI) and the end conditions (the taut cable only; `None`:
+    /// a string). See [`beam`].
+    pub bending: Option<(f64, Ends)>,
 }
 
 /// Why a layout cannot be built.
@@ -108,6 +114,16 @@ pub enum LayoutError {
         field: &'static str,
         /// Its value.
         value: f64,
+    },
+    /// Bending stiffness with a cable field it is not modelled with.
+    #[error("{field} = {value}: {why}")]
+    Bending {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why.
+        why: &'static str,
     },
     /// A real root with S > 0: the cable buckles on its devices (negative stiffness beyond
     /// the cable's).
@@ -191,16 +207,52 @@ impl Layout {
             lambda2,
             intrinsic,
             devices: out.into_iter().map(|(_, a)| a).collect(),
+            bending: None,
+        })
+    }
+
+    /// The layout on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (MODEL.md §10).
+    /// Bending is modelled on the taut cable without intrinsic damping, as for one device.
+    pub fn with_bending(self, xi: f64, ends: Ends) -> Result<Layout, LayoutError> {
+        if !(xi.is_finite() && xi > 0.0) {
+            return Err(LayoutError::Cable {
+                field: "bending xi",
+                value: xi,
+            });
+        }
+        if self.lambda2 != 0.0 {
+            return Err(LayoutError::Bending {
+                field: "lambda2",
+                value: self.lambda2,
+                why: "sag is not modelled with bending stiffness",
+            });
+        }
+        if self.intrinsic != 0.0 {
+            return Err(LayoutError::Bending {
+                field: "intrinsic damping",
+                value: self.intrinsic,
+                why: "intrinsic damping is not modelled with bending stiffness",
+            });
+        }
+        Ok(Layout {
+            bending: Some((xi, ends)),
+            ..self
         })
     }
 
     /// The cable model of the bare cable (for its modes as seeds and band edges).
     pub fn model(&self) -> CableModel<f64> {
-        CableModel::from_lambda2(self.lambda2)
+        match self.bending {
+            Some((xi, ends)) => CableModel::Beam { xi, ends },
+            None => CableModel::from_lambda2(self.lambda2),
+        }
     }
 
     /// F(S) and dF/dS (module docs).
     pub fn characteristic(&self, s: C) -> CharValue<f64> {
+        if let Some((xi, ends)) = self.bending {
+            return beam::characteristic(s, xi, ends, &|z| self.beam_points(z));
+        }
         let (ps, w, q) = jets(s, self.intrinsic);
         if self.lambda2 == 0.0 {
             return self.taut_characteristic(s, ps, w, q);
@@ -217,6 +269,22 @@ impl Layout {
         }
         m = segment(&m, w, &even_functions(w, q, 1.0 - at, true));
         end_value(&m, self.lambda2)
+    }
+
+    /// The devices as the beam's points at `s`: (D, πS·N) with their S-derivatives.
+    fn beam_points(&self, s: C) -> Vec<beam::Point> {
+        let (ps, _, _) = jets(s, 0.0);
+        self.devices
+            .iter()
+            .map(|dev| {
+                let z = dev.ratio.eval(s);
+                beam::Point {
+                    position: dev.position,
+                    d: Jet { v: z.d, d: z.dd },
+                    qn: ps * Jet { v: z.n, d: z.dn },
+                }
+            })
+            .collect()
     }
 
     /// The taut cable's F = m_vh: the minors m_vh and m_v′h alone propagate among
@@ -246,7 +314,7 @@ impl Layout {
         let [a, b] = self.devices.as_slice() else {
             return None;
         };
-        if self.intrinsic != 0.0 {
+        if self.intrinsic != 0.0 || self.bending.is_some() {
             return None;
         }
         // The device is the one that is not a plain dashpot (of two dashpots, the one given
@@ -681,6 +749,29 @@ impl std::ops::Mul for Jet {
     }
 }
 
+impl std::ops::Div for Jet {
+    type Output = Jet;
+    fn div(self, o: Jet) -> Jet {
+        let inv = o.v.recip();
+        let v = self.v * inv;
+        Jet {
+            v,
+            d: (self.d - v * o.d) * inv,
+        }
+    }
+}
+
+impl Jet {
+    /// The principal square root (not at 0).
+    fn sqrt(self) -> Jet {
+        let v = self.v.sqrt();
+        Jet {
+            v,
+            d: self.d / v.scale(2.0),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -783,6 +874,166 @@ mod tests {
                     let ours = layout.characteristic(s).f * (b * b * b * b).scale(4.0);
                     assert_positive_multiple(ours, system.characteristic(s).f, "(S)");
                 }
+            }
+        }
+    }
+
+    /// Points S for the beam with ξ: `points()` and two within the degeneracy guard near
+    /// ±ξ/(2π).
+    fn beam_points(xi: f64) -> Vec<C> {
+        let sb = xi / (2.0 * PI);
+        let mut out = points();
+        out.push(C::new(sb * (1.0 + 1e-4), 2e-4 * sb));
+        out.push(C::new(-sb * (1.0 + 2e-3), 0.0));
+        out
+    }
+
+    #[test]
+    fn one_device_on_the_beam_is_the_beam_s_function() {
+        // The compound-matrix F of one device is D·t_D + N·t_N of model/beam.rs (derived from
+        // the 4×4 continuity conditions in closed form) to a positive constant (the networks'
+        // normalisation of N/D), with F' too, on both sides of the degeneracy guard.
+        for ends in Ends::ALL {
+            for xi in [6.0, 60.0, 700.0] {
+                for dev in devices() {
+                    for r1 in [0.02, 0.3, 0.75] {
+                        let layout = Layout::new(0.0, 0.0, vec![(r1, single(dev))])
+                            .unwrap()
+                            .with_bending(xi, ends)
+                            .unwrap();
+                        let system = System::new(CableModel::Beam { xi, ends }, dev, r1);
+                        let at = C::new(-0.1, 0.7);
+                        let k = system.characteristic(at).f / layout.characteristic(at).f;
+                        assert!(k.re > 0.0 && k.im.abs() < 1e-9 * k.re, "{k:?}");
+                        for s in beam_points(xi) {
+                            let ours = layout.characteristic(s);
+                            let theirs = system.characteristic(s);
+                            let tol = 1e-9 * (theirs.f.abs() + theirs.df.abs());
+                            let what = format!("{ends:?} ξ {xi} {dev:?} r {r1} S {s:?}");
+                            assert!(
+                                (ours.f * k - theirs.f).abs() < tol,
+                                "{what}: {:?} vs {:?}",
+                                ours.f * k,
+                                theirs.f
+                            );
+                            assert!(
+                                (ours.df * k - theirs.df).abs() < tol,
+                                "{what}: F' {:?} vs {:?}",
+                                ours.df * k,
+                                theirs.df
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn several_devices_on_the_beam_have_the_boundary_value_problem_s_roots() {
+        // An independent discretisation: the 4(p + 1)-square matrix of the beam's pieces with
+        // its continuity and shear-jump conditions (model/beam_field.rs). Its determinant is
+        // affine in each device term Z_j = q·N_j/D_j, as F/ΠD_j is, with a factor of S alone:
+        // det·ΠD_j/F must not depend on the devices.
+        let sets: [Vec<(f64, Network)>; 3] = [
+            vec![
+                (0.03, Network::viscous(0.5, None, None)),
+                (0.45, Network::tmd(0.02, 0.95, 0.1)),
+            ],
+            vec![
+                (0.03, Network::tmd(0.05, 1.3, 0.3)),
+                (0.45, Network::viscous(2.0, Some(-1.0), Some(30.0))),
+            ],
+            vec![
+                (0.03, Network::viscous(0.1, Some(5.0), None)),
+                (0.45, Network::tmd(0.01, 2.0, 0.05)),
+            ],
+        ];
+        let third = (0.9, Network::tmd(0.03, 0.8, 0.2));
+        for ends in Ends::ALL {
+            for xi in [8.0, 50.0, 150.0] {
+                for s in [
+                    C::new(-0.07, 1.15),
+                    C::new(-0.3, 2.6),
+                    C::new(-2.0, 0.0),
+                    C::new(0.05, 4.2),
+                ] {
+                    for with_third in [false, true] {
+                        let ratios: Vec<C> = sets
+                            .iter()
+                            .map(|set| {
+                                let mut devices = set.clone();
+                                if with_third {
+                                    devices.push(third.clone());
+                                }
+                                let layout = Layout::new(0.0, 0.0, devices)
+                                    .unwrap()
+                                    .with_bending(xi, ends)
+                                    .unwrap();
+                                let mut prod_d = C::one();
+                                let terms: Vec<(f64, C)> = layout
+                                    .devices
+                                    .iter()
+                                    .map(|d| {
+                                        let z = d.ratio.eval(s);
+                                        prod_d *= z.d;
+                                        (d.position, s.scale(PI) * z.n / z.d)
+                                    })
+                                    .collect();
+                                let det =
+                                    crate::model::beam_field::determinant_with(s, &terms, xi, ends);
+                                det * prod_d / layout.characteristic(s).f
+                            })
+                            .collect();
+                        for r in &ratios[1..] {
+                            assert!(
+                                (*r / ratios[0] - C::one()).abs() < 1e-8,
+                                "{ends:?} ξ {xi} S {s:?} third {with_third}: {ratios:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn beam_derivative_matches_finite_differences() {
+        // F carries e^{−Re σ}, σ = p₁ + p₂ (module docs of model/layout/beam.rs): unscale,
+        // then difference, away from and within the degeneracy guard.
+        for ends in Ends::ALL {
+            let xi = 40.0;
+            let layout = Layout::new(
+                0.0,
+                0.0,
+                vec![
+                    (0.6, Network::tmd(0.02, 0.9, 0.1)),
+                    (0.03, Network::viscous(0.5, Some(-2.0), Some(40.0))),
+                ],
+            )
+            .unwrap()
+            .with_bending(xi, ends)
+            .unwrap();
+            let unscaled = |s: C| {
+                let q2 = (s * s).scale(PI * PI);
+                let w = (C::one() - q2.scale(4.0 / (xi * xi))).sqrt();
+                let p1 = (q2.scale(2.0) / (w + 1.0)).sqrt();
+                let p2 = (w + 1.0).scale(0.5 * xi * xi).sqrt();
+                (p1.re + p2.re).exp()
+            };
+            let h = 1e-6;
+            for s in [
+                C::new(-0.07, 1.15),
+                C::new(-0.4, 2.6),
+                C::new(6.3662, 0.001),
+            ] {
+                let f = |z: C| layout.characteristic(z).f.scale(unscaled(z));
+                let fd = (f(s + C::new(h, 0.0)) - f(s - C::new(h, 0.0))).scale(0.5 / h);
+                let an = layout.characteristic(s).df.scale(unscaled(s));
+                assert!(
+                    (fd - an).abs() < 1e-6 * (f(s).abs() + an.abs()),
+                    "{ends:?} {s:?}: {fd:?} vs {an:?}"
+                );
             }
         }
     }
