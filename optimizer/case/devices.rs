@@ -8,8 +8,8 @@
 
 use super::system::{DeviceTemplate, read_devices};
 use super::types::{
-    BackendPreference, CaseCable, CaseError, MotionLimits, Problem, Requirement, SolverSettings,
-    SpecSettings,
+    BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, Problem, Requirement,
+    SolverSettings, SpecSettings,
 };
 use crate::model::{Objective, ObjectiveKind};
 
@@ -24,6 +24,8 @@ pub struct LayoutCase {
     pub cable: CaseCable,
     /// The bare cable's mode-1 ζ of intrinsic damping (0: none).
     pub intrinsic_damping_ratio: f64,
+    /// The cable's bending stiffness, if modelled (checked at every tension factor).
+    pub bending: Option<CaseBending>,
     /// The devices, in file order, with their fixed and free parameters.
     pub devices: Vec<DeviceTemplate>,
     /// The objective (cable modes only).
@@ -127,6 +129,7 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
         description: base.description,
         cable: file.cable,
         intrinsic_damping_ratio: file.intrinsic,
+        bending: base.bending,
         devices: file.templates,
         objective: base.objective,
         requirement: base.requirement,

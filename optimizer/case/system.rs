@@ -30,8 +30,10 @@
 //! inerter(B))"` in the nondimensional elements of [`crate::model::network`]. A case file's
 //! optimisation sections (`[objective]`, `[robust]`, …) are allowed and not used.
 
+use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem, VarSpec};
-use super::validate::{Checker, cable_section, map_spec};
+use super::validate::{Checker, cable_and_bending, map_spec};
+use crate::model::Ends;
 use crate::model::bare_modes;
 use crate::model::layout::{Layout, LayoutError, MAX_DEVICES};
 use crate::model::limits::{self, Range};
@@ -217,6 +219,8 @@ pub(super) struct DeviceFile {
     pub cable: CaseCable,
     /// The bare cable's mode-1 ζ.
     pub intrinsic: f64,
+    /// The cable's bending stiffness (checked at the nominal tension).
+    pub bending: Option<CaseBending>,
     /// The devices, in file order.
     pub templates: Vec<DeviceTemplate>,
 }
@@ -268,7 +272,7 @@ pub(super) fn read_devices(
             .file_stem()
             .map_or("system".into(), |s| s.to_string_lossy().into_owned()),
     };
-    let (cable, intrinsic) = cable_and_intrinsic(&mut c, table.get("cable"));
+    let (cable, intrinsic, bending) = cable_and_intrinsic(&mut c, table.get("cable"));
     let entries = device_tables(&mut c, &table);
     let mut templates = Vec::new();
     for (path, t) in &entries {
@@ -285,6 +289,7 @@ pub(super) fn read_devices(
         name,
         cable: cable.expect("no problems: the cable was read"),
         intrinsic,
+        bending,
         templates,
     })
 }
@@ -299,24 +304,65 @@ pub fn intrinsic_coefficient(lambda2: f64, intrinsic: f64) -> f64 {
     2.0 * intrinsic * bare_modes(&model, 1)[0].freq
 }
 
-/// The layout of `templates` with parameter values `values` (one list per device) at tension
-/// factor `f`, on a cable of `lambda2` with c̄ = `c_bar`; a problem names the field at fault.
+/// The cable of one tension scenario as the characteristic function takes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScenarioCable {
+    /// The tension over the nominal.
+    pub factor: f64,
+    /// Irvine's λ² of the model (0 with bending: the beam is modelled taut).
+    pub lambda2: f64,
+    /// c̄ = c/(mω0) of intrinsic damping.
+    pub intrinsic: f64,
+    /// ξ = L√(T/EI) at this tension and the ends, if bending is modelled.
+    pub bending: Option<(f64, Ends)>,
+}
+
+impl ScenarioCable {
+    /// The scenario at tension factor `f` of `cable` with mode-1 intrinsic ratio `intrinsic`
+    /// (c̄ scales as 1/√f: the damping coefficient stays, ω0 ∝ √T) and `bending`.
+    pub fn at(cable: &CaseCable, intrinsic: f64, bending: Option<&CaseBending>, f: f64) -> Self {
+        let c_bar = intrinsic_coefficient(cable.lambda2_at(1.0), intrinsic);
+        ScenarioCable {
+            factor: f,
+            lambda2: if bending.is_some() {
+                0.0
+            } else {
+                cable.lambda2_at(f)
+            },
+            intrinsic: c_bar / f.sqrt(),
+            bending: bending.map(|b| (b.xi_at(cable, f), b.ends)),
+        }
+    }
+
+    /// The bare cable's model.
+    pub fn model(&self) -> crate::model::CableModel<f64> {
+        crate::model::CableModel::with_bending(self.lambda2, self.bending)
+            .expect("a bending scenario is taut (λ² = 0)")
+    }
+}
+
+/// The layout of `templates` with parameter values `values` (one list per device) on the
+/// scenario's cable; a problem names the field at fault.
 pub fn layout_of(
     templates: &[DeviceTemplate],
     values: &[Vec<f64>],
-    (lambda2, c_bar, f): (f64, f64, f64),
+    sc: &ScenarioCable,
     check_stable: bool,
 ) -> Result<Layout, Problem> {
     let path_of = |index: usize| templates[index].path.clone();
     Layout::new(
-        lambda2,
-        c_bar,
+        sc.lambda2,
+        sc.intrinsic,
         templates
             .iter()
             .zip(values)
-            .map(|(t, v)| t.build(v, f))
+            .map(|(t, v)| t.build(v, sc.factor))
             .collect(),
     )
+    .and_then(|l| match sc.bending {
+        Some((xi, ends)) => l.with_bending(xi, ends),
+        None => Ok(l),
+    })
     .and_then(|l| {
         if check_stable {
             l.check_stable()?;
@@ -344,14 +390,11 @@ pub fn layout_of(
 /// Parses and checks a configuration's text. `source` names it in messages.
 pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
     let file = read_devices(text, source, false)?;
-    let lambda2 = file.cable.lambda2_at(1.0);
-    let c_bar = intrinsic_coefficient(lambda2, file.intrinsic);
+    let nominal = ScenarioCable::at(&file.cable, file.intrinsic, file.bending.as_ref(), 1.0);
     let values: Vec<Vec<f64>> = file.templates.iter().map(DeviceTemplate::nominal).collect();
-    let layout = layout_of(&file.templates, &values, (lambda2, c_bar, 1.0), true).map_err(|p| {
-        CaseError {
-            file: source.into(),
-            problems: vec![p],
-        }
+    let layout = layout_of(&file.templates, &values, &nominal, true).map_err(|p| CaseError {
+        file: source.into(),
+        problems: vec![p],
     })?;
     let devices = file
         .templates
@@ -381,14 +424,18 @@ pub fn load_system(path: &std::path::Path) -> Result<SystemCase, CaseError> {
     parse_system(&text, &source)
 }
 
-fn cable_and_intrinsic(c: &mut Checker, v: Option<&toml::Value>) -> (Option<CaseCable>, f64) {
+/// The cable, its intrinsic damping ratio and its bending stiffness.
+fn cable_and_intrinsic(
+    c: &mut Checker,
+    v: Option<&toml::Value>,
+) -> (Option<CaseCable>, f64, Option<CaseBending>) {
     let Some(v) = v else {
         c.fail("cable", "the [cable] section is missing");
-        return (None, 0.0);
+        return (None, 0.0, None);
     };
     let Some(t) = v.as_table() else {
         c.fail("cable", "[cable] must be a table");
-        return (None, 0.0);
+        return (None, 0.0, None);
     };
     let mut t = t.clone();
     let intrinsic = match t.remove("intrinsic_damping_ratio") {
@@ -410,16 +457,14 @@ fn cable_and_intrinsic(c: &mut Checker, v: Option<&toml::Value>) -> (Option<Case
             }
         },
     };
-    for key in ["flexural_rigidity_n_m2", "bending_xi", "ends"] {
-        if t.contains_key(key) {
-            c.fail(
-                &format!("cable.{key}"),
-                "bending stiffness is modelled with one device (`modes --bending-xi`), not yet with a device list",
-            );
-            t.remove(key);
-        }
+    let (cable, bending) = cable_and_bending(c, &t);
+    if bending.is_some() && intrinsic > 0.0 {
+        c.fail(
+            "cable.intrinsic_damping_ratio",
+            "intrinsic damping is modelled on the string and the sagging cable, not yet with bending stiffness",
+        );
     }
-    (cable_section(c, &t), intrinsic)
+    (cable, intrinsic, bending)
 }
 
 /// The device tables with their paths: `[[devices]]`, or `[device]` + `[design]`.

@@ -213,8 +213,12 @@ fn intrinsic_damping(c: &mut Checker, s: Option<&CableSection>, bending: bool) -
 }
 
 /// A `[cable]` table (already free of fields the caller handles) read and checked: its shape,
-/// then [`cable`].
-pub(super) fn cable_section(c: &mut Checker, table: &toml::Table) -> Option<CaseCable> {
+/// then [`cable`] and the bending stiffness, checked at the nominal tension (a case's other
+/// tension factors are checked where it reads them).
+pub(super) fn cable_and_bending(
+    c: &mut Checker,
+    table: &toml::Table,
+) -> (Option<CaseCable>, Option<CaseBending>) {
     let mut whole = toml::Table::new();
     whole.insert("cable".into(), toml::Value::Table(table.clone()));
     let mut problems = Vec::new();
@@ -228,7 +232,9 @@ pub(super) fn cable_section(c: &mut Checker, table: &toml::Table) -> Option<Case
         .and_then(|v| CableSection::deserialize(v).ok())
         .unwrap_or_default();
     let out = cable(c, Some(&section));
-    if bad { None } else { out }
+    let out = if bad { None } else { out };
+    let bending = bending(c, Some(&section), out.as_ref(), &[1.0]);
+    (out, bending)
 }
 
 fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {

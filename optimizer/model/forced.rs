@@ -237,18 +237,39 @@ pub struct DeviceMotion {
 
 /// Each device's motion in the mode at root S of `layout`, by index as given.
 pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
-    let free = FreeField::Layout(layout_field(layout, s));
-    let (antinode, anchor) = antinode(&free, s, Antinode::Exact);
-    let FreeField::Layout(field) = &free else {
-        unreachable!("built as a layout field")
+    // The field, and (v_j, Z_j·v_j) at each device in layout order.
+    let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
+        Some((xi, ends)) => {
+            let terms = beam_device_terms(layout, s);
+            let field = BeamField::free_with(s, &terms, xi, ends);
+            let at = terms
+                .iter()
+                .map(|&(r, z)| {
+                    let v = field.at(r);
+                    (v, z * v)
+                })
+                .collect();
+            (FreeField::Beam(field), at)
+        }
+        None => {
+            let field = layout_field(layout, s);
+            let at = field
+                .v
+                .iter()
+                .copied()
+                .zip(field.zv.iter().copied())
+                .collect();
+            (FreeField::Layout(field), at)
+        }
     };
+    let (antinode, anchor) = antinode(&free, s, Antinode::Exact);
     let amp = anchor.abs().max(1e-300);
     let mut out: Vec<DeviceMotion> = layout
         .devices
         .iter()
-        .enumerate()
-        .map(|(j, d)| {
-            let at = field.v[j].abs() / amp;
+        .zip(&at_devices)
+        .map(|(d, &(v, zv))| {
+            let at = v.abs() / amp;
             let stroke = d
                 .network
                 .amplitude_ratio(s)
@@ -257,13 +278,22 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
                 index: d.index,
                 participation: at,
                 stroke,
-                force: field.zv[j].abs() / amp,
+                force: zv.abs() / amp,
                 antinode,
             }
         })
         .collect();
     out.sort_by_key(|m| m.index);
     out
+}
+
+/// The beam's device terms (position, Z·L/T = πS·N/D) at S, in layout order.
+fn beam_device_terms(layout: &Layout, s: C) -> Vec<(f64, C)> {
+    layout
+        .devices
+        .iter()
+        .map(|d| (d.position, s.scale(std::f64::consts::PI) * d.ratio.x(s)))
+        .collect()
 }
 
 impl FreeField {
@@ -506,6 +536,12 @@ impl Response for Layout {
     /// (the layout's own intrinsic damping is what a caller passes by default).
     fn midspan(&self, freq: f64, cable_damping: f64) -> C {
         let s = C::new(0.0, freq.max(1e-9));
+        if let Some((xi, ends)) = self.bending {
+            // The beam's pieces between the devices ([`BeamField::forced_with`]).
+            let kappa2 = (s * s + s * cable_damping).scale(std::f64::consts::PI.powi(2));
+            return BeamField::forced_with(kappa2, &beam_device_terms(self, s), xi, ends)
+                .map_or(C::new(f64::INFINITY, 0.0), |f| f.at(0.5));
+        }
         let (a, k, z) = layout_matrix(self, s, cable_damping);
         let k2 = k * k;
         let p = self.devices.len();
@@ -654,10 +690,32 @@ mod tests {
                 0.04,
             ),
         ];
-        for (lambda2, device, network, position) in cases {
-            let model = CableModel::from_lambda2(lambda2);
+        use crate::model::beam::Ends;
+        // The beam's with one device (the pieces' field, [`BeamField::free_with`], against
+        // the one-device mode shape).
+        let beams = [
+            (
+                Some((50.0, Ends::Clamped)),
+                tmd,
+                Network::tmd(0.02, 0.97, 0.08),
+                0.3,
+            ),
+            (
+                Some((200.0, Ends::Hinged)),
+                Device::Viscous { coef: 0.8 },
+                Network::Dashpot(0.8),
+                0.03,
+            ),
+        ];
+        let cases = cases.map(|(l, d, n, r)| (l, None, d, n, r));
+        let beams = beams.map(|(b, d, n, r)| (0.0, b, d, n, r));
+        for (lambda2, bending, device, network, position) in cases.into_iter().chain(beams) {
+            let model = CableModel::with_bending(lambda2, bending).unwrap();
             let sys = System::new(model, device, position);
-            let layout = Layout::new(lambda2, 0.0, vec![(position, network)]).unwrap();
+            let mut layout = Layout::new(lambda2, 0.0, vec![(position, network)]).unwrap();
+            if let Some((xi, ends)) = bending {
+                layout = layout.with_bending(xi, ends).unwrap();
+            }
             let spectrum = crate::roots::solve_modes(&sys, 3);
             for n in 1..=3 {
                 let s = spectrum.cable(n).unwrap().s.unwrap();
@@ -670,6 +728,170 @@ mod tests {
                 assert!((m.stroke - stroke).abs() < 1e-7, "{n}: {m:?} vs {stroke}");
                 let z = device_term(&device, s).abs();
                 assert!((m.force - z * part).abs() < 1e-7 * (1.0 + z), "{n}: {m:?}");
+            }
+        }
+    }
+
+    /// The hinged tensioned beam's sine Galerkin model with point devices: the sines are its
+    /// own modes (stiffness λ_k = (kπ)² + (kπ)⁴/ξ²), so the devices' coupling is the only
+    /// approximation; with N terms the point-force error falls like 1/N³. Returns
+    /// (1/2)(λ_k + κ²) per k and the sines at the device points.
+    fn hinged_galerkin(kappa2: C, xi: f64, r: &[f64], n: usize) -> (Vec<C>, Vec<Vec<f64>>) {
+        let pi = std::f64::consts::PI;
+        let diag = (1..=n)
+            .map(|k| {
+                let kp = k as f64 * pi;
+                (kappa2 + kp * kp + kp.powi(4) / (xi * xi)).scale(0.5)
+            })
+            .collect();
+        let sines = r
+            .iter()
+            .map(|&x| (1..=n).map(|k| (k as f64 * pi * x).sin()).collect())
+            .collect();
+        (diag, sines)
+    }
+
+    /// The p×p matrix I + G·diag(Z) of the Galerkin model at the device points (G_ij =
+    /// Σ_k φ_k(r_i)φ_k(r_j)/d_k), and G·b/d·… pieces for the load: returns (M, g_load) with
+    /// g_load_i = Σ_k φ_k(r_i)·b_k/d_k.
+    fn galerkin_point_system(diag: &[C], sines: &[Vec<f64>], z: &[C]) -> (Vec<Vec<C>>, Vec<C>) {
+        let pi = std::f64::consts::PI;
+        let p = sines.len();
+        let load = |k: usize| (1.0 - if k % 2 == 0 { 1.0 } else { -1.0 }) / (k as f64 * pi);
+        let mut m = vec![vec![C::zero(); p]; p];
+        let mut g_load = vec![C::zero(); p];
+        for (k0, d) in diag.iter().enumerate() {
+            let inv = d.recip();
+            for i in 0..p {
+                g_load[i] += inv.scale(sines[i][k0] * load(k0 + 1));
+                for j in 0..p {
+                    m[i][j] += inv.scale(sines[i][k0] * sines[j][k0]) * z[j];
+                }
+            }
+        }
+        for (i, row) in m.iter_mut().enumerate() {
+            row[i] += C::one();
+        }
+        (m, g_load)
+    }
+
+    fn to_matrix(m: &[Vec<C>]) -> nalgebra::DMatrix<nalgebra::Complex<f64>> {
+        let p = m.len();
+        nalgebra::DMatrix::from_fn(p, p, |i, j| nalgebra::Complex::new(m[i][j].re, m[i][j].im))
+    }
+
+    #[test]
+    fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
+        // Response at mid-span and the devices' motions in the modes, from the beam's pieces
+        // (beam_field.rs), against the sine Galerkin model (an independent discretisation):
+        // v = Σ a_k sin(kπx) with (λ_k + κ²)/2·a_k + Σ_j Z_j φ_k(r_j)·v(r_j) = ∫φ_k.
+        use crate::model::beam::Ends;
+        use crate::model::network::Network;
+        let pi = std::f64::consts::PI;
+        let n = 4000;
+        let sets = [
+            vec![
+                (0.03, Network::viscous(2.0, None, None)),
+                (0.4, Network::tmd(0.02, 0.97, 0.08)),
+            ],
+            vec![
+                (0.05, Network::viscous(1.0, Some(3.0), None)),
+                (0.3, Network::tmd(0.01, 1.9, 0.1)),
+                (0.96, Network::viscous(4.0, None, Some(50.0))),
+            ],
+        ];
+        for xi in [20.0, 60.0] {
+            for set in &sets {
+                let layout = Layout::new(0.0, 0.0, set.clone())
+                    .unwrap()
+                    .with_bending(xi, Ends::Hinged)
+                    .unwrap();
+                let r: Vec<f64> = layout.devices.iter().map(|d| d.position).collect();
+                let terms = |s: C| -> Vec<C> {
+                    layout
+                        .devices
+                        .iter()
+                        .map(|d| s.scale(pi) * d.ratio.x(s))
+                        .collect()
+                };
+                for freq in [0.5, 0.97, 1.6, 2.3] {
+                    let s = C::new(0.0, freq);
+                    let kappa2 = (s * s).scale(pi * pi);
+                    let (diag, sines) = hinged_galerkin(kappa2, xi, &r, n);
+                    let z = terms(s);
+                    let (m, g_load) = galerkin_point_system(&diag, &sines, &z);
+                    // v(r) = g_load − G·Z·v(r): solve for v at the devices, then mid-span.
+                    let rhs = nalgebra::DVector::from_iterator(
+                        r.len(),
+                        g_load.iter().map(|g| nalgebra::Complex::new(g.re, g.im)),
+                    );
+                    let y = to_matrix(&m).lu().solve(&rhs).unwrap();
+                    let mut mid = C::zero();
+                    for (k0, d) in diag.iter().enumerate() {
+                        let k = k0 + 1;
+                        let load = (1.0 - if k % 2 == 0 { 1.0 } else { -1.0 }) / (k as f64 * pi);
+                        let mut force = C::zero();
+                        for j in 0..r.len() {
+                            force += z[j] * C::new(y[j].re, y[j].im).scale(sines[j][k0]);
+                        }
+                        mid += ((C::real(load) - force) / *d).scale((k as f64 * pi * 0.5).sin());
+                    }
+                    let ours = layout.midspan(freq, 0.0);
+                    assert!(
+                        (ours - mid).abs() < 1e-8 * mid.abs(),
+                        "ξ {xi} {} devices ω {freq}: {ours:?} vs {mid:?}",
+                        r.len()
+                    );
+                }
+                // The modes: the Galerkin point matrix is singular at the layout's roots, and
+                // its null vector is the devices' displacements.
+                let spectrum = crate::roots::solve_modes(&layout, 3);
+                assert!(spectrum.verified);
+                for mode in 1..=3 {
+                    let s = spectrum.cable(mode).unwrap().s.unwrap();
+                    let kappa2 = (s * s).scale(pi * pi);
+                    let (diag, sines) = hinged_galerkin(kappa2, xi, &r, n);
+                    let z = terms(s);
+                    let (m, _) = galerkin_point_system(&diag, &sines, &z);
+                    let svd = to_matrix(&m).svd(false, true);
+                    let (k, smallest) = svd
+                        .singular_values
+                        .iter()
+                        .enumerate()
+                        .min_by(|a, b| a.1.total_cmp(b.1))
+                        .unwrap();
+                    let largest = svd.singular_values.max();
+                    assert!(
+                        smallest / largest < 1e-7,
+                        "ξ {xi} mode {mode}: σ_min {smallest}"
+                    );
+                    let null: Vec<C> = (0..r.len())
+                        .map(|j| {
+                            let v = svd.v_t.as_ref().unwrap()[(k, j)].conj();
+                            C::new(v.re, v.im)
+                        })
+                        .collect();
+                    let motions = layout_motions(&layout, s);
+                    // Ratios to the device that moves most (motions are by index as given,
+                    // the null vector in layout order: the sets are given in position order).
+                    let top = (0..r.len())
+                        .max_by(|&a, &b| null[a].abs().total_cmp(&null[b].abs()))
+                        .unwrap();
+                    for j in 0..r.len() {
+                        let want = null[j].abs() / null[top].abs();
+                        let got = motions[j].participation / motions[top].participation;
+                        assert!(
+                            (got - want).abs() < 1e-8,
+                            "ξ {xi} mode {mode} device {j}: {got} vs {want}"
+                        );
+                        let force = (z[j] * null[j]).abs() / null[top].abs();
+                        let got = motions[j].force / motions[top].participation;
+                        assert!(
+                            (got - force).abs() < 1e-8 * (1.0 + force),
+                            "ξ {xi} mode {mode} device {j} force: {got} vs {force}"
+                        );
+                    }
+                }
             }
         }
     }

@@ -18,13 +18,13 @@ use super::trust_region::{
     Outcome, RefineObserver, TrustRegionSettings, max_min_step, min_mass_step,
 };
 use crate::case::devices::LayoutCase;
-use crate::case::system::{DeviceTemplate, intrinsic_coefficient, layout_of};
+use crate::case::system::{DeviceTemplate, ScenarioCable, layout_of};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
 use crate::model::forced::layout_motions;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
-use crate::model::{CableModel, Complex, Dashpot, Device, DeviceKind, System, bare_modes};
+use crate::model::{Complex, Dashpot, Device, DeviceKind, Ends, System, bare_modes};
 use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::grid::{
@@ -70,8 +70,22 @@ pub struct LayoutScenario {
     pub lambda2: f64,
     /// c̄ at this tension (c fixed: c̄ ∝ 1/√f).
     pub intrinsic: f64,
+    /// ξ and the ends at this tension, if bending is modelled.
+    pub bending: Option<(f64, Ends)>,
     /// ω0 at this tension, rad/s, if known.
     pub omega0_rad_s: Option<f64>,
+}
+
+impl LayoutScenario {
+    /// The scenario's cable as [`layout_of`] takes it.
+    pub fn cable(&self) -> ScenarioCable {
+        ScenarioCable {
+            factor: self.factor,
+            lambda2: self.lambda2,
+            intrinsic: self.intrinsic,
+            bending: self.bending,
+        }
+    }
 }
 
 /// A several-device case as an optimisation problem.
@@ -202,23 +216,30 @@ impl<'a> LayoutProblem<'a> {
                 }
             }
         }
-        let lambda2 = case.cable.lambda2_at(1.0);
-        let c_bar = intrinsic_coefficient(lambda2, case.intrinsic_damping_ratio);
         let scenarios: Vec<LayoutScenario> = case
             .tension_factors
             .iter()
-            .map(|&f| LayoutScenario {
-                factor: f,
-                lambda2: case.cable.lambda2_at(f),
-                intrinsic: c_bar / f.sqrt(),
-                omega0_rad_s: case.cable.omega0_at(f),
+            .map(|&f| {
+                let sc = ScenarioCable::at(
+                    &case.cable,
+                    case.intrinsic_damping_ratio,
+                    case.bending.as_ref(),
+                    f,
+                );
+                LayoutScenario {
+                    factor: f,
+                    lambda2: sc.lambda2,
+                    intrinsic: sc.intrinsic,
+                    bending: sc.bending,
+                    omega0_rad_s: case.cable.omega0_at(f),
+                }
             })
             .collect();
         let count = solved_modes(case);
         let bare = scenarios
             .iter()
             .map(|sc| {
-                bare_modes(&CableModel::from_lambda2(sc.lambda2), count + 1)
+                bare_modes(&sc.cable().model(), count + 1)
                     .iter()
                     .map(|m| m.freq)
                     .collect()
@@ -293,13 +314,8 @@ impl<'a> LayoutProblem<'a> {
         check_stable: bool,
     ) -> Result<Layout, String> {
         let sc = &self.scenarios[s];
-        layout_of(
-            &self.case.devices,
-            values,
-            (sc.lambda2, sc.intrinsic, sc.factor),
-            check_stable,
-        )
-        .map_err(|p| format!("{}: {}", p.path, p.message))
+        layout_of(&self.case.devices, values, &sc.cable(), check_stable)
+            .map_err(|p| format!("{}: {}", p.path, p.message))
     }
 
     /// The design at u in every scenario. With `verify`, the modes come from the verified
@@ -682,6 +698,11 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     if case.limits.is_some() {
         return Err(
             "stroke and force limits need mode shapes, which the kernels do not compute".into(),
+        );
+    }
+    if case.bending.is_some() {
+        return Err(
+            "the kernels sweep several devices on the string and the sagging cable, not with bending stiffness".into(),
         );
     }
     let count = solved_modes(case);
