@@ -521,3 +521,166 @@ fn a_tmd_beside_a_dashpot_is_swept_on_the_gpu_to_the_cpus_optimum() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("plain dashpot"));
 }
+
+#[test]
+fn device_lists_on_a_bending_cable() {
+    // The tensioned beam with a device list: the compound-matrix function (model/layout/
+    // beam.rs), against the one-device pipeline's closed form (model/beam.rs) and MODEL.md
+    // §10's near-end law ζ ≈ ζ_string·(1 − 1/(2ξa/L)) for clamped ends at ξa/L = 20.
+    let dir = tempfile::tempdir().unwrap();
+    let beam = "[cable]\nlambda2 = 0\nbending_xi = 1000\nends = \"clamped\"\n";
+    let objective = "[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
+    let near = "position = 0.02\nviscous_coef = [0.2, 20.0]\n";
+    let one = write(
+        &dir,
+        "one.toml",
+        &format!("{beam}[device]\nkind = \"viscous\"\n[design]\n{near}{objective}"),
+    );
+    let list = write(
+        &dir,
+        "list.toml",
+        &format!("{beam}[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
+    );
+    let far = "[[devices]]\nkind = \"viscous\"\nposition = 0.98\nviscous_coef = [0.2, 20.0]\n";
+    let two = write(
+        &dir,
+        "two.toml",
+        &format!("{beam}[[devices]]\nkind = \"viscous\"\n{near}{far}{objective}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za - zb).abs() < 1e-4 * za, "{za} vs {zb}");
+    let law = 0.5106 * 0.02 * (1.0 - 1.0 / 40.0);
+    assert!((zb - law).abs() < 0.01 * law, "{zb} vs the law's {law}");
+    assert_eq!(b["verified"], true);
+    let bending = &b["scenarios"][0]["bending"];
+    assert_eq!(bending["ends"], "clamped");
+    assert!(
+        (f(&bending["xi_at_device"]) - 20.0).abs() < 1e-9,
+        "{bending}"
+    );
+    // Dampers at both ends: slightly more than the sum (MODEL.md §9), on the beam too.
+    let c = json_of(&["run", &two, "--json", "--quiet", "--backend", "cpu"]);
+    let zc = f(&c["objective"]["value"]);
+    assert!(zc > 2.0 * zb && zc < 2.1 * zb, "{zc} vs 2 × {zb}");
+    // The GPU does not sweep device lists on a beam: refused with the reason.
+    let out = cabledamp(&["run", &two, "--quiet", "--backend", "gpu"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("not with bending stiffness"), "{stderr}");
+
+    // A fixed configuration: modes --system and frf --system on the beam, the one-entry
+    // list against the one-device flags.
+    let fixed = write(
+        &dir,
+        "fixed.toml",
+        &format!("{beam}[[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 2.7\n"),
+    );
+    let sys = json_of(&["modes", "--system", &fixed, "--json", "--modes", "3"]);
+    let flags = json_of(&[
+        "modes",
+        "--bending-xi",
+        "1000",
+        "--ends",
+        "clamped",
+        "--device",
+        "viscous",
+        "--position",
+        "0.02",
+        "--viscous-coef",
+        "2.7",
+        "--json",
+        "--modes",
+        "3",
+    ]);
+    assert_eq!(sys["bending"]["xi"], 1000.0);
+    for n in 1..=3u64 {
+        let pick = |doc: &serde_json::Value| {
+            doc["modes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["label"] == "cable" && m["number"] == n)
+                .map(|m| (f(&m["s_re"]), f(&m["s_im"])))
+                .unwrap()
+        };
+        let (x, y) = (pick(&sys), pick(&flags));
+        assert!(
+            (x.0 - y.0).abs() < 1e-9 && (x.1 - y.1).abs() < 1e-9,
+            "mode {n}: {x:?} vs {y:?}"
+        );
+    }
+    let out = cabledamp(&["frf", "--system", &fixed]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("bending stiffness"));
+
+    // Bad input names the field and exits 2.
+    for (cable, field) in [
+        (
+            "[cable]\nlambda2 = 0\nbending_xi = 2\nends = \"clamped\"\n",
+            "cable.bending_xi",
+        ),
+        (
+            "[cable]\nlambda2 = 0.5\nbending_xi = 100\nends = \"clamped\"\n",
+            "cable.lambda2",
+        ),
+        ("[cable]\nlambda2 = 0\nbending_xi = 100\n", "cable.ends"),
+        (
+            "[cable]\nlambda2 = 0\nbending_xi = 100\nends = \"clamped\"\nintrinsic_damping_ratio = 0.001\n",
+            "cable.intrinsic_damping_ratio",
+        ),
+        (
+            "[cable]\nlambda2 = 0\nflexural_rigidity_n_m2 = 1e6\nends = \"clamped\"\n",
+            "cable.flexural_rigidity_n_m2",
+        ),
+    ] {
+        for (name, rest, command) in [
+            (
+                "bad-run.toml",
+                format!("[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
+                "run",
+            ),
+            (
+                "bad-fixed.toml",
+                "[[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 2.7\n"
+                    .to_string(),
+                "modes",
+            ),
+        ] {
+            let path = write(&dir, name, &format!("{cable}{rest}"));
+            let out = match command {
+                "run" => cabledamp(&[
+                    "run",
+                    &path,
+                    "--out",
+                    &dir.path().join("bad-out").display().to_string(),
+                ]),
+                _ => cabledamp(&["modes", "--system", &path]),
+            };
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{command} {field}: {stderr}");
+            assert!(stderr.contains(field), "{command} {field}: {stderr}");
+            assert!(!dir.path().join("bad-out").exists());
+        }
+    }
+    // ξ ∝ √T: a tension factor that takes ξ below its range is refused, naming the factor.
+    let robust = write(
+        &dir,
+        "robust.toml",
+        &format!(
+            "[cable]\nlambda2 = 0\nbending_xi = 5.2\nends = \"hinged\"\n[[devices]]\nkind = \"viscous\"\n{near}{objective}[robust]\ntension_factors = [0.8, 1.0]\n"
+        ),
+    );
+    let out = cabledamp(&["run", &robust, "--quiet"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("cable.bending_xi") && stderr.contains("0.8"),
+        "{stderr}"
+    );
+}

@@ -332,7 +332,7 @@ fn run_system(
             "verified": spectrum.verified,
             "rule": "amplitude-ratio",
             "lambda2": lambda2_json(sys.layout.lambda2),
-            "bending": serde_json::Value::Null,
+            "bending": bending_json(&sys.layout.model()),
             "intrinsic_damping_ratio": sys.intrinsic_damping_ratio,
             "devices": layout_json(&sys),
             "search_re_min": spectrum.re_lo,

@@ -632,9 +632,9 @@ fn write_layout_summary(
     for (i, sc) in doc.scenarios.iter().enumerate() {
         writeln!(
             out,
-            "scenario {i}: tension × {:.3} (λ² = {:.4}){}",
+            "scenario {i}: tension × {:.3} ({}){}",
             sc.tension_factor,
-            sc.lambda2,
+            sc.model(),
             if sc.verified { "" } else { ", NOT verified" }
         )?;
         let mut table = Table::new(["mode", "f (Hz)", "zeta %", "required %", "margin %"]);

@@ -6,6 +6,7 @@
 use crate::case::devices::LayoutCase;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
+use crate::export::result::BendingDoc;
 use crate::model::forced::layout_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, PhysicalTmd};
@@ -185,6 +186,16 @@ pub struct MrElementDoc {
     pub peak_force_n: Option<f64>,
 }
 
+impl LayoutScenarioDoc {
+    /// The cable model in words: λ², or the tensioned beam's ξ and ends.
+    pub fn model(&self) -> String {
+        match &self.bending {
+            Some(b) => b.describe(),
+            None => format!("λ² = {:.4}", self.lambda2),
+        }
+    }
+}
+
 /// One scenario of a several-device result.
 #[derive(Clone, Debug, Serialize)]
 pub struct LayoutScenarioDoc {
@@ -194,6 +205,9 @@ pub struct LayoutScenarioDoc {
     pub lambda2: f64,
     /// c̄ of intrinsic damping.
     pub intrinsic: f64,
+    /// The bending stiffness, if the cable was modelled as a tensioned beam.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bending: Option<BendingDoc>,
     /// The listed cable modes.
     pub modes: Vec<LayoutModeDoc>,
     /// The damper modes, one per device with a mass.
@@ -326,6 +340,12 @@ fn dashpot_n_s_per_m(network: &Network, p: &CableProperties) -> Option<f64> {
 pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutResultDoc {
     let problem = LayoutProblem::new(case);
     let e = &r.evaluation;
+    let positions: Vec<f64> = case
+        .devices
+        .iter()
+        .zip(&r.evaluation.values)
+        .filter_map(|(t, v)| t.value(v, "position"))
+        .collect();
     let physical = case.cable.physical().copied();
     let modes = &case.objective.modes;
     let hz = |s: usize, im: f64| {
@@ -352,6 +372,9 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             tension_factor: problem.scenarios[s].factor,
             lambda2: problem.scenarios[s].lambda2,
             intrinsic: problem.scenarios[s].intrinsic,
+            bending: case.bending.as_ref().and_then(|b| {
+                BendingDoc::of(b, &case.cable, problem.scenarios[s].factor, &positions)
+            }),
             modes: modes
                 .iter()
                 .filter_map(|&n| sc.spectrum.cable(n).map(|m| mode_doc(s, m, n)))
@@ -595,9 +618,9 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
     for (i, sc) in doc.scenarios.iter().enumerate() {
         let _ = writeln!(
             s,
-            "Scenario {i}: tension × {:.3}, λ² = {:.4}, c̄ = {:.3e}{}\n",
+            "Scenario {i}: tension × {:.3}, {}, c̄ = {:.3e}{}\n",
             sc.tension_factor,
-            sc.lambda2,
+            sc.model(),
             sc.intrinsic,
             if sc.verified { "" } else { " (NOT verified)" }
         );

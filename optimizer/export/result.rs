@@ -6,7 +6,7 @@
 //! and read back by `spec`. Its `format` number says which version of the document it is;
 //! a later version that changes a field's meaning raises it.
 
-use crate::case::{Case, VarName, VarSpec, rules};
+use crate::case::{Case, CaseBending, CaseCable, VarName, VarSpec, rules};
 use crate::model::limits::{self, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
 use crate::refine::Outcome;
@@ -188,8 +188,9 @@ pub struct BendingDoc {
     pub ends: String,
     /// ξ = L√(T/EI) at this tension.
     pub xi: f64,
-    /// ξ·a/L at the device (a its distance from the nearer end): below about 10 bending
-    /// changes a near-end damper's damping by more than 5 %.
+    /// ξ·a/L at the device (a its distance from the nearer end; with several devices, the
+    /// one nearest an end): below about 10 bending changes a near-end damper's damping by
+    /// more than 5 %.
     pub xi_at_device: f64,
     /// EI, N·m² (a physical cable).
     pub flexural_rigidity_n_m2: Option<f64>,
@@ -200,15 +201,26 @@ pub struct BendingDoc {
 impl BendingDoc {
     /// The bending of `case` at tension factor `factor` with a device at `position`, if any.
     pub fn new(case: &Case, factor: f64, position: f64) -> Option<Self> {
-        let (xi, ends) = case.bending_at(factor)?;
+        Self::of(case.bending.as_ref()?, &case.cable, factor, &[position])
+    }
+    /// The bending `bending` of `cable` at tension factor `factor` with devices at
+    /// `positions`.
+    pub fn of(
+        bending: &CaseBending,
+        cable: &CaseCable,
+        factor: f64,
+        positions: &[f64],
+    ) -> Option<Self> {
+        let xi = bending.xi_at(cable, factor);
         Some(Self {
-            ends: ends.name().into(),
+            ends: bending.ends.name().into(),
             xi,
-            xi_at_device: xi * position.min(1.0 - position),
-            flexural_rigidity_n_m2: case
-                .bending
-                .and_then(|b| b.flexural_rigidity_n_m2(&case.cable)),
-            neglected_lambda2: case.cable.lambda2_at(factor),
+            xi_at_device: positions
+                .iter()
+                .map(|r| xi * r.min(1.0 - r))
+                .fold(f64::INFINITY, f64::min),
+            flexural_rigidity_n_m2: bending.flexural_rigidity_n_m2(cable),
+            neglected_lambda2: cable.lambda2_at(factor),
         })
     }
     /// One line for a report: "tensioned beam ξ = …, clamped ends, ξ·a/L = … (λ² = … neglected)".
