@@ -751,19 +751,17 @@ mod tests {
         (diag, sines)
     }
 
-    /// The p×p matrix I + G·diag(Z) of the Galerkin model at the device points (G_ij =
-    /// Σ_k φ_k(r_i)φ_k(r_j)/d_k), and G·b/d·… pieces for the load: returns (M, g_load) with
-    /// g_load_i = Σ_k φ_k(r_i)·b_k/d_k.
+    /// The p×p matrix M = I + G·diag(Z) of the Galerkin model at the device points (G_ij =
+    /// Σ_k φ_k(r_i)φ_k(r_j)/d_k) and the load's displacements there, g_i = Σ_k φ_k(r_i)·b_k/d_k
+    /// (b_k = ∫φ_k): M·v(r) = g.
     fn galerkin_point_system(diag: &[C], sines: &[Vec<f64>], z: &[C]) -> (Vec<Vec<C>>, Vec<C>) {
-        let pi = std::f64::consts::PI;
         let p = sines.len();
-        let load = |k: usize| (1.0 - if k % 2 == 0 { 1.0 } else { -1.0 }) / (k as f64 * pi);
         let mut m = vec![vec![C::zero(); p]; p];
         let mut g_load = vec![C::zero(); p];
         for (k0, d) in diag.iter().enumerate() {
             let inv = d.recip();
             for i in 0..p {
-                g_load[i] += inv.scale(sines[i][k0] * load(k0 + 1));
+                g_load[i] += inv.scale(sines[i][k0] * sine_load(k0 + 1));
                 for j in 0..p {
                     m[i][j] += inv.scale(sines[i][k0] * sines[j][k0]) * z[j];
                 }
@@ -773,6 +771,15 @@ mod tests {
             row[i] += C::one();
         }
         (m, g_load)
+    }
+
+    /// ∫₀¹ sin(kπx) dx: 2/(kπ) for odd k, 0 for even.
+    fn sine_load(k: usize) -> f64 {
+        if k.is_multiple_of(2) {
+            0.0
+        } else {
+            2.0 / (k as f64 * std::f64::consts::PI)
+        }
     }
 
     fn to_matrix(m: &[Vec<C>]) -> nalgebra::DMatrix<nalgebra::Complex<f64>> {
@@ -829,7 +836,7 @@ mod tests {
                     let mut mid = C::zero();
                     for (k0, d) in diag.iter().enumerate() {
                         let k = k0 + 1;
-                        let load = (1.0 - if k % 2 == 0 { 1.0 } else { -1.0 }) / (k as f64 * pi);
+                        let load = sine_load(k);
                         let mut force = C::zero();
                         for j in 0..r.len() {
                             force += z[j] * C::new(y[j].re, y[j].im).scale(sines[j][k0]);
