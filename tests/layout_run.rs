@@ -668,6 +668,22 @@ fn device_lists_on_a_bending_cable() {
             assert!(!dir.path().join("bad-out").exists());
         }
     }
+    // A bridge: each cable's bending comes from its own row. Two like cables, one with the
+    // upper-bound EI of a 37-strand stay (clamped): bending lowers its dashpots' optimum.
+    let row = "length_m = 60.0\nmass_per_m = 45.0\ntension_n = 3.0e6\naxial_stiffness_n = 1.1e9\ninclination_deg = 60.0\ndiameter_m = 0.16\n";
+    let bridge = write(
+        &dir,
+        "bridge.toml",
+        &format!(
+            "name = \"b\"\n[[cables]]\nid = \"B1\"\n{row}flexural_rigidity_n_m2 = 4.8e5\nends = \"clamped\"\n[[cables]]\nid = \"B2\"\n{row}[[devices]]\nkind = \"viscous\"\n{near}{far}{objective}"
+        ),
+    );
+    let doc = json_of(&["run", &bridge, "--json", "--quiet", "--backend", "cpu"]);
+    let (b1, b2) = (&doc["cables"][0], &doc["cables"][1]);
+    assert_eq!(b1["scenarios"][0]["bending"]["ends"], "clamped", "{b1}");
+    assert!(b2["scenarios"][0].get("bending").is_none(), "{b2}");
+    let (z1, z2) = (f(&b1["objective"]["value"]), f(&b2["objective"]["value"]));
+    assert!(z1 < 0.97 * z2 && z1 > 0.8 * z2, "{z1} vs {z2}");
     // ξ ∝ √T: a tension factor that takes ξ below its range is refused, naming the factor.
     let robust = write(
         &dir,
