@@ -58,6 +58,14 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// given, owns the remaining root where its |β| is largest, complex or over-damped (real):
 /// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
 /// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).
+///
+/// A device whose own mode went over-damped (it claimed a real root) may keep a second root
+/// of its own in the complex plane: a heavy, heavily damped tuned inerter at 2 % of L
+/// (b̄ = 1, η = 1) has a root with ζ = 62 % whose shape peaks at the device and decays away
+/// from it, no standing wave. Numbered by Im S it would push every cable mode above it one
+/// number up (and out of an objective's list). Such a root, strongly damped
+/// ([`LOCALISED_MIN_ZETA`]) and with the cable's largest displacement at that device
+/// ([`LOCALISED_MIN_PARTICIPATION`]), is the device's too.
 pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
     let mut claims = Claims::new(roots.len(), real.len());
     for dev in layout.mass_devices() {
@@ -65,8 +73,36 @@ pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> La
             layout.amplitude_ratio(dev.index, s)
         });
     }
+    let split: Vec<usize> = layout
+        .mass_devices()
+        .iter()
+        .map(|d| d.index)
+        .filter(|&i| claims.real_owners.contains(&Some(i)))
+        .collect();
+    if !split.is_empty() {
+        for k in 0..roots.len() {
+            if claims.taken[k] || damping_ratio(roots[k]) < LOCALISED_MIN_ZETA {
+                continue;
+            }
+            let motions = crate::model::forced::layout_motions(layout, roots[k]);
+            if let Some(m) = motions.iter().find(|m| {
+                split.contains(&m.index) && m.participation >= LOCALISED_MIN_PARTICIPATION
+            }) {
+                claims.taken[k] = true;
+                claims.dampers.push((k, m.index));
+            }
+        }
+    }
     claims.finish(roots)
 }
+
+/// ζ from which a complex root may be a device's localised second root ([`label_layout`]):
+/// the heavy tuned inerters that have one sit at 22–62 %, far above any cable mode a device
+/// near an end can damp (the string's optimum is 0.52·a/L).
+pub const LOCALISED_MIN_ZETA: f64 = 0.2;
+/// |v| at the device over the cable's largest |v| from which a root counts as localised at
+/// it (a localised root has its maximum at the device: 1).
+pub const LOCALISED_MIN_PARTICIPATION: f64 = 0.99;
 
 /// §9's rule for one device beside a second dashpot ([`crate::model::Dashpot`]): a real
 /// root may be the dashpot's, so the device owns the root of largest |β|, complex or real,
@@ -151,6 +187,38 @@ pub fn damping_ratio(s: Complex<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_heavy_tuned_inerter_keeps_its_localised_root() {
+        // b̄ = 1 at 2 % of L, tuned to mode 1: with η = 1 and 2 its own mode splits into a real
+        // root and a strongly damped complex one (ζ 62 %, 23 %) localised at the device. The
+        // cable modes keep their numbers: mode n near the bare n, lightly damped, its shape a
+        // standing wave. (Numbered by Im S, the localised root was cable mode 2, then 3.)
+        use crate::model::network::Network;
+        for eta in [1.0, 2.0] {
+            let layout =
+                Layout::new(0.0, 0.0, vec![(0.02, Network::inerter(1.0, 1.0, eta))]).unwrap();
+            let spectrum = crate::roots::solve_modes(&layout, 4);
+            assert!(spectrum.verified);
+            for n in 1..=4 {
+                let s = spectrum.cable(n).unwrap().s.unwrap();
+                assert!(
+                    (s.im / n as f64 - 1.0).abs() < 0.05 && damping_ratio(s) < 0.05,
+                    "η {eta}: cable mode {n} at {s:?}"
+                );
+            }
+            let localised: Vec<_> = spectrum
+                .modes
+                .iter()
+                .filter(|m| m.label == Label::Damper && m.s.is_some_and(|s| s.im > 0.0))
+                .collect();
+            assert_eq!(localised.len(), 1, "η {eta}: {:?}", spectrum.modes);
+            let s = localised[0].s.unwrap();
+            assert!(damping_ratio(s) > 0.2, "{s:?}");
+            let m = crate::model::forced::layout_motions(&layout, s)[0];
+            assert!(m.participation > 0.999, "{m:?}");
+        }
+    }
 
     #[test]
     fn a_root_without_a_finite_amplitude_ratio_is_not_the_damper_mode() {
