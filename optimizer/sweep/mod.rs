@@ -70,11 +70,17 @@ pub struct SweepReport {
     pub axis_max: [Vec<(f64, f64)>; AXES],
 }
 
-/// ζ and |S| per mode index 0..=N from a verified spectrum.
-pub fn modal_values(spectrum: &Spectrum, modes: usize) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+/// ζ and |S| per mode index 0..=N from a verified spectrum. Mode 0 is the damper mode of a
+/// device that has one (`damper_mode`: a TMD); a viscous device's own over-damped root (a
+/// supported damper's relaxation) is left out, as the kernels' field leaves it out.
+pub fn modal_values(
+    spectrum: &Spectrum,
+    modes: usize,
+    damper_mode: bool,
+) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
     let mut zeta = Vec::with_capacity(modes + 1);
     let mut freq = Vec::with_capacity(modes + 1);
-    let damper = spectrum.damper();
+    let damper = spectrum.damper().filter(|_| damper_mode);
     zeta.push(damper.and_then(|m| m.zeta()));
     freq.push(damper.and_then(|m| m.freq()));
     for n in 1..=modes {
@@ -93,7 +99,8 @@ fn verify_top(job: &SweepJob, entries: &[(f64, u64)]) -> Vec<TopPoint> {
             let digits = job.digits(index);
             let system: System<f64> = job.system(&digits);
             let spectrum = solve_modes(&system, job.modes);
-            let (zeta, freq) = modal_values(&spectrum, job.modes);
+            let (zeta, freq) =
+                modal_values(&spectrum, job.modes, system.device.has_damper_mode());
             TopPoint {
                 index,
                 values: job.values(&digits),

@@ -265,10 +265,12 @@ impl<'a> Study<'a> {
     /// (NaN where the mode is not found).
     pub fn verified(&mut self, device: DeviceKind, p: &Point, k: usize) -> f64 {
         let started = Instant::now();
-        let spectrum = solve_modes(&system_of(device, p), k.max(1));
+        let system = system_of(device, p);
+        let spectrum = solve_modes(&system, k.max(1));
         self.out.solves += 1;
         self.out.solve_seconds += started.elapsed().as_secs_f64();
-        modal_values(&spectrum, k.max(1)).0[k].unwrap_or(f64::NAN)
+        modal_values(&spectrum, k.max(1), system.device.has_damper_mode()).0[k]
+            .unwrap_or(f64::NAN)
     }
 
     /// The maximum of ζ of mode index `k` over a parameter t ∈ [lo, hi] (golden section on
