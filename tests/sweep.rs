@@ -59,7 +59,11 @@ fn disagreements(grid: Grid, points: u64) -> Vec<(System<f64>, u32, f64)> {
             &solve_point(&system, &job.bare[digits[0]], modes, None, &options),
             modes,
         );
-        let (zeta, _) = modal_values(&solve_modes(&system, modes), modes);
+        let (zeta, _) = modal_values(
+            &solve_modes(&system, modes),
+            modes,
+            system.device.has_damper_mode(),
+        );
         let same = fast.status == STATUS_OK
             && (0..=modes).all(|k| zeta[k].is_some_and(|z| (z - fast.zeta[k]).abs() < 1e-8));
         if !same {
@@ -133,7 +137,7 @@ fn cpu_sweep_reductions_match_a_direct_evaluation() {
     let mut all: Vec<(f64, u64)> = (0..grid.points())
         .map(|i| {
             let sys: System<f64> = job.system(&job.digits(i));
-            let (zeta, _) = modal_values(&solve_modes(&sys, 3), 3);
+            let (zeta, _) = modal_values(&solve_modes(&sys, 3), 3, sys.device.has_damper_mode());
             (objective.term_by_mode(|m| zeta[m]), i)
         })
         .collect();

@@ -99,8 +99,7 @@ fn verify_top(job: &SweepJob, entries: &[(f64, u64)]) -> Vec<TopPoint> {
             let digits = job.digits(index);
             let system: System<f64> = job.system(&digits);
             let spectrum = solve_modes(&system, job.modes);
-            let (zeta, freq) =
-                modal_values(&spectrum, job.modes, system.device.has_damper_mode());
+            let (zeta, freq) = modal_values(&spectrum, job.modes, system.device.has_damper_mode());
             TopPoint {
                 index,
                 values: job.values(&digits),

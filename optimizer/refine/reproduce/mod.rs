@@ -269,8 +269,7 @@ impl<'a> Study<'a> {
         let spectrum = solve_modes(&system, k.max(1));
         self.out.solves += 1;
         self.out.solve_seconds += started.elapsed().as_secs_f64();
-        modal_values(&spectrum, k.max(1), system.device.has_damper_mode()).0[k]
-            .unwrap_or(f64::NAN)
+        modal_values(&spectrum, k.max(1), system.device.has_damper_mode()).0[k].unwrap_or(f64::NAN)
     }
 
     /// The maximum of ζ of mode index `k` over a parameter t ∈ [lo, hi] (golden section on
