@@ -294,14 +294,14 @@ impl Layout {
         let (mut vh, mut v1h) = (Jet::zero(), Jet::ONE);
         let mut at = 0.0;
         for dev in &self.devices {
-            (vh, v1h) = taut_segment(vh, v1h, w, taut_even(w, q, dev.position - at));
+            (vh, v1h) = taut_segment(vh, v1h, w, &even_functions(w, q, dev.position - at, false));
             let z = dev.ratio.eval(s);
             let d = Jet { v: z.d, d: z.dd };
             let g = ps * Jet { v: z.n, d: z.dn };
             (vh, v1h) = (d * vh, d * v1h + g * vh);
             at = dev.position;
         }
-        let (vh, _) = taut_segment(vh, v1h, w, taut_even(w, q, 1.0 - at));
+        let (vh, _) = taut_segment(vh, v1h, w, &even_functions(w, q, 1.0 - at, false));
         CharValue { f: vh.v, df: vh.d }
     }
 
@@ -501,55 +501,10 @@ fn segment(m: &[Jet; 6], w: Jet, e: &Even) -> [Jet; 6] {
     out
 }
 
-/// [`segment`] on the taut cable's two minors (m_vh, m_v′h), given (e0, e1).
+/// [`segment`] on the taut cable's two minors (m_vh, m_v′h).
 #[inline(always)]
-fn taut_segment(vh: Jet, v1h: Jet, w: Jet, (e0, e1): (Jet, Jet)) -> (Jet, Jet) {
-    (e0 * vh + e1 * v1h, w * e1 * vh + e0 * v1h)
-}
-
-/// e0 and e1 of [`even_functions`] alone (the taut cable's), on the same scale σ.
-#[inline(always)]
-fn taut_even(w: Jet, q: C, l: f64) -> (Jet, Jet) {
-    let z = q.scale(l);
-    let x = w.v.scale(l * l);
-    let size2 = x.norm_sqr();
-    let (e0, e1, d0, d1) = if size2 < SERIES_BELOW * SERIES_BELOW {
-        let sigma = (-z.re.abs()).exp();
-        let size = size2.sqrt();
-        let (mut s0, mut s1, mut t0, mut t1) = (C::zero(), C::zero(), C::zero(), C::zero());
-        let (mut power, mut power_prev, mut size_k) = (C::one(), C::zero(), 1.0);
-        for k in 0..SERIES_TERMS {
-            let (a0, a1) = (INV_FACTORIAL[2 * k], INV_FACTORIAL[2 * k + 1]);
-            if size_k * a0 < SERIES_CUTOFF {
-                break;
-            }
-            let kf = k as f64;
-            s0 += power.scale(a0);
-            s1 += power.scale(a1);
-            t0 += power_prev.scale(kf * a0);
-            t1 += power_prev.scale(kf * a1);
-            power_prev = power;
-            power *= x;
-            size_k *= size;
-        }
-        let l2 = l * l;
-        (
-            s0.scale(sigma),
-            s1.scale(l * sigma),
-            t0.scale(sigma * l2),
-            t1.scale(l * sigma * l2),
-        )
-    } else {
-        let (sh, ch) = scaled_sinh_cosh(z);
-        let e1 = sh / q;
-        (
-            ch,
-            e1,
-            e1.scale(0.5 * l),
-            (ch.scale(l) - e1).scale(0.5) / w.v,
-        )
-    };
-    (Jet { v: e0, d: d0 * w.d }, Jet { v: e1, d: d1 * w.d })
+fn taut_segment(vh: Jet, v1h: Jet, w: Jet, e: &Even) -> (Jet, Jet) {
+    (e.e0 * vh + e.e1 * v1h, w * e.e1 * vh + e.e0 * v1h)
 }
 
 /// A device's map on the minors, times its D: v′ gains g·v (g = πS·N), every state D.
