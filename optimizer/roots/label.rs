@@ -80,11 +80,11 @@ pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> La
         .filter(|&i| claims.real_owners.contains(&Some(i)))
         .collect();
     if !split.is_empty() {
-        for k in 0..roots.len() {
-            if claims.taken[k] || damping_ratio(roots[k]) < LOCALISED_MIN_ZETA {
+        for (k, &root) in roots.iter().enumerate() {
+            if claims.taken[k] || damping_ratio(root) < LOCALISED_MIN_ZETA {
                 continue;
             }
-            let motions = crate::model::forced::layout_motions(layout, roots[k]);
+            let motions = crate::model::forced::layout_motions(layout, root);
             if let Some(m) = motions.iter().find(|m| {
                 split.contains(&m.index) && m.participation >= LOCALISED_MIN_PARTICIPATION
             }) {
