@@ -38,10 +38,7 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
         roots
             .iter()
             .enumerate()
-            .filter_map(|(i, &s)| device.amplitude_ratio(s).map(|b| (i, b.abs())))
-            // A root on the device's own root (a massless TMD) has no finite |β|: never
-            // label by NaN or ∞.
-            .filter(|(_, b)| b.is_finite())
+            .filter_map(|(i, &s)| finite_beta(device, s).map(|b| (i, b)))
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
     };
@@ -114,12 +111,7 @@ pub fn label_beside_dashpot(
 ) -> Labelled {
     let mut claims = Claims::new(roots.len(), real.len());
     if device.has_damper_mode() {
-        claims.claim(0, roots, real, |s| {
-            device
-                .amplitude_ratio(s)
-                .map(|b| b.abs())
-                .filter(|b| b.is_finite())
-        });
+        claims.claim(0, roots, real, |s| finite_beta(device, s));
     }
     claims.finish(roots)
 }
@@ -177,6 +169,16 @@ impl Claims {
             cable,
         }
     }
+}
+
+/// |β| of `device` at `s`, where finite: a root on the device's own root (a massless TMD), or
+/// an over-damped root next to the TMD's own real root, has β = 0/0, and no root is labelled
+/// or reported by NaN or ∞.
+pub fn finite_beta(device: &Device<f64>, s: Complex<f64>) -> Option<f64> {
+    device
+        .amplitude_ratio(s)
+        .map(|b| b.abs())
+        .filter(|b| b.is_finite())
 }
 
 /// ζ = −Re S/|S|.

@@ -172,10 +172,7 @@ impl Modal for System<f64> {
     fn amplitude_ratio(&self, s: Complex<f64>, _: Option<usize>) -> Option<f64> {
         // At an over-damped root next to the TMD's own real root β is 0/0: reported only
         // where finite.
-        self.device
-            .amplitude_ratio(s)
-            .map(|b| b.abs())
-            .filter(|b| b.is_finite())
+        super::label::finite_beta(&self.device, s)
     }
 }
 
