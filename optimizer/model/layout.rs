@@ -953,6 +953,41 @@ mod tests {
     }
 
     #[test]
+    fn four_devices_on_a_very_slender_beam_are_the_string_s() {
+        // ξ = 10⁵ (the top of the range): the beam's roots with four devices (a dashpot, a TMD
+        // and a tuned inerter 2·10⁻⁶ L apart, a negative spring) tend to the string's
+        // transfer-matrix roots, O(1/ξ) away, through the compound-matrix code's whole range
+        // of scales (boundary layers of width 10⁻⁵).
+        let devices = vec![
+            (0.02, Network::viscous(3.0, None, None)),
+            (0.3, Network::tmd(0.02, 1.0, 0.1)),
+            (0.300002, Network::inerter(0.1, 2.0, 0.05)),
+            (0.99, Network::Spring(-0.5)),
+        ];
+        let string = Layout::new(0.0, 0.0, devices.clone()).unwrap();
+        let reference = crate::roots::solve_modes(&string, 3);
+        for ends in Ends::ALL {
+            let beam = Layout::new(0.0, 0.0, devices.clone())
+                .unwrap()
+                .with_bending(1e5, ends)
+                .unwrap();
+            beam.check_stable().unwrap();
+            let spectrum = crate::roots::solve_modes(&beam, 3);
+            assert!(spectrum.verified);
+            for n in 1..=3 {
+                let (a, b) = (
+                    spectrum.cable(n).unwrap().s.unwrap(),
+                    reference.cable(n).unwrap().s.unwrap(),
+                );
+                assert!(
+                    (a - b).abs() < 1e-4 * b.abs(),
+                    "{ends:?} mode {n}: {a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn beam_derivative_matches_finite_differences() {
         // F carries e^{−Re σ}, σ = p₁ + p₂ (module docs of model/layout/beam.rs): unscale,
         // then difference, away from and within the degeneracy guard.
