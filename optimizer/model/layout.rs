@@ -1,6 +1,6 @@
 //! Several linear devices on one cable, and intrinsic cable damping: the transfer-matrix
 //! characteristic function of MODEL.md §9, for the taut and the sagging cable; with bending
-//! stiffness (the tensioned beam of §10) in [`beam`], through the same [`Layout`].
+//! stiffness (the tensioned beam of §10) in `layout/beam.rs`, through the same [`Layout`].
 //!
 //! Nondimensional, x = X/L in [0, 1]; the in-plane deflection v obeys
 //! v'' − q²·v = h, q² = π²(S² + c̄S) (c̄ = c/(mω0), the mass-proportional cable damping),
@@ -70,7 +70,7 @@ pub struct Layout {
     /// The devices, by increasing position.
     pub devices: Vec<Attached>,
     /// Bending stiffness: ξ = L√(T/EI) and the end conditions (the taut cable only; `None`:
-    /// a string). See [`beam`].
+    /// a string). See `layout/beam.rs`.
     pub bending: Option<(f64, Ends)>,
 }
 
