@@ -954,6 +954,90 @@ mod tests {
     }
 
     #[test]
+    fn random_beam_layouts_have_the_boundary_value_problem_s_roots() {
+        // The fixed sets above, randomised (fixed seed, 300 cases): 1–4 devices of five kinds at random
+        // positions, ξ log-uniform in 5–2000, either ends, S anywhere in the band the
+        // solver searches (the degeneracy guard included). At each S two device sets at the
+        // same positions give the same det·ΠD_j/F.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut network = |u: &mut dyn FnMut() -> f64| -> Network {
+            let x = u();
+            match (u() * 5.0) as usize {
+                0 => Network::viscous(0.05 + 5.0 * x, None, None),
+                1 => Network::tmd(0.005 + 0.05 * x, 0.7 + u(), 0.02 + 0.5 * u()),
+                2 => Network::inerter(0.01 + x, 0.7 + u(), 0.02 + 0.5 * u()),
+                3 => Network::viscous(0.1 + 3.0 * x, Some(0.5 + 5.0 * u()), None),
+                _ => Network::viscous(0.1 + 3.0 * x, None, Some(1.0 + 50.0 * u())),
+            }
+        };
+        for case in 0..300 {
+            let p = 1 + (uniform() * 4.0) as usize;
+            let mut positions: Vec<f64> = Vec::new();
+            while positions.len() < p {
+                let r = 0.01 + 0.98 * uniform();
+                if positions.iter().all(|q: &f64| (q - r).abs() > 0.01) {
+                    positions.push(r);
+                }
+            }
+            let guard = case % 10 == 0;
+            // Inside the guard circle around ξ/2π the string-like family grows like e^{ξ/2}
+            // over a piece: the boundary-value problem (unscaled) overflows beyond ξ ≈ 200.
+            let xi = 5.0 * (if guard { 40f64 } else { 400f64 }).powf(uniform());
+            let ends = if uniform() < 0.5 {
+                Ends::Clamped
+            } else {
+                Ends::Hinged
+            };
+            let s = if guard {
+                C::new(
+                    xi / (2.0 * PI) * (1.0 + 0.002 * (uniform() - 0.5)),
+                    0.01 * uniform(),
+                )
+            } else {
+                C::new(-3.0 * uniform() + 0.2, 8.0 * uniform())
+            };
+            let ratio = |devices: Vec<(f64, Network)>| {
+                let layout = Layout::new(0.0, 0.0, devices)
+                    .unwrap()
+                    .with_bending(xi, ends)
+                    .unwrap();
+                let mut prod_d = C::one();
+                let terms: Vec<(f64, C)> = layout
+                    .devices
+                    .iter()
+                    .map(|d| {
+                        let z = d.ratio.eval(s);
+                        prod_d *= z.d;
+                        (d.position, s.scale(PI) * z.n / z.d)
+                    })
+                    .collect();
+                let f = layout.characteristic(s);
+                assert!(f.f.is_finite() && f.df.is_finite(), "F {f:?}");
+                crate::model::beam_field::determinant_with(s, &terms, xi, ends) * prod_d / f.f
+            };
+            let first: Vec<(f64, Network)> = positions
+                .iter()
+                .map(|&r| (r, network(&mut uniform)))
+                .collect();
+            let second: Vec<(f64, Network)> = positions
+                .iter()
+                .map(|&r| (r, network(&mut uniform)))
+                .collect();
+            let (a, b) = (ratio(first.clone()), ratio(second.clone()));
+            assert!(
+                (b / a - C::one()).abs() < 1e-7,
+                "case {case}: {ends:?} ξ {xi} S {s:?} {first:?} / {second:?}: {a:?} vs {b:?}"
+            );
+        }
+    }
+
+    #[test]
     fn four_devices_on_a_very_slender_beam_are_the_string_s() {
         // ξ = 10⁵ (the top of the range): the beam's roots with four devices (a dashpot, a TMD
         // and a tuned inerter 2·10⁻⁶ L apart, a negative spring) tend to the string's
