@@ -966,7 +966,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut network = |u: &mut dyn FnMut() -> f64| -> Network {
+        let network = |u: &mut dyn FnMut() -> f64| -> Network {
             let x = u();
             match (u() * 5.0) as usize {
                 0 => Network::viscous(0.05 + 5.0 * x, None, None),
