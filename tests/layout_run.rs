@@ -631,10 +631,6 @@ fn device_lists_on_a_bending_cable() {
         ),
         ("[cable]\nlambda2 = 0\nbending_xi = 100\n", "cable.ends"),
         (
-            "[cable]\nlambda2 = 0\nbending_xi = 100\nends = \"clamped\"\nintrinsic_damping_ratio = 0.001\n",
-            "cable.intrinsic_damping_ratio",
-        ),
-        (
             "[cable]\nlambda2 = 0\nflexural_rigidity_n_m2 = 1e6\nends = \"clamped\"\n",
             "cable.flexural_rigidity_n_m2",
         ),
@@ -668,6 +664,32 @@ fn device_lists_on_a_bending_cable() {
             assert!(!dir.path().join("bad-out").exists());
         }
     }
+    // Intrinsic damping on the beam (the bare beam's mode-1 ζ = 0.1 %): the one-device
+    // pipeline (System's terms through the beam's function with c̄) and the list agree, and
+    // the damping required is checked on the total, about the device's part plus the bare
+    // cable's (the dashpot hardly changes mode 1's shape where the cable moves).
+    let damped = beam.replace(
+        "ends = \"clamped\"\n",
+        "ends = \"clamped\"\nintrinsic_damping_ratio = 0.001\n",
+    );
+    let one = write(
+        &dir,
+        "one-damped.toml",
+        &format!("{damped}[device]\nkind = \"viscous\"\n[design]\n{near}{objective}"),
+    );
+    let list = write(
+        &dir,
+        "list-damped.toml",
+        &format!("{damped}[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za_d, zb_d) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za_d - zb_d).abs() < 1e-4 * za_d, "{za_d} vs {zb_d}");
+    assert!(
+        (zb_d - (zb + 0.001)).abs() < 2e-4 * zb,
+        "{zb_d} vs {zb} + 0.001"
+    );
     // A bridge: each cable's bending comes from its own row. Two like cables, one with the
     // upper-bound EI of a 37-strand stay (clamped): bending lowers its dashpots' optimum.
     let row = "length_m = 60.0\nmass_per_m = 45.0\ntension_n = 3.0e6\naxial_stiffness_n = 1.1e9\ninclination_deg = 60.0\ndiameter_m = 0.16\n";

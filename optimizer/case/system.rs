@@ -296,12 +296,11 @@ pub(super) fn read_devices(
 
 /// c̄ = 2ζ1ω1 of the bare cable with mode-1 ratio `intrinsic` (the root S² + c̄S + ω1² = 0 has
 /// ζ = c̄/(2ω1)).
-pub fn intrinsic_coefficient(lambda2: f64, intrinsic: f64) -> f64 {
+pub fn intrinsic_coefficient(model: &crate::model::CableModel<f64>, intrinsic: f64) -> f64 {
     if intrinsic == 0.0 {
         return 0.0;
     }
-    let model = crate::model::CableModel::from_lambda2(lambda2);
-    2.0 * intrinsic * bare_modes(&model, 1)[0].freq
+    2.0 * intrinsic * bare_modes(model, 1)[0].freq
 }
 
 /// The cable of one tension scenario as the characteristic function takes it.
@@ -321,7 +320,16 @@ impl ScenarioCable {
     /// The scenario at tension factor `f` of `cable` with mode-1 intrinsic ratio `intrinsic`
     /// (c̄ scales as 1/√f: the damping coefficient stays, ω0 ∝ √T) and `bending`.
     pub fn at(cable: &CaseCable, intrinsic: f64, bending: Option<&CaseBending>, f: f64) -> Self {
-        let c_bar = intrinsic_coefficient(cable.lambda2_at(1.0), intrinsic);
+        let nominal = crate::model::CableModel::with_bending(
+            if bending.is_some() {
+                0.0
+            } else {
+                cable.lambda2_at(1.0)
+            },
+            bending.map(|b| (b.xi_at(cable, 1.0), b.ends)),
+        )
+        .expect("a bending cable is modelled taut");
+        let c_bar = intrinsic_coefficient(&nominal, intrinsic);
         ScenarioCable {
             factor: f,
             lambda2: if bending.is_some() {
@@ -458,12 +466,6 @@ fn cable_and_intrinsic(
         },
     };
     let (cable, bending) = cable_and_bending(c, &t);
-    if bending.is_some() && intrinsic > 0.0 {
-        c.fail(
-            "cable.intrinsic_damping_ratio",
-            "intrinsic damping is modelled on the string and the sagging cable, not yet with bending stiffness",
-        );
-    }
     (cable, intrinsic, bending)
 }
 

@@ -142,7 +142,7 @@ pub fn validate(
         cable.as_ref(),
         &tension_factors,
     );
-    let intrinsic_damping_ratio = intrinsic_damping(&mut c, file.cable.as_ref(), bending.is_some());
+    let intrinsic_damping_ratio = intrinsic_damping(&mut c, file.cable.as_ref());
     let adaptive_damping = adaptive_damping(&mut c, robust, device, &vars);
     let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
     let solver = solver_settings(&mut c, file.solver.as_ref());
@@ -192,24 +192,15 @@ pub fn validate(
     })
 }
 
-/// `cable.intrinsic_damping_ratio`: the bare mode-1 ζ of mass-proportional cable damping, on
-/// the string or the sagging cable (0 without it).
-fn intrinsic_damping(c: &mut Checker, s: Option<&CableSection>, bending: bool) -> f64 {
+/// `cable.intrinsic_damping_ratio`: the bare mode-1 ζ of mass-proportional cable damping (0
+/// without it); with bending, the beam's mode 1.
+fn intrinsic_damping(c: &mut Checker, s: Option<&CableSection>) -> f64 {
     let path = "cable.intrinsic_damping_ratio";
     let Some(v) = s.and_then(|s| s.intrinsic_damping_ratio) else {
         return 0.0;
     };
-    let Some(v) = c.number(path, Some(v), &limits::INTRINSIC_DAMPING_RATIO) else {
-        return 0.0;
-    };
-    if bending && v > 0.0 {
-        c.fail(
-            path,
-            "intrinsic damping is modelled on the string and the sagging cable, not yet with bending stiffness",
-        );
-        return 0.0;
-    }
-    v
+    c.number(path, Some(v), &limits::INTRINSIC_DAMPING_RATIO)
+        .unwrap_or(0.0)
 }
 
 /// A `[cable]` table (already free of fields the caller handles) read and checked: its shape,

@@ -124,9 +124,9 @@ fn system(
     (m, rhs)
 }
 
-/// κ² = π²S² at a root S.
-fn kappa2_at(s: C) -> C {
-    (s * s).scale(std::f64::consts::PI.powi(2))
+/// κ² = π²(S² + c̄S) at a root S with intrinsic damping c̄.
+fn kappa2_at(s: C, intrinsic: f64) -> C {
+    (s * s + s.scale(intrinsic)).scale(std::f64::consts::PI.powi(2))
 }
 
 impl BeamField {
@@ -225,14 +225,14 @@ impl BeamField {
     /// The free vibration at a root S (κ² = π²S²) with device term `zd`: the null vector of
     /// the unloaded problem, unnormalised.
     pub fn free(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
-        Self::free_with(s, &[(a, zd)], xi, ends)
+        Self::free_with(s, 0.0, &[(a, zd)], xi, ends)
     }
 
-    /// [`Self::free`] with several devices. LU with full pivoting, P·M·Q = L·U: at a root the
+    /// [`Self::free`] with several devices and intrinsic damping c̄. LU with full pivoting, P·M·Q = L·U: at a root the
     /// last pivot is the one that vanishes, so U·y = 0 with y_n = 1 solved upwards and x = Q·y
     /// (checked against the smallest singular vector, [`Self::free_by_svd`], in a test).
-    pub fn free_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
-        let kappa2 = kappa2_at(s);
+    pub fn free_with(s: C, intrinsic: f64, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
+        let kappa2 = kappa2_at(s, intrinsic);
         let (m, _) = system(kappa2, devices, xi, ends);
         let n = m.nrows();
         let lu = m.full_piv_lu();
@@ -244,7 +244,7 @@ impl BeamField {
             y[i] = -sum / u[(i, i)];
         }
         if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-            return Self::free_by_svd_with(s, devices, xi, ends);
+            return Self::free_by_svd_with(s, intrinsic, devices, xi, ends);
         }
         lu.q().inv_permute_rows(&mut y);
         Self::from_solution(families(kappa2, xi), cuts(devices), &y, C::zero())
@@ -252,11 +252,11 @@ impl BeamField {
 
     /// [`Self::free`] by the smallest singular vector of the unloaded problem.
     pub fn free_by_svd(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> Self {
-        Self::free_by_svd_with(s, &[(a, zd)], xi, ends)
+        Self::free_by_svd_with(s, 0.0, &[(a, zd)], xi, ends)
     }
 
-    fn free_by_svd_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
-        let kappa2 = kappa2_at(s);
+    fn free_by_svd_with(s: C, intrinsic: f64, devices: &[(f64, C)], xi: f64, ends: Ends) -> Self {
+        let kappa2 = kappa2_at(s, intrinsic);
         let (m, _) = system(kappa2, devices, xi, ends);
         let n = m.nrows();
         let svd = m.svd(false, true);
@@ -272,12 +272,15 @@ impl BeamField {
 /// The determinant of the unloaded problem at S with device term `zd`: zero exactly at the
 /// roots (a normalisation that depends on S, unlike the characteristic function's).
 pub fn determinant(s: C, zd: C, a: f64, xi: f64, ends: Ends) -> C {
-    determinant_with(s, &[(a, zd)], xi, ends)
+    determinant_with(s, 0.0, &[(a, zd)], xi, ends)
 }
 
-/// [`determinant`] with several devices, (position, Z·L/T) by increasing position.
-pub fn determinant_with(s: C, devices: &[(f64, C)], xi: f64, ends: Ends) -> C {
-    c(system(kappa2_at(s), devices, xi, ends).0.determinant())
+/// [`determinant`] with several devices, (position, Z·L/T) by increasing position, and
+/// intrinsic damping c̄.
+pub fn determinant_with(s: C, intrinsic: f64, devices: &[(f64, C)], xi: f64, ends: Ends) -> C {
+    c(system(kappa2_at(s, intrinsic), devices, xi, ends)
+        .0
+        .determinant())
 }
 
 #[cfg(test)]

@@ -422,11 +422,11 @@ impl<F: Real> System<F> {
         Some(self)
     }
 
-    /// The same system with intrinsic cable damping c̄ (string or sagging cable).
+    /// The same system with intrinsic cable damping c̄ (string, sagging cable or beam).
     pub fn with_intrinsic(mut self, intrinsic: F) -> Self {
         assert!(
-            intrinsic == F::ZERO || (self.model.bending().is_none() && self.dashpot.is_none()),
-            "intrinsic damping is modelled on the string and the sagging cable with one device"
+            intrinsic == F::ZERO || self.dashpot.is_none(),
+            "intrinsic damping is modelled with one device, or with a device list"
         );
         self.intrinsic = intrinsic;
         self
@@ -434,12 +434,20 @@ impl<F: Real> System<F> {
 
     /// The terms of the damped cable (f64, cast), see [`Self::intrinsic`].
     fn intrinsic_terms(&self, s: Complex<F>) -> Terms<F> {
-        let (d, n) = super::layout::one_device_terms(
+        let (lambda2, intrinsic, position) = (
             self.model.lambda2().to_f64(),
             self.intrinsic.to_f64(),
             self.position.to_f64(),
-            s.cast(),
         );
+        let (d, n) = match self.model.bending() {
+            Some((xi, ends)) => super::layout::one_device_beam_terms(
+                (xi.to_f64(), ends),
+                intrinsic,
+                position,
+                s.cast(),
+            ),
+            None => super::layout::one_device_terms(lambda2, intrinsic, position, s.cast()),
+        };
         Terms {
             td: d.f.cast(),
             tn: n.f.cast(),

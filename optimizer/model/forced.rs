@@ -118,10 +118,10 @@ pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> 
 /// system at a root; (A, B, p) is its null vector.
 fn free_field(system: &System<f64>, s: C) -> FreeField {
     match system.model {
-        CableModel::Beam { xi, ends } => FreeField::Beam(BeamField::free(
+        CableModel::Beam { xi, ends } => FreeField::Beam(BeamField::free_with(
             s,
-            device_term(&system.device, s),
-            system.position,
+            system.intrinsic,
+            &[(system.position, device_term(&system.device, s))],
             xi,
             ends,
         )),
@@ -241,7 +241,7 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
     let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
         Some((xi, ends)) => {
             let terms = beam_device_terms(layout, s);
-            let field = BeamField::free_with(s, &terms, xi, ends);
+            let field = BeamField::free_with(s, layout.intrinsic, &terms, xi, ends);
             let at = terms
                 .iter()
                 .map(|&(r, z)| {
@@ -357,7 +357,7 @@ struct StringField {
 }
 
 fn string_field(system: &System<f64>, s: C) -> StringField {
-    let k = kappa(s, 0.0);
+    let k = kappa(s, system.intrinsic);
     let r1 = system.position;
     let r2 = 1.0 - r1;
     let lambda2 = system.model.lambda2();
@@ -709,14 +709,19 @@ mod tests {
         ];
         let cases = cases.map(|(l, d, n, r)| (l, None, d, n, r));
         let beams = beams.map(|(b, d, n, r)| (0.0, b, d, n, r));
-        for (lambda2, bending, device, network, position) in cases.into_iter().chain(beams) {
+        // With intrinsic damping too (c̄ = 0.05, exaggerated: mode 1's ζ 2.5 %).
+        let all = cases.into_iter().chain(beams);
+        for ((lambda2, bending, device, network, position), c_bar) in
+            all.flat_map(|c| [(c.clone(), 0.0), (c, 0.05)])
+        {
             let model = CableModel::with_bending(lambda2, bending).unwrap();
-            let sys = System::new(model, device, position);
-            let mut layout = Layout::new(lambda2, 0.0, vec![(position, network)]).unwrap();
+            let sys = System::new(model, device, position).with_intrinsic(c_bar);
+            let mut layout = Layout::new(lambda2, c_bar, vec![(position, network)]).unwrap();
             if let Some((xi, ends)) = bending {
                 layout = layout.with_bending(xi, ends).unwrap();
             }
             let spectrum = crate::roots::solve_modes(&sys, 3);
+            assert!(spectrum.verified);
             for n in 1..=3 {
                 let s = spectrum.cable(n).unwrap().s.unwrap();
                 let m = layout_motions(&layout, s)[0];
@@ -807,9 +812,10 @@ mod tests {
                 (0.96, Network::viscous(4.0, None, Some(50.0))),
             ],
         ];
-        for xi in [20.0, 60.0] {
+        // ξ = 60 with intrinsic damping c̄ = 0.05 (κ² = π²(S² + c̄S) in both).
+        for (xi, c_bar) in [(20.0, 0.0), (60.0, 0.0), (60.0, 0.05)] {
             for set in &sets {
-                let layout = Layout::new(0.0, 0.0, set.clone())
+                let layout = Layout::new(0.0, c_bar, set.clone())
                     .unwrap()
                     .with_bending(xi, Ends::Hinged)
                     .unwrap();
@@ -823,7 +829,7 @@ mod tests {
                 };
                 for freq in [0.5, 0.97, 1.6, 2.3] {
                     let s = C::new(0.0, freq);
-                    let kappa2 = (s * s).scale(pi * pi);
+                    let kappa2 = (s * s + s.scale(c_bar)).scale(pi * pi);
                     let (diag, sines) = hinged_galerkin(kappa2, xi, &r, n);
                     let z = terms(s);
                     let (m, g_load) = galerkin_point_system(&diag, &sines, &z);
@@ -843,7 +849,7 @@ mod tests {
                         }
                         mid += ((C::real(load) - force) / *d).scale((k as f64 * pi * 0.5).sin());
                     }
-                    let ours = layout.midspan(freq, 0.0);
+                    let ours = layout.midspan(freq, c_bar);
                     assert!(
                         (ours - mid).abs() < 1e-8 * mid.abs(),
                         "ξ {xi} {} devices ω {freq}: {ours:?} vs {mid:?}",
@@ -856,7 +862,7 @@ mod tests {
                 assert!(spectrum.verified);
                 for mode in 1..=3 {
                     let s = spectrum.cable(mode).unwrap().s.unwrap();
-                    let kappa2 = (s * s).scale(pi * pi);
+                    let kappa2 = (s * s + s.scale(c_bar)).scale(pi * pi);
                     let (diag, sines) = hinged_galerkin(kappa2, xi, &r, n);
                     let z = terms(s);
                     let (m, _) = galerkin_point_system(&diag, &sines, &z);

@@ -213,7 +213,7 @@ impl Layout {
     }
 
     /// The layout on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (MODEL.md §10).
-    /// Bending is modelled on the taut cable without intrinsic damping, as for one device.
+    /// Bending is modelled on the taut cable, as for one device.
     pub fn with_bending(self, xi: f64, ends: Ends) -> Result<Layout, LayoutError> {
         if !(xi.is_finite() && xi > 0.0) {
             return Err(LayoutError::Cable {
@@ -226,13 +226,6 @@ impl Layout {
                 field: "lambda2",
                 value: self.lambda2,
                 why: "sag is not modelled with bending stiffness",
-            });
-        }
-        if self.intrinsic != 0.0 {
-            return Err(LayoutError::Bending {
-                field: "intrinsic damping",
-                value: self.intrinsic,
-                why: "intrinsic damping is not modelled with bending stiffness",
             });
         }
         Ok(Layout {
@@ -252,7 +245,12 @@ impl Layout {
     /// F(S) and dF/dS (module docs).
     pub fn characteristic(&self, s: C) -> CharValue<f64> {
         if let Some((xi, ends)) = self.bending {
-            return beam::characteristic(s, xi, ends, &|z| self.beam_points(z));
+            let beam = beam::Beam {
+                xi,
+                ends,
+                intrinsic: self.intrinsic,
+            };
+            return beam::characteristic(s, beam, &|z| self.beam_points(z));
         }
         let (ps, w, q) = jets(s, self.intrinsic);
         if self.lambda2 == 0.0 {
@@ -446,6 +444,38 @@ pub fn one_device_terms(
     let td = segment(&near, w, &far);
     let tn = segment(&device(&near, Jet::zero(), ps), w, &far);
     (end_value(&td, lambda2), end_value(&tn, lambda2))
+}
+
+/// [`one_device_terms`] on the tensioned beam (ξ, ends) with intrinsic damping: the
+/// several-device function ([`beam`]) with the device's map at D = 1, N = 0 (t_D) and at
+/// D = 0, πS·N = πS (t_N), on one scale.
+pub fn one_device_beam_terms(
+    (xi, ends): (f64, Ends),
+    intrinsic: f64,
+    position: f64,
+    s: C,
+) -> (CharValue<f64>, CharValue<f64>) {
+    let beam = beam::Beam {
+        xi,
+        ends,
+        intrinsic,
+    };
+    // The points are evaluated at the guard's nodes too: t_N's πS is the node's.
+    let td = beam::characteristic(s, beam, &|_| {
+        vec![beam::Point {
+            position,
+            d: Jet::ONE,
+            qn: Jet::zero(),
+        }]
+    });
+    let tn = beam::characteristic(s, beam, &|z| {
+        vec![beam::Point {
+            position,
+            d: Jet::zero(),
+            qn: jets(z, 0.0).0,
+        }]
+    });
+    (td, tn)
 }
 
 /// πS and w = q² = π²(S² + c̄S) at `s`, with their S-derivatives, and q = √w.
@@ -914,7 +944,10 @@ mod tests {
                     C::new(-2.0, 0.0),
                     C::new(0.05, 4.2),
                 ] {
-                    for with_third in [false, true] {
+                    // Intrinsic damping enters both as κ² = π²(S² + c̄S).
+                    for (with_third, c_bar) in
+                        [(false, 0.0), (true, 0.0), (false, 0.05), (true, 0.05)]
+                    {
                         let ratios: Vec<C> = sets
                             .iter()
                             .map(|set| {
@@ -922,7 +955,7 @@ mod tests {
                                 if with_third {
                                     devices.push(third.clone());
                                 }
-                                let layout = Layout::new(0.0, 0.0, devices)
+                                let layout = Layout::new(0.0, c_bar, devices)
                                     .unwrap()
                                     .with_bending(xi, ends)
                                     .unwrap();
@@ -936,15 +969,16 @@ mod tests {
                                         (d.position, s.scale(PI) * z.n / z.d)
                                     })
                                     .collect();
-                                let det =
-                                    crate::model::beam_field::determinant_with(s, &terms, xi, ends);
+                                let det = crate::model::beam_field::determinant_with(
+                                    s, c_bar, &terms, xi, ends,
+                                );
                                 det * prod_d / layout.characteristic(s).f
                             })
                             .collect();
                         for r in &ratios[1..] {
                             assert!(
                                 (*r / ratios[0] - C::one()).abs() < 1e-8,
-                                "{ends:?} ξ {xi} S {s:?} third {with_third}: {ratios:?}"
+                                "{ends:?} ξ {xi} c̄ {c_bar} S {s:?} third {with_third}: {ratios:?}"
                             );
                         }
                     }
@@ -994,16 +1028,20 @@ mod tests {
             } else {
                 Ends::Hinged
             };
+            let c_bar = if uniform() < 0.5 {
+                0.0
+            } else {
+                0.1 * uniform()
+            };
+            // The families meet where S² + c̄S = ξ²/(4π²).
+            let meet = 0.5 * ((c_bar * c_bar + xi * xi / (PI * PI)).sqrt() - c_bar);
             let s = if guard {
-                C::new(
-                    xi / (2.0 * PI) * (1.0 + 0.002 * (uniform() - 0.5)),
-                    0.01 * uniform(),
-                )
+                C::new(meet * (1.0 + 0.002 * (uniform() - 0.5)), 0.01 * uniform())
             } else {
                 C::new(-3.0 * uniform() + 0.2, 8.0 * uniform())
             };
             let ratio = |devices: Vec<(f64, Network)>| {
-                let layout = Layout::new(0.0, 0.0, devices)
+                let layout = Layout::new(0.0, c_bar, devices)
                     .unwrap()
                     .with_bending(xi, ends)
                     .unwrap();
@@ -1019,7 +1057,8 @@ mod tests {
                     .collect();
                 let f = layout.characteristic(s);
                 assert!(f.f.is_finite() && f.df.is_finite(), "F {f:?}");
-                crate::model::beam_field::determinant_with(s, &terms, xi, ends) * prod_d / f.f
+                crate::model::beam_field::determinant_with(s, c_bar, &terms, xi, ends) * prod_d
+                    / f.f
             };
             let first: Vec<(f64, Network)> = positions
                 .iter()
@@ -1032,8 +1071,47 @@ mod tests {
             let (a, b) = (ratio(first.clone()), ratio(second.clone()));
             assert!(
                 (b / a - C::one()).abs() < 1e-7,
-                "case {case}: {ends:?} ξ {xi} S {s:?} {first:?} / {second:?}: {a:?} vs {b:?}"
+                "case {case}: {ends:?} ξ {xi} c̄ {c_bar} S {s:?} {first:?} / {second:?}: {a:?} vs {b:?}"
             );
+        }
+    }
+
+    #[test]
+    fn the_damped_bare_beam_has_mass_proportional_modal_damping() {
+        // Mass-proportional damping keeps the undamped beam's modes: S² + c̄S + ω_n² = 0, with
+        // ω_n the hinged beam's n√(1 + (nπ/ξ)²) or the clamped beam's (model/bare.rs), as a
+        // layout without devices and as one device of no impedance.
+        let c_bar = 0.04;
+        for ends in Ends::ALL {
+            for xi in [8.0, 120.0] {
+                let model = CableModel::Beam { xi, ends };
+                let bare = crate::model::bare_modes(&model, 4);
+                let layout = Layout::new(0.0, c_bar, vec![])
+                    .unwrap()
+                    .with_bending(xi, ends)
+                    .unwrap();
+                let one = System::new(model, Device::None, 0.3).with_intrinsic(c_bar);
+                let (a, b) = (
+                    crate::roots::solve_modes(&layout, 4),
+                    crate::roots::solve_modes(&one, 4),
+                );
+                assert!(a.verified && b.verified);
+                for n in 1..=4 {
+                    let w = bare[n - 1].freq;
+                    if ends == Ends::Hinged {
+                        let k = n as f64 * PI / xi;
+                        assert!((w / (n as f64 * (1.0 + k * k).sqrt()) - 1.0).abs() < 1e-12);
+                    }
+                    let want = C::new(-0.5 * c_bar, (w * w - 0.25 * c_bar * c_bar).sqrt());
+                    for got in [a.cable(n), b.cable(n)] {
+                        let got = got.unwrap().s.unwrap();
+                        assert!(
+                            (got - want).abs() < 1e-10 * w,
+                            "{ends:?} ξ {xi} mode {n}: {got:?} vs {want:?}"
+                        );
+                    }
+                }
+            }
         }
     }
 

@@ -52,11 +52,13 @@ pub fn scenarios(case: &Case) -> Vec<Scenario> {
 /// c̄ at the nominal tension from the case's bare mode-1 ζ: the bare root S² + c̄S + ω1² = 0
 /// has ζ = c̄/(2ω1).
 pub fn intrinsic_at_nominal(case: &Case) -> f64 {
-    if case.intrinsic_damping_ratio == 0.0 {
-        return 0.0;
-    }
-    let model = CableModel::from_lambda2(case.cable.lambda2_at(1.0));
-    2.0 * case.intrinsic_damping_ratio * crate::model::bare_modes(&model, 1)[0].freq
+    let lambda2 = match case.bending {
+        Some(_) => 0.0,
+        None => case.cable.lambda2_at(1.0),
+    };
+    let model = CableModel::with_bending(lambda2, case.bending_at(1.0))
+        .expect("a bending cable is modelled taut");
+    crate::case::system::intrinsic_coefficient(&model, case.intrinsic_damping_ratio)
 }
 
 impl Scenario {

@@ -68,30 +68,53 @@ pub(super) struct Point {
     pub qn: Jet,
 }
 
-/// F(S) and dF/dS of the beam with stiffness ξ, `ends`, and the devices in `points` (by
-/// increasing position), on the scale of the module docs, with the degeneracy guard.
-pub(super) fn characteristic(
-    s: C,
-    xi: f64,
-    ends: Ends,
-    points: &dyn Fn(C) -> Vec<Point>,
-) -> CharValue<f64> {
-    match guard_circle(s, xi) {
-        None => unguarded(s, xi, ends, &points(s)).0,
-        Some((centre, radius)) => guarded(s, xi, ends, points, centre, radius),
+/// The beam: ξ, its ends and c̄ of intrinsic (mass-proportional) damping, which enters as
+/// q² = π²(S² + c̄S) (the devices' slope jump keeps πS·X).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Beam {
+    pub xi: f64,
+    pub ends: Ends,
+    pub intrinsic: f64,
+}
+
+impl Beam {
+    /// q² = π²(S² + c̄S) with its S-derivative.
+    fn q2(&self, s: C) -> Jet {
+        Jet {
+            v: (s * s + s.scale(self.intrinsic)).scale(PI * PI),
+            d: (s.scale(2.0) + C::real(self.intrinsic)).scale(PI * PI),
+        }
     }
 }
 
-/// The real point S_b = ±ξ/(2π) nearest `s` and the guard circle's radius R, if `s` lies
-/// within R/4 of it (|w|² < [`GUARD_W`]²: |w|² ≈ (4π/ξ)|S − S_b| there).
-fn guard_circle(s: C, xi: f64) -> Option<(C, f64)> {
-    let q = s.scale(PI);
-    let w2 = C::one() - (q * q).scale(4.0 / (xi * xi));
+/// F(S) and dF/dS of `beam` with the devices in `points` (by increasing position), on the
+/// scale of the module docs, with the degeneracy guard.
+pub(super) fn characteristic(s: C, beam: Beam, points: &dyn Fn(C) -> Vec<Point>) -> CharValue<f64> {
+    match guard_circle(s, beam) {
+        None => unguarded(s, beam, &points(s)).0,
+        Some((centre, radius)) => guarded(s, beam, points, centre, radius),
+    }
+}
+
+/// The real point S_b nearest `s` where the families meet (q² = ξ²/4: S_b = ±ξ/(2π), shifted
+/// by intrinsic damping to the roots of S² + c̄S = ξ²/(4π²)) and the guard circle's radius R,
+/// if `s` lies within R/4 of it (|w|² < [`GUARD_W`]²; |w|² ≈ k·|S − S_b| there with
+/// k = |dw²/dS| = (4π²/ξ²)·√(c̄² + ξ²/π²), 4π/ξ without damping).
+fn guard_circle(s: C, beam: Beam) -> Option<(C, f64)> {
+    let xi = beam.xi;
+    let w2 = C::one() - beam.q2(s).v.scale(4.0 / (xi * xi));
     if w2.abs() >= GUARD_W * GUARD_W {
         return None;
     }
-    let sign = if s.re >= 0.0 { 1.0 } else { -1.0 };
-    Some((C::real(sign * xi / (2.0 * PI)), xi * GUARD_W * GUARD_W / PI))
+    let c = beam.intrinsic;
+    let root = (c * c + xi * xi / (PI * PI)).sqrt();
+    let centre = if s.re >= -0.5 * c {
+        0.5 * (root - c)
+    } else {
+        -0.5 * (root + c)
+    };
+    let k = 4.0 * PI * PI / (xi * xi) * root;
+    Some((C::real(centre), 4.0 * GUARD_W * GUARD_W / k))
 }
 
 /// F at `s` by Cauchy's formula on the circle (module docs): the scaled F times e^{−j·Im σ}
@@ -99,8 +122,7 @@ fn guard_circle(s: C, xi: f64) -> Option<(C, f64)> {
 /// at S follow from the nodes; then back to the scale at S.
 fn guarded(
     s: C,
-    xi: f64,
-    ends: Ends,
+    beam: Beam,
     points: &dyn Fn(C) -> Vec<Point>,
     centre: C,
     radius: f64,
@@ -110,7 +132,7 @@ fn guarded(
     for k in 0..GUARD_NODES {
         let u = unit(2.0 * PI * k as f64 / GUARD_NODES as f64);
         let z = centre + u.scale(radius);
-        let (value, sigma) = unguarded(z, xi, ends, &points(z));
+        let (value, sigma) = unguarded(z, beam, &points(z));
         let analytic = value.f * unit(-sigma.im);
         let inv_gap = (z - s).recip();
         let kernel = u.scale(radius) * inv_gap;
@@ -122,12 +144,14 @@ fn guarded(
         dg.scale(1.0 / GUARD_NODES as f64),
     );
     // F_scaled = g·e^{j·Im σ}, F′ on the same scale = (g′ + g·σ′)·e^{j·Im σ}, with
-    // σ = √(ξ² + 2ξq̂), q̂ = √(q²) (= ±πS near ±S_b), σ′ = ξ·q̂′/σ.
-    let sign = if centre.re >= 0.0 { 1.0 } else { -1.0 };
-    let q_hat = s.scale(sign * PI);
+    // σ = √(ξ² + 2ξq̂), q̂ = √(q²) (near ξ/2 inside the circle), σ′ = ξ·q̂′/σ,
+    // q̂′ = (q²)′/(2q̂).
+    let xi = beam.xi;
+    let q2 = beam.q2(s);
+    let q_hat = q2.v.sqrt();
     let sigma = (q_hat.scale(2.0 * xi) + C::real(xi * xi)).sqrt();
     let back = unit(sigma.im);
-    let slope = C::real(sign * PI * xi) / sigma;
+    let slope = (q2.d / q_hat.scale(2.0)).scale(xi) / sigma;
     CharValue {
         f: g * back,
         df: (dg + g * slope) * back,
@@ -136,13 +160,10 @@ fn guarded(
 
 /// F and dF/dS at `s` without the guard, and σ = p₁ + p₂ (Re ≥ 0 both), whose real part is
 /// the log of the scale F carries.
-fn unguarded(s: C, xi: f64, ends: Ends, points: &[Point]) -> (CharValue<f64>, C) {
+fn unguarded(s: C, beam: Beam, points: &[Point]) -> (CharValue<f64>, C) {
+    let (xi, ends) = (beam.xi, beam.ends);
     let xi2 = xi * xi;
-    let q = Jet {
-        v: s.scale(PI),
-        d: C::real(PI),
-    };
-    let q2 = q * q;
+    let q2 = beam.q2(s);
     let w2 = Jet::constant(1.0) - q2.scale(4.0 / xi2);
     let w = w2.sqrt();
     let one_w = w + Jet::constant(1.0);
