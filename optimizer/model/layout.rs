@@ -915,6 +915,35 @@ mod tests {
         }
     }
 
+    /// det·ΠD_j/F at `s` of `devices` on the beam (ξ, ends) with intrinsic damping c̄: the
+    /// piecewise boundary-value problem's determinant (model/beam_field.rs) is affine in each
+    /// device term Z_j = πS·N_j/D_j, as F/ΠD_j is, with a factor of S alone, so this ratio
+    /// does not depend on the devices (F checked finite on the way).
+    fn boundary_value_ratio(
+        devices: Vec<(f64, Network)>,
+        c_bar: f64,
+        (xi, ends): (f64, Ends),
+        s: C,
+    ) -> C {
+        let layout = Layout::new(0.0, c_bar, devices)
+            .unwrap()
+            .with_bending(xi, ends)
+            .unwrap();
+        let mut prod_d = C::one();
+        let terms: Vec<(f64, C)> = layout
+            .devices
+            .iter()
+            .map(|d| {
+                let z = d.ratio.eval(s);
+                prod_d *= z.d;
+                (d.position, s.scale(PI) * z.n / z.d)
+            })
+            .collect();
+        let f = layout.characteristic(s);
+        assert!(f.f.is_finite() && f.df.is_finite(), "F {f:?}");
+        crate::model::beam_field::determinant_with(s, c_bar, &terms, xi, ends) * prod_d / f.f
+    }
+
     #[test]
     fn several_devices_on_the_beam_have_the_boundary_value_problem_s_roots() {
         // An independent discretisation: the 4(p + 1)-square matrix of the beam's pieces with
@@ -955,24 +984,7 @@ mod tests {
                                 if with_third {
                                     devices.push(third.clone());
                                 }
-                                let layout = Layout::new(0.0, c_bar, devices)
-                                    .unwrap()
-                                    .with_bending(xi, ends)
-                                    .unwrap();
-                                let mut prod_d = C::one();
-                                let terms: Vec<(f64, C)> = layout
-                                    .devices
-                                    .iter()
-                                    .map(|d| {
-                                        let z = d.ratio.eval(s);
-                                        prod_d *= z.d;
-                                        (d.position, s.scale(PI) * z.n / z.d)
-                                    })
-                                    .collect();
-                                let det = crate::model::beam_field::determinant_with(
-                                    s, c_bar, &terms, xi, ends,
-                                );
-                                det * prod_d / layout.characteristic(s).f
+                                boundary_value_ratio(devices, c_bar, (xi, ends), s)
                             })
                             .collect();
                         for r in &ratios[1..] {
@@ -1040,26 +1052,8 @@ mod tests {
             } else {
                 C::new(-3.0 * uniform() + 0.2, 8.0 * uniform())
             };
-            let ratio = |devices: Vec<(f64, Network)>| {
-                let layout = Layout::new(0.0, c_bar, devices)
-                    .unwrap()
-                    .with_bending(xi, ends)
-                    .unwrap();
-                let mut prod_d = C::one();
-                let terms: Vec<(f64, C)> = layout
-                    .devices
-                    .iter()
-                    .map(|d| {
-                        let z = d.ratio.eval(s);
-                        prod_d *= z.d;
-                        (d.position, s.scale(PI) * z.n / z.d)
-                    })
-                    .collect();
-                let f = layout.characteristic(s);
-                assert!(f.f.is_finite() && f.df.is_finite(), "F {f:?}");
-                crate::model::beam_field::determinant_with(s, c_bar, &terms, xi, ends) * prod_d
-                    / f.f
-            };
+            let ratio =
+                |devices: Vec<(f64, Network)>| boundary_value_ratio(devices, c_bar, (xi, ends), s);
             let first: Vec<(f64, Network)> = positions
                 .iter()
                 .map(|&r| (r, network(&mut uniform)))
