@@ -320,25 +320,21 @@ impl ScenarioCable {
     /// The scenario at tension factor `f` of `cable` with mode-1 intrinsic ratio `intrinsic`
     /// (c̄ scales as 1/√f: the damping coefficient stays, ω0 ∝ √T) and `bending`.
     pub fn at(cable: &CaseCable, intrinsic: f64, bending: Option<&CaseBending>, f: f64) -> Self {
-        let nominal = crate::model::CableModel::with_bending(
-            if bending.is_some() {
-                0.0
-            } else {
-                cable.lambda2_at(1.0)
-            },
-            bending.map(|b| (b.xi_at(cable, 1.0), b.ends)),
-        )
-        .expect("a bending cable is modelled taut");
-        let c_bar = intrinsic_coefficient(&nominal, intrinsic);
-        ScenarioCable {
-            factor: f,
+        let undamped = |g: f64| ScenarioCable {
+            factor: g,
             lambda2: if bending.is_some() {
                 0.0
             } else {
-                cable.lambda2_at(f)
+                cable.lambda2_at(g)
             },
+            intrinsic: 0.0,
+            bending: bending.map(|b| (b.xi_at(cable, g), b.ends)),
+        };
+        // c̄ from the bare cable's mode 1 at the nominal tension (the beam's, with bending).
+        let c_bar = intrinsic_coefficient(&undamped(1.0).model(), intrinsic);
+        ScenarioCable {
             intrinsic: c_bar / f.sqrt(),
-            bending: bending.map(|b| (b.xi_at(cable, f), b.ends)),
+            ..undamped(f)
         }
     }
 
