@@ -369,11 +369,16 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         .iter()
         .enumerate()
         .map(|(s, sc)| LayoutScenarioDoc {
-            tension_factor: problem.scenarios[s].factor,
-            lambda2: problem.scenarios[s].lambda2,
-            intrinsic: problem.scenarios[s].intrinsic,
+            tension_factor: problem.scenarios[s].cable.factor,
+            lambda2: problem.scenarios[s].cable.lambda2,
+            intrinsic: problem.scenarios[s].cable.intrinsic,
             bending: case.bending.as_ref().and_then(|b| {
-                BendingDoc::of(b, &case.cable, problem.scenarios[s].factor, &positions)
+                BendingDoc::of(
+                    b,
+                    &case.cable,
+                    problem.scenarios[s].cable.factor,
+                    &positions,
+                )
             }),
             modes: modes
                 .iter()
@@ -399,7 +404,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             for m in layout_motions(&sc.layout, root) {
                 let scale = physical.map(|p| {
                     let a = amplitude(case, &p);
-                    let t_over_l = p.tension_n * problem.scenarios[s].factor / p.length_m;
+                    let t_over_l = p.tension_n * problem.scenarios[s].cable.factor / p.length_m;
                     (a, a * t_over_l)
                 });
                 loads[m.index].push(LoadDoc {
@@ -414,7 +419,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         }
     }
     let nominal =
-        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.factor));
+        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
     let devices = case
         .devices
         .iter()
@@ -679,7 +684,7 @@ const CURVE_POINTS: usize = 41;
 pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String, Figure)> {
     let problem = LayoutProblem::new(case);
     let nominal =
-        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.factor));
+        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
     let modes = &case.objective.modes;
     let u0 = &r.evaluation.u;
     let mut out = Vec::new();

@@ -24,7 +24,7 @@ use crate::model::ObjectiveKind;
 use crate::model::forced::layout_motions;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
-use crate::model::{Complex, Dashpot, Device, DeviceKind, Ends, System, bare_modes};
+use crate::model::{Complex, Dashpot, Device, DeviceKind, System, bare_modes};
 use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::grid::{
@@ -64,28 +64,11 @@ pub struct Axis {
 /// One tension scenario of a several-device case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LayoutScenario {
-    /// Tension over the nominal tension.
-    pub factor: f64,
-    /// λ² at this tension.
-    pub lambda2: f64,
-    /// c̄ at this tension (c fixed: c̄ ∝ 1/√f).
-    pub intrinsic: f64,
-    /// ξ and the ends at this tension, if bending is modelled.
-    pub bending: Option<(f64, Ends)>,
+    /// The cable at this tension as [`layout_of`] takes it: the tension factor, λ², c̄
+    /// (c fixed: c̄ ∝ 1/√f) and the bending.
+    pub cable: ScenarioCable,
     /// ω0 at this tension, rad/s, if known.
     pub omega0_rad_s: Option<f64>,
-}
-
-impl LayoutScenario {
-    /// The scenario's cable as [`layout_of`] takes it.
-    pub fn cable(&self) -> ScenarioCable {
-        ScenarioCable {
-            factor: self.factor,
-            lambda2: self.lambda2,
-            intrinsic: self.intrinsic,
-            bending: self.bending,
-        }
-    }
 }
 
 /// A several-device case as an optimisation problem.
@@ -219,27 +202,21 @@ impl<'a> LayoutProblem<'a> {
         let scenarios: Vec<LayoutScenario> = case
             .tension_factors
             .iter()
-            .map(|&f| {
-                let sc = ScenarioCable::at(
+            .map(|&f| LayoutScenario {
+                cable: ScenarioCable::at(
                     &case.cable,
                     case.intrinsic_damping_ratio,
                     case.bending.as_ref(),
                     f,
-                );
-                LayoutScenario {
-                    factor: f,
-                    lambda2: sc.lambda2,
-                    intrinsic: sc.intrinsic,
-                    bending: sc.bending,
-                    omega0_rad_s: case.cable.omega0_at(f),
-                }
+                ),
+                omega0_rad_s: case.cable.omega0_at(f),
             })
             .collect();
         let count = solved_modes(case);
         let bare = scenarios
             .iter()
             .map(|sc| {
-                bare_modes(&sc.cable().model(), count + 1)
+                bare_modes(&sc.cable.model(), count + 1)
                     .iter()
                     .map(|m| m.freq)
                     .collect()
@@ -314,7 +291,7 @@ impl<'a> LayoutProblem<'a> {
         check_stable: bool,
     ) -> Result<Layout, String> {
         let sc = &self.scenarios[s];
-        layout_of(&self.case.devices, values, &sc.cable(), check_stable)
+        layout_of(&self.case.devices, values, &sc.cable, check_stable)
             .map_err(|p| format!("{}: {}", p.path, p.message))
     }
 
@@ -387,7 +364,8 @@ impl<'a> LayoutProblem<'a> {
         let physical = self.case.cable.physical();
         let mut out = Vec::new();
         for (s, sc) in e.scenarios.iter().enumerate() {
-            let t_over_l = physical.map(|p| p.tension_n * self.scenarios[s].factor / p.length_m);
+            let t_over_l =
+                physical.map(|p| p.tension_n * self.scenarios[s].cable.factor / p.length_m);
             for &n in self.case.objective.modes.iter().filter(|&&n| n > 0) {
                 let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
                     return Err(format!(
@@ -807,7 +785,7 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
                 }));
             }
         }
-        tables[SLOT_LAMBDA2] = vec![sc.lambda2; dashpots.len()];
+        tables[SLOT_LAMBDA2] = vec![sc.cable.lambda2; dashpots.len()];
         let spec = |slot: usize| AxisSpec::Single(tables[slot][0]);
         let mut grid = Grid::new(kind, std::array::from_fn(spec));
         for (slot, t) in tables.iter().enumerate() {

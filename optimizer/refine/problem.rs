@@ -6,6 +6,7 @@
 //! μ and η (= C/(2Mω_d), ω_d fixed) do not move;
 //! λ² follows the cable (MODEL.md §4). With `adaptive_damping` each scenario has its own η.
 
+use crate::case::system::ScenarioCable;
 use crate::case::{Case, VarName, VarSpec};
 use crate::model::{DeviceKind, Ends};
 
@@ -30,35 +31,38 @@ pub struct Scenario {
     pub intrinsic: f64,
 }
 
-/// The scenarios of a case.
+/// The scenarios of a case: the cable at each tension as the several-device cases build it
+/// ([`ScenarioCable::at`]: λ² 0 with bending, ξ ∝ √f, c̄ ∝ 1/√f), with ν's scale and ω0.
 pub fn scenarios(case: &Case) -> Vec<Scenario> {
-    let intrinsic = intrinsic_at_nominal(case);
     case.tension_factors
         .iter()
-        .map(|&f| Scenario {
-            factor: f,
-            lambda2: match case.bending {
-                Some(_) => 0.0,
-                None => case.cable.lambda2_at(f),
-            },
-            bending: case.bending_at(f),
-            nu_scale: 1.0 / f.sqrt(),
-            omega0_rad_s: case.cable.omega0_at(f),
-            intrinsic: intrinsic / f.sqrt(),
+        .map(|&f| {
+            let cable = cable_at(case, f);
+            Scenario {
+                factor: f,
+                lambda2: cable.lambda2,
+                bending: cable.bending,
+                nu_scale: 1.0 / f.sqrt(),
+                omega0_rad_s: case.cable.omega0_at(f),
+                intrinsic: cable.intrinsic,
+            }
         })
         .collect()
 }
 
+fn cable_at(case: &Case, f: f64) -> ScenarioCable {
+    ScenarioCable::at(
+        &case.cable,
+        case.intrinsic_damping_ratio,
+        case.bending.as_ref(),
+        f,
+    )
+}
+
 /// c̄ at the nominal tension from the case's bare mode-1 ζ: the bare root S² + c̄S + ω1² = 0
-/// has ζ = c̄/(2ω1).
+/// has ζ = c̄/(2ω1) (ω1 the beam's with bending).
 pub fn intrinsic_at_nominal(case: &Case) -> f64 {
-    let lambda2 = match case.bending {
-        Some(_) => 0.0,
-        None => case.cable.lambda2_at(1.0),
-    };
-    let model = CableModel::with_bending(lambda2, case.bending_at(1.0))
-        .expect("a bending cable is modelled taut");
-    crate::case::system::intrinsic_coefficient(&model, case.intrinsic_damping_ratio)
+    cable_at(case, 1.0).intrinsic
 }
 
 impl Scenario {
