@@ -171,12 +171,7 @@ fn layout_matrix(
     let k2 = k * k;
     let lambda2 = layout.lambda2;
     let p = layout.devices.len();
-    let z: Vec<C> = layout
-        .devices
-        .iter()
-        .map(|d| s.scale(std::f64::consts::PI) * d.ratio.x(s))
-        .collect();
-    let r: Vec<f64> = layout.devices.iter().map(|d| d.position).collect();
+    let (r, z): (Vec<f64>, Vec<C>) = device_terms(layout, s).into_iter().unzip();
     let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
     type Z = nalgebra::Complex<f64>;
     let z_of = |c: C| Z::new(c.re, c.im);
@@ -240,7 +235,7 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
     // The field, and (v_j, Z_j·v_j) at each device in layout order.
     let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
         Some((xi, ends)) => {
-            let terms = beam_device_terms(layout, s);
+            let terms = device_terms(layout, s);
             let field = BeamField::free_with(s, layout.intrinsic, &terms, xi, ends);
             let at = terms
                 .iter()
@@ -287,8 +282,8 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
     out
 }
 
-/// The beam's device terms (position, Z·L/T = πS·N/D) at S, in layout order.
-fn beam_device_terms(layout: &Layout, s: C) -> Vec<(f64, C)> {
+/// The devices' terms (position, Z·L/T = πS·N/D) at S, in layout order.
+fn device_terms(layout: &Layout, s: C) -> Vec<(f64, C)> {
     layout
         .devices
         .iter()
@@ -539,7 +534,7 @@ impl Response for Layout {
         if let Some((xi, ends)) = self.bending {
             // The beam's pieces between the devices ([`BeamField::forced_with`]).
             let kappa2 = (s * s + s * cable_damping).scale(std::f64::consts::PI.powi(2));
-            return BeamField::forced_with(kappa2, &beam_device_terms(self, s), xi, ends)
+            return BeamField::forced_with(kappa2, &device_terms(self, s), xi, ends)
                 .map_or(C::new(f64::INFINITY, 0.0), |f| f.at(0.5));
         }
         let (a, k, z) = layout_matrix(self, s, cable_damping);

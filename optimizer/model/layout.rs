@@ -59,6 +59,14 @@ pub struct Attached {
     pub amplitude: Option<(Ratio, Ratio)>,
 }
 
+impl Attached {
+    /// D and πS·N at `s` as jets in S (`ps` = πS): what the device's map on the minors takes.
+    fn jets(&self, s: C, ps: Jet) -> (Jet, Jet) {
+        let z = self.ratio.eval(s);
+        (Jet { v: z.d, d: z.dd }, ps * Jet { v: z.n, d: z.dn })
+    }
+}
+
 /// A cable with its devices: everything that fixes the characteristic function.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
@@ -260,9 +268,7 @@ impl Layout {
         let mut at = 0.0;
         for dev in &self.devices {
             m = segment(&m, w, &even_functions(w, q, dev.position - at, true));
-            let z = dev.ratio.eval(s);
-            let d = Jet { v: z.d, d: z.dd };
-            let g = ps * Jet { v: z.n, d: z.dn };
+            let (d, g) = dev.jets(s, ps);
             m = device(&m, d, g);
             at = dev.position;
         }
@@ -276,11 +282,11 @@ impl Layout {
         self.devices
             .iter()
             .map(|dev| {
-                let z = dev.ratio.eval(s);
+                let (d, qn) = dev.jets(s, ps);
                 beam::Point {
                     position: dev.position,
-                    d: Jet { v: z.d, d: z.dd },
-                    qn: ps * Jet { v: z.n, d: z.dn },
+                    d,
+                    qn,
                 }
             })
             .collect()
@@ -294,9 +300,7 @@ impl Layout {
         let mut at = 0.0;
         for dev in &self.devices {
             (vh, v1h) = taut_segment(vh, v1h, w, &even_functions(w, q, dev.position - at, false));
-            let z = dev.ratio.eval(s);
-            let d = Jet { v: z.d, d: z.dd };
-            let g = ps * Jet { v: z.n, d: z.dn };
+            let (d, g) = dev.jets(s, ps);
             (vh, v1h) = (d * vh, d * v1h + g * vh);
             at = dev.position;
         }

@@ -40,7 +40,7 @@
 //! F comes from Cauchy's integral formula, as for one device ([`crate::model::beam`]), on a
 //! larger circle since p devices bring a relative error of order ε/|w|^(p+2).
 
-use super::{C, Jet, even_functions};
+use super::{C, Jet, even_functions, jets};
 use crate::model::beam::Ends;
 use crate::model::characteristic::CharValue;
 use std::f64::consts::PI;
@@ -78,12 +78,9 @@ pub(super) struct Beam {
 }
 
 impl Beam {
-    /// q² = π²(S² + c̄S) with its S-derivative.
+    /// q² = π²(S² + c̄S) with its S-derivative (the string's w of [`jets`]).
     fn q2(&self, s: C) -> Jet {
-        Jet {
-            v: (s * s + s.scale(self.intrinsic)).scale(PI * PI),
-            d: (s.scale(2.0) + C::real(self.intrinsic)).scale(PI * PI),
-        }
+        jets(s, self.intrinsic).1
     }
 }
 
