@@ -137,11 +137,19 @@ enum FreeField {
     Layout(LayoutField),
 }
 
-/// The free field of a cable with p devices at a root S, in the Green's-function form of
-/// [`Response for Layout`](Response): v(ξ) = (q/κ²)·U(ξ) − Σ_j Z_j·v_j·G(ξ, r_j) with
-/// (v_1 … v_p, q) the null vector of the forced system's matrix (no load).
+/// The free field of a cable with p devices at a root S, shot from the end ξ = 0:
+/// v(ξ) = a·sinh(κξ)/κ + (q/κ²)·W(ξ) + Σ_{r_j < ξ} Z_j·v_j·sinh(κ(ξ − r_j))/κ, with
+/// W = 1 − cosh(κξ) the uniform load's part that leaves the end at rest, and
+/// (a, v_1 … v_p, q) the null vector of [`shooting_matrix`] (no load).
+///
+/// Every entry is entire in κ. The Green's-function form of the forced response divides by
+/// sinh κ, which vanishes at the bare cable's roots κ = inπ: a mode with a device at its node
+/// (a TMD at mid-span in mode 2) is such a root, and that form read phantom device motion
+/// there. Shot from the end, the node mode is a ≠ 0 with v_j = 0.
 struct LayoutField {
     k: C,
+    /// v′(0).
+    a: C,
     q: C,
     /// Z_j·v_j, by device in layout order.
     zv: Vec<C>,
@@ -152,12 +160,55 @@ struct LayoutField {
 
 impl LayoutField {
     fn at(&self, xi: f64) -> C {
-        let mut out = self.q * shape_u(self.k, xi) / (self.k * self.k);
+        let k = self.k;
+        let mut out = self.a * sinh(k * xi) / k + self.q * (C::one() - cosh(k * xi)) / (k * k);
         for (zv, &r) in self.zv.iter().zip(&self.r) {
-            out -= *zv * green(self.k, xi, r);
+            if r < xi {
+                out += *zv * sinh(k * (xi - r)) / k;
+            }
         }
         out
     }
+}
+
+/// The (p + 2)-square matrix of the shooting form of [`LayoutField`] at S, over the
+/// unknowns (a, v_1 … v_p, q): row j defines v_j = v(r_j); row p + 1 is v(1) = 0 and row
+/// p + 2 the sag's q + λ²∫v = 0 (∫W = 1 − sinh κ/κ, ∫ of a device's term
+/// (cosh(κ(1 − r)) − 1)/κ²). Singular at a root. Also κ and the device terms Z_j.
+fn shooting_matrix(
+    layout: &Layout,
+    s: C,
+) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
+    type Z = nalgebra::Complex<f64>;
+    let z_of = |c: C| Z::new(c.re, c.im);
+    let k = kappa(s, layout.intrinsic);
+    let k2 = k * k;
+    let lambda2 = layout.lambda2;
+    let p = layout.devices.len();
+    let (r, z): (Vec<f64>, Vec<C>) = device_terms(layout, s).into_iter().unzip();
+    let n = p + 2;
+    let mut m = nalgebra::DMatrix::<Z>::zeros(n, n);
+    // Rows 0..p: v_j − v(r_j) = 0; columns: 0 = a, 1 + i = v_i, p + 1 = q.
+    for j in 0..p {
+        m[(j, 0)] = z_of(-(sinh(k * r[j]) / k));
+        m[(j, 1 + j)] += Z::new(1.0, 0.0);
+        m[(j, p + 1)] = z_of(-((C::one() - cosh(k * r[j])) / k2));
+        for i in 0..p {
+            if r[i] < r[j] {
+                m[(j, 1 + i)] -= z_of(z[i] * sinh(k * (r[j] - r[i])) / k);
+            }
+        }
+    }
+    let (r_end, r_sag) = (p, p + 1);
+    m[(r_end, 0)] = z_of(sinh(k) / k);
+    m[(r_end, p + 1)] = z_of((C::one() - cosh(k)) / k2);
+    m[(r_sag, 0)] = z_of(((cosh(k) - C::one()) / k2).scale(lambda2));
+    m[(r_sag, p + 1)] = z_of(C::one() + ((C::one() - sinh(k) / k) / k2).scale(lambda2));
+    for i in 0..p {
+        m[(r_end, 1 + i)] = z_of(z[i] * sinh(k * (1.0 - r[i])) / k);
+        m[(r_sag, 1 + i)] = z_of((z[i] * (cosh(k * (1.0 - r[i])) - C::one()) / k2).scale(lambda2));
+    }
+    (m, k, z)
 }
 
 /// The (p + 1)×(p + 1) matrix of the layout's Green's-function system at S with cable
@@ -190,25 +241,28 @@ fn layout_matrix(
 }
 
 fn layout_field(layout: &Layout, s: C) -> LayoutField {
-    let (a, k, z) = layout_matrix(layout, s, layout.intrinsic);
+    let (m, k, z) = shooting_matrix(layout, s);
     let p = layout.devices.len();
-    // The right singular vector of the smallest singular value (A is singular at a root).
-    let svd = a.svd(false, true);
+    // The right singular vector of the smallest singular value (the matrix is singular at a
+    // root).
+    let svd = m.svd(false, true);
     let v_t = svd.v_t.expect("asked for V^H");
-    let i = (0..=p)
+    let i = (0..p + 2)
         .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
-        .expect("at least q");
-    let null: Vec<C> = (0..=p)
+        .expect("at least a and q");
+    let null: Vec<C> = (0..p + 2)
         .map(|j| {
             let x = v_t[(i, j)].conj();
             C::new(x.re, x.im)
         })
         .collect();
+    let v = null[1..=p].to_vec();
     LayoutField {
         k,
-        q: null[p],
-        zv: (0..p).map(|j| z[j] * null[j]).collect(),
-        v: null[..p].to_vec(),
+        a: null[0],
+        q: null[p + 1],
+        zv: (0..p).map(|j| z[j] * v[j]).collect(),
+        v,
         r: layout.devices.iter().map(|d| d.position).collect(),
     }
 }
@@ -258,7 +312,13 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
         }
     };
     let (antinode, anchor) = antinode(&free, s, Antinode::Exact);
-    let amp = anchor.abs().max(1e-300);
+    // The antinode is the largest |v| over the cable, the devices' points included (a
+    // search between stations could stop just below a device at the peak).
+    let amp = at_devices
+        .iter()
+        .map(|(v, _)| v.abs())
+        .fold(anchor.abs(), f64::max)
+        .max(1e-300);
     let mut out: Vec<DeviceMotion> = layout
         .devices
         .iter()
@@ -730,6 +790,148 @@ mod tests {
                 assert!((m.force - z * part).abs() < 1e-7 * (1.0 + z), "{n}: {m:?}");
             }
         }
+    }
+
+    #[test]
+    fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
+        // Random layouts (fixed seed) of 1–3 devices on the string and the sagging cable,
+        // half of them at exact binary fractions of the span (1/2, 1/4, 3/4, 1/8, …). In every
+        // cable mode the participation is at most 1. Where every device sits at a node of the
+        // bare cable's mode n (n even with sag: its antisymmetric modes, which the sag term
+        // does not touch), the bare root S = n·i is a root of the layout and the devices
+        // stand still in it. Independent checks of the shooting field: one device against
+        // the one-device closed form (sag included), several on the string against the
+        // hinged tensioned beam of ξ = 10⁵ (the compound-matrix pieces, a different
+        // formulation), within the beam's O(1/ξ).
+        use crate::model::beam::Ends;
+        use crate::model::network::Network;
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let fractions = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
+        let mut node_modes = 0;
+        for case in 0..60 {
+            let p = 1 + (uniform() * 3.0) as usize;
+            let lambda2 = if case % 2 == 0 {
+                0.0
+            } else {
+                0.5 + 4.0 * uniform()
+            };
+            let at_fractions = case % 4 < 2;
+            let mut taken: Vec<f64> = Vec::new();
+            let devices: Vec<(f64, Device<f64>)> = (0..p)
+                .map(|_| {
+                    let r = loop {
+                        let r = if at_fractions {
+                            fractions[(uniform() * fractions.len() as f64) as usize]
+                        } else {
+                            0.02 + 0.96 * uniform()
+                        };
+                        if taken.iter().all(|t| (t - r).abs() > 0.01) {
+                            taken.push(r);
+                            break r;
+                        }
+                    };
+                    let device = if uniform() < 0.5 {
+                        Device::Tmd {
+                            mass_ratio: 0.01 + 0.05 * uniform(),
+                            freq_ratio: 0.8 + 0.4 * uniform(),
+                            damping_ratio: 0.02 + 0.2 * uniform(),
+                        }
+                    } else {
+                        Device::Viscous {
+                            coef: 0.05 + 2.0 * uniform(),
+                        }
+                    };
+                    (r, device)
+                })
+                .collect();
+            let networks = devices
+                .iter()
+                .map(|&(r, d)| match d {
+                    Device::Tmd {
+                        mass_ratio,
+                        freq_ratio,
+                        damping_ratio,
+                    } => (r, Network::tmd(mass_ratio, freq_ratio, damping_ratio)),
+                    Device::Viscous { coef } => (r, Network::Dashpot(coef)),
+                    _ => unreachable!("drawn above"),
+                })
+                .collect();
+            let layout = Layout::new(lambda2, 0.0, networks).unwrap();
+            let spectrum = crate::roots::solve_modes(&layout, 6);
+            for n in 1..=6 {
+                let Some(s) = spectrum.cable(n).and_then(|m| m.s) else {
+                    continue;
+                };
+                for m in layout_motions(&layout, s) {
+                    assert!(
+                        m.participation <= 1.0 + 1e-12,
+                        "case {case} mode {n}: {m:?}"
+                    );
+                }
+            }
+            // A bare mode with every device at one of its nodes.
+            for n in 2..=8usize {
+                let nodes = devices.iter().all(|(r, _)| (r * n as f64).fract() == 0.0);
+                if !nodes || (lambda2 > 0.0 && n % 2 == 1) {
+                    continue;
+                }
+                let s = C::new(0.0, n as f64);
+                let f = layout.characteristic(s).f.abs();
+                assert!(f < 1e-9, "case {case}: F({n}i) = {f}");
+                for m in layout_motions(&layout, s) {
+                    assert!(m.participation < 1e-9, "case {case} mode {n}: {m:?}");
+                    assert!(
+                        m.stroke < 1e-9 && m.force < 1e-9,
+                        "case {case} mode {n}: {m:?}"
+                    );
+                }
+                node_modes += 1;
+            }
+            // Independent fields.
+            let roots: Vec<C> = (1..=4)
+                .filter_map(|n| spectrum.cable(n).and_then(|m| m.s))
+                .collect();
+            if p == 1 {
+                let (r, device) = devices[0];
+                let sys = System::new(CableModel::with_bending(lambda2, None).unwrap(), device, r);
+                for &s in &roots {
+                    let m = layout_motions(&layout, s)[0];
+                    let want = device_participation(&sys, s);
+                    assert!(
+                        (m.participation - want).abs() < 1e-7,
+                        "case {case} at {s:?}: {m:?} vs {want}"
+                    );
+                }
+            } else if lambda2 == 0.0 {
+                let beam = layout.clone().with_bending(1e5, Ends::Hinged).unwrap();
+                for &s in &roots {
+                    // The beam's root beside the string's.
+                    let sb = crate::roots::newton(
+                        &beam,
+                        s,
+                        &crate::roots::Deflation::none(),
+                        &crate::roots::NewtonOptions::reference(),
+                    );
+                    assert!(sb.converged, "case {case}: the beam's root near {s:?}");
+                    for (a, b) in layout_motions(&layout, s)
+                        .iter()
+                        .zip(layout_motions(&beam, sb.s))
+                    {
+                        assert!(
+                            (a.participation - b.participation).abs() < 1e-3,
+                            "case {case} at {s:?}: {a:?} vs {b:?}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(node_modes > 10, "{node_modes}");
     }
 
     /// The hinged tensioned beam's sine Galerkin model with point devices: the sines are its
