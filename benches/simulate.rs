@@ -26,6 +26,7 @@ fn seconds(element: MrModel) -> (f64, [usize; 2]) {
         cable_damping_ratio: 0.001,
         element: Some(element),
         pre_yield_m: 0.225e-3,
+        top_current_a: 1.0,
         excitation: Excitation::FreeDecay {
             mode: 1,
             amplitude_m: 0.225,

@@ -272,6 +272,9 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         levels[0]
     });
     let max_current = levels.iter().copied().fold(passive_current, f64::max);
+    // One element for every run: its friction slider's stiffness is set at the highest
+    // current any law or batch point commands.
+    let top_current_a = a.currents_a.iter().copied().fold(max_current, f64::max);
     // The law names are checked before anything runs.
     laws(&a.control, passive_current, max_current)?;
     let points = batch_points(a, given, passive_current)?;
@@ -405,6 +408,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         cable_damping_ratio,
         element: model.clone(),
         pre_yield_m: 1e-3 * cable.diameter_m,
+        top_current_a,
         excitation: excitation_of(p),
         duration_s: a.duration_s,
         sample_hz,
@@ -547,6 +551,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     } else {
         table(out, &case, setup, &runs)?;
     }
+    warnings(out, &runs)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -713,7 +718,16 @@ fn document(
             "design_damping_n_s_per_m": prep.design_coef,
         },
         "runs": runs,
+        "warnings": runs.iter().flat_map(|r| r.warnings.iter()).collect::<Vec<_>>(),
     })
+}
+
+/// Every run's warnings, one line each, after the summary.
+fn warnings(out: &mut dyn Write, runs: &[Run]) -> std::io::Result<()> {
+    for w in runs.iter().flat_map(|r| &r.warnings) {
+        writeln!(out, "warning: {w}")?;
+    }
+    Ok(())
 }
 
 fn csv(r: &Run) -> String {

@@ -334,7 +334,8 @@ pub fn fixed_point(
             (Some(_), Some(&last)) if last > 0.0 => {
                 at(&pts[pts.len() - 1], FixedPointStatus::Locked)
             }
-            (Some(_), Some(_)) => at(&pts[0], FixedPointStatus::Converged),
+            (Some(_), Some(_)) => below_curve(family, curve, element, amplitude_m)
+                .unwrap_or_else(|| at(&pts[0], FixedPointStatus::Converged)),
             _ => AmplitudePoint {
                 amplitude_m,
                 status: FixedPointStatus::NotConverged,
@@ -356,6 +357,34 @@ pub fn fixed_point(
     let mut point = polish(&probe, pts, i, g[i], g[i + 1]);
     point.crossings = crossings.len();
     point
+}
+
+/// The fixed point of an element that gives less than the curve's smallest coefficient at
+/// every point: the mode with the element's own first harmonic at the stroke of the curve's
+/// first point, solved directly (an element with C = 0 and no stiffness leaves the mode as
+/// undamped as the family is without it, not at the curve's floor). None where that mode is
+/// not found.
+fn below_curve(
+    family: &dyn LinearFamily,
+    curve: &LinearCurve,
+    element: &dyn FirstHarmonic,
+    amplitude_m: f64,
+) -> Option<AmplitudePoint> {
+    let first = curve.points.first()?;
+    let omega = first.s.im * family.omega0();
+    let eq = element.equivalent(amplitude_m * first.stroke_per_m, omega);
+    let sys = family.system(eq.coef_n_s_per_m, eq.stiffness_n_per_m);
+    let s = solve_modes(&sys, curve.mode).cable(curve.mode)?.s?;
+    Some(AmplitudePoint {
+        amplitude_m,
+        status: FixedPointStatus::Converged,
+        zeta: Some((-s.re / s.abs()).max(0.0)),
+        coef_n_s_per_m: eq.coef_n_s_per_m,
+        stiffness_n_per_m: eq.stiffness_n_per_m,
+        stroke_m: amplitude_m * stroke_per_m(family, &sys, s),
+        omega_rad_s: s.im * family.omega0(),
+        crossings: 0,
+    })
 }
 
 /// Curve points each side of a crossing that [`polish`] re-examines when the element's

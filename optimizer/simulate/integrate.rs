@@ -78,7 +78,9 @@ const E7: f64 = -1.0 / 40.0;
 
 /// Integrates y′ = f(t, y) from `t0` through each of `samples` (increasing, > t0), calling
 /// `record(t, y)` at each; `f` writes the derivative into its last argument. `h0` is the
-/// first step tried.
+/// first step tried. `record` may change the state and what `f` computes (a sampled
+/// controller's new command, a slip at a command change): the next step starts from the
+/// state it leaves, with f evaluated afresh there.
 pub fn integrate(
     mut f: impl FnMut(f64, &[f64], &mut [f64]),
     t0: f64,
@@ -86,7 +88,7 @@ pub fn integrate(
     samples: &[f64],
     h0: f64,
     tol: Tolerance,
-    mut record: impl FnMut(f64, &[f64]),
+    mut record: impl FnMut(f64, &mut [f64]),
 ) -> Result<Stats, IntegrateError> {
     let n = y0.len();
     let mut y = y0.to_vec();
@@ -171,7 +173,8 @@ pub fn integrate(
                 stats.rejected += 1;
             }
         }
-        record(t, &y);
+        record(t, &mut y);
+        f(t, &y, &mut k[0]);
     }
     Ok(stats)
 }

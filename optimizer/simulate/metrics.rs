@@ -1,7 +1,7 @@
 //! What a simulation reports: the dissertation's σ_disp (its Eq. 3-15, σ² = E[qᵀM̂q] with
 //! M̂ = M/(mL): the mean square of the displacement along the span), peak and RMS
 //! displacements, the damper's force, stroke and energy, the energy balance, and for a free
-//! decay the damping identified from successive peaks.
+//! decay the damping identified from the energy lost per cycle ([`energy_decay`]).
 
 use super::control::Law;
 use super::integrate::Stats;
@@ -63,11 +63,17 @@ pub struct Run {
     pub energy_input_j: f64,
     /// (input − final − dissipated by the element and the cable) / input.
     pub energy_balance: f64,
+    /// The lowest running work done on the element over the run, J: never below 0 for a
+    /// passive or semi-active element (an element that gave back more than it took would
+    /// have created energy); the actuator's, for `active`.
+    pub min_element_work_j: f64,
     /// Samples where the clipped law switched on with a desired force that is not dissipative.
     pub non_dissipative_commands: usize,
     /// Integrator steps accepted, rejected.
     pub steps: [usize; 2],
-    /// Free decay: ζ from successive peaks at the antinode.
+    /// Free decay: ζ per cycle of the released mode from the energy of the cable and the
+    /// device, ζ = δ_E/√(16π² + δ_E²) with δ_E = ln(E_k/E_{k+1}), at the energy-equivalent
+    /// antinode amplitude A_rel·(E_k·E_{k+1})^¼/√E_0 ([`energy_decay`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub decay: Option<Vec<DecayPoint>>,
     /// Free decay: the equivalent-linearisation prediction at the same amplitudes.
@@ -79,6 +85,9 @@ pub struct Run {
     /// What this run of a batch was given (absent outside a batch).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub batch: Option<BatchPoint>,
+    /// What the reader of this run should know: energy created by the element, two modes
+    /// beating at the antinode.
+    pub warnings: Vec<String>,
     /// The histories, on request.
     #[serde(skip)]
     pub histories: Option<Histories>,
@@ -145,14 +154,20 @@ pub struct Recorder {
     count: usize,
     bad_commands: usize,
     last_y: Vec<f64>,
+    /// The mechanical energy at each sample, J.
+    energy: Vec<f64>,
+    min_work: f64,
+    /// A free decay's (period s, release amplitude m).
+    released: Option<(f64, f64)>,
     /// A stepped sine's (step duration, frequencies in Hz) and each step's peaks.
     steps: Option<(f64, Vec<f64>)>,
     step_peaks: Vec<StepPoint>,
 }
 
 impl Recorder {
-    /// A recorder reading the load point (or `antinode` for a free decay).
-    pub fn new(p: &Plant, antinode: f64, keep: bool) -> Self {
+    /// A recorder reading the load point (or `antinode` for a free decay, released from the
+    /// mode of period and amplitude `released`).
+    pub fn new(p: &Plant, antinode: f64, released: Option<(f64, f64)>, keep: bool) -> Self {
         let psi_load = match &p.load {
             super::system::Load::Point { at, .. } => p.cable.at(*at),
             _ => p.cable.at(antinode),
@@ -173,6 +188,9 @@ impl Recorder {
             count: 0,
             bad_commands: 0,
             last_y: Vec::new(),
+            energy: Vec::new(),
+            min_work: 0.0,
+            released,
             steps: stepped(&p.load),
             step_peaks: Vec::new(),
         }
@@ -201,6 +219,10 @@ impl Recorder {
         self.peak_mid = self.peak_mid.max(v_mid.abs());
         self.peak_force = self.peak_force.max(force.abs());
         self.max_stroke = self.max_stroke.max(k.u.abs());
+        self.min_work = self.min_work.min(y[l.work + 1]);
+        if self.released.is_some() {
+            self.energy.push(p.energy(l, y));
+        }
         if let Some((step_s, freqs)) = &self.steps {
             let k = ((t / step_s).floor().max(0.0) as usize).min(freqs.len() - 1);
             // The step's second half: the start-up transient of the step has decayed
@@ -243,8 +265,26 @@ impl Recorder {
         let (w_load, w_elem, w_cable) = (y[l.work], y[l.work + 1], y[l.work + 2]);
         let input = e0 + w_load;
         let balance = (input - p.energy(l, y) - w_elem - w_cable) / input.abs().max(1e-300);
-        let decay =
-            matches!(p.load, super::system::Load::None).then(|| decay_peaks(&self.h.load_point_m));
+        let mut warnings = Vec::new();
+        // The integrator's tolerance on the work integral, relative to the energy in play.
+        let floor = -1e-6 * input.abs().max(e0.abs());
+        if !matches!(law.control, super::Control::Active) && self.min_work < floor {
+            warnings.push(format!(
+                "{}: the element's work fell to {:.4e} J (of {:.4e} J put in): it gave back energy it had not taken, which no passive or semi-active element can",
+                law.name, self.min_work, input
+            ));
+        }
+        let decay = self.released.map(|(period, amplitude)| {
+            let dt = self.h.time_s.get(1).map_or(f64::NAN, |t| t - self.h.time_s[0]);
+            let points = energy_decay(&self.energy, dt, period, amplitude);
+            if beats(&self.h.load_point_m, &self.energy) {
+                warnings.push(format!(
+                    "{}: the antinode's peaks rise and fall while the energy decays: two modes beat there, so peak picking would misread the decay; ζ is read from the energy lost per cycle",
+                    law.name
+                ));
+            }
+            points
+        });
         Run {
             control: law.name.clone(),
             excitation: String::new(),
@@ -259,6 +299,7 @@ impl Recorder {
             energy_dissipated_j: w_elem,
             energy_input_j: input,
             energy_balance: balance,
+            min_element_work_j: self.min_work,
             non_dissipative_commands: self.bad_commands,
             steps: [stats.accepted, stats.rejected],
             decay,
@@ -271,37 +312,81 @@ impl Recorder {
                     .collect()
             }),
             batch: None,
+            warnings,
             histories: self.keep.then_some(self.h),
         }
     }
 }
 
-/// ζ from successive positive peaks p_k, p_{k+1} of a decaying signal: δ = ln(p_k/p_{k+1}),
-/// ζ = δ/√(4π² + δ²), at the amplitude √(p_k·p_{k+1}). Peaks are located by a parabola
-/// through the three samples around each local maximum.
-pub fn decay_peaks(v: &[f64]) -> Vec<DecayPoint> {
-    let mut peaks = Vec::new();
-    for i in 1..v.len().saturating_sub(1) {
-        if v[i] > 0.0 && v[i] >= v[i - 1] && v[i] > v[i + 1] {
-            let (a, b, c) = (v[i - 1], v[i], v[i + 1]);
-            let denom = a - 2.0 * b + c;
-            let peak = if denom < 0.0 {
-                b - 0.125 * (a - c).powi(2) / denom
-            } else {
-                b
-            };
-            peaks.push(peak);
-        }
+/// ζ per cycle of a free decay from the mechanical energy `energy` sampled every `dt` s:
+/// E_k at t_k = k·T (`period`, the released mode's; cubic interpolation between samples), and
+/// for each cycle δ_E = ln(E_k/E_{k+1}), ζ = δ_E/√(16π² + δ_E²), at the amplitude
+/// `amplitude`·(E_k·E_{k+1})^¼/√E_0 (the released antinode amplitude scaled by the energy).
+///
+/// Why the energy: a damped mode x = Re(v·e^{st}) has E(t) = e^{2σt}·(a + b·cos(2ω_d t + φ)),
+/// so E(t + T)/E(t) = e^{2σT} exactly with T = 2π/ω_d, and δ_E = 4πζ/√(1 − ζ²) (twice the
+/// logarithmic decrement); two modes that beat at one point exchange no energy (normal modes
+/// are orthogonal in the energy), and a system without damping keeps E constant and reads 0.
+/// Stops where E falls below 10⁻¹² of E_0 (the integrator's noise).
+pub fn energy_decay(energy: &[f64], dt: f64, period: f64, amplitude: f64) -> Vec<DecayPoint> {
+    let Some(&e0) = energy.first() else {
+        return Vec::new();
+    };
+    if !(e0 > 0.0 && dt > 0.0 && period > 0.0) {
+        return Vec::new();
     }
-    peaks
+    let at = |t: f64| -> Option<f64> {
+        let x = t / dt;
+        let i = x.floor() as usize;
+        if i + 1 >= energy.len() {
+            return (i + 1 == energy.len() && x - i as f64 <= 1e-9).then(|| energy[i]);
+        }
+        // Four-point Lagrange on samples j..j+3 around x (two-point at the ends).
+        let j = i.saturating_sub(1).min(energy.len().saturating_sub(4));
+        if energy.len() < 4 {
+            let f = x - i as f64;
+            return Some(energy[i] * (1.0 - f) + energy[i + 1] * f);
+        }
+        let u = x - j as f64;
+        let w = [
+            -(u - 1.0) * (u - 2.0) * (u - 3.0) / 6.0,
+            u * (u - 2.0) * (u - 3.0) / 2.0,
+            -u * (u - 1.0) * (u - 3.0) / 2.0,
+            u * (u - 1.0) * (u - 2.0) / 6.0,
+        ];
+        Some((0..4).map(|m| w[m] * energy[j + m]).sum())
+    };
+    let mut cycles = Vec::new();
+    let mut k = 0;
+    while let Some(e) = at(k as f64 * period) {
+        if e.is_nan() || e <= 1e-12 * e0 {
+            break;
+        }
+        cycles.push(e);
+        k += 1;
+    }
+    let four_pi = 4.0 * std::f64::consts::PI;
+    cycles
         .windows(2)
-        .filter(|w| w[1] > 0.0 && w[0] > w[1])
         .map(|w| {
             let delta = (w[0] / w[1]).ln();
             DecayPoint {
-                amplitude_m: (w[0] * w[1]).sqrt(),
-                zeta: delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt(),
+                amplitude_m: amplitude * (w[0] * w[1]).sqrt().sqrt() / e0.sqrt(),
+                zeta: delta / (four_pi * four_pi + delta * delta).sqrt(),
             }
         })
         .collect()
+}
+
+/// Whether the displacement `v` at one point beats: a positive peak more than 1 % above the
+/// one before while the energy never rose by more than 10⁻⁶ of itself between samples (a
+/// passive free decay's peaks can rise only by an exchange between modes).
+pub fn beats(v: &[f64], energy: &[f64]) -> bool {
+    let peaks: Vec<f64> = (1..v.len().saturating_sub(1))
+        .filter(|&i| v[i] > 0.0 && v[i] >= v[i - 1] && v[i] > v[i + 1])
+        .map(|i| v[i])
+        .collect();
+    let rising = peaks.windows(2).any(|w| w[1] > 1.01 * w[0]);
+    let decaying = energy.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-6));
+    rising && decaying
 }

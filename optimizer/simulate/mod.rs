@@ -115,8 +115,11 @@ pub struct Setup {
     pub cable_damping_ratio: f64,
     /// The MR element (None: a dashpot with the design's coefficient).
     pub element: Option<MrModel>,
-    /// Bingham's pre-yield displacement, m.
+    /// Bingham's pre-yield displacement at the yield force of `top_current_a`, m.
     pub pre_yield_m: f64,
+    /// The highest coil current any law of the run commands, A: the friction slider's
+    /// stiffness is the element's at it, whatever the law commands ([`system::Element`]).
+    pub top_current_a: f64,
     /// The excitation.
     pub excitation: Excitation,
     /// Duration, s.
@@ -143,6 +146,9 @@ pub struct Prepared {
     pub initial: Vec<f64>,
     /// Where the decay is read (ξ of the mode's antinode).
     pub antinode: f64,
+    /// A free decay: the period of the released mode of the linear design (2π/ω_d, s) and
+    /// its antinode amplitude at release (m), the cycle and the scale the decay is read on.
+    pub released: Option<(f64, f64)>,
 }
 
 /// Builds the plant of `design` on `case` at the nominal tension.
@@ -240,12 +246,13 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         },
         _ => Mount::Grounded,
     };
-    let element = Element {
-        model: setup.element.clone().unwrap_or(MrModel::Viscous {
+    let element = Element::new(
+        setup.element.clone().unwrap_or(MrModel::Viscous {
             coef_n_s_per_m: built.damping_n_s_per_m,
         }),
-        pre_yield_m: setup.pre_yield_m,
-    };
+        setup.pre_yield_m,
+        setup.top_current_a,
+    );
     let omega0 = scens[nominal]
         .omega0_rad_s
         .unwrap_or_else(|| cable.omega0_rad_s());
@@ -261,14 +268,17 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         load,
         psi_load,
     };
-    let (initial, antinode) = match setup.excitation {
+    let (initial, antinode, released) = match setup.excitation {
         Excitation::FreeDecay { mode, amplitude_m } => {
             let sys = design.system(&scens[nominal], nominal);
             let s = solve_modes(&sys, case.modes.max(mode))
                 .cable(mode)
                 .and_then(|m| m.s)
                 .ok_or(SimError::NoMode(mode))?;
-            mode_state(&plant, built.damping_n_s_per_m, s * omega0, amplitude_m)
+            let (initial, antinode) =
+                mode_state(&plant, built.damping_n_s_per_m, s * omega0, amplitude_m);
+            let period = std::f64::consts::TAU / (s.im * omega0);
+            (initial, antinode, Some((period, amplitude_m)))
         }
         _ => {
             let n = plant.cable.len();
@@ -278,7 +288,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
                 } else {
                     0
                 };
-            (vec![0.0; dim], 0.5)
+            (vec![0.0; dim], 0.5, None)
         }
     };
     Ok(Prepared {
@@ -287,6 +297,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         design_coef: built.damping_n_s_per_m,
         initial,
         antinode,
+        released,
     })
 }
 
@@ -365,7 +376,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         let count = (setup.duration_s * setup.sample_hz).round().max(1.0) as usize;
         (1..=count).map(|i| i as f64 * dt).collect()
     };
-    let mut rec = metrics::Recorder::new(plant, prep.antinode, setup.histories);
+    let mut rec = metrics::Recorder::new(plant, prep.antinode, prep.released, setup.histories);
     rec.record(
         plant,
         &layout,
@@ -389,9 +400,14 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         plant.rates(&layout, t, y, &k, force, current, d);
         law.rates(plant, &layout, y, force, d);
     };
+    let element = layout.element..layout.element + layout.element_len;
     let stats = integrate(&mut rates, 0.0, &y0, &samples, h0, tol, |t, y| {
         rec.record(plant, &layout, law, t, y, held.get());
-        held.set(law.decide(plant, &layout, y));
+        let next = law.decide(plant, &layout, y);
+        if next != held.get() {
+            plant.element.command(&mut y[element.clone()], next);
+        }
+        held.set(next);
     })?;
     Ok(rec.finish(plant, &layout, law, e0, stats))
 }

@@ -25,19 +25,47 @@ pub enum Mount {
     Grounded,
 }
 
-/// The element as integrated: Bingham's sgn(u̇) becomes an elasto-plastic friction state z
-/// (F = C0·u̇ + F_y·z, ż = (u̇/δ)·(1 − z²) while loading, u̇/δ while unloading: the
-/// Bouc–Wen form with n = 2 and a pre-yield displacement δ), which is Bingham's force once the
-/// stroke exceeds δ and which an explicit integrator can step through.
+/// The element as integrated. Bingham's sgn(u̇) becomes an elasto-plastic friction slider: a
+/// spring of fixed stiffness k_e = F_ref/δ in series with a slip element whose limit is the
+/// commanded yield force F_y(I). Its state is the slider's force over F_ref, z = f/F_ref, and
+/// F = C0(I)·u̇ + F_ref·z with ż = (u̇/δ)·(1 − (z/r)²) while loading and u̇/δ while unloading,
+/// r = F_y(I)/F_ref (the Bouc–Wen form with n = 2): Bingham's force once the stroke exceeds
+/// the pre-yield displacement r·δ, and a form an explicit integrator can step through.
+///
+/// F_ref is the yield force at the highest current the run commands, so that the spring's
+/// stiffness does not depend on the command: the stored energy f²/(2k_e) then changes only by
+/// the element's own motion, and a command that lowers the slip limit below the slider's force
+/// makes it slip at once ([`Element::command`]), which dissipates. With k_e fixed, the work
+/// done on the element, ∫F·u̇ dt = f²/(2k_e) + ∫f·(u̇ − ḟ/k_e) dt + ∫C0·u̇² dt, is never
+/// negative under any command history (the slip term's integrand is f·u̇·(z/r)² ≥ 0 while
+/// loading, 0 while unloading). A slider whose spring were scaled by the command (k_e = F_y/δ)
+/// would release energy it never stored each time the current rose under load.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Element {
     /// The force law over the current.
     pub model: MrModel,
-    /// Bingham's pre-yield displacement δ, m.
+    /// Bingham's pre-yield displacement δ at the reference yield force, m.
     pub pre_yield_m: f64,
+    /// F_ref: the Bingham yield force at the highest current of the run, N (the slider's
+    /// stiffness is F_ref/δ at every current).
+    pub reference_yield_n: f64,
 }
 
 impl Element {
+    /// The element of `model` with pre-yield displacement `pre_yield_m` at the yield force of
+    /// `top_current_a`, the highest current the run commands.
+    pub fn new(model: MrModel, pre_yield_m: f64, top_current_a: f64) -> Self {
+        let reference_yield_n = match model.at(top_current_a) {
+            MrElement::Bingham { yield_force, .. } => yield_force,
+            _ => 0.0,
+        };
+        Self {
+            model,
+            pre_yield_m,
+            reference_yield_n,
+        }
+    }
+
     /// Internal states.
     pub fn states(&self) -> usize {
         match self.model {
@@ -55,10 +83,29 @@ impl Element {
         }
     }
 
+    /// The slip limit at `current_a` over F_ref, r (0 where the slider holds no force).
+    fn slip_ratio(&self, yield_force: f64) -> f64 {
+        if self.reference_yield_n > 0.0 {
+            yield_force / self.reference_yield_n
+        } else {
+            0.0
+        }
+    }
+
+    /// The coil switched to `current_a` with the element in states `z`: a Bingham slider
+    /// whose force exceeds the new slip limit slips to it at once (the energy it loses is
+    /// dissipated, none is released into the cable).
+    pub fn command(&self, z: &mut [f64], current_a: f64) {
+        if let MrElement::Bingham { yield_force, .. } = self.model.at(current_a) {
+            let r = self.slip_ratio(yield_force);
+            z[0] = z[0].clamp(-r, r);
+        }
+    }
+
     /// The force at stroke u, velocity du, states `z`, current `current_a`.
     pub fn force(&self, u: f64, du: f64, z: &[f64], current_a: f64) -> f64 {
         match self.model.at(current_a) {
-            MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * z[0],
+            MrElement::Bingham { c0, .. } => c0 * du + self.reference_yield_n * z[0],
             e => e.force(u, du, z),
         }
     }
@@ -66,9 +113,15 @@ impl Element {
     /// The states' rates.
     pub fn rates(&self, u: f64, du: f64, z: &[f64], current_a: f64, out: &mut [f64]) {
         match self.model.at(current_a) {
-            MrElement::Bingham { .. } => {
-                let loading = du * z[0] > 0.0;
-                out[0] = du / self.pre_yield_m * if loading { 1.0 - z[0] * z[0] } else { 1.0 };
+            MrElement::Bingham { yield_force, .. } => {
+                let r = self.slip_ratio(yield_force);
+                out[0] = if r > 0.0 {
+                    let loading = du * z[0] > 0.0;
+                    let q = z[0] / r;
+                    du / self.pre_yield_m * if loading { 1.0 - q * q } else { 1.0 }
+                } else {
+                    0.0
+                };
             }
             e => {
                 let command = e.command_v();

@@ -270,6 +270,17 @@ impl MrElement {
             out[0] = dy;
             out[1] = -p.gamma * rel.abs() * z * zn1 - p.beta * rel * az * zn1 + p.a * rel;
             out[2] = -p.filter_rate * (cmd - command_v.clamp(0.0, p.max_command_v));
+            // The hysteretic part stores αz²/(2A) (with γ ≥ |β| it dissipates
+            // (α/A)(γ|ẏ_r||z|^{n+1} + β·ẏ_r·z|z|^n) ≥ 0 of the work αz·ẏ_r). Spencer's model
+            // was fitted at constant commands; read literally while the command rises, α̇ > 0
+            // would add α̇z²/(2A) that no motion stored, and a switching law would draw energy
+            // from the element. z is shrunk as α grows, ż −= z·α̇/(2α), so that the stored
+            // energy does not grow with the command (a falling command loses it, dissipated).
+            let alpha = p.alpha.0 + p.alpha.1 * cmd;
+            let d_alpha = p.alpha.1 * out[2];
+            if d_alpha > 0.0 && alpha > 0.0 {
+                out[1] -= z * d_alpha / (2.0 * alpha);
+            }
         }
     }
 
