@@ -549,6 +549,28 @@ mod cli {
             ),
             (vec!["--shapes", "100000"], "--shapes"),
             (vec!["--duration-s", "3000"], "--duration-s"),
+            // A law named twice; more histories than --out keeps.
+            (vec!["--control", "passive-off,passive-off"], "--control"),
+            (
+                vec![
+                    "--control",
+                    "passive,passive-off,passive-on,lyapunov,clipped-lqg,active",
+                    "--duration-s",
+                    "2000",
+                ],
+                "--control",
+            ),
+            // Shorter than one output sample.
+            (vec!["--duration-s", "0.001"], "--duration-s"),
+            // A mode the Galerkin basis has no shape for.
+            (vec!["--mode", "25"], "--mode"),
+            // A release far outside the small-displacement model.
+            (vec!["--amplitude-m", "100"], "--amplitude-m"),
+            // A dashpot too stiff for the explicit integrator, refused before it runs.
+            (
+                vec!["--mr-model", "viscous", "--mr-c0-n-s-per-m", "1e9"],
+                "viscous coefficient",
+            ),
         ] {
             let mut all = vec![
                 "simulate",
@@ -563,6 +585,49 @@ mod cli {
             assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
             assert!(err.contains(flag), "{args:?}: {err}");
             assert!(!out.exists(), "{args:?}: no partial output");
+        }
+        // A free decay too short for two cycles writes its output without the decay plot.
+        let short = dir.path().join("short");
+        let o = cabledamp(&[
+            "simulate",
+            result.as_str(),
+            "--duration-s",
+            "0.05",
+            "--out",
+            short.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        assert!(err.contains("zeta-amplitude.svg left out"), "{err}");
+        assert!(short.join("simulate.json").exists() && !short.join("zeta-amplitude.svg").exists());
+        // The refusals say it once (the integrator's error was printed twice).
+        let o = cabledamp(&[
+            "simulate",
+            result.as_str(),
+            "--mr-model",
+            "viscous",
+            "--mr-c0-n-s-per-m",
+            "1e9",
+            "--quiet",
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.matches("viscous coefficient").count(), 1, "{err}");
+        // A load 1e-7 to 1e-10 m from the device (2.01 m) is applied at the device (a panic
+        // in the Galerkin model's Cholesky factor before).
+        for load in ["2.0100001", "2.01000001", "2.0100000001"] {
+            let o = cabledamp(&[
+                "simulate",
+                result.as_str(),
+                "--excitation",
+                "harmonic",
+                "--load-position-m",
+                load,
+                "--duration-s",
+                "0.5",
+            ]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(0), "{load}: {err}");
+            assert!(err.contains("applied at the device"), "{load}: {err}");
         }
         // A case with a free design is refused.
         let o = cabledamp(&["simulate", &case_path("example-mid-span"), "--quiet"]);
@@ -908,5 +973,26 @@ fn the_decay_is_read_from_what_decays() {
     for z in want {
         let z = z.expect("a prediction");
         assert!(z.abs() < 1e-9, "{z}");
+    }
+}
+
+#[test]
+fn motion_beyond_the_small_displacement_model_is_said() {
+    // 1.5 m at the antinode of a 93 m cable (1.6 % of the span): the run says that the model
+    // leaves out the tension's change with the motion; 0.2 m does not.
+    let (case, design) = (case(), mid_span_design());
+    for (amplitude, warned) in [(1.5, true), (0.2, false)] {
+        let s = setup(
+            Excitation::FreeDecay {
+                mode: 1,
+                amplitude_m: amplitude,
+            },
+            None,
+            2.0,
+        );
+        let prep = prepare(&case, &design, &s).unwrap();
+        let r = run(&prep, &s, &passive(0.0)).unwrap();
+        let said = r.warnings.iter().any(|w| w.contains("small-displacement"));
+        assert_eq!(said, warned, "{amplitude}: {:?}", r.warnings);
     }
 }

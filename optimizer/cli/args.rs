@@ -686,8 +686,8 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = number_in(&limits::COIL_CURRENT_A), value_name = "A", allow_hyphen_values = true)]
     pub current_a: Option<f64>,
     /// Control laws, a comma list of passive, passive-off, passive-on, adaptive, clipped-lqg,
-    /// lyapunov (several: a comparison on the same excitation and seed; `active`, the ideal
-    /// actuator, is refused for now).
+    /// lyapunov and active (the ideal actuator: the bound semi-active control is measured
+    /// against); several, each once, are a comparison on the same excitation and seed.
     #[arg(long, default_value = "passive", value_name = "LAWS")]
     pub control: String,
     /// The excitation.

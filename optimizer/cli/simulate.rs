@@ -9,6 +9,7 @@ use super::output::{Table, write_json};
 use super::progress::Progress;
 use crate::case::{Case, parse};
 use crate::export::plots::{Figure, Series, Style, render_svg};
+use crate::export::sheet::sig;
 use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
@@ -115,9 +116,20 @@ fn element(a: &SimulateArgs, case: &Case) -> Result<(Option<MrModel>, Vec<f64>),
     Ok((model, levels))
 }
 
-/// The laws of `--control`.
+/// The laws of `--control`, each named once.
 fn laws(text: &str, passive_current: f64, max_current: f64) -> Result<Vec<Control>, CliError> {
-    text.split(',')
+    let names: Vec<&str> = text.split(',').map(str::trim).collect();
+    if let Some((_, twice)) = names
+        .iter()
+        .enumerate()
+        .find(|(i, n)| names[..*i].contains(n))
+    {
+        return Err(CliError::Input(format!(
+            "--control: `{twice}` is named twice: each law runs once on the same excitation"
+        )));
+    }
+    names
+        .into_iter()
         .map(|name| {
             Ok(match name.trim() {
                 "passive" => Control::Passive { current_a: passive_current },
@@ -129,7 +141,7 @@ fn laws(text: &str, passive_current: f64, max_current: f64) -> Result<Vec<Contro
                 "active" => Control::Active,
                 other => {
                     return Err(CliError::Input(format!(
-                        "--control: `{other}` is not a law (passive, passive-off, passive-on, adaptive, clipped-lqg, lyapunov)"
+                        "--control: `{other}` is not a law (passive, passive-off, passive-on, adaptive, clipped-lqg, lyapunov, active)"
                     )));
                 }
             })
@@ -288,6 +300,13 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     let mode = a
         .mode
         .unwrap_or_else(|| target.iter().copied().min().unwrap_or(1));
+    if mode > a.shapes {
+        return Err(CliError::Input(format!(
+            "--mode {mode}: the Galerkin model of --shapes {} sines has no shape for it; give --shapes {} or more",
+            a.shapes,
+            2 * mode
+        )));
+    }
     let scens = scenarios(&case);
     let nominal = nominal_scenario(&scens);
     let spectrum = crate::roots::solve_modes(
@@ -314,6 +333,16 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             .map_err(|e| CliError::Input(format!("--load-position-m: {m} m: {e}")))
     };
     let load_at = a.load_position_m.map(xi).transpose()?;
+    if let Some(x) = load_at {
+        let apart = (x - design.position).abs();
+        if apart > 0.0 && apart < crate::simulate::model::MERGE_APART && !a.quiet {
+            eprintln!(
+                "simulate: --load-position-m {} m is {:.3e} m from the device: the load is applied at the device",
+                a.load_position_m.unwrap_or_default(),
+                apart * cable.length_m
+            );
+        }
+    }
     match a.excitation {
         ExcitationChoice::FreeDecay => given.refuse(
             &["force_n", "frequency_hz", "load_position_m"],
@@ -351,6 +380,24 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         )));
     }
     let design_amplitude = case.spec.design_amplitude_m.unwrap_or(cable.diameter_m);
+    // The model is linear in the cable's geometry: a release amplitude of a tenth of the span
+    // is far outside it (the tension's change with the motion is not modelled).
+    let largest = limits::MAX_SIM_AMPLITUDE_PER_LENGTH * cable.length_m;
+    for (flag, x) in a
+        .amplitude_m
+        .iter()
+        .map(|x| ("--amplitude-m", *x))
+        .chain(a.amplitudes_m.iter().map(|x| ("--amplitudes-m", *x)))
+    {
+        if x > largest {
+            return Err(CliError::Input(format!(
+                "{flag}: {x:?} m is more than {} of the {:?} m span ({} m): the cable model is linear in its displacement, far outside it there",
+                limits::MAX_SIM_AMPLITUDE_PER_LENGTH,
+                cable.length_m,
+                sig(largest, 4)
+            )));
+        }
+    }
     let excitation_of = |p: &BatchPoint| match a.excitation {
         ExcitationChoice::FreeDecay => Excitation::FreeDecay {
             mode,
@@ -394,6 +441,14 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         _ => top_hz,
     };
     let sample_hz = (40.0 * fastest).max(100.0);
+    if a.duration_s * sample_hz < 1.0 {
+        return Err(CliError::Input(format!(
+            "--duration-s: {:?} s is shorter than one output sample ({} s at {} samples/s)",
+            a.duration_s,
+            sig(1.0 / sample_hz, 4),
+            sig(sample_hz, 4)
+        )));
+    }
     if a.duration_s * sample_hz > limits::MAX_SIM_SAMPLES {
         return Err(CliError::Input(format!(
             "--duration-s: {} s at {sample_hz:.0} samples/s is more than {} samples",
@@ -477,6 +532,15 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             "--batch: {} runs (combinations × laws), more than {}",
             jobs.len(),
             limits::MAX_SIM_BATCH_RUNS
+        )));
+    }
+    if histories && jobs.len() as f64 * a.duration_s * sample_hz > limits::MAX_SIM_HISTORY_SAMPLES {
+        return Err(CliError::Input(format!(
+            "--control: {} runs of {} samples keep {:.3e} samples of histories with --out, more than {:.0e}: fewer laws, a shorter --duration-s, or --batch (no histories)",
+            jobs.len(),
+            (a.duration_s * sample_hz).round(),
+            jobs.len() as f64 * a.duration_s * sample_hz,
+            limits::MAX_SIM_HISTORY_SAMPLES
         )));
     }
     if !a.quiet {
@@ -829,6 +893,18 @@ fn files(
         figures.push(("zeta-amplitude.svg", zeta));
     }
     for (name, fig) in figures {
+        // A figure without a point (a free decay too short for two cycles) is left out with a
+        // note, as `run` leaves out its plots.
+        let points = fig
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .count();
+        if points == 0 {
+            eprintln!("simulate: {name} left out: nothing to plot (a run too short for its data)");
+            continue;
+        }
         let svg = render_svg(&fig)
             .map_err(|e| CliError::Other(anyhow::anyhow!("plotting {name}: {e}")))?;
         files.push((name.to_string(), svg.into_bytes()));

@@ -136,7 +136,8 @@ pub fn spec_csv(specs: &[Spec]) -> String {
     out
 }
 
-/// A number with `digits` significant digits, thousands not grouped.
+/// A number with `digits` significant digits, thousands not grouped; in scientific notation
+/// below 10⁻⁴ and from 10¹⁵ in magnitude (a node's 2.76e-17 m stroke, not 19 decimals).
 pub fn sig(x: f64, digits: usize) -> String {
     if !x.is_finite() {
         return "—".into();
@@ -145,6 +146,10 @@ pub fn sig(x: f64, digits: usize) -> String {
         return "0".into();
     }
     let magnitude = x.abs().log10().floor() as i32;
+    if !(-4..15).contains(&magnitude) {
+        let decimals = digits.saturating_sub(1);
+        return format!("{x:.decimals$e}");
+    }
     let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
     format!("{x:.decimals$}")
 }

@@ -145,6 +145,14 @@ pub const CABLE_DAMPING_RATIO: Range = closed(0.0, 0.5, "");
 pub const LQR_WEIGHT: Range = above(0.0, 1e6, "m/N");
 /// Most output samples of one simulation.
 pub const MAX_SIM_SAMPLES: f64 = 1e6;
+/// The largest free-decay release amplitude of `simulate`, as a fraction of the span.
+pub const MAX_SIM_AMPLITUDE_PER_LENGTH: f64 = 0.1;
+/// A simulated motion above this fraction of the span gets a warning: the small-displacement
+/// model (no change of the tension with the motion) no longer holds.
+pub const SMALL_DISPLACEMENT_PER_LENGTH: f64 = 0.01;
+/// Most samples of time histories one `simulate --out` keeps (runs × samples): about 56 bytes
+/// each in memory and 120 in the history CSVs.
+pub const MAX_SIM_HISTORY_SAMPLES: f64 = 2e6;
 /// Most runs (combinations × laws) one `simulate --batch` makes.
 pub const MAX_SIM_BATCH_RUNS: usize = 10_000;
 /// Cable damping c̄ = c/(mω0) of the forced response.

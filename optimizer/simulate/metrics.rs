@@ -274,6 +274,16 @@ impl Recorder {
                 law.name, self.min_work, input
             ));
         }
+        let length = p.cable.length_m;
+        let moved = self.peak_load.max(self.peak_mid);
+        if moved > crate::model::limits::SMALL_DISPLACEMENT_PER_LENGTH * length {
+            warnings.push(format!(
+                "{}: the cable moved {} m, {:.3} % of its {length:?} m span: beyond the small-displacement model, which leaves out the tension's change with the motion",
+                law.name,
+                crate::export::sheet::sig(moved, 4),
+                100.0 * moved / length
+            ));
+        }
         let decay = self.released.map(|(period, amplitude)| {
             let dt = self.h.time_s.get(1).map_or(f64::NAN, |t| t - self.h.time_s[0]);
             let points = energy_decay(&self.energy, dt, period, amplitude);

@@ -40,11 +40,27 @@ pub enum SimError {
     #[error("mode {0} of the design was not found by the root finder")]
     NoMode(usize),
     /// The integrator failed.
-    #[error("{0}")]
+    #[error(transparent)]
     Integrate(#[from] integrate::IntegrateError),
     /// The LQG design failed.
-    #[error("{0}")]
+    #[error(transparent)]
     Riccati(#[from] lqg::RiccatiError),
+    /// The element's dashpot is too stiff for the explicit integrator over the duration.
+    #[error(
+        "the element's viscous coefficient {coef:.3e} N·s/m relaxes the cable at the device at {rate:.3e} 1/s: the explicit integrator would need about {steps:.1e} steps for {duration_s} s (at most {MAX_STEPS:.0e}); use a coefficient below {largest:.3e} N·s/m (a dashpot that stiff pins the cable at the device: model it as a support) or a shorter --duration-s"
+    )]
+    TooStiff {
+        /// The coefficient, N·s/m.
+        coef: f64,
+        /// Its rate C·(Σψ_j² + 1/M), 1/s.
+        rate: f64,
+        /// The steps it needs.
+        steps: f64,
+        /// The duration, s.
+        duration_s: f64,
+        /// The largest coefficient that fits, N·s/m.
+        largest: f64,
+    },
 }
 
 /// How the cable is excited.
@@ -132,6 +148,42 @@ pub struct Setup {
     pub lqr_weight: f64,
     /// Keep the time histories.
     pub histories: bool,
+}
+
+/// Most integrator steps (accepted and rejected) of one run.
+pub const MAX_STEPS: f64 = 2e7;
+
+/// The explicit method's stability limit on the negative real axis, h·λ (Dormand–Prince 5(4):
+/// about 3.3).
+const STABLE_STEP: f64 = 3.3;
+
+/// Refuses an element whose dashpot would make the run take more than [`MAX_STEPS`]: its
+/// relaxation rate C·(Σψ_j² + 1/M) at the device (ψ mass-normalised, M a TMD's mass), or the
+/// cable's own stiffest coordinate, sets the step the explicit integrator can take.
+fn check_stiffness(plant: &Plant, top_current_a: f64, duration_s: f64) -> Result<(), SimError> {
+    let coef = match plant.element.model.at(top_current_a) {
+        crate::model::mr::MrElement::Viscous { coef } => coef,
+        crate::model::mr::MrElement::Bingham { c0, .. } => c0,
+        crate::model::mr::MrElement::BoucWen { .. } => 0.0,
+    };
+    let inverse_mass = match plant.mount {
+        Mount::Tmd { mass_kg, .. } => 1.0 / mass_kg,
+        Mount::Grounded => 0.0,
+    };
+    let reach: f64 = plant.psi_device.iter().map(|p| p * p).sum::<f64>() + inverse_mass;
+    let rate = coef * reach;
+    let cable = plant.cable.omega.last().copied().unwrap_or(0.0);
+    let steps = duration_s * rate.max(cable) / STABLE_STEP;
+    if steps > MAX_STEPS && rate > cable {
+        return Err(SimError::TooStiff {
+            coef,
+            rate,
+            steps,
+            duration_s,
+            largest: coef * MAX_STEPS / steps,
+        });
+    }
+    Ok(())
 }
 
 /// The plant of a design, ready to integrate.
@@ -268,6 +320,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         load,
         psi_load,
     };
+    check_stiffness(&plant, setup.top_current_a, setup.duration_s)?;
     let (initial, antinode, released) = match setup.excitation {
         Excitation::FreeDecay { mode, amplitude_m } => {
             let sys = design.system(&scens[nominal], nominal);
@@ -389,7 +442,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     let tol = Tolerance {
         rtol: 1e-7,
         atol: 1e-10,
-        max_steps: 20_000_000,
+        max_steps: MAX_STEPS as usize,
     };
     let h0 = 0.01 / plant.cable.omega.last().copied().unwrap_or(1.0);
     let held = std::cell::Cell::new(law.decide(plant, &layout, &y0));

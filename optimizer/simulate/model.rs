@@ -40,6 +40,13 @@ pub struct CableTd {
     pub uniform: Vec<f64>,
 }
 
+/// Point forces closer than this (ξ) share one static shape. Two triangles Δξ apart leave a
+/// difference whose mass is O(Δξ²): at Δξ ≈ 10⁻⁹ the mass matrix is no longer positive
+/// definite in f64, and well before that the difference is a stiff coordinate (ω ∝ Δξ^−½)
+/// that the explicit integrator must resolve (10× the steps at Δξ = 10⁻⁷ on the 93 m cable).
+/// Merged at 10⁻⁵ (0.9 mm on 93 m), the load's response at the device changes by O(Δξ).
+pub const MERGE_APART: f64 = 1e-5;
+
 /// The Gauss–Legendre nodes and weights on [−1, 1], 4 points (exact to degree 7).
 const GAUSS: [(f64, f64); 4] = [
     (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
@@ -170,7 +177,8 @@ impl Basis {
 impl CableTd {
     /// The model of a cable of length `length_m`, `mass_per_m`, tension `tension_n` and
     /// Irvine's `lambda2`, with `sines` sines and the static shapes of point forces at
-    /// `points` (ξ; duplicates within 10⁻⁹ are merged).
+    /// `points` (ξ; points within [`MERGE_APART`] of one before are merged: that one's shape
+    /// carries both).
     pub fn new(
         length_m: f64,
         mass_per_m: f64,
@@ -181,7 +189,11 @@ impl CableTd {
     ) -> Self {
         let mut statics: Vec<Option<f64>> = Vec::new();
         for &p in points {
-            if !statics.iter().flatten().any(|q| (q - p).abs() < 1e-9) {
+            if !statics
+                .iter()
+                .flatten()
+                .any(|q| (q - p).abs() < MERGE_APART)
+            {
                 statics.push(Some(p));
             }
         }
@@ -315,6 +327,29 @@ mod tests {
             c.omega.iter().any(|w| (w / w0 - 2.0).abs() < 1e-9),
             "antisymmetric mode 2"
         );
+    }
+
+    #[test]
+    fn a_load_beside_the_device_shares_its_shape() {
+        // Loads 10⁻⁶ to 10⁻¹² of the span from the device made the mass matrix singular
+        // (a panic in Cholesky at 10⁻⁹); within MERGE_APART they share the device's shape.
+        for offset in [1e-6, 1.08e-9, 1e-10, 1e-12, 0.0] {
+            let c = CableTd::new(93.0, 114.09, 5.017e6, 0.01, 20, &[0.5, 0.5 + offset]);
+            assert_eq!(c.len(), 22, "{offset}");
+            assert!(
+                c.omega.iter().all(|w| w.is_finite() && *w > 0.0),
+                "{offset}"
+            );
+        }
+        let c = CableTd::new(
+            93.0,
+            114.09,
+            5.017e6,
+            0.0,
+            20,
+            &[0.5, 0.5 + 2.0 * MERGE_APART],
+        );
+        assert_eq!(c.len(), 22);
     }
 
     #[test]
