@@ -148,7 +148,7 @@ fn damper_seed(sys: Sys) -> cx {
     if (sys.eta < 1.0) {
         return cx(-sys.eta * sys.nu, sys.nu * sqrt(1.0 - sys.eta * sys.eta));
     }
-    return cx(sys.nu * (-sys.eta + sqrt(sys.eta * sys.eta - 1.0)), 0.0);
+    return cx(-sys.nu / (sys.eta + sqrt(sys.eta * sys.eta - 1.0)), 0.0);
 }
 
 struct Pair {
@@ -361,8 +361,8 @@ fn fold_upper(s: cx) -> cx {
 }
 
 // Mirrors the `accept` closure of point::solve_point_from.
-fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32) -> bool {
-    if (!plausible_root(s)) {
+fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32, zero_floor: real) -> bool {
+    if (!plausible_root(s, zero_floor)) {
         return false;
     }
     for (var i = 0u; i < n_found; i++) {
@@ -373,9 +373,18 @@ fn accept_root(s: cx, found: ptr<function, Slots>, n_found: u32) -> bool {
     return true;
 }
 
+// Mirrors point::min_root_norm2.
+fn min_root_norm2(sys: Sys) -> real {
+    if (!is_tmd() || sys.eta < 1.0) {
+        return MIN_ROOT_NORM2;
+    }
+    let near = MIN_ROOT_FRACTION * sys.nu / (sys.eta + sqrt(sys.eta * sys.eta - 1.0));
+    return min(MIN_ROOT_NORM2, near * near);
+}
+
 // Mirrors point::plausible_root.
-fn plausible_root(s: cx) -> bool {
-    return c_is_finite(s) && c_norm_sqr(s) > MIN_ROOT_NORM2;
+fn plausible_root(s: cx, zero_floor: real) -> bool {
+    return c_is_finite(s) && c_norm_sqr(s) > zero_floor;
 }
 
 // Mirrors point::same_root (with the point solver's tolerance).
@@ -434,8 +443,9 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
     }
     let batch = newton_batch(sys, &iterates, first, count);
     (*out).iterations += batch.y;
+    let zero_floor = min_root_norm2(sys);
     if (defer) {
-        accept_all_or_defer(&iterates, first, count, batch.x, out);
+        accept_all_or_defer(&iterates, first, count, batch.x, zero_floor, out);
         return;
     }
 
@@ -443,12 +453,12 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
     var n_found = 0u;
     for (var k = first; k < count; k++) {
         var s = fold_upper(iterates[k]);
-        var ok = (batch.x & (1u << k)) != 0u && accept_root(s, &found, n_found);
+        var ok = (batch.x & (1u << k)) != 0u && accept_root(s, &found, n_found, zero_floor);
         if (!ok) {
             let r = newton_deflated(sys, seeds[k], &found, n_found, zero, NEWTON_MAX_ITER);
             (*out).iterations += r.iterations;
             s = fold_upper(r.s);
-            ok = r.converged && accept_root(s, &found, n_found);
+            ok = r.converged && accept_root(s, &found, n_found, zero_floor);
             // Mirrors solve_point_from: retries either side of a seed another slot's root took.
             if (!ok && k >= 1u) {
                 let spacing = RETRY_OFFSET * seeds[k].y / real(k);
@@ -457,7 +467,7 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
                     let retry = newton_deflated(sys, cx(seeds[k].x, seeds[k].y + offset), &found, n_found, zero, NEWTON_MAX_ITER);
                     (*out).iterations += retry.iterations;
                     s = fold_upper(retry.s);
-                    ok = retry.converged && accept_root(s, &found, n_found);
+                    ok = retry.converged && accept_root(s, &found, n_found, zero_floor);
                 }
             }
         }
@@ -485,10 +495,10 @@ fn solve_point_from(sys: Sys, bare_base: u32, warm: Warm, prev: ptr<function, Sl
 // are all slots j < k. So: every pair checked at the loops' indices (fixed counts, which a
 // software renderer reads without gathers), no list of found roots. Nothing is left for
 // complete_heavy_tmd: points it has work for were deferred before the Newton batch.
-fn accept_all_or_defer(iterates: ptr<function, Slots>, first: u32, count: u32, converged: u32, out: ptr<function, PointRoots>) {
+fn accept_all_or_defer(iterates: ptr<function, Slots>, first: u32, count: u32, converged: u32, zero_floor: real, out: ptr<function, PointRoots>) {
     for (var k = first; k < count; k++) {
         let s = fold_upper((*iterates)[k]);
-        var ok = has_bit(converged, k) && plausible_root(s);
+        var ok = has_bit(converged, k) && plausible_root(s, zero_floor);
         for (var j = 0u; j < SLOTS; j++) {
             if (j >= first && j < k && same_root(fold_upper((*iterates)[j]), s)) {
                 ok = false;
@@ -574,7 +584,7 @@ fn complete_heavy_tmd(sys: Sys, found: ptr<function, Slots>, n_found: ptr<functi
             best = max(best, beta_abs(sys, (*found)[i]));
         }
         let keep = s.y < top || s.y == 0.0 || beta_abs(sys, s) > best;
-        if (r.converged && accept_root(s, found, *n_found) && keep) {
+        if (r.converged && accept_root(s, found, *n_found, min_root_norm2(sys)) && keep) {
             (*out).roots[(*out).count] = s;
             (*out).valid |= 1u << (*out).count;
             (*out).count += 1u;

@@ -423,3 +423,82 @@ fn sweep_beside_a_dashpot_and_on_a_support_runs_on_both_backends() {
         "--bending-xi",
     );
 }
+
+#[test]
+fn a_sweep_solves_every_point_of_a_heavily_damped_tmd() {
+    // η ≥ 550 put the damper's slow real root −ν/(η + √(η² − 1)) within 10⁻³ of the origin,
+    // where the point solver took it for the trivial root S = 0: every point failed, though
+    // `modes` and `run` solved the same design. The documented range of η runs to 10⁴.
+    for backend in ["cpu", "gpu"] {
+        let doc = json_of(&[
+            "sweep",
+            "--position",
+            "0.3:0.5:3",
+            "--mass-ratio",
+            "0.005:0.1:3",
+            "--freq-ratio",
+            "1",
+            "--damping-ratio",
+            "log:300:10000:6",
+            "--backend",
+            backend,
+            "--json",
+            "--quiet",
+        ]);
+        assert_eq!(doc["failed_points"], 0, "{backend}");
+        assert_eq!(doc["points"], 54, "{backend}");
+        let top = &doc["top"][0];
+        assert_eq!(top["verified"], true, "{backend}");
+        assert!((f(&top["zeta"][0]) - 1.0).abs() < 1e-12, "{backend}: {top}");
+    }
+}
+
+#[test]
+fn a_long_sweep_says_how_far_it_is_where_stderr_is_no_terminal() {
+    // A sweep in a batch job (stderr to a file) printed nothing for an hour: it now writes a
+    // plain line at intervals (30 s; 0.2 s here).
+    let out = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args([
+            "sweep",
+            "--position",
+            "0.02:0.5:60",
+            "--mass-ratio",
+            "0.005:0.1:10",
+            "--freq-ratio",
+            "0.8:1.2:40",
+            "--damping-ratio",
+            "log:0.01:1:40",
+            "--backend",
+            "cpu",
+        ])
+        .env("CABLEDAMP_PROGRESS_EVERY_S", "0.2")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("sweep: ") && l.contains(" of 960000 (")),
+        "{err}"
+    );
+    // --quiet keeps it quiet.
+    let out = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args([
+            "sweep",
+            "--position",
+            "0.02:0.5:60",
+            "--mass-ratio",
+            "0.005:0.1:10",
+            "--freq-ratio",
+            "0.8:1.2:40",
+            "--damping-ratio",
+            "log:0.01:1:40",
+            "--backend",
+            "cpu",
+            "--quiet",
+        ])
+        .env("CABLEDAMP_PROGRESS_EVERY_S", "0.2")
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&out.stderr).contains(" of 960000 ("));
+}

@@ -320,9 +320,11 @@ fn spec_checks_a_hand_edited_design_and_exits_1_when_it_fails() {
 
 #[test]
 fn valid_designs_get_their_result_whatever_the_sweep_did() {
-    // 9: a rigid TMD (η = 1000) defeats the fast point solver everywhere; the verified solver
-    // still designs it. η = 0 cannot be plotted on a log damping axis: the plot is left out
-    // and the spec says why. 10: the failed evaluations are counted.
+    // 9: a rigid TMD (η = 1000) defeated the fast point solver everywhere (its slow real root
+    // within 10⁻³ of the origin was taken for S = 0), and the verified solver designed it from
+    // the centre of the box; now the sweep solves every point. η = 0 cannot be plotted on a
+    // log damping axis: the plot is left out and the spec says why. 10: the failed
+    // evaluations are counted.
     let dir = tempfile::tempdir().unwrap();
     let rigid = case_with(
         dir.path(),
@@ -335,14 +337,9 @@ fn valid_designs_get_their_result_whatever_the_sweep_did() {
     let stdout = String::from_utf8_lossy(&r.stdout);
     let result = read_json(&out.join("result.json"));
     let (failed, evaluations) = (&result["sweep"]["failed"], &result["sweep"]["evaluations"]);
-    assert_eq!(
-        failed, evaluations,
-        "every grid point fails in the point solver"
-    );
-    assert!(
-        stdout.contains(&format!("{failed} failed")) && stdout.contains("warning:"),
-        "{stdout}"
-    );
+    assert!(evaluations.as_u64().unwrap() > 0);
+    assert_eq!(failed, 0, "the point solver solves every grid point");
+    assert!(stdout.contains(" 0 failed"), "{stdout}");
     assert_eq!(
         &read_json(&out.join("spec.json"))["sweep"]["failed"],
         failed

@@ -1,10 +1,25 @@
-//! Progress bars on stderr: shown only once a run has taken a second, only on a terminal, and
-//! never with --quiet.
+//! Progress on stderr, never with --quiet: on a terminal a bar, shown once a run has taken a
+//! second; elsewhere (a log file, a pipe) a plain line every [`LINE_EVERY`], so that an
+//! hour-long sweep in a batch job says how far it is.
 
 use crate::sweep::SweepObserver;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
+
+/// How often a plain progress line is written where stderr is not a terminal
+/// (`CABLEDAMP_PROGRESS_EVERY_S` sets another interval, in seconds).
+pub const LINE_EVERY: Duration = Duration::from_secs(30);
+
+fn line_every() -> Duration {
+    std::env::var("CABLEDAMP_PROGRESS_EVERY_S")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s >= 0.0 && *s < 1e6)
+        .map_or(LINE_EVERY, Duration::from_secs_f64)
+}
 
 /// A progress bar that appears after one second.
 pub struct Progress {
@@ -12,6 +27,9 @@ pub struct Progress {
     started: Instant,
     shown: AtomicBool,
     quiet: bool,
+    /// Where stderr is no terminal: when the last plain line was written, and the stage.
+    line: Option<Mutex<(Instant, String)>>,
+    every: Duration,
 }
 
 impl Progress {
@@ -25,11 +43,14 @@ impl Progress {
             .expect("valid template")
             .progress_chars("=> "),
         );
+        let now = Instant::now();
         Self {
             bar,
-            started: Instant::now(),
+            started: now,
             shown: AtomicBool::new(false),
             quiet,
+            line: (!std::io::stderr().is_terminal()).then(|| Mutex::new((now, what.to_string()))),
+            every: line_every(),
         }
     }
 
@@ -51,6 +72,30 @@ impl Progress {
     }
 
     fn reveal(&self) {
+        if let (false, Some(line)) = (self.quiet, &self.line) {
+            // try_lock: a worker that finds another writing goes on.
+            if let Ok(mut last) = line.try_lock()
+                && last.0.elapsed() >= self.every
+            {
+                last.0 = Instant::now();
+                let (done, total) = (self.bar.position(), self.bar.length().unwrap_or(0));
+                let elapsed = self.started.elapsed().as_secs_f64();
+                let left = if done > 0 && total >= done {
+                    format!(
+                        ", about {:.0} s left",
+                        elapsed * (total - done) as f64 / done as f64
+                    )
+                } else {
+                    String::new()
+                };
+                eprintln!(
+                    "{}: {done} of {total} ({:.1} %) after {elapsed:.0} s{left}",
+                    last.1,
+                    100.0 * done as f64 / total.max(1) as f64
+                );
+            }
+            return;
+        }
         if !self.quiet
             && !self.shown.load(Ordering::Relaxed)
             && self.started.elapsed() > Duration::from_secs(1)
@@ -65,6 +110,11 @@ impl Progress {
         self.bar.set_length(total);
         self.bar.set_position(0);
         self.bar.set_message(what.to_string());
+        if let Some(line) = &self.line
+            && let Ok(mut last) = line.lock()
+        {
+            last.1 = what.to_string();
+        }
     }
 
     /// Removes the bar.

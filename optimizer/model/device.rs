@@ -334,7 +334,8 @@ impl<F: Real> Device<F> {
                 Some(if eta < F::ONE {
                     Complex::new(-eta * nu, nu * (F::ONE - eta * eta).sqrt())
                 } else {
-                    Complex::real(nu * (-eta + (eta * eta - F::ONE).sqrt()))
+                    // −ν(η − √(η² − 1)), written without its cancellation at large η.
+                    Complex::real(-nu / (eta + (eta * eta - F::ONE).sqrt()))
                 })
             }
             _ => None,

@@ -46,8 +46,12 @@ pub const REAL_AXIS_TOL: f64 = 1e-5;
 /// A TMD with η at most this forms a lightly damped pair with the cable mode nearest its
 /// tuning, which [`pair_seeds`] seeds from the local two-degree-of-freedom model.
 pub const LIGHT_DAMPING: f64 = 0.3;
-/// A converged iterate with |S|² at most this is the trivial root S = 0, not a mode.
+/// A converged iterate with |S|² at most this is the trivial root S = 0, not a mode …
 pub const MIN_ROOT_NORM2: f64 = 1e-6;
+/// … or, below a heavy TMD's slow real root −ν/(η + √(η² − 1)) ≈ −ν/2η, at most this fraction
+/// of it: at η ≥ 500 the damper's own mode lies within 10⁻³ of the origin and was taken for
+/// the trivial root, so that every point failed ([`min_root_norm2`]).
+pub const MIN_ROOT_FRACTION: f64 = 0.1;
 /// Two roots within this many Newton tolerances (relative to |S| above 1) are one.
 pub const DUPLICATE_TOLS: f64 = 100.0;
 /// A real warm-start seed is moved off the axis by this fraction of max(|S|,
@@ -206,9 +210,30 @@ pub fn damper_is_light<F: Real>(device: &Device<F>) -> bool {
     matches!(*device, Device::Tmd { damping_ratio, .. } if damping_ratio <= F::from_f64(LIGHT_DAMPING))
 }
 
-/// A converged iterate that can be a mode: finite and away from the trivial root S = 0.
-pub fn plausible_root<F: Real>(s: Complex<F>) -> bool {
-    s.is_finite() && s.norm_sqr() > F::from_f64(MIN_ROOT_NORM2)
+/// The |S|² at and below which a converged iterate is the trivial root S = 0 for `device`:
+/// [`MIN_ROOT_NORM2`], or ([`MIN_ROOT_FRACTION`] × a heavy TMD's slow real root)² where that
+/// is smaller.
+pub fn min_root_norm2<F: Real>(device: &Device<F>) -> F {
+    let floor = F::from_f64(MIN_ROOT_NORM2);
+    match *device {
+        Device::Tmd {
+            freq_ratio,
+            damping_ratio,
+            ..
+        } if damping_ratio >= F::ONE => {
+            let eta = damping_ratio;
+            let slow = freq_ratio / (eta + (eta * eta - F::ONE).sqrt());
+            let near = F::from_f64(MIN_ROOT_FRACTION) * slow;
+            floor.min(near * near)
+        }
+        _ => floor,
+    }
+}
+
+/// A converged iterate that can be a mode: finite and away from the trivial root S = 0
+/// (|S|² above `floor`, [`min_root_norm2`]).
+pub fn plausible_root<F: Real>(s: Complex<F>, floor: F) -> bool {
+    s.is_finite() && s.norm_sqr() > floor
 }
 
 /// Whether `known` and `s` are one root: within [`DUPLICATE_TOLS`] Newton tolerances `tol`
@@ -438,8 +463,9 @@ fn solve_point_from<F: Real>(
     let (converged, iterations) = newton_batch(system, &mut iterates, first, count, options);
     out.iterations += iterations;
 
+    let floor = min_root_norm2(&system.device);
     let accept = |s: Complex<F>, found: &[Complex<F>]| {
-        plausible_root(s) && !found.iter().any(|&z| same_root(z, s, options.tol))
+        plausible_root(s, floor) && !found.iter().any(|&z| same_root(z, s, options.tol))
     };
     let fold = |s: Complex<F>| if s.im < F::ZERO { s.conj() } else { s };
     let mut found = [Complex::<F>::zero(); MAX_ROOTS];
