@@ -465,22 +465,22 @@ impl Network {
         }
     }
 
-    /// Whether the network carries mass on an internal node (an inerter in a series chain),
-    /// so that it adds a mode of its own (a damper mode).
+    /// Whether the network has dynamics of its own that make a mode of it (a damper mode): a
+    /// pair of poles of its reduced impedance N/D off the origin, as a mass on a spring
+    /// gives. Read from the reduced N/D, not from the way the network is written: a TMD with
+    /// a dashpot in parallel still has its mass, two inerters in series are one inerter (no
+    /// internal node with dynamics), and a dashpot on a support (one real pole, a relaxation)
+    /// makes no mode of its own.
     pub fn carries_mass(&self) -> bool {
-        match self {
-            Network::Series(v) => v.len() > 1 && v.iter().any(Network::has_inerter),
-            Network::Parallel(v) => v.iter().any(Network::carries_mass),
-            _ => false,
+        if self.check().is_err() {
+            return false;
         }
-    }
-
-    fn has_inerter(&self) -> bool {
-        match self {
-            Network::Inerter(b) => *b > 0.0,
-            Network::Series(v) | Network::Parallel(v) => v.iter().any(Network::has_inerter),
-            _ => false,
+        let r = self.raw_ratio();
+        if r.n.is_zero() || r.d.is_zero() {
+            return false;
         }
+        let r = r.reduced();
+        r.d.degree() >= r.d.order_at_zero() + 2
     }
 
     /// β = u/v, the displacement of the node after the first element of a top-level series
@@ -493,14 +493,21 @@ impl Network {
 
     /// The whole network's N/D and its first element's, of which β is made
     /// ([`amplitude_ratio_of`]); `None` where [`Network::amplitude_ratio`] is.
+    ///
+    /// Branches in parallel share both ends, so a parallel network with one branch that
+    /// carries mass has that branch's β (a TMD with a dashpot beside it is still a TMD).
     pub fn amplitude_parts(&self) -> Option<(Ratio, Ratio)> {
-        let Network::Series(v) = self else {
-            return None;
-        };
-        if !self.carries_mass() {
-            return None;
+        match self {
+            Network::Series(v) if self.carries_mass() => Some((self.raw_ratio(), v[0].raw_ratio())),
+            Network::Parallel(v) => {
+                let mut dynamic = v.iter().filter(|b| b.carries_mass());
+                match (dynamic.next(), dynamic.next()) {
+                    (Some(branch), None) => branch.amplitude_parts(),
+                    _ => None,
+                }
+            }
+            _ => None,
         }
-        Some((self.raw_ratio(), v[0].raw_ratio()))
     }
 
     /// A readable form, for messages and reports.
@@ -646,6 +653,38 @@ impl Parser<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn equivalent_networks_have_the_same_labels() {
+        // Labels came from how a network was written: a TMD with dashpot(0.0001) in parallel
+        // had its own root numbered cable mode 1 (every cable mode shifted), and two inerters
+        // in series got a damper mode that the one inerter they equal does not. A device owns
+        // a root only where its reduced N/D has dynamics of its own.
+        let tmd = Network::tmd(0.05, 0.9, 0.1);
+        let beside = Network::Parallel(vec![tmd.clone(), Network::Dashpot(1e-4)]);
+        let pair = Network::Series(vec![Network::Inerter(0.5), Network::Inerter(0.5)]);
+        let one = Network::Inerter(0.25);
+        assert!(tmd.carries_mass() && beside.carries_mass());
+        assert!(!pair.carries_mass() && !one.carries_mass());
+        assert!(!Network::viscous(0.5, None, Some(20.0)).carries_mass());
+        let spectrum = |n: &Network| {
+            let layout =
+                crate::model::layout::Layout::new(0.0, 0.0, vec![(0.3, n.clone())]).unwrap();
+            crate::roots::solve_modes(&layout, 3)
+        };
+        let roots = |sp: &crate::roots::Spectrum| -> Vec<Complex<f64>> {
+            (1..=3).map(|k| sp.cable(k).unwrap().s.unwrap()).collect()
+        };
+        for (a, b, tol, damper) in [(&tmd, &beside, 1e-3, true), (&pair, &one, 1e-9, false)] {
+            let (sa, sb) = (spectrum(a), spectrum(b));
+            assert!(sa.verified && sb.verified);
+            assert_eq!(sa.damper().is_some(), damper, "{}", a.describe());
+            assert_eq!(sb.damper().is_some(), damper, "{}", b.describe());
+            for (x, y) in roots(&sa).iter().zip(roots(&sb)) {
+                assert!((*x - y).abs() < tol, "{}: {x:?} vs {y:?}", b.describe());
+            }
+        }
+    }
     use crate::model::Device;
 
     type C = Complex<f64>;
