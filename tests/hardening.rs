@@ -627,3 +627,83 @@ fn auto_runs_small_sweeps_on_the_cpu() {
         "{e}"
     );
 }
+
+#[test]
+fn outputs_respect_redirects_foreign_files_and_the_current_directory() {
+    // Round 2, items 12, 13, 16.
+    let dir = tempfile::tempdir().unwrap();
+    let sh = |script: &str| {
+        std::process::Command::new("sh")
+            .arg("-c")
+            .arg(script)
+            .current_dir(dir.path())
+            .env("B", env!("CARGO_BIN_EXE_cabledamp"))
+            .output()
+            .unwrap()
+    };
+    let sweep = SMALL_SWEEP.join(" ");
+    // 12: a path naming an open descriptor writes through it: `>> log` keeps the log (it was
+    // replaced), a pipe gets the field (it exited 2 with a nonsense path).
+    fs::write(dir.path().join("log.txt"), "log start\n").unwrap();
+    for path in ["/dev/stdout", "/proc/self/fd/1", "/dev/fd/1"] {
+        let r = sh(&format!("\"$B\" {sweep} --field {path} >> log.txt"));
+        assert_eq!(r.status.code(), Some(0), "{path}: {}", stderr_of(&r));
+        let r = sh(&format!(
+            "\"$B\" {sweep} --field {path} | grep -c '^0\\.[0-9]*,0.02,'"
+        ));
+        assert_eq!(r.status.code(), Some(0), "{path}: {}", stderr_of(&r));
+        assert_eq!(String::from_utf8_lossy(&r.stdout).trim(), "9", "{path}");
+    }
+    let log = fs::read_to_string(dir.path().join("log.txt")).unwrap();
+    assert!(log.starts_with("log start\nposition,"), "{log}");
+    assert_eq!(log.matches("position,").count(), 3, "{log}");
+    let r = sh(&format!(
+        "\"$B\" {sweep} --field /dev/stderr 2>&1 >/dev/null | grep -c '^0\\.[0-9]*,0.02,'"
+    ));
+    assert_eq!(String::from_utf8_lossy(&r.stdout).trim(), "9");
+
+    // 13: a file a user added to an earlier output is never deleted by the next run.
+    let out = dir.path().join("o");
+    assert!(run_into(&case_path("viscous-2pct"), &out).status.success());
+    fs::write(out.join("notes.txt"), "mine").unwrap();
+    let r = run_into(&case_path("viscous-2pct"), &out);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr_of(&r).contains("notes.txt"), "{}", stderr_of(&r));
+    assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    fs::remove_file(out.join("notes.txt")).unwrap();
+    assert!(run_into(&case_path("viscous-2pct"), &out).status.success());
+
+    // 16: a long valid name (the temporary's was over 255 bytes); `.` is refused before the
+    // optimisation (it computed, then failed); two first runs into one new directory both
+    // succeed, one output whole.
+    let long = dir.path().join("x".repeat(250));
+    let r = run_into(&case_path("viscous-2pct"), &long);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr_of(&r));
+    assert!(long.join("spec.json").is_file());
+    let r = sh("\"$B\" run --backend cpu --quiet --out .");
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        stderr_of(&r).contains("current directory"),
+        "{}",
+        stderr_of(&r)
+    );
+    assert!(r.stdout.is_empty());
+    let both = dir.path().join("both");
+    let handles: Vec<_> = (0..2)
+        .map(|_| {
+            let b = both.clone();
+            std::thread::spawn(move || run_into(&case_path("viscous-2pct"), &b))
+        })
+        .collect();
+    for h in handles {
+        let r = h.join().unwrap();
+        assert_eq!(r.status.code(), Some(0), "{}", stderr_of(&r));
+    }
+    assert!(both.join("spec.json").is_file());
+    let leftovers: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains("cabledamp-tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}

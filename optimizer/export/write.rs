@@ -2,6 +2,10 @@
 //! go through here):
 //!
 //! - `-` is standard output;
+//! - a path that names one of this process's open descriptors (`/dev/stdout`, `/dev/stderr`,
+//!   `/dev/fd/N`, `/proc/self/fd/N`, directly or through links) is written through that
+//!   descriptor, so that a shell's `>> log.txt` or pipe gets the bytes where it expects them
+//!   (never replacing the file a redirect opened, never writing from its start);
 //! - a path that names a device, a FIFO or a socket (after following symlinks) is written to
 //!   directly, as a stream: it is never replaced;
 //! - anything else is a regular file, written atomically: a temporary sibling of the file the
@@ -9,9 +13,12 @@
 //!   over it; on any failure the temporary is removed and the old file is left as it was;
 //! - an output directory is built complete in a fresh sibling directory, then swapped in with
 //!   one rename (`renameat2(RENAME_EXCHANGE)` where an old one exists). An existing directory
-//!   is replaced only when it is empty or was written by cabledamp (it holds [`MARKER`]);
-//!   any other non-empty directory is refused. Concurrent runs into one directory each swap in
-//!   a whole directory of their own, so the result is one run's output, never a mixture.
+//!   is replaced only when it is empty or was written by cabledamp (it holds [`MARKER`], which
+//!   lists the files that run wrote) and holds nothing else (a file a user added is refused by
+//!   name), and only when it can be removed; any other non-empty directory is refused, and so
+//!   is the current directory or one above it. Concurrent runs into one directory each swap in
+//!   a whole directory of their own, so the result is one run's output, never a mixture (the
+//!   second of two first runs exchanges the first's output away, as a later run would).
 //!
 //! Every path is checked before the computation that produces its contents ([`Staged::create`],
 //! [`OutputDir::prepare`]), so that bad output paths fail fast and nothing is left behind.
@@ -55,10 +62,55 @@ impl OutputError {
 enum Target {
     /// Standard output.
     Stdout,
+    /// One of this process's open descriptors: written through a duplicate of it.
+    Descriptor(i32),
     /// A device, FIFO or socket: streamed to.
     Stream(PathBuf),
     /// A regular file (existing or not), after following symlinks: replaced atomically.
     Regular(PathBuf),
+}
+
+/// The descriptor a path names, if it is one of this process's: `/dev/stdin|stdout|stderr`,
+/// `/dev/fd/N`, `/proc/self/fd/N`, `/proc/thread-self/fd/N`, `/proc/PID/fd/N` (PID ours).
+fn descriptor_of(path: &Path) -> Option<i32> {
+    let text = path.to_str()?;
+    match text {
+        "/dev/stdin" => return Some(0),
+        "/dev/stdout" => return Some(1),
+        "/dev/stderr" => return Some(2),
+        _ => {}
+    }
+    let ours = format!("/proc/{}/fd/", std::process::id());
+    let rest = [
+        "/dev/fd/",
+        "/proc/self/fd/",
+        "/proc/thread-self/fd/",
+        ours.as_str(),
+    ]
+    .iter()
+    .find_map(|prefix| text.strip_prefix(prefix))?;
+    rest.parse().ok().filter(|fd| *fd >= 0)
+}
+
+/// The descriptor a path or any link on its way names ([`descriptor_of`]).
+fn descriptor_along(path: &Path) -> Option<i32> {
+    let mut current = path.to_path_buf();
+    for _ in 0..40 {
+        if let Some(fd) = descriptor_of(&current) {
+            return Some(fd);
+        }
+        match fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(&current).ok()?;
+                current = match current.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return None,
+        }
+    }
+    None
 }
 
 /// Follows symlinks to the file a path finally names (which need not exist).
@@ -82,6 +134,9 @@ fn follow_links(path: &Path) -> io::Result<PathBuf> {
 fn resolve(path: &Path) -> Result<Target, OutputError> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
+    }
+    if let Some(fd) = descriptor_along(path) {
+        return Ok(Target::Descriptor(fd));
     }
     let target = follow_links(path).map_err(|e| OutputError::io(path, "resolving", e))?;
     match fs::metadata(&target) {
@@ -114,28 +169,56 @@ fn parent_of(path: &Path) -> PathBuf {
     }
 }
 
-/// A fresh name for a temporary sibling of `target`.
-fn temp_sibling(target: &Path) -> PathBuf {
-    static COUNTER: AtomicU32 = AtomicU32::new(0);
+/// A file of its own on this process's descriptor `fd`, open for writing (a duplicate, so
+/// that closing it leaves the descriptor open).
+fn duplicate(fd: i32) -> io::Result<File> {
+    use std::os::fd::FromRawFd;
+    // SAFETY: dup has no memory effects; a valid result is a descriptor this process owns.
+    let copy = unsafe { libc::dup(fd) };
+    if copy < 0 {
+        return Err(io::Error::last_os_error());
+    }
+    // SAFETY: `copy` is a fresh descriptor owned by nothing else.
+    Ok(unsafe { File::from_raw_fd(copy) })
+}
+
+/// The stem of `target`'s temporary siblings: its name, or for a name too long to carry the
+/// temporary's suffix within a file name's 255 bytes, its first 120 bytes and a hash of the
+/// whole.
+fn temp_stem(target: &Path) -> String {
+    use std::hash::{Hash, Hasher};
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".into());
+    if name.len() <= 160 {
+        return name;
+    }
+    let mut cut = 120;
+    while !name.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    name.hash(&mut h);
+    format!("{}~{:016x}", &name[..cut], h.finish())
+}
+
+/// A fresh name for a temporary sibling of `target`.
+fn temp_sibling(target: &Path) -> PathBuf {
+    static COUNTER: AtomicU32 = AtomicU32::new(0);
+    let stem = temp_stem(target);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    parent_of(target).join(format!(".{name}{TEMP_TAG}{}-{n}", std::process::id()))
+    parent_of(target).join(format!(".{stem}{TEMP_TAG}{}-{n}", std::process::id()))
 }
 
 /// Removes temporary siblings of `target` that processes no longer running left behind (a
 /// run killed mid-write cannot clean up after itself). Linux only: elsewhere nothing is
 /// removed.
 fn remove_stale_siblings(target: &Path) {
-    let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
-        return;
-    };
-    if !Path::new("/proc/self").exists() {
+    if target.file_name().is_none() || !Path::new("/proc/self").exists() {
         return;
     }
-    let prefix = format!(".{name}{TEMP_TAG}");
+    let prefix = format!(".{}{TEMP_TAG}", temp_stem(target));
     let Ok(entries) = fs::read_dir(parent_of(target)) else {
         return;
     };
@@ -180,6 +263,10 @@ impl Staged {
         let target = resolve(path)?;
         let (temp, sink) = match &target {
             Target::Stdout => (None, Sink::Stdout(io::stdout())),
+            Target::Descriptor(fd) => {
+                let f = duplicate(*fd).map_err(|e| OutputError::io(path, "opening", e))?;
+                (None, Sink::File(BufWriter::new(f)))
+            }
             Target::Stream(p) => {
                 let f = fs::OpenOptions::new()
                     .write(true)
@@ -281,26 +368,31 @@ pub struct OutputDir {
 }
 
 impl OutputDir {
-    /// Checks `dir` (new, empty, or an earlier output of cabledamp; its parent writable) and
-    /// creates the fresh sibling the output is built in.
+    /// Checks `dir` (new, empty, or an earlier output of cabledamp that holds only what that
+    /// run wrote and can be removed; its parent writable; not the current directory or one
+    /// above it) and creates the fresh sibling the output is built in.
     pub fn prepare(dir: &Path) -> Result<Self, OutputError> {
         let target = follow_links(dir).map_err(|e| OutputError::io(dir, "resolving", e))?;
+        let target = absolute(&target).map_err(|e| OutputError::io(dir, "resolving", e))?;
+        if target.file_name().is_none() {
+            return Err(OutputError::new(
+                dir,
+                "is the root directory: give a new directory",
+            ));
+        }
+        if let Ok(cwd) = std::env::current_dir().and_then(fs::canonicalize)
+            && cwd.starts_with(&target)
+        {
+            return Err(OutputError::new(
+                dir,
+                "is the current directory or one above it, which an output cannot replace: give a new directory",
+            ));
+        }
         match fs::metadata(&target) {
             Ok(m) if !m.is_dir() => {
                 return Err(OutputError::new(dir, "exists and is not a directory"));
             }
-            Ok(_) => {
-                let entries: Vec<_> = fs::read_dir(&target)
-                    .map_err(|e| OutputError::io(dir, "reading", e))?
-                    .flatten()
-                    .collect();
-                if !entries.is_empty() && !target.join(MARKER).is_file() {
-                    return Err(OutputError::new(
-                        dir,
-                        "holds files cabledamp did not write; give a new or empty directory (cabledamp replaces only directories it wrote itself)",
-                    ));
-                }
-            }
+            Ok(_) => check_replaceable(dir, &target)?,
             Err(e) if e.kind() == io::ErrorKind::NotFound => {}
             Err(e) => return Err(OutputError::io(dir, "checking", e)),
         }
@@ -325,9 +417,10 @@ impl OutputDir {
     pub fn write(mut self, files: &[(String, Vec<u8>)], marker: &str) -> Result<(), OutputError> {
         let temp = self.temp.clone().expect("staged until written");
         let mut names = std::collections::BTreeSet::new();
+        let listing: String = files.iter().map(|(name, _)| format!("{name}\n")).collect();
         for (name, bytes) in files.iter().chain(std::iter::once(&(
             MARKER.to_string(),
-            format!("{marker}\n").into_bytes(),
+            format!("{marker}\n{MARKER_FILES}\n{listing}").into_bytes(),
         ))) {
             let path = self.dir.join(name);
             if name.contains('/') || name.starts_with('.') && name != MARKER || !names.insert(name)
@@ -355,11 +448,93 @@ impl Drop for OutputDir {
     }
 }
 
+/// `path` made absolute without following its last component: canonical where it exists,
+/// else its canonical parent joined with its name.
+fn absolute(path: &Path) -> io::Result<PathBuf> {
+    match fs::canonicalize(path) {
+        Ok(p) => Ok(p),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            let parent = fs::canonicalize(parent_of(path))?;
+            Ok(match path.file_name() {
+                Some(name) => parent.join(name),
+                None => parent,
+            })
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The names an output directory's [`MARKER`] lists as its run's files (None: a marker of an
+/// earlier version, which lists none).
+fn listed_files(marker: &str) -> Option<std::collections::BTreeSet<String>> {
+    let mut lines = marker.lines();
+    lines.find(|l| *l == MARKER_FILES)?;
+    Some(lines.map(str::to_string).collect())
+}
+
+/// The line of [`MARKER`] after which the run's files are listed, one a line.
+const MARKER_FILES: &str = "files:";
+
+/// An existing directory `target` (given as `dir`) may be replaced: empty, or cabledamp's
+/// output holding nothing but what its marker lists, and removable (writable).
+fn check_replaceable(dir: &Path, target: &Path) -> Result<(), OutputError> {
+    let entries: Vec<String> = fs::read_dir(target)
+        .map_err(|e| OutputError::io(dir, "reading", e))?
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let marker = target.join(MARKER);
+    if !marker.is_file() {
+        return Err(OutputError::new(
+            dir,
+            "holds files cabledamp did not write; give a new or empty directory (cabledamp replaces only directories it wrote itself)",
+        ));
+    }
+    let text = fs::read_to_string(&marker).map_err(|e| OutputError::io(&marker, "reading", e))?;
+    if let Some(listed) = listed_files(&text)
+        && let Some(extra) = entries
+            .iter()
+            .find(|e| e.as_str() != MARKER && !listed.contains(*e))
+    {
+        return Err(OutputError::new(
+            dir,
+            format!(
+                "holds {extra}, which the cabledamp run that wrote it did not write: move it out, or give another directory (a new run replaces the whole directory)"
+            ),
+        ));
+    }
+    if !writable(target) {
+        return Err(OutputError::new(
+            dir,
+            "cannot be replaced: it is not writable (read-only?), so its old files could not be removed",
+        ));
+    }
+    Ok(())
+}
+
+/// Whether this process may create and remove entries in directory `dir`.
+fn writable(dir: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(c) = std::ffi::CString::new(dir.as_os_str().as_bytes()) else {
+        return false;
+    };
+    // SAFETY: a valid NUL-terminated path for the duration of the call.
+    unsafe { libc::access(c.as_ptr(), libc::W_OK | libc::X_OK) == 0 }
+}
+
 /// Moves the finished directory `new` to `target` with one rename; an existing `target` is
-/// exchanged with it atomically (Linux) and then removed.
+/// exchanged with it atomically (Linux) and then removed. A `target` that appeared since the
+/// check (a second run into the same new directory) is exchanged the same way.
 fn swap_in(new: &Path, target: &Path) -> io::Result<()> {
     if fs::symlink_metadata(target).is_err() {
-        return fs::rename(new, target);
+        match fs::rename(new, target) {
+            Ok(()) => return Ok(()),
+            Err(_) if target.join(MARKER).is_file() => {}
+            Err(e) => return Err(e),
+        }
     }
     match exchange(new, target) {
         Ok(()) => fs::remove_dir_all(new),
