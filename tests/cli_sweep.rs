@@ -502,3 +502,30 @@ fn a_long_sweep_says_how_far_it_is_where_stderr_is_no_terminal() {
         .unwrap();
     assert!(!String::from_utf8_lossy(&out.stderr).contains(" of 960000 ("));
 }
+
+#[test]
+fn json_documents_carry_their_warnings() {
+    // Round 2, item 19: --quiet hid a result-quality warning and the JSON had no `warnings`.
+    let sweep = json_of(&[
+        "sweep",
+        "--position",
+        "0.5",
+        "--mass-ratio",
+        "0.02",
+        "--freq-ratio",
+        "1",
+        "--damping-ratio",
+        "0.1",
+        "--backend",
+        "cpu",
+        "--json",
+        "--quiet",
+    ]);
+    assert!(
+        sweep["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        sweep["warnings"]
+    );
+    let run = json_of(&["run", "--backend", "cpu", "--json", "--quiet"]);
+    assert!(run["warnings"].is_array(), "{run}");
+}

@@ -707,3 +707,95 @@ fn outputs_respect_redirects_foreign_files_and_the_current_directory() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+#[test]
+fn a_fixed_design_is_input_everywhere_but_run() {
+    // Round 2, item 18: a case whose design is fully fixed was refused by simulate ("nothing
+    // to optimise") and could not be given to spec; "every variable is fixed" is run's rule.
+    let dir = tempfile::tempdir().unwrap();
+    let fixed = case_with(
+        dir.path(),
+        "fixed.toml",
+        &[
+            ("freq_ratio = [0.8, 1.2]", "freq_ratio = 0.976"),
+            ("damping_ratio = [0.01, 0.5]", "damping_ratio = 0.199"),
+        ],
+    );
+    let out = dir.path().join("spec");
+    succeeds(&["spec", &fixed, "--out", out.to_str().unwrap()]);
+    assert!(out.join("spec.json").is_file());
+    succeeds(&["simulate", &fixed, "--duration-s", "0.5", "--quiet"]);
+    succeeds(&["modes", "--system", &fixed]);
+    succeeds(&["frf", "--system", &fixed]);
+    let r = run_into(&fixed, &dir.path().join("run"));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        stderr_of(&r).contains("every variable is fixed"),
+        "{}",
+        stderr_of(&r)
+    );
+    // A free case is still refused by the commands that need a fixed design, by name.
+    rejects(
+        &[
+            "spec",
+            &case_path("example-mid-span"),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "design.freq_ratio",
+        "free",
+    );
+}
+
+#[test]
+fn spec_says_what_it_does_not_read() {
+    // Round 2, item 24: a hand-edited mass_kg was ignored without a word, and a result.json
+    // with no "format" was read.
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("first");
+    assert!(
+        run_into(&case_path("example-mid-span"), &first)
+            .status
+            .success()
+    );
+    let mut doc = read_json(&first.join("result.json"));
+    doc["design"]["mass_kg"] = serde_json::json!(999.0);
+    let edited = dir.path().join("edited.json");
+    fs::write(&edited, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let out = dir.path().join("out");
+    let r = cabledamp(&[
+        "spec",
+        edited.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr_of(&r));
+    assert!(
+        stderr_of(&r).contains("design.mass_kg = 999.0"),
+        "{}",
+        stderr_of(&r)
+    );
+    let warnings = read_json(&out.join("spec.json"))["warnings"].to_string();
+    assert!(warnings.contains("mass_kg"), "{warnings}");
+    // The untouched result: no such warning.
+    let r = cabledamp(&[
+        "spec",
+        first.join("result.json").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!stderr_of(&r).contains("is not what"), "{}", stderr_of(&r));
+    doc["design"]["mass_kg"] = serde_json::json!(212.2074);
+    doc.as_object_mut().unwrap().remove("format");
+    fs::write(&edited, serde_json::to_vec(&doc).unwrap()).unwrap();
+    rejects(
+        &[
+            "spec",
+            edited.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "format",
+        "edited.json",
+    );
+}

@@ -685,12 +685,6 @@ fn design(
         DeviceKind::Tmd => tmd_design(c, s, physical, &mut vars),
         DeviceKind::Viscous => viscous_design(c, s, physical, &mut vars),
     }
-    if vars.iter().all(|v| !v.spec.is_free()) && !vars.is_empty() {
-        c.fail(
-            "design",
-            "every variable is fixed: give at least one [lo, hi] range to optimise",
-        );
-    }
     vars
 }
 

@@ -276,7 +276,18 @@ pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliE
             std::path::Path::new("."),
         ),
     };
-    parse_cables(&text, &source, dir).map_err(|e| CliError::Input(e.to_string()))
+    let cables = parse_cables(&text, &source, dir).map_err(|e| CliError::Input(e.to_string()))?;
+    // A design with nothing free is valid input (spec, simulate, modes --system and
+    // frf --system take one); only `run` needs something to optimise.
+    if let Some(c) = cables.iter().find(|c| c.case.free().next().is_none()) {
+        let cable =
+            c.id.as_ref()
+                .map_or(String::new(), |id| format!(" (cable {id})"));
+        return Err(CliError::Input(format!(
+            "{source}{cable}: design: every variable is fixed: `run` optimises, so give at least one [lo, hi] range (a fixed design goes to `spec`, `simulate`, `modes --system` or `frf --system` as it is)"
+        )));
+    }
+    Ok(cables)
 }
 
 fn write_bridge_summary(

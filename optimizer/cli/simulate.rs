@@ -7,12 +7,12 @@ use super::args::{ExcitationChoice, MrModelChoice, SimulateArgs};
 use super::error::CliError;
 use super::output::{Table, write_json};
 use super::progress::Progress;
-use crate::case::{Case, parse};
+use crate::case::Case;
 use crate::export::plots::{Figure, Series, Style, render_svg};
 use crate::export::sheet::sig;
 use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
-use crate::refine::{Coordinates, Design, nominal_scenario, scenarios};
+use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::simulate::{
     BatchPoint, Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, active_gain, lqg_for,
     predicted, prepare, run as simulate_run,
@@ -38,16 +38,7 @@ fn load(a: &SimulateArgs) -> Result<(Case, Design), CliError> {
         let e = super::spec::entry(&entries[0].0, &entries[0].1)?;
         return Ok((e.case, e.design));
     }
-    let case = parse(&text, &file).map_err(|e| CliError::Input(e.to_string()))?;
-    if let Some(v) = case.free().next() {
-        return Err(CliError::Input(format!(
-            "{file}: design.{} is free: simulate needs a fixed design (give a value, or run the case and simulate its result.json)",
-            v.name.key()
-        )));
-    }
-    let coords = Coordinates::new(&case, scenarios(&case).len());
-    let design = coords.design(&[]);
-    Ok((case, design))
+    super::spec::fixed_case(&text, &file, "simulate")
 }
 
 /// The element and its current levels from the flags and the case.

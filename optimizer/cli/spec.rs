@@ -18,20 +18,24 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
     let not_json =
         |e: serde_json::Error| CliError::Input(format!("{file}: not a JSON document: {e}"));
     let doc: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
-    let format = doc
-        .get("format")
-        .and_then(serde_json::Value::as_u64)
-        .unwrap_or(1);
-    if format > RESULT_FORMAT as u64 {
-        return Err(CliError::Input(format!(
-            "{file}: result format {format} was written by a newer cabledamp (this one reads format {RESULT_FORMAT})"
-        )));
-    }
     if doc.get("kind").and_then(serde_json::Value::as_str)
         == Some(crate::export::layout::LAYOUT_RESULT_KIND)
     {
         return Err(CliError::Input(format!(
             "{file}: a several-device result: `run --out` wrote its spec.md; this command reads one-device results so far"
+        )));
+    }
+    let format = doc
+        .get("format")
+        .and_then(serde_json::Value::as_u64)
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
+            ))
+        })?;
+    if format > RESULT_FORMAT as u64 {
+        return Err(CliError::Input(format!(
+            "{file}: result format {format} was written by a newer cabledamp (this one reads format {RESULT_FORMAT})"
         )));
     }
     if doc.get("cables").is_some() {
@@ -66,7 +70,8 @@ pub(super) struct Entry {
     id: Option<String>,
     pub(super) case: Case,
     pub(super) design: Design,
-    sweep: SweepSummary,
+    /// What the sweep evaluated (None for a fixed case file, which had no sweep).
+    sweep: Option<SweepSummary>,
     warnings: Vec<String>,
 }
 
@@ -80,13 +85,38 @@ pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
         id: doc.cable_id.clone(),
         case,
         design,
-        sweep: SweepSummary {
+        sweep: Some(SweepSummary {
             points: doc.sweep.points,
             evaluations: doc.sweep.evaluations,
             failed: doc.sweep.failed,
-        },
+        }),
         warnings,
     })
+}
+
+/// The case and design of a case file whose design is fully fixed (the input `spec`,
+/// `simulate`, `modes --system` and `frf --system` take beside a result); a free variable is
+/// refused by name.
+pub(super) fn fixed_case(
+    text: &str,
+    file: &str,
+    command: &str,
+) -> Result<(Case, Design), CliError> {
+    let case = parse(text, file).map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(v) = case.free().next() {
+        return Err(CliError::Input(format!(
+            "{file}: design.{} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)",
+            v.name.key()
+        )));
+    }
+    let coords = crate::refine::Coordinates::new(&case, crate::refine::scenarios(&case).len());
+    let design = coords.design(&[]);
+    Ok((case, design))
+}
+
+/// Whether an input file is a case file (TOML) rather than a result document.
+pub(super) fn is_case_file(path: &std::path::Path) -> bool {
+    path.extension().is_some_and(|e| e == "toml")
 }
 
 /// Runs `spec`.
@@ -95,10 +125,21 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let parsed = read_result(&text, &file)?
-        .iter()
-        .map(|(doc, label)| entry(doc, label))
-        .collect::<Result<Vec<_>, _>>()?;
+    let parsed = if is_case_file(&a.result) {
+        let (case, design) = fixed_case(&text, &file, "spec")?;
+        vec![Entry {
+            id: None,
+            case,
+            design,
+            sweep: None,
+            warnings: Vec::new(),
+        }]
+    } else {
+        read_result(&text, &file)?
+            .iter()
+            .map(|(doc, label)| entry(doc, label))
+            .collect::<Result<Vec<_>, _>>()?
+    };
     for e in &parsed {
         for w in &e.warnings {
             let cable =
@@ -113,7 +154,7 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             id: e.id.clone(),
             case: &e.case,
             design: &e.design,
-            sweep: Some(e.sweep),
+            sweep: e.sweep,
             warnings: e.warnings.clone(),
         })
         .collect();

@@ -155,7 +155,29 @@ pub fn report_json(job: &SweepJob, report: &SweepReport) -> Value {
         "failed_points": report.failed,
         "top": top,
         "axis_max": Value::Object(axis_max),
+        "warnings": warnings(report),
     })
+}
+
+/// What the reader of a sweep should know: many failed points (the rule of `run`'s summary),
+/// a best design the f64 root finder did not verify.
+fn warnings(report: &SweepReport) -> Vec<String> {
+    let mut out: Vec<String> = crate::export::spec::SweepSummary {
+        points: report.points,
+        evaluations: report.points,
+        failed: report.failed,
+    }
+    .warning()
+    .into_iter()
+    .collect();
+    let unverified = report.top.iter().filter(|t| !t.verified).count();
+    if unverified > 0 {
+        out.push(format!(
+            "{unverified} of the {} best designs were not verified by the f64 root finder: their values are the point solver's",
+            report.top.len()
+        ));
+    }
+    out
 }
 
 fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std::io::Result<()> {
@@ -231,6 +253,9 @@ fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std
                     |a, b| if b.1 > a.1 { b } else { a },
                 );
         writeln!(out, "  {:<14} best {:.6} at {}", names[s], m, v)?;
+    }
+    for w in warnings(report) {
+        writeln!(out, "warning: {w}")?;
     }
     Ok(())
 }

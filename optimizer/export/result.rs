@@ -63,6 +63,10 @@ pub struct ResultDoc {
     /// The cable's id in a whole-bridge schedule.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cable_id: Option<String>,
+    /// What the reader of the result should know about its quality (many failed sweep
+    /// evaluations), as the summary says it; every JSON document carries its warnings.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 fn format_one() -> u32 {
@@ -558,6 +562,14 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         },
         case_file: case_text.to_string(),
         cable_id: None,
+        warnings: crate::export::spec::SweepSummary {
+            points: result.sweep.points,
+            evaluations: result.sweep.evaluations,
+            failed: result.sweep.failed,
+        }
+        .warning()
+        .into_iter()
+        .collect(),
     }
 }
 
@@ -616,8 +628,56 @@ impl ResultDoc {
             },
         };
         let design = Design { position, device };
-        Ok((design.clone(), outside_case_bounds(case, &design)))
+        let mut warnings = outside_case_bounds(case, &design);
+        warnings.extend(physical_edits(
+            d,
+            &design_doc(case, &design, nominal_of(case)),
+        ));
+        Ok((design, warnings))
     }
+}
+
+/// The nominal tension scenario of `case`.
+fn nominal_of(case: &Case) -> usize {
+    crate::refine::nominal_scenario(&crate::refine::scenarios(case))
+}
+
+/// The physical values of a result's design that differ from what its nondimensional design
+/// gives (a hand edit of mass_kg is not read: the spec is built from mass_ratio), beyond the
+/// rounding of a written number.
+fn physical_edits(given: &DesignDoc, derived: &DesignDoc) -> Vec<String> {
+    let fields = [
+        (
+            "position_m",
+            given.position_m,
+            derived.position_m,
+            "position",
+        ),
+        ("mass_kg", given.mass_kg, derived.mass_kg, "mass_ratio"),
+        (
+            "stiffness_n_per_m",
+            given.stiffness_n_per_m,
+            derived.stiffness_n_per_m,
+            "freq_ratio",
+        ),
+        (
+            "damping_n_s_per_m",
+            given.damping_n_s_per_m,
+            derived.damping_n_s_per_m,
+            "damping_ratio or viscous_coef",
+        ),
+    ];
+    fields
+        .into_iter()
+        .filter_map(|(name, given, derived, from)| {
+            let (g, d) = (given?, derived?);
+            ((g - d).abs() > 1e-6 * d.abs().max(1e-300)).then(|| {
+                format!(
+                    "design.{name} = {g:?} is not what the design's nondimensional values give ({d:?}): the specification is built from {from}; edit that to change the design"
+                )
+            })
+        })
+        .collect()
 }
 
 /// The design variables that lie outside the case's bounds (or differ from its fixed values),
