@@ -799,3 +799,167 @@ fn spec_says_what_it_does_not_read() {
         "edited.json",
     );
 }
+
+#[test]
+fn control_characters_of_a_case_never_reach_the_terminal() {
+    // Round 2, item 25: an escape sequence in `name` or `description` was printed raw.
+    let dir = tempfile::tempdir().unwrap();
+    let text = fs::read_to_string(case_path("example-mid-span")).unwrap();
+    let text = text
+        .replace(
+            "name = \"example-mid-span\"",
+            "name = \"evil\\u001b[31mRED\\u0007\"",
+        )
+        .replace("description = \"", "description = \"a\\rb ");
+    let path = dir.path().join("evil.toml");
+    fs::write(&path, text).unwrap();
+    let r = cabledamp(&["run", path.to_str().unwrap(), "--backend", "cpu", "--quiet"]);
+    let all = format!("{}{}", String::from_utf8_lossy(&r.stdout), stderr_of(&r));
+    assert!(
+        !all.contains('\u{1b}') && !all.contains('\u{7}') && !all.contains('\r'),
+        "{all:?}"
+    );
+    assert!(all.contains("evil\\u{1b}[31mRED"), "{all}");
+}
+
+#[test]
+fn every_problem_is_said_once_and_follow_ons_are_not() {
+    // Round 2, item 26: a table shared by C0 and F_y said "must increase strictly" twice; a
+    // [[devices]] file given to a one-device command got seven "is missing" lines after the
+    // real reason.
+    let dir = tempfile::tempdir().unwrap();
+    let text = fs::read_to_string(case_path("lab-semiactive"))
+        .unwrap()
+        .replace(
+            "c0_n_s_per_m = 100.0\nyield_force_n = 3.7\nyield_force_n_per_a = 112.6\n",
+            "table_current_a = [0.0, 0.5, 0.3]\ntable_c0_n_s_per_m = [100.0, 120.0, 130.0]\ntable_yield_force_n = [3.7, 60.0, 40.0]\n",
+        );
+    assert!(text.contains("table_current_a"));
+    let path = dir.path().join("table.toml");
+    fs::write(&path, text).unwrap();
+    let r = cabledamp(&["run", path.to_str().unwrap(), "--backend", "cpu"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert_eq!(
+        stderr_of(&r).matches("must increase strictly").count(),
+        1,
+        "{}",
+        stderr_of(&r)
+    );
+    let r = cabledamp(&["simulate", &case_path("tmd-plus-anchorage-viscous")]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = stderr_of(&r);
+    assert!(
+        err.contains("[[devices]]") && !err.contains("is missing"),
+        "{err}"
+    );
+}
+
+#[test]
+fn flags_that_would_clobber_each_other_are_refused() {
+    // Round 2, item 27.
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("c.svg");
+    let same = dir.path().join(".").join("c.svg");
+    rejects(
+        &[
+            "frf",
+            "--svg",
+            svg.to_str().unwrap(),
+            "--curve",
+            same.to_str().unwrap(),
+        ],
+        "--curve",
+        "same file",
+    );
+    assert!(!svg.exists());
+    let mut args = SMALL_SWEEP.to_vec();
+    args.extend(["--field-max-points", "10"]);
+    rejects(&args, "--field-max-points", "--field");
+    let sh = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "\"$B\" {} --field same.csv --json > same.csv",
+            SMALL_SWEEP.join(" ")
+        ))
+        .current_dir(dir.path())
+        .env("B", env!("CARGO_BIN_EXE_cabledamp"))
+        .output()
+        .unwrap();
+    assert_eq!(sh.status.code(), Some(2), "{}", stderr_of(&sh));
+    assert!(
+        stderr_of(&sh).contains("standard output"),
+        "{}",
+        stderr_of(&sh)
+    );
+}
+
+#[test]
+fn the_limits_a_case_and_a_flag_share_are_one() {
+    // Round 2, item 28: λ² = inf in a [cable] table said only "not a finite number"; a zero
+    // viscous coefficient in a device list (its range starts at 0) was "no path to ground";
+    // simulate's --cable-damping-ratio took 0.5 where a case's intrinsic ratio stops at 0.2.
+    let dir = tempfile::tempdir().unwrap();
+    let system = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let list = "[[devices]]\nkind = \"viscous\"\nposition = 0.02\nviscous_coef = 0.0\n";
+    let inf = system("inf.toml", &format!("[cable]\nlambda2 = inf\n{list}"));
+    rejects(
+        &["modes", "--system", &inf],
+        "cable.lambda2",
+        "modes --lambda2 inf",
+    );
+    let idle = system("idle.toml", &format!("[cable]\nlambda2 = 1.0\n{list}"));
+    let doc = crate::cli::json_of(&["modes", "--system", &idle, "--json"]);
+    let modes = doc["modes"].as_array().unwrap();
+    assert!(!modes.is_empty(), "{doc}");
+    // With an idle dashpot the antisymmetric mode 2 is the bare cable's, undamped.
+    assert!(
+        modes
+            .iter()
+            .any(|m| (crate::cli::f(&m["s_im"]) - 2.0).abs() < 1e-9),
+        "{doc}"
+    );
+    let r = cabledamp(&["simulate", "--help"]);
+    assert!(r.status.success());
+    let tmp = dir.path().join("r");
+    assert!(run_into(&case_path("viscous-2pct"), &tmp).status.success());
+    rejects(
+        &[
+            "simulate",
+            tmp.join("result.json").to_str().unwrap(),
+            "--cable-damping-ratio",
+            "0.4",
+        ],
+        "--cable-damping-ratio",
+        "0.4",
+    );
+}
+
+#[test]
+fn an_element_that_meets_the_requirement_nowhere_is_said() {
+    // Round 2, item 29: a Bouc–Wen element locked at every current and amplitude reported
+    // "requirement met" (the linear design's) without a word.
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = fs::read_to_string(case_path("example-mid-span")).unwrap();
+    text.push_str(
+        "\n[mr]\nmodel = \"bouc-wen\"\nforce_scale = 1000.0\ncurrent_a = [0.0, 0.5, 1.0]\n",
+    );
+    let case = dir.path().join("locked.toml");
+    fs::write(&case, text).unwrap();
+    let out = dir.path().join("o");
+    let r = run_into(case.to_str().unwrap(), &out);
+    let summary = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        summary.contains("warning: the amplitude study finds the requirement met at no amplitude"),
+        "{summary}"
+    );
+    let warnings = read_json(&out.join("spec.json"))["warnings"].to_string();
+    assert!(warnings.contains("met at no amplitude"), "{warnings}");
+    // The default case's element meets it somewhere: no such warning.
+    let out = dir.path().join("d");
+    let r = run_into(&case_path("example-mid-span"), &out);
+    assert!(!String::from_utf8_lossy(&r.stdout).contains("met at no amplitude"));
+}

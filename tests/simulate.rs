@@ -560,6 +560,14 @@ mod cli {
                 ],
                 "--control",
             ),
+            // A current above the [mr] element's levels (its table was held, labelled 50 A);
+            // a law that switches a coil on an element without one.
+            (vec!["--current-a", "50"], "--current-a"),
+            (vec!["--batch", "--currents-a", "0.1,7"], "--currents-a"),
+            (
+                vec!["--mr-model", "viscous", "--control", "passive,lyapunov"],
+                "--control lyapunov",
+            ),
             // Shorter than one output sample.
             (vec!["--duration-s", "0.001"], "--duration-s"),
             // A mode the Galerkin basis has no shape for.

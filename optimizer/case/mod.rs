@@ -331,6 +331,13 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     })?;
     let mut problems = Vec::new();
     let reported = check_shape(&mut table, &mut problems);
+    if reported.contains("devices") {
+        // A device list: the one-device sections it lacks are no news after that reason.
+        return Err(CaseError {
+            file: source.into(),
+            problems,
+        });
+    }
     let file = CaseFile::deserialize(toml::Value::Table(table)).map_err(|e| CaseError {
         file: source.into(),
         problems: vec![Problem {

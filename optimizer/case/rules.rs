@@ -30,6 +30,21 @@ pub const DEFAULT_MR_PASSIVE_N_S_PER_M: f64 = 100.0;
 /// Default cable damping c̄ = c/(mω0) of the forced-response plot (ζ = 0.5 % in mode 1).
 pub const DEFAULT_CABLE_DAMPING: f64 = 0.01;
 
+/// A case's text (name, description) as it may reach a terminal or a report: control
+/// characters (an escape sequence, a carriage return) written as `\u{1b}` escapes, the rest as
+/// given.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// A number as messages print it: plain where that is short, in scientific notation for the
 /// very large and the very small (never 309 digits).
 pub fn show(value: f64) -> String {

@@ -263,14 +263,16 @@ pub(super) fn read_devices(
         }
     }
     let name = match table.get("name") {
-        Some(toml::Value::String(s)) => s.clone(),
+        Some(toml::Value::String(s)) => super::rules::printable(s),
         Some(v) => {
             c.fail("name", format!("{} is not a string", super::shown(v)));
             String::new()
         }
         None => std::path::Path::new(source)
             .file_stem()
-            .map_or("system".into(), |s| s.to_string_lossy().into_owned()),
+            .map_or("system".into(), |s| {
+                super::rules::printable(&s.to_string_lossy())
+            }),
     };
     let (cable, intrinsic, bending) = cable_and_intrinsic(&mut c, table.get("cable"));
     let entries = device_tables(&mut c, &table);

@@ -40,11 +40,15 @@ impl<'a> Checker<'a> {
         self.problems
     }
 
+    /// Records a problem, once (a table shared by several laws would repeat it).
     pub(super) fn fail(&mut self, path: &str, message: impl Into<String>) {
-        self.problems.push(Problem {
+        let problem = Problem {
             path: path.into(),
             message: message.into(),
-        });
+        };
+        if !self.problems.contains(&problem) {
+            self.problems.push(problem);
+        }
     }
 
     /// "is missing", unless the field was there with a wrong type (already reported).
@@ -164,13 +168,13 @@ pub fn validate(
     };
     let (modes, resolution, candidates, backend) = sweep;
     Ok(Case {
-        name: file.name.clone().unwrap_or_else(|| {
+        name: super::rules::printable(&file.name.clone().unwrap_or_else(|| {
             std::path::Path::new(source)
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| source.into())
-        }),
-        description: file.description.clone(),
+        })),
+        description: file.description.as_deref().map(super::rules::printable),
         cable,
         bending,
         intrinsic_damping_ratio,
@@ -404,6 +408,15 @@ fn nondimensional_cable(c: &mut Checker, s: &CableSection) -> Option<CaseCable> 
                 "belongs to a physical cable: give length_m, mass_per_m and tension_n too, or leave it out",
             );
         }
+    }
+    if lambda2 == f64::INFINITY {
+        // The flag takes inf (modes --lambda2 inf); a case's cable is swept, forced and
+        // simulated, which an inextensible cable is not.
+        c.fail(
+            "cable.lambda2",
+            "inf (an inextensible cable) is taken by `modes --lambda2 inf` for one device; a case or system file takes a finite λ² up to 1e6, which is the inextensible limit to any accuracy a design needs",
+        );
+        return None;
     }
     let lambda2 = c.number("cable.lambda2", Some(lambda2), &limits::LAMBDA2)?;
     let omega0 = c.number("cable.omega0_rad_s", s.omega0_rad_s, &limits::OMEGA0_RAD_S);

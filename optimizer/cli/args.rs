@@ -726,7 +726,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 20, value_parser = parse_shapes, value_name = "N")]
     pub shapes: usize,
     /// ζ of the bare cable's first mode (mass-proportional damping).
-    #[arg(long, default_value_t = 0.001, value_parser = number_in(&limits::CABLE_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.001, value_parser = number_in(&limits::INTRINSIC_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
     pub cable_damping_ratio: f64,
     /// The LQR's force weight R, m/N (cost ∫ cable energy + R·f²; default 0.03·L/T).
     #[arg(long, value_parser = number_in(&limits::LQR_WEIGHT), value_name = "R", allow_hyphen_values = true)]

@@ -54,6 +54,15 @@ fn respond(
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
     // Both output paths are checked (and staged) before anything is computed or written.
+    if let (Some(curve), Some(svg)) = (&a.curve, &a.svg)
+        && crate::export::write::same_file(curve, svg)
+    {
+        return Err(CliError::Input(format!(
+            "--curve {} and --svg {} name the same file: one would overwrite the other",
+            curve.display(),
+            svg.display()
+        )));
+    }
     let mut curve_file = a
         .curve
         .as_deref()

@@ -767,6 +767,8 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     .expect("a result document serialises");
     let mut written = 0;
+    // The specification's warnings about the element as it behaves, for the summary too.
+    let mut element_warnings: Vec<String> = Vec::new();
     if let Some(staged) = staged {
         let mut files = vec![(
             "result.json".to_string(),
@@ -788,7 +790,16 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             })
             .collect();
         match specification(&devices, &command) {
-            Ok(spec) => files.extend(spec.files),
+            Ok(spec) => {
+                element_warnings = spec
+                    .specs
+                    .iter()
+                    .flat_map(|s| &s.warnings)
+                    .filter(|w| w.starts_with("the amplitude study finds"))
+                    .cloned()
+                    .collect();
+                files.extend(spec.files)
+            }
             Err(e @ SpecError::NotPhysical(_)) => eprintln!("note: no specification written: {e}"),
             Err(e) => return Err(CliError::Other(anyhow::anyhow!("{e}"))),
         }
@@ -804,6 +815,9 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             write_bridge_summary(out, &cables, &results, shared)?;
         } else {
             write_summary(out, &cables[0].case, &results[0])?;
+        }
+        for w in &element_warnings {
+            writeln!(out, "warning: {w}")?;
         }
         match &a.out {
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,

@@ -140,8 +140,10 @@ fn laws(text: &str, passive_current: f64, max_current: f64) -> Result<Vec<Contro
         .collect()
 }
 
-fn law_name(c: &Control) -> String {
+/// A law's name in reports; an element without a coil (viscous) has no current to name.
+fn law_name(c: &Control, coil: bool) -> String {
     match c {
+        Control::Passive { .. } if !coil => "passive (viscous)".into(),
         Control::Passive { current_a } => format!("passive {current_a} A"),
         Control::Adaptive { .. } => "adaptive".into(),
         Control::ClippedLqg { max_current_a } => format!("clipped-lqg (0/{max_current_a} A)"),
@@ -278,6 +280,39 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     // One element for every run: its friction slider's stiffness is set at the highest
     // current any law or batch point commands.
     let top_current_a = a.currents_a.iter().copied().fold(max_current, f64::max);
+    // The case's [mr] element is characterised up to its highest current level: beyond it a
+    // table's values would be held (clamped) without a word.
+    let coil = model
+        .as_ref()
+        .is_some_and(|m| !matches!(m, MrModel::Viscous { .. }));
+    if let (Some(mr), true) = (&case.mr, a.mr_model.is_none()) {
+        let top = mr
+            .currents_a
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if coil && top.is_finite() && top_current_a > top * (1.0 + 1e-12) {
+            let flag = if a.currents_a.iter().any(|&i| i > top) {
+                "--currents-a"
+            } else {
+                "--current-a"
+            };
+            return Err(CliError::Input(format!(
+                "{flag}: {top_current_a:?} A is above the {top:?} A the case's [mr] element is characterised to (its current_a levels): its forces there are not known"
+            )));
+        }
+    }
+    if !coil {
+        let names: Vec<&str> = a.control.split(',').map(str::trim).collect();
+        if let Some(law) = names
+            .iter()
+            .find(|n| matches!(**n, "clipped-lqg" | "lyapunov" | "adaptive" | "passive-on"))
+        {
+            return Err(CliError::Input(format!(
+                "--control {law}: a viscous element has no coil current to switch (give --mr-model bingham or bouc-wen, or an [mr] section)"
+            )));
+        }
+    }
     // The law names are checked before anything runs.
     laws(&a.control, passive_current, max_current)?;
     let points = batch_points(a, given, passive_current)?;
@@ -552,7 +587,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             let b = &batch[i];
             let c = &b.controls[k];
             let law = Law {
-                name: law_name(c),
+                name: law_name(c, coil),
                 control: c.clone(),
                 lqg: match c {
                     Control::ClippedLqg { .. } => b.lqg.clone(),

@@ -320,6 +320,12 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
         has_damper,
     )?;
     let points = grid.points();
+    if a.field.is_none() {
+        given.refuse(
+            &["field_max_points"],
+            "it bounds the --field file, which is not asked for",
+        )?;
+    }
     if let Some(path) = &a.field
         && points > a.field_max_points
     {

@@ -5,7 +5,10 @@
 //! - a path that names one of this process's open descriptors (`/dev/stdout`, `/dev/stderr`,
 //!   `/dev/fd/N`, `/proc/self/fd/N`, directly or through links) is written through that
 //!   descriptor, so that a shell's `>> log.txt` or pipe gets the bytes where it expects them
-//!   (never replacing the file a redirect opened, never writing from its start);
+//!   (never replacing the file a redirect opened, never writing from its start); descriptor 1
+//!   is standard output, as `-`;
+//! - a regular file that standard output or error is redirected to is refused (the output
+//!   and the redirect would overwrite each other);
 //! - a path that names a device, a FIFO or a socket (after following symlinks) is written to
 //!   directly, as a stream: it is never replaced;
 //! - anything else is a regular file, written atomically: a temporary sibling of the file the
@@ -135,12 +138,18 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
     }
-    if let Some(fd) = descriptor_along(path) {
-        return Ok(Target::Descriptor(fd));
+    match descriptor_along(path) {
+        Some(1) => return Ok(Target::Stdout),
+        Some(fd) => return Ok(Target::Descriptor(fd)),
+        None => {}
     }
     let target = follow_links(path).map_err(|e| OutputError::io(path, "resolving", e))?;
     match fs::metadata(&target) {
         Ok(m) if m.is_dir() => Err(OutputError::new(path, "is a directory, not a file")),
+        Ok(m) if m.is_file() && is_standard_stream(&m) => Err(OutputError::new(
+            path,
+            "is the file standard output or error is redirected to: the two would overwrite each other; give another path, or `-` for standard output",
+        )),
         Ok(m) if m.is_file() => Ok(Target::Regular(target)),
         Ok(_) => Ok(Target::Stream(target)),
         Err(e) if e.kind() == io::ErrorKind::NotFound => {
@@ -159,6 +168,28 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
             }
         }
         Err(e) => Err(OutputError::io(path, "checking", e)),
+    }
+}
+
+/// Whether `m` is the file this process's standard output or error goes to (a shell
+/// redirect), by device and inode.
+fn is_standard_stream(m: &fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    ["/proc/self/fd/1", "/proc/self/fd/2"].iter().any(|fd| {
+        fs::metadata(fd).is_ok_and(|s| s.is_file() && s.dev() == m.dev() && s.ino() == m.ino())
+    })
+}
+
+/// Whether two output paths name one file (after links; by device and inode where it
+/// exists, else by the absolute path it would have).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let (Ok(ta), Ok(tb)) = (follow_links(a), follow_links(b)) else {
+        return false;
+    };
+    match (fs::metadata(&ta), fs::metadata(&tb)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => matches!((absolute(&ta), absolute(&tb)), (Ok(x), Ok(y)) if x == y),
     }
 }
 

@@ -139,8 +139,6 @@ pub const FREQUENCY_HZ: Range = above(0.0, 1e4, "Hz");
 pub const DURATION_S: Range = above(0.0, 3600.0, "s");
 /// Most sines of the time-domain Galerkin model.
 pub const MAX_SIM_SHAPES: usize = 200;
-/// The bare cable's own ζ in a simulation.
-pub const CABLE_DAMPING_RATIO: Range = closed(0.0, 0.5, "");
 /// The LQR's force weight, m/N.
 pub const LQR_WEIGHT: Range = above(0.0, 1e6, "m/N");
 /// Most output samples of one simulation.

@@ -324,7 +324,12 @@ impl Network {
     /// A viscous damper ξ, with a spring k̄_p in parallel (negative: a negative-stiffness
     /// damper) and the pair on a support of stiffness k̄_s in series: series(parallel(ξ,
     /// k̄_p), k̄_s). `None` leaves a spring out.
+    /// A zero coefficient without a parallel spring is the idle dashpot alone (on a support it
+    /// would be an open circuit: it transmits nothing either way).
     pub fn viscous(coef: f64, parallel: Option<f64>, support: Option<f64>) -> Network {
+        if coef == 0.0 && parallel.is_none() {
+            return Network::Dashpot(0.0);
+        }
         let mut core = Network::Dashpot(coef);
         if let Some(k) = parallel {
             core = Network::Parallel(vec![core, Network::Spring(k)]);
@@ -421,6 +426,14 @@ impl Network {
     /// N/D, reduced; an error for a network that is no device.
     pub fn ratio(&self) -> Result<Ratio, NetworkError> {
         self.check()?;
+        if *self == Network::Dashpot(0.0) {
+            // An idle dashpot (a viscous device at the bottom of its range, 0): no force, the
+            // bare cable at that point.
+            return Ok(Ratio {
+                n: Poly::constant(0.0),
+                d: Poly::constant(1.0),
+            });
+        }
         let r = self.raw_ratio();
         if r.n.is_zero() {
             return Err(NetworkError::NoPath);
