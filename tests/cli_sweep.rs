@@ -528,4 +528,24 @@ fn json_documents_carry_their_warnings() {
     );
     let run = json_of(&["run", "--backend", "cpu", "--json", "--quiet"]);
     assert!(run["warnings"].is_array(), "{run}");
+    for args in [
+        vec!["modes", "--json"],
+        vec!["frf", "--json"],
+        vec![
+            "bench",
+            "--json",
+            "--points",
+            "2000",
+            "--backend",
+            "cpu",
+            "--rounds",
+            "1",
+        ],
+    ] {
+        let doc = json_of(&args);
+        assert!(
+            doc["warnings"].as_array().is_some_and(|w| w.is_empty()),
+            "{args:?}: {doc}"
+        );
+    }
 }

@@ -963,3 +963,60 @@ fn an_element_that_meets_the_requirement_nowhere_is_said() {
     let r = run_into(&case_path("example-mid-span"), &out);
     assert!(!String::from_utf8_lossy(&r.stdout).contains("met at no amplitude"));
 }
+
+#[test]
+fn a_killed_command_leaves_nothing_a_rerun_does_not_remove() {
+    // Round 2, item 14: a killed charts, reproduce or simulate left its temporary directory
+    // beside the output. The next run into the same directory removes it (the writer removes
+    // the temporaries of processes that no longer run, for every command).
+    let dir = tempfile::tempdir().unwrap();
+    let result = dir.path().join("r");
+    assert!(
+        run_into(&case_path("lab-semiactive"), &result)
+            .status
+            .success()
+    );
+    let result = result.join("result.json");
+    let out = dir.path().join("sim");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args([
+            "simulate",
+            result.to_str().unwrap(),
+            "--batch",
+            "--amplitudes-m",
+            "0.001,0.002,0.003,0.004",
+            "--duration-s",
+            "2500",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .spawn()
+        .unwrap();
+    let temp = || {
+        fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().contains("cabledamp-tmp"))
+            .count()
+    };
+    let start = std::time::Instant::now();
+    while temp() == 0 && start.elapsed().as_secs() < 30 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(temp(), 1, "the killed run's temporary is there");
+    let r = cabledamp(&[
+        "simulate",
+        result.to_str().unwrap(),
+        "--duration-s",
+        "0.5",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr_of(&r));
+    assert_eq!(temp(), 0, "the rerun removed it");
+    assert!(out.join("simulate.json").is_file());
+}

@@ -265,6 +265,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 "results": results,
                 "gpu_over_cpu": ratio,
                 "top_agree": agree,
+                "warnings": bench_warnings(agree),
             }),
         )?;
         return Ok(ExitCode::SUCCESS);
@@ -324,4 +325,15 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         )?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the reader of a benchmark should know: backends whose best designs disagree (their
+/// speed compares different work).
+fn bench_warnings(agree: Option<bool>) -> Vec<String> {
+    match agree {
+        Some(false) => vec![
+            "the backends' best designs disagree: their points per second compare different results".to_string(),
+        ],
+        _ => Vec::new(),
+    }
 }

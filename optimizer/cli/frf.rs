@@ -116,6 +116,9 @@ fn respond(
             "band": [summary.band.0, summary.band.1],
             "cable_damping": cable_damping,
             "units": "frequencies ω/ω0; amplitudes |v(L/2)| in fL²/T",
+            "warnings": summary.peaks.is_empty().then_some(
+                "no resonance peak with the device in the band: the device moved the first mode out of it (the ratio is the band's largest response)",
+            ).into_iter().collect::<Vec<_>>(),
         });
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);

@@ -96,7 +96,20 @@ pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::V
         "bending": bending_json(&system.model),
         "position": system.position,
         "search_re_min": spectrum.re_lo,
+        "warnings": spectrum_warnings(spectrum),
     })
+}
+
+/// What the reader of a spectrum should know: the roots not verified by the argument
+/// principle (the table says "verified: NO").
+fn spectrum_warnings(spectrum: &Spectrum) -> Vec<String> {
+    if spectrum.verified {
+        Vec::new()
+    } else {
+        vec![
+            "the roots were not verified: the argument principle's count over the bands disagrees with the roots found, so a mode may be missing".to_string(),
+        ]
+    }
 }
 
 /// λ² as JSON: a number, or the string "inf".
@@ -336,6 +349,7 @@ fn run_system(
             "intrinsic_damping_ratio": sys.intrinsic_damping_ratio,
             "devices": layout_json(&sys),
             "search_re_min": spectrum.re_lo,
+            "warnings": spectrum_warnings(&spectrum),
         });
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);

@@ -230,17 +230,25 @@ fn write_limits(
     let mut parts = Vec::new();
     if let Some(max) = doc.max_stroke_m {
         parts.push(format!(
-            "stroke {:.4} m ≤ {max} m",
-            largest(&|m| Some(m.stroke_m))
+            "stroke {:.4} m ≤ {} m",
+            largest(&|m| Some(m.stroke_m)),
+            crate::case::rules::show(max)
         ));
     }
     if let Some(max) = doc.max_force_n {
-        parts.push(format!("force {:.1} N ≤ {max} N", largest(&|m| m.force_n)));
+        parts.push(format!(
+            "force {:.1} N ≤ {} N",
+            largest(&|m| m.force_n),
+            crate::case::rules::show(max)
+        ));
     }
     let binding = doc.binding.as_ref().map_or(String::new(), |b| {
         let state = b.state();
         let how = if b.margin < -1.0 {
-            format!("{:.4} times the limit", 1.0 - b.margin)
+            format!(
+                "{} times the limit",
+                crate::case::rules::approx(1.0 - b.margin)
+            )
         } else {
             format!("margin {:+.2} %", b.margin * 100.0)
         };
@@ -254,7 +262,7 @@ fn write_limits(
     writeln!(
         out,
         "limits at {} m antinode amplitude: {}: {}{binding}",
-        doc.amplitude_m,
+        crate::case::rules::show(doc.amplitude_m),
         parts.join(", "),
         if doc.met { "met" } else { "NOT met" }
     )

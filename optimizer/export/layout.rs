@@ -78,13 +78,15 @@ impl LayoutLimitsDoc {
         let mut parts = Vec::new();
         if let Some(max) = self.max_stroke_m {
             parts.push(format!(
-                "stroke ≤ {max:.4} m (largest {:.4} m)",
+                "stroke ≤ {} m (largest {:.4} m)",
+                crate::case::rules::show(max),
                 self.stroke_m
             ));
         }
         if let Some(max) = self.max_force_n {
             parts.push(format!(
-                "force ≤ {max:.1} N (largest {})",
+                "force ≤ {} N (largest {})",
+                crate::case::rules::show(max),
                 self.force_n.map_or("—".into(), |f| format!("{f:.1} N"))
             ));
         }

@@ -30,9 +30,12 @@ pub fn status_text(status: u32) -> String {
     }
 }
 
+/// A finite number in the one format of the project's messages and CSVs
+/// ([`crate::case::rules::show`]: exact, in scientific notation when very small or large);
+/// nothing for a missing value.
 fn number(out: &mut String, x: f64) {
     if x.is_finite() {
-        out.push_str(&format!("{x}"));
+        out.push_str(&crate::case::rules::show(x));
     }
 }
 
@@ -52,7 +55,8 @@ pub fn write_rows(
             DeviceKind::Viscous => &[1, 4, 0],
         };
         for &slot in columns {
-            line.push_str(&format!("{},", v[slot]));
+            number(&mut line, v[slot]);
+            line.push(',');
         }
         number(&mut line, row.objective);
         line.push(',');
