@@ -36,7 +36,7 @@ fn random_designs(lambda2: Option<f64>) -> SweepJob {
     random_designs_on(lambda2, None)
 }
 
-/// The random designs on a tensioned beam (MODEL.md §10), taut.
+/// The random designs on a tensioned beam (docs/model.md §10), taut.
 fn random_beam_designs(xi: f64, ends: Ends) -> SweepJob {
     random_designs_on(None, Some((xi, ends)))
 }

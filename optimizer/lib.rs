@@ -17,7 +17,7 @@
 //! - [`export`]: the result document, the fabrication specification and its plots;
 //! - [`cli`]: the command-line front end.
 //!
-//! The equations and conventions are those of `MODEL.md` (Wu 2006, with the classic
+//! The equations and conventions are those of `docs/model.md` (Wu 2006, with the classic
 //! literature).
 
 pub mod case;

@@ -1,4 +1,4 @@
-// The tensioned beam's cable terms (MODEL.md §10). Mirrors optimizer/model/beam.rs function by
+// The tensioned beam's cable terms (docs/model.md §10). Mirrors optimizer/model/beam.rs function by
 // function, along S only (the sweep needs no position derivative): jets, the even hyperbolic
 // functions of each family, the clamped and hinged forms, and the contour integral that
 // replaces them where the two families meet (S near ±ξ/(2π)).

@@ -1,4 +1,4 @@
-//! The tensioned beam (MODEL.md §10): the root finder against the Galerkin beam model, the
+//! The tensioned beam (docs/model.md §10): the root finder against the Galerkin beam model, the
 //! bare beam's frequencies, and the damper behaviour the literature reports.
 
 use crate::common::{GALERKIN_SINES, galerkin_agrees, tmd, verified};
@@ -253,7 +253,7 @@ fn optimum(model: CableModel<f64>, position: f64) -> (f64, f64) {
 
 #[test]
 fn a_near_end_dashpot_on_a_bending_cable_behaves_as_published() {
-    // MODEL.md §10, a/L = 0.02, mode 1. The string: ζ_max = 0.5106·a/L. Clamped ends lower
+    // docs/model.md §10, a/L = 0.02, mode 1. The string: ζ_max = 0.5106·a/L. Clamped ends lower
     // the best damping, governed by ξa/L: ≈ ζ_string·(1 − 1/(2ξa/L)) for ξa/L ≳ 10, bottoming
     // out near 0.84 of it at ξa/L ≈ 1, and raise the optimal coefficient; hinged ends raise
     // the damping. The Main–Krenk estimate (ω∞ − ω0)/(2ω0) holds within 1 %.

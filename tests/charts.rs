@@ -1,5 +1,5 @@
 //! `cabledamp charts`: the charts read at random points against direct runs, their files,
-//! the viscous universal curve against Krenk and MODEL.md §8, and bad input.
+//! the viscous universal curve against Krenk and docs/model.md §8, and bad input.
 
 use crate::cli::{cabledamp, json_of};
 use serde_json::Value;
@@ -166,7 +166,7 @@ fn the_viscous_universal_curve_follows_krenk_and_sag_removes_it_at_four_pi_squar
             .find(|o| o["mode"] == mode && f(&o["position"]) == r1 && f(&o["lambda2"]) == lambda2)
             .unwrap_or_else(|| panic!("no optimum for mode {mode}, r1 {r1}, λ² {lambda2}"))
     };
-    // MODEL.md §8: max ζ1/r1 = 0.5051 (r1 = 0.01) and 0.5106 (r1 = 0.02) at κ ≈ 1.
+    // docs/model.md §8: max ζ1/r1 = 0.5051 (r1 = 0.01) and 0.5106 (r1 = 0.02) at κ ≈ 1.
     for (r1, peak) in [(0.01, 0.5051), (0.02, 0.5106)] {
         let o = optimum(1, r1, 0.0);
         assert!((f(&o["zeta"]) / r1 - peak).abs() < 5e-4, "{o}");
@@ -337,7 +337,7 @@ fn charts_on_the_gpu_agree_with_the_cpu() {
 
 #[test]
 fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
-    // MODEL.md §9: a dashpot on a support k in series, α = k·a/T: ζ_max ≈ (a/L)·α/(2(1 + α))
+    // docs/model.md §9: a dashpot on a support k in series, α = k·a/T: ζ_max ≈ (a/L)·α/(2(1 + α))
     // at κ ≈ α/(1 + α); the exact optimum lies about a/L above. k·L/T = 50 gives α = 0.5
     // at r1 = 0.01 and α = 1 at r1 = 0.02.
     let dir = tempfile::tempdir().unwrap();
@@ -410,7 +410,7 @@ fn a_viscous_damper_on_a_flexible_support_follows_the_series_law() {
             "{x:?} vs {y:?}"
         );
     }
-    // A stiff support is the rigid one: MODEL.md §8's 0.5051 and 0.5106.
+    // A stiff support is the rigid one: docs/model.md §8's 0.5051 and 0.5106.
     let stiff = run("1e9", "stiff");
     assert!((optimum(&stiff, 0.01).1 - 0.5051).abs() < 1e-4);
     assert!((optimum(&stiff, 0.02).1 - 0.5106).abs() < 1e-4);

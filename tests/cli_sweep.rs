@@ -334,7 +334,7 @@ fn bench_times_two_devices_beside_one() {
 
 #[test]
 fn sweep_beside_a_dashpot_and_on_a_support_runs_on_both_backends() {
-    // MODEL.md §9's pair: a TMD swept beside an anchorage dashpot, taut and sagging.
+    // docs/model.md §9's pair: a TMD swept beside an anchorage dashpot, taut and sagging.
     let pair = |backend: &str| {
         json_of(&[
             "sweep",

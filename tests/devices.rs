@@ -1,4 +1,4 @@
-//! Several devices on one cable (MODEL.md §9): the transfer-matrix characteristic function
+//! Several devices on one cable (docs/model.md §9): the transfer-matrix characteristic function
 //! through the verified solver, against one device's (T)/(S) solver, an independent Galerkin
 //! discretisation, and the literature's reference behaviour.
 
@@ -90,7 +90,7 @@ fn one_device_layouts_have_the_one_device_spectrum() {
 
 #[test]
 fn dashpots_at_opposite_ends_give_slightly_more_than_the_sum() {
-    // One dashpot at r1 = 0.02 at its optimum: ζ1 = 0.5106·r1 (MODEL.md §9).
+    // One dashpot at r1 = 0.02 at its optimum: ζ1 = 0.5106·r1 (docs/model.md §9).
     let r = 0.02;
     let (xi, one) = maximise(|xi| zeta1(&dashpots(0.0, &[(r, xi)])), 1.0, 100.0);
     assert!((one / r - 0.5106).abs() < 5e-4, "ζ/r1 = {}", one / r);
@@ -113,7 +113,7 @@ fn dashpots_at_the_same_end_interact() {
 
 #[test]
 fn stiffness_laws_against_the_exact_optimum() {
-    // Krenk's small-a/L asymptotes (MODEL.md §9), α = k·a/T = k̄·r1, κ = 2π²·ξ·r1:
+    // Krenk's small-a/L asymptotes (docs/model.md §9), α = k·a/T = k̄·r1, κ = 2π²·ξ·r1:
     // parallel ζ_max ≈ r1/(2(1 + α)) at κ ≈ 1 + α; series ζ_max ≈ r1·α/(2(1 + α)) at
     // κ ≈ α/(1 + α). The exact optimum lies about 2 % above at r1 = 0.02.
     let r1 = 0.02;

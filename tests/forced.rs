@@ -1,4 +1,4 @@
-//! The forced response (MODEL.md §6) against classical modal superposition of the taut
+//! The forced response (docs/model.md §6) against classical modal superposition of the taut
 //! string: sine modes with the device's force as a rank-one correction, summed far enough
 //! that truncation is below the tolerance. Nothing here calls the closed form's helpers.
 

@@ -180,7 +180,7 @@ fn gpu_f32_matches_cpu_f64_on_taut_and_sagging_cables() {
 
 #[test]
 fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
-    // MODEL.md §9's pair "TMD anywhere + viscous near the anchorage" (and dashpots at both
+    // docs/model.md §9's pair "TMD anywhere + viscous near the anchorage" (and dashpots at both
     // ends): each cable of the first slot carries its own dashpot, taut and sagging; the last
     // none (the one-device kernel in the same job).
     let Some(mut gpu32) = gpu(Precision::F32) else {
@@ -247,7 +247,7 @@ fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
 
 #[test]
 fn gpu_viscous_damper_on_a_flexible_support_matches_the_cpu() {
-    // MODEL.md §9's series(c, k_s), each cable of the first slot on its own support (the last
+    // docs/model.md §9's series(c, k_s), each cable of the first slot on its own support (the last
     // rigid), taut and sagging, near the anchorage.
     let Some(mut gpu32) = gpu(Precision::F32) else {
         return;
@@ -412,7 +412,7 @@ fn beam_grid(device: DeviceKind, beams: Beams) -> Grid {
 
 #[test]
 fn gpu_f32_matches_cpu_f64_on_bending_cables() {
-    // MODEL.md §10's tensioned beam on the GPU (f32) against the CPU (f64): a TMD grid over
+    // docs/model.md §10's tensioned beam on the GPU (f32) against the CPU (f64): a TMD grid over
     // clamped beams (the beam kernel specialised for clamped ends), viscous dampers at random
     // points over beams, a string and a sagging cable (the per-point kernel, ends read per
     // point), and over a hinged beam (specialised for hinged ends). Few kernels: on lavapipe

@@ -525,7 +525,7 @@ fn a_tmd_beside_a_dashpot_is_swept_on_the_gpu_to_the_cpus_optimum() {
 #[test]
 fn device_lists_on_a_bending_cable() {
     // The tensioned beam with a device list: the compound-matrix function (model/layout/
-    // beam.rs), against the one-device pipeline's closed form (model/beam.rs) and MODEL.md
+    // beam.rs), against the one-device pipeline's closed form (model/beam.rs) and docs/model.md
     // §10's near-end law ζ ≈ ζ_string·(1 − 1/(2ξa/L)) for clamped ends at ξa/L = 20.
     let dir = tempfile::tempdir().unwrap();
     let beam = "[cable]\nlambda2 = 0\nbending_xi = 1000\nends = \"clamped\"\n";
@@ -560,7 +560,7 @@ fn device_lists_on_a_bending_cable() {
         (f(&bending["xi_at_device"]) - 20.0).abs() < 1e-9,
         "{bending}"
     );
-    // Dampers at both ends: slightly more than the sum (MODEL.md §9), on the beam too.
+    // Dampers at both ends: slightly more than the sum (docs/model.md §9), on the beam too.
     let c = json_of(&["run", &two, "--json", "--quiet", "--backend", "cpu"]);
     let zc = f(&c["objective"]["value"]);
     assert!(zc > 2.0 * zb && zc < 2.1 * zb, "{zc} vs 2 × {zb}");

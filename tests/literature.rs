@@ -1,4 +1,4 @@
-//! The physics against published numbers (MODEL.md §8 and the dissertation's tables).
+//! The physics against published numbers (docs/model.md §8 and the dissertation's tables).
 
 use crate::common::{sag, taut, tmd, verified, zeta};
 use cabledamp::model::{Complex, Device, irvine_symmetric_root};
@@ -36,7 +36,7 @@ fn bare_sagging_cable_has_irvine_symmetric_and_2k_antisymmetric_roots() {
             );
         }
     }
-    // λ² = 1: the first symmetric root is 1.040200 (MODEL.md §8), found by the 2-D solver too.
+    // λ² = 1: the first symmetric root is 1.040200 (docs/model.md §8), found by the 2-D solver too.
     let sp = verified(&sag(1.0, Device::None, 0.37), 2);
     assert!((sp.cable(1).unwrap().s.unwrap().im - 1.040200).abs() < 5e-7);
 }
@@ -78,7 +78,7 @@ fn viscous_damper_near_the_anchorage_follows_krenks_asymptote() {
                 let exact = zeta(&sp, n);
                 let asymptote = krenk(r1, n, xi);
                 let rel = (exact - asymptote).abs() / asymptote;
-                // The asymptote is first order in r1: its own error is about r1 (MODEL.md's
+                // The asymptote is first order in r1: its own error is about r1 (docs/model.md's
                 // maximum 0.5106 at r1 = 0.02 is 2.1 % above its 0.5).
                 let bound = if r1 <= 0.01 { 0.02 } else { 1.4 * r1 };
                 assert!(
@@ -149,7 +149,7 @@ fn sag_reduces_an_end_damper_to_nothing_at_the_first_crossover() {
 
 #[test]
 fn mid_span_tmd_roots_at_eta_0_1_match_chapter_5() {
-    // MODEL.md §8: μ = 0.05, ν = 1, η = 0.1, r1 = 0.5.
+    // docs/model.md §8: μ = 0.05, ν = 1, η = 0.1, r1 = 0.5.
     let sp = verified(&taut(tmd(0.05, 1.0, 0.1), 0.5), 5);
     let cable1 = sp.cable(1).unwrap().s.unwrap();
     let damper = sp.damper().unwrap().s.unwrap();
@@ -180,7 +180,7 @@ fn undamped_limits_of_the_mid_span_tmd() {
     ims.sort_by(f64::total_cmp);
     assert_eq!(ims.len(), 2);
     // Roots of 2·cot(πφ/2) = μπφ/(1 − φ²) (dissertation 5-23), by mpmath: 0.8498555117 and
-    // 1.1621454968. MODEL.md §8 prints the second as 1.162150, i.e. 1.16215 to five decimals.
+    // 1.1621454968. docs/model.md §8 prints the second as 1.162150, i.e. 1.16215 to five decimals.
     assert!((ims[0] - 0.849855511697548).abs() < 1e-9, "{ims:?}");
     assert!((ims[1] - 1.162145496773263).abs() < 1e-9, "{ims:?}");
     assert!((ims[0] - 0.849856).abs() < 1e-6 && (ims[1] - 1.16215).abs() < 5e-6);

@@ -1,4 +1,4 @@
-//! The MR element beyond one amplitude (MODEL.md §11): the `[mr]` section, the amplitude
+//! The MR element beyond one amplitude (docs/model.md §11): the `[mr]` section, the amplitude
 //! study of a specification against the linear design it was sized on, and against a friction
 //! TMD's lock-up limit derived by hand.
 
@@ -191,7 +191,7 @@ fn a_bouc_wen_element_gets_its_amplitude_study() {
     // Spencer's damper at force scale 1 on the 93 m cable's TMD: the study is computed on the
     // tabulated first harmonic with no failure, and the element's nonlinearity shows: ζ
     // rises with amplitude as it slides, and a higher command keeps it stuck to larger
-    // amplitudes (MODEL.md §11).
+    // amplitudes (docs/model.md §11).
     let case = parse(
         &format!("{CABLE}[mr]\nmodel = \"bouc-wen\"\nforce_scale = 1\ncurrent_a = [0, 1]\n"),
         "<test>",

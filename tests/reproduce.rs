@@ -144,7 +144,7 @@ const ROUGH: &[(&str, &str)] = &[
     ("Table 5-5 first mode tuning, mode 3", "ξ of the maximum ζ3"),
 ];
 
-/// Known errors of the dissertation (MODEL.md §8): reported, and not called agreement.
+/// Known errors of the dissertation (docs/model.md §8): reported, and not called agreement.
 const REPORTED_WRONG: &[(&str, &str)] = &[
     ("Fig. 5-4", "ζ1 at mid-span (%)"),
     (

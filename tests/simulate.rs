@@ -1,4 +1,4 @@
-//! The time-domain model (MODEL.md §12) against the frequency domain: its linear limit against
+//! The time-domain model (docs/model.md §12) against the frequency domain: its linear limit against
 //! the characteristic-equation roots, free decays against ζ and against the equivalent
 //! linearisation, and the energy balance.
 
@@ -206,7 +206,7 @@ fn bingham_free_decay_against_equivalent_linearisation() {
     let decay = r.decay.unwrap();
     let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
     let want = cabledamp::simulate::predicted(&case, &design, &prep, &element, 0.0, 1, &amps);
-    // The element locks below F_y·L/(T·π²/4) = 0.060 m (MODEL.md §11); near the lock-up the
+    // The element locks below F_y·L/(T·π²/4) = 0.060 m (docs/model.md §11); near the lock-up the
     // stroke sticks for part of each cycle and the first harmonic no longer describes it.
     // Compare where it slides all the cycle (above 2.5× the lock-up), after the first three
     // cycles (the release from the linear design's mode shape).
@@ -647,7 +647,7 @@ mod cli {
 #[test]
 fn a_stepped_sine_gives_the_frequency_domain_response() {
     // The linear design under a uniform load stepped through the first mode's band: the steady
-    // amplitude of each step at mid-span against the exact forced response of MODEL.md §6
+    // amplitude of each step at mid-span against the exact forced response of docs/model.md §6
     // (Green's functions of the continuous cable, no Galerkin model) at the same frequency.
     let case = case();
     let design = Design {

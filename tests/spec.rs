@@ -1,4 +1,4 @@
-//! The fabrication specification against independent numbers: MODEL.md §8's physical TMD,
+//! The fabrication specification against independent numbers: docs/model.md §8's physical TMD,
 //! the root finder run directly on the tolerance edges, hand-written TMD amplitude ratios and
 //! the Bingham energy balance.
 
@@ -34,7 +34,7 @@ fn design(position: f64, mu: f64, nu: f64, eta: f64) -> Design {
 
 #[test]
 fn the_example_tmd_in_physical_units() {
-    // MODEL.md §8: a 2 % TMD on the example cable is M = 212.2 kg, K = 10 648.2 N/m at ν = 1,
+    // docs/model.md §8: a 2 % TMD on the example cable is M = 212.2 kg, K = 10 648.2 N/m at ν = 1,
     // η = 0.14 gives C = 420.7 N·s/m; ω0 = 7.08 rad/s; m/(ρD²) = 1747, ζ_req = 0.57 %.
     let spec = build_spec(
         &tmd_case("0.5"),

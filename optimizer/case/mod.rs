@@ -687,7 +687,7 @@ mod tests {
         let case = parse(&text, "p.toml").unwrap();
         assert!((case.var(VarName::Position).unwrap().spec.nominal() - 0.5).abs() < 1e-12);
         assert!((case.var(VarName::MassRatio).unwrap().spec.nominal() - 0.02).abs() < 1e-9);
-        // K = 10 648.4 N/m is ν = 1 for this cable (MODEL.md §8).
+        // K = 10 648.4 N/m is ν = 1 for this cable (docs/model.md §8).
         let VarSpec::Free { lo, hi } = case.var(VarName::FreqRatio).unwrap().spec else {
             panic!()
         };

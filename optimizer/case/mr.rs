@@ -1,4 +1,4 @@
-//! The `[mr]` section checked into [`MrSettings`]: the MR element's force law (MODEL.md §11)
+//! The `[mr]` section checked into [`MrSettings`]: the MR element's force law (docs/model.md §11)
 //! and its current levels.
 
 use super::schema::{MrSection, VarValue};

@@ -215,7 +215,7 @@ pub struct SpecSection {
     pub cable_damping: Option<f64>,
 }
 
-/// `[mr]`: the MR element that takes the place of the design's dashpot (MODEL.md §11).
+/// `[mr]`: the MR element that takes the place of the design's dashpot (docs/model.md §11).
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MrSection {

@@ -89,7 +89,7 @@ pub enum Rigidity {
     Xi(f64),
 }
 
-/// The cable's bending stiffness: a tensioned beam (MODEL.md §10), modelled taut.
+/// The cable's bending stiffness: a tensioned beam (docs/model.md §10), modelled taut.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CaseBending {
     /// EI or ξ.

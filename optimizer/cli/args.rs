@@ -167,7 +167,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub bending: BendingArgs,
     /// A viscous damper beside the swept device on every cable, `R,XI`: its position r_v
-    /// and ξ_v (MODEL.md §9's pair "TMD anywhere + viscous near the anchorage"; string or
+    /// and ξ_v (docs/model.md §9's pair "TMD anywhere + viscous near the anchorage"; string or
     /// sagging cable, both backends).
     #[arg(long, value_parser = parse_dashpot, value_name = "R,XI")]
     pub dashpot: Option<crate::model::Dashpot<f64>>,
@@ -693,10 +693,11 @@ pub struct SimulateArgs {
     /// The excitation.
     #[arg(long, value_enum, default_value_t = ExcitationChoice::FreeDecay)]
     pub excitation: ExcitationChoice,
-    /// Free decay: the cable mode released (default: the lowest target mode).
+    /// Free decay: the cable mode released (default: the lowest target mode; at most --shapes).
     #[arg(long, value_parser = parse_mode_count, value_name = "N")]
     pub mode: Option<usize>,
-    /// Free decay: the antinode amplitude, m (default: the design amplitude).
+    /// Free decay: the antinode amplitude, m (default: the design amplitude; at most 0.1 of the
+    /// span, and a motion above 0.01 of it gets a warning).
     #[arg(long, value_parser = number_in(&limits::DESIGN_AMPLITUDE_M), value_name = "M", allow_hyphen_values = true)]
     pub amplitude_m: Option<f64>,
     /// Harmonic: the force amplitude; white noise: its RMS, N.
@@ -719,13 +720,14 @@ pub struct SimulateArgs {
     /// Stepped sine: the number of frequencies.
     #[arg(long, default_value_t = 21, value_parser = parse_steps, value_name = "N")]
     pub steps: usize,
-    /// Simulated time, s.
+    /// Simulated time, s (at least one output sample, at most 3600 s and 10⁶ samples; with
+    /// --out at most 2·10⁶ samples of histories over all runs).
     #[arg(long, default_value_t = 20.0, value_parser = number_in(&limits::DURATION_S), value_name = "S", allow_hyphen_values = true)]
     pub duration_s: f64,
     /// Sines of the Galerkin model (with the static shapes of the point forces).
     #[arg(long, default_value_t = 20, value_parser = parse_shapes, value_name = "N")]
     pub shapes: usize,
-    /// ζ of the bare cable's first mode (mass-proportional damping).
+    /// ζ of the bare cable's first mode (mass-proportional damping), 0 … 0.2.
     #[arg(long, default_value_t = 0.001, value_parser = number_in(&limits::INTRINSIC_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
     pub cable_damping_ratio: f64,
     /// The LQR's force weight R, m/N (cost ∫ cable energy + R·f²; default 0.03·L/T).

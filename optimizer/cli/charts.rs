@@ -24,7 +24,7 @@ pub const MAX_CHART_CELLS: u64 = 20_000;
 /// Most sweep points of one run's TMD charts.
 pub const MAX_CHART_POINTS: u64 = 20_000_000;
 /// The stiffest `--support-stiffness` (k·L/T): the curves are the rigid support's there
-/// (1e9 already gives MODEL.md §8's 0.5051), and far above it the impedance's k̄ + 2π²ξS
+/// (1e9 already gives docs/model.md §8's 0.5051), and far above it the impedance's k̄ + 2π²ξS
 /// loses ξ to rounding (1e308 left every optimum unverified and the asymptote NaN).
 pub const MAX_SUPPORT_STIFFNESS: f64 = 1e12;
 /// The range of `--resolution`.

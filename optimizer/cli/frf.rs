@@ -1,4 +1,4 @@
-//! `cabledamp frf`: the mid-span response to a uniform harmonic load (MODEL.md §6), with and
+//! `cabledamp frf`: the mid-span response to a uniform harmonic load (docs/model.md §6), with and
 //! without the device, and the peak response ratio in the first-mode band.
 
 use super::Given;

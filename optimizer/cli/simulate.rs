@@ -1,4 +1,4 @@
-//! `cabledamp simulate`: a design in the time domain with its MR element (MODEL.md §12),
+//! `cabledamp simulate`: a design in the time domain with its MR element (docs/model.md §12),
 //! one or several control laws on the same excitation, in the layout of the dissertation's
 //! Table 3-1.
 

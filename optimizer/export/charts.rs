@@ -79,7 +79,7 @@ pub fn krenk(kappa: f64) -> f64 {
     kappa / (1.0 + kappa * kappa)
 }
 
-/// Krenk's asymptote Im Y/|1 + Y|² (MODEL.md §9) for a dashpot on a support of stiffness
+/// Krenk's asymptote Im Y/|1 + Y|² (docs/model.md §9) for a dashpot on a support of stiffness
 /// α = k·a/T in series: Y = jκα/(α + jκ); `None` is the rigid support, [`krenk`].
 pub fn krenk_supported(kappa: f64, alpha: Option<f64>) -> f64 {
     match alpha {
@@ -390,7 +390,7 @@ pub fn charts_md(
             "## Viscous damper: the universal curve\n\n\
              ζ_n/r1 of a dashpot ξ_v = C_v/(2mLω0) at r1 against κ = 2π²·n·r1·ξ_v, exact (the \
              characteristic equation solved at every point), beside Krenk's small-r1 asymptote \
-             κ/(1 + κ²) (dashed; MODEL.md §8: its maximum 0.5 at κ = 1, the exact 0.5051 at \
+             κ/(1 + κ²) (dashed; docs/model.md §8: its maximum 0.5 at κ = 1, the exact 0.5051 at \
              r1 = 0.01 and 0.5106 at r1 = 0.02 on the taut cable). Sag lowers the symmetric \
              modes' curves, to nothing at λ² = 4π² ≈ 39.48 for mode 1. Each curve's maximum over \
              ξ_v is refined by a golden-section search on the verified solver (`viscous-optimum.csv`); \
@@ -401,7 +401,7 @@ pub fn charts_md(
                 md,
                 "Here the damper sits on a support of stiffness k·L/T = {k} in series \
                  (α = k·a/T = {k}·r1): the dashed asymptotes are Im Y/|1 + Y|² with \
-                 Y = jκα/(α + jκ), whose maximum α/(2(1 + α)) at κ = α/(1 + α) (MODEL.md §9) \
+                 Y = jκα/(α + jκ), whose maximum α/(2(1 + α)) at κ = α/(1 + α) (docs/model.md §9) \
                  the exact curves lie about r1 above. These curves are solved point by point \
                  on the CPU.\n"
             );

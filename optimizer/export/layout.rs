@@ -1,7 +1,7 @@
 //! The documents of a several-device run: `result.json` ([`LayoutResultDoc`]) and the
 //! fabrication specification `spec.md`, each device with its physical values, its loads in
 //! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
-//! MODEL.md §7) sized on the first listed mode.
+//! docs/model.md §7) sized on the first listed mode.
 
 use crate::case::devices::LayoutCase;
 use crate::case::system::DeviceTemplate;

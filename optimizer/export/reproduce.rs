@@ -117,8 +117,8 @@ figures and its tables is compared with the value computed here.
 How the numbers are computed. Curves come from the sweep backend (GPU or CPU), one point \
 per abscissa. Compared numbers never come from a backend: each is a verified solve of the \
 f64 root finder (argument-principle count), a golden-section optimum on it, a bisection on \
-it, or the closed-form forced response of MODEL.md §6. Modes are labelled by the \
-amplitude-ratio rule (MODEL.md §5): the damper mode (the dissertation's \"mode 1,2\" or \
+it, or the closed-form forced response of docs/model.md §6. Modes are labelled by the \
+amplitude-ratio rule (docs/model.md §5): the damper mode (the dissertation's \"mode 1,2\" or \
 \"mode 0\") is the root with the largest TMD-to-cable amplitude ratio.
 
 When a number agrees. A computed value agrees when it rounds to the printed one: it lies \
@@ -138,7 +138,7 @@ const PROBLEMS: &str = "\
 lies 18 % above that reading's exact optimum. Both readings are items. The figures plot the \
 printed definition.
 - **Table 8-1**: the reduction ratios come out lower than printed with the forced-response \
-model that reproduces §6.5 (MODEL.md §8).
+model that reproduces §6.5 (docs/model.md §8).
 - **Coarse-grid optima**: Tables 5-2, 5-3 and 5-5 print the best of a few computed cases \
 (Table 5-2's footnote says so). Each such entry has three items: ζ at the printed optimum, \
 the true maximum, and where the true maximum lies.

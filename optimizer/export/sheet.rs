@@ -233,7 +233,7 @@ fn cable_section(w: &mut String, s: &Spec) {
     if let Some(b) = &c.bending {
         let _ = writeln!(
             w,
-            "\nBending: {}{} (MODEL.md §10).",
+            "\nBending: {}{} (docs/model.md §10).",
             b.describe(),
             b.flexural_rigidity_n_m2.map_or(String::new(), |ei| format!(
                 ", EI = {} kN·m²",
@@ -567,7 +567,7 @@ fn mr_element_section(w: &mut String, s: &Spec) {
     }
 }
 
-/// Damping against amplitude (MODEL.md §11).
+/// Damping against amplitude (docs/model.md §11).
 fn amplitude_section(w: &mut String, s: &Spec) {
     let a = &s.amplitude;
     let _ = writeln!(

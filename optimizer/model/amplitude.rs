@@ -1,4 +1,4 @@
-//! Damping against cable amplitude by equivalent linearisation (MODEL.md §11).
+//! Damping against cable amplitude by equivalent linearisation (docs/model.md §11).
 //!
 //! A nonlinear MR element is replaced, mode by mode, by the viscous coefficient C_eq(X, ω)
 //! (and stiffness K_eq) its first harmonic gives at the stroke amplitude X and frequency ω
@@ -628,7 +628,7 @@ mod tests {
         }
     }
 
-    /// Friction alone near the end of a taut string (MODEL.md §11). With κ = πnrC/√(Tm),
+    /// Friction alone near the end of a taut string (docs/model.md §11). With κ = πnrC/√(Tm),
     /// X = A·nπr/√(1 + κ²) and ω = nω0, C_eq = 4F/(πωX) gives κ = c·√(1 + κ²) with
     /// c = 4φ/(nπ²), φ = F·L/(T·A): κ = c/√(1 − c²), and Krenk's ζ/r = κ/(1 + κ²) becomes
     /// ζ/r = c·√(1 − c²) for c < 1, peaking at c = 1/√2 (φ = nπ²/(4√2), ζ = r/2) and
@@ -681,7 +681,7 @@ mod tests {
         }
         assert!((best.0 - peak_phi).abs() < 0.1, "peak at φ = {}", best.0);
         // The friction element's best equals the best viscous damper there: Krenk's exact
-        // optimum ζ/r = 0.5106 at r = 0.02 (MODEL.md §8).
+        // optimum ζ/r = 0.5106 at r = 0.02 (docs/model.md §8).
         assert!(
             (best.1 / r - 0.5106).abs() < 1e-3,
             "peak ζ/r = {}",

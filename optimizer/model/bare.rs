@@ -1,7 +1,7 @@
 //! Roots of the bare cable (no device): S = j·Ω/π.
 //!
 //! Taut: Ω/π = n. Sagging: antisymmetric modes keep Ω/π = 2k; symmetric modes solve
-//! Irvine's equation tan(Ω/2) = Ω/2 − (4/λ²)(Ω/2)³ (MODEL.md §3). Tensioned beam (MODEL.md
+//! Irvine's equation tan(Ω/2) = Ω/2 − (4/λ²)(Ω/2)³ (docs/model.md §3). Tensioned beam (docs/model.md
 //! §10): hinged, Ω/π = n·√(1 + (nπ/ξ)²); clamped, the n-th root of the beam's t_D on the
 //! imaginary axis, which lies between the n-th and (n+1)-th hinged ones.
 
@@ -134,7 +134,7 @@ pub fn pinned_frequency(model: &CableModel<f64>, position: f64, n: usize) -> f64
 
 /// The Main–Krenk estimate of the best damping a grounded dashpot at `position` can give mode
 /// n: ζ_max ≈ (ω∞ − ω₀)/(2ω₀), ω∞ the frequency with the damper point pinned (Main & Krenk
-/// 2005; MODEL.md §10 for the beam).
+/// 2005; docs/model.md §10 for the beam).
 pub fn main_krenk_zeta(model: &CableModel<f64>, position: f64, n: usize) -> f64 {
     let bare = bare_modes(model, n)[n - 1].freq;
     (pinned_frequency(model, position, n) - bare) / (2.0 * bare)
@@ -216,7 +216,7 @@ mod tests {
 
     #[test]
     fn irvine_roots_match_the_published_values() {
-        // MODEL.md §8.
+        // docs/model.md §8.
         let cases = [
             (1.0, 1.040200),
             (10.0, 1.345125),
@@ -234,7 +234,7 @@ mod tests {
 
     #[test]
     fn inextensible_limit_is_the_root_of_tan_w_equals_w() {
-        // λ² → ∞: tan(Ω/2) = Ω/2, first root Ω/2 = 4.493409457909064. MODEL.md §8 quotes
+        // λ² → ∞: tan(Ω/2) = Ω/2, first root Ω/2 = 4.493409457909064. docs/model.md §8 quotes
         // 2.860582, 1.1e-5 below the exact 2.8605933 (a rounded or finite-λ² value).
         let exact = 2.0 * 4.493409457909064 / std::f64::consts::PI;
         let got = irvine_symmetric_root(f64::INFINITY, 1);

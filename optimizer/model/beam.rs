@@ -1,4 +1,4 @@
-//! The taut cable with bending stiffness, a tensioned beam (MODEL.md §10):
+//! The taut cable with bending stiffness, a tensioned beam (docs/model.md §10):
 //! EI·v'''' − T·v'' + m·v̈ = 0 with ξ = L√(T/EI), clamped (v = v′ = 0) or hinged (v = v″ = 0)
 //! ends and one point device, written as F = D·t_D + N·t_N like the string (see
 //! [`super::characteristic`]).

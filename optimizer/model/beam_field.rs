@@ -1,4 +1,4 @@
-//! Displacement fields of the tensioned beam with a point device (MODEL.md §10): the forced
+//! Displacement fields of the tensioned beam with a point device (docs/model.md §10): the forced
 //! response to a uniform harmonic load and the mode shapes, by linear algebra on the
 //! boundary-value problem rather than through the characteristic function.
 //!

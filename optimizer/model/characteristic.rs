@@ -1,4 +1,4 @@
-//! The characteristic functions (T) and (S) of MODEL.md §3, and the tensioned beam's of §10
+//! The characteristic functions (T) and (S) of docs/model.md §3, and the tensioned beam's of §10
 //! ([`super::beam`]), in their entire, pole-free forms: the one reference implementation of
 //! the physics.
 //!
@@ -187,9 +187,9 @@ fn sag_terms_from<F: Real>(
 }
 
 /// A grounded dashpot at a second point of the cable, beside a system's device: the pair
-/// "TMD anywhere + viscous near the anchorage" (or two dashpots) of MODEL.md §9 in closed form.
+/// "TMD anywhere + viscous near the anchorage" (or two dashpots) of docs/model.md §9 in closed form.
 ///
-/// For devices at r_a < r_b, the several-device function of MODEL.md §9 with p = 2 is, in the
+/// For devices at r_a < r_b, the several-device function of docs/model.md §9 with p = 2 is, in the
 /// normalisation of (T) and the scaled (S),
 ///
 ///   F₂ = D₁D₂·t_D + N₁D₂·t_N(r₁) + D₁N₂·t_N(r₂) + N₁N₂·t_P(r_a, r_b),
@@ -700,7 +700,7 @@ mod tests {
         out
     }
 
-    /// The unscaled characteristic function, straight from MODEL.md §3 with num-free
+    /// The unscaled characteristic function, straight from docs/model.md §3 with num-free
     /// textbook hyperbolics, to check the scaled, factored implementation.
     fn textbook(sys: &System<f64>, s: C) -> C {
         let sinh = |z: C| (z.exp() - (-z).exp()).scale(0.5);

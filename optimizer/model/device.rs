@@ -1,5 +1,5 @@
 //! Point devices on the cable, each as its nondimensional impedance X(S) = N(S)/D(S)
-//! (MODEL.md §2).
+//! (docs/model.md §2).
 
 use super::complex::Complex;
 use super::real::Real;
@@ -38,7 +38,7 @@ impl DeviceKind {
     }
 }
 
-/// A point device attached to the cable, in nondimensional parameters (MODEL.md §1).
+/// A point device attached to the cable, in nondimensional parameters (docs/model.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Device<F> {
     /// The bare cable.
@@ -64,7 +64,7 @@ pub enum Device<F> {
         /// ξ_v = C_v/(2mLω0).
         coef: F,
     },
-    /// A dashpot ξ_v on a support of stiffness k̄_s = k_s·L/T in series (MODEL.md §9's
+    /// A dashpot ξ_v on a support of stiffness k̄_s = k_s·L/T in series (docs/model.md §9's
     /// series(c, k_s)): N = 2πξ·k̄_s, D = k̄_s + 2π²ξS; k̄_s → ∞ gives the dashpot.
     SupportedViscous {
         /// ξ_v = C_v/(2mLω0).
@@ -107,7 +107,7 @@ pub enum DeviceParam {
 }
 
 impl<F: Real> Device<F> {
-    /// N, D and their S-derivatives at `s` (MODEL.md §2 table).
+    /// N, D and their S-derivatives at `s` (docs/model.md §2 table).
     #[inline(always)]
     pub fn impedance(&self, s: Complex<F>) -> Impedance<F> {
         let pi = F::PI;
@@ -448,7 +448,7 @@ mod tests {
 
     #[test]
     fn a_supported_dashpot_is_the_network_series_of_dashpot_and_spring() {
-        // Against the network algebra (MODEL.md §9's series(c, k_s)): X = N/D the same.
+        // Against the network algebra (docs/model.md §9's series(c, k_s)): X = N/D the same.
         let net = super::super::network::Network::viscous(0.4, None, Some(30.0));
         let dev = Device::SupportedViscous {
             coef: 0.4,

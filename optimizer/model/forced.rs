@@ -1,4 +1,4 @@
-//! Forced response to a uniform harmonic load f·e^{jωt} (MODEL.md §6), and the mode shapes
+//! Forced response to a uniform harmonic load f·e^{jωt} (docs/model.md §6), and the mode shapes
 //! of free vibration, from the same Green's-function formulation.
 //!
 //! In units of fL²/T, with κ = βL, κ² = π²(S² + c̄S), S = jω/ω0, the cable displacement obeys
@@ -6,7 +6,7 @@
 //! Z = ZL/T the device (μπ²S²β(S) for a TMD, 2π²ξ_v·S for a dashpot). So
 //! v = (q/κ²)·U(ξ) − Z·v_c·G(ξ, r1), with U = 1 − cosh(κ(ξ − ½))/cosh(κ/2) and G the Green's
 //! function sinh(κξ<)·sinh(κ(1 − ξ>))/(κ sinh κ); v_c and q solve two linear equations.
-//! Dividing the first by G(r1, r1) gives the first equation of MODEL.md §6. The tensioned beam's
+//! Dividing the first by G(r1, r1) gives the first equation of docs/model.md §6. The tensioned beam's
 //! fields come from its boundary-value problem ([`super::beam_field`]).
 
 use super::beam_field::BeamField;
@@ -545,7 +545,7 @@ fn participation(system: &System<f64>, s: C, search: Antinode) -> f64 {
 }
 
 /// The device's stroke per unit antinode amplitude in the mode at root S: the relative
-/// motion |1 − β|·|v(r1)| of a TMD's mass and the cable (MODEL.md §1), or |v(r1)| for a
+/// motion |1 − β|·|v(r1)| of a TMD's mass and the cable (docs/model.md §1), or |v(r1)| for a
 /// device to ground, over the largest |v|.
 pub fn device_stroke(system: &System<f64>, s: C) -> f64 {
     device_stroke_by(system, s, Antinode::Exact)

@@ -1,5 +1,5 @@
 //! An independent eigen-solver that never touches the transcendental equations: a Galerkin
-//! discretisation of the cable (MODEL.md §3 derives (T) and (S) from the same PDE)
+//! discretisation of the cable (docs/model.md §3 derives (T) and (S) from the same PDE)
 //!
 //! ```text
 //! π²·v_ττ − v_ξξ + λ²·∫₀¹ v dξ = (F·L/T)·δ(ξ − r1)
@@ -158,7 +158,7 @@ fn sinh_ratio(xi: f64, x: f64) -> f64 {
     (-xi * (1.0 - x)).exp() * -(-2.0 * xi * x).exp_m1() / -(-2.0 * xi).exp_m1()
 }
 
-/// The closed forms of the beam's static shapes as full sine series (MODEL.md §10 with
+/// The closed forms of the beam's static shapes as full sine series (docs/model.md §10 with
 /// 1/λ_k = 1/(kπ)² − 1/((kπ)² + ξ²), λ_k = (kπ)² + (kπ)⁴/ξ² the hinged beam's stiffness):
 /// the Green's function G(x, a) = Σ 2 sin(kπa) sin(kπx)/λ_k of a point load at a, and the
 /// responses M₀(x) = Σ 2kπ sin(kπx)/λ_k, M₁(x) = Σ 2kπ(−1)^k sin(kπx)/λ_k to unit end

@@ -1,5 +1,5 @@
 //! Several linear devices on one cable, and intrinsic cable damping: the transfer-matrix
-//! characteristic function of MODEL.md §9, for the taut and the sagging cable; with bending
+//! characteristic function of docs/model.md §9, for the taut and the sagging cable; with bending
 //! stiffness (the tensioned beam of §10) in `layout/beam.rs`, through the same [`Layout`].
 //!
 //! Nondimensional, x = X/L in [0, 1]; the in-plane deflection v obeys
@@ -220,7 +220,7 @@ impl Layout {
         })
     }
 
-    /// The layout on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (MODEL.md §10).
+    /// The layout on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (docs/model.md §10).
     /// Bending is modelled on the taut cable, as for one device.
     pub fn with_bending(self, xi: f64, ends: Ends) -> Result<Layout, LayoutError> {
         if !(xi.is_finite() && xi > 0.0) {
@@ -827,7 +827,7 @@ mod tests {
     #[test]
     fn one_device_on_the_string_is_t() {
         // q·F is (T), to a positive constant (the network's D is monic, the spring-dashpot's
-        // in MODEL.md §2 is πS); with it F' too: (T)' = k·(F + q·F').
+        // in docs/model.md §2 is πS); with it F' too: (T)' = k·(F + q·F').
         for dev in devices() {
             for r1 in [0.02, 0.27, 0.5] {
                 let layout = Layout::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();

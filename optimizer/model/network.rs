@@ -1,5 +1,5 @@
 //! Linear devices as networks of ideal elements between the cable point and ground
-//! (MODEL.md §9): springs, dashpots and inerters (a mass hung on the cable is a grounded
+//! (docs/model.md §9): springs, dashpots and inerters (a mass hung on the cable is a grounded
 //! inerter), combined in series and in parallel, each network reduced to its nondimensional
 //! impedance X(S) = N(S)/D(S) as two real polynomials.
 //!
@@ -293,7 +293,7 @@ pub enum NetworkError {
 
 impl Network {
     /// A TMD (mass M = μmL on a spring and a dashpot): series(parallel(k̄, ξ), b̄) with
-    /// k̄ = μπ²ν², ξ = μην, b̄ = μ. Its X is MODEL.md §2's μπS(2ηνS + ν²)/(S² + 2ηνS + ν²).
+    /// k̄ = μπ²ν², ξ = μην, b̄ = μ. Its X is docs/model.md §2's μπS(2ηνS + ν²)/(S² + 2ηνS + ν²).
     pub fn tmd(mass_ratio: f64, freq_ratio: f64, damping_ratio: f64) -> Network {
         let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
         Network::Series(vec![
@@ -743,7 +743,7 @@ mod tests {
             // A dashpot: 2πξ.
             let x = Network::viscous(xi, None, None).ratio().unwrap().x(s);
             assert!(close(x, C::real(2.0 * PI * xi)));
-            // On a support (MODEL.md §9): N = 2πξ·k̄_s, D = k̄_s + 2π²ξS.
+            // On a support (docs/model.md §9): N = 2πξ·k̄_s, D = k̄_s + 2π²ξS.
             let x = Network::viscous(xi, None, Some(ks)).ratio().unwrap().x(s);
             let want = C::real(2.0 * PI * xi * ks) / (C::real(ks) + s.scale(2.0 * PI * PI * xi));
             assert!(close(x, want), "{s:?}");

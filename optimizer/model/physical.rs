@@ -1,4 +1,4 @@
-//! Physical cable data and their nondimensional parameters (MODEL.md §1, §4, §7).
+//! Physical cable data and their nondimensional parameters (docs/model.md §1, §4, §7).
 
 use super::bare::bare_modes;
 use super::characteristic::CableModel;
@@ -72,7 +72,7 @@ impl CableProperties {
         self.mass_per_m / (air_density * self.diameter_m * self.diameter_m)
     }
 
-    /// The modal damping ratio a Scruton number Sc = mζ/(ρ_air D²) requires (MODEL.md §7).
+    /// The modal damping ratio a Scruton number Sc = mζ/(ρ_air D²) requires (docs/model.md §7).
     pub fn required_damping_ratio(&self, scruton: f64, air_density: f64) -> f64 {
         scruton / self.mass_parameter(air_density)
     }
@@ -105,7 +105,7 @@ pub struct PhysicalTmd {
 }
 
 impl PhysicalTmd {
-    /// M = μmL, K = M(νω0)², C = 2ηMνω0 (MODEL.md §1).
+    /// M = μmL, K = M(νω0)², C = 2ηMνω0 (docs/model.md §1).
     pub fn from_ratios(
         cable: &CableProperties,
         mass_ratio: f64,
@@ -185,7 +185,7 @@ mod tests {
 
     #[test]
     fn tmd_conversions_match_the_dissertation() {
-        // MODEL.md §8: a 2 % TMD is M = 212.2 kg, K = 10 648.2 N/m at ν = 1, C = 420.7 N·s/m at η = 0.14.
+        // docs/model.md §8: a 2 % TMD is M = 212.2 kg, K = 10 648.2 N/m at ν = 1, C = 420.7 N·s/m at η = 0.14.
         let c = example_cable();
         let tmd = PhysicalTmd::from_ratios(&c, 0.02, 1.0, 0.14);
         assert!((tmd.mass_kg - 212.2).abs() < 0.05);

@@ -921,7 +921,7 @@ mod tests {
 
     #[test]
     fn the_viscous_optimum_matches_krenk_and_vanishes_at_four_pi_squared() {
-        // MODEL.md §8: max ζ1/r1 = 0.5106 at r1 = 0.02 (taut), κ ≈ 1; zero at λ² = 4π².
+        // docs/model.md §8: max ζ1/r1 = 0.5106 at r1 = 0.02 (taut), κ ≈ 1; zero at λ² = 4π².
         let settings = ChartSettings::new(vec![1], vec![0.0], 1.0);
         let o = viscous_optimum(0.0, &settings, 0.02, 1, KAPPA_RANGE);
         assert!((o.zeta / 0.02 - 0.5106).abs() < 5e-4, "{o:?}");

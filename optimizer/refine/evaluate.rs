@@ -1,5 +1,5 @@
 //! ζ of the listed modes in every scenario, with ∂ζ/∂u by implicit differentiation
-//! (dS/dp = −(∂F/∂p)/(∂F/∂S), MODEL.md §3), either from a verified, labelled solve or by
+//! (dS/dp = −(∂F/∂p)/(∂F/∂S), docs/model.md §3), either from a verified, labelled solve or by
 //! following each root from a previous evaluation (continuation keeps mode identity).
 
 use super::problem::{Coordinates, Design, Scenario};

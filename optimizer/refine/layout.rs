@@ -1,4 +1,4 @@
-//! Several devices on one cable optimised together (MODEL.md §9): the free parameters of
+//! Several devices on one cable optimised together (docs/model.md §9): the free parameters of
 //! every device are the coordinates of one design space, swept on a grid on the CPU, the best
 //! grid points refined by the trust-region subproblems of the one-device stage (the same
 //! max-min, weighted and min-mass forms, gradients by finite differences), and the chosen
@@ -6,7 +6,7 @@
 //!
 //! The sweep and the refinement score designs on [`screen`]: a device beside a plain dashpot
 //! by the one-device sweep's point solver on the pair's closed form, anything else by
-//! [`screen_modes`] (the verified solver's seeds, Newton iterations and labels of MODEL.md §9,
+//! [`screen_modes`] (the verified solver's seeds, Newton iterations and labels of docs/model.md §9,
 //! without its argument-principle counts);
 //! the chosen design is re-solved with [`solve_modes`] and scanned for static instability in
 //! every scenario, and that evaluation is what is reported.

@@ -4,7 +4,7 @@
 //! Under a tension factor f the physical damper (M, K, C, position) stays fixed while the
 //! cable changes: ω0 ∝ √f, so ν becomes ν/√f and a dashpot's ξ_v = C/(2mLω0) becomes ξ_v/√f;
 //! μ and η (= C/(2Mω_d), ω_d fixed) do not move;
-//! λ² follows the cable (MODEL.md §4). With `adaptive_damping` each scenario has its own η.
+//! λ² follows the cable (docs/model.md §4). With `adaptive_damping` each scenario has its own η.
 
 use crate::case::system::ScenarioCable;
 use crate::case::{Case, VarName, VarSpec};

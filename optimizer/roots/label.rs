@@ -1,4 +1,4 @@
-//! Which root is "mode n": the amplitude-ratio rule of MODEL.md §5.
+//! Which root is "mode n": the amplitude-ratio rule of docs/model.md §5.
 
 use crate::model::layout::Layout;
 use crate::model::{Complex, Device};
@@ -51,7 +51,7 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
     }
 }
 
-/// The rule of MODEL.md §9 for several devices: each mass-carrying device, in the order
+/// The rule of docs/model.md §9 for several devices: each mass-carrying device, in the order
 /// given, owns the remaining root where its |β| is largest, complex or over-damped (real):
 /// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
 /// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).

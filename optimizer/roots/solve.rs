@@ -551,7 +551,7 @@ const SCREEN_REAL_SAMPLES: usize = 120;
 /// An own root with ζ at least this (or a real one) makes the screen scan the real axis: a
 /// heavily damped device may have over-damped roots that own its damper mode. Below it the
 /// device's mode is complex, and the over-damped roots the scan would find (a stiff
-/// dashpot's short-segment relaxation) label no device (MODEL.md §9).
+/// dashpot's short-segment relaxation) label no device (docs/model.md §9).
 pub const SCREEN_HEAVY_OWN_ZETA: f64 = 0.7;
 
 /// A sweep's screen of the modes of `system` up to cable mode `modes`: the verified solver's

@@ -1,4 +1,4 @@
-//! Time-domain simulation of a cable with its damper (MODEL.md §12): the Galerkin model
+//! Time-domain simulation of a cable with its damper (docs/model.md §12): the Galerkin model
 //! ([`model`]), the device and the MR element as force laws ([`system`]), an adaptive
 //! Dormand–Prince integrator ([`integrate`]), and the control laws that set the coil current
 //! ([`control`], with the LQG design of [`lqg`]). [`run`] simulates one law on one excitation;
@@ -556,7 +556,7 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
     Ok(gain)
 }
 
-/// The equivalent-linearisation prediction (MODEL.md §11, [`crate::model::amplitude`]) of
+/// The equivalent-linearisation prediction (docs/model.md §11, [`crate::model::amplitude`]) of
 /// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
 /// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
 /// failed; ζ = the cable's own where the element locks. A Bouc–Wen element's first harmonic

@@ -1,4 +1,4 @@
-//! The control-oriented Galerkin model of the cable in the time domain (MODEL.md §12;
+//! The control-oriented Galerkin model of the cable in the time domain (docs/model.md §12;
 //! dissertation §3.2, Johnson et al. 2003).
 //!
 //! v(ξ, t) = Σ q_j·φ_j(ξ) with N sines sin(jπξ), the static-deflection shape of each point
@@ -318,7 +318,7 @@ mod tests {
 
     #[test]
     fn the_sagging_cable_has_irvine_s_first_symmetric_root() {
-        // λ² = 10: Ω/π = 1.345125 (MODEL.md §8); the parabola carries the sag term.
+        // λ² = 10: Ω/π = 1.345125 (docs/model.md §8); the parabola carries the sag term.
         let c = CableTd::new(1.0, 1.0, 1.0, 10.0, 30, &[0.2]);
         let w0 = PI;
         let s1 = c.omega.iter().map(|w| w / w0).find(|f| *f > 1.2).unwrap();

@@ -206,7 +206,7 @@ pub struct Grid {
     bending: Vec<Option<(f64, Ends)>>,
     /// Intrinsic damping c̄ of each first-slot cable; empty: none has any.
     intrinsic: Vec<f64>,
-    /// A second device on each first-slot cable, a grounded dashpot (MODEL.md §9's pair
+    /// A second device on each first-slot cable, a grounded dashpot (docs/model.md §9's pair
     /// "TMD anywhere + viscous near the anchorage"); empty: none has one.
     dashpots: Vec<Option<Dashpot<f64>>>,
     /// A viscous damper's support stiffness k̄_s = k·L/T in series on each first-slot cable

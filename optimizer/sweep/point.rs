@@ -263,7 +263,7 @@ fn far_field_candidate<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
 /// (T) are t_D' = π(−1)ⁿ and t_N = (−1)ⁿ sin²(nπr1), so S_n ≈ jn − X(jn)·sin²(nπr1)/π. One
 /// sin/cos pair serves every n (Chebyshev recurrence for sin(nπr1)). A second dashpot ξ at
 /// a = min(r_v, 1 − r_v) moves mode n by Krenk's small-a asymptote, j·n·a·κ/(κ − j) with
-/// κ = 2π²·n·a·ξ (ζ/a = κ/(1 + κ²), MODEL.md §8): first order in ξ it is the same −n·a·κ as
+/// κ = 2π²·n·a·ξ (ζ/a = κ/(1 + κ²), docs/model.md §8): first order in ξ it is the same −n·a·κ as
 /// the device's formula, and for a stiff dashpot it goes to the pinned span's jn(1 + a),
 /// where first order would run off.
 pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<F>]) {
@@ -698,7 +698,7 @@ pub struct PointModes<F> {
     pub status: u32,
 }
 
-/// Labels the roots of one point by the amplitude-ratio rule (MODEL.md §5).
+/// Labels the roots of one point by the amplitude-ratio rule (docs/model.md §5).
 pub fn label_point<F: Real>(
     system: &System<F>,
     roots: &PointRoots<F>,
@@ -727,7 +727,7 @@ pub fn label_point<F: Real>(
 
     // The damper mode: an over-damped (real) root if any, else the largest |β|. Beside a
     // second dashpot a real root may be the dashpot's: the largest |β| of all roots, real ones
-    // included (MODEL.md §9's rule, as `roots::label_beside_dashpot`).
+    // included (docs/model.md §9's rule, as `roots::label_beside_dashpot`).
     let mut damper = NO_SLOT as usize;
     if has_damper {
         if found & real != 0 && system.dashpot.is_none() {
@@ -1204,7 +1204,7 @@ mod tests {
         assert_eq!(got.status, STATUS_OK);
         assert!(got.zeta[0].is_nan());
         // Mode 1 against the independent Galerkin model's root near j, and the Krenk
-        // asymptote ζ ≈ r1·κ/(1 + κ²), κ = 2π²·r1·ξ_v (MODEL.md §8), within its O(r1) error.
+        // asymptote ζ ≈ r1·κ/(1 + κ²), κ = 2π²·r1·ξ_v (docs/model.md §8), within its O(r1) error.
         let galerkin = crate::model::galerkin::galerkin_roots(&sys, 160);
         let root = galerkin
             .iter()

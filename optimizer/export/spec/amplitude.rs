@@ -1,5 +1,5 @@
 //! The amplitude part of a specification: the damping each target mode gets against the
-//! cable amplitude with the MR element as it behaves (MODEL.md §11, [`crate::model::amplitude`]),
+//! cable amplitude with the MR element as it behaves (docs/model.md §11, [`crate::model::amplitude`]),
 //! at every current level and in every tension scenario; where the criterion holds, the
 //! lock-up amplitude, and the current that is best in each amplitude band.
 
@@ -118,7 +118,7 @@ pub struct AmplitudeSpec {
 }
 
 /// The method, as the report states it.
-const METHOD: &str = "equivalent linearisation (MODEL.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton";
+const METHOD: &str = "equivalent linearisation (docs/model.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton";
 
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {

@@ -1,6 +1,6 @@
 //! The loads part of a specification: stroke, mass amplitude and forces at the design
 //! amplitude from the mode shapes, the MR element sized on the first target mode (Bingham,
-//! MODEL.md §7), and the forced response (MODEL.md §6).
+//! docs/model.md §7), and the forced response (docs/model.md §6).
 
 use super::{Context, ForcedSpec, Loads, ModeLoad, MrScenario, MrSpec};
 use crate::model::System;

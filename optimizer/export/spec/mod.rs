@@ -1,7 +1,7 @@
 //! The fabrication specification of a design: the device in physical units, what it does for
 //! every mode in every tension scenario ([`modes`]), the sensitivity a reviewer asks for
 //! ([`sensitivity`]), the loads for sizing the hardware and the MR element ([`loads`];
-//! MODEL.md §6–7). Built from the case and the design alone, so `run --out` and
+//! docs/model.md §6–7). Built from the case and the design alone, so `run --out` and
 //! `spec RESULT.json` give the same document.
 
 pub mod amplitude;
@@ -278,7 +278,7 @@ pub struct MrScenario {
     pub peak_force_n: Option<f64>,
 }
 
-/// The MR element (Bingham model, MODEL.md §7).
+/// The MR element (Bingham model, docs/model.md §7).
 #[derive(Clone, Debug, Serialize)]
 pub struct MrSpec {
     /// Passive viscous part C0, N·s/m.
@@ -289,7 +289,7 @@ pub struct MrSpec {
     pub per_scenario: Vec<MrScenario>,
 }
 
-/// The forced response at nominal tension (MODEL.md §6).
+/// The forced response at nominal tension (docs/model.md §6).
 #[derive(Clone, Debug, Serialize)]
 pub struct ForcedSpec {
     /// c̄ = c/(mω0) used.

@@ -1,4 +1,4 @@
-//! Several devices on the taut cable with bending stiffness (MODEL.md §9 and §10): the
+//! Several devices on the taut cable with bending stiffness (docs/model.md §9 and §10): the
 //! transfer-matrix characteristic function of the tensioned beam, v'''' − ξ²v'' + ξ²q²v = 0,
 //! with clamped or hinged ends.
 //!

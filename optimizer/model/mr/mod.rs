@@ -1,4 +1,4 @@
-//! The MR element as a force law (MODEL.md §11): linear viscous, Bingham, and Spencer et al.'s
+//! The MR element as a force law (docs/model.md §11): linear viscous, Bingham, and Spencer et al.'s
 //! 1997 Bouc–Wen model with first-order coil dynamics.
 //!
 //! An [`MrModel`] is the element over its coil current; [`MrModel::at`] gives the
@@ -90,7 +90,7 @@ pub struct BoucWenParams {
 /// N/cm → N/m, N·s/cm → N·s/m.
 const PER_CM: f64 = 100.0;
 
-/// Spencer et al. (1997)'s small damper (MODEL.md §11), converted from N, cm, s, V to SI.
+/// Spencer et al. (1997)'s small damper (docs/model.md §11), converted from N, cm, s, V to SI.
 /// γ and β are per length to the n-th power (cm⁻² → ×10⁴ m⁻²); x0 (14.3 cm, the accumulator's
 /// initial displacement) only adds the constant preload k1·x0 and is left out.
 pub const SPENCER_1997: BoucWenParams = BoucWenParams {

@@ -48,7 +48,7 @@ fn add_followed(
 /// How an optimum of a published table is read.
 #[derive(Clone, Copy)]
 enum Reading {
-    /// The branch of mode n followed from the basic set at this parameter (MODEL.md §5: the
+    /// The branch of mode n followed from the basic set at this parameter (docs/model.md §5: the
     /// dissertation's stiffness and mass sweeps reproduce that way only).
     Followed(f64),
     /// The amplitude-ratio label at each point.
@@ -411,7 +411,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
                 "Table 5-4, p. 84",
                 z,
                 c,
-                "amplitude-ratio rule (MODEL.md §5)",
+                "amplitude-ratio rule (docs/model.md §5)",
             );
         }
     }
@@ -514,7 +514,7 @@ fn design_example(study: &mut Study) -> Result<(), String> {
         "Eq. (5-32), p. 87",
         "6403.3",
         tmd.stiffness_n_per_m,
-        "(5-32) substitutes T = 3.017e6 N, a typo for Table 5-6's 5.017e6 N (MODEL.md §8); Eq. (8-16) prints 10 648.2 for the same TMD",
+        "(5-32) substitutes T = 3.017e6 N, a typo for Table 5-6's 5.017e6 N (docs/model.md §8); Eq. (8-16) prints 10 648.2 for the same TMD",
     );
     let typo = printed_arithmetic(3.017e6);
     study.item(

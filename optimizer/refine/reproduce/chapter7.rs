@@ -3,7 +3,7 @@
 //! 7-8.
 //!
 //! Chapter 7's frequency ratio ρ is ω_d/ω0 (ν), its mass ratio r_m is μ. The inclination
-//! enters only through λ² (MODEL.md §3): with the chord tension fixed, λ² ∝ cos²θ, scaled
+//! enters only through λ² (docs/model.md §3): with the chord tension fixed, λ² ∝ cos²θ, scaled
 //! from the basic set's λ² at θ = 11.27°. Fig. 7-3(b)'s cable (T = 1 075 N) is chapter 8's
 //! λ² = 39.88 cable at the basic inclination; its tension sets λ² ∝ T⁻³ from the basic set
 //! (0.012·(16 057/1 075)³ = 39.99), which chapter 8 prints as 39.88.
@@ -78,7 +78,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "40",
         4.0 * std::f64::consts::PI.powi(2),
         0.5,
-        "Irvine's 4π² (MODEL.md §3), which the text rounds to 40",
+        "Irvine's 4π² (docs/model.md §3), which the text rounds to 40",
     );
     // Fig. 7-3: inclination at two tensions.
     let thetas = spaced(0.0, 60.0, n, false);
@@ -314,7 +314,7 @@ fn section_6_5(study: &mut Study) {
         "§6.5, p. 101",
         "9.12",
         100.0 * r.peak_ratio,
-        "closed-form response (MODEL.md §6), first-mode band",
+        "closed-form response (docs/model.md §6), first-mode band",
     );
     let freqs: Vec<f64> = r.peaks.iter().map(|p| p.freq / wc1 * OMEGA_C1).collect();
     for (i, printed) in ["58.38", "69.30"].iter().enumerate() {

@@ -2,7 +2,7 @@
 //! 49.54; T = 16 057, 2 000, 1 075 and 1 000 N), Figs. 8-2 to 8-6 and Tables 8-1 and 8-2.
 //!
 //! The viscous damper's ξ is the project's ξ_v = C_v/(2mLω0), chapter 8's printed definition;
-//! its design numbers (§8.5.1) behave as if ξ were C_v/(mLω0) = 2ξ_v (MODEL.md §8), and the
+//! its design numbers (§8.5.1) behave as if ξ were C_v/(mLω0) = 2ξ_v (docs/model.md §8), and the
 //! items show both readings. The TMD is tuned to the cable's own fundamental
 //! (ω_d/ω_c1 = 1, §8.3): ν = ω_c1/ω0.
 
@@ -197,7 +197,7 @@ fn design(
             "§8.5.1, p. 147",
             printed,
             2.0 * x,
-            "the factor-2 reading (MODEL.md §8): it reproduces the printed range",
+            "the factor-2 reading (docs/model.md §8): it reproduces the printed range",
         );
     }
     let c_opt = viscous_coefficient_n_s_per_m(&cable, r1xi_opt / 0.02);
@@ -321,7 +321,7 @@ fn table_8_1(study: &mut Study) {
             "Table 8-1, p. 146",
             r_red,
             reduction(&tmd(l2, r1, t, e)),
-            "closed-form forced response (MODEL.md §6), c̄ = 0.01; MODEL.md §8: the printed ratios are 6–23 % above what a model reproducing §6.5 gives",
+            "closed-form forced response (docs/model.md §6), c̄ = 0.01; docs/model.md §8: the printed ratios are 6–23 % above what a model reproducing §6.5 gives",
         );
         // The optimum on the dissertation's 0.01 grid of η and ω_d/ω_c1.
         let grid: Vec<(f64, f64)> = (0..=30)

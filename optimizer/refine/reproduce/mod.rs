@@ -344,7 +344,7 @@ impl<'a> Study<'a> {
 
     /// The root of mode index `k` at the curve's parameter `base`, followed by continuation
     /// along the curve to each of `ts` (the dissertation's stiffness and mass sweeps follow
-    /// a branch from the basic set, MODEL.md §5): ζ at each t, NaN past a stall.
+    /// a branch from the basic set, docs/model.md §5): ζ at each t, NaN past a stall.
     pub fn followed(
         &mut self,
         device: DeviceKind,
