@@ -1020,3 +1020,55 @@ fn a_killed_command_leaves_nothing_a_rerun_does_not_remove() {
     assert_eq!(temp(), 0, "the rerun removed it");
     assert!(out.join("simulate.json").is_file());
 }
+
+#[test]
+fn a_read_only_earlier_output_is_refused_before_anything_is_computed() {
+    // Round 2, item 15: an earlier output the user made read-only was exchanged away, then
+    // the command failed removing it. Now it is refused first, and left as it was. Root may
+    // remove anything, so as root the command runs as `nobody` (setpriv), from a copy of the
+    // binary in a directory `nobody` can reach.
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    fs::set_permissions(dir.path(), fs::Permissions::from_mode(0o777)).unwrap();
+    let bin = dir.path().join("cabledamp");
+    fs::copy(env!("CARGO_BIN_EXE_cabledamp"), &bin).unwrap();
+    fs::set_permissions(&bin, fs::Permissions::from_mode(0o755)).unwrap();
+    let root = unsafe { libc::geteuid() } == 0;
+    let command = |args: &[&str]| {
+        let mut c = if root {
+            let mut c = std::process::Command::new("setpriv");
+            c.args(["--reuid", "65534", "--regid", "65534", "--clear-groups"])
+                .arg(&bin);
+            c
+        } else {
+            std::process::Command::new(&bin)
+        };
+        c.args(args).current_dir(dir.path()).output().unwrap()
+    };
+    let first = command(&["run", "--backend", "cpu", "--quiet", "--out", "o"]);
+    assert_eq!(first.status.code(), Some(0), "{}", stderr_of(&first));
+    let out = dir.path().join("o");
+    let before: Vec<_> = fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    fs::set_permissions(&out, fs::Permissions::from_mode(0o555)).unwrap();
+    let r = command(&["run", "--backend", "cpu", "--quiet", "--out", "o"]);
+    fs::set_permissions(&out, fs::Permissions::from_mode(0o755)).unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr_of(&r));
+    assert!(stderr_of(&r).contains("not writable"), "{}", stderr_of(&r));
+    assert!(r.stdout.is_empty());
+    let after: Vec<_> = fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(before.len(), after.len());
+    let leftovers = fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains("cabledamp-tmp"))
+        .count();
+    assert_eq!(leftovers, 0);
+}
