@@ -937,8 +937,12 @@ fn the_decay_is_read_from_what_decays() {
             20.0,
         )
     };
-    let nothing = MrModel::Viscous {
-        coef_n_s_per_m: 0.0,
+    // An element that gives no force, released from the linear design's mode (an element that
+    // is not a dashpot starts from the design's mode): the undamped system's two close modes
+    // beat at the antinode.
+    let nothing = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(0.0),
+        yield_force: CurrentLaw::Fixed(0.0),
     };
     let s = free(Some(nothing));
     let prep = prepare(&case, &design, &s).unwrap();
@@ -954,6 +958,23 @@ fn the_decay_is_read_from_what_decays() {
         "{:?}",
         r.warnings
     );
+    // A dashpot of another coefficient starts from its own system's mode: no beat, and a
+    // dashpot of 1e8 N·s/m (the mass locked to the cable) reports the locked mass's force,
+    // not C·u̇(0) of the design mode's relative velocity (1e9–1e10 N before).
+    for coef in [0.0, 1e8] {
+        let s = free(Some(MrModel::Viscous {
+            coef_n_s_per_m: coef,
+        }));
+        let prep = prepare(&case, &design, &s).unwrap();
+        let r = run(&prep, &s, &passive(0.0)).unwrap();
+        assert!(r.warnings.is_empty(), "{coef}: {:?}", r.warnings);
+        assert!(r.peak_force_n < 1e4, "{coef}: {}", r.peak_force_n);
+        if coef == 0.0 {
+            for p in r.decay.as_ref().unwrap() {
+                assert!(p.zeta.abs() < 1e-6, "{p:?}");
+            }
+        }
+    }
     // The linear design: its element the design's dashpot.
     let s = free(None);
     let prep = prepare(&case, &design, &s).unwrap();

@@ -323,13 +323,23 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
     check_stiffness(&plant, setup.top_current_a, setup.duration_s)?;
     let (initial, antinode, released) = match setup.excitation {
         Excitation::FreeDecay { mode, amplitude_m } => {
-            let sys = design.system(&scens[nominal], nominal);
+            // Released from the mode of the system simulated where its element is linear (a
+            // dashpot of another coefficient than the design's: the design's mode would start
+            // the element with a relative velocity its own mode does not have, and a stiff
+            // dashpot would report C·u̇(0) as its force), else from the linear design's.
+            let (released_design, coef) = match &plant.element.model {
+                MrModel::Viscous { coef_n_s_per_m } => (
+                    with_coefficient(design, built.damping_n_s_per_m, *coef_n_s_per_m),
+                    *coef_n_s_per_m,
+                ),
+                _ => (design.clone(), built.damping_n_s_per_m),
+            };
+            let sys = released_design.system(&scens[nominal], nominal);
             let s = solve_modes(&sys, case.modes.max(mode))
                 .cable(mode)
                 .and_then(|m| m.s)
                 .ok_or(SimError::NoMode(mode))?;
-            let (initial, antinode) =
-                mode_state(&plant, built.damping_n_s_per_m, s * omega0, amplitude_m);
+            let (initial, antinode) = mode_state(&plant, coef, s * omega0, amplitude_m);
             let period = std::f64::consts::TAU / (s.im * omega0);
             (initial, antinode, Some((period, amplitude_m)))
         }
@@ -352,6 +362,35 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         antinode,
         released,
     })
+}
+
+/// `design` with its dashpot's physical coefficient changed from `from` to `to` (N·s/m): η
+/// or ξ_v scaled by to/from, both proportional to the coefficient.
+fn with_coefficient(design: &Design, from: f64, to: f64) -> Design {
+    if !(from > 0.0) || to == from {
+        return design.clone();
+    }
+    let k = to / from;
+    let device = match &design.device {
+        crate::refine::DeviceDesign::Tmd {
+            mass_ratio,
+            freq_ratio,
+            damping_ratio,
+        } => crate::refine::DeviceDesign::Tmd {
+            mass_ratio: *mass_ratio,
+            freq_ratio: *freq_ratio,
+            damping_ratio: damping_ratio.iter().map(|e| e * k).collect(),
+        },
+        crate::refine::DeviceDesign::Viscous { viscous_coef } => {
+            crate::refine::DeviceDesign::Viscous {
+                viscous_coef: viscous_coef * k,
+            }
+        }
+    };
+    Design {
+        position: design.position,
+        device,
+    }
 }
 
 /// The linear design's mode at eigenvalue ≈ `s` (rad/s) as a real initial state whose cable
