@@ -1025,3 +1025,56 @@ fn motion_beyond_the_small_displacement_model_is_said() {
         assert_eq!(said, warned, "{amplitude}: {:?}", r.warnings);
     }
 }
+
+#[test]
+fn quiet_hides_no_warning_about_the_result() {
+    // Round 2, item 19: the stepped sine's transient warning went to stderr and --quiet hid it;
+    // it is now in the summary and the JSON, as every run's warnings are.
+    use crate::cli::{cabledamp, case_path};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let o = cabledamp(&[
+        "run",
+        &case_path("lab-semiactive"),
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let result = out.join("result.json");
+    let args = |json: bool| {
+        let mut v = vec![
+            "simulate".to_string(),
+            result.to_str().unwrap().to_string(),
+            "--excitation".into(),
+            "stepped-sine".into(),
+            "--steps".into(),
+            "3".into(),
+            "--duration-s".into(),
+            "1.5".into(),
+            "--quiet".into(),
+        ];
+        if json {
+            v.push("--json".into());
+        }
+        v
+    };
+    fn refs(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let text = cabledamp(&refs(&args(false)));
+    assert!(
+        String::from_utf8_lossy(&text.stdout).contains("warning: each step's second half"),
+        "{}",
+        String::from_utf8_lossy(&text.stdout)
+    );
+    let json = cabledamp(&refs(&args(true)));
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert!(
+        doc["warnings"].to_string().contains("second half"),
+        "{}",
+        doc["warnings"]
+    );
+}

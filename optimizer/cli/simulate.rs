@@ -448,17 +448,20 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             seed: p.seed.unwrap_or(a.seed),
         },
     };
-    if let (ExcitationChoice::SteppedSine, false) = (a.excitation, a.quiet) {
+    // What the whole comparison's reader should know (beside each run's own warnings): said
+    // in the summary and the JSON, --quiet or not.
+    let mut warnings_all: Vec<String> = Vec::new();
+    if let ExcitationChoice::SteppedSine = a.excitation {
         // The steady amplitude is read over each step's second half: the start of a step's
         // transient must have decayed by then (e⁻⁴ after four time constants 1/(ζω)).
         if let Some(s) = spectrum.cable(mode).and_then(|m| m.s) {
             let tau = 1.0 / (-s.re * omega0).max(1e-12);
             let half = 0.5 * a.duration_s / a.steps as f64;
             if half < 4.0 * tau {
-                eprintln!(
-                    "simulate: each step's second half lasts {half:.3} s, under four time constants of mode {mode} ({:.3} s): the step amplitudes still carry the transient; lengthen --duration-s",
+                warnings_all.push(format!(
+                    "each step's second half lasts {half:.3} s, under four time constants of mode {mode} ({:.3} s): the step amplitudes still carry the transient; lengthen --duration-s",
                     4.0 * tau
-                );
+                ));
             }
         }
     }
@@ -622,7 +625,8 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
     progress.finish();
     let setup = &batch[0].setup;
-    let doc = document(&case, &design, &prep0, setup, &runs);
+    warnings_all.extend(runs.iter().flat_map(|r| r.warnings.iter().cloned()));
+    let doc = document(&case, &design, &prep0, setup, &runs, &warnings_all);
     if let Some(staged) = staged {
         let mut files = files(&doc, &runs, setup, a.batch)?;
         if a.batch {
@@ -641,7 +645,9 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     } else {
         table(out, &case, setup, &runs)?;
     }
-    warnings(out, &runs)?;
+    for w in &warnings_all {
+        writeln!(out, "warning: {w}")?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -784,6 +790,7 @@ fn document(
     prep: &Prepared,
     setup: &Setup,
     runs: &[Run],
+    warnings: &[String],
 ) -> serde_json::Value {
     let cable = case.cable.physical();
     json!({
@@ -808,16 +815,8 @@ fn document(
             "design_damping_n_s_per_m": prep.design_coef,
         },
         "runs": runs,
-        "warnings": runs.iter().flat_map(|r| r.warnings.iter()).collect::<Vec<_>>(),
+        "warnings": warnings,
     })
-}
-
-/// Every run's warnings, one line each, after the summary.
-fn warnings(out: &mut dyn Write, runs: &[Run]) -> std::io::Result<()> {
-    for w in runs.iter().flat_map(|r| &r.warnings) {
-        writeln!(out, "warning: {w}")?;
-    }
-    Ok(())
 }
 
 fn csv(r: &Run) -> String {

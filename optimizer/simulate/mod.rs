@@ -367,7 +367,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
 /// `design` with its dashpot's physical coefficient changed from `from` to `to` (N·s/m): η
 /// or ξ_v scaled by to/from, both proportional to the coefficient.
 fn with_coefficient(design: &Design, from: f64, to: f64) -> Design {
-    if !(from > 0.0) || to == from {
+    if from.is_nan() || from <= 0.0 || to == from {
         return design.clone();
     }
     let k = to / from;
