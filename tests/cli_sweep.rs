@@ -456,9 +456,10 @@ fn a_sweep_solves_every_point_of_a_heavily_damped_tmd() {
 #[test]
 fn a_long_sweep_says_how_far_it_is_where_stderr_is_no_terminal() {
     // A sweep in a batch job (stderr to a file) printed nothing for an hour: it now writes a
-    // plain line at intervals (30 s; 0.2 s here).
-    let out = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
-        .args([
+    // plain line at intervals (30 s; 0.2 s here), and --quiet keeps it quiet.
+    let sweep = |quiet: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_cabledamp"));
+        c.args([
             "sweep",
             "--position",
             "0.02:0.5:60",
@@ -470,37 +471,21 @@ fn a_long_sweep_says_how_far_it_is_where_stderr_is_no_terminal() {
             "log:0.01:1:40",
             "--backend",
             "cpu",
-        ])
-        .env("CABLEDAMP_PROGRESS_EVERY_S", "0.2")
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+        ]);
+        if quiet {
+            c.arg("--quiet");
+        }
+        let out = c.env("CABLEDAMP_PROGRESS_EVERY_S", "0.2").output().unwrap();
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let err = sweep(false);
     assert!(
         err.lines()
             .any(|l| l.starts_with("sweep: ") && l.contains(" of 960000 (")),
         "{err}"
     );
-    // --quiet keeps it quiet.
-    let out = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
-        .args([
-            "sweep",
-            "--position",
-            "0.02:0.5:60",
-            "--mass-ratio",
-            "0.005:0.1:10",
-            "--freq-ratio",
-            "0.8:1.2:40",
-            "--damping-ratio",
-            "log:0.01:1:40",
-            "--backend",
-            "cpu",
-            "--quiet",
-        ])
-        .env("CABLEDAMP_PROGRESS_EVERY_S", "0.2")
-        .output()
-        .unwrap();
-    assert!(!String::from_utf8_lossy(&out.stderr).contains(" of 960000 ("));
+    assert!(!sweep(true).contains(" of 960000 ("));
 }
 
 #[test]

@@ -34,6 +34,17 @@ fn run_args(args: &[String]) -> std::process::Output {
     cabledamp(&refs)
 }
 
+/// A shell command line run in `dir`, the binary in `$B` (for redirects and pipes).
+fn shell(dir: &Path, script: &str) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .current_dir(dir)
+        .env("B", env!("CARGO_BIN_EXE_cabledamp"))
+        .output()
+        .unwrap()
+}
+
 /// `run CASE --backend cpu --quiet --out OUT`.
 fn run_into(case: &str, out: &Path) -> std::process::Output {
     cabledamp(&[
@@ -632,15 +643,7 @@ fn auto_runs_small_sweeps_on_the_cpu() {
 fn outputs_respect_redirects_foreign_files_and_the_current_directory() {
     // Round 2, items 12, 13, 16.
     let dir = tempfile::tempdir().unwrap();
-    let sh = |script: &str| {
-        std::process::Command::new("sh")
-            .arg("-c")
-            .arg(script)
-            .current_dir(dir.path())
-            .env("B", env!("CARGO_BIN_EXE_cabledamp"))
-            .output()
-            .unwrap()
-    };
+    let sh = |script: &str| shell(dir.path(), script);
     let sweep = SMALL_SWEEP.join(" ");
     // 12: a path naming an open descriptor writes through it: `>> log` keeps the log (it was
     // replaced), a pipe gets the field (it exited 2 with a nonsense path).
@@ -875,16 +878,13 @@ fn flags_that_would_clobber_each_other_are_refused() {
     let mut args = SMALL_SWEEP.to_vec();
     args.extend(["--field-max-points", "10"]);
     rejects(&args, "--field-max-points", "--field");
-    let sh = std::process::Command::new("sh")
-        .arg("-c")
-        .arg(format!(
+    let sh = shell(
+        dir.path(),
+        &format!(
             "\"$B\" {} --field same.csv --json > same.csv",
             SMALL_SWEEP.join(" ")
-        ))
-        .current_dir(dir.path())
-        .env("B", env!("CARGO_BIN_EXE_cabledamp"))
-        .output()
-        .unwrap();
+        ),
+    );
     assert_eq!(sh.status.code(), Some(2), "{}", stderr_of(&sh));
     assert!(
         stderr_of(&sh).contains("standard output"),

@@ -321,39 +321,18 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         psi_load,
     };
     check_stiffness(&plant, setup.top_current_a, setup.duration_s)?;
-    let (initial, antinode, released) = match setup.excitation {
-        Excitation::FreeDecay { mode, amplitude_m } => {
-            // Released from the mode of the system simulated where its element is linear (a
-            // dashpot of another coefficient than the design's: the design's mode would start
-            // the element with a relative velocity its own mode does not have, and a stiff
-            // dashpot would report C·u̇(0) as its force), else from the linear design's.
-            let (released_design, coef) = match &plant.element.model {
-                MrModel::Viscous { coef_n_s_per_m } => (
-                    with_coefficient(design, built.damping_n_s_per_m, *coef_n_s_per_m),
-                    *coef_n_s_per_m,
-                ),
-                _ => (design.clone(), built.damping_n_s_per_m),
-            };
-            let sys = released_design.system(&scens[nominal], nominal);
-            let s = solve_modes(&sys, case.modes.max(mode))
-                .cable(mode)
-                .and_then(|m| m.s)
-                .ok_or(SimError::NoMode(mode))?;
-            let (initial, antinode) = mode_state(&plant, coef, s * omega0, amplitude_m);
-            let period = std::f64::consts::TAU / (s.im * omega0);
-            (initial, antinode, Some((period, amplitude_m)))
-        }
-        _ => {
-            let n = plant.cable.len();
-            let dim = 2 * n
-                + if matches!(plant.mount, Mount::Tmd { .. }) {
-                    2
-                } else {
-                    0
-                };
-            (vec![0.0; dim], 0.5, None)
-        }
-    };
+    let Start {
+        initial,
+        antinode,
+        released,
+    } = initial_state(
+        case,
+        design,
+        &plant,
+        (&scens[nominal], nominal),
+        (built.damping_n_s_per_m, omega0),
+        &setup.excitation,
+    )?;
     Ok(Prepared {
         plant,
         omega0,
@@ -362,6 +341,64 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         antinode,
         released,
     })
+}
+
+/// The initial state of the cable and a TMD's mass, where the decay is read (ξ), and for a free
+/// decay the released mode's period (s) and antinode amplitude (m). `scenario` is the nominal
+/// one and its index; `design` the design's dashpot coefficient (N·s/m) and ω0 (rad/s).
+fn initial_state(
+    case: &Case,
+    design: &Design,
+    plant: &Plant,
+    (scenario, nominal): (&crate::refine::Scenario, usize),
+    (design_coef, omega0): (f64, f64),
+    excitation: &Excitation,
+) -> Result<Start, SimError> {
+    let (initial, antinode, released) = match *excitation {
+        Excitation::FreeDecay { mode, amplitude_m } => {
+            // Released from the mode of the system simulated where its element is linear (a
+            // dashpot of another coefficient than the design's: the design's mode would start
+            // the element with a relative velocity its own mode does not have, and a stiff
+            // dashpot would report C·u̇(0) as its force), else from the linear design's.
+            let (released_design, coef) = match &plant.element.model {
+                MrModel::Viscous { coef_n_s_per_m } => (
+                    with_coefficient(design, design_coef, *coef_n_s_per_m),
+                    *coef_n_s_per_m,
+                ),
+                _ => (design.clone(), design_coef),
+            };
+            let sys = released_design.system(scenario, nominal);
+            let s = solve_modes(&sys, case.modes.max(mode))
+                .cable(mode)
+                .and_then(|m| m.s)
+                .ok_or(SimError::NoMode(mode))?;
+            let (initial, antinode) = mode_state(plant, coef, s * omega0, amplitude_m);
+            let period = std::f64::consts::TAU / (s.im * omega0);
+            (initial, antinode, Some((period, amplitude_m)))
+        }
+        _ => {
+            let n = plant.cable.len();
+            let mass = if matches!(plant.mount, Mount::Tmd { .. }) {
+                2
+            } else {
+                0
+            };
+            (vec![0.0; 2 * n + mass], 0.5, None)
+        }
+    };
+    Ok(Start {
+        initial,
+        antinode,
+        released,
+    })
+}
+
+/// Where a run starts: the state of the cable and a TMD's mass, where the decay is read (ξ),
+/// and for a free decay the released mode's (period s, antinode amplitude m).
+struct Start {
+    initial: Vec<f64>,
+    antinode: f64,
+    released: Option<(f64, f64)>,
 }
 
 /// `design` with its dashpot's physical coefficient changed from `from` to `to` (N·s/m): η
