@@ -837,14 +837,7 @@ fn a_semi_active_element_never_creates_energy() {
     // design's mid-span TMD with a 4500 N Bingham element at 3 A, released at 1 mm, where the
     // clipped-LQG law read −3.07 J of element work against 0.348 J put in.
     let tmd_case = case();
-    let first = Design {
-        position: 0.5,
-        device: DeviceDesign::Tmd {
-            mass_ratio: 0.02,
-            freq_ratio: 0.97606,
-            damping_ratio: vec![0.19913],
-        },
-    };
+    let first = mid_span_design();
     let bingham = |c0: f64, fy: f64, on: f64| MrModel::Bingham {
         c0: CurrentLaw::Fixed(c0),
         yield_force: CurrentLaw::Affine {
