@@ -534,3 +534,41 @@ fn json_documents_carry_their_warnings() {
         );
     }
 }
+
+#[test]
+fn numbers_are_written_in_one_short_format() {
+    // Round 2, item 22: a mode at a node (ζ ≈ 5e-35) was written as 50 characters of zeros in
+    // the field CSV; every number is now exact and short (scientific below 1e-4).
+    let out = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args([
+            "sweep",
+            "--position",
+            "0.5",
+            "--mass-ratio",
+            "0.02",
+            "--freq-ratio",
+            "1",
+            "--damping-ratio",
+            "0.1",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--field",
+            "-",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let csv = String::from_utf8_lossy(&out.stdout);
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.split(',').all(|v| v.len() <= 24), "{row}");
+    assert!(row.contains("e-"), "{row}");
+    // Item 23: simulate's help and its unknown-law message list `active`, which runs.
+    let help = Command::new(env!("CARGO_BIN_EXE_cabledamp"))
+        .args(["simulate", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.contains("active (the ideal actuator"), "{help}");
+    assert!(!help.contains("refused for now"), "{help}");
+}

@@ -519,7 +519,7 @@ mod cli {
         let result = lab_result(dir.path());
         let out = dir.path().join("never");
         for (args, flag) in [
-            (vec!["--control", "magic"], "--control"),
+            (vec!["--control", "magic"], "lyapunov, active)"),
             (
                 vec![
                     "--excitation",
