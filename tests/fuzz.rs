@@ -6,7 +6,7 @@
 //!
 //! CI runs a few hundred inputs per target with a fixed seed;
 //! `CABLEDAMP_FUZZ_CASES=300000 CABLEDAMP_FUZZ_SEED=N cargo test --release fuzz` runs a long
-//! session (README, "Tests and the GPU").
+//! session (docs/testing.md).
 
 use cabledamp::case::{CableCase, CaseCable, VarSpec, parse_cables};
 use cabledamp::model::limits;

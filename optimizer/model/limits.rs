@@ -1,7 +1,7 @@
 //! The documented limits of the computation: how many modes the solvers hold, how large a
 //! sweep or a set of scenarios may be, and the range of every physical and nondimensional
 //! input. `case::rules` checks flags and case files against them before anything is
-//! computed or allocated; the README's "Limits" table lists them.
+//! computed or allocated; docs/limits.md lists them.
 
 /// Most cable modes the verified solver is asked for (`modes`, `cable`, `frf`).
 pub const MAX_MODES: usize = 64;

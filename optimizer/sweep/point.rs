@@ -25,7 +25,7 @@ pub const MAX_EXTRA: usize = 3;
 /// scanned for them.
 pub const HEAVY_DAMPING: f64 = 0.7;
 /// The far-field estimate counts as a separate candidate only this far from the TMD's own
-/// root: nearer, the seeds find the damper root anyway (README, "Tuning notes").
+/// root: nearer, the seeds find the damper root anyway (docs/tuning-notes.md).
 pub const FAR_FIELD_APART: f64 = 0.15;
 /// A far-field root right of this (Re S) is no separate heavy-TMD seed: the damper seed
 /// finds it.

@@ -89,7 +89,7 @@ impl GpuBackend {
             // infinite loops in untrusted shaders) goes: every loop in these kernels ends by
             // construction (a fixed or bounded count, at most NEWTON_MAX_ITER Newton steps,
             // a bit mask cleared bit by bit), and on a software renderer the counter costs in
-            // every masked iteration (README, "Tuning notes").
+            // every masked iteration (docs/tuning-notes.md).
             let checks = wgpu::ShaderRuntimeChecks {
                 bounds_checks: true,
                 force_loop_bounding: false,

@@ -23,7 +23,7 @@ pub struct Schedule {
 impl Schedule {
     /// Where a run starts. A software adapter (lavapipe) runs longer first-pass runs faster;
     /// a deferred point (heavy damping, a retry) runs many times the loops of a first-pass
-    /// point, hence few of them per invocation there (README, "Tuning notes").
+    /// point, hence few of them per invocation there (docs/tuning-notes.md).
     pub fn initial(software: bool) -> Self {
         Schedule {
             first: if software { 128 } else { 64 },
