@@ -249,6 +249,68 @@ struct Prepared1 {
     controls: Vec<Control>,
 }
 
+/// Whether the element has a coil (anything but a dashpot); refuses a current above the case's
+/// [mr] levels (a table's values would be held, clamped, without a word) and a law that
+/// switches a coil on an element without one.
+fn check_currents(
+    a: &SimulateArgs,
+    case: &Case,
+    model: Option<&MrModel>,
+    top_current_a: f64,
+) -> Result<bool, CliError> {
+    let coil = model.is_some_and(|m| !matches!(m, MrModel::Viscous { .. }));
+    if let (Some(mr), true) = (&case.mr, a.mr_model.is_none()) {
+        let top = mr
+            .currents_a
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if coil && top.is_finite() && top_current_a > top * (1.0 + 1e-12) {
+            let flag = if a.currents_a.iter().any(|&i| i > top) {
+                "--currents-a"
+            } else {
+                "--current-a"
+            };
+            return Err(CliError::Input(format!(
+                "{flag}: {top_current_a:?} A is above the {top:?} A the case's [mr] element is characterised to (its current_a levels): its forces there are not known"
+            )));
+        }
+    }
+    if !coil {
+        let names: Vec<&str> = a.control.split(',').map(str::trim).collect();
+        if let Some(law) = names
+            .iter()
+            .find(|n| matches!(**n, "clipped-lqg" | "lyapunov" | "adaptive" | "passive-on"))
+        {
+            return Err(CliError::Input(format!(
+                "--control {law}: a viscous element has no coil current to switch (give --mr-model bingham or bouc-wen, or an [mr] section)"
+            )));
+        }
+    }
+    Ok(coil)
+}
+
+/// Refuses a free-decay release amplitude above a tenth of the span: the model is linear in the
+/// cable's geometry (the tension's change with the motion is not modelled).
+fn check_amplitudes(a: &SimulateArgs, length_m: f64) -> Result<(), CliError> {
+    let largest = limits::MAX_SIM_AMPLITUDE_PER_LENGTH * length_m;
+    for (flag, x) in a
+        .amplitude_m
+        .iter()
+        .map(|x| ("--amplitude-m", *x))
+        .chain(a.amplitudes_m.iter().map(|x| ("--amplitudes-m", *x)))
+    {
+        if x > largest {
+            return Err(CliError::Input(format!(
+                "{flag}: {x:?} m is more than {} of the {length_m:?} m span ({} m): the cable model is linear in its displacement, far outside it there",
+                limits::MAX_SIM_AMPLITUDE_PER_LENGTH,
+                sig(largest, 4)
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let staged = super::output::staged_out(a.out.as_deref())?;
@@ -280,39 +342,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     // One element for every run: its friction slider's stiffness is set at the highest
     // current any law or batch point commands.
     let top_current_a = a.currents_a.iter().copied().fold(max_current, f64::max);
-    // The case's [mr] element is characterised up to its highest current level: beyond it a
-    // table's values would be held (clamped) without a word.
-    let coil = model
-        .as_ref()
-        .is_some_and(|m| !matches!(m, MrModel::Viscous { .. }));
-    if let (Some(mr), true) = (&case.mr, a.mr_model.is_none()) {
-        let top = mr
-            .currents_a
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        if coil && top.is_finite() && top_current_a > top * (1.0 + 1e-12) {
-            let flag = if a.currents_a.iter().any(|&i| i > top) {
-                "--currents-a"
-            } else {
-                "--current-a"
-            };
-            return Err(CliError::Input(format!(
-                "{flag}: {top_current_a:?} A is above the {top:?} A the case's [mr] element is characterised to (its current_a levels): its forces there are not known"
-            )));
-        }
-    }
-    if !coil {
-        let names: Vec<&str> = a.control.split(',').map(str::trim).collect();
-        if let Some(law) = names
-            .iter()
-            .find(|n| matches!(**n, "clipped-lqg" | "lyapunov" | "adaptive" | "passive-on"))
-        {
-            return Err(CliError::Input(format!(
-                "--control {law}: a viscous element has no coil current to switch (give --mr-model bingham or bouc-wen, or an [mr] section)"
-            )));
-        }
-    }
+    let coil = check_currents(a, &case, model.as_ref(), top_current_a)?;
     // The law names are checked before anything runs.
     laws(&a.control, passive_current, max_current)?;
     let points = batch_points(a, given, passive_current)?;
@@ -406,24 +436,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
         )));
     }
     let design_amplitude = case.spec.design_amplitude_m.unwrap_or(cable.diameter_m);
-    // The model is linear in the cable's geometry: a release amplitude of a tenth of the span
-    // is far outside it (the tension's change with the motion is not modelled).
-    let largest = limits::MAX_SIM_AMPLITUDE_PER_LENGTH * cable.length_m;
-    for (flag, x) in a
-        .amplitude_m
-        .iter()
-        .map(|x| ("--amplitude-m", *x))
-        .chain(a.amplitudes_m.iter().map(|x| ("--amplitudes-m", *x)))
-    {
-        if x > largest {
-            return Err(CliError::Input(format!(
-                "{flag}: {x:?} m is more than {} of the {:?} m span ({} m): the cable model is linear in its displacement, far outside it there",
-                limits::MAX_SIM_AMPLITUDE_PER_LENGTH,
-                cable.length_m,
-                sig(largest, 4)
-            )));
-        }
-    }
+    check_amplitudes(a, cable.length_m)?;
     let excitation_of = |p: &BatchPoint| match a.excitation {
         ExcitationChoice::FreeDecay => Excitation::FreeDecay {
             mode,
