@@ -97,29 +97,27 @@ fn descriptor_of(path: &Path) -> Option<i32> {
 
 /// The descriptor a path or any link on its way names ([`descriptor_of`]).
 fn descriptor_along(path: &Path) -> Option<i32> {
-    let mut current = path.to_path_buf();
-    for _ in 0..40 {
-        if let Some(fd) = descriptor_of(&current) {
-            return Some(fd);
-        }
-        match fs::symlink_metadata(&current) {
-            Ok(m) if m.file_type().is_symlink() => {
-                let link = fs::read_link(&current).ok()?;
-                current = match current.parent() {
-                    Some(dir) if link.is_relative() => dir.join(link),
-                    _ => link,
-                };
-            }
-            _ => return None,
-        }
-    }
-    None
+    let mut found = None;
+    let _ = walk_links(path, |hop| {
+        found = descriptor_of(hop);
+        found.is_some()
+    });
+    found
 }
 
 /// Follows symlinks to the file a path finally names (which need not exist).
 fn follow_links(path: &Path) -> io::Result<PathBuf> {
+    walk_links(path, |_| false)
+}
+
+/// Follows symlinks from `path`, showing `stop` each path on the way (the given one first):
+/// returns where `stop` said yes, or the file the chain finally names.
+fn walk_links(path: &Path, mut stop: impl FnMut(&Path) -> bool) -> io::Result<PathBuf> {
     let mut current = path.to_path_buf();
     for _ in 0..40 {
+        if stop(&current) {
+            return Ok(current);
+        }
         match fs::symlink_metadata(&current) {
             Ok(m) if m.file_type().is_symlink() => {
                 let link = fs::read_link(&current)?;
