@@ -802,9 +802,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                 element_warnings = spec
                     .specs
                     .iter()
-                    .flat_map(|s| &s.warnings)
-                    .filter(|w| w.starts_with("the amplitude study finds"))
-                    .cloned()
+                    .filter_map(|s| crate::export::spec::met_nowhere(&s.amplitude))
                     .collect();
                 files.extend(spec.files)
             }

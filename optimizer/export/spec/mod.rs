@@ -375,6 +375,25 @@ impl SweepSummary {
     }
 }
 
+/// The warning for an amplitude study that finds the requirement met at no amplitude and no
+/// current (a Bouc–Wen element locked at every current): the linear design may meet it while
+/// its MR element, as it behaves, does not. `run` prints it in its summary too.
+pub fn met_nowhere(amplitude: &amplitude::AmplitudeSpec) -> Option<String> {
+    let nowhere = amplitude.required_zeta.is_some()
+        && !amplitude.per_current.is_empty()
+        && amplitude.schedule_meets_requirement_m.is_empty()
+        && amplitude
+            .per_current
+            .iter()
+            .all(|c| c.meets_requirement_m.is_empty());
+    nowhere.then(|| {
+        format!(
+            "the amplitude study finds the requirement met at no amplitude and no current: the MR element ({}) as it behaves does not give the linear design's damping anywhere on the study's grid, although the linear design meets it",
+            amplitude.source
+        )
+    })
+}
+
 /// What every part of a specification reads: the case, the design, and the design solved in
 /// every scenario.
 struct Context<'a> {
@@ -485,21 +504,7 @@ pub fn build_spec(
             amplitude.failures
         ));
     }
-    // The linear design may meet the requirement while its MR element, as it behaves, meets
-    // it at no amplitude (a Bouc–Wen element locked at every current): say so.
-    if amplitude.required_zeta.is_some()
-        && !amplitude.per_current.is_empty()
-        && amplitude.schedule_meets_requirement_m.is_empty()
-        && amplitude
-            .per_current
-            .iter()
-            .all(|c| c.meets_requirement_m.is_empty())
-    {
-        warnings.push(format!(
-            "the amplitude study finds the requirement met at no amplitude and no current: the MR element ({}) as it behaves does not give the linear design's damping anywhere on the study's grid, although the linear design meets it",
-            amplitude.source
-        ));
-    }
+    warnings.extend(met_nowhere(&amplitude));
     let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
         limits,
