@@ -2,7 +2,7 @@
 //! one-device pipeline (independent code: the (T)/(S) sweep and analytic gradients), an
 //! independent Galerkin discretisation, and the local optimum it claims.
 
-use crate::cli::{cabledamp, f, json_of};
+use crate::cli::{cabledamp, f, json_of, read_json as read_json_file};
 use crate::devices::{Element, galerkin};
 use cabledamp::case::devices::parse_layout_case;
 use cabledamp::refine::layout::LayoutProblem;
@@ -366,6 +366,36 @@ fn a_bridge_takes_a_device_list_per_cable() {
     assert!(
         spec.contains("cable A1") && spec.contains("cable A2"),
         "{spec}"
+    );
+    // `spec` rebuilds the bridge's specification from its result alone.
+    let again = dir.path().join("again");
+    let s = cabledamp(&[
+        "spec",
+        out_dir.join("result.json").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        s.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    let rebuilt = std::fs::read_to_string(again.join("spec.md")).unwrap();
+    let body = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with("Command:"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&spec), body(&rebuilt));
+    assert_eq!(
+        std::fs::read(out_dir.join("A2-device-1-viscous_coef.svg")).unwrap(),
+        std::fs::read(again.join("A2-device-1-viscous_coef.svg")).unwrap()
+    );
+    assert_eq!(
+        read_json_file(&again.join("spec.json"))["cables"][1]["cable_id"],
+        "A2"
     );
     // A device position beyond one cable's length names that cable.
     let bad = write(

@@ -21,6 +21,7 @@ mod layout_run;
 mod limits;
 mod literature;
 mod mr;
+mod one_result;
 mod optimize;
 mod reproduce;
 mod simulate;

@@ -59,20 +59,46 @@ pub fn lists_devices(text: &str) -> bool {
         .is_ok_and(|t| t.contains_key("devices"))
 }
 
-/// Parses and checks a several-device case. `source` names it in messages.
+/// Parses and checks a several-device case to optimise (at least one free parameter).
+/// `source` names it in messages.
 pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
-    let file = read_devices(text, source, true)?;
-    if !file.templates.iter().any(DeviceTemplate::has_free) {
+    let case = parse_layout_design(text, source)?;
+    if !case.devices.iter().any(DeviceTemplate::has_free) {
         return Err(CaseError {
             file: source.into(),
             problems: vec![Problem {
                 path: "devices".into(),
-                message: "every parameter is fixed: give at least one [lo, hi] range to optimise (a fixed configuration is for `modes --system` and `frf --system`)".into(),
+                message: "every parameter is fixed: give at least one [lo, hi] range to optimise (a fixed configuration is for `spec`, `simulate`, `modes --system` and `frf --system`)".into(),
             }],
         });
     }
+    Ok(case)
+}
+
+/// The cable modes a fixed configuration without an `[objective]` reports: 1 to this.
+pub const DEFAULT_MODES: usize = 3;
+
+/// Parses and checks a several-device case whose parameters may all be fixed: a fixed
+/// configuration for `spec` and `simulate`, or a result's case read back. Without an
+/// `[objective]`, the objective is the weakest of cable modes 1 to [`DEFAULT_MODES`].
+pub fn parse_layout_design(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
+    let file = read_devices(text, source, true)?;
     let mut table = file.table.clone();
     table.remove("devices");
+    if !table.contains_key("objective") {
+        // A fixed configuration reports the weakest of the first cable modes.
+        let mut objective = toml::Table::new();
+        objective.insert("kind".into(), toml::Value::String("max-min-damping".into()));
+        objective.insert(
+            "modes".into(),
+            toml::Value::Array(
+                (1..=DEFAULT_MODES)
+                    .map(|n| toml::Value::Integer(n as i64))
+                    .collect(),
+            ),
+        );
+        table.insert("objective".into(), toml::Value::Table(objective));
+    }
     // A stand-in one-device design lets the one-device validator read the optimisation
     // sections (a TMD with a free mass allows every objective kind); nothing of it is kept.
     let mut device = toml::Table::new();
@@ -144,7 +170,7 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
     })
 }
 
-/// Reads and checks a several-device case file.
+/// Reads and checks a several-device case file to optimise.
 pub fn load_layout_case(path: &std::path::Path) -> Result<LayoutCase, CaseError> {
     let (text, source) = super::read_case_file(path)?;
     parse_layout_case(&text, &source)

@@ -5,12 +5,15 @@ use super::backend::select_for;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
+use crate::case::devices::LayoutCase;
 use crate::case::{BackendPreference, CableCase, Case, parse_cables};
+use crate::export::layout::{LayoutResultDoc, layout_design_curves, layout_spec_md};
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical,
     result_doc, specification,
 };
 use crate::model::ObjectiveKind;
+use crate::refine::layout::LayoutResult;
 use crate::refine::{
     CaseResult, DeviceDesign, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
     sweep_evaluations,
@@ -393,10 +396,10 @@ pub const NO_GPU_LAYOUT: &str = "the GPU cannot sweep this device list";
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
 fn run_layout(
     a: &RunArgs,
-    cables: Vec<CableCase<crate::case::devices::LayoutCase>>,
+    cables: Vec<CableCase<LayoutCase>>,
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
-    use crate::export::layout::{layout_design_curves, layout_doc, layout_spec_md};
+    use crate::export::layout::layout_doc;
     use crate::refine::layout::{LayoutProblem, pair_jobs};
     let choice = choice_for(a.backend, cables[0].case.backend);
     // The GPU sweeps a device beside a dashpot (pair_jobs); every other list, and every list
@@ -459,7 +462,7 @@ fn run_layout(
     }
     bars.bar.finish();
     let bridge = cables.len() > 1 || cables[0].id.is_some();
-    let with_case = |doc: &crate::export::layout::LayoutResultDoc, text: &str| {
+    let with_case = |doc: &LayoutResultDoc, text: &str| {
         let mut v = serde_json::to_value(doc).expect("a result document serialises");
         v["case_file"] = serde_json::Value::String(text.to_string());
         v
@@ -469,6 +472,7 @@ fn run_layout(
         .all(|r| r.requirement_met && r.limits_met && r.verified);
     let bridge_doc = |embed: bool| {
         serde_json::json!({
+            "format": RESULT_FORMAT,
             "kind": crate::export::layout::LAYOUT_RESULT_KIND,
             "case": cables[0].case.name,
             "description": cables[0].case.description,
@@ -488,32 +492,13 @@ fn run_layout(
         } else {
             with_case(&docs[0], &cables[0].text)
         };
-        let mut spec = String::new();
-        if bridge {
-            spec.push_str(&layout_schedule_md(&docs));
-        }
-        for d in &docs {
-            spec.push_str(&layout_spec_md(d));
-            spec.push('\n');
-        }
-        let mut files = vec![
-            (
-                "result.json".to_string(),
-                serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
-            ),
-            ("spec.md".to_string(), spec.into_bytes()),
-        ];
-        for (c, r) in cables.iter().zip(&results) {
-            for (name, figure) in layout_design_curves(&c.case, r) {
-                let name = match &c.id {
-                    Some(id) => format!("{id}-{name}"),
-                    None => name,
-                };
-                let svg = crate::export::plots::render_svg(&figure)
-                    .map_err(|e| CliError::Other(anyhow::anyhow!("{name}: {e}")))?;
-                files.push((name, svg.into_bytes()));
-            }
-        }
+        let mut files = vec![(
+            "result.json".to_string(),
+            serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
+        )];
+        let designs: Vec<(&LayoutCase, &LayoutResult)> =
+            cables.iter().map(|c| &c.case).zip(&results).collect();
+        files.extend(layout_spec_files(&designs, &docs, bridge)?);
         staged
             .write(&files, &command)
             .map_err(CliError::output("--out"))?;
@@ -547,9 +532,41 @@ fn run_layout(
     })
 }
 
+/// The specification files of a several-device design (one per cable of a bridge, `docs`
+/// aligned with `designs`): spec.md (a bridge's schedule first) and each free parameter's
+/// design curve, `device-I-PARAM.svg` (a bridge's prefixed with the cable's id). `run` and
+/// `spec` write the same.
+pub(super) fn layout_spec_files(
+    designs: &[(&LayoutCase, &LayoutResult)],
+    docs: &[LayoutResultDoc],
+    bridge: bool,
+) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+    let mut spec = String::new();
+    if bridge {
+        spec.push_str(&layout_schedule_md(docs));
+    }
+    for d in docs {
+        spec.push_str(&layout_spec_md(d));
+        spec.push('\n');
+    }
+    let mut files = vec![("spec.md".to_string(), spec.into_bytes())];
+    for ((case, r), doc) in designs.iter().zip(docs) {
+        for (name, figure) in layout_design_curves(case, r) {
+            let name = match &doc.cable_id {
+                Some(id) => format!("{id}-{name}"),
+                None => name,
+            };
+            let svg = crate::export::plots::render_svg(&figure)
+                .map_err(|e| CliError::Other(anyhow::anyhow!("{name}: {e}")))?;
+            files.push((name, svg.into_bytes()));
+        }
+    }
+    Ok(files)
+}
+
 /// The schedule of a bridge with device lists: one row per cable, its objective, margin and
 /// each device's position and main physical value.
-fn layout_schedule_md(docs: &[crate::export::layout::LayoutResultDoc]) -> String {
+fn layout_schedule_md(docs: &[LayoutResultDoc]) -> String {
     let mut table = Table::new([
         "cable",
         "objective",
@@ -563,7 +580,7 @@ fn layout_schedule_md(docs: &[crate::export::layout::LayoutResultDoc]) -> String
             .devices
             .iter()
             .map(|dev| {
-                let p = dev.physical.as_ref();
+                let p = dev.device.physical.as_ref();
                 let get = |k: &str| p.and_then(|p| p.get(k)).copied();
                 let main = get("mass_kg")
                     .map(|m| format!("{m:.0} kg"))
@@ -573,9 +590,9 @@ fn layout_schedule_md(docs: &[crate::export::layout::LayoutResultDoc]) -> String
                     .unwrap_or_default();
                 format!(
                     "{} at {} {main}",
-                    dev.kind,
+                    dev.device.kind,
                     get("position_m").map_or_else(
-                        || format!("{:.4} L", dev.parameters["position"]),
+                        || format!("{:.4} L", dev.device.parameters["position"]),
                         |x| format!("{x:.2} m")
                     )
                 )
@@ -604,10 +621,7 @@ fn layout_schedule_md(docs: &[crate::export::layout::LayoutResultDoc]) -> String
     )
 }
 
-fn write_layout_summary(
-    out: &mut dyn Write,
-    doc: &crate::export::layout::LayoutResultDoc,
-) -> std::io::Result<()> {
+fn write_layout_summary(out: &mut dyn Write, doc: &LayoutResultDoc) -> std::io::Result<()> {
     writeln!(
         out,
         "case {}{}",
@@ -637,12 +651,24 @@ fn write_layout_summary(
     writeln!(out, "devices:")?;
     for d in &doc.devices {
         let params: Vec<String> = d
+            .device
             .parameters
             .iter()
-            .map(|(k, v)| format!("{k} {v:.5}{}", if d.free.contains(k) { "*" } else { "" }))
+            .map(|(k, v)| {
+                format!(
+                    "{k} {v:.5}{}",
+                    if d.device.free.contains(k) { "*" } else { "" }
+                )
+            })
             .collect();
-        writeln!(out, "  {} {}: {}", d.index, d.kind, params.join(", "))?;
-        if let Some(p) = &d.physical {
+        writeln!(
+            out,
+            "  {} {}: {}",
+            d.device.index,
+            d.device.kind,
+            params.join(", ")
+        )?;
+        if let Some(p) = &d.device.physical {
             let phys: Vec<String> = p.iter().map(|(k, v)| format!("{k} {v:.4e}")).collect();
             writeln!(out, "      {}", phys.join(", "))?;
         }

@@ -1,15 +1,22 @@
 //! `cabledamp spec RESULT.json --out DIR`: the specification of an earlier result, rebuilt
-//! from the case file it carries and its design (nothing is re-optimised).
+//! from the case file it carries and its design (nothing is re-optimised). A one-device
+//! result gives spec.json, spec.md, spec.csv and the figures; a several-device result (or a
+//! fixed `[[devices]]` case) the files `run --out` writes beside its result.json.
 
 use super::args::SpecArgs;
 use super::error::CliError;
 use super::output::command_line;
+use crate::case::devices::{LayoutCase, parse_layout_design};
 use crate::case::{Case, parse};
+use crate::export::layout::{
+    LayoutRecord, LayoutRefineDoc, LayoutResultDoc, LayoutSweepDoc, layout_doc, recorded_values,
+};
 use crate::export::write::OutputDir;
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SweepSummary, specification,
 };
 use crate::refine::Design;
+use crate::refine::layout::{LayoutProblem, LayoutResult};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -18,26 +25,12 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
     let not_json =
         |e: serde_json::Error| CliError::Input(format!("{file}: not a JSON document: {e}"));
     let doc: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
-    if doc.get("kind").and_then(serde_json::Value::as_str)
-        == Some(crate::export::layout::LAYOUT_RESULT_KIND)
-    {
+    if is_layout_result(&doc) {
         return Err(CliError::Input(format!(
-            "{file}: a several-device result: `run --out` wrote its spec.md; this command reads one-device results so far"
+            "{file}: a several-device result where one device's is read"
         )));
     }
-    let format = doc
-        .get("format")
-        .and_then(serde_json::Value::as_u64)
-        .ok_or_else(|| {
-            CliError::Input(format!(
-                "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
-            ))
-        })?;
-    if format > RESULT_FORMAT as u64 {
-        return Err(CliError::Input(format!(
-            "{file}: result format {format} was written by a newer cabledamp (this one reads format {RESULT_FORMAT})"
-        )));
-    }
+    check_format(&doc, file)?;
     if doc.get("cables").is_some() {
         let bridge: BridgeResultDoc = typed(text, file)?;
         Ok(bridge
@@ -50,6 +43,192 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
         let single: ResultDoc = typed(text, file)?;
         Ok(vec![(single, file.to_string())])
     }
+}
+
+/// Whether a result document is a several-device run's (`"kind": "several-devices"`).
+pub(super) fn is_layout_result(doc: &serde_json::Value) -> bool {
+    doc.get("kind").and_then(serde_json::Value::as_str)
+        == Some(crate::export::layout::LAYOUT_RESULT_KIND)
+}
+
+/// Refuses a document without a format (a one-device result; a several-device result
+/// before format 2 had none and reads as format 1) or with a newer one.
+fn check_format(doc: &serde_json::Value, file: &str) -> Result<(), CliError> {
+    let format = match doc.get("format") {
+        None if is_layout_result(doc) => 1,
+        _ => doc
+        .get("format")
+        .and_then(serde_json::Value::as_u64)
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
+            ))
+        })?,
+    };
+    if format > RESULT_FORMAT as u64 {
+        return Err(CliError::Input(format!(
+            "{file}: result format {format} was written by a newer cabledamp (this one reads formats up to {RESULT_FORMAT})"
+        )));
+    }
+    Ok(())
+}
+
+/// A several-device design read back: its case, the design evaluated with the verified
+/// solver, the stages the run recorded (None for a fixed case file) and the warnings.
+pub(super) struct LayoutEntry {
+    pub(super) case: LayoutCase,
+    pub(super) result: LayoutResult,
+    id: Option<String>,
+    recorded: Option<(LayoutSweepDoc, LayoutRefineDoc)>,
+    pub(super) warnings: Vec<String>,
+}
+
+/// The cables of a several-device result (one for a single cable), each read back.
+pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEntry>, CliError> {
+    let doc: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| CliError::Input(format!("{file}: not a JSON document: {e}")))?;
+    check_format(&doc, file)?;
+    let records: Vec<(LayoutRecord, String)> = if doc.get("cables").is_some() {
+        #[derive(serde::Deserialize)]
+        struct Bridge {
+            cables: Vec<LayoutRecord>,
+        }
+        let bridge: Bridge = typed(text, file)?;
+        bridge
+            .cables
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| (c, format!("{file}: cables[{i}]")))
+            .collect()
+    } else {
+        vec![(typed(text, file)?, file.to_string())]
+    };
+    records
+        .into_iter()
+        .map(|(r, label)| {
+            let case = parse_layout_design(&r.case_file, &format!("{label} (case_file)"))
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            let (values, warnings) = recorded_values(&case, &r.devices)
+                .map_err(|e| CliError::Input(format!("{label}: {e}")))?;
+            let result = layout_design(&case, values, &label)?;
+            Ok(LayoutEntry {
+                case,
+                result,
+                id: r.cable_id,
+                recorded: Some((r.sweep, r.refine)),
+                warnings,
+            })
+        })
+        .collect()
+}
+
+/// A several-device case file whose every parameter is fixed, read as a design; a free
+/// parameter is refused by name.
+pub(super) fn fixed_layout(text: &str, file: &str, command: &str) -> Result<LayoutEntry, CliError> {
+    let case = parse_layout_design(text, file).map_err(|e| CliError::Input(e.to_string()))?;
+    for t in &case.devices {
+        if let Some((name, _)) = t.params.iter().find(|(_, v)| v.is_free()) {
+            return Err(CliError::Input(format!(
+                "{file}: {}.{name} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)",
+                t.path
+            )));
+        }
+    }
+    let values = case.devices.iter().map(|t| t.nominal()).collect();
+    let result = layout_design(&case, values, file)?;
+    Ok(LayoutEntry {
+        case,
+        result,
+        id: None,
+        recorded: None,
+        warnings: Vec::new(),
+    })
+}
+
+/// The design of `values` on `case`, evaluated with the verified solver.
+fn layout_design(
+    case: &LayoutCase,
+    values: Vec<Vec<f64>>,
+    label: &str,
+) -> Result<LayoutResult, CliError> {
+    let evaluation = LayoutProblem::new(case)
+        .evaluate_values(values, true)
+        .map_err(|e| CliError::Input(format!("{label}: the design cannot be evaluated: {e}")))?;
+    Ok(LayoutResult::of_design(case, evaluation))
+}
+
+/// Whether a case file lists `[[devices]]`.
+pub(super) fn lists_devices(text: &str) -> bool {
+    crate::case::devices::lists_devices(text)
+}
+
+/// Whether a result file (JSON) is a several-device run's.
+pub(super) fn is_layout_text(text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|d| is_layout_result(&d))
+}
+
+/// `spec` of a several-device design: spec.json (the result document without the case
+/// file), spec.md and each free parameter's design curve, as `run --out` writes them.
+fn layout_spec(
+    entries: Vec<LayoutEntry>,
+    a: &SpecArgs,
+    staged: OutputDir,
+    out: &mut dyn Write,
+) -> Result<ExitCode, CliError> {
+    let command = command_line();
+    for e in &entries {
+        for w in &e.warnings {
+            let cable =
+                e.id.as_ref()
+                    .map_or(String::new(), |id| format!("cable {id}: "));
+            eprintln!("cabledamp: warning: {cable}{w}");
+        }
+    }
+    let docs: Vec<LayoutResultDoc> = entries
+        .iter()
+        .map(|e| {
+            let mut doc = layout_doc(&e.case, &e.result, &command);
+            doc.cable_id = e.id.clone();
+            if let Some((sweep, refine)) = &e.recorded {
+                doc.sweep = sweep.clone();
+                doc.refine = refine.clone();
+            }
+            doc
+        })
+        .collect();
+    let bridge = entries.len() > 1 || entries[0].id.is_some();
+    let met = entries
+        .iter()
+        .all(|e| e.result.requirement_met && e.result.limits_met && e.result.verified);
+    let json = if bridge {
+        serde_json::json!({
+            "format": RESULT_FORMAT,
+            "kind": crate::export::layout::LAYOUT_RESULT_KIND,
+            "command": command,
+            "requirement_met": met,
+            "cables": docs,
+        })
+    } else {
+        serde_json::to_value(&docs[0]).expect("a result document serialises")
+    };
+    let mut files = vec![(
+        "spec.json".to_string(),
+        serde_json::to_vec_pretty(&json).expect("JSON serialises"),
+    )];
+    let designs: Vec<(&LayoutCase, &LayoutResult)> =
+        entries.iter().map(|e| (&e.case, &e.result)).collect();
+    files.extend(super::run::layout_spec_files(&designs, &docs, bridge)?);
+    staged
+        .write(&files, &command)
+        .map_err(CliError::output("--out"))?;
+    for (name, _) in &files {
+        writeln!(out, "{}", a.out.join(name).display())?;
+    }
+    Ok(if met {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 /// A result document as its serde type; a field that does not fit is named by its path.
@@ -125,6 +304,13 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
+    if is_case_file(&a.result) && lists_devices(&text) {
+        let entry = fixed_layout(&text, &file, "spec")?;
+        return layout_spec(vec![entry], a, staged, out);
+    }
+    if !is_case_file(&a.result) && is_layout_text(&text) {
+        return layout_spec(read_layout_result(&text, &file)?, a, staged, out);
+    }
     let parsed = if is_case_file(&a.result) {
         let (case, design) = fixed_case(&text, &file, "spec")?;
         vec![Entry {

@@ -3,24 +3,29 @@
 //! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
 //! docs/model.md §7) sized on the first listed mode.
 
+use crate::case::VarSpec;
 use crate::case::devices::LayoutCase;
+use crate::case::rules::show;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
-use crate::export::result::BendingDoc;
+use crate::export::result::{BendingDoc, DeviceDoc, RESULT_FORMAT};
 use crate::model::forced::layout_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, PhysicalTmd};
 use crate::refine::layout::{LayoutProblem, LayoutResult};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// The format tag of a several-device result (readers of one-device results refuse it).
+/// The kind of a several-device result (its `devices` list has several entries, each with
+/// its own parameters; a one-device result's one entry rests on its `design`).
 pub const LAYOUT_RESULT_KIND: &str = "several-devices";
 
 /// A several-device `result.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct LayoutResultDoc {
+    /// [`RESULT_FORMAT`] of the writer.
+    pub format: u32,
     /// [`LAYOUT_RESULT_KIND`].
     pub kind: &'static str,
     /// The cable's id in a whole-bridge case.
@@ -130,21 +135,15 @@ pub struct LayoutObjectiveDoc {
     pub value: f64,
 }
 
-/// One device of the design.
+/// One device of the design: the entry every result lists ([`DeviceDoc`]) with the network,
+/// the loads and the MR element.
 #[derive(Clone, Debug, Serialize)]
 pub struct LayoutDeviceDoc {
-    /// Index in file order.
-    pub index: usize,
-    /// `tmd`, `viscous`, `inerter`, `spring`, `network`.
-    pub kind: &'static str,
-    /// Nondimensional parameters at the nominal tension (position = x/L first).
-    pub parameters: BTreeMap<&'static str, f64>,
-    /// The parameters the optimisation chose.
-    pub free: Vec<&'static str>,
+    /// Index, kind, parameters (which free) and physical values.
+    #[serde(flatten)]
+    pub device: DeviceDoc,
     /// The network as built.
     pub network: String,
-    /// Physical values, where the cable is physical.
-    pub physical: Option<BTreeMap<&'static str, f64>>,
     /// Loads per scenario and listed mode at the design amplitude.
     pub loads: Vec<LoadDoc>,
     /// The MR element, for a device with a dashpot, where the cable is physical.
@@ -236,10 +235,10 @@ pub struct LayoutModeDoc {
 }
 
 /// The sweep of a several-device run.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct LayoutSweepDoc {
-    /// Backend (always the CPU).
-    pub backend: &'static str,
+    /// Backend: `cpu`, `gpu`, or `none` for a fixed design (0 points).
+    pub backend: String,
     /// The free parameters, each with its bounds.
     pub axes: Vec<AxisDoc>,
     /// Values per axis.
@@ -255,7 +254,7 @@ pub struct LayoutSweepDoc {
 }
 
 /// One free parameter.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AxisDoc {
     /// `devices[0].position`.
     pub name: String,
@@ -268,7 +267,7 @@ pub struct AxisDoc {
 }
 
 /// The refinement of a several-device run.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct LayoutRefineDoc {
     /// Candidates refined.
     pub candidates: usize,
@@ -289,11 +288,14 @@ fn physical_values(
     t: &DeviceTemplate,
     values: &[f64],
     p: &CableProperties,
-) -> BTreeMap<&'static str, f64> {
+) -> BTreeMap<String, f64> {
     let get = |name: &str| t.value(values, name);
     let t_over_l = p.tension_n / p.length_m;
     let mut out = BTreeMap::new();
-    out.insert("position_m", get("position").unwrap_or(0.0) * p.length_m);
+    out.insert(
+        "position_m".into(),
+        get("position").unwrap_or(0.0) * p.length_m,
+    );
     let ratio = get("mass_ratio").or(get("inertance_ratio"));
     if let (Some(r), Some(nu), Some(eta)) = (ratio, get("freq_ratio"), get("damping_ratio")) {
         // A tuned inerter's inertance takes the TMD mass's place in the same algebra.
@@ -303,13 +305,13 @@ fn physical_values(
         } else {
             "inertance_kg"
         };
-        out.insert(mass, tuned.mass_kg);
-        out.insert("stiffness_n_per_m", tuned.stiffness_n_per_m);
-        out.insert("damping_n_s_per_m", tuned.damping_n_s_per_m);
+        out.insert(mass.into(), tuned.mass_kg);
+        out.insert("stiffness_n_per_m".into(), tuned.stiffness_n_per_m);
+        out.insert("damping_n_s_per_m".into(), tuned.damping_n_s_per_m);
     }
     if let Some(xi) = get("viscous_coef") {
         out.insert(
-            "damping_n_s_per_m",
+            "damping_n_s_per_m".into(),
             crate::model::viscous_coefficient_n_s_per_m(p, xi),
         );
     }
@@ -319,7 +321,7 @@ fn physical_values(
         ("stiffness", "stiffness_n_per_m"),
     ] {
         if let Some(k) = get(nd) {
-            out.insert(phys, k * t_over_l);
+            out.insert(phys.into(), k * t_over_l);
         }
     }
     out
@@ -451,28 +453,31 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
                 })
             });
             LayoutDeviceDoc {
-                index: i,
-                kind: t.kind,
-                parameters: t
-                    .params
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .zip(values.iter().copied())
-                    .collect(),
-                free: t
-                    .params
-                    .iter()
-                    .filter(|(_, v)| v.is_free())
-                    .map(|(n, _)| *n)
-                    .collect(),
+                device: DeviceDoc {
+                    index: i,
+                    kind: t.kind.to_string(),
+                    parameters: t
+                        .params
+                        .iter()
+                        .map(|(n, _)| n.to_string())
+                        .zip(values.iter().copied())
+                        .collect(),
+                    free: t
+                        .params
+                        .iter()
+                        .filter(|(_, v)| v.is_free())
+                        .map(|(n, _)| n.to_string())
+                        .collect(),
+                    physical: physical.map(|p| physical_values(t, values, &p)),
+                },
                 network: network.describe(),
-                physical: physical.map(|p| physical_values(t, values, &p)),
                 loads: std::mem::take(&mut loads[i]),
                 mr,
             }
         })
         .collect();
     LayoutResultDoc {
+        format: RESULT_FORMAT,
         kind: LAYOUT_RESULT_KIND,
         cable_id: None,
         case: case.name.clone(),
@@ -503,7 +508,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         }),
         verified: r.verified,
         sweep: LayoutSweepDoc {
-            backend: r.sweep.backend,
+            backend: r.sweep.backend.to_string(),
             axes: problem
                 .axes
                 .iter()
@@ -541,12 +546,13 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# Damper specification: {}{} ({} devices)\n",
+        "# Damper specification: {}{} ({} device{})\n",
         doc.case,
         doc.cable_id
             .as_ref()
             .map_or(String::new(), |id| format!(", cable {id}")),
-        doc.devices.len()
+        doc.devices.len(),
+        if doc.devices.len() == 1 { "" } else { "s" }
     );
     if let Some(d) = &doc.description {
         let _ = writeln!(s, "{d}\n");
@@ -572,20 +578,24 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
         );
     }
     for d in &doc.devices {
-        let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
+        let _ = writeln!(s, "## Device {}: {}\n", d.device.index, d.device.kind);
         let _ = writeln!(s, "Network: `{}`\n", d.network);
         let _ = writeln!(
             s,
             "| quantity | value | chosen by the optimiser |\n|---|---|---|"
         );
-        for (k, v) in &d.parameters {
+        for (k, v) in &d.device.parameters {
             let _ = writeln!(
                 s,
                 "| {k} | {v:.6} | {} |",
-                if d.free.contains(k) { "yes" } else { "fixed" }
+                if d.device.free.contains(k) {
+                    "yes"
+                } else {
+                    "fixed"
+                }
             );
         }
-        if let Some(p) = &d.physical {
+        if let Some(p) = &d.device.physical {
             for (k, v) in p {
                 let _ = writeln!(s, "| {k} | {v:.6e} | |");
             }
@@ -661,16 +671,23 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
         }
         let _ = writeln!(s);
     }
+    let stages = if doc.sweep.points == 0 {
+        "Design fixed by the case: no sweep, no refinement.".to_string()
+    } else {
+        format!(
+            "Sweep: {} points over {} free parameters on the {} in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.",
+            doc.sweep.points,
+            doc.sweep.axes.len(),
+            doc.sweep.backend.to_uppercase(),
+            doc.sweep.seconds,
+            doc.sweep.failed,
+            doc.refine.candidates,
+            doc.refine.seconds,
+        )
+    };
     let _ = writeln!(
         s,
-        "Loads are amplitudes at the design amplitude of the cable's antinode in each mode; the stroke of a device to ground is its whole displacement (its dashpot's, with a support spring in series, is smaller).\n\nSweep: {} points over {} free parameters on the {} in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.\n\nCommand: `{}`",
-        doc.sweep.points,
-        doc.sweep.axes.len(),
-        doc.sweep.backend.to_uppercase(),
-        doc.sweep.seconds,
-        doc.sweep.failed,
-        doc.refine.candidates,
-        doc.refine.seconds,
+        "Loads are amplitudes at the design amplitude of the cable's antinode in each mode; the stroke of a device to ground is its whole displacement (its dashpot's, with a support spring in series, is smaller).\n\n{stages}\n\nCommand: `{}`",
         doc.command
     );
     s
@@ -743,4 +760,72 @@ pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String,
         out.push((format!("device-{}-{param}.svg", axis.device), fig));
     }
     out
+}
+
+/// The parameter values a result records for `case`'s devices (its `devices` list), per
+/// device aligned with [`DeviceTemplate::params`]; an entry that does not fit the case (a
+/// count, a kind, a parameter missing) is an error naming it. The second part warns of
+/// values the case would not have chosen: a free one outside its range, a fixed one changed.
+pub fn recorded_values(
+    case: &LayoutCase,
+    devices: &[DeviceDoc],
+) -> Result<(Vec<Vec<f64>>, Vec<String>), String> {
+    if devices.len() != case.devices.len() {
+        return Err(format!(
+            "devices: {} entries for the case file's {} devices",
+            devices.len(),
+            case.devices.len()
+        ));
+    }
+    let mut values = Vec::with_capacity(devices.len());
+    let mut warnings = Vec::new();
+    for (i, (t, d)) in case.devices.iter().zip(devices).enumerate() {
+        if d.kind != t.kind {
+            return Err(format!(
+                "devices[{i}].kind is `{}` but the case file's {}.kind is `{}`",
+                d.kind, t.path, t.kind
+            ));
+        }
+        let mut v = Vec::with_capacity(t.params.len());
+        for (name, spec) in &t.params {
+            let x = *d
+                .parameters
+                .get(*name)
+                .ok_or_else(|| format!("devices[{i}].parameters.{name} is missing"))?;
+            match *spec {
+                VarSpec::Free { lo, hi } if !(lo..=hi).contains(&x) => warnings.push(format!(
+                    "devices[{i}].parameters.{name} = {} is outside the case's range [{}, {}]",
+                    show(x),
+                    show(lo),
+                    show(hi)
+                )),
+                VarSpec::Fixed(f) if f != x => warnings.push(format!(
+                    "devices[{i}].parameters.{name} = {} differs from the case's fixed {}",
+                    show(x),
+                    show(f)
+                )),
+                _ => {}
+            }
+            v.push(x);
+        }
+        values.push(v);
+    }
+    Ok((values, warnings))
+}
+
+/// What `spec` and `simulate` read back from a several-device result: the case file, the
+/// devices' parameters and what the run's stages did (the rest is recomputed).
+#[derive(Clone, Debug, Deserialize)]
+pub struct LayoutRecord {
+    /// The cable's id in a whole-bridge case.
+    #[serde(default)]
+    pub cable_id: Option<String>,
+    /// The devices, in file order.
+    pub devices: Vec<DeviceDoc>,
+    /// The sweep.
+    pub sweep: LayoutSweepDoc,
+    /// The refinement.
+    pub refine: LayoutRefineDoc,
+    /// The case file (a bridge's: each cable's standalone case).
+    pub case_file: String,
 }

@@ -4,7 +4,9 @@
 //!
 //! One serde type, [`ResultDoc`] (a whole bridge: [`BridgeResultDoc`]), is written by `run`
 //! and read back by `spec`. Its `format` number says which version of the document it is;
-//! a later version that changes a field's meaning raises it.
+//! a later version that changes a field's meaning raises it. Format 2 lists the design's
+//! devices as every result lists them ([`DeviceDoc`], the same entry a device list's result
+//! carries), beside the one device's `device` and `design` of format 1.
 
 use crate::case::{Case, CaseBending, CaseCable, VarName, VarSpec, rules};
 use crate::model::limits::{self, Range};
@@ -14,14 +16,32 @@ use crate::refine::motion::{ACTIVE_TOL, Motion, Quantity};
 use crate::refine::{CaseResult, Design, DeviceDesign, PhysicalDesign, Scenario};
 use crate::roots::{Label, ModeStatus, Spectrum};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
     case.cable.physical().map(|cable| design.physical(cable, s))
 }
 
-/// The version of the result document this build writes and reads.
-pub const RESULT_FORMAT: u32 = 1;
+/// The version of the result document this build writes (it reads every version up to it).
+pub const RESULT_FORMAT: u32 = 2;
+
+/// One device of a design as every result lists it (format 2): a one-device result's only
+/// entry, each entry of a device list's.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeviceDoc {
+    /// Index in file order (0 for a one-device case).
+    pub index: usize,
+    /// `tmd`, `viscous`, `inerter`, `spring`, `network`.
+    pub kind: String,
+    /// Nondimensional parameters at the nominal tension (position = x/L).
+    pub parameters: BTreeMap<String, f64>,
+    /// The parameters the optimisation chose.
+    pub free: Vec<String>,
+    /// Physical values, where the cable is physical: positions in m, masses and inertances
+    /// in kg, stiffnesses in N/m, dashpots in N·s/m.
+    pub physical: Option<BTreeMap<String, f64>>,
+}
 
 /// The result of one cable's `run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,6 +61,9 @@ pub struct ResultDoc {
     pub device: DeviceKind,
     /// The design at the nominal tension.
     pub design: DesignDoc,
+    /// The design's devices (format 2; one here): the list every result carries.
+    #[serde(default)]
+    pub devices: Vec<DeviceDoc>,
     /// The modes at the nominal tension (damper mode first).
     pub modes: Vec<ModeDoc>,
     /// Every tension scenario.
@@ -472,6 +495,36 @@ fn design_doc(case: &Case, design: &Design, nominal: usize) -> DesignDoc {
     }
 }
 
+/// The one device of `design` as the list entry every result carries.
+fn device_doc(case: &Case, design: &DesignDoc) -> DeviceDoc {
+    let nondimensional = [
+        ("position", Some(design.position)),
+        ("mass_ratio", design.mass_ratio),
+        ("freq_ratio", design.freq_ratio),
+        ("damping_ratio", design.damping_ratio),
+        ("viscous_coef", design.viscous_coef),
+    ];
+    let physical = [
+        ("position_m", design.position_m),
+        ("mass_kg", design.mass_kg),
+        ("stiffness_n_per_m", design.stiffness_n_per_m),
+        ("damping_n_s_per_m", design.damping_n_s_per_m),
+    ];
+    let present = |pairs: &[(&str, Option<f64>)]| -> BTreeMap<String, f64> {
+        pairs
+            .iter()
+            .filter_map(|(k, v)| v.map(|v| (k.to_string(), v)))
+            .collect()
+    };
+    DeviceDoc {
+        index: 0,
+        kind: case.device.key().to_string(),
+        parameters: present(&nondimensional),
+        free: case.free().map(|v| v.name.key().to_string()).collect(),
+        physical: case.cable.physical().map(|_| present(&physical)),
+    }
+}
+
 /// The result document of one case.
 pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &str) -> ResultDoc {
     let nominal = crate::refine::nominal_scenario(&result.scenarios);
@@ -529,6 +582,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         },
         device: case.device,
         design: design_doc(case, design, nominal),
+        devices: vec![device_doc(case, &design_doc(case, design, nominal))],
         modes: modes_doc(&result.spectra[nominal], &result.scenarios[nominal]),
         scenarios,
         adaptive_damping: case.adaptive_damping,

@@ -299,7 +299,26 @@ impl<'a> LayoutProblem<'a> {
     /// solver and every layout is scanned for static instability; without, from the sweep's
     /// screen ([`screen_modes`]), scanned only where a stiffness may be negative.
     pub fn evaluate(&self, u: &[f64], verify: bool) -> Result<LayoutEvaluation, String> {
-        let values = self.values(u);
+        self.evaluated(u.to_vec(), self.values(u), verify)
+    }
+
+    /// The design of parameter `values` (per device, aligned with its
+    /// [`DeviceTemplate::params`]) in every scenario, as [`Self::evaluate`] (`u` from the
+    /// values): a result's design read back, or a fixed case's.
+    pub fn evaluate_values(
+        &self,
+        values: Vec<Vec<f64>>,
+        verify: bool,
+    ) -> Result<LayoutEvaluation, String> {
+        self.evaluated(self.unit(&values), values, verify)
+    }
+
+    fn evaluated(
+        &self,
+        u: Vec<f64>,
+        values: Vec<Vec<f64>>,
+        verify: bool,
+    ) -> Result<LayoutEvaluation, String> {
         let objective = &self.case.objective;
         let count = solved_modes(self.case);
         let pieces_of = objective.pieces();
@@ -329,9 +348,9 @@ impl<'a> LayoutProblem<'a> {
                 zeta,
             });
         }
-        let mass = self.mass(&values, u).0;
+        let mass = self.mass(&values, &u).0;
         let mut e = LayoutEvaluation {
-            u: u.to_vec(),
+            u,
             values,
             scenarios,
             pieces,
@@ -1160,27 +1179,47 @@ pub fn run_layout(
                 .map_err(|e| LayoutRunError::NothingEvaluated(first_error.unwrap_or(e)))?
         }
     };
-    let margin = case.requirement.map(|q| {
-        evaluation
-            .scenarios
-            .iter()
-            .flat_map(|s| {
-                s.zeta
-                    .iter()
-                    .map(|z| z.unwrap_or(f64::NEG_INFINITY) - q.zeta)
-            })
-            .fold(f64::INFINITY, f64::min)
-    });
-    let verified = evaluation.verified();
     Ok(LayoutResult {
-        objective: evaluation.objective(case.objective.kind),
-        requirement_met: margin.is_none_or(|m| m >= 0.0),
-        limits_met: evaluation.limits.iter().all(|&g| g >= -LIMIT_TOL),
-        margin,
-        verified,
-        evaluation,
         sweep: sweep_result,
         candidates,
         refine_seconds,
+        ..LayoutResult::of_design(case, evaluation)
     })
+}
+
+impl LayoutResult {
+    /// A design evaluated on its own, with the verified solver ([`LayoutProblem::evaluate`]
+    /// with `verify`), against the case's requirement and limits: no sweep (0 points) and
+    /// no refinement. `run` adds its stages to it; `spec` and `simulate` read a result's or
+    /// a fixed case's design back through it.
+    pub fn of_design(case: &LayoutCase, evaluation: LayoutEvaluation) -> Self {
+        let margin = case.requirement.map(|q| {
+            evaluation
+                .scenarios
+                .iter()
+                .flat_map(|s| {
+                    s.zeta
+                        .iter()
+                        .map(|z| z.unwrap_or(f64::NEG_INFINITY) - q.zeta)
+                })
+                .fold(f64::INFINITY, f64::min)
+        });
+        LayoutResult {
+            objective: evaluation.objective(case.objective.kind),
+            requirement_met: margin.is_none_or(|m| m >= 0.0),
+            limits_met: evaluation.limits.iter().all(|&g| g >= -LIMIT_TOL),
+            margin,
+            verified: evaluation.verified(),
+            evaluation,
+            sweep: LayoutSweep {
+                backend: "none",
+                points: 0,
+                failed: 0,
+                best: Vec::new(),
+                seconds: 0.0,
+            },
+            candidates: Vec::new(),
+            refine_seconds: 0.0,
+        }
+    }
 }

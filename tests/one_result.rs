@@ -1,0 +1,242 @@
+//! One result document that every command reads: `spec` (and `simulate`) on the result of
+//! every shipped case, one device or a device list, and on every fixed configuration; the
+//! result's format and its `devices` list.
+
+use crate::cli::{cabledamp, case_path, read_json, succeeds};
+use std::path::Path;
+
+/// Every shipped case file, by name.
+fn shipped_cases() -> Vec<String> {
+    let dir = format!("{}/cases", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Every shipped fixed configuration (`cases/systems/`), as paths.
+fn shipped_systems() -> Vec<String> {
+    let dir = format!("{}/cases/systems", env!("CARGO_MANIFEST_DIR"));
+    let mut paths: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().display().to_string())
+        .filter(|p| p.ends_with(".toml"))
+        .collect();
+    paths.sort();
+    paths
+}
+
+fn run_out(case: &str, out: &Path) {
+    let run = cabledamp(&[
+        "run",
+        case,
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(run.status.code(), Some(0 | 1)),
+        "{case}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+/// The files of a directory (without the writer's marker), sorted.
+fn files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    names
+}
+
+/// A text without its lines that record the command.
+fn without_command(text: &str) -> String {
+    text.lines()
+        .filter(|l| !l.contains("cabledamp run") && !l.contains("cabledamp spec"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn spec_reads_the_result_of_every_shipped_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = shipped_cases();
+    assert!(cases.len() >= 12, "{cases:?}");
+    let mut lists = 0;
+    for name in &cases {
+        let first = dir.path().join(format!("{name}-run"));
+        run_out(&case_path(name), &first);
+        let result = read_json(&first.join("result.json"));
+        assert_eq!(result["format"], 2, "{name}");
+        // Every result lists its devices, one entry per device of each cable.
+        let cables = match result["cables"].as_array() {
+            Some(c) => c.clone(),
+            None => vec![result.clone()],
+        };
+        for c in &cables {
+            let devices = c["devices"].as_array().unwrap_or_else(|| panic!("{name}"));
+            assert!(!devices.is_empty(), "{name}");
+            for (i, d) in devices.iter().enumerate() {
+                assert_eq!(d["index"], i, "{name}");
+                assert!(d["parameters"]["position"].as_f64().is_some(), "{name}");
+                assert!(d["kind"].as_str().is_some(), "{name}");
+            }
+        }
+        let several = result["kind"] == "several-devices";
+        lists += several as usize;
+        let again = dir.path().join(format!("{name}-spec"));
+        let spec = cabledamp(&[
+            "spec",
+            first.join("result.json").to_str().unwrap(),
+            "--out",
+            again.to_str().unwrap(),
+        ]);
+        assert!(
+            matches!(spec.status.code(), Some(0 | 1)),
+            "{name}: {}",
+            String::from_utf8_lossy(&spec.stderr)
+        );
+        // The specification `run` wrote, rebuilt from the result alone.
+        let md = |d: &Path| without_command(&std::fs::read_to_string(d.join("spec.md")).unwrap());
+        assert_eq!(md(&first), md(&again), "{name}: spec.md");
+        for f in files(&first).iter().filter(|f| f.ends_with(".svg")) {
+            assert_eq!(
+                std::fs::read(first.join(f)).unwrap(),
+                std::fs::read(again.join(f)).unwrap(),
+                "{name}: {f}"
+            );
+        }
+        if several {
+            let mut expected = files(&first);
+            expected.retain(|f| f != "result.json");
+            expected.push("spec.json".into());
+            expected.sort();
+            assert_eq!(files(&again), expected, "{name}");
+            let doc = read_json(&again.join("spec.json"));
+            assert_eq!(doc["devices"], result["devices"], "{name}: devices");
+            assert_eq!(doc["objective"], result["objective"], "{name}: objective");
+            assert_eq!(doc["sweep"], result["sweep"], "{name}: the run's sweep");
+        }
+    }
+    assert_eq!(lists, 3, "the shipped device-list cases");
+}
+
+#[test]
+fn spec_reads_every_fixed_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    for path in shipped_systems() {
+        let out = dir.path().join(Path::new(&path).file_stem().unwrap());
+        succeeds(&["spec", &path, "--out", out.to_str().unwrap()]);
+        let md = std::fs::read_to_string(out.join("spec.md")).unwrap();
+        assert!(
+            md.contains("Design fixed by the case: no sweep, no refinement."),
+            "{path}: {md}"
+        );
+        assert!(md.contains("over cable modes [1, 2, 3]"), "{path}");
+        let doc = read_json(&out.join("spec.json"));
+        assert_eq!(doc["verified"], true, "{path}");
+        assert_eq!(doc["sweep"]["points"], 0, "{path}");
+        assert!(doc["devices"][0]["free"].as_array().unwrap().is_empty());
+    }
+    // A free parameter is refused by name, and nothing is written.
+    let out = dir.path().join("free");
+    let s = cabledamp(&[
+        "spec",
+        &case_path("tmd-plus-anchorage-viscous"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(s.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&s.stderr);
+    assert!(stderr.contains("devices[0].position is free"), "{stderr}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_device_list_result_that_does_not_fit_its_case_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("run");
+    run_out(&case_path("tmd-plus-anchorage-viscous"), &first);
+    let result = read_json(&first.join("result.json"));
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit, &str); 5] = [
+        (
+            "position",
+            |d| d["devices"][0]["parameters"]["position"] = 1.5.into(),
+            "position 1.5 is not inside (0, 1)",
+        ),
+        (
+            "missing",
+            |d| {
+                d["devices"][0]["parameters"]
+                    .as_object_mut()
+                    .unwrap()
+                    .remove("freq_ratio");
+            },
+            "devices[0].parameters.freq_ratio is missing",
+        ),
+        (
+            "kind",
+            |d| d["devices"][0]["kind"] = "viscous".into(),
+            "devices[0].kind is `viscous`",
+        ),
+        (
+            "count",
+            |d| {
+                d["devices"].as_array_mut().unwrap().pop();
+            },
+            "devices: 1 entries for the case file's 2 devices",
+        ),
+        (
+            "format",
+            |d| d["format"] = 3.into(),
+            "result format 3 was written by a newer cabledamp",
+        ),
+    ];
+    for (name, edit, message) in edits {
+        let mut doc = result.clone();
+        edit(&mut doc);
+        let path = dir.path().join(format!("{name}.json"));
+        std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+        let out = dir.path().join(format!("{name}-out"));
+        let s = cabledamp(&[
+            "spec",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(s.status.code(), Some(2), "{name}");
+        let stderr = String::from_utf8_lossy(&s.stderr);
+        assert!(stderr.contains(message), "{name}: {stderr}");
+        assert!(!out.exists(), "{name}");
+    }
+    // A value the case would not have chosen is read, with a warning.
+    let mut doc = result.clone();
+    doc["devices"][0]["parameters"]["freq_ratio"] = 1.4.into();
+    let path = dir.path().join("outside.json");
+    std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let out = dir.path().join("outside-out");
+    let s = cabledamp(&[
+        "spec",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&s.stderr);
+    assert!(
+        stderr.contains(
+            "devices[0].parameters.freq_ratio = 1.4 is outside the case's range [0.8, 1.3]"
+        ),
+        "{stderr}"
+    );
+    assert!(out.join("spec.md").is_file());
+}
