@@ -36,6 +36,7 @@ fn seconds(element: MrModel) -> (f64, [usize; 2]) {
         sensors: vec![0.5],
         lqr_weight: 1.0,
         histories: false,
+        beside: Default::default(),
     };
     let prep = prepare(&case, &design, &setup).unwrap();
     let law = Law {

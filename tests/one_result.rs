@@ -240,3 +240,127 @@ fn a_device_list_result_that_does_not_fit_its_case_is_refused() {
     );
     assert!(out.join("spec.md").is_file());
 }
+
+#[test]
+fn simulate_reads_the_result_of_every_shipped_case() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in shipped_cases() {
+        let first = dir.path().join(&name);
+        run_out(&case_path(&name), &first);
+        let result = read_json(&first.join("result.json"));
+        let path = first.join("result.json");
+        let mut args = vec![
+            "simulate".to_string(),
+            path.display().to_string(),
+            "--duration-s".into(),
+            "1".into(),
+            "--quiet".into(),
+            "--json".into(),
+        ];
+        // The cable bends where its scenarios say so (a bridge's table may give EI).
+        let bends = std::fs::read_to_string(&path)
+            .unwrap()
+            .contains("\"bending\": {");
+        if let Some(cables) = result["cables"].as_array() {
+            args.push("--cable".into());
+            args.push(cables[0]["cable_id"].as_str().unwrap().into());
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let s = cabledamp(&refs);
+        let stderr = String::from_utf8_lossy(&s.stderr);
+        if bends {
+            // The time domain has no bending stiffness: refused with the reason.
+            assert_eq!(s.status.code(), Some(2), "{name}");
+            assert!(
+                stderr.contains("without bending stiffness"),
+                "{name}: {stderr}"
+            );
+            continue;
+        }
+        assert_eq!(s.status.code(), Some(0), "{name}: {stderr}");
+        let doc: serde_json::Value = serde_json::from_slice(&s.stdout).unwrap();
+        let run = &doc["runs"][0];
+        assert!(
+            run["energy_balance"].as_f64().unwrap().abs() < 1e-6,
+            "{name}: {}",
+            run["energy_balance"]
+        );
+        assert_eq!(
+            doc["beside"].as_array().map_or(0, Vec::len) + 1,
+            result["devices"].as_array().unwrap().len(),
+            "{name}: every device of the list is simulated"
+        );
+    }
+}
+
+#[test]
+fn a_device_list_decays_at_its_verified_damping() {
+    // The time domain (Galerkin cable, the devices as masses, dashpots and springs, ζ from
+    // the energy lost per cycle) against the transfer-matrix roots of the same list, with the
+    // same cable damping on both sides.
+    let dir = tempfile::tempdir().unwrap();
+    let mut inputs: Vec<(String, bool)> = Vec::new();
+    for name in [
+        "tmd-plus-anchorage-viscous",
+        "two-end-viscous",
+        "inerter-anchorage",
+    ] {
+        let first = dir.path().join(name);
+        run_out(&case_path(name), &first);
+        inputs.push((first.join("result.json").display().to_string(), false));
+    }
+    inputs.extend(shipped_systems().into_iter().map(|p| (p, true)));
+    for (input, fixed) in inputs {
+        let spec_out = dir.path().join(format!("spec-{}", inputs_key(&input)));
+        let s = cabledamp(&["spec", &input, "--out", spec_out.to_str().unwrap()]);
+        assert!(matches!(s.status.code(), Some(0 | 1)), "{input}");
+        let spec = read_json(&spec_out.join("spec.json"));
+        let mode = spec["objective"]["modes"][0].as_u64().unwrap();
+        let expected = spec["scenarios"][0]["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["mode"] == mode)
+            .unwrap()["zeta"]
+            .as_f64()
+            .unwrap();
+        let text = if fixed {
+            std::fs::read_to_string(&input).unwrap()
+        } else {
+            read_json(Path::new(&input))["case_file"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        };
+        let mut args = vec!["simulate", &input, "--duration-s", "8", "--quiet", "--json"];
+        if !text.contains("intrinsic_damping_ratio") {
+            args.extend(["--cable-damping-ratio", "0"]);
+        }
+        let s = cabledamp(&args);
+        assert_eq!(
+            s.status.code(),
+            Some(0),
+            "{input}: {}",
+            String::from_utf8_lossy(&s.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&s.stdout).unwrap();
+        let run = &doc["runs"][0];
+        let zeta = run["decay"][0]["zeta"].as_f64().unwrap();
+        assert!(
+            (zeta - expected).abs() < 3e-3 * expected,
+            "{input}: mode {mode}: simulated ζ {zeta} against the verified {expected}"
+        );
+        assert!(run["energy_balance"].as_f64().unwrap().abs() < 1e-6);
+        let beside = doc["beside"].as_array().unwrap().len();
+        if beside > 0 {
+            assert!(
+                run["beside_dissipated_j"].as_f64().unwrap() > 0.0,
+                "{input}"
+            );
+        }
+    }
+}
+
+fn inputs_key(path: &str) -> String {
+    path.replace(['/', '.'], "_")
+}

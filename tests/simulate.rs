@@ -38,6 +38,7 @@ pub fn setup(excitation: Excitation, element: Option<MrModel>, duration_s: f64) 
         sensors: vec![0.3, 0.5],
         lqr_weight: 1e-4,
         histories: false,
+        beside: Default::default(),
     }
 }
 

@@ -79,14 +79,16 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
 pub const DEFAULT_MODES: usize = 3;
 
 /// Parses and checks a several-device case whose parameters may all be fixed: a fixed
-/// configuration for `spec` and `simulate`, or a result's case read back. Without an
-/// `[objective]`, the objective is the weakest of cable modes 1 to [`DEFAULT_MODES`].
+/// configuration for `spec` and `simulate`, or a result's case read back. A fixed one
+/// without an `[objective]` reports the weakest of cable modes 1 to [`DEFAULT_MODES`].
 pub fn parse_layout_design(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
     let file = read_devices(text, source, true)?;
     let mut table = file.table.clone();
     table.remove("devices");
-    if !table.contains_key("objective") {
-        // A fixed configuration reports the weakest of the first cable modes.
+    let fixed = !file.templates.iter().any(DeviceTemplate::has_free);
+    if fixed && !table.contains_key("objective") {
+        // A fixed configuration reports the weakest of the first cable modes (a case to
+        // optimise must say what for).
         let mut objective = toml::Table::new();
         objective.insert("kind".into(), toml::Value::String("max-min-damping".into()));
         objective.insert(

@@ -672,6 +672,9 @@ pub enum ExcitationChoice {
 pub struct SimulateArgs {
     /// A case file with a fixed design, or a result.json of `run`.
     pub input: std::path::PathBuf,
+    /// The cable of a whole-bridge result, by its id.
+    #[arg(long, value_name = "ID")]
+    pub cable: Option<String>,
     /// The MR element's model (default: the case's [mr], else the design's dashpot).
     #[arg(long, value_enum)]
     pub mr_model: Option<MrModelChoice>,

@@ -13,6 +13,8 @@ use crate::export::sheet::sig;
 use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Design, nominal_scenario, scenarios};
+use crate::simulate::Beside;
+use crate::simulate::system::PassiveKind;
 use crate::simulate::{
     BatchPoint, Control, DecayPoint, Excitation, Law, Prepared, Run, Setup, active_gain, lqg_for,
     predicted, prepare, run as simulate_run,
@@ -22,23 +24,226 @@ use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 
-/// The case and the design of the input file.
-fn load(a: &SimulateArgs) -> Result<(Case, Design), CliError> {
+/// A device list's design as simulate takes it: the device that carries the element, as a
+/// one-device case and design, and the others beside it.
+struct List {
+    /// The element's device (index in file order).
+    element: usize,
+    /// The others, linear as designed.
+    beside: Vec<(f64, PassiveKind)>,
+    /// The list's cable modes at the nominal tension: (number, S).
+    roots: Vec<(usize, crate::model::Complex<f64>)>,
+}
+
+/// The case and the design of the input file (for a device list, its element's device's,
+/// and the list).
+fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<List>), CliError> {
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    if a.input.extension().is_some_and(|e| e == "json") {
+    let json = a.input.extension().is_some_and(|e| e == "json");
+    if (json && super::spec::is_layout_text(&text)) || (!json && super::spec::lists_devices(&text))
+    {
+        let entries = if json {
+            super::spec::read_layout_result(&text, &file)?
+        } else {
+            vec![super::spec::fixed_layout(&text, &file, "simulate")?]
+        };
+        let ids: Vec<Option<String>> = entries.iter().map(|e| e.id.clone()).collect();
+        let pick = one_cable(a, &file, &ids)?;
+        let entry = entries.into_iter().nth(pick).expect("picked from the list");
+        for w in &entry.warnings {
+            eprintln!("cabledamp: warning: {w}");
+        }
+        let (case, design, list) = one_of_list(&entry, &file)?;
+        return Ok((case, design, Some(list)));
+    }
+    if json {
         let entries = super::spec::read_result(&text, &file)?;
-        if entries.len() != 1 {
+        let ids: Vec<Option<String>> = entries.iter().map(|e| e.0.cable_id.clone()).collect();
+        let pick = one_cable(a, &file, &ids)?;
+        let e = super::spec::entry(&entries[pick].0, &entries[pick].1)?;
+        return Ok((e.case, e.design, None));
+    }
+    let (case, design) = super::spec::fixed_case(&text, &file, "simulate")?;
+    Ok((case, design, None))
+}
+
+/// The cable of a result that simulate takes: the only one, or `--cable ID` of a bridge's.
+fn one_cable(a: &SimulateArgs, file: &str, ids: &[Option<String>]) -> Result<usize, CliError> {
+    let known = || {
+        ids.iter()
+            .flatten()
+            .map(String::as_str)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match &a.cable {
+        None if ids.len() == 1 => Ok(0),
+        None => Err(CliError::Input(format!(
+            "{file}: a whole-bridge result of {} cables: say which with --cable ID (one of {})",
+            ids.len(),
+            known()
+        ))),
+        Some(id) => ids
+            .iter()
+            .position(|c| c.as_deref() == Some(id.as_str()))
+            .ok_or_else(|| {
+                CliError::Input(format!(
+                    "--cable: `{}` is not a cable of {file} (its cables: {})",
+                    crate::case::rules::printable(id),
+                    if ids.iter().all(Option::is_none) {
+                        "one, without an id".to_string()
+                    } else {
+                        known()
+                    }
+                ))
+            }),
+    }
+}
+
+/// A device list as simulate takes it: the element goes in the first TMD (or tuned inerter,
+/// whose inertance the same equations take as the mass), else the first plain viscous
+/// damper; that device becomes a one-device case and design (the list's case file with
+/// `[device]` and `[design]` in place of `[[devices]]`), every other device is linear
+/// beside it.
+fn one_of_list(
+    entry: &super::spec::LayoutEntry,
+    file: &str,
+) -> Result<(Case, Design, List), CliError> {
+    let case = &entry.case;
+    let values = &entry.result.evaluation.values;
+    let cable = *case.cable.physical().ok_or_else(|| {
+        CliError::Input(
+            "simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)".into(),
+        )
+    })?;
+    let plain = |i: usize| {
+        let t = &case.devices[i];
+        t.kind == "viscous"
+            && t.value(&values[i], "support_stiffness").is_none()
+            && t.value(&values[i], "parallel_stiffness")
+                .is_none_or(|k| k == 0.0)
+    };
+    let n = case.devices.len();
+    let element = (0..n)
+        .find(|&i| matches!(case.devices[i].kind, "tmd" | "inerter"))
+        .or_else(|| (0..n).find(|&i| plain(i)))
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: no device can carry the element: simulate puts it in a TMD, a tuned inerter or a viscous damper without springs"
+            ))
+        })?;
+    let t = &case.devices[element];
+    let get = |name: &str| t.value(&values[element], name);
+    let mut table: toml::Table = entry
+        .text
+        .strip_prefix('\u{feff}')
+        .unwrap_or(&entry.text)
+        .parse()
+        .map_err(|e| CliError::Input(format!("{file}: case file: {e}")))?;
+    table.remove("devices");
+    let mut device = toml::Table::new();
+    let mut design = toml::Table::new();
+    let mut put = |k: &str, v: Option<f64>| {
+        if let Some(v) = v {
+            design.insert(k.into(), toml::Value::Float(v));
+        }
+    };
+    put("position", get("position"));
+    if t.kind == "viscous" {
+        device.insert("kind".into(), "viscous".into());
+        put("viscous_coef", get("viscous_coef"));
+    } else {
+        device.insert("kind".into(), "tmd".into());
+        put("mass_ratio", get("mass_ratio").or(get("inertance_ratio")));
+        put("freq_ratio", get("freq_ratio"));
+        put("damping_ratio", get("damping_ratio"));
+    }
+    table.insert("device".into(), toml::Value::Table(device));
+    table.insert("design".into(), toml::Value::Table(design));
+    // The list's cable modes, as the one-device case lists them.
+    let mut objective = toml::Table::new();
+    objective.insert("kind".into(), "max-min-damping".into());
+    objective.insert(
+        "modes".into(),
+        toml::Value::Array(
+            case.objective
+                .modes
+                .iter()
+                .map(|&m| toml::Value::Integer(m as i64))
+                .collect(),
+        ),
+    );
+    table.insert("objective".into(), toml::Value::Table(objective));
+    let text = toml::to_string(&table).expect("a TOML table serialises");
+    let (one, design) =
+        super::spec::fixed_case(&text, &format!("{file} ({})", t.path), "simulate")?;
+    let t_over_l = cable.tension_n / cable.length_m;
+    let mut beside = Vec::new();
+    for (i, t) in case
+        .devices
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != element)
+    {
+        let v = |name: &str| t.value(&values[i], name);
+        let position = v("position").expect("every device has a position");
+        let kind = match t.kind {
+            "tmd" | "inerter" => {
+                let tuned = crate::model::PhysicalTmd::from_ratios(
+                    &cable,
+                    v("mass_ratio").or(v("inertance_ratio")).unwrap_or(0.0),
+                    v("freq_ratio").unwrap_or(0.0),
+                    v("damping_ratio").unwrap_or(0.0),
+                );
+                PassiveKind::Tuned {
+                    mass_kg: tuned.mass_kg,
+                    stiffness_n_per_m: tuned.stiffness_n_per_m,
+                    damping_n_s_per_m: tuned.damping_n_s_per_m,
+                }
+            }
+            "viscous" => PassiveKind::Dashpot {
+                damping_n_s_per_m: crate::model::viscous_coefficient_n_s_per_m(
+                    &cable,
+                    v("viscous_coef").unwrap_or(0.0),
+                ),
+                parallel_n_per_m: v("parallel_stiffness").unwrap_or(0.0) * t_over_l,
+                support_n_per_m: v("support_stiffness").map(|k| k * t_over_l),
+            },
+            "spring" => PassiveKind::Spring {
+                stiffness_n_per_m: v("stiffness").unwrap_or(0.0) * t_over_l,
+            },
+            other => {
+                return Err(CliError::Input(format!(
+                    "{file}: {}: a `{other}` device has no time-domain model yet (simulate takes tmd, inerter, viscous and spring devices)",
+                    t.path
+                )));
+            }
+        };
+        if matches!(kind, PassiveKind::Dashpot { damping_n_s_per_m, support_n_per_m: Some(_), .. } if damping_n_s_per_m <= 0.0)
+        {
             return Err(CliError::Input(format!(
-                "{file}: a whole-bridge result of {} cables: simulate takes one cable's result",
-                entries.len()
+                "{file}: {}: a supported dashpot of coefficient 0 is a spring in series; simulate needs its coefficient above 0",
+                t.path
             )));
         }
-        let e = super::spec::entry(&entries[0].0, &entries[0].1)?;
-        return Ok((e.case, e.design));
+        beside.push((position, kind));
     }
-    super::spec::fixed_case(&text, &file, "simulate")
+    let nominal = crate::refine::problem::nearest_nominal(case.tension_factors.iter().copied());
+    let spectrum = &entry.result.evaluation.scenarios[nominal].spectrum;
+    let roots = (1..=spectrum.modes.len())
+        .filter_map(|m| spectrum.cable(m).and_then(|x| x.s).map(|s| (m, s)))
+        .collect();
+    Ok((
+        one,
+        design,
+        List {
+            element,
+            beside,
+            roots,
+        },
+    ))
 }
 
 /// The element and its current levels from the flags and the case.
@@ -314,7 +519,7 @@ fn check_amplitudes(a: &SimulateArgs, length_m: f64) -> Result<(), CliError> {
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let staged = super::output::staged_out(a.out.as_deref())?;
-    let (case, design) = load(a)?;
+    let (case, design, list) = load(a)?;
     let cable = *case.cable.physical().ok_or_else(|| {
         CliError::Input(
             "simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)".into(),
@@ -372,16 +577,19 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     let omega0 = scens[nominal]
         .omega0_rad_s
         .unwrap_or_else(|| cable.omega0_rad_s());
-    let mode_hz = spectrum
-        .cable(mode)
-        .and_then(|m| m.s)
+    // A list's modes are the whole list's, not its element device's alone.
+    let root_of = |m: usize| match &list {
+        Some(l) => l.roots.iter().find(|r| r.0 == m).map(|r| r.1),
+        None => spectrum.cable(m).and_then(|x| x.s),
+    };
+    let mode_hz = root_of(mode)
         .map(|s| s.im * omega0 / std::f64::consts::TAU)
         .ok_or_else(|| {
             CliError::Input(format!("--mode: mode {mode} of the design was not found"))
         })?;
     let top_hz = target
         .iter()
-        .filter_map(|&m| spectrum.cable(m).and_then(|x| x.s))
+        .filter_map(|&m| root_of(m))
         .map(|s| s.im * omega0 / std::f64::consts::TAU)
         .fold(mode_hz, f64::max);
     let xi = |m: f64| -> Result<f64, CliError> {
@@ -467,7 +675,7 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     if let ExcitationChoice::SteppedSine = a.excitation {
         // The steady amplitude is read over each step's second half: the start of a step's
         // transient must have decayed by then (e⁻⁴ after four time constants 1/(ζω)).
-        if let Some(s) = spectrum.cable(mode).and_then(|m| m.s) {
+        if let Some(s) = root_of(mode) {
             let tau = 1.0 / (-s.re * omega0).max(1e-12);
             let half = 0.5 * a.duration_s / a.steps as f64;
             if half < 4.0 * tau {
@@ -514,10 +722,27 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             .lqr_weight
             .unwrap_or(0.03 * cable.length_m / cable.tension_n),
         histories,
+        beside: list
+            .as_ref()
+            .map(|l| Beside {
+                devices: l.beside.clone(),
+                release_root: root_of(mode),
+            })
+            .unwrap_or_default(),
     };
     let needs_lqg = a.control.split(',').any(|n| n.trim() == "clipped-lqg");
     let needs_active = a.control.split(',').any(|n| n.trim() == "active");
     let needs_schedule = a.control.split(',').any(|n| n.trim() == "adaptive");
+    if needs_schedule && list.is_some() {
+        return Err(CliError::Input(
+            "--control adaptive: its current schedule is one device's amplitude study; a device list has none yet".into(),
+        ));
+    }
+    if list.is_some() {
+        warnings_all.push(
+            "a device list: no `predicted` decay beside the simulated one (the amplitude study is one device's)".into(),
+        );
+    }
     let schedule = needs_schedule
         .then(|| schedule(&case, &design, mode, omega0, &spectrum))
         .transpose()?;
@@ -614,8 +839,8 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
             let mut r = simulate_run(&b.prep, &b.setup, &law)?;
             r.excitation = b.setup.excitation.key().to_string();
             r.batch = a.batch.then_some(b.point);
-            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }) =
-                (&b.setup.excitation, c)
+            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }, None) =
+                (&b.setup.excitation, c, &list)
             {
                 let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
                 let want = predicted(&case, &design, &b.prep, &element, *current_a, *mode, &amps);
@@ -639,7 +864,18 @@ pub fn run(a: &SimulateArgs, given: &Given, out: &mut dyn Write) -> Result<ExitC
     progress.finish();
     let setup = &batch[0].setup;
     warnings_all.extend(runs.iter().flat_map(|r| r.warnings.iter().cloned()));
-    let doc = document(&case, &design, &prep0, setup, &runs, &warnings_all);
+    let mut doc = document(&case, &design, &prep0, setup, &runs, &warnings_all);
+    if let Some(l) = &list {
+        doc["device"]["index"] = json!(l.element);
+        doc["beside"] = json!(
+            prep0
+                .plant
+                .passive
+                .iter()
+                .map(|p| json!({"position": p.position, "position_m": p.position * prep0.plant.cable.length_m, "linear": p.kind}))
+                .collect::<Vec<_>>()
+        );
+    }
     if let Some(staged) = staged {
         let mut files = files(&doc, &runs, setup, a.batch)?;
         if a.batch {

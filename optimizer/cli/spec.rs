@@ -77,8 +77,10 @@ fn check_format(doc: &serde_json::Value, file: &str) -> Result<(), CliError> {
 /// solver, the stages the run recorded (None for a fixed case file) and the warnings.
 pub(super) struct LayoutEntry {
     pub(super) case: LayoutCase,
+    /// The case file's text.
+    pub(super) text: String,
     pub(super) result: LayoutResult,
-    id: Option<String>,
+    pub(super) id: Option<String>,
     recorded: Option<(LayoutSweepDoc, LayoutRefineDoc)>,
     pub(super) warnings: Vec<String>,
 }
@@ -113,6 +115,7 @@ pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEnt
             let result = layout_design(&case, values, &label)?;
             Ok(LayoutEntry {
                 case,
+                text: r.case_file,
                 result,
                 id: r.cable_id,
                 recorded: Some((r.sweep, r.refine)),
@@ -138,6 +141,7 @@ pub(super) fn fixed_layout(text: &str, file: &str, command: &str) -> Result<Layo
     let result = layout_design(&case, values, file)?;
     Ok(LayoutEntry {
         case,
+        text: text.to_string(),
         result,
         id: None,
         recorded: None,

@@ -59,9 +59,12 @@ pub struct Run {
     pub max_stroke_m: f64,
     /// Work done on the element (dissipated; the actuator's, for `active`), J.
     pub energy_dissipated_j: f64,
+    /// Energy the other devices of a list dissipated, J (None for one device).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beside_dissipated_j: Option<f64>,
     /// Initial energy plus the load's work, J.
     pub energy_input_j: f64,
-    /// (input − final − dissipated by the element and the cable) / input.
+    /// (input − final − dissipated by the element, the cable and the other devices) / input.
     pub energy_balance: f64,
     /// The lowest running work done on the element over the run, J: never below 0 for a
     /// passive or semi-active element (an element that gave back more than it took would
@@ -263,8 +266,10 @@ impl Recorder {
         let c = self.count.max(1) as f64;
         let y = &self.last_y;
         let (w_load, w_elem, w_cable) = (y[l.work], y[l.work + 1], y[l.work + 2]);
+        let w_beside = y[l.work + 3];
         let input = e0 + w_load;
-        let balance = (input - p.energy(l, y) - w_elem - w_cable) / input.abs().max(1e-300);
+        let balance =
+            (input - p.energy(l, y) - w_elem - w_cable - w_beside) / input.abs().max(1e-300);
         let mut warnings = Vec::new();
         // The integrator's tolerance on the work integral, relative to the energy in play.
         let floor = -1e-6 * input.abs().max(e0.abs());
@@ -307,6 +312,7 @@ impl Recorder {
             peak_force_n: self.peak_force,
             max_stroke_m: self.max_stroke,
             energy_dissipated_j: w_elem,
+            beside_dissipated_j: (!p.passive.is_empty()).then_some(w_beside),
             energy_input_j: input,
             energy_balance: balance,
             min_element_work_j: self.min_work,

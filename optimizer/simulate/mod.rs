@@ -45,6 +45,20 @@ pub enum SimError {
     /// The LQG design failed.
     #[error(transparent)]
     Riccati(#[from] lqg::RiccatiError),
+    /// Another device's dashpot is too stiff for the explicit integrator over the duration.
+    #[error(
+        "the device at {position_m:.3} m relaxes the cable at {rate:.3e} 1/s: the explicit integrator would need about {steps:.1e} steps for {duration_s} s (at most {MAX_STEPS:.0e}); a shorter --duration-s, or a softer dashpot or support"
+    )]
+    TooStiffBeside {
+        /// Its distance from the anchorage, m.
+        position_m: f64,
+        /// Its relaxation rate, 1/s.
+        rate: f64,
+        /// The steps it needs.
+        steps: f64,
+        /// The duration, s.
+        duration_s: f64,
+    },
     /// The element's dashpot is too stiff for the explicit integrator over the duration.
     #[error(
         "the element's viscous coefficient {coef:.3e} N·s/m relaxes the cable at the device at {rate:.3e} 1/s: the explicit integrator would need about {steps:.1e} steps for {duration_s} s (at most {MAX_STEPS:.0e}); use a coefficient below {largest:.3e} N·s/m (a dashpot that stiff pins the cable at the device: model it as a support) or a shorter --duration-s"
@@ -148,6 +162,20 @@ pub struct Setup {
     pub lqr_weight: f64,
     /// Keep the time histories.
     pub histories: bool,
+    /// The other devices of a list beside the design's (none for one device).
+    pub beside: Beside,
+}
+
+/// The devices of a list beside the one that carries the element (the design's), linear as
+/// designed, and the list's mode to release from: its root, which the design's one device
+/// alone does not have.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Beside {
+    /// Each device's ξ and its linear part.
+    pub devices: Vec<(f64, system::PassiveKind)>,
+    /// The whole list's eigenvalue S (nondimensional, s/ω0) of the released cable mode
+    /// (None: the design's own).
+    pub release_root: Option<crate::model::Complex<f64>>,
 }
 
 /// Most integrator steps (accepted and rejected) of one run.
@@ -173,6 +201,18 @@ fn check_stiffness(plant: &Plant, top_current_a: f64, duration_s: f64) -> Result
     let reach: f64 = plant.psi_device.iter().map(|p| p * p).sum::<f64>() + inverse_mass;
     let rate = coef * reach;
     let cable = plant.cable.omega.last().copied().unwrap_or(0.0);
+    for d in &plant.passive {
+        let beside = d.kind.rate(d.psi.iter().map(|p| p * p).sum());
+        let steps = duration_s * beside.max(cable) / STABLE_STEP;
+        if steps > MAX_STEPS && beside > cable.max(rate) {
+            return Err(SimError::TooStiffBeside {
+                position_m: d.position * plant.cable.length_m,
+                rate: beside,
+                steps,
+                duration_s,
+            });
+        }
+    }
     let steps = duration_s * rate.max(cable) / STABLE_STEP;
     if steps > MAX_STEPS && rate > cable {
         return Err(SimError::TooStiff {
@@ -220,6 +260,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         _ => None,
     };
     let mut points = vec![position];
+    points.extend(setup.beside.devices.iter().map(|d| d.0));
     points.extend(load_at);
     let lambda2 = scens[nominal].lambda2;
     let td = CableTd::new(
@@ -309,7 +350,18 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         .omega0_rad_s
         .unwrap_or_else(|| cable.omega0_rad_s());
     let sensors_psi = setup.sensors.iter().map(|&x| td.at(x)).collect();
+    let passive = setup
+        .beside
+        .devices
+        .iter()
+        .map(|&(position, kind)| system::Passive {
+            position,
+            psi: td.at(position),
+            kind,
+        })
+        .collect();
     let plant = Plant {
+        passive,
         sensors_psi,
         cable: td,
         damping_rate,
@@ -332,6 +384,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         (&scens[nominal], nominal),
         (built.damping_n_s_per_m, omega0),
         &setup.excitation,
+        setup.beside.release_root,
     )?;
     Ok(Prepared {
         plant,
@@ -353,6 +406,7 @@ fn initial_state(
     (scenario, nominal): (&crate::refine::Scenario, usize),
     (design_coef, omega0): (f64, f64),
     excitation: &Excitation,
+    release_root: Option<crate::model::Complex<f64>>,
 ) -> Result<Start, SimError> {
     let (initial, antinode, released) = match *excitation {
         Excitation::FreeDecay { mode, amplitude_m } => {
@@ -367,24 +421,21 @@ fn initial_state(
                 ),
                 _ => (design.clone(), design_coef),
             };
-            let sys = released_design.system(scenario, nominal);
-            let s = solve_modes(&sys, case.modes.max(mode))
-                .cable(mode)
-                .and_then(|m| m.s)
-                .ok_or(SimError::NoMode(mode))?;
+            let s = match release_root {
+                Some(s) => s,
+                None => {
+                    let sys = released_design.system(scenario, nominal);
+                    solve_modes(&sys, case.modes.max(mode))
+                        .cable(mode)
+                        .and_then(|m| m.s)
+                        .ok_or(SimError::NoMode(mode))?
+                }
+            };
             let (initial, antinode) = mode_state(plant, coef, s * omega0, amplitude_m);
             let period = std::f64::consts::TAU / (s.im * omega0);
             (initial, antinode, Some((period, amplitude_m)))
         }
-        _ => {
-            let n = plant.cable.len();
-            let mass = if matches!(plant.mount, Mount::Tmd { .. }) {
-                2
-            } else {
-                0
-            };
-            (vec![0.0; 2 * n + mass], 0.5, None)
-        }
+        _ => (vec![0.0; plant.linear(0.0, 0.0).0.nrows()], 0.5, None),
     };
     Ok(Start {
         initial,

@@ -25,6 +25,140 @@ pub enum Mount {
     Grounded,
 }
 
+/// A device of a list beside the one that carries the element, linear as designed, at its
+/// own point of the cable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Passive {
+    /// ξ = x/L.
+    pub position: f64,
+    /// ψ at the device.
+    pub psi: Vec<f64>,
+    /// What it is.
+    pub kind: PassiveKind,
+}
+
+/// The linear devices the time domain takes, in physical units.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum PassiveKind {
+    /// A mass (or a grounded inerter's inertance: the same equations) on a spring and a
+    /// dashpot in parallel to the cable; states y, ẏ.
+    Tuned {
+        /// M (or b), kg.
+        mass_kg: f64,
+        /// K, N/m.
+        stiffness_n_per_m: f64,
+        /// C, N·s/m.
+        damping_n_s_per_m: f64,
+    },
+    /// A dashpot C with a spring K_p in parallel, in series with a support spring K_s to
+    /// ground; state w, the displacement of the node between them (none without a support).
+    Dashpot {
+        /// C, N·s/m.
+        damping_n_s_per_m: f64,
+        /// K_p, N/m (0: none).
+        parallel_n_per_m: f64,
+        /// K_s, N/m (None: rigid).
+        support_n_per_m: Option<f64>,
+    },
+    /// A spring to ground.
+    Spring {
+        /// K, N/m.
+        stiffness_n_per_m: f64,
+    },
+}
+
+impl PassiveKind {
+    /// Its states.
+    pub fn states(&self) -> usize {
+        match self {
+            PassiveKind::Tuned { .. } => 2,
+            PassiveKind::Dashpot {
+                support_n_per_m: Some(_),
+                ..
+            } => 1,
+            _ => 0,
+        }
+    }
+
+    /// The force on the cable (N, against its displacement), the rates of its states and
+    /// the power its dashpot dissipates (W), at cable displacement `v` and velocity `dv`.
+    fn force(&self, v: f64, dv: f64, z: &[f64], rates: &mut [f64]) -> (f64, f64) {
+        match *self {
+            PassiveKind::Tuned {
+                mass_kg,
+                stiffness_n_per_m,
+                damping_n_s_per_m,
+            } => {
+                let (u, du) = (v - z[0], dv - z[1]);
+                let f = stiffness_n_per_m * u + damping_n_s_per_m * du;
+                rates[0] = z[1];
+                rates[1] = f / mass_kg;
+                (f, damping_n_s_per_m * du * du)
+            }
+            PassiveKind::Dashpot {
+                damping_n_s_per_m: c,
+                parallel_n_per_m: kp,
+                support_n_per_m: None,
+            } => (c * dv + kp * v, c * dv * dv),
+            PassiveKind::Dashpot {
+                damping_n_s_per_m: c,
+                parallel_n_per_m: kp,
+                support_n_per_m: Some(ks),
+            } => {
+                // The node w between the core (C ∥ K_p, from the cable) and the support
+                // (K_s, to ground): K_s·w = C·(v̇ − ẇ) + K_p·(v − w).
+                let w = z[0];
+                let dw = dv + (kp * (v - w) - ks * w) / c;
+                rates[0] = dw;
+                (ks * w, c * (dv - dw) * (dv - dw))
+            }
+            PassiveKind::Spring { stiffness_n_per_m } => (stiffness_n_per_m * v, 0.0),
+        }
+    }
+
+    /// The energy it stores, J.
+    fn energy(&self, v: f64, z: &[f64]) -> f64 {
+        match *self {
+            PassiveKind::Tuned {
+                mass_kg,
+                stiffness_n_per_m,
+                ..
+            } => 0.5 * mass_kg * z[1] * z[1] + 0.5 * stiffness_n_per_m * (v - z[0]).powi(2),
+            PassiveKind::Dashpot {
+                parallel_n_per_m: kp,
+                support_n_per_m,
+                ..
+            } => match support_n_per_m {
+                Some(ks) => 0.5 * ks * z[0] * z[0] + 0.5 * kp * (v - z[0]).powi(2),
+                None => 0.5 * kp * v * v,
+            },
+            PassiveKind::Spring { stiffness_n_per_m } => 0.5 * stiffness_n_per_m * v * v,
+        }
+    }
+
+    /// Its dashpot's relaxation rate at the cable point with reach Σψ² (1/s), for the
+    /// explicit integrator's step.
+    pub fn rate(&self, reach: f64) -> f64 {
+        match *self {
+            PassiveKind::Tuned {
+                mass_kg,
+                damping_n_s_per_m,
+                ..
+            } => damping_n_s_per_m * (reach + 1.0 / mass_kg),
+            PassiveKind::Dashpot {
+                damping_n_s_per_m: c,
+                parallel_n_per_m: kp,
+                support_n_per_m,
+            } => match support_n_per_m {
+                Some(ks) => (ks + kp) / c,
+                None => c * reach,
+            },
+            PassiveKind::Spring { .. } => 0.0,
+        }
+    }
+}
+
 /// The element as integrated. Bingham's sgn(u̇) becomes an elasto-plastic friction slider: a
 /// spring of fixed stiffness k_e = F_ref/δ in series with a slip element whose limit is the
 /// commanded yield force F_y(I). Its state is the slider's force over F_ref, z = f/F_ref, and
@@ -222,6 +356,8 @@ pub struct Plant {
     pub mount: Mount,
     /// The element.
     pub element: Element,
+    /// The other devices of a list, linear as designed (none for one device).
+    pub passive: Vec<Passive>,
     /// The load.
     pub load: Load,
     /// ψ at the load point (point loads) or the uniform shape.
@@ -237,6 +373,8 @@ pub struct Layout {
     pub n: usize,
     /// First index of the TMD's y, ẏ (if any).
     pub mass: Option<usize>,
+    /// First state of the other devices (each its [`PassiveKind::states`], in order).
+    pub passive: usize,
     /// First element state.
     pub element: usize,
     /// Element states.
@@ -245,19 +383,24 @@ pub struct Layout {
     pub control: usize,
     /// Controller states.
     pub control_len: usize,
-    /// The work integrals: load, element, cable damping.
+    /// The work integrals: load, element, cable damping, the other devices' dashpots.
     pub work: usize,
 }
 
 impl Layout {
     /// The state's length.
     pub fn len(&self) -> usize {
-        self.work + 3
+        self.work + 4
     }
     /// Never empty.
     pub fn is_empty(&self) -> bool {
         false
     }
+}
+
+/// Σ aᵢbᵢ.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// The device's motion at one state.
@@ -278,11 +421,13 @@ impl Plant {
     pub fn layout(&self, control_len: usize) -> Layout {
         let n = self.cable.len();
         let mass = matches!(self.mount, Mount::Tmd { .. }).then_some(2 * n);
-        let element = 2 * n + if mass.is_some() { 2 } else { 0 };
+        let passive = 2 * n + if mass.is_some() { 2 } else { 0 };
+        let element = passive + self.passive.iter().map(|p| p.kind.states()).sum::<usize>();
         let element_len = self.element.states();
         Layout {
             n,
             mass,
+            passive,
             element,
             element_len,
             control: element + element_len,
@@ -294,7 +439,6 @@ impl Plant {
     /// The device's motion.
     pub fn kinematics(&self, l: &Layout, y: &[f64]) -> Kinematics {
         let n = l.n;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let v_c = dot(&self.psi_device, &y[..n]);
         let dv_c = dot(&self.psi_device, &y[n..2 * n]);
         let (u, du) = match l.mass {
@@ -354,6 +498,7 @@ impl Plant {
             cable_loss += a * dq * dq;
             load_power += self.psi_load[j] * dq;
         }
+        let passive_loss = self.add_passive(n, l.passive, y, d);
         let e = l.element;
         if l.element_len > 0 {
             let (z, out) = (&y[e..e + l.element_len], &mut d[e..e + l.element_len]);
@@ -362,10 +507,31 @@ impl Plant {
         d[l.work] = p * load_power;
         d[l.work + 1] = element_force * k.du;
         d[l.work + 2] = cable_loss;
+        d[l.work + 3] = passive_loss;
+    }
+
+    /// Adds the other devices' forces on the cable to the rates `d` of η̇ and sets their
+    /// states' rates (the states from index `first` of `y`); the power their dashpots
+    /// dissipate, W. Linear in `y` but for the power.
+    fn add_passive(&self, n: usize, first: usize, y: &[f64], d: &mut [f64]) -> f64 {
+        let mut loss = 0.0;
+        let mut at = first;
+        for dev in &self.passive {
+            let k = dev.kind.states();
+            let v = dot(&dev.psi, &y[..n]);
+            let dv = dot(&dev.psi, &y[n..2 * n]);
+            let (f, power) = dev.kind.force(v, dv, &y[at..at + k], &mut d[at..at + k]);
+            for j in 0..n {
+                d[n + j] -= dev.psi[j] * f;
+            }
+            loss += power;
+            at += k;
+        }
+        loss
     }
 
     /// The mechanical energy: the cable's kinetic and strain energy, the mass's kinetic
-    /// energy and the spring's, J.
+    /// energy and the spring's, and what the other devices store, J.
     pub fn energy(&self, l: &Layout, y: &[f64]) -> f64 {
         let n = l.n;
         let mut e = 0.0;
@@ -384,15 +550,23 @@ impl Plant {
             let k = self.kinematics(l, y);
             e += 0.5 * mass_kg * y[m + 1] * y[m + 1] + 0.5 * stiffness_n_per_m * k.u * k.u;
         }
+        let mut at = l.passive;
+        for dev in &self.passive {
+            let k = dev.kind.states();
+            e += dev.kind.energy(dot(&dev.psi, &y[..n]), &y[at..at + k]);
+            at += k;
+        }
         e
     }
 
     /// The linear state matrix with the element a dashpot C (N·s/m) and a spring K_e in
-    /// parallel (over η, η̇, then y, ẏ for a TMD), and the input column of an element force.
+    /// parallel (over η, η̇, then y, ẏ for a TMD, then the other devices' states), and the
+    /// input column of an element force.
     pub fn linear(&self, coef: f64, spring: f64) -> (DMatrix<f64>, Vec<f64>) {
         let n = self.cable.len();
         let tmd = matches!(self.mount, Mount::Tmd { .. });
-        let dim = 2 * n + if tmd { 2 } else { 0 };
+        let first = 2 * n + if tmd { 2 } else { 0 };
+        let dim = first + self.passive.iter().map(|p| p.kind.states()).sum::<usize>();
         let mut a = DMatrix::zeros(dim, dim);
         let mut b = vec![0.0; dim];
         let psi = &self.psi_device;
@@ -429,6 +603,18 @@ impl Plant {
             a[(dy, y)] = -k_total / m;
             a[(dy, dy)] = -coef / m;
             b[dy] = 1.0 / m;
+        }
+        // The other devices, column by column (their part of the rates is linear).
+        let mut x = vec![0.0; dim];
+        let mut column = vec![0.0; dim];
+        for k in 0..dim {
+            x[k] = 1.0;
+            column.iter_mut().for_each(|c| *c = 0.0);
+            self.add_passive(n, first, &x, &mut column);
+            for (i, c) in column.iter().enumerate() {
+                a[(i, k)] += c;
+            }
+            x[k] = 0.0;
         }
         (a, b)
     }
