@@ -848,13 +848,15 @@ fn every_problem_is_said_once_and_follow_ons_are_not() {
         "{}",
         stderr_of(&r)
     );
+    // simulate reads a device list now; one with free parameters is refused for the first.
     let r = cabledamp(&["simulate", &case_path("tmd-plus-anchorage-viscous")]);
     assert_eq!(r.status.code(), Some(2));
     let err = stderr_of(&r);
     assert!(
-        err.contains("[[devices]]") && !err.contains("is missing"),
+        err.contains("devices[0].position is free") && !err.contains("is missing"),
         "{err}"
     );
+    assert_eq!(err.lines().count(), 1, "{err}");
 }
 
 #[test]
