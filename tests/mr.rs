@@ -3,9 +3,9 @@
 //! TMD's lock-up limit derived by hand.
 
 use crate::cli::{cabledamp, case_path};
+use cabledamp::amplitude::FixedPointStatus;
 use cabledamp::case::parse;
 use cabledamp::export::build_spec;
-use cabledamp::model::amplitude::FixedPointStatus;
 use cabledamp::refine::{Design, DeviceDesign};
 use std::f64::consts::PI;
 

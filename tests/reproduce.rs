@@ -252,7 +252,7 @@ fn every_reproduced_number_agrees_within_the_printed_precision() {
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert_eq!(
         doc["figures"].as_u64(),
-        Some(cabledamp::refine::reproduce::PLOTS as u64)
+        Some(cabledamp::study::reproduce::PLOTS as u64)
     );
     for file in [
         "fig-5-04",
@@ -278,7 +278,7 @@ fn every_reproduced_number_agrees_within_the_printed_precision() {
     let index = index.split("\n## ").next().unwrap();
     assert_eq!(
         index.matches("\n| Fig. ").count(),
-        cabledamp::refine::reproduce::PLOTS
+        cabledamp::study::reproduce::PLOTS
     );
     assert!(index.contains("| Fig. 5-5 |") && index.contains("qualitatively"));
     assert!(doc["seconds"].as_f64().unwrap() > 0.0);

@@ -7,7 +7,7 @@ use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::charts::{RunFacts, chart_files};
 use crate::model::limits::MAX_SWEEP_MODES;
-use crate::refine::chart::{
+use crate::study::chart::{
     ChartDevice, ChartObserver, ChartSettings, compute_charts, worked_example,
 };
 use serde_json::json;

@@ -6,7 +6,7 @@ use super::error::CliError;
 use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::reproduce::{ReportFacts, reproduce_files};
-use crate::refine::reproduce::{StudyObserver, reproduce};
+use crate::study::reproduce::{StudyObserver, reproduce};
 use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;

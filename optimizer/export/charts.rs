@@ -1,8 +1,8 @@
 //! The files of `cabledamp charts`: CSV tables, SVG charts and `charts.md`, from
-//! [`crate::refine::chart::Charts`].
+//! [`crate::study::chart::Charts`].
 
 use super::plots::{Figure, Legend, Series, Style, render_svg};
-use crate::refine::chart::{
+use crate::study::chart::{
     ChartSettings, Charts, TmdCell, ViscousOptimum, ViscousPoint, WorkedExample,
 };
 use std::fmt::Write as _;

@@ -1,8 +1,8 @@
 //! The files of `cabledamp reproduce`: one CSV and one SVG per figure panel, `items.csv`
-//! and `report.md`, from [`crate::refine::reproduce::Reproduction`].
+//! and `report.md`, from [`crate::study::reproduce::Reproduction`].
 
 use super::plots::{Figure, Legend, Series, Style, render_svg};
-use crate::refine::reproduce::{Item, Plot, Reproduction};
+use crate::study::reproduce::{Item, Plot, Reproduction};
 use std::fmt::Write as _;
 
 /// What the report says about the run.

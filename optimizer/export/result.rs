@@ -13,15 +13,12 @@ use crate::model::limits::{self, Range};
 use crate::model::{DeviceKind, ObjectiveKind};
 use crate::refine::Outcome;
 use crate::refine::motion::{ACTIVE_TOL, Motion, Quantity};
-use crate::refine::{CaseResult, Design, DeviceDesign, PhysicalDesign, Scenario};
+use crate::refine::{CaseResult, Design, DeviceDesign, Scenario};
 use crate::roots::{Label, ModeStatus, Spectrum};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// The physical values of a design in scenario `s` (None for a nondimensional cable).
-pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
-    case.cable.physical().map(|cable| design.physical(cable, s))
-}
+pub use crate::design::physical;
 
 /// The version of the result document this build writes (it reads every version up to it).
 pub const RESULT_FORMAT: u32 = 2;

@@ -136,23 +136,7 @@ pub fn spec_csv(specs: &[Spec]) -> String {
     out
 }
 
-/// A number with `digits` significant digits, thousands not grouped; in scientific notation
-/// below 10⁻⁴ and from 10¹⁵ in magnitude (a node's 2.76e-17 m stroke, not 19 decimals).
-pub fn sig(x: f64, digits: usize) -> String {
-    if !x.is_finite() {
-        return "—".into();
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let magnitude = x.abs().log10().floor() as i32;
-    if !(-4..15).contains(&magnitude) {
-        let decimals = digits.saturating_sub(1);
-        return format!("{x:.decimals$e}");
-    }
-    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
-    format!("{x:.decimals$}")
-}
+pub use crate::case::rules::sig;
 
 fn pct(x: Option<f64>) -> String {
     x.map_or("—".into(), |z| format!("{:.3}", 100.0 * z))

@@ -1,6 +1,5 @@
 //! Physics: devices as impedances, the characteristic functions, cable data.
 
-pub mod amplitude;
 pub mod bare;
 pub mod beam;
 pub mod beam_field;

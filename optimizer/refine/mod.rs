@@ -4,14 +4,12 @@
 //! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
 //! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
 
-pub mod chart;
 pub mod evaluate;
 pub mod layout;
 pub mod motion;
 pub mod objective;
 pub mod pipeline;
 pub mod problem;
-pub mod reproduce;
 pub mod trust_region;
 pub mod verify;
 

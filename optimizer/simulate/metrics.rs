@@ -285,7 +285,7 @@ impl Recorder {
             warnings.push(format!(
                 "{}: the cable moved {} m, {:.3} % of its {length:?} m span: beyond the small-displacement model, which leaves out the tension's change with the motion",
                 law.name,
-                crate::export::sheet::sig(moved, 4),
+                crate::case::rules::sig(moved, 4),
                 100.0 * moved / length
             ));
         }

@@ -16,9 +16,9 @@ pub use lqg::Lqg;
 pub use metrics::{BatchPoint, DecayPoint, Run};
 
 use crate::case::Case;
-use crate::export::physical;
+use crate::design::physical;
+use crate::design::{Design, nominal_scenario, scenarios};
 use crate::model::mr::MrModel;
-use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::roots::solve_modes;
 use integrate::{Tolerance, integrate};
 use model::CableTd;
@@ -403,7 +403,7 @@ fn initial_state(
     case: &Case,
     design: &Design,
     plant: &Plant,
-    (scenario, nominal): (&crate::refine::Scenario, usize),
+    (scenario, nominal): (&crate::design::Scenario, usize),
     (design_coef, omega0): (f64, f64),
     excitation: &Excitation,
     release_root: Option<crate::model::Complex<f64>>,
@@ -460,17 +460,17 @@ fn with_coefficient(design: &Design, from: f64, to: f64) -> Design {
     }
     let k = to / from;
     let device = match &design.device {
-        crate::refine::DeviceDesign::Tmd {
+        crate::design::DeviceDesign::Tmd {
             mass_ratio,
             freq_ratio,
             damping_ratio,
-        } => crate::refine::DeviceDesign::Tmd {
+        } => crate::design::DeviceDesign::Tmd {
             mass_ratio: *mass_ratio,
             freq_ratio: *freq_ratio,
             damping_ratio: damping_ratio.iter().map(|e| e * k).collect(),
         },
-        crate::refine::DeviceDesign::Viscous { viscous_coef } => {
-            crate::refine::DeviceDesign::Viscous {
+        crate::design::DeviceDesign::Viscous { viscous_coef } => {
+            crate::design::DeviceDesign::Viscous {
                 viscous_coef: viscous_coef * k,
             }
         }
@@ -683,7 +683,7 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
     Ok(gain)
 }
 
-/// The equivalent-linearisation prediction (docs/model.md §11, [`crate::model::amplitude`]) of
+/// The equivalent-linearisation prediction (docs/model.md §11, [`crate::amplitude`]) of
 /// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
 /// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
 /// failed; ζ = the cable's own where the element locks. A Bouc–Wen element's first harmonic
@@ -697,7 +697,7 @@ pub fn predicted(
     mode: usize,
     amplitudes: &[f64],
 ) -> Vec<Option<f64>> {
-    use crate::model::amplitude::{
+    use crate::amplitude::{
         FixedPointStatus, PhysicalFamily, fixed_point, harmonic_law, linear_curve,
     };
     let Some(cable) = case.cable.physical() else {

@@ -1,15 +1,15 @@
 //! The amplitude part of a specification: the damping each target mode gets against the
-//! cable amplitude with the MR element as it behaves (docs/model.md §11, [`crate::model::amplitude`]),
+//! cable amplitude with the MR element as it behaves (docs/model.md §11, [`crate::amplitude`]),
 //! at every current level and in every tension scenario; where the criterion holds, the
 //! lock-up amplitude, and the current that is best in each amplitude band.
 
 use super::Context;
-use crate::case::MrSettings;
-use crate::export::plots::{Figure, Series, Style};
-use crate::model::amplitude::{
+use crate::amplitude::{
     AmplitudePoint, FixedPointStatus, LinearCurve, LinearFamily, PhysicalFamily, fixed_point,
     harmonic_law, linear_curve, locks, may_lock,
 };
+use crate::case::MrSettings;
+use crate::export::plots::{Figure, Series, Style};
 use crate::model::mr::{CurrentLaw, FirstHarmonic, MrElement, MrModel};
 use rayon::prelude::*;
 use serde::Serialize;

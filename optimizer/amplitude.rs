@@ -13,11 +13,11 @@
 //! roots, the element's stiffness K_eq iterated in an outer loop, and the answer checked
 //! against the verified root finder's mode n.
 
-use super::characteristic::{CableModel, System};
-use super::complex::Complex;
-use super::device::Device;
-use super::forced::device_participation;
-use super::mr::{FirstHarmonic, MrElement, Tabulated};
+use crate::model::characteristic::{CableModel, System};
+use crate::model::complex::Complex;
+use crate::model::device::Device;
+use crate::model::forced::device_participation;
+use crate::model::mr::{FirstHarmonic, MrElement, Tabulated};
 use crate::roots::{Deflation, NewtonOptions, newton, solve_modes};
 use rayon::prelude::*;
 

@@ -12,13 +12,13 @@
 //! each curve's optimum refined by a golden-section search on the verified solver; the
 //! optimum's ζ_n/r1 against λ² on a finer λ² list.
 
-use super::problem::{Coordinates, scenarios};
-use super::trust_region::{Quiet, refine};
 use crate::case::VarName;
 use crate::model::forced::golden_section_max;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
 use crate::model::{CableModel, Device, Ends, Objective, System, bare_modes};
+use crate::refine::problem::{Coordinates, scenarios};
+use crate::refine::trust_region::{Quiet, refine};
 use crate::roots::solve_modes;
 use crate::sweep::grid::{
     SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
@@ -896,7 +896,8 @@ pub fn worked_example(
     let mu = (mu * scale).ceil() / scale;
     let case_text = example_case_text(r1, mu);
     let case = crate::case::parse(&case_text, "the worked example").map_err(|e| e.to_string())?;
-    let result = super::pipeline::run_case(&case, backend, &Quiet).map_err(|e| e.to_string())?;
+    let result =
+        crate::refine::pipeline::run_case(&case, backend, &Quiet).map_err(|e| e.to_string())?;
     let d = &result.evaluation.design;
     Ok(Some(WorkedExample {
         lambda2,
