@@ -688,17 +688,10 @@ mod tests {
             best.1 / r
         );
         // Lock-up: find the smallest φ where the element no longer slides.
-        let (mut lo, mut hi) = (2.0, 3.0);
-        assert_ne!(zeta_at(lo).status, FixedPointStatus::Locked);
-        assert_eq!(zeta_at(hi).status, FixedPointStatus::Locked);
-        for _ in 0..30 {
-            let mid = 0.5 * (lo + hi);
-            if zeta_at(mid).status == FixedPointStatus::Locked {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
+        assert_ne!(zeta_at(2.0).status, FixedPointStatus::Locked);
+        assert_eq!(zeta_at(3.0).status, FixedPointStatus::Locked);
+        let slides = |phi: f64| zeta_at(phi).status != FixedPointStatus::Locked;
+        let (_, hi) = crate::numerics::edge(slides, 2.0, 3.0, 30, false);
         let lock = PI * PI / 4.0;
         eprintln!(
             "friction at r = {r}: peak ζ/r {:.4} at φ = {:.3}, locks at φ = {hi:.4}",

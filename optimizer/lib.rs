@@ -1,7 +1,8 @@
 //! cabledamp: design of tuned-mass (TMD-MR) and viscous dampers for the stay cables of
 //! cable-stayed bridges.
 //!
-//! The modules, in the order data flows through `run`:
+//! The modules, in the order data flows through `run` ([`numerics`], the scalar methods every
+//! stage shares, below them all):
 //! - [`model`]: the physics, the one reference implementation every backend mirrors: devices
 //!   as impedances, the characteristic functions (T) and (S) (`model/characteristic.rs`),
 //!   bare-cable roots, physical cable data, the objective a design is scored by, the forced
@@ -32,6 +33,7 @@ pub mod cli;
 pub mod design;
 pub mod export;
 pub mod model;
+pub mod numerics;
 pub mod refine;
 pub mod roots;
 pub mod simulate;

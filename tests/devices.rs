@@ -2,10 +2,10 @@
 //! through the verified solver, against one device's (T)/(S) solver, an independent Galerkin
 //! discretisation, and the literature's reference behaviour.
 
-use cabledamp::model::forced::golden_section_max;
 use cabledamp::model::layout::Layout;
 use cabledamp::model::network::Network;
 use cabledamp::model::{CableModel, Complex, Device, System};
+use cabledamp::numerics::golden_section_max;
 use cabledamp::roots::{Label, ModeStatus, Spectrum, solve_modes};
 use nalgebra::DMatrix;
 use std::f64::consts::PI;

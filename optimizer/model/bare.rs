@@ -38,26 +38,13 @@ pub fn irvine_symmetric_root(lambda2: f64, k: usize) -> f64 {
         return (2 * k - 1) as f64;
     }
     let h = |w: f64| c2 * (w * w.cos() - w.sin()) - c1 * 4.0 * w * w * w * w.cos();
-    let mut lo = (k as f64 - 0.5) * PI;
-    let mut hi = (k as f64 + 0.5) * PI;
-    let mut h_lo = h(lo);
+    let lo = (k as f64 - 0.5) * PI;
+    let hi = (k as f64 + 0.5) * PI;
+    let h_lo = h(lo);
     if h_lo == 0.0 {
         return 2.0 * lo / PI;
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        let h_mid = h(mid);
-        if (h_mid > 0.0) == (h_lo > 0.0) {
-            lo = mid;
-            h_lo = h_mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo <= 4.0 * f64::EPSILON * hi {
-            break;
-        }
-    }
-    (lo + hi) / PI
+    2.0 * crate::numerics::sign_change(h, lo, hi, h_lo, 4.0 * f64::EPSILON) / PI
 }
 
 /// Bare mode n (≥ 1) of the tensioned beam with ξ = `xi`, as Ω/π.
@@ -141,24 +128,8 @@ pub fn main_krenk_zeta(model: &CableModel<f64>, position: f64, n: usize) -> f64 
 }
 
 /// A sign change of `f` in [a, b] (f(a) = `fa`), to full precision.
-pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-        } else {
-            b = m;
-        }
-        if b - a <= 2.0 * f64::EPSILON * b {
-            break;
-        }
-    }
-    0.5 * (a + b)
+pub fn bisect(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64) -> f64 {
+    crate::numerics::sign_change(f, a, b, fa, 2.0 * f64::EPSILON)
 }
 
 /// The lowest `count` bare-cable modes of a model, by increasing frequency.

@@ -630,33 +630,7 @@ pub struct Peak {
     pub amplitude: f64,
 }
 
-/// The maximiser of a unimodal `f` on [a, b] after `iterations` golden-section steps (one
-/// evaluation each: the interior point kept is reused).
-pub fn golden_section_max(
-    mut f: impl FnMut(f64) -> f64,
-    mut a: f64,
-    mut b: f64,
-    iterations: usize,
-) -> f64 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..iterations {
-        if fc > fd {
-            b = d;
-            (d, fd) = (c, fc);
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            (c, fc) = (d, fd);
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    0.5 * (a + b)
-}
+pub use crate::numerics::golden_section_max;
 
 /// Local maxima of |v(L/2)| over ω/ω0 in [lo, hi]: a dense scan refined by golden sections.
 pub fn peaks(system: &impl Response, cable_damping: f64, lo: f64, hi: f64) -> Vec<Peak> {

@@ -13,10 +13,10 @@
 //! optimum's ζ_n/r1 against λ² on a finer λ² list.
 
 use crate::case::VarName;
-use crate::model::forced::golden_section_max;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
 use crate::model::{CableModel, Device, Ends, Objective, System, bare_modes};
+use crate::numerics::golden_section_max;
 use crate::refine::problem::{Coordinates, scenarios};
 use crate::refine::trust_region::{Quiet, refine};
 use crate::roots::solve_modes;
@@ -880,16 +880,14 @@ pub fn worked_example(
     } else if z_hi < target {
         return Ok(None);
     } else {
-        let (mut a, mut b) = (lo.ln(), hi.ln());
-        for _ in 0..50 {
-            let m = 0.5 * (a + b);
-            if chart(m.exp()).is_some_and(|z| z >= target) {
-                b = m;
-            } else {
-                a = m;
-            }
-        }
-        b.exp()
+        crate::numerics::edge(
+            |mu| chart(mu).is_some_and(|z| z >= target),
+            hi,
+            lo,
+            50,
+            true,
+        )
+        .0
     };
     // Read off to three significant digits, rounded up.
     let scale = 10f64.powi(2 - mu.log10().floor() as i32);

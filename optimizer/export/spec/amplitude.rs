@@ -389,16 +389,7 @@ fn bisect_edge(test: &dyn Fn(f64) -> bool, inside: f64, outside: Option<f64>) ->
     let Some(outside) = outside else {
         return inside;
     };
-    let (mut lo, mut hi) = (inside.ln(), outside.ln());
-    for _ in 0..20 {
-        let mid = 0.5 * (lo + hi);
-        if test(mid.exp()) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    hi.exp()
+    crate::numerics::edge(test, inside, outside, 20, true).1
 }
 
 /// The best current per amplitude, grouped into bands, and the weakest ζ it gives.

@@ -5,7 +5,7 @@
 use super::modes::target_zetas;
 use super::{Context, HalfValueBandwidth, Sensitivity, Tolerance};
 use crate::case::Case;
-use crate::model::forced::golden_section_max;
+use crate::numerics::golden_section_max;
 use crate::refine::{Design, Scenario, listed_root, zeta_of};
 use crate::roots::solve_modes;
 

@@ -449,15 +449,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             .iter()
             .any(|m| m.s.is_some_and(|s| s.im == 0.0))
     };
-    let (mut lo, mut hi) = (0.5, 1.5);
-    for _ in 0..30 {
-        let mid = 0.5 * (lo + hi);
-        if overdamped(study, mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
+    let (hi, lo) = crate::numerics::edge(|eta| overdamped(study, eta), 1.5, 0.5, 30, false);
     study.item(
         "§5.3",
         "η above which the roots are over-damped (real)",

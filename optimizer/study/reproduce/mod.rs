@@ -18,8 +18,8 @@ pub mod chapter5;
 pub mod chapter7;
 pub mod chapter8;
 
-use crate::model::forced::golden_section_max;
 use crate::model::{CableModel, Complex, Device, DeviceKind, Objective, System};
+use crate::numerics::golden_section_max;
 use crate::roots::solve_modes;
 use crate::sweep::grid::{AXES, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO};
 use crate::sweep::point::STATUS_OK;
@@ -323,23 +323,18 @@ impl<'a> Study<'a> {
         point: &dyn Fn(f64) -> Point,
         k: usize,
         target: f64,
-        (mut lo, mut hi): (f64, f64),
+        (lo, hi): (f64, f64),
         log: bool,
     ) -> f64 {
-        let mid = |a: f64, b: f64| if log { (a * b).sqrt() } else { 0.5 * (a + b) };
         let below = self.verified(device, &point(lo), k) < target;
         if (self.verified(device, &point(hi), k) < target) == below {
             return f64::NAN;
         }
-        for _ in 0..BISECTIONS {
-            let m = mid(lo, hi);
-            if (self.verified(device, &point(m), k) < target) == below {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        mid(lo, hi)
+        let same_side = |t: f64| (self.verified(device, &point(t), k) < target) == below;
+        crate::numerics::middle(
+            crate::numerics::edge(same_side, lo, hi, BISECTIONS, log),
+            log,
+        )
     }
 
     /// The root of mode index `k` at the curve's parameter `base`, followed by continuation
