@@ -3,6 +3,8 @@
 //! ([`bridge`]). [`parse`] reports every problem of a file at once (unknown fields, wrong
 //! types, values out of range, unit mix-ups), each with its dotted path.
 
+pub use crate::model::limits::MAX_INPUT_BYTES;
+
 pub mod bridge;
 pub mod devices;
 mod mr;
@@ -360,10 +362,6 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
         }
     }
 }
-
-/// Input files (case files, cable lists, results) larger than this are refused: nothing the
-/// program reads is near it, and a device file (/dev/zero) would otherwise be read forever.
-pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// Reads a text input file, at most [`MAX_INPUT_BYTES`]; the error is a message without the
 /// path (callers name it).

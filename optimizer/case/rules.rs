@@ -4,6 +4,7 @@
 //! here, and the documentation refers to them.
 
 use crate::model::limits::{self, Range};
+pub use crate::model::limits::{MAX_CANDIDATES, MAX_ITERATIONS};
 
 /// Default air density ρ_air, kg/m³.
 pub const DEFAULT_AIR_DENSITY: f64 = 1.225;
@@ -13,14 +14,10 @@ pub const DEFAULT_SCRUTON: f64 = 10.0;
 pub const DEFAULT_MODES: usize = 5;
 /// Default number of candidates the refinement starts from.
 pub const DEFAULT_CANDIDATES: usize = 6;
-/// Most candidates a case may ask for.
-pub const MAX_CANDIDATES: usize = 64;
 /// Grid values per free variable a case may ask for.
 pub const RESOLUTION: (usize, usize) = (2, 1001);
 /// Default trust-region iterations per candidate.
 pub const DEFAULT_MAX_ITERATIONS: usize = 60;
-/// Most trust-region iterations per candidate.
-pub const MAX_ITERATIONS: usize = 10_000;
 /// Default predicted-improvement tolerance of the refinement.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 /// Default initial trust radius, as a fraction of each variable's range.

@@ -37,6 +37,10 @@ use crate::model::Ends;
 use crate::model::bare_modes;
 use crate::model::layout::{Layout, LayoutError, MAX_DEVICES};
 use crate::model::limits::{self, Range};
+use crate::model::limits::{
+    DAMPING_N_S_PER_M, INERTANCE_RATIO, MASS_KG, POSITIVE_N_PER_M, POSITIVE_STIFFNESS,
+    SIGNED_N_PER_M, SIGNED_STIFFNESS,
+};
 use crate::model::network::Network;
 use std::collections::BTreeSet;
 
@@ -199,14 +203,6 @@ const KINDS: &[(&str, &[&str])] = &[
     ("spring", &["stiffness", "stiffness_n_per_m"]),
     ("network", &["network"]),
 ];
-
-const INERTANCE_RATIO: Range = limits::closed(1e-6, 1e4, "");
-const POSITIVE_N_PER_M: Range = limits::above(0.0, 1e12, "N/m");
-const SIGNED_N_PER_M: Range = limits::closed(-1e12, 1e12, "N/m");
-const SIGNED_STIFFNESS: Range = limits::closed(-1e9, 1e9, "");
-const POSITIVE_STIFFNESS: Range = limits::above(0.0, 1e9, "");
-const MASS_KG: Range = limits::above(0.0, 1e7, "kg");
-const DAMPING_N_S_PER_M: Range = limits::closed(0.0, 1e10, "N·s/m");
 
 /// What every reader of `[[devices]]` takes from a file: its table, name, cable, intrinsic
 /// damping and device templates.

@@ -3,6 +3,7 @@
 use crate::case::rules::{
     self, DEFAULT_AIR_DENSITY, DEFAULT_CABLE_DAMPING, DEFAULT_MODES, DEFAULT_SCRUTON,
 };
+pub use crate::model::limits::MAX_TOP;
 use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
 use crate::model::{DeviceKind, Ends, ObjectiveKind};
 use crate::sweep::{AxisSpec, Precision};
@@ -509,9 +510,6 @@ fn precision_parser() -> impl clap::builder::TypedValueParser<Value = Precision>
     clap::builder::PossibleValuesParser::new(Precision::ALL.map(Precision::name))
         .map(|name| Precision::from_name(&name).expect("a possible value"))
 }
-
-/// The largest number of best points a sweep reports.
-pub const MAX_TOP: usize = 1024;
 
 fn parse_finite(text: &str) -> Result<f64, String> {
     let value: f64 = text

@@ -7,6 +7,10 @@ use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::charts::{RunFacts, chart_files};
 use crate::model::limits::MAX_SWEEP_MODES;
+pub use crate::model::limits::{
+    MAX_CHART_CELLS, MAX_CHART_LAMBDA2, MAX_CHART_LAMBDA2_VALUE, MAX_CHART_POINTS,
+    MAX_SUPPORT_STIFFNESS,
+};
 use crate::study::chart::{
     ChartDevice, ChartObserver, ChartSettings, compute_charts, worked_example,
 };
@@ -15,18 +19,6 @@ use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Most λ² values one run charts.
-pub const MAX_CHART_LAMBDA2: usize = 12;
-/// Largest λ² charted.
-pub const MAX_CHART_LAMBDA2_VALUE: f64 = 1000.0;
-/// Most TMD cells one run refines (each is a trust-region refinement and verified solves).
-pub const MAX_CHART_CELLS: u64 = 20_000;
-/// Most sweep points of one run's TMD charts.
-pub const MAX_CHART_POINTS: u64 = 20_000_000;
-/// The stiffest `--support-stiffness` (k·L/T): the curves are the rigid support's there
-/// (1e9 already gives docs/model.md §8's 0.5051), and far above it the impedance's k̄ + 2π²ξS
-/// loses ξ to rounding (1e308 left every optimum unverified and the asymptote NaN).
-pub const MAX_SUPPORT_STIFFNESS: f64 = 1e12;
 /// The range of `--resolution`.
 pub const RESOLUTION_RANGE: (f64, f64) = (0.25, 4.0);
 

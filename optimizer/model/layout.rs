@@ -24,6 +24,8 @@
 //! Hyperbolics are scaled by e^{−|Re q|·l} per segment, so F and dF/dS are the true ones
 //! times a positive factor (as in [`super::characteristic`]).
 
+pub use crate::model::limits::{MAX_DEVICES, MIN_DEVICE_SPACING as MIN_SPACING};
+
 mod beam;
 
 use super::beam::Ends;
@@ -34,11 +36,6 @@ use super::network::{Network, NetworkError, Ratio, amplitude_ratio_of};
 use std::f64::consts::PI;
 
 type C = Complex<f64>;
-
-/// Devices closer than this (in units of L) to each other or to an end are refused.
-pub const MIN_SPACING: f64 = 1e-6;
-/// At most this many devices on one cable.
-pub const MAX_DEVICES: usize = 4;
 
 /// One device on the cable.
 #[derive(Clone, Debug, PartialEq)]

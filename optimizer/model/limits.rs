@@ -173,3 +173,70 @@ impl Range {
         above_min && value <= self.max
     }
 }
+
+// The inputs below were defined beside their readers; every input limit lives here.
+
+/// A tuned inerter's inertance ratio b/(mL).
+pub const INERTANCE_RATIO: Range = closed(1e-6, 1e4, "");
+/// A device list's spring rate where it must be positive (a TMD's, a support's), N/m.
+pub const POSITIVE_N_PER_M: Range = above(0.0, 1e12, "N/m");
+/// A device list's spring rate that may be negative (a parallel or lone spring), N/m.
+pub const SIGNED_N_PER_M: Range = closed(-1e12, 1e12, "N/m");
+/// The same, nondimensional (k·L/T).
+pub const SIGNED_STIFFNESS: Range = closed(-1e9, 1e9, "");
+/// A positive spring rate, nondimensional (k·L/T).
+pub const POSITIVE_STIFFNESS: Range = above(0.0, 1e9, "");
+
+/// Most candidates a case may ask for.
+pub const MAX_CANDIDATES: usize = 64;
+
+/// Most trust-region iterations per candidate.
+pub const MAX_ITERATIONS: usize = 10_000;
+
+/// The largest number of best points a sweep reports.
+pub const MAX_TOP: usize = 1024;
+
+/// Most λ² values one run charts.
+pub const MAX_CHART_LAMBDA2: usize = 12;
+
+/// Largest λ² charted.
+pub const MAX_CHART_LAMBDA2_VALUE: f64 = 1000.0;
+
+/// Most TMD cells one run refines (each is a trust-region refinement and verified solves).
+pub const MAX_CHART_CELLS: u64 = 20_000;
+
+/// Most sweep points of one run's TMD charts.
+pub const MAX_CHART_POINTS: u64 = 20_000_000;
+
+/// The stiffest `--support-stiffness` (k·L/T): the curves are the rigid support's there
+/// (1e9 already gives docs/model.md §8's 0.5051), and far above it the impedance's k̄ + 2π²ξS
+/// loses ξ to rounding (1e308 left every optimum unverified and the asymptote NaN).
+pub const MAX_SUPPORT_STIFFNESS: f64 = 1e12;
+
+/// Largest design grid (points × scenarios) the sweep stage evaluates.
+pub const MAX_SWEEP_EVALUATIONS: u64 = 20_000_000;
+
+/// Largest grid (points × scenarios) a several-device sweep evaluates.
+pub const MAX_LIST_EVALUATIONS: u64 = 2_000_000;
+
+/// Devices closer than this (in units of L) to each other or to an end are refused.
+pub const MIN_DEVICE_SPACING: f64 = 1e-6;
+
+/// At most this many devices on one cable.
+pub const MAX_DEVICES: usize = 4;
+
+/// At most this many elements in one network (a real device has a handful).
+pub const MAX_NETWORK_ELEMENTS: usize = 16;
+
+/// Groups nest at most this deep.
+pub const MAX_NETWORK_DEPTH: usize = 8;
+
+/// N and D have at most this degree (each inerter or spring adds one).
+pub const MAX_NETWORK_DEGREE: usize = 8;
+
+/// Most integrator steps (accepted and rejected) of one run.
+pub const MAX_SIM_STEPS: f64 = 2e7;
+
+/// Input files (case files, cable lists, results) larger than this are refused: nothing the
+/// program reads is near it, and a device file (/dev/zero) would otherwise be read forever.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;

@@ -8,6 +8,10 @@
 //! inerter b̄ = b/(mL) → X = b̄πS. Parallel elements add X; series elements add 1/X.
 
 use super::complex::Complex;
+pub use crate::model::limits::{
+    MAX_NETWORK_DEGREE as MAX_DEGREE, MAX_NETWORK_DEPTH as MAX_DEPTH,
+    MAX_NETWORK_ELEMENTS as MAX_ELEMENTS,
+};
 use std::f64::consts::PI;
 
 /// A real polynomial in S, coefficients from the constant term up.
@@ -179,13 +183,6 @@ impl Poly {
 const ROOT_SWEEPS: usize = 400;
 /// A remainder of Euclid's algorithm this small against its dividend counts as zero.
 const GCD_TOLERANCE: f64 = 1e-10;
-
-/// At most this many elements in one network (a real device has a handful).
-pub const MAX_ELEMENTS: usize = 16;
-/// Groups nest at most this deep.
-pub const MAX_DEPTH: usize = 8;
-/// N and D have at most this degree (each inerter or spring adds one).
-pub const MAX_DEGREE: usize = 8;
 
 /// N(S)/D(S) of one network, reduced (no common factor) and with D monic.
 #[derive(Clone, Debug, PartialEq)]

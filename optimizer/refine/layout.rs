@@ -23,6 +23,7 @@ use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
 use crate::model::forced::layout_motions;
 use crate::model::layout::Layout;
+pub use crate::model::limits::MAX_LIST_EVALUATIONS as MAX_EVALUATIONS;
 use crate::model::network::Network;
 use crate::model::{Complex, Dashpot, Device, DeviceKind, System, bare_modes};
 use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
@@ -40,8 +41,6 @@ use std::time::Instant;
 
 /// Grid points the automatic resolution aims at (each costs a verified solve per scenario).
 pub const TARGET_POINTS: f64 = 3000.0;
-/// Largest grid (points × scenarios) a several-device sweep evaluates.
-pub const MAX_EVALUATIONS: u64 = 2_000_000;
 /// Finite-difference step of the refinement's gradients, in unit coordinates.
 const FD_STEP: f64 = 1e-6;
 /// A limit counts as kept within this relative excess (the refinement lands on an active

@@ -7,6 +7,7 @@ use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
+pub use crate::model::limits::MAX_SWEEP_EVALUATIONS;
 use crate::model::limits::MAX_SWEEP_POINTS;
 use crate::model::{Complex, DeviceKind};
 use crate::model::{Objective, ObjectiveKind};
@@ -28,8 +29,6 @@ pub trait RunObserver: SweepObserver + RefineObserver {
 impl SweepObserver for super::trust_region::Quiet {}
 impl RunObserver for super::trust_region::Quiet {}
 
-/// Largest design grid (points × scenarios) the sweep stage evaluates.
-pub const MAX_SWEEP_EVALUATIONS: u64 = 20_000_000;
 /// Grid size the automatic resolution aims at (points × scenarios).
 pub const TARGET_EVALUATIONS: f64 = 250_000.0;
 

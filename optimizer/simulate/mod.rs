@@ -4,6 +4,8 @@
 //! ([`control`], with the LQG design of [`lqg`]). [`run`] simulates one law on one excitation;
 //! a comparison runs several laws on the same excitation and seed.
 
+pub use crate::model::limits::MAX_SIM_STEPS as MAX_STEPS;
+
 pub mod control;
 pub mod integrate;
 pub mod lqg;
@@ -177,9 +179,6 @@ pub struct Beside {
     /// (None: the design's own).
     pub release_root: Option<crate::model::Complex<f64>>,
 }
-
-/// Most integrator steps (accepted and rejected) of one run.
-pub const MAX_STEPS: f64 = 2e7;
 
 /// The explicit method's stability limit on the negative real axis, h·λ (Dormand–Prince 5(4):
 /// about 3.3).
