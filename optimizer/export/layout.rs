@@ -12,7 +12,7 @@ use crate::export::result::{BendingDoc, DeviceDoc, RESULT_FORMAT};
 use crate::model::forced::layout_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, PhysicalTmd};
-use crate::refine::layout::{LayoutProblem, LayoutResult};
+use crate::refine::layout::{LayoutEvaluation, LayoutProblem, LayoutResult};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -343,20 +343,78 @@ fn dashpot_n_s_per_m(network: &Network, p: &CableProperties) -> Option<f64> {
 /// The result document of a several-device run.
 pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutResultDoc {
     let problem = LayoutProblem::new(case);
-    let e = &r.evaluation;
+    let mut loads = device_loads(case, &problem, &r.evaluation);
+    let devices = case
+        .devices
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            device_doc(
+                case,
+                &problem,
+                &r.evaluation,
+                i,
+                t,
+                std::mem::take(&mut loads[i]),
+            )
+        })
+        .collect();
+    LayoutResultDoc {
+        format: RESULT_FORMAT,
+        kind: LAYOUT_RESULT_KIND,
+        cable_id: None,
+        case: case.name.clone(),
+        description: case.description.clone(),
+        command: command.to_string(),
+        objective: LayoutObjectiveDoc {
+            kind: case.objective.kind.key(),
+            modes: case.objective.modes.clone(),
+            value: r.objective,
+        },
+        devices,
+        scenarios: scenario_docs(case, &problem, &r.evaluation),
+        required_zeta: case.requirement.map(|q| q.zeta),
+        margin: r.margin,
+        requirement_met: r.requirement_met,
+        limits: case.limits.map(|l| {
+            let motions = problem
+                .motions(&r.evaluation, l.amplitude_m)
+                .unwrap_or_default();
+            LayoutLimitsDoc {
+                amplitude_m: l.amplitude_m,
+                max_stroke_m: l.max_stroke_m,
+                max_force_n: l.max_force_n,
+                stroke_m: motions.iter().map(|m| m.stroke_m).fold(0.0, f64::max),
+                force_n: motions.iter().filter_map(|m| m.force_n).reduce(f64::max),
+                met: r.limits_met,
+            }
+        }),
+        verified: r.verified,
+        sweep: sweep_doc(&problem, r),
+        refine: LayoutRefineDoc {
+            candidates: r.candidates.len(),
+            seconds: r.refine_seconds,
+            outcomes: r
+                .candidates
+                .iter()
+                .map(|c| (c.iterations, c.outcome.clone()))
+                .collect(),
+        },
+    }
+}
+
+/// Every scenario's listed cable modes and damper modes.
+fn scenario_docs(
+    case: &LayoutCase,
+    problem: &LayoutProblem,
+    e: &LayoutEvaluation,
+) -> Vec<LayoutScenarioDoc> {
     let positions: Vec<f64> = case
         .devices
         .iter()
-        .zip(&r.evaluation.values)
+        .zip(&e.values)
         .filter_map(|(t, v)| t.value(v, "position"))
         .collect();
-    let physical = case.cable.physical().copied();
-    let modes = &case.objective.modes;
-    let hz = |s: usize, im: f64| {
-        problem.scenarios[s]
-            .omega0_rad_s
-            .map(|w| im * w / (2.0 * std::f64::consts::PI))
-    };
     let mode_doc = |s: usize, m: &crate::roots::Mode, mode: usize| {
         let root = m.s.unwrap_or_default();
         LayoutModeDoc {
@@ -365,11 +423,12 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             re: root.re,
             im: root.im,
             zeta: m.zeta().unwrap_or(f64::NAN),
-            freq_hz: hz(s, root.im),
+            freq_hz: problem.scenarios[s]
+                .omega0_rad_s
+                .map(|w| root.im * w / (2.0 * std::f64::consts::PI)),
         }
     };
-    let scenarios: Vec<LayoutScenarioDoc> = e
-        .scenarios
+    e.scenarios
         .iter()
         .enumerate()
         .map(|(s, sc)| LayoutScenarioDoc {
@@ -384,7 +443,9 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
                     &positions,
                 )
             }),
-            modes: modes
+            modes: case
+                .objective
+                .modes
                 .iter()
                 .filter_map(|&n| sc.spectrum.cable(n).map(|m| mode_doc(s, m, n)))
                 .collect(),
@@ -397,11 +458,20 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
                 .collect(),
             verified: sc.spectrum.verified,
         })
-        .collect();
-    // Each device's motion in every listed mode and scenario.
+        .collect()
+}
+
+/// Each device's motion in every listed mode and scenario, at the design amplitude where the
+/// cable is physical.
+fn device_loads(
+    case: &LayoutCase,
+    problem: &LayoutProblem,
+    e: &LayoutEvaluation,
+) -> Vec<Vec<LoadDoc>> {
+    let physical = case.cable.physical().copied();
     let mut loads: Vec<Vec<LoadDoc>> = vec![Vec::new(); case.devices.len()];
     for (s, sc) in e.scenarios.iter().enumerate() {
-        for &n in modes {
+        for &n in &case.objective.modes {
             let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
                 continue;
             };
@@ -422,118 +492,89 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             }
         }
     }
+    loads
+}
+
+/// Device `i` (template `t`) of the design `e` with its `loads`: its parameters, network,
+/// physical values and MR element (a Bingham element sized on the first listed mode at the
+/// nominal tension, for a device with a dashpot on a physical cable).
+fn device_doc(
+    case: &LayoutCase,
+    problem: &LayoutProblem,
+    e: &LayoutEvaluation,
+    i: usize,
+    t: &DeviceTemplate,
+    loads: Vec<LoadDoc>,
+) -> LayoutDeviceDoc {
+    let physical = case.cable.physical().copied();
     let nominal =
         crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
-    let devices = case
-        .devices
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            let values = &e.values[i];
-            let (_, network) = t.build(values, 1.0);
-            let mr = physical.and_then(|p| {
-                let c_eq = dashpot_n_s_per_m(&network, &p)?;
-                let reference = modes.first().copied()?;
-                let load = loads[i]
-                    .iter()
-                    .find(|l| l.scenario == nominal && l.mode == reference)?;
-                let im = e.scenarios[nominal].spectrum.cable(reference)?.s?.im;
-                let omega = im * problem.scenarios[nominal].omega0_rad_s?;
-                let x = load.stroke_m?;
-                let c0 = case.spec.mr_passive_n_s_per_m;
-                let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
-                Some(MrElementDoc {
-                    equivalent_n_s_per_m: c_eq,
-                    passive_n_s_per_m: c0,
-                    reference_mode: reference,
-                    freq_hz: omega / (2.0 * std::f64::consts::PI),
-                    stroke_m: x,
-                    yield_force_n: sized.map(|(f, _)| f),
-                    peak_force_n: sized.map(|(_, peak)| peak),
-                })
-            });
-            LayoutDeviceDoc {
-                device: DeviceDoc {
-                    index: i,
-                    kind: t.kind.to_string(),
-                    parameters: t
-                        .params
-                        .iter()
-                        .map(|(n, _)| n.to_string())
-                        .zip(values.iter().copied())
-                        .collect(),
-                    free: t
-                        .params
-                        .iter()
-                        .filter(|(_, v)| v.is_free())
-                        .map(|(n, _)| n.to_string())
-                        .collect(),
-                    physical: physical.map(|p| physical_values(t, values, &p)),
-                },
-                network: network.describe(),
-                loads: std::mem::take(&mut loads[i]),
-                mr,
-            }
+    let values = &e.values[i];
+    let (_, network) = t.build(values, 1.0);
+    let mr = physical.and_then(|p| {
+        let c_eq = dashpot_n_s_per_m(&network, &p)?;
+        let reference = case.objective.modes.first().copied()?;
+        let load = loads
+            .iter()
+            .find(|l| l.scenario == nominal && l.mode == reference)?;
+        let im = e.scenarios[nominal].spectrum.cable(reference)?.s?.im;
+        let omega = im * problem.scenarios[nominal].omega0_rad_s?;
+        let x = load.stroke_m?;
+        let c0 = case.spec.mr_passive_n_s_per_m;
+        let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
+        Some(MrElementDoc {
+            equivalent_n_s_per_m: c_eq,
+            passive_n_s_per_m: c0,
+            reference_mode: reference,
+            freq_hz: omega / (2.0 * std::f64::consts::PI),
+            stroke_m: x,
+            yield_force_n: sized.map(|(f, _)| f),
+            peak_force_n: sized.map(|(_, peak)| peak),
         })
-        .collect();
-    LayoutResultDoc {
-        format: RESULT_FORMAT,
-        kind: LAYOUT_RESULT_KIND,
-        cable_id: None,
-        case: case.name.clone(),
-        description: case.description.clone(),
-        command: command.to_string(),
-        objective: LayoutObjectiveDoc {
-            kind: case.objective.kind.key(),
-            modes: modes.clone(),
-            value: r.objective,
-        },
-        devices,
-        scenarios,
-        required_zeta: case.requirement.map(|q| q.zeta),
-        margin: r.margin,
-        requirement_met: r.requirement_met,
-        limits: case.limits.map(|l| {
-            let motions = problem
-                .motions(&r.evaluation, l.amplitude_m)
-                .unwrap_or_default();
-            LayoutLimitsDoc {
-                amplitude_m: l.amplitude_m,
-                max_stroke_m: l.max_stroke_m,
-                max_force_n: l.max_force_n,
-                stroke_m: motions.iter().map(|m| m.stroke_m).fold(0.0, f64::max),
-                force_n: motions.iter().filter_map(|m| m.force_n).reduce(f64::max),
-                met: r.limits_met,
-            }
-        }),
-        verified: r.verified,
-        sweep: LayoutSweepDoc {
-            backend: r.sweep.backend.to_string(),
-            axes: problem
-                .axes
+    });
+    LayoutDeviceDoc {
+        device: DeviceDoc {
+            index: i,
+            kind: t.kind.to_string(),
+            parameters: t
+                .params
                 .iter()
-                .map(|a| AxisDoc {
-                    name: a.name.clone(),
-                    lo: a.scale.lo,
-                    hi: a.scale.hi,
-                    log: a.scale.log,
-                })
+                .map(|(n, _)| n.to_string())
+                .zip(values.iter().copied())
                 .collect(),
-            resolution: problem.resolution(),
-            points: r.sweep.points,
-            failed: r.sweep.failed,
-            seconds: r.sweep.seconds,
-            best: r.sweep.best.first().map_or(f64::NAN, |b| b.1),
-        },
-        refine: LayoutRefineDoc {
-            candidates: r.candidates.len(),
-            seconds: r.refine_seconds,
-            outcomes: r
-                .candidates
+            free: t
+                .params
                 .iter()
-                .map(|c| (c.iterations, c.outcome.clone()))
+                .filter(|(_, v)| v.is_free())
+                .map(|(n, _)| n.to_string())
                 .collect(),
+            physical: physical.map(|p| physical_values(t, values, &p)),
         },
+        network: network.describe(),
+        loads,
+        mr,
+    }
+}
+
+/// The sweep as the document records it: its axes, grid and what it found.
+fn sweep_doc(problem: &LayoutProblem, r: &LayoutResult) -> LayoutSweepDoc {
+    LayoutSweepDoc {
+        backend: r.sweep.backend.to_string(),
+        axes: problem
+            .axes
+            .iter()
+            .map(|a| AxisDoc {
+                name: a.name.clone(),
+                lo: a.scale.lo,
+                hi: a.scale.hi,
+                log: a.scale.log,
+            })
+            .collect(),
+        resolution: problem.resolution(),
+        points: r.sweep.points,
+        failed: r.sweep.failed,
+        seconds: r.sweep.seconds,
+        best: r.sweep.best.first().map_or(f64::NAN, |b| b.1),
     }
 }
 
