@@ -1,0 +1,236 @@
+//! What `simulate` reads: a one-device or device-list result (one cable of a bridge's), or a
+//! fixed case; a device list as the one-device case of its element's device and the devices
+//! beside it.
+
+use crate::case::Case;
+use crate::cli::args::SimulateArgs;
+use crate::cli::error::CliError;
+use crate::refine::Design;
+use crate::simulate::system::PassiveKind;
+
+/// A device list's design as simulate takes it: the device that carries the element, as a
+/// one-device case and design, and the others beside it.
+pub(super) struct List {
+    /// The element's device (index in file order).
+    pub(super) element: usize,
+    /// The others, linear as designed.
+    pub(super) beside: Vec<(f64, PassiveKind)>,
+    /// The list's cable modes at the nominal tension: (number, S).
+    pub(super) roots: Vec<(usize, crate::model::Complex<f64>)>,
+}
+
+/// The case and the design of the input file (for a device list, its element's device's,
+/// and the list).
+pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<List>), CliError> {
+    let file = a.input.display().to_string();
+    let text = crate::case::read_input(&a.input)
+        .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
+    let json = a.input.extension().is_some_and(|e| e == "json");
+    if (json && crate::cli::spec::is_layout_text(&text))
+        || (!json && crate::cli::spec::lists_devices(&text))
+    {
+        let entries = if json {
+            crate::cli::spec::read_layout_result(&text, &file)?
+        } else {
+            vec![crate::cli::spec::fixed_layout(&text, &file, "simulate")?]
+        };
+        let ids: Vec<Option<String>> = entries.iter().map(|e| e.id.clone()).collect();
+        let pick = one_cable(a, &file, &ids)?;
+        let entry = entries.into_iter().nth(pick).expect("picked from the list");
+        for w in &entry.warnings {
+            eprintln!("cabledamp: warning: {w}");
+        }
+        let (case, design, list) = one_of_list(&entry, &file)?;
+        return Ok((case, design, Some(list)));
+    }
+    if json {
+        let entries = crate::cli::spec::read_result(&text, &file)?;
+        let ids: Vec<Option<String>> = entries.iter().map(|e| e.0.cable_id.clone()).collect();
+        let pick = one_cable(a, &file, &ids)?;
+        let e = crate::cli::spec::entry(&entries[pick].0, &entries[pick].1)?;
+        return Ok((e.case, e.design, None));
+    }
+    let (case, design) = crate::cli::spec::fixed_case(&text, &file, "simulate")?;
+    Ok((case, design, None))
+}
+
+/// The cable of a result that simulate takes: the only one, or `--cable ID` of a bridge's.
+pub(super) fn one_cable(
+    a: &SimulateArgs,
+    file: &str,
+    ids: &[Option<String>],
+) -> Result<usize, CliError> {
+    let known = || {
+        ids.iter()
+            .flatten()
+            .map(String::as_str)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match &a.cable {
+        None if ids.len() == 1 => Ok(0),
+        None => Err(CliError::Input(format!(
+            "{file}: a whole-bridge result of {} cables: say which with --cable ID (one of {})",
+            ids.len(),
+            known()
+        ))),
+        Some(id) => ids
+            .iter()
+            .position(|c| c.as_deref() == Some(id.as_str()))
+            .ok_or_else(|| {
+                CliError::Input(format!(
+                    "--cable: `{}` is not a cable of {file} (its cables: {})",
+                    crate::case::rules::printable(id),
+                    if ids.iter().all(Option::is_none) {
+                        "one, without an id".to_string()
+                    } else {
+                        known()
+                    }
+                ))
+            }),
+    }
+}
+
+/// A device list as simulate takes it: the element goes in the first TMD (or tuned inerter,
+/// whose inertance the same equations take as the mass), else the first plain viscous
+/// damper; that device becomes a one-device case and design (the list's case file with
+/// `[device]` and `[design]` in place of `[[devices]]`), every other device is linear
+/// beside it.
+pub(super) fn one_of_list(
+    entry: &crate::cli::spec::LayoutEntry,
+    file: &str,
+) -> Result<(Case, Design, List), CliError> {
+    let case = &entry.case;
+    let values = &entry.result.evaluation.values;
+    let cable = *case.cable.physical().ok_or_else(|| {
+        CliError::Input(
+            "simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)".into(),
+        )
+    })?;
+    let plain = |i: usize| {
+        let t = &case.devices[i];
+        t.kind == "viscous"
+            && t.value(&values[i], "support_stiffness").is_none()
+            && t.value(&values[i], "parallel_stiffness")
+                .is_none_or(|k| k == 0.0)
+    };
+    let n = case.devices.len();
+    let element = (0..n)
+        .find(|&i| matches!(case.devices[i].kind, "tmd" | "inerter"))
+        .or_else(|| (0..n).find(|&i| plain(i)))
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: no device can carry the element: simulate puts it in a TMD, a tuned inerter or a viscous damper without springs"
+            ))
+        })?;
+    let t = &case.devices[element];
+    let get = |name: &str| t.value(&values[element], name);
+    let mut table: toml::Table = entry
+        .text
+        .strip_prefix('\u{feff}')
+        .unwrap_or(&entry.text)
+        .parse()
+        .map_err(|e| CliError::Input(format!("{file}: case file: {e}")))?;
+    table.remove("devices");
+    let mut device = toml::Table::new();
+    let mut design = toml::Table::new();
+    let mut put = |k: &str, v: Option<f64>| {
+        if let Some(v) = v {
+            design.insert(k.into(), toml::Value::Float(v));
+        }
+    };
+    put("position", get("position"));
+    if t.kind == "viscous" {
+        device.insert("kind".into(), "viscous".into());
+        put("viscous_coef", get("viscous_coef"));
+    } else {
+        device.insert("kind".into(), "tmd".into());
+        put("mass_ratio", get("mass_ratio").or(get("inertance_ratio")));
+        put("freq_ratio", get("freq_ratio"));
+        put("damping_ratio", get("damping_ratio"));
+    }
+    table.insert("device".into(), toml::Value::Table(device));
+    table.insert("design".into(), toml::Value::Table(design));
+    // The list's cable modes, as the one-device case lists them.
+    let mut objective = toml::Table::new();
+    objective.insert("kind".into(), "max-min-damping".into());
+    objective.insert(
+        "modes".into(),
+        toml::Value::Array(
+            case.objective
+                .modes
+                .iter()
+                .map(|&m| toml::Value::Integer(m as i64))
+                .collect(),
+        ),
+    );
+    table.insert("objective".into(), toml::Value::Table(objective));
+    let text = toml::to_string(&table).expect("a TOML table serialises");
+    let (one, design) =
+        crate::cli::spec::fixed_case(&text, &format!("{file} ({})", t.path), "simulate")?;
+    let t_over_l = cable.tension_n / cable.length_m;
+    let mut beside = Vec::new();
+    for (i, t) in case
+        .devices
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != element)
+    {
+        let v = |name: &str| t.value(&values[i], name);
+        let position = v("position").expect("every device has a position");
+        let kind = match t.kind {
+            "tmd" | "inerter" => {
+                let tuned = crate::model::PhysicalTmd::from_ratios(
+                    &cable,
+                    v("mass_ratio").or(v("inertance_ratio")).unwrap_or(0.0),
+                    v("freq_ratio").unwrap_or(0.0),
+                    v("damping_ratio").unwrap_or(0.0),
+                );
+                PassiveKind::Tuned {
+                    mass_kg: tuned.mass_kg,
+                    stiffness_n_per_m: tuned.stiffness_n_per_m,
+                    damping_n_s_per_m: tuned.damping_n_s_per_m,
+                }
+            }
+            "viscous" => PassiveKind::Dashpot {
+                damping_n_s_per_m: crate::model::viscous_coefficient_n_s_per_m(
+                    &cable,
+                    v("viscous_coef").unwrap_or(0.0),
+                ),
+                parallel_n_per_m: v("parallel_stiffness").unwrap_or(0.0) * t_over_l,
+                support_n_per_m: v("support_stiffness").map(|k| k * t_over_l),
+            },
+            "spring" => PassiveKind::Spring {
+                stiffness_n_per_m: v("stiffness").unwrap_or(0.0) * t_over_l,
+            },
+            other => {
+                return Err(CliError::Input(format!(
+                    "{file}: {}: a `{other}` device has no time-domain model yet (simulate takes tmd, inerter, viscous and spring devices)",
+                    t.path
+                )));
+            }
+        };
+        if matches!(kind, PassiveKind::Dashpot { damping_n_s_per_m, support_n_per_m: Some(_), .. } if damping_n_s_per_m <= 0.0)
+        {
+            return Err(CliError::Input(format!(
+                "{file}: {}: a supported dashpot of coefficient 0 is a spring in series; simulate needs its coefficient above 0",
+                t.path
+            )));
+        }
+        beside.push((position, kind));
+    }
+    let nominal = crate::refine::problem::nearest_nominal(case.tension_factors.iter().copied());
+    let spectrum = &entry.result.evaluation.scenarios[nominal].spectrum;
+    let roots = (1..=spectrum.modes.len())
+        .filter_map(|m| spectrum.cable(m).and_then(|x| x.s).map(|s| (m, s)))
+        .collect();
+    Ok((
+        one,
+        design,
+        List {
+            element,
+            beside,
+            roots,
+        },
+    ))
+}
