@@ -29,6 +29,10 @@
 //! `stiffness_n_per_m`; `network` takes `network = "series(parallel(spring(K), dashpot(XI)),
 //! inerter(B))"` in the nondimensional elements of [`crate::model::network`]. A case file's
 //! optimisation sections (`[objective]`, `[robust]`, …) are allowed and not used.
+//!
+//! Over 1 000 lines with its tests: every device kind's fields, their alternatives (ratios or
+//! physical values) and their ranges are read here by hand from the TOML table. It is to
+//! become one serde schema with the one-device reader (issue 28).
 
 use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem, VarSpec};

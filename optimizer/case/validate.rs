@@ -3,6 +3,11 @@
 //! in its units. The ranges and defaults are those of [`super::rules`], which the command-line
 //! flags use too. One function per section: cable, design, objective, robust scenarios,
 //! requirement, settings.
+//!
+//! Over 1 000 lines because every section of the case format is checked here, in the order
+//! of the format, so that a reader finds each rule beside its neighbours; the device list's
+//! reader ([`super::system`]) is to become one schema with it (issue 28), which will shorten
+//! both.
 
 use super::rules::{self, show};
 use super::schema::{

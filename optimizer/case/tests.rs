@@ -1,0 +1,334 @@
+//! Unit tests of `case` (moved beside it: over 300 lines).
+
+use super::*;
+
+const MINIMAL: &str = r#"
+    [cable]
+    length_m = 93.0
+    mass_per_m = 114.09
+    tension_n = 5.017e6
+    axial_stiffness_n = 3.2e9
+    inclination_deg = 0.0
+    diameter_m = 0.225
+    [environment]
+    air_density = 1.29
+    [device]
+    kind = "tmd"
+    [design]
+    position = 0.5
+    mass_ratio = 0.02
+    freq_ratio = [0.8, 1.2]
+    damping_ratio = [0.01, 0.5]
+    [objective]
+    kind = "max-min-damping"
+    modes = [0, 1]
+"#;
+
+#[test]
+fn the_issues_minimal_case_parses() {
+    let case = parse(MINIMAL, "minimal.toml").unwrap();
+    assert_eq!(case.name, "minimal");
+    assert_eq!(case.vars.len(), 4);
+    assert_eq!(case.free().count(), 2);
+    assert_eq!(case.objective.modes, vec![0, 1]);
+    assert_eq!(case.tension_factors, vec![1.0]);
+    assert!(case.requirement.is_none());
+    assert_eq!(case.modes, 5);
+}
+
+#[test]
+fn bending_is_read_and_checked() {
+    // The example cable's λ² = 0.27 is too large to neglect: a short stay instead.
+    let short = MINIMAL
+        .replace("93.0", "50.0")
+        .replace("114.09", "50.0")
+        .replace("5.017e6", "3.0e6")
+        .replace("3.2e9", "1.2e9");
+    let with = |extra: &str| {
+        short.replace(
+            "diameter_m = 0.225",
+            &format!("diameter_m = 0.225\n{extra}"),
+        )
+    };
+    let case = parse(
+        &with("flexural_rigidity_n_m2 = 9e5\nends = \"clamped\""),
+        "s.toml",
+    )
+    .unwrap();
+    let (xi, ends) = case.bending_at(1.0).unwrap();
+    assert!((xi - 50.0 * (3.0e6f64 / 9e5).sqrt()).abs() < 1e-12);
+    assert_eq!(ends, crate::model::Ends::Clamped);
+    assert!((case.bending_at(1.21).unwrap().0 / xi - 1.1).abs() < 1e-12);
+    let refused = |extra: &str, path: &str, says: &str| {
+        let e = parse(&with(extra), "s.toml").unwrap_err();
+        assert!(
+            e.problems
+                .iter()
+                .any(|p| p.path == path && p.message.contains(says)),
+            "{extra}: {e}"
+        );
+    };
+    refused("bending_xi = 40", "cable.ends", "is missing");
+    refused("ends = \"hinged\"", "cable.ends", "without");
+    refused(
+        "bending_xi = 40\nends = \"pinned\"",
+        "cable.ends",
+        "not an end condition",
+    );
+    refused(
+        "bending_xi = 40\nflexural_rigidity_n_m2 = 9e5\nends = \"hinged\"",
+        "cable.bending_xi",
+        "not both",
+    );
+    refused(
+        "bending_xi = 4\nends = \"hinged\"",
+        "cable.bending_xi",
+        "= 4 is outside",
+    );
+    refused(
+        "flexural_rigidity_n_m2 = -1\nends = \"hinged\"",
+        "cable.flexural_rigidity_n_m2",
+        "-1",
+    );
+    refused(
+        "flexural_rigidity_n_m2 = 1e-3\nends = \"hinged\"",
+        "cable.flexural_rigidity_n_m2",
+        "EI = 0.001 N·m² gives ξ",
+    );
+    let sagging = MINIMAL.replace(
+        "diameter_m = 0.225",
+        "diameter_m = 0.225\nbending_xi = 40\nends = \"clamped\"",
+    );
+    let e = parse(&sagging, "s.toml").unwrap_err();
+    assert!(e.to_string().contains("too large to neglect"), "{e}");
+    let nondim = "[cable]\nlambda2 = 0.5\nbending_xi = 40\nends = \"clamped\"\n[device]\nkind = \"viscous\"\n\
+                  [design]\nposition = 0.03\nviscous_coef = [0.1, 20]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
+    let e = parse(nondim, "n.toml").unwrap_err();
+    assert_eq!(e.problems[0].path, "cable.lambda2", "{e}");
+    let e = parse(
+        &nondim
+            .replace("lambda2 = 0.5", "lambda2 = 0")
+            .replace("bending_xi = 40", "bending_xi = 5.2")
+            .replace(
+                "[objective]",
+                "[robust]\ntension_factors = [0.8, 1.0]\n[objective]",
+            ),
+        "n.toml",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("at tension factor 0.8"), "{e}");
+}
+
+#[test]
+fn every_schema_field_deserialises() {
+    // Keeps SCHEMA and the serde structs in step: a table with every field, each given a
+    // value of its kind, must deserialise.
+    let mut doc = toml::Table::new();
+    doc.insert("name".into(), toml::Value::String("n".into()));
+    doc.insert("description".into(), toml::Value::String("d".into()));
+    for (section, fields) in SCHEMA {
+        let mut t = toml::Table::new();
+        for (field, kind) in *fields {
+            let v = match kind {
+                Kind::Number | Kind::Var => toml::Value::Float(1.0),
+                Kind::Integer => toml::Value::Integer(1),
+                Kind::Text => toml::Value::String("x".into()),
+                Kind::Bool => toml::Value::Boolean(true),
+                Kind::IntList => toml::Value::Array(vec![toml::Value::Integer(1)]),
+                Kind::NumberList | Kind::Factors => {
+                    toml::Value::Array(vec![toml::Value::Float(1.0)])
+                }
+            };
+            t.insert((*field).into(), v);
+        }
+        doc.insert((*section).into(), toml::Value::Table(t));
+    }
+    CaseFile::deserialize(toml::Value::Table(doc))
+        .expect("every SCHEMA field exists in the structs");
+}
+
+/// A deserializer that only records the field names a serde struct asks for.
+struct FieldNames(std::cell::RefCell<Vec<&'static str>>);
+
+impl<'de> serde::Deserializer<'de> for &FieldNames {
+    type Error = serde::de::value::Error;
+    fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+        Err(serde::de::Error::custom("not a struct"))
+    }
+    fn deserialize_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _name: &'static str,
+        fields: &'static [&'static str],
+        _visitor: V,
+    ) -> Result<V::Value, Self::Error> {
+        self.0.borrow_mut().extend_from_slice(fields);
+        Err(serde::de::Error::custom("recorded"))
+    }
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+        byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+        identifier ignored_any
+    }
+}
+
+fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<&'static str> {
+    let recorder = FieldNames(Default::default());
+    let _ = T::deserialize(&recorder);
+    recorder.0.into_inner()
+}
+
+#[test]
+fn the_schema_table_and_the_serde_structs_list_the_same_fields() {
+    // The other direction of `every_schema_field_deserialises`: every struct field is in
+    // SCHEMA (so the shape check knows its type), section by section.
+    use schema::*;
+    let sections: Vec<(&str, Vec<&str>)> = vec![
+        ("cable", field_names::<CableSection>()),
+        ("environment", field_names::<EnvironmentSection>()),
+        ("device", field_names::<DeviceSection>()),
+        ("design", field_names::<DesignSection>()),
+        ("objective", field_names::<ObjectiveSection>()),
+        ("robust", field_names::<RobustSection>()),
+        ("requirement", field_names::<RequirementSection>()),
+        ("sweep", field_names::<SweepSection>()),
+        ("solver", field_names::<SolverSection>()),
+        ("spec", field_names::<SpecSection>()),
+        ("mr", field_names::<MrSection>()),
+    ];
+    let mut top = field_names::<CaseFile>();
+    top.sort();
+    let mut known: Vec<&str> = TOP.iter().map(|(k, _)| *k).collect();
+    known.extend(SCHEMA.iter().map(|(s, _)| *s));
+    known.sort();
+    assert_eq!(top, known, "top-level sections and fields");
+    for (section, mut fields) in sections {
+        let mut table: Vec<&str> = SCHEMA
+            .iter()
+            .find(|(s, _)| *s == section)
+            .unwrap_or_else(|| panic!("[{section}] missing from SCHEMA"))
+            .1
+            .iter()
+            .map(|(f, _)| *f)
+            .collect();
+        fields.sort();
+        table.sort();
+        assert_eq!(fields, table, "[{section}]");
+    }
+}
+
+#[test]
+fn all_problems_are_reported_at_once_with_their_paths() {
+    let bad = r#"
+        [cable]
+        length_m = 93.0
+        mass_per_m = 114.09
+        tension_n = -5.0
+        axial_stiffness_n = 3.2e9
+        diameter_m = 0.225
+        colour = "red"
+        [device]
+        kind = "tmd"
+        [design]
+        position = 1.5
+        mass_ratio = 0.02
+        mass_kg = 200
+        freq_ratio = [1.2, 0.8]
+        damping_ratio = "high"
+        [objective]
+        kind = "max-min-damping"
+        modes = [0, 1]
+        [extras]
+        x = 1
+    "#;
+    let e = parse(bad, "bad.toml").unwrap_err();
+    let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+    for expected in [
+        "cable.colour",
+        "design.damping_ratio",
+        "extras",
+        "cable.tension_n",
+        "design.position",
+        "design.mass_kg",
+        "design.freq_ratio",
+    ] {
+        assert!(
+            paths.contains(&expected),
+            "{expected} missing from {paths:?}\n{e}"
+        );
+    }
+    let text = e.to_string();
+    assert!(
+        text.contains("1.5") && text.contains("-5") && text.contains("[1.2, 0.8]"),
+        "{text}"
+    );
+}
+
+#[test]
+fn physical_design_variables_convert() {
+    let text = MINIMAL
+        .replace("position = 0.5", "position_m = 46.5")
+        .replace("mass_ratio = 0.02", "mass_kg = 212.2074")
+        .replace(
+            "freq_ratio = [0.8, 1.2]",
+            "stiffness_n_per_m = [6000.0, 15000.0]",
+        );
+    let case = parse(&text, "p.toml").unwrap();
+    assert!((case.var(VarName::Position).unwrap().spec.nominal() - 0.5).abs() < 1e-12);
+    assert!((case.var(VarName::MassRatio).unwrap().spec.nominal() - 0.02).abs() < 1e-9);
+    // K = 10 648.4 N/m is ν = 1 for this cable (docs/model.md §8).
+    let VarSpec::Free { lo, hi } = case.var(VarName::FreqRatio).unwrap().spec else {
+        panic!()
+    };
+    assert!(lo < 1.0 && hi > 1.0 && (lo - (6000.0f64 / 10648.4).sqrt()).abs() < 1e-4);
+}
+
+#[test]
+fn a_spring_rate_range_with_a_free_mass_is_refused() {
+    let text = MINIMAL
+        .replace("mass_ratio = 0.02", "mass_ratio = [0.01, 0.05]")
+        .replace(
+            "freq_ratio = [0.8, 1.2]",
+            "stiffness_n_per_m = [6000.0, 15000.0]",
+        );
+    let e = parse(&text, "k.toml").unwrap_err();
+    assert!(
+        e.problems
+            .iter()
+            .any(|p| p.path == "design.stiffness_n_per_m" && p.message.contains("fixed mass"))
+    );
+}
+
+#[test]
+fn a_cable_field_of_the_wrong_type_is_one_problem_not_a_panic() {
+    // Found by the fuzzer (tests/fuzz.rs): `length_m = []`.
+    let text = MINIMAL.replace("length_m = 93.0", "length_m = []");
+    let e = parse(&text, "f.toml").unwrap_err();
+    let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+    assert_eq!(paths, vec!["cable.length_m"], "{e}");
+}
+
+#[test]
+fn syntax_errors_and_missing_sections() {
+    assert_eq!(
+        parse("[cable", "s.toml").unwrap_err().problems[0].path,
+        "file"
+    );
+    let e = parse("name = \"x\"", "empty.toml").unwrap_err();
+    let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+    assert!(
+        paths.contains(&"cable") && paths.contains(&"design") && paths.contains(&"device.kind")
+    );
+}
+
+#[test]
+fn robust_and_requirement_sections() {
+    let text = format!(
+        "{MINIMAL}\n[robust]\ntension_factors = {{ from = 0.95, to = 1.05, count = 3 }}\nadaptive_damping = true\n[requirement]\nscruton = 10\n"
+    );
+    let case = parse(&text, "r.toml").unwrap();
+    assert_eq!(case.tension_factors.len(), 3);
+    assert!((case.tension_factors[2] - 1.05).abs() < 1e-12);
+    assert!(case.adaptive_damping);
+    let req = case.requirement.unwrap();
+    assert!((req.zeta * 100.0 - 0.572).abs() < 0.001);
+}

@@ -1,0 +1,310 @@
+//! A device beside a dashpot on the one-device kernels: which sweep slot each free axis of
+//! a list moves ([`pair_jobs`]), so that the GPU (or the CPU backend of the one-device sweep)
+//! evaluates the list's grid as one-device sweeps with a dashpot ([`sweep_pairs`]).
+
+use super::*;
+
+/// The pair's parameters a sweep slot or a cable carries: the device's position, μ, ν, η
+/// (a TMD) or ξ (a dashpot), and the dashpot's position and ξ.
+const PAIR_PARAMS: usize = 7;
+
+/// Two pair parameters are one within rounding (η comes back from the network as c/(μν)).
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+fn pair_params(system: &System<f64>) -> [f64; PAIR_PARAMS] {
+    let d = system.dashpot.expect("a pair has its dashpot");
+    let (mu, nu, eta, xi) = match system.device {
+        Device::Tmd {
+            mass_ratio,
+            freq_ratio,
+            damping_ratio,
+        } => (mass_ratio, freq_ratio, damping_ratio, 0.0),
+        Device::Viscous { coef } => (0.0, 0.0, 0.0, coef),
+        _ => unreachable!("Layout::as_pair gives a TMD or a dashpot"),
+    };
+    [system.position, mu, nu, eta, xi, d.position, d.coef]
+}
+
+/// A several-device problem as one sweep job per scenario on the one-device kernels with a
+/// dashpot beside the device, and how a job's points map back to the problem's grid.
+pub struct PairJobs {
+    /// One job per scenario.
+    pub jobs: Vec<SweepJob>,
+    /// The problem's axis each of the job's five slots follows (slot 0: none, its cables
+    /// follow the dashpot's axes).
+    slot_axis: [Option<usize>; AXES],
+    /// The problem's axes of the dashpot's position and ξ: cable = i_position·n_ξ + i_ξ.
+    dashpot_axes: [Option<usize>; 2],
+    /// n_ξ: the dashpot ξ values per dashpot position.
+    n_xi: usize,
+}
+
+/// The problem as [`PairJobs`], or why it cannot run on the GPU kernels: every scenario's
+/// layout must be a TMD or a dashpot beside a plain dashpot ([`Layout::as_pair`]), each free
+/// parameter must move one parameter of the pair alone (checked on the grid's corners and
+/// sixteen of its points), the objective must rank by damping, and no stroke or force limit
+/// may be given (the kernels compute no mode shapes).
+pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
+    let case = problem.case;
+    if case.objective.kind == ObjectiveKind::MinMass {
+        return Err("min-mass ranks by mass, which the kernels do not".into());
+    }
+    if case.limits.is_some() {
+        return Err(
+            "stroke and force limits need mode shapes, which the kernels do not compute".into(),
+        );
+    }
+    if case.bending.is_some() {
+        return Err(
+            "the kernels sweep several devices on the string and the sagging cable, not with bending stiffness".into(),
+        );
+    }
+    let count = solved_modes(case);
+    if count > MAX_MODES {
+        return Err(format!(
+            "{count} modes: the kernels sweep at most {MAX_MODES}"
+        ));
+    }
+    let not_pair =
+        "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither";
+    let r = problem.resolution();
+    let d = problem.axes.len();
+    let params_at = |u: &[f64], s: usize| -> Result<([f64; PAIR_PARAMS], DeviceKind), String> {
+        let layout = problem.layout(&problem.values(u), s, false)?;
+        let (system, _) = layout.as_pair().ok_or_else(|| not_pair.to_string())?;
+        let kind = if system.device.has_damper_mode() {
+            DeviceKind::Tmd
+        } else {
+            DeviceKind::Viscous
+        };
+        Ok((pair_params(&system), kind))
+    };
+    let middle = vec![0.5; d];
+    let (_, kind) = params_at(&middle, 0)?;
+    // Which pair parameter each axis moves (the same in every scenario).
+    let mut moves = Vec::with_capacity(d);
+    for a in 0..d {
+        let (mut lo, mut hi) = (middle.clone(), middle.clone());
+        lo[a] = 0.0;
+        hi[a] = 1.0;
+        let (p, q) = (params_at(&lo, 0)?.0, params_at(&hi, 0)?.0);
+        let changed: Vec<usize> = (0..PAIR_PARAMS).filter(|&k| !same(p[k], q[k])).collect();
+        match changed.as_slice() {
+            [k] => moves.push(*k),
+            _ => {
+                return Err(format!(
+                    "{} moves {} of the pair's parameters at once",
+                    problem.axes[a].name,
+                    changed.len()
+                ));
+            }
+        }
+    }
+    // Slots: position, μ, ν, η; ξ of a dashpot device in the damping slot.
+    let slot_of = |k: usize| match k {
+        0 => Some(SLOT_POSITION),
+        1 => Some(SLOT_MASS_RATIO),
+        2 => Some(SLOT_FREQ_RATIO),
+        3 | 4 => Some(SLOT_DAMPING),
+        _ => None,
+    };
+    let mut slot_axis = [None; AXES];
+    let mut dashpot_axes = [None; 2];
+    for (a, &k) in moves.iter().enumerate() {
+        let taken = match slot_of(k) {
+            Some(slot) => slot_axis[slot].replace(a),
+            None => dashpot_axes[k - 5].replace(a),
+        };
+        if taken.is_some() {
+            return Err(format!("two free parameters move the pair's parameter {k}"));
+        }
+    }
+    let count_of = |axis: Option<usize>| if axis.is_some() { r } else { 1 };
+    let dash_n = [count_of(dashpot_axes[0]), count_of(dashpot_axes[1])];
+    let mut jobs = Vec::with_capacity(problem.scenarios.len());
+    for (s, sc) in problem.scenarios.iter().enumerate() {
+        // The value of pair parameter k with its axis (if any) at grid index i.
+        let value = |k: usize, axis: Option<usize>, i: usize| -> Result<f64, String> {
+            let mut u = middle.clone();
+            if let Some(a) = axis {
+                u[a] = problem.grid_unit(i);
+            }
+            Ok(params_at(&u, s)?.0[k])
+        };
+        let mut tables: [Vec<f64>; AXES] = Default::default();
+        for slot in 1..AXES {
+            let k = match (slot, kind) {
+                (SLOT_POSITION, _) => 0,
+                (SLOT_MASS_RATIO, _) => 1,
+                (SLOT_FREQ_RATIO, _) => 2,
+                (_, DeviceKind::Tmd) => 3,
+                (_, DeviceKind::Viscous) => 4,
+            };
+            tables[slot] = (0..count_of(slot_axis[slot]))
+                .map(|i| value(k, slot_axis[slot], i))
+                .collect::<Result<_, _>>()?;
+        }
+        let mut dashpots = Vec::with_capacity(dash_n[0] * dash_n[1]);
+        for i in 0..dash_n[0] {
+            for j in 0..dash_n[1] {
+                let mut u = middle.clone();
+                if let Some(a) = dashpot_axes[0] {
+                    u[a] = problem.grid_unit(i);
+                }
+                if let Some(a) = dashpot_axes[1] {
+                    u[a] = problem.grid_unit(j);
+                }
+                let p = params_at(&u, s)?.0;
+                dashpots.push(Some(Dashpot {
+                    position: p[5],
+                    coef: p[6],
+                }));
+            }
+        }
+        tables[SLOT_LAMBDA2] = vec![sc.cable.lambda2; dashpots.len()];
+        let spec = |slot: usize| AxisSpec::Single(tables[slot][0]);
+        let mut grid = Grid::new(kind, std::array::from_fn(spec));
+        for (slot, t) in tables.iter().enumerate() {
+            grid = grid.with_slot_values(slot, t.clone());
+        }
+        let grid = grid.with_dashpots(dashpots);
+        let points = grid.points();
+        let objective = case.objective.clone();
+        jobs.push(SweepJob::new(
+            grid,
+            Sampling::Grid,
+            points,
+            count,
+            objective,
+            1,
+        ));
+    }
+    let out = PairJobs {
+        jobs,
+        slot_axis,
+        dashpot_axes,
+        n_xi: dash_n[1],
+    };
+    // Each parameter must follow its own axis alone: the corners and sixteen grid points.
+    let mut probes: Vec<Vec<usize>> = vec![vec![0; d], vec![r - 1; d]];
+    let mut h = 0x9E37_79B9_u64;
+    for _ in 0..16 {
+        probes.push(
+            (0..d)
+                .map(|_| {
+                    h = h
+                        .wrapping_mul(6_364_136_223_846_793_005)
+                        .wrapping_add(1_442_695_040_888_963_407);
+                    ((h >> 33) % r as u64) as usize
+                })
+                .collect(),
+        );
+    }
+    for idx in &probes {
+        let u: Vec<f64> = idx.iter().map(|&i| problem.grid_unit(i)).collect();
+        for s in 0..problem.scenarios.len() {
+            let want = params_at(&u, s)?.0;
+            let got = pair_params(&out.jobs[s].system::<f64>(&out.digits(idx)));
+            if !want.iter().zip(&got).all(|(&a, &b)| same(a, b)) {
+                return Err("the device list's parameters are coupled (a free parameter moves another through the tension or the units)".into());
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl PairJobs {
+    /// A job's slot digits for the problem's grid indices `idx` (one per axis).
+    fn digits(&self, idx: &[usize]) -> [usize; AXES] {
+        let mut digits = [0; AXES];
+        for (slot, axis) in self.slot_axis.iter().enumerate() {
+            if let Some(a) = axis {
+                digits[slot] = idx[*a];
+            }
+        }
+        let i = self.dashpot_axes[0].map_or(0, |a| idx[a]);
+        let j = self.dashpot_axes[1].map_or(0, |a| idx[a]);
+        digits[SLOT_LAMBDA2] = i * self.n_xi + j;
+        digits
+    }
+
+    /// The problem's grid indices (`axes` of them) of a job's slot digits.
+    fn indices(&self, digits: &[usize; AXES], axes: usize) -> Vec<usize> {
+        let mut idx = vec![0; axes];
+        for (slot, axis) in self.slot_axis.iter().enumerate() {
+            if let Some(a) = axis {
+                idx[*a] = digits[slot];
+            }
+        }
+        if let Some(a) = self.dashpot_axes[0] {
+            idx[a] = digits[SLOT_LAMBDA2] / self.n_xi;
+        }
+        if let Some(a) = self.dashpot_axes[1] {
+            idx[a] = digits[SLOT_LAMBDA2] % self.n_xi;
+        }
+        idx
+    }
+}
+
+/// The sweep on `backend` through [`pair_jobs`]: every scenario's job with its field, each
+/// point ranked by its worst piece over the scenarios (max-min and weighted), the best
+/// points' unit coordinates kept.
+pub fn sweep_pairs(
+    problem: &LayoutProblem,
+    jobs: &PairJobs,
+    backend: &mut dyn crate::sweep::SweepBackend,
+) -> Result<LayoutSweep, LayoutRunError> {
+    let start = Instant::now();
+    let d = problem.axes.len();
+    let points = jobs.jobs[0].points;
+    let pieces_of = problem.case.objective.pieces();
+    let mut rank = vec![f64::INFINITY; points as usize];
+    for job in &jobs.jobs {
+        let mut sink = |first: u64, rows: &[crate::sweep::FieldPoint]| -> std::io::Result<()> {
+            for (k, row) in rows.iter().enumerate() {
+                let i = first as usize + k;
+                let z: Option<Vec<f64>> = problem
+                    .case
+                    .objective
+                    .modes
+                    .iter()
+                    .map(|&n| Some(row.zeta[n]).filter(|z| z.is_finite()))
+                    .collect();
+                // A point failed in any scenario stays failed (f64::min would drop the NaN).
+                rank[i] = match (row.status == STATUS_OK && !rank[i].is_nan(), z) {
+                    (true, Some(z)) => pieces_of
+                        .iter()
+                        .map(|p| p.value(&z))
+                        .fold(rank[i], f64::min),
+                    _ => f64::NAN,
+                };
+            }
+            Ok(())
+        };
+        run_sweep(job, backend, Some(&mut sink), &crate::sweep::Silent)
+            .map_err(|e| LayoutRunError::NothingEvaluated(format!("the GPU sweep: {e}")))?;
+    }
+    let ok: Vec<(Vec<f64>, f64)> = rank
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.is_finite())
+        .map(|(i, &v)| {
+            let digits = jobs.jobs[0].digits(i as u64);
+            let u = jobs
+                .indices(&digits, d)
+                .into_iter()
+                .map(|i| problem.grid_unit(i))
+                .collect();
+            (u, v)
+        })
+        .collect();
+    let failed = points - ok.len() as u64;
+    if ok.is_empty() {
+        return Err(LayoutRunError::NothingEvaluated(
+            "the point solver found the listed modes of no grid point".into(),
+        ));
+    }
+    Ok(best_of(problem, ok, "gpu", points, failed, start))
+}
