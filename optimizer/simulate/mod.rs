@@ -272,65 +272,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
     );
     let damping_rate = 2.0 * setup.cable_damping_ratio * td.omega[0];
     let psi_device = td.at(position);
-    let (load, psi_load) = match &setup.excitation {
-        Excitation::FreeDecay { .. } => (Load::None, vec![0.0; td.len()]),
-        Excitation::Harmonic {
-            force_n,
-            freq_hz,
-            at,
-        } => {
-            let force = Signal::Harmonic {
-                amplitude_n: *force_n,
-                omega: std::f64::consts::TAU * freq_hz,
-            };
-            match at {
-                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
-                None => (Load::Uniform { force }, td.uniform.clone()),
-            }
-        }
-        Excitation::SteppedSine {
-            force_n,
-            from_hz,
-            to_hz,
-            steps,
-            at,
-        } => {
-            let force = Signal::Stepped {
-                amplitude_n: *force_n,
-                omegas: (0..*steps)
-                    .map(|k| {
-                        let f = from_hz + (to_hz - from_hz) * k as f64 / (*steps - 1) as f64;
-                        std::f64::consts::TAU * f
-                    })
-                    .collect(),
-                step_s: setup.duration_s / *steps as f64,
-            };
-            match at {
-                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
-                None => (Load::Uniform { force }, td.uniform.clone()),
-            }
-        }
-        Excitation::WhiteNoise {
-            force_n,
-            band_hz,
-            at,
-            seed,
-        } => {
-            let dt = 0.5 / band_hz;
-            let count = (setup.duration_s / dt).ceil() as usize + 2;
-            let values = gaussian(*seed, count)
-                .into_iter()
-                .map(|g| g * force_n)
-                .collect();
-            (
-                Load::Point {
-                    at: *at,
-                    force: Signal::Samples { dt, values },
-                },
-                td.at(*at),
-            )
-        }
-    };
+    let (load, psi_load) = load_of(&setup.excitation, &td, setup.duration_s);
     let mount = match (built.mass_kg, built.stiffness_n_per_m) {
         (Some(mass_kg), Some(stiffness_n_per_m)) => Mount::Tmd {
             mass_kg,
@@ -393,6 +335,70 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         antinode,
         released,
     })
+}
+
+/// The load of `excitation` on the cable model `td` over `duration_s`, and ψ at its point (or
+/// the uniform load's shape; zeros for a free decay).
+fn load_of(excitation: &Excitation, td: &CableTd, duration_s: f64) -> (Load, Vec<f64>) {
+    match excitation {
+        Excitation::FreeDecay { .. } => (Load::None, vec![0.0; td.len()]),
+        Excitation::Harmonic {
+            force_n,
+            freq_hz,
+            at,
+        } => {
+            let force = Signal::Harmonic {
+                amplitude_n: *force_n,
+                omega: std::f64::consts::TAU * freq_hz,
+            };
+            match at {
+                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
+                None => (Load::Uniform { force }, td.uniform.clone()),
+            }
+        }
+        Excitation::SteppedSine {
+            force_n,
+            from_hz,
+            to_hz,
+            steps,
+            at,
+        } => {
+            let force = Signal::Stepped {
+                amplitude_n: *force_n,
+                omegas: (0..*steps)
+                    .map(|k| {
+                        let f = from_hz + (to_hz - from_hz) * k as f64 / (*steps - 1) as f64;
+                        std::f64::consts::TAU * f
+                    })
+                    .collect(),
+                step_s: duration_s / *steps as f64,
+            };
+            match at {
+                Some(x) => (Load::Point { at: *x, force }, td.at(*x)),
+                None => (Load::Uniform { force }, td.uniform.clone()),
+            }
+        }
+        Excitation::WhiteNoise {
+            force_n,
+            band_hz,
+            at,
+            seed,
+        } => {
+            let dt = 0.5 / band_hz;
+            let count = (duration_s / dt).ceil() as usize + 2;
+            let values = gaussian(*seed, count)
+                .into_iter()
+                .map(|g| g * force_n)
+                .collect();
+            (
+                Load::Point {
+                    at: *at,
+                    force: Signal::Samples { dt, values },
+                },
+                td.at(*at),
+            )
+        }
+    }
 }
 
 /// The initial state of the cable and a TMD's mass, where the decay is read (ξ), and for a free
