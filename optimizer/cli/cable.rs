@@ -6,7 +6,7 @@ use super::output::{Table, write_json};
 use crate::case::rules;
 use crate::model::limits;
 use crate::model::{CableModel, CableProperties, Ends, Symmetry, bare_modes, main_krenk_zeta};
-use serde_json::json;
+use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -51,9 +51,59 @@ fn bending_of(a: &CableArgs, cable: &CableProperties) -> Result<Option<(f64, End
     }
 }
 
-/// Runs `cable`.
+/// What `cable` reports (`--json` prints it as it is).
+#[derive(Serialize)]
+struct CableReport {
+    omega0_rad_s: f64,
+    lambda2: f64,
+    sag_m: f64,
+    freq_hz: Vec<f64>,
+    required_damping_ratio: f64,
+    scruton: f64,
+    air_density: f64,
+    mass_parameter: f64,
+    tension_n: f64,
+    effective_length_m: f64,
+    bending: Option<BendingReport>,
+    position: Option<f64>,
+    modes: Vec<ModeReport>,
+}
+
+/// The bending stiffness the flags give, and how the model takes it.
+#[derive(Serialize)]
+struct BendingReport {
+    xi: f64,
+    ends: &'static str,
+    flexural_rigidity_n_m2: f64,
+    /// ξ·a/L at the position, a the distance from the nearer anchorage.
+    xi_a: Option<f64>,
+    model: Option<String>,
+}
+
+/// One bare mode.
+#[derive(Serialize)]
+struct ModeReport {
+    number: usize,
+    freq_hz: f64,
+    freq_ratio: f64,
+    symmetric: bool,
+    main_krenk_zeta: Option<f64>,
+}
+
+/// Runs `cable`: the report of the flags' cable, as JSON or as text.
 pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cable = cable_from_args(a);
+    let report = report(a, &cable)?;
+    if a.json {
+        write_json(out, &serde_json::to_value(&report).expect("a report serialises"))?;
+    } else {
+        write_text(out, a, &cable, &report)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The cable's nondimensional parameters, bare modes and requirement, checked.
+fn report(a: &CableArgs, cable: &CableProperties) -> Result<CableReport, CliError> {
     rules::sag_ratio(cable.sag_m(), cable.length_m).map_err(CliError::Input)?;
     rules::lambda2(cable.lambda2(), false).map_err(|e| {
         CliError::Input(format!("the data give λ² = {e}; check EA and the tension"))
@@ -68,7 +118,7 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     }
     let omega0 = cable.omega0_rad_s();
     let lambda2 = cable.lambda2();
-    let bending = bending_of(a, &cable)?;
+    let bending = bending_of(a, cable)?;
     let position =
         match (a.position, a.position_m) {
             (Some(r1), _) => Some(r1),
@@ -89,11 +139,6 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .iter()
         .map(|m| m.freq * omega0 / (2.0 * std::f64::consts::PI))
         .collect();
-    let estimates: Option<Vec<f64>> = position.map(|r1| {
-        (1..=a.modes)
-            .map(|n| main_krenk_zeta(&model, r1, n))
-            .collect()
-    });
     let model_note = match (bending, beam) {
         (None, _) => None,
         (Some(_), Some(_)) if lambda2 > 0.0 => Some(format!(
@@ -106,47 +151,47 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             rules::show(limits::MAX_LAMBDA2_WITH_BENDING)
         )),
     };
-    if a.json {
-        let detail: Vec<_> = modes
+    Ok(CableReport {
+        omega0_rad_s: omega0,
+        lambda2,
+        sag_m: cable.sag_m(),
+        required_damping_ratio: required,
+        scruton: a.scruton,
+        air_density: a.air_density,
+        mass_parameter: cable.mass_parameter(a.air_density),
+        tension_n: cable.tension_n,
+        effective_length_m: cable.effective_length_m(),
+        bending: bending.map(|(xi, ends)| BendingReport {
+            xi,
+            ends: ends.name(),
+            flexural_rigidity_n_m2: cable.length_m.powi(2) * cable.tension_n / (xi * xi),
+            xi_a: position.map(|r1| xi * r1.min(1.0 - r1)),
+            model: model_note,
+        }),
+        position,
+        modes: modes
             .iter()
             .zip(&freq_hz)
             .enumerate()
-            .map(|(i, (m, f))| {
-                json!({
-                    "number": i + 1,
-                    "freq_hz": f,
-                    "freq_ratio": m.freq,
-                    "symmetric": m.symmetry == Symmetry::Symmetric,
-                    "main_krenk_zeta": estimates.as_ref().map(|e| e[i]),
-                })
+            .map(|(i, (m, &f))| ModeReport {
+                number: i + 1,
+                freq_hz: f,
+                freq_ratio: m.freq,
+                symmetric: m.symmetry == Symmetry::Symmetric,
+                main_krenk_zeta: position.map(|r1| main_krenk_zeta(&model, r1, i + 1)),
             })
-            .collect();
-        write_json(
-            out,
-            &json!({
-                "omega0_rad_s": omega0,
-                "lambda2": lambda2,
-                "sag_m": cable.sag_m(),
-                "freq_hz": freq_hz,
-                "required_damping_ratio": required,
-                "scruton": a.scruton,
-                "air_density": a.air_density,
-                "mass_parameter": cable.mass_parameter(a.air_density),
-                "tension_n": cable.tension_n,
-                "effective_length_m": cable.effective_length_m(),
-                "bending": bending.map(|(xi, ends)| json!({
-                    "xi": xi,
-                    "ends": ends.name(),
-                    "flexural_rigidity_n_m2": cable.length_m.powi(2) * cable.tension_n / (xi * xi),
-                    "xi_a": position.map(|r1| xi * r1.min(1.0 - r1)),
-                    "model": model_note,
-                })),
-                "position": position,
-                "modes": detail,
-            }),
-        )?;
-        return Ok(ExitCode::SUCCESS);
-    }
+            .collect(),
+        freq_hz,
+    })
+}
+
+/// The report as text.
+fn write_text(
+    out: &mut dyn Write,
+    a: &CableArgs,
+    cable: &CableProperties,
+    r: &CableReport,
+) -> std::io::Result<()> {
     writeln!(
         out,
         "cable: L = {} m, m = {} kg/m, T = {:.6e} N, EA = {:.6e} N, θ = {}°, D = {} m",
@@ -159,48 +204,43 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     )?;
     writeln!(
         out,
-        "omega0          {omega0:.6} rad/s (taut-string fundamental, {:.6} Hz)",
-        omega0 / (2.0 * std::f64::consts::PI)
+        "omega0          {:.6} rad/s (taut-string fundamental, {:.6} Hz)",
+        r.omega0_rad_s,
+        r.omega0_rad_s / (2.0 * std::f64::consts::PI)
     )?;
-    writeln!(out, "lambda2         {lambda2:.6}")?;
+    writeln!(out, "lambda2         {:.6}", r.lambda2)?;
     writeln!(
         out,
         "sag             {:.6} m (mid-span, perpendicular to the chord)",
-        cable.sag_m()
+        r.sag_m
     )?;
-    writeln!(
-        out,
-        "m/(rho D^2)     {:.1}",
-        cable.mass_parameter(a.air_density)
-    )?;
+    writeln!(out, "m/(rho D^2)     {:.1}", r.mass_parameter)?;
     writeln!(
         out,
         "required zeta   {:.4} % (Sc >= {}, rho_air = {} kg/m^3)",
-        required * 100.0,
+        r.required_damping_ratio * 100.0,
         a.scruton,
         a.air_density
     )?;
-    if let Some((xi, ends)) = bending {
-        let ei = cable.length_m.powi(2) * cable.tension_n / (xi * xi);
+    if let Some(b) = &r.bending {
         writeln!(
             out,
-            "bending xi      {xi:.2} (EI = {ei:.4e} N·m², {} ends)",
-            ends.name()
+            "bending xi      {:.2} (EI = {:.4e} N·m², {} ends)",
+            b.xi, b.flexural_rigidity_n_m2, b.ends
         )?;
-        if let Some(r1) = position {
+        if let (Some(r1), Some(xi_a)) = (r.position, b.xi_a) {
             let near = r1.min(1.0 - r1);
             writeln!(
                 out,
-                "xi a/L          {:.3} (a/L = {near} from the nearer anchorage; bending matters below ~10)",
-                xi * near
+                "xi a/L          {xi_a:.3} (a/L = {near} from the nearer anchorage; bending matters below ~10)"
             )?;
         }
-        if let Some(note) = &model_note {
+        if let Some(note) = &b.model {
             writeln!(out, "model           {note}")?;
         }
     }
     let mut header = vec!["mode", "f (Hz)", "f/f0", "shape"];
-    if let Some(r1) = position {
+    if let Some(r1) = r.position {
         writeln!(
             out,
             "zeta_max est.   Main–Krenk (ω∞ − ω0)/(2ω0) of a dashpot at r1 = {r1} (ω∞: that point pinned)"
@@ -208,22 +248,22 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         header.push("zeta_max est. %");
     }
     let mut table = Table::new(header);
-    for (i, (m, f)) in modes.iter().zip(&freq_hz).enumerate() {
-        let shape = match m.symmetry {
-            Symmetry::Symmetric => "symmetric",
-            Symmetry::Antisymmetric => "antisymmetric",
+    for m in &r.modes {
+        let shape = if m.symmetric {
+            "symmetric"
+        } else {
+            "antisymmetric"
         };
         let mut row = vec![
-            (i + 1).to_string(),
-            format!("{f:.4}"),
-            format!("{:.6}", m.freq),
+            m.number.to_string(),
+            format!("{:.4}", m.freq_hz),
+            format!("{:.6}", m.freq_ratio),
             shape.to_string(),
         ];
-        if let Some(e) = &estimates {
-            row.push(format!("{:.4}", 100.0 * e[i]));
+        if let Some(z) = m.main_krenk_zeta {
+            row.push(format!("{:.4}", 100.0 * z));
         }
         table.push(row);
     }
-    table.write(out)?;
-    Ok(ExitCode::SUCCESS)
+    table.write(out)
 }
