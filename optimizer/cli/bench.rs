@@ -10,7 +10,8 @@ use crate::sweep::{
     AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, SweepReport,
     run_sweep,
 };
-use serde_json::json;
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -136,8 +137,61 @@ fn median(mut values: Vec<f64>) -> f64 {
     }
 }
 
-/// Runs `bench`.
+/// What `bench` measured (`--json` prints it as it is).
+#[derive(Serialize)]
+struct BenchReport {
+    points: u64,
+    modes: usize,
+    model: &'static str,
+    devices: u32,
+    bending: Option<BendingReport>,
+    rounds: u32,
+    results: Vec<BackendReport>,
+    gpu_over_cpu: Option<f64>,
+    top_agree: Option<bool>,
+    warnings: Vec<String>,
+}
+
+/// The tensioned beam's ξ and ends.
+#[derive(Serialize)]
+struct BendingReport {
+    xi: f64,
+    ends: &'static str,
+}
+
+/// One backend's figures: its median round.
+#[derive(Serialize)]
+struct BackendReport {
+    backend: &'static str,
+    adapter: Option<String>,
+    precision: &'static str,
+    seconds: f64,
+    points_per_s: f64,
+    seconds_by_round: Vec<f64>,
+    failed_points: u64,
+    /// `over_taut` (a beam over the taut string) or `over_one_device` (a pair over the TMD
+    /// alone): the median of the rounds' points/s ratios, null without the comparison.
+    #[serde(flatten)]
+    over: BTreeMap<&'static str, Option<f64>>,
+}
+
+/// Runs `bench`: times the backends, then renders the figures as JSON or as a table.
 pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
+    let report = measure(a)?;
+    if a.json {
+        write_json(
+            out,
+            &serde_json::to_value(&report).expect("a report serialises"),
+        )?;
+    } else {
+        write_text(out, a, &report)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The figures of `bench`: the same random designs on every backend, alternating rounds, each
+/// backend's median and the rounds' median ratios.
+fn measure(a: &BenchArgs) -> Result<BenchReport, CliError> {
     if a.bending.bending().is_some() && a.model != BenchModel::Beam {
         return Err(CliError::Input(format!(
             "--bending-xi: only with --model beam (not {})",
@@ -158,11 +212,7 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         (a.model == BenchModel::Beam)
             .then(|| bench_job(BenchModel::Taut, None, a.points, a.modes, a.seed, false))
     };
-    let (over_key, over_column) = if two {
-        ("over_one_device", "over one device")
-    } else {
-        ("over_taut", "over taut")
-    };
+    let over_key = if two { "over_one_device" } else { "over_taut" };
     let mut backends: Vec<Box<dyn SweepBackend>> = Vec::new();
     for &choice in &a.backend {
         let mut backend: Box<dyn SweepBackend> = match choice {
@@ -198,8 +248,6 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let pps = |r: &SweepReport| per_s(r.points, r.seconds);
     let seconds_of = |b: usize| -> Vec<f64> { rounds.iter().map(|r| r[b].seconds).collect() };
     let reports = rounds.last().expect("at least one round");
-    // Each backend's figure: its median round.
-    let seconds: Vec<f64> = (0..reports.len()).map(|b| median(seconds_of(b))).collect();
     let slot = |name: &str| reports.iter().position(|r| r.info.backend == name);
     // The ratio of each round, then their median: a drift between rounds cancels.
     let ratio = match (slot("gpu"), slot("cpu")) {
@@ -219,11 +267,13 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         }
         _ => None,
     };
-    let model = a.model.name();
-    // Per backend, the beam's points/s over the taut string's: the median of the rounds'.
-    let over_taut: Vec<Option<f64>> = (0..reports.len())
-        .map(|b| {
-            taut.as_ref().map(|_| {
+    let results = reports
+        .iter()
+        .enumerate()
+        .map(|(b, r)| {
+            let seconds = median(seconds_of(b));
+            // The beam's (the pair's) points/s over the taut string's (the TMD alone's).
+            let over = taut.as_ref().map(|_| {
                 median(
                     rounds
                         .iter()
@@ -231,51 +281,45 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
                         .map(|(r, t)| pps(&r[b]) / pps(&t[b]))
                         .collect(),
                 )
-            })
+            });
+            BackendReport {
+                backend: r.info.backend,
+                adapter: r.info.adapter.clone(),
+                precision: r.info.precision.name(),
+                seconds,
+                points_per_s: per_s(r.points, seconds),
+                seconds_by_round: seconds_of(b),
+                failed_points: r.failed,
+                over: BTreeMap::from([(over_key, over)]),
+            }
         })
         .collect();
-    let bending = job.grid.bending(0);
-    if a.json {
-        let results: Vec<_> = reports
-            .iter()
-            .enumerate()
-            .map(|(b, r)| {
-                let mut doc = json!({
-                    "backend": r.info.backend,
-                    "adapter": r.info.adapter,
-                    "precision": r.info.precision.name(),
-                    "seconds": seconds[b],
-                    "points_per_s": per_s(r.points, seconds[b]),
-                    "seconds_by_round": seconds_of(b),
-                    "failed_points": r.failed,
-                });
-                doc[over_key] = json!(over_taut[b]);
-                doc
-            })
-            .collect();
-        write_json(
-            out,
-            &json!({
-                "points": a.points,
-                "modes": a.modes,
-                "model": model,
-                "devices": a.devices,
-                "bending": bending.map(|(xi, ends)| json!({ "xi": xi, "ends": ends.name() })),
-                "rounds": a.rounds,
-                "results": results,
-                "gpu_over_cpu": ratio,
-                "top_agree": agree,
-                "warnings": bench_warnings(agree),
-            }),
-        )?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    let beam = bending.map_or(String::new(), |(xi, ends)| {
+    Ok(BenchReport {
+        points: a.points,
+        modes: a.modes,
+        model: a.model.name(),
+        devices: a.devices,
+        bending: job.grid.bending(0).map(|(xi, ends)| BendingReport {
+            xi,
+            ends: ends.name(),
+        }),
+        rounds: a.rounds,
+        results,
+        gpu_over_cpu: ratio,
+        top_agree: agree,
+        warnings: bench_warnings(agree),
+    })
+}
+
+/// The figures as a table.
+fn write_text(out: &mut dyn Write, a: &BenchArgs, r: &BenchReport) -> std::io::Result<()> {
+    let beam = r.bending.as_ref().map_or(String::new(), |b| {
         format!(
-            " ξ = {xi}, {} ends, timed beside the taut string",
-            ends.name()
+            " ξ = {}, {} ends, timed beside the taut string",
+            b.xi, b.ends
         )
     });
+    let two = a.devices == 2;
     let pair = if two {
         format!(
             ", a TMD beside a dashpot near the anchorage ({DASHPOT_CABLES} dashpots at 0.01–0.04 L, ξ 0.1–10), timed beside the TMD alone"
@@ -285,10 +329,11 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     };
     writeln!(
         out,
-        "bench: {} random designs ({model} cable{beam}{pair}, {} modes + damper mode, seed {}), \
+        "bench: {} random designs ({} cable{beam}{pair}, {} modes + damper mode, seed {}), \
          after a warm-up; median of {} alternating rounds",
-        a.points, a.modes, a.seed, a.rounds
+        a.points, r.model, a.modes, a.seed, a.rounds
     )?;
+    let over_column = if two { "over one device" } else { "over taut" };
     let mut table = Table::new([
         "backend",
         "adapter",
@@ -299,32 +344,32 @@ pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         over_column,
     ])
     .left_aligned(3);
-    for (b, r) in reports.iter().enumerate() {
+    for b in &r.results {
+        let over = b.over.values().next().copied().flatten();
         table.push([
-            r.info.backend.to_string(),
-            r.info
-                .adapter
+            b.backend.to_string(),
+            b.adapter
                 .clone()
                 .unwrap_or_else(|| format!("{} threads", rayon::current_num_threads())),
-            r.info.precision.name().to_string(),
-            format!("{:.3}", seconds[b]),
-            format!("{:.3e}", per_s(r.points, seconds[b])),
-            r.failed.to_string(),
-            over_taut[b].map_or("—".into(), |x| format!("{:.0} %", 100.0 * x)),
+            b.precision.to_string(),
+            format!("{:.3}", b.seconds),
+            format!("{:.3e}", b.points_per_s),
+            b.failed_points.to_string(),
+            over.map_or("—".into(), |x| format!("{:.0} %", 100.0 * x)),
         ]);
     }
     table.write(out)?;
-    if let Some(x) = ratio {
+    if let Some(x) = r.gpu_over_cpu {
         writeln!(out, "gpu/cpu: {x:.2} (median of the rounds' ratios)")?;
     }
-    if let Some(same) = agree {
+    if let Some(same) = r.top_agree {
         writeln!(
             out,
             "best designs agree: {}",
             if same { "yes" } else { "NO" }
         )?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// What the reader of a benchmark should know: backends whose best designs disagree (their
