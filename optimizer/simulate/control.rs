@@ -18,7 +18,7 @@
 //!   whole model on its true state ([`super::active_gain`]).
 
 use super::lqg::Lqg;
-use super::system::{Kinematics, Layout, Plant};
+use super::system::{Kinematics, Plant, StateIndex};
 
 /// The law's kind and parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,7 +76,7 @@ impl Law {
     }
 
     /// The LQG force −K·x̂ at state `y`.
-    pub fn desired(&self, l: &Layout, y: &[f64]) -> f64 {
+    pub fn desired(&self, l: &StateIndex, y: &[f64]) -> f64 {
         let Some(lqg) = &self.lqg else { return 0.0 };
         if lqg.state_feedback {
             return -lqg
@@ -93,13 +93,20 @@ impl Law {
     /// The coil current the law decides at state `y`: a digital controller, sampled at the
     /// output rate and held in between (so that a switching law does not chatter within an
     /// integrator step).
-    pub fn decide(&self, p: &Plant, l: &Layout, y: &[f64]) -> f64 {
+    pub fn decide(&self, p: &Plant, l: &StateIndex, y: &[f64]) -> f64 {
         let k = p.kinematics(l, y);
         self.force_and_current(p, l, y, &k).1
     }
 
     /// The element (or actuator) force with the coil held at `held` A (the last decision).
-    pub fn held_force(&self, p: &Plant, l: &Layout, y: &[f64], k: &Kinematics, held: f64) -> f64 {
+    pub fn held_force(
+        &self,
+        p: &Plant,
+        l: &StateIndex,
+        y: &[f64],
+        k: &Kinematics,
+        held: f64,
+    ) -> f64 {
         match &self.control {
             Control::Active => self.desired(l, y),
             _ => p
@@ -112,7 +119,7 @@ impl Law {
     pub fn force_and_current(
         &self,
         p: &Plant,
-        l: &Layout,
+        l: &StateIndex,
         y: &[f64],
         k: &Kinematics,
     ) -> (f64, f64) {
@@ -154,7 +161,7 @@ impl Law {
     }
 
     /// The observer's rates (after the plant's, which hold the true accelerations).
-    pub fn rates(&self, p: &Plant, l: &Layout, y: &[f64], force: f64, d: &mut [f64]) {
+    pub fn rates(&self, p: &Plant, l: &StateIndex, y: &[f64], force: f64, d: &mut [f64]) {
         let Some(lqg) = &self.lqg else { return };
         let n = l.n;
         let m = lqg.a.nrows();

@@ -5,7 +5,7 @@
 
 use super::control::Law;
 use super::integrate::Stats;
-use super::system::{Layout, Plant};
+use super::system::{Plant, StateIndex};
 use serde::Serialize;
 
 /// ζ at one amplitude.
@@ -200,7 +200,15 @@ impl Recorder {
     }
 
     /// Records the state at t.
-    pub fn record(&mut self, p: &Plant, l: &Layout, law: &Law, t: f64, y: &[f64], current: f64) {
+    pub fn record(
+        &mut self,
+        p: &Plant,
+        l: &StateIndex,
+        law: &Law,
+        t: f64,
+        y: &[f64],
+        current: f64,
+    ) {
         let n = l.n;
         let dot = |a: &[f64]| a.iter().zip(&y[..n]).map(|(x, y)| x * y).sum::<f64>();
         let (v_load, v_mid) = (dot(&self.psi_load), dot(&self.psi_mid));
@@ -262,7 +270,7 @@ impl Recorder {
     }
 
     /// The report.
-    pub fn finish(self, p: &Plant, l: &Layout, law: &Law, e0: f64, stats: Stats) -> Run {
+    pub fn finish(self, p: &Plant, l: &StateIndex, law: &Law, e0: f64, stats: Stats) -> Run {
         let c = self.count.max(1) as f64;
         let y = &self.last_y;
         let (w_load, w_elem, w_cable) = (y[l.work], y[l.work + 1], y[l.work + 2]);

@@ -25,7 +25,7 @@ use crate::roots::solve_modes;
 use integrate::{Tolerance, integrate};
 use model::CableTd;
 use nalgebra::{Complex, DMatrix, DVector};
-use system::{Element, Layout, Load, Mount, Plant, Signal};
+use system::{Element, Load, Mount, Plant, Signal, StateIndex};
 
 /// Why a simulation cannot run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -551,7 +551,7 @@ fn gaussian(seed: u64, count: usize) -> Vec<f64> {
 /// Simulates `law` on the prepared plant.
 pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     let plant = &prep.plant;
-    let layout: Layout = plant.layout(law.states());
+    let layout: StateIndex = plant.state_index(law.states());
     let mut y0 = vec![0.0; layout.len()];
     y0[..prep.initial.len()].copy_from_slice(&prep.initial);
     let rest = plant.element.rest(law.initial_current());

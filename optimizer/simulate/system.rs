@@ -368,7 +368,7 @@ pub struct Plant {
 
 /// Indices into the state.
 #[derive(Clone, Copy, Debug)]
-pub struct Layout {
+pub struct StateIndex {
     /// Modal coordinates.
     pub n: usize,
     /// First index of the TMD's y, ẏ (if any).
@@ -387,7 +387,7 @@ pub struct Layout {
     pub work: usize,
 }
 
-impl Layout {
+impl StateIndex {
     /// The state's length.
     pub fn len(&self) -> usize {
         self.work + 4
@@ -417,14 +417,14 @@ pub struct Kinematics {
 }
 
 impl Plant {
-    /// The state layout with `control_len` controller states.
-    pub fn layout(&self, control_len: usize) -> Layout {
+    /// The state index with `control_len` controller states.
+    pub fn state_index(&self, control_len: usize) -> StateIndex {
         let n = self.cable.len();
         let mass = matches!(self.mount, Mount::Tmd { .. }).then_some(2 * n);
         let passive = 2 * n + if mass.is_some() { 2 } else { 0 };
         let element = passive + self.passive.iter().map(|p| p.kind.states()).sum::<usize>();
         let element_len = self.element.states();
-        Layout {
+        StateIndex {
             n,
             mass,
             passive,
@@ -437,7 +437,7 @@ impl Plant {
     }
 
     /// The device's motion.
-    pub fn kinematics(&self, l: &Layout, y: &[f64]) -> Kinematics {
+    pub fn kinematics(&self, l: &StateIndex, y: &[f64]) -> Kinematics {
         let n = l.n;
         let v_c = dot(&self.psi_device, &y[..n]);
         let dv_c = dot(&self.psi_device, &y[n..2 * n]);
@@ -461,7 +461,7 @@ impl Plant {
     #[allow(clippy::too_many_arguments)] // the right-hand side's inputs, each used once
     pub fn rates(
         &self,
-        l: &Layout,
+        l: &StateIndex,
         t: f64,
         y: &[f64],
         k: &Kinematics,
@@ -532,7 +532,7 @@ impl Plant {
 
     /// The mechanical energy: the cable's kinetic and strain energy, the mass's kinetic
     /// energy and the spring's, and what the other devices store, J.
-    pub fn energy(&self, l: &Layout, y: &[f64]) -> f64 {
+    pub fn energy(&self, l: &StateIndex, y: &[f64]) -> f64 {
         let n = l.n;
         let mut e = 0.0;
         for j in 0..n {
