@@ -8,7 +8,7 @@ use crate::case::rules;
 use crate::case::system::{SystemCase, load_system as load_system_file};
 use crate::model::{CableModel, Device, System};
 use crate::roots::{Label, Spectrum, solve_modes};
-use serde_json::json;
+use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -70,12 +70,21 @@ pub fn cable_model(lambda2: f64, bending: &BendingArgs) -> Result<CableModel<f64
     })
 }
 
-/// The bending of a model as JSON (null for a string).
-pub fn bending_json(model: &CableModel<f64>) -> serde_json::Value {
-    model.bending().map_or(
-        serde_json::Value::Null,
-        |(xi, ends)| json!({ "xi": xi, "ends": ends.name() }),
-    )
+/// A model's bending (None for a string): ξ and the ends.
+#[derive(Clone, Debug, Serialize)]
+pub struct BendingReport {
+    /// ξ = L√(T/EI).
+    pub xi: f64,
+    /// `clamped` or `hinged`.
+    pub ends: &'static str,
+}
+
+/// The bending of a model (None for a string).
+pub fn bending_of(model: &CableModel<f64>) -> Option<BendingReport> {
+    model.bending().map(|(xi, ends)| BendingReport {
+        xi,
+        ends: ends.name(),
+    })
 }
 
 fn label_name(label: Label) -> &'static str {
@@ -85,19 +94,102 @@ fn label_name(label: Label) -> &'static str {
     }
 }
 
-/// One JSON document for a spectrum (the contract of `modes --json`).
-pub fn spectrum_json(system: &System<f64>, spectrum: &Spectrum) -> serde_json::Value {
-    let modes = modes_json(spectrum);
-    json!({
-        "modes": modes,
-        "verified": spectrum.verified,
-        "rule": "amplitude-ratio",
-        "lambda2": lambda2_json(system.model.lambda2()),
-        "bending": bending_json(&system.model),
-        "position": system.position,
-        "search_re_min": spectrum.re_lo,
-        "warnings": spectrum_warnings(spectrum),
-    })
+/// `modes --json` of one device (the contract of the document).
+#[derive(Serialize)]
+pub struct SpectrumReport {
+    modes: Vec<ModeReport>,
+    verified: bool,
+    rule: &'static str,
+    lambda2: Lambda2,
+    bending: Option<BendingReport>,
+    position: f64,
+    search_re_min: f64,
+    warnings: Vec<String>,
+}
+
+/// `modes --system --json`: a fixed configuration of devices.
+#[derive(Serialize)]
+struct SystemReport {
+    modes: Vec<ModeReport>,
+    verified: bool,
+    rule: &'static str,
+    lambda2: Lambda2,
+    bending: Option<BendingReport>,
+    intrinsic_damping_ratio: f64,
+    devices: Vec<DeviceReport>,
+    search_re_min: f64,
+    warnings: Vec<String>,
+}
+
+/// One device of a fixed configuration.
+#[derive(Serialize)]
+struct DeviceReport {
+    index: usize,
+    kind: &'static str,
+    position: f64,
+    network: String,
+    mass_carrying: bool,
+}
+
+/// One mode of a spectrum.
+#[derive(Serialize)]
+struct ModeReport {
+    label: &'static str,
+    number: usize,
+    device: Option<usize>,
+    s_re: Option<f64>,
+    s_im: Option<f64>,
+    zeta: Option<f64>,
+    freq: Option<f64>,
+    amplitude_ratio: Option<f64>,
+    status: &'static str,
+    /// Each device's motion in a cable mode of a configuration, per unit antinode amplitude.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    device_motion: Option<Vec<MotionReport>>,
+}
+
+/// A device's motion in one mode.
+#[derive(Serialize)]
+struct MotionReport {
+    device: usize,
+    participation: f64,
+    stroke: f64,
+    force: f64,
+}
+
+/// λ²: a number, or `"inf"` for an inextensible cable.
+#[derive(Clone, Copy, Debug, Serialize)]
+#[serde(untagged)]
+pub enum Lambda2 {
+    /// Finite.
+    Finite(f64),
+    /// `"inf"`.
+    Infinite(&'static str),
+}
+
+impl Lambda2 {
+    /// λ² as a report gives it.
+    pub fn of(lambda2: f64) -> Self {
+        if lambda2.is_finite() {
+            Lambda2::Finite(lambda2)
+        } else {
+            Lambda2::Infinite("inf")
+        }
+    }
+}
+
+/// The report of one device's spectrum.
+pub fn spectrum_report(system: &System<f64>, spectrum: &Spectrum) -> SpectrumReport {
+    SpectrumReport {
+        modes: mode_reports(spectrum),
+        verified: spectrum.verified,
+        rule: "amplitude-ratio",
+        lambda2: Lambda2::of(system.model.lambda2()),
+        bending: bending_of(&system.model),
+        position: system.position,
+        search_re_min: spectrum.re_lo,
+        warnings: spectrum_warnings(spectrum),
+    }
 }
 
 /// What the reader of a spectrum should know: the roots not verified by the argument
@@ -109,15 +201,6 @@ fn spectrum_warnings(spectrum: &Spectrum) -> Vec<String> {
         vec![
             "the roots were not verified: the argument principle's count over the bands disagrees with the roots found, so a mode may be missing".to_string(),
         ]
-    }
-}
-
-/// λ² as JSON: a number, or the string "inf".
-pub fn lambda2_json(lambda2: f64) -> serde_json::Value {
-    if lambda2.is_finite() {
-        json!(lambda2)
-    } else {
-        json!("inf")
     }
 }
 
@@ -262,39 +345,38 @@ pub fn describe_layout(sys: &SystemCase) -> String {
     out
 }
 
-fn layout_json(sys: &SystemCase) -> serde_json::Value {
-    json!(
-        sys.devices
-            .iter()
-            .enumerate()
-            .map(|(i, d)| json!({
-                "index": i,
-                "kind": d.kind,
-                "position": d.position,
-                "network": d.network.describe(),
-                "mass_carrying": d.network.carries_mass(),
-            }))
-            .collect::<Vec<_>>()
-    )
+fn device_reports(sys: &SystemCase) -> Vec<DeviceReport> {
+    sys.devices
+        .iter()
+        .enumerate()
+        .map(|(i, d)| DeviceReport {
+            index: i,
+            kind: d.kind,
+            position: d.position,
+            network: d.network.describe(),
+            mass_carrying: d.network.carries_mass(),
+        })
+        .collect()
 }
 
-fn modes_json(spectrum: &Spectrum) -> Vec<serde_json::Value> {
+fn mode_reports(spectrum: &Spectrum) -> Vec<ModeReport> {
     spectrum
         .modes
         .iter()
         .map(|m| {
             let scale = m.freq().unwrap_or(1.0);
-            json!({
-                "label": label_name(m.label),
-                "number": m.number,
-                "device": m.device,
-                "s_re": m.s.map(|s| clean(s.re, scale)),
-                "s_im": m.s.map(|s| s.im),
-                "zeta": m.zeta().map(|z| clean(z, 1.0)),
-                "freq": m.freq(),
-                "amplitude_ratio": m.amplitude_ratio,
-                "status": m.status.name(),
-            })
+            ModeReport {
+                label: label_name(m.label),
+                number: m.number,
+                device: m.device,
+                s_re: m.s.map(|s| clean(s.re, scale)),
+                s_im: m.s.map(|s| s.im),
+                zeta: m.zeta().map(|z| clean(z, 1.0)),
+                freq: m.freq(),
+                amplitude_ratio: m.amplitude_ratio,
+                status: m.status.name(),
+                device_motion: None,
+            }
         })
         .collect()
 }
@@ -322,35 +404,36 @@ fn run_system(
         })
         .collect();
     if a.json {
-        let mut modes = modes_json(&spectrum);
+        let mut modes = mode_reports(&spectrum);
         for (doc, m) in modes.iter_mut().zip(&spectrum.modes) {
             if let Some((_, ms)) = motions
                 .iter()
                 .find(|(n, _)| m.label == Label::Cable && *n == m.number)
             {
-                doc["device_motion"] = json!(
+                doc.device_motion = Some(
                     ms.iter()
-                        .map(|d| json!({
-                            "device": d.index,
-                            "participation": d.participation,
-                            "stroke": d.stroke,
-                            "force": d.force,
-                        }))
-                        .collect::<Vec<_>>()
+                        .map(|d| MotionReport {
+                            device: d.index,
+                            participation: d.participation,
+                            stroke: d.stroke,
+                            force: d.force,
+                        })
+                        .collect(),
                 );
             }
         }
-        let doc = json!({
-            "modes": modes,
-            "verified": spectrum.verified,
-            "rule": "amplitude-ratio",
-            "lambda2": lambda2_json(sys.layout.lambda2),
-            "bending": bending_json(&sys.layout.model()),
-            "intrinsic_damping_ratio": sys.intrinsic_damping_ratio,
-            "devices": layout_json(&sys),
-            "search_re_min": spectrum.re_lo,
-            "warnings": spectrum_warnings(&spectrum),
-        });
+        let doc = serde_json::to_value(SystemReport {
+            modes,
+            verified: spectrum.verified,
+            rule: "amplitude-ratio",
+            lambda2: Lambda2::of(sys.layout.lambda2),
+            bending: bending_of(&sys.layout.model()),
+            intrinsic_damping_ratio: sys.intrinsic_damping_ratio,
+            devices: device_reports(&sys),
+            search_re_min: spectrum.re_lo,
+            warnings: spectrum_warnings(&spectrum),
+        })
+        .expect("a report serialises");
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -384,7 +467,11 @@ pub fn run(a: &ModesArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
     let system = system_from_args(&a.config, given)?;
     let spectrum = solve_modes(&system, a.modes);
     if a.json {
-        write_json(out, &spectrum_json(&system, &spectrum))?;
+        write_json(
+            out,
+            &serde_json::to_value(spectrum_report(&system, &spectrum))
+                .expect("a report serialises"),
+        )?;
     } else {
         write_table(out, &system, &spectrum)?;
     }
