@@ -364,3 +364,32 @@ fn a_device_list_decays_at_its_verified_damping() {
 fn inputs_key(path: &str) -> String {
     path.replace(['/', '.'], "_")
 }
+
+#[test]
+fn spec_and_simulate_tell_a_case_from_a_result_alike() {
+    // By the extension, else by the text: a result is a JSON object, a case file is not.
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("case.txt");
+    std::fs::copy(
+        format!(
+            "{}/cases/systems/two-end-viscous.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+        &case,
+    )
+    .unwrap();
+    let first = dir.path().join("run");
+    run_out(&case_path("viscous-2pct"), &first);
+    let result = dir.path().join("result.txt");
+    std::fs::copy(first.join("result.json"), &result).unwrap();
+    for input in [&case, &result] {
+        let path = input.to_str().unwrap();
+        let out = dir.path().join(format!(
+            "spec-{}",
+            input.file_stem().unwrap().to_string_lossy()
+        ));
+        succeeds(&["spec", path, "--out", out.to_str().unwrap()]);
+        assert!(out.join("spec.md").is_file(), "{path}");
+        succeeds(&["simulate", path, "--duration-s", "1", "--quiet"]);
+    }
+}

@@ -297,9 +297,18 @@ pub(super) fn fixed_case(
     Ok((case, design))
 }
 
-/// Whether an input file is a case file (TOML) rather than a result document.
-pub(super) fn is_case_file(path: &std::path::Path) -> bool {
-    path.extension().is_some_and(|e| e == "toml")
+/// Whether an input file is a case file (TOML) rather than a result document (JSON): by its
+/// extension, else by its text. `spec` and `simulate` share the rule.
+pub(super) fn is_case_file(path: &std::path::Path, text: &str) -> bool {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("toml") => true,
+        Some("json") => false,
+        // Neither: a result document is a JSON object, a case file never starts with `{`.
+        _ => !text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .starts_with('{'),
+    }
 }
 
 /// Runs `spec`.
@@ -308,14 +317,14 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    if is_case_file(&a.result) && lists_devices(&text) {
+    if is_case_file(&a.result, &text) && lists_devices(&text) {
         let entry = fixed_layout(&text, &file, "spec")?;
         return layout_spec(vec![entry], a, staged, out);
     }
-    if !is_case_file(&a.result) && is_layout_text(&text) {
+    if !is_case_file(&a.result, &text) && is_layout_text(&text) {
         return layout_spec(read_layout_result(&text, &file)?, a, staged, out);
     }
-    let parsed = if is_case_file(&a.result) {
+    let parsed = if is_case_file(&a.result, &text) {
         let (case, design) = fixed_case(&text, &file, "spec")?;
         vec![Entry {
             id: None,

@@ -25,7 +25,7 @@ pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<List>), Cli
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let json = a.input.extension().is_some_and(|e| e == "json");
+    let json = !crate::cli::spec::is_case_file(&a.input, &text);
     if (json && crate::cli::spec::is_layout_text(&text))
         || (!json && crate::cli::spec::lists_devices(&text))
     {
