@@ -60,8 +60,6 @@ fn choice_for(arg: Option<BackendChoice>, preference: BackendPreference) -> Back
 }
 
 fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
-    let nominal = nominal_scenario(&r.scenarios);
-    let d = &r.evaluation.design;
     writeln!(
         out,
         "case {}{}",
@@ -87,6 +85,66 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
             r.objective * 100.0
         )?,
     }
+    write_design(out, case, r)?;
+    write_scenarios(out, case, r)?;
+    match case.requirement {
+        Some(q) => writeln!(
+            out,
+            "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
+            q.scruton.map(|s| format!("Sc ≥ {s}, ")).unwrap_or_default(),
+            q.zeta * 100.0,
+            if r.requirement_met { "met" } else { "NOT met" },
+            r.margin.unwrap_or(0.0) * 100.0
+        )?,
+        None => writeln!(out, "requirement: none given")?,
+    }
+    if let Some(doc) = crate::export::result::limits_doc(case, r) {
+        write_limits(out, &doc)?;
+    }
+    writeln!(
+        out,
+        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s, {} failed; best grid point {}",
+        r.sweep.points,
+        r.scenarios.len(),
+        r.sweep.info.backend,
+        r.sweep
+            .info
+            .adapter
+            .as_deref()
+            .unwrap_or(r.sweep.info.precision.name()),
+        r.sweep.seconds,
+        r.sweep.failed,
+        fixed(r.sweep.best_objective, 6)
+    )?;
+    let summary = SweepSummary {
+        points: r.sweep.points,
+        evaluations: r.sweep.evaluations,
+        failed: r.sweep.failed,
+    };
+    if let Some(w) = summary.warning() {
+        writeln!(out, "warning: {w}")?;
+    }
+    let chosen = r.refine.chosen.map(|i| &r.refine.candidates[i]);
+    writeln!(
+        out,
+        "refine: {} candidates in {:.2} s; {}",
+        r.refine.candidates.len(),
+        r.refine.seconds,
+        match chosen {
+            Some(c) => format!(
+                "best after {} iterations ({:?}): {:.6}",
+                c.iterations, c.outcome, r.objective
+            ),
+            None => "no candidate improved on the grid point".into(),
+        }
+    )?;
+    Ok(())
+}
+
+/// The design, nondimensional with its physical values.
+fn write_design(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
+    let nominal = nominal_scenario(&r.scenarios);
+    let d = &r.evaluation.design;
     let p = physical(case, d, nominal);
     let m = |v: Option<f64>, unit: &str| v.map(|x| format!(" ({x:.4} {unit})")).unwrap_or_default();
     writeln!(out, "design:")?;
@@ -140,6 +198,13 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
             )?;
         }
     }
+    Ok(())
+}
+
+/// Each scenario's listed modes against the requirement.
+fn write_scenarios(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
+    let nominal = nominal_scenario(&r.scenarios);
+    let d = &r.evaluation.design;
     let req = case.requirement.map(|r| r.zeta);
     for (i, sc) in r.scenarios.iter().enumerate() {
         let model = match crate::export::result::BendingDoc::new(case, sc.factor, d.position) {
@@ -167,57 +232,6 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
         }
         table.write(out)?;
     }
-    match case.requirement {
-        Some(q) => writeln!(
-            out,
-            "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
-            q.scruton.map(|s| format!("Sc ≥ {s}, ")).unwrap_or_default(),
-            q.zeta * 100.0,
-            if r.requirement_met { "met" } else { "NOT met" },
-            r.margin.unwrap_or(0.0) * 100.0
-        )?,
-        None => writeln!(out, "requirement: none given")?,
-    }
-    if let Some(doc) = crate::export::result::limits_doc(case, r) {
-        write_limits(out, &doc)?;
-    }
-    writeln!(
-        out,
-        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s, {} failed; best grid point {}",
-        r.sweep.points,
-        r.scenarios.len(),
-        r.sweep.info.backend,
-        r.sweep
-            .info
-            .adapter
-            .as_deref()
-            .unwrap_or(r.sweep.info.precision.name()),
-        r.sweep.seconds,
-        r.sweep.failed,
-        fixed(r.sweep.best_objective, 6)
-    )?;
-    let summary = SweepSummary {
-        points: r.sweep.points,
-        evaluations: r.sweep.evaluations,
-        failed: r.sweep.failed,
-    };
-    if let Some(w) = summary.warning() {
-        writeln!(out, "warning: {w}")?;
-    }
-    let chosen = r.refine.chosen.map(|i| &r.refine.candidates[i]);
-    writeln!(
-        out,
-        "refine: {} candidates in {:.2} s; {}",
-        r.refine.candidates.len(),
-        r.refine.seconds,
-        match chosen {
-            Some(c) => format!(
-                "best after {} iterations ({:?}): {:.6}",
-                c.iterations, c.outcome, r.objective
-            ),
-            None => "no candidate improved on the grid point".into(),
-        }
-    )?;
     Ok(())
 }
 
