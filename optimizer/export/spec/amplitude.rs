@@ -268,45 +268,25 @@ pub(super) fn amplitude(
         .iter()
         .position(|&a| a == design_amplitude)
         .expect("the grid holds the design amplitude");
+    let study = Study {
+        amplitudes: &amplitudes,
+        families: &families,
+        jobs: &jobs,
+        curves: &curves,
+        curves_out: &out_curves,
+    };
     let per_current = settings
         .currents_a
         .iter()
         .enumerate()
         .map(|(c, &current)| {
-            let locked_at = (0..amplitudes.len()).rev().find(|&i| {
-                out_curves
-                    .iter()
-                    .filter(|k| k.current_a == current)
-                    .any(|k| k.points[i].status == FixedPointStatus::Locked)
-            });
-            let edge = |test: &dyn Fn(f64) -> bool| {
-                let below = (0..amplitudes.len()).rev().find(|&i| test(amplitudes[i]))?;
-                Some(bisect_edge(
-                    test,
-                    amplitudes[below],
-                    amplitudes.get(below + 1).copied(),
-                ))
-            };
-            let may_lock_below_m = edge(&|a: f64| {
-                jobs.iter()
-                    .enumerate()
-                    .any(|(j, &(s, _))| may_lock(&families[s], &curves[j], laws[c][j].as_ref(), a))
-            });
-            CurrentSummary {
-                current_a: current,
-                element: describe(&elements[c]),
-                meets_requirement_m: ranges(&amplitudes, &per_level[c], required),
-                lock_up_m: locked_at.map(|i| {
-                    let any_locked = |a: f64| {
-                        jobs.iter().enumerate().any(|(j, &(s, _))| {
-                            locks(&families[s], &curves[j], laws[c][j].as_ref(), a)
-                        })
-                    };
-                    bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
-                }),
-                may_lock_below_m,
-                weakest_zeta_at_design: per_level[c][design_index],
-            }
+            study.summary(
+                current,
+                &elements[c],
+                &laws[c],
+                (&per_level[c], required),
+                design_index,
+            )
         })
         .collect();
     let (schedule, best) = schedule(&amplitudes, &settings.currents_a, &per_level);
@@ -326,6 +306,66 @@ pub(super) fn amplitude(
         schedule,
         failures,
         curves: out_curves,
+    }
+}
+
+/// The pieces of the amplitude study every current shares.
+struct Study<'a> {
+    amplitudes: &'a [f64],
+    families: &'a [PhysicalFamily],
+    /// (scenario, mode) of each curve.
+    jobs: &'a [(usize, usize)],
+    curves: &'a [LinearCurve],
+    curves_out: &'a [AmplitudeCurve],
+}
+
+impl Study<'_> {
+    /// One current's summary: where the weakest mode meets the requirement (`weakest`: its ζ
+    /// per amplitude, and the requirement), where the element locks up (bisected between the
+    /// grid's amplitudes), where it may lock, and the weakest ζ at the design amplitude.
+    fn summary(
+        &self,
+        current: f64,
+        element: &MrElement,
+        laws: &[std::sync::Arc<dyn FirstHarmonic>],
+        (weakest, required): (&[Option<f64>], Option<f64>),
+        design_index: usize,
+    ) -> CurrentSummary {
+        let amplitudes = self.amplitudes;
+        let locked_at = (0..amplitudes.len()).rev().find(|&i| {
+            self.curves_out
+                .iter()
+                .filter(|k| k.current_a == current)
+                .any(|k| k.points[i].status == FixedPointStatus::Locked)
+        });
+        let edge = |test: &dyn Fn(f64) -> bool| {
+            let below = (0..amplitudes.len()).rev().find(|&i| test(amplitudes[i]))?;
+            Some(bisect_edge(
+                test,
+                amplitudes[below],
+                amplitudes.get(below + 1).copied(),
+            ))
+        };
+        let may_lock_below_m = edge(&|a: f64| {
+            self.jobs.iter().enumerate().any(|(j, &(s, _))| {
+                may_lock(&self.families[s], &self.curves[j], laws[j].as_ref(), a)
+            })
+        });
+        CurrentSummary {
+            current_a: current,
+            element: describe(element),
+            meets_requirement_m: ranges(amplitudes, weakest, required),
+            lock_up_m: locked_at.map(|i| {
+                let any_locked = |a: f64| {
+                    self.jobs.iter().enumerate().any(|(j, &(s, _))| {
+                        locks(&self.families[s], &self.curves[j], laws[j].as_ref(), a)
+                    })
+                };
+                bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
+            }),
+            may_lock_below_m,
+            weakest_zeta_at_design: weakest[design_index],
+        }
     }
 }
 
