@@ -261,7 +261,6 @@ pub fn charts_md(
     facts: &RunFacts,
 ) -> String {
     let mut md = String::new();
-    let pct = |z: f64| format!("{:.3} %", 100.0 * z);
     let _ = writeln!(md, "# Design charts\n");
     let _ = writeln!(
         md,
@@ -281,157 +280,180 @@ pub fn charts_md(
         );
     }
     if !charts.tmd.is_empty() {
-        let verified = charts.tmd.iter().filter(|c| c.verified).count();
+        tmd_md(&mut md, charts, settings, figures, example);
+    }
+    if !charts.viscous.is_empty() {
+        viscous_md(&mut md, charts, settings, figures);
+    }
+    md
+}
+
+/// The TMD-MR section of `charts.md`: how the charts were made and how to use them, the
+/// worked example, each chart and its table.
+fn tmd_md(
+    md: &mut String,
+    charts: &Charts,
+    settings: &ChartSettings,
+    figures: &[(String, Figure)],
+    example: Option<&WorkedExample>,
+) {
+    let pct = |z: f64| format!("{:.3} %", 100.0 * z);
+    let verified = charts.tmd.iter().filter(|c| c.verified).count();
+    let _ = writeln!(
+        md,
+        "## TMD-MR: best attainable damping\n\n\
+         Each chart gives, for a TMD-MR of mass ratio μ = M/(mL) hung at r1 = x/L on a cable of \
+         Irvine parameter λ², the largest damping it can give cable mode n. *Best attainable* \
+         is the max-min rule `run` uses for a tuned mode: the smallest of ζ of cable mode n and \
+         ζ of the damper mode, maximised over the tuning ν = ω_d/ω0 and the damping ratio \
+         η = C/(2Mω_d). Grid: μ {} values (log, {}–{}), r1 {} values ({}–{}), per cell (ν, η) \
+         on {} × {} values (ν from {} to {} times the bare frequency of mode n, η log {}–{}). \
+         Each cell's best grid point is refined by the trust-region stage with ν and η free and \
+         re-solved by the verified root finder; {} of {} optima are verified by the argument \
+         principle. `tmd.csv` holds every grid point with its optimal ν and η.\n",
+        settings.mass_ratios.len(),
+        settings.mass_ratios[0],
+        settings.mass_ratios[settings.mass_ratios.len() - 1],
+        settings.positions.len(),
+        settings.positions[0],
+        settings.positions[settings.positions.len() - 1],
+        settings.tuning.count(),
+        settings.damping.count(),
+        settings.tuning.ends().0,
+        settings.tuning.ends().1,
+        settings.damping.ends().0,
+        settings.damping.ends().1,
+        verified,
+        charts.tmd.len()
+    );
+    let _ = writeln!(
+        md,
+        "**How to use them.** Work out the cable's λ² and the damping the criterion asks \
+         (`cabledamp cable` prints both: for the rain–wind criterion Sc = mζ/(ρ_air D²) ≥ 10, \
+         ζ_req = 10·ρ_air·D²/m). Pick the chart of the mode to be damped at the λ² nearest the \
+         cable's (or interpolate between two), go along the curve of the position the TMD can \
+         hang at, and read the least μ whose ζ_max clears ζ_req with a margin. The ν and η \
+         charts at the same μ and r1 give the starting tuning; confirm the design with `run` \
+         (the charts are nondimensional: ζ holds for any cable with that λ²). Between charted \
+         points, interpolate linearly in log μ and in r1: a test checks that this agrees with a \
+         direct `run` within 2 % of ζ.\n"
+    );
+    if let Some(e) = example {
         let _ = writeln!(
             md,
-            "## TMD-MR: best attainable damping\n\n\
-             Each chart gives, for a TMD-MR of mass ratio μ = M/(mL) hung at r1 = x/L on a cable of \
-             Irvine parameter λ², the largest damping it can give cable mode n. *Best attainable* \
-             is the max-min rule `run` uses for a tuned mode: the smallest of ζ of cable mode n and \
-             ζ of the damper mode, maximised over the tuning ν = ω_d/ω0 and the damping ratio \
-             η = C/(2Mω_d). Grid: μ {} values (log, {}–{}), r1 {} values ({}–{}), per cell (ν, η) \
-             on {} × {} values (ν from {} to {} times the bare frequency of mode n, η log {}–{}). \
-             Each cell's best grid point is refined by the trust-region stage with ν and η free and \
-             re-solved by the verified root finder; {} of {} optima are verified by the argument \
-             principle. `tmd.csv` holds every grid point with its optimal ν and η.\n",
-            settings.mass_ratios.len(),
-            settings.mass_ratios[0],
-            settings.mass_ratios[settings.mass_ratios.len() - 1],
-            settings.positions.len(),
-            settings.positions[0],
-            settings.positions[settings.positions.len() - 1],
-            settings.tuning.count(),
-            settings.damping.count(),
-            settings.tuning.ends().0,
-            settings.tuning.ends().1,
-            settings.damping.ends().0,
-            settings.damping.ends().1,
-            verified,
-            charts.tmd.len()
+            "**Worked example.** The 93 m example cable (Wu 2006, Table 5-6: m = 114.09 kg/m, \
+             T = 5.017 MN, EA = 3.2 GN, D = 0.225 m, ρ_air = 1.29 kg/m³) has λ² = {:.4} and \
+             needs ζ ≥ {} for Sc ≥ 10. With the TMD at r1 = {} ({:.1} m from the anchorage), \
+             interpolating the mode-1 charts between the λ² that bracket the cable's, the least \
+             μ with ζ_max ≥ {} × ζ_req is μ = {} (chart ζ_max = {}). `run` of that design (the \
+             case below: μ and r1 fixed, ν and η free) gives ζ = {} at ν = {:.4}, η = {:.4}: \
+             requirement {}. The chart and `run` differ by {:.2} % of ζ.\n",
+            e.lambda2,
+            pct(e.zeta_required),
+            e.position,
+            93.0 * e.position,
+            e.margin_factor,
+            e.mass_ratio,
+            pct(e.chart_zeta),
+            pct(e.run_zeta),
+            e.run_freq_ratio,
+            e.run_damping_ratio,
+            if e.requirement_met { "met" } else { "NOT met" },
+            100.0 * (e.chart_zeta / e.run_zeta - 1.0)
         );
-        let _ = writeln!(
-            md,
-            "**How to use them.** Work out the cable's λ² and the damping the criterion asks \
-             (`cabledamp cable` prints both: for the rain–wind criterion Sc = mζ/(ρ_air D²) ≥ 10, \
-             ζ_req = 10·ρ_air·D²/m). Pick the chart of the mode to be damped at the λ² nearest the \
-             cable's (or interpolate between two), go along the curve of the position the TMD can \
-             hang at, and read the least μ whose ζ_max clears ζ_req with a margin. The ν and η \
-             charts at the same μ and r1 give the starting tuning; confirm the design with `run` \
-             (the charts are nondimensional: ζ holds for any cable with that λ²). Between charted \
-             points, interpolate linearly in log μ and in r1: a test checks that this agrees with a \
-             direct `run` within 2 % of ζ.\n"
-        );
-        if let Some(e) = example {
-            let _ = writeln!(
-                md,
-                "**Worked example.** The 93 m example cable (Wu 2006, Table 5-6: m = 114.09 kg/m, \
-                 T = 5.017 MN, EA = 3.2 GN, D = 0.225 m, ρ_air = 1.29 kg/m³) has λ² = {:.4} and \
-                 needs ζ ≥ {} for Sc ≥ 10. With the TMD at r1 = {} ({:.1} m from the anchorage), \
-                 interpolating the mode-1 charts between the λ² that bracket the cable's, the least \
-                 μ with ζ_max ≥ {} × ζ_req is μ = {} (chart ζ_max = {}). `run` of that design (the \
-                 case below: μ and r1 fixed, ν and η free) gives ζ = {} at ν = {:.4}, η = {:.4}: \
-                 requirement {}. The chart and `run` differ by {:.2} % of ζ.\n",
-                e.lambda2,
-                pct(e.zeta_required),
-                e.position,
-                93.0 * e.position,
-                e.margin_factor,
-                e.mass_ratio,
-                pct(e.chart_zeta),
-                pct(e.run_zeta),
-                e.run_freq_ratio,
-                e.run_damping_ratio,
-                if e.requirement_met { "met" } else { "NOT met" },
-                100.0 * (e.chart_zeta / e.run_zeta - 1.0)
-            );
-            let _ = writeln!(md, "```toml\n{}```\n", e.case_text);
-        }
-        let drawn = drawn_positions(&settings.positions);
-        for &mode in &settings.modes {
-            let _ = writeln!(md, "### Mode {mode}\n");
-            for &l2 in &settings.lambda2 {
-                let _ = writeln!(md, "#### λ² = {l2}\n");
-                for kind in ["zeta", "tuning", "damping"] {
-                    let name = format!("tmd-{kind}-mode{mode}-lambda2-{}.svg", l2_name(l2));
-                    if figures.iter().any(|(n, _)| *n == name) {
-                        let _ = writeln!(md, "![{kind}, mode {mode}, λ² = {l2}]({name})\n");
-                    }
+        let _ = writeln!(md, "```toml\n{}```\n", e.case_text);
+    }
+    let drawn = drawn_positions(&settings.positions);
+    for &mode in &settings.modes {
+        let _ = writeln!(md, "### Mode {mode}\n");
+        for &l2 in &settings.lambda2 {
+            let _ = writeln!(md, "#### λ² = {l2}\n");
+            for kind in ["zeta", "tuning", "damping"] {
+                let name = format!("tmd-{kind}-mode{mode}-lambda2-{}.svg", l2_name(l2));
+                if figures.iter().any(|(n, _)| *n == name) {
+                    let _ = writeln!(md, "![{kind}, mode {mode}, λ² = {l2}]({name})\n");
                 }
-                let _ = write!(md, "| μ |");
-                for r in &drawn {
-                    let _ = write!(md, " ζ_max at r1 = {r:.3} |");
-                }
-                let _ = writeln!(md);
-                let _ = writeln!(md, "|---|{}", "---|".repeat(drawn.len()));
-                for &mu in &settings.mass_ratios {
-                    let _ = write!(md, "| {mu:.4} |");
-                    for &r in &drawn {
-                        let z = charts
-                            .tmd
-                            .iter()
-                            .find(|c| {
-                                c.mode == mode
-                                    && c.lambda2 == l2
-                                    && c.mass_ratio == mu
-                                    && c.position == r
-                            })
-                            .map_or("—".to_string(), |c| pct(c.zeta));
-                        let _ = write!(md, " {z} |");
-                    }
-                    let _ = writeln!(md);
+            }
+            let _ = write!(md, "| μ |");
+            for r in &drawn {
+                let _ = write!(md, " ζ_max at r1 = {r:.3} |");
+            }
+            let _ = writeln!(md);
+            let _ = writeln!(md, "|---|{}", "---|".repeat(drawn.len()));
+            for &mu in &settings.mass_ratios {
+                let _ = write!(md, "| {mu:.4} |");
+                for &r in &drawn {
+                    let z = charts
+                        .tmd
+                        .iter()
+                        .find(|c| {
+                            c.mode == mode
+                                && c.lambda2 == l2
+                                && c.mass_ratio == mu
+                                && c.position == r
+                        })
+                        .map_or("—".to_string(), |c| pct(c.zeta));
+                    let _ = write!(md, " {z} |");
                 }
                 let _ = writeln!(md);
             }
+            let _ = writeln!(md);
         }
     }
-    if !charts.viscous.is_empty() {
+}
+
+/// The viscous damper's section of `charts.md`: the universal curve, its optima, the figures.
+fn viscous_md(
+    md: &mut String,
+    charts: &Charts,
+    settings: &ChartSettings,
+    figures: &[(String, Figure)],
+) {
+    let _ = writeln!(
+        md,
+        "## Viscous damper: the universal curve\n\n\
+         ζ_n/r1 of a dashpot ξ_v = C_v/(2mLω0) at r1 against κ = 2π²·n·r1·ξ_v, exact (the \
+         characteristic equation solved at every point), beside Krenk's small-r1 asymptote \
+         κ/(1 + κ²) (dashed; docs/model.md §8: its maximum 0.5 at κ = 1, the exact 0.5051 at \
+         r1 = 0.01 and 0.5106 at r1 = 0.02 on the taut cable). Sag lowers the symmetric \
+         modes' curves, to nothing at λ² = 4π² ≈ 39.48 for mode 1. Each curve's maximum over \
+         ξ_v is refined by a golden-section search on the verified solver (`viscous-optimum.csv`); \
+         the last chart of each mode draws it against λ². `viscous.csv` holds the curves.\n"
+    );
+    if let Some(k) = settings.support {
         let _ = writeln!(
             md,
-            "## Viscous damper: the universal curve\n\n\
-             ζ_n/r1 of a dashpot ξ_v = C_v/(2mLω0) at r1 against κ = 2π²·n·r1·ξ_v, exact (the \
-             characteristic equation solved at every point), beside Krenk's small-r1 asymptote \
-             κ/(1 + κ²) (dashed; docs/model.md §8: its maximum 0.5 at κ = 1, the exact 0.5051 at \
-             r1 = 0.01 and 0.5106 at r1 = 0.02 on the taut cable). Sag lowers the symmetric \
-             modes' curves, to nothing at λ² = 4π² ≈ 39.48 for mode 1. Each curve's maximum over \
-             ξ_v is refined by a golden-section search on the verified solver (`viscous-optimum.csv`); \
-             the last chart of each mode draws it against λ². `viscous.csv` holds the curves.\n"
+            "Here the damper sits on a support of stiffness k·L/T = {k} in series \
+             (α = k·a/T = {k}·r1): the dashed asymptotes are Im Y/|1 + Y|² with \
+             Y = jκα/(α + jκ), whose maximum α/(2(1 + α)) at κ = α/(1 + α) (docs/model.md §9) \
+             the exact curves lie about r1 above. These curves are solved point by point \
+             on the CPU.\n"
         );
-        if let Some(k) = settings.support {
-            let _ = writeln!(
-                md,
-                "Here the damper sits on a support of stiffness k·L/T = {k} in series \
-                 (α = k·a/T = {k}·r1): the dashed asymptotes are Im Y/|1 + Y|² with \
-                 Y = jκα/(α + jκ), whose maximum α/(2(1 + α)) at κ = α/(1 + α) (docs/model.md §9) \
-                 the exact curves lie about r1 above. These curves are solved point by point \
-                 on the CPU.\n"
-            );
-        }
-        let _ = writeln!(
-            md,
-            "| mode | r1 | λ² | κ_opt | max ζ_n/r1 | verified |\n|---|---|---|---|---|---|"
-        );
-        for o in charts
-            .viscous_optima
-            .iter()
-            .filter(|o| settings.lambda2.contains(&o.lambda2))
-        {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {:.4} | {:.4} | {} |",
-                o.mode,
-                o.position,
-                o.lambda2,
-                o.kappa,
-                o.zeta / o.position,
-                if o.verified { "yes" } else { "no" }
-            );
-        }
-        let _ = writeln!(md);
-        for (name, f) in figures.iter().filter(|(n, _)| n.starts_with("viscous")) {
-            let _ = writeln!(md, "![{}]({name})\n", f.title);
-        }
     }
-    md
+    let _ = writeln!(
+        md,
+        "| mode | r1 | λ² | κ_opt | max ζ_n/r1 | verified |\n|---|---|---|---|---|---|"
+    );
+    for o in charts
+        .viscous_optima
+        .iter()
+        .filter(|o| settings.lambda2.contains(&o.lambda2))
+    {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.4} | {:.4} | {} |",
+            o.mode,
+            o.position,
+            o.lambda2,
+            o.kappa,
+            o.zeta / o.position,
+            if o.verified { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(md);
+    for (name, f) in figures.iter().filter(|(n, _)| n.starts_with("viscous")) {
+        let _ = writeln!(md, "![{}]({name})\n", f.title);
+    }
 }
 
 /// Every file of the output directory: the CSVs, the SVGs and `charts.md`.
