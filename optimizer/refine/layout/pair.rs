@@ -48,60 +48,13 @@ pub struct PairJobs {
 /// may be given (the kernels compute no mode shapes).
 pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     let case = problem.case;
-    if case.objective.kind == ObjectiveKind::MinMass {
-        return Err("min-mass ranks by mass, which the kernels do not".into());
-    }
-    if case.limits.is_some() {
-        return Err(
-            "stroke and force limits need mode shapes, which the kernels do not compute".into(),
-        );
-    }
-    if case.bending.is_some() {
-        return Err(
-            "the kernels sweep several devices on the string and the sagging cable, not with bending stiffness".into(),
-        );
-    }
+    kernels_take(case)?;
     let count = solved_modes(case);
-    if count > MAX_MODES {
-        return Err(format!(
-            "{count} modes: the kernels sweep at most {MAX_MODES}"
-        ));
-    }
-    let not_pair =
-        "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither";
     let r = problem.resolution();
     let d = problem.axes.len();
-    let params_at = |u: &[f64], s: usize| -> Result<([f64; PAIR_PARAMS], DeviceKind), String> {
-        let layout = problem.layout(&problem.values(u), s, false)?;
-        let (system, _) = layout.as_pair().ok_or_else(|| not_pair.to_string())?;
-        let kind = if system.device.has_damper_mode() {
-            DeviceKind::Tmd
-        } else {
-            DeviceKind::Viscous
-        };
-        Ok((pair_params(&system), kind))
-    };
     let middle = vec![0.5; d];
-    let (_, kind) = params_at(&middle, 0)?;
-    // Which pair parameter each axis moves (the same in every scenario).
-    let mut moves = Vec::with_capacity(d);
-    for a in 0..d {
-        let (mut lo, mut hi) = (middle.clone(), middle.clone());
-        lo[a] = 0.0;
-        hi[a] = 1.0;
-        let (p, q) = (params_at(&lo, 0)?.0, params_at(&hi, 0)?.0);
-        let changed: Vec<usize> = (0..PAIR_PARAMS).filter(|&k| !same(p[k], q[k])).collect();
-        match changed.as_slice() {
-            [k] => moves.push(*k),
-            _ => {
-                return Err(format!(
-                    "{} moves {} of the pair's parameters at once",
-                    problem.axes[a].name,
-                    changed.len()
-                ));
-            }
-        }
-    }
+    let (_, kind) = params_at(problem, &middle, 0)?;
+    let moves = axis_moves(problem, &middle)?;
     // Slots: position, μ, ν, η; ξ of a dashpot device in the damping slot.
     let slot_of = |k: usize| match k {
         0 => Some(SLOT_POSITION),
@@ -123,71 +76,160 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     }
     let count_of = |axis: Option<usize>| if axis.is_some() { r } else { 1 };
     let dash_n = [count_of(dashpot_axes[0]), count_of(dashpot_axes[1])];
-    let mut jobs = Vec::with_capacity(problem.scenarios.len());
-    for (s, sc) in problem.scenarios.iter().enumerate() {
-        // The value of pair parameter k with its axis (if any) at grid index i.
-        let value = |k: usize, axis: Option<usize>, i: usize| -> Result<f64, String> {
-            let mut u = middle.clone();
-            if let Some(a) = axis {
-                u[a] = problem.grid_unit(i);
-            }
-            Ok(params_at(&u, s)?.0[k])
-        };
-        let mut tables: [Vec<f64>; AXES] = Default::default();
-        for slot in 1..AXES {
-            let k = match (slot, kind) {
-                (SLOT_POSITION, _) => 0,
-                (SLOT_MASS_RATIO, _) => 1,
-                (SLOT_FREQ_RATIO, _) => 2,
-                (_, DeviceKind::Tmd) => 3,
-                (_, DeviceKind::Viscous) => 4,
-            };
-            tables[slot] = (0..count_of(slot_axis[slot]))
-                .map(|i| value(k, slot_axis[slot], i))
-                .collect::<Result<_, _>>()?;
-        }
-        let mut dashpots = Vec::with_capacity(dash_n[0] * dash_n[1]);
-        for i in 0..dash_n[0] {
-            for j in 0..dash_n[1] {
-                let mut u = middle.clone();
-                if let Some(a) = dashpot_axes[0] {
-                    u[a] = problem.grid_unit(i);
-                }
-                if let Some(a) = dashpot_axes[1] {
-                    u[a] = problem.grid_unit(j);
-                }
-                let p = params_at(&u, s)?.0;
-                dashpots.push(Some(Dashpot {
-                    position: p[5],
-                    coef: p[6],
-                }));
-            }
-        }
-        tables[SLOT_LAMBDA2] = vec![sc.cable.lambda2; dashpots.len()];
-        let spec = |slot: usize| AxisSpec::Single(tables[slot][0]);
-        let mut grid = Grid::new(kind, std::array::from_fn(spec));
-        for (slot, t) in tables.iter().enumerate() {
-            grid = grid.with_slot_values(slot, t.clone());
-        }
-        let grid = grid.with_dashpots(dashpots);
-        let points = grid.points();
-        let objective = case.objective.clone();
-        jobs.push(SweepJob::new(
-            grid,
-            Sampling::Grid,
-            points,
-            count,
-            objective,
-            1,
-        ));
-    }
+    let jobs = (0..problem.scenarios.len())
+        .map(|s| scenario_job(problem, s, kind, (&slot_axis, &dashpot_axes), (count, r)))
+        .collect::<Result<Vec<_>, _>>()?;
     let out = PairJobs {
         jobs,
         slot_axis,
         dashpot_axes,
         n_xi: dash_n[1],
     };
-    // Each parameter must follow its own axis alone: the corners and sixteen grid points.
+    check_uncoupled(problem, &out)?;
+    Ok(out)
+}
+
+/// Refuses what the kernels do not compute: min-mass, stroke and force limits, bending, more
+/// modes than they hold.
+fn kernels_take(case: &LayoutCase) -> Result<(), String> {
+    if case.objective.kind == ObjectiveKind::MinMass {
+        return Err("min-mass ranks by mass, which the kernels do not".into());
+    }
+    if case.limits.is_some() {
+        return Err(
+            "stroke and force limits need mode shapes, which the kernels do not compute".into(),
+        );
+    }
+    if case.bending.is_some() {
+        return Err(
+            "the kernels sweep several devices on the string and the sagging cable, not with bending stiffness".into(),
+        );
+    }
+    let count = solved_modes(case);
+    if count > MAX_MODES {
+        return Err(format!(
+            "{count} modes: the kernels sweep at most {MAX_MODES}"
+        ));
+    }
+    Ok(())
+}
+
+/// The pair's parameters at unit coordinates `u` in scenario `s`, and the device's kind.
+fn params_at(
+    problem: &LayoutProblem,
+    u: &[f64],
+    s: usize,
+) -> Result<([f64; PAIR_PARAMS], DeviceKind), String> {
+    let layout = problem.layout(&problem.values(u), s, false)?;
+    let (system, _) = layout.as_pair().ok_or_else(|| {
+        "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither"
+            .to_string()
+    })?;
+    let kind = if system.device.has_damper_mode() {
+        DeviceKind::Tmd
+    } else {
+        DeviceKind::Viscous
+    };
+    Ok((pair_params(&system), kind))
+}
+
+/// Which pair parameter each axis moves (the same in every scenario), found by moving each
+/// axis from 0 to 1 about `middle`.
+fn axis_moves(problem: &LayoutProblem, middle: &[f64]) -> Result<Vec<usize>, String> {
+    let mut moves = Vec::with_capacity(middle.len());
+    for a in 0..middle.len() {
+        let (mut lo, mut hi) = (middle.to_vec(), middle.to_vec());
+        lo[a] = 0.0;
+        hi[a] = 1.0;
+        let (p, q) = (params_at(problem, &lo, 0)?.0, params_at(problem, &hi, 0)?.0);
+        let changed: Vec<usize> = (0..PAIR_PARAMS).filter(|&k| !same(p[k], q[k])).collect();
+        match changed.as_slice() {
+            [k] => moves.push(*k),
+            _ => {
+                return Err(format!(
+                    "{} moves {} of the pair's parameters at once",
+                    problem.axes[a].name,
+                    changed.len()
+                ));
+            }
+        }
+    }
+    Ok(moves)
+}
+
+/// Scenario `s`'s one-device sweep job: each slot's table of values along its axis (one
+/// value without), the dashpots of the dashpot axes, λ² of the scenario; `count` modes and
+/// `r` values per axis.
+fn scenario_job(
+    problem: &LayoutProblem,
+    s: usize,
+    kind: DeviceKind,
+    (slot_axis, dashpot_axes): (&[Option<usize>; AXES], &[Option<usize>; 2]),
+    (count, r): (usize, usize),
+) -> Result<SweepJob, String> {
+    let middle = vec![0.5; problem.axes.len()];
+    let count_of = |axis: Option<usize>| if axis.is_some() { r } else { 1 };
+    let dash_n = [count_of(dashpot_axes[0]), count_of(dashpot_axes[1])];
+    // The value of pair parameter k with its axis (if any) at grid index i.
+    let value = |k: usize, axis: Option<usize>, i: usize| -> Result<f64, String> {
+        let mut u = middle.clone();
+        if let Some(a) = axis {
+            u[a] = problem.grid_unit(i);
+        }
+        Ok(params_at(problem, &u, s)?.0[k])
+    };
+    let mut tables: [Vec<f64>; AXES] = Default::default();
+    for slot in 1..AXES {
+        let k = match (slot, kind) {
+            (SLOT_POSITION, _) => 0,
+            (SLOT_MASS_RATIO, _) => 1,
+            (SLOT_FREQ_RATIO, _) => 2,
+            (_, DeviceKind::Tmd) => 3,
+            (_, DeviceKind::Viscous) => 4,
+        };
+        tables[slot] = (0..count_of(slot_axis[slot]))
+            .map(|i| value(k, slot_axis[slot], i))
+            .collect::<Result<_, _>>()?;
+    }
+    let mut dashpots = Vec::with_capacity(dash_n[0] * dash_n[1]);
+    for i in 0..dash_n[0] {
+        for j in 0..dash_n[1] {
+            let mut u = middle.clone();
+            if let Some(a) = dashpot_axes[0] {
+                u[a] = problem.grid_unit(i);
+            }
+            if let Some(a) = dashpot_axes[1] {
+                u[a] = problem.grid_unit(j);
+            }
+            let p = params_at(problem, &u, s)?.0;
+            dashpots.push(Some(Dashpot {
+                position: p[5],
+                coef: p[6],
+            }));
+        }
+    }
+    tables[SLOT_LAMBDA2] = vec![problem.scenarios[s].cable.lambda2; dashpots.len()];
+    let spec = |slot: usize| AxisSpec::Single(tables[slot][0]);
+    let mut grid = Grid::new(kind, std::array::from_fn(spec));
+    for (slot, t) in tables.iter().enumerate() {
+        grid = grid.with_slot_values(slot, t.clone());
+    }
+    let grid = grid.with_dashpots(dashpots);
+    let points = grid.points();
+    Ok(SweepJob::new(
+        grid,
+        Sampling::Grid,
+        points,
+        count,
+        problem.case.objective.clone(),
+        1,
+    ))
+}
+
+/// Refuses a list whose parameters do not each follow their own axis alone: checked at the
+/// corners and sixteen grid points against the jobs' decoding.
+fn check_uncoupled(problem: &LayoutProblem, out: &PairJobs) -> Result<(), String> {
+    let (d, r) = (problem.axes.len(), problem.resolution());
     let mut probes: Vec<Vec<usize>> = vec![vec![0; d], vec![r - 1; d]];
     let mut h = 0x9E37_79B9_u64;
     for _ in 0..16 {
@@ -205,14 +247,14 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     for idx in &probes {
         let u: Vec<f64> = idx.iter().map(|&i| problem.grid_unit(i)).collect();
         for s in 0..problem.scenarios.len() {
-            let want = params_at(&u, s)?.0;
+            let want = params_at(problem, &u, s)?.0;
             let got = pair_params(&out.jobs[s].system::<f64>(&out.digits(idx)));
             if !want.iter().zip(&got).all(|(&a, &b)| same(a, b)) {
                 return Err("the device list's parameters are coupled (a free parameter moves another through the tension or the units)".into());
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 impl PairJobs {
