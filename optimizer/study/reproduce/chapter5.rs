@@ -133,11 +133,22 @@ fn optimum(
     );
 }
 
-/// Figs. 5-4 to 5-14, Tables 5-1 to 5-6.
+/// Figs. 5-4 to 5-14, Tables 5-1 to 5-6, in the book's order.
 pub fn run(study: &mut Study) -> Result<(), String> {
     study.damper_name = "Mode 1,2 (damper)";
+    position(study)?;
+    let stiffness_two = stiffness(study)?;
+    mass(study)?;
+    damping_ratio(study)?;
+    second_mode(study, &stiffness_two)?;
+    table_5_4(study)?;
+    over_damping(study)?;
+    example(study)
+}
+
+/// Fig. 5-4: position.
+fn position(study: &mut Study) -> Result<(), String> {
     let n = CURVE_POINTS;
-    // Fig. 5-4: position.
     let r1s = spaced(0.02, 0.5, n, false);
     let at_r1 = |r1: f64| tmd_point(0.0, r1, MU, 1.0, ETA);
     let v = study.curve(
@@ -169,7 +180,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         format!("at r1 = {t:.4} (the text: \"near the 1/4th point\")"),
     );
 
-    // Figs. 5-5 and 5-6: stiffness K/K0 = ν²; strategy one keeps C (η = 0.1/ν), two keeps η.
+    Ok(())
+}
+
+/// Figs. 5-5 and 5-6: stiffness K/K0 = ν²; strategy one keeps C (η = 0.1/ν), two keeps η.
+/// The second strategy's curve is also Fig. 5-10's reference.
+fn stiffness(study: &mut Study) -> Result<CurveValues, String> {
+    let n = CURVE_POINTS;
     let ks = spaced(0.01, 100.0, n, true);
     let one = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA / k.sqrt());
     let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
@@ -238,7 +255,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "the text's 6.95 % against Table 5-2's 6.94 % for the same point",
     );
 
-    // Figs. 5-7 and 5-8: mass; strategy one keeps C (η = 0.1·0.05/μ), two keeps η.
+    Ok(v2)
+}
+
+/// Figs. 5-7 and 5-8: mass; strategy one keeps C (η = 0.1·0.05/μ), two keeps η.
+fn mass(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let odd = [1, 3, 5, 7];
     let mus = spaced(0.005, 0.25, n, false);
     let m_one = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA * MU / mu);
     let m_two = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA);
@@ -291,7 +314,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "the text's 7.25 % against Table 5-4's 7.23 % for the same case",
     );
 
-    // Fig. 5-9: damping ratio (Table 5-5, first mode tuning).
+    Ok(())
+}
+
+/// Fig. 5-9: damping ratio (Table 5-5, first mode tuning).
+fn damping_ratio(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let odd = [1, 3, 5, 7];
     let etas = spaced(0.01, 2.5, n, true);
     let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
     let u = study.curve(
@@ -329,7 +358,15 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "the text's \"about 2 %\" against Table 5-5's 2.75 % for the same curve",
     );
 
-    // Figs. 5-10 to 5-12: second mode tuning at r1 = 0.25.
+    Ok(())
+}
+
+/// Figs. 5-10 to 5-12: second mode tuning at r1 = 0.25.
+fn second_mode(study: &mut Study, v2: &CurveValues) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let ks = spaced(0.01, 100.0, n, true);
+    let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
+    let mus = spaced(0.005, 0.25, n, false);
     let q_two = |k: f64| tmd_point(0.0, 0.25, MU, k.sqrt(), ETA);
     let second = [1, 2, 3, 5];
     let q = study.curve(
@@ -362,7 +399,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             study,
             &format!("Table 5-3 first mode tuning, mode {mode}"),
             "Table 5-3, p. 83",
-            &v2,
+            v2,
             &ks,
             true,
             &two,
@@ -391,7 +428,14 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         &q_mass,
         &second,
     )?;
-    // Table 5-4: (position, ν, μ) → ζ1, ζ2, ζ3 (%).
+    Ok(())
+}
+
+/// Table 5-4: (position, ν, μ) → ζ1, ζ2, ζ3 (%).
+fn table_5_4(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let etas = spaced(0.01, 2.5, n, true);
+    let second = [1, 2, 3, 5];
     let rows = [
         ("first", 0.5, 1.0, 0.05, ["6.39", "0", "0.40"]),
         ("first", 0.5, 1.0, 0.20, ["7.23", "0", "1.58"]),
@@ -441,7 +485,12 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         );
     }
 
-    // §5.3: the over-damping threshold of the basic set.
+    Ok(())
+}
+
+/// §5.3: the over-damping threshold of the basic set.
+fn over_damping(study: &mut Study) -> Result<(), String> {
+    let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
     let overdamped = |study: &mut Study, eta: f64| {
         study.out.solves += 1;
         solve_modes(&super::system_of(TMD, &by_eta(eta)), 2)
@@ -459,7 +508,11 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         "bisection on the verified solver: the first η with a negative real root",
     );
 
-    // §5.6: the example cable (Table 5-6) and its 2 % TMD, Figs. 5-13 and 5-14.
+    Ok(())
+}
+
+/// §5.6: the example cable (Table 5-6) and its 2 % TMD, Figs. 5-13 and 5-14.
+fn example(study: &mut Study) -> Result<(), String> {
     design_example(study)
 }
 

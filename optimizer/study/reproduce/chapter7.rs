@@ -30,13 +30,25 @@ fn base(lambda2: f64, r1: f64, mu: f64, nu: f64, eta: f64) -> Point {
     tmd_point(lambda2, r1, mu, nu, eta)
 }
 
-/// §6.5 and chapter 7.
+/// §6.5 and chapter 7: the figures in the book's order.
 pub fn run(study: &mut Study) -> Result<(), String> {
     study.damper_name = "Mode 0 (damper)";
     section_6_5(study);
+    let figures: [fn(&mut Study) -> Result<(), String>; 6] = [
+        lambda2_figures,
+        inclination,
+        position,
+        mass_ratio,
+        frequency_ratio,
+        damper_damping,
+    ];
+    figures.iter().try_for_each(|figure| figure(study))
+}
+
+/// Figs. 7-1 and 7-2: λ², at the quarter point and at mid-span.
+fn lambda2_figures(study: &mut Study) -> Result<(), String> {
     let n = CURVE_POINTS;
     let all = [0, 1, 2, 3, 4, 5];
-    // Figs. 7-1 and 7-2: λ², at the quarter point and at mid-span.
     let l2s = spaced(0.0004, 68.0, n, true);
     for (file, figure, r1, place) in [
         ("fig-7-01", "Fig. 7-1", 0.25, "1/4 of the length"),
@@ -80,7 +92,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         0.5,
         "Irvine's 4π² (docs/model.md §3), which the text rounds to 40",
     );
-    // Fig. 7-3: inclination at two tensions.
+    Ok(())
+}
+
+/// Fig. 7-3: inclination at two tensions.
+fn inclination(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let all = [0, 1, 2, 3, 4, 5];
     let thetas = spaced(0.0, 60.0, n, false);
     let cos2 = |t: f64| (t.to_radians().cos() / THETA.to_radians().cos()).powi(2);
     for (sub, l2, tension) in [("a", LAMBDA2, "16 057"), ("b", 39.88, "1 075")] {
@@ -96,7 +114,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             &all,
         )?;
     }
-    // Fig. 7-4: position.
+    Ok(())
+}
+
+/// Fig. 7-4: position.
+fn position(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let all = [0, 1, 2, 3, 4, 5];
     let r1s = spaced(0.01, 0.5, n, false);
     let at = |r1: f64| base(LAMBDA2, r1, MU, 1.0, ETA);
     let v = study.curve(
@@ -129,7 +153,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         0.01,
         "a rough value: tolerance 0.01",
     );
-    // Fig. 7-5: mass ratio.
+    Ok(())
+}
+
+/// Fig. 7-5: mass ratio.
+fn mass_ratio(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let all = [0, 1, 2, 3, 4, 5];
     let mus = spaced(0.008, 0.2, n, false);
     let at = |mu: f64| base(LAMBDA2, R1, mu, 1.0, ETA);
     let v = study.curve(
@@ -187,7 +217,13 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         z,
         "the text says \"about\"",
     );
-    // Fig. 7-6: frequency ratio at two λ².
+    Ok(())
+}
+
+/// Fig. 7-6: frequency ratio at two λ².
+fn frequency_ratio(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
+    let all = [0, 1, 2, 3, 4, 5];
     let rhos = spaced(0.1, 5.0, n, false);
     for (sub, l2) in [("a", LAMBDA2), ("b", 39.88)] {
         let at = move |rho: f64| base(l2, R1, MU, rho, ETA);
@@ -210,7 +246,12 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         fundamental(LAMBDA2),
         "Irvine's first symmetric root",
     );
-    // Figs. 7-7 and 7-8: damper damping ratio, first and second mode tuning.
+    Ok(())
+}
+
+/// Figs. 7-7 and 7-8: damper damping ratio, first and second mode tuning.
+fn damper_damping(study: &mut Study) -> Result<(), String> {
+    let n = CURVE_POINTS;
     let etas = spaced(0.01, 1.0, n, true);
     let cables = [1, 2, 3, 4, 5];
     for (sub, l2) in [("a", LAMBDA2), ("b", 6.19)] {
