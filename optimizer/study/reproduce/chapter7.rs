@@ -30,11 +30,14 @@ fn base(lambda2: f64, r1: f64, mu: f64, nu: f64, eta: f64) -> Point {
     tmd_point(lambda2, r1, mu, nu, eta)
 }
 
+/// One figure (or group of figures) of the chapter, added to the study.
+type Figure = fn(&mut Study) -> Result<(), String>;
+
 /// §6.5 and chapter 7: the figures in the book's order.
 pub fn run(study: &mut Study) -> Result<(), String> {
     study.damper_name = "Mode 0 (damper)";
     section_6_5(study);
-    let figures: [fn(&mut Study) -> Result<(), String>; 6] = [
+    let figures: [Figure; 6] = [
         lambda2_figures,
         inclination,
         position,
