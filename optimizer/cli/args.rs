@@ -650,6 +650,70 @@ pub enum MrModelChoice {
     BoucWen,
 }
 
+/// A control law on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LawChoice {
+    /// The element at a fixed current (--current-a, else the case's first level).
+    Passive,
+    /// The element at 0 A.
+    PassiveOff,
+    /// The element at the case's highest current.
+    PassiveOn,
+    /// The current by the amplitude study's schedule.
+    Adaptive,
+    /// Clipped optimal (LQG) on/off.
+    ClippedLqg,
+    /// Lyapunov on/off.
+    Lyapunov,
+    /// The ideal actuator.
+    Active,
+}
+
+impl LawChoice {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            LawChoice::Passive => "passive",
+            LawChoice::PassiveOff => "passive-off",
+            LawChoice::PassiveOn => "passive-on",
+            LawChoice::Adaptive => "adaptive",
+            LawChoice::ClippedLqg => "clipped-lqg",
+            LawChoice::Lyapunov => "lyapunov",
+            LawChoice::Active => "active",
+        }
+    }
+
+    /// Whether its run depends on a batch's current (the others run once per excitation).
+    pub fn takes_current(self) -> bool {
+        matches!(
+            self,
+            LawChoice::Passive | LawChoice::ClippedLqg | LawChoice::Lyapunov
+        )
+    }
+
+    /// Whether it switches a coil (which a viscous element does not have).
+    pub fn switches(self) -> bool {
+        matches!(
+            self,
+            LawChoice::ClippedLqg
+                | LawChoice::Lyapunov
+                | LawChoice::Adaptive
+                | LawChoice::PassiveOn
+        )
+    }
+}
+
+/// One name of `--control`'s list (spaces around it allowed).
+fn parse_law(text: &str) -> Result<LawChoice, String> {
+    LawChoice::from_str(text.trim(), false).map_err(|_| {
+        let names: Vec<&str> = LawChoice::value_variants()
+            .iter()
+            .map(|l| l.name())
+            .collect();
+        format!("`{}` is not a law ({})", text.trim(), names.join(", "))
+    })
+}
+
 /// The excitation on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ExcitationChoice {
@@ -689,8 +753,14 @@ pub struct SimulateArgs {
     /// Control laws, a comma list of passive, passive-off, passive-on, adaptive, clipped-lqg,
     /// lyapunov and active (the ideal actuator: the bound semi-active control is measured
     /// against); several, each once, are a comparison on the same excitation and seed.
-    #[arg(long, default_value = "passive", value_name = "LAWS")]
-    pub control: String,
+    #[arg(
+        long,
+        value_parser = parse_law,
+        value_delimiter = ',',
+        default_value = "passive",
+        value_name = "LAWS"
+    )]
+    pub control: Vec<LawChoice>,
     /// The excitation.
     #[arg(long, value_enum, default_value_t = ExcitationChoice::FreeDecay)]
     pub excitation: ExcitationChoice,

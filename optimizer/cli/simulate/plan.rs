@@ -5,7 +5,7 @@
 use super::input::{List, load};
 use crate::case::Case;
 use crate::cli::Given;
-use crate::cli::args::{ExcitationChoice, MrModelChoice, SimulateArgs};
+use crate::cli::args::{ExcitationChoice, LawChoice, MrModelChoice, SimulateArgs};
 use crate::cli::error::CliError;
 use crate::export::sheet::sig;
 use crate::model::limits;
@@ -87,39 +87,43 @@ pub(super) fn element(
 
 /// The laws of `--control`, each named once.
 pub(super) fn laws(
-    text: &str,
+    chosen: &[LawChoice],
     passive_current: f64,
     max_current: f64,
 ) -> Result<Vec<Control>, CliError> {
-    let names: Vec<&str> = text.split(',').map(str::trim).collect();
-    if let Some((_, twice)) = names
+    if let Some((_, twice)) = chosen
         .iter()
         .enumerate()
-        .find(|(i, n)| names[..*i].contains(n))
+        .find(|(i, n)| chosen[..*i].contains(n))
     {
         return Err(CliError::Input(format!(
-            "--control: `{twice}` is named twice: each law runs once on the same excitation"
+            "--control: `{}` is named twice: each law runs once on the same excitation",
+            twice.name()
         )));
     }
-    names
-        .into_iter()
-        .map(|name| {
-            Ok(match name.trim() {
-                "passive" => Control::Passive { current_a: passive_current },
-                "passive-off" => Control::Passive { current_a: 0.0 },
-                "passive-on" => Control::Passive { current_a: max_current },
-                "adaptive" => Control::Adaptive { bands: Vec::new(), omega: 0.0 },
-                "clipped-lqg" => Control::ClippedLqg { max_current_a: max_current },
-                "lyapunov" => Control::Lyapunov { max_current_a: max_current },
-                "active" => Control::Active,
-                other => {
-                    return Err(CliError::Input(format!(
-                        "--control: `{other}` is not a law (passive, passive-off, passive-on, adaptive, clipped-lqg, lyapunov, active)"
-                    )));
-                }
-            })
+    Ok(chosen
+        .iter()
+        .map(|law| match law {
+            LawChoice::Passive => Control::Passive {
+                current_a: passive_current,
+            },
+            LawChoice::PassiveOff => Control::Passive { current_a: 0.0 },
+            LawChoice::PassiveOn => Control::Passive {
+                current_a: max_current,
+            },
+            LawChoice::Adaptive => Control::Adaptive {
+                bands: Vec::new(),
+                omega: 0.0,
+            },
+            LawChoice::ClippedLqg => Control::ClippedLqg {
+                max_current_a: max_current,
+            },
+            LawChoice::Lyapunov => Control::Lyapunov {
+                max_current_a: max_current,
+            },
+            LawChoice::Active => Control::Active,
         })
-        .collect()
+        .collect())
 }
 
 /// A law's name in reports; an element without a coil (viscous) has no current to name.
@@ -216,11 +220,6 @@ pub(super) fn batch_points(
     Ok(out)
 }
 
-/// Whether a law's run depends on the batch's current (the others run once per excitation).
-pub(super) fn takes_current(name: &str) -> bool {
-    matches!(name.trim(), "passive" | "clipped-lqg" | "lyapunov")
-}
-
 /// One excitation of a batch, prepared: its setup, model, LQG and laws.
 pub(super) struct Prepared1 {
     pub(super) point: BatchPoint,
@@ -258,16 +257,11 @@ pub(super) fn check_currents(
             )));
         }
     }
-    if !coil {
-        let names: Vec<&str> = a.control.split(',').map(str::trim).collect();
-        if let Some(law) = names
-            .iter()
-            .find(|n| matches!(**n, "clipped-lqg" | "lyapunov" | "adaptive" | "passive-on"))
-        {
-            return Err(CliError::Input(format!(
-                "--control {law}: a viscous element has no coil current to switch (give --mr-model bingham or bouc-wen, or an [mr] section)"
-            )));
-        }
+    if let Some(law) = a.control.iter().find(|l| !coil && l.switches()) {
+        return Err(CliError::Input(format!(
+            "--control {}: a viscous element has no coil current to switch (give --mr-model bingham or bouc-wen, or an [mr] section)",
+            law.name()
+        )));
     }
     Ok(coil)
 }
@@ -633,8 +627,8 @@ pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan
             })
             .unwrap_or_default(),
     };
-    let needs = |law: &str| a.control.split(',').any(|n| n.trim() == law);
-    if needs("adaptive") && list.is_some() {
+    let needs = |law: LawChoice| a.control.contains(&law);
+    if needs(LawChoice::Adaptive) && list.is_some() {
         return Err(CliError::Input(
             "--control adaptive: its current schedule is one device's amplitude study; a device list has none yet".into(),
         ));
@@ -644,18 +638,18 @@ pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan
             "a device list: no `predicted` decay beside the simulated one (the amplitude study is one device's)".into(),
         );
     }
-    let schedule = needs("adaptive")
+    let schedule = needs(LawChoice::Adaptive)
         .then(|| schedule(&case, &design, modes.mode, modes.omega0, &modes.spectrum))
         .transpose()?;
     // The LQG is the same for every excitation of a batch (the load point is fixed): built
     // once on the first combination's model.
     let base = setup_of(&points[0]);
     let prep0 = prepare(&case, &design, &base).map_err(|e| CliError::Input(e.to_string()))?;
-    let lqg = needs("clipped-lqg")
+    let lqg = needs(LawChoice::ClippedLqg)
         .then(|| lqg_for(&prep0, &base))
         .transpose()
         .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
-    let active = needs("active")
+    let active = needs(LawChoice::Active)
         .then(|| active_gain(&prep0, &base))
         .transpose()
         .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
@@ -664,17 +658,18 @@ pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan
         let setup = setup_of(p);
         let prep = prepare(&case, &design, &setup).map_err(|e| CliError::Input(e.to_string()))?;
         let first_current = a.currents_a.first().is_none_or(|&c| c == p.current_a);
-        let names: Vec<&str> = a
+        let names: Vec<LawChoice> = a
             .control
-            .split(',')
-            .filter(|n| first_current || takes_current(n))
+            .iter()
+            .copied()
+            .filter(|l| first_current || l.takes_current())
             .collect();
         let on = if a.currents_a.is_empty() {
             currents.max
         } else {
             p.current_a
         };
-        let controls = laws(&names.join(","), p.current_a, on)?
+        let controls = laws(&names, p.current_a, on)?
             .into_iter()
             .map(|c| match (c, &schedule) {
                 (Control::Adaptive { .. }, Some(s)) => s.clone(),
