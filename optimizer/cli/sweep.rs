@@ -13,7 +13,8 @@ use crate::sweep::field::{header, write_rows};
 use crate::sweep::{
     AxisSpec, FieldPoint, Grid, Sampling, SweepJob, SweepReport, axis_names, run_sweep, used_slots,
 };
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -100,63 +101,102 @@ fn grid_from(a: &SweepArgs) -> Grid {
     }
 }
 
-fn number_or_null(x: Option<f64>) -> Value {
-    match x {
-        Some(v) if v.is_finite() => json!(v),
-        _ => Value::Null,
-    }
+/// A number, or null where it is missing or not finite.
+fn number_or_null(x: Option<f64>) -> Option<f64> {
+    x.filter(|v| v.is_finite())
 }
 
-/// The JSON document of `sweep --json`.
-pub fn report_json(job: &SweepJob, report: &SweepReport) -> Value {
+/// `sweep --json`.
+#[derive(Serialize)]
+pub struct SweepDoc {
+    backend: &'static str,
+    adapter: Option<String>,
+    precision: &'static str,
+    device: DeviceKind,
+    dashpot: Option<DashpotDoc>,
+    support_stiffness: Option<f64>,
+    modes: usize,
+    points: u64,
+    seconds: f64,
+    points_per_s: f64,
+    failed_points: u64,
+    top: Vec<TopDoc>,
+    /// Per free axis, by its name: (value, best objective there) along it.
+    axis_max: serde_json::Map<String, Value>,
+    warnings: Vec<String>,
+}
+
+/// The dashpot beside the device.
+#[derive(Serialize)]
+struct DashpotDoc {
+    position: f64,
+    viscous_coef: f64,
+}
+
+/// One of the best designs.
+#[derive(Serialize)]
+struct TopDoc {
+    /// The design's value on each axis the device has, by the axis's name.
+    #[serde(flatten)]
+    values: serde_json::Map<String, Value>,
+    objective: f64,
+    zeta: Vec<Option<f64>>,
+    freq: Vec<Option<f64>>,
+    verified: bool,
+    index: u64,
+}
+
+/// The document of `sweep --json`.
+pub fn report_doc(job: &SweepJob, report: &SweepReport) -> SweepDoc {
     let names = axis_names(job.grid.device);
     let slots = used_slots(job.grid.device);
-    let top: Vec<Value> = report
+    let top = report
         .top
         .iter()
-        .map(|t| {
-            let mut entry = serde_json::Map::new();
-            for &s in [1, 2, 3, 4, 0].iter().filter(|s| slots.contains(s)) {
-                entry.insert(names[s].into(), json!(t.values[s]));
-            }
-            entry.insert("objective".into(), json!(t.objective));
-            entry.insert(
-                "zeta".into(),
-                Value::Array(t.zeta.iter().map(|&z| number_or_null(z)).collect()),
-            );
-            entry.insert(
-                "freq".into(),
-                Value::Array(t.freq.iter().map(|&f| number_or_null(f)).collect()),
-            );
-            entry.insert("verified".into(), json!(t.verified));
-            entry.insert("index".into(), json!(t.index));
-            Value::Object(entry)
+        .map(|t| TopDoc {
+            values: [1, 2, 3, 4, 0]
+                .iter()
+                .filter(|s| slots.contains(s))
+                .map(|&s| (names[s].to_string(), Value::from(t.values[s])))
+                .collect(),
+            objective: t.objective,
+            zeta: t.zeta.iter().map(|&z| number_or_null(z)).collect(),
+            freq: t.freq.iter().map(|&f| number_or_null(f)).collect(),
+            verified: t.verified,
+            index: t.index,
         })
         .collect();
-    let mut axis_max = serde_json::Map::new();
-    for &s in slots {
-        let pairs: Vec<Value> = report.axis_max[s]
-            .iter()
-            .map(|&(v, m)| json!([v, number_or_null(Some(m))]))
-            .collect();
-        axis_max.insert(names[s].into(), Value::Array(pairs));
+    let axis_max = slots
+        .iter()
+        .map(|&s| {
+            let pairs: Vec<Value> = report.axis_max[s]
+                .iter()
+                .map(|&(v, m)| {
+                    Value::from(vec![Value::from(v), Value::from(number_or_null(Some(m)))])
+                })
+                .collect();
+            (names[s].to_string(), Value::Array(pairs))
+        })
+        .collect();
+    SweepDoc {
+        backend: report.info.backend,
+        adapter: report.info.adapter.clone(),
+        precision: report.info.precision.name(),
+        device: job.grid.device,
+        dashpot: job.grid.dashpot(0).map(|d| DashpotDoc {
+            position: d.position,
+            viscous_coef: d.coef,
+        }),
+        support_stiffness: job.grid.support(0),
+        modes: job.modes,
+        points: report.points,
+        seconds: report.seconds,
+        points_per_s: report.points as f64 / report.seconds.max(1e-12),
+        failed_points: report.failed,
+        top,
+        axis_max,
+        warnings: warnings(report),
     }
-    json!({
-        "backend": report.info.backend,
-        "adapter": report.info.adapter,
-        "precision": report.info.precision.name(),
-        "device": job.grid.device,
-        "dashpot": job.grid.dashpot(0).map(|d| json!({ "position": d.position, "viscous_coef": d.coef })),
-        "support_stiffness": job.grid.support(0),
-        "modes": job.modes,
-        "points": report.points,
-        "seconds": report.seconds,
-        "points_per_s": report.points as f64 / report.seconds.max(1e-12),
-        "failed_points": report.failed,
-        "top": top,
-        "axis_max": Value::Object(axis_max),
-        "warnings": warnings(report),
-    })
 }
 
 /// What the reader of a sweep should know: many failed points (the rule of `run`'s summary),
@@ -372,7 +412,10 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
     let mut stderr = std::io::stderr();
     let out: &mut dyn Write = if field_on_stdout { &mut stderr } else { out };
     if a.json {
-        write_json(out, &report_json(&job, &report))?;
+        write_json(
+            out,
+            &serde_json::to_value(report_doc(&job, &report)).expect("a report serialises"),
+        )?;
     } else {
         write_table(out, &job, &report)?;
     }
