@@ -180,6 +180,43 @@ pub struct Beside {
     pub release_root: Option<crate::model::Complex<f64>>,
 }
 
+/// The set-up's defaults and rules that do not depend on how a run was asked for.
+pub mod defaults {
+    use crate::model::CableProperties;
+    use crate::model::Complex;
+
+    /// Output samples per second for the fastest frequency in play (Hz): 40 per period, at
+    /// least 100.
+    pub fn sample_rate(fastest_hz: f64) -> f64 {
+        (40.0 * fastest_hz).max(100.0)
+    }
+
+    /// Bingham's pre-yield displacement: a thousandth of the cable's diameter, m.
+    pub fn pre_yield_m(cable: &CableProperties) -> f64 {
+        1e-3 * cable.diameter_m
+    }
+
+    /// The LQR force weight R: 0.03·L/T, m/N.
+    pub fn lqr_weight(cable: &CableProperties) -> f64 {
+        0.03 * cable.length_m / cable.tension_n
+    }
+
+    /// The LQG filter's accelerometers: at the device and at mid-span (ξ).
+    pub fn sensors(device_position: f64) -> Vec<f64> {
+        vec![device_position, 0.5]
+    }
+
+    /// A stepped sine's steps of `step_s` seconds each are read over their second half; the
+    /// transient of the mode with root `s` (nondimensional, × `omega0` rad/s) must have decayed
+    /// by then (e⁻⁴ after four time constants 1/(ζω)). None when it has, else the time each
+    /// half lasts and the four time constants it should, s.
+    pub fn stepped_transient(s: Complex<f64>, omega0: f64, step_s: f64) -> Option<(f64, f64)> {
+        let tau = 1.0 / (-s.re * omega0).max(1e-12);
+        let half = 0.5 * step_s;
+        (half < 4.0 * tau).then_some((half, 4.0 * tau))
+    }
+}
+
 /// The explicit method's stability limit on the negative real axis, h·λ (Dormand–Prince 5(4):
 /// about 3.3).
 const STABLE_STEP: f64 = 3.3;

@@ -12,6 +12,7 @@ use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::simulate::Beside;
+use crate::simulate::defaults;
 use crate::simulate::{
     BatchPoint, Control, Excitation, Prepared, Setup, active_gain, lqg_for, prepare,
 };
@@ -536,25 +537,22 @@ pub(super) fn sampling(
     warnings: &mut Vec<String>,
 ) -> Result<f64, CliError> {
     if let ExcitationChoice::SteppedSine = a.excitation {
-        // The steady amplitude is read over each step's second half: the start of a step's
-        // transient must have decayed by then (e⁻⁴ after four time constants 1/(ζω)).
-        if let Some(s) = modes.root(modes.mode) {
-            let tau = 1.0 / (-s.re * modes.omega0).max(1e-12);
-            let half = 0.5 * a.duration_s / a.steps as f64;
-            if half < 4.0 * tau {
-                warnings.push(format!(
-                    "each step's second half lasts {half:.3} s, under four time constants of mode {} ({:.3} s): the step amplitudes still carry the transient; lengthen --duration-s",
-                    modes.mode,
-                    4.0 * tau
-                ));
-            }
+        let step_s = a.duration_s / a.steps as f64;
+        if let Some((half, needed)) = modes
+            .root(modes.mode)
+            .and_then(|s| defaults::stepped_transient(s, modes.omega0, step_s))
+        {
+            warnings.push(format!(
+                "each step's second half lasts {half:.3} s, under four time constants of mode {} ({needed:.3} s): the step amplitudes still carry the transient; lengthen --duration-s",
+                modes.mode
+            ));
         }
     }
     let fastest = match a.excitation {
         ExcitationChoice::SteppedSine => modes.top_hz.max(loading.to_hz),
         _ => modes.top_hz,
     };
-    let sample_hz = (40.0 * fastest).max(100.0);
+    let sample_hz = defaults::sample_rate(fastest);
     if a.duration_s * sample_hz < 1.0 {
         return Err(CliError::Input(format!(
             "--duration-s: {:?} s is shorter than one output sample ({} s at {} samples/s)",
@@ -609,15 +607,13 @@ pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan
         sines: a.shapes,
         cable_damping_ratio: currents.cable_damping_ratio,
         element: currents.model.clone(),
-        pre_yield_m: 1e-3 * cable.diameter_m,
+        pre_yield_m: defaults::pre_yield_m(&cable),
         top_current_a: currents.top,
         excitation: loading.excitation(a, &modes, p),
         duration_s: a.duration_s,
         sample_hz,
-        sensors: vec![design.position, 0.5],
-        lqr_weight: a
-            .lqr_weight
-            .unwrap_or(0.03 * cable.length_m / cable.tension_n),
+        sensors: defaults::sensors(design.position),
+        lqr_weight: a.lqr_weight.unwrap_or(defaults::lqr_weight(&cable)),
         histories,
         beside: list
             .as_ref()
