@@ -215,6 +215,21 @@ pub mod defaults {
         let half = 0.5 * step_s;
         (half < 4.0 * tau).then_some((half, 4.0 * tau))
     }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn a_step_holds_four_time_constants_in_its_second_half() {
+            // ζω = 0.01·10 = 0.1/s: τ = 10 s, four of them 40 s.
+            let s = Complex::new(-0.01, 1.0);
+            assert_eq!(stepped_transient(s, 10.0, 100.0), None);
+            assert_eq!(stepped_transient(s, 10.0, 60.0), Some((30.0, 40.0)));
+            assert_eq!(sample_rate(1.0), 100.0);
+            assert_eq!(sample_rate(10.0), 400.0);
+        }
+    }
 }
 
 /// The explicit method's stability limit on the negative real axis, h·λ (Dormand–Prince 5(4):
