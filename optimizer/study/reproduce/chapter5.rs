@@ -133,6 +133,36 @@ fn optimum(
     );
 }
 
+/// The cable modes of the mid-span figures (the even ones have a node there).
+const ODD_MODES: [usize; 4] = [1, 3, 5, 7];
+/// The cable modes of the second mode tuning at r1 = 0.25.
+const SECOND_TUNED_MODES: [usize; 4] = [1, 2, 3, 5];
+
+/// The stiffness ratios K/K0 of Figs. 5-5, 5-6 and 5-10.
+fn stiffness_ratios() -> Vec<f64> {
+    spaced(0.01, 100.0, CURVE_POINTS, true)
+}
+
+/// The mass ratios of Figs. 5-7, 5-8 and 5-11.
+fn mass_ratios() -> Vec<f64> {
+    spaced(0.005, 0.25, CURVE_POINTS, false)
+}
+
+/// The damping ratios η of Fig. 5-9 and Table 5-5.
+fn damping_ratios() -> Vec<f64> {
+    spaced(0.01, 2.5, CURVE_POINTS, true)
+}
+
+/// Strategy two at mid-span: the stiffness K/K0 = `k` varies, η stays (Figs. 5-6, 5-10).
+fn strategy_two(k: f64) -> Point {
+    tmd_point(0.0, 0.5, MU, k.sqrt(), ETA)
+}
+
+/// The basic set at mid-span with damping ratio `eta` (Fig. 5-9, §5.3).
+fn basic_by_eta(eta: f64) -> Point {
+    tmd_point(0.0, 0.5, MU, 1.0, eta)
+}
+
 /// Figs. 5-4 to 5-14, Tables 5-1 to 5-6, in the book's order.
 pub fn run(study: &mut Study) -> Result<(), String> {
     study.damper_name = "Mode 1,2 (damper)";
@@ -186,11 +216,10 @@ fn position(study: &mut Study) -> Result<(), String> {
 /// Figs. 5-5 and 5-6: stiffness K/K0 = ν²; strategy one keeps C (η = 0.1/ν), two keeps η.
 /// The second strategy's curve is also Fig. 5-10's reference.
 fn stiffness(study: &mut Study) -> Result<CurveValues, String> {
-    let n = CURVE_POINTS;
-    let ks = spaced(0.01, 100.0, n, true);
+    let ks = stiffness_ratios();
     let one = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA / k.sqrt());
-    let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
-    let odd = [1, 3, 5, 7];
+    let two = strategy_two;
+    let odd = ODD_MODES;
     let v1 = study.curve(
         "fig-5-05",
         "Fig. 5-5",
@@ -260,9 +289,8 @@ fn stiffness(study: &mut Study) -> Result<CurveValues, String> {
 
 /// Figs. 5-7 and 5-8: mass; strategy one keeps C (η = 0.1·0.05/μ), two keeps η.
 fn mass(study: &mut Study) -> Result<(), String> {
-    let n = CURVE_POINTS;
-    let odd = [1, 3, 5, 7];
-    let mus = spaced(0.005, 0.25, n, false);
+    let odd = ODD_MODES;
+    let mus = mass_ratios();
     let m_one = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA * MU / mu);
     let m_two = |mu: f64| tmd_point(0.0, 0.5, mu, 1.0, ETA);
     let w1 = study.curve(
@@ -319,10 +347,9 @@ fn mass(study: &mut Study) -> Result<(), String> {
 
 /// Fig. 5-9: damping ratio (Table 5-5, first mode tuning).
 fn damping_ratio(study: &mut Study) -> Result<(), String> {
-    let n = CURVE_POINTS;
-    let odd = [1, 3, 5, 7];
-    let etas = spaced(0.01, 2.5, n, true);
-    let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
+    let odd = ODD_MODES;
+    let etas = damping_ratios();
+    let by_eta = basic_by_eta;
     let u = study.curve(
         "fig-5-09",
         "Fig. 5-9",
@@ -363,12 +390,11 @@ fn damping_ratio(study: &mut Study) -> Result<(), String> {
 
 /// Figs. 5-10 to 5-12: second mode tuning at r1 = 0.25.
 fn second_mode(study: &mut Study, v2: &CurveValues) -> Result<(), String> {
-    let n = CURVE_POINTS;
-    let ks = spaced(0.01, 100.0, n, true);
-    let two = |k: f64| tmd_point(0.0, 0.5, MU, k.sqrt(), ETA);
-    let mus = spaced(0.005, 0.25, n, false);
+    let ks = stiffness_ratios();
+    let two = strategy_two;
+    let mus = mass_ratios();
     let q_two = |k: f64| tmd_point(0.0, 0.25, MU, k.sqrt(), ETA);
-    let second = [1, 2, 3, 5];
+    let second = SECOND_TUNED_MODES;
     let q = study.curve(
         "fig-5-10",
         "Fig. 5-10",
@@ -433,9 +459,8 @@ fn second_mode(study: &mut Study, v2: &CurveValues) -> Result<(), String> {
 
 /// Table 5-4: (position, ν, μ) → ζ1, ζ2, ζ3 (%).
 fn table_5_4(study: &mut Study) -> Result<(), String> {
-    let n = CURVE_POINTS;
-    let etas = spaced(0.01, 2.5, n, true);
-    let second = [1, 2, 3, 5];
+    let etas = damping_ratios();
+    let second = SECOND_TUNED_MODES;
     let rows = [
         ("first", 0.5, 1.0, 0.05, ["6.39", "0", "0.40"]),
         ("first", 0.5, 1.0, 0.20, ["7.23", "0", "1.58"]),
@@ -490,7 +515,7 @@ fn table_5_4(study: &mut Study) -> Result<(), String> {
 
 /// §5.3: the over-damping threshold of the basic set.
 fn over_damping(study: &mut Study) -> Result<(), String> {
-    let by_eta = |eta: f64| tmd_point(0.0, 0.5, MU, 1.0, eta);
+    let by_eta = basic_by_eta;
     let overdamped = |study: &mut Study, eta: f64| {
         study.out.solves += 1;
         solve_modes(&super::system_of(TMD, &by_eta(eta)), 2)
