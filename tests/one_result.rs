@@ -393,3 +393,61 @@ fn spec_and_simulate_tell_a_case_from_a_result_alike() {
         succeeds(&["simulate", path, "--duration-s", "1", "--quiet"]);
     }
 }
+
+#[test]
+fn modes_and_frf_read_the_result_of_every_single_cable_case() {
+    // `--system RESULT.json`: the design's configuration at the nominal tension, whose
+    // verified modes are the result's.
+    let dir = tempfile::tempdir().unwrap();
+    for name in shipped_cases() {
+        let first = dir.path().join(&name);
+        run_out(&case_path(&name), &first);
+        let path = first.join("result.json");
+        let result = read_json(&path);
+        let path = path.to_str().unwrap();
+        if result["cables"].is_array() {
+            let m = cabledamp(&["modes", "--system", path]);
+            assert_eq!(m.status.code(), Some(2), "{name}");
+            assert!(String::from_utf8_lossy(&m.stderr).contains("whole-bridge"));
+            continue;
+        }
+        let doc: serde_json::Value =
+            serde_json::from_slice(&succeeds(&["modes", "--system", path, "--json"]).stdout)
+                .unwrap();
+        assert_eq!(doc["verified"], true, "{name}");
+        // The nominal scenario's first listed cable mode.
+        let scenarios = result["scenarios"].as_array().unwrap();
+        let nominal = scenarios
+            .iter()
+            .min_by(|a, b| {
+                let d = |s: &serde_json::Value| (s["tension_factor"].as_f64().unwrap() - 1.0).abs();
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        let (mode, expected) = if result["kind"] == "several-devices" {
+            let m = &nominal["modes"][0];
+            (m["mode"].as_u64().unwrap(), m["zeta"].as_f64().unwrap())
+        } else {
+            let m = nominal["target_modes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["number"].as_u64().unwrap() > 0)
+                .unwrap();
+            (m["number"].as_u64().unwrap(), m["zeta"].as_f64().unwrap())
+        };
+        let got = doc["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["label"] == "cable" && m["number"] == mode)
+            .unwrap()["zeta"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (got - expected).abs() < 1e-6 * expected.abs().max(1e-3),
+            "{name}: mode {mode}: {got} against the result's {expected}"
+        );
+        succeeds(&["frf", "--system", path]);
+    }
+}

@@ -396,16 +396,34 @@ pub fn layout_of(
 /// Parses and checks a configuration's text. `source` names it in messages.
 pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
     let file = read_devices(text, source, false)?;
-    let nominal = ScenarioCable::at(&file.cable, file.intrinsic, file.bending.as_ref(), 1.0);
     let values: Vec<Vec<f64>> = file.templates.iter().map(DeviceTemplate::nominal).collect();
-    let layout = layout_of(&file.templates, &values, &nominal, true).map_err(|p| CaseError {
+    system_of(
+        file.name,
+        (&file.cable, file.intrinsic, file.bending.as_ref()),
+        &file.templates,
+        &values,
+        source,
+    )
+}
+
+/// The configuration of `templates` at parameter `values` (per device, aligned with its
+/// params) on a cable with its intrinsic damping ratio and bending, at the nominal tension:
+/// a fixed file's, or a result's design read back.
+pub fn system_of(
+    name: String,
+    (cable, intrinsic, bending): (&CaseCable, f64, Option<&CaseBending>),
+    templates: &[DeviceTemplate],
+    values: &[Vec<f64>],
+    source: &str,
+) -> Result<SystemCase, CaseError> {
+    let nominal = ScenarioCable::at(cable, intrinsic, bending, 1.0);
+    let layout = layout_of(templates, values, &nominal, true).map_err(|p| CaseError {
         file: source.into(),
         problems: vec![p],
     })?;
-    let devices = file
-        .templates
+    let devices = templates
         .iter()
-        .zip(&values)
+        .zip(values)
         .map(|(t, v)| {
             let (position, network) = t.build(v, 1.0);
             DeviceEntry {
@@ -416,9 +434,9 @@ pub fn parse_system(text: &str, source: &str) -> Result<SystemCase, CaseError> {
         })
         .collect();
     Ok(SystemCase {
-        name: file.name,
-        cable: file.cable,
-        intrinsic_damping_ratio: file.intrinsic,
+        name,
+        cable: *cable,
+        intrinsic_damping_ratio: intrinsic,
         devices,
         layout,
     })

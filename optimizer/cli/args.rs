@@ -381,9 +381,9 @@ pub struct ModesArgs {
     /// The configuration.
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// A case file with a fixed configuration: its [cable] and [[devices]] (up to 4), instead
-    /// of the configuration flags.
-    #[arg(long, value_name = "FILE.toml")]
+    /// A case file with a fixed configuration: its [cable] and [[devices]] (up to 4), or a
+    /// result.json (its design at the nominal tension), instead of the configuration flags.
+    #[arg(long, value_name = "FILE")]
     pub system: Option<std::path::PathBuf>,
     /// Number of cable modes.
     #[arg(long, default_value_t = DEFAULT_MODES, value_parser = parse_mode_count, value_name = "N")]
@@ -400,10 +400,10 @@ pub struct FrfArgs {
     /// The configuration.
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// A case file with a fixed configuration: its [cable] and [[devices]] (up to 4), instead
-    /// of the configuration flags (its intrinsic_damping_ratio, if given, sets the cable
-    /// damping).
-    #[arg(long, value_name = "FILE.toml")]
+    /// A case file with a fixed configuration: its [cable] and [[devices]] (up to 4), or a
+    /// result.json (its design at the nominal tension), instead of the configuration flags
+    /// (the intrinsic_damping_ratio, if given, sets the cable damping).
+    #[arg(long, value_name = "FILE")]
     pub system: Option<std::path::PathBuf>,
     /// Cable damping c̄ = c/(m·ω0) (the cable's own viscous damping; ζ of mode n is c̄/(2n)).
     #[arg(long, default_value_t = DEFAULT_CABLE_DAMPING, value_parser = number_in(&limits::CABLE_DAMPING), value_name = "C", allow_hyphen_values = true)]

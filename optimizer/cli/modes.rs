@@ -5,7 +5,7 @@ use super::args::{BendingArgs, ConfigArgs, ConfigDevice, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::case::rules;
-use crate::case::system::{SystemCase, load_system as load_system_file};
+use crate::case::system::{SystemCase, load_system as load_system_file, system_of};
 use crate::model::{CableModel, Device, System};
 use crate::roots::{Label, Spectrum, solve_modes};
 use serde::Serialize;
@@ -318,7 +318,74 @@ pub fn load_system(path: &std::path::Path, given: &Given) -> Result<SystemCase, 
         &CONFIG_FLAGS,
         "--system gives the configuration (its [cable] and [[devices]])",
     )?;
-    load_system_file(path).map_err(|e| CliError::Input(e.to_string()))
+    let file = path.display().to_string();
+    let text = crate::case::read_input(path)
+        .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
+    if super::spec::is_case_file(path, &text) {
+        return load_system_file(path).map_err(|e| CliError::Input(e.to_string()));
+    }
+    system_of_result(&text, &file)
+}
+
+/// The nominal configuration a result's design describes: a device list's devices at their
+/// recorded parameters, or a one-device result's device as a one-entry list (its case file
+/// with the design's values fixed).
+fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
+    let one_cable = |n: usize| {
+        (n == 1).then_some(()).ok_or_else(|| {
+            CliError::Input(format!(
+                "{file}: a whole-bridge result of {n} cables: --system takes one cable's result"
+            ))
+        })
+    };
+    if super::spec::is_layout_text(text) {
+        let entries = super::spec::read_layout_result(text, file)?;
+        one_cable(entries.len())?;
+        let e = &entries[0];
+        let c = &e.case;
+        return system_of(
+            c.name.clone(),
+            (&c.cable, c.intrinsic_damping_ratio, c.bending.as_ref()),
+            &c.devices,
+            &e.result.evaluation.values,
+            file,
+        )
+        .map_err(|e| CliError::Input(e.to_string()));
+    }
+    let entries = super::spec::read_result(text, file)?;
+    one_cable(entries.len())?;
+    let (doc, label) = &entries[0];
+    let e = super::spec::entry(doc, label)?;
+    let mut table: toml::Table = doc
+        .case_file
+        .strip_prefix('\u{feff}')
+        .unwrap_or(&doc.case_file)
+        .parse()
+        .map_err(|e| CliError::Input(format!("{label}: case_file: {e}")))?;
+    let mut design = toml::Table::new();
+    design.insert("position".into(), toml::Value::Float(e.design.position));
+    match &e.design.device {
+        crate::design::DeviceDesign::Tmd {
+            mass_ratio,
+            freq_ratio,
+            ..
+        } => {
+            design.insert("mass_ratio".into(), toml::Value::Float(*mass_ratio));
+            design.insert("freq_ratio".into(), toml::Value::Float(*freq_ratio));
+            design.insert(
+                "damping_ratio".into(),
+                toml::Value::Float(e.design.damping_ratio(crate::design::nominal_scenario(
+                    &crate::design::scenarios(&e.case),
+                ))),
+            );
+        }
+        crate::design::DeviceDesign::Viscous { viscous_coef } => {
+            design.insert("viscous_coef".into(), toml::Value::Float(*viscous_coef));
+        }
+    }
+    table.insert("design".into(), toml::Value::Table(design));
+    let text = toml::to_string(&table).expect("a TOML table serialises");
+    crate::case::system::parse_system(&text, label).map_err(|e| CliError::Input(e.to_string()))
 }
 
 /// The cable and devices of a configuration, in words.
