@@ -356,34 +356,25 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
     one_cable(entries.len())?;
     let (doc, label) = &entries[0];
     let e = super::spec::entry(doc, label)?;
-    let mut table: toml::Table = doc
-        .case_file
-        .strip_prefix('\u{feff}')
-        .unwrap_or(&doc.case_file)
-        .parse()
-        .map_err(|e| CliError::Input(format!("{label}: case_file: {e}")))?;
-    let mut design = toml::Table::new();
-    design.insert("position".into(), toml::Value::Float(e.design.position));
-    match &e.design.device {
+    let nominal = crate::design::nominal_scenario(&crate::design::scenarios(&e.case));
+    let values = match &e.design.device {
         crate::design::DeviceDesign::Tmd {
             mass_ratio,
             freq_ratio,
             ..
-        } => {
-            design.insert("mass_ratio".into(), toml::Value::Float(*mass_ratio));
-            design.insert("freq_ratio".into(), toml::Value::Float(*freq_ratio));
-            design.insert(
-                "damping_ratio".into(),
-                toml::Value::Float(e.design.damping_ratio(crate::design::nominal_scenario(
-                    &crate::design::scenarios(&e.case),
-                ))),
-            );
-        }
-        crate::design::DeviceDesign::Viscous { viscous_coef } => {
-            design.insert("viscous_coef".into(), toml::Value::Float(*viscous_coef));
-        }
-    }
-    table.insert("design".into(), toml::Value::Table(design));
+        } => vec![
+            ("position", e.design.position),
+            ("mass_ratio", *mass_ratio),
+            ("freq_ratio", *freq_ratio),
+            ("damping_ratio", e.design.damping_ratio(nominal)),
+        ],
+        crate::design::DeviceDesign::Viscous { viscous_coef } => vec![
+            ("position", e.design.position),
+            ("viscous_coef", *viscous_coef),
+        ],
+    };
+    let table =
+        super::spec::with_fixed_design(&doc.case_file, label, e.case.device.key(), &values)?;
     let text = toml::to_string(&table).expect("a TOML table serialises");
     crate::case::system::parse_system(&text, label).map_err(|e| CliError::Input(e.to_string()))
 }

@@ -161,9 +161,29 @@ fn layout_design(
     Ok(LayoutResult::of_design(case, evaluation))
 }
 
-/// Whether a case file lists `[[devices]]`.
-pub(super) fn lists_devices(text: &str) -> bool {
-    crate::case::devices::lists_devices(text)
+/// A case file's table with one fixed device: `[[devices]]` removed, `[device]` of `kind`
+/// and a `[design]` of `values` (the other sections as they are). `simulate` takes a list's
+/// element device and `modes --system` a one-device result through it.
+pub(super) fn with_fixed_design(
+    case_file: &str,
+    label: &str,
+    kind: &str,
+    values: &[(&str, f64)],
+) -> Result<toml::Table, CliError> {
+    let mut table: toml::Table = case_file
+        .strip_prefix('\u{feff}')
+        .unwrap_or(case_file)
+        .parse()
+        .map_err(|e| CliError::Input(format!("{label}: case file: {e}")))?;
+    table.remove("devices");
+    let device = toml::Table::from_iter([("kind".to_string(), toml::Value::from(kind))]);
+    let design = values
+        .iter()
+        .map(|&(k, v)| (k.to_string(), toml::Value::Float(v)))
+        .collect();
+    table.insert("device".into(), toml::Value::Table(device));
+    table.insert("design".into(), toml::Value::Table(design));
+    Ok(table)
 }
 
 /// Whether a result file (JSON) is a several-device run's.
@@ -317,7 +337,7 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    if is_case_file(&a.result, &text) && lists_devices(&text) {
+    if is_case_file(&a.result, &text) && crate::case::devices::lists_devices(&text) {
         let entry = fixed_layout(&text, &file, "spec")?;
         return layout_spec(vec![entry], a, staged, out);
     }

@@ -27,7 +27,7 @@ pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<List>), Cli
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
     let json = !crate::cli::spec::is_case_file(&a.input, &text);
     if (json && crate::cli::spec::is_layout_text(&text))
-        || (!json && crate::cli::spec::lists_devices(&text))
+        || (!json && crate::case::devices::lists_devices(&text))
     {
         let entries = if json {
             crate::cli::spec::read_layout_result(&text, &file)?
@@ -125,32 +125,28 @@ pub(super) fn one_of_list(
         })?;
     let t = &case.devices[element];
     let get = |name: &str| t.value(&values[element], name);
-    let mut table: toml::Table = entry
-        .text
-        .strip_prefix('\u{feff}')
-        .unwrap_or(&entry.text)
-        .parse()
-        .map_err(|e| CliError::Input(format!("{file}: case file: {e}")))?;
-    table.remove("devices");
-    let mut device = toml::Table::new();
-    let mut design = toml::Table::new();
-    let mut put = |k: &str, v: Option<f64>| {
-        if let Some(v) = v {
-            design.insert(k.into(), toml::Value::Float(v));
-        }
-    };
-    put("position", get("position"));
-    if t.kind == "viscous" {
-        device.insert("kind".into(), "viscous".into());
-        put("viscous_coef", get("viscous_coef"));
+    let one_device: Vec<(&str, f64)> = if t.kind == "viscous" {
+        vec![
+            ("position", get("position")),
+            ("viscous_coef", get("viscous_coef")),
+        ]
     } else {
-        device.insert("kind".into(), "tmd".into());
-        put("mass_ratio", get("mass_ratio").or(get("inertance_ratio")));
-        put("freq_ratio", get("freq_ratio"));
-        put("damping_ratio", get("damping_ratio"));
+        vec![
+            ("position", get("position")),
+            ("mass_ratio", get("mass_ratio").or(get("inertance_ratio"))),
+            ("freq_ratio", get("freq_ratio")),
+            ("damping_ratio", get("damping_ratio")),
+        ]
     }
-    table.insert("device".into(), toml::Value::Table(device));
-    table.insert("design".into(), toml::Value::Table(design));
+    .into_iter()
+    .filter_map(|(k, v)| v.map(|v| (k, v)))
+    .collect();
+    let kind = if t.kind == "viscous" {
+        "viscous"
+    } else {
+        "tmd"
+    };
+    let mut table = crate::cli::spec::with_fixed_design(&entry.text, file, kind, &one_device)?;
     // The list's cable modes, as the one-device case lists them.
     let mut objective = toml::Table::new();
     objective.insert("kind".into(), "max-min-damping".into());
