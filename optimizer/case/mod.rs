@@ -25,131 +25,10 @@ use schema::CaseFile;
 use serde::Deserialize;
 use std::collections::BTreeSet;
 
-/// The type a field must have.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Number,
-    Integer,
-    Text,
-    Bool,
-    /// A number or [lo, hi].
-    Var,
-    IntList,
-    NumberList,
-    /// A list of numbers, or { from, to, count }.
-    Factors,
-}
+use schema::Kind;
 
-/// Every section and field a case file may have (mirrors [`schema`]; a test keeps them in
-/// step).
-const SCHEMA: &[(&str, &[(&str, Kind)])] = &[
-    (
-        "cable",
-        &[
-            ("length_m", Kind::Number),
-            ("mass_per_m", Kind::Number),
-            ("tension_n", Kind::Number),
-            ("horizontal_tension_n", Kind::Number),
-            ("axial_stiffness_n", Kind::Number),
-            ("youngs_modulus_pa", Kind::Number),
-            ("area_m2", Kind::Number),
-            ("inclination_deg", Kind::Number),
-            ("diameter_m", Kind::Number),
-            ("lambda2", Kind::Number),
-            ("omega0_rad_s", Kind::Number),
-            ("flexural_rigidity_n_m2", Kind::Number),
-            ("bending_xi", Kind::Number),
-            ("ends", Kind::Text),
-            ("intrinsic_damping_ratio", Kind::Number),
-        ],
-    ),
-    ("environment", &[("air_density", Kind::Number)]),
-    ("device", &[("kind", Kind::Text)]),
-    (
-        "design",
-        &[
-            ("position", Kind::Var),
-            ("position_m", Kind::Var),
-            ("mass_ratio", Kind::Var),
-            ("mass_kg", Kind::Var),
-            ("freq_ratio", Kind::Var),
-            ("stiffness_n_per_m", Kind::Var),
-            ("damping_ratio", Kind::Var),
-            ("viscous_coef", Kind::Var),
-            ("damping_n_s_per_m", Kind::Var),
-        ],
-    ),
-    (
-        "objective",
-        &[
-            ("kind", Kind::Text),
-            ("modes", Kind::IntList),
-            ("weights", Kind::NumberList),
-        ],
-    ),
-    (
-        "robust",
-        &[
-            ("tension_factors", Kind::Factors),
-            ("adaptive_damping", Kind::Bool),
-        ],
-    ),
-    (
-        "requirement",
-        &[
-            ("scruton", Kind::Number),
-            ("damping_ratio", Kind::Number),
-            ("max_stroke_m", Kind::Number),
-            ("max_force_n", Kind::Number),
-        ],
-    ),
-    (
-        "sweep",
-        &[
-            ("modes", Kind::Integer),
-            ("resolution", Kind::Integer),
-            ("candidates", Kind::Integer),
-            ("backend", Kind::Text),
-        ],
-    ),
-    (
-        "solver",
-        &[
-            ("max_iterations", Kind::Integer),
-            ("tolerance", Kind::Number),
-            ("trust_radius", Kind::Number),
-        ],
-    ),
-    (
-        "spec",
-        &[
-            ("design_amplitude_m", Kind::Number),
-            ("mr_passive_n_s_per_m", Kind::Number),
-            ("cable_damping", Kind::Number),
-        ],
-    ),
-    (
-        "mr",
-        &[
-            ("model", Kind::Text),
-            ("coef_n_s_per_m", Kind::Number),
-            ("c0_n_s_per_m", Kind::Number),
-            ("c0_n_s_per_m_per_a", Kind::Number),
-            ("yield_force_n", Kind::Number),
-            ("yield_force_n_per_a", Kind::Number),
-            ("table_current_a", Kind::NumberList),
-            ("table_c0_n_s_per_m", Kind::NumberList),
-            ("table_yield_force_n", Kind::NumberList),
-            ("parameters", Kind::Text),
-            ("force_scale", Kind::Number),
-            ("volts_per_a", Kind::Number),
-            ("current_a", Kind::Var),
-        ],
-    ),
-];
-
-/// Top-level scalar fields.
-const TOP: &[(&str, Kind)] = &[("name", Kind::Text), ("description", Kind::Text)];
+/// Every section and field a case file may have, from the one declaration in [`schema`].
+const SCHEMA: &[(&str, &[(&str, Kind)])] = CaseFile::SECTIONS;
 
 fn is_number(v: &toml::Value) -> bool {
     matches!(v, toml::Value::Float(_) | toml::Value::Integer(_))
@@ -193,11 +72,11 @@ fn expected(kind: Kind) -> &'static str {
 fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet<String> {
     let mut bad_top = Vec::new();
     for (key, value) in table.iter_mut() {
-        if let Some((_, kind)) = TOP.iter().find(|(k, _)| k == key) {
-            if !type_ok(*kind, value) {
+        if CaseFile::TOP.contains(&key.as_str()) {
+            if !type_ok(Kind::Text, value) {
                 problems.push(Problem {
                     path: key.clone(),
-                    message: format!("{} is not {}", shown(value), expected(*kind)),
+                    message: format!("{} is not {}", shown(value), expected(Kind::Text)),
                 });
                 bad_top.push(key.clone());
             }
@@ -312,7 +191,7 @@ pub fn shown(value: &toml::Value) -> String {
 }
 
 fn known_top() -> String {
-    let mut names: Vec<&str> = TOP.iter().map(|(k, _)| *k).collect();
+    let mut names: Vec<&str> = CaseFile::TOP.to_vec();
     names.extend(SCHEMA.iter().map(|(s, _)| *s));
     names.join(", ")
 }

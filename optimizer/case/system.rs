@@ -34,6 +34,7 @@
 //! physical values) and their ranges are read here by hand from the TOML table. It is to
 //! become one serde schema with the one-device reader (issue 28).
 
+use super::schema::DeviceFields;
 use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem, VarSpec};
 use super::validate::{Checker, cable_and_bending, map_spec};
@@ -167,45 +168,6 @@ const IGNORED: &[&str] = &[
     "spec",
     "mr",
     "environment",
-];
-
-/// The kinds and their fields (beyond `kind` and the position).
-const KINDS: &[(&str, &[&str])] = &[
-    (
-        "tmd",
-        &[
-            "mass_ratio",
-            "mass_kg",
-            "freq_ratio",
-            "stiffness_n_per_m",
-            "damping_ratio",
-            "damping_n_s_per_m",
-        ],
-    ),
-    (
-        "inerter",
-        &[
-            "inertance_ratio",
-            "inertance_kg",
-            "freq_ratio",
-            "stiffness_n_per_m",
-            "damping_ratio",
-            "damping_n_s_per_m",
-        ],
-    ),
-    (
-        "viscous",
-        &[
-            "viscous_coef",
-            "damping_n_s_per_m",
-            "support_stiffness",
-            "support_stiffness_n_per_m",
-            "parallel_stiffness",
-            "parallel_stiffness_n_per_m",
-        ],
-    ),
-    ("spring", &["stiffness", "stiffness_n_per_m"]),
-    ("network", &["network"]),
 ];
 
 /// What every reader of `[[devices]]` takes from a file: its table, name, cable, intrinsic
@@ -690,7 +652,7 @@ fn device(
             return None;
         }
     };
-    let Some(&(kind, fields)) = KINDS.iter().find(|(k, _)| *k == kind) else {
+    let Some(&(kind, fields)) = DeviceFields::KINDS.iter().find(|(k, _)| *k == kind) else {
         c.fail(
             &format!("{path}.kind"),
             format!("\"{kind}\" is not a device kind (tmd, viscous, inerter, spring, network)"),
@@ -698,17 +660,12 @@ fn device(
         return None;
     };
     for key in t.keys() {
-        let ok = key == "kind"
-            || key == "position"
-            || key == "position_m"
-            || fields.contains(&key.as_str());
+        let ok = key == "kind" || fields.iter().any(|(f, _)| f == key);
         if !ok {
+            let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
             c.fail(
                 &format!("{path}.{key}"),
-                format!(
-                    "unknown field for a {kind} (known: position or position_m, {})",
-                    fields.join(", ")
-                ),
+                format!("unknown field for a {kind} (known: {})", names.join(", ")),
             );
         }
     }

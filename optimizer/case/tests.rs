@@ -119,100 +119,41 @@ fn bending_is_read_and_checked() {
     assert!(e.to_string().contains("at tension factor 0.8"), "{e}");
 }
 
+/// A value of `kind`, as a file would give it.
+fn value_of(kind: Kind) -> toml::Value {
+    match kind {
+        Kind::Number | Kind::Var => toml::Value::Float(1.0),
+        Kind::Integer => toml::Value::Integer(1),
+        Kind::Text => toml::Value::String("x".into()),
+        Kind::Bool => toml::Value::Boolean(true),
+        Kind::IntList => toml::Value::Array(vec![toml::Value::Integer(1)]),
+        Kind::NumberList | Kind::Factors => toml::Value::Array(vec![toml::Value::Float(1.0)]),
+    }
+}
+
 #[test]
-fn every_schema_field_deserialises() {
-    // Keeps SCHEMA and the serde structs in step: a table with every field, each given a
-    // value of its kind, must deserialise.
+fn every_declared_field_deserialises_with_a_value_of_its_kind() {
+    // The shape check trusts each field's declared kind: a value of that kind must
+    // deserialise into the field's type, in every section and every device kind.
     let mut doc = toml::Table::new();
     doc.insert("name".into(), toml::Value::String("n".into()));
     doc.insert("description".into(), toml::Value::String("d".into()));
-    for (section, fields) in SCHEMA {
-        let mut t = toml::Table::new();
-        for (field, kind) in *fields {
-            let v = match kind {
-                Kind::Number | Kind::Var => toml::Value::Float(1.0),
-                Kind::Integer => toml::Value::Integer(1),
-                Kind::Text => toml::Value::String("x".into()),
-                Kind::Bool => toml::Value::Boolean(true),
-                Kind::IntList => toml::Value::Array(vec![toml::Value::Integer(1)]),
-                Kind::NumberList | Kind::Factors => {
-                    toml::Value::Array(vec![toml::Value::Float(1.0)])
-                }
-            };
-            t.insert((*field).into(), v);
-        }
+    for (section, fields) in CaseFile::SECTIONS {
+        let t: toml::Table = fields
+            .iter()
+            .map(|(f, k)| (f.to_string(), value_of(*k)))
+            .collect();
         doc.insert((*section).into(), toml::Value::Table(t));
     }
-    CaseFile::deserialize(toml::Value::Table(doc))
-        .expect("every SCHEMA field exists in the structs");
-}
-
-/// A deserializer that only records the field names a serde struct asks for.
-struct FieldNames(std::cell::RefCell<Vec<&'static str>>);
-
-impl<'de> serde::Deserializer<'de> for &FieldNames {
-    type Error = serde::de::value::Error;
-    fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
-        Err(serde::de::Error::custom("not a struct"))
-    }
-    fn deserialize_struct<V: serde::de::Visitor<'de>>(
-        self,
-        _name: &'static str,
-        fields: &'static [&'static str],
-        _visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0.borrow_mut().extend_from_slice(fields);
-        Err(serde::de::Error::custom("recorded"))
-    }
-    serde::forward_to_deserialize_any! {
-        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
-        byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
-        identifier ignored_any
-    }
-}
-
-fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<&'static str> {
-    let recorder = FieldNames(Default::default());
-    let _ = T::deserialize(&recorder);
-    recorder.0.into_inner()
-}
-
-#[test]
-fn the_schema_table_and_the_serde_structs_list_the_same_fields() {
-    // The other direction of `every_schema_field_deserialises`: every struct field is in
-    // SCHEMA (so the shape check knows its type), section by section.
-    use schema::*;
-    let sections: Vec<(&str, Vec<&str>)> = vec![
-        ("cable", field_names::<CableSection>()),
-        ("environment", field_names::<EnvironmentSection>()),
-        ("device", field_names::<DeviceSection>()),
-        ("design", field_names::<DesignSection>()),
-        ("objective", field_names::<ObjectiveSection>()),
-        ("robust", field_names::<RobustSection>()),
-        ("requirement", field_names::<RequirementSection>()),
-        ("sweep", field_names::<SweepSection>()),
-        ("solver", field_names::<SolverSection>()),
-        ("spec", field_names::<SpecSection>()),
-        ("mr", field_names::<MrSection>()),
-    ];
-    let mut top = field_names::<CaseFile>();
-    top.sort();
-    let mut known: Vec<&str> = TOP.iter().map(|(k, _)| *k).collect();
-    known.extend(SCHEMA.iter().map(|(s, _)| *s));
-    known.sort();
-    assert_eq!(top, known, "top-level sections and fields");
-    for (section, mut fields) in sections {
-        let mut table: Vec<&str> = SCHEMA
+    CaseFile::deserialize(toml::Value::Table(doc)).expect("every section field deserialises");
+    for (kind, fields) in schema::DeviceFields::KINDS {
+        let mut t: toml::Table = fields
             .iter()
-            .find(|(s, _)| *s == section)
-            .unwrap_or_else(|| panic!("[{section}] missing from SCHEMA"))
-            .1
-            .iter()
-            .map(|(f, _)| *f)
+            .map(|(f, k)| (f.to_string(), value_of(*k)))
             .collect();
-        fields.sort();
-        table.sort();
-        assert_eq!(fields, table, "[{section}]");
+        t.insert("kind".into(), toml::Value::String(kind.to_string()));
+        schema::DeviceFields::deserialize(toml::Value::Table(t))
+            .unwrap_or_else(|e| panic!("{kind}: {e}"));
     }
 }
 
