@@ -6,12 +6,12 @@
 //! allowed); the optimisation sections by the one-device validator, so that every objective,
 //! requirement and setting means what it means for one device.
 
-use super::system::{DeviceTemplate, read_devices};
+use super::system::DeviceTemplate;
 use super::types::{
     BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, Problem, Requirement,
     SolverSettings, SpecSettings,
 };
-use crate::model::{Objective, ObjectiveKind};
+use crate::model::Objective;
 
 /// A checked several-device case.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,99 +76,31 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
 }
 
 /// The cable modes a fixed configuration without an `[objective]` reports: 1 to this.
-pub const DEFAULT_MODES: usize = 3;
+pub const DEFAULT_MODES: usize = super::validate::FIXED_OBJECTIVE_MODES;
 
 /// Parses and checks a several-device case whose parameters may all be fixed: a fixed
 /// configuration for `spec` and `simulate`, or a result's case read back. A fixed one
 /// without an `[objective]` reports the weakest of cable modes 1 to [`DEFAULT_MODES`].
+/// The one-device form (`[device]` + `[design]`) is read as a one-entry list.
 pub fn parse_layout_design(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
-    let file = read_devices(text, source, true)?;
-    let mut table = file.table.clone();
-    table.remove("devices");
-    let fixed = !file.templates.iter().any(DeviceTemplate::has_free);
-    if fixed && !table.contains_key("objective") {
-        // A fixed configuration reports the weakest of the first cable modes (a case to
-        // optimise must say what for).
-        let mut objective = toml::Table::new();
-        objective.insert("kind".into(), toml::Value::String("max-min-damping".into()));
-        objective.insert(
-            "modes".into(),
-            toml::Value::Array(
-                (1..=DEFAULT_MODES)
-                    .map(|n| toml::Value::Integer(n as i64))
-                    .collect(),
-            ),
-        );
-        table.insert("objective".into(), toml::Value::Table(objective));
-    }
-    // A stand-in one-device design lets the one-device validator read the optimisation
-    // sections (a TMD with a free mass allows every objective kind); nothing of it is kept.
-    let mut device = toml::Table::new();
-    device.insert("kind".into(), toml::Value::String("tmd".into()));
-    table.insert("device".into(), toml::Value::Table(device));
-    let mut design = toml::Table::new();
-    design.insert("position".into(), toml::Value::Float(0.5));
-    design.insert(
-        "mass_ratio".into(),
-        toml::Value::Array(vec![toml::Value::Float(0.01), toml::Value::Float(0.02)]),
-    );
-    design.insert("freq_ratio".into(), toml::Value::Float(1.0));
-    design.insert("damping_ratio".into(), toml::Value::Float(0.1));
-    table.insert("design".into(), toml::Value::Table(design));
-    let text = toml::to_string(&table).expect("a TOML table serialises");
-    let base = super::parse(&text, source)?;
-    let mut problems = Vec::new();
-    let mut fail = |path: &str, message: String| {
-        problems.push(Problem {
-            path: path.into(),
-            message,
-        })
-    };
-    if base.objective.modes.contains(&0) {
-        fail(
-            "objective.modes",
-            "mode 0 (one TMD's damper mode) has no meaning with a device list: list cable modes 1, 2, …".into(),
-        );
-    }
-    if base.adaptive_damping {
-        fail(
-            "robust.adaptive_damping",
-            "re-choosing η per tension is for one TMD; with a device list the devices stay as built".into(),
-        );
-    }
-    let free_mass = file
-        .templates
-        .iter()
-        .any(|t| (0..t.params.len()).any(|p| t.is_tmd_mass(p) && t.params[p].1.is_free()));
-    if base.objective.kind == ObjectiveKind::MinMass && !free_mass {
-        fail(
-            "objective.kind",
-            "min-mass minimises the TMDs' total mass: give a TMD's mass_ratio as a range".into(),
-        );
-    }
-    if !problems.is_empty() {
-        return Err(CaseError {
-            file: source.into(),
-            problems,
-        });
-    }
+    let file = super::read(text, source, true)?;
     Ok(LayoutCase {
         name: file.name,
-        description: base.description,
+        description: file.description,
         cable: file.cable,
-        intrinsic_damping_ratio: file.intrinsic,
-        bending: base.bending,
-        devices: file.templates,
-        objective: base.objective,
-        requirement: base.requirement,
-        tension_factors: base.tension_factors,
-        modes: base.modes,
-        resolution: base.resolution,
-        candidates: base.candidates,
-        backend: base.backend,
-        solver: base.solver,
-        spec: base.spec,
-        limits: base.limits,
+        intrinsic_damping_ratio: file.intrinsic_damping_ratio,
+        bending: file.bending,
+        devices: file.devices,
+        objective: file.objective,
+        requirement: file.requirement,
+        tension_factors: file.tension_factors,
+        modes: file.modes,
+        resolution: file.resolution,
+        candidates: file.candidates,
+        backend: file.backend,
+        solver: file.solver,
+        spec: file.spec,
+        limits: file.limits,
     })
 }
 

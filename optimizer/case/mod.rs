@@ -6,6 +6,7 @@
 pub use crate::model::limits::MAX_INPUT_BYTES;
 
 pub mod bridge;
+pub mod device;
 pub mod devices;
 mod mr;
 pub mod rules;
@@ -24,6 +25,7 @@ pub use types::{
 use schema::CaseFile;
 use serde::Deserialize;
 use std::collections::BTreeSet;
+pub use validate::CheckedFile;
 
 use schema::Kind;
 
@@ -82,9 +84,20 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
             }
             continue;
         }
+        if key == "devices" {
+            // The entries are checked by their kind ([`device`]).
+            if !matches!(value, toml::Value::Array(_)) {
+                problems.push(Problem {
+                    path: key.clone(),
+                    message: "write each device as a [[devices]] table".into(),
+                });
+                bad_top.push(key.clone());
+            }
+            continue;
+        }
         let Some((_, fields)) = SCHEMA.iter().find(|(s, _)| s == key) else {
-            let message = if key == "devices" {
-                "several devices ([[devices]]) are read by `run` and by `modes --system` / `frf --system`; this command takes a one-device case".to_string()
+            let message = if matches!(key.as_str(), "cables" | "cables_csv") {
+                "a whole-bridge batch ([[cables]], cables_csv) is for `run` and `spec`; this command takes one cable".to_string()
             } else {
                 format!("unknown section or field (known: {})", known_top())
             };
@@ -193,6 +206,7 @@ pub fn shown(value: &toml::Value) -> String {
 fn known_top() -> String {
     let mut names: Vec<&str> = CaseFile::TOP.to_vec();
     names.extend(SCHEMA.iter().map(|(s, _)| *s));
+    names.push("devices");
     names.join(", ")
 }
 
@@ -200,8 +214,10 @@ fn known_top() -> String {
 /// default of `run`, and the charts' worked example).
 pub const EXAMPLE_CASE: &str = include_str!("../../cases/example-mid-span.toml");
 
-/// Parses and validates a case file's text. `source` names it in messages.
-pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
+/// Reads and checks a case file's text in any of its forms (one device, a device list, a
+/// fixed configuration). With `ranges`, a device parameter may be free (`[lo, hi]`).
+/// `source` names the file in messages.
+pub fn read(text: &str, source: &str, ranges: bool) -> Result<CheckedFile, CaseError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError {
         file: source.into(),
@@ -212,13 +228,6 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     })?;
     let mut problems = Vec::new();
     let reported = check_shape(&mut table, &mut problems);
-    if reported.contains("devices") {
-        // A device list: the one-device sections it lacks are no news after that reason.
-        return Err(CaseError {
-            file: source.into(),
-            problems,
-        });
-    }
     let file = CaseFile::deserialize(toml::Value::Table(table)).map_err(|e| CaseError {
         file: source.into(),
         problems: vec![Problem {
@@ -226,7 +235,7 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
             message: e.to_string(),
         }],
     })?;
-    match validate::validate(&file, source, &reported) {
+    match validate::validate(&file, source, reported, ranges) {
         Ok(case) if problems.is_empty() => Ok(case),
         Ok(_) => Err(CaseError {
             file: source.into(),
@@ -240,6 +249,52 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
             })
         }
     }
+}
+
+/// Parses and validates a one-device case file's text (`[device]` + `[design]`). `source`
+/// names it in messages.
+pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
+    let file = read(text, source, true)?;
+    let (Some(device), [template]) = (file.one_device, file.devices.as_slice()) else {
+        return Err(CaseError {
+            file: source.into(),
+            problems: vec![Problem {
+                path: "devices".into(),
+                message: "several devices ([[devices]]) are read by `run`, `spec`, `simulate` and by `modes --system` / `frf --system`; this command takes a one-device case".into(),
+            }],
+        });
+    };
+    let vars = template
+        .params
+        .iter()
+        .map(|&(name, spec)| DesignVar {
+            name: VarName::from_key(name)
+                .expect("a one-device kind's parameters are design variables"),
+            spec,
+        })
+        .collect();
+    Ok(Case {
+        name: file.name,
+        description: file.description,
+        cable: file.cable,
+        bending: file.bending,
+        intrinsic_damping_ratio: file.intrinsic_damping_ratio,
+        air_density: file.air_density,
+        device,
+        vars,
+        objective: file.objective,
+        tension_factors: file.tension_factors,
+        adaptive_damping: file.adaptive_damping,
+        requirement: file.requirement,
+        limits: file.limits,
+        modes: file.modes,
+        resolution: file.resolution,
+        candidates: file.candidates,
+        backend: file.backend,
+        solver: file.solver,
+        spec: file.spec,
+        mr: file.mr,
+    })
 }
 
 /// Reads a text input file, at most [`MAX_INPUT_BYTES`]; the error is a message without the

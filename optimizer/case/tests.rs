@@ -254,11 +254,18 @@ fn syntax_errors_and_missing_sections() {
         parse("[cable", "s.toml").unwrap_err().problems[0].path,
         "file"
     );
-    let e = parse("name = \"x\"", "empty.toml").unwrap_err();
-    let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
+    let paths_of = |text: &str| -> Vec<String> {
+        let e = parse(text, "empty.toml").unwrap_err();
+        e.problems.into_iter().map(|p| p.path).collect()
+    };
+    let paths = paths_of("name = \"x\"");
     assert!(
-        paths.contains(&"cable") && paths.contains(&"design") && paths.contains(&"device.kind")
+        paths.contains(&"cable".into()) && paths.contains(&"devices".into()),
+        "{paths:?}"
     );
+    // Half of the one-device form: the other half is missing.
+    assert!(paths_of("[device]\nkind = \"tmd\"").contains(&"design".into()));
+    assert!(paths_of("[design]\nposition = 0.5").contains(&"device.kind".into()));
 }
 
 #[test]
@@ -272,4 +279,52 @@ fn robust_and_requirement_sections() {
     assert!(case.adaptive_damping);
     let req = case.requirement.unwrap();
     assert!((req.zeta * 100.0 - 0.572).abs() < 0.001);
+}
+
+#[test]
+fn the_one_device_form_is_a_one_entry_device_list() {
+    // [device] + [design] and the same device as [[devices]] are read by one reader: the
+    // same template (apart from its path), the same sections.
+    let list = MINIMAL
+        .replace(
+            "[device]\n    kind = \"tmd\"\n    [design]",
+            "[[devices]]\n    kind = \"tmd\"",
+        )
+        .replace("[environment]\n    air_density = 1.29\n", "")
+        .replace("modes = [0, 1]", "modes = [1, 2]");
+    // (Mode 0, one TMD's damper mode, is the one-device pipeline's alone.)
+    let one = MINIMAL
+        .replace("[environment]\n    air_density = 1.29\n", "")
+        .replace("modes = [0, 1]", "modes = [1, 2]");
+    assert_ne!(list, one, "the replacement took");
+    let a = devices::parse_layout_design(&one, "one.toml").unwrap();
+    let b = devices::parse_layout_design(&list, "list.toml").unwrap();
+    assert_eq!(a.devices.len(), 1);
+    assert_eq!(a.devices[0].path, "design");
+    assert_eq!(b.devices[0].path, "devices[0]");
+    assert_eq!(a.devices[0].params, b.devices[0].params);
+    assert_eq!(
+        (a.objective, a.tension_factors),
+        (b.objective, b.tension_factors)
+    );
+    // The one-device case's variables are the template's parameters.
+    let case = parse(&one, "one.toml").unwrap();
+    let vars: Vec<(&str, VarSpec)> = case.vars.iter().map(|v| (v.name.key(), v.spec)).collect();
+    assert_eq!(vars, a.devices[0].params);
+    // The one-device reader refuses the list, naming the commands that read it.
+    let e = parse(&list, "list.toml").unwrap_err();
+    assert_eq!(e.problems[0].path, "devices", "{e}");
+}
+
+#[test]
+fn a_fixed_configuration_needs_no_objective_and_a_case_to_optimise_does() {
+    let fixed = MINIMAL
+        .replace("freq_ratio = [0.8, 1.2]", "freq_ratio = 1.0")
+        .replace("damping_ratio = [0.01, 0.5]", "damping_ratio = 0.1");
+    let cut = |text: &str| text[..text.find("[objective]").expect("MINIMAL has one")].to_string();
+    assert_ne!(fixed, MINIMAL, "the replacement took");
+    let case = parse(&cut(&fixed), "fixed.toml").unwrap();
+    assert_eq!(case.objective.modes, vec![1, 2, 3]);
+    let e = parse(&cut(MINIMAL), "free.toml").unwrap_err();
+    assert_eq!(e.problems[0].path, "objective", "{e}");
 }

@@ -1,48 +1,45 @@
-//! A case file checked and turned into a typed [`Case`]: every problem is collected and
+//! A case file checked and turned into a [`CheckedFile`]: every problem is collected and
 //! reported at once, each with the path of the field the user wrote and the offending value
 //! in its units. The ranges and defaults are those of [`super::rules`], which the command-line
 //! flags use too. One function per section: cable, design, objective, robust scenarios,
 //! requirement, settings.
 //!
-//! Over 1 000 lines because every section of the case format is checked here, in the order
-//! of the format, so that a reader finds each rule beside its neighbours; the device list's
-//! reader ([`super::system`]) is to become one schema with it (issue 28), which will shorten
-//! both.
+//! The devices are read by [`super::device`], in either form of the file; this module reads
+//! everything around them, and the objective's rules that depend on the devices (a damper
+//! mode, a free mass to minimise, an η to re-choose).
 
+use super::device::{DeviceTemplate, device_fields, template};
 use super::rules::{self, show};
 use super::schema::{
-    CableSection, CaseFile, DesignSection, Factors, ObjectiveSection, RequirementSection,
-    RobustSection, SolverSection, SpecSection, SweepSection, VarValue,
+    CableSection, CaseFile, Factors, ObjectiveSection, RequirementSection, RobustSection,
+    SolverSection, SpecSection, SweepSection,
 };
 use super::types::{
-    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MotionLimits, Problem,
-    Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, MrSettings, Problem,
+    Requirement, Rigidity, SolverSettings, SpecSettings, VarSpec,
 };
 use crate::model::limits::{self, Range};
-use crate::model::{
-    CableProperties, DeviceKind, Ends, Objective, ObjectiveKind, viscous_coef_from_physical,
-};
-use serde::Deserialize;
+use crate::model::{CableProperties, DeviceKind, Ends, Objective, ObjectiveKind};
 use std::collections::BTreeSet;
 
 /// Collects problems; paths already reported by the shape check are not reported again.
-pub(super) struct Checker<'a> {
+pub(super) struct Checker {
     problems: Vec<Problem>,
-    reported: &'a BTreeSet<String>,
+    reported: BTreeSet<String>,
 }
 
-impl<'a> Checker<'a> {
+impl Checker {
     /// A checker; `reported` holds paths already found wrong.
-    pub(super) fn new(reported: &'a BTreeSet<String>) -> Self {
+    pub(super) fn new(reported: BTreeSet<String>) -> Self {
         Checker {
             problems: Vec::new(),
             reported,
         }
     }
 
-    /// The problems collected.
-    pub(super) fn into_problems(self) -> Vec<Problem> {
-        self.problems
+    /// Notes that `path` was found wrong (of a wrong type): not to be reported missing.
+    pub(super) fn report(&mut self, path: &str) {
+        self.reported.insert(path.into());
     }
 
     /// Records a problem, once (a table shared by several laws would repeat it).
@@ -107,17 +104,67 @@ impl<'a> Checker<'a> {
     }
 }
 
+/// A case file checked, whatever its form: the cable, the devices (a `[[devices]]` list or
+/// the one-device `[device]` + `[design]`) and the optimisation sections. [`super::parse`]
+/// makes a one-device [`Case`] of it, [`super::devices`] a device-list case and
+/// [`super::system`] a fixed configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedFile {
+    /// Name for reports.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// The cable.
+    pub cable: CaseCable,
+    /// Its bending stiffness, if modelled.
+    pub bending: Option<CaseBending>,
+    /// The bare cable's mode-1 ζ of intrinsic damping.
+    pub intrinsic_damping_ratio: f64,
+    /// Air density, kg/m³.
+    pub air_density: f64,
+    /// The devices, in file order.
+    pub devices: Vec<DeviceTemplate>,
+    /// The one-device form's kind (`[device]` + `[design]`); None for a `[[devices]]` list.
+    pub one_device: Option<DeviceKind>,
+    /// The objective.
+    pub objective: Objective,
+    /// Tension factors of the scenarios.
+    pub tension_factors: Vec<f64>,
+    /// Re-choose the TMD's η per scenario.
+    pub adaptive_damping: bool,
+    /// The damping criterion.
+    pub requirement: Option<Requirement>,
+    /// Stroke and force limits.
+    pub limits: Option<MotionLimits>,
+    /// Cable modes computed per design.
+    pub modes: usize,
+    /// Grid values per free variable (None: automatic).
+    pub resolution: Option<usize>,
+    /// Candidates refined.
+    pub candidates: usize,
+    /// Sweep backend preference.
+    pub backend: BackendPreference,
+    /// Refinement settings.
+    pub solver: SolverSettings,
+    /// Specification inputs.
+    pub spec: SpecSettings,
+    /// The MR element.
+    pub mr: Option<MrSettings>,
+}
+
+/// The cable modes a fixed configuration without an `[objective]` reports: 1 to this.
+pub const FIXED_OBJECTIVE_MODES: usize = 3;
+
 /// Validates a parsed case file. `reported` holds the paths the shape check already found
-/// wrong (of a wrong type), so that they are not reported missing as well.
+/// wrong (of a wrong type), so that they are not reported missing as well. With `ranges`, a
+/// device parameter may be free (`[lo, hi]`); without, every value must be fixed.
 pub fn validate(
     file: &CaseFile,
     source: &str,
-    reported: &BTreeSet<String>,
-) -> Result<Case, CaseError> {
-    let mut c = Checker {
-        problems: Vec::new(),
-        reported,
-    };
+    reported: BTreeSet<String>,
+    ranges: bool,
+) -> Result<CheckedFile, CaseError> {
+    let mut c = Checker::new(reported);
     let cable = cable(&mut c, file.cable.as_ref());
     let air_density = c
         .number(
@@ -126,13 +173,35 @@ pub fn validate(
             &limits::AIR_DENSITY,
         )
         .unwrap_or(rules::DEFAULT_AIR_DENSITY);
-    let device = device_kind(&mut c, file.device.as_ref().and_then(|d| d.kind.as_deref()));
-    let vars = design(&mut c, file.design.as_ref(), device, cable.as_ref());
-    let default_objective = ObjectiveSection::default();
-    if file.objective.is_none() {
-        c.missing("objective", "the [objective] section is missing");
-    }
-    let objective_file = file.objective.as_ref().unwrap_or(&default_objective);
+    let (entries, one_device) = device_fields(
+        &mut c,
+        file.devices.as_deref(),
+        (
+            file.device.as_ref().and_then(|d| d.kind.as_deref()),
+            file.design.as_ref(),
+        ),
+    );
+    let devices: Vec<DeviceTemplate> = entries
+        .iter()
+        .filter_map(|e| template(&mut c, e, cable.as_ref(), ranges))
+        .collect();
+    // A fixed configuration needs no objective; a case to optimise (a free parameter) does.
+    let all_fixed = !devices.iter().any(|d| d.has_free());
+    let fixed_default = ObjectiveSection {
+        kind: Some(ObjectiveKind::MaxMinDamping.key().into()),
+        modes: Some((1..=FIXED_OBJECTIVE_MODES as i64).collect()),
+        weights: None,
+    };
+    let objective_file = match &file.objective {
+        Some(o) => o,
+        // A fixed configuration reports the weakest of the first cable modes (a case to
+        // optimise must say what for).
+        None if all_fixed => &fixed_default,
+        None => {
+            c.missing("objective", "the [objective] section is missing");
+            &fixed_default
+        }
+    };
     let kind = objective_kind(&mut c, objective_file.kind.as_deref());
     let requirement = requirement(
         &mut c,
@@ -141,7 +210,12 @@ pub fn validate(
         cable.as_ref(),
         air_density,
     );
-    let objective = objective(&mut c, objective_file, kind, device, &vars, requirement);
+    let devices_of = DevicesOf {
+        one_device,
+        devices: &devices,
+        to_optimise: ranges,
+    };
+    let objective = objective(&mut c, objective_file, kind, &devices_of, requirement);
     let default_robust = RobustSection::default();
     let robust = file.robust.as_ref().unwrap_or(&default_robust);
     let tension_factors = tension_factors(&mut c, robust.tension_factors.as_ref());
@@ -152,7 +226,7 @@ pub fn validate(
         &tension_factors,
     );
     let intrinsic_damping_ratio = intrinsic_damping(&mut c, file.cable.as_ref());
-    let adaptive_damping = adaptive_damping(&mut c, robust, device, &vars);
+    let adaptive_damping = adaptive_damping(&mut c, robust, &devices_of);
     let sweep = sweep_settings(&mut c, file.sweep.as_ref(), &objective);
     let solver = solver_settings(&mut c, file.solver.as_ref());
     let spec = spec_settings(&mut c, file.spec.as_ref());
@@ -172,7 +246,7 @@ pub fn validate(
         });
     };
     let (modes, resolution, candidates, backend) = sweep;
-    Ok(Case {
+    Ok(CheckedFile {
         name: super::rules::printable(&file.name.clone().unwrap_or_else(|| {
             std::path::Path::new(source)
                 .file_stem()
@@ -184,8 +258,8 @@ pub fn validate(
         bending,
         intrinsic_damping_ratio,
         air_density,
-        device,
-        vars,
+        devices,
+        one_device,
         objective,
         tension_factors,
         adaptive_damping,
@@ -201,6 +275,25 @@ pub fn validate(
     })
 }
 
+/// What the optimisation sections need to know of the devices.
+struct DevicesOf<'a> {
+    /// The one-device form's kind.
+    one_device: Option<DeviceKind>,
+    /// The devices read.
+    devices: &'a [DeviceTemplate],
+    /// Whether the case is read to be optimised: the objective's and the adaptive law's
+    /// free parameters are then required (a fixed configuration keeps a case's sections as
+    /// they are, its parameters chosen).
+    to_optimise: bool,
+}
+
+impl DevicesOf<'_> {
+    /// The one-device form's TMD: it alone has a damper mode (mode 0) and an η to re-choose.
+    fn one_tmd(&self) -> bool {
+        self.one_device == Some(DeviceKind::Tmd)
+    }
+}
+
 /// `cable.intrinsic_damping_ratio`: the bare mode-1 ζ of mass-proportional cable damping (0
 /// without it); with bending, the beam's mode 1.
 fn intrinsic_damping(c: &mut Checker, s: Option<&CableSection>) -> f64 {
@@ -210,31 +303,6 @@ fn intrinsic_damping(c: &mut Checker, s: Option<&CableSection>) -> f64 {
     };
     c.number(path, Some(v), &limits::INTRINSIC_DAMPING_RATIO)
         .unwrap_or(0.0)
-}
-
-/// A `[cable]` table (already free of fields the caller handles) read and checked: its shape,
-/// then [`cable`] and the bending stiffness, checked at the nominal tension (a case's other
-/// tension factors are checked where it reads them).
-pub(super) fn cable_and_bending(
-    c: &mut Checker,
-    table: &toml::Table,
-) -> (Option<CaseCable>, Option<CaseBending>) {
-    let mut whole = toml::Table::new();
-    whole.insert("cable".into(), toml::Value::Table(table.clone()));
-    let mut problems = Vec::new();
-    super::check_shape(&mut whole, &mut problems);
-    let bad = !problems.is_empty();
-    for p in problems {
-        c.fail(&p.path, p.message);
-    }
-    let section = whole
-        .remove("cable")
-        .and_then(|v| CableSection::deserialize(v).ok())
-        .unwrap_or_default();
-    let out = cable(c, Some(&section));
-    let out = if bad { None } else { out };
-    let bending = bending(c, Some(&section), out.as_ref(), &[1.0]);
-    (out, bending)
 }
 
 fn cable(c: &mut Checker, s: Option<&CableSection>) -> Option<CaseCable> {
@@ -501,151 +569,6 @@ fn axial_stiffness(c: &mut Checker, s: &CableSection) -> Option<f64> {
     }
 }
 
-fn device_kind(c: &mut Checker, kind: Option<&str>) -> DeviceKind {
-    let names = DeviceKind::ALL
-        .map(|k| format!("\"{}\"", k.key()))
-        .join(" or ");
-    match kind.map(|k| (k, DeviceKind::from_key(k))) {
-        Some((_, Some(kind))) => kind,
-        Some((other, None)) => {
-            c.fail(
-                "device.kind",
-                format!("`{other}` is not a device; use {names}"),
-            );
-            DeviceKind::Tmd
-        }
-        None => {
-            c.missing("device.kind", format!("is missing ({names})"));
-            DeviceKind::Tmd
-        }
-    }
-}
-
-/// A raw variable value: a finite number, or [lo, hi] with lo ≤ hi (equal bounds fix it).
-fn raw_var(c: &mut Checker, path: &str, v: &VarValue) -> Option<VarSpec> {
-    match v {
-        VarValue::Fixed(x) if x.is_finite() => Some(VarSpec::Fixed(*x)),
-        VarValue::Fixed(x) => {
-            c.fail(path, format!("{} is not a finite number", show(*x)));
-            None
-        }
-        VarValue::Range(r) if r.len() == 2 && r.iter().all(|x| x.is_finite()) => {
-            if r[0] > r[1] {
-                c.fail(
-                    path,
-                    format!(
-                        "[{}, {}]: the lower bound exceeds the upper",
-                        show(r[0]),
-                        show(r[1])
-                    ),
-                );
-                return None;
-            }
-            if r[0] == r[1] {
-                return Some(VarSpec::Fixed(r[0]));
-            }
-            Some(VarSpec::Free { lo: r[0], hi: r[1] })
-        }
-        VarValue::Range(r) => {
-            let shown: Vec<String> = r.iter().map(|&x| show(x)).collect();
-            c.fail(
-                path,
-                format!(
-                    "[{}]: expected a number or [lo, hi] of finite numbers",
-                    shown.join(", ")
-                ),
-            );
-            None
-        }
-    }
-}
-
-/// How a physical design field becomes its nondimensional variable.
-struct Physical<'a> {
-    /// The field name (`position_m`).
-    key: &'a str,
-    /// Its unit.
-    unit: &'a str,
-    /// Its own range.
-    range: Range,
-    /// The conversion, or why there is none.
-    convert: Result<&'a dyn Fn(f64) -> f64, &'a str>,
-}
-
-/// One design variable from its nondimensional field `nd_key` or its physical form, checked
-/// against `range` (in nondimensional terms) with messages about the field the user wrote.
-fn design_var(
-    c: &mut Checker,
-    (nd_key, nd): (&str, Option<&VarValue>),
-    range: &Range,
-    (physical, ph): (Physical, Option<&VarValue>),
-) -> Option<VarSpec> {
-    let bounds = |spec: VarSpec| match spec {
-        VarSpec::Fixed(v) => vec![v],
-        VarSpec::Free { lo, hi } => vec![lo, hi],
-    };
-    match (nd, ph) {
-        (Some(_), Some(_)) => {
-            c.fail(
-                &format!("design.{}", physical.key),
-                format!("give {nd_key} or {}, not both", physical.key),
-            );
-            None
-        }
-        (Some(v), None) => {
-            let path = format!("design.{nd_key}");
-            let spec = raw_var(c, &path, v)?;
-            let mut ok = true;
-            for x in bounds(spec) {
-                if let Err(e) = rules::in_range(x, range) {
-                    c.fail(&path, e);
-                    ok = false;
-                }
-            }
-            ok.then_some(spec)
-        }
-        (None, Some(v)) => {
-            let path = format!("design.{}", physical.key);
-            let spec = raw_var(c, &path, v)?;
-            let convert = match physical.convert {
-                Ok(f) => f,
-                Err(why) => {
-                    c.fail(&path, why.to_string());
-                    return None;
-                }
-            };
-            let mut ok = true;
-            for x in bounds(spec) {
-                if let Err(e) = rules::in_range(x, &physical.range) {
-                    c.fail(&path, e);
-                    ok = false;
-                    continue;
-                }
-                let nd_value = convert(x);
-                if rules::in_range(nd_value, range).is_err() {
-                    c.fail(
-                        &path,
-                        format!(
-                            "{} {} gives {nd_key} = {}, outside {}",
-                            show(x),
-                            physical.unit,
-                            rules::approx(nd_value),
-                            rules::describe(range)
-                        ),
-                    );
-                    ok = false;
-                }
-            }
-            ok.then(|| map_spec(spec, convert))
-        }
-        (None, None) => {
-            let path = format!("design.{nd_key}");
-            c.missing(&path, format!("is missing (or give {})", physical.key));
-            None
-        }
-    }
-}
-
 /// `spec` through a monotonic conversion (bounds reordered if it decreases).
 pub(super) fn map_spec(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
     match spec {
@@ -657,195 +580,6 @@ pub(super) fn map_spec(spec: VarSpec, f: impl Fn(f64) -> f64) -> VarSpec {
                 hi: a.max(b),
             }
         }
-    }
-}
-
-const NO_PHYSICAL: &str = "needs a physical [cable] (length_m, mass_per_m, tension_n)";
-
-fn design(
-    c: &mut Checker,
-    s: Option<&DesignSection>,
-    device: DeviceKind,
-    cable: Option<&CaseCable>,
-) -> Vec<DesignVar> {
-    let empty = DesignSection::default();
-    let s = s.unwrap_or_else(|| {
-        c.missing("design", "the [design] section is missing");
-        &empty
-    });
-    let physical = cable.and_then(|c| c.physical()).copied();
-    let to_position = physical.map(|p| move |x: f64| x / p.length_m);
-    let position = design_var(
-        c,
-        ("position", s.position.as_ref()),
-        &limits::POSITION,
-        (
-            Physical {
-                key: "position_m",
-                unit: "m",
-                range: limits::POSITION_M,
-                convert: to_position
-                    .as_ref()
-                    .map(|f| f as &dyn Fn(f64) -> f64)
-                    .ok_or(NO_PHYSICAL),
-            },
-            s.position_m.as_ref(),
-        ),
-    );
-    let mut vars = Vec::new();
-    if let Some(spec) = position {
-        vars.push(DesignVar {
-            name: VarName::Position,
-            spec,
-        });
-    }
-    match device {
-        DeviceKind::Tmd => tmd_design(c, s, physical, &mut vars),
-        DeviceKind::Viscous => viscous_design(c, s, physical, &mut vars),
-    }
-    vars
-}
-
-fn tmd_design(
-    c: &mut Checker,
-    s: &DesignSection,
-    physical: Option<CableProperties>,
-    vars: &mut Vec<DesignVar>,
-) {
-    if s.viscous_coef.is_some() {
-        c.fail(
-            "design.viscous_coef",
-            "belongs to a viscous damper, not a TMD",
-        );
-    }
-    let to_mu = physical.map(|p| move |m: f64| m / p.cable_mass_kg());
-    let mu = design_var(
-        c,
-        ("mass_ratio", s.mass_ratio.as_ref()),
-        &limits::MASS_RATIO,
-        (
-            Physical {
-                key: "mass_kg",
-                unit: "kg",
-                range: limits::MASS_KG,
-                convert: to_mu
-                    .as_ref()
-                    .map(|f| f as &dyn Fn(f64) -> f64)
-                    .ok_or(NO_PHYSICAL),
-            },
-            s.mass_kg.as_ref(),
-        ),
-    );
-    // K → ν needs the mass fixed; C → η needs mass and frequency fixed.
-    let fixed_mass = match (mu, physical) {
-        (Some(VarSpec::Fixed(m)), Some(p)) => Some(m * p.cable_mass_kg()),
-        _ => None,
-    };
-    let omega0 = physical.map(|p| p.omega0_rad_s());
-    let to_nu = fixed_mass
-        .zip(omega0)
-        .map(|(m, w0)| move |k: f64| (k / m).sqrt() / w0);
-    let nu = design_var(
-        c,
-        ("freq_ratio", s.freq_ratio.as_ref()),
-        &limits::FREQ_RATIO,
-        (
-            Physical {
-                key: "stiffness_n_per_m",
-                unit: "N/m",
-                range: limits::STIFFNESS_N_PER_M,
-                convert: to_nu.as_ref().map(|f| f as &dyn Fn(f64) -> f64).ok_or(
-                    if physical.is_none() {
-                        NO_PHYSICAL
-                    } else {
-                        "needs a fixed mass (mass_ratio or mass_kg) to give ν"
-                    },
-                ),
-            },
-            s.stiffness_n_per_m.as_ref(),
-        ),
-    );
-    let fixed_omega_d = match (nu, omega0) {
-        (Some(VarSpec::Fixed(n)), Some(w0)) => Some(n * w0),
-        _ => None,
-    };
-    let to_eta = fixed_mass
-        .zip(fixed_omega_d)
-        .map(|(m, wd)| move |cd: f64| cd / (2.0 * m * wd));
-    let eta = design_var(
-        c,
-        ("damping_ratio", s.damping_ratio.as_ref()),
-        &limits::DAMPING_RATIO,
-        (
-            Physical {
-                key: "damping_n_s_per_m",
-                unit: "N·s/m",
-                range: limits::DAMPING_N_S_PER_M,
-                convert: to_eta.as_ref().map(|f| f as &dyn Fn(f64) -> f64).ok_or(
-                    if physical.is_none() {
-                        NO_PHYSICAL
-                    } else {
-                        "needs a fixed mass and a fixed frequency (or spring rate) to give η"
-                    },
-                ),
-            },
-            s.damping_n_s_per_m.as_ref(),
-        ),
-    );
-    for (name, spec) in [
-        (VarName::MassRatio, mu),
-        (VarName::FreqRatio, nu),
-        (VarName::DampingRatio, eta),
-    ] {
-        if let Some(spec) = spec {
-            vars.push(DesignVar { name, spec });
-        }
-    }
-}
-
-fn viscous_design(
-    c: &mut Checker,
-    s: &DesignSection,
-    physical: Option<CableProperties>,
-    vars: &mut Vec<DesignVar>,
-) {
-    for (key, present) in [
-        ("mass_ratio", s.mass_ratio.is_some()),
-        ("mass_kg", s.mass_kg.is_some()),
-        ("freq_ratio", s.freq_ratio.is_some()),
-        ("stiffness_n_per_m", s.stiffness_n_per_m.is_some()),
-        ("damping_ratio", s.damping_ratio.is_some()),
-    ] {
-        if present {
-            c.fail(
-                &format!("design.{key}"),
-                "belongs to a TMD, not a viscous damper",
-            );
-        }
-    }
-    let to_xi = physical.map(|p| move |cv: f64| viscous_coef_from_physical(&p, cv));
-    let xi = design_var(
-        c,
-        ("viscous_coef", s.viscous_coef.as_ref()),
-        &limits::VISCOUS_COEF,
-        (
-            Physical {
-                key: "damping_n_s_per_m",
-                unit: "N·s/m",
-                range: limits::DAMPING_N_S_PER_M,
-                convert: to_xi
-                    .as_ref()
-                    .map(|f| f as &dyn Fn(f64) -> f64)
-                    .ok_or(NO_PHYSICAL),
-            },
-            s.damping_n_s_per_m.as_ref(),
-        ),
-    );
-    if let Some(spec) = xi {
-        vars.push(DesignVar {
-            name: VarName::ViscousCoef,
-            spec,
-        });
     }
 }
 
@@ -870,8 +604,7 @@ fn objective(
     c: &mut Checker,
     obj: &ObjectiveSection,
     kind: ObjectiveKind,
-    device: DeviceKind,
-    vars: &[DesignVar],
+    devices: &DevicesOf,
     requirement: Option<Requirement>,
 ) -> Objective {
     let modes_raw = obj.modes.clone().unwrap_or_else(|| vec![1]);
@@ -887,11 +620,14 @@ fn objective(
             );
         } else if modes.contains(&(m as usize)) {
             c.fail("objective.modes", format!("{m} is listed twice"));
-        } else if m == 0 && !device.has_damper_mode() {
-            c.fail(
-                "objective.modes",
-                "0 (the damper mode) does not exist for a viscous damper",
-            );
+        } else if m == 0 && !devices.one_tmd() {
+            let why = match devices.one_device {
+                Some(_) => "0 (the damper mode) does not exist for a viscous damper",
+                None => {
+                    "mode 0 (one TMD's damper mode) has no meaning with a device list: list cable modes 1, 2, …"
+                }
+            };
+            c.fail("objective.modes", why);
         } else {
             modes.push(m as usize);
         }
@@ -923,15 +659,21 @@ fn objective(
             w.clone()
         }
     };
-    if kind == ObjectiveKind::MinMass {
-        match vars.iter().find(|v| v.name == VarName::MassRatio) {
-            Some(v) if v.spec.is_free() => {}
-            Some(_) => c.fail(
-                "design.mass_ratio",
+    if kind == ObjectiveKind::MinMass && devices.to_optimise {
+        let tmds: Vec<&DeviceTemplate> =
+            devices.devices.iter().filter(|d| d.kind == "tmd").collect();
+        let free = |d: &&DeviceTemplate| d.spec("mass_ratio").is_some_and(|v| v.is_free());
+        match tmds.first() {
+            _ if tmds.iter().any(free) => {}
+            Some(d) => c.fail(
+                &format!("{}.mass_ratio", d.path),
                 "min-mass needs the mass free: give [lo, hi]",
             ),
-            None if !device.has_damper_mode() => c.fail("objective.kind", "min-mass needs a TMD"),
-            None => {}
+            None if devices.devices.is_empty() => {}
+            None => c.fail(
+                "objective.kind",
+                "min-mass needs a TMD (it minimises the TMDs' total mass)",
+            ),
         }
     }
     Objective {
@@ -993,23 +735,27 @@ fn tension_factors(c: &mut Checker, factors: Option<&Factors>) -> Vec<f64> {
     factors
 }
 
-fn adaptive_damping(
-    c: &mut Checker,
-    robust: &RobustSection,
-    device: DeviceKind,
-    vars: &[DesignVar],
-) -> bool {
+fn adaptive_damping(c: &mut Checker, robust: &RobustSection, devices: &DevicesOf) -> bool {
     let adaptive = robust.adaptive_damping.unwrap_or(false);
-    if adaptive && !device.has_damper_mode() {
+    let free_eta = devices
+        .devices
+        .first()
+        .and_then(|d| d.spec("damping_ratio"))
+        .is_some_and(|v| v.is_free());
+    if !adaptive {
+        return false;
+    }
+    if devices.one_device.is_none() {
+        c.fail(
+            "robust.adaptive_damping",
+            "re-choosing η per tension is for one TMD; with a device list the devices stay as built",
+        );
+    } else if !devices.one_tmd() {
         c.fail(
             "robust.adaptive_damping",
             "an MR element's damping can be re-chosen only on a TMD",
         );
-    } else if adaptive
-        && !vars
-            .iter()
-            .any(|v| v.name == VarName::DampingRatio && v.spec.is_free())
-    {
+    } else if !free_eta && devices.to_optimise {
         c.fail(
             "robust.adaptive_damping",
             "needs design.damping_ratio free ([lo, hi]) to re-choose it",
