@@ -138,7 +138,7 @@ fn the_tmd_plus_anchorage_viscous_case_is_verified_and_locally_optimal() {
         .map(|(d, t)| {
             t.params
                 .iter()
-                .map(|(n, _)| f(&d["parameters"][*n]))
+                .map(|(n, _)| f(&d["parameters"][n.key()]))
                 .collect()
         })
         .collect();

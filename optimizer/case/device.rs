@@ -14,7 +14,7 @@ use super::schema::{
     DesignSection, DeviceFields, InerterFields, NetworkFields, SpringFields, TmdFields, VarValue,
     ViscousFields,
 };
-use super::types::{CaseCable, VarSpec};
+use super::types::{CaseCable, VarName, VarSpec};
 use super::validate::Checker;
 use crate::model::limits::{self, Range};
 use crate::model::network::Network;
@@ -33,7 +33,7 @@ pub struct DeviceTemplate {
     pub path: String,
     /// (name, value), `position` first, then the kind's parameters in the order the
     /// reader gives them.
-    pub params: Vec<(&'static str, VarSpec)>,
+    pub params: Vec<(VarName, VarSpec)>,
     /// The free form's network (kind `network`).
     pub free_form: Option<Network>,
 }
@@ -41,7 +41,7 @@ pub struct DeviceTemplate {
 impl DeviceTemplate {
     /// The value of parameter `name` in `values` (aligned with [`Self::params`]), if the
     /// device has it.
-    pub fn value(&self, values: &[f64], name: &str) -> Option<f64> {
+    pub fn value(&self, values: &[f64], name: VarName) -> Option<f64> {
         self.params
             .iter()
             .position(|(n, _)| *n == name)
@@ -50,11 +50,11 @@ impl DeviceTemplate {
 
     /// Whether parameter `param` is a TMD's mass ratio (what min-mass minimises).
     pub fn is_tmd_mass(&self, param: usize) -> bool {
-        self.kind == "tmd" && self.params[param].0 == "mass_ratio"
+        self.kind == "tmd" && self.params[param].0 == VarName::MassRatio
     }
 
     /// The specification of parameter `name`, if the device has it.
-    pub fn spec(&self, name: &str) -> Option<VarSpec> {
+    pub fn spec(&self, name: VarName) -> Option<VarSpec> {
         self.params
             .iter()
             .find(|(n, _)| *n == name)
@@ -65,31 +65,31 @@ impl DeviceTemplate {
     /// nominal tension), under tension factor `f`: the same physical device
     /// ([`Network::at_tension`]).
     pub fn build(&self, values: &[f64], f: f64) -> (f64, Network) {
-        let at = |name: &str| self.value(values, name);
-        let need = |name: &str| at(name).expect("the kind's required parameter");
+        let at = |name: VarName| self.value(values, name);
+        let need = |name: VarName| at(name).expect("the kind's required parameter");
         let network = match self.kind {
             "tmd" => Network::tmd(
-                need("mass_ratio"),
-                need("freq_ratio"),
-                need("damping_ratio"),
+                need(VarName::MassRatio),
+                need(VarName::FreqRatio),
+                need(VarName::DampingRatio),
             ),
             "inerter" => Network::inerter(
-                need("inertance_ratio"),
-                need("freq_ratio"),
-                need("damping_ratio"),
+                need(VarName::InertanceRatio),
+                need(VarName::FreqRatio),
+                need(VarName::DampingRatio),
             ),
             "viscous" => Network::viscous(
-                need("viscous_coef"),
-                at("parallel_stiffness"),
-                at("support_stiffness"),
+                need(VarName::ViscousCoef),
+                at(VarName::ParallelStiffness),
+                at(VarName::SupportStiffness),
             ),
-            "spring" => Network::Spring(need("stiffness")),
+            "spring" => Network::Spring(need(VarName::Stiffness)),
             _ => self
                 .free_form
                 .clone()
                 .expect("a network device has its network"),
         };
-        (need("position"), network.at_tension(f))
+        (need(VarName::Position), network.at_tension(f))
     }
 
     /// The parameters' nominal values (fixed values, or the middle of a range).
@@ -104,7 +104,7 @@ impl DeviceTemplate {
 
     /// Whether the device can carry a negative stiffness (and so make the layout unstable).
     pub fn may_be_negative(&self) -> bool {
-        let negative = |(_, v): &(&str, VarSpec)| match *v {
+        let negative = |(_, v): &(VarName, VarSpec)| match *v {
             VarSpec::Fixed(x) => x < 0.0,
             VarSpec::Free { lo, .. } => lo < 0.0,
         };
@@ -310,7 +310,7 @@ type Given<'a> = Option<&'a VarValue>;
 /// One parameter: its nondimensional field and range, its physical twin with its unit and
 /// range, and the twin's conversion (or why there is none).
 struct Param<'a> {
-    name: &'static str,
+    name: VarName,
     value: Given<'a>,
     range: &'static Range,
     twin: &'static str,
@@ -401,13 +401,13 @@ impl Reader<'_> {
         };
         match (p.value, p.twin_value) {
             (Some(_), Some(_)) => {
-                let message = format!("give {} or {}, not both", p.name, p.twin);
+                let message = format!("give {} or {}, not both", p.name.key(), p.twin);
                 self.c.fail(&self.path(p.twin), message);
                 None
             }
             (Some(v), None) => {
-                let spec = self.raw(p.name, v)?;
-                let path = self.path(p.name);
+                let spec = self.raw(p.name.key(), v)?;
+                let path = self.path(p.name.key());
                 let mut ok = true;
                 for x in bounds(spec) {
                     if let Err(e) = rules::in_range(x, p.range) {
@@ -441,7 +441,7 @@ impl Reader<'_> {
                                 "{} {} gives {} = {}, outside {}",
                                 show(x),
                                 p.unit,
-                                p.name,
+                                p.name.key(),
                                 rules::approx(value),
                                 rules::describe(p.range)
                             ),
@@ -454,7 +454,7 @@ impl Reader<'_> {
             (None, None) => {
                 if required {
                     let message = format!("is missing (or give {})", p.twin);
-                    self.c.missing(&self.path(p.name), message);
+                    self.c.missing(&self.path(p.name.key()), message);
                 }
                 None
             }
@@ -467,7 +467,7 @@ impl Reader<'_> {
         let convert = length.map(|l| move |x: f64| x / l);
         self.param(
             Param {
-                name: "position",
+                name: VarName::Position,
                 value: r,
                 range: &limits::POSITION,
                 twin: "position_m",
@@ -484,7 +484,7 @@ impl Reader<'_> {
     /// A stiffness k̄ = kL/T, or k in N/m.
     fn stiffness(
         &mut self,
-        (name, value, range): (&'static str, Given, &'static Range),
+        (name, value, range): (VarName, Given, &'static Range),
         (twin, twin_value, twin_range): (&'static str, Given, &'static Range),
         required: bool,
     ) -> Option<VarSpec> {
@@ -511,13 +511,13 @@ impl Reader<'_> {
     /// when those are fixed.
     fn tuned(
         &mut self,
-        (ratio, ratio_value, ratio_twin, twin_value): (&'static str, Given, &'static str, Given),
+        (ratio, ratio_value, ratio_twin, twin_value): (VarName, Given, &'static str, Given),
         (nu, k): (Given, Given),
         (eta, cd): (Given, Given),
-    ) -> Option<Vec<(&'static str, VarSpec)>> {
+    ) -> Option<Vec<(VarName, VarSpec)>> {
         let p = self.cable.copied();
         let to_mu = p.map(|p| move |m: f64| m / p.cable_mass_kg());
-        let range = if ratio == "mass_ratio" {
+        let range = if ratio == VarName::MassRatio {
             &limits::MASS_RATIO
         } else {
             &limits::INERTANCE_RATIO
@@ -548,7 +548,7 @@ impl Reader<'_> {
         let why = |needs: &'static str| if p.is_none() { NO_PHYSICAL } else { needs };
         let nu = self.param(
             Param {
-                name: "freq_ratio",
+                name: VarName::FreqRatio,
                 value: nu,
                 range: &limits::FREQ_RATIO,
                 twin: "stiffness_n_per_m",
@@ -571,7 +571,7 @@ impl Reader<'_> {
             .map(|(m, wd)| move |cd: f64| cd / (2.0 * m * wd));
         let eta = self.param(
             Param {
-                name: "damping_ratio",
+                name: VarName::DampingRatio,
                 value: eta,
                 range: &limits::DAMPING_RATIO,
                 twin: "damping_n_s_per_m",
@@ -587,17 +587,17 @@ impl Reader<'_> {
         );
         Some(vec![
             (ratio, mu?),
-            ("freq_ratio", nu?),
-            ("damping_ratio", eta?),
+            (VarName::FreqRatio, nu?),
+            (VarName::DampingRatio, eta?),
         ])
     }
 
-    fn viscous(&mut self, f: &ViscousFields) -> Option<Vec<(&'static str, VarSpec)>> {
+    fn viscous(&mut self, f: &ViscousFields) -> Option<Vec<(VarName, VarSpec)>> {
         let p = self.cable.copied();
         let to_xi = p.map(|p| move |cv: f64| crate::model::viscous_coef_from_physical(&p, cv));
         let xi = self.param(
             Param {
-                name: "viscous_coef",
+                name: VarName::ViscousCoef,
                 value: f.viscous_coef.as_ref(),
                 range: &limits::VISCOUS_COEF,
                 twin: "damping_n_s_per_m",
@@ -612,7 +612,7 @@ impl Reader<'_> {
         let given = |v: &Option<VarValue>, w: &Option<VarValue>| v.is_some() || w.is_some();
         let support = self.stiffness(
             (
-                "support_stiffness",
+                VarName::SupportStiffness,
                 f.support_stiffness.as_ref(),
                 &limits::POSITIVE_STIFFNESS,
             ),
@@ -625,7 +625,7 @@ impl Reader<'_> {
         );
         let parallel = self.stiffness(
             (
-                "parallel_stiffness",
+                VarName::ParallelStiffness,
                 f.parallel_stiffness.as_ref(),
                 &limits::SIGNED_STIFFNESS,
             ),
@@ -636,12 +636,12 @@ impl Reader<'_> {
             ),
             false,
         );
-        let mut params = vec![("viscous_coef", xi?)];
+        let mut params = vec![(VarName::ViscousCoef, xi?)];
         if given(&f.support_stiffness, &f.support_stiffness_n_per_m) {
-            params.push(("support_stiffness", support?));
+            params.push((VarName::SupportStiffness, support?));
         }
         if given(&f.parallel_stiffness, &f.parallel_stiffness_n_per_m) {
-            params.push(("parallel_stiffness", parallel?));
+            params.push((VarName::ParallelStiffness, parallel?));
         }
         Some(params)
     }
@@ -688,7 +688,7 @@ pub(super) fn template(
             r.position(f.position.as_ref(), f.position_m.as_ref()),
             r.tuned(
                 (
-                    "mass_ratio",
+                    VarName::MassRatio,
                     f.mass_ratio.as_ref(),
                     "mass_kg",
                     f.mass_kg.as_ref(),
@@ -712,7 +712,7 @@ pub(super) fn template(
             r.position(position.as_ref(), position_m.as_ref()),
             r.tuned(
                 (
-                    "inertance_ratio",
+                    VarName::InertanceRatio,
                     inertance_ratio.as_ref(),
                     "inertance_kg",
                     inertance_kg.as_ref(),
@@ -737,7 +737,11 @@ pub(super) fn template(
             "spring",
             r.position(position.as_ref(), position_m.as_ref()),
             r.stiffness(
-                ("stiffness", stiffness.as_ref(), &limits::SIGNED_STIFFNESS),
+                (
+                    VarName::Stiffness,
+                    stiffness.as_ref(),
+                    &limits::SIGNED_STIFFNESS,
+                ),
                 (
                     "stiffness_n_per_m",
                     stiffness_n_per_m.as_ref(),
@@ -745,7 +749,7 @@ pub(super) fn template(
                 ),
                 true,
             )
-            .map(|k| vec![("stiffness", k)]),
+            .map(|k| vec![(VarName::Stiffness, k)]),
             None,
         ),
         DeviceFields::Network(f) => {
@@ -755,7 +759,7 @@ pub(super) fn template(
             ("network", position, params, network)
         }
     };
-    let mut all = vec![("position", position?)];
+    let mut all = vec![(VarName::Position, position?)];
     all.extend(params?);
     let template = DeviceTemplate {
         kind,

@@ -267,11 +267,7 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     let vars = template
         .params
         .iter()
-        .map(|&(name, spec)| DesignVar {
-            name: VarName::from_key(name)
-                .expect("a one-device kind's parameters are design variables"),
-            spec,
-        })
+        .map(|&(name, spec)| DesignVar { name, spec })
         .collect();
     Ok(Case {
         name: file.name,

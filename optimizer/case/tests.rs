@@ -309,7 +309,7 @@ fn the_one_device_form_is_a_one_entry_device_list() {
     );
     // The one-device case's variables are the template's parameters.
     let case = parse(&one, "one.toml").unwrap();
-    let vars: Vec<(&str, VarSpec)> = case.vars.iter().map(|v| (v.name.key(), v.spec)).collect();
+    let vars: Vec<(VarName, VarSpec)> = case.vars.iter().map(|v| (v.name, v.spec)).collect();
     assert_eq!(vars, a.devices[0].params);
     // The one-device reader refuses the list, naming the commands that read it.
     let e = parse(&list, "list.toml").unwrap_err();

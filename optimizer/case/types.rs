@@ -123,29 +123,42 @@ impl CaseBending {
     }
 }
 
-/// A nondimensional design variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// A nondimensional design variable: the one name of a device's parameter in the case, the
+/// sweep grid, the refinement and the result (its key is the case file's field).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum VarName {
-    /// r1.
+    /// r = x/L.
     Position,
-    /// μ.
+    /// μ = M/(mL) of a TMD.
     MassRatio,
-    /// ν.
+    /// b/(mL) of a tuned inerter.
+    InertanceRatio,
+    /// ν = ω_d/ω0 of a TMD or tuned inerter.
     FreqRatio,
-    /// η.
+    /// η of a TMD or tuned inerter.
     DampingRatio,
-    /// ξ_v.
+    /// ξ_v = C_v/(2mLω0) of a viscous damper.
     ViscousCoef,
+    /// A viscous damper's support stiffness k_s·L/T.
+    SupportStiffness,
+    /// A viscous damper's parallel stiffness k_p·L/T.
+    ParallelStiffness,
+    /// A spring's k·L/T.
+    Stiffness,
 }
 
 impl VarName {
     /// Every variable.
-    pub const ALL: [VarName; 5] = [
+    pub const ALL: [VarName; 9] = [
         VarName::Position,
         VarName::MassRatio,
+        VarName::InertanceRatio,
         VarName::FreqRatio,
         VarName::DampingRatio,
         VarName::ViscousCoef,
+        VarName::SupportStiffness,
+        VarName::ParallelStiffness,
+        VarName::Stiffness,
     ];
 
     /// The variable named `key` in a case file.
@@ -158,10 +171,20 @@ impl VarName {
         match self {
             VarName::Position => "position",
             VarName::MassRatio => "mass_ratio",
+            VarName::InertanceRatio => "inertance_ratio",
             VarName::FreqRatio => "freq_ratio",
             VarName::DampingRatio => "damping_ratio",
             VarName::ViscousCoef => "viscous_coef",
+            VarName::SupportStiffness => "support_stiffness",
+            VarName::ParallelStiffness => "parallel_stiffness",
+            VarName::Stiffness => "stiffness",
         }
+    }
+}
+
+impl fmt::Display for VarName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.key())
     }
 }
 

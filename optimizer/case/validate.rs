@@ -16,7 +16,7 @@ use super::schema::{
 };
 use super::types::{
     BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, MrSettings, Problem,
-    Requirement, Rigidity, SolverSettings, SpecSettings, VarSpec,
+    Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 use crate::model::limits::{self, Range};
 use crate::model::{CableProperties, DeviceKind, Ends, Objective, ObjectiveKind};
@@ -662,7 +662,7 @@ fn objective(
     if kind == ObjectiveKind::MinMass && devices.to_optimise {
         let tmds: Vec<&DeviceTemplate> =
             devices.devices.iter().filter(|d| d.kind == "tmd").collect();
-        let free = |d: &&DeviceTemplate| d.spec("mass_ratio").is_some_and(|v| v.is_free());
+        let free = |d: &&DeviceTemplate| d.spec(VarName::MassRatio).is_some_and(|v| v.is_free());
         match tmds.first() {
             _ if tmds.iter().any(free) => {}
             Some(d) => c.fail(
@@ -740,7 +740,7 @@ fn adaptive_damping(c: &mut Checker, robust: &RobustSection, devices: &DevicesOf
     let free_eta = devices
         .devices
         .first()
-        .and_then(|d| d.spec("damping_ratio"))
+        .and_then(|d| d.spec(VarName::DampingRatio))
         .is_some_and(|v| v.is_free());
     if !adaptive {
         return false;

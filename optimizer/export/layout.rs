@@ -3,6 +3,7 @@
 //! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
 //! docs/model.md §7) sized on the first listed mode.
 
+use crate::case::VarName;
 use crate::case::VarSpec;
 use crate::case::devices::LayoutCase;
 use crate::case::rules::show;
@@ -289,15 +290,17 @@ fn physical_values(
     values: &[f64],
     p: &CableProperties,
 ) -> BTreeMap<String, f64> {
-    let get = |name: &str| t.value(values, name);
+    let get = |name: VarName| t.value(values, name);
     let t_over_l = p.tension_n / p.length_m;
     let mut out = BTreeMap::new();
     out.insert(
         "position_m".into(),
-        get("position").unwrap_or(0.0) * p.length_m,
+        get(VarName::Position).unwrap_or(0.0) * p.length_m,
     );
-    let ratio = get("mass_ratio").or(get("inertance_ratio"));
-    if let (Some(r), Some(nu), Some(eta)) = (ratio, get("freq_ratio"), get("damping_ratio")) {
+    let ratio = get(VarName::MassRatio).or(get(VarName::InertanceRatio));
+    if let (Some(r), Some(nu), Some(eta)) =
+        (ratio, get(VarName::FreqRatio), get(VarName::DampingRatio))
+    {
         // A tuned inerter's inertance takes the TMD mass's place in the same algebra.
         let tuned = PhysicalTmd::from_ratios(p, r, nu, eta);
         let mass = if t.kind == "tmd" {
@@ -309,16 +312,16 @@ fn physical_values(
         out.insert("stiffness_n_per_m".into(), tuned.stiffness_n_per_m);
         out.insert("damping_n_s_per_m".into(), tuned.damping_n_s_per_m);
     }
-    if let Some(xi) = get("viscous_coef") {
+    if let Some(xi) = get(VarName::ViscousCoef) {
         out.insert(
             "damping_n_s_per_m".into(),
             crate::model::viscous_coefficient_n_s_per_m(p, xi),
         );
     }
     for (nd, phys) in [
-        ("support_stiffness", "support_stiffness_n_per_m"),
-        ("parallel_stiffness", "parallel_stiffness_n_per_m"),
-        ("stiffness", "stiffness_n_per_m"),
+        (VarName::SupportStiffness, "support_stiffness_n_per_m"),
+        (VarName::ParallelStiffness, "parallel_stiffness_n_per_m"),
+        (VarName::Stiffness, "stiffness_n_per_m"),
     ] {
         if let Some(k) = get(nd) {
             out.insert(phys.into(), k * t_over_l);
@@ -413,7 +416,7 @@ fn scenario_docs(
         .devices
         .iter()
         .zip(&e.values)
-        .filter_map(|(t, v)| t.value(v, "position"))
+        .filter_map(|(t, v)| t.value(v, VarName::Position))
         .collect();
     let mode_doc = |s: usize, m: &crate::roots::Mode, mode: usize| {
         let root = m.s.unwrap_or_default();
@@ -831,7 +834,7 @@ pub fn recorded_values(
         for (name, spec) in &t.params {
             let x = *d
                 .parameters
-                .get(*name)
+                .get(name.key())
                 .ok_or_else(|| format!("devices[{i}].parameters.{name} is missing"))?;
             match *spec {
                 VarSpec::Free { lo, hi } if !(lo..=hi).contains(&x) => warnings.push(format!(

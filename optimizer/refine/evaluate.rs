@@ -98,6 +98,14 @@ fn param_of(var: VarName) -> Param {
         VarName::FreqRatio => Param::Device(DeviceParam::FreqRatio),
         VarName::DampingRatio => Param::Device(DeviceParam::DampingRatio),
         VarName::ViscousCoef => Param::Device(DeviceParam::ViscousCoef),
+        VarName::InertanceRatio
+        | VarName::SupportStiffness
+        | VarName::ParallelStiffness
+        | VarName::Stiffness => {
+            unreachable!(
+                "{var}: a one-device case's variables are a TMD's or a dashpot's (case::parse)"
+            )
+        }
     }
 }
 

@@ -17,6 +17,7 @@ use super::problem::Scale;
 use super::trust_region::{
     Outcome, RefineObserver, TrustRegionSettings, max_min_step, min_mass_step,
 };
+use crate::case::VarName;
 use crate::case::devices::LayoutCase;
 use crate::case::system::{DeviceTemplate, ScenarioCable, layout_of};
 use crate::case::types::VarSpec;
@@ -177,8 +178,8 @@ fn solved_modes(case: &LayoutCase) -> usize {
     case.modes.max(case.objective.max_mode())
 }
 
-fn is_log(name: &str, lo: f64, hi: f64) -> bool {
-    name != "position" && lo > 0.0 && hi / lo >= 10.0
+fn is_log(name: VarName, lo: f64, hi: f64) -> bool {
+    name != VarName::Position && lo > 0.0 && hi / lo >= 10.0
 }
 
 impl<'a> LayoutProblem<'a> {
@@ -195,7 +196,7 @@ impl<'a> LayoutProblem<'a> {
                         scale: Scale {
                             lo,
                             hi,
-                            log: is_log(name, lo, hi),
+                            log: is_log(*name, lo, hi),
                         },
                     });
                 }
@@ -258,7 +259,7 @@ impl<'a> LayoutProblem<'a> {
             .iter()
             .zip(values)
             .filter(|(t, _)| t.kind == "tmd")
-            .filter_map(|(t, v)| t.value(v, "mass_ratio"))
+            .filter_map(|(t, v)| t.value(v, VarName::MassRatio))
             .sum();
         let slope = self
             .axes

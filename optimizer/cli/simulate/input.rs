@@ -3,6 +3,7 @@
 //! beside it.
 
 use crate::case::Case;
+use crate::case::VarName;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
 use crate::refine::Design;
@@ -110,8 +111,8 @@ pub(super) fn one_of_list(
     let plain = |i: usize| {
         let t = &case.devices[i];
         t.kind == "viscous"
-            && t.value(&values[i], "support_stiffness").is_none()
-            && t.value(&values[i], "parallel_stiffness")
+            && t.value(&values[i], VarName::SupportStiffness).is_none()
+            && t.value(&values[i], VarName::ParallelStiffness)
                 .is_none_or(|k| k == 0.0)
     };
     let n = case.devices.len();
@@ -124,18 +125,21 @@ pub(super) fn one_of_list(
             ))
         })?;
     let t = &case.devices[element];
-    let get = |name: &str| t.value(&values[element], name);
+    let get = |name: VarName| t.value(&values[element], name);
     let one_device: Vec<(&str, f64)> = if t.kind == "viscous" {
         vec![
-            ("position", get("position")),
-            ("viscous_coef", get("viscous_coef")),
+            ("position", get(VarName::Position)),
+            ("viscous_coef", get(VarName::ViscousCoef)),
         ]
     } else {
         vec![
-            ("position", get("position")),
-            ("mass_ratio", get("mass_ratio").or(get("inertance_ratio"))),
-            ("freq_ratio", get("freq_ratio")),
-            ("damping_ratio", get("damping_ratio")),
+            ("position", get(VarName::Position)),
+            (
+                "mass_ratio",
+                get(VarName::MassRatio).or(get(VarName::InertanceRatio)),
+            ),
+            ("freq_ratio", get(VarName::FreqRatio)),
+            ("damping_ratio", get(VarName::DampingRatio)),
         ]
     }
     .into_iter()
@@ -172,15 +176,17 @@ pub(super) fn one_of_list(
         .enumerate()
         .filter(|(i, _)| *i != element)
     {
-        let v = |name: &str| t.value(&values[i], name);
-        let position = v("position").expect("every device has a position");
+        let v = |name: VarName| t.value(&values[i], name);
+        let position = v(VarName::Position).expect("every device has a position");
         let kind = match t.kind {
             "tmd" | "inerter" => {
                 let tuned = crate::model::PhysicalTmd::from_ratios(
                     &cable,
-                    v("mass_ratio").or(v("inertance_ratio")).unwrap_or(0.0),
-                    v("freq_ratio").unwrap_or(0.0),
-                    v("damping_ratio").unwrap_or(0.0),
+                    v(VarName::MassRatio)
+                        .or(v(VarName::InertanceRatio))
+                        .unwrap_or(0.0),
+                    v(VarName::FreqRatio).unwrap_or(0.0),
+                    v(VarName::DampingRatio).unwrap_or(0.0),
                 );
                 PassiveKind::Tuned {
                     mass_kg: tuned.mass_kg,
@@ -191,13 +197,13 @@ pub(super) fn one_of_list(
             "viscous" => PassiveKind::Dashpot {
                 damping_n_s_per_m: crate::model::viscous_coefficient_n_s_per_m(
                     &cable,
-                    v("viscous_coef").unwrap_or(0.0),
+                    v(VarName::ViscousCoef).unwrap_or(0.0),
                 ),
-                parallel_n_per_m: v("parallel_stiffness").unwrap_or(0.0) * t_over_l,
-                support_n_per_m: v("support_stiffness").map(|k| k * t_over_l),
+                parallel_n_per_m: v(VarName::ParallelStiffness).unwrap_or(0.0) * t_over_l,
+                support_n_per_m: v(VarName::SupportStiffness).map(|k| k * t_over_l),
             },
             "spring" => PassiveKind::Spring {
-                stiffness_n_per_m: v("stiffness").unwrap_or(0.0) * t_over_l,
+                stiffness_n_per_m: v(VarName::Stiffness).unwrap_or(0.0) * t_over_l,
             },
             other => {
                 return Err(CliError::Input(format!(
