@@ -53,8 +53,8 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
     let r = problem.resolution();
     let d = problem.axes.len();
     let middle = vec![0.5; d];
-    let (_, kind) = params_at(problem, &middle, 0)?;
-    let moves = axis_moves(problem, &middle)?;
+    let (_, kind, device) = params_at(problem, &middle, 0)?;
+    let moves = declared_moves(problem, device)?;
     // Slots: position, μ, ν, η; ξ of a dashpot device in the damping slot.
     let slot_of = |k: usize| match k {
         0 => Some(SLOT_POSITION),
@@ -114,14 +114,15 @@ fn kernels_take(case: &LayoutCase) -> Result<(), String> {
     Ok(())
 }
 
-/// The pair's parameters at unit coordinates `u` in scenario `s`, and the device's kind.
+/// The pair's parameters at unit coordinates `u` in scenario `s`, the device's kind and its
+/// index in the list (the other is the dashpot).
 fn params_at(
     problem: &LayoutProblem,
     u: &[f64],
     s: usize,
-) -> Result<([f64; PAIR_PARAMS], DeviceKind), String> {
+) -> Result<([f64; PAIR_PARAMS], DeviceKind, usize), String> {
     let layout = problem.layout(&problem.values(u), s, false)?;
-    let (system, _) = layout.as_pair().ok_or_else(|| {
+    let (system, device) = layout.as_pair().ok_or_else(|| {
         "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither"
             .to_string()
     })?;
@@ -130,31 +131,32 @@ fn params_at(
     } else {
         DeviceKind::Viscous
     };
-    Ok((pair_params(&system), kind))
+    Ok((pair_params(&system), kind, device))
 }
 
-/// Which pair parameter each axis moves (the same in every scenario), found by moving each
-/// axis from 0 to 1 about `middle`.
-fn axis_moves(problem: &LayoutProblem, middle: &[f64]) -> Result<Vec<usize>, String> {
-    let mut moves = Vec::with_capacity(middle.len());
-    for a in 0..middle.len() {
-        let (mut lo, mut hi) = (middle.to_vec(), middle.to_vec());
-        lo[a] = 0.0;
-        hi[a] = 1.0;
-        let (p, q) = (params_at(problem, &lo, 0)?.0, params_at(problem, &hi, 0)?.0);
-        let changed: Vec<usize> = (0..PAIR_PARAMS).filter(|&k| !same(p[k], q[k])).collect();
-        match changed.as_slice() {
-            [k] => moves.push(*k),
-            _ => {
-                return Err(format!(
-                    "{} moves {} of the pair's parameters at once",
-                    problem.axes[a].name,
-                    changed.len()
-                ));
-            }
-        }
-    }
-    Ok(moves)
+/// Which pair parameter each axis moves, from its declaration (a device and a
+/// [`VarName`]): the device's position, μ, ν, η or ξ, or the dashpot's position or ξ.
+/// [`check_uncoupled`] then checks on the grid that each moves that one alone.
+fn declared_moves(problem: &LayoutProblem, device: usize) -> Result<Vec<usize>, String> {
+    let template = |a: &Axis| &problem.case.devices[a.device];
+    problem
+        .axes
+        .iter()
+        .map(|a| {
+            let name = template(a).params[a.param].0;
+            let k = match (a.device == device, name) {
+                (true, VarName::Position) => Some(0),
+                (true, VarName::MassRatio | VarName::InertanceRatio) => Some(1),
+                (true, VarName::FreqRatio) => Some(2),
+                (true, VarName::DampingRatio) => Some(3),
+                (true, VarName::ViscousCoef) => Some(4),
+                (false, VarName::Position) => Some(5),
+                (false, VarName::ViscousCoef) => Some(6),
+                _ => None,
+            };
+            k.ok_or_else(|| format!("{}: the pair kernel has no slot for it", a.name))
+        })
+        .collect()
 }
 
 /// Scenario `s`'s one-device sweep job: each slot's table of values along its axis (one
