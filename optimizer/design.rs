@@ -169,9 +169,7 @@ impl Design {
             (VarName::Position, _) => Some(self.position),
             (VarName::MassRatio, DeviceDesign::Tmd { mass_ratio, .. }) => Some(*mass_ratio),
             (VarName::FreqRatio, DeviceDesign::Tmd { freq_ratio, .. }) => Some(*freq_ratio),
-            (VarName::DampingRatio, DeviceDesign::Tmd { damping_ratio, .. }) => {
-                Some(damping_ratio[scenario.unwrap_or(0)])
-            }
+            (VarName::DampingRatio, DeviceDesign::Tmd { .. }) => self.eta(scenario.unwrap_or(0)),
             (VarName::ViscousCoef, DeviceDesign::Viscous { viscous_coef }) => Some(*viscous_coef),
             _ => None,
         }

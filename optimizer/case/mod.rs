@@ -269,28 +269,37 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
         .iter()
         .map(|&(name, spec)| DesignVar { name, spec })
         .collect();
-    Ok(Case {
-        name: file.name,
-        description: file.description,
-        cable: file.cable,
-        bending: file.bending,
-        intrinsic_damping_ratio: file.intrinsic_damping_ratio,
-        air_density: file.air_density,
-        device,
-        vars,
-        objective: file.objective,
-        tension_factors: file.tension_factors,
-        adaptive_damping: file.adaptive_damping,
-        requirement: file.requirement,
-        limits: file.limits,
-        modes: file.modes,
-        resolution: file.resolution,
-        candidates: file.candidates,
-        backend: file.backend,
-        solver: file.solver,
-        spec: file.spec,
-        mr: file.mr,
-    })
+    Ok(file.into_one_device(device, vars))
+}
+
+impl CheckedFile {
+    /// This file's cable and sections with one device of `kind` whose variables are `vars`:
+    /// the one-device [`Case`] of its one-device form, or of one device of a list taken on
+    /// its own (`simulate`'s element device).
+    pub fn into_one_device(self, kind: crate::model::DeviceKind, vars: Vec<DesignVar>) -> Case {
+        Case {
+            name: self.name,
+            description: self.description,
+            cable: self.cable,
+            bending: self.bending,
+            intrinsic_damping_ratio: self.intrinsic_damping_ratio,
+            air_density: self.air_density,
+            device: kind,
+            vars,
+            objective: self.objective,
+            tension_factors: self.tension_factors,
+            adaptive_damping: self.adaptive_damping,
+            requirement: self.requirement,
+            limits: self.limits,
+            modes: self.modes,
+            resolution: self.resolution,
+            candidates: self.candidates,
+            backend: self.backend,
+            solver: self.solver,
+            spec: self.spec,
+            mr: self.mr,
+        }
+    }
 }
 
 /// Reads a text input file, at most [`MAX_INPUT_BYTES`]; the error is a message without the

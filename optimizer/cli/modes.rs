@@ -357,26 +357,30 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
     let (doc, label) = &entries[0];
     let e = super::spec::entry(doc, label)?;
     let nominal = crate::design::nominal_scenario(&crate::design::scenarios(&e.case));
-    let values = match &e.design.device {
-        crate::design::DeviceDesign::Tmd {
-            mass_ratio,
-            freq_ratio,
-            ..
-        } => vec![
-            ("position", e.design.position),
-            ("mass_ratio", *mass_ratio),
-            ("freq_ratio", *freq_ratio),
-            ("damping_ratio", e.design.damping_ratio(nominal)),
-        ],
-        crate::design::DeviceDesign::Viscous { viscous_coef } => vec![
-            ("position", e.design.position),
-            ("viscous_coef", *viscous_coef),
-        ],
-    };
-    let table =
-        super::spec::with_fixed_design(&doc.case_file, label, e.case.device.key(), &values)?;
-    let text = toml::to_string(&table).expect("a TOML table serialises");
-    crate::case::system::parse_system(&text, label).map_err(|e| CliError::Input(e.to_string()))
+    // The case file's one device with the design's values (its η at the nominal tension).
+    let checked = crate::case::read(&doc.case_file, label, true)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let values: Vec<f64> = checked.devices[0]
+        .params
+        .iter()
+        .map(|&(name, _)| {
+            e.design
+                .var(name, Some(nominal))
+                .expect("a one-device design has its case's variables")
+        })
+        .collect();
+    system_of(
+        checked.name,
+        (
+            &checked.cable,
+            checked.intrinsic_damping_ratio,
+            checked.bending.as_ref(),
+        ),
+        &checked.devices,
+        &[values],
+        label,
+    )
+    .map_err(|e| CliError::Input(e.to_string()))
 }
 
 /// The cable and devices of a configuration, in words.

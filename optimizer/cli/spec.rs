@@ -161,31 +161,6 @@ fn layout_design(
     Ok(LayoutResult::of_design(case, evaluation))
 }
 
-/// A case file's table with one fixed device: `[[devices]]` removed, `[device]` of `kind`
-/// and a `[design]` of `values` (the other sections as they are). `simulate` takes a list's
-/// element device and `modes --system` a one-device result through it.
-pub(super) fn with_fixed_design(
-    case_file: &str,
-    label: &str,
-    kind: &str,
-    values: &[(&str, f64)],
-) -> Result<toml::Table, CliError> {
-    let mut table: toml::Table = case_file
-        .strip_prefix('\u{feff}')
-        .unwrap_or(case_file)
-        .parse()
-        .map_err(|e| CliError::Input(format!("{label}: case file: {e}")))?;
-    table.remove("devices");
-    let device = toml::Table::from_iter([("kind".to_string(), toml::Value::from(kind))]);
-    let design = values
-        .iter()
-        .map(|&(k, v)| (k.to_string(), toml::Value::Float(v)))
-        .collect();
-    table.insert("device".into(), toml::Value::Table(device));
-    table.insert("design".into(), toml::Value::Table(design));
-    Ok(table)
-}
-
 /// Whether a result file (JSON) is a several-device run's.
 pub(super) fn is_layout_text(text: &str) -> bool {
     serde_json::from_str::<serde_json::Value>(text).is_ok_and(|d| is_layout_result(&d))

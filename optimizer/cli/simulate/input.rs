@@ -94,9 +94,8 @@ pub(super) fn one_cable(
 
 /// A device list as simulate takes it: the element goes in the first TMD (or tuned inerter,
 /// whose inertance the same equations take as the mass), else the first plain viscous
-/// damper; that device becomes a one-device case and design (the list's case file with
-/// `[device]` and `[design]` in place of `[[devices]]`), every other device is linear
-/// beside it.
+/// damper; that device becomes a one-device case and design ([`element_case`]), every other
+/// device is linear beside it.
 pub(super) fn one_of_list(
     entry: &crate::cli::spec::LayoutEntry,
     file: &str,
@@ -124,50 +123,9 @@ pub(super) fn one_of_list(
                 "{file}: no device can carry the element: simulate puts it in a TMD, a tuned inerter or a viscous damper without springs"
             ))
         })?;
-    let t = &case.devices[element];
-    let get = |name: VarName| t.value(&values[element], name);
-    let one_device: Vec<(&str, f64)> = if t.kind == "viscous" {
-        vec![
-            ("position", get(VarName::Position)),
-            ("viscous_coef", get(VarName::ViscousCoef)),
-        ]
-    } else {
-        vec![
-            ("position", get(VarName::Position)),
-            (
-                "mass_ratio",
-                get(VarName::MassRatio).or(get(VarName::InertanceRatio)),
-            ),
-            ("freq_ratio", get(VarName::FreqRatio)),
-            ("damping_ratio", get(VarName::DampingRatio)),
-        ]
-    }
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| (k, v)))
-    .collect();
-    let kind = if t.kind == "viscous" {
-        "viscous"
-    } else {
-        "tmd"
-    };
-    let mut table = crate::cli::spec::with_fixed_design(&entry.text, file, kind, &one_device)?;
-    // The list's cable modes, as the one-device case lists them.
-    let mut objective = toml::Table::new();
-    objective.insert("kind".into(), "max-min-damping".into());
-    objective.insert(
-        "modes".into(),
-        toml::Value::Array(
-            case.objective
-                .modes
-                .iter()
-                .map(|&m| toml::Value::Integer(m as i64))
-                .collect(),
-        ),
-    );
-    table.insert("objective".into(), toml::Value::Table(objective));
-    let text = toml::to_string(&table).expect("a TOML table serialises");
-    let (one, design) =
-        crate::cli::spec::fixed_case(&text, &format!("{file} ({})", t.path), "simulate")?;
+    let one = element_case(entry, element, file)?;
+    let coords = crate::refine::Coordinates::new(&one, crate::refine::scenarios(&one).len());
+    let design = coords.design(&[]);
     let t_over_l = cable.tension_n / cable.length_m;
     let mut beside = Vec::new();
     for (i, t) in case
@@ -235,4 +193,54 @@ pub(super) fn one_of_list(
             roots,
         },
     ))
+}
+
+/// The one-device case of a list's element device: the list's case file's cable and
+/// sections, the objective the weakest of the list's cable modes, and the device's values
+/// fixed (a tuned inerter's inertance ratio as a TMD's mass ratio: the same equations).
+fn element_case(
+    entry: &crate::cli::spec::LayoutEntry,
+    element: usize,
+    file: &str,
+) -> Result<Case, CliError> {
+    use crate::case::{DesignVar, VarSpec};
+    use crate::model::{DeviceKind, Objective, ObjectiveKind};
+    let t = &entry.case.devices[element];
+    let source = format!("{file} ({})", t.path);
+    let checked = crate::case::read(&entry.text, &source, true)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let values = &entry.result.evaluation.values[element];
+    let get = |name: VarName| t.value(values, name);
+    let (kind, vars) = if t.kind == "viscous" {
+        let vars = [VarName::Position, VarName::ViscousCoef].map(|n| (n, get(n)));
+        (DeviceKind::Viscous, vars.to_vec())
+    } else {
+        let mass = get(VarName::MassRatio).or(get(VarName::InertanceRatio));
+        let vars = vec![
+            (VarName::Position, get(VarName::Position)),
+            (VarName::MassRatio, mass),
+            (VarName::FreqRatio, get(VarName::FreqRatio)),
+            (VarName::DampingRatio, get(VarName::DampingRatio)),
+        ];
+        (DeviceKind::Tmd, vars)
+    };
+    let vars = vars
+        .into_iter()
+        .map(|(name, v)| {
+            v.map(|v| DesignVar {
+                name,
+                spec: VarSpec::Fixed(v),
+            })
+            .ok_or_else(|| CliError::Input(format!("{source}: {name} has no value")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut one = checked.into_one_device(kind, vars);
+    let modes = entry.case.objective.modes.clone();
+    one.objective = Objective {
+        kind: ObjectiveKind::MaxMinDamping,
+        weights: vec![1.0; modes.len()],
+        modes,
+        required_zeta: 0.0,
+    };
+    Ok(one)
 }
