@@ -14,9 +14,7 @@
 use super::motion::Constraints;
 use super::objective::Terms;
 use super::problem::Scale;
-use super::trust_region::{
-    Outcome, RefineObserver, TrustRegionSettings, max_min_step, min_mass_step,
-};
+use super::trust_region::{Outcome, Problem, RefineObserver, refine_candidate};
 use crate::case::VarName;
 use crate::case::devices::LayoutCase;
 use crate::case::system::{DeviceTemplate, ScenarioCable, layout_of};
@@ -711,102 +709,79 @@ fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> (Terms, Constraints) 
     )
 }
 
-/// The refinement's merit, higher is better: the worst piece, or for min-mass −(Σμ + ρ·the
-/// margins' ℓ1 violation), less ρ_c times the stroke and force limits' ℓ1 violation.
-fn merit(kind: ObjectiveKind, e: &LayoutEvaluation, rho: f64, rho_c: f64) -> f64 {
-    let over = rho_c * e.limit_violation();
-    match kind {
-        ObjectiveKind::MinMass => -(e.mass + rho * e.violation()) - over,
-        _ => e.worst() - over,
+impl Problem for LayoutProblem<'_> {
+    type Eval = LayoutEvaluation;
+
+    fn u<'e>(&self, e: &'e LayoutEvaluation) -> &'e [f64] {
+        &e.u
+    }
+
+    fn start(&self, u0: &[f64]) -> Result<LayoutEvaluation, String> {
+        self.evaluate(u0, false)
+    }
+
+    fn next(&self, _: &LayoutEvaluation, u: &[f64]) -> Result<LayoutEvaluation, String> {
+        self.evaluate(u, false)
+    }
+
+    /// Finite differences: the list's function has no analytic gradient.
+    fn linearise(&self, e: &LayoutEvaluation) -> (Terms, Constraints) {
+        terms(self, e)
+    }
+
+    fn worst(&self, e: &LayoutEvaluation) -> f64 {
+        e.worst()
+    }
+
+    fn mass(&self, e: &LayoutEvaluation) -> (f64, Vec<f64>) {
+        LayoutProblem::mass(self, &e.values, &e.u)
+    }
+
+    fn mass_range(&self) -> f64 {
+        self.axes
+            .iter()
+            .filter(|a| self.is_mass(a))
+            .map(|a| a.scale.hi - a.scale.lo)
+            .sum::<f64>()
+            .max(1e-6)
+    }
+
+    /// The worst piece, or for min-mass −(Σμ + ρ·the margins' ℓ1 violation), less ρ_c times
+    /// the stroke and force limits' ℓ1 violation.
+    fn merit(&self, e: &LayoutEvaluation, rho: f64, rho_c: f64) -> f64 {
+        let over = rho_c * e.limit_violation();
+        match self.case.objective.kind {
+            ObjectiveKind::MinMass => -(e.mass + rho * e.violation()) - over,
+            _ => e.worst() - over,
+        }
+    }
+
+    fn objective_kind(&self) -> ObjectiveKind {
+        self.case.objective.kind
+    }
+
+    fn required_zeta(&self) -> Option<f64> {
+        self.case.requirement.map(|r| r.zeta)
+    }
+
+    fn solver(&self) -> crate::case::SolverSettings {
+        self.case.solver
     }
 }
 
-/// Refines one candidate from `u0` with the one-device stage's trust-region subproblems.
+/// Refines one candidate from `u0` with the one trust-region loop.
 pub fn refine_one(
     problem: &LayoutProblem,
     u0: &[f64],
     candidate: usize,
     observer: &dyn RefineObserver,
 ) -> LayoutCandidate {
-    let fail = |e: String| LayoutCandidate {
-        start: u0.to_vec(),
-        evaluation: None,
-        iterations: 0,
-        outcome: Outcome::EvaluationFailed(e),
-    };
-    let mut eval = match problem.evaluate(u0, false) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
-    };
-    let case = problem.case;
-    let kind = case.objective.kind;
-    let tr = TrustRegionSettings::DEFAULT;
-    let mass_range: f64 = problem
-        .axes
-        .iter()
-        .filter(|a| problem.is_mass(a))
-        .map(|a| a.scale.hi - a.scale.lo)
-        .sum::<f64>()
-        .max(1e-6);
-    let rho = tr.penalty_scale * mass_range / case.requirement.map_or(1.0, |r| r.zeta);
-    // A limit exceeded by its own size costs ten times the objective's scale (as for one
-    // device): the start's worst term (at least 0.01 in ζ), or the mass range for min-mass.
-    let rho_c = tr.penalty_scale
-        * match kind {
-            ObjectiveKind::MinMass => mass_range,
-            _ => eval.worst().max(0.01),
-        };
-    let mut radius = case.solver.trust_radius;
-    let mut outcome = Outcome::MaxIterations;
-    let mut iterations = 0;
-    for it in 0..case.solver.max_iterations {
-        iterations = it + 1;
-        observer.iteration(candidate, iterations);
-        let (t, limits) = terms(problem, &eval);
-        let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
-        let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
-        let step = match kind {
-            ObjectiveKind::MinMass => {
-                let (mass, slope) = problem.mass(&eval.values, &eval.u);
-                min_mass_step(&t, &limits, &slope, mass, rho, rho_c, &lb, &ub)
-            }
-            _ => max_min_step(&t, &limits, rho_c, &lb, &ub),
-        };
-        let step = match step {
-            Ok(s) => s,
-            Err(status) => {
-                outcome = Outcome::SubproblemFailed(status);
-                break;
-            }
-        };
-        if step.predicted <= case.solver.tolerance {
-            outcome = Outcome::Converged;
-            break;
-        }
-        let u_new: Vec<f64> = eval
-            .u
-            .iter()
-            .zip(&step.delta)
-            .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
-            .collect();
-        let next = problem.evaluate(&u_new, false);
-        let ratio = tr.judge(
-            &mut eval,
-            next,
-            |e| merit(kind, e, rho, rho_c),
-            step.predicted,
-        );
-        radius = tr.next_radius(radius, ratio, &step.delta);
-        if radius < tr.min_radius {
-            outcome = Outcome::TrustRegionCollapsed;
-            break;
-        }
-    }
+    let r = refine_candidate(problem, u0, candidate, observer);
     LayoutCandidate {
         start: u0.to_vec(),
-        evaluation: Some(eval),
-        iterations,
-        outcome,
+        evaluation: r.evaluation,
+        iterations: r.iterations,
+        outcome: r.outcome,
     }
 }
 

@@ -127,16 +127,128 @@ impl RefineObserver for Quiet {}
 
 /// The result of refining one candidate.
 #[derive(Clone, Debug)]
-pub struct Refined {
-    /// The final design, evaluated with the verified solver (labelled modes).
-    pub evaluation: Option<Evaluation>,
+pub struct Refined<E = Evaluation> {
+    /// The final design (for one device, evaluated with the verified solver: labelled
+    /// modes).
+    pub evaluation: Option<E>,
     /// Trust-region iterations.
     pub iterations: usize,
     /// How it ended.
     pub outcome: Outcome,
 }
 
-/// A dense matrix (rows) in clarabel's compressed-column form.
+/// What the one trust-region loop ([`refine_candidate`]) asks of a problem: its designs at
+/// unit coordinates, their objective pieces and limits linearised (analytic gradients where
+/// the problem has them, finite differences otherwise), the merit and the mass.
+pub trait Problem {
+    /// One evaluated design.
+    type Eval;
+    /// Its unit-cube coordinates.
+    fn u<'e>(&self, e: &'e Self::Eval) -> &'e [f64];
+    /// The design at `u0`, where the loop starts.
+    fn start(&self, u0: &[f64]) -> Result<Self::Eval, String>;
+    /// The design at `u`, a step from `from` (whose roots it may follow).
+    fn next(&self, from: &Self::Eval, u: &[f64]) -> Result<Self::Eval, String>;
+    /// The objective's pieces and the stroke and force limits, each with its gradient.
+    fn linearise(&self, e: &Self::Eval) -> (Terms, Constraints);
+    /// The worst objective piece.
+    fn worst(&self, e: &Self::Eval) -> f64;
+    /// Min-mass: the (total) mass ratio and its gradient.
+    fn mass(&self, e: &Self::Eval) -> (f64, Vec<f64>);
+    /// The free masses' range, the scale of min-mass's penalty.
+    fn mass_range(&self) -> f64;
+    /// The merit, higher is better, with the penalties ρ (min-mass's margins) and ρ_c (the
+    /// limits).
+    fn merit(&self, e: &Self::Eval, rho: f64, rho_c: f64) -> f64;
+    /// The objective.
+    fn objective_kind(&self) -> ObjectiveKind;
+    /// The required ζ, if any (min-mass's penalty scale).
+    fn required_zeta(&self) -> Option<f64>;
+    /// The case's refinement settings.
+    fn solver(&self) -> crate::case::SolverSettings;
+    /// The design the loop reports (default: its last accepted one).
+    fn finish(&self, e: Self::Eval) -> Self::Eval {
+        e
+    }
+}
+
+/// Refines one candidate of any [`Problem`] from unit-cube coordinates `u0`: the one loop.
+pub fn refine_candidate<P: Problem>(
+    p: &P,
+    u0: &[f64],
+    candidate: usize,
+    observer: &dyn RefineObserver,
+) -> Refined<P::Eval> {
+    let mut eval = match p.start(u0) {
+        Ok(e) => e,
+        Err(e) => {
+            return Refined {
+                evaluation: None,
+                iterations: 0,
+                outcome: Outcome::EvaluationFailed(e),
+            };
+        }
+    };
+    let kind = p.objective_kind();
+    let tr = TrustRegionSettings::DEFAULT;
+    let mass_range = p.mass_range();
+    let rho = tr.penalty_scale * mass_range / p.required_zeta().unwrap_or(1.0);
+    // A limit exceeded by its own size costs ten times the objective's scale: the start's
+    // worst term (at least 0.01 in ζ) for max-min and weighted, the mass range for min-mass.
+    let rho_c = tr.penalty_scale
+        * match kind {
+            ObjectiveKind::MinMass => mass_range,
+            _ => p.worst(&eval).max(0.01),
+        };
+    let settings = p.solver();
+    let mut radius = settings.trust_radius;
+    let mut outcome = Outcome::MaxIterations;
+    let mut iterations = 0;
+    for it in 0..settings.max_iterations {
+        iterations = it + 1;
+        observer.iteration(candidate, iterations);
+        let (t, limits) = p.linearise(&eval);
+        let u = p.u(&eval);
+        let lb: Vec<f64> = u.iter().map(|&x| (-radius).max(-x)).collect();
+        let ub: Vec<f64> = u.iter().map(|&x| radius.min(1.0 - x)).collect();
+        let step = match kind {
+            ObjectiveKind::MinMass => {
+                let (mass, slope) = p.mass(&eval);
+                min_mass_step(&t, &limits, &slope, mass, rho, rho_c, &lb, &ub)
+            }
+            _ => max_min_step(&t, &limits, rho_c, &lb, &ub),
+        };
+        let step = match step {
+            Ok(s) => s,
+            Err(status) => {
+                outcome = Outcome::SubproblemFailed(status);
+                break;
+            }
+        };
+        if step.predicted <= settings.tolerance {
+            outcome = Outcome::Converged;
+            break;
+        }
+        let u_new: Vec<f64> = u
+            .iter()
+            .zip(&step.delta)
+            .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
+            .collect();
+        let next = p.next(&eval, &u_new);
+        let ratio = tr.judge(&mut eval, next, |e| p.merit(e, rho, rho_c), step.predicted);
+        radius = tr.next_radius(radius, ratio, &step.delta);
+        if radius < tr.min_radius {
+            outcome = Outcome::TrustRegionCollapsed;
+            break;
+        }
+    }
+    Refined {
+        evaluation: Some(p.finish(eval)),
+        iterations,
+        outcome,
+    }
+}
+
 fn csc(rows: &[Vec<f64>], n: usize) -> CscMatrix<f64> {
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
@@ -313,24 +425,102 @@ pub(super) fn min_mass_step(
     })
 }
 
-/// The merit to maximise (max-min, weighted) or minimise (min-mass), as "higher is better",
-/// the stroke and force limits' ℓ1 violation weighted by ρ_c.
-fn merit(case: &Case, scenarios: &[Scenario], eval: &Evaluation, rho: f64, rho_c: f64) -> f64 {
-    let t = terms(case, eval);
-    let over = rho_c * motion::violation(case, scenarios, eval);
-    match case.objective.kind {
-        ObjectiveKind::MinMass => {
-            -mass_merit(
-                eval.design.mass_ratio().expect("min-mass designs a TMD"),
-                &t,
-                rho,
-            ) - over
+/// One device's problem: the case, its tension scenarios and its coordinates; analytic
+/// gradients ([`terms`], [`motion::constraints`]).
+struct OneDevice<'a> {
+    case: &'a Case,
+    scenarios: &'a [Scenario],
+    coords: &'a Coordinates,
+}
+
+impl Problem for OneDevice<'_> {
+    type Eval = Evaluation;
+
+    fn u<'e>(&self, e: &'e Evaluation) -> &'e [f64] {
+        &e.u
+    }
+
+    fn start(&self, u0: &[f64]) -> Result<Evaluation, String> {
+        evaluate_labelled(self.case, self.scenarios, self.coords, u0).map_err(|e| e.to_string())
+    }
+
+    fn next(&self, from: &Evaluation, u: &[f64]) -> Result<Evaluation, String> {
+        evaluate_followed(self.case, self.scenarios, self.coords, from, u)
+            .map_err(|e| e.to_string())
+    }
+
+    fn linearise(&self, e: &Evaluation) -> (Terms, Constraints) {
+        let limits = motion::constraints(self.case, self.scenarios, self.coords, e);
+        (terms(self.case, e), limits)
+    }
+
+    fn worst(&self, e: &Evaluation) -> f64 {
+        worst(&terms(self.case, e))
+    }
+
+    fn mass(&self, e: &Evaluation) -> (f64, Vec<f64>) {
+        // μ's coordinate is linear (never log-scaled): its slope is the same everywhere.
+        let slope = self
+            .coords
+            .coords
+            .iter()
+            .zip(&e.u)
+            .map(|(c, &x)| {
+                if c.var == VarName::MassRatio {
+                    c.slope(x)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mu = e.design.mass_ratio().expect("min-mass designs a TMD");
+        (mu, slope)
+    }
+
+    fn mass_range(&self) -> f64 {
+        self.coords
+            .coords
+            .iter()
+            .find(|c| c.var == VarName::MassRatio)
+            .map_or(1.0, |c| c.hi - c.lo)
+    }
+
+    /// The merit to maximise (max-min, weighted) or minimise (min-mass), as "higher is
+    /// better", the stroke and force limits' ℓ1 violation weighted by ρ_c.
+    fn merit(&self, e: &Evaluation, rho: f64, rho_c: f64) -> f64 {
+        let t = terms(self.case, e);
+        let over = rho_c * motion::violation(self.case, self.scenarios, e);
+        match self.case.objective.kind {
+            ObjectiveKind::MinMass => {
+                -mass_merit(
+                    e.design.mass_ratio().expect("min-mass designs a TMD"),
+                    &t,
+                    rho,
+                ) - over
+            }
+            _ => worst(&t) - over,
         }
-        _ => worst(&t) - over,
+    }
+
+    fn objective_kind(&self) -> ObjectiveKind {
+        self.case.objective.kind
+    }
+
+    fn required_zeta(&self) -> Option<f64> {
+        self.case.requirement.map(|r| r.zeta)
+    }
+
+    fn solver(&self) -> crate::case::SolverSettings {
+        self.case.solver
+    }
+
+    /// The final design with the verified solver and the amplitude-ratio labels.
+    fn finish(&self, e: Evaluation) -> Evaluation {
+        evaluate_labelled(self.case, self.scenarios, self.coords, &e.u).unwrap_or(e)
     }
 }
 
-/// Refines one candidate from unit-cube coordinates `u0`.
+/// Refines one candidate of a one-device case from unit-cube coordinates `u0`.
 pub fn refine(
     case: &Case,
     scenarios: &[Scenario],
@@ -339,107 +529,12 @@ pub fn refine(
     candidate: usize,
     observer: &dyn RefineObserver,
 ) -> Refined {
-    let start = match evaluate_labelled(case, scenarios, coords, u0) {
-        Ok(e) => e,
-        Err(e) => {
-            return Refined {
-                evaluation: None,
-                iterations: 0,
-                outcome: Outcome::EvaluationFailed(e.to_string()),
-            };
-        }
+    let problem = OneDevice {
+        case,
+        scenarios,
+        coords,
     };
-
-    let mu_slope: Vec<f64> = coords
-        .coords
-        .iter()
-        .zip(u0)
-        .map(|(c, &x)| {
-            if c.var == VarName::MassRatio {
-                c.slope(x)
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let mu_range = coords
-        .coords
-        .iter()
-        .find(|c| c.var == VarName::MassRatio)
-        .map_or(1.0, |c| c.hi - c.lo);
-    let tr = TrustRegionSettings::DEFAULT;
-    let rho = tr.penalty_scale * mu_range / case.requirement.map_or(1.0, |r| r.zeta);
-    // A limit exceeded by its own size costs ten times the objective's scale: the start's
-    // worst term (at least 0.01 in ζ) for max-min and weighted, the mass range for min-mass.
-    let rho_c = tr.penalty_scale
-        * match case.objective.kind {
-            ObjectiveKind::MinMass => mu_range,
-            _ => worst(&terms(case, &start)).max(0.01),
-        };
-    let settings = case.solver;
-    let mut radius = settings.trust_radius;
-    let mut eval = start;
-    let mut outcome = Outcome::MaxIterations;
-    let mut iterations = 0;
-    for it in 0..settings.max_iterations {
-        iterations = it + 1;
-        observer.iteration(candidate, iterations);
-        let t = terms(case, &eval);
-        let limits = motion::constraints(case, scenarios, coords, &eval);
-        let lb: Vec<f64> = eval.u.iter().map(|&x| (-radius).max(-x)).collect();
-        let ub: Vec<f64> = eval.u.iter().map(|&x| radius.min(1.0 - x)).collect();
-        let step = match case.objective.kind {
-            ObjectiveKind::MinMass => min_mass_step(
-                &t,
-                &limits,
-                &mu_slope,
-                eval.design.mass_ratio().expect("min-mass designs a TMD"),
-                rho,
-                rho_c,
-                &lb,
-                &ub,
-            ),
-            _ => max_min_step(&t, &limits, rho_c, &lb, &ub),
-        };
-        let step = match step {
-            Ok(s) => s,
-            Err(status) => {
-                outcome = Outcome::SubproblemFailed(status);
-                break;
-            }
-        };
-        if step.predicted <= settings.tolerance {
-            outcome = Outcome::Converged;
-            break;
-        }
-        let u_new: Vec<f64> = eval
-            .u
-            .iter()
-            .zip(&step.delta)
-            .map(|(x, dx)| (x + dx).clamp(0.0, 1.0))
-            .collect();
-        let next = evaluate_followed(case, scenarios, coords, &eval, &u_new);
-        let ratio = tr.judge(
-            &mut eval,
-            next,
-            |e| merit(case, scenarios, e, rho, rho_c),
-            step.predicted,
-        );
-        radius = tr.next_radius(radius, ratio, &step.delta);
-        if radius < tr.min_radius {
-            outcome = Outcome::TrustRegionCollapsed;
-            break;
-        }
-    }
-    // The final design with the verified solver and the amplitude-ratio labels.
-    let evaluation = evaluate_labelled(case, scenarios, coords, &eval.u)
-        .ok()
-        .or(Some(eval));
-    Refined {
-        evaluation,
-        iterations,
-        outcome,
-    }
+    refine_candidate(&problem, u0, candidate, observer)
 }
 
 #[cfg(test)]
