@@ -12,9 +12,9 @@ pub use crate::model::limits::{
     MAX_SUPPORT_STIFFNESS,
 };
 use crate::study::chart::{
-    ChartDevice, ChartObserver, ChartSettings, compute_charts, worked_example,
+    ChartDevice, ChartObserver, ChartSettings, TmdCell, ViscousOptimum, ViscousPoint,
+    WorkedExample, compute_charts, worked_example,
 };
-use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -171,18 +171,18 @@ pub fn run(
     if a.json {
         write_json(
             out,
-            &json!({
-                "tmd": charts.tmd,
-                "viscous": charts.viscous,
-                "viscous_optima": charts.viscous_optima,
-                "example": example,
-                "seconds": seconds,
-                "points": charts.points,
-                "refined": charts.refined,
-                "sweep_seconds": charts.sweep_seconds,
-                "refine_seconds": charts.refine_seconds,
-                "backend": facts.backend,
-            }),
+            &ChartsReport {
+                tmd: &charts.tmd,
+                viscous: &charts.viscous,
+                viscous_optima: &charts.viscous_optima,
+                example: example.as_ref(),
+                seconds,
+                points: charts.points,
+                refined: charts.refined,
+                sweep_seconds: charts.sweep_seconds,
+                refine_seconds: charts.refine_seconds,
+                backend: &facts.backend,
+            },
         )?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -235,4 +235,29 @@ pub fn run(
         a.out.display()
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// `charts --json`: the charts' cells and curves, the worked example and the run's figures.
+#[derive(serde::Serialize)]
+struct ChartsReport<'a> {
+    /// The TMD chart cells.
+    tmd: &'a [TmdCell],
+    /// The viscous damper's curve points.
+    viscous: &'a [ViscousPoint],
+    /// The viscous damper's optima.
+    viscous_optima: &'a [ViscousOptimum],
+    /// The worked example, where it was computed.
+    example: Option<&'a WorkedExample>,
+    /// Wall-clock seconds in all.
+    seconds: f64,
+    /// Points swept.
+    points: u64,
+    /// Cells refined.
+    refined: u64,
+    /// Seconds of the sweep.
+    sweep_seconds: f64,
+    /// Seconds of the refinement.
+    refine_seconds: f64,
+    /// The backend, in words.
+    backend: &'a str,
 }

@@ -10,7 +10,6 @@ use crate::export::figures::forced_response;
 use crate::export::plots::render_svg;
 use crate::export::write::Staged;
 use crate::model::forced::Response;
-use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -107,19 +106,20 @@ fn respond(
     }
 
     if a.json {
-        let doc = json!({
-            "peak_ratio": summary.peak_ratio,
-            "peaks": summary.peaks.iter().map(|p| p.freq).collect::<Vec<_>>(),
-            "bare_peak": summary.bare.freq,
-            "peak_amplitudes": summary.peaks.iter().map(|p| p.amplitude).collect::<Vec<_>>(),
-            "bare_amplitude": summary.bare.amplitude,
-            "band": [summary.band.0, summary.band.1],
-            "cable_damping": cable_damping,
-            "units": "frequencies ω/ω0; amplitudes |v(L/2)| in fL²/T",
-            "warnings": summary.peaks.is_empty().then_some(
-                "no resonance peak with the device in the band: the device moved the first mode out of it (the ratio is the band's largest response)",
-            ).into_iter().collect::<Vec<_>>(),
-        });
+        let warnings: Vec<&str> = summary.peaks.is_empty().then_some(
+            "no resonance peak with the device in the band: the device moved the first mode out of it (the ratio is the band's largest response)",
+        ).into_iter().collect();
+        let doc = FrfReport {
+            peak_ratio: summary.peak_ratio,
+            peaks: summary.peaks.iter().map(|p| p.freq).collect(),
+            bare_peak: summary.bare.freq,
+            peak_amplitudes: summary.peaks.iter().map(|p| p.amplitude).collect(),
+            bare_amplitude: summary.bare.amplitude,
+            band: [summary.band.0, summary.band.1],
+            cable_damping,
+            units: "frequencies ω/ω0; amplitudes |v(L/2)| in fL²/T",
+            warnings,
+        };
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -155,4 +155,27 @@ fn respond(
         100.0 * summary.peak_ratio
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// `frf --json`: the first mode's peak with the device against the bare cable's.
+#[derive(serde::Serialize)]
+struct FrfReport<'a> {
+    /// The largest peak with the device over the bare cable's.
+    peak_ratio: f64,
+    /// The peaks' frequencies, ω/ω0.
+    peaks: Vec<f64>,
+    /// The bare cable's peak frequency.
+    bare_peak: f64,
+    /// The peaks' amplitudes.
+    peak_amplitudes: Vec<f64>,
+    /// The bare cable's peak amplitude.
+    bare_amplitude: f64,
+    /// The first-mode band, ω/ω0.
+    band: [f64; 2],
+    /// The cable damping c̄ of both responses.
+    cable_damping: f64,
+    /// The units.
+    units: &'a str,
+    /// What the numbers need said beside them.
+    warnings: Vec<&'a str>,
 }

@@ -76,7 +76,10 @@ pub fn clean(value: f64, scale: f64) -> f64 {
 }
 
 /// Writes one JSON document and a newline.
-pub fn write_json(out: &mut dyn Write, value: &serde_json::Value) -> std::io::Result<()> {
+pub fn write_json<T: serde::Serialize + ?Sized>(
+    out: &mut dyn Write,
+    value: &T,
+) -> std::io::Result<()> {
     serde_json::to_writer_pretty(&mut *out, value)?;
     writeln!(out)
 }

@@ -7,7 +7,6 @@ use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::reproduce::{ReportFacts, reproduce_files};
 use crate::study::reproduce::{StudyObserver, reproduce};
-use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -47,16 +46,16 @@ pub fn run(a: &ReproduceArgs, out: &mut dyn Write) -> Result<ExitCode, CliError>
     if a.json {
         write_json(
             out,
-            &json!({
-                "items": r.items,
-                "seconds": seconds,
-                "points": r.points,
-                "sweep_seconds": r.sweep_seconds,
-                "solves": r.solves,
-                "solve_seconds": r.solve_seconds,
-                "figures": r.plots.len(),
-                "backend": facts.backend,
-            }),
+            &ReproduceReport {
+                items: &r.items,
+                seconds,
+                points: r.points,
+                sweep_seconds: r.sweep_seconds,
+                solves: r.solves,
+                solve_seconds: r.solve_seconds,
+                figures: r.plots.len(),
+                backend: &facts.backend,
+            },
         )?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -79,4 +78,25 @@ pub fn run(a: &ReproduceArgs, out: &mut dyn Write) -> Result<ExitCode, CliError>
         a.out.display()
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// `reproduce --json`: each published number against the computed one, and the run's figures.
+#[derive(serde::Serialize)]
+struct ReproduceReport<'a> {
+    /// The published numbers with the computed ones.
+    items: &'a [crate::study::reproduce::Item],
+    /// Wall-clock seconds in all.
+    seconds: f64,
+    /// Points swept.
+    points: u64,
+    /// Seconds of the sweep.
+    sweep_seconds: f64,
+    /// Verified solves and forced responses.
+    solves: u64,
+    /// Their seconds.
+    solve_seconds: f64,
+    /// Figure panels written.
+    figures: usize,
+    /// The backend, in words.
+    backend: &'a str,
 }

@@ -485,19 +485,26 @@ fn run_layout(
         .iter()
         .all(|r| r.requirement_met && r.limits_met && r.verified);
     let bridge_doc = |embed: bool| {
-        serde_json::json!({
-            "format": RESULT_FORMAT,
-            "kind": crate::export::layout::LAYOUT_RESULT_KIND,
-            "case": cables[0].case.name,
-            "description": cables[0].case.description,
-            "command": command,
-            "requirement_met": met,
-            "cables": docs
+        let doc = crate::export::layout::LayoutBridgeDoc {
+            format: RESULT_FORMAT,
+            kind: crate::export::layout::LAYOUT_RESULT_KIND,
+            case: cables[0].case.name.clone(),
+            description: cables[0].case.description.clone(),
+            command: command.clone(),
+            requirement_met: met,
+            cables: docs
                 .iter()
                 .zip(&cables)
-                .map(|(d, c)| if embed { with_case(d, &c.text) } else { serde_json::to_value(d).expect("serialises") })
-                .collect::<Vec<_>>(),
-        })
+                .map(|(d, c)| {
+                    if embed {
+                        with_case(d, &c.text)
+                    } else {
+                        serde_json::to_value(d).expect("serialises")
+                    }
+                })
+                .collect(),
+        };
+        serde_json::to_value(doc).expect("a result document serialises")
     };
     let mut written = 0;
     if let Some(staged) = staged {

@@ -200,13 +200,17 @@ fn layout_spec(
         .iter()
         .all(|e| e.result.requirement_met && e.result.limits_met && e.result.verified);
     let json = if bridge {
-        serde_json::json!({
-            "format": RESULT_FORMAT,
-            "kind": crate::export::layout::LAYOUT_RESULT_KIND,
-            "command": command,
-            "requirement_met": met,
-            "cables": docs,
-        })
+        let case = &entries[0].case;
+        let doc = crate::export::layout::LayoutBridgeDoc {
+            format: RESULT_FORMAT,
+            kind: crate::export::layout::LAYOUT_RESULT_KIND,
+            case: case.name.clone(),
+            description: case.description.clone(),
+            command: command.clone(),
+            requirement_met: met,
+            cables: docs.clone(),
+        };
+        serde_json::to_value(doc).expect("a result document serialises")
     } else {
         serde_json::to_value(&docs[0]).expect("a result document serialises")
     };

@@ -22,6 +22,26 @@ use std::fmt::Write;
 /// its own parameters; a one-device result's one entry rests on its `design`).
 pub const LAYOUT_RESULT_KIND: &str = "several-devices";
 
+/// A whole bridge of device lists: `run`'s result.json (each cable's document with its case
+/// file) and `spec`'s spec.json (the same, without).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LayoutBridgeDoc<C> {
+    /// [`crate::export::RESULT_FORMAT`].
+    pub format: u32,
+    /// [`LAYOUT_RESULT_KIND`].
+    pub kind: &'static str,
+    /// The case's name.
+    pub case: String,
+    /// The case's description.
+    pub description: Option<String>,
+    /// The command line.
+    pub command: String,
+    /// Whether every cable meets the requirement, its limits and its verification.
+    pub requirement_met: bool,
+    /// Each cable's document.
+    pub cables: Vec<C>,
+}
+
 /// A several-device `result.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct LayoutResultDoc {
