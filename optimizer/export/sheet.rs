@@ -2,21 +2,37 @@
 //! per device) and `spec.md` (a one-page data sheet, or a schedule for a whole bridge).
 
 use super::spec::{Spec, Tolerance};
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::fmt::Write;
 
-/// `spec.json`: the document of one device, or `{"schedule": [...]}` for a whole bridge.
+/// `spec.json`: the document of one device, or [`Schedule`] for a whole bridge.
 pub fn spec_json(specs: &[Spec]) -> Value {
     match specs {
         [one] => serde_json::to_value(one).expect("a specification serialises"),
-        many => json!({
-            "case": many.first().map(|s| s.case.clone()),
-            "command": many.first().map(|s| s.command.clone()),
-            "cables": many.len(),
-            "all_requirements_met": many.iter().all(|s| s.requirement_met),
-            "schedule": many.iter().map(|s| serde_json::to_value(s).expect("a specification serialises")).collect::<Vec<_>>(),
-        }),
+        many => serde_json::to_value(Schedule {
+            case: many.first().map(|s| s.case.clone()),
+            command: many.first().map(|s| s.command.clone()),
+            cables: many.len(),
+            all_requirements_met: many.iter().all(|s| s.requirement_met),
+            schedule: many,
+        })
+        .expect("a specification serialises"),
     }
+}
+
+/// A whole bridge's `spec.json`: every cable's specification.
+#[derive(serde::Serialize)]
+struct Schedule<'a> {
+    /// The case's name.
+    case: Option<String>,
+    /// The command line.
+    command: Option<String>,
+    /// How many cables.
+    cables: usize,
+    /// Whether every cable meets its requirement.
+    all_requirements_met: bool,
+    /// Each cable's specification.
+    schedule: &'a [Spec],
 }
 
 /// Columns of `spec.csv`.

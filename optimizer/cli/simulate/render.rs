@@ -9,7 +9,6 @@ use crate::cli::output::{Table, write_json};
 use crate::export::plots::{Figure, Series, Style, render_svg};
 use crate::refine::Design;
 use crate::simulate::{DecayPoint, Excitation, Prepared, Run, Setup};
-use serde_json::json;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -25,14 +24,19 @@ pub(super) fn render(
     let prep0 = &plan.prep0;
     let mut doc = document(&plan.case, &plan.design, prep0, setup, runs, &plan.warnings);
     if let Some(l) = &plan.list {
-        doc["device"]["index"] = json!(l.element);
-        doc["beside"] = json!(
+        doc.device.index = Some(l.element);
+        let length_m = prep0.plant.cable.length_m;
+        doc.beside = Some(
             prep0
                 .plant
                 .passive
                 .iter()
-                .map(|p| json!({"position": p.position, "position_m": p.position * prep0.plant.cable.length_m, "linear": p.kind}))
-                .collect::<Vec<_>>()
+                .map(|p| BesideDoc {
+                    position: p.position,
+                    position_m: p.position * length_m,
+                    linear: p.kind,
+                })
+                .collect(),
         );
     }
     if let Some(staged) = staged {
@@ -163,39 +167,108 @@ pub(super) fn batch_table(
     t.write(out)
 }
 
-pub(super) fn document(
+/// `simulate`'s document (simulate.json, `--json`).
+#[derive(serde::Serialize)]
+pub(super) struct SimulateDoc<'a> {
+    /// The cable and its Galerkin model.
+    cable: CableDoc,
+    /// The device that carries the element.
+    device: DeviceDoc,
+    /// The runs.
+    runs: &'a [Run],
+    /// What the numbers need said beside them.
+    warnings: &'a [String],
+    /// A device list's other devices, linear beside the element's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    beside: Option<Vec<BesideDoc>>,
+}
+
+/// The cable of [`SimulateDoc`].
+#[derive(serde::Serialize)]
+struct CableDoc {
+    length_m: Option<f64>,
+    mass_per_m: Option<f64>,
+    tension_n: Option<f64>,
+    lambda2: f64,
+    omega0_rad_s: f64,
+    galerkin_coordinates: usize,
+    sines: usize,
+    cable_damping_ratio: f64,
+}
+
+/// The element's device of [`SimulateDoc`].
+#[derive(serde::Serialize)]
+struct DeviceDoc {
+    kind: &'static str,
+    position: f64,
+    mount: MountDoc,
+    element: &'static str,
+    design_damping_n_s_per_m: f64,
+    /// Its index in a device list.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    index: Option<usize>,
+}
+
+/// How the element is mounted: on a TMD's mass, or grounded.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum MountDoc {
+    Tmd {
+        mass_kg: f64,
+        stiffness_n_per_m: f64,
+    },
+    Grounded(&'static str),
+}
+
+/// A device beside the element's, linear.
+#[derive(serde::Serialize)]
+struct BesideDoc {
+    position: f64,
+    position_m: f64,
+    linear: crate::simulate::system::PassiveKind,
+}
+
+pub(super) fn document<'a>(
     case: &Case,
     design: &Design,
     prep: &Prepared,
     setup: &Setup,
-    runs: &[Run],
-    warnings: &[String],
-) -> serde_json::Value {
+    runs: &'a [Run],
+    warnings: &'a [String],
+) -> SimulateDoc<'a> {
     let cable = case.cable.physical();
-    json!({
-        "cable": {
-            "length_m": cable.map(|c| c.length_m),
-            "mass_per_m": cable.map(|c| c.mass_per_m),
-            "tension_n": cable.map(|c| c.tension_n),
-            "lambda2": prep.plant.cable.lambda2,
-            "omega0_rad_s": prep.omega0,
-            "galerkin_coordinates": prep.plant.cable.len(),
-            "sines": setup.sines,
-            "cable_damping_ratio": setup.cable_damping_ratio,
+    SimulateDoc {
+        cable: CableDoc {
+            length_m: cable.map(|c| c.length_m),
+            mass_per_m: cable.map(|c| c.mass_per_m),
+            tension_n: cable.map(|c| c.tension_n),
+            lambda2: prep.plant.cable.lambda2,
+            omega0_rad_s: prep.omega0,
+            galerkin_coordinates: prep.plant.cable.len(),
+            sines: setup.sines,
+            cable_damping_ratio: setup.cable_damping_ratio,
         },
-        "device": {
-            "kind": design.kind().key(),
-            "position": design.position,
-            "mount": match prep.plant.mount {
-                crate::simulate::system::Mount::Tmd { mass_kg, stiffness_n_per_m } => json!({"mass_kg": mass_kg, "stiffness_n_per_m": stiffness_n_per_m}),
-                crate::simulate::system::Mount::Grounded => json!("grounded"),
+        device: DeviceDoc {
+            kind: design.kind().key(),
+            position: design.position,
+            mount: match prep.plant.mount {
+                crate::simulate::system::Mount::Tmd {
+                    mass_kg,
+                    stiffness_n_per_m,
+                } => MountDoc::Tmd {
+                    mass_kg,
+                    stiffness_n_per_m,
+                },
+                crate::simulate::system::Mount::Grounded => MountDoc::Grounded("grounded"),
             },
-            "element": prep.plant.element.model.key(),
-            "design_damping_n_s_per_m": prep.design_coef,
+            element: prep.plant.element.model.key(),
+            design_damping_n_s_per_m: prep.design_coef,
+            index: None,
         },
-        "runs": runs,
-        "warnings": warnings,
-    })
+        runs,
+        warnings,
+        beside: None,
+    }
 }
 
 pub(super) fn csv(r: &Run) -> String {
@@ -217,7 +290,7 @@ pub(super) fn csv(r: &Run) -> String {
 }
 
 pub(super) fn files(
-    doc: &serde_json::Value,
+    doc: &SimulateDoc,
     runs: &[Run],
     setup: &Setup,
     batch: bool,
