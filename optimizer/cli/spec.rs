@@ -20,18 +20,69 @@ use crate::refine::layout::{LayoutProblem, LayoutResult};
 use std::io::Write;
 use std::process::ExitCode;
 
+/// What every result document says at its top: its format, its kind and whether it lists
+/// cables (a whole bridge). Read first, typed, to choose the document's type.
+#[derive(serde::Deserialize)]
+pub(super) struct ResultHead {
+    /// The result format (none: a one-device result before format 2 had one, a device list's
+    /// none).
+    format: Option<serde_json::Value>,
+    /// `"several-devices"` for a device list.
+    kind: Option<serde_json::Value>,
+    /// A whole bridge's cables (only whether they are there).
+    cables: Option<serde::de::IgnoredAny>,
+}
+
+impl ResultHead {
+    /// The head of a result document's text.
+    pub(super) fn of(text: &str, file: &str) -> Result<ResultHead, CliError> {
+        serde_json::from_str(text).map_err(|e| {
+            if serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok() {
+                CliError::Input(format!(
+                    "{file}: not a result.json of `cabledamp run` (a result is a JSON object with its \"format\")"
+                ))
+            } else {
+                CliError::Input(format!("{file}: not a JSON document: {e}"))
+            }
+        })
+    }
+
+    /// Whether it is a several-device run's (`"kind": "several-devices"`).
+    pub(super) fn is_layout(&self) -> bool {
+        self.kind.as_ref().and_then(serde_json::Value::as_str)
+            == Some(crate::export::layout::LAYOUT_RESULT_KIND)
+    }
+
+    /// Refuses a document without a format (a one-device result; a several-device result
+    /// before format 2 had none and reads as format 1) or with a newer one.
+    fn check_format(&self, file: &str) -> Result<(), CliError> {
+        let format = match &self.format {
+            None if self.is_layout() => 1,
+            f => f.as_ref().and_then(serde_json::Value::as_u64).ok_or_else(|| {
+                CliError::Input(format!(
+                    "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
+                ))
+            })?,
+        };
+        if format > RESULT_FORMAT as u64 {
+            return Err(CliError::Input(format!(
+                "{file}: result format {format} was written by a newer cabledamp (this one reads formats up to {RESULT_FORMAT})"
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// The cables of a result document (one for a single cable), each with a label for messages.
 pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
-    let not_json =
-        |e: serde_json::Error| CliError::Input(format!("{file}: not a JSON document: {e}"));
-    let doc: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
-    if is_layout_result(&doc) {
+    let head = ResultHead::of(text, file)?;
+    if head.is_layout() {
         return Err(CliError::Input(format!(
             "{file}: a several-device result where one device's is read"
         )));
     }
-    check_format(&doc, file)?;
-    if doc.get("cables").is_some() {
+    head.check_format(file)?;
+    if head.cables.is_some() {
         let bridge: BridgeResultDoc = typed(text, file)?;
         Ok(bridge
             .cables
@@ -43,34 +94,6 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
         let single: ResultDoc = typed(text, file)?;
         Ok(vec![(single, file.to_string())])
     }
-}
-
-/// Whether a result document is a several-device run's (`"kind": "several-devices"`).
-pub(super) fn is_layout_result(doc: &serde_json::Value) -> bool {
-    doc.get("kind").and_then(serde_json::Value::as_str)
-        == Some(crate::export::layout::LAYOUT_RESULT_KIND)
-}
-
-/// Refuses a document without a format (a one-device result; a several-device result
-/// before format 2 had none and reads as format 1) or with a newer one.
-fn check_format(doc: &serde_json::Value, file: &str) -> Result<(), CliError> {
-    let format = match doc.get("format") {
-        None if is_layout_result(doc) => 1,
-        _ => doc
-        .get("format")
-        .and_then(serde_json::Value::as_u64)
-        .ok_or_else(|| {
-            CliError::Input(format!(
-                "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
-            ))
-        })?,
-    };
-    if format > RESULT_FORMAT as u64 {
-        return Err(CliError::Input(format!(
-            "{file}: result format {format} was written by a newer cabledamp (this one reads formats up to {RESULT_FORMAT})"
-        )));
-    }
-    Ok(())
 }
 
 /// A several-device design read back: its case, the design evaluated with the verified
@@ -87,10 +110,9 @@ pub(super) struct LayoutEntry {
 
 /// The cables of a several-device result (one for a single cable), each read back.
 pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEntry>, CliError> {
-    let doc: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| CliError::Input(format!("{file}: not a JSON document: {e}")))?;
-    check_format(&doc, file)?;
-    let records: Vec<(LayoutRecord, String)> = if doc.get("cables").is_some() {
+    let head = ResultHead::of(text, file)?;
+    head.check_format(file)?;
+    let records: Vec<(LayoutRecord, String)> = if head.cables.is_some() {
         #[derive(serde::Deserialize)]
         struct Bridge {
             cables: Vec<LayoutRecord>,
@@ -163,7 +185,7 @@ fn layout_design(
 
 /// Whether a result file (JSON) is a several-device run's.
 pub(super) fn is_layout_text(text: &str) -> bool {
-    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|d| is_layout_result(&d))
+    serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_layout())
 }
 
 /// `spec` of a several-device design: spec.json (the result document without the case
