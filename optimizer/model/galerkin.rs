@@ -9,7 +9,8 @@
 //! point load at r1 (the taut string's triangle t(ξ)) and under the sag term (the parabola
 //! p(ξ) = ξ(1 − ξ)/2). Both static shapes are orthogonalised against the sines in closed form,
 //! so the mass and stiffness matrices are block diagonal apart from the rank-one sag and
-//! device terms. The device adds its degree of freedom (TMD) or its force (dashpot, spring),
+//! device terms. The string's basis is the time domain's ([`super::string_basis`]); the
+//! beam's (sines and the beam's own static shapes) is below. The device adds its degree of freedom (TMD) or its force (dashpot, spring),
 //! and the complex eigenvalues of the first-order state-space matrix (nalgebra, real Schur)
 //! are the roots S.
 //!
@@ -19,68 +20,15 @@ use super::beam::Ends;
 use super::characteristic::{CableModel, System};
 use super::complex::Complex;
 use super::device::Device;
+use super::string_basis::StringBasis;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
-
-/// Closed-form integrals of the orthogonalised static shapes t̃, p̃ (see module docs).
-struct StaticShapes {
-    /// Gram matrix ⟨·,·⟩ of (t̃, p̃): [tt, tp, pp].
-    gram: [f64; 3],
-    /// Derivative Gram ⟨·',·'⟩ of (t̃, p̃).
-    deriv_gram: [f64; 3],
-    /// ∫t̃, ∫p̃.
-    integral: [f64; 2],
-    /// t̃(r1), p̃(r1).
-    at_device: [f64; 2],
-}
 
 fn sine_integral(k: usize) -> f64 {
     if k % 2 == 1 {
         2.0 / (k as f64 * PI)
     } else {
         0.0
-    }
-}
-
-fn static_shapes(r1: f64, sines: usize) -> StaticShapes {
-    let r2 = 1.0 - r1;
-    // Full-space values.
-    let mut tt = r1 * r1 * r2 * r2 / 3.0;
-    let mut dtt = r1 * r2;
-    let mut tp = (r1.powi(4) - 2.0 * r1.powi(3) + r1) / 24.0;
-    let mut dtp = r1 * r2 / 2.0;
-    let mut dpp = 1.0 / 12.0;
-    let mut int_t = r1 * r2 / 2.0;
-    let mut int_p = 1.0 / 12.0;
-    let mut t_at = r1 * r2;
-    let mut p_at = r1 * r2 / 2.0;
-    // ⟨p̃,p̃⟩ is a tail of size ~K⁻⁵; sum it directly rather than by cancellation.
-    let mut pp_tail = 0.0;
-    for k in (sines + 1..sines + 200_000).rev() {
-        let kp = k as f64 * PI;
-        let b = 2.0 * (1.0 - (-1f64).powi(k as i32)) / kp.powi(3);
-        pp_tail += 0.5 * b * b;
-    }
-    for k in 1..=sines {
-        let kp = k as f64 * PI;
-        let s = (kp * r1).sin();
-        let a = 2.0 * s / (kp * kp);
-        let b = 2.0 * (1.0 - (-1f64).powi(k as i32)) / kp.powi(3);
-        tt -= 0.5 * a * a;
-        dtt -= 0.5 * a * a * kp * kp;
-        tp -= 0.5 * a * b;
-        dtp -= 0.5 * a * b * kp * kp;
-        dpp -= 0.5 * b * b * kp * kp;
-        int_t -= a * sine_integral(k);
-        int_p -= b * sine_integral(k);
-        t_at -= a * s;
-        p_at -= b * s;
-    }
-    StaticShapes {
-        gram: [tt, tp, pp_tail],
-        deriv_gram: [dtt, dtp, dpp],
-        integral: [int_t, int_p],
-        at_device: [t_at, p_at],
     }
 }
 
@@ -110,46 +58,18 @@ impl CableBlock {
     }
 }
 
-/// The string's (taut or sagging) cable block: sines, then t̃, p̃.
+/// The string's (taut or sagging) cable block on the basis the time domain shares
+/// ([`StringBasis`]): sines, then t̃ at the device, p̃.
 fn string_block(r1: f64, lambda2: f64, sines: usize) -> CableBlock {
-    let shapes = static_shapes(r1, sines);
-    let cable_dofs = sines + 2;
-    let pi2 = PI * PI;
-    let mut mass = DMatrix::<f64>::zeros(cable_dofs, cable_dofs);
-    let mut stiff = DMatrix::<f64>::zeros(cable_dofs, cable_dofs);
-    let mut integral = vec![0.0; cable_dofs];
-    let mut at_device = vec![0.0; cable_dofs];
-    for k in 1..=sines {
-        let kp = k as f64 * PI;
-        mass[(k - 1, k - 1)] = pi2 * 0.5;
-        stiff[(k - 1, k - 1)] = 0.5 * kp * kp;
-        integral[k - 1] = sine_integral(k);
-        at_device[k - 1] = (kp * r1).sin();
-    }
-    let (t, p) = (sines, sines + 1);
-    mass[(t, t)] = pi2 * shapes.gram[0];
-    mass[(t, p)] = pi2 * shapes.gram[1];
-    mass[(p, t)] = pi2 * shapes.gram[1];
-    mass[(p, p)] = pi2 * shapes.gram[2];
-    stiff[(t, t)] = shapes.deriv_gram[0];
-    stiff[(t, p)] = shapes.deriv_gram[1];
-    stiff[(p, t)] = shapes.deriv_gram[1];
-    stiff[(p, p)] = shapes.deriv_gram[2];
-    integral[t] = shapes.integral[0];
-    integral[p] = shapes.integral[1];
-    at_device[t] = shapes.at_device[0];
-    at_device[p] = shapes.at_device[1];
-    for i in 0..cable_dofs {
-        for j in 0..cable_dofs {
-            stiff[(i, j)] += lambda2 * integral[i] * integral[j];
-        }
-    }
+    let basis = StringBasis::new(sines, &[r1], true);
+    let (gram, stiff) = basis.matrices(lambda2);
+    let n = basis.len();
     CableBlock {
-        mass,
+        mass: gram * (PI * PI),
         stiff,
-        at_device,
-        integral,
-        shape: Box::new(move |x| string_shapes(r1, sines, x)),
+        at_device: basis.values_at(r1),
+        integral: (0..n).map(|i| basis.integral(i)).collect(),
+        shape: Box::new(move |x| basis.values_at(x)),
     }
 }
 
@@ -535,28 +455,6 @@ fn polish(model: &Assembled, s: Complex<f64>) -> Complex<f64> {
     } else {
         s
     }
-}
-
-/// The string's coordinate shapes at x: sin(kπx), then t̃(x), p̃(x).
-fn string_shapes(r1: f64, sines: usize, x: f64) -> Vec<f64> {
-    let triangle = if x < r1 {
-        x * (1.0 - r1)
-    } else {
-        r1 * (1.0 - x)
-    };
-    let parabola = x * (1.0 - x) / 2.0;
-    let mut out = Vec::with_capacity(sines + 2);
-    let (mut t_tilde, mut p_tilde) = (triangle, parabola);
-    for k in 1..=sines {
-        let kp = k as f64 * PI;
-        let sine = (kp * x).sin();
-        out.push(sine);
-        t_tilde -= 2.0 * (kp * r1).sin() / (kp * kp) * sine;
-        p_tilde -= 2.0 * (1.0 - (-1f64).powi(k as i32)) / kp.powi(3) * sine;
-    }
-    out.push(t_tilde);
-    out.push(p_tilde);
-    out
 }
 
 /// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq` from the

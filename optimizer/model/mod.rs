@@ -16,6 +16,7 @@ pub mod network;
 pub mod objective;
 pub mod physical;
 pub mod real;
+pub mod string_basis;
 
 pub use bare::{
     BareMode, Symmetry, bare_modes, beam_frequency, irvine_symmetric_root, main_krenk_zeta,
