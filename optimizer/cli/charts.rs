@@ -6,13 +6,14 @@ use super::error::CliError;
 use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::charts::{RunFacts, chart_files};
+use crate::model::DeviceKind;
 use crate::model::limits::MAX_SWEEP_MODES;
 pub use crate::model::limits::{
     MAX_CHART_CELLS, MAX_CHART_LAMBDA2, MAX_CHART_LAMBDA2_VALUE, MAX_CHART_POINTS,
     MAX_SUPPORT_STIFFNESS,
 };
 use crate::study::chart::{
-    ChartDevice, ChartObserver, ChartSettings, TmdCell, ViscousOptimum, ViscousPoint,
+    ChartObserver, ChartSettings, TmdCell, ViscousOptimum, ViscousPoint,
     WorkedExample, compute_charts, worked_example,
 };
 use std::io::Write;
@@ -124,15 +125,15 @@ pub fn run(
         settings.bending = Some(b);
         settings.optimum_lambda2.clear();
     }
-    let devices: Vec<ChartDevice> = [ChartKind::Tmd, ChartKind::Viscous]
+    let devices: Vec<DeviceKind> = [ChartKind::Tmd, ChartKind::Viscous]
         .into_iter()
         .filter(|k| a.device.contains(k))
         .map(|k| match k {
-            ChartKind::Tmd => ChartDevice::Tmd,
-            ChartKind::Viscous => ChartDevice::Viscous,
+            ChartKind::Tmd => DeviceKind::Tmd,
+            ChartKind::Viscous => DeviceKind::Viscous,
         })
         .collect();
-    if devices.contains(&ChartDevice::Tmd)
+    if devices.contains(&DeviceKind::Tmd)
         && (settings.tmd_cells() > MAX_CHART_CELLS || settings.tmd_points() > MAX_CHART_POINTS)
     {
         return Err(CliError::Input(format!(
@@ -151,7 +152,7 @@ pub fn run(
     let charts = compute_charts(&settings, &devices, backend.as_mut(), &bar)
         .map_err(|e| CliError::Other(anyhow::anyhow!("charts: {e}")))?;
     bar.0.restart(1, "worked example");
-    let example = if devices.contains(&ChartDevice::Tmd) && settings.bending.is_none() {
+    let example = if devices.contains(&DeviceKind::Tmd) && settings.bending.is_none() {
         worked_example(&charts.tmd, backend.as_mut())
             .map_err(|e| CliError::Other(anyhow::anyhow!("worked example: {e}")))?
     } else {

@@ -15,7 +15,7 @@
 use crate::case::VarName;
 use crate::model::layout::Layout;
 use crate::model::network::Network;
-use crate::model::{CableModel, Device, Ends, Objective, System, bare_modes};
+use crate::model::{CableModel, Device, DeviceKind, Ends, Objective, System, bare_modes};
 use crate::numerics::golden_section_max;
 use crate::refine::problem::{Coordinates, scenarios};
 use crate::refine::trust_region::{Quiet, refine};
@@ -697,29 +697,20 @@ fn viscous_charts(
     Ok((curves, optima))
 }
 
-/// What the charts cover.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ChartDevice {
-    /// The TMD-MR charts.
-    Tmd,
-    /// The viscous universal curves.
-    Viscous,
-}
-
 /// Runs the charts of `devices` on `backend`.
 pub fn compute_charts(
     settings: &ChartSettings,
-    devices: &[ChartDevice],
+    devices: &[DeviceKind],
     backend: &mut dyn SweepBackend,
     observer: &dyn ChartObserver,
 ) -> Result<Charts, String> {
     let mut totals = (0, 0, 0.0, 0.0);
-    let tmd = if devices.contains(&ChartDevice::Tmd) {
+    let tmd = if devices.contains(&DeviceKind::Tmd) {
         tmd_charts(settings, backend, observer, &mut totals)?
     } else {
         Vec::new()
     };
-    let (viscous, viscous_optima) = if devices.contains(&ChartDevice::Viscous) {
+    let (viscous, viscous_optima) = if devices.contains(&DeviceKind::Viscous) {
         viscous_charts(settings, backend, observer, &mut totals)?
     } else {
         (Vec::new(), Vec::new())
@@ -943,7 +934,7 @@ mod tests {
             ..ChartSettings::new(vec![1], vec![0.0], 1.0)
         };
         let mut cpu = CpuBackend::new(Precision::F64);
-        let charts = compute_charts(&settings, &[ChartDevice::Tmd], &mut cpu, &NoProgress).unwrap();
+        let charts = compute_charts(&settings, &[DeviceKind::Tmd], &mut cpu, &NoProgress).unwrap();
         let c = &charts.tmd[0];
         assert!(c.verified && c.zeta >= c.grid_zeta - 1e-9, "{c:?}");
         let mu_eff: f64 = 0.02;
