@@ -328,3 +328,28 @@ fn a_fixed_configuration_needs_no_objective_and_a_case_to_optimise_does() {
     let e = parse(&cut(MINIMAL), "free.toml").unwrap_err();
     assert_eq!(e.problems[0].path, "objective", "{e}");
 }
+
+#[test]
+fn devices_fixed_at_one_position_are_refused_when_the_case_is_read() {
+    // Free parameters elsewhere do not help: no design of the case can be built.
+    let list = MINIMAL
+        .replace(
+            "[device]\n    kind = \"tmd\"\n    [design]",
+            "[[devices]]\n    kind = \"tmd\"",
+        )
+        .replace("modes = [0, 1]", "modes = [1]")
+        .replace(
+            "[objective]",
+            "[[devices]]\n    kind = \"viscous\"\n    position_m = 46.5\n    viscous_coef = 0.3\n    [objective]",
+        );
+    let e = devices::parse_layout_design(&list, "overlap.toml").unwrap_err();
+    assert_eq!(e.problems.len(), 1, "{e}");
+    assert_eq!(e.problems[0].path, "devices[1].position", "{e}");
+    assert!(
+        e.problems[0].message.contains("devices[0] and devices[1]"),
+        "{e}"
+    );
+    // Apart by more than the spacing: read.
+    let apart = list.replace("position_m = 46.5", "position_m = 46.6");
+    assert!(devices::parse_layout_design(&apart, "apart.toml").is_ok());
+}

@@ -185,6 +185,7 @@ pub fn validate(
         .iter()
         .filter_map(|e| template(&mut c, e, cable.as_ref(), ranges))
         .collect();
+    fixed_overlaps(&mut c, &devices);
     // A fixed configuration needs no objective; a case to optimise (a free parameter) does.
     let all_fixed = !devices.iter().any(|d| d.has_free());
     let fixed_default = ObjectiveSection {
@@ -273,6 +274,32 @@ pub fn validate(
         spec,
         mr,
     })
+}
+
+/// Two devices whose fixed positions coincide (closer than
+/// [`limits::MIN_DEVICE_SPACING`]): no design of the case can be built.
+fn fixed_overlaps(c: &mut Checker, devices: &[DeviceTemplate]) {
+    let fixed = |d: &DeviceTemplate| match d.spec(VarName::Position) {
+        Some(VarSpec::Fixed(r)) => Some(r),
+        _ => None,
+    };
+    for (j, b) in devices.iter().enumerate() {
+        let Some(rb) = fixed(b) else { continue };
+        let first = devices[..j]
+            .iter()
+            .position(|a| fixed(a).is_some_and(|ra| (ra - rb).abs() < limits::MIN_DEVICE_SPACING));
+        if let Some(i) = first {
+            c.fail(
+                &format!("{}.position", b.path),
+                format!(
+                    "{} and {} are both at r = {} (devices need distinct positions)",
+                    devices[i].path,
+                    b.path,
+                    show(rb)
+                ),
+            );
+        }
+    }
 }
 
 /// What the optimisation sections need to know of the devices.

@@ -13,8 +13,8 @@ pub use crate::model::limits::{
     MAX_SUPPORT_STIFFNESS,
 };
 use crate::study::chart::{
-    ChartObserver, ChartSettings, TmdCell, ViscousOptimum, ViscousPoint,
-    WorkedExample, compute_charts, worked_example,
+    ChartObserver, ChartSettings, TmdCell, ViscousOptimum, ViscousPoint, WorkedExample,
+    compute_charts, worked_example,
 };
 use std::io::Write;
 use std::process::ExitCode;
