@@ -11,8 +11,8 @@
 
 use super::rules::{self, show};
 use super::schema::{
-    DesignSection, DeviceFields, InerterFields, NetworkFields, SpringFields, TmdFields, VarValue,
-    ViscousFields,
+    DesignSection, DeviceFields, DeviceType, InerterFields, NetworkFields, SpringFields, TmdFields,
+    VarValue, ViscousFields,
 };
 use super::types::{CaseCable, VarName, VarSpec};
 use super::validate::Checker;
@@ -26,8 +26,8 @@ use serde::Deserialize;
 /// the free form, the network.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeviceTemplate {
-    /// The kind's name.
-    pub kind: &'static str,
+    /// The kind.
+    pub kind: DeviceType,
     /// Its path in the file (`devices[1]`, or `design` for the one-device form), for
     /// messages.
     pub path: String,
@@ -50,7 +50,7 @@ impl DeviceTemplate {
 
     /// Whether parameter `param` is a TMD's mass ratio (what min-mass minimises).
     pub fn is_tmd_mass(&self, param: usize) -> bool {
-        self.kind == "tmd" && self.params[param].0 == VarName::MassRatio
+        self.kind == DeviceType::Tmd && self.params[param].0 == VarName::MassRatio
     }
 
     /// The specification of parameter `name`, if the device has it.
@@ -68,23 +68,23 @@ impl DeviceTemplate {
         let at = |name: VarName| self.value(values, name);
         let need = |name: VarName| at(name).expect("the kind's required parameter");
         let network = match self.kind {
-            "tmd" => Network::tmd(
+            DeviceType::Tmd => Network::tmd(
                 need(VarName::MassRatio),
                 need(VarName::FreqRatio),
                 need(VarName::DampingRatio),
             ),
-            "inerter" => Network::inerter(
+            DeviceType::Inerter => Network::inerter(
                 need(VarName::InertanceRatio),
                 need(VarName::FreqRatio),
                 need(VarName::DampingRatio),
             ),
-            "viscous" => Network::viscous(
+            DeviceType::Viscous => Network::viscous(
                 need(VarName::ViscousCoef),
                 at(VarName::ParallelStiffness),
                 at(VarName::SupportStiffness),
             ),
-            "spring" => Network::Spring(need(VarName::Stiffness)),
-            _ => self
+            DeviceType::Spring => Network::Spring(need(VarName::Stiffness)),
+            DeviceType::Network => self
                 .free_form
                 .clone()
                 .expect("a network device has its network"),
@@ -684,7 +684,7 @@ pub(super) fn template(
     };
     let (kind, position, params, free_form) = match fields {
         DeviceFields::Tmd(f) => (
-            "tmd",
+            DeviceType::Tmd,
             r.position(f.position.as_ref(), f.position_m.as_ref()),
             r.tuned(
                 (
@@ -708,7 +708,7 @@ pub(super) fn template(
             damping_ratio,
             damping_n_s_per_m,
         }) => (
-            "inerter",
+            DeviceType::Inerter,
             r.position(position.as_ref(), position_m.as_ref()),
             r.tuned(
                 (
@@ -723,7 +723,7 @@ pub(super) fn template(
             None,
         ),
         DeviceFields::Viscous(f) => (
-            "viscous",
+            DeviceType::Viscous,
             r.position(f.position.as_ref(), f.position_m.as_ref()),
             r.viscous(f),
             None,
@@ -734,7 +734,7 @@ pub(super) fn template(
             stiffness,
             stiffness_n_per_m,
         }) => (
-            "spring",
+            DeviceType::Spring,
             r.position(position.as_ref(), position_m.as_ref()),
             r.stiffness(
                 (
@@ -756,7 +756,7 @@ pub(super) fn template(
             let position = r.position(f.position.as_ref(), f.position_m.as_ref());
             let network = r.network(f);
             let params = network.as_ref().map(|_| Vec::new());
-            ("network", position, params, network)
+            (DeviceType::Network, position, params, network)
         }
     };
     let mut all = vec![(VarName::Position, position?)];

@@ -429,8 +429,8 @@ device_section! {
     }
 }
 
-/// The device kinds, declared once: the enum of their typed fields (tagged by `kind`) and
-/// `KINDS`, each kind's name and fields.
+/// The device kinds, declared once: the enum of their typed fields (tagged by `kind`),
+/// `KINDS` (each kind's name and fields) and [`DeviceType`], the kind itself.
 macro_rules! device_kinds {
     ($($(#[$meta:meta])* $variant:ident = $key:literal ($fields:ident),)*) => {
         /// One `[[devices]]` entry, by its `kind`.
@@ -444,8 +444,48 @@ macro_rules! device_kinds {
             /// Every kind's name with its fields (besides `kind`).
             pub const KINDS: &'static [(&'static str, &'static [(&'static str, Kind)])] =
                 &[$(($key, $fields::FIELDS),)*];
+
+            /// The entry's kind.
+            pub fn kind(&self) -> DeviceType {
+                match self {
+                    $(DeviceFields::$variant(_) => DeviceType::$variant,)*
+                }
+            }
+        }
+
+        /// Every kind of device a case may list (the one-device closed forms take two of
+        /// them, [`crate::model::DeviceKind`]).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum DeviceType {
+            $($(#[$meta])* $variant,)*
+        }
+
+        impl DeviceType {
+            /// Every kind, in the order messages list them.
+            pub const ALL: &'static [DeviceType] = &[$(DeviceType::$variant,)*];
+
+            /// The name case files and documents use.
+            pub fn key(self) -> &'static str {
+                match self {
+                    $(DeviceType::$variant => $key,)*
+                }
+            }
         }
     };
+}
+
+impl std::fmt::Display for DeviceType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl DeviceType {
+    /// Whether it carries a mass (a TMD) or an inertance (a tuned inerter) on its spring and
+    /// dashpot: a damper mode of its own.
+    pub fn is_tuned(self) -> bool {
+        matches!(self, DeviceType::Tmd | DeviceType::Inerter)
+    }
 }
 
 device_kinds! {

@@ -29,6 +29,7 @@
 //! cable modes 1–3.
 
 pub use super::device::DeviceTemplate;
+use super::schema::DeviceType;
 use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem};
 use crate::model::Ends;
@@ -39,8 +40,8 @@ use crate::model::network::Network;
 /// One device as the file gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeviceEntry {
-    /// The kind's name (`tmd`, `viscous`, …).
-    pub kind: &'static str,
+    /// The kind.
+    pub kind: DeviceType,
     /// r = x/L.
     pub position: f64,
     /// The device's network, nondimensional.
@@ -276,7 +277,7 @@ mod tests {
             phys.layout.characteristic(s).f,
         );
         assert!((a - b).abs() < 1e-9 * a.abs(), "{a:?} vs {b:?}");
-        assert_eq!(nd.devices[0].kind, "tmd");
+        assert_eq!(nd.devices[0].kind, DeviceType::Tmd);
     }
 
     #[test]

@@ -11,8 +11,8 @@
 use super::device::{DeviceTemplate, device_fields, template};
 use super::rules::{self, show};
 use super::schema::{
-    CableSection, CaseFile, Factors, ObjectiveSection, RequirementSection, RobustSection,
-    SolverSection, SpecSection, SweepSection,
+    CableSection, CaseFile, DeviceType, Factors, ObjectiveSection, RequirementSection,
+    RobustSection, SolverSection, SpecSection, SweepSection,
 };
 use super::types::{
     BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, MrSettings, Problem,
@@ -687,8 +687,11 @@ fn objective(
         }
     };
     if kind == ObjectiveKind::MinMass && devices.to_optimise {
-        let tmds: Vec<&DeviceTemplate> =
-            devices.devices.iter().filter(|d| d.kind == "tmd").collect();
+        let tmds: Vec<&DeviceTemplate> = devices
+            .devices
+            .iter()
+            .filter(|d| d.kind == DeviceType::Tmd)
+            .collect();
         let free = |d: &&DeviceTemplate| d.spec(VarName::MassRatio).is_some_and(|v| v.is_free());
         match tmds.first() {
             _ if tmds.iter().any(free) => {}

@@ -413,7 +413,7 @@ fn device_reports(sys: &SystemCase) -> Vec<DeviceReport> {
         .enumerate()
         .map(|(i, d)| DeviceReport {
             index: i,
-            kind: d.kind,
+            kind: d.kind.key(),
             position: d.position,
             network: d.network.describe(),
             mass_carrying: d.network.carries_mass(),

@@ -323,7 +323,7 @@ fn physical_values(
     {
         // A tuned inerter's inertance takes the TMD mass's place in the same algebra.
         let tuned = PhysicalTmd::from_ratios(p, r, nu, eta);
-        let mass = if t.kind == "tmd" {
+        let mass = if t.kind == crate::case::schema::DeviceType::Tmd {
             "mass_kg"
         } else {
             "inertance_kg"
@@ -844,7 +844,7 @@ pub fn recorded_values(
     let mut values = Vec::with_capacity(devices.len());
     let mut warnings = Vec::new();
     for (i, (t, d)) in case.devices.iter().zip(devices).enumerate() {
-        if d.kind != t.kind {
+        if d.kind != t.kind.key() {
             return Err(format!(
                 "devices[{i}].kind is `{}` but the case file's {}.kind is `{}`",
                 d.kind, t.path, t.kind

@@ -256,7 +256,7 @@ impl<'a> LayoutProblem<'a> {
             .devices
             .iter()
             .zip(values)
-            .filter(|(t, _)| t.kind == "tmd")
+            .filter(|(t, _)| t.kind == crate::case::schema::DeviceType::Tmd)
             .filter_map(|(t, v)| t.value(v, VarName::MassRatio))
             .sum();
         let slope = self

@@ -4,6 +4,7 @@
 
 use crate::case::Case;
 use crate::case::VarName;
+use crate::case::schema::DeviceType;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
 use crate::refine::Design;
@@ -109,14 +110,14 @@ pub(super) fn one_of_list(
     })?;
     let plain = |i: usize| {
         let t = &case.devices[i];
-        t.kind == "viscous"
+        t.kind == DeviceType::Viscous
             && t.value(&values[i], VarName::SupportStiffness).is_none()
             && t.value(&values[i], VarName::ParallelStiffness)
                 .is_none_or(|k| k == 0.0)
     };
     let n = case.devices.len();
     let element = (0..n)
-        .find(|&i| matches!(case.devices[i].kind, "tmd" | "inerter"))
+        .find(|&i| case.devices[i].kind.is_tuned())
         .or_else(|| (0..n).find(|&i| plain(i)))
         .ok_or_else(|| {
             CliError::Input(format!(
@@ -137,7 +138,7 @@ pub(super) fn one_of_list(
         let v = |name: VarName| t.value(&values[i], name);
         let position = v(VarName::Position).expect("every device has a position");
         let kind = match t.kind {
-            "tmd" | "inerter" => {
+            DeviceType::Tmd | DeviceType::Inerter => {
                 let tuned = crate::model::PhysicalTmd::from_ratios(
                     &cable,
                     v(VarName::MassRatio)
@@ -152,7 +153,7 @@ pub(super) fn one_of_list(
                     damping_n_s_per_m: tuned.damping_n_s_per_m,
                 }
             }
-            "viscous" => PassiveKind::Dashpot {
+            DeviceType::Viscous => PassiveKind::Dashpot {
                 damping_n_s_per_m: crate::model::viscous_coefficient_n_s_per_m(
                     &cable,
                     v(VarName::ViscousCoef).unwrap_or(0.0),
@@ -160,7 +161,7 @@ pub(super) fn one_of_list(
                 parallel_n_per_m: v(VarName::ParallelStiffness).unwrap_or(0.0) * t_over_l,
                 support_n_per_m: v(VarName::SupportStiffness).map(|k| k * t_over_l),
             },
-            "spring" => PassiveKind::Spring {
+            DeviceType::Spring => PassiveKind::Spring {
                 stiffness_n_per_m: v(VarName::Stiffness).unwrap_or(0.0) * t_over_l,
             },
             other => {
@@ -211,7 +212,7 @@ fn element_case(
         .map_err(|e| CliError::Input(e.to_string()))?;
     let values = &entry.result.evaluation.values[element];
     let get = |name: VarName| t.value(values, name);
-    let (kind, vars) = if t.kind == "viscous" {
+    let (kind, vars) = if t.kind == DeviceType::Viscous {
         let vars = [VarName::Position, VarName::ViscousCoef].map(|n| (n, get(n)));
         (DeviceKind::Viscous, vars.to_vec())
     } else {
