@@ -451,3 +451,84 @@ fn modes_and_frf_read_the_result_of_every_single_cable_case() {
         succeeds(&["frf", "--system", path]);
     }
 }
+
+#[test]
+fn a_fixed_configuration_is_checked_as_a_case_is() {
+    // The one reader: a --system file's sections are checked as for `run` (a wrong objective
+    // is named), two devices at one position are refused when the file is read, and a file
+    // without [objective] reports cable modes 1-3.
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(format!(
+        "{}/cases/systems/tmd-plus-anchorage-viscous.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let refused = |path: &str, says: &str| {
+        for command in ["modes", "frf"] {
+            let r = cabledamp(&[command, "--system", path, "--json"]);
+            let e = String::from_utf8_lossy(&r.stderr).into_owned();
+            assert_eq!(r.status.code(), Some(2), "{command}: {e}");
+            assert!(e.contains(says), "{command}: {e}");
+            assert!(r.stdout.is_empty(), "{command}");
+        }
+    };
+    let objective = write(
+        "objective.toml",
+        &format!("{base}\n[objective]\nkind = \"max-damping\"\nmodes = [1]\n"),
+    );
+    refused(
+        &objective,
+        "objective.kind: `max-damping` is not an objective",
+    );
+    let together = write(
+        "together.toml",
+        &base.replace("position = 0.45", "position_m = 1.86"),
+    );
+    assert_ne!(base, std::fs::read_to_string(&together).unwrap());
+    refused(
+        &together,
+        "devices[1].position: devices[0] and devices[1] are both at r = 0.02",
+    );
+    let plain = write("plain.toml", &base);
+    let out = succeeds(&["modes", "--system", &plain, "--json"]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc.is_object(), "{doc}");
+}
+
+#[test]
+fn a_json_text_that_is_not_a_result_is_named_so() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, says) in [
+        (
+            "list.json",
+            "[1, 2]",
+            "not a result.json of `cabledamp run` (a result is a JSON object",
+        ),
+        (
+            "text.json",
+            "\"x\"",
+            "not a result.json of `cabledamp run` (a result is a JSON object",
+        ),
+        ("broken.json", "{\"format\": 2", "not a JSON document"),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let out = dir.path().join(format!("{name}-out"));
+        for args in [
+            vec!["spec", p.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            vec!["simulate", p.to_str().unwrap()],
+        ] {
+            let r = cabledamp(&args);
+            let e = String::from_utf8_lossy(&r.stderr).into_owned();
+            assert_eq!(r.status.code(), Some(2), "{args:?}: {e}");
+            assert!(e.contains(says), "{args:?}: {e}");
+            assert!(!e.contains("ResultHead"), "{args:?}: {e}");
+        }
+        assert!(!out.exists(), "{name}: nothing is written");
+    }
+}
