@@ -179,10 +179,7 @@ struct BackendReport {
 pub fn run(a: &BenchArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let report = measure(a)?;
     if a.json {
-        write_json(
-            out,
-            &serde_json::to_value(&report).expect("a report serialises"),
-        )?;
+        write_json(out, &report)?;
     } else {
         write_text(out, a, &report)?;
     }

@@ -95,10 +95,7 @@ pub fn run(a: &CableArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cable = cable_from_args(a);
     let report = report(a, &cable)?;
     if a.json {
-        write_json(
-            out,
-            &serde_json::to_value(&report).expect("a report serialises"),
-        )?;
+        write_json(out, &report)?;
     } else {
         write_text(out, a, &cable, &report)?;
     }

@@ -529,11 +529,7 @@ pub fn run(a: &ModesArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
     let system = system_from_args(&a.config, given)?;
     let spectrum = solve_modes(&system, a.modes);
     if a.json {
-        write_json(
-            out,
-            &serde_json::to_value(spectrum_report(&system, &spectrum))
-                .expect("a report serialises"),
-        )?;
+        write_json(out, &spectrum_report(&system, &spectrum))?;
     } else {
         write_table(out, &system, &spectrum)?;
     }

@@ -412,10 +412,7 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
     let mut stderr = std::io::stderr();
     let out: &mut dyn Write = if field_on_stdout { &mut stderr } else { out };
     if a.json {
-        write_json(
-            out,
-            &serde_json::to_value(report_doc(&job, &report)).expect("a report serialises"),
-        )?;
+        write_json(out, &report_doc(&job, &report))?;
     } else {
         write_table(out, &job, &report)?;
     }
