@@ -274,27 +274,10 @@ fn list_entries(c: &mut Checker, items: &[toml::Value]) -> Vec<(String, DeviceFi
             continue;
         };
         let mut table = table.clone();
-        let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
-        for (key, value) in table.clone() {
-            let field_path = format!("{path}.{key}");
-            match fields.iter().find(|(f, _)| *f == key) {
-                _ if key == "kind" => continue,
-                None => c.fail(
-                    &field_path,
-                    format!("unknown field for a {kind} (known: {})", names.join(", ")),
-                ),
-                Some(&(_, field_kind)) if !super::type_ok(field_kind, &value) => {
-                    let message = format!(
-                        "{} is not {}",
-                        super::shown(&value),
-                        super::expected(field_kind)
-                    );
-                    c.fail(&field_path, message);
-                    c.report(&field_path);
-                }
-                Some(_) => continue,
-            }
-            table.remove(&key);
+        let unknown = format!("unknown field for a {kind}");
+        for p in super::check_fields(&mut table, fields, &path, &unknown, &["kind"]) {
+            c.fail(&p.path, p.message);
+            c.report(&p.path);
         }
         match DeviceFields::deserialize(toml::Value::Table(table)) {
             Ok(f) => out.push((path, f)),

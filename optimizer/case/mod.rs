@@ -116,36 +116,43 @@ fn check_shape(table: &mut toml::Table, problems: &mut Vec<Problem>) -> BTreeSet
             bad_top.push(key.clone());
             continue;
         };
-        let mut bad = Vec::new();
-        for (field, v) in section.iter() {
-            let path = format!("{key}.{field}");
-            match fields.iter().find(|(f, _)| f == field) {
-                None => {
-                    let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
-                    problems.push(Problem {
-                        path,
-                        message: format!("unknown field (known: {})", names.join(", ")),
-                    });
-                    bad.push(field.clone());
-                }
-                Some((_, kind)) if !type_ok(*kind, v) => {
-                    problems.push(Problem {
-                        path,
-                        message: format!("{} is not {}", shown(v), expected(*kind)),
-                    });
-                    bad.push(field.clone());
-                }
-                Some(_) => {}
-            }
-        }
-        for f in bad {
-            section.remove(&f);
-        }
+        problems.extend(check_fields(section, fields, key, "unknown field", &[]));
     }
     for k in bad_top {
         table.remove(&k);
     }
     problems.iter().map(|p| p.path.clone()).collect()
+}
+
+/// Checks a table's fields against `fields` (each with its type), removing what is wrong so
+/// that the rest can still be deserialised: one problem per unknown field (worded
+/// `unknown`, with the known ones) or field of a wrong type, at `prefix.field`. The fields
+/// in `skip` are the caller's.
+fn check_fields(
+    table: &mut toml::Table,
+    fields: &[(&str, Kind)],
+    prefix: &str,
+    unknown: &str,
+    skip: &[&str],
+) -> Vec<Problem> {
+    let mut problems = Vec::new();
+    table.retain(|field, v| {
+        let path = format!("{prefix}.{field}");
+        let message = match fields.iter().find(|(f, _)| *f == field) {
+            _ if skip.contains(&field) => return true,
+            None => {
+                let names: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
+                format!("{unknown} (known: {})", names.join(", "))
+            }
+            Some((_, kind)) if !type_ok(*kind, v) => {
+                format!("{} is not {}", shown(v), expected(*kind))
+            }
+            Some(_) => return true,
+        };
+        problems.push(Problem { path, message });
+        false
+    });
+    problems
 }
 
 /// Whether a `[cable]` field is text (a cables CSV keeps such cells as they are).
