@@ -37,12 +37,10 @@ pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseErr
     Ok(case)
 }
 
-/// The cable modes a fixed configuration without an `[objective]` reports: 1 to this.
-pub const DEFAULT_MODES: usize = super::validate::FIXED_OBJECTIVE_MODES;
-
 /// Parses and checks a several-device case whose parameters may all be fixed: a fixed
 /// configuration for `spec` and `simulate`, or a result's case read back. A fixed one
-/// without an `[objective]` reports the weakest of cable modes 1 to [`DEFAULT_MODES`].
+/// without an `[objective]` reports the weakest of cable modes 1 to
+/// [`FIXED_OBJECTIVE_MODES`](super::validate::FIXED_OBJECTIVE_MODES).
 /// The one-device form (`[device]` + `[design]`) is read as a one-entry list.
 pub fn parse_layout_design(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
     super::read(text, source, true)

@@ -461,9 +461,6 @@ macro_rules! device_kinds {
         }
 
         impl DeviceType {
-            /// Every kind, in the order messages list them.
-            pub const ALL: &'static [DeviceType] = &[$(DeviceType::$variant,)*];
-
             /// The name case files and documents use.
             pub fn key(self) -> &'static str {
                 match self {

@@ -148,24 +148,6 @@ pub enum VarName {
 }
 
 impl VarName {
-    /// Every variable.
-    pub const ALL: [VarName; 9] = [
-        VarName::Position,
-        VarName::MassRatio,
-        VarName::InertanceRatio,
-        VarName::FreqRatio,
-        VarName::DampingRatio,
-        VarName::ViscousCoef,
-        VarName::SupportStiffness,
-        VarName::ParallelStiffness,
-        VarName::Stiffness,
-    ];
-
-    /// The variable named `key` in a case file.
-    pub fn from_key(key: &str) -> Option<VarName> {
-        VarName::ALL.into_iter().find(|v| v.key() == key)
-    }
-
     /// The case-file (and JSON) name.
     pub fn key(self) -> &'static str {
         match self {
