@@ -100,8 +100,6 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
 /// solver, the stages the run recorded (None for a fixed case file) and the warnings.
 pub(super) struct LayoutEntry {
     pub(super) case: LayoutCase,
-    /// The case file's text.
-    pub(super) text: String,
     pub(super) result: LayoutResult,
     pub(super) id: Option<String>,
     recorded: Option<(LayoutSweepDoc, LayoutRefineDoc)>,
@@ -137,7 +135,6 @@ pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEnt
             let result = layout_design(&case, values, &label)?;
             Ok(LayoutEntry {
                 case,
-                text: r.case_file,
                 result,
                 id: r.cable_id,
                 recorded: Some((r.sweep, r.refine)),
@@ -163,7 +160,6 @@ pub(super) fn fixed_layout(text: &str, file: &str, command: &str) -> Result<Layo
     let result = layout_design(&case, values, file)?;
     Ok(LayoutEntry {
         case,
-        text: text.to_string(),
         result,
         id: None,
         recorded: None,

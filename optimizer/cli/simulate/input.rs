@@ -196,7 +196,7 @@ pub(super) fn one_of_list(
     ))
 }
 
-/// The one-device case of a list's element device: the list's case file's cable and
+/// The one-device case of a list's element device: the list's checked case's cable and
 /// sections, the objective the weakest of the list's cable modes, and the device's values
 /// fixed (a tuned inerter's inertance ratio as a TMD's mass ratio: the same equations).
 fn element_case(
@@ -208,8 +208,6 @@ fn element_case(
     use crate::model::{DeviceKind, Objective, ObjectiveKind};
     let t = &entry.case.devices[element];
     let source = format!("{file} ({})", t.path);
-    let checked = crate::case::read(&entry.text, &source, true)
-        .map_err(|e| CliError::Input(e.to_string()))?;
     let values = &entry.result.evaluation.values[element];
     let get = |name: VarName| t.value(values, name);
     let (kind, vars) = if t.kind == DeviceType::Viscous {
@@ -235,7 +233,8 @@ fn element_case(
             .ok_or_else(|| CliError::Input(format!("{source}: {name} has no value")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut one = checked.into_one_device(kind, vars);
+    // The list's case is the checked file already (LayoutCase): no second reading.
+    let mut one = entry.case.clone().into_one_device(kind, vars);
     let modes = entry.case.objective.modes.clone();
     one.objective = Objective {
         kind: ObjectiveKind::MaxMinDamping,
