@@ -13,7 +13,7 @@
 //! roots, the element's stiffness K_eq iterated in an outer loop, and the answer checked
 //! against the verified root finder's mode n.
 
-use crate::model::characteristic::{CableModel, System};
+use crate::model::characteristic::{CableModel, Closed};
 use crate::model::complex::Complex;
 use crate::model::device::Device;
 use crate::model::forced::device_participation;
@@ -25,7 +25,7 @@ use rayon::prelude::*;
 /// spring K (N/m) in parallel with it.
 pub trait LinearFamily: Sync {
     /// The system at (C, K).
-    fn system(&self, coef_n_s_per_m: f64, stiffness_n_per_m: f64) -> System<f64>;
+    fn system(&self, coef_n_s_per_m: f64, stiffness_n_per_m: f64) -> Closed<f64>;
     /// Whether the element drives a TMD's mass (the stroke is the relative motion).
     fn relative(&self) -> bool;
     /// ω0 of the scenario, rad/s.
@@ -56,7 +56,7 @@ pub struct PhysicalFamily {
 }
 
 impl LinearFamily for PhysicalFamily {
-    fn system(&self, c: f64, k: f64) -> System<f64> {
+    fn system(&self, c: f64, k: f64) -> Closed<f64> {
         let device = match self.tmd {
             Some((mass, spring)) => {
                 let wd = ((spring + k).max(1e-12 * spring) / mass).sqrt();
@@ -78,7 +78,7 @@ impl LinearFamily for PhysicalFamily {
                 }
             }
         };
-        System::new(self.model, device, self.position)
+        Closed::new(self.model, device, self.position)
     }
     fn relative(&self) -> bool {
         self.tmd.is_some()
@@ -137,7 +137,7 @@ pub fn linear_curve(family: &dyn LinearFamily, mode: usize, lo: f64, hi: f64) ->
     LinearCurve { mode, points }
 }
 
-fn stroke_per_m(family: &dyn LinearFamily, sys: &System<f64>, s: Complex<f64>) -> f64 {
+fn stroke_per_m(family: &dyn LinearFamily, sys: &Closed<f64>, s: Complex<f64>) -> f64 {
     let at_device = device_participation(sys, s);
     match sys.device.amplitude_ratio(s) {
         Some(beta) if family.relative() => (Complex::one() - beta).abs() * at_device,
@@ -608,14 +608,14 @@ mod tests {
     }
 
     impl LinearFamily for Grounded {
-        fn system(&self, c: f64, k: f64) -> System<f64> {
+        fn system(&self, c: f64, k: f64) -> Closed<f64> {
             let coef = c / (2.0 * PI);
             let device = if k == 0.0 {
                 Device::Viscous { coef }
             } else {
                 Device::SpringDashpot { stiffness: k, coef }
             };
-            System::new(CableModel::Taut, device, self.r)
+            Closed::new(CableModel::Taut, device, self.r)
         }
         fn relative(&self) -> bool {
             false

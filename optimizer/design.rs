@@ -11,7 +11,7 @@ use crate::case::system::ScenarioCable;
 use crate::case::{Case, VarName};
 use crate::model::{DeviceKind, Ends};
 
-use crate::model::{CableModel, CableProperties, Device, System};
+use crate::model::{CableModel, CableProperties, Closed, Device};
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 
 /// One tension scenario.
@@ -281,7 +281,7 @@ impl Design {
 
     /// The system of the design in scenario `s`: the physical damper as built, on the cable
     /// at that tension (ν and ξ_v follow ω0).
-    pub fn system(&self, scenario: &Scenario, s: usize) -> System<f64> {
+    pub fn system(&self, scenario: &Scenario, s: usize) -> Closed<f64> {
         let design = self;
         let device = match &design.device {
             DeviceDesign::Tmd {
@@ -297,7 +297,7 @@ impl Design {
                 coef: viscous_coef * scenario.nu_scale,
             },
         };
-        System::new(scenario.model(), device, design.position).with_intrinsic(scenario.intrinsic)
+        Closed::new(scenario.model(), device, design.position).with_intrinsic(scenario.intrinsic)
     }
 }
 

@@ -3,10 +3,10 @@
 
 use crate::common::{GALERKIN_SINES, galerkin_agrees, tmd, verified};
 use cabledamp::model::galerkin::galerkin_roots;
-use cabledamp::model::{CableModel, Complex, Device, Ends, System, bare_modes};
+use cabledamp::model::{CableModel, Closed, Complex, Device, Ends, bare_modes};
 
-fn beam(xi: f64, ends: Ends, device: Device<f64>, position: f64) -> System<f64> {
-    System::new(CableModel::Beam { xi, ends }, device, position)
+fn beam(xi: f64, ends: Ends, device: Device<f64>, position: f64) -> Closed<f64> {
+    Closed::new(CableModel::Beam { xi, ends }, device, position)
 }
 
 #[test]
@@ -64,11 +64,11 @@ mod property {
 
     use super::beam;
     use crate::common::{galerkin_agrees_within, tmd};
-    use cabledamp::model::{Device, Ends, System};
+    use cabledamp::model::{Closed, Device, Ends};
     use cabledamp::roots::{ModeStatus, solve_modes};
     use proptest::prelude::*;
 
-    fn system() -> impl Strategy<Value = System<f64>> {
+    fn system() -> impl Strategy<Value = Closed<f64>> {
         let device = prop_oneof![
             3 => (-3.0f64..0.0, 0.3f64..3.0, -3.0f64..1.0)
                 .prop_map(|(mu, nu, eta)| tmd(10f64.powf(mu), nu, 10f64.powf(eta))),
@@ -235,7 +235,7 @@ fn no_root_where_the_two_families_meet() {
 fn optimum(model: CableModel<f64>, position: f64) -> (f64, f64) {
     use cabledamp::model::forced::golden_section_max;
     let zeta = |log_c: f64| {
-        let system = System::new(
+        let system = Closed::new(
             model,
             Device::Viscous {
                 coef: 10f64.powf(log_c),

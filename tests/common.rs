@@ -1,6 +1,6 @@
 //! Shared helpers.
 
-use cabledamp::model::{CableModel, Device, System};
+use cabledamp::model::{CableModel, Closed, Device};
 use cabledamp::roots::{Spectrum, solve_modes};
 
 pub fn tmd(mass_ratio: f64, freq_ratio: f64, damping_ratio: f64) -> Device<f64> {
@@ -11,16 +11,16 @@ pub fn tmd(mass_ratio: f64, freq_ratio: f64, damping_ratio: f64) -> Device<f64> 
     }
 }
 
-pub fn taut(device: Device<f64>, position: f64) -> System<f64> {
-    System::new(CableModel::Taut, device, position)
+pub fn taut(device: Device<f64>, position: f64) -> Closed<f64> {
+    Closed::new(CableModel::Taut, device, position)
 }
 
-pub fn sag(lambda2: f64, device: Device<f64>, position: f64) -> System<f64> {
-    System::new(CableModel::Sag { lambda2 }, device, position)
+pub fn sag(lambda2: f64, device: Device<f64>, position: f64) -> Closed<f64> {
+    Closed::new(CableModel::Sag { lambda2 }, device, position)
 }
 
 /// Solves and insists on a verified result.
-pub fn verified(system: &System<f64>, modes: usize) -> Spectrum {
+pub fn verified(system: &Closed<f64>, modes: usize) -> Spectrum {
     let spectrum = solve_modes(system, modes);
     assert!(
         spectrum.verified,
@@ -39,13 +39,13 @@ pub const GALERKIN_RESOLVED: f64 = GALERKIN_SINES as f64 / 8.0;
 /// Whether a spectrum agrees with the independent Galerkin model: every mode the model
 /// resolves has a Galerkin twin within `tol`·max(1, |S|), and no Galerkin root in the region
 /// the spectrum covers is missing.
-pub fn galerkin_agrees(system: &System<f64>, spectrum: &Spectrum, tol: f64) -> Result<(), String> {
+pub fn galerkin_agrees(system: &Closed<f64>, spectrum: &Spectrum, tol: f64) -> Result<(), String> {
     galerkin_agrees_within(system, spectrum, |s| tol * s.max(1.0))
 }
 
 /// As [`galerkin_agrees`], with the tolerance a function of |S|.
 pub fn galerkin_agrees_within(
-    system: &System<f64>,
+    system: &Closed<f64>,
     spectrum: &Spectrum,
     tol: impl Fn(f64) -> f64,
 ) -> Result<(), String> {

@@ -2,15 +2,15 @@
 //! through the verified solver, against one device's (T)/(S) solver, an independent Galerkin
 //! discretisation, and the literature's reference behaviour.
 
-use cabledamp::model::layout::Layout;
 use cabledamp::model::network::Network;
-use cabledamp::model::{CableModel, Complex, Device, System};
+use cabledamp::model::system::System;
+use cabledamp::model::{CableModel, Closed, Complex, Device};
 use cabledamp::numerics::golden_section_max;
 use cabledamp::roots::{Label, ModeStatus, Spectrum, solve_modes};
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
-fn zeta1(layout: &Layout) -> f64 {
+fn zeta1(layout: &System) -> f64 {
     let sp = solve_modes(layout, 1);
     assert!(sp.verified, "{layout:?}");
     sp.cable(1).unwrap().zeta().unwrap()
@@ -22,8 +22,8 @@ fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
     (x, f(x))
 }
 
-fn dashpots(lambda2: f64, at: &[(f64, f64)]) -> Layout {
-    Layout::new(
+fn dashpots(lambda2: f64, at: &[(f64, f64)]) -> System {
+    System::new(
         lambda2,
         0.0,
         at.iter()
@@ -74,8 +74,8 @@ fn one_device_layouts_have_the_one_device_spectrum() {
     ];
     for lambda2 in [0.0, 1.5, 40.0] {
         for (device, network, r1) in &cases {
-            let system = System::new(CableModel::from_lambda2(lambda2), *device, *r1);
-            let layout = Layout::new(lambda2, 0.0, vec![(*r1, network.clone())]).unwrap();
+            let system = Closed::new(CableModel::from_lambda2(lambda2), *device, *r1);
+            let layout = System::new(lambda2, 0.0, vec![(*r1, network.clone())]).unwrap();
             let (a, b) = (solve_modes(&layout, 4), solve_modes(&system, 4));
             assert_same_spectrum(&a, &b, &format!("{device:?} at {r1}, λ² = {lambda2}"));
             // The complex damper mode belongs to the device (an over-damped real root to
@@ -120,7 +120,7 @@ fn stiffness_laws_against_the_exact_optimum() {
     let kappa = |xi: f64| 2.0 * PI * PI * xi * r1;
     for alpha in [-0.5, 0.0, 1.0, 3.0] {
         let layout = |xi: f64| {
-            Layout::new(
+            System::new(
                 0.0,
                 0.0,
                 vec![(r1, Network::viscous(xi, Some(alpha / r1), None))],
@@ -141,7 +141,7 @@ fn stiffness_laws_against_the_exact_optimum() {
     }
     for alpha in [1.0, 4.0, 20.0] {
         let layout = |xi: f64| {
-            Layout::new(
+            System::new(
                 0.0,
                 0.0,
                 vec![(r1, Network::viscous(xi, None, Some(alpha / r1)))],
@@ -166,14 +166,14 @@ fn stiffness_laws_against_the_exact_optimum() {
 fn intrinsic_damping_adds_to_every_mode() {
     // Bare taut cable: ζ_n = c̄/(2n) exactly, mode 1's ζ the given intrinsic ratio.
     let c = 0.01;
-    let sp = solve_modes(&Layout::new(0.0, c, vec![]).unwrap(), 3);
+    let sp = solve_modes(&System::new(0.0, c, vec![]).unwrap(), 3);
     assert!(sp.verified);
     for n in 1..=3 {
         let z = sp.cable(n).unwrap().zeta().unwrap();
         assert!((z - c / (2.0 * n as f64)).abs() < 1e-12, "mode {n}: {z}");
     }
     // With a device, the intrinsic part adds nearly linearly (small damping).
-    let layout = |c| Layout::new(0.0, c, vec![(0.03, Network::viscous(1.0, None, None))]).unwrap();
+    let layout = |c| System::new(0.0, c, vec![(0.03, Network::viscous(1.0, None, None))]).unwrap();
     let (with, without) = (zeta1(&layout(c)), zeta1(&layout(0.0)));
     assert!(
         ((with - without) - c / 2.0).abs() < 0.1 * c / 2.0,
@@ -184,7 +184,7 @@ fn intrinsic_damping_adds_to_every_mode() {
 #[test]
 fn two_tmds_label_their_own_damper_modes() {
     // TMDs tuned to modes 1 and 2, at mid-span and at the quarter point.
-    let layout = Layout::new(
+    let layout = System::new(
         0.0,
         0.0,
         vec![
@@ -477,7 +477,7 @@ fn two_devices_agree_with_an_independent_galerkin_discretisation() {
         ),
     ];
     for (lambda2, c, elements, networks) in cases {
-        let layout = Layout::new(lambda2, c, networks).unwrap();
+        let layout = System::new(lambda2, c, networks).unwrap();
         let sp = solve_modes(&layout, 3);
         assert!(sp.verified, "λ² = {lambda2}");
         let reference = galerkin(lambda2, c, &elements, 60);
@@ -511,7 +511,7 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
     use cabledamp::model::forced::Response;
     // A TMD at 0.45 and a dashpot at the anchorage on a sagging cable, c̄ = 0.01.
     let (lambda2, c) = (1.5, 0.01);
-    let layout = Layout::new(
+    let layout = System::new(
         lambda2,
         c,
         vec![
@@ -540,9 +540,9 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
             "ω = {w}: {ours:?} vs {theirs:?}"
         );
     }
-    // One device: the layout's response is the one-device System's.
-    let one = Layout::new(0.0, 0.0, vec![(0.5, Network::tmd(0.02, 1.0, 0.1))]).unwrap();
-    let system = System::new(
+    // One device: the layout's response is the one-device Closed's.
+    let one = System::new(0.0, 0.0, vec![(0.5, Network::tmd(0.02, 1.0, 0.1))]).unwrap();
+    let system = Closed::new(
         CableModel::Taut,
         Device::Tmd {
             mass_ratio: 0.02,

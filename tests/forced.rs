@@ -4,7 +4,7 @@
 
 use crate::common::{taut, tmd};
 use cabledamp::model::forced::{first_mode_response, midspan_response};
-use cabledamp::model::{Complex, Device, System};
+use cabledamp::model::{Closed, Complex, Device};
 use std::f64::consts::PI;
 
 type C = Complex<f64>;
@@ -16,7 +16,7 @@ fn tmd_impedance(mu: f64, nu: f64, eta: f64, s: C) -> C {
 }
 
 /// Mid-span response by modal superposition of `terms` sine modes.
-fn modal_midspan(system: &System<f64>, w: f64, cable_damping: f64, terms: usize) -> C {
+fn modal_midspan(system: &Closed<f64>, w: f64, cable_damping: f64, terms: usize) -> C {
     let s = C::new(0.0, w);
     let z = match system.device {
         Device::None => C::zero(),
@@ -89,7 +89,7 @@ fn peak_ratio_of_the_modal_sum_matches_section_6_5() {
     // §6.5 from the modal sum alone: peak of |v| with the device over the bare peak.
     let with = taut(tmd(0.02, 1.0, 0.1), 0.5);
     let bare = taut(Device::None, 0.5);
-    let scan = |sys: &System<f64>| {
+    let scan = |sys: &Closed<f64>| {
         (0..=4000)
             .map(|i| 0.5 + i as f64 / 4000.0)
             .map(|w| modal_midspan(sys, w, 0.01, 2000).abs())

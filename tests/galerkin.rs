@@ -2,9 +2,9 @@
 //! equation involved).
 
 use crate::common::{galerkin_agrees, sag, taut, tmd, verified};
-use cabledamp::model::{Device, System};
+use cabledamp::model::{Closed, Device};
 
-fn check(system: &System<f64>) {
+fn check(system: &Closed<f64>) {
     let spectrum = verified(system, 5);
     if let Err(e) = galerkin_agrees(system, &spectrum, 1e-6) {
         panic!("{system:?}: {e}");
@@ -114,7 +114,7 @@ mod property {
     //! the independent Galerkin model root for root, and what it cannot prove it says.
 
     use crate::common::{galerkin_agrees_within, sag, taut, tmd};
-    use cabledamp::model::{Device, System};
+    use cabledamp::model::{Closed, Device};
     use cabledamp::roots::{ModeStatus, solve_modes};
     use proptest::prelude::*;
 
@@ -126,7 +126,7 @@ mod property {
         ]
     }
 
-    fn system() -> impl Strategy<Value = System<f64>> {
+    fn system() -> impl Strategy<Value = Closed<f64>> {
         (
             device(),
             -3.0f64..-0.301,

@@ -6,7 +6,7 @@
 //! tests, they run on lavapipe in CI and fail there without an adapter.
 
 use cabledamp::model::characteristic::sag_weights;
-use cabledamp::model::{CableModel, Complex, Dashpot, Device, DeviceKind, Ends, System, math};
+use cabledamp::model::{CableModel, Closed, Complex, Dashpot, Device, DeviceKind, Ends, math};
 use cabledamp::roots::newton::{Deflation, NewtonOptions, newton};
 use cabledamp::sweep::Precision;
 use cabledamp::sweep::gpu::parity::{PARITY_SYS, ParityKernel, ParityKernels};
@@ -93,7 +93,7 @@ impl Case {
         }
     }
 
-    fn system(&self) -> System<f32> {
+    fn system(&self) -> Closed<f32> {
         let device = match self.kind {
             DeviceKind::Tmd => Device::Tmd {
                 mass_ratio: self.mu,
@@ -112,7 +112,7 @@ impl Case {
             Some((xi, ends)) => CableModel::Beam { xi, ends },
             None => CableModel::from_lambda2(self.lambda2),
         };
-        let system = System::new(model, device, self.position);
+        let system = Closed::new(model, device, self.position);
         match self.dashpot {
             Some((position, coef)) => system
                 .with_dashpot(Dashpot { position, coef })
@@ -422,7 +422,7 @@ fn the_beam_s_characteristic_function_matches_the_rust_one() {
 }
 
 /// The sizes of the terms F and F' are made of.
-fn sizes<F: cabledamp::model::Real>(sys: &System<F>, s: Complex<F>) -> (f64, f64) {
+fn sizes<F: cabledamp::model::Real>(sys: &Closed<F>, s: Complex<F>) -> (f64, f64) {
     let t = sys.terms(s);
     let z = sys.device.impedance(s);
     let size = (z.d * t.td).abs() + (z.n * t.tn).abs();

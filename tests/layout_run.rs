@@ -695,7 +695,7 @@ fn device_lists_on_a_bending_cable() {
         }
     }
     // Intrinsic damping on the beam (the bare beam's mode-1 ζ = 0.1 %): the one-device
-    // pipeline (System's terms through the beam's function with c̄) and the list agree, and
+    // pipeline (Closed's terms through the beam's function with c̄) and the list agree, and
     // the damping required is checked on the total, about the device's part plus the bare
     // cable's (the dashpot hardly changes mode 1's shape where the cable moves).
     let damped = beam.replace(

@@ -4,7 +4,7 @@
 
 use cabledamp::case::{Case, parse};
 use cabledamp::model::forced::{Antinode, device_stroke, device_stroke_by};
-use cabledamp::model::{CableModel, Device, System};
+use cabledamp::model::{CableModel, Closed, Device};
 use cabledamp::refine::motion::{ACTIVE_TOL, SCAN_DECIDES_ABOVE, excess, motions};
 use cabledamp::refine::{CaseResult, RunObserver, run_case};
 use cabledamp::roots::solve_modes;
@@ -46,7 +46,7 @@ fn a_stroke_limit_gives_the_best_design_within_it() {
         for j in 0..n {
             let nu = 0.8 + 0.4 * i as f64 / (n - 1) as f64;
             let eta = 0.01 * 50f64.powf(j as f64 / (n - 1) as f64);
-            let sys = System::new(
+            let sys = Closed::new(
                 model,
                 Device::Tmd {
                     mass_ratio: 0.02,
@@ -168,7 +168,7 @@ fn the_screen_finds_the_exact_stroke() {
                 damping_ratio: 0.01 + 0.5 * next(),
             }
         };
-        let sys = System::new(model, device, 0.02 + 0.48 * next());
+        let sys = Closed::new(model, device, 0.02 + 0.48 * next());
         let spectrum = solve_modes(&sys, 4);
         for mode in 1..=4 {
             let Some(s) = spectrum.cable(mode).and_then(|m| m.s) else {

@@ -4,7 +4,7 @@
 
 use crate::cli::{cabledamp, json_of};
 use crate::common::tmd;
-use cabledamp::model::{CableModel, Device, System};
+use cabledamp::model::{CableModel, Closed, Device};
 use cabledamp::roots::solve_modes;
 use serde_json::Value;
 use std::path::Path;
@@ -292,7 +292,7 @@ fn the_figures_are_the_verified_solvers_curves() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
     run(&out, "cpu");
-    let check = |file: &str, series: &str, k: usize, system: &dyn Fn(f64) -> System<f64>| {
+    let check = |file: &str, series: &str, k: usize, system: &dyn Fn(f64) -> Closed<f64>| {
         let points = column(&out, file, series);
         assert!(points.len() > 100, "{file}: {}", points.len());
         for &(x, y) in points.iter().step_by(17) {
@@ -305,16 +305,16 @@ fn the_figures_are_the_verified_solvers_curves() {
     };
     let sag = |l2: f64| CableModel::Sag { lambda2: l2 };
     check("fig-7-07a", "Mode 1", 1, &|eta| {
-        System::new(sag(0.012), tmd(0.02, 1.0, eta), 0.25)
+        Closed::new(sag(0.012), tmd(0.02, 1.0, eta), 0.25)
     });
     check("fig-5-05", "Mode 3", 3, &|k| {
-        System::new(CableModel::Taut, tmd(0.05, k.sqrt(), 0.1 / k.sqrt()), 0.5)
+        Closed::new(CableModel::Taut, tmd(0.05, k.sqrt(), 0.1 / k.sqrt()), 0.5)
     });
     check("fig-5-04", "Mode 1;2 (damper)", 0, &|r1| {
-        System::new(CableModel::Taut, tmd(0.05, 1.0, 0.1), r1)
+        Closed::new(CableModel::Taut, tmd(0.05, 1.0, 0.1), r1)
     });
     check("fig-8-02c", "Mode 1", 1, &|x| {
-        System::new(sag(39.88), Device::Viscous { coef: x / 0.02 }, 0.02)
+        Closed::new(sag(39.88), Device::Viscous { coef: x / 0.02 }, 0.02)
     });
 }
 

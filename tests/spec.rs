@@ -4,7 +4,7 @@
 
 use cabledamp::case::{Case, parse};
 use cabledamp::export::build_spec;
-use cabledamp::model::{CableModel, Complex, Device, System};
+use cabledamp::model::{CableModel, Closed, Complex, Device};
 use cabledamp::refine::{Design, DeviceDesign};
 use cabledamp::roots::solve_modes;
 use std::f64::consts::PI;
@@ -93,7 +93,7 @@ fn zeta_physical(position: f64, mass_kg: f64, k_n_per_m: f64, c_n_s_per_m: f64, 
         .unwrap()
         .cable
         .lambda2;
-    let sys = System::new(
+    let sys = Closed::new(
         CableModel::from_lambda2(lambda2),
         Device::Tmd {
             mass_ratio: mass_kg / (m * l),
@@ -185,7 +185,7 @@ fn loads_follow_the_mode_shape_and_the_tmd_amplitude_ratio() {
         "default amplitude is D"
     );
     let lambda2 = spec.cable.lambda2;
-    let sys = System::new(
+    let sys = Closed::new(
         CableModel::from_lambda2(lambda2),
         Device::Tmd {
             mass_ratio: mu,

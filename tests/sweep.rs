@@ -1,7 +1,7 @@
 //! Sweeps: the fast per-point solver against the verified solver, and the CPU backend's
 //! reductions against a direct evaluation.
 
-use cabledamp::model::System;
+use cabledamp::model::Closed;
 use cabledamp::model::{DeviceKind, Objective};
 use cabledamp::roots::solve_modes;
 use cabledamp::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
@@ -39,7 +39,7 @@ pub fn practical_space(lambda2: &str) -> Grid {
 /// Random points: the point solver against the verified solver. Returns the points where
 /// they disagree (status, or any mode's ζ off by more than 1e-8), with the worst ζ of the
 /// modes involved.
-fn disagreements(grid: Grid, points: u64) -> Vec<(System<f64>, u32, f64)> {
+fn disagreements(grid: Grid, points: u64) -> Vec<(Closed<f64>, u32, f64)> {
     let modes = 5;
     let job = SweepJob::new(
         grid,
@@ -53,7 +53,7 @@ fn disagreements(grid: Grid, points: u64) -> Vec<(System<f64>, u32, f64)> {
     let mut out = Vec::new();
     for index in 0..points {
         let digits = job.digits(index);
-        let system: System<f64> = job.system(&digits);
+        let system: Closed<f64> = job.system(&digits);
         let fast = label_point(
             &system,
             &solve_point(&system, &job.bare[digits[0]], modes, None, &options),
@@ -136,7 +136,7 @@ fn cpu_sweep_reductions_match_a_direct_evaluation() {
     // Direct: every point with the verified solver.
     let mut all: Vec<(f64, u64)> = (0..grid.points())
         .map(|i| {
-            let sys: System<f64> = job.system(&job.digits(i));
+            let sys: Closed<f64> = job.system(&job.digits(i));
             let (zeta, _) = modal_values(&solve_modes(&sys, 3), 3, sys.device.has_damper_mode());
             (objective.term_by_mode(|m| zeta[m]), i)
         })

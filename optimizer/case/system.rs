@@ -1,6 +1,6 @@
 //! A fixed configuration of several devices on one cable, for `modes --system` and
 //! `frf --system`: the case file's `[cable]` and its `[[devices]]` tables (or a one-device
-//! case's `[device]` and `[design]` with fixed values), checked into a [`Layout`].
+//! case's `[device]` and `[design]` with fixed values), checked into a [`System`].
 //!
 //! ```toml
 //! [cable]                         # as in a case file; intrinsic_damping_ratio optional
@@ -34,8 +34,8 @@ use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem};
 use crate::model::Ends;
 use crate::model::bare_modes;
-use crate::model::layout::{Layout, LayoutError};
 use crate::model::network::Network;
+use crate::model::system::{System, SystemError};
 
 /// One device as the file gives it.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,7 +60,7 @@ pub struct SystemCase {
     /// The devices, in file order.
     pub devices: Vec<DeviceEntry>,
     /// The characteristic function's layout (c̄ from the intrinsic ratio).
-    pub layout: Layout,
+    pub layout: System,
 }
 
 /// c̄ = 2ζ1ω1 of the bare cable with mode-1 ratio `intrinsic` (the root S² + c̄S + ω1² = 0 has
@@ -121,9 +121,9 @@ pub fn layout_of(
     values: &[Vec<f64>],
     sc: &ScenarioCable,
     check_stable: bool,
-) -> Result<Layout, Problem> {
+) -> Result<System, Problem> {
     let path_of = |index: usize| templates[index].path.clone();
-    Layout::new(
+    System::new(
         sc.lambda2,
         sc.intrinsic,
         templates
@@ -144,17 +144,17 @@ pub fn layout_of(
     })
     .map_err(|e| {
         let (path, message) = match &e {
-            LayoutError::Network { index, source } => (path_of(*index), source.to_string()),
-            LayoutError::Position { index, .. } => {
+            SystemError::Network { index, source } => (path_of(*index), source.to_string()),
+            SystemError::Position { index, .. } => {
                 (format!("{}.position", path_of(*index)), e.to_string())
             }
-            LayoutError::Overlap { second, .. } => {
+            SystemError::Overlap { second, .. } => {
                 (format!("{}.position", path_of(*second)), e.to_string())
             }
-            LayoutError::TooMany(_) => ("devices".into(), e.to_string()),
-            LayoutError::Cable { .. } => ("cable".into(), e.to_string()),
-            LayoutError::Bending { .. } => ("cable".into(), e.to_string()),
-            LayoutError::Unstable { .. } => ("devices".into(), e.to_string()),
+            SystemError::TooMany(_) => ("devices".into(), e.to_string()),
+            SystemError::Cable { .. } => ("cable".into(), e.to_string()),
+            SystemError::Bending { .. } => ("cable".into(), e.to_string()),
+            SystemError::Unstable { .. } => ("devices".into(), e.to_string()),
         };
         Problem { path, message }
     })
@@ -351,7 +351,7 @@ mod tests {
             "i.toml",
         )
         .unwrap();
-        let bare = Layout::new(sys.layout.lambda2, sys.layout.intrinsic, vec![]).unwrap();
+        let bare = System::new(sys.layout.lambda2, sys.layout.intrinsic, vec![]).unwrap();
         let sp = crate::roots::solve_modes(&bare, 1);
         let z = sp.cable(1).unwrap().zeta().unwrap();
         assert!((z - 0.002).abs() < 1e-9, "{z}");

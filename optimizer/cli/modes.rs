@@ -6,14 +6,14 @@ use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::case::rules;
 use crate::case::system::{SystemCase, load_system as load_system_file, system_of};
-use crate::model::{CableModel, Device, System};
+use crate::model::{CableModel, Closed, Device};
 use crate::roots::{Label, Spectrum, solve_modes};
 use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
 
 /// The system the flags describe; flags the device does not have are refused.
-pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<System<f64>, CliError> {
+pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<Closed<f64>, CliError> {
     let tmd_flags = ["mass_ratio", "freq_ratio", "damping_ratio"];
     match a.device {
         ConfigDevice::None => {
@@ -53,7 +53,7 @@ pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<System<f64>, Cl
             coef: a.viscous_coef.unwrap_or(0.0),
         },
     };
-    Ok(System::new(
+    Ok(Closed::new(
         cable_model(a.lambda2, &a.bending)?,
         device,
         a.position,
@@ -179,7 +179,7 @@ impl Lambda2 {
 }
 
 /// The report of one device's spectrum.
-pub fn spectrum_report(system: &System<f64>, spectrum: &Spectrum) -> SpectrumReport {
+pub fn spectrum_report(system: &Closed<f64>, spectrum: &Spectrum) -> SpectrumReport {
     SpectrumReport {
         modes: mode_reports(spectrum),
         verified: spectrum.verified,
@@ -221,7 +221,7 @@ fn describe_cable(model: &CableModel<f64>) -> String {
     }
 }
 
-pub fn describe(system: &System<f64>) -> String {
+pub fn describe(system: &Closed<f64>) -> String {
     let cable = describe_cable(&system.model);
     let device = match system.device {
         Device::None => "no device".to_string(),
@@ -254,7 +254,7 @@ pub fn describe(system: &System<f64>) -> String {
 
 fn write_table(
     out: &mut dyn Write,
-    system: &System<f64>,
+    system: &Closed<f64>,
     spectrum: &Spectrum,
 ) -> std::io::Result<()> {
     writeln!(out, "{}", describe(system))?;

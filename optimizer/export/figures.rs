@@ -7,7 +7,7 @@ use super::spec::listed_zetas;
 use crate::case::Case;
 use crate::model::DeviceKind;
 use crate::model::forced::{FirstModeResponse, Response, first_mode_response, midspan_response};
-use crate::model::{Device, System};
+use crate::model::{Closed, Device};
 use crate::refine::{Design, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use rayon::prelude::*;
@@ -21,7 +21,7 @@ pub fn response_curve(
     cable_damping: f64,
     band: (f64, f64),
 ) -> Vec<(f64, f64, f64)> {
-    let bare = System::new(system.cable_model(), Device::None, 0.5);
+    let bare = Closed::new(system.cable_model(), Device::None, 0.5);
     (0..=CURVE_POINTS)
         .map(|i| {
             let w = band.0 + (band.1 - band.0) * i as f64 / CURVE_POINTS as f64;
@@ -42,7 +42,7 @@ pub fn forced_response(
     let summary = first_mode_response(system, cable_damping);
     let mut curve = response_curve(system, cable_damping, summary.band);
     // Put the exact peaks on the curve so the plot shows their true height.
-    let bare_system = System::new(system.cable_model(), Device::None, 0.5);
+    let bare_system = Closed::new(system.cable_model(), Device::None, 0.5);
     for p in &summary.peaks {
         curve.push((
             p.freq,

@@ -90,7 +90,7 @@ pub fn beam_frequency(xi: f64, ends: Ends, n: usize) -> f64 {
 pub fn pinned_frequency(model: &CableModel<f64>, position: f64, n: usize) -> f64 {
     let bare = bare_modes(model, n + 1);
     let (lo, hi) = (bare[n - 1].freq, bare[n].freq);
-    let system = super::characteristic::System::new(*model, super::device::Device::None, position);
+    let system = super::characteristic::Closed::new(*model, super::device::Device::None, position);
     // t_N is real (taut) or imaginary (sag, beam) on the axis: the sum of its parts changes
     // sign where it does.
     let tn = |y: f64| {

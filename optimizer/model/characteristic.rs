@@ -4,7 +4,7 @@
 //!
 //! Both are written as F(S) = D(S)·t_D(S) + N(S)·t_N(S), where N/D is the device impedance
 //! ([`Device::impedance`]) and t_D, t_N are the cable "terms" below. The WGSL kernels mirror
-//! [`taut_terms`], [`sag_terms`] and [`System::characteristic`] function by function.
+//! [`taut_terms`], [`sag_terms`] and [`Closed::characteristic`] function by function.
 //!
 //! All hyperbolics are scaled by a common positive factor (see [`scaled_sinh_cosh`]), so the
 //! returned F and dF/dS are the true ones times a real positive number that depends on S.
@@ -211,15 +211,15 @@ pub struct Dashpot<F> {
 }
 
 impl<F: Real> Dashpot<F> {
-    /// Whether it is one: inside (0, 1) by [`super::layout::MIN_SPACING`], ξ ≥ 0 and finite.
+    /// Whether it is one: inside (0, 1) by [`super::system::MIN_SPACING`], ξ ≥ 0 and finite.
     pub fn is_valid(&self) -> bool {
-        let gap = F::from_f64(super::layout::MIN_SPACING);
+        let gap = F::from_f64(super::system::MIN_SPACING);
         let r = self.position;
         r >= gap && r <= F::ONE - gap && self.coef.is_finite() && self.coef >= F::ZERO
     }
 
     /// The cable terms of a device at `r1` with this dashpot beside it (string or sagging
-    /// cable; a beam is not modelled with it, see [`System::with_dashpot`]). Three scaled
+    /// cable; a beam is not modelled with it, see [`Closed::with_dashpot`]). Three scaled
     /// (sinh, cosh) pairs, of the segments l₁ = r_a, l₂ = r_b − r_a, l₃ = 1 − r_b, give every
     /// other by the addition theorems: the device's and the dashpot's one-device terms and the
     /// held cable's [`taut_pinned_from`] / [`sag_pinned_from`].
@@ -349,27 +349,27 @@ impl<F: Real> CharValue<F> {
     }
 }
 
-/// Anything with a characteristic function: a [`System`] (one device) or a
-/// [`super::layout::Layout`] (several). Newton and the argument-principle counts take it.
+/// Anything with a characteristic function: a [`Closed`] (one device) or a
+/// [`super::system::System`] (several). Newton and the argument-principle counts take it.
 pub trait Characteristic<F> {
     /// F(S) and dF/dS (scaled by a positive factor, see the module docs).
     fn characteristic(&self, s: Complex<F>) -> CharValue<F>;
 }
 
-impl<F: Real> Characteristic<F> for System<F> {
+impl<F: Real> Characteristic<F> for Closed<F> {
     #[inline(always)]
     fn characteristic(&self, s: Complex<F>) -> CharValue<F> {
-        System::characteristic(self, s)
+        Closed::characteristic(self, s)
     }
 }
 
-impl Characteristic<f64> for super::layout::Layout {
+impl Characteristic<f64> for super::system::System {
     fn characteristic(&self, s: Complex<f64>) -> CharValue<f64> {
-        super::layout::Layout::characteristic(self, s)
+        super::system::System::characteristic(self, s)
     }
 }
 
-/// A parameter of a [`System`] with respect to which roots can be differentiated.
+/// A parameter of a [`Closed`] with respect to which roots can be differentiated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Param {
     /// r1 = x/L.
@@ -380,9 +380,12 @@ pub enum Param {
     Device(DeviceParam),
 }
 
-/// A cable with one point device: everything that fixes the characteristic function.
+/// The closed form of a cable with one point device (and, optionally, a grounded dashpot
+/// beside it): the fast path of a [`super::system::System`] that is one
+/// ([`super::system::System::closed_form`]), generic over f32/f64 as the CPU twin of the
+/// WGSL kernels. The sweep builds it directly from a design's coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct System<F> {
+pub struct Closed<F> {
     /// Taut or sagging.
     pub model: CableModel<F>,
     /// The device.
@@ -390,15 +393,15 @@ pub struct System<F> {
     /// r1 = x/L of the device, in (0, 1).
     pub position: F,
     /// c̄ = c/(mω0), intrinsic (mass-proportional) cable damping; 0 for none. With c̄ > 0 the
-    /// terms come from the transfer-matrix form ([`super::layout::one_device_terms`]), which
+    /// terms come from the transfer-matrix form ([`super::system::one_device_terms`]), which
     /// has no trivial root (string and sagging cable only).
     pub intrinsic: F,
     /// A grounded dashpot at a second point ([`Dashpot`]); `None` for the one device.
     pub dashpot: Option<Dashpot<F>>,
 }
 
-impl<F: Real> System<F> {
-    /// A system.
+impl<F: Real> Closed<F> {
+    /// The closed form of `device` at `position` on `model`.
     pub fn new(model: CableModel<F>, device: Device<F>, position: F) -> Self {
         Self {
             model,
@@ -440,13 +443,13 @@ impl<F: Real> System<F> {
             self.position.to_f64(),
         );
         let (d, n) = match self.model.bending() {
-            Some((xi, ends)) => super::layout::one_device_beam_terms(
+            Some((xi, ends)) => super::system::one_device_beam_terms(
                 (xi.to_f64(), ends),
                 intrinsic,
                 position,
                 s.cast(),
             ),
-            None => super::layout::one_device_terms(lambda2, intrinsic, position, s.cast()),
+            None => super::system::one_device_terms(lambda2, intrinsic, position, s.cast()),
         };
         Terms {
             td: d.f.cast(),
@@ -513,7 +516,7 @@ impl<F: Real> System<F> {
     pub fn zero_multiplicity(&self) -> u32 {
         if self.intrinsic != F::ZERO {
             // The transfer-matrix form does not vanish at 0 for the bare cable; a device adds
-            // min(ord N + 1, ord D) ([`super::layout::Layout::zero_multiplicity`]).
+            // min(ord N + 1, ord D) ([`super::system::System::zero_multiplicity`]).
             let z = self.device.impedance(Complex::zero());
             let order_d = u32::from(z.d == Complex::zero());
             let order_n = if z.n != Complex::zero() {
@@ -656,8 +659,8 @@ impl<F: Real> System<F> {
     }
 
     /// Converts between float types.
-    pub fn cast<G: Real>(&self) -> System<G> {
-        System {
+    pub fn cast<G: Real>(&self) -> Closed<G> {
+        Closed {
             model: self.model.cast(),
             device: self.device.cast(),
             position: G::from_f64(self.position.to_f64()),
@@ -673,7 +676,7 @@ mod tests {
 
     type C = Complex<f64>;
 
-    fn systems() -> Vec<System<f64>> {
+    fn systems() -> Vec<Closed<f64>> {
         let tmd = Device::Tmd {
             mass_ratio: 0.05,
             freq_ratio: 1.05,
@@ -694,7 +697,7 @@ mod tests {
             },
         ] {
             for dev in [Device::None, tmd, visc, spring] {
-                out.push(System::new(model, dev, 0.27));
+                out.push(Closed::new(model, dev, 0.27));
             }
         }
         out
@@ -702,7 +705,7 @@ mod tests {
 
     /// The unscaled characteristic function, straight from docs/model.md §3 with num-free
     /// textbook hyperbolics, to check the scaled, factored implementation.
-    fn textbook(sys: &System<f64>, s: C) -> C {
+    fn textbook(sys: &Closed<f64>, s: C) -> C {
         let sinh = |z: C| (z.exp() - (-z).exp()).scale(0.5);
         let cosh = |z: C| (z.exp() + (-z).exp()).scale(0.5);
         let imp = sys.device.impedance(s);
@@ -871,8 +874,8 @@ mod tests {
             freq_ratio: 1.0,
             damping_ratio: 0.1,
         };
-        let taut = System::new(CableModel::Taut, tmd, 0.5);
-        let sag = System::new(CableModel::Sag { lambda2: 1e-9 }, tmd, 0.5);
+        let taut = Closed::new(CableModel::Taut, tmd, 0.5);
+        let sag = Closed::new(CableModel::Sag { lambda2: 1e-9 }, tmd, 0.5);
         let mut s = C::new(-0.07, 1.15);
         for _ in 0..50 {
             s += taut.characteristic(s).newton_step();

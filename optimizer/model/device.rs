@@ -2,7 +2,9 @@
 //! (docs/model.md §2).
 
 use super::complex::Complex;
+use super::network::Network;
 use super::real::Real;
+use std::f64::consts::PI;
 
 /// The kinds of device a design names (a case file's `device.kind`, a sweep's `--device`, a
 /// result's `device`): the device's parameters are a [`Device`].
@@ -104,6 +106,65 @@ pub enum DeviceParam {
     ViscousCoef,
     /// k̄.
     Stiffness,
+}
+
+impl Device<f64> {
+    /// The device a network is, where it has the shape of one the closed forms know: a TMD
+    /// or tuned inerter ([`Network::tmd`], k̄ > 0 and b̄ > 0), a dashpot, a dashpot with a
+    /// parallel spring or a dashpot on a support ([`Network::viscous`]). `None` for any other
+    /// network (it has only the transfer-matrix function).
+    pub fn of_network(network: &Network) -> Option<Device<f64>> {
+        use Network as N;
+        if let Some((k, c, mu)) = network.tmd_elements() {
+            if !(mu > 0.0 && k > 0.0) {
+                return None;
+            }
+            let nu = (k / (mu * PI * PI)).sqrt();
+            return Some(Device::Tmd {
+                mass_ratio: mu,
+                freq_ratio: nu,
+                damping_ratio: c / (mu * nu),
+            });
+        }
+        match network {
+            N::Dashpot(coef) => Some(Device::Viscous { coef: *coef }),
+            N::Parallel(parts) => match parts.as_slice() {
+                [N::Dashpot(coef), N::Spring(stiffness)] => Some(Device::SpringDashpot {
+                    stiffness: *stiffness,
+                    coef: *coef,
+                }),
+                _ => None,
+            },
+            N::Series(parts) => match parts.as_slice() {
+                [N::Dashpot(coef), N::Spring(support)] => Some(Device::SupportedViscous {
+                    coef: *coef,
+                    support: *support,
+                }),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// The device as a network ([`Network::tmd`], [`Network::viscous`]); `None` for
+    /// [`Device::None`].
+    pub fn network(&self) -> Option<Network> {
+        Some(match *self {
+            Device::None => return None,
+            Device::Tmd {
+                mass_ratio,
+                freq_ratio,
+                damping_ratio,
+            } => Network::tmd(mass_ratio, freq_ratio, damping_ratio),
+            Device::Viscous { coef } => Network::viscous(coef, None, None),
+            Device::SpringDashpot { stiffness, coef } => {
+                Network::viscous(coef, Some(stiffness), None)
+            }
+            Device::SupportedViscous { coef, support } => {
+                Network::viscous(coef, None, Some(support))
+            }
+        })
+    }
 }
 
 impl<F: Real> Device<F> {

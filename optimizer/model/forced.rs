@@ -10,10 +10,10 @@
 //! fields come from its boundary-value problem ([`super::beam_field`]).
 
 use super::beam_field::BeamField;
-use super::characteristic::{CableModel, System};
+use super::characteristic::{CableModel, Closed};
 use super::complex::Complex;
 use super::device::Device;
-use super::layout::Layout;
+use super::system::System;
 
 type C = Complex<f64>;
 
@@ -61,7 +61,7 @@ fn kappa(s: C, cable_damping: f64) -> C {
 
 /// The 2×2 system in (v_c, q) at S: rows [[1 + Z G11, −U(r1)/κ²], [−λ² Z U(r1)/κ², 1 + λ² I_U/κ²]],
 /// right-hand side (0, `load`).
-fn system_matrix(system: &System<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2], C, C) {
+fn system_matrix(system: &Closed<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2], C, C) {
     let k = kappa(s, cable_damping);
     let k2 = k * k;
     let r1 = system.position;
@@ -81,7 +81,7 @@ fn system_matrix(system: &System<f64>, s: C, cable_damping: f64) -> ([[C; 2]; 2]
 }
 
 /// The displacement field at S for a unit uniform load: (v_c, q, κ, Z).
-fn solve(system: &System<f64>, s: C, cable_damping: f64) -> (C, C, C, C) {
+fn solve(system: &Closed<f64>, s: C, cable_damping: f64) -> (C, C, C, C) {
     let (m, k, z) = system_matrix(system, s, cable_damping);
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
     // Right-hand side (0, 1).
@@ -90,13 +90,13 @@ fn solve(system: &System<f64>, s: C, cable_damping: f64) -> (C, C, C, C) {
     (vc, q, k, z)
 }
 
-fn field(system: &System<f64>, vc: C, q: C, k: C, z: C, xi: f64) -> C {
+fn field(system: &Closed<f64>, vc: C, q: C, k: C, z: C, xi: f64) -> C {
     q * shape_u(k, xi) / (k * k) - z * vc * green(k, xi, system.position)
 }
 
 /// Mid-span displacement per unit uniform load, in units of fL²/T, at ω/ω0 = `freq`
 /// (cable damping c̄ = c/(mω0)).
-pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> C {
+pub fn midspan_response(system: &Closed<f64>, freq: f64, cable_damping: f64) -> C {
     // Avoid the removable singularity at S = 0 (the static limit is approached, not hit).
     let s = C::new(0.0, freq.max(1e-9));
     if let CableModel::Beam { xi, ends } = system.model {
@@ -116,7 +116,7 @@ pub fn midspan_response(system: &System<f64>, freq: f64, cable_damping: f64) -> 
 /// the sag's uniform-load part P = p·(cosh(κ/2) − cosh(κ(ξ − ½))) (entire in κ). Continuity
 /// at r1, the slope jump Z·v_c there, and p's own equation q = −λ²∫v make a singular 3×3
 /// system at a root; (A, B, p) is its null vector.
-fn free_field(system: &System<f64>, s: C) -> FreeField {
+fn free_field(system: &Closed<f64>, s: C) -> FreeField {
     match system.model {
         CableModel::Beam { xi, ends } => FreeField::Beam(BeamField::free_with(
             s,
@@ -134,7 +134,7 @@ fn free_field(system: &System<f64>, s: C) -> FreeField {
 enum FreeField {
     String(StringField, f64),
     Beam(BeamField),
-    Layout(LayoutField),
+    System(LayoutField),
 }
 
 /// The free field of a cable with p devices at a root S, shot from the end ξ = 0:
@@ -176,7 +176,7 @@ impl LayoutField {
 /// p + 2 the sag's q + λ²∫v = 0 (∫W = 1 − sinh κ/κ, ∫ of a device's term
 /// (cosh(κ(1 − r)) − 1)/κ²). Singular at a root. Also κ and the device terms Z_j.
 fn shooting_matrix(
-    layout: &Layout,
+    layout: &System,
     s: C,
 ) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
     type Z = nalgebra::Complex<f64>;
@@ -214,7 +214,7 @@ fn shooting_matrix(
 /// The (p + 1)×(p + 1) matrix of the layout's Green's-function system at S with cable
 /// damping c̄ = `cable_damping`, with κ and the device terms Z_j.
 fn layout_matrix(
-    layout: &Layout,
+    layout: &System,
     s: C,
     cable_damping: f64,
 ) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
@@ -240,7 +240,7 @@ fn layout_matrix(
     (a, k, z)
 }
 
-fn layout_field(layout: &Layout, s: C) -> LayoutField {
+fn layout_field(layout: &System, s: C) -> LayoutField {
     let (m, k, z) = shooting_matrix(layout, s);
     let p = layout.devices.len();
     // The right singular vector of the smallest singular value (the matrix is singular at a
@@ -285,7 +285,7 @@ pub struct DeviceMotion {
 }
 
 /// Each device's motion in the mode at root S of `layout`, by index as given.
-pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
+pub fn layout_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
     // The field, and (v_j, Z_j·v_j) at each device in layout order.
     let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
         Some((xi, ends)) => {
@@ -308,7 +308,7 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
                 .copied()
                 .zip(field.zv.iter().copied())
                 .collect();
-            (FreeField::Layout(field), at)
+            (FreeField::System(field), at)
         }
     };
     let (antinode, anchor) = antinode(&free, s, Antinode::Exact);
@@ -343,7 +343,7 @@ pub fn layout_motions(layout: &Layout, s: C) -> Vec<DeviceMotion> {
 }
 
 /// The devices' terms (position, Z·L/T = πS·N/D) at S, in layout order.
-fn device_terms(layout: &Layout, s: C) -> Vec<(f64, C)> {
+fn device_terms(layout: &System, s: C) -> Vec<(f64, C)> {
     layout
         .devices
         .iter()
@@ -356,7 +356,7 @@ impl FreeField {
     fn at(&self, xi: f64) -> C {
         match self {
             FreeField::Beam(field) => field.at(xi),
-            FreeField::Layout(field) => field.at(xi),
+            FreeField::System(field) => field.at(xi),
             FreeField::String(StringField { k, a, b, p }, r1) => {
                 let part = *p * (cosh(*k * 0.5) - cosh(*k * (xi - 0.5)));
                 if xi <= *r1 {
@@ -374,7 +374,7 @@ impl FreeField {
     fn stations(&self, n: usize) -> Vec<C> {
         let (k, a, b, p, r1) = match self {
             FreeField::Beam(field) => return field.stations(n),
-            FreeField::Layout(field) => {
+            FreeField::System(field) => {
                 return (0..=n).map(|i| field.at(i as f64 / n as f64)).collect();
             }
             FreeField::String(StringField { k, a, b, p }, r1) => (k, a, b, p, r1),
@@ -411,7 +411,7 @@ struct StringField {
     p: C,
 }
 
-fn string_field(system: &System<f64>, s: C) -> StringField {
+fn string_field(system: &Closed<f64>, s: C) -> StringField {
     let k = kappa(s, system.intrinsic);
     let r1 = system.position;
     let r2 = 1.0 - r1;
@@ -520,7 +520,7 @@ fn antinode(v: &FreeField, s: C, search: Antinode) -> (f64, C) {
 
 /// The mode shape at a root S sampled at `points` + 1 stations ξ = i/points, rotated and
 /// scaled so that the antinode (the largest |v| over the cable) is 1.
-pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
+pub fn mode_shape(system: &Closed<f64>, s: C, points: usize) -> Vec<C> {
     let v = free_field(system, s);
     let (_, anchor) = antinode(&v, s, Antinode::Exact);
     let raw: Vec<C> = (0..=points)
@@ -533,11 +533,11 @@ pub fn mode_shape(system: &System<f64>, s: C, points: usize) -> Vec<C> {
 
 /// |v(r1)| over the antinode amplitude of the mode at root S: how much of the cable's motion
 /// the device sees.
-pub fn device_participation(system: &System<f64>, s: C) -> f64 {
+pub fn device_participation(system: &Closed<f64>, s: C) -> f64 {
     participation(system, s, Antinode::Exact)
 }
 
-fn participation(system: &System<f64>, s: C, search: Antinode) -> f64 {
+fn participation(system: &Closed<f64>, s: C, search: Antinode) -> f64 {
     let v = free_field(system, s);
     let (_, anchor) = antinode(&v, s, search);
     let at = v.at(system.position).abs();
@@ -547,12 +547,12 @@ fn participation(system: &System<f64>, s: C, search: Antinode) -> f64 {
 /// The device's stroke per unit antinode amplitude in the mode at root S: the relative
 /// motion |1 − β|·|v(r1)| of a TMD's mass and the cable (docs/model.md §1), or |v(r1)| for a
 /// device to ground, over the largest |v|.
-pub fn device_stroke(system: &System<f64>, s: C) -> f64 {
+pub fn device_stroke(system: &Closed<f64>, s: C) -> f64 {
     device_stroke_by(system, s, Antinode::Exact)
 }
 
 /// [`device_stroke`] with the antinode searched as `search` says.
-pub fn device_stroke_by(system: &System<f64>, s: C, search: Antinode) -> f64 {
+pub fn device_stroke_by(system: &Closed<f64>, s: C, search: Antinode) -> f64 {
     relative_motion(&system.device, s, participation(system, s, search))
 }
 
@@ -564,8 +564,8 @@ pub fn relative_motion(device: &Device<f64>, s: C, at_device: f64) -> f64 {
         .map_or(at_device, |b| (C::one() - b).abs() * at_device)
 }
 
-/// A cable with its devices under the uniform harmonic load: one device ([`System`]) or
-/// several ([`Layout`]).
+/// A cable with its devices under the uniform harmonic load: one device ([`Closed`]) or
+/// several ([`System`]).
 pub trait Response {
     /// Mid-span displacement per unit uniform load (units fL²/T) at ω/ω0 = `freq`, with
     /// cable damping c̄ = c/(mω0).
@@ -574,7 +574,7 @@ pub trait Response {
     fn cable_model(&self) -> CableModel<f64>;
 }
 
-impl Response for System<f64> {
+impl Response for Closed<f64> {
     fn midspan(&self, freq: f64, cable_damping: f64) -> C {
         midspan_response(self, freq, cable_damping)
     }
@@ -583,7 +583,7 @@ impl Response for System<f64> {
     }
 }
 
-impl Response for Layout {
+impl Response for System {
     /// The Green's-function form of [`midspan_response`] with p devices: unknowns the
     /// displacements v_j at the devices and the sag's load q,
     /// v(ξ) = (q/κ²)·U(ξ) − Σ_j Z_j·v_j·G(ξ, r_j), q = 1 − λ²∫v (∫G(ξ, r)dξ = U(r)/κ²),
@@ -675,7 +675,7 @@ pub fn first_mode_response(system: &impl Response, cable_damping: f64) -> FirstM
         .find(|m| m.symmetry == super::bare::Symmetry::Symmetric)
         .map_or(1.0, |m| m.freq);
     let band = (0.5 * first, 1.5 * first);
-    let bare_system = System::new(model, Device::None, 0.5);
+    let bare_system = Closed::new(model, Device::None, 0.5);
     let bare = peaks(&bare_system, cable_damping, band.0, band.1)
         .into_iter()
         .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))

@@ -17,7 +17,7 @@
 //! Used to cross-check the root finder; too slow for sweeps.
 
 use super::beam::Ends;
-use super::characteristic::{CableModel, System};
+use super::characteristic::{CableModel, Closed};
 use super::complex::Complex;
 use super::device::Device;
 use super::string_basis::StringBasis;
@@ -263,7 +263,7 @@ fn beam_block(a: f64, xi: f64, ends: Ends, sines: usize) -> CableBlock {
     }
 }
 
-fn cable_block(system: &System<f64>, sines: usize) -> CableBlock {
+fn cable_block(system: &Closed<f64>, sines: usize) -> CableBlock {
     let r1 = system.position;
     match system.model {
         CableModel::Taut => string_block(r1, 0.0, sines),
@@ -294,7 +294,7 @@ fn beam_sines(xi: f64, sines: usize) -> usize {
         .max(20.min(sines))
 }
 
-fn assemble(system: &System<f64>, sines: usize) -> Assembled {
+fn assemble(system: &Closed<f64>, sines: usize) -> Assembled {
     let CableBlock {
         mass: cable_mass,
         stiff: cable_stiff,
@@ -361,7 +361,7 @@ fn assemble(system: &System<f64>, sines: usize) -> Assembled {
 
 /// The roots S of a cable-device system from a Galerkin model with `sines` sine modes,
 /// with Im S ≥ 0 (conjugates dropped), sorted by Im S.
-pub fn galerkin_roots(system: &System<f64>, sines: usize) -> Vec<Complex<f64>> {
+pub fn galerkin_roots(system: &Closed<f64>, sines: usize) -> Vec<Complex<f64>> {
     let Assembled { mass, damp, stiff } = assemble(system, sines);
     let dofs = mass.nrows();
     let mass_inv = mass
@@ -461,7 +461,7 @@ fn polish(model: &Assembled, s: Complex<f64>) -> Complex<f64> {
 /// Galerkin model, with cable damping c̄ acting on the cable's mass: the independent check of
 /// the closed-form response in `forced`.
 pub fn galerkin_midspan_response(
-    system: &System<f64>,
+    system: &Closed<f64>,
     freq: f64,
     cable_damping: f64,
     sines: usize,
@@ -494,7 +494,7 @@ pub fn galerkin_midspan_response(
 /// |v(ξ)| / max|v| of the Galerkin mode nearest the root `s` (`sines` sine modes), for
 /// cross-checking mode shapes: the eigenvector of (S²M + S·C + K)·q = 0 by inverse iteration,
 /// expanded back into v(ξ) (Σ q_k sin(kπξ) plus the static shapes) and sampled on 1000 steps.
-pub fn galerkin_mode_ratio(system: &System<f64>, s: Complex<f64>, sines: usize, xi: f64) -> f64 {
+pub fn galerkin_mode_ratio(system: &Closed<f64>, s: Complex<f64>, sines: usize, xi: f64) -> f64 {
     type Z = nalgebra::Complex<f64>;
     let root = galerkin_roots(system, sines)
         .into_iter()
@@ -530,7 +530,7 @@ mod tests {
 
     #[test]
     fn bare_taut_cable_has_the_integer_roots() {
-        let sys = System::new(CableModel::Taut, Device::None, 0.3);
+        let sys = Closed::new(CableModel::Taut, Device::None, 0.3);
         let roots = galerkin_roots(&sys, 40);
         for n in 1..=5 {
             let r = roots
@@ -543,7 +543,7 @@ mod tests {
 
     #[test]
     fn bare_sagging_cable_has_irvines_root() {
-        let sys = System::new(CableModel::Sag { lambda2: 10.0 }, Device::None, 0.3);
+        let sys = Closed::new(CableModel::Sag { lambda2: 10.0 }, Device::None, 0.3);
         let roots = galerkin_roots(&sys, 80);
         let first = roots.iter().find(|z| z.im > 0.5).unwrap();
         assert!((first.im - 1.345125).abs() < 2e-6, "{first:?}");

@@ -8,7 +8,6 @@ pub mod complex;
 pub mod device;
 pub mod forced;
 pub mod galerkin;
-pub mod layout;
 pub mod limits;
 pub mod math;
 pub mod mr;
@@ -17,6 +16,7 @@ pub mod objective;
 pub mod physical;
 pub mod real;
 pub mod string_basis;
+pub mod system;
 
 pub use bare::{
     BareMode, Symmetry, bare_modes, beam_frequency, irvine_symmetric_root, main_krenk_zeta,
@@ -24,7 +24,7 @@ pub use bare::{
 };
 pub use beam::Ends;
 pub use characteristic::{
-    CableModel, CharValue, Characteristic, Dashpot, Param, System, Terms, sag_terms, sag_weights,
+    CableModel, CharValue, Characteristic, Closed, Dashpot, Param, Terms, sag_terms, sag_weights,
     taut_terms,
 };
 pub use complex::{Complex, scaled_sinh_cosh};
@@ -35,3 +35,4 @@ pub use physical::{
     viscous_coefficient_n_s_per_m,
 };
 pub use real::Real;
+pub use system::{Attached, System, SystemError};

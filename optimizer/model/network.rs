@@ -679,7 +679,7 @@ mod tests {
         assert!(!Network::viscous(0.5, None, Some(20.0)).carries_mass());
         let spectrum = |n: &Network| {
             let layout =
-                crate::model::layout::Layout::new(0.0, 0.0, vec![(0.3, n.clone())]).unwrap();
+                crate::model::system::System::new(0.0, 0.0, vec![(0.3, n.clone())]).unwrap();
             crate::roots::solve_modes(&layout, 3)
         };
         let roots = |sp: &crate::roots::Spectrum| -> Vec<Complex<f64>> {

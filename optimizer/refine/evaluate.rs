@@ -4,7 +4,7 @@
 
 use super::problem::{Coordinates, Design, Scenario};
 use crate::case::{Case, VarName};
-use crate::model::{Complex, DeviceParam, Param, System};
+use crate::model::{Closed, Complex, DeviceParam, Param};
 use crate::roots::{ContinuationOptions, Spectrum, follow_path, solve_modes};
 
 /// Why a design could not be evaluated.
@@ -34,7 +34,7 @@ pub enum EvalError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenarioValues {
     /// The system.
-    pub system: System<f64>,
+    pub system: Closed<f64>,
     /// Root of each listed mode.
     pub roots: Vec<Complex<f64>>,
     /// ζ of each listed mode.
@@ -46,7 +46,7 @@ pub struct ScenarioValues {
 }
 
 impl ScenarioValues {
-    fn new(system: System<f64>) -> Self {
+    fn new(system: Closed<f64>) -> Self {
         ScenarioValues {
             system,
             roots: Vec::new(),
@@ -113,7 +113,7 @@ fn param_of(var: VarName) -> Param {
 fn root_gradient(
     coords: &Coordinates,
     u: &[f64],
-    sys: &System<f64>,
+    sys: &Closed<f64>,
     scenario: &Scenario,
     index: usize,
     s: Complex<f64>,

@@ -21,10 +21,10 @@ use crate::case::system::{DeviceTemplate, ScenarioCable, layout_of};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
 use crate::model::forced::layout_motions;
-use crate::model::layout::Layout;
 pub use crate::model::limits::MAX_LIST_EVALUATIONS as MAX_EVALUATIONS;
 use crate::model::network::Network;
-use crate::model::{Complex, Dashpot, Device, DeviceKind, System, bare_modes};
+use crate::model::system::System;
+use crate::model::{Closed, Complex, Dashpot, Device, DeviceKind, bare_modes};
 use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::grid::{
@@ -92,7 +92,7 @@ pub struct LayoutProblem<'a> {
 #[derive(Clone, Debug)]
 pub struct ScenarioModes {
     /// The layout at this tension.
-    pub layout: Layout,
+    pub layout: System,
     /// Its verified spectrum.
     pub spectrum: Spectrum,
     /// ζ of the listed modes (None: not found).
@@ -290,7 +290,7 @@ impl<'a> LayoutProblem<'a> {
         values: &[Vec<f64>],
         s: usize,
         check_stable: bool,
-    ) -> Result<Layout, String> {
+    ) -> Result<System, String> {
         let sc = &self.scenarios[s];
         layout_of(&self.case.devices, values, &sc.cable, check_stable)
             .map_err(|p| format!("{}: {}", p.path, p.message))
@@ -464,20 +464,20 @@ impl<'a> LayoutProblem<'a> {
 }
 
 /// The sweep's screen of a layout's modes up to cable mode `modes` (every mode unverified):
-/// a device beside a dashpot ([`Layout::as_pair`]) by the one-device sweep's point solver on
+/// a device beside a dashpot ([`System::closed_form`]) by the one-device sweep's point solver on
 /// the pair's closed form, seeded from `bare` (the bare cable's modes 1..=N + 1, Im S);
 /// anything else, or a pair point the point solver cannot complete, by [`screen_modes`].
-pub fn screen(layout: &Layout, bare: &[f64], modes: usize) -> Spectrum {
+pub fn screen(layout: &System, bare: &[f64], modes: usize) -> Spectrum {
     layout
-        .as_pair()
-        .filter(|_| modes <= MAX_MODES && bare.len() > modes)
+        .closed_form()
+        .filter(|(c, _)| c.dashpot.is_some() && modes <= MAX_MODES && bare.len() > modes)
         .and_then(|(system, device)| point_spectrum(&system, device, bare, modes))
         .unwrap_or_else(|| screen_modes(layout, modes))
 }
 
 /// The point solver's modes of a pair as an unverified spectrum, `None` where it failed.
 fn point_spectrum(
-    system: &System<f64>,
+    system: &Closed<f64>,
     device: usize,
     bare: &[f64],
     modes: usize,

@@ -8,7 +8,7 @@ use super::evaluate::Evaluation;
 use super::problem::{Coordinates, Design, Scenario};
 use crate::case::{Case, MotionLimits};
 use crate::model::forced::{Antinode, device_stroke_by};
-use crate::model::{Complex, System};
+use crate::model::{Closed, Complex};
 
 /// A constraint value g = 1 − value/limit within this of 0 is active (and one above −this
 /// is met: the refinement converges onto the boundary from either side).
@@ -91,7 +91,7 @@ pub struct ModeAt<'a> {
     /// Its index.
     pub index: usize,
     /// The design's system in it.
-    pub system: &'a System<f64>,
+    pub system: &'a Closed<f64>,
     /// The cable mode.
     pub mode: usize,
     /// Its root S.

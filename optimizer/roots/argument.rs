@@ -203,11 +203,11 @@ pub fn count_in_bands(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{CableModel, Device, System};
+    use crate::model::{CableModel, Closed, Device};
 
     #[test]
     fn bare_taut_cable_has_one_root_per_unit_band() {
-        let sys = System::new(CableModel::Taut, Device::None, 0.3);
+        let sys = Closed::new(CableModel::Taut, Device::None, 0.3);
         let counts = count_in_bands(&sys, -2.0, 0.1, &[0.5, 1.5, 2.5, 3.5]);
         assert_eq!(counts, vec![Ok(1), Ok(1), Ok(1)]);
     }
@@ -227,15 +227,15 @@ mod tests {
 
     #[test]
     fn trivial_root_multiplicity_is_counted() {
-        let taut = System::new(CableModel::Taut, Device::None, 0.3);
+        let taut = Closed::new(CableModel::Taut, Device::None, 0.3);
         assert_eq!(count_in_circle(&taut, Complex::zero(), 0.1), Ok(1));
-        let sag = System::new(CableModel::Sag { lambda2: 2.0 }, Device::None, 0.3);
+        let sag = Closed::new(CableModel::Sag { lambda2: 2.0 }, Device::None, 0.3);
         assert_eq!(count_in_circle(&sag, Complex::zero(), 0.1), Ok(4));
     }
 
     #[test]
     fn tmd_adds_one_root_to_the_tuned_band() {
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Taut,
             Device::Tmd {
                 mass_ratio: 0.05,

@@ -3,7 +3,7 @@
 //! correction large enough to mean the iterate jumped to a neighbouring root.
 
 use super::newton::{Deflation, NewtonOptions, newton};
-use crate::model::{CableModel, Complex, DeviceParam, Param, System};
+use crate::model::{CableModel, Closed, Complex, DeviceParam, Param};
 
 /// Step control of a continuation.
 #[derive(Clone, Copy, Debug)]
@@ -78,7 +78,7 @@ const ALL_PARAMS: [Param; 7] = [
     Param::Device(DeviceParam::Stiffness),
 ];
 
-fn same_kind(a: &System<f64>, b: &System<f64>) -> bool {
+fn same_kind(a: &Closed<f64>, b: &Closed<f64>) -> bool {
     std::mem::discriminant(&a.device) == std::mem::discriminant(&b.device)
         && a.model.lambda2().is_finite() == b.model.lambda2().is_finite()
         && (a.model.lambda2().is_finite() || a.model == b.model)
@@ -88,8 +88,8 @@ fn same_kind(a: &System<f64>, b: &System<f64>) -> bool {
 
 /// Follows `root` of `start` along the straight parameter path to `end`.
 pub fn follow_path(
-    start: &System<f64>,
-    end: &System<f64>,
+    start: &Closed<f64>,
+    end: &Closed<f64>,
     root: Complex<f64>,
     options: &ContinuationOptions,
 ) -> Result<Branch, ContinuationError> {
@@ -168,7 +168,7 @@ pub fn follow_path(
 
 /// Follows `root` of `system` while one parameter moves to `to`.
 pub fn follow_param(
-    system: &System<f64>,
+    system: &Closed<f64>,
     param: Param,
     root: Complex<f64>,
     to: f64,
@@ -186,16 +186,16 @@ mod tests {
     use crate::model::{CableModel, Device};
     use crate::roots::newton::newton;
 
-    fn systems() -> Vec<System<f64>> {
+    fn systems() -> Vec<Closed<f64>> {
         let tmd = Device::Tmd {
             mass_ratio: 0.05,
             freq_ratio: 1.0,
             damping_ratio: 0.1,
         };
         vec![
-            System::new(CableModel::Taut, tmd, 0.5),
-            System::new(CableModel::Sag { lambda2: 1.0 }, tmd, 0.25),
-            System::new(
+            Closed::new(CableModel::Taut, tmd, 0.5),
+            Closed::new(CableModel::Sag { lambda2: 1.0 }, tmd, 0.25),
+            Closed::new(
                 CableModel::Sag { lambda2: 20.0 },
                 Device::Viscous { coef: 0.8 },
                 0.05,
@@ -203,7 +203,7 @@ mod tests {
         ]
     }
 
-    fn root_near(sys: &System<f64>, seed: Complex<f64>) -> Complex<f64> {
+    fn root_near(sys: &Closed<f64>, seed: Complex<f64>) -> Complex<f64> {
         // Keep Newton off the trivial root S = 0 (simple for (T), fourfold for (S)).
         let zero_multiplicity = if sys.model == CableModel::Taut { 1 } else { 4 };
         let deflation = Deflation {
@@ -268,7 +268,7 @@ mod tests {
     fn continuation_follows_a_branch_through_a_labelling_swap() {
         // Sweeping ν through the tuning, the amplitude-ratio label passes from one root of the
         // pair to the other; continuation keeps to the branch it started on.
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Taut,
             Device::Tmd {
                 mass_ratio: 0.05,

@@ -1,6 +1,6 @@
 //! Which root is "mode n": the amplitude-ratio rule of docs/model.md §5.
 
-use crate::model::layout::Layout;
+use crate::model::system::System;
 use crate::model::{Complex, Device};
 
 /// What a root is called.
@@ -63,7 +63,7 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// number up (and out of an objective's list). Such a root, strongly damped
 /// ([`LOCALISED_MIN_ZETA`]) and with the cable's largest displacement at that device
 /// ([`LOCALISED_MIN_PARTICIPATION`]), is the device's too.
-pub fn label_layout(layout: &Layout, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+pub fn label_layout(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
     let mut claims = Claims::new(roots.len(), real.len());
     for dev in layout.mass_devices() {
         claims.claim(dev.index, roots, real, |s| {
@@ -199,7 +199,7 @@ mod tests {
         use crate::model::network::Network;
         for eta in [1.0, 2.0] {
             let layout =
-                Layout::new(0.0, 0.0, vec![(0.02, Network::inerter(1.0, 1.0, eta))]).unwrap();
+                System::new(0.0, 0.0, vec![(0.02, Network::inerter(1.0, 1.0, eta))]).unwrap();
             let spectrum = crate::roots::solve_modes(&layout, 4);
             assert!(spectrum.verified);
             for n in 1..=4 {

@@ -1,6 +1,6 @@
 //! Newton's method on the characteristic function, deflated against known roots.
 
-use crate::model::{Characteristic, Complex, Real, System};
+use crate::model::{Characteristic, Closed, Complex, Real};
 
 /// Limits of one Newton solve.
 #[derive(Clone, Copy, Debug)]
@@ -126,10 +126,10 @@ fn clip_step<F: Real>(step: Complex<F>, length2: F, max_step: F) -> Complex<F> {
 /// Plain (undeflated) Newton on several seeds at once, iterated in lockstep so that the
 /// independent iterations overlap in the CPU's pipeline. `seeds[first..count]` are replaced by
 /// the last iterates; returns a bit mask of the converged ones and the total iterations. A
-/// chain stops unconverged where [`System::characteristic_unguarded`] gives no value.
+/// chain stops unconverged where [`Closed::characteristic_unguarded`] gives no value.
 #[allow(clippy::needless_range_loop)] // mirrors the WGSL kernel's slot loop
 pub fn newton_batch<F: Real, const M: usize>(
-    system: &System<F>,
+    system: &Closed<F>,
     seeds: &mut [Complex<F>; M],
     first: usize,
     count: usize,
@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn deflation_finds_a_second_root_from_the_same_seed() {
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Taut,
             Device::Tmd {
                 mass_ratio: 0.05,
@@ -213,7 +213,7 @@ mod tests {
         use crate::model::Ends;
         // ξ = 5: S_b = −ξ/(2π) ≈ −0.80, where a heavily damped TMD's real root can lie.
         let xi = 5.0;
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Beam {
                 xi,
                 ends: Ends::Clamped,

@@ -11,8 +11,8 @@ use super::label::{
     Label, Labelled, damping_ratio, label_beside_dashpot, label_layout, label_roots,
 };
 use super::newton::{Deflation, NewtonOptions, newton};
-use crate::model::layout::Layout;
-use crate::model::{CableModel, Characteristic, Complex, Device, System, bare_modes};
+use crate::model::system::System;
+use crate::model::{CableModel, Characteristic, Closed, Complex, Device, bare_modes};
 
 /// Right edge of the search rectangle, Re S. Passive systems have no roots with Re S > 0;
 /// the margin keeps undamped roots (Re S = 0) off the contour.
@@ -128,8 +128,8 @@ impl Spectrum {
     }
 }
 
-/// What the verified solver needs of a cable with its devices: one device ([`System`]) or
-/// several ([`Layout`]).
+/// What the verified solver needs of a cable with its devices: one device ([`Closed`]) or
+/// several ([`System`]).
 pub trait Modal: Characteristic<f64> {
     /// The order of the trivial root S = 0 of the characteristic function.
     fn zero_multiplicity(&self) -> u32;
@@ -147,9 +147,9 @@ pub trait Modal: Characteristic<f64> {
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64>;
 }
 
-impl Modal for System<f64> {
+impl Modal for Closed<f64> {
     fn zero_multiplicity(&self) -> u32 {
-        System::zero_multiplicity(self)
+        Closed::zero_multiplicity(self)
     }
     fn own_roots(&self) -> Vec<Complex<f64>> {
         self.device.own_roots()
@@ -176,15 +176,15 @@ impl Modal for System<f64> {
     }
 }
 
-impl Modal for Layout {
+impl Modal for System {
     fn zero_multiplicity(&self) -> u32 {
-        Layout::zero_multiplicity(self)
+        System::zero_multiplicity(self)
     }
     fn own_roots(&self) -> Vec<Complex<f64>> {
-        Layout::own_roots(self)
+        System::own_roots(self)
     }
     fn far_field_radius(&self) -> f64 {
-        Layout::far_field_radius(self).min(MAX_FAR_FIELD)
+        System::far_field_radius(self).min(MAX_FAR_FIELD)
     }
     fn static_coupled_frequency(&self) -> Option<f64> {
         None
@@ -197,11 +197,11 @@ impl Modal for Layout {
     }
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
         match device {
-            Some(i) => Layout::amplitude_ratio(self, i, s),
+            Some(i) => System::amplitude_ratio(self, i, s),
             None => self
                 .mass_devices()
                 .iter()
-                .filter_map(|d| Layout::amplitude_ratio(self, d.index, s))
+                .filter_map(|d| System::amplitude_ratio(self, d.index, s))
                 .reduce(f64::max),
         }
     }
@@ -402,7 +402,7 @@ impl<'a, M: Modal> Solver<'a, M> {
 /// The TMD's frequency on the cable's static stiffness at the device, T/(L·r1·r2) (a taut
 /// cable): ν/√(1 + μπ²ν²·r1·r2). A heavy TMD's lowest root sits near it, far below its own
 /// root and the first cable mode (μ = 10 at mid-span: 0.197 against the exact 0.1945).
-fn static_coupled_frequency(system: &System<f64>) -> Option<f64> {
+fn static_coupled_frequency(system: &Closed<f64>) -> Option<f64> {
     let Device::Tmd {
         mass_ratio,
         freq_ratio,
@@ -427,7 +427,7 @@ fn nearest_own_scale(system: &impl Modal) -> f64 {
         .fold(1.0, f64::min)
 }
 
-/// Multiplicity of S = 0 ([`System::zero_multiplicity`]) and a radius around it with no other
+/// Multiplicity of S = 0 ([`Closed::zero_multiplicity`]) and a radius around it with no other
 /// root: the radius starts at a fifth of the nearest of the device's own roots, its static
 /// coupled frequency and 1, and shrinks until the circle counts exactly the trivial root (a
 /// root close to S = 0, the slow relaxation of a stiff dashpot or a heavy TMD's lowest mode,

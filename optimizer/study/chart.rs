@@ -13,9 +13,9 @@
 //! optimum's ζ_n/r1 against λ² on a finer λ² list.
 
 use crate::case::VarName;
-use crate::model::layout::Layout;
 use crate::model::network::Network;
-use crate::model::{CableModel, Device, DeviceKind, Ends, Objective, System, bare_modes};
+use crate::model::system::System;
+use crate::model::{CableModel, Closed, Device, DeviceKind, Ends, Objective, bare_modes};
 use crate::numerics::golden_section_max;
 use crate::refine::problem::{Coordinates, scenarios};
 use crate::refine::trust_region::{Quiet, refine};
@@ -283,7 +283,7 @@ fn verified_tmd(
     damping_ratio: f64,
     mode: usize,
 ) -> (f64, f64, f64, bool) {
-    let system = System::new(
+    let system = Closed::new(
         model,
         Device::Tmd {
             mass_ratio,
@@ -551,12 +551,12 @@ fn viscous_zeta(
 ) -> (f64, bool) {
     let spectrum = match support {
         None => solve_modes(
-            &System::new(model, Device::Viscous { coef }, position),
+            &Closed::new(model, Device::Viscous { coef }, position),
             mode,
         ),
         Some(k) => {
             let network = Network::viscous(coef, None, Some(k));
-            match Layout::new(model.lambda2(), 0.0, vec![(position, network)]) {
+            match System::new(model.lambda2(), 0.0, vec![(position, network)]) {
                 Ok(layout) => solve_modes(&layout, mode),
                 Err(_) => return (f64::NAN, false),
             }

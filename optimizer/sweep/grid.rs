@@ -275,7 +275,7 @@ impl Grid {
 
     /// The same grid with a grounded dashpot beside the device on each first-slot cable
     /// (`None`: none on that cable). String and sagging cable without intrinsic damping, each
-    /// dashpot [`Dashpot::is_valid`] ([`crate::model::System::with_dashpot`]).
+    /// dashpot [`Dashpot::is_valid`] ([`crate::model::Closed::with_dashpot`]).
     pub fn with_dashpots(mut self, dashpots: Vec<Option<Dashpot<f64>>>) -> Self {
         let dashpots = self.per_cable(dashpots, Option::is_some);
         for (i, d) in dashpots.iter().enumerate() {

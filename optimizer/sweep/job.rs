@@ -6,7 +6,7 @@ use super::grid::{
     AXES, Grid, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
 };
 use super::point::MAX_MODES;
-use crate::model::{Device, DeviceKind, Objective, ObjectiveKind, Real, System, bare_modes};
+use crate::model::{Closed, Device, DeviceKind, Objective, ObjectiveKind, Real, bare_modes};
 
 /// How a flat index becomes a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -133,7 +133,7 @@ impl SweepJob {
 
     /// The system at a point, in float type `F`.
     #[inline]
-    pub fn system<F: Real>(&self, digits: &[usize; AXES]) -> System<F> {
+    pub fn system<F: Real>(&self, digits: &[usize; AXES]) -> Closed<F> {
         let v = |s: usize| F::from_f64(self.grid.values(s)[digits[s]]);
         let device = match self.grid.device {
             DeviceKind::Tmd => Device::Tmd {
@@ -152,7 +152,7 @@ impl SweepJob {
             },
         };
         let cable = digits[SLOT_LAMBDA2];
-        let system = System::new(
+        let system = Closed::new(
             self.grid.cable_model(cable).cast(),
             device,
             v(SLOT_POSITION),

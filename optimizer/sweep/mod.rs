@@ -17,7 +17,7 @@ pub use job::{Sampling, SweepJob};
 pub use point::MAX_MODES;
 pub use reduce::Reduction;
 
-use crate::model::System;
+use crate::model::Closed;
 use crate::roots::{Spectrum, solve_modes};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -97,7 +97,7 @@ fn verify_top(job: &SweepJob, entries: &[(f64, u64)]) -> Vec<TopPoint> {
         .par_iter()
         .map(|&(backend_objective, index)| {
             let digits = job.digits(index);
-            let system: System<f64> = job.system(&digits);
+            let system: Closed<f64> = job.system(&digits);
             let spectrum = solve_modes(&system, job.modes);
             let (zeta, freq) = modal_values(&spectrum, job.modes, system.device.has_damper_mode());
             TopPoint {

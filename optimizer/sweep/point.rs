@@ -11,7 +11,7 @@
 // Index loops over fixed-size root arrays mirror the WGSL kernel line by line.
 #![allow(clippy::needless_range_loop)]
 
-use crate::model::{CableModel, Complex, Device, Ends, Objective, ObjectiveKind, Real, System};
+use crate::model::{CableModel, Closed, Complex, Device, Ends, Objective, ObjectiveKind, Real};
 use crate::roots::newton::{Deflation, NewtonOptions, newton, newton_batch};
 
 /// Most cable modes a sweep reports ([`crate::model::limits::MAX_SWEEP_MODES`]).
@@ -123,7 +123,7 @@ pub struct PointRoots<F> {
 
 /// Multiplicity of S = 0 as a root of (T), the scaled (S) or the beam's F, for TMD and dashpot
 /// devices.
-pub fn zero_multiplicity<F: Real>(system: &System<F>) -> u32 {
+pub fn zero_multiplicity<F: Real>(system: &Closed<F>) -> u32 {
     if system.intrinsic != F::ZERO {
         return system.zero_multiplicity();
     }
@@ -146,7 +146,7 @@ pub fn damper_seed<F: Real>(device: &Device<F>) -> Complex<F> {
 /// near S = jω_n the cable terms are t_D ≈ t_D'(jω_n)(S − jω_n) and t_N ≈ t_N(jω_n), so
 /// F ≈ D(S)(S − jω_n) + κ·N(S) with κ = t_N/t_D', a cubic whose two upper roots are the pair.
 /// Returns the pair (lower Im first), or `None` when the local model degenerates.
-pub fn pair_seeds<F: Real>(system: &System<F>, omega: F) -> Option<(Complex<F>, Complex<F>)> {
+pub fn pair_seeds<F: Real>(system: &Closed<F>, omega: F) -> Option<(Complex<F>, Complex<F>)> {
     let Device::Tmd {
         mass_ratio,
         freq_ratio,
@@ -266,7 +266,7 @@ fn far_field_candidate<F: Real>(device: &Device<F>) -> Option<Complex<F>> {
 /// κ = 2π²·n·a·ξ (ζ/a = κ/(1 + κ²), docs/model.md §8): first order in ξ it is the same −n·a·κ as
 /// the device's formula, and for a stiff dashpot it goes to the pinned span's jn(1 + a),
 /// where first order would run off.
-pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<F>]) {
+pub fn taut_first_order_seeds<F: Real>(system: &Closed<F>, seeds: &mut [Complex<F>]) {
     let (s1, c1) = (F::PI * system.position).sin_cos();
     let (mut prev, mut cur) = (F::ZERO, s1);
     let (coef, near) = system.dashpot.map_or((F::ZERO, F::ZERO), |d| {
@@ -299,7 +299,7 @@ pub fn taut_first_order_seeds<F: Real>(system: &System<F>, seeds: &mut [Complex<
 /// string inward by δ = 1/ξ at each end and add the boundary layer:
 /// φ_n ≈ sin(k(x − δ)) + kδ·e^{−ξx} near x = 0 (k = nπ/(1 − 2δ), M ≈ (1 − 2δ)/2), and its
 /// mirror image near x = 1. Seeds only: a poor one costs iterations, not accuracy.
-pub fn beam_first_order_seeds<F: Real>(system: &System<F>, bare: &[F], seeds: &mut [Complex<F>]) {
+pub fn beam_first_order_seeds<F: Real>(system: &Closed<F>, bare: &[F], seeds: &mut [Complex<F>]) {
     let Some((xi, ends)) = system.model.bending() else {
         return;
     };
@@ -349,7 +349,7 @@ pub struct Warm<'a, F> {
 /// points' roots when the point follows its neighbours on the fastest axis. A warm solve that
 /// fails is repeated from the cold seeds.
 pub fn solve_point<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     bare: &[F],
     modes: usize,
     warm: Option<Warm<'_, F>>,
@@ -369,7 +369,7 @@ pub fn solve_point<F: Real>(
 /// or the cold seed (TMD root for k = 0, bare mode k otherwise).
 #[inline(always)]
 fn seed_of<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     bare: &[F],
     k: usize,
     warm: Option<Warm<'_, F>>,
@@ -398,7 +398,7 @@ fn seed_of<F: Real>(
 }
 
 fn solve_point_from<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     bare: &[F],
     modes: usize,
     warm: Option<Warm<'_, F>>,
@@ -527,7 +527,7 @@ type AcceptRoot<'a, F> = dyn Fn(Complex<F>, &[Complex<F>]) -> bool + 'a;
 /// other roots span (it takes its place among the cable modes), is real (over-damped), or has
 /// the largest |β| of all (it is the damper mode the others lack).
 fn complete_heavy_tmd<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     found: &mut [Complex<F>; MAX_ROOTS],
     n_found: &mut usize,
     out: &mut PointRoots<F>,
@@ -615,7 +615,7 @@ fn complete_heavy_tmd<F: Real>(
 /// near the slow root), each sign change refined by bisection-safeguarded Newton and added as
 /// an over-damped root.
 fn scan_real_axis<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     nu: F,
     eta: F,
     found: &mut [Complex<F>; MAX_ROOTS],
@@ -700,7 +700,7 @@ pub struct PointModes<F> {
 
 /// Labels the roots of one point by the amplitude-ratio rule (docs/model.md §5).
 pub fn label_point<F: Real>(
-    system: &System<F>,
+    system: &Closed<F>,
     roots: &PointRoots<F>,
     modes: usize,
 ) -> PointModes<F> {

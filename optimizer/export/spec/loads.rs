@@ -3,7 +3,7 @@
 //! docs/model.md §7), and the forced response (docs/model.md §6).
 
 use super::{Context, ForcedSpec, Loads, ModeLoad, MrScenario, MrSpec};
-use crate::model::System;
+use crate::model::Closed;
 use crate::model::forced::{device_participation, first_mode_response, relative_motion};
 use crate::roots::Spectrum;
 use std::f64::consts::PI;
@@ -125,7 +125,7 @@ pub(super) fn forced_response(ctx: &Context) -> ForcedSpec {
 /// Loads of cable mode `mode` of `sys` at antinode amplitude `amplitude`.
 #[allow(clippy::too_many_arguments)]
 fn mode_load(
-    sys: &System<f64>,
+    sys: &Closed<f64>,
     spectrum: &Spectrum,
     mode: usize,
     amplitude: f64,

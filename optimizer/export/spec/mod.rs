@@ -13,7 +13,7 @@ pub use modes::{listed_zetas, target_zetas};
 
 use super::result::{BendingDoc, physical};
 use crate::case::{Case, VarName};
-use crate::model::{CableModel, CableProperties, System, bare_modes};
+use crate::model::{CableModel, CableProperties, Closed, bare_modes};
 use crate::refine::{Design, Scenario, motion, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
@@ -402,7 +402,7 @@ struct Context<'a> {
     cable: CableProperties,
     scens: Vec<Scenario>,
     nominal: usize,
-    systems: Vec<System<f64>>,
+    systems: Vec<Closed<f64>>,
     spectra: Vec<Spectrum>,
 }
 
@@ -414,7 +414,7 @@ impl<'a> Context<'a> {
             .ok_or_else(|| SpecError::NotPhysical(case.name.clone()))?;
         let scens = scenarios(case);
         let nominal = nominal_scenario(&scens);
-        let systems: Vec<System<f64>> = scens
+        let systems: Vec<Closed<f64>> = scens
             .iter()
             .enumerate()
             .map(|(i, sc)| design.system(sc, i))

@@ -45,8 +45,8 @@ fn one_device_layout_motions_are_the_one_device_mode_shapes() {
         all.flat_map(|c| [(c.clone(), 0.0), (c, 0.05)])
     {
         let model = CableModel::with_bending(lambda2, bending).unwrap();
-        let sys = System::new(model, device, position).with_intrinsic(c_bar);
-        let mut layout = Layout::new(lambda2, c_bar, vec![(position, network)]).unwrap();
+        let sys = Closed::new(model, device, position).with_intrinsic(c_bar);
+        let mut layout = System::new(lambda2, c_bar, vec![(position, network)]).unwrap();
         if let Some((xi, ends)) = bending {
             layout = layout.with_bending(xi, ends).unwrap();
         }
@@ -137,7 +137,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                 _ => unreachable!("drawn above"),
             })
             .collect();
-        let layout = Layout::new(lambda2, 0.0, networks).unwrap();
+        let layout = System::new(lambda2, 0.0, networks).unwrap();
         let spectrum = crate::roots::solve_modes(&layout, 6);
         for n in 1..=6 {
             let Some(s) = spectrum.cable(n).and_then(|m| m.s) else {
@@ -174,7 +174,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
             .collect();
         if p == 1 {
             let (r, device) = devices[0];
-            let sys = System::new(CableModel::with_bending(lambda2, None).unwrap(), device, r);
+            let sys = Closed::new(CableModel::with_bending(lambda2, None).unwrap(), device, r);
             for &s in &roots {
                 let m = layout_motions(&layout, s)[0];
                 let want = device_participation(&sys, s);
@@ -287,7 +287,7 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
     // ξ = 60 with intrinsic damping c̄ = 0.05 (κ² = π²(S² + c̄S) in both).
     for (xi, c_bar) in [(20.0, 0.0), (60.0, 0.0), (60.0, 0.05)] {
         for set in &sets {
-            let layout = Layout::new(0.0, c_bar, set.clone())
+            let layout = System::new(0.0, c_bar, set.clone())
                 .unwrap()
                 .with_bending(xi, Ends::Hinged)
                 .unwrap();
@@ -381,8 +381,8 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
     }
 }
 
-fn tmd(position: f64) -> System<f64> {
-    System::new(
+fn tmd(position: f64) -> Closed<f64> {
+    Closed::new(
         CableModel::Taut,
         Device::Tmd {
             mass_ratio: 0.02,
@@ -403,7 +403,7 @@ fn the_beam_s_free_field_by_lu_is_its_smallest_singular_vector() {
         (80.0, Ends::Hinged, 0.05),
         (400.0, Ends::Clamped, 0.5),
     ] {
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Beam { xi, ends },
             Device::Tmd {
                 mass_ratio: 0.02,
@@ -444,12 +444,12 @@ fn the_beam_s_free_field_by_lu_is_its_smallest_singular_vector() {
 fn static_limit_is_f_l2_over_8t() {
     // At ω/ω0 = 1e-3 the dynamic correction is of order 1e-6 relative.
     for model in [CableModel::Taut, CableModel::Sag { lambda2: 1e-9 }] {
-        let sys = System::new(model, Device::None, 0.3);
+        let sys = Closed::new(model, Device::None, 0.3);
         let v = midspan_response(&sys, 1e-3, 0.0);
         assert!((v.re - 0.125).abs() < 1e-6 && v.im.abs() < 1e-9, "{v:?}");
     }
     // Sag stiffens the cable against a uniform load: λ² → ∞ leaves almost nothing.
-    let stiff = System::new(CableModel::Sag { lambda2: 1e6 }, Device::None, 0.3);
+    let stiff = Closed::new(CableModel::Sag { lambda2: 1e6 }, Device::None, 0.3);
     assert!(midspan_response(&stiff, 1e-3, 0.0).abs() < 1e-4);
 }
 
@@ -477,7 +477,7 @@ fn mode_shapes_agree_with_the_galerkin_eigenvectors_at_the_device() {
     // v(r1)/max|v| of a sagging cable's first mode with a TMD, against the Galerkin model's
     // eigenvector (independent discretisation).
     use crate::roots::solve_modes;
-    let sys = System::new(
+    let sys = Closed::new(
         CableModel::Sag { lambda2: 5.0 },
         Device::Tmd {
             mass_ratio: 0.02,
@@ -502,7 +502,7 @@ fn response_agrees_with_the_galerkin_model() {
     // Complex mid-span response across the first two modes' band, TMD on a sagging cable
     // and dashpot on a taut one, against the independent Galerkin discretisation.
     let systems = [
-        System::new(
+        Closed::new(
             CableModel::Sag { lambda2: 3.0 },
             Device::Tmd {
                 mass_ratio: 0.03,
@@ -511,7 +511,7 @@ fn response_agrees_with_the_galerkin_model() {
             },
             0.35,
         ),
-        System::new(CableModel::Taut, Device::Viscous { coef: 0.8 }, 0.05),
+        Closed::new(CableModel::Taut, Device::Viscous { coef: 0.8 }, 0.05),
     ];
     for sys in &systems {
         for i in 1..=60 {
@@ -526,7 +526,7 @@ fn response_agrees_with_the_galerkin_model() {
 
 #[test]
 fn mode_shape_of_a_bare_mode_is_a_sine() {
-    let sys = System::new(CableModel::Taut, Device::None, 0.3);
+    let sys = Closed::new(CableModel::Taut, Device::None, 0.3);
     let shape = mode_shape(&sys, C::new(0.0, 2.0), 100);
     for (i, v) in shape.iter().enumerate() {
         let expect = (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin().abs();

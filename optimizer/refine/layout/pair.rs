@@ -13,7 +13,7 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
-fn pair_params(system: &System<f64>) -> [f64; PAIR_PARAMS] {
+fn pair_params(system: &Closed<f64>) -> [f64; PAIR_PARAMS] {
     let d = system.dashpot.expect("a pair has its dashpot");
     let (mu, nu, eta, xi) = match system.device {
         Device::Tmd {
@@ -22,7 +22,7 @@ fn pair_params(system: &System<f64>) -> [f64; PAIR_PARAMS] {
             damping_ratio,
         } => (mass_ratio, freq_ratio, damping_ratio, 0.0),
         Device::Viscous { coef } => (0.0, 0.0, 0.0, coef),
-        _ => unreachable!("Layout::as_pair gives a TMD or a dashpot"),
+        _ => unreachable!("a pair's closed form has a TMD or a dashpot"),
     };
     [system.position, mu, nu, eta, xi, d.position, d.coef]
 }
@@ -42,7 +42,7 @@ pub struct PairJobs {
 }
 
 /// The problem as [`PairJobs`], or why it cannot run on the GPU kernels: every scenario's
-/// layout must be a TMD or a dashpot beside a plain dashpot ([`Layout::as_pair`]), each free
+/// layout must be a TMD or a dashpot beside a plain dashpot ([`System::closed_form`]), each free
 /// parameter must move one parameter of the pair alone (checked on the grid's corners and
 /// sixteen of its points), the objective must rank by damping, and no stroke or force limit
 /// may be given (the kernels compute no mode shapes).
@@ -122,7 +122,8 @@ fn params_at(
     s: usize,
 ) -> Result<([f64; PAIR_PARAMS], DeviceKind, usize), String> {
     let layout = problem.layout(&problem.values(u), s, false)?;
-    let (system, device) = layout.as_pair().ok_or_else(|| {
+    let beside = layout.closed_form().filter(|(c, _)| c.dashpot.is_some());
+    let (system, device) = beside.ok_or_else(|| {
         "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither"
             .to_string()
     })?;

@@ -13,7 +13,7 @@ use super::{
     tmd_point,
 };
 use crate::model::forced::{Response, first_mode_response, peaks};
-use crate::model::{CableModel, Device, DeviceKind, System, bare_modes};
+use crate::model::{CableModel, Closed, Device, DeviceKind, bare_modes};
 
 const TMD: DeviceKind = DeviceKind::Tmd;
 const LAMBDA2: f64 = 0.012;
@@ -316,7 +316,7 @@ fn damper_damping(study: &mut Study) -> Result<(), String> {
 }
 
 /// The mid-span TMD of §6.5 (μ = 0.02, η = 0.1, λ² = 0.012) tuned to ω_c1 × `tuning`.
-fn section_6_5_system(tuning: f64) -> System<f64> {
+fn section_6_5_system(tuning: f64) -> Closed<f64> {
     system_of(
         TMD,
         &base(LAMBDA2, 0.5, MU, tuning * fundamental(LAMBDA2), ETA),
@@ -327,10 +327,10 @@ fn section_6_5_system(tuning: f64) -> System<f64> {
 fn section_6_5(study: &mut Study) {
     let started = std::time::Instant::now();
     let with = section_6_5_system(1.0);
-    let bare = System::new(CableModel::from_lambda2(LAMBDA2), Device::None, 0.5);
+    let bare = Closed::new(CableModel::from_lambda2(LAMBDA2), Device::None, 0.5);
     let wc1 = fundamental(LAMBDA2);
     let x = spaced(0.5, 3.5, 1201, false);
-    let curve = |s: &System<f64>| -> Vec<f64> {
+    let curve = |s: &Closed<f64>| -> Vec<f64> {
         x.iter()
             .map(|&w| s.midspan(w * wc1, CABLE_DAMPING).abs())
             .collect()
@@ -399,7 +399,7 @@ fn section_6_5(study: &mut Study) {
         best,
         "Den Hartog's 1/(1 + r_m) = 0.98 for a single mode",
     );
-    let third = |s: &System<f64>| {
+    let third = |s: &Closed<f64>| {
         peaks(s, CABLE_DAMPING, 2.5 * wc1, 3.5 * wc1)
             .iter()
             .map(|p| p.amplitude)

@@ -14,7 +14,7 @@ use super::{
 use crate::model::DeviceKind;
 use crate::model::forced::{Response, first_mode_response};
 use crate::model::physical::{PhysicalTmd, viscous_coefficient_n_s_per_m};
-use crate::model::{CableModel, Device, System};
+use crate::model::{CableModel, Closed, Device};
 use rayon::prelude::*;
 
 /// The four cables: (λ², tension in N).
@@ -286,8 +286,8 @@ fn design(
 }
 
 /// A viscous damper of coefficient ξ_v at r1 on the cable of λ².
-fn viscous_system(lambda2: f64, r1: f64, coef: f64) -> System<f64> {
-    System::new(
+fn viscous_system(lambda2: f64, r1: f64, coef: f64) -> Closed<f64> {
+    Closed::new(
         CableModel::from_lambda2(lambda2),
         Device::Viscous { coef },
         r1,
@@ -298,7 +298,7 @@ fn viscous_system(lambda2: f64, r1: f64, coef: f64) -> System<f64> {
 /// quarter-point TMD and of the viscous damper at r1 = 0.05.
 fn table_8_1(study: &mut Study) {
     let started = std::time::Instant::now();
-    let reduction = |s: &System<f64>| first_mode_response(s, CABLE_DAMPING).peak_ratio;
+    let reduction = |s: &Closed<f64>| first_mode_response(s, CABLE_DAMPING).peak_ratio;
     let tmd = |l2: f64, r1: f64, tuning: f64, eta: f64| {
         system_of(
             DeviceKind::Tmd,
@@ -382,12 +382,12 @@ fn table_8_1(study: &mut Study) {
     // Fig. 8-6: the transfer functions behind Table 8-1's first rows (λ² = 0.012).
     let wc1 = fundamental(0.012);
     let x = spaced(0.5, 3.0, 1001, false);
-    let curve = |s: &System<f64>| -> Vec<f64> {
+    let curve = |s: &Closed<f64>| -> Vec<f64> {
         x.iter()
             .map(|&w| s.midspan(w * wc1, CABLE_DAMPING).abs().log10())
             .collect()
     };
-    let bare = System::new(CableModel::from_lambda2(0.012), Device::None, 0.5);
+    let bare = Closed::new(CableModel::from_lambda2(0.012), Device::None, 0.5);
     let viscous = viscous_system(0.012, 0.05, 1.05);
     for (sub, place, with) in [
         ("a", "mid-span", tmd(0.012, 0.5, 0.96, 0.15)),

@@ -18,7 +18,7 @@ pub mod chapter5;
 pub mod chapter7;
 pub mod chapter8;
 
-use crate::model::{CableModel, Complex, Device, DeviceKind, Objective, System};
+use crate::model::{CableModel, Closed, Complex, Device, DeviceKind, Objective};
 use crate::numerics::golden_section_max;
 use crate::roots::solve_modes;
 use crate::sweep::grid::{AXES, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO};
@@ -43,7 +43,7 @@ pub fn viscous_point(lambda2: f64, r1: f64, coef: f64) -> Point {
 }
 
 /// The system of a design point.
-pub fn system_of(device: DeviceKind, p: &Point) -> System<f64> {
+pub fn system_of(device: DeviceKind, p: &Point) -> Closed<f64> {
     let device = match device {
         DeviceKind::Tmd => Device::Tmd {
             mass_ratio: p[SLOT_MASS_RATIO],
@@ -54,7 +54,7 @@ pub fn system_of(device: DeviceKind, p: &Point) -> System<f64> {
             coef: p[SLOT_DAMPING],
         },
     };
-    System::new(CableModel::from_lambda2(p[SLOT_LAMBDA2]), device, p[1])
+    Closed::new(CableModel::from_lambda2(p[SLOT_LAMBDA2]), device, p[1])
 }
 
 /// `n` values from `lo` to `hi`, evenly spaced (or evenly in log when `log`).

@@ -15,8 +15,8 @@ fn bare(model: &CableModel<f64>, modes: usize) -> Vec<f64> {
 /// solver's on `layout`, the same devices in the transfer-matrix form; returns the
 /// point's modes and that spectrum.
 fn assert_point_matches_layout(
-    sys: &System<f64>,
-    layout: &crate::model::layout::Layout,
+    sys: &Closed<f64>,
+    layout: &crate::model::system::System,
     bare: &[f64],
     modes: usize,
 ) -> (PointModes<f64>, crate::roots::Spectrum) {
@@ -42,7 +42,7 @@ fn assert_point_matches_layout(
 /// Asserts that the point solver's modes of `sys` are complete and agree with the
 /// verified solver's, cable modes and the damper mode, within `tol`. Returns the damper
 /// mode's ζ.
-fn assert_agrees_with_verified(sys: &System<f64>, bare: &[f64], modes: usize, tol: f64) -> f64 {
+fn assert_agrees_with_verified(sys: &Closed<f64>, bare: &[f64], modes: usize, tol: f64) -> f64 {
     let roots = solve_point(sys, bare, modes, None, &point_options());
     let got = label_point(sys, &roots, modes);
     let reference = solve_modes(sys, modes);
@@ -77,7 +77,7 @@ fn a_tmd_tuned_beside_an_even_mode_leaves_no_mode_missing() {
     // and at r1 = 0.25 tunings 5.3–6.1 lose a mode (the sweep's best points are
     // re-verified in any case).
     for nu in [5.6, 6.0, 6.95, 7.5, 7.9, 8.4, 8.9] {
-        let sys = System::new(
+        let sys = Closed::new(
             CableModel::Taut,
             Device::Tmd {
                 mass_ratio: 0.05,
@@ -120,7 +120,7 @@ fn point_solver_agrees_with_the_verified_solver() {
                         freq_ratio: nu,
                         damping_ratio: eta,
                     };
-                    let sys = System::new(model, dev, r1);
+                    let sys = Closed::new(model, dev, r1);
                     assert_agrees_with_verified(&sys, &b, modes, 1e-9);
                     checked += 1;
                 }
@@ -132,13 +132,13 @@ fn point_solver_agrees_with_the_verified_solver() {
 
 /// A TMD beside an anchorage dashpot (and a dashpot at the far end beside one at the
 /// anchorage): the point solver on the pair's closed form against the verified solver on
-/// the several-device transfer-matrix function of the same layout (model::layout), an
+/// the several-device transfer-matrix function of the same layout (model::system), an
 /// independent form of F, with its own labels.
 #[test]
 fn pair_points_agree_with_the_verified_layout_solver() {
     use crate::model::Dashpot;
-    use crate::model::layout::Layout;
     use crate::model::network::Network;
+    use crate::model::system::System;
     let modes = 5;
     let mut checked = 0;
     for &lambda2 in &[0.0, 0.8, 4.0] {
@@ -159,8 +159,8 @@ fn pair_points_agree_with_the_verified_layout_solver() {
                         freq_ratio: nu,
                         damping_ratio: eta,
                     };
-                    let sys = System::new(model, dev, r1).with_dashpot(dashpot).unwrap();
-                    let layout = Layout::new(
+                    let sys = Closed::new(model, dev, r1).with_dashpot(dashpot).unwrap();
+                    let layout = System::new(
                         lambda2,
                         0.0,
                         vec![(r1, Network::tmd(mu, nu, eta)), (rv, Network::Dashpot(xi))],
@@ -183,10 +183,10 @@ fn pair_points_agree_with_the_verified_layout_solver() {
                 position: 0.02,
                 coef: xi2,
             };
-            let sys = System::new(model, Device::Viscous { coef: xi1 }, r1)
+            let sys = Closed::new(model, Device::Viscous { coef: xi1 }, r1)
                 .with_dashpot(dashpot)
                 .unwrap();
-            let layout = Layout::new(
+            let layout = System::new(
                 lambda2,
                 0.0,
                 vec![(r1, Network::Dashpot(xi1)), (0.02, Network::Dashpot(xi2))],
@@ -204,8 +204,8 @@ fn pair_points_agree_with_the_verified_layout_solver() {
 /// transfer-matrix function of the network, both ends, soft and stiff supports.
 #[test]
 fn supported_viscous_points_agree_with_the_verified_layout_solver() {
-    use crate::model::layout::Layout;
     use crate::model::network::Network;
+    use crate::model::system::System;
     let modes = 5;
     for &lambda2 in &[0.0, 1.5] {
         let model = CableModel::from_lambda2(lambda2);
@@ -216,7 +216,7 @@ fn supported_viscous_points_agree_with_the_verified_layout_solver() {
             (0.05, 0.4, 1e4),
             (0.97, 2.0, 20.0),
         ] {
-            let sys = System::new(
+            let sys = Closed::new(
                 model,
                 Device::SupportedViscous {
                     coef: xi,
@@ -224,7 +224,7 @@ fn supported_viscous_points_agree_with_the_verified_layout_solver() {
                 },
                 r1,
             );
-            let layout = Layout::new(
+            let layout = System::new(
                 lambda2,
                 0.0,
                 vec![(r1, Network::viscous(xi, None, Some(k)))],
@@ -281,7 +281,7 @@ fn a_heavy_tmd_whose_damper_seed_fails_is_completed_not_failed() {
             freq_ratio: nu,
             damping_ratio: eta,
         };
-        let sys = System::new(model, dev, r1);
+        let sys = Closed::new(model, dev, r1);
         let damper_zeta = assert_agrees_with_verified(&sys, &b, modes, 1e-9);
         assert!(damper_zeta > 0.9, "{damper_zeta}");
     }
@@ -306,7 +306,7 @@ fn beam_points_agree_with_the_verified_solver_down_to_xi_5() {
                             freq_ratio: nu,
                             damping_ratio: eta,
                         };
-                        let sys = System::new(model, dev, r1);
+                        let sys = Closed::new(model, dev, r1);
                         assert_agrees_with_verified(&sys, &b, modes, 1e-8);
                         checked += 1;
                     }
@@ -325,7 +325,7 @@ fn warm_start_gives_the_same_modes_in_fewer_iterations() {
         let b = bare(&model, modes);
         let opts = point_options();
         let at = |eta: f64| {
-            System::new(
+            Closed::new(
                 model,
                 Device::Tmd {
                     mass_ratio: 0.02,
@@ -363,7 +363,7 @@ fn warm_start_gives_the_same_modes_in_fewer_iterations() {
 fn viscous_points_have_no_damper_mode() {
     let modes = 3;
     let b = bare(&CableModel::Taut, modes);
-    let sys = System::new(CableModel::Taut, Device::Viscous { coef: 2.5 }, 0.02);
+    let sys = Closed::new(CableModel::Taut, Device::Viscous { coef: 2.5 }, 0.02);
     let roots = solve_point(&sys, &b, modes, None, &point_options());
     let got = label_point(&sys, &roots, modes);
     assert_eq!(got.status, STATUS_OK);

@@ -1,6 +1,9 @@
-//! Several linear devices on one cable, and intrinsic cable damping: the transfer-matrix
-//! characteristic function of docs/model.md §9, for the taut and the sagging cable; with bending
-//! stiffness (the tensioned beam of §10) in `layout/beam.rs`, through the same [`Layout`].
+//! The one system: a cable (the string, the sagging cable or the tensioned beam, with or
+//! without intrinsic damping) and the linear devices placed on it. Its characteristic function
+//! is the transfer-matrix function of docs/model.md §9, for the taut and the sagging cable; with
+//! bending stiffness (the tensioned beam of §10) in `system/beam.rs`. Where one applies, the
+//! system names its fast path itself ([`System::closed_form`]): the closed form of one device,
+//! or of one beside a grounded dashpot ([`Closed`], the function the kernels evaluate).
 //!
 //! Nondimensional, x = X/L in [0, 1]; the in-plane deflection v obeys
 //! v'' − q²·v = h, q² = π²(S² + c̄S) (c̄ = c/(mω0), the mass-proportional cable damping),
@@ -29,7 +32,7 @@ pub use crate::model::limits::{MAX_DEVICES, MIN_DEVICE_SPACING as MIN_SPACING};
 mod beam;
 
 use super::beam::Ends;
-use super::characteristic::{CableModel, CharValue, Dashpot, System, sag_weights};
+use super::characteristic::{CableModel, CharValue, Closed, Dashpot, sag_weights};
 use super::complex::{Complex, scaled_sinh_cosh};
 use super::device::Device;
 use super::network::{Network, NetworkError, Ratio, amplitude_ratio_of};
@@ -40,7 +43,7 @@ type C = Complex<f64>;
 /// One device on the cable.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attached {
-    /// Its index in the list the layout was built from (reports name devices by it).
+    /// Its index in the list the system was built from (reports name devices by it).
     pub index: usize,
     /// r = x/L, in (0, 1).
     pub position: f64,
@@ -64,9 +67,9 @@ impl Attached {
     }
 }
 
-/// A cable with its devices: everything that fixes the characteristic function.
+/// A cable with its devices: everything that fixes the characteristic function (module docs).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Layout {
+pub struct System {
     /// Irvine's λ² (0: taut; `inf`: inextensible).
     pub lambda2: f64,
     /// c̄ = c/(mω0), mass-proportional cable damping (the bare taut cable's mode n gets
@@ -75,13 +78,13 @@ pub struct Layout {
     /// The devices, by increasing position.
     pub devices: Vec<Attached>,
     /// Bending stiffness: ξ = L√(T/EI) and the end conditions (the taut cable only; `None`:
-    /// a string). See `layout/beam.rs`.
+    /// a string). See `system/beam.rs`.
     pub bending: Option<(f64, Ends)>,
 }
 
-/// Why a layout cannot be built.
+/// Why a system cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum LayoutError {
+pub enum SystemError {
     /// A device's network is no device.
     #[error("device {index}: {source}")]
     Network {
@@ -142,37 +145,37 @@ pub enum LayoutError {
     },
 }
 
-impl Layout {
-    /// A layout from (position, network) pairs, in any order, checked. The static stability
-    /// check is [`Layout::check_stable`] (it costs a scan of the real axis).
+impl System {
+    /// A system from (position, network) pairs, in any order, checked. The static stability
+    /// check is [`System::check_stable`] (it costs a scan of the real axis).
     pub fn new(
         lambda2: f64,
         intrinsic: f64,
         devices: Vec<(f64, Network)>,
-    ) -> Result<Layout, LayoutError> {
+    ) -> Result<System, SystemError> {
         if lambda2.is_nan() || lambda2 < 0.0 {
-            return Err(LayoutError::Cable {
+            return Err(SystemError::Cable {
                 field: "lambda2",
                 value: lambda2,
             });
         }
         if !intrinsic.is_finite() || intrinsic < 0.0 {
-            return Err(LayoutError::Cable {
+            return Err(SystemError::Cable {
                 field: "intrinsic damping",
                 value: intrinsic,
             });
         }
         if devices.len() > MAX_DEVICES {
-            return Err(LayoutError::TooMany(devices.len()));
+            return Err(SystemError::TooMany(devices.len()));
         }
         let mut out = Vec::with_capacity(devices.len());
         for (index, (position, network)) in devices.into_iter().enumerate() {
             if !(position > MIN_SPACING && position < 1.0 - MIN_SPACING) {
-                return Err(LayoutError::Position { index, position });
+                return Err(SystemError::Position { index, position });
             }
             let ratio = network
                 .ratio()
-                .map_err(|source| LayoutError::Network { index, source })?;
+                .map_err(|source| SystemError::Network { index, source })?;
             let roots = ratio.d.roots();
             let far = ratio.n.add(&ratio.d.scale(-2.0)).roots();
             let far_field_radius = far
@@ -202,14 +205,14 @@ impl Layout {
         out.sort_by(|a, b| a.1.position.total_cmp(&b.1.position));
         for w in out.windows(2) {
             if w[1].1.position - w[0].1.position < MIN_SPACING {
-                return Err(LayoutError::Overlap {
+                return Err(SystemError::Overlap {
                     first: w[0].0.min(w[1].0),
                     second: w[0].0.max(w[1].0),
                     position: w[0].1.position,
                 });
             }
         }
-        Ok(Layout {
+        Ok(System {
             lambda2,
             intrinsic,
             devices: out.into_iter().map(|(_, a)| a).collect(),
@@ -217,23 +220,23 @@ impl Layout {
         })
     }
 
-    /// The layout on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (docs/model.md §10).
+    /// The system on a tensioned beam of stiffness ξ = L√(T/EI) with `ends` (docs/model.md §10).
     /// Bending is modelled on the taut cable, as for one device.
-    pub fn with_bending(self, xi: f64, ends: Ends) -> Result<Layout, LayoutError> {
+    pub fn with_bending(self, xi: f64, ends: Ends) -> Result<System, SystemError> {
         if !(xi.is_finite() && xi > 0.0) {
-            return Err(LayoutError::Cable {
+            return Err(SystemError::Cable {
                 field: "bending xi",
                 value: xi,
             });
         }
         if self.lambda2 != 0.0 {
-            return Err(LayoutError::Bending {
+            return Err(SystemError::Bending {
                 field: "lambda2",
                 value: self.lambda2,
                 why: "sag is not modelled with bending stiffness",
             });
         }
-        Ok(Layout {
+        Ok(System {
             bending: Some((xi, ends)),
             ..self
         })
@@ -305,47 +308,53 @@ impl Layout {
         CharValue { f: vh.v, df: vh.d }
     }
 
-    /// The layout as one device beside a grounded dashpot ([`super::characteristic::Dashpot`]),
-    /// where it is one: two devices, one a plain dashpot and the other a TMD (or tuned inerter,
-    /// the same network) or a dashpot, on a cable without intrinsic damping. Returns the
-    /// system and the index (as given) of its device. The closed form is the same function as
-    /// [`Self::characteristic`] up to a factor that does not vanish (tested below).
-    pub fn as_pair(&self) -> Option<(System<f64>, usize)> {
-        let [a, b] = self.devices.as_slice() else {
-            return None;
-        };
+    /// The system's fast path, where it has one: the closed form of one device
+    /// ([`Closed`], docs/model.md §3–§4), with the index (as given) of that device. That is
+    ///
+    /// - one device of a kind the closed forms know ([`Device::of_network`]: a TMD or tuned
+    ///   inerter, a dashpot, a dashpot with a parallel spring, a dashpot on a support), on any
+    ///   cable, with or without intrinsic damping or bending;
+    /// - a TMD (or tuned inerter) or a dashpot beside a plain dashpot ([`Dashpot`]), on a cable
+    ///   without intrinsic damping or bending (of two dashpots, the one given first is the
+    ///   device).
+    ///
+    /// `None`: the transfer-matrix function ([`Self::characteristic`]) is the only one. The
+    /// closed form is that function up to a factor that does not vanish (tested in
+    /// `system/tests.rs`), so both have the same roots.
+    pub fn closed_form(&self) -> Option<(Closed<f64>, usize)> {
+        match self.devices.as_slice() {
+            [one] => {
+                let device = Device::of_network(&one.network)?;
+                let closed =
+                    Closed::new(self.model(), device, one.position).with_intrinsic(self.intrinsic);
+                Some((closed, one.index))
+            }
+            [a, b] => self.pair(a, b),
+            _ => None,
+        }
+    }
+
+    /// [`Self::closed_form`] of two devices: one beside a plain dashpot.
+    fn pair(&self, a: &Attached, b: &Attached) -> Option<(Closed<f64>, usize)> {
         if self.intrinsic != 0.0 || self.bending.is_some() {
             return None;
         }
-        // The device is the one that is not a plain dashpot (of two dashpots, the one given
-        // first).
         let plain = |x: &Attached| matches!(x.network, Network::Dashpot(_));
         let (dev, other) = if plain(b) && (!plain(a) || a.index < b.index) {
             (a, b)
         } else {
             (b, a)
         };
-        let Network::Dashpot(c) = other.network else {
+        let Network::Dashpot(coef) = other.network else {
             return None;
         };
-        let dashpot = (other.position, c);
-        let device = match (&dev.network, dev.network.tmd_elements()) {
-            (Network::Dashpot(coef), _) => Device::Viscous { coef: *coef },
-            (_, Some((k, c, mu))) if mu > 0.0 && k > 0.0 => {
-                let nu = (k / (mu * PI * PI)).sqrt();
-                Device::Tmd {
-                    mass_ratio: mu,
-                    freq_ratio: nu,
-                    damping_ratio: c / (mu * nu),
-                }
-            }
-            _ => return None,
-        };
-        let system = System::new(self.model(), device, dev.position).with_dashpot(Dashpot {
-            position: dashpot.0,
-            coef: dashpot.1,
+        let device = Device::of_network(&dev.network)
+            .filter(|d| matches!(d, Device::Tmd { .. } | Device::Viscous { .. }))?;
+        let closed = Closed::new(self.model(), device, dev.position).with_dashpot(Dashpot {
+            position: other.position,
+            coef,
         })?;
-        Some((system, dev.index))
+        Some((closed, dev.index))
     }
 
     /// The order of the zero of F at S = 0: each device contributes min(ord N + 1, ord D)
@@ -405,9 +414,9 @@ impl Layout {
             .filter(|b| b.is_finite())
     }
 
-    /// Refuses a statically unstable layout: F changes sign along the positive real axis.
+    /// Refuses a statically unstable system: F changes sign along the positive real axis.
     /// (F is real there; a stable passive system has no root with Re S > 0.)
-    pub fn check_stable(&self) -> Result<(), LayoutError> {
+    pub fn check_stable(&self) -> Result<(), SystemError> {
         let f = |x: f64| self.characteristic(C::real(x)).f.re;
         let hi = (100.0 * self.far_field_radius().max(1.0)).ln();
         let lo = (1e-6f64).ln();
@@ -418,7 +427,7 @@ impl Layout {
             let fx = f(x);
             if fx == 0.0 || (fx > 0.0) != (prev.1 > 0.0) {
                 let root = super::bare::bisect(f, prev.0, x, prev.1);
-                return Err(LayoutError::Unstable { root });
+                return Err(SystemError::Unstable { root });
             }
             prev = (x, fx);
         }
@@ -427,7 +436,7 @@ impl Layout {
 }
 
 /// The one-device function split as F = D·t_D + N·t_N (it is linear in the device's N and
-/// D), for a [`super::characteristic::System`] with intrinsic damping: (t_D, dt_D/dS) and
+/// D), for a [`super::characteristic::Closed`] with intrinsic damping: (t_D, dt_D/dS) and
 /// (t_N, dt_N/dS) at `s`, on the same scale (module docs).
 pub fn one_device_terms(
     lambda2: f64,

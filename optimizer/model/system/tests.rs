@@ -1,7 +1,7 @@
-//! Unit tests of `model/layout` (moved beside it: over 300 lines).
+//! Unit tests of `model/system` (moved beside it: over 300 lines).
 
 use super::*;
-use crate::model::{Device, System};
+use crate::model::{Closed, Device};
 
 fn points() -> Vec<C> {
     vec![
@@ -15,17 +15,7 @@ fn points() -> Vec<C> {
 }
 
 fn single(device: Device<f64>) -> Network {
-    match device {
-        Device::Tmd {
-            mass_ratio,
-            freq_ratio,
-            damping_ratio,
-        } => Network::tmd(mass_ratio, freq_ratio, damping_ratio),
-        Device::Viscous { coef } => Network::viscous(coef, None, None),
-        Device::SpringDashpot { stiffness, coef } => Network::viscous(coef, Some(stiffness), None),
-        Device::SupportedViscous { coef, support } => Network::viscous(coef, None, Some(support)),
-        Device::None => unreachable!(),
-    }
+    device.network().expect("a device")
 }
 
 fn devices() -> Vec<Device<f64>> {
@@ -62,8 +52,8 @@ fn one_device_on_the_string_is_t() {
     // in docs/model.md §2 is πS); with it F' too: (T)' = k·(F + q·F').
     for dev in devices() {
         for r1 in [0.02, 0.27, 0.5] {
-            let layout = Layout::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();
-            let system = System::new(CableModel::Taut, dev, r1);
+            let layout = System::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();
+            let system = Closed::new(CableModel::Taut, dev, r1);
             let first = |s: C| s.scale(PI) * layout.characteristic(s).f;
             let k = (system.characteristic(C::new(-0.1, 0.7)).f / first(C::new(-0.1, 0.7))).re;
             assert!(k > 0.0);
@@ -89,8 +79,8 @@ fn one_device_on_the_string_is_t() {
 fn one_device_on_the_sagging_cable_is_s() {
     for lambda2 in [0.7, 60.0, f64::INFINITY] {
         for dev in devices() {
-            let layout = Layout::new(lambda2, 0.0, vec![(0.27, single(dev))]).unwrap();
-            let system = System::new(CableModel::Sag { lambda2 }, dev, 0.27);
+            let layout = System::new(lambda2, 0.0, vec![(0.27, single(dev))]).unwrap();
+            let system = Closed::new(CableModel::Sag { lambda2 }, dev, 0.27);
             for s in points() {
                 let b = s.scale(PI / 2.0);
                 let ours = layout.characteristic(s).f * (b * b * b * b).scale(4.0);
@@ -119,11 +109,11 @@ fn one_device_on_the_beam_is_the_beam_s_function() {
         for xi in [6.0, 60.0, 700.0] {
             for dev in devices() {
                 for r1 in [0.02, 0.3, 0.75] {
-                    let layout = Layout::new(0.0, 0.0, vec![(r1, single(dev))])
+                    let layout = System::new(0.0, 0.0, vec![(r1, single(dev))])
                         .unwrap()
                         .with_bending(xi, ends)
                         .unwrap();
-                    let system = System::new(CableModel::Beam { xi, ends }, dev, r1);
+                    let system = Closed::new(CableModel::Beam { xi, ends }, dev, r1);
                     let at = C::new(-0.1, 0.7);
                     let k = system.characteristic(at).f / layout.characteristic(at).f;
                     assert!(k.re > 0.0 && k.im.abs() < 1e-9 * k.re, "{k:?}");
@@ -161,7 +151,7 @@ fn boundary_value_ratio(
     (xi, ends): (f64, Ends),
     s: C,
 ) -> C {
-    let layout = Layout::new(0.0, c_bar, devices)
+    let layout = System::new(0.0, c_bar, devices)
         .unwrap()
         .with_bending(xi, ends)
         .unwrap();
@@ -315,11 +305,11 @@ fn the_damped_bare_beam_has_mass_proportional_modal_damping() {
         for xi in [8.0, 120.0] {
             let model = CableModel::Beam { xi, ends };
             let bare = crate::model::bare_modes(&model, 4);
-            let layout = Layout::new(0.0, c_bar, vec![])
+            let layout = System::new(0.0, c_bar, vec![])
                 .unwrap()
                 .with_bending(xi, ends)
                 .unwrap();
-            let one = System::new(model, Device::None, 0.3).with_intrinsic(c_bar);
+            let one = Closed::new(model, Device::None, 0.3).with_intrinsic(c_bar);
             let (a, b) = (
                 crate::roots::solve_modes(&layout, 4),
                 crate::roots::solve_modes(&one, 4),
@@ -356,10 +346,10 @@ fn four_devices_on_a_very_slender_beam_are_the_string_s() {
         (0.300002, Network::inerter(0.1, 2.0, 0.05)),
         (0.99, Network::Spring(-0.5)),
     ];
-    let string = Layout::new(0.0, 0.0, devices.clone()).unwrap();
+    let string = System::new(0.0, 0.0, devices.clone()).unwrap();
     let reference = crate::roots::solve_modes(&string, 3);
     for ends in Ends::ALL {
-        let beam = Layout::new(0.0, 0.0, devices.clone())
+        let beam = System::new(0.0, 0.0, devices.clone())
             .unwrap()
             .with_bending(1e5, ends)
             .unwrap();
@@ -381,11 +371,11 @@ fn four_devices_on_a_very_slender_beam_are_the_string_s() {
 
 #[test]
 fn beam_derivative_matches_finite_differences() {
-    // F carries e^{−Re σ}, σ = p₁ + p₂ (module docs of model/layout/beam.rs): unscale,
+    // F carries e^{−Re σ}, σ = p₁ + p₂ (module docs of model/system/beam.rs): unscale,
     // then difference, away from and within the degeneracy guard.
     for ends in Ends::ALL {
         let xi = 40.0;
-        let layout = Layout::new(
+        let layout = System::new(
             0.0,
             0.0,
             vec![
@@ -422,7 +412,7 @@ fn beam_derivative_matches_finite_differences() {
 
 #[test]
 fn derivative_matches_finite_differences() {
-    let two = Layout::new(
+    let two = System::new(
         2.0,
         0.03,
         vec![
@@ -459,13 +449,13 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
     for lambda2 in [0.0, 0.7, 60.0, f64::INFINITY] {
         for &(r1, rv, xi) in &cases {
             for dev in devices() {
-                let layout = Layout::new(
+                let layout = System::new(
                     lambda2,
                     0.0,
                     vec![(r1, single(dev)), (rv, Network::Dashpot(xi))],
                 )
                 .unwrap();
-                let pair = System::new(CableModel::from_lambda2(lambda2), dev, r1)
+                let pair = Closed::new(CableModel::from_lambda2(lambda2), dev, r1)
                     .with_dashpot(crate::model::Dashpot {
                         position: rv,
                         coef: xi,
@@ -473,10 +463,10 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
                     .unwrap();
                 match dev {
                     Device::SpringDashpot { .. } | Device::SupportedViscous { .. } => {
-                        assert!(layout.as_pair().is_none())
+                        assert!(layout.closed_form().is_none())
                     }
                     _ => {
-                        let (found, index) = layout.as_pair().unwrap();
+                        let (found, index) = layout.closed_form().unwrap();
                         assert_eq!(index, 0);
                         for (x, y) in [
                             (found.position, r1),
@@ -524,13 +514,13 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
     // The verified solver on both forms finds the same spectrum.
     for lambda2 in [0.0, 1.5] {
         let tmd = devices()[0];
-        let layout = Layout::new(
+        let layout = System::new(
             lambda2,
             0.0,
             vec![(0.3, single(tmd)), (0.02, Network::Dashpot(1.2))],
         )
         .unwrap();
-        let pair = System::new(CableModel::from_lambda2(lambda2), tmd, 0.3)
+        let pair = Closed::new(CableModel::from_lambda2(lambda2), tmd, 0.3)
             .with_dashpot(crate::model::Dashpot {
                 position: 0.02,
                 coef: 1.2,
@@ -589,7 +579,7 @@ fn series_and_closed_forms_agree_at_the_switch() {
 fn intrinsic_damping_gives_the_bare_string_c_over_2n() {
     // q² = π²(S² + c̄S): the bare string's roots are S² + c̄S + n² = 0, ζ = c̄/(2n).
     let c = 0.04;
-    let bare = Layout::new(0.0, c, vec![]).unwrap();
+    let bare = System::new(0.0, c, vec![]).unwrap();
     for n in 1..=3 {
         let n = n as f64;
         let s = C::new(-c / 2.0, (n * n - c * c / 4.0).sqrt());
@@ -602,32 +592,32 @@ fn intrinsic_damping_gives_the_bare_string_c_over_2n() {
 fn bad_layouts_are_refused() {
     let v = || Network::viscous(0.1, None, None);
     assert!(matches!(
-        Layout::new(0.0, 0.0, vec![(1.0, v())]),
-        Err(LayoutError::Position { index: 0, .. })
+        System::new(0.0, 0.0, vec![(1.0, v())]),
+        Err(SystemError::Position { index: 0, .. })
     ));
     assert!(matches!(
-        Layout::new(0.0, 0.0, vec![(0.3, v()), (f64::NAN, v())]),
-        Err(LayoutError::Position { index: 1, .. })
+        System::new(0.0, 0.0, vec![(0.3, v()), (f64::NAN, v())]),
+        Err(SystemError::Position { index: 1, .. })
     ));
     assert!(matches!(
-        Layout::new(0.0, 0.0, vec![(0.3, v()), (0.1, v()), (0.3, v())]),
-        Err(LayoutError::Overlap {
+        System::new(0.0, 0.0, vec![(0.3, v()), (0.1, v()), (0.3, v())]),
+        Err(SystemError::Overlap {
             first: 0,
             second: 2,
             ..
         })
     ));
     assert!(matches!(
-        Layout::new(0.0, 0.0, vec![(0.3, v()); 5]),
-        Err(LayoutError::TooMany(5))
+        System::new(0.0, 0.0, vec![(0.3, v()); 5]),
+        Err(SystemError::TooMany(5))
     ));
     assert!(matches!(
-        Layout::new(-1.0, 0.0, vec![(0.3, v())]),
-        Err(LayoutError::Cable { .. })
+        System::new(-1.0, 0.0, vec![(0.3, v())]),
+        Err(SystemError::Cable { .. })
     ));
     assert!(matches!(
-        Layout::new(0.0, 0.0, vec![(0.3, Network::tmd(-0.01, 1.0, 0.1))]),
-        Err(LayoutError::Network { index: 0, .. })
+        System::new(0.0, 0.0, vec![(0.3, Network::tmd(-0.01, 1.0, 0.1))]),
+        Err(SystemError::Network { index: 0, .. })
     ));
 }
 
@@ -638,18 +628,115 @@ fn negative_stiffness_beyond_the_cables_is_unstable() {
     let r1: f64 = 0.1;
     let limit = -1.0 / (r1 * (1.0 - r1));
     let at = |k: f64| {
-        Layout::new(0.0, 0.0, vec![(r1, Network::viscous(0.05, Some(k), None))])
+        System::new(0.0, 0.0, vec![(r1, Network::viscous(0.05, Some(k), None))])
             .unwrap()
             .check_stable()
     };
     assert_eq!(at(0.9 * limit), Ok(()));
-    assert!(matches!(at(1.1 * limit), Err(LayoutError::Unstable { .. })));
+    assert!(matches!(at(1.1 * limit), Err(SystemError::Unstable { .. })));
     // The sagging cable is stiffer: the same spring that buckles the string is held.
-    let sag = Layout::new(
+    let sag = System::new(
         50.0,
         0.0,
         vec![(r1, Network::viscous(0.05, Some(1.1 * limit), None))],
     )
     .unwrap();
     assert_eq!(sag.check_stable(), Ok(()));
+}
+
+#[test]
+fn one_device_systems_take_their_closed_form() {
+    // Every kind the closed forms know, on the string, the sagging cable, the beam and with
+    // intrinsic damping: the system's fast path gives back the device as built, and its
+    // verified roots are the transfer-matrix function's (an independent evaluation).
+    use crate::roots::solve_modes;
+    type Cable = (f64, f64, Option<(f64, Ends)>);
+    let cables: Vec<Cable> = vec![
+        (0.0, 0.0, None),
+        (0.7, 0.0, None),
+        (60.0, 0.0, None),
+        (0.0, 0.03, None),
+        (0.7, 0.03, None),
+        (0.0, 0.0, Some((40.0, Ends::Clamped))),
+        (0.0, 0.03, Some((25.0, Ends::Hinged))),
+    ];
+    for (lambda2, intrinsic, bending) in cables {
+        for dev in devices() {
+            let mut system = System::new(lambda2, intrinsic, vec![(0.27, single(dev))]).unwrap();
+            if let Some((xi, ends)) = bending {
+                system = system.with_bending(xi, ends).unwrap();
+            }
+            let what = format!("{dev:?} on λ² = {lambda2}, c̄ = {intrinsic}, {bending:?}");
+            let (closed, index) = system.closed_form().expect(&what);
+            assert_eq!(index, 0);
+            assert_eq!(closed.model, system.model(), "{what}");
+            assert_eq!(closed.intrinsic, intrinsic, "{what}");
+            assert!((closed.position - 0.27).abs() < 1e-15, "{what}");
+            assert!(closed.dashpot.is_none());
+            use crate::model::DeviceParam as P;
+            for p in [
+                P::MassRatio,
+                P::FreqRatio,
+                P::DampingRatio,
+                P::ViscousCoef,
+                P::Stiffness,
+            ] {
+                let (x, y) = (closed.device.param(p), dev.param(p));
+                assert_eq!(x.is_some(), y.is_some(), "{what}: {p:?}");
+                if let (Some(x), Some(y)) = (x, y) {
+                    assert!((x - y).abs() < 1e-12 * y.abs().max(1.0), "{what}: {p:?}");
+                }
+            }
+            let (fast, slow) = (solve_modes(&closed, 3), solve_modes(&system, 3));
+            assert!(fast.verified && slow.verified, "{what}");
+            for n in 1..=3 {
+                let (a, b) = (fast.cable(n).unwrap(), slow.cable(n).unwrap());
+                let (a, b) = (a.s.unwrap(), b.s.unwrap());
+                assert!(
+                    (a - b).abs() < 1e-9 * b.abs(),
+                    "{what}: mode {n}: {a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn other_systems_have_no_closed_form() {
+    // The transfer-matrix function is their only one: a network of no closed-form shape,
+    // three devices, and a pair beside a dashpot with intrinsic damping or bending.
+    let tmd = single(devices()[0]);
+    let inerter_alone = Network::Series(vec![Network::Dashpot(0.3), Network::Inerter(0.02)]);
+    let none = [
+        System::new(0.0, 0.0, vec![(0.3, inerter_alone)]).unwrap(),
+        System::new(
+            0.0,
+            0.0,
+            vec![
+                (0.1, tmd.clone()),
+                (0.5, Network::Dashpot(0.2)),
+                (0.9, Network::Dashpot(0.2)),
+            ],
+        )
+        .unwrap(),
+        System::new(
+            0.0,
+            0.02,
+            vec![(0.4, tmd.clone()), (0.05, Network::Dashpot(0.2))],
+        )
+        .unwrap(),
+        System::new(
+            0.0,
+            0.0,
+            vec![(0.4, tmd.clone()), (0.05, Network::Dashpot(0.2))],
+        )
+        .unwrap()
+        .with_bending(30.0, Ends::Clamped)
+        .unwrap(),
+    ];
+    for system in none {
+        assert!(system.closed_form().is_none(), "{system:?}");
+    }
+    // A TMD network with no spring is no TMD.
+    assert!(Device::of_network(&Network::tmd(0.02, 0.0, 0.1)).is_none());
 }
