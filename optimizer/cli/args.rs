@@ -6,6 +6,8 @@ use crate::case::rules::{
 pub use crate::model::limits::MAX_TOP;
 use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
 use crate::model::{DeviceKind, Ends, ObjectiveKind};
+use crate::simulate::defaults;
+pub use crate::simulate::plan::{ElementModel, ExcitationKind, LawKind};
 use crate::sweep::{AxisSpec, Precision};
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -639,93 +641,12 @@ fn position_value(v: f64) -> Result<f64, String> {
     rules::position(v)
 }
 
-/// The MR element's model on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum MrModelChoice {
-    /// A linear dashpot (the design's coefficient unless --mr-c0-n-s-per-m).
-    Viscous,
-    /// Bingham: C0·u̇ + F_y·sgn(u̇).
-    Bingham,
-    /// Spencer et al.'s 1997 Bouc–Wen model.
-    BoucWen,
-}
-
-/// A control law on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum LawChoice {
-    /// The element at a fixed current (--current-a, else the case's first level).
-    Passive,
-    /// The element at 0 A.
-    PassiveOff,
-    /// The element at the case's highest current.
-    PassiveOn,
-    /// The current by the amplitude study's schedule.
-    Adaptive,
-    /// Clipped optimal (LQG) on/off.
-    ClippedLqg,
-    /// Lyapunov on/off.
-    Lyapunov,
-    /// The ideal actuator.
-    Active,
-}
-
-impl LawChoice {
-    /// The name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            LawChoice::Passive => "passive",
-            LawChoice::PassiveOff => "passive-off",
-            LawChoice::PassiveOn => "passive-on",
-            LawChoice::Adaptive => "adaptive",
-            LawChoice::ClippedLqg => "clipped-lqg",
-            LawChoice::Lyapunov => "lyapunov",
-            LawChoice::Active => "active",
-        }
-    }
-
-    /// Whether its run depends on a batch's current (the others run once per excitation).
-    pub fn takes_current(self) -> bool {
-        matches!(
-            self,
-            LawChoice::Passive | LawChoice::ClippedLqg | LawChoice::Lyapunov
-        )
-    }
-
-    /// Whether it switches a coil (which a viscous element does not have).
-    pub fn switches(self) -> bool {
-        matches!(
-            self,
-            LawChoice::ClippedLqg
-                | LawChoice::Lyapunov
-                | LawChoice::Adaptive
-                | LawChoice::PassiveOn
-        )
-    }
-}
-
 /// One name of `--control`'s list (spaces around it allowed).
-fn parse_law(text: &str) -> Result<LawChoice, String> {
-    LawChoice::from_str(text.trim(), false).map_err(|_| {
-        let names: Vec<&str> = LawChoice::value_variants()
-            .iter()
-            .map(|l| l.name())
-            .collect();
+fn parse_law(text: &str) -> Result<LawKind, String> {
+    LawKind::from_str(text.trim(), false).map_err(|_| {
+        let names: Vec<&str> = LawKind::value_variants().iter().map(|l| l.name()).collect();
         format!("`{}` is not a law ({})", text.trim(), names.join(", "))
     })
-}
-
-/// The excitation on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ExcitationChoice {
-    /// Released from a mode of the linear design.
-    FreeDecay,
-    /// A harmonic point force (--load-position-m) or uniform load.
-    Harmonic,
-    /// Seeded band-limited white noise at a point.
-    WhiteNoise,
-    /// A harmonic point force or uniform load stepped through frequencies (--from-hz,
-    /// --to-hz, --steps), each held for an equal share of --duration-s.
-    SteppedSine,
 }
 
 /// `cabledamp simulate`.
@@ -739,7 +660,7 @@ pub struct SimulateArgs {
     pub cable: Option<String>,
     /// The MR element's model (default: the case's [mr], else the design's dashpot).
     #[arg(long, value_enum)]
-    pub mr_model: Option<MrModelChoice>,
+    pub mr_model: Option<ElementModel>,
     /// Bingham yield force F_y at --current-a (1 A without it), N; F_y is proportional to the
     /// current.
     #[arg(long, value_parser = number_in(&limits::MR_YIELD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
@@ -760,10 +681,10 @@ pub struct SimulateArgs {
         default_value = "passive",
         value_name = "LAWS"
     )]
-    pub control: Vec<LawChoice>,
+    pub control: Vec<LawKind>,
     /// The excitation.
-    #[arg(long, value_enum, default_value_t = ExcitationChoice::FreeDecay)]
-    pub excitation: ExcitationChoice,
+    #[arg(long, value_enum, default_value_t = ExcitationKind::FreeDecay)]
+    pub excitation: ExcitationKind,
     /// Free decay: the cable mode released (default: the lowest target mode; at most --shapes).
     #[arg(long, value_parser = parse_mode_count, value_name = "N")]
     pub mode: Option<usize>,
@@ -772,7 +693,7 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = number_in(&limits::DESIGN_AMPLITUDE_M), value_name = "M", allow_hyphen_values = true)]
     pub amplitude_m: Option<f64>,
     /// Harmonic: the force amplitude; white noise: its RMS, N.
-    #[arg(long, default_value_t = 100.0, value_parser = number_in(&limits::LOAD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
+    #[arg(long, default_value_t = defaults::FORCE_N, value_parser = number_in(&limits::LOAD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
     pub force_n: f64,
     /// Harmonic: the frequency, Hz (default: the mode's); white noise: the band, Hz
     /// (default: 4× the highest target mode's frequency).
@@ -789,7 +710,7 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
     pub to_hz: Option<f64>,
     /// Stepped sine: the number of frequencies.
-    #[arg(long, default_value_t = 21, value_parser = parse_steps, value_name = "N")]
+    #[arg(long, default_value_t = defaults::STEPS, value_parser = parse_steps, value_name = "N")]
     pub steps: usize,
     /// Simulated time, s (at least one output sample, at most 3600 s and 10⁶ samples; with
     /// --out at most 2·10⁶ samples of histories over all runs).
@@ -799,7 +720,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 20, value_parser = parse_shapes, value_name = "N")]
     pub shapes: usize,
     /// ζ of the bare cable's first mode (mass-proportional damping), 0 … 0.2.
-    #[arg(long, default_value_t = 0.001, value_parser = number_in(&limits::INTRINSIC_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
+    #[arg(long, default_value_t = defaults::CABLE_DAMPING_RATIO, value_parser = number_in(&limits::INTRINSIC_DAMPING_RATIO), value_name = "Z", allow_hyphen_values = true)]
     pub cable_damping_ratio: f64,
     /// The LQR's force weight R, m/N (cost ∫ cable energy + R·f²; default 0.03·L/T).
     #[arg(long, value_parser = number_in(&limits::LQR_WEIGHT), value_name = "R", allow_hyphen_values = true)]

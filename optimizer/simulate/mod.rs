@@ -11,6 +11,7 @@ pub mod integrate;
 pub mod lqg;
 pub mod metrics;
 pub mod model;
+pub mod plan;
 pub mod system;
 
 pub use control::{Control, Law};
@@ -184,6 +185,15 @@ pub struct Beside {
 pub mod defaults {
     use crate::model::CableProperties;
     use crate::model::Complex;
+
+    /// A harmonic load's amplitude, a white noise's RMS force, N.
+    pub const FORCE_N: f64 = 100.0;
+
+    /// A stepped sine's number of frequencies.
+    pub const STEPS: usize = 21;
+
+    /// ζ of the bare cable's first mode where the case gives no intrinsic damping.
+    pub const CABLE_DAMPING_RATIO: f64 = 0.001;
 
     /// Output samples per second for the fastest frequency in play (Hz): 40 per period, at
     /// least 100.

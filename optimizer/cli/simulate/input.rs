@@ -8,22 +8,12 @@ use crate::case::schema::DeviceType;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
 use crate::refine::Design;
+use crate::simulate::plan::ListDesign;
 use crate::simulate::system::PassiveKind;
-
-/// A device list's design as simulate takes it: the device that carries the element, as a
-/// one-device case and design, and the others beside it.
-pub(super) struct List {
-    /// The element's device (index in file order).
-    pub(super) element: usize,
-    /// The others, linear as designed.
-    pub(super) beside: Vec<(f64, PassiveKind)>,
-    /// The list's cable modes at the nominal tension: (number, S).
-    pub(super) roots: Vec<(usize, crate::model::Complex<f64>)>,
-}
 
 /// The case and the design of the input file (for a device list, its element's device's,
 /// and the list).
-pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<List>), CliError> {
+pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
@@ -100,7 +90,7 @@ pub(super) fn one_cable(
 pub(super) fn one_of_list(
     entry: &crate::cli::spec::LayoutEntry,
     file: &str,
-) -> Result<(Case, Design, List), CliError> {
+) -> Result<(Case, Design, ListDesign), CliError> {
     let case = &entry.case;
     let values = &entry.result.evaluation.values;
     let cable = *case.cable.physical().ok_or_else(|| {
@@ -188,7 +178,7 @@ pub(super) fn one_of_list(
     Ok((
         one,
         design,
-        List {
+        ListDesign {
             element,
             beside,
             roots,

@@ -16,7 +16,8 @@ mod input;
 mod plan;
 mod render;
 
-use plan::{Plan, jobs, law_name, plan};
+use crate::simulate::plan::{Plan, jobs, law_name};
+use plan::plan;
 use render::render;
 
 /// Runs `simulate`: reads the input, plans every run from the flags (each refused before

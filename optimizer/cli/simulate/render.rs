@@ -1,13 +1,13 @@
 //! What `simulate` writes: the JSON document, the files under `--out` (histories, SVGs, a
 //! batch's table) and the summary.
 
-use super::plan::Plan;
 use crate::case::Case;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
 use crate::cli::output::{Table, write_json};
 use crate::export::plots::{Figure, Series, Style, render_svg};
 use crate::refine::Design;
+use crate::simulate::plan::Plan;
 use crate::simulate::{DecayPoint, Excitation, Prepared, Run, Setup};
 use std::io::Write;
 use std::process::ExitCode;
