@@ -13,18 +13,14 @@ use super::types::{CaseError, Problem};
 /// devices a `[[devices]]` list or the one-device form's one entry.
 pub type LayoutCase = super::CheckedFile;
 
-/// Whether a case file's text lists `[[devices]]` (and so is a several-device case).
-pub fn lists_devices(text: &str) -> bool {
-    text.strip_prefix('\u{feff}')
-        .unwrap_or(text)
-        .parse::<toml::Table>()
-        .is_ok_and(|t| t.contains_key("devices"))
-}
-
 /// Parses and checks a several-device case to optimise (at least one free parameter).
 /// `source` names it in messages.
 pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
-    let case = parse_layout_design(text, source)?;
+    require_free(parse_layout_design(text, source)?, source)
+}
+
+/// `case` if one of its parameters is free: a list to optimise.
+pub fn require_free(case: LayoutCase, source: &str) -> Result<LayoutCase, CaseError> {
     if !case.devices.iter().any(DeviceTemplate::has_free) {
         return Err(CaseError {
             file: source.into(),

@@ -258,25 +258,57 @@ pub fn read(text: &str, source: &str, ranges: bool) -> Result<CheckedFile, CaseE
     }
 }
 
+/// A case file in the form it is written in, read once ([`parse_form`]): the commands that
+/// take either form (`run`, `spec`, `simulate`) dispatch on it.
+#[derive(Clone, Debug)]
+pub enum Form {
+    /// `[device]` + `[design]`: the one-device case.
+    One(Case),
+    /// `[[devices]]`: the checked list (of one entry or several).
+    List(CheckedFile),
+}
+
+impl Form {
+    /// The form of a case `run` optimises: a list needs a free parameter
+    /// ([`devices::require_free`]); a one-device case's fixed design is `run`'s to word.
+    pub fn to_optimise(self, source: &str) -> Result<Form, CaseError> {
+        match self {
+            Form::List(file) => devices::require_free(file, source).map(Form::List),
+            one => Ok(one),
+        }
+    }
+}
+
+/// Parses and validates a case file's text in either form. `source` names it in messages.
+pub fn parse_form(text: &str, source: &str) -> Result<Form, CaseError> {
+    let file = read(text, source, true)?;
+    let Some(device) = file.one_device else {
+        return Ok(Form::List(file));
+    };
+    let vars = match file.devices.as_slice() {
+        [template] => template
+            .params
+            .iter()
+            .map(|&(name, spec)| DesignVar { name, spec })
+            .collect(),
+        _ => unreachable!("the one-device form reads as one template"),
+    };
+    Ok(Form::One(file.into_one_device(device, vars)))
+}
+
 /// Parses and validates a one-device case file's text (`[device]` + `[design]`). `source`
 /// names it in messages.
 pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
-    let file = read(text, source, true)?;
-    let (Some(device), [template]) = (file.one_device, file.devices.as_slice()) else {
-        return Err(CaseError {
+    match parse_form(text, source)? {
+        Form::One(case) => Ok(case),
+        Form::List(_) => Err(CaseError {
             file: source.into(),
             problems: vec![Problem {
                 path: "devices".into(),
                 message: "several devices ([[devices]]) are read by `run`, `spec`, `simulate` and by `modes --system` / `frf --system`; this command takes a one-device case".into(),
             }],
-        });
-    };
-    let vars = template
-        .params
-        .iter()
-        .map(|&(name, spec)| DesignVar { name, spec })
-        .collect();
-    Ok(file.into_one_device(device, vars))
+        }),
+    }
 }
 
 impl CheckedFile {

@@ -5,8 +5,9 @@ use super::backend::select_for;
 use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
+use crate::case::bridge::parse_cables_with;
 use crate::case::devices::LayoutCase;
-use crate::case::{BackendPreference, CableCase, Case, parse_cables};
+use crate::case::{BackendPreference, CableCase, Case, Form, parse_form};
 use crate::export::layout::{LayoutResultDoc, layout_design_curves, layout_spec_md};
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical,
@@ -285,9 +286,18 @@ fn write_limits(
     )
 }
 
-/// The cables a `run` command line names: one for a single-cable case (or the built-in
-/// default), many for a whole-bridge case.
-pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliError> {
+/// The cables a `run` command line names, read once in their form: one for a single-cable
+/// case (or the built-in default), many for a whole-bridge case; one-device cases, or device
+/// lists.
+pub enum Cables {
+    /// `[device]` + `[design]`.
+    One(Vec<CableCase>),
+    /// `[[devices]]`.
+    Lists(Vec<CableCase<LayoutCase>>),
+}
+
+/// Reads the case of a `run` command line ([`Cables`]).
+pub fn load_cases(path: Option<&std::path::Path>) -> Result<Cables, CliError> {
     let (text, source, dir) = match path {
         Some(p) => (
             crate::case::read_input(p)
@@ -301,18 +311,59 @@ pub fn load_cases(path: Option<&std::path::Path>) -> Result<Vec<CableCase>, CliE
             std::path::Path::new("."),
         ),
     };
-    let cables = parse_cables(&text, &source, dir).map_err(|e| CliError::Input(e.to_string()))?;
-    // A design with nothing free is valid input (spec, simulate, modes --system and
-    // frf --system take one); only `run` needs something to optimise.
-    if let Some(c) = cables.iter().find(|c| c.case.free().next().is_none()) {
-        let cable =
-            c.id.as_ref()
-                .map_or(String::new(), |id| format!(" (cable {id})"));
+    let cables = parse_cables_with(&text, &source, dir, |t, s| {
+        parse_form(t, s).and_then(|f| f.to_optimise(s))
+    })
+    .map_err(|e| CliError::Input(e.to_string()))?;
+    let label = |c: &CableCase<Form>| {
+        c.id.as_ref()
+            .map_or(String::new(), |id| format!(" (cable {id})"))
+    };
+    let lists = cables
+        .iter()
+        .filter(|c| matches!(c.case, Form::List(_)))
+        .count();
+    if lists > 0 && lists < cables.len() {
+        let one = cables.iter().find(|c| matches!(c.case, Form::One(_)));
         return Err(CliError::Input(format!(
-            "{source}{cable}: design: every variable is fixed: `run` optimises, so give at least one [lo, hi] range (a fixed design goes to `spec`, `simulate`, `modes --system` or `frf --system` as it is)"
+            "{source}{}: a bridge's cables are all one-device cases or all device lists",
+            one.map_or(String::new(), label)
         )));
     }
-    Ok(cables)
+    if lists > 0 {
+        let lists = cables
+            .into_iter()
+            .map(|c| match c.case {
+                Form::List(case) => CableCase {
+                    id: c.id,
+                    case,
+                    text: c.text,
+                },
+                Form::One(_) => unreachable!("counted"),
+            })
+            .collect();
+        return Ok(Cables::Lists(lists));
+    }
+    // A design with nothing free is valid input (spec, simulate, modes --system and
+    // frf --system take one); only `run` needs something to optimise.
+    let mut ones = Vec::with_capacity(cables.len());
+    for c in cables {
+        let cable = label(&c);
+        let Form::One(case) = c.case else {
+            unreachable!("counted")
+        };
+        if case.free().next().is_none() {
+            return Err(CliError::Input(format!(
+                "{source}{cable}: design: every variable is fixed: `run` optimises, so give at least one [lo, hi] range (a fixed design goes to `spec`, `simulate`, `modes --system` or `frf --system` as it is)"
+            )));
+        }
+        ones.push(CableCase {
+            id: c.id,
+            case,
+            text: c.text,
+        });
+    }
+    Ok(Cables::One(ones))
 }
 
 fn write_bridge_summary(
@@ -756,21 +807,10 @@ fn write_layout_summary(out: &mut dyn Write, doc: &LayoutResultDoc) -> std::io::
 
 /// Runs `run`.
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    if let Some(path) = a.case.as_deref() {
-        let text = crate::case::read_input(path)
-            .map_err(|e| CliError::Input(format!("{}: cannot be read: {e}", path.display())))?;
-        if crate::case::devices::lists_devices(&text) {
-            let cables = crate::case::bridge::parse_cables_with(
-                &text,
-                &path.display().to_string(),
-                path.parent().unwrap_or(std::path::Path::new(".")),
-                crate::case::devices::parse_layout_case,
-            )
-            .map_err(|e| CliError::Input(e.to_string()))?;
-            return run_layout(a, cables, out);
-        }
-    }
-    let cables = load_cases(a.case.as_deref())?;
+    let cables = match load_cases(a.case.as_deref())? {
+        Cables::Lists(cables) => return run_layout(a, cables, out),
+        Cables::One(cables) => cables,
+    };
     // The output directory is checked (and its replacement staged) before the optimisation.
     let staged = super::output::staged_out(a.out.as_deref())?;
     let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();

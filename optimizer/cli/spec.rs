@@ -7,7 +7,7 @@ use super::args::SpecArgs;
 use super::error::CliError;
 use super::output::command_line;
 use crate::case::devices::{LayoutCase, parse_layout_design};
-use crate::case::{Case, parse};
+use crate::case::{Case, Form, parse, parse_form};
 use crate::export::layout::{
     LayoutRecord, LayoutRefineDoc, LayoutResultDoc, LayoutSweepDoc, layout_doc, recorded_values,
 };
@@ -144,27 +144,50 @@ pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEnt
         .collect()
 }
 
-/// A several-device case file whose every parameter is fixed, read as a design; a free
-/// parameter is refused by name.
-pub(super) fn fixed_layout(text: &str, file: &str, command: &str) -> Result<LayoutEntry, CliError> {
-    let case = parse_layout_design(text, file).map_err(|e| CliError::Input(e.to_string()))?;
-    for t in &case.devices {
-        if let Some((name, _)) = t.params.iter().find(|(_, v)| v.is_free()) {
-            return Err(CliError::Input(format!(
-                "{file}: {}.{name} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)",
-                t.path
-            )));
+/// A case file whose every parameter is fixed, read once as a design: a one-device design,
+/// or a list's.
+#[allow(clippy::large_enum_variant)] // one value per command, moved out at once
+pub(super) enum Fixed {
+    /// `[device]` + `[design]`.
+    One(Case, Design),
+    /// `[[devices]]`.
+    List(LayoutEntry),
+}
+
+/// Reads a fixed case file ([`Fixed`]); a free parameter is refused by name.
+pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliError> {
+    let free = |path: &str, name: &dyn std::fmt::Display| {
+        CliError::Input(format!(
+            "{file}: {path}.{name} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)"
+        ))
+    };
+    match parse_form(text, file).map_err(|e| CliError::Input(e.to_string()))? {
+        Form::One(case) => {
+            if let Some(v) = case.free().next() {
+                return Err(free("design", &v.name.key()));
+            }
+            let coords =
+                crate::refine::Coordinates::new(&case, crate::refine::scenarios(&case).len());
+            let design = coords.design(&[]);
+            Ok(Fixed::One(case, design))
+        }
+        Form::List(case) => {
+            for t in &case.devices {
+                if let Some((name, _)) = t.params.iter().find(|(_, v)| v.is_free()) {
+                    return Err(free(&t.path, name));
+                }
+            }
+            let values = case.devices.iter().map(|t| t.nominal()).collect();
+            let result = layout_design(&case, values, file)?;
+            Ok(Fixed::List(LayoutEntry {
+                case,
+                result,
+                id: None,
+                recorded: None,
+                warnings: Vec::new(),
+            }))
         }
     }
-    let values = case.devices.iter().map(|t| t.nominal()).collect();
-    let result = layout_design(&case, values, file)?;
-    Ok(LayoutEntry {
-        case,
-        result,
-        id: None,
-        recorded: None,
-        warnings: Vec::new(),
-    })
 }
 
 /// The design of `values` on `case`, evaluated with the verified solver.
@@ -294,26 +317,6 @@ pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
     })
 }
 
-/// The case and design of a case file whose design is fully fixed (the input `spec`,
-/// `simulate`, `modes --system` and `frf --system` take beside a result); a free variable is
-/// refused by name.
-pub(super) fn fixed_case(
-    text: &str,
-    file: &str,
-    command: &str,
-) -> Result<(Case, Design), CliError> {
-    let case = parse(text, file).map_err(|e| CliError::Input(e.to_string()))?;
-    if let Some(v) = case.free().next() {
-        return Err(CliError::Input(format!(
-            "{file}: design.{} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)",
-            v.name.key()
-        )));
-    }
-    let coords = crate::refine::Coordinates::new(&case, crate::refine::scenarios(&case).len());
-    let design = coords.design(&[]);
-    Ok((case, design))
-}
-
 /// Whether an input file is a case file (TOML) rather than a result document (JSON): by its
 /// extension, else by its text. `spec` and `simulate` share the rule.
 pub(super) fn is_case_file(path: &std::path::Path, text: &str) -> bool {
@@ -334,15 +337,11 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    if is_case_file(&a.result, &text) && crate::case::devices::lists_devices(&text) {
-        let entry = fixed_layout(&text, &file, "spec")?;
-        return layout_spec(vec![entry], a, staged, out);
-    }
-    if !is_case_file(&a.result, &text) && is_layout_text(&text) {
-        return layout_spec(read_layout_result(&text, &file)?, a, staged, out);
-    }
     let parsed = if is_case_file(&a.result, &text) {
-        let (case, design) = fixed_case(&text, &file, "spec")?;
+        let (case, design) = match fixed(&text, &file, "spec")? {
+            Fixed::List(entry) => return layout_spec(vec![entry], a, staged, out),
+            Fixed::One(case, design) => (case, design),
+        };
         vec![Entry {
             id: None,
             case,
@@ -350,6 +349,8 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             sweep: None,
             warnings: Vec::new(),
         }]
+    } else if is_layout_text(&text) {
+        return layout_spec(read_layout_result(&text, &file)?, a, staged, out);
     } else {
         read_result(&text, &file)?
             .iter()

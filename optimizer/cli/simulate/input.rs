@@ -14,36 +14,32 @@ use crate::simulate::system::PassiveKind;
 /// The case and the design of the input file (for a device list, its element's device's,
 /// and the list).
 pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
+    use crate::cli::spec::{Fixed, entry, fixed, is_case_file, is_layout_text};
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let json = !crate::cli::spec::is_case_file(&a.input, &text);
-    if (json && crate::cli::spec::is_layout_text(&text))
-        || (!json && crate::case::devices::lists_devices(&text))
-    {
-        let entries = if json {
-            crate::cli::spec::read_layout_result(&text, &file)?
-        } else {
-            vec![crate::cli::spec::fixed_layout(&text, &file, "simulate")?]
-        };
-        let ids: Vec<Option<String>> = entries.iter().map(|e| e.id.clone()).collect();
-        let pick = one_cable(a, &file, &ids)?;
-        let entry = entries.into_iter().nth(pick).expect("picked from the list");
-        for w in &entry.warnings {
-            eprintln!("cabledamp: warning: {w}");
+    let entries = if is_case_file(&a.input, &text) {
+        match fixed(&text, &file, "simulate")? {
+            Fixed::One(case, design) => return Ok((case, design, None)),
+            Fixed::List(entry) => vec![entry],
         }
-        let (case, design, list) = one_of_list(&entry, &file)?;
-        return Ok((case, design, Some(list)));
-    }
-    if json {
+    } else if is_layout_text(&text) {
+        crate::cli::spec::read_layout_result(&text, &file)?
+    } else {
         let entries = crate::cli::spec::read_result(&text, &file)?;
         let ids: Vec<Option<String>> = entries.iter().map(|e| e.0.cable_id.clone()).collect();
         let pick = one_cable(a, &file, &ids)?;
-        let e = crate::cli::spec::entry(&entries[pick].0, &entries[pick].1)?;
+        let e = entry(&entries[pick].0, &entries[pick].1)?;
         return Ok((e.case, e.design, None));
+    };
+    let ids: Vec<Option<String>> = entries.iter().map(|e| e.id.clone()).collect();
+    let pick = one_cable(a, &file, &ids)?;
+    let entry = entries.into_iter().nth(pick).expect("picked from the list");
+    for w in &entry.warnings {
+        eprintln!("cabledamp: warning: {w}");
     }
-    let (case, design) = crate::cli::spec::fixed_case(&text, &file, "simulate")?;
-    Ok((case, design, None))
+    let (case, design, list) = one_of_list(&entry, &file)?;
+    Ok((case, design, Some(list)))
 }
 
 /// The cable of a result that simulate takes: the only one, or `--cable ID` of a bridge's.
