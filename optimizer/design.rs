@@ -35,7 +35,8 @@ pub struct Scenario {
 /// The scenarios of a case: the cable at each tension as the several-device cases build it
 /// ([`ScenarioCable::at`]: λ² 0 with bending, ξ ∝ √f, c̄ ∝ 1/√f), with ν's scale and ω0.
 pub fn scenarios(case: &Case) -> Vec<Scenario> {
-    case.tension_factors
+    case.file
+        .tension_factors
         .iter()
         .map(|&f| {
             let cable = cable_at(case, f);
@@ -44,7 +45,7 @@ pub fn scenarios(case: &Case) -> Vec<Scenario> {
                 lambda2: cable.lambda2,
                 bending: cable.bending,
                 nu_scale: 1.0 / f.sqrt(),
-                omega0_rad_s: case.cable.omega0_at(f),
+                omega0_rad_s: case.file.cable.omega0_at(f),
                 intrinsic: cable.intrinsic,
             }
         })
@@ -53,9 +54,9 @@ pub fn scenarios(case: &Case) -> Vec<Scenario> {
 
 fn cable_at(case: &Case, f: f64) -> ScenarioCable {
     ScenarioCable::at(
-        &case.cable,
-        case.intrinsic_damping_ratio,
-        case.bending.as_ref(),
+        &case.file.cable,
+        case.file.intrinsic_damping_ratio,
+        case.file.bending.as_ref(),
         f,
     )
 }
@@ -303,5 +304,8 @@ impl Design {
 
 /// The physical values of a design in scenario `s` (None for a nondimensional cable).
 pub fn physical(case: &Case, design: &Design, s: usize) -> Option<PhysicalDesign> {
-    case.cable.physical().map(|cable| design.physical(cable, s))
+    case.file
+        .cable
+        .physical()
+        .map(|cable| design.physical(cable, s))
 }

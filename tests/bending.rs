@@ -386,7 +386,7 @@ fn run_designs_on_the_beam_in_every_objective() {
     let (case, result) = run_text(text);
     assert!(result.requirement_met);
     for (s, sc) in result.scenarios.iter().enumerate() {
-        let xi = 30.0 * case.tension_factors[s].sqrt();
+        let xi = 30.0 * case.file.tension_factors[s].sqrt();
         assert_eq!(sc.bending, Some((xi, Ends::Hinged)));
         let beam = CableModel::Beam {
             xi,

@@ -19,7 +19,7 @@ fn the_shipped_fan_bridge_is_a_realistic_fan() {
     assert!(cables.len() >= 20, "{} cables", cables.len());
     let mut lengths = Vec::new();
     for c in &cables {
-        let p = c.case.cable.physical().expect("physical cables");
+        let p = c.case.file.cable.physical().expect("physical cables");
         lengths.push(p.length_m);
         // Parallel-strand stays: 20-150 kg/m, 1-12 MN, first mode 0.5-5 Hz, and a dead-load
         // stress T/A of 40-50 % of 1860 MPa (A from EA at E = 195 GPa).

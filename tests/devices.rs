@@ -709,7 +709,7 @@ fn run_counts_intrinsic_cable_damping_in_the_total() {
     assert_ne!(text, damped_text);
     let bare = parse(text, "bare.toml").unwrap();
     let damped = parse(&damped_text, "damped.toml").unwrap();
-    assert_eq!(damped.intrinsic_damping_ratio, 0.002);
+    assert_eq!(damped.file.intrinsic_damping_ratio, 0.002);
     let cpu = || CpuBackend::new(Precision::F64);
     let a = run_case(&bare, &mut cpu(), &Silent).unwrap();
     let b = run_case(&damped, &mut cpu(), &Silent).unwrap();
@@ -727,9 +727,11 @@ fn run_counts_intrinsic_cable_damping_in_the_total() {
     let sp = &b.spectra[0];
     let z2 = sp.cable(2).unwrap().zeta().unwrap();
     let c_bar = cabledamp::refine::intrinsic_at_nominal(&damped);
-    let omega2 =
-        cabledamp::model::bare_modes(&CableModel::from_lambda2(damped.cable.lambda2_at(1.0)), 2)[1]
-            .freq;
+    let omega2 = cabledamp::model::bare_modes(
+        &CableModel::from_lambda2(damped.file.cable.lambda2_at(1.0)),
+        2,
+    )[1]
+    .freq;
     assert!((z2 - c_bar / (2.0 * omega2)).abs() < 1e-6, "{z2}");
 }
 

@@ -159,13 +159,13 @@ fn check_accepted(cables: &[CableCase]) -> Result<(), TestCaseError> {
                 prop_assert!(x.is_finite(), "{v:?}");
             }
         }
-        prop_assert!(!case.tension_factors.is_empty());
-        prop_assert!(case.tension_factors.len() <= limits::MAX_SCENARIOS);
-        prop_assert!((1..=limits::MAX_SWEEP_MODES).contains(&case.modes));
-        if let CaseCable::Physical(p) = case.cable {
+        prop_assert!(!case.file.tension_factors.is_empty());
+        prop_assert!(case.file.tension_factors.len() <= limits::MAX_SCENARIOS);
+        prop_assert!((1..=limits::MAX_SWEEP_MODES).contains(&case.file.modes));
+        if let CaseCable::Physical(p) = case.file.cable {
             prop_assert!(p.lambda2().is_finite() && p.omega0_rad_s().is_finite());
         }
-        if let Some(r) = case.requirement {
+        if let Some(r) = case.file.requirement {
             prop_assert!(r.zeta > 0.0 && r.zeta < 1.0);
         }
         // The pipeline's set-up takes it.

@@ -55,7 +55,7 @@ fn a_stroke_limit_gives_the_best_design_within_it() {
                 },
                 0.5,
             );
-            let spectrum = solve_modes(&sys, case.modes);
+            let spectrum = solve_modes(&sys, case.file.modes);
             let (Some(d), Some(m1)) = (
                 spectrum.damper().and_then(|m| m.zeta()),
                 spectrum.cable(1).and_then(|m| m.s),
@@ -233,5 +233,5 @@ fn bad_limits_name_the_field() {
          [objective]\nkind = \"max-min-damping\"\nmodes = [0, 1]\n[requirement]\ndamping_ratio = 0.01\nmax_stroke_m = 0.3\n[spec]\ndesign_amplitude_m = 0.2\n"
     );
     let case = parse(&text, "<test>").unwrap();
-    assert_eq!(case.limits.unwrap().amplitude_m, 0.2);
+    assert_eq!(case.file.limits.unwrap().amplitude_m, 0.2);
 }

@@ -93,7 +93,7 @@ fn a_friction_tmd_locks_where_the_spring_force_balance_says() {
         .s
         .unwrap();
     let participation = cabledamp::model::forced::device_participation(&sys, s);
-    let cable = case.cable.physical().unwrap();
+    let cable = case.file.cable.physical().unwrap();
     let omega = s.im * cable.omega0_rad_s();
     let mass = 0.02 * cable.mass_per_m * cable.length_m;
     let want = fy / (PI / 4.0 * mass * omega * omega * participation);

@@ -33,7 +33,7 @@ fn check(name: &str) {
         "{name}: sweep {sweep_best:.6} refined {:.6} local best {:.6} ({} evaluations)",
         result.objective, local.best, local.evaluations
     );
-    match case.objective.kind {
+    match case.file.objective.kind {
         ObjectiveKind::MinMass => {
             assert!(
                 result.requirement_met,

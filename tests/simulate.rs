@@ -663,7 +663,7 @@ fn a_stepped_sine_gives_the_frequency_domain_response() {
     let nominal = nominal_scenario(&scens);
     let sys = design.system(&scens[nominal], nominal);
     let f1 = solve_modes(&sys, 2).cable(1).unwrap().s.unwrap().im;
-    let cable = *case.cable.physical().unwrap();
+    let cable = *case.file.cable.physical().unwrap();
     let omega0 = cable.omega0_rad_s();
     let hz = |nd: f64| nd * omega0 / std::f64::consts::TAU;
     let force_n = 1000.0;
@@ -718,7 +718,7 @@ fn the_ideal_actuator_stabilises_the_whole_model_and_balances_its_energy() {
         None,
         10.0,
     );
-    let cable = *case.cable.physical().unwrap();
+    let cable = *case.file.cable.physical().unwrap();
     s.lqr_weight = 1e-3 * cable.length_m / cable.tension_n;
     // Modes with a node at the device are beyond any actuator there: they need damping of
     // their own for the LQR to have a stabilising solution.
@@ -777,7 +777,7 @@ fn assert_semi_active_is_passive(
     amplitude: f64,
     what: &str,
 ) {
-    let cable = case.cable.physical().unwrap();
+    let cable = case.file.cable.physical().unwrap();
     let mut s = setup(
         Excitation::FreeDecay {
             mode: 1,
@@ -885,7 +885,7 @@ fn a_semi_active_element_never_creates_energy() {
     }
     let lab_text = std::fs::read_to_string("cases/lab-semiactive.toml").unwrap();
     let lab = parse(&lab_text, "lab-semiactive").unwrap();
-    let lab_element = lab.mr.as_ref().and_then(|m| m.model.clone()).unwrap();
+    let lab_element = lab.file.mr.as_ref().and_then(|m| m.model.clone()).unwrap();
     for k in 0..6 {
         let design = Design {
             position: 2.01 / 7.16,

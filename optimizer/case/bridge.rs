@@ -314,7 +314,7 @@ mod tests {
         let cables = parse_cables(&text, "b.toml", Path::new(".")).unwrap();
         assert_eq!(cables.len(), 2);
         assert_eq!(cables[1].id.as_deref(), Some("A2"));
-        let c = cables[1].case.cable.physical().unwrap();
+        let c = cables[1].case.file.cable.physical().unwrap();
         assert_eq!((c.length_m, c.inclination_deg), (120.0, 30.0));
         // The standalone text parses to the same case.
         assert_eq!(parse(&cables[1].text, "b.toml").unwrap(), cables[1].case);
@@ -359,7 +359,13 @@ mod tests {
         .unwrap();
         let cables = parse_cables(&text, "b.toml", dir.path()).unwrap();
         assert_eq!(
-            cables[0].case.cable.physical().unwrap().inclination_deg,
+            cables[0]
+                .case
+                .file
+                .cable
+                .physical()
+                .unwrap()
+                .inclination_deg,
             60.0
         );
     }

@@ -22,6 +22,7 @@ pub use types::{
     MrSettings, Problem, Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 
+use device::DeviceTemplate;
 use schema::CaseFile;
 use serde::Deserialize;
 use std::collections::BTreeSet;
@@ -315,28 +316,25 @@ impl CheckedFile {
     /// This file's cable and sections with one device of `kind` whose variables are `vars`:
     /// the one-device [`Case`] of its one-device form, or of one device of a list taken on
     /// its own (`simulate`'s element device).
-    pub fn into_one_device(self, kind: crate::model::DeviceKind, vars: Vec<DesignVar>) -> Case {
+    pub fn into_one_device(mut self, kind: crate::model::DeviceKind, vars: Vec<DesignVar>) -> Case {
+        use crate::model::DeviceKind;
+        if self.one_device.is_none() {
+            // One device of a list taken on its own: its template is the one-device view's.
+            self.devices = vec![DeviceTemplate {
+                kind: match kind {
+                    DeviceKind::Tmd => schema::DeviceType::Tmd,
+                    DeviceKind::Viscous => schema::DeviceType::Viscous,
+                },
+                path: "devices".into(),
+                params: vars.iter().map(|v| (v.name, v.spec)).collect(),
+                free_form: None,
+            }];
+        }
+        self.one_device = Some(kind);
         Case {
-            name: self.name,
-            description: self.description,
-            cable: self.cable,
-            bending: self.bending,
-            intrinsic_damping_ratio: self.intrinsic_damping_ratio,
-            air_density: self.air_density,
+            file: self,
             device: kind,
             vars,
-            objective: self.objective,
-            tension_factors: self.tension_factors,
-            adaptive_damping: self.adaptive_damping,
-            requirement: self.requirement,
-            limits: self.limits,
-            modes: self.modes,
-            resolution: self.resolution,
-            candidates: self.candidates,
-            backend: self.backend,
-            solver: self.solver,
-            spec: self.spec,
-            mr: self.mr,
         }
     }
 }

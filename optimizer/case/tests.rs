@@ -27,13 +27,13 @@ const MINIMAL: &str = r#"
 #[test]
 fn the_issues_minimal_case_parses() {
     let case = parse(MINIMAL, "minimal.toml").unwrap();
-    assert_eq!(case.name, "minimal");
+    assert_eq!(case.file.name, "minimal");
     assert_eq!(case.vars.len(), 4);
     assert_eq!(case.free().count(), 2);
-    assert_eq!(case.objective.modes, vec![0, 1]);
-    assert_eq!(case.tension_factors, vec![1.0]);
-    assert!(case.requirement.is_none());
-    assert_eq!(case.modes, 5);
+    assert_eq!(case.file.objective.modes, vec![0, 1]);
+    assert_eq!(case.file.tension_factors, vec![1.0]);
+    assert!(case.file.requirement.is_none());
+    assert_eq!(case.file.modes, 5);
 }
 
 #[test]
@@ -274,10 +274,10 @@ fn robust_and_requirement_sections() {
         "{MINIMAL}\n[robust]\ntension_factors = {{ from = 0.95, to = 1.05, count = 3 }}\nadaptive_damping = true\n[requirement]\nscruton = 10\n"
     );
     let case = parse(&text, "r.toml").unwrap();
-    assert_eq!(case.tension_factors.len(), 3);
-    assert!((case.tension_factors[2] - 1.05).abs() < 1e-12);
-    assert!(case.adaptive_damping);
-    let req = case.requirement.unwrap();
+    assert_eq!(case.file.tension_factors.len(), 3);
+    assert!((case.file.tension_factors[2] - 1.05).abs() < 1e-12);
+    assert!(case.file.adaptive_damping);
+    let req = case.file.requirement.unwrap();
     assert!((req.zeta * 100.0 - 0.572).abs() < 0.001);
 }
 
@@ -324,7 +324,7 @@ fn a_fixed_configuration_needs_no_objective_and_a_case_to_optimise_does() {
     let cut = |text: &str| text[..text.find("[objective]").expect("MINIMAL has one")].to_string();
     assert_ne!(fixed, MINIMAL, "the replacement took");
     let case = parse(&cut(&fixed), "fixed.toml").unwrap();
-    assert_eq!(case.objective.modes, vec![1, 2, 3]);
+    assert_eq!(case.file.objective.modes, vec![1, 2, 3]);
     let e = parse(&cut(MINIMAL), "free.toml").unwrap_err();
     assert_eq!(e.problems[0].path, "objective", "{e}");
 }

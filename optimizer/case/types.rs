@@ -2,7 +2,7 @@
 //! rest of the program reads (nothing downstream sees the raw TOML).
 
 use crate::model::mr::MrModel;
-use crate::model::{CableProperties, DeviceKind, Ends, Objective};
+use crate::model::{CableProperties, DeviceKind, Ends};
 use std::fmt;
 
 /// One problem in a case file.
@@ -273,56 +273,24 @@ pub struct MrSettings {
     pub currents_a: Vec<f64>,
 }
 
-/// A checked case.
+/// A checked one-device case: the checked file ([`super::CheckedFile`]: the cable and every
+/// section, read once by the one reader) with its one device as the closed forms take it. The
+/// file's `devices` is that device's one template.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
-    /// Name for reports.
-    pub name: String,
-    /// Free text.
-    pub description: Option<String>,
-    /// The cable.
-    pub cable: CaseCable,
-    /// Its bending stiffness, if modelled.
-    pub bending: Option<CaseBending>,
-    /// Intrinsic (mass-proportional) cable damping: the bare cable's mode-1 ζ at the nominal
-    /// tension (0: none).
-    pub intrinsic_damping_ratio: f64,
-    /// Air density, kg/m³.
-    pub air_density: f64,
+    /// The file: cable, sections and the device's template.
+    pub file: super::CheckedFile,
     /// The device.
     pub device: DeviceKind,
     /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
     pub vars: Vec<DesignVar>,
-    /// The objective.
-    pub objective: Objective,
-    /// Tension factors of the scenarios (1.0 alone without `[robust]`).
-    pub tension_factors: Vec<f64>,
-    /// Re-choose η per scenario.
-    pub adaptive_damping: bool,
-    /// The damping criterion, if any.
-    pub requirement: Option<Requirement>,
-    /// Stroke and force limits, if any.
-    pub limits: Option<MotionLimits>,
-    /// Cable modes computed per design.
-    pub modes: usize,
-    /// Grid values per free variable (None: automatic).
-    pub resolution: Option<usize>,
-    /// Candidates refined.
-    pub candidates: usize,
-    /// Sweep backend preference.
-    pub backend: BackendPreference,
-    /// Refinement settings.
-    pub solver: SolverSettings,
-    /// Specification inputs.
-    pub spec: SpecSettings,
-    /// The MR element, if the case gives one (else the specification's sized Bingham element).
-    pub mr: Option<MrSettings>,
 }
 
 impl Case {
     /// ξ and the ends at a tension factor, if the cable bends.
     pub fn bending_at(&self, factor: f64) -> Option<(f64, Ends)> {
-        self.bending.map(|b| (b.xi_at(&self.cable, factor), b.ends))
+        let f = &self.file;
+        f.bending.map(|b| (b.xi_at(&f.cable, factor), b.ends))
     }
     /// A variable by name.
     pub fn var(&self, name: VarName) -> Option<&DesignVar> {

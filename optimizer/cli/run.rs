@@ -48,7 +48,7 @@ impl RunObserver for Bars {
 }
 
 fn backend_choice(arg: Option<BackendChoice>, case: &Case) -> BackendChoice {
-    choice_for(arg, case.backend)
+    choice_for(arg, case.file.backend)
 }
 
 /// The flag's backend, else the case file's preference.
@@ -64,14 +64,21 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
     writeln!(
         out,
         "case {}{}",
-        case.name,
-        case.description
+        case.file.name,
+        case.file
+            .description
             .as_ref()
             .map(|t| format!(": {t}"))
             .unwrap_or_default()
     )?;
-    let modes: Vec<String> = case.objective.modes.iter().map(|m| m.to_string()).collect();
-    match case.objective.kind {
+    let modes: Vec<String> = case
+        .file
+        .objective
+        .modes
+        .iter()
+        .map(|m| m.to_string())
+        .collect();
+    match case.file.objective.kind {
         ObjectiveKind::MinMass => writeln!(
             out,
             "objective: min-mass, every one of modes {} at the requirement: mass ratio {:.5}",
@@ -88,7 +95,7 @@ fn write_summary(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::R
     }
     write_design(out, case, r)?;
     write_scenarios(out, case, r)?;
-    match case.requirement {
+    match case.file.requirement {
         Some(q) => writeln!(
             out,
             "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
@@ -174,8 +181,8 @@ fn write_design(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Re
                 m(p.and_then(|p| p.stiffness_n_per_m), "N/m spring")
             )?;
             for (i, sc) in r.scenarios.iter().enumerate() {
-                if i == 0 || case.adaptive_damping {
-                    let label = if case.adaptive_damping {
+                if i == 0 || case.file.adaptive_damping {
+                    let label = if case.file.adaptive_damping {
                         format!(" at T×{:.3}", sc.factor)
                     } else {
                         String::new()
@@ -206,7 +213,7 @@ fn write_design(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Re
 fn write_scenarios(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
     let nominal = nominal_scenario(&r.scenarios);
     let d = &r.evaluation.design;
-    let req = case.requirement.map(|r| r.zeta);
+    let req = case.file.requirement.map(|r| r.zeta);
     for (i, sc) in r.scenarios.iter().enumerate() {
         let model = match crate::export::result::BendingDoc::new(case, sc.factor, d.position) {
             Some(b) => b.describe(),
@@ -219,7 +226,7 @@ fn write_scenarios(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io:
             if i == nominal { ", nominal" } else { "" }
         )?;
         let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);
-        for (k, &mode) in case.objective.modes.iter().enumerate() {
+        for (k, &mode) in case.file.objective.modes.iter().enumerate() {
             let z = r.evaluation.scenarios[i].zeta[k];
             let s = r.evaluation.scenarios[i].roots[k];
             table.push([
@@ -376,8 +383,9 @@ fn write_bridge_summary(
     writeln!(
         out,
         "case {}{}: {} cables",
-        case.name,
-        case.description
+        case.file.name,
+        case.file
+            .description
             .as_ref()
             .map(|t| format!(": {t}"))
             .unwrap_or_default(),
@@ -400,17 +408,17 @@ fn write_bridge_summary(
         let nominal = nominal_scenario(&r.scenarios);
         let d = &r.evaluation.design;
         let p = physical(&c.case, d, nominal);
-        let objective = match c.case.objective.kind {
+        let objective = match c.case.file.objective.kind {
             ObjectiveKind::MinMass => format!("mu {:.5}", r.objective),
             _ => format!("{:.4} %", 100.0 * r.objective),
         };
         table.push([
             c.id.clone().unwrap_or_default(),
-            fixed(c.case.cable.physical().map(|p| p.length_m), 1),
+            fixed(c.case.file.cable.physical().map(|p| p.length_m), 1),
             // The cable's own λ² (neglected where it bends: the beam is modelled taut).
             format!(
                 "{:.4}",
-                c.case.cable.lambda2_at(r.scenarios[nominal].factor)
+                c.case.file.cable.lambda2_at(r.scenarios[nominal].factor)
             ),
             r.scenarios[nominal]
                 .bending
@@ -817,7 +825,7 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let evaluations = sweep_evaluations(&cases);
     let unsupported = cases
         .iter()
-        .any(|c| c.intrinsic_damping_ratio > 0.0)
+        .any(|c| c.file.intrinsic_damping_ratio > 0.0)
         .then_some(crate::sweep::gpu::NO_INTRINSIC);
     let mut backend = select_for(
         backend_choice(a.backend, &cables[0].case),
@@ -850,8 +858,8 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let doc = if bridge {
         serde_json::to_value(BridgeResultDoc {
             format: RESULT_FORMAT,
-            case: cables[0].case.name.clone(),
-            description: cables[0].case.description.clone(),
+            case: cables[0].case.file.name.clone(),
+            description: cables[0].case.file.description.clone(),
             command: command.clone(),
             shared_sweep: shared,
             requirement_met: results.iter().all(|r| r.requirement_met),

@@ -92,7 +92,8 @@ fn zeta_series(
         .par_iter()
         .map(|&x| listed_zetas(case, &sc, &design_at(x), nominal))
         .collect();
-    case.objective
+    case.file
+        .objective
         .modes
         .iter()
         .enumerate()
@@ -121,7 +122,7 @@ fn marks(figure: &mut Figure, case: &Case, x_design: f64, x_range: (f64, f64)) {
         .filter(|s| s.name != "damper mode")
         .flat_map(|s| s.points.iter().map(|p| p.1))
         .fold(0.0, f64::max);
-    let req = case.requirement.map_or(0.0, |r| 100.0 * r.zeta);
+    let req = case.file.requirement.map_or(0.0, |r| 100.0 * r.zeta);
     let top = 2.0 * cable_top.max(req);
     if figure
         .series
@@ -131,7 +132,7 @@ fn marks(figure: &mut Figure, case: &Case, x_design: f64, x_range: (f64, f64)) {
     {
         figure.y_max = Some(top);
     }
-    if let Some(r) = case.requirement {
+    if let Some(r) = case.file.requirement {
         figure.series.push(Series::new(
             format!("requirement ζ = {:.2} %", 100.0 * r.zeta),
             vec![(x_range.0, 100.0 * r.zeta), (x_range.1, 100.0 * r.zeta)],
@@ -216,7 +217,12 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
     let ks = log_space(0.01, 100.0, 61);
     let spectra: Vec<Spectrum> = ks
         .par_iter()
-        .map(|&k| solve_modes(&design.damping_scaled(k).system(&sc, nominal), case.modes))
+        .map(|&k| {
+            solve_modes(
+                &design.damping_scaled(k).system(&sc, nominal),
+                case.file.modes,
+            )
+        })
         .collect();
     let mut fig = Figure::new(
         "Root locus as the damping coefficient varies (×0.01 .. ×100)",
@@ -225,7 +231,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
     );
     fig.legend = Legend::UpperLeft;
     let has_damper = case.device == DeviceKind::Tmd;
-    for number in (if has_damper { 0 } else { 1 })..=case.modes {
+    for number in (if has_damper { 0 } else { 1 })..=case.file.modes {
         let points = spectra
             .iter()
             .filter_map(|sp| {
@@ -248,13 +254,13 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
             fig.series.push(Series::new(name, points, Style::Line));
         }
     }
-    let bare = crate::model::bare_modes(&sc.model(), case.modes);
+    let bare = crate::model::bare_modes(&sc.model(), case.file.modes);
     fig.series.push(Series::new(
         "bare cable",
         bare.iter().map(|m| (0.0, m.freq)).collect(),
         Style::Circles,
     ));
-    let design_roots = solve_modes(&design.system(&sc, nominal), case.modes);
+    let design_roots = solve_modes(&design.system(&sc, nominal), case.file.modes);
     fig.series.push(Series::new(
         "design",
         design_roots

@@ -55,7 +55,7 @@ fn plot_files(
     let sys = device.design.system(&scens[nominal], nominal);
     figures.push((
         "forced-response",
-        figures::forced_response(&sys, case.spec.cable_damping).0,
+        figures::forced_response(&sys, case.file.spec.cable_damping).0,
     ));
     figures.push(("amplitude-damping", spec::amplitude::figure(amplitude)));
     let mut drawn = Vec::new();

@@ -225,7 +225,12 @@ pub struct BendingDoc {
 impl BendingDoc {
     /// The bending of `case` at tension factor `factor` with a device at `position`, if any.
     pub fn new(case: &Case, factor: f64, position: f64) -> Option<Self> {
-        Self::of(case.bending.as_ref()?, &case.cable, factor, &[position])
+        Self::of(
+            case.file.bending.as_ref()?,
+            &case.file.cable,
+            factor,
+            &[position],
+        )
     }
     /// The bending `bending` of `cable` at tension factor `factor` with devices at
     /// `positions`.
@@ -342,7 +347,7 @@ pub fn limits_doc(case: &Case, result: &CaseResult) -> Option<LimitsDoc> {
 /// The limits of `case` against the motions of a design (scenarios with tension factors
 /// `factors`).
 pub fn limits_of(case: &Case, motion: &[Motion], factors: &[f64]) -> Option<LimitsDoc> {
-    let limits = case.limits?;
+    let limits = case.file.limits?;
     let binding = motion
         .iter()
         .flat_map(|m| {
@@ -518,7 +523,7 @@ fn device_doc(case: &Case, design: &DesignDoc) -> DeviceDoc {
         kind: case.device.key().to_string(),
         parameters: present(&nondimensional),
         free: case.free().map(|v| v.name.key().to_string()).collect(),
-        physical: case.cable.physical().map(|_| present(&physical)),
+        physical: case.file.cable.physical().map(|_| present(&physical)),
     }
 }
 
@@ -532,12 +537,13 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         .enumerate()
         .map(|(i, sc)| ScenarioDoc {
             tension_factor: sc.factor,
-            tension_n: case.cable.physical().map(|c| c.tension_n * sc.factor),
+            tension_n: case.file.cable.physical().map(|c| c.tension_n * sc.factor),
             lambda2: sc.lambda2,
             freq_ratio: design.freq_ratio().unwrap_or(0.0) * sc.nu_scale,
             damping_ratio: design.eta(i).unwrap_or(0.0),
             damping_n_s_per_m: physical(case, design, i).map(|p| p.damping_n_s_per_m),
             target_modes: case
+                .file
                 .objective
                 .modes
                 .iter()
@@ -561,30 +567,30 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         })
         .collect();
     let chosen = result.refine.chosen.map(|i| &result.refine.candidates[i]);
-    let value_is = match case.objective.kind {
+    let value_is = match case.file.objective.kind {
         ObjectiveKind::MinMass => "mass_ratio",
         _ => "zeta",
     };
     ResultDoc {
         format: RESULT_FORMAT,
-        case: case.name.clone(),
-        description: case.description.clone(),
+        case: case.file.name.clone(),
+        description: case.file.description.clone(),
         command: command.to_string(),
         objective: ObjectiveDoc {
-            kind: case.objective.kind.key().to_string(),
+            kind: case.file.objective.kind.key().to_string(),
             value: result.objective,
             value_is: value_is.to_string(),
-            modes: case.objective.modes.clone(),
-            weights: case.objective.weights.clone(),
+            modes: case.file.objective.modes.clone(),
+            weights: case.file.objective.weights.clone(),
         },
         device: case.device,
         design: design_doc(case, design, nominal),
         devices: vec![device_doc(case, &design_doc(case, design, nominal))],
         modes: modes_doc(&result.spectra[nominal], &result.scenarios[nominal]),
         scenarios,
-        adaptive_damping: case.adaptive_damping,
+        adaptive_damping: case.file.adaptive_damping,
         requirement_met: result.requirement_met,
-        requirement: case.requirement.map(|r| RequirementDoc {
+        requirement: case.file.requirement.map(|r| RequirementDoc {
             scruton: r.scruton,
             zeta: r.zeta,
             margin: result.margin,
@@ -645,7 +651,7 @@ impl ResultDoc {
         let position = rules::position(d.position).map_err(|e| format!("design.position: {e}"))?;
         let device = match case.device {
             DeviceKind::Tmd => {
-                let damping_ratio = if case.adaptive_damping {
+                let damping_ratio = if case.file.adaptive_damping {
                     self.scenarios
                         .iter()
                         .enumerate()
@@ -661,11 +667,13 @@ impl ResultDoc {
                         &limits::DAMPING_RATIO,
                     )?]
                 };
-                if damping_ratio.len() != case.tension_factors.len() && case.adaptive_damping {
+                if damping_ratio.len() != case.file.tension_factors.len()
+                    && case.file.adaptive_damping
+                {
                     return Err(format!(
                         "scenarios: {} for the case's {} tension factors",
                         damping_ratio.len(),
-                        case.tension_factors.len()
+                        case.file.tension_factors.len()
                     ));
                 }
                 DeviceDesign::Tmd {

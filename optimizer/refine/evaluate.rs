@@ -162,9 +162,9 @@ pub fn evaluate_labelled(
     let mut out = Vec::with_capacity(scenarios.len());
     for (i, sc) in scenarios.iter().enumerate() {
         let sys = design.system(sc, i);
-        let spectrum = solve_modes(&sys, case.modes);
+        let spectrum = solve_modes(&sys, case.file.modes);
         let mut values = ScenarioValues::new(sys);
-        for &mode in &case.objective.modes {
+        for &mode in &case.file.objective.modes {
             let s =
                 listed_root(&spectrum, mode).ok_or(EvalError::MissingMode { scenario: i, mode })?;
             values.push(coords, u, sc, i, s);
@@ -194,7 +194,7 @@ pub fn evaluate_followed(
         let sys = design.system(sc, i);
         let mut values = ScenarioValues::new(sys);
         for (k, &root) in old.roots.iter().enumerate() {
-            let mode = case.objective.modes[k];
+            let mode = case.file.objective.modes[k];
             let branch = follow_path(&old.system, &sys, root, &options).map_err(|e| {
                 EvalError::Continuation {
                     scenario: i,
@@ -244,7 +244,7 @@ mod tests {
             let eu = evaluate_labelled(case, &sc, &coords, &up).unwrap();
             let ed = evaluate_labelled(case, &sc, &coords, &dn).unwrap();
             for s in 0..sc.len() {
-                for k in 0..case.objective.modes.len() {
+                for k in 0..case.file.objective.modes.len() {
                     let fd = (eu.scenarios[s].zeta[k] - ed.scenarios[s].zeta[k]) / (2.0 * h);
                     let an = at.scenarios[s].grad[k][j];
                     assert!(

@@ -756,16 +756,8 @@ impl Problem for LayoutProblem<'_> {
         }
     }
 
-    fn objective_kind(&self) -> ObjectiveKind {
-        self.case.objective.kind
-    }
-
-    fn required_zeta(&self) -> Option<f64> {
-        self.case.requirement.map(|r| r.zeta)
-    }
-
-    fn solver(&self) -> crate::case::SolverSettings {
-        self.case.solver
+    fn file(&self) -> &crate::case::CheckedFile {
+        self.case
     }
 }
 

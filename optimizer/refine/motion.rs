@@ -72,7 +72,8 @@ impl Motion {
 /// The cable modes the limits hold in: the objective's, in its order, with their index
 /// among the listed modes (validation makes sure there is one).
 pub fn limited_modes(case: &Case) -> Vec<(usize, usize)> {
-    case.objective
+    case.file
+        .objective
         .modes
         .iter()
         .copied()
@@ -103,7 +104,7 @@ pub struct ModeAt<'a> {
 pub fn motion(case: &Case, limits: &MotionLimits, at: &ModeAt, search: Antinode) -> Motion {
     let s = at.root;
     let stroke_m = limits.amplitude_m * device_stroke_by(at.system, s, search);
-    let force_n = case.cable.physical().map(|cable| {
+    let force_n = case.file.cable.physical().map(|cable| {
         let omega = s.im
             * at.scenario
                 .omega0_rad_s
@@ -120,7 +121,7 @@ pub fn motion(case: &Case, limits: &MotionLimits, at: &ModeAt, search: Antinode)
 
 /// The motion in every scenario and limited mode of an evaluation (exact antinodes).
 pub fn motions(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> Vec<Motion> {
-    let Some(limits) = &case.limits else {
+    let Some(limits) = &case.file.limits else {
         return Vec::new();
     };
     let modes = limited_modes(case);
@@ -143,7 +144,7 @@ pub fn motions(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> Vec<Mo
 
 /// How far an evaluation exceeds its worst limit, relative (−∞ without limits; ≤ 0: met).
 pub fn excess(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> f64 {
-    let Some(limits) = &case.limits else {
+    let Some(limits) = &case.file.limits else {
         return f64::NEG_INFINITY;
     };
     motions(case, scenarios, eval)
@@ -172,7 +173,7 @@ pub fn screened_excess(case: &Case, limits: &MotionLimits, at: &ModeAt) -> f64 {
 /// Σ max(0, −g) over every limit, mode and scenario of an evaluation: the ℓ1 violation the
 /// refinement's merit penalises (0 without limits).
 pub fn violation(case: &Case, scenarios: &[Scenario], eval: &Evaluation) -> f64 {
-    let Some(limits) = &case.limits else {
+    let Some(limits) = &case.file.limits else {
         return 0.0;
     };
     motions(case, scenarios, eval)
@@ -210,7 +211,7 @@ pub fn constraints(
     coords: &Coordinates,
     eval: &Evaluation,
 ) -> Constraints {
-    let Some(limits) = &case.limits else {
+    let Some(limits) = &case.file.limits else {
         return Constraints::default();
     };
     let modes = limited_modes(case);
@@ -341,7 +342,7 @@ mod tests {
             (m[0].stroke_m - stroke).abs() < 1e-6 * stroke,
             "{m:?} vs {stroke}"
         );
-        let cable = case.cable.physical().unwrap();
+        let cable = case.file.cable.physical().unwrap();
         let c = at.design.physical(cable, 0).damping_n_s_per_m;
         let force = c * s.im * cable.omega0_rad_s() * m[0].stroke_m;
         assert!((m[0].force_n.unwrap() - force).abs() < 1e-9 * force);

@@ -18,7 +18,7 @@ pub struct Terms {
 /// The terms of an evaluation.
 pub fn terms(case: &Case, eval: &Evaluation) -> Terms {
     let n = eval.u.len();
-    let pieces = case.objective.pieces();
+    let pieces = case.file.objective.pieces();
     let mut values = Vec::new();
     let mut grads = Vec::new();
     for sc in &eval.scenarios {
@@ -43,7 +43,7 @@ pub fn worst(terms: &Terms) -> f64 {
 
 /// The reported objective value: the worst term (max-min, weighted), or μ (min-mass).
 pub fn value(case: &Case, eval: &Evaluation) -> f64 {
-    match case.objective.kind {
+    match case.file.objective.kind {
         ObjectiveKind::MinMass => eval.design.mass_ratio().expect("min-mass designs a TMD"),
         _ => worst(&terms(case, eval)),
     }
@@ -51,7 +51,7 @@ pub fn value(case: &Case, eval: &Evaluation) -> f64 {
 
 /// Whether every listed mode reaches the requirement in every scenario (true without one).
 pub fn requirement_met(case: &Case, eval: &Evaluation) -> bool {
-    let Some(req) = case.requirement else {
+    let Some(req) = case.file.requirement else {
         return true;
     };
     eval.scenarios

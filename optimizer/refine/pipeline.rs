@@ -178,7 +178,7 @@ fn scaled(axis: AxisSpec, k: f64) -> AxisSpec {
 /// Grid values per free variable.
 fn resolution(case: &Case, scenarios: usize) -> usize {
     let free = case.free().count().max(1);
-    case.resolution.unwrap_or_else(|| {
+    case.file.resolution.unwrap_or_else(|| {
         let r = (TARGET_EVALUATIONS / scenarios as f64)
             .powf(1.0 / free as f64)
             .floor() as usize;
@@ -258,8 +258,8 @@ fn shareable(prepared: &[Prepared]) -> bool {
     let first = &prepared[0];
     prepared.iter().all(|p| {
         p.case.device == first.case.device
-            && p.case.modes == first.case.modes
-            && p.case.objective.modes == first.case.objective.modes
+            && p.case.file.modes == first.case.file.modes
+            && p.case.file.objective.modes == first.case.file.objective.modes
             && p.sc.len() == first.sc.len()
             && (0..p.sc.len()).all(|s| {
                 let (a, b) = (p.grid(s), first.grid(s));
@@ -293,7 +293,7 @@ fn sweep_shared(
     }
     let scenarios = prepared[0].sc.len();
     observer.stage("sweep", cases * points * scenarios as u64);
-    let listed = prepared[0].case.objective.modes.clone();
+    let listed = prepared[0].case.file.objective.modes.clone();
     let mut terms: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
     let mut excess: Vec<Vec<Vec<f32>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
     let mut failed = vec![0u64; prepared.len()];
@@ -320,7 +320,7 @@ fn sweep_shared(
             grid,
             Sampling::Grid,
             cases * points,
-            prepared[0].case.modes,
+            prepared[0].case.file.modes,
             Objective::max_min(listed.clone()),
             1,
         );
@@ -328,7 +328,7 @@ fn sweep_shared(
         let mut over: Vec<Vec<f32>> = prepared
             .iter()
             .map(|p| {
-                if p.case.limits.is_some() {
+                if p.case.file.limits.is_some() {
                     vec![f32::NAN; points as usize]
                 } else {
                     Vec::new()
@@ -344,7 +344,7 @@ fn sweep_shared(
                     let global = start + i as u64;
                     let (c, local) = ((global / points) as usize, global % points);
                     let p = &prepared[c];
-                    (row.status == 0 && p.case.limits.is_some())
+                    (row.status == 0 && p.case.file.limits.is_some())
                         .then(|| (i, grid_excess(p, &grids[c], s, local, row) as f32))
                 })
                 .collect();
@@ -364,7 +364,7 @@ fn sweep_shared(
                 for (k, &m) in listed.iter().enumerate() {
                     z[k] = Some(row.zeta[m] as f32 as f64);
                 }
-                values[c][local] = prepared[c].case.objective.term(&z);
+                values[c][local] = prepared[c].case.file.objective.term(&z);
             }
             Ok(())
         };
@@ -419,7 +419,7 @@ struct Ranked {
 fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
     let grid = &values.grid;
     let counts = grid.counts();
-    let adaptive = case.adaptive_damping;
+    let adaptive = case.file.adaptive_damping;
     let eta_count = if adaptive { counts[SLOT_DAMPING] } else { 1 };
     let n = grid.points() / eta_count as u64;
     let over = |s: usize, p: u64| {
@@ -466,7 +466,7 @@ fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
             .cmp(&within(a))
             .then_with(|| a.excess.max(0.0).total_cmp(&b.excess.max(0.0)))
     };
-    match case.objective.kind {
+    match case.file.objective.kind {
         ObjectiveKind::MinMass => ranked.sort_by(|a, b| {
             let (fa, fb) = (a.score >= 0.0, b.score >= 0.0);
             limits_first(a, b)
@@ -495,6 +495,7 @@ fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
 fn grid_excess(p: &Prepared, grid: &Grid, s: usize, local: u64, row: &FieldPoint) -> f64 {
     let case = p.case;
     let limits = case
+        .file
         .limits
         .as_ref()
         .expect("only limited cases are screened");
@@ -530,7 +531,7 @@ fn design_at(
 ) -> Design {
     let v = values.grid.point(index);
     let eta_values = values.grid.values(SLOT_DAMPING);
-    let damping = if case.adaptive_damping {
+    let damping = if case.file.adaptive_damping {
         etas.iter().map(|&e| eta_values[e]).collect()
     } else {
         vec![v[SLOT_DAMPING]]
@@ -587,7 +588,7 @@ fn diverse(values: &GridValues, ranked: &[Ranked], count: usize) -> Vec<usize> {
 /// Whether `a` is a better final design than `b`: within the stroke and force limits
 /// before beyond them (the less beyond, the better), then by the objective.
 fn better(case: &Case, sc: &[Scenario], a: &Evaluation, b: &Evaluation) -> bool {
-    if case.limits.is_some() {
+    if case.file.limits.is_some() {
         let (ea, eb) = (motion::excess(case, sc, a), motion::excess(case, sc, b));
         let (fa, fb) = (ea <= motion::ACTIVE_TOL, eb <= motion::ACTIVE_TOL);
         if fa != fb {
@@ -597,7 +598,7 @@ fn better(case: &Case, sc: &[Scenario], a: &Evaluation, b: &Evaluation) -> bool 
             return ea < eb;
         }
     }
-    match case.objective.kind {
+    match case.file.objective.kind {
         ObjectiveKind::MinMass => {
             let (ma, mb) = (worst(&terms(case, a)), worst(&terms(case, b)));
             let (fa, fb) = (ma >= -1e-12, mb >= -1e-12);
@@ -685,7 +686,7 @@ fn finish(
     let ranked = rank(case, &values);
     // The sweep grids hold each scenario's ν; recover the nominal ν from scenario 0's.
     let nu_scale0 = sc[0].nu_scale;
-    let picks = diverse(&values, &ranked, case.candidates);
+    let picks = diverse(&values, &ranked, case.file.candidates);
     let mut starts: Vec<GridPoint> = picks
         .iter()
         .map(|&r| GridPoint {
@@ -718,7 +719,10 @@ fn finish(
     };
 
     let refine_started = Instant::now();
-    observer.stage("refine", (starts.len() * case.solver.max_iterations) as u64);
+    observer.stage(
+        "refine",
+        (starts.len() * case.file.solver.max_iterations) as u64,
+    );
     let candidates: Vec<CandidateResult> = starts
         .par_iter()
         .enumerate()
@@ -770,9 +774,9 @@ fn finish(
     let spectra: Vec<Spectrum> = sc
         .iter()
         .enumerate()
-        .map(|(i, s)| solve_modes(&evaluation.design.system(s, i), case.modes))
+        .map(|(i, s)| solve_modes(&evaluation.design.system(s, i), case.file.modes))
         .collect();
-    let margin = case.requirement.map(|r| {
+    let margin = case.file.requirement.map(|r| {
         evaluation
             .scenarios
             .iter()

@@ -102,7 +102,7 @@ impl Coordinates {
     /// The coordinates of a case with `scenarios` scenarios.
     pub fn new(case: &Case, scenarios: usize) -> Self {
         let nominal = |name: VarName| case.var(name).map_or(0.0, |v| v.spec.nominal());
-        let adaptive = case.adaptive_damping;
+        let adaptive = case.file.adaptive_damping;
         let etas = if adaptive { scenarios } else { 1 };
         let fixed = Design {
             position: nominal(VarName::Position),

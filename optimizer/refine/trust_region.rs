@@ -160,12 +160,20 @@ pub trait Problem {
     /// The merit, higher is better, with the penalties ρ (min-mass's margins) and ρ_c (the
     /// limits).
     fn merit(&self, e: &Self::Eval, rho: f64, rho_c: f64) -> f64;
-    /// The objective.
-    fn objective_kind(&self) -> ObjectiveKind;
+    /// The checked case file: its objective, requirement and refinement settings.
+    fn file(&self) -> &crate::case::CheckedFile;
+    /// The objective's kind.
+    fn objective_kind(&self) -> ObjectiveKind {
+        self.file().objective.kind
+    }
     /// The required ζ, if any (min-mass's penalty scale).
-    fn required_zeta(&self) -> Option<f64>;
+    fn required_zeta(&self) -> Option<f64> {
+        self.file().requirement.map(|r| r.zeta)
+    }
     /// The case's refinement settings.
-    fn solver(&self) -> crate::case::SolverSettings;
+    fn solver(&self) -> crate::case::SolverSettings {
+        self.file().solver
+    }
     /// The design the loop reports (default: its last accepted one).
     fn finish(&self, e: Self::Eval) -> Self::Eval {
         e
@@ -490,7 +498,7 @@ impl Problem for OneDevice<'_> {
     fn merit(&self, e: &Evaluation, rho: f64, rho_c: f64) -> f64 {
         let t = terms(self.case, e);
         let over = rho_c * motion::violation(self.case, self.scenarios, e);
-        match self.case.objective.kind {
+        match self.case.file.objective.kind {
             ObjectiveKind::MinMass => {
                 -mass_merit(
                     e.design.mass_ratio().expect("min-mass designs a TMD"),
@@ -502,16 +510,8 @@ impl Problem for OneDevice<'_> {
         }
     }
 
-    fn objective_kind(&self) -> ObjectiveKind {
-        self.case.objective.kind
-    }
-
-    fn required_zeta(&self) -> Option<f64> {
-        self.case.requirement.map(|r| r.zeta)
-    }
-
-    fn solver(&self) -> crate::case::SolverSettings {
-        self.case.solver
+    fn file(&self) -> &crate::case::CheckedFile {
+        &self.case.file
     }
 
     /// The final design with the verified solver and the amplitude-ratio labels.

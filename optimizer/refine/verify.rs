@@ -23,12 +23,12 @@ pub struct LocalCheck {
 /// One scenario's term of a design by the fast point solver (NaN where it fails).
 fn scenario_term(case: &Case, result: &CaseResult, design: &Design, s: usize, bare: &[f64]) -> f64 {
     let sys = design.system(&result.scenarios[s], s);
-    let roots = solve_point(&sys, bare, case.modes, None, &point_options());
-    let modes = label_point(&sys, &roots, case.modes);
+    let roots = solve_point(&sys, bare, case.file.modes, None, &point_options());
+    let modes = label_point(&sys, &roots, case.file.modes);
     if modes.status != STATUS_OK {
         return f64::NAN;
     }
-    case.objective.term_by_mode(|m| Some(modes.zeta[m]))
+    case.file.objective.term_by_mode(|m| Some(modes.zeta[m]))
 }
 
 /// Evaluates the local grid around `result`'s design, `refinement` times finer than the sweep
@@ -44,7 +44,7 @@ pub fn local_check(case: &Case, result: &CaseResult, refinement: usize) -> Local
     let bare: Vec<Vec<f64>> = scenarios
         .iter()
         .map(|s| {
-            bare_modes(&s.model(), case.modes + 1)
+            bare_modes(&s.model(), case.file.modes + 1)
                 .iter()
                 .map(|m| m.freq)
                 .collect()
@@ -91,7 +91,7 @@ pub fn local_check(case: &Case, result: &CaseResult, refinement: usize) -> Local
                     best
                 });
             }
-            let objective = match case.objective.kind {
+            let objective = match case.file.objective.kind {
                 ObjectiveKind::MinMass => {
                     if worst >= 0.0 {
                         coords
@@ -108,7 +108,7 @@ pub fn local_check(case: &Case, result: &CaseResult, refinement: usize) -> Local
         })
         .collect();
     let evaluations = results.iter().map(|r| r.1).sum();
-    let best = match case.objective.kind {
+    let best = match case.file.objective.kind {
         ObjectiveKind::MinMass => results.iter().map(|r| r.0).fold(f64::INFINITY, f64::min),
         _ => results
             .iter()

@@ -306,8 +306,8 @@ pub struct Prepared {
 
 /// Builds the plant of `design` on `case` at the nominal tension.
 pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, SimError> {
-    let cable = *case.cable.physical().ok_or(SimError::NotPhysical)?;
-    if case.bending.is_some() {
+    let cable = *case.file.cable.physical().ok_or(SimError::NotPhysical)?;
+    if case.file.bending.is_some() {
         return Err(SimError::Bending);
     }
     let scens = scenarios(case);
@@ -492,7 +492,7 @@ fn initial_state(
                 Some(s) => s,
                 None => {
                     let sys = released_design.system(scenario, nominal);
-                    solve_modes(&sys, case.modes.max(mode))
+                    solve_modes(&sys, case.file.modes.max(mode))
                         .cable(mode)
                         .and_then(|m| m.s)
                         .ok_or(SimError::NoMode(mode))?
@@ -767,7 +767,7 @@ pub fn predicted(
     use crate::amplitude::{
         FixedPointStatus, PhysicalFamily, fixed_point, harmonic_law, linear_curve,
     };
-    let Some(cable) = case.cable.physical() else {
+    let Some(cable) = case.file.cable.physical() else {
         return vec![None; amplitudes.len()];
     };
     let scens = scenarios(case);
@@ -783,7 +783,7 @@ pub fn predicted(
         tension_n: cable.tension_n * scens[nominal].factor,
         omega0: prep.omega0,
         tmd: built.mass_kg.zip(built.stiffness_n_per_m),
-        modes: case.modes.max(mode),
+        modes: case.file.modes.max(mode),
     };
     let c = prep.design_coef.max(1e-6);
     let curve = linear_curve(&family, mode, c * 1e-3, c * 1e4);

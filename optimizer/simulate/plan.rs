@@ -193,11 +193,12 @@ pub struct ListDesign {
 /// The element and its current levels from the flags and the case.
 fn element(a: &Request, case: &Case) -> Result<(Option<MrModel>, Vec<f64>), PlanError> {
     let levels = case
+        .file
         .mr
         .as_ref()
         .map(|m| m.currents_a.clone())
         .unwrap_or_else(|| vec![0.0]);
-    let from_case = case.mr.as_ref().and_then(|m| m.model.clone());
+    let from_case = case.file.mr.as_ref().and_then(|m| m.model.clone());
     let model = match a.mr_model {
         None => {
             if a.yield_force_n.is_some() || a.mr_c0_n_s_per_m.is_some() {
@@ -226,7 +227,7 @@ fn element(a: &Request, case: &Case) -> Result<(Option<MrModel>, Vec<f64>), Plan
             let (c0, fy) = match &from_case {
                 Some(MrModel::Bingham { c0, yield_force }) => (c0.clone(), yield_force.clone()),
                 _ => (
-                    CurrentLaw::Fixed(case.spec.mr_passive_n_s_per_m),
+                    CurrentLaw::Fixed(case.file.spec.mr_passive_n_s_per_m),
                     per_a(a.yield_force_n.ok_or_else(|| {
                         PlanError::Input("--yield-force-n: a Bingham element needs its yield force (or a bingham [mr] section)".into())
                     })?),
@@ -417,7 +418,7 @@ fn check_currents(
     top_current_a: f64,
 ) -> Result<bool, PlanError> {
     let coil = model.is_some_and(|m| !matches!(m, MrModel::Viscous { .. }));
-    if let (Some(mr), true) = (&case.mr, a.mr_model.is_none()) {
+    if let (Some(mr), true) = (&case.file.mr, a.mr_model.is_none()) {
         let top = mr
             .currents_a
             .iter()
@@ -484,12 +485,12 @@ fn currents(a: &Request, case: &Case) -> Result<Currents, PlanError> {
     let (model, levels) = element(a, case)?;
     // The cable's own damping: the case's intrinsic ratio when it gives one (the same
     // mass-proportional damping the modal analysis uses), else the flag.
-    let cable_damping_ratio = if case.intrinsic_damping_ratio > 0.0 {
+    let cable_damping_ratio = if case.file.intrinsic_damping_ratio > 0.0 {
         refuse(
             &[("cable-damping-ratio", a.cable_damping_ratio.is_some())],
             "the case's cable.intrinsic_damping_ratio sets the cable damping",
         )?;
-        case.intrinsic_damping_ratio
+        case.file.intrinsic_damping_ratio
     } else {
         a.cable_damping_ratio
             .unwrap_or(defaults::CABLE_DAMPING_RATIO)
@@ -542,6 +543,7 @@ fn modes(
     cable: &crate::model::CableProperties,
 ) -> Result<Modes, PlanError> {
     let target: Vec<usize> = case
+        .file
         .objective
         .modes
         .iter()
@@ -562,14 +564,14 @@ fn modes(
     let nominal = nominal_scenario(&scens);
     let spectrum = crate::roots::solve_modes(
         &design.system(&scens[nominal], nominal),
-        case.modes.max(mode),
+        case.file.modes.max(mode),
     );
     let omega0 = scens[nominal]
         .omega0_rad_s
         .unwrap_or_else(|| cable.omega0_rad_s());
     let roots: Vec<(usize, crate::model::Complex<f64>)> = match list {
         Some(l) => l.roots.clone(),
-        None => (1..=case.modes.max(mode))
+        None => (1..=case.file.modes.max(mode))
             .filter_map(|m| spectrum.cable(m).and_then(|x| x.s).map(|s| (m, s)))
             .collect(),
     };
@@ -675,7 +677,11 @@ fn loading(
         at,
         from_hz,
         to_hz,
-        design_amplitude: case.spec.design_amplitude_m.unwrap_or(cable.diameter_m),
+        design_amplitude: case
+            .file
+            .spec
+            .design_amplitude_m
+            .unwrap_or(cable.diameter_m),
     })
 }
 
@@ -791,7 +797,7 @@ pub fn plan(
     writes: bool,
     schedule: Schedule,
 ) -> Result<Plan, PlanError> {
-    let cable = *case.cable.physical().ok_or_else(|| {
+    let cable = *case.file.cable.physical().ok_or_else(|| {
         PlanError::Input(
             "simulate needs a physical cable (length_m, mass_per_m, tension_n, diameter_m)".into(),
         )

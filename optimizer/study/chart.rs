@@ -857,8 +857,8 @@ pub fn worked_example(
 ) -> Result<Option<WorkedExample>, String> {
     let base = crate::case::parse(crate::case::EXAMPLE_CASE, "the example case")
         .map_err(|e| e.to_string())?;
-    let lambda2 = base.cable.lambda2_at(1.0);
-    let zeta_required = base.requirement.map_or(0.0, |r| r.zeta);
+    let lambda2 = base.file.cable.lambda2_at(1.0);
+    let zeta_required = base.file.requirement.map_or(0.0, |r| r.zeta);
     let r1 = EXAMPLE_POSITION;
     let chart = |mu: f64| interpolate_lambda2(cells, 1, lambda2, mu, r1);
     let (lo, hi) = MASS_RATIO_RANGE;

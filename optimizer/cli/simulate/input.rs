@@ -222,7 +222,7 @@ fn element_case(
     // The list's case is the checked file already (LayoutCase): no second reading.
     let mut one = entry.case.clone().into_one_device(kind, vars);
     let modes = entry.case.objective.modes.clone();
-    one.objective = Objective {
+    one.file.objective = Objective {
         kind: ObjectiveKind::MaxMinDamping,
         weights: vec![1.0; modes.len()],
         modes,

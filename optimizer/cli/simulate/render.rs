@@ -120,7 +120,7 @@ pub(super) fn batch_table(
     writeln!(
         out,
         "case {}: a batch of {} {} runs of {} s",
-        case.name,
+        case.file.name,
         runs.len(),
         setup.excitation.key(),
         setup.duration_s
@@ -236,7 +236,7 @@ pub(super) fn document<'a>(
     runs: &'a [Run],
     warnings: &'a [String],
 ) -> SimulateDoc<'a> {
-    let cable = case.cable.physical();
+    let cable = case.file.cable.physical();
     SimulateDoc {
         cable: CableDoc {
             length_m: cable.map(|c| c.length_m),
@@ -398,7 +398,7 @@ pub(super) fn table(
     writeln!(
         out,
         "case {}: {} for {} s (Table 3-1 layout)",
-        case.name,
+        case.file.name,
         setup.excitation.key(),
         setup.duration_s
     )?;

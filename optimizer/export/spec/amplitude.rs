@@ -123,7 +123,7 @@ const METHOD: &str = "equivalent linearisation (docs/model.md §11): per mode, t
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
     let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m;
-    match &ctx.case.mr {
+    match &ctx.case.file.mr {
         Some(MrSettings { model: None, currents_a }) => (
             MrSettings {
                 model: Some(MrModel::Viscous {
@@ -137,7 +137,7 @@ fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
         None => (
             MrSettings {
                 model: Some(MrModel::Bingham {
-                    c0: CurrentLaw::Fixed(ctx.case.spec.mr_passive_n_s_per_m),
+                    c0: CurrentLaw::Fixed(ctx.case.file.spec.mr_passive_n_s_per_m),
                     yield_force: CurrentLaw::Affine {
                         at_zero: 0.0,
                         per_a: sized_yield_n.unwrap_or(0.0),
@@ -251,7 +251,7 @@ pub(super) fn amplitude(
             }
         })
         .collect();
-    let required = ctx.case.requirement.map(|r| r.zeta);
+    let required = ctx.case.file.requirement.map(|r| r.zeta);
     let weakest = |c: usize| -> Vec<Option<f64>> {
         (0..amplitudes.len())
             .map(|i| {
@@ -395,7 +395,7 @@ fn family(ctx: &Context, s: usize) -> PhysicalFamily {
         tension_n: ctx.cable.tension_n * sc.factor,
         omega0: ctx.omega0(s),
         tmd: built.mass_kg.zip(built.stiffness_n_per_m),
-        modes: ctx.case.modes,
+        modes: ctx.case.file.modes,
     }
 }
 

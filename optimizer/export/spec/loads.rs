@@ -11,7 +11,15 @@ use std::f64::consts::PI;
 /// The first target cable mode (the MR element is sized on it), and every target cable mode
 /// (at least that one).
 pub(super) fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
-    let cable_modes = || ctx.case.objective.modes.iter().copied().filter(|&m| m > 0);
+    let cable_modes = || {
+        ctx.case
+            .file
+            .objective
+            .modes
+            .iter()
+            .copied()
+            .filter(|&m| m > 0)
+    };
     let reference = cable_modes().min().unwrap_or(1);
     let mut modes: Vec<usize> = cable_modes().collect();
     if modes.is_empty() {
@@ -23,6 +31,7 @@ pub(super) fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
 /// The design amplitude at the antinode: the case's, or one cable diameter.
 pub(super) fn design_amplitude(ctx: &Context) -> f64 {
     ctx.case
+        .file
         .spec
         .design_amplitude_m
         .unwrap_or(ctx.cable.diameter_m)
@@ -64,7 +73,7 @@ pub(super) fn loads(ctx: &Context) -> Loads {
 /// The MR element per scenario, sized on the reference mode: the yield force that gives
 /// the equivalent coefficient at the design stroke.
 pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
-    let c0 = ctx.case.spec.mr_passive_n_s_per_m;
+    let c0 = ctx.case.file.spec.mr_passive_n_s_per_m;
     let amplitude = design_amplitude(ctx);
     let (reference_mode, _) = load_modes(ctx);
     let stiffness = ctx.built(ctx.nominal).stiffness_n_per_m;
@@ -109,9 +118,9 @@ pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
 /// The forced response at the nominal tension.
 pub(super) fn forced_response(ctx: &Context) -> ForcedSpec {
     let nominal = ctx.nominal;
-    let forced = first_mode_response(&ctx.systems[nominal], ctx.case.spec.cable_damping);
+    let forced = first_mode_response(&ctx.systems[nominal], ctx.case.file.spec.cable_damping);
     ForcedSpec {
-        cable_damping: ctx.case.spec.cable_damping,
+        cable_damping: ctx.case.file.spec.cable_damping,
         peak_ratio: forced.peak_ratio,
         peaks_hz: forced
             .peaks

@@ -409,9 +409,10 @@ struct Context<'a> {
 impl<'a> Context<'a> {
     fn new(case: &'a Case, design: &'a Design) -> Result<Self, SpecError> {
         let cable = *case
+            .file
             .cable
             .physical()
-            .ok_or_else(|| SpecError::NotPhysical(case.name.clone()))?;
+            .ok_or_else(|| SpecError::NotPhysical(case.file.name.clone()))?;
         let scens = scenarios(case);
         let nominal = nominal_scenario(&scens);
         let systems: Vec<Closed<f64>> = scens
@@ -421,7 +422,7 @@ impl<'a> Context<'a> {
             .collect();
         let spectra = systems
             .iter()
-            .map(|sys| solve_modes(sys, case.modes))
+            .map(|sys| solve_modes(sys, case.file.modes))
             .collect();
         Ok(Self {
             case,
@@ -477,6 +478,7 @@ pub fn build_spec(
         ));
     }
     let margin = case
+        .file
         .requirement
         .and_then(|_| targeted.iter().filter_map(|m| m.margin).reduce(f64::min));
     let weakest = targeted
@@ -508,14 +510,14 @@ pub fn build_spec(
     let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
         limits,
-        case: case.name.clone(),
-        description: case.description.clone(),
+        case: case.file.name.clone(),
+        description: case.file.description.clone(),
         command: command.to_string(),
         cable: cable_spec(&ctx, id),
-        requirement: case.requirement.map(|r| RequirementSpec {
+        requirement: case.file.requirement.map(|r| RequirementSpec {
             scruton: r.scruton,
             zeta: r.zeta,
-            air_density: case.air_density,
+            air_density: case.file.air_density,
         }),
         device: device_spec(&ctx),
         scenarios: scenario_specs(&ctx),
@@ -537,7 +539,7 @@ fn limits_spec(
     ctx: &Context,
     warnings: &mut Vec<String>,
 ) -> Option<crate::export::result::LimitsDoc> {
-    let limits = ctx.case.limits.as_ref()?;
+    let limits = ctx.case.file.limits.as_ref()?;
     let mut motions = Vec::new();
     for (i, (sys, spectrum)) in ctx.systems.iter().zip(&ctx.spectra).enumerate() {
         for (_, mode) in motion::limited_modes(ctx.case) {
@@ -589,11 +591,11 @@ fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
         axial_stiffness_n: cable.axial_stiffness_n,
         inclination_deg: cable.inclination_deg,
         sag_m: cable.sag_m(),
-        bare_freq_hz: bare_modes(&model, ctx.case.modes)
+        bare_freq_hz: bare_modes(&model, ctx.case.file.modes)
             .into_iter()
             .map(|m| m.freq * cable.omega0_rad_s() / std::f64::consts::TAU)
             .collect(),
-        mass_parameter: cable.mass_parameter(ctx.case.air_density),
+        mass_parameter: cable.mass_parameter(ctx.case.file.air_density),
         bending: BendingDoc::new(ctx.case, 1.0, ctx.design.position),
     }
 }

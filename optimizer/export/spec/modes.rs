@@ -17,8 +17,9 @@ pub fn target_zetas(case: &Case, scens: &[Scenario], design: &Design) -> Vec<Vec
 
 /// The target modes' ζ (objective order) in scenario `s`, None where a mode is missing.
 pub fn listed_zetas(case: &Case, sc: &Scenario, design: &Design, s: usize) -> Vec<Option<f64>> {
-    let spectrum = solve_modes(&design.system(sc, s), case.modes);
-    case.objective
+    let spectrum = solve_modes(&design.system(sc, s), case.file.modes);
+    case.file
+        .objective
         .modes
         .iter()
         .map(|&m| listed_root(&spectrum, m).map(zeta_of))
@@ -28,14 +29,14 @@ pub fn listed_zetas(case: &Case, sc: &Scenario, design: &Design, s: usize) -> Ve
 /// Every mode 0..N (0: the damper mode) in every scenario; unverified scenarios and weak
 /// untargeted modes go into `warnings`.
 pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeSpec> {
-    let (case, cable, req) = (ctx.case, &ctx.cable, ctx.case.requirement);
+    let (case, cable, req) = (ctx.case, &ctx.cable, ctx.case.file.requirement);
     let mut modes = Vec::new();
     let mut weak_untargeted = Vec::new();
     for (i, spectrum) in ctx.spectra.iter().enumerate() {
         // The intrinsic part of cable mode n: ζ = c̄/(2ω_n) of the bare cable.
         let c_bar = ctx.scens[i].intrinsic;
         let bare = if c_bar > 0.0 {
-            crate::model::bare_modes(&ctx.scens[i].model(), case.modes)
+            crate::model::bare_modes(&ctx.scens[i].model(), case.file.modes)
         } else {
             Vec::new()
         };
@@ -50,7 +51,7 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
         } else {
             1
         };
-        for number in first..=case.modes {
+        for number in first..=case.file.modes {
             let m = if number == 0 {
                 spectrum.damper()
             } else {
@@ -63,7 +64,7 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
             let intrinsic = (number > 0 && c_bar > 0.0)
                 .then(|| bare.get(number - 1).map(|b| c_bar / (2.0 * b.freq)))
                 .flatten();
-            let targeted = case.objective.modes.contains(&number);
+            let targeted = case.file.objective.modes.contains(&number);
             let required = req.filter(|_| targeted).map(|r| r.zeta);
             let margin = required.zip(zeta).map(|(r, z)| z - r);
             if let (false, Some(r), Some(z)) = (targeted, req, zeta)
@@ -74,7 +75,7 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
                 weak_untargeted.push(format!(
                     "{number} ({:.3} %, Sc {:.1})",
                     100.0 * z,
-                    cable.scruton(z, case.air_density)
+                    cable.scruton(z, case.file.air_density)
                 ));
             }
             modes.push(ModeSpec {
@@ -86,7 +87,7 @@ pub(super) fn mode_specs(ctx: &Context, warnings: &mut Vec<String>) -> Vec<ModeS
                 zeta,
                 intrinsic_zeta: intrinsic,
                 device_zeta: intrinsic.zip(zeta).map(|(c, z)| z - c),
-                scruton: zeta.map(|z| cable.scruton(z, case.air_density)),
+                scruton: zeta.map(|z| cable.scruton(z, case.file.air_density)),
                 required_zeta: required,
                 margin,
                 pass: margin.map(|m| m >= 0.0).or(required.map(|_| false)),

@@ -18,7 +18,7 @@ pub(super) fn sensitivity(
     warnings: &mut Vec<String>,
 ) -> Sensitivity {
     let (case, design, scens, nominal) = (ctx.case, ctx.design, &ctx.scens, ctx.nominal);
-    let (criterion, criterion_zeta) = match case.requirement {
+    let (criterion, criterion_zeta) = match case.file.requirement {
         Some(r) => ("requirement", r.zeta),
         None => ("90% of design", 0.9 * weakest),
     };
@@ -62,6 +62,7 @@ pub(super) fn sensitivity(
         ));
     }
     let half_value_bandwidth = case
+        .file
         .objective
         .modes
         .iter()
@@ -135,7 +136,7 @@ fn tolerance(design: f64, interval: (f64, bool, f64, bool), power: i32) -> Toler
 
 /// ζ of cable mode `mode` in scenario `s` as the damping coefficient scales by k.
 fn mode_zeta(case: &Case, sc: &Scenario, design: &Design, s: usize, mode: usize, k: f64) -> f64 {
-    let spectrum = solve_modes(&design.damping_scaled(k).system(sc, s), case.modes);
+    let spectrum = solve_modes(&design.damping_scaled(k).system(sc, s), case.file.modes);
     listed_root(&spectrum, mode).map_or(f64::NAN, zeta_of)
 }
 
