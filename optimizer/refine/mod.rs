@@ -2,7 +2,8 @@
 //! gradients ([`evaluate`]), the objective ([`objective`]), stroke and force limits
 //! ([`motion`]), the clarabel-based trust-region
 //! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
-//! ([`pipeline`]), and a finer local-grid check of an optimum ([`verify`]).
+//! ([`pipeline`]), how every run chooses among designs ([`select`]), and a finer local-grid
+//! check of an optimum ([`verify`]).
 
 pub mod evaluate;
 pub mod layout;
@@ -10,6 +11,7 @@ pub mod motion;
 pub mod objective;
 pub mod pipeline;
 pub mod problem;
+pub mod select;
 pub mod trust_region;
 pub mod verify;
 

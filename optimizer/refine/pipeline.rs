@@ -5,6 +5,7 @@ use super::evaluate::{Evaluation, evaluate_labelled};
 use super::motion;
 use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
+use super::select;
 use super::trust_region::{Outcome, RefineObserver, refine};
 use crate::case::{Case, VarName, VarSpec};
 pub use crate::model::limits::MAX_SWEEP_EVALUATIONS;
@@ -565,54 +566,12 @@ fn design_of(
     }
 }
 
-/// Picks up to `count` candidates, skipping points next to a better one on the grid.
-fn diverse(values: &GridValues, ranked: &[Ranked], count: usize) -> Vec<usize> {
-    let grid = &values.grid;
-    let mut chosen: Vec<usize> = Vec::new();
-    for (r, entry) in ranked.iter().enumerate() {
-        if chosen.len() >= count || !entry.score.is_finite() {
-            break;
-        }
-        let d = grid.digits(entry.index);
-        let near = chosen.iter().any(|&c| {
-            let e = grid.digits(ranked[c].index);
-            d.iter().zip(&e).all(|(a, b)| a.abs_diff(*b) <= 1)
-        });
-        if !near {
-            chosen.push(r);
-        }
-    }
-    chosen
-}
-
-/// Whether `a` is a better final design than `b`: within the stroke and force limits
-/// before beyond them (the less beyond, the better), then by the objective.
-fn better(case: &Case, sc: &[Scenario], a: &Evaluation, b: &Evaluation) -> bool {
-    if case.file.limits.is_some() {
-        let (ea, eb) = (motion::excess(case, sc, a), motion::excess(case, sc, b));
-        let (fa, fb) = (ea <= motion::ACTIVE_TOL, eb <= motion::ACTIVE_TOL);
-        if fa != fb {
-            return fa;
-        }
-        if !fa {
-            return ea < eb;
-        }
-    }
-    match case.file.objective.kind {
-        ObjectiveKind::MinMass => {
-            let (ma, mb) = (worst(&terms(case, a)), worst(&terms(case, b)));
-            let (fa, fb) = (ma >= -1e-12, mb >= -1e-12);
-            match (fa, fb) {
-                (true, false) => true,
-                (false, true) => false,
-                (true, true) => {
-                    a.design.mass_ratio().expect("min-mass designs a TMD")
-                        < b.design.mass_ratio().expect("min-mass designs a TMD")
-                }
-                (false, false) => ma > mb,
-            }
-        }
-        _ => value(case, a) > value(case, b),
+/// Where an evaluated design stands against its case ([`select::Standing`]).
+fn standing(case: &Case, sc: &[Scenario], e: &Evaluation) -> select::Standing {
+    select::Standing {
+        excess: motion::excess(case, sc, e),
+        worst: worst(&terms(case, e)),
+        mass: e.design.mass_ratio().unwrap_or(f64::NAN),
     }
 }
 
@@ -686,7 +645,12 @@ fn finish(
     let ranked = rank(case, &values);
     // The sweep grids hold each scenario's ν; recover the nominal ν from scenario 0's.
     let nu_scale0 = sc[0].nu_scale;
-    let picks = diverse(&values, &ranked, case.file.candidates);
+    let picks = select::diverse(
+        ranked.len(),
+        case.file.candidates,
+        |r| values.grid.digits(ranked[r].index),
+        |r| ranked[r].score,
+    );
     let mut starts: Vec<GridPoint> = picks
         .iter()
         .map(|&r| GridPoint {
@@ -737,23 +701,22 @@ fn finish(
             }
         })
         .collect();
-    let mut chosen: Option<usize> = None;
-    for (i, c) in candidates.iter().enumerate() {
-        let Some(e) = &c.evaluation else { continue };
-        if chosen.is_none_or(|j| {
-            better(
-                case,
-                sc,
-                e,
-                candidates[j].evaluation.as_ref().expect("chosen has one"),
-            )
-        }) {
-            chosen = Some(i);
-        }
-    }
+    let (kind, limited) = (case.file.objective.kind, case.file.limits.is_some());
+    let standings: Vec<Option<select::Standing>> = candidates
+        .iter()
+        .map(|c| c.evaluation.as_ref().map(|e| standing(case, sc, e)))
+        .collect();
+    let mut chosen = select::best_of(kind, limited, &standings);
     // Never report worse than the sweep's best point.
     let evaluation = match (chosen, &sweep.best) {
-        (Some(i), Some(b)) if better(case, sc, b, candidates[i].evaluation.as_ref().unwrap()) => {
+        (Some(i), Some(b))
+            if select::better(
+                kind,
+                limited,
+                &standing(case, sc, b),
+                standings[i].as_ref().expect("chosen has one"),
+            ) =>
+        {
             chosen = None;
             b.clone()
         }
