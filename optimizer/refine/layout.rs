@@ -14,6 +14,7 @@
 use super::motion::Constraints;
 use super::objective::Terms;
 use super::problem::Scale;
+use super::select;
 use super::trust_region::{Outcome, Problem, RefineObserver, refine_candidate};
 use crate::case::VarName;
 use crate::case::devices::LayoutCase;
@@ -435,6 +436,20 @@ impl<'a> LayoutProblem<'a> {
         }
     }
 
+    /// Where an evaluated design stands against the case ([`select::Standing`]): the worst
+    /// stroke or force limit's excess, the worst term and the TMDs' mass.
+    pub fn standing(&self, e: &LayoutEvaluation) -> select::Standing {
+        select::Standing {
+            excess: e
+                .limits
+                .iter()
+                .map(|g| -g)
+                .fold(f64::NEG_INFINITY, f64::max),
+            worst: e.worst(),
+            mass: e.mass,
+        }
+    }
+
     /// The grid values per axis: the case's resolution, or about [`TARGET_POINTS`] in all.
     pub fn resolution(&self) -> usize {
         let d = self.axes.len().max(1) as f64;
@@ -657,12 +672,18 @@ fn best_of(
     start: Instant,
 ) -> LayoutSweep {
     ok.sort_by(|a, b| b.1.total_cmp(&a.1));
+    // The best grid points start the refinement, neighbours included: one device's
+    // diverse starts ([`select::diverse`]) lose 2.5 % of cases/inerter-anchorage.toml's
+    // optimum (ζ1 = 2.504 % against 2.567 %): the trust region collapses at the max-min kink
+    // where cable mode 1 and the inerter's own mode coalesce, and a neighbour of the best
+    // point refines closer to it than the best point does.
     ok.truncate(problem.case.candidates.max(1));
+    let best = ok;
     LayoutSweep {
         backend,
         points,
         failed,
-        best: ok,
+        best,
         seconds: start.elapsed().as_secs_f64(),
     }
 }
@@ -812,37 +833,39 @@ pub fn run_layout(
         .map(|(i, (u, _))| refine_one(&problem, u, i, observer))
         .collect();
     let refine_seconds = started.elapsed().as_secs_f64();
-    // The best candidate by the sweep's ranking, re-evaluated with the stability scan; a
-    // candidate that fails it gives way to the next.
-    let mut ranked: Vec<&LayoutCandidate> = candidates
+    // The best refined candidate as one device's run chooses it ([`select::better`]),
+    // re-evaluated with the stability scan; a candidate that fails it gives way to the next.
+    let (kind, limited) = (case.objective.kind, case.limits.is_some());
+    let mut standings: Vec<Option<select::Standing>> = candidates
         .iter()
-        .filter(|c| c.evaluation.is_some())
+        .map(|c| c.evaluation.as_ref().map(|e| problem.standing(e)))
         .collect();
-    ranked.sort_by(|a, b| {
-        let key = |c: &LayoutCandidate| problem.rank(c.evaluation.as_ref().expect("filtered"));
-        key(b).total_cmp(&key(a))
-    });
     let mut first_error = None;
     let mut chosen = None;
-    for c in ranked {
-        match problem.evaluate(&c.evaluation.as_ref().expect("filtered").u, true) {
+    while let Some(i) = select::best_of(kind, limited, &standings) {
+        let u = &candidates[i].evaluation.as_ref().expect("has a standing").u;
+        match problem.evaluate(u, true) {
             Ok(e) => {
                 chosen = Some(e);
                 break;
             }
             Err(e) => {
                 first_error.get_or_insert(e);
+                standings[i] = None;
             }
         }
     }
-    let evaluation = match chosen {
-        Some(e) => e,
-        None => {
-            // No refined candidate survives: the best grid point, if it does.
-            problem
-                .evaluate(&sweep_result.best[0].0, true)
-                .map_err(|e| LayoutRunError::NothingEvaluated(first_error.unwrap_or(e)))?
+    // Never worse than the sweep's best grid point, verified the same way.
+    let grid_best = problem.evaluate(&sweep_result.best[0].0, true);
+    let evaluation = match (chosen, grid_best) {
+        (Some(c), Ok(b))
+            if select::better(kind, limited, &problem.standing(&b), &problem.standing(&c)) =>
+        {
+            b
         }
+        (Some(c), _) => c,
+        (None, Ok(b)) => b,
+        (None, Err(e)) => return Err(LayoutRunError::NothingEvaluated(first_error.unwrap_or(e))),
     };
     Ok(LayoutResult {
         sweep: sweep_result,
