@@ -317,14 +317,10 @@ impl CheckedFile {
     /// the one-device [`Case`] of its one-device form, or of one device of a list taken on
     /// its own (`simulate`'s element device).
     pub fn into_one_device(mut self, kind: crate::model::DeviceKind, vars: Vec<DesignVar>) -> Case {
-        use crate::model::DeviceKind;
         if self.one_device.is_none() {
             // One device of a list taken on its own: its template is the one-device view's.
             self.devices = vec![DeviceTemplate {
-                kind: match kind {
-                    DeviceKind::Tmd => schema::DeviceType::Tmd,
-                    DeviceKind::Viscous => schema::DeviceType::Viscous,
-                },
+                kind: kind.into(),
                 path: "devices".into(),
                 params: vars.iter().map(|v| (v.name, v.spec)).collect(),
                 free_form: None,

@@ -455,9 +455,9 @@ macro_rules! device_kinds {
 
         /// Every kind of device a case may list (the one-device closed forms take two of
         /// them, [`crate::model::DeviceKind`]).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, Deserialize)]
         pub enum DeviceType {
-            $($(#[$meta])* $variant,)*
+            $($(#[$meta])* #[serde(rename = $key)] $variant,)*
         }
 
         impl DeviceType {
@@ -474,6 +474,16 @@ macro_rules! device_kinds {
 impl std::fmt::Display for DeviceType {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.key())
+    }
+}
+
+impl From<crate::model::DeviceKind> for DeviceType {
+    /// The case kind of a closed-form kind.
+    fn from(kind: crate::model::DeviceKind) -> Self {
+        match kind {
+            crate::model::DeviceKind::Tmd => DeviceType::Tmd,
+            crate::model::DeviceKind::Viscous => DeviceType::Viscous,
+        }
     }
 }
 

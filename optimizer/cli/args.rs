@@ -68,21 +68,13 @@ pub struct ReproduceArgs {
     pub quiet: bool,
 }
 
-/// Which charts `charts` draws.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ChartKind {
-    /// The TMD-MR charts.
-    Tmd,
-    /// The viscous universal curves.
-    Viscous,
-}
-
 /// `cabledamp charts`.
 #[derive(Debug, Args)]
 pub struct ChartsArgs {
-    /// Which charts: tmd, viscous, or both (comma-separated; default both).
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "tmd,viscous")]
-    pub device: Vec<ChartKind>,
+    /// Which charts: tmd (the TMD-MR charts), viscous (the universal curves), or both
+    /// (comma-separated; default both).
+    #[arg(long, value_parser = device_kind_parser(), value_delimiter = ',', default_value = "tmd,viscous", value_name = "KINDS")]
+    pub device: Vec<DeviceKind>,
     /// Target cable modes, comma-separated.
     #[arg(
         long,

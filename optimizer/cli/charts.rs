@@ -1,6 +1,6 @@
 //! `cabledamp charts`: universal design charts on the sweep → refine pipeline.
 
-use super::args::{ChartKind, ChartsArgs};
+use super::args::ChartsArgs;
 use super::backend::select;
 use super::error::CliError;
 use super::output::{command_line, write_json};
@@ -81,7 +81,7 @@ fn check(a: &ChartsArgs, lambda2: &[f64]) -> Result<(), CliError> {
                 "--support-stiffness: {k:e} is above {MAX_SUPPORT_STIFFNESS:e}, a rigid support to the charts' precision (leave the flag out)"
             ));
         }
-        if !a.device.contains(&ChartKind::Viscous) {
+        if !a.device.contains(&DeviceKind::Viscous) {
             return bad(
                 "--support-stiffness: it applies to the viscous curves; chart them (--device viscous)"
                     .into(),
@@ -125,13 +125,9 @@ pub fn run(
         settings.bending = Some(b);
         settings.optimum_lambda2.clear();
     }
-    let devices: Vec<DeviceKind> = [ChartKind::Tmd, ChartKind::Viscous]
+    let devices: Vec<DeviceKind> = DeviceKind::ALL
         .into_iter()
         .filter(|k| a.device.contains(k))
-        .map(|k| match k {
-            ChartKind::Tmd => DeviceKind::Tmd,
-            ChartKind::Viscous => DeviceKind::Viscous,
-        })
         .collect();
     if devices.contains(&DeviceKind::Tmd)
         && (settings.tmd_cells() > MAX_CHART_CELLS || settings.tmd_points() > MAX_CHART_POINTS)

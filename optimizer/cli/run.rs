@@ -678,7 +678,7 @@ fn layout_schedule_md(docs: &[LayoutResultDoc]) -> String {
                 )
             })
             .collect();
-        let objective = if d.objective.kind == "min-mass" {
+        let objective = if d.objective.kind == crate::model::ObjectiveKind::MinMass {
             format!("mu {:.5}", d.objective.value)
         } else {
             format!("{:.4} %", 100.0 * d.objective.value)
@@ -712,7 +712,7 @@ fn write_layout_summary(out: &mut dyn Write, doc: &LayoutResultDoc) -> std::io::
             .unwrap_or_default()
     )?;
     let modes: Vec<String> = doc.objective.modes.iter().map(|m| m.to_string()).collect();
-    if doc.objective.kind == "min-mass" {
+    if doc.objective.kind == crate::model::ObjectiveKind::MinMass {
         writeln!(
             out,
             "objective: min-mass, every one of modes {} at the requirement: total TMD mass ratio {:.5}",

@@ -149,7 +149,7 @@ impl LayoutResultDoc {
 #[derive(Clone, Debug, Serialize)]
 pub struct LayoutObjectiveDoc {
     /// `max-min-damping`, `weighted-damping` or `min-mass`.
-    pub kind: &'static str,
+    pub kind: crate::model::ObjectiveKind,
     /// Listed cable modes.
     pub modes: Vec<usize>,
     /// Its value: the worst scenario's ζ term, or the TMDs' total mass ratio.
@@ -390,7 +390,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         description: case.description.clone(),
         command: command.to_string(),
         objective: LayoutObjectiveDoc {
-            kind: case.objective.kind.key(),
+            kind: case.objective.kind,
             modes: case.objective.modes.clone(),
             value: r.objective,
         },
@@ -558,7 +558,7 @@ fn device_doc(
     LayoutDeviceDoc {
         device: DeviceDoc {
             index: i,
-            kind: t.kind.to_string(),
+            kind: t.kind,
             parameters: t
                 .params
                 .iter()
@@ -621,7 +621,7 @@ pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
     if let Some(d) = &doc.description {
         let _ = writeln!(s, "{d}\n");
     }
-    let value = if doc.objective.kind == "min-mass" {
+    let value = if doc.objective.kind == crate::model::ObjectiveKind::MinMass {
         format!("total TMD mass ratio {:.5}", doc.objective.value)
     } else {
         format!("{:.4} %", doc.objective.value * 100.0)
@@ -844,7 +844,7 @@ pub fn recorded_values(
     let mut values = Vec::with_capacity(devices.len());
     let mut warnings = Vec::new();
     for (i, (t, d)) in case.devices.iter().zip(devices).enumerate() {
-        if d.kind != t.kind.key() {
+        if d.kind != t.kind {
             return Err(format!(
                 "devices[{i}].kind is `{}` but the case file's {}.kind is `{}`",
                 d.kind, t.path, t.kind

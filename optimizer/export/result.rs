@@ -30,7 +30,7 @@ pub struct DeviceDoc {
     /// Index in file order (0 for a one-device case).
     pub index: usize,
     /// `tmd`, `viscous`, `inerter`, `spring`, `network`.
-    pub kind: String,
+    pub kind: crate::case::schema::DeviceType,
     /// Nondimensional parameters at the nominal tension (position = x/L).
     pub parameters: BTreeMap<String, f64>,
     /// The parameters the optimisation chose.
@@ -116,8 +116,8 @@ pub struct BridgeResultDoc {
 /// The objective of a result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObjectiveDoc {
-    /// The case-file name of the kind.
-    pub kind: String,
+    /// The kind (its case-file name).
+    pub kind: crate::model::ObjectiveKind,
     /// The objective value (ζ, or μ for min-mass).
     pub value: f64,
     /// What `value` is: "zeta" or "mass_ratio".
@@ -520,7 +520,7 @@ fn device_doc(case: &Case, design: &DesignDoc) -> DeviceDoc {
     };
     DeviceDoc {
         index: 0,
-        kind: case.device.key().to_string(),
+        kind: case.device.into(),
         parameters: present(&nondimensional),
         free: case.free().map(|v| v.name.key().to_string()).collect(),
         physical: case.file.cable.physical().map(|_| present(&physical)),
@@ -577,7 +577,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
         description: case.file.description.clone(),
         command: command.to_string(),
         objective: ObjectiveDoc {
-            kind: case.file.objective.kind.key().to_string(),
+            kind: case.file.objective.kind,
             value: result.objective,
             value_is: value_is.to_string(),
             modes: case.file.objective.modes.clone(),

@@ -277,7 +277,7 @@ fn device_section(w: &mut String, s: &Spec) {
     let _ = writeln!(
         w,
         "\n## Device: {}\n",
-        if d.kind == "tmd" {
+        if d.kind == crate::model::DeviceKind::Tmd {
             "TMD-MR (tuned mass, spring, MR damper)"
         } else {
             "viscous (MR) damper to the deck"
@@ -705,7 +705,7 @@ pub fn schedule_sheet(specs: &[Spec]) -> String {
                 ))
         );
     }
-    let tmd = first.device.kind == "tmd";
+    let tmd = first.device.kind == crate::model::DeviceKind::Tmd;
     let _ = writeln!(w);
     if tmd {
         let _ = writeln!(

@@ -40,6 +40,12 @@ impl DeviceKind {
     }
 }
 
+impl std::fmt::Display for DeviceKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
 /// A point device attached to the cable, in nondimensional parameters (docs/model.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Device<F> {

@@ -12,8 +12,9 @@
 //! sweep kernels compute the same for max-min and weighted objectives from per-mode weights
 //! (`sweep::point::objective_value`, mirrored in WGSL).
 
-/// Which objective.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// Which objective (serialised by its [`ObjectiveKind::key`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum ObjectiveKind {
     /// Maximise the smallest weighted ζ over the listed modes and scenarios.
     MaxMinDamping,
@@ -43,6 +44,12 @@ impl ObjectiveKind {
     /// The kind a case-file name stands for.
     pub fn from_key(key: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|k| k.key() == key)
+    }
+}
+
+impl std::fmt::Display for ObjectiveKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
     }
 }
 

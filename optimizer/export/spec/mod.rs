@@ -80,8 +80,8 @@ pub struct RequirementSpec {
 /// The device in physical units (nominal tension).
 #[derive(Clone, Debug, Serialize)]
 pub struct DeviceSpec {
-    /// "tmd" or "viscous".
-    pub kind: &'static str,
+    /// `tmd` or `viscous`.
+    pub kind: crate::model::DeviceKind,
     /// Distance from the lower anchorage along the chord, m.
     pub position_m: f64,
     /// x/L.
@@ -604,7 +604,7 @@ fn device_spec(ctx: &Context) -> DeviceSpec {
     let (design, nominal) = (ctx.design, ctx.nominal);
     let built = ctx.built(nominal);
     DeviceSpec {
-        kind: design.kind().key(),
+        kind: design.kind(),
         position_m: design.position * ctx.cable.length_m,
         position: design.position,
         mass_kg: built.mass_kg,
