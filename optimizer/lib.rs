@@ -22,6 +22,8 @@
 //! - [`simulate`]: the time-domain model of a cable with its damper and MR element, and the
 //!   semi-active control laws;
 //! - [`export`]: the result document, the fabrication specification and its plots;
+//! - [`identify`]: from measurement to model: the tension (and bending stiffness) from
+//!   measured frequencies, on the exact models;
 //! - [`cli`]: the command-line front end.
 //!
 //! The equations and conventions are those of `docs/model.md` (Wu 2006, with the classic
@@ -32,6 +34,7 @@ pub mod case;
 pub mod cli;
 pub mod design;
 pub mod export;
+pub mod identify;
 pub mod model;
 pub mod numerics;
 pub mod refine;

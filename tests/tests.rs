@@ -6,6 +6,7 @@ mod bridge;
 mod charts;
 mod cli;
 mod cli_frf;
+mod cli_identify;
 mod cli_run;
 mod cli_spec;
 mod cli_sweep;

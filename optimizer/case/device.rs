@@ -114,11 +114,13 @@ impl DeviceTemplate {
 }
 
 /// The devices of a case file, each with its path: the `[[devices]]` entries, shape-checked
-/// against their kind's declared fields, or the one-device `[device]` + `[design]`.
+/// against their kind's declared fields, or the one-device `[device]` + `[design]`; none at
+/// all only where `bare` allows a cable without devices.
 pub(super) fn device_fields(
     c: &mut Checker,
     devices: Option<&[toml::Value]>,
     one_device: (Option<&str>, Option<&DesignSection>),
+    bare: bool,
 ) -> (Vec<(String, DeviceFields)>, Option<DeviceKind>) {
     let (kind, design) = one_device;
     let shorthand = kind.is_some() || design.is_some();
@@ -143,6 +145,7 @@ pub(super) fn device_fields(
                 Some(kind),
             )
         }
+        None if bare => (Vec::new(), None),
         None => {
             c.missing(
                 "devices",

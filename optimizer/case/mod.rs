@@ -226,6 +226,16 @@ pub const EXAMPLE_CASE: &str = include_str!("../../cases/example-mid-span.toml")
 /// fixed configuration). With `ranges`, a device parameter may be free (`[lo, hi]`).
 /// `source` names the file in messages.
 pub fn read(text: &str, source: &str, ranges: bool) -> Result<CheckedFile, CaseError> {
+    read_with(text, source, ranges, false)
+}
+
+/// [`read`] of a fixed cable that may carry no device at all (the measured cable of
+/// `identify tension`, bare or with its installed dampers).
+pub fn read_cable(text: &str, source: &str) -> Result<CheckedFile, CaseError> {
+    read_with(text, source, false, true)
+}
+
+fn read_with(text: &str, source: &str, ranges: bool, bare: bool) -> Result<CheckedFile, CaseError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError {
         file: source.into(),
@@ -243,7 +253,7 @@ pub fn read(text: &str, source: &str, ranges: bool) -> Result<CheckedFile, CaseE
             message: e.to_string(),
         }],
     })?;
-    match validate::validate(&file, source, reported, ranges) {
+    match validate::validate(&file, source, reported, ranges, bare) {
         Ok(case) if problems.is_empty() => Ok(case),
         Ok(_) => Err(CaseError {
             file: source.into(),

@@ -163,6 +163,7 @@ pub fn validate(
     source: &str,
     reported: BTreeSet<String>,
     ranges: bool,
+    bare: bool,
 ) -> Result<CheckedFile, CaseError> {
     let mut c = Checker::new(reported);
     let cable = cable(&mut c, file.cable.as_ref());
@@ -180,6 +181,7 @@ pub fn validate(
             file.device.as_ref().and_then(|d| d.kind.as_deref()),
             file.design.as_ref(),
         ),
+        bare,
     );
     let devices: Vec<DeviceTemplate> = entries
         .iter()

@@ -47,6 +47,58 @@ pub enum Command {
     /// Regenerate the dissertation's parametric study (chapters 5, 6.5, 7, 8): every figure as
     /// SVG and CSV, every printed number against the computed one in report.md.
     Reproduce(ReproduceArgs),
+    /// From measurement to model: the cable's tension (and bending stiffness) from its
+    /// measured natural frequencies, with any installed damper in the model.
+    #[command(subcommand)]
+    Identify(IdentifyCommand),
+}
+
+/// `cabledamp identify`.
+#[derive(Debug, Subcommand)]
+pub enum IdentifyCommand {
+    /// The vibration method on the exact models: T (and EI) fitted to measured frequencies by
+    /// weighted least squares, beside the taut string's 4mL²(f/n)² per mode.
+    Tension(TensionArgs),
+}
+
+/// What `identify tension` estimates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Estimate {
+    /// The tension T.
+    Tension,
+    /// The flexural rigidity EI (the case's [bending] gives the ends and the first guess).
+    Bending,
+}
+
+/// `cabledamp identify tension`.
+#[derive(Debug, Args)]
+pub struct TensionArgs {
+    /// The case file: its [cable] (length_m, mass_per_m, tension_n as the first guess; for sag
+    /// inclination and axial stiffness), [bending] for the ends and EI, and every installed
+    /// device, fixed ([[devices]] or [device] + [design]; none for a bare cable).
+    pub case: std::path::PathBuf,
+    /// The measured natural frequencies, Hz (a comma list).
+    #[arg(long, required = true, value_delimiter = ',', value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ,..", allow_hyphen_values = true)]
+    pub frequencies_hz: Vec<f64>,
+    /// The cable mode number of each frequency (default: found from their ratios).
+    #[arg(long, value_delimiter = ',', value_parser = parse_mode_count, value_name = "N,..")]
+    pub mode_numbers: Vec<usize>,
+    /// The frequencies' standard deviations, Hz: one for all or one per frequency (default:
+    /// from the residuals' scatter).
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ,..", allow_hyphen_values = true)]
+    pub frequency_std_hz: Vec<f64>,
+    /// What to estimate: tension, or tension,bending.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "tension",
+        value_name = "LIST"
+    )]
+    pub estimate: Vec<Estimate>,
+    /// Print one JSON document instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `cabledamp reproduce`.

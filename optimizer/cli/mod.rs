@@ -7,6 +7,7 @@ mod cable;
 mod charts;
 mod error;
 mod frf;
+mod identify;
 mod modes;
 mod output;
 mod progress;
@@ -89,5 +90,6 @@ pub fn run(cli: Cli, given: &Given) -> Result<ExitCode, CliError> {
         Command::Bench(a) => bench::run(&a, &mut stdout),
         Command::Charts(a) => charts::run(&a, given, &mut stdout),
         Command::Reproduce(a) => reproduce::run(&a, &mut stdout),
+        Command::Identify(c) => identify::run(&c, &mut stdout),
     }
 }
