@@ -23,7 +23,8 @@
 //!   semi-active control laws;
 //! - [`export`]: the result document, the fabrication specification and its plots;
 //! - [`identify`]: from measurement to model: the tension (and bending stiffness) from
-//!   measured frequencies, on the exact models;
+//!   measured frequencies on the exact models, modal identification of a free decay and
+//!   the acceptance check of an installed damper;
 //! - [`cli`]: the command-line front end.
 //!
 //! The equations and conventions are those of `docs/model.md` (Wu 2006, with the classic

@@ -106,3 +106,111 @@ fn identify_tension_refuses_bad_input_by_name() {
     let out = cabledamp(&["identify", "tension", &case]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A fresh scratch directory under the target dir.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
+    // The loop of an installed damper: `run` designs it, `simulate` releases the cable from
+    // mode 1 (the Galerkin model in the time domain, with the cable's own ζ of 0.1 %), and
+    // `identify modes` reads the mid-span history back. Its ζ is simulate's decay, and the
+    // acceptance check matches mode 1 against the design.
+    let dir = scratch("identify-loop");
+    let (result, sim) = (dir.join("design"), dir.join("sim"));
+    let case = super::cli::case_path("viscous-2pct");
+    let out = cabledamp(&[
+        "run",
+        &case,
+        "--out",
+        result.to_str().unwrap(),
+        "--quiet",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let result_json = result.join("result.json");
+    let out = cabledamp(&[
+        "simulate",
+        result_json.to_str().unwrap(),
+        "--duration-s",
+        "60",
+        "--out",
+        sim.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let simulated = super::cli::read_json(&sim.join("simulate.json"));
+    let decay = simulated["runs"][0]["decay"][0]["zeta"].as_f64().unwrap();
+    let history = sim.join("history-1.csv");
+    let doc = json_of(&[
+        "identify",
+        "modes",
+        history.to_str().unwrap(),
+        "--channel",
+        "midspan_m",
+        "--against",
+        result_json.to_str().unwrap(),
+        "--json",
+    ]);
+    let mode = &doc["modes"][0];
+    let zeta = mode["zeta"].as_f64().unwrap();
+    assert!(
+        (zeta / decay - 1.0).abs() < 0.01,
+        "identified {zeta}, simulated {decay}"
+    );
+    let row = &doc["acceptance"][0];
+    assert_eq!(row["mode"], 1);
+    assert_eq!(row["verdict"], "meets");
+    let design_hz = row["predicted_hz"].as_f64().unwrap();
+    assert!((mode["frequency_hz"].as_f64().unwrap() / design_hz - 1.0).abs() < 1e-3);
+    // A requirement of 5 % is missed: exit 1.
+    let strict = dir.join("strict.json");
+    let mut r = super::cli::read_json(&result_json);
+    r["requirement"]["zeta"] = serde_json::json!(0.05);
+    std::fs::write(&strict, serde_json::to_vec(&r).unwrap()).unwrap();
+    let out = cabledamp(&[
+        "identify",
+        "modes",
+        history.to_str().unwrap(),
+        "--channel",
+        "midspan_m",
+        "--against",
+        strict.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("misses"));
+}
+
+#[test]
+fn identify_modes_refuses_bad_records_by_row_and_column() {
+    let dir = scratch("identify-bad");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "time_s,a\n0,1\n0.01,oops\n").unwrap();
+    let path = bad.to_str().unwrap();
+    rejects(&["identify", "modes", path], "row 3, column 2", "oops");
+    std::fs::write(&bad, "time_s,a\n0,1\n0.01,2\n0.05,3\n").unwrap();
+    rejects(&["identify", "modes", path], "column 1 (time_s)", "uniform");
+    std::fs::write(&bad, "time_s,a\n0,1\n0.01,2\n0.02,3\n").unwrap();
+    rejects(
+        &["identify", "modes", path, "--channel", "b"],
+        "--channel",
+        "`b`",
+    );
+    rejects(
+        &["identify", "modes", path, "--method", "ssi"],
+        "--method ssi",
+        "not built yet",
+    );
+    rejects(&["identify", "modes", path], "bad.csv", "too few");
+}

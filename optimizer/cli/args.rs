@@ -59,6 +59,60 @@ pub enum IdentifyCommand {
     /// The vibration method on the exact models: T (and EI) fitted to measured frequencies by
     /// weighted least squares, beside the taut string's 4mL²(f/n)² per mode.
     Tension(TensionArgs),
+    /// Modal frequencies and damping from a record (a free decay), and with --against the
+    /// acceptance check of an installed damper against its design.
+    Modes(IdentifyModesArgs),
+}
+
+/// How `identify modes` reads a record.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IdentifyMethod {
+    /// A hand-pull or release record: each mode's logarithmic decay.
+    FreeDecay,
+    /// Ambient vibration: stochastic subspace identification (not built yet).
+    Ssi,
+}
+
+/// `cabledamp identify modes`.
+#[derive(Debug, Args)]
+pub struct IdentifyModesArgs {
+    /// The record: a CSV with a header, the first column `time_s` (uniform sampling) unless
+    /// --sampling-hz is given, then one column per channel.
+    pub record: std::path::PathBuf,
+    /// The method.
+    #[arg(long, value_enum, default_value_t = IdentifyMethod::FreeDecay)]
+    pub method: IdentifyMethod,
+    /// Samples per second of a record without a time column.
+    #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
+    pub sampling_hz: Option<f64>,
+    /// The band searched for modes, LO:HI in Hz (default: up to 0.4 of the sampling rate).
+    #[arg(long, value_parser = parse_band, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub band: Option<(f64, f64)>,
+    /// The most modes reported (the strongest).
+    #[arg(long, default_value_t = 4, value_parser = parse_mode_count, value_name = "K")]
+    pub modes: usize,
+    /// The channel analysed, by its column name (default: the first).
+    #[arg(long, value_name = "NAME")]
+    pub channel: Option<String>,
+    /// The acceptance check: a result.json of `run` whose target modes the measured ones are
+    /// matched to by frequency; exit 1 when one misses the requirement or is not measured.
+    #[arg(long, value_name = "RESULT.json")]
+    pub against: Option<std::path::PathBuf>,
+    /// Print one JSON document instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A band LO:HI in Hz, 0 ≤ LO < HI.
+fn parse_band(text: &str) -> Result<(f64, f64), String> {
+    let (lo, hi) = text
+        .split_once(':')
+        .ok_or_else(|| format!("`{text}` is not LO:HI"))?;
+    let (lo, hi) = (parse_finite(lo.trim())?, parse_finite(hi.trim())?);
+    if !(lo >= 0.0 && hi > lo) {
+        return Err(format!("{lo}:{hi} is not a band (0 ≤ LO < HI)"));
+    }
+    Ok((lo, hi))
 }
 
 /// What `identify tension` estimates.

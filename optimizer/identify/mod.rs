@@ -1,6 +1,15 @@
 //! From measurement to model (docs/model.md §13): the cable's tension, and its bending
-//! stiffness, from measured natural frequencies on the exact models ([`tension`]).
+//! stiffness, from measured natural frequencies on the exact models ([`tension`]); modal
+//! frequencies and damping from a free-decay record ([`decay`], on [`record`] and
+//! [`signal`]), and the acceptance check of an installed damper against its design
+//! ([`acceptance`]).
 
+pub mod acceptance;
+pub mod decay;
+pub mod record;
+pub mod signal;
 pub mod tension;
 
+pub use decay::{DecayRequest, IdentifiedMode, free_decay};
+pub use record::{Record, read_csv};
 pub use tension::{TensionError, TensionFit, TensionRequest, identify_tension};

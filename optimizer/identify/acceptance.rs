@@ -1,0 +1,154 @@
+//! The acceptance check of an installed damper (docs/model.md §13): each target mode of the
+//! design matched by frequency to a measured mode, its measured ζ against the required ζ
+//! (Sc ≥ 10, §7) beside the design's prediction.
+
+use super::decay::IdentifiedMode;
+
+/// A mode of the design as its result predicts it (nominal tension).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PredictedMode {
+    /// Cable mode number.
+    pub number: usize,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// ζ.
+    pub zeta: f64,
+}
+
+/// One target mode's verdict.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct AcceptanceRow {
+    /// Cable mode number.
+    pub mode: usize,
+    /// The design's frequency, Hz.
+    pub predicted_hz: f64,
+    /// The design's ζ.
+    pub predicted_zeta: f64,
+    /// The matched measured frequency, Hz (`None`: no measured mode near it).
+    pub measured_hz: Option<f64>,
+    /// The measured ζ.
+    pub measured_zeta: Option<f64>,
+    /// Its standard error.
+    pub measured_zeta_std: Option<f64>,
+    /// The required ζ, if the design has a requirement.
+    pub required_zeta: Option<f64>,
+    /// `meets`, `misses` or `not measured`.
+    pub verdict: &'static str,
+}
+
+/// A measured mode matches a predicted one within this relative frequency difference.
+pub const MATCH_TOL: f64 = 0.15;
+
+/// The verdict on each of `targets` (cable mode numbers) of `design`: the nearest measured
+/// mode within [`MATCH_TOL`] in frequency (each measured mode used once, nearest pairs first).
+/// A mode meets the requirement when its measured ζ reaches `required` (without one, when
+/// it is measured).
+pub fn check(
+    measured: &[IdentifiedMode],
+    design: &[PredictedMode],
+    targets: &[usize],
+    required: Option<f64>,
+) -> Vec<AcceptanceRow> {
+    let predicted: Vec<&PredictedMode> = targets
+        .iter()
+        .filter_map(|n| design.iter().find(|m| m.number == *n))
+        .collect();
+    // Pairs (target, measured) by relative distance, nearest first.
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (i, p) in predicted.iter().enumerate() {
+        for (j, m) in measured.iter().enumerate() {
+            let d = (m.frequency_hz / p.frequency_hz - 1.0).abs();
+            if d <= MATCH_TOL {
+                pairs.push((d, i, j));
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut matched: Vec<Option<usize>> = vec![None; predicted.len()];
+    let mut taken = vec![false; measured.len()];
+    for (_, i, j) in pairs {
+        if matched[i].is_none() && !taken[j] {
+            matched[i] = Some(j);
+            taken[j] = true;
+        }
+    }
+    predicted
+        .iter()
+        .zip(matched)
+        .map(|(p, j)| {
+            let m = j.map(|j| &measured[j]);
+            let verdict = match (m, required) {
+                (None, _) => "not measured",
+                (Some(m), Some(z)) if m.zeta < z => "misses",
+                _ => "meets",
+            };
+            AcceptanceRow {
+                mode: p.number,
+                predicted_hz: p.frequency_hz,
+                predicted_zeta: p.zeta,
+                measured_hz: m.map(|m| m.frequency_hz),
+                measured_zeta: m.map(|m| m.zeta),
+                measured_zeta_std: m.map(|m| m.zeta_std),
+                required_zeta: required,
+                verdict,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measured(f: f64, zeta: f64) -> IdentifiedMode {
+        IdentifiedMode {
+            frequency_hz: f,
+            frequency_std_hz: 0.0,
+            zeta,
+            zeta_std: 0.0001,
+            cycles: 20,
+            amplitude_range: [1.0, 0.1],
+            by_amplitude: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn target_modes_are_matched_by_frequency_and_judged_against_the_requirement() {
+        let design = [
+            PredictedMode {
+                number: 1,
+                frequency_hz: 1.13,
+                zeta: 0.012,
+            },
+            PredictedMode {
+                number: 2,
+                frequency_hz: 2.26,
+                zeta: 0.011,
+            },
+            PredictedMode {
+                number: 3,
+                frequency_hz: 3.39,
+                zeta: 0.010,
+            },
+        ];
+        // Mode 1 measured a little low and well damped, mode 2 under the requirement, mode 3
+        // not in the record (a peak at 4.5 Hz is too far from it).
+        let rows = check(
+            &[
+                measured(2.2, 0.004),
+                measured(1.10, 0.011),
+                measured(4.5, 0.02),
+            ],
+            &design,
+            &[1, 2, 3],
+            Some(0.0062),
+        );
+        let verdicts: Vec<&str> = rows.iter().map(|r| r.verdict).collect();
+        assert_eq!(verdicts, vec!["meets", "misses", "not measured"]);
+        assert_eq!(rows[0].measured_hz, Some(1.10));
+        assert_eq!(rows[1].measured_zeta, Some(0.004));
+        // Without a requirement, a measured mode meets it.
+        let rows = check(&[measured(1.13, 0.001)], &design, &[1], None);
+        assert_eq!(rows[0].verdict, "meets");
+    }
+}

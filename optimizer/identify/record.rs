@@ -1,0 +1,174 @@
+//! A measured record as `identify modes` reads it: a CSV with a header, the first column
+//! `time_s` (uniform sampling) unless the sampling rate is given, then one column per channel.
+
+/// A uniformly sampled record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    /// Samples per second.
+    pub sample_hz: f64,
+    /// The channels' names, as the header gives them.
+    pub names: Vec<String>,
+    /// One series per channel.
+    pub channels: Vec<Vec<f64>>,
+}
+
+/// The most samples a record may hold, over all channels.
+pub const MAX_SAMPLES: usize = 50_000_000;
+
+/// The sampling is uniform when every step is within this of the mean step, relative.
+const UNIFORM_TOL: f64 = 1e-3;
+
+/// Reads a record from CSV text; `sample_hz`: the rate when the file has no `time_s` column.
+/// Messages name the row (1-based, the header is row 1) and the column.
+pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or("the record is empty (no header)")?;
+    let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
+    let timed = names.first().is_some_and(|n| n == "time_s");
+    match (timed, sample_hz) {
+        (true, Some(_)) => {
+            return Err("--sampling-hz: the record has a time_s column; leave it out".into());
+        }
+        (false, None) => {
+            return Err(format!(
+                "row 1: the first column is `{}`, not `time_s`: give the record's times, or --sampling-hz",
+                names.first().map_or("", String::as_str)
+            ));
+        }
+        _ => {}
+    }
+    let first = usize::from(timed);
+    if names.len() <= first {
+        return Err("row 1: the record has no channel column".into());
+    }
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() {
+            return Err(format!("row 1, column {}: an empty column name", i + 1));
+        }
+        if names[..i].contains(n) {
+            return Err(format!("row 1, column {}: `{n}` is named twice", i + 1));
+        }
+    }
+    let mut times = Vec::new();
+    let mut channels: Vec<Vec<f64>> = vec![Vec::new(); names.len() - first];
+    for (row, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            return Err(format!(
+                "row {}: {} values for {} columns",
+                row + 1,
+                cells.len(),
+                names.len()
+            ));
+        }
+        for (col, cell) in cells.iter().enumerate() {
+            let value: f64 = cell.parse().map_err(|_| {
+                format!(
+                    "row {}, column {} ({}): `{}` is not a number",
+                    row + 1,
+                    col + 1,
+                    names[col],
+                    crate::case::rules::printable(cell)
+                )
+            })?;
+            if !value.is_finite() {
+                return Err(format!(
+                    "row {}, column {} ({}): {value} is not a finite number",
+                    row + 1,
+                    col + 1,
+                    names[col]
+                ));
+            }
+            if col < first {
+                times.push(value);
+            } else {
+                channels[col - first].push(value);
+            }
+        }
+        if channels.len() * channels[0].len() > MAX_SAMPLES {
+            return Err(format!("more than {MAX_SAMPLES} samples"));
+        }
+    }
+    let count = channels[0].len();
+    if count < 2 {
+        return Err(format!(
+            "{count} sample(s): a record needs at least two (and for identification many cycles)"
+        ));
+    }
+    let sample_hz = match sample_hz {
+        Some(f) => f,
+        None => uniform_rate(&times)?,
+    };
+    Ok(Record {
+        sample_hz,
+        names: names[first..].to_vec(),
+        channels,
+    })
+}
+
+/// The rate of uniformly spaced, increasing times; a step off the mean is refused by row.
+fn uniform_rate(times: &[f64]) -> Result<f64, String> {
+    let n = times.len();
+    let dt = (times[n - 1] - times[0]) / (n - 1) as f64;
+    if dt.is_nan() || dt <= 0.0 {
+        return Err("column 1 (time_s): the times do not increase".into());
+    }
+    for (i, w) in times.windows(2).enumerate() {
+        let step = w[1] - w[0];
+        if (step - dt).abs() > UNIFORM_TOL * dt {
+            return Err(format!(
+                "row {}, column 1 (time_s): a step of {step:e} s where the record's is {dt:e} s: the sampling must be uniform",
+                i + 3
+            ));
+        }
+    }
+    Ok(1.0 / dt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_timed_record_reads_and_bad_ones_are_refused_by_row_and_column() {
+        let r = read_csv("time_s,a_2.01m,a_mid\n0,1,2\n0.01,3,4\n0.02,5,6\n", None).unwrap();
+        assert!((r.sample_hz - 100.0).abs() < 1e-9);
+        assert_eq!(r.names, vec!["a_2.01m", "a_mid"]);
+        assert_eq!(r.channels[1], vec![2.0, 4.0, 6.0]);
+        let r = read_csv("a\n1\n2\n", Some(50.0)).unwrap();
+        assert_eq!(r.sample_hz, 50.0);
+        let refused = |text: &str, rate: Option<f64>, want: &str| {
+            let e = read_csv(text, rate).unwrap_err();
+            assert!(e.contains(want), "{want}: {e}");
+        };
+        refused(
+            "time_s,a\n0,1\n0.01,x\n",
+            None,
+            "row 3, column 2 (a): `x` is not a number",
+        );
+        refused(
+            "time_s,a\n0,1\n0.01,NaN\n",
+            None,
+            "row 3, column 2 (a): NaN",
+        );
+        refused(
+            "time_s,a\n0,1\n0.01,1\n0.05,1\n",
+            None,
+            "column 1 (time_s): a step of",
+        );
+        refused("time_s,a\n0,1\n", None, "1 sample(s)");
+        refused(
+            "time_s,a\n0,1\n0.01\n",
+            None,
+            "row 3: 1 values for 2 columns",
+        );
+        refused("a,b\n1,2\n", None, "not `time_s`");
+        refused("time_s,a,a\n0,1,2\n", None, "named twice");
+        refused("time_s,a\n0,1\n0.01,2\n", Some(100.0), "--sampling-hz");
+        refused("", None, "empty");
+    }
+}
