@@ -209,8 +209,102 @@ fn identify_modes_refuses_bad_records_by_row_and_column() {
     );
     rejects(
         &["identify", "modes", path, "--method", "ssi"],
-        "--method ssi",
-        "not built yet",
+        "bad.csv",
+        "too few for model order",
     );
     rejects(&["identify", "modes", path], "bad.csv", "too few");
+}
+
+#[test]
+fn ambient_vibration_is_identified_by_ssi() {
+    // `simulate` drives the viscous-2pct design with white noise for 600 s; SSI on the load
+    // point (0.3 L) and mid-span histories finds mode 1 at the design's frequency and ζ near
+    // the design's plus the cable's own 0.1 % (within the record's statistical error, about
+    // 1/√(πζfT) = 20 % here), with the shape sin(0.3π) : 1, and writes its stabilisation
+    // diagram.
+    let dir = scratch("identify-ssi");
+    let (result, sim, out_dir) = (dir.join("design"), dir.join("sim"), dir.join("ssi"));
+    let case = super::cli::case_path("viscous-2pct");
+    let out = cabledamp(&[
+        "run",
+        &case,
+        "--out",
+        result.to_str().unwrap(),
+        "--quiet",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let result_json = result.join("result.json");
+    let out = cabledamp(&[
+        "simulate",
+        result_json.to_str().unwrap(),
+        "--excitation",
+        "white-noise",
+        "--force-n",
+        "2000",
+        "--duration-s",
+        "600",
+        "--out",
+        sim.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc = json_of(&[
+        "identify",
+        "modes",
+        sim.join("history-1.csv").to_str().unwrap(),
+        "--method",
+        "ssi",
+        "--channel",
+        "load_point_m,midspan_m",
+        "--band",
+        "0.5:8",
+        "--against",
+        result_json.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--json",
+    ]);
+    let design = super::cli::read_json(&result_json);
+    let design_mode = &design["modes"][1];
+    assert_eq!(design_mode["number"], 1);
+    let (f1, z1) = (
+        design_mode["freq_hz"].as_f64().unwrap(),
+        design_mode["zeta"].as_f64().unwrap() + 0.001,
+    );
+    let mode = &doc["modes"][0];
+    let (f, z) = (
+        mode["frequency_hz"].as_f64().unwrap(),
+        mode["zeta"].as_f64().unwrap(),
+    );
+    assert!((f / f1 - 1.0).abs() < 2e-3, "f = {f} against {f1}");
+    assert!((z / z1 - 1.0).abs() < 0.3, "ζ = {z} against {z1}");
+    let shape = mode["shape"].as_array().unwrap();
+    let ratio = shape[0].as_f64().unwrap() / shape[1].as_f64().unwrap();
+    assert!(
+        (ratio - (0.3 * std::f64::consts::PI).sin()).abs() < 0.05,
+        "{ratio}"
+    );
+    assert_eq!(doc["acceptance"][0]["verdict"], "meets");
+    for name in ["identify.json", "spectrum.svg", "stabilisation.svg"] {
+        assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    // An odd model order is refused.
+    let out = cabledamp(&[
+        "identify",
+        "modes",
+        sim.join("history-1.csv").to_str().unwrap(),
+        "--method",
+        "ssi",
+        "--max-order",
+        "7",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("odd"));
 }

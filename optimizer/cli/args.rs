@@ -69,7 +69,8 @@ pub enum IdentifyCommand {
 pub enum IdentifyMethod {
     /// A hand-pull or release record: each mode's logarithmic decay.
     FreeDecay,
-    /// Ambient vibration: stochastic subspace identification (not built yet).
+    /// Ambient vibration: covariance-driven stochastic subspace identification over the
+    /// model orders 2..--max-order, every channel together.
     Ssi,
 }
 
@@ -91,9 +92,17 @@ pub struct IdentifyModesArgs {
     /// The most modes reported (the strongest).
     #[arg(long, default_value_t = 4, value_parser = parse_mode_count, value_name = "K")]
     pub modes: usize,
-    /// The channel analysed, by its column name (default: the first).
-    #[arg(long, value_name = "NAME")]
-    pub channel: Option<String>,
+    /// SSI: the highest model order (even, 4 to 200).
+    #[arg(long, default_value_t = 40, value_parser = parse_max_order, value_name = "N")]
+    pub max_order: usize,
+    /// Write identify.json, spectrum.svg (the channel's PSD with the modes marked) and, for
+    /// SSI, stabilisation.svg into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// The channels analysed, by their column names: one for a free decay (default: the
+    /// first), a comma list for SSI (default: every channel that moves).
+    #[arg(long, value_delimiter = ',', value_name = "NAME,..")]
+    pub channel: Vec<String>,
     /// The acceptance check: a result.json of `run` whose target modes the measured ones are
     /// matched to by frequency; exit 1 when one misses the requirement or is not measured.
     #[arg(long, value_name = "RESULT.json")]
@@ -101,6 +110,17 @@ pub struct IdentifyModesArgs {
     /// Print one JSON document instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// SSI's highest model order.
+fn parse_max_order(text: &str) -> Result<usize, String> {
+    let n = parse_count(text, 4, 200, "model order")? as usize;
+    if n % 2 == 1 {
+        return Err(format!(
+            "{n} is odd: model orders come in pairs (complex poles)"
+        ));
+    }
+    Ok(n)
 }
 
 /// A band LO:HI in Hz, 0 ≤ LO < HI.

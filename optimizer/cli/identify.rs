@@ -3,10 +3,9 @@
 use super::args::{Estimate, IdentifyCommand, IdentifyMethod, IdentifyModesArgs, TensionArgs};
 use super::error::CliError;
 use super::output::{Table, write_json};
-use crate::identify::acceptance::{AcceptanceRow, PredictedMode};
-use crate::identify::{
-    DecayRequest, IdentifiedMode, TensionError, TensionRequest, free_decay, identify_tension,
-};
+use crate::identify::acceptance::{AcceptanceRow, MeasuredMode, PredictedMode};
+use crate::identify::ssi::{Pole, SsiRequest, ssi};
+use crate::identify::{DecayRequest, TensionError, TensionRequest, free_decay, identify_tension};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -20,69 +19,173 @@ pub fn run(c: &IdentifyCommand, out: &mut dyn Write) -> Result<ExitCode, CliErro
 
 /// `identify modes`'s document.
 #[derive(serde::Serialize)]
-struct ModesReport<'a> {
+struct ModesReport {
     method: &'static str,
-    channel: &'a str,
+    channels: Vec<String>,
     sample_hz: f64,
-    modes: &'a [IdentifiedMode],
+    /// Free decay: [`crate::identify::IdentifiedMode`]s; SSI:
+    /// [`crate::identify::ssi::SsiMode`]s.
+    modes: serde_json::Value,
+    /// SSI: MAC between the modes' shapes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mac: Option<Vec<Vec<f64>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     acceptance: Option<Vec<AcceptanceRow>>,
     warnings: Vec<String>,
+    #[serde(skip)]
+    measured: Vec<MeasuredMode>,
 }
 
 fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    if a.method == IdentifyMethod::Ssi {
-        return Err(CliError::Input(
-            "--method ssi: stochastic subspace identification is not built yet; a hand-pull or release record takes --method free-decay".into(),
-        ));
-    }
+    let staged = super::output::staged_out(a.out.as_deref())?;
     let file = a.record.display().to_string();
     let text = crate::case::read_input(&a.record)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let record = crate::identify::read_csv(&text, a.sampling_hz)
+    let mut record = crate::identify::read_csv(&text, a.sampling_hz)
         .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
-    let channel = match &a.channel {
-        None => 0,
-        Some(name) => record.names.iter().position(|n| n == name).ok_or_else(|| {
-            CliError::Input(format!(
-                "--channel: `{}` is not a column of {file} (its channels: {})",
-                crate::case::rules::printable(name),
-                record.names.join(", ")
-            ))
-        })?,
-    };
+    let chosen: Vec<usize> = a
+        .channel
+        .iter()
+        .map(|name| {
+            record.names.iter().position(|n| n == name).ok_or_else(|| {
+                CliError::Input(format!(
+                    "--channel: `{}` is not a column of {file} (its channels: {})",
+                    crate::case::rules::printable(name),
+                    record.names.join(", ")
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    if a.method == IdentifyMethod::FreeDecay && chosen.len() > 1 {
+        return Err(CliError::Input(format!(
+            "--channel: {} channels: a free decay is read from one (SSI takes several)",
+            chosen.len()
+        )));
+    }
+    let channel = chosen.first().copied();
     // The design is read before the record is analysed: a bad --against fails first.
     let design = a.against.as_deref().map(predicted_modes).transpose()?;
-    let request = DecayRequest {
-        band_hz: a.band,
-        modes: a.modes,
-        channel,
-    };
-    let found =
-        free_decay(&record, &request).map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    let input = |e: String| CliError::Input(format!("{file}: {e}"));
     let mut warnings = Vec::new();
-    if a.channel.is_none() && record.names.len() > 1 {
-        warnings.push(format!(
-            "{} channels: the first, `{}`, is analysed (give --channel for another)",
-            record.names.len(),
-            record.names[0]
-        ));
-    }
-    let acceptance = design.map(|(design, targets, required)| {
-        crate::identify::acceptance::check(&found, &design, &targets, required)
-    });
-    let report = ModesReport {
-        method: "free-decay",
-        channel: &record.names[channel],
-        sample_hz: record.sample_hz,
-        modes: &found,
-        acceptance,
-        warnings,
+    let (mut report, poles) = match a.method {
+        IdentifyMethod::FreeDecay => {
+            if chosen.is_empty() && record.names.len() > 1 {
+                warnings.push(format!(
+                    "{} channels: the first, `{}`, is analysed (give --channel for another)",
+                    record.names.len(),
+                    record.names[0]
+                ));
+            }
+            let channel = channel.unwrap_or(0);
+            let request = DecayRequest {
+                band_hz: a.band,
+                modes: a.modes,
+                channel,
+            };
+            let found = free_decay(&record, &request).map_err(input)?;
+            let measured = found
+                .iter()
+                .map(|m| MeasuredMode {
+                    frequency_hz: m.frequency_hz,
+                    zeta: m.zeta,
+                    zeta_std: m.zeta_std,
+                })
+                .collect();
+            let report = ModesReport {
+                method: "free-decay",
+                channels: vec![record.names[channel].clone()],
+                sample_hz: record.sample_hz,
+                modes: serde_json::to_value(&found).expect("modes serialise"),
+                mac: None,
+                acceptance: None,
+                warnings,
+                measured,
+            };
+            (report, None)
+        }
+        IdentifyMethod::Ssi => {
+            if !chosen.is_empty() {
+                record.channels = chosen.iter().map(|&c| record.channels[c].clone()).collect();
+                record.names = chosen.iter().map(|&c| record.names[c].clone()).collect();
+            }
+            let request = SsiRequest {
+                band_hz: a.band,
+                max_order: a.max_order,
+                modes: a.modes,
+            };
+            let found = ssi(&record, &request).map_err(input)?;
+            for (k, name) in record.names.iter().enumerate() {
+                if !found.channels.contains(&k) {
+                    warnings.push(format!("channel `{name}` does not move: left out"));
+                }
+            }
+            let measured = found
+                .modes
+                .iter()
+                .map(|m| MeasuredMode {
+                    frequency_hz: m.frequency_hz,
+                    zeta: m.zeta,
+                    zeta_std: m.zeta_std,
+                })
+                .collect();
+            warnings.push(
+                "SSI's ± is the scatter of the stable poles over the model orders, not the estimate's statistical error (about 1/√(πζfT) relative for a record of T s)".into(),
+            );
+            let report = ModesReport {
+                method: "ssi",
+                channels: found
+                    .channels
+                    .iter()
+                    .map(|&k| record.names[k].clone())
+                    .collect(),
+                sample_hz: record.sample_hz,
+                modes: serde_json::to_value(&found.modes).expect("modes serialise"),
+                mac: Some(found.mac.clone()),
+                acceptance: None,
+                warnings,
+                measured,
+            };
+            (report, Some(found.poles))
+        }
     };
+    report.acceptance = design.map(|(design, targets, required)| {
+        crate::identify::acceptance::check(&report.measured, &design, &targets, required)
+    });
     let passed = report
         .acceptance
         .as_ref()
         .is_none_or(|rows| rows.iter().all(|r| r.verdict == "meets"));
+    if let Some(staged) = staged {
+        let mut files = vec![(
+            "identify.json".to_string(),
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&report).expect("the report serialises")
+            )
+            .into_bytes(),
+        )];
+        let first = match a.method {
+            IdentifyMethod::FreeDecay => channel.unwrap_or(0),
+            IdentifyMethod::Ssi => 0,
+        };
+        files.push((
+            "spectrum.svg".into(),
+            spectrum_svg(&record.channels[first], record.sample_hz, &report.measured)
+                .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+                .into_bytes(),
+        ));
+        if let Some(poles) = &poles {
+            files.push((
+                "stabilisation.svg".into(),
+                stabilisation_svg(poles, &report.measured)
+                    .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+                    .into_bytes(),
+            ));
+        }
+        staged
+            .write(&files, &super::output::command_line())
+            .map_err(CliError::output("--out"))?;
+    }
     if a.json {
         write_json(out, &report)?;
     } else {
@@ -95,26 +198,78 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     })
 }
 
+/// The channel's Welch PSD (log scale) with the identified modes marked.
+fn spectrum_svg(x: &[f64], fs: f64, modes: &[MeasuredMode]) -> Result<String, String> {
+    use crate::export::plots::{Figure, Series, Style, render_svg};
+    let segment = (x.len() / 4).next_power_of_two().clamp(64, 1 << 14);
+    let (f, p) = crate::identify::signal::welch(x, fs, segment);
+    let points: Vec<(f64, f64)> = f
+        .iter()
+        .zip(&p)
+        .skip(1)
+        .filter(|(_, p)| **p > 0.0)
+        .map(|(&f, &p)| (f, p))
+        .collect();
+    let top = points.iter().map(|q| q.1).fold(0.0, f64::max);
+    let mut fig = Figure::new(
+        "Power spectral density",
+        "frequency (Hz)",
+        "PSD (units²/Hz)",
+    );
+    fig.log_y = true;
+    fig.series.push(Series::new("PSD", points, Style::Line));
+    fig.series.push(Series::new(
+        "identified modes",
+        modes.iter().map(|m| (m.frequency_hz, top)).collect(),
+        Style::Crosses,
+    ));
+    render_svg(&fig)
+}
+
+/// The stabilisation diagram: every pole by frequency and model order, stable ones apart.
+fn stabilisation_svg(poles: &[Pole], modes: &[MeasuredMode]) -> Result<String, String> {
+    use crate::export::plots::{Figure, Series, Style, render_svg};
+    let mut fig = Figure::new("Stabilisation diagram", "frequency (Hz)", "model order");
+    let of = |stable: bool| -> Vec<(f64, f64)> {
+        poles
+            .iter()
+            .filter(|p| p.stable == stable)
+            .map(|p| (p.frequency_hz, p.order as f64))
+            .collect()
+    };
+    fig.series
+        .push(Series::new("unstable pole", of(false), Style::Crosses));
+    fig.series
+        .push(Series::new("stable pole", of(true), Style::Circles));
+    let top = poles.iter().map(|p| p.order).max().unwrap_or(2) as f64;
+    for m in modes {
+        fig.series.push(Series::new(
+            format!("mode {:.4} Hz", m.frequency_hz),
+            vec![(m.frequency_hz, 0.0), (m.frequency_hz, top)],
+            Style::Dashed,
+        ));
+    }
+    render_svg(&fig)
+}
+
 fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
     writeln!(
         out,
-        "free decay of channel {} at {} samples/s:",
-        r.channel,
+        "{} of {} at {} samples/s:",
+        if r.method == "ssi" {
+            "SSI"
+        } else {
+            "free decay"
+        },
+        r.channels.join(", "),
         sig(r.sample_hz)
     )?;
-    let mut table = Table::new(["f (Hz)", "± (Hz)", "ζ (%)", "± (%)", "cycles", "amplitude"]);
-    for m in r.modes {
+    let mut table = Table::new(["f (Hz)", "ζ (%)", "± (%)"]);
+    for m in &r.measured {
         table.push([
             sig(m.frequency_hz),
-            format!("{:.2e}", m.frequency_std_hz),
             format!("{:.4}", 100.0 * m.zeta),
             format!("{:.4}", 100.0 * m.zeta_std),
-            m.cycles.to_string(),
-            format!(
-                "{} … {}",
-                sig(m.amplitude_range[0]),
-                sig(m.amplitude_range[1])
-            ),
         ]);
     }
     table.write(out)?;

@@ -2,7 +2,16 @@
 //! design matched by frequency to a measured mode, its measured ζ against the required ζ
 //! (Sc ≥ 10, §7) beside the design's prediction.
 
-use super::decay::IdentifiedMode;
+/// A measured mode as the check reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeasuredMode {
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// ζ.
+    pub zeta: f64,
+    /// Its standard error (or scatter).
+    pub zeta_std: f64,
+}
 
 /// A mode of the design as its result predicts it (nominal tension).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,7 +53,7 @@ pub const MATCH_TOL: f64 = 0.15;
 /// A mode meets the requirement when its measured ζ reaches `required` (without one, when
 /// it is measured).
 pub fn check(
-    measured: &[IdentifiedMode],
+    measured: &[MeasuredMode],
     design: &[PredictedMode],
     targets: &[usize],
     required: Option<f64>,
@@ -100,15 +109,11 @@ pub fn check(
 mod tests {
     use super::*;
 
-    fn measured(f: f64, zeta: f64) -> IdentifiedMode {
-        IdentifiedMode {
+    fn measured(f: f64, zeta: f64) -> MeasuredMode {
+        MeasuredMode {
             frequency_hz: f,
-            frequency_std_hz: 0.0,
             zeta,
             zeta_std: 0.0001,
-            cycles: 20,
-            amplitude_range: [1.0, 0.1],
-            by_amplitude: Vec::new(),
         }
     }
 

@@ -315,7 +315,11 @@ mod tests {
             modes: 3,
             channel: 0,
         };
-        assert!(free_decay(&record, &r).unwrap_err().contains("does not move"));
+        assert!(
+            free_decay(&record, &r)
+                .unwrap_err()
+                .contains("does not move")
+        );
         let short = Record {
             channels: vec![(0..10).map(|i| i as f64).collect()],
             ..record

@@ -1,13 +1,14 @@
 //! From measurement to model (docs/model.md §13): the cable's tension, and its bending
 //! stiffness, from measured natural frequencies on the exact models ([`tension`]); modal
 //! frequencies and damping from a free-decay record ([`decay`], on [`record`] and
-//! [`signal`]), and the acceptance check of an installed damper against its design
+//! [`signal`]) or an ambient one ([`ssi`]), and the acceptance check of an installed damper against its design
 //! ([`acceptance`]).
 
 pub mod acceptance;
 pub mod decay;
 pub mod record;
 pub mod signal;
+pub mod ssi;
 pub mod tension;
 
 pub use decay::{DecayRequest, IdentifiedMode, free_decay};
