@@ -217,11 +217,11 @@ fn identify_modes_refuses_bad_records_by_row_and_column() {
 
 #[test]
 fn ambient_vibration_is_identified_by_ssi() {
-    // `simulate` drives the viscous-2pct design with white noise for 600 s; SSI on the load
-    // point (0.3 L) and mid-span histories finds mode 1 at the design's frequency and ζ near
-    // the design's plus the cable's own 0.1 % (within the record's statistical error, about
-    // 1/√(πζfT) = 20 % here), with the shape sin(0.3π) : 1, and writes its stabilisation
-    // diagram.
+    // `simulate` drives the viscous-2pct design with white noise for one hour; SSI on the
+    // load point (0.3 L) and mid-span histories finds mode 1 at the design's frequency (within
+    // 0.2 %) and ζ near the design's plus the cable's own 0.1 % (within 25 %; the record's
+    // statistical error is about 1/√(πζfT) = 8 % here), with the shape sin(0.3π) : 1, and
+    // writes its stabilisation diagram.
     let dir = scratch("identify-ssi");
     let (result, sim, out_dir) = (dir.join("design"), dir.join("sim"), dir.join("ssi"));
     let case = super::cli::case_path("viscous-2pct");
@@ -244,7 +244,7 @@ fn ambient_vibration_is_identified_by_ssi() {
         "--force-n",
         "2000",
         "--duration-s",
-        "600",
+        "3600",
         "--out",
         sim.to_str().unwrap(),
         "--quiet",
@@ -284,7 +284,7 @@ fn ambient_vibration_is_identified_by_ssi() {
         mode["zeta"].as_f64().unwrap(),
     );
     assert!((f / f1 - 1.0).abs() < 2e-3, "f = {f} against {f1}");
-    assert!((z / z1 - 1.0).abs() < 0.3, "ζ = {z} against {z1}");
+    assert!((z / z1 - 1.0).abs() < 0.25, "ζ = {z} against {z1}");
     let shape = mode["shape"].as_array().unwrap();
     let ratio = shape[0].as_f64().unwrap() / shape[1].as_f64().unwrap();
     assert!(

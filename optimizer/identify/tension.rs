@@ -711,3 +711,78 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+mod noisy {
+    use super::*;
+
+    /// The 93 m stay as a clamped tensioned beam (EI = 4·10⁶ N·m²), bare or with a
+    /// 2 MN·s/m dashpot at 0.05 L; tension_n (4.5 MN) the first guess of a true 5.017 MN.
+    fn file(device: bool) -> CheckedFile {
+        let mut text = String::from(
+            "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 4.5e6\naxial_stiffness_n = 1.0\ndiameter_m = 0.225\nflexural_rigidity_n_m2 = 4.0e6\nends = \"clamped\"\n",
+        );
+        if device {
+            text.push_str(
+                "[[devices]]\nkind = \"viscous\"\nposition = 0.05\ndamping_n_s_per_m = 2.0e6\n",
+            );
+        }
+        crate::case::read_cable(&text, "test.toml").expect("the case reads")
+    }
+
+    #[test]
+    fn the_exact_beam_s_frequencies_with_noise_give_the_tension_within_one_percent() {
+        // Modes 1..6 of the exact model at T = 5.017 MN, each perturbed by up to ±0.1 %
+        // (a fixed pattern), σ = 0.1 % of each: T comes back within 1 %, with and without the
+        // damper in the model; the taut string's 4mL²(f/n)² is off by more (bending, and the
+        // dashpot's pinning).
+        let t_true = 5.017e6;
+        let pattern = [0.8, -1.0, 0.3, 0.9, -0.6, -0.2];
+        for device in [false, true] {
+            let f = file(device);
+            let model = Model {
+                file: &f,
+                cable: *f.cable.physical().unwrap(),
+                values: f.devices.iter().map(DeviceTemplate::nominal).collect(),
+                ends: None,
+                ei0: None,
+            };
+            let modes: Vec<usize> = (1..=6).collect();
+            let exact = model.frequencies(t_true, None, &modes).unwrap();
+            let measured: Vec<f64> = exact
+                .iter()
+                .zip(pattern)
+                .map(|(f, p)| f * (1.0 + 1e-3 * p))
+                .collect();
+            let fit = identify_tension(
+                &f,
+                &TensionRequest {
+                    frequencies_hz: measured.clone(),
+                    std_hz: measured.iter().map(|f| 1e-3 * f).collect(),
+                    mode_numbers: modes.clone(),
+                    bending: false,
+                },
+            )
+            .unwrap();
+            let error = fit.tension_n / t_true - 1.0;
+            assert!(error.abs() < 0.01, "damper {device}: T off by {error}");
+            let std = fit.tension_std_n.unwrap() / t_true;
+            assert!(std > 0.0 && std < 0.01, "damper {device}: std {std}");
+            let taut_worst = fit
+                .taut_string_tension_n
+                .iter()
+                .map(|t| (t / t_true - 1.0).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                taut_worst > 3.0 * error.abs(),
+                "damper {device}: taut {taut_worst}"
+            );
+            eprintln!(
+                "damper {device}: T error {:.4} % (std {:.4} %), taut string worst {:.3} %",
+                100.0 * error,
+                100.0 * std,
+                100.0 * taut_worst
+            );
+        }
+    }
+}
