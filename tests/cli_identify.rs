@@ -115,13 +115,12 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
-#[test]
-fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
-    // The loop of an installed damper: `run` designs it, `simulate` releases the cable from
-    // mode 1 (the Galerkin model in the time domain, with the cable's own ζ of 0.1 %), and
-    // `identify modes` reads the mid-span history back. Its ζ is simulate's decay, and the
-    // acceptance check matches mode 1 against the design.
-    let dir = scratch("identify-loop");
+/// `run` on viscous-2pct into DIR/design, then `simulate` of its result with `simulate` (its
+/// flags besides the result, --out and --quiet) into DIR/sim: the result.json and sim's path.
+fn design_and_simulate(
+    dir: &std::path::Path,
+    simulate: &[&str],
+) -> (std::path::PathBuf, std::path::PathBuf) {
     let (result, sim) = (dir.join("design"), dir.join("sim"));
     let case = super::cli::case_path("viscous-2pct");
     let out = cabledamp(&[
@@ -135,21 +134,27 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
     ]);
     assert_eq!(out.status.code(), Some(0));
     let result_json = result.join("result.json");
-    let out = cabledamp(&[
-        "simulate",
-        result_json.to_str().unwrap(),
-        "--duration-s",
-        "60",
-        "--out",
-        sim.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let mut args = vec!["simulate", result_json.to_str().unwrap()];
+    args.extend_from_slice(simulate);
+    args.extend_from_slice(&["--out", sim.to_str().unwrap(), "--quiet"]);
+    let out = cabledamp(&args);
     assert_eq!(
         out.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    (result_json, sim)
+}
+
+#[test]
+fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
+    // The loop of an installed damper: `run` designs it, `simulate` releases the cable from
+    // mode 1 (the Galerkin model in the time domain, with the cable's own ζ of 0.1 %), and
+    // `identify modes` reads the mid-span history back. Its ζ is simulate's decay, and the
+    // acceptance check matches mode 1 against the design.
+    let dir = scratch("identify-loop");
+    let (result_json, sim) = design_and_simulate(&dir, &["--duration-s", "60"]);
     let simulated = super::cli::read_json(&sim.join("simulate.json"));
     let decay = simulated["runs"][0]["decay"][0]["zeta"].as_f64().unwrap();
     let history = sim.join("history-1.csv");
@@ -223,37 +228,17 @@ fn ambient_vibration_is_identified_by_ssi() {
     // statistical error is about 1/√(πζfT) = 8 % here), with the shape sin(0.3π) : 1, and
     // writes its stabilisation diagram.
     let dir = scratch("identify-ssi");
-    let (result, sim, out_dir) = (dir.join("design"), dir.join("sim"), dir.join("ssi"));
-    let case = super::cli::case_path("viscous-2pct");
-    let out = cabledamp(&[
-        "run",
-        &case,
-        "--out",
-        result.to_str().unwrap(),
-        "--quiet",
-        "--backend",
-        "cpu",
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    let result_json = result.join("result.json");
-    let out = cabledamp(&[
-        "simulate",
-        result_json.to_str().unwrap(),
-        "--excitation",
-        "white-noise",
-        "--force-n",
-        "2000",
-        "--duration-s",
-        "3600",
-        "--out",
-        sim.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out_dir = dir.join("ssi");
+    let (result_json, sim) = design_and_simulate(
+        &dir,
+        &[
+            "--excitation",
+            "white-noise",
+            "--force-n",
+            "2000",
+            "--duration-s",
+            "3600",
+        ],
     );
     let doc = json_of(&[
         "identify",

@@ -83,14 +83,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 channel,
             };
             let found = free_decay(&record, &request).map_err(input)?;
-            let measured = found
-                .iter()
-                .map(|m| MeasuredMode {
-                    frequency_hz: m.frequency_hz,
-                    zeta: m.zeta,
-                    zeta_std: m.zeta_std,
-                })
-                .collect();
+            let measured = found.iter().map(MeasuredMode::from).collect();
             let report = ModesReport {
                 method: "free-decay",
                 channels: vec![record.names[channel].clone()],
@@ -119,15 +112,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                     warnings.push(format!("channel `{name}` does not move: left out"));
                 }
             }
-            let measured = found
-                .modes
-                .iter()
-                .map(|m| MeasuredMode {
-                    frequency_hz: m.frequency_hz,
-                    zeta: m.zeta,
-                    zeta_std: m.zeta_std,
-                })
-                .collect();
+            let measured = found.modes.iter().map(MeasuredMode::from).collect();
             warnings.push(
                 "SSI's ± is the scatter of the stable poles over the model orders, not the estimate's statistical error (about 1/√(πζfT) relative for a record of T s)".into(),
             );
@@ -164,13 +149,9 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
             )
             .into_bytes(),
         )];
-        let first = match a.method {
-            IdentifyMethod::FreeDecay => channel.unwrap_or(0),
-            IdentifyMethod::Ssi => 0,
-        };
         files.push((
             "spectrum.svg".into(),
-            spectrum_svg(&record.channels[first], record.sample_hz, &report.measured)
+            spectrum_svg(&record, &report.measured)
                 .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
                 .into_bytes(),
         ));
@@ -198,26 +179,36 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     })
 }
 
-/// The channel's Welch PSD (log scale) with the identified modes marked.
-fn spectrum_svg(x: &[f64], fs: f64, modes: &[MeasuredMode]) -> Result<String, String> {
+/// Every channel's Welch PSD (log scale) with the identified modes marked.
+fn spectrum_svg(
+    record: &crate::identify::Record,
+    modes: &[MeasuredMode],
+) -> Result<String, String> {
     use crate::export::plots::{Figure, Series, Style, render_svg};
-    let segment = (x.len() / 4).next_power_of_two().clamp(64, 1 << 14);
-    let (f, p) = crate::identify::signal::welch(x, fs, segment);
-    let points: Vec<(f64, f64)> = f
-        .iter()
-        .zip(&p)
-        .skip(1)
-        .filter(|(_, p)| **p > 0.0)
-        .map(|(&f, &p)| (f, p))
-        .collect();
-    let top = points.iter().map(|q| q.1).fold(0.0, f64::max);
     let mut fig = Figure::new(
         "Power spectral density",
         "frequency (Hz)",
         "PSD (units²/Hz)",
     );
     fig.log_y = true;
-    fig.series.push(Series::new("PSD", points, Style::Line));
+    let mut top = 0.0f64;
+    for (name, x) in record.names.iter().zip(&record.channels) {
+        let segment = (x.len() / 4).next_power_of_two().clamp(64, 1 << 14);
+        let (f, p) = crate::identify::signal::welch(x, record.sample_hz, segment);
+        let points: Vec<(f64, f64)> = f
+            .iter()
+            .zip(&p)
+            .skip(1)
+            .filter(|(_, p)| **p > 0.0)
+            .map(|(&f, &p)| (f, p))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        top = points.iter().map(|q| q.1).fold(top, f64::max);
+        fig.series
+            .push(Series::new(name.clone(), points, Style::Line));
+    }
     fig.series.push(Series::new(
         "identified modes",
         modes.iter().map(|m| (m.frequency_hz, top)).collect(),

@@ -13,6 +13,26 @@ pub struct MeasuredMode {
     pub zeta_std: f64,
 }
 
+impl From<&super::decay::IdentifiedMode> for MeasuredMode {
+    fn from(m: &super::decay::IdentifiedMode) -> Self {
+        MeasuredMode {
+            frequency_hz: m.frequency_hz,
+            zeta: m.zeta,
+            zeta_std: m.zeta_std,
+        }
+    }
+}
+
+impl From<&super::ssi::SsiMode> for MeasuredMode {
+    fn from(m: &super::ssi::SsiMode) -> Self {
+        MeasuredMode {
+            frequency_hz: m.frequency_hz,
+            zeta: m.zeta,
+            zeta_std: m.zeta_std,
+        }
+    }
+}
+
 /// A mode of the design as its result predicts it (nominal tension).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PredictedMode {

@@ -67,6 +67,18 @@ const MIN_PEAKS: usize = 5;
 /// A spectral peak counts as a mode above this fraction of the band's highest (−50 dB).
 const PEAK_FLOOR: f64 = 1e-5;
 
+/// The band searched at sampling rate `fs`: the one given, checked, or 0 to 0.4·fs.
+pub(super) fn band(given: Option<(f64, f64)>, fs: f64) -> Result<(f64, f64), String> {
+    let (lo, hi) = given.unwrap_or((0.0, 0.4 * fs));
+    if !(lo >= 0.0 && hi > lo && hi <= 0.5 * fs) {
+        return Err(format!(
+            "--band: {lo}:{hi} Hz is not a band inside 0..{} Hz (half the sampling rate)",
+            0.5 * fs
+        ));
+    }
+    Ok((lo, hi))
+}
+
 /// Identifies up to `request.modes` modes of a free decay.
 pub fn free_decay(record: &Record, request: &DecayRequest) -> Result<Vec<IdentifiedMode>, String> {
     let x = record
@@ -74,13 +86,7 @@ pub fn free_decay(record: &Record, request: &DecayRequest) -> Result<Vec<Identif
         .get(request.channel)
         .ok_or_else(|| format!("channel {} is not in the record", request.channel))?;
     let fs = record.sample_hz;
-    let (lo, hi) = request.band_hz.unwrap_or((0.0, 0.4 * fs));
-    if !(lo >= 0.0 && hi > lo && hi <= 0.5 * fs) {
-        return Err(format!(
-            "--band: {lo}:{hi} Hz is not a band inside 0..{} Hz (half the sampling rate)",
-            0.5 * fs
-        ));
-    }
+    let (lo, hi) = band(request.band_hz, fs)?;
     if x.iter().all(|v| *v == 0.0) {
         return Err(format!(
             "channel {} does not move (every sample is 0)",

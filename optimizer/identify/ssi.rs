@@ -91,13 +91,7 @@ pub fn mac(a: &[Cx], b: &[Cx]) -> f64 {
 /// Identifies the modes of an ambient record.
 pub fn ssi(record: &Record, request: &SsiRequest) -> Result<SsiResult, String> {
     let fs = record.sample_hz;
-    let (lo, hi) = request.band_hz.unwrap_or((0.0, 0.4 * fs));
-    if !(lo >= 0.0 && hi > lo && hi <= 0.5 * fs) {
-        return Err(format!(
-            "--band: {lo}:{hi} Hz is not a band inside 0..{} Hz (half the sampling rate)",
-            0.5 * fs
-        ));
-    }
+    let (lo, hi) = super::decay::band(request.band_hz, fs)?;
     // Channels in different units (m, N) weigh alike once each is divided by its RMS; a
     // channel that does not move is left out.
     let mut used: Vec<usize> = Vec::new();
