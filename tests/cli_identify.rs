@@ -158,6 +158,7 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
     let simulated = super::cli::read_json(&sim.join("simulate.json"));
     let decay = simulated["runs"][0]["decay"][0]["zeta"].as_f64().unwrap();
     let history = sim.join("history-1.csv");
+    let plots = dir.join("decay");
     let doc = json_of(&[
         "identify",
         "modes",
@@ -166,8 +167,13 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
         "midspan_m",
         "--against",
         result_json.to_str().unwrap(),
+        "--out",
+        plots.to_str().unwrap(),
         "--json",
     ]);
+    for name in ["identify.json", "spectrum.svg", "decay.svg"] {
+        assert!(plots.join(name).is_file(), "{name}");
+    }
     let mode = &doc["modes"][0];
     let zeta = mode["zeta"].as_f64().unwrap();
     assert!(

@@ -95,8 +95,9 @@ pub struct IdentifyModesArgs {
     /// SSI: the highest model order (even, 4 to 200).
     #[arg(long, default_value_t = 40, value_parser = parse_max_order, value_name = "N")]
     pub max_order: usize,
-    /// Write identify.json, spectrum.svg (every channel's PSD with the modes marked) and, for
-    /// SSI, stabilisation.svg into this directory.
+    /// Write identify.json, spectrum.svg (every channel's PSD with the modes marked), for a
+    /// free decay decay.svg (peaks and fitted envelopes), for SSI stabilisation.svg, into this
+    /// directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
     /// The channels analysed, by their column names: one for a free decay (default: the

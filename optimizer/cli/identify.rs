@@ -5,7 +5,9 @@ use super::error::CliError;
 use super::output::{Table, write_json};
 use crate::identify::acceptance::{AcceptanceRow, MeasuredMode, PredictedMode};
 use crate::identify::ssi::{Pole, SsiRequest, ssi};
-use crate::identify::{DecayRequest, TensionError, TensionRequest, free_decay, identify_tension};
+use crate::identify::{
+    DecayRequest, IdentifiedMode, TensionError, TensionRequest, free_decay, identify_tension,
+};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -67,6 +69,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     let design = a.against.as_deref().map(predicted_modes).transpose()?;
     let input = |e: String| CliError::Input(format!("{file}: {e}"));
     let mut warnings = Vec::new();
+    let mut decays: Vec<IdentifiedMode> = Vec::new();
     let (mut report, poles) = match a.method {
         IdentifyMethod::FreeDecay => {
             if chosen.is_empty() && record.names.len() > 1 {
@@ -83,6 +86,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 channel,
             };
             let found = free_decay(&record, &request).map_err(input)?;
+            decays = found.clone();
             let measured = found.iter().map(MeasuredMode::from).collect();
             let report = ModesReport {
                 method: "free-decay",
@@ -155,6 +159,14 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
                 .into_bytes(),
         ));
+        if !decays.is_empty() {
+            files.push((
+                "decay.svg".into(),
+                decay_svg(&decays)
+                    .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+                    .into_bytes(),
+            ));
+        }
         if let Some(poles) = &poles {
             files.push((
                 "stabilisation.svg".into(),
@@ -214,6 +226,33 @@ fn spectrum_svg(
         modes.iter().map(|m| (m.frequency_hz, top)).collect(),
         Style::Crosses,
     ));
+    render_svg(&fig)
+}
+
+/// A free decay's fit: each mode's peaks against time and its fitted envelope (log scale).
+fn decay_svg(modes: &[IdentifiedMode]) -> Result<String, String> {
+    use crate::export::plots::{Figure, Series, Style, render_svg};
+    let mut fig = Figure::new(
+        "Free decay: peaks and fitted envelopes",
+        "time after the release (s)",
+        "peak amplitude",
+    );
+    fig.log_y = true;
+    for m in modes {
+        let label = format!("{:.4} Hz, ζ = {:.3} %", m.frequency_hz, 100.0 * m.zeta);
+        fig.series.push(Series::new(
+            format!("{label}: peaks"),
+            m.peaks.clone(),
+            Style::Circles,
+        ));
+        let (a0, sigma) = m.envelope;
+        let (t0, t1) = (m.peaks[0].0, m.peaks[m.peaks.len() - 1].0);
+        fig.series.push(Series::new(
+            format!("{label}: fit"),
+            [t0, t1].map(|t| (t, a0 * (-sigma * t).exp())).to_vec(),
+            Style::Dashed,
+        ));
+    }
     render_svg(&fig)
 }
 

@@ -52,6 +52,12 @@ pub struct IdentifiedMode {
     pub amplitude_range: [f64; 2],
     /// ζ over windows of consecutive cycles, largest amplitude first.
     pub by_amplitude: Vec<AmplitudeBand>,
+    /// The peaks the fit used: (time s from the release, amplitude).
+    #[serde(skip)]
+    pub peaks: Vec<(f64, f64)>,
+    /// The fitted envelope A(t) = A0·e^{−σt}: (A0, σ).
+    #[serde(skip)]
+    pub envelope: (f64, f64),
 }
 
 /// Peaks per window of the amplitude study, and the step between windows.
@@ -176,6 +182,11 @@ fn one_mode(x: &[f64], fs: f64, f: f64, width: f64) -> Option<IdentifiedMode> {
     }
     let (sigma, sigma_std) = log_slope(&used);
     let sigma = -sigma;
+    // The line passes through the weighted means (weights A², as fitted).
+    let weight: f64 = used.iter().map(|p| p.1 * p.1).sum();
+    let mean_t = used.iter().map(|p| p.1 * p.1 * p.0).sum::<f64>() / weight;
+    let mean_ln = used.iter().map(|p| p.1 * p.1 * p.1.ln()).sum::<f64>() / weight;
+    let a0 = (mean_ln + sigma * mean_t).exp();
     let (period, period_std) = slope(
         &used
             .iter()
@@ -207,6 +218,8 @@ fn one_mode(x: &[f64], fs: f64, f: f64, width: f64) -> Option<IdentifiedMode> {
         cycles: used.len(),
         amplitude_range: [used[0].1, used[used.len() - 1].1],
         by_amplitude,
+        envelope: (a0, sigma),
+        peaks: used,
     })
 }
 
