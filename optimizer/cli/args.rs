@@ -74,6 +74,38 @@ pub enum IdentifyMethod {
     Ssi,
 }
 
+/// What a record's channels measure (ζ and f do not depend on it; the amplitudes are in its
+/// unit).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RecordQuantity {
+    /// Acceleration, m/s².
+    Acceleration,
+    /// Velocity, m/s.
+    Velocity,
+    /// Displacement, m.
+    Displacement,
+}
+
+impl RecordQuantity {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            RecordQuantity::Acceleration => "acceleration",
+            RecordQuantity::Velocity => "velocity",
+            RecordQuantity::Displacement => "displacement",
+        }
+    }
+
+    /// Its SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            RecordQuantity::Acceleration => "m/s²",
+            RecordQuantity::Velocity => "m/s",
+            RecordQuantity::Displacement => "m",
+        }
+    }
+}
+
 /// `cabledamp identify modes`.
 #[derive(Debug, Args)]
 pub struct IdentifyModesArgs {
@@ -83,6 +115,9 @@ pub struct IdentifyModesArgs {
     /// The method.
     #[arg(long, value_enum, default_value_t = IdentifyMethod::FreeDecay)]
     pub method: IdentifyMethod,
+    /// What the channels measure: acceleration (m/s²), velocity (m/s) or displacement (m).
+    #[arg(long, value_enum, default_value_t = RecordQuantity::Acceleration)]
+    pub quantity: RecordQuantity,
     /// Samples per second of a record without a time column.
     #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
     pub sampling_hz: Option<f64>,

@@ -23,6 +23,9 @@ pub fn run(c: &IdentifyCommand, out: &mut dyn Write) -> Result<ExitCode, CliErro
 #[derive(serde::Serialize)]
 struct ModesReport {
     method: &'static str,
+    /// What the channels measure, and the unit of every amplitude.
+    quantity: &'static str,
+    amplitude_unit: &'static str,
     channels: Vec<String>,
     sample_hz: f64,
     /// Free decay: [`crate::identify::IdentifiedMode`]s; SSI:
@@ -90,6 +93,8 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
             let measured = found.iter().map(MeasuredMode::from).collect();
             let report = ModesReport {
                 method: "free-decay",
+                quantity: a.quantity.name(),
+                amplitude_unit: a.quantity.unit(),
                 channels: vec![record.names[channel].clone()],
                 sample_hz: record.sample_hz,
                 modes: serde_json::to_value(&found).expect("modes serialise"),
@@ -122,6 +127,8 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
             );
             let report = ModesReport {
                 method: "ssi",
+                quantity: a.quantity.name(),
+                amplitude_unit: a.quantity.unit(),
                 channels: found
                     .channels
                     .iter()
@@ -294,12 +301,40 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
         r.channels.join(", "),
         sig(r.sample_hz)
     )?;
-    let mut table = Table::new(["f (Hz)", "ζ (%)", "± (%)"]);
-    for m in &r.measured {
+    // A free decay's amplitude range (the first and last peak its fit used), in the record's
+    // unit; SSI's mode shape.
+    let extra = |k: usize| -> String {
+        let m = &r.modes[k];
+        match (m.get("amplitude_range"), m.get("shape")) {
+            (Some(range), _) => format!(
+                "{} … {}",
+                sig(range[0].as_f64().unwrap_or(f64::NAN)),
+                sig(range[1].as_f64().unwrap_or(f64::NAN))
+            ),
+            (None, Some(shape)) => shape
+                .as_array()
+                .map(|v| {
+                    v.iter()
+                        .map(|x| format!("{:.3}", x.as_f64().unwrap_or(f64::NAN)))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                })
+                .unwrap_or_default(),
+            _ => String::new(),
+        }
+    };
+    let last = if r.method == "ssi" {
+        "shape".to_string()
+    } else {
+        format!("amplitude ({})", r.amplitude_unit)
+    };
+    let mut table = Table::new(["f (Hz)".to_string(), "ζ (%)".into(), "± (%)".into(), last]);
+    for (k, m) in r.measured.iter().enumerate() {
         table.push([
             sig(m.frequency_hz),
             format!("{:.4}", 100.0 * m.zeta),
             format!("{:.4}", 100.0 * m.zeta_std),
+            extra(k),
         ]);
     }
     table.write(out)?;
