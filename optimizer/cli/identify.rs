@@ -152,39 +152,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
         .as_ref()
         .is_none_or(|rows| rows.iter().all(|r| r.verdict == "meets"));
     if let Some(staged) = staged {
-        let mut files = vec![(
-            "identify.json".to_string(),
-            format!(
-                "{}\n",
-                serde_json::to_string_pretty(&report).expect("the report serialises")
-            )
-            .into_bytes(),
-        )];
-        files.push((
-            "spectrum.svg".into(),
-            spectrum_svg(&record, &report.measured)
-                .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
-                .into_bytes(),
-        ));
-        if !decays.is_empty() {
-            files.push((
-                "decay.svg".into(),
-                decay_svg(&decays)
-                    .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
-                    .into_bytes(),
-            ));
-        }
-        if let Some(poles) = &poles {
-            files.push((
-                "stabilisation.svg".into(),
-                stabilisation_svg(poles, &report.measured)
-                    .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
-                    .into_bytes(),
-            ));
-        }
-        staged
-            .write(&files, &super::output::command_line())
-            .map_err(CliError::output("--out"))?;
+        write_files(staged, &report, &record, &decays, poles.as_deref())?;
     }
     if a.json {
         write_json(out, &report)?;
@@ -196,6 +164,51 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `--out`'s files: identify.json, spectrum.svg, and decay.svg (a free decay) or
+/// stabilisation.svg (SSI).
+fn write_files(
+    staged: crate::export::write::OutputDir,
+    report: &ModesReport,
+    record: &crate::identify::Record,
+    decays: &[IdentifiedMode],
+    poles: Option<&[Pole]>,
+) -> Result<(), CliError> {
+    let mut files = vec![(
+        "identify.json".to_string(),
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(report).expect("the report serialises")
+        )
+        .into_bytes(),
+    )];
+    files.push((
+        "spectrum.svg".into(),
+        spectrum_svg(record, &report.measured)
+            .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+            .into_bytes(),
+    ));
+    if !decays.is_empty() {
+        files.push((
+            "decay.svg".into(),
+            decay_svg(decays)
+                .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+                .into_bytes(),
+        ));
+    }
+    if let Some(poles) = poles {
+        files.push((
+            "stabilisation.svg".into(),
+            stabilisation_svg(poles, &report.measured)
+                .map_err(|e| CliError::Other(anyhow::anyhow!(e)))?
+                .into_bytes(),
+        ));
+    }
+    staged
+        .write(&files, &super::output::command_line())
+        .map_err(CliError::output("--out"))?;
+    Ok(())
 }
 
 /// Every channel's Welch PSD (log scale) with the identified modes marked.

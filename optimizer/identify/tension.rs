@@ -289,38 +289,7 @@ pub fn identify_tension(
         }
     }
     let measured = &request.frequencies_hz;
-    if measured.is_empty() {
-        return Err(input(
-            "--frequencies-hz: give at least one frequency".into(),
-        ));
-    }
-    if let Some((i, f)) = measured
-        .iter()
-        .enumerate()
-        .find(|(_, f)| !(f.is_finite() && **f > 0.0))
-    {
-        return Err(input(format!(
-            "--frequencies-hz: value {} is {f}: a frequency is a positive number",
-            i + 1
-        )));
-    }
-    let sigma: Vec<f64> = match request.std_hz.as_slice() {
-        [] => vec![1.0; measured.len()],
-        [s] => vec![*s; measured.len()],
-        s if s.len() == measured.len() => s.to_vec(),
-        s => {
-            return Err(input(format!(
-                "--frequency-std-hz: {} values for {} frequencies (give one, or one per frequency)",
-                s.len(),
-                measured.len()
-            )));
-        }
-    };
-    if let Some(s) = sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-        return Err(input(format!(
-            "--frequency-std-hz: {s} is not a positive number"
-        )));
-    }
+    let sigma = weights(request)?;
     let scatter_given = !request.std_hz.is_empty();
     let ends = match (request.bending, &file.bending) {
         (false, _) => None,
@@ -375,75 +344,15 @@ pub fn identify_tension(
             }
         }
     }
-    // The lowest numbering that fits: within the stated scatter (χ² at most 9 per frequency,
-    // 3σ), or without one as well as the best to a factor 4 in χ². A taut string's modes
-    // (2, 4, 6) at 4T have the frequencies of (1, 2, 3) at T, and frequencies alone cannot
-    // tell them apart; a higher numbering is taken only where the lower ones do not fit.
-    let least = fits.iter().map(|f| f.0.chi2).fold(f64::INFINITY, f64::min);
     let m = measured.len();
-    let fits_well = |chi2: f64| {
-        if scatter_given {
-            chi2 <= 9.0 * m as f64
-        } else {
-            chi2 <= 4.0 * least + 1e-12 * m as f64
-        }
-    };
-    let alike: Vec<&Vec<usize>> = fits
-        .iter()
-        .filter(|f| fits_well(f.0.chi2))
-        .map(|f| &f.1)
-        .collect();
-    if alike.len() > 1 {
-        warnings.push(format!(
-            "the frequencies fit the mode numbers {} equally well: taken {:?}, the lowest (give --mode-numbers if the lowest measured mode is not the cable's first)",
-            alike
-                .iter()
-                .map(|m| format!("{m:?}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            alike[0]
-        ));
-    }
-    let chosen = fits.iter().position(|f| fits_well(f.0.chi2)).or_else(|| {
-        fits.iter()
-            .enumerate()
-            .min_by(|a, b| a.1.0.chi2.total_cmp(&b.1.0.chi2))
-            .map(|(i, _)| i)
-    });
-    let Some((fit, modes)) = chosen.map(|i| fits.swap_remove(i)) else {
+    let Some((fit, modes)) = choose(fits, scatter_given, m, &mut warnings) else {
         return Err(TensionError::Failed(format!(
             "the model could not be fitted: {}",
             first_error.unwrap_or_default()
         )));
     };
-    // Covariance of θ: (JᵀWJ)⁻¹, scaled by χ²/(m − p) where σ was not given.
-    let jtj = fit.jacobian.transpose() * &fit.jacobian;
-    let scale = if scatter_given {
-        Some(1.0)
-    } else if m > unknowns {
-        Some(fit.chi2 / (m - unknowns) as f64)
-    } else {
-        let plural =
-            |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
-        warnings.push(format!(
-            "{} for {}: no scatter to estimate the uncertainty from (give --frequency-std-hz, or more modes)",
-            plural(m, "frequency", "frequencies"),
-            plural(unknowns, "unknown", "unknowns")
-        ));
-        None
-    };
-    let covariance = jtj.try_inverse();
-    if covariance.is_none() {
-        warnings.push(
-            "the frequencies do not determine every unknown (a singular Jacobian): no uncertainty"
-                .into(),
-        );
-    }
-    let std = |k: usize| -> Option<f64> {
-        let c = covariance.as_ref()?;
-        let v = c[(k, k)] * scale?;
-        (v.is_finite() && v >= 0.0).then(|| v.sqrt())
-    };
+    let std = uncertainty(&fit, scatter_given, m, unknowns, &mut warnings);
+    let std = |k: usize| std.get(k).copied().flatten();
     let tension = fit.theta[0].exp();
     let rigidity = fit.theta.get(1).map(|x| x.exp());
     if !crate::model::limits::TENSION_N.contains(tension) {
@@ -495,6 +404,133 @@ pub fn identify_tension(
         iterations: fit.iterations,
         warnings,
     })
+}
+
+/// The standard deviation of each θ (ln T, ln EI: the relative error of each estimate) from
+/// the covariance (JᵀWJ)⁻¹, scaled by χ²/(m − p) where σ was not given; `None` where there is
+/// no scatter to estimate it from (said in `warnings`).
+fn uncertainty(
+    fit: &Fit,
+    scatter_given: bool,
+    m: usize,
+    unknowns: usize,
+    warnings: &mut Vec<String>,
+) -> Vec<Option<f64>> {
+    // Covariance of θ: (JᵀWJ)⁻¹, scaled by χ²/(m − p) where σ was not given.
+    let jtj = fit.jacobian.transpose() * &fit.jacobian;
+    let scale = if scatter_given {
+        Some(1.0)
+    } else if m > unknowns {
+        Some(fit.chi2 / (m - unknowns) as f64)
+    } else {
+        let plural =
+            |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        warnings.push(format!(
+            "{} for {}: no scatter to estimate the uncertainty from (give --frequency-std-hz, or more modes)",
+            plural(m, "frequency", "frequencies"),
+            plural(unknowns, "unknown", "unknowns")
+        ));
+        None
+    };
+    let covariance = jtj.try_inverse();
+    if covariance.is_none() {
+        warnings.push(
+            "the frequencies do not determine every unknown (a singular Jacobian): no uncertainty"
+                .into(),
+        );
+    }
+    (0..fit.theta.len())
+        .map(|k| {
+            let c = covariance.as_ref()?;
+            let v = c[(k, k)] * scale?;
+            (v.is_finite() && v >= 0.0).then(|| v.sqrt())
+        })
+        .collect()
+}
+
+/// The measured frequencies' standard deviations, one per frequency (1 for all where none is
+/// given); a request that is not one is refused by flag.
+fn weights(request: &TensionRequest) -> Result<Vec<f64>, TensionError> {
+    let input = |m: String| TensionError::Input(m);
+    let measured = &request.frequencies_hz;
+    if measured.is_empty() {
+        return Err(input(
+            "--frequencies-hz: give at least one frequency".into(),
+        ));
+    }
+    if let Some((i, f)) = measured
+        .iter()
+        .enumerate()
+        .find(|(_, f)| !(f.is_finite() && **f > 0.0))
+    {
+        return Err(input(format!(
+            "--frequencies-hz: value {} is {f}: a frequency is a positive number",
+            i + 1
+        )));
+    }
+    let sigma: Vec<f64> = match request.std_hz.as_slice() {
+        [] => vec![1.0; measured.len()],
+        [s] => vec![*s; measured.len()],
+        s if s.len() == measured.len() => s.to_vec(),
+        s => {
+            return Err(input(format!(
+                "--frequency-std-hz: {} values for {} frequencies (give one, or one per frequency)",
+                s.len(),
+                measured.len()
+            )));
+        }
+    };
+    if let Some(s) = sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
+        return Err(input(format!(
+            "--frequency-std-hz: {s} is not a positive number"
+        )));
+    }
+    Ok(sigma)
+}
+
+/// The fit whose numbering is kept: the lowest numbering that fits (module docs of
+/// [`identify_tension`]); a tie is said in `warnings`.
+fn choose(
+    mut fits: Vec<(Fit, Vec<usize>)>,
+    scatter_given: bool,
+    m: usize,
+    warnings: &mut Vec<String>,
+) -> Option<(Fit, Vec<usize>)> {
+    // The lowest numbering that fits: within the stated scatter (χ² at most 9 per frequency,
+    // 3σ), or without one as well as the best to a factor 4 in χ². A taut string's modes
+    // (2, 4, 6) at 4T have the frequencies of (1, 2, 3) at T, and frequencies alone cannot
+    // tell them apart; a higher numbering is taken only where the lower ones do not fit.
+    let least = fits.iter().map(|f| f.0.chi2).fold(f64::INFINITY, f64::min);
+    let fits_well = |chi2: f64| {
+        if scatter_given {
+            chi2 <= 9.0 * m as f64
+        } else {
+            chi2 <= 4.0 * least + 1e-12 * m as f64
+        }
+    };
+    let alike: Vec<&Vec<usize>> = fits
+        .iter()
+        .filter(|f| fits_well(f.0.chi2))
+        .map(|f| &f.1)
+        .collect();
+    if alike.len() > 1 {
+        warnings.push(format!(
+            "the frequencies fit the mode numbers {} equally well: taken {:?}, the lowest (give --mode-numbers if the lowest measured mode is not the cable's first)",
+            alike
+                .iter()
+                .map(|m| format!("{m:?}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            alike[0]
+        ));
+    }
+    let chosen = fits.iter().position(|f| fits_well(f.0.chi2)).or_else(|| {
+        fits.iter()
+            .enumerate()
+            .min_by(|a, b| a.1.0.chi2.total_cmp(&b.1.0.chi2))
+            .map(|(i, _)| i)
+    });
+    chosen.map(|i| fits.swap_remove(i))
 }
 
 /// Refuses mode numbers that are not one per frequency, distinct, in 1..=[`MAX_MODE_NUMBER`].
