@@ -8,6 +8,7 @@ use crate::identify::ssi::{Pole, SsiRequest, ssi};
 use crate::identify::{
     DecayRequest, IdentifiedMode, TensionError, TensionRequest, free_decay, identify_tension,
 };
+use crate::model::objective::cable_modes;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -89,7 +90,6 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 channel,
             };
             let found = free_decay(&record, &request).map_err(input)?;
-            decays = found.clone();
             let measured = found.iter().map(MeasuredMode::from).collect();
             let report = ModesReport {
                 method: "free-decay",
@@ -103,6 +103,8 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 warnings,
                 measured,
             };
+            // Kept for decay.svg (the JSON leaves the peaks out).
+            decays = found;
             (report, None)
         }
         IdentifyMethod::Ssi => {
@@ -425,13 +427,7 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
                 })
             })
             .collect();
-        let targets = case
-            .objective
-            .modes
-            .iter()
-            .copied()
-            .filter(|&n| n > 0)
-            .collect();
+        let targets = cable_modes(&case.objective.modes).collect();
         return Ok((design, targets, case.requirement.map(|r| r.zeta)));
     }
     let entries = super::spec::read_result(&text, &file)?;
@@ -454,13 +450,7 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
             "--against {file}: the design's modes have no frequency in Hz (a nondimensional cable)"
         )));
     }
-    let targets = doc
-        .objective
-        .modes
-        .iter()
-        .copied()
-        .filter(|&n| n > 0)
-        .collect();
+    let targets = cable_modes(&doc.objective.modes).collect();
     Ok((design, targets, doc.requirement.as_ref().map(|r| r.zeta)))
 }
 

@@ -82,7 +82,17 @@ pub struct Objective {
     pub required_zeta: f64,
 }
 
+/// The cable modes among listed `modes`: all but the damper mode (number 0).
+pub fn cable_modes(modes: &[usize]) -> impl Iterator<Item = usize> + '_ {
+    modes.iter().copied().filter(|&m| m > 0)
+}
+
 impl Objective {
+    /// The cable modes it lists ([`cable_modes`]).
+    pub fn cable_modes(&self) -> impl Iterator<Item = usize> + '_ {
+        cable_modes(&self.modes)
+    }
+
     /// Max-min damping over `modes`, unweighted.
     pub fn max_min(modes: Vec<usize>) -> Self {
         let weights = vec![1.0; modes.len()];

@@ -387,7 +387,7 @@ impl<'a> LayoutProblem<'a> {
         for (s, sc) in e.scenarios.iter().enumerate() {
             let t_over_l =
                 physical.map(|p| p.tension_n * self.scenarios[s].cable.factor / p.length_m);
-            for &n in self.case.objective.modes.iter().filter(|&&n| n > 0) {
+            for n in self.case.objective.cable_modes() {
                 let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
                     return Err(format!(
                         "scenario {s}: cable mode {n} was not found by the solver"

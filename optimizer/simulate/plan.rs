@@ -542,14 +542,7 @@ fn modes(
     list: Option<&ListDesign>,
     cable: &crate::model::CableProperties,
 ) -> Result<Modes, PlanError> {
-    let target: Vec<usize> = case
-        .file
-        .objective
-        .modes
-        .iter()
-        .copied()
-        .filter(|&m| m > 0)
-        .collect();
+    let target: Vec<usize> = case.file.objective.cable_modes().collect();
     let mode = a
         .mode
         .unwrap_or_else(|| target.iter().copied().min().unwrap_or(1));

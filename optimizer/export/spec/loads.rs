@@ -11,15 +11,7 @@ use std::f64::consts::PI;
 /// The first target cable mode (the MR element is sized on it), and every target cable mode
 /// (at least that one).
 pub(super) fn load_modes(ctx: &Context) -> (usize, Vec<usize>) {
-    let cable_modes = || {
-        ctx.case
-            .file
-            .objective
-            .modes
-            .iter()
-            .copied()
-            .filter(|&m| m > 0)
-    };
+    let cable_modes = || ctx.case.file.objective.cable_modes();
     let reference = cable_modes().min().unwrap_or(1);
     let mut modes: Vec<usize> = cable_modes().collect();
     if modes.is_empty() {
