@@ -134,10 +134,11 @@ struct Law {
 
 impl Law {
     fn new(p: &BoucWenParams, cmd: f64, x: f64, omega: f64) -> Self {
+        let at = p.coefficients.at(cmd);
         Self {
-            alpha: p.alpha.0 + p.alpha.1 * cmd,
-            c0: p.c0.0 + p.c0.1 * cmd,
-            c1: p.c1.0 + p.c1.1 * cmd,
+            alpha: at.alpha,
+            c0: at.c0,
+            c1: at.c1,
             k0: p.k0,
             k1: p.k1,
             gamma: p.gamma,
@@ -147,7 +148,7 @@ impl Law {
             x,
             omega,
             zmax: super::bouc_wen_zmax(p),
-            inv_d: 1.0 / (p.c0.0 + p.c0.1 * cmd + p.c1.0 + p.c1.1 * cmd),
+            inv_d: 1.0 / (at.c0 + at.c1),
             trig: TRIG.get_or_init(|| {
                 (0..=STEPS_PER_HALF)
                     .map(|k| (PI * k as f64 / STEPS_PER_HALF as f64).sin_cos())

@@ -59,16 +59,140 @@ impl CurrentLaw {
     }
 }
 
-/// The parameters of Spencer, Dyke, Sain & Carlson (1997), SI units, each `(a, b)` affine in
-/// the filtered command u (V): value = a + b·u.
+/// Most rows of a Bouc–Wen coefficient table ([`Coefficients::Table`]).
+pub const MAX_BOUC_WEN_ROWS: usize = 16;
+
+/// α, c0 and c1 of a Bouc–Wen element as functions of the filtered command u.
+// The table is inline (512 bytes) so that an element stays `Copy` for the time-domain model,
+// which takes the element at the commanded current at every evaluation.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Coefficients {
+    /// Spencer's form: each value a + b·u, `(a, b)`.
+    Affine {
+        /// α, N/m (z is a length).
+        alpha: (f64, f64),
+        /// c0, N·s/m (the viscous part at large velocity).
+        c0: (f64, f64),
+        /// c1, N·s/m (the roll-off at low velocity).
+        c1: (f64, f64),
+    },
+    /// Rows (u, α, c0, c1), u increasing, interpolated linearly in u and held constant
+    /// beyond the ends: the per-current values of a fit ([`crate::identify::mr`]), u in A.
+    Table {
+        /// The rows; the first `len` are used.
+        rows: [[f64; 4]; MAX_BOUC_WEN_ROWS],
+        /// How many rows are used (2..=[`MAX_BOUC_WEN_ROWS`], or 1 for one current).
+        len: usize,
+    },
+}
+
+/// α, c0, c1 at one command, and α's slope in the command there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtCommand {
+    /// α, N/m.
+    pub alpha: f64,
+    /// c0, N·s/m.
+    pub c0: f64,
+    /// c1, N·s/m.
+    pub c1: f64,
+    /// dα/du.
+    pub d_alpha: f64,
+}
+
+impl Coefficients {
+    /// A table from rows (u, α, c0, c1), u increasing; None beyond [`MAX_BOUC_WEN_ROWS`].
+    pub fn table(rows: &[[f64; 4]]) -> Option<Self> {
+        if rows.is_empty() || rows.len() > MAX_BOUC_WEN_ROWS {
+            return None;
+        }
+        let mut out = [[0.0; 4]; MAX_BOUC_WEN_ROWS];
+        out[..rows.len()].copy_from_slice(rows);
+        Some(Coefficients::Table {
+            rows: out,
+            len: rows.len(),
+        })
+    }
+
+    /// The values at command `u`.
+    pub fn at(&self, u: f64) -> AtCommand {
+        match *self {
+            Coefficients::Affine { alpha, c0, c1 } => AtCommand {
+                alpha: alpha.0 + alpha.1 * u,
+                c0: c0.0 + c0.1 * u,
+                c1: c1.0 + c1.1 * u,
+                d_alpha: alpha.1,
+            },
+            Coefficients::Table { rows, len } => {
+                let rows = &rows[..len];
+                let hold = |r: &[f64; 4]| AtCommand {
+                    alpha: r[1],
+                    c0: r[2],
+                    c1: r[3],
+                    d_alpha: 0.0,
+                };
+                if len == 1 || u <= rows[0][0] {
+                    return hold(&rows[0]);
+                }
+                if u >= rows[len - 1][0] {
+                    return hold(&rows[len - 1]);
+                }
+                let k = rows.partition_point(|r| r[0] <= u).clamp(1, len - 1);
+                let (a, b) = (rows[k - 1], rows[k]);
+                let t = (u - a[0]) / (b[0] - a[0]);
+                let lerp = |i: usize| a[i] + (b[i] - a[i]) * t;
+                AtCommand {
+                    alpha: lerp(1),
+                    c0: lerp(2),
+                    c1: lerp(3),
+                    d_alpha: (b[1] - a[1]) / (b[0] - a[0]),
+                }
+            }
+        }
+    }
+
+    /// Every coefficient times `s`.
+    fn scaled(&self, s: f64) -> Self {
+        match *self {
+            Coefficients::Affine { alpha, c0, c1 } => {
+                let pair = |(a, b): (f64, f64)| (a * s, b * s);
+                Coefficients::Affine {
+                    alpha: pair(alpha),
+                    c0: pair(c0),
+                    c1: pair(c1),
+                }
+            }
+            Coefficients::Table { mut rows, len } => {
+                for r in rows.iter_mut().take(len) {
+                    for v in &mut r[1..] {
+                        *v *= s;
+                    }
+                }
+                Coefficients::Table { rows, len }
+            }
+        }
+    }
+
+    /// The largest α/(c0 + c1) over commands 0..=`max_u` (the pre-yield relaxation rate's
+    /// factor; extremes of piecewise-linear laws lie at their nodes and ends).
+    fn largest_alpha_ratio(&self, max_u: f64) -> f64 {
+        let ratio = |c: AtCommand| c.alpha / (c.c0 + c.c1);
+        let mut worst = ratio(self.at(0.0)).max(ratio(self.at(max_u)));
+        if let Coefficients::Table { rows, len } = self {
+            for r in &rows[..*len] {
+                worst = worst.max(r[1] / (r[2] + r[3]));
+            }
+        }
+        worst
+    }
+}
+
+/// The parameters of Spencer, Dyke, Sain & Carlson (1997)'s model, SI units: α, c0, c1 as
+/// functions of the filtered command u ([`Coefficients`]), the rest fixed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoucWenParams {
-    /// α = αa + αb·u, N/m (z is a length).
-    pub alpha: (f64, f64),
-    /// c0 = c0a + c0b·u, N·s/m (the viscous part at large velocity).
-    pub c0: (f64, f64),
-    /// c1 = c1a + c1b·u, N·s/m (the roll-off at low velocity).
-    pub c1: (f64, f64),
+    /// α (N/m), c0, c1 (N·s/m) against the command.
+    pub coefficients: Coefficients,
     /// k0, N/m (the stiffness at large velocity).
     pub k0: f64,
     /// k1, N/m (the accumulator).
@@ -83,7 +207,7 @@ pub struct BoucWenParams {
     pub n: f64,
     /// η_c, the command filter's rate, 1/s.
     pub filter_rate: f64,
-    /// The largest command, V.
+    /// The largest command (V for Spencer's set; A for a fitted table).
     pub max_command_v: f64,
 }
 
@@ -94,9 +218,11 @@ const PER_CM: f64 = 100.0;
 /// γ and β are per length to the n-th power (cm⁻² → ×10⁴ m⁻²); x0 (14.3 cm, the accumulator's
 /// initial displacement) only adds the constant preload k1·x0 and is left out.
 pub const SPENCER_1997: BoucWenParams = BoucWenParams {
-    alpha: (140.0 * PER_CM, 695.0 * PER_CM),
-    c0: (21.0 * PER_CM, 3.50 * PER_CM),
-    c1: (283.0 * PER_CM, 2.95 * PER_CM),
+    coefficients: Coefficients::Affine {
+        alpha: (140.0 * PER_CM, 695.0 * PER_CM),
+        c0: (21.0 * PER_CM, 3.50 * PER_CM),
+        c1: (283.0 * PER_CM, 2.95 * PER_CM),
+    },
     k0: 46.9 * PER_CM,
     k1: 5.00 * PER_CM,
     gamma: 363.0 * PER_CM * PER_CM,
@@ -108,6 +234,7 @@ pub const SPENCER_1997: BoucWenParams = BoucWenParams {
 };
 
 /// The element over its coil current.
+#[allow(clippy::large_enum_variant)] // A Bouc–Wen table inline (see [`Coefficients`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum MrModel {
     /// A linear dashpot.
@@ -167,11 +294,8 @@ impl MrModel {
 }
 
 fn scaled(p: &BoucWenParams, s: f64) -> BoucWenParams {
-    let pair = |(a, b): (f64, f64)| (a * s, b * s);
     BoucWenParams {
-        alpha: pair(p.alpha),
-        c0: pair(p.c0),
-        c1: pair(p.c1),
+        coefficients: p.coefficients.scaled(s),
         k0: p.k0 * s,
         k1: p.k1 * s,
         ..*p
@@ -179,6 +303,7 @@ fn scaled(p: &BoucWenParams, s: f64) -> BoucWenParams {
 }
 
 /// The element at one current.
+#[allow(clippy::large_enum_variant)] // A Bouc–Wen table inline (see [`Coefficients`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MrElement {
     /// F = C·u̇.
@@ -252,7 +377,7 @@ impl MrElement {
             MrElement::Bingham { c0, yield_force } => c0 * du + yield_force * sign(du),
             MrElement::BoucWen { params: p, .. } => {
                 let (y, z, cmd) = (state[0], state[1], state[2]);
-                let c1 = p.c1.0 + p.c1.1 * cmd;
+                let c1 = p.coefficients.at(cmd).c1;
                 c1 * bouc_wen_dy(&p, u, du, y, z, cmd) + p.k1 * u
             }
         }
@@ -276,8 +401,8 @@ impl MrElement {
             // would add α̇z²/(2A) that no motion stored, and a switching law would draw energy
             // from the element. z is shrunk as α grows, ż −= z·α̇/(2α), so that the stored
             // energy does not grow with the command (a falling command loses it, dissipated).
-            let alpha = p.alpha.0 + p.alpha.1 * cmd;
-            let d_alpha = p.alpha.1 * out[2];
+            let at = p.coefficients.at(cmd);
+            let (alpha, d_alpha) = (at.alpha, at.d_alpha * out[2]);
             if d_alpha > 0.0 && alpha > 0.0 {
                 out[1] -= z * d_alpha / (2.0 * alpha);
             }
@@ -290,10 +415,10 @@ impl MrElement {
         match *self {
             MrElement::BoucWen { params: p, .. } => {
                 let zmax = bouc_wen_zmax(&p);
-                let c = p.c0.0 + p.c1.0;
+                let rest = p.coefficients.at(0.0);
                 (p.gamma + p.beta) * p.n * zmax.powf(p.n - 1.0) * du.abs()
-                    + p.k0 / c
-                    + p.a * p.alpha.1.max(p.alpha.0) / c
+                    + p.k0 / (rest.c0 + rest.c1)
+                    + p.a * p.coefficients.largest_alpha_ratio(p.max_command_v)
                     + p.filter_rate
             }
             _ => 0.0,
@@ -427,10 +552,8 @@ fn bouc_wen_zmax(p: &BoucWenParams) -> f64 {
 
 /// ẏ = [αz + c0·u̇ + k0(u − y)]/(c0 + c1).
 fn bouc_wen_dy(p: &BoucWenParams, u: f64, du: f64, y: f64, z: f64, cmd: f64) -> f64 {
-    let alpha = p.alpha.0 + p.alpha.1 * cmd;
-    let c0 = p.c0.0 + p.c0.1 * cmd;
-    let c1 = p.c1.0 + p.c1.1 * cmd;
-    (alpha * z + c0 * du + p.k0 * (u - y)) / (c0 + c1)
+    let at = p.coefficients.at(cmd);
+    (at.alpha * z + at.c0 * du + p.k0 * (u - y)) / (at.c0 + at.c1)
 }
 
 /// One RK4 step of the internal states with the stroke moving at constant velocity `du`
@@ -584,8 +707,15 @@ mod tests {
         // c1 → ∞ freezes y, k0 = k1 = 0 removes the springs: F = c0·u̇ + α·z, and z rises to
         // z_max as z_max·tanh(A·u/z_max) within ~z_max/A = 21 µm of each reversal, so over
         // strokes of centimetres α·z is a friction force α·z_max.
+        let Coefficients::Affine { alpha, c0, .. } = SPENCER_1997.coefficients else {
+            unreachable!()
+        };
         let p = BoucWenParams {
-            c1: (1e12, 0.0),
+            coefficients: Coefficients::Affine {
+                alpha,
+                c0,
+                c1: (1e12, 0.0),
+            },
             k0: 0.0,
             k1: 0.0,
             ..SPENCER_1997
@@ -594,7 +724,8 @@ mod tests {
             params: p,
             command_v: 1.0,
         };
-        let (c0, fy) = (p.c0.0 + p.c0.1, (p.alpha.0 + p.alpha.1) * bouc_wen_zmax(&p));
+        let at = p.coefficients.at(1.0);
+        let (c0, fy) = (at.c0, at.alpha * bouc_wen_zmax(&p));
         for (x, omega) in [(0.02, 5.0), (0.1, 2.0)] {
             let bw = e.equivalent(x, omega);
             let bingham = MrElement::Bingham {
@@ -621,7 +752,7 @@ mod tests {
         // z_max = √(A/(γ+β)) = √(301/726) cm = 0.6439 cm.
         assert!((bouc_wen_zmax(&params) - 6.4390e-3).abs() < 1e-6);
         // Yield-like force α·z_max at 0 V: 140 N/cm · 0.644 cm ≈ 90 N (Spencer's Fig. 8 ~ 100 N).
-        let fy = params.alpha.0 * bouc_wen_zmax(&params);
+        let fy = params.coefficients.at(0.0).alpha * bouc_wen_zmax(&params);
         assert!((fy - 90.15).abs() < 0.1, "{fy}");
         let scaled = MrModel::BoucWen {
             params: SPENCER_1997,
