@@ -23,6 +23,7 @@ pub use types::{
 };
 
 use device::DeviceTemplate;
+pub use mr::read_mr_file;
 use schema::CaseFile;
 use serde::Deserialize;
 use std::collections::BTreeSet;

@@ -314,23 +314,52 @@ section! {
         model: Text,
         /// Viscous: C, N·s/m (default: the design's coefficient).
         coef_n_s_per_m: Number,
-        /// Bingham: C0 at 0 A (or at every current), N·s/m.
+        /// Bingham (and explicit Bouc–Wen): C0 at 0 A (or at every current), N·s/m.
         c0_n_s_per_m: Number,
-        /// Bingham: C0's rise per ampere, N·s/(m·A).
+        /// Bingham (and explicit Bouc–Wen): C0's rise per ampere, N·s/(m·A).
         c0_n_s_per_m_per_a: Number,
         /// Bingham: F_y at 0 A (or at every current), N.
         yield_force_n: Number,
         /// Bingham: F_y's rise per ampere, N/A.
         yield_force_n_per_a: Number,
-        /// Bingham: a table's currents, A, increasing (with `table_yield_force_n` and
-        /// `table_c0_n_s_per_m` of the same length).
+        /// Bingham and explicit Bouc–Wen: a table's currents, A, increasing (with the model's
+        /// `table_*` lists, of the same length).
         table_current_a: NumberList,
-        /// Bingham: C0 per table current, N·s/m.
+        /// Bingham and explicit Bouc–Wen: C0 per table current, N·s/m.
         table_c0_n_s_per_m: NumberList,
         /// Bingham: F_y per table current, N.
         table_yield_force_n: NumberList,
-        /// Bouc–Wen: the parameter set (`"spencer-1997"`, the default).
+        /// Bouc–Wen: the parameter set (`"spencer-1997"`, the default), or `"explicit"`:
+        /// the fields below, in the current (what `identify mr` writes).
         parameters: Text,
+        /// Bouc–Wen, explicit: α at 0 A (or at every current), N/m.
+        alpha_n_per_m: Number,
+        /// Bouc–Wen, explicit: α's rise per ampere, N/(m·A).
+        alpha_n_per_m_per_a: Number,
+        /// Bouc–Wen, explicit: c1 at 0 A (or at every current), N·s/m.
+        c1_n_s_per_m: Number,
+        /// Bouc–Wen, explicit: c1's rise per ampere, N·s/(m·A).
+        c1_n_s_per_m_per_a: Number,
+        /// Bouc–Wen, explicit: α per table current, N/m.
+        table_alpha_n_per_m: NumberList,
+        /// Bouc–Wen, explicit: c1 per table current, N·s/m.
+        table_c1_n_s_per_m: NumberList,
+        /// Bouc–Wen, explicit: k0, N/m.
+        k0_n_per_m: Number,
+        /// Bouc–Wen, explicit: k1, N/m (the accumulator).
+        k1_n_per_m: Number,
+        /// Bouc–Wen, explicit: γ, m⁻ⁿ.
+        gamma_per_m_n: Number,
+        /// Bouc–Wen, explicit: β, m⁻ⁿ.
+        beta_per_m_n: Number,
+        /// Bouc–Wen, explicit: A (nondimensional).
+        a: Number,
+        /// Bouc–Wen, explicit: the exponent n.
+        n: Number,
+        /// Bouc–Wen, explicit: the coil filter's rate η, 1/s (default 190, Spencer's).
+        filter_rate_per_s: Number,
+        /// Bouc–Wen, explicit affine law: the current it holds to, A (default 100).
+        max_current_a: Number,
         /// Bouc–Wen: forces and coefficients scaled by this (default 1).
         force_scale: Number,
         /// Bouc–Wen: command volts per ampere (default 1).

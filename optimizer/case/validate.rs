@@ -37,6 +37,16 @@ impl Checker {
         }
     }
 
+    /// The problems so far.
+    pub(super) fn problems(&self) -> &[Problem] {
+        &self.problems
+    }
+
+    /// The problems found.
+    pub(super) fn into_problems(self) -> Vec<Problem> {
+        self.problems
+    }
+
     /// Notes that `path` was found wrong (of a wrong type): not to be reported missing.
     pub(super) fn report(&mut self, path: &str) {
         self.reported.insert(path.into());

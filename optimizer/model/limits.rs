@@ -129,6 +129,23 @@ pub const MAX_CURRENT_LEVELS: usize = 16;
 pub const MAX_MR_TABLE_ROWS: usize = 1000;
 /// The Bouc–Wen element's force scale.
 pub const MR_FORCE_SCALE: Range = above(0.0, 1e6, "");
+/// A Bouc–Wen element's α, N/m.
+pub const BW_ALPHA_N_PER_M: Range = closed(0.0, 1e12, "N/m");
+/// A Bouc–Wen coefficient's change per ampere (α in N/(m·A), c0 and c1 in N·s/(m·A)); the law
+/// must stay positive up to its largest current.
+pub const BW_SLOPE_PER_A: Range = closed(-1e12, 1e12, "per A");
+/// A Bouc–Wen element's k0 or k1, N/m.
+pub const BW_STIFFNESS_N_PER_M: Range = closed(0.0, 1e12, "N/m");
+/// Bouc–Wen γ and β, m⁻ⁿ (γ ≥ |β| and γ + β > 0 are checked beside).
+pub const BW_GAMMA_BETA: Range = closed(-1e30, 1e30, "m⁻ⁿ");
+/// Bouc–Wen A.
+pub const BW_A: Range = above(0.0, 1e12, "");
+/// Bouc–Wen exponent n.
+pub const BW_EXPONENT: Range = closed(1.0, 10.0, "");
+/// The coil filter's rate η, 1/s.
+pub const BW_FILTER_RATE_PER_S: Range = above(0.0, 1e6, "1/s");
+/// The sliding samples of a Bingham fit, a fraction of the peak velocity.
+pub const SLIDING_FRACTION: Range = closed(0.0, 0.95, "");
 /// The Bouc–Wen element's command volts per ampere.
 pub const VOLTS_PER_A: Range = above(0.0, 1e3, "V/A");
 /// A simulation's load amplitude (RMS for white noise), N.
