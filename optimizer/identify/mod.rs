@@ -6,6 +6,8 @@
 
 pub mod acceptance;
 pub mod decay;
+pub mod loops;
+
 pub mod record;
 pub mod signal;
 pub mod ssi;

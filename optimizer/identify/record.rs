@@ -21,13 +21,8 @@ const UNIFORM_TOL: f64 = 1e-3;
 /// Reads a record from CSV text; `sample_hz`: the rate when the file has no `time_s` column.
 /// Messages name the row (1-based, the header is row 1) and the column.
 pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or("the record is empty (no header)")?;
-    let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
+    let table = read_table(text)?;
+    let names = &table.names;
     let timed = names.first().is_some_and(|n| n == "time_s");
     match (timed, sample_hz) {
         (true, Some(_)) => {
@@ -45,6 +40,57 @@ pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
     if names.len() <= first {
         return Err("row 1: the record has no channel column".into());
     }
+    let count = table.rows();
+    if count < 2 {
+        return Err(format!(
+            "{count} sample(s): a record needs at least two (and for identification many cycles)"
+        ));
+    }
+    let sample_hz = match sample_hz {
+        Some(f) => f,
+        None => uniform_rate(&table.columns[0], 0)?,
+    };
+    Ok(Record {
+        sample_hz,
+        names: names[first..].to_vec(),
+        channels: table.columns[first..].to_vec(),
+    })
+}
+
+/// A CSV file's numbers by column, as [`read_table`] reads them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The header's names.
+    pub names: Vec<String>,
+    /// One series per column.
+    pub columns: Vec<Vec<f64>>,
+    /// The file's row (1-based, the header row 1) of each data row.
+    pub file_rows: Vec<usize>,
+}
+
+impl Table {
+    /// How many data rows.
+    pub fn rows(&self) -> usize {
+        self.file_rows.len()
+    }
+
+    /// The index of the column named `name`.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// Reads a CSV of numbers with a header: every cell a finite number, every row as long as
+/// the header, names unique and not empty; at most [`MAX_SAMPLES`] numbers. Messages name
+/// the row (1-based, the header is row 1) and the column.
+pub fn read_table(text: &str) -> Result<Table, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or("the record is empty (no header)")?;
+    let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
     for (i, n) in names.iter().enumerate() {
         if n.is_empty() {
             return Err(format!("row 1, column {}: an empty column name", i + 1));
@@ -53,8 +99,8 @@ pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
             return Err(format!("row 1, column {}: `{n}` is named twice", i + 1));
         }
     }
-    let mut times = Vec::new();
-    let mut channels: Vec<Vec<f64>> = vec![Vec::new(); names.len() - first];
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut file_rows = Vec::new();
     for (row, line) in lines {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
@@ -83,35 +129,23 @@ pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
                     names[col]
                 ));
             }
-            if col < first {
-                times.push(value);
-            } else {
-                channels[col - first].push(value);
-            }
+            columns[col].push(value);
         }
-        if channels.len() * channels[0].len() > MAX_SAMPLES {
+        file_rows.push(row + 1);
+        if columns.len() * file_rows.len() > MAX_SAMPLES {
             return Err(format!("more than {MAX_SAMPLES} samples"));
         }
     }
-    let count = channels[0].len();
-    if count < 2 {
-        return Err(format!(
-            "{count} sample(s): a record needs at least two (and for identification many cycles)"
-        ));
-    }
-    let sample_hz = match sample_hz {
-        Some(f) => f,
-        None => uniform_rate(&times)?,
-    };
-    Ok(Record {
-        sample_hz,
-        names: names[first..].to_vec(),
-        channels,
+    Ok(Table {
+        names,
+        columns,
+        file_rows,
     })
 }
 
-/// The rate of uniformly spaced, increasing times; a step off the mean is refused by row.
-fn uniform_rate(times: &[f64]) -> Result<f64, String> {
+/// The rate of uniformly spaced, increasing times; a step off the mean is refused by row,
+/// `first_row` being the data row index of `times[0]` (0: the file's row 2).
+pub fn uniform_rate(times: &[f64], first_row: usize) -> Result<f64, String> {
     let n = times.len();
     let dt = (times[n - 1] - times[0]) / (n - 1) as f64;
     if dt.is_nan() || dt <= 0.0 {
@@ -122,7 +156,7 @@ fn uniform_rate(times: &[f64]) -> Result<f64, String> {
         if (step - dt).abs() > UNIFORM_TOL * dt {
             return Err(format!(
                 "row {}, column 1 (time_s): a step of {step:e} s where the record's is {dt:e} s: the sampling must be uniform",
-                i + 3
+                first_row + i + 3
             ));
         }
     }
