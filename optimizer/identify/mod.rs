@@ -7,6 +7,7 @@
 pub mod acceptance;
 pub mod decay;
 pub mod loops;
+pub mod mr;
 
 pub mod record;
 pub mod signal;

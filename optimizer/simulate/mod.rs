@@ -592,7 +592,7 @@ fn mode_state(
 }
 
 /// `count` standard normal samples from `seed` (SplitMix64 and Box–Muller).
-fn gaussian(seed: u64, count: usize) -> Vec<f64> {
+pub(crate) fn gaussian(seed: u64, count: usize) -> Vec<f64> {
     let mut state = seed;
     let mut next = || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
