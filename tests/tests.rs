@@ -7,6 +7,7 @@ mod charts;
 mod cli;
 mod cli_frf;
 mod cli_identify;
+mod cli_identify_mr;
 mod cli_run;
 mod cli_spec;
 mod cli_sweep;

@@ -62,6 +62,65 @@ pub enum IdentifyCommand {
     /// Modal frequencies and damping from a record (a free decay), and with --against the
     /// acceptance check of an installed damper against its design.
     Modes(IdentifyModesArgs),
+    /// An MR damper's Bingham or Bouc–Wen model fitted to its test loops, per current, with
+    /// the law in the current and the case's [mr] section.
+    Mr(IdentifyMrArgs),
+}
+
+/// Which MR model `identify mr` fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MrFitModel {
+    /// F = C0·u̇ + F_y·sgn(u̇) (+ an offset), linear least squares on the sliding samples.
+    Bingham,
+    /// Spencer et al. (1997), nonlinear least squares on the force history.
+    BoucWen,
+}
+
+/// The law in the current `identify mr` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MrLaw {
+    /// The per-current values as measured, interpolated between the currents.
+    Table,
+    /// A least-squares line in the current through them.
+    Affine,
+}
+
+/// `cabledamp identify mr`.
+#[derive(Debug, Args)]
+pub struct IdentifyMrArgs {
+    /// The test records: CSV files with time_s, displacement_m, force_n, optionally
+    /// velocity_m_s and current_a (a new record where the current changes or the time starts
+    /// again).
+    #[arg(required = true)]
+    pub records: Vec<std::path::PathBuf>,
+    /// The model fitted.
+    #[arg(long, value_enum, default_value_t = MrFitModel::Bingham)]
+    pub model: MrFitModel,
+    /// The coil current of each file without a current_a column, A (a comma list, one per
+    /// file; held-out files take it when one is given).
+    #[arg(long, value_delimiter = ',', value_parser = number_in(&limits::COIL_CURRENT_A), value_name = "A,..", allow_hyphen_values = true)]
+    pub current_a: Vec<f64>,
+    /// Records kept out of the fit and predicted by it (same columns; repeatable).
+    #[arg(long, value_name = "FILE.csv")]
+    pub holdout: Vec<std::path::PathBuf>,
+    /// The law in the current: the table as measured, or affine.
+    #[arg(long, value_enum, default_value_t = MrLaw::Table)]
+    pub law: MrLaw,
+    /// Bingham: the sliding samples are those with |u̇| above this fraction of the record's
+    /// peak velocity.
+    #[arg(long, default_value_t = crate::identify::mr::SLIDING_ABOVE, value_parser = number_in(&limits::SLIDING_FRACTION), value_name = "FRACTION", allow_hyphen_values = true)]
+    pub sliding_above: f64,
+    /// Records without velocity_m_s: the corner of the zero-phase low-pass the displacement is
+    /// differentiated through, Hz (default: 20 times the loop's frequency, at most 0.2 of the
+    /// sampling rate).
+    #[arg(long, value_parser = number_in(&limits::FREQUENCY_HZ), value_name = "HZ", allow_hyphen_values = true)]
+    pub velocity_cutoff_hz: Option<f64>,
+    /// Write mr-fit.json, mr.toml (the [mr] section) and every record's loops (SVG) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON document instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// How `identify modes` reads a record.
@@ -815,6 +874,10 @@ pub struct SimulateArgs {
     /// The MR element's model (default: the case's [mr], else the design's dashpot).
     #[arg(long, value_enum)]
     pub mr_model: Option<ElementModel>,
+    /// An [mr] section in a file of its own (the mr.toml `identify mr` writes), instead of the
+    /// case's.
+    #[arg(long, value_name = "MR.toml")]
+    pub mr: Option<std::path::PathBuf>,
     /// Bingham yield force F_y at --current-a (1 A without it), N; F_y is proportional to the
     /// current.
     #[arg(long, value_parser = number_in(&limits::MR_YIELD_FORCE_N), value_name = "N", allow_hyphen_values = true)]

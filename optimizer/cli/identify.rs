@@ -17,6 +17,7 @@ pub fn run(c: &IdentifyCommand, out: &mut dyn Write) -> Result<ExitCode, CliErro
     match c {
         IdentifyCommand::Tension(a) => tension(a, out),
         IdentifyCommand::Modes(a) => modes(a, out),
+        IdentifyCommand::Mr(a) => super::identify_mr::run(a, out),
     }
 }
 

@@ -8,6 +8,7 @@ mod charts;
 mod error;
 mod frf;
 mod identify;
+mod identify_mr;
 mod modes;
 mod output;
 mod progress;

@@ -12,8 +12,21 @@ use crate::simulate::plan::ListDesign;
 use crate::simulate::system::PassiveKind;
 
 /// The case and the design of the input file (for a device list, its element's device's,
-/// and the list).
+/// and the list), the case's `[mr]` replaced by `--mr FILE`'s where given.
 pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
+    let (mut case, design, list) = load_input(a)?;
+    if let Some(path) = &a.mr {
+        let file = path.display().to_string();
+        let text = crate::case::read_input(path)
+            .map_err(|e| CliError::Input(format!("--mr {file}: cannot be read: {e}")))?;
+        let settings = crate::case::read_mr_file(&text, &file)
+            .map_err(|e| CliError::Input(format!("--mr: {e}")))?;
+        case.file.mr = Some(settings);
+    }
+    Ok((case, design, list))
+}
+
+fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
     use crate::cli::spec::{Fixed, entry, fixed, is_case_file, is_layout_text};
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)

@@ -1,0 +1,201 @@
+//! `cabledamp identify mr` end to end: the shipped laboratory damper's records (made here from
+//! their model, and checked to be what it makes), the fit, its `[mr]` section in `simulate`,
+//! and refusals.
+
+use super::cli::{cabledamp, case_path, json_of};
+use cabledamp::identify::mr::synthetic::{
+    LAB_NOISE, csv, lab_damper, lab_fit_tests, lab_holdout_tests,
+};
+
+fn shipped(name: &str) -> String {
+    format!("{}/cases/measured/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_shipped_records_are_what_the_lab_damper_model_makes() {
+    // The records are synthesised (the dissertation prints loops, not numbers): regenerate
+    // them with CABLEDAMP_REGENERATE=1 after a change to the model or the test matrix.
+    let model = lab_damper();
+    for (name, tests, seed) in [
+        ("lab-mr-damper.csv", lab_fit_tests(), 2006),
+        ("lab-mr-damper-holdout.csv", lab_holdout_tests(), 1997),
+    ] {
+        let made = csv(&model, &tests, LAB_NOISE, seed, false);
+        let path = shipped(name);
+        if std::env::var_os("CABLEDAMP_REGENERATE").is_some() {
+            std::fs::write(&path, &made).unwrap();
+        }
+        let on_disk = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            on_disk == made,
+            "{name} is not what its model makes: regenerate with CABLEDAMP_REGENERATE=1"
+        );
+    }
+}
+
+#[test]
+fn the_lab_damper_is_fitted_predicted_and_simulated() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fit");
+    let doc = json_of(&[
+        "identify",
+        "mr",
+        &shipped("lab-mr-damper.csv"),
+        "--model",
+        "bouc-wen",
+        "--holdout",
+        &shipped("lab-mr-damper-holdout.csv"),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(doc["model"], "bouc-wen");
+    let currents = doc["currents"].as_array().unwrap();
+    assert_eq!(currents.len(), 5);
+    for c in currents {
+        // 1 % noise on the force: the fit's residual is about that.
+        assert!(c["nrmse"].as_f64().unwrap() < 0.02, "{c}");
+        assert!(
+            (c["energy_ratio"].as_f64().unwrap() - 1.0).abs() < 0.02,
+            "{c}"
+        );
+        assert!(c["parameters"]["alpha_n_per_m"].as_f64().unwrap() > 0.0);
+    }
+    let holdout = doc["holdout"].as_array().unwrap();
+    assert_eq!(holdout.len(), 7);
+    for h in holdout {
+        assert!(h["nrmse"].as_f64().unwrap() < 0.05, "{h}");
+        assert!(
+            (h["energy_ratio"].as_f64().unwrap() - 1.0).abs() < 0.05,
+            "{h}"
+        );
+    }
+    assert_eq!(doc["law"]["form"], "table");
+    for f in [
+        "mr-fit.json",
+        "mr.toml",
+        "fit-01-force-displacement.svg",
+        "fit-10-force-velocity.svg",
+        "holdout-07-force-displacement.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // Its damping against the model that made the records, over the amplitude study's strokes
+    // and the loops' frequencies, through the element's own steady cycle, where the peak
+    // velocity lies within the records' (0.31 m/s; beyond, the fit extrapolates and says so).
+    let text = std::fs::read_to_string(out.join("mr.toml")).unwrap();
+    let fitted = cabledamp::case::read_mr_file(&text, "mr.toml")
+        .unwrap()
+        .model
+        .unwrap();
+    let truth = lab_damper();
+    let mut worst: f64 = 0.0;
+    for i in [0.0, 0.1, 0.2, 0.3, 0.5] {
+        for x in [0.001, 0.003, 0.01, 0.02] {
+            for f_hz in [0.5, 1.0, 2.5, 5.0] {
+                let w = std::f64::consts::TAU * f_hz;
+                if x * w > doc["range"]["max_velocity_m_s"].as_f64().unwrap() {
+                    continue;
+                }
+                let want = truth.at(i).equivalent(x, w).coef_n_s_per_m;
+                let got = fitted.at(i).equivalent(x, w).coef_n_s_per_m;
+                worst = worst.max((got / want - 1.0).abs());
+            }
+        }
+    }
+    eprintln!("lab damper: worst C_eq deviation {worst:.3}");
+    assert!(worst < 0.05, "{worst}");
+    // The section runs the laboratory cable's simulation in place of the case's Bingham one.
+    let run = dir.path().join("lab");
+    let o = cabledamp(&[
+        "run",
+        &case_path("lab-semiactive"),
+        "--out",
+        run.to_str().unwrap(),
+        "--quiet",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let sim = json_of(&[
+        "simulate",
+        run.join("result.json").to_str().unwrap(),
+        "--mr",
+        out.join("mr.toml").to_str().unwrap(),
+        "--control",
+        "passive-off,passive-on",
+        "--excitation",
+        "free-decay",
+        "--amplitude-m",
+        "0.005",
+        "--duration-s",
+        "2",
+        "--json",
+        "--quiet",
+    ]);
+    let text = sim.to_string();
+    assert!(text.contains("bouc-wen") || text.contains("Bouc"), "{text}");
+}
+
+#[test]
+fn bad_records_exit_2_naming_the_row_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let mut rows = String::from("time_s,displacement_m,force_n\n");
+    for k in 0..400 {
+        let t = k as f64 * 0.01;
+        rows.push_str(&format!(
+            "{t},{},{}\n",
+            0.01 * (std::f64::consts::TAU * t).sin(),
+            50.0 * (std::f64::consts::TAU * t).cos()
+        ));
+    }
+    let nan = write(
+        "nan.csv",
+        &rows
+            .replacen("\n0.05,", "\n0.05,NaN,", 1)
+            .replacen("NaN,0.", "NaN,", 1),
+    );
+    let out = dir.path().join("out");
+    for (file, want) in [
+        (nan.clone(), "row 7"),
+        (
+            write(
+                "half.csv",
+                &rows.lines().take(80).collect::<Vec<_>>().join("\n"),
+            ),
+            "no full cycle",
+        ),
+        (
+            write("text.csv", &rows.replacen("\n0.1,", "\n0.1,abc,", 1)),
+            "row 12",
+        ),
+    ] {
+        let o = cabledamp(&["identify", "mr", &file, "--out", out.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{file}: {stderr}");
+        assert!(stderr.contains(want), "{want}: {stderr}");
+        assert!(!out.exists(), "partial output for {file}");
+    }
+    let good = write("good.csv", &rows);
+    let o = cabledamp(&["identify", "mr", &good, "--current-a", "0.1,0.2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--current-a"));
+    // A Bingham fit of a viscous loop: F_y near 0, C0 = 50/(0.01·2π) ≈ 796 N·s/m.
+    let doc = json_of(&["identify", "mr", &good, "--json"]);
+    let c0 = doc["currents"][0]["parameters"]["c0_n_s_per_m"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (c0 / (50.0 / (0.01 * std::f64::consts::TAU)) - 1.0).abs() < 0.01,
+        "{c0}"
+    );
+}
