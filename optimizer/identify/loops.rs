@@ -4,6 +4,7 @@
 //! again. Each record is sampled uniformly, moves, and holds at least one full cycle.
 
 use super::record::{Table, read_table, uniform_rate};
+use crate::model::limits;
 use std::f64::consts::PI;
 
 /// One test record at one coil current.
@@ -170,6 +171,18 @@ fn record(
         ));
     }
     let sample_hz = uniform_rate(&time_s, first_row).map_err(|e| format!("{label}: {e}"))?;
+    for (name, values, limit) in [
+        ("displacement_m", &displacement_m, limits::MAX_STROKE_M.max),
+        ("force_n", &force_n, limits::MAX_FORCE_N.max),
+    ] {
+        if let Some(k) = values.iter().position(|v| v.abs() > limit) {
+            return Err(format!(
+                "{label}: row {} ({name}): {} is beyond ±{limit:e}, not a damper test",
+                first_row + k + 2,
+                values[k]
+            ));
+        }
+    }
     let (lo, hi) = displacement_m
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
@@ -179,6 +192,15 @@ fn record(
         return Err(format!(
             "{label}: the stroke spans {:.3e} m: the damper does not move",
             hi - lo
+        ));
+    }
+    let mean_force = force_n.iter().sum::<f64>() / force_n.len() as f64;
+    if force_n
+        .iter()
+        .all(|f| (f - mean_force).abs() <= 1e-12 * mean_force.abs().max(1e-9))
+    {
+        return Err(format!(
+            "{label}: the force is constant ({mean_force} N): the damper does not resist, nothing to fit"
         ));
     }
     let mid = 0.5 * (lo + hi);
@@ -298,7 +320,8 @@ mod tests {
             s.push_str(",current_a");
         }
         s.push('\n');
-        let n = (cycles / f_hz * per_s) as usize;
+        // A quarter period past the last cycle: its end is a crossing inside the record.
+        let n = ((cycles + 0.25) / f_hz * per_s) as usize;
         for k in 0..=n {
             let t = k as f64 / per_s;
             let w = 2.0 * PI * f_hz;
@@ -367,6 +390,23 @@ mod tests {
         );
         let half = sine_file(None, 1.0, 0.8, 200.0, false);
         refused(&half, None, "no full cycle");
+        let loud =
+            sine_file(None, 1.0, 2.0, 100.0, false).replacen("\n0,0,50\n", "\n0,0,5e12\n", 1);
+        refused(&loud, None, "beyond");
+        let flat = sine_file(None, 1.0, 2.0, 100.0, false)
+            .lines()
+            .enumerate()
+            .map(|(k, l)| {
+                if k == 0 {
+                    l.to_string()
+                } else {
+                    let c: Vec<&str> = l.split(',').collect();
+                    format!("{},{},5", c[0], c[1])
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        refused(&flat, None, "the force is constant");
         let with_current = sine_file(Some(0.1), 1.0, 2.0, 200.0, false);
         refused(&with_current, Some(0.3), "--current-a");
         let negative = with_current.replace(",0.1\n", ",-0.1\n");

@@ -130,7 +130,7 @@ pub const MAX_MR_TABLE_ROWS: usize = 1000;
 /// The Bouc–Wen element's force scale.
 pub const MR_FORCE_SCALE: Range = above(0.0, 1e6, "");
 /// A Bouc–Wen element's α, N/m.
-pub const BW_ALPHA_N_PER_M: Range = closed(0.0, 1e12, "N/m");
+pub const BW_ALPHA_N_PER_M: Range = closed(0.0, 1e15, "N/m");
 /// A Bouc–Wen coefficient's change per ampere (α in N/(m·A), c0 and c1 in N·s/(m·A)); the law
 /// must stay positive up to its largest current.
 pub const BW_SLOPE_PER_A: Range = closed(-1e12, 1e12, "per A");
