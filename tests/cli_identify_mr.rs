@@ -139,6 +139,53 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
     ]);
     let text = sim.to_string();
     assert!(text.contains("bouc-wen") || text.contains("Bouc"), "{text}");
+    // Pasted into the case, the section is the specification's element: its amplitude study
+    // at the fitted currents.
+    let lab = std::fs::read_to_string(case_path("lab-semiactive")).unwrap();
+    let head = &lab[..lab.find("[mr]").unwrap()];
+    let case = dir.path().join("lab-fitted.toml");
+    std::fs::write(
+        &case,
+        format!(
+            "{head}{}",
+            std::fs::read_to_string(out.join("mr.toml")).unwrap()
+        ),
+    )
+    .unwrap();
+    let spec_dir = dir.path().join("lab-fitted");
+    let o = cabledamp(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        spec_dir.to_str().unwrap(),
+        "--quiet",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let spec: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(spec_dir.join("spec.json")).unwrap()).unwrap();
+    let study = &spec["amplitude"];
+    assert_eq!(study["model"], "bouc-wen");
+    let per_current = study["per_current"].as_array().unwrap();
+    assert_eq!(per_current.len(), 5);
+    assert!(
+        per_current[1]["element"]
+            .as_str()
+            .unwrap()
+            .ends_with("0.100 A"),
+        "{}",
+        per_current[1]
+    );
+    assert!(per_current.iter().all(|c| {
+        c["weakest_zeta_at_design"]
+            .as_f64()
+            .is_some_and(|z| z > 0.0)
+    }));
 }
 
 #[test]

@@ -408,6 +408,7 @@ fn explicit(c: &mut Checker, s: &MrSection) -> Option<BoucWenParams> {
         n: n?,
         filter_rate: filter_rate?,
         max_command_v: max_command,
+        command_unit: "A",
     })
 }
 

@@ -156,7 +156,9 @@ fn describe(e: &MrElement) -> String {
         MrElement::Bingham { c0, yield_force } => {
             format!("C0 = {c0:.4} N·s/m, F_y = {yield_force:.4} N")
         }
-        MrElement::BoucWen { command_v, .. } => format!("Bouc–Wen, command {command_v:.3} V"),
+        MrElement::BoucWen { command_v, params } => {
+            format!("Bouc–Wen, command {command_v:.3} {}", params.command_unit)
+        }
     }
 }
 

@@ -603,6 +603,7 @@ fn fit_bouc_wen(
         n: e0.n,
         filter_rate: SPENCER_1997.filter_rate,
         max_command_v: max_command,
+        command_unit: "A",
     };
     warnings.push(format!(
         "the coil filter's rate is not identifiable from loops at constant currents: η = {} /s (Spencer's) is written",

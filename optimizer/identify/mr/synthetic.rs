@@ -132,6 +132,7 @@ pub fn lab_damper() -> MrModel {
             k0: s * SPENCER_1997.k0,
             k1: s * SPENCER_1997.k1,
             max_command_v: 0.5,
+            command_unit: "A",
             ..SPENCER_1997
         },
         force_scale: 1.0,

@@ -207,8 +207,10 @@ pub struct BoucWenParams {
     pub n: f64,
     /// η_c, the command filter's rate, 1/s.
     pub filter_rate: f64,
-    /// The largest command (V for Spencer's set; A for a fitted table).
+    /// The largest command (V for Spencer's set; A for an explicit one).
     pub max_command_v: f64,
+    /// The command's unit: "V" (Spencer's voltage) or "A" (an explicit set in the current).
+    pub command_unit: &'static str,
 }
 
 /// N/cm → N/m, N·s/cm → N·s/m.
@@ -231,6 +233,7 @@ pub const SPENCER_1997: BoucWenParams = BoucWenParams {
     n: 2.0,
     filter_rate: 190.0,
     max_command_v: 2.25,
+    command_unit: "V",
 };
 
 /// The element over its coil current.
