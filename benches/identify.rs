@@ -1,7 +1,9 @@
 //! Speed of modal identification (issue 30): one hour of ambient data at 100 samples/s on four
 //! channels (three modes of the 93 m stay under white noise, 5 % measurement noise) through
 //! covariance-driven SSI over the orders 2..40, and a two-minute free decay through the
-//! free-decay fit. Run with `cargo bench --bench identify`.
+//! free-decay fit; and (issue 31) the Bouc–Wen fit of the laboratory damper's ten test
+//! records of ten cycles, against the Bingham fit of the same records. Run with
+//! `cargo bench --bench identify`.
 
 use cabledamp::identify::Record;
 use cabledamp::identify::decay::{DecayRequest, free_decay};
@@ -129,4 +131,31 @@ fn main() {
         start.elapsed().as_secs_f64(),
         modes.len()
     );
+    mr_fits();
+}
+
+/// The laboratory damper's ten records, as shipped (the model's synthesis, 1 % noise, no
+/// velocity column), fitted by Bouc–Wen and by Bingham.
+fn mr_fits() {
+    use cabledamp::identify::mr::synthetic::{LAB_NOISE, csv, lab_damper, lab_fit_tests};
+    use cabledamp::identify::mr::{FitModel, FitRequest, LawForm, SLIDING_ABOVE, fit};
+    let text = csv(&lab_damper(), &lab_fit_tests(), LAB_NOISE, 2006, false);
+    let records = cabledamp::identify::loops::read_test_records(&text, "lab", None, None)
+        .expect("the records read");
+    for model in [FitModel::BoucWen, FitModel::Bingham] {
+        let request = FitRequest {
+            model,
+            law: LawForm::Table,
+            sliding_above: SLIDING_ABOVE,
+        };
+        let start = Instant::now();
+        let f = fit(&records, &[], &request).expect("the records fit");
+        let worst = f.currents.iter().map(|c| c.nrmse).fold(0.0, f64::max);
+        println!(
+            "mr fit {model:?}: {} records, {} samples: {:.3} s, worst nrmse {worst:.4}",
+            records.len(),
+            records.iter().map(|r| r.time_s.len()).sum::<usize>(),
+            start.elapsed().as_secs_f64()
+        );
+    }
 }
