@@ -14,7 +14,8 @@ fn shipped(name: &str) -> String {
 #[test]
 fn the_shipped_records_are_what_the_lab_damper_model_makes() {
     // The records are synthesised (the dissertation prints loops, not numbers): regenerate
-    // them with CABLEDAMP_REGENERATE=1 after a change to the model or the test matrix.
+    // them with CABLEDAMP_REGENERATE=1 after a change to the model or the test matrix (this
+    // test alone: `cargo test --release the_shipped_records`, the fit test reads them).
     let model = lab_damper();
     for (name, tests, seed) in [
         ("lab-mr-damper.csv", lab_fit_tests(), 2006),
@@ -62,7 +63,7 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
         assert!(c["parameters"]["alpha_n_per_m"].as_f64().unwrap() > 0.0);
     }
     let holdout = doc["holdout"].as_array().unwrap();
-    assert_eq!(holdout.len(), 7);
+    assert_eq!(holdout.len(), 8);
     for h in holdout {
         assert!(h["nrmse"].as_f64().unwrap() < 0.05, "{h}");
         assert!(
@@ -76,7 +77,7 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
         "mr.toml",
         "fit-01-force-displacement.svg",
         "fit-10-force-velocity.svg",
-        "holdout-07-force-displacement.svg",
+        "holdout-08-force-displacement.svg",
     ] {
         assert!(out.join(f).is_file(), "{f}");
     }

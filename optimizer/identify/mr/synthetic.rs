@@ -1,15 +1,27 @@
 //! Test loops synthesised from a known element: how the checks of [`super`] and the shipped
 //! example (`cases/measured/lab-mr-damper.csv`) are made. The force is the element's own
 //! [`crate::model::mr::MrElement::force_history`] (explicit RK4 at the stiff step, an
-//! integrator independent of the fit's ROS2), from rest, under a sine stroke.
+//! integrator independent of the fit's ROS2), from rest, under a sine or triangle stroke.
 
 use crate::identify::loops::TestRecord;
 use crate::model::mr::{BoucWenParams, Coefficients, MrModel, SPENCER_1997};
 use std::f64::consts::PI;
 
-/// One sine test: the coil at `current_a`, stroke `amplitude_m`·sin(2πft) for `cycles`.
+/// The stroke's waveform.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wave {
+    /// X·sin(2πft).
+    Sine,
+    /// X·(2/π)·asin(sin 2πft): constant speed 4Xf between reversals.
+    Triangle,
+}
+
+/// One test: the coil at `current_a`, stroke of amplitude `amplitude_m` at `frequency_hz` for
+/// `cycles` (and a quarter), from rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SineTest {
+pub struct LoopTest {
+    /// The waveform.
+    pub wave: Wave,
     /// A.
     pub current_a: f64,
     /// Hz.
@@ -27,7 +39,7 @@ pub struct SineTest {
 /// `with_velocity`. Columns: time_s, displacement_m, force_n[, velocity_m_s], current_a.
 pub fn csv(
     element: &MrModel,
-    tests: &[SineTest],
+    tests: &[LoopTest],
     noise: f64,
     seed: u64,
     with_velocity: bool,
@@ -53,7 +65,7 @@ pub fn csv(
 /// Times, stroke, velocity and (noisy) force of one test.
 pub fn record(
     element: &MrModel,
-    t: &SineTest,
+    t: &LoopTest,
     noise: f64,
     seed: u64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -92,7 +104,7 @@ pub fn record(
 /// The records of `tests`, read back through the reader the command uses.
 pub fn records(
     element: &MrModel,
-    tests: &[SineTest],
+    tests: &[LoopTest],
     noise: f64,
     seed: u64,
     with_velocity: bool,
@@ -145,11 +157,12 @@ pub const LAB_SAMPLE_HZ: f64 = 400.0;
 
 /// The shipped fit set (`cases/measured/lab-mr-damper.csv`): five currents 0–0.5 A, each at
 /// 10 mm and 1 Hz and 5 Hz (peak velocities 0.063 and 0.31 m/s), ten cycles: ten records.
-pub fn lab_fit_tests() -> Vec<SineTest> {
+pub fn lab_fit_tests() -> Vec<LoopTest> {
     [0.0, 0.1, 0.2, 0.35, 0.5]
         .iter()
         .flat_map(|&current_a| {
-            [(1.0, 0.01), (5.0, 0.01)].map(|(frequency_hz, amplitude_m)| SineTest {
+            [(1.0, 0.01), (5.0, 0.01)].map(|(frequency_hz, amplitude_m)| LoopTest {
+                wave: Wave::Sine,
                 current_a,
                 frequency_hz,
                 amplitude_m,
@@ -161,13 +174,15 @@ pub fn lab_fit_tests() -> Vec<SineTest> {
 }
 
 /// The shipped held-out set (`cases/measured/lab-mr-damper-holdout.csv`): other frequencies
-/// and amplitudes (0.5 Hz at 15 mm, 3 Hz at 5 mm) at 0, 0.2 and 0.5 A, and 2 Hz at 8 mm at
-/// 0.3 A, a current the fit has not seen; four cycles each.
-pub fn lab_holdout_tests() -> Vec<SineTest> {
-    let mut out: Vec<SineTest> = [0.0, 0.2, 0.5]
+/// and amplitudes (0.5 Hz at 15 mm, 3 Hz at 5 mm) at 0, 0.2 and 0.5 A, 2 Hz at 8 mm at
+/// 0.3 A, a current the fit has not seen, and a triangle stroke (1 Hz, 8 mm) at 0.35 A;
+/// four cycles each.
+pub fn lab_holdout_tests() -> Vec<LoopTest> {
+    let mut out: Vec<LoopTest> = [0.0, 0.2, 0.5]
         .iter()
         .flat_map(|&current_a| {
-            [(0.5, 0.015), (3.0, 0.005)].map(|(frequency_hz, amplitude_m)| SineTest {
+            [(0.5, 0.015), (3.0, 0.005)].map(|(frequency_hz, amplitude_m)| LoopTest {
+                wave: Wave::Sine,
                 current_a,
                 frequency_hz,
                 amplitude_m,
@@ -176,9 +191,19 @@ pub fn lab_holdout_tests() -> Vec<SineTest> {
             })
         })
         .collect();
-    out.push(SineTest {
+    out.push(LoopTest {
+        wave: Wave::Sine,
         current_a: 0.3,
         frequency_hz: 2.0,
+        amplitude_m: 0.008,
+        cycles: 4,
+        sample_hz: LAB_SAMPLE_HZ,
+    });
+    // Chapter 2 ran triangle motion too.
+    out.push(LoopTest {
+        wave: Wave::Triangle,
+        current_a: 0.35,
+        frequency_hz: 1.0,
         amplitude_m: 0.008,
         cycles: 4,
         sample_hz: LAB_SAMPLE_HZ,

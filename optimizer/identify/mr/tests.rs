@@ -1,14 +1,15 @@
 //! The fits against loops synthesised from known elements ([`super::synthetic`]).
 
-use super::synthetic::{SineTest, records};
+use super::synthetic::{LoopTest, Wave, records};
 use super::*;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 
-fn tests_at(currents: &[f64], freqs: &[f64], amplitude_m: f64, cycles: usize) -> Vec<SineTest> {
+fn tests_at(currents: &[f64], freqs: &[f64], amplitude_m: f64, cycles: usize) -> Vec<LoopTest> {
     currents
         .iter()
         .flat_map(|&current_a| {
-            freqs.iter().map(move |&frequency_hz| SineTest {
+            freqs.iter().map(move |&frequency_hz| LoopTest {
+                wave: Wave::Sine,
                 current_a,
                 frequency_hz,
                 amplitude_m,
@@ -82,10 +83,11 @@ fn bouc_wen_fitted_to_spencer_predicts_held_out_loops_and_its_damping() {
     };
     let currents = [0.0, 1.0, 2.0];
     let fit_set = tests_at(&currents, &[0.5, 2.0, 5.0], 0.01, 4);
-    let hold_set: Vec<SineTest> = currents
+    let hold_set: Vec<LoopTest> = currents
         .iter()
         .flat_map(|&current_a| {
-            [(1.0, 0.005), (3.5, 0.015)].map(|(frequency_hz, amplitude_m)| SineTest {
+            [(1.0, 0.005), (3.5, 0.015)].map(|(frequency_hz, amplitude_m)| LoopTest {
+                wave: Wave::Sine,
                 current_a,
                 frequency_hz,
                 amplitude_m,
@@ -93,6 +95,19 @@ fn bouc_wen_fitted_to_spencer_predicts_held_out_loops_and_its_damping() {
                 sample_hz: 200.0 * frequency_hz,
             })
         })
+        .collect();
+    // A triangle stroke too (constant speed between reversals, the velocity a square wave):
+    // a waveform the fit has not seen.
+    let hold_set: Vec<LoopTest> = hold_set
+        .into_iter()
+        .chain(currents.iter().map(|&current_a| LoopTest {
+            wave: Wave::Triangle,
+            current_a,
+            frequency_hz: 1.5,
+            amplitude_m: 0.008,
+            cycles: 3,
+            sample_hz: 600.0,
+        }))
         .collect();
     let recs = records(&truth, &fit_set, 0.0, 1, true);
     let hold = records(&truth, &hold_set, 0.0, 2, true);
@@ -162,7 +177,8 @@ fn the_lab_damper_has_the_dissertations_peak_forces() {
     // Chapter 2: about 10 N at 0 A and 80 N at 0.5 A at 1 Hz and 10 mm (steady cycles).
     let m = super::synthetic::lab_damper();
     let peak = |i: f64, f_hz: f64| {
-        let t = SineTest {
+        let t = LoopTest {
+            wave: Wave::Sine,
             current_a: i,
             frequency_hz: f_hz,
             amplitude_m: 0.01,
