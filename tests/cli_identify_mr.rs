@@ -237,6 +237,19 @@ fn bad_records_exit_2_naming_the_row_and_write_nothing() {
     let o = cabledamp(&["identify", "mr", &good, "--current-a", "0.1,0.2"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--current-a"));
+    // A held-out file without its current, beside files of two currents, is ambiguous.
+    let o = cabledamp(&[
+        "identify",
+        "mr",
+        &good,
+        &good,
+        "--current-a",
+        "0,0.5",
+        "--holdout",
+        &good,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no current_a column"));
     // A Bingham fit of a viscous loop: F_y near 0, C0 = 50/(0.01·2π) ≈ 796 N·s/m.
     let doc = json_of(&["identify", "mr", &good, "--json"]);
     let c0 = doc["currents"][0]["parameters"]["c0_n_s_per_m"]

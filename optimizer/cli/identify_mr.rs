@@ -30,6 +30,23 @@ pub fn run(a: &IdentifyMrArgs, out: &mut dyn Write) -> Result<ExitCode, CliError
     let single = (a.current_a.len() == 1).then(|| a.current_a[0]);
     let mut holdout = Vec::new();
     for path in &a.holdout {
+        // A file without its current, beside files of several, is ambiguous (an unreadable
+        // file is left to `read` to report).
+        let unlabelled = crate::case::read_input(path).is_ok_and(|text| {
+            !text
+                .lines()
+                .next()
+                .unwrap_or("")
+                .split(',')
+                .any(|c| c.trim() == "current_a")
+        });
+        if single.is_none() && a.current_a.len() > 1 && unlabelled {
+            return Err(CliError::Input(format!(
+                "--holdout {}: no current_a column, and {} --current-a values: give the file its column",
+                path.display(),
+                a.current_a.len()
+            )));
+        }
         holdout.extend(
             read(path, single, a.velocity_cutoff_hz).map_err(|e| match e {
                 CliError::Input(m) => CliError::Input(format!("--holdout: {m}")),
