@@ -187,6 +187,22 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
             .as_f64()
             .is_some_and(|z| z > 0.0)
     }));
+    // The records reach 0.31 m/s; the lab cable's mode 1 (9.4 Hz) moves the damper faster
+    // above a few millimetres: the study says where it extrapolates the law.
+    let from = study["extrapolates_from_m"].as_f64().unwrap();
+    assert!(
+        from > 0.001 && from < study["design_amplitude_m"].as_f64().unwrap(),
+        "{from}"
+    );
+    assert!(
+        spec["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("extrapolation")),
+        "{}",
+        spec["warnings"]
+    );
 }
 
 #[test]

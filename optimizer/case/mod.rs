@@ -18,8 +18,9 @@ pub mod validate;
 pub use bridge::{CableCase, parse_cables};
 
 pub use types::{
-    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, MotionLimits,
-    MrSettings, Problem, Requirement, Rigidity, SolverSettings, SpecSettings, VarName, VarSpec,
+    BackendPreference, Case, CaseBending, CaseCable, CaseError, DesignVar, FittedMotion,
+    MotionLimits, MrSettings, Problem, Requirement, Rigidity, SolverSettings, SpecSettings,
+    VarName, VarSpec,
 };
 
 use device::DeviceTemplate;

@@ -45,6 +45,9 @@ const EXPLICIT_FIELDS: &[&str] = &[
 ];
 const VISCOUS_FIELDS: &[&str] = &["coef_n_s_per_m"];
 
+/// The fields every model may carry: the motion it was fitted to.
+const FITTED_FIELDS: &[&str] = &["fitted_max_velocity_m_s", "fitted_max_stroke_m"];
+
 /// The fields of `s` that are set.
 fn given(s: &MrSection) -> Vec<&'static str> {
     let set = [
@@ -71,6 +74,11 @@ fn given(s: &MrSection) -> Vec<&'static str> {
         ("n", s.n.is_some()),
         ("filter_rate_per_s", s.filter_rate_per_s.is_some()),
         ("max_current_a", s.max_current_a.is_some()),
+        (
+            "fitted_max_velocity_m_s",
+            s.fitted_max_velocity_m_s.is_some(),
+        ),
+        ("fitted_max_stroke_m", s.fitted_max_stroke_m.is_some()),
         ("force_scale", s.force_scale.is_some()),
         ("volts_per_a", s.volts_per_a.is_some()),
     ];
@@ -104,7 +112,7 @@ pub(super) fn mr_settings(c: &mut Checker, section: Option<&MrSection>) -> Optio
         }
     };
     for field in given(s) {
-        if !own.contains(&field) {
+        if !own.contains(&field) && !FITTED_FIELDS.contains(&field) {
             c.fail(
                 &format!("mr.{field}"),
                 format!(
@@ -132,7 +140,41 @@ pub(super) fn mr_settings(c: &mut Checker, section: Option<&MrSection>) -> Optio
     };
     let currents_a = currents(c, s.current_a.as_ref());
     let ok = model.is_some() || (model_key == "viscous" && s.coef_n_s_per_m.is_none());
-    (ok && !currents_a.is_empty()).then_some(MrSettings { model, currents_a })
+    let fitted = fitted_motion(c, s);
+    (ok && !currents_a.is_empty()).then_some(MrSettings {
+        model,
+        currents_a,
+        fitted,
+    })
+}
+
+/// `fitted_max_velocity_m_s` and `fitted_max_stroke_m`, both or neither.
+fn fitted_motion(c: &mut Checker, s: &MrSection) -> Option<super::types::FittedMotion> {
+    let v = c.number(
+        "mr.fitted_max_velocity_m_s",
+        s.fitted_max_velocity_m_s,
+        &limits::FITTED_VELOCITY_M_S,
+    );
+    let x = c.number(
+        "mr.fitted_max_stroke_m",
+        s.fitted_max_stroke_m,
+        &limits::MAX_STROKE_M,
+    );
+    match (s.fitted_max_velocity_m_s, s.fitted_max_stroke_m) {
+        (Some(_), None) => c.missing(
+            "mr.fitted_max_stroke_m",
+            "is missing (beside mr.fitted_max_velocity_m_s)",
+        ),
+        (None, Some(_)) => c.missing(
+            "mr.fitted_max_velocity_m_s",
+            "is missing (beside mr.fitted_max_stroke_m)",
+        ),
+        _ => {}
+    }
+    Some(super::types::FittedMotion {
+        max_velocity_m_s: v?,
+        max_stroke_m: x?,
+    })
 }
 
 fn bingham(c: &mut Checker, s: &MrSection) -> Option<MrModel> {
@@ -666,5 +708,14 @@ mod tests {
             "mr.parameters",
         );
         refused("[other]\n", "is not an [mr] section");
+        refused(
+            "model = \"bingham\"\nyield_force_n = 10\nfitted_max_velocity_m_s = 0.3\n",
+            "mr.fitted_max_stroke_m",
+        );
+        let fitted = read(
+            "model = \"bingham\"\nyield_force_n = 10\nfitted_max_velocity_m_s = 0.3\nfitted_max_stroke_m = 0.01\n",
+        )
+        .unwrap();
+        assert_eq!(fitted.fitted.unwrap().max_velocity_m_s, 0.3);
     }
 }

@@ -366,6 +366,12 @@ section! {
         volts_per_a: Number,
         /// The coil current, A, or a list of current levels.
         current_a: Var,
+        /// The peak stroke velocity of the test records the law was fitted to, m/s (with
+        /// `fitted_max_stroke_m`; `identify mr` writes both): the amplitude study warns where
+        /// it uses the law beyond.
+        fitted_max_velocity_m_s: Number,
+        /// The largest stroke amplitude of those records, m.
+        fitted_max_stroke_m: Number,
     }
 }
 

@@ -271,6 +271,17 @@ pub struct MrSettings {
     pub model: Option<MrModel>,
     /// The current levels the amplitude study and `simulate` use, A (at least one).
     pub currents_a: Vec<f64>,
+    /// The motion the law was fitted to (`identify mr` writes it): beyond, it extrapolates.
+    pub fitted: Option<FittedMotion>,
+}
+
+/// The largest motion of the test records an element was fitted to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FittedMotion {
+    /// Peak stroke velocity, m/s.
+    pub max_velocity_m_s: f64,
+    /// Stroke amplitude, m.
+    pub max_stroke_m: f64,
 }
 
 /// A checked one-device case: the checked file ([`super::CheckedFile`]: the cable and every

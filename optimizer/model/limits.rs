@@ -144,6 +144,8 @@ pub const BW_A: Range = above(0.0, 1e12, "");
 pub const BW_EXPONENT: Range = closed(1.0, 10.0, "");
 /// The coil filter's rate η, 1/s.
 pub const BW_FILTER_RATE_PER_S: Range = above(0.0, 1e6, "1/s");
+/// The peak stroke velocity an MR law was fitted to, m/s.
+pub const FITTED_VELOCITY_M_S: Range = above(0.0, 1e3, "m/s");
 /// The sliding samples of a Bingham fit, a fraction of the peak velocity.
 pub const SLIDING_FRACTION: Range = closed(0.0, 0.95, "");
 /// The Bouc–Wen element's command volts per ampere.

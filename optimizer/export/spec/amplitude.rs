@@ -114,6 +114,11 @@ pub struct AmplitudeSpec {
     /// Points whose fixed point failed (not converged or not verified).
     pub failures: usize,
     /// Every curve.
+    /// The smallest antinode amplitude at which some mode, current or scenario moves the
+    /// element faster or further than the test records it was fitted to (the case's
+    /// `[mr] fitted_*`), m: above it the study extrapolates the law. Absent without them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extrapolates_from_m: Option<f64>,
     pub curves: Vec<AmplitudeCurve>,
 }
 
@@ -124,12 +129,17 @@ const METHOD: &str = "equivalent linearisation (docs/model.md §11): per mode, t
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
     let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m;
     match &ctx.case.file.mr {
-        Some(MrSettings { model: None, currents_a }) => (
+        Some(MrSettings {
+            model: None,
+            currents_a,
+            ..
+        }) => (
             MrSettings {
                 model: Some(MrModel::Viscous {
                     coef_n_s_per_m: design_coef,
                 }),
                 currents_a: currents_a.clone(),
+                fitted: None,
             },
             "case [mr]: viscous, the design's coefficient".into(),
         ),
@@ -144,6 +154,7 @@ fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
                     },
                 }),
                 currents_a: DEFAULT_CURRENTS_A.to_vec(),
+                fitted: None,
             },
             "the sized Bingham element below (no [mr] section): C0 as given, F_y proportional to the current, the sized F_y at 1 A".into(),
         ),
@@ -236,7 +247,8 @@ pub(super) fn amplitude(
     let tasks: Vec<(usize, usize)> = (0..settings.currents_a.len())
         .flat_map(|c| (0..jobs.len()).map(move |j| (c, j)))
         .collect();
-    let out_curves: Vec<AmplitudeCurve> = tasks
+    let fitted = settings.fitted;
+    let (out_curves, beyond): (Vec<AmplitudeCurve>, Vec<Option<f64>>) = tasks
         .par_iter()
         .map(|&(c, j)| {
             let (s, m) = jobs[j];
@@ -244,15 +256,28 @@ pub(super) fn amplitude(
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            AmplitudeCurve {
+            // The first amplitude where the element moves beyond the fitted motion.
+            let beyond = fitted.and_then(|f| {
+                points
+                    .iter()
+                    .find(|p| {
+                        ok(p.status)
+                            && (p.stroke_m * p.omega_rad_s > f.max_velocity_m_s
+                                || p.stroke_m > f.max_stroke_m)
+                    })
+                    .map(|p| p.amplitude_m)
+            });
+            let curve = AmplitudeCurve {
                 scenario: s,
                 tension_factor: ctx.scens[s].factor,
                 mode: m,
                 current_a: settings.currents_a[c],
                 points: points.iter().map(doc).collect(),
-            }
+            };
+            (curve, beyond)
         })
-        .collect();
+        .unzip();
+    let extrapolates_from_m = beyond.into_iter().flatten().reduce(f64::min);
     let required = ctx.case.file.requirement.map(|r| r.zeta);
     let weakest = |c: usize| -> Vec<Option<f64>> {
         (0..amplitudes.len())
@@ -307,6 +332,7 @@ pub(super) fn amplitude(
         schedule_meets_requirement_m: ranges(&amplitudes, &best, required),
         schedule,
         failures,
+        extrapolates_from_m,
         curves: out_curves,
     }
 }

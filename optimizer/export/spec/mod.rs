@@ -507,6 +507,17 @@ pub fn build_spec(
         ));
     }
     warnings.extend(met_nowhere(&amplitude));
+    if let (Some(from), Some(f)) = (
+        amplitude.extrapolates_from_m,
+        ctx.case.file.mr.as_ref().and_then(|m| m.fitted),
+    ) {
+        warnings.push(format!(
+            "the MR element was fitted to test records up to {:.3} m/s and {:.1} mm of stroke ([mr] fitted_*); the amplitude study uses it beyond from A = {:.4} m: its damping there is an extrapolation",
+            f.max_velocity_m_s,
+            1e3 * f.max_stroke_m,
+            from
+        ));
+    }
     let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
         limits,

@@ -737,6 +737,10 @@ pub fn mr_section(fit: &MrFit, source: &str) -> String {
         .map(|c| format!("{}", c.current_a))
         .collect();
     s.push_str(&format!("current_a = [{}]\n", currents.join(", ")));
+    s.push_str(&format!(
+        "# The records' motion: the amplitude study warns where it uses the law beyond.\nfitted_max_velocity_m_s = {}\nfitted_max_stroke_m = {}\n",
+        fit.range.max_velocity_m_s, fit.range.max_stroke_m
+    ));
     s
 }
 
