@@ -72,6 +72,23 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
         );
     }
     assert_eq!(doc["law"]["form"], "table");
+    // The affine law reads back too (the command checks its section through the case reader).
+    let affine = json_of(&[
+        "identify",
+        "mr",
+        &shipped("lab-mr-damper.csv"),
+        "--model",
+        "bouc-wen",
+        "--law",
+        "affine",
+        "--json",
+    ]);
+    assert_eq!(affine["law"]["form"], "affine");
+    assert!(
+        affine["law"]["worst_relative_deviation"].as_f64().unwrap() < 0.1,
+        "{}",
+        affine["law"]
+    );
     for f in [
         "mr-fit.json",
         "mr.toml",

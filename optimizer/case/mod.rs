@@ -24,7 +24,7 @@ pub use types::{
 };
 
 use device::DeviceTemplate;
-pub use mr::read_mr_file;
+pub use mr::{EXPLICIT_AFFINE_FIELDS, read_mr_file};
 use schema::CaseFile;
 use serde::Deserialize;
 use std::collections::BTreeSet;

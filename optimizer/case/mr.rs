@@ -454,16 +454,20 @@ fn explicit(c: &mut Checker, s: &MrSection) -> Option<BoucWenParams> {
     })
 }
 
+/// An explicit Bouc–Wen set's affine law in the current: each coefficient at 0 A and its
+/// rise per ampere, and the current it holds to (`identify mr` writes these names).
+pub const EXPLICIT_AFFINE_FIELDS: [&str; 7] = [
+    "alpha_n_per_m",
+    "alpha_n_per_m_per_a",
+    "c0_n_s_per_m",
+    "c0_n_s_per_m_per_a",
+    "c1_n_s_per_m",
+    "c1_n_s_per_m_per_a",
+    "max_current_a",
+];
+
 fn explicit_table(c: &mut Checker, s: &MrSection, currents: &[f64]) -> Option<(Coefficients, f64)> {
-    for field in [
-        "alpha_n_per_m",
-        "alpha_n_per_m_per_a",
-        "c0_n_s_per_m",
-        "c0_n_s_per_m_per_a",
-        "c1_n_s_per_m",
-        "c1_n_s_per_m_per_a",
-        "max_current_a",
-    ] {
+    for field in EXPLICIT_AFFINE_FIELDS {
         if given(s).contains(&field) {
             c.fail(
                 &format!("mr.{field}"),

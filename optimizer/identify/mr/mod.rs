@@ -713,15 +713,7 @@ pub fn mr_section(fit: &MrFit, source: &str) -> String {
                     s.push_str(&format!("table_{k} = {}\n", list(&law[k])));
                 }
             } else {
-                for k in [
-                    "alpha_n_per_m",
-                    "alpha_n_per_m_per_a",
-                    "c0_n_s_per_m",
-                    "c0_n_s_per_m_per_a",
-                    "c1_n_s_per_m",
-                    "c1_n_s_per_m_per_a",
-                    "max_current_a",
-                ] {
+                for k in crate::case::EXPLICIT_AFFINE_FIELDS {
                     s.push_str(&format!("{k} = {}\n", law[k]));
                 }
             }
