@@ -286,6 +286,32 @@ fn ambient_vibration_is_identified_by_ssi() {
     for name in ["identify.json", "spectrum.svg", "stabilisation.svg"] {
         assert!(out_dir.join(name).is_file(), "{name}");
     }
+    // Channels named with their positions (the 93 m cable's 0.3 L and mid-span): the
+    // acceptance check adds the MAC of the measured shape with sin(πx/L), near 1 for mode 1.
+    let history = std::fs::read_to_string(sim.join("history-1.csv")).unwrap();
+    let placed = dir.join("placed.csv");
+    std::fs::write(
+        &placed,
+        history.replacen("load_point_m,midspan_m", "a_27.9m,a_46.5m", 1),
+    )
+    .unwrap();
+    let doc = json_of(&[
+        "identify",
+        "modes",
+        placed.to_str().unwrap(),
+        "--method",
+        "ssi",
+        "--channel",
+        "a_27.9m,a_46.5m",
+        "--band",
+        "0.5:8",
+        "--against",
+        result_json.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(doc["positions_m"], serde_json::json!([27.9, 46.5]));
+    let mac = doc["acceptance"][0]["taut_shape_mac"].as_f64().unwrap();
+    assert!(mac > 0.99, "MAC {mac}");
     // An odd model order is refused.
     let out = cabledamp(&[
         "identify",

@@ -29,6 +29,8 @@ struct ModesReport {
     quantity: &'static str,
     amplitude_unit: &'static str,
     channels: Vec<String>,
+    /// Each channel's position along the chord, m, where its name carries one (`a_2.01m`).
+    positions_m: Vec<Option<f64>>,
     sample_hz: f64,
     /// Free decay: [`crate::identify::IdentifiedMode`]s; SSI:
     /// [`crate::identify::ssi::SsiMode`]s.
@@ -97,6 +99,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                 quantity: a.quantity.name(),
                 amplitude_unit: a.quantity.unit(),
                 channels: vec![record.names[channel].clone()],
+                positions_m: Vec::new(),
                 sample_hz: record.sample_hz,
                 modes: serde_json::to_value(&found).expect("modes serialise"),
                 mac: None,
@@ -137,6 +140,7 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
                     .iter()
                     .map(|&k| record.names[k].clone())
                     .collect(),
+                positions_m: Vec::new(),
                 sample_hz: record.sample_hz,
                 modes: serde_json::to_value(&found.modes).expect("modes serialise"),
                 mac: Some(found.mac.clone()),
@@ -147,8 +151,28 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
             (report, Some(found.poles))
         }
     };
-    report.acceptance = design.map(|(design, targets, required)| {
-        crate::identify::acceptance::check(&report.measured, &design, &targets, required)
+    report.positions_m = report
+        .channels
+        .iter()
+        .map(|n| crate::identify::record::channel_position_m(n))
+        .collect();
+    let positions: Option<Vec<f64>> = report.positions_m.iter().copied().collect();
+    if let (Some(p), Some((.., length_m))) = (&positions, &design)
+        && let Some(x) = p.iter().find(|&&x| x > *length_m)
+    {
+        report.warnings.push(format!(
+            "a channel's position {x} m lies beyond the design's chord ({length_m} m): check the names"
+        ));
+    }
+    report.acceptance = design.map(|(design, targets, required, length_m)| {
+        let places = positions
+            .as_deref()
+            .filter(|p| p.len() >= 2 && length_m.is_finite())
+            .map(|positions_m| crate::identify::acceptance::ChannelPlaces {
+                positions_m,
+                length_m,
+            });
+        crate::identify::acceptance::check(&report.measured, &design, &targets, required, places)
     });
     let passed = report
         .acceptance
@@ -357,7 +381,8 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
     if let Some(rows) = &r.acceptance {
         writeln!(out, "acceptance against the design:")?;
         let pct = |z: Option<f64>| z.map_or("–".to_string(), |z| format!("{:.4}", 100.0 * z));
-        let mut table = Table::new([
+        let shapes = rows.iter().any(|r| r.taut_shape_mac.is_some());
+        let mut headers = vec![
             "mode",
             "design f (Hz)",
             "measured f (Hz)",
@@ -365,9 +390,13 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
             "design ζ (%)",
             "required ζ (%)",
             "verdict",
-        ]);
+        ];
+        if shapes {
+            headers.push("MAC with sin(nπx/L)");
+        }
+        let mut table = Table::new(headers);
         for row in rows {
-            table.push([
+            let mut cells = vec![
                 row.mode.to_string(),
                 sig(row.predicted_hz),
                 row.measured_hz.map_or("–".to_string(), sig),
@@ -378,7 +407,14 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
                 pct(Some(row.predicted_zeta)),
                 pct(row.required_zeta),
                 row.verdict.to_string(),
-            ]);
+            ];
+            if shapes {
+                cells.push(
+                    row.taut_shape_mac
+                        .map_or("–".to_string(), |m| format!("{m:.3}")),
+                );
+            }
+            table.push(cells);
         }
         table.write(out)?;
     }
@@ -389,8 +425,8 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
 }
 
 /// A design as the acceptance check takes it: its cable modes at the nominal tension (Hz,
-/// ζ), its target modes and its required ζ.
-type Design = (Vec<PredictedMode>, Vec<usize>, Option<f64>);
+/// ζ), its target modes, its required ζ, and the chord length (m).
+type Design = (Vec<PredictedMode>, Vec<usize>, Option<f64>, f64);
 
 /// The [`Design`] of a result of `run` (one device or a list; one cable).
 fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
@@ -429,7 +465,12 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
             })
             .collect();
         let targets = cable_modes(&case.objective.modes).collect();
-        return Ok((design, targets, case.requirement.map(|r| r.zeta)));
+        return Ok((
+            design,
+            targets,
+            case.requirement.map(|r| r.zeta),
+            cable.length_m,
+        ));
     }
     let entries = super::spec::read_result(&text, &file)?;
     one_cable(entries.len())?;
@@ -452,7 +493,18 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
         )));
     }
     let targets = cable_modes(&doc.objective.modes).collect();
-    Ok((design, targets, doc.requirement.as_ref().map(|r| r.zeta)))
+    let length_m = super::spec::entry(doc, &format!("--against {file}"))?
+        .case
+        .file
+        .cable
+        .physical()
+        .map_or(f64::NAN, |c| c.length_m);
+    Ok((
+        design,
+        targets,
+        doc.requirement.as_ref().map(|r| r.zeta),
+        length_m,
+    ))
 }
 
 /// Significant digits, as the reports print them.

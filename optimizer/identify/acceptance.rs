@@ -3,7 +3,7 @@
 //! (Sc ≥ 10, §7) beside the design's prediction.
 
 /// A measured mode as the check reads it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MeasuredMode {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -11,6 +11,8 @@ pub struct MeasuredMode {
     pub zeta: f64,
     /// Its standard error (or scatter).
     pub zeta_std: f64,
+    /// Its shape over the channels (SSI), empty for one channel.
+    pub shape: Vec<f64>,
 }
 
 impl From<&super::decay::IdentifiedMode> for MeasuredMode {
@@ -19,6 +21,7 @@ impl From<&super::decay::IdentifiedMode> for MeasuredMode {
             frequency_hz: m.frequency_hz,
             zeta: m.zeta,
             zeta_std: m.zeta_std,
+            shape: Vec::new(),
         }
     }
 }
@@ -29,6 +32,7 @@ impl From<&super::ssi::SsiMode> for MeasuredMode {
             frequency_hz: m.frequency_hz,
             zeta: m.zeta,
             zeta_std: m.zeta_std,
+            shape: m.shape.clone(),
         }
     }
 }
@@ -63,6 +67,35 @@ pub struct AcceptanceRow {
     pub required_zeta: Option<f64>,
     /// `meets`, `misses` or `not measured`.
     pub verdict: &'static str,
+    /// MAC of the measured shape with the taut string's mode, sin(nπx/L), at the channels'
+    /// positions: a check that the frequency matched the right mode (SSI on two or more
+    /// channels whose names carry their positions, `a_2.01m`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub taut_shape_mac: Option<f64>,
+}
+
+/// Where the channels are: their positions along the chord and the chord's length, m.
+#[derive(Clone, Copy, Debug)]
+pub struct ChannelPlaces<'a> {
+    /// One per shape entry.
+    pub positions_m: &'a [f64],
+    /// L.
+    pub length_m: f64,
+}
+
+/// MAC of `shape` with sin(nπx/L) at the channels.
+fn taut_mac(shape: &[f64], n: usize, at: &ChannelPlaces) -> Option<f64> {
+    if shape.len() < 2 || shape.len() != at.positions_m.len() {
+        return None;
+    }
+    let model: Vec<f64> = at
+        .positions_m
+        .iter()
+        .map(|x| (n as f64 * std::f64::consts::PI * x / at.length_m).sin())
+        .collect();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let (pm, pp, mm) = (dot(shape, &model), dot(shape, shape), dot(&model, &model));
+    (pp > 0.0 && mm > 0.0).then(|| pm * pm / (pp * mm))
 }
 
 /// A measured mode matches a predicted one within this relative frequency difference.
@@ -77,6 +110,7 @@ pub fn check(
     design: &[PredictedMode],
     targets: &[usize],
     required: Option<f64>,
+    places: Option<ChannelPlaces>,
 ) -> Vec<AcceptanceRow> {
     let predicted: Vec<&PredictedMode> = targets
         .iter()
@@ -120,6 +154,9 @@ pub fn check(
                 measured_zeta_std: m.map(|m| m.zeta_std),
                 required_zeta: required,
                 verdict,
+                taut_shape_mac: m
+                    .zip(places.as_ref())
+                    .and_then(|(m, at)| taut_mac(&m.shape, p.number, at)),
             }
         })
         .collect()
@@ -134,6 +171,7 @@ mod tests {
             frequency_hz: f,
             zeta,
             zeta_std: 0.0001,
+            shape: Vec::new(),
         }
     }
 
@@ -167,13 +205,42 @@ mod tests {
             &design,
             &[1, 2, 3],
             Some(0.0062),
+            None,
         );
         let verdicts: Vec<&str> = rows.iter().map(|r| r.verdict).collect();
         assert_eq!(verdicts, vec!["meets", "misses", "not measured"]);
         assert_eq!(rows[0].measured_hz, Some(1.10));
         assert_eq!(rows[1].measured_zeta, Some(0.004));
         // Without a requirement, a measured mode meets it.
-        let rows = check(&[measured(1.13, 0.001)], &design, &[1], None);
+        let rows = check(&[measured(1.13, 0.001)], &design, &[1], None, None);
         assert_eq!(rows[0].verdict, "meets");
+        assert_eq!(rows[0].taut_shape_mac, None);
+        // With the channels' places, the shape checks the match: mode 1's shape at 0.2, 0.5,
+        // 0.8 L is mode 1's (MAC 1), not mode 2's.
+        let places = ChannelPlaces {
+            positions_m: &[20.0, 50.0, 80.0],
+            length_m: 100.0,
+        };
+        let sin = |n: f64| -> Vec<f64> {
+            places
+                .positions_m
+                .iter()
+                .map(|x| (n * std::f64::consts::PI * x / 100.0).sin())
+                .collect()
+        };
+        let with_shape = |f: f64, n: f64| MeasuredMode {
+            shape: sin(n),
+            ..measured(f, 0.01)
+        };
+        let rows = check(
+            &[with_shape(1.13, 1.0), with_shape(2.26, 1.0)],
+            &design,
+            &[1, 2],
+            None,
+            Some(places),
+        );
+        assert!((rows[0].taut_shape_mac.unwrap() - 1.0).abs() < 1e-12);
+        // sin(2πx/L) at 0.2, 0.5, 0.8 L is (0.951, 0, −0.951), orthogonal to mode 1's.
+        assert!(rows[1].taut_shape_mac.unwrap() < 1e-12);
     }
 }

@@ -57,6 +57,14 @@ pub fn read_csv(text: &str, sample_hz: Option<f64>) -> Result<Record, String> {
     })
 }
 
+/// The position along the chord a channel's name carries, m: a last `_` followed by a number
+/// and `m` (`a_2.01m` → 2.01); None otherwise.
+pub fn channel_position_m(name: &str) -> Option<f64> {
+    let (_, tail) = name.rsplit_once('_')?;
+    let x: f64 = tail.strip_suffix('m')?.parse().ok()?;
+    (x.is_finite() && x >= 0.0).then_some(x)
+}
+
 /// A CSV file's numbers by column, as [`read_table`] reads them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
@@ -204,5 +212,15 @@ mod tests {
         refused("time_s,a,a\n0,1,2\n", None, "named twice");
         refused("time_s,a\n0,1\n0.01,2\n", Some(100.0), "--sampling-hz");
         refused("", None, "empty");
+    }
+
+    #[test]
+    fn a_channel_name_carries_its_position() {
+        assert_eq!(channel_position_m("a_2.01m"), Some(2.01));
+        assert_eq!(channel_position_m("acc_left_0.5m"), Some(0.5));
+        assert_eq!(channel_position_m("midspan_m"), None);
+        assert_eq!(channel_position_m("a_2.01"), None);
+        assert_eq!(channel_position_m("a_-1m"), None);
+        assert_eq!(channel_position_m("a_infm"), None);
     }
 }
