@@ -256,17 +256,7 @@ pub(super) fn amplitude(
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            // The first amplitude where the element moves beyond the fitted motion.
-            let beyond = fitted.and_then(|f| {
-                points
-                    .iter()
-                    .find(|p| {
-                        ok(p.status)
-                            && (p.stroke_m * p.omega_rad_s > f.max_velocity_m_s
-                                || p.stroke_m > f.max_stroke_m)
-                    })
-                    .map(|p| p.amplitude_m)
-            });
+            let beyond = fitted.and_then(|f| first_beyond(&points, f));
             let curve = AmplitudeCurve {
                 scenario: s,
                 tension_factor: ctx.scens[s].factor,
@@ -335,6 +325,18 @@ pub(super) fn amplitude(
         extrapolates_from_m,
         curves: out_curves,
     }
+}
+
+/// The first amplitude at which the element moves faster or further than the motion `f` it
+/// was fitted to.
+fn first_beyond(points: &[AmplitudePoint], f: crate::case::FittedMotion) -> Option<f64> {
+    points
+        .iter()
+        .find(|p| {
+            ok(p.status)
+                && (p.stroke_m * p.omega_rad_s > f.max_velocity_m_s || p.stroke_m > f.max_stroke_m)
+        })
+        .map(|p| p.amplitude_m)
 }
 
 /// The pieces of the amplitude study every current shares.
