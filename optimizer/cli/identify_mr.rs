@@ -25,34 +25,20 @@ pub fn run(a: &IdentifyMrArgs, out: &mut dyn Write) -> Result<ExitCode, CliError
             path,
             a.current_a.get(k).copied(),
             a.velocity_cutoff_hz,
+            false,
         )?);
     }
     let single = (a.current_a.len() == 1).then(|| a.current_a[0]);
+    // A held-out file without its current, beside files of several, is ambiguous.
+    let ambiguous = single.is_none() && a.current_a.len() > 1;
     let mut holdout = Vec::new();
     for path in &a.holdout {
-        // A file without its current, beside files of several, is ambiguous (an unreadable
-        // file is left to `read` to report).
-        let unlabelled = crate::case::read_input(path).is_ok_and(|text| {
-            !text
-                .lines()
-                .next()
-                .unwrap_or("")
-                .split(',')
-                .any(|c| c.trim() == "current_a")
-        });
-        if single.is_none() && a.current_a.len() > 1 && unlabelled {
-            return Err(CliError::Input(format!(
-                "--holdout {}: no current_a column, and {} --current-a values: give the file its column",
-                path.display(),
-                a.current_a.len()
-            )));
-        }
-        holdout.extend(
-            read(path, single, a.velocity_cutoff_hz).map_err(|e| match e {
+        holdout.extend(read(path, single, a.velocity_cutoff_hz, ambiguous).map_err(
+            |e| match e {
                 CliError::Input(m) => CliError::Input(format!("--holdout: {m}")),
                 other => other,
-            })?,
-        );
+            },
+        )?);
     }
     let request = FitRequest {
         model: match a.model {
@@ -85,15 +71,29 @@ pub fn run(a: &IdentifyMrArgs, out: &mut dyn Write) -> Result<ExitCode, CliError
     Ok(ExitCode::SUCCESS)
 }
 
-/// One file's records, bad input naming the file.
+/// One file's records, bad input naming the file; `needs_column`: a file without a
+/// current_a column is refused (its current would be a guess).
 fn read(
     path: &std::path::Path,
     current_a: Option<f64>,
     cutoff: Option<f64>,
+    needs_column: bool,
 ) -> Result<Vec<TestRecord>, CliError> {
     let file = path.display().to_string();
     let text = crate::case::read_input(path)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
+    let labelled = || {
+        text.lines()
+            .next()
+            .unwrap_or("")
+            .split(',')
+            .any(|c| c.trim() == "current_a")
+    };
+    if needs_column && !labelled() {
+        return Err(CliError::Input(format!(
+            "{file}: no current_a column, and several --current-a values: give the file its column"
+        )));
+    }
     let name = path
         .file_name()
         .map_or(file.clone(), |n| n.to_string_lossy().into_owned());

@@ -163,6 +163,16 @@ fn groups(records: &[TestRecord]) -> (Vec<f64>, Vec<usize>) {
     (currents, index)
 }
 
+/// The records of current `g` (`group[i]`: record i's current index).
+fn of_current<'a>(records: &'a [TestRecord], group: &[usize], g: usize) -> Vec<&'a TestRecord> {
+    records
+        .iter()
+        .zip(group)
+        .filter(|(_, k)| **k == g)
+        .map(|(r, _)| r)
+        .collect()
+}
+
 /// Fits `request.model` to `records` and predicts `holdout` with it.
 pub fn fit(
     records: &[TestRecord],
@@ -380,12 +390,7 @@ fn fit_bingham(
     let mut per_current = Vec::new();
     let mut warnings = Vec::new();
     for (g, &current) in currents.iter().enumerate() {
-        let mine: Vec<&TestRecord> = records
-            .iter()
-            .zip(group)
-            .filter(|(_, k)| **k == g)
-            .map(|(r, _)| r)
-            .collect();
+        let mine = of_current(records, group, g);
         let f =
             bingham::fit(&mine, request.sliding_above).map_err(|e| format!("{current} A: {e}"))?;
         if f.c0 < 0.0 || f.yield_force < 0.0 {
@@ -489,12 +494,7 @@ fn starts(
     let mut own = Vec::new();
     let mut force_scale: f64 = 0.0;
     for (g, current) in currents.iter().enumerate() {
-        let mine: Vec<&TestRecord> = records
-            .iter()
-            .zip(group)
-            .filter(|(_, k)| **k == g)
-            .map(|(r, _)| r)
-            .collect();
+        let mine = of_current(records, group, g);
         let b = bingham::fit(&mine, SLIDING_ABOVE).map_err(|e| format!("{current} A: {e}"))?;
         let peak_v = mine
             .iter()
