@@ -10,6 +10,7 @@ pub mod forced;
 pub mod galerkin;
 pub mod limits;
 pub mod math;
+pub mod modal_cable;
 pub mod mr;
 pub mod network;
 pub mod objective;

@@ -1,5 +1,5 @@
 //! The Galerkin basis of the string (taut or sagging) that the time domain
-//! ([`crate::simulate::model`]) and the independent eigen-solver ([`super::galerkin`]) share:
+//! ([`super::modal_cable`]) and the independent eigen-solver ([`super::galerkin`]) share:
 //! N sines sin(kπξ), the static deflection shapes of point forces (the triangle
 //! t_a(ξ) = min(ξ, a)·(1 − max(ξ, a))) and the sag term's (the parabola ξ(1 − ξ)/2), each
 //! static shape orthogonalised against the sines in closed form. Its Gram and stiffness

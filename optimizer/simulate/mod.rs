@@ -10,7 +10,6 @@ pub mod control;
 pub mod integrate;
 pub mod lqg;
 pub mod metrics;
-pub mod model;
 pub mod plan;
 pub mod system;
 
@@ -24,7 +23,7 @@ use crate::design::{Design, nominal_scenario, scenarios};
 use crate::model::mr::MrModel;
 use crate::roots::solve_modes;
 use integrate::{Tolerance, integrate};
-use model::CableTd;
+use crate::model::modal_cable::CableTd;
 use nalgebra::{Complex, DMatrix, DVector};
 use system::{Element, Load, Mount, Plant, Signal, StateIndex};
 

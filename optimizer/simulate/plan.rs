@@ -613,7 +613,7 @@ fn loading(
     let at = a.load_position_m.map(xi).transpose()?;
     if let Some(x) = at {
         let apart = (x - design.position).abs();
-        if apart > 0.0 && apart < super::model::MERGE_APART {
+        if apart > 0.0 && apart < crate::model::modal_cable::MERGE_APART {
             notes.push(format!(
                 "--load-position-m {} m is {:.3e} m from the device: the load is applied at the device",
                 a.load_position_m.unwrap_or_default(),

@@ -1,4 +1,4 @@
-//! The cable with its device in the time domain: the modal cable of [`super::model`], a TMD
+//! The cable with its device in the time domain: the modal cable of [`crate::model::modal_cable`], a TMD
 //! mass on its spring or an element to ground, the MR element as a force law
 //! ([`crate::model::mr`]) and the excitation, as one first-order system with the work
 //! integrals that make the energy balance checkable.
@@ -7,7 +7,7 @@
 //! controller's states, and the work done by the load, on the element and by the cable's own
 //! damping.
 
-use super::model::CableTd;
+use crate::model::modal_cable::CableTd;
 use crate::model::mr::{MrElement, MrModel};
 use nalgebra::DMatrix;
 

@@ -1,4 +1,5 @@
-//! The control-oriented Galerkin model of the cable in the time domain (docs/model.md §12;
+//! The cable in modal coordinates: the Galerkin model the time domain and the periodic
+//! orbits of the amplitude study share (docs/model.md §12;
 //! dissertation §3.2, Johnson et al. 2003).
 //!
 //! v(ξ, t) = Σ q_j·φ_j(ξ) with N sines sin(jπξ), the static-deflection shape of each point
