@@ -13,6 +13,8 @@
 //! roots, the element's stiffness K_eq iterated in an outer loop, and the answer checked
 //! against the verified root finder's mode n.
 
+pub mod periodic;
+
 use crate::model::characteristic::{CableModel, Closed};
 use crate::model::complex::Complex;
 use crate::model::device::Device;

@@ -1,0 +1,858 @@
+//! Damping against amplitude from the nonlinear model itself (docs/model.md §11.4): the
+//! nonlinear mode by harmonic balance.
+//!
+//! The first harmonic ([`super::fixed_point`]) replaces the element by the dashpot its force's
+//! first harmonic gives on a sinusoidal stroke. A friction force is a square wave: its odd
+//! harmonics drive the cable's higher modes (3ω1 ≈ ω3 on a taut string), the stroke is not
+//! the linear mode's, and the damping the first harmonic predicts is not the model's.
+//!
+//! Here the damping at amplitude A is that of the **damped nonlinear mode** (Laxalde &
+//! Thouverez 2009, *J. Sound Vib.* 322): the motion q(t) = e^{−σt}·p(ωt) with p periodic,
+//! every harmonic k of p evolving as e^{s_k t}, s_k = −σ + ikω, the element's nonlinear force
+//! evaluated on p at its amplitude (the decay is slow over one cycle). For a linear element
+//! this is exactly the mode's eigenvalue s = −σ + iω; and a free decay through A shows it as
+//! its energy loss per cycle, ln(E_k/E_{k+1}) = 4πσ/ω, which is the definition the time
+//! domain reads ([`crate::simulate::metrics::energy_decay`]):
+//!
+//! ```text
+//! ζ(A) = σ / √(σ² + ω²)
+//! ```
+//!
+//! The cable is the time domain's modal model ([`CableTd`]: sines and the static shape of the
+//! device's force, mass-normalised, mass-proportional damping a). The element acts at one
+//! point, so the balance condenses onto its stroke r(t) = Σ_k Re(c_k·e^{ikωt}) over the odd
+//! harmonics k (the element's force is odd, the half-wave antisymmetric orbit is sought): per
+//! harmonic, the linear part gives r_k = −R(s_k)·f_k with the exact receptance of the model,
+//!
+//! ```text
+//! grounded:  R = G,   G(s) = Σ_j ψ_j² / (ω_j² + s² + a·s)
+//! TMD:       R = Q / (1 + K·Q),   Q = G + 1/(M·s²)
+//! ```
+//!
+//! and f_k the element's force harmonic: its dashpot C·s_k·c_k exactly, its friction by
+//! alternating frequency–time (the slider's steady state on the sampled stroke, the force
+//! transformed back). The unknowns are ω, σ and c_3, c_5, …; c_1 = X is the parameter and real
+//! (the phase); Newton's method with a difference Jacobian and Broyden's updates solves them.
+//! The antinode amplitude A and the mean energy follow from the modal responses.
+
+use crate::model::complex::Complex;
+use crate::model::modal_cable::CableTd;
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::TAU;
+
+/// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).
+pub const HARMONICS: usize = 8;
+/// Samples of the period the force is computed on (a multiple of 4).
+pub const SAMPLES: usize = 256;
+/// Points along the span the antinode is looked for on.
+const ANTINODE_POINTS: usize = 200;
+/// Newton iterations at most.
+const MAX_ITERATIONS: usize = 40;
+/// The residual (relative to the stroke) a solution must reach.
+const TOLERANCE: f64 = 1e-9;
+
+/// The element as the orbit sees it: its force on the stroke r, r′.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Law {
+    /// F = C·ṙ.
+    Viscous {
+        /// C, N·s/m.
+        coef: f64,
+    },
+    /// Bingham's element with the time domain's slider (docs/model.md §12): F = C0·ṙ + F_ref·z
+    /// with dz/dr = (1 − (z/ρ)²)/δ while |z| grows and 1/δ while it falls; ρ = F_y/F_ref.
+    Slider {
+        /// C0, N·s/m.
+        c0: f64,
+        /// F_ref, N: the slider's force at z = 1.
+        reference_yield_n: f64,
+        /// ρ = F_y/F_ref (0: no friction).
+        ratio: f64,
+        /// δ, m: the pre-yield displacement at F_ref.
+        pre_yield_m: f64,
+    },
+}
+
+impl Law {
+    /// Whether the law is linear (the orbit is the linear mode).
+    pub fn is_linear(&self) -> bool {
+        match *self {
+            Law::Viscous { .. } => true,
+            Law::Slider {
+                ratio,
+                reference_yield_n,
+                ..
+            } => !(ratio > 0.0 && reference_yield_n > 0.0),
+        }
+    }
+}
+
+/// The linear part: the cable's modal model at the device and a TMD's mass and spring.
+#[derive(Clone, Debug)]
+pub struct Linear {
+    /// ω_j, rad/s.
+    omega: Vec<f64>,
+    /// ψ_j at the device.
+    psi: Vec<f64>,
+    /// The cable's mass-proportional damping a, 1/s.
+    damping_rate: f64,
+    /// A TMD's (mass kg, spring N/m); None: the element is grounded.
+    tmd: Option<(f64, f64)>,
+    /// ψ_j at the points the antinode is looked for on.
+    shapes: Vec<Vec<f64>>,
+}
+
+impl Linear {
+    /// The linear part of a device at ξ = `position` on `cable`, with the cable's damping
+    /// rate a (1/s) and a TMD's (mass, spring).
+    pub fn new(cable: &CableTd, position: f64, damping_rate: f64, tmd: Option<(f64, f64)>) -> Self {
+        let shapes = (1..ANTINODE_POINTS)
+            .map(|i| cable.at(i as f64 / ANTINODE_POINTS as f64))
+            .collect();
+        Self {
+            omega: cable.omega.clone(),
+            psi: cable.at(position),
+            damping_rate,
+            tmd,
+            shapes,
+        }
+    }
+
+    /// 1/D_j(s) = 1/(ω_j² + s² + a·s) per modal coordinate.
+    fn modal(&self, s: Complex<f64>) -> impl Iterator<Item = Complex<f64>> + '_ {
+        let s2 = s * s + s.scale(self.damping_rate);
+        self.omega.iter().map(move |&wj| (s2 + wj * wj).recip())
+    }
+
+    /// The stroke's receptance R(s): r = −R·f for an element force f·e^{st}.
+    fn receptance(&self, s: Complex<f64>) -> Complex<f64> {
+        let g = self
+            .modal(s)
+            .zip(&self.psi)
+            .fold(Complex::zero(), |acc, (d, &p)| acc + d.scale(p * p));
+        match self.tmd {
+            None => g,
+            Some((mass, spring)) => {
+                let q = g + (s * s).scale(mass).recip();
+                q / (Complex::one() + q.scale(spring))
+            }
+        }
+    }
+
+    /// The modal responses η_j = −ψ_j·P/D_j(s) to a device force P·e^{st} on the cable.
+    fn response(&self, s: Complex<f64>, force: Complex<f64>) -> Vec<Complex<f64>> {
+        self.modal(s)
+            .zip(&self.psi)
+            .map(|(d, &p)| -(force * d).scale(p))
+            .collect()
+    }
+
+    /// The largest |Σ_j ψ_j(x)·η_j| along the span, and the grid point where it is.
+    fn antinode(&self, eta: &[Complex<f64>]) -> (f64, usize) {
+        self.shapes
+            .iter()
+            .enumerate()
+            .map(|(i, psi)| {
+                let v = psi
+                    .iter()
+                    .zip(eta)
+                    .fold(Complex::zero(), |acc, (a, b)| acc + b.scale(*a));
+                (v.abs(), i)
+            })
+            .fold((0.0, 0), |m, v| if v.0 > m.0 { v } else { m })
+    }
+
+    /// The force the device puts on the cable (positive against it), per harmonic, from the
+    /// stroke's c_k and the element's f_k: f_k, or K·c_k + f_k beside a TMD's spring.
+    fn device_force(&self, c: Complex<f64>, f: Complex<f64>) -> Complex<f64> {
+        match self.tmd {
+            None => f,
+            Some((_, spring)) => c.scale(spring) + f,
+        }
+    }
+}
+
+/// Where Newton starts (a neighbouring orbit, or the first harmonic's fixed point).
+#[derive(Clone, Debug)]
+pub struct Guess {
+    /// ω, rad/s.
+    pub omega: f64,
+    /// σ, 1/s.
+    pub sigma: f64,
+    /// c_3, c_5, … over the stroke's c_1 (empty: zeros).
+    pub harmonics: Vec<Complex<f64>>,
+}
+
+/// The guess a mode of frequency ω (rad/s) and damping ζ gives.
+pub fn guess_from(omega: f64, zeta: f64) -> Guess {
+    let z = zeta.clamp(0.0, 0.9);
+    Guess {
+        omega,
+        sigma: z * omega / (1.0 - z * z).sqrt(),
+        harmonics: Vec::new(),
+    }
+}
+
+/// One orbit of the damped nonlinear mode.
+#[derive(Clone, Debug)]
+pub struct Orbit {
+    /// The stroke's first harmonic X, m.
+    pub stroke_m: f64,
+    /// ω, rad/s.
+    pub omega_rad_s: f64,
+    /// σ, 1/s: the decay rate of the amplitude.
+    pub sigma: f64,
+    /// ζ = σ/√(σ² + ω²) (the element's, and the cable's own where its a is set).
+    pub zeta: f64,
+    /// The cable's antinode amplitude: the largest first-harmonic displacement along the
+    /// span, m.
+    pub amplitude_m: f64,
+    /// Where the antinode is on the span grid (its index).
+    antinode_index: usize,
+    /// The mean mechanical energy over the cycle (cable, mass, spring), J.
+    pub energy_j: f64,
+    /// The largest stroke over the cycle, m.
+    pub peak_stroke_m: f64,
+    /// The largest element force over the cycle, N.
+    pub peak_force_n: f64,
+    /// The slider's largest |z|/ρ over the cycle (near 1: it slides at its limit).
+    pub slip: f64,
+    /// The guess the next orbit along a continuation starts from.
+    pub next: Guess,
+}
+
+/// The sampled period: cos and sin of kθ_i for the odd harmonics over the first half.
+struct Aft {
+    half: usize,
+    /// [m·half + i]: cos((2m+1)·θ_i), θ_i = 2πi/SAMPLES.
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+}
+
+impl Aft {
+    fn new() -> Self {
+        let half = SAMPLES / 2;
+        let mut cos = Vec::with_capacity(HARMONICS * half);
+        let mut sin = Vec::with_capacity(HARMONICS * half);
+        for m in 0..HARMONICS {
+            let k = (2 * m + 1) as f64;
+            for i in 0..half {
+                let th = TAU * i as f64 / SAMPLES as f64;
+                cos.push((k * th).cos());
+                sin.push((k * th).sin());
+            }
+        }
+        Self { half, cos, sin }
+    }
+}
+
+static AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
+
+/// One step of the slider's state z over a stroke increment dr (exact for the law of
+/// [`Law::Slider`] along a monotone stroke), `t` = tanh(|dr|/(ρδ)): the new z and dz_new/dz.
+/// Growing from q = z/ρ ≥ 0 (in the direction of motion), q′ = tanh(atanh q + |dr|/(ρδ)) =
+/// (q + t)/(1 + q·t) by the addition formula, dq′/dq = (1 − t²)/(1 + q·t)²; falling, z moves
+/// by dr/δ until it crosses 0 and grows from there.
+fn slide(z: f64, dr: f64, t: f64, rho: f64, delta: f64) -> (f64, f64) {
+    if dr == 0.0 {
+        return (z, 1.0);
+    }
+    let s = dr.signum();
+    let q = s * z / rho;
+    if q < 0.0 {
+        let d = dr.abs() / (delta * rho);
+        if q + d <= 0.0 {
+            return (z + dr / delta, 1.0);
+        }
+        let q1 = (q + d).tanh();
+        return (s * rho * q1, 1.0 - q1 * q1);
+    }
+    let den = 1.0 + q * t;
+    (s * rho * (q + t) / den, (1.0 - t * t) / (den * den))
+}
+
+/// The element's force harmonics f_1, f_3, … on the stroke with harmonics `c` (at s_k), the
+/// slider in its periodic state; and (peak stroke, peak force, slip) over the sampled cycle.
+fn force_harmonics(
+    law: &Law,
+    c: &[Complex<f64>],
+    omega: f64,
+    sigma: f64,
+) -> (Vec<Complex<f64>>, [f64; 3]) {
+    let aft = AFT.get_or_init(Aft::new);
+    let half = aft.half;
+    let mut r = vec![0.0; half + 1];
+    let mut dr = vec![0.0; half];
+    for (m, ck) in c.iter().enumerate() {
+        let k = (2 * m + 1) as f64 * omega;
+        let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
+        for i in 0..half {
+            r[i] += ck.re * cs[i] - ck.im * sn[i];
+            dr[i] -= k * (ck.re * sn[i] + ck.im * cs[i]);
+        }
+    }
+    r[half] = -r[0];
+    let (coef, friction) = match *law {
+        Law::Viscous { coef } => (coef, None),
+        Law::Slider {
+            c0,
+            reference_yield_n,
+            ratio,
+            pre_yield_m,
+        } => (
+            c0,
+            (ratio > 0.0 && reference_yield_n > 0.0).then_some((
+                reference_yield_n,
+                ratio,
+                pre_yield_m,
+            )),
+        ),
+    };
+    let mut out: Vec<Complex<f64>> = c
+        .iter()
+        .enumerate()
+        .map(|(m, ck)| *ck * Complex::new(-sigma, (2 * m + 1) as f64 * omega).scale(coef))
+        .collect();
+    let mut f: Vec<f64> = dr.iter().map(|v| coef * v).collect();
+    let mut slip = 0.0f64;
+    if let Some((fref, rho, delta)) = friction {
+        let z = periodic_slider(&r, rho, delta);
+        let scale = 4.0 / SAMPLES as f64;
+        for (m, o) in out.iter_mut().enumerate() {
+            let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
+            let (mut a, mut b) = (0.0, 0.0);
+            for i in 0..half {
+                a += z[i] * cs[i];
+                b += z[i] * sn[i];
+            }
+            *o += Complex::new(a * scale * fref, -b * scale * fref);
+        }
+        for i in 0..half {
+            f[i] += fref * z[i];
+            slip = slip.max(z[i].abs() / rho);
+        }
+    }
+    let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let peak_f = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (out, [peak_r, peak_f, slip])
+}
+
+/// The slider's z at the samples of the first half period, in the half-wave antisymmetric
+/// steady state z(θ + π) = −z(θ): Newton on z0 ↦ z(π; z0) + z0 (monotone, slope ≥ 1).
+fn periodic_slider(r: &[f64], rho: f64, delta: f64) -> Vec<f64> {
+    let half = r.len() - 1;
+    let t: Vec<f64> = (0..half)
+        .map(|i| ((r[i + 1] - r[i]).abs() / (rho * delta)).tanh())
+        .collect();
+    let march = |z0: f64, out: Option<&mut Vec<f64>>| -> (f64, f64) {
+        let (mut z, mut dz) = (z0, 1.0);
+        let mut keep = out;
+        for i in 0..half {
+            if let Some(o) = keep.as_deref_mut() {
+                o.push(z);
+            }
+            let (zn, d) = slide(z, r[i + 1] - r[i], t[i], rho, delta);
+            z = zn;
+            dz *= d;
+        }
+        (z, dz)
+    };
+    let (mut lo, mut hi) = (-rho, rho);
+    let mut z0 = 0.0;
+    for _ in 0..60 {
+        let (end, d) = march(z0, None);
+        let g = end + z0;
+        if g.abs() <= 1e-12 * rho {
+            break;
+        }
+        if g > 0.0 {
+            hi = z0;
+        } else {
+            lo = z0;
+        }
+        let step = g / (d + 1.0);
+        let next = z0 - step;
+        z0 = if next >= lo && next <= hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+        if hi - lo <= 1e-13 * rho || step.abs() <= 1e-13 * rho {
+            break;
+        }
+    }
+    let mut z = Vec::with_capacity(half);
+    march(z0, Some(&mut z));
+    z
+}
+
+/// What fixes the orbit's size.
+#[derive(Clone, Copy, Debug)]
+enum Size {
+    /// The stroke's first harmonic X, m.
+    Stroke(f64),
+    /// The cable's first-harmonic amplitude |v_1| at the point `at` of the span grid, m;
+    /// X (over `stroke_scale`) is then unknown.
+    Amplitude {
+        amplitude_m: f64,
+        at: usize,
+        stroke_scale: f64,
+    },
+}
+
+/// The unknowns: p = (ω/ω_g, σ/ω_g, Re c_3/X, Im c_3/X, … [, ln(X/X_g)]) over `harmonics`
+/// odd harmonics.
+struct Problem<'a> {
+    linear: &'a Linear,
+    law: &'a Law,
+    size: Size,
+    omega_scale: f64,
+    harmonics: usize,
+}
+
+impl Problem<'_> {
+    fn unknowns(&self) -> usize {
+        2 * self.harmonics + usize::from(matches!(self.size, Size::Amplitude { .. }))
+    }
+
+    fn stroke(&self, p: &[f64]) -> f64 {
+        match self.size {
+            Size::Stroke(x) => x,
+            Size::Amplitude { stroke_scale, .. } => stroke_scale * p[2 * self.harmonics].exp(),
+        }
+    }
+
+    fn harmonics(&self, p: &[f64]) -> Vec<Complex<f64>> {
+        let x = self.stroke(p);
+        let mut c = vec![Complex::real(x)];
+        for m in 1..self.harmonics {
+            c.push(Complex::new(p[2 * m], p[2 * m + 1]).scale(x));
+        }
+        c
+    }
+
+    fn residual(&self, p: &[f64]) -> Vec<f64> {
+        let (omega, sigma) = (p[0] * self.omega_scale, p[1] * self.omega_scale);
+        let c = self.harmonics(p);
+        let x = c[0].re;
+        let (f, _) = force_harmonics(self.law, &c, omega, sigma);
+        let mut e = Vec::with_capacity(self.unknowns());
+        for m in 0..self.harmonics {
+            let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
+            let v = (c[m] + self.linear.receptance(s) * f[m]).scale(1.0 / x);
+            e.push(v.re);
+            e.push(v.im);
+        }
+        if let Size::Amplitude {
+            amplitude_m, at, ..
+        } = self.size
+        {
+            let s = Complex::new(-sigma, omega);
+            let eta = self
+                .linear
+                .response(s, self.linear.device_force(c[0], f[0]));
+            let v = self.linear.shapes[at]
+                .iter()
+                .zip(&eta)
+                .fold(Complex::zero(), |acc, (a, b)| acc + b.scale(*a));
+            e.push(v.abs() / amplitude_m - 1.0);
+        }
+        e
+    }
+
+    /// p from a guess at stroke X.
+    fn start(&self, guess: &Guess) -> Vec<f64> {
+        let mut p = vec![0.0; self.unknowns()];
+        p[0] = guess.omega / self.omega_scale;
+        p[1] = guess.sigma / self.omega_scale;
+        for (m, h) in guess.harmonics.iter().take(self.harmonics - 1).enumerate() {
+            p[2 * (m + 1)] = h.re;
+            p[2 * (m + 1) + 1] = h.im;
+        }
+        p
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The orbit with stroke first harmonic `stroke_m` (m), from `guess`. None where Newton does
+/// not converge, or converges to an orbit without a positive frequency.
+pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option<Orbit> {
+    if !(stroke_m > 0.0 && stroke_m.is_finite() && guess.omega > 0.0) {
+        return None;
+    }
+    let mut g = guess.clone();
+    // The first harmonic alone first (well conditioned), then every harmonic from it.
+    for harmonics in [1, HARMONICS] {
+        let prob = Problem {
+            linear,
+            law,
+            size: Size::Stroke(stroke_m),
+            omega_scale: guess.omega,
+            harmonics,
+        };
+        let p = solve(&prob, prob.start(&g))?;
+        let o = finish(&prob, &p)?;
+        if harmonics == HARMONICS {
+            return Some(o);
+        }
+        g.omega = o.omega_rad_s;
+        g.sigma = o.sigma;
+    }
+    None
+}
+
+/// The orbit whose cable amplitude is `amplitude_m` (m) at the antinode of the first
+/// harmonic's orbit at `stroke_guess` (m), from `guess`: the first harmonic alone first, then
+/// every harmonic, X an unknown. None where Newton does not converge.
+pub fn orbit_at_amplitude(
+    linear: &Linear,
+    law: &Law,
+    amplitude_m: f64,
+    stroke_guess: f64,
+    guess: &Guess,
+) -> Option<Orbit> {
+    if !(amplitude_m > 0.0 && stroke_guess > 0.0 && guess.omega > 0.0) {
+        return None;
+    }
+    let probe = Problem {
+        linear,
+        law,
+        size: Size::Stroke(stroke_guess),
+        omega_scale: guess.omega,
+        harmonics: 1,
+    };
+    let first = finish(&probe, &probe.start(guess))?;
+    let at = first.antinode_index;
+    let mut g = guess.clone();
+    let mut lnx = 0.0;
+    // From a neighbouring orbit every harmonic at once; from a first-harmonic guess, the
+    // first harmonic alone first (well conditioned), then every harmonic from it.
+    let stages: &[usize] = if guess.harmonics.is_empty() {
+        &[1, HARMONICS]
+    } else {
+        &[HARMONICS]
+    };
+    for &harmonics in stages {
+        let prob = Problem {
+            linear,
+            law,
+            size: Size::Amplitude {
+                amplitude_m,
+                at,
+                stroke_scale: stroke_guess,
+            },
+            omega_scale: guess.omega,
+            harmonics,
+        };
+        let mut p0 = prob.start(&g);
+        p0[2 * harmonics] = lnx;
+        let p = solve(&prob, p0)?;
+        let o = finish(&prob, &p)?;
+        if harmonics == HARMONICS {
+            return Some(o);
+        }
+        lnx = p[2 * harmonics];
+        g.omega = o.omega_rad_s;
+        g.sigma = o.sigma;
+    }
+    None
+}
+
+/// Newton's method from p with a difference Jacobian, kept by Broyden's updates while the
+/// steps it gives are taken whole, rebuilt where a step must be shortened.
+fn solve(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
+    let n = p.len();
+    let mut e = prob.residual(&p);
+    let mut jac: Option<DMatrix<f64>> = None;
+    for _ in 0..MAX_ITERATIONS {
+        if norm(&e) <= TOLERANCE {
+            return Some(p);
+        }
+        let fresh = jac.is_none();
+        let j = jac.get_or_insert_with(|| difference_jacobian(prob, &p, &e));
+        let step = j.clone().lu().solve(&DVector::from_column_slice(&e))?;
+        let base = norm(&e);
+        let mut t = 1.0;
+        let mut accepted = None;
+        for _ in 0..12 {
+            let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
+            if trial[0] > 0.0 {
+                let et = prob.residual(&trial);
+                if norm(&et) < base * (1.0 - 1e-4 * t) {
+                    accepted = Some((trial, et));
+                    break;
+                }
+            }
+            t *= 0.5;
+        }
+        let Some((trial, et)) = accepted else {
+            if fresh {
+                return None;
+            }
+            jac = None;
+            continue;
+        };
+        if t < 0.25 {
+            jac = None;
+        } else if let Some(j) = jac.as_mut() {
+            let ds = DVector::from_iterator(n, trial.iter().zip(&p).map(|(a, b)| a - b));
+            let de = DVector::from_iterator(n, et.iter().zip(&e).map(|(a, b)| a - b));
+            let dd = ds.dot(&ds);
+            if dd > 0.0 {
+                let u = (&de - &*j * &ds) / dd;
+                *j += u * ds.transpose();
+            }
+        }
+        p = trial;
+        e = et;
+    }
+    (norm(&e) <= TOLERANCE).then_some(p)
+}
+
+fn difference_jacobian(prob: &Problem, p: &[f64], e: &[f64]) -> DMatrix<f64> {
+    let n = p.len();
+    let mut j = DMatrix::zeros(n, n);
+    let mut q = p.to_vec();
+    for k in 0..n {
+        let h = 1e-7 * p[k].abs().max(1e-3);
+        q[k] = p[k] + h;
+        let ek = prob.residual(&q);
+        for i in 0..n {
+            j[(i, k)] = (ek[i] - e[i]) / h;
+        }
+        q[k] = p[k];
+    }
+    j
+}
+
+/// The orbit at the solution p: its amplitude, energy and peaks.
+fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
+    let (omega, sigma) = (p[0] * prob.omega_scale, p[1] * prob.omega_scale);
+    if !(omega > 0.0 && omega.is_finite() && sigma.is_finite()) {
+        return None;
+    }
+    let lin = prob.linear;
+    let c = prob.harmonics(p);
+    let (f, [peak_r, peak_f, slip]) = force_harmonics(prob.law, &c, omega, sigma);
+    let mut energy = 0.0;
+    let mut amplitude = (0.0, 0);
+    for m in 0..prob.harmonics {
+        let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
+        let force = lin.device_force(c[m], f[m]);
+        let eta = lin.response(s, force);
+        for (eta_j, &wj) in eta.iter().zip(&lin.omega) {
+            energy += 0.25 * eta_j.norm_sqr() * (s.norm_sqr() + wj * wj);
+        }
+        if let Some((mass, spring)) = lin.tmd {
+            // y = P/(M·s²); the mass's kinetic energy and the spring's on the stroke.
+            let y = force / (s * s).scale(mass);
+            energy += 0.25 * mass * s.norm_sqr() * y.norm_sqr();
+            energy += 0.25 * spring * c[m].norm_sqr();
+        }
+        if m == 0 {
+            amplitude = lin.antinode(&eta);
+        }
+    }
+    let x = c[0].re;
+    let harmonics = c[1..].iter().map(|h| h.scale(1.0 / x)).collect();
+    Some(Orbit {
+        stroke_m: x,
+        omega_rad_s: omega,
+        sigma,
+        zeta: sigma / (omega * omega + sigma * sigma).sqrt(),
+        amplitude_m: amplitude.0,
+        antinode_index: amplitude.1,
+        energy_j: energy,
+        peak_stroke_m: peak_r,
+        peak_force_n: peak_f,
+        slip,
+        next: Guess {
+            omega,
+            sigma,
+            harmonics,
+        },
+    })
+}
+
+/// The mode with the element stuck.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stuck {
+    /// ω, rad/s.
+    pub omega_rad_s: f64,
+    /// ζ of the stuck mode (the element's dashpot C0 in parallel with the stuck spring).
+    pub zeta: f64,
+    /// Antinode amplitude per unit stroke, m/m.
+    pub amplitude_per_stroke: f64,
+}
+
+/// The mode with the slider stuck, linear: the element a spring k_e = F_ref/δ in parallel
+/// with C0, the root of 1 + R(s)·(k_e + s·C0) = 0 by Newton in s from iω (rad/s). None for a
+/// linear law or where it is not found.
+pub fn stuck(linear: &Linear, law: &Law, omega: f64) -> Option<Stuck> {
+    let Law::Slider {
+        c0,
+        reference_yield_n,
+        pre_yield_m,
+        ..
+    } = *law
+    else {
+        return None;
+    };
+    let spring = reference_yield_n / pre_yield_m;
+    let residual = |s: Complex<f64>| Complex::one() + linear.receptance(s) * (s.scale(c0) + spring);
+    // Newton from the smallest residual on a scan of 0.9–1.3 ω, slightly damped (off the
+    // bare cable's poles, where the residual is infinite; the stuck mode sits near a zero of
+    // R, between them).
+    let mut s = (0..=80)
+        .map(|i| Complex::new(-1e-3 * omega, omega * (0.9 + 0.005 * i as f64)))
+        .min_by(|a, b| residual(*a).abs().total_cmp(&residual(*b).abs()))
+        .expect("the scan is not empty");
+    for _ in 0..60 {
+        let e = residual(s);
+        if e.abs() < 1e-13 {
+            break;
+        }
+        let h = Complex::real(1e-7 * omega);
+        let slope = (residual(s + h) - e) / h;
+        let step = e / slope;
+        if !step.is_finite() {
+            return None;
+        }
+        s -= if step.abs() > 0.2 * omega {
+            step.scale(0.2 * omega / step.abs())
+        } else {
+            step
+        };
+    }
+    if !(residual(s).abs() <= 1e-9 && s.im > 0.0) {
+        return None;
+    }
+    // The cable's first harmonic under the whole stuck force per unit stroke.
+    let force = linear.device_force(Complex::one(), s.scale(c0) + spring);
+    let eta = linear.response(s, force);
+    Some(Stuck {
+        omega_rad_s: s.im,
+        zeta: -s.re / s.abs(),
+        amplitude_per_stroke: linear.antinode(&eta).0,
+    })
+}
+
+/// The exact lock-up amplitude of a friction element (m): the antinode amplitude below which
+/// the stuck element carries less than its slip force F_y = ρ·F_ref in the stuck mode near
+/// ω (rad/s): k_e·X = F_y at the stroke X = ρδ, A_lock = ρδ·(A/X)_stuck. None for a linear
+/// law or where the stuck mode is not found.
+pub fn lock_up_amplitude(linear: &Linear, law: &Law, omega: f64) -> Option<f64> {
+    let Law::Slider {
+        ratio, pre_yield_m, ..
+    } = *law
+    else {
+        return None;
+    };
+    if law.is_linear() {
+        return None;
+    }
+    let s = stuck(linear, law, omega)?;
+    Some(ratio * pre_yield_m * s.amplitude_per_stroke).filter(|a| a.is_finite() && *a > 0.0)
+}
+
+/// How a point of the nonlinear study was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The damped nonlinear mode by harmonic balance.
+    HarmonicBalance,
+    /// Below the exact lock-up amplitude: the element is stuck and adds nothing (ζ = 0).
+    Locked,
+    /// The harmonic balance found no orbit (commensurate cable modes, whose interaction
+    /// makes the motion quasi-periodic): the first harmonic's figure, labelled as such.
+    FirstHarmonic,
+}
+
+/// One amplitude of the nonlinear study: the first harmonic's point with ζ, the stroke and
+/// the frequency replaced where the nonlinear model gives them.
+#[derive(Clone, Copy, Debug)]
+pub struct StudyPoint {
+    /// The point (ζ the nonlinear mode's; 0 where locked).
+    pub point: super::AmplitudePoint,
+    /// How it was found.
+    pub method: Method,
+    /// The first harmonic's ζ at the same amplitude, the fast estimate.
+    pub first_harmonic_zeta: Option<f64>,
+}
+
+/// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
+/// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
+/// balance from the top down, each orbit from the one above it (from the first harmonic's
+/// point where none is). Returns the points and the lock-up amplitude.
+pub fn along(
+    linear: &Linear,
+    law: &Law,
+    first: &[super::AmplitudePoint],
+) -> (Vec<StudyPoint>, Option<f64>) {
+    use super::FixedPointStatus;
+    let stuck_omega = first
+        .iter()
+        .find(|p| p.omega_rad_s.is_finite() && p.omega_rad_s > 0.0)
+        .map(|p| p.omega_rad_s);
+    let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
+    let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
+    let mut out: Vec<StudyPoint> = first
+        .iter()
+        .map(|p| StudyPoint {
+            point: *p,
+            method: Method::FirstHarmonic,
+            first_harmonic_zeta: p.zeta.filter(|_| {
+                matches!(
+                    p.status,
+                    FixedPointStatus::Converged | FixedPointStatus::Locked
+                )
+            }),
+        })
+        .collect();
+    let mut previous: Option<Orbit> = None;
+    for sp in out.iter_mut().rev() {
+        let a = sp.point.amplitude_m;
+        if lock.is_some_and(|l| a < l) {
+            sp.method = Method::Locked;
+            sp.point.status = FixedPointStatus::Locked;
+            sp.point.zeta = Some(0.0);
+            sp.point.stroke_m = 0.0;
+            if let Some(s) = stuck_mode {
+                sp.point.omega_rad_s = s.omega_rad_s;
+            }
+            previous = None;
+            continue;
+        }
+        let from_first = (sp.point.omega_rad_s > 0.0 && sp.point.stroke_m > 0.0).then(|| {
+            (
+                sp.point.stroke_m,
+                guess_from(sp.point.omega_rad_s, sp.point.zeta.unwrap_or(0.0)),
+            )
+        });
+        let from_above = previous
+            .as_ref()
+            .map(|o| (o.stroke_m * a / o.amplitude_m, o.next.clone()));
+        let found = from_above
+            .into_iter()
+            .chain(from_first)
+            .find_map(|(x, g)| orbit_at_amplitude(linear, law, a, x, &g));
+        match found {
+            Some(o) => {
+                sp.method = Method::HarmonicBalance;
+                sp.point.status = FixedPointStatus::Converged;
+                sp.point.zeta = Some(o.zeta);
+                sp.point.stroke_m = o.peak_stroke_m;
+                sp.point.omega_rad_s = o.omega_rad_s;
+                previous = Some(o);
+            }
+            None => previous = None,
+        }
+    }
+    (out, lock)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,223 @@
+use super::*;
+
+/// The 93 m example cable (docs/model.md §8).
+const L: f64 = 93.0;
+const M: f64 = 114.09;
+const T: f64 = 5.017e6;
+
+fn string(position: f64, sines: usize) -> CableTd {
+    CableTd::new(L, M, T, 0.0, sines, &[position])
+}
+
+#[test]
+fn the_slider_step_is_its_law_integrated() {
+    // dz/dr = (1 − (z/ρ)²)/δ while |z| grows, 1/δ while it falls; RK4 on a fine step.
+    let (rho, delta) = (0.6, 2e-4);
+    let law = |z: f64, dr: f64| {
+        if dr * z > 0.0 {
+            (1.0 - (z / rho) * (z / rho)) / delta
+        } else {
+            1.0 / delta
+        }
+    };
+    for &(z0, dr) in &[
+        (0.3, 1e-4),
+        (-0.3, 2e-4),
+        (-0.5, 5e-4),
+        (0.59, -3e-4),
+        (0.0, -1e-4),
+    ] {
+        let (got, _) = slide(z0, dr, (dr.abs() / (rho * delta)).tanh(), rho, delta);
+        let steps = 200_000;
+        let h = dr / steps as f64;
+        let mut z: f64 = z0;
+        for _ in 0..steps {
+            // The branch is set by the sign of z·dr; RK4 within a branch.
+            let f = |z: f64| law(z, dr) * h;
+            let k1 = f(z);
+            let k2 = f(z + 0.5 * k1);
+            let k3 = f(z + 0.5 * k2);
+            let k4 = f(z + k3);
+            z += (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+        }
+        assert!(
+            (got - z).abs() < 1e-6 * rho,
+            "z0 {z0} dr {dr}: {got} vs {z}"
+        );
+    }
+}
+
+#[test]
+fn a_viscous_element_s_orbit_is_the_linear_mode() {
+    // The exact characteristic equation's mode 1 with a dashpot at 0.05 L (the root finder)
+    // against the orbit on the 60-sine modal model.
+    use crate::model::characteristic::{CableModel, Closed};
+    use crate::model::device::Device;
+    let pos = 0.05;
+    let w0 = std::f64::consts::PI / L * (T / M).sqrt();
+    let coef_nd = 0.5 / (pos * std::f64::consts::PI); // near the optimum, ζ ≈ 2.5 %
+    let coef = coef_nd * 2.0 * M * L * w0;
+    let sys = Closed::new(CableModel::Taut, Device::Viscous { coef: coef_nd }, pos);
+    let s = crate::roots::solve_modes(&sys, 1)
+        .cable(1)
+        .unwrap()
+        .s
+        .unwrap();
+    let want = -s.re / s.abs();
+    let lin = Linear::new(&string(pos, 60), pos, 0.0, None);
+    let law = Law::Viscous { coef };
+    let o = orbit(&lin, &law, 1e-3, &guess_from(s.im * w0, want)).expect("orbit");
+    assert!((o.zeta / want - 1.0).abs() < 1e-6, "{} vs {want}", o.zeta);
+    assert!((o.omega_rad_s / (s.im * w0) - 1.0).abs() < 1e-9);
+    assert!(o.next.harmonics.iter().all(|h| h.abs() < 1e-9));
+}
+
+#[test]
+fn a_friction_damper_on_a_string_locks_where_the_pinned_mode_carries_its_yield_force() {
+    // Pinned at a = ξL, mode 1 is the long segment's: the pin's reaction T·πA/(L − a) at
+    // antinode amplitude A, so it locks below A = F_y·(L − a)/(πT) (the slider's pre-yield
+    // displacement 10⁻⁶ m makes the stuck element nearly rigid).
+    let pos = 0.03;
+    let fy = 2.0e4;
+    let law = Law::Slider {
+        c0: 0.0,
+        reference_yield_n: fy,
+        ratio: 1.0,
+        pre_yield_m: 1e-6,
+    };
+    let lin = Linear::new(&string(pos, 60), pos, 0.0, None);
+    let w_pinned = std::f64::consts::PI / (L * (1.0 - pos)) * (T / M).sqrt();
+    let a = lock_up_amplitude(&lin, &law, w_pinned).expect("stuck mode");
+    let want = fy * L * (1.0 - pos) / (std::f64::consts::PI * T);
+    assert!((a / want - 1.0).abs() < 2e-3, "{a} vs {want}");
+}
+
+/// A free decay of the time domain's model (the same modal cable, the element's law
+/// integrated by Dormand–Prince), released from sin(πx) at antinode amplitude `a0`: ζ per
+/// cycle against the energy of the cycle (J), as `simulate` reads it.
+pub(super) fn time_domain_decay(
+    cable: &CableTd,
+    (position, tmd): (f64, Option<(f64, f64)>),
+    element: crate::model::mr::MrModel,
+    pre_yield_m: f64,
+    (a0, period_s, cycles): (f64, f64, f64),
+) -> Vec<(f64, f64)> {
+    use crate::simulate::integrate::{Tolerance, integrate};
+    use crate::simulate::metrics::energy_decay;
+    use crate::simulate::system::{Element, Load, Mount, Plant};
+    let n = cable.len();
+    let plant = Plant {
+        cable: cable.clone(),
+        damping_rate: 0.0,
+        position,
+        psi_device: cable.at(position),
+        mount: match tmd {
+            Some((mass_kg, stiffness_n_per_m)) => Mount::Tmd {
+                mass_kg,
+                stiffness_n_per_m,
+            },
+            None => Mount::Grounded,
+        },
+        element: Element::new(element, pre_yield_m, 1.0),
+        passive: Vec::new(),
+        load: Load::None,
+        psi_load: vec![0.0; n],
+        sensors_psi: Vec::new(),
+    };
+    let l = plant.state_index(0);
+    let mut y0 = vec![0.0; l.len()];
+    let eta = cable.project(|x| a0 * (std::f64::consts::PI * x).sin());
+    y0[..n].copy_from_slice(&eta);
+    if let Some(m) = l.mass {
+        y0[m] = eta.iter().zip(&plant.psi_device).map(|(a, b)| a * b).sum();
+    }
+    let dt = period_s / 64.0;
+    let count = (cycles * 64.0).round() as usize;
+    let samples: Vec<f64> = (1..=count).map(|i| i as f64 * dt).collect();
+    let mut energy = vec![plant.energy(&l, &y0)];
+    let tol = Tolerance {
+        rtol: 1e-9,
+        atol: 1e-12,
+        max_steps: 50_000_000,
+    };
+    let mut rates = |t: f64, y: &[f64], d: &mut [f64]| {
+        let k = plant.kinematics(&l, y);
+        let z = &y[l.element..l.element + l.element_len];
+        let f = plant.element.force(k.u, k.du, z, 1.0);
+        plant.rates(&l, t, y, &k, f, 1.0, d);
+    };
+    integrate(&mut rates, 0.0, &y0, &samples, 1e-5, tol, |_, y| {
+        energy.push(plant.energy(&l, y));
+    })
+    .expect("the decay integrates");
+    let e0 = energy[0];
+    energy_decay(&energy, dt, period_s, 1.0)
+        .into_iter()
+        .map(|p| (p.amplitude_m * p.amplitude_m * e0, p.zeta))
+        .collect()
+}
+
+/// ζ of the orbits at energy `e` (J), interpolated in ln E over orbits sorted by energy.
+pub(super) fn at_energy(orbits: &[Orbit], e: f64) -> Option<f64> {
+    let i = orbits
+        .windows(2)
+        .position(|w| w[0].energy_j <= e && e <= w[1].energy_j)?;
+    let (a, b) = (&orbits[i], &orbits[i + 1]);
+    let t = (e / a.energy_j).ln() / (b.energy_j / a.energy_j).ln();
+    Some(a.zeta + t * (b.zeta - a.zeta))
+}
+
+#[test]
+fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
+    // A friction damper (F_y = 3.5 kN, the time domain's slider with δ = 0.225 mm) at 0.03 L
+    // of the 93 m cable with sag (λ² = 2: modes 1 and 3 not commensurate), released from
+    // sin(πx) at 10 times its lock-up amplitude, integrated for 40 cycles by the time
+    // domain's Dormand–Prince (tolerance 1e-9) on the same modal cable: ζ per cycle from the
+    // energy, as `simulate` reads it, against the nonlinear mode at the same energy (the
+    // first three cycles, the release's transient, left out). Measured: within 2 % from 10
+    // to 4 times the lock-up amplitude.
+    use crate::model::mr::{CurrentLaw, MrModel};
+    let (pos, fy, delta) = (0.03, 3.5e3, 2.25e-4);
+    let cable = CableTd::new(L, M, T, 2.0, 30, &[pos]);
+    let lin = Linear::new(&cable, pos, 0.0, None);
+    let law = Law::Slider {
+        c0: 0.0,
+        reference_yield_n: fy,
+        ratio: 1.0,
+        pre_yield_m: delta,
+    };
+    let w1 = cable.omega[0];
+    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    let mut orbits: Vec<Orbit> = Vec::new();
+    let mut g = guess_from(w1, 0.004);
+    for i in 0..30 {
+        let a = 12.0 * a_lock * (0.25f64).powf(i as f64 / 29.0);
+        let x = orbits
+            .last()
+            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
+        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
+            g = o.next.clone();
+            orbits.push(o);
+        }
+    }
+    assert!(orbits.len() >= 28, "{} orbits of 30", orbits.len());
+    orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
+    let element = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(0.0),
+        yield_force: CurrentLaw::Fixed(fy),
+    };
+    let period = std::f64::consts::TAU / w1;
+    let release = (10.0 * a_lock, period, 40.0);
+    let decay = time_domain_decay(&cable, (pos, None), element, delta, release);
+    let mut compared = 0;
+    for (e, zeta) in decay.iter().skip(3) {
+        if let Some(want) = at_energy(&orbits, *e) {
+            assert!(
+                (want / zeta - 1.0).abs() < 0.03,
+                "E {e}: mode {want} decay {zeta}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 30, "{compared} cycles compared");
+}
