@@ -4,10 +4,10 @@
 
 use crate::cli::{cabledamp, case_path};
 use cabledamp::amplitude::FixedPointStatus;
+use cabledamp::amplitude::periodic::Method;
 use cabledamp::case::parse;
 use cabledamp::export::build_spec;
 use cabledamp::refine::{Design, DeviceDesign};
-use std::f64::consts::PI;
 
 const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[environment]\nair_density = 1.29\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n[requirement]\nscruton = 10\n";
 
@@ -25,7 +25,9 @@ fn design() -> Design {
 #[test]
 fn the_sized_element_gives_the_linear_design_at_its_sizing_point() {
     // The default element is the Bingham element the specification sizes on mode 1 at the
-    // design amplitude: there, at 1 A, the fixed point must be the linear design itself.
+    // design amplitude by its first harmonic: there, at 1 A, the first harmonic's fixed point
+    // must be the linear design itself; the nonlinear mode (the study's ζ) is near it, since a
+    // TMD's relative stroke is close to sinusoidal (measured: 2.801 % against 2.786 %).
     let case = parse(CABLE, "<test>").unwrap();
     let spec = build_spec(&case, &design(), "test", None).unwrap();
     let a = &spec.amplitude;
@@ -46,26 +48,31 @@ fn the_sized_element_gives_the_linear_design_at_its_sizing_point() {
         .find(|p| p.amplitude_m == a.design_amplitude_m)
         .unwrap();
     assert_eq!(at.status, FixedPointStatus::Converged);
+    assert_eq!(at.method, Method::HarmonicBalance);
     assert!(
-        (at.zeta.unwrap() - linear).abs() < 1e-9,
+        (at.first_harmonic_zeta.unwrap() - linear).abs() < 1e-9,
         "{at:?} vs {linear}"
     );
     assert!(
-        (at.equivalent_n_s_per_m.unwrap() - spec.device.damping_n_s_per_m).abs()
-            < 1e-6 * spec.device.damping_n_s_per_m
+        (at.zeta.unwrap() / linear - 1.0).abs() < 0.02,
+        "{at:?} vs {linear}"
     );
-    assert!((at.stroke_m - spec.mr.per_scenario[0].stroke_m).abs() < 1e-9);
+    let stroke = spec.mr.per_scenario[0].stroke_m;
+    assert!(
+        (at.stroke_m / stroke - 1.0).abs() < 0.05,
+        "{} vs {stroke}",
+        at.stroke_m
+    );
     assert_eq!(a.failures, 0);
 }
 
 #[test]
 fn a_friction_tmd_locks_where_the_spring_force_balance_says() {
-    // Pure friction on a TMD: the mass equation gives |u| = Mω²|v_c|/|K − Mω² + jωC|, so as
-    // C → ∞ (the mass locked to the cable) C·|u| → Mω|v_c|, and the locked state is the
-    // fixed point C = 4F_y/(πω|u|) at infinity while F_y > (π/4)·M·ω²·|v_c|, |v_c| = A·(the
-    // locked mode's participation), ω its frequency. Below that amplitude a locked state
-    // exists; a sliding one may coexist (C·|u| is not monotonic in C as the mode changes),
-    // so the element surely locks only lower down.
+    // Pure friction on a TMD: with the mass locked to the cable (no relative motion, the
+    // spring idle) the element carries the mass's inertia, M·ω²·|v_c|, |v_c| = A·(the locked
+    // mode's participation), ω its frequency: it stays locked while F_y > M·ω²·|v_c|. (The
+    // first harmonic's fixed point at C → ∞ puts the edge at F_y = (π/4)·M·ω²·|v_c|, 4/π too
+    // high in amplitude: its square-wave force carries 4/π of F_y in its first harmonic.)
     let fy = 800.0;
     let case = parse(
         &format!("{CABLE}[mr]\nmodel = \"bingham\"\nyield_force_n = {fy}\n"),
@@ -96,7 +103,7 @@ fn a_friction_tmd_locks_where_the_spring_force_balance_says() {
     let cable = case.file.cable.physical().unwrap();
     let omega = s.im * cable.omega0_rad_s();
     let mass = 0.02 * cable.mass_per_m * cable.length_m;
-    let want = fy / (PI / 4.0 * mass * omega * omega * participation);
+    let want = fy / (mass * omega * omega * participation);
     assert!(
         (lock / want - 1.0).abs() < 0.01,
         "locks below {lock} m, the force balance says {want} m"

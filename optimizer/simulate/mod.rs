@@ -20,10 +20,10 @@ pub use metrics::{BatchPoint, DecayPoint, Run};
 use crate::case::Case;
 use crate::design::physical;
 use crate::design::{Design, nominal_scenario, scenarios};
+use crate::model::modal_cable::CableTd;
 use crate::model::mr::MrModel;
 use crate::roots::solve_modes;
 use integrate::{Tolerance, integrate};
-use crate::model::modal_cable::CableTd;
 use nalgebra::{Complex, DMatrix, DVector};
 use system::{Element, Load, Mount, Plant, Signal, StateIndex};
 

@@ -4,6 +4,7 @@
 //! lock-up amplitude, and the current that is best in each amplitude band.
 
 use super::Context;
+use crate::amplitude::periodic::{self, Method, StudyPoint};
 use crate::amplitude::{
     AmplitudePoint, FixedPointStatus, LinearCurve, LinearFamily, PhysicalFamily, fixed_point,
     harmonic_law, linear_curve, locks, may_lock,
@@ -39,8 +40,15 @@ pub struct AmplitudeDoc {
     pub equivalent_n_s_per_m: Option<f64>,
     /// K_eq, N/m.
     pub equivalent_stiffness_n_per_m: f64,
-    /// Stroke amplitude, m.
+    /// Stroke amplitude, m (the largest stroke over the cycle where the nonlinear mode is
+    /// solved).
     pub stroke_m: f64,
+    /// How ζ was found: "harmonic-balance" (the damped nonlinear mode), "locked" (below the
+    /// exact lock-up amplitude: ζ = 0) or "first-harmonic" (the equivalent linearisation:
+    /// a linear or Bouc–Wen element, or where no orbit was found).
+    pub method: Method,
+    /// The first harmonic's ζ at this amplitude: the fast estimate, beside the model's.
+    pub first_harmonic_zeta: Option<f64>,
 }
 
 /// ζ against amplitude for one mode, scenario and current.
@@ -54,6 +62,10 @@ pub struct AmplitudeCurve {
     pub mode: usize,
     /// Coil current, A.
     pub current_a: f64,
+    /// The exact lock-up amplitude of a friction element in this mode, m: below it the
+    /// stuck element carries less than its slip force (None: the element does not lock, or
+    /// the nonlinear model does not apply).
+    pub lock_up_m: Option<f64>,
     /// The points, amplitude increasing.
     pub points: Vec<AmplitudeDoc>,
 }
@@ -123,7 +135,7 @@ pub struct AmplitudeSpec {
 }
 
 /// The method, as the report states it.
-const METHOD: &str = "equivalent linearisation (docs/model.md §11): per mode, the fixed point C = C_eq(X, ω) of the element's first harmonic at the stroke X and frequency ω of the linear mode with C, found on a verified root-finder curve of C and polished by Newton";
+const METHOD: &str = "a Bingham element with friction: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider; below the exact lock-up amplitude the element is stuck and adds nothing (ζ = 0). A viscous or Bouc–Wen element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point";
 
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
@@ -185,6 +197,7 @@ pub(super) fn amplitude(
     design_amplitude: f64,
     target_modes: &[usize],
     sized_yield_n: Option<f64>,
+    nonlinear: bool,
 ) -> AmplitudeSpec {
     let (settings, source) = element(ctx, sized_yield_n);
     let model = settings.model.expect("the study's element is set");
@@ -248,25 +261,45 @@ pub(super) fn amplitude(
         .flat_map(|c| (0..jobs.len()).map(move |j| (c, j)))
         .collect();
     let fitted = settings.fitted;
-    let (out_curves, beyond): (Vec<AmplitudeCurve>, Vec<Option<f64>>) = tasks
+    let linears: Vec<Option<periodic::Linear>> =
+        (0..families.len()).map(|s| modal_linear(ctx, s)).collect();
+    let top_yield = elements
+        .iter()
+        .map(|e| match e {
+            MrElement::Bingham { yield_force, .. } => *yield_force,
+            _ => 0.0,
+        })
+        .fold(0.0, f64::max);
+    let pre_yield_m = crate::simulate::defaults::pre_yield_m(&ctx.cable);
+    let solved: Vec<(AmplitudeCurve, Option<f64>, Option<f64>)> = tasks
         .par_iter()
         .map(|&(c, j)| {
             let (s, m) = jobs[j];
-            let points: Vec<AmplitudePoint> = amplitudes
+            let first: Vec<AmplitudePoint> = amplitudes
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            let beyond = fitted.and_then(|f| first_beyond(&points, f));
+            let law = slider(&elements[c], top_yield, pre_yield_m).filter(|_| nonlinear);
+            let (points, lock) = match (&linears[s], law) {
+                (Some(lin), Some(law)) => periodic::along(lin, &law, &first),
+                _ => (first_only(&first), None),
+            };
+            let plain: Vec<AmplitudePoint> = points.iter().map(|p| p.point).collect();
+            let beyond = fitted.and_then(|f| first_beyond(&plain, f));
             let curve = AmplitudeCurve {
                 scenario: s,
                 tension_factor: ctx.scens[s].factor,
                 mode: m,
                 current_a: settings.currents_a[c],
+                lock_up_m: lock,
                 points: points.iter().map(doc).collect(),
             };
-            (curve, beyond)
+            (curve, beyond, lock)
         })
-        .unzip();
+        .collect();
+    let locks: Vec<(f64, Option<f64>)> = solved.iter().map(|(k, _, l)| (k.current_a, *l)).collect();
+    let (out_curves, beyond): (Vec<AmplitudeCurve>, Vec<Option<f64>>) =
+        solved.into_iter().map(|(k, b, _)| (k, b)).unzip();
     let extrapolates_from_m = beyond.into_iter().flatten().reduce(f64::min);
     let required = ctx.case.file.requirement.map(|r| r.zeta);
     let weakest = |c: usize| -> Vec<Option<f64>> {
@@ -297,10 +330,14 @@ pub(super) fn amplitude(
         .iter()
         .enumerate()
         .map(|(c, &current)| {
+            let exact = locks
+                .iter()
+                .filter(|(i, _)| *i == current)
+                .filter_map(|(_, l)| *l)
+                .reduce(f64::max);
             study.summary(
                 current,
-                &elements[c],
-                &laws[c],
+                (&elements[c], &laws[c], exact),
                 (&per_level[c], required),
                 design_index,
             )
@@ -351,16 +388,31 @@ struct Study<'a> {
 
 impl Study<'_> {
     /// One current's summary: where the weakest mode meets the requirement (`weakest`: its ζ
-    /// per amplitude, and the requirement), where the element locks up (bisected between the
-    /// grid's amplitudes), where it may lock, and the weakest ζ at the design amplitude.
+    /// per amplitude, and the requirement), where the element locks up and where it may lock
+    /// (the exact lock-up amplitude, the largest over modes and scenarios, where the nonlinear
+    /// model applies; else the first harmonic's, bisected between the grid's amplitudes), and
+    /// the weakest ζ at the design amplitude.
     fn summary(
         &self,
         current: f64,
-        element: &MrElement,
-        laws: &[std::sync::Arc<dyn FirstHarmonic>],
+        (element, laws, exact): (
+            &MrElement,
+            &[std::sync::Arc<dyn FirstHarmonic>],
+            Option<f64>,
+        ),
         (weakest, required): (&[Option<f64>], Option<f64>),
         design_index: usize,
     ) -> CurrentSummary {
+        if let Some(lock) = exact {
+            return CurrentSummary {
+                current_a: current,
+                element: describe(element),
+                meets_requirement_m: ranges(self.amplitudes, weakest, required),
+                lock_up_m: Some(lock),
+                may_lock_below_m: Some(lock),
+                weakest_zeta_at_design: weakest[design_index],
+            };
+        }
         let amplitudes = self.amplitudes;
         let locked_at = (0..amplitudes.len()).rev().find(|&i| {
             self.curves_out
@@ -403,14 +455,74 @@ fn ok(s: FixedPointStatus) -> bool {
     matches!(s, FixedPointStatus::Converged | FixedPointStatus::Locked)
 }
 
-fn doc(p: &AmplitudePoint) -> AmplitudeDoc {
+fn doc(sp: &StudyPoint) -> AmplitudeDoc {
+    let p = &sp.point;
     AmplitudeDoc {
         amplitude_m: p.amplitude_m,
         zeta: p.zeta,
         status: p.status,
-        equivalent_n_s_per_m: (p.status != FixedPointStatus::Locked).then_some(p.coef_n_s_per_m),
+        equivalent_n_s_per_m: (sp.method == Method::FirstHarmonic
+            && p.status != FixedPointStatus::Locked)
+            .then_some(p.coef_n_s_per_m),
         equivalent_stiffness_n_per_m: p.stiffness_n_per_m,
         stroke_m: p.stroke_m,
+        method: sp.method,
+        first_harmonic_zeta: sp.first_harmonic_zeta,
+    }
+}
+
+/// The first harmonic's points as the study's (a linear or Bouc–Wen element, a bending cable).
+fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
+    first
+        .iter()
+        .map(|p| StudyPoint {
+            point: *p,
+            method: Method::FirstHarmonic,
+            first_harmonic_zeta: p.zeta.filter(|_| ok(p.status)),
+        })
+        .collect()
+}
+
+/// Galerkin sines of the nonlinear study's modal cable (the device's static shape beside).
+const STUDY_SINES: usize = 30;
+
+/// The modal cable of scenario `s` with the design's device, for the nonlinear study; None
+/// for a bending cable (the modal model is the string's, as in the time domain).
+fn modal_linear(ctx: &Context, s: usize) -> Option<periodic::Linear> {
+    let sc = &ctx.scens[s];
+    if sc.bending.is_some() {
+        return None;
+    }
+    let built = ctx.built(s);
+    let cable = crate::model::modal_cable::CableTd::new(
+        ctx.cable.length_m,
+        ctx.cable.mass_per_m,
+        ctx.cable.tension_n * sc.factor,
+        sc.lambda2,
+        STUDY_SINES,
+        &[ctx.design.position],
+    );
+    Some(periodic::Linear::new(
+        &cable,
+        ctx.design.position,
+        0.0,
+        built.mass_kg.zip(built.stiffness_n_per_m),
+    ))
+}
+
+/// A Bingham element with friction as the time domain's slider: F_ref the study's largest
+/// yield force, δ the time domain's pre-yield displacement. None for other elements.
+fn slider(e: &MrElement, top_yield_n: f64, pre_yield_m: f64) -> Option<periodic::Law> {
+    match *e {
+        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && top_yield_n > 0.0 => {
+            Some(periodic::Law::Slider {
+                c0,
+                reference_yield_n: top_yield_n,
+                ratio: yield_force / top_yield_n,
+                pre_yield_m,
+            })
+        }
+        _ => None,
     }
 }
 

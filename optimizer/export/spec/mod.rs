@@ -453,6 +453,31 @@ impl<'a> Context<'a> {
     }
 }
 
+/// The amplitude study of `design` for `case` alone, as the specification builds it; with
+/// `nonlinear` false, the first harmonic only (the benchmark's reference).
+pub fn amplitude_study(
+    case: &Case,
+    design: &Design,
+    nonlinear: bool,
+) -> Result<amplitude::AmplitudeSpec, SpecError> {
+    let ctx = Context::new(case, design)?;
+    let mut warnings = Vec::new();
+    let mr = loads::mr_element(&ctx, &mut warnings);
+    let sized_yield = mr
+        .per_scenario
+        .iter()
+        .find(|m| m.scenario == ctx.nominal)
+        .and_then(|m| m.yield_force_n);
+    let (_, target_modes) = loads::load_modes(&ctx);
+    Ok(amplitude::amplitude(
+        &ctx,
+        loads::design_amplitude(&ctx),
+        &target_modes,
+        sized_yield,
+        nonlinear,
+    ))
+}
+
 /// The specification of `design` for `case` (a cable id for whole-bridge schedules).
 pub fn build_spec(
     case: &Case,
@@ -499,6 +524,7 @@ pub fn build_spec(
         loads::design_amplitude(&ctx),
         &target_modes,
         sized_yield,
+        true,
     );
     if amplitude.failures > 0 {
         warnings.push(format!(

@@ -1,0 +1,65 @@
+//! Cost of the specification's amplitude study (issue 32): the min-mass-robust design's study
+//! (its TMD-MR with the sized Bingham element at three currents, target modes 1–3 and its own,
+//! three tension scenarios, 41 amplitudes) with the damped nonlinear mode by harmonic balance
+//! against the first harmonic alone on the same run, and the same design with a Bouc–Wen
+//! element (Spencer's, first harmonic tabulated: the nonlinear mode is not solved for it).
+//! Run with `cargo bench --bench amplitude`.
+
+use cabledamp::case::load;
+use cabledamp::export::spec::amplitude_study;
+use cabledamp::refine::{Design, DeviceDesign};
+use std::path::Path;
+use std::time::Instant;
+
+fn design() -> Design {
+    // The design `cabledamp run cases/min-mass-robust.toml` finds.
+    Design {
+        position: 0.413_475,
+        device: DeviceDesign::Tmd {
+            mass_ratio: 0.020_291,
+            freq_ratio: 1.552_942,
+            damping_ratio: vec![0.421_492],
+        },
+    }
+}
+
+fn best_of_three(f: impl Fn() -> usize) -> (f64, usize) {
+    let _ = f();
+    (0..3)
+        .map(|_| {
+            let t = Instant::now();
+            let n = f();
+            (t.elapsed().as_secs_f64(), n)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap()
+}
+
+fn main() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let case = load(&dir.join("min-mass-robust.toml")).unwrap();
+    let design = design();
+    let run = |nonlinear: bool| {
+        let a = amplitude_study(&case, &design, nonlinear).unwrap();
+        a.curves.iter().map(|c| c.points.len()).sum()
+    };
+    let (first, points) = best_of_three(|| run(false));
+    let (nonlinear, _) = best_of_three(|| run(true));
+    println!("amplitude study, min-mass-robust, Bingham, {points} points:");
+    println!("  first harmonic only      {first:8.3} s");
+    println!(
+        "  damped nonlinear mode    {nonlinear:8.3} s   ({:.2} × the first harmonic)",
+        nonlinear / first
+    );
+    let mut bw = case.clone();
+    let text = std::fs::read_to_string(dir.join("min-mass-robust.toml")).unwrap()
+        + "\n[mr]\nmodel = \"bouc-wen\"\ncurrent_a = [0.0, 0.5, 1.0]\n";
+    bw = cabledamp::case::parse(&text, "<bench>").unwrap_or(bw);
+    let (bouc, points) = best_of_three(|| {
+        let a = amplitude_study(&bw, &design, true).unwrap();
+        a.curves.iter().map(|c| c.points.len()).sum()
+    });
+    println!(
+        "amplitude study, min-mass-robust, Bouc–Wen, {points} points: {bouc:8.3} s (first harmonic)"
+    );
+}
