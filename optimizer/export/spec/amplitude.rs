@@ -261,16 +261,7 @@ pub(super) fn amplitude(
         .flat_map(|c| (0..jobs.len()).map(move |j| (c, j)))
         .collect();
     let fitted = settings.fitted;
-    let linears: Vec<Option<periodic::Linear>> =
-        (0..families.len()).map(|s| modal_linear(ctx, s)).collect();
-    let top_yield = elements
-        .iter()
-        .map(|e| match e {
-            MrElement::Bingham { yield_force, .. } => *yield_force,
-            _ => 0.0,
-        })
-        .fold(0.0, f64::max);
-    let pre_yield_m = crate::simulate::defaults::pre_yield_m(&ctx.cable);
+    let (linears, sliders) = nonlinear_parts(ctx, families.len(), &elements, nonlinear);
     let solved: Vec<(AmplitudeCurve, Option<f64>, Option<f64>)> = tasks
         .par_iter()
         .map(|&(c, j)| {
@@ -279,8 +270,7 @@ pub(super) fn amplitude(
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            let law = slider(&elements[c], top_yield, pre_yield_m).filter(|_| nonlinear);
-            let (points, lock) = match (&linears[s], law) {
+            let (points, lock) = match (&linears[s], sliders[c]) {
                 (Some(lin), Some(law)) => periodic::along(lin, &law, &first),
                 _ => (first_only(&first), None),
             };
@@ -302,18 +292,7 @@ pub(super) fn amplitude(
         solved.into_iter().map(|(k, b, _)| (k, b)).unzip();
     let extrapolates_from_m = beyond.into_iter().flatten().reduce(f64::min);
     let required = ctx.case.file.requirement.map(|r| r.zeta);
-    let weakest = |c: usize| -> Vec<Option<f64>> {
-        (0..amplitudes.len())
-            .map(|i| {
-                out_curves
-                    .iter()
-                    .filter(|k| k.current_a == settings.currents_a[c])
-                    .map(|k| k.points[i].zeta.filter(|_| ok(k.points[i].status)))
-                    .try_fold(f64::INFINITY, |acc, z| z.map(|z| acc.min(z)))
-            })
-            .collect()
-    };
-    let per_level: Vec<Vec<Option<f64>>> = (0..settings.currents_a.len()).map(weakest).collect();
+    let per_level = weakest_per_level(&out_curves, &settings.currents_a, amplitudes.len());
     let design_index = amplitudes
         .iter()
         .position(|&a| a == design_amplitude)
@@ -332,7 +311,7 @@ pub(super) fn amplitude(
         .map(|(c, &current)| {
             let exact = locks
                 .iter()
-                .filter(|(i, _)| *i == current)
+                .filter(|(i, l)| *i == current && l.is_some())
                 .filter_map(|(_, l)| *l)
                 .reduce(f64::max);
             study.summary(
@@ -362,6 +341,54 @@ pub(super) fn amplitude(
         extrapolates_from_m,
         curves: out_curves,
     }
+}
+
+/// The nonlinear study's pieces: each scenario's modal cable and each current's slider (F_ref
+/// the study's largest yield force, δ the time domain's pre-yield displacement); None where
+/// the first harmonic stays (`nonlinear` false, an element without friction, a bending cable).
+fn nonlinear_parts(
+    ctx: &Context,
+    scenarios: usize,
+    elements: &[MrElement],
+    nonlinear: bool,
+) -> (Vec<Option<periodic::Linear>>, Vec<Option<periodic::Law>>) {
+    let linears = (0..scenarios).map(|s| modal_linear(ctx, s)).collect();
+    let top_yield = elements
+        .iter()
+        .map(|e| match e {
+            MrElement::Bingham { yield_force, .. } => *yield_force,
+            _ => 0.0,
+        })
+        .fold(0.0, f64::max);
+    let pre_yield_m = crate::simulate::defaults::pre_yield_m(&ctx.cable);
+    let sliders = elements
+        .iter()
+        .map(|e| slider(e, top_yield, pre_yield_m).filter(|_| nonlinear))
+        .collect();
+    (linears, sliders)
+}
+
+/// The weakest ζ over target modes and scenarios per current and amplitude (None where a
+/// point has no figure).
+fn weakest_per_level(
+    curves: &[AmplitudeCurve],
+    currents: &[f64],
+    amplitudes: usize,
+) -> Vec<Vec<Option<f64>>> {
+    currents
+        .iter()
+        .map(|&current| {
+            (0..amplitudes)
+                .map(|i| {
+                    curves
+                        .iter()
+                        .filter(|k| k.current_a == current)
+                        .map(|k| k.points[i].zeta.filter(|_| ok(k.points[i].status)))
+                        .try_fold(f64::INFINITY, |acc, z| z.map(|z| acc.min(z)))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The first amplitude at which the element moves faster or further than the motion `f` it
