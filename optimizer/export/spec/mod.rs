@@ -453,6 +453,14 @@ impl<'a> Context<'a> {
     }
 }
 
+/// The sized Bingham element's yield force at the nominal tension (None without one).
+fn sized_yield(ctx: &Context, mr: &MrSpec) -> Option<f64> {
+    mr.per_scenario
+        .iter()
+        .find(|m| m.scenario == ctx.nominal)
+        .and_then(|m| m.yield_force_n)
+}
+
 /// The amplitude study of `design` for `case` alone, as the specification builds it; with
 /// `nonlinear` false, the first harmonic only (the benchmark's reference).
 pub fn amplitude_study(
@@ -461,19 +469,13 @@ pub fn amplitude_study(
     nonlinear: bool,
 ) -> Result<amplitude::AmplitudeSpec, SpecError> {
     let ctx = Context::new(case, design)?;
-    let mut warnings = Vec::new();
-    let mr = loads::mr_element(&ctx, &mut warnings);
-    let sized_yield = mr
-        .per_scenario
-        .iter()
-        .find(|m| m.scenario == ctx.nominal)
-        .and_then(|m| m.yield_force_n);
+    let mr = loads::mr_element(&ctx, &mut Vec::new());
     let (_, target_modes) = loads::load_modes(&ctx);
     Ok(amplitude::amplitude(
         &ctx,
         loads::design_amplitude(&ctx),
         &target_modes,
-        sized_yield,
+        sized_yield(&ctx, &mr),
         nonlinear,
     ))
 }
@@ -513,17 +515,12 @@ pub fn build_spec(
     let sensitivity = sensitivity::sensitivity(&ctx, weakest, margin, &mut warnings);
     let loads = loads::loads(&ctx);
     let mr = loads::mr_element(&ctx, &mut warnings);
-    let sized_yield = mr
-        .per_scenario
-        .iter()
-        .find(|m| m.scenario == ctx.nominal)
-        .and_then(|m| m.yield_force_n);
     let (_, target_modes) = loads::load_modes(&ctx);
     let amplitude = amplitude::amplitude(
         &ctx,
         loads::design_amplitude(&ctx),
         &target_modes,
-        sized_yield,
+        sized_yield(&ctx, &mr),
         true,
     );
     if amplitude.failures > 0 {
