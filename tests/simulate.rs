@@ -223,10 +223,12 @@ fn bingham_free_decay_against_equivalent_linearisation() {
         }
     }
     eprintln!("Bingham decay over first harmonic: {lo:.4}..{hi:.4} over {compared} cycles");
-    // The first harmonic over-states a friction damper's decay: its square-wave force drives
-    // the higher modes and the stroke is smaller than the linear mode's (the time domain read
-    // 0.89–0.99 of it here; three independent time-domain models of a grounded friction
-    // damper near an anchorage put it 12–19 % high at 2.5–8 times the lock-up).
+    // The prediction is the damped nonlinear mode (docs/model.md §11.4; reached by the
+    // homotopy in the higher harmonics' damping, this cable's λ² = 0.27 leaving 3ω1 close to
+    // ω3). The decay reads 0.906–0.993 of it here (of the first harmonic: 0.890–0.993): the
+    // cable's third mode, nearly commensurate, keeps the memory of the release, which no
+    // periodic orbit has. Near the lock-up the decay slides on down to about 0.73 of the
+    // orbit's exact lock-up (0.048 m), for the same reason.
     assert!(compared > 10, "{compared}");
     assert!(lo > 0.85 && hi < 1.02, "{lo}..{hi}");
     // Below the lock-up the decay stops: the last peaks barely decay.

@@ -120,14 +120,24 @@ impl Linear {
 
     /// 1/D_j(s) = 1/(ω_j² + s² + a·s) per modal coordinate.
     fn modal(&self, s: Complex<f64>) -> impl Iterator<Item = Complex<f64>> + '_ {
-        let s2 = s * s + s.scale(self.damping_rate);
+        self.modal_with(s, 0.0)
+    }
+
+    /// 1/D_j(s) with the cable's damping rate raised by `extra` (1/s).
+    fn modal_with(&self, s: Complex<f64>, extra: f64) -> impl Iterator<Item = Complex<f64>> + '_ {
+        let s2 = s * s + s.scale(self.damping_rate + extra);
         self.omega.iter().map(move |&wj| (s2 + wj * wj).recip())
     }
 
     /// The stroke's receptance R(s): r = −R·f for an element force f·e^{st}.
     fn receptance(&self, s: Complex<f64>) -> Complex<f64> {
+        self.receptance_with(s, 0.0)
+    }
+
+    /// R(s) with the cable's damping rate raised by `extra` (1/s): the homotopy's.
+    fn receptance_with(&self, s: Complex<f64>, extra: f64) -> Complex<f64> {
         let g = self
-            .modal(s)
+            .modal_with(s, extra)
             .zip(&self.psi)
             .fold(Complex::zero(), |acc, (d, &p)| acc + d.scale(p * p));
         match self.tmd {
@@ -408,6 +418,8 @@ struct Problem<'a> {
     size: Size,
     omega_scale: f64,
     harmonics: usize,
+    /// Damping rate added to the cable under the higher harmonics (the homotopy; 0 solves).
+    extra: f64,
 }
 
 impl Problem<'_> {
@@ -439,7 +451,8 @@ impl Problem<'_> {
         let mut e = Vec::with_capacity(self.unknowns());
         for m in 0..self.harmonics {
             let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
-            let v = (c[m] + self.linear.receptance(s) * f[m]).scale(1.0 / x);
+            let extra = if m == 0 { 0.0 } else { self.extra };
+            let v = (c[m] + self.linear.receptance_with(s, extra) * f[m]).scale(1.0 / x);
             e.push(v.re);
             e.push(v.im);
         }
@@ -492,6 +505,7 @@ pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option
             size: Size::Stroke(stroke_m),
             omega_scale: guess.omega,
             harmonics,
+            extra: 0.0,
         };
         let p = solve(&prob, prob.start(&g))?;
         let o = finish(&prob, &p)?;
@@ -523,6 +537,7 @@ pub fn orbit_at_amplitude(
         size: Size::Stroke(stroke_guess),
         omega_scale: guess.omega,
         harmonics: 1,
+        extra: 0.0,
     };
     let first = finish(&probe, &probe.start(guess))?;
     let at = first.antinode_index;
@@ -546,10 +561,15 @@ pub fn orbit_at_amplitude(
             },
             omega_scale: guess.omega,
             harmonics,
+            extra: 0.0,
         };
         let mut p0 = prob.start(&g);
         p0[2 * harmonics] = lnx;
-        let p = solve(&prob, p0)?;
+        let p = match solve(&prob, p0.clone()) {
+            Some(p) => p,
+            None if harmonics == HARMONICS => homotopy(&prob, p0)?,
+            None => return None,
+        };
         let o = finish(&prob, &p)?;
         if harmonics == HARMONICS {
             return Some(o);
@@ -559,6 +579,28 @@ pub fn orbit_at_amplitude(
         g.sigma = o.sigma;
     }
     None
+}
+
+/// Steps of the homotopy in the higher harmonics' added damping.
+const HOMOTOPY_STEPS: usize = 16;
+
+/// The orbit of `prob` reached from p by continuation in a damping added to the cable under
+/// the higher harmonics: from 2ω (the cable's higher modes heavily damped, the orbit close to
+/// the first harmonic's) halved step by step to 0, each solve from the last. Where a cable
+/// mode is nearly commensurate with the orbit (3ω ≈ ω3) Newton from c_3 = 0 misses the orbit
+/// the interaction makes; the path leads there. None where a step fails.
+fn homotopy(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
+    let top = 2.0 * prob.omega_scale;
+    for i in 0..=HOMOTOPY_STEPS {
+        let extra = if i == HOMOTOPY_STEPS {
+            0.0
+        } else {
+            top * 0.5f64.powi(i as i32)
+        };
+        let step = Problem { extra, ..*prob };
+        p = solve(&step, p)?;
+    }
+    Some(p)
 }
 
 /// Newton's method from p with a difference Jacobian, kept by Broyden's updates while the
@@ -781,6 +823,8 @@ pub struct StudyPoint {
     pub method: Method,
     /// The first harmonic's ζ at the same amplitude, the fast estimate.
     pub first_harmonic_zeta: Option<f64>,
+    /// The orbit's mean mechanical energy, J (harmonic-balance points only).
+    pub energy_j: Option<f64>,
 }
 
 /// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
@@ -810,6 +854,7 @@ pub fn along(
                     FixedPointStatus::Converged | FixedPointStatus::Locked
                 )
             }),
+            energy_j: None,
         })
         .collect();
     let mut previous: Option<Orbit> = None;
@@ -846,6 +891,7 @@ pub fn along(
                 sp.point.zeta = Some(o.zeta);
                 sp.point.stroke_m = o.peak_stroke_m;
                 sp.point.omega_rad_s = o.omega_rad_s;
+                sp.energy_j = Some(o.energy_j);
                 previous = Some(o);
             }
             None => previous = None,

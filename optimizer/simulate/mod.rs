@@ -749,11 +749,15 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
     Ok(gain)
 }
 
-/// The equivalent-linearisation prediction (docs/model.md §11, [`crate::amplitude`]) of
-/// mode `mode`'s ζ at each of `amplitudes` (m) with `element` at `current_a`, plus the
-/// cable's own mass-proportional damping a/(2ω) of the mode. None where the fixed point
-/// failed; ζ = the cable's own where the element locks. A Bouc–Wen element's first harmonic
-/// is tabulated over the strokes and frequencies the fixed points visit.
+/// The prediction of a free decay's ζ per cycle at each of `amplitudes` (m, the decay list's:
+/// the released amplitude scaled by √(E/E_0)) for mode `mode` with `element` at `current_a`,
+/// the cable's own mass-proportional damping included. A Bingham element with friction on a
+/// cable without other devices: the damped nonlinear mode (docs/model.md §11.4) on the run's
+/// own modal cable and slider, read at the decay's energy E = E_0·(A/A_0)² (the definition
+/// its decay list uses), the cable's own ζ where the element is stuck. Otherwise, and at
+/// energies no orbit covers: the equivalent linearisation (docs/model.md §11,
+/// [`crate::amplitude`]); a Bouc–Wen element's first harmonic tabulated over the strokes and
+/// frequencies the fixed points visit. None where both fail.
 pub fn predicted(
     case: &Case,
     design: &Design,
@@ -763,18 +767,48 @@ pub fn predicted(
     mode: usize,
     amplitudes: &[f64],
 ) -> Vec<Option<f64>> {
-    use crate::amplitude::{
-        FixedPointStatus, PhysicalFamily, fixed_point, harmonic_law, linear_curve,
-    };
-    let Some(cable) = case.file.cable.physical() else {
+    let Some((family, curve)) = first_harmonic_curve(case, design, prep, mode) else {
         return vec![None; amplitudes.len()];
     };
+    let e = element.at(current_a);
+    let own = |omega: f64| prep.plant.damping_rate / (2.0 * omega);
+    let first = |grid: &[f64]| -> Vec<crate::amplitude::AmplitudePoint> {
+        let law = crate::amplitude::harmonic_law(&e, &[(&family, &curve)], grid);
+        grid.iter()
+            .map(|&a| crate::amplitude::fixed_point(&family, &curve, law.as_ref(), a))
+            .collect()
+    };
+    let by_first = |p: &crate::amplitude::AmplitudePoint| match p.status {
+        crate::amplitude::FixedPointStatus::Converged
+        | crate::amplitude::FixedPointStatus::Locked => p.zeta.map(|z| z + own(p.omega_rad_s)),
+        _ => None,
+    };
+    let fallback: Vec<Option<f64>> = first(amplitudes).iter().map(by_first).collect();
+    let Some(nonlinear) = nonlinear_decay(prep, &e, amplitudes, first) else {
+        return fallback;
+    };
+    nonlinear
+        .into_iter()
+        .zip(fallback)
+        .map(|(n, f)| n.or(f))
+        .collect()
+}
+
+/// The first harmonic's linear family and curve of mode `mode` for the design.
+fn first_harmonic_curve(
+    case: &Case,
+    design: &Design,
+    prep: &Prepared,
+    mode: usize,
+) -> Option<(
+    crate::amplitude::PhysicalFamily,
+    crate::amplitude::LinearCurve,
+)> {
+    let cable = case.file.cable.physical()?;
     let scens = scenarios(case);
     let nominal = nominal_scenario(&scens);
-    let Some(built) = physical(case, design, nominal) else {
-        return vec![None; amplitudes.len()];
-    };
-    let family = PhysicalFamily {
+    let built = physical(case, design, nominal)?;
+    let family = crate::amplitude::PhysicalFamily {
         model: scens[nominal].model(),
         position: design.position,
         mass_per_m: cable.mass_per_m,
@@ -785,18 +819,95 @@ pub fn predicted(
         modes: case.file.modes.max(mode),
     };
     let c = prep.design_coef.max(1e-6);
-    let curve = linear_curve(&family, mode, c * 1e-3, c * 1e4);
-    let e = element.at(current_a);
-    let law = harmonic_law(&e, &[(&family, &curve)], amplitudes);
-    amplitudes
+    let curve = crate::amplitude::linear_curve(&family, mode, c * 1e-3, c * 1e4);
+    Some((family, curve))
+}
+
+/// The nonlinear mode's ζ at the energies of the decay amplitudes `amplitudes` (None per
+/// amplitude where no orbit covers it), or None where it does not apply: the element has no
+/// friction, other devices stand beside, or the run is not a free decay.
+fn nonlinear_decay(
+    prep: &Prepared,
+    element: &crate::model::mr::MrElement,
+    amplitudes: &[f64],
+    first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
+) -> Option<Vec<Option<f64>>> {
+    use crate::amplitude::periodic::{Law, Linear, Method, along};
+    let plant = &prep.plant;
+    let crate::model::mr::MrElement::Bingham { c0, yield_force } = *element else {
+        return None;
+    };
+    let fref = plant.element.reference_yield_n;
+    if !(yield_force > 0.0 && fref > 0.0 && plant.passive.is_empty()) {
+        return None;
+    }
+    let (_, a0) = prep.released?;
+    let law = Law::Slider {
+        c0,
+        reference_yield_n: fref,
+        ratio: yield_force / fref,
+        pre_yield_m: plant.element.pre_yield_m,
+    };
+    let tmd = match plant.mount {
+        Mount::Tmd {
+            mass_kg,
+            stiffness_n_per_m,
+        } => Some((mass_kg, stiffness_n_per_m)),
+        Mount::Grounded => None,
+    };
+    let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
+    let layout = plant.state_index(0);
+    let mut y0 = vec![0.0; layout.len()];
+    y0[..prep.initial.len()].copy_from_slice(&prep.initial);
+    let e0 = plant.energy(&layout, &y0);
+    let (lo, hi) = amplitudes
         .iter()
-        .map(|&a| {
-            let p = fixed_point(&family, &curve, law.as_ref(), a);
-            let own = prep.plant.damping_rate / (2.0 * p.omega_rad_s);
-            match p.status {
-                FixedPointStatus::Converged | FixedPointStatus::Locked => p.zeta.map(|z| z + own),
-                _ => None,
-            }
-        })
-        .collect()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &a| (l.min(a), h.max(a)));
+    if !(e0 > 0.0 && lo > 0.0 && lo <= hi) {
+        return None;
+    }
+    // Orbits on a log grid of antinode amplitudes around the decay's, read at its energies.
+    let count = 40;
+    let grid: Vec<f64> = (0..count)
+        .map(|i| 0.6 * lo * (2.5 * hi / (0.6 * lo)).powf(i as f64 / (count - 1) as f64))
+        .collect();
+    let (points, lock) = along(&linear, &law, &first(&grid));
+    let mut orbits: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| p.energy_j.zip(p.point.zeta))
+        .collect();
+    orbits.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let stuck_below = points
+        .iter()
+        .filter(|p| p.method == Method::Locked)
+        .map(|p| p.point.amplitude_m)
+        .fold(0.0f64, f64::max);
+    let stuck_zeta = points
+        .iter()
+        .find(|p| p.method == Method::Locked)
+        .map(|p| plant.damping_rate / (2.0 * p.point.omega_rad_s));
+    Some(
+        amplitudes
+            .iter()
+            .map(|&a| {
+                let e = e0 * (a / a0).powi(2);
+                let i = orbits.windows(2).position(|w| w[0].0 <= e && e <= w[1].0);
+                match i {
+                    Some(i) => {
+                        let ((ea, za), (eb, zb)) = (orbits[i], orbits[i + 1]);
+                        let t = (e / ea).ln() / (eb / ea).ln();
+                        Some(za + t * (zb - za))
+                    }
+                    // Below every orbit and below the lock-up: stuck.
+                    None if lock.is_some()
+                        && orbits.first().is_none_or(|o| e < o.0)
+                        && a <= stuck_below =>
+                    {
+                        stuck_zeta
+                    }
+                    None => None,
+                }
+            })
+            .collect(),
+    )
 }

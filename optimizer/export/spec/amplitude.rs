@@ -506,6 +506,7 @@ fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
             point: *p,
             method: Method::FirstHarmonic,
             first_harmonic_zeta: p.zeta.filter(|_| ok(p.status)),
+            energy_j: None,
         })
         .collect()
 }
