@@ -1074,3 +1074,52 @@ fn quiet_hides_no_warning_about_the_result() {
         doc["warnings"]
     );
 }
+
+#[test]
+fn a_friction_tmd_decays_as_its_nonlinear_mode_predicts_over_the_beat() {
+    // The TMD of design() (0.3 L, 2 %) with a pure friction element (500 N) released from the
+    // linear design's mode 1 at 0.4 m, on the 93 m cable nearly taut (λ² = 0.27) and with sag
+    // (λ² ≈ 2). ζ per cycle swings ±15 % about the prediction with the beat of the two modes the
+    // TMD splits mode 1 into (the release excites both); over the cycles above 0.12 m (3× the
+    // lock-up, the first three left out) the decay's sum over the prediction's (the damped
+    // nonlinear mode at the decay's energy) is measured 0.989 and 0.991.
+    for axial in ["3.2e9", "2.33e10"] {
+        let text = CABLE.replace(
+            "axial_stiffness_n = 3.2e9",
+            &format!("axial_stiffness_n = {axial}"),
+        );
+        let case = parse(&text, "<test>").unwrap();
+        let element = MrModel::Bingham {
+            c0: CurrentLaw::Fixed(0.0),
+            yield_force: CurrentLaw::Fixed(500.0),
+        };
+        let s = setup(
+            Excitation::FreeDecay {
+                mode: 1,
+                amplitude_m: 0.4,
+            },
+            Some(element.clone()),
+            60.0,
+        );
+        let prep = prepare(&case, &design(), &s).unwrap();
+        let r = run(&prep, &s, &passive(0.0)).unwrap();
+        let decay = r.decay.unwrap();
+        let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
+        let want = cabledamp::simulate::predicted(&case, &design(), &prep, &element, 0.0, 1, &amps);
+        let compared: Vec<(f64, f64)> = decay
+            .iter()
+            .zip(&want)
+            .skip(3)
+            .filter(|(p, _)| p.amplitude_m > 0.12)
+            .map(|(p, w)| (p.zeta, w.expect("an orbit covers the sliding decay")))
+            .collect();
+        let ratio =
+            compared.iter().map(|c| c.0).sum::<f64>() / compared.iter().map(|c| c.1).sum::<f64>();
+        eprintln!(
+            "axial {axial}: {} cycles, decay/predicted {ratio:.4}",
+            compared.len()
+        );
+        assert!(compared.len() >= 10, "{}", compared.len());
+        assert!((ratio - 1.0).abs() < 0.03, "axial {axial}: {ratio}");
+    }
+}
