@@ -515,10 +515,11 @@ fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
 const STUDY_SINES: usize = 30;
 
 /// The modal cable of scenario `s` with the design's device, for the nonlinear study; None
-/// for a bending cable (the modal model is the string's, as in the time domain).
+/// for a bending cable (the modal model is the string's, as in the time domain) or an
+/// inextensible one (λ² = ∞: the modal model needs a finite sag stiffness).
 fn modal_linear(ctx: &Context, s: usize) -> Option<periodic::Linear> {
     let sc = &ctx.scens[s];
-    if sc.bending.is_some() {
+    if sc.bending.is_some() || !sc.lambda2.is_finite() {
         return None;
     }
     let built = ctx.built(s);
