@@ -2,6 +2,7 @@
 //! per device) and `spec.md` (a one-page data sheet, or a schedule for a whole bridge).
 
 use super::spec::{Spec, Tolerance};
+use crate::amplitude::periodic::Method;
 use serde_json::Value;
 use std::fmt::Write;
 
@@ -614,6 +615,20 @@ fn amplitude_section(w: &mut String, s: &Spec) {
     let _ = writeln!(
         w,
         "\nBelow \"locks\" the element sticks and adds no damping (a TMD becomes added mass). Between \"locks\" and \"may lock\" a stuck state is also a solution: a vibration decaying from above keeps sliding, one growing from rest may stay stuck."
+    );
+    let count = |m: Method| {
+        a.curves
+            .iter()
+            .flat_map(|c| &c.points)
+            .filter(|p| p.method == m)
+            .count()
+    };
+    let _ = writeln!(
+        w,
+        "\nPoints of the study: {} by harmonic balance (the damped nonlinear mode), {} locked, {} by the first harmonic (labelled first-harmonic in spec.json, each point's first_harmonic_zeta beside).",
+        count(Method::HarmonicBalance),
+        count(Method::Locked),
+        count(Method::FirstHarmonic)
     );
     let _ = writeln!(
         w,
