@@ -827,6 +827,34 @@ pub struct StudyPoint {
     pub energy_j: Option<f64>,
 }
 
+impl StudyPoint {
+    /// The first harmonic's point as it stands (ζ only where its fixed point converged or
+    /// locked).
+    pub fn first_harmonic(p: &super::AmplitudePoint) -> Self {
+        use super::FixedPointStatus;
+        Self {
+            point: *p,
+            method: Method::FirstHarmonic,
+            first_harmonic_zeta: p.zeta.filter(|_| {
+                matches!(
+                    p.status,
+                    FixedPointStatus::Converged | FixedPointStatus::Locked
+                )
+            }),
+            energy_j: None,
+        }
+    }
+}
+
+/// ζ at energy `e` (J) from (energy, ζ) pairs sorted by energy, linear in ln E between the two
+/// that bracket it; None outside them.
+pub fn zeta_at_energy(orbits: &[(f64, f64)], e: f64) -> Option<f64> {
+    let i = orbits.windows(2).position(|w| w[0].0 <= e && e <= w[1].0)?;
+    let ((ea, za), (eb, zb)) = (orbits[i], orbits[i + 1]);
+    let t = (e / ea).ln() / (eb / ea).ln();
+    Some(za + t * (zb - za))
+}
+
 /// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
 /// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
 /// balance from the top down, each orbit from the one above it (from the first harmonic's
@@ -843,20 +871,7 @@ pub fn along(
         .map(|p| p.omega_rad_s);
     let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
     let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
-    let mut out: Vec<StudyPoint> = first
-        .iter()
-        .map(|p| StudyPoint {
-            point: *p,
-            method: Method::FirstHarmonic,
-            first_harmonic_zeta: p.zeta.filter(|_| {
-                matches!(
-                    p.status,
-                    FixedPointStatus::Converged | FixedPointStatus::Locked
-                )
-            }),
-            energy_j: None,
-        })
-        .collect();
+    let mut out: Vec<StudyPoint> = first.iter().map(StudyPoint::first_harmonic).collect();
     let mut previous: Option<Orbit> = None;
     for sp in out.iter_mut().rev() {
         let a = sp.point.amplitude_m;

@@ -832,7 +832,7 @@ fn nonlinear_decay(
     amplitudes: &[f64],
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
 ) -> Option<Vec<Option<f64>>> {
-    use crate::amplitude::periodic::{Law, Linear, Method, along};
+    use crate::amplitude::periodic::{Law, Linear, Method, along, zeta_at_energy};
     let plant = &prep.plant;
     let crate::model::mr::MrElement::Bingham { c0, yield_force } = *element else {
         return None;
@@ -891,13 +891,8 @@ fn nonlinear_decay(
             .iter()
             .map(|&a| {
                 let e = e0 * (a / a0).powi(2);
-                let i = orbits.windows(2).position(|w| w[0].0 <= e && e <= w[1].0);
-                match i {
-                    Some(i) => {
-                        let ((ea, za), (eb, zb)) = (orbits[i], orbits[i + 1]);
-                        let t = (e / ea).ln() / (eb / ea).ln();
-                        Some(za + t * (zb - za))
-                    }
+                match zeta_at_energy(&orbits, e) {
+                    Some(z) => Some(z),
                     // Below every orbit and below the lock-up: stuck.
                     None if lock.is_some()
                         && orbits.first().is_none_or(|o| e < o.0)

@@ -157,16 +157,6 @@ pub(super) fn time_domain_decay(
         .collect()
 }
 
-/// ζ of the orbits at energy `e` (J), interpolated in ln E over orbits sorted by energy.
-pub(super) fn at_energy(orbits: &[Orbit], e: f64) -> Option<f64> {
-    let i = orbits
-        .windows(2)
-        .position(|w| w[0].energy_j <= e && e <= w[1].energy_j)?;
-    let (a, b) = (&orbits[i], &orbits[i + 1]);
-    let t = (e / a.energy_j).ln() / (b.energy_j / a.energy_j).ln();
-    Some(a.zeta + t * (b.zeta - a.zeta))
-}
-
 #[test]
 fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     // A friction damper (F_y = 3.5 kN, the time domain's slider with δ = 0.225 mm) at 0.03 L
@@ -202,6 +192,7 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     }
     assert!(orbits.len() >= 28, "{} orbits of 30", orbits.len());
     orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
+    let pairs: Vec<(f64, f64)> = orbits.iter().map(|o| (o.energy_j, o.zeta)).collect();
     let element = MrModel::Bingham {
         c0: CurrentLaw::Fixed(0.0),
         yield_force: CurrentLaw::Fixed(fy),
@@ -211,7 +202,7 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     let decay = time_domain_decay(&cable, (pos, None), element, delta, release);
     let mut compared = 0;
     for (e, zeta) in decay.iter().skip(3) {
-        if let Some(want) = at_energy(&orbits, *e) {
+        if let Some(want) = zeta_at_energy(&pairs, *e) {
             assert!(
                 (want / zeta - 1.0).abs() < 0.03,
                 "E {e}: mode {want} decay {zeta}"

@@ -500,15 +500,7 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
 
 /// The first harmonic's points as the study's (a linear or Bouc–Wen element, a bending cable).
 fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
-    first
-        .iter()
-        .map(|p| StudyPoint {
-            point: *p,
-            method: Method::FirstHarmonic,
-            first_harmonic_zeta: p.zeta.filter(|_| ok(p.status)),
-            energy_j: None,
-        })
-        .collect()
+    first.iter().map(StudyPoint::first_harmonic).collect()
 }
 
 /// Galerkin sines of the nonlinear study's modal cable (the device's static shape beside).
