@@ -6,7 +6,7 @@ use cabledamp::case::{Case, parse};
 use cabledamp::model::mr::{CurrentLaw, MrModel};
 use cabledamp::refine::{Design, DeviceDesign, nominal_scenario, scenarios};
 use cabledamp::roots::solve_modes;
-use cabledamp::simulate::{Control, Excitation, Law, Setup, prepare, run};
+use cabledamp::simulate::{Control, DecayPoint, Excitation, Law, Setup, prepare, run};
 
 const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[environment]\nair_density = 1.29\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n[requirement]\nscruton = 10\n";
 
@@ -48,6 +48,32 @@ fn passive(i: f64) -> Law {
         control: Control::Passive { current_a: i },
         lqg: None,
     }
+}
+
+/// A passive (0 A) free decay of `design` with `element`, released from mode 1 at
+/// `amplitude_m` for `duration_s`, and `simulate::predicted` at its decay's amplitudes: the
+/// run, its decay, the prediction.
+fn decay_and_prediction(
+    case: &Case,
+    design: &Design,
+    element: &MrModel,
+    amplitude_m: f64,
+    duration_s: f64,
+) -> (cabledamp::simulate::Run, Vec<DecayPoint>, Vec<Option<f64>>) {
+    let s = setup(
+        Excitation::FreeDecay {
+            mode: 1,
+            amplitude_m,
+        },
+        Some(element.clone()),
+        duration_s,
+    );
+    let prep = prepare(case, design, &s).unwrap();
+    let r = run(&prep, &s, &passive(0.0)).unwrap();
+    let decay = r.decay.clone().unwrap();
+    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
+    let want = cabledamp::simulate::predicted(case, design, &prep, element, 0.0, 1, &amps);
+    (r, decay, want)
 }
 
 #[test]
@@ -138,19 +164,7 @@ fn bouc_wen_free_decay_against_equivalent_linearisation() {
         force_scale: 1.0,
         volts_per_a: 1.0,
     };
-    let s = setup(
-        Excitation::FreeDecay {
-            mode: 1,
-            amplitude_m: 0.5,
-        },
-        Some(element.clone()),
-        60.0,
-    );
-    let prep = prepare(&case, &design(), &s).unwrap();
-    let r = run(&prep, &s, &passive(0.0)).unwrap();
-    let decay = r.decay.unwrap();
-    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted(&case, &design(), &prep, &element, 0.0, 1, &amps);
+    let (r, decay, want) = decay_and_prediction(&case, &design(), &element, 0.5, 60.0);
     let top = want.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
     let mut ratios = Vec::new();
     for (p, w) in decay.iter().zip(&want).skip(3) {
@@ -188,25 +202,13 @@ fn bingham_free_decay_against_equivalent_linearisation() {
         c0: CurrentLaw::Fixed(500.0),
         yield_force: CurrentLaw::Fixed(8000.0),
     };
-    let s = setup(
-        Excitation::FreeDecay {
-            mode: 1,
-            amplitude_m: 0.4,
-        },
-        Some(element.clone()),
-        45.0,
-    );
-    let prep = prepare(&case, &design, &s).unwrap();
     let t0 = std::time::Instant::now();
-    let r = run(&prep, &s, &passive(0.0)).unwrap();
+    let (r, decay, want) = decay_and_prediction(&case, &design, &element, 0.4, 45.0);
     eprintln!(
-        "30 s Bingham run in {:.3} s, steps {:?}",
+        "45 s Bingham run and its prediction in {:.3} s, steps {:?}",
         t0.elapsed().as_secs_f64(),
         r.steps
     );
-    let decay = r.decay.unwrap();
-    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted(&case, &design, &prep, &element, 0.0, 1, &amps);
     // The element locks below F_y·L/(T·π²/4) = 0.060 m (docs/model.md §11); near the lock-up the
     // stroke sticks for part of each cycle and the first harmonic no longer describes it.
     // Compare where it slides all the cycle (above 2.5× the lock-up), after the first three
@@ -222,7 +224,7 @@ fn bingham_free_decay_against_equivalent_linearisation() {
             hi = hi.max(p.zeta / w);
         }
     }
-    eprintln!("Bingham decay over first harmonic: {lo:.4}..{hi:.4} over {compared} cycles");
+    eprintln!("Bingham decay over its prediction: {lo:.4}..{hi:.4} over {compared} cycles");
     // The prediction is the damped nonlinear mode (docs/model.md §11.4; reached by the
     // homotopy in the higher harmonics' damping, this cable's λ² = 0.27 leaving 3ω1 close to
     // ω3). The decay reads 0.906–0.993 of it here (of the first harmonic: 0.890–0.993): the
@@ -1093,19 +1095,7 @@ fn a_friction_tmd_decays_as_its_nonlinear_mode_predicts_over_the_beat() {
             c0: CurrentLaw::Fixed(0.0),
             yield_force: CurrentLaw::Fixed(500.0),
         };
-        let s = setup(
-            Excitation::FreeDecay {
-                mode: 1,
-                amplitude_m: 0.4,
-            },
-            Some(element.clone()),
-            60.0,
-        );
-        let prep = prepare(&case, &design(), &s).unwrap();
-        let r = run(&prep, &s, &passive(0.0)).unwrap();
-        let decay = r.decay.unwrap();
-        let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-        let want = cabledamp::simulate::predicted(&case, &design(), &prep, &element, 0.0, 1, &amps);
+        let (_, decay, want) = decay_and_prediction(&case, &design(), &element, 0.4, 60.0);
         let compared: Vec<(f64, f64)> = decay
             .iter()
             .zip(&want)
