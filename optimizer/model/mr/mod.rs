@@ -13,7 +13,7 @@
 //! Forces act on the element's two ends along u: the element resists u̇ with F (F·u̇ ≥ 0 is
 //! dissipated for the viscous and Bingham forms).
 
-mod cycle;
+pub mod cycle;
 mod table;
 
 pub use table::Tabulated;
