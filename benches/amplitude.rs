@@ -1,8 +1,8 @@
 //! Cost of the specification's amplitude study (issue 32): the min-mass-robust design's study
 //! (its TMD-MR with the sized Bingham element at three currents, target modes 1–3 and its own,
 //! three tension scenarios, 41 amplitudes) with the damped nonlinear mode by harmonic balance
-//! against the first harmonic alone on the same run, and the same design with a Bouc–Wen
-//! element (Spencer's, first harmonic tabulated: the nonlinear mode is not solved for it).
+//! against the first harmonic alone on the same run, and the same for the design with a
+//! Bouc–Wen element (Spencer's).
 //! Run with `cargo bench --bench amplitude`.
 
 use cabledamp::case::load;
@@ -35,31 +35,30 @@ fn best_of_three(f: impl Fn() -> usize) -> (f64, usize) {
         .unwrap()
 }
 
-fn main() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
-    let case = load(&dir.join("min-mass-robust.toml")).unwrap();
-    let design = design();
+/// The study of `design` on `case` by the first harmonic alone and by the nonlinear mode, on
+/// the same run.
+fn compare(label: &str, case: &cabledamp::case::Case, design: &Design) {
     let run = |nonlinear: bool| {
-        let a = amplitude_study(&case, &design, nonlinear).unwrap();
+        let a = amplitude_study(case, design, nonlinear).unwrap();
         a.curves.iter().map(|c| c.points.len()).sum()
     };
     let (first, points) = best_of_three(|| run(false));
     let (nonlinear, _) = best_of_three(|| run(true));
-    println!("amplitude study, min-mass-robust, Bingham, {points} points:");
+    println!("amplitude study, min-mass-robust, {label}, {points} points:");
     println!("  first harmonic only      {first:8.3} s");
     println!(
         "  damped nonlinear mode    {nonlinear:8.3} s   ({:.2} × the first harmonic)",
         nonlinear / first
     );
-    let mut bw = case.clone();
-    let text = std::fs::read_to_string(dir.join("min-mass-robust.toml")).unwrap()
+}
+
+fn main() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let file = dir.join("min-mass-robust.toml");
+    let design = design();
+    compare("Bingham", &load(&file).unwrap(), &design);
+    let text = std::fs::read_to_string(&file).unwrap()
         + "\n[mr]\nmodel = \"bouc-wen\"\ncurrent_a = [0.0, 0.5, 1.0]\n";
-    bw = cabledamp::case::parse(&text, "<bench>").unwrap_or(bw);
-    let (bouc, points) = best_of_three(|| {
-        let a = amplitude_study(&bw, &design, true).unwrap();
-        a.curves.iter().map(|c| c.points.len()).sum()
-    });
-    println!(
-        "amplitude study, min-mass-robust, Bouc–Wen, {points} points: {bouc:8.3} s (first harmonic)"
-    );
+    let bouc_wen = cabledamp::case::parse(&text, "<bench>").unwrap();
+    compare("Bouc–Wen", &bouc_wen, &design);
 }

@@ -153,11 +153,11 @@ fn a_free_decay_of_the_linear_design_decays_at_its_damping() {
 const VISCOUS: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[device]\nkind = \"viscous\"\n[design]\nposition = 0.03\nviscous_coef = [0.1, 30]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
 
 #[test]
-fn bouc_wen_free_decay_against_equivalent_linearisation() {
+fn bouc_wen_free_decay_against_its_nonlinear_mode() {
     // Spencer's damper (force scale 1, 0 V) as the TMD's element, released from mode 1 at
     // 0.5 m: the simulated decay (the Bouc–Wen equations integrated with the cable) against
-    // the fixed point on the tabulated first harmonic of its steady cycles, where the element
-    // slides (predicted ζ at least half its largest), after the release's first three peaks.
+    // `predicted`, the damped nonlinear mode with the element's steady cycle on the orbit's
+    // stroke, after the release's first three peaks, down to 0.017 m.
     let case = case();
     let element = MrModel::BoucWen {
         params: cabledamp::model::mr::SPENCER_1997,
@@ -165,28 +165,28 @@ fn bouc_wen_free_decay_against_equivalent_linearisation() {
         volts_per_a: 1.0,
     };
     let (r, decay, want) = decay_and_prediction(&case, &design(), &element, 0.5, 60.0);
-    let top = want.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
-    let mut ratios = Vec::new();
-    for (p, w) in decay.iter().zip(&want).skip(3) {
-        let w = w.expect("the fixed point converged");
-        if w >= 0.5 * top {
-            ratios.push(p.zeta / w);
-        }
-    }
+    let ratios: Vec<f64> = decay
+        .iter()
+        .zip(&want)
+        .skip(3)
+        .map(|(p, w)| p.zeta / w.expect("the nonlinear mode covers the decay"))
+        .collect();
     let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
-    let worst = ratios.iter().fold(0.0f64, |a, r| a.max((r - 1.0).abs()));
+    let (lo, hi) = ratios
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
     eprintln!(
-        "Bouc–Wen decay: {} cycles compared, mean ratio {mean:.4}, worst {worst:.3}, top ζ {top:.5}",
+        "Bouc–Wen decay: {} cycles compared, mean ratio {mean:.4}, {lo:.3}–{hi:.3}",
         ratios.len()
     );
     // The energy lost per cycle of the cable and the TMD (the decay's definition) swings
-    // about the first harmonic with the beat of the TMD's own mode, which the release from
-    // the linear design's mode excites a little (±6 % over ~8 cycles, seen 0.90–1.06 above
-    // 0.04 m); at the smallest amplitudes compared (under 0.035 m) the element's loops of a
-    // decaying motion dissipate up to 18 % more than its steady cycle.
-    assert!(ratios.len() > 10, "{}", ratios.len());
-    assert!((mean - 1.0).abs() < 0.05, "{mean}");
-    assert!(worst < 0.2, "{worst}");
+    // below the prediction with the beat of the TMD's own mode, which the release from the
+    // linear design's mode excites (0.89–1.00 over ~8 cycles; its peaks touch the mode). The
+    // first harmonic gives the same ζ within 1 % at the top but falls away below 0.05 m
+    // (0.0027 at 0.017 m, where the decay reads 0.0042 and the nonlinear mode 0.0040).
+    assert!(ratios.len() > 50, "{}", ratios.len());
+    assert!((mean - 1.0).abs() < 0.06, "{mean}");
+    assert!(lo > 0.87 && hi < 1.06, "{lo}–{hi}");
     assert!(r.energy_balance.abs() < 0.01, "{}", r.energy_balance);
 }
 

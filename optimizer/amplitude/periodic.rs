@@ -37,13 +37,19 @@
 
 use crate::model::complex::Complex;
 use crate::model::modal_cable::CableTd;
+use crate::model::mr::BoucWenParams;
+use crate::model::mr::cycle::{HalfStroke, Warm, steady_cycle};
 use nalgebra::{DMatrix, DVector};
+use std::cell::Cell;
 use std::f64::consts::TAU;
 
 /// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).
 pub const HARMONICS: usize = 8;
 /// Samples of the period the force is computed on (a multiple of 4).
 pub const SAMPLES: usize = 256;
+/// Samples of the period a Bouc–Wen element's cycle is integrated on: its ROS2 steps (three
+/// per friction sample; the first harmonic's cycle takes 300 per half).
+const BOUC_WEN_SAMPLES: usize = 2 * SAMPLES;
 /// Points along the span the antinode is looked for on.
 const ANTINODE_POINTS: usize = 200;
 /// Newton iterations at most.
@@ -52,6 +58,7 @@ const MAX_ITERATIONS: usize = 40;
 const TOLERANCE: f64 = 1e-9;
 
 /// The element as the orbit sees it: its force on the stroke r, r′.
+#[allow(clippy::large_enum_variant)] // A Bouc–Wen table inline (see `model::mr::Coefficients`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Law {
     /// F = C·ṙ.
@@ -71,6 +78,14 @@ pub enum Law {
         /// δ, m: the pre-yield displacement at F_ref.
         pre_yield_m: f64,
     },
+    /// Spencer's Bouc–Wen element at a settled command (docs/model.md §11), its steady cycle
+    /// on the sampled stroke ([`crate::model::mr::cycle::steady_cycle`]).
+    BoucWen {
+        /// The parameters (SI, forces scaled).
+        params: BoucWenParams,
+        /// The settled command, V (or A for an explicit set).
+        command_v: f64,
+    },
 }
 
 impl Law {
@@ -83,6 +98,7 @@ impl Law {
                 reference_yield_n,
                 ..
             } => !(ratio > 0.0 && reference_yield_n > 0.0),
+            Law::BoucWen { .. } => false,
         }
     }
 }
@@ -191,6 +207,8 @@ pub struct Guess {
     pub sigma: f64,
     /// c_3, c_5, … over the stroke's c_1 (empty: zeros).
     pub harmonics: Vec<Complex<f64>>,
+    /// Where a Bouc–Wen element's cycle was last found (None: from rest).
+    warm: Option<Warm>,
 }
 
 /// The guess a mode of frequency ω (rad/s) and damping ζ gives.
@@ -200,6 +218,7 @@ pub fn guess_from(omega: f64, zeta: f64) -> Guess {
         omega,
         sigma: z * omega / (1.0 - z * z).sqrt(),
         harmonics: Vec::new(),
+        warm: None,
     }
 }
 
@@ -240,14 +259,14 @@ struct Aft {
 }
 
 impl Aft {
-    fn new() -> Self {
-        let half = SAMPLES / 2;
+    fn new(samples: usize) -> Self {
+        let half = samples / 2;
         let mut cos = Vec::with_capacity(HARMONICS * half);
         let mut sin = Vec::with_capacity(HARMONICS * half);
         for m in 0..HARMONICS {
             let k = (2 * m + 1) as f64;
             for i in 0..half {
-                let th = TAU * i as f64 / SAMPLES as f64;
+                let th = TAU * i as f64 / samples as f64;
                 cos.push((k * th).cos());
                 sin.push((k * th).sin());
             }
@@ -257,6 +276,7 @@ impl Aft {
 }
 
 static AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
+static BOUC_WEN_AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
 
 /// One step of the slider's state z over a stroke increment dr (exact for the law of
 /// [`Law::Slider`] along a monotone stroke), `t` = tanh(|dr|/(ρδ)): the new z and dz_new/dz.
@@ -286,10 +306,13 @@ fn slide(z: f64, dr: f64, t: f64, rho: f64, delta: f64) -> (f64, f64) {
 fn force_harmonics(
     law: &Law,
     c: &[Complex<f64>],
-    omega: f64,
-    sigma: f64,
+    (omega, sigma): (f64, f64),
+    warm: &Cell<Option<Warm>>,
 ) -> (Vec<Complex<f64>>, [f64; 3]) {
-    let aft = AFT.get_or_init(Aft::new);
+    if let Law::BoucWen { params, command_v } = *law {
+        return bouc_wen_harmonics(&params, command_v, c, (omega, sigma), warm);
+    }
+    let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
     let mut r = vec![0.0; half + 1];
     let mut dr = vec![0.0; half];
@@ -304,6 +327,7 @@ fn force_harmonics(
     r[half] = -r[0];
     let (coef, friction) = match *law {
         Law::Viscous { coef } => (coef, None),
+        Law::BoucWen { .. } => unreachable!("a Bouc–Wen element's harmonics are its cycle's"),
         Law::Slider {
             c0,
             reference_yield_n,
@@ -345,6 +369,58 @@ fn force_harmonics(
     let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let peak_f = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     (out, [peak_r, peak_f, slip])
+}
+
+/// [`force_harmonics`] of a Bouc–Wen element: its steady cycle on the stroke with harmonics
+/// `c`, sampled at [`BOUC_WEN_SAMPLES`] (u̇ = ω·p′ − σ·p, the decaying motion's velocity at
+/// the orbit's amplitude, so that its linear parts see s_k exactly), the force transformed
+/// back; the slip the saturation max |z|/z_max. The cycle's shooting starts where `warm`
+/// says the last one ended.
+fn bouc_wen_harmonics(
+    params: &BoucWenParams,
+    command_v: f64,
+    c: &[Complex<f64>],
+    (omega, sigma): (f64, f64),
+    warm: &Cell<Option<Warm>>,
+) -> (Vec<Complex<f64>>, [f64; 3]) {
+    let aft = BOUC_WEN_AFT.get_or_init(|| Aft::new(BOUC_WEN_SAMPLES));
+    let half = aft.half;
+    // (p, p′, p″) along θ.
+    let mut r = vec![[0.0; 3]; half + 1];
+    for (m, ck) in c.iter().enumerate() {
+        let k = (2 * m + 1) as f64;
+        let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
+        for i in 0..half {
+            let v = ck.re * cs[i] - ck.im * sn[i];
+            r[i][0] += v;
+            r[i][1] -= k * (ck.re * sn[i] + ck.im * cs[i]);
+            r[i][2] -= k * k * v;
+        }
+    }
+    r[half] = [-r[0][0], -r[0][1], -r[0][2]];
+    let stroke = HalfStroke {
+        samples: r
+            .iter()
+            .map(|&[p, dp, ddp]| [p, omega * dp - sigma * p, dp, omega * ddp - sigma * dp])
+            .collect(),
+    };
+    let cmd = command_v.clamp(0.0, params.max_command_v);
+    let cycle = steady_cycle(params, cmd, &stroke, omega, sigma, warm);
+    let scale = 2.0 / half as f64;
+    let out = (0..c.len())
+        .map(|m| {
+            let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
+            let (mut a, mut b) = (0.0, 0.0);
+            for i in 0..half {
+                a += cycle.force[i] * cs[i];
+                b += cycle.force[i] * sn[i];
+            }
+            Complex::new(a * scale, -b * scale)
+        })
+        .collect();
+    let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v[0].abs()));
+    let peak_f = cycle.force.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (out, [peak_r, peak_f, cycle.saturation])
 }
 
 /// The slider's z at the samples of the first half period, in the half-wave antisymmetric
@@ -420,6 +496,8 @@ struct Problem<'a> {
     harmonics: usize,
     /// Damping rate added to the cable under the higher harmonics (the homotopy; 0 solves).
     extra: f64,
+    /// Where a Bouc–Wen element's last cycle was found (the next residual's start).
+    warm: &'a Cell<Option<Warm>>,
 }
 
 impl Problem<'_> {
@@ -447,7 +525,7 @@ impl Problem<'_> {
         let (omega, sigma) = (p[0] * self.omega_scale, p[1] * self.omega_scale);
         let c = self.harmonics(p);
         let x = c[0].re;
-        let (f, _) = force_harmonics(self.law, &c, omega, sigma);
+        let (f, _) = force_harmonics(self.law, &c, (omega, sigma), self.warm);
         let mut e = Vec::with_capacity(self.unknowns());
         for m in 0..self.harmonics {
             let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
@@ -497,6 +575,7 @@ pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option
         return None;
     }
     let mut g = guess.clone();
+    let warm = Cell::new(guess.warm);
     // The first harmonic alone first (well conditioned), then every harmonic from it.
     for harmonics in [1, HARMONICS] {
         let prob = Problem {
@@ -506,6 +585,7 @@ pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option
             omega_scale: guess.omega,
             harmonics,
             extra: 0.0,
+            warm: &warm,
         };
         let p = solve(&prob, prob.start(&g))?;
         let o = finish(&prob, &p)?;
@@ -531,6 +611,7 @@ pub fn orbit_at_amplitude(
     if !(amplitude_m > 0.0 && stroke_guess > 0.0 && guess.omega > 0.0) {
         return None;
     }
+    let warm = Cell::new(guess.warm);
     let probe = Problem {
         linear,
         law,
@@ -538,6 +619,7 @@ pub fn orbit_at_amplitude(
         omega_scale: guess.omega,
         harmonics: 1,
         extra: 0.0,
+        warm: &warm,
     };
     let first = finish(&probe, &probe.start(guess))?;
     let at = first.antinode_index;
@@ -562,6 +644,7 @@ pub fn orbit_at_amplitude(
             omega_scale: guess.omega,
             harmonics,
             extra: 0.0,
+            warm: &warm,
         };
         let mut p0 = prob.start(&g);
         p0[2 * harmonics] = lnx;
@@ -678,7 +761,7 @@ fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
     }
     let lin = prob.linear;
     let c = prob.harmonics(p);
-    let (f, [peak_r, peak_f, slip]) = force_harmonics(prob.law, &c, omega, sigma);
+    let (f, [peak_r, peak_f, slip]) = force_harmonics(prob.law, &c, (omega, sigma), prob.warm);
     let mut energy = 0.0;
     let mut amplitude = (0.0, 0);
     for m in 0..prob.harmonics {
@@ -715,6 +798,7 @@ fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
             omega,
             sigma,
             harmonics,
+            warm: prob.warm.get(),
         },
     })
 }

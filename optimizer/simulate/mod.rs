@@ -751,13 +751,14 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
 
 /// The prediction of a free decay's ζ per cycle at each of `amplitudes` (m, the decay list's:
 /// the released amplitude scaled by √(E/E_0)) for mode `mode` with `element` at `current_a`,
-/// the cable's own mass-proportional damping included. A Bingham element with friction on a
-/// cable without other devices: the damped nonlinear mode (docs/model.md §11.4) on the run's
-/// own modal cable and slider, read at the decay's energy E = E_0·(A/A_0)² (the definition
-/// its decay list uses), the cable's own ζ where the element is stuck. Otherwise, and at
-/// energies no orbit covers: the equivalent linearisation (docs/model.md §11,
-/// [`crate::amplitude`]); a Bouc–Wen element's first harmonic tabulated over the strokes and
-/// frequencies the fixed points visit. None where both fail.
+/// the cable's own mass-proportional damping included. A Bingham element with friction or a
+/// Bouc–Wen element on a cable without other devices: the damped nonlinear mode
+/// (docs/model.md §11.4) on the run's own modal cable and element, read at the decay's
+/// energy E = E_0·(A/A_0)² (the definition its decay list uses), the cable's own ζ where a
+/// friction element is stuck. Otherwise, and at energies no orbit covers: the equivalent
+/// linearisation (docs/model.md §11, [`crate::amplitude`]); a Bouc–Wen element's first
+/// harmonic tabulated over the strokes and frequencies the fixed points visit. None where
+/// both fail.
 pub fn predicted(
     case: &Case,
     design: &Design,
@@ -824,8 +825,8 @@ fn first_harmonic_curve(
 }
 
 /// The nonlinear mode's ζ at the energies of the decay amplitudes `amplitudes` (None per
-/// amplitude where no orbit covers it), or None where it does not apply: the element has no
-/// friction, other devices stand beside, or the run is not a free decay.
+/// amplitude where no orbit covers it), or None where it does not apply: the element is
+/// linear, other devices stand beside, or the run is not a free decay.
 fn nonlinear_decay(
     prep: &Prepared,
     element: &crate::model::mr::MrElement,
@@ -833,21 +834,23 @@ fn nonlinear_decay(
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
 ) -> Option<Vec<Option<f64>>> {
     use crate::amplitude::periodic::{Law, Linear, Method, along, zeta_at_energy};
+    use crate::model::mr::MrElement;
     let plant = &prep.plant;
-    let crate::model::mr::MrElement::Bingham { c0, yield_force } = *element else {
-        return None;
-    };
-    let fref = plant.element.reference_yield_n;
-    if !(yield_force > 0.0 && fref > 0.0 && plant.passive.is_empty()) {
+    if !plant.passive.is_empty() {
         return None;
     }
-    let (_, a0) = prep.released?;
-    let law = Law::Slider {
-        c0,
-        reference_yield_n: fref,
-        ratio: yield_force / fref,
-        pre_yield_m: plant.element.pre_yield_m,
+    let fref = plant.element.reference_yield_n;
+    let law = match *element {
+        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && fref > 0.0 => Law::Slider {
+            c0,
+            reference_yield_n: fref,
+            ratio: yield_force / fref,
+            pre_yield_m: plant.element.pre_yield_m,
+        },
+        MrElement::BoucWen { params, command_v } => Law::BoucWen { params, command_v },
+        _ => return None,
     };
+    let (_, a0) = prep.released?;
     let tmd = match plant.mount {
         Mount::Tmd {
             mass_kg,

@@ -212,3 +212,96 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     }
     assert!(compared >= 30, "{compared} cycles compared");
 }
+
+/// Spencer's damper (docs/model.md §11) with forces ×40 at 1 V, as the orbit sees it.
+fn spencer_at_one_volt() -> (crate::model::mr::MrModel, Law) {
+    use crate::model::mr::{MrElement, MrModel, SPENCER_1997};
+    let element = MrModel::BoucWen {
+        params: SPENCER_1997,
+        force_scale: 40.0,
+        volts_per_a: 1.0,
+    };
+    let MrElement::BoucWen { params, command_v } = element.at(1.0) else {
+        unreachable!("a Bouc–Wen model gives a Bouc–Wen element")
+    };
+    (element, Law::BoucWen { params, command_v })
+}
+
+#[test]
+fn a_bouc_wen_element_s_orbit_on_a_harmonic_stroke_is_its_first_harmonic() {
+    // On a sinusoidal stroke (no higher harmonics, σ = 0) the cycle on the orbit's grid gives
+    // the force's first harmonic the element's own first-harmonic cycle does (sin stroke, its
+    // own grid of 300 steps per half): f_1 = X·(K_eq + iω·C_eq) for r = X·cos θ.
+    let (element, law) = spencer_at_one_volt();
+    let e = element.at(1.0);
+    for &(x, omega) in &[(1e-3, 7.0), (0.02, 7.0), (0.01, 20.0)] {
+        let (f, _) = force_harmonics(&law, &[Complex::real(x)], (omega, 0.0), &Cell::new(None));
+        let eq = e.equivalent(x, omega);
+        let want = Complex::new(eq.stiffness_n_per_m, omega * eq.coef_n_s_per_m).scale(x);
+        assert!(
+            (f[0] - want).abs() < 2e-3 * want.abs(),
+            "X {x} ω {omega}: {:?} vs {want:?}",
+            f[0]
+        );
+    }
+}
+
+#[test]
+fn a_grounded_bouc_wen_damper_decays_as_its_nonlinear_mode_predicts() {
+    // Spencer's damper (forces ×40, 1 V: it yields near 3.7 kN) at 0.03 L of the 93 m cable
+    // with λ² = 2, released from sin(πx) at 0.5 m and integrated for 40 cycles by the time
+    // domain's Dormand–Prince (tolerance 1e-9) on the same modal cable, the Bouc–Wen
+    // equations with it: ζ per cycle from the energy against the nonlinear mode at the same
+    // energy, above 1.2 times the amplitude where the orbit's z first saturates (the
+    // element's yield), the release's first three cycles left out: per cycle within 3 %,
+    // over five cycles (the decay's ζ swings a little with its release's memory) within 2 %.
+    // Measured: 0.974–1.008 per cycle over 14 cycles. The first harmonic on the same modal
+    // cable is 7–12 % above the orbit at 0.2–0.45 m and 15 % below it at 0.16 m.
+    let pos = 0.03;
+    let cable = CableTd::new(L, M, T, 2.0, 30, &[pos]);
+    let lin = Linear::new(&cable, pos, 0.0, None);
+    let (element, law) = spencer_at_one_volt();
+    let w1 = cable.omega[0];
+    let mut orbits: Vec<Orbit> = Vec::new();
+    let mut g = guess_from(w1, 0.01);
+    for i in 0..30 {
+        let a = 0.6 * (0.05f64).powf(i as f64 / 29.0);
+        let x = orbits
+            .last()
+            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
+        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
+            g = o.next.clone();
+            orbits.push(o);
+        }
+    }
+    assert_eq!(orbits.len(), 30, "every amplitude has its orbit");
+    let yield_m = orbits
+        .iter()
+        .filter(|o| o.slip > 0.99)
+        .map(|o| o.amplitude_m)
+        .fold(f64::INFINITY, f64::min);
+    assert!(yield_m > 0.1 && yield_m < 0.15, "yield at {yield_m} m");
+    orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
+    let pairs: Vec<(f64, f64)> = orbits.iter().map(|o| (o.energy_j, o.zeta)).collect();
+    let e_yield = orbits
+        .iter()
+        .find(|o| o.amplitude_m >= 1.2 * yield_m)
+        .expect("an orbit above the yield")
+        .energy_j;
+    let period = std::f64::consts::TAU / w1;
+    let decay = time_domain_decay(&cable, (pos, None), element, 2.25e-4, (0.5, period, 40.0));
+    let ratios: Vec<f64> = decay
+        .iter()
+        .skip(3)
+        .take_while(|(e, _)| *e >= e_yield)
+        .map(|(e, zeta)| zeta_at_energy(&pairs, *e).expect("an orbit at the energy") / zeta)
+        .collect();
+    assert!(ratios.len() >= 12, "{} cycles compared", ratios.len());
+    for (i, r) in ratios.iter().enumerate() {
+        assert!((r - 1.0).abs() < 0.03, "cycle {}: mode/decay {r}", i + 3);
+    }
+    for w in ratios.windows(5) {
+        let mean = w.iter().sum::<f64>() / 5.0;
+        assert!((mean - 1.0).abs() < 0.02, "over five cycles: {mean}");
+    }
+}

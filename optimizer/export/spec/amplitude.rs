@@ -45,7 +45,7 @@ pub struct AmplitudeDoc {
     pub stroke_m: f64,
     /// How ζ was found: "harmonic-balance" (the damped nonlinear mode), "locked" (below the
     /// exact lock-up amplitude: ζ = 0) or "first-harmonic" (the equivalent linearisation:
-    /// a linear or Bouc–Wen element, or where no orbit was found).
+    /// a linear element, a bending cable, or where no orbit was found).
     pub method: Method,
     /// The first harmonic's ζ at this amplitude: the fast estimate, beside the model's.
     pub first_harmonic_zeta: Option<f64>,
@@ -135,7 +135,7 @@ pub struct AmplitudeSpec {
 }
 
 /// The method, as the report states it.
-const METHOD: &str = "a Bingham element with friction: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider; below the exact lock-up amplitude the element is stuck and adds nothing (ζ = 0). A viscous or Bouc–Wen element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point";
+const METHOD: &str = "a Bingham element with friction or a Bouc–Wen element: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider or Spencer's model in its steady cycle on the orbit's stroke; below a friction element's exact lock-up amplitude it is stuck and adds nothing (ζ = 0). A viscous element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point";
 
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
@@ -343,9 +343,10 @@ pub(super) fn amplitude(
     }
 }
 
-/// The nonlinear study's pieces: each scenario's modal cable and each current's slider (F_ref
-/// the study's largest yield force, δ the time domain's pre-yield displacement); None where
-/// the first harmonic stays (`nonlinear` false, an element without friction, a bending cable).
+/// The nonlinear study's pieces: each scenario's modal cable and each current's law (a
+/// slider with F_ref the study's largest yield force and δ the time domain's pre-yield
+/// displacement, or the Bouc–Wen element); None where the first harmonic stays (`nonlinear`
+/// false, a linear element, a bending cable).
 fn nonlinear_parts(
     ctx: &Context,
     scenarios: usize,
@@ -363,7 +364,7 @@ fn nonlinear_parts(
     let pre_yield_m = crate::simulate::defaults::pre_yield_m(&ctx.cable);
     let sliders = elements
         .iter()
-        .map(|e| slider(e, top_yield, pre_yield_m).filter(|_| nonlinear))
+        .map(|e| nonlinear_law(e, top_yield, pre_yield_m).filter(|_| nonlinear))
         .collect();
     (linears, sliders)
 }
@@ -498,7 +499,7 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
     }
 }
 
-/// The first harmonic's points as the study's (a linear or Bouc–Wen element, a bending cable).
+/// The first harmonic's points as the study's (a linear element, a bending cable).
 fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
     first.iter().map(StudyPoint::first_harmonic).collect()
 }
@@ -531,10 +532,14 @@ fn modal_linear(ctx: &Context, s: usize) -> Option<periodic::Linear> {
     ))
 }
 
-/// A Bingham element with friction as the time domain's slider: F_ref the study's largest
-/// yield force, δ the time domain's pre-yield displacement. None for other elements.
-fn slider(e: &MrElement, top_yield_n: f64, pre_yield_m: f64) -> Option<periodic::Law> {
+/// The element as the nonlinear mode sees it: a Bingham element with friction as the time
+/// domain's slider (F_ref the study's largest yield force, δ the time domain's pre-yield
+/// displacement), a Bouc–Wen element as it is. None for a linear element.
+fn nonlinear_law(e: &MrElement, top_yield_n: f64, pre_yield_m: f64) -> Option<periodic::Law> {
     match *e {
+        MrElement::BoucWen { params, command_v } => {
+            Some(periodic::Law::BoucWen { params, command_v })
+        }
         MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && top_yield_n > 0.0 => {
             Some(periodic::Law::Slider {
                 c0,
