@@ -64,6 +64,19 @@ fn the_sized_element_gives_the_linear_design_at_its_sizing_point() {
         at.stroke_m
     );
     assert_eq!(a.failures, 0);
+    // The mr section carries the same orbit; sliding, the element's largest force is its
+    // yield force plus at most its dashpot's C0 at the largest stroke velocity (ω times the
+    // largest stroke, within the higher harmonics' few per cent).
+    let mr = &spec.mr.per_scenario[0];
+    let d = mr.at_design.as_ref().expect("the sized element at the design amplitude");
+    assert_eq!((d.zeta, d.method), (at.zeta, Method::HarmonicBalance));
+    let (fy, c0) = (mr.yield_force_n.unwrap(), spec.mr.passive_n_s_per_m);
+    let dashpot = c0 * 2.0 * std::f64::consts::PI * mr.freq_hz * d.stroke_m;
+    let peak = d.peak_force_n.expect("the orbit's force");
+    assert!(
+        peak > 0.99 * fy && peak < fy + 1.1 * dashpot,
+        "{peak} against F_y {fy} and C0·ω·X {dashpot}"
+    );
 }
 
 #[test]

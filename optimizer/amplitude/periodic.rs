@@ -897,6 +897,17 @@ pub enum Method {
     FirstHarmonic,
 }
 
+impl Method {
+    /// Its name in spec.json.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Method::HarmonicBalance => "harmonic-balance",
+            Method::Locked => "locked",
+            Method::FirstHarmonic => "first-harmonic",
+        }
+    }
+}
+
 /// One amplitude of the nonlinear study: the first harmonic's point with ζ, the stroke and
 /// the frequency replaced where the nonlinear model gives them.
 #[derive(Clone, Copy, Debug)]
@@ -909,6 +920,8 @@ pub struct StudyPoint {
     pub first_harmonic_zeta: Option<f64>,
     /// The orbit's mean mechanical energy, J (harmonic-balance points only).
     pub energy_j: Option<f64>,
+    /// The largest element force over the orbit's cycle, N (harmonic-balance points only).
+    pub peak_force_n: Option<f64>,
 }
 
 impl StudyPoint {
@@ -926,6 +939,7 @@ impl StudyPoint {
                 )
             }),
             energy_j: None,
+            peak_force_n: None,
         }
     }
 }
@@ -991,6 +1005,7 @@ pub fn along(
                 sp.point.stroke_m = o.peak_stroke_m;
                 sp.point.omega_rad_s = o.omega_rad_s;
                 sp.energy_j = Some(o.energy_j);
+                sp.peak_force_n = Some(o.peak_force_n);
                 previous = Some(o);
             }
             None => previous = None,

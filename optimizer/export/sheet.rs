@@ -566,6 +566,32 @@ fn mr_element_section(w: &mut String, s: &Spec) {
             opt(m.peak_force_n, 4)
         );
     }
+    if mr.per_scenario.iter().all(|m| m.at_design.is_none()) {
+        return;
+    }
+    let _ = writeln!(
+        w,
+        "\nThe sizing is the first harmonic's. What the sized element does at the design amplitude, at 1 A, in the cable's damped nonlinear mode (mode {}, docs/model.md §11.4):\n",
+        mr.reference_mode
+    );
+    let _ = writeln!(
+        w,
+        "| Tension | ζ (%) | Largest stroke (m) | Largest force (N) | Method |"
+    );
+    let _ = writeln!(w, "|---|---|---|---|---|");
+    for m in &mr.per_scenario {
+        if let Some(d) = &m.at_design {
+            let _ = writeln!(
+                w,
+                "| × {} | {} | {} | {} | {} |",
+                m.tension_factor,
+                pct(d.zeta),
+                sig(d.stroke_m, 3),
+                opt(d.peak_force_n, 4),
+                d.method.key()
+            );
+        }
+    }
 }
 
 /// Damping against amplitude (docs/model.md §11).

@@ -49,6 +49,9 @@ pub struct AmplitudeDoc {
     pub method: Method,
     /// The first harmonic's ζ at this amplitude: the fast estimate, beside the model's.
     pub first_harmonic_zeta: Option<f64>,
+    /// The largest element force over the orbit's cycle, N (harmonic-balance points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_force_n: Option<f64>,
 }
 
 /// ζ against amplitude for one mode, scenario and current.
@@ -134,6 +137,21 @@ pub struct AmplitudeSpec {
     pub curves: Vec<AmplitudeCurve>,
 }
 
+impl AmplitudeSpec {
+    /// The point at the design amplitude of mode `mode` in scenario `scenario` at `current_a`.
+    pub fn at_design(&self, scenario: usize, mode: usize, current_a: f64) -> Option<&AmplitudeDoc> {
+        self.curves
+            .iter()
+            .find(|c| c.scenario == scenario && c.mode == mode && c.current_a == current_a)?
+            .points
+            .iter()
+            .find(|p| p.amplitude_m == self.design_amplitude_m)
+    }
+}
+
+/// The current at which the sized element (no `[mr]` section) has the sized yield force, A.
+pub(super) const SIZED_CURRENT_A: f64 = 1.0;
+
 /// The method, as the report states it.
 const METHOD: &str = "a Bingham element with friction or a Bouc–Wen element: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider or Spencer's model in its steady cycle on the orbit's stroke; below a friction element's exact lock-up amplitude it is stuck and adds nothing (ζ = 0). A viscous element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point";
 
@@ -162,7 +180,7 @@ fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
                     c0: CurrentLaw::Fixed(ctx.case.file.spec.mr_passive_n_s_per_m),
                     yield_force: CurrentLaw::Affine {
                         at_zero: 0.0,
-                        per_a: sized_yield_n.unwrap_or(0.0),
+                        per_a: sized_yield_n.unwrap_or(0.0) / SIZED_CURRENT_A,
                     },
                 }),
                 currents_a: DEFAULT_CURRENTS_A.to_vec(),
@@ -496,6 +514,7 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
         stroke_m: p.stroke_m,
         method: sp.method,
         first_harmonic_zeta: sp.first_harmonic_zeta,
+        peak_force_n: sp.peak_force_n,
     }
 }
 

@@ -98,6 +98,7 @@ pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
             stroke_m: load.stroke_m,
             yield_force_n: sized.map(|(f, _)| f),
             peak_force_n: sized.map(|(_, peak)| peak),
+            at_design: None,
         });
     }
     MrSpec {

@@ -276,6 +276,25 @@ pub struct MrScenario {
     pub yield_force_n: Option<f64>,
     /// Peak force C0·ω·X + F_y, N.
     pub peak_force_n: Option<f64>,
+    /// The sized element in the nonlinear model at the design amplitude (None with an `[mr]`
+    /// section, whose element is not the sized one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_design: Option<MrAtDesign>,
+}
+
+/// The sized element at its sized current in the cable's damped nonlinear mode at the design
+/// amplitude (docs/model.md §11.4): the amplitude study's point of the reference mode. The
+/// sizing above is the first harmonic's; this is what the element does.
+#[derive(Clone, Debug, Serialize)]
+pub struct MrAtDesign {
+    /// ζ of the mode (None: no figure).
+    pub zeta: Option<f64>,
+    /// The largest stroke over the cycle, m.
+    pub stroke_m: f64,
+    /// The largest element force over the cycle, N (harmonic-balance points).
+    pub peak_force_n: Option<f64>,
+    /// How the point was found.
+    pub method: crate::amplitude::periodic::Method,
 }
 
 /// The MR element (Bingham model, docs/model.md §7).
@@ -514,7 +533,7 @@ pub fn build_spec(
         .fold(f64::INFINITY, f64::min);
     let sensitivity = sensitivity::sensitivity(&ctx, weakest, margin, &mut warnings);
     let loads = loads::loads(&ctx);
-    let mr = loads::mr_element(&ctx, &mut warnings);
+    let mut mr = loads::mr_element(&ctx, &mut warnings);
     let (_, target_modes) = loads::load_modes(&ctx);
     let amplitude = amplitude::amplitude(
         &ctx,
@@ -523,6 +542,18 @@ pub fn build_spec(
         sized_yield(&ctx, &mr),
         true,
     );
+    if ctx.case.file.mr.is_none() {
+        for m in &mut mr.per_scenario {
+            m.at_design = amplitude
+                .at_design(m.scenario, mr.reference_mode, amplitude::SIZED_CURRENT_A)
+                .map(|p| MrAtDesign {
+                    zeta: p.zeta,
+                    stroke_m: p.stroke_m,
+                    peak_force_n: p.peak_force_n,
+                    method: p.method,
+                });
+        }
+    }
     if amplitude.failures > 0 {
         warnings.push(format!(
             "the amplitude study's fixed point failed at {} points (status not-converged or not-verified in spec.json): those amplitudes have no damping figure",
