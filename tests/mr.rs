@@ -68,7 +68,10 @@ fn the_sized_element_gives_the_linear_design_at_its_sizing_point() {
     // yield force plus at most its dashpot's C0 at the largest stroke velocity (ω times the
     // largest stroke, within the higher harmonics' few per cent).
     let mr = &spec.mr.per_scenario[0];
-    let d = mr.at_design.as_ref().expect("the sized element at the design amplitude");
+    let d = mr
+        .at_design
+        .as_ref()
+        .expect("the sized element at the design amplitude");
     assert_eq!((d.zeta, d.method), (at.zeta, Method::HarmonicBalance));
     let (fy, c0) = (mr.yield_force_n.unwrap(), spec.mr.passive_n_s_per_m);
     let dashpot = c0 * 2.0 * std::f64::consts::PI * mr.freq_hz * d.stroke_m;

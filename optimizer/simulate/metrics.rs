@@ -79,9 +79,14 @@ pub struct Run {
     /// antinode amplitude A_rel·(E_k·E_{k+1})^¼/√E_0 ([`energy_decay`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub decay: Option<Vec<DecayPoint>>,
-    /// Free decay: the equivalent-linearisation prediction at the same amplitudes.
+    /// Free decay: the prediction at the same amplitudes ([`crate::simulate::predicted`]: the
+    /// damped nonlinear mode where it applies, else the first harmonic).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub predicted: Option<Vec<DecayPoint>>,
+    /// Free decay: the first harmonic's prediction alone (equivalent linearisation), the fast
+    /// estimate beside it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted_first_harmonic: Option<Vec<DecayPoint>>,
     /// Stepped sine: the steady amplitude of each step (its second half's peaks).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stepped: Option<Vec<StepPoint>>,
@@ -328,6 +333,7 @@ impl Recorder {
             steps: [stats.accepted, stats.rejected],
             decay,
             predicted: None,
+            predicted_first_harmonic: None,
             stepped: self.steps.is_some().then(|| {
                 self.step_peaks
                     .iter()

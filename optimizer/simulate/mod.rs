@@ -767,9 +767,13 @@ pub fn predicted(
     current_a: f64,
     mode: usize,
     amplitudes: &[f64],
-) -> Vec<Option<f64>> {
+) -> Predicted {
     let Some((family, curve)) = first_harmonic_curve(case, design, prep, mode) else {
-        return vec![None; amplitudes.len()];
+        return Predicted {
+            zeta: vec![None; amplitudes.len()],
+            first_harmonic: vec![None; amplitudes.len()],
+            lock_up_m: None,
+        };
     };
     let e = element.at(current_a);
     let own = |omega: f64| prep.plant.damping_rate / (2.0 * omega);
@@ -785,14 +789,34 @@ pub fn predicted(
         _ => None,
     };
     let fallback: Vec<Option<f64>> = first(amplitudes).iter().map(by_first).collect();
-    let Some(nonlinear) = nonlinear_decay(prep, &e, amplitudes, first) else {
-        return fallback;
+    let (zeta, lock_up_m) = match nonlinear_decay(prep, &e, amplitudes, first) {
+        Some((nonlinear, lock)) => (
+            nonlinear
+                .into_iter()
+                .zip(&fallback)
+                .map(|(n, f)| n.or(*f))
+                .collect(),
+            lock,
+        ),
+        None => (fallback.clone(), None),
     };
-    nonlinear
-        .into_iter()
-        .zip(fallback)
-        .map(|(n, f)| n.or(f))
-        .collect()
+    Predicted {
+        zeta,
+        first_harmonic: fallback,
+        lock_up_m,
+    }
+}
+
+/// [`predicted`]'s figures per decay amplitude.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Predicted {
+    /// The prediction: the nonlinear mode's where it applies, else the first harmonic's.
+    pub zeta: Vec<Option<f64>>,
+    /// The first harmonic's alone (equivalent linearisation), the fast estimate.
+    pub first_harmonic: Vec<Option<f64>>,
+    /// A friction element's exact lock-up amplitude in the run's own model, m (the stuck
+    /// mode's, docs/model.md §11.4; None where the nonlinear mode does not apply).
+    pub lock_up_m: Option<f64>,
 }
 
 /// The first harmonic's linear family and curve of mode `mode` for the design.
@@ -825,14 +849,15 @@ fn first_harmonic_curve(
 }
 
 /// The nonlinear mode's ζ at the energies of the decay amplitudes `amplitudes` (None per
-/// amplitude where no orbit covers it), or None where it does not apply: the element is
+/// amplitude where no orbit covers it) and a friction element's exact lock-up amplitude, or
+/// None where it does not apply: the element is
 /// linear, other devices stand beside, or the run is not a free decay.
 fn nonlinear_decay(
     prep: &Prepared,
     element: &crate::model::mr::MrElement,
     amplitudes: &[f64],
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
-) -> Option<Vec<Option<f64>>> {
+) -> Option<(Vec<Option<f64>>, Option<f64>)> {
     use crate::amplitude::periodic::{Law, Linear, Method, along, zeta_at_energy};
     use crate::model::mr::MrElement;
     let plant = &prep.plant;
@@ -889,23 +914,22 @@ fn nonlinear_decay(
         .iter()
         .find(|p| p.method == Method::Locked)
         .map(|p| plant.damping_rate / (2.0 * p.point.omega_rad_s));
-    Some(
-        amplitudes
-            .iter()
-            .map(|&a| {
-                let e = e0 * (a / a0).powi(2);
-                match zeta_at_energy(&orbits, e) {
-                    Some(z) => Some(z),
-                    // Below every orbit and below the lock-up: stuck.
-                    None if lock.is_some()
-                        && orbits.first().is_none_or(|o| e < o.0)
-                        && a <= stuck_below =>
-                    {
-                        stuck_zeta
-                    }
-                    None => None,
+    let zeta = amplitudes
+        .iter()
+        .map(|&a| {
+            let e = e0 * (a / a0).powi(2);
+            match zeta_at_energy(&orbits, e) {
+                Some(z) => Some(z),
+                // Below every orbit and below the lock-up: stuck.
+                None if lock.is_some()
+                    && orbits.first().is_none_or(|o| e < o.0)
+                    && a <= stuck_below =>
+                {
+                    stuck_zeta
                 }
-            })
-            .collect(),
-    )
+                None => None,
+            }
+        })
+        .collect();
+    Some((zeta, lock))
 }

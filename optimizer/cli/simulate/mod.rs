@@ -77,17 +77,19 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
                     *mode,
                     &amps,
                 );
-                r.predicted = Some(
+                let points = |zetas: &[Option<f64>]| -> Vec<DecayPoint> {
                     amps.iter()
-                        .zip(want)
+                        .zip(zetas)
                         .filter_map(|(&a, z)| {
                             z.map(|zeta| DecayPoint {
                                 amplitude_m: a,
                                 zeta,
                             })
                         })
-                        .collect(),
-                );
+                        .collect()
+                };
+                r.predicted = Some(points(&want.zeta));
+                r.predicted_first_harmonic = Some(points(&want.first_harmonic));
             }
             progress.tick();
             Ok(r)

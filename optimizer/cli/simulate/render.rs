@@ -361,9 +361,16 @@ pub(super) fn files(
             }
             if let Some(p) = &r.predicted {
                 zeta.series.push(Series::new(
-                    format!("{} (equivalent linearisation)", r.control),
+                    format!("{} (predicted)", r.control),
                     p.iter().map(|p| (p.amplitude_m, 100.0 * p.zeta)).collect(),
                     Style::Line,
+                ));
+            }
+            if let Some(p) = &r.predicted_first_harmonic {
+                zeta.series.push(Series::new(
+                    format!("{} (first harmonic)", r.control),
+                    p.iter().map(|p| (p.amplitude_m, 100.0 * p.zeta)).collect(),
+                    Style::Dashed,
                 ));
             }
         }
