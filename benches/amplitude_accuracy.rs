@@ -1,7 +1,8 @@
 //! Accuracy of ζ(A) from the nonlinear model against the time domain (issue 32), on
 //! configurations that are not the tests' own: grounded friction dampers at 0.02–0.05 L,
 //! friction TMDs and Bouc–Wen elements on sagging cables. Each is released from the linear
-//! design's mode 1 and decays in `simulate` (Dormand–Prince, energy-defined ζ per cycle);
+//! design's mode 1, and again from the element's damped nonlinear mode, and decays in
+//! `simulate` (Dormand–Prince, energy-defined ζ per cycle);
 //! `simulate::predicted` gives the nonlinear mode and the first harmonic at the same
 //! amplitudes. Printed per configuration: the worst deviation per cycle above 1.2× the exact
 //! lock-up (after the release's first three cycles), the worst over ten cycles running, the
@@ -13,7 +14,7 @@
 use cabledamp::case::parse;
 use cabledamp::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use cabledamp::refine::{Design, DeviceDesign};
-use cabledamp::simulate::{Control, Excitation, Law, Setup, predicted, prepare, run};
+use cabledamp::simulate::{Control, Excitation, Law, Release, Setup, predicted, prepare, run};
 use std::time::Instant;
 
 /// The 93 m example cable with the axial stiffness that gives λ² ≈ `lambda2`.
@@ -30,6 +31,7 @@ const CABLE_450: &str = "[cable]\nlength_m = 450.0\nmass_per_m = 90.0\ntension_n
 const VISCOUS: &str = "[device]\nkind = \"viscous\"\n[design]\nposition = 0.03\nviscous_coef = [0.1, 30]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
 const TMD: &str = "[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
 
+#[derive(Clone)]
 struct Config {
     name: &'static str,
     case: String,
@@ -139,7 +141,12 @@ fn main() {
         "| configuration | cycles | nonlinear mode, per cycle | over ten | envelope's cycles | first harmonic, per cycle | envelope's cycles | decay stops / lock-up | s |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    for c in configs() {
+    for (c, from) in configs().into_iter().flat_map(|c| {
+        [
+            (c.clone(), Release::LinearMode),
+            (c, Release::NonlinearMode),
+        ]
+    }) {
         if std::env::var("ONLY").is_ok_and(|o| !c.name.contains(&o)) {
             continue;
         }
@@ -154,6 +161,7 @@ fn main() {
             excitation: Excitation::FreeDecay {
                 mode: 1,
                 amplitude_m: c.release_m,
+                from,
             },
             duration_s: c.duration_s,
             sample_hz: 400.0,
@@ -170,7 +178,13 @@ fn main() {
             },
             lqg: None,
         };
-        let r = run(&prep, &setup, &law).unwrap();
+        let r = match run(&prep, &setup, &law) {
+            Ok(r) => r,
+            Err(e) => {
+                println!("| {} | {e} |", c.name);
+                continue;
+            }
+        };
         let decay = r.decay.unwrap();
         let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
         let want = predicted(&case, &c.design, &prep, &c.element, c.current_a, 1, &amps);
@@ -229,8 +243,12 @@ fn main() {
             (None, Some(l)) => format!("slides to the end / {l:.3} m"),
             (_, None) => "no lock-up".into(),
         };
+        let released = match from {
+            Release::LinearMode => "linear",
+            Release::NonlinearMode => "nonlinear",
+        };
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+            "| {}, from the {released} mode | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
             c.name,
             nonlinear.len(),
             span(&nonlinear),

@@ -6,7 +6,7 @@
 use cabledamp::case::parse;
 use cabledamp::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
 use cabledamp::refine::{Design, DeviceDesign};
-use cabledamp::simulate::{Control, Excitation, Law, Setup, prepare, run};
+use cabledamp::simulate::{Control, Excitation, Law, Release, Setup, prepare, run};
 use std::time::Instant;
 
 const CASE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.5\nmass_ratio = 0.02\nfreq_ratio = 0.97\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [0, 1]\n";
@@ -30,6 +30,7 @@ fn seconds(element: MrModel) -> (f64, [usize; 2]) {
         excitation: Excitation::FreeDecay {
             mode: 1,
             amplitude_m: 0.225,
+            from: Release::LinearMode,
         },
         duration_s: 10.0,
         sample_hz: 100.0,

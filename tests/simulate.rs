@@ -6,7 +6,7 @@ use cabledamp::case::{Case, parse};
 use cabledamp::model::mr::{CurrentLaw, MrModel};
 use cabledamp::refine::{Design, DeviceDesign, nominal_scenario, scenarios};
 use cabledamp::roots::solve_modes;
-use cabledamp::simulate::{Control, DecayPoint, Excitation, Law, Setup, prepare, run};
+use cabledamp::simulate::{Control, DecayPoint, Excitation, Law, Release, Setup, prepare, run};
 
 const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[environment]\nair_density = 1.29\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n[requirement]\nscruton = 10\n";
 
@@ -50,20 +50,21 @@ fn passive(i: f64) -> Law {
     }
 }
 
-/// A passive (0 A) free decay of `design` with `element`, released from mode 1 at
+/// A passive (0 A) free decay of `design` with `element`, released from mode 1 (`from`) at
 /// `amplitude_m` for `duration_s`, and `simulate::predicted` at its decay's amplitudes: the
 /// run, its decay, the prediction.
 fn decay_and_prediction(
     case: &Case,
     design: &Design,
     element: &MrModel,
-    amplitude_m: f64,
+    (amplitude_m, from): (f64, Release),
     duration_s: f64,
 ) -> (cabledamp::simulate::Run, Vec<DecayPoint>, Vec<Option<f64>>) {
     let s = setup(
         Excitation::FreeDecay {
             mode: 1,
             amplitude_m,
+            from,
         },
         Some(element.clone()),
         duration_s,
@@ -83,6 +84,7 @@ fn the_linear_model_has_the_characteristic_equation_s_roots() {
         Excitation::FreeDecay {
             mode: 1,
             amplitude_m: 0.1,
+            from: Release::LinearMode,
         },
         None,
         1.0,
@@ -125,6 +127,7 @@ fn a_free_decay_of_the_linear_design_decays_at_its_damping() {
         Excitation::FreeDecay {
             mode: 1,
             amplitude_m: 0.2,
+            from: Release::LinearMode,
         },
         None,
         20.0,
@@ -164,7 +167,8 @@ fn bouc_wen_free_decay_against_its_nonlinear_mode() {
         force_scale: 1.0,
         volts_per_a: 1.0,
     };
-    let (r, decay, want) = decay_and_prediction(&case, &design(), &element, 0.5, 60.0);
+    let (r, decay, want) =
+        decay_and_prediction(&case, &design(), &element, (0.5, Release::LinearMode), 60.0);
     let ratios: Vec<f64> = decay
         .iter()
         .zip(&want)
@@ -203,7 +207,8 @@ fn bingham_free_decay_against_equivalent_linearisation() {
         yield_force: CurrentLaw::Fixed(8000.0),
     };
     let t0 = std::time::Instant::now();
-    let (r, decay, want) = decay_and_prediction(&case, &design, &element, 0.4, 45.0);
+    let (r, decay, want) =
+        decay_and_prediction(&case, &design, &element, (0.4, Release::LinearMode), 45.0);
     eprintln!(
         "45 s Bingham run and its prediction in {:.3} s, steps {:?}",
         t0.elapsed().as_secs_f64(),
@@ -786,6 +791,7 @@ fn assert_semi_active_is_passive(
         Excitation::FreeDecay {
             mode: 1,
             amplitude_m: amplitude,
+            from: Release::LinearMode,
         },
         Some(element),
         3.0,
@@ -930,6 +936,7 @@ fn the_decay_is_read_from_what_decays() {
             Excitation::FreeDecay {
                 mode: 1,
                 amplitude_m: 0.225,
+                from: Release::LinearMode,
             },
             element,
             20.0,
@@ -1013,6 +1020,7 @@ fn motion_beyond_the_small_displacement_model_is_said() {
             Excitation::FreeDecay {
                 mode: 1,
                 amplitude_m: amplitude,
+                from: Release::LinearMode,
             },
             None,
             2.0,
@@ -1095,7 +1103,8 @@ fn a_friction_tmd_decays_as_its_nonlinear_mode_predicts_over_the_beat() {
             c0: CurrentLaw::Fixed(0.0),
             yield_force: CurrentLaw::Fixed(500.0),
         };
-        let (_, decay, want) = decay_and_prediction(&case, &design(), &element, 0.4, 60.0);
+        let (_, decay, want) =
+            decay_and_prediction(&case, &design(), &element, (0.4, Release::LinearMode), 60.0);
         let compared: Vec<(f64, f64)> = decay
             .iter()
             .zip(&want)
@@ -1112,4 +1121,43 @@ fn a_friction_tmd_decays_as_its_nonlinear_mode_predicts_over_the_beat() {
         assert!(compared.len() >= 10, "{}", compared.len());
         assert!((ratio - 1.0).abs() < 0.03, "axial {axial}: {ratio}");
     }
+}
+
+#[test]
+fn a_decay_released_from_the_nonlinear_mode_follows_it_without_the_beat() {
+    // The friction TMD above (500 N, λ² = 0.27) released from its damped nonlinear mode at
+    // 0.4 m instead of the linear design's: the two modes the TMD splits mode 1 into no longer
+    // beat, and ζ per cycle follows the prediction cycle by cycle. Measured: within 1.4 % over
+    // the 13 cycles down to 0.16 m (from the linear mode the same cycles swing by 36 %).
+    // Closer to the lock-up the decay falls behind the orbit (on λ² = 1, 13 % at 1.4 times
+    // the lock-up: `cargo bench --bench amplitude_accuracy`).
+    let case = case();
+    let element = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(0.0),
+        yield_force: CurrentLaw::Fixed(500.0),
+    };
+    let ratios = |from: Release| -> Vec<f64> {
+        let (_, decay, want) = decay_and_prediction(&case, &design(), &element, (0.4, from), 30.0);
+        decay
+            .iter()
+            .zip(&want)
+            .filter(|(p, _)| p.amplitude_m > 0.16)
+            .map(|(p, w)| w.expect("an orbit covers the sliding decay") / p.zeta)
+            .collect()
+    };
+    let on_mode = ratios(Release::NonlinearMode);
+    let linear = ratios(Release::LinearMode);
+    let spread = |v: &[f64]| v.iter().fold(0.0f64, |m, r| m.max((r - 1.0).abs()));
+    eprintln!(
+        "from the nonlinear mode: {} cycles, worst {:.4}; from the linear mode: worst {:.4}",
+        on_mode.len(),
+        spread(&on_mode),
+        spread(&linear)
+    );
+    assert!(on_mode.len() >= 8, "{}", on_mode.len());
+    assert!(spread(&on_mode) < 0.03, "{on_mode:?}");
+    assert!(
+        spread(&linear) > 0.1,
+        "the linear release beats: {linear:?}"
+    );
 }

@@ -246,8 +246,24 @@ pub struct Orbit {
     pub peak_force_n: f64,
     /// The slider's largest |z|/ρ over the cycle (near 1: it slides at its limit).
     pub slip: f64,
+    /// The orbit's state at t = 0, to release a motion on it from.
+    pub release: Release,
     /// The guess the next orbit along a continuation starts from.
     pub next: Guess,
+}
+
+/// An orbit's state at t = 0 in the time domain's coordinates (docs/model.md §12): a free
+/// motion started there follows the damped nonlinear mode.
+#[derive(Clone, Debug)]
+pub struct Release {
+    /// The modal coordinates η_j (the modal cable's, mass-normalised).
+    pub eta: Vec<f64>,
+    /// Their rates, 1/s times η.
+    pub rate: Vec<f64>,
+    /// A TMD's mass: its displacement (m) and velocity (m/s).
+    pub mass: Option<[f64; 2]>,
+    /// The element's internal states (the slider's z; a Bouc–Wen element's y, z, command).
+    pub element: Vec<f64>,
 }
 
 /// The sampled period: cos and sin of kθ_i for the odd harmonics over the first half.
@@ -301,6 +317,17 @@ fn slide(z: f64, dr: f64, t: f64, rho: f64, delta: f64) -> (f64, f64) {
     (s * rho * (q + t) / den, (1.0 - t * t) / (den * den))
 }
 
+/// The element's force on an orbit's stroke.
+struct Forces {
+    /// f_1, f_3, …, N.
+    harmonics: Vec<Complex<f64>>,
+    /// (peak stroke m, peak force N, slip) over the sampled cycle.
+    peaks: [f64; 3],
+    /// The element's internal states at θ = 0, as the time domain holds them (the slider's
+    /// z; a Bouc–Wen element's y, z and command).
+    start: Vec<f64>,
+}
+
 /// The element's force harmonics f_1, f_3, … on the stroke with harmonics `c` (at s_k), the
 /// slider in its periodic state; and (peak stroke, peak force, slip) over the sampled cycle.
 fn force_harmonics(
@@ -308,7 +335,7 @@ fn force_harmonics(
     c: &[Complex<f64>],
     (omega, sigma): (f64, f64),
     warm: &Cell<Option<Warm>>,
-) -> (Vec<Complex<f64>>, [f64; 3]) {
+) -> Forces {
     if let Law::BoucWen { params, command_v } = *law {
         return bouc_wen_harmonics(&params, command_v, c, (omega, sigma), warm);
     }
@@ -349,8 +376,10 @@ fn force_harmonics(
         .collect();
     let mut f: Vec<f64> = dr.iter().map(|v| coef * v).collect();
     let mut slip = 0.0f64;
+    let mut start = Vec::new();
     if let Some((fref, rho, delta)) = friction {
         let z = periodic_slider(&r, rho, delta);
+        start.push(z[0]);
         let scale = 4.0 / SAMPLES as f64;
         for (m, o) in out.iter_mut().enumerate() {
             let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
@@ -368,7 +397,14 @@ fn force_harmonics(
     }
     let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let peak_f = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (out, [peak_r, peak_f, slip])
+    if matches!(law, Law::Slider { .. }) && start.is_empty() {
+        start.push(0.0);
+    }
+    Forces {
+        harmonics: out,
+        peaks: [peak_r, peak_f, slip],
+        start,
+    }
 }
 
 /// [`force_harmonics`] of a Bouc–Wen element: its steady cycle on the stroke with harmonics
@@ -382,7 +418,7 @@ fn bouc_wen_harmonics(
     c: &[Complex<f64>],
     (omega, sigma): (f64, f64),
     warm: &Cell<Option<Warm>>,
-) -> (Vec<Complex<f64>>, [f64; 3]) {
+) -> Forces {
     let aft = BOUC_WEN_AFT.get_or_init(|| Aft::new(BOUC_WEN_SAMPLES));
     let half = aft.half;
     // (p, p′, p″) along θ.
@@ -420,7 +456,11 @@ fn bouc_wen_harmonics(
         .collect();
     let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v[0].abs()));
     let peak_f = cycle.force.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (out, [peak_r, peak_f, cycle.saturation])
+    Forces {
+        harmonics: out,
+        peaks: [peak_r, peak_f, cycle.saturation],
+        start: vec![cycle.start[0], cycle.start[1], cmd],
+    }
 }
 
 /// The slider's z at the samples of the first half period, in the half-wave antisymmetric
@@ -525,7 +565,7 @@ impl Problem<'_> {
         let (omega, sigma) = (p[0] * self.omega_scale, p[1] * self.omega_scale);
         let c = self.harmonics(p);
         let x = c[0].re;
-        let (f, _) = force_harmonics(self.law, &c, (omega, sigma), self.warm);
+        let f = force_harmonics(self.law, &c, (omega, sigma), self.warm).harmonics;
         let mut e = Vec::with_capacity(self.unknowns());
         for m in 0..self.harmonics {
             let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
@@ -761,21 +801,35 @@ fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
     }
     let lin = prob.linear;
     let c = prob.harmonics(p);
-    let (f, [peak_r, peak_f, slip]) = force_harmonics(prob.law, &c, (omega, sigma), prob.warm);
+    let forces = force_harmonics(prob.law, &c, (omega, sigma), prob.warm);
+    let (f, [peak_r, peak_f, slip]) = (&forces.harmonics, forces.peaks);
     let mut energy = 0.0;
     let mut amplitude = (0.0, 0);
+    let n = lin.omega.len();
+    let mut release = Release {
+        eta: vec![0.0; n],
+        rate: vec![0.0; n],
+        mass: lin.tmd.map(|_| [0.0; 2]),
+        element: forces.start.clone(),
+    };
     for m in 0..prob.harmonics {
         let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
         let force = lin.device_force(c[m], f[m]);
         let eta = lin.response(s, force);
-        for (eta_j, &wj) in eta.iter().zip(&lin.omega) {
+        for (j, (eta_j, &wj)) in eta.iter().zip(&lin.omega).enumerate() {
             energy += 0.25 * eta_j.norm_sqr() * (s.norm_sqr() + wj * wj);
+            release.eta[j] += eta_j.re;
+            release.rate[j] += (s * *eta_j).re;
         }
         if let Some((mass, spring)) = lin.tmd {
             // y = P/(M·s²); the mass's kinetic energy and the spring's on the stroke.
             let y = force / (s * s).scale(mass);
             energy += 0.25 * mass * s.norm_sqr() * y.norm_sqr();
             energy += 0.25 * spring * c[m].norm_sqr();
+            if let Some(state) = release.mass.as_mut() {
+                state[0] += y.re;
+                state[1] += (s * y).re;
+            }
         }
         if m == 0 {
             amplitude = lin.antinode(&eta);
@@ -794,6 +848,7 @@ fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
         peak_stroke_m: peak_r,
         peak_force_n: peak_f,
         slip,
+        release,
         next: Guess {
             omega,
             sigma,

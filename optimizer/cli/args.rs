@@ -909,6 +909,10 @@ pub struct SimulateArgs {
     /// span, and a motion above 0.01 of it gets a warning).
     #[arg(long, value_parser = number_in(&limits::DESIGN_AMPLITUDE_M), value_name = "M", allow_hyphen_values = true)]
     pub amplitude_m: Option<f64>,
+    /// Free decay: the mode it starts on, the linear design's or the element's damped
+    /// nonlinear mode (a friction or Bouc–Wen element alone on the cable, mode 1, passive).
+    #[arg(long, value_enum, default_value_t = crate::simulate::Release::LinearMode)]
+    pub release: crate::simulate::Release,
     /// Harmonic: the force amplitude; white noise: its RMS, N.
     #[arg(long, default_value_t = defaults::FORCE_N, value_parser = number_in(&limits::LOAD_FORCE_N), value_name = "N", allow_hyphen_values = true)]
     pub force_n: f64,

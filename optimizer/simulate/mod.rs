@@ -41,6 +41,9 @@ pub enum SimError {
     /// A mode the excitation names does not exist in the linear design.
     #[error("mode {0} of the design was not found by the root finder")]
     NoMode(usize),
+    /// A release from the nonlinear mode that has none.
+    #[error("--release nonlinear-mode: {0}")]
+    NoNonlinearMode(String),
     /// The integrator failed.
     #[error(transparent)]
     Integrate(#[from] integrate::IntegrateError),
@@ -79,15 +82,32 @@ pub enum SimError {
     },
 }
 
+/// Which mode a free decay starts on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Release {
+    /// The linear design's mode (the element a dashpot: the design's, or a viscous element's
+    /// own coefficient).
+    #[default]
+    LinearMode,
+    /// The element's damped nonlinear mode at the release amplitude (docs/model.md §11.4: a
+    /// friction or Bouc–Wen element, no other devices beside, mode 1), at the passive law's
+    /// current: the decay then starts without the free motion of the cable's other modes
+    /// that a release from the linear mode leaves.
+    NonlinearMode,
+}
+
 /// How the cable is excited.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Excitation {
-    /// Released from mode `mode` of the linear design at antinode amplitude `amplitude_m`.
+    /// Released from mode `mode` at antinode amplitude `amplitude_m`: the linear design's
+    /// mode, or the element's damped nonlinear mode ([`Release`]).
     FreeDecay {
         /// Cable mode.
         mode: usize,
         /// Antinode amplitude, m.
         amplitude_m: f64,
+        /// Which mode it starts on.
+        from: Release,
     },
     /// F·sin(2πf·t) at a point (ξ), or spread uniformly (None).
     Harmonic {
@@ -475,7 +495,9 @@ fn initial_state(
     release_root: Option<crate::model::Complex<f64>>,
 ) -> Result<Start, SimError> {
     let (initial, antinode, released) = match *excitation {
-        Excitation::FreeDecay { mode, amplitude_m } => {
+        Excitation::FreeDecay {
+            mode, amplitude_m, ..
+        } => {
             // Released from the mode of the system simulated where its element is linear (a
             // dashpot of another coefficient than the design's: the design's mode would start
             // the element with a relative velocity its own mode does not have, and a stiff
@@ -617,12 +639,29 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     y0[..prep.initial.len()].copy_from_slice(&prep.initial);
     let rest = plant.element.rest(law.initial_current());
     y0[layout.element..layout.element + layout.element_len].copy_from_slice(&rest);
+    let mut released = prep.released;
+    if let Excitation::FreeDecay {
+        mode,
+        amplitude_m,
+        from: Release::NonlinearMode,
+    } = setup.excitation
+    {
+        let (orbit, period) = nonlinear_release(prep, law, mode, amplitude_m)?;
+        let n = layout.n;
+        y0[..n].copy_from_slice(&orbit.eta);
+        y0[n..2 * n].copy_from_slice(&orbit.rate);
+        if let (Some(m), Some(state)) = (layout.mass, orbit.mass) {
+            y0[m..m + 2].copy_from_slice(&state);
+        }
+        y0[layout.element..layout.element + layout.element_len].copy_from_slice(&orbit.element);
+        released = Some((period, amplitude_m));
+    }
     let samples: Vec<f64> = {
         let dt = 1.0 / setup.sample_hz;
         let count = (setup.duration_s * setup.sample_hz).round().max(1.0) as usize;
         (1..=count).map(|i| i as f64 * dt).collect()
     };
-    let mut rec = metrics::Recorder::new(plant, prep.antinode, prep.released, setup.histories);
+    let mut rec = metrics::Recorder::new(plant, prep.antinode, released, setup.histories);
     rec.record(
         plant,
         &layout,
@@ -747,6 +786,74 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
         *k *= t;
     }
     Ok(gain)
+}
+
+/// The state a decay released from the element's damped nonlinear mode at antinode amplitude
+/// `amplitude_m` starts from (the orbit's at t = 0, the element at `law`'s first current) and
+/// the orbit's period, s: found from the released linear mode's frequency and stroke.
+fn nonlinear_release(
+    prep: &Prepared,
+    law: &Law,
+    mode: usize,
+    amplitude_m: f64,
+) -> Result<(crate::amplitude::periodic::Release, f64), SimError> {
+    use crate::amplitude::periodic::{Law as Orbit, Linear, guess_from, orbit_at_amplitude};
+    use crate::model::mr::MrElement;
+    let plant = &prep.plant;
+    let refuse = |why: &str| Err(SimError::NoNonlinearMode(why.to_string()));
+    if mode != 1 {
+        return refuse("the nonlinear mode is solved for mode 1 only");
+    }
+    if !plant.passive.is_empty() {
+        return refuse("other devices stand beside the element");
+    }
+    if !matches!(law.control, Control::Passive { .. }) {
+        return refuse(
+            "a semi-active law has no steady element to start on (use --control passive)",
+        );
+    }
+    let fref = plant.element.reference_yield_n;
+    let orbit_law = match plant.element.model.at(law.initial_current()) {
+        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && fref > 0.0 => {
+            Orbit::Slider {
+                c0,
+                reference_yield_n: fref,
+                ratio: yield_force / fref,
+                pre_yield_m: plant.element.pre_yield_m,
+            }
+        }
+        MrElement::BoucWen { params, command_v } => Orbit::BoucWen { params, command_v },
+        _ => return refuse("the element is linear (its nonlinear mode is the linear one)"),
+    };
+    let tmd = match plant.mount {
+        Mount::Tmd {
+            mass_kg,
+            stiffness_n_per_m,
+        } => Some((mass_kg, stiffness_n_per_m)),
+        Mount::Grounded => None,
+    };
+    let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
+    // The guess: the released linear mode's frequency and its stroke at this amplitude
+    // (|u| from u and u̇/ω of the real initial state).
+    let (period, a0) = prep.released.ok_or(SimError::NoMode(mode))?;
+    let omega = std::f64::consts::TAU / period;
+    let layout = plant.state_index(0);
+    let mut y = vec![0.0; layout.len()];
+    y[..prep.initial.len()].copy_from_slice(&prep.initial);
+    let k = plant.kinematics(&layout, &y);
+    let stroke = (k.u.hypot(k.du / omega) * amplitude_m / a0).max(1e-6 * amplitude_m);
+    // Else the bare cable's mode 1, its stroke the sine's at the device over its antinode's.
+    let bare = plant.cable.omega[0];
+    let bare_stroke = amplitude_m * (std::f64::consts::PI * plant.position).sin();
+    let orbit = [(stroke, guess_from(omega, 0.01)), (bare_stroke, guess_from(bare, 1e-3))]
+        .iter()
+        .find_map(|(x, g)| orbit_at_amplitude(&linear, &orbit_law, amplitude_m, *x, g))
+        .ok_or_else(|| {
+            SimError::NoNonlinearMode(format!(
+                "no orbit of the damped nonlinear mode at {amplitude_m} m (the element may be stuck there, or the cable's modes commensurate)"
+            ))
+        })?;
+    Ok((orbit.release, std::f64::consts::TAU / orbit.omega_rad_s))
 }
 
 /// The prediction of a free decay's ζ per cycle at each of `amplitudes` (m, the decay list's:

@@ -112,6 +112,8 @@ pub struct Request {
     pub mode: Option<usize>,
     /// Free decay: the antinode amplitude, m.
     pub amplitude_m: Option<f64>,
+    /// Free decay: the mode it starts on (`None`: the linear design's).
+    pub release: Option<super::Release>,
     /// Harmonic: the force amplitude; white noise: its RMS, N (`None`:
     /// [`defaults::FORCE_N`]).
     pub force_n: Option<f64>,
@@ -626,6 +628,7 @@ fn loading(
     let released = [
         ("amplitude-m", a.amplitude_m.is_some()),
         ("mode", a.mode.is_some()),
+        ("release", a.release.is_some()),
     ];
     match a.excitation {
         ExcitationKind::FreeDecay => refuse(
@@ -688,6 +691,7 @@ impl Loading {
                     .amplitude_m
                     .or(a.amplitude_m)
                     .unwrap_or(self.design_amplitude),
+                from: a.release.unwrap_or_default(),
             },
             ExcitationKind::Harmonic => Excitation::Harmonic {
                 force_n: p.force_n.unwrap_or(a.force_n()),
@@ -955,6 +959,7 @@ mod tests {
             excitation: ExcitationKind::FreeDecay,
             mode: None,
             amplitude_m: None,
+            release: None,
             force_n: None,
             frequency_hz: None,
             load_position_m: None,
@@ -1021,7 +1026,11 @@ mod tests {
         );
         assert!(matches!(
             b.setup.excitation,
-            Excitation::FreeDecay { mode: 1, amplitude_m } if amplitude_m == 0.0127
+            Excitation::FreeDecay {
+                mode: 1,
+                amplitude_m,
+                ..
+            } if amplitude_m == 0.0127
         ));
         assert_eq!(b.setup.cable_damping_ratio, defaults::CABLE_DAMPING_RATIO);
     }

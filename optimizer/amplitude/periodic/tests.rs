@@ -93,14 +93,16 @@ fn a_friction_damper_on_a_string_locks_where_the_pinned_mode_carries_its_yield_f
 }
 
 /// A free decay of the time domain's model (the same modal cable, the element's law
-/// integrated by Dormand–Prince), released from sin(πx) at antinode amplitude `a0`: ζ per
-/// cycle against the energy of the cycle (J), as `simulate` reads it.
+/// integrated by Dormand–Prince), released from sin(πx) at antinode amplitude `a0`, or from
+/// an orbit's state where `from` is given: ζ per cycle against the energy of the cycle (J),
+/// as `simulate` reads it.
 pub(super) fn time_domain_decay(
     cable: &CableTd,
     (position, tmd): (f64, Option<(f64, f64)>),
     element: crate::model::mr::MrModel,
     pre_yield_m: f64,
     (a0, period_s, cycles): (f64, f64, f64),
+    from: Option<&Release>,
 ) -> Vec<(f64, f64)> {
     use crate::simulate::integrate::{Tolerance, integrate};
     use crate::simulate::metrics::energy_decay;
@@ -130,6 +132,14 @@ pub(super) fn time_domain_decay(
     y0[..n].copy_from_slice(&eta);
     if let Some(m) = l.mass {
         y0[m] = eta.iter().zip(&plant.psi_device).map(|(a, b)| a * b).sum();
+    }
+    if let Some(r) = from {
+        y0[..n].copy_from_slice(&r.eta);
+        y0[n..2 * n].copy_from_slice(&r.rate);
+        if let (Some(m), Some(state)) = (l.mass, r.mass) {
+            y0[m..m + 2].copy_from_slice(&state);
+        }
+        y0[l.element..l.element + l.element_len].copy_from_slice(&r.element);
     }
     let dt = period_s / 64.0;
     let count = (cycles * 64.0).round() as usize;
@@ -199,7 +209,7 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     };
     let period = std::f64::consts::TAU / w1;
     let release = (10.0 * a_lock, period, 40.0);
-    let decay = time_domain_decay(&cable, (pos, None), element, delta, release);
+    let decay = time_domain_decay(&cable, (pos, None), element, delta, release, None);
     let mut compared = 0;
     for (e, zeta) in decay.iter().skip(3) {
         if let Some(want) = zeta_at_energy(&pairs, *e) {
@@ -235,7 +245,8 @@ fn a_bouc_wen_element_s_orbit_on_a_harmonic_stroke_is_its_first_harmonic() {
     let (element, law) = spencer_at_one_volt();
     let e = element.at(1.0);
     for &(x, omega) in &[(1e-3, 7.0), (0.02, 7.0), (0.01, 20.0)] {
-        let (f, _) = force_harmonics(&law, &[Complex::real(x)], (omega, 0.0), &Cell::new(None));
+        let f =
+            force_harmonics(&law, &[Complex::real(x)], (omega, 0.0), &Cell::new(None)).harmonics;
         let eq = e.equivalent(x, omega);
         let want = Complex::new(eq.stiffness_n_per_m, omega * eq.coef_n_s_per_m).scale(x);
         assert!(
@@ -289,7 +300,14 @@ fn a_grounded_bouc_wen_damper_decays_as_its_nonlinear_mode_predicts() {
         .expect("an orbit above the yield")
         .energy_j;
     let period = std::f64::consts::TAU / w1;
-    let decay = time_domain_decay(&cable, (pos, None), element, 2.25e-4, (0.5, period, 40.0));
+    let decay = time_domain_decay(
+        &cable,
+        (pos, None),
+        element,
+        2.25e-4,
+        (0.5, period, 40.0),
+        None,
+    );
     let ratios: Vec<f64> = decay
         .iter()
         .skip(3)
@@ -303,5 +321,67 @@ fn a_grounded_bouc_wen_damper_decays_as_its_nonlinear_mode_predicts() {
     for w in ratios.windows(5) {
         let mean = w.iter().sum::<f64>() / 5.0;
         assert!((mean - 1.0).abs() < 0.02, "over five cycles: {mean}");
+    }
+}
+
+#[test]
+fn a_motion_released_from_the_orbit_decays_on_it() {
+    // A friction damper (6.7 kN) at 0.02 L of the 93 m cable with λ² = 1 (mode 3 nearly
+    // commensurate: 3ω1 − ω3 is 4 % of 3ω1), released at 8 times its lock-up amplitude from
+    // the orbit's own state (modal coordinates, rates, the slider's z) and integrated by the
+    // time domain: its first ten cycles decay at the orbit's ζ within 2 % (measured 0.986–
+    // 0.998), and within 10 % over sixty (measured down to 0.92 near 1.3 times the lock-up,
+    // where the frozen-amplitude approximation fails). The state mapping is what is tested:
+    // a wrong sign or scale of any part starts a transient far larger.
+    use crate::model::mr::{CurrentLaw, MrModel};
+    let (pos, fy, delta) = (0.02, 6.7e3, 2.25e-4);
+    let cable = CableTd::new(L, M, T, 1.0, 30, &[pos]);
+    let lin = Linear::new(&cable, pos, 0.0, None);
+    let law = Law::Slider {
+        c0: 0.0,
+        reference_yield_n: fy,
+        ratio: 1.0,
+        pre_yield_m: delta,
+    };
+    let w1 = cable.omega[0];
+    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    let mut orbits: Vec<Orbit> = Vec::new();
+    let mut g = guess_from(w1, 0.004);
+    for i in 0..40 {
+        let a = 8.0 * a_lock * (1.0f64 / 8.0).powf(i as f64 / 39.0);
+        let x = orbits
+            .last()
+            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
+        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
+            g = o.next.clone();
+            orbits.push(o);
+        }
+    }
+    assert_eq!(orbits.len(), 40, "every amplitude has its orbit");
+    let top = orbits[0].clone();
+    orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
+    let pairs: Vec<(f64, f64)> = orbits.iter().map(|o| (o.energy_j, o.zeta)).collect();
+    let element = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(0.0),
+        yield_force: CurrentLaw::Fixed(fy),
+    };
+    let period = std::f64::consts::TAU / top.omega_rad_s;
+    let release = (top.amplitude_m, period, 60.0);
+    let decay = time_domain_decay(
+        &cable,
+        (pos, None),
+        element,
+        delta,
+        release,
+        Some(&top.release),
+    );
+    let ratios: Vec<f64> = decay
+        .iter()
+        .map(|(e, z)| zeta_at_energy(&pairs, *e).expect("an orbit at the energy") / z)
+        .collect();
+    assert!(ratios.len() >= 55, "{} cycles", ratios.len());
+    for (i, r) in ratios.iter().enumerate() {
+        let tolerance = if i < 10 { 0.02 } else { 0.1 };
+        assert!((r - 1.0).abs() < tolerance, "cycle {i}: orbit/decay {r}");
     }
 }

@@ -23,6 +23,7 @@ fn request(a: &SimulateArgs, given: &Given) -> Request {
         excitation: a.excitation,
         mode: a.mode,
         amplitude_m: a.amplitude_m,
+        release: given.has("release").then_some(a.release),
         force_n: given.has("force_n").then_some(a.force_n),
         frequency_hz: a.frequency_hz,
         load_position_m: a.load_position_m,

@@ -53,6 +53,8 @@ pub struct HalfStroke {
 pub struct SteadyCycle {
     /// F(θ_k), N.
     pub force: Vec<f64>,
+    /// (ŷ, z) at θ = 0, m.
+    pub start: [f64; 2],
     /// max |z|/z_max over the cycle.
     pub saturation: f64,
 }
@@ -178,6 +180,7 @@ pub fn steady_cycle(
     }
     SteadyCycle {
         force: half.force,
+        start: s0,
         saturation: half.peak_z / zmax,
     }
 }
