@@ -1137,7 +1137,15 @@ fn a_decay_released_from_the_nonlinear_mode_follows_it_without_the_beat() {
         yield_force: CurrentLaw::Fixed(500.0),
     };
     let ratios = |from: Release| -> Vec<f64> {
-        let (_, decay, want) = decay_and_prediction(&case, &design(), &element, (0.4, from), 30.0);
+        let (r, decay, want) = decay_and_prediction(&case, &design(), &element, (0.4, from), 30.0);
+        // Started on the orbit the slider holds energy (F_ref·δ·z²/2) it may give back: no
+        // warning that it created energy, and the balance holds.
+        assert!(
+            r.warnings.iter().all(|w| !w.contains("gave back")),
+            "{:?}",
+            r.warnings
+        );
+        assert!(r.energy_balance.abs() < 1e-6, "{}", r.energy_balance);
         decay
             .iter()
             .zip(&want)
@@ -1160,4 +1168,29 @@ fn a_decay_released_from_the_nonlinear_mode_follows_it_without_the_beat() {
         spread(&linear) > 0.1,
         "the linear release beats: {linear:?}"
     );
+}
+
+#[test]
+fn a_release_on_the_orbit_starts_the_slider_loaded() {
+    // Started on its orbit a friction damper's slider holds F_ref·δ·z²/2, which it gives back
+    // to the cable as the motion turns: the element's work falls below zero by at most that,
+    // which is not energy created (without the allowance the run warned that it was).
+    let case = parse(VISCOUS, "<test>").unwrap();
+    let design = Design {
+        position: 0.02,
+        device: DeviceDesign::Viscous { viscous_coef: 2.5 },
+    };
+    let element = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(0.0),
+        yield_force: CurrentLaw::Fixed(3000.0),
+    };
+    let (r, _, _) =
+        decay_and_prediction(&case, &design, &element, (0.3, Release::NonlinearMode), 5.0);
+    assert!(r.min_element_work_j < 0.0, "{}", r.min_element_work_j);
+    assert!(
+        r.warnings.iter().all(|w| !w.contains("gave back")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(r.energy_balance.abs() < 1e-6, "{}", r.energy_balance);
 }

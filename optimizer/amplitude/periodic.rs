@@ -291,6 +291,26 @@ impl Aft {
     }
 }
 
+impl Aft {
+    /// The first `count` odd harmonics of a half-wave antisymmetric signal sampled over the
+    /// first half (the rectangle rule, exact for the trigonometric polynomials it resolves).
+    fn transform(&self, samples: &[f64], count: usize) -> Vec<Complex<f64>> {
+        let half = self.half;
+        let scale = 2.0 / half as f64;
+        (0..count)
+            .map(|m| {
+                let (cs, sn) = (&self.cos[m * half..], &self.sin[m * half..]);
+                let (mut a, mut b) = (0.0, 0.0);
+                for i in 0..half {
+                    a += samples[i] * cs[i];
+                    b += samples[i] * sn[i];
+                }
+                Complex::new(a * scale, -b * scale)
+            })
+            .collect()
+    }
+}
+
 static AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
 static BOUC_WEN_AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
 
@@ -380,15 +400,8 @@ fn force_harmonics(
     if let Some((fref, rho, delta)) = friction {
         let z = periodic_slider(&r, rho, delta);
         start.push(z[0]);
-        let scale = 4.0 / SAMPLES as f64;
-        for (m, o) in out.iter_mut().enumerate() {
-            let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
-            let (mut a, mut b) = (0.0, 0.0);
-            for i in 0..half {
-                a += z[i] * cs[i];
-                b += z[i] * sn[i];
-            }
-            *o += Complex::new(a * scale * fref, -b * scale * fref);
+        for (o, h) in out.iter_mut().zip(aft.transform(&z, c.len())) {
+            *o += h.scale(fref);
         }
         for i in 0..half {
             f[i] += fref * z[i];
@@ -442,18 +455,7 @@ fn bouc_wen_harmonics(
     };
     let cmd = command_v.clamp(0.0, params.max_command_v);
     let cycle = steady_cycle(params, cmd, &stroke, omega, sigma, warm);
-    let scale = 2.0 / half as f64;
-    let out = (0..c.len())
-        .map(|m| {
-            let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
-            let (mut a, mut b) = (0.0, 0.0);
-            for i in 0..half {
-                a += cycle.force[i] * cs[i];
-                b += cycle.force[i] * sn[i];
-            }
-            Complex::new(a * scale, -b * scale)
-        })
-        .collect();
+    let out = aft.transform(&cycle.force, c.len());
     let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v[0].abs()));
     let peak_f = cycle.force.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     Forces {

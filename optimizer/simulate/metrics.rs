@@ -165,6 +165,9 @@ pub struct Recorder {
     /// The mechanical energy at each sample, J.
     energy: Vec<f64>,
     min_work: f64,
+    /// The energy the element held at the start, J (a release from the nonlinear mode starts
+    /// it loaded): its work may fall that far below 0.
+    pub preloaded_j: f64,
     /// A free decay's (period s, release amplitude m).
     released: Option<(f64, f64)>,
     /// A stepped sine's (step duration, frequencies in Hz) and each step's peaks.
@@ -198,6 +201,7 @@ impl Recorder {
             last_y: Vec::new(),
             energy: Vec::new(),
             min_work: 0.0,
+            preloaded_j: 0.0,
             released,
             steps: stepped(&p.load),
             step_peaks: Vec::new(),
@@ -285,7 +289,7 @@ impl Recorder {
             (input - p.energy(l, y) - w_elem - w_cable - w_beside) / input.abs().max(1e-300);
         let mut warnings = Vec::new();
         // The integrator's tolerance on the work integral, relative to the energy in play.
-        let floor = -1e-6 * input.abs().max(e0.abs());
+        let floor = -1e-6 * input.abs().max(e0.abs()) - self.preloaded_j;
         if !matches!(law.control, super::Control::Active) && self.min_work < floor {
             warnings.push(format!(
                 "{}: the element's work fell to {:.4e} J (of {:.4e} J put in): it gave back energy it had not taken, which no passive or semi-active element can",

@@ -640,6 +640,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     let rest = plant.element.rest(law.initial_current());
     y0[layout.element..layout.element + layout.element_len].copy_from_slice(&rest);
     let mut released = prep.released;
+    let mut preloaded_j = 0.0;
     if let Excitation::FreeDecay {
         mode,
         amplitude_m,
@@ -655,6 +656,10 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         }
         y0[layout.element..layout.element + layout.element_len].copy_from_slice(&orbit.element);
         released = Some((period, amplitude_m));
+        let k = plant.kinematics(&layout, &y0);
+        preloaded_j = plant
+            .element
+            .stored_energy(k.u, &orbit.element, law.initial_current());
     }
     let samples: Vec<f64> = {
         let dt = 1.0 / setup.sample_hz;
@@ -662,6 +667,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
         (1..=count).map(|i| i as f64 * dt).collect()
     };
     let mut rec = metrics::Recorder::new(plant, prep.antinode, released, setup.histories);
+    rec.preloaded_j = preloaded_j;
     rec.record(
         plant,
         &layout,

@@ -236,6 +236,24 @@ impl Element {
         }
     }
 
+    /// The energy the element stores at stroke u in states `z` at `current_a`, J: the
+    /// slider's spring F_ref·δ·z²/2; Spencer's hysteresis αz²/(2A) and springs k0(u − y)²/2,
+    /// k1·u²/2.
+    pub fn stored_energy(&self, u: f64, z: &[f64], current_a: f64) -> f64 {
+        match self.model.at(current_a) {
+            MrElement::Bingham { .. } => {
+                0.5 * self.reference_yield_n * self.pre_yield_m * z[0] * z[0]
+            }
+            MrElement::BoucWen { params: p, .. } => {
+                let alpha = p.coefficients.at(z[2]).alpha;
+                0.5 * alpha * z[1] * z[1] / p.a
+                    + 0.5 * p.k0 * (u - z[0]).powi(2)
+                    + 0.5 * p.k1 * u * u
+            }
+            MrElement::Viscous { .. } => 0.0,
+        }
+    }
+
     /// The force at stroke u, velocity du, states `z`, current `current_a`.
     pub fn force(&self, u: f64, du: f64, z: &[f64], current_a: f64) -> f64 {
         match self.model.at(current_a) {
