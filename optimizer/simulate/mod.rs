@@ -794,6 +794,41 @@ pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError>
     Ok(gain)
 }
 
+/// The run's modal cable and element as the damped nonlinear mode sees them (docs/model.md
+/// §11.4): the cable's damping rate and a TMD's mass and spring; a Bingham element with
+/// friction as the run's slider (its F_ref and δ), Spencer's element as it is. None for a
+/// linear element.
+fn orbit_model(
+    plant: &Plant,
+    element: &crate::model::mr::MrElement,
+) -> Option<(
+    crate::amplitude::periodic::Linear,
+    crate::amplitude::periodic::Law,
+)> {
+    use crate::amplitude::periodic::{Law, Linear};
+    use crate::model::mr::MrElement;
+    let fref = plant.element.reference_yield_n;
+    let law = match *element {
+        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && fref > 0.0 => Law::Slider {
+            c0,
+            reference_yield_n: fref,
+            ratio: yield_force / fref,
+            pre_yield_m: plant.element.pre_yield_m,
+        },
+        MrElement::BoucWen { params, command_v } => Law::BoucWen { params, command_v },
+        _ => return None,
+    };
+    let tmd = match plant.mount {
+        Mount::Tmd {
+            mass_kg,
+            stiffness_n_per_m,
+        } => Some((mass_kg, stiffness_n_per_m)),
+        Mount::Grounded => None,
+    };
+    let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
+    Some((linear, law))
+}
+
 /// The state a decay released from the element's damped nonlinear mode at antinode amplitude
 /// `amplitude_m` starts from (the orbit's at t = 0, the element at `law`'s first current) and
 /// the orbit's period, s: found from the released linear mode's frequency and stroke.
@@ -803,8 +838,7 @@ fn nonlinear_release(
     mode: usize,
     amplitude_m: f64,
 ) -> Result<(crate::amplitude::periodic::Release, f64), SimError> {
-    use crate::amplitude::periodic::{Law as Orbit, Linear, guess_from, orbit_at_amplitude};
-    use crate::model::mr::MrElement;
+    use crate::amplitude::periodic::{guess_from, orbit_at_amplitude};
     let plant = &prep.plant;
     let refuse = |why: &str| Err(SimError::NoNonlinearMode(why.to_string()));
     if mode != 1 {
@@ -818,27 +852,11 @@ fn nonlinear_release(
             "a semi-active law has no steady element to start on (use --control passive)",
         );
     }
-    let fref = plant.element.reference_yield_n;
-    let orbit_law = match plant.element.model.at(law.initial_current()) {
-        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && fref > 0.0 => {
-            Orbit::Slider {
-                c0,
-                reference_yield_n: fref,
-                ratio: yield_force / fref,
-                pre_yield_m: plant.element.pre_yield_m,
-            }
-        }
-        MrElement::BoucWen { params, command_v } => Orbit::BoucWen { params, command_v },
-        _ => return refuse("the element is linear (its nonlinear mode is the linear one)"),
+    let Some((linear, orbit_law)) =
+        orbit_model(plant, &plant.element.model.at(law.initial_current()))
+    else {
+        return refuse("the element is linear (its nonlinear mode is the linear one)");
     };
-    let tmd = match plant.mount {
-        Mount::Tmd {
-            mass_kg,
-            stiffness_n_per_m,
-        } => Some((mass_kg, stiffness_n_per_m)),
-        Mount::Grounded => None,
-    };
-    let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
     // The guess: the released linear mode's frequency and its stroke at this amplitude
     // (|u| from u and u̇/ω of the real initial state).
     let (period, a0) = prep.released.ok_or(SimError::NoMode(mode))?;
@@ -971,32 +989,13 @@ fn nonlinear_decay(
     amplitudes: &[f64],
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
 ) -> Option<(Vec<Option<f64>>, Option<f64>)> {
-    use crate::amplitude::periodic::{Law, Linear, Method, along, zeta_at_energy};
-    use crate::model::mr::MrElement;
+    use crate::amplitude::periodic::{Method, along, zeta_at_energy};
     let plant = &prep.plant;
     if !plant.passive.is_empty() {
         return None;
     }
-    let fref = plant.element.reference_yield_n;
-    let law = match *element {
-        MrElement::Bingham { c0, yield_force } if yield_force > 0.0 && fref > 0.0 => Law::Slider {
-            c0,
-            reference_yield_n: fref,
-            ratio: yield_force / fref,
-            pre_yield_m: plant.element.pre_yield_m,
-        },
-        MrElement::BoucWen { params, command_v } => Law::BoucWen { params, command_v },
-        _ => return None,
-    };
+    let (linear, law) = orbit_model(plant, element)?;
     let (_, a0) = prep.released?;
-    let tmd = match plant.mount {
-        Mount::Tmd {
-            mass_kg,
-            stiffness_n_per_m,
-        } => Some((mass_kg, stiffness_n_per_m)),
-        Mount::Grounded => None,
-    };
-    let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
     let layout = plant.state_index(0);
     let mut y0 = vec![0.0; layout.len()];
     y0[..prep.initial.len()].copy_from_slice(&prep.initial);

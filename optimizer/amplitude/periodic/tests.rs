@@ -92,6 +92,30 @@ fn a_friction_damper_on_a_string_locks_where_the_pinned_mode_carries_its_yield_f
     assert!((a / want - 1.0).abs() < 2e-3, "{a} vs {want}");
 }
 
+/// Orbits from antinode amplitude `top` down to `top`·`ratio` on `count` log-spaced
+/// amplitudes, each from the one above (the first from `guess` at a stroke of 0.09 of the
+/// amplitude); the amplitudes without one left out.
+fn orbits_down(
+    lin: &Linear,
+    law: &Law,
+    (top, ratio, count): (f64, f64, usize),
+    guess: Guess,
+) -> Vec<Orbit> {
+    let mut orbits: Vec<Orbit> = Vec::new();
+    let mut g = guess;
+    for i in 0..count {
+        let a = top * ratio.powf(i as f64 / (count - 1) as f64);
+        let x = orbits
+            .last()
+            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
+        if let Some(o) = orbit_at_amplitude(lin, law, a, x, &g) {
+            g = o.next.clone();
+            orbits.push(o);
+        }
+    }
+    orbits
+}
+
 /// A free decay of the time domain's model (the same modal cable, the element's law
 /// integrated by Dormand–Prince), released from sin(πx) at antinode amplitude `a0`, or from
 /// an orbit's state where `from` is given: ζ per cycle against the energy of the cycle (J),
@@ -188,18 +212,7 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     };
     let w1 = cable.omega[0];
     let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
-    let mut orbits: Vec<Orbit> = Vec::new();
-    let mut g = guess_from(w1, 0.004);
-    for i in 0..30 {
-        let a = 12.0 * a_lock * (0.25f64).powf(i as f64 / 29.0);
-        let x = orbits
-            .last()
-            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
-        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
-            g = o.next.clone();
-            orbits.push(o);
-        }
-    }
+    let mut orbits = orbits_down(&lin, &law, (12.0 * a_lock, 0.25, 30), guess_from(w1, 0.004));
     assert!(orbits.len() >= 28, "{} orbits of 30", orbits.len());
     orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
     let pairs: Vec<(f64, f64)> = orbits.iter().map(|o| (o.energy_j, o.zeta)).collect();
@@ -273,18 +286,7 @@ fn a_grounded_bouc_wen_damper_decays_as_its_nonlinear_mode_predicts() {
     let lin = Linear::new(&cable, pos, 0.0, None);
     let (element, law) = spencer_at_one_volt();
     let w1 = cable.omega[0];
-    let mut orbits: Vec<Orbit> = Vec::new();
-    let mut g = guess_from(w1, 0.01);
-    for i in 0..30 {
-        let a = 0.6 * (0.05f64).powf(i as f64 / 29.0);
-        let x = orbits
-            .last()
-            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
-        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
-            g = o.next.clone();
-            orbits.push(o);
-        }
-    }
+    let mut orbits = orbits_down(&lin, &law, (0.6, 0.05, 30), guess_from(w1, 0.01));
     assert_eq!(orbits.len(), 30, "every amplitude has its orbit");
     let yield_m = orbits
         .iter()
@@ -345,18 +347,7 @@ fn a_motion_released_from_the_orbit_decays_on_it() {
     };
     let w1 = cable.omega[0];
     let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
-    let mut orbits: Vec<Orbit> = Vec::new();
-    let mut g = guess_from(w1, 0.004);
-    for i in 0..40 {
-        let a = 8.0 * a_lock * (1.0f64 / 8.0).powf(i as f64 / 39.0);
-        let x = orbits
-            .last()
-            .map_or(0.09 * a, |o| o.stroke_m * a / o.amplitude_m);
-        if let Some(o) = orbit_at_amplitude(&lin, &law, a, x, &g) {
-            g = o.next.clone();
-            orbits.push(o);
-        }
-    }
+    let mut orbits = orbits_down(&lin, &law, (8.0 * a_lock, 0.125, 40), guess_from(w1, 0.004));
     assert_eq!(orbits.len(), 40, "every amplitude has its orbit");
     let top = orbits[0].clone();
     orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
