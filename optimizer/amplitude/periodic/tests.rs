@@ -92,6 +92,26 @@ fn a_friction_damper_on_a_string_locks_where_the_pinned_mode_carries_its_yield_f
     assert!((a / want - 1.0).abs() < 2e-3, "{a} vs {want}");
 }
 
+/// The slider's pre-yield displacement of the friction tests, m (the time domain's D/1000).
+const FRICTION_PRE_YIELD_M: f64 = 2.25e-4;
+
+/// A pure friction damper of yield force `fy` (N) at ξ = `pos` on the 93 m cable with sag
+/// `lambda2` (30 sines): the modal cable, its linear part, the slider, ω1 (rad/s) and the exact
+/// lock-up amplitude (m).
+fn friction_damper(pos: f64, fy: f64, lambda2: f64) -> (CableTd, Linear, Law, f64, f64) {
+    let cable = CableTd::new(L, M, T, lambda2, 30, &[pos]);
+    let lin = Linear::new(&cable, pos, 0.0, None);
+    let law = Law::Slider {
+        c0: 0.0,
+        reference_yield_n: fy,
+        ratio: 1.0,
+        pre_yield_m: FRICTION_PRE_YIELD_M,
+    };
+    let w1 = cable.omega[0];
+    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    (cable, lin, law, w1, a_lock)
+}
+
 /// Orbits from antinode amplitude `top` down to `top`·`ratio` on `count` log-spaced
 /// amplitudes, each from the one above (the first from `guess` at a stroke of 0.09 of the
 /// amplitude); the amplitudes without one left out.
@@ -201,17 +221,8 @@ fn a_grounded_friction_damper_decays_as_its_nonlinear_mode_predicts() {
     // first three cycles, the release's transient, left out). Measured: within 2 % from 10
     // to 4 times the lock-up amplitude.
     use crate::model::mr::{CurrentLaw, MrModel};
-    let (pos, fy, delta) = (0.03, 3.5e3, 2.25e-4);
-    let cable = CableTd::new(L, M, T, 2.0, 30, &[pos]);
-    let lin = Linear::new(&cable, pos, 0.0, None);
-    let law = Law::Slider {
-        c0: 0.0,
-        reference_yield_n: fy,
-        ratio: 1.0,
-        pre_yield_m: delta,
-    };
-    let w1 = cable.omega[0];
-    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    let (pos, fy, delta) = (0.03, 3.5e3, FRICTION_PRE_YIELD_M);
+    let (cable, lin, law, w1, a_lock) = friction_damper(pos, fy, 2.0);
     let mut orbits = orbits_down(&lin, &law, (12.0 * a_lock, 0.25, 30), guess_from(w1, 0.004));
     assert!(orbits.len() >= 28, "{} orbits of 30", orbits.len());
     orbits.sort_by(|a, b| a.energy_j.total_cmp(&b.energy_j));
@@ -336,17 +347,8 @@ fn a_motion_released_from_the_orbit_decays_on_it() {
     // where the frozen-amplitude approximation fails). The state mapping is what is tested:
     // a wrong sign or scale of any part starts a transient far larger.
     use crate::model::mr::{CurrentLaw, MrModel};
-    let (pos, fy, delta) = (0.02, 6.7e3, 2.25e-4);
-    let cable = CableTd::new(L, M, T, 1.0, 30, &[pos]);
-    let lin = Linear::new(&cable, pos, 0.0, None);
-    let law = Law::Slider {
-        c0: 0.0,
-        reference_yield_n: fy,
-        ratio: 1.0,
-        pre_yield_m: delta,
-    };
-    let w1 = cable.omega[0];
-    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    let (pos, fy, delta) = (0.02, 6.7e3, FRICTION_PRE_YIELD_M);
+    let (cable, lin, law, w1, a_lock) = friction_damper(pos, fy, 1.0);
     let mut orbits = orbits_down(&lin, &law, (8.0 * a_lock, 0.125, 40), guess_from(w1, 0.004));
     assert_eq!(orbits.len(), 40, "every amplitude has its orbit");
     let top = orbits[0].clone();
