@@ -292,6 +292,25 @@ impl Aft {
 }
 
 impl Aft {
+    /// The half-wave antisymmetric signal with odd harmonics `c` and its first two
+    /// θ-derivatives, (p, p′, p″), at the samples of the first half and θ = π.
+    fn synthesise(&self, c: &[Complex<f64>]) -> Vec<[f64; 3]> {
+        let half = self.half;
+        let mut r = vec![[0.0; 3]; half + 1];
+        for (m, ck) in c.iter().enumerate() {
+            let k = (2 * m + 1) as f64;
+            let (cs, sn) = (&self.cos[m * half..], &self.sin[m * half..]);
+            for i in 0..half {
+                let v = ck.re * cs[i] - ck.im * sn[i];
+                r[i][0] += v;
+                r[i][1] -= k * (ck.re * sn[i] + ck.im * cs[i]);
+                r[i][2] -= k * k * v;
+            }
+        }
+        r[half] = [-r[0][0], -r[0][1], -r[0][2]];
+        r
+    }
+
     /// The first `count` odd harmonics of a half-wave antisymmetric signal sampled over the
     /// first half (the rectangle rule, exact for the trigonometric polynomials it resolves).
     fn transform(&self, samples: &[f64], count: usize) -> Vec<Complex<f64>> {
@@ -361,17 +380,8 @@ fn force_harmonics(
     }
     let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
-    let mut r = vec![0.0; half + 1];
-    let mut dr = vec![0.0; half];
-    for (m, ck) in c.iter().enumerate() {
-        let k = (2 * m + 1) as f64 * omega;
-        let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
-        for i in 0..half {
-            r[i] += ck.re * cs[i] - ck.im * sn[i];
-            dr[i] -= k * (ck.re * sn[i] + ck.im * cs[i]);
-        }
-    }
-    r[half] = -r[0];
+    let samples = aft.synthesise(c);
+    let r: Vec<f64> = samples.iter().map(|v| v[0]).collect();
     let (coef, friction) = match *law {
         Law::Viscous { coef } => (coef, None),
         Law::BoucWen { .. } => unreachable!("a Bouc–Wen element's harmonics are its cycle's"),
@@ -394,12 +404,19 @@ fn force_harmonics(
         .enumerate()
         .map(|(m, ck)| *ck * Complex::new(-sigma, (2 * m + 1) as f64 * omega).scale(coef))
         .collect();
-    let mut f: Vec<f64> = dr.iter().map(|v| coef * v).collect();
+    let mut f: Vec<f64> = samples[..half]
+        .iter()
+        .map(|v| coef * omega * v[1])
+        .collect();
     let mut slip = 0.0f64;
-    let mut start = Vec::new();
+    // The slider's z at θ = 0 (0 where it holds no force), the time domain's one state.
+    let mut start = match law {
+        Law::Slider { .. } => vec![0.0],
+        _ => Vec::new(),
+    };
     if let Some((fref, rho, delta)) = friction {
         let z = periodic_slider(&r, rho, delta);
-        start.push(z[0]);
+        start[0] = z[0];
         for (o, h) in out.iter_mut().zip(aft.transform(&z, c.len())) {
             *o += h.scale(fref);
         }
@@ -410,9 +427,6 @@ fn force_harmonics(
     }
     let peak_r = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let peak_f = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if matches!(law, Law::Slider { .. }) && start.is_empty() {
-        start.push(0.0);
-    }
     Forces {
         harmonics: out,
         peaks: [peak_r, peak_f, slip],
@@ -433,20 +447,7 @@ fn bouc_wen_harmonics(
     warm: &Cell<Option<Warm>>,
 ) -> Forces {
     let aft = BOUC_WEN_AFT.get_or_init(|| Aft::new(BOUC_WEN_SAMPLES));
-    let half = aft.half;
-    // (p, p′, p″) along θ.
-    let mut r = vec![[0.0; 3]; half + 1];
-    for (m, ck) in c.iter().enumerate() {
-        let k = (2 * m + 1) as f64;
-        let (cs, sn) = (&aft.cos[m * half..], &aft.sin[m * half..]);
-        for i in 0..half {
-            let v = ck.re * cs[i] - ck.im * sn[i];
-            r[i][0] += v;
-            r[i][1] -= k * (ck.re * sn[i] + ck.im * cs[i]);
-            r[i][2] -= k * k * v;
-        }
-    }
-    r[half] = [-r[0][0], -r[0][1], -r[0][2]];
+    let r = aft.synthesise(c);
     let stroke = HalfStroke {
         samples: r
             .iter()

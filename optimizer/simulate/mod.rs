@@ -648,13 +648,7 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     } = setup.excitation
     {
         let (orbit, period) = nonlinear_release(prep, law, mode, amplitude_m)?;
-        let n = layout.n;
-        y0[..n].copy_from_slice(&orbit.eta);
-        y0[n..2 * n].copy_from_slice(&orbit.rate);
-        if let (Some(m), Some(state)) = (layout.mass, orbit.mass) {
-            y0[m..m + 2].copy_from_slice(&state);
-        }
-        y0[layout.element..layout.element + layout.element_len].copy_from_slice(&orbit.element);
+        layout.start_on(&mut y0, &orbit);
         released = Some((period, amplitude_m));
         let k = plant.kinematics(&layout, &y0);
         preloaded_j = plant

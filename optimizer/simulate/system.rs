@@ -414,6 +414,18 @@ impl StateIndex {
     pub fn is_empty(&self) -> bool {
         false
     }
+
+    /// Writes an orbit's state at t = 0 into `y`: the modal coordinates and rates, a TMD's
+    /// mass and the element's internal states (docs/model.md §11.4).
+    pub fn start_on(&self, y: &mut [f64], orbit: &crate::amplitude::periodic::Release) {
+        let n = self.n;
+        y[..n].copy_from_slice(&orbit.eta);
+        y[n..2 * n].copy_from_slice(&orbit.rate);
+        if let (Some(m), Some(state)) = (self.mass, orbit.mass) {
+            y[m..m + 2].copy_from_slice(&state);
+        }
+        y[self.element..self.element + self.element_len].copy_from_slice(&orbit.element);
+    }
 }
 
 /// Σ aᵢbᵢ.

@@ -178,12 +178,7 @@ pub(super) fn time_domain_decay(
         y0[m] = eta.iter().zip(&plant.psi_device).map(|(a, b)| a * b).sum();
     }
     if let Some(r) = from {
-        y0[..n].copy_from_slice(&r.eta);
-        y0[n..2 * n].copy_from_slice(&r.rate);
-        if let (Some(m), Some(state)) = (l.mass, r.mass) {
-            y0[m..m + 2].copy_from_slice(&state);
-        }
-        y0[l.element..l.element + l.element_len].copy_from_slice(&r.element);
+        l.start_on(&mut y0, r);
     }
     let dt = period_s / 64.0;
     let count = (cycles * 64.0).round() as usize;
