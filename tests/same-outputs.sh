@@ -68,7 +68,7 @@ outputs() { # BINARY DIR
     # Mask wall-clock figures, then whatever the caller chose to ignore.
     find "$dir" -type f ! -path "$dir/cases/*" -print0 | xargs -0 sed -i -E \
         -e 's/("(seconds|points_per_s)": )[-0-9.e+]+/\1T/' \
-        -e 's/ in [0-9.]+ s([;, ]|$)/ in T s\1/g' \
+        -e 's/ in [0-9.]+ s([;,. ]|$)/ in T s\1/g' \
         -e 's/refine: [0-9.]+ s in all/refine: T s in all/' \
         -e 's/[0-9.]+e[+-]?[0-9]+ points\/s/T points\/s/' \
         -e 's/: [0-9.]+ s, /: T s, /'
