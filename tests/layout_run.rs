@@ -185,6 +185,8 @@ fn the_shipped_device_list_cases_run_and_meet_their_requirement() {
             "device-0-damping_ratio.svg",
             "device-0-freq_ratio.svg",
             "result.json",
+            "spec.csv",
+            "spec.json",
             "spec.md"
         ]
     );
@@ -393,9 +395,33 @@ fn a_bridge_takes_a_device_list_per_cable() {
         std::fs::read(out_dir.join("A2-device-1-viscous_coef.svg")).unwrap(),
         std::fs::read(again.join("A2-device-1-viscous_coef.svg")).unwrap()
     );
+    // Its spec.json is the one-device bridge's schedule: every cable's specification.
+    let schedule = read_json_file(&again.join("spec.json"));
+    assert_eq!(schedule["cables"], 2);
+    assert_eq!(schedule["all_requirements_met"], true);
+    assert_eq!(schedule["schedule"][1]["cable"]["id"], "A2");
+    assert_eq!(schedule["schedule"][1]["kind"], "several-devices");
+    // `run` wrote the same document, apart from the command lines.
+    fn without_commands(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.remove("command");
+                m.values_mut().for_each(without_commands);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(without_commands),
+            _ => {}
+        }
+    }
+    let mut first = read_json_file(&out_dir.join("spec.json"));
+    let mut rebuilt = schedule.clone();
+    without_commands(&mut first);
+    without_commands(&mut rebuilt);
+    assert_eq!(first, rebuilt);
+    let csv = std::fs::read_to_string(again.join("spec.csv")).unwrap();
     assert_eq!(
-        read_json_file(&again.join("spec.json"))["cables"][1]["cable_id"],
-        "A2"
+        csv.lines().count(),
+        1 + 4,
+        "a row per device of each cable: {csv}"
     );
     // A device position beyond one cable's length names that cable.
     let bad = write(

@@ -115,16 +115,38 @@ fn spec_reads_the_result_of_every_shipped_case() {
                 "{name}: {f}"
             );
         }
+        // `spec` writes what `run` wrote beside its result, one device or a list.
+        let mut expected = files(&first);
+        expected.retain(|f| f != "result.json");
+        assert_eq!(files(&again), expected, "{name}");
+        let doc = read_json(&again.join("spec.json"));
+        assert_eq!(doc["format"], 2, "{name}");
+        assert_eq!(
+            std::fs::read(first.join("spec.csv")).unwrap(),
+            std::fs::read(again.join("spec.csv")).unwrap(),
+            "{name}: spec.csv"
+        );
         if several {
-            let mut expected = files(&first);
-            expected.retain(|f| f != "result.json");
-            expected.push("spec.json".into());
-            expected.sort();
-            assert_eq!(files(&again), expected, "{name}");
-            let doc = read_json(&again.join("spec.json"));
             assert_eq!(doc["devices"], result["devices"], "{name}: devices");
             assert_eq!(doc["objective"], result["objective"], "{name}: objective");
             assert_eq!(doc["sweep"], result["sweep"], "{name}: the run's sweep");
+        }
+        // One specification document: the sections every spec.json has.
+        for c in doc["schedule"]
+            .as_array()
+            .cloned()
+            .unwrap_or(vec![doc.clone()])
+        {
+            for key in [
+                "cable",
+                "requirement",
+                "modes",
+                "requirement_met",
+                "margin",
+                "warnings",
+            ] {
+                assert!(c.get(key).is_some(), "{name}: spec.json has no {key}");
+            }
         }
     }
     assert_eq!(lists, 3, "the shipped device-list cases");
@@ -316,11 +338,11 @@ fn a_device_list_decays_at_its_verified_damping() {
         assert!(matches!(s.status.code(), Some(0 | 1)), "{input}");
         let spec = read_json(&spec_out.join("spec.json"));
         let mode = spec["objective"]["modes"][0].as_u64().unwrap();
-        let expected = spec["scenarios"][0]["modes"]
+        let expected = spec["modes"]
             .as_array()
             .unwrap()
             .iter()
-            .find(|m| m["mode"] == mode)
+            .find(|m| m["number"] == mode && m["scenario"] == 0)
             .unwrap()["zeta"]
             .as_f64()
             .unwrap();
@@ -531,4 +553,106 @@ fn a_json_text_that_is_not_a_result_is_named_so() {
         }
         assert!(!out.exists(), "{name}: nothing is written");
     }
+}
+
+/// A fixed TMD-MR on the 93 m example cable with intrinsic damping, as a one-device case
+/// (`[device]` + `[design]`) or as a one-entry `[[devices]]` list.
+fn fixed_tmd(list: bool) -> String {
+    let cable = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\n\
+                 axial_stiffness_n = 3.2e9\ndiameter_m = 0.225\nintrinsic_damping_ratio = 0.001\n";
+    let params = "position = 0.3\nmass_ratio = 0.02\nfreq_ratio = 0.97\ndamping_ratio = 0.08\n";
+    let device = if list {
+        format!("[[devices]]\nkind = \"tmd\"\n{params}")
+    } else {
+        format!("[device]\nkind = \"tmd\"\n\n[design]\n{params}")
+    };
+    format!(
+        "name = \"fixed-tmd\"\n\n{cable}\n{device}\n[objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n\n[requirement]\nscruton = 10\n\n[robust]\ntension_factors = [0.9, 1.0]\n\n[sweep]\nmodes = 4\n"
+    )
+}
+
+#[test]
+fn a_device_list_s_specification_is_the_one_device_s_on_one_entry() {
+    // The one-device specification solves the closed form; the list's, the transfer-matrix
+    // function of the cable with its devices: two formulations of the same system.
+    let dir = tempfile::tempdir().unwrap();
+    let mut docs = Vec::new();
+    for list in [false, true] {
+        let case = dir.path().join(format!("tmd-{list}.toml"));
+        std::fs::write(&case, fixed_tmd(list)).unwrap();
+        let out = dir.path().join(format!("spec-{list}"));
+        let s = cabledamp(&[
+            "spec",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            matches!(s.status.code(), Some(0 | 1)),
+            "{}",
+            String::from_utf8_lossy(&s.stderr)
+        );
+        docs.push(read_json(&out.join("spec.json")));
+    }
+    let (one, list) = (&docs[0], &docs[1]);
+    assert_eq!(list["kind"], "several-devices");
+    assert_eq!(one["format"], list["format"]);
+    assert_eq!(one["cable"], list["cable"], "the cable section");
+    assert_eq!(one["requirement"], list["requirement"]);
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let (a, b) = (
+        one["modes"].as_array().unwrap(),
+        list["modes"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len(), "every mode 0..4 in both scenarios");
+    assert_eq!(a.len(), 2 * 5);
+    for (x, y) in a.iter().zip(b) {
+        for key in ["number", "scenario", "targeted", "pass"] {
+            assert_eq!(x[key], y[key], "{key}: {x} / {y}");
+        }
+        for key in [
+            "freq_hz",
+            "zeta",
+            "scruton",
+            "intrinsic_zeta",
+            "device_zeta",
+        ] {
+            assert_eq!(x[key].is_null(), y[key].is_null(), "{key}: {x} / {y}");
+            if x[key].is_null() {
+                continue;
+            }
+            let (p, q) = (f(&x[key]), f(&y[key]));
+            assert!(
+                (p - q).abs() <= 1e-7 * p.abs().max(1e-3),
+                "{key}: {x} / {y}"
+            );
+        }
+    }
+    assert_eq!(b[0]["device"], 0, "the damper mode names its device");
+    assert!((f(&one["margin"]) - f(&list["margin"])).abs() < 1e-9);
+    assert_eq!(one["requirement_met"], list["requirement_met"]);
+    // The device's physical values and its stroke at the design amplitude.
+    let phys = &list["devices"][0]["physical"];
+    for (key, spec_key) in [
+        ("mass_kg", "mass_kg"),
+        ("stiffness_n_per_m", "stiffness_n_per_m"),
+        ("damping_n_s_per_m", "damping_n_s_per_m"),
+        ("position_m", "position_m"),
+    ] {
+        let (p, q) = (f(&one["device"][spec_key]), f(&phys[key]));
+        assert!((p - q).abs() <= 1e-9 * p.abs(), "{key}: {p} / {q}");
+    }
+    let stroke = |d: &serde_json::Value| f(&d["loads"]["per_mode"][0]["stroke_m"]);
+    let list_stroke = list["devices"][0]["loads"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["scenario"] == 1 && l["mode"] == 1)
+        .map(|l| f(&l["stroke_m"]))
+        .unwrap();
+    assert!(
+        (stroke(one) - list_stroke).abs() <= 1e-6 * stroke(one),
+        "{} / {list_stroke}",
+        stroke(one)
+    );
 }

@@ -9,6 +9,8 @@ use crate::case::bridge::parse_cables_with;
 use crate::case::devices::LayoutCase;
 use crate::case::{BackendPreference, CableCase, Case, Form, parse_form};
 use crate::export::layout::{LayoutResultDoc, layout_design_curves, layout_spec_md};
+use crate::export::sheet::schedule_json;
+use crate::export::spec::list::{ListSpec, list_csv, list_spec};
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, physical,
     result_doc, specification,
@@ -576,8 +578,11 @@ fn run_layout(
             "result.json".to_string(),
             serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
         )];
-        let designs: Vec<(&LayoutCase, &LayoutResult)> =
-            cables.iter().map(|c| &c.case).zip(&results).collect();
+        let designs: Vec<(&LayoutCase, &LayoutResult, &[String])> = cables
+            .iter()
+            .zip(&results)
+            .map(|(c, r)| (&c.case, r, &[][..]))
+            .collect();
         files.extend(layout_spec_files(&designs, &docs, bridge)?);
         staged
             .write(&files, &command)
@@ -601,7 +606,7 @@ fn run_layout(
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
             None => writeln!(
                 out,
-                "(--out DIR writes result.json, spec.md and each free parameter's design curve)"
+                "(--out DIR writes result.json, the specification spec.json, spec.csv, spec.md and each free parameter's design curve)"
             )?,
         }
     }
@@ -613,14 +618,29 @@ fn run_layout(
 }
 
 /// The specification files of a several-device design (one per cable of a bridge, `docs`
-/// aligned with `designs`): spec.md (a bridge's schedule first) and each free parameter's
-/// design curve, `device-I-PARAM.svg` (a bridge's prefixed with the cable's id). `run` and
-/// `spec` write the same.
+/// aligned with `designs`, each with the warnings about its design): spec.json and spec.csv
+/// ([`list_spec`]), spec.md (a bridge's schedule first) and each free parameter's design
+/// curve, `device-I-PARAM.svg` (a bridge's prefixed with the cable's id). `run` and `spec`
+/// write the same.
 pub(super) fn layout_spec_files(
-    designs: &[(&LayoutCase, &LayoutResult)],
+    designs: &[(&LayoutCase, &LayoutResult, &[String])],
     docs: &[LayoutResultDoc],
     bridge: bool,
 ) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+    let specs: Vec<ListSpec> = designs
+        .iter()
+        .zip(docs)
+        .map(|((case, r, warnings), doc)| list_spec(case, r, doc.clone(), warnings.to_vec()))
+        .collect();
+    let json = if bridge {
+        let met = specs
+            .iter()
+            .all(|s| s.requirement_met && s.limits.as_ref().is_none_or(|l| l.met) && s.verified);
+        let head = docs.first().map(|d| (d.case.clone(), d.command.clone()));
+        schedule_json(head, met, &specs)
+    } else {
+        serde_json::to_value(&specs[0]).expect("a specification serialises")
+    };
     let mut spec = String::new();
     if bridge {
         spec.push_str(&layout_schedule_md(docs));
@@ -629,8 +649,15 @@ pub(super) fn layout_spec_files(
         spec.push_str(&layout_spec_md(d));
         spec.push('\n');
     }
-    let mut files = vec![("spec.md".to_string(), spec.into_bytes())];
-    for ((case, r), doc) in designs.iter().zip(docs) {
+    let mut files = vec![
+        (
+            "spec.json".to_string(),
+            serde_json::to_vec_pretty(&json).expect("JSON serialises"),
+        ),
+        ("spec.csv".to_string(), list_csv(&specs).into_bytes()),
+        ("spec.md".to_string(), spec.into_bytes()),
+    ];
+    for ((case, r, _), doc) in designs.iter().zip(docs) {
         for (name, figure) in layout_design_curves(case, r) {
             let name = match &doc.cable_id {
                 Some(id) => format!("{id}-{name}"),

@@ -207,8 +207,8 @@ pub(super) fn is_layout_text(text: &str) -> bool {
     serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_layout())
 }
 
-/// `spec` of a several-device design: spec.json (the result document without the case
-/// file), spec.md and each free parameter's design curve, as `run --out` writes them.
+/// `spec` of a several-device design: spec.json, spec.csv, spec.md and each free
+/// parameter's design curve, as `run --out` writes them.
 fn layout_spec(
     entries: Vec<LayoutEntry>,
     a: &SpecArgs,
@@ -240,28 +240,11 @@ fn layout_spec(
     let met = entries
         .iter()
         .all(|e| e.result.requirement_met && e.result.limits_met && e.result.verified);
-    let json = if bridge {
-        let case = &entries[0].case;
-        let doc = crate::export::layout::LayoutBridgeDoc {
-            format: RESULT_FORMAT,
-            kind: crate::export::layout::LAYOUT_RESULT_KIND,
-            case: case.name.clone(),
-            description: case.description.clone(),
-            command: command.clone(),
-            requirement_met: met,
-            cables: docs.clone(),
-        };
-        serde_json::to_value(doc).expect("a result document serialises")
-    } else {
-        serde_json::to_value(&docs[0]).expect("a result document serialises")
-    };
-    let mut files = vec![(
-        "spec.json".to_string(),
-        serde_json::to_vec_pretty(&json).expect("JSON serialises"),
-    )];
-    let designs: Vec<(&LayoutCase, &LayoutResult)> =
-        entries.iter().map(|e| (&e.case, &e.result)).collect();
-    files.extend(super::run::layout_spec_files(&designs, &docs, bridge)?);
+    let designs: Vec<(&LayoutCase, &LayoutResult, &[String])> = entries
+        .iter()
+        .map(|e| (&e.case, &e.result, &e.warnings[..]))
+        .collect();
+    let files = super::run::layout_spec_files(&designs, &docs, bridge)?;
     staged
         .write(&files, &command)
         .map_err(CliError::output("--out"))?;

@@ -10,20 +10,38 @@ use std::fmt::Write;
 pub fn spec_json(specs: &[Spec]) -> Value {
     match specs {
         [one] => serde_json::to_value(one).expect("a specification serialises"),
-        many => serde_json::to_value(Schedule {
-            case: many.first().map(|s| s.case.clone()),
-            command: many.first().map(|s| s.command.clone()),
-            cables: many.len(),
-            all_requirements_met: many.iter().all(|s| s.requirement_met),
-            schedule: many,
-        })
-        .expect("a specification serialises"),
+        many => schedule_json(
+            many.first().map(|s| (s.case.clone(), s.command.clone())),
+            many.iter().all(|s| s.requirement_met),
+            many,
+        ),
     }
+}
+
+/// A whole bridge's `spec.json`: every cable's specification (one device's or a device
+/// list's), with the case's name and the command line of the first.
+pub fn schedule_json<S: serde::Serialize>(
+    head: Option<(String, String)>,
+    all_requirements_met: bool,
+    schedule: &[S],
+) -> Value {
+    let (case, command) = head.unzip();
+    serde_json::to_value(Schedule {
+        format: crate::export::RESULT_FORMAT,
+        case,
+        command,
+        cables: schedule.len(),
+        all_requirements_met,
+        schedule,
+    })
+    .expect("a specification serialises")
 }
 
 /// A whole bridge's `spec.json`: every cable's specification.
 #[derive(serde::Serialize)]
-struct Schedule<'a> {
+struct Schedule<'a, S> {
+    /// [`crate::export::RESULT_FORMAT`].
+    format: u32,
     /// The case's name.
     case: Option<String>,
     /// The command line.
@@ -33,7 +51,7 @@ struct Schedule<'a> {
     /// Whether every cable meets its requirement.
     all_requirements_met: bool,
     /// Each cable's specification.
-    schedule: &'a [Spec],
+    schedule: &'a [S],
 }
 
 /// Columns of `spec.csv`.
@@ -74,7 +92,7 @@ fn cell(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn csv_text(text: &str) -> String {
+pub(crate) fn csv_text(text: &str) -> String {
     if text.contains([',', '"', '\n']) {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {

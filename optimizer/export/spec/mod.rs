@@ -5,6 +5,7 @@
 //! `spec RESULT.json` give the same document.
 
 pub mod amplitude;
+pub mod list;
 mod loads;
 mod modes;
 mod sensitivity;
@@ -12,7 +13,7 @@ mod sensitivity;
 pub use modes::{listed_zetas, target_zetas};
 
 use super::result::{BendingDoc, physical};
-use crate::case::{Case, VarName};
+use crate::case::{Case, CheckedFile, VarName};
 use crate::model::{CableModel, CableProperties, Closed, bare_modes};
 use crate::refine::{Design, Scenario, motion, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
@@ -135,6 +136,9 @@ pub struct ScenarioSpec {
 pub struct ModeSpec {
     /// 0 for the damper mode, n for cable mode n.
     pub number: usize,
+    /// The device that owns a damper mode (a device list's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub device: Option<usize>,
     /// Scenario index.
     pub scenario: usize,
     /// The scenario's tension factor.
@@ -324,6 +328,9 @@ pub struct ForcedSpec {
 /// The specification of one device.
 #[derive(Clone, Debug, Serialize)]
 pub struct Spec {
+    /// [`crate::export::RESULT_FORMAT`]: the documents' format (a device list's
+    /// specification, [`list::ListSpec`], has the same).
+    pub format: u32,
     /// Case name.
     pub case: String,
     /// Case description.
@@ -574,16 +581,13 @@ pub fn build_spec(
     }
     let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
+        format: crate::export::RESULT_FORMAT,
         limits,
         case: case.file.name.clone(),
         description: case.file.description.clone(),
         command: command.to_string(),
         cable: cable_spec(&ctx, id),
-        requirement: case.file.requirement.map(|r| RequirementSpec {
-            scruton: r.scruton,
-            zeta: r.zeta,
-            air_density: case.file.air_density,
-        }),
+        requirement: RequirementSpec::of(&case.file),
         device: device_spec(&ctx),
         scenarios: scenario_specs(&ctx),
         requirement_met: margin.is_none_or(|m| m >= 0.0) && missing.is_empty(),
@@ -640,28 +644,59 @@ fn limits_spec(
 }
 
 fn cable_spec(ctx: &Context, id: Option<String>) -> CableSpec {
-    let cable = &ctx.cable;
-    let model = match ctx.case.bending_at(1.0) {
-        Some((xi, ends)) => CableModel::Beam { xi, ends },
-        None => cable.model(),
-    };
-    CableSpec {
+    CableSpec::of(
+        &ctx.case.file,
+        &ctx.cable,
         id,
-        length_m: cable.length_m,
-        mass_per_m: cable.mass_per_m,
-        tension_n: cable.tension_n,
-        diameter_m: cable.diameter_m,
-        lambda2: cable.lambda2(),
-        omega0_rad_s: cable.omega0_rad_s(),
-        axial_stiffness_n: cable.axial_stiffness_n,
-        inclination_deg: cable.inclination_deg,
-        sag_m: cable.sag_m(),
-        bare_freq_hz: bare_modes(&model, ctx.case.file.modes)
-            .into_iter()
-            .map(|m| m.freq * cable.omega0_rad_s() / std::f64::consts::TAU)
-            .collect(),
-        mass_parameter: cable.mass_parameter(ctx.case.file.air_density),
-        bending: BendingDoc::new(ctx.case, 1.0, ctx.design.position),
+        BendingDoc::new(ctx.case, 1.0, ctx.design.position),
+    )
+}
+
+impl CableSpec {
+    /// The physical cable `cable` of case `file` at the nominal tension, with its bending as
+    /// the devices see it.
+    pub fn of(
+        file: &CheckedFile,
+        cable: &CableProperties,
+        id: Option<String>,
+        bending: Option<BendingDoc>,
+    ) -> Self {
+        let model = match file.bending {
+            Some(b) => CableModel::Beam {
+                xi: b.xi_at(&file.cable, 1.0),
+                ends: b.ends,
+            },
+            None => cable.model(),
+        };
+        CableSpec {
+            id,
+            length_m: cable.length_m,
+            mass_per_m: cable.mass_per_m,
+            tension_n: cable.tension_n,
+            diameter_m: cable.diameter_m,
+            lambda2: cable.lambda2(),
+            omega0_rad_s: cable.omega0_rad_s(),
+            axial_stiffness_n: cable.axial_stiffness_n,
+            inclination_deg: cable.inclination_deg,
+            sag_m: cable.sag_m(),
+            bare_freq_hz: bare_modes(&model, file.modes)
+                .into_iter()
+                .map(|m| m.freq * cable.omega0_rad_s() / std::f64::consts::TAU)
+                .collect(),
+            mass_parameter: cable.mass_parameter(file.air_density),
+            bending,
+        }
+    }
+}
+
+impl RequirementSpec {
+    /// The criterion of case `file`, if it has one.
+    pub fn of(file: &CheckedFile) -> Option<Self> {
+        file.requirement.map(|r| RequirementSpec {
+            scruton: r.scruton,
+            zeta: r.zeta,
+            air_density: file.air_density,
+        })
     }
 }
 

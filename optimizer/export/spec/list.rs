@@ -1,0 +1,251 @@
+//! The specification of a device list (`spec.json`, `spec.csv`), in the one-device
+//! specification's sections where they apply: the cable, the criterion, every mode of every
+//! scenario with its Scruton number and margin, the limits and the warnings; each device as
+//! its result document lists it (its parameters, physical values, network, loads and MR
+//! element, [`LayoutDeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
+
+use super::modes::{DamperModes, Solved, every_mode};
+use super::{CableSpec, ModeSpec, RequirementSpec};
+use crate::case::VarName;
+use crate::case::devices::LayoutCase;
+use crate::export::layout::{
+    LayoutDeviceDoc, LayoutLimitsDoc, LayoutObjectiveDoc, LayoutResultDoc, LayoutSweepDoc,
+};
+use crate::export::result::BendingDoc;
+use crate::export::sheet::csv_text;
+use crate::refine::layout::{LayoutProblem, LayoutResult};
+use serde::Serialize;
+
+/// The specification of one cable's device list.
+#[derive(Clone, Debug, Serialize)]
+pub struct ListSpec {
+    /// [`crate::export::RESULT_FORMAT`].
+    pub format: u32,
+    /// [`crate::export::layout::LAYOUT_RESULT_KIND`].
+    pub kind: &'static str,
+    /// Case name.
+    pub case: String,
+    /// Case description.
+    pub description: Option<String>,
+    /// The command that produced it.
+    pub command: String,
+    /// The cable, where it is physical (its `id` in a whole bridge); null for a case given
+    /// by λ² alone.
+    pub cable: Option<CableSpec>,
+    /// The criterion, if the case has one.
+    pub requirement: Option<RequirementSpec>,
+    /// The objective and its value.
+    pub objective: LayoutObjectiveDoc,
+    /// The devices, in file order.
+    pub devices: Vec<LayoutDeviceDoc>,
+    /// The tension scenarios.
+    pub scenarios: Vec<ListScenarioSpec>,
+    /// Every damper mode (0, with its device) and cable mode 1..N in every scenario.
+    pub modes: Vec<ModeSpec>,
+    /// Every listed mode meets the requirement in every scenario.
+    pub requirement_met: bool,
+    /// Smallest ζ − ζ_req over the listed modes and scenarios.
+    pub margin: Option<f64>,
+    /// The stroke and force limits against the design.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LayoutLimitsDoc>,
+    /// Whether every scenario's modes were verified by the argument principle.
+    pub verified: bool,
+    /// What the design search evaluated (the run's record; 0 points for a fixed case).
+    pub sweep: LayoutSweepDoc,
+    /// What a reviewer should look at.
+    pub warnings: Vec<String>,
+}
+
+/// One tension scenario of a device list's specification.
+#[derive(Clone, Debug, Serialize)]
+pub struct ListScenarioSpec {
+    /// Index (the `scenario` of the modes and loads).
+    pub index: usize,
+    /// Tension over the nominal.
+    pub tension_factor: f64,
+    /// Tension, N (physical cable).
+    pub tension_n: Option<f64>,
+    /// λ² of the model (0 for a tensioned beam, modelled taut).
+    pub lambda2: f64,
+    /// ω0, rad/s, if known.
+    pub omega0_rad_s: Option<f64>,
+    /// c̄ = c/(mω0) of intrinsic damping.
+    pub intrinsic: f64,
+    /// The bending stiffness, if the cable is a tensioned beam.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bending: Option<BendingDoc>,
+    /// Whether the root finder verified every mode.
+    pub verified: bool,
+}
+
+/// The specification of the design `r` of `case` from its result document `doc`, with the
+/// `warnings` about the design itself (a recorded value outside its range).
+pub fn list_spec(
+    case: &LayoutCase,
+    r: &LayoutResult,
+    doc: LayoutResultDoc,
+    mut warnings: Vec<String>,
+) -> ListSpec {
+    let problem = LayoutProblem::new(case);
+    let physical = case.cable.physical();
+    let solved: Vec<Solved> = r
+        .evaluation
+        .scenarios
+        .iter()
+        .zip(&problem.scenarios)
+        .map(|(sc, p)| Solved {
+            spectrum: &sc.spectrum,
+            factor: p.cable.factor,
+            intrinsic: p.cable.intrinsic,
+            model: p.cable.model(),
+            omega0_rad_s: p.omega0_rad_s,
+        })
+        .collect();
+    let nominal =
+        crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
+    let mut mode_warnings = Vec::new();
+    let modes = every_mode(
+        case,
+        physical,
+        &solved,
+        (nominal, DamperModes::PerDevice),
+        &mut mode_warnings,
+    );
+    mode_warnings.append(&mut warnings);
+    if doc.limits.as_ref().is_some_and(|l| !l.met) {
+        mode_warnings.push("the design exceeds a stroke or force limit (see limits)".into());
+    }
+    let positions: Vec<f64> = case
+        .devices
+        .iter()
+        .zip(&r.evaluation.values)
+        .filter_map(|(t, v)| t.value(v, VarName::Position))
+        .collect();
+    let bending_at = |factor: f64| {
+        case.bending
+            .as_ref()
+            .and_then(|b| BendingDoc::of(b, &case.cable, factor, &positions))
+    };
+    let scenarios = problem
+        .scenarios
+        .iter()
+        .zip(&r.evaluation.scenarios)
+        .enumerate()
+        .map(|(index, (p, sc))| ListScenarioSpec {
+            index,
+            tension_factor: p.cable.factor,
+            tension_n: physical.map(|c| c.tension_n * p.cable.factor),
+            lambda2: p.cable.lambda2,
+            omega0_rad_s: p.omega0_rad_s,
+            intrinsic: p.cable.intrinsic,
+            bending: bending_at(p.cable.factor),
+            verified: sc.spectrum.verified,
+        })
+        .collect();
+    ListSpec {
+        format: doc.format,
+        kind: doc.kind,
+        cable: physical.map(|c| CableSpec::of(case, c, doc.cable_id.clone(), bending_at(1.0))),
+        requirement: RequirementSpec::of(case),
+        case: doc.case,
+        description: doc.description,
+        command: doc.command,
+        objective: doc.objective,
+        devices: doc.devices,
+        scenarios,
+        modes,
+        requirement_met: doc.requirement_met,
+        margin: doc.margin,
+        limits: doc.limits,
+        verified: doc.verified,
+        sweep: doc.sweep,
+        warnings: mode_warnings,
+    }
+}
+
+/// Columns of a device list's `spec.csv`: one row per device (per cable of a bridge), the
+/// one-device sheet's names where they mean the same.
+pub const LIST_CSV_COLUMNS: [&str; 24] = [
+    "case",
+    "cable",
+    "device",
+    "length_m",
+    "mass_per_m",
+    "tension_n",
+    "diameter_m",
+    "lambda2",
+    "kind",
+    "position_m",
+    "position",
+    "mass_kg",
+    "inertance_kg",
+    "stiffness_n_per_m",
+    "damping_n_s_per_m",
+    "support_stiffness_n_per_m",
+    "parallel_stiffness_n_per_m",
+    "weakest_mode",
+    "weakest_zeta",
+    "required_zeta",
+    "margin",
+    "pass",
+    "stroke_m",
+    "damper_force_n",
+];
+
+/// A device list's `spec.csv` (every cable of `specs`).
+pub fn list_csv(specs: &[ListSpec]) -> String {
+    let cell = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    let mut out = LIST_CSV_COLUMNS.join(",");
+    out.push('\n');
+    for s in specs {
+        let weak = s
+            .modes
+            .iter()
+            .filter(|m| m.targeted)
+            .filter_map(|m| m.zeta.map(|z| (m.number, z)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let cable = s.cable.as_ref();
+        for d in &s.devices {
+            let phys = |key: &str| d.device.physical.as_ref().and_then(|p| p.get(key).copied());
+            let largest = |f: fn(&crate::export::layout::LoadDoc) -> Option<f64>| {
+                d.loads.iter().filter_map(f).reduce(f64::max)
+            };
+            let row = [
+                csv_text(&s.case),
+                csv_text(cable.and_then(|c| c.id.as_deref()).unwrap_or("")),
+                d.device.index.to_string(),
+                cell(cable.map(|c| c.length_m)),
+                cell(cable.map(|c| c.mass_per_m)),
+                cell(cable.map(|c| c.tension_n)),
+                cell(cable.map(|c| c.diameter_m)),
+                cell(
+                    s.scenarios
+                        .first()
+                        .map(|sc| cable.map_or(sc.lambda2, |c| c.lambda2)),
+                ),
+                d.device.kind.to_string(),
+                cell(phys("position_m")),
+                cell(d.device.parameters.get("position").copied()),
+                cell(phys("mass_kg")),
+                cell(phys("inertance_kg")),
+                cell(phys("stiffness_n_per_m")),
+                cell(phys("damping_n_s_per_m")),
+                cell(phys("support_stiffness_n_per_m")),
+                cell(phys("parallel_stiffness_n_per_m")),
+                weak.map_or(String::new(), |w| w.0.to_string()),
+                cell(weak.map(|w| w.1)),
+                cell(s.requirement.as_ref().map(|q| q.zeta)),
+                cell(s.margin),
+                s.requirement
+                    .as_ref()
+                    .map_or(String::new(), |_| s.requirement_met.to_string()),
+                cell(largest(|l| l.stroke_m)),
+                cell(largest(|l| l.force_n)),
+            ];
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+    }
+    out
+}
