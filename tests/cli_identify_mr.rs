@@ -34,11 +34,9 @@ fn the_shipped_records_are_what_the_lab_damper_model_makes() {
     }
 }
 
-#[test]
-fn the_lab_damper_is_fitted_predicted_and_simulated() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("fit");
-    let doc = json_of(&[
+/// `identify mr` of the shipped records (Bouc–Wen, the hold-out records beside) into `out`.
+fn fit_lab(out: &std::path::Path) -> serde_json::Value {
+    json_of(&[
         "identify",
         "mr",
         &shipped("lab-mr-damper.csv"),
@@ -49,7 +47,14 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
         "--out",
         out.to_str().unwrap(),
         "--json",
-    ]);
+    ])
+}
+
+#[test]
+fn the_lab_damper_is_fitted_and_predicts_its_damping() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fit");
+    let doc = fit_lab(&out);
     assert_eq!(doc["model"], "bouc-wen");
     let currents = doc["currents"].as_array().unwrap();
     assert_eq!(currents.len(), 5);
@@ -123,6 +128,13 @@ fn the_lab_damper_is_fitted_predicted_and_simulated() {
     }
     eprintln!("lab damper: worst C_eq deviation {worst:.3}");
     assert!(worst < 0.05, "{worst}");
+}
+
+#[test]
+fn the_fitted_section_is_simulated_and_specified() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fit");
+    fit_lab(&out);
     // The section runs the laboratory cable's simulation in place of the case's Bingham one.
     let run = dir.path().join("lab");
     let o = cabledamp(&[

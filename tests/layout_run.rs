@@ -578,15 +578,22 @@ fn a_tmd_beside_a_dashpot_is_swept_on_the_gpu_to_the_cpus_optimum() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("plain dashpot"));
 }
 
+/// A tensioned beam (ξ = 1000, clamped ends), given by its nondimensional data.
+const BEAM: &str = "[cable]\nlambda2 = 0\nbending_xi = 1000\nends = \"clamped\"\n";
+/// Mode 1's damping.
+const MODE_1: &str = "[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
+/// A dashpot at 2 % of the span, its coefficient free.
+const NEAR: &str = "position = 0.02\nviscous_coef = [0.2, 20.0]\n";
+/// A dashpot at 98 % of the span.
+const FAR: &str = "[[devices]]\nkind = \"viscous\"\nposition = 0.98\nviscous_coef = [0.2, 20.0]\n";
+
 #[test]
 fn device_lists_on_a_bending_cable() {
     // The tensioned beam with a device list: the compound-matrix function (model/layout/
     // beam.rs), against the one-device pipeline's closed form (model/beam.rs) and docs/model.md
     // §10's near-end law ζ ≈ ζ_string·(1 − 1/(2ξa/L)) for clamped ends at ξa/L = 20.
     let dir = tempfile::tempdir().unwrap();
-    let beam = "[cable]\nlambda2 = 0\nbending_xi = 1000\nends = \"clamped\"\n";
-    let objective = "[objective]\nkind = \"max-min-damping\"\nmodes = [1]\n";
-    let near = "position = 0.02\nviscous_coef = [0.2, 20.0]\n";
+    let (beam, objective, near) = (BEAM, MODE_1, NEAR);
     let one = write(
         &dir,
         "one.toml",
@@ -597,7 +604,7 @@ fn device_lists_on_a_bending_cable() {
         "list.toml",
         &format!("{beam}[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
     );
-    let far = "[[devices]]\nkind = \"viscous\"\nposition = 0.98\nviscous_coef = [0.2, 20.0]\n";
+    let far = FAR;
     let two = write(
         &dir,
         "two.toml",
@@ -626,6 +633,39 @@ fn device_lists_on_a_bending_cable() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("not with bending stiffness"), "{stderr}");
 
+    // Intrinsic damping on the beam (the bare beam's mode-1 ζ = 0.1 %): the one-device
+    // pipeline (Closed's terms through the beam's function with c̄) and the list agree, and
+    // the damping required is checked on the total, about the device's part plus the bare
+    // cable's (the dashpot hardly changes mode 1's shape where the cable moves).
+    let damped = beam.replace(
+        "ends = \"clamped\"\n",
+        "ends = \"clamped\"\nintrinsic_damping_ratio = 0.001\n",
+    );
+    let one = write(
+        &dir,
+        "one-damped.toml",
+        &format!("{damped}[device]\nkind = \"viscous\"\n[design]\n{near}{objective}"),
+    );
+    let list = write(
+        &dir,
+        "list-damped.toml",
+        &format!("{damped}[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
+    );
+    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
+    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
+    let (za_d, zb_d) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
+    assert!((za_d - zb_d).abs() < 1e-4 * za_d, "{za_d} vs {zb_d}");
+    assert!(
+        (zb_d - (zb + 0.001)).abs() < 2e-4 * zb,
+        "{zb_d} vs {zb} + 0.001"
+    );
+}
+
+#[test]
+fn a_fixed_list_on_a_bending_cable_in_modes_and_frf() {
+    // The one-entry list on the beam against the one-device flags.
+    let dir = tempfile::tempdir().unwrap();
+    let beam = BEAM;
     // A fixed configuration: modes --system and frf --system on the beam, the one-entry
     // list against the one-device flags.
     let fixed = write(
@@ -674,7 +714,14 @@ fn device_lists_on_a_bending_cable() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("bending stiffness"));
+}
 
+#[test]
+fn bad_bending_data_of_a_list_exits_2_naming_the_field() {
+    // Bad bending data in a run and in a fixed configuration, and ξ ∝ √T out of range.
+    let dir = tempfile::tempdir().unwrap();
+    let objective = MODE_1;
+    let near = NEAR;
     // Bad input names the field and exits 2.
     for (cable, field) in [
         (
@@ -720,32 +767,30 @@ fn device_lists_on_a_bending_cable() {
             assert!(!dir.path().join("bad-out").exists());
         }
     }
-    // Intrinsic damping on the beam (the bare beam's mode-1 ζ = 0.1 %): the one-device
-    // pipeline (Closed's terms through the beam's function with c̄) and the list agree, and
-    // the damping required is checked on the total, about the device's part plus the bare
-    // cable's (the dashpot hardly changes mode 1's shape where the cable moves).
-    let damped = beam.replace(
-        "ends = \"clamped\"\n",
-        "ends = \"clamped\"\nintrinsic_damping_ratio = 0.001\n",
-    );
-    let one = write(
+    // ξ ∝ √T: a tension factor that takes ξ below its range is refused, naming the factor.
+    let robust = write(
         &dir,
-        "one-damped.toml",
-        &format!("{damped}[device]\nkind = \"viscous\"\n[design]\n{near}{objective}"),
+        "robust.toml",
+        &format!(
+            "[cable]\nlambda2 = 0\nbending_xi = 5.2\nends = \"hinged\"\n[[devices]]\nkind = \"viscous\"\n{near}{objective}[robust]\ntension_factors = [0.8, 1.0]\n"
+        ),
     );
-    let list = write(
-        &dir,
-        "list-damped.toml",
-        &format!("{damped}[[devices]]\nkind = \"viscous\"\n{near}{objective}"),
-    );
-    let a = json_of(&["run", &one, "--json", "--quiet", "--backend", "cpu"]);
-    let b = json_of(&["run", &list, "--json", "--quiet", "--backend", "cpu"]);
-    let (za_d, zb_d) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
-    assert!((za_d - zb_d).abs() < 1e-4 * za_d, "{za_d} vs {zb_d}");
+    let out = cabledamp(&["run", &robust, "--quiet"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(
-        (zb_d - (zb + 0.001)).abs() < 2e-4 * zb,
-        "{zb_d} vs {zb} + 0.001"
+        stderr.contains("cable.bending_xi") && stderr.contains("0.8"),
+        "{stderr}"
     );
+}
+
+#[test]
+fn a_bridge_of_device_lists_takes_each_cable_s_bending() {
+    // Each cable's bending stiffness from its own row.
+    let dir = tempfile::tempdir().unwrap();
+    let objective = MODE_1;
+    let near = NEAR;
+    let far = FAR;
     // A bridge: each cable's bending comes from its own row. Two like cables, one with the
     // upper-bound EI of a 37-strand stay (clamped): bending lowers its dashpots' optimum.
     let row = "length_m = 60.0\nmass_per_m = 45.0\ntension_n = 3.0e6\naxial_stiffness_n = 1.1e9\ninclination_deg = 60.0\ndiameter_m = 0.16\n";
@@ -762,19 +807,4 @@ fn device_lists_on_a_bending_cable() {
     assert!(b2["scenarios"][0].get("bending").is_none(), "{b2}");
     let (z1, z2) = (f(&b1["objective"]["value"]), f(&b2["objective"]["value"]));
     assert!(z1 < 0.97 * z2 && z1 > 0.8 * z2, "{z1} vs {z2}");
-    // ξ ∝ √T: a tension factor that takes ξ below its range is refused, naming the factor.
-    let robust = write(
-        &dir,
-        "robust.toml",
-        &format!(
-            "[cable]\nlambda2 = 0\nbending_xi = 5.2\nends = \"hinged\"\n[[devices]]\nkind = \"viscous\"\n{near}{objective}[robust]\ntension_factors = [0.8, 1.0]\n"
-        ),
-    );
-    let out = cabledamp(&["run", &robust, "--quiet"]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("cable.bending_xi") && stderr.contains("0.8"),
-        "{stderr}"
-    );
 }
