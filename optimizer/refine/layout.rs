@@ -833,40 +833,26 @@ pub fn run_layout(
         .map(|(i, (u, _))| refine_one(&problem, u, i, observer))
         .collect();
     let refine_seconds = started.elapsed().as_secs_f64();
-    // The best refined candidate as one device's run chooses it ([`select::better`]),
-    // re-evaluated with the stability scan; a candidate that fails it gives way to the next.
-    let (kind, limited) = (case.objective.kind, case.limits.is_some());
-    let mut standings: Vec<Option<select::Standing>> = candidates
-        .iter()
-        .map(|c| c.evaluation.as_ref().map(|e| problem.standing(e)))
-        .collect();
-    let mut first_error = None;
-    let mut chosen = None;
-    while let Some(i) = select::best_of(kind, limited, &standings) {
-        let u = &candidates[i].evaluation.as_ref().expect("has a standing").u;
-        match problem.evaluate(u, true) {
-            Ok(e) => {
-                chosen = Some(e);
-                break;
-            }
-            Err(e) => {
-                first_error.get_or_insert(e);
-                standings[i] = None;
-            }
-        }
-    }
-    // Never worse than the sweep's best grid point, verified the same way.
-    let grid_best = problem.evaluate(&sweep_result.best[0].0, true);
-    let evaluation = match (chosen, grid_best) {
-        (Some(c), Ok(b))
-            if select::better(kind, limited, &problem.standing(&b), &problem.standing(&c)) =>
-        {
-            b
-        }
-        (Some(c), _) => c,
-        (None, Ok(b)) => b,
-        (None, Err(e)) => return Err(LayoutRunError::NothingEvaluated(first_error.unwrap_or(e))),
+    // The best refined candidate as one device's run chooses it ([`select::choose`]),
+    // re-evaluated with the stability scan (a candidate that fails it gives way to the
+    // next), never worse than the sweep's best grid point, verified the same way.
+    let (grid_best, grid_error) = match problem.evaluate(&sweep_result.best[0].0, true) {
+        Ok(b) => (Some(b), None),
+        Err(e) => (None, Some(e)),
     };
+    let refined: Vec<Option<&LayoutEvaluation>> =
+        candidates.iter().map(|c| c.evaluation.as_ref()).collect();
+    let evaluation = select::choose(
+        (case.objective.kind, case.limits.is_some()),
+        &refined,
+        grid_best,
+        |e| problem.standing(e),
+        |e| problem.evaluate(&e.u, true),
+    )
+    .map_err(|first| {
+        LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default())
+    })?
+    .design;
     Ok(LayoutResult {
         sweep: sweep_result,
         candidates,

@@ -701,34 +701,24 @@ fn finish(
             }
         })
         .collect();
-    let (kind, limited) = (case.file.objective.kind, case.file.limits.is_some());
-    let standings: Vec<Option<select::Standing>> = candidates
-        .iter()
-        .map(|c| c.evaluation.as_ref().map(|e| standing(case, sc, e)))
-        .collect();
-    let mut chosen = select::best_of(kind, limited, &standings);
-    // Never report worse than the sweep's best point.
-    let evaluation = match (chosen, &sweep.best) {
-        (Some(i), Some(b))
-            if select::better(
-                kind,
-                limited,
-                &standing(case, sc, b),
-                standings[i].as_ref().expect("chosen has one"),
-            ) =>
-        {
-            chosen = None;
-            b.clone()
-        }
-        (Some(i), _) => candidates[i].evaluation.clone().unwrap(),
-        (None, Some(b)) => b.clone(),
-        (None, None) => {
-            let why = candidates
-                .first()
-                .map_or("no candidate".to_string(), |c| format!("{:?}", c.outcome));
-            return Err(RunError::NoDesign(why));
-        }
-    };
+    // The best candidate, never worse than the sweep's best point ([`select::choose`]); the
+    // refinement's evaluations are the verified solver's already.
+    let refined: Vec<Option<&Evaluation>> =
+        candidates.iter().map(|c| c.evaluation.as_ref()).collect();
+    let choice = select::choose(
+        (case.file.objective.kind, case.file.limits.is_some()),
+        &refined,
+        sweep.best.clone(),
+        |e| standing(case, sc, e),
+        |e| Ok(e.clone()),
+    )
+    .map_err(|_| {
+        let why = candidates
+            .first()
+            .map_or("no candidate".to_string(), |c| format!("{:?}", c.outcome));
+        RunError::NoDesign(why)
+    })?;
+    let (evaluation, chosen) = (choice.design, choice.candidate);
     let refine_stage = RefineStage {
         seconds: refine_started.elapsed().as_secs_f64(),
         candidates,

@@ -1,6 +1,7 @@
 //! How every run chooses among designs, one device or a device list: which grid points start
-//! the refinement ([`diverse`]), where a design stands against its case ([`Standing`]) and
-//! which of two is the better one ([`better`]).
+//! the refinement ([`diverse`]), where a design stands against its case ([`Standing`]),
+//! which of two is the better one ([`better`]) and which design the run reports
+//! ([`choose`]).
 
 use super::motion::ACTIVE_TOL;
 use crate::model::ObjectiveKind;
@@ -64,6 +65,61 @@ pub fn best_of(
         }
     }
     chosen.map(|(i, _)| i)
+}
+
+/// The design a run reports and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Choice<E> {
+    /// The design.
+    pub design: E,
+    /// The refined candidate it is; `None` where the sweep's best grid point stood better.
+    pub candidate: Option<usize>,
+}
+
+/// The design a run reports, one device or a device list: the best refined candidate by
+/// [`better`] (`None` entries could not be evaluated) that `verify` accepts — one it refuses
+/// gives way to the next — and never worse than the sweep's best grid point `grid_best`
+/// (verified by the caller). Where neither gives a design: the first refusal, if any.
+pub fn choose<E>(
+    (kind, limited): (ObjectiveKind, bool),
+    candidates: &[Option<&E>],
+    grid_best: Option<E>,
+    standing: impl Fn(&E) -> Standing,
+    verify: impl Fn(&E) -> Result<E, String>,
+) -> Result<Choice<E>, Option<String>> {
+    let mut standings: Vec<Option<Standing>> =
+        candidates.iter().map(|c| c.map(&standing)).collect();
+    let mut first_refusal = None;
+    let mut chosen = None;
+    while let Some(i) = best_of(kind, limited, &standings) {
+        match verify(candidates[i].expect("a candidate with a standing")) {
+            Ok(e) => {
+                chosen = Some((i, e));
+                break;
+            }
+            Err(why) => {
+                first_refusal.get_or_insert(why);
+                standings[i] = None;
+            }
+        }
+    }
+    match (chosen, grid_best) {
+        (Some((_, c)), Some(b)) if better(kind, limited, &standing(&b), &standing(&c)) => {
+            Ok(Choice {
+                design: b,
+                candidate: None,
+            })
+        }
+        (Some((i, c)), _) => Ok(Choice {
+            design: c,
+            candidate: Some(i),
+        }),
+        (None, Some(b)) => Ok(Choice {
+            design: b,
+            candidate: None,
+        }),
+        (None, None) => Err(first_refusal),
+    }
 }
 
 /// Picks up to `count` starts among `n` ranked grid points (best first), skipping a point
@@ -134,6 +190,35 @@ mod tests {
         );
         assert_eq!(best_of(k, false, &[None]), None);
         assert_eq!(best_of(k, false, &[]), None);
+    }
+
+    #[test]
+    fn the_choice_skips_refused_candidates_and_keeps_the_grid_s_best() {
+        let k = ObjectiveKind::MaxMinDamping;
+        let (weak, strong, best) = (at(0.0, 0.01, 0.0), at(0.0, 0.03, 0.0), at(0.0, 0.05, 0.0));
+        let standing = |s: &Standing| *s;
+        let refuse_best = |s: &Standing| {
+            if s.worst == 0.05 {
+                Err("unstable".to_string())
+            } else {
+                Ok(*s)
+            }
+        };
+        let cands = [Some(&weak), None, Some(&best), Some(&strong)];
+        // The best candidate is refused: the next one stands.
+        let c = choose((k, false), &cands, None, standing, refuse_best).unwrap();
+        assert_eq!((c.design, c.candidate), (strong, Some(3)));
+        // A better grid point wins over every candidate.
+        let grid = at(0.0, 0.04, 0.0);
+        let c = choose((k, false), &cands, Some(grid), standing, refuse_best).unwrap();
+        assert_eq!((c.design, c.candidate), (grid, None));
+        // Nothing: the first refusal is said.
+        let c = choose((k, false), &[Some(&best)], None, standing, refuse_best);
+        assert_eq!(c, Err(Some("unstable".to_string())));
+        assert_eq!(
+            choose((k, false), &[None], None, standing, |s: &Standing| Ok(*s)),
+            Err(None)
+        );
     }
 
     #[test]
