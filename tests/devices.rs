@@ -588,12 +588,12 @@ fn modes_and_frf_take_a_device_list() {
     assert!(cable.iter().all(|m| f(&m["zeta"]) > 0.001));
     // The same configuration in the library, built by hand, gives the same mode 1.
     let sys = cabledamp::case::system::load_system(std::path::Path::new(&path)).unwrap();
-    let s = solve_modes(&sys.layout, 3).cable(1).unwrap().s.unwrap();
+    let s = solve_modes(&sys.system, 3).cable(1).unwrap().s.unwrap();
     assert!((f(&cable[0]["s_im"]) - s.im).abs() < 1e-12);
     // frf: the two devices cut the first-mode peak.
     let frf = json_of(&["frf", "--system", &path, "--json"]);
     assert!(f(&frf["peak_ratio"]) < 0.05, "{frf}");
-    assert!((f(&frf["cable_damping"]) - sys.layout.intrinsic).abs() < 1e-15);
+    assert!((f(&frf["cable_damping"]) - sys.system.intrinsic).abs() < 1e-15);
 }
 
 #[test]
@@ -683,7 +683,7 @@ fn the_shipped_configurations_are_verified() {
     ] {
         let sys =
             cabledamp::case::system::load_system(std::path::Path::new(&system_case(name))).unwrap();
-        let sp = solve_modes(&sys.layout, 3);
+        let sp = solve_modes(&sys.system, 3);
         assert!(sp.verified, "{name}");
         assert!(
             sp.modes.iter().all(|m| m.status == ModeStatus::Ok),

@@ -429,7 +429,7 @@ fn assert_semi_active_is_passive(
 #[test]
 fn a_semi_active_element_never_creates_energy() {
     // The element's work over a run is never negative, whatever the law commands: the
-    // friction slider's spring does not change with the current (simulate::system::Element)
+    // friction slider's spring does not change with the current (simulate::plant::Element)
     // and the Bouc–Wen hysteresis does not store energy as its α rises. Random designs
     // (positions at binary fractions of the span among them), amplitudes from 0.1 mm to 1 m,
     // yield forces and currents, on the 93 m cable with a TMD-MR and on the laboratory cable

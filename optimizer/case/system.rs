@@ -59,8 +59,8 @@ pub struct SystemCase {
     pub intrinsic_damping_ratio: f64,
     /// The devices, in file order.
     pub devices: Vec<DeviceEntry>,
-    /// The characteristic function's layout (c̄ from the intrinsic ratio).
-    pub layout: System,
+    /// The cable with its devices, as the characteristic function takes them (c̄ from the intrinsic ratio).
+    pub system: System,
 }
 
 /// c̄ = 2ζ1ω1 of the bare cable with mode-1 ratio `intrinsic` (the root S² + c̄S + ω1² = 0 has
@@ -114,9 +114,9 @@ impl ScenarioCable {
     }
 }
 
-/// The layout of `templates` with parameter values `values` (one list per device) on the
+/// The system of `templates` with parameter values `values` (one list per device) on the
 /// scenario's cable; a problem names the field at fault.
-pub fn layout_of(
+pub fn system_at(
     templates: &[DeviceTemplate],
     values: &[Vec<f64>],
     sc: &ScenarioCable,
@@ -189,7 +189,7 @@ pub fn system_of(
     source: &str,
 ) -> Result<SystemCase, CaseError> {
     let nominal = ScenarioCable::at(cable, intrinsic, bending, 1.0);
-    let layout = layout_of(templates, values, &nominal, true).map_err(|p| CaseError {
+    let system = system_at(templates, values, &nominal, true).map_err(|p| CaseError {
         file: source.into(),
         problems: vec![p],
     })?;
@@ -210,7 +210,7 @@ pub fn system_of(
         cable: *cable,
         intrinsic_damping_ratio: intrinsic,
         devices,
-        layout,
+        system,
     })
 }
 
@@ -273,8 +273,8 @@ mod tests {
         .unwrap();
         let s = crate::model::Complex::new(-0.05, 1.1);
         let (a, b) = (
-            nd.layout.characteristic(s).f,
-            phys.layout.characteristic(s).f,
+            nd.system.characteristic(s).f,
+            phys.system.characteristic(s).f,
         );
         assert!((a - b).abs() < 1e-9 * a.abs(), "{a:?} vs {b:?}");
         assert_eq!(nd.devices[0].kind, DeviceType::Tmd);
@@ -351,7 +351,7 @@ mod tests {
             "i.toml",
         )
         .unwrap();
-        let bare = System::new(sys.layout.lambda2, sys.layout.intrinsic, vec![]).unwrap();
+        let bare = System::new(sys.system.lambda2, sys.system.intrinsic, vec![]).unwrap();
         let sp = crate::roots::solve_modes(&bare, 1);
         let z = sp.cable(1).unwrap().zeta().unwrap();
         assert!((z - 0.002).abs() < 1e-9, "{z}");

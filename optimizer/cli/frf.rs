@@ -17,7 +17,7 @@ use std::process::ExitCode;
 pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     if let Some(path) = &a.system {
         let sys = load_system(path, given)?;
-        if sys.layout.lambda2.is_infinite() {
+        if sys.system.lambda2.is_infinite() {
             return Err(CliError::Input(format!(
                 "{}: λ² = inf: an inextensible cable does not deflect under a uniform load to first order",
                 path.display()
@@ -28,12 +28,12 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
                 &["cable_damping"],
                 "the file's intrinsic_damping_ratio sets the cable damping",
             )?;
-            sys.layout.intrinsic
+            sys.system.intrinsic
         } else {
             a.cable_damping
         };
         let description = describe_layout(&sys);
-        return respond(a, &sys.layout, cable_damping, &description, out);
+        return respond(a, &sys.system, cable_damping, &description, out);
     }
     if a.config.lambda2.is_infinite() {
         return Err(CliError::Input(

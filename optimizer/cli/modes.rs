@@ -385,7 +385,7 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
 
 /// The cable and devices of a configuration, in words.
 pub fn describe_layout(sys: &SystemCase) -> String {
-    let l = &sys.layout;
+    let l = &sys.system;
     let cable = describe_cable(&l.model());
     let intrinsic = if sys.intrinsic_damping_ratio > 0.0 {
         format!(
@@ -450,7 +450,7 @@ fn run_system(
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
     let sys = load_system(path, given)?;
-    let spectrum = solve_modes(&sys.layout, a.modes);
+    let spectrum = solve_modes(&sys.system, a.modes);
     // Each device's motion in each cable mode, per unit antinode amplitude.
     let motions: Vec<(usize, Vec<crate::model::forced::DeviceMotion>)> = spectrum
         .modes
@@ -460,7 +460,7 @@ fn run_system(
             m.s.map(|s| {
                 (
                     m.number,
-                    crate::model::forced::layout_motions(&sys.layout, s),
+                    crate::model::forced::device_motions(&sys.system, s),
                 )
             })
         })
@@ -488,8 +488,8 @@ fn run_system(
             modes,
             verified: spectrum.verified,
             rule: "amplitude-ratio",
-            lambda2: Lambda2::of(sys.layout.lambda2),
-            bending: bending_of(&sys.layout.model()),
+            lambda2: Lambda2::of(sys.system.lambda2),
+            bending: bending_of(&sys.system.model()),
             intrinsic_damping_ratio: sys.intrinsic_damping_ratio,
             devices: device_reports(&sys),
             search_re_min: spectrum.re_lo,

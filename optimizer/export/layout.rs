@@ -10,7 +10,7 @@ use crate::case::rules::show;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
 use crate::export::result::{BendingDoc, DeviceDoc, RESULT_FORMAT};
-use crate::model::forced::layout_motions;
+use crate::model::forced::device_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, PhysicalTmd};
 use crate::refine::layout::{LayoutEvaluation, LayoutProblem, LayoutResult};
@@ -498,7 +498,7 @@ fn device_loads(
             let Some(root) = sc.spectrum.cable(n).and_then(|m| m.s) else {
                 continue;
             };
-            for m in layout_motions(&sc.layout, root) {
+            for m in device_motions(&sc.system, root) {
                 let scale = physical.map(|p| {
                     let a = amplitude(case, &p);
                     let t_over_l = p.tension_n * problem.scenarios[s].cable.factor / p.length_m;

@@ -13,7 +13,7 @@
 
 use crate::case::CheckedFile;
 use crate::case::device::DeviceTemplate;
-use crate::case::system::{ScenarioCable, layout_of};
+use crate::case::system::{ScenarioCable, system_at};
 use crate::case::types::{CaseBending, Rigidity};
 use crate::model::CableProperties;
 use crate::roots::solve_modes;
@@ -116,7 +116,7 @@ impl Model<'_> {
             bending.as_ref(),
             factor,
         );
-        let system = layout_of(&self.file.devices, &self.values, &sc, false)
+        let system = system_at(&self.file.devices, &self.values, &sc, false)
             .map_err(|p| format!("{}: {}", p.path, p.message))?;
         let top = modes.iter().copied().max().unwrap_or(1);
         let spectrum = solve_modes(&system, top);

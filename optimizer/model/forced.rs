@@ -285,7 +285,7 @@ pub struct DeviceMotion {
 }
 
 /// Each device's motion in the mode at root S of `layout`, by index as given.
-pub fn layout_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
+pub fn device_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
     // The field, and (v_j, Z_j·v_j) at each device in layout order.
     let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
         Some((xi, ends)) => {

@@ -18,10 +18,10 @@ use super::select;
 use super::trust_region::{Outcome, Problem, RefineObserver, refine_candidate};
 use crate::case::VarName;
 use crate::case::devices::LayoutCase;
-use crate::case::system::{DeviceTemplate, ScenarioCable, layout_of};
+use crate::case::system::{DeviceTemplate, ScenarioCable, system_at};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
-use crate::model::forced::layout_motions;
+use crate::model::forced::device_motions;
 pub use crate::model::limits::MAX_LIST_EVALUATIONS as MAX_EVALUATIONS;
 use crate::model::network::Network;
 use crate::model::system::System;
@@ -66,7 +66,7 @@ pub struct Axis {
 /// One tension scenario of a several-device case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LayoutScenario {
-    /// The cable at this tension as [`layout_of`] takes it: the tension factor, λ², c̄
+    /// The cable at this tension as [`system_at`] takes it: the tension factor, λ², c̄
     /// (c fixed: c̄ ∝ 1/√f) and the bending.
     pub cable: ScenarioCable,
     /// ω0 at this tension, rad/s, if known.
@@ -92,8 +92,8 @@ pub struct LayoutProblem<'a> {
 /// One scenario of an evaluated design.
 #[derive(Clone, Debug)]
 pub struct ScenarioModes {
-    /// The layout at this tension.
-    pub layout: System,
+    /// The cable with its devices at this tension.
+    pub system: System,
     /// Its verified spectrum.
     pub spectrum: Spectrum,
     /// ζ of the listed modes (None: not found).
@@ -285,15 +285,15 @@ impl<'a> LayoutProblem<'a> {
         (self.resolution() as u64).saturating_pow(self.axes.len() as u32)
     }
 
-    /// The layout of `values` in scenario `s`, checked (a problem names the device field).
-    pub fn layout(
+    /// The system of `values` in scenario `s`, checked (a problem names the device field).
+    pub fn system(
         &self,
         values: &[Vec<f64>],
         s: usize,
         check_stable: bool,
     ) -> Result<System, String> {
         let sc = &self.scenarios[s];
-        layout_of(&self.case.devices, values, &sc.cable, check_stable)
+        system_at(&self.case.devices, values, &sc.cable, check_stable)
             .map_err(|p| format!("{}: {}", p.path, p.message))
     }
 
@@ -327,11 +327,11 @@ impl<'a> LayoutProblem<'a> {
         let mut scenarios = Vec::with_capacity(self.scenarios.len());
         let mut pieces = Vec::new();
         for s in 0..self.scenarios.len() {
-            let layout = self.layout(&values, s, verify || self.check_stable)?;
+            let system = self.system(&values, s, verify || self.check_stable)?;
             let spectrum = if verify {
-                solve_modes(&layout, count)
+                solve_modes(&system, count)
             } else {
-                screen(&layout, &self.bare[s], count)
+                screen(&system, &self.bare[s], count)
             };
             let zeta: Vec<Option<f64>> = objective
                 .modes
@@ -345,7 +345,7 @@ impl<'a> LayoutProblem<'a> {
             };
             pieces.extend(pieces_of.iter().map(|p| p.value(&z)));
             scenarios.push(ScenarioModes {
-                layout,
+                system,
                 spectrum,
                 zeta,
             });
@@ -375,7 +375,7 @@ impl<'a> LayoutProblem<'a> {
 
     /// Every device's motion in the objective's cable modes in every scenario of `e`, with
     /// the cable's antinode at `amplitude_m` (the design amplitude), from the mode shapes of
-    /// [`layout_motions`]. The dashpot force of a TMD is C·ω·(its stroke), in nondimensional
+    /// [`device_motions`]. The dashpot force of a TMD is C·ω·(its stroke), in nondimensional
     /// form |πS|·2πξ_c·stroke·T/L (ξ_c the network's dashpot; C·ω0² = 2π²ξ_c·T/L).
     pub fn motions(
         &self,
@@ -393,9 +393,9 @@ impl<'a> LayoutProblem<'a> {
                         "scenario {s}: cable mode {n} was not found by the solver"
                     ));
                 };
-                for m in layout_motions(&sc.layout, root) {
+                for m in device_motions(&sc.system, root) {
                     let network = &sc
-                        .layout
+                        .system
                         .device(m.index)
                         .expect("a motion names a device of the layout")
                         .network;
@@ -849,9 +849,7 @@ pub fn run_layout(
         |e| problem.standing(e),
         |e| problem.evaluate(&e.u, true),
     )
-    .map_err(|first| {
-        LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default())
-    })?
+    .map_err(|first| LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default()))?
     .design;
     Ok(LayoutResult {
         sweep: sweep_result,

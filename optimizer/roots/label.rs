@@ -63,7 +63,7 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// number up (and out of an objective's list). Such a root, strongly damped
 /// ([`LOCALISED_MIN_ZETA`]) and with the cable's largest displacement at that device
 /// ([`LOCALISED_MIN_PARTICIPATION`]), is the device's too.
-pub fn label_layout(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+pub fn label_system(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
     let mut claims = Claims::new(roots.len(), real.len());
     for dev in layout.mass_devices() {
         claims.claim(dev.index, roots, real, |s| {
@@ -81,7 +81,7 @@ pub fn label_layout(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> La
             if claims.taken[k] || damping_ratio(root) < LOCALISED_MIN_ZETA {
                 continue;
             }
-            let motions = crate::model::forced::layout_motions(layout, root);
+            let motions = crate::model::forced::device_motions(layout, root);
             if let Some(m) = motions.iter().find(|m| {
                 split.contains(&m.index) && m.participation >= LOCALISED_MIN_PARTICIPATION
             }) {
@@ -93,7 +93,7 @@ pub fn label_layout(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> La
     claims.finish(roots)
 }
 
-/// ζ from which a complex root may be a device's localised second root ([`label_layout`]):
+/// ζ from which a complex root may be a device's localised second root ([`label_system`]):
 /// the heavy tuned inerters that have one sit at 22–62 %, far above any cable mode a device
 /// near an end can damp (the string's optimum is 0.52·a/L).
 pub const LOCALISED_MIN_ZETA: f64 = 0.2;
@@ -103,7 +103,7 @@ pub const LOCALISED_MIN_PARTICIPATION: f64 = 0.99;
 
 /// §9's rule for one device beside a second dashpot ([`crate::model::Dashpot`]): a real
 /// root may be the dashpot's, so the device owns the root of largest |β|, complex or real,
-/// as in [`label_layout`].
+/// as in [`label_system`].
 pub fn label_beside_dashpot(
     device: &Device<f64>,
     roots: &[Complex<f64>],
@@ -217,7 +217,7 @@ mod tests {
             assert_eq!(localised.len(), 1, "η {eta}: {:?}", spectrum.modes);
             let s = localised[0].s.unwrap();
             assert!(damping_ratio(s) > 0.2, "{s:?}");
-            let m = crate::model::forced::layout_motions(&layout, s)[0];
+            let m = crate::model::forced::device_motions(&layout, s)[0];
             assert!(m.participation > 0.999, "{m:?}");
         }
     }

@@ -8,7 +8,7 @@
 
 use super::argument::{CountError, count_in_bands, count_in_circle};
 use super::label::{
-    Label, Labelled, damping_ratio, label_beside_dashpot, label_layout, label_roots,
+    Label, Labelled, damping_ratio, label_beside_dashpot, label_roots, label_system,
 };
 use super::newton::{Deflation, NewtonOptions, newton};
 use crate::model::system::System;
@@ -193,7 +193,7 @@ impl Modal for System {
         self.model()
     }
     fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
-        label_layout(self, roots, real)
+        label_system(self, roots, real)
     }
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
         match device {

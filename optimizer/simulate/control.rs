@@ -18,7 +18,7 @@
 //!   whole model on its true state ([`super::active_gain`]).
 
 use super::lqg::Lqg;
-use super::system::{Kinematics, Plant, StateIndex};
+use super::plant::{Kinematics, Plant, StateIndex};
 
 /// The law's kind and parameters.
 #[derive(Clone, Debug, PartialEq)]

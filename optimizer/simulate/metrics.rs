@@ -5,7 +5,7 @@
 
 use super::control::Law;
 use super::integrate::Stats;
-use super::system::{Plant, StateIndex};
+use super::plant::{Plant, StateIndex};
 use serde::Serialize;
 
 /// ζ at one amplitude.
@@ -131,13 +131,13 @@ pub struct BatchPoint {
 }
 
 /// A stepped sine's step duration and frequencies (Hz), if the load is one.
-fn stepped(load: &super::system::Load) -> Option<(f64, Vec<f64>)> {
+fn stepped(load: &super::plant::Load) -> Option<(f64, Vec<f64>)> {
     let force = match load {
-        super::system::Load::Point { force, .. } | super::system::Load::Uniform { force } => force,
-        super::system::Load::None => return None,
+        super::plant::Load::Point { force, .. } | super::plant::Load::Uniform { force } => force,
+        super::plant::Load::None => return None,
     };
     match force {
-        super::system::Signal::Stepped { omegas, step_s, .. } => Some((
+        super::plant::Signal::Stepped { omegas, step_s, .. } => Some((
             *step_s,
             omegas.iter().map(|w| w / std::f64::consts::TAU).collect(),
         )),
@@ -180,7 +180,7 @@ impl Recorder {
     /// mode of period and amplitude `released`).
     pub fn new(p: &Plant, antinode: f64, released: Option<(f64, f64)>, keep: bool) -> Self {
         let psi_load = match &p.load {
-            super::system::Load::Point { at, .. } => p.cable.at(*at),
+            super::plant::Load::Point { at, .. } => p.cable.at(*at),
             _ => p.cable.at(antinode),
         };
         Self {

@@ -1,5 +1,5 @@
 //! Time-domain simulation of a cable with its damper (docs/model.md §12): the Galerkin model
-//! ([`model`]), the device and the MR element as force laws ([`system`]), an adaptive
+//! ([`model`]), the device and the MR element as force laws ([`plant`]), an adaptive
 //! Dormand–Prince integrator ([`integrate`]), and the control laws that set the coil current
 //! ([`control`], with the LQG design of [`lqg`]). [`run`] simulates one law on one excitation;
 //! a comparison runs several laws on the same excitation and seed.
@@ -11,8 +11,8 @@ pub mod integrate;
 pub mod lqg;
 pub mod metrics;
 pub mod plan;
+pub mod plant;
 mod predict;
-pub mod system;
 
 pub use control::{Control, Law};
 pub use lqg::Lqg;
@@ -27,7 +27,7 @@ use crate::model::mr::MrModel;
 use crate::roots::solve_modes;
 use integrate::{Tolerance, integrate};
 use nalgebra::{Complex, DMatrix, DVector};
-use system::{Element, Load, Mount, Plant, Signal, StateIndex};
+use plant::{Element, Load, Mount, Plant, Signal, StateIndex};
 
 /// Why a simulation cannot run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -172,7 +172,7 @@ pub struct Setup {
     /// Bingham's pre-yield displacement at the yield force of `top_current_a`, m.
     pub pre_yield_m: f64,
     /// The highest coil current any law of the run commands, A: the friction slider's
-    /// stiffness is the element's at it, whatever the law commands ([`system::Element`]).
+    /// stiffness is the element's at it, whatever the law commands ([`plant::Element`]).
     pub top_current_a: f64,
     /// The excitation.
     pub excitation: Excitation,
@@ -196,7 +196,7 @@ pub struct Setup {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Beside {
     /// Each device's ξ and its linear part.
-    pub devices: Vec<(f64, system::PassiveKind)>,
+    pub devices: Vec<(f64, plant::PassiveKind)>,
     /// The whole list's eigenvalue S (nondimensional, s/ω0) of the released cable mode
     /// (None: the design's own).
     pub release_root: Option<crate::model::Complex<f64>>,
@@ -378,7 +378,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         .beside
         .devices
         .iter()
-        .map(|&(position, kind)| system::Passive {
+        .map(|&(position, kind)| plant::Passive {
             position,
             psi: td.at(position),
             kind,
@@ -636,11 +636,11 @@ pub(crate) fn gaussian(seed: u64, count: usize) -> Vec<f64> {
 /// Simulates `law` on the prepared plant.
 pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     let plant = &prep.plant;
-    let layout: StateIndex = plant.state_index(law.states());
-    let mut y0 = vec![0.0; layout.len()];
+    let states: StateIndex = plant.state_index(law.states());
+    let mut y0 = vec![0.0; states.len()];
     y0[..prep.initial.len()].copy_from_slice(&prep.initial);
     let rest = plant.element.rest(law.initial_current());
-    y0[layout.element..layout.element + layout.element_len].copy_from_slice(&rest);
+    y0[states.element..states.element + states.element_len].copy_from_slice(&rest);
     let mut released = prep.released;
     let mut preloaded_j = 0.0;
     if let Excitation::FreeDecay {
@@ -650,9 +650,9 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     } = setup.excitation
     {
         let (orbit, period) = predict::nonlinear_release(prep, law, mode, amplitude_m)?;
-        layout.start_on(&mut y0, &orbit);
+        states.start_on(&mut y0, &orbit);
         released = Some((period, amplitude_m));
-        let k = plant.kinematics(&layout, &y0);
+        let k = plant.kinematics(&states, &y0);
         preloaded_j = plant
             .element
             .stored_energy(k.u, &orbit.element, law.initial_current());
@@ -666,37 +666,37 @@ pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     rec.preloaded_j = preloaded_j;
     rec.record(
         plant,
-        &layout,
+        &states,
         law,
         0.0,
         &y0,
-        law.decide(plant, &layout, &y0),
+        law.decide(plant, &states, &y0),
     );
-    let e0 = plant.energy(&layout, &y0);
+    let e0 = plant.energy(&states, &y0);
     let tol = Tolerance {
         rtol: 1e-7,
         atol: 1e-10,
         max_steps: MAX_STEPS as usize,
     };
     let h0 = 0.01 / plant.cable.omega.last().copied().unwrap_or(1.0);
-    let held = std::cell::Cell::new(law.decide(plant, &layout, &y0));
+    let held = std::cell::Cell::new(law.decide(plant, &states, &y0));
     let mut rates = |t: f64, y: &[f64], d: &mut [f64]| {
-        let k = plant.kinematics(&layout, y);
+        let k = plant.kinematics(&states, y);
         let current = held.get();
-        let force = law.held_force(plant, &layout, y, &k, current);
-        plant.rates(&layout, t, y, &k, force, current, d);
-        law.rates(plant, &layout, y, force, d);
+        let force = law.held_force(plant, &states, y, &k, current);
+        plant.rates(&states, t, y, &k, force, current, d);
+        law.rates(plant, &states, y, force, d);
     };
-    let element = layout.element..layout.element + layout.element_len;
+    let element = states.element..states.element + states.element_len;
     let stats = integrate(&mut rates, 0.0, &y0, &samples, h0, tol, |t, y| {
-        rec.record(plant, &layout, law, t, y, held.get());
-        let next = law.decide(plant, &layout, y);
+        rec.record(plant, &states, law, t, y, held.get());
+        let next = law.decide(plant, &states, y);
         if next != held.get() {
             plant.element.command(&mut y[element.clone()], next);
         }
         held.set(next);
     })?;
-    Ok(rec.finish(plant, &layout, law, e0, stats))
+    Ok(rec.finish(plant, &states, law, e0, stats))
 }
 
 /// Cable coordinates the LQG controller models (the lowest; the stiff static-shape

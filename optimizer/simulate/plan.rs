@@ -7,7 +7,7 @@
 //! be given together is the command's to check. Messages name the flag a value came from.
 
 use super::defaults;
-use super::system::PassiveKind;
+use super::plant::PassiveKind;
 use super::{
     BatchPoint, Beside, Control, Excitation, Prepared, Setup, active_gain, lqg_for, prepare,
 };

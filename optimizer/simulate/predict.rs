@@ -2,7 +2,7 @@
 //! damped nonlinear mode of the element, docs/model.md §11.4, or the first harmonic where
 //! the element is linear), and the orbit a `--release nonlinear-mode` decay starts on.
 
-use super::system::{Mount, Plant};
+use super::plant::{Mount, Plant};
 use super::{Control, Law, Prepared, SimError};
 use crate::case::Case;
 use crate::design::physical;
@@ -76,10 +76,10 @@ pub(super) fn nonlinear_release(
     // (|u| from u and u̇/ω of the real initial state).
     let (period, a0) = prep.released.ok_or(SimError::NoMode(mode))?;
     let omega = std::f64::consts::TAU / period;
-    let layout = plant.state_index(0);
-    let mut y = vec![0.0; layout.len()];
+    let states = plant.state_index(0);
+    let mut y = vec![0.0; states.len()];
     y[..prep.initial.len()].copy_from_slice(&prep.initial);
-    let k = plant.kinematics(&layout, &y);
+    let k = plant.kinematics(&states, &y);
     let stroke = (k.u.hypot(k.du / omega) * amplitude_m / a0).max(1e-6 * amplitude_m);
     // Else the bare cable's mode 1, its stroke the sine's at the device over its antinode's.
     let bare = plant.cable.omega[0];
@@ -211,10 +211,10 @@ fn nonlinear_decay(
     }
     let (linear, law) = orbit_model(plant, element)?;
     let (_, a0) = prep.released?;
-    let layout = plant.state_index(0);
-    let mut y0 = vec![0.0; layout.len()];
+    let states = plant.state_index(0);
+    let mut y0 = vec![0.0; states.len()];
     y0[..prep.initial.len()].copy_from_slice(&prep.initial);
-    let e0 = plant.energy(&layout, &y0);
+    let e0 = plant.energy(&states, &y0);
     let (lo, hi) = amplitudes
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(l, h), &a| (l.min(a), h.max(a)));

@@ -150,7 +150,7 @@ pub(super) fn time_domain_decay(
 ) -> Vec<(f64, f64)> {
     use crate::simulate::integrate::{Tolerance, integrate};
     use crate::simulate::metrics::energy_decay;
-    use crate::simulate::system::{Element, Load, Mount, Plant};
+    use crate::simulate::plant::{Element, Load, Mount, Plant};
     let n = cable.len();
     let plant = Plant {
         cable: cable.clone(),

@@ -9,7 +9,7 @@ use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
 use crate::refine::Design;
 use crate::simulate::plan::ListDesign;
-use crate::simulate::system::PassiveKind;
+use crate::simulate::plant::PassiveKind;
 
 /// The case and the design of the input file (for a device list, its element's device's,
 /// and the list), the case's `[mr]` replaced by `--mr FILE`'s where given.

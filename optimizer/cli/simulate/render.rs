@@ -225,7 +225,7 @@ enum MountDoc {
 struct BesideDoc {
     position: f64,
     position_m: f64,
-    linear: crate::simulate::system::PassiveKind,
+    linear: crate::simulate::plant::PassiveKind,
 }
 
 pub(super) fn document<'a>(
@@ -252,14 +252,14 @@ pub(super) fn document<'a>(
             kind: design.kind().key(),
             position: design.position,
             mount: match prep.plant.mount {
-                crate::simulate::system::Mount::Tmd {
+                crate::simulate::plant::Mount::Tmd {
                     mass_kg,
                     stiffness_n_per_m,
                 } => MountDoc::Tmd {
                     mass_kg,
                     stiffness_n_per_m,
                 },
-                crate::simulate::system::Mount::Grounded => MountDoc::Grounded("grounded"),
+                crate::simulate::plant::Mount::Grounded => MountDoc::Grounded("grounded"),
             },
             element: prep.plant.element.model.key(),
             design_damping_n_s_per_m: prep.design_coef,

@@ -54,7 +54,7 @@ fn one_device_layout_motions_are_the_one_device_mode_shapes() {
         assert!(spectrum.verified);
         for n in 1..=3 {
             let s = spectrum.cable(n).unwrap().s.unwrap();
-            let m = layout_motions(&layout, s)[0];
+            let m = device_motions(&layout, s)[0];
             let (part, stroke) = (device_participation(&sys, s), device_stroke(&sys, s));
             assert!(
                 (m.participation - part).abs() < 1e-7,
@@ -143,7 +143,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
             let Some(s) = spectrum.cable(n).and_then(|m| m.s) else {
                 continue;
             };
-            for m in layout_motions(&layout, s) {
+            for m in device_motions(&layout, s) {
                 assert!(
                     m.participation <= 1.0 + 1e-12,
                     "case {case} mode {n}: {m:?}"
@@ -159,7 +159,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
             let s = C::new(0.0, n as f64);
             let f = layout.characteristic(s).f.abs();
             assert!(f < 1e-9, "case {case}: F({n}i) = {f}");
-            for m in layout_motions(&layout, s) {
+            for m in device_motions(&layout, s) {
                 assert!(m.participation < 1e-9, "case {case} mode {n}: {m:?}");
                 assert!(
                     m.stroke < 1e-9 && m.force < 1e-9,
@@ -176,7 +176,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
             let (r, device) = devices[0];
             let sys = Closed::new(CableModel::with_bending(lambda2, None).unwrap(), device, r);
             for &s in &roots {
-                let m = layout_motions(&layout, s)[0];
+                let m = device_motions(&layout, s)[0];
                 let want = device_participation(&sys, s);
                 assert!(
                     (m.participation - want).abs() < 1e-7,
@@ -194,9 +194,9 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                     &crate::roots::NewtonOptions::reference(),
                 );
                 assert!(sb.converged, "case {case}: the beam's root near {s:?}");
-                for (a, b) in layout_motions(&layout, s)
+                for (a, b) in device_motions(&layout, s)
                     .iter()
-                    .zip(layout_motions(&beam, sb.s))
+                    .zip(device_motions(&beam, sb.s))
                 {
                     assert!(
                         (a.participation - b.participation).abs() < 1e-3,
@@ -356,7 +356,7 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
                         C::new(v.re, v.im)
                     })
                     .collect();
-                let motions = layout_motions(&layout, s);
+                let motions = device_motions(&layout, s);
                 // Ratios to the device that moves most (motions are by index as given,
                 // the null vector in layout order: the sets are given in position order).
                 let top = (0..r.len())

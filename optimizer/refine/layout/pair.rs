@@ -121,7 +121,7 @@ fn params_at(
     u: &[f64],
     s: usize,
 ) -> Result<([f64; PAIR_PARAMS], DeviceKind, usize), String> {
-    let layout = problem.layout(&problem.values(u), s, false)?;
+    let layout = problem.system(&problem.values(u), s, false)?;
     let beside = layout.closed_form().filter(|(c, _)| c.dashpot.is_some());
     let (system, device) = beside.ok_or_else(|| {
         "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither"
