@@ -12,8 +12,9 @@
 
 use super::beam::{Ends, beam_position_partial_tn, beam_terms, beam_terms_unguarded};
 use super::complex::{Complex, scaled_sinh_cosh};
-use super::device::{Device, DeviceParam};
+use super::device::Device;
 use super::real::Real;
+use super::var::VarName;
 
 /// The cable's in-plane model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -372,12 +373,10 @@ impl Characteristic<f64> for super::system::System {
 /// A parameter of a [`Closed`] with respect to which roots can be differentiated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Param {
-    /// r1 = x/L.
-    Position,
     /// Irvine's λ².
     Lambda2,
-    /// A device parameter.
-    Device(DeviceParam),
+    /// A design variable: the position r1 = x/L or a device parameter.
+    Var(VarName),
 }
 
 /// The closed form of a cable with one point device (and, optionally, a grounded dashpot
@@ -540,7 +539,7 @@ impl<F: Real> Closed<F> {
     /// ∂F/∂p at fixed S, on the same scale as [`Self::characteristic`].
     pub fn partial(&self, param: Param, s: Complex<F>) -> Complex<F> {
         let numeric = self.intrinsic != F::ZERO || self.dashpot.is_some();
-        if numeric && matches!(param, Param::Position | Param::Lambda2) {
+        if numeric && matches!(param, Param::Var(VarName::Position) | Param::Lambda2) {
             // With intrinsic damping or a second dashpot, position and λ² by a central
             // difference of F at fixed S (the scale factor does not depend on them); the
             // device's partials below hold as they are (F stays D·t_D + N·t_N).
@@ -558,12 +557,14 @@ impl<F: Real> Closed<F> {
             return (f(v + h) - f(v - h)) * (F::HALF / h);
         }
         match param {
-            Param::Device(p) => {
+            Param::Var(VarName::Position) => {
+                self.device.impedance(s).n * self.position_partial_tn(s)
+            }
+            Param::Var(p) => {
                 let t = self.terms(s);
                 let (dn, dd) = self.device.impedance_partial(p, s);
                 dd * t.td + dn * t.tn
             }
-            Param::Position => self.device.impedance(s).n * self.position_partial_tn(s),
             Param::Lambda2 => self.lambda2_partial(s),
         }
     }
@@ -637,11 +638,11 @@ impl<F: Real> Closed<F> {
     pub fn with_param(&self, param: Param, value: F) -> Option<Self> {
         let mut out = *self;
         match param {
-            Param::Position => out.position = value,
+            Param::Var(VarName::Position) => out.position = value,
             Param::Lambda2 => {
                 out.model = CableModel::with_bending(value, self.model.bending())?;
             }
-            Param::Device(p) => out.device = self.device.with_param(p, value)?,
+            Param::Var(p) => out.device = self.device.with_param(p, value)?,
         }
         Some(out)
     }
@@ -649,12 +650,12 @@ impl<F: Real> Closed<F> {
     /// The value of a parameter, if the system has it.
     pub fn param(&self, param: Param) -> Option<F> {
         match param {
-            Param::Position => Some(self.position),
+            Param::Var(VarName::Position) => Some(self.position),
             Param::Lambda2 => match self.model {
                 CableModel::Beam { .. } => None,
                 _ => Some(self.model.lambda2()),
             },
-            Param::Device(p) => self.device.param(p),
+            Param::Var(p) => self.device.param(p),
         }
     }
 
@@ -780,13 +781,14 @@ mod tests {
     fn parameter_partials_match_finite_differences() {
         let h = 1e-6;
         let params = [
-            Param::Position,
+            Param::Var(VarName::Position),
             Param::Lambda2,
-            Param::Device(DeviceParam::MassRatio),
-            Param::Device(DeviceParam::FreqRatio),
-            Param::Device(DeviceParam::DampingRatio),
-            Param::Device(DeviceParam::ViscousCoef),
-            Param::Device(DeviceParam::Stiffness),
+            Param::Var(VarName::MassRatio),
+            Param::Var(VarName::FreqRatio),
+            Param::Var(VarName::DampingRatio),
+            Param::Var(VarName::ViscousCoef),
+            Param::Var(VarName::ParallelStiffness),
+            Param::Var(VarName::SupportStiffness),
         ];
         let s = C::new(-0.05, 1.2);
         // With intrinsic damping too (position and λ² by differences there, the device's

@@ -4,6 +4,7 @@
 use super::complex::Complex;
 use super::network::Network;
 use super::real::Real;
+use super::var::VarName;
 use std::f64::consts::PI;
 
 /// The kinds of device a design names (a case file's `device.kind`, a sweep's `--device`, a
@@ -97,21 +98,6 @@ pub struct Impedance<F> {
     pub dn: Complex<F>,
     /// dD/dS.
     pub dd: Complex<F>,
-}
-
-/// A device parameter with respect to which derivatives are taken.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum DeviceParam {
-    /// μ.
-    MassRatio,
-    /// ν.
-    FreqRatio,
-    /// η.
-    DampingRatio,
-    /// ξ_v.
-    ViscousCoef,
-    /// k̄.
-    Stiffness,
 }
 
 impl Device<f64> {
@@ -230,7 +216,7 @@ impl<F: Real> Device<F> {
     }
 
     /// ∂N/∂p and ∂D/∂p at `s`; zero for parameters the device does not have.
-    pub fn impedance_partial(&self, param: DeviceParam, s: Complex<F>) -> (Complex<F>, Complex<F>) {
+    pub fn impedance_partial(&self, param: VarName, s: Complex<F>) -> (Complex<F>, Complex<F>) {
         let pi = F::PI;
         let zero = Complex::zero();
         match (*self, param) {
@@ -245,30 +231,24 @@ impl<F: Real> Device<F> {
                 let (mu, nu, eta) = (mass_ratio, freq_ratio, damping_ratio);
                 match p {
                     // N = μπ(ν²S + 2ηνS²)
-                    DeviceParam::MassRatio => {
+                    VarName::MassRatio => {
                         ((s * (s * (F::TWO * eta * nu)) + s * (nu * nu)) * pi, zero)
                     }
-                    DeviceParam::FreqRatio => (
+                    VarName::FreqRatio => (
                         (s * (s * (F::TWO * eta)) + s * (F::TWO * nu)) * (mu * pi),
                         s * (F::TWO * eta) + F::TWO * nu,
                     ),
-                    DeviceParam::DampingRatio => {
-                        ((s * s) * (F::TWO * nu * mu * pi), s * (F::TWO * nu))
-                    }
+                    VarName::DampingRatio => ((s * s) * (F::TWO * nu * mu * pi), s * (F::TWO * nu)),
                     _ => (zero, zero),
                 }
             }
-            (Device::Viscous { .. }, DeviceParam::ViscousCoef) => {
-                (Complex::real(F::TWO * pi), zero)
-            }
-            (Device::SpringDashpot { .. }, DeviceParam::ViscousCoef) => {
-                (s * (F::TWO * pi * pi), zero)
-            }
-            (Device::SpringDashpot { .. }, DeviceParam::Stiffness) => (Complex::one(), zero),
-            (Device::SupportedViscous { support, .. }, DeviceParam::ViscousCoef) => {
+            (Device::Viscous { .. }, VarName::ViscousCoef) => (Complex::real(F::TWO * pi), zero),
+            (Device::SpringDashpot { .. }, VarName::ViscousCoef) => (s * (F::TWO * pi * pi), zero),
+            (Device::SpringDashpot { .. }, VarName::ParallelStiffness) => (Complex::one(), zero),
+            (Device::SupportedViscous { support, .. }, VarName::ViscousCoef) => {
                 (Complex::real(F::TWO * pi * support), s * (F::TWO * pi * pi))
             }
-            (Device::SupportedViscous { coef, .. }, DeviceParam::Stiffness) => {
+            (Device::SupportedViscous { coef, .. }, VarName::SupportStiffness) => {
                 (Complex::real(F::TWO * pi * coef), Complex::one())
             }
             _ => (zero, zero),
@@ -441,41 +421,41 @@ impl<F: Real> Device<F> {
     }
 
     /// The value of a parameter, if the device has it.
-    pub fn param(&self, param: DeviceParam) -> Option<F> {
+    pub fn param(&self, param: VarName) -> Option<F> {
         match (*self, param) {
-            (Device::Tmd { mass_ratio, .. }, DeviceParam::MassRatio) => Some(mass_ratio),
-            (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => Some(freq_ratio),
-            (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => Some(damping_ratio),
-            (Device::Viscous { coef }, DeviceParam::ViscousCoef)
-            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef)
-            | (Device::SupportedViscous { coef, .. }, DeviceParam::ViscousCoef) => Some(coef),
-            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness)
+            (Device::Tmd { mass_ratio, .. }, VarName::MassRatio) => Some(mass_ratio),
+            (Device::Tmd { freq_ratio, .. }, VarName::FreqRatio) => Some(freq_ratio),
+            (Device::Tmd { damping_ratio, .. }, VarName::DampingRatio) => Some(damping_ratio),
+            (Device::Viscous { coef }, VarName::ViscousCoef)
+            | (Device::SpringDashpot { coef, .. }, VarName::ViscousCoef)
+            | (Device::SupportedViscous { coef, .. }, VarName::ViscousCoef) => Some(coef),
+            (Device::SpringDashpot { stiffness, .. }, VarName::ParallelStiffness)
             | (
                 Device::SupportedViscous {
                     support: stiffness, ..
                 },
-                DeviceParam::Stiffness,
+                VarName::SupportStiffness,
             ) => Some(stiffness),
             _ => None,
         }
     }
 
     /// A copy with one parameter replaced; `None` if the device has no such parameter.
-    pub fn with_param(&self, param: DeviceParam, value: F) -> Option<Self> {
+    pub fn with_param(&self, param: VarName, value: F) -> Option<Self> {
         let mut out = *self;
         let slot = match (&mut out, param) {
-            (Device::Tmd { mass_ratio, .. }, DeviceParam::MassRatio) => mass_ratio,
-            (Device::Tmd { freq_ratio, .. }, DeviceParam::FreqRatio) => freq_ratio,
-            (Device::Tmd { damping_ratio, .. }, DeviceParam::DampingRatio) => damping_ratio,
-            (Device::Viscous { coef }, DeviceParam::ViscousCoef)
-            | (Device::SpringDashpot { coef, .. }, DeviceParam::ViscousCoef)
-            | (Device::SupportedViscous { coef, .. }, DeviceParam::ViscousCoef) => coef,
-            (Device::SpringDashpot { stiffness, .. }, DeviceParam::Stiffness)
+            (Device::Tmd { mass_ratio, .. }, VarName::MassRatio) => mass_ratio,
+            (Device::Tmd { freq_ratio, .. }, VarName::FreqRatio) => freq_ratio,
+            (Device::Tmd { damping_ratio, .. }, VarName::DampingRatio) => damping_ratio,
+            (Device::Viscous { coef }, VarName::ViscousCoef)
+            | (Device::SpringDashpot { coef, .. }, VarName::ViscousCoef)
+            | (Device::SupportedViscous { coef, .. }, VarName::ViscousCoef) => coef,
+            (Device::SpringDashpot { stiffness, .. }, VarName::ParallelStiffness)
             | (
                 Device::SupportedViscous {
                     support: stiffness, ..
                 },
-                DeviceParam::Stiffness,
+                VarName::SupportStiffness,
             ) => stiffness,
             _ => return None,
         };
@@ -551,11 +531,12 @@ mod tests {
         let s = C::new(-0.05, 0.9);
         let h = 1e-6;
         let params = [
-            DeviceParam::MassRatio,
-            DeviceParam::FreqRatio,
-            DeviceParam::DampingRatio,
-            DeviceParam::ViscousCoef,
-            DeviceParam::Stiffness,
+            VarName::MassRatio,
+            VarName::FreqRatio,
+            VarName::DampingRatio,
+            VarName::ViscousCoef,
+            VarName::ParallelStiffness,
+            VarName::SupportStiffness,
         ];
         for dev in devices() {
             for p in params {

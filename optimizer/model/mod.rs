@@ -18,6 +18,7 @@ pub mod physical;
 pub mod real;
 pub mod string_basis;
 pub mod system;
+pub mod var;
 
 pub use bare::{
     BareMode, Symmetry, bare_modes, beam_frequency, irvine_symmetric_root, main_krenk_zeta,
@@ -29,7 +30,7 @@ pub use characteristic::{
     taut_terms,
 };
 pub use complex::{Complex, scaled_sinh_cosh};
-pub use device::{Device, DeviceKind, DeviceParam, Impedance};
+pub use device::{Device, DeviceKind, Impedance};
 pub use objective::{Objective, ObjectiveKind, Piece};
 pub use physical::{
     CableProperties, GRAVITY_M_S2, PhysicalTmd, viscous_coef_from_physical,
@@ -37,3 +38,4 @@ pub use physical::{
 };
 pub use real::Real;
 pub use system::{Attached, System, SystemError};
+pub use var::VarName;

@@ -4,7 +4,7 @@
 
 use super::problem::{Coordinates, Design, Scenario};
 use crate::case::{Case, VarName};
-use crate::model::{Closed, Complex, DeviceParam, Param};
+use crate::model::{Closed, Complex, Param};
 use crate::roots::{ContinuationOptions, Spectrum, follow_path, solve_modes};
 
 /// Why a design could not be evaluated.
@@ -91,24 +91,6 @@ pub fn zeta_change(s: Complex<f64>, ds: Complex<f64>) -> f64 {
     s.im * (s.re * ds.im - s.im * ds.re) / (r2 * r2.sqrt())
 }
 
-fn param_of(var: VarName) -> Param {
-    match var {
-        VarName::Position => Param::Position,
-        VarName::MassRatio => Param::Device(DeviceParam::MassRatio),
-        VarName::FreqRatio => Param::Device(DeviceParam::FreqRatio),
-        VarName::DampingRatio => Param::Device(DeviceParam::DampingRatio),
-        VarName::ViscousCoef => Param::Device(DeviceParam::ViscousCoef),
-        VarName::InertanceRatio
-        | VarName::SupportStiffness
-        | VarName::ParallelStiffness
-        | VarName::Stiffness => {
-            unreachable!(
-                "{var}: a one-device case's variables are a TMD's or a dashpot's (case::parse)"
-            )
-        }
-    }
-}
-
 /// ∂S/∂u_j of the root `s` of `sys` in scenario `index`.
 fn root_gradient(
     coords: &Coordinates,
@@ -126,7 +108,7 @@ fn root_gradient(
             if c.scenario.is_some_and(|own| own != index) {
                 return Complex::zero();
             }
-            let ds = sys.root_sensitivity(param_of(c.var), s);
+            let ds = sys.root_sensitivity(Param::Var(c.var), s);
             let chain = if matches!(c.var, VarName::FreqRatio | VarName::ViscousCoef) {
                 scenario.nu_scale
             } else {

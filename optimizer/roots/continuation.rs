@@ -3,7 +3,7 @@
 //! correction large enough to mean the iterate jumped to a neighbouring root.
 
 use super::newton::{Deflation, NewtonOptions, newton};
-use crate::model::{CableModel, Closed, Complex, DeviceParam, Param};
+use crate::model::{CableModel, Closed, Complex, Param, VarName};
 
 /// Step control of a continuation.
 #[derive(Clone, Copy, Debug)]
@@ -68,14 +68,15 @@ impl Branch {
     }
 }
 
-const ALL_PARAMS: [Param; 7] = [
-    Param::Position,
+const ALL_PARAMS: [Param; 8] = [
+    Param::Var(VarName::Position),
     Param::Lambda2,
-    Param::Device(DeviceParam::MassRatio),
-    Param::Device(DeviceParam::FreqRatio),
-    Param::Device(DeviceParam::DampingRatio),
-    Param::Device(DeviceParam::ViscousCoef),
-    Param::Device(DeviceParam::Stiffness),
+    Param::Var(VarName::MassRatio),
+    Param::Var(VarName::FreqRatio),
+    Param::Var(VarName::DampingRatio),
+    Param::Var(VarName::ViscousCoef),
+    Param::Var(VarName::ParallelStiffness),
+    Param::Var(VarName::SupportStiffness),
 ];
 
 fn same_kind(a: &Closed<f64>, b: &Closed<f64>) -> bool {
@@ -218,12 +219,12 @@ mod tests {
     #[test]
     fn implicit_root_derivatives_match_finite_differences() {
         let params = [
-            Param::Position,
+            Param::Var(VarName::Position),
             Param::Lambda2,
-            Param::Device(DeviceParam::MassRatio),
-            Param::Device(DeviceParam::FreqRatio),
-            Param::Device(DeviceParam::DampingRatio),
-            Param::Device(DeviceParam::ViscousCoef),
+            Param::Var(VarName::MassRatio),
+            Param::Var(VarName::FreqRatio),
+            Param::Var(VarName::DampingRatio),
+            Param::Var(VarName::ViscousCoef),
         ];
         for sys in systems() {
             let s = root_near(&sys, Complex::new(-0.05, 1.1));
@@ -247,8 +248,8 @@ mod tests {
         for sys in systems() {
             let s0 = root_near(&sys, Complex::new(-0.05, 1.1));
             let (param, to) = match sys.device {
-                Device::Tmd { .. } => (Param::Device(DeviceParam::DampingRatio), 0.4),
-                _ => (Param::Device(DeviceParam::ViscousCoef), 2.0),
+                Device::Tmd { .. } => (Param::Var(VarName::DampingRatio), 0.4),
+                _ => (Param::Var(VarName::ViscousCoef), 2.0),
             };
             let branch =
                 follow_param(&sys, param, s0, to, &ContinuationOptions::default()).unwrap();
@@ -280,7 +281,7 @@ mod tests {
         let upper = root_near(&sys, Complex::new(-0.01, 1.02));
         let branch = follow_param(
             &sys,
-            Param::Device(DeviceParam::FreqRatio),
+            Param::Var(VarName::FreqRatio),
             upper,
             1.3,
             &ContinuationOptions::default(),

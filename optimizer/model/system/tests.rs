@@ -475,7 +475,7 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
                         ] {
                             assert!((x - y).abs() < 1e-12);
                         }
-                        use crate::model::DeviceParam as P;
+                        use crate::model::VarName as P;
                         for p in [P::MassRatio, P::FreqRatio, P::DampingRatio, P::ViscousCoef] {
                             let (x, y) = (found.device.param(p), dev.param(p));
                             assert_eq!(x.is_some(), y.is_some(), "{p:?}");
@@ -673,13 +673,14 @@ fn one_device_systems_take_their_closed_form() {
             assert_eq!(closed.intrinsic, intrinsic, "{what}");
             assert!((closed.position - 0.27).abs() < 1e-15, "{what}");
             assert!(closed.dashpot.is_none());
-            use crate::model::DeviceParam as P;
+            use crate::model::VarName as P;
             for p in [
                 P::MassRatio,
                 P::FreqRatio,
                 P::DampingRatio,
                 P::ViscousCoef,
-                P::Stiffness,
+                P::ParallelStiffness,
+                P::SupportStiffness,
             ] {
                 let (x, y) = (closed.device.param(p), dev.param(p));
                 assert_eq!(x.is_some(), y.is_some(), "{what}: {p:?}");
