@@ -174,6 +174,13 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
     for name in ["identify.json", "spectrum.svg", "decay.svg"] {
         assert!(plots.join(name).is_file(), "{name}");
     }
+    // No --method: the record decays, and is read as a free decay (said).
+    assert_eq!(doc["method"], "free-decay");
+    assert!(
+        doc["warnings"].to_string().contains("read as a free decay"),
+        "{}",
+        doc["warnings"]
+    );
     let mode = &doc["modes"][0];
     let zeta = mode["zeta"].as_f64().unwrap();
     assert!(
@@ -312,6 +319,27 @@ fn ambient_vibration_is_identified_by_ssi() {
     assert_eq!(doc["positions_m"], serde_json::json!([27.9, 46.5]));
     let mac = doc["acceptance"][0]["taut_shape_mac"].as_f64().unwrap();
     assert!(mac > 0.99, "MAC {mac}");
+    // No --method: an hour of white noise does not decay, and is read by SSI (said).
+    let doc = json_of(&[
+        "identify",
+        "modes",
+        sim.join("history-1.csv").to_str().unwrap(),
+        "--channel",
+        "midspan_m",
+        "--band",
+        "0.5:8",
+        "--json",
+    ]);
+    assert_eq!(doc["method"], "ssi");
+    assert!(
+        doc["warnings"]
+            .to_string()
+            .contains("ambient vibration by SSI"),
+        "{}",
+        doc["warnings"]
+    );
+    let f = doc["modes"][0]["frequency_hz"].as_f64().unwrap();
+    assert!((f / f1 - 1.0).abs() < 2e-3, "f = {f} against {f1}");
     // An odd model order is refused.
     let out = cabledamp(&[
         "identify",

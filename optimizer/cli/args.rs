@@ -171,9 +171,10 @@ pub struct IdentifyModesArgs {
     /// The record: a CSV with a header, the first column `time_s` (uniform sampling) unless
     /// --sampling-hz is given, then one column per channel.
     pub record: std::path::PathBuf,
-    /// The method.
-    #[arg(long, value_enum, default_value_t = IdentifyMethod::FreeDecay)]
-    pub method: IdentifyMethod,
+    /// The method (default: free-decay where the record decays, else ssi; several --channel
+    /// names: ssi).
+    #[arg(long, value_enum)]
+    pub method: Option<IdentifyMethod>,
     /// What the channels measure: acceleration (m/s²), velocity (m/s) or displacement (m).
     #[arg(long, value_enum, default_value_t = RecordQuantity::Acceleration)]
     pub quantity: RecordQuantity,

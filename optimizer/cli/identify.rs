@@ -65,7 +65,31 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
             })
         })
         .collect::<Result<_, _>>()?;
-    if a.method == IdentifyMethod::FreeDecay && chosen.len() > 1 {
+    let mut warnings = Vec::new();
+    let method = match a.method {
+        Some(m) => m,
+        None if chosen.len() > 1 => IdentifyMethod::Ssi,
+        None => {
+            let (decaying, ratio) = crate::identify::decay::decays(
+                &record.channels[chosen.first().copied().unwrap_or(0)],
+            );
+            let (method, what) = if decaying {
+                (IdentifyMethod::FreeDecay, "read as a free decay")
+            } else {
+                (IdentifyMethod::Ssi, "read as ambient vibration by SSI")
+            };
+            warnings.push(format!(
+                "no --method: from its largest value on, the record's RMS falls by {} over its length: {what} (give --method to choose)",
+                if ratio.is_finite() {
+                    format!("{ratio:.2}×")
+                } else {
+                    "to zero".to_string()
+                }
+            ));
+            method
+        }
+    };
+    if method == IdentifyMethod::FreeDecay && chosen.len() > 1 {
         return Err(CliError::Input(format!(
             "--channel: {} channels: a free decay is read from one (SSI takes several)",
             chosen.len()
@@ -75,9 +99,8 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     // The design is read before the record is analysed: a bad --against fails first.
     let design = a.against.as_deref().map(predicted_modes).transpose()?;
     let input = |e: String| CliError::Input(format!("{file}: {e}"));
-    let mut warnings = Vec::new();
     let mut decays: Vec<IdentifiedMode> = Vec::new();
-    let (mut report, poles) = match a.method {
+    let (mut report, poles) = match method {
         IdentifyMethod::FreeDecay => {
             if chosen.is_empty() && record.names.len() > 1 {
                 warnings.push(format!(

@@ -85,6 +85,38 @@ pub(super) fn band(given: Option<(f64, f64)>, fs: f64) -> Result<(f64, f64), Str
     Ok((lo, hi))
 }
 
+/// Where a free decay starts: the record's largest value (the release).
+fn release(x: &[f64]) -> usize {
+    (0..x.len())
+        .max_by(|&a, &b| x[a].abs().total_cmp(&x[b].abs()))
+        .unwrap_or(0)
+}
+
+/// A record decays where the RMS of the first quarter after its largest value is this many
+/// times that of the last quarter (an ambient record's quarters agree within tens of %).
+pub const DECAY_RATIO: f64 = 2.0;
+
+/// Whether channel `x` is a free decay: from its largest value on, the RMS of the first
+/// quarter over the last quarter's ([`DECAY_RATIO`] or more), with that ratio. A tail of
+/// fewer than 64 samples does not decay.
+pub fn decays(x: &[f64]) -> (bool, f64) {
+    let tail = &x[release(x)..];
+    if tail.len() < 64 {
+        return (false, 1.0);
+    }
+    let q = tail.len() / 4;
+    let rms = |s: &[f64]| (s.iter().map(|v| v * v).sum::<f64>() / s.len() as f64).sqrt();
+    let (first, last) = (rms(&tail[..q]), rms(&tail[tail.len() - q..]));
+    let ratio = if last > 0.0 {
+        first / last
+    } else if first > 0.0 {
+        f64::INFINITY
+    } else {
+        1.0
+    };
+    (ratio >= DECAY_RATIO, ratio)
+}
+
 /// Identifies up to `request.modes` modes of a free decay.
 pub fn free_decay(record: &Record, request: &DecayRequest) -> Result<Vec<IdentifiedMode>, String> {
     let x = record
@@ -99,10 +131,7 @@ pub fn free_decay(record: &Record, request: &DecayRequest) -> Result<Vec<Identif
             record.names[request.channel]
         ));
     }
-    let release = (0..x.len())
-        .max_by(|&a, &b| x[a].abs().total_cmp(&x[b].abs()))
-        .unwrap_or(0);
-    let decay = &x[release..];
+    let decay = &x[release(x)..];
     if decay.len() < 64 {
         return Err(format!(
             "{} samples after the release (the record's largest value): too few to identify a decay",
@@ -265,6 +294,34 @@ fn weighted_slope(points: &[(f64, f64, f64)]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_decay_is_told_from_ambient_motion() {
+        // ζ = 1 % at 1 Hz over 60 s sampled at 50 Hz, released after 2 s of rest.
+        let decay: Vec<f64> = (0..3000)
+            .map(|i| {
+                let t = i as f64 / 50.0 - 2.0;
+                if t < 0.0 {
+                    0.0
+                } else {
+                    (-0.02 * std::f64::consts::PI * t).exp() * (std::f64::consts::TAU * t).cos()
+                }
+            })
+            .collect();
+        let (yes, ratio) = decays(&decay);
+        assert!(yes && ratio > 10.0, "{ratio}");
+        // A stationary motion (two incommensurate sines) does not decay, wherever its peak.
+        let ambient: Vec<f64> = (0..3000)
+            .map(|i| {
+                let t = i as f64 / 50.0;
+                (std::f64::consts::TAU * t).sin() + 0.7 * (std::f64::consts::TAU * 2.31 * t).sin()
+            })
+            .collect();
+        let (no, ratio) = decays(&ambient);
+        assert!(!no && (ratio - 1.0).abs() < 0.3, "{ratio}");
+        assert!(!decays(&[1.0; 10]).0);
+        assert!(!decays(&vec![0.0; 1000]).0);
+    }
 
     /// A seeded uniform noise in (−1, 1).
     fn noise(seed: &mut u64) -> f64 {
