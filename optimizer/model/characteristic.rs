@@ -379,6 +379,20 @@ pub enum Param {
     Var(VarName),
 }
 
+impl Param {
+    /// Every parameter a [`Closed`] may have.
+    pub const ALL: [Param; 8] = [
+        Param::Var(VarName::Position),
+        Param::Lambda2,
+        Param::Var(VarName::MassRatio),
+        Param::Var(VarName::FreqRatio),
+        Param::Var(VarName::DampingRatio),
+        Param::Var(VarName::ViscousCoef),
+        Param::Var(VarName::ParallelStiffness),
+        Param::Var(VarName::SupportStiffness),
+    ];
+}
+
 /// The closed form of a cable with one point device (and, optionally, a grounded dashpot
 /// beside it): the fast path of a [`super::system::System`] that is one
 /// ([`super::system::System::closed_form`]), generic over f32/f64 as the CPU twin of the
@@ -780,16 +794,7 @@ mod tests {
     #[test]
     fn parameter_partials_match_finite_differences() {
         let h = 1e-6;
-        let params = [
-            Param::Var(VarName::Position),
-            Param::Lambda2,
-            Param::Var(VarName::MassRatio),
-            Param::Var(VarName::FreqRatio),
-            Param::Var(VarName::DampingRatio),
-            Param::Var(VarName::ViscousCoef),
-            Param::Var(VarName::ParallelStiffness),
-            Param::Var(VarName::SupportStiffness),
-        ];
+        let params = Param::ALL;
         let s = C::new(-0.05, 1.2);
         // With intrinsic damping too (position and λ² by differences there, the device's
         // partials analytic).

@@ -3,7 +3,7 @@
 //! correction large enough to mean the iterate jumped to a neighbouring root.
 
 use super::newton::{Deflation, NewtonOptions, newton};
-use crate::model::{CableModel, Closed, Complex, Param, VarName};
+use crate::model::{CableModel, Closed, Complex, Param};
 
 /// Step control of a continuation.
 #[derive(Clone, Copy, Debug)]
@@ -68,17 +68,6 @@ impl Branch {
     }
 }
 
-const ALL_PARAMS: [Param; 8] = [
-    Param::Var(VarName::Position),
-    Param::Lambda2,
-    Param::Var(VarName::MassRatio),
-    Param::Var(VarName::FreqRatio),
-    Param::Var(VarName::DampingRatio),
-    Param::Var(VarName::ViscousCoef),
-    Param::Var(VarName::ParallelStiffness),
-    Param::Var(VarName::SupportStiffness),
-];
-
 fn same_kind(a: &Closed<f64>, b: &Closed<f64>) -> bool {
     std::mem::discriminant(&a.device) == std::mem::discriminant(&b.device)
         && a.model.lambda2().is_finite() == b.model.lambda2().is_finite()
@@ -97,7 +86,7 @@ pub fn follow_path(
     if !same_kind(start, end) {
         return Err(ContinuationError::KindMismatch);
     }
-    let moving: Vec<(Param, f64, f64)> = ALL_PARAMS
+    let moving: Vec<(Param, f64, f64)> = Param::ALL
         .iter()
         .filter_map(|&p| Some((p, start.param(p)?, end.param(p)?)))
         .filter(|(_, a, b)| a != b)
@@ -184,7 +173,7 @@ pub fn follow_param(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{CableModel, Device};
+    use crate::model::{CableModel, Device, VarName};
     use crate::roots::newton::newton;
 
     fn systems() -> Vec<Closed<f64>> {
