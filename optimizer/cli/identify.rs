@@ -98,7 +98,16 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     let channel = chosen.first().copied();
     // The design is read before the record is analysed: a bad --against fails first.
     let design = a.against.as_deref().map(predicted_modes).transpose()?;
-    let input = |e: String| CliError::Input(format!("{file}: {e}"));
+    // A failure of a method the record chose says so (the warning is not printed then).
+    let chose = if a.method.is_none() {
+        match method {
+            IdentifyMethod::FreeDecay => " (no --method: read as a free decay)",
+            IdentifyMethod::Ssi => " (no --method: read by SSI)",
+        }
+    } else {
+        ""
+    };
+    let input = |e: String| CliError::Input(format!("{file}: {e}{chose}"));
     let mut decays: Vec<IdentifiedMode> = Vec::new();
     let (mut report, poles) = match method {
         IdentifyMethod::FreeDecay => {
