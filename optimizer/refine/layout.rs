@@ -15,7 +15,7 @@ use super::motion::Constraints;
 use super::objective::Terms;
 use super::problem::Scale;
 use super::select;
-use super::trust_region::{Outcome, Problem, RefineObserver, refine_candidate};
+use super::trust_region::{Outcome, Problem, refine_starts};
 use crate::case::VarName;
 use crate::case::devices::LayoutCase;
 use crate::case::system::{DeviceTemplate, ScenarioCable, system_at};
@@ -782,22 +782,6 @@ impl Problem for LayoutProblem<'_> {
     }
 }
 
-/// Refines one candidate from `u0` with the one trust-region loop.
-pub fn refine_one(
-    problem: &LayoutProblem,
-    u0: &[f64],
-    candidate: usize,
-    observer: &dyn RefineObserver,
-) -> LayoutCandidate {
-    let r = refine_candidate(problem, u0, candidate, observer);
-    LayoutCandidate {
-        start: u0.to_vec(),
-        evaluation: r.evaluation,
-        iterations: r.iterations,
-        outcome: r.outcome,
-    }
-}
-
 /// Runs a several-device case: sweep, refine the best points, verify the best design.
 pub fn run_layout(
     case: &LayoutCase,
@@ -826,11 +810,16 @@ pub fn run_layout(
         "refine",
         (sweep_result.best.len() * case.solver.max_iterations) as u64,
     );
-    let candidates: Vec<LayoutCandidate> = sweep_result
-        .best
-        .par_iter()
-        .enumerate()
-        .map(|(i, (u, _))| refine_one(&problem, u, i, observer))
+    let starts: Vec<Vec<f64>> = sweep_result.best.iter().map(|(u, _)| u.clone()).collect();
+    let candidates: Vec<LayoutCandidate> = refine_starts(&problem, &starts, observer)
+        .into_iter()
+        .zip(starts)
+        .map(|(refined, start)| LayoutCandidate {
+            start,
+            evaluation: refined.evaluation,
+            iterations: refined.iterations,
+            outcome: refined.outcome,
+        })
         .collect();
     let refine_seconds = started.elapsed().as_secs_f64();
     // The best refined candidate as one device's run chooses it ([`select::choose`]),

@@ -6,7 +6,7 @@ use super::motion;
 use super::objective::{requirement_met, terms, value, worst};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::select;
-use super::trust_region::{Outcome, RefineObserver, refine};
+use super::trust_region::{Outcome, RefineObserver, refine_all};
 use crate::case::{Case, VarName, VarSpec};
 pub use crate::model::limits::MAX_SWEEP_EVALUATIONS;
 use crate::model::limits::MAX_SWEEP_POINTS;
@@ -687,18 +687,16 @@ fn finish(
         "refine",
         (starts.len() * case.file.solver.max_iterations) as u64,
     );
-    let candidates: Vec<CandidateResult> = starts
-        .par_iter()
-        .enumerate()
-        .map(|(i, start)| {
-            let refined = refine(case, sc, coords, &coords.unit(&start.design), i, observer);
-            CandidateResult {
-                start: start.clone(),
-                objective: refined.evaluation.as_ref().map(|e| value(case, e)),
-                evaluation: refined.evaluation,
-                iterations: refined.iterations,
-                outcome: refined.outcome,
-            }
+    let units: Vec<Vec<f64>> = starts.iter().map(|s| coords.unit(&s.design)).collect();
+    let candidates: Vec<CandidateResult> = refine_all(case, sc, coords, &units, observer)
+        .into_iter()
+        .zip(&starts)
+        .map(|(refined, start)| CandidateResult {
+            start: start.clone(),
+            objective: refined.evaluation.as_ref().map(|e| value(case, e)),
+            evaluation: refined.evaluation,
+            iterations: refined.iterations,
+            outcome: refined.outcome,
         })
         .collect();
     // The best candidate, never worse than the sweep's best point ([`select::choose`]); the

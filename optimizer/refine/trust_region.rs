@@ -16,6 +16,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
+use rayon::prelude::*;
 
 /// The constants of the trust-region iteration (the case file sets the iteration cap, the
 /// tolerance and the initial radius: [`crate::case::SolverSettings`]).
@@ -518,6 +519,40 @@ impl Problem for OneDevice<'_> {
     fn finish(&self, e: Evaluation) -> Evaluation {
         evaluate_labelled(self.case, self.scenarios, self.coords, &e.u).unwrap_or(e)
     }
+}
+
+/// Refines every start of any [`Problem`] in parallel, candidate `i` from the unit-cube
+/// coordinates `starts[i]`: the refinement stage of every run, one device or a list.
+pub fn refine_starts<P>(
+    p: &P,
+    starts: &[Vec<f64>],
+    observer: &dyn RefineObserver,
+) -> Vec<Refined<P::Eval>>
+where
+    P: Problem + Sync,
+    P::Eval: Send,
+{
+    starts
+        .par_iter()
+        .enumerate()
+        .map(|(i, u0)| refine_candidate(p, u0, i, observer))
+        .collect()
+}
+
+/// [`refine_starts`] for a one-device case.
+pub fn refine_all(
+    case: &Case,
+    scenarios: &[Scenario],
+    coords: &Coordinates,
+    starts: &[Vec<f64>],
+    observer: &dyn RefineObserver,
+) -> Vec<Refined> {
+    let problem = OneDevice {
+        case,
+        scenarios,
+        coords,
+    };
+    refine_starts(&problem, starts, observer)
 }
 
 /// Refines one candidate of a one-device case from unit-cube coordinates `u0`.
