@@ -52,43 +52,9 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
     let mut record = crate::identify::read_csv(&text, a.sampling_hz)
         .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
-    let chosen: Vec<usize> = a
-        .channel
-        .iter()
-        .map(|name| {
-            record.names.iter().position(|n| n == name).ok_or_else(|| {
-                CliError::Input(format!(
-                    "--channel: `{}` is not a column of {file} (its channels: {})",
-                    crate::case::rules::printable(name),
-                    record.names.join(", ")
-                ))
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    let chosen = channels_named(&record, &a.channel, &file)?;
     let mut warnings = Vec::new();
-    let method = match a.method {
-        Some(m) => m,
-        None if chosen.len() > 1 => IdentifyMethod::Ssi,
-        None => {
-            let (decaying, ratio) = crate::identify::decay::decays(
-                &record.channels[chosen.first().copied().unwrap_or(0)],
-            );
-            let (method, what) = if decaying {
-                (IdentifyMethod::FreeDecay, "read as a free decay")
-            } else {
-                (IdentifyMethod::Ssi, "read as ambient vibration by SSI")
-            };
-            warnings.push(format!(
-                "no --method: from its largest value on, the record's RMS falls by {} over its length: {what} (give --method to choose)",
-                if ratio.is_finite() {
-                    format!("{ratio:.2}×")
-                } else {
-                    "to zero".to_string()
-                }
-            ));
-            method
-        }
-    };
+    let method = method_for(a.method, &record, &chosen, &mut warnings);
     if method == IdentifyMethod::FreeDecay && chosen.len() > 1 {
         return Err(CliError::Input(format!(
             "--channel: {} channels: a free decay is read from one (SSI takes several)",
@@ -223,6 +189,61 @@ fn modes(a: &IdentifyModesArgs, out: &mut dyn Write) -> Result<ExitCode, CliErro
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The columns of `record` that `--channel` names, in its order; a name that is not one is
+/// refused with the record's channels.
+fn channels_named(
+    record: &crate::identify::Record,
+    names: &[String],
+    file: &str,
+) -> Result<Vec<usize>, CliError> {
+    names
+        .iter()
+        .map(|name| {
+            record.names.iter().position(|n| n == name).ok_or_else(|| {
+                CliError::Input(format!(
+                    "--channel: `{}` is not a column of {file} (its channels: {})",
+                    crate::case::rules::printable(name),
+                    record.names.join(", ")
+                ))
+            })
+        })
+        .collect()
+}
+
+/// The method of `identify modes`: the one given, else SSI for several channels, else the
+/// record's choice (a free decay where it decays, [`crate::identify::decay::decays`]), said in
+/// `warnings`.
+fn method_for(
+    given: Option<IdentifyMethod>,
+    record: &crate::identify::Record,
+    chosen: &[usize],
+    warnings: &mut Vec<String>,
+) -> IdentifyMethod {
+    match given {
+        Some(m) => m,
+        None if chosen.len() > 1 => IdentifyMethod::Ssi,
+        None => {
+            let (decaying, ratio) = crate::identify::decay::decays(
+                &record.channels[chosen.first().copied().unwrap_or(0)],
+            );
+            let (method, what) = if decaying {
+                (IdentifyMethod::FreeDecay, "read as a free decay")
+            } else {
+                (IdentifyMethod::Ssi, "read as ambient vibration by SSI")
+            };
+            warnings.push(format!(
+                "no --method: from its largest value on, the record's RMS falls by {} over its length: {what} (give --method to choose)",
+                if ratio.is_finite() {
+                    format!("{ratio:.2}×")
+                } else {
+                    "to zero".to_string()
+                }
+            ));
+            method
+        }
+    }
 }
 
 /// `--out`'s files: identify.json, spectrum.svg, and decay.svg (a free decay) or
