@@ -109,19 +109,16 @@ pub(super) fn every_mode(
                 sc.factor
             ));
         }
-        let dampers: Vec<&Mode> = match damper {
+        // One device's damper mode is listed missing where it was not found.
+        let mut listed: Vec<(usize, Option<&Mode>)> = match damper {
             DamperModes::None => Vec::new(),
-            DamperModes::One => vec![spectrum.damper()].into_iter().flatten().collect(),
+            DamperModes::One => vec![(0, spectrum.damper())],
             DamperModes::PerDevice => spectrum
                 .modes
                 .iter()
                 .filter(|m| m.device.is_some())
+                .map(|m| (0, Some(m)))
                 .collect(),
-        };
-        // A missing damper mode of one device is listed as missing.
-        let mut listed: Vec<(usize, Option<&Mode>)> = match (damper, dampers.is_empty()) {
-            (DamperModes::One, true) => vec![(0, None)],
-            _ => dampers.into_iter().map(|m| (0, Some(m))).collect(),
         };
         listed.extend((1..=file.modes).map(|n| (n, spectrum.cable(n))));
         for (number, m) in listed {
@@ -148,9 +145,9 @@ pub(super) fn every_mode(
             }
             modes.push(ModeSpec {
                 number,
-                device: (damper == DamperModes::PerDevice)
-                    .then(|| m.and_then(|m| m.device))
-                    .flatten(),
+                device: m
+                    .and_then(|m| m.device)
+                    .filter(|_| damper == DamperModes::PerDevice),
                 scenario: i,
                 tension_factor: sc.factor,
                 targeted,
