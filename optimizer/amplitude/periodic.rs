@@ -32,7 +32,10 @@
 //! and f_k the element's force harmonic: its dashpot C·s_k·c_k exactly, its friction by
 //! alternating frequency–time (the slider's steady state on the sampled stroke, the force
 //! transformed back). The unknowns are ω, σ and c_3, c_5, …; c_1 = X is the parameter and real
-//! (the phase); Newton's method with a difference Jacobian and Broyden's updates solves them.
+//! (the phase); Newton's method solves them, with the exact Jacobian (R′(s) in closed form,
+//! the slider's march differentiated along the sampled stroke; differences for a Bouc–Wen
+//! element) kept by Broyden's updates, each amplitude starting from the one above and its
+//! Jacobian.
 //! The antinode amplitude A and the mean energy follow from the modal responses.
 
 use crate::model::complex::Complex;
@@ -49,8 +52,10 @@ use forces::slide;
 
 /// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).
 pub const HARMONICS: usize = 8;
-/// Samples of the period the force is computed on (a multiple of 4).
+/// Samples of the period the force is computed on (a multiple of 8: the half period's
+/// transform sums in fours).
 pub const SAMPLES: usize = 256;
+const _: () = assert!(SAMPLES.is_multiple_of(8));
 /// Samples of the period a Bouc–Wen element's cycle is integrated on: its ROS2 steps (three
 /// per friction sample; the first harmonic's cycle takes 300 per half).
 const BOUC_WEN_SAMPLES: usize = 2 * SAMPLES;
@@ -59,7 +64,7 @@ const ANTINODE_POINTS: usize = 200;
 /// Newton iterations at most.
 const MAX_ITERATIONS: usize = 40;
 /// The residual (relative to the stroke) a solution must reach.
-const TOLERANCE: f64 = 1e-9;
+const TOLERANCE: f64 = 1e-8;
 
 /// The element as the orbit sees it: its force on the stroke r, r′.
 #[allow(clippy::large_enum_variant)] // A Bouc–Wen table inline (see `model::mr::Coefficients`).
@@ -169,6 +174,40 @@ impl Linear {
         }
     }
 
+    /// R(s) and dR/ds with the cable's damping rate raised by `extra` (1/s): G′ = −Σ ψ_j²·(2s +
+    /// a)/D_j², Q′ = G′ − 2/(M·s³), R′ = Q′/(1 + K·Q)².
+    fn receptance_slope(&self, s: Complex<f64>, extra: f64) -> (Complex<f64>, Complex<f64>) {
+        let a = self.damping_rate + extra;
+        let base = s * s + s.scale(a);
+        let twice = s.scale(2.0) + Complex::real(a);
+        let (mut g, mut dg) = (Complex::zero(), Complex::zero());
+        for (&wj, &p) in self.omega.iter().zip(&self.psi) {
+            let d = (base + wj * wj).recip();
+            g += d.scale(p * p);
+            dg -= (twice * d * d).scale(p * p);
+        }
+        match self.tmd {
+            None => (g, dg),
+            Some((mass, spring)) => {
+                let q = g + (s * s).scale(mass).recip();
+                let dq = dg - (s * s * s).scale(mass).recip().scale(2.0);
+                let den = Complex::one() + q.scale(spring);
+                (q / den, dq / (den * den))
+            }
+        }
+    }
+
+    /// W(s) = Σ_j φ_j(x)·ψ_j/D_j(s) at the span grid's point `at` (the cable's displacement
+    /// there is −P·W for a device force P) and dW/ds.
+    fn shape_slope(&self, s: Complex<f64>, at: usize) -> (Complex<f64>, Complex<f64>) {
+        let a = self.damping_rate;
+        let twice = s.scale(2.0) + Complex::real(a);
+        self.modal(s).zip(&self.psi).zip(&self.shapes[at]).fold(
+            (Complex::zero(), Complex::zero()),
+            |(w, dw), ((d, &p), &phi)| (w + d.scale(p * phi), dw - (twice * d * d).scale(p * phi)),
+        )
+    }
+
     /// The modal responses η_j = −ψ_j·P/D_j(s) to a device force P·e^{st} on the cable.
     fn response(&self, s: Complex<f64>, force: Complex<f64>) -> Vec<Complex<f64>> {
         self.modal(s)
@@ -213,6 +252,8 @@ pub struct Guess {
     pub harmonics: Vec<Complex<f64>>,
     /// Where a Bouc–Wen element's cycle was last found (None: from rest).
     warm: Option<Warm>,
+    /// The Jacobian the last solve ended with, in its scaled unknowns (None: a fresh one).
+    jacobian: Option<DMatrix<f64>>,
 }
 
 /// The guess a mode of frequency ω (rad/s) and damping ζ gives.
@@ -223,6 +264,7 @@ pub fn guess_from(omega: f64, zeta: f64) -> Guess {
         sigma: z * omega / (1.0 - z * z).sqrt(),
         harmonics: Vec::new(),
         warm: None,
+        jacobian: None,
     }
 }
 
@@ -349,6 +391,103 @@ impl Problem<'_> {
         e
     }
 
+    /// The Jacobian of [`Problem::residual`] at p, exact for a slider or a dashpot (R′(s)
+    /// analytic, the slider's harmonics differentiated along its march:
+    /// [`forces::slider_partials`]); None for a Bouc–Wen element, whose cycle is differenced.
+    fn jacobian(&self, p: &[f64]) -> Option<DMatrix<f64>> {
+        let (coef, friction) = match *self.law {
+            Law::Viscous { coef } => (coef, None),
+            Law::Slider {
+                c0,
+                reference_yield_n,
+                ratio,
+                pre_yield_m,
+            } => (
+                c0,
+                (!self.law.is_linear()).then_some((reference_yield_n, ratio, pre_yield_m)),
+            ),
+            Law::BoucWen { .. } => return None,
+        };
+        let h = self.harmonics;
+        let n = self.unknowns();
+        let (omega, sigma) = (p[0] * self.omega_scale, p[1] * self.omega_scale);
+        let c = self.harmonics(p);
+        let x = c[0].re;
+        // The friction force's harmonics and their partials, N (per unit c_k; per ln X last).
+        let (fric, dfric) = match friction {
+            Some((fref, rho, delta)) => {
+                let sp = forces::slider_partials(&c, rho, delta);
+                let scale = |v: Vec<Complex<f64>>| v.into_iter().map(|z| z.scale(fref)).collect();
+                (
+                    scale(sp.z),
+                    sp.along.into_iter().map(scale).collect::<Vec<Vec<_>>>(),
+                )
+            }
+            None => (
+                vec![Complex::zero(); h],
+                vec![vec![Complex::zero(); h]; 2 * h - 1],
+            ),
+        };
+        let s_of = |m: usize| Complex::new(-sigma, (2 * m + 1) as f64 * omega);
+        let ds_domega = |m: usize| Complex::imag((2 * m + 1) as f64 * self.omega_scale);
+        let ds_dsigma = Complex::real(-self.omega_scale);
+        let units = [Complex::one(), Complex::imag(1.0)];
+        let mut j = DMatrix::zeros(n, n);
+        let mut put = |row: usize, col: usize, v: Complex<f64>| {
+            j[(2 * row, col)] = v.re;
+            j[(2 * row + 1, col)] = v.im;
+        };
+        for m in 0..h {
+            let s = s_of(m);
+            let extra = if m == 0 { 0.0 } else { self.extra };
+            let (rec, slope) = self.linear.receptance_slope(s, extra);
+            let f = c[m] * s.scale(coef) + fric[m];
+            let d_ds = (slope * f + rec * c[m].scale(coef)).scale(1.0 / x);
+            put(m, 0, d_ds * ds_domega(m));
+            put(m, 1, d_ds * ds_dsigma);
+            for k in 1..h {
+                for (part, &u) in units.iter().enumerate() {
+                    let mut v = rec * dfric[2 * (k - 1) + part][m];
+                    if k == m {
+                        v += u * (Complex::one() + rec * s.scale(coef));
+                    }
+                    put(m, 2 * k + part, v);
+                }
+            }
+            if matches!(self.size, Size::Amplitude { .. }) {
+                put(
+                    m,
+                    2 * h,
+                    rec * (dfric[2 * h - 2][m] - fric[m]).scale(1.0 / x),
+                );
+            }
+        }
+        if let Size::Amplitude {
+            amplitude_m, at, ..
+        } = self.size
+        {
+            let s = s_of(0);
+            let (w, dw) = self.linear.shape_slope(s, at);
+            let f0 = c[0] * s.scale(coef) + fric[0];
+            let force = self.linear.device_force(c[0], f0);
+            let v = -(force * w);
+            let grad = |dv: Complex<f64>| (v.conj() * dv).re / (v.abs() * amplitude_m);
+            let dv_ds = -(c[0].scale(coef) * w + force * dw);
+            let row = n - 1;
+            j[(row, 0)] = grad(dv_ds * ds_domega(0));
+            j[(row, 1)] = grad(dv_ds * ds_dsigma);
+            for k in 1..h {
+                for part in 0..2 {
+                    j[(row, 2 * k + part)] = grad(-(w * dfric[2 * (k - 1) + part][0].scale(x)));
+                }
+            }
+            let spring = self.linear.tmd.map_or(0.0, |(_, k)| k);
+            let d_force = c[0].scale(spring) + c[0] * s.scale(coef) + dfric[2 * h - 2][0];
+            j[(row, 2 * h)] = grad(-(w * d_force));
+        }
+        Some(j)
+    }
+
     /// p from a guess at stroke X.
     fn start(&self, guess: &Guess) -> Vec<f64> {
         let mut p = vec![0.0; self.unknowns()];
@@ -385,8 +524,8 @@ pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option
             extra: 0.0,
             warm: &warm,
         };
-        let p = solve(&prob, prob.start(&g))?;
-        let o = finish(&prob, &p)?;
+        let (p, _) = solve(&prob, prob.start(&g), None)?;
+        let o = finish(&prob, &p, None)?;
         if harmonics == HARMONICS {
             return Some(o);
         }
@@ -398,13 +537,26 @@ pub fn orbit(linear: &Linear, law: &Law, stroke_m: f64, guess: &Guess) -> Option
 
 /// The orbit whose cable amplitude is `amplitude_m` (m) at the antinode of the first
 /// harmonic's orbit at `stroke_guess` (m), from `guess`: the first harmonic alone first, then
-/// every harmonic, X an unknown. None where Newton does not converge.
+/// every harmonic, X an unknown (by [`homotopy`] where Newton from the guess fails). None
+/// where Newton does not converge.
 pub fn orbit_at_amplitude(
     linear: &Linear,
     law: &Law,
     amplitude_m: f64,
     stroke_guess: f64,
     guess: &Guess,
+) -> Option<Orbit> {
+    orbit_near(linear, law, (amplitude_m, stroke_guess), guess, true)
+}
+
+/// [`orbit_at_amplitude`] at (amplitude, stroke guess) `at`, with the homotopy where
+/// `homotopy` says.
+fn orbit_near(
+    linear: &Linear,
+    law: &Law,
+    (amplitude_m, stroke_guess): (f64, f64),
+    guess: &Guess,
+    homotopy: bool,
 ) -> Option<Orbit> {
     if !(amplitude_m > 0.0 && stroke_guess > 0.0 && guess.omega > 0.0) {
         return None;
@@ -419,7 +571,7 @@ pub fn orbit_at_amplitude(
         extra: 0.0,
         warm: &warm,
     };
-    let first = finish(&probe, &probe.start(guess))?;
+    let first = finish(&probe, &probe.start(guess), None)?;
     let at = first.antinode_index;
     let mut g = guess.clone();
     let mut lnx = 0.0;
@@ -446,12 +598,14 @@ pub fn orbit_at_amplitude(
         };
         let mut p0 = prob.start(&g);
         p0[2 * harmonics] = lnx;
-        let p = match solve(&prob, p0.clone()) {
-            Some(p) => p,
-            None if harmonics == HARMONICS => homotopy(&prob, p0)?,
+        // A neighbour's last Jacobian, where it has these unknowns: its orbit is close.
+        let warm_jacobian = g.jacobian.take().filter(|j| j.nrows() == p0.len());
+        let (p, jacobian) = match solve(&prob, p0.clone(), warm_jacobian) {
+            Some(found) => found,
+            None if harmonics == HARMONICS && homotopy => self::homotopy(&prob, p0)?,
             None => return None,
         };
-        let o = finish(&prob, &p)?;
+        let o = finish(&prob, &p, jacobian)?;
         if harmonics == HARMONICS {
             return Some(o);
         }
@@ -470,8 +624,9 @@ const HOMOTOPY_STEPS: usize = 16;
 /// the first harmonic's) halved step by step to 0, each solve from the last. Where a cable
 /// mode is nearly commensurate with the orbit (3ω ≈ ω3) Newton from c_3 = 0 misses the orbit
 /// the interaction makes; the path leads there. None where a step fails.
-fn homotopy(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
+fn homotopy(prob: &Problem, mut p: Vec<f64>) -> Option<(Vec<f64>, Option<DMatrix<f64>>)> {
     let top = 2.0 * prob.omega_scale;
+    let mut jacobian = None;
     for i in 0..=HOMOTOPY_STEPS {
         let extra = if i == HOMOTOPY_STEPS {
             0.0
@@ -479,28 +634,47 @@ fn homotopy(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
             top * 0.5f64.powi(i as i32)
         };
         let step = Problem { extra, ..*prob };
-        p = solve(&step, p)?;
+        (p, jacobian) = solve(&step, p, jacobian)?;
     }
-    Some(p)
+    Some((p, jacobian))
 }
 
-/// Newton's method from p with a difference Jacobian, kept by Broyden's updates while the
-/// steps it gives are taken whole, rebuilt where a step must be shortened.
-fn solve(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
+/// Newton's method from p with the exact Jacobian ([`Problem::jacobian`]; differences for a
+/// Bouc–Wen element) or `warm`, a neighbouring solve's, kept by Broyden's updates while the
+/// steps it gives are taken whole and lower the residual well, rebuilt otherwise. Returns the
+/// solution and the Jacobian it ended with.
+fn solve(
+    prob: &Problem,
+    mut p: Vec<f64>,
+    warm: Option<DMatrix<f64>>,
+) -> Option<(Vec<f64>, Option<DMatrix<f64>>)> {
     let n = p.len();
     let mut e = prob.residual(&p);
-    let mut jac: Option<DMatrix<f64>> = None;
+    let mut jac: Option<DMatrix<f64>> = warm;
+    let exact = matches!(prob.law, Law::Slider { .. } | Law::Viscous { .. });
     for _ in 0..MAX_ITERATIONS {
         if norm(&e) <= TOLERANCE {
-            return Some(p);
+            return Some((p, jac));
         }
         let fresh = jac.is_none();
-        let j = jac.get_or_insert_with(|| difference_jacobian(prob, &p, &e));
+        let j = jac.get_or_insert_with(|| {
+            prob.jacobian(&p)
+                .unwrap_or_else(|| difference_jacobian(prob, &p, &e))
+        });
         let step = j.clone().lu().solve(&DVector::from_column_slice(&e))?;
         let base = norm(&e);
         let mut t = 1.0;
         let mut accepted = None;
-        for _ in 0..12 {
+        // With an exact Jacobian at hand a kept one whose whole step fails is rebuilt at once,
+        // and a fresh one's step halved five times at most (a direction that does not lower
+        // the residual at 1/32 of its length does not converge); differences are costly, so
+        // their step is halved down to 1/2048.
+        let tries = match (exact, fresh) {
+            (false, _) => 12,
+            (true, true) => 12,
+            (true, false) => 1,
+        };
+        for _ in 0..tries {
             let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
             if trial[0] > 0.0 {
                 let et = prob.residual(&trial);
@@ -518,7 +692,9 @@ fn solve(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
             jac = None;
             continue;
         };
-        if t < 0.25 {
+        // Rebuilt after a short step; an exact one also where a kept one's step took off less
+        // than half of the residual (a fresh one converges in a step or two).
+        if t < 0.25 || (exact && !fresh && norm(&et) > 0.5 * base) {
             jac = None;
         } else if let Some(j) = jac.as_mut() {
             let ds = DVector::from_iterator(n, trial.iter().zip(&p).map(|(a, b)| a - b));
@@ -532,7 +708,7 @@ fn solve(prob: &Problem, mut p: Vec<f64>) -> Option<Vec<f64>> {
         p = trial;
         e = et;
     }
-    (norm(&e) <= TOLERANCE).then_some(p)
+    (norm(&e) <= TOLERANCE).then_some((p, jac))
 }
 
 fn difference_jacobian(prob: &Problem, p: &[f64], e: &[f64]) -> DMatrix<f64> {
@@ -552,7 +728,7 @@ fn difference_jacobian(prob: &Problem, p: &[f64], e: &[f64]) -> DMatrix<f64> {
 }
 
 /// The orbit at the solution p: its amplitude, energy and peaks.
-fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
+fn finish(prob: &Problem, p: &[f64], jacobian: Option<DMatrix<f64>>) -> Option<Orbit> {
     let (omega, sigma) = (p[0] * prob.omega_scale, p[1] * prob.omega_scale);
     if !(omega > 0.0 && omega.is_finite() && sigma.is_finite()) {
         return None;
@@ -612,6 +788,7 @@ fn finish(prob: &Problem, p: &[f64]) -> Option<Orbit> {
             sigma,
             harmonics,
             warm: prob.warm.get(),
+            jacobian,
         },
     })
 }
@@ -766,10 +943,29 @@ pub fn zeta_at_energy(orbits: &[(f64, f64)], e: f64) -> Option<f64> {
     Some(za + t * (zb - za))
 }
 
+/// The orbit at antinode amplitude `a` (m) continued from the orbit `from`: in one step (by
+/// the homotopy where Newton fails), else in three equal steps of ln A, each from the last.
+/// None where both fail.
+fn continued(linear: &Linear, law: &Law, from: &Orbit, a: f64) -> Option<Orbit> {
+    [1, 3].into_iter().find_map(|steps| {
+        let ratio = (a / from.amplitude_m).powf(1.0 / steps as f64);
+        (1..=steps).try_fold(from.clone(), |o, k| {
+            let target = if k == steps {
+                a
+            } else {
+                from.amplitude_m * ratio.powi(k)
+            };
+            let stroke = o.stroke_m * target / o.amplitude_m;
+            orbit_near(linear, law, (target, stroke), &o.next, steps == 1)
+        })
+    })
+}
+
 /// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
 /// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
-/// balance from the top down, each orbit from the one above it (from the first harmonic's
-/// point where none is). Returns the points and the lock-up amplitude.
+/// balance from the top down, each orbit continued from the one above it (from the first
+/// harmonic's point where none is), then upwards where an amplitude was left without one and
+/// the one below has it. Returns the points and the lock-up amplitude.
 pub fn along(
     linear: &Linear,
     law: &Law,
@@ -783,10 +979,39 @@ pub fn along(
     let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
     let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
     let mut out: Vec<StudyPoint> = first.iter().map(StudyPoint::first_harmonic).collect();
+    let locked = |a: f64| lock.is_some_and(|l| a < l);
+    let mut orbits: Vec<Option<Orbit>> = vec![None; out.len()];
     let mut previous: Option<Orbit> = None;
-    for sp in out.iter_mut().rev() {
+    for (i, sp) in out.iter().enumerate().rev() {
         let a = sp.point.amplitude_m;
-        if lock.is_some_and(|l| a < l) {
+        if locked(a) {
+            previous = None;
+            continue;
+        }
+        let from_first = || {
+            (sp.point.omega_rad_s > 0.0 && sp.point.stroke_m > 0.0)
+                .then(|| {
+                    let g = guess_from(sp.point.omega_rad_s, sp.point.zeta.unwrap_or(0.0));
+                    orbit_at_amplitude(linear, law, a, sp.point.stroke_m, &g)
+                })
+                .flatten()
+        };
+        orbits[i] = previous
+            .as_ref()
+            .and_then(|o| continued(linear, law, o, a))
+            .or_else(from_first);
+        previous.clone_from(&orbits[i]);
+    }
+    for i in 1..out.len() {
+        let a = out[i].point.amplitude_m;
+        if orbits[i].is_none() && !locked(a) {
+            orbits[i] = orbits[i - 1]
+                .as_ref()
+                .and_then(|o| continued(linear, law, o, a));
+        }
+    }
+    for (sp, orbit) in out.iter_mut().zip(orbits) {
+        if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
             sp.point.status = FixedPointStatus::Locked;
             sp.point.zeta = Some(0.0);
@@ -794,34 +1019,14 @@ pub fn along(
             if let Some(s) = stuck_mode {
                 sp.point.omega_rad_s = s.omega_rad_s;
             }
-            previous = None;
-            continue;
-        }
-        let from_first = (sp.point.omega_rad_s > 0.0 && sp.point.stroke_m > 0.0).then(|| {
-            (
-                sp.point.stroke_m,
-                guess_from(sp.point.omega_rad_s, sp.point.zeta.unwrap_or(0.0)),
-            )
-        });
-        let from_above = previous
-            .as_ref()
-            .map(|o| (o.stroke_m * a / o.amplitude_m, o.next.clone()));
-        let found = from_above
-            .into_iter()
-            .chain(from_first)
-            .find_map(|(x, g)| orbit_at_amplitude(linear, law, a, x, &g));
-        match found {
-            Some(o) => {
-                sp.method = Method::HarmonicBalance;
-                sp.point.status = FixedPointStatus::Converged;
-                sp.point.zeta = Some(o.zeta);
-                sp.point.stroke_m = o.peak_stroke_m;
-                sp.point.omega_rad_s = o.omega_rad_s;
-                sp.energy_j = Some(o.energy_j);
-                sp.peak_force_n = Some(o.peak_force_n);
-                previous = Some(o);
-            }
-            None => previous = None,
+        } else if let Some(o) = orbit {
+            sp.method = Method::HarmonicBalance;
+            sp.point.status = FixedPointStatus::Converged;
+            sp.point.zeta = Some(o.zeta);
+            sp.point.stroke_m = o.peak_stroke_m;
+            sp.point.omega_rad_s = o.omega_rad_s;
+            sp.energy_j = Some(o.energy_j);
+            sp.peak_force_n = Some(o.peak_force_n);
         }
     }
     (out, lock)

@@ -54,6 +54,26 @@ impl Aft {
         r
     }
 
+    /// The half-wave antisymmetric signal with odd harmonics `c` and its θ-derivative, (p,
+    /// p′), at the samples of the first half and θ = π: [`Aft::synthesise`] without p″.
+    pub(super) fn synthesise_rate(&self, c: &[Complex<f64>]) -> (Vec<f64>, Vec<f64>) {
+        let half = self.half;
+        let (mut p, mut dp) = (vec![0.0; half + 1], vec![0.0; half + 1]);
+        for (m, ck) in c.iter().enumerate() {
+            let k = (2 * m + 1) as f64;
+            let (cs, sn) = (
+                &self.cos[m * half..(m + 1) * half],
+                &self.sin[m * half..(m + 1) * half],
+            );
+            for i in 0..half {
+                p[i] += ck.re * cs[i] - ck.im * sn[i];
+                dp[i] -= k * (ck.re * sn[i] + ck.im * cs[i]);
+            }
+        }
+        (p[half], dp[half]) = (-p[0], -dp[0]);
+        (p, dp)
+    }
+
     /// The first `count` odd harmonics of a half-wave antisymmetric signal sampled over the
     /// first half (the rectangle rule, exact for the trigonometric polynomials it resolves).
     pub(super) fn transform(&self, samples: &[f64], count: usize) -> Vec<Complex<f64>> {
@@ -61,12 +81,23 @@ impl Aft {
         let scale = 2.0 / half as f64;
         (0..count)
             .map(|m| {
-                let (cs, sn) = (&self.cos[m * half..], &self.sin[m * half..]);
-                let (mut a, mut b) = (0.0, 0.0);
-                for i in 0..half {
-                    a += samples[i] * cs[i];
-                    b += samples[i] * sn[i];
+                let (cs, sn) = (
+                    &self.cos[m * half..(m + 1) * half],
+                    &self.sin[m * half..(m + 1) * half],
+                );
+                // Four partial sums (independent chains the processor overlaps).
+                let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+                for ((x, c), s) in samples[..half]
+                    .chunks_exact(4)
+                    .zip(cs.chunks_exact(4))
+                    .zip(sn.chunks_exact(4))
+                {
+                    for l in 0..4 {
+                        a[l] += x[l] * c[l];
+                        b[l] += x[l] * s[l];
+                    }
                 }
+                let (a, b) = (a.iter().sum::<f64>(), b.iter().sum::<f64>());
                 Complex::new(a * scale, -b * scale)
             })
             .collect()
@@ -77,26 +108,33 @@ static AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
 static BOUC_WEN_AFT: std::sync::OnceLock<Aft> = std::sync::OnceLock::new();
 
 /// One step of the slider's state z over a stroke increment dr (exact for the law of
-/// [`Law::Slider`] along a monotone stroke), `t` = tanh(|dr|/(ρδ)): the new z and dz_new/dz.
-/// Growing from q = z/ρ ≥ 0 (in the direction of motion), q′ = tanh(atanh q + |dr|/(ρδ)) =
-/// (q + t)/(1 + q·t) by the addition formula, dq′/dq = (1 − t²)/(1 + q·t)²; falling, z moves
-/// by dr/δ until it crosses 0 and grows from there.
-pub(super) fn slide(z: f64, dr: f64, t: f64, rho: f64, delta: f64) -> (f64, f64) {
+/// [`Law::Slider`] along a monotone stroke), `t` = tanh(|dr|/(ρδ)): the new z, ∂z_new/∂z and
+/// ∂z_new/∂dr. Growing from q = z/ρ ≥ 0 (in the direction of motion), q′ = tanh(atanh q +
+/// |dr|/(ρδ)) = (q + t)/(1 + q·t) by the addition formula, ∂q′/∂q = (1 − t²)/(1 + q·t)²,
+/// ∂q′/∂t = (1 − q²)/(1 + q·t)²; falling, z moves by dr/δ until it crosses 0 and grows from
+/// there.
+pub(super) fn slide(z: f64, dr: f64, t: f64, rho: f64, delta: f64) -> (f64, f64, f64) {
     if dr == 0.0 {
-        return (z, 1.0);
+        let q = z / rho;
+        return (z, 1.0, (1.0 - q * q).max(0.0) / delta);
     }
     let s = dr.signum();
     let q = s * z / rho;
     if q < 0.0 {
         let d = dr.abs() / (delta * rho);
         if q + d <= 0.0 {
-            return (z + dr / delta, 1.0);
+            return (z + dr / delta, 1.0, 1.0 / delta);
         }
         let q1 = (q + d).tanh();
-        return (s * rho * q1, 1.0 - q1 * q1);
+        let slope = 1.0 - q1 * q1;
+        return (s * rho * q1, slope, slope / delta);
     }
     let den = 1.0 + q * t;
-    (s * rho * (q + t) / den, (1.0 - t * t) / (den * den))
+    (
+        s * rho * (q + t) / den,
+        (1.0 - t * t) / (den * den),
+        (1.0 - q * q) * (1.0 - t * t) / (den * den * delta),
+    )
 }
 
 /// The element's force on an orbit's stroke.
@@ -123,8 +161,7 @@ pub(super) fn force_harmonics(
     }
     let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
-    let samples = aft.synthesise(c);
-    let r: Vec<f64> = samples.iter().map(|v| v[0]).collect();
+    let (r, rate) = aft.synthesise_rate(c);
     let (coef, friction) = match *law {
         Law::Viscous { coef } => (coef, None),
         Law::BoucWen { .. } => unreachable!("a Bouc–Wen element's harmonics are its cycle's"),
@@ -147,10 +184,7 @@ pub(super) fn force_harmonics(
         .enumerate()
         .map(|(m, ck)| *ck * Complex::new(-sigma, (2 * m + 1) as f64 * omega).scale(coef))
         .collect();
-    let mut f: Vec<f64> = samples[..half]
-        .iter()
-        .map(|v| coef * omega * v[1])
-        .collect();
+    let mut f: Vec<f64> = rate[..half].iter().map(|v| coef * omega * v).collect();
     let mut slip = 0.0f64;
     // The slider's z at θ = 0 (0 where it holds no force), the time domain's one state.
     let mut start = match law {
@@ -210,20 +244,20 @@ pub(super) fn bouc_wen_harmonics(
 }
 
 /// The slider's z at the samples of the first half period, in the half-wave antisymmetric
-/// steady state z(θ + π) = −z(θ): Newton on z0 ↦ z(π; z0) + z0 (monotone, slope ≥ 1).
+/// steady state z(θ + π) = −z(θ): Newton on z0 ↦ z(π; z0) + z0 (monotone, slope ≥ 1), each
+/// march keeping its samples, so that the one that converges is the answer.
 pub(super) fn periodic_slider(r: &[f64], rho: f64, delta: f64) -> Vec<f64> {
     let half = r.len() - 1;
     let t: Vec<f64> = (0..half)
         .map(|i| ((r[i + 1] - r[i]).abs() / (rho * delta)).tanh())
         .collect();
-    let march = |z0: f64, out: Option<&mut Vec<f64>>| -> (f64, f64) {
+    let mut z = Vec::with_capacity(half);
+    let march = |z0: f64, out: &mut Vec<f64>| -> (f64, f64) {
+        out.clear();
         let (mut z, mut dz) = (z0, 1.0);
-        let mut keep = out;
         for i in 0..half {
-            if let Some(o) = keep.as_deref_mut() {
-                o.push(z);
-            }
-            let (zn, d) = slide(z, r[i + 1] - r[i], t[i], rho, delta);
+            out.push(z);
+            let (zn, d, _) = slide(z, r[i + 1] - r[i], t[i], rho, delta);
             z = zn;
             dz *= d;
         }
@@ -232,10 +266,10 @@ pub(super) fn periodic_slider(r: &[f64], rho: f64, delta: f64) -> Vec<f64> {
     let (mut lo, mut hi) = (-rho, rho);
     let mut z0 = 0.0;
     for _ in 0..60 {
-        let (end, d) = march(z0, None);
+        let (end, d) = march(z0, &mut z);
         let g = end + z0;
         if g.abs() <= 1e-12 * rho {
-            break;
+            return z;
         }
         if g > 0.0 {
             hi = z0;
@@ -253,7 +287,76 @@ pub(super) fn periodic_slider(r: &[f64], rho: f64, delta: f64) -> Vec<f64> {
             break;
         }
     }
-    let mut z = Vec::with_capacity(half);
-    march(z0, Some(&mut z));
+    march(z0, &mut z);
     z
+}
+
+/// The slider's friction harmonics on the stroke with harmonics `c` and how they move with
+/// it: [`SliderPartials`].
+pub(super) struct SliderPartials {
+    /// Z_m: the odd harmonics of the periodic z (the force over F_ref).
+    pub(super) z: Vec<Complex<f64>>,
+    /// ∂Z_m/∂Re c_k and ∂Z_m/∂Im c_k for k = 1, 2, … (pairs in that order), then ∂Z_m/∂ln X
+    /// (every c_k scaled together).
+    pub(super) along: Vec<Vec<Complex<f64>>>,
+}
+
+/// [`SliderPartials`] of the slider (ρ, δ) on the stroke with odd harmonics `c`, exactly: the
+/// march z_{i+1} = slide(z_i, r_{i+1} − r_i) differentiated along it, w_{i+1} = a_i·w_i +
+/// b_i·(dr_{i+1} − dr_i) with a_i, b_i the step's partials, and the periodic state's start
+/// w_0 from w_half + w_0 = 0 (the half-wave antisymmetry): w_0 = −Q/(1 + P), P = Π a_i and Q
+/// the march's end from w_0 = 0. w_i = P_i·w_0 + Q_i, so the harmonics of P_i (the same for
+/// every direction) are transformed once.
+pub(super) fn slider_partials(c: &[Complex<f64>], rho: f64, delta: f64) -> SliderPartials {
+    let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
+    let half = aft.half;
+    let count = c.len();
+    let (r, _) = aft.synthesise_rate(c);
+    let z = periodic_slider(&r, rho, delta);
+    let (mut a, mut b) = (Vec::with_capacity(half), Vec::with_capacity(half));
+    for i in 0..half {
+        let dr = r[i + 1] - r[i];
+        let (_, ai, bi) = slide(z[i], dr, (dr.abs() / (rho * delta)).tanh(), rho, delta);
+        a.push(ai);
+        b.push(bi);
+    }
+    // P_i = Π_{l<i} a_l and P = P_half.
+    let mut product = Vec::with_capacity(half);
+    let mut whole = 1.0;
+    for &ai in &a {
+        product.push(whole);
+        whole *= ai;
+    }
+    let shared = aft.transform(&product, count);
+    let mut q = vec![0.0; half];
+    // Along a direction of the sampled stroke, w[0..=half] with w[half] = −w[0].
+    let mut along = |w: &[f64]| -> Vec<Complex<f64>> {
+        let mut end = 0.0;
+        for i in 0..half {
+            q[i] = end;
+            end = a[i] * end + b[i] * (w[i + 1] - w[i]);
+        }
+        let w0 = -end / (1.0 + whole);
+        aft.transform(&q, count)
+            .into_iter()
+            .zip(&shared)
+            .map(|(t, s)| t + s.scale(w0))
+            .collect()
+    };
+    let mut out = Vec::with_capacity(2 * count - 1);
+    let mut w = vec![0.0; half + 1];
+    for m in 1..count {
+        for (table, sign) in [(&aft.cos, 1.0), (&aft.sin, -1.0)] {
+            for (v, t) in w[..half].iter_mut().zip(&table[m * half..(m + 1) * half]) {
+                *v = sign * t;
+            }
+            w[half] = -w[0];
+            out.push(along(&w));
+        }
+    }
+    out.push(along(&r));
+    SliderPartials {
+        z: aft.transform(&z, count),
+        along: out,
+    }
 }

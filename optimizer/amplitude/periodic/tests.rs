@@ -27,7 +27,7 @@ fn the_slider_step_is_its_law_integrated() {
         (0.59, -3e-4),
         (0.0, -1e-4),
     ] {
-        let (got, _) = slide(z0, dr, (dr.abs() / (rho * delta)).tanh(), rho, delta);
+        let (got, _, _) = slide(z0, dr, (dr.abs() / (rho * delta)).tanh(), rho, delta);
         let steps = 200_000;
         let h = dr / steps as f64;
         let mut z: f64 = z0;
@@ -371,5 +371,85 @@ fn a_motion_released_from_the_orbit_decays_on_it() {
     for (i, r) in ratios.iter().enumerate() {
         let tolerance = if i < 10 { 0.02 } else { 0.1 };
         assert!((r - 1.0).abs() < tolerance, "cycle {i}: orbit/decay {r}");
+    }
+}
+
+#[test]
+fn the_exact_jacobian_is_the_difference_one() {
+    // Problem::jacobian (R′ analytic, the slider's march differentiated) against central
+    // differences of the residual, at points off any orbit: a sliding friction damper with a
+    // dashpot beside it, the same as a TMD's element, a dashpot alone; with the stroke given
+    // and with the amplitude given (ln X an unknown), with and without the homotopy's extra
+    // damping. A wrong sign or a missing term in any column shows as an O(1) difference.
+    let pos = 0.03;
+    let cable = CableTd::new(L, M, T, 2.0, 30, &[pos]);
+    let w1 = cable.omega[0];
+    let slider = Law::Slider {
+        c0: 500.0,
+        reference_yield_n: 3.5e3,
+        ratio: 1.3,
+        pre_yield_m: FRICTION_PRE_YIELD_M,
+    };
+    let tmd_mass = 0.02 * M * L;
+    let tmd = Some((tmd_mass, tmd_mass * w1 * w1));
+    let cases = [
+        (Linear::new(&cable, pos, 0.01, None), slider, 4e-3),
+        (Linear::new(&cable, 0.3, 0.0, tmd), slider, 2e-2),
+        (
+            Linear::new(&cable, pos, 0.0, None),
+            Law::Viscous { coef: 2e5 },
+            4e-3,
+        ),
+    ];
+    let warm = Cell::new(None);
+    for (ci, (lin, law, stroke)) in cases.iter().enumerate() {
+        for (size, extra) in [
+            (Size::Stroke(*stroke), 0.0),
+            (
+                Size::Amplitude {
+                    amplitude_m: 0.1,
+                    at: ANTINODE_POINTS / 2,
+                    stroke_scale: *stroke,
+                },
+                0.0,
+            ),
+            (Size::Stroke(*stroke), 0.3 * w1),
+        ] {
+            let prob = Problem {
+                linear: lin,
+                law,
+                size,
+                omega_scale: w1,
+                harmonics: HARMONICS,
+                extra,
+                warm: &warm,
+            };
+            let n = prob.unknowns();
+            let p: Vec<f64> = (0..n)
+                .map(|k| match k {
+                    0 => 1.01,
+                    1 => 0.02,
+                    _ if k == 2 * HARMONICS => 0.1,
+                    _ => 0.08 / k as f64 * if k % 3 == 0 { -1.0 } else { 1.0 },
+                })
+                .collect();
+            let exact = prob.jacobian(&p).expect("a slider or a dashpot");
+            let scale = exact.abs().max();
+            for k in 0..n {
+                let h = 1e-6 * p[k].abs().max(1e-2);
+                let (mut up, mut down) = (p.clone(), p.clone());
+                up[k] += h;
+                down[k] -= h;
+                let (eu, ed) = (prob.residual(&up), prob.residual(&down));
+                for i in 0..n {
+                    let diff = (eu[i] - ed[i]) / (2.0 * h);
+                    assert!(
+                        (exact[(i, k)] - diff).abs() <= 1e-5 * scale,
+                        "case {ci}, {size:?}, extra {extra}: ∂e{i}/∂p{k} {} against {diff}",
+                        exact[(i, k)]
+                    );
+                }
+            }
+        }
     }
 }
