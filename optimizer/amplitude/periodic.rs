@@ -97,7 +97,28 @@ pub enum Law {
     },
 }
 
+/// A slider's friction: (F_ref N, ρ, δ m).
+pub(super) type Friction = (f64, f64, f64);
+
 impl Law {
+    /// A slider's or dashpot's parts: its dashpot C (N·s/m) and, where it has friction, its
+    /// (F_ref, ρ, δ); None for a Bouc–Wen element.
+    pub(super) fn dashpot_and_friction(&self) -> Option<(f64, Option<Friction>)> {
+        match *self {
+            Law::Viscous { coef } => Some((coef, None)),
+            Law::Slider {
+                c0,
+                reference_yield_n,
+                ratio,
+                pre_yield_m,
+            } => Some((
+                c0,
+                (!self.is_linear()).then_some((reference_yield_n, ratio, pre_yield_m)),
+            )),
+            Law::BoucWen { .. } => None,
+        }
+    }
+
     /// Whether the law is linear (the orbit is the linear mode).
     pub fn is_linear(&self) -> bool {
         match *self {
@@ -395,19 +416,7 @@ impl Problem<'_> {
     /// analytic, the slider's harmonics differentiated along its march:
     /// [`forces::slider_partials`]); None for a Bouc–Wen element, whose cycle is differenced.
     fn jacobian(&self, p: &[f64]) -> Option<DMatrix<f64>> {
-        let (coef, friction) = match *self.law {
-            Law::Viscous { coef } => (coef, None),
-            Law::Slider {
-                c0,
-                reference_yield_n,
-                ratio,
-                pre_yield_m,
-            } => (
-                c0,
-                (!self.law.is_linear()).then_some((reference_yield_n, ratio, pre_yield_m)),
-            ),
-            Law::BoucWen { .. } => return None,
-        };
+        let (coef, friction) = self.law.dashpot_and_friction()?;
         let h = self.harmonics;
         let n = self.unknowns();
         let (omega, sigma) = (p[0] * self.omega_scale, p[1] * self.omega_scale);

@@ -162,23 +162,9 @@ pub(super) fn force_harmonics(
     let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
     let (r, rate) = aft.synthesise_rate(c);
-    let (coef, friction) = match *law {
-        Law::Viscous { coef } => (coef, None),
-        Law::BoucWen { .. } => unreachable!("a Bouc–Wen element's harmonics are its cycle's"),
-        Law::Slider {
-            c0,
-            reference_yield_n,
-            ratio,
-            pre_yield_m,
-        } => (
-            c0,
-            (ratio > 0.0 && reference_yield_n > 0.0).then_some((
-                reference_yield_n,
-                ratio,
-                pre_yield_m,
-            )),
-        ),
-    };
+    let (coef, friction) = law
+        .dashpot_and_friction()
+        .expect("a Bouc–Wen element's harmonics are its cycle's");
     let mut out: Vec<Complex<f64>> = c
         .iter()
         .enumerate()
