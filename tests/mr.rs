@@ -246,3 +246,46 @@ fn a_bouc_wen_element_gets_its_amplitude_study() {
         "sticks longer at 1 V"
     );
 }
+
+#[test]
+fn the_amplitude_study_stays_on_its_mode() {
+    // min-mass-robust's TMD-MR (the design `run` finds): along every curve of the study, a
+    // point solved by harmonic balance has a stroke per cable amplitude at most three times
+    // that of the harmonic-balance point above it. An orbit of the TMD's other mode (the mass
+    // swinging while the cable barely moves) breaks this: the continuation once reported one
+    // at 1.14× the lock-up of mode 2 at 0.5 A, ζ 0.053 with a stroke 12 times the amplitude
+    // where the curve's own orbits have 1.1 and ζ 0.008–0.0095.
+    let case = cabledamp::case::load(std::path::Path::new(&case_path("min-mass-robust"))).unwrap();
+    let design = Design {
+        position: 0.413_475,
+        device: DeviceDesign::Tmd {
+            mass_ratio: 0.020_291,
+            freq_ratio: 1.552_942,
+            damping_ratio: vec![0.421_492],
+        },
+    };
+    let study = cabledamp::export::spec::amplitude_study(&case, &design, true).unwrap();
+    let mut solved = 0;
+    for c in &study.curves {
+        let orbits: Vec<_> = c
+            .points
+            .iter()
+            .filter(|p| p.method == Method::HarmonicBalance)
+            .map(|p| (p.amplitude_m, p.stroke_m / p.amplitude_m, p.zeta))
+            .collect();
+        solved += orbits.len();
+        for w in orbits.windows(2) {
+            assert!(
+                w[0].1 <= 3.0 * w[1].1,
+                "mode {} at {} A: stroke/amplitude {:.3} at {:.4} m (ζ {:?}) against {:.3} above",
+                c.mode,
+                c.current_a,
+                w[0].1,
+                w[0].0,
+                w[0].2,
+                w[1].1
+            );
+        }
+    }
+    assert!(solved > 400, "{solved} points by harmonic balance");
+}

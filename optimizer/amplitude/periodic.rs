@@ -952,6 +952,19 @@ pub fn zeta_at_energy(orbits: &[(f64, f64)], e: f64) -> Option<f64> {
     Some(za + t * (zb - za))
 }
 
+/// How much larger an orbit's stroke per antinode amplitude may be than that of the orbit
+/// above it on the same curve. Towards the lock-up an element sticks more and its stroke per
+/// amplitude falls to the stuck mode's; an orbit whose stroke grows several-fold is another
+/// mode's (beside a TMD, the mass swinging on its own mode while the cable barely moves:
+/// 12× against 1.1× in `min-mass-robust`'s mode 2 at 0.5 A), not this curve's.
+const SAME_MODE: f64 = 3.0;
+
+/// Whether `lower`, an orbit at a smaller amplitude than `upper`, can be the same mode's:
+/// its stroke per antinode amplitude at most [`SAME_MODE`] times `upper`'s.
+fn same_mode(lower: &Orbit, upper: &Orbit) -> bool {
+    lower.stroke_m / lower.amplitude_m <= SAME_MODE * upper.stroke_m / upper.amplitude_m
+}
+
 /// The orbit at antinode amplitude `a` (m) continued from the orbit `from`: in one step (by
 /// the homotopy where Newton fails), else in three equal steps of ln A, each from the last.
 /// None where both fail.
@@ -974,7 +987,8 @@ fn continued(linear: &Linear, law: &Law, from: &Orbit, a: f64) -> Option<Orbit> 
 /// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
 /// balance from the top down, each orbit continued from the one above it (from the first
 /// harmonic's point where none is), then upwards where an amplitude was left without one and
-/// the one below has it. Returns the points and the lock-up amplitude.
+/// the one below has it; an orbit that is not the same mode's as its neighbour above
+/// ([`same_mode`]) is not taken. Returns the points and the lock-up amplitude.
 pub fn along(
     linear: &Linear,
     law: &Law,
@@ -1008,7 +1022,8 @@ pub fn along(
         orbits[i] = previous
             .as_ref()
             .and_then(|o| continued(linear, law, o, a))
-            .or_else(from_first);
+            .or_else(from_first)
+            .filter(|o| previous.as_ref().is_none_or(|p| same_mode(o, p)));
         previous.clone_from(&orbits[i]);
     }
     for i in 1..out.len() {
@@ -1016,7 +1031,7 @@ pub fn along(
         if orbits[i].is_none() && !locked(a) {
             orbits[i] = orbits[i - 1]
                 .as_ref()
-                .and_then(|o| continued(linear, law, o, a));
+                .and_then(|below| continued(linear, law, below, a).filter(|o| same_mode(below, o)));
         }
     }
     for (sp, orbit) in out.iter_mut().zip(orbits) {
