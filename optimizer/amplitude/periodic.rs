@@ -660,7 +660,7 @@ fn solve(
     let n = p.len();
     let mut e = prob.residual(&p);
     let mut jac: Option<DMatrix<f64>> = warm;
-    let exact = matches!(prob.law, Law::Slider { .. } | Law::Viscous { .. });
+    let exact = prob.law.dashpot_and_friction().is_some();
     for _ in 0..MAX_ITERATIONS {
         if norm(&e) <= TOLERANCE {
             return Some((p, jac));
@@ -674,15 +674,9 @@ fn solve(
         let base = norm(&e);
         let mut t = 1.0;
         let mut accepted = None;
-        // With an exact Jacobian at hand a kept one whose whole step fails is rebuilt at once,
-        // and a fresh one's step halved five times at most (a direction that does not lower
-        // the residual at 1/32 of its length does not converge); differences are costly, so
-        // their step is halved down to 1/2048.
-        let tries = match (exact, fresh) {
-            (false, _) => 12,
-            (true, true) => 12,
-            (true, false) => 1,
-        };
+        // A fresh Jacobian's step is halved down to 1/2048; a kept one whose whole step fails
+        // is rebuilt at once where the exact Jacobian is cheap, else its step is halved too.
+        let tries = if exact && !fresh { 1 } else { 12 };
         for _ in 0..tries {
             let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
             if trial[0] > 0.0 {

@@ -54,26 +54,6 @@ impl Aft {
         r
     }
 
-    /// The half-wave antisymmetric signal with odd harmonics `c` and its θ-derivative, (p,
-    /// p′), at the samples of the first half and θ = π: [`Aft::synthesise`] without p″.
-    pub(super) fn synthesise_rate(&self, c: &[Complex<f64>]) -> (Vec<f64>, Vec<f64>) {
-        let half = self.half;
-        let (mut p, mut dp) = (vec![0.0; half + 1], vec![0.0; half + 1]);
-        for (m, ck) in c.iter().enumerate() {
-            let k = (2 * m + 1) as f64;
-            let (cs, sn) = (
-                &self.cos[m * half..(m + 1) * half],
-                &self.sin[m * half..(m + 1) * half],
-            );
-            for i in 0..half {
-                p[i] += ck.re * cs[i] - ck.im * sn[i];
-                dp[i] -= k * (ck.re * sn[i] + ck.im * cs[i]);
-            }
-        }
-        (p[half], dp[half]) = (-p[0], -dp[0]);
-        (p, dp)
-    }
-
     /// The first `count` odd harmonics of a half-wave antisymmetric signal sampled over the
     /// first half (the rectangle rule, exact for the trigonometric polynomials it resolves).
     pub(super) fn transform(&self, samples: &[f64], count: usize) -> Vec<Complex<f64>> {
@@ -161,7 +141,8 @@ pub(super) fn force_harmonics(
     }
     let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
-    let (r, rate) = aft.synthesise_rate(c);
+    let samples = aft.synthesise(c);
+    let r: Vec<f64> = samples.iter().map(|v| v[0]).collect();
     let (coef, friction) = law
         .dashpot_and_friction()
         .expect("a Bouc–Wen element's harmonics are its cycle's");
@@ -170,7 +151,10 @@ pub(super) fn force_harmonics(
         .enumerate()
         .map(|(m, ck)| *ck * Complex::new(-sigma, (2 * m + 1) as f64 * omega).scale(coef))
         .collect();
-    let mut f: Vec<f64> = rate[..half].iter().map(|v| coef * omega * v).collect();
+    let mut f: Vec<f64> = samples[..half]
+        .iter()
+        .map(|v| coef * omega * v[1])
+        .collect();
     let mut slip = 0.0f64;
     // The slider's z at θ = 0 (0 where it holds no force), the time domain's one state.
     let mut start = match law {
@@ -297,7 +281,7 @@ pub(super) fn slider_partials(c: &[Complex<f64>], rho: f64, delta: f64) -> Slide
     let aft = AFT.get_or_init(|| Aft::new(SAMPLES));
     let half = aft.half;
     let count = c.len();
-    let (r, _) = aft.synthesise_rate(c);
+    let r: Vec<f64> = aft.synthesise(c).iter().map(|v| v[0]).collect();
     let z = periodic_slider(&r, rho, delta);
     let (mut a, mut b) = (Vec::with_capacity(half), Vec::with_capacity(half));
     for i in 0..half {
