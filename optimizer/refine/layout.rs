@@ -15,7 +15,8 @@ use super::motion::Constraints;
 use super::objective::Terms;
 use super::problem::Scale;
 use super::select;
-use super::trust_region::{Outcome, Problem, refine_starts};
+use super::stage::refine_and_choose;
+use super::trust_region::{Outcome, Problem};
 use crate::case::VarName;
 use crate::case::devices::LayoutCase;
 use crate::case::system::{DeviceTemplate, ScenarioCable, system_at};
@@ -436,20 +437,6 @@ impl<'a> LayoutProblem<'a> {
         }
     }
 
-    /// Where an evaluated design stands against the case ([`select::Standing`]): the worst
-    /// stroke or force limit's excess, the worst term and the TMDs' mass.
-    pub fn standing(&self, e: &LayoutEvaluation) -> select::Standing {
-        select::Standing {
-            excess: e
-                .limits
-                .iter()
-                .map(|g| -g)
-                .fold(f64::NEG_INFINITY, f64::max),
-            worst: e.worst(),
-            mass: e.mass,
-        }
-    }
-
     /// The grid values per axis: the case's resolution, or about [`TARGET_POINTS`] in all.
     pub fn resolution(&self) -> usize {
         let d = self.axes.len().max(1) as f64;
@@ -780,6 +767,24 @@ impl Problem for LayoutProblem<'_> {
     fn file(&self) -> &crate::case::CheckedFile {
         self.case
     }
+
+    /// The worst stroke or force limit's excess, the worst term and the TMDs' mass.
+    fn standing(&self, e: &LayoutEvaluation) -> select::Standing {
+        select::Standing {
+            excess: e
+                .limits
+                .iter()
+                .map(|g| -g)
+                .fold(f64::NEG_INFINITY, f64::max),
+            worst: e.worst(),
+            mass: e.mass,
+        }
+    }
+
+    /// Re-evaluated with the stability scan.
+    fn verify(&self, e: &LayoutEvaluation) -> Result<LayoutEvaluation, String> {
+        self.evaluate(&e.u, true)
+    }
 }
 
 /// Runs a several-device case: sweep, refine the best points, verify the best design.
@@ -805,13 +810,17 @@ pub fn run_layout(
         }
         None => sweep(&problem, &Forward(observer))?,
     };
-    let started = Instant::now();
-    observer.stage(
-        "refine",
-        (sweep_result.best.len() * case.solver.max_iterations) as u64,
-    );
+    // The best refined candidate as one device's run chooses it, each re-evaluated with the
+    // stability scan (a candidate that fails it gives way to the next), never worse than
+    // the sweep's best grid point, verified the same way.
+    let (grid_best, grid_error) = match problem.evaluate(&sweep_result.best[0].0, true) {
+        Ok(b) => (Some(b), None),
+        Err(e) => (None, Some(e)),
+    };
     let starts: Vec<Vec<f64>> = sweep_result.best.iter().map(|(u, _)| u.clone()).collect();
-    let candidates: Vec<LayoutCandidate> = refine_starts(&problem, &starts, observer)
+    let stage = refine_and_choose(&problem, &starts, grid_best, observer);
+    let candidates: Vec<LayoutCandidate> = stage
+        .refined
         .into_iter()
         .zip(starts)
         .map(|(refined, start)| LayoutCandidate {
@@ -821,25 +830,13 @@ pub fn run_layout(
             outcome: refined.outcome,
         })
         .collect();
-    let refine_seconds = started.elapsed().as_secs_f64();
-    // The best refined candidate as one device's run chooses it ([`select::choose`]),
-    // re-evaluated with the stability scan (a candidate that fails it gives way to the
-    // next), never worse than the sweep's best grid point, verified the same way.
-    let (grid_best, grid_error) = match problem.evaluate(&sweep_result.best[0].0, true) {
-        Ok(b) => (Some(b), None),
-        Err(e) => (None, Some(e)),
-    };
-    let refined: Vec<Option<&LayoutEvaluation>> =
-        candidates.iter().map(|c| c.evaluation.as_ref()).collect();
-    let evaluation = select::choose(
-        (case.objective.kind, case.limits.is_some()),
-        &refined,
-        grid_best,
-        |e| problem.standing(e),
-        |e| problem.evaluate(&e.u, true),
-    )
-    .map_err(|first| LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default()))?
-    .design;
+    let evaluation = stage
+        .choice
+        .map_err(|first| {
+            LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default())
+        })?
+        .design;
+    let refine_seconds = stage.seconds;
     Ok(LayoutResult {
         sweep: sweep_result,
         candidates,

@@ -2,8 +2,8 @@
 //! gradients ([`evaluate`]), the objective ([`objective`]), stroke and force limits
 //! ([`motion`]), the clarabel-based trust-region
 //! method ([`trust_region`]), the whole `run` pipeline from the sweep to the verified optimum
-//! ([`pipeline`]), how every run chooses among designs ([`select`]), and a finer local-grid
-//! check of an optimum ([`verify`]).
+//! ([`pipeline`]), what every run does after its sweep ([`stage`]), how every run chooses
+//! among designs ([`select`]), and a finer local-grid check of an optimum ([`verify`]).
 
 pub mod evaluate;
 pub mod layout;
@@ -12,6 +12,7 @@ pub mod objective;
 pub mod pipeline;
 pub mod problem;
 pub mod select;
+pub mod stage;
 pub mod trust_region;
 pub mod verify;
 

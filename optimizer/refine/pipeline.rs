@@ -3,10 +3,11 @@
 
 use super::evaluate::{Evaluation, evaluate_labelled};
 use super::motion;
-use super::objective::{requirement_met, terms, value, worst};
+use super::objective::{requirement_met, value};
 use super::problem::{Coordinates, Design, DeviceDesign, Scenario, scenarios};
 use super::select;
-use super::trust_region::{Outcome, RefineObserver, refine_all};
+use super::stage::refine_and_choose;
+use super::trust_region::{OneDevice, Outcome, RefineObserver};
 use crate::case::{Case, VarName, VarSpec};
 pub use crate::model::limits::MAX_SWEEP_EVALUATIONS;
 use crate::model::limits::MAX_SWEEP_POINTS;
@@ -566,15 +567,6 @@ fn design_of(
     }
 }
 
-/// Where an evaluated design stands against its case ([`select::Standing`]).
-fn standing(case: &Case, sc: &[Scenario], e: &Evaluation) -> select::Standing {
-    select::Standing {
-        excess: motion::excess(case, sc, e),
-        worst: worst(&terms(case, e)),
-        mass: e.design.mass_ratio().unwrap_or(f64::NAN),
-    }
-}
-
 /// The evaluations (grid points × scenarios) the sweep stage of these cases will run.
 pub fn sweep_evaluations(cases: &[&Case]) -> u64 {
     cases
@@ -682,13 +674,15 @@ fn finish(
         best: best_sweep,
     };
 
-    let refine_started = Instant::now();
-    observer.stage(
-        "refine",
-        (starts.len() * case.file.solver.max_iterations) as u64,
-    );
     let units: Vec<Vec<f64>> = starts.iter().map(|s| coords.unit(&s.design)).collect();
-    let candidates: Vec<CandidateResult> = refine_all(case, sc, coords, &units, observer)
+    let problem = OneDevice {
+        case,
+        scenarios: sc,
+        coords,
+    };
+    let stage = refine_and_choose(&problem, &units, sweep.best.clone(), observer);
+    let candidates: Vec<CandidateResult> = stage
+        .refined
         .into_iter()
         .zip(&starts)
         .map(|(refined, start)| CandidateResult {
@@ -699,18 +693,7 @@ fn finish(
             outcome: refined.outcome,
         })
         .collect();
-    // The best candidate, never worse than the sweep's best point ([`select::choose`]); the
-    // refinement's evaluations are the verified solver's already.
-    let refined: Vec<Option<&Evaluation>> =
-        candidates.iter().map(|c| c.evaluation.as_ref()).collect();
-    let choice = select::choose(
-        (case.file.objective.kind, case.file.limits.is_some()),
-        &refined,
-        sweep.best.clone(),
-        |e| standing(case, sc, e),
-        |e| Ok(e.clone()),
-    )
-    .map_err(|_| {
+    let choice = stage.choice.map_err(|_| {
         let why = candidates
             .first()
             .map_or("no candidate".to_string(), |c| format!("{:?}", c.outcome));
@@ -718,7 +701,7 @@ fn finish(
     })?;
     let (evaluation, chosen) = (choice.design, choice.candidate);
     let refine_stage = RefineStage {
-        seconds: refine_started.elapsed().as_secs_f64(),
+        seconds: stage.seconds,
         candidates,
         chosen,
     };

@@ -10,6 +10,7 @@ use super::evaluate::{Evaluation, evaluate_followed, evaluate_labelled};
 use super::motion::{self, Constraints};
 use super::objective::{Terms, terms, worst};
 use super::problem::{Coordinates, Scenario};
+use super::select::Standing;
 use crate::case::{Case, VarName};
 use crate::model::ObjectiveKind;
 use clarabel::algebra::CscMatrix;
@@ -179,6 +180,11 @@ pub trait Problem {
     fn finish(&self, e: Self::Eval) -> Self::Eval {
         e
     }
+    /// Where a design stands against the case ([`super::select::better`] ranks by it).
+    fn standing(&self, e: &Self::Eval) -> Standing;
+    /// The design checked as the run reports it (a refused one gives way to the next
+    /// candidate, [`super::select::choose`]).
+    fn verify(&self, e: &Self::Eval) -> Result<Self::Eval, String>;
 }
 
 /// Refines one candidate of any [`Problem`] from unit-cube coordinates `u0`: the one loop.
@@ -436,10 +442,13 @@ pub(super) fn min_mass_step(
 
 /// One device's problem: the case, its tension scenarios and its coordinates; analytic
 /// gradients ([`terms`], [`motion::constraints`]).
-struct OneDevice<'a> {
-    case: &'a Case,
-    scenarios: &'a [Scenario],
-    coords: &'a Coordinates,
+pub struct OneDevice<'a> {
+    /// The case.
+    pub case: &'a Case,
+    /// Its tension scenarios.
+    pub scenarios: &'a [Scenario],
+    /// Its free coordinates.
+    pub coords: &'a Coordinates,
 }
 
 impl Problem for OneDevice<'_> {
@@ -519,6 +528,19 @@ impl Problem for OneDevice<'_> {
     fn finish(&self, e: Evaluation) -> Evaluation {
         evaluate_labelled(self.case, self.scenarios, self.coords, &e.u).unwrap_or(e)
     }
+
+    fn standing(&self, e: &Evaluation) -> Standing {
+        Standing {
+            excess: motion::excess(self.case, self.scenarios, e),
+            worst: worst(&terms(self.case, e)),
+            mass: e.design.mass_ratio().unwrap_or(f64::NAN),
+        }
+    }
+
+    /// The refinement's designs are the verified solver's already ([`Self::finish`]).
+    fn verify(&self, e: &Evaluation) -> Result<Evaluation, String> {
+        Ok(e.clone())
+    }
 }
 
 /// Refines every start of any [`Problem`] in parallel, candidate `i` from the unit-cube
@@ -537,22 +559,6 @@ where
         .enumerate()
         .map(|(i, u0)| refine_candidate(p, u0, i, observer))
         .collect()
-}
-
-/// [`refine_starts`] for a one-device case.
-pub fn refine_all(
-    case: &Case,
-    scenarios: &[Scenario],
-    coords: &Coordinates,
-    starts: &[Vec<f64>],
-    observer: &dyn RefineObserver,
-) -> Vec<Refined> {
-    let problem = OneDevice {
-        case,
-        scenarios,
-        coords,
-    };
-    refine_starts(&problem, starts, observer)
 }
 
 /// Refines one candidate of a one-device case from unit-cube coordinates `u0`.
