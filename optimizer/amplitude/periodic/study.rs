@@ -1,0 +1,180 @@
+//! The nonlinear study along one curve of the amplitude study: every amplitude's orbit,
+//! continued from its neighbour, locked below the exact lock-up amplitude, and how a point
+//! was found ([`Method`]).
+
+use super::{
+    Law, Linear, Orbit, guess_from, lock_up_amplitude, orbit_at_amplitude, orbit_near, stuck,
+};
+
+/// How a point of the nonlinear study was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The damped nonlinear mode by harmonic balance.
+    HarmonicBalance,
+    /// Below the exact lock-up amplitude: the element is stuck and adds nothing (ζ = 0).
+    Locked,
+    /// The harmonic balance found no orbit (commensurate cable modes, whose interaction
+    /// makes the motion quasi-periodic): the first harmonic's figure, labelled as such.
+    FirstHarmonic,
+}
+
+impl Method {
+    /// Its name in spec.json.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Method::HarmonicBalance => "harmonic-balance",
+            Method::Locked => "locked",
+            Method::FirstHarmonic => "first-harmonic",
+        }
+    }
+}
+
+/// One amplitude of the nonlinear study: the first harmonic's point with ζ, the stroke and
+/// the frequency replaced where the nonlinear model gives them.
+#[derive(Clone, Copy, Debug)]
+pub struct StudyPoint {
+    /// The point (ζ the nonlinear mode's; 0 where locked).
+    pub point: crate::amplitude::AmplitudePoint,
+    /// How it was found.
+    pub method: Method,
+    /// The first harmonic's ζ at the same amplitude, the fast estimate.
+    pub first_harmonic_zeta: Option<f64>,
+    /// The orbit's mean mechanical energy, J (harmonic-balance points only).
+    pub energy_j: Option<f64>,
+    /// The largest element force over the orbit's cycle, N (harmonic-balance points only).
+    pub peak_force_n: Option<f64>,
+}
+
+impl StudyPoint {
+    /// The first harmonic's point as it stands (ζ only where its fixed point converged or
+    /// locked).
+    pub fn first_harmonic(p: &crate::amplitude::AmplitudePoint) -> Self {
+        use crate::amplitude::FixedPointStatus;
+        Self {
+            point: *p,
+            method: Method::FirstHarmonic,
+            first_harmonic_zeta: p.zeta.filter(|_| {
+                matches!(
+                    p.status,
+                    FixedPointStatus::Converged | FixedPointStatus::Locked
+                )
+            }),
+            energy_j: None,
+            peak_force_n: None,
+        }
+    }
+}
+
+/// ζ at energy `e` (J) from (energy, ζ) pairs sorted by energy, linear in ln E between the two
+/// that bracket it; None outside them.
+pub fn zeta_at_energy(orbits: &[(f64, f64)], e: f64) -> Option<f64> {
+    let i = orbits.windows(2).position(|w| w[0].0 <= e && e <= w[1].0)?;
+    let ((ea, za), (eb, zb)) = (orbits[i], orbits[i + 1]);
+    let t = (e / ea).ln() / (eb / ea).ln();
+    Some(za + t * (zb - za))
+}
+
+/// How much larger an orbit's stroke per antinode amplitude may be than that of the orbit
+/// above it on the same curve. Towards the lock-up an element sticks more and its stroke per
+/// amplitude falls to the stuck mode's; an orbit whose stroke grows several-fold is another
+/// mode's (beside a TMD, the mass swinging on its own mode while the cable barely moves:
+/// 12× against 1.1× in `min-mass-robust`'s mode 2 at 0.5 A), not this curve's.
+const SAME_MODE: f64 = 3.0;
+
+/// Whether `lower`, an orbit at a smaller amplitude than `upper`, can be the same mode's:
+/// its stroke per antinode amplitude at most [`SAME_MODE`] times `upper`'s.
+fn same_mode(lower: &Orbit, upper: &Orbit) -> bool {
+    lower.stroke_m / lower.amplitude_m <= SAME_MODE * upper.stroke_m / upper.amplitude_m
+}
+
+/// The orbit at antinode amplitude `a` (m) continued from the orbit `from`: in one step (by
+/// the homotopy where Newton fails), else in three equal steps of ln A, each from the last.
+/// None where both fail.
+fn continued(linear: &Linear, law: &Law, from: &Orbit, a: f64) -> Option<Orbit> {
+    [1, 3].into_iter().find_map(|steps| {
+        let ratio = (a / from.amplitude_m).powf(1.0 / steps as f64);
+        (1..=steps).try_fold(from.clone(), |o, k| {
+            let target = if k == steps {
+                a
+            } else {
+                from.amplitude_m * ratio.powi(k)
+            };
+            let stroke = o.stroke_m * target / o.amplitude_m;
+            orbit_near(linear, law, (target, stroke), &o.next, steps == 1)
+        })
+    })
+}
+
+/// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
+/// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
+/// balance from the top down, each orbit continued from the one above it (from the first
+/// harmonic's point where none is), then upwards where an amplitude was left without one and
+/// the one below has it; an orbit that is not the same mode's as its neighbour above
+/// ([`same_mode`]) is not taken. Returns the points and the lock-up amplitude.
+pub fn along(
+    linear: &Linear,
+    law: &Law,
+    first: &[crate::amplitude::AmplitudePoint],
+) -> (Vec<StudyPoint>, Option<f64>) {
+    use crate::amplitude::FixedPointStatus;
+    let stuck_omega = first
+        .iter()
+        .find(|p| p.omega_rad_s.is_finite() && p.omega_rad_s > 0.0)
+        .map(|p| p.omega_rad_s);
+    let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
+    let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
+    let mut out: Vec<StudyPoint> = first.iter().map(StudyPoint::first_harmonic).collect();
+    let locked = |a: f64| lock.is_some_and(|l| a < l);
+    let mut orbits: Vec<Option<Orbit>> = vec![None; out.len()];
+    let mut previous: Option<Orbit> = None;
+    for (i, sp) in out.iter().enumerate().rev() {
+        let a = sp.point.amplitude_m;
+        if locked(a) {
+            previous = None;
+            continue;
+        }
+        let from_first = || {
+            (sp.point.omega_rad_s > 0.0 && sp.point.stroke_m > 0.0)
+                .then(|| {
+                    let g = guess_from(sp.point.omega_rad_s, sp.point.zeta.unwrap_or(0.0));
+                    orbit_at_amplitude(linear, law, a, sp.point.stroke_m, &g)
+                })
+                .flatten()
+        };
+        orbits[i] = previous
+            .as_ref()
+            .and_then(|o| continued(linear, law, o, a))
+            .or_else(from_first)
+            .filter(|o| previous.as_ref().is_none_or(|p| same_mode(o, p)));
+        previous.clone_from(&orbits[i]);
+    }
+    for i in 1..out.len() {
+        let a = out[i].point.amplitude_m;
+        if orbits[i].is_none() && !locked(a) {
+            orbits[i] = orbits[i - 1]
+                .as_ref()
+                .and_then(|below| continued(linear, law, below, a).filter(|o| same_mode(below, o)));
+        }
+    }
+    for (sp, orbit) in out.iter_mut().zip(orbits) {
+        if locked(sp.point.amplitude_m) {
+            sp.method = Method::Locked;
+            sp.point.status = FixedPointStatus::Locked;
+            sp.point.zeta = Some(0.0);
+            sp.point.stroke_m = 0.0;
+            if let Some(s) = stuck_mode {
+                sp.point.omega_rad_s = s.omega_rad_s;
+            }
+        } else if let Some(o) = orbit {
+            sp.method = Method::HarmonicBalance;
+            sp.point.status = FixedPointStatus::Converged;
+            sp.point.zeta = Some(o.zeta);
+            sp.point.stroke_m = o.peak_stroke_m;
+            sp.point.omega_rad_s = o.omega_rad_s;
+            sp.energy_j = Some(o.energy_j);
+            sp.peak_force_n = Some(o.peak_force_n);
+        }
+    }
+    (out, lock)
+}
