@@ -783,3 +783,60 @@ fn a_release_on_the_orbit_starts_the_slider_loaded() {
     );
     assert!(r.energy_balance.abs() < 1e-6, "{}", r.energy_balance);
 }
+
+#[test]
+fn below_the_end_of_the_orbit_from_above_a_decay_slides_faster_than_predicted() {
+    // cases/viscous-2pct.toml's damper as a friction element at 2 A (F_y 43 kN at 0.02 L of
+    // the 93 m cable; lock-up 0.25 m), released from its damped nonlinear mode at 0.6 m. The
+    // orbit followed down from there ends at about twice the lock-up; below it the study
+    // finds only the nearly stuck element's orbits (ζ 0.001–0.006), while the decay goes on
+    // sliding at about the damping above (0.013–0.015). The prediction says where that
+    // happens, and the time domain bears it out on both sides. Measured: above the end the
+    // decay 0.92–0.99 of the prediction per cycle (released at 0.6 m: 0.99–1.00); below it,
+    // down to 1.1 times the lock-up, 1.6–9.2 times.
+    let case = parse(VISCOUS, "<test>").unwrap();
+    let design = Design {
+        position: 0.02,
+        device: DeviceDesign::Viscous { viscous_coef: 2.5 },
+    };
+    let element = MrModel::Bingham {
+        c0: CurrentLaw::Fixed(100.0),
+        yield_force: CurrentLaw::Fixed(42966.0),
+    };
+    let s = setup(
+        Excitation::FreeDecay {
+            mode: 1,
+            amplitude_m: 0.8,
+            from: Release::NonlinearMode,
+        },
+        Some(element.clone()),
+        30.0,
+    );
+    let prep = prepare(&case, &design, &s).unwrap();
+    let r = run(&prep, &s, &passive(0.0)).unwrap();
+    let decay = r.decay.clone().unwrap();
+    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
+    let want = cabledamp::simulate::predicted(&case, &design, &prep, &element, 0.0, 1, &amps);
+    let lock = want.lock_up_m.expect("a friction element locks");
+    let end = want
+        .branch_end_m
+        .expect("the orbit from above ends above the lock-up");
+    let ratios = |keep: &dyn Fn(f64) -> bool| -> Vec<f64> {
+        decay
+            .iter()
+            .zip(&want.zeta)
+            .skip(1)
+            .filter(|(p, _)| keep(p.amplitude_m))
+            .map(|(p, w)| p.zeta / w.expect("a prediction at every sliding amplitude"))
+            .collect()
+    };
+    let above = ratios(&|a| a > 1.05 * end);
+    let below = ratios(&|a| a < 0.95 * end && a > 1.1 * lock);
+    eprintln!(
+        "lock-up {lock:.4} m, end {end:.4} m; decay/prediction above {above:?}, below {below:?}"
+    );
+    assert!(end > 1.3 * lock && end < 2.5 * lock, "{end} against {lock}");
+    assert!(above.len() >= 4 && below.len() >= 4, "{above:?} {below:?}");
+    assert!(above.iter().all(|r| (r - 1.0).abs() < 0.1), "{above:?}");
+    assert!(below.iter().all(|&r| r > 1.5), "{below:?}");
+}

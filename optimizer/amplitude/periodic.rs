@@ -50,7 +50,7 @@ mod study;
 use forces::force_harmonics;
 #[cfg(test)]
 use forces::slide;
-pub use study::{Method, StudyPoint, along, zeta_at_energy};
+pub use study::{Along, Method, StudyPoint, along, zeta_at_energy};
 
 /// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).
 pub const HARMONICS: usize = 8;

@@ -660,6 +660,21 @@ fn amplitude_section(w: &mut String, s: &Spec) {
         w,
         "\nBelow \"locks\" the element sticks and adds no damping (a TMD becomes added mass). Between \"locks\" and \"may lock\" a stuck state is also a solution: a vibration decaying from above keeps sliding, one growing from rest may stay stuck."
     );
+    let ends: Vec<String> = a
+        .per_current
+        .iter()
+        .filter_map(|c| {
+            c.branch_end_m
+                .map(|b| format!("{} A: {} m", c.current_a, sig(b, 3)))
+        })
+        .collect();
+    if !ends.is_empty() {
+        let _ = writeln!(
+            w,
+            "\nThe damped nonlinear mode followed down from the top ends above the lock-up ({}, the highest over modes and scenarios; per curve branch_end_m in spec.json). Below that, down to the lock-up, the study's points are the nearly stuck element's orbits, at a fraction of the damping: a vibration decaying from above does not follow them but keeps sliding at about the damping above (docs/model.md §11.4), so the figures there are low.",
+            ends.join("; ")
+        );
+    }
     let count = |m: Method| {
         a.curves
             .iter()

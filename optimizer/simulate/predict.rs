@@ -119,6 +119,7 @@ pub fn predicted(
             zeta: vec![None; amplitudes.len()],
             first_harmonic: vec![None; amplitudes.len()],
             lock_up_m: None,
+            branch_end_m: None,
         };
     };
     let e = element.at(current_a);
@@ -135,21 +136,23 @@ pub fn predicted(
         _ => None,
     };
     let fallback: Vec<Option<f64>> = first(amplitudes).iter().map(by_first).collect();
-    let (zeta, lock_up_m) = match nonlinear_decay(prep, &e, amplitudes, first) {
-        Some((nonlinear, lock)) => (
-            nonlinear
+    match nonlinear_decay(prep, &e, amplitudes, first) {
+        Some(nonlinear) => Predicted {
+            zeta: nonlinear
+                .zeta
                 .into_iter()
                 .zip(&fallback)
                 .map(|(n, f)| n.or(*f))
                 .collect(),
-            lock,
-        ),
-        None => (fallback.clone(), None),
-    };
-    Predicted {
-        zeta,
-        first_harmonic: fallback,
-        lock_up_m,
+            first_harmonic: fallback,
+            ..nonlinear
+        },
+        None => Predicted {
+            zeta: fallback.clone(),
+            first_harmonic: fallback,
+            lock_up_m: None,
+            branch_end_m: None,
+        },
     }
 }
 
@@ -163,6 +166,11 @@ pub struct Predicted {
     /// A friction element's exact lock-up amplitude in the run's own model, m (the stuck
     /// mode's, docs/model.md §11.4; None where the nonlinear mode does not apply).
     pub lock_up_m: Option<f64>,
+    /// The decay amplitude (m, at the same energy) where the orbit followed down from above
+    /// ends ([`crate::amplitude::periodic::Along::branch_end_m`]): below it, down to the
+    /// lock-up, the prediction is the nearly stuck element's orbit, which the decay does not
+    /// follow. None where the curve has one branch.
+    pub branch_end_m: Option<f64>,
 }
 
 /// The first harmonic's linear family and curve of mode `mode` for the design.
@@ -195,16 +203,17 @@ fn first_harmonic_curve(
 }
 
 /// The nonlinear mode's ζ at the energies of the decay amplitudes `amplitudes` (None per
-/// amplitude where no orbit covers it) and a friction element's exact lock-up amplitude, or
-/// None where it does not apply: the element is
-/// linear, other devices stand beside, or the run is not a free decay.
+/// amplitude where no orbit covers it), a friction element's exact lock-up amplitude and the
+/// decay amplitude at the energy where the orbit followed from above ends
+/// ([`crate::amplitude::periodic::Along::branch_end_m`]), its first harmonic left empty; or None where it does not
+/// apply: the element is linear, other devices stand beside, or the run is not a free decay.
 fn nonlinear_decay(
     prep: &Prepared,
     element: &crate::model::mr::MrElement,
     amplitudes: &[f64],
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
-) -> Option<(Vec<Option<f64>>, Option<f64>)> {
-    use crate::amplitude::periodic::{Method, along, zeta_at_energy};
+) -> Option<Predicted> {
+    use crate::amplitude::periodic::{Along, Method, along, zeta_at_energy};
     let plant = &prep.plant;
     if !plant.passive.is_empty() {
         return None;
@@ -226,7 +235,11 @@ fn nonlinear_decay(
     let grid: Vec<f64> = (0..count)
         .map(|i| 0.6 * lo * (2.5 * hi / (0.6 * lo)).powf(i as f64 / (count - 1) as f64))
         .collect();
-    let (points, lock) = along(&linear, &law, &first(&grid));
+    let Along {
+        points,
+        lock_up_m: lock,
+        branch_end_m,
+    } = along(&linear, &law, &first(&grid));
     let mut orbits: Vec<(f64, f64)> = points
         .iter()
         .filter_map(|p| p.energy_j.zip(p.point.zeta))
@@ -258,5 +271,14 @@ fn nonlinear_decay(
             }
         })
         .collect();
-    Some((zeta, lock))
+    let branch_end = branch_end_m
+        .and_then(|b| points.iter().find(|p| p.point.amplitude_m == b))
+        .and_then(|p| p.energy_j)
+        .map(|e| a0 * (e / e0).sqrt());
+    Some(Predicted {
+        zeta,
+        first_harmonic: Vec::new(),
+        lock_up_m: lock,
+        branch_end_m: branch_end,
+    })
 }

@@ -88,6 +88,40 @@ fn same_mode(lower: &Orbit, upper: &Orbit) -> bool {
     lower.stroke_m / lower.amplitude_m <= SAME_MODE * upper.stroke_m / upper.amplitude_m
 }
 
+/// How far an orbit's ln(stroke per amplitude) or ln ζ may lie from the line (in ln A)
+/// through the two orbits above it on its curve and still count as their branch's: along a
+/// branch they move by a tenth or two per step of the study's grids; where the orbit
+/// followed from above ends, the next one down is the nearly stuck element's, at a half to a
+/// fortieth of the ζ and stroke (every friction curve of the shipped cases, between 1.2 and
+/// 2 times the lock-up).
+const ON_BRANCH: f64 = 0.5;
+
+/// Whether `o` lies on the branch of `upper` and `top` above it ([`ON_BRANCH`]).
+fn on_branch(top: &Orbit, upper: &Orbit, o: &Orbit) -> bool {
+    let t = (o.amplitude_m / upper.amplitude_m).ln() / (upper.amplitude_m / top.amplitude_m).ln();
+    let near = |f: &dyn Fn(&Orbit) -> f64| {
+        let (e, m, x) = (f(top), f(upper), f(o));
+        if !(e > 0.0 && m > 0.0 && x > 0.0) {
+            return true;
+        }
+        let (e, m) = (e.ln(), m.ln());
+        (x.ln() - (m + t * (m - e))).abs() <= ON_BRANCH
+    };
+    near(&|o| o.stroke_m / o.amplitude_m) && near(&|o| o.zeta)
+}
+
+/// The index of the lowest of the orbits followed down from the top of `orbits` (amplitude
+/// increasing) without leaving their branch ([`on_branch`]), where the next orbit below
+/// leaves it; None where none does.
+fn branch_end(orbits: &[Option<Orbit>]) -> Option<usize> {
+    (0..orbits.len().saturating_sub(2)).rev().find_map(|i| {
+        let (Some(o), Some(upper), Some(top)) = (&orbits[i], &orbits[i + 1], &orbits[i + 2]) else {
+            return None;
+        };
+        (!on_branch(top, upper, o)).then_some(i + 1)
+    })
+}
+
 /// The orbit at antinode amplitude `a` (m) continued from the orbit `from`: in one step (by
 /// the homotopy where Newton fails), else in three equal steps of ln A, each from the last.
 /// None where both fail.
@@ -106,17 +140,28 @@ fn continued(linear: &Linear, law: &Law, from: &Orbit, a: f64) -> Option<Orbit> 
     })
 }
 
+/// The nonlinear study along one curve ([`along`]).
+#[derive(Clone, Debug)]
+pub struct Along {
+    /// The points, amplitude increasing.
+    pub points: Vec<StudyPoint>,
+    /// The exact lock-up amplitude, m (None: the element does not lock).
+    pub lock_up_m: Option<f64>,
+    /// The lowest amplitude of the orbit followed down from the top, m, where the orbits
+    /// below it are another branch's ([`branch_end`]): a nearly stuck element's, at a
+    /// fraction of the ζ, down to the lock-up. A decay from above does not follow them: it
+    /// goes on sliding at about the ζ of the branch it came down on (docs/model.md §11.4).
+    /// None where the curve has one branch.
+    pub branch_end_m: Option<f64>,
+}
+
 /// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
 /// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
 /// balance from the top down, each orbit continued from the one above it (from the first
 /// harmonic's point where none is), then upwards where an amplitude was left without one and
 /// the one below has it; an orbit that is not the same mode's as its neighbour above
-/// ([`same_mode`]) is not taken. Returns the points and the lock-up amplitude.
-pub fn along(
-    linear: &Linear,
-    law: &Law,
-    first: &[crate::amplitude::AmplitudePoint],
-) -> (Vec<StudyPoint>, Option<f64>) {
+/// ([`same_mode`]) is not taken.
+pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoint]) -> Along {
     use crate::amplitude::FixedPointStatus;
     let stuck_omega = first
         .iter()
@@ -157,6 +202,7 @@ pub fn along(
                 .and_then(|below| continued(linear, law, below, a).filter(|o| same_mode(below, o)));
         }
     }
+    let branch_end_m = branch_end(&orbits).map(|i| out[i].point.amplitude_m);
     for (sp, orbit) in out.iter_mut().zip(orbits) {
         if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
@@ -176,5 +222,9 @@ pub fn along(
             sp.peak_force_n = Some(o.peak_force_n);
         }
     }
-    (out, lock)
+    Along {
+        points: out,
+        lock_up_m: lock,
+        branch_end_m,
+    }
 }

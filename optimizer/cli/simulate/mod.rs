@@ -90,6 +90,16 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
                 };
                 r.predicted = Some(points(&want.zeta));
                 r.predicted_first_harmonic = Some(points(&want.first_harmonic));
+                if let Some(end) = want
+                    .branch_end_m
+                    .filter(|&b| amps.iter().any(|&a| a < b))
+                {
+                    r.warnings.push(format!(
+                        "the predicted decay below {end:.4} m{} is the nearly stuck element's orbit: the damped nonlinear mode followed down from above ends there, and a decay from above keeps sliding at about the damping above it (docs/model.md §11.4), so the prediction there is low",
+                        want.lock_up_m
+                            .map_or(String::new(), |l| format!(" (down to the lock-up, {l:.4} m)"))
+                    ));
+                }
             }
             progress.tick();
             Ok(r)

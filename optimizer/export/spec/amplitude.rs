@@ -69,6 +69,11 @@ pub struct AmplitudeCurve {
     /// stuck element carries less than its slip force (None: the element does not lock, or
     /// the nonlinear model does not apply).
     pub lock_up_m: Option<f64>,
+    /// Where the orbit followed down from the top ends, m: below it, down to the lock-up,
+    /// the points are the nearly stuck element's orbits, at a fraction of the ζ, which a
+    /// vibration decaying from above does not follow (it keeps sliding at about the ζ above;
+    /// docs/model.md §11.4). None where the curve has one branch.
+    pub branch_end_m: Option<f64>,
     /// The points, amplitude increasing.
     pub points: Vec<AmplitudeDoc>,
 }
@@ -90,6 +95,10 @@ pub struct CurrentSummary {
     /// scenario: between `lock_up_m` and this the element slides or sticks depending on the
     /// history (a vibration decaying from above slides, one growing from rest may stick).
     pub may_lock_below_m: Option<f64>,
+    /// The highest amplitude (m) where, in some target mode and scenario, the orbit followed
+    /// down from the top ends ([`AmplitudeCurve::branch_end_m`]): from there down to the
+    /// lock-up the study's ζ under-states a decay from above (None: nowhere).
+    pub branch_end_m: Option<f64>,
     /// The weakest ζ over target modes and scenarios at the design amplitude.
     pub weakest_zeta_at_design: Option<f64>,
 }
@@ -288,9 +297,17 @@ pub(super) fn amplitude(
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            let (points, lock) = match (&linears[s], sliders[c]) {
+            let periodic::Along {
+                points,
+                lock_up_m: lock,
+                branch_end_m,
+            } = match (&linears[s], sliders[c]) {
                 (Some(lin), Some(law)) => periodic::along(lin, &law, &first),
-                _ => (first_only(&first), None),
+                _ => periodic::Along {
+                    points: first_only(&first),
+                    lock_up_m: None,
+                    branch_end_m: None,
+                },
             };
             let plain: Vec<AmplitudePoint> = points.iter().map(|p| p.point).collect();
             let beyond = fitted.and_then(|f| first_beyond(&plain, f));
@@ -300,6 +317,7 @@ pub(super) fn amplitude(
                 mode: m,
                 current_a: settings.currents_a[c],
                 lock_up_m: lock,
+                branch_end_m,
                 points: points.iter().map(doc).collect(),
             };
             (curve, beyond, lock)
@@ -436,8 +454,8 @@ impl Study<'_> {
     /// One current's summary: where the weakest mode meets the requirement (`weakest`: its ζ
     /// per amplitude, and the requirement), where the element locks up and where it may lock
     /// (the exact lock-up amplitude, the largest over modes and scenarios, where the nonlinear
-    /// model applies; else the first harmonic's, bisected between the grid's amplitudes), and
-    /// the weakest ζ at the design amplitude.
+    /// model applies; else the first harmonic's, bisected between the grid's amplitudes), where
+    /// the orbit followed from above ends, and the weakest ζ at the design amplitude.
     fn summary(
         &self,
         current: f64,
@@ -449,6 +467,12 @@ impl Study<'_> {
         (weakest, required): (&[Option<f64>], Option<f64>),
         design_index: usize,
     ) -> CurrentSummary {
+        let branch_end_m = self
+            .curves_out
+            .iter()
+            .filter(|k| k.current_a == current)
+            .filter_map(|k| k.branch_end_m)
+            .reduce(f64::max);
         if let Some(lock) = exact {
             return CurrentSummary {
                 current_a: current,
@@ -456,6 +480,7 @@ impl Study<'_> {
                 meets_requirement_m: ranges(self.amplitudes, weakest, required),
                 lock_up_m: Some(lock),
                 may_lock_below_m: Some(lock),
+                branch_end_m,
                 weakest_zeta_at_design: weakest[design_index],
             };
         }
@@ -492,6 +517,7 @@ impl Study<'_> {
                 bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
             }),
             may_lock_below_m,
+            branch_end_m,
             weakest_zeta_at_design: weakest[design_index],
         }
     }
