@@ -138,9 +138,9 @@ fn configs() -> Vec<Config> {
 
 fn main() {
     println!(
-        "| configuration | cycles | nonlinear mode, per cycle | over ten | envelope's cycles | first harmonic, per cycle | envelope's cycles | decay stops / lock-up | s |"
+        "| configuration | cycles | nonlinear mode, per cycle | over ten | envelope's cycles | first harmonic, per cycle | envelope's cycles | decay stops / lock-up | orbit from above ends: per cycle above it | s |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for (c, from) in configs().into_iter().flat_map(|c| {
         [
             (c.clone(), Release::LinearMode),
@@ -205,6 +205,17 @@ fn main() {
                 );
             }
         }
+        // Above where the orbit followed from above ends (the study's ζ below it is the nearly
+        // stuck element's orbit's, which a decay from above does not follow).
+        let end = want.branch_end_m.unwrap_or(0.0);
+        let on_branch: Vec<f64> = decay
+            .iter()
+            .zip(&want.zeta)
+            .skip(3)
+            .filter(|(p, _)| p.amplitude_m >= 1.2 * lock && p.amplitude_m > end)
+            .take_while(|(p, _)| stops.is_none_or(|s| p.amplitude_m > s))
+            .filter_map(|(p, w)| w.map(|w| w / p.zeta - 1.0))
+            .collect();
         let mut nonlinear = Vec::new();
         let mut first = Vec::new();
         for (i, p) in decay.iter().enumerate().skip(3) {
@@ -243,12 +254,17 @@ fn main() {
             (None, Some(l)) => format!("slides to the end / {l:.3} m"),
             (_, None) => "no lock-up".into(),
         };
+        let branch = match want.branch_end_m {
+            Some(b) if on_branch.is_empty() => format!("{b:.3} m: no cycle above"),
+            Some(b) => format!("{b:.3} m: {} ({})", span(&on_branch), on_branch.len()),
+            None => "–".into(),
+        };
         let released = match from {
             Release::LinearMode => "linear",
             Release::NonlinearMode => "nonlinear",
         };
         println!(
-            "| {}, from the {released} mode | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+            "| {}, from the {released} mode | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
             c.name,
             nonlinear.len(),
             span(&nonlinear),
@@ -257,6 +273,7 @@ fn main() {
             span(&first),
             cycles(&first),
             stop,
+            branch,
             t0.elapsed().as_secs_f64()
         );
     }

@@ -202,7 +202,10 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
                 .and_then(|below| continued(linear, law, below, a).filter(|o| same_mode(below, o)));
         }
     }
-    let branch_end_m = branch_end(&orbits).map(|i| out[i].point.amplitude_m);
+    // Where the element locks: the second branch is the one born at the lock-up.
+    let branch_end_m = branch_end(&orbits)
+        .filter(|_| lock.is_some())
+        .map(|i| out[i].point.amplitude_m);
     for (sp, orbit) in out.iter_mut().zip(orbits) {
         if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
