@@ -6,7 +6,9 @@ use cabledamp::case::{Case, parse};
 use cabledamp::model::mr::{CurrentLaw, MrModel};
 use cabledamp::refine::{Design, DeviceDesign, nominal_scenario, scenarios};
 use cabledamp::roots::solve_modes;
-use cabledamp::simulate::{Control, DecayPoint, Excitation, Law, Release, Setup, prepare, run};
+use cabledamp::simulate::{
+    Control, DecayPoint, Excitation, Law, Predicted, Release, Setup, prepare, run,
+};
 
 const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n[environment]\nair_density = 1.29\n[device]\nkind = \"tmd\"\n[design]\nposition = 0.3\nmass_ratio = 0.02\nfreq_ratio = [0.8, 1.2]\ndamping_ratio = [0.01, 0.5]\n[objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n[requirement]\nscruton = 10\n";
 
@@ -52,14 +54,26 @@ fn passive(i: f64) -> Law {
 
 /// A passive (0 A) free decay of `design` with `element`, released from mode 1 (`from`) at
 /// `amplitude_m` for `duration_s`, and `simulate::predicted` at its decay's amplitudes: the
-/// run, its decay, the prediction.
+/// run, its decay, the prediction's ζ.
 fn decay_and_prediction(
+    case: &Case,
+    design: &Design,
+    element: &MrModel,
+    release: (f64, Release),
+    duration_s: f64,
+) -> (cabledamp::simulate::Run, Vec<DecayPoint>, Vec<Option<f64>>) {
+    let (r, decay, want) = decay_and_predicted(case, design, element, release, duration_s);
+    (r, decay, want.zeta)
+}
+
+/// [`decay_and_prediction`] with the whole prediction.
+fn decay_and_predicted(
     case: &Case,
     design: &Design,
     element: &MrModel,
     (amplitude_m, from): (f64, Release),
     duration_s: f64,
-) -> (cabledamp::simulate::Run, Vec<DecayPoint>, Vec<Option<f64>>) {
+) -> (cabledamp::simulate::Run, Vec<DecayPoint>, Predicted) {
     let s = setup(
         Excitation::FreeDecay {
             mode: 1,
@@ -73,7 +87,7 @@ fn decay_and_prediction(
     let r = run(&prep, &s, &passive(0.0)).unwrap();
     let decay = r.decay.clone().unwrap();
     let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted(case, design, &prep, element, 0.0, 1, &amps).zeta;
+    let want = cabledamp::simulate::predicted(case, design, &prep, element, 0.0, 1, &amps);
     (r, decay, want)
 }
 
@@ -803,20 +817,13 @@ fn below_the_end_of_the_orbit_from_above_a_decay_slides_faster_than_predicted() 
         c0: CurrentLaw::Fixed(100.0),
         yield_force: CurrentLaw::Fixed(42966.0),
     };
-    let s = setup(
-        Excitation::FreeDecay {
-            mode: 1,
-            amplitude_m: 0.8,
-            from: Release::NonlinearMode,
-        },
-        Some(element.clone()),
+    let (_, decay, want) = decay_and_predicted(
+        &case,
+        &design,
+        &element,
+        (0.8, Release::NonlinearMode),
         30.0,
     );
-    let prep = prepare(&case, &design, &s).unwrap();
-    let r = run(&prep, &s, &passive(0.0)).unwrap();
-    let decay = r.decay.clone().unwrap();
-    let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted(&case, &design, &prep, &element, 0.0, 1, &amps);
     let lock = want.lock_up_m.expect("a friction element locks");
     let end = want
         .branch_end_m
