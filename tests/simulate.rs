@@ -801,7 +801,7 @@ fn a_release_on_the_orbit_starts_the_slider_loaded() {
 #[test]
 fn below_the_end_of_the_orbit_from_above_a_decay_slides_faster_than_predicted() {
     // cases/viscous-2pct.toml's damper as a friction element at 2 A (F_y 43 kN at 0.02 L of
-    // the 93 m cable; lock-up 0.25 m), released from its damped nonlinear mode at 0.6 m. The
+    // the 93 m cable; lock-up 0.25 m), released from its damped nonlinear mode at 0.8 m. The
     // orbit followed down from there ends at about twice the lock-up; below it the study
     // finds only the nearly stuck element's orbits (ζ 0.001–0.006), while the decay goes on
     // sliding at about the damping above (0.013–0.015). The prediction says where that
