@@ -155,6 +155,17 @@ pub struct Along {
     pub branch_end_m: Option<f64>,
 }
 
+impl Along {
+    /// The first harmonic's points as they stand, where the nonlinear model does not apply.
+    pub fn first_harmonic(first: &[crate::amplitude::AmplitudePoint]) -> Self {
+        Self {
+            points: first.iter().map(StudyPoint::first_harmonic).collect(),
+            lock_up_m: None,
+            branch_end_m: None,
+        }
+    }
+}
+
 /// The nonlinear study along one curve: `first` are the first harmonic's points, amplitude
 /// increasing; every amplitude at or above the exact lock-up amplitude is solved by harmonic
 /// balance from the top down, each orbit continued from the one above it (from the first

@@ -219,6 +219,20 @@ fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 }
 
 /// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y).
+/// The study's antinode amplitudes, m: a log grid from 1 mm (or a tenth of the design
+/// amplitude) to [`TOP_DIAMETERS`] cable diameters (or twice the design amplitude), the design
+/// amplitude among them.
+fn study_amplitudes(design_amplitude: f64, diameter: f64) -> Vec<f64> {
+    let lo = 1e-3f64.min(design_amplitude / 10.0);
+    let hi = (TOP_DIAMETERS * diameter).max(2.0 * design_amplitude);
+    let mut amplitudes = log_grid(lo, hi, AMPLITUDES);
+    if !amplitudes.contains(&design_amplitude) {
+        amplitudes.push(design_amplitude);
+        amplitudes.sort_by(f64::total_cmp);
+    }
+    amplitudes
+}
+
 pub(super) fn amplitude(
     ctx: &Context,
     design_amplitude: f64,
@@ -228,14 +242,7 @@ pub(super) fn amplitude(
 ) -> AmplitudeSpec {
     let (settings, source) = element(ctx, sized_yield_n);
     let model = settings.model.expect("the study's element is set");
-    let diameter = ctx.cable.diameter_m;
-    let lo = 1e-3f64.min(design_amplitude / 10.0);
-    let hi = (TOP_DIAMETERS * diameter).max(2.0 * design_amplitude);
-    let mut amplitudes = log_grid(lo, hi, AMPLITUDES);
-    if !amplitudes.contains(&design_amplitude) {
-        amplitudes.push(design_amplitude);
-        amplitudes.sort_by(f64::total_cmp);
-    }
+    let amplitudes = study_amplitudes(design_amplitude, ctx.cable.diameter_m);
     let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m.max(1e-6);
     let families: Vec<PhysicalFamily> = (0..ctx.scens.len()).map(|s| family(ctx, s)).collect();
     let jobs: Vec<(usize, usize)> = (0..families.len())
@@ -297,18 +304,11 @@ pub(super) fn amplitude(
                 .par_iter()
                 .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
                 .collect();
-            let periodic::Along {
-                points,
-                lock_up_m: lock,
-                branch_end_m,
-            } = match (&linears[s], sliders[c]) {
+            let along = match (&linears[s], sliders[c]) {
                 (Some(lin), Some(law)) => periodic::along(lin, &law, &first),
-                _ => periodic::Along {
-                    points: first_only(&first),
-                    lock_up_m: None,
-                    branch_end_m: None,
-                },
+                _ => periodic::Along::first_harmonic(&first),
             };
+            let (points, lock) = (&along.points, along.lock_up_m);
             let plain: Vec<AmplitudePoint> = points.iter().map(|p| p.point).collect();
             let beyond = fitted.and_then(|f| first_beyond(&plain, f));
             let curve = AmplitudeCurve {
@@ -317,7 +317,7 @@ pub(super) fn amplitude(
                 mode: m,
                 current_a: settings.currents_a[c],
                 lock_up_m: lock,
-                branch_end_m,
+                branch_end_m: along.branch_end_m,
                 points: points.iter().map(doc).collect(),
             };
             (curve, beyond, lock)
@@ -542,11 +542,6 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
         first_harmonic_zeta: sp.first_harmonic_zeta,
         peak_force_n: sp.peak_force_n,
     }
-}
-
-/// The first harmonic's points as the study's (a linear element, a bending cable).
-fn first_only(first: &[AmplitudePoint]) -> Vec<StudyPoint> {
-    first.iter().map(StudyPoint::first_harmonic).collect()
 }
 
 /// Galerkin sines of the nonlinear study's modal cable (the device's static shape beside).
