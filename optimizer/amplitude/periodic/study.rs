@@ -111,15 +111,18 @@ fn on_branch(top: &Orbit, upper: &Orbit, o: &Orbit) -> bool {
 }
 
 /// The index of the lowest of the orbits followed down from the top of `orbits` (amplitude
-/// increasing) without leaving their branch ([`on_branch`]), where the next orbit below
-/// leaves it; None where none does.
+/// increasing; None where none was found, skipped) without leaving their branch
+/// ([`on_branch`]), where the next orbit below leaves it; None where none does.
 fn branch_end(orbits: &[Option<Orbit>]) -> Option<usize> {
-    (0..orbits.len().saturating_sub(2)).rev().find_map(|i| {
-        let (Some(o), Some(upper), Some(top)) = (&orbits[i], &orbits[i + 1], &orbits[i + 2]) else {
-            return None;
-        };
-        (!on_branch(top, upper, o)).then_some(i + 1)
-    })
+    let found: Vec<(usize, &Orbit)> = orbits
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| o.as_ref().map(|o| (i, o)))
+        .collect();
+    found
+        .windows(3)
+        .rev()
+        .find_map(|w| (!on_branch(w[2].1, w[1].1, w[0].1)).then_some(w[1].0))
 }
 
 /// The orbit at antinode amplitude `a` (m) continued from the orbit `from`: in one step (by
@@ -240,5 +243,86 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
         points: out,
         lock_up_m: lock,
         branch_end_m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Release, guess_from};
+    use super::*;
+
+    /// An orbit at amplitude `a` with damping `zeta` and stroke `x_per_a`·a.
+    fn orbit(a: f64, zeta: f64, x_per_a: f64) -> Orbit {
+        Orbit {
+            stroke_m: x_per_a * a,
+            omega_rad_s: 7.0,
+            sigma: 7.0 * zeta,
+            zeta,
+            amplitude_m: a,
+            antinode_index: 0,
+            energy_j: a * a,
+            peak_stroke_m: x_per_a * a,
+            peak_force_n: 1.0,
+            slip: 1.0,
+            release: Release {
+                eta: Vec::new(),
+                rate: Vec::new(),
+                mass: None,
+                element: Vec::new(),
+            },
+            next: guess_from(7.0, zeta),
+        }
+    }
+
+    /// A log grid of amplitudes from 0.1 m up by 7 % per step.
+    fn grid(n: usize) -> Vec<f64> {
+        (0..n).map(|i| 0.1 * 1.07f64.powi(i as i32)).collect()
+    }
+
+    #[test]
+    fn a_smooth_curve_has_one_branch() {
+        // Friction far above its lock-up (ζ ∝ 1/A, a constant stroke per amplitude), and a
+        // steep approach to the lock-up (ζ and the stroke halving every step) alike.
+        let far: Vec<Option<Orbit>> = grid(12)
+            .into_iter()
+            .map(|a| Some(orbit(a, 0.002 / a, 0.06)))
+            .collect();
+        assert_eq!(branch_end(&far), None);
+        let steep: Vec<Option<Orbit>> = grid(12)
+            .into_iter()
+            .enumerate()
+            .map(|(i, a)| Some(orbit(a, 0.01 * 2f64.powi(i as i32 - 11), 0.06)))
+            .collect();
+        assert_eq!(branch_end(&steep), None);
+    }
+
+    #[test]
+    fn the_branch_from_above_ends_where_the_next_orbit_drops_off_its_line() {
+        // viscous-2pct at 2 A: ζ 0.0155 and a stroke 0.062 A on the branch from above, then
+        // 0.0049 and 0.017 A on the nearly stuck element's (the study at 0.38 and 0.36 m).
+        let amps = grid(12);
+        let orbits: Vec<Option<Orbit>> = amps
+            .iter()
+            .enumerate()
+            .map(|(i, &a)| {
+                Some(if i < 5 {
+                    orbit(a, 0.0049 * (a / amps[4]).powi(3), 0.017)
+                } else {
+                    orbit(a, 0.0155 * (amps[5] / a), 0.062)
+                })
+            })
+            .collect();
+        assert_eq!(branch_end(&orbits), Some(5));
+        // Only the ζ drops (a third): still off the line.
+        let zeta_only: Vec<Option<Orbit>> = amps
+            .iter()
+            .enumerate()
+            .map(|(i, &a)| Some(orbit(a, if i < 5 { 0.004 } else { 0.012 }, 0.06)))
+            .collect();
+        assert_eq!(branch_end(&zeta_only), Some(5));
+        // An amplitude without an orbit between them: compared across it.
+        let mut gapped = orbits.clone();
+        gapped[5] = None;
+        assert_eq!(branch_end(&gapped), Some(6));
     }
 }
