@@ -10,9 +10,9 @@ use cabledamp::roots::{Label, ModeStatus, Spectrum, solve_modes};
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
-fn zeta1(layout: &System) -> f64 {
-    let sp = solve_modes(layout, 1);
-    assert!(sp.verified, "{layout:?}");
+fn zeta1(system: &System) -> f64 {
+    let sp = solve_modes(system, 1);
+    assert!(sp.verified, "{system:?}");
     sp.cable(1).unwrap().zeta().unwrap()
 }
 
@@ -47,7 +47,7 @@ fn assert_same_spectrum(a: &Spectrum, b: &Spectrum, what: &str) {
 }
 
 #[test]
-fn one_device_layouts_have_the_one_device_spectrum() {
+fn one_device_systems_have_the_one_device_spectrum() {
     let cases = [
         (
             Device::Tmd {
@@ -74,9 +74,9 @@ fn one_device_layouts_have_the_one_device_spectrum() {
     ];
     for lambda2 in [0.0, 1.5, 40.0] {
         for (device, network, r1) in &cases {
-            let system = Closed::new(CableModel::from_lambda2(lambda2), *device, *r1);
-            let layout = System::new(lambda2, 0.0, vec![(*r1, network.clone())]).unwrap();
-            let (a, b) = (solve_modes(&layout, 4), solve_modes(&system, 4));
+            let closed = Closed::new(CableModel::from_lambda2(lambda2), *device, *r1);
+            let system = System::new(lambda2, 0.0, vec![(*r1, network.clone())]).unwrap();
+            let (a, b) = (solve_modes(&system, 4), solve_modes(&closed, 4));
             assert_same_spectrum(&a, &b, &format!("{device:?} at {r1}, λ² = {lambda2}"));
             // The complex damper mode belongs to the device (an over-damped real root to
             // none).
@@ -119,7 +119,7 @@ fn stiffness_laws_against_the_exact_optimum() {
     let r1 = 0.02;
     let kappa = |xi: f64| 2.0 * PI * PI * xi * r1;
     for alpha in [-0.5, 0.0, 1.0, 3.0] {
-        let layout = |xi: f64| {
+        let system = |xi: f64| {
             System::new(
                 0.0,
                 0.0,
@@ -127,7 +127,7 @@ fn stiffness_laws_against_the_exact_optimum() {
             )
             .unwrap()
         };
-        let (xi, z) = maximise(|xi| zeta1(&layout(xi)), 0.5, 200.0);
+        let (xi, z) = maximise(|xi| zeta1(&system(xi)), 0.5, 200.0);
         let law = r1 / (2.0 * (1.0 + alpha));
         assert!(
             z / law > 1.0 && z / law < 1.05,
@@ -140,7 +140,7 @@ fn stiffness_laws_against_the_exact_optimum() {
         );
     }
     for alpha in [1.0, 4.0, 20.0] {
-        let layout = |xi: f64| {
+        let system = |xi: f64| {
             System::new(
                 0.0,
                 0.0,
@@ -148,7 +148,7 @@ fn stiffness_laws_against_the_exact_optimum() {
             )
             .unwrap()
         };
-        let (xi, z) = maximise(|xi| zeta1(&layout(xi)), 0.1, 200.0);
+        let (xi, z) = maximise(|xi| zeta1(&system(xi)), 0.1, 200.0);
         let law = r1 * alpha / (2.0 * (1.0 + alpha));
         assert!(
             z / law > 1.0 && z / law < 1.05,
@@ -173,8 +173,8 @@ fn intrinsic_damping_adds_to_every_mode() {
         assert!((z - c / (2.0 * n as f64)).abs() < 1e-12, "mode {n}: {z}");
     }
     // With a device, the intrinsic part adds nearly linearly (small damping).
-    let layout = |c| System::new(0.0, c, vec![(0.03, Network::viscous(1.0, None, None))]).unwrap();
-    let (with, without) = (zeta1(&layout(c)), zeta1(&layout(0.0)));
+    let system = |c| System::new(0.0, c, vec![(0.03, Network::viscous(1.0, None, None))]).unwrap();
+    let (with, without) = (zeta1(&system(c)), zeta1(&system(0.0)));
     assert!(
         ((with - without) - c / 2.0).abs() < 0.1 * c / 2.0,
         "{with} − {without}"
@@ -184,7 +184,7 @@ fn intrinsic_damping_adds_to_every_mode() {
 #[test]
 fn two_tmds_label_their_own_damper_modes() {
     // TMDs tuned to modes 1 and 2, at mid-span and at the quarter point.
-    let layout = System::new(
+    let system = System::new(
         0.0,
         0.0,
         vec![
@@ -193,7 +193,7 @@ fn two_tmds_label_their_own_damper_modes() {
         ],
     )
     .unwrap();
-    let sp = solve_modes(&layout, 3);
+    let sp = solve_modes(&system, 3);
     assert!(sp.verified);
     let dampers: Vec<_> = sp
         .modes
@@ -477,8 +477,8 @@ fn two_devices_agree_with_an_independent_galerkin_discretisation() {
         ),
     ];
     for (lambda2, c, elements, networks) in cases {
-        let layout = System::new(lambda2, c, networks).unwrap();
-        let sp = solve_modes(&layout, 3);
+        let system = System::new(lambda2, c, networks).unwrap();
+        let sp = solve_modes(&system, 3);
         assert!(sp.verified, "λ² = {lambda2}");
         let reference = galerkin(lambda2, c, &elements, 60);
         // The complex modes (an over-damped real root lives on the short segment between the
@@ -511,7 +511,7 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
     use cabledamp::model::forced::Response;
     // A TMD at 0.45 and a dashpot at the anchorage on a sagging cable, c̄ = 0.01.
     let (lambda2, c) = (1.5, 0.01);
-    let layout = System::new(
+    let system = System::new(
         lambda2,
         c,
         vec![
@@ -533,16 +533,16 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
     // for 1e-6.
     let reference = discretise(lambda2, c, &elements, 240);
     for w in [0.3, 0.8, 0.95, 1.0, 1.1, 1.7, 2.4] {
-        let ours = layout.midspan(w, c);
+        let ours = system.midspan(w, c);
         let theirs = reference.midspan(w);
         assert!(
             (ours - theirs).abs() < 1e-6 * theirs.abs(),
             "ω = {w}: {ours:?} vs {theirs:?}"
         );
     }
-    // One device: the layout's response is the one-device Closed's.
+    // One device: the system's response is the one-device Closed's.
     let one = System::new(0.0, 0.0, vec![(0.5, Network::tmd(0.02, 1.0, 0.1))]).unwrap();
-    let system = Closed::new(
+    let closed = Closed::new(
         CableModel::Taut,
         Device::Tmd {
             mass_ratio: 0.02,
@@ -552,7 +552,7 @@ fn forced_response_with_two_devices_agrees_with_the_galerkin_discretisation() {
         0.5,
     );
     for w in [0.5, 0.9, 1.05, 1.3] {
-        let (a, b) = (one.midspan(w, 0.01), system.midspan(w, 0.01));
+        let (a, b) = (one.midspan(w, 0.01), closed.midspan(w, 0.01));
         assert!((a - b).abs() < 1e-12 * b.abs(), "ω = {w}");
     }
 }

@@ -158,7 +158,7 @@ pub fn parse_cables(text: &str, source: &str, dir: &Path) -> Result<Vec<CableCas
 }
 
 /// [`parse_cables`] with the parser of one cable's standalone case: [`parse`], or the device
-/// lists' [`super::devices::parse_layout_case`].
+/// lists' [`super::devices::parse_list_case`].
 pub fn parse_cables_with<C>(
     text: &str,
     source: &str,

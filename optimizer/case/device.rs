@@ -102,7 +102,7 @@ impl DeviceTemplate {
         self.params.iter().any(|(_, v)| v.is_free())
     }
 
-    /// Whether the device can carry a negative stiffness (and so make the layout unstable).
+    /// Whether the device can carry a negative stiffness (and so make the system unstable).
     pub fn may_be_negative(&self) -> bool {
         let negative = |(_, v): &(VarName, VarSpec)| match *v {
             VarSpec::Fixed(x) => x < 0.0,

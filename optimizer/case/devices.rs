@@ -11,16 +11,16 @@ use super::types::{CaseError, Problem};
 
 /// A checked several-device case: the checked file itself ([`super::CheckedFile`]), its
 /// devices a `[[devices]]` list or the one-device form's one entry.
-pub type LayoutCase = super::CheckedFile;
+pub type ListCase = super::CheckedFile;
 
 /// Parses and checks a several-device case to optimise (at least one free parameter).
 /// `source` names it in messages.
-pub fn parse_layout_case(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
-    require_free(parse_layout_design(text, source)?, source)
+pub fn parse_list_case(text: &str, source: &str) -> Result<ListCase, CaseError> {
+    require_free(parse_list_design(text, source)?, source)
 }
 
 /// `case` if one of its parameters is free: a list to optimise.
-pub fn require_free(case: LayoutCase, source: &str) -> Result<LayoutCase, CaseError> {
+pub fn require_free(case: ListCase, source: &str) -> Result<ListCase, CaseError> {
     if !case.devices.iter().any(DeviceTemplate::has_free) {
         return Err(CaseError {
             file: source.into(),
@@ -38,12 +38,12 @@ pub fn require_free(case: LayoutCase, source: &str) -> Result<LayoutCase, CaseEr
 /// without an `[objective]` reports the weakest of cable modes 1 to
 /// [`FIXED_OBJECTIVE_MODES`](super::validate::FIXED_OBJECTIVE_MODES).
 /// The one-device form (`[device]` + `[design]`) is read as a one-entry list.
-pub fn parse_layout_design(text: &str, source: &str) -> Result<LayoutCase, CaseError> {
+pub fn parse_list_design(text: &str, source: &str) -> Result<ListCase, CaseError> {
     super::read(text, source, true)
 }
 
 /// Reads and checks a several-device case file to optimise.
-pub fn load_layout_case(path: &std::path::Path) -> Result<LayoutCase, CaseError> {
+pub fn load_list_case(path: &std::path::Path) -> Result<ListCase, CaseError> {
     let (text, source) = super::read_case_file(path)?;
-    parse_layout_case(&text, &source)
+    parse_list_case(&text, &source)
 }

@@ -242,7 +242,7 @@ mod tests {
     }
 
     #[test]
-    fn physical_and_nondimensional_fields_give_the_same_layout() {
+    fn physical_and_nondimensional_fields_give_the_same_system() {
         let p = crate::model::CableProperties {
             length_m: 93.0,
             mass_per_m: 114.09,

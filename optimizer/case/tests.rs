@@ -297,8 +297,8 @@ fn the_one_device_form_is_a_one_entry_device_list() {
         .replace("[environment]\n    air_density = 1.29\n", "")
         .replace("modes = [0, 1]", "modes = [1, 2]");
     assert_ne!(list, one, "the replacement took");
-    let a = devices::parse_layout_design(&one, "one.toml").unwrap();
-    let b = devices::parse_layout_design(&list, "list.toml").unwrap();
+    let a = devices::parse_list_design(&one, "one.toml").unwrap();
+    let b = devices::parse_list_design(&list, "list.toml").unwrap();
     assert_eq!(a.devices.len(), 1);
     assert_eq!(a.devices[0].path, "design");
     assert_eq!(b.devices[0].path, "devices[0]");
@@ -342,7 +342,7 @@ fn devices_fixed_at_one_position_are_refused_when_the_case_is_read() {
             "[objective]",
             "[[devices]]\n    kind = \"viscous\"\n    position_m = 46.5\n    viscous_coef = 0.3\n    [objective]",
         );
-    let e = devices::parse_layout_design(&list, "overlap.toml").unwrap_err();
+    let e = devices::parse_list_design(&list, "overlap.toml").unwrap_err();
     assert_eq!(e.problems.len(), 1, "{e}");
     assert_eq!(e.problems[0].path, "devices[1].position", "{e}");
     assert!(
@@ -351,5 +351,5 @@ fn devices_fixed_at_one_position_are_refused_when_the_case_is_read() {
     );
     // Apart by more than the spacing: read.
     let apart = list.replace("position_m = 46.5", "position_m = 46.6");
-    assert!(devices::parse_layout_design(&apart, "apart.toml").is_ok());
+    assert!(devices::parse_list_design(&apart, "apart.toml").is_ok());
 }

@@ -4,7 +4,7 @@
 use super::Given;
 use super::args::FrfArgs;
 use super::error::CliError;
-use super::modes::{describe, describe_layout, load_system, system_from_args};
+use super::modes::{describe, describe_list, load_system, system_from_args};
 use super::output::{Table, write_json};
 use crate::export::figures::forced_response;
 use crate::export::plots::render_svg;
@@ -32,7 +32,7 @@ pub fn run(a: &FrfArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, 
         } else {
             a.cable_damping
         };
-        let description = describe_layout(&sys);
+        let description = describe_list(&sys);
         return respond(a, &sys.system, cable_damping, &description, out);
     }
     if a.config.lambda2.is_infinite() {

@@ -493,8 +493,8 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
             ))
         })
     };
-    if super::spec::is_layout_text(&text) {
-        let entries = super::spec::read_layout_result(&text, &file)?;
+    if super::spec::is_list_text(&text) {
+        let entries = super::spec::read_list_result(&text, &file)?;
         one_cable(entries.len())?;
         let e = &entries[0];
         let case = &e.case;

@@ -338,8 +338,8 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
             ))
         })
     };
-    if super::spec::is_layout_text(text) {
-        let entries = super::spec::read_layout_result(text, file)?;
+    if super::spec::is_list_text(text) {
+        let entries = super::spec::read_list_result(text, file)?;
         one_cable(entries.len())?;
         let e = &entries[0];
         let c = &e.case;
@@ -384,7 +384,7 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
 }
 
 /// The cable and devices of a configuration, in words.
-pub fn describe_layout(sys: &SystemCase) -> String {
+pub fn describe_list(sys: &SystemCase) -> String {
     let l = &sys.system;
     let cable = describe_cable(&l.model());
     let intrinsic = if sys.intrinsic_damping_ratio > 0.0 {
@@ -499,7 +499,7 @@ fn run_system(
         write_json(out, &doc)?;
         return Ok(ExitCode::SUCCESS);
     }
-    writeln!(out, "{}", describe_layout(&sys))?;
+    writeln!(out, "{}", describe_list(&sys))?;
     write_modes_table(out, &spectrum, true)?;
     writeln!(
         out,

@@ -6,9 +6,9 @@ use super::error::CliError;
 use super::output::{Table, clean, command_line, fixed, write_json};
 use super::progress::Progress;
 use crate::case::bridge::parse_cables_with;
-use crate::case::devices::LayoutCase;
+use crate::case::devices::ListCase;
 use crate::case::{BackendPreference, CableCase, Case, Form, parse_form};
-use crate::export::layout::{LayoutResultDoc, layout_design_curves, layout_spec_md};
+use crate::export::list::{ListResultDoc, list_design_curves, list_spec_md};
 use crate::export::sheet::schedule_json;
 use crate::export::spec::list::{ListSpec, list_csv, list_spec};
 use crate::export::{
@@ -16,7 +16,7 @@ use crate::export::{
     result_doc, specification,
 };
 use crate::model::ObjectiveKind;
-use crate::refine::layout::LayoutResult;
+use crate::refine::list::ListResult;
 use crate::refine::{
     CaseResult, DeviceDesign, RefineObserver, RunObserver, nominal_scenario, run_case, run_cases,
     sweep_evaluations,
@@ -302,7 +302,7 @@ pub enum Cables {
     /// `[device]` + `[design]`.
     One(Vec<CableCase>),
     /// `[[devices]]`.
-    Lists(Vec<CableCase<LayoutCase>>),
+    Lists(Vec<CableCase<ListCase>>),
 }
 
 /// Reads the case of a `run` command line ([`Cables`]).
@@ -469,20 +469,20 @@ fn write_bridge_summary(
 pub const NO_GPU_LAYOUT: &str = "the GPU cannot sweep this device list";
 
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
-fn run_layout(
+fn run_list(
     a: &RunArgs,
-    cables: Vec<CableCase<LayoutCase>>,
+    cables: Vec<CableCase<ListCase>>,
     out: &mut dyn Write,
 ) -> Result<ExitCode, CliError> {
-    use crate::export::layout::layout_doc;
-    use crate::refine::layout::{LayoutProblem, pair_jobs};
+    use crate::export::list::list_doc;
+    use crate::refine::list::{ListProblem, pair_jobs};
     let choice = choice_for(a.backend, cables[0].case.backend);
     // The GPU sweeps a device beside a dashpot (pair_jobs); every other list, and every list
     // under `auto` below the work the adapter pays off at, on the CPU.
     let mut gpu: Option<Box<dyn crate::sweep::SweepBackend>> = None;
     let mut on_gpu = Vec::with_capacity(cables.len());
     for c in &cables {
-        let problem = LayoutProblem::new(&c.case);
+        let problem = ListProblem::new(&c.case);
         let which =
             c.id.as_ref()
                 .map_or(String::new(), |id| format!("cable {id}: "));
@@ -524,20 +524,20 @@ fn run_layout(
             Some(b) if use_gpu => Some(b.as_mut() as &mut dyn crate::sweep::SweepBackend),
             _ => None,
         };
-        let result = crate::refine::layout::run_layout(&c.case, backend, &bars).map_err(|e| {
+        let result = crate::refine::list::run_list(&c.case, backend, &bars).map_err(|e| {
             let which =
                 c.id.as_ref()
                     .map_or(String::new(), |id| format!("cable {id}: "));
             CliError::Other(anyhow::anyhow!("{which}{e}"))
         })?;
-        let mut doc = layout_doc(&c.case, &result, &command);
+        let mut doc = list_doc(&c.case, &result, &command);
         doc.cable_id = c.id.clone();
         docs.push(doc);
         results.push(result);
     }
     bars.bar.finish();
     let bridge = cables.len() > 1 || cables[0].id.is_some();
-    let with_case = |doc: &LayoutResultDoc, text: &str| {
+    let with_case = |doc: &ListResultDoc, text: &str| {
         let mut v = serde_json::to_value(doc).expect("a result document serialises");
         v["case_file"] = serde_json::Value::String(text.to_string());
         v
@@ -546,9 +546,9 @@ fn run_layout(
         .iter()
         .all(|r| r.requirement_met && r.limits_met && r.verified);
     let bridge_doc = |embed: bool| {
-        let doc = crate::export::layout::LayoutBridgeDoc {
+        let doc = crate::export::list::ListBridgeDoc {
             format: RESULT_FORMAT,
-            kind: crate::export::layout::LAYOUT_RESULT_KIND,
+            kind: crate::export::list::LIST_RESULT_KIND,
             case: cables[0].case.name.clone(),
             description: cables[0].case.description.clone(),
             command: command.clone(),
@@ -578,12 +578,12 @@ fn run_layout(
             "result.json".to_string(),
             serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
         )];
-        let designs: Vec<(&LayoutCase, &LayoutResult, &[String])> = cables
+        let designs: Vec<(&ListCase, &ListResult, &[String])> = cables
             .iter()
             .zip(&results)
             .map(|(c, r)| (&c.case, r, &[][..]))
             .collect();
-        files.extend(layout_spec_files(&designs, &docs, bridge)?);
+        files.extend(list_spec_files(&designs, &docs, bridge)?);
         staged
             .write(&files, &command)
             .map_err(CliError::output("--out"))?;
@@ -598,9 +598,9 @@ fn run_layout(
         write_json(out, &doc)?;
     } else {
         if bridge {
-            write!(out, "{}", layout_schedule_md(&docs))?;
+            write!(out, "{}", list_schedule_md(&docs))?;
         } else {
-            write_layout_summary(out, &docs[0])?;
+            write_list_summary(out, &docs[0])?;
         }
         match &a.out {
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
@@ -622,9 +622,9 @@ fn run_layout(
 /// ([`list_spec`]), spec.md (a bridge's schedule first) and each free parameter's design
 /// curve, `device-I-PARAM.svg` (a bridge's prefixed with the cable's id). `run` and `spec`
 /// write the same.
-pub(super) fn layout_spec_files(
-    designs: &[(&LayoutCase, &LayoutResult, &[String])],
-    docs: &[LayoutResultDoc],
+pub(super) fn list_spec_files(
+    designs: &[(&ListCase, &ListResult, &[String])],
+    docs: &[ListResultDoc],
     bridge: bool,
 ) -> Result<Vec<(String, Vec<u8>)>, CliError> {
     let specs: Vec<ListSpec> = designs
@@ -643,10 +643,10 @@ pub(super) fn layout_spec_files(
     };
     let mut spec = String::new();
     if bridge {
-        spec.push_str(&layout_schedule_md(docs));
+        spec.push_str(&list_schedule_md(docs));
     }
     for d in docs {
-        spec.push_str(&layout_spec_md(d));
+        spec.push_str(&list_spec_md(d));
         spec.push('\n');
     }
     let mut files = vec![
@@ -658,7 +658,7 @@ pub(super) fn layout_spec_files(
         ("spec.md".to_string(), spec.into_bytes()),
     ];
     for ((case, r, _), doc) in designs.iter().zip(docs) {
-        for (name, figure) in layout_design_curves(case, r) {
+        for (name, figure) in list_design_curves(case, r) {
             let name = match &doc.cable_id {
                 Some(id) => format!("{id}-{name}"),
                 None => name,
@@ -673,7 +673,7 @@ pub(super) fn layout_spec_files(
 
 /// The schedule of a bridge with device lists: one row per cable, its objective, margin and
 /// each device's position and main physical value.
-fn layout_schedule_md(docs: &[LayoutResultDoc]) -> String {
+fn list_schedule_md(docs: &[ListResultDoc]) -> String {
     let mut table = Table::new([
         "cable",
         "objective",
@@ -728,7 +728,7 @@ fn layout_schedule_md(docs: &[LayoutResultDoc]) -> String {
     )
 }
 
-fn write_layout_summary(out: &mut dyn Write, doc: &LayoutResultDoc) -> std::io::Result<()> {
+fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Result<()> {
     writeln!(
         out,
         "case {}{}",
@@ -843,7 +843,7 @@ fn write_layout_summary(out: &mut dyn Write, doc: &LayoutResultDoc) -> std::io::
 /// Runs `run`.
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let cables = match load_cases(a.case.as_deref())? {
-        Cables::Lists(cables) => return run_layout(a, cables, out),
+        Cables::Lists(cables) => return run_list(a, cables, out),
         Cables::One(cables) => cables,
     };
     // The output directory is checked (and its replacement staged) before the optimisation.

@@ -6,17 +6,17 @@
 use super::args::SpecArgs;
 use super::error::CliError;
 use super::output::command_line;
-use crate::case::devices::{LayoutCase, parse_layout_design};
+use crate::case::devices::{ListCase, parse_list_design};
 use crate::case::{Case, Form, parse, parse_form};
-use crate::export::layout::{
-    LayoutRecord, LayoutRefineDoc, LayoutResultDoc, LayoutSweepDoc, layout_doc, recorded_values,
+use crate::export::list::{
+    ListRecord, ListRefineDoc, ListResultDoc, ListSweepDoc, list_doc, recorded_values,
 };
 use crate::export::write::OutputDir;
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SweepSummary, specification,
 };
 use crate::refine::Design;
-use crate::refine::layout::{LayoutProblem, LayoutResult};
+use crate::refine::list::{ListProblem, ListResult};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -48,16 +48,16 @@ impl ResultHead {
     }
 
     /// Whether it is a several-device run's (`"kind": "several-devices"`).
-    pub(super) fn is_layout(&self) -> bool {
+    pub(super) fn is_list(&self) -> bool {
         self.kind.as_ref().and_then(serde_json::Value::as_str)
-            == Some(crate::export::layout::LAYOUT_RESULT_KIND)
+            == Some(crate::export::list::LIST_RESULT_KIND)
     }
 
     /// Refuses a document without a format (a one-device result; a several-device result
     /// before format 2 had none and reads as format 1) or with a newer one.
     fn check_format(&self, file: &str) -> Result<(), CliError> {
         let format = match &self.format {
-            None if self.is_layout() => 1,
+            None if self.is_list() => 1,
             f => f.as_ref().and_then(serde_json::Value::as_u64).ok_or_else(|| {
                 CliError::Input(format!(
                     "{file}: no \"format\": not a result.json of `cabledamp run` (every result says its format)"
@@ -76,7 +76,7 @@ impl ResultHead {
 /// The cables of a result document (one for a single cable), each with a label for messages.
 pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
     let head = ResultHead::of(text, file)?;
-    if head.is_layout() {
+    if head.is_list() {
         return Err(CliError::Input(format!(
             "{file}: a several-device result where one device's is read"
         )));
@@ -98,22 +98,22 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
 
 /// A several-device design read back: its case, the design evaluated with the verified
 /// solver, the stages the run recorded (None for a fixed case file) and the warnings.
-pub(super) struct LayoutEntry {
-    pub(super) case: LayoutCase,
-    pub(super) result: LayoutResult,
+pub(super) struct ListEntry {
+    pub(super) case: ListCase,
+    pub(super) result: ListResult,
     pub(super) id: Option<String>,
-    recorded: Option<(LayoutSweepDoc, LayoutRefineDoc)>,
+    recorded: Option<(ListSweepDoc, ListRefineDoc)>,
     pub(super) warnings: Vec<String>,
 }
 
 /// The cables of a several-device result (one for a single cable), each read back.
-pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEntry>, CliError> {
+pub(super) fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> {
     let head = ResultHead::of(text, file)?;
     head.check_format(file)?;
-    let records: Vec<(LayoutRecord, String)> = if head.cables.is_some() {
+    let records: Vec<(ListRecord, String)> = if head.cables.is_some() {
         #[derive(serde::Deserialize)]
         struct Bridge {
-            cables: Vec<LayoutRecord>,
+            cables: Vec<ListRecord>,
         }
         let bridge: Bridge = typed(text, file)?;
         bridge
@@ -128,12 +128,12 @@ pub(super) fn read_layout_result(text: &str, file: &str) -> Result<Vec<LayoutEnt
     records
         .into_iter()
         .map(|(r, label)| {
-            let case = parse_layout_design(&r.case_file, &format!("{label} (case_file)"))
+            let case = parse_list_design(&r.case_file, &format!("{label} (case_file)"))
                 .map_err(|e| CliError::Input(e.to_string()))?;
             let (values, warnings) = recorded_values(&case, &r.devices)
                 .map_err(|e| CliError::Input(format!("{label}: {e}")))?;
-            let result = layout_design(&case, values, &label)?;
-            Ok(LayoutEntry {
+            let result = list_design(&case, values, &label)?;
+            Ok(ListEntry {
                 case,
                 result,
                 id: r.cable_id,
@@ -151,7 +151,7 @@ pub(super) enum Fixed {
     /// `[device]` + `[design]`.
     One(Case, Design),
     /// `[[devices]]`.
-    List(LayoutEntry),
+    List(ListEntry),
 }
 
 /// Reads a fixed case file ([`Fixed`]); a free parameter is refused by name.
@@ -178,8 +178,8 @@ pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliE
                 }
             }
             let values = case.devices.iter().map(|t| t.nominal()).collect();
-            let result = layout_design(&case, values, file)?;
-            Ok(Fixed::List(LayoutEntry {
+            let result = list_design(&case, values, file)?;
+            Ok(Fixed::List(ListEntry {
                 case,
                 result,
                 id: None,
@@ -191,26 +191,26 @@ pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliE
 }
 
 /// The design of `values` on `case`, evaluated with the verified solver.
-fn layout_design(
-    case: &LayoutCase,
+fn list_design(
+    case: &ListCase,
     values: Vec<Vec<f64>>,
     label: &str,
-) -> Result<LayoutResult, CliError> {
-    let evaluation = LayoutProblem::new(case)
+) -> Result<ListResult, CliError> {
+    let evaluation = ListProblem::new(case)
         .evaluate_values(values, true)
         .map_err(|e| CliError::Input(format!("{label}: the design cannot be evaluated: {e}")))?;
-    Ok(LayoutResult::of_design(case, evaluation))
+    Ok(ListResult::of_design(case, evaluation))
 }
 
 /// Whether a result file (JSON) is a several-device run's.
-pub(super) fn is_layout_text(text: &str) -> bool {
-    serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_layout())
+pub(super) fn is_list_text(text: &str) -> bool {
+    serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_list())
 }
 
 /// `spec` of a several-device design: spec.json, spec.csv, spec.md and each free
 /// parameter's design curve, as `run --out` writes them.
-fn layout_spec(
-    entries: Vec<LayoutEntry>,
+fn list_spec(
+    entries: Vec<ListEntry>,
     a: &SpecArgs,
     staged: OutputDir,
     out: &mut dyn Write,
@@ -224,10 +224,10 @@ fn layout_spec(
             eprintln!("cabledamp: warning: {cable}{w}");
         }
     }
-    let docs: Vec<LayoutResultDoc> = entries
+    let docs: Vec<ListResultDoc> = entries
         .iter()
         .map(|e| {
-            let mut doc = layout_doc(&e.case, &e.result, &command);
+            let mut doc = list_doc(&e.case, &e.result, &command);
             doc.cable_id = e.id.clone();
             if let Some((sweep, refine)) = &e.recorded {
                 doc.sweep = sweep.clone();
@@ -240,11 +240,11 @@ fn layout_spec(
     let met = entries
         .iter()
         .all(|e| e.result.requirement_met && e.result.limits_met && e.result.verified);
-    let designs: Vec<(&LayoutCase, &LayoutResult, &[String])> = entries
+    let designs: Vec<(&ListCase, &ListResult, &[String])> = entries
         .iter()
         .map(|e| (&e.case, &e.result, &e.warnings[..]))
         .collect();
-    let files = super::run::layout_spec_files(&designs, &docs, bridge)?;
+    let files = super::run::list_spec_files(&designs, &docs, bridge)?;
     staged
         .write(&files, &command)
         .map_err(CliError::output("--out"))?;
@@ -322,7 +322,7 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
     let parsed = if is_case_file(&a.result, &text) {
         let (case, design) = match fixed(&text, &file, "spec")? {
-            Fixed::List(entry) => return layout_spec(vec![entry], a, staged, out),
+            Fixed::List(entry) => return list_spec(vec![entry], a, staged, out),
             Fixed::One(case, design) => (case, design),
         };
         vec![Entry {
@@ -332,8 +332,8 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             sweep: None,
             warnings: Vec::new(),
         }]
-    } else if is_layout_text(&text) {
-        return layout_spec(read_layout_result(&text, &file)?, a, staged, out);
+    } else if is_list_text(&text) {
+        return list_spec(read_list_result(&text, &file)?, a, staged, out);
     } else {
         read_result(&text, &file)?
             .iter()

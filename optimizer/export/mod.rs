@@ -3,7 +3,7 @@
 
 pub mod charts;
 pub mod figures;
-pub mod layout;
+pub mod list;
 pub mod plots;
 pub mod reproduce;
 pub mod result;

@@ -134,7 +134,7 @@ fn free_field(system: &Closed<f64>, s: C) -> FreeField {
 enum FreeField {
     String(StringField, f64),
     Beam(BeamField),
-    System(LayoutField),
+    System(SystemField),
 }
 
 /// The free field of a cable with p devices at a root S, shot from the end ξ = 0:
@@ -146,19 +146,19 @@ enum FreeField {
 /// sinh κ, which vanishes at the bare cable's roots κ = inπ: a mode with a device at its node
 /// (a TMD at mid-span in mode 2) is such a root, and that form read phantom device motion
 /// there. Shot from the end, the node mode is a ≠ 0 with v_j = 0.
-struct LayoutField {
+struct SystemField {
     k: C,
     /// v′(0).
     a: C,
     q: C,
-    /// Z_j·v_j, by device in layout order.
+    /// Z_j·v_j, by device in device order.
     zv: Vec<C>,
     /// v_j.
     v: Vec<C>,
     r: Vec<f64>,
 }
 
-impl LayoutField {
+impl SystemField {
     fn at(&self, xi: f64) -> C {
         let k = self.k;
         let mut out = self.a * sinh(k * xi) / k + self.q * (C::one() - cosh(k * xi)) / (k * k);
@@ -171,21 +171,21 @@ impl LayoutField {
     }
 }
 
-/// The (p + 2)-square matrix of the shooting form of [`LayoutField`] at S, over the
+/// The (p + 2)-square matrix of the shooting form of [`SystemField`] at S, over the
 /// unknowns (a, v_1 … v_p, q): row j defines v_j = v(r_j); row p + 1 is v(1) = 0 and row
 /// p + 2 the sag's q + λ²∫v = 0 (∫W = 1 − sinh κ/κ, ∫ of a device's term
 /// (cosh(κ(1 − r)) − 1)/κ²). Singular at a root. Also κ and the device terms Z_j.
 fn shooting_matrix(
-    layout: &System,
+    system: &System,
     s: C,
 ) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
     type Z = nalgebra::Complex<f64>;
     let z_of = |c: C| Z::new(c.re, c.im);
-    let k = kappa(s, layout.intrinsic);
+    let k = kappa(s, system.intrinsic);
     let k2 = k * k;
-    let lambda2 = layout.lambda2;
-    let p = layout.devices.len();
-    let (r, z): (Vec<f64>, Vec<C>) = device_terms(layout, s).into_iter().unzip();
+    let lambda2 = system.lambda2;
+    let p = system.devices.len();
+    let (r, z): (Vec<f64>, Vec<C>) = device_terms(system, s).into_iter().unzip();
     let n = p + 2;
     let mut m = nalgebra::DMatrix::<Z>::zeros(n, n);
     // Rows 0..p: v_j − v(r_j) = 0; columns: 0 = a, 1 + i = v_i, p + 1 = q.
@@ -211,18 +211,18 @@ fn shooting_matrix(
     (m, k, z)
 }
 
-/// The (p + 1)×(p + 1) matrix of the layout's Green's-function system at S with cable
+/// The (p + 1)×(p + 1) matrix of the system's Green's-function system at S with cable
 /// damping c̄ = `cable_damping`, with κ and the device terms Z_j.
-fn layout_matrix(
-    layout: &System,
+fn system_field_matrix(
+    system: &System,
     s: C,
     cable_damping: f64,
 ) -> (nalgebra::DMatrix<nalgebra::Complex<f64>>, C, Vec<C>) {
     let k = kappa(s, cable_damping);
     let k2 = k * k;
-    let lambda2 = layout.lambda2;
-    let p = layout.devices.len();
-    let (r, z): (Vec<f64>, Vec<C>) = device_terms(layout, s).into_iter().unzip();
+    let lambda2 = system.lambda2;
+    let p = system.devices.len();
+    let (r, z): (Vec<f64>, Vec<C>) = device_terms(system, s).into_iter().unzip();
     let int_u = C::one() - (sinh(k * 0.5) / cosh(k * 0.5)).scale(2.0) / k;
     type Z = nalgebra::Complex<f64>;
     let z_of = |c: C| Z::new(c.re, c.im);
@@ -240,9 +240,9 @@ fn layout_matrix(
     (a, k, z)
 }
 
-fn layout_field(layout: &System, s: C) -> LayoutField {
-    let (m, k, z) = shooting_matrix(layout, s);
-    let p = layout.devices.len();
+fn system_field(system: &System, s: C) -> SystemField {
+    let (m, k, z) = shooting_matrix(system, s);
+    let p = system.devices.len();
     // The right singular vector of the smallest singular value (the matrix is singular at a
     // root).
     let svd = m.svd(false, true);
@@ -257,13 +257,13 @@ fn layout_field(layout: &System, s: C) -> LayoutField {
         })
         .collect();
     let v = null[1..=p].to_vec();
-    LayoutField {
+    SystemField {
         k,
         a: null[0],
         q: null[p + 1],
         zv: (0..p).map(|j| z[j] * v[j]).collect(),
         v,
-        r: layout.devices.iter().map(|d| d.position).collect(),
+        r: system.devices.iter().map(|d| d.position).collect(),
     }
 }
 
@@ -284,13 +284,13 @@ pub struct DeviceMotion {
     pub antinode: f64,
 }
 
-/// Each device's motion in the mode at root S of `layout`, by index as given.
-pub fn device_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
-    // The field, and (v_j, Z_j·v_j) at each device in layout order.
-    let (free, at_devices): (FreeField, Vec<(C, C)>) = match layout.bending {
+/// Each device's motion in the mode at root S of `system`, by index as given.
+pub fn device_motions(system: &System, s: C) -> Vec<DeviceMotion> {
+    // The field, and (v_j, Z_j·v_j) at each device in device order.
+    let (free, at_devices): (FreeField, Vec<(C, C)>) = match system.bending {
         Some((xi, ends)) => {
-            let terms = device_terms(layout, s);
-            let field = BeamField::free_with(s, layout.intrinsic, &terms, xi, ends);
+            let terms = device_terms(system, s);
+            let field = BeamField::free_with(s, system.intrinsic, &terms, xi, ends);
             let at = terms
                 .iter()
                 .map(|&(r, z)| {
@@ -301,7 +301,7 @@ pub fn device_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
             (FreeField::Beam(field), at)
         }
         None => {
-            let field = layout_field(layout, s);
+            let field = system_field(system, s);
             let at = field
                 .v
                 .iter()
@@ -319,7 +319,7 @@ pub fn device_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
         .map(|(v, _)| v.abs())
         .fold(anchor.abs(), f64::max)
         .max(1e-300);
-    let mut out: Vec<DeviceMotion> = layout
+    let mut out: Vec<DeviceMotion> = system
         .devices
         .iter()
         .zip(&at_devices)
@@ -342,9 +342,9 @@ pub fn device_motions(layout: &System, s: C) -> Vec<DeviceMotion> {
     out
 }
 
-/// The devices' terms (position, Z·L/T = πS·N/D) at S, in layout order.
-fn device_terms(layout: &System, s: C) -> Vec<(f64, C)> {
-    layout
+/// The devices' terms (position, Z·L/T = πS·N/D) at S, in device order.
+fn device_terms(system: &System, s: C) -> Vec<(f64, C)> {
+    system
         .devices
         .iter()
         .map(|d| (d.position, s.scale(std::f64::consts::PI) * d.ratio.x(s)))
@@ -588,7 +588,7 @@ impl Response for System {
     /// displacements v_j at the devices and the sag's load q,
     /// v(ξ) = (q/κ²)·U(ξ) − Σ_j Z_j·v_j·G(ξ, r_j), q = 1 − λ²∫v (∫G(ξ, r)dξ = U(r)/κ²),
     /// Z_j = πS·N_j/D_j; a (p + 1)×(p + 1) complex system. `cable_damping` is the c̄ used
-    /// (the layout's own intrinsic damping is what a caller passes by default).
+    /// (the system's own intrinsic damping is what a caller passes by default).
     fn midspan(&self, freq: f64, cable_damping: f64) -> C {
         let s = C::new(0.0, freq.max(1e-9));
         if let Some((xi, ends)) = self.bending {
@@ -597,7 +597,7 @@ impl Response for System {
             return BeamField::forced_with(kappa2, &device_terms(self, s), xi, ends)
                 .map_or(C::new(f64::INFINITY, 0.0), |f| f.at(0.5));
         }
-        let (a, k, z) = layout_matrix(self, s, cable_damping);
+        let (a, k, z) = system_field_matrix(self, s, cable_damping);
         let k2 = k * k;
         let p = self.devices.len();
         let r: Vec<f64> = self.devices.iter().map(|d| d.position).collect();

@@ -332,7 +332,7 @@ fn assemble(system: &Closed<f64>, sines: usize) -> Assembled {
         Device::Viscous { coef } => (0.0, 2.0 * pi2 * coef),
         Device::SpringDashpot { stiffness, coef } => (stiffness, 2.0 * pi2 * coef),
         // Its spring and dashpot in series need a massless internal coordinate; the
-        // independent checks of this device are the layout's transfer-matrix function.
+        // independent checks of this device are the system's transfer-matrix function.
         Device::SupportedViscous { .. } => {
             panic!("the Galerkin model has no dashpot on a series support")
         }

@@ -678,9 +678,9 @@ mod tests {
         assert!(!pair.carries_mass() && !one.carries_mass());
         assert!(!Network::viscous(0.5, None, Some(20.0)).carries_mass());
         let spectrum = |n: &Network| {
-            let layout =
+            let system =
                 crate::model::system::System::new(0.0, 0.0, vec![(0.3, n.clone())]).unwrap();
-            crate::roots::solve_modes(&layout, 3)
+            crate::roots::solve_modes(&system, 3)
         };
         let roots = |sp: &crate::roots::Spectrum| -> Vec<Complex<f64>> {
             (1..=3).map(|k| sp.cable(k).unwrap().s.unwrap()).collect()

@@ -6,7 +6,7 @@
 //! among designs ([`select`]), and a finer local-grid check of an optimum ([`verify`]).
 
 pub mod evaluate;
-pub mod layout;
+pub mod list;
 pub mod motion;
 pub mod objective;
 pub mod pipeline;

@@ -229,14 +229,14 @@ struct GridValues {
 }
 
 /// What a case needs before its sweep.
-struct Prepared<'a> {
+struct SweepPlan<'a> {
     case: &'a Case,
     sc: Vec<Scenario>,
     coords: Coordinates,
     res: usize,
 }
 
-impl<'a> Prepared<'a> {
+impl<'a> SweepPlan<'a> {
     fn new(case: &'a Case) -> Self {
         let sc = scenarios(case);
         let coords = Coordinates::new(case, sc.len());
@@ -256,9 +256,9 @@ impl<'a> Prepared<'a> {
 
 /// Whether the cases can share one sweep per scenario: the same grids apart from λ², the same
 /// modes, objective modes and tension scenarios.
-fn shareable(prepared: &[Prepared]) -> bool {
-    let first = &prepared[0];
-    prepared.iter().all(|p| {
+fn shareable(plans: &[SweepPlan]) -> bool {
+    let first = &plans[0];
+    plans.iter().all(|p| {
         p.case.device == first.case.device
             && p.case.file.modes == first.case.file.modes
             && p.case.file.objective.modes == first.case.file.objective.modes
@@ -274,13 +274,13 @@ fn shareable(prepared: &[Prepared]) -> bool {
 /// cases' λ² on the slowest axis (one dispatch sequence on the GPU for a whole bridge); split
 /// back into each case's values.
 fn sweep_shared(
-    prepared: &[Prepared],
+    plans: &[SweepPlan],
     backend: &mut dyn SweepBackend,
     observer: &dyn RunObserver,
 ) -> Result<Vec<GridValues>, RunError> {
-    let cases = prepared.len() as u64;
-    let points = prepared[0].grid(0).points();
-    for p in prepared {
+    let cases = plans.len() as u64;
+    let points = plans[0].grid(0).points();
+    for p in plans {
         let evaluations = points.saturating_mul(p.sc.len() as u64);
         if evaluations > MAX_SWEEP_EVALUATIONS {
             return Err(RunError::GridTooLarge(evaluations));
@@ -289,16 +289,16 @@ fn sweep_shared(
     let shared_points = cases.saturating_mul(points);
     if shared_points > MAX_SWEEP_POINTS {
         return Err(RunError::SharedSweepTooLarge {
-            cables: prepared.len(),
+            cables: plans.len(),
             points: shared_points,
         });
     }
-    let scenarios = prepared[0].sc.len();
+    let scenarios = plans[0].sc.len();
     observer.stage("sweep", cases * points * scenarios as u64);
-    let listed = prepared[0].case.file.objective.modes.clone();
-    let mut terms: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
-    let mut excess: Vec<Vec<Vec<f32>>> = vec![Vec::with_capacity(scenarios); prepared.len()];
-    let mut failed = vec![0u64; prepared.len()];
+    let listed = plans[0].case.file.objective.modes.clone();
+    let mut terms: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(scenarios); plans.len()];
+    let mut excess: Vec<Vec<Vec<f32>>> = vec![Vec::with_capacity(scenarios); plans.len()];
+    let mut failed = vec![0u64; plans.len()];
     let mut info = None;
     struct Offset<'a> {
         base: u64,
@@ -310,10 +310,10 @@ fn sweep_shared(
         }
     }
     for s in 0..scenarios {
-        let lambda2: Vec<f64> = prepared.iter().map(|p| p.sc[s].lambda2).collect();
-        let bending = prepared.iter().map(|p| p.sc[s].bending).collect();
-        let intrinsic = prepared.iter().map(|p| p.sc[s].intrinsic).collect();
-        let grid = prepared[0]
+        let lambda2: Vec<f64> = plans.iter().map(|p| p.sc[s].lambda2).collect();
+        let bending = plans.iter().map(|p| p.sc[s].bending).collect();
+        let intrinsic = plans.iter().map(|p| p.sc[s].intrinsic).collect();
+        let grid = plans[0]
             .grid(s)
             .with_slot_values(crate::sweep::grid::SLOT_LAMBDA2, lambda2)
             .with_bending(bending)
@@ -322,12 +322,12 @@ fn sweep_shared(
             grid,
             Sampling::Grid,
             cases * points,
-            prepared[0].case.file.modes,
+            plans[0].case.file.modes,
             Objective::max_min(listed.clone()),
             1,
         );
-        let mut values = vec![vec![f64::NAN; points as usize]; prepared.len()];
-        let mut over: Vec<Vec<f32>> = prepared
+        let mut values = vec![vec![f64::NAN; points as usize]; plans.len()];
+        let mut over: Vec<Vec<f32>> = plans
             .iter()
             .map(|p| {
                 if p.case.file.limits.is_some() {
@@ -337,7 +337,7 @@ fn sweep_shared(
                 }
             })
             .collect();
-        let grids: Vec<Grid> = prepared.iter().map(|p| p.grid(s)).collect();
+        let grids: Vec<Grid> = plans.iter().map(|p| p.grid(s)).collect();
         let mut sink = |start: u64, rows: &[FieldPoint]| {
             let limited: Vec<(usize, f32)> = rows
                 .par_iter()
@@ -345,7 +345,7 @@ fn sweep_shared(
                 .filter_map(|(i, row)| {
                     let global = start + i as u64;
                     let (c, local) = ((global / points) as usize, global % points);
-                    let p = &prepared[c];
+                    let p = &plans[c];
                     (row.status == 0 && p.case.file.limits.is_some())
                         .then(|| (i, grid_excess(p, &grids[c], s, local, row) as f32))
                 })
@@ -366,7 +366,7 @@ fn sweep_shared(
                 for (k, &m) in listed.iter().enumerate() {
                     z[k] = Some(row.zeta[m] as f32 as f64);
                 }
-                values[c][local] = prepared[c].case.file.objective.term(&z);
+                values[c][local] = plans[c].case.file.objective.term(&z);
             }
             Ok(())
         };
@@ -387,7 +387,7 @@ fn sweep_shared(
         }
     }
     let info = info.expect("at least one scenario");
-    Ok(prepared
+    Ok(plans
         .iter()
         .zip(terms)
         .zip(excess)
@@ -494,7 +494,7 @@ fn rank(case: &Case, values: &GridValues) -> Vec<Ranked> {
 
 /// How far the design at grid point `local` of case `p`'s sweep (`grid`) in scenario `s` exceeds
 /// its worst stroke or force limit, from the point's roots (the screen's antinode search).
-fn grid_excess(p: &Prepared, grid: &Grid, s: usize, local: u64, row: &FieldPoint) -> f64 {
+fn grid_excess(p: &SweepPlan, grid: &Grid, s: usize, local: u64, row: &FieldPoint) -> f64 {
     let case = p.case;
     let limits = case
         .file
@@ -572,7 +572,7 @@ pub fn sweep_evaluations(cases: &[&Case]) -> u64 {
     cases
         .iter()
         .map(|c| {
-            let p = Prepared::new(c);
+            let p = SweepPlan::new(c);
             p.grid(0).points().saturating_mul(p.sc.len() as u64)
         })
         .fold(0u64, u64::saturating_add)
@@ -584,7 +584,7 @@ pub fn run_case(
     backend: &mut dyn SweepBackend,
     observer: &dyn RunObserver,
 ) -> Result<CaseResult, RunError> {
-    let p = [Prepared::new(case)];
+    let p = [SweepPlan::new(case)];
     let started = Instant::now();
     let values = sweep_shared(&p, backend, observer)?;
     let seconds = started.elapsed().as_secs_f64();
@@ -603,18 +603,18 @@ pub fn run_cases(
     backend: &mut dyn SweepBackend,
     observer: &dyn RunObserver,
 ) -> Result<(Vec<CaseResult>, bool), RunError> {
-    let prepared: Vec<Prepared> = cases.iter().map(|c| Prepared::new(c)).collect();
-    if prepared.is_empty() {
+    let plans: Vec<SweepPlan> = cases.iter().map(|c| SweepPlan::new(c)).collect();
+    if plans.is_empty() {
         return Ok((Vec::new(), false));
     }
-    if shareable(&prepared) {
+    if shareable(&plans) {
         let started = Instant::now();
-        let values = sweep_shared(&prepared, backend, observer)?;
+        let values = sweep_shared(&plans, backend, observer)?;
         let seconds = started.elapsed().as_secs_f64();
-        let results = prepared
+        let results = plans
             .iter()
             .zip(values)
-            .map(|(p, v)| finish(p, v, seconds, prepared.len(), observer))
+            .map(|(p, v)| finish(p, v, seconds, plans.len(), observer))
             .collect::<Result<Vec<_>, _>>()?;
         return Ok((results, true));
     }
@@ -627,7 +627,7 @@ pub fn run_cases(
 
 /// Everything after the sweep: rank, pick candidates, refine, verify.
 fn finish(
-    p: &Prepared,
+    p: &SweepPlan,
     values: GridValues,
     sweep_seconds: f64,
     shared_by: usize,

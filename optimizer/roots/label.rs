@@ -63,14 +63,14 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// number up (and out of an objective's list). Such a root, strongly damped
 /// ([`LOCALISED_MIN_ZETA`]) and with the cable's largest displacement at that device
 /// ([`LOCALISED_MIN_PARTICIPATION`]), is the device's too.
-pub fn label_system(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+pub fn label_system(system: &System, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
     let mut claims = Claims::new(roots.len(), real.len());
-    for dev in layout.mass_devices() {
+    for dev in system.mass_devices() {
         claims.claim(dev.index, roots, real, |s| {
-            layout.amplitude_ratio(dev.index, s)
+            system.amplitude_ratio(dev.index, s)
         });
     }
-    let split: Vec<usize> = layout
+    let split: Vec<usize> = system
         .mass_devices()
         .iter()
         .map(|d| d.index)
@@ -81,7 +81,7 @@ pub fn label_system(layout: &System, roots: &[Complex<f64>], real: &[f64]) -> La
             if claims.taken[k] || damping_ratio(root) < LOCALISED_MIN_ZETA {
                 continue;
             }
-            let motions = crate::model::forced::device_motions(layout, root);
+            let motions = crate::model::forced::device_motions(system, root);
             if let Some(m) = motions.iter().find(|m| {
                 split.contains(&m.index) && m.participation >= LOCALISED_MIN_PARTICIPATION
             }) {
@@ -198,9 +198,9 @@ mod tests {
         // standing wave. (Numbered by Im S, the localised root was cable mode 2, then 3.)
         use crate::model::network::Network;
         for eta in [1.0, 2.0] {
-            let layout =
+            let system =
                 System::new(0.0, 0.0, vec![(0.02, Network::inerter(1.0, 1.0, eta))]).unwrap();
-            let spectrum = crate::roots::solve_modes(&layout, 4);
+            let spectrum = crate::roots::solve_modes(&system, 4);
             assert!(spectrum.verified);
             for n in 1..=4 {
                 let s = spectrum.cable(n).unwrap().s.unwrap();
@@ -217,7 +217,7 @@ mod tests {
             assert_eq!(localised.len(), 1, "η {eta}: {:?}", spectrum.modes);
             let s = localised[0].s.unwrap();
             assert!(damping_ratio(s) > 0.2, "{s:?}");
-            let m = crate::model::forced::device_motions(&layout, s)[0];
+            let m = crate::model::forced::device_motions(&system, s)[0];
             assert!(m.participation > 0.999, "{m:?}");
         }
     }

@@ -309,7 +309,7 @@ fn check_stiffness(plant: &Plant, top_current_a: f64, duration_s: f64) -> Result
 }
 
 /// The plant of a design, ready to integrate.
-pub struct Prepared {
+pub struct PreparedPlant {
     /// The plant.
     pub plant: Plant,
     /// ω0 of the cable, rad/s.
@@ -326,7 +326,7 @@ pub struct Prepared {
 }
 
 /// Builds the plant of `design` on `case` at the nominal tension.
-pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, SimError> {
+pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<PreparedPlant, SimError> {
     let cable = *case.file.cable.physical().ok_or(SimError::NotPhysical)?;
     if case.file.bending.is_some() {
         return Err(SimError::Bending);
@@ -410,7 +410,7 @@ pub fn prepare(case: &Case, design: &Design, setup: &Setup) -> Result<Prepared, 
         &setup.excitation,
         setup.beside.release_root,
     )?;
-    Ok(Prepared {
+    Ok(PreparedPlant {
         plant,
         omega0,
         design_coef: built.damping_n_s_per_m,
@@ -634,7 +634,7 @@ pub(crate) fn gaussian(seed: u64, count: usize) -> Vec<f64> {
 }
 
 /// Simulates `law` on the prepared plant.
-pub fn run(prep: &Prepared, setup: &Setup, law: &Law) -> Result<Run, SimError> {
+pub fn run(prep: &PreparedPlant, setup: &Setup, law: &Law) -> Result<Run, SimError> {
     let plant = &prep.plant;
     let states: StateIndex = plant.state_index(law.states());
     let mut y0 = vec![0.0; states.len()];
@@ -708,7 +708,7 @@ pub const CONTROL_COORDINATES: usize = 6;
 /// force weight R = `setup.lqr_weight`, the Kalman filter on the accelerometers with process
 /// noise entering where the load does (at mid-span for a free decay) and sensor noise of 10 %
 /// of the acceleration a unit load there gives.
-pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
+pub fn lqg_for(prep: &PreparedPlant, setup: &Setup) -> Result<lqg::Lqg, SimError> {
     let p = &prep.plant;
     let (full_a, full_b) = p.linear(0.0, 0.0);
     let n = p.cable.len();
@@ -766,7 +766,7 @@ pub fn lqg_for(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
 /// coordinate and the TMD mass) on the cable energy Σ ω_j²η_j² + η̇_j² with force weight R,
 /// acting on the true state (the bound semi-active control is measured against; a
 /// reduced-order gain on an estimate would excite the unmodelled coordinates).
-pub fn active_gain(prep: &Prepared, setup: &Setup) -> Result<lqg::Lqg, SimError> {
+pub fn active_gain(prep: &PreparedPlant, setup: &Setup) -> Result<lqg::Lqg, SimError> {
     let p = &prep.plant;
     let (a, b) = p.linear(0.0, 0.0);
     let n = p.cable.len();

@@ -9,7 +9,7 @@
 use super::defaults;
 use super::plant::PassiveKind;
 use super::{
-    BatchPoint, Beside, Control, Excitation, Prepared, Setup, active_gain, lqg_for, prepare,
+    BatchPoint, Beside, Control, Excitation, PreparedPlant, Setup, active_gain, lqg_for, prepare,
 };
 use crate::case::Case;
 use crate::case::rules::sig;
@@ -401,7 +401,7 @@ pub struct Combination {
     /// The run's set-up.
     pub setup: Setup,
     /// The plant.
-    pub prep: Prepared,
+    pub prep: PreparedPlant,
     /// The clipped-optimal law's LQG, if a law needs it.
     pub lqg: Option<super::Lqg>,
     /// The ideal actuator's gain, if a law needs it.
@@ -772,7 +772,7 @@ pub struct Plan {
     /// One entry per batch combination.
     pub batch: Vec<Combination>,
     /// The first combination's plant (the document's, and the LQG's).
-    pub prep0: Prepared,
+    pub prep0: PreparedPlant,
     /// What the whole comparison's reader should know, beside each run's own warnings.
     pub warnings: Vec<String>,
     /// What the user may want to know while the runs start (not part of the results).

@@ -3,7 +3,7 @@
 //! the element is linear), and the orbit a `--release nonlinear-mode` decay starts on.
 
 use super::plant::{Mount, Plant};
-use super::{Control, Law, Prepared, SimError};
+use super::{Control, Law, PreparedPlant, SimError};
 use crate::case::Case;
 use crate::design::physical;
 use crate::design::{Design, nominal_scenario, scenarios};
@@ -48,7 +48,7 @@ fn orbit_model(
 /// `amplitude_m` starts from (the orbit's at t = 0, the element at `law`'s first current) and
 /// the orbit's period, s: found from the released linear mode's frequency and stroke.
 pub(super) fn nonlinear_release(
-    prep: &Prepared,
+    prep: &PreparedPlant,
     law: &Law,
     mode: usize,
     amplitude_m: f64,
@@ -108,7 +108,7 @@ pub(super) fn nonlinear_release(
 pub fn predicted(
     case: &Case,
     design: &Design,
-    prep: &Prepared,
+    prep: &PreparedPlant,
     element: &MrModel,
     current_a: f64,
     mode: usize,
@@ -177,7 +177,7 @@ pub struct Predicted {
 fn first_harmonic_curve(
     case: &Case,
     design: &Design,
-    prep: &Prepared,
+    prep: &PreparedPlant,
     mode: usize,
 ) -> Option<(
     crate::amplitude::PhysicalFamily,
@@ -208,7 +208,7 @@ fn first_harmonic_curve(
 /// ([`crate::amplitude::periodic::Along::branch_end_m`]), its first harmonic left empty; or None where it does not
 /// apply: the element is linear, other devices stand beside, or the run is not a free decay.
 fn nonlinear_decay(
-    prep: &Prepared,
+    prep: &PreparedPlant,
     element: &crate::model::mr::MrElement,
     amplitudes: &[f64],
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,

@@ -541,7 +541,7 @@ fn tmd_charts(
 
 /// ζ_n of a dashpot ξ_v at r1 (verified solver), with the verdict.
 /// ζ of cable mode `mode` with a dashpot ξ_v at r1, on a support of stiffness k̄_s in series
-/// when `support` is given (a layout of one network device), and whether it is verified.
+/// when `support` is given (a system of one network device), and whether it is verified.
 fn viscous_zeta(
     model: CableModel<f64>,
     position: f64,
@@ -557,7 +557,7 @@ fn viscous_zeta(
         Some(k) => {
             let network = Network::viscous(coef, None, Some(k));
             match System::new(model.lambda2(), 0.0, vec![(position, network)]) {
-                Ok(layout) => solve_modes(&layout, mode),
+                Ok(system) => solve_modes(&system, mode),
                 Err(_) => return (f64::NAN, false),
             }
         }

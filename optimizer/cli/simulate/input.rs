@@ -27,7 +27,7 @@ pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>
 }
 
 fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
-    use crate::cli::spec::{Fixed, entry, fixed, is_case_file, is_layout_text};
+    use crate::cli::spec::{Fixed, entry, fixed, is_case_file, is_list_text};
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
@@ -36,8 +36,8 @@ fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), Cl
             Fixed::One(case, design) => return Ok((case, design, None)),
             Fixed::List(entry) => vec![entry],
         }
-    } else if is_layout_text(&text) {
-        crate::cli::spec::read_layout_result(&text, &file)?
+    } else if is_list_text(&text) {
+        crate::cli::spec::read_list_result(&text, &file)?
     } else {
         let entries = crate::cli::spec::read_result(&text, &file)?;
         let ids: Vec<Option<String>> = entries.iter().map(|e| e.0.cable_id.clone()).collect();
@@ -97,7 +97,7 @@ pub(super) fn one_cable(
 /// damper; that device becomes a one-device case and design ([`element_case`]), every other
 /// device is linear beside it.
 pub(super) fn one_of_list(
-    entry: &crate::cli::spec::LayoutEntry,
+    entry: &crate::cli::spec::ListEntry,
     file: &str,
 ) -> Result<(Case, Design, ListDesign), CliError> {
     let case = &entry.case;
@@ -199,7 +199,7 @@ pub(super) fn one_of_list(
 /// sections, the objective the weakest of the list's cable modes, and the device's values
 /// fixed (a tuned inerter's inertance ratio as a TMD's mass ratio: the same equations).
 fn element_case(
-    entry: &crate::cli::spec::LayoutEntry,
+    entry: &crate::cli::spec::ListEntry,
     element: usize,
     file: &str,
 ) -> Result<Case, CliError> {
@@ -232,7 +232,7 @@ fn element_case(
             .ok_or_else(|| CliError::Input(format!("{source}: {name} has no value")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    // The list's case is the checked file already (LayoutCase): no second reading.
+    // The list's case is the checked file already (ListCase): no second reading.
     let mut one = entry.case.clone().into_one_device(kind, vars);
     let modes = entry.case.objective.modes.clone();
     one.file.objective = Objective {

@@ -8,7 +8,7 @@ use crate::cli::output::{Table, write_json};
 use crate::export::plots::{Figure, Series, Style, render_svg};
 use crate::refine::Design;
 use crate::simulate::plan::Plan;
-use crate::simulate::{DecayPoint, Excitation, Prepared, Run, Setup};
+use crate::simulate::{DecayPoint, Excitation, PreparedPlant, Run, Setup};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -231,7 +231,7 @@ struct BesideDoc {
 pub(super) fn document<'a>(
     case: &Case,
     design: &Design,
-    prep: &Prepared,
+    prep: &PreparedPlant,
     setup: &Setup,
     runs: &'a [Run],
     warnings: &'a [String],

@@ -2,18 +2,18 @@
 //! specification's sections where they apply: the cable, the criterion, every mode of every
 //! scenario with its Scruton number and margin, the limits and the warnings; each device as
 //! its result document lists it (its parameters, physical values, network, loads and MR
-//! element, [`LayoutDeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
+//! element, [`ListDeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
 
 use super::modes::{DamperModes, Solved, every_mode};
 use super::{CableSpec, ModeSpec, RequirementSpec};
 use crate::case::VarName;
-use crate::case::devices::LayoutCase;
-use crate::export::layout::{
-    LayoutDeviceDoc, LayoutLimitsDoc, LayoutObjectiveDoc, LayoutResultDoc, LayoutSweepDoc,
+use crate::case::devices::ListCase;
+use crate::export::list::{
+    ListDeviceDoc, ListLimitsDoc, ListObjectiveDoc, ListResultDoc, ListSweepDoc,
 };
 use crate::export::result::BendingDoc;
 use crate::export::sheet::csv_text;
-use crate::refine::layout::{LayoutProblem, LayoutResult};
+use crate::refine::list::{ListProblem, ListResult};
 use serde::Serialize;
 
 /// The specification of one cable's device list.
@@ -21,7 +21,7 @@ use serde::Serialize;
 pub struct ListSpec {
     /// [`crate::export::RESULT_FORMAT`].
     pub format: u32,
-    /// [`crate::export::layout::LAYOUT_RESULT_KIND`].
+    /// [`crate::export::list::LIST_RESULT_KIND`].
     pub kind: &'static str,
     /// Case name.
     pub case: String,
@@ -35,9 +35,9 @@ pub struct ListSpec {
     /// The criterion, if the case has one.
     pub requirement: Option<RequirementSpec>,
     /// The objective and its value.
-    pub objective: LayoutObjectiveDoc,
+    pub objective: ListObjectiveDoc,
     /// The devices, in file order.
-    pub devices: Vec<LayoutDeviceDoc>,
+    pub devices: Vec<ListDeviceDoc>,
     /// The tension scenarios.
     pub scenarios: Vec<ListScenarioSpec>,
     /// Every damper mode (0, with its device) and cable mode 1..N in every scenario.
@@ -48,11 +48,11 @@ pub struct ListSpec {
     pub margin: Option<f64>,
     /// The stroke and force limits against the design.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub limits: Option<LayoutLimitsDoc>,
+    pub limits: Option<ListLimitsDoc>,
     /// Whether every scenario's modes were verified by the argument principle.
     pub verified: bool,
     /// What the design search evaluated (the run's record; 0 points for a fixed case).
-    pub sweep: LayoutSweepDoc,
+    pub sweep: ListSweepDoc,
     /// What a reviewer should look at.
     pub warnings: Vec<String>,
 }
@@ -82,12 +82,12 @@ pub struct ListScenarioSpec {
 /// The specification of the design `r` of `case` from its result document `doc`, with the
 /// `warnings` about the design itself (a recorded value outside its range).
 pub fn list_spec(
-    case: &LayoutCase,
-    r: &LayoutResult,
-    doc: LayoutResultDoc,
+    case: &ListCase,
+    r: &ListResult,
+    doc: ListResultDoc,
     mut warnings: Vec<String>,
 ) -> ListSpec {
-    let problem = LayoutProblem::new(case);
+    let problem = ListProblem::new(case);
     let physical = case.cable.physical();
     let solved: Vec<Solved> = r
         .evaluation
@@ -208,7 +208,7 @@ pub fn list_csv(specs: &[ListSpec]) -> String {
         let cable = s.cable.as_ref();
         for d in &s.devices {
             let phys = |key: &str| d.device.physical.as_ref().and_then(|p| p.get(key).copied());
-            let largest = |f: fn(&crate::export::layout::LoadDoc) -> Option<f64>| {
+            let largest = |f: fn(&crate::export::list::LoadDoc) -> Option<f64>| {
                 d.loads.iter().filter_map(f).reduce(f64::max)
             };
             let row = [

@@ -3,7 +3,7 @@
 use super::*;
 
 #[test]
-fn one_device_layout_motions_are_the_one_device_mode_shapes() {
+fn one_device_system_motions_are_the_one_device_mode_shapes() {
     use crate::model::network::Network;
     let tmd = Device::Tmd {
         mass_ratio: 0.02,
@@ -46,15 +46,15 @@ fn one_device_layout_motions_are_the_one_device_mode_shapes() {
     {
         let model = CableModel::with_bending(lambda2, bending).unwrap();
         let sys = Closed::new(model, device, position).with_intrinsic(c_bar);
-        let mut layout = System::new(lambda2, c_bar, vec![(position, network)]).unwrap();
+        let mut system = System::new(lambda2, c_bar, vec![(position, network)]).unwrap();
         if let Some((xi, ends)) = bending {
-            layout = layout.with_bending(xi, ends).unwrap();
+            system = system.with_bending(xi, ends).unwrap();
         }
         let spectrum = crate::roots::solve_modes(&sys, 3);
         assert!(spectrum.verified);
         for n in 1..=3 {
             let s = spectrum.cable(n).unwrap().s.unwrap();
-            let m = device_motions(&layout, s)[0];
+            let m = device_motions(&system, s)[0];
             let (part, stroke) = (device_participation(&sys, s), device_stroke(&sys, s));
             assert!(
                 (m.participation - part).abs() < 1e-7,
@@ -69,11 +69,11 @@ fn one_device_layout_motions_are_the_one_device_mode_shapes() {
 
 #[test]
 fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
-    // Random layouts (fixed seed) of 1–3 devices on the string and the sagging cable,
+    // Random systems (fixed seed) of 1–3 devices on the string and the sagging cable,
     // half of them at exact binary fractions of the span (1/2, 1/4, 3/4, 1/8, …). In every
     // cable mode the participation is at most 1. Where every device sits at a node of the
     // bare cable's mode n (n even with sag: its antisymmetric modes, which the sag term
-    // does not touch), the bare root S = n·i is a root of the layout and the devices
+    // does not touch), the bare root S = n·i is a root of the system and the devices
     // stand still in it. Independent checks of the shooting field: one device against
     // the one-device closed form (sag included), several on the string against the
     // hinged tensioned beam of ξ = 10⁵ (the compound-matrix pieces, a different
@@ -137,13 +137,13 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                 _ => unreachable!("drawn above"),
             })
             .collect();
-        let layout = System::new(lambda2, 0.0, networks).unwrap();
-        let spectrum = crate::roots::solve_modes(&layout, 6);
+        let system = System::new(lambda2, 0.0, networks).unwrap();
+        let spectrum = crate::roots::solve_modes(&system, 6);
         for n in 1..=6 {
             let Some(s) = spectrum.cable(n).and_then(|m| m.s) else {
                 continue;
             };
-            for m in device_motions(&layout, s) {
+            for m in device_motions(&system, s) {
                 assert!(
                     m.participation <= 1.0 + 1e-12,
                     "case {case} mode {n}: {m:?}"
@@ -157,9 +157,9 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                 continue;
             }
             let s = C::new(0.0, n as f64);
-            let f = layout.characteristic(s).f.abs();
+            let f = system.characteristic(s).f.abs();
             assert!(f < 1e-9, "case {case}: F({n}i) = {f}");
-            for m in device_motions(&layout, s) {
+            for m in device_motions(&system, s) {
                 assert!(m.participation < 1e-9, "case {case} mode {n}: {m:?}");
                 assert!(
                     m.stroke < 1e-9 && m.force < 1e-9,
@@ -176,7 +176,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
             let (r, device) = devices[0];
             let sys = Closed::new(CableModel::with_bending(lambda2, None).unwrap(), device, r);
             for &s in &roots {
-                let m = device_motions(&layout, s)[0];
+                let m = device_motions(&system, s)[0];
                 let want = device_participation(&sys, s);
                 assert!(
                     (m.participation - want).abs() < 1e-7,
@@ -184,7 +184,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                 );
             }
         } else if lambda2 == 0.0 {
-            let beam = layout.clone().with_bending(1e5, Ends::Hinged).unwrap();
+            let beam = system.clone().with_bending(1e5, Ends::Hinged).unwrap();
             for &s in &roots {
                 // The beam's root beside the string's.
                 let sb = crate::roots::newton(
@@ -194,7 +194,7 @@ fn devices_at_a_node_do_not_move_and_participation_never_exceeds_one() {
                     &crate::roots::NewtonOptions::reference(),
                 );
                 assert!(sb.converged, "case {case}: the beam's root near {s:?}");
-                for (a, b) in device_motions(&layout, s)
+                for (a, b) in device_motions(&system, s)
                     .iter()
                     .zip(device_motions(&beam, sb.s))
                 {
@@ -287,13 +287,13 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
     // ξ = 60 with intrinsic damping c̄ = 0.05 (κ² = π²(S² + c̄S) in both).
     for (xi, c_bar) in [(20.0, 0.0), (60.0, 0.0), (60.0, 0.05)] {
         for set in &sets {
-            let layout = System::new(0.0, c_bar, set.clone())
+            let system = System::new(0.0, c_bar, set.clone())
                 .unwrap()
                 .with_bending(xi, Ends::Hinged)
                 .unwrap();
-            let r: Vec<f64> = layout.devices.iter().map(|d| d.position).collect();
+            let r: Vec<f64> = system.devices.iter().map(|d| d.position).collect();
             let terms = |s: C| -> Vec<C> {
-                layout
+                system
                     .devices
                     .iter()
                     .map(|d| s.scale(pi) * d.ratio.x(s))
@@ -321,16 +321,16 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
                     }
                     mid += ((C::real(load) - force) / *d).scale((k as f64 * pi * 0.5).sin());
                 }
-                let ours = layout.midspan(freq, c_bar);
+                let ours = system.midspan(freq, c_bar);
                 assert!(
                     (ours - mid).abs() < 1e-8 * mid.abs(),
                     "ξ {xi} {} devices ω {freq}: {ours:?} vs {mid:?}",
                     r.len()
                 );
             }
-            // The modes: the Galerkin point matrix is singular at the layout's roots, and
+            // The modes: the Galerkin point matrix is singular at the system's roots, and
             // its null vector is the devices' displacements.
-            let spectrum = crate::roots::solve_modes(&layout, 3);
+            let spectrum = crate::roots::solve_modes(&system, 3);
             assert!(spectrum.verified);
             for mode in 1..=3 {
                 let s = spectrum.cable(mode).unwrap().s.unwrap();
@@ -356,9 +356,9 @@ fn several_devices_on_the_hinged_beam_agree_with_its_sine_galerkin_model() {
                         C::new(v.re, v.im)
                     })
                     .collect();
-                let motions = device_motions(&layout, s);
+                let motions = device_motions(&system, s);
                 // Ratios to the device that moves most (motions are by index as given,
-                // the null vector in layout order: the sets are given in position order).
+                // the null vector in device order: the sets are given in position order).
                 let top = (0..r.len())
                     .max_by(|&a, &b| null[a].abs().total_cmp(&null[b].abs()))
                     .unwrap();

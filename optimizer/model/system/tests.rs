@@ -52,14 +52,14 @@ fn one_device_on_the_string_is_t() {
     // in docs/model.md §2 is πS); with it F' too: (T)' = k·(F + q·F').
     for dev in devices() {
         for r1 in [0.02, 0.27, 0.5] {
-            let layout = System::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();
-            let system = Closed::new(CableModel::Taut, dev, r1);
-            let first = |s: C| s.scale(PI) * layout.characteristic(s).f;
-            let k = (system.characteristic(C::new(-0.1, 0.7)).f / first(C::new(-0.1, 0.7))).re;
+            let system = System::new(0.0, 0.0, vec![(r1, single(dev))]).unwrap();
+            let closed = Closed::new(CableModel::Taut, dev, r1);
+            let first = |s: C| s.scale(PI) * system.characteristic(s).f;
+            let k = (closed.characteristic(C::new(-0.1, 0.7)).f / first(C::new(-0.1, 0.7))).re;
             assert!(k > 0.0);
             for s in points() {
-                let ours = layout.characteristic(s);
-                let theirs = system.characteristic(s);
+                let ours = system.characteristic(s);
+                let theirs = closed.characteristic(s);
                 let q = s.scale(PI);
                 let f = (q * ours.f).scale(k);
                 let df = (ours.f.scale(PI) + q * ours.df).scale(k);
@@ -79,12 +79,12 @@ fn one_device_on_the_string_is_t() {
 fn one_device_on_the_sagging_cable_is_s() {
     for lambda2 in [0.7, 60.0, f64::INFINITY] {
         for dev in devices() {
-            let layout = System::new(lambda2, 0.0, vec![(0.27, single(dev))]).unwrap();
-            let system = Closed::new(CableModel::Sag { lambda2 }, dev, 0.27);
+            let system = System::new(lambda2, 0.0, vec![(0.27, single(dev))]).unwrap();
+            let closed = Closed::new(CableModel::Sag { lambda2 }, dev, 0.27);
             for s in points() {
                 let b = s.scale(PI / 2.0);
-                let ours = layout.characteristic(s).f * (b * b * b * b).scale(4.0);
-                assert_positive_multiple(ours, system.characteristic(s).f, "(S)");
+                let ours = system.characteristic(s).f * (b * b * b * b).scale(4.0);
+                assert_positive_multiple(ours, closed.characteristic(s).f, "(S)");
             }
         }
     }
@@ -109,17 +109,17 @@ fn one_device_on_the_beam_is_the_beam_s_function() {
         for xi in [6.0, 60.0, 700.0] {
             for dev in devices() {
                 for r1 in [0.02, 0.3, 0.75] {
-                    let layout = System::new(0.0, 0.0, vec![(r1, single(dev))])
+                    let system = System::new(0.0, 0.0, vec![(r1, single(dev))])
                         .unwrap()
                         .with_bending(xi, ends)
                         .unwrap();
-                    let system = Closed::new(CableModel::Beam { xi, ends }, dev, r1);
+                    let closed = Closed::new(CableModel::Beam { xi, ends }, dev, r1);
                     let at = C::new(-0.1, 0.7);
-                    let k = system.characteristic(at).f / layout.characteristic(at).f;
+                    let k = closed.characteristic(at).f / system.characteristic(at).f;
                     assert!(k.re > 0.0 && k.im.abs() < 1e-9 * k.re, "{k:?}");
                     for s in beam_points(xi) {
-                        let ours = layout.characteristic(s);
-                        let theirs = system.characteristic(s);
+                        let ours = system.characteristic(s);
+                        let theirs = closed.characteristic(s);
                         let tol = 1e-9 * (theirs.f.abs() + theirs.df.abs());
                         let what = format!("{ends:?} ξ {xi} {dev:?} r {r1} S {s:?}");
                         assert!(
@@ -151,12 +151,12 @@ fn boundary_value_ratio(
     (xi, ends): (f64, Ends),
     s: C,
 ) -> C {
-    let layout = System::new(0.0, c_bar, devices)
+    let system = System::new(0.0, c_bar, devices)
         .unwrap()
         .with_bending(xi, ends)
         .unwrap();
     let mut prod_d = C::one();
-    let terms: Vec<(f64, C)> = layout
+    let terms: Vec<(f64, C)> = system
         .devices
         .iter()
         .map(|d| {
@@ -165,7 +165,7 @@ fn boundary_value_ratio(
             (d.position, s.scale(PI) * z.n / z.d)
         })
         .collect();
-    let f = layout.characteristic(s);
+    let f = system.characteristic(s);
     assert!(f.f.is_finite() && f.df.is_finite(), "F {f:?}");
     crate::model::beam_field::determinant_with(s, c_bar, &terms, xi, ends) * prod_d / f.f
 }
@@ -225,7 +225,7 @@ fn several_devices_on_the_beam_have_the_boundary_value_problem_s_roots() {
 }
 
 #[test]
-fn random_beam_layouts_have_the_boundary_value_problem_s_roots() {
+fn random_beam_systems_have_the_boundary_value_problem_s_roots() {
     // The fixed sets above, randomised (fixed seed, 300 cases): 1–4 devices of five kinds at random
     // positions, ξ log-uniform in 5–2000, either ends, S anywhere in the band the
     // solver searches (the degeneracy guard included). At each S two device sets at the
@@ -299,19 +299,19 @@ fn random_beam_layouts_have_the_boundary_value_problem_s_roots() {
 fn the_damped_bare_beam_has_mass_proportional_modal_damping() {
     // Mass-proportional damping keeps the undamped beam's modes: S² + c̄S + ω_n² = 0, with
     // ω_n the hinged beam's n√(1 + (nπ/ξ)²) or the clamped beam's (model/bare.rs), as a
-    // layout without devices and as one device of no impedance.
+    // system without devices and as one device of no impedance.
     let c_bar = 0.04;
     for ends in Ends::ALL {
         for xi in [8.0, 120.0] {
             let model = CableModel::Beam { xi, ends };
             let bare = crate::model::bare_modes(&model, 4);
-            let layout = System::new(0.0, c_bar, vec![])
+            let system = System::new(0.0, c_bar, vec![])
                 .unwrap()
                 .with_bending(xi, ends)
                 .unwrap();
             let one = Closed::new(model, Device::None, 0.3).with_intrinsic(c_bar);
             let (a, b) = (
-                crate::roots::solve_modes(&layout, 4),
+                crate::roots::solve_modes(&system, 4),
                 crate::roots::solve_modes(&one, 4),
             );
             assert!(a.verified && b.verified);
@@ -375,7 +375,7 @@ fn beam_derivative_matches_finite_differences() {
     // then difference, away from and within the degeneracy guard.
     for ends in Ends::ALL {
         let xi = 40.0;
-        let layout = System::new(
+        let system = System::new(
             0.0,
             0.0,
             vec![
@@ -399,9 +399,9 @@ fn beam_derivative_matches_finite_differences() {
             C::new(-0.4, 2.6),
             C::new(6.3662, 0.001),
         ] {
-            let f = |z: C| layout.characteristic(z).f.scale(unscaled(z));
+            let f = |z: C| system.characteristic(z).f.scale(unscaled(z));
             let fd = (f(s + C::new(h, 0.0)) - f(s - C::new(h, 0.0))).scale(0.5 / h);
-            let an = layout.characteristic(s).df.scale(unscaled(s));
+            let an = system.characteristic(s).df.scale(unscaled(s));
             assert!(
                 (fd - an).abs() < 1e-6 * (f(s).abs() + an.abs()),
                 "{ends:?} {s:?}: {fd:?} vs {an:?}"
@@ -449,7 +449,7 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
     for lambda2 in [0.0, 0.7, 60.0, f64::INFINITY] {
         for &(r1, rv, xi) in &cases {
             for dev in devices() {
-                let layout = System::new(
+                let system = System::new(
                     lambda2,
                     0.0,
                     vec![(r1, single(dev)), (rv, Network::Dashpot(xi))],
@@ -463,10 +463,10 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
                     .unwrap();
                 match dev {
                     Device::SpringDashpot { .. } | Device::SupportedViscous { .. } => {
-                        assert!(layout.closed_form().is_none())
+                        assert!(system.closed_form().is_none())
                     }
                     _ => {
-                        let (found, index) = layout.closed_form().unwrap();
+                        let (found, index) = system.closed_form().unwrap();
                         assert_eq!(index, 0);
                         for (x, y) in [
                             (found.position, r1),
@@ -494,7 +494,7 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
                     };
                     let what = format!("λ² {lambda2} {dev:?} r1 {r1} rv {rv} at {s:?}");
                     assert_positive_multiple(
-                        layout.characteristic(s).f * factor,
+                        system.characteristic(s).f * factor,
                         pair.characteristic(s).f,
                         &what,
                     );
@@ -514,7 +514,7 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
     // The verified solver on both forms finds the same spectrum.
     for lambda2 in [0.0, 1.5] {
         let tmd = devices()[0];
-        let layout = System::new(
+        let system = System::new(
             lambda2,
             0.0,
             vec![(0.3, single(tmd)), (0.02, Network::Dashpot(1.2))],
@@ -526,7 +526,7 @@ fn dashpot_pair_closed_form_is_the_transfer_matrix_function() {
                 coef: 1.2,
             })
             .unwrap();
-        let a = crate::roots::solve_modes(&layout, 5);
+        let a = crate::roots::solve_modes(&system, 5);
         let b = crate::roots::solve_modes(&pair, 5);
         assert!(a.verified && b.verified, "λ² {lambda2}");
         for n in 1..=5 {
@@ -589,7 +589,7 @@ fn intrinsic_damping_gives_the_bare_string_c_over_2n() {
 }
 
 #[test]
-fn bad_layouts_are_refused() {
+fn bad_systems_are_refused() {
     let v = || Network::viscous(0.1, None, None);
     assert!(matches!(
         System::new(0.0, 0.0, vec![(1.0, v())]),

@@ -12,15 +12,15 @@ fn bare(model: &CableModel<f64>, modes: usize) -> Vec<f64> {
 }
 
 /// Asserts that the point solver's cable modes of `sys` agree to 1e-9 with the verified
-/// solver's on `layout`, the same devices in the transfer-matrix form; returns the
+/// solver's on `system`, the same devices in the transfer-matrix form; returns the
 /// point's modes and that spectrum.
-fn assert_point_matches_layout(
+fn assert_point_matches_system(
     sys: &Closed<f64>,
-    layout: &crate::model::system::System,
+    system: &crate::model::system::System,
     bare: &[f64],
     modes: usize,
 ) -> (PointModes<f64>, crate::roots::Spectrum) {
-    let reference = solve_modes(layout, modes);
+    let reference = solve_modes(system, modes);
     assert!(reference.verified, "{sys:?}");
     let got = label_point(
         sys,
@@ -132,10 +132,10 @@ fn point_solver_agrees_with_the_verified_solver() {
 
 /// A TMD beside an anchorage dashpot (and a dashpot at the far end beside one at the
 /// anchorage): the point solver on the pair's closed form against the verified solver on
-/// the several-device transfer-matrix function of the same layout (model::system), an
+/// the several-device transfer-matrix function of the same system (model::system), an
 /// independent form of F, with its own labels.
 #[test]
-fn pair_points_agree_with_the_verified_layout_solver() {
+fn pair_points_agree_with_the_verified_system_solver() {
     use crate::model::Dashpot;
     use crate::model::network::Network;
     use crate::model::system::System;
@@ -160,13 +160,13 @@ fn pair_points_agree_with_the_verified_layout_solver() {
                         damping_ratio: eta,
                     };
                     let sys = Closed::new(model, dev, r1).with_dashpot(dashpot).unwrap();
-                    let layout = System::new(
+                    let system = System::new(
                         lambda2,
                         0.0,
                         vec![(r1, Network::tmd(mu, nu, eta)), (rv, Network::Dashpot(xi))],
                     )
                     .unwrap();
-                    let (got, reference) = assert_point_matches_layout(&sys, &layout, &b, modes);
+                    let (got, reference) = assert_point_matches_system(&sys, &system, &b, modes);
                     let damper = reference.damper().and_then(|m| m.zeta()).unwrap();
                     assert!(
                         (got.zeta[0] - damper).abs() < 1e-9,
@@ -186,13 +186,13 @@ fn pair_points_agree_with_the_verified_layout_solver() {
             let sys = Closed::new(model, Device::Viscous { coef: xi1 }, r1)
                 .with_dashpot(dashpot)
                 .unwrap();
-            let layout = System::new(
+            let system = System::new(
                 lambda2,
                 0.0,
                 vec![(r1, Network::Dashpot(xi1)), (0.02, Network::Dashpot(xi2))],
             )
             .unwrap();
-            assert_point_matches_layout(&sys, &layout, &b, modes);
+            assert_point_matches_system(&sys, &system, &b, modes);
             checked += 1;
         }
     }
@@ -200,10 +200,10 @@ fn pair_points_agree_with_the_verified_layout_solver() {
 }
 
 /// A dashpot on a flexible support (series(c, k_s)): the point solver on the one-device
-/// (T)/(S) with the series N/D against the verified solver on the layout's
+/// (T)/(S) with the series N/D against the verified solver on the system's
 /// transfer-matrix function of the network, both ends, soft and stiff supports.
 #[test]
-fn supported_viscous_points_agree_with_the_verified_layout_solver() {
+fn supported_viscous_points_agree_with_the_verified_system_solver() {
     use crate::model::network::Network;
     use crate::model::system::System;
     let modes = 5;
@@ -224,13 +224,13 @@ fn supported_viscous_points_agree_with_the_verified_layout_solver() {
                 },
                 r1,
             );
-            let layout = System::new(
+            let system = System::new(
                 lambda2,
                 0.0,
                 vec![(r1, Network::viscous(xi, None, Some(k)))],
             )
             .unwrap();
-            let (_, reference) = assert_point_matches_layout(&sys, &layout, &b, modes);
+            let (_, reference) = assert_point_matches_system(&sys, &system, &b, modes);
             // The verified solver on the one-device form proves the same spectrum.
             let own = solve_modes(&sys, modes);
             assert!(own.verified, "{sys:?}");

@@ -1,11 +1,11 @@
-//! The documents of a several-device run: `result.json` ([`LayoutResultDoc`]) and the
+//! The documents of a several-device run: `result.json` ([`ListResultDoc`]) and the
 //! fabrication specification `spec.md`, each device with its physical values, its loads in
 //! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
 //! docs/model.md §7) sized on the first listed mode.
 
 use crate::case::VarName;
 use crate::case::VarSpec;
-use crate::case::devices::LayoutCase;
+use crate::case::devices::ListCase;
 use crate::case::rules::show;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
@@ -13,22 +13,22 @@ use crate::export::result::{BendingDoc, DeviceDoc, RESULT_FORMAT};
 use crate::model::forced::device_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, PhysicalTmd};
-use crate::refine::layout::{LayoutEvaluation, LayoutProblem, LayoutResult};
+use crate::refine::list::{ListEvaluation, ListProblem, ListResult};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// The kind of a several-device result (its `devices` list has several entries, each with
 /// its own parameters; a one-device result's one entry rests on its `design`).
-pub const LAYOUT_RESULT_KIND: &str = "several-devices";
+pub const LIST_RESULT_KIND: &str = "several-devices";
 
 /// A whole bridge of device lists: `run`'s result.json (each cable's document with its case
 /// file) and `spec`'s spec.json (the same, without).
 #[derive(Clone, Debug, serde::Serialize)]
-pub struct LayoutBridgeDoc<C> {
+pub struct ListBridgeDoc<C> {
     /// [`crate::export::RESULT_FORMAT`].
     pub format: u32,
-    /// [`LAYOUT_RESULT_KIND`].
+    /// [`LIST_RESULT_KIND`].
     pub kind: &'static str,
     /// The case's name.
     pub case: String,
@@ -44,10 +44,10 @@ pub struct LayoutBridgeDoc<C> {
 
 /// A several-device `result.json`.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutResultDoc {
+pub struct ListResultDoc {
     /// [`RESULT_FORMAT`] of the writer.
     pub format: u32,
-    /// [`LAYOUT_RESULT_KIND`].
+    /// [`LIST_RESULT_KIND`].
     pub kind: &'static str,
     /// The cable's id in a whole-bridge case.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -59,11 +59,11 @@ pub struct LayoutResultDoc {
     /// The command line.
     pub command: String,
     /// The objective.
-    pub objective: LayoutObjectiveDoc,
+    pub objective: ListObjectiveDoc,
     /// The devices, in file order.
-    pub devices: Vec<LayoutDeviceDoc>,
+    pub devices: Vec<ListDeviceDoc>,
     /// Per tension scenario.
-    pub scenarios: Vec<LayoutScenarioDoc>,
+    pub scenarios: Vec<ListScenarioDoc>,
     /// ζ every listed mode must reach, if a requirement is given.
     pub required_zeta: Option<f64>,
     /// Smallest ζ − ζ_req.
@@ -72,18 +72,18 @@ pub struct LayoutResultDoc {
     pub requirement_met: bool,
     /// The stroke and force limits every device keeps, if any are given.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub limits: Option<LayoutLimitsDoc>,
+    pub limits: Option<ListLimitsDoc>,
     /// Whether every scenario's modes were verified by the argument principle.
     pub verified: bool,
     /// The sweep.
-    pub sweep: LayoutSweepDoc,
+    pub sweep: ListSweepDoc,
     /// The refinement.
-    pub refine: LayoutRefineDoc,
+    pub refine: ListRefineDoc,
 }
 
 /// The stroke and force limits of a several-device result against the design.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutLimitsDoc {
+pub struct ListLimitsDoc {
     /// The cable's antinode amplitude they hold at, m.
     pub amplitude_m: f64,
     /// Largest stroke amplitude of any device, m.
@@ -94,11 +94,11 @@ pub struct LayoutLimitsDoc {
     pub stroke_m: f64,
     /// The largest dashpot force, N (physical cable).
     pub force_n: Option<f64>,
-    /// Whether every device keeps within them (to [`crate::refine::layout::LIMIT_TOL`]).
+    /// Whether every device keeps within them (to [`crate::refine::list::LIMIT_TOL`]).
     pub met: bool,
 }
 
-impl LayoutLimitsDoc {
+impl ListLimitsDoc {
     /// "stroke ≤ … m (design … m), force ≤ … N (design … N): met".
     pub fn text(&self) -> String {
         let mut parts = Vec::new();
@@ -125,7 +125,7 @@ impl LayoutLimitsDoc {
     }
 }
 
-impl LayoutResultDoc {
+impl ListResultDoc {
     /// The requirement against the design: "ζ ≥ … % in every listed mode and scenario: met
     /// (margin …)", or "none given".
     pub fn requirement_text(&self) -> String {
@@ -147,7 +147,7 @@ impl LayoutResultDoc {
 
 /// The objective of a several-device result.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutObjectiveDoc {
+pub struct ListObjectiveDoc {
     /// `max-min-damping`, `weighted-damping` or `min-mass`.
     pub kind: crate::model::ObjectiveKind,
     /// Listed cable modes.
@@ -159,7 +159,7 @@ pub struct LayoutObjectiveDoc {
 /// One device of the design: the entry every result lists ([`DeviceDoc`]) with the network,
 /// the loads and the MR element.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutDeviceDoc {
+pub struct ListDeviceDoc {
     /// Index, kind, parameters (which free) and physical values.
     #[serde(flatten)]
     pub device: DeviceDoc,
@@ -208,7 +208,7 @@ pub struct MrElementDoc {
     pub peak_force_n: Option<f64>,
 }
 
-impl LayoutScenarioDoc {
+impl ListScenarioDoc {
     /// The cable model in words: λ², or the tensioned beam's ξ and ends.
     pub fn model(&self) -> String {
         match &self.bending {
@@ -220,7 +220,7 @@ impl LayoutScenarioDoc {
 
 /// One scenario of a several-device result.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutScenarioDoc {
+pub struct ListScenarioDoc {
     /// Tension factor.
     pub tension_factor: f64,
     /// λ².
@@ -231,16 +231,16 @@ pub struct LayoutScenarioDoc {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bending: Option<BendingDoc>,
     /// The listed cable modes.
-    pub modes: Vec<LayoutModeDoc>,
+    pub modes: Vec<ListModeDoc>,
     /// The damper modes, one per device with a mass.
-    pub damper_modes: Vec<LayoutModeDoc>,
+    pub damper_modes: Vec<ListModeDoc>,
     /// Verified by the argument principle.
     pub verified: bool,
 }
 
 /// A mode of a several-device result.
 #[derive(Clone, Debug, Serialize)]
-pub struct LayoutModeDoc {
+pub struct ListModeDoc {
     /// Cable mode number (0 for a damper mode).
     pub mode: usize,
     /// The device that owns a damper mode.
@@ -257,7 +257,7 @@ pub struct LayoutModeDoc {
 
 /// The sweep of a several-device run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct LayoutSweepDoc {
+pub struct ListSweepDoc {
     /// Backend: `cpu`, `gpu`, or `none` for a fixed design (0 points).
     pub backend: String,
     /// The free parameters, each with its bounds.
@@ -289,7 +289,7 @@ pub struct AxisDoc {
 
 /// The refinement of a several-device run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct LayoutRefineDoc {
+pub struct ListRefineDoc {
     /// Candidates refined.
     pub candidates: usize,
     /// Seconds.
@@ -299,7 +299,7 @@ pub struct LayoutRefineDoc {
 }
 
 /// The design amplitude at the antinode, m: the case's, else the cable's diameter.
-fn amplitude(case: &LayoutCase, p: &CableProperties) -> f64 {
+fn amplitude(case: &ListCase, p: &CableProperties) -> f64 {
     case.spec.design_amplitude_m.unwrap_or(p.diameter_m)
 }
 
@@ -364,8 +364,8 @@ fn dashpot_n_s_per_m(network: &Network, p: &CableProperties) -> Option<f64> {
 }
 
 /// The result document of a several-device run.
-pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutResultDoc {
-    let problem = LayoutProblem::new(case);
+pub fn list_doc(case: &ListCase, r: &ListResult, command: &str) -> ListResultDoc {
+    let problem = ListProblem::new(case);
     let mut loads = device_loads(case, &problem, &r.evaluation);
     let devices = case
         .devices
@@ -382,14 +382,14 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             )
         })
         .collect();
-    LayoutResultDoc {
+    ListResultDoc {
         format: RESULT_FORMAT,
-        kind: LAYOUT_RESULT_KIND,
+        kind: LIST_RESULT_KIND,
         cable_id: None,
         case: case.name.clone(),
         description: case.description.clone(),
         command: command.to_string(),
-        objective: LayoutObjectiveDoc {
+        objective: ListObjectiveDoc {
             kind: case.objective.kind,
             modes: case.objective.modes.clone(),
             value: r.objective,
@@ -403,7 +403,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
             let motions = problem
                 .motions(&r.evaluation, l.amplitude_m)
                 .unwrap_or_default();
-            LayoutLimitsDoc {
+            ListLimitsDoc {
                 amplitude_m: l.amplitude_m,
                 max_stroke_m: l.max_stroke_m,
                 max_force_n: l.max_force_n,
@@ -414,7 +414,7 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
         }),
         verified: r.verified,
         sweep: sweep_doc(&problem, r),
-        refine: LayoutRefineDoc {
+        refine: ListRefineDoc {
             candidates: r.candidates.len(),
             seconds: r.refine_seconds,
             outcomes: r
@@ -428,10 +428,10 @@ pub fn layout_doc(case: &LayoutCase, r: &LayoutResult, command: &str) -> LayoutR
 
 /// Every scenario's listed cable modes and damper modes.
 fn scenario_docs(
-    case: &LayoutCase,
-    problem: &LayoutProblem,
-    e: &LayoutEvaluation,
-) -> Vec<LayoutScenarioDoc> {
+    case: &ListCase,
+    problem: &ListProblem,
+    e: &ListEvaluation,
+) -> Vec<ListScenarioDoc> {
     let positions: Vec<f64> = case
         .devices
         .iter()
@@ -440,7 +440,7 @@ fn scenario_docs(
         .collect();
     let mode_doc = |s: usize, m: &crate::roots::Mode, mode: usize| {
         let root = m.s.unwrap_or_default();
-        LayoutModeDoc {
+        ListModeDoc {
             mode,
             device: m.device,
             re: root.re,
@@ -454,7 +454,7 @@ fn scenario_docs(
     e.scenarios
         .iter()
         .enumerate()
-        .map(|(s, sc)| LayoutScenarioDoc {
+        .map(|(s, sc)| ListScenarioDoc {
             tension_factor: problem.scenarios[s].cable.factor,
             lambda2: problem.scenarios[s].cable.lambda2,
             intrinsic: problem.scenarios[s].cable.intrinsic,
@@ -486,11 +486,7 @@ fn scenario_docs(
 
 /// Each device's motion in every listed mode and scenario, at the design amplitude where the
 /// cable is physical.
-fn device_loads(
-    case: &LayoutCase,
-    problem: &LayoutProblem,
-    e: &LayoutEvaluation,
-) -> Vec<Vec<LoadDoc>> {
+fn device_loads(case: &ListCase, problem: &ListProblem, e: &ListEvaluation) -> Vec<Vec<LoadDoc>> {
     let physical = case.cable.physical().copied();
     let mut loads: Vec<Vec<LoadDoc>> = vec![Vec::new(); case.devices.len()];
     for (s, sc) in e.scenarios.iter().enumerate() {
@@ -522,13 +518,13 @@ fn device_loads(
 /// physical values and MR element (a Bingham element sized on the first listed mode at the
 /// nominal tension, for a device with a dashpot on a physical cable).
 fn device_doc(
-    case: &LayoutCase,
-    problem: &LayoutProblem,
-    e: &LayoutEvaluation,
+    case: &ListCase,
+    problem: &ListProblem,
+    e: &ListEvaluation,
     i: usize,
     t: &DeviceTemplate,
     loads: Vec<LoadDoc>,
-) -> LayoutDeviceDoc {
+) -> ListDeviceDoc {
     let physical = case.cable.physical().copied();
     let nominal =
         crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
@@ -555,7 +551,7 @@ fn device_doc(
             peak_force_n: sized.map(|(_, peak)| peak),
         })
     });
-    LayoutDeviceDoc {
+    ListDeviceDoc {
         device: DeviceDoc {
             index: i,
             kind: t.kind,
@@ -580,8 +576,8 @@ fn device_doc(
 }
 
 /// The sweep as the document records it: its axes, grid and what it found.
-fn sweep_doc(problem: &LayoutProblem, r: &LayoutResult) -> LayoutSweepDoc {
-    LayoutSweepDoc {
+fn sweep_doc(problem: &ListProblem, r: &ListResult) -> ListSweepDoc {
+    ListSweepDoc {
         backend: r.sweep.backend.to_string(),
         axes: problem
             .axes
@@ -606,7 +602,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// The fabrication specification of a several-device design, as Markdown.
-pub fn layout_spec_md(doc: &LayoutResultDoc) -> String {
+pub fn list_spec_md(doc: &ListResultDoc) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -764,8 +760,8 @@ const CURVE_POINTS: usize = 41;
 /// of the listed modes (nominal tension) as that parameter runs over its range with every
 /// other at the design, from the sweep's screened solver, the design value and the
 /// requirement dashed. `(file name, figure)` pairs, `device-I-PARAM.svg`.
-pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String, Figure)> {
-    let problem = LayoutProblem::new(case);
+pub fn list_design_curves(case: &ListCase, r: &ListResult) -> Vec<(String, Figure)> {
+    let problem = ListProblem::new(case);
     let nominal =
         crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
     let modes = &case.objective.modes;
@@ -831,7 +827,7 @@ pub fn layout_design_curves(case: &LayoutCase, r: &LayoutResult) -> Vec<(String,
 /// count, a kind, a parameter missing) is an error naming it. The second part warns of
 /// values the case would not have chosen: a free one outside its range, a fixed one changed.
 pub fn recorded_values(
-    case: &LayoutCase,
+    case: &ListCase,
     devices: &[DeviceDoc],
 ) -> Result<(Vec<Vec<f64>>, Vec<String>), String> {
     if devices.len() != case.devices.len() {
@@ -880,16 +876,16 @@ pub fn recorded_values(
 /// What `spec` and `simulate` read back from a several-device result: the case file, the
 /// devices' parameters and what the run's stages did (the rest is recomputed).
 #[derive(Clone, Debug, Deserialize)]
-pub struct LayoutRecord {
+pub struct ListRecord {
     /// The cable's id in a whole-bridge case.
     #[serde(default)]
     pub cable_id: Option<String>,
     /// The devices, in file order.
     pub devices: Vec<DeviceDoc>,
     /// The sweep.
-    pub sweep: LayoutSweepDoc,
+    pub sweep: ListSweepDoc,
     /// The refinement.
-    pub refine: LayoutRefineDoc,
+    pub refine: ListRefineDoc,
     /// The case file (a bridge's: each cable's standalone case).
     pub case_file: String,
 }

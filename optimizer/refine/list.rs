@@ -18,7 +18,7 @@ use super::select;
 use super::stage::refine_and_choose;
 use super::trust_region::{Outcome, Problem};
 use crate::case::VarName;
-use crate::case::devices::LayoutCase;
+use crate::case::devices::ListCase;
 use crate::case::system::{DeviceTemplate, ScenarioCable, system_at};
 use crate::case::types::VarSpec;
 use crate::model::ObjectiveKind;
@@ -66,7 +66,7 @@ pub struct Axis {
 
 /// One tension scenario of a several-device case.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LayoutScenario {
+pub struct ListScenario {
     /// The cable at this tension as [`system_at`] takes it: the tension factor, λ², c̄
     /// (c fixed: c̄ ∝ 1/√f) and the bending.
     pub cable: ScenarioCable,
@@ -76,13 +76,13 @@ pub struct LayoutScenario {
 
 /// A several-device case as an optimisation problem.
 #[derive(Clone, Debug)]
-pub struct LayoutProblem<'a> {
+pub struct ListProblem<'a> {
     /// The case.
-    pub case: &'a LayoutCase,
+    pub case: &'a ListCase,
     /// The coordinates.
     pub axes: Vec<Axis>,
     /// The scenarios.
-    pub scenarios: Vec<LayoutScenario>,
+    pub scenarios: Vec<ListScenario>,
     /// Whether a design must be scanned for static instability (a negative stiffness).
     check_stable: bool,
     /// Per scenario, the bare cable's frequencies (Im S) of modes 1..=N + 1, the point
@@ -103,7 +103,7 @@ pub struct ScenarioModes {
 
 /// A design evaluated in every scenario.
 #[derive(Clone, Debug)]
-pub struct LayoutEvaluation {
+pub struct ListEvaluation {
     /// Unit coordinates.
     pub u: Vec<f64>,
     /// Parameter values per device, nominal tension.
@@ -115,11 +115,11 @@ pub struct LayoutEvaluation {
     /// Σ μ of the TMDs.
     pub mass: f64,
     /// The stroke and force limits as g = 1 − value/limit ≥ 0, per scenario, limited mode,
-    /// device and limit ([`LayoutProblem::motions`]); empty without limits.
+    /// device and limit ([`ListProblem::motions`]); empty without limits.
     pub limits: Vec<f64>,
 }
 
-impl LayoutEvaluation {
+impl ListEvaluation {
     /// The objective as reported: the worst scenario's term (max-min, weighted) or the
     /// TMDs' total mass ratio (min-mass).
     pub fn objective(&self, kind: ObjectiveKind) -> f64 {
@@ -148,7 +148,7 @@ impl LayoutEvaluation {
 
 /// One device's motion in one listed cable mode of one scenario, at the design amplitude.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LayoutMotion {
+pub struct ListMotion {
     /// Scenario index.
     pub scenario: usize,
     /// Cable mode number.
@@ -174,7 +174,7 @@ fn dashpot_of(network: &Network) -> Option<f64> {
 }
 
 /// Cable modes every evaluation solves: the case's, and at least the objective's highest.
-fn solved_modes(case: &LayoutCase) -> usize {
+fn solved_modes(case: &ListCase) -> usize {
     case.modes.max(case.objective.max_mode())
 }
 
@@ -182,9 +182,9 @@ fn is_log(name: VarName, lo: f64, hi: f64) -> bool {
     name != VarName::Position && lo > 0.0 && hi / lo >= 10.0
 }
 
-impl<'a> LayoutProblem<'a> {
+impl<'a> ListProblem<'a> {
     /// The problem of a case.
-    pub fn new(case: &'a LayoutCase) -> Self {
+    pub fn new(case: &'a ListCase) -> Self {
         let mut axes = Vec::new();
         for (d, t) in case.devices.iter().enumerate() {
             for (p, (name, spec)) in t.params.iter().enumerate() {
@@ -202,10 +202,10 @@ impl<'a> LayoutProblem<'a> {
                 }
             }
         }
-        let scenarios: Vec<LayoutScenario> = case
+        let scenarios: Vec<ListScenario> = case
             .tension_factors
             .iter()
-            .map(|&f| LayoutScenario {
+            .map(|&f| ListScenario {
                 cable: ScenarioCable::at(
                     &case.cable,
                     case.intrinsic_damping_ratio,
@@ -299,9 +299,9 @@ impl<'a> LayoutProblem<'a> {
     }
 
     /// The design at u in every scenario. With `verify`, the modes come from the verified
-    /// solver and every layout is scanned for static instability; without, from the sweep's
+    /// solver and every system is scanned for static instability; without, from the sweep's
     /// screen ([`screen_modes`]), scanned only where a stiffness may be negative.
-    pub fn evaluate(&self, u: &[f64], verify: bool) -> Result<LayoutEvaluation, String> {
+    pub fn evaluate(&self, u: &[f64], verify: bool) -> Result<ListEvaluation, String> {
         self.evaluated(u.to_vec(), self.values(u), verify)
     }
 
@@ -312,7 +312,7 @@ impl<'a> LayoutProblem<'a> {
         &self,
         values: Vec<Vec<f64>>,
         verify: bool,
-    ) -> Result<LayoutEvaluation, String> {
+    ) -> Result<ListEvaluation, String> {
         self.evaluated(self.unit(&values), values, verify)
     }
 
@@ -321,7 +321,7 @@ impl<'a> LayoutProblem<'a> {
         u: Vec<f64>,
         values: Vec<Vec<f64>>,
         verify: bool,
-    ) -> Result<LayoutEvaluation, String> {
+    ) -> Result<ListEvaluation, String> {
         let objective = &self.case.objective;
         let count = solved_modes(self.case);
         let pieces_of = objective.pieces();
@@ -352,7 +352,7 @@ impl<'a> LayoutProblem<'a> {
             });
         }
         let mass = self.mass(&values, &u).0;
-        let mut e = LayoutEvaluation {
+        let mut e = ListEvaluation {
             u,
             values,
             scenarios,
@@ -378,11 +378,7 @@ impl<'a> LayoutProblem<'a> {
     /// the cable's antinode at `amplitude_m` (the design amplitude), from the mode shapes of
     /// [`device_motions`]. The dashpot force of a TMD is C·ω·(its stroke), in nondimensional
     /// form |πS|·2πξ_c·stroke·T/L (ξ_c the network's dashpot; C·ω0² = 2π²ξ_c·T/L).
-    pub fn motions(
-        &self,
-        e: &LayoutEvaluation,
-        amplitude_m: f64,
-    ) -> Result<Vec<LayoutMotion>, String> {
+    pub fn motions(&self, e: &ListEvaluation, amplitude_m: f64) -> Result<Vec<ListMotion>, String> {
         let physical = self.case.cable.physical();
         let mut out = Vec::new();
         for (s, sc) in e.scenarios.iter().enumerate() {
@@ -398,13 +394,13 @@ impl<'a> LayoutProblem<'a> {
                     let network = &sc
                         .system
                         .device(m.index)
-                        .expect("a motion names a device of the layout")
+                        .expect("a motion names a device of the system")
                         .network;
                     let ratio = match dashpot_of(network) {
                         Some(xi) => root.abs() * PI * 2.0 * PI * xi * m.stroke,
                         None => m.force,
                     };
-                    out.push(LayoutMotion {
+                    out.push(ListMotion {
                         scenario: s,
                         mode: n,
                         device: m.index,
@@ -419,7 +415,7 @@ impl<'a> LayoutProblem<'a> {
 
     /// The sweep's ranking key, higher is better: the worst term (max-min, weighted), or for
     /// min-mass feasible designs by least mass before infeasible ones by least violation.
-    pub fn rank(&self, e: &LayoutEvaluation) -> f64 {
+    pub fn rank(&self, e: &ListEvaluation) -> f64 {
         let over = e.limit_violation();
         match self.case.objective.kind {
             ObjectiveKind::MinMass => {
@@ -456,25 +452,25 @@ impl<'a> LayoutProblem<'a> {
     }
 
     /// Refuses a grid whose points × scenarios exceed [`MAX_EVALUATIONS`].
-    fn check_size(&self) -> Result<(), LayoutRunError> {
+    fn check_size(&self) -> Result<(), ListRunError> {
         let (points, scenarios) = (self.points(), self.scenarios.len());
         if points.saturating_mul(scenarios as u64) > MAX_EVALUATIONS {
-            return Err(LayoutRunError::TooLarge { points, scenarios });
+            return Err(ListRunError::TooLarge { points, scenarios });
         }
         Ok(())
     }
 }
 
-/// The sweep's screen of a layout's modes up to cable mode `modes` (every mode unverified):
+/// The sweep's screen of a system's modes up to cable mode `modes` (every mode unverified):
 /// a device beside a dashpot ([`System::closed_form`]) by the one-device sweep's point solver on
 /// the pair's closed form, seeded from `bare` (the bare cable's modes 1..=N + 1, Im S);
 /// anything else, or a pair point the point solver cannot complete, by [`screen_modes`].
-pub fn screen(layout: &System, bare: &[f64], modes: usize) -> Spectrum {
-    layout
+pub fn screen(system: &System, bare: &[f64], modes: usize) -> Spectrum {
+    system
         .closed_form()
         .filter(|(c, _)| c.dashpot.is_some() && modes <= MAX_MODES && bare.len() > modes)
-        .and_then(|(system, device)| point_spectrum(&system, device, bare, modes))
-        .unwrap_or_else(|| screen_modes(layout, modes))
+        .and_then(|(closed, device)| point_spectrum(&closed, device, bare, modes))
+        .unwrap_or_else(|| screen_modes(system, modes))
 }
 
 /// The point solver's modes of a pair as an unverified spectrum, `None` where it failed.
@@ -528,7 +524,7 @@ fn point_spectrum(
 
 /// The sweep stage of a several-device run.
 #[derive(Clone, Debug)]
-pub struct LayoutSweep {
+pub struct ListSweep {
     /// The backend that swept: `cpu`, or `gpu` for a device beside a dashpot
     /// ([`pair_jobs`]).
     pub backend: &'static str,
@@ -545,11 +541,11 @@ pub struct LayoutSweep {
 
 /// One refined candidate.
 #[derive(Clone, Debug)]
-pub struct LayoutCandidate {
+pub struct ListCandidate {
     /// Where it started (unit coordinates).
     pub start: Vec<f64>,
     /// The final design.
-    pub evaluation: Option<LayoutEvaluation>,
+    pub evaluation: Option<ListEvaluation>,
     /// Trust-region iterations.
     pub iterations: usize,
     /// How it ended.
@@ -558,16 +554,16 @@ pub struct LayoutCandidate {
 
 /// The result of a several-device run.
 #[derive(Clone, Debug)]
-pub struct LayoutResult {
+pub struct ListResult {
     /// The sweep.
-    pub sweep: LayoutSweep,
+    pub sweep: ListSweep,
     /// The refined candidates.
-    pub candidates: Vec<LayoutCandidate>,
+    pub candidates: Vec<ListCandidate>,
     /// Seconds of the refinement.
     pub refine_seconds: f64,
     /// The design, evaluated with the verified solver and the stability scan.
-    pub evaluation: LayoutEvaluation,
-    /// The objective (see [`LayoutEvaluation::objective`]).
+    pub evaluation: ListEvaluation,
+    /// The objective (see [`ListEvaluation::objective`]).
     pub objective: f64,
     /// Whether every scenario's spectrum is verified.
     pub verified: bool,
@@ -581,7 +577,7 @@ pub struct LayoutResult {
 
 /// Why a several-device run stopped.
 #[derive(Debug, thiserror::Error)]
-pub enum LayoutRunError {
+pub enum ListRunError {
     /// The grid is too large.
     #[error(
         "{points} grid points × {scenarios} scenario(s) exceed {MAX_EVALUATIONS} mode solves: lower sweep.resolution"
@@ -599,9 +595,9 @@ pub enum LayoutRunError {
 
 /// Sweeps the grid of the free parameters.
 pub fn sweep(
-    problem: &LayoutProblem,
+    problem: &ListProblem,
     observer: &(dyn SweepObserver + Sync),
-) -> Result<LayoutSweep, LayoutRunError> {
+) -> Result<ListSweep, ListRunError> {
     let start = Instant::now();
     let d = problem.axes.len();
     let r = problem.resolution();
@@ -641,7 +637,7 @@ pub fn sweep(
         }
     }
     if ok.is_empty() {
-        return Err(LayoutRunError::NothingEvaluated(
+        return Err(ListRunError::NothingEvaluated(
             first_error.unwrap_or_else(|| "every objective was infinite".into()),
         ));
     }
@@ -651,13 +647,13 @@ pub fn sweep(
 /// A sweep's outcome from its evaluated points (unit coordinates, rank): the case's number of
 /// candidates, best first.
 fn best_of(
-    problem: &LayoutProblem,
+    problem: &ListProblem,
     mut ok: Vec<(Vec<f64>, f64)>,
     backend: &'static str,
     points: u64,
     failed: u64,
     start: Instant,
-) -> LayoutSweep {
+) -> ListSweep {
     ok.sort_by(|a, b| b.1.total_cmp(&a.1));
     // The best grid points start the refinement, neighbours included: one device's
     // diverse starts ([`select::diverse`]) lose 2.5 % of cases/inerter-anchorage.toml's
@@ -666,7 +662,7 @@ fn best_of(
     // point refines closer to it than the best point does.
     ok.truncate(problem.case.candidates.max(1));
     let best = ok;
-    LayoutSweep {
+    ListSweep {
         backend,
         points,
         failed,
@@ -678,7 +674,7 @@ fn best_of(
 /// The objective's pieces and the stroke and force limits at u with their gradients by
 /// one-sided differences (backward where the forward point leaves the cube or cannot be
 /// evaluated).
-fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> (Terms, Constraints) {
+fn terms(problem: &ListProblem, e: &ListEvaluation) -> (Terms, Constraints) {
     let n = e.u.len();
     let mut grads = vec![vec![0.0; n]; e.pieces.len()];
     let mut limit_grads = vec![vec![0.0; n]; e.limits.len()];
@@ -717,32 +713,32 @@ fn terms(problem: &LayoutProblem, e: &LayoutEvaluation) -> (Terms, Constraints) 
     )
 }
 
-impl Problem for LayoutProblem<'_> {
-    type Eval = LayoutEvaluation;
+impl Problem for ListProblem<'_> {
+    type Eval = ListEvaluation;
 
-    fn u<'e>(&self, e: &'e LayoutEvaluation) -> &'e [f64] {
+    fn u<'e>(&self, e: &'e ListEvaluation) -> &'e [f64] {
         &e.u
     }
 
-    fn start(&self, u0: &[f64]) -> Result<LayoutEvaluation, String> {
+    fn start(&self, u0: &[f64]) -> Result<ListEvaluation, String> {
         self.evaluate(u0, false)
     }
 
-    fn next(&self, _: &LayoutEvaluation, u: &[f64]) -> Result<LayoutEvaluation, String> {
+    fn next(&self, _: &ListEvaluation, u: &[f64]) -> Result<ListEvaluation, String> {
         self.evaluate(u, false)
     }
 
     /// Finite differences: the list's function has no analytic gradient.
-    fn linearise(&self, e: &LayoutEvaluation) -> (Terms, Constraints) {
+    fn linearise(&self, e: &ListEvaluation) -> (Terms, Constraints) {
         terms(self, e)
     }
 
-    fn worst(&self, e: &LayoutEvaluation) -> f64 {
+    fn worst(&self, e: &ListEvaluation) -> f64 {
         e.worst()
     }
 
-    fn mass(&self, e: &LayoutEvaluation) -> (f64, Vec<f64>) {
-        LayoutProblem::mass(self, &e.values, &e.u)
+    fn mass(&self, e: &ListEvaluation) -> (f64, Vec<f64>) {
+        ListProblem::mass(self, &e.values, &e.u)
     }
 
     fn mass_range(&self) -> f64 {
@@ -756,7 +752,7 @@ impl Problem for LayoutProblem<'_> {
 
     /// The worst piece, or for min-mass −(Σμ + ρ·the margins' ℓ1 violation), less ρ_c times
     /// the stroke and force limits' ℓ1 violation.
-    fn merit(&self, e: &LayoutEvaluation, rho: f64, rho_c: f64) -> f64 {
+    fn merit(&self, e: &ListEvaluation, rho: f64, rho_c: f64) -> f64 {
         let over = rho_c * e.limit_violation();
         match self.case.objective.kind {
             ObjectiveKind::MinMass => -(e.mass + rho * e.violation()) - over,
@@ -769,7 +765,7 @@ impl Problem for LayoutProblem<'_> {
     }
 
     /// The worst stroke or force limit's excess, the worst term and the TMDs' mass.
-    fn standing(&self, e: &LayoutEvaluation) -> select::Standing {
+    fn standing(&self, e: &ListEvaluation) -> select::Standing {
         select::Standing {
             excess: e
                 .limits
@@ -782,18 +778,18 @@ impl Problem for LayoutProblem<'_> {
     }
 
     /// Re-evaluated with the stability scan.
-    fn verify(&self, e: &LayoutEvaluation) -> Result<LayoutEvaluation, String> {
+    fn verify(&self, e: &ListEvaluation) -> Result<ListEvaluation, String> {
         self.evaluate(&e.u, true)
     }
 }
 
 /// Runs a several-device case: sweep, refine the best points, verify the best design.
-pub fn run_layout(
-    case: &LayoutCase,
+pub fn run_list(
+    case: &ListCase,
     gpu: Option<&mut dyn crate::sweep::SweepBackend>,
     observer: &dyn super::RunObserver,
-) -> Result<LayoutResult, LayoutRunError> {
-    let problem = LayoutProblem::new(case);
+) -> Result<ListResult, ListRunError> {
+    let problem = ListProblem::new(case);
     observer.stage("sweep", problem.points());
     struct Forward<'a>(&'a dyn super::RunObserver);
     impl SweepObserver for Forward<'_> {
@@ -805,7 +801,7 @@ pub fn run_layout(
     let sweep_result = match gpu {
         Some(backend) => {
             problem.check_size()?;
-            let jobs = pair_jobs(&problem).map_err(LayoutRunError::NothingEvaluated)?;
+            let jobs = pair_jobs(&problem).map_err(ListRunError::NothingEvaluated)?;
             sweep_pairs(&problem, &jobs, backend)?
         }
         None => sweep(&problem, &Forward(observer))?,
@@ -819,11 +815,11 @@ pub fn run_layout(
     };
     let starts: Vec<Vec<f64>> = sweep_result.best.iter().map(|(u, _)| u.clone()).collect();
     let stage = refine_and_choose(&problem, &starts, grid_best, observer);
-    let candidates: Vec<LayoutCandidate> = stage
+    let candidates: Vec<ListCandidate> = stage
         .refined
         .into_iter()
         .zip(starts)
-        .map(|(refined, start)| LayoutCandidate {
+        .map(|(refined, start)| ListCandidate {
             start,
             evaluation: refined.evaluation,
             iterations: refined.iterations,
@@ -832,25 +828,23 @@ pub fn run_layout(
         .collect();
     let evaluation = stage
         .choice
-        .map_err(|first| {
-            LayoutRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default())
-        })?
+        .map_err(|first| ListRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default()))?
         .design;
     let refine_seconds = stage.seconds;
-    Ok(LayoutResult {
+    Ok(ListResult {
         sweep: sweep_result,
         candidates,
         refine_seconds,
-        ..LayoutResult::of_design(case, evaluation)
+        ..ListResult::of_design(case, evaluation)
     })
 }
 
-impl LayoutResult {
-    /// A design evaluated on its own, with the verified solver ([`LayoutProblem::evaluate`]
+impl ListResult {
+    /// A design evaluated on its own, with the verified solver ([`ListProblem::evaluate`]
     /// with `verify`), against the case's requirement and limits: no sweep (0 points) and
     /// no refinement. `run` adds its stages to it; `spec` and `simulate` read a result's or
     /// a fixed case's design back through it.
-    pub fn of_design(case: &LayoutCase, evaluation: LayoutEvaluation) -> Self {
+    pub fn of_design(case: &ListCase, evaluation: ListEvaluation) -> Self {
         let margin = case.requirement.map(|q| {
             evaluation
                 .scenarios
@@ -862,14 +856,14 @@ impl LayoutResult {
                 })
                 .fold(f64::INFINITY, f64::min)
         });
-        LayoutResult {
+        ListResult {
             objective: evaluation.objective(case.objective.kind),
             requirement_met: margin.is_none_or(|m| m >= 0.0),
             limits_met: evaluation.limits.iter().all(|&g| g >= -LIMIT_TOL),
             margin,
             verified: evaluation.verified(),
             evaluation,
-            sweep: LayoutSweep {
+            sweep: ListSweep {
                 backend: "none",
                 points: 0,
                 failed: 0,

@@ -4,8 +4,8 @@
 
 use crate::cli::{cabledamp, f, json_of, read_json as read_json_file};
 use crate::devices::{Element, galerkin};
-use cabledamp::case::devices::parse_layout_case;
-use cabledamp::refine::layout::LayoutProblem;
+use cabledamp::case::devices::parse_list_case;
+use cabledamp::refine::list::ListProblem;
 
 const CABLE: &str = "[cable]\nlength_m = 93.0\nmass_per_m = 114.09\ntension_n = 5.017e6\naxial_stiffness_n = 3.2e9\ndiameter_m = 0.225\n";
 
@@ -128,8 +128,8 @@ fn the_tmd_plus_anchorage_viscous_case_is_verified_and_locally_optimal() {
     // No small move of any free parameter does better (the refinement converged): each
     // coordinate ±0.01 of its range, with the verified solver.
     let text = std::fs::read_to_string(&path).unwrap();
-    let case = parse_layout_case(&text, &path).unwrap();
-    let problem = LayoutProblem::new(&case);
+    let case = parse_list_case(&text, &path).unwrap();
+    let problem = ListProblem::new(&case);
     let values: Vec<Vec<f64>> = doc["devices"]
         .as_array()
         .unwrap()
@@ -589,7 +589,7 @@ const FAR: &str = "[[devices]]\nkind = \"viscous\"\nposition = 0.98\nviscous_coe
 
 #[test]
 fn device_lists_on_a_bending_cable() {
-    // The tensioned beam with a device list: the compound-matrix function (model/layout/
+    // The tensioned beam with a device list: the compound-matrix function (model/system/
     // beam.rs), against the one-device pipeline's closed form (model/beam.rs) and docs/model.md
     // §10's near-end law ζ ≈ ζ_string·(1 − 1/(2ξa/L)) for clamped ends at ξa/L = 20.
     let dir = tempfile::tempdir().unwrap();

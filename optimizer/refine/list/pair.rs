@@ -42,11 +42,11 @@ pub struct PairJobs {
 }
 
 /// The problem as [`PairJobs`], or why it cannot run on the GPU kernels: every scenario's
-/// layout must be a TMD or a dashpot beside a plain dashpot ([`System::closed_form`]), each free
+/// system must be a TMD or a dashpot beside a plain dashpot ([`System::closed_form`]), each free
 /// parameter must move one parameter of the pair alone (checked on the grid's corners and
 /// sixteen of its points), the objective must rank by damping, and no stroke or force limit
 /// may be given (the kernels compute no mode shapes).
-pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
+pub fn pair_jobs(problem: &ListProblem) -> Result<PairJobs, String> {
     let case = problem.case;
     kernels_take(case)?;
     let count = solved_modes(case);
@@ -91,7 +91,7 @@ pub fn pair_jobs(problem: &LayoutProblem) -> Result<PairJobs, String> {
 
 /// Refuses what the kernels do not compute: min-mass, stroke and force limits, bending, more
 /// modes than they hold.
-fn kernels_take(case: &LayoutCase) -> Result<(), String> {
+fn kernels_take(case: &ListCase) -> Result<(), String> {
     if case.objective.kind == ObjectiveKind::MinMass {
         return Err("min-mass ranks by mass, which the kernels do not".into());
     }
@@ -117,28 +117,28 @@ fn kernels_take(case: &LayoutCase) -> Result<(), String> {
 /// The pair's parameters at unit coordinates `u` in scenario `s`, the device's kind and its
 /// index in the list (the other is the dashpot).
 fn params_at(
-    problem: &LayoutProblem,
+    problem: &ListProblem,
     u: &[f64],
     s: usize,
 ) -> Result<([f64; PAIR_PARAMS], DeviceKind, usize), String> {
-    let layout = problem.system(&problem.values(u), s, false)?;
-    let beside = layout.closed_form().filter(|(c, _)| c.dashpot.is_some());
-    let (system, device) = beside.ok_or_else(|| {
+    let system = problem.system(&problem.values(u), s, false)?;
+    let beside = system.closed_form().filter(|(c, _)| c.dashpot.is_some());
+    let (closed, device) = beside.ok_or_else(|| {
         "the kernels sweep a TMD or a dashpot beside a plain dashpot, and this list is neither"
             .to_string()
     })?;
-    let kind = if system.device.has_damper_mode() {
+    let kind = if closed.device.has_damper_mode() {
         DeviceKind::Tmd
     } else {
         DeviceKind::Viscous
     };
-    Ok((pair_params(&system), kind, device))
+    Ok((pair_params(&closed), kind, device))
 }
 
 /// Which pair parameter each axis moves, from its declaration (a device and a
 /// [`VarName`]): the device's position, μ, ν, η or ξ, or the dashpot's position or ξ.
 /// [`check_uncoupled`] then checks on the grid that each moves that one alone.
-fn declared_moves(problem: &LayoutProblem, device: usize) -> Result<Vec<usize>, String> {
+fn declared_moves(problem: &ListProblem, device: usize) -> Result<Vec<usize>, String> {
     let template = |a: &Axis| &problem.case.devices[a.device];
     problem
         .axes
@@ -164,7 +164,7 @@ fn declared_moves(problem: &LayoutProblem, device: usize) -> Result<Vec<usize>, 
 /// value without), the dashpots of the dashpot axes, λ² of the scenario; `count` modes and
 /// `r` values per axis.
 fn scenario_job(
-    problem: &LayoutProblem,
+    problem: &ListProblem,
     s: usize,
     kind: DeviceKind,
     (slot_axis, dashpot_axes): (&[Option<usize>; AXES], &[Option<usize>; 2]),
@@ -231,7 +231,7 @@ fn scenario_job(
 
 /// Refuses a list whose parameters do not each follow their own axis alone: checked at the
 /// corners and sixteen grid points against the jobs' decoding.
-fn check_uncoupled(problem: &LayoutProblem, out: &PairJobs) -> Result<(), String> {
+fn check_uncoupled(problem: &ListProblem, out: &PairJobs) -> Result<(), String> {
     let (d, r) = (problem.axes.len(), problem.resolution());
     let mut probes: Vec<Vec<usize>> = vec![vec![0; d], vec![r - 1; d]];
     let mut h = 0x9E37_79B9_u64;
@@ -297,10 +297,10 @@ impl PairJobs {
 /// point ranked by its worst piece over the scenarios (max-min and weighted), the best
 /// points' unit coordinates kept.
 pub fn sweep_pairs(
-    problem: &LayoutProblem,
+    problem: &ListProblem,
     jobs: &PairJobs,
     backend: &mut dyn crate::sweep::SweepBackend,
-) -> Result<LayoutSweep, LayoutRunError> {
+) -> Result<ListSweep, ListRunError> {
     let start = Instant::now();
     let d = problem.axes.len();
     let points = jobs.jobs[0].points;
@@ -329,7 +329,7 @@ pub fn sweep_pairs(
             Ok(())
         };
         run_sweep(job, backend, Some(&mut sink), &crate::sweep::Silent)
-            .map_err(|e| LayoutRunError::NothingEvaluated(format!("the GPU sweep: {e}")))?;
+            .map_err(|e| ListRunError::NothingEvaluated(format!("the GPU sweep: {e}")))?;
     }
     let ok: Vec<(Vec<f64>, f64)> = rank
         .iter()
@@ -347,7 +347,7 @@ pub fn sweep_pairs(
         .collect();
     let failed = points - ok.len() as u64;
     if ok.is_empty() {
-        return Err(LayoutRunError::NothingEvaluated(
+        return Err(ListRunError::NothingEvaluated(
             "the point solver found the listed modes of no grid point".into(),
         ));
     }
