@@ -4,7 +4,7 @@
 //! setup and kernel compilation stay outside the timed part (a warm-up run precedes each
 //! measurement). Run with `cargo bench`.
 
-use cabledamp::model::{DeviceKind, Ends, Objective};
+use cabledamp::model::{ClosedKind, Ends, Objective};
 use cabledamp::sweep::gpu::GpuBackend;
 use cabledamp::sweep::{
     AxisSpec, CpuBackend, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob, run_sweep,
@@ -12,7 +12,7 @@ use cabledamp::sweep::{
 
 fn example_grid(lambda2: f64) -> SweepJob {
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::Single(lambda2),
             AxisSpec::parse("0.02:0.5:49").unwrap(),
@@ -48,7 +48,7 @@ fn random_designs_on(lambda2: Option<f64>, bending: Option<(f64, Ends)>) -> Swee
         count: 1024,
     };
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             match lambda2 {
                 None => AxisSpec::Single(0.0),

@@ -9,7 +9,7 @@
 
 use crate::case::system::ScenarioCable;
 use crate::case::{Case, VarName};
-use crate::model::{DeviceKind, Ends};
+use crate::model::{ClosedKind, Ends};
 
 use crate::model::{CableModel, CableProperties, Closed, Device};
 use crate::model::{PhysicalTmd, viscous_coefficient_n_s_per_m};
@@ -119,10 +119,10 @@ pub enum DeviceDesign {
 
 impl Design {
     /// The device kind.
-    pub fn kind(&self) -> DeviceKind {
+    pub fn kind(&self) -> ClosedKind {
         match self.device {
-            DeviceDesign::Tmd { .. } => DeviceKind::Tmd,
-            DeviceDesign::Viscous { .. } => DeviceKind::Viscous,
+            DeviceDesign::Tmd { .. } => ClosedKind::Tmd,
+            DeviceDesign::Viscous { .. } => ClosedKind::Viscous,
         }
     }
 

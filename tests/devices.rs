@@ -597,6 +597,85 @@ fn modes_and_frf_take_a_device_list() {
 }
 
 #[test]
+fn the_flags_device_kinds_are_the_case_files() {
+    // `modes --device spring` is the case kind `spring`; with --viscous-coef a dashpot beside
+    // it, which a case writes as a viscous damper with a parallel spring. Both by the flags
+    // (the closed forms) and by a --system file (the transfer-matrix function).
+    use crate::cli::{f, json_of};
+    let dir = tempfile::tempdir().unwrap();
+    let flags = |extra: &[&str]| {
+        let mut args = vec![
+            "modes",
+            "--lambda2",
+            "0.5",
+            "--position",
+            "0.08",
+            "--modes",
+            "3",
+        ];
+        args.extend_from_slice(extra);
+        args.push("--json");
+        json_of(&args)
+    };
+    let file = |name: &str, device: &str| {
+        let path = dir.path().join(name);
+        let text = format!("[cable]\nlambda2 = 0.5\n\n[[devices]]\nposition = 0.08\n{device}\n");
+        std::fs::write(&path, text).unwrap();
+        json_of(&[
+            "modes",
+            "--system",
+            path.to_str().unwrap(),
+            "--modes",
+            "3",
+            "--json",
+        ])
+    };
+    let pairs = [
+        (
+            flags(&["--device", "spring", "--spring-stiffness", "4"]),
+            file("spring.toml", "kind = \"spring\"\nstiffness = 4.0"),
+        ),
+        (
+            flags(&[
+                "--device",
+                "spring",
+                "--spring-stiffness",
+                "4",
+                "--viscous-coef",
+                "0.3",
+            ]),
+            file(
+                "spring-dashpot.toml",
+                "kind = \"viscous\"\nviscous_coef = 0.3\nparallel_stiffness = 4.0",
+            ),
+        ),
+    ];
+    for (damped, (by_flags, by_file)) in [false, true].into_iter().zip(pairs) {
+        let cable = |doc: &serde_json::Value| -> Vec<(f64, f64)> {
+            doc["modes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|m| m["label"] == "cable")
+                .map(|m| (f(&m["s_re"]), f(&m["s_im"])))
+                .collect()
+        };
+        let (a, b) = (cable(&by_flags), cable(&by_file));
+        assert_eq!(a.len(), 3, "{by_flags}");
+        assert_eq!(b.len(), 3, "{by_file}");
+        for ((ar, ai), (br, bi)) in a.iter().zip(&b) {
+            assert!(
+                (ar - br).abs() < 1e-9 && (ai - bi).abs() < 1e-9,
+                "{a:?} vs {b:?}"
+            );
+        }
+        // A spring alone stores energy: no damping; with the dashpot, mode 1 decays.
+        assert_eq!(a[0].0 < -1e-4, damped, "{a:?}");
+        assert!(a.iter().all(|(re, _)| damped || re.abs() < 1e-9), "{a:?}");
+    }
+}
+
+#[test]
 fn system_files_with_bad_devices_exit_2_naming_the_field() {
     use crate::cli::cabledamp;
     let dir = tempfile::tempdir().unwrap();

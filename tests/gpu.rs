@@ -1,7 +1,7 @@
 //! The GPU backend against the CPU reference. Runs on lavapipe in CI, where a missing adapter
 //! is a failure (`CI` or `CABLEDAMP_REQUIRE_GPU` set); elsewhere such tests say SKIPPED.
 
-use cabledamp::model::{DeviceKind, Objective};
+use cabledamp::model::{ClosedKind, Objective};
 use cabledamp::sweep::gpu::{GpuBackend, Schedule};
 use cabledamp::sweep::{
     AxisSpec, CpuBackend, FieldPoint, Grid, Precision, Sampling, Silent, SweepBackend, SweepJob,
@@ -100,7 +100,7 @@ fn assert_same_axis_max(a: &SweepReport, b: &SweepReport, tol: f64) {
 /// ≥ 10⁵ points over taut and sagging cables.
 fn parity_grid() -> Grid {
     Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse("0:5:4").unwrap(),
             AxisSpec::parse("0.02:0.5:15").unwrap(),
@@ -203,7 +203,7 @@ fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
         None,
     ];
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse("0:5:4").unwrap(),
             AxisSpec::parse("0.05:0.5:12").unwrap(),
@@ -224,7 +224,7 @@ fn gpu_tmd_beside_an_anchorage_dashpot_matches_the_cpu() {
     let (_, report) = assert_f32_parity("TMD + dashpot", &job, &mut gpu32);
     assert_eq!(report.failed, 0);
     let viscous = Grid::new(
-        DeviceKind::Viscous,
+        ClosedKind::Viscous,
         [
             AxisSpec::parse("0:5:4").unwrap(),
             AxisSpec::parse("0.9:0.99:40").unwrap(),
@@ -253,7 +253,7 @@ fn gpu_viscous_damper_on_a_flexible_support_matches_the_cpu() {
         return;
     };
     let grid = Grid::new(
-        DeviceKind::Viscous,
+        ClosedKind::Viscous,
         [
             AxisSpec::parse("0:5:4").unwrap(),
             AxisSpec::parse("0.005:0.1:40").unwrap(),
@@ -282,7 +282,7 @@ fn gpu_random_points_across_chunks_match_the_cpu() {
         return;
     };
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse("log:0.01:20:16").unwrap(),
             AxisSpec::parse("0.02:0.5:256").unwrap(),
@@ -310,7 +310,7 @@ fn gpu_viscous_sweep_matches_the_cpu() {
         return;
     };
     let grid = Grid::new(
-        DeviceKind::Viscous,
+        ClosedKind::Viscous,
         [
             AxisSpec::parse("0:2:3").unwrap(),
             AxisSpec::parse("0.005:0.05:40").unwrap(),
@@ -372,16 +372,16 @@ enum Beams {
 }
 
 /// Cables on the first slot (see [`Beams`]) over a TMD or viscous design grid.
-fn beam_grid(device: DeviceKind, beams: Beams) -> Grid {
+fn beam_grid(device: ClosedKind, beams: Beams) -> Grid {
     use cabledamp::model::Ends;
     let axes = match device {
-        DeviceKind::Tmd => [
+        ClosedKind::Tmd => [
             AxisSpec::parse("0.02:0.3:12").unwrap(),
             AxisSpec::parse("0.01:0.1:5").unwrap(),
             AxisSpec::parse("0.85:1.15:10").unwrap(),
             AxisSpec::parse("log:0.02:0.8:8").unwrap(),
         ],
-        DeviceKind::Viscous => [
+        ClosedKind::Viscous => [
             AxisSpec::parse("0.005:0.1:30").unwrap(),
             AxisSpec::Single(0.0),
             AxisSpec::Single(0.0),
@@ -421,7 +421,7 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
         return;
     };
     let modes = 4;
-    let grid = beam_grid(DeviceKind::Tmd, Beams::Clamped);
+    let grid = beam_grid(ClosedKind::Tmd, Beams::Clamped);
     let objective = Objective::max_min(vec![0, 1]);
     let job = SweepJob::new(
         grid.clone(),
@@ -452,7 +452,7 @@ fn gpu_f32_matches_cpu_f64_on_bending_cables() {
     );
 
     for (beams, points) in [(Beams::Mixed, 20_000), (Beams::Hinged, 4_000)] {
-        let grid = beam_grid(DeviceKind::Viscous, beams);
+        let grid = beam_grid(ClosedKind::Viscous, beams);
         let objective = Objective::max_min(vec![1, 2]);
         let random = SweepJob::new(
             grid,
@@ -472,7 +472,7 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
         return;
     };
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse("0:3:3").unwrap(),
             AxisSpec::parse("0.05:0.5:8").unwrap(),
@@ -509,7 +509,7 @@ fn gpu_f64_matches_cpu_f64_to_f64_precision() {
 /// TMD designs up to heavy damping (η = 1), where many points go to the deferred pass.
 fn heavy_grid() -> Grid {
     Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::Single(0.0),
             AxisSpec::parse("0.02:0.5:20").unwrap(),

@@ -6,7 +6,7 @@
 //! tests, they run on lavapipe in CI and fail there without an adapter.
 
 use cabledamp::model::characteristic::sag_weights;
-use cabledamp::model::{CableModel, Closed, Complex, Dashpot, Device, DeviceKind, Ends, math};
+use cabledamp::model::{CableModel, Closed, ClosedKind, Complex, Dashpot, Device, Ends, math};
 use cabledamp::roots::newton::{Deflation, NewtonOptions, newton};
 use cabledamp::sweep::Precision;
 use cabledamp::sweep::gpu::parity::{PARITY_SYS, ParityKernel, ParityKernels};
@@ -37,7 +37,7 @@ impl Lcg {
 /// A test system: the values the kernel reads and the Rust system they stand for (f32).
 #[derive(Clone, Copy, Debug)]
 struct Case {
-    kind: DeviceKind,
+    kind: ClosedKind,
     /// ξ and the ends of a tensioned beam (λ² is then 0).
     beam: Option<(f32, Ends)>,
     lambda2: f32,
@@ -53,7 +53,7 @@ struct Case {
 }
 
 impl Case {
-    fn random(rng: &mut Lcg, kind: DeviceKind) -> Self {
+    fn random(rng: &mut Lcg, kind: ClosedKind) -> Self {
         let lambda2 = match (rng.next() * 4.0) as u32 {
             0 => 0.0,
             1 => rng.range(0.01, 5.0),
@@ -78,14 +78,14 @@ impl Case {
     /// [`Case::random`] beside a dashpot (0.005–0.995 L, ξ 0.05–20) on the string or the
     /// sagging cable, or for a viscous device on a support (k̄_s 1–1e4) instead in half of
     /// the viscous cases.
-    fn random_pair(rng: &mut Lcg, kind: DeviceKind) -> Self {
+    fn random_pair(rng: &mut Lcg, kind: ClosedKind) -> Self {
         let base = Case::random(rng, kind);
         let dashpot = Some((
             rng.range(0.005, 0.995) as f32,
             (0.05 * 400f64.powf(rng.next())) as f32,
         ));
         match kind {
-            DeviceKind::Viscous if rng.next() < 0.5 => Case {
+            ClosedKind::Viscous if rng.next() < 0.5 => Case {
                 support: Some((10f64.powf(rng.range(0.0, 4.0))) as f32),
                 ..base
             },
@@ -95,12 +95,12 @@ impl Case {
 
     fn system(&self) -> Closed<f32> {
         let device = match self.kind {
-            DeviceKind::Tmd => Device::Tmd {
+            ClosedKind::Tmd => Device::Tmd {
                 mass_ratio: self.mu,
                 freq_ratio: self.nu,
                 damping_ratio: self.eta,
             },
-            DeviceKind::Viscous => match self.support {
+            ClosedKind::Viscous => match self.support {
                 None => Device::Viscous { coef: self.xi },
                 Some(support) => Device::SupportedViscous {
                     coef: self.xi,
@@ -122,7 +122,7 @@ impl Case {
     }
 
     /// A tensioned beam, ξ log-uniform over 5..5000, either ends.
-    fn random_beam(rng: &mut Lcg, kind: DeviceKind) -> Self {
+    fn random_beam(rng: &mut Lcg, kind: ClosedKind) -> Self {
         let xi = 5.0 * 1000f64.powf(rng.next());
         let ends = if rng.next() < 0.5 {
             Ends::Clamped
@@ -172,7 +172,7 @@ fn polynomial_transcendentals_match_the_rust_ones() {
     let xs: Vec<f64> = (0..20_001)
         .map(|i| f32_of(-90.0 + 0.0075 * i as f64))
         .collect();
-    let out = k.run(ParityKernel::Math, DeviceKind::Tmd, &xs).unwrap();
+    let out = k.run(ParityKernel::Math, ClosedKind::Tmd, &xs).unwrap();
     let eps = f32::EPSILON as f64;
     let mut worst = [0f64; 4];
     for (i, &x) in xs.iter().enumerate() {
@@ -212,7 +212,7 @@ fn f64_polynomial_transcendentals_match_the_rust_ones() {
         return;
     };
     let xs: Vec<f64> = (0..20_001).map(|i| -90.0 + 0.0075 * i as f64).collect();
-    let out = k.run(ParityKernel::Math, DeviceKind::Tmd, &xs).unwrap();
+    let out = k.run(ParityKernel::Math, ClosedKind::Tmd, &xs).unwrap();
     let mut worst = 0f64;
     for (i, &x) in xs.iter().enumerate() {
         let (s, c) = math::sin_cos(x);
@@ -244,7 +244,7 @@ fn the_characteristic_function_matches_the_rust_one() {
         return;
     };
     let mut rng = Lcg(7);
-    for kind in DeviceKind::ALL {
+    for kind in ClosedKind::ALL {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for _ in 0..4000 {
@@ -327,7 +327,7 @@ fn the_beam_s_characteristic_function_matches_the_rust_one() {
         return;
     };
     let mut rng = Lcg(13);
-    for kind in DeviceKind::ALL {
+    for kind in ClosedKind::ALL {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for i in 0..3000 {
@@ -439,7 +439,7 @@ fn deflated_newton_matches_the_rust_one() {
     let (in_stride, _) = ParityKernel::Newton.strides(MODES);
     let options = point_options::<f32>();
     let mut rng = Lcg(11);
-    for kind in DeviceKind::ALL {
+    for kind in ClosedKind::ALL {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for c in 0..2000 {
@@ -521,7 +521,7 @@ fn labelling_matches_the_rust_one() {
     let (in_stride, out_stride) = ParityKernel::Label.strides(MODES);
     let slots = MODES + 2 + 3;
     let mut rng = Lcg(13);
-    for kind in DeviceKind::ALL {
+    for kind in ClosedKind::ALL {
         let mut cases = Vec::new();
         let mut inputs = Vec::new();
         for c in 0..3000 {
@@ -538,7 +538,7 @@ fn labelling_matches_the_rust_one() {
                 status: if c % 17 == 0 { 3 } else { 0 },
                 iterations: 0,
             };
-            let first = usize::from(kind == DeviceKind::Viscous);
+            let first = usize::from(kind == ClosedKind::Viscous);
             let mut valid = 0u32;
             for slot in first..count {
                 if rng.next() < 0.06 {
@@ -643,7 +643,7 @@ fn the_integer_helpers_match_and_run_of_is_a_permutation() {
         }
     }
     let out = k
-        .run(ParityKernel::Integers, DeviceKind::Tmd, &inputs)
+        .run(ParityKernel::Integers, ClosedKind::Tmd, &inputs)
         .unwrap();
     let word = |hi: f64, lo: f64| ((hi as u32) << 16) | lo as u32;
     let mut seen: std::collections::HashMap<u32, Vec<u32>> = Default::default();

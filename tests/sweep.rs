@@ -2,7 +2,7 @@
 //! reductions against a direct evaluation.
 
 use cabledamp::model::Closed;
-use cabledamp::model::{DeviceKind, Objective};
+use cabledamp::model::{ClosedKind, Objective};
 use cabledamp::roots::solve_modes;
 use cabledamp::sweep::point::{STATUS_OK, label_point, point_options, solve_point};
 use cabledamp::sweep::{
@@ -11,7 +11,7 @@ use cabledamp::sweep::{
 
 pub fn design_space(lambda2: &str) -> Grid {
     Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse(lambda2).unwrap(),
             AxisSpec::parse("0.02:0.5:97").unwrap(),
@@ -25,7 +25,7 @@ pub fn design_space(lambda2: &str) -> Grid {
 /// The design range engineers use (the example sweep).
 pub fn practical_space(lambda2: &str) -> Grid {
     Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse(lambda2).unwrap(),
             AxisSpec::parse("0.02:0.5:49").unwrap(),
@@ -112,7 +112,7 @@ fn point_solver_on_heavy_tmds_flags_or_only_misses_strongly_damped_roots() {
 #[test]
 fn cpu_sweep_reductions_match_a_direct_evaluation() {
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             AxisSpec::parse("0").unwrap(),
             AxisSpec::parse("0.1:0.5:5").unwrap(),

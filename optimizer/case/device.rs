@@ -11,14 +11,14 @@
 
 use super::rules::{self, show};
 use super::schema::{
-    DesignSection, DeviceFields, DeviceType, InerterFields, NetworkFields, SpringFields, TmdFields,
-    VarValue, ViscousFields,
+    DesignSection, DeviceFields, InerterFields, NetworkFields, SpringFields, TmdFields, VarValue,
+    ViscousFields,
 };
 use super::types::{CaseCable, VarName, VarSpec};
 use super::validate::Checker;
 use crate::model::limits::{self, Range};
 use crate::model::network::Network;
-use crate::model::{CableProperties, DeviceKind};
+use crate::model::{CableProperties, ClosedKind, DeviceKind};
 use serde::Deserialize;
 
 /// One device as the file gives it, before its free parameters are chosen: the kind, its
@@ -27,7 +27,7 @@ use serde::Deserialize;
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeviceTemplate {
     /// The kind.
-    pub kind: DeviceType,
+    pub kind: DeviceKind,
     /// Its path in the file (`devices[1]`, or `design` for the one-device form), for
     /// messages.
     pub path: String,
@@ -50,7 +50,7 @@ impl DeviceTemplate {
 
     /// Whether parameter `param` is a TMD's mass ratio (what min-mass minimises).
     pub fn is_tmd_mass(&self, param: usize) -> bool {
-        self.kind == DeviceType::Tmd && self.params[param].0 == VarName::MassRatio
+        self.kind == DeviceKind::Tmd && self.params[param].0 == VarName::MassRatio
     }
 
     /// The specification of parameter `name`, if the device has it.
@@ -68,23 +68,23 @@ impl DeviceTemplate {
         let at = |name: VarName| self.value(values, name);
         let need = |name: VarName| at(name).expect("the kind's required parameter");
         let network = match self.kind {
-            DeviceType::Tmd => Network::tmd(
+            DeviceKind::Tmd => Network::tmd(
                 need(VarName::MassRatio),
                 need(VarName::FreqRatio),
                 need(VarName::DampingRatio),
             ),
-            DeviceType::Inerter => Network::inerter(
+            DeviceKind::Inerter => Network::inerter(
                 need(VarName::InertanceRatio),
                 need(VarName::FreqRatio),
                 need(VarName::DampingRatio),
             ),
-            DeviceType::Viscous => Network::viscous(
+            DeviceKind::Viscous => Network::viscous(
                 need(VarName::ViscousCoef),
                 at(VarName::ParallelStiffness),
                 at(VarName::SupportStiffness),
             ),
-            DeviceType::Spring => Network::Spring(need(VarName::Stiffness)),
-            DeviceType::Network => self
+            DeviceKind::Spring => Network::Spring(need(VarName::Stiffness)),
+            DeviceKind::Network => self
                 .free_form
                 .clone()
                 .expect("a network device has its network"),
@@ -121,7 +121,7 @@ pub(super) fn device_fields(
     devices: Option<&[toml::Value]>,
     one_device: (Option<&str>, Option<&DesignSection>),
     bare: bool,
-) -> (Vec<(String, DeviceFields)>, Option<DeviceKind>) {
+) -> (Vec<(String, DeviceFields)>, Option<ClosedKind>) {
     let (kind, design) = one_device;
     let shorthand = kind.is_some() || design.is_some();
     match devices {
@@ -156,11 +156,11 @@ pub(super) fn device_fields(
     }
 }
 
-fn one_device_kind(c: &mut Checker, kind: Option<&str>) -> DeviceKind {
-    let names = DeviceKind::ALL
+fn one_device_kind(c: &mut Checker, kind: Option<&str>) -> ClosedKind {
+    let names = ClosedKind::ALL
         .map(|k| format!("\"{}\"", k.key()))
         .join(" or ");
-    match kind.map(|k| (k, DeviceKind::from_key(k))) {
+    match kind.map(|k| (k, ClosedKind::from_key(k))) {
         Some((_, Some(kind))) => kind,
         Some((other, None)) => {
             c.fail(
@@ -169,17 +169,17 @@ fn one_device_kind(c: &mut Checker, kind: Option<&str>) -> DeviceKind {
                     "`{other}` is not a one-device kind; use {names} (other kinds are listed as [[devices]])"
                 ),
             );
-            DeviceKind::Tmd
+            ClosedKind::Tmd
         }
         None => {
             c.missing("device.kind", format!("is missing ({names})"));
-            DeviceKind::Tmd
+            ClosedKind::Tmd
         }
     }
 }
 
 /// `[design]` as the fields of the `[device]` kind; a field of the other kind is refused.
-fn shorthand_fields(c: &mut Checker, kind: DeviceKind, s: &DesignSection) -> DeviceFields {
+fn shorthand_fields(c: &mut Checker, kind: ClosedKind, s: &DesignSection) -> DeviceFields {
     let refuse = |c: &mut Checker, fields: &[(&str, bool)], why: &str| {
         for (key, present) in fields {
             if *present {
@@ -188,7 +188,7 @@ fn shorthand_fields(c: &mut Checker, kind: DeviceKind, s: &DesignSection) -> Dev
         }
     };
     match kind {
-        DeviceKind::Tmd => {
+        ClosedKind::Tmd => {
             refuse(
                 c,
                 &[("viscous_coef", s.viscous_coef.is_some())],
@@ -205,7 +205,7 @@ fn shorthand_fields(c: &mut Checker, kind: DeviceKind, s: &DesignSection) -> Dev
                 damping_n_s_per_m: s.damping_n_s_per_m.clone(),
             })
         }
-        DeviceKind::Viscous => {
+        ClosedKind::Viscous => {
             refuse(
                 c,
                 &[
@@ -670,7 +670,7 @@ pub(super) fn template(
     };
     let (kind, position, params, free_form) = match fields {
         DeviceFields::Tmd(f) => (
-            DeviceType::Tmd,
+            DeviceKind::Tmd,
             r.position(f.position.as_ref(), f.position_m.as_ref()),
             r.tuned(
                 (
@@ -694,7 +694,7 @@ pub(super) fn template(
             damping_ratio,
             damping_n_s_per_m,
         }) => (
-            DeviceType::Inerter,
+            DeviceKind::Inerter,
             r.position(position.as_ref(), position_m.as_ref()),
             r.tuned(
                 (
@@ -709,7 +709,7 @@ pub(super) fn template(
             None,
         ),
         DeviceFields::Viscous(f) => (
-            DeviceType::Viscous,
+            DeviceKind::Viscous,
             r.position(f.position.as_ref(), f.position_m.as_ref()),
             r.viscous(f),
             None,
@@ -720,7 +720,7 @@ pub(super) fn template(
             stiffness,
             stiffness_n_per_m,
         }) => (
-            DeviceType::Spring,
+            DeviceKind::Spring,
             r.position(position.as_ref(), position_m.as_ref()),
             r.stiffness(
                 (
@@ -742,7 +742,7 @@ pub(super) fn template(
             let position = r.position(f.position.as_ref(), f.position_m.as_ref());
             let network = r.network(f);
             let params = network.as_ref().map(|_| Vec::new());
-            (DeviceType::Network, position, params, network)
+            (DeviceKind::Network, position, params, network)
         }
     };
     let mut all = vec![(VarName::Position, position?)];

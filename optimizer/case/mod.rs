@@ -328,7 +328,7 @@ impl CheckedFile {
     /// This file's cable and sections with one device of `kind` whose variables are `vars`:
     /// the one-device [`Case`] of its one-device form, or of one device of a list taken on
     /// its own (`simulate`'s element device).
-    pub fn into_one_device(mut self, kind: crate::model::DeviceKind, vars: Vec<DesignVar>) -> Case {
+    pub fn into_one_device(mut self, kind: crate::model::ClosedKind, vars: Vec<DesignVar>) -> Case {
         if self.one_device.is_none() {
             // One device of a list taken on its own: its template is the one-device view's.
             self.devices = vec![DeviceTemplate {

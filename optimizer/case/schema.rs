@@ -464,8 +464,8 @@ device_section! {
     }
 }
 
-/// The device kinds, declared once: the enum of their typed fields (tagged by `kind`),
-/// `KINDS` (each kind's name and fields) and [`DeviceType`], the kind itself.
+/// The device kinds' fields, declared once: the enum of their typed fields (tagged by `kind`)
+/// and `KINDS` (each kind's name and fields), by [`crate::model::DeviceKind`]'s names.
 macro_rules! device_kinds {
     ($($(#[$meta:meta])* $variant:ident = $key:literal ($fields:ident),)*) => {
         /// One `[[devices]]` entry, by its `kind`.
@@ -481,53 +481,13 @@ macro_rules! device_kinds {
                 &[$(($key, $fields::FIELDS),)*];
 
             /// The entry's kind.
-            pub fn kind(&self) -> DeviceType {
+            pub fn kind(&self) -> crate::model::DeviceKind {
                 match self {
-                    $(DeviceFields::$variant(_) => DeviceType::$variant,)*
-                }
-            }
-        }
-
-        /// Every kind of device a case may list (the one-device closed forms take two of
-        /// them, [`crate::model::DeviceKind`]).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, Deserialize)]
-        pub enum DeviceType {
-            $($(#[$meta])* #[serde(rename = $key)] $variant,)*
-        }
-
-        impl DeviceType {
-            /// The name case files and documents use.
-            pub fn key(self) -> &'static str {
-                match self {
-                    $(DeviceType::$variant => $key,)*
+                    $(DeviceFields::$variant(_) => crate::model::DeviceKind::$variant,)*
                 }
             }
         }
     };
-}
-
-impl std::fmt::Display for DeviceType {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-impl From<crate::model::DeviceKind> for DeviceType {
-    /// The case kind of a closed-form kind.
-    fn from(kind: crate::model::DeviceKind) -> Self {
-        match kind {
-            crate::model::DeviceKind::Tmd => DeviceType::Tmd,
-            crate::model::DeviceKind::Viscous => DeviceType::Viscous,
-        }
-    }
-}
-
-impl DeviceType {
-    /// Whether it carries a mass (a TMD) or an inertance (a tuned inerter) on its spring and
-    /// dashpot: a damper mode of its own.
-    pub fn is_tuned(self) -> bool {
-        matches!(self, DeviceType::Tmd | DeviceType::Inerter)
-    }
 }
 
 device_kinds! {

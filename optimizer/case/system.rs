@@ -29,9 +29,9 @@
 //! cable modes 1–3.
 
 pub use super::device::DeviceTemplate;
-use super::schema::DeviceType;
 use super::types::CaseBending;
 use super::types::{CaseCable, CaseError, Problem};
+use crate::model::DeviceKind;
 use crate::model::Ends;
 use crate::model::bare_modes;
 use crate::model::network::Network;
@@ -41,7 +41,7 @@ use crate::model::system::{System, SystemError};
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeviceEntry {
     /// The kind.
-    pub kind: DeviceType,
+    pub kind: DeviceKind,
     /// r = x/L.
     pub position: f64,
     /// The device's network, nondimensional.
@@ -277,7 +277,7 @@ mod tests {
             phys.system.characteristic(s).f,
         );
         assert!((a - b).abs() < 1e-9 * a.abs(), "{a:?} vs {b:?}");
-        assert_eq!(nd.devices[0].kind, DeviceType::Tmd);
+        assert_eq!(nd.devices[0].kind, DeviceKind::Tmd);
     }
 
     #[test]

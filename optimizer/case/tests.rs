@@ -152,8 +152,22 @@ fn every_declared_field_deserialises_with_a_value_of_its_kind() {
             .map(|(f, k)| (f.to_string(), value_of(*k)))
             .collect();
         t.insert("kind".into(), toml::Value::String(kind.to_string()));
-        schema::DeviceFields::deserialize(toml::Value::Table(t))
+        let entry = schema::DeviceFields::deserialize(toml::Value::Table(t))
             .unwrap_or_else(|e| panic!("{kind}: {e}"));
+        // The schema's names are the one kind enum's, which a result serialises.
+        assert_eq!(entry.kind().key(), *kind);
+        let json = serde_json::to_string(&entry.kind()).unwrap();
+        assert_eq!(json, format!("\"{kind}\""));
+        assert_eq!(crate::model::DeviceKind::from_key(kind), Some(entry.kind()));
+    }
+    let listed: Vec<&str> = schema::DeviceFields::KINDS
+        .iter()
+        .map(|(k, _)| *k)
+        .collect();
+    let kinds: Vec<&str> = crate::model::DeviceKind::ALL.map(|k| k.key()).to_vec();
+    assert_eq!(listed, kinds);
+    for k in crate::model::ClosedKind::ALL {
+        assert_eq!(crate::model::DeviceKind::from(k).key(), k.key());
     }
 }
 

@@ -2,7 +2,7 @@
 //! rest of the program reads (nothing downstream sees the raw TOML).
 
 use crate::model::mr::MrModel;
-use crate::model::{CableProperties, DeviceKind, Ends};
+use crate::model::{CableProperties, ClosedKind, Ends};
 use std::fmt;
 
 /// One problem in a case file.
@@ -247,7 +247,7 @@ pub struct Case {
     /// The file: cable, sections and the device's template.
     pub file: super::CheckedFile,
     /// The device.
-    pub device: DeviceKind,
+    pub device: ClosedKind,
     /// Design variables in sweep-slot order (TMD: r1, μ, ν, η; viscous: r1, ξ_v).
     pub vars: Vec<DesignVar>,
 }

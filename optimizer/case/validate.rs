@@ -11,15 +11,15 @@
 use super::device::{DeviceTemplate, device_fields, template};
 use super::rules::{self, show};
 use super::schema::{
-    CaseFile, DeviceType, Factors, ObjectiveSection, RequirementSection, RobustSection,
-    SolverSection, SpecSection, SweepSection,
+    CaseFile, Factors, ObjectiveSection, RequirementSection, RobustSection, SolverSection,
+    SpecSection, SweepSection,
 };
 use super::types::{
     BackendPreference, CaseBending, CaseCable, CaseError, MotionLimits, MrSettings, Problem,
     Requirement, SolverSettings, SpecSettings, VarName, VarSpec,
 };
 use crate::model::limits::{self, Range};
-use crate::model::{DeviceKind, Objective, ObjectiveKind};
+use crate::model::{ClosedKind, DeviceKind, Objective, ObjectiveKind};
 use std::collections::BTreeSet;
 
 mod cable;
@@ -138,7 +138,7 @@ pub struct CheckedFile {
     /// The devices, in file order.
     pub devices: Vec<DeviceTemplate>,
     /// The one-device form's kind (`[device]` + `[design]`); None for a `[[devices]]` list.
-    pub one_device: Option<DeviceKind>,
+    pub one_device: Option<ClosedKind>,
     /// The objective.
     pub objective: Objective,
     /// Tension factors of the scenarios.
@@ -320,7 +320,7 @@ fn fixed_overlaps(c: &mut Checker, devices: &[DeviceTemplate]) {
 /// What the optimisation sections need to know of the devices.
 struct DevicesOf<'a> {
     /// The one-device form's kind.
-    one_device: Option<DeviceKind>,
+    one_device: Option<ClosedKind>,
     /// The devices read.
     devices: &'a [DeviceTemplate],
     /// Whether the case is read to be optimised: the objective's and the adaptive law's
@@ -332,7 +332,7 @@ struct DevicesOf<'a> {
 impl DevicesOf<'_> {
     /// The one-device form's TMD: it alone has a damper mode (mode 0) and an η to re-choose.
     fn one_tmd(&self) -> bool {
-        self.one_device == Some(DeviceKind::Tmd)
+        self.one_device == Some(ClosedKind::Tmd)
     }
 }
 
@@ -430,7 +430,7 @@ fn objective(
         let tmds: Vec<&DeviceTemplate> = devices
             .devices
             .iter()
-            .filter(|d| d.kind == DeviceType::Tmd)
+            .filter(|d| d.kind == DeviceKind::Tmd)
             .collect();
         let free = |d: &&DeviceTemplate| d.spec(VarName::MassRatio).is_some_and(|v| v.is_free());
         match tmds.first() {

@@ -5,7 +5,7 @@ use crate::case::rules::{
 };
 pub use crate::model::limits::MAX_TOP;
 use crate::model::limits::{self, MAX_MODES, MAX_SWEEP_MODES, MAX_SWEEP_POINTS, Range};
-use crate::model::{DeviceKind, Ends, ObjectiveKind};
+use crate::model::{ClosedKind, DeviceKind, Ends, ObjectiveKind};
 use crate::simulate::defaults;
 pub use crate::simulate::plan::{ElementModel, ExcitationKind, LawKind};
 use crate::sweep::{AxisSpec, Precision};
@@ -296,7 +296,7 @@ pub struct ChartsArgs {
     /// Which charts: tmd (the TMD-MR charts), viscous (the universal curves), or both
     /// (comma-separated; default both).
     #[arg(long, value_parser = device_kind_parser(), value_delimiter = ',', default_value = "tmd,viscous", value_name = "KINDS")]
-    pub device: Vec<DeviceKind>,
+    pub device: Vec<ClosedKind>,
     /// Target cable modes, comma-separated.
     #[arg(
         long,
@@ -361,7 +361,7 @@ pub enum BackendChoice {
 pub struct SweepArgs {
     /// Device kind: tmd (axes position, μ, ν, η, λ²) or viscous (position, ξ_v, λ²).
     #[arg(long, default_value = "tmd", value_parser = device_kind_parser(), value_name = "KIND")]
-    pub device: DeviceKind,
+    pub device: ClosedKind,
     /// Positions r1 = x/L: a value, a:b:n or log:a:b:n, inside (0, 1).
     #[arg(long, default_value = "0.02:0.5:49", value_parser = axis_in(&limits::POSITION, position_value), value_name = "AXIS", allow_hyphen_values = true)]
     pub position: AxisSpec,
@@ -496,18 +496,21 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
-/// The devices `modes` and `frf` configure (a bare cable and a spring-dashpot besides the
-/// designed kinds).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ConfigDevice {
-    /// No device (bare cable).
-    None,
-    /// Tuned mass damper with an MR (viscous) element.
-    Tmd,
-    /// Viscous dashpot to ground.
-    Viscous,
-    /// Grounded spring in parallel with a dashpot.
-    Spring,
+/// What `modes` and `frf` take for `--device`: a kind their flags describe, or `none` for the
+/// bare cable (other kinds are given in a `--system` file).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DeviceFlag(pub Option<DeviceKind>);
+
+impl DeviceFlag {
+    /// The kinds the flags describe: a TMD, a dashpot, a spring (with a dashpot beside it).
+    pub const KINDS: [DeviceKind; 3] = [DeviceKind::Tmd, DeviceKind::Viscous, DeviceKind::Spring];
+}
+
+/// `--device` by name: `none` or one of [`DeviceFlag::KINDS`].
+fn device_flag_parser() -> impl clap::builder::TypedValueParser<Value = DeviceFlag> {
+    let names = std::iter::once("none").chain(DeviceFlag::KINDS.map(DeviceKind::key));
+    clap::builder::PossibleValuesParser::new(names.collect::<Vec<_>>())
+        .map(|name| DeviceFlag(DeviceKind::from_key(&name)))
 }
 
 /// `cabledamp run`.
@@ -560,9 +563,10 @@ pub struct ConfigArgs {
     /// Device position r1 = x/L, strictly between 0 and 1.
     #[arg(long, default_value_t = 0.5, value_parser = parse_position, value_name = "R1", allow_hyphen_values = true)]
     pub position: f64,
-    /// Device kind.
-    #[arg(long, value_enum, default_value_t = ConfigDevice::Tmd)]
-    pub device: ConfigDevice,
+    /// Device kind: none (the bare cable), tmd, viscous, or spring (a grounded spring, with
+    /// --viscous-coef a dashpot beside it).
+    #[arg(long, default_value = "tmd", value_parser = device_flag_parser(), value_name = "KIND")]
+    pub device: DeviceFlag,
     /// TMD mass ratio μ = M/(mL).
     #[arg(long, default_value_t = 0.05, value_parser = number_in(&limits::MASS_RATIO), value_name = "MU", allow_hyphen_values = true)]
     pub mass_ratio: f64,
@@ -572,7 +576,8 @@ pub struct ConfigArgs {
     /// TMD damping ratio η = C/(2Mω_d).
     #[arg(long, default_value_t = 0.1, value_parser = number_in(&limits::DAMPING_RATIO), value_name = "ETA", allow_hyphen_values = true)]
     pub damping_ratio: f64,
-    /// Viscous coefficient ξ_v = C_v/(2mLω0) (required with --device viscous or spring).
+    /// Viscous coefficient ξ_v = C_v/(2mLω0) (required with --device viscous; with --device
+    /// spring, a dashpot beside the spring).
     #[arg(long, value_parser = number_in(&limits::VISCOUS_COEF), value_name = "XI", allow_hyphen_values = true)]
     pub viscous_coef: Option<f64>,
     /// Grounded spring k̄ = k_g·L/T (with --device spring).
@@ -697,9 +702,9 @@ pub struct CableArgs {
 }
 
 /// `--device` of the designed kinds, by their names.
-fn device_kind_parser() -> impl clap::builder::TypedValueParser<Value = DeviceKind> {
-    clap::builder::PossibleValuesParser::new(DeviceKind::ALL.map(DeviceKind::key))
-        .map(|name| DeviceKind::from_key(&name).expect("a possible value"))
+fn device_kind_parser() -> impl clap::builder::TypedValueParser<Value = ClosedKind> {
+    clap::builder::PossibleValuesParser::new(ClosedKind::ALL.map(ClosedKind::key))
+        .map(|name| ClosedKind::from_key(&name).expect("a possible value"))
 }
 
 /// `--objective` of a sweep: `min` is max-min damping, `weighted` weighted damping.

@@ -3,7 +3,7 @@
 use super::args::{BenchArgs, BenchBackend, BenchModel};
 use super::error::CliError;
 use super::output::{Table, write_json};
-use crate::model::{Dashpot, DeviceKind, Ends, Objective};
+use crate::model::{ClosedKind, Dashpot, Ends, Objective};
 use crate::sweep::gpu::GpuBackend;
 use crate::sweep::grid::SLOT_LAMBDA2;
 use crate::sweep::{
@@ -46,7 +46,7 @@ pub fn bench_job(
         },
     };
     let grid = Grid::new(
-        DeviceKind::Tmd,
+        ClosedKind::Tmd,
         [
             lambda2,
             AxisSpec::Linear {

@@ -6,7 +6,7 @@ use super::error::CliError;
 use super::output::{command_line, write_json};
 use super::progress::Progress;
 use crate::export::charts::{RunFacts, chart_files};
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use crate::model::limits::MAX_SWEEP_MODES;
 pub use crate::model::limits::{
     MAX_CHART_CELLS, MAX_CHART_LAMBDA2, MAX_CHART_LAMBDA2_VALUE, MAX_CHART_POINTS,
@@ -81,7 +81,7 @@ fn check(a: &ChartsArgs, lambda2: &[f64]) -> Result<(), CliError> {
                 "--support-stiffness: {k:e} is above {MAX_SUPPORT_STIFFNESS:e}, a rigid support to the charts' precision (leave the flag out)"
             ));
         }
-        if !a.device.contains(&DeviceKind::Viscous) {
+        if !a.device.contains(&ClosedKind::Viscous) {
             return bad(
                 "--support-stiffness: it applies to the viscous curves; chart them (--device viscous)"
                     .into(),
@@ -125,11 +125,11 @@ pub fn run(
         settings.bending = Some(b);
         settings.optimum_lambda2.clear();
     }
-    let devices: Vec<DeviceKind> = DeviceKind::ALL
+    let devices: Vec<ClosedKind> = ClosedKind::ALL
         .into_iter()
         .filter(|k| a.device.contains(k))
         .collect();
-    if devices.contains(&DeviceKind::Tmd)
+    if devices.contains(&ClosedKind::Tmd)
         && (settings.tmd_cells() > MAX_CHART_CELLS || settings.tmd_points() > MAX_CHART_POINTS)
     {
         return Err(CliError::Input(format!(
@@ -148,7 +148,7 @@ pub fn run(
     let charts = compute_charts(&settings, &devices, backend.as_mut(), &bar)
         .map_err(|e| CliError::Other(anyhow::anyhow!("charts: {e}")))?;
     bar.0.restart(1, "worked example");
-    let example = if devices.contains(&DeviceKind::Tmd) && settings.bending.is_none() {
+    let example = if devices.contains(&ClosedKind::Tmd) && settings.bending.is_none() {
         worked_example(&charts.tmd, backend.as_mut())
             .map_err(|e| CliError::Other(anyhow::anyhow!("worked example: {e}")))?
     } else {

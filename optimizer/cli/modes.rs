@@ -1,12 +1,12 @@
 //! `cabledamp modes`: the labelled, verified complex modes of one configuration.
 
 use super::Given;
-use super::args::{BendingArgs, ConfigArgs, ConfigDevice, ModesArgs};
+use super::args::{BendingArgs, ConfigArgs, ModesArgs};
 use super::error::CliError;
 use super::output::{Table, clean, fixed, write_json};
 use crate::case::rules;
 use crate::case::system::{SystemCase, load_system as load_system_file, system_of};
-use crate::model::{CableModel, Closed, Device};
+use crate::model::{CableModel, Closed, Device, DeviceKind};
 use crate::roots::{Label, Spectrum, solve_modes};
 use serde::Serialize;
 use std::io::Write;
@@ -15,43 +15,50 @@ use std::process::ExitCode;
 /// The system the flags describe; flags the device does not have are refused.
 pub fn system_from_args(a: &ConfigArgs, given: &Given) -> Result<Closed<f64>, CliError> {
     let tmd_flags = ["mass_ratio", "freq_ratio", "damping_ratio"];
-    match a.device {
-        ConfigDevice::None => {
+    let device = match a.device.0 {
+        None => {
             given.refuse(&tmd_flags, "a bare cable (--device none) has no TMD")?;
             given.refuse(
                 &["viscous_coef", "spring_stiffness"],
                 "a bare cable (--device none) has no dashpot or spring",
             )?;
+            Device::None
         }
-        ConfigDevice::Tmd => given.refuse(
-            &["viscous_coef", "spring_stiffness"],
-            "a TMD has no grounded dashpot or spring (its damping is --damping-ratio)",
-        )?,
-        ConfigDevice::Viscous => {
+        Some(DeviceKind::Tmd) => {
+            given.refuse(
+                &["viscous_coef", "spring_stiffness"],
+                "a TMD has no grounded dashpot or spring (its damping is --damping-ratio)",
+            )?;
+            Device::Tmd {
+                mass_ratio: a.mass_ratio,
+                freq_ratio: a.freq_ratio,
+                damping_ratio: a.damping_ratio,
+            }
+        }
+        Some(DeviceKind::Viscous) => {
             given.refuse(&tmd_flags, "a viscous damper is not a TMD")?;
             given.refuse(
                 &["spring_stiffness"],
                 "a viscous damper has no spring (use --device spring)",
             )?;
+            Device::Viscous {
+                coef: a.viscous_coef.ok_or_else(|| {
+                    CliError::Input("--viscous-coef <XI> is required with --device viscous".into())
+                })?,
+            }
         }
-        ConfigDevice::Spring => given.refuse(&tmd_flags, "a spring-dashpot is not a TMD")?,
-    }
-    let device = match a.device {
-        ConfigDevice::None => Device::None,
-        ConfigDevice::Tmd => Device::Tmd {
-            mass_ratio: a.mass_ratio,
-            freq_ratio: a.freq_ratio,
-            damping_ratio: a.damping_ratio,
-        },
-        ConfigDevice::Viscous => Device::Viscous {
-            coef: a.viscous_coef.ok_or_else(|| {
-                CliError::Input("--viscous-coef <XI> is required with --device viscous".into())
-            })?,
-        },
-        ConfigDevice::Spring => Device::SpringDashpot {
-            stiffness: a.spring_stiffness,
-            coef: a.viscous_coef.unwrap_or(0.0),
-        },
+        Some(DeviceKind::Spring) => {
+            given.refuse(&tmd_flags, "a spring-dashpot is not a TMD")?;
+            Device::SpringDashpot {
+                stiffness: a.spring_stiffness,
+                coef: a.viscous_coef.unwrap_or(0.0),
+            }
+        }
+        Some(other) => {
+            return Err(CliError::Input(format!(
+                "--device {other}: give a {other} in a --system file"
+            )));
+        }
     };
     Ok(Closed::new(
         cable_model(a.lambda2, &a.bending)?,

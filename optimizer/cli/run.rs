@@ -466,7 +466,7 @@ fn write_bridge_summary(
 }
 
 /// Why the GPU kernels do not run a several-device sweep.
-pub const NO_GPU_LAYOUT: &str = "the GPU cannot sweep this device list";
+pub const NO_GPU_LIST: &str = "the GPU cannot sweep this device list";
 
 /// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
 fn run_list(
@@ -490,12 +490,12 @@ fn run_list(
             (BackendChoice::Cpu, _) => false,
             (BackendChoice::Gpu, Err(why)) => {
                 return Err(CliError::Input(format!(
-                    "--backend gpu: {which}{NO_GPU_LAYOUT}: {why}"
+                    "--backend gpu: {which}{NO_GPU_LIST}: {why}"
                 )));
             }
             (BackendChoice::Auto, Err(why)) => {
                 eprintln!(
-                    "cabledamp: --backend auto: {which}the CPU backend ({NO_GPU_LAYOUT}: {why})"
+                    "cabledamp: --backend auto: {which}the CPU backend ({NO_GPU_LIST}: {why})"
                 );
                 false
             }

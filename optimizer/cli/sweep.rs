@@ -8,7 +8,7 @@ use super::output::{Table, clean, fixed, write_json};
 use super::progress::Progress;
 use crate::export::write::Staged;
 use crate::model::limits::MAX_SWEEP_POINTS;
-use crate::model::{DeviceKind, Objective, ObjectiveKind};
+use crate::model::{ClosedKind, Objective, ObjectiveKind};
 use crate::sweep::field::{header, write_rows};
 use crate::sweep::{
     AxisSpec, FieldPoint, Grid, Sampling, SweepJob, SweepReport, axis_names, run_sweep, used_slots,
@@ -78,8 +78,8 @@ pub fn objective_from(
 
 fn grid_from(a: &SweepArgs) -> Grid {
     match a.device {
-        DeviceKind::Tmd => Grid::new(
-            DeviceKind::Tmd,
+        ClosedKind::Tmd => Grid::new(
+            ClosedKind::Tmd,
             [
                 a.lambda2,
                 a.position,
@@ -88,8 +88,8 @@ fn grid_from(a: &SweepArgs) -> Grid {
                 a.damping_ratio,
             ],
         ),
-        DeviceKind::Viscous => Grid::new(
-            DeviceKind::Viscous,
+        ClosedKind::Viscous => Grid::new(
+            ClosedKind::Viscous,
             [
                 a.lambda2,
                 a.position,
@@ -112,7 +112,7 @@ pub struct SweepDoc {
     backend: &'static str,
     adapter: Option<String>,
     precision: &'static str,
-    device: DeviceKind,
+    device: ClosedKind,
     dashpot: Option<DashpotDoc>,
     support_stiffness: Option<f64>,
     modes: usize,
@@ -303,11 +303,11 @@ fn write_table(out: &mut dyn Write, job: &SweepJob, report: &SweepReport) -> std
 /// Runs `sweep`.
 pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     match a.device {
-        DeviceKind::Tmd => given.refuse(
+        ClosedKind::Tmd => given.refuse(
             &["viscous_coef"],
             "a TMD sweep has no ξ_v axis (it belongs to --device viscous)",
         )?,
-        DeviceKind::Viscous => given.refuse(
+        ClosedKind::Viscous => given.refuse(
             &["mass_ratio", "freq_ratio", "damping_ratio"],
             "a viscous sweep has no TMD axes (its axis is --viscous-coef)",
         )?,
@@ -331,7 +331,7 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
         grid = grid.with_dashpots(vec![Some(d); cables]);
     }
     if let Some(k) = a.support_stiffness {
-        if a.device != DeviceKind::Viscous {
+        if a.device != ClosedKind::Viscous {
             return Err(CliError::Input(format!(
                 "--support-stiffness {k}: a support carries the viscous damper (--device viscous)"
             )));
@@ -351,7 +351,7 @@ pub fn run(a: &SweepArgs, given: &Given, out: &mut dyn Write) -> Result<ExitCode
             "the grid has {cells} points, more than the {MAX_SWEEP_POINTS} one sweep may have; use fewer values per axis, or sweep the design space in parts"
         )));
     }
-    let has_damper = a.device == DeviceKind::Tmd;
+    let has_damper = a.device == ClosedKind::Tmd;
     let objective = objective_from(
         a.objective,
         &a.target_modes,

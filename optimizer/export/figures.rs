@@ -5,7 +5,7 @@ use super::plots::{Figure, Legend, Series, Style};
 use super::result::physical;
 use super::spec::listed_zetas;
 use crate::case::Case;
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use crate::model::forced::{FirstModeResponse, Response, first_mode_response, midspan_response};
 use crate::model::{Closed, Device};
 use crate::refine::{Design, nominal_scenario, scenarios};
@@ -167,8 +167,8 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     let nominal = nominal_scenario(&scenarios(case));
     let ratio = design.damping_ratio(nominal);
     let axis = match design.kind() {
-        DeviceKind::Tmd => "η = C/(2M·ω_d)",
-        DeviceKind::Viscous => "ξ_v = C/(2mL·ω0)",
+        ClosedKind::Tmd => "η = C/(2M·ω_d)",
+        ClosedKind::Viscous => "ξ_v = C/(2mL·ω0)",
     };
     let title = match physical(case, design, nominal) {
         Some(p) => format!(
@@ -197,8 +197,8 @@ pub fn design_curves(case: &Case, design: &Design) -> Vec<(&'static str, Figure)
     }
 
     let (lo, hi) = match case.device {
-        DeviceKind::Tmd => (0.02, 0.98),
-        DeviceKind::Viscous => (0.002, 0.2),
+        ClosedKind::Tmd => (0.02, 0.98),
+        ClosedKind::Viscous => (0.002, 0.2),
     };
     let rs = lin_space(lo, hi, 73);
     let mut fig = Figure::new("Modal damping against the device position", "x/L", "ζ (%)");
@@ -230,7 +230,7 @@ pub fn root_locus(case: &Case, design: &Design) -> Figure {
         "Im S = ω/ω0",
     );
     fig.legend = Legend::UpperLeft;
-    let has_damper = case.device == DeviceKind::Tmd;
+    let has_damper = case.device == ClosedKind::Tmd;
     for number in (if has_damper { 0 } else { 1 })..=case.file.modes {
         let points = spectra
             .iter()

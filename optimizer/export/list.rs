@@ -323,7 +323,7 @@ fn physical_values(
     {
         // A tuned inerter's inertance takes the TMD mass's place in the same algebra.
         let tuned = PhysicalTmd::from_ratios(p, r, nu, eta);
-        let mass = if t.kind == crate::case::schema::DeviceType::Tmd {
+        let mass = if t.kind == crate::model::DeviceKind::Tmd {
             "mass_kg"
         } else {
             "inertance_kg"

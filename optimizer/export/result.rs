@@ -10,7 +10,7 @@
 
 use crate::case::{Case, CaseBending, CaseCable, VarName, VarSpec, rules};
 use crate::model::limits::{self, Range};
-use crate::model::{DeviceKind, ObjectiveKind};
+use crate::model::{ClosedKind, ObjectiveKind};
 use crate::refine::Outcome;
 use crate::refine::motion::{ACTIVE_TOL, Motion, Quantity};
 use crate::refine::{CaseResult, Design, DeviceDesign, Scenario};
@@ -30,7 +30,7 @@ pub struct DeviceDoc {
     /// Index in file order (0 for a one-device case).
     pub index: usize,
     /// `tmd`, `viscous`, `inerter`, `spring`, `network`.
-    pub kind: crate::case::schema::DeviceType,
+    pub kind: crate::model::DeviceKind,
     /// Nondimensional parameters at the nominal tension (position = x/L).
     pub parameters: BTreeMap<String, f64>,
     /// The parameters the optimisation chose.
@@ -55,7 +55,7 @@ pub struct ResultDoc {
     /// The objective and its value.
     pub objective: ObjectiveDoc,
     /// The device kind.
-    pub device: DeviceKind,
+    pub device: ClosedKind,
     /// The design at the nominal tension.
     pub design: DesignDoc,
     /// The design's devices (format 2; one here): the list every result carries.
@@ -650,7 +650,7 @@ impl ResultDoc {
         };
         let position = rules::position(d.position).map_err(|e| format!("design.position: {e}"))?;
         let device = match case.device {
-            DeviceKind::Tmd => {
+            ClosedKind::Tmd => {
                 let damping_ratio = if case.file.adaptive_damping {
                     self.scenarios
                         .iter()
@@ -682,7 +682,7 @@ impl ResultDoc {
                     damping_ratio,
                 }
             }
-            DeviceKind::Viscous => DeviceDesign::Viscous {
+            ClosedKind::Viscous => DeviceDesign::Viscous {
                 viscous_coef: checked(d.viscous_coef, "viscous_coef", &limits::VISCOUS_COEF)?,
             },
         };

@@ -296,7 +296,7 @@ fn device_section(w: &mut String, s: &Spec) {
     let _ = writeln!(
         w,
         "\n## Device: {}\n",
-        if d.kind == crate::model::DeviceKind::Tmd {
+        if d.kind == crate::model::ClosedKind::Tmd {
             "TMD-MR (tuned mass, spring, MR damper)"
         } else {
             "viscous (MR) damper to the deck"
@@ -779,7 +779,7 @@ pub fn schedule_sheet(specs: &[Spec]) -> String {
                 ))
         );
     }
-    let tmd = first.device.kind == crate::model::DeviceKind::Tmd;
+    let tmd = first.device.kind == crate::model::ClosedKind::Tmd;
     let _ = writeln!(w);
     if tmd {
         let _ = writeln!(

@@ -7,27 +7,93 @@ use super::real::Real;
 use super::var::VarName;
 use std::f64::consts::PI;
 
-/// The kinds of device a design names (a case file's `device.kind`, a sweep's `--device`, a
-/// result's `device`): the device's parameters are a [`Device`].
+/// The kind of a device: the one name a case file (`kind`), a result and a spec give it.
+/// Each kind's fields are [`crate::case::schema::DeviceFields`]; its physics is a
+/// [`Network`] ([`crate::case::device::DeviceTemplate::network`]), and a tuned mass or a
+/// dashpot also has closed forms ([`ClosedKind`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DeviceKind {
-    /// A tuned mass damper (TMD-MR): parameters μ, ν, η.
+    /// A tuned mass damper (TMD-MR).
     Tmd,
-    /// A viscous dashpot to ground: parameter ξ_v.
+    /// A viscous damper, with an optional support and parallel spring.
     Viscous,
+    /// A tuned inerter damper.
+    Inerter,
+    /// A grounded spring.
+    Spring,
+    /// A free-form network of springs, dashpots and inerters.
+    Network,
 }
 
 impl DeviceKind {
     /// Every kind, in the order messages list them.
-    pub const ALL: [DeviceKind; 2] = [DeviceKind::Tmd, DeviceKind::Viscous];
+    pub const ALL: [DeviceKind; 5] = [
+        DeviceKind::Tmd,
+        DeviceKind::Viscous,
+        DeviceKind::Inerter,
+        DeviceKind::Spring,
+        DeviceKind::Network,
+    ];
 
     /// The name case files, flags and documents use.
     pub fn key(self) -> &'static str {
         match self {
             DeviceKind::Tmd => "tmd",
             DeviceKind::Viscous => "viscous",
+            DeviceKind::Inerter => "inerter",
+            DeviceKind::Spring => "spring",
+            DeviceKind::Network => "network",
         }
+    }
+
+    /// The kind a name stands for.
+    pub fn from_key(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.key() == key)
+    }
+
+    /// Whether it carries a mass (a TMD) or an inertance (a tuned inerter) on its spring and
+    /// dashpot: a damper mode of its own.
+    pub fn is_tuned(self) -> bool {
+        matches!(self, DeviceKind::Tmd | DeviceKind::Inerter)
+    }
+}
+
+impl std::fmt::Display for DeviceKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl From<ClosedKind> for DeviceKind {
+    /// The device kind of a closed-form kind.
+    fn from(kind: ClosedKind) -> Self {
+        match kind {
+            ClosedKind::Tmd => DeviceKind::Tmd,
+            ClosedKind::Viscous => DeviceKind::Viscous,
+        }
+    }
+}
+
+/// The kinds with closed forms, which a one-device design, a sweep's `--device` and the WGSL
+/// kernels take (the kernels' `DEVICE_TMD` and `DEVICE_VISCOUS` mirror it): two of the
+/// [`DeviceKind`]s, their parameters a [`Device`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ClosedKind {
+    /// A tuned mass damper (TMD-MR): parameters μ, ν, η.
+    Tmd,
+    /// A viscous dashpot to ground: parameter ξ_v.
+    Viscous,
+}
+
+impl ClosedKind {
+    /// Every kind, in the order messages list them.
+    pub const ALL: [ClosedKind; 2] = [ClosedKind::Tmd, ClosedKind::Viscous];
+
+    /// The name case files, flags and documents use: its [`DeviceKind`]'s.
+    pub fn key(self) -> &'static str {
+        DeviceKind::from(self).key()
     }
 
     /// The kind a name stands for.
@@ -37,11 +103,11 @@ impl DeviceKind {
 
     /// Whether the device adds a degree of freedom (a damper mode, mode 0).
     pub fn has_damper_mode(self) -> bool {
-        self == DeviceKind::Tmd
+        DeviceKind::from(self).is_tuned()
     }
 }
 
-impl std::fmt::Display for DeviceKind {
+impl std::fmt::Display for ClosedKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.key())
     }

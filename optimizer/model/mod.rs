@@ -30,7 +30,7 @@ pub use characteristic::{
     taut_terms,
 };
 pub use complex::{Complex, scaled_sinh_cosh};
-pub use device::{Device, DeviceKind, Impedance};
+pub use device::{ClosedKind, Device, DeviceKind, Impedance};
 pub use objective::{Objective, ObjectiveKind, Piece};
 pub use physical::{
     CableProperties, GRAVITY_M_S2, PhysicalTmd, viscous_coef_from_physical,

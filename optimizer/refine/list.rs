@@ -26,7 +26,7 @@ use crate::model::forced::device_motions;
 pub use crate::model::limits::MAX_LIST_EVALUATIONS as MAX_EVALUATIONS;
 use crate::model::network::Network;
 use crate::model::system::System;
-use crate::model::{Closed, Complex, Dashpot, Device, DeviceKind, bare_modes};
+use crate::model::{Closed, ClosedKind, Complex, Dashpot, Device, bare_modes};
 use crate::roots::{Label, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};
 use crate::sweep::SweepObserver;
 use crate::sweep::grid::{
@@ -258,7 +258,7 @@ impl<'a> ListProblem<'a> {
             .devices
             .iter()
             .zip(values)
-            .filter(|(t, _)| t.kind == crate::case::schema::DeviceType::Tmd)
+            .filter(|(t, _)| t.kind == crate::model::DeviceKind::Tmd)
             .filter_map(|(t, v)| t.value(v, VarName::MassRatio))
             .sum();
         let slope = self

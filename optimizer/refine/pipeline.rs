@@ -11,7 +11,7 @@ use super::trust_region::{OneDevice, Outcome, RefineObserver};
 use crate::case::{Case, VarName, VarSpec};
 pub use crate::model::limits::MAX_SWEEP_EVALUATIONS;
 use crate::model::limits::MAX_SWEEP_POINTS;
-use crate::model::{Complex, DeviceKind};
+use crate::model::{ClosedKind, Complex};
 use crate::model::{Objective, ObjectiveKind};
 use crate::roots::{Spectrum, solve_modes};
 use crate::sweep::grid::{SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_MASS_RATIO, SLOT_POSITION};
@@ -197,14 +197,14 @@ fn grid_for(case: &Case, coords: &Coordinates, sc: &Scenario, res: usize) -> Gri
         })
     };
     let axes = match case.device {
-        DeviceKind::Tmd => [
+        ClosedKind::Tmd => [
             AxisSpec::Single(sc.lambda2),
             axis(VarName::Position),
             axis(VarName::MassRatio),
             scaled(axis(VarName::FreqRatio), sc.nu_scale),
             axis(VarName::DampingRatio),
         ],
-        DeviceKind::Viscous => [
+        ClosedKind::Viscous => [
             AxisSpec::Single(sc.lambda2),
             axis(VarName::Position),
             AxisSpec::Single(0.0),
@@ -550,13 +550,13 @@ fn design_of(
     nu_scale: f64,
 ) -> Design {
     let device = match case.device {
-        DeviceKind::Tmd => DeviceDesign::Tmd {
+        ClosedKind::Tmd => DeviceDesign::Tmd {
             mass_ratio: v[SLOT_MASS_RATIO],
             // The grid holds ν of its scenario; the design carries the nominal one.
             freq_ratio: v[SLOT_FREQ_RATIO] / nu_scale,
             damping_ratio: damping,
         },
-        DeviceKind::Viscous => DeviceDesign::Viscous {
+        ClosedKind::Viscous => DeviceDesign::Viscous {
             // ξ_v = C/(2mLω0) moves with ω0 like ν does.
             viscous_coef: v[SLOT_DAMPING] / nu_scale,
         },

@@ -6,7 +6,7 @@ pub use crate::design::{
     Design, DeviceDesign, PhysicalDesign, Scenario, intrinsic_at_nominal, nearest_nominal,
     nominal_scenario, scenarios,
 };
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 
 /// One free coordinate u ∈ [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,12 +107,12 @@ impl Coordinates {
         let fixed = Design {
             position: nominal(VarName::Position),
             device: match case.device {
-                DeviceKind::Tmd => DeviceDesign::Tmd {
+                ClosedKind::Tmd => DeviceDesign::Tmd {
                     mass_ratio: nominal(VarName::MassRatio),
                     freq_ratio: nominal(VarName::FreqRatio),
                     damping_ratio: vec![nominal(VarName::DampingRatio); etas],
                 },
-                DeviceKind::Viscous => DeviceDesign::Viscous {
+                ClosedKind::Viscous => DeviceDesign::Viscous {
                     viscous_coef: nominal(VarName::ViscousCoef),
                 },
             },

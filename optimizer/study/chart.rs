@@ -15,7 +15,7 @@
 use crate::case::VarName;
 use crate::model::network::Network;
 use crate::model::system::System;
-use crate::model::{CableModel, Closed, Device, DeviceKind, Ends, Objective, bare_modes};
+use crate::model::{CableModel, Closed, ClosedKind, Device, Ends, Objective, bare_modes};
 use crate::numerics::golden_section_max;
 use crate::refine::problem::{Coordinates, scenarios};
 use crate::refine::trust_region::{Quiet, refine};
@@ -452,7 +452,7 @@ fn tmd_charts(
             let f = bare_frequency(&settings.model(lambda2), mode);
             let tuning: Vec<f64> = settings.tuning.values().iter().map(|k| k * f).collect();
             let grid = Grid::new(
-                crate::model::DeviceKind::Tmd,
+                crate::model::ClosedKind::Tmd,
                 [
                     AxisSpec::Single(lambda2),
                     AxisSpec::Single(0.5),
@@ -613,7 +613,7 @@ fn swept_viscous_curves(
         for &r1 in &settings.viscous_positions {
             let coefs: Vec<f64> = kappa.iter().map(|&k| viscous_coef(k, r1, mode)).collect();
             let grid = Grid::new(
-                crate::model::DeviceKind::Viscous,
+                crate::model::ClosedKind::Viscous,
                 [
                     AxisSpec::Single(0.0),
                     AxisSpec::Single(r1),
@@ -700,17 +700,17 @@ fn viscous_charts(
 /// Runs the charts of `devices` on `backend`.
 pub fn compute_charts(
     settings: &ChartSettings,
-    devices: &[DeviceKind],
+    devices: &[ClosedKind],
     backend: &mut dyn SweepBackend,
     observer: &dyn ChartObserver,
 ) -> Result<Charts, String> {
     let mut totals = (0, 0, 0.0, 0.0);
-    let tmd = if devices.contains(&DeviceKind::Tmd) {
+    let tmd = if devices.contains(&ClosedKind::Tmd) {
         tmd_charts(settings, backend, observer, &mut totals)?
     } else {
         Vec::new()
     };
-    let (viscous, viscous_optima) = if devices.contains(&DeviceKind::Viscous) {
+    let (viscous, viscous_optima) = if devices.contains(&ClosedKind::Viscous) {
         viscous_charts(settings, backend, observer, &mut totals)?
     } else {
         (Vec::new(), Vec::new())
@@ -934,7 +934,7 @@ mod tests {
             ..ChartSettings::new(vec![1], vec![0.0], 1.0)
         };
         let mut cpu = CpuBackend::new(Precision::F64);
-        let charts = compute_charts(&settings, &[DeviceKind::Tmd], &mut cpu, &NoProgress).unwrap();
+        let charts = compute_charts(&settings, &[ClosedKind::Tmd], &mut cpu, &NoProgress).unwrap();
         let c = &charts.tmd[0];
         assert!(c.verified && c.zeta >= c.grid_zeta - 1e-9, "{c:?}");
         let mu_eff: f64 = 0.02;

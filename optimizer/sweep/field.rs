@@ -6,14 +6,14 @@
 use super::backend::FieldPoint;
 use super::job::SweepJob;
 use super::point::{STATUS_FAILED, STATUS_MISSING, STATUS_OK};
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use std::io::Write;
 
 /// The CSV header line (without newline).
-pub fn header(device: DeviceKind, modes: usize) -> String {
+pub fn header(device: ClosedKind, modes: usize) -> String {
     let mut h = String::from(match device {
-        DeviceKind::Tmd => "position,mass_ratio,freq_ratio,damping_ratio,lambda2,objective,status",
-        DeviceKind::Viscous => "position,viscous_coef,lambda2,objective,status",
+        ClosedKind::Tmd => "position,mass_ratio,freq_ratio,damping_ratio,lambda2,objective,status",
+        ClosedKind::Viscous => "position,viscous_coef,lambda2,objective,status",
     });
     for k in 0..=modes {
         h.push_str(&format!(",zeta_{k},freq_{k}"));
@@ -51,8 +51,8 @@ pub fn write_rows(
         line.clear();
         let v = job.values(&job.digits(start + offset as u64));
         let columns: &[usize] = match job.grid.device {
-            DeviceKind::Tmd => &[1, 2, 3, 4, 0],
-            DeviceKind::Viscous => &[1, 4, 0],
+            ClosedKind::Tmd => &[1, 2, 3, 4, 0],
+            ClosedKind::Viscous => &[1, 4, 0],
         };
         for &slot in columns {
             number(&mut line, v[slot]);

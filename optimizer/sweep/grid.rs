@@ -9,7 +9,7 @@
 //! end conditions; λ² is then 0).
 
 use crate::model::limits::MAX_AXIS_VALUES;
-use crate::model::{CableModel, Dashpot, DeviceKind, Ends};
+use crate::model::{CableModel, ClosedKind, Dashpot, Ends};
 use std::fmt;
 
 /// How one axis is sampled.
@@ -163,16 +163,16 @@ pub const SLOT_FREQ_RATIO: usize = 3;
 pub const SLOT_DAMPING: usize = 4;
 
 /// The named design axis in each slot, for a device.
-pub fn axis_names(device: DeviceKind) -> [&'static str; AXES] {
+pub fn axis_names(device: ClosedKind) -> [&'static str; AXES] {
     match device {
-        DeviceKind::Tmd => [
+        ClosedKind::Tmd => [
             "lambda2",
             "position",
             "mass_ratio",
             "freq_ratio",
             "damping_ratio",
         ],
-        DeviceKind::Viscous => [
+        ClosedKind::Viscous => [
             "lambda2",
             "position",
             "unused_a",
@@ -183,16 +183,16 @@ pub fn axis_names(device: DeviceKind) -> [&'static str; AXES] {
 }
 
 /// Slots that carry a design axis for a device (a viscous damper leaves two unused).
-pub fn used_slots(device: DeviceKind) -> &'static [usize] {
+pub fn used_slots(device: ClosedKind) -> &'static [usize] {
     match device {
-        DeviceKind::Tmd => &[
+        ClosedKind::Tmd => &[
             SLOT_LAMBDA2,
             SLOT_POSITION,
             SLOT_MASS_RATIO,
             SLOT_FREQ_RATIO,
             SLOT_DAMPING,
         ],
-        DeviceKind::Viscous => &[SLOT_LAMBDA2, SLOT_POSITION, SLOT_DAMPING],
+        ClosedKind::Viscous => &[SLOT_LAMBDA2, SLOT_POSITION, SLOT_DAMPING],
     }
 }
 
@@ -200,7 +200,7 @@ pub fn used_slots(device: DeviceKind) -> &'static [usize] {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
     /// The device.
-    pub device: DeviceKind,
+    pub device: ClosedKind,
     values: [Vec<f64>; AXES],
     /// Bending (ξ, ends) of each first-slot cable; empty: no cable bends.
     bending: Vec<Option<(f64, Ends)>>,
@@ -216,7 +216,7 @@ pub struct Grid {
 
 impl Grid {
     /// A grid from per-slot axis specs.
-    pub fn new(device: DeviceKind, axes: [AxisSpec; AXES]) -> Self {
+    pub fn new(device: ClosedKind, axes: [AxisSpec; AXES]) -> Self {
         Self {
             device,
             values: axes.map(|a| a.values()),
@@ -306,7 +306,7 @@ impl Grid {
     pub fn with_supports(mut self, supports: Vec<Option<f64>>) -> Self {
         assert_eq!(
             self.device,
-            DeviceKind::Viscous,
+            ClosedKind::Viscous,
             "a support carries a viscous damper"
         );
         assert!(
@@ -419,7 +419,7 @@ mod tests {
     fn common_ends_are_those_every_bending_cable_shares() {
         let grid = |bending: Vec<Option<(f64, Ends)>>| {
             let axes = [0.0, 0.3, 0.02, 1.0, 0.1].map(AxisSpec::Single);
-            Grid::new(DeviceKind::Tmd, axes)
+            Grid::new(ClosedKind::Tmd, axes)
                 .with_slot_values(SLOT_LAMBDA2, vec![0.0; bending.len()])
                 .with_bending(bending)
         };
@@ -451,7 +451,7 @@ mod tests {
     #[test]
     fn flat_index_round_trips() {
         let g = Grid::new(
-            DeviceKind::Tmd,
+            ClosedKind::Tmd,
             [
                 AxisSpec::Single(0.0),
                 AxisSpec::parse("0.1:0.5:3").unwrap(),

@@ -6,7 +6,7 @@ use super::grid::{
     AXES, Grid, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO, SLOT_POSITION,
 };
 use super::point::MAX_MODES;
-use crate::model::{Closed, Device, DeviceKind, Objective, ObjectiveKind, Real, bare_modes};
+use crate::model::{Closed, ClosedKind, Device, Objective, ObjectiveKind, Real, bare_modes};
 
 /// How a flat index becomes a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,12 +136,12 @@ impl SweepJob {
     pub fn system<F: Real>(&self, digits: &[usize; AXES]) -> Closed<F> {
         let v = |s: usize| F::from_f64(self.grid.values(s)[digits[s]]);
         let device = match self.grid.device {
-            DeviceKind::Tmd => Device::Tmd {
+            ClosedKind::Tmd => Device::Tmd {
                 mass_ratio: v(SLOT_MASS_RATIO),
                 freq_ratio: v(SLOT_FREQ_RATIO),
                 damping_ratio: v(SLOT_DAMPING),
             },
-            DeviceKind::Viscous => match self.grid.support(digits[SLOT_LAMBDA2]) {
+            ClosedKind::Viscous => match self.grid.support(digits[SLOT_LAMBDA2]) {
                 None => Device::Viscous {
                     coef: v(SLOT_DAMPING),
                 },

@@ -4,9 +4,9 @@
 
 use crate::case::Case;
 use crate::case::VarName;
-use crate::case::schema::DeviceType;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
+use crate::model::DeviceKind;
 use crate::refine::Design;
 use crate::simulate::plan::ListDesign;
 use crate::simulate::plant::PassiveKind;
@@ -109,7 +109,7 @@ pub(super) fn one_of_list(
     })?;
     let plain = |i: usize| {
         let t = &case.devices[i];
-        t.kind == DeviceType::Viscous
+        t.kind == DeviceKind::Viscous
             && t.value(&values[i], VarName::SupportStiffness).is_none()
             && t.value(&values[i], VarName::ParallelStiffness)
                 .is_none_or(|k| k == 0.0)
@@ -137,7 +137,7 @@ pub(super) fn one_of_list(
         let v = |name: VarName| t.value(&values[i], name);
         let position = v(VarName::Position).expect("every device has a position");
         let kind = match t.kind {
-            DeviceType::Tmd | DeviceType::Inerter => {
+            DeviceKind::Tmd | DeviceKind::Inerter => {
                 let tuned = crate::model::PhysicalTmd::from_ratios(
                     &cable,
                     v(VarName::MassRatio)
@@ -152,7 +152,7 @@ pub(super) fn one_of_list(
                     damping_n_s_per_m: tuned.damping_n_s_per_m,
                 }
             }
-            DeviceType::Viscous => PassiveKind::Dashpot {
+            DeviceKind::Viscous => PassiveKind::Dashpot {
                 damping_n_s_per_m: crate::model::viscous_coefficient_n_s_per_m(
                     &cable,
                     v(VarName::ViscousCoef).unwrap_or(0.0),
@@ -160,7 +160,7 @@ pub(super) fn one_of_list(
                 parallel_n_per_m: v(VarName::ParallelStiffness).unwrap_or(0.0) * t_over_l,
                 support_n_per_m: v(VarName::SupportStiffness).map(|k| k * t_over_l),
             },
-            DeviceType::Spring => PassiveKind::Spring {
+            DeviceKind::Spring => PassiveKind::Spring {
                 stiffness_n_per_m: v(VarName::Stiffness).unwrap_or(0.0) * t_over_l,
             },
             other => {
@@ -204,14 +204,14 @@ fn element_case(
     file: &str,
 ) -> Result<Case, CliError> {
     use crate::case::{DesignVar, VarSpec};
-    use crate::model::{DeviceKind, Objective, ObjectiveKind};
+    use crate::model::{ClosedKind, Objective, ObjectiveKind};
     let t = &entry.case.devices[element];
     let source = format!("{file} ({})", t.path);
     let values = &entry.result.evaluation.values[element];
     let get = |name: VarName| t.value(values, name);
-    let (kind, vars) = if t.kind == DeviceType::Viscous {
+    let (kind, vars) = if t.kind == DeviceKind::Viscous {
         let vars = [VarName::Position, VarName::ViscousCoef].map(|n| (n, get(n)));
-        (DeviceKind::Viscous, vars.to_vec())
+        (ClosedKind::Viscous, vars.to_vec())
     } else {
         let mass = get(VarName::MassRatio).or(get(VarName::InertanceRatio));
         let vars = vec![
@@ -220,7 +220,7 @@ fn element_case(
             (VarName::FreqRatio, get(VarName::FreqRatio)),
             (VarName::DampingRatio, get(VarName::DampingRatio)),
         ];
-        (DeviceKind::Tmd, vars)
+        (ClosedKind::Tmd, vars)
     };
     let vars = vars
         .into_iter()

@@ -82,7 +82,7 @@ pub struct RequirementSpec {
 #[derive(Clone, Debug, Serialize)]
 pub struct DeviceSpec {
     /// `tmd` or `viscous`.
-    pub kind: crate::model::DeviceKind,
+    pub kind: crate::model::ClosedKind,
     /// Distance from the lower anchorage along the chord, m.
     pub position_m: f64,
     /// x/L.

@@ -120,7 +120,7 @@ fn params_at(
     problem: &ListProblem,
     u: &[f64],
     s: usize,
-) -> Result<([f64; PAIR_PARAMS], DeviceKind, usize), String> {
+) -> Result<([f64; PAIR_PARAMS], ClosedKind, usize), String> {
     let system = problem.system(&problem.values(u), s, false)?;
     let beside = system.closed_form().filter(|(c, _)| c.dashpot.is_some());
     let (closed, device) = beside.ok_or_else(|| {
@@ -128,9 +128,9 @@ fn params_at(
             .to_string()
     })?;
     let kind = if closed.device.has_damper_mode() {
-        DeviceKind::Tmd
+        ClosedKind::Tmd
     } else {
-        DeviceKind::Viscous
+        ClosedKind::Viscous
     };
     Ok((pair_params(&closed), kind, device))
 }
@@ -166,7 +166,7 @@ fn declared_moves(problem: &ListProblem, device: usize) -> Result<Vec<usize>, St
 fn scenario_job(
     problem: &ListProblem,
     s: usize,
-    kind: DeviceKind,
+    kind: ClosedKind,
     (slot_axis, dashpot_axes): (&[Option<usize>; AXES], &[Option<usize>; 2]),
     (count, r): (usize, usize),
 ) -> Result<SweepJob, String> {
@@ -187,8 +187,8 @@ fn scenario_job(
             (SLOT_POSITION, _) => 0,
             (SLOT_MASS_RATIO, _) => 1,
             (SLOT_FREQ_RATIO, _) => 2,
-            (_, DeviceKind::Tmd) => 3,
-            (_, DeviceKind::Viscous) => 4,
+            (_, ClosedKind::Tmd) => 3,
+            (_, ClosedKind::Viscous) => 4,
         };
         tables[slot] = (0..count_of(slot_axis[slot]))
             .map(|i| value(k, slot_axis[slot], i))

@@ -4,11 +4,11 @@
 //! Chapter 5's ρ is 1/ν and its ξ is η; its stiffness K/K0 is ν² (K0 = Mω0²).
 
 use super::{CURVE_POINTS, CurveValues, Point, Study, spaced, tmd_point};
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use crate::model::physical::PhysicalTmd;
 use crate::roots::solve_modes;
 
-const TMD: DeviceKind = DeviceKind::Tmd;
+const TMD: ClosedKind = ClosedKind::Tmd;
 /// Table 5-1's basic set.
 const MU: f64 = 0.05;
 const ETA: f64 = 0.1;

@@ -13,9 +13,9 @@ use super::{
     tmd_point,
 };
 use crate::model::forced::{Response, first_mode_response, peaks};
-use crate::model::{CableModel, Closed, Device, DeviceKind, bare_modes};
+use crate::model::{CableModel, Closed, ClosedKind, Device, bare_modes};
 
-const TMD: DeviceKind = DeviceKind::Tmd;
+const TMD: ClosedKind = ClosedKind::Tmd;
 const LAMBDA2: f64 = 0.012;
 const THETA: f64 = 11.27;
 const R1: f64 = 0.25;

@@ -11,7 +11,7 @@ use super::{
     CURVE_POINTS, CurveValues, Panel, Plot, Point, Study, fundamental, spaced, system_of,
     tmd_point, viscous_point,
 };
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use crate::model::forced::{Response, first_mode_response};
 use crate::model::physical::{PhysicalTmd, viscous_coefficient_n_s_per_m};
 use crate::model::{CableModel, Closed, Device};
@@ -56,7 +56,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
             .iter()
             .map(|&x| viscous_point(l2, 0.02, x / 0.02))
             .collect();
-        let v = study.sweep(DeviceKind::Viscous, &points, 5)?;
+        let v = study.sweep(ClosedKind::Viscous, &points, 5)?;
         study.plot(modes_plot(
             format!("fig-8-02{}", SUB[i]),
             format!("Fig. 8-2({})", SUB[i]),
@@ -96,7 +96,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         .iter()
         .map(|&x| viscous_point(0.012, 0.05, x / 0.05))
         .collect();
-    let v = study.sweep(DeviceKind::Viscous, &points, 5)?;
+    let v = study.sweep(ClosedKind::Viscous, &points, 5)?;
     study.plot(modes_plot(
         "fig-8-04".into(),
         "Fig. 8-4".into(),
@@ -112,7 +112,7 @@ pub fn run(study: &mut Study) -> Result<(), String> {
         let nu = fundamental(l2);
         let at = move |eta: f64| tmd_point(l2, 0.25, MU, nu, eta);
         let points: Vec<Point> = etas.iter().map(|&e| at(e)).collect();
-        let v = study.sweep(DeviceKind::Tmd, &points, 5)?;
+        let v = study.sweep(ClosedKind::Tmd, &points, 5)?;
         study.plot(modes_plot(
             format!("fig-8-05{}", SUB[i]),
             format!("Fig. 8-5({})", SUB[i]),
@@ -130,9 +130,9 @@ pub fn run(study: &mut Study) -> Result<(), String> {
     let tmd_first = tmd_first.expect("the first cable");
     let nu = fundamental(0.012);
     let at = move |eta: f64| tmd_point(0.012, 0.25, MU, nu, eta);
-    let (eta_opt, z_tmd) = study.curve_max(DeviceKind::Tmd, &tmd_first, &etas, at, 1, true);
+    let (eta_opt, z_tmd) = study.curve_max(ClosedKind::Tmd, &tmd_first, &etas, at, 1, true);
     let xi_at = |x: f64| viscous_point(0.012, 0.02, x / 0.02);
-    let (x_opt, z_visc) = study.curve_max(DeviceKind::Viscous, &viscous[0], &r1xi, xi_at, 1, true);
+    let (x_opt, z_visc) = study.curve_max(ClosedKind::Viscous, &viscous[0], &r1xi, xi_at, 1, true);
     study.item_within(
         "Fig. 8-5(a)",
         "peak ζ1 of the TMD over the viscous damper's peak, \"almost 5 times\"",
@@ -179,7 +179,7 @@ fn design(
     );
     // §8.5.1: the viscous damper at r1 = 0.02 (Fig. 8-2(a)), its feasible r1·ξ range.
     let visc = |x: f64| viscous_point(0.012, 0.02, x / 0.02);
-    let (viscous, tmd) = (DeviceKind::Viscous, DeviceKind::Tmd);
+    let (viscous, tmd) = (ClosedKind::Viscous, ClosedKind::Tmd);
     let low = study.crossing(viscous, &visc, 1, required, (1e-4, r1xi_opt), true);
     let high = study.crossing(viscous, &visc, 1, required, (r1xi_opt, 10.0), true);
     for (which, printed, x) in [("lower", "0.032", low), ("upper", "0.32", high)] {
@@ -301,7 +301,7 @@ fn table_8_1(study: &mut Study) {
     let reduction = |s: &Closed<f64>| first_mode_response(s, CABLE_DAMPING).peak_ratio;
     let tmd = |l2: f64, r1: f64, tuning: f64, eta: f64| {
         system_of(
-            DeviceKind::Tmd,
+            ClosedKind::Tmd,
             &tmd_point(l2, r1, MU, tuning * fundamental(l2), eta),
         )
     };

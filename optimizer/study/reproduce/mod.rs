@@ -18,7 +18,7 @@ pub mod chapter5;
 pub mod chapter7;
 pub mod chapter8;
 
-use crate::model::{CableModel, Closed, Complex, Device, DeviceKind, Objective};
+use crate::model::{CableModel, Closed, ClosedKind, Complex, Device, Objective};
 use crate::numerics::golden_section_max;
 use crate::roots::solve_modes;
 use crate::sweep::grid::{AXES, SLOT_DAMPING, SLOT_FREQ_RATIO, SLOT_LAMBDA2, SLOT_MASS_RATIO};
@@ -43,14 +43,14 @@ pub fn viscous_point(lambda2: f64, r1: f64, coef: f64) -> Point {
 }
 
 /// The system of a design point.
-pub fn system_of(device: DeviceKind, p: &Point) -> Closed<f64> {
+pub fn system_of(device: ClosedKind, p: &Point) -> Closed<f64> {
     let device = match device {
-        DeviceKind::Tmd => Device::Tmd {
+        ClosedKind::Tmd => Device::Tmd {
             mass_ratio: p[SLOT_MASS_RATIO],
             freq_ratio: p[SLOT_FREQ_RATIO],
             damping_ratio: p[SLOT_DAMPING],
         },
-        DeviceKind::Viscous => Device::Viscous {
+        ClosedKind::Viscous => Device::Viscous {
             coef: p[SLOT_DAMPING],
         },
     };
@@ -191,7 +191,7 @@ impl<'a> Study<'a> {
     /// ζ and |S| of modes 0..=`modes` along a curve of design points, on the backend.
     pub fn sweep(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         curve: &[Point],
         modes: usize,
     ) -> Result<CurveValues, String> {
@@ -263,7 +263,7 @@ impl<'a> Study<'a> {
 
     /// ζ of mode index `k` (0 the damper mode) at a design point, from the verified solver
     /// (NaN where the mode is not found).
-    pub fn verified(&mut self, device: DeviceKind, p: &Point, k: usize) -> f64 {
+    pub fn verified(&mut self, device: ClosedKind, p: &Point, k: usize) -> f64 {
         let started = Instant::now();
         let system = system_of(device, p);
         let spectrum = solve_modes(&system, k.max(1));
@@ -276,7 +276,7 @@ impl<'a> Study<'a> {
     /// the verified solver, in log t when `log`): (t*, ζ*).
     pub fn maximise(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         point: impl Fn(f64) -> Point,
         k: usize,
         (lo, hi): (f64, f64),
@@ -301,7 +301,7 @@ impl<'a> Study<'a> {
     /// values, `point` maps a parameter to its design.
     pub fn curve_max(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         values: &CurveValues,
         param: &[f64],
         point: impl Fn(f64) -> Point,
@@ -319,7 +319,7 @@ impl<'a> Study<'a> {
     /// on the same side.
     pub fn crossing(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         point: &dyn Fn(f64) -> Point,
         k: usize,
         target: f64,
@@ -342,7 +342,7 @@ impl<'a> Study<'a> {
     /// a branch from the basic set, docs/model.md §5): ζ at each t, NaN past a stall.
     pub fn followed(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         point: &dyn Fn(f64) -> Point,
         base: f64,
         k: usize,
@@ -359,7 +359,7 @@ impl<'a> Study<'a> {
     /// The roots behind [`Study::followed`] (None past a stall).
     fn branch(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         point: &dyn Fn(f64) -> Point,
         base: f64,
         k: usize,
@@ -408,7 +408,7 @@ impl<'a> Study<'a> {
     #[allow(clippy::too_many_arguments)]
     pub fn followed_max(
         &mut self,
-        device: DeviceKind,
+        device: ClosedKind,
         point: &dyn Fn(f64) -> Point,
         base: f64,
         k: usize,
@@ -465,7 +465,7 @@ impl<'a> Study<'a> {
     ) -> Result<CurveValues, String> {
         let points: Vec<Point> = x.iter().map(|&t| point(t)).collect();
         let top = modes.iter().copied().max().unwrap_or(1).max(1);
-        let values = self.sweep(DeviceKind::Tmd, &points, top)?;
+        let values = self.sweep(ClosedKind::Tmd, &points, top)?;
         let panel = Panel {
             file,
             figure,
@@ -554,7 +554,7 @@ const HOPS: usize = 8;
 /// The root `s` at curve parameter `t` followed along the curve to `to` (NaN-free or None
 /// when the branch stalls: roots collide).
 fn follow_curve(
-    device: DeviceKind,
+    device: ClosedKind,
     point: &dyn Fn(f64) -> Point,
     (t, s): (f64, Complex<f64>),
     to: f64,

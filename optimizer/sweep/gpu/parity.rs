@@ -8,7 +8,7 @@ use super::super::backend::{Precision, SweepError};
 use super::context::GpuContext;
 use super::prelude::{KernelConfig, WORKGROUP_SIZE, sweep_source};
 use super::schedule::MODEL_MIXED;
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use std::fmt::Write;
 use wgpu::util::DeviceExt;
 
@@ -159,7 +159,7 @@ impl ParityKernels {
     pub fn run(
         &self,
         kernel: ParityKernel,
-        device: DeviceKind,
+        device: ClosedKind,
         inputs: &[f64],
     ) -> Result<Vec<f64>, SweepError> {
         let (in_stride, out_stride) = kernel.strides(self.config.modes);
@@ -176,8 +176,8 @@ impl ParityKernels {
             }
         };
         let device_kind = match device {
-            DeviceKind::Tmd => super::prelude::DEVICE_TMD,
-            DeviceKind::Viscous => super::prelude::DEVICE_VISCOUS,
+            ClosedKind::Tmd => super::prelude::DEVICE_TMD,
+            ClosedKind::Viscous => super::prelude::DEVICE_VISCOUS,
         };
         let out_bytes = (cases * out_stride * real_bytes) as u64;
         let ctx = &self.ctx;

@@ -8,7 +8,7 @@ use super::prelude::{
     DEVICE_TMD, DEVICE_VISCOUS, ENDS_CLAMPED, ENDS_HINGED, ENDS_MIXED, KernelConfig, SAMPLING_GRID,
     SAMPLING_RANDOM, merge_source, sweep_source,
 };
-use crate::model::DeviceKind;
+use crate::model::ClosedKind;
 use crate::model::Ends;
 
 /// What the sweep pipelines are specialised for beyond the source: override constants.
@@ -48,8 +48,8 @@ impl GpuBackend {
         };
         let special = Specialisation {
             device: match job.grid.device {
-                DeviceKind::Tmd => DEVICE_TMD,
-                DeviceKind::Viscous => DEVICE_VISCOUS,
+                ClosedKind::Tmd => DEVICE_TMD,
+                ClosedKind::Viscous => DEVICE_VISCOUS,
             },
             ends: match job.grid.common_ends() {
                 Some(Ends::Clamped) => ENDS_CLAMPED,

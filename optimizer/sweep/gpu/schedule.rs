@@ -189,12 +189,12 @@ impl ChunkPlan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DeviceKind, Objective};
+    use crate::model::{ClosedKind, Objective};
     use crate::sweep::{AxisSpec, Grid};
 
     fn job(lambda2: &str, sampling: Sampling) -> SweepJob {
         let grid = Grid::new(
-            DeviceKind::Tmd,
+            ClosedKind::Tmd,
             [
                 AxisSpec::parse(lambda2).unwrap(),
                 AxisSpec::parse("0.1:0.5:3").unwrap(),
