@@ -238,7 +238,7 @@ fn nonlinear_decay(
     let Along {
         points,
         lock_up_m: lock,
-        branch_end_m,
+        branch_end,
     } = along(&linear, &law, &first(&grid));
     let mut orbits: Vec<(f64, f64)> = points
         .iter()
@@ -271,9 +271,8 @@ fn nonlinear_decay(
             }
         })
         .collect();
-    let branch_end = branch_end_m
-        .and_then(|b| points.iter().find(|p| p.point.amplitude_m == b))
-        .and_then(|p| p.energy_j)
+    let branch_end = branch_end
+        .and_then(|i| points[i].energy_j)
         .map(|e| a0 * (e / e0).sqrt());
     Some(Predicted {
         zeta,

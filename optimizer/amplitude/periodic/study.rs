@@ -150,12 +150,12 @@ pub struct Along {
     pub points: Vec<StudyPoint>,
     /// The exact lock-up amplitude, m (None: the element does not lock).
     pub lock_up_m: Option<f64>,
-    /// The lowest amplitude of the orbit followed down from the top, m, where the orbits
+    /// The index in `points` of the lowest orbit followed down from the top, where the orbits
     /// below it are another branch's ([`branch_end`]): a nearly stuck element's, at a
     /// fraction of the ζ, down to the lock-up. A decay from above does not follow them: it
     /// goes on sliding at about the ζ of the branch it came down on (docs/model.md §11.4).
     /// None where the curve has one branch.
-    pub branch_end_m: Option<f64>,
+    pub branch_end: Option<usize>,
 }
 
 impl Along {
@@ -164,8 +164,13 @@ impl Along {
         Self {
             points: first.iter().map(StudyPoint::first_harmonic).collect(),
             lock_up_m: None,
-            branch_end_m: None,
+            branch_end: None,
         }
+    }
+
+    /// The amplitude of [`Along::branch_end`], m.
+    pub fn branch_end_m(&self) -> Option<f64> {
+        self.branch_end.map(|i| self.points[i].point.amplitude_m)
     }
 }
 
@@ -217,9 +222,7 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
         }
     }
     // Where the element locks: the second branch is the one born at the lock-up.
-    let branch_end_m = branch_end(&orbits)
-        .filter(|_| lock.is_some())
-        .map(|i| out[i].point.amplitude_m);
+    let end = branch_end(&orbits).filter(|_| lock.is_some());
     for (sp, orbit) in out.iter_mut().zip(orbits) {
         if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
@@ -242,7 +245,7 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
     Along {
         points: out,
         lock_up_m: lock,
-        branch_end_m,
+        branch_end: end,
     }
 }
 

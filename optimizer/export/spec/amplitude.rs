@@ -317,7 +317,7 @@ pub(super) fn amplitude(
                 mode: m,
                 current_a: settings.currents_a[c],
                 lock_up_m: lock,
-                branch_end_m: along.branch_end_m,
+                branch_end_m: along.branch_end_m(),
                 points: points.iter().map(doc).collect(),
             };
             (curve, beyond, lock)
