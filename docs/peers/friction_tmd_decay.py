@@ -24,6 +24,8 @@ orbit holds. `cargo bench --bench amplitude_accuracy`'s friction TMD shows the s
 size against cabledamp's own time domain (docs/mr-and-simulation.md).
 
     pip install numpy scipy; python3 docs/peers/friction_tmd_decay.py
+
+It prints the table above and a check of the lag term alone on a dashpot given in time.
 """
 
 import numpy as np
@@ -172,5 +174,44 @@ def main():
               f"| {z_quasi[k]:.5f} ({z_quasi[k] / zeta - 1:+.1%}) | {lag_ratio(a) - 1:+.1%} |")
 
 
+def prescribed():
+    """The lag term alone, on a dashpot given in time, C = C0·e^{βt}: the energy's decay
+    rate per cycle against σ_A + ½·(d ln e/dC)·Ċ, σ_A = Re s − Re(u·dv/dC)·Ċ."""
+    c0, beta = 0.002, 0.01
+
+    def mode(c):
+        ev, right, left = modes_at(c)
+        up = [i for i in range(4) if ev[i].imag > 0]
+        i = min(up, key=lambda i: abs(right[1, i]))
+        w2 = abs(ev[i]) ** 2
+        v = right[:, i]
+        e = 0.25 * (w2 + 1 + MASS * w2 * abs(v[1]) ** 2 + STIFFNESS * abs(v[1] - 1) ** 2)
+        return ev[i], v, left[:, i], e
+
+    def state_energy(x):  # x in (q, y, q', y')
+        return 0.5 * (x[2] ** 2 + x[0] ** 2 + MASS * x[3] ** 2 + STIFFNESS * (x[1] - x[0]) ** 2)
+
+    s0, v0, _, _ = mode(c0)
+    period = 2 * np.pi / s0.imag
+    samples = 200
+    t = np.linspace(0, 40 * period, 40 * samples + 1)
+    sol = solve_ivp(lambda t, x: first_order(c0 * np.exp(beta * t)) @ x, (0, t[-1]), v0.real,
+                    t_eval=t, rtol=1e-11, atol=1e-14)
+    e = np.array([state_energy(sol.y[:, k]) for k in range(sol.y.shape[1])])
+    mean = np.array([e[k * samples:(k + 1) * samples].mean() for k in range(40)])
+    print("\n| C | frozen σ | measured | first order |")
+    print("|---|---|---|---|")
+    for k in range(1, 38, 4):
+        c = c0 * np.exp(beta * (k + 1) * period)  # the centre of cycles k and k + 1
+        s, _, u, _ = mode(c)
+        (_, vp, _, ep), (_, vm, _, em) = mode(c * (1 + 1e-4)), mode(c * (1 - 1e-4))
+        rate = beta * c
+        sigma_a = s.real - (u @ ((vp - vm) / (2e-4 * c))).real * rate
+        predicted = sigma_a + 0.5 * (np.log(ep) - np.log(em)) / (2e-4 * c) * rate
+        measured = 0.5 * np.log(mean[k + 1] / mean[k]) / period
+        print(f"| {c:.5f} | {s.real:+.6f} | {measured:+.6f} | {predicted:+.6f} |")
+
+
 if __name__ == "__main__":
     main()
+    prescribed()
