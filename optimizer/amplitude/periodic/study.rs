@@ -188,7 +188,7 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
         .map(|p| p.omega_rad_s);
     let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
     let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
-    let mut out: Vec<StudyPoint> = first.iter().map(StudyPoint::first_harmonic).collect();
+    let mut out = Along::first_harmonic(first).points;
     let locked = |a: f64| lock.is_some_and(|l| a < l);
     let mut orbits: Vec<Option<Orbit>> = vec![None; out.len()];
     let mut previous: Option<Orbit> = None;

@@ -218,7 +218,6 @@ fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y).
 /// The study's antinode amplitudes, m: a log grid from 1 mm (or a tenth of the design
 /// amplitude) to [`TOP_DIAMETERS`] cable diameters (or twice the design amplitude), the design
 /// amplitude among them.
@@ -233,6 +232,7 @@ fn study_amplitudes(design_amplitude: f64, diameter: f64) -> Vec<f64> {
     amplitudes
 }
 
+/// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y).
 pub(super) fn amplitude(
     ctx: &Context,
     design_amplitude: f64,
