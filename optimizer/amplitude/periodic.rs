@@ -46,10 +46,12 @@ use nalgebra::{DMatrix, DVector};
 use std::cell::Cell;
 
 mod forces;
+mod lag;
 mod study;
 use forces::force_harmonics;
 #[cfg(test)]
 use forces::slide;
+pub use lag::decay_ratio;
 pub use study::{Along, Method, StudyPoint, along, zeta_at_energy};
 
 /// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).

@@ -684,7 +684,7 @@ fn amplitude_section(w: &mut String, s: &Spec) {
     };
     let _ = writeln!(
         w,
-        "\nPoints of the study: {} by harmonic balance (the damped nonlinear mode), {} locked, {} by the first harmonic (labelled first-harmonic in spec.json, each point's first_harmonic_zeta beside).",
+        "\nPoints of the study: {} by harmonic balance (the damped nonlinear mode), {} locked, {} by the first harmonic (labelled first-harmonic in spec.json, each point's first_harmonic_zeta beside, and decay_zeta, what a free decay through the point reads, where its lag behind the mode can be formed).",
         count(Method::HarmonicBalance),
         count(Method::Locked),
         count(Method::FirstHarmonic)

@@ -240,9 +240,10 @@ fn nonlinear_decay(
         lock_up_m: lock,
         branch_end,
     } = along(&linear, &law, &first(&grid));
+    // The decay's ζ: the orbit's corrected for the lag behind it, where it can be formed.
     let mut orbits: Vec<(f64, f64)> = points
         .iter()
-        .filter_map(|p| p.energy_j.zip(p.point.zeta))
+        .filter_map(|p| p.energy_j.zip(p.decay_zeta.or(p.point.zeta)))
         .collect();
     orbits.sort_by(|a, b| a.0.total_cmp(&b.0));
     let stuck_below = points

@@ -44,6 +44,10 @@ pub struct StudyPoint {
     pub energy_j: Option<f64>,
     /// The largest element force over the orbit's cycle, N (harmonic-balance points only).
     pub peak_force_n: Option<f64>,
+    /// The ζ per cycle a free decay through the orbit's energy reads: the orbit's, corrected
+    /// to first order for the decay's lag behind the mode ([`super::decay_ratio`],
+    /// docs/model.md §11.4). Harmonic-balance points with two neighbours on their branch.
+    pub decay_zeta: Option<f64>,
 }
 
 impl StudyPoint {
@@ -62,6 +66,7 @@ impl StudyPoint {
             }),
             energy_j: None,
             peak_force_n: None,
+            decay_zeta: None,
         }
     }
 }
@@ -141,6 +146,33 @@ fn continued(linear: &Linear, law: &Law, from: &Orbit, a: f64) -> Option<Orbit> 
             orbit_near(linear, law, (target, stroke), &o.next, steps == 1)
         })
     })
+}
+
+/// How far apart in ln A the three orbits a decay's lag is differentiated from may lie.
+const LAG_SPAN: f64 = 0.6;
+
+/// Each orbit's decay ratio ([`super::decay_ratio`]) from it and its nearest found
+/// neighbours on its branch (both sides of [`branch_end`]'s index `end` are branches of
+/// their own): the one below and the one above, or at an end of the branch the two beside
+/// it, within [`LAG_SPAN`]. None where an orbit has no two such neighbours.
+fn decay_ratios(linear: &Linear, orbits: &[Option<Orbit>], end: Option<usize>) -> Vec<Option<f64>> {
+    let branch = |i: usize| end.is_some_and(|e| i >= e);
+    (0..orbits.len())
+        .map(|i| {
+            orbits[i].as_ref()?;
+            let same: Vec<usize> = (0..orbits.len())
+                .filter(|&j| orbits[j].is_some() && branch(j) == branch(i))
+                .collect();
+            let at = same.iter().position(|&j| j == i)?;
+            let first = at.saturating_sub(1).min(same.len().checked_sub(3)?);
+            let triple = [same[first], same[first + 1], same[first + 2]];
+            let found = triple.map(|j| orbits[j].as_ref().expect("found"));
+            let span = (found[2].amplitude_m / found[0].amplitude_m).ln();
+            (span <= LAG_SPAN)
+                .then(|| super::decay_ratio(linear, found, at - first))
+                .flatten()
+        })
+        .collect()
 }
 
 /// The nonlinear study along one curve ([`along`]).
@@ -223,7 +255,8 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
     }
     // Where the element locks: the second branch is the one born at the lock-up.
     let end = branch_end(&orbits).filter(|_| lock.is_some());
-    for (sp, orbit) in out.iter_mut().zip(orbits) {
+    let ratios = decay_ratios(linear, &orbits, end);
+    for ((sp, orbit), ratio) in out.iter_mut().zip(orbits).zip(ratios) {
         if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
             sp.point.status = FixedPointStatus::Locked;
@@ -240,6 +273,7 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
             sp.point.omega_rad_s = o.omega_rad_s;
             sp.energy_j = Some(o.energy_j);
             sp.peak_force_n = Some(o.peak_force_n);
+            sp.decay_zeta = ratio.map(|r| r * o.zeta);
         }
     }
     Along {

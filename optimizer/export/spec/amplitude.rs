@@ -52,6 +52,11 @@ pub struct AmplitudeDoc {
     /// The largest element force over the orbit's cycle, N (harmonic-balance points).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_force_n: Option<f64>,
+    /// The ζ per cycle a free decay through this amplitude's energy reads: the orbit's ζ
+    /// corrected for the decay's lag behind its mode (docs/model.md §11.4; harmonic-balance
+    /// points with two neighbours on their branch). What a release test measures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decay_zeta: Option<f64>,
 }
 
 /// ζ against amplitude for one mode, scenario and current.
@@ -162,7 +167,7 @@ impl AmplitudeSpec {
 pub(super) const SIZED_CURRENT_A: f64 = 1.0;
 
 /// The method, as the report states it.
-const METHOD: &str = "a Bingham element with friction or a Bouc–Wen element: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider or Spencer's model in its steady cycle on the orbit's stroke; below a friction element's exact lock-up amplitude it is stuck and adds nothing (ζ = 0). A viscous element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point";
+const METHOD: &str = "a Bingham element with friction or a Bouc–Wen element: the damped nonlinear mode (docs/model.md §11.4), harmonic balance over 8 odd harmonics on the time domain's modal cable (30 sines and the device's static shape), the element the time domain's slider or Spencer's model in its steady cycle on the orbit's stroke; below a friction element's exact lock-up amplitude it is stuck and adds nothing (ζ = 0). A viscous element, a bending cable, or an amplitude where no orbit is found: equivalent linearisation (docs/model.md §11), the fixed point C = C_eq(X, ω) of the element's first harmonic on a verified root-finder curve, labelled first-harmonic. first_harmonic_zeta gives the equivalent linearisation beside every point; decay_zeta, where given, the ζ per cycle a free decay through the point's energy reads (the orbit's corrected to first order for the decay's lag behind its mode, docs/model.md §11.4)";
 
 /// The element of the study: the case's `[mr]`, else the sized Bingham element.
 fn element(ctx: &Context, sized_yield_n: Option<f64>) -> (MrSettings, String) {
@@ -541,6 +546,7 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
         method: sp.method,
         first_harmonic_zeta: sp.first_harmonic_zeta,
         peak_force_n: sp.peak_force_n,
+        decay_zeta: sp.decay_zeta,
     }
 }
 
