@@ -453,3 +453,54 @@ fn the_exact_jacobian_is_the_difference_one() {
         }
     }
 }
+
+#[test]
+fn a_linear_bouc_wen_element_s_orbit_is_its_network_s_mode() {
+    // Spencer's element at 0 V with γ and β a millionth of theirs: z = A·(u − y) to 4e-5 at
+    // this stroke, so the element is the
+    // linear network of the spring α·A and c0 (u to y), c1 and k0 (y's equation) and k1,
+    // F = c1·ẏ + k1·u with (c0 + c1)·ẏ = α·A·(u − y) + c0·u̇ + k0·(u − y): its impedance
+    // Z(s) = c1·s·(αA + k0 + c0·s)/((c0 + c1)·s + αA + k0) + k1. On a decaying orbit
+    // (σ > 0) the cycle integrated on the sampled stroke must give the network's damped mode,
+    // the root of 1 + R(s)·Z(s) = 0 (Newton here), within the ROS2 steps' error. Measured:
+    // ζ within 3.4e-4 and ω within 7e-7. (Driving z by the rate of the path u − ŷ at the
+    // orbit's amplitude instead of u̇ − ẏ, exact for a linear z, gave 1.0e-4 and 2e-7 here
+    // but moved the grounded damper's decay below by 0.5 % near its yield; not taken.)
+    use crate::model::mr::SPENCER_1997;
+    let params = crate::model::mr::BoucWenParams {
+        gamma: 1e-6 * SPENCER_1997.gamma,
+        beta: 1e-6 * SPENCER_1997.beta,
+        ..SPENCER_1997
+    };
+    let law = Law::BoucWen {
+        params,
+        command_v: 0.0,
+    };
+    let pos = 0.04;
+    let cable = CableTd::new(L, M, T, 1.0, 30, &[pos]);
+    let lin = Linear::new(&cable, pos, 0.0, None);
+    let at = params.coefficients.at(0.0);
+    let (stiff, c0, c1) = (at.alpha * params.a + params.k0, at.c0, at.c1);
+    let z = |s: Complex<f64>| {
+        s.scale(c1) * (Complex::real(stiff) + s.scale(c0)) / (s.scale(c0 + c1) + stiff) + params.k1
+    };
+    let f = |s: Complex<f64>| Complex::one() + lin.receptance(s) * z(s);
+    let mut s = Complex::new(-0.01 * cable.omega[0], cable.omega[0]);
+    for _ in 0..30 {
+        let h = Complex::real(1e-7 * s.abs());
+        let slope = (f(s + h) - f(s)) / h;
+        s = s - f(s) / slope;
+    }
+    assert!(f(s).abs() < 1e-10, "the network's root: {:?}", f(s));
+    let zeta = -s.re / s.abs();
+    // The orbit at a stroke of 0.1 mm, from near the root: z ≈ 0.03, (γ + β)·z² ≈ 4e-5·A.
+    let o = orbit(&lin, &law, 1e-4, &guess_from(s.im, 0.5 * zeta)).expect("an orbit");
+    assert!(zeta > 1e-4, "the network damps: ζ {zeta}");
+    assert!(
+        (o.zeta / zeta - 1.0).abs() < 5e-4 && (o.omega_rad_s / s.im - 1.0).abs() < 1e-6,
+        "orbit ζ {} ω {} against the network's {zeta} {}",
+        o.zeta,
+        o.omega_rad_s,
+        s.im
+    );
+}
