@@ -196,7 +196,8 @@ pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f6
     // ∂s/∂ln Z through k_e and C_e: ∂s/∂k_e = −(bᵀφ)²/φᵀ(2sM + C)φ, ∂s/∂C_e = s·∂s/∂k_e.
     let ds_dk = -(stroke * stroke) / (phi.transpose() * (&mz * (s * 2.0) + &cz) * &phi)[(0, 0)];
     let ln_stroke = d(&|i| orbits[i].stroke_m.ln());
-    if !(ln_stroke.abs() > 0.05) {
+    // NaN fails this too.
+    if ln_stroke.abs().partial_cmp(&0.05) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let dk = d(&|i| frozen[i].spring) / ln_stroke;
