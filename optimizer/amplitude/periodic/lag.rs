@@ -60,12 +60,12 @@ impl Linear {
         b
     }
 
-    /// (M diagonal, C, K) with the element's spring k_e and dashpot C_e.
-    fn matrices(&self, spring: f64, dashpot: f64) -> (DVector<f64>, DMatrix<f64>, DMatrix<f64>) {
+    /// (M, C, K), complex, with the element's spring k_e and dashpot C_e.
+    fn matrices(&self, spring: f64, dashpot: f64) -> [DMatrix<Z>; 3] {
         let n = self.coordinates();
         let b = self.stroke_vector();
         let bb = &b * b.transpose();
-        let (mut mass, mut c, mut k) = (DVector::from_element(n, 1.0), bb.scale(dashpot), bb);
+        let (mut mass, mut c, mut k) = (DMatrix::identity(n, n), bb.scale(dashpot), bb);
         let tmd_spring = self.tmd.map_or(0.0, |(_, spring)| spring);
         k.scale_mut(spring + tmd_spring);
         for (j, &w) in self.omega.iter().enumerate() {
@@ -73,17 +73,18 @@ impl Linear {
             k[(j, j)] += w * w;
         }
         if let Some((m, _)) = self.tmd {
-            mass[n - 1] = m;
+            mass[(n - 1, n - 1)] = m;
         }
-        (mass, c, k)
+        [mass, c, k].map(|a| a.map(Z::from))
     }
 
     /// The equivalent-linear system of `orbit`: its element's first-harmonic impedance
     /// z = −1/R(s) split into k_e + s·C_e, and the mode's displacements (stroke 1) from the
     /// modal receptances. None where the receptance vanishes.
     fn frozen(&self, orbit: &Orbit) -> Option<Frozen> {
-        let s = Z::new(-orbit.sigma, orbit.omega_rad_s);
-        let r = self.receptance(crate::model::complex::Complex::new(s.re, s.im));
+        let own = crate::model::complex::Complex::new(-orbit.sigma, orbit.omega_rad_s);
+        let s = Z::new(own.re, own.im);
+        let r = self.receptance(own);
         let r = Z::new(r.re, r.im);
         if !(r.norm() > 0.0 && r.is_finite()) {
             return None;
@@ -99,9 +100,8 @@ impl Linear {
             None => -z,
             Some((_, k)) => z + k,
         };
-        for (j, (&w, &p)) in self.omega.iter().zip(&self.psi).enumerate() {
-            let d = s * s + s * self.damping_rate + w * w;
-            phi[j] = load * p / d;
+        for (j, (d, &p)) in self.modal(own).zip(&self.psi).enumerate() {
+            phi[j] = load * Z::new(d.re, d.im) * p;
         }
         if let Some((m, _)) = self.tmd {
             phi[n - 1] = -load / (s * s * m);
@@ -142,6 +142,11 @@ pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f6
     }
     let weights = derivative_weights(x, x[at]);
     let d = |f: &dyn Fn(usize) -> f64| (0..3).map(|i| weights[i] * f(i)).sum::<f64>();
+    let ln_stroke = d(&|i| orbits[i].stroke_m.ln());
+    // NaN fails this too.
+    if ln_stroke.abs().partial_cmp(&0.05) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
     let n = linear.coordinates();
     // v = (φ, sφ) over the cable's displacement at the centre orbit's antinode.
     let shape = &linear.shapes[centre.antinode_index];
@@ -162,10 +167,7 @@ pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f6
     let f = &frozen[at];
     let v = &states[at];
     let (s, b) = (f.s, linear.stroke_vector());
-    let (mass, c, k) = linear.matrices(f.spring, f.dashpot);
-    let m = DMatrix::from_diagonal(&mass);
-    let complex = |a: &DMatrix<f64>| a.map(Z::from);
-    let (mz, cz, kz) = (complex(&m), complex(&c), complex(&k));
+    let [mz, cz, kz] = linear.matrices(f.spring, f.dashpot);
     let phi = v.rows(0, n).into_owned();
     // The left eigenvector (−Kφ/s, Mφ) of the symmetric second-order system, uᵀv = 1.
     let mut u = DVector::<Z>::zeros(2 * n);
@@ -195,11 +197,6 @@ pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f6
     let others = -(bz.transpose() * &x1)[(0, 0)] / stroke;
     // ∂s/∂ln Z through k_e and C_e: ∂s/∂k_e = −(bᵀφ)²/φᵀ(2sM + C)φ, ∂s/∂C_e = s·∂s/∂k_e.
     let ds_dk = -(stroke * stroke) / (phi.transpose() * (&mz * (s * 2.0) + &cz) * &phi)[(0, 0)];
-    let ln_stroke = d(&|i| orbits[i].stroke_m.ln());
-    // NaN fails this too.
-    if ln_stroke.abs().partial_cmp(&0.05) != Some(std::cmp::Ordering::Greater) {
-        return None;
-    }
     let dk = d(&|i| frozen[i].spring) / ln_stroke;
     let dc = d(&|i| frozen[i].dashpot) / ln_stroke;
     let ds_dln_z = ds_dk * (dk + s * dc);
@@ -257,9 +254,8 @@ mod tests {
         let (linear, law) = peer();
         let o = &orbits(&linear, &law, [2.0, 2.1, 2.2])[1];
         let f = linear.frozen(o).unwrap();
-        let (mass, c, k) = linear.matrices(f.spring, f.dashpot);
-        let m = DMatrix::from_diagonal(&mass).map(Z::from);
-        let z = &m * (f.s * f.s) + c.map(Z::from) * f.s + k.map(Z::from);
+        let [m, c, k] = linear.matrices(f.spring, f.dashpot);
+        let z = m * (f.s * f.s) + c * f.s + k;
         let residual = (&z * &f.phi).norm() / (z.norm() * f.phi.norm());
         assert!(residual < 1e-12, "{residual}");
         assert!(f.dashpot > 0.0 && f.spring.is_finite());

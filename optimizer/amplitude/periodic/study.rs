@@ -115,16 +115,18 @@ fn on_branch(top: &Orbit, upper: &Orbit, o: &Orbit) -> bool {
     near(&|o| o.stroke_m / o.amplitude_m) && near(&|o| o.zeta)
 }
 
+/// The orbits found among `orbits[range]`, each with its index.
+fn found(orbits: &[Option<Orbit>], range: std::ops::Range<usize>) -> Vec<(usize, &Orbit)> {
+    range
+        .filter_map(|i| orbits[i].as_ref().map(|o| (i, o)))
+        .collect()
+}
+
 /// The index of the lowest of the orbits followed down from the top of `orbits` (amplitude
 /// increasing; None where none was found, skipped) without leaving their branch
 /// ([`on_branch`]), where the next orbit below leaves it; None where none does.
 fn branch_end(orbits: &[Option<Orbit>]) -> Option<usize> {
-    let found: Vec<(usize, &Orbit)> = orbits
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| o.as_ref().map(|o| (i, o)))
-        .collect();
-    found
+    found(orbits, 0..orbits.len())
         .windows(3)
         .rev()
         .find_map(|w| (!on_branch(w[2].1, w[1].1, w[0].1)).then_some(w[1].0))
@@ -156,23 +158,23 @@ const LAG_SPAN: f64 = 0.6;
 /// their own): the one below and the one above, or at an end of the branch the two beside
 /// it, within [`LAG_SPAN`]. None where an orbit has no two such neighbours.
 fn decay_ratios(linear: &Linear, orbits: &[Option<Orbit>], end: Option<usize>) -> Vec<Option<f64>> {
-    let branch = |i: usize| end.is_some_and(|e| i >= e);
-    (0..orbits.len())
-        .map(|i| {
-            orbits[i].as_ref()?;
-            let same: Vec<usize> = (0..orbits.len())
-                .filter(|&j| orbits[j].is_some() && branch(j) == branch(i))
-                .collect();
-            let at = same.iter().position(|&j| j == i)?;
-            let first = at.saturating_sub(1).min(same.len().checked_sub(3)?);
-            let triple = [same[first], same[first + 1], same[first + 2]];
-            let found = triple.map(|j| orbits[j].as_ref().expect("found"));
-            let span = (found[2].amplitude_m / found[0].amplitude_m).ln();
-            (span <= LAG_SPAN)
-                .then(|| super::decay_ratio(linear, found, at - first))
-                .flatten()
-        })
-        .collect()
+    let mut ratios = vec![None; orbits.len()];
+    let split = end.unwrap_or(0);
+    for branch in [0..split, split..orbits.len()] {
+        let found = found(orbits, branch);
+        for (at, &(i, _)) in found.iter().enumerate() {
+            let Some(last) = found.len().checked_sub(3) else {
+                break;
+            };
+            let first = at.saturating_sub(1).min(last);
+            let triple = [found[first].1, found[first + 1].1, found[first + 2].1];
+            let span = (triple[2].amplitude_m / triple[0].amplitude_m).ln();
+            if span <= LAG_SPAN {
+                ratios[i] = super::decay_ratio(linear, triple, at - first);
+            }
+        }
+    }
+    ratios
 }
 
 /// The nonlinear study along one curve ([`along`]).
