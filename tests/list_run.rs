@@ -13,6 +13,16 @@ fn case_path(name: &str) -> String {
     format!("{}/cases/{name}.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The largest stroke of any device in any listed mode and scenario of a result's limits.
+fn largest_stroke(doc: &serde_json::Value) -> f64 {
+    doc["limits"]["motion"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| f(&m["stroke_m"]))
+        .fold(0.0, f64::max)
+}
+
 fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
     let p = dir.path().join(name);
     std::fs::write(&p, text).unwrap();
@@ -87,7 +97,7 @@ fn the_tmd_plus_anchorage_viscous_case_is_verified_and_locally_optimal() {
     assert_eq!(doc["requirement_met"], true);
     let objective = f(&doc["objective"]["value"]);
     // The weakest of modes 1-3 is the objective.
-    let zetas: Vec<f64> = doc["scenarios"][0]["modes"]
+    let zetas: Vec<f64> = doc["scenarios"][0]["target_modes"]
         .as_array()
         .unwrap()
         .iter()
@@ -117,8 +127,12 @@ fn the_tmd_plus_anchorage_viscous_case_is_verified_and_locally_optimal() {
         },
     ];
     let roots = galerkin(lambda2, 0.0, &elements, 160);
-    for m in doc["scenarios"][0]["modes"].as_array().unwrap() {
-        let s = cabledamp::model::Complex::new(f(&m["re"]), f(&m["im"]));
+    // Every mode reported, the damper mode and cable modes 1-5, from its |S| and ζ.
+    let modes = doc["scenarios"][0]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 6, "{modes:?}");
+    for m in modes {
+        let (freq, zeta) = (f(&m["freq"]), f(&m["zeta"]));
+        let s = cabledamp::model::Complex::new(-zeta * freq, freq * (1.0 - zeta * zeta).sqrt());
         let near = roots
             .iter()
             .min_by(|a, b| (**a - s).abs().total_cmp(&(**b - s).abs()))
@@ -230,7 +244,7 @@ fn min_mass_and_robust_scenarios_with_a_device_list() {
     let doc = json_of(&["run", &min_mass, "--json", "--quiet", "--backend", "cpu"]);
     assert_eq!(doc["requirement_met"], true, "{doc}");
     // The least mass meets the requirement with (almost) nothing to spare.
-    assert!(f(&doc["margin"]) < 2e-4, "{doc}");
+    assert!(f(&doc["requirement"]["margin"]) < 2e-4, "{doc}");
     let mass = f(&doc["objective"]["value"]);
     assert!(mass > 0.001 && mass < 0.05, "{mass}");
     // Tension ±10 %: the physical devices stay; each scenario is reported and verified.
@@ -247,7 +261,7 @@ fn min_mass_and_robust_scenarios_with_a_device_list() {
     assert_eq!(scenarios.len(), 3);
     let worst = scenarios
         .iter()
-        .map(|s| f(&s["modes"][0]["zeta"]))
+        .map(|s| f(&s["target_modes"][0]["zeta"]))
         .fold(1.0, f64::min);
     assert!((worst - f(&doc["objective"]["value"])).abs() < 1e-12);
     assert!(scenarios.iter().all(|s| s["verified"] == true));
@@ -466,7 +480,7 @@ fn stroke_and_force_limits_hold_for_every_device_of_a_list() {
     let (za, zb) = (f(&a["objective"]["value"]), f(&b["objective"]["value"]));
     assert!((za - zb).abs() < 2e-3 * za, "{za} vs {zb}");
     assert_eq!(b["limits"]["met"], true, "{}", b["limits"]);
-    let stroke = f(&b["limits"]["stroke_m"]);
+    let stroke = largest_stroke(&b);
     assert!(
         (stroke - 0.3).abs() < 1e-3 * 0.3,
         "stroke {stroke}: the limit binds"
@@ -493,7 +507,7 @@ fn stroke_and_force_limits_hold_for_every_device_of_a_list() {
     };
     let stroke_limited = limited("stroke.toml", "max_stroke_m = 0.25");
     assert_eq!(stroke_limited["limits"]["met"], true);
-    assert!((f(&stroke_limited["limits"]["stroke_m"]) - 0.25).abs() < 1e-3 * 0.25);
+    assert!((largest_stroke(&stroke_limited) - 0.25).abs() < 1e-3 * 0.25);
     let z = f(&stroke_limited["objective"]["value"]);
     assert!(
         z < unconstrained && z > 0.95 * unconstrained,
@@ -510,9 +524,9 @@ fn stroke_and_force_limits_hold_for_every_device_of_a_list() {
                 .as_array()
                 .unwrap()
                 .iter()
-                .find(|m| m["mode"] == l["mode"])
+                .find(|m| m["number"] == l["mode"] && m["device"].is_null())
                 .unwrap();
-            let omega = f(&m["re"]).hypot(f(&m["im"])) * omega0;
+            let omega = f(&m["freq"]) * omega0;
             largest = largest.max(c * omega * f(&l["stroke_m"]));
         }
     }

@@ -76,7 +76,7 @@ fn spec_reads_the_result_of_every_shipped_case() {
         let first = dir.path().join(format!("{name}-run"));
         run_out(&case_path(name), &first);
         let result = read_json(&first.join("result.json"));
-        assert_eq!(result["format"], 2, "{name}");
+        assert_eq!(result["format"], 3, "{name}");
         // Every result lists its devices, one entry per device of each cable.
         let cables = match result["cables"].as_array() {
             Some(c) => c.clone(),
@@ -120,7 +120,7 @@ fn spec_reads_the_result_of_every_shipped_case() {
         expected.retain(|f| f != "result.json");
         assert_eq!(files(&again), expected, "{name}");
         let doc = read_json(&again.join("spec.json"));
-        assert_eq!(doc["format"], 2, "{name}");
+        assert_eq!(doc["format"], 3, "{name}");
         assert_eq!(
             std::fs::read(first.join("spec.csv")).unwrap(),
             std::fs::read(again.join("spec.csv")).unwrap(),
@@ -220,8 +220,8 @@ fn a_device_list_result_that_does_not_fit_its_case_is_refused() {
         ),
         (
             "format",
-            |d| d["format"] = 3.into(),
-            "result format 3 was written by a newer cabledamp",
+            |d| d["format"] = 4.into(),
+            "result format 4 was written by a newer cabledamp",
         ),
     ];
     for (name, edit, message) in edits {
@@ -446,10 +446,8 @@ fn modes_and_frf_read_the_result_of_every_single_cable_case() {
                 d(a).total_cmp(&d(b))
             })
             .unwrap();
-        let (mode, expected) = if result["kind"] == "several-devices" {
-            let m = &nominal["modes"][0];
-            (m["mode"].as_u64().unwrap(), m["zeta"].as_f64().unwrap())
-        } else {
+        // One device or a list, the same document.
+        let (mode, expected) = {
             let m = nominal["target_modes"]
                 .as_array()
                 .unwrap()
@@ -655,4 +653,57 @@ fn a_device_list_s_specification_is_the_one_device_s_on_one_entry() {
         "{} / {list_stroke}",
         stroke(one)
     );
+}
+
+#[test]
+fn a_device_list_result_of_format_2_is_still_read() {
+    // Before format 3 a device list's result had a document of its own; the file here was
+    // written by that version (4854ed7) for cases/two-end-viscous.toml. `spec` rebuilds
+    // the same specification from it as from today's result of the same case (the run is
+    // deterministic), apart from the stages' wall times and the command; `simulate` reads it.
+    let dir = tempfile::tempdir().unwrap();
+    let legacy = format!(
+        "{}/tests/format-2/two-end-viscous-result.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let old = read_json(Path::new(&legacy));
+    assert_eq!(old["format"], 2);
+    assert_eq!(old["kind"], "several-devices");
+    assert!(
+        old.get("required_zeta").is_some(),
+        "format 2's own document"
+    );
+    let fresh = dir.path().join("fresh");
+    run_out(&case_path("two-end-viscous"), &fresh);
+    let from_legacy = dir.path().join("legacy");
+    let s = cabledamp(&["spec", &legacy, "--out", from_legacy.to_str().unwrap()]);
+    assert_eq!(
+        s.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    let md = |d: &Path| {
+        std::fs::read_to_string(d.join("spec.md"))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with("Sweep:") && !l.starts_with("Command:"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(md(&fresh), md(&from_legacy));
+    let spec = read_json(&from_legacy.join("spec.json"));
+    assert_eq!(spec["format"], 3);
+    for (d, o) in spec["devices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(old["devices"].as_array().unwrap())
+    {
+        assert_eq!(d["parameters"], o["parameters"]);
+    }
+    // The stages it recorded, in today's terms.
+    assert_eq!(spec["sweep"]["points"], old["sweep"]["points"]);
+    assert_eq!(spec["sweep"]["axes"], old["sweep"]["axes"]);
+    succeeds(&["simulate", &legacy, "--duration-s", "1", "--quiet"]);
 }

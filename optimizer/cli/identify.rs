@@ -531,6 +531,7 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
     let design = doc
         .modes
         .iter()
+        .flatten()
         .filter(|m| m.number > 0)
         .filter_map(|m| {
             Some(PredictedMode {

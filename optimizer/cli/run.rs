@@ -8,7 +8,8 @@ use super::progress::Progress;
 use crate::case::bridge::parse_cables_with;
 use crate::case::devices::ListCase;
 use crate::case::{BackendPreference, CableCase, Case, Form, parse_form};
-use crate::export::list::{ListResultDoc, list_design_curves, list_spec_md};
+use crate::export::list::{list_design_curves, list_spec_md};
+use crate::export::result::ResultKind;
 use crate::export::sheet::schedule_json;
 use crate::export::spec::list::{ListSpec, list_csv, list_spec};
 use crate::export::{
@@ -530,53 +531,36 @@ fn run_list(
                     .map_or(String::new(), |id| format!("cable {id}: "));
             CliError::Other(anyhow::anyhow!("{which}{e}"))
         })?;
-        let mut doc = list_doc(&c.case, &result, &command);
+        let mut doc = list_doc(&c.case, &c.text, &result, &command);
         doc.cable_id = c.id.clone();
         docs.push(doc);
         results.push(result);
     }
     bars.bar.finish();
     let bridge = cables.len() > 1 || cables[0].id.is_some();
-    let with_case = |doc: &ListResultDoc, text: &str| {
-        let mut v = serde_json::to_value(doc).expect("a result document serialises");
-        v["case_file"] = serde_json::Value::String(text.to_string());
-        v
-    };
     let met = results
         .iter()
         .all(|r| r.requirement_met && r.limits_met && r.verified);
-    let bridge_doc = |embed: bool| {
-        let doc = crate::export::list::ListBridgeDoc {
+    let doc = if bridge {
+        serde_json::to_value(BridgeResultDoc {
             format: RESULT_FORMAT,
-            kind: crate::export::list::LIST_RESULT_KIND,
             case: cables[0].case.name.clone(),
             description: cables[0].case.description.clone(),
+            kind: Some(ResultKind::SeveralDevices),
             command: command.clone(),
+            shared_sweep: None,
             requirement_met: met,
-            cables: docs
-                .iter()
-                .zip(&cables)
-                .map(|(d, c)| {
-                    if embed {
-                        with_case(d, &c.text)
-                    } else {
-                        serde_json::to_value(d).expect("serialises")
-                    }
-                })
-                .collect(),
-        };
-        serde_json::to_value(doc).expect("a result document serialises")
-    };
+            cables: docs.clone(),
+        })
+    } else {
+        serde_json::to_value(&docs[0])
+    }
+    .expect("a result document serialises");
     let mut written = 0;
     if let Some(staged) = staged {
-        let result_json = if bridge {
-            bridge_doc(true)
-        } else {
-            with_case(&docs[0], &cables[0].text)
-        };
         let mut files = vec![(
             "result.json".to_string(),
-            serde_json::to_vec_pretty(&result_json).expect("JSON serialises"),
+            serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
         )];
         let designs: Vec<(&ListCase, &ListResult, &[String])> = cables
             .iter()
@@ -590,11 +574,6 @@ fn run_list(
         written = files.len();
     }
     if a.json {
-        let doc = if bridge {
-            bridge_doc(false)
-        } else {
-            serde_json::to_value(&docs[0]).expect("a result document serialises")
-        };
         write_json(out, &doc)?;
     } else {
         if bridge {
@@ -624,7 +603,7 @@ fn run_list(
 /// write the same.
 pub(super) fn list_spec_files(
     designs: &[(&ListCase, &ListResult, &[String])],
-    docs: &[ListResultDoc],
+    docs: &[ResultDoc],
     bridge: bool,
 ) -> Result<Vec<(String, Vec<u8>)>, CliError> {
     let specs: Vec<ListSpec> = designs
@@ -673,7 +652,7 @@ pub(super) fn list_spec_files(
 
 /// The schedule of a bridge with device lists: one row per cable, its objective, margin and
 /// each device's position and main physical value.
-fn list_schedule_md(docs: &[ListResultDoc]) -> String {
+fn list_schedule_md(docs: &[ResultDoc]) -> String {
     let mut table = Table::new([
         "cable",
         "objective",
@@ -687,7 +666,7 @@ fn list_schedule_md(docs: &[ListResultDoc]) -> String {
             .devices
             .iter()
             .map(|dev| {
-                let p = dev.device.physical.as_ref();
+                let p = dev.physical.as_ref();
                 let get = |k: &str| p.and_then(|p| p.get(k)).copied();
                 let main = get("mass_kg")
                     .map(|m| format!("{m:.0} kg"))
@@ -697,9 +676,9 @@ fn list_schedule_md(docs: &[ListResultDoc]) -> String {
                     .unwrap_or_default();
                 format!(
                     "{} at {} {main}",
-                    dev.device.kind,
+                    dev.kind,
                     get("position_m").map_or_else(
-                        || format!("{:.4} L", dev.device.parameters["position"]),
+                        || format!("{:.4} L", dev.parameters["position"]),
                         |x| format!("{x:.2} m")
                     )
                 )
@@ -713,9 +692,14 @@ fn list_schedule_md(docs: &[ListResultDoc]) -> String {
         table.push([
             d.cable_id.clone().unwrap_or_default(),
             objective,
-            fixed(d.margin.map(|m| 100.0 * m), 4),
+            fixed(d.margin().map(|m| 100.0 * m), 4),
             if d.requirement_met { "yes" } else { "NO" }.to_string(),
-            if d.verified { "yes" } else { "NO" }.to_string(),
+            if d.verified == Some(true) {
+                "yes"
+            } else {
+                "NO"
+            }
+            .to_string(),
             devices.join("; "),
         ]);
     }
@@ -728,7 +712,7 @@ fn list_schedule_md(docs: &[ListResultDoc]) -> String {
     )
 }
 
-fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Result<()> {
+fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
     writeln!(
         out,
         "case {}{}",
@@ -758,24 +742,12 @@ fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Resu
     writeln!(out, "devices:")?;
     for d in &doc.devices {
         let params: Vec<String> = d
-            .device
             .parameters
             .iter()
-            .map(|(k, v)| {
-                format!(
-                    "{k} {v:.5}{}",
-                    if d.device.free.contains(k) { "*" } else { "" }
-                )
-            })
+            .map(|(k, v)| format!("{k} {v:.5}{}", if d.free.contains(k) { "*" } else { "" }))
             .collect();
-        writeln!(
-            out,
-            "  {} {}: {}",
-            d.device.index,
-            d.device.kind,
-            params.join(", ")
-        )?;
-        if let Some(p) = &d.device.physical {
+        writeln!(out, "  {} {}: {}", d.index, d.kind, params.join(", "))?;
+        if let Some(p) = &d.physical {
             let phys: Vec<String> = p.iter().map(|(k, v)| format!("{k} {v:.4e}")).collect();
             writeln!(out, "      {}", phys.join(", "))?;
         }
@@ -789,21 +761,22 @@ fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Resu
             sc.model(),
             if sc.verified { "" } else { ", NOT verified" }
         )?;
+        let required = doc.required_zeta();
         let mut table = Table::new(["mode", "f (Hz)", "zeta %", "required %", "margin %"]);
-        for m in &sc.modes {
+        for t in &sc.target_modes {
             table.push([
-                m.mode.to_string(),
-                fixed(m.freq_hz, 4),
-                format!("{:.4}", m.zeta * 100.0),
-                fixed(doc.required_zeta.map(|q| q * 100.0), 4),
-                fixed(doc.required_zeta.map(|q| (m.zeta - q) * 100.0), 4),
+                t.number.to_string(),
+                fixed(sc.cable_mode(t.number).and_then(|m| m.freq_hz), 4),
+                format!("{:.4}", t.zeta * 100.0),
+                fixed(required.map(|q| q * 100.0), 4),
+                fixed(required.map(|q| (t.zeta - q) * 100.0), 4),
             ]);
         }
-        for m in &sc.damper_modes {
+        for m in sc.damper_modes() {
             table.push([
                 format!("damper (device {})", m.device.unwrap_or(0)),
                 fixed(m.freq_hz, 4),
-                format!("{:.4}", m.zeta * 100.0),
+                fixed(m.zeta.map(|z| z * 100.0), 4),
                 "—".into(),
                 "—".into(),
             ]);
@@ -813,7 +786,7 @@ fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Resu
     writeln!(
         out,
         "verified: {}",
-        if doc.verified {
+        if doc.verified == Some(true) {
             "yes (argument principle in every scenario)"
         } else {
             "NO: a band's root count did not match"
@@ -821,14 +794,14 @@ fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Resu
     )?;
     writeln!(out, "requirement: {}", doc.requirement_text())?;
     if let Some(l) = &doc.limits {
-        writeln!(out, "limits: {}", l.text())?;
+        writeln!(out, "limits: {}", l.every_device_text())?;
     }
     writeln!(
         out,
         "sweep: {} points ({} per axis over {} free parameters) on the {} in {:.2} s, {} failed",
         doc.sweep.points,
         doc.sweep.resolution,
-        doc.sweep.axes.len(),
+        doc.sweep.axes.as_ref().map_or(0, Vec::len),
         doc.sweep.backend.to_uppercase(),
         doc.sweep.seconds,
         doc.sweep.failed
@@ -836,7 +809,8 @@ fn write_list_summary(out: &mut dyn Write, doc: &ListResultDoc) -> std::io::Resu
     writeln!(
         out,
         "refine: {} candidates in {:.2} s",
-        doc.refine.candidates, doc.refine.seconds
+        doc.refine.candidates.len(),
+        doc.refine.seconds
     )
 }
 
@@ -887,8 +861,9 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
             format: RESULT_FORMAT,
             case: cables[0].case.file.name.clone(),
             description: cables[0].case.file.description.clone(),
+            kind: None,
             command: command.clone(),
-            shared_sweep: shared,
+            shared_sweep: Some(shared),
             requirement_met: results.iter().all(|r| r.requirement_met),
             cables: docs,
         })

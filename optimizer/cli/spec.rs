@@ -8,9 +8,8 @@ use super::error::CliError;
 use super::output::command_line;
 use crate::case::devices::{ListCase, parse_list_design};
 use crate::case::{Case, Form, parse, parse_form};
-use crate::export::list::{
-    ListRecord, ListRefineDoc, ListResultDoc, ListSweepDoc, list_doc, recorded_values,
-};
+use crate::export::list::{LegacyListDoc, list_doc, recorded_values};
+use crate::export::result::{RefineDoc, ResultKind, SweepDoc};
 use crate::export::write::OutputDir;
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SweepSummary, specification,
@@ -49,13 +48,15 @@ impl ResultHead {
 
     /// Whether it is a several-device run's (`"kind": "several-devices"`).
     pub(super) fn is_list(&self) -> bool {
-        self.kind.as_ref().and_then(serde_json::Value::as_str)
-            == Some(crate::export::list::LIST_RESULT_KIND)
+        self.kind.clone().is_some_and(|k| {
+            serde_json::from_value::<ResultKind>(k).ok() == Some(ResultKind::SeveralDevices)
+        })
     }
 
-    /// Refuses a document without a format (a one-device result; a several-device result
-    /// before format 2 had none and reads as format 1) or with a newer one.
-    fn check_format(&self, file: &str) -> Result<(), CliError> {
+    /// The document's format; refuses a document without one (a one-device result; a
+    /// several-device result before format 2 had none and reads as format 1) or with a newer
+    /// one.
+    fn check_format(&self, file: &str) -> Result<u64, CliError> {
         let format = match &self.format {
             None if self.is_list() => 1,
             f => f.as_ref().and_then(serde_json::Value::as_u64).ok_or_else(|| {
@@ -69,11 +70,12 @@ impl ResultHead {
                 "{file}: result format {format} was written by a newer cabledamp (this one reads formats up to {RESULT_FORMAT})"
             )));
         }
-        Ok(())
+        Ok(format)
     }
 }
 
-/// The cables of a result document (one for a single cable), each with a label for messages.
+/// The cables of a one-device result document (one for a single cable), each with a label
+/// for messages.
 pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
     let head = ResultHead::of(text, file)?;
     if head.is_list() {
@@ -82,6 +84,16 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
         )));
     }
     head.check_format(file)?;
+    documents(text, file, &head)
+}
+
+/// The cables of a result document of the current format (one for a single cable), each
+/// with a label for messages.
+fn documents(
+    text: &str,
+    file: &str,
+    head: &ResultHead,
+) -> Result<Vec<(ResultDoc, String)>, CliError> {
     if head.cables.is_some() {
         let bridge: BridgeResultDoc = typed(text, file)?;
         Ok(bridge
@@ -100,30 +112,69 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
 /// solver, the stages the run recorded (None for a fixed case file) and the warnings.
 pub(super) struct ListEntry {
     pub(super) case: ListCase,
+    /// The case file's text.
+    case_text: String,
     pub(super) result: ListResult,
     pub(super) id: Option<String>,
-    recorded: Option<(ListSweepDoc, ListRefineDoc)>,
+    recorded: Option<(SweepDoc, RefineDoc)>,
     pub(super) warnings: Vec<String>,
 }
 
-/// The cables of a several-device result (one for a single cable), each read back.
+/// What a several-device result records of one cable: its case file, its devices, its
+/// stages and its id.
+struct ListRecord {
+    case_file: String,
+    devices: Vec<crate::export::result::DeviceDoc>,
+    stages: (SweepDoc, RefineDoc),
+    cable_id: Option<String>,
+}
+
+/// The cables of a several-device result (one for a single cable), each read back: the one
+/// document of format 3, or format 2's document of its own ([`LegacyListDoc`]).
 pub(super) fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> {
     let head = ResultHead::of(text, file)?;
-    head.check_format(file)?;
-    let records: Vec<(ListRecord, String)> = if head.cables.is_some() {
-        #[derive(serde::Deserialize)]
-        struct Bridge {
-            cables: Vec<ListRecord>,
-        }
-        let bridge: Bridge = typed(text, file)?;
-        bridge
-            .cables
+    let records: Vec<(ListRecord, String)> = if head.check_format(file)? < 3 {
+        let legacy: Vec<(LegacyListDoc, String)> = if head.cables.is_some() {
+            #[derive(serde::Deserialize)]
+            struct Bridge {
+                cables: Vec<LegacyListDoc>,
+            }
+            let bridge: Bridge = typed(text, file)?;
+            bridge
+                .cables
+                .into_iter()
+                .enumerate()
+                .map(|(i, c)| (c, format!("{file}: cables[{i}]")))
+                .collect()
+        } else {
+            vec![(typed(text, file)?, file.to_string())]
+        };
+        legacy
             .into_iter()
-            .enumerate()
-            .map(|(i, c)| (c, format!("{file}: cables[{i}]")))
+            .map(|(d, label)| {
+                let stages = d.stages();
+                let record = ListRecord {
+                    case_file: d.case_file,
+                    devices: d.devices,
+                    stages,
+                    cable_id: d.cable_id,
+                };
+                (record, label)
+            })
             .collect()
     } else {
-        vec![(typed(text, file)?, file.to_string())]
+        documents(text, file, &head)?
+            .into_iter()
+            .map(|(d, label)| {
+                let record = ListRecord {
+                    case_file: d.case_file,
+                    devices: d.devices,
+                    stages: (d.sweep, d.refine),
+                    cable_id: d.cable_id,
+                };
+                (record, label)
+            })
+            .collect()
     };
     records
         .into_iter()
@@ -135,9 +186,10 @@ pub(super) fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>,
             let result = list_design(&case, values, &label)?;
             Ok(ListEntry {
                 case,
+                case_text: r.case_file,
                 result,
                 id: r.cable_id,
-                recorded: Some((r.sweep, r.refine)),
+                recorded: Some(r.stages),
                 warnings,
             })
         })
@@ -181,6 +233,7 @@ pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliE
             let result = list_design(&case, values, file)?;
             Ok(Fixed::List(ListEntry {
                 case,
+                case_text: text.to_string(),
                 result,
                 id: None,
                 recorded: None,
@@ -224,10 +277,10 @@ fn list_spec(
             eprintln!("cabledamp: warning: {cable}{w}");
         }
     }
-    let docs: Vec<ListResultDoc> = entries
+    let docs: Vec<ResultDoc> = entries
         .iter()
         .map(|e| {
-            let mut doc = list_doc(&e.case, &e.result, &command);
+            let mut doc = list_doc(&e.case, &e.case_text, &e.result, &command);
             doc.cable_id = e.id.clone();
             if let Some((sweep, refine)) = &e.recorded {
                 doc.sweep = sweep.clone();

@@ -1,7 +1,7 @@
-//! The documents of a several-device run: `result.json` ([`ListResultDoc`]) and the
-//! fabrication specification `spec.md`, each device with its physical values, its loads in
-//! every listed mode and scenario at the design amplitude, and its MR element (Bingham,
-//! docs/model.md §7) sized on the first listed mode.
+//! A several-device run's result document (the one [`ResultDoc`], `kind` `several-devices`)
+//! and its fabrication specification `spec.md`: each device with its physical values, its
+//! loads in every listed mode and scenario at the design amplitude, and its MR element
+//! (Bingham, docs/model.md §7) sized on the first listed mode.
 
 use crate::case::VarName;
 use crate::case::VarSpec;
@@ -9,111 +9,41 @@ use crate::case::devices::ListCase;
 use crate::case::rules::show;
 use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
-use crate::export::result::{BendingDoc, DeviceDoc, RESULT_FORMAT};
+use crate::export::result::{
+    AxisDoc, BendingDoc, CandidateDoc, DeviceDoc, LimitsDoc, LoadDoc, ModeDoc, MrElementDoc,
+    ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind, ScenarioDoc,
+    SweepBestDoc, SweepDoc, TargetModeDoc, limits_against,
+};
 use crate::model::forced::device_motions;
 use crate::model::network::Network;
-use crate::model::{CableProperties, PhysicalTmd};
+use crate::model::{CableProperties, ObjectiveKind, PhysicalTmd};
+use crate::refine::Outcome;
 use crate::refine::list::{ListEvaluation, ListProblem, ListResult};
-use serde::{Deserialize, Serialize};
+use crate::refine::motion::Motion;
+use crate::roots::Label;
+use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// The kind of a several-device result (its `devices` list has several entries, each with
-/// its own parameters; a one-device result's one entry rests on its `design`).
-pub const LIST_RESULT_KIND: &str = "several-devices";
-
-/// A whole bridge of device lists: `run`'s result.json (each cable's document with its case
-/// file) and `spec`'s spec.json (the same, without).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct ListBridgeDoc<C> {
-    /// [`crate::export::RESULT_FORMAT`].
-    pub format: u32,
-    /// [`LIST_RESULT_KIND`].
-    pub kind: &'static str,
-    /// The case's name.
-    pub case: String,
-    /// The case's description.
-    pub description: Option<String>,
-    /// The command line.
-    pub command: String,
-    /// Whether every cable meets the requirement, its limits and its verification.
-    pub requirement_met: bool,
-    /// Each cable's document.
-    pub cables: Vec<C>,
-}
-
-/// A several-device `result.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListResultDoc {
-    /// [`RESULT_FORMAT`] of the writer.
-    pub format: u32,
-    /// [`LIST_RESULT_KIND`].
-    pub kind: &'static str,
-    /// The cable's id in a whole-bridge case.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cable_id: Option<String>,
-    /// The case's name.
-    pub case: String,
-    /// Its description.
-    pub description: Option<String>,
-    /// The command line.
-    pub command: String,
-    /// The objective.
-    pub objective: ListObjectiveDoc,
-    /// The devices, in file order.
-    pub devices: Vec<ListDeviceDoc>,
-    /// Per tension scenario.
-    pub scenarios: Vec<ListScenarioDoc>,
-    /// ζ every listed mode must reach, if a requirement is given.
-    pub required_zeta: Option<f64>,
-    /// Smallest ζ − ζ_req.
-    pub margin: Option<f64>,
-    /// Whether the requirement holds.
-    pub requirement_met: bool,
-    /// The stroke and force limits every device keeps, if any are given.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub limits: Option<ListLimitsDoc>,
-    /// Whether every scenario's modes were verified by the argument principle.
-    pub verified: bool,
-    /// The sweep.
-    pub sweep: ListSweepDoc,
-    /// The refinement.
-    pub refine: ListRefineDoc,
-}
-
-/// The stroke and force limits of a several-device result against the design.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListLimitsDoc {
-    /// The cable's antinode amplitude they hold at, m.
-    pub amplitude_m: f64,
-    /// Largest stroke amplitude of any device, m.
-    pub max_stroke_m: Option<f64>,
-    /// Largest dashpot force amplitude of any device, N.
-    pub max_force_n: Option<f64>,
-    /// The largest stroke of the design over the devices, listed modes and scenarios, m.
-    pub stroke_m: f64,
-    /// The largest dashpot force, N (physical cable).
-    pub force_n: Option<f64>,
-    /// Whether every device keeps within them (to [`crate::refine::list::LIMIT_TOL`]).
-    pub met: bool,
-}
-
-impl ListLimitsDoc {
-    /// "stroke ≤ … m (design … m), force ≤ … N (design … N): met".
-    pub fn text(&self) -> String {
+impl LimitsDoc {
+    /// A device list's limits in words: "stroke ≤ … m (largest … m), force ≤ … N (largest …
+    /// N) for every device in every listed mode and scenario at … m: met".
+    pub fn every_device_text(&self) -> String {
+        let stroke = self.motion.iter().map(|m| m.stroke_m).fold(0.0, f64::max);
+        let force = self
+            .motion
+            .iter()
+            .filter_map(|m| m.force_n)
+            .reduce(f64::max);
         let mut parts = Vec::new();
         if let Some(max) = self.max_stroke_m {
-            parts.push(format!(
-                "stroke ≤ {} m (largest {:.4} m)",
-                crate::case::rules::show(max),
-                self.stroke_m
-            ));
+            parts.push(format!("stroke ≤ {} m (largest {stroke:.4} m)", show(max)));
         }
         if let Some(max) = self.max_force_n {
             parts.push(format!(
                 "force ≤ {} N (largest {})",
-                crate::case::rules::show(max),
-                self.force_n.map_or("—".into(), |f| format!("{f:.1} N"))
+                show(max),
+                force.map_or("—".into(), |f| format!("{f:.1} N"))
             ));
         }
         format!(
@@ -125,11 +55,26 @@ impl ListLimitsDoc {
     }
 }
 
-impl ListResultDoc {
+impl ResultDoc {
+    /// Whether the result is a device list's (`kind` `several-devices`).
+    pub fn is_list(&self) -> bool {
+        self.kind == Some(ResultKind::SeveralDevices)
+    }
+
+    /// ζ every listed mode must reach, if the case has a requirement.
+    pub fn required_zeta(&self) -> Option<f64> {
+        self.requirement.as_ref().map(|q| q.zeta)
+    }
+
+    /// Smallest ζ − ζ_req over the listed modes and scenarios.
+    pub fn margin(&self) -> Option<f64> {
+        self.requirement.as_ref().and_then(|q| q.margin)
+    }
+
     /// The requirement against the design: "ζ ≥ … % in every listed mode and scenario: met
     /// (margin …)", or "none given".
     pub fn requirement_text(&self) -> String {
-        match (self.required_zeta, self.margin) {
+        match (self.required_zeta(), self.margin()) {
             (Some(q), Some(m)) => format!(
                 "ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
                 q * 100.0,
@@ -143,159 +88,6 @@ impl ListResultDoc {
             _ => "none given".into(),
         }
     }
-}
-
-/// The objective of a several-device result.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListObjectiveDoc {
-    /// `max-min-damping`, `weighted-damping` or `min-mass`.
-    pub kind: crate::model::ObjectiveKind,
-    /// Listed cable modes.
-    pub modes: Vec<usize>,
-    /// Its value: the worst scenario's ζ term, or the TMDs' total mass ratio.
-    pub value: f64,
-}
-
-/// One device of the design: the entry every result lists ([`DeviceDoc`]) with the network,
-/// the loads and the MR element.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListDeviceDoc {
-    /// Index, kind, parameters (which free) and physical values.
-    #[serde(flatten)]
-    pub device: DeviceDoc,
-    /// The network as built.
-    pub network: String,
-    /// Loads per scenario and listed mode at the design amplitude.
-    pub loads: Vec<LoadDoc>,
-    /// The MR element, for a device with a dashpot, where the cable is physical.
-    pub mr: Option<MrElementDoc>,
-}
-
-/// One device's motion in one mode.
-#[derive(Clone, Debug, Serialize)]
-pub struct LoadDoc {
-    /// Scenario index.
-    pub scenario: usize,
-    /// Cable mode.
-    pub mode: usize,
-    /// |v(x_j)| over the antinode amplitude.
-    pub participation: f64,
-    /// The stroke over the antinode amplitude (a TMD's mass against the cable; the whole
-    /// device for one to ground).
-    pub stroke_ratio: f64,
-    /// Stroke amplitude at the design amplitude, m (physical cable).
-    pub stroke_m: Option<f64>,
-    /// Force amplitude on the cable at the design amplitude, N (physical cable).
-    pub force_n: Option<f64>,
-}
-
-/// A Bingham MR element sized on the first listed mode at the nominal tension.
-#[derive(Clone, Debug, Serialize)]
-pub struct MrElementDoc {
-    /// The equivalent viscous coefficient the element provides, N·s/m.
-    pub equivalent_n_s_per_m: f64,
-    /// Passive part C0, N·s/m.
-    pub passive_n_s_per_m: f64,
-    /// The reference mode.
-    pub reference_mode: usize,
-    /// Its frequency, Hz.
-    pub freq_hz: f64,
-    /// Stroke amplitude, m.
-    pub stroke_m: f64,
-    /// Yield force (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
-    pub yield_force_n: Option<f64>,
-    /// Peak force C0·ω·X + F_y, N.
-    pub peak_force_n: Option<f64>,
-}
-
-impl ListScenarioDoc {
-    /// The cable model in words: λ², or the tensioned beam's ξ and ends.
-    pub fn model(&self) -> String {
-        match &self.bending {
-            Some(b) => b.describe(),
-            None => format!("λ² = {:.4}", self.lambda2),
-        }
-    }
-}
-
-/// One scenario of a several-device result.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListScenarioDoc {
-    /// Tension factor.
-    pub tension_factor: f64,
-    /// λ².
-    pub lambda2: f64,
-    /// c̄ of intrinsic damping.
-    pub intrinsic: f64,
-    /// The bending stiffness, if the cable was modelled as a tensioned beam.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bending: Option<BendingDoc>,
-    /// The listed cable modes.
-    pub modes: Vec<ListModeDoc>,
-    /// The damper modes, one per device with a mass.
-    pub damper_modes: Vec<ListModeDoc>,
-    /// Verified by the argument principle.
-    pub verified: bool,
-}
-
-/// A mode of a several-device result.
-#[derive(Clone, Debug, Serialize)]
-pub struct ListModeDoc {
-    /// Cable mode number (0 for a damper mode).
-    pub mode: usize,
-    /// The device that owns a damper mode.
-    pub device: Option<usize>,
-    /// Re S.
-    pub re: f64,
-    /// Im S.
-    pub im: f64,
-    /// ζ.
-    pub zeta: f64,
-    /// Frequency, Hz (ω0 known).
-    pub freq_hz: Option<f64>,
-}
-
-/// The sweep of a several-device run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct ListSweepDoc {
-    /// Backend: `cpu`, `gpu`, or `none` for a fixed design (0 points).
-    pub backend: String,
-    /// The free parameters, each with its bounds.
-    pub axes: Vec<AxisDoc>,
-    /// Values per axis.
-    pub resolution: usize,
-    /// Grid points.
-    pub points: u64,
-    /// Points that could not be evaluated.
-    pub failed: u64,
-    /// Seconds.
-    pub seconds: f64,
-    /// The best grid point's ranking value.
-    pub best: f64,
-}
-
-/// One free parameter.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct AxisDoc {
-    /// `devices[0].position`.
-    pub name: String,
-    /// Lower bound.
-    pub lo: f64,
-    /// Upper bound.
-    pub hi: f64,
-    /// Logarithmic grid.
-    pub log: bool,
-}
-
-/// The refinement of a several-device run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct ListRefineDoc {
-    /// Candidates refined.
-    pub candidates: usize,
-    /// Seconds.
-    pub seconds: f64,
-    /// Each candidate's iterations and outcome.
-    pub outcomes: Vec<(usize, crate::refine::Outcome)>,
 }
 
 /// The design amplitude at the antinode, m: the case's, else the cable's diameter.
@@ -363,8 +155,8 @@ fn dashpot_n_s_per_m(network: &Network, p: &CableProperties) -> Option<f64> {
     find(network).map(|xi| crate::model::viscous_coefficient_n_s_per_m(p, xi))
 }
 
-/// The result document of a several-device run.
-pub fn list_doc(case: &ListCase, r: &ListResult, command: &str) -> ListResultDoc {
+/// The result document of a several-device run of `case` (whose text is `case_text`).
+pub fn list_doc(case: &ListCase, case_text: &str, r: &ListResult, command: &str) -> ResultDoc {
     let problem = ListProblem::new(case);
     let mut loads = device_loads(case, &problem, &r.evaluation);
     let devices = case
@@ -382,104 +174,123 @@ pub fn list_doc(case: &ListCase, r: &ListResult, command: &str) -> ListResultDoc
             )
         })
         .collect();
-    ListResultDoc {
+    let factors: Vec<f64> = problem.scenarios.iter().map(|s| s.cable.factor).collect();
+    let limits = case.limits.map(|l| {
+        let motions = problem
+            .motions(&r.evaluation, l.amplitude_m)
+            .unwrap_or_default();
+        limits_against(
+            &l,
+            motions.iter().map(|m| {
+                let motion = Motion {
+                    scenario: m.scenario,
+                    mode: m.mode,
+                    stroke_m: m.stroke_m,
+                    force_n: m.force_n,
+                };
+                (Some(m.device), motion)
+            }),
+            &factors,
+        )
+    });
+    ResultDoc {
         format: RESULT_FORMAT,
-        kind: LIST_RESULT_KIND,
-        cable_id: None,
+        kind: Some(ResultKind::SeveralDevices),
         case: case.name.clone(),
         description: case.description.clone(),
         command: command.to_string(),
-        objective: ListObjectiveDoc {
+        objective: ObjectiveDoc {
             kind: case.objective.kind,
-            modes: case.objective.modes.clone(),
             value: r.objective,
-        },
-        devices,
-        scenarios: scenario_docs(case, &problem, &r.evaluation),
-        required_zeta: case.requirement.map(|q| q.zeta),
-        margin: r.margin,
-        requirement_met: r.requirement_met,
-        limits: case.limits.map(|l| {
-            let motions = problem
-                .motions(&r.evaluation, l.amplitude_m)
-                .unwrap_or_default();
-            ListLimitsDoc {
-                amplitude_m: l.amplitude_m,
-                max_stroke_m: l.max_stroke_m,
-                max_force_n: l.max_force_n,
-                stroke_m: motions.iter().map(|m| m.stroke_m).fold(0.0, f64::max),
-                force_n: motions.iter().filter_map(|m| m.force_n).reduce(f64::max),
-                met: r.limits_met,
+            value_is: match case.objective.kind {
+                ObjectiveKind::MinMass => "mass_ratio",
+                _ => "zeta",
             }
-        }),
-        verified: r.verified,
-        sweep: sweep_doc(&problem, r),
-        refine: ListRefineDoc {
-            candidates: r.candidates.len(),
-            seconds: r.refine_seconds,
-            outcomes: r
-                .candidates
-                .iter()
-                .map(|c| (c.iterations, c.outcome.clone()))
-                .collect(),
+            .to_string(),
+            modes: case.objective.modes.clone(),
+            weights: case.objective.weights.clone(),
         },
+        device: None,
+        design: None,
+        devices,
+        modes: None,
+        scenarios: scenario_docs(case, &problem, &r.evaluation),
+        adaptive_damping: None,
+        requirement_met: r.requirement_met,
+        requirement: case.requirement.map(|q| RequirementDoc {
+            scruton: q.scruton,
+            zeta: q.zeta,
+            margin: r.margin,
+        }),
+        limits,
+        verified: Some(r.verified),
+        sweep: sweep_doc(&problem, r),
+        refine: refine_doc(case, r),
+        case_file: case_text.to_string(),
+        cable_id: None,
+        warnings: Vec::new(),
     }
 }
 
-/// Every scenario's listed cable modes and damper modes.
-fn scenario_docs(
-    case: &ListCase,
-    problem: &ListProblem,
-    e: &ListEvaluation,
-) -> Vec<ListScenarioDoc> {
+/// Every scenario's modes (damper modes with their device first, then the cable modes) and
+/// its listed modes' ζ.
+fn scenario_docs(case: &ListCase, problem: &ListProblem, e: &ListEvaluation) -> Vec<ScenarioDoc> {
     let positions: Vec<f64> = case
         .devices
         .iter()
         .zip(&e.values)
         .filter_map(|(t, v)| t.value(v, VarName::Position))
         .collect();
-    let mode_doc = |s: usize, m: &crate::roots::Mode, mode: usize| {
-        let root = m.s.unwrap_or_default();
-        ListModeDoc {
-            mode,
-            device: m.device,
-            re: root.re,
-            im: root.im,
-            zeta: m.zeta().unwrap_or(f64::NAN),
-            freq_hz: problem.scenarios[s]
-                .omega0_rad_s
-                .map(|w| root.im * w / (2.0 * std::f64::consts::PI)),
-        }
-    };
+    let physical = case.cable.physical();
     e.scenarios
         .iter()
         .enumerate()
-        .map(|(s, sc)| ListScenarioDoc {
-            tension_factor: problem.scenarios[s].cable.factor,
-            lambda2: problem.scenarios[s].cable.lambda2,
-            intrinsic: problem.scenarios[s].cable.intrinsic,
-            bending: case.bending.as_ref().and_then(|b| {
-                BendingDoc::of(
-                    b,
-                    &case.cable,
-                    problem.scenarios[s].cable.factor,
-                    &positions,
-                )
-            }),
-            modes: case
-                .objective
-                .modes
-                .iter()
-                .filter_map(|&n| sc.spectrum.cable(n).map(|m| mode_doc(s, m, n)))
-                .collect(),
-            damper_modes: sc
+        .map(|(s, sc)| {
+            let omega0 = problem.scenarios[s].omega0_rad_s;
+            let factor = problem.scenarios[s].cable.factor;
+            // A device's second over-damped root (no device named) adds nothing to a report.
+            let mut modes: Vec<&crate::roots::Mode> = sc
                 .spectrum
                 .modes
                 .iter()
-                .filter(|m| m.device.is_some())
-                .map(|m| mode_doc(s, m, 0))
-                .collect(),
-            verified: sc.spectrum.verified,
+                .filter(|m| m.label != Label::Damper || m.device.is_some())
+                .collect();
+            modes.sort_by_key(|m| (m.label != Label::Damper, m.number));
+            ScenarioDoc {
+                tension_factor: factor,
+                tension_n: physical.map(|c| c.tension_n * factor),
+                lambda2: problem.scenarios[s].cable.lambda2,
+                freq_ratio: None,
+                damping_ratio: None,
+                intrinsic: Some(problem.scenarios[s].cable.intrinsic),
+                damping_n_s_per_m: None,
+                target_modes: case
+                    .objective
+                    .modes
+                    .iter()
+                    .zip(&sc.zeta)
+                    .filter_map(|(&number, z)| z.map(|zeta| TargetModeDoc { number, zeta }))
+                    .collect(),
+                modes: modes
+                    .into_iter()
+                    .map(|m| ModeDoc {
+                        number: m.number,
+                        zeta: m.zeta(),
+                        freq: m.freq(),
+                        freq_hz: m
+                            .freq()
+                            .zip(omega0)
+                            .map(|(f, w)| f * w / (2.0 * std::f64::consts::PI)),
+                        status: m.status,
+                        device: m.device.filter(|_| m.label == Label::Damper),
+                    })
+                    .collect(),
+                verified: sc.spectrum.verified,
+                bending: case
+                    .bending
+                    .as_ref()
+                    .and_then(|b| BendingDoc::of(b, &case.cable, factor, &positions)),
+            }
         })
         .collect()
 }
@@ -524,7 +335,7 @@ fn device_doc(
     i: usize,
     t: &DeviceTemplate,
     loads: Vec<LoadDoc>,
-) -> ListDeviceDoc {
+) -> DeviceDoc {
     let physical = case.cable.physical().copied();
     let nominal =
         crate::refine::problem::nearest_nominal(problem.scenarios.iter().map(|s| s.cable.factor));
@@ -551,49 +362,89 @@ fn device_doc(
             peak_force_n: sized.map(|(_, peak)| peak),
         })
     });
-    ListDeviceDoc {
-        device: DeviceDoc {
-            index: i,
-            kind: t.kind,
-            parameters: t
-                .params
-                .iter()
-                .map(|(n, _)| n.to_string())
-                .zip(values.iter().copied())
-                .collect(),
-            free: t
-                .params
-                .iter()
-                .filter(|(_, v)| v.is_free())
-                .map(|(n, _)| n.to_string())
-                .collect(),
-            physical: physical.map(|p| physical_values(t, values, &p)),
-        },
-        network: network.describe(),
-        loads,
+    DeviceDoc {
+        index: i,
+        kind: t.kind,
+        parameters: t
+            .params
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .zip(values.iter().copied())
+            .collect(),
+        free: t
+            .params
+            .iter()
+            .filter(|(_, v)| v.is_free())
+            .map(|(n, _)| n.to_string())
+            .collect(),
+        physical: physical.map(|p| physical_values(t, values, &p)),
+        network: Some(network.describe()),
+        loads: Some(loads),
         mr,
     }
 }
 
 /// The sweep as the document records it: its axes, grid and what it found.
-fn sweep_doc(problem: &ListProblem, r: &ListResult) -> ListSweepDoc {
-    ListSweepDoc {
+fn sweep_doc(problem: &ListProblem, r: &ListResult) -> SweepDoc {
+    // The ranking value is the objective where the point keeps its limits (and, for
+    // min-mass, its requirement); below -1e6 it says by how far it misses them.
+    let objective = |rank: f64| {
+        (rank > -1e6).then_some(match problem.case.objective.kind {
+            ObjectiveKind::MinMass => -rank,
+            _ => rank,
+        })
+    };
+    SweepDoc {
         backend: r.sweep.backend.to_string(),
-        axes: problem
-            .axes
-            .iter()
-            .map(|a| AxisDoc {
-                name: a.name.clone(),
-                lo: a.scale.lo,
-                hi: a.scale.hi,
-                log: a.scale.log,
-            })
-            .collect(),
-        resolution: problem.resolution(),
+        adapter: None,
+        precision: None,
         points: r.sweep.points,
+        evaluations: r.sweep.points * problem.scenarios.len() as u64,
+        resolution: problem.resolution(),
+        axes: Some(
+            problem
+                .axes
+                .iter()
+                .map(|a| AxisDoc {
+                    name: a.name.clone(),
+                    lo: a.scale.lo,
+                    hi: a.scale.hi,
+                    log: a.scale.log,
+                })
+                .collect(),
+        ),
         failed: r.sweep.failed,
         seconds: r.sweep.seconds,
-        best: r.sweep.best.first().map_or(f64::NAN, |b| b.1),
+        shared_by: 1,
+        best: r.sweep.best.first().map(|b| SweepBestDoc {
+            objective: objective(b.1),
+            design: None,
+        }),
+    }
+}
+
+/// The refinement as the document records it: every candidate, and the chosen one's
+/// iterations and outcome (the sweep point kept where none was chosen).
+fn refine_doc(case: &ListCase, r: &ListResult) -> RefineDoc {
+    let chosen = r.chosen.map(|i| &r.candidates[i]);
+    RefineDoc {
+        iterations: chosen.map_or(0, |c| c.iterations),
+        status: chosen.map_or(Outcome::KeptSweepPoint, |c| c.outcome.clone()),
+        seconds: r.refine_seconds,
+        candidates: r
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| CandidateDoc {
+                start_score: r.sweep.best.get(i).map(|b| b.1).filter(|s| s.is_finite()),
+                objective: c
+                    .evaluation
+                    .as_ref()
+                    .map(|e| e.objective(case.objective.kind)),
+                iterations: c.iterations,
+                status: c.outcome.clone(),
+            })
+            .collect(),
     }
 }
 
@@ -602,7 +453,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// The fabrication specification of a several-device design, as Markdown.
-pub fn list_spec_md(doc: &ListResultDoc) -> String {
+pub fn list_spec_md(doc: &ResultDoc) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -627,35 +478,37 @@ pub fn list_spec_md(doc: &ListResultDoc) -> String {
         "Objective: {} over cable modes {:?}: {value}. Modes verified by the argument principle: {}. Requirement: {}.\n",
         doc.objective.kind,
         doc.objective.modes,
-        if doc.verified { "yes" } else { "NO" },
+        if doc.verified == Some(true) {
+            "yes"
+        } else {
+            "NO"
+        },
         doc.requirement_text()
     );
     if let Some(l) = &doc.limits {
         let _ = writeln!(
             s,
             "Limits: {} (a device's stroke: a TMD's mass against the cable, a grounded device's whole displacement; its force: the dashpot's C·ω·stroke, the force on the cable for other networks).\n",
-            l.text()
+            l.every_device_text()
         );
     }
     for d in &doc.devices {
-        let _ = writeln!(s, "## Device {}: {}\n", d.device.index, d.device.kind);
-        let _ = writeln!(s, "Network: `{}`\n", d.network);
+        let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
+        if let Some(network) = &d.network {
+            let _ = writeln!(s, "Network: `{network}`\n");
+        }
         let _ = writeln!(
             s,
             "| quantity | value | chosen by the optimiser |\n|---|---|---|"
         );
-        for (k, v) in &d.device.parameters {
+        for (k, v) in &d.parameters {
             let _ = writeln!(
                 s,
                 "| {k} | {v:.6} | {} |",
-                if d.device.free.contains(k) {
-                    "yes"
-                } else {
-                    "fixed"
-                }
+                if d.free.contains(k) { "yes" } else { "fixed" }
             );
         }
-        if let Some(p) = &d.device.physical {
+        if let Some(p) = &d.physical {
             for (k, v) in p {
                 let _ = writeln!(s, "| {k} | {v:.6e} | |");
             }
@@ -664,7 +517,7 @@ pub fn list_spec_md(doc: &ListResultDoc) -> String {
             s,
             "\n| scenario | mode | cable at device / antinode | stroke / antinode | stroke (m) | force (N) |\n|---|---|---|---|---|---|"
         );
-        for l in &d.loads {
+        for l in d.loads.iter().flatten() {
             let _ = writeln!(
                 s,
                 "| {} | {} | {:.5} | {:.5} | {} | {} |",
@@ -692,41 +545,38 @@ pub fn list_spec_md(doc: &ListResultDoc) -> String {
         let _ = writeln!(s);
     }
     let _ = writeln!(s, "## Modes\n");
+    let required = doc.required_zeta();
     for (i, sc) in doc.scenarios.iter().enumerate() {
         let _ = writeln!(
             s,
             "Scenario {i}: tension × {:.3}, {}, c̄ = {:.3e}{}\n",
             sc.tension_factor,
             sc.model(),
-            sc.intrinsic,
+            sc.intrinsic.unwrap_or(0.0),
             if sc.verified { "" } else { " (NOT verified)" }
         );
         let _ = writeln!(
             s,
             "| mode | device | f (Hz) | ζ (%) | required (%) | margin (%) |\n|---|---|---|---|---|---|"
         );
-        for m in sc.modes.iter().chain(&sc.damper_modes) {
+        for t in &sc.target_modes {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.4} | {} | {} |",
-                if m.device.is_some() {
-                    "damper".to_string()
-                } else {
-                    m.mode.to_string()
-                },
+                "| {} | — | {} | {:.4} | {} | {} |",
+                t.number,
+                opt(sc.cable_mode(t.number).and_then(|m| m.freq_hz), 4),
+                t.zeta * 100.0,
+                opt(required.map(|q| q * 100.0), 4),
+                opt(required.map(|q| (t.zeta - q) * 100.0), 4),
+            );
+        }
+        for m in sc.damper_modes() {
+            let _ = writeln!(
+                s,
+                "| damper | {} | {} | {} | — | — |",
                 m.device.map_or("—".into(), |d| d.to_string()),
                 opt(m.freq_hz, 4),
-                m.zeta * 100.0,
-                if m.device.is_some() {
-                    "—".into()
-                } else {
-                    opt(doc.required_zeta.map(|q| q * 100.0), 4)
-                },
-                if m.device.is_some() {
-                    "—".into()
-                } else {
-                    opt(doc.required_zeta.map(|q| (m.zeta - q) * 100.0), 4)
-                },
+                opt(m.zeta.map(|z| z * 100.0), 4),
             );
         }
         let _ = writeln!(s);
@@ -737,11 +587,11 @@ pub fn list_spec_md(doc: &ListResultDoc) -> String {
         format!(
             "Sweep: {} points over {} free parameters on the {} in {:.2} s ({} failed); refinement: {} candidates in {:.2} s.",
             doc.sweep.points,
-            doc.sweep.axes.len(),
+            doc.sweep.axes.as_ref().map_or(0, Vec::len),
             doc.sweep.backend.to_uppercase(),
             doc.sweep.seconds,
             doc.sweep.failed,
-            doc.refine.candidates,
+            doc.refine.candidates.len(),
             doc.refine.seconds,
         )
     };
@@ -873,19 +723,76 @@ pub fn recorded_values(
     Ok((values, warnings))
 }
 
-/// What `spec` and `simulate` read back from a several-device result: the case file, the
-/// devices' parameters and what the run's stages did (the rest is recomputed).
+/// A several-device result of format 2, before it shared the one [`ResultDoc`]: what `spec`
+/// and `simulate` read back from it (the case file, the devices' parameters and what the
+/// run's stages did), the stages converted to the one document's.
 #[derive(Clone, Debug, Deserialize)]
-pub struct ListRecord {
+pub struct LegacyListDoc {
     /// The cable's id in a whole-bridge case.
     #[serde(default)]
     pub cable_id: Option<String>,
     /// The devices, in file order.
     pub devices: Vec<DeviceDoc>,
     /// The sweep.
-    pub sweep: ListSweepDoc,
+    sweep: LegacySweep,
     /// The refinement.
-    pub refine: ListRefineDoc,
+    refine: LegacyRefine,
     /// The case file (a bridge's: each cable's standalone case).
     pub case_file: String,
+}
+
+/// Format 2's sweep of a several-device run.
+#[derive(Clone, Debug, Deserialize)]
+struct LegacySweep {
+    backend: String,
+    axes: Vec<AxisDoc>,
+    resolution: usize,
+    points: u64,
+    failed: u64,
+    seconds: f64,
+}
+
+/// Format 2's refinement of a several-device run.
+#[derive(Clone, Debug, Deserialize)]
+struct LegacyRefine {
+    seconds: f64,
+    outcomes: Vec<(usize, Outcome)>,
+}
+
+impl LegacyListDoc {
+    /// What the run's stages did, as the one document records them (the grid's best value
+    /// and which candidate was chosen were not recorded).
+    pub fn stages(&self) -> (SweepDoc, RefineDoc) {
+        let s = &self.sweep;
+        let sweep = SweepDoc {
+            backend: s.backend.clone(),
+            adapter: None,
+            precision: None,
+            points: s.points,
+            evaluations: s.points,
+            resolution: s.resolution,
+            axes: Some(s.axes.clone()),
+            failed: s.failed,
+            seconds: s.seconds,
+            shared_by: 1,
+            best: None,
+        };
+        let refine = RefineDoc {
+            iterations: 0,
+            status: Outcome::KeptSweepPoint,
+            seconds: self.refine.seconds,
+            candidates: self
+                .refine
+                .outcomes
+                .iter()
+                .map(|(iterations, status)| CandidateDoc {
+                    start_score: None,
+                    objective: None,
+                    iterations: *iterations,
+                    status: status.clone(),
+                })
+                .collect(),
+        };
+        (sweep, refine)
+    }
 }

@@ -2,11 +2,16 @@
 //! and physical units, the modes in every scenario, the requirement, and what the sweep and
 //! refinement stages did. It also carries the case file, so `spec` can rebuild everything.
 //!
-//! One serde type, [`ResultDoc`] (a whole bridge: [`BridgeResultDoc`]), is written by `run`
-//! and read back by `spec`. Its `format` number says which version of the document it is;
-//! a later version that changes a field's meaning raises it. Format 2 lists the design's
-//! devices as every result lists them ([`DeviceDoc`], the same entry a device list's result
-//! carries), beside the one device's `device` and `design` of format 1.
+//! One serde type, [`ResultDoc`] (a whole bridge: [`BridgeResultDoc`]), is written by every
+//! `run`, one device or a device list, and read back by `spec`, `simulate`, `modes` and
+//! `identify`. Its `format` number says which version of the document it is; a later
+//! version that changes a field's meaning raises it. Format 2 lists the design's devices as
+//! every result lists them ([`DeviceDoc`]), beside the one device's `device` and `design` of
+//! format 1. Format 3 writes a device list's result in the same document (its `kind` is
+//! `several-devices`; the one device's `device`, `design`, `modes` and `adaptive_damping`
+//! are left out, each device carries its network, loads and MR element); a one-device
+//! result is format 2's. A device list's result of format 2 had a document of its own,
+//! still read ([`LegacyListDoc`]).
 
 use crate::case::{Case, CaseBending, CaseCable, VarName, VarSpec, rules};
 use crate::model::limits::{self, Range};
@@ -21,7 +26,16 @@ use std::collections::BTreeMap;
 pub use crate::design::physical;
 
 /// The version of the result document this build writes (it reads every version up to it).
-pub const RESULT_FORMAT: u32 = 2;
+pub const RESULT_FORMAT: u32 = 3;
+
+/// What a result's design is: one device (`[device]` + `[design]`, no `kind` written), or a
+/// device list (`[[devices]]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ResultKind {
+    /// A `[[devices]]` list.
+    SeveralDevices,
+}
 
 /// One device of a design as every result lists it (format 2): a one-device result's only
 /// entry, each entry of a device list's.
@@ -38,14 +52,64 @@ pub struct DeviceDoc {
     /// Physical values, where the cable is physical: positions in m, masses and inertances
     /// in kg, stiffnesses in N/m, dashpots in N·s/m.
     pub physical: Option<BTreeMap<String, f64>>,
+    /// The network as built (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub network: Option<String>,
+    /// Its motion per scenario and listed mode at the design amplitude (a device list's; a
+    /// one-device result's is in its specification).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loads: Option<Vec<LoadDoc>>,
+    /// Its MR element, for a device with a dashpot on a physical cable (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mr: Option<MrElementDoc>,
 }
 
-/// The result of one cable's `run`.
+/// One device's motion in one mode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LoadDoc {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Cable mode.
+    pub mode: usize,
+    /// |v(x_j)| over the antinode amplitude.
+    pub participation: f64,
+    /// The stroke over the antinode amplitude (a TMD's mass against the cable; the whole
+    /// device for one to ground).
+    pub stroke_ratio: f64,
+    /// Stroke amplitude at the design amplitude, m (physical cable).
+    pub stroke_m: Option<f64>,
+    /// Force amplitude on the cable at the design amplitude, N (physical cable).
+    pub force_n: Option<f64>,
+}
+
+/// A Bingham MR element sized on the first listed mode at the nominal tension.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MrElementDoc {
+    /// The equivalent viscous coefficient the element provides, N·s/m.
+    pub equivalent_n_s_per_m: f64,
+    /// Passive part C0, N·s/m.
+    pub passive_n_s_per_m: f64,
+    /// The reference mode.
+    pub reference_mode: usize,
+    /// Its frequency, Hz.
+    pub freq_hz: f64,
+    /// Stroke amplitude, m.
+    pub stroke_m: f64,
+    /// Yield force (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
+    pub yield_force_n: Option<f64>,
+    /// Peak force C0·ω·X + F_y, N.
+    pub peak_force_n: Option<f64>,
+}
+
+/// The result of one cable's `run`, one device or a device list.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ResultDoc {
     /// [`RESULT_FORMAT`] of the writer.
     #[serde(default = "format_one")]
     pub format: u32,
+    /// `several-devices` for a device list; none for one device.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<ResultKind>,
     /// Case name.
     pub case: String,
     /// Case description.
@@ -54,19 +118,24 @@ pub struct ResultDoc {
     pub command: String,
     /// The objective and its value.
     pub objective: ObjectiveDoc,
-    /// The device kind.
-    pub device: ClosedKind,
-    /// The design at the nominal tension.
-    pub design: DesignDoc,
-    /// The design's devices (format 2; one here): the list every result carries.
+    /// The device kind (one device).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<ClosedKind>,
+    /// The design at the nominal tension (one device).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<DesignDoc>,
+    /// The design's devices in file order (format 2): the list every result carries.
     #[serde(default)]
     pub devices: Vec<DeviceDoc>,
-    /// The modes at the nominal tension (damper mode first).
-    pub modes: Vec<ModeDoc>,
+    /// The modes at the nominal tension, damper mode first (one device; a device list's are
+    /// in its scenarios).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<ModeDoc>>,
     /// Every tension scenario.
     pub scenarios: Vec<ScenarioDoc>,
-    /// Whether the MR damping was re-chosen per scenario.
-    pub adaptive_damping: bool,
+    /// Whether the MR damping was re-chosen per scenario (one device).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adaptive_damping: Option<bool>,
     /// Whether every listed mode meets the requirement in every scenario.
     pub requirement_met: bool,
     /// The requirement, if the case has one.
@@ -74,6 +143,10 @@ pub struct ResultDoc {
     /// The stroke and force limits, if the case has them, and the design against them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limits: Option<LimitsDoc>,
+    /// Whether every scenario's modes were verified by the argument principle (a device
+    /// list's; one device's are per scenario).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verified: Option<bool>,
     /// What the sweep stage did.
     pub sweep: SweepDoc,
     /// What the refinement stage did.
@@ -103,10 +176,14 @@ pub struct BridgeResultDoc {
     pub case: String,
     /// Case description.
     pub description: Option<String>,
+    /// `several-devices` for cables with device lists; none for one device each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<ResultKind>,
     /// The command line.
     pub command: String,
-    /// Whether all cables were evaluated in one sweep per scenario.
-    pub shared_sweep: bool,
+    /// Whether all cables were evaluated in one sweep per scenario (one device each).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shared_sweep: Option<bool>,
     /// Whether every cable meets its requirement.
     pub requirement_met: bool,
     /// The cables.
@@ -168,6 +245,9 @@ pub struct ModeDoc {
     pub freq_hz: Option<f64>,
     /// Root-finder status.
     pub status: ModeStatus,
+    /// The device a damper mode belongs to (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<usize>,
 }
 
 /// One listed mode's ζ in a scenario.
@@ -188,10 +268,15 @@ pub struct ScenarioDoc {
     pub tension_n: Option<f64>,
     /// λ².
     pub lambda2: f64,
-    /// ν in this scenario (0 for a viscous damper).
-    pub freq_ratio: f64,
-    /// η in this scenario (0 for a viscous damper).
-    pub damping_ratio: f64,
+    /// ν in this scenario (0 for a viscous damper; one device).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub freq_ratio: Option<f64>,
+    /// η in this scenario (0 for a viscous damper; one device).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// c̄ = c/(mω0) of the cable's intrinsic damping (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intrinsic: Option<f64>,
     /// Damping coefficient, N·s/m (physical cable).
     pub damping_n_s_per_m: Option<f64>,
     /// The listed modes' ζ.
@@ -203,6 +288,28 @@ pub struct ScenarioDoc {
     /// The bending stiffness, if the cable was modelled as a tensioned beam.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bending: Option<BendingDoc>,
+}
+
+impl ScenarioDoc {
+    /// The cable model in words: λ², or the tensioned beam's ξ and ends.
+    pub fn model(&self) -> String {
+        match &self.bending {
+            Some(b) => b.describe(),
+            None => format!("λ² = {:.4}", self.lambda2),
+        }
+    }
+
+    /// Cable mode `n` (n ≥ 1), if listed.
+    pub fn cable_mode(&self, n: usize) -> Option<&ModeDoc> {
+        self.modes
+            .iter()
+            .find(|m| m.number == n && n > 0 && m.device.is_none())
+    }
+
+    /// A device list's damper modes, each with its device.
+    pub fn damper_modes(&self) -> impl Iterator<Item = &ModeDoc> {
+        self.modes.iter().filter(|m| m.device.is_some())
+    }
 }
 
 /// The cable's bending stiffness in a scenario: the tensioned beam the design was made on.
@@ -291,7 +398,7 @@ pub struct LimitsDoc {
     pub met: bool,
     /// The limit nearest to binding: the smallest 1 − value/limit.
     pub binding: Option<BindingDoc>,
-    /// Stroke and force per scenario and limited mode.
+    /// Stroke and force per scenario and limited mode (per device of a device list).
     pub motion: Vec<MotionDoc>,
 }
 
@@ -308,6 +415,9 @@ pub struct BindingDoc {
     pub margin: f64,
     /// Whether the limit is active (the design sits on it) or exceeded.
     pub active: bool,
+    /// The device (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<usize>,
 }
 
 impl BindingDoc {
@@ -336,6 +446,9 @@ pub struct MotionDoc {
     pub stroke_m: f64,
     /// Dashpot force amplitude, N (physical cable).
     pub force_n: Option<f64>,
+    /// The device (a device list's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<usize>,
 }
 
 /// The limits part of a result document.
@@ -348,22 +461,38 @@ pub fn limits_doc(case: &Case, result: &CaseResult) -> Option<LimitsDoc> {
 /// `factors`).
 pub fn limits_of(case: &Case, motion: &[Motion], factors: &[f64]) -> Option<LimitsDoc> {
     let limits = case.file.limits?;
+    Some(limits_against(
+        &limits,
+        motion.iter().map(|m| (None, *m)),
+        factors,
+    ))
+}
+
+/// The limits `limits` against the motions of a design, each of the device it names (none for
+/// one device), in scenarios with tension factors `factors`.
+pub fn limits_against(
+    limits: &crate::case::MotionLimits,
+    motion: impl Iterator<Item = (Option<usize>, Motion)>,
+    factors: &[f64],
+) -> LimitsDoc {
+    let motion: Vec<(Option<usize>, Motion)> = motion.collect();
     let binding = motion
         .iter()
-        .flat_map(|m| {
-            m.constraints(&limits)
+        .flat_map(|(device, m)| {
+            m.constraints(limits)
                 .into_iter()
-                .map(move |(quantity, g)| (quantity, m.scenario, m.mode, g))
+                .map(move |(quantity, g)| (quantity, *device, m.scenario, m.mode, g))
         })
-        .min_by(|a, b| a.3.total_cmp(&b.3))
-        .map(|(quantity, scenario, mode, margin)| BindingDoc {
+        .min_by(|a, b| a.4.total_cmp(&b.4))
+        .map(|(quantity, device, scenario, mode, margin)| BindingDoc {
             quantity,
             scenario,
             mode,
             margin,
             active: margin <= ACTIVE_TOL,
+            device,
         });
-    Some(LimitsDoc {
+    LimitsDoc {
         amplitude_m: limits.amplitude_m,
         max_stroke_m: limits.max_stroke_m,
         max_force_n: limits.max_force_n,
@@ -371,15 +500,16 @@ pub fn limits_of(case: &Case, motion: &[Motion], factors: &[f64]) -> Option<Limi
         binding,
         motion: motion
             .iter()
-            .map(|m| MotionDoc {
+            .map(|(device, m)| MotionDoc {
                 scenario: m.scenario,
                 tension_factor: factors[m.scenario],
                 mode: m.mode,
                 stroke_m: m.stroke_m,
                 force_n: m.force_n,
+                device: *device,
             })
             .collect(),
-    })
+    }
 }
 
 /// What the sweep stage did.
@@ -389,14 +519,19 @@ pub struct SweepDoc {
     pub backend: String,
     /// GPU adapter.
     pub adapter: Option<String>,
-    /// "f32" or "f64".
-    pub precision: String,
+    /// "f32" or "f64" (one device's kernels).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precision: Option<String>,
     /// Design points.
     pub points: u64,
     /// Points × scenarios.
     pub evaluations: u64,
     /// Values per free variable.
     pub resolution: usize,
+    /// The free parameters, each with its bounds (a device list's; one device's are the
+    /// case's design ranges).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axes: Option<Vec<AxisDoc>>,
     /// Failed evaluations.
     pub failed: u64,
     /// Wall time, s.
@@ -410,10 +545,25 @@ pub struct SweepDoc {
 /// The sweep's best grid point.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepBestDoc {
-    /// Its objective value.
+    /// Its objective value (a device list's: none where the point misses a limit, or
+    /// min-mass's requirement).
     pub objective: Option<f64>,
-    /// Its design.
-    pub design: DesignDoc,
+    /// Its design (one device; a device list's is in its unit coordinates, not written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<DesignDoc>,
+}
+
+/// One free parameter of a device list's sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AxisDoc {
+    /// `devices[0].position`.
+    pub name: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// Logarithmic grid.
+    pub log: bool,
 }
 
 /// What the refinement stage did.
@@ -466,6 +616,7 @@ pub fn modes_doc(spectrum: &Spectrum, scenario: &Scenario) -> Vec<ModeDoc> {
             freq: m.freq(),
             freq_hz: m.freq().and_then(|f| hz(scenario, f)),
             status: m.status,
+            device: None,
         });
     }
     out
@@ -524,6 +675,9 @@ fn device_doc(case: &Case, design: &DesignDoc) -> DeviceDoc {
         parameters: present(&nondimensional),
         free: case.free().map(|v| v.name.key().to_string()).collect(),
         physical: case.file.cable.physical().map(|_| present(&physical)),
+        network: None,
+        loads: None,
+        mr: None,
     }
 }
 
@@ -539,8 +693,9 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
             tension_factor: sc.factor,
             tension_n: case.file.cable.physical().map(|c| c.tension_n * sc.factor),
             lambda2: sc.lambda2,
-            freq_ratio: design.freq_ratio().unwrap_or(0.0) * sc.nu_scale,
-            damping_ratio: design.eta(i).unwrap_or(0.0),
+            freq_ratio: Some(design.freq_ratio().unwrap_or(0.0) * sc.nu_scale),
+            damping_ratio: Some(design.eta(i).unwrap_or(0.0)),
+            intrinsic: None,
             damping_n_s_per_m: physical(case, design, i).map(|p| p.damping_n_s_per_m),
             target_modes: case
                 .file
@@ -573,6 +728,7 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
     };
     ResultDoc {
         format: RESULT_FORMAT,
+        kind: None,
         case: case.file.name.clone(),
         description: case.file.description.clone(),
         command: command.to_string(),
@@ -583,12 +739,15 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
             modes: case.file.objective.modes.clone(),
             weights: case.file.objective.weights.clone(),
         },
-        device: case.device,
-        design: design_doc(case, design, nominal),
+        device: Some(case.device),
+        design: Some(design_doc(case, design, nominal)),
         devices: vec![device_doc(case, &design_doc(case, design, nominal))],
-        modes: modes_doc(&result.spectra[nominal], &result.scenarios[nominal]),
+        modes: Some(modes_doc(
+            &result.spectra[nominal],
+            &result.scenarios[nominal],
+        )),
         scenarios,
-        adaptive_damping: case.file.adaptive_damping,
+        adaptive_damping: Some(case.file.adaptive_damping),
         requirement_met: result.requirement_met,
         requirement: case.file.requirement.map(|r| RequirementDoc {
             scruton: r.scruton,
@@ -596,19 +755,21 @@ pub fn result_doc(case: &Case, case_text: &str, result: &CaseResult, command: &s
             margin: result.margin,
         }),
         limits: limits_doc(case, result),
+        verified: None,
         sweep: SweepDoc {
             backend: result.sweep.info.backend.to_string(),
             adapter: result.sweep.info.adapter.clone(),
-            precision: result.sweep.info.precision.name().to_string(),
+            precision: Some(result.sweep.info.precision.name().to_string()),
             points: result.sweep.points,
             evaluations: result.sweep.evaluations,
             resolution: result.sweep.resolution,
+            axes: None,
             failed: result.sweep.failed,
             seconds: result.sweep.seconds,
             shared_by: result.sweep.shared_by,
             best: result.sweep.best.as_ref().map(|b| SweepBestDoc {
                 objective: result.sweep.best_objective,
-                design: design_doc(case, &b.design, nominal),
+                design: Some(design_doc(case, &b.design, nominal)),
             }),
         },
         refine: RefineDoc {
@@ -636,11 +797,15 @@ impl ResultDoc {
     /// the field and the value. The second part lists the variables outside the case's own
     /// bounds (a warning: the design is valid, but not one `run` could have chosen).
     pub fn design(&self, case: &Case) -> Result<(Design, Vec<String>), String> {
-        let d = &self.design;
-        if case.device != self.device {
+        let d = self
+            .design
+            .as_ref()
+            .ok_or_else(|| "design is missing".to_string())?;
+        let kind = self.device.ok_or_else(|| "device is missing".to_string())?;
+        if case.device != kind {
             return Err(format!(
                 "device is `{}` but the case file's device.kind is `{}`",
-                self.device.key(),
+                kind.key(),
                 case.device.key()
             ));
         }
@@ -656,7 +821,10 @@ impl ResultDoc {
                         .iter()
                         .enumerate()
                         .map(|(i, sc)| {
-                            rules::in_range(sc.damping_ratio, &limits::DAMPING_RATIO)
+                            let eta = sc.damping_ratio.ok_or_else(|| {
+                                format!("scenarios[{i}].damping_ratio is missing")
+                            })?;
+                            rules::in_range(eta, &limits::DAMPING_RATIO)
                                 .map_err(|e| format!("scenarios[{i}].damping_ratio: {e}"))
                         })
                         .collect::<Result<Vec<f64>, String>>()?

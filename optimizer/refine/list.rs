@@ -561,6 +561,8 @@ pub struct ListResult {
     pub candidates: Vec<ListCandidate>,
     /// Seconds of the refinement.
     pub refine_seconds: f64,
+    /// The candidate the design is (none where the sweep's best grid point stood better).
+    pub chosen: Option<usize>,
     /// The design, evaluated with the verified solver and the stability scan.
     pub evaluation: ListEvaluation,
     /// The objective (see [`ListEvaluation::objective`]).
@@ -826,16 +828,16 @@ pub fn run_list(
             outcome: refined.outcome,
         })
         .collect();
-    let evaluation = stage
-        .choice
-        .map_err(|first| ListRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default()))?
-        .design;
+    let choice = stage.choice.map_err(|first| {
+        ListRunError::NothingEvaluated(first.or(grid_error).unwrap_or_default())
+    })?;
     let refine_seconds = stage.seconds;
     Ok(ListResult {
         sweep: sweep_result,
         candidates,
         refine_seconds,
-        ..ListResult::of_design(case, evaluation)
+        chosen: choice.candidate,
+        ..ListResult::of_design(case, choice.design)
     })
 }
 
@@ -872,6 +874,7 @@ impl ListResult {
             },
             candidates: Vec::new(),
             refine_seconds: 0.0,
+            chosen: None,
         }
     }
 }

@@ -2,16 +2,15 @@
 //! specification's sections where they apply: the cable, the criterion, every mode of every
 //! scenario with its Scruton number and margin, the limits and the warnings; each device as
 //! its result document lists it (its parameters, physical values, network, loads and MR
-//! element, [`ListDeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
+//! element, [`DeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
 
 use super::modes::{DamperModes, Solved, every_mode};
 use super::{CableSpec, ModeSpec, RequirementSpec};
 use crate::case::VarName;
 use crate::case::devices::ListCase;
-use crate::export::list::{
-    ListDeviceDoc, ListLimitsDoc, ListObjectiveDoc, ListResultDoc, ListSweepDoc,
+use crate::export::result::{
+    BendingDoc, DeviceDoc, LimitsDoc, ObjectiveDoc, ResultDoc, ResultKind, SweepDoc,
 };
-use crate::export::result::BendingDoc;
 use crate::export::sheet::csv_text;
 use crate::refine::list::{ListProblem, ListResult};
 use serde::Serialize;
@@ -21,8 +20,8 @@ use serde::Serialize;
 pub struct ListSpec {
     /// [`crate::export::RESULT_FORMAT`].
     pub format: u32,
-    /// [`crate::export::list::LIST_RESULT_KIND`].
-    pub kind: &'static str,
+    /// `several-devices`.
+    pub kind: ResultKind,
     /// Case name.
     pub case: String,
     /// Case description.
@@ -35,9 +34,9 @@ pub struct ListSpec {
     /// The criterion, if the case has one.
     pub requirement: Option<RequirementSpec>,
     /// The objective and its value.
-    pub objective: ListObjectiveDoc,
+    pub objective: ObjectiveDoc,
     /// The devices, in file order.
-    pub devices: Vec<ListDeviceDoc>,
+    pub devices: Vec<DeviceDoc>,
     /// The tension scenarios.
     pub scenarios: Vec<ListScenarioSpec>,
     /// Every damper mode (0, with its device) and cable mode 1..N in every scenario.
@@ -48,11 +47,11 @@ pub struct ListSpec {
     pub margin: Option<f64>,
     /// The stroke and force limits against the design.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub limits: Option<ListLimitsDoc>,
+    pub limits: Option<LimitsDoc>,
     /// Whether every scenario's modes were verified by the argument principle.
     pub verified: bool,
     /// What the design search evaluated (the run's record; 0 points for a fixed case).
-    pub sweep: ListSweepDoc,
+    pub sweep: SweepDoc,
     /// What a reviewer should look at.
     pub warnings: Vec<String>,
 }
@@ -84,7 +83,7 @@ pub struct ListScenarioSpec {
 pub fn list_spec(
     case: &ListCase,
     r: &ListResult,
-    doc: ListResultDoc,
+    doc: ResultDoc,
     mut warnings: Vec<String>,
 ) -> ListSpec {
     let problem = ListProblem::new(case);
@@ -143,9 +142,10 @@ pub fn list_spec(
             verified: sc.spectrum.verified,
         })
         .collect();
+    let margin = doc.margin();
     ListSpec {
         format: doc.format,
-        kind: doc.kind,
+        kind: ResultKind::SeveralDevices,
         cable: physical.map(|c| CableSpec::of(case, c, doc.cable_id.clone(), bending_at(1.0))),
         requirement: RequirementSpec::of(case),
         case: doc.case,
@@ -156,9 +156,9 @@ pub fn list_spec(
         scenarios,
         modes,
         requirement_met: doc.requirement_met,
-        margin: doc.margin,
+        margin,
         limits: doc.limits,
-        verified: doc.verified,
+        verified: doc.verified == Some(true),
         sweep: doc.sweep,
         warnings: mode_warnings,
     }
@@ -207,14 +207,14 @@ pub fn list_csv(specs: &[ListSpec]) -> String {
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let cable = s.cable.as_ref();
         for d in &s.devices {
-            let phys = |key: &str| d.device.physical.as_ref().and_then(|p| p.get(key).copied());
-            let largest = |f: fn(&crate::export::list::LoadDoc) -> Option<f64>| {
-                d.loads.iter().filter_map(f).reduce(f64::max)
+            let phys = |key: &str| d.physical.as_ref().and_then(|p| p.get(key).copied());
+            let largest = |f: fn(&crate::export::result::LoadDoc) -> Option<f64>| {
+                d.loads.iter().flatten().filter_map(f).reduce(f64::max)
             };
             let row = [
                 csv_text(&s.case),
                 csv_text(cable.and_then(|c| c.id.as_deref()).unwrap_or("")),
-                d.device.index.to_string(),
+                d.index.to_string(),
                 cell(cable.map(|c| c.length_m)),
                 cell(cable.map(|c| c.mass_per_m)),
                 cell(cable.map(|c| c.tension_n)),
@@ -224,9 +224,9 @@ pub fn list_csv(specs: &[ListSpec]) -> String {
                         .first()
                         .map(|sc| cable.map_or(sc.lambda2, |c| c.lambda2)),
                 ),
-                d.device.kind.to_string(),
+                d.kind.to_string(),
                 cell(phys("position_m")),
-                cell(d.device.parameters.get("position").copied()),
+                cell(d.parameters.get("position").copied()),
                 cell(phys("mass_kg")),
                 cell(phys("inertance_kg")),
                 cell(phys("stiffness_n_per_m")),
