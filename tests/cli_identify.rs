@@ -192,10 +192,15 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
     assert_eq!(row["verdict"], "meets");
     let design_hz = row["predicted_hz"].as_f64().unwrap();
     assert!((mode["frequency_hz"].as_f64().unwrap() / design_hz - 1.0).abs() < 1e-3);
-    // A requirement of 5 % is missed: exit 1.
+    // A requirement of 5 % is missed: exit 1. The requirement is the case file's, which the
+    // result carries (as `spec` reads it).
     let strict = dir.join("strict.json");
     let mut r = super::cli::read_json(&result_json);
-    r["requirement"]["zeta"] = serde_json::json!(0.05);
+    let case_file = r["case_file"].as_str().unwrap().to_string();
+    assert!(case_file.contains("scruton = 10"));
+    r["case_file"] = case_file
+        .replace("scruton = 10", "damping_ratio = 0.05")
+        .into();
     std::fs::write(&strict, serde_json::to_vec(&r).unwrap()).unwrap();
     let out = cabledamp(&[
         "identify",

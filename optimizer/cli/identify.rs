@@ -481,83 +481,61 @@ fn write_modes(out: &mut dyn Write, r: &ModesReport) -> std::io::Result<()> {
 /// ζ), its target modes, its required ζ, and the chord length (m).
 type Design = (Vec<PredictedMode>, Vec<usize>, Option<f64>, f64);
 
-/// The [`Design`] of a result of `run` (one device or a list; one cable).
+/// The [`Design`] of a result of `run` or a fixed case file (one device or a list; one
+/// cable): its modes solved again at the nominal tension, frequencies |S|·ω0/2π as every
+/// document gives them.
 fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
+    use super::spec::Cable;
     let file = path.display().to_string();
     let text = crate::case::read_input(path)
         .map_err(|e| CliError::Input(format!("--against {file}: cannot be read: {e}")))?;
-    let one_cable = |n: usize| {
-        (n == 1).then_some(()).ok_or_else(|| {
-            CliError::Input(format!(
-                "--against {file}: a whole-bridge result of {n} cables: give one cable's result"
-            ))
-        })
-    };
-    if super::spec::is_list_text(&text) {
-        let entries = super::spec::read_list_result(&text, &file)?;
-        one_cable(entries.len())?;
-        let e = &entries[0];
-        let case = &e.case;
-        let cable = case.cable.physical().ok_or_else(|| {
-            CliError::Input(format!(
-                "--against {file}: the design's cable is not physical (no Hz)"
-            ))
-        })?;
-        let nominal = crate::refine::problem::nearest_nominal(case.tension_factors.iter().copied());
-        let factor = case.tension_factors[nominal];
-        let omega0 = cable.omega0_rad_s() * factor.sqrt();
-        let spectrum = &e.result.evaluation.scenarios[nominal].spectrum;
-        let design = (1..=spectrum.modes.len())
-            .filter_map(|n| {
-                let m = spectrum.cable(n)?;
-                Some(PredictedMode {
-                    number: n,
-                    frequency_hz: m.s?.im * omega0 / std::f64::consts::TAU,
-                    zeta: m.zeta()?,
-                })
-            })
-            .collect();
-        let targets = cable_modes(&case.objective.modes).collect();
-        return Ok((
-            design,
-            targets,
-            case.requirement.map(|r| r.zeta),
-            cable.length_m,
-        ));
-    }
-    let entries = super::spec::read_result(&text, &file)?;
-    one_cable(entries.len())?;
-    let doc = &entries[0].0;
-    let design = doc
-        .modes
-        .iter()
-        .flatten()
-        .filter(|m| m.number > 0)
-        .filter_map(|m| {
-            Some(PredictedMode {
-                number: m.number,
-                frequency_hz: m.freq_hz?,
-                zeta: m.zeta?,
-            })
-        })
-        .collect::<Vec<_>>();
-    if design.is_empty() {
+    let mut cables = super::spec::read_cables(path, &text, &file, "identify --against")?;
+    if cables.len() != 1 {
         return Err(CliError::Input(format!(
-            "--against {file}: the design's modes have no frequency in Hz (a nondimensional cable)"
+            "--against {file}: a whole-bridge result of {} cables: give one cable's result",
+            cables.len()
         )));
     }
-    let targets = cable_modes(&doc.objective.modes).collect();
-    let length_m = super::spec::entry(doc, &format!("--against {file}"))?
-        .case
-        .file
+    // Each kind's checked case file, and its spectrum at the nominal tension.
+    let (file_case, spectrum) = match cables.remove(0) {
+        Cable::One(e) => {
+            let scens = crate::design::scenarios(&e.case);
+            let nominal = crate::design::nominal_scenario(&scens);
+            let system = e.design.system(&scens[nominal], nominal);
+            let spectrum = crate::roots::solve_modes(&system, e.case.file.modes);
+            (e.case.file, spectrum)
+        }
+        Cable::List(e) => {
+            let nominal = crate::design::nearest_nominal(e.case.tension_factors.iter().copied());
+            let spectrum = e.result.evaluation.scenarios[nominal].spectrum.clone();
+            (e.case, spectrum)
+        }
+    };
+    let cable = file_case.cable.physical().ok_or_else(|| {
+        CliError::Input(format!(
+            "--against {file}: the design's cable is not physical (its modes have no frequency in Hz)"
+        ))
+    })?;
+    let nominal = crate::design::nearest_nominal(file_case.tension_factors.iter().copied());
+    let omega0 = file_case
         .cable
-        .physical()
-        .map_or(f64::NAN, |c| c.length_m);
+        .omega0_at(file_case.tension_factors[nominal])
+        .unwrap_or_else(|| cable.omega0_rad_s());
+    let design = (1..=spectrum.modes.len())
+        .filter_map(|n| {
+            let m = spectrum.cable(n)?;
+            Some(PredictedMode {
+                number: n,
+                frequency_hz: m.freq()? * omega0 / std::f64::consts::TAU,
+                zeta: m.zeta()?,
+            })
+        })
+        .collect();
     Ok((
         design,
-        targets,
-        doc.requirement.as_ref().map(|r| r.zeta),
-        length_m,
+        cable_modes(&file_case.objective.modes).collect(),
+        file_case.requirement.map(|r| r.zeta),
+        cable.length_m,
     ))
 }
 

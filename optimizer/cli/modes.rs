@@ -345,28 +345,27 @@ fn system_of_result(text: &str, file: &str) -> Result<SystemCase, CliError> {
             ))
         })
     };
-    if super::spec::is_list_text(text) {
-        let entries = super::spec::read_list_result(text, file)?;
-        one_cable(entries.len())?;
-        let e = &entries[0];
-        let c = &e.case;
-        return system_of(
-            c.name.clone(),
-            (&c.cable, c.intrinsic_damping_ratio, c.bending.as_ref()),
-            &c.devices,
-            &e.result.evaluation.values,
-            file,
-        )
-        .map_err(|e| CliError::Input(e.to_string()));
-    }
-    let entries = super::spec::read_result(text, file)?;
-    one_cable(entries.len())?;
-    let (doc, label) = &entries[0];
-    let e = super::spec::entry(doc, label)?;
+    let mut cables = super::spec::result_cables(text, file)?;
+    one_cable(cables.len())?;
+    let e = match cables.remove(0) {
+        super::spec::Cable::List(e) => {
+            let c = &e.case;
+            return system_of(
+                c.name.clone(),
+                (&c.cable, c.intrinsic_damping_ratio, c.bending.as_ref()),
+                &c.devices,
+                &e.result.evaluation.values,
+                file,
+            )
+            .map_err(|e| CliError::Input(e.to_string()));
+        }
+        super::spec::Cable::One(e) => e,
+    };
+    let label = file;
     let nominal = crate::design::nominal_scenario(&crate::design::scenarios(&e.case));
     // The case file's one device with the design's values (its η at the nominal tension).
-    let checked = crate::case::read(&doc.case_file, label, true)
-        .map_err(|e| CliError::Input(e.to_string()))?;
+    let checked =
+        crate::case::read(&e.case_text, label, true).map_err(|e| CliError::Input(e.to_string()))?;
     let values: Vec<f64> = checked.devices[0]
         .params
         .iter()

@@ -2,6 +2,11 @@
 //! from the case file it carries and its design (nothing is re-optimised). A one-device
 //! result gives spec.json, spec.md, spec.csv and the figures; a several-device result (or a
 //! fixed `[[devices]]` case) the files `run --out` writes beside its result.json.
+//!
+//! It also holds the one reader of a design given back to cabledamp, [`read_cables`]: a
+//! result document of any kind and format, or a fixed case file, each cable as a [`Cable`].
+//! `spec`, `simulate` and `identify --against` call it; `modes --system` and `frf --system`
+//! read a result through its [`result_cables`] (a case file they read as a configuration).
 
 use super::args::SpecArgs;
 use super::error::CliError;
@@ -131,7 +136,7 @@ struct ListRecord {
 
 /// The cables of a several-device result (one for a single cable), each read back: the one
 /// document of format 3, or format 2's document of its own ([`LegacyListDoc`]).
-pub(super) fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> {
+fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> {
     let head = ResultHead::of(text, file)?;
     let records: Vec<(ListRecord, String)> = if head.check_format(file)? < 3 {
         let legacy: Vec<(LegacyListDoc, String)> = if head.cables.is_some() {
@@ -196,24 +201,54 @@ pub(super) fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>,
         .collect()
 }
 
-/// A case file whose every parameter is fixed, read once as a design: a one-device design,
-/// or a list's.
-#[allow(clippy::large_enum_variant)] // one value per command, moved out at once
-pub(super) enum Fixed {
+/// One cable's design read back, from a result of `run` or a fixed case file: one device's,
+/// or a device list's. `spec`, `simulate`, `modes --system` and `identify --against` take
+/// it, each from [`read_cables`].
+#[allow(clippy::large_enum_variant)] // a few per command, moved out at once
+pub(super) enum Cable {
     /// `[device]` + `[design]`.
-    One(Case, Design),
+    One(Entry),
     /// `[[devices]]`.
     List(ListEntry),
 }
 
-/// Reads a fixed case file ([`Fixed`]); a free parameter is refused by name.
-pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliError> {
+impl Cable {
+    /// The cable's id in a whole bridge.
+    pub(super) fn id(&self) -> Option<&str> {
+        match self {
+            Cable::One(e) => e.id.as_deref(),
+            Cable::List(e) => e.id.as_deref(),
+        }
+    }
+
+    /// What a reader should know about the design read back.
+    pub(super) fn warnings(&self) -> &[String] {
+        match self {
+            Cable::One(e) => &e.warnings,
+            Cable::List(e) => &e.warnings,
+        }
+    }
+}
+
+/// Every cable of an input file (`path`, its `text`, `file` for messages): a case file whose
+/// every parameter is fixed (one cable; a free parameter is refused by name, for `command`),
+/// or a result document of `run`, one device or a device list, one cable or a whole
+/// bridge's ([`result_cables`]).
+pub(super) fn read_cables(
+    path: &std::path::Path,
+    text: &str,
+    file: &str,
+    command: &str,
+) -> Result<Vec<Cable>, CliError> {
+    if !is_case_file(path, text) {
+        return result_cables(text, file);
+    }
     let free = |path: &str, name: &dyn std::fmt::Display| {
         CliError::Input(format!(
             "{file}: {path}.{name} is free: {command} needs a fixed design (give a value, or run the case and give its result.json)"
         ))
     };
-    match parse_form(text, file).map_err(|e| CliError::Input(e.to_string()))? {
+    let cable = match parse_form(text, file).map_err(|e| CliError::Input(e.to_string()))? {
         Form::One(case) => {
             if let Some(v) = case.free().next() {
                 return Err(free("design", &v.name.key()));
@@ -221,7 +256,14 @@ pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliE
             let coords =
                 crate::refine::Coordinates::new(&case, crate::refine::scenarios(&case).len());
             let design = coords.design(&[]);
-            Ok(Fixed::One(case, design))
+            Cable::One(Entry {
+                id: None,
+                case,
+                case_text: text.to_string(),
+                design,
+                sweep: None,
+                warnings: Vec::new(),
+            })
         }
         Form::List(case) => {
             for t in &case.devices {
@@ -231,16 +273,32 @@ pub(super) fn fixed(text: &str, file: &str, command: &str) -> Result<Fixed, CliE
             }
             let values = case.devices.iter().map(|t| t.nominal()).collect();
             let result = list_design(&case, values, file)?;
-            Ok(Fixed::List(ListEntry {
+            Cable::List(ListEntry {
                 case,
                 case_text: text.to_string(),
                 result,
                 id: None,
                 recorded: None,
                 warnings: Vec::new(),
-            }))
+            })
         }
+    };
+    Ok(vec![cable])
+}
+
+/// Every cable of a result document of `run`, each read back: a device list's
+/// ([`read_list_result`]) or one device's ([`read_result`], [`entry`]).
+pub(super) fn result_cables(text: &str, file: &str) -> Result<Vec<Cable>, CliError> {
+    if is_list_text(text) {
+        return Ok(read_list_result(text, file)?
+            .into_iter()
+            .map(Cable::List)
+            .collect());
     }
+    read_result(text, file)?
+        .iter()
+        .map(|(doc, label)| entry(doc, label).map(Cable::One))
+        .collect()
 }
 
 /// The design of `values` on `case`, evaluated with the verified solver.
@@ -256,7 +314,7 @@ fn list_design(
 }
 
 /// Whether a result file (JSON) is a several-device run's.
-pub(super) fn is_list_text(text: &str) -> bool {
+fn is_list_text(text: &str) -> bool {
     serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_list())
 }
 
@@ -328,13 +386,15 @@ fn typed<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, Cl
 pub(super) struct Entry {
     id: Option<String>,
     pub(super) case: Case,
+    /// The case file's text.
+    pub(super) case_text: String,
     pub(super) design: Design,
     /// What the sweep evaluated (None for a fixed case file, which had no sweep).
     sweep: Option<SweepSummary>,
     warnings: Vec<String>,
 }
 
-pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
+fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
     let case = parse(&doc.case_file, &format!("{label} (case_file)"))
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (design, warnings) = doc
@@ -343,6 +403,7 @@ pub(super) fn entry(doc: &ResultDoc, label: &str) -> Result<Entry, CliError> {
     Ok(Entry {
         id: doc.cable_id.clone(),
         case,
+        case_text: doc.case_file.clone(),
         design,
         sweep: Some(SweepSummary {
             points: doc.sweep.points,
@@ -373,26 +434,26 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     let file = a.result.display().to_string();
     let text = crate::case::read_input(&a.result)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let parsed = if is_case_file(&a.result, &text) {
-        let (case, design) = match fixed(&text, &file, "spec")? {
-            Fixed::List(entry) => return list_spec(vec![entry], a, staged, out),
-            Fixed::One(case, design) => (case, design),
-        };
-        vec![Entry {
-            id: None,
-            case,
-            design,
-            sweep: None,
-            warnings: Vec::new(),
-        }]
-    } else if is_list_text(&text) {
-        return list_spec(read_list_result(&text, &file)?, a, staged, out);
-    } else {
-        read_result(&text, &file)?
-            .iter()
-            .map(|(doc, label)| entry(doc, label))
-            .collect::<Result<Vec<_>, _>>()?
-    };
+    let mut parsed = Vec::new();
+    let mut lists = Vec::new();
+    for cable in read_cables(&a.result, &text, &file, "spec")? {
+        match cable {
+            Cable::One(e) => parsed.push(e),
+            Cable::List(e) => lists.push(e),
+        }
+    }
+    match (parsed.is_empty(), lists.is_empty()) {
+        (true, false) => return list_spec(lists, a, staged, out),
+        (false, true) => {}
+        (true, true) => {
+            return Err(CliError::Input(format!("{file}: a result without cables")));
+        }
+        (false, false) => {
+            return Err(CliError::Input(format!(
+                "{file}: cables with one device and with device lists in one result"
+            )));
+        }
+    }
     for e in &parsed {
         for w in &e.warnings {
             let cable =

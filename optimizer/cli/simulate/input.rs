@@ -27,32 +27,24 @@ pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>
 }
 
 fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
-    use crate::cli::spec::{Fixed, entry, fixed, is_case_file, is_list_text};
+    use crate::cli::spec::{Cable, read_cables};
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
         .map_err(|e| CliError::Input(format!("{file}: cannot be read: {e}")))?;
-    let entries = if is_case_file(&a.input, &text) {
-        match fixed(&text, &file, "simulate")? {
-            Fixed::One(case, design) => return Ok((case, design, None)),
-            Fixed::List(entry) => vec![entry],
-        }
-    } else if is_list_text(&text) {
-        crate::cli::spec::read_list_result(&text, &file)?
-    } else {
-        let entries = crate::cli::spec::read_result(&text, &file)?;
-        let ids: Vec<Option<String>> = entries.iter().map(|e| e.0.cable_id.clone()).collect();
-        let pick = one_cable(a, &file, &ids)?;
-        let e = entry(&entries[pick].0, &entries[pick].1)?;
-        return Ok((e.case, e.design, None));
-    };
-    let ids: Vec<Option<String>> = entries.iter().map(|e| e.id.clone()).collect();
+    let cables = read_cables(&a.input, &text, &file, "simulate")?;
+    let ids: Vec<Option<String>> = cables.iter().map(|c| c.id().map(str::to_string)).collect();
     let pick = one_cable(a, &file, &ids)?;
-    let entry = entries.into_iter().nth(pick).expect("picked from the list");
-    for w in &entry.warnings {
+    let cable = cables.into_iter().nth(pick).expect("picked from the list");
+    for w in cable.warnings() {
         eprintln!("cabledamp: warning: {w}");
     }
-    let (case, design, list) = one_of_list(&entry, &file)?;
-    Ok((case, design, Some(list)))
+    match cable {
+        Cable::One(e) => Ok((e.case, e.design, None)),
+        Cable::List(entry) => {
+            let (case, design, list) = one_of_list(&entry, &file)?;
+            Ok((case, design, Some(list)))
+        }
+    }
 }
 
 /// The cable of a result that simulate takes: the only one, or `--cable ID` of a bridge's.
