@@ -469,34 +469,36 @@ fn write_bridge_summary(
 /// Why the GPU kernels do not run a several-device sweep.
 pub const NO_GPU_LIST: &str = "the GPU cannot sweep this device list";
 
-/// `run` on a case with `[[devices]]`: the several-device pipeline, on the CPU.
-fn run_list(
+/// The sweep and refinement of every cable of a case with `[[devices]]`: the GPU sweeps a
+/// device beside a dashpot (`pair_jobs`), every other list, and every list under `auto`
+/// below the work the adapter pays off at, the CPU.
+fn optimise_lists(
     a: &RunArgs,
     cables: Vec<CableCase<ListCase>>,
-    out: &mut dyn Write,
-) -> Result<ExitCode, CliError> {
-    use crate::export::list::list_doc;
+    bars: &Bars,
+) -> Result<Optimised, CliError> {
     use crate::refine::list::{ListProblem, pair_jobs};
     let choice = choice_for(a.backend, cables[0].case.backend);
-    // The GPU sweeps a device beside a dashpot (pair_jobs); every other list, and every list
-    // under `auto` below the work the adapter pays off at, on the CPU.
     let mut gpu: Option<Box<dyn crate::sweep::SweepBackend>> = None;
     let mut on_gpu = Vec::with_capacity(cables.len());
+    let which = |c: &CableCase<ListCase>| {
+        c.id.as_ref()
+            .map_or(String::new(), |id| format!("cable {id}: "))
+    };
     for c in &cables {
         let problem = ListProblem::new(&c.case);
-        let which =
-            c.id.as_ref()
-                .map_or(String::new(), |id| format!("cable {id}: "));
         let use_gpu = match (choice, pair_jobs(&problem)) {
             (BackendChoice::Cpu, _) => false,
             (BackendChoice::Gpu, Err(why)) => {
                 return Err(CliError::Input(format!(
-                    "--backend gpu: {which}{NO_GPU_LIST}: {why}"
+                    "--backend gpu: {}{NO_GPU_LIST}: {why}",
+                    which(c)
                 )));
             }
             (BackendChoice::Auto, Err(why)) => {
                 eprintln!(
-                    "cabledamp: --backend auto: {which}the CPU backend ({NO_GPU_LIST}: {why})"
+                    "cabledamp: --backend auto: {}the CPU backend ({NO_GPU_LIST}: {why})",
+                    which(c)
                 );
                 false
             }
@@ -513,87 +515,238 @@ fn run_list(
         };
         on_gpu.push(use_gpu);
     }
-    let staged = super::output::staged_out(a.out.as_deref())?;
-    let bars = Bars {
-        bar: Progress::new(1, "run", a.quiet),
-    };
-    let command = command_line();
-    let mut results = Vec::new();
-    let mut docs = Vec::new();
+    let mut results = Vec::with_capacity(cables.len());
     for (c, &use_gpu) in cables.iter().zip(&on_gpu) {
         let backend = match gpu.as_mut() {
             Some(b) if use_gpu => Some(b.as_mut() as &mut dyn crate::sweep::SweepBackend),
             _ => None,
         };
-        let result = crate::refine::list::run_list(&c.case, backend, &bars).map_err(|e| {
-            let which =
-                c.id.as_ref()
-                    .map_or(String::new(), |id| format!("cable {id}: "));
-            CliError::Other(anyhow::anyhow!("{which}{e}"))
-        })?;
-        let mut doc = list_doc(&c.case, &c.text, &result, &command);
-        doc.cable_id = c.id.clone();
-        docs.push(doc);
+        let result = crate::refine::list::run_list(&c.case, backend, bars)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("{}{e}", which(c))))?;
         results.push(result);
     }
-    bars.bar.finish();
-    let bridge = cables.len() > 1 || cables[0].id.is_some();
-    let met = results
+    Ok(Optimised::Lists { cables, results })
+}
+
+/// The sweep and refinement of every cable of a one-device case: one sweep for all cables
+/// where their grids agree ([`run_cases`]).
+fn optimise_one(a: &RunArgs, cables: Vec<CableCase>, bars: &Bars) -> Result<Optimised, CliError> {
+    let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
+    let evaluations = sweep_evaluations(&cases);
+    let unsupported = cases
         .iter()
-        .all(|r| r.requirement_met && r.limits_met && r.verified);
-    let doc = if bridge {
+        .any(|c| c.file.intrinsic_damping_ratio > 0.0)
+        .then_some(crate::sweep::gpu::NO_INTRINSIC);
+    let mut backend = select_for(
+        backend_choice(a.backend, &cables[0].case),
+        None,
+        Some(evaluations),
+        unsupported,
+    )?;
+    let (results, shared) = if cables.len() > 1 || cables[0].id.is_some() {
+        run_cases(&cases, backend.as_mut(), bars)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?
+    } else {
+        let result = run_case(&cables[0].case, backend.as_mut(), bars)
+            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
+        (vec![result], false)
+    };
+    Ok(Optimised::One {
+        cables,
+        results,
+        shared,
+    })
+}
+
+/// Output files, (name, contents).
+type Files = Vec<(String, Vec<u8>)>;
+
+/// What `run` optimised: every cable's case and result, one-device cases or device lists.
+enum Optimised {
+    /// `[device]` + `[design]`, and whether the cables shared one sweep.
+    One {
+        cables: Vec<CableCase>,
+        results: Vec<CaseResult>,
+        shared: bool,
+    },
+    /// `[[devices]]`.
+    Lists {
+        cables: Vec<CableCase<ListCase>>,
+        results: Vec<ListResult>,
+    },
+}
+
+impl Optimised {
+    /// The first cable's case file (a bridge's name and description).
+    fn file(&self) -> &crate::case::CheckedFile {
+        match self {
+            Optimised::One { cables, .. } => &cables[0].case.file,
+            Optimised::Lists { cables, .. } => &cables[0].case,
+        }
+    }
+
+    /// Whether the case is a whole bridge (its cables have ids).
+    fn bridge(&self) -> bool {
+        let (n, id) = match self {
+            Optimised::One { cables, .. } => (cables.len(), cables[0].id.is_some()),
+            Optimised::Lists { cables, .. } => (cables.len(), cables[0].id.is_some()),
+        };
+        n > 1 || id
+    }
+
+    /// Each cable's result document.
+    fn docs(&self, command: &str) -> Vec<ResultDoc> {
+        match self {
+            Optimised::One {
+                cables, results, ..
+            } => cables
+                .iter()
+                .zip(results)
+                .map(|(c, r)| ResultDoc {
+                    cable_id: c.id.clone(),
+                    ..result_doc(&c.case, &c.text, r, command)
+                })
+                .collect(),
+            Optimised::Lists { cables, results } => cables
+                .iter()
+                .zip(results)
+                .map(|(c, r)| ResultDoc {
+                    cable_id: c.id.clone(),
+                    ..crate::export::list::list_doc(&c.case, &c.text, r, command)
+                })
+                .collect(),
+        }
+    }
+
+    /// Whether every cable meets its requirement (a device list's: its limits too, and
+    /// verified): a bridge document's `requirement_met`.
+    fn requirement_met(&self) -> bool {
+        match self {
+            Optimised::One { results, .. } => results.iter().all(|r| r.requirement_met),
+            Optimised::Lists { results, .. } => results
+                .iter()
+                .all(|r| r.requirement_met && r.limits_met && r.verified),
+        }
+    }
+
+    /// Whether `run` exits 0: every cable meets its requirement and limits.
+    fn met(&self) -> bool {
+        match self {
+            Optimised::One { results, .. } => {
+                results.iter().all(|r| r.requirement_met && r.limits_met)
+            }
+            Optimised::Lists { .. } => self.requirement_met(),
+        }
+    }
+
+    /// The result document: one cable's, or a whole bridge's of `docs`.
+    fn document(&self, mut docs: Vec<ResultDoc>, command: &str) -> serde_json::Value {
+        if !self.bridge() {
+            return serde_json::to_value(docs.remove(0)).expect("a result document serialises");
+        }
+        let (kind, shared_sweep) = match self {
+            Optimised::One { shared, .. } => (None, Some(*shared)),
+            Optimised::Lists { .. } => (Some(ResultKind::SeveralDevices), None),
+        };
         serde_json::to_value(BridgeResultDoc {
             format: RESULT_FORMAT,
-            case: cables[0].case.name.clone(),
-            description: cables[0].case.description.clone(),
-            kind: Some(ResultKind::SeveralDevices),
-            command: command.clone(),
-            shared_sweep: None,
-            requirement_met: met,
-            cables: docs.clone(),
+            case: self.file().name.clone(),
+            description: self.file().description.clone(),
+            kind,
+            command: command.to_string(),
+            shared_sweep,
+            requirement_met: self.requirement_met(),
+            cables: docs,
         })
-    } else {
-        serde_json::to_value(&docs[0])
+        .expect("a result document serialises")
     }
-    .expect("a result document serialises");
-    let mut written = 0;
-    if let Some(staged) = staged {
-        let mut files = vec![(
-            "result.json".to_string(),
-            serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
-        )];
-        let designs: Vec<(&ListCase, &ListResult, &[String])> = cables
-            .iter()
-            .zip(&results)
-            .map(|(c, r)| (&c.case, r, &[][..]))
-            .collect();
-        files.extend(list_spec_files(&designs, &docs, bridge)?);
-        staged
-            .write(&files, &command)
-            .map_err(CliError::output("--out"))?;
-        written = files.len();
-    }
-    if a.json {
-        write_json(out, &doc)?;
-    } else {
-        if bridge {
-            write!(out, "{}", list_schedule_md(&docs))?;
-        } else {
-            write_list_summary(out, &docs[0])?;
+
+    /// The specification's files beside result.json, and its warnings about the element as
+    /// it behaves (for the summary too).
+    fn spec_files(
+        &self,
+        docs: &[ResultDoc],
+        command: &str,
+    ) -> Result<(Files, Vec<String>), CliError> {
+        match self {
+            Optimised::One {
+                cables, results, ..
+            } => {
+                let devices: Vec<Device> = cables
+                    .iter()
+                    .zip(results)
+                    .map(|(c, r)| Device {
+                        id: c.id.clone(),
+                        case: &c.case,
+                        design: &r.evaluation.design,
+                        sweep: Some(SweepSummary {
+                            points: r.sweep.points,
+                            evaluations: r.sweep.evaluations,
+                            failed: r.sweep.failed,
+                        }),
+                        warnings: Vec::new(),
+                    })
+                    .collect();
+                match specification(&devices, command) {
+                    Ok(spec) => {
+                        let warnings = spec
+                            .specs
+                            .iter()
+                            .filter_map(|s| crate::export::spec::met_nowhere(&s.amplitude))
+                            .collect();
+                        Ok((spec.files, warnings))
+                    }
+                    Err(e @ SpecError::NotPhysical(_)) => {
+                        eprintln!("note: no specification written: {e}");
+                        Ok((Vec::new(), Vec::new()))
+                    }
+                    Err(e) => Err(CliError::Other(anyhow::anyhow!("{e}"))),
+                }
+            }
+            Optimised::Lists { cables, results } => {
+                let designs: Vec<(&ListCase, &ListResult, &[String])> = cables
+                    .iter()
+                    .zip(results)
+                    .map(|(c, r)| (&c.case, r, &[][..]))
+                    .collect();
+                Ok((list_spec_files(&designs, docs, self.bridge())?, Vec::new()))
+            }
         }
-        match &a.out {
-            Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
-            None => writeln!(
-                out,
+    }
+
+    /// The summary: one cable's, or a bridge's schedule.
+    fn summary(&self, out: &mut dyn Write, docs: &[ResultDoc]) -> std::io::Result<()> {
+        match (self, self.bridge()) {
+            (
+                Optimised::One {
+                    cables,
+                    results,
+                    shared,
+                },
+                true,
+            ) => write_bridge_summary(out, cables, results, *shared),
+            (
+                Optimised::One {
+                    cables, results, ..
+                },
+                false,
+            ) => write_summary(out, &cables[0].case, &results[0]),
+            (Optimised::Lists { .. }, true) => write!(out, "{}", list_schedule_md(docs)),
+            (Optimised::Lists { .. }, false) => write_list_summary(out, &docs[0]),
+        }
+    }
+
+    /// What `--out DIR` would have written, said where it was not given.
+    fn without_out(&self) -> &'static str {
+        match self {
+            Optimised::One { .. } => {
+                "(--out DIR writes result.json and the fabrication specification)"
+            }
+            Optimised::Lists { .. } => {
                 "(--out DIR writes result.json, the specification spec.json, spec.csv, spec.md and each free parameter's design curve)"
-            )?,
+            }
         }
     }
-    Ok(if met {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
 }
 
 /// The specification files of a several-device design (one per cable of a bridge, `docs`
@@ -814,98 +967,34 @@ fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<(
     )
 }
 
-/// Runs `run`.
+/// Runs `run`: one pipeline for every case (load → stage the output → optimise each cable
+/// → the result document → the specification → the summary), the optimisation one device's
+/// or a device list's ([`Optimised`]).
 pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
-    let cables = match load_cases(a.case.as_deref())? {
-        Cables::Lists(cables) => return run_list(a, cables, out),
-        Cables::One(cables) => cables,
-    };
+    let cables = load_cases(a.case.as_deref())?;
     // The output directory is checked (and its replacement staged) before the optimisation.
     let staged = super::output::staged_out(a.out.as_deref())?;
-    let cases: Vec<&Case> = cables.iter().map(|c| &c.case).collect();
-    let evaluations = sweep_evaluations(&cases);
-    let unsupported = cases
-        .iter()
-        .any(|c| c.file.intrinsic_damping_ratio > 0.0)
-        .then_some(crate::sweep::gpu::NO_INTRINSIC);
-    let mut backend = select_for(
-        backend_choice(a.backend, &cables[0].case),
-        None,
-        Some(evaluations),
-        unsupported,
-    )?;
     let bars = Bars {
         bar: Progress::new(1, "run", a.quiet),
     };
-    let command = command_line();
-    let bridge = cables.len() > 1 || cables[0].id.is_some();
-    let (results, shared) = if bridge {
-        run_cases(&cases, backend.as_mut(), &bars)
-            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?
-    } else {
-        let result = run_case(&cables[0].case, backend.as_mut(), &bars)
-            .map_err(|e| CliError::Other(anyhow::anyhow!("{e}")))?;
-        (vec![result], false)
+    let optimised = match cables {
+        Cables::One(cables) => optimise_one(a, cables, &bars)?,
+        Cables::Lists(cables) => optimise_lists(a, cables, &bars)?,
     };
     bars.bar.finish();
-    let mut docs: Vec<ResultDoc> = cables
-        .iter()
-        .zip(&results)
-        .map(|(c, r)| ResultDoc {
-            cable_id: c.id.clone(),
-            ..result_doc(&c.case, &c.text, r, &command)
-        })
-        .collect();
-    let doc = if bridge {
-        serde_json::to_value(BridgeResultDoc {
-            format: RESULT_FORMAT,
-            case: cables[0].case.file.name.clone(),
-            description: cables[0].case.file.description.clone(),
-            kind: None,
-            command: command.clone(),
-            shared_sweep: Some(shared),
-            requirement_met: results.iter().all(|r| r.requirement_met),
-            cables: docs,
-        })
-    } else {
-        serde_json::to_value(docs.remove(0))
-    }
-    .expect("a result document serialises");
+    let command = command_line();
+    let docs = optimised.docs(&command);
     let mut written = 0;
-    // The specification's warnings about the element as it behaves, for the summary too.
-    let mut element_warnings: Vec<String> = Vec::new();
+    let mut element_warnings = Vec::new();
+    let doc = optimised.document(docs.clone(), &command);
     if let Some(staged) = staged {
         let mut files = vec![(
             "result.json".to_string(),
             serde_json::to_vec_pretty(&doc).expect("JSON serialises"),
         )];
-        let devices: Vec<Device> = cables
-            .iter()
-            .zip(&results)
-            .map(|(c, r)| Device {
-                id: c.id.clone(),
-                case: &c.case,
-                design: &r.evaluation.design,
-                sweep: Some(SweepSummary {
-                    points: r.sweep.points,
-                    evaluations: r.sweep.evaluations,
-                    failed: r.sweep.failed,
-                }),
-                warnings: Vec::new(),
-            })
-            .collect();
-        match specification(&devices, &command) {
-            Ok(spec) => {
-                element_warnings = spec
-                    .specs
-                    .iter()
-                    .filter_map(|s| crate::export::spec::met_nowhere(&s.amplitude))
-                    .collect();
-                files.extend(spec.files)
-            }
-            Err(e @ SpecError::NotPhysical(_)) => eprintln!("note: no specification written: {e}"),
-            Err(e) => return Err(CliError::Other(anyhow::anyhow!("{e}"))),
-        }
+        let (spec, warnings) = optimised.spec_files(&docs, &command)?;
+        files.extend(spec);
+        element_warnings = warnings;
         staged
             .write(&files, &command)
             .map_err(CliError::output("--out"))?;
@@ -914,27 +1003,18 @@ pub fn run(a: &RunArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     if a.json {
         write_json(out, &doc)?;
     } else {
-        if bridge {
-            write_bridge_summary(out, &cables, &results, shared)?;
-        } else {
-            write_summary(out, &cables[0].case, &results[0])?;
-        }
+        optimised.summary(out, &docs)?;
         for w in &element_warnings {
             writeln!(out, "warning: {w}")?;
         }
         match &a.out {
             Some(dir) => writeln!(out, "wrote {written} files into {}", dir.display())?,
-            None => writeln!(
-                out,
-                "(--out DIR writes result.json and the fabrication specification)"
-            )?,
+            None => writeln!(out, "{}", optimised.without_out())?,
         }
     }
-    Ok(
-        if results.iter().all(|r| r.requirement_met && r.limits_met) {
-            ExitCode::SUCCESS
-        } else {
-            ExitCode::from(1)
-        },
-    )
+    Ok(if optimised.met() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
