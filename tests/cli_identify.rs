@@ -213,6 +213,34 @@ fn a_simulated_free_decay_is_identified_and_accepted_against_its_design() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("misses"));
+    // The same design as a fixed case file is read as the result is: the same design
+    // frequency and ζ.
+    let c = r["design"]["damping_n_s_per_m"].as_f64().unwrap();
+    let fixed = dir.join("fixed.toml");
+    std::fs::write(
+        &fixed,
+        case_file.replace(
+            "damping_n_s_per_m = [1.0e4, 2.0e6]",
+            &format!("damping_n_s_per_m = {c:?}"),
+        ),
+    )
+    .unwrap();
+    let again = json_of(&[
+        "identify",
+        "modes",
+        history.to_str().unwrap(),
+        "--channel",
+        "midspan_m",
+        "--against",
+        fixed.to_str().unwrap(),
+        "--json",
+    ]);
+    let (a, b) = (&doc["acceptance"][0], &again["acceptance"][0]);
+    for key in ["predicted_hz", "predicted_zeta", "required_zeta"] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-9 * x.abs(), "{key}: {x} / {y}");
+    }
+    assert_eq!(a["verdict"], b["verdict"]);
 }
 
 #[test]
