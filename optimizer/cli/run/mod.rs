@@ -25,7 +25,7 @@ use crate::refine::{
 use crate::sweep::SweepObserver;
 use std::io::Write;
 use std::process::ExitCode;
-use summary::{list_schedule_md, write_bridge_summary, write_list_summary, write_summary};
+use summary::{list_schedule_md, write_bridge_summary, write_summary};
 
 /// The built-in default case (the dissertation's example cable, first-mode TMD at mid-span).
 pub const DEFAULT_CASE: &str = crate::case::EXAMPLE_CASE;
@@ -392,7 +392,8 @@ impl Optimised {
         }
     }
 
-    /// The summary: one cable's, or a bridge's schedule.
+    /// The summary: one cable's (from its result document, either kind), or a bridge's
+    /// schedule.
     fn summary(&self, out: &mut dyn Write, docs: &[ResultDoc]) -> std::io::Result<()> {
         match (self, self.bridge()) {
             (
@@ -403,14 +404,8 @@ impl Optimised {
                 },
                 true,
             ) => write_bridge_summary(out, cables, results, *shared),
-            (
-                Optimised::One {
-                    cables, results, ..
-                },
-                false,
-            ) => write_summary(out, &cables[0].case, &results[0]),
             (Optimised::Lists { .. }, true) => write!(out, "{}", list_schedule_md(docs)),
-            (Optimised::Lists { .. }, false) => write_list_summary(out, &docs[0]),
+            (_, false) => write_summary(out, &docs[0]),
         }
     }
 

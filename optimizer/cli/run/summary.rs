@@ -2,201 +2,12 @@
 //! device list's devices and modes (each from what the pipeline in `mod.rs` optimised).
 
 use super::super::output::{Table, clean, fixed};
-use crate::case::{CableCase, Case};
-use crate::export::ResultDoc;
-use crate::export::{SweepSummary, physical};
+use crate::case::CableCase;
+use crate::export::result::DesignDoc;
+use crate::export::{ResultDoc, SweepSummary, physical};
 use crate::model::ObjectiveKind;
-use crate::refine::{CaseResult, DeviceDesign, nominal_scenario};
+use crate::refine::{CaseResult, Outcome, nominal_scenario};
 use std::io::Write;
-
-/// One cable's summary: its design, its modes per scenario against the requirement, its
-/// limits and what the stages did.
-pub(super) fn write_summary(
-    out: &mut dyn Write,
-    case: &Case,
-    r: &CaseResult,
-) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "case {}{}",
-        case.file.name,
-        case.file
-            .description
-            .as_ref()
-            .map(|t| format!(": {t}"))
-            .unwrap_or_default()
-    )?;
-    let modes: Vec<String> = case
-        .file
-        .objective
-        .modes
-        .iter()
-        .map(|m| m.to_string())
-        .collect();
-    match case.file.objective.kind {
-        ObjectiveKind::MinMass => writeln!(
-            out,
-            "objective: min-mass, every one of modes {} at the requirement: mass ratio {:.5}",
-            modes.join(", "),
-            r.objective
-        )?,
-        k => writeln!(
-            out,
-            "objective: {} over modes {}: {:.4} %",
-            k.key(),
-            modes.join(", "),
-            r.objective * 100.0
-        )?,
-    }
-    write_design(out, case, r)?;
-    write_scenarios(out, case, r)?;
-    match case.file.requirement {
-        Some(q) => writeln!(
-            out,
-            "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
-            q.scruton.map(|s| format!("Sc ≥ {s}, ")).unwrap_or_default(),
-            q.zeta * 100.0,
-            if r.requirement_met { "met" } else { "NOT met" },
-            r.margin.unwrap_or(0.0) * 100.0
-        )?,
-        None => writeln!(out, "requirement: none given")?,
-    }
-    if let Some(doc) = crate::export::result::limits_doc(case, r) {
-        write_limits(out, &doc)?;
-    }
-    writeln!(
-        out,
-        "sweep: {} points × {} scenario(s) on {} ({}) in {:.2} s, {} failed; best grid point {}",
-        r.sweep.points,
-        r.scenarios.len(),
-        r.sweep.info.backend,
-        r.sweep
-            .info
-            .adapter
-            .as_deref()
-            .unwrap_or(r.sweep.info.precision.name()),
-        r.sweep.seconds,
-        r.sweep.failed,
-        fixed(r.sweep.best_objective, 6)
-    )?;
-    let summary = SweepSummary {
-        points: r.sweep.points,
-        evaluations: r.sweep.evaluations,
-        failed: r.sweep.failed,
-    };
-    if let Some(w) = summary.warning() {
-        writeln!(out, "warning: {w}")?;
-    }
-    let chosen = r.refine.chosen.map(|i| &r.refine.candidates[i]);
-    writeln!(
-        out,
-        "refine: {} candidates in {:.2} s; {}",
-        r.refine.candidates.len(),
-        r.refine.seconds,
-        match chosen {
-            Some(c) => format!(
-                "best after {} iterations ({:?}): {:.6}",
-                c.iterations, c.outcome, r.objective
-            ),
-            None => "no candidate improved on the grid point".into(),
-        }
-    )?;
-    Ok(())
-}
-
-/// The design, nondimensional with its physical values.
-fn write_design(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
-    let nominal = nominal_scenario(&r.scenarios);
-    let d = &r.evaluation.design;
-    let p = physical(case, d, nominal);
-    let m = |v: Option<f64>, unit: &str| v.map(|x| format!(" ({x:.4} {unit})")).unwrap_or_default();
-    writeln!(out, "design:")?;
-    writeln!(
-        out,
-        "  position        {:.5}{}",
-        d.position,
-        m(p.map(|p| p.position_m), "m from the anchorage")
-    )?;
-    match &d.device {
-        DeviceDesign::Tmd {
-            mass_ratio,
-            freq_ratio,
-            ..
-        } => {
-            writeln!(
-                out,
-                "  mass ratio      {:.5}{}",
-                mass_ratio,
-                m(p.and_then(|p| p.mass_kg), "kg")
-            )?;
-            writeln!(
-                out,
-                "  freq ratio      {:.5}{}",
-                freq_ratio,
-                m(p.and_then(|p| p.stiffness_n_per_m), "N/m spring")
-            )?;
-            for (i, sc) in r.scenarios.iter().enumerate() {
-                if i == 0 || case.file.adaptive_damping {
-                    let label = if case.file.adaptive_damping {
-                        format!(" at T×{:.3}", sc.factor)
-                    } else {
-                        String::new()
-                    };
-                    let c = physical(case, d, i).map(|p| p.damping_n_s_per_m);
-                    writeln!(
-                        out,
-                        "  damping ratio   {:.5}{}{label}",
-                        d.damping_ratio(i),
-                        m(c, "N·s/m")
-                    )?;
-                }
-            }
-        }
-        DeviceDesign::Viscous { viscous_coef } => {
-            writeln!(
-                out,
-                "  viscous coef    {:.5}{}",
-                viscous_coef,
-                m(p.map(|p| p.damping_n_s_per_m), "N·s/m")
-            )?;
-        }
-    }
-    Ok(())
-}
-
-/// Each scenario's listed modes against the requirement.
-fn write_scenarios(out: &mut dyn Write, case: &Case, r: &CaseResult) -> std::io::Result<()> {
-    let nominal = nominal_scenario(&r.scenarios);
-    let d = &r.evaluation.design;
-    let req = case.file.requirement.map(|r| r.zeta);
-    for (i, sc) in r.scenarios.iter().enumerate() {
-        let model = match crate::export::result::BendingDoc::new(case, sc.factor, d.position) {
-            Some(b) => b.describe(),
-            None => format!("λ² = {:.4}", sc.lambda2),
-        };
-        writeln!(
-            out,
-            "scenario: tension × {:.3} ({model}){}",
-            sc.factor,
-            if i == nominal { ", nominal" } else { "" }
-        )?;
-        let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);
-        for (k, &mode) in case.file.objective.modes.iter().enumerate() {
-            let z = r.evaluation.scenarios[i].zeta[k];
-            let s = r.evaluation.scenarios[i].roots[k];
-            table.push([
-                mode.to_string(),
-                fixed(crate::export::result::hz(sc, s.abs()), 4),
-                format!("{:.5}", s.abs()),
-                format!("{:.4}", clean(z, 1.0) * 100.0),
-                fixed(req.map(|q| q * 100.0), 4),
-                fixed(req.map(|q| (z - q) * 100.0), 4),
-            ]);
-        }
-        table.write(out)?;
-    }
-    Ok(())
-}
 
 /// The stroke and force limits against the design: the largest value of each, and the
 /// limit nearest to binding.
@@ -400,7 +211,11 @@ pub(super) fn list_schedule_md(docs: &[ResultDoc]) -> String {
     )
 }
 
-pub(super) fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
+/// One cable's summary, from its result document (one device or a device list): the
+/// objective, the design (one device's nondimensional with its physical values, or each
+/// device's parameters), each scenario's listed modes against the requirement (and a list's
+/// damper modes), the requirement, the limits and what the stages did.
+pub(super) fn write_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
     writeln!(
         out,
         "case {}{}",
@@ -411,22 +226,160 @@ pub(super) fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::i
             .unwrap_or_default()
     )?;
     let modes: Vec<String> = doc.objective.modes.iter().map(|m| m.to_string()).collect();
-    if doc.objective.kind == crate::model::ObjectiveKind::MinMass {
-        writeln!(
+    match doc.objective.kind {
+        ObjectiveKind::MinMass => writeln!(
             out,
-            "objective: min-mass, every one of modes {} at the requirement: total TMD mass ratio {:.5}",
+            "objective: min-mass, every one of modes {} at the requirement: {}mass ratio {:.5}",
             modes.join(", "),
+            if doc.is_list() { "total TMD " } else { "" },
             doc.objective.value
-        )?;
-    } else {
-        writeln!(
+        )?,
+        k => writeln!(
             out,
             "objective: {} over modes {}: {:.4} %",
-            doc.objective.kind,
+            k.key(),
             modes.join(", "),
             doc.objective.value * 100.0
+        )?,
+    }
+    match &doc.design {
+        Some(design) => write_design(out, doc, design)?,
+        None => write_devices(out, doc)?,
+    }
+    write_scenarios(out, doc)?;
+    if let Some(verified) = doc.verified {
+        writeln!(
+            out,
+            "verified: {}",
+            if verified {
+                "yes (argument principle in every scenario)"
+            } else {
+                "NO: a band's root count did not match"
+            }
         )?;
     }
+    match &doc.requirement {
+        Some(q) => writeln!(
+            out,
+            "requirement: {}ζ ≥ {:.4} % in every listed mode and scenario: {} (margin {:+.4} %)",
+            q.scruton.map(|s| format!("Sc ≥ {s}, ")).unwrap_or_default(),
+            q.zeta * 100.0,
+            if doc.requirement_met {
+                "met"
+            } else {
+                "NOT met"
+            },
+            q.margin.unwrap_or(0.0) * 100.0
+        )?,
+        None => writeln!(out, "requirement: none given")?,
+    }
+    if let Some(limits) = &doc.limits {
+        write_limits(out, limits)?;
+    }
+    write_stages(out, doc)
+}
+
+/// What the sweep and the refinement did.
+fn write_stages(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
+    let sweep = &doc.sweep;
+    let on = match (&sweep.adapter, &sweep.precision, &sweep.axes) {
+        (Some(adapter), _, _) => format!("{} ({adapter})", sweep.backend),
+        (None, Some(precision), _) => format!("{} ({precision})", sweep.backend),
+        (None, None, Some(axes)) => format!(
+            "{} ({} per axis over {} free parameters)",
+            sweep.backend,
+            sweep.resolution,
+            axes.len()
+        ),
+        (None, None, None) => sweep.backend.clone(),
+    };
+    writeln!(
+        out,
+        "sweep: {} points × {} scenario(s) on {on} in {:.2} s, {} failed; best grid point {}",
+        sweep.points,
+        doc.scenarios.len(),
+        sweep.seconds,
+        sweep.failed,
+        fixed(sweep.best.as_ref().and_then(|b| b.objective), 6)
+    )?;
+    let summary = SweepSummary {
+        points: sweep.points,
+        evaluations: sweep.evaluations,
+        failed: sweep.failed,
+    };
+    if let Some(w) = summary.warning() {
+        writeln!(out, "warning: {w}")?;
+    }
+    let refine = &doc.refine;
+    writeln!(
+        out,
+        "refine: {} candidates in {:.2} s; {}",
+        refine.candidates.len(),
+        refine.seconds,
+        if refine.status == Outcome::KeptSweepPoint {
+            "no candidate improved on the grid point".to_string()
+        } else {
+            format!(
+                "best after {} iterations ({:?}): {:.6}",
+                refine.iterations, refine.status, doc.objective.value
+            )
+        }
+    )
+}
+
+/// One device's design, nondimensional with its physical values.
+fn write_design(out: &mut dyn Write, doc: &ResultDoc, d: &DesignDoc) -> std::io::Result<()> {
+    let m = |v: Option<f64>, unit: &str| v.map(|x| format!(" ({x:.4} {unit})")).unwrap_or_default();
+    writeln!(out, "design:")?;
+    writeln!(
+        out,
+        "  position        {:.5}{}",
+        d.position,
+        m(d.position_m, "m from the anchorage")
+    )?;
+    if let (Some(mass_ratio), Some(freq_ratio)) = (d.mass_ratio, d.freq_ratio) {
+        writeln!(
+            out,
+            "  mass ratio      {:.5}{}",
+            mass_ratio,
+            m(d.mass_kg, "kg")
+        )?;
+        writeln!(
+            out,
+            "  freq ratio      {:.5}{}",
+            freq_ratio,
+            m(d.stiffness_n_per_m, "N/m spring")
+        )?;
+        let adaptive = doc.adaptive_damping == Some(true);
+        for (i, sc) in doc.scenarios.iter().enumerate() {
+            if i == 0 || adaptive {
+                let label = if adaptive {
+                    format!(" at T×{:.3}", sc.tension_factor)
+                } else {
+                    String::new()
+                };
+                writeln!(
+                    out,
+                    "  damping ratio   {:.5}{}{label}",
+                    sc.damping_ratio.unwrap_or(0.0),
+                    m(sc.damping_n_s_per_m, "N·s/m")
+                )?;
+            }
+        }
+    }
+    if let Some(coef) = d.viscous_coef {
+        writeln!(
+            out,
+            "  viscous coef    {:.5}{}",
+            coef,
+            m(d.damping_n_s_per_m, "N·s/m")
+        )?;
+    }
+    Ok(())
+}
+
+/// A device list's devices: each one's parameters (the free ones marked) and physical values.
+fn write_devices(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
     writeln!(out, "devices:")?;
     for d in &doc.devices {
         let params: Vec<String> = d
@@ -440,30 +393,41 @@ pub(super) fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::i
             writeln!(out, "      {}", phys.join(", "))?;
         }
     }
-    writeln!(out, "  (* chosen by the optimiser)")?;
+    writeln!(out, "  (* chosen by the optimiser)")
+}
+
+/// Each scenario's listed modes against the requirement, and a device list's damper modes.
+fn write_scenarios(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> {
+    let nominal = crate::design::nearest_nominal(doc.scenarios.iter().map(|s| s.tension_factor));
+    let req = doc.required_zeta();
     for (i, sc) in doc.scenarios.iter().enumerate() {
         writeln!(
             out,
-            "scenario {i}: tension × {:.3} ({}){}",
+            "scenario: tension × {:.3} ({}){}",
             sc.tension_factor,
             sc.model(),
-            if sc.verified { "" } else { ", NOT verified" }
+            if i == nominal { ", nominal" } else { "" }
         )?;
-        let required = doc.required_zeta();
-        let mut table = Table::new(["mode", "f (Hz)", "zeta %", "required %", "margin %"]);
+        let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);
         for t in &sc.target_modes {
+            let mode = sc
+                .modes
+                .iter()
+                .find(|m| m.number == t.number && m.device.is_none());
             table.push([
                 t.number.to_string(),
-                fixed(sc.cable_mode(t.number).and_then(|m| m.freq_hz), 4),
-                format!("{:.4}", t.zeta * 100.0),
-                fixed(required.map(|q| q * 100.0), 4),
-                fixed(required.map(|q| (t.zeta - q) * 100.0), 4),
+                fixed(mode.and_then(|m| m.freq_hz), 4),
+                fixed(mode.and_then(|m| m.freq), 5),
+                format!("{:.4}", clean(t.zeta, 1.0) * 100.0),
+                fixed(req.map(|q| q * 100.0), 4),
+                fixed(req.map(|q| (t.zeta - q) * 100.0), 4),
             ]);
         }
         for m in sc.damper_modes() {
             table.push([
                 format!("damper (device {})", m.device.unwrap_or(0)),
                 fixed(m.freq_hz, 4),
+                fixed(m.freq, 5),
                 fixed(m.zeta.map(|z| z * 100.0), 4),
                 "—".into(),
                 "—".into(),
@@ -471,33 +435,5 @@ pub(super) fn write_list_summary(out: &mut dyn Write, doc: &ResultDoc) -> std::i
         }
         table.write(out)?;
     }
-    writeln!(
-        out,
-        "verified: {}",
-        if doc.verified == Some(true) {
-            "yes (argument principle in every scenario)"
-        } else {
-            "NO: a band's root count did not match"
-        }
-    )?;
-    writeln!(out, "requirement: {}", doc.requirement_text())?;
-    if let Some(l) = &doc.limits {
-        writeln!(out, "limits: {}", l.every_device_text())?;
-    }
-    writeln!(
-        out,
-        "sweep: {} points ({} per axis over {} free parameters) on the {} in {:.2} s, {} failed",
-        doc.sweep.points,
-        doc.sweep.resolution,
-        doc.sweep.axes.as_ref().map_or(0, Vec::len),
-        doc.sweep.backend.to_uppercase(),
-        doc.sweep.seconds,
-        doc.sweep.failed
-    )?;
-    writeln!(
-        out,
-        "refine: {} candidates in {:.2} s",
-        doc.refine.candidates.len(),
-        doc.refine.seconds
-    )
+    Ok(())
 }
