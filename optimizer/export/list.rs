@@ -399,7 +399,8 @@ fn sweep_doc(problem: &ListProblem, r: &ListResult) -> SweepDoc {
         adapter: None,
         precision: None,
         points: r.sweep.points,
-        evaluations: r.sweep.points * problem.scenarios.len() as u64,
+        // A point is evaluated in every scenario at once, and fails or not as a whole.
+        evaluations: r.sweep.points,
         resolution: problem.resolution(),
         axes: Some(
             problem

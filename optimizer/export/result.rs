@@ -524,7 +524,8 @@ pub struct SweepDoc {
     pub precision: Option<String>,
     /// Design points.
     pub points: u64,
-    /// Points × scenarios.
+    /// Evaluations: points × scenarios (one device's kernels evaluate each scenario apart;
+    /// a device list's evaluate a point in all its scenarios at once: one per point).
     pub evaluations: u64,
     /// Values per free variable.
     pub resolution: usize,
@@ -532,7 +533,7 @@ pub struct SweepDoc {
     /// case's design ranges).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axes: Option<Vec<AxisDoc>>,
-    /// Failed evaluations.
+    /// Failed evaluations (of `evaluations`).
     pub failed: u64,
     /// Wall time, s.
     pub seconds: f64,
