@@ -707,3 +707,55 @@ fn a_device_list_result_of_format_2_is_still_read() {
     assert_eq!(spec["sweep"]["axes"], old["sweep"]["axes"]);
     succeeds(&["simulate", &legacy, "--duration-s", "1", "--quiet"]);
 }
+
+#[test]
+fn a_bridge_result_mixing_one_device_and_list_cables_is_refused_by_cable() {
+    // The writer never mixes them (a bridge's cables are all one kind); a hand-made document
+    // that does is refused naming the odd cable, with either kind at the top.
+    let dir = tempfile::tempdir().unwrap();
+    let (one, list) = (dir.path().join("one"), dir.path().join("list"));
+    run_out(&case_path("example-mid-span"), &one);
+    run_out(&case_path("two-end-viscous"), &list);
+    let (mut a, mut b) = (
+        read_json(&one.join("result.json")),
+        read_json(&list.join("result.json")),
+    );
+    a["cable_id"] = "A".into();
+    b["cable_id"] = "B".into();
+    for (kind, cables, message) in [
+        (
+            None,
+            [a.clone(), b.clone()],
+            "a device list's result among one-device cables",
+        ),
+        (
+            Some("several-devices"),
+            [b.clone(), a.clone()],
+            "a one-device result among device lists",
+        ),
+    ] {
+        let mut doc = serde_json::json!({
+            "format": 3, "case": "mixed", "description": null, "command": "cabledamp run",
+            "requirement_met": true, "cables": cables,
+        });
+        if let Some(k) = kind {
+            doc["kind"] = k.into();
+        }
+        let path = dir.path().join("mixed.json");
+        std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+        let out = dir.path().join("out");
+        let s = cabledamp(&[
+            "spec",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&s.stderr);
+        assert_eq!(s.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains("cables[1]") && stderr.contains(message),
+            "{stderr}"
+        );
+        assert!(!out.exists(), "nothing written");
+    }
+}

@@ -89,7 +89,13 @@ pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, Stri
         )));
     }
     head.check_format(file)?;
-    documents(text, file, &head)
+    let docs = documents(text, file, &head)?;
+    if let Some((_, label)) = docs.iter().find(|(d, _)| d.is_list()) {
+        return Err(CliError::Input(format!(
+            "{label}: a device list's result among one-device cables (a bridge's cables are all one-device results or all device lists)"
+        )));
+    }
+    Ok(docs)
 }
 
 /// The cables of a result document of the current format (one for a single cable), each
@@ -168,8 +174,13 @@ fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> 
             })
             .collect()
     } else {
-        documents(text, file, &head)?
-            .into_iter()
+        let docs = documents(text, file, &head)?;
+        if let Some((_, label)) = docs.iter().find(|(d, _)| !d.is_list()) {
+            return Err(CliError::Input(format!(
+                "{label}: a one-device result among device lists (a bridge's cables are all one-device results or all device lists)"
+            )));
+        }
+        docs.into_iter()
             .map(|(d, label)| {
                 let record = ListRecord {
                     case_file: d.case_file,
