@@ -497,18 +497,18 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
         )));
     }
     // Each kind's checked case file, and its spectrum at the nominal tension.
-    let (file_case, spectrum) = match cables.remove(0) {
+    let (file_case, spectrum, nominal) = match cables.remove(0) {
         Cable::One(e) => {
             let scens = crate::design::scenarios(&e.case);
             let nominal = crate::design::nominal_scenario(&scens);
             let system = e.design.system(&scens[nominal], nominal);
             let spectrum = crate::roots::solve_modes(&system, e.case.file.modes);
-            (e.case.file, spectrum)
+            (e.case.file, spectrum, nominal)
         }
         Cable::List(e) => {
             let nominal = crate::design::nearest_nominal(e.case.tension_factors.iter().copied());
             let spectrum = e.result.evaluation.scenarios[nominal].spectrum.clone();
-            (e.case, spectrum)
+            (e.case, spectrum, nominal)
         }
     };
     let cable = file_case.cable.physical().ok_or_else(|| {
@@ -516,7 +516,6 @@ fn predicted_modes(path: &std::path::Path) -> Result<Design, CliError> {
             "--against {file}: the design's cable is not physical (its modes have no frequency in Hz)"
         ))
     })?;
-    let nominal = crate::design::nearest_nominal(file_case.tension_factors.iter().copied());
     let omega0 = file_case
         .cable
         .omega0_at(file_case.tension_factors[nominal])

@@ -79,17 +79,15 @@ impl ResultHead {
     }
 }
 
-/// The cables of a one-device result document (one for a single cable), each with a label
-/// for messages.
-pub(super) fn read_result(text: &str, file: &str) -> Result<Vec<(ResultDoc, String)>, CliError> {
-    let head = ResultHead::of(text, file)?;
-    if head.is_list() {
-        return Err(CliError::Input(format!(
-            "{file}: a several-device result where one device's is read"
-        )));
-    }
+/// The cables of a one-device result document (its `head` read; one for a single cable),
+/// each with a label for messages.
+fn read_result(
+    text: &str,
+    file: &str,
+    head: &ResultHead,
+) -> Result<Vec<(ResultDoc, String)>, CliError> {
     head.check_format(file)?;
-    let docs = documents(text, file, &head)?;
+    let docs = documents(text, file, head)?;
     if let Some((_, label)) = docs.iter().find(|(d, _)| d.is_list()) {
         return Err(CliError::Input(format!(
             "{label}: a device list's result among one-device cables (a bridge's cables are all one-device results or all device lists)"
@@ -140,10 +138,10 @@ struct ListRecord {
     cable_id: Option<String>,
 }
 
-/// The cables of a several-device result (one for a single cable), each read back: the one
-/// document of format 3, or format 2's document of its own ([`LegacyListDoc`]).
-fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> {
-    let head = ResultHead::of(text, file)?;
+/// The cables of a several-device result (its `head` read; one for a single cable), each
+/// read back: the one document of format 3, or format 2's document of its own
+/// ([`LegacyListDoc`]).
+fn read_list_result(text: &str, file: &str, head: &ResultHead) -> Result<Vec<ListEntry>, CliError> {
     let records: Vec<(ListRecord, String)> = if head.check_format(file)? < 3 {
         let legacy: Vec<(LegacyListDoc, String)> = if head.cables.is_some() {
             #[derive(serde::Deserialize)]
@@ -174,7 +172,7 @@ fn read_list_result(text: &str, file: &str) -> Result<Vec<ListEntry>, CliError> 
             })
             .collect()
     } else {
-        let docs = documents(text, file, &head)?;
+        let docs = documents(text, file, head)?;
         if let Some((_, label)) = docs.iter().find(|(d, _)| !d.is_list()) {
             return Err(CliError::Input(format!(
                 "{label}: a one-device result among device lists (a bridge's cables are all one-device results or all device lists)"
@@ -300,13 +298,14 @@ pub(super) fn read_cables(
 /// Every cable of a result document of `run`, each read back: a device list's
 /// ([`read_list_result`]) or one device's ([`read_result`], [`entry`]).
 pub(super) fn result_cables(text: &str, file: &str) -> Result<Vec<Cable>, CliError> {
-    if is_list_text(text) {
-        return Ok(read_list_result(text, file)?
+    let head = ResultHead::of(text, file)?;
+    if head.is_list() {
+        return Ok(read_list_result(text, file, &head)?
             .into_iter()
             .map(Cable::List)
             .collect());
     }
-    read_result(text, file)?
+    read_result(text, file, &head)?
         .iter()
         .map(|(doc, label)| entry(doc, label).map(Cable::One))
         .collect()
@@ -322,11 +321,6 @@ fn list_design(
         .evaluate_values(values, true)
         .map_err(|e| CliError::Input(format!("{label}: the design cannot be evaluated: {e}")))?;
     Ok(ListResult::of_design(case, evaluation))
-}
-
-/// Whether a result file (JSON) is a several-device run's.
-fn is_list_text(text: &str) -> bool {
-    serde_json::from_str::<ResultHead>(text).is_ok_and(|h| h.is_list())
 }
 
 /// `spec` of a several-device design: spec.json, spec.csv, spec.md and each free

@@ -386,14 +386,6 @@ fn device_doc(
 
 /// The sweep as the document records it: its axes, grid and what it found.
 fn sweep_doc(problem: &ListProblem, r: &ListResult) -> SweepDoc {
-    // The ranking value is the objective where the point keeps its limits (and, for
-    // min-mass, its requirement); below -1e6 it says by how far it misses them.
-    let objective = |rank: f64| {
-        (rank > -1e6).then_some(match problem.case.objective.kind {
-            ObjectiveKind::MinMass => -rank,
-            _ => rank,
-        })
-    };
     SweepDoc {
         backend: r.sweep.backend.to_string(),
         adapter: None,
@@ -418,7 +410,7 @@ fn sweep_doc(problem: &ListProblem, r: &ListResult) -> SweepDoc {
         seconds: r.sweep.seconds,
         shared_by: 1,
         best: r.sweep.best.first().map(|b| SweepBestDoc {
-            objective: objective(b.1),
+            objective: problem.objective_of_rank(b.1),
             design: None,
         }),
     }
@@ -565,7 +557,7 @@ pub fn list_spec_md(doc: &ResultDoc) -> String {
                 s,
                 "| {} | — | {} | {:.4} | {} | {} |",
                 t.number,
-                opt(sc.cable_mode(t.number).and_then(|m| m.freq_hz), 4),
+                opt(sc.mode(t.number).and_then(|m| m.freq_hz), 4),
                 t.zeta * 100.0,
                 opt(required.map(|q| q * 100.0), 4),
                 opt(required.map(|q| (t.zeta - q) * 100.0), 4),

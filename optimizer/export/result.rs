@@ -299,11 +299,12 @@ impl ScenarioDoc {
         }
     }
 
-    /// Cable mode `n` (n ≥ 1), if listed.
-    pub fn cable_mode(&self, n: usize) -> Option<&ModeDoc> {
+    /// Mode `n` as an objective lists it: cable mode n, or for one device its damper mode
+    /// (0); a device list's damper modes, which name their device, are not numbered so.
+    pub fn mode(&self, n: usize) -> Option<&ModeDoc> {
         self.modes
             .iter()
-            .find(|m| m.number == n && n > 0 && m.device.is_none())
+            .find(|m| m.number == n && m.device.is_none())
     }
 
     /// A device list's damper modes, each with its device.

@@ -51,6 +51,10 @@ const FD_STEP: f64 = 1e-6;
 /// limit to its tolerance).
 pub const LIMIT_TOL: f64 = 1e-6;
 
+/// The ranking key below which a design misses its limits (or min-mass's requirement), by
+/// how far it misses them ([`ListProblem::rank`]).
+const MISSED: f64 = -1e6;
+
 /// One free parameter of one device: a coordinate of the design space.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
@@ -414,7 +418,8 @@ impl<'a> ListProblem<'a> {
     }
 
     /// The sweep's ranking key, higher is better: the worst term (max-min, weighted), or for
-    /// min-mass feasible designs by least mass before infeasible ones by least violation.
+    /// min-mass feasible designs by least mass before infeasible ones by least violation; a
+    /// design beyond its limits (or min-mass's requirement) ranks below [`MISSED`].
     pub fn rank(&self, e: &ListEvaluation) -> f64 {
         let over = e.limit_violation();
         match self.case.objective.kind {
@@ -423,14 +428,23 @@ impl<'a> ListProblem<'a> {
                 if violation == 0.0 {
                     -e.mass
                 } else {
-                    -1e6 - violation
+                    MISSED - violation
                 }
             }
             // Within the stroke and force limits first, then by the worst term; beyond
             // them, by how far.
-            _ if over > 0.0 => -1e6 - over,
+            _ if over > 0.0 => MISSED - over,
             _ => e.worst(),
         }
+    }
+
+    /// The objective a ranking key of [`Self::rank`] stands for: none for a design that
+    /// misses its limits (or min-mass's requirement).
+    pub fn objective_of_rank(&self, rank: f64) -> Option<f64> {
+        (rank > MISSED).then_some(match self.case.objective.kind {
+            ObjectiveKind::MinMass => -rank,
+            _ => rank,
+        })
     }
 
     /// The grid values per axis: the case's resolution, or about [`TARGET_POINTS`] in all.

@@ -410,10 +410,7 @@ fn write_scenarios(out: &mut dyn Write, doc: &ResultDoc) -> std::io::Result<()> 
         )?;
         let mut table = Table::new(["mode", "f (Hz)", "|S|", "zeta %", "required %", "margin %"]);
         for t in &sc.target_modes {
-            let mode = sc
-                .modes
-                .iter()
-                .find(|m| m.number == t.number && m.device.is_none());
+            let mode = sc.mode(t.number);
             table.push([
                 t.number.to_string(),
                 fixed(mode.and_then(|m| m.freq_hz), 4),
