@@ -56,6 +56,10 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
 /// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).
 ///
+/// A strongly damped complex root ([`RELAXATION_MIN_ZETA`]) with the cable's largest
+/// displacement at a device without mass is that device's relaxation: labelled its damper
+/// mode, not a cable mode.
+///
 /// A device whose own mode went over-damped (it claimed a real root) may keep a second root
 /// of its own in the complex plane: a heavy, heavily damped tuned inerter at 2 % of L
 /// (b̄ = 1, η = 1) has a root with ζ = 62 % whose shape peaks at the device and decays away
@@ -70,28 +74,38 @@ pub fn label_system(system: &System, roots: &[Complex<f64>], real: &[f64]) -> La
             system.amplitude_ratio(dev.index, s)
         });
     }
-    let split: Vec<usize> = system
-        .mass_devices()
+    let mass: Vec<usize> = system.mass_devices().iter().map(|d| d.index).collect();
+    let split: Vec<usize> = mass
         .iter()
-        .map(|d| d.index)
+        .copied()
         .filter(|&i| claims.real_owners.contains(&Some(i)))
         .collect();
-    if !split.is_empty() {
-        for (k, &root) in roots.iter().enumerate() {
-            if claims.taken[k] || damping_ratio(root) < LOCALISED_MIN_ZETA {
-                continue;
-            }
-            let motions = crate::model::forced::device_motions(system, root);
-            if let Some(m) = motions.iter().find(|m| {
-                split.contains(&m.index) && m.participation >= LOCALISED_MIN_PARTICIPATION
-            }) {
-                claims.taken[k] = true;
-                claims.dampers.push((k, m.index));
-            }
+    for (k, &root) in roots.iter().enumerate() {
+        let zeta = damping_ratio(root);
+        if claims.taken[k] || zeta < LOCALISED_MIN_ZETA {
+            continue;
+        }
+        let motions = crate::model::forced::device_motions(system, root);
+        let owner = motions.iter().find(|m| {
+            let device = split.contains(&m.index)
+                || (zeta >= RELAXATION_MIN_ZETA && !mass.contains(&m.index));
+            device && m.participation >= LOCALISED_MIN_PARTICIPATION
+        });
+        if let Some(m) = owner {
+            claims.taken[k] = true;
+            claims.dampers.push((k, m.index));
         }
     }
     claims.finish(roots)
 }
+
+/// ζ from which a complex root localised at a device without mass (a dashpot, a spring) is
+/// that device's relaxation, not a cable mode ([`label_system`]): a stiff dashpot near an
+/// anchorage has real relaxation roots (the short segment's), and two of them may meet and
+/// leave the real axis as a pair with ζ above 99 %. At Im S ≪ 1 such a pair, numbered by Im
+/// S, would take cable mode 1's number and push every cable mode one up (a TMD at 0.21 L with
+/// η = 1.5 beside a dashpot at 0.02 L: "mode 1" had ζ = 99.97 %).
+pub const RELAXATION_MIN_ZETA: f64 = 0.7;
 
 /// ζ from which a complex root may be a device's localised second root ([`label_system`]):
 /// the heavy tuned inerters that have one sit at 22–62 %, far above any cable mode a device
@@ -219,6 +233,52 @@ mod tests {
             assert!(damping_ratio(s) > 0.2, "{s:?}");
             let m = crate::model::forced::device_motions(&system, s)[0];
             assert!(m.participation > 0.999, "{m:?}");
+        }
+    }
+
+    #[test]
+    fn a_dashpot_relaxation_pair_is_not_cable_mode_1() {
+        // The 93 m example cable (λ² 0.2743) with a 1 % TMD at 0.2129 L (ν 1.0511) and a
+        // dashpot ξ 1.0285 at 0.02 L. Between η = 1.46 and 1.48 the dashpot's two real
+        // relaxation roots near S = −2.9 meet and leave the axis (ζ > 99.9 %), localised at
+        // the dashpot; numbered by Im S they were cable mode 1. Cable modes 1–3 are the same
+        // standing waves on both sides of the collision: ζ1 moves by < 1 % of itself, |S| by
+        // 1e-5.
+        use crate::model::network::Network;
+        let at = |eta: f64| {
+            let system = System::new(
+                0.2743448002158297,
+                0.0,
+                vec![
+                    (0.212865, Network::tmd(0.01, 1.05112, eta)),
+                    (0.02, Network::viscous(1.028459, None, None)),
+                ],
+            )
+            .unwrap();
+            let spectrum = crate::roots::solve_modes(&system, 3);
+            assert!(spectrum.verified, "η {eta}");
+            let relaxation = spectrum
+                .modes
+                .iter()
+                .filter(|m| m.label == Label::Damper && m.s.is_some_and(|s| s.im > 0.0))
+                .count();
+            let cable: Vec<Complex<f64>> =
+                (1..=3).map(|n| spectrum.cable(n).unwrap().s.unwrap()).collect();
+            (cable, relaxation)
+        };
+        let (before, none) = at(1.46);
+        assert_eq!(none, 0, "the relaxation roots are real below the collision");
+        for eta in [1.48, 1.50, 1.55] {
+            let (after, pairs) = at(eta);
+            assert_eq!(pairs, 1, "η {eta}: the pair is the dashpot's");
+            for (n, (a, b)) in after.iter().zip(&before).enumerate() {
+                assert!(
+                    (a.im - b.im).abs() < 0.01 * (n + 1) as f64
+                        && (damping_ratio(*a) / damping_ratio(*b) - 1.0).abs() < 0.05,
+                    "η {eta}: cable mode {} at {a:?}, before the collision {b:?}",
+                    n + 1
+                );
+            }
         }
     }
 
