@@ -143,6 +143,8 @@ fn spec_reads_the_result_of_every_shipped_case() {
                 "modes",
                 "requirement_met",
                 "margin",
+                "sensitivity",
+                "forced_response",
                 "warnings",
             ] {
                 assert!(c.get(key).is_some(), "{name}: spec.json has no {key}");
@@ -653,6 +655,109 @@ fn a_device_list_s_specification_is_the_one_device_s_on_one_entry() {
         "{} / {list_stroke}",
         stroke(one)
     );
+    // The forced response: the closed form's mid-span receptance against the list's
+    // Green's-function form with the devices' displacements as unknowns.
+    let (f1, f2) = (&one["forced_response"], &list["forced_response"]);
+    for key in ["cable_damping", "peak_ratio", "bare_peak_hz"] {
+        let (p, q) = (f(&f1[key]), f(&f2[key]));
+        assert!((p - q).abs() <= 1e-6 * p.abs(), "{key}: {p} / {q}");
+    }
+    let (p1, p2) = (
+        f1["peaks_hz"].as_array().unwrap(),
+        f2["peaks_hz"].as_array().unwrap(),
+    );
+    assert_eq!(p1.len(), 2, "a tuned TMD splits the first-mode peak in two");
+    assert_eq!(p1.len(), p2.len());
+    for (p, q) in p1.iter().zip(p2) {
+        assert!((f(p) - f(q)).abs() <= 1e-6 * f(p), "{p} / {q}");
+    }
+}
+
+#[test]
+fn a_device_list_s_tolerances_are_the_one_device_s_on_one_entry() {
+    // The one device's spring rate and damping ranges on the closed form, the list's on the
+    // transfer-matrix function (5 % outward steps against 1 %, both ending in a bisection on
+    // the same boundary), and the half-value bandwidths of the dashpot. Without the
+    // requirement (which the design misses in mode 2) the criterion is 90 % of the design's
+    // weakest mode.
+    let dir = tempfile::tempdir().unwrap();
+    let mut docs = Vec::new();
+    for list in [false, true] {
+        let case = dir.path().join(format!("tmd-{list}.toml"));
+        let text = fixed_tmd(list);
+        let without = text.replace("[requirement]\nscruton = 10\n\n", "");
+        assert_ne!(text, without);
+        std::fs::write(&case, without).unwrap();
+        let out = dir.path().join(format!("spec-{list}"));
+        succeeds(&[
+            "spec",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        docs.push(read_json(&out.join("spec.json")));
+    }
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let (t1, t2) = (&docs[0]["sensitivity"], &docs[1]["sensitivity"]);
+    assert_eq!(t1["criterion"], "90% of design");
+    assert_eq!(t1["criterion"], t2["criterion"]);
+    assert!((f(&t1["criterion_zeta"]) - f(&t2["criterion_zeta"])).abs() < 1e-12);
+    let dev = &t2["devices"][0];
+    assert_eq!(dev["device"], 0);
+    for (one_key, list_key) in [
+        ("detuning_stiffness_n_per_m", "stiffness_n_per_m"),
+        ("detuning_freq_ratio", "freq_ratio"),
+        ("damping_n_s_per_m", "damping_n_s_per_m"),
+    ] {
+        let (a, b) = (&t1[one_key], &dev["ranges"][list_key]);
+        assert!(a.is_object() && b.is_object(), "{one_key}: {a} / {b}");
+        for field in ["lo_at_search_bound", "hi_at_search_bound"] {
+            assert_eq!(a[field], b[field], "{one_key}.{field}");
+        }
+        // An end at the search bound is the last outward step (the range is wider).
+        for (field, bound) in [
+            ("design", None),
+            ("lo", Some("lo_at_search_bound")),
+            ("hi", Some("hi_at_search_bound")),
+        ] {
+            if bound.is_some_and(|b| a[b] == true) {
+                continue;
+            }
+            let (p, q) = (f(&a[field]), f(&b[field]));
+            assert!(
+                (p - q).abs() <= 1e-5 * p.abs(),
+                "{one_key}.{field}: {p} / {q}"
+            );
+        }
+        assert!(
+            [&a, &b].iter().all(|t| t["lo_at_search_bound"] == false),
+            "a lower end found on both: {a} / {b}"
+        );
+    }
+    let damping = &dev["ranges"]["damping_ratio"];
+    assert!((f(&damping["design"]) - 0.08).abs() < 1e-12, "{damping}");
+    assert!((f(&damping["lo_pct"]) - f(&t1["damping_n_s_per_m"]["lo_pct"])).abs() < 1e-3);
+    let (h1, h2) = (
+        t1["half_value_bandwidth"].as_array().unwrap(),
+        dev["half_value_bandwidth"].as_array().unwrap(),
+    );
+    assert_eq!(h1.len(), 2, "target modes 1 and 2");
+    assert_eq!(h1.len(), h2.len());
+    for (a, b) in h1.iter().zip(h2) {
+        assert_eq!(a["mode"], b["mode"]);
+        for (field, tol) in [
+            ("peak_zeta", 1e-6),
+            ("peak_damping_n_s_per_m", 1e-3),
+            ("lo_n_s_per_m", 1e-4),
+            ("hi_n_s_per_m", 1e-4),
+        ] {
+            assert_eq!(a[field].is_null(), b[field].is_null(), "{field}: {a} / {b}");
+            if !a[field].is_null() {
+                let (p, q) = (f(&a[field]), f(&b[field]));
+                assert!((p - q).abs() <= tol * p.abs(), "{field}: {p} / {q}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -14,6 +14,7 @@ use crate::export::result::{
     ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind, ScenarioDoc,
     SweepBestDoc, SweepDoc, TargetModeDoc, limits_against,
 };
+use crate::export::spec::list::ListSpec;
 use crate::model::forced::device_motions;
 use crate::model::network::Network;
 use crate::model::{CableProperties, ObjectiveKind, PhysicalTmd};
@@ -445,8 +446,9 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
 
-/// The fabrication specification of a several-device design, as Markdown.
-pub fn list_spec_md(doc: &ResultDoc) -> String {
+/// The fabrication specification of a several-device design, as Markdown: from its result
+/// document and its specification (the tolerances and the forced response).
+pub fn list_spec_md(doc: &ResultDoc, spec: &ListSpec) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -573,6 +575,12 @@ pub fn list_spec_md(doc: &ResultDoc) -> String {
             );
         }
         let _ = writeln!(s);
+    }
+    crate::export::sheet::list_sensitivity_section(&mut s, &spec.sensitivity);
+    if let Some(f) = &spec.forced_response {
+        let mut section = String::new();
+        crate::export::sheet::forced_response_section(&mut section, f, "with the devices");
+        let _ = writeln!(s, "{}", section.trim_start());
     }
     let stages = if doc.sweep.points == 0 {
         "Design fixed by the case: no sweep, no refinement.".to_string()

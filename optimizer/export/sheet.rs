@@ -1,7 +1,7 @@
 //! The specification as files: `spec.json` (every field, for other tools), `spec.csv` (one row
 //! per device) and `spec.md` (a one-page data sheet, or a schedule for a whole bridge).
 
-use super::spec::{Spec, Tolerance};
+use super::spec::{ForcedSpec, HalfValueBandwidth, ListSensitivity, Spec, Tolerance};
 use crate::amplitude::periodic::Method;
 use serde_json::Value;
 use std::fmt::Write;
@@ -217,7 +217,7 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
     loads_section(w, s);
     mr_element_section(w, s);
     amplitude_section(w, s);
-    forced_response_section(w, s);
+    forced_response_section(w, &s.forced_response, "with the device");
     plots_section(w, plots);
     warnings_section(w, s);
     md
@@ -462,16 +462,71 @@ fn sensitivity_section(w: &mut String, s: &Spec) {
         );
     }
     for h in &t.half_value_bandwidth {
-        let _ = writeln!(
-            w,
-            "- Half-value bandwidth of C, mode {}: peak ζ = {:.3} % at C = {} N·s/m; ζ ≥ half the peak for C in {} .. {} N·s/m (bandwidth {} N·s/m)",
-            h.mode,
-            100.0 * h.peak_zeta,
-            sig(h.peak_damping_n_s_per_m, 4),
-            opt(h.lo_n_s_per_m, 4),
-            opt(h.hi_n_s_per_m, 4),
-            opt(h.bandwidth_n_s_per_m, 4)
-        );
+        let _ = writeln!(w, "{}", bandwidth_line(h));
+    }
+}
+
+fn bandwidth_line(h: &HalfValueBandwidth) -> String {
+    format!(
+        "- Half-value bandwidth of C, mode {}: peak ζ = {:.3} % at C = {} N·s/m; ζ ≥ half the peak for C in {} .. {} N·s/m (bandwidth {} N·s/m)",
+        h.mode,
+        100.0 * h.peak_zeta,
+        sig(h.peak_damping_n_s_per_m, 4),
+        opt(h.lo_n_s_per_m, 4),
+        opt(h.hi_n_s_per_m, 4),
+        opt(h.bandwidth_n_s_per_m, 4)
+    )
+}
+
+/// A device list's tolerance ranges and half-value bandwidths, device by device (each with
+/// the others at their design).
+pub(crate) fn list_sensitivity_section(w: &mut String, t: &ListSensitivity) {
+    let _ = writeln!(
+        w,
+        "## Sensitivity (every listed mode ζ ≥ {:.3} % in every scenario, each device alone off its design)\n",
+        100.0 * t.criterion_zeta
+    );
+    for d in &t.devices {
+        let _ = writeln!(w, "Device {} ({}):\n", d.device, d.kind);
+        let held = if d.kind == crate::model::DeviceKind::Inerter {
+            "b and C fixed"
+        } else {
+            "M and C fixed"
+        };
+        for (key, name, unit) in [
+            (
+                "stiffness_n_per_m",
+                format!("Spring rate K ({held})"),
+                "N/m",
+            ),
+            ("freq_ratio", "Frequency ratio ν".to_string(), ""),
+            ("stiffness", "Spring k·L/T".to_string(), ""),
+            (
+                "damping_n_s_per_m",
+                "Damping coefficient C".to_string(),
+                "N·s/m",
+            ),
+            ("damping_ratio", "Damping ratio η".to_string(), ""),
+            ("viscous_coef", "Viscous coefficient ξ_v".to_string(), ""),
+        ] {
+            let name = match (key, d.kind) {
+                ("stiffness_n_per_m", crate::model::DeviceKind::Spring) => "Spring rate k".into(),
+                _ => name,
+            };
+            if let Some(r) = d.ranges.get(key) {
+                let _ = writeln!(w, "{}", range_line(&name, unit, r));
+            }
+        }
+        if d.ranges.is_empty() {
+            let _ = writeln!(
+                w,
+                "- No tolerance range (a free-form network, or the design misses the criterion)."
+            );
+        }
+        for h in &d.half_value_bandwidth {
+            let _ = writeln!(w, "{}", bandwidth_line(h));
+        }
+        let _ = writeln!(w);
     }
 }
 
@@ -715,13 +770,12 @@ fn amplitude_section(w: &mut String, s: &Spec) {
     }
 }
 
-/// The forced response.
-fn forced_response_section(w: &mut String, s: &Spec) {
-    let f = &s.forced_response;
+/// The forced response, `with` the device or devices.
+pub(crate) fn forced_response_section(w: &mut String, f: &ForcedSpec, with: &str) {
     let peaks: Vec<String> = f.peaks_hz.iter().map(|p| sig(*p, 4)).collect();
     let _ = writeln!(
         w,
-        "\n## Forced response (uniform harmonic load, cable damping c̄ = {})\n\nPeak mid-span response {:.1} % of the bare cable's (bare peak at {} Hz; with the device at {} Hz).",
+        "\n## Forced response (uniform harmonic load, cable damping c̄ = {})\n\nPeak mid-span response {:.1} % of the bare cable's (bare peak at {} Hz; {with} at {} Hz).",
         f.cable_damping,
         100.0 * f.peak_ratio,
         sig(f.bare_peak_hz, 4),

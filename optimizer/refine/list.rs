@@ -302,6 +302,15 @@ impl<'a> ListProblem<'a> {
             .map_err(|p| format!("{}: {}", p.path, p.message))
     }
 
+    /// ζ of cable mode `mode` of the design `values` in scenario `s` by the verified solver
+    /// (none where the system is refused or the mode not found).
+    pub fn mode_zeta(&self, values: &[Vec<f64>], s: usize, mode: usize) -> Option<f64> {
+        let system = self.system(values, s, true).ok()?;
+        solve_modes(&system, solved_modes(self.case))
+            .cable(mode)
+            .and_then(|m| m.zeta())
+    }
+
     /// The design at u in every scenario. With `verify`, the modes come from the verified
     /// solver and every system is scanned for static instability; without, from the sweep's
     /// screen ([`screen_modes`]), scanned only where a stiffness may be negative.

@@ -262,8 +262,9 @@ mod tests {
                 .iter()
                 .filter(|m| m.label == Label::Damper && m.s.is_some_and(|s| s.im > 0.0))
                 .count();
-            let cable: Vec<Complex<f64>> =
-                (1..=3).map(|n| spectrum.cable(n).unwrap().s.unwrap()).collect();
+            let cable: Vec<Complex<f64>> = (1..=3)
+                .map(|n| spectrum.cable(n).unwrap().s.unwrap())
+                .collect();
             (cable, relaxation)
         };
         let (before, none) = at(1.46);

@@ -450,8 +450,8 @@ pub(super) fn list_spec_files(
     if bridge {
         spec.push_str(&list_schedule_md(docs));
     }
-    for d in docs {
-        spec.push_str(&list_spec_md(d));
+    for (d, s) in docs.iter().zip(&specs) {
+        spec.push_str(&list_spec_md(d, s));
         spec.push('\n');
     }
     let mut files = vec![

@@ -5,14 +5,16 @@
 //! element, [`DeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
 
 use super::modes::{DamperModes, Solved, every_mode};
-use super::{CableSpec, ModeSpec, RequirementSpec};
+use super::sensitivity::list_sensitivity;
+use super::{CableSpec, ForcedSpec, ListSensitivity, ModeSpec, RequirementSpec};
 use crate::case::VarName;
 use crate::case::devices::ListCase;
 use crate::export::result::{
     BendingDoc, DeviceDoc, LimitsDoc, ObjectiveDoc, ResultDoc, ResultKind, SweepDoc,
 };
 use crate::export::sheet::csv_text;
-use crate::refine::list::{ListProblem, ListResult};
+use crate::model::forced::first_mode_response;
+use crate::refine::list::{ListEvaluation, ListProblem, ListResult};
 use serde::Serialize;
 
 /// The specification of one cable's device list.
@@ -45,6 +47,11 @@ pub struct ListSpec {
     pub requirement_met: bool,
     /// Smallest ζ − ζ_req over the listed modes and scenarios.
     pub margin: Option<f64>,
+    /// Each device's tolerances.
+    pub sensitivity: ListSensitivity,
+    /// The forced response at nominal tension (physical cable; not for a case without a
+    /// finite λ²).
+    pub forced_response: Option<ForcedSpec>,
     /// The stroke and force limits against the design.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub limits: Option<LimitsDoc>,
@@ -143,6 +150,21 @@ pub fn list_spec(
         })
         .collect();
     let margin = doc.margin();
+    let weakest = r
+        .evaluation
+        .scenarios
+        .iter()
+        .flat_map(|s| s.zeta.iter().flatten())
+        .fold(f64::INFINITY, |a, &z| a.min(z));
+    let physical_values: Vec<_> = doc.devices.iter().map(|d| d.physical.as_ref()).collect();
+    let sensitivity = list_sensitivity(
+        &problem,
+        &r.evaluation.values,
+        &physical_values,
+        (weakest, margin, nominal),
+        &mut mode_warnings,
+    );
+    let forced_response = forced_response(case, &problem, &r.evaluation, nominal);
     ListSpec {
         format: doc.format,
         kind: ResultKind::SeveralDevices,
@@ -157,6 +179,8 @@ pub fn list_spec(
         modes,
         requirement_met: doc.requirement_met,
         margin,
+        sensitivity,
+        forced_response,
         limits: doc.limits,
         verified: doc.verified == Some(true),
         sweep: doc.sweep,
@@ -164,9 +188,34 @@ pub fn list_spec(
     }
 }
 
+/// The first-mode forced response of the design at nominal tension `nominal` with the case's
+/// `spec.cable_damping`, as the one-device specification's: the peak |v(L/2)| with the devices
+/// over the bare cable's, and the peaks, in Hz.
+fn forced_response(
+    case: &ListCase,
+    problem: &ListProblem,
+    e: &ListEvaluation,
+    nominal: usize,
+) -> Option<ForcedSpec> {
+    let omega0 = problem.scenarios[nominal].omega0_rad_s?;
+    let system = &e.scenarios[nominal].system;
+    if !system.lambda2.is_finite() {
+        return None;
+    }
+    let cable_damping = case.spec.cable_damping;
+    let forced = first_mode_response(system, cable_damping);
+    let hz = |freq: f64| freq * omega0 / (2.0 * std::f64::consts::PI);
+    Some(ForcedSpec {
+        cable_damping,
+        peak_ratio: forced.peak_ratio,
+        peaks_hz: forced.peaks.iter().map(|p| hz(p.freq)).collect(),
+        bare_peak_hz: hz(forced.bare.freq),
+    })
+}
+
 /// Columns of a device list's `spec.csv`: one row per device (per cable of a bridge), the
 /// one-device sheet's names where they mean the same.
-pub const LIST_CSV_COLUMNS: [&str; 24] = [
+pub const LIST_CSV_COLUMNS: [&str; 28] = [
     "case",
     "cable",
     "device",
@@ -191,6 +240,10 @@ pub const LIST_CSV_COLUMNS: [&str; 24] = [
     "pass",
     "stroke_m",
     "damper_force_n",
+    "stiffness_tol_lo_pct",
+    "stiffness_tol_hi_pct",
+    "damping_tol_lo_pct",
+    "damping_tol_hi_pct",
 ];
 
 /// A device list's `spec.csv` (every cable of `specs`).
@@ -206,7 +259,10 @@ pub fn list_csv(specs: &[ListSpec]) -> String {
             .filter_map(|m| m.zeta.map(|z| (m.number, z)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let cable = s.cable.as_ref();
-        for d in &s.devices {
+        for (d, tol) in s.devices.iter().zip(&s.sensitivity.devices) {
+            let range = |keys: &[&str]| keys.iter().find_map(|k| tol.ranges.get(*k));
+            let stiffness = range(&["stiffness_n_per_m", "stiffness"]);
+            let damping = range(&["damping_n_s_per_m", "damping_ratio", "viscous_coef"]);
             let phys = |key: &str| d.physical.as_ref().and_then(|p| p.get(key).copied());
             let largest = |f: fn(&crate::export::result::LoadDoc) -> Option<f64>| {
                 d.loads.iter().flatten().filter_map(f).reduce(f64::max)
@@ -242,6 +298,10 @@ pub fn list_csv(specs: &[ListSpec]) -> String {
                     .map_or(String::new(), |_| s.requirement_met.to_string()),
                 cell(largest(|l| l.stroke_m)),
                 cell(largest(|l| l.force_n)),
+                cell(stiffness.map(|t| t.lo_pct)),
+                cell(stiffness.map(|t| t.hi_pct)),
+                cell(damping.map(|t| t.lo_pct)),
+                cell(damping.map(|t| t.hi_pct)),
             ];
             out.push_str(&row.join(","));
             out.push('\n');

@@ -18,6 +18,7 @@ use crate::model::{CableModel, CableProperties, Closed, bare_modes};
 use crate::refine::{Design, Scenario, motion, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Why no specification can be written.
@@ -218,6 +219,37 @@ pub struct Sensitivity {
     /// Damping coefficient range (N·s/m), every scenario's coefficient scaled together.
     pub damping_n_s_per_m: Option<Tolerance>,
     /// Half-value bandwidths of the damping coefficient, nominal tension, target cable modes.
+    pub half_value_bandwidth: Vec<HalfValueBandwidth>,
+}
+
+/// The sensitivity of a device list's design: each device's tolerances, the other devices
+/// at their design.
+#[derive(Clone, Debug, Serialize)]
+pub struct ListSensitivity {
+    /// What "still works" means: "requirement" (ζ_req) or "90% of design" (no requirement).
+    pub criterion: &'static str,
+    /// The ζ every listed mode must keep in every scenario.
+    pub criterion_zeta: f64,
+    /// Per device, in file order.
+    pub devices: Vec<DeviceSensitivity>,
+}
+
+/// One device's tolerances in a device list.
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceSensitivity {
+    /// Index in file order.
+    pub device: usize,
+    /// Its kind.
+    pub kind: crate::model::DeviceKind,
+    /// The ranges over which the criterion holds, keyed as the device's parameters and
+    /// physical values: its spring rate's (`freq_ratio` and `stiffness_n_per_m` of a TMD or
+    /// tuned inerter, its mass or inertance and its dashpot fixed; a spring's `stiffness`)
+    /// and its damping coefficient's (`damping_ratio` or `viscous_coef`, and
+    /// `damping_n_s_per_m`). None where a range cannot be given (a free-form network, a
+    /// parameter at 0, a design that misses the criterion).
+    pub ranges: BTreeMap<String, Tolerance>,
+    /// Half-value bandwidths of its damping coefficient, nominal tension, listed cable
+    /// modes (physical cable).
     pub half_value_bandwidth: Vec<HalfValueBandwidth>,
 }
 
