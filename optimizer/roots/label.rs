@@ -1,7 +1,7 @@
 //! Which root is "mode n": the amplitude-ratio rule of docs/model.md §5.
 
 use crate::model::system::System;
-use crate::model::{Complex, Device};
+use crate::model::{Closed, Complex, Device};
 
 /// What a root is called.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -114,6 +114,34 @@ pub const LOCALISED_MIN_ZETA: f64 = 0.2;
 /// |v| at the device over the cable's largest |v| from which a root counts as localised at
 /// it (a localised root has its maximum at the device: 1).
 pub const LOCALISED_MIN_PARTICIPATION: f64 = 0.99;
+
+/// The labels of one device's closed form: [`label_beside_dashpot`] beside a second dashpot,
+/// else [`label_roots`], with a device without mass owning its relaxation as in
+/// [`label_system`]: a complex root with ζ ≥ [`RELAXATION_MIN_ZETA`] whose largest
+/// displacement is at the device is its damper mode, not a cable mode (a dashpot ξ 0.4 at
+/// 0.27 L of a hinged beam, ξ 25, c̄ 0.03: the root −1.84 + 0.35j, ζ 98 %, was mode 1; the
+/// partially pinned first mode at 1.39 was mode 2).
+pub fn label_closed(system: &Closed<f64>, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+    if system.dashpot.is_some() {
+        return label_beside_dashpot(&system.device, roots, real);
+    }
+    let mut labels = label_roots(&system.device, roots, !real.is_empty());
+    if system.device.has_damper_mode() || matches!(system.device, Device::None) {
+        return labels;
+    }
+    let mut owned = Vec::new();
+    labels.cable.retain(|&k| {
+        let s = roots[k];
+        let relaxation = damping_ratio(s) >= RELAXATION_MIN_ZETA
+            && crate::model::forced::device_participation(system, s) >= LOCALISED_MIN_PARTICIPATION;
+        if relaxation {
+            owned.push((k, 0));
+        }
+        !relaxation
+    });
+    labels.dampers.extend(owned);
+    labels
+}
 
 /// §9's rule for one device beside a second dashpot ([`crate::model::Dashpot`]): a real
 /// root may be the dashpot's, so the device owns the root of largest |β|, complex or real,
@@ -280,6 +308,39 @@ mod tests {
                     n + 1
                 );
             }
+        }
+    }
+
+    #[test]
+    fn a_dashpot_s_relaxation_on_a_beam_is_not_mode_1_of_either_form() {
+        // A dashpot ξ 0.4 at 0.27 L of a hinged beam (ξ 25) with intrinsic damping c̄ 0.03:
+        // a root near −1.84 + 0.35j (ζ 98 %) peaks at the dashpot. Mode 1 is the partially
+        // pinned first mode, Im S near 1/(1 − 0.27) = 1.37, in the closed form and in the
+        // transfer-matrix function alike.
+        use crate::model::Ends;
+        use crate::model::network::Network;
+        let system = System::new(0.0, 0.03, vec![(0.27, Network::viscous(0.4, None, None))])
+            .unwrap()
+            .with_bending(25.0, Ends::Hinged)
+            .unwrap();
+        let (closed, _) = system.closed_form().unwrap();
+        for (form, spectrum) in [
+            ("closed form", crate::roots::solve_modes(&closed, 3)),
+            ("system", crate::roots::solve_modes(&system, 3)),
+        ] {
+            assert!(spectrum.verified, "{form}");
+            let s1 = spectrum.cable(1).unwrap().s.unwrap();
+            assert!(
+                (s1.im - 1.39).abs() < 0.05 && damping_ratio(s1) < 0.3,
+                "{form}: mode 1 at {s1:?}"
+            );
+            let relaxation: Vec<_> = spectrum
+                .modes
+                .iter()
+                .filter(|m| m.label == Label::Damper && m.s.is_some_and(|s| s.im > 0.0))
+                .collect();
+            assert_eq!(relaxation.len(), 1, "{form}: {:?}", spectrum.modes);
+            assert!(damping_ratio(relaxation[0].s.unwrap()) > 0.9, "{form}");
         }
     }
 

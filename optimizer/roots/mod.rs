@@ -10,6 +10,8 @@ pub mod solve;
 
 pub use argument::{CountError, Rect, count_in_bands, count_in_circle};
 pub use continuation::{Branch, ContinuationError, ContinuationOptions, follow_param, follow_path};
-pub use label::{Label, Labelled, damping_ratio, label_beside_dashpot, label_roots, label_system};
+pub use label::{
+    Label, Labelled, damping_ratio, label_beside_dashpot, label_closed, label_roots, label_system,
+};
 pub use newton::{Deflation, NewtonOptions, NewtonOutcome, newton};
 pub use solve::{BandCheck, Modal, Mode, ModeStatus, Spectrum, screen_modes, solve_modes};

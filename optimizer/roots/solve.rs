@@ -7,9 +7,7 @@
 //! roots; in each band the number of roots found must equal the winding number of F.
 
 use super::argument::{CountError, count_in_bands, count_in_circle};
-use super::label::{
-    Label, Labelled, damping_ratio, label_beside_dashpot, label_roots, label_system,
-};
+use super::label::{Label, Labelled, damping_ratio, label_closed, label_system};
 use super::newton::{Deflation, NewtonOptions, newton};
 use crate::model::system::System;
 use crate::model::{CableModel, Characteristic, Closed, Complex, Device, bare_modes};
@@ -164,10 +162,7 @@ impl Modal for Closed<f64> {
         self.model
     }
     fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
-        if self.dashpot.is_some() {
-            return label_beside_dashpot(&self.device, roots, real);
-        }
-        label_roots(&self.device, roots, !real.is_empty())
+        label_closed(self, roots, real)
     }
     fn amplitude_ratio(&self, s: Complex<f64>, _: Option<usize>) -> Option<f64> {
         // At an over-damped root next to the TMD's own real root β is 0/0: reported only
