@@ -485,13 +485,14 @@ pub fn run(a: &SpecArgs, out: &mut dyn Write) -> Result<ExitCode, CliError> {
     for (name, _) in &spec.files {
         writeln!(out, "{}", a.out.join(name).display())?;
     }
-    // As `run`: exit 1 when the design misses its requirement.
+    // As `run`: exit 1 when the design misses its requirement or its limits, or a scenario
+    // is not verified.
     Ok(
-        if spec
-            .specs
-            .iter()
-            .all(|s| s.requirement_met && s.limits.as_ref().is_none_or(|l| l.met))
-        {
+        if spec.specs.iter().all(|s| {
+            s.requirement_met
+                && s.limits.as_ref().is_none_or(|l| l.met)
+                && s.scenarios.iter().all(|sc| sc.verified)
+        }) {
             ExitCode::SUCCESS
         } else {
             ExitCode::from(1)

@@ -296,25 +296,27 @@ impl Optimised {
         }
     }
 
-    /// Whether every cable meets its requirement (a device list's: its limits too, and
-    /// verified): a bridge document's `requirement_met`.
+    /// Whether every cable meets its requirement (each cable's own `requirement_met`): a
+    /// bridge document's `requirement_met`.
     fn requirement_met(&self) -> bool {
         match self {
             Optimised::One { results, .. } => results.iter().all(|r| r.requirement_met),
-            Optimised::Lists { results, .. } => results
-                .iter()
-                .all(|r| r.requirement_met && r.limits_met && r.verified),
+            Optimised::Lists { results, .. } => results.iter().all(|r| r.requirement_met),
         }
     }
 
-    /// Whether `run` exits 0: every cable meets its requirement and limits.
+    /// Whether `run` exits 0: every cable meets its requirement and its limits, its modes
+    /// verified by the argument principle in every scenario.
     fn met(&self) -> bool {
-        match self {
-            Optimised::One { results, .. } => {
-                results.iter().all(|r| r.requirement_met && r.limits_met)
+        self.requirement_met()
+            && match self {
+                Optimised::One { results, .. } => results
+                    .iter()
+                    .all(|r| r.limits_met && r.spectra.iter().all(|s| s.verified)),
+                Optimised::Lists { results, .. } => {
+                    results.iter().all(|r| r.limits_met && r.verified)
+                }
             }
-            Optimised::Lists { .. } => self.requirement_met(),
-        }
     }
 
     /// The result document: one cable's, or a whole bridge's of `docs`.
@@ -438,9 +440,7 @@ pub(super) fn list_spec_files(
         .map(|((case, r, warnings), doc)| list_spec(case, r, doc.clone(), warnings.to_vec()))
         .collect();
     let json = if bridge {
-        let met = specs
-            .iter()
-            .all(|s| s.requirement_met && s.limits.as_ref().is_none_or(|l| l.met) && s.verified);
+        let met = specs.iter().all(|s| s.requirement_met);
         let head = docs.first().map(|d| (d.case.clone(), d.command.clone()));
         schedule_json(head, met, &specs)
     } else {
