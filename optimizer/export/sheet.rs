@@ -773,13 +773,17 @@ fn amplitude_section(w: &mut String, s: &Spec) {
 /// The forced response, `with` the device or devices.
 pub(crate) fn forced_response_section(w: &mut String, f: &ForcedSpec, with: &str) {
     let peaks: Vec<String> = f.peaks_hz.iter().map(|p| sig(*p, 4)).collect();
+    let with = if peaks.is_empty() {
+        format!("{with}, no peak in the band: the largest response is at its edge")
+    } else {
+        format!("{with} at {} Hz", peaks.join(" and "))
+    };
     let _ = writeln!(
         w,
-        "\n## Forced response (uniform harmonic load, cable damping c̄ = {})\n\nPeak mid-span response {:.1} % of the bare cable's (bare peak at {} Hz; {with} at {} Hz).",
+        "\n## Forced response (uniform harmonic load, cable damping c̄ = {})\n\nPeak mid-span response {:.1} % of the bare cable's (bare peak at {} Hz; {with}).",
         f.cable_damping,
         100.0 * f.peak_ratio,
         sig(f.bare_peak_hz, 4),
-        peaks.join(" and ")
     );
 }
 

@@ -56,9 +56,9 @@ pub fn label_roots(device: &Device<f64>, roots: &[Complex<f64>], overdamped: boo
 /// its damper mode. Every other complex root is a cable mode, by increasing Im S; other real
 /// roots are over-damped modes of no device (a stiff dashpot's short-segment relaxation).
 ///
-/// A strongly damped complex root ([`RELAXATION_MIN_ZETA`]) with the cable's largest
-/// displacement at a device without mass is that device's relaxation: labelled its damper
-/// mode, not a cable mode.
+/// A strongly damped complex root ([`RELAXATION_MIN_ZETA`]) far below the first cable mode
+/// ([`RELAXATION_MAX_FREQ`]) with the cable's largest displacement at a device without mass
+/// is that device's relaxation: labelled its damper mode, not a cable mode.
 ///
 /// A device whose own mode went over-damped (it claimed a real root) may keep a second root
 /// of its own in the complex plane: a heavy, heavily damped tuned inerter at 2 % of L
@@ -80,15 +80,16 @@ pub fn label_system(system: &System, roots: &[Complex<f64>], real: &[f64]) -> La
         .copied()
         .filter(|&i| claims.real_owners.contains(&Some(i)))
         .collect();
+    let below = relaxation_ceiling(roots, || system.model());
     for (k, &root) in roots.iter().enumerate() {
         let zeta = damping_ratio(root);
         if claims.taken[k] || zeta < LOCALISED_MIN_ZETA {
             continue;
         }
+        let relaxation = zeta >= RELAXATION_MIN_ZETA && below.is_some_and(|f| root.im < f);
         let motions = crate::model::forced::device_motions(system, root);
         let owner = motions.iter().find(|m| {
-            let device = split.contains(&m.index)
-                || (zeta >= RELAXATION_MIN_ZETA && !mass.contains(&m.index));
+            let device = split.contains(&m.index) || (relaxation && !mass.contains(&m.index));
             device && m.participation >= LOCALISED_MIN_PARTICIPATION
         });
         if let Some(m) = owner {
@@ -99,13 +100,33 @@ pub fn label_system(system: &System, roots: &[Complex<f64>], real: &[f64]) -> La
     claims.finish(roots)
 }
 
-/// ζ from which a complex root localised at a device without mass (a dashpot, a spring) is
-/// that device's relaxation, not a cable mode ([`label_system`]): a stiff dashpot near an
-/// anchorage has real relaxation roots (the short segment's), and two of them may meet and
-/// leave the real axis as a pair with ζ above 99 %. At Im S ≪ 1 such a pair, numbered by Im
-/// S, would take cable mode 1's number and push every cable mode one up (a TMD at 0.21 L with
-/// η = 1.5 beside a dashpot at 0.02 L: "mode 1" had ζ = 99.97 %).
+/// ζ from which a complex root localised at a device without mass (a dashpot, a spring),
+/// below [`RELAXATION_MAX_FREQ`] of the bare cable's first frequency, is that device's
+/// relaxation, not a cable mode ([`label_system`]): a stiff dashpot near an anchorage has
+/// real relaxation roots (the short segment's), and two of them may meet and leave the real
+/// axis as a pair with ζ above 99 %. At Im S ≪ 1 such a pair, numbered by Im S, would take
+/// cable mode 1's number and push every cable mode one up (a TMD at 0.21 L with η = 1.5
+/// beside a dashpot at 0.02 L: "mode 1" had ζ = 99.97 % at Im S = 0.065).
 pub const RELAXATION_MIN_ZETA: f64 = 0.7;
+/// Im S over the bare cable's first frequency below which a strongly damped root localised
+/// at a device without mass is its relaxation. A cable mode keeps its frequency near its bare
+/// one however damped: a dashpot at mid-span near the impedance match damps the symmetric
+/// modes to ζ 75–90 % at Im S ≈ 1, 3, …, their shapes peaking at the dashpot, and they stay
+/// cable modes 1, 3, ….
+pub const RELAXATION_MAX_FREQ: f64 = 0.5;
+
+/// The Im S below which a root may be a relaxation ([`RELAXATION_MAX_FREQ`] of the first
+/// bare frequency of `model`), where any root of `roots` is damped enough to be one; the
+/// bare modes are solved only then.
+fn relaxation_ceiling(
+    roots: &[Complex<f64>],
+    model: impl FnOnce() -> crate::model::CableModel<f64>,
+) -> Option<f64> {
+    roots
+        .iter()
+        .any(|&s| damping_ratio(s) >= RELAXATION_MIN_ZETA)
+        .then(|| RELAXATION_MAX_FREQ * crate::model::bare_modes(&model(), 1)[0].freq)
+}
 
 /// ζ from which a complex root may be a device's localised second root ([`label_system`]):
 /// the heavy tuned inerters that have one sit at 22–62 %, far above any cable mode a device
@@ -117,8 +138,9 @@ pub const LOCALISED_MIN_PARTICIPATION: f64 = 0.99;
 
 /// The labels of one device's closed form: [`label_beside_dashpot`] beside a second dashpot,
 /// else [`label_roots`], with a device without mass owning its relaxation as in
-/// [`label_system`]: a complex root with ζ ≥ [`RELAXATION_MIN_ZETA`] whose largest
-/// displacement is at the device is its damper mode, not a cable mode (a dashpot ξ 0.4 at
+/// [`label_system`]: a complex root with ζ ≥ [`RELAXATION_MIN_ZETA`] below
+/// [`RELAXATION_MAX_FREQ`] of the first bare frequency whose largest displacement is at the
+/// device is its damper mode, not a cable mode (a dashpot ξ 0.4 at
 /// 0.27 L of a hinged beam, ξ 25, c̄ 0.03: the root −1.84 + 0.35j, ζ 98 %, was mode 1; the
 /// partially pinned first mode at 1.39 was mode 2).
 pub fn label_closed(system: &Closed<f64>, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
@@ -129,10 +151,12 @@ pub fn label_closed(system: &Closed<f64>, roots: &[Complex<f64>], real: &[f64]) 
     if system.device.has_damper_mode() || matches!(system.device, Device::None) {
         return labels;
     }
+    let below = relaxation_ceiling(roots, || system.model);
     let mut owned = Vec::new();
     labels.cable.retain(|&k| {
         let s = roots[k];
         let relaxation = damping_ratio(s) >= RELAXATION_MIN_ZETA
+            && below.is_some_and(|f| s.im < f)
             && crate::model::forced::device_participation(system, s) >= LOCALISED_MIN_PARTICIPATION;
         if relaxation {
             owned.push((k, 0));
@@ -341,6 +365,44 @@ mod tests {
                 .collect();
             assert_eq!(relaxation.len(), 1, "{form}: {:?}", spectrum.modes);
             assert!(damping_ratio(relaxation[0].s.unwrap()) > 0.9, "{form}");
+        }
+    }
+
+    #[test]
+    fn a_heavily_damped_symmetric_mode_stays_a_cable_mode() {
+        // A dashpot at mid-span of the 93 m cable (λ² 0.2743) near the impedance match
+        // (ξ 0.28–0.318) beside one at 0.02 L: the symmetric modes reach ζ 66–90 % at Im S ≈ 1
+        // and 3, their shapes peaking at the mid-span dashpot. They stay cable modes 1 and 3
+        // (the relaxation rule is for roots far below the first mode), mode 2 (a node at
+        // mid-span) is the lightly damped one at 2.014.
+        use crate::model::network::Network;
+        for xi in [0.28, 0.30, 0.315, 0.318] {
+            let system = System::new(
+                0.2743448002158297,
+                0.0,
+                vec![
+                    (0.5, Network::viscous(xi, None, None)),
+                    (0.02, Network::viscous(1.0, None, None)),
+                ],
+            )
+            .unwrap();
+            let spectrum = crate::roots::solve_modes(&system, 3);
+            assert!(spectrum.verified, "ξ {xi}");
+            let s: Vec<Complex<f64>> = (1..=3)
+                .map(|n| spectrum.cable(n).unwrap().s.unwrap())
+                .collect();
+            assert!(
+                (s[0].im - 1.0).abs() < 0.1 && damping_ratio(s[0]) > 0.6,
+                "ξ {xi}: {s:?}"
+            );
+            assert!(
+                (s[1].im - 2.014).abs() < 0.01 && damping_ratio(s[1]) < 0.02,
+                "ξ {xi}: {s:?}"
+            );
+            assert!(
+                (s[2].im - 3.0).abs() < 0.1 && damping_ratio(s[2]) > 0.25,
+                "ξ {xi}: {s:?}"
+            );
         }
     }
 
