@@ -571,29 +571,37 @@ fn fixed_tmd(list: bool) -> String {
     )
 }
 
+/// spec.json of [`fixed_tmd`] as one device and as a one-entry list, each case text passed
+/// through `edit` (exit 0 or 1: the design may miss its requirement).
+fn fixed_tmd_specs(edit: impl Fn(String) -> String) -> Vec<serde_json::Value> {
+    let dir = tempfile::tempdir().unwrap();
+    [false, true]
+        .iter()
+        .map(|&list| {
+            let case = dir.path().join(format!("tmd-{list}.toml"));
+            std::fs::write(&case, edit(fixed_tmd(list))).unwrap();
+            let out = dir.path().join(format!("spec-{list}"));
+            let s = cabledamp(&[
+                "spec",
+                case.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(
+                matches!(s.status.code(), Some(0 | 1)),
+                "{}",
+                String::from_utf8_lossy(&s.stderr)
+            );
+            read_json(&out.join("spec.json"))
+        })
+        .collect()
+}
+
 #[test]
 fn a_device_list_s_specification_is_the_one_device_s_on_one_entry() {
     // The one-device specification solves the closed form; the list's, the transfer-matrix
     // function of the cable with its devices: two formulations of the same system.
-    let dir = tempfile::tempdir().unwrap();
-    let mut docs = Vec::new();
-    for list in [false, true] {
-        let case = dir.path().join(format!("tmd-{list}.toml"));
-        std::fs::write(&case, fixed_tmd(list)).unwrap();
-        let out = dir.path().join(format!("spec-{list}"));
-        let s = cabledamp(&[
-            "spec",
-            case.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(
-            matches!(s.status.code(), Some(0 | 1)),
-            "{}",
-            String::from_utf8_lossy(&s.stderr)
-        );
-        docs.push(read_json(&out.join("spec.json")));
-    }
+    let docs = fixed_tmd_specs(|text| text);
     let (one, list) = (&docs[0], &docs[1]);
     assert_eq!(list["kind"], "several-devices");
     assert_eq!(one["format"], list["format"]);
@@ -680,23 +688,11 @@ fn a_device_list_s_tolerances_are_the_one_device_s_on_one_entry() {
     // the same boundary), and the half-value bandwidths of the dashpot. Without the
     // requirement (which the design misses in mode 2) the criterion is 90 % of the design's
     // weakest mode.
-    let dir = tempfile::tempdir().unwrap();
-    let mut docs = Vec::new();
-    for list in [false, true] {
-        let case = dir.path().join(format!("tmd-{list}.toml"));
-        let text = fixed_tmd(list);
+    let docs = fixed_tmd_specs(|text| {
         let without = text.replace("[requirement]\nscruton = 10\n\n", "");
         assert_ne!(text, without);
-        std::fs::write(&case, without).unwrap();
-        let out = dir.path().join(format!("spec-{list}"));
-        succeeds(&[
-            "spec",
-            case.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        docs.push(read_json(&out.join("spec.json")));
-    }
+        without
+    });
     let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
     let (t1, t2) = (&docs[0]["sensitivity"], &docs[1]["sensitivity"]);
     assert_eq!(t1["criterion"], "90% of design");

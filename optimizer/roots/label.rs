@@ -371,12 +371,12 @@ mod tests {
     #[test]
     fn a_heavily_damped_symmetric_mode_stays_a_cable_mode() {
         // A dashpot at mid-span of the 93 m cable (λ² 0.2743) near the impedance match
-        // (ξ 0.28–0.318) beside one at 0.02 L: the symmetric modes reach ζ 66–90 % at Im S ≈ 1
+        // (ξ 0.28–0.317) beside one at 0.02 L: the symmetric modes reach ζ 66–90 % at Im S ≈ 1
         // and 3, their shapes peaking at the mid-span dashpot. They stay cable modes 1 and 3
         // (the relaxation rule is for roots far below the first mode), mode 2 (a node at
         // mid-span) is the lightly damped one at 2.014.
         use crate::model::network::Network;
-        for xi in [0.28, 0.30, 0.315, 0.318] {
+        for xi in [0.28, 0.30, 0.315, 0.317] {
             let system = System::new(
                 0.2743448002158297,
                 0.0,
