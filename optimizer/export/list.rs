@@ -446,6 +446,61 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
 
+/// One device's section of a several-device specification: its network, parameters and
+/// physical values, its motion in every listed mode and scenario, its MR element.
+fn device_md(s: &mut String, d: &DeviceDoc) {
+    let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
+    if let Some(network) = &d.network {
+        let _ = writeln!(s, "Network: `{network}`\n");
+    }
+    let _ = writeln!(
+        s,
+        "| quantity | value | chosen by the optimiser |\n|---|---|---|"
+    );
+    for (k, v) in &d.parameters {
+        let _ = writeln!(
+            s,
+            "| {k} | {v:.6} | {} |",
+            if d.free.contains(k) { "yes" } else { "fixed" }
+        );
+    }
+    if let Some(p) = &d.physical {
+        for (k, v) in p {
+            let _ = writeln!(s, "| {k} | {v:.6e} | |");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| scenario | mode | cable at device / antinode | stroke / antinode | stroke (m) | force (N) |\n|---|---|---|---|---|---|"
+    );
+    for l in d.loads.iter().flatten() {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.5} | {:.5} | {} | {} |",
+            l.scenario,
+            l.mode,
+            l.participation,
+            l.stroke_ratio,
+            opt(l.stroke_m, 5),
+            opt(l.force_n, 1)
+        );
+    }
+    if let Some(mr) = &d.mr {
+        let _ = writeln!(
+            s,
+            "\nMR element (Bingham, sized on mode {} at {:.4} Hz, nominal tension): C_eq = {:.4e} N·s/m, C0 = {:.4e} N·s/m, stroke {:.5} m, yield force {} N, peak force {} N.",
+            mr.reference_mode,
+            mr.freq_hz,
+            mr.equivalent_n_s_per_m,
+            mr.passive_n_s_per_m,
+            mr.stroke_m,
+            opt(mr.yield_force_n, 1),
+            opt(mr.peak_force_n, 1)
+        );
+    }
+    let _ = writeln!(s);
+}
+
 /// The fabrication specification of a several-device design, as Markdown: from its result
 /// document and its specification (the tolerances and the forced response).
 pub fn list_spec_md(doc: &ResultDoc, spec: &ListSpec) -> String {
@@ -488,56 +543,7 @@ pub fn list_spec_md(doc: &ResultDoc, spec: &ListSpec) -> String {
         );
     }
     for d in &doc.devices {
-        let _ = writeln!(s, "## Device {}: {}\n", d.index, d.kind);
-        if let Some(network) = &d.network {
-            let _ = writeln!(s, "Network: `{network}`\n");
-        }
-        let _ = writeln!(
-            s,
-            "| quantity | value | chosen by the optimiser |\n|---|---|---|"
-        );
-        for (k, v) in &d.parameters {
-            let _ = writeln!(
-                s,
-                "| {k} | {v:.6} | {} |",
-                if d.free.contains(k) { "yes" } else { "fixed" }
-            );
-        }
-        if let Some(p) = &d.physical {
-            for (k, v) in p {
-                let _ = writeln!(s, "| {k} | {v:.6e} | |");
-            }
-        }
-        let _ = writeln!(
-            s,
-            "\n| scenario | mode | cable at device / antinode | stroke / antinode | stroke (m) | force (N) |\n|---|---|---|---|---|---|"
-        );
-        for l in d.loads.iter().flatten() {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {:.5} | {:.5} | {} | {} |",
-                l.scenario,
-                l.mode,
-                l.participation,
-                l.stroke_ratio,
-                opt(l.stroke_m, 5),
-                opt(l.force_n, 1)
-            );
-        }
-        if let Some(mr) = &d.mr {
-            let _ = writeln!(
-                s,
-                "\nMR element (Bingham, sized on mode {} at {:.4} Hz, nominal tension): C_eq = {:.4e} N·s/m, C0 = {:.4e} N·s/m, stroke {:.5} m, yield force {} N, peak force {} N.",
-                mr.reference_mode,
-                mr.freq_hz,
-                mr.equivalent_n_s_per_m,
-                mr.passive_n_s_per_m,
-                mr.stroke_m,
-                opt(mr.yield_force_n, 1),
-                opt(mr.peak_force_n, 1)
-            );
-        }
-        let _ = writeln!(s);
+        device_md(&mut s, d);
     }
     let _ = writeln!(s, "## Modes\n");
     let required = doc.required_zeta();
