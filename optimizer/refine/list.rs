@@ -140,6 +140,18 @@ impl ListEvaluation {
     pub fn violation(&self) -> f64 {
         self.pieces.iter().map(|p| (-p).max(0.0)).sum()
     }
+    /// The smallest ζ − `zeta` over the listed modes and scenarios (−∞ where a mode is
+    /// missing).
+    pub fn margin(&self, zeta: f64) -> f64 {
+        self.scenarios
+            .iter()
+            .flat_map(|s| {
+                s.zeta
+                    .iter()
+                    .map(move |z| z.unwrap_or(f64::NEG_INFINITY) - zeta)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
     /// Whether every scenario's spectrum is verified.
     pub fn verified(&self) -> bool {
         self.scenarios.iter().all(|s| s.spectrum.verified)
@@ -870,17 +882,7 @@ impl ListResult {
     /// no refinement. `run` adds its stages to it; `spec` and `simulate` read a result's or
     /// a fixed case's design back through it.
     pub fn of_design(case: &ListCase, evaluation: ListEvaluation) -> Self {
-        let margin = case.requirement.map(|q| {
-            evaluation
-                .scenarios
-                .iter()
-                .flat_map(|s| {
-                    s.zeta
-                        .iter()
-                        .map(|z| z.unwrap_or(f64::NEG_INFINITY) - q.zeta)
-                })
-                .fold(f64::INFINITY, f64::min)
-        });
+        let margin = case.requirement.map(|q| evaluation.margin(q.zeta));
         ListResult {
             objective: evaluation.objective(case.objective.kind),
             requirement_met: margin.is_none_or(|m| m >= 0.0),

@@ -86,7 +86,10 @@ pub fn label_system(system: &System, roots: &[Complex<f64>], real: &[f64]) -> La
         if claims.taken[k] || zeta < LOCALISED_MIN_ZETA {
             continue;
         }
-        let relaxation = zeta >= RELAXATION_MIN_ZETA && below.is_some_and(|f| root.im < f);
+        let relaxation = may_be_relaxation(root, below);
+        if split.is_empty() && !relaxation {
+            continue;
+        }
         let motions = crate::model::forced::device_motions(system, root);
         let owner = motions.iter().find(|m| {
             let device = split.contains(&m.index) || (relaxation && !mass.contains(&m.index));
@@ -128,6 +131,12 @@ fn relaxation_ceiling(
         .then(|| RELAXATION_MAX_FREQ * crate::model::bare_modes(&model(), 1)[0].freq)
 }
 
+/// Whether root `s` is damped enough and low enough (under the ceiling `below` of
+/// [`relaxation_ceiling`]) to be a device's relaxation, its shape not yet looked at.
+fn may_be_relaxation(s: Complex<f64>, below: Option<f64>) -> bool {
+    damping_ratio(s) >= RELAXATION_MIN_ZETA && below.is_some_and(|f| s.im < f)
+}
+
 /// ζ from which a complex root may be a device's localised second root ([`label_system`]):
 /// the heavy tuned inerters that have one sit at 22–62 %, far above any cable mode a device
 /// near an end can damp (the string's optimum is 0.52·a/L).
@@ -155,8 +164,7 @@ pub fn label_closed(system: &Closed<f64>, roots: &[Complex<f64>], real: &[f64]) 
     let mut owned = Vec::new();
     labels.cable.retain(|&k| {
         let s = roots[k];
-        let relaxation = damping_ratio(s) >= RELAXATION_MIN_ZETA
-            && below.is_some_and(|f| s.im < f)
+        let relaxation = may_be_relaxation(s, below)
             && crate::model::forced::device_participation(system, s) >= LOCALISED_MIN_PARTICIPATION;
         if relaxation {
             owned.push((k, 0));

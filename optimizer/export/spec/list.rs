@@ -13,7 +13,6 @@ use crate::export::result::{
     BendingDoc, DeviceDoc, LimitsDoc, ObjectiveDoc, ResultDoc, ResultKind, SweepDoc,
 };
 use crate::export::sheet::csv_text;
-use crate::model::forced::first_mode_response;
 use crate::refine::list::{ListEvaluation, ListProblem, ListResult};
 use serde::Serialize;
 
@@ -189,8 +188,8 @@ pub fn list_spec(
 }
 
 /// The first-mode forced response of the design at nominal tension `nominal` with the case's
-/// `spec.cable_damping`, as the one-device specification's: the peak |v(L/2)| with the devices
-/// over the bare cable's, and the peaks, in Hz.
+/// `spec.cable_damping`, as the one-device specification's ([`ForcedSpec::of`]); none for a
+/// cable given by λ² alone or without a finite λ².
 fn forced_response(
     case: &ListCase,
     problem: &ListProblem,
@@ -199,18 +198,10 @@ fn forced_response(
 ) -> Option<ForcedSpec> {
     let omega0 = problem.scenarios[nominal].omega0_rad_s?;
     let system = &e.scenarios[nominal].system;
-    if !system.lambda2.is_finite() {
-        return None;
-    }
-    let cable_damping = case.spec.cable_damping;
-    let forced = first_mode_response(system, cable_damping);
-    let hz = |freq: f64| freq * omega0 / (2.0 * std::f64::consts::PI);
-    Some(ForcedSpec {
-        cable_damping,
-        peak_ratio: forced.peak_ratio,
-        peaks_hz: forced.peaks.iter().map(|p| hz(p.freq)).collect(),
-        bare_peak_hz: hz(forced.bare.freq),
-    })
+    system
+        .lambda2
+        .is_finite()
+        .then(|| ForcedSpec::of(system, case.spec.cable_damping, omega0))
 }
 
 /// Columns of a device list's `spec.csv`: one row per device (per cable of a bridge), the

@@ -4,7 +4,7 @@
 
 use super::{Context, ForcedSpec, Loads, ModeLoad, MrScenario, MrSpec};
 use crate::model::Closed;
-use crate::model::forced::{device_participation, first_mode_response, relative_motion};
+use crate::model::forced::{Response, device_participation, first_mode_response, relative_motion};
 use crate::roots::Spectrum;
 use std::f64::consts::PI;
 
@@ -111,16 +111,26 @@ pub(super) fn mr_element(ctx: &Context, warnings: &mut Vec<String>) -> MrSpec {
 /// The forced response at the nominal tension.
 pub(super) fn forced_response(ctx: &Context) -> ForcedSpec {
     let nominal = ctx.nominal;
-    let forced = first_mode_response(&ctx.systems[nominal], ctx.case.file.spec.cable_damping);
-    ForcedSpec {
-        cable_damping: ctx.case.file.spec.cable_damping,
-        peak_ratio: forced.peak_ratio,
-        peaks_hz: forced
-            .peaks
-            .iter()
-            .map(|p| ctx.hz(nominal, p.freq))
-            .collect(),
-        bare_peak_hz: ctx.hz(nominal, forced.bare.freq),
+    ForcedSpec::of(
+        &ctx.systems[nominal],
+        ctx.case.file.spec.cable_damping,
+        ctx.omega0(nominal),
+    )
+}
+
+impl ForcedSpec {
+    /// The first-mode forced response of `system` with cable damping c̄ = `cable_damping`
+    /// (docs/model.md §6), its frequencies in Hz through ω0 = `omega0` rad/s: one device's
+    /// closed form or a device list's system.
+    pub(super) fn of(system: &impl Response, cable_damping: f64, omega0: f64) -> ForcedSpec {
+        let forced = first_mode_response(system, cable_damping);
+        let hz = |freq: f64| freq * omega0 / (2.0 * PI);
+        ForcedSpec {
+            cable_damping,
+            peak_ratio: forced.peak_ratio,
+            peaks_hz: forced.peaks.iter().map(|p| hz(p.freq)).collect(),
+            bare_peak_hz: hz(forced.bare.freq),
+        }
     }
 }
 

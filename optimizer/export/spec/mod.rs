@@ -19,7 +19,6 @@ use crate::refine::{Design, Scenario, motion, nominal_scenario, scenarios};
 use crate::roots::{Spectrum, solve_modes};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::f64::consts::PI;
 
 /// Why no specification can be written.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -498,11 +497,6 @@ impl<'a> Context<'a> {
         self.scens[s]
             .omega0_rad_s
             .unwrap_or_else(|| self.cable.omega0_rad_s())
-    }
-
-    /// Hz of a nondimensional frequency in scenario `s`.
-    fn hz(&self, s: usize, freq: f64) -> f64 {
-        freq * self.omega0(s) / (2.0 * PI)
     }
 
     /// The physical values of the design in scenario `s`.

@@ -129,14 +129,10 @@ pub(super) fn list_sensitivity(
         Some(r) => ("requirement", r.zeta),
         None => ("90% of design", 0.9 * weakest),
     };
-    let worst = |v: &[Vec<f64>]| match problem.evaluate_values(v.to_vec(), true) {
-        Ok(e) => e
-            .scenarios
-            .iter()
-            .flat_map(|s| &s.zeta)
-            .map(|z| z.map_or(f64::NEG_INFINITY, |z| z - criterion_zeta))
-            .fold(f64::INFINITY, f64::min),
-        Err(_) => f64::NEG_INFINITY,
+    let worst = |v: &[Vec<f64>]| {
+        problem
+            .evaluate_values(v.to_vec(), true)
+            .map_or(f64::NEG_INFINITY, |e| e.margin(criterion_zeta))
     };
     // Each device alone off its design, the devices in parallel.
     let per_device: Vec<(DeviceSensitivity, bool)> = (0..case.devices.len())
