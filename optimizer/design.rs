@@ -7,6 +7,9 @@
 //! μ and η (= C/(2Mω_d), ω_d fixed) do not move;
 //! λ² follows the cable (docs/model.md §4). With `adaptive_damping` each scenario has its own η.
 
+mod element;
+pub use element::{ListDesign, PassiveKind, list_element};
+
 use crate::case::system::ScenarioCable;
 use crate::case::{Case, VarName};
 use crate::model::{ClosedKind, Ends};
@@ -118,6 +121,25 @@ pub enum DeviceDesign {
 }
 
 impl Design {
+    /// The design at the case's nominal values (a fixed variable's value, a free one's
+    /// nominal), with `etas` damping ratios of a TMD (one, or one per scenario).
+    pub fn nominal(case: &Case, etas: usize) -> Design {
+        let nominal = |name: VarName| case.var(name).map_or(0.0, |v| v.spec.nominal());
+        Design {
+            position: nominal(VarName::Position),
+            device: match case.device {
+                ClosedKind::Tmd => DeviceDesign::Tmd {
+                    mass_ratio: nominal(VarName::MassRatio),
+                    freq_ratio: nominal(VarName::FreqRatio),
+                    damping_ratio: vec![nominal(VarName::DampingRatio); etas],
+                },
+                ClosedKind::Viscous => DeviceDesign::Viscous {
+                    viscous_coef: nominal(VarName::ViscousCoef),
+                },
+            },
+        }
+    }
+
     /// The device kind.
     pub fn kind(&self) -> ClosedKind {
         match self.device {

@@ -6,7 +6,6 @@ pub use crate::design::{
     Design, DeviceDesign, PhysicalDesign, Scenario, intrinsic_at_nominal, nearest_nominal,
     nominal_scenario, scenarios,
 };
-use crate::model::ClosedKind;
 
 /// One free coordinate u ∈ [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,22 +100,9 @@ fn is_log(var: VarName, lo: f64, hi: f64) -> bool {
 impl Coordinates {
     /// The coordinates of a case with `scenarios` scenarios.
     pub fn new(case: &Case, scenarios: usize) -> Self {
-        let nominal = |name: VarName| case.var(name).map_or(0.0, |v| v.spec.nominal());
         let adaptive = case.file.adaptive_damping;
         let etas = if adaptive { scenarios } else { 1 };
-        let fixed = Design {
-            position: nominal(VarName::Position),
-            device: match case.device {
-                ClosedKind::Tmd => DeviceDesign::Tmd {
-                    mass_ratio: nominal(VarName::MassRatio),
-                    freq_ratio: nominal(VarName::FreqRatio),
-                    damping_ratio: vec![nominal(VarName::DampingRatio); etas],
-                },
-                ClosedKind::Viscous => DeviceDesign::Viscous {
-                    viscous_coef: nominal(VarName::ViscousCoef),
-                },
-            },
-        };
+        let fixed = Design::nominal(case, etas);
         let mut coords = Vec::new();
         for v in &case.vars {
             let VarSpec::Free { lo, hi } = v.spec else {

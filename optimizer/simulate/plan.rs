@@ -7,12 +7,12 @@
 //! be given together is the command's to check. Messages name the flag a value came from.
 
 use super::defaults;
-use super::plant::PassiveKind;
 use super::{
     BatchPoint, Beside, Control, Excitation, PreparedPlant, Setup, active_gain, lqg_for, prepare,
 };
 use crate::case::Case;
 use crate::case::rules::sig;
+pub use crate::design::ListDesign;
 use crate::design::{Design, nominal_scenario, scenarios};
 use crate::model::limits;
 use crate::model::mr::{CurrentLaw, MrModel, SPENCER_1997};
@@ -178,18 +178,6 @@ pub enum PlanError {
     /// A set-up step failed on a valid request (the LQG's Riccati solve).
     #[error("{0}")]
     Failed(String),
-}
-
-/// A device list's design as a simulation takes it: the device that carries the element (as
-/// a one-device case and design beside the plan), and the others beside it.
-#[derive(Clone, Debug)]
-pub struct ListDesign {
-    /// The element's device (index in file order).
-    pub element: usize,
-    /// The others, linear as designed: (position r = x/L, the device).
-    pub beside: Vec<(f64, PassiveKind)>,
-    /// The list's cable modes at the nominal tension: (number, S).
-    pub roots: Vec<(usize, crate::model::Complex<f64>)>,
 }
 
 /// The element and its current levels from the flags and the case.

@@ -7,6 +7,7 @@
 //! controller's states, and the work done by the load, on the element and by the cable's own
 //! damping.
 
+pub use crate::design::PassiveKind;
 use crate::model::modal_cable::CableTd;
 use crate::model::mr::{MrElement, MrModel};
 use nalgebra::DMatrix;
@@ -35,37 +36,6 @@ pub struct Passive {
     pub psi: Vec<f64>,
     /// What it is.
     pub kind: PassiveKind,
-}
-
-/// The linear devices the time domain takes, in physical units.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum PassiveKind {
-    /// A mass (or a grounded inerter's inertance: the same equations) on a spring and a
-    /// dashpot in parallel to the cable; states y, ẏ.
-    Tuned {
-        /// M (or b), kg.
-        mass_kg: f64,
-        /// K, N/m.
-        stiffness_n_per_m: f64,
-        /// C, N·s/m.
-        damping_n_s_per_m: f64,
-    },
-    /// A dashpot C with a spring K_p in parallel, in series with a support spring K_s to
-    /// ground; state w, the displacement of the node between them (none without a support).
-    Dashpot {
-        /// C, N·s/m.
-        damping_n_s_per_m: f64,
-        /// K_p, N/m (0: none).
-        parallel_n_per_m: f64,
-        /// K_s, N/m (None: rigid).
-        support_n_per_m: Option<f64>,
-    },
-    /// A spring to ground.
-    Spring {
-        /// K, N/m.
-        stiffness_n_per_m: f64,
-    },
 }
 
 impl PassiveKind {
