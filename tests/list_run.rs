@@ -196,6 +196,7 @@ fn the_shipped_device_list_cases_run_and_meet_their_requirement() {
     assert_eq!(
         names,
         [
+            "amplitude-damping.svg",
             "device-0-damping_ratio.svg",
             "device-0-freq_ratio.svg",
             "result.json",

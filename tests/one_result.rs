@@ -860,3 +860,173 @@ fn a_bridge_result_mixing_one_device_and_list_cables_is_refused_by_cable() {
         assert!(!out.exists(), "nothing written");
     }
 }
+
+#[test]
+fn a_device_list_s_amplitude_study_is_the_one_device_s_on_one_entry() {
+    // The one-device study's first harmonic solves the closed form, the one-entry list's the
+    // transfer-matrix function of the cable with its device; the nonlinear mode is the same
+    // modal cable with nothing beside. Each point of every curve must agree.
+    let docs = fixed_tmd_specs(|text| text);
+    let (one, list) = (&docs[0]["amplitude"], &docs[1]["amplitude"]);
+    assert_eq!(docs[1]["amplitude"]["device"], 0);
+    assert_eq!(docs[1]["amplitude"]["beside"], serde_json::json!([]));
+    let (a, b) = (
+        one["curves"].as_array().unwrap(),
+        list["curves"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len());
+    assert!(!a.is_empty());
+    let close = |x: &serde_json::Value, y: &serde_json::Value, tol: f64, what: &str| match (
+        x.as_f64(),
+        y.as_f64(),
+    ) {
+        (Some(x), Some(y)) => assert!(
+            (x - y).abs() <= tol * x.abs().max(1e-3),
+            "{what}: one device {x}, the list {y}"
+        ),
+        _ => assert_eq!(x, y, "{what}"),
+    };
+    let (mut same, mut total) = (0, 0);
+    for (ca, cb) in a.iter().zip(b) {
+        for key in ["scenario", "mode", "current_a"] {
+            assert_eq!(ca[key], cb[key]);
+        }
+        close(&ca["lock_up_m"], &cb["lock_up_m"], 1e-5, "lock-up");
+        let (pa, pb) = (
+            ca["points"].as_array().unwrap(),
+            cb["points"].as_array().unwrap(),
+        );
+        assert_eq!(pa.len(), pb.len());
+        for (p, q) in pa.iter().zip(pb) {
+            let at = format!(
+                "mode {} at {} A, {} m",
+                ca["mode"], ca["current_a"], p["amplitude_m"]
+            );
+            // Where the first harmonic locks, its figure is the curve's top (10^4 times the
+            // design's coefficient, a rigid TMD: the figure at the smallest amplitude), which
+            // the transfer-matrix solver does not reach as the closed form does (a known
+            // limit): the list's first harmonic differs there, and so may the orbit's start
+            // from it (a point may fall back on the first harmonic in one and not the other).
+            // Every point both solve by harmonic balance, or both find locked, must agree,
+            // and the first harmonic wherever it slides.
+            let fh = "first_harmonic_zeta";
+            if p["method"] == q["method"] && p["method"] != "first-harmonic" {
+                close(&p["zeta"], &q["zeta"], 1e-4, &at);
+                close(&p["stroke_m"], &q["stroke_m"], 1e-4, &at);
+                same += 1;
+            }
+            if p[fh] != pa[0][fh] {
+                close(&p[fh], &q[fh], 1e-4, &at);
+            }
+            total += 1;
+        }
+    }
+    assert!(
+        same * 10 >= total * 9,
+        "{same} of {total} points by the same nonlinear method"
+    );
+    eprintln!("{same} of {total} points compared by the same nonlinear method");
+}
+
+#[test]
+fn a_device_list_s_stuck_element_keeps_the_damping_of_the_devices_beside_it() {
+    // The TMD-MR beside the anchorage damper (the shipped case): below its lock-up the
+    // element is stuck and mode 1 keeps the anchorage damper's damping. The time domain
+    // (the Galerkin cable with both devices, the slider integrated) decays from above, slides,
+    // and ends stuck: its late decay per cycle must be the study's stuck ζ, and it must stop
+    // sliding near the study's lock-up amplitude.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    succeeds(&[
+        "run",
+        &case_path("tmd-plus-anchorage-viscous"),
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let spec = read_json(&out.join("spec.json"));
+    let amp = &spec["amplitude"];
+    assert_eq!(amp["device"], 0);
+    assert_eq!(amp["beside"], serde_json::json!([1]));
+    let curve = amp["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["mode"] == 1 && c["current_a"] == 1.0 && c["tension_factor"] == 1.0)
+        .expect("mode 1 at 1 A");
+    let lock = curve["lock_up_m"].as_f64().expect("the element locks");
+    let stuck: Vec<f64> = curve["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["method"] == "locked")
+        .map(|p| p["zeta"].as_f64().unwrap())
+        .collect();
+    assert!(!stuck.is_empty());
+    let stuck_zeta = stuck[0];
+    assert!(
+        stuck_zeta > 0.005 && stuck.iter().all(|z| (z / stuck_zeta - 1.0).abs() < 1e-9),
+        "the stuck mode keeps the anchorage damper's ζ: {stuck:?}"
+    );
+    let fy = spec["devices"][0]["mr"]["yield_force_n"].as_f64().unwrap();
+    let sim = cabledamp(&[
+        "simulate",
+        out.join("result.json").to_str().unwrap(),
+        "--mr-model",
+        "bingham",
+        "--yield-force-n",
+        &fy.to_string(),
+        "--mr-c0-n-s-per-m",
+        "100",
+        "--current-a",
+        "1",
+        "--excitation",
+        "free-decay",
+        "--mode",
+        "1",
+        "--amplitude-m",
+        "0.45",
+        "--duration-s",
+        "30",
+        "--cable-damping-ratio",
+        "0",
+        "--json",
+        "--quiet",
+    ]);
+    assert!(
+        sim.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sim.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let decay: Vec<(f64, f64)> = doc["runs"][0]["decay"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            (
+                p["amplitude_m"].as_f64().unwrap(),
+                p["zeta"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let late = decay.last().expect("a decay").1;
+    assert!(
+        (late / stuck_zeta - 1.0).abs() < 0.01,
+        "stuck: the time domain's {late}, the study's {stuck_zeta}"
+    );
+    // Where the decay stops sliding: the largest amplitude from which on its ζ stays within
+    // 2 % of the stuck one.
+    let stops = decay
+        .iter()
+        .rev()
+        .take_while(|(_, z)| *z <= 1.02 * late)
+        .last()
+        .expect("the decay ends stuck")
+        .0;
+    assert!(
+        (stops / lock - 1.0).abs() < 0.1,
+        "the decay stops sliding at {stops} m, the study's lock-up {lock} m"
+    );
+}

@@ -15,25 +15,158 @@
 
 pub mod periodic;
 
-use crate::model::characteristic::{CableModel, Closed};
+use crate::model::characteristic::{CableModel, CharValue, Characteristic, Closed};
 use crate::model::complex::Complex;
 use crate::model::device::Device;
-use crate::model::forced::device_participation;
+use crate::model::forced::{device_motions, device_participation};
 use crate::model::mr::{FirstHarmonic, MrElement, Tabulated};
-use crate::roots::{Deflation, NewtonOptions, newton, solve_modes};
+use crate::model::network::Network;
+use crate::model::system::System;
+use crate::roots::{Deflation, Labelled, Modal, NewtonOptions, newton, solve_modes};
 use rayon::prelude::*;
 
 /// The linear system of the design with the element replaced by a dashpot C (N·s/m) and a
 /// spring K (N/m) in parallel with it.
 pub trait LinearFamily: Sync {
     /// The system at (C, K).
-    fn system(&self, coef_n_s_per_m: f64, stiffness_n_per_m: f64) -> Closed<f64>;
+    fn system(&self, coef_n_s_per_m: f64, stiffness_n_per_m: f64) -> FamilySystem;
     /// Whether the element drives a TMD's mass (the stroke is the relative motion).
     fn relative(&self) -> bool;
     /// ω0 of the scenario, rad/s.
     fn omega0(&self) -> f64;
     /// Cable modes the root finder solves (at least the mode studied).
     fn modes(&self) -> usize;
+}
+
+/// A member of a [`LinearFamily`]: the element's device alone on the cable (its closed form),
+/// or the element's device among the others of a device list (the transfer-matrix function of
+/// docs/model.md §9), the element's device the one of index `element`.
+#[derive(Clone, Debug)]
+pub enum FamilySystem {
+    /// One device.
+    Closed(Closed<f64>),
+    /// A device list.
+    List {
+        /// The cable and every device.
+        system: System,
+        /// Index of the element's device.
+        element: usize,
+    },
+}
+
+impl From<Closed<f64>> for FamilySystem {
+    fn from(c: Closed<f64>) -> Self {
+        FamilySystem::Closed(c)
+    }
+}
+
+impl Characteristic<f64> for FamilySystem {
+    fn characteristic(&self, s: Complex<f64>) -> CharValue<f64> {
+        match self {
+            FamilySystem::Closed(c) => c.characteristic(s),
+            FamilySystem::List { system, .. } => system.characteristic(s),
+        }
+    }
+}
+
+impl Modal for FamilySystem {
+    fn zero_multiplicity(&self) -> u32 {
+        match self {
+            FamilySystem::Closed(c) => Modal::zero_multiplicity(c),
+            FamilySystem::List { system, .. } => Modal::zero_multiplicity(system),
+        }
+    }
+    fn own_roots(&self) -> Vec<Complex<f64>> {
+        match self {
+            FamilySystem::Closed(c) => Modal::own_roots(c),
+            FamilySystem::List { system, .. } => Modal::own_roots(system),
+        }
+    }
+    fn far_field_radius(&self) -> f64 {
+        match self {
+            FamilySystem::Closed(c) => Modal::far_field_radius(c),
+            FamilySystem::List { system, .. } => Modal::far_field_radius(system),
+        }
+    }
+    fn static_coupled_frequency(&self) -> Option<f64> {
+        match self {
+            FamilySystem::Closed(c) => c.static_coupled_frequency(),
+            FamilySystem::List { system, .. } => system.static_coupled_frequency(),
+        }
+    }
+    fn cable_model(&self) -> CableModel<f64> {
+        match self {
+            FamilySystem::Closed(c) => c.cable_model(),
+            FamilySystem::List { system, .. } => system.cable_model(),
+        }
+    }
+    fn label(&self, roots: &[Complex<f64>], real: &[f64]) -> Labelled {
+        match self {
+            FamilySystem::Closed(c) => c.label(roots, real),
+            FamilySystem::List { system, .. } => system.label(roots, real),
+        }
+    }
+    fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
+        match self {
+            FamilySystem::Closed(c) => Modal::amplitude_ratio(c, s, device),
+            FamilySystem::List { system, .. } => Modal::amplitude_ratio(system, s, device),
+        }
+    }
+}
+
+/// A device list's element device in one scenario among the others as designed
+/// ([`FamilySystem::List`]): the element's device is `element`'s, in physical units, the
+/// others are the scenario's system's.
+pub struct ListFamily {
+    /// The element's device alone (its mass, spring, the cable's scales).
+    pub element: PhysicalFamily,
+    /// The design's system in this scenario (the element's device at its design; its
+    /// intrinsic damping is not taken).
+    pub system: System,
+    /// The element's device's index in the list.
+    pub index: usize,
+}
+
+impl LinearFamily for ListFamily {
+    fn system(&self, c: f64, k: f64) -> FamilySystem {
+        let network = self
+            .element
+            .device(c, k)
+            .network()
+            .expect("a TMD or an element to ground is a network");
+        let mut devices: Vec<(usize, f64, Network)> = self
+            .system
+            .devices
+            .iter()
+            .map(|d| (d.index, d.position, d.network.clone()))
+            .collect();
+        devices.sort_by_key(|d| d.0);
+        let devices = devices
+            .into_iter()
+            .map(|(i, r, n)| (r, if i == self.index { network.clone() } else { n }))
+            .collect();
+        // The cable's own damping is left out, as one device's family leaves it out (the
+        // study's ζ is the devices'; the nonlinear mode's modal cable has none either).
+        let system = System::new(self.system.lambda2, 0.0, devices)
+            .and_then(|s| match self.system.bending {
+                Some((xi, ends)) => s.with_bending(xi, ends),
+                None => Ok(s),
+            })
+            .expect("the design's system with the element's device changed is a system");
+        FamilySystem::List {
+            system,
+            element: self.index,
+        }
+    }
+    fn relative(&self) -> bool {
+        self.element.relative()
+    }
+    fn omega0(&self) -> f64 {
+        self.element.omega0
+    }
+    fn modes(&self) -> usize {
+        self.element.modes
+    }
 }
 
 /// A physical design's linear device in one scenario, the element a dashpot C and a spring
@@ -57,9 +190,10 @@ pub struct PhysicalFamily {
     pub modes: usize,
 }
 
-impl LinearFamily for PhysicalFamily {
-    fn system(&self, c: f64, k: f64) -> Closed<f64> {
-        let device = match self.tmd {
+impl PhysicalFamily {
+    /// The element's device with the element a dashpot C (N·s/m) beside a spring K (N/m).
+    pub fn device(&self, c: f64, k: f64) -> Device<f64> {
+        match self.tmd {
             Some((mass, spring)) => {
                 let wd = ((spring + k).max(1e-12 * spring) / mass).sqrt();
                 Device::Tmd {
@@ -79,8 +213,13 @@ impl LinearFamily for PhysicalFamily {
                     }
                 }
             }
-        };
-        Closed::new(self.model, device, self.position)
+        }
+    }
+}
+
+impl LinearFamily for PhysicalFamily {
+    fn system(&self, c: f64, k: f64) -> FamilySystem {
+        Closed::new(self.model, self.device(c, k), self.position).into()
     }
     fn relative(&self) -> bool {
         self.tmd.is_some()
@@ -139,11 +278,25 @@ pub fn linear_curve(family: &dyn LinearFamily, mode: usize, lo: f64, hi: f64) ->
     LinearCurve { mode, points }
 }
 
-fn stroke_per_m(family: &dyn LinearFamily, sys: &Closed<f64>, s: Complex<f64>) -> f64 {
-    let at_device = device_participation(sys, s);
-    match sys.device.amplitude_ratio(s) {
-        Some(beta) if family.relative() => (Complex::one() - beta).abs() * at_device,
-        _ => at_device,
+fn stroke_per_m(family: &dyn LinearFamily, sys: &FamilySystem, s: Complex<f64>) -> f64 {
+    match sys {
+        FamilySystem::Closed(sys) => {
+            let at_device = device_participation(sys, s);
+            match sys.device.amplitude_ratio(s) {
+                Some(beta) if family.relative() => (Complex::one() - beta).abs() * at_device,
+                _ => at_device,
+            }
+        }
+        FamilySystem::List { system, element } => device_motions(system, s)
+            .iter()
+            .find(|m| m.index == *element)
+            .map_or(0.0, |m| {
+                if family.relative() {
+                    m.stroke
+                } else {
+                    m.participation
+                }
+            }),
     }
 }
 
@@ -610,14 +763,14 @@ mod tests {
     }
 
     impl LinearFamily for Grounded {
-        fn system(&self, c: f64, k: f64) -> Closed<f64> {
+        fn system(&self, c: f64, k: f64) -> FamilySystem {
             let coef = c / (2.0 * PI);
             let device = if k == 0.0 {
                 Device::Viscous { coef }
             } else {
                 Device::SpringDashpot { stiffness: k, coef }
             };
-            Closed::new(CableModel::Taut, device, self.r)
+            Closed::new(CableModel::Taut, device, self.r).into()
         }
         fn relative(&self) -> bool {
             false

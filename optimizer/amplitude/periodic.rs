@@ -18,7 +18,7 @@
 //! ζ(A) = σ / √(σ² + ω²)
 //! ```
 //!
-//! The cable is the time domain's modal model ([`CableTd`]: sines and the static shape of the
+//! The cable is the time domain's modal model ([`CableTd`](crate::model::modal_cable::CableTd): sines and the static shape of the
 //! device's force, mass-normalised, mass-proportional damping a). The element acts at one
 //! point, so the balance condenses onto its stroke r(t) = Σ_k Re(c_k·e^{ikωt}) over the odd
 //! harmonics k (the element's force is odd, the half-wave antisymmetric orbit is sought): per
@@ -39,6 +39,7 @@
 //! The antinode amplitude A and the mean energy follow from the modal responses.
 
 use crate::model::complex::Complex;
+#[cfg(test)]
 use crate::model::modal_cable::CableTd;
 use crate::model::mr::BoucWenParams;
 use crate::model::mr::cycle::Warm;
@@ -47,11 +48,15 @@ use std::cell::Cell;
 
 mod forces;
 mod lag;
+mod linear;
 mod study;
 use forces::force_harmonics;
 #[cfg(test)]
 use forces::slide;
 pub use lag::decay_ratio;
+#[cfg(test)]
+use linear::ANTINODE_POINTS;
+pub use linear::{Beside, Linear};
 pub use study::{Along, Method, StudyPoint, along, zeta_at_energy};
 
 /// Odd harmonics balanced (k = 1, 3, …, 2·HARMONICS − 1).
@@ -63,8 +68,6 @@ const _: () = assert!(SAMPLES.is_multiple_of(8));
 /// Samples of the period a Bouc–Wen element's cycle is integrated on: its ROS2 steps (three
 /// per friction sample; the first harmonic's cycle takes 300 per half).
 const BOUC_WEN_SAMPLES: usize = 2 * SAMPLES;
-/// Points along the span the antinode is looked for on.
-const ANTINODE_POINTS: usize = 200;
 /// Newton iterations at most.
 const MAX_ITERATIONS: usize = 40;
 /// The residual (relative to the stroke) a solution must reach.
@@ -133,135 +136,6 @@ impl Law {
                 ..
             } => !(ratio > 0.0 && reference_yield_n > 0.0),
             Law::BoucWen { .. } => false,
-        }
-    }
-}
-
-/// The linear part: the cable's modal model at the device and a TMD's mass and spring.
-#[derive(Clone, Debug)]
-pub struct Linear {
-    /// ω_j, rad/s.
-    omega: Vec<f64>,
-    /// ψ_j at the device.
-    psi: Vec<f64>,
-    /// The cable's mass-proportional damping a, 1/s.
-    damping_rate: f64,
-    /// A TMD's (mass kg, spring N/m); None: the element is grounded.
-    tmd: Option<(f64, f64)>,
-    /// ψ_j at the points the antinode is looked for on.
-    shapes: Vec<Vec<f64>>,
-}
-
-impl Linear {
-    /// The linear part of a device at ξ = `position` on `cable`, with the cable's damping
-    /// rate a (1/s) and a TMD's (mass, spring).
-    pub fn new(cable: &CableTd, position: f64, damping_rate: f64, tmd: Option<(f64, f64)>) -> Self {
-        let shapes = (1..ANTINODE_POINTS)
-            .map(|i| cable.at(i as f64 / ANTINODE_POINTS as f64))
-            .collect();
-        Self {
-            omega: cable.omega.clone(),
-            psi: cable.at(position),
-            damping_rate,
-            tmd,
-            shapes,
-        }
-    }
-
-    /// 1/D_j(s) = 1/(ω_j² + s² + a·s) per modal coordinate.
-    fn modal(&self, s: Complex<f64>) -> impl Iterator<Item = Complex<f64>> + '_ {
-        self.modal_with(s, 0.0)
-    }
-
-    /// 1/D_j(s) with the cable's damping rate raised by `extra` (1/s).
-    fn modal_with(&self, s: Complex<f64>, extra: f64) -> impl Iterator<Item = Complex<f64>> + '_ {
-        let s2 = s * s + s.scale(self.damping_rate + extra);
-        self.omega.iter().map(move |&wj| (s2 + wj * wj).recip())
-    }
-
-    /// The stroke's receptance R(s): r = −R·f for an element force f·e^{st}.
-    fn receptance(&self, s: Complex<f64>) -> Complex<f64> {
-        self.receptance_with(s, 0.0)
-    }
-
-    /// R(s) with the cable's damping rate raised by `extra` (1/s): the homotopy's.
-    fn receptance_with(&self, s: Complex<f64>, extra: f64) -> Complex<f64> {
-        let g = self
-            .modal_with(s, extra)
-            .zip(&self.psi)
-            .fold(Complex::zero(), |acc, (d, &p)| acc + d.scale(p * p));
-        match self.tmd {
-            None => g,
-            Some((mass, spring)) => {
-                let q = g + (s * s).scale(mass).recip();
-                q / (Complex::one() + q.scale(spring))
-            }
-        }
-    }
-
-    /// R(s) and dR/ds with the cable's damping rate raised by `extra` (1/s): G′ = −Σ ψ_j²·(2s +
-    /// a)/D_j², Q′ = G′ − 2/(M·s³), R′ = Q′/(1 + K·Q)².
-    fn receptance_slope(&self, s: Complex<f64>, extra: f64) -> (Complex<f64>, Complex<f64>) {
-        let a = self.damping_rate + extra;
-        let base = s * s + s.scale(a);
-        let twice = s.scale(2.0) + Complex::real(a);
-        let (mut g, mut dg) = (Complex::zero(), Complex::zero());
-        for (&wj, &p) in self.omega.iter().zip(&self.psi) {
-            let d = (base + wj * wj).recip();
-            g += d.scale(p * p);
-            dg -= (twice * d * d).scale(p * p);
-        }
-        match self.tmd {
-            None => (g, dg),
-            Some((mass, spring)) => {
-                let q = g + (s * s).scale(mass).recip();
-                let dq = dg - (s * s * s).scale(mass).recip().scale(2.0);
-                let den = Complex::one() + q.scale(spring);
-                (q / den, dq / (den * den))
-            }
-        }
-    }
-
-    /// W(s) = Σ_j φ_j(x)·ψ_j/D_j(s) at the span grid's point `at` (the cable's displacement
-    /// there is −P·W for a device force P) and dW/ds.
-    fn shape_slope(&self, s: Complex<f64>, at: usize) -> (Complex<f64>, Complex<f64>) {
-        let a = self.damping_rate;
-        let twice = s.scale(2.0) + Complex::real(a);
-        self.modal(s).zip(&self.psi).zip(&self.shapes[at]).fold(
-            (Complex::zero(), Complex::zero()),
-            |(w, dw), ((d, &p), &phi)| (w + d.scale(p * phi), dw - (twice * d * d).scale(p * phi)),
-        )
-    }
-
-    /// The modal responses η_j = −ψ_j·P/D_j(s) to a device force P·e^{st} on the cable.
-    fn response(&self, s: Complex<f64>, force: Complex<f64>) -> Vec<Complex<f64>> {
-        self.modal(s)
-            .zip(&self.psi)
-            .map(|(d, &p)| -(force * d).scale(p))
-            .collect()
-    }
-
-    /// The largest |Σ_j ψ_j(x)·η_j| along the span, and the grid point where it is.
-    fn antinode(&self, eta: &[Complex<f64>]) -> (f64, usize) {
-        self.shapes
-            .iter()
-            .enumerate()
-            .map(|(i, psi)| {
-                let v = psi
-                    .iter()
-                    .zip(eta)
-                    .fold(Complex::zero(), |acc, (a, b)| acc + b.scale(*a));
-                (v.abs(), i)
-            })
-            .fold((0.0, 0), |m, v| if v.0 > m.0 { v } else { m })
-    }
-
-    /// The force the device puts on the cable (positive against it), per harmonic, from the
-    /// stroke's c_k and the element's f_k: f_k, or K·c_k + f_k beside a TMD's spring.
-    fn device_force(&self, c: Complex<f64>, f: Complex<f64>) -> Complex<f64> {
-        match self.tmd {
-            None => f,
-            Some((_, spring)) => c.scale(spring) + f,
         }
     }
 }
@@ -811,10 +685,17 @@ pub struct Stuck {
     pub amplitude_per_stroke: f64,
 }
 
+/// How far (relative) from the mode's frequency the stuck mode is looked for: locking a TMD
+/// or pinning the cable at a damper moves a mode by less than this, the next mode lies
+/// beyond it (mode 3 is 1.5 times mode 2).
+const STUCK_BAND: f64 = 0.35;
+
 /// The mode with the slider stuck, linear: the element a spring k_e = F_ref/δ in parallel
-/// with C0, the root of 1 + R(s)·(k_e + s·C0) = 0 by Newton in s from iω (rad/s). None for a
-/// linear law or where it is not found.
-pub fn stuck(linear: &Linear, law: &Law, omega: f64) -> Option<Stuck> {
+/// with C0, the root of 1 + R(s)·(k_e + s·C0) = 0 by Newton in s from iω (rad/s). Beside
+/// other devices the stuck mode is damped by them: the scan runs at `zeta_hint` (the
+/// first harmonic's locked mode's ζ) instead of just off the axis. None for a linear law or
+/// where it is not found.
+pub fn stuck(linear: &Linear, law: &Law, omega: f64, zeta_hint: f64) -> Option<Stuck> {
     let Law::Slider {
         c0,
         reference_yield_n,
@@ -829,8 +710,17 @@ pub fn stuck(linear: &Linear, law: &Law, omega: f64) -> Option<Stuck> {
     // Newton from the smallest residual on a scan of 0.9–1.3 ω, slightly damped (off the
     // bare cable's poles, where the residual is infinite; the stuck mode sits near a zero of
     // R, between them).
-    let mut s = (0..=80)
-        .map(|i| Complex::new(-1e-3 * omega, omega * (0.9 + 0.005 * i as f64)))
+    let lines: &[f64] = if linear.has_beside() {
+        &[1e-3, 3e-3, 1e-2, 3e-2, zeta_hint]
+    } else {
+        &[1e-3]
+    };
+    let mut s = lines
+        .iter()
+        .filter(|z| z.is_finite() && **z >= 0.0)
+        .flat_map(|&z| {
+            (0..=80).map(move |i| Complex::new(-z * omega, omega * (0.9 + 0.005 * i as f64)))
+        })
         .min_by(|a, b| residual(*a).abs().total_cmp(&residual(*b).abs()))
         .expect("the scan is not empty");
     for _ in 0..60 {
@@ -850,7 +740,8 @@ pub fn stuck(linear: &Linear, law: &Law, omega: f64) -> Option<Stuck> {
             step
         };
     }
-    if !(residual(s).abs() <= 1e-9 && s.im > 0.0) {
+    // The stuck mode near ω, not another one Newton wandered to.
+    if !(residual(s).abs() <= 1e-9 && s.im > 0.0 && (s.im / omega - 1.0).abs() <= STUCK_BAND) {
         return None;
     }
     // The cable's first harmonic under the whole stuck force per unit stroke.
@@ -866,8 +757,8 @@ pub fn stuck(linear: &Linear, law: &Law, omega: f64) -> Option<Stuck> {
 /// The exact lock-up amplitude of a friction element (m): the antinode amplitude below which
 /// the stuck element carries less than its slip force F_y = ρ·F_ref in the stuck mode near
 /// ω (rad/s): k_e·X = F_y at the stroke X = ρδ, A_lock = ρδ·(A/X)_stuck. None for a linear
-/// law or where the stuck mode is not found.
-pub fn lock_up_amplitude(linear: &Linear, law: &Law, omega: f64) -> Option<f64> {
+/// law or where the stuck mode is not found ([`stuck`], `zeta_hint` its).
+pub fn lock_up_amplitude(linear: &Linear, law: &Law, omega: f64, zeta_hint: f64) -> Option<f64> {
     let Law::Slider {
         ratio, pre_yield_m, ..
     } = *law
@@ -877,7 +768,7 @@ pub fn lock_up_amplitude(linear: &Linear, law: &Law, omega: f64) -> Option<f64> 
     if law.is_linear() {
         return None;
     }
-    let s = stuck(linear, law, omega)?;
+    let s = stuck(linear, law, omega, zeta_hint)?;
     Some(ratio * pre_yield_m * s.amplitude_per_stroke).filter(|a| a.is_finite() && *a > 0.0)
 }
 

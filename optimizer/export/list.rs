@@ -583,6 +583,20 @@ pub fn list_spec_md(doc: &ResultDoc, spec: &ListSpec) -> String {
         let _ = writeln!(s);
     }
     crate::export::sheet::list_sensitivity_section(&mut s, &spec.sensitivity);
+    if let Some(a) = &spec.amplitude {
+        let mut section = String::new();
+        crate::export::sheet::amplitude_section(&mut section, &a.study);
+        let beside: Vec<String> = a.beside.iter().map(|i| i.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "{}\nThe element is in device {}; device{} {} beside it {} linear as designed, condensed onto its point in the nonlinear mode and in the system the first harmonic solves (docs/model.md §11.4). Where the element is stuck, the modes keep the damping of the devices beside it.\n",
+            section.trim_start(),
+            a.device,
+            if beside.len() == 1 { "" } else { "s" },
+            beside.join(", "),
+            if beside.len() == 1 { "is" } else { "are" },
+        );
+    }
     if let Some(f) = &spec.forced_response {
         let mut section = String::new();
         crate::export::sheet::forced_response_section(&mut section, f, "with the devices");

@@ -216,7 +216,7 @@ pub fn data_sheet(s: &Spec, plots: &[String]) -> String {
     sensitivity_section(w, s);
     loads_section(w, s);
     mr_element_section(w, s);
-    amplitude_section(w, s);
+    amplitude_section(w, &s.amplitude);
     forced_response_section(w, &s.forced_response, "with the device");
     plots_section(w, plots);
     warnings_section(w, s);
@@ -668,8 +668,7 @@ fn mr_element_section(w: &mut String, s: &Spec) {
 }
 
 /// Damping against amplitude (docs/model.md §11).
-fn amplitude_section(w: &mut String, s: &Spec) {
-    let a = &s.amplitude;
+pub(crate) fn amplitude_section(w: &mut String, a: &crate::export::spec::amplitude::AmplitudeSpec) {
     let _ = writeln!(
         w,
         "\n## Damping against cable amplitude ({} element)\n\nElement: {}. Method: {}. Design amplitude {} m at the antinode.\n",

@@ -131,6 +131,11 @@ fn derivative_weights(x: [f64; 3], at: f64) -> [f64; 3] {
 /// system is degenerate, the stroke does not change with the amplitude (no stroke term can
 /// be formed) or the correction leaves the range where a first-order one is trusted.
 pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f64> {
+    // The equivalent-linear system below has the modal cable and a TMD's mass as its
+    // coordinates; the states of devices beside the element are not among them.
+    if linear.has_beside() {
+        return None;
+    }
     let centre = orbits[at];
     let frozen: Vec<Frozen> = orbits
         .iter()
@@ -220,6 +225,7 @@ mod tests {
             damping_rate: 0.0,
             tmd: Some((0.02, 0.02 * 0.93 * 0.93)),
             shapes: vec![vec![1.0]],
+            beside: Vec::new(),
         };
         let law = Law::Slider {
             c0: 0.0,

@@ -34,7 +34,8 @@ impl Method {
 /// the frequency replaced where the nonlinear model gives them.
 #[derive(Clone, Copy, Debug)]
 pub struct StudyPoint {
-    /// The point (ζ the nonlinear mode's; 0 where locked).
+    /// The point (ζ the nonlinear mode's; where locked 0, or beside other devices the stuck
+    /// system's).
     pub point: crate::amplitude::AmplitudePoint,
     /// How it was found.
     pub method: Method,
@@ -219,9 +220,9 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
     let stuck_omega = first
         .iter()
         .find(|p| p.omega_rad_s.is_finite() && p.omega_rad_s > 0.0)
-        .map(|p| p.omega_rad_s);
-    let stuck_mode = stuck_omega.and_then(|w| stuck(linear, law, w));
-    let lock = stuck_omega.and_then(|w| lock_up_amplitude(linear, law, w));
+        .map(|p| (p.omega_rad_s, p.zeta.unwrap_or(0.0)));
+    let stuck_mode = stuck_omega.and_then(|(w, z)| stuck(linear, law, w, z));
+    let lock = stuck_omega.and_then(|(w, z)| lock_up_amplitude(linear, law, w, z));
     let mut out = Along::first_harmonic(first).points;
     let locked = |a: f64| lock.is_some_and(|l| a < l);
     let mut orbits: Vec<Option<Orbit>> = vec![None; out.len()];
@@ -262,7 +263,13 @@ pub fn along(linear: &Linear, law: &Law, first: &[crate::amplitude::AmplitudePoi
         if locked(sp.point.amplitude_m) {
             sp.method = Method::Locked;
             sp.point.status = FixedPointStatus::Locked;
-            sp.point.zeta = Some(0.0);
+            // A stuck element adds nothing: alone on the cable the mode is undamped by it;
+            // beside other devices it has the stuck system's damping, theirs.
+            sp.point.zeta = Some(if linear.has_beside() {
+                stuck_mode.map_or(sp.point.zeta.unwrap_or(0.0), |s| s.zeta)
+            } else {
+                0.0
+            });
             sp.point.stroke_m = 0.0;
             if let Some(s) = stuck_mode {
                 sp.point.omega_rad_s = s.omega_rad_s;

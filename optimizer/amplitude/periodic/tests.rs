@@ -87,7 +87,7 @@ fn a_friction_damper_on_a_string_locks_where_the_pinned_mode_carries_its_yield_f
     };
     let lin = Linear::new(&string(pos, 60), pos, 0.0, None);
     let w_pinned = std::f64::consts::PI / (L * (1.0 - pos)) * (T / M).sqrt();
-    let a = lock_up_amplitude(&lin, &law, w_pinned).expect("stuck mode");
+    let a = lock_up_amplitude(&lin, &law, w_pinned, 0.0).expect("stuck mode");
     let want = fy * L * (1.0 - pos) / (std::f64::consts::PI * T);
     assert!((a / want - 1.0).abs() < 2e-3, "{a} vs {want}");
 }
@@ -108,7 +108,7 @@ fn friction_damper(pos: f64, fy: f64, lambda2: f64) -> (CableTd, Linear, Law, f6
         pre_yield_m: FRICTION_PRE_YIELD_M,
     };
     let w1 = cable.omega[0];
-    let a_lock = lock_up_amplitude(&lin, &law, w1).expect("stuck mode");
+    let a_lock = lock_up_amplitude(&lin, &law, w1, 0.0).expect("stuck mode");
     (cable, lin, law, w1, a_lock)
 }
 
@@ -503,4 +503,77 @@ fn a_linear_bouc_wen_element_s_orbit_is_its_network_s_mode() {
         o.omega_rad_s,
         s.im
     );
+}
+
+#[test]
+fn an_element_beside_other_devices_has_the_list_s_modes() {
+    // A viscous element's orbit with linear devices beside it (condensed onto its point,
+    // `Linear::with_beside`) against the device list's modes by the transfer-matrix function
+    // and the verified solver (docs/model.md §9), on the sagging cable (λ² = 1): the element
+    // a TMD's dashpot beside a dashpot at 0.02 L, and a dashpot at 0.05 L beside a TMD.
+    use crate::model::network::Network;
+    use crate::model::system::System;
+    use crate::simulate::plant::PassiveKind;
+    let lambda2 = 1.0;
+    let w0 = std::f64::consts::PI / L * (T / M).sqrt();
+    let (mu, nu, eta, tmd_at) = (0.01, 1.05, 0.34, 0.2129);
+    let mass = mu * M * L;
+    let (spring, tmd_c) = (mass * (nu * w0).powi(2), 2.0 * mass * nu * w0 * eta);
+    let (xi_v, dashpot_at) = (1.0, 0.02);
+    let dashpot_c = xi_v * 2.0 * M * L * w0;
+    let system = System::new(
+        lambda2,
+        0.0,
+        vec![
+            (tmd_at, Network::tmd(mu, nu, eta)),
+            (dashpot_at, Network::viscous(xi_v, None, None)),
+        ],
+    )
+    .expect("a system");
+    let spectrum = crate::roots::solve_modes(&system, 3);
+    let cable = CableTd::new(L, M, T, lambda2, 60, &[dashpot_at, tmd_at]);
+    let tuned = PassiveKind::Tuned {
+        mass_kg: mass,
+        stiffness_n_per_m: spring,
+        damping_n_s_per_m: tmd_c,
+    };
+    let grounded = PassiveKind::Dashpot {
+        damping_n_s_per_m: dashpot_c,
+        parallel_n_per_m: 0.0,
+        support_n_per_m: None,
+    };
+    let beside = |at: f64, kind: PassiveKind| {
+        let (n, d) = kind.impedance();
+        vec![(at, n, d)]
+    };
+    // (the element's linear part, its dashpot) both ways round.
+    let cases = [
+        (
+            Linear::new(&cable, tmd_at, 0.0, Some((mass, spring)))
+                .with_beside(&cable, &beside(dashpot_at, grounded)),
+            tmd_c,
+        ),
+        (
+            Linear::new(&cable, dashpot_at, 0.0, None).with_beside(&cable, &beside(tmd_at, tuned)),
+            dashpot_c,
+        ),
+    ];
+    for (ci, (lin, coef)) in cases.iter().enumerate() {
+        for n in 1..=3 {
+            let s = spectrum.cable(n).and_then(|m| m.s).expect("mode found");
+            let want = -s.re / s.abs();
+            let law = Law::Viscous { coef: *coef };
+            // From 0.5 % off in ω and 0.8 times the ζ (Newton must move).
+            let guess = guess_from(0.995 * s.im * w0, 0.8 * want);
+            let o = orbit(lin, &law, 1e-3, &guess).expect("an orbit");
+            assert!(
+                (o.zeta / want - 1.0).abs() < 1e-6
+                    && (o.omega_rad_s / (s.im * w0) - 1.0).abs() < 1e-9,
+                "case {ci} mode {n}: orbit ζ {} ω {} against the list's {want} {}",
+                o.zeta,
+                o.omega_rad_s,
+                s.im * w0
+            );
+        }
+    }
 }

@@ -13,6 +13,7 @@ use crate::case::{BackendPreference, CableCase, Case, Form, parse_form};
 use crate::export::list::{list_design_curves, list_spec_md};
 use crate::export::result::ResultKind;
 use crate::export::sheet::schedule_json;
+use crate::export::spec::amplitude::figure as amplitude_figure;
 use crate::export::spec::list::{ListSpec, list_csv, list_spec};
 use crate::export::{
     BridgeResultDoc, Device, RESULT_FORMAT, ResultDoc, SpecError, SweepSummary, result_doc,
@@ -427,7 +428,8 @@ impl Optimised {
 /// The specification files of a several-device design (one per cable of a bridge, `docs`
 /// aligned with `designs`, each with the warnings about its design): spec.json and spec.csv
 /// ([`list_spec`]), spec.md (a bridge's schedule first) and each free parameter's design
-/// curve, `device-I-PARAM.svg` (a bridge's prefixed with the cable's id). `run` and `spec`
+/// curve, `device-I-PARAM.svg`, and the amplitude study's `amplitude-damping.svg` (a
+/// bridge's prefixed with the cable's id). `run` and `spec`
 /// write the same.
 pub(super) fn list_spec_files(
     designs: &[(&ListCase, &ListResult, &[String])],
@@ -462,8 +464,14 @@ pub(super) fn list_spec_files(
         ("spec.csv".to_string(), list_csv(&specs).into_bytes()),
         ("spec.md".to_string(), spec.into_bytes()),
     ];
-    for ((case, r, _), doc) in designs.iter().zip(docs) {
-        for (name, figure) in list_design_curves(case, r) {
+    for (((case, r, _), doc), spec) in designs.iter().zip(docs).zip(&specs) {
+        let amplitude = spec.amplitude.as_ref().map(|a| {
+            (
+                "amplitude-damping.svg".to_string(),
+                amplitude_figure(&a.study),
+            )
+        });
+        for (name, figure) in list_design_curves(case, r).into_iter().chain(amplitude) {
             let name = match &doc.cable_id {
                 Some(id) => format!("{id}-{name}"),
                 None => name,

@@ -6,12 +6,14 @@
 use super::Context;
 use crate::amplitude::periodic::{self, Method, StudyPoint};
 use crate::amplitude::{
-    AmplitudePoint, FixedPointStatus, LinearCurve, LinearFamily, PhysicalFamily, fixed_point,
-    harmonic_law, linear_curve, locks, may_lock,
+    AmplitudePoint, FixedPointStatus, LinearCurve, LinearFamily, ListFamily, PhysicalFamily,
+    fixed_point, harmonic_law, linear_curve, locks, may_lock,
 };
 use crate::case::MrSettings;
+use crate::design::PassiveKind;
 use crate::export::plots::{Figure, Series, Style};
 use crate::model::mr::{CurrentLaw, FirstHarmonic, MrElement, MrModel};
+use crate::model::system::System;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -237,19 +239,32 @@ fn study_amplitudes(design_amplitude: f64, diameter: f64) -> Vec<f64> {
     amplitudes
 }
 
-/// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y).
+/// A device list's part of the study: the element's device (the one-device `ctx` of the
+/// study) among the list's other devices as designed ([`crate::design::list_element`]).
+pub(super) struct ListPart {
+    /// The design's system in each scenario (the element's device at its design).
+    pub systems: Vec<System>,
+    /// The element's device's index in the list.
+    pub element: usize,
+    /// The other devices, linear, in physical units: (ξ, device).
+    pub beside: Vec<(f64, PassiveKind)>,
+}
+
+/// The amplitude study of the design (`sized_yield_n`: the specification's sized F_y); of a
+/// device list's element device among the others where `list` is given.
 pub(super) fn amplitude(
     ctx: &Context,
     design_amplitude: f64,
     target_modes: &[usize],
     sized_yield_n: Option<f64>,
-    nonlinear: bool,
+    (nonlinear, list): (bool, Option<&ListPart>),
 ) -> AmplitudeSpec {
     let (settings, source) = element(ctx, sized_yield_n);
     let model = settings.model.expect("the study's element is set");
     let amplitudes = study_amplitudes(design_amplitude, ctx.cable.diameter_m);
     let design_coef = ctx.built(ctx.nominal).damping_n_s_per_m.max(1e-6);
-    let families: Vec<PhysicalFamily> = (0..ctx.scens.len()).map(|s| family(ctx, s)).collect();
+    let families: Vec<Box<dyn LinearFamily>> =
+        (0..ctx.scens.len()).map(|s| family(ctx, s, list)).collect();
     let jobs: Vec<(usize, usize)> = (0..families.len())
         .flat_map(|s| target_modes.iter().map(move |&m| (s, m)))
         .collect();
@@ -257,7 +272,7 @@ pub(super) fn amplitude(
         .par_iter()
         .map(|&(s, m)| {
             linear_curve(
-                &families[s],
+                families[s].as_ref(),
                 m,
                 design_coef * 10f64.powf(-CURVE_DECADES_DOWN),
                 design_coef * 10f64.powf(CURVE_DECADES_UP),
@@ -273,7 +288,7 @@ pub(super) fn amplitude(
             .iter()
             .zip(&curves)
             .filter(|((_, m), _)| *m == mode)
-            .map(|(&(s, _), c)| (&families[s] as &dyn LinearFamily, c))
+            .map(|(&(s, _), c)| (families[s].as_ref(), c))
             .collect();
         harmonic_law(e, &visited, &amplitudes)
     };
@@ -300,14 +315,14 @@ pub(super) fn amplitude(
         .flat_map(|c| (0..jobs.len()).map(move |j| (c, j)))
         .collect();
     let fitted = settings.fitted;
-    let (linears, sliders) = nonlinear_parts(ctx, families.len(), &elements, nonlinear);
+    let (linears, sliders) = nonlinear_parts(ctx, &elements, (nonlinear, list));
     let solved: Vec<(AmplitudeCurve, Option<f64>, Option<f64>)> = tasks
         .par_iter()
         .map(|&(c, j)| {
             let (s, m) = jobs[j];
             let first: Vec<AmplitudePoint> = amplitudes
                 .par_iter()
-                .map(|&a| fixed_point(&families[s], &curves[j], laws[c][j].as_ref(), a))
+                .map(|&a| fixed_point(families[s].as_ref(), &curves[j], laws[c][j].as_ref(), a))
                 .collect();
             let along = match (&linears[s], sliders[c]) {
                 (Some(lin), Some(law)) => periodic::along(lin, &law, &first),
@@ -390,11 +405,12 @@ pub(super) fn amplitude(
 /// false, a linear element, a bending cable).
 fn nonlinear_parts(
     ctx: &Context,
-    scenarios: usize,
     elements: &[MrElement],
-    nonlinear: bool,
+    (nonlinear, list): (bool, Option<&ListPart>),
 ) -> (Vec<Option<periodic::Linear>>, Vec<Option<periodic::Law>>) {
-    let linears = (0..scenarios).map(|s| modal_linear(ctx, s)).collect();
+    let linears = (0..ctx.scens.len())
+        .map(|s| modal_linear(ctx, s, list))
+        .collect();
     let top_yield = elements
         .iter()
         .map(|e| match e {
@@ -448,7 +464,7 @@ fn first_beyond(points: &[AmplitudePoint], f: crate::case::FittedMotion) -> Opti
 /// The pieces of the amplitude study every current shares.
 struct Study<'a> {
     amplitudes: &'a [f64],
-    families: &'a [PhysicalFamily],
+    families: &'a [Box<dyn LinearFamily>],
     /// (scenario, mode) of each curve.
     jobs: &'a [(usize, usize)],
     curves: &'a [LinearCurve],
@@ -506,7 +522,12 @@ impl Study<'_> {
         };
         let may_lock_below_m = edge(&|a: f64| {
             self.jobs.iter().enumerate().any(|(j, &(s, _))| {
-                may_lock(&self.families[s], &self.curves[j], laws[j].as_ref(), a)
+                may_lock(
+                    self.families[s].as_ref(),
+                    &self.curves[j],
+                    laws[j].as_ref(),
+                    a,
+                )
             })
         });
         CurrentSummary {
@@ -516,7 +537,12 @@ impl Study<'_> {
             lock_up_m: locked_at.map(|i| {
                 let any_locked = |a: f64| {
                     self.jobs.iter().enumerate().any(|(j, &(s, _))| {
-                        locks(&self.families[s], &self.curves[j], laws[j].as_ref(), a)
+                        locks(
+                            self.families[s].as_ref(),
+                            &self.curves[j],
+                            laws[j].as_ref(),
+                            a,
+                        )
                     })
                 };
                 bisect_edge(&any_locked, amplitudes[i], amplitudes.get(i + 1).copied())
@@ -553,29 +579,45 @@ fn doc(sp: &StudyPoint) -> AmplitudeDoc {
 /// Galerkin sines of the nonlinear study's modal cable (the device's static shape beside).
 const STUDY_SINES: usize = 30;
 
-/// The modal cable of scenario `s` with the design's device, for the nonlinear study; None
-/// for a bending cable (the modal model is the string's, as in the time domain) or an
-/// inextensible one (λ² = ∞: the modal model needs a finite sag stiffness).
-fn modal_linear(ctx: &Context, s: usize) -> Option<periodic::Linear> {
+/// The modal cable of scenario `s` with the design's device (and a device list's others
+/// beside it, their static shapes in the basis), for the nonlinear study; None for a bending
+/// cable (the modal model is the string's, as in the time domain) or an inextensible one
+/// (λ² = ∞: the modal model needs a finite sag stiffness).
+fn modal_linear(ctx: &Context, s: usize, list: Option<&ListPart>) -> Option<periodic::Linear> {
     let sc = &ctx.scens[s];
     if sc.bending.is_some() || !sc.lambda2.is_finite() {
         return None;
     }
     let built = ctx.built(s);
+    let beside = list.map_or(&[][..], |l| &l.beside[..]);
+    let mut points = vec![ctx.design.position];
+    points.extend(beside.iter().map(|(xi, _)| *xi));
+    points.sort_by(f64::total_cmp);
     let cable = crate::model::modal_cable::CableTd::new(
         ctx.cable.length_m,
         ctx.cable.mass_per_m,
         ctx.cable.tension_n * sc.factor,
         sc.lambda2,
         STUDY_SINES,
-        &[ctx.design.position],
+        &points,
     );
-    Some(periodic::Linear::new(
+    let linear = periodic::Linear::new(
         &cable,
         ctx.design.position,
         0.0,
         built.mass_kg.zip(built.stiffness_n_per_m),
-    ))
+    );
+    if beside.is_empty() {
+        return Some(linear);
+    }
+    let impedances: Vec<_> = beside
+        .iter()
+        .map(|(xi, kind)| {
+            let (n, d) = kind.impedance();
+            (*xi, n, d)
+        })
+        .collect();
+    Some(linear.with_beside(&cable, &impedances))
 }
 
 /// The element as the nonlinear mode sees it: a Bingham element with friction as the time
@@ -598,7 +640,21 @@ fn nonlinear_law(e: &MrElement, top_yield_n: f64, pre_yield_m: f64) -> Option<pe
     }
 }
 
-fn family(ctx: &Context, s: usize) -> PhysicalFamily {
+/// The linear family of scenario `s`: the design's device alone, or among a device list's
+/// others.
+fn family(ctx: &Context, s: usize, list: Option<&ListPart>) -> Box<dyn LinearFamily> {
+    let element = physical_family(ctx, s);
+    match list {
+        None => Box::new(element),
+        Some(l) => Box::new(ListFamily {
+            element,
+            system: l.systems[s].clone(),
+            index: l.element,
+        }),
+    }
+}
+
+fn physical_family(ctx: &Context, s: usize) -> PhysicalFamily {
     let built = ctx.built(s);
     let sc = &ctx.scens[s];
     PhysicalFamily {

@@ -4,9 +4,13 @@
 //! its result document lists it (its parameters, physical values, network, loads and MR
 //! element, [`DeviceDoc`]). `run --out` and `spec RESULT.json` write the same.
 
+use super::amplitude::{self, AmplitudeSpec, ListPart};
 use super::modes::{DamperModes, Solved, every_mode};
 use super::sensitivity::list_sensitivity;
-use super::{CableSpec, ForcedSpec, ListSensitivity, ModeSpec, RequirementSpec};
+use super::{
+    CableSpec, Context, ForcedSpec, ListSensitivity, ModeSpec, RequirementSpec, amplitude_warnings,
+    loads,
+};
 use crate::case::VarName;
 use crate::case::devices::ListCase;
 use crate::export::result::{
@@ -48,6 +52,11 @@ pub struct ListSpec {
     pub margin: Option<f64>,
     /// Each device's tolerances.
     pub sensitivity: ListSensitivity,
+    /// Damping against amplitude with the MR element as it behaves, in the device that
+    /// carries it, the others linear as designed (none where no device can carry it or the
+    /// cable is given by λ² alone).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<ListAmplitude>,
     /// The forced response at nominal tension (physical cable; not for a case without a
     /// finite λ²).
     pub forced_response: Option<ForcedSpec>,
@@ -60,6 +69,69 @@ pub struct ListSpec {
     pub sweep: SweepDoc,
     /// What a reviewer should look at.
     pub warnings: Vec<String>,
+}
+
+/// The amplitude study of a device list: one device carries the MR element (the first TMD
+/// or tuned inerter, else the first plain viscous damper: the device `simulate` puts it in,
+/// [`crate::design::list_element`]); the others are linear as designed, their forces
+/// condensed onto its point in the nonlinear mode (docs/model.md §11.4) and in the system
+/// the first harmonic solves (the transfer-matrix function, §9).
+#[derive(Clone, Debug, Serialize)]
+pub struct ListAmplitude {
+    /// The device that carries the element (index in file order).
+    pub device: usize,
+    /// The other devices, linear as designed (indices).
+    pub beside: Vec<usize>,
+    /// The study, as one device's.
+    #[serde(flatten)]
+    pub study: AmplitudeSpec,
+}
+
+/// The amplitude study of the list's design `r` (`doc` its result document, whose device
+/// carries the sized Bingham element), with its warnings; None where no device can carry
+/// the element or the cable is not physical.
+fn list_amplitude(
+    case: &ListCase,
+    r: &ListResult,
+    doc: &ResultDoc,
+    nominal: usize,
+    warnings: &mut Vec<String>,
+) -> Option<ListAmplitude> {
+    let spectrum = &r.evaluation.scenarios[nominal].spectrum;
+    let (one, design, list) =
+        crate::design::list_element(case, &r.evaluation.values, spectrum, &case.name).ok()?;
+    let ctx = Context::new(&one, &design).ok()?;
+    let sized = doc
+        .devices
+        .get(list.element)
+        .and_then(|d| d.mr.as_ref())
+        .and_then(|m| m.yield_force_n);
+    let part = ListPart {
+        systems: r
+            .evaluation
+            .scenarios
+            .iter()
+            .map(|s| s.system.clone())
+            .collect(),
+        element: list.element,
+        beside: list.beside,
+    };
+    let (_, target_modes) = loads::load_modes(&ctx);
+    let study = amplitude::amplitude(
+        &ctx,
+        loads::design_amplitude(&ctx),
+        &target_modes,
+        sized,
+        (true, Some(&part)),
+    );
+    amplitude_warnings(&ctx, &study, warnings);
+    Some(ListAmplitude {
+        device: list.element,
+        beside: (0..case.devices.len())
+            .filter(|&i| i != list.element)
+            .collect(),
+        study,
+    })
 }
 
 /// One tension scenario of a device list's specification.
@@ -164,6 +236,7 @@ pub fn list_spec(
         &mut mode_warnings,
     );
     let forced_response = forced_response(case, &problem, &r.evaluation, nominal);
+    let amplitude = list_amplitude(case, r, &doc, nominal, &mut mode_warnings);
     ListSpec {
         format: doc.format,
         kind: ResultKind::SeveralDevices,
@@ -179,6 +252,7 @@ pub fn list_spec(
         requirement_met: doc.requirement_met,
         margin,
         sensitivity,
+        amplitude,
         forced_response,
         limits: doc.limits,
         verified: doc.verified == Some(true),

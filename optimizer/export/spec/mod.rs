@@ -513,6 +513,33 @@ fn sized_yield(ctx: &Context, mr: &MrSpec) -> Option<f64> {
         .and_then(|m| m.yield_force_n)
 }
 
+/// What a reviewer should know of an amplitude study: failed points, a requirement met
+/// nowhere, an element used beyond the motion it was fitted to.
+fn amplitude_warnings(
+    ctx: &Context,
+    amplitude: &amplitude::AmplitudeSpec,
+    warnings: &mut Vec<String>,
+) {
+    if amplitude.failures > 0 {
+        warnings.push(format!(
+            "the amplitude study's fixed point failed at {} points (status not-converged or not-verified in spec.json): those amplitudes have no damping figure",
+            amplitude.failures
+        ));
+    }
+    warnings.extend(met_nowhere(amplitude));
+    if let (Some(from), Some(f)) = (
+        amplitude.extrapolates_from_m,
+        ctx.case.file.mr.as_ref().and_then(|m| m.fitted),
+    ) {
+        warnings.push(format!(
+            "the MR element was fitted to test records up to {:.3} m/s and {:.1} mm of stroke ([mr] fitted_*); the amplitude study uses it beyond from A = {:.4} m: its damping there is an extrapolation",
+            f.max_velocity_m_s,
+            1e3 * f.max_stroke_m,
+            from
+        ));
+    }
+}
+
 /// The amplitude study of `design` for `case` alone, as the specification builds it; with
 /// `nonlinear` false, the first harmonic only (the benchmark's reference).
 pub fn amplitude_study(
@@ -528,7 +555,7 @@ pub fn amplitude_study(
         loads::design_amplitude(&ctx),
         &target_modes,
         sized_yield(&ctx, &mr),
-        nonlinear,
+        (nonlinear, None),
     ))
 }
 
@@ -573,7 +600,7 @@ pub fn build_spec(
         loads::design_amplitude(&ctx),
         &target_modes,
         sized_yield(&ctx, &mr),
-        true,
+        (true, None),
     );
     if ctx.case.file.mr.is_none() {
         for m in &mut mr.per_scenario {
@@ -587,24 +614,7 @@ pub fn build_spec(
                 });
         }
     }
-    if amplitude.failures > 0 {
-        warnings.push(format!(
-            "the amplitude study's fixed point failed at {} points (status not-converged or not-verified in spec.json): those amplitudes have no damping figure",
-            amplitude.failures
-        ));
-    }
-    warnings.extend(met_nowhere(&amplitude));
-    if let (Some(from), Some(f)) = (
-        amplitude.extrapolates_from_m,
-        ctx.case.file.mr.as_ref().and_then(|m| m.fitted),
-    ) {
-        warnings.push(format!(
-            "the MR element was fitted to test records up to {:.3} m/s and {:.1} mm of stroke ([mr] fitted_*); the amplitude study uses it beyond from A = {:.4} m: its damping there is an extrapolation",
-            f.max_velocity_m_s,
-            1e3 * f.max_stroke_m,
-            from
-        ));
-    }
+    amplitude_warnings(&ctx, &amplitude, &mut warnings);
     let limits = limits_spec(&ctx, &mut warnings);
     Ok(Spec {
         format: crate::export::RESULT_FORMAT,
