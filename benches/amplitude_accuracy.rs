@@ -187,7 +187,14 @@ fn main() {
         };
         let decay = r.decay.unwrap();
         let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-        let want = predicted(&case, &c.design, &prep, &c.element, c.current_a, 1, &amps);
+        let want = predicted(
+            (&case, &c.design, None),
+            &prep,
+            &c.element,
+            c.current_a,
+            1,
+            &amps,
+        );
         let lock = want.lock_up_m.unwrap_or(0.0);
         // Where the decay stops: the first cycle after the release's three whose ζ is under a
         // twentieth of the largest after them.

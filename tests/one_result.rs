@@ -886,7 +886,7 @@ fn a_device_list_s_amplitude_study_is_the_one_device_s_on_one_entry() {
         ),
         _ => assert_eq!(x, y, "{what}"),
     };
-    let (mut same, mut total) = (0, 0);
+    let mut total = 0;
     for (ca, cb) in a.iter().zip(b) {
         for key in ["scenario", "mode", "current_a"] {
             assert_eq!(ca[key], cb[key]);
@@ -902,30 +902,14 @@ fn a_device_list_s_amplitude_study_is_the_one_device_s_on_one_entry() {
                 "mode {} at {} A, {} m",
                 ca["mode"], ca["current_a"], p["amplitude_m"]
             );
-            // Where the first harmonic locks, its figure is the curve's top (10^4 times the
-            // design's coefficient, a rigid TMD: the figure at the smallest amplitude), which
-            // the transfer-matrix solver does not reach as the closed form does (a known
-            // limit): the list's first harmonic differs there, and so may the orbit's start
-            // from it (a point may fall back on the first harmonic in one and not the other).
-            // Every point both solve by harmonic balance, or both find locked, must agree,
-            // and the first harmonic wherever it slides.
-            let fh = "first_harmonic_zeta";
-            if p["method"] == q["method"] && p["method"] != "first-harmonic" {
-                close(&p["zeta"], &q["zeta"], 1e-4, &at);
-                close(&p["stroke_m"], &q["stroke_m"], 1e-4, &at);
-                same += 1;
-            }
-            if p[fh] != pa[0][fh] {
-                close(&p[fh], &q[fh], 1e-4, &at);
+            assert_eq!(p["method"], q["method"], "{at}");
+            for key in ["zeta", "stroke_m", "first_harmonic_zeta"] {
+                close(&p[key], &q[key], 1e-6, &at);
             }
             total += 1;
         }
     }
-    assert!(
-        same * 10 >= total * 9,
-        "{same} of {total} points by the same nonlinear method"
-    );
-    eprintln!("{same} of {total} points compared by the same nonlinear method");
+    assert!(total > 400, "{total} points compared");
 }
 
 #[test]
@@ -1015,6 +999,18 @@ fn a_device_list_s_stuck_element_keeps_the_damping_of_the_devices_beside_it() {
     assert!(
         (late / stuck_zeta - 1.0).abs() < 0.01,
         "stuck: the time domain's {late}, the study's {stuck_zeta}"
+    );
+    // simulate's own prediction of the run's decay (the same condensed model on the run's
+    // modal cable): stuck at the end as the decay is.
+    let predicted = doc["runs"][0]["predicted"]
+        .as_array()
+        .expect("a device list's decay is predicted");
+    let last = predicted.last().expect("predicted points");
+    assert_eq!(last["amplitude_m"].as_f64(), decay.last().map(|d| d.0));
+    let want = last["zeta"].as_f64().unwrap();
+    assert!(
+        (want / late - 1.0).abs() < 0.01,
+        "stuck: predicted {want}, the time domain's {late}"
     );
     // Where the decay stops sliding: the largest amplitude from which on its ζ stays within
     // 2 % of the stuck one.

@@ -87,7 +87,7 @@ fn decay_and_predicted(
     let r = run(&prep, &s, &passive(0.0)).unwrap();
     let decay = r.decay.clone().unwrap();
     let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted(case, design, &prep, element, 0.0, 1, &amps);
+    let want = cabledamp::simulate::predicted((case, design, None), &prep, element, 0.0, 1, &amps);
     (r, decay, want)
 }
 
@@ -605,8 +605,14 @@ fn the_decay_is_read_from_what_decays() {
     };
     let s = free(Some(idle.clone()));
     let prep = prepare(&case, &design, &s).unwrap();
-    let want =
-        cabledamp::simulate::predicted(&case, &design, &prep, &idle, 0.0, 1, &[0.01, 0.1, 1.0]);
+    let want = cabledamp::simulate::predicted(
+        (&case, &design, None),
+        &prep,
+        &idle,
+        0.0,
+        1,
+        &[0.01, 0.1, 1.0],
+    );
     for z in want.zeta.into_iter().chain(want.first_harmonic) {
         let z = z.expect("a prediction");
         assert!(z.abs() < 1e-9, "{z}");

@@ -18,7 +18,7 @@ pub mod periodic;
 use crate::model::characteristic::{CableModel, CharValue, Characteristic, Closed};
 use crate::model::complex::Complex;
 use crate::model::device::Device;
-use crate::model::forced::{device_motions, device_participation};
+use crate::model::forced::{device_motions, device_participation, relative_motion};
 use crate::model::mr::{FirstHarmonic, MrElement, Tabulated};
 use crate::model::network::Network;
 use crate::model::system::System;
@@ -51,6 +51,9 @@ pub enum FamilySystem {
         system: System,
         /// Index of the element's device.
         element: usize,
+        /// The element's device (its amplitude ratio β in closed form: a network's reduced
+        /// N/D may lose a heavily damped TMD's mass, [`Network::carries_mass`]).
+        device: Device<f64>,
     },
 }
 
@@ -129,9 +132,8 @@ pub struct ListFamily {
 
 impl LinearFamily for ListFamily {
     fn system(&self, c: f64, k: f64) -> FamilySystem {
-        let network = self
-            .element
-            .device(c, k)
+        let device = self.element.device(c, k);
+        let network = device
             .network()
             .expect("a TMD or an element to ground is a network");
         let mut devices: Vec<(usize, f64, Network)> = self
@@ -156,6 +158,7 @@ impl LinearFamily for ListFamily {
         FamilySystem::List {
             system,
             element: self.index,
+            device,
         }
     }
     fn relative(&self) -> bool {
@@ -287,12 +290,16 @@ fn stroke_per_m(family: &dyn LinearFamily, sys: &FamilySystem, s: Complex<f64>) 
                 _ => at_device,
             }
         }
-        FamilySystem::List { system, element } => device_motions(system, s)
+        FamilySystem::List {
+            system,
+            element,
+            device,
+        } => device_motions(system, s)
             .iter()
             .find(|m| m.index == *element)
             .map_or(0.0, |m| {
                 if family.relative() {
-                    m.stroke
+                    relative_motion(device, s, m.participation)
                 } else {
                     m.participation
                 }
@@ -910,6 +917,64 @@ mod tests {
             assert_eq!(p.status, FixedPointStatus::Converged);
             assert!((p.zeta.unwrap() - linear).abs() < 1e-9, "{p:?} vs {linear}");
             assert!((p.coef_n_s_per_m - c).abs() < 1e-8 * c);
+        }
+    }
+
+    #[test]
+    fn a_list_s_family_has_the_one_device_family_s_curve() {
+        // The 93 m cable (λ² from its sag) with a TMD at 0.3: the closed form against the
+        // transfer-matrix function of the same one-device list, over the curve's whole span.
+        let (l, m, t): (f64, f64, f64) = (93.0, 114.09, 5.017e6);
+        let omega0 = PI / l * (t / m).sqrt();
+        let lambda2 = 0.2743448002158297;
+        let mass = 0.02 * m * l;
+        let spring = mass * (0.97 * omega0).powi(2);
+        let element = PhysicalFamily {
+            model: CableModel::from_lambda2(lambda2),
+            position: 0.3,
+            mass_per_m: m,
+            length_m: l,
+            tension_n: t,
+            omega0,
+            tmd: Some((mass, spring)),
+            modes: 4,
+        };
+        let design_c = 2.0 * mass * 0.97 * omega0 * 0.08;
+        let network = element.device(design_c, 0.0).network().unwrap();
+        let list = ListFamily {
+            system: System::new(lambda2, 0.0, vec![(0.3, network)]).unwrap(),
+            element: PhysicalFamily { ..element },
+            index: 0,
+        };
+        let element = PhysicalFamily {
+            model: CableModel::from_lambda2(lambda2),
+            position: 0.3,
+            mass_per_m: m,
+            length_m: l,
+            tension_n: t,
+            omega0,
+            tmd: Some((mass, spring)),
+            modes: 4,
+        };
+        for mode in [1, 2] {
+            let (a, b) = (
+                linear_curve(&element, mode, design_c * 1e-3, design_c * 1e4),
+                linear_curve(&list, mode, design_c * 1e-3, design_c * 1e4),
+            );
+            let found = |c: &LinearCurve| c.points.iter().map(|p| p.coef).collect::<Vec<_>>();
+            assert_eq!(found(&a), found(&b), "mode {mode}: the same points found");
+            for (p, q) in a.points.iter().zip(&b.points) {
+                assert!(
+                    (p.s - q.s).abs() < 1e-7 * p.s.abs()
+                        && (p.stroke_per_m / q.stroke_per_m - 1.0).abs() < 1e-6,
+                    "mode {mode} at C = {}: {:?} {} against {:?} {}",
+                    p.coef,
+                    p.s,
+                    p.stroke_per_m,
+                    q.s,
+                    q.stroke_per_m
+                );
+            }
         }
     }
 }

@@ -9,6 +9,7 @@ use crate::case::devices::ListCase;
 use crate::case::{Case, VarName};
 use crate::model::DeviceKind;
 use crate::model::network::Poly;
+use crate::model::system::System;
 use crate::roots::Spectrum;
 
 /// The linear devices the time domain takes, in physical units.
@@ -80,6 +81,8 @@ pub struct ListDesign {
     pub beside: Vec<(f64, PassiveKind)>,
     /// The list's cable modes at the nominal tension: (number, S).
     pub roots: Vec<(usize, crate::model::Complex<f64>)>,
+    /// The list's system at the nominal tension.
+    pub system: System,
 }
 
 /// A device list as simulate takes it: the element goes in the first TMD (or tuned inerter,
@@ -89,7 +92,7 @@ pub struct ListDesign {
 pub fn list_element(
     case: &ListCase,
     values: &[Vec<f64>],
-    nominal: &Spectrum,
+    (nominal, nominal_system): (&Spectrum, &System),
     file: &str,
 ) -> Result<(Case, Design, ListDesign), String> {
     let cable = *case.cable.physical().ok_or_else(|| {
@@ -176,6 +179,7 @@ pub fn list_element(
             element,
             beside,
             roots,
+            system: nominal_system.clone(),
         },
     ))
 }

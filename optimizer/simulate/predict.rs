@@ -6,7 +6,7 @@ use super::plant::{Mount, Plant};
 use super::{Control, Law, PreparedPlant, SimError};
 use crate::case::Case;
 use crate::design::physical;
-use crate::design::{Design, nominal_scenario, scenarios};
+use crate::design::{Design, ListDesign, nominal_scenario, scenarios};
 use crate::model::mr::MrModel;
 
 /// The run's modal cable and element as the damped nonlinear mode sees them (docs/model.md
@@ -41,7 +41,18 @@ fn orbit_model(
         Mount::Grounded => None,
     };
     let linear = Linear::new(&plant.cable, plant.position, plant.damping_rate, tmd);
-    Some((linear, law))
+    if plant.passive.is_empty() {
+        return Some((linear, law));
+    }
+    let beside: Vec<_> = plant
+        .passive
+        .iter()
+        .map(|p| {
+            let (n, d) = p.kind.impedance();
+            (p.position, n, d)
+        })
+        .collect();
+    Some((linear.with_beside(&plant.cable, &beside), law))
 }
 
 /// The state a decay released from the element's damped nonlinear mode at antinode amplitude
@@ -97,24 +108,24 @@ pub(super) fn nonlinear_release(
 
 /// The prediction of a free decay's ζ per cycle at each of `amplitudes` (m, the decay list's:
 /// the released amplitude scaled by √(E/E_0)) for mode `mode` with `element` at `current_a`,
-/// the cable's own mass-proportional damping included. A Bingham element with friction or a
-/// Bouc–Wen element on a cable without other devices: the damped nonlinear mode
-/// (docs/model.md §11.4) on the run's own modal cable and element, read at the decay's
-/// energy E = E_0·(A/A_0)² (the definition its decay list uses), the cable's own ζ where a
-/// friction element is stuck. Otherwise, and at energies no orbit covers: the equivalent
+/// the cable's own mass-proportional damping included; a device list's (`list`) other
+/// devices beside the element. A Bingham element with friction or a Bouc–Wen element: the
+/// damped nonlinear mode (docs/model.md §11.4) on the run's own modal cable and element (the
+/// others condensed onto its point), read at the decay's energy E = E_0·(A/A_0)² (the
+/// definition its decay list uses); where a friction element is stuck the cable's own ζ, or
+/// beside others the stuck mode's. Otherwise, and at energies no orbit covers: the equivalent
 /// linearisation (docs/model.md §11, [`crate::amplitude`]); a Bouc–Wen element's first
 /// harmonic tabulated over the strokes and frequencies the fixed points visit. None where
 /// both fail.
 pub fn predicted(
-    case: &Case,
-    design: &Design,
+    (case, design, list): (&Case, &Design, Option<&ListDesign>),
     prep: &PreparedPlant,
     element: &MrModel,
     current_a: f64,
     mode: usize,
     amplitudes: &[f64],
 ) -> Predicted {
-    let Some((family, curve)) = first_harmonic_curve(case, design, prep, mode) else {
+    let Some((family, curve)) = first_harmonic_curve(case, design, prep, (mode, list)) else {
         return Predicted {
             zeta: vec![None; amplitudes.len()],
             first_harmonic: vec![None; amplitudes.len()],
@@ -125,9 +136,9 @@ pub fn predicted(
     let e = element.at(current_a);
     let own = |omega: f64| prep.plant.damping_rate / (2.0 * omega);
     let first = |grid: &[f64]| -> Vec<crate::amplitude::AmplitudePoint> {
-        let law = crate::amplitude::harmonic_law(&e, &[(&family, &curve)], grid);
+        let law = crate::amplitude::harmonic_law(&e, &[(family.as_ref(), &curve)], grid);
         grid.iter()
-            .map(|&a| crate::amplitude::fixed_point(&family, &curve, law.as_ref(), a))
+            .map(|&a| crate::amplitude::fixed_point(family.as_ref(), &curve, law.as_ref(), a))
             .collect()
     };
     let by_first = |p: &crate::amplitude::AmplitudePoint| match p.status {
@@ -173,14 +184,15 @@ pub struct Predicted {
     pub branch_end_m: Option<f64>,
 }
 
-/// The first harmonic's linear family and curve of mode `mode` for the design.
+/// The first harmonic's linear family and curve of mode `mode` for the design (among a
+/// device list's others where `list` is given).
 fn first_harmonic_curve(
     case: &Case,
     design: &Design,
     prep: &PreparedPlant,
-    mode: usize,
+    (mode, list): (usize, Option<&ListDesign>),
 ) -> Option<(
-    crate::amplitude::PhysicalFamily,
+    Box<dyn crate::amplitude::LinearFamily>,
     crate::amplitude::LinearCurve,
 )> {
     let cable = case.file.cable.physical()?;
@@ -197,8 +209,16 @@ fn first_harmonic_curve(
         tmd: built.mass_kg.zip(built.stiffness_n_per_m),
         modes: case.file.modes.max(mode),
     };
+    let family: Box<dyn crate::amplitude::LinearFamily> = match list {
+        None => Box::new(family),
+        Some(l) => Box::new(crate::amplitude::ListFamily {
+            element: family,
+            system: l.system.clone(),
+            index: l.element,
+        }),
+    };
     let c = prep.design_coef.max(1e-6);
-    let curve = crate::amplitude::linear_curve(&family, mode, c * 1e-3, c * 1e4);
+    let curve = crate::amplitude::linear_curve(family.as_ref(), mode, c * 1e-3, c * 1e4);
     Some((family, curve))
 }
 
@@ -206,7 +226,7 @@ fn first_harmonic_curve(
 /// amplitude where no orbit covers it), a friction element's exact lock-up amplitude and the
 /// decay amplitude at the energy where the orbit followed from above ends
 /// ([`crate::amplitude::periodic::Along::branch_end_m`]), its first harmonic left empty; or None where it does not
-/// apply: the element is linear, other devices stand beside, or the run is not a free decay.
+/// apply: the element is linear or the run is not a free decay.
 fn nonlinear_decay(
     prep: &PreparedPlant,
     element: &crate::model::mr::MrElement,
@@ -215,9 +235,6 @@ fn nonlinear_decay(
 ) -> Option<Predicted> {
     use crate::amplitude::periodic::{Along, Method, along, zeta_at_energy};
     let plant = &prep.plant;
-    if !plant.passive.is_empty() {
-        return None;
-    }
     let (linear, law) = orbit_model(plant, element)?;
     let (_, a0) = prep.released?;
     let states = plant.state_index(0);
@@ -251,10 +268,18 @@ fn nonlinear_decay(
         .filter(|p| p.method == Method::Locked)
         .map(|p| p.point.amplitude_m)
         .fold(0.0f64, f64::max);
+    // Stuck alone on the cable: the cable's own ζ; beside other devices the stuck mode's
+    // (theirs and the cable's).
     let stuck_zeta = points
         .iter()
         .find(|p| p.method == Method::Locked)
-        .map(|p| plant.damping_rate / (2.0 * p.point.omega_rad_s));
+        .and_then(|p| {
+            if linear.has_beside() {
+                p.point.zeta
+            } else {
+                Some(plant.damping_rate / (2.0 * p.point.omega_rad_s))
+            }
+        });
     let zeta = amplitudes
         .iter()
         .map(|&a| {

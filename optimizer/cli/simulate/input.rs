@@ -38,12 +38,12 @@ fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), Cl
     match cable {
         Cable::One(e) => Ok((e.case, e.design, None)),
         Cable::List(entry) => {
+            let nominal = &entry.result.evaluation.scenarios
+                [crate::design::nearest_nominal(entry.case.tension_factors.iter().copied())];
             let (case, design, list) = crate::design::list_element(
                 &entry.case,
                 &entry.result.evaluation.values,
-                &entry.result.evaluation.scenarios
-                    [crate::design::nearest_nominal(entry.case.tension_factors.iter().copied())]
-                .spectrum,
+                (&nominal.spectrum, &nominal.system),
                 &file,
             )
             .map_err(CliError::Input)?;

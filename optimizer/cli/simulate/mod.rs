@@ -64,13 +64,12 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
             let mut r = simulate_run(&b.prep, &b.setup, &law)?;
             r.excitation = b.setup.excitation.key().to_string();
             r.batch = a.batch.then_some(b.point);
-            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }, None) =
-                (&b.setup.excitation, c, &plan.list)
+            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }) =
+                (&b.setup.excitation, c)
             {
                 let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
                 let want = predicted(
-                    &plan.case,
-                    &plan.design,
+                    (&plan.case, &plan.design, plan.list.as_ref()),
                     &b.prep,
                     &element,
                     *current_a,

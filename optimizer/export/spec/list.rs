@@ -97,9 +97,14 @@ fn list_amplitude(
     nominal: usize,
     warnings: &mut Vec<String>,
 ) -> Option<ListAmplitude> {
-    let spectrum = &r.evaluation.scenarios[nominal].spectrum;
-    let (one, design, list) =
-        crate::design::list_element(case, &r.evaluation.values, spectrum, &case.name).ok()?;
+    let at = &r.evaluation.scenarios[nominal];
+    let (one, design, list) = crate::design::list_element(
+        case,
+        &r.evaluation.values,
+        (&at.spectrum, &at.system),
+        &case.name,
+    )
+    .ok()?;
     let ctx = Context::new(&one, &design).ok()?;
     let sized = doc
         .devices
