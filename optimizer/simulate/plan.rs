@@ -825,11 +825,6 @@ pub fn plan(
             "--control adaptive: its current schedule is one device's amplitude study; a device list has none yet".into(),
         ));
     }
-    if list.is_some() {
-        warnings.push(
-            "a device list: no `predicted` decay beside the simulated one (the amplitude study is one device's)".into(),
-        );
-    }
     let schedule = needs(LawKind::Adaptive)
         .then(|| schedule(&case, &design, modes.mode, modes.omega0, &modes.spectrum))
         .transpose()?;
