@@ -18,7 +18,7 @@ pub mod periodic;
 use crate::model::characteristic::{CableModel, CharValue, Characteristic, Closed};
 use crate::model::complex::Complex;
 use crate::model::device::Device;
-use crate::model::forced::{device_motions, device_participation, relative_motion};
+use crate::model::forced::{device_motions, device_participation};
 use crate::model::mr::{FirstHarmonic, MrElement, Tabulated};
 use crate::model::network::Network;
 use crate::model::system::System;
@@ -51,9 +51,6 @@ pub enum FamilySystem {
         system: System,
         /// Index of the element's device.
         element: usize,
-        /// The element's device (its amplitude ratio β in closed form: a network's reduced
-        /// N/D may lose a heavily damped TMD's mass, [`Network::carries_mass`]).
-        device: Device<f64>,
     },
 }
 
@@ -132,8 +129,9 @@ pub struct ListFamily {
 
 impl LinearFamily for ListFamily {
     fn system(&self, c: f64, k: f64) -> FamilySystem {
-        let device = self.element.device(c, k);
-        let network = device
+        let network = self
+            .element
+            .device(c, k)
             .network()
             .expect("a TMD or an element to ground is a network");
         let mut devices: Vec<(usize, f64, Network)> = self
@@ -158,7 +156,6 @@ impl LinearFamily for ListFamily {
         FamilySystem::List {
             system,
             element: self.index,
-            device,
         }
     }
     fn relative(&self) -> bool {
@@ -290,16 +287,12 @@ fn stroke_per_m(family: &dyn LinearFamily, sys: &FamilySystem, s: Complex<f64>) 
                 _ => at_device,
             }
         }
-        FamilySystem::List {
-            system,
-            element,
-            device,
-        } => device_motions(system, s)
+        FamilySystem::List { system, element } => device_motions(system, s)
             .iter()
             .find(|m| m.index == *element)
             .map_or(0.0, |m| {
                 if family.relative() {
-                    relative_motion(device, s, m.participation)
+                    m.stroke
                 } else {
                     m.participation
                 }
@@ -929,7 +922,7 @@ mod tests {
         let lambda2 = 0.2743448002158297;
         let mass = 0.02 * m * l;
         let spring = mass * (0.97 * omega0).powi(2);
-        let element = PhysicalFamily {
+        let family = || PhysicalFamily {
             model: CableModel::from_lambda2(lambda2),
             position: 0.3,
             mass_per_m: m,
@@ -939,22 +932,13 @@ mod tests {
             tmd: Some((mass, spring)),
             modes: 4,
         };
+        let element = family();
         let design_c = 2.0 * mass * 0.97 * omega0 * 0.08;
         let network = element.device(design_c, 0.0).network().unwrap();
         let list = ListFamily {
             system: System::new(lambda2, 0.0, vec![(0.3, network)]).unwrap(),
-            element: PhysicalFamily { ..element },
+            element: family(),
             index: 0,
-        };
-        let element = PhysicalFamily {
-            model: CableModel::from_lambda2(lambda2),
-            position: 0.3,
-            mass_per_m: m,
-            length_m: l,
-            tension_n: t,
-            omega0,
-            tmd: Some((mass, spring)),
-            modes: 4,
         };
         for mode in [1, 2] {
             let (a, b) = (

@@ -508,9 +508,11 @@ impl Network {
     /// carries mass has that branch's β (a TMD with a dashpot beside it is still a TMD).
     pub fn amplitude_parts(&self) -> Option<(Ratio, Ratio)> {
         match self {
-            Network::Series(v) if self.carries_mass() => Some((self.raw_ratio(), v[0].raw_ratio())),
+            Network::Series(v) if self.has_moving_node() => {
+                Some((self.raw_ratio(), v[0].raw_ratio()))
+            }
             Network::Parallel(v) => {
-                let mut dynamic = v.iter().filter(|b| b.carries_mass());
+                let mut dynamic = v.iter().filter(|b| b.has_moving_node());
                 match (dynamic.next(), dynamic.next()) {
                     (Some(branch), None) => branch.amplitude_parts(),
                     _ => None,
@@ -518,6 +520,17 @@ impl Network {
             }
             _ => None,
         }
+    }
+
+    /// Whether the network has a node of its own whose motion β describes: it carries mass
+    /// ([`Network::carries_mass`]), or it is a TMD however damped. The reduced N/D of a TMD
+    /// with a dashpot far above its optimum (η above about 20–45 at μ = 0.02) cancels the
+    /// mass's slow relaxation root against the zero beside it (Euclid's tolerance is
+    /// relative to the largest coefficient), so carries_mass says no mode of its own, which
+    /// is right for the labels; but the mass still moves against the cable by 1 − β, and a
+    /// stroke taken as the cable's own motion there was 70 times too large.
+    fn has_moving_node(&self) -> bool {
+        self.carries_mass() || self.tmd_elements().is_some()
     }
 
     /// A readable form, for messages and reports.
@@ -663,6 +676,35 @@ impl Parser<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_heavily_damped_tmd_keeps_its_amplitude_ratio() {
+        // β of the network against the TMD's closed form (docs/model.md §1) from η = 0.08 to
+        // 10⁴ times its optimum, where the reduced N/D has cancelled the mass's relaxation.
+        let (mu, nu) = (0.02, 0.97);
+        for eta in [0.08, 5.0, 45.0, 800.0, 1e4] {
+            let net = Network::tmd(mu, nu, eta);
+            let device = super::super::device::Device::Tmd {
+                mass_ratio: mu,
+                freq_ratio: nu,
+                damping_ratio: eta,
+            };
+            for s in [Complex::new(-1e-3, 0.998), Complex::new(-0.01, 2.9)] {
+                let (got, want) = (
+                    net.amplitude_ratio(s).expect("a TMD has β"),
+                    device.amplitude_ratio(s).unwrap(),
+                );
+                assert!(
+                    (got - want).abs() < 1e-9 * want.abs().max(1.0),
+                    "η {eta} at {s:?}: {got:?} against {want:?}"
+                );
+            }
+        }
+        assert!(
+            !Network::tmd(mu, nu, 800.0).carries_mass(),
+            "the labels' rule is unchanged"
+        );
+    }
 
     #[test]
     fn equivalent_networks_have_the_same_labels() {
