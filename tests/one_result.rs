@@ -1026,3 +1026,39 @@ fn a_device_list_s_stuck_element_keeps_the_damping_of_the_devices_beside_it() {
         "the decay stops sliding at {stops} m, the study's lock-up {lock} m"
     );
 }
+
+#[test]
+fn a_device_list_without_a_study_says_why() {
+    // A TMD-MR beside a free-form network: the network has no physical model the study can
+    // condense, so the specification has no amplitude section, and says so.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case_path("systems/tmd-plus-anchorage-viscous"))
+        .unwrap()
+        .replace(
+            "kind = \"viscous\"\nposition_m = 1.86\ndamping_n_s_per_m = 3.76e5",
+            "kind = \"network\"\nposition = 0.02\nnetwork = \"parallel(dashpot(1.0), spring(0.5))\"",
+        );
+    assert!(text.contains("kind = \"network\""));
+    let case = dir.path().join("net.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.path().join("spec");
+    let s = cabledamp(&[
+        "spec",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(s.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    let spec = read_json(&out.join("spec.json"));
+    assert!(spec.get("amplitude").is_none());
+    let warned = spec["warnings"].as_array().unwrap().iter().any(|w| {
+        w.as_str()
+            .unwrap()
+            .starts_with("no amplitude study of the MR element: ")
+    });
+    assert!(warned, "{}", spec["warnings"]);
+}

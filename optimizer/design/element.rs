@@ -111,7 +111,7 @@ pub fn list_element(
         .or_else(|| (0..n).find(|&i| plain(i)))
         .ok_or_else(|| {
             format!(
-                "{file}: no device can carry the element: simulate puts it in a TMD, a tuned inerter or a viscous damper without springs"
+                "{file}: no device can carry the element: it goes in a TMD, a tuned inerter or a viscous damper without springs"
             )
         })?;
     let one = element_case(case, values, element, file)?;
@@ -155,7 +155,7 @@ pub fn list_element(
             },
             other => {
                 return Err(format!(
-                    "{file}: {}: a `{other}` device has no time-domain model yet (simulate takes tmd, inerter, viscous and spring devices)",
+                    "{file}: {}: a `{other}` device has no physical model yet (simulate and the amplitude study take tmd, inerter, viscous and spring devices)",
                     t.path
                 ));
             }

@@ -97,14 +97,25 @@ fn list_amplitude(
     nominal: usize,
     warnings: &mut Vec<String>,
 ) -> Option<ListAmplitude> {
+    // A list whose devices have no MR element to size (springs, or a cable given by λ²
+    // alone) has no study; one that has, and none, is told why.
+    let sized_any = doc.devices.iter().any(|d| d.mr.is_some());
     let at = &r.evaluation.scenarios[nominal];
-    let (one, design, list) = crate::design::list_element(
+    let element = crate::design::list_element(
         case,
         &r.evaluation.values,
         (&at.spectrum, &at.system),
         &case.name,
-    )
-    .ok()?;
+    );
+    let (one, design, list) = match element {
+        Ok(e) => e,
+        Err(why) => {
+            if sized_any {
+                warnings.push(format!("no amplitude study of the MR element: {why}"));
+            }
+            return None;
+        }
+    };
     let ctx = Context::new(&one, &design).ok()?;
     let sized = doc
         .devices
