@@ -30,6 +30,27 @@ fn shipped_systems() -> Vec<String> {
     paths
 }
 
+/// `cabledamp spec INPUT --out OUT`.
+fn spec_out(input: &Path, out: &Path) -> std::process::Output {
+    cabledamp(&[
+        "spec",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+/// spec.json of `spec INPUT --out OUT` (exit 0 or 1: the design may miss its requirement).
+fn spec_json(input: &Path, out: &Path) -> serde_json::Value {
+    let s = spec_out(input, out);
+    assert!(
+        matches!(s.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    read_json(&out.join("spec.json"))
+}
+
 fn run_out(case: &str, out: &Path) {
     let run = cabledamp(&[
         "run",
@@ -94,12 +115,7 @@ fn spec_reads_the_result_of_every_shipped_case() {
         let several = result["kind"] == "several-devices";
         lists += several as usize;
         let again = dir.path().join(format!("{name}-spec"));
-        let spec = cabledamp(&[
-            "spec",
-            first.join("result.json").to_str().unwrap(),
-            "--out",
-            again.to_str().unwrap(),
-        ]);
+        let spec = spec_out(&first.join("result.json"), &again);
         assert!(
             matches!(spec.status.code(), Some(0 | 1)),
             "{name}: {}",
@@ -232,12 +248,7 @@ fn a_device_list_result_that_does_not_fit_its_case_is_refused() {
         let path = dir.path().join(format!("{name}.json"));
         std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
         let out = dir.path().join(format!("{name}-out"));
-        let s = cabledamp(&[
-            "spec",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let s = spec_out(&path, &out);
         assert_eq!(s.status.code(), Some(2), "{name}");
         let stderr = String::from_utf8_lossy(&s.stderr);
         assert!(stderr.contains(message), "{name}: {stderr}");
@@ -249,12 +260,7 @@ fn a_device_list_result_that_does_not_fit_its_case_is_refused() {
     let path = dir.path().join("outside.json");
     std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
     let out = dir.path().join("outside-out");
-    let s = cabledamp(&[
-        "spec",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let s = spec_out(&path, &out);
     let stderr = String::from_utf8_lossy(&s.stderr);
     assert!(
         stderr.contains(
@@ -581,18 +587,7 @@ fn fixed_tmd_specs(edit: impl Fn(String) -> String) -> Vec<serde_json::Value> {
             let case = dir.path().join(format!("tmd-{list}.toml"));
             std::fs::write(&case, edit(fixed_tmd(list))).unwrap();
             let out = dir.path().join(format!("spec-{list}"));
-            let s = cabledamp(&[
-                "spec",
-                case.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ]);
-            assert!(
-                matches!(s.status.code(), Some(0 | 1)),
-                "{}",
-                String::from_utf8_lossy(&s.stderr)
-            );
-            read_json(&out.join("spec.json"))
+            spec_json(&case, &out)
         })
         .collect()
 }
@@ -845,12 +840,7 @@ fn a_bridge_result_mixing_one_device_and_list_cables_is_refused_by_cable() {
         let path = dir.path().join("mixed.json");
         std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
         let out = dir.path().join("out");
-        let s = cabledamp(&[
-            "spec",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let s = spec_out(&path, &out);
         let stderr = String::from_utf8_lossy(&s.stderr);
         assert_eq!(s.status.code(), Some(2), "{stderr}");
         assert!(
@@ -1042,18 +1032,7 @@ fn a_device_list_without_a_study_says_why() {
     let case = dir.path().join("net.toml");
     std::fs::write(&case, text).unwrap();
     let out = dir.path().join("spec");
-    let s = cabledamp(&[
-        "spec",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        matches!(s.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&s.stderr)
-    );
-    let spec = read_json(&out.join("spec.json"));
+    let spec = spec_json(&case, &out);
     assert!(spec.get("amplitude").is_none());
     let warned = spec["warnings"].as_array().unwrap().iter().any(|w| {
         w.as_str()
