@@ -39,6 +39,15 @@ pub struct Beside {
     denominator: Poly,
 }
 
+/// The modal cable beside other devices at one s: 1/D_j(s) and the effective weights ψ̃_j
+/// ([`Linear::effective`]).
+pub(super) struct Effective {
+    /// 1/D_j(s).
+    modal: Vec<Complex<f64>>,
+    /// ψ̃_j(s).
+    weights: Vec<Complex<f64>>,
+}
+
 /// The relative step of the difference quotients R′(s) and W′(s) take beside other devices
 /// (the functions are analytic in s: the central difference is accurate to about its square).
 const SLOPE_STEP: f64 = 1e-5;
@@ -79,7 +88,7 @@ impl Linear {
     }
 
     /// ψ̃_j(s) beside other devices ([`Linear::with_beside`]); None without any.
-    pub(super) fn effective(&self, s: Complex<f64>, extra: f64) -> Option<Vec<Complex<f64>>> {
+    pub(super) fn effective(&self, s: Complex<f64>, extra: f64) -> Option<Effective> {
         if self.beside.is_empty() {
             return None;
         }
@@ -107,19 +116,18 @@ impl Linear {
             })
             .collect();
         let w = solve_complex(&mut a)?;
-        Some(
-            (0..self.psi.len())
-                .map(|j| {
-                    self.beside
-                        .iter()
-                        .zip(&z)
-                        .zip(&w)
-                        .fold(Complex::real(self.psi[j]), |acc, ((b, &zb), &wb)| {
-                            acc + (zb * wb).scale(b.psi[j])
-                        })
-                })
-                .collect(),
-        )
+        let weights = (0..self.psi.len())
+            .map(|j| {
+                self.beside
+                    .iter()
+                    .zip(&z)
+                    .zip(&w)
+                    .fold(Complex::real(self.psi[j]), |acc, ((b, &zb), &wb)| {
+                        acc + (zb * wb).scale(b.psi[j])
+                    })
+            })
+            .collect();
+        Some(Effective { modal: d, weights })
     }
 
     /// Σ_j x_j·ψ̃_j/D_j(s): with `x` = ψ(a) the receptance G̃, with a span point's φ the
@@ -132,10 +140,13 @@ impl Linear {
     ) -> Option<Complex<f64>> {
         let eff = self.effective(s, extra)?;
         Some(
-            self.modal_with(s, extra)
-                .zip(&eff)
+            eff.modal
+                .iter()
+                .zip(&eff.weights)
                 .zip(x)
-                .fold(Complex::zero(), |acc, ((d, &e), &p)| acc + (d * e).scale(p)),
+                .fold(Complex::zero(), |acc, ((&d, &e), &p)| {
+                    acc + (d * e).scale(p)
+                }),
         )
     }
 
@@ -241,10 +252,11 @@ impl Linear {
     /// The modal responses η_j = −ψ_j·P/D_j(s) to a device force P·e^{st} on the cable.
     pub(super) fn response(&self, s: Complex<f64>, force: Complex<f64>) -> Vec<Complex<f64>> {
         if let Some(eff) = self.effective(s, 0.0) {
-            return self
-                .modal(s)
-                .zip(&eff)
-                .map(|(d, &e)| -(force * d * e))
+            return eff
+                .modal
+                .iter()
+                .zip(&eff.weights)
+                .map(|(&d, &e)| -(force * d * e))
                 .collect();
         }
         self.modal(s)
