@@ -193,7 +193,7 @@ fn main() {
             &c.element,
             c.current_a,
             1,
-            &amps,
+            (&amps, Some((c.release_m, r.energy_input_j))),
         );
         let lock = want.lock_up_m.unwrap_or(0.0);
         // Where the decay stops: the first cycle after the release's three whose ζ is under a

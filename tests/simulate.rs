@@ -87,7 +87,15 @@ fn decay_and_predicted(
     let r = run(&prep, &s, &passive(0.0)).unwrap();
     let decay = r.decay.clone().unwrap();
     let amps: Vec<f64> = decay.iter().map(|p| p.amplitude_m).collect();
-    let want = cabledamp::simulate::predicted((case, design, None), &prep, element, 0.0, 1, &amps);
+    let start = Some((amplitude_m, r.energy_input_j));
+    let want = cabledamp::simulate::predicted(
+        (case, design, None),
+        &prep,
+        element,
+        0.0,
+        1,
+        (&amps, start),
+    );
     (r, decay, want)
 }
 
@@ -611,7 +619,7 @@ fn the_decay_is_read_from_what_decays() {
         &idle,
         0.0,
         1,
-        &[0.01, 0.1, 1.0],
+        (&[0.01, 0.1, 1.0], None),
     );
     for z in want.zeta.into_iter().chain(want.first_harmonic) {
         let z = z.expect("a prediction");

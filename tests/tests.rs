@@ -22,6 +22,7 @@ mod hardening;
 mod hardening_outputs;
 mod limits;
 mod list_run;
+mod list_simulate;
 mod literature;
 mod mr;
 mod one_result;

@@ -209,6 +209,9 @@ pub struct Release {
     pub mass: Option<[f64; 2]>,
     /// The element's internal states (the slider's z; a Bouc–Wen element's y, z, command).
     pub element: Vec<f64>,
+    /// A device list's other devices' internal states, device by device in the time
+    /// domain's order ([`crate::design::PassiveKind::states_per_displacement`]).
+    pub beside: Vec<f64>,
 }
 
 /// What fixes the orbit's size.
@@ -626,6 +629,11 @@ fn finish(prob: &Problem, p: &[f64], jacobian: Option<DMatrix<f64>>) -> Option<O
         rate: vec![0.0; n],
         mass: lin.tmd.map(|_| [0.0; 2]),
         element: forces.start.clone(),
+        beside: lin
+            .beside()
+            .iter()
+            .flat_map(|b| vec![0.0; b.kind.states()])
+            .collect(),
     };
     for m in 0..prob.harmonics {
         let s = Complex::new(-sigma, (2 * m + 1) as f64 * omega);
@@ -644,6 +652,16 @@ fn finish(prob: &Problem, p: &[f64], jacobian: Option<DMatrix<f64>>) -> Option<O
             if let Some(state) = release.mass.as_mut() {
                 state[0] += y.re;
                 state[1] += (s * y).re;
+            }
+        }
+        // The other devices: their points' motion under the element's force, their
+        // internal states and stored energy on it.
+        let mut at = 0;
+        for (b, v) in lin.beside().iter().zip(lin.beside_displacements(s, force)) {
+            energy += b.kind.mean_energy(s, v);
+            for h in b.kind.states_per_displacement(s) {
+                release.beside[at] += (h * v).re;
+                at += 1;
             }
         }
         if m == 0 {

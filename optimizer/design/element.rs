@@ -8,6 +8,7 @@ use super::Design;
 use crate::case::devices::ListCase;
 use crate::case::{Case, VarName};
 use crate::model::DeviceKind;
+use crate::model::complex::Complex;
 use crate::model::network::Poly;
 use crate::model::system::System;
 use crate::roots::Spectrum;
@@ -67,6 +68,72 @@ impl PassiveKind {
             PassiveKind::Spring { stiffness_n_per_m } => {
                 (Poly::constant(stiffness_n_per_m), Poly::constant(1.0))
             }
+        }
+    }
+
+    /// Its internal states in the time domain: a tuned mass's y and ẏ, a supported
+    /// dashpot's node w.
+    pub fn states(&self) -> usize {
+        match self {
+            PassiveKind::Tuned { .. } => 2,
+            PassiveKind::Dashpot {
+                support_n_per_m: Some(_),
+                ..
+            } => 1,
+            _ => 0,
+        }
+    }
+
+    /// Its internal states (the time domain's, in its order) per metre of the cable's
+    /// displacement v·e^{st} at it: a tuned mass y = H·v and ẏ = s·H·v with
+    /// H = (K + C·s)/(M·s² + C·s + K); a dashpot on a support its node w = (K_p + C·s)/(K_p +
+    /// K_s + C·s)·v; none otherwise.
+    pub fn states_per_displacement(&self, s: Complex<f64>) -> Vec<Complex<f64>> {
+        match *self {
+            PassiveKind::Tuned {
+                mass_kg: m,
+                stiffness_n_per_m: k,
+                damping_n_s_per_m: c,
+            } => {
+                let h = (s.scale(c) + k) / ((s * s).scale(m) + s.scale(c) + k);
+                vec![h, s * h]
+            }
+            PassiveKind::Dashpot {
+                damping_n_s_per_m: c,
+                parallel_n_per_m: kp,
+                support_n_per_m: Some(ks),
+            } => vec![(s.scale(c) + kp) / (s.scale(c) + kp + ks)],
+            PassiveKind::Dashpot { .. } | PassiveKind::Spring { .. } => Vec::new(),
+        }
+    }
+
+    /// The energy it stores, J, averaged over a cycle of the harmonic v·e^{st} of the
+    /// cable's displacement at it (¼ of stiffness × |extension|², ¼·M·|s·y|²).
+    pub fn mean_energy(&self, s: Complex<f64>, v: Complex<f64>) -> f64 {
+        let states = self.states_per_displacement(s);
+        match *self {
+            PassiveKind::Tuned {
+                mass_kg: m,
+                stiffness_n_per_m: k,
+                ..
+            } => {
+                let (y, dy) = (states[0] * v, states[1] * v);
+                0.25 * (m * dy.norm_sqr() + k * (v - y).norm_sqr())
+            }
+            PassiveKind::Dashpot {
+                parallel_n_per_m: kp,
+                support_n_per_m: Some(ks),
+                ..
+            } => {
+                let w = states[0] * v;
+                0.25 * (ks * w.norm_sqr() + kp * (v - w).norm_sqr())
+            }
+            PassiveKind::Dashpot {
+                parallel_n_per_m: kp,
+                support_n_per_m: None,
+                ..
+            } => 0.25 * kp * v.norm_sqr(),
+            PassiveKind::Spring { stiffness_n_per_m } => 0.25 * stiffness_n_per_m * v.norm_sqr(),
         }
     }
 }

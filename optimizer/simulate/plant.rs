@@ -39,18 +39,6 @@ pub struct Passive {
 }
 
 impl PassiveKind {
-    /// Its states.
-    pub fn states(&self) -> usize {
-        match self {
-            PassiveKind::Tuned { .. } => 2,
-            PassiveKind::Dashpot {
-                support_n_per_m: Some(_),
-                ..
-            } => 1,
-            _ => 0,
-        }
-    }
-
     /// The force on the cable (N, against its displacement), the rates of its states and
     /// the power its dashpot dissipates (W), at cable displacement `v` and velocity `dv`.
     fn force(&self, v: f64, dv: f64, z: &[f64], rates: &mut [f64]) -> (f64, f64) {
@@ -386,7 +374,8 @@ impl StateIndex {
     }
 
     /// Writes an orbit's state at t = 0 into `y`: the modal coordinates and rates, a TMD's
-    /// mass and the element's internal states (docs/model.md §11.4).
+    /// mass, the element's internal states and a device list's other devices' (docs/model.md
+    /// §11.4).
     pub fn start_on(&self, y: &mut [f64], orbit: &crate::amplitude::periodic::Release) {
         let n = self.n;
         y[..n].copy_from_slice(&orbit.eta);
@@ -395,6 +384,8 @@ impl StateIndex {
             y[m..m + 2].copy_from_slice(&state);
         }
         y[self.element..self.element + self.element_len].copy_from_slice(&orbit.element);
+        debug_assert_eq!(orbit.beside.len(), self.element - self.passive);
+        y[self.passive..self.passive + orbit.beside.len()].copy_from_slice(&orbit.beside);
     }
 }
 

@@ -44,14 +44,7 @@ fn orbit_model(
     if plant.passive.is_empty() {
         return Some((linear, law));
     }
-    let beside: Vec<_> = plant
-        .passive
-        .iter()
-        .map(|p| {
-            let (n, d) = p.kind.impedance();
-            (p.position, n, d)
-        })
-        .collect();
+    let beside: Vec<_> = plant.passive.iter().map(|p| (p.position, p.kind)).collect();
     Some((linear.with_beside(&plant.cable, &beside), law))
 }
 
@@ -69,9 +62,6 @@ pub(super) fn nonlinear_release(
     let refuse = |why: &str| Err(SimError::NoNonlinearMode(why.to_string()));
     if mode != 1 {
         return refuse("the nonlinear mode is solved for mode 1 only");
-    }
-    if !plant.passive.is_empty() {
-        return refuse("other devices stand beside the element");
     }
     if !matches!(law.control, Control::Passive { .. }) {
         return refuse(
@@ -107,7 +97,9 @@ pub(super) fn nonlinear_release(
 }
 
 /// The prediction of a free decay's ζ per cycle at each of `amplitudes` (m, the decay list's:
-/// the released amplitude scaled by √(E/E_0)) for mode `mode` with `element` at `current_a`,
+/// the released amplitude A_0 scaled by √(E/E_0); `start` the run's (A_0 m, E_0 J), by
+/// default the prepared linear mode's: a release from the nonlinear mode holds another
+/// energy at the same amplitude) for mode `mode` with `element` at `current_a`,
 /// the cable's own mass-proportional damping included; a device list's (`list`) other
 /// devices beside the element. A Bingham element with friction or a Bouc–Wen element: the
 /// damped nonlinear mode (docs/model.md §11.4) on the run's own modal cable and element (the
@@ -123,7 +115,7 @@ pub fn predicted(
     element: &MrModel,
     current_a: f64,
     mode: usize,
-    amplitudes: &[f64],
+    (amplitudes, start): (&[f64], Option<(f64, f64)>),
 ) -> Predicted {
     let Some((family, curve)) = first_harmonic_curve(case, design, prep, (mode, list)) else {
         return Predicted {
@@ -147,7 +139,7 @@ pub fn predicted(
         _ => None,
     };
     let fallback: Vec<Option<f64>> = first(amplitudes).iter().map(by_first).collect();
-    match nonlinear_decay(prep, &e, amplitudes, first) {
+    match nonlinear_decay(prep, &e, (amplitudes, start), first) {
         Some(nonlinear) => Predicted {
             zeta: nonlinear
                 .zeta
@@ -230,17 +222,22 @@ fn first_harmonic_curve(
 fn nonlinear_decay(
     prep: &PreparedPlant,
     element: &crate::model::mr::MrElement,
-    amplitudes: &[f64],
+    (amplitudes, start): (&[f64], Option<(f64, f64)>),
     first: impl Fn(&[f64]) -> Vec<crate::amplitude::AmplitudePoint>,
 ) -> Option<Predicted> {
     use crate::amplitude::periodic::{Along, Method, along, zeta_at_energy};
     let plant = &prep.plant;
     let (linear, law) = orbit_model(plant, element)?;
-    let (_, a0) = prep.released?;
-    let states = plant.state_index(0);
-    let mut y0 = vec![0.0; states.len()];
-    y0[..prep.initial.len()].copy_from_slice(&prep.initial);
-    let e0 = plant.energy(&states, &y0);
+    let (a0, e0) = match start {
+        Some(s) => s,
+        None => {
+            let (_, a0) = prep.released?;
+            let states = plant.state_index(0);
+            let mut y0 = vec![0.0; states.len()];
+            y0[..prep.initial.len()].copy_from_slice(&prep.initial);
+            (a0, plant.energy(&states, &y0))
+        }
+    };
     let (lo, hi) = amplitudes
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(l, h), &a| (l.min(a), h.max(a)));

@@ -18,6 +18,7 @@
 //! in this module's tests.
 
 use super::{Linear, Orbit};
+use crate::design::PassiveKind;
 use nalgebra::{Complex, DMatrix, DVector};
 
 type Z = Complex<f64>;
@@ -27,9 +28,10 @@ type Z = Complex<f64>;
 /// that no expansion in its rate holds.
 const TRUSTED: f64 = 2.0;
 
-/// The equivalent-linear system at one orbit, in the coordinates q = (η_1 … η_n[, y]) of the
-/// modal cable and a TMD's mass: M q̈ + C q̇ + K q = 0 with the element's k_e and C_e on the
-/// stroke r = bᵀq.
+/// The equivalent-linear system at one orbit, in the coordinates q = (η_1 … η_n[, y],
+/// y_b …) of the modal cable, a TMD's mass and the masses of tuned devices beside the
+/// element: M q̈ + C q̇ + K q = 0 with the element's k_e and C_e on the stroke r = bᵀq and
+/// the other devices' dashpots and springs on their points.
 struct Frozen {
     /// The orbit's s = −σ + iω.
     s: Z,
@@ -44,7 +46,29 @@ struct Frozen {
 impl Linear {
     /// Coordinates of the equivalent-linear system.
     fn coordinates(&self) -> usize {
-        self.omega.len() + usize::from(self.tmd.is_some())
+        self.omega.len() + usize::from(self.tmd.is_some()) + self.beside_masses().count()
+    }
+
+    /// The devices beside the element that carry a mass, each a coordinate after the
+    /// cable's and the element's TMD's.
+    fn beside_masses(&self) -> impl Iterator<Item = &super::Beside> + '_ {
+        self.beside()
+            .iter()
+            .filter(|b| matches!(b.kind, PassiveKind::Tuned { .. }))
+    }
+
+    /// Whether every device beside the element fits the second-order system: a
+    /// dashpot on a support spring has a massless node, which it cannot take.
+    fn beside_fits(&self) -> bool {
+        self.beside().iter().all(|b| {
+            !matches!(
+                b.kind,
+                PassiveKind::Dashpot {
+                    support_n_per_m: Some(_),
+                    ..
+                }
+            )
+        })
     }
 
     /// b: the stroke r = bᵀq (the cable at the device; beside a TMD the mass against it).
@@ -72,8 +96,38 @@ impl Linear {
             c[(j, j)] += self.damping_rate;
             k[(j, j)] += w * w;
         }
+        let modes = self.omega.len();
         if let Some((m, _)) = self.tmd {
-            mass[(n - 1, n - 1)] = m;
+            mass[(modes, modes)] = m;
+        }
+        // The other devices on their points: a dashpot's C and K_p, a spring's K, a tuned
+        // mass's spring and dashpot between the cable and its own coordinate.
+        let mut next = modes + usize::from(self.tmd.is_some());
+        for b in self.beside() {
+            let mut d = DVector::<f64>::zeros(n);
+            d.rows_mut(0, modes)
+                .copy_from(&DVector::from_column_slice(&b.psi));
+            let (spring, dashpot) = match b.kind {
+                PassiveKind::Dashpot {
+                    damping_n_s_per_m,
+                    parallel_n_per_m,
+                    ..
+                } => (parallel_n_per_m, damping_n_s_per_m),
+                PassiveKind::Spring { stiffness_n_per_m } => (stiffness_n_per_m, 0.0),
+                PassiveKind::Tuned {
+                    mass_kg,
+                    stiffness_n_per_m,
+                    damping_n_s_per_m,
+                } => {
+                    d[next] = -1.0;
+                    mass[(next, next)] = mass_kg;
+                    next += 1;
+                    (stiffness_n_per_m, damping_n_s_per_m)
+                }
+            };
+            let dd = &d * d.transpose();
+            k += dd.scale(spring);
+            c += dd.scale(dashpot);
         }
         [mass, c, k].map(|a| a.map(Z::from))
     }
@@ -93,18 +147,39 @@ impl Linear {
         let dashpot = z.im / s.im;
         let spring = z.re - s.re * dashpot;
         let n = self.coordinates();
+        let modes = self.omega.len();
         let mut phi = DVector::zeros(n);
         // Grounded: D_j·η_j = −ψ_j·z·r; beside a TMD (r = y − w): D_j·η_j = ψ_j·(K + z)·r and
-        // M·s²·y = −(K + z)·r.
+        // M·s²·y = −(K + z)·r. Beside other devices ψ_j becomes ψ̃_j, and their points move
+        // by v_b = −w_b·(K + z)·r ([`Linear::with_beside`]).
         let load = match self.tmd {
             None => -z,
             Some((_, k)) => z + k,
         };
-        for (j, (d, &p)) in self.modal(own).zip(&self.psi).enumerate() {
-            phi[j] = load * Z::new(d.re, d.im) * p;
+        let to = |c: crate::model::complex::Complex<f64>| Z::new(c.re, c.im);
+        match self.effective(own, 0.0) {
+            None => {
+                for (j, (d, &p)) in self.modal(own).zip(&self.psi).enumerate() {
+                    phi[j] = load * to(d) * p;
+                }
+            }
+            Some(eff) => {
+                for (j, (&d, &w)) in eff.modal.iter().zip(&eff.weights).enumerate() {
+                    phi[j] = load * to(d * w);
+                }
+                let mut next = modes + usize::from(self.tmd.is_some());
+                for (b, &w) in self.beside().iter().zip(&eff.displacements) {
+                    if matches!(b.kind, PassiveKind::Tuned { .. }) {
+                        // y_b = H_b·v_b, the first of its states.
+                        let h = b.kind.states_per_displacement(own)[0];
+                        phi[next] = -load * to(h * w);
+                        next += 1;
+                    }
+                }
+            }
         }
         if let Some((m, _)) = self.tmd {
-            phi[n - 1] = -load / (s * s * m);
+            phi[modes] = -load / (s * s * m);
         }
         Some(Frozen {
             s,
@@ -131,9 +206,9 @@ fn derivative_weights(x: [f64; 3], at: f64) -> [f64; 3] {
 /// system is degenerate, the stroke does not change with the amplitude (no stroke term can
 /// be formed) or the correction leaves the range where a first-order one is trusted.
 pub fn decay_ratio(linear: &Linear, orbits: [&Orbit; 3], at: usize) -> Option<f64> {
-    // The equivalent-linear system below has the modal cable and a TMD's mass as its
-    // coordinates; the states of devices beside the element are not among them.
-    if linear.has_beside() {
+    // The equivalent-linear system below is of second order: a massless node beside the
+    // element does not fit it.
+    if !linear.beside_fits() {
         return None;
     }
     let centre = orbits[at];
@@ -265,6 +340,72 @@ mod tests {
         let residual = (&z * &f.phi).norm() / (z.norm() * f.phi.norm());
         assert!(residual < 1e-12, "{residual}");
         assert!(f.dashpot > 0.0 && f.spring.is_finite());
+    }
+
+    /// The peer's system with a dashpot (at ψ = 0.4) and a 1 % TMD tuned at 1.2 (at ψ = 0.7)
+    /// beside the element, the dashpot's coefficient `c`.
+    fn peer_beside(c: f64) -> Linear {
+        let (mut linear, _) = peer();
+        let (m, nu) = (0.01, 1.2);
+        linear.beside = vec![
+            super::super::Beside::new(
+                vec![0.4],
+                PassiveKind::Dashpot {
+                    damping_n_s_per_m: c,
+                    parallel_n_per_m: 0.0,
+                    support_n_per_m: None,
+                },
+            ),
+            super::super::Beside::new(
+                vec![0.7],
+                PassiveKind::Tuned {
+                    mass_kg: m,
+                    stiffness_n_per_m: m * nu * nu,
+                    damping_n_s_per_m: 2.0 * m * nu * 0.1,
+                },
+            ),
+        ];
+        linear
+    }
+
+    #[test]
+    fn beside_other_devices_the_equivalent_linear_system_has_the_orbit_s_eigenvalue() {
+        // The mode shape comes from the condensation (ψ̃, the other points' w_b and a tuned
+        // mass's H(s)), the matrices are assembled from the devices directly: the shape
+        // must be their null vector at the orbit's s.
+        let (_, law) = peer();
+        let linear = peer_beside(0.004);
+        let o = &orbits(&linear, &law, [2.0, 2.1, 2.2])[1];
+        let f = linear.frozen(o).unwrap();
+        assert_eq!(f.phi.len(), 3, "the cable mode, the TMD, the other TMD");
+        let [m, c, k] = linear.matrices(f.spring, f.dashpot);
+        let z = m * (f.s * f.s) + c * f.s + k;
+        let residual = (&z * &f.phi).norm() / (z.norm() * f.phi.norm());
+        assert!(residual < 1e-12, "{residual}");
+        assert!(
+            decay_ratio(&linear, [o, o, o], 1).is_none(),
+            "one amplitude"
+        );
+    }
+
+    #[test]
+    fn a_device_beside_that_does_nothing_leaves_the_decay_ratio() {
+        // A dashpot of vanishing coefficient and a TMD of vanishing mass beside the element:
+        // the same ratio as alone, through the other coordinates and the condensation.
+        let (alone, law) = peer();
+        let mut beside = peer_beside(1e-12);
+        if let PassiveKind::Tuned { mass_kg, .. } = &mut beside.beside[1].kind {
+            *mass_kg = 1e-12;
+        }
+        let tuned = beside.beside[1].kind;
+        beside.beside[1] = super::super::Beside::new(vec![0.7], tuned);
+        let amplitudes = [1.9, 2.0, 2.1];
+        let ratio = |l: &Linear| {
+            let o = orbits(l, &law, amplitudes);
+            decay_ratio(l, [&o[0], &o[1], &o[2]], 1).unwrap()
+        };
+        let (a, b) = (ratio(&alone), ratio(&beside));
+        assert!((a / b - 1.0).abs() < 1e-6, "{a} alone, {b} beside");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! modal cable at the element's point, a TMD's mass and spring, and a device list's other
 //! devices condensed onto the point, as receptances of s.
 
+use crate::design::PassiveKind;
 use crate::model::complex::Complex;
 use crate::model::modal_cable::CableTd;
 use crate::model::network::Poly;
@@ -33,6 +34,8 @@ pub struct Linear {
 pub struct Beside {
     /// ψ_j at its point.
     pub(super) psi: Vec<f64>,
+    /// What it is (its internal states and stored energy on the orbit).
+    pub(super) kind: PassiveKind,
     /// N(s).
     numerator: Poly,
     /// D(s).
@@ -43,14 +46,29 @@ pub struct Beside {
 /// ([`Linear::effective`]).
 pub(super) struct Effective {
     /// 1/D_j(s).
-    modal: Vec<Complex<f64>>,
+    pub(super) modal: Vec<Complex<f64>>,
     /// ψ̃_j(s).
-    weights: Vec<Complex<f64>>,
+    pub(super) weights: Vec<Complex<f64>>,
+    /// w_b(s): each other device's point moves by v_b = w_b·P under the element's force P.
+    pub(super) displacements: Vec<Complex<f64>>,
 }
 
 /// The relative step of the difference quotients R′(s) and W′(s) take beside other devices
 /// (the functions are analytic in s: the central difference is accurate to about its square).
 const SLOPE_STEP: f64 = 1e-5;
+
+impl Beside {
+    /// The device `kind` where the cable's modes are ψ_j = `psi`.
+    pub(super) fn new(psi: Vec<f64>, kind: PassiveKind) -> Self {
+        let (numerator, denominator) = kind.impedance();
+        Self {
+            psi,
+            kind,
+            numerator,
+            denominator,
+        }
+    }
+}
 
 impl Linear {
     /// The linear part of a device at ξ = `position` on `cable`, with the cable's damping
@@ -69,22 +87,35 @@ impl Linear {
         }
     }
 
-    /// The same with linear devices beside the element: (ξ, N(s), D(s)) of each, its point
-    /// impedance in physical units ([`Beside`]), on `cable` (whose basis holds their
-    /// static shapes). Their forces are condensed onto the element's point exactly: per
+    /// The same with linear devices beside the element: (ξ, the device) of each, its point
+    /// impedance N(s)/D(s) in physical units ([`Beside`]), on `cable` (whose basis holds
+    /// their static shapes). Their forces are condensed onto the element's point exactly: per
     /// harmonic, the other devices' displacements v_B = w·f solve
     /// (I + G_BB·Z)·w = −G_Ba, so that the cable sees the element's force through the
     /// effective modal weights ψ̃_j = ψ_j(a) + Σ_b ψ_j(b)·z_b·w_b.
-    pub fn with_beside(mut self, cable: &CableTd, devices: &[(f64, Poly, Poly)]) -> Self {
+    pub fn with_beside(mut self, cable: &CableTd, devices: &[(f64, PassiveKind)]) -> Self {
         self.beside = devices
             .iter()
-            .map(|(xi, numerator, denominator)| Beside {
-                psi: cable.at(*xi),
-                numerator: numerator.clone(),
-                denominator: denominator.clone(),
-            })
+            .map(|&(xi, kind)| Beside::new(cable.at(xi), kind))
             .collect();
         self
+    }
+
+    /// The other devices, in order.
+    pub(super) fn beside(&self) -> &[Beside] {
+        &self.beside
+    }
+
+    /// v_b, each other device's point's displacement under the element's force P·e^{st} on
+    /// the cable (empty without any).
+    pub(super) fn beside_displacements(
+        &self,
+        s: Complex<f64>,
+        force: Complex<f64>,
+    ) -> Vec<Complex<f64>> {
+        self.effective(s, 0.0).map_or_else(Vec::new, |eff| {
+            eff.displacements.iter().map(|&w| w * force).collect()
+        })
     }
 
     /// ψ̃_j(s) beside other devices ([`Linear::with_beside`]); None without any.
@@ -116,7 +147,7 @@ impl Linear {
             })
             .collect();
         let w = solve_complex(&mut a)?;
-        let weights = (0..self.psi.len())
+        let weights: Vec<Complex<f64>> = (0..self.psi.len())
             .map(|j| {
                 self.beside
                     .iter()
@@ -127,7 +158,11 @@ impl Linear {
                     })
             })
             .collect();
-        Some(Effective { modal: d, weights })
+        Some(Effective {
+            modal: d,
+            weights,
+            displacements: w,
+        })
     }
 
     /// Σ_j x_j·ψ̃_j/D_j(s): with `x` = ψ(a) the receptance G̃, with a span point's φ the

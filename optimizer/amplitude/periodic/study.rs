@@ -315,6 +315,7 @@ mod tests {
                 rate: Vec::new(),
                 mass: None,
                 element: Vec::new(),
+                beside: Vec::new(),
             },
             next: guess_from(7.0, zeta),
         }

@@ -542,10 +542,7 @@ fn an_element_beside_other_devices_has_the_list_s_modes() {
         parallel_n_per_m: 0.0,
         support_n_per_m: None,
     };
-    let beside = |at: f64, kind: PassiveKind| {
-        let (n, d) = kind.impedance();
-        vec![(at, n, d)]
-    };
+    let beside = |at: f64, kind: PassiveKind| vec![(at, kind)];
     // (the element's linear part, its dashpot) both ways round.
     let cases = [
         (

@@ -64,8 +64,12 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
             let mut r = simulate_run(&b.prep, &b.setup, &law)?;
             r.excitation = b.setup.excitation.key().to_string();
             r.batch = a.batch.then_some(b.point);
-            if let (Excitation::FreeDecay { mode, .. }, Control::Passive { current_a }) =
-                (&b.setup.excitation, c)
+            if let (
+                Excitation::FreeDecay {
+                    mode, amplitude_m, ..
+                },
+                Control::Passive { current_a },
+            ) = (&b.setup.excitation, c)
             {
                 let amps: Vec<f64> = r.decay.iter().flatten().map(|p| p.amplitude_m).collect();
                 let want = predicted(
@@ -74,7 +78,8 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
                     &element,
                     *current_a,
                     *mode,
-                    &amps,
+                    // A free decay's input is its initial energy (no load works on it).
+                    (&amps, Some((*amplitude_m, r.energy_input_j))),
                 );
                 let points = |zetas: &[Option<f64>]| -> Vec<DecayPoint> {
                     amps.iter()

@@ -610,14 +610,7 @@ fn modal_linear(ctx: &Context, s: usize, list: Option<&ListPart>) -> Option<peri
     if beside.is_empty() {
         return Some(linear);
     }
-    let impedances: Vec<_> = beside
-        .iter()
-        .map(|(xi, kind)| {
-            let (n, d) = kind.impedance();
-            (*xi, n, d)
-        })
-        .collect();
-    Some(linear.with_beside(&cable, &impedances))
+    Some(linear.with_beside(&cable, beside))
 }
 
 /// The element as the nonlinear mode sees it: a Bingham element with friction as the time
