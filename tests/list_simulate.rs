@@ -118,3 +118,105 @@ fn beside_the_anchorage_damper_a_decay_from_the_nonlinear_mode_follows_the_study
     assert!(above.len() >= 3, "{r:?}");
     assert!(above.iter().all(|q| (q - 1.0).abs() < 0.08), "{r:?}");
 }
+
+#[test]
+fn the_adaptive_law_runs_a_device_list_on_its_own_schedule() {
+    // The shipped TMD-MR beside the anchorage damper: `--control adaptive` takes the current
+    // schedule of the list's own amplitude study (spec.json's `amplitude.schedule`, the
+    // element among the others) and switches down it as the decay falls through its bands.
+    // Measured: 2 A from the release at 0.45 m, 1 A below about 0.38 m, 0.5 A below 0.19 m
+    // (2 A again once stuck below 0.063 m); the decay keeps sliding to 0.07 m where 1 A
+    // alone sticks at 0.146 m.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    crate::cli::succeeds(&[
+        "run",
+        &case_path("tmd-plus-anchorage-viscous"),
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let spec = crate::cli::read_json(&out.join("spec.json"));
+    let bands: Vec<(f64, f64)> = spec["amplitude"]["schedule"]
+        .as_array()
+        .expect("a schedule")
+        .iter()
+        .map(|b| {
+            (
+                b["to_m"].as_f64().unwrap(),
+                b["current_a"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let fy = spec["devices"][0]["mr"]["yield_force_n"].as_f64().unwrap();
+    let sim = dir.path().join("sim");
+    let result = out.join("result.json");
+    crate::cli::succeeds(&[
+        "simulate",
+        result.to_str().unwrap(),
+        "--mr-model",
+        "bingham",
+        "--yield-force-n",
+        &fy.to_string(),
+        "--mr-c0-n-s-per-m",
+        "100",
+        "--current-a",
+        "1",
+        "--control",
+        "passive,adaptive",
+        "--excitation",
+        "free-decay",
+        "--amplitude-m",
+        "0.45",
+        "--duration-s",
+        "20",
+        "--quiet",
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    let doc = crate::cli::read_json(&sim.join("simulate.json"));
+    let runs = doc["runs"].as_array().unwrap();
+    for r in runs {
+        assert!(r["energy_balance"].as_f64().unwrap().abs() < 1e-6, "{r}");
+        assert!(r["min_element_work_j"].as_f64().unwrap() >= 0.0, "{r}");
+    }
+    // The currents in the order the law switched to them, from the history.
+    let history = std::fs::read_to_string(sim.join("history-2.csv")).unwrap();
+    let mut lines = history.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "current_a").unwrap();
+    let mut used: Vec<f64> = Vec::new();
+    for line in lines {
+        let c: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        if used.last() != Some(&c) {
+            used.push(c);
+        }
+    }
+    // Down the schedule from the band of 0.45 m: each switch to the next band's current.
+    let band = |a: f64| {
+        bands
+            .iter()
+            .position(|b| a <= b.0)
+            .unwrap_or(bands.len() - 1)
+    };
+    let from = band(0.45);
+    let expected: Vec<f64> = (0..=from).rev().map(|i| bands[i].1).collect();
+    let mut dedup = expected.clone();
+    dedup.dedup();
+    assert!(used.len() >= 3, "the law switched {used:?}");
+    assert_eq!(used, dedup[..used.len()].to_vec(), "schedule {bands:?}");
+    // Switching down keeps the element sliding below the passive law's lock-up.
+    let last = |r: &serde_json::Value| {
+        r["decay"].as_array().unwrap().last().unwrap()["amplitude_m"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        last(&runs[1]) < 0.8 * last(&runs[0]),
+        "adaptive {} against passive {}",
+        last(&runs[1]),
+        last(&runs[0])
+    );
+}

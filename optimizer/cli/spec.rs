@@ -129,6 +129,13 @@ pub(super) struct ListEntry {
     pub(super) warnings: Vec<String>,
 }
 
+impl ListEntry {
+    /// The case file's text.
+    pub(super) fn case_text(&self) -> &str {
+        &self.case_text
+    }
+}
+
 /// What a several-device result records of one cable: its case file, its devices, its
 /// stages and its id.
 struct ListRecord {

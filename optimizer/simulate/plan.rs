@@ -511,8 +511,6 @@ fn currents(a: &Request, case: &Case) -> Result<Currents, PlanError> {
 struct Modes {
     pub mode: usize,
     pub omega0: f64,
-    /// The one-device design's spectrum (the adaptive law's schedule).
-    pub spectrum: crate::roots::Spectrum,
     pub roots: Vec<(usize, crate::model::Complex<f64>)>,
     pub mode_hz: f64,
     /// The fastest target mode's frequency, Hz.
@@ -571,7 +569,6 @@ fn modes(
     Ok(Modes {
         mode,
         omega0,
-        spectrum,
         roots,
         mode_hz,
         top_hz,
@@ -767,11 +764,11 @@ pub struct Plan {
     pub notes: Vec<String>,
 }
 
-/// The adaptive law's current schedule, where `--control adaptive` asks for it: from the
-/// case, the design, the released mode, ω0 (rad/s) and the design's spectrum. The amplitude
-/// study that makes it lives with the specification; the caller passes it in.
-pub type Schedule<'a> =
-    &'a dyn Fn(&Case, &Design, usize, f64, &crate::roots::Spectrum) -> Result<Control, PlanError>;
+/// The adaptive law's current schedule, where `--control adaptive` asks for it: the bands
+/// (up to the antinode amplitude m, the current A) of the input's amplitude study, one
+/// device's or a device list's element among the others. The study lives with the
+/// specification; the caller passes it in.
+pub type Schedule<'a> = &'a dyn Fn() -> Result<Vec<(f64, f64)>, PlanError>;
 
 /// Plans every run of `a` on the design `(case, design, list)`: each combination of a batch
 /// with its laws, the plants prepared, the LQG built where a law needs it. `writes`: the runs
@@ -820,13 +817,22 @@ pub fn plan(
             .unwrap_or_default(),
     };
     let needs = |law: LawKind| a.control.contains(&law);
-    if needs(LawKind::Adaptive) && list.is_some() {
-        return Err(PlanError::Input(
-            "--control adaptive: its current schedule is one device's amplitude study; a device list has none yet".into(),
-        ));
-    }
+    // The law reads the amplitude from the energy at the released mode's frequency (the
+    // whole list's, for a list).
     let schedule = needs(LawKind::Adaptive)
-        .then(|| schedule(&case, &design, modes.mode, modes.omega0, &modes.spectrum))
+        .then(|| {
+            let bands = schedule()?;
+            if bands.is_empty() {
+                return Err(PlanError::Input(
+                    "--control adaptive: the amplitude study found no current that slides at any amplitude"
+                        .into(),
+                ));
+            }
+            let omega = modes
+                .root(modes.mode)
+                .map_or(modes.omega0, |s| s.im * modes.omega0);
+            Ok(Control::Adaptive { bands, omega })
+        })
         .transpose()?;
     // The LQG is the same for every excitation of a batch (the load point is fixed): built
     // once on the first combination's model.

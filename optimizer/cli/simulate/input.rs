@@ -5,25 +5,34 @@
 use crate::case::Case;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
+use crate::cli::spec::ListEntry;
 use crate::refine::Design;
 use crate::simulate::plan::ListDesign;
 
-/// The case and the design of the input file (for a device list, its element's device's,
-/// and the list), the case's `[mr]` replaced by `--mr FILE`'s where given.
-pub(super) fn load(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
-    let (mut case, design, list) = load_input(a)?;
+/// What simulate reads: the case and the design (for a device list, its element's
+/// device's, and the list), and a device list's own entry (its case and result, which its
+/// specification's amplitude study is built from).
+pub(super) type Input = ((Case, Design, Option<ListDesign>), Option<ListEntry>);
+
+/// The input file read, the case's `[mr]` (and a list's) replaced by `--mr FILE`'s where
+/// given.
+pub(super) fn load(a: &SimulateArgs) -> Result<Input, CliError> {
+    let ((mut case, design, list), mut entry) = load_input(a)?;
     if let Some(path) = &a.mr {
         let file = path.display().to_string();
         let text = crate::case::read_input(path)
             .map_err(|e| CliError::Input(format!("--mr {file}: cannot be read: {e}")))?;
         let settings = crate::case::read_mr_file(&text, &file)
             .map_err(|e| CliError::Input(format!("--mr: {e}")))?;
+        if let Some(e) = entry.as_mut() {
+            e.case.mr = Some(settings.clone());
+        }
         case.file.mr = Some(settings);
     }
-    Ok((case, design, list))
+    Ok(((case, design, list), entry))
 }
 
-fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), CliError> {
+fn load_input(a: &SimulateArgs) -> Result<Input, CliError> {
     use crate::cli::spec::{Cable, read_cables};
     let file = a.input.display().to_string();
     let text = crate::case::read_input(&a.input)
@@ -36,7 +45,7 @@ fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), Cl
         eprintln!("cabledamp: warning: {w}");
     }
     match cable {
-        Cable::One(e) => Ok((e.case, e.design, None)),
+        Cable::One(e) => Ok(((e.case, e.design, None), None)),
         Cable::List(entry) => {
             let nominal = &entry.result.evaluation.scenarios
                 [crate::design::nearest_nominal(entry.case.tension_factors.iter().copied())];
@@ -47,7 +56,7 @@ fn load_input(a: &SimulateArgs) -> Result<(Case, Design, Option<ListDesign>), Cl
                 &file,
             )
             .map_err(CliError::Input)?;
-            Ok((case, design, Some(list)))
+            Ok(((case, design, Some(list)), Some(entry)))
         }
     }
 }

@@ -7,8 +7,8 @@ use crate::case::Case;
 use crate::cli::Given;
 use crate::cli::args::SimulateArgs;
 use crate::cli::error::CliError;
+use crate::cli::spec::ListEntry;
 use crate::design::Design;
-use crate::simulate::Control;
 use crate::simulate::plan::{Plan, PlanError, Request};
 
 /// The request the flags make: the values as given, and `None` where a defaulted flag was
@@ -56,7 +56,12 @@ impl From<PlanError> for CliError {
 
 /// Reads the input and plans its runs; `writes`: the runs keep their histories (`--out`).
 pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan, CliError> {
-    let input = load(a)?;
+    let (input, entry) = load(a)?;
+    let (case, design) = (input.0.clone(), input.1.clone());
+    let schedule = || match &entry {
+        None => one_device_schedule(&case, &design),
+        Some(e) => list_schedule(e),
+    };
     let plan = crate::simulate::plan::plan(&request(a, given), input, writes, &schedule)?;
     if !a.quiet {
         for note in &plan.notes {
@@ -66,31 +71,38 @@ pub(super) fn plan(a: &SimulateArgs, given: &Given, writes: bool) -> Result<Plan
     Ok(plan)
 }
 
-/// The adaptive law with the specification's amplitude-study schedule.
-fn schedule(
-    case: &Case,
-    design: &Design,
-    mode: usize,
-    omega0: f64,
-    spectrum: &crate::roots::Spectrum,
-) -> Result<Control, PlanError> {
-    let spec = crate::export::build_spec(case, design, "simulate", None)
-        .map_err(|e| PlanError::Input(e.to_string()))?;
-    let bands: Vec<(f64, f64)> = spec
-        .amplitude
+/// The bands (up to m, current A) of a study's current schedule.
+fn bands(study: &crate::export::spec::amplitude::AmplitudeSpec) -> Vec<(f64, f64)> {
+    study
         .schedule
         .iter()
         .map(|b| (b.to_m, b.current_a))
-        .collect();
-    if bands.is_empty() {
-        return Err(PlanError::Input(
-            "--control adaptive: the amplitude study found no current that slides at any amplitude"
-                .into(),
-        ));
-    }
-    let omega = spectrum
-        .cable(mode)
-        .and_then(|m| m.s)
-        .map_or(omega0, |s| s.im * omega0);
-    Ok(Control::Adaptive { bands, omega })
+        .collect()
+}
+
+/// One device's schedule: its specification's amplitude study's.
+fn one_device_schedule(case: &Case, design: &Design) -> Result<Vec<(f64, f64)>, PlanError> {
+    let spec = crate::export::build_spec(case, design, "simulate", None)
+        .map_err(|e| PlanError::Input(e.to_string()))?;
+    Ok(bands(&spec.amplitude))
+}
+
+/// A device list's schedule: its specification's study of the element among the others
+/// (the list's own MR sizing, as `spec` writes it).
+fn list_schedule(entry: &ListEntry) -> Result<Vec<(f64, f64)>, PlanError> {
+    let doc =
+        crate::export::list::list_doc(&entry.case, entry.case_text(), &entry.result, "simulate");
+    let spec = crate::export::spec::list::list_spec(&entry.case, &entry.result, doc, Vec::new());
+    let why = || {
+        spec.warnings
+            .iter()
+            .find(|w| w.starts_with("no amplitude study"))
+            .cloned()
+            .unwrap_or_else(|| "the device list has no MR element to study".into())
+    };
+    let study = spec
+        .amplitude
+        .as_ref()
+        .ok_or_else(|| PlanError::Input(format!("--control adaptive: {}", why())))?;
+    Ok(bands(&study.study))
 }

@@ -43,13 +43,7 @@ fn request() -> Request {
     }
 }
 
-fn no_schedule(
-    _: &Case,
-    _: &Design,
-    _: usize,
-    _: f64,
-    _: &crate::roots::Spectrum,
-) -> Result<Control, PlanError> {
+fn no_schedule() -> Result<Vec<(f64, f64)>, PlanError> {
     Err(PlanError::Input("no schedule here".into()))
 }
 
