@@ -219,3 +219,57 @@ fn a_bad_cable_table_is_rejected_naming_the_line_and_column() {
     );
     assert!(!out.exists(), "no output after bad input");
 }
+
+#[test]
+fn one_schedule_table_serves_one_device_and_device_list_bridges() {
+    // Both kinds of bridge print the same schedule, read from each cable's result document:
+    // a row per device, the cable's figures on its first.
+    let dir = tempfile::tempdir().unwrap();
+    let summary = |case: &Path| -> Vec<String> {
+        let o = cabledamp(&["run", case.to_str().unwrap(), "--backend", "cpu", "--quiet"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout)
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect()
+    };
+    let one = summary(&small_bridge(dir.path(), 2));
+    let list_case = dir.path().join("lists.toml");
+    std::fs::write(
+        &list_case,
+        "name = \"b\"\n[[cables]]\nid = \"A1\"\nlength_m = 80.0\nmass_per_m = 60.0\ntension_n = 3e6\naxial_stiffness_n = 1.5e9\ndiameter_m = 0.16\n\
+         [[cables]]\nid = \"A2\"\nlength_m = 120.0\nmass_per_m = 80.0\ntension_n = 4e6\naxial_stiffness_n = 2e9\ndiameter_m = 0.18\n\
+         [[devices]]\nkind = \"tmd\"\nposition = 0.4\nmass_ratio = 0.01\nfreq_ratio = [0.8, 1.3]\ndamping_ratio = [0.02, 0.5]\n\
+         [[devices]]\nkind = \"viscous\"\nposition_m = 1.6\nviscous_coef = [0.1, 20.0]\n\
+         [objective]\nkind = \"max-min-damping\"\nmodes = [1, 2]\n",
+    )
+    .unwrap();
+    let lists = summary(&list_case);
+    let columns = |l: &str| l.split_whitespace().map(str::to_string).collect::<Vec<_>>();
+    assert_eq!(columns(&one[1]), columns(&lists[1]), "the same columns");
+    assert!(
+        one[1].contains("device") && one[1].contains("verified"),
+        "{}",
+        one[1]
+    );
+    // One device: a row per cable; a list: its devices below the cable's row.
+    assert!(
+        one[2].starts_with("C01") && one[2].contains(" tmd "),
+        "{one:?}"
+    );
+    assert!(one[3].starts_with("C02"), "{one:?}");
+    assert!(
+        lists[2].starts_with("A1") && lists[2].contains(" tmd "),
+        "{lists:?}"
+    );
+    assert!(
+        lists[3].trim_start().starts_with("viscous") && lists[3].contains(" 1.60 "),
+        "{lists:?}"
+    );
+    assert!(lists[4].starts_with("A2"), "{lists:?}");
+    assert!(
+        lists.iter().any(|l| l.contains("2 of 2 cables meet")),
+        "{lists:?}"
+    );
+}

@@ -26,7 +26,7 @@ use crate::refine::{
 use crate::sweep::SweepObserver;
 use std::io::Write;
 use std::process::ExitCode;
-use summary::{list_schedule_md, write_bridge_summary, write_summary};
+use summary::{schedule_table, write_bridge_summary, write_summary};
 
 /// The built-in default case (the dissertation's example cable, first-mode TMD at mid-span).
 pub const DEFAULT_CASE: &str = crate::case::EXAMPLE_CASE;
@@ -398,18 +398,15 @@ impl Optimised {
     /// The summary: one cable's (from its result document, either kind), or a bridge's
     /// schedule.
     fn summary(&self, out: &mut dyn Write, docs: &[ResultDoc]) -> std::io::Result<()> {
-        match (self, self.bridge()) {
-            (
-                Optimised::One {
-                    cables,
-                    results,
-                    shared,
-                },
-                true,
-            ) => write_bridge_summary(out, cables, results, *shared),
-            (Optimised::Lists { .. }, true) => write!(out, "{}", list_schedule_md(docs)),
-            (_, false) => write_summary(out, &docs[0]),
+        if !self.bridge() {
+            return write_summary(out, &docs[0]);
         }
+        let files: Vec<&crate::case::CheckedFile> = match self {
+            Optimised::One { cables, .. } => cables.iter().map(|c| &c.case.file).collect(),
+            Optimised::Lists { cables, .. } => cables.iter().map(|c| &c.case).collect(),
+        };
+        let cables: Vec<_> = files.into_iter().zip(docs).collect();
+        write_bridge_summary(out, &cables)
     }
 
     /// What `--out DIR` would have written, said where it was not given.
@@ -450,7 +447,12 @@ pub(super) fn list_spec_files(
     };
     let mut spec = String::new();
     if bridge {
-        spec.push_str(&list_schedule_md(docs));
+        let cables: Vec<_> = designs.iter().map(|d| d.0).zip(docs).collect();
+        spec.push_str(&format!(
+            "{} cables, each with its own device list optimised\n{}\n",
+            docs.len(),
+            schedule_table(&cables)
+        ));
     }
     for (d, s) in docs.iter().zip(&specs) {
         spec.push_str(&list_spec_md(d, s));

@@ -2,11 +2,11 @@
 //! device list's devices and modes (each from what the pipeline in `mod.rs` optimised).
 
 use super::super::output::{Table, clean, fixed};
-use crate::case::CableCase;
+use crate::case::CheckedFile;
 use crate::export::result::DesignDoc;
-use crate::export::{ResultDoc, SweepSummary, physical};
+use crate::export::{ResultDoc, SweepSummary};
 use crate::model::ObjectiveKind;
-use crate::refine::{CaseResult, Outcome, nominal_scenario};
+use crate::refine::Outcome;
 use std::io::Write;
 
 /// The stroke and force limits against the design: the largest value of each, and the
@@ -59,29 +59,67 @@ fn write_limits(
     )
 }
 
+/// A bridge's schedule, one device or a device list per cable, from each cable's case file
+/// and result document: one row per device (a cable's length, λ², bending, objective,
+/// margin and checks on its first), then what the stages did.
 pub(super) fn write_bridge_summary(
     out: &mut dyn Write,
-    cables: &[CableCase],
-    results: &[CaseResult],
-    shared: bool,
+    cables: &[(&CheckedFile, &ResultDoc)],
 ) -> std::io::Result<()> {
-    let case = &cables[0].case;
+    let Some(&(file, _)) = cables.first() else {
+        return Ok(());
+    };
     writeln!(
         out,
         "case {}{}: {} cables",
-        case.file.name,
-        case.file
-            .description
+        file.name,
+        file.description
             .as_ref()
             .map(|t| format!(": {t}"))
             .unwrap_or_default(),
         cables.len()
     )?;
+    write!(out, "{}", schedule_table(cables))?;
+    let docs: Vec<&ResultDoc> = cables.iter().map(|c| c.1).collect();
+    let first = &docs[0].sweep;
+    let shared = first.shared_by > 1;
+    writeln!(
+        out,
+        "sweep: {} points per cable × {} scenario(s) on {}, {} in {:.2} s",
+        first.points,
+        docs[0].scenarios.len(),
+        first.backend,
+        if shared {
+            format!("all {} cables in one sweep", cables.len())
+        } else if docs.iter().any(|d| d.is_list()) {
+            "one sweep per cable (each its own device list)".into()
+        } else {
+            "one sweep per cable (their design grids differ)".into()
+        },
+        if shared {
+            first.seconds
+        } else {
+            docs.iter().map(|d| d.sweep.seconds).sum()
+        }
+    )?;
+    let refine: f64 = docs.iter().map(|d| d.refine.seconds).sum();
+    let met = docs.iter().filter(|d| d.requirement_met).count();
+    writeln!(
+        out,
+        "refine: {:.2} s in all; {met} of {} cables meet the requirement",
+        refine,
+        docs.len()
+    )
+}
+
+/// The schedule's table ([`write_bridge_summary`]): a row per device of each cable.
+pub(super) fn schedule_table(cables: &[(&CheckedFile, &ResultDoc)]) -> String {
     let mut table = Table::new([
         "cable",
         "L (m)",
         "lambda2",
         "xi",
+        "device",
         "x/L",
         "x (m)",
         "mu",
@@ -89,126 +127,64 @@ pub(super) fn write_bridge_summary(
         "objective",
         "margin %",
         "met",
-    ]);
-    for (c, r) in cables.iter().zip(results) {
-        let nominal = nominal_scenario(&r.scenarios);
-        let d = &r.evaluation.design;
-        let p = physical(&c.case, d, nominal);
-        let objective = match c.case.file.objective.kind {
-            ObjectiveKind::MinMass => format!("mu {:.5}", r.objective),
-            _ => format!("{:.4} %", 100.0 * r.objective),
-        };
-        table.push([
-            c.id.clone().unwrap_or_default(),
-            fixed(c.case.file.cable.physical().map(|p| p.length_m), 1),
-            // The cable's own λ² (neglected where it bends: the beam is modelled taut).
-            format!(
-                "{:.4}",
-                c.case.file.cable.lambda2_at(r.scenarios[nominal].factor)
-            ),
-            r.scenarios[nominal]
-                .bending
-                .map_or("—".into(), |(xi, ends)| {
-                    format!("{xi:.0} {}", &ends.name()[..1])
-                }),
-            format!("{:.4}", d.position),
-            fixed(p.map(|p| p.position_m), 2),
-            fixed(d.mass_ratio(), 4),
-            fixed(p.map(|p| p.damping_n_s_per_m), 1),
-            objective,
-            fixed(r.margin.map(|m| 100.0 * m), 4),
-            if r.requirement_met { "yes" } else { "NO" }.to_string(),
-        ]);
-    }
-    table.write(out)?;
-    let first = &results[0];
-    writeln!(
-        out,
-        "sweep: {} points per cable × {} scenario(s) on {}, {} in {:.2} s",
-        first.sweep.points,
-        first.scenarios.len(),
-        first.sweep.info.backend,
-        if shared {
-            format!("all {} cables in one sweep", cables.len())
-        } else {
-            "one sweep per cable (their design grids differ)".into()
-        },
-        if shared {
-            first.sweep.seconds
-        } else {
-            results.iter().map(|r| r.sweep.seconds).sum()
-        }
-    )?;
-    let refine: f64 = results.iter().map(|r| r.refine.seconds).sum();
-    let met = results.iter().filter(|r| r.requirement_met).count();
-    writeln!(
-        out,
-        "refine: {:.2} s in all; {met} of {} cables meet the requirement",
-        refine,
-        results.len()
-    )
-}
-
-/// The schedule of a bridge with device lists: one row per cable, its objective, margin and
-/// each device's position and main physical value.
-pub(super) fn list_schedule_md(docs: &[ResultDoc]) -> String {
-    let mut table = Table::new([
-        "cable",
-        "objective",
-        "margin %",
-        "met",
         "verified",
-        "devices",
     ]);
-    for d in docs {
-        let devices: Vec<String> = d
-            .devices
-            .iter()
-            .map(|dev| {
-                let p = dev.physical.as_ref();
-                let get = |k: &str| p.and_then(|p| p.get(k)).copied();
-                let main = get("mass_kg")
-                    .map(|m| format!("{m:.0} kg"))
-                    .or(get("inertance_kg").map(|b| format!("b {b:.0} kg")))
-                    .or(get("damping_n_s_per_m").map(|c| format!("{c:.3e} N·s/m")))
-                    .or(get("stiffness_n_per_m").map(|k| format!("{k:.3e} N/m")))
-                    .unwrap_or_default();
-                format!(
-                    "{} at {} {main}",
-                    dev.kind,
-                    get("position_m").map_or_else(
-                        || format!("{:.4} L", dev.parameters["position"]),
-                        |x| format!("{x:.2} m")
-                    )
-                )
-            })
-            .collect();
-        let objective = if d.objective.kind == crate::model::ObjectiveKind::MinMass {
-            format!("mu {:.5}", d.objective.value)
-        } else {
-            format!("{:.4} %", 100.0 * d.objective.value)
+    for (file, doc) in cables {
+        let nominal =
+            crate::design::nearest_nominal(doc.scenarios.iter().map(|s| s.tension_factor));
+        let sc = &doc.scenarios[nominal];
+        let objective = match doc.objective.kind {
+            ObjectiveKind::MinMass => format!("mu {:.5}", doc.objective.value),
+            _ => format!("{:.4} %", 100.0 * doc.objective.value),
         };
-        table.push([
-            d.cable_id.clone().unwrap_or_default(),
-            objective,
-            fixed(d.margin().map(|m| 100.0 * m), 4),
-            if d.requirement_met { "yes" } else { "NO" }.to_string(),
-            if d.verified == Some(true) {
-                "yes"
-            } else {
-                "NO"
-            }
-            .to_string(),
-            devices.join("; "),
-        ]);
+        let verified = doc
+            .verified
+            .unwrap_or_else(|| doc.scenarios.iter().all(|s| s.verified));
+        for (i, dev) in doc.devices.iter().enumerate() {
+            let phys = |k: &str| dev.physical.as_ref().and_then(|p| p.get(k)).copied();
+            let cable = [
+                doc.cable_id.clone().unwrap_or_default(),
+                fixed(file.cable.physical().map(|p| p.length_m), 1),
+                // The cable's own λ² (neglected where it bends: the beam is modelled taut).
+                format!("{:.4}", file.cable.lambda2_at(sc.tension_factor)),
+                sc.bending.as_ref().map_or("—".into(), |b| {
+                    format!("{:.0} {}", b.xi, b.ends.chars().next().unwrap_or('?'))
+                }),
+            ];
+            let checks = [
+                objective.clone(),
+                fixed(doc.margin().map(|m| 100.0 * m), 4),
+                if doc.requirement_met { "yes" } else { "NO" }.to_string(),
+                if verified { "yes" } else { "NO" }.to_string(),
+            ];
+            let [c0, c1, c2, c3] = if i == 0 { cable } else { Default::default() };
+            let [k0, k1, k2, k3] = if i == 0 { checks } else { Default::default() };
+            table.push([
+                c0,
+                c1,
+                c2,
+                c3,
+                dev.kind.to_string(),
+                fixed(dev.parameters.get("position").copied(), 4),
+                fixed(phys("position_m"), 2),
+                fixed(
+                    dev.parameters
+                        .get("mass_ratio")
+                        .or(dev.parameters.get("inertance_ratio"))
+                        .copied(),
+                    4,
+                ),
+                fixed(phys("damping_n_s_per_m"), 1),
+                k0,
+                k1,
+                k2,
+                k3,
+            ]);
+        }
     }
     let mut buf = Vec::new();
     table.write(&mut buf).expect("writes to memory");
-    format!(
-        "{} cables, each with its own device list optimised\n{}\n",
-        docs.len(),
-        String::from_utf8(buf).expect("UTF-8")
-    )
+    String::from_utf8(buf).expect("UTF-8")
 }
 
 /// One cable's summary, from its result document (one device or a device list): the
