@@ -143,7 +143,15 @@ fn spec_reads_the_result_of_every_shipped_case() {
             "{name}: spec.csv"
         );
         if several {
-            assert_eq!(doc["devices"], result["devices"], "{name}: devices");
+            // The result's devices, the specification adding what the sized MR element does
+            // at the design amplitude (its amplitude study's).
+            let mut devices = doc["devices"].clone();
+            for d in devices.as_array_mut().unwrap() {
+                if let Some(mr) = d.get_mut("mr").and_then(|m| m.as_object_mut()) {
+                    mr.remove("at_design");
+                }
+            }
+            assert_eq!(devices, result["devices"], "{name}: devices");
             assert_eq!(doc["objective"], result["objective"], "{name}: objective");
             assert_eq!(doc["sweep"], result["sweep"], "{name}: the run's sweep");
         }
@@ -900,6 +908,22 @@ fn a_device_list_s_amplitude_study_is_the_one_device_s_on_one_entry() {
         }
     }
     assert!(total > 400, "{total} points compared");
+    // The sized element at the design amplitude in the nonlinear model: one device's at the
+    // nominal tension, the list's on its element device.
+    let nominal = docs[0]["mr"]["per_scenario"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["tension_factor"] == 1.0)
+        .expect("the nominal scenario's MR element");
+    let (p, q) = (
+        &nominal["at_design"],
+        &docs[1]["devices"][0]["mr"]["at_design"],
+    );
+    assert_eq!(p["method"], q["method"]);
+    for key in ["zeta", "stroke_m", "peak_force_n"] {
+        close(&p[key], &q[key], 1e-6, key);
+    }
 }
 
 #[test]
@@ -944,6 +968,21 @@ fn a_device_list_s_stuck_element_keeps_the_damping_of_the_devices_beside_it() {
         "the stuck mode keeps the anchorage damper's ζ: {stuck:?}"
     );
     let fy = spec["devices"][0]["mr"]["yield_force_n"].as_f64().unwrap();
+    // The element is sized so that its first harmonic at the design amplitude is the
+    // design's dashpot: the nonlinear mode there keeps the list's ζ (measured 1.2682 %
+    // against 1.2653 %).
+    let at_design = spec["devices"][0]["mr"]["at_design"]["zeta"]
+        .as_f64()
+        .unwrap();
+    let linear = spec["objective"]["value"].as_f64().unwrap();
+    assert!(
+        (at_design / linear - 1.0).abs() < 0.01,
+        "the sized element at the design amplitude {at_design}, the design {linear}"
+    );
+    assert_eq!(
+        spec["devices"][0]["mr"]["at_design"]["method"],
+        "harmonic-balance"
+    );
     let sim = cabledamp(&[
         "simulate",
         out.join("result.json").to_str().unwrap(),
@@ -1040,4 +1079,57 @@ fn a_device_list_without_a_study_says_why() {
             .starts_with("no amplitude study of the MR element: ")
     });
     assert!(warned, "{}", spec["warnings"]);
+}
+
+#[test]
+fn a_sized_element_that_sticks_at_the_design_amplitude_is_said() {
+    // A tuned inerter's element at the anchorage (cases/systems): sized so that its first
+    // harmonic is the design's dashpot at 0.225 m, but stuck it carries only the inertance's
+    // force b·ω²·v(a), less than its yield force up to about twice that amplitude, so a
+    // vibration growing from rest finds it stuck there. The study's exact lock-up against
+    // that estimate with the bare mode's sin(πa) and ω: measured 0.4685 m against 0.50 m.
+    // A TMD's element (the fixed TMD beside the anchorage damper) is not said to stick.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = spec_json(
+        Path::new(&case_path("systems/inerter-anchorage")),
+        &dir.path().join("inerter"),
+    );
+    let mr = &spec["devices"][0]["mr"];
+    assert_eq!(mr["at_design"]["method"], "locked", "{mr}");
+    assert_eq!(mr["at_design"]["zeta"], 0.0);
+    let warning = spec["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w.as_str())
+        .find(|w| w.contains("can stick at the design amplitude"))
+        .expect("the warning");
+    let lock = spec["amplitude"]["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["mode"] == 1 && c["current_a"] == 1.0)
+        .and_then(|c| c["lock_up_m"].as_f64())
+        .expect("the lock-up at 1 A");
+    assert!(warning.contains(&format!("{lock:.4} m")), "{warning}");
+    let design = spec["amplitude"]["design_amplitude_m"].as_f64().unwrap();
+    assert!(lock > design, "{lock} against {design}");
+    let b = spec["devices"][0]["physical"]["inertance_kg"].as_f64().unwrap();
+    let a = spec["devices"][0]["parameters"]["position"].as_f64().unwrap();
+    let omega = std::f64::consts::TAU * mr["freq_hz"].as_f64().unwrap();
+    let fy = mr["yield_force_n"].as_f64().unwrap();
+    let estimate = fy / (b * omega * omega * (std::f64::consts::PI * a).sin());
+    assert!(
+        (lock / estimate - 1.0).abs() < 0.15,
+        "lock-up {lock} m, the inertance's estimate {estimate} m"
+    );
+    let tmd = spec_json(
+        Path::new(&case_path("systems/tmd-plus-anchorage-viscous")),
+        &dir.path().join("tmd"),
+    );
+    assert!(
+        !tmd["warnings"].to_string().contains("can stick"),
+        "{}",
+        tmd["warnings"]
+    );
 }

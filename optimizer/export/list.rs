@@ -361,6 +361,7 @@ fn device_doc(
             stroke_m: x,
             yield_force_n: sized.map(|(f, _)| f),
             peak_force_n: sized.map(|(_, peak)| peak),
+            at_design: None,
         })
     });
     DeviceDoc {
@@ -497,6 +498,17 @@ fn device_md(s: &mut String, d: &DeviceDoc) {
             opt(mr.yield_force_n, 1),
             opt(mr.peak_force_n, 1)
         );
+        if let Some(a) = &mr.at_design {
+            let _ = writeln!(
+                s,
+                "The sizing is the first harmonic's. What the sized element does at the design amplitude, at 1 A, in the cable's damped nonlinear mode beside the other devices (mode {}, nominal tension, docs/model.md §11.4): ζ {} %, largest stroke {:.5} m, largest force {} N ({}).",
+                mr.reference_mode,
+                opt(a.zeta.map(|z| 100.0 * z), 4),
+                a.stroke_m,
+                opt(a.peak_force_n, 1),
+                a.method.key()
+            );
+        }
     }
     let _ = writeln!(s);
 }
@@ -542,7 +554,7 @@ pub fn list_spec_md(doc: &ResultDoc, spec: &ListSpec) -> String {
             l.every_device_text()
         );
     }
-    for d in &doc.devices {
+    for d in &spec.devices {
         device_md(&mut s, d);
     }
     let _ = writeln!(s, "## Modes\n");

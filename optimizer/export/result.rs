@@ -99,6 +99,26 @@ pub struct MrElementDoc {
     pub yield_force_n: Option<f64>,
     /// Peak force C0·ω·X + F_y, N.
     pub peak_force_n: Option<f64>,
+    /// The sized element in the nonlinear model at the design amplitude (the
+    /// specification's, from its amplitude study; None in a result and with an `[mr]`
+    /// section, whose element is not the sized one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_design: Option<MrAtDesign>,
+}
+
+/// The sized element at its sized current in the cable's damped nonlinear mode at the design
+/// amplitude (docs/model.md §11.4): the amplitude study's point of the reference mode. The
+/// sizing is the first harmonic's; this is what the element does.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MrAtDesign {
+    /// ζ of the mode (None: no figure).
+    pub zeta: Option<f64>,
+    /// The largest stroke over the cycle, m.
+    pub stroke_m: f64,
+    /// The largest element force over the cycle, N (harmonic-balance points).
+    pub peak_force_n: Option<f64>,
+    /// How the point was found.
+    pub method: crate::amplitude::periodic::Method,
 }
 
 /// The result of one cable's `run`, one device or a device list.

@@ -7,7 +7,7 @@ use super::{
 };
 
 /// How a point of the nonlinear study was found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// The damped nonlinear mode by harmonic balance.

@@ -163,6 +163,45 @@ impl AmplitudeSpec {
             .iter()
             .find(|p| p.amplitude_m == self.design_amplitude_m)
     }
+
+    /// The warning that the sized element sticks at the design amplitude of mode `mode` in
+    /// scenario `scenario` at its sized current: the first harmonic's sizing gives it the
+    /// design's dashpot there, but the stuck state holds below the exact lock-up amplitude
+    /// (a tuned inerter's element at an anchorage, whose stuck force is the inertance's,
+    /// locks so), and stuck it adds nothing.
+    pub(super) fn sized_locked_warning(&self, scenario: usize, mode: usize) -> Option<String> {
+        let curve = self
+            .curves
+            .iter()
+            .find(|c| c.scenario == scenario && c.mode == mode && c.current_a == SIZED_CURRENT_A)?;
+        let point = self.at_design(scenario, mode, SIZED_CURRENT_A)?;
+        (point.method == crate::amplitude::periodic::Method::Locked).then(|| {
+            format!(
+                "the sized MR element can stick at the design amplitude ({} m, mode {mode}, tension × {}, {SIZED_CURRENT_A} A): a vibration growing from rest finds it stuck up to {} m, where the stuck element carries less than its yield force, and stuck it adds no damping of its own (a decay from above slides), although its first harmonic was sized to the design's dashpot there; a lower current or a smaller yield force lets it slide",
+                self.design_amplitude_m,
+                curve.tension_factor,
+                curve
+                    .lock_up_m
+                    .map_or("its lock-up amplitude".into(), |l| format!("{l:.4}"))
+            )
+        })
+    }
+
+    /// The sized element at its sized current at the design amplitude of mode `mode` in
+    /// scenario `scenario` (the specification's `mr … at_design`).
+    pub(super) fn sized_at_design(
+        &self,
+        scenario: usize,
+        mode: usize,
+    ) -> Option<crate::export::result::MrAtDesign> {
+        self.at_design(scenario, mode, SIZED_CURRENT_A)
+            .map(|p| crate::export::result::MrAtDesign {
+                zeta: p.zeta,
+                stroke_m: p.stroke_m,
+                peak_force_n: p.peak_force_n,
+                method: p.method,
+            })
+    }
 }
 
 /// The current at which the sized element (no `[mr]` section) has the sized yield force, A.

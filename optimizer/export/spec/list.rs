@@ -253,6 +253,16 @@ pub fn list_spec(
     );
     let forced_response = forced_response(case, &problem, &r.evaluation, nominal);
     let amplitude = list_amplitude(case, r, &doc, nominal, &mut mode_warnings);
+    // The element's device's sized element in the nonlinear model at the design amplitude,
+    // as one device's specification gives it (not with an `[mr]` section's element).
+    let mut devices = doc.devices;
+    if case.mr.is_none()
+        && let Some(a) = &amplitude
+        && let Some(mr) = devices.get_mut(a.device).and_then(|d| d.mr.as_mut())
+    {
+        mr.at_design = a.study.sized_at_design(nominal, mr.reference_mode);
+        mode_warnings.extend(a.study.sized_locked_warning(nominal, mr.reference_mode));
+    }
     ListSpec {
         format: doc.format,
         kind: ResultKind::SeveralDevices,
@@ -262,7 +272,7 @@ pub fn list_spec(
         description: doc.description,
         command: doc.command,
         objective: doc.objective,
-        devices: doc.devices,
+        devices,
         scenarios,
         modes,
         requirement_met: doc.requirement_met,

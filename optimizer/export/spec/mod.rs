@@ -317,20 +317,7 @@ pub struct MrScenario {
     pub at_design: Option<MrAtDesign>,
 }
 
-/// The sized element at its sized current in the cable's damped nonlinear mode at the design
-/// amplitude (docs/model.md §11.4): the amplitude study's point of the reference mode. The
-/// sizing above is the first harmonic's; this is what the element does.
-#[derive(Clone, Debug, Serialize)]
-pub struct MrAtDesign {
-    /// ζ of the mode (None: no figure).
-    pub zeta: Option<f64>,
-    /// The largest stroke over the cycle, m.
-    pub stroke_m: f64,
-    /// The largest element force over the cycle, N (harmonic-balance points).
-    pub peak_force_n: Option<f64>,
-    /// How the point was found.
-    pub method: crate::amplitude::periodic::Method,
-}
+pub use crate::export::result::MrAtDesign;
 
 /// The MR element (Bingham model, docs/model.md §7).
 #[derive(Clone, Debug, Serialize)]
@@ -604,14 +591,8 @@ pub fn build_spec(
     );
     if ctx.case.file.mr.is_none() {
         for m in &mut mr.per_scenario {
-            m.at_design = amplitude
-                .at_design(m.scenario, mr.reference_mode, amplitude::SIZED_CURRENT_A)
-                .map(|p| MrAtDesign {
-                    zeta: p.zeta,
-                    stroke_m: p.stroke_m,
-                    peak_force_n: p.peak_force_n,
-                    method: p.method,
-                });
+            m.at_design = amplitude.sized_at_design(m.scenario, mr.reference_mode);
+            warnings.extend(amplitude.sized_locked_warning(m.scenario, mr.reference_mode));
         }
     }
     amplitude_warnings(&ctx, &amplitude, &mut warnings);
