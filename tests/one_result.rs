@@ -1114,8 +1114,12 @@ fn a_sized_element_that_sticks_at_the_design_amplitude_is_said() {
     assert!(warning.contains(&format!("{lock:.4} m")), "{warning}");
     let design = spec["amplitude"]["design_amplitude_m"].as_f64().unwrap();
     assert!(lock > design, "{lock} against {design}");
-    let b = spec["devices"][0]["physical"]["inertance_kg"].as_f64().unwrap();
-    let a = spec["devices"][0]["parameters"]["position"].as_f64().unwrap();
+    let b = spec["devices"][0]["physical"]["inertance_kg"]
+        .as_f64()
+        .unwrap();
+    let a = spec["devices"][0]["parameters"]["position"]
+        .as_f64()
+        .unwrap();
     let omega = std::f64::consts::TAU * mr["freq_hz"].as_f64().unwrap();
     let fy = mr["yield_force_n"].as_f64().unwrap();
     let estimate = fy / (b * omega * omega * (std::f64::consts::PI * a).sin());

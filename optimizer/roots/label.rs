@@ -297,6 +297,38 @@ mod tests {
     }
 
     #[test]
+    fn a_heavily_damped_tmd_s_mass_still_swings_in_the_cable_modes() {
+        // Past η ≈ 20–45 a TMD makes no mode of its own (the labels' rule), but its mass still
+        // moves: a cable mode's |β| of the list's system is the closed form's (one device,
+        // the same TMD), where it read no β at all.
+        use crate::model::network::Network;
+        use crate::model::{CableModel, Closed, Device};
+        let (mu, nu, at) = (0.01, 1.05, 0.21);
+        for eta in [45.0, 800.0] {
+            let system = System::new(0.27, 0.0, vec![(at, Network::tmd(mu, nu, eta))]).unwrap();
+            let closed = Closed::new(
+                CableModel::Sag { lambda2: 0.27 },
+                Device::Tmd {
+                    mass_ratio: mu,
+                    freq_ratio: nu,
+                    damping_ratio: eta,
+                },
+                at,
+            );
+            let list = crate::roots::solve_modes(&system, 3);
+            let one = crate::roots::solve_modes(&closed, 3);
+            for n in 1..=3 {
+                let (a, b) = (list.cable(n).unwrap(), one.cable(n).unwrap());
+                let (a, b) = (a.amplitude_ratio.expect("a β"), b.amplitude_ratio.unwrap());
+                assert!(
+                    (a / b - 1.0).abs() < 1e-6,
+                    "η {eta}, mode {n}: {a} against {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn a_dashpot_relaxation_pair_is_not_cable_mode_1() {
         // The 93 m example cable (λ² 0.2743) with a 1 % TMD at 0.2129 L (ν 1.0511) and a
         // dashpot ξ 1.0285 at 0.02 L. Between η = 1.46 and 1.48 the dashpot's two real

@@ -193,8 +193,10 @@ impl Modal for System {
     fn amplitude_ratio(&self, s: Complex<f64>, device: Option<usize>) -> Option<f64> {
         match device {
             Some(i) => System::amplitude_ratio(self, i, s),
+            // Every device whose node moves (a TMD however damped: one past η ≈ 20–45
+            // makes no mode of its own for the labels, yet its mass still swings).
             None => self
-                .mass_devices()
+                .devices
                 .iter()
                 .filter_map(|d| System::amplitude_ratio(self, d.index, s))
                 .reduce(f64::max),
