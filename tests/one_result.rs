@@ -916,6 +916,21 @@ fn a_device_list_s_amplitude_study_is_the_one_device_s_on_one_entry() {
         .iter()
         .find(|m| m["tension_factor"] == 1.0)
         .expect("the nominal scenario's MR element");
+    // With tension scenarios (0.9, 1.0) the list's element is sized in each, as one
+    // device's (the closed form's mode and stroke against the transfer-matrix function's).
+    let per = |doc: &serde_json::Value| doc.as_array().expect("per scenario").clone();
+    let (a, b) = (
+        per(&docs[0]["mr"]["per_scenario"]),
+        per(&docs[1]["devices"][0]["mr"]["per_scenario"]),
+    );
+    assert_eq!(a.len(), 2);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x["tension_factor"], y["tension_factor"]);
+        for key in ["freq_hz", "stroke_m", "yield_force_n", "peak_force_n"] {
+            close(&x[key], &y[key], 1e-6, key);
+        }
+    }
     let (p, q) = (
         &nominal["at_design"],
         &docs[1]["devices"][0]["mr"]["at_design"],

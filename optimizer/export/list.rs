@@ -11,8 +11,8 @@ use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
 use crate::export::result::{
     AxisDoc, BendingDoc, CandidateDoc, DeviceDoc, LimitsDoc, LoadDoc, ModeDoc, MrElementDoc,
-    ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind, ScenarioDoc,
-    SweepBestDoc, SweepDoc, TargetModeDoc, limits_against,
+    MrSizingDoc, ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind,
+    ScenarioDoc, SweepBestDoc, SweepDoc, TargetModeDoc, limits_against,
 };
 use crate::export::spec::list::ListSpec;
 use crate::model::forced::device_motions;
@@ -345,23 +345,41 @@ fn device_doc(
     let mr = physical.and_then(|p| {
         let c_eq = dashpot_n_s_per_m(&network, &p)?;
         let reference = case.objective.modes.first().copied()?;
-        let load = loads
-            .iter()
-            .find(|l| l.scenario == nominal && l.mode == reference)?;
-        let im = e.scenarios[nominal].spectrum.cable(reference)?.s?.im;
-        let omega = im * problem.scenarios[nominal].omega0_rad_s?;
-        let x = load.stroke_m?;
         let c0 = case.spec.mr_passive_n_s_per_m;
-        let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
+        // The element sized on the reference mode's frequency and stroke in scenario `s`.
+        let sized_in = |s: usize| -> Option<MrSizingDoc> {
+            let load = loads
+                .iter()
+                .find(|l| l.scenario == s && l.mode == reference)?;
+            let im = e.scenarios[s].spectrum.cable(reference)?.s?.im;
+            let omega = im * problem.scenarios[s].omega0_rad_s?;
+            let x = load.stroke_m?;
+            let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
+            Some(MrSizingDoc {
+                scenario: s,
+                tension_factor: problem.scenarios[s].cable.factor,
+                freq_hz: omega / (2.0 * std::f64::consts::PI),
+                stroke_m: x,
+                yield_force_n: sized.map(|(f, _)| f),
+                peak_force_n: sized.map(|(_, peak)| peak),
+            })
+        };
+        let at = sized_in(nominal)?;
+        let per_scenario = if problem.scenarios.len() > 1 {
+            (0..problem.scenarios.len()).filter_map(sized_in).collect()
+        } else {
+            Vec::new()
+        };
         Some(MrElementDoc {
             equivalent_n_s_per_m: c_eq,
             passive_n_s_per_m: c0,
             reference_mode: reference,
-            freq_hz: omega / (2.0 * std::f64::consts::PI),
-            stroke_m: x,
-            yield_force_n: sized.map(|(f, _)| f),
-            peak_force_n: sized.map(|(_, peak)| peak),
+            freq_hz: at.freq_hz,
+            stroke_m: at.stroke_m,
+            yield_force_n: at.yield_force_n,
+            peak_force_n: at.peak_force_n,
             at_design: None,
+            per_scenario,
         })
     });
     DeviceDoc {
@@ -498,6 +516,23 @@ fn device_md(s: &mut String, d: &DeviceDoc) {
             opt(mr.yield_force_n, 1),
             opt(mr.peak_force_n, 1)
         );
+        if !mr.per_scenario.is_empty() {
+            let _ = writeln!(
+                s,
+                "\n| Tension | f (Hz) | Stroke (m) | Yield force (N) | Peak force (N) |\n|---|---|---|---|---|"
+            );
+            for m in &mr.per_scenario {
+                let _ = writeln!(
+                    s,
+                    "| × {} | {:.4} | {:.5} | {} | {} |",
+                    m.tension_factor,
+                    m.freq_hz,
+                    m.stroke_m,
+                    opt(m.yield_force_n, 1),
+                    opt(m.peak_force_n, 1)
+                );
+            }
+        }
         if let Some(a) = &mr.at_design {
             let _ = writeln!(
                 s,

@@ -104,6 +104,28 @@ pub struct MrElementDoc {
     /// section, whose element is not the sized one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub at_design: Option<MrAtDesign>,
+    /// With tension scenarios, the same sizing in each (the dashpot the same, the mode's
+    /// frequency and stroke each scenario's): the yield force per tension, as one device's
+    /// `mr.per_scenario` gives it. Empty with one scenario.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub per_scenario: Vec<MrSizingDoc>,
+}
+
+/// The MR element sized in one tension scenario ([`MrElementDoc::per_scenario`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MrSizingDoc {
+    /// Scenario index.
+    pub scenario: usize,
+    /// Its tension factor.
+    pub tension_factor: f64,
+    /// The reference mode's frequency, Hz.
+    pub freq_hz: f64,
+    /// Stroke amplitude, m.
+    pub stroke_m: f64,
+    /// Yield force, N (None where C0 alone exceeds C_eq).
+    pub yield_force_n: Option<f64>,
+    /// Peak force C0·ω·X + F_y, N.
+    pub peak_force_n: Option<f64>,
 }
 
 /// The sized element at its sized current in the cable's damped nonlinear mode at the design
