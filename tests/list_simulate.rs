@@ -103,6 +103,33 @@ fn a_release_beside_a_tuned_mass_starts_the_mass_on_the_orbit() {
 }
 
 #[test]
+fn a_release_on_another_mode_s_orbit_is_said() {
+    // Two TMDs both tuned to mode 1 (the friction TMD of TWO_TMDS and a 1 % one at 0.6 L, ν 1,
+    // η 0.05) split it into three close modes: released from the nonlinear mode at 0.4 m the
+    // orbit found is another's than the predicted mode's (measured: 0.75 times its energy at
+    // the release amplitude, the decay 4.4 times the prediction), and the run says so. On
+    // the predicted mode's orbit (TWO_TMDS itself) it does not.
+    let dir = tempfile::tempdir().unwrap();
+    let warned = |text: &str, name: &str| {
+        let input = dir.path().join(name);
+        std::fs::write(&input, text).unwrap();
+        let run = decay(input.to_str().unwrap(), (500.0, 0.0), 0.4, "nonlinear-mode");
+        run["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("another mode's orbit"))
+    };
+    let same_mode = TWO_TMDS
+        .replace("position = 0.5", "position = 0.6")
+        .replace("freq_ratio = 1.3", "freq_ratio = 1.0")
+        .replace("damping_ratio = 0.1\n", "damping_ratio = 0.05\n");
+    assert!(same_mode.contains("freq_ratio = 1.0\ndamping_ratio = 0.05"));
+    assert!(warned(&same_mode, "same-mode.toml"));
+    assert!(!warned(TWO_TMDS, "two-tmds.toml"));
+}
+
+#[test]
 fn beside_the_anchorage_damper_a_decay_from_the_nonlinear_mode_follows_the_study() {
     // The fixed TMD-MR beside the anchorage damper (cases/systems), 500 N and C0 100 N·s/m at
     // 1 A, released from its nonlinear mode at 0.45 m: above the end of the orbit followed

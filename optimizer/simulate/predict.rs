@@ -123,6 +123,7 @@ pub fn predicted(
             first_harmonic: vec![None; amplitudes.len()],
             lock_up_m: None,
             branch_end_m: None,
+            start_energy_ratio: None,
         };
     };
     let e = element.at(current_a);
@@ -155,6 +156,7 @@ pub fn predicted(
             first_harmonic: fallback,
             lock_up_m: None,
             branch_end_m: None,
+            start_energy_ratio: None,
         },
     }
 }
@@ -174,6 +176,11 @@ pub struct Predicted {
     /// lock-up, the prediction is the nearly stuck element's orbit, which the decay does not
     /// follow. None where the curve has one branch.
     pub branch_end_m: Option<f64>,
+    /// The decay's initial energy E_0 over the predicted mode's orbit's at its release
+    /// amplitude A_0 (interpolated in log–log between the orbits beside A_0): about 1 for a
+    /// decay released on that orbit, far from it where the release found another mode's
+    /// orbit (close modes, two TMDs on one mode). None where no orbits bracket A_0.
+    pub start_energy_ratio: Option<f64>,
 }
 
 /// The first harmonic's linear family and curve of mode `mode` for the design (among a
@@ -297,10 +304,25 @@ fn nonlinear_decay(
     let branch_end = branch_end
         .and_then(|i| points[i].energy_j)
         .map(|e| a0 * (e / e0).sqrt());
+    // The curve's orbit energy at the release amplitude, log–log between its neighbours.
+    let curve: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.method == Method::HarmonicBalance)
+        .filter_map(|p| p.energy_j.map(|e| (p.point.amplitude_m, e)))
+        .filter(|&(a, e)| a > 0.0 && e > 0.0)
+        .collect();
+    let start_energy_ratio = curve.windows(2).find_map(|w| {
+        let ((a1, e1), (a2, e2)) = (w[0], w[1]);
+        (a1 <= a0 && a0 <= a2 && a2 > a1).then(|| {
+            let t = (a0 / a1).ln() / (a2 / a1).ln();
+            e0 / (e1.ln() + t * (e2 / e1).ln()).exp()
+        })
+    });
     Some(Predicted {
         zeta,
         first_harmonic: Vec::new(),
         lock_up_m: lock,
         branch_end_m: branch_end,
+        start_energy_ratio,
     })
 }

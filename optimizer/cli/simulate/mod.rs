@@ -66,7 +66,9 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
             r.batch = a.batch.then_some(b.point);
             if let (
                 Excitation::FreeDecay {
-                    mode, amplitude_m, ..
+                    mode,
+                    amplitude_m,
+                    from,
                 },
                 Control::Passive { current_a },
             ) = (&b.setup.excitation, c)
@@ -92,6 +94,19 @@ fn execute(a: &SimulateArgs, plan: &Plan) -> Result<Vec<Run>, CliError> {
                         })
                         .collect()
                 };
+                // Released on an orbit that is not the predicted mode's (its energy at the
+                // release amplitude another), the prediction describes another motion. On
+                // the predicted mode's orbit the ratio is 1.00–1.01 (the shipped TMD-MR
+                // beside the anchorage damper, one TMD-MR); two TMDs tuned to mode 1 found
+                // another mode's orbit at 0.75, whose decay read 4.4 times the prediction.
+                if let (crate::simulate::Release::NonlinearMode, Some(ratio)) =
+                    (from, want.start_energy_ratio)
+                    && !(0.9..=1.1).contains(&ratio)
+                {
+                    r.warnings.push(format!(
+                        "the decay starts on an orbit with {ratio:.2} times the energy of the predicted mode's at {amplitude_m} m: the release found another mode's orbit (close modes), and the predicted decay does not describe this one"
+                    ));
+                }
                 r.predicted = Some(points(&want.zeta));
                 r.predicted_first_harmonic = Some(points(&want.first_harmonic));
                 if let Some(end) = want
