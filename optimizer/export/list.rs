@@ -11,7 +11,7 @@ use crate::case::system::DeviceTemplate;
 use crate::export::plots::{Figure, Series, Style};
 use crate::export::result::{
     AxisDoc, BendingDoc, CandidateDoc, DeviceDoc, LimitsDoc, LoadDoc, ModeDoc, MrElementDoc,
-    MrSizingDoc, ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind,
+    MrScenario, ObjectiveDoc, RESULT_FORMAT, RefineDoc, RequirementDoc, ResultDoc, ResultKind,
     ScenarioDoc, SweepBestDoc, SweepDoc, TargetModeDoc, limits_against,
 };
 use crate::export::spec::list::ListSpec;
@@ -347,7 +347,7 @@ fn device_doc(
         let reference = case.objective.modes.first().copied()?;
         let c0 = case.spec.mr_passive_n_s_per_m;
         // The element sized on the reference mode's frequency and stroke in scenario `s`.
-        let sized_in = |s: usize| -> Option<MrSizingDoc> {
+        let sized_in = |s: usize| -> Option<MrScenario> {
             let load = loads
                 .iter()
                 .find(|l| l.scenario == s && l.mode == reference)?;
@@ -355,13 +355,15 @@ fn device_doc(
             let omega = im * problem.scenarios[s].omega0_rad_s?;
             let x = load.stroke_m?;
             let sized = crate::model::mr::bingham_sizing(c_eq, c0, omega, x);
-            Some(MrSizingDoc {
+            Some(MrScenario {
                 scenario: s,
                 tension_factor: problem.scenarios[s].cable.factor,
+                equivalent_n_s_per_m: c_eq,
                 freq_hz: omega / (2.0 * std::f64::consts::PI),
                 stroke_m: x,
                 yield_force_n: sized.map(|(f, _)| f),
                 peak_force_n: sized.map(|(_, peak)| peak),
+                at_design: None,
             })
         };
         let at = sized_in(nominal)?;

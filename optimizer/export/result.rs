@@ -108,24 +108,31 @@ pub struct MrElementDoc {
     /// frequency and stroke each scenario's): the yield force per tension, as one device's
     /// `mr.per_scenario` gives it. Empty with one scenario.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub per_scenario: Vec<MrSizingDoc>,
+    pub per_scenario: Vec<MrScenario>,
 }
 
-/// The MR element sized in one tension scenario ([`MrElementDoc::per_scenario`]).
+/// The MR element sized in one tension scenario: one device's `mr.per_scenario`, and a
+/// device list's dashpot devices' ([`MrElementDoc::per_scenario`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MrSizingDoc {
+pub struct MrScenario {
     /// Scenario index.
     pub scenario: usize,
-    /// Its tension factor.
+    /// Tension factor.
     pub tension_factor: f64,
-    /// The reference mode's frequency, Hz.
+    /// The equivalent viscous coefficient the element must provide, N·s/m.
+    pub equivalent_n_s_per_m: f64,
+    /// Frequency of the reference mode, Hz.
     pub freq_hz: f64,
-    /// Stroke amplitude, m.
+    /// Stroke amplitude X, m.
     pub stroke_m: f64,
-    /// Yield force, N (None where C0 alone exceeds C_eq).
+    /// Yield force F_y = (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
     pub yield_force_n: Option<f64>,
     /// Peak force C0·ω·X + F_y, N.
     pub peak_force_n: Option<f64>,
+    /// The sized element in the nonlinear model at the design amplitude (None with an `[mr]`
+    /// section, whose element is not the sized one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_design: Option<MrAtDesign>,
 }
 
 /// The sized element at its sized current in the cable's damped nonlinear mode at the design

@@ -294,30 +294,7 @@ pub struct Loads {
     pub mass_amplitude_m: Option<f64>,
 }
 
-/// The MR element in one scenario.
-#[derive(Clone, Debug, Serialize)]
-pub struct MrScenario {
-    /// Scenario index.
-    pub scenario: usize,
-    /// Tension factor.
-    pub tension_factor: f64,
-    /// The equivalent viscous coefficient the element must provide, N·s/m.
-    pub equivalent_n_s_per_m: f64,
-    /// Frequency of the reference mode, Hz.
-    pub freq_hz: f64,
-    /// Stroke amplitude X, m.
-    pub stroke_m: f64,
-    /// Yield force F_y = (C_eq − C0)·π·ω·X/4, N (None where C0 alone exceeds C_eq).
-    pub yield_force_n: Option<f64>,
-    /// Peak force C0·ω·X + F_y, N.
-    pub peak_force_n: Option<f64>,
-    /// The sized element in the nonlinear model at the design amplitude (None with an `[mr]`
-    /// section, whose element is not the sized one).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub at_design: Option<MrAtDesign>,
-}
-
-pub use crate::export::result::MrAtDesign;
+pub use crate::export::result::{MrAtDesign, MrScenario};
 
 /// The MR element (Bingham model, docs/model.md §7).
 #[derive(Clone, Debug, Serialize)]
